@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(evoik VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(EVOIK_WITH_OPENCL "Build the OpenCL backend (needs the OpenCL ICD loader and headers)" ON)
+option(EVOIK_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(EVOIK_BUILD_BENCH "Build evoik-bench" ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(cmake/Embed.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+if(EVOIK_WITH_OPENCL)
+  find_package(OpenCL REQUIRED)
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+add_subdirectory(host)
+if(EVOIK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(EVOIK_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

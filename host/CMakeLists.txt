@@ -1,0 +1,53 @@
+file(GLOB EVOIK_ROBOT_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/robots/*.yaml)
+list(SORT EVOIK_ROBOT_FILES)
+evoik_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_robots.cpp
+  NAMESPACE evoik::detail FUNCTION embedded_robots FILES ${EVOIK_ROBOT_FILES})
+
+set(EVOIK_SOURCES
+  src/pose.cpp
+  src/robot_model.cpp
+  src/robot_file.cpp
+  src/kinematics.cpp
+  src/thread_pool.cpp
+  src/threads_backend.cpp
+  src/solver.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_robots.cpp)
+
+if(EVOIK_WITH_OPENCL)
+  file(GLOB EVOIK_KERNEL_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/kernels/*.cl ${PROJECT_SOURCE_DIR}/kernels/*.h)
+  list(SORT EVOIK_KERNEL_FILES)
+  evoik_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_kernels.cpp
+    NAMESPACE evoik::detail FUNCTION embedded_kernels FILES ${EVOIK_KERNEL_FILES})
+  file(GLOB EVOIK_OPENCL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/opencl/*.cpp)
+  list(APPEND EVOIK_SOURCES ${EVOIK_OPENCL_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/embedded_kernels.cpp)
+endif()
+
+add_library(evoik ${EVOIK_SOURCES})
+add_library(evoik::evoik ALIAS evoik)
+target_include_directories(evoik
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/kernels)
+target_link_libraries(evoik PUBLIC Eigen3::Eigen PRIVATE yaml-cpp Threads::Threads)
+if(EVOIK_WITH_OPENCL)
+  target_link_libraries(evoik PRIVATE OpenCL::OpenCL)
+  target_compile_definitions(evoik PUBLIC EVOIK_HAS_OPENCL=1 PRIVATE CL_TARGET_OPENCL_VERSION=120)
+endif()
+set_target_properties(evoik PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_executable(evoik-cli cli/main.cpp cli/commands.cpp cli/extra_commands.cpp)
+set_target_properties(evoik-cli PROPERTIES OUTPUT_NAME evoik)
+target_link_libraries(evoik-cli PRIVATE evoik CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# install: headers, library, CLI and a CMake package (find_package(evoik))
+install(DIRECTORY include/evoik DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS evoik EXPORT evoikTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS evoik-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT evoikTargets NAMESPACE evoik:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/evoik)
+set(EVOIK_CONFIG_WITH_OPENCL ${EVOIK_WITH_OPENCL})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/evoikConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/evoikConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/evoik)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/evoikConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/evoikConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/evoikConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/evoik)

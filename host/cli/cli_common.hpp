@@ -1,0 +1,64 @@
+#pragma once
+// Shared pieces of the evoik CLI: each subcommand is a Command that registers
+// its flags on the app and runs when parsed.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "evoik/backend.hpp"
+#include "evoik/robot_model.hpp"
+#include "evoik/solver.hpp"
+
+namespace evoik::cli {
+
+class Command {
+ public:
+  explicit Command(CLI::App* sub) : sub_(sub) {}
+  virtual ~Command() = default;
+  bool parsed() const { return sub_->parsed(); }
+  virtual int run() = 0;  ///< returns the exit code; throws InputError/DeviceError
+
+ protected:
+  CLI::App* sub_;
+};
+
+std::unique_ptr<Command> make_robots_command(CLI::App& app);
+std::unique_ptr<Command> make_fk_command(CLI::App& app);
+std::unique_ptr<Command> make_solve_command(CLI::App& app);
+/// batch, devices, ... (cli/extra_commands.cpp)
+std::vector<std::unique_ptr<Command>> make_extra_commands(CLI::App& app);
+
+/// Comma-separated numbers; throws InputError naming the flag.
+std::vector<double> parse_list(const std::string& flag, const std::string& text, int expected, const std::string& what);
+/// Joint values in the robot's declared units -> SI, checked against the limits.
+Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, const std::string& text);
+/// x,y,z,a,b,c in the robot's declared units (ZYX) -> T_base_tool.
+Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag, const std::string& text);
+std::string joint_units(const RobotModel& robot);
+nlohmann::json units_json(const RobotModel& robot);
+nlohmann::json pose_json(const RobotModel& robot, const Eigen::Isometry3d& T);
+std::string format_vector(const Eigen::VectorXd& v, int precision);
+
+/// Solver flags shared by solve and batch.
+struct SolverFlags {
+  std::string method = "evoik";
+  int population = 24, parents = 4, max_generations = 1000;
+  double noise = 0.5, tol_pos = 1.0, tol_ori = 0.5;
+  double weight_pos = 1.0, weight_ori = 0.5;
+  std::uint64_t seed = 0;
+  std::string backend = "threads";
+  int threads = 0;
+  std::string device;
+  std::string precision = "float";
+  void add_to(CLI::App* sub);
+  SolverOptions options() const;
+};
+
+/// The backend the flags ask for: threads, opencl or auto (auto reports its
+/// choice on stderr). Throws DeviceError when OpenCL is asked for and unusable.
+std::unique_ptr<Backend> make_backend(const SolverFlags& flags, std::string* chosen_note);
+
+}  // namespace evoik::cli

@@ -1,0 +1,219 @@
+// robots, fk and solve.
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "evoik/errors.hpp"
+#include "evoik/kinematics.hpp"
+#include "evoik/pose.hpp"
+#include "evoik/robot_file.hpp"
+
+namespace evoik::cli {
+using json = nlohmann::json;
+
+namespace {
+
+const char* convention_name(DhConvention c) { return c == DhConvention::Standard ? "standard" : "modified"; }
+
+class RobotsCommand : public Command {
+ public:
+  explicit RobotsCommand(CLI::App& app)
+      : Command(app.add_subcommand("robots", "List the robot catalog, or print one robot's D-H table")) {
+    sub_->add_option("name", name_, "Catalog name or robot file");
+    sub_->add_flag("--json", json_, "Print JSON");
+  }
+  int run() override {
+    if (name_.empty()) {
+      if (json_) {
+        json out = json::array();
+        for (const auto& n : catalog_names()) {
+          const RobotModel r = load_catalog_robot(n);
+          out.push_back({{"name", n}, {"dof", r.dof()}, {"joints", r.joint_types_string()}, {"convention", convention_name(r.convention())}});
+        }
+        std::cout << out.dump(2) << "\n";
+        return 0;
+      }
+      std::cout << std::left << std::setw(10) << "name" << std::setw(5) << "dof" << std::setw(10) << "joints"
+                << "convention\n";
+      for (const auto& n : catalog_names()) {
+        const RobotModel r = load_catalog_robot(n);
+        std::cout << std::left << std::setw(10) << n << std::setw(5) << r.dof() << std::setw(10) << r.joint_types_string()
+                  << convention_name(r.convention()) << "\n";
+      }
+      return 0;
+    }
+    const RobotModel r = load_robot(name_);
+    const Units u = r.declared_units();
+    const double L = u.metres_per_unit(), A = u.radians_per_unit();
+    if (json_) {
+      json joints = json::array();
+      for (const auto& j : r.joints()) {
+        const double k = j.type == JointType::Revolute ? A : L;
+        json o = {{"type", j.type == JointType::Revolute ? "revolute" : "prismatic"}, {"a", j.a / L}, {"alpha", j.alpha / A}, {"d", j.d / L}, {"theta", j.theta / A}};
+        if (j.limited) { o["min"] = j.min / k; o["max"] = j.max / k; }
+        joints.push_back(o);
+      }
+      const Eigen::VectorXd home = r.joints_to_declared(r.home());
+      std::cout << json{{"name", r.name()}, {"convention", convention_name(r.convention())}, {"units", units_json(r)}, {"joints", joints},
+                        {"home", std::vector<double>(home.data(), home.data() + home.size())}}.dump(2)
+                << "\n";
+      return 0;
+    }
+    std::cout << r.name() << ": " << r.dof() << " joints (" << r.joint_types_string() << "), " << convention_name(r.convention())
+              << " D-H (" << (r.convention() == DhConvention::Standard ? "Rz(theta) Tz(d) Tx(a) Rx(alpha)" : "Rx(alpha) Tx(a) Rz(theta) Tz(d)")
+              << "), lengths in " << u.length_name() << ", angles in " << u.angle_name() << "\n";
+    std::cout << std::right << std::setw(3) << "#" << std::setw(11) << "type" << std::setw(11) << "a" << std::setw(11) << "alpha"
+              << std::setw(11) << "d" << std::setw(11) << "theta" << std::setw(11) << "min" << std::setw(11) << "max" << std::setw(11) << "home" << "\n";
+    const Eigen::VectorXd home = r.joints_to_declared(r.home());
+    std::cout << std::fixed << std::setprecision(4);
+    for (int i = 0; i < r.dof(); ++i) {
+      const Joint& j = r.joint(i);
+      const double k = j.type == JointType::Revolute ? A : L;
+      std::cout << std::setw(3) << i + 1 << std::setw(11) << (j.type == JointType::Revolute ? "revolute" : "prismatic") << std::setw(11)
+                << j.a / L << std::setw(11) << j.alpha / A << std::setw(11) << j.d / L << std::setw(11) << j.theta / A;
+      if (j.limited) std::cout << std::setw(11) << j.min / k << std::setw(11) << j.max / k;
+      else std::cout << std::setw(11) << "-" << std::setw(11) << "-";
+      std::cout << std::setw(11) << home[i] << "\n";
+    }
+    const Eigen::Vector3d tp = r.T_flange_tool().translation() / L;
+    const Eigen::Vector3d tz = zyx_from_rotation(r.T_flange_tool().linear()) / A;
+    std::cout << "tool: xyz [" << tp.x() << ", " << tp.y() << ", " << tp.z() << "] " << u.length_name() << ", zyx [" << tz.x() << ", "
+              << tz.y() << ", " << tz.z() << "] " << u.angle_name() << "\n";
+    return 0;
+  }
+
+ private:
+  std::string name_;
+  bool json_ = false;
+};
+
+class FkCommand : public Command {
+ public:
+  explicit FkCommand(CLI::App& app) : Command(app.add_subcommand("fk", "Forward kinematics: the tool pose at the given joints")) {
+    sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
+    sub_->add_option("--joints", joints_, "q1,...,qn in the robot's units (deg or rad; mm or m for prismatic)")->required()->allow_extra_args(false);
+    sub_->add_flag("--json", json_, "Print JSON");
+  }
+  int run() override {
+    const RobotModel r = load_robot(robot_);
+    const Eigen::VectorXd q = parse_joints(r, "--joints", joints_);
+    const Eigen::Isometry3d T = tool_pose(r, q);
+    if (json_) {
+      json out = {{"robot", r.name()}, {"units", units_json(r)}};
+      out.update(pose_json(r, T));
+      std::cout << out.dump(2) << "\n";
+      return 0;
+    }
+    const json p = pose_json(r, T);
+    const auto u = r.declared_units();
+    std::cout << std::fixed << std::setprecision(4);
+    std::cout << "robot     " << r.name() << "\n";
+    std::cout << "position  " << p["position"][0].get<double>() << ", " << p["position"][1].get<double>() << ", "
+              << p["position"][2].get<double>() << "  (" << u.length_name() << ")\n";
+    std::cout << "zyx       " << p["zyx"][0].get<double>() << ", " << p["zyx"][1].get<double>() << ", " << p["zyx"][2].get<double>()
+              << "  (" << u.angle_name() << ", R = Rz(a) Ry(b) Rx(c))\n";
+    return 0;
+  }
+
+ private:
+  std::string robot_, joints_;
+  bool json_ = false;
+};
+
+class SolveCommand : public Command {
+ public:
+  explicit SolveCommand(CLI::App& app) : Command(app.add_subcommand("solve", "Inverse kinematics of one target pose")) {
+    sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
+    sub_->add_option("--target", target_, "x,y,z,a,b,c: position in the robot's length unit, ZYX angles in its angle unit")->required();
+    sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units (default: home)");
+    sub_->add_flag("--json", json_, "Print JSON");
+    flags_.add_to(sub_);
+  }
+  int run() override {
+    const RobotModel r = load_robot(robot_);
+    const Eigen::Isometry3d target = parse_target(r, "--target", target_);
+    const Eigen::VectorXd start = start_.empty() ? r.home() : parse_joints(r, "--start", start_);
+    std::string note;
+    auto backend = make_backend(flags_, &note);
+    if (!note.empty()) std::cerr << note << "\n";
+    const std::string backend_name = backend->name();
+    Solver solver(r, flags_.options(), std::move(backend));
+    const auto t0 = std::chrono::steady_clock::now();
+    const Result res = solver.solve(target, start);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const Eigen::VectorXd q = r.joints_to_declared(res.joints);
+    if (json_) {
+      json out = {{"robot", r.name()},
+                  {"backend", backend_name},
+                  {"method", to_string(solver.options().method)},
+                  {"converged", res.converged()},
+                  {"status", to_string(res.status)},
+                  {"generations", res.generations},
+                  {"joints", std::vector<double>(q.data(), q.data() + q.size())},
+                  {"joint_units", joint_units(r)},
+                  {"position_error_mm", res.position_error_mm},
+                  {"orientation_error_deg", res.orientation_error_deg},
+                  {"time_ms", ms}};
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << std::fixed << std::setprecision(4);
+      std::cout << "robot        " << r.name() << "  (backend " << solver.backend().description() << ", method "
+                << to_string(solver.options().method) << ")\n";
+      std::cout << "status       " << to_string(res.status) << " after " << res.generations << " generation"
+                << (res.generations == 1 ? "" : "s") << "\n";
+      std::cout << "joints       " << format_vector(q, 4) << "  (" << joint_units(r) << ")\n";
+      std::cout << "error        " << res.position_error_mm << " mm, " << res.orientation_error_deg << " deg\n";
+      std::cout << std::setprecision(3) << "time         " << ms << " ms\n";
+    }
+    return res.converged() ? 0 : 1;
+  }
+
+ private:
+  std::string robot_, target_, start_;
+  bool json_ = false;
+  SolverFlags flags_;
+};
+
+}  // namespace
+
+void SolverFlags::add_to(CLI::App* sub) {
+  sub->add_option("--method", method, "evoik (default) or paper")->check(CLI::IsMember({"evoik", "paper"}));
+  sub->add_option("--population", population, "m: children per generation (default 24)");
+  sub->add_option("--parents", parents, "u: parents kept per generation (default 4)");
+  sub->add_option("--noise", noise, "sigma of the Jacobian noise, in mm and deg per joint unit (default 0.5)");
+  sub->add_option("--tol-pos", tol_pos, "position tolerance in mm (default 1)");
+  sub->add_option("--tol-ori", tol_ori, "orientation tolerance in degrees (default 0.5)");
+  sub->add_option("--weight-pos", weight_pos, "fitness weight per mm of position error (default 1)");
+  sub->add_option("--weight-ori", weight_ori, "fitness weight per degree of orientation error (default 0.5)");
+  sub->add_option("--max-generations", max_generations, "generation cap (default 1000)");
+  sub->add_option("--seed", seed, "random seed (default 0)");
+  sub->add_option("--backend", backend, "threads (default), opencl or auto")->check(CLI::IsMember({"threads", "opencl", "auto"}));
+  sub->add_option("--threads", threads, "worker threads for the threads backend (default: all cores)");
+  sub->add_option("--device", device, "OpenCL device: index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)");
+  sub->add_option("--precision", precision, "OpenCL kernel precision: float (default) or double")->check(CLI::IsMember({"float", "double"}));
+}
+
+SolverOptions SolverFlags::options() const {
+  SolverOptions o;
+  o.method = method_from_string(method);
+  o.population = population;
+  o.parents = parents;
+  o.noise = noise;
+  o.tolerance_position_mm = tol_pos;
+  o.tolerance_orientation_deg = tol_ori;
+  o.weight_position = weight_pos;
+  o.weight_orientation = weight_ori;
+  o.max_generations = max_generations;
+  o.seed = seed;
+  o.precision = precision == "double" ? Precision::Double : Precision::Float;
+  if (threads < 0) throw InputError("--threads: expected >= 0, found " + std::to_string(threads));
+  o.validate();
+  return o;
+}
+
+std::unique_ptr<Command> make_robots_command(CLI::App& app) { return std::make_unique<RobotsCommand>(app); }
+std::unique_ptr<Command> make_fk_command(CLI::App& app) { return std::make_unique<FkCommand>(app); }
+std::unique_ptr<Command> make_solve_command(CLI::App& app) { return std::make_unique<SolveCommand>(app); }
+
+}  // namespace evoik::cli

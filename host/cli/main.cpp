@@ -1,0 +1,144 @@
+// evoik command-line tool. Exit codes: 0 success/converged, 1 not converged,
+// 2 bad input, 3 no usable compute device.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "evoik/errors.hpp"
+#include "evoik/kinematics.hpp"
+#include "evoik/pose.hpp"
+#include "evoik/robot_file.hpp"
+#include "evoik/solver.hpp"
+#include "evoik/threads_backend.hpp"
+#include "cli_common.hpp"
+
+using evoik::InputError;
+using json = nlohmann::json;
+
+namespace evoik::cli {
+
+std::vector<double> parse_list(const std::string& flag, const std::string& text, int expected,
+                               const std::string& what) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const char* b = item.c_str();
+    char* e = nullptr;
+    const double x = std::strtod(b, &e);
+    while (e && *e && std::isspace(static_cast<unsigned char>(*e))) ++e;
+    if (item.empty() || e == b || *e != '\0' || !std::isfinite(x))
+      throw InputError(flag + ": expected " + what + ", found '" + item + "' in '" + text + "'");
+    v.push_back(x);
+  }
+  if (!text.empty() && text.back() == ',') throw InputError(flag + ": expected " + what + ", found a trailing comma in '" + text + "'");
+  if (expected >= 0 && static_cast<int>(v.size()) != expected)
+    throw InputError(flag + ": expected " + std::to_string(expected) + " values (" + what + "), found " +
+                     std::to_string(v.size()) + " in '" + text + "'");
+  return v;
+}
+
+Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, const std::string& text) {
+  const std::vector<double> v = parse_list(flag, text, robot.dof(),
+                                           "joint values q1,...,q" + std::to_string(robot.dof()) + " in " + joint_units(robot));
+  Eigen::VectorXd q = robot.joints_from_declared(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+  for (int i = 0; i < robot.dof(); ++i) {
+    const Joint& j = robot.joint(i);
+    if (j.limited && (q[i] < j.min - 1e-12 || q[i] > j.max + 1e-12)) {
+      std::ostringstream s;
+      const double k = robot.joint_unit_scale(i);
+      s << flag << ": expected joint " << i + 1 << " within [" << j.min / k << ", " << j.max / k << "], found " << v[static_cast<size_t>(i)];
+      throw InputError(s.str());
+    }
+  }
+  return q;
+}
+
+std::string joint_units(const RobotModel& robot) {
+  std::string s;
+  bool rev = false, pri = false;
+  for (const auto& j : robot.joints()) (j.type == JointType::Revolute ? rev : pri) = true;
+  if (rev) s += robot.declared_units().angle_name() + " (revolute)";
+  if (pri) s += std::string(rev ? ", " : "") + robot.declared_units().length_name() + " (prismatic)";
+  return s;
+}
+
+Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag, const std::string& text) {
+  const auto u = robot.declared_units();
+  const std::vector<double> v = parse_list(flag, text, 6, "x,y,z (" + u.length_name() + "),a,b,c (" + u.angle_name() + ", ZYX)");
+  return pose_from_xyz_zyx(Eigen::Vector3d(v[0], v[1], v[2]) * u.metres_per_unit(),
+                           Eigen::Vector3d(v[3], v[4], v[5]) * u.radians_per_unit());
+}
+
+json units_json(const RobotModel& robot) {
+  return {{"length", robot.declared_units().length_name()}, {"angle", robot.declared_units().angle_name()}};
+}
+
+json pose_json(const RobotModel& robot, const Eigen::Isometry3d& T) {
+  const auto u = robot.declared_units();
+  const Eigen::Vector3d p = T.translation() / u.metres_per_unit();
+  const Eigen::Vector3d zyx = zyx_from_rotation(T.linear()) / u.radians_per_unit();
+  json m = json::array();
+  for (int r = 0; r < 4; ++r) {
+    json row = json::array();
+    for (int c = 0; c < 4; ++c) row.push_back(c == 3 && r < 3 ? T.matrix()(r, c) / u.metres_per_unit() : T.matrix()(r, c));
+    m.push_back(row);
+  }
+  return {{"position", {p[0], p[1], p[2]}}, {"zyx", {zyx[0], zyx[1], zyx[2]}}, {"matrix", m}};
+}
+
+std::string format_vector(const Eigen::VectorXd& v, int precision) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(precision);
+  for (Eigen::Index i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
+  return s.str();
+}
+
+}  // namespace evoik::cli
+
+int main(int argc, char** argv) {
+  using namespace evoik;
+  using namespace evoik::cli;
+  CLI::App app{"evoik: parallel evolutionary inverse kinematics for any serial manipulator"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "evoik 0.1.0");
+
+  std::vector<std::unique_ptr<Command>> commands;
+  commands.push_back(make_robots_command(app));
+  commands.push_back(make_fk_command(app));
+  commands.push_back(make_solve_command(app));
+  for (auto& c : make_extra_commands(app)) commands.push_back(std::move(c));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "evoik: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    for (auto& c : commands)
+      if (c->parsed()) return c->run();
+    return 2;
+  } catch (const InputError& e) {
+    std::cerr << "evoik: " << e.what() << "\n";
+    return 2;
+  } catch (const DeviceError& e) {
+    std::cerr << "evoik: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "evoik: internal error: " << e.what() << "\n";
+    return 4;
+  }
+}

@@ -1,0 +1,81 @@
+#pragma once
+// The backend interface: what the host loop (Solver) asks of a compute device.
+//
+// A backend evaluates one generation for a batch of problems. It owns the
+// population (joint values of every child of every problem), so a device
+// backend keeps it in device memory: per generation it receives the chosen
+// parent indices and per-child parameters, and returns only the errors.
+// Joints cross back only for the children the host asks for.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "evoik/robot_model.hpp"
+
+namespace evoik {
+
+enum class Precision { Float, Double };
+
+/// Fixed for the life of a solver (a device backend builds its program from it).
+struct KernelConfig {
+  int population = 24;            ///< m: children per problem and generation
+  int parents = 4;                ///< u: parents per problem
+  bool numeric_jacobian = false;  ///< eq. (4) finite differences instead of the analytic Jacobian
+  Precision precision = Precision::Double;
+  std::uint64_t seed = 0;
+};
+
+/// One problem of a batch. `id` keys its random stream, so the same problem
+/// gets the same answer whatever batch or chunk it is solved in.
+struct ProblemSetup {
+  std::uint32_t id = 0;
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();  ///< T_base_tool, metres
+  Eigen::VectorXd start;                                     ///< SI joint values
+};
+
+/// Parameters of one child slot k in 0..m-1, identical for every problem.
+struct ChildParams {
+  double gain = 1;       ///< step multiplier alpha_t * alpha_k (0: the child copies its parent)
+  double damping = 0;    ///< lambda^2 relative to trace(A)/dim of the damped system
+  double noise = 0;      ///< sigma of the white noise added to each Jacobian entry (eq. 6)
+};
+
+enum class ChildMode : std::uint8_t { Step = 0, Random = 1 };
+
+struct GenerationRequest {
+  int generation = 0;
+  std::vector<ChildParams> children;  ///< size m
+  std::vector<int> active;            ///< problem slots (indices into the loaded batch)
+  /// active.size() * u entries: for each active problem, the indices (0..m-1)
+  /// of its parents among the children of the previous generation. In
+  /// generation 0 index 0 refers to the start configuration.
+  std::vector<int> parents;
+  std::vector<ChildMode> modes;       ///< one per active problem
+};
+
+/// Errors of one child against its problem's target.
+struct ChildError {
+  float position_mm;
+  float orientation_deg;
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  /// "threads" or "opencl"; description() adds the device.
+  virtual std::string name() const = 0;
+  virtual std::string description() const = 0;
+  /// Once per solver: keeps a copy of the robot, builds kernels, sizes buffers.
+  virtual void configure(const RobotModel& robot, const KernelConfig& config) = 0;
+  /// Loads a batch: its targets and start joints. Replaces the previous batch.
+  virtual void load(const std::vector<ProblemSetup>& problems) = 0;
+  /// Evaluates one generation; `errors` gets active.size() * m entries.
+  virtual void evaluate(const GenerationRequest& request, std::vector<ChildError>& errors) = 0;
+  /// SI joints of (slot, child) pairs from the last evaluated generation.
+  virtual std::vector<Eigen::VectorXd> gather_joints(
+      const std::vector<std::pair<int, int>>& slot_child) = 0;
+};
+
+}  // namespace evoik

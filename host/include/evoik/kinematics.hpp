@@ -1,0 +1,23 @@
+#pragma once
+// Double-precision Eigen reference kinematics: the ground truth that the
+// solver's kernels (both backends) are tested against. SI units throughout.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "evoik/robot_model.hpp"
+
+namespace evoik {
+
+/// T_base_i for i = 0..n: element 0 is the identity (the base frame), element i
+/// the frame after joint i's D-H transform. Throws InputError on a size mismatch.
+std::vector<Eigen::Isometry3d> frame_poses(const RobotModel& robot, const Eigen::VectorXd& q);
+
+/// T_base_tool = T_base_n * T_flange_tool.
+Eigen::Isometry3d tool_pose(const RobotModel& robot, const Eigen::VectorXd& q);
+
+/// Geometric Jacobian of the tool point in the base frame, 6 x n: rows 0-2 the
+/// linear velocity (m per rad or m per m), rows 3-5 the angular velocity.
+Eigen::MatrixXd geometric_jacobian(const RobotModel& robot, const Eigen::VectorXd& q);
+
+}  // namespace evoik

@@ -1,0 +1,21 @@
+#pragma once
+// Poses: a position and a rotation. Euler angles are for input and output only:
+// ZYX, R = Rz(a) * Ry(b) * Rx(c), which is the (phi_r, phi_p, phi_y) triple of
+// the paper's Table II.
+#include <Eigen/Geometry>
+
+namespace evoik {
+
+/// R = Rz(a) Ry(b) Rx(c), angles in radians.
+Eigen::Matrix3d rotation_from_zyx(double a, double b, double c);
+/// Inverse of rotation_from_zyx: b in [-pi/2, pi/2], a and c in (-pi, pi].
+/// At |b| = pi/2 (gimbal lock) c is set to 0 and a carries the whole rotation.
+Eigen::Vector3d zyx_from_rotation(const Eigen::Matrix3d& R);
+
+/// Pose from x, y, z (metres) and ZYX angles (radians).
+Eigen::Isometry3d pose_from_xyz_zyx(const Eigen::Vector3d& xyz, const Eigen::Vector3d& zyx);
+
+/// Geodesic angle between two rotations (radians, in [0, pi]).
+double rotation_distance(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B);
+
+}  // namespace evoik

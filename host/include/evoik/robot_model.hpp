@@ -1,0 +1,83 @@
+#pragma once
+// A serial chain described by its Denavit-Hartenberg table.
+//
+// Units inside the library are SI: lengths in metres, angles in radians, for
+// the D-H table, joint values, limits and poses. A robot file may declare mm or
+// m and deg or rad; the loader converts, and the model remembers the declared
+// units so the CLI can print in them.
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+namespace evoik {
+
+enum class JointType { Revolute, Prismatic };
+enum class DhConvention {
+  Standard,  ///< A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha)
+  Modified   ///< A_i = Rx(alpha) Tx(a) Rz(theta) Tz(d)  (Craig 1989)
+};
+enum class LengthUnit { Millimetre, Metre };
+enum class AngleUnit { Degree, Radian };
+
+struct Units {
+  LengthUnit length = LengthUnit::Metre;
+  AngleUnit angle = AngleUnit::Radian;
+  double metres_per_unit() const { return length == LengthUnit::Metre ? 1.0 : 1e-3; }
+  double radians_per_unit() const;
+  std::string length_name() const { return length == LengthUnit::Metre ? "m" : "mm"; }
+  std::string angle_name() const { return angle == AngleUnit::Radian ? "rad" : "deg"; }
+};
+
+/// One row of the D-H table, in metres and radians. For a revolute joint the
+/// joint variable is added to theta; for a prismatic joint it is added to d.
+struct Joint {
+  JointType type = JointType::Revolute;
+  double a = 0, alpha = 0, d = 0, theta = 0;
+  bool limited = false;  ///< a revolute joint without limits is continuous
+  double min = 0, max = 0;
+};
+
+inline constexpr int kMaxJoints = 32;
+
+/// Validated once when built, immutable afterwards. Throws InputError.
+class RobotModel {
+ public:
+  RobotModel(std::string name, DhConvention convention, Units declared_units,
+             std::vector<Joint> joints, Eigen::VectorXd home = {},
+             Eigen::Isometry3d T_flange_tool = Eigen::Isometry3d::Identity());
+
+  const std::string& name() const { return name_; }
+  DhConvention convention() const { return convention_; }
+  const Units& declared_units() const { return units_; }
+  int dof() const { return static_cast<int>(joints_.size()); }
+  const std::vector<Joint>& joints() const { return joints_; }
+  const Joint& joint(int i) const { return joints_.at(static_cast<size_t>(i)); }
+  const Eigen::VectorXd& home() const { return home_; }
+  const Eigen::Isometry3d& T_flange_tool() const { return T_flange_tool_; }
+
+  /// Upper bound on the distance from the base origin to the tool point (m).
+  double reach_bound() const { return reach_bound_; }
+  /// True if q has dof() finite entries inside the limits (tolerance in joint units).
+  bool within_limits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
+  /// Clamps to limits and wraps continuous revolute joints into (-pi, pi].
+  Eigen::VectorXd normalized(const Eigen::VectorXd& q) const;
+
+  /// Joint values in the file's declared units <-> SI.
+  Eigen::VectorXd joints_from_declared(const Eigen::VectorXd& q_declared) const;
+  Eigen::VectorXd joints_to_declared(const Eigen::VectorXd& q_si) const;
+  double joint_unit_scale(int i) const;  ///< SI per declared unit for joint i
+
+  /// "revolute" or "prismatic" per joint, e.g. "RRPR".
+  std::string joint_types_string() const;
+
+ private:
+  std::string name_;
+  DhConvention convention_;
+  Units units_;
+  std::vector<Joint> joints_;
+  Eigen::VectorXd home_;
+  Eigen::Isometry3d T_flange_tool_;
+  double reach_bound_ = 0;
+};
+
+}  // namespace evoik

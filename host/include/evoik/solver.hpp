@@ -1,0 +1,83 @@
+#pragma once
+// The host loop of the parallel evolutionary IK (the paper's Algorithm 1):
+// it keeps selection and termination on the CPU and asks a Backend to
+// evaluate each generation for a batch of problems.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "evoik/backend.hpp"
+#include "evoik/robot_model.hpp"
+
+namespace evoik {
+
+enum class Method {
+  Evoik,  ///< analytic Jacobian, a spread of damping and step length per child, elitism, restarts
+  Paper   ///< eq. (4) numeric Jacobian, eq. (6) noise, decreasing alpha_t, Algorithm 1 selection
+};
+
+enum class Status {
+  Converged,      ///< a child is within both tolerances
+  GenerationCap,  ///< max_generations reached; the best pose found is returned
+  OutOfReach,     ///< the target lies beyond the chain's reach; the best pose found is returned
+};
+
+std::string to_string(Method m);
+std::string to_string(Status s);
+Method method_from_string(const std::string& s);  ///< throws InputError
+
+struct SolverOptions {
+  Method method = Method::Evoik;
+  int population = 24;               ///< m
+  int parents = 4;                   ///< u
+  double noise = 0.5;                ///< sigma of the Jacobian noise, scaled units (mm, deg per deg or mm)
+  double tolerance_position_mm = 1.0;
+  double tolerance_orientation_deg = 0.5;
+  double weight_position = 1.0;      ///< fitness per mm
+  double weight_orientation = 0.5;   ///< fitness per degree
+  int max_generations = 1000;
+  std::uint64_t seed = 0;
+  Precision precision = Precision::Double;
+  /// Throws InputError naming the offending field.
+  void validate() const;
+};
+
+struct Result {
+  Status status = Status::GenerationCap;
+  Eigen::VectorXd joints;          ///< SI: rad for revolute, m for prismatic
+  double position_error_mm = 0;
+  double orientation_error_deg = 0;
+  int generations = 0;             ///< generations evaluated
+  bool converged() const { return status == Status::Converged; }
+};
+
+class Solver {
+ public:
+  /// The solver keeps a copy of the robot and owns the backend.
+  Solver(RobotModel robot, SolverOptions options, std::unique_ptr<Backend> backend);
+  ~Solver();
+  Solver(Solver&&) noexcept;
+  Solver& operator=(Solver&&) noexcept;
+
+  /// One target (T_base_tool, metres). Empty start: the robot's home.
+  Result solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& start = {});
+  /// A batch; problem.id keys each problem's random stream.
+  std::vector<Result> solve_batch(const std::vector<ProblemSetup>& problems);
+
+  const RobotModel& robot() const;
+  const SolverOptions& options() const;
+  const Backend& backend() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Makes a backend by name: "threads" (threads: worker count, 0 = all cores).
+/// "opencl" and "auto" are handled by make_backend in opencl_backend.hpp when
+/// built with OpenCL.
+std::unique_ptr<Backend> make_threads_backend(int threads = 0);
+
+}  // namespace evoik

@@ -1,0 +1,33 @@
+#pragma once
+#include <memory>
+
+#include "evoik/backend.hpp"
+
+namespace evoik {
+
+/// The C++ reference backend: the kernels' per-child math compiled as C++ in
+/// double precision, run by a persistent pool of worker threads. Results do
+/// not depend on the thread count.
+class ThreadsBackend : public Backend {
+ public:
+  /// threads = 0: std::thread::hardware_concurrency().
+  explicit ThreadsBackend(int threads = 0);
+  ~ThreadsBackend() override;
+  ThreadsBackend(const ThreadsBackend&) = delete;
+  ThreadsBackend& operator=(const ThreadsBackend&) = delete;
+
+  std::string name() const override { return "threads"; }
+  std::string description() const override;
+  void configure(const RobotModel& robot, const KernelConfig& config) override;
+  void load(const std::vector<ProblemSetup>& problems) override;
+  void evaluate(const GenerationRequest& request, std::vector<ChildError>& errors) override;
+  std::vector<Eigen::VectorXd> gather_joints(
+      const std::vector<std::pair<int, int>>& slot_child) override;
+  int threads() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace evoik

@@ -1,0 +1,60 @@
+#pragma once
+// The kernels' per-child math (kernels/evk_math.h) compiled as C++, once for
+// double (the threads backend) and once for float (to test what the OpenCL
+// kernels compute, on the CPU).
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "evoik/robot_model.hpp"
+
+namespace evoik::kern {
+#include "evk_common.h"
+
+namespace d {
+using std::atan2; using std::cos; using std::fabs; using std::floor; using std::fmax;
+using std::fmin; using std::log; using std::sin; using std::sqrt;
+typedef double evk_real;
+#include "evk_math.h"
+}  // namespace d
+
+namespace f {
+using std::atan2; using std::cos; using std::fabs; using std::floor; using std::fmax;
+using std::fmin; using std::log; using std::sin; using std::sqrt;
+typedef float evk_real;
+#include "evk_math.h"
+}  // namespace f
+
+/// The robot blob of evk_common.h (mm, rad) for a model.
+template <typename Real>
+std::vector<Real> robot_blob(const RobotModel& robot) {
+  std::vector<Real> b(EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * static_cast<size_t>(robot.dof()));
+  const Eigen::Isometry3d& T = robot.T_flange_tool();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) b[static_cast<size_t>(3 * i + j)] = static_cast<Real>(T.linear()(i, j));
+    b[static_cast<size_t>(9 + i)] = static_cast<Real>(T.translation()[i] * 1000.0);
+  }
+  for (int j = 0; j < robot.dof(); ++j) {
+    const Joint& J = robot.joint(j);
+    Real* p = b.data() + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
+    const bool prismatic = J.type == JointType::Prismatic;
+    const double unit = prismatic ? 1000.0 : 1.0;
+    p[EVK_J_TYPE] = prismatic ? Real(1) : Real(0);
+    p[EVK_J_A] = static_cast<Real>(J.a * 1000.0);
+    p[EVK_J_COS_ALPHA] = static_cast<Real>(std::cos(J.alpha));
+    p[EVK_J_SIN_ALPHA] = static_cast<Real>(std::sin(J.alpha));
+    p[EVK_J_D] = static_cast<Real>(J.d * 1000.0);
+    p[EVK_J_THETA] = static_cast<Real>(J.theta);
+    p[EVK_J_LIMITED] = J.limited ? Real(1) : Real(0);
+    p[EVK_J_MIN] = static_cast<Real>(J.min * unit);
+    p[EVK_J_MAX] = static_cast<Real>(J.max * unit);
+  }
+  return b;
+}
+
+/// SI joint value -> kernel unit (rad, mm) for joint j.
+inline double to_kernel_unit(const RobotModel& robot, int j) {
+  return robot.joint(j).type == JointType::Prismatic ? 1000.0 : 1.0;
+}
+
+}  // namespace evoik::kern

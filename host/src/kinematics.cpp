@@ -1,0 +1,63 @@
+#include "evoik/kinematics.hpp"
+
+#include <string>
+
+#include "evoik/errors.hpp"
+
+namespace evoik {
+
+namespace {
+
+Eigen::Isometry3d dh_transform(DhConvention convention, const Joint& j, double q) {
+  const bool prismatic = j.type == JointType::Prismatic;
+  const double theta = j.theta + (prismatic ? 0.0 : q);
+  const double d = j.d + (prismatic ? q : 0.0);
+  const Eigen::Isometry3d Rz(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()));
+  const Eigen::Isometry3d Rx(Eigen::AngleAxisd(j.alpha, Eigen::Vector3d::UnitX()));
+  Eigen::Isometry3d Tz = Eigen::Isometry3d::Identity();
+  Tz.translation() = Eigen::Vector3d(0, 0, d);
+  Eigen::Isometry3d Tx = Eigen::Isometry3d::Identity();
+  Tx.translation() = Eigen::Vector3d(j.a, 0, 0);
+  return convention == DhConvention::Standard ? Rz * Tz * Tx * Rx : Rx * Tx * Rz * Tz;
+}
+
+void check_size(const RobotModel& robot, const Eigen::VectorXd& q) {
+  if (q.size() != robot.dof())
+    throw InputError("robot '" + robot.name() + "': expected " + std::to_string(robot.dof()) +
+                     " joint values, got " + std::to_string(q.size()));
+}
+
+}  // namespace
+
+std::vector<Eigen::Isometry3d> frame_poses(const RobotModel& robot, const Eigen::VectorXd& q) {
+  check_size(robot, q);
+  std::vector<Eigen::Isometry3d> T(static_cast<size_t>(robot.dof()) + 1);
+  T[0] = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < robot.dof(); ++i)
+    T[static_cast<size_t>(i) + 1] = T[static_cast<size_t>(i)] * dh_transform(robot.convention(), robot.joint(i), q[i]);
+  return T;
+}
+
+Eigen::Isometry3d tool_pose(const RobotModel& robot, const Eigen::VectorXd& q) {
+  return frame_poses(robot, q).back() * robot.T_flange_tool();
+}
+
+Eigen::MatrixXd geometric_jacobian(const RobotModel& robot, const Eigen::VectorXd& q) {
+  const std::vector<Eigen::Isometry3d> T = frame_poses(robot, q);
+  const Eigen::Vector3d p_tool = (T.back() * robot.T_flange_tool()).translation();
+  Eigen::MatrixXd J(6, robot.dof());
+  for (int i = 0; i < robot.dof(); ++i) {
+    // Standard D-H: joint i moves about z of frame i-1. Modified (Craig): about z of frame i.
+    const Eigen::Isometry3d& F =
+        robot.convention() == DhConvention::Standard ? T[static_cast<size_t>(i)] : T[static_cast<size_t>(i) + 1];
+    const Eigen::Vector3d z = F.linear().col(2);
+    if (robot.joint(i).type == JointType::Revolute) {
+      J.col(i) << z.cross(p_tool - F.translation()), z;
+    } else {
+      J.col(i) << z, Eigen::Vector3d::Zero();
+    }
+  }
+  return J;
+}
+
+}  // namespace evoik

@@ -1,0 +1,46 @@
+#include "evoik/pose.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace evoik {
+
+Eigen::Matrix3d rotation_from_zyx(double a, double b, double c) {
+  return (Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(b, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(c, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Vector3d zyx_from_rotation(const Eigen::Matrix3d& R) {
+  // R = Rz(a) Ry(b) Rx(c): R(2,0) = -sin b, R(1,0)/R(0,0) = tan a, R(2,1)/R(2,2) = tan c.
+  const double sb = std::clamp(-R(2, 0), -1.0, 1.0);
+  const double cb = std::hypot(R(0, 0), R(1, 0));
+  const double b = std::atan2(sb, cb);
+  double a, c;
+  if (cb > 1e-9) {
+    a = std::atan2(R(1, 0), R(0, 0));
+    c = std::atan2(R(2, 1), R(2, 2));
+  } else {
+    // Gimbal lock: only a - c (b = +90deg) or a + c (b = -90deg) is defined; put it in a.
+    c = 0.0;
+    a = std::atan2(-R(0, 1), R(1, 1));
+  }
+  auto wrap = [](double x) { return x <= -M_PI ? x + 2 * M_PI : x; };
+  return {wrap(a), b, wrap(c)};
+}
+
+Eigen::Isometry3d pose_from_xyz_zyx(const Eigen::Vector3d& xyz, const Eigen::Vector3d& zyx) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = rotation_from_zyx(zyx[0], zyx[1], zyx[2]);
+  T.translation() = xyz;
+  return T;
+}
+
+double rotation_distance(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
+  const Eigen::Matrix3d E = A * B.transpose();
+  const Eigen::Vector3d v(E(2, 1) - E(1, 2), E(0, 2) - E(2, 0), E(1, 0) - E(0, 1));
+  return std::atan2(0.5 * v.norm(), 0.5 * (E.trace() - 1.0));
+}
+
+}  // namespace evoik

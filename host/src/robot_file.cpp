@@ -1,0 +1,262 @@
+// Robot description files: YAML -> RobotModel, strictly validated.
+#include "evoik/robot_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "evoik/detail/embedded.hpp"
+#include "evoik/errors.hpp"
+#include "evoik/pose.hpp"
+
+namespace evoik {
+namespace detail {
+const std::vector<EmbeddedFile>& embedded_robots();  // generated from host/robots/*.yaml
+}
+
+namespace {
+
+class Parser {
+ public:
+  explicit Parser(std::string origin) : origin_(std::move(origin)) {}
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const {
+    fail_line(at.Mark().line >= 0 ? at.Mark().line + 1 : 1, what);
+  }
+  [[noreturn]] void fail_line(int line, const std::string& what) const {
+    throw InputError(origin_ + ":" + std::to_string(line) + ": " + what);
+  }
+
+  static std::string describe(const YAML::Node& n) {
+    switch (n.Type()) {
+      case YAML::NodeType::Null: return "nothing";
+      case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+      case YAML::NodeType::Sequence: return "a list";
+      case YAML::NodeType::Map: return "a mapping";
+      default: return "an undefined value";
+    }
+  }
+
+  void expect_map(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsMap()) fail(n, "expected " + what + " as a mapping, found " + describe(n));
+  }
+
+  void check_keys(const YAML::Node& map, const std::set<std::string>& allowed,
+                  const std::string& where) const {
+    for (const auto& kv : map) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(kv.first, "unknown key '" + key + "' in " + where + ", expected one of: " + list);
+      }
+    }
+  }
+
+  YAML::Node require(const YAML::Node& map, const std::string& key, const std::string& where) const {
+    const YAML::Node n = map[key];
+    if (!n) fail(map, "missing required field '" + key + "' in " + where);
+    return n;
+  }
+
+  double number(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar()) fail(n, "expected a number for " + what + ", found " + describe(n));
+    const std::string& s = n.Scalar();
+    const char* begin = s.c_str();
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(begin, &end);
+    const bool whole = end != begin && std::all_of(static_cast<const char*>(end), begin + s.size(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); });
+    if (!whole || s.empty()) fail(n, "expected a number for " + what + ", found '" + s + "'");
+    if (!std::isfinite(v) || errno == ERANGE)
+      fail(n, "expected a finite number for " + what + ", found '" + s + "'");
+    return v;
+  }
+
+  std::string text(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar() || n.Scalar().empty()) fail(n, "expected " + what + ", found " + describe(n));
+    return n.Scalar();
+  }
+
+  std::vector<double> numbers(const YAML::Node& n, const std::string& what, size_t count) const {
+    if (!n.IsSequence()) fail(n, "expected a list of " + std::to_string(count) + " numbers for " + what + ", found " + describe(n));
+    if (n.size() != count)
+      fail(n, "expected " + std::to_string(count) + " numbers for " + what + ", found " + std::to_string(n.size()));
+    std::vector<double> v;
+    for (size_t i = 0; i < n.size(); ++i) v.push_back(number(n[i], what + "[" + std::to_string(i) + "]"));
+    return v;
+  }
+
+  RobotModel parse(const std::string& content) {
+    if (content.find_first_not_of(" \t\r\n") == std::string::npos)
+      fail_line(1, "expected a robot description, found an empty file");
+    YAML::Node root;
+    try {
+      root = YAML::Load(content);
+    } catch (const YAML::Exception& e) {
+      fail_line(e.mark.line >= 0 ? e.mark.line + 1 : 1, "expected valid YAML, found a syntax error: " + e.msg);
+    }
+    if (!root.IsMap()) fail(root, "expected a robot description as a YAML mapping, found " + describe(root));
+    check_keys(root, {"name", "convention", "units", "joints", "home", "tool"}, "the robot");
+
+    const std::string name = text(require(root, "name", "the robot"), "a robot name");
+
+    const YAML::Node conv = require(root, "convention", "the robot");
+    const std::string conv_s = text(conv, "a convention");
+    DhConvention convention;
+    if (conv_s == "standard") convention = DhConvention::Standard;
+    else if (conv_s == "modified") convention = DhConvention::Modified;
+    else fail(conv, "expected convention 'standard' or 'modified', found '" + conv_s + "'");
+
+    const YAML::Node units_n = require(root, "units", "the robot");
+    expect_map(units_n, "units");
+    check_keys(units_n, {"length", "angle"}, "units");
+    Units units;
+    const YAML::Node len = require(units_n, "length", "units");
+    const std::string len_s = text(len, "a length unit");
+    if (len_s == "mm") units.length = LengthUnit::Millimetre;
+    else if (len_s == "m") units.length = LengthUnit::Metre;
+    else fail(len, "expected length unit 'mm' or 'm', found '" + len_s + "'");
+    const YAML::Node ang = require(units_n, "angle", "units");
+    const std::string ang_s = text(ang, "an angle unit");
+    if (ang_s == "deg") units.angle = AngleUnit::Degree;
+    else if (ang_s == "rad") units.angle = AngleUnit::Radian;
+    else fail(ang, "expected angle unit 'deg' or 'rad', found '" + ang_s + "'");
+    const double L = units.metres_per_unit(), A = units.radians_per_unit();
+
+    const YAML::Node joints_n = require(root, "joints", "the robot");
+    if (!joints_n.IsSequence()) fail(joints_n, "expected 'joints' as a list, found " + describe(joints_n));
+    if (joints_n.size() == 0 || joints_n.size() > static_cast<size_t>(kMaxJoints))
+      fail(joints_n, "expected 1 to " + std::to_string(kMaxJoints) + " joints, found " + std::to_string(joints_n.size()));
+    std::vector<Joint> joints;
+    for (size_t i = 0; i < joints_n.size(); ++i) {
+      const YAML::Node jn = joints_n[i];
+      const std::string where = "joint " + std::to_string(i + 1);
+      expect_map(jn, where);
+      check_keys(jn, {"type", "a", "alpha", "d", "theta", "min", "max"}, where);
+      Joint j;
+      const YAML::Node type = require(jn, "type", where);
+      const std::string type_s = text(type, "a joint type");
+      if (type_s == "revolute") j.type = JointType::Revolute;
+      else if (type_s == "prismatic") j.type = JointType::Prismatic;
+      else fail(type, "expected joint type 'revolute' or 'prismatic', found '" + type_s + "'");
+      j.a = number(require(jn, "a", where), where + " a") * L;
+      j.alpha = number(require(jn, "alpha", where), where + " alpha") * A;
+      j.d = number(require(jn, "d", where), where + " d") * L;
+      j.theta = number(require(jn, "theta", where), where + " theta") * A;
+      const double unit = j.type == JointType::Revolute ? A : L;
+      const bool has_min = static_cast<bool>(jn["min"]), has_max = static_cast<bool>(jn["max"]);
+      if (has_min != has_max) fail(jn, where + ": expected both 'min' and 'max' or neither, found only '" + std::string(has_min ? "min" : "max") + "'");
+      if (has_min) {
+        const double lo = number(jn["min"], where + " min"), hi = number(jn["max"], where + " max");
+        if (!(lo < hi)) {
+          std::ostringstream s;
+          s << "expected " << where << " min < max, found min " << lo << " >= max " << hi;
+          fail(jn["min"], s.str());
+        }
+        j.limited = true;
+        j.min = lo * unit;
+        j.max = hi * unit;
+      }
+      joints.push_back(j);
+    }
+
+    Eigen::VectorXd home;
+    if (const YAML::Node h = root["home"]) {
+      const std::vector<double> v = numbers(h, "home", joints.size());
+      home.resize(static_cast<Eigen::Index>(v.size()));
+      for (size_t i = 0; i < v.size(); ++i) {
+        const Joint& j = joints[i];
+        home[static_cast<Eigen::Index>(i)] = v[i] * (j.type == JointType::Revolute ? A : L);
+        if (j.limited && (home[static_cast<Eigen::Index>(i)] < j.min - 1e-12 || home[static_cast<Eigen::Index>(i)] > j.max + 1e-12)) {
+          std::ostringstream s;
+          s << "expected home[" << i << "] within joint " << i + 1 << "'s limits [" << j.min / (j.type == JointType::Revolute ? A : L)
+            << ", " << j.max / (j.type == JointType::Revolute ? A : L) << "], found " << v[i];
+          fail(h[i], s.str());
+        }
+      }
+    }
+
+    Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
+    if (const YAML::Node t = root["tool"]) {
+      expect_map(t, "tool");
+      check_keys(t, {"xyz", "zyx"}, "tool");
+      Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), zyx = Eigen::Vector3d::Zero();
+      if (t["xyz"]) {
+        const auto v = numbers(t["xyz"], "tool xyz", 3);
+        xyz = Eigen::Vector3d(v[0], v[1], v[2]) * L;
+      }
+      if (t["zyx"]) {
+        const auto v = numbers(t["zyx"], "tool zyx", 3);
+        zyx = Eigen::Vector3d(v[0], v[1], v[2]) * A;
+      }
+      tool = pose_from_xyz_zyx(xyz, zyx);
+    }
+    try {
+      return RobotModel(name, convention, units, std::move(joints), home, tool);
+    } catch (const InputError& e) {
+      fail(root, e.what());
+    }
+  }
+
+ private:
+  std::string origin_;
+};
+
+}  // namespace
+
+RobotModel parse_robot_yaml(const std::string& text, const std::string& origin) {
+  return Parser(origin).parse(text);
+}
+
+RobotModel load_robot_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ":1: expected a readable robot file, found " + (std::ifstream(path).good() ? "an unreadable file" : "no such file"));
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw InputError(path + ":1: expected a readable robot file, found a read error");
+  return parse_robot_yaml(s.str(), path);
+}
+
+std::vector<std::string> catalog_names() {
+  std::vector<std::string> names;
+  for (const auto& f : detail::embedded_robots()) {
+    std::string n = f.name;
+    const auto dot = n.rfind('.');
+    names.push_back(n.substr(0, dot));
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+const std::string& catalog_yaml(const std::string& name) {
+  for (const auto& f : detail::embedded_robots())
+    if (f.name == name + ".yaml") return f.contents;
+  std::string list;
+  for (const auto& n : catalog_names()) list += (list.empty() ? "" : ", ") + n;
+  throw InputError("unknown robot '" + name + "': expected a catalog name (" + list + ") or a path to a robot file");
+}
+
+RobotModel load_catalog_robot(const std::string& name) {
+  return parse_robot_yaml(catalog_yaml(name), "catalog:" + name);
+}
+
+RobotModel load_robot(const std::string& spec) {
+  const bool looks_like_path = spec.find('/') != std::string::npos ||
+                               (spec.size() > 5 && (spec.substr(spec.size() - 5) == ".yaml")) ||
+                               (spec.size() > 4 && (spec.substr(spec.size() - 4) == ".yml"));
+  if (!looks_like_path) {
+    for (const auto& n : catalog_names())
+      if (n == spec) return load_catalog_robot(spec);
+    if (!std::ifstream(spec).good()) return load_catalog_robot(spec);  // throws with the list
+  }
+  return load_robot_file(spec);
+}
+
+}  // namespace evoik

@@ -1,0 +1,118 @@
+#include "evoik/robot_model.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "evoik/errors.hpp"
+
+namespace evoik {
+
+double Units::radians_per_unit() const { return angle == AngleUnit::Radian ? 1.0 : M_PI / 180.0; }
+
+namespace {
+std::string fail_prefix(const std::string& name) { return "robot '" + name + "': "; }
+}  // namespace
+
+RobotModel::RobotModel(std::string name, DhConvention convention, Units declared_units,
+                       std::vector<Joint> joints, Eigen::VectorXd home,
+                       Eigen::Isometry3d T_flange_tool)
+    : name_(std::move(name)),
+      convention_(convention),
+      units_(declared_units),
+      joints_(std::move(joints)),
+      home_(std::move(home)),
+      T_flange_tool_(T_flange_tool) {
+  const std::string pre = fail_prefix(name_);
+  if (name_.empty()) throw InputError("robot: expected a non-empty name");
+  if (joints_.empty() || dof() > kMaxJoints) {
+    throw InputError(pre + "expected 1 to " + std::to_string(kMaxJoints) + " joints, found " +
+                     std::to_string(dof()));
+  }
+  for (int i = 0; i < dof(); ++i) {
+    const Joint& j = joints_[static_cast<size_t>(i)];
+    for (double v : {j.a, j.alpha, j.d, j.theta})
+      if (!std::isfinite(v))
+        throw InputError(pre + "joint " + std::to_string(i + 1) + ": expected finite D-H values");
+    if (j.limited) {
+      if (!std::isfinite(j.min) || !std::isfinite(j.max))
+        throw InputError(pre + "joint " + std::to_string(i + 1) + ": expected finite limits");
+      if (!(j.min < j.max)) {
+        std::ostringstream s;
+        s << pre << "joint " << i + 1 << ": expected min < max, found min " << j.min << " >= max "
+          << j.max;
+        throw InputError(s.str());
+      }
+    }
+  }
+  if (home_.size() == 0) home_ = Eigen::VectorXd::Zero(dof());
+  if (home_.size() != dof())
+    throw InputError(pre + "home: expected " + std::to_string(dof()) + " values, found " +
+                     std::to_string(home_.size()));
+  for (int i = 0; i < dof(); ++i) {
+    const Joint& j = joints_[static_cast<size_t>(i)];
+    if (!std::isfinite(home_[i]) || (j.limited && (home_[i] < j.min - 1e-12 || home_[i] > j.max + 1e-12))) {
+      throw InputError(pre + "home: joint " + std::to_string(i + 1) + " outside its limits");
+    }
+  }
+  if (!T_flange_tool_.matrix().allFinite()) throw InputError(pre + "tool: expected finite values");
+
+  // Reach bound: each D-H step moves the origin by at most sqrt(a^2 + d^2),
+  // with d at its largest magnitude for a prismatic joint.
+  double reach = 0;
+  for (const Joint& j : joints_) {
+    double dmax = std::abs(j.d);
+    if (j.type == JointType::Prismatic)
+      dmax = j.limited ? std::max(std::abs(j.d + j.min), std::abs(j.d + j.max))
+                       : std::numeric_limits<double>::infinity();
+    reach += std::hypot(j.a, dmax);
+  }
+  reach_bound_ = reach + T_flange_tool_.translation().norm();
+}
+
+bool RobotModel::within_limits(const Eigen::VectorXd& q, double tolerance) const {
+  if (q.size() != dof()) return false;
+  for (int i = 0; i < dof(); ++i) {
+    if (!std::isfinite(q[i])) return false;
+    const Joint& j = joints_[static_cast<size_t>(i)];
+    if (j.limited && (q[i] < j.min - tolerance || q[i] > j.max + tolerance)) return false;
+  }
+  return true;
+}
+
+Eigen::VectorXd RobotModel::normalized(const Eigen::VectorXd& q) const {
+  Eigen::VectorXd r = q;
+  for (int i = 0; i < dof() && i < r.size(); ++i) {
+    const Joint& j = joints_[static_cast<size_t>(i)];
+    if (j.limited) {
+      r[i] = std::min(j.max, std::max(j.min, r[i]));
+    } else if (j.type == JointType::Revolute) {
+      r[i] = std::remainder(r[i], 2 * M_PI);  // [-pi, pi]
+      if (r[i] <= -M_PI) r[i] += 2 * M_PI;
+    }
+  }
+  return r;
+}
+
+double RobotModel::joint_unit_scale(int i) const {
+  return joint(i).type == JointType::Revolute ? units_.radians_per_unit() : units_.metres_per_unit();
+}
+
+Eigen::VectorXd RobotModel::joints_from_declared(const Eigen::VectorXd& q) const {
+  Eigen::VectorXd r = q;
+  for (int i = 0; i < dof() && i < r.size(); ++i) r[i] *= joint_unit_scale(i);
+  return r;
+}
+
+Eigen::VectorXd RobotModel::joints_to_declared(const Eigen::VectorXd& q) const {
+  Eigen::VectorXd r = q;
+  for (int i = 0; i < dof() && i < r.size(); ++i) r[i] /= joint_unit_scale(i);
+  return r;
+}
+
+std::string RobotModel::joint_types_string() const {
+  std::string s;
+  for (const Joint& j : joints_) s += j.type == JointType::Revolute ? 'R' : 'P';
+  return s;
+}
+
+}  // namespace evoik

@@ -1,0 +1,78 @@
+/* evoik: definitions shared by the OpenCL C kernels and the C++ threads backend.
+ *
+ * This header compiles as OpenCL C 1.2 and as C++17. The math that depends on
+ * the scalar type lives in evk_math.h, which is included once per scalar type
+ * (see host/src/kernel_math.hpp for the C++ side and generation.cl for OpenCL).
+ */
+#ifndef EVK_COMMON_H
+#define EVK_COMMON_H
+
+#ifdef __OPENCL_C_VERSION__
+#define EVK_OPENCL 1
+#define EVK_FN inline
+#define EVK_ROBOT_AS __constant
+typedef uint evk_u32;
+#define EVK_MULHI(a, b) mul_hi((uint)(a), (uint)(b))
+#else
+#include <cstdint>
+#define EVK_FN inline
+#define EVK_ROBOT_AS
+typedef std::uint32_t evk_u32;
+#define EVK_MULHI(a, b) \
+  ((evk_u32)(((std::uint64_t)(evk_u32)(a) * (std::uint64_t)(evk_u32)(b)) >> 32))
+#endif
+
+/* Robot blob layout: EVK_ROBOT_HEADER reals, then EVK_JOINT_STRIDE per joint.
+ * Units: millimetres and radians. */
+#define EVK_ROBOT_HEADER 12 /* T_flange_tool: R row-major (9), p (3) */
+#define EVK_JOINT_STRIDE 9
+#define EVK_J_TYPE 0     /* 0 revolute, 1 prismatic */
+#define EVK_J_A 1
+#define EVK_J_COS_ALPHA 2
+#define EVK_J_SIN_ALPHA 3
+#define EVK_J_D 4
+#define EVK_J_THETA 5
+#define EVK_J_LIMITED 6  /* 1 limited, 0 continuous revolute / unbounded prismatic */
+#define EVK_J_MIN 7
+#define EVK_J_MAX 8
+
+/* Largest chain the kernels handle (robot files are validated against it). */
+#define EVK_MAX_JOINTS 32
+
+/* Per-child mode, sent by the host per problem and generation. */
+#define EVK_MODE_STEP 0    /* child = parent + damped step of a mutated Jacobian */
+#define EVK_MODE_RANDOM 1  /* child = uniform random joints within the limits (restart) */
+
+/* Philox4x32-10 (Salmon et al., SC'11), counter-based: the same (key, counter)
+ * gives the same four words on every device and thread count. */
+#define EVK_PHILOX_M0 0xD2511F53u
+#define EVK_PHILOX_M1 0xCD9E8D57u
+#define EVK_PHILOX_W0 0x9E3779B9u
+#define EVK_PHILOX_W1 0xBB67AE85u
+
+EVK_FN void evk_philox4x32(evk_u32 c0, evk_u32 c1, evk_u32 c2, evk_u32 c3, evk_u32 k0, evk_u32 k1,
+                           evk_u32* out) {
+  for (int r = 0; r < 10; ++r) {
+    const evk_u32 hi0 = EVK_MULHI(EVK_PHILOX_M0, c0);
+    const evk_u32 lo0 = (evk_u32)(EVK_PHILOX_M0 * c0);
+    const evk_u32 hi1 = EVK_MULHI(EVK_PHILOX_M1, c2);
+    const evk_u32 lo1 = (evk_u32)(EVK_PHILOX_M1 * c2);
+    c0 = hi1 ^ c1 ^ k0;
+    c1 = lo1;
+    c2 = hi0 ^ c3 ^ k1;
+    c3 = lo0;
+    k0 = (evk_u32)(k0 + EVK_PHILOX_W0);
+    k1 = (evk_u32)(k1 + EVK_PHILOX_W1);
+  }
+  out[0] = c0;
+  out[1] = c1;
+  out[2] = c2;
+  out[3] = c3;
+}
+
+/* Random stream of one child: key = seed, counter = (block, child, generation, problem). */
+typedef struct {
+  evk_u32 k0, k1, problem, generation, child;
+} evk_rng;
+
+#endif /* EVK_COMMON_H */

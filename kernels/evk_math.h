@@ -1,0 +1,361 @@
+/* evoik per-child math, written once for both backends.
+ *
+ * Include after defining:
+ *   evk_real            the scalar type (float or double)
+ * No include guard: C++ includes it once per scalar type inside a namespace.
+ *
+ * Internal units: joint values in rad (revolute) or mm (prismatic); positions
+ * in mm. The solver works in "scaled" units that make position and orientation
+ * commensurate the way the paper does: pose errors in mm and degrees, joint
+ * steps in degrees (revolute) or mm (prismatic). Jacobians are stored
+ * column-major, J[6 * c + r].
+ */
+#include "evk_common.h"
+
+#define EVK_C(x) ((evk_real)(x))
+#define EVK_PI EVK_C(3.14159265358979323846)
+#define EVK_DEG EVK_C(57.295779513082320877) /* degrees per radian */
+#define EVK_RAD EVK_C(0.017453292519943295769) /* radians per degree */
+
+typedef struct {
+  evk_real r[9]; /* row-major rotation */
+  evk_real p[3]; /* mm */
+} evk_frame;
+
+EVK_FN void evk_frame_identity(evk_frame* T) {
+  for (int i = 0; i < 9; ++i) T->r[i] = EVK_C(0);
+  T->r[0] = T->r[4] = T->r[8] = EVK_C(1);
+  T->p[0] = T->p[1] = T->p[2] = EVK_C(0);
+}
+
+/* T <- T * M, with M given by rotation m (row-major) and translation t. */
+EVK_FN void evk_frame_mul(evk_frame* T, const evk_real* m, const evk_real* t) {
+  evk_real r[9];
+  evk_real p[3];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j)
+      r[3 * i + j] = T->r[3 * i] * m[j] + T->r[3 * i + 1] * m[3 + j] + T->r[3 * i + 2] * m[6 + j];
+    p[i] = T->r[3 * i] * t[0] + T->r[3 * i + 1] * t[1] + T->r[3 * i + 2] * t[2] + T->p[i];
+  }
+  for (int i = 0; i < 9; ++i) T->r[i] = r[i];
+  for (int i = 0; i < 3; ++i) T->p[i] = p[i];
+}
+
+/* T <- T * A_j(q) for joint j of the robot blob. */
+EVK_FN void evk_apply_joint(evk_frame* T, EVK_ROBOT_AS const evk_real* robot, int j, int modified,
+                            evk_real q) {
+  EVK_ROBOT_AS const evk_real* J = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
+  const int prismatic = J[EVK_J_TYPE] > EVK_C(0.5);
+  const evk_real theta = J[EVK_J_THETA] + (prismatic ? EVK_C(0) : q);
+  const evk_real d = J[EVK_J_D] + (prismatic ? q : EVK_C(0));
+  const evk_real ct = cos(theta), st = sin(theta);
+  const evk_real ca = J[EVK_J_COS_ALPHA], sa = J[EVK_J_SIN_ALPHA], a = J[EVK_J_A];
+  evk_real m[9];
+  evk_real t[3];
+  if (modified) { /* Rx(alpha) Tx(a) Rz(theta) Tz(d) */
+    m[0] = ct;      m[1] = -st;     m[2] = EVK_C(0);
+    m[3] = st * ca; m[4] = ct * ca; m[5] = -sa;
+    m[6] = st * sa; m[7] = ct * sa; m[8] = ca;
+    t[0] = a;       t[1] = -d * sa; t[2] = d * ca;
+  } else { /* Rz(theta) Tz(d) Tx(a) Rx(alpha) */
+    m[0] = ct;       m[1] = -st * ca; m[2] = st * sa;
+    m[3] = st;       m[4] = ct * ca;  m[5] = -ct * sa;
+    m[6] = EVK_C(0); m[7] = sa;       m[8] = ca;
+    t[0] = a * ct;   t[1] = a * st;   t[2] = d;
+  }
+  evk_frame_mul(T, m, t);
+}
+
+EVK_FN void evk_apply_tool(evk_frame* T, EVK_ROBOT_AS const evk_real* robot) {
+  evk_real m[9];
+  evk_real t[3];
+  for (int i = 0; i < 9; ++i) m[i] = robot[i];
+  for (int i = 0; i < 3; ++i) t[i] = robot[9 + i];
+  evk_frame_mul(T, m, t);
+}
+
+/* Tool pose T_base_tool at q. */
+EVK_FN void evk_fk(EVK_ROBOT_AS const evk_real* robot, int n, int modified, const evk_real* q,
+                   evk_frame* T) {
+  evk_frame_identity(T);
+  for (int j = 0; j < n; ++j) evk_apply_joint(T, robot, j, modified, q[j]);
+  evk_apply_tool(T, robot);
+}
+
+/* Tool pose and the geometric Jacobian in scaled units (rows: mm and deg per
+ * joint unit, joint units deg or mm), column-major J[6 * c + r]. */
+EVK_FN void evk_fk_jacobian(EVK_ROBOT_AS const evk_real* robot, int n, int modified,
+                            const evk_real* q, evk_frame* T, evk_real* J) {
+  evk_real z[3 * EVK_MAX_JOINTS];
+  evk_real o[3 * EVK_MAX_JOINTS];
+  evk_frame_identity(T);
+  for (int j = 0; j < n; ++j) {
+    if (modified) evk_apply_joint(T, robot, j, modified, q[j]);
+    for (int i = 0; i < 3; ++i) {
+      z[3 * j + i] = T->r[3 * i + 2];
+      o[3 * j + i] = T->p[i];
+    }
+    if (!modified) evk_apply_joint(T, robot, j, modified, q[j]);
+  }
+  evk_apply_tool(T, robot);
+  for (int j = 0; j < n; ++j) {
+    EVK_ROBOT_AS const evk_real* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
+    const evk_real zx = z[3 * j], zy = z[3 * j + 1], zz = z[3 * j + 2];
+    evk_real* c = J + 6 * j;
+    if (P[EVK_J_TYPE] > EVK_C(0.5)) {
+      c[0] = zx; c[1] = zy; c[2] = zz;
+      c[3] = EVK_C(0); c[4] = EVK_C(0); c[5] = EVK_C(0);
+    } else {
+      const evk_real dx = T->p[0] - o[3 * j], dy = T->p[1] - o[3 * j + 1], dz = T->p[2] - o[3 * j + 2];
+      c[0] = (zy * dz - zz * dy) * EVK_RAD;
+      c[1] = (zz * dx - zx * dz) * EVK_RAD;
+      c[2] = (zx * dy - zy * dx) * EVK_RAD;
+      c[3] = zx; c[4] = zy; c[5] = zz;
+    }
+  }
+}
+
+/* Rotation vector (radians) of a rotation matrix R (row-major), and its angle. */
+EVK_FN evk_real evk_log_rotation(const evk_real* R, evk_real* w) {
+  const evk_real vx = R[7] - R[5], vy = R[2] - R[6], vz = R[3] - R[1]; /* 2 sin(t) axis */
+  evk_real c = (R[0] + R[4] + R[8] - EVK_C(1)) * EVK_C(0.5);
+  c = fmin(EVK_C(1), fmax(EVK_C(-1), c));
+  const evk_real s2 = sqrt(vx * vx + vy * vy + vz * vz); /* 2 sin(t) */
+  const evk_real angle = atan2(EVK_C(0.5) * s2, c);
+  if (c > EVK_C(-0.8)) {
+    /* angle/(2 sin(angle)), -> 1/2 as angle -> 0 */
+    const evk_real f = s2 > EVK_C(1e-6) ? angle / s2 : EVK_C(0.5);
+    w[0] = vx * f; w[1] = vy * f; w[2] = vz * f;
+  } else {
+    /* near pi: axis from the symmetric part, sign from the skew part */
+    const evk_real omc = EVK_C(1) - c;
+    evk_real ax = sqrt(fmax(EVK_C(0), (R[0] - c) / omc));
+    evk_real ay = sqrt(fmax(EVK_C(0), (R[4] - c) / omc));
+    evk_real az = sqrt(fmax(EVK_C(0), (R[8] - c) / omc));
+    if (ax >= ay && ax >= az) {
+      ay = (R[1] + R[3]) / (EVK_C(2) * omc * ax);
+      az = (R[2] + R[6]) / (EVK_C(2) * omc * ax);
+    } else if (ay >= az) {
+      ax = (R[1] + R[3]) / (EVK_C(2) * omc * ay);
+      az = (R[5] + R[7]) / (EVK_C(2) * omc * ay);
+    } else {
+      ax = (R[2] + R[6]) / (EVK_C(2) * omc * az);
+      ay = (R[5] + R[7]) / (EVK_C(2) * omc * az);
+    }
+    const evk_real norm = sqrt(ax * ax + ay * ay + az * az);
+    const evk_real sign = (ax * vx + ay * vy + az * vz) < EVK_C(0) ? EVK_C(-1) : EVK_C(1);
+    const evk_real f = sign * angle / norm;
+    w[0] = ax * f; w[1] = ay * f; w[2] = az * f;
+  }
+  return angle;
+}
+
+/* Pose error of T against the target (Rt row-major, pt mm):
+ * e = [pt - p (mm); log(Rt * R^T) (deg)]. Returns the geodesic angle in deg;
+ * *pos_err gets |pt - p| in mm. */
+EVK_FN evk_real evk_pose_error(const evk_frame* T, const evk_real* Rt, const evk_real* pt,
+                               evk_real* e, evk_real* pos_err) {
+  evk_real E[9];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      E[3 * i + j] = Rt[3 * i] * T->r[3 * j] + Rt[3 * i + 1] * T->r[3 * j + 1] +
+                     Rt[3 * i + 2] * T->r[3 * j + 2];
+  e[0] = pt[0] - T->p[0];
+  e[1] = pt[1] - T->p[1];
+  e[2] = pt[2] - T->p[2];
+  *pos_err = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+  evk_real w[3];
+  const evk_real angle = evk_log_rotation(E, w);
+  e[3] = w[0] * EVK_DEG;
+  e[4] = w[1] * EVK_DEG;
+  e[5] = w[2] * EVK_DEG;
+  return angle * EVK_DEG;
+}
+
+/* Scaled joint unit -> internal unit for joint j (deg -> rad, mm -> mm). */
+EVK_FN evk_real evk_joint_scale(EVK_ROBOT_AS const evk_real* robot, int j) {
+  return robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_C(0.5) ? EVK_C(1)
+                                                                                : EVK_RAD;
+}
+
+/* The paper's eq. (4): forward differences of the pose with a step of 0.01
+ * scaled joint units (0.01 deg or 0.01 mm), in scaled units. */
+#define EVK_NUMERIC_STEP EVK_C(0.01)
+EVK_FN void evk_fk_numeric_jacobian(EVK_ROBOT_AS const evk_real* robot, int n, int modified,
+                                    const evk_real* q, evk_frame* T, evk_real* J) {
+  evk_fk(robot, n, modified, q, T);
+  evk_real qh[EVK_MAX_JOINTS];
+  for (int j = 0; j < n; ++j) qh[j] = q[j];
+  for (int c = 0; c < n; ++c) {
+    qh[c] = q[c] + EVK_NUMERIC_STEP * evk_joint_scale(robot, c);
+    evk_frame Th;
+    evk_fk(robot, n, modified, qh, &Th);
+    qh[c] = q[c];
+    evk_real e[6];
+    evk_real unused;
+    /* error of T against Th as target = [ph - p; log(Rh R^T)] */
+    evk_pose_error(T, Th.r, Th.p, e, &unused);
+    for (int r = 0; r < 6; ++r) J[6 * c + r] = e[r] / EVK_NUMERIC_STEP;
+  }
+}
+
+/* Solves the symmetric positive definite system A x = b in place (A is dim x dim,
+ * row-major, dim <= 6) by Cholesky; b becomes x. Pivots are floored so that a
+ * singular A gives a bounded x rather than NaN. */
+EVK_FN void evk_cholesky_solve(int dim, evk_real* A, evk_real* b) {
+  /* L overwrites the lower triangle. */
+  for (int j = 0; j < dim; ++j) {
+    evk_real s = A[dim * j + j];
+    for (int k = 0; k < j; ++k) s -= A[dim * j + k] * A[dim * j + k];
+    const evk_real floor_ = EVK_C(1e-12);
+    const evk_real l = sqrt(fmax(s, floor_));
+    A[dim * j + j] = l;
+    const evk_real inv = EVK_C(1) / l;
+    for (int i = j + 1; i < dim; ++i) {
+      evk_real t = A[dim * i + j];
+      for (int k = 0; k < j; ++k) t -= A[dim * i + k] * A[dim * j + k];
+      A[dim * i + j] = t * inv;
+    }
+  }
+  for (int i = 0; i < dim; ++i) { /* L y = b */
+    evk_real t = b[i];
+    for (int k = 0; k < i; ++k) t -= A[dim * i + k] * b[k];
+    b[i] = t / A[dim * i + i];
+  }
+  for (int i = dim - 1; i >= 0; --i) { /* L^T x = y */
+    evk_real t = b[i];
+    for (int k = i + 1; k < dim; ++k) t -= A[dim * k + i] * b[k];
+    b[i] = t / A[dim * i + i];
+  }
+}
+
+/* Damped (pseudo-)inverse step, scaled units: n == 6 inverse, n > 6 right
+ * pseudo-inverse J^T (J J^T + l2 I)^-1 e, n < 6 left pseudo-inverse
+ * (J^T J + l2 I)^-1 J^T e. l2 is floored relative to the matrix scale. */
+#define EVK_DAMPING_FLOOR EVK_C(1e-9)
+EVK_FN void evk_damped_step(int n, const evk_real* J, const evk_real* e, evk_real l2,
+                            evk_real* dq) {
+  evk_real A[36];
+  evk_real b[6];
+  if (n >= 6) {
+    for (int r = 0; r < 6; ++r)
+      for (int s = 0; s <= r; ++s) {
+        evk_real t = EVK_C(0);
+        for (int c = 0; c < n; ++c) t += J[6 * c + r] * J[6 * c + s];
+        A[6 * r + s] = t;
+        A[6 * s + r] = t;
+      }
+    evk_real tr = EVK_C(0);
+    for (int r = 0; r < 6; ++r) tr += A[7 * r];
+    const evk_real damp = fmax(l2, EVK_DAMPING_FLOOR * tr);
+    for (int r = 0; r < 6; ++r) {
+      A[7 * r] += damp;
+      b[r] = e[r];
+    }
+    evk_cholesky_solve(6, A, b);
+    for (int c = 0; c < n; ++c) {
+      evk_real t = EVK_C(0);
+      for (int r = 0; r < 6; ++r) t += J[6 * c + r] * b[r];
+      dq[c] = t;
+    }
+  } else {
+    for (int r = 0; r < n; ++r) {
+      for (int s = 0; s <= r; ++s) {
+        evk_real t = EVK_C(0);
+        for (int k = 0; k < 6; ++k) t += J[6 * r + k] * J[6 * s + k];
+        A[n * r + s] = t;
+        A[n * s + r] = t;
+      }
+      evk_real t = EVK_C(0);
+      for (int k = 0; k < 6; ++k) t += J[6 * r + k] * e[k];
+      b[r] = t;
+    }
+    evk_real tr = EVK_C(0);
+    for (int r = 0; r < n; ++r) tr += A[(n + 1) * r];
+    const evk_real damp = fmax(l2, EVK_DAMPING_FLOOR * tr);
+    for (int r = 0; r < n; ++r) A[(n + 1) * r] += damp;
+    evk_cholesky_solve(n, A, b);
+    for (int c = 0; c < n; ++c) dq[c] = b[c];
+  }
+}
+
+/* Two standard normals from two uniform words (Box-Muller). */
+EVK_FN void evk_normal2(evk_u32 a, evk_u32 b, evk_real* z0, evk_real* z1) {
+  const evk_real u1 = ((evk_real)a + EVK_C(1)) * EVK_C(2.3283064365386963e-10); /* (0, 1] */
+  const evk_real u2 = (evk_real)b * EVK_C(2.3283064365386963e-10);              /* [0, 1) */
+  const evk_real r = sqrt(EVK_C(-2) * log(u1));
+  const evk_real t = EVK_C(6.283185307179586477) * u2;
+  *z0 = r * cos(t);
+  *z1 = r * sin(t);
+}
+
+/* Keeps joint j inside its limits; continuous revolute joints wrap to (-pi, pi]. */
+EVK_FN evk_real evk_limit_joint(EVK_ROBOT_AS const evk_real* robot, int j, evk_real v) {
+  EVK_ROBOT_AS const evk_real* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
+  if (P[EVK_J_LIMITED] > EVK_C(0.5)) return fmin(P[EVK_J_MAX], fmax(P[EVK_J_MIN], v));
+  if (P[EVK_J_TYPE] > EVK_C(0.5)) return v;
+  if (!(fabs(v) < EVK_C(1e6))) return EVK_C(0); /* not finite or absurd: back to zero */
+  const evk_real two_pi = EVK_C(6.283185307179586477);
+  v = v - two_pi * floor(v / two_pi); /* [0, 2pi) */
+  if (v > EVK_PI) v -= two_pi;
+  return v;
+}
+
+/* Per-parent part of a child's evaluation: the parent's pose, its error e
+ * against the target (scaled units) and the Jacobian (analytic or eq. (4)). */
+EVK_FN void evk_parent_eval(EVK_ROBOT_AS const evk_real* robot, int n, int modified,
+                            int numeric_jacobian, const evk_real* qp, const evk_real* Rt,
+                            const evk_real* pt, evk_real* J, evk_real* e) {
+  evk_frame T;
+  if (numeric_jacobian)
+    evk_fk_numeric_jacobian(robot, n, modified, qp, &T, J);
+  else
+    evk_fk_jacobian(robot, n, modified, qp, &T, J);
+  evk_real unused;
+  evk_pose_error(&T, Rt, pt, e, &unused);
+}
+
+/* Per-child part: mutation J + sigma N(0, 1) (eq. (6)), damped (pseudo-)inverse
+ * step scaled by `gain` (eq. (7)), limits, the child's FK and its errors.
+ * J is modified in place (pass a copy). mode: EVK_MODE_STEP or EVK_MODE_RANDOM. */
+EVK_FN void evk_child_eval(EVK_ROBOT_AS const evk_real* robot, int n, int modified, int mode,
+                           const evk_real* qp, evk_real* J, const evk_real* e, evk_real gain,
+                           evk_real l2, evk_real sigma, evk_rng rng, const evk_real* Rt,
+                           const evk_real* pt, evk_real* qc, evk_real* pos_err,
+                           evk_real* ori_err) {
+  evk_u32 words[4];
+  if (mode == EVK_MODE_RANDOM) {
+    for (int j = 0; j < n; ++j) {
+      if ((j & 3) == 0)
+        evk_philox4x32((evk_u32)(j >> 2) | 0x80000000u, rng.child, rng.generation, rng.problem,
+                       rng.k0, rng.k1, words);
+      const evk_real u = (evk_real)words[j & 3] * EVK_C(2.3283064365386963e-10);
+      EVK_ROBOT_AS const evk_real* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
+      const evk_real lo = P[EVK_J_LIMITED] > EVK_C(0.5) ? P[EVK_J_MIN] : -EVK_PI;
+      const evk_real hi = P[EVK_J_LIMITED] > EVK_C(0.5) ? P[EVK_J_MAX] : EVK_PI;
+      qc[j] = evk_limit_joint(robot, j, lo + (hi - lo) * u);
+    }
+  } else {
+    if (sigma > EVK_C(0)) {
+      const int count = 6 * n;
+      for (int i = 0; i < count; i += 4) {
+        evk_philox4x32((evk_u32)(i >> 2), rng.child, rng.generation, rng.problem, rng.k0, rng.k1,
+                       words);
+        evk_real z[4];
+        evk_normal2(words[0], words[1], &z[0], &z[1]);
+        evk_normal2(words[2], words[3], &z[2], &z[3]);
+        for (int k = 0; k < 4 && i + k < count; ++k) J[i + k] += sigma * z[k];
+      }
+    }
+    evk_real dq[EVK_MAX_JOINTS];
+    evk_damped_step(n, J, e, l2, dq);
+    for (int j = 0; j < n; ++j) {
+      const evk_real step = gain * dq[j] * evk_joint_scale(robot, j);
+      qc[j] = evk_limit_joint(robot, j, qp[j] + step);
+    }
+  }
+  evk_frame T;
+  evk_fk(robot, n, modified, qc, &T);
+  evk_real ec[6];
+  *ori_err = evk_pose_error(&T, Rt, pt, ec, pos_err);
+}
