@@ -1,1 +1,1 @@
-# bench added below
+# evoik-bench: see bench/README section in the top-level README.

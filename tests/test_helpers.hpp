@@ -1,0 +1,36 @@
+#pragma once
+// Assertions that print both sides and the difference on failure.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <sstream>
+
+#include "evoik/pose.hpp"
+
+namespace evoik::test {
+
+inline ::testing::AssertionResult pose_near(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b,
+                                            double tol_position_m, double tol_angle_rad) {
+  const double dp = (a.translation() - b.translation()).norm();
+  const double da = rotation_distance(a.linear(), b.linear());
+  if (dp <= tol_position_m && da <= tol_angle_rad) return ::testing::AssertionSuccess();
+  std::ostringstream s;
+  s << "poses differ: position by " << dp << " m (tol " << tol_position_m << "), rotation by " << da
+    << " rad (tol " << tol_angle_rad << ")\n a =\n" << a.matrix() << "\n b =\n" << b.matrix();
+  return ::testing::AssertionFailure() << s.str();
+}
+
+inline ::testing::AssertionResult matrix_near(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double tol) {
+  if (a.rows() != b.rows() || a.cols() != b.cols())
+    return ::testing::AssertionFailure() << "sizes differ: " << a.rows() << "x" << a.cols() << " vs " << b.rows() << "x" << b.cols();
+  const double d = (a - b).cwiseAbs().maxCoeff();
+  if (d <= tol) return ::testing::AssertionSuccess();
+  Eigen::IOFormat f(6, 0, ", ", "\n", "  [", "]");
+  return ::testing::AssertionFailure() << "max |a - b| = " << d << " > " << tol << "\n a =\n"
+                                       << a.format(f) << "\n b =\n" << b.format(f) << "\n a - b =\n" << (a - b).format(f);
+}
+
+}  // namespace evoik::test
+
+#define EXPECT_POSE_NEAR(a, b, tp, ta) EXPECT_TRUE(::evoik::test::pose_near((a), (b), (tp), (ta)))
+#define EXPECT_MATRIX_NEAR(a, b, tol) EXPECT_TRUE(::evoik::test::matrix_near((a), (b), (tol)))
