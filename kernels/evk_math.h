@@ -230,8 +230,11 @@ EVK_FN void evk_cholesky_solve(int dim, evk_real* A, evk_real* b) {
 }
 
 /* Damped (pseudo-)inverse step, scaled units: n == 6 inverse, n > 6 right
- * pseudo-inverse J^T (J J^T + l2 I)^-1 e, n < 6 left pseudo-inverse
- * (J^T J + l2 I)^-1 J^T e. l2 is floored relative to the matrix scale. */
+ * pseudo-inverse J^T (J J^T + D)^-1 e, n < 6 left pseudo-inverse
+ * (J^T J + D)^-1 J^T e, with Marquardt's scale-free damping
+ * D = mu diag(A) + 1e-9 trace(A) I, mu = max(l2, 1e-9): each row (task
+ * direction or joint) is damped relative to its own magnitude, so millimetres
+ * and degrees need no common scale. */
 #define EVK_DAMPING_FLOOR EVK_C(1e-9)
 EVK_FN void evk_damped_step(int n, const evk_real* J, const evk_real* e, evk_real l2,
                             evk_real* dq) {
@@ -247,9 +250,9 @@ EVK_FN void evk_damped_step(int n, const evk_real* J, const evk_real* e, evk_rea
       }
     evk_real tr = EVK_C(0);
     for (int r = 0; r < 6; ++r) tr += A[7 * r];
-    const evk_real damp = fmax(l2, EVK_DAMPING_FLOOR * tr);
+    const evk_real mu = fmax(l2, EVK_DAMPING_FLOOR);
     for (int r = 0; r < 6; ++r) {
-      A[7 * r] += damp;
+      A[7 * r] += mu * A[7 * r] + EVK_DAMPING_FLOOR * tr;
       b[r] = e[r];
     }
     evk_cholesky_solve(6, A, b);
@@ -272,8 +275,8 @@ EVK_FN void evk_damped_step(int n, const evk_real* J, const evk_real* e, evk_rea
     }
     evk_real tr = EVK_C(0);
     for (int r = 0; r < n; ++r) tr += A[(n + 1) * r];
-    const evk_real damp = fmax(l2, EVK_DAMPING_FLOOR * tr);
-    for (int r = 0; r < n; ++r) A[(n + 1) * r] += damp;
+    const evk_real mu = fmax(l2, EVK_DAMPING_FLOOR);
+    for (int r = 0; r < n; ++r) A[(n + 1) * r] += mu * A[(n + 1) * r] + EVK_DAMPING_FLOOR * tr;
     evk_cholesky_solve(n, A, b);
     for (int c = 0; c < n; ++c) dq[c] = b[c];
   }
@@ -292,7 +295,11 @@ EVK_FN void evk_normal2(evk_u32 a, evk_u32 b, evk_real* z0, evk_real* z1) {
 /* Keeps joint j inside its limits; continuous revolute joints wrap to (-pi, pi]. */
 EVK_FN evk_real evk_limit_joint(EVK_ROBOT_AS const evk_real* robot, int j, evk_real v) {
   EVK_ROBOT_AS const evk_real* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
-  if (P[EVK_J_LIMITED] > EVK_C(0.5)) return fmin(P[EVK_J_MAX], fmax(P[EVK_J_MIN], v));
+  if (P[EVK_J_LIMITED] > EVK_C(0.5)) {
+    if (!(v >= P[EVK_J_MIN])) v = P[EVK_J_MIN]; /* also NaN */
+    if (!(v <= P[EVK_J_MAX])) v = P[EVK_J_MAX];
+    return v;
+  }
   if (P[EVK_J_TYPE] > EVK_C(0.5)) return v;
   if (!(fabs(v) < EVK_C(1e6))) return EVK_C(0); /* not finite or absurd: back to zero */
   const evk_real two_pi = EVK_C(6.283185307179586477);
@@ -349,9 +356,37 @@ EVK_FN void evk_child_eval(EVK_ROBOT_AS const evk_real* robot, int n, int modifi
     }
     evk_real dq[EVK_MAX_JOINTS];
     evk_damped_step(n, J, e, l2, dq);
+    /* Joints whose step would leave their limits are fixed at the limit and
+     * the remaining joints re-solved once for what is left of the step
+     * (otherwise a joint pressed into its limit stalls the whole chain). */
+    evk_real eg[6];
+    for (int r = 0; r < 6; ++r) eg[r] = gain * e[r];
+    int clamped = 0;
     for (int j = 0; j < n; ++j) {
-      const evk_real step = gain * dq[j] * evk_joint_scale(robot, j);
-      qc[j] = evk_limit_joint(robot, j, qp[j] + step);
+      EVK_ROBOT_AS const evk_real* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
+      const evk_real s = evk_joint_scale(robot, j);
+      const evk_real v = qp[j] + gain * dq[j] * s;
+      if (P[EVK_J_LIMITED] > EVK_C(0.5) && (v < P[EVK_J_MIN] || v > P[EVK_J_MAX])) {
+        const evk_real delta = (fmin(P[EVK_J_MAX], fmax(P[EVK_J_MIN], v)) - qp[j]) / s;
+        for (int r = 0; r < 6; ++r) {
+          eg[r] -= J[6 * j + r] * delta;
+          J[6 * j + r] = EVK_C(0);
+        }
+        clamped = 1;
+      }
+    }
+    if (clamped) {
+      evk_real dq2[EVK_MAX_JOINTS];
+      evk_damped_step(n, J, eg, l2, dq2);
+      for (int j = 0; j < n; ++j) {
+        const evk_real s = evk_joint_scale(robot, j);
+        const int fixed = J[6 * j] == EVK_C(0) && J[6 * j + 1] == EVK_C(0) && J[6 * j + 2] == EVK_C(0) &&
+                          J[6 * j + 3] == EVK_C(0) && J[6 * j + 4] == EVK_C(0) && J[6 * j + 5] == EVK_C(0);
+        qc[j] = evk_limit_joint(robot, j, fixed ? qp[j] + gain * dq[j] * s : qp[j] + dq2[j] * s);
+      }
+    } else {
+      for (int j = 0; j < n; ++j)
+        qc[j] = evk_limit_joint(robot, j, qp[j] + gain * dq[j] * evk_joint_scale(robot, j));
     }
   }
   evk_frame T;

@@ -30,7 +30,7 @@ Eigen::VectorXd random_joints(const RobotModel& r, std::mt19937_64& rng) {
     return ::testing::AssertionFailure() << "status " << to_string(res.status) << " after " << res.generations
                                          << " generations, errors " << res.position_error_mm << " mm / "
                                          << res.orientation_error_deg << " deg";
-  if (!r.within_limits(res.joints, 1e-9)) return ::testing::AssertionFailure() << "joints outside the limits: " << res.joints.transpose();
+  if (o.joint_limits && !r.within_limits(res.joints, 1e-9)) return ::testing::AssertionFailure() << "joints outside the limits: " << res.joints.transpose();
   // The FK of the answer, recomputed with the Eigen reference, meets both tolerances.
   const Eigen::Isometry3d T = tool_pose(r, res.joints);
   const double dp_mm = (T.translation() - target.translation()).norm() * 1000.0;
@@ -56,6 +56,9 @@ TEST_P(RoundTrip, RandomTargetsFromHome) {
   SolverOptions o;
   o.method = GetParam().method;
   o.seed = 7;
+  // The paper's method has no answer to joint limits (it was measured without
+  // them; see README): run it on the relaxed chain, as the bench does.
+  o.joint_limits = o.method == Method::Evoik;
   Solver solver(r, o, make_threads_backend(1));
   std::mt19937_64 rng(1234);
   std::vector<ProblemSetup> batch;

@@ -53,6 +53,7 @@ struct SolverFlags {
   int threads = 0;
   std::string device;
   std::string precision = "float";
+  bool ignore_limits = false;
   void add_to(CLI::App* sub);
   SolverOptions options() const;
 };

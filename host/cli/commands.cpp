@@ -188,6 +188,7 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--weight-ori", weight_ori, "fitness weight per degree of orientation error (default 0.5)");
   sub->add_option("--max-generations", max_generations, "generation cap (default 1000)");
   sub->add_option("--seed", seed, "random seed (default 0)");
+  sub->add_flag("--ignore-limits", ignore_limits, "ignore revolute joint limits, as the paper's experiments did");
   sub->add_option("--backend", backend, "threads (default), opencl or auto")->check(CLI::IsMember({"threads", "opencl", "auto"}));
   sub->add_option("--threads", threads, "worker threads for the threads backend (default: all cores)");
   sub->add_option("--device", device, "OpenCL device: index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)");
@@ -207,6 +208,7 @@ SolverOptions SolverFlags::options() const {
   o.max_generations = max_generations;
   o.seed = seed;
   o.precision = precision == "double" ? Precision::Double : Precision::Float;
+  o.joint_limits = !ignore_limits;
   if (threads < 0) throw InputError("--threads: expected >= 0, found " + std::to_string(threads));
   o.validate();
   return o;

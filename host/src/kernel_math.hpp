@@ -12,16 +12,24 @@ namespace evoik::kern {
 #include "evk_common.h"
 
 namespace d {
-using std::atan2; using std::cos; using std::fabs; using std::floor; using std::fmax;
-using std::fmin; using std::log; using std::sin; using std::sqrt;
+using std::atan2; using std::cos; using std::fabs; using std::floor; using std::log; using std::sin;
+using std::sqrt;
 typedef double evk_real;
+// inlined max/min (std::fmax is a libm call); the kernels never pass NaN here
+// where it matters: evk_limit_joint handles NaN explicitly.
+inline evk_real fmax(evk_real a, evk_real b) { return a > b ? a : b; }
+inline evk_real fmin(evk_real a, evk_real b) { return a < b ? a : b; }
 #include "evk_math.h"
 }  // namespace d
 
 namespace f {
-using std::atan2; using std::cos; using std::fabs; using std::floor; using std::fmax;
-using std::fmin; using std::log; using std::sin; using std::sqrt;
+using std::atan2; using std::cos; using std::fabs; using std::floor; using std::log; using std::sin;
+using std::sqrt;
 typedef float evk_real;
+// inlined max/min (std::fmax is a libm call); the kernels never pass NaN here
+// where it matters: evk_limit_joint handles NaN explicitly.
+inline evk_real fmax(evk_real a, evk_real b) { return a > b ? a : b; }
+inline evk_real fmin(evk_real a, evk_real b) { return a < b ? a : b; }
 #include "evk_math.h"
 }  // namespace f
 

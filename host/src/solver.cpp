@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <numeric>
 
@@ -42,13 +43,21 @@ void SolverOptions::validate() const {
 
 namespace {
 
-// Stagnation: generations without a relative improvement of the best fitness.
-constexpr int kRestartAfter = 8;       // evoik: restart from random joints
-constexpr int kOutOfReachStop = 20;    // unreachable targets: stop
-constexpr double kImprovement = 1e-3;  // relative
+// evoik restarts an island whose best fitness has not fallen below
+// kProgress times its value kWindow generations earlier: Newton steps do far
+// better, so such an island is pressed against a joint limit or in a local
+// minimum. Unreachable targets stop after kOutOfReachStop generations without
+// a relative improvement of kImprovement.
+constexpr int kWindow = 2;
+constexpr double kProgress = 0.7;
+constexpr int kOutOfReachStop = 20;
+constexpr double kImprovement = 1e-3;
 
 /// The paper's attenuation: 1 at first, decreasing towards a floor.
-double paper_alpha(int t) { return std::max(0.3, std::pow(0.96, t)); }
+double paper_alpha(int t) { return std::max(0.3, 0.7 * std::pow(0.98, t)); }
+
+int family_of(int k, int m, int u) { return k * u / m; }
+int first_of_family(int l, int m, int u) { return (l * m + u - 1) / u; }
 
 /// Per-child parameters of generation t.
 std::vector<ChildParams> schedule(const SolverOptions& o, int t) {
@@ -58,42 +67,45 @@ std::vector<ChildParams> schedule(const SolverOptions& o, int t) {
     for (auto& p : c) p = {paper_alpha(t), 0.0, o.noise};
     return c;
   }
-  // evoik: a ladder of damping (relative lambda^2) and step lengths, so that
-  // each parent's children span a trust region; one child copies the best
-  // parent (elitism) and one carries the paper's Jacobian noise.
-  static const double damping[] = {1e-6, 1e-3, 1e-2, 1e-4, 1e-1, 1e-5};
-  static const double gain[] = {1.0, 1.0, 1.0, 0.6, 1.0, 1.0};
-  if (t == 0) {
-    // every child starts from the same configuration: make all m different
-    static const double g0[] = {1.0, 0.7, 0.45, 0.25};
-    static const double d0[] = {1e-6, 1e-4, 1e-3, 1e-2, 1e-1, 1.0};
-    for (int k = 0; k < m; ++k) c[static_cast<size_t>(k)] = {g0[(k / 6) % 4], d0[k % 6], k >= 24 ? o.noise : 0.0};
-    return c;
-  }
+  // evoik: each parent's children span a trust region: rank 0 copies the
+  // parent (elitism), the others take damped Newton steps with a ladder of
+  // damping (lambda^2 relative to the mean eigenvalue) and step lengths; the
+  // last rank carries the paper's Jacobian noise.
+  static const double damping[] = {0.0, 1e-6, 1e-3, 1e-2, 1e-4, 1e-1, 1e-5};
+  static const double gain[] = {0.0, 1.0, 1.0, 1.0, 0.6, 1.0, 1.0};
   for (int k = 0; k < m; ++k) {
-    const int family = k * u / m;
-    const int first = (family * m + u - 1) / u;  // first child of this family
-    const int r = k - first;
-    ChildParams p{gain[r % 6], damping[r % 6], r % 6 == 5 ? o.noise : 0.0};
-    if (r >= 6) p.gain *= 0.8;
-    c[static_cast<size_t>(k)] = p;
+    const int l = family_of(k, m, u);
+    const int size = first_of_family(l + 1, m, u) - first_of_family(l, m, u);
+    const int r = k - first_of_family(l, m, u);
+    if (size == 1) {
+      c[static_cast<size_t>(k)] = {1.0, 1e-4, 0.0};
+    } else if (r < 7) {
+      c[static_cast<size_t>(k)] = {gain[r], damping[r], (r == std::min(size, 7) - 1 && r > 1) ? o.noise : 0.0};
+    } else {
+      c[static_cast<size_t>(k)] = {std::pow(0.8, r - 6), 1e-3, o.noise};
+    }
   }
-  if (m > 1) c[0] = {0.0, 0.0, 0.0};  // elite: the best parent survives
   return c;
 }
+
+struct Island {
+  int parent = 0;  // child index in the last generation; -1: restart from random joints
+  double fitness = std::numeric_limits<double>::infinity();
+  double history[kWindow + 1] = {};
+  int age = 0;     // generations since the island (re)started
+};
 
 struct ProblemState {
   bool done = false;
   bool out_of_reach = false;
-  std::vector<int> parents;
-  ChildMode mode = ChildMode::Step;
+  std::vector<Island> islands;
+  int best_child = -1;  // best child of the last generation
   double best_fitness = std::numeric_limits<double>::infinity();
   double best_pos = 0, best_ori = 0;
-  int best_child = -1;           // in the last generation, if it holds the best
-  Eigen::VectorXd best_joints;   // saved best (before restarts / without elitism)
+  Eigen::VectorXd saved_joints;  // best seen before it left the population
   double saved_fitness = std::numeric_limits<double>::infinity();
   double saved_pos = 0, saved_ori = 0;
-  double reference = std::numeric_limits<double>::infinity();  // fitness at the last improvement
+  double reference = std::numeric_limits<double>::infinity();
   int stagnant = 0;
 };
 
@@ -110,6 +122,7 @@ struct Solver::Impl {
   std::vector<Result> run(const std::vector<ProblemSetup>& input) {
     const SolverOptions& o = options;
     const int m = o.population, u = o.parents;
+    const bool evoik = o.method == Method::Evoik;
     std::vector<ProblemSetup> problems = input;
     for (auto& p : problems) {
       if (p.start.size() == 0) p.start = robot.home();
@@ -125,28 +138,23 @@ struct Solver::Impl {
 
     std::vector<ProblemState> state(count);
     for (size_t i = 0; i < count; ++i) {
-      state[i].parents.assign(static_cast<size_t>(u), 0);
+      state[i].islands.assign(static_cast<size_t>(u), Island{});
+      // evoik: island 0 starts at the start configuration, the others from
+      // random joints, so that a target whose nearest solution violates a
+      // limit is still reached in a few generations.
+      if (evoik)
+        for (int l = 1; l < u; ++l) state[i].islands[static_cast<size_t>(l)].parent = -1;
       state[i].out_of_reach = problems[i].target.translation().norm() * 1000.0 >
                               robot.reach_bound() * 1000.0 + o.tolerance_position_mm;
     }
-    const bool elitist = o.method == Method::Evoik && m > 1;
 
     std::vector<int> active(count);
     std::iota(active.begin(), active.end(), 0);
     GenerationRequest rq;
     std::vector<ChildError> errors;
     std::vector<double> fitness(static_cast<size_t>(m));
-    std::vector<int> order(static_cast<size_t>(m));
     std::vector<std::pair<int, int>> to_gather;
-    std::vector<std::pair<int, int>> gather_role;  // (slot, 0 finish / 1 save best)
-
-    auto finish = [&](int slot, Status status, int generations) {
-      ProblemState& s = state[static_cast<size_t>(slot)];
-      s.done = true;
-      Result& r = results[static_cast<size_t>(slot)];
-      r.status = status;
-      r.generations = generations;
-    };
+    std::vector<int> gather_slot;
 
     int t = 0;
     for (; t < o.max_generations && !active.empty(); ++t) {
@@ -154,22 +162,20 @@ struct Solver::Impl {
       rq.children = schedule(o, t);
       rq.active = active;
       rq.parents.resize(active.size() * static_cast<size_t>(u));
-      rq.modes.resize(active.size());
+      rq.modes.assign(active.size(), ChildMode::Step);
       for (size_t i = 0; i < active.size(); ++i) {
-        ProblemState& s = state[static_cast<size_t>(active[i])];
-        std::copy(s.parents.begin(), s.parents.end(), rq.parents.begin() + static_cast<long>(i) * u);
-        rq.modes[i] = s.mode;
+        const ProblemState& s = state[static_cast<size_t>(active[i])];
+        for (int l = 0; l < u; ++l) rq.parents[i * static_cast<size_t>(u) + static_cast<size_t>(l)] = s.islands[static_cast<size_t>(l)].parent;
       }
       backend->evaluate(rq, errors);
 
       to_gather.clear();
-      gather_role.clear();
+      gather_slot.clear();
       for (size_t i = 0; i < active.size(); ++i) {
         const int slot = active[i];
         ProblemState& s = state[static_cast<size_t>(slot)];
+        Result& r = results[static_cast<size_t>(slot)];
         const ChildError* e = errors.data() + i * static_cast<size_t>(m);
-        const bool was_random = s.mode == ChildMode::Random;
-        s.mode = ChildMode::Step;
         int winner = -1;
         for (int k = 0; k < m; ++k) {
           const double f = o.weight_position * e[k].position_mm + o.weight_orientation * e[k].orientation_deg;
@@ -178,89 +184,86 @@ struct Solver::Impl {
               (winner < 0 || fitness[static_cast<size_t>(k)] < fitness[static_cast<size_t>(winner)]))
             winner = k;
         }
-        if (winner >= 0) {
-          Result& r = results[static_cast<size_t>(slot)];
+        if (winner >= 0) {  // termination: a child within both tolerances
+          r.status = Status::Converged;
+          r.generations = t + 1;
           r.position_error_mm = e[winner].position_mm;
           r.orientation_error_deg = e[winner].orientation_deg;
+          s.done = true;
           to_gather.push_back({slot, winner});
-          gather_role.push_back({slot, 0});
-          finish(slot, Status::Converged, t + 1);
+          gather_slot.push_back(slot);
           continue;
         }
-        // selection
-        if (o.method == Method::Paper) {
-          // Algorithm 1: each parent's best child becomes that parent
-          for (int l = 0; l < u; ++l) {
-            int best = -1;
-            for (int k = 0; k < m; ++k)
-              if (k * u / m == l && (best < 0 || fitness[static_cast<size_t>(k)] < fitness[static_cast<size_t>(best)])) best = k;
-            s.parents[static_cast<size_t>(l)] = best;
+        // selection (Algorithm 1): each parent's best child becomes that parent
+        int best = -1;
+        bool best_leaves = false;
+        for (int l = 0; l < u; ++l) {
+          Island& isl = s.islands[static_cast<size_t>(l)];
+          int b = first_of_family(l, m, u);
+          for (int k = b + 1; k < first_of_family(l + 1, m, u); ++k)
+            if (fitness[static_cast<size_t>(k)] < fitness[static_cast<size_t>(b)]) b = k;
+          isl.parent = b;
+          isl.fitness = fitness[static_cast<size_t>(b)];
+          isl.history[isl.age % (kWindow + 1)] = isl.fitness;
+          ++isl.age;
+          bool restart = false;
+          if (evoik && !s.out_of_reach && isl.age > kWindow &&
+              isl.fitness > kProgress * isl.history[(isl.age - 1 - kWindow) % (kWindow + 1)]) {
+            restart = true;
           }
-          std::stable_sort(s.parents.begin(), s.parents.end(), [&](int a, int b) { return fitness[static_cast<size_t>(a)] < fitness[static_cast<size_t>(b)]; });
-        } else {
-          std::iota(order.begin(), order.end(), 0);
-          std::partial_sort(order.begin(), order.begin() + u, order.end(), [&](int a, int b) {
-            return fitness[static_cast<size_t>(a)] < fitness[static_cast<size_t>(b)] || (fitness[static_cast<size_t>(a)] == fitness[static_cast<size_t>(b)] && a < b);
-          });
-          std::copy(order.begin(), order.begin() + u, s.parents.begin());
+          if (best < 0 || fitness[static_cast<size_t>(b)] < fitness[static_cast<size_t>(best)]) {
+            best = b;
+            best_leaves = restart;
+          }
+          if (restart) {
+            isl.parent = -1;
+            isl.age = 0;
+          }
         }
-        const int best = s.parents[0];
-        const double fbest = fitness[static_cast<size_t>(best)];
         s.best_child = best;
-        s.best_fitness = fbest;
+        s.best_fitness = fitness[static_cast<size_t>(best)];
         s.best_pos = e[best].position_mm;
         s.best_ori = e[best].orientation_deg;
-        const bool improved_saved = fbest < s.saved_fitness;
-        if (fbest < s.reference * (1.0 - kImprovement)) {
-          s.reference = fbest;
+        if (s.best_fitness < s.reference * (1.0 - kImprovement)) {
+          s.reference = s.best_fitness;
           s.stagnant = 0;
         } else {
           ++s.stagnant;
         }
-        (void)was_random;
-        bool save = !elitist && improved_saved;
-        if (s.out_of_reach && s.stagnant >= kOutOfReachStop) {
+        // Keep the best pose found when it may leave the population: always
+        // in paper mode (no elitism), in evoik when its island restarts.
+        const bool improves_saved = s.best_fitness < s.saved_fitness;
+        const bool stop = s.out_of_reach && s.stagnant >= kOutOfReachStop;
+        if (improves_saved && (!evoik || best_leaves || stop)) {
           to_gather.push_back({slot, best});
-          gather_role.push_back({slot, 1});
-          finish(slot, Status::OutOfReach, t + 1);
-          continue;
+          gather_slot.push_back(slot);
         }
-        if (o.method == Method::Evoik && s.stagnant >= kRestartAfter && !s.out_of_reach) {
-          save = save || improved_saved;
-          s.mode = ChildMode::Random;
-          s.stagnant = 0;
-          s.reference = std::numeric_limits<double>::infinity();
-        }
-        if (save && improved_saved) {
-          to_gather.push_back({slot, best});
-          gather_role.push_back({slot, 1});
+        if (stop) {
+          r.status = Status::OutOfReach;
+          r.generations = t + 1;
+          s.done = true;
         }
       }
       if (!to_gather.empty()) {
         const std::vector<Eigen::VectorXd> q = backend->gather_joints(to_gather);
         for (size_t g = 0; g < q.size(); ++g) {
-          const int slot = gather_role[g].first;
+          const int slot = gather_slot[g];
           ProblemState& s = state[static_cast<size_t>(slot)];
-          Result& r = results[static_cast<size_t>(slot)];
-          if (r.status == Status::Converged && s.done) {
-            r.joints = robot.normalized(q[g]);
+          if (results[static_cast<size_t>(slot)].status == Status::Converged && s.done) {
+            results[static_cast<size_t>(slot)].joints = robot.normalized(q[g]);
           } else {
-            s.best_joints = q[g];
+            s.saved_joints = q[g];
             s.saved_fitness = s.best_fitness;
             s.saved_pos = s.best_pos;
             s.saved_ori = s.best_ori;
           }
         }
       }
-      // finished out-of-reach problems: use their best
       std::vector<int> still;
       for (int slot : active) {
         ProblemState& s = state[static_cast<size_t>(slot)];
-        if (!s.done) {
-          still.push_back(slot);
-        } else if (results[static_cast<size_t>(slot)].status != Status::Converged) {
-          fill_best(results[static_cast<size_t>(slot)], s);
-        }
+        if (!s.done) still.push_back(slot);
+        else if (results[static_cast<size_t>(slot)].status != Status::Converged) fill_best(results[static_cast<size_t>(slot)], s);
       }
       active.swap(still);
     }
@@ -273,7 +276,7 @@ struct Solver::Impl {
         const int slot = active[g];
         ProblemState& s = state[static_cast<size_t>(slot)];
         if (s.best_fitness <= s.saved_fitness) {
-          s.best_joints = q[g];
+          s.saved_joints = q[g];
           s.saved_fitness = s.best_fitness;
           s.saved_pos = s.best_pos;
           s.saved_ori = s.best_ori;
@@ -288,14 +291,24 @@ struct Solver::Impl {
   }
 
   void fill_best(Result& r, const ProblemState& s) const {
-    r.joints = robot.normalized(s.best_joints);
+    r.joints = robot.normalized(s.saved_joints);
     r.position_error_mm = s.saved_pos;
     r.orientation_error_deg = s.saved_ori;
   }
 };
 
-Solver::Solver(RobotModel robot, SolverOptions options, std::unique_ptr<Backend> backend) {
+namespace {
+RobotModel without_revolute_limits(const RobotModel& r) {
+  std::vector<Joint> joints = r.joints();
+  for (Joint& j : joints)
+    if (j.type == JointType::Revolute) j.limited = false;
+  return RobotModel(r.name(), r.convention(), r.declared_units(), joints, r.normalized(r.home()), r.T_flange_tool());
+}
+}  // namespace
+
+Solver::Solver(RobotModel robot_in, SolverOptions options, std::unique_ptr<Backend> backend) {
   options.validate();
+  RobotModel robot = options.joint_limits ? std::move(robot_in) : without_revolute_limits(robot_in);
   if (!backend) throw Error("Solver: no backend");
   KernelConfig config;
   config.population = options.population;

@@ -27,8 +27,12 @@ struct ThreadsBackend::Impl {
     return population[buffer].data() + (static_cast<size_t>(slot) * static_cast<size_t>(m) + static_cast<size_t>(child)) * static_cast<size_t>(n);
   }
 
+  // N > 0: the joint count as a compile-time constant, so that the kernels'
+  // loops unroll as they do in OpenCL; N = 0: any n.
+  template <int N>
   void evaluate_range(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end) {
     using namespace kern::d;
+    const int n = N > 0 ? N : this->n;
     using kern::evk_rng;
     using kern::evk_u32;
     const int next = 1 - current;
@@ -43,6 +47,7 @@ struct ThreadsBackend::Impl {
       const int* parents = rq.parents.data() + static_cast<size_t>(i) * static_cast<size_t>(u);
       if (mode == EVK_MODE_STEP) {
         for (int l = 0; l < u; ++l) {
+          if (parents[l] < 0) continue;  // this family restarts from random joints
           double* Jl = Jp.data() + static_cast<size_t>(6 * n * l);
           double* el = ep.data() + 6 * l;
           if (l > 0 && parents[l] == parents[l - 1]) {  // same parent: same Jacobian and error
@@ -59,9 +64,10 @@ struct ThreadsBackend::Impl {
         const ChildParams& cp = rq.children[static_cast<size_t>(k)];
         evk_rng rng = base;
         rng.child = static_cast<evk_u32>(k);
-        if (mode == EVK_MODE_STEP) std::copy_n(Jp.data() + static_cast<size_t>(6 * n * l), 6 * n, J);
+        const int child_mode = parents[l] < 0 ? EVK_MODE_RANDOM : mode;
+        if (child_mode == EVK_MODE_STEP) std::copy_n(Jp.data() + static_cast<size_t>(6 * n * l), 6 * n, J);
         double pos, ori;
-        evk_child_eval(robot.data(), n, modified, mode, joints(current, slot, parents[l]), J,
+        evk_child_eval(robot.data(), n, modified, child_mode, joints(current, slot, std::max(0, parents[l])), J,
                        ep.data() + 6 * l, cp.gain, cp.damping, cp.noise, rng, Rt, pt,
                        joints(next, slot, k), &pos, &ori);
         errors[static_cast<size_t>(i) * static_cast<size_t>(m) + static_cast<size_t>(k)] = {static_cast<float>(pos), static_cast<float>(ori)};
@@ -121,7 +127,14 @@ void ThreadsBackend::evaluate(const GenerationRequest& rq, std::vector<ChildErro
   Impl& s = *impl_;
   const int count = static_cast<int>(rq.active.size());
   errors.resize(static_cast<size_t>(count) * static_cast<size_t>(s.m));
-  s.pool.parallel_for(count, [&](int begin, int end) { s.evaluate_range(rq, errors, begin, end); });
+  s.pool.parallel_for(count, [&](int begin, int end) {
+    switch (s.n) {
+      case 4: s.evaluate_range<4>(rq, errors, begin, end); break;
+      case 6: s.evaluate_range<6>(rq, errors, begin, end); break;
+      case 7: s.evaluate_range<7>(rq, errors, begin, end); break;
+      default: s.evaluate_range<0>(rq, errors, begin, end); break;
+    }
+  });
   s.current = 1 - s.current;
 }
 

@@ -50,7 +50,9 @@ struct GenerationRequest {
   std::vector<int> active;            ///< problem slots (indices into the loaded batch)
   /// active.size() * u entries: for each active problem, the indices (0..m-1)
   /// of its parents among the children of the previous generation. In
-  /// generation 0 index 0 refers to the start configuration.
+  /// generation 0 index 0 refers to the start configuration. A negative index
+  /// restarts that family: its children are drawn uniformly within the limits
+  /// (EVK_MODE_RANDOM), as are all children of a problem whose mode is Random.
   std::vector<int> parents;
   std::vector<ChildMode> modes;       ///< one per active problem
 };

@@ -40,6 +40,10 @@ struct SolverOptions {
   int max_generations = 1000;
   std::uint64_t seed = 0;
   Precision precision = Precision::Double;
+  /// false: revolute joint limits are ignored (joints become continuous), as
+  /// in the paper's experiments, whose Table II needs no limits to reproduce.
+  /// Prismatic limits always hold.
+  bool joint_limits = true;
   /// Throws InputError naming the offending field.
   void validate() const;
 };
