@@ -9,13 +9,22 @@
 
 #ifdef __OPENCL_C_VERSION__
 #define EVK_OPENCL 1
-#define EVK_FN inline
+/* static: C99 "inline" alone gives no external definition (a link error where
+ * the compiler declines to inline); always_inline: the fixed sizes (-D build
+ * options) reach every loop, so they unroll and private arrays stay in registers. */
+#define EVK_FN static inline __attribute__((always_inline))
 #define EVK_ROBOT_AS __constant
 typedef uint evk_u32;
 #define EVK_MULHI(a, b) mul_hi((uint)(a), (uint)(b))
 #else
 #include <cstdint>
+/* always_inline: the threads backend instantiates its loop per joint count, and
+ * the constant must reach the kernels' loops for them to unroll (as in OpenCL). */
+#if defined(__GNUC__) || defined(__clang__)
+#define EVK_FN inline __attribute__((always_inline))
+#else
 #define EVK_FN inline
+#endif
 #define EVK_ROBOT_AS
 typedef std::uint32_t evk_u32;
 #define EVK_MULHI(a, b) \

@@ -13,6 +13,11 @@
 #include "evk_common.h"
 
 #define EVK_C(x) ((evk_real)(x))
+#ifdef EVK_OPENCL
+#define EVK_SINCOS(x, s, c) (*(s) = sincos((x), (c)))
+#else
+#define EVK_SINCOS(x, s, c) evk_sincos((x), (s), (c)) /* defined by the C++ includer */
+#endif
 #define EVK_PI EVK_C(3.14159265358979323846)
 #define EVK_DEG EVK_C(57.295779513082320877) /* degrees per radian */
 #define EVK_RAD EVK_C(0.017453292519943295769) /* radians per degree */
@@ -48,22 +53,30 @@ EVK_FN void evk_apply_joint(evk_frame* T, EVK_ROBOT_AS const evk_real* robot, in
   const int prismatic = J[EVK_J_TYPE] > EVK_C(0.5);
   const evk_real theta = J[EVK_J_THETA] + (prismatic ? EVK_C(0) : q);
   const evk_real d = J[EVK_J_D] + (prismatic ? q : EVK_C(0));
-  const evk_real ct = cos(theta), st = sin(theta);
+  evk_real ct, st;
+  EVK_SINCOS(theta, &st, &ct);
   const evk_real ca = J[EVK_J_COS_ALPHA], sa = J[EVK_J_SIN_ALPHA], a = J[EVK_J_A];
-  evk_real m[9];
-  evk_real t[3];
-  if (modified) { /* Rx(alpha) Tx(a) Rz(theta) Tz(d) */
-    m[0] = ct;      m[1] = -st;     m[2] = EVK_C(0);
-    m[3] = st * ca; m[4] = ct * ca; m[5] = -sa;
-    m[6] = st * sa; m[7] = ct * sa; m[8] = ca;
-    t[0] = a;       t[1] = -d * sa; t[2] = d * ca;
-  } else { /* Rz(theta) Tz(d) Tx(a) Rx(alpha) */
-    m[0] = ct;       m[1] = -st * ca; m[2] = st * sa;
-    m[3] = st;       m[4] = ct * ca;  m[5] = -ct * sa;
-    m[6] = EVK_C(0); m[7] = sa;       m[8] = ca;
-    t[0] = a * ct;   t[1] = a * st;   t[2] = d;
+  /* Column by column (X, Y, Z are the columns of T's rotation): cheaper than
+   * a general product, and the values stay in registers. */
+  evk_real* r = T->r;
+  for (int i = 0; i < 3; ++i) {
+    const evk_real X = r[3 * i], Y = r[3 * i + 1], Z = r[3 * i + 2];
+    if (modified) { /* Rx(alpha) Tx(a) Rz(theta) Tz(d) */
+      const evk_real Y1 = ca * Y + sa * Z;
+      const evk_real Z1 = ca * Z - sa * Y;
+      r[3 * i] = ct * X + st * Y1;
+      r[3 * i + 1] = ct * Y1 - st * X;
+      r[3 * i + 2] = Z1;
+      T->p[i] += a * X + d * Z1;
+    } else { /* Rz(theta) Tz(d) Tx(a) Rx(alpha) */
+      const evk_real X1 = ct * X + st * Y;
+      const evk_real Y1 = ct * Y - st * X;
+      r[3 * i] = X1;
+      r[3 * i + 1] = ca * Y1 + sa * Z;
+      r[3 * i + 2] = ca * Z - sa * Y1;
+      T->p[i] += d * Z + a * X1;
+    }
   }
-  evk_frame_mul(T, m, t);
 }
 
 EVK_FN void evk_apply_tool(evk_frame* T, EVK_ROBOT_AS const evk_real* robot) {
@@ -203,29 +216,28 @@ EVK_FN void evk_fk_numeric_jacobian(EVK_ROBOT_AS const evk_real* robot, int n, i
  * row-major, dim <= 6) by Cholesky; b becomes x. Pivots are floored so that a
  * singular A gives a bounded x rather than NaN. */
 EVK_FN void evk_cholesky_solve(int dim, evk_real* A, evk_real* b) {
-  /* L overwrites the lower triangle. */
+  /* L overwrites the lower triangle; inv holds 1 / L(j, j). */
+  evk_real inv[6];
   for (int j = 0; j < dim; ++j) {
     evk_real s = A[dim * j + j];
     for (int k = 0; k < j; ++k) s -= A[dim * j + k] * A[dim * j + k];
     const evk_real floor_ = EVK_C(1e-12);
-    const evk_real l = sqrt(fmax(s, floor_));
-    A[dim * j + j] = l;
-    const evk_real inv = EVK_C(1) / l;
+    inv[j] = EVK_C(1) / sqrt(fmax(s, floor_));
     for (int i = j + 1; i < dim; ++i) {
       evk_real t = A[dim * i + j];
       for (int k = 0; k < j; ++k) t -= A[dim * i + k] * A[dim * j + k];
-      A[dim * i + j] = t * inv;
+      A[dim * i + j] = t * inv[j];
     }
   }
   for (int i = 0; i < dim; ++i) { /* L y = b */
     evk_real t = b[i];
     for (int k = 0; k < i; ++k) t -= A[dim * i + k] * b[k];
-    b[i] = t / A[dim * i + i];
+    b[i] = t * inv[i];
   }
   for (int i = dim - 1; i >= 0; --i) { /* L^T x = y */
     evk_real t = b[i];
     for (int k = i + 1; k < dim; ++k) t -= A[dim * k + i] * b[k];
-    b[i] = t / A[dim * i + i];
+    b[i] = t * inv[i];
   }
 }
 
@@ -236,25 +248,43 @@ EVK_FN void evk_cholesky_solve(int dim, evk_real* A, evk_real* b) {
  * direction or joint) is damped relative to its own magnitude, so millimetres
  * and degrees need no common scale. */
 #define EVK_DAMPING_FLOOR EVK_C(1e-9)
-EVK_FN void evk_damped_step(int n, const evk_real* J, const evk_real* e, evk_real l2,
-                            evk_real* dq) {
-  evk_real A[36];
-  evk_real b[6];
+
+/* Gram matrix of the damped system: J J^T (6 x 6) for n >= 6, J^T J (n x n)
+ * for n < 6, row-major. Children of one parent share it when their Jacobian
+ * is not mutated. */
+EVK_FN void evk_gram(int n, const evk_real* J, evk_real* G) {
   if (n >= 6) {
     for (int r = 0; r < 6; ++r)
       for (int s = 0; s <= r; ++s) {
         evk_real t = EVK_C(0);
         for (int c = 0; c < n; ++c) t += J[6 * c + r] * J[6 * c + s];
-        A[6 * r + s] = t;
-        A[6 * s + r] = t;
+        G[6 * r + s] = t;
+        G[6 * s + r] = t;
       }
-    evk_real tr = EVK_C(0);
-    for (int r = 0; r < 6; ++r) tr += A[7 * r];
-    const evk_real mu = fmax(l2, EVK_DAMPING_FLOOR);
-    for (int r = 0; r < 6; ++r) {
-      A[7 * r] += mu * A[7 * r] + EVK_DAMPING_FLOOR * tr;
-      b[r] = e[r];
-    }
+  } else {
+    for (int r = 0; r < n; ++r)
+      for (int s = 0; s <= r; ++s) {
+        evk_real t = EVK_C(0);
+        for (int k = 0; k < 6; ++k) t += J[6 * r + k] * J[6 * s + k];
+        G[n * r + s] = t;
+        G[n * s + r] = t;
+      }
+  }
+}
+
+/* The damped step with the Gram matrix G of J given (G is not modified). */
+EVK_FN void evk_damped_solve(int n, const evk_real* J, const evk_real* G, const evk_real* e,
+                             evk_real l2, evk_real* dq) {
+  evk_real A[36];
+  evk_real b[6];
+  const int dim = n >= 6 ? 6 : n;
+  for (int i = 0; i < dim * dim; ++i) A[i] = G[i];
+  evk_real tr = EVK_C(0);
+  for (int r = 0; r < dim; ++r) tr += A[(dim + 1) * r];
+  const evk_real mu = fmax(l2, EVK_DAMPING_FLOOR);
+  for (int r = 0; r < dim; ++r) A[(dim + 1) * r] += mu * A[(dim + 1) * r] + EVK_DAMPING_FLOOR * tr;
+  if (n >= 6) {
+    for (int r = 0; r < 6; ++r) b[r] = e[r];
     evk_cholesky_solve(6, A, b);
     for (int c = 0; c < n; ++c) {
       evk_real t = EVK_C(0);
@@ -263,23 +293,20 @@ EVK_FN void evk_damped_step(int n, const evk_real* J, const evk_real* e, evk_rea
     }
   } else {
     for (int r = 0; r < n; ++r) {
-      for (int s = 0; s <= r; ++s) {
-        evk_real t = EVK_C(0);
-        for (int k = 0; k < 6; ++k) t += J[6 * r + k] * J[6 * s + k];
-        A[n * r + s] = t;
-        A[n * s + r] = t;
-      }
       evk_real t = EVK_C(0);
       for (int k = 0; k < 6; ++k) t += J[6 * r + k] * e[k];
       b[r] = t;
     }
-    evk_real tr = EVK_C(0);
-    for (int r = 0; r < n; ++r) tr += A[(n + 1) * r];
-    const evk_real mu = fmax(l2, EVK_DAMPING_FLOOR);
-    for (int r = 0; r < n; ++r) A[(n + 1) * r] += mu * A[(n + 1) * r] + EVK_DAMPING_FLOOR * tr;
     evk_cholesky_solve(n, A, b);
     for (int c = 0; c < n; ++c) dq[c] = b[c];
   }
+}
+
+EVK_FN void evk_damped_step(int n, const evk_real* J, const evk_real* e, evk_real l2,
+                            evk_real* dq) {
+  evk_real G[36];
+  evk_gram(n, J, G);
+  evk_damped_solve(n, J, G, e, l2, dq);
 }
 
 /* Two standard normals from two uniform words (Box-Muller). */
@@ -309,27 +336,37 @@ EVK_FN evk_real evk_limit_joint(EVK_ROBOT_AS const evk_real* robot, int j, evk_r
 }
 
 /* Per-parent part of a child's evaluation: the parent's pose, its error e
- * against the target (scaled units) and the Jacobian (analytic or eq. (4)). */
-EVK_FN void evk_parent_eval(EVK_ROBOT_AS const evk_real* robot, int n, int modified,
-                            int numeric_jacobian, const evk_real* qp, const evk_real* Rt,
-                            const evk_real* pt, evk_real* J, evk_real* e) {
+ * against the target (scaled units) and the Jacobian (analytic or eq. (4));
+ * *pos_err and *ori_err get the parent's own errors (mm, deg). */
+EVK_FN void evk_parent_eval_errors(EVK_ROBOT_AS const evk_real* robot, int n, int modified,
+                                   int numeric_jacobian, const evk_real* qp, const evk_real* Rt,
+                                   const evk_real* pt, evk_real* J, evk_real* e,
+                                   evk_real* pos_err, evk_real* ori_err) {
   evk_frame T;
   if (numeric_jacobian)
     evk_fk_numeric_jacobian(robot, n, modified, qp, &T, J);
   else
     evk_fk_jacobian(robot, n, modified, qp, &T, J);
-  evk_real unused;
-  evk_pose_error(&T, Rt, pt, e, &unused);
+  *ori_err = evk_pose_error(&T, Rt, pt, e, pos_err);
+}
+
+EVK_FN void evk_parent_eval(EVK_ROBOT_AS const evk_real* robot, int n, int modified,
+                            int numeric_jacobian, const evk_real* qp, const evk_real* Rt,
+                            const evk_real* pt, evk_real* J, evk_real* e) {
+  evk_real pos, ori;
+  evk_parent_eval_errors(robot, n, modified, numeric_jacobian, qp, Rt, pt, J, e, &pos, &ori);
 }
 
 /* Per-child part: mutation J + sigma N(0, 1) (eq. (6)), damped (pseudo-)inverse
  * step scaled by `gain` (eq. (7)), limits, the child's FK and its errors.
- * J is modified in place (pass a copy). mode: EVK_MODE_STEP or EVK_MODE_RANDOM. */
-EVK_FN void evk_child_eval(EVK_ROBOT_AS const evk_real* robot, int n, int modified, int mode,
-                           const evk_real* qp, evk_real* J, const evk_real* e, evk_real gain,
-                           evk_real l2, evk_real sigma, evk_rng rng, const evk_real* Rt,
-                           const evk_real* pt, evk_real* qc, evk_real* pos_err,
-                           evk_real* ori_err) {
+ * J is modified in place (pass a copy); G is the Gram matrix of the unmutated
+ * J (evk_gram), used when sigma == 0. gain == 0 copies the parent.
+ * mode: EVK_MODE_STEP or EVK_MODE_RANDOM. */
+EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const evk_real* robot, int n, int modified, int mode,
+                                const evk_real* qp, evk_real* J, const evk_real* G,
+                                const evk_real* e, evk_real gain, evk_real l2, evk_real sigma,
+                                evk_rng rng, const evk_real* Rt, const evk_real* pt, evk_real* qc,
+                                evk_real* pos_err, evk_real* ori_err) {
   evk_u32 words[4];
   if (mode == EVK_MODE_RANDOM) {
     for (int j = 0; j < n; ++j) {
@@ -342,7 +379,11 @@ EVK_FN void evk_child_eval(EVK_ROBOT_AS const evk_real* robot, int n, int modifi
       const evk_real hi = P[EVK_J_LIMITED] > EVK_C(0.5) ? P[EVK_J_MAX] : EVK_PI;
       qc[j] = evk_limit_joint(robot, j, lo + (hi - lo) * u);
     }
+  } else if (gain == EVK_C(0)) {
+    for (int j = 0; j < n; ++j) qc[j] = qp[j];
   } else {
+    evk_real Gm[36];
+    const evk_real* Gs = G;
     if (sigma > EVK_C(0)) {
       const int count = 6 * n;
       for (int i = 0; i < count; i += 4) {
@@ -353,9 +394,11 @@ EVK_FN void evk_child_eval(EVK_ROBOT_AS const evk_real* robot, int n, int modifi
         evk_normal2(words[2], words[3], &z[2], &z[3]);
         for (int k = 0; k < 4 && i + k < count; ++k) J[i + k] += sigma * z[k];
       }
+      evk_gram(n, J, Gm);
+      Gs = Gm;
     }
     evk_real dq[EVK_MAX_JOINTS];
-    evk_damped_step(n, J, e, l2, dq);
+    evk_damped_solve(n, J, Gs, e, l2, dq);
     /* Joints whose step would leave their limits are fixed at the limit and
      * the remaining joints re-solved once for what is left of the step
      * (otherwise a joint pressed into its limit stalls the whole chain). */
@@ -393,4 +436,16 @@ EVK_FN void evk_child_eval(EVK_ROBOT_AS const evk_real* robot, int n, int modifi
   evk_fk(robot, n, modified, qc, &T);
   evk_real ec[6];
   *ori_err = evk_pose_error(&T, Rt, pt, ec, pos_err);
+}
+
+/* evk_child_eval_gram computing the Gram matrix itself (one work-item per child). */
+EVK_FN void evk_child_eval(EVK_ROBOT_AS const evk_real* robot, int n, int modified, int mode,
+                           const evk_real* qp, evk_real* J, const evk_real* e, evk_real gain,
+                           evk_real l2, evk_real sigma, evk_rng rng, const evk_real* Rt,
+                           const evk_real* pt, evk_real* qc, evk_real* pos_err,
+                           evk_real* ori_err) {
+  evk_real G[36];
+  if (mode == EVK_MODE_STEP && sigma == EVK_C(0) && gain != EVK_C(0)) evk_gram(n, J, G);
+  evk_child_eval_gram(robot, n, modified, mode, qp, J, G, e, gain, l2, sigma, rng, Rt, pt, qc,
+                      pos_err, ori_err);
 }

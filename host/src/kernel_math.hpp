@@ -11,6 +11,37 @@
 namespace evoik::kern {
 #include "evk_common.h"
 
+/// sin and cos of x together, double precision (about 1 ulp for |x| < 1e5):
+/// Cody-Waite reduction by pi/2 and Cephes' minimax polynomials on
+/// [-pi/4, pi/4]. glibc's sincos is several times slower and dominated the
+/// threads backend's forward kinematics.
+inline void evk_sincos(double x, double* s, double* c) {
+  if (!(std::fabs(x) < 1e5)) {  // huge or not finite: the library call
+    *s = std::sin(x);
+    *c = std::cos(x);
+    return;
+  }
+  const double j = std::nearbyint(x * 0.63661977236758134308);  // 2/pi
+  const double y = (x - j * 1.57079632673412561417e+00) - j * 6.07710050650619224932e-11;
+  const double z = y * y;
+  const double sy = y + y * z * (((((1.58962301576546568060e-10 * z - 2.50507477628578072866e-8) * z +
+                                    2.75573136213857245213e-6) * z - 1.98412698295895385996e-4) * z +
+                                  8.33333333332211858878e-3) * z - 1.66666666666666307295e-1);
+  const double cy = 1.0 - 0.5 * z + z * z * (((((-1.13585365213876817300e-11 * z + 2.08757008419747316778e-9) * z -
+                                                2.75573141792967388112e-7) * z + 2.48015872888517045348e-5) * z -
+                                              1.38888888888730564116e-3) * z + 4.16666666666665929218e-2);
+  switch (static_cast<long long>(j) & 3) {
+    case 0: *s = sy; *c = cy; break;
+    case 1: *s = cy; *c = -sy; break;
+    case 2: *s = -sy; *c = -cy; break;
+    default: *s = -cy; *c = sy; break;
+  }
+}
+inline void evk_sincos(float x, float* s, float* c) {
+  *s = std::sin(x);
+  *c = std::cos(x);
+}
+
 namespace d {
 using std::atan2; using std::cos; using std::fabs; using std::floor; using std::log; using std::sin;
 using std::sqrt;

@@ -69,8 +69,9 @@ std::vector<ChildParams> schedule(const SolverOptions& o, int t) {
   }
   // evoik: each parent's children span a trust region: rank 0 copies the
   // parent (elitism), the others take damped Newton steps with a ladder of
-  // damping (lambda^2 relative to the mean eigenvalue) and step lengths; the
-  // last rank carries the paper's Jacobian noise.
+  // Marquardt damping and step lengths. No Jacobian noise: measured, it only
+  // costs generations once the Jacobian is exact (the bench's figure 3 shows
+  // the paper's method, where noise is the only exploration).
   static const double damping[] = {0.0, 1e-6, 1e-3, 1e-2, 1e-4, 1e-1, 1e-5};
   static const double gain[] = {0.0, 1.0, 1.0, 1.0, 0.6, 1.0, 1.0};
   for (int k = 0; k < m; ++k) {
@@ -80,9 +81,9 @@ std::vector<ChildParams> schedule(const SolverOptions& o, int t) {
     if (size == 1) {
       c[static_cast<size_t>(k)] = {1.0, 1e-4, 0.0};
     } else if (r < 7) {
-      c[static_cast<size_t>(k)] = {gain[r], damping[r], (r == std::min(size, 7) - 1 && r > 1) ? o.noise : 0.0};
-    } else {
-      c[static_cast<size_t>(k)] = {std::pow(0.8, r - 6), 1e-3, o.noise};
+      c[static_cast<size_t>(k)] = {gain[r], damping[r], 0.0};
+    } else {  // larger families: shorter steps
+      c[static_cast<size_t>(k)] = {std::pow(0.8, r - 6), 1e-3, 0.0};
     }
   }
   return c;

@@ -38,6 +38,8 @@ struct ThreadsBackend::Impl {
     const int next = 1 - current;
     std::vector<double> Jp(static_cast<size_t>(6 * n) * static_cast<size_t>(u));
     std::vector<double> ep(static_cast<size_t>(6 * u));
+    std::vector<double> Gp(static_cast<size_t>(36 * u));
+    std::vector<double> perr(static_cast<size_t>(2 * u));  // parents' own errors
     double J[6 * EVK_MAX_JOINTS];
     for (int i = begin; i < end; ++i) {
       const int slot = rq.active[static_cast<size_t>(i)];
@@ -53,9 +55,14 @@ struct ThreadsBackend::Impl {
           if (l > 0 && parents[l] == parents[l - 1]) {  // same parent: same Jacobian and error
             std::copy(Jl - 6 * n, Jl, Jl);
             std::copy(el - 6, el, el);
+            std::copy_n(Gp.data() + 36 * (l - 1), 36, Gp.data() + 36 * l);
+            perr[2 * l] = perr[2 * l - 2];
+            perr[2 * l + 1] = perr[2 * l - 1];
             continue;
           }
-          evk_parent_eval(robot.data(), n, modified, numeric, joints(current, slot, parents[l]), Rt, pt, Jl, el);
+          evk_parent_eval_errors(robot.data(), n, modified, numeric, joints(current, slot, parents[l]), Rt, pt, Jl,
+                                 el, &perr[2 * l], &perr[2 * l + 1]);
+          evk_gram(n, Jl, Gp.data() + 36 * l);  // shared by the unmutated children
         }
       }
       const evk_rng base{k0, k1, ids[static_cast<size_t>(slot)], static_cast<evk_u32>(rq.generation), 0};
@@ -65,10 +72,18 @@ struct ThreadsBackend::Impl {
         evk_rng rng = base;
         rng.child = static_cast<evk_u32>(k);
         const int child_mode = parents[l] < 0 ? EVK_MODE_RANDOM : mode;
+        if (child_mode == EVK_MODE_STEP && cp.gain == 0.0) {
+          // the child copies its parent: same joints, and the errors the
+          // parent's evaluation computed with the same FK
+          std::copy_n(joints(current, slot, parents[l]), n, joints(next, slot, k));
+          errors[static_cast<size_t>(i) * static_cast<size_t>(m) + static_cast<size_t>(k)] = {
+              static_cast<float>(perr[2 * l]), static_cast<float>(perr[2 * l + 1])};
+          continue;
+        }
         if (child_mode == EVK_MODE_STEP) std::copy_n(Jp.data() + static_cast<size_t>(6 * n * l), 6 * n, J);
         double pos, ori;
-        evk_child_eval(robot.data(), n, modified, child_mode, joints(current, slot, std::max(0, parents[l])), J,
-                       ep.data() + 6 * l, cp.gain, cp.damping, cp.noise, rng, Rt, pt,
+        evk_child_eval_gram(robot.data(), n, modified, child_mode, joints(current, slot, std::max(0, parents[l])), J,
+                       Gp.data() + 36 * l, ep.data() + 6 * l, cp.gain, cp.damping, cp.noise, rng, Rt, pt,
                        joints(next, slot, k), &pos, &ori);
         errors[static_cast<size_t>(i) * static_cast<size_t>(m) + static_cast<size_t>(k)] = {static_cast<float>(pos), static_cast<float>(ori)};
       }

@@ -32,7 +32,7 @@ struct SolverOptions {
   Method method = Method::Evoik;
   int population = 24;               ///< m
   int parents = 4;                   ///< u
-  double noise = 0.5;                ///< sigma of the Jacobian noise, scaled units (mm, deg per deg or mm)
+  double noise = 0.5;                ///< --method paper: sigma of the Jacobian noise (eq. 6), mm and deg per deg or mm
   double tolerance_position_mm = 1.0;
   double tolerance_orientation_deg = 0.5;
   double weight_position = 1.0;      ///< fitness per mm
