@@ -335,6 +335,22 @@ EVK_FN evk_real evk_limit_joint(EVK_ROBOT_AS const evk_real* robot, int j, evk_r
   return v;
 }
 
+/* Uniform random joints within the limits (continuous joints: (-pi, pi]),
+ * from the stream rng. */
+EVK_FN void evk_random_joints(EVK_ROBOT_AS const evk_real* robot, int n, evk_rng rng, evk_real* q) {
+  evk_u32 words[4];
+  for (int j = 0; j < n; ++j) {
+    if ((j & 3) == 0)
+      evk_philox4x32((evk_u32)(j >> 2) | 0x80000000u, rng.child, rng.generation, rng.problem, rng.k0,
+                     rng.k1, words);
+    const evk_real u = (evk_real)words[j & 3] * EVK_C(2.3283064365386963e-10);
+    EVK_ROBOT_AS const evk_real* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
+    const evk_real lo = P[EVK_J_LIMITED] > EVK_C(0.5) ? P[EVK_J_MIN] : -EVK_PI;
+    const evk_real hi = P[EVK_J_LIMITED] > EVK_C(0.5) ? P[EVK_J_MAX] : EVK_PI;
+    q[j] = evk_limit_joint(robot, j, lo + (hi - lo) * u);
+  }
+}
+
 /* Per-parent part of a child's evaluation: the parent's pose, its error e
  * against the target (scaled units) and the Jacobian (analytic or eq. (4));
  * *pos_err and *ori_err get the parent's own errors (mm, deg). */
@@ -369,16 +385,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const evk_real* robot, int n, int m
                                 evk_real* pos_err, evk_real* ori_err) {
   evk_u32 words[4];
   if (mode == EVK_MODE_RANDOM) {
-    for (int j = 0; j < n; ++j) {
-      if ((j & 3) == 0)
-        evk_philox4x32((evk_u32)(j >> 2) | 0x80000000u, rng.child, rng.generation, rng.problem,
-                       rng.k0, rng.k1, words);
-      const evk_real u = (evk_real)words[j & 3] * EVK_C(2.3283064365386963e-10);
-      EVK_ROBOT_AS const evk_real* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
-      const evk_real lo = P[EVK_J_LIMITED] > EVK_C(0.5) ? P[EVK_J_MIN] : -EVK_PI;
-      const evk_real hi = P[EVK_J_LIMITED] > EVK_C(0.5) ? P[EVK_J_MAX] : EVK_PI;
-      qc[j] = evk_limit_joint(robot, j, lo + (hi - lo) * u);
-    }
+    evk_random_joints(robot, n, rng, qc);
   } else if (gain == EVK_C(0)) {
     for (int j = 0; j < n; ++j) qc[j] = qp[j];
   } else {
