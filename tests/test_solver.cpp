@@ -89,3 +89,198 @@ INSTANTIATE_TEST_SUITE_P(Catalog, RoundTrip, ::testing::ValuesIn(all_cases()), [
 
 }  // namespace
 }  // namespace evoik
+
+namespace evoik {
+namespace {
+
+Eigen::Isometry3d random_target(const RobotModel& r, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  return tool_pose(r, random_joints(r, rng));
+}
+
+TEST(Solver, SameSeedSameJointsAtAnyThreadCount) {
+  const RobotModel r = load_catalog_robot("kuka");
+  std::vector<ProblemSetup> batch;
+  for (int i = 0; i < 40; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(r, 100 + i), r.home()});
+  SolverOptions o;
+  o.seed = 99;
+  std::vector<std::vector<Result>> runs;
+  for (int threads : {1, 2, 4}) runs.push_back(Solver(r, o, make_threads_backend(threads)).solve_batch(batch));
+  for (size_t t = 1; t < runs.size(); ++t)
+    for (size_t i = 0; i < batch.size(); ++i) {
+      EXPECT_EQ(runs[0][i].generations, runs[t][i].generations) << "target " << i;
+      EXPECT_EQ(runs[0][i].joints, runs[t][i].joints) << "target " << i << " (bit-identical joints expected)";
+    }
+}
+
+TEST(Solver, SameProblemIdSameAnswerInAnyBatch) {
+  const RobotModel r = load_catalog_robot("puma560");
+  SolverOptions o;
+  const ProblemSetup p{7, random_target(r, 5), r.home()};
+  Solver solver(r, o, make_threads_backend(2));
+  const Result alone = solver.solve_batch({p})[0];
+  std::vector<ProblemSetup> batch{{3, random_target(r, 6), r.home()}, p, {9, random_target(r, 8), r.home()}};
+  const Result inside = solver.solve_batch(batch)[1];
+  EXPECT_EQ(alone.generations, inside.generations);
+  EXPECT_EQ(alone.joints, inside.joints);
+}
+
+TEST(Solver, DifferentSeedsExploreDifferently) {
+  const RobotModel r = load_catalog_robot("kuka");
+  std::vector<ProblemSetup> batch;
+  for (int i = 0; i < 20; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(r, 300 + i), r.home()});
+  SolverOptions a, b;
+  a.seed = 1;
+  b.seed = 2;
+  const auto ra = Solver(r, a, make_threads_backend(1)).solve_batch(batch);
+  const auto rb = Solver(r, b, make_threads_backend(1)).solve_batch(batch);
+  int differ = 0;
+  for (size_t i = 0; i < batch.size(); ++i) differ += ra[i].joints != rb[i].joints;
+  EXPECT_GT(differ, 0) << "the seed must key the random streams";
+}
+
+TEST(Solver, StartExactlyAtSingularities) {
+  // Puma 560 at zero has its wrist axes 4 and 6 aligned; the Panda's and the
+  // iiwa's zero configurations are singular too. Both methods must leave them.
+  for (const std::string name : {"puma560", "iiwa14", "ur5"}) {
+    const RobotModel r = load_catalog_robot(name);
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(r.dof());
+    ASSERT_TRUE(r.within_limits(zero));
+    for (Method m : {Method::Evoik, Method::Paper}) {
+      SolverOptions o;
+      o.method = m;
+      o.joint_limits = m == Method::Evoik;
+      Solver solver(r, o, make_threads_backend(1));
+      for (int i = 0; i < 5; ++i) {
+        const Eigen::Isometry3d target = random_target(r, 700 + i);
+        const Result res = solver.solve(target, zero);
+        EXPECT_TRUE(solved(r, res, target, o)) << name << " " << to_string(m) << " target " << i;
+        EXPECT_TRUE(res.joints.allFinite());
+      }
+    }
+  }
+}
+
+TEST(Solver, TargetsAtTheEdgeOfTheWorkspace) {
+  // Fully stretched arms: the UR5 at zero (shoulder-elbow-wrist in a line) and
+  // a Puma pose with the elbow straight; targets reached with the arm extended.
+  struct Edge {
+    std::string robot;
+    std::vector<double> q_deg;
+  };
+  for (const Edge& e : {Edge{"ur5", {10, 0, 0, 30, 40, 50}}, Edge{"puma560", {20, 0, 86, 10, 30, 40}},
+                        Edge{"ur5", {-40, -90, 0, 0, 70, 10}}}) {
+    const RobotModel r = load_catalog_robot(e.robot);
+    Eigen::VectorXd q(r.dof());
+    for (int i = 0; i < r.dof(); ++i) q[i] = e.q_deg[static_cast<size_t>(i)] * M_PI / 180;
+    const Eigen::Isometry3d target = tool_pose(r, q);
+    SolverOptions o;
+    Solver solver(r, o, make_threads_backend(1));
+    EXPECT_TRUE(solved(r, solver.solve(target), target, o)) << e.robot;
+  }
+}
+
+TEST(Solver, JointLimitsRespectedByEveryAnswer) {
+  // Narrow limits: the solver must find answers inside them, never outside.
+  const RobotModel base = load_catalog_robot("kuka");
+  std::vector<Joint> joints = base.joints();
+  for (Joint& j : joints) {
+    j.limited = true;
+    j.min = -100 * M_PI / 180;
+    j.max = 100 * M_PI / 180;
+  }
+  const RobotModel r(base.name(), base.convention(), base.declared_units(), joints, base.home(), base.T_flange_tool());
+  SolverOptions o;
+  o.max_generations = 300;
+  Solver solver(r, o, make_threads_backend(1));
+  for (int i = 0; i < 10; ++i) {
+    const Eigen::Isometry3d target = random_target(r, 900 + i);
+    const Result res = solver.solve(target);
+    EXPECT_TRUE(r.within_limits(res.joints, 1e-12)) << res.joints.transpose();
+    EXPECT_TRUE(solved(r, res, target, o)) << "target " << i;
+  }
+}
+
+TEST(Solver, UnreachableTargetEndsWithBestPoseWithinTheCap) {
+  const RobotModel r = load_catalog_robot("puma560");
+  for (Method m : {Method::Evoik, Method::Paper}) {
+    SolverOptions o;
+    o.method = m;
+    o.max_generations = 200;
+    Solver solver(r, o, make_threads_backend(1));
+    // 3 m away: beyond the reach bound, ends early as out-of-reach
+    Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+    far.translation() = Eigen::Vector3d(3.0, 0, 0);
+    const Result a = solver.solve(far);
+    EXPECT_EQ(a.status, Status::OutOfReach);
+    EXPECT_LT(a.generations, o.max_generations);
+    EXPECT_TRUE(a.joints.allFinite());
+    EXPECT_TRUE(std::isfinite(a.position_error_mm));
+    // the best pose is a real pose: its reference FK error matches what is reported
+    const double err = (tool_pose(r, a.joints).translation() - far.translation()).norm() * 1000;
+    EXPECT_NEAR(err, a.position_error_mm, 1e-3 * err);
+    EXPECT_GT(a.position_error_mm, 1000.0);
+    // inside the reach sphere but an orientation the wrist cannot take with
+    // this position: a generation-cap result
+    Eigen::Isometry3d inside = Eigen::Isometry3d::Identity();
+    inside.translation() = Eigen::Vector3d(0.0, 0.0, 0.0);
+    const Result b = solver.solve(inside);
+    EXPECT_FALSE(b.converged());
+    EXPECT_LE(b.generations, o.max_generations);
+    EXPECT_TRUE(b.joints.allFinite());
+  }
+}
+
+TEST(Solver, ContinuousJointsReportedInMinusPiToPi) {
+  const RobotModel r = parse_robot_yaml(R"(
+name: planar3
+convention: standard
+units: {length: mm, angle: deg}
+joints:
+  - {type: revolute, a: 300, alpha: 0, d: 0, theta: 0}
+  - {type: revolute, a: 250, alpha: 0, d: 0, theta: 0}
+  - {type: revolute, a: 100, alpha: 0, d: 0, theta: 0}
+)", "test:planar3");
+  SolverOptions o;
+  Solver solver(r, o, make_threads_backend(1));
+  for (int i = 0; i < 10; ++i) {
+    const Eigen::Isometry3d target = random_target(r, 40 + i);
+    const Result res = solver.solve(target);
+    EXPECT_TRUE(solved(r, res, target, o)) << "target " << i;
+    for (int j = 0; j < r.dof(); ++j) {
+      EXPECT_GT(res.joints[j], -M_PI);
+      EXPECT_LE(res.joints[j], M_PI);
+    }
+  }
+}
+
+TEST(Solver, TightToleranceOfTracIk) {
+  const RobotModel r = load_catalog_robot("pa10-7c");
+  SolverOptions o;
+  o.tolerance_position_mm = 0.01;                 // 1e-5 m
+  o.tolerance_orientation_deg = 1e-5 * 180 / M_PI;  // 1e-5 rad
+  Solver solver(r, o, make_threads_backend(1));
+  for (int i = 0; i < 10; ++i) {
+    const Eigen::Isometry3d target = random_target(r, 60 + i);
+    EXPECT_TRUE(solved(r, solver.solve(target), target, o)) << "target " << i;
+  }
+}
+
+TEST(Solver, BadInputIsAnInputError) {
+  const RobotModel r = load_catalog_robot("puma560");
+  SolverOptions o;
+  Solver solver(r, o, make_threads_backend(1));
+  EXPECT_THROW(solver.solve(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(5)), InputError);
+  Eigen::VectorXd outside = Eigen::VectorXd::Zero(6);
+  outside[0] = 10.0;
+  EXPECT_THROW(solver.solve(Eigen::Isometry3d::Identity(), outside), InputError);
+  Eigen::Isometry3d nan = Eigen::Isometry3d::Identity();
+  nan.translation().x() = std::nan("");
+  EXPECT_THROW(solver.solve(nan), InputError);
+  SolverOptions bad;
+  bad.parents = 30;
+  EXPECT_THROW(Solver(r, bad, make_threads_backend(1)), InputError);
+}
+
+}  // namespace
+}  // namespace evoik
