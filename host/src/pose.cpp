@@ -20,7 +20,11 @@ Eigen::Vector3d zyx_from_rotation(const Eigen::Matrix3d& R) {
   double a, c;
   if (cb > 1e-9) {
     a = std::atan2(R(1, 0), R(0, 0));
-    c = std::atan2(R(2, 1), R(2, 2));
+    // c from Rx(c) = Ry(b)^T Rz(a)^T R (its row 1 is (0, cos c, -sin c)), not from
+    // R(2,1), R(2,2) = cos b (sin c, cos c): near the gimbal lock those are tiny and
+    // a and c would carry independent rounding errors of order eps / cos b.
+    const double sa = std::sin(a), ca = std::cos(a);
+    c = std::atan2(sa * R(0, 2) - ca * R(1, 2), ca * R(1, 1) - sa * R(0, 1));
   } else {
     // Gimbal lock: only a - c (b = +90deg) or a + c (b = -90deg) is defined; put it in a.
     c = 0.0;

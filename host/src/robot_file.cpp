@@ -4,10 +4,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -27,6 +28,11 @@ class Parser {
   explicit Parser(std::string origin) : origin_(std::move(origin)) {}
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const {
+    // A null value ("key:" with nothing after it) carries the mark of whatever
+    // follows it; report the line of its key instead.
+    if (at.IsDefined() && at.IsNull())
+      for (const auto& [node, line] : null_value_lines_)
+        if (node.is(at)) fail_line(line, what);
     fail_line(at.Mark().line >= 0 ? at.Mark().line + 1 : 1, what);
   }
   [[noreturn]] void fail_line(int line, const std::string& what) const {
@@ -48,14 +54,21 @@ class Parser {
   }
 
   void check_keys(const YAML::Node& map, const std::set<std::string>& allowed,
-                  const std::string& where) const {
+                  const std::string& where) {
+    std::map<std::string, int> seen;  // key -> line
     for (const auto& kv : map) {
       const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+      const int line = kv.first.Mark().line + 1;
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
         fail(kv.first, "unknown key '" + key + "' in " + where + ", expected one of: " + list);
       }
+      // yaml-cpp keeps duplicate keys and lookups see only the first: reject them.
+      if (!seen.emplace(key, line).second)
+        fail(kv.first, "expected each key once in " + where + ", found '" + key + "' again (first on line " +
+                           std::to_string(seen[key]) + ")");
+      if (kv.second.IsNull()) null_value_lines_.emplace_back(kv.second, line);
     }
   }
 
@@ -70,12 +83,15 @@ class Parser {
     const std::string& s = n.Scalar();
     const char* begin = s.c_str();
     char* end = nullptr;
-    errno = 0;
     const double v = std::strtod(begin, &end);
     const bool whole = end != begin && std::all_of(static_cast<const char*>(end), begin + s.size(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); });
-    if (!whole || s.empty()) fail(n, "expected a number for " + what + ", found '" + s + "'");
-    if (!std::isfinite(v) || errno == ERANGE)
+    // YAML's own spellings of infinity and not-a-number (strtod does not know them)
+    static const std::set<std::string> yaml_non_finite = {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF",
+                                                          "-.inf", "-.Inf", "-.INF", ".nan", ".NaN", ".NAN"};
+    // Overflow gives +-HUGE_VAL (not finite); underflow to 0 is a finite number.
+    if (yaml_non_finite.count(s) || (whole && !std::isfinite(v)))
       fail(n, "expected a finite number for " + what + ", found '" + s + "'");
+    if (!whole || s.empty()) fail(n, "expected a number for " + what + ", found '" + s + "'");
     return v;
   }
 
@@ -207,6 +223,7 @@ class Parser {
 
  private:
   std::string origin_;
+  std::vector<std::pair<YAML::Node, int>> null_value_lines_;  // null values and their keys' lines
 };
 
 }  // namespace
@@ -216,8 +233,14 @@ RobotModel parse_robot_yaml(const std::string& text, const std::string& origin) 
 }
 
 RobotModel load_robot_file(const std::string& path) {
+  std::error_code ec;
+  // A directory opens and reads as an empty stream: say what it is.
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ":1: expected a readable robot file, found a directory");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ":1: expected a readable robot file, found " + (std::ifstream(path).good() ? "an unreadable file" : "no such file"));
+  if (!in)
+    throw InputError(path + ":1: expected a readable robot file, found " +
+                     (std::filesystem::exists(path, ec) ? "a file that cannot be opened" : "no such file"));
   std::ostringstream s;
   s << in.rdbuf();
   if (in.bad()) throw InputError(path + ":1: expected a readable robot file, found a read error");

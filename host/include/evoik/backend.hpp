@@ -38,7 +38,7 @@ struct ProblemSetup {
 /// Parameters of one child slot k in 0..m-1, identical for every problem.
 struct ChildParams {
   double gain = 1;       ///< step multiplier alpha_t * alpha_k (0: the child copies its parent)
-  double damping = 0;    ///< lambda^2 relative to trace(A)/dim of the damped system
+  double damping = 0;    ///< Marquardt's mu: the damped system is A + mu diag(A) (see evk_damped_solve)
   double noise = 0;      ///< sigma of the white noise added to each Jacobian entry (eq. 6)
 };
 

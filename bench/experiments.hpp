@@ -1,0 +1,178 @@
+#pragma once
+// The experiments of evoik-bench: Table II, Figures 1-3, the peers and the
+// batch throughput. Each returns rows; the writers turn rows into JSON, CSV
+// and Markdown tables.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common.hpp"
+#include "evoik/solver.hpp"
+#include "stats.hpp"
+
+namespace evoik::bench {
+
+/// Settings shared by every experiment.
+struct RunConfig {
+  BackendChoice backend;
+  std::vector<Method> methods{Method::Paper, Method::Evoik};
+  std::uint64_t seed = 1;        ///< targets and the solver's random streams
+  int max_generations = 1000;
+};
+
+/// The outcome of a set of trials (one solver configuration).
+struct TrialStats {
+  std::size_t trials = 0;
+  std::size_t successes = 0;     ///< converged and verified with evoik::tool_pose, within limits
+  std::size_t unverified = 0;    ///< reported converged but failed the independent check
+  std::vector<double> generations;             ///< every trial
+  std::vector<double> position_error_mm;       ///< successful trials, reference FK
+  std::vector<double> orientation_error_deg;   ///< successful trials, reference FK
+  std::vector<double> time_us;                 ///< per single solve (latency runs only)
+  std::vector<std::uint32_t> ids;              ///< problem id of every trial
+  std::vector<std::uint8_t> ok;                ///< 1 where the trial succeeded
+  double success_rate() const { return bench::success_rate(successes, trials); }
+};
+
+// ---- Table II -------------------------------------------------------------------
+
+struct Table2Config {
+  RunConfig run;
+  std::vector<std::string> robots = paper_robots();
+  int targets = 20, seeds = 20;
+  int population = 24;
+  std::vector<int> parents{4, 1};  ///< 4: proposed method, 1: the predecessor's parallel method
+  bool tight = true;               ///< extra rows at 1e-5 m / 1e-5 rad, evoik method, u = 4
+};
+
+struct Table2Row {
+  std::string robot, method, variant, backend, tolerance;
+  int population = 24, parents = 4;
+  int seeds = 1;                               ///< trial id = target * seeds + seed
+  double tol_pos_mm = 1, tol_ori_deg = 0.5;
+  TrialStats stats;
+  std::vector<Eigen::VectorXd> target_joints;  ///< SI, per target
+  std::optional<double> paper_mean;  ///< Table II average (1 mm / 0.5 deg rows only)
+  double mean_generations() const { return mean(stats.generations); }
+  std::optional<double> ratio() const;
+};
+
+/// Runs every robot x method x u (and the tight rows): single solves on one
+/// thread, one solver per configuration, problem id = target * seeds + seed.
+std::vector<Table2Row> run_table2(const Table2Config& config);
+nlohmann::json table2_json(const std::vector<Table2Row>& rows);
+std::string table2_csv(const std::vector<Table2Row>& rows);
+std::string table2_markdown(const std::vector<Table2Row>& rows);
+/// One line per trial (robot, method, u, tolerance, target, seed, success,
+/// generations, time) and the target joints in the robot's declared units.
+std::string table2_trials_csv(const std::vector<Table2Row>& rows);
+
+// ---- Figures 1-3 ----------------------------------------------------------------
+
+struct FiguresConfig {
+  RunConfig run{BackendChoice{}, {Method::Paper}, 1, 1000};
+  std::vector<std::string> robots = paper_robots();
+  int targets = 20, seeds = 20;
+  bool fig1 = true, fig2 = true, fig3 = true;
+  std::string fig1_robot = "puma560";
+  std::vector<int> populations{1, 2, 4, 8, 12, 24, 48, 96};
+  std::vector<int> parents{1, 2, 3, 4, 6, 8, 12};
+  std::vector<Tolerance> tolerances;  ///< empty: default_tolerances()
+  std::vector<double> noises;         ///< empty: 0, 0.1, ..., 2
+  static std::vector<Tolerance> default_tolerances();  ///< 10 mm / 5 deg ... 0.01 mm / 0.005 deg
+  static std::vector<double> default_noises(double step);
+};
+
+struct FigurePoint {
+  int figure = 1;
+  std::string robot, method;
+  int population = 24, parents = 4;
+  double tol_pos_mm = 1, tol_ori_deg = 0.5, noise = 0.5;
+  TrialStats stats;
+};
+
+/// Generation counts only (no timing): each configuration is one solve_batch
+/// of targets x seeds problems on all cores.
+std::vector<FigurePoint> run_figures(const FiguresConfig& config);
+nlohmann::json figures_json(const std::vector<FigurePoint>& points);
+std::string figure_csv(const std::vector<FigurePoint>& points, int figure);
+
+/// Writes figN.csv, figN.gp and (with gnuplot) figN.png into dir. Returns the
+/// PNG names written; `message` says why some are missing.
+std::vector<std::string> write_figures(const std::vector<FigurePoint>& points, const std::string& dir,
+                                       std::string* message);
+/// gnuplot on PATH and able to write PNG?
+bool gnuplot_available(std::string* version = nullptr);
+
+// ---- peers ----------------------------------------------------------------------
+
+struct PeersConfig {
+  RunConfig run{BackendChoice{}, {Method::Evoik}, 1, 1000};
+  std::vector<std::string> robots = peer_robots();
+  int targets = 100;
+  int batch = 2000;                ///< evoik throughput batch (the targets repeated)
+  int kdl_max_iterations = 500;
+  std::vector<Tolerance> tolerances{paper_tolerance(), tight_tolerance()};
+  bool evoik_threads = true;
+  bool evoik_opencl = false;
+  int opencl_latency_targets = 0;  ///< 0: all targets (single solves on OpenCL are slow)
+};
+
+struct PeerRow {
+  std::string robot, tolerance, solver, method, settings;
+  double tol_pos_mm = 1, tol_ori_deg = 0.5;
+  TrialStats stats;
+  double throughput_per_s = 0;
+  std::string throughput_note;
+};
+
+std::vector<PeerRow> run_peers(const PeersConfig& config, std::vector<std::string>* notes);
+nlohmann::json peers_json(const std::vector<PeerRow>& rows);
+std::string peers_csv(const std::vector<PeerRow>& rows);
+std::string peers_markdown(const std::vector<PeerRow>& rows);
+
+// ---- throughput -----------------------------------------------------------------
+
+struct ThroughputConfig {
+  std::string robot = "puma560";
+  std::vector<BackendChoice> backends{BackendChoice{}};
+  int batch = 10000;
+  int threads = 0;  ///< threads backend workers (0 = all cores)
+  Method method = Method::Evoik;
+  Tolerance tolerance = paper_tolerance();
+  std::uint64_t seed = 1;
+  int max_generations = 1000;
+  int warmup = 1;   ///< problems in the untimed warm-up batch
+  int repeat = 1;   ///< timed solve_batch calls; the median time is reported
+};
+
+struct ThroughputRow {
+  std::string robot, backend, description, method, tolerance;
+  int batch = 0, threads = 0;
+  double seconds = 0, solves_per_s = 0;  ///< median over the repeats
+  std::vector<double> all_seconds;
+  TrialStats stats;
+};
+
+/// Times only Solver::solve_batch on `batch` random reachable targets from
+/// home, after a warm-up solve (of `warmup` problems), `repeat` times.
+std::vector<ThroughputRow> run_throughput(const ThroughputConfig& config);
+nlohmann::json throughput_json(const std::vector<ThroughputRow>& rows);
+std::string throughput_csv(const std::vector<ThroughputRow>& rows);
+std::string throughput_markdown(const std::vector<ThroughputRow>& rows);
+
+// ---- helpers --------------------------------------------------------------------
+
+/// A Markdown table with padded columns.
+std::string markdown_table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);
+/// Checks each result against its target (reference FK, both tolerances, limits).
+void add_results(TrialStats& stats, const RobotModel& robot, const std::vector<Result>& results,
+                 const std::vector<ProblemSetup>& problems, const Tolerance& tol);
+/// Times each problem as its own solve (a batch of one, keeping the problem's
+/// id), after one untimed warm-up solve.
+void single_solves(Solver& solver, const std::vector<ProblemSetup>& problems, const Tolerance& tol,
+                   TrialStats& stats, Progress& progress);
+
+}  // namespace evoik::bench

@@ -1,0 +1,319 @@
+// evoik-bench: the paper's experiments (Table II, Figures 1-3), evoik beside
+// Orocos KDL, batch throughput, and a report of all of them.
+// Exit codes: 0 done, 1 failure, 2 bad input, 3 no usable compute device.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <iostream>
+#include <sstream>
+
+#include "common.hpp"
+#include "evoik/errors.hpp"
+#include "experiments.hpp"
+#include "kdl_peer.hpp"
+#include "report.hpp"
+
+using namespace evoik;
+using namespace evoik::bench;
+
+namespace {
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) v.push_back(item);
+  return v;
+}
+
+std::vector<Method> methods_from(const std::string& s) {
+  if (s == "both") return {Method::Paper, Method::Evoik};
+  return {method_from_string(s)};
+}
+
+/// Flags every experiment takes.
+struct Common {
+  std::string backend = "threads", method, device, precision = "float", out;
+  std::uint64_t seed = 1;
+  bool json = false, quick = false, quiet = false;
+  int max_generations = 1000;
+
+  void add(CLI::App* s, const std::string& default_method, const std::string& backend_choices,
+           const std::string& method_choices = "evoik | paper | both") {
+    method = default_method;
+    s->add_option("--backend", backend, "evoik backend: " + backend_choices)->capture_default_str();
+    s->add_option("--method", method, method_choices)->capture_default_str();
+    s->add_option("--seed", seed, "seed of the targets and of the solver's random streams")->capture_default_str();
+    s->add_option("--out", out, "directory for the CSV/JSON (and PNG) files");
+    s->add_flag("--json", json, "print JSON on stdout instead of tables");
+    s->add_flag("--quick", quick, "the quick version (smaller samples)");
+    s->add_flag("--quiet", quiet, "no progress on stderr");
+    s->add_option("--device", device, "OpenCL device: index or name substring");
+    s->add_option("--precision", precision, "OpenCL kernel precision: float | double")->capture_default_str();
+    s->add_option("--max-generations", max_generations, "generation cap per solve")->capture_default_str();
+  }
+  RunConfig run() const {
+    RunConfig r;
+    r.backend.kind = backend;
+    r.backend.device = device;
+    r.backend.precision = precision;
+    r.methods = methods_from(method);
+    r.seed = seed;
+    r.max_generations = max_generations;
+    return r;
+  }
+};
+
+void check_backend(const std::string& b, std::initializer_list<const char*> allowed) {
+  for (const char* a : allowed)
+    if (b == a) return;
+  std::string list;
+  for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+  throw InputError("--backend: expected one of " + list + ", found '" + b + "'");
+}
+
+void print_saved(const std::string& dir, const std::string& what) {
+  if (!dir.empty()) note(what + " written to " + dir);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"evoik-bench: reproduce the paper's experiments and compare evoik with its peers"};
+  app.require_subcommand(1);
+  std::string command_line = "build/bench/evoik-bench";
+  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+
+  // table2
+  Common t2c;
+  int t2_targets = 20, t2_seeds = 20;
+  std::string t2_robots;
+  bool t2_no_tight = false;
+  CLI::App* t2 = app.add_subcommand("table2", "Table II: per paper robot, u = 4 (proposed) and u = 1 (parallel method)");
+  t2c.add(t2, "both", "threads | opencl");
+  t2->add_option("--targets", t2_targets, "targets per robot")->capture_default_str();
+  t2->add_option("--seeds", t2_seeds, "runs (seeds) per target")->capture_default_str();
+  t2->add_option("--robots", t2_robots, "comma-separated robots (default: puma560,kuka,pa10-7c,scara)");
+  t2->add_flag("--no-tight", t2_no_tight, "skip the rows at 1e-5 m / 1e-5 rad");
+
+  // figures
+  Common fgc;
+  int fg_targets = 20, fg_seeds = 20;
+  std::string fg_which = "1,2,3", fg_robots;
+  double fg_noise_step = 0.1;
+  CLI::App* fg = app.add_subcommand("figures", "Figures 1-3: generations vs population, tolerance and noise");
+  fgc.add(fg, "paper", "threads | opencl");
+  fg->add_option("--targets", fg_targets, "targets per robot")->capture_default_str();
+  fg->add_option("--seeds", fg_seeds, "runs (seeds) per target")->capture_default_str();
+  fg->add_option("--figure", fg_which, "which figures, e.g. 1,3")->capture_default_str();
+  fg->add_option("--robots", fg_robots, "comma-separated robots for figures 2 and 3");
+  fg->add_option("--noise-step", fg_noise_step, "sigma step of figure 3 (0 to 2)")->capture_default_str();
+
+  // peers
+  Common pec;
+  int pe_targets = 100, pe_batch = 2000, pe_kdl_iter = 500, pe_ocl_lat = 0;
+  std::string pe_robots;
+  CLI::App* pe = app.add_subcommand("peers", "evoik vs KDL LMA and NR_JL on the same targets");
+  pec.add(pe, "evoik", "threads | opencl | both | auto (threads, plus OpenCL when a device works)");
+  pec.backend = "auto";
+  pe->add_option("--targets", pe_targets, "targets per robot")->capture_default_str();
+  pe->add_option("--batch", pe_batch, "evoik throughput batch (targets repeated)")->capture_default_str();
+  pe->add_option("--robots", pe_robots, "comma-separated robots (default: the paper's four, ur5, iiwa14, panda)");
+  pe->add_option("--kdl-max-iterations", pe_kdl_iter, "KDL iteration budget per solve")->capture_default_str();
+  pe->add_option("--opencl-latency-targets", pe_ocl_lat, "single OpenCL solves to time (0: all)")->capture_default_str();
+
+  // throughput
+  Common tpc;
+  std::string tp_robot = "puma560";
+  int tp_batch = 10000, tp_threads = 0, tp_warmup = 1, tp_repeat = 1;
+  double tp_tol_pos = 1.0, tp_tol_ori = 0.5;
+  CLI::App* tp = app.add_subcommand("throughput", "solves/s of Solver::solve_batch on random reachable targets");
+  tpc.add(tp, "evoik", "threads | opencl | both", "evoik | paper");
+  tp->add_option("--robot", tp_robot, "robot")->capture_default_str();
+  tp->add_option("--batch", tp_batch, "problems in the batch")->capture_default_str();
+  tp->add_option("--threads", tp_threads, "threads backend workers (0: all cores)")->capture_default_str();
+  tp->add_option("--tol-pos", tp_tol_pos, "position tolerance, mm")->capture_default_str();
+  tp->add_option("--tol-ori", tp_tol_ori, "orientation tolerance, deg")->capture_default_str();
+  tp->add_option("--warmup", tp_warmup, "problems in the untimed warm-up batch")->capture_default_str();
+  tp->add_option("--repeat", tp_repeat, "timed solve_batch calls (the median is reported)")->capture_default_str();
+
+  // report
+  Common rpc;
+  bool rp_no_opencl = false, rp_tiny = false;
+  CLI::App* rp = app.add_subcommand("report", "quick version of everything, written to DIR/report.md");
+  rp->add_option("--out", rpc.out, "output directory")->required();
+  rp->add_option("--seed", rpc.seed, "seed")->capture_default_str();
+  rp->add_option("--device", rpc.device, "OpenCL device: index or name substring");
+  rp->add_option("--precision", rpc.precision, "OpenCL kernel precision: float | double")->capture_default_str();
+  rp->add_flag("--no-opencl", rp_no_opencl, "leave out the OpenCL rows");
+  rp->add_flag("--tiny", rp_tiny, "smoke-test sizes (seconds; the numbers mean nothing)");
+  rp->add_flag("--json", rpc.json, "print the report's JSON summary on stdout");
+  rp->add_flag("--quiet", rpc.quiet, "no progress on stderr");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+
+  const QuickSizes quick;
+  try {
+    if (t2->parsed()) {
+      Progress::set_quiet(t2c.quiet);
+      check_backend(t2c.backend, {"threads", "opencl"});
+      Table2Config c;
+      c.run = t2c.run();
+      c.targets = t2c.quick && t2->count("--targets") == 0 ? quick.table2_targets : t2_targets;
+      c.seeds = t2c.quick && t2->count("--seeds") == 0 ? quick.table2_seeds : t2_seeds;
+      if (!t2_robots.empty()) c.robots = split(t2_robots);
+      c.tight = !t2_no_tight;
+      if (c.targets < 1 || c.seeds < 1) throw InputError("--targets and --seeds: expected >= 1");
+      const auto rows = run_table2(c);
+      save_table2(rows, t2c.out);
+      if (t2c.json) {
+        std::cout << table2_json(rows).dump(2) << std::endl;
+      } else {
+        std::cout << "Table II: " << c.targets << " targets x " << c.seeds << " seeds per robot, m = 24, start at home; "
+                  << "time = single solves, one at a time (threads: one worker)\n\n"
+                  << table2_markdown(rows);
+      }
+      print_saved(t2c.out, "table2.csv, table2.json, table2_trials.csv");
+      return 0;
+    }
+    if (fg->parsed()) {
+      Progress::set_quiet(fgc.quiet);
+      check_backend(fgc.backend, {"threads", "opencl"});
+      FiguresConfig c;
+      c.run = fgc.run();
+      c.targets = fgc.quick && fg->count("--targets") == 0 ? quick.figures_targets : fg_targets;
+      c.seeds = fgc.quick && fg->count("--seeds") == 0 ? quick.figures_seeds : fg_seeds;
+      const double step = fgc.quick && fg->count("--noise-step") == 0 ? quick.figures_noise_step : fg_noise_step;
+      if (!(step > 0)) throw InputError("--noise-step: expected > 0");
+      c.noises = FiguresConfig::default_noises(step);
+      if (!fg_robots.empty()) c.robots = split(fg_robots);
+      const auto which = split(fg_which);
+      auto has = [&](const char* f) { return std::find(which.begin(), which.end(), f) != which.end(); };
+      c.fig1 = has("1");
+      c.fig2 = has("2");
+      c.fig3 = has("3");
+      if (c.targets < 1 || c.seeds < 1) throw InputError("--targets and --seeds: expected >= 1");
+      const auto points = run_figures(c);
+      std::string message;
+      std::vector<std::string> pngs;
+      if (!fgc.out.empty()) pngs = save_figures(points, fgc.out, &message);
+      if (fgc.json) {
+        nlohmann::json j = figures_json(points);
+        j["png"] = pngs;
+        if (!message.empty()) j["message"] = message;
+        std::cout << j.dump(2) << std::endl;
+      } else {
+        for (int f = 1; f <= 3; ++f) {
+          const std::string csv = figure_csv(points, f);
+          if (csv.find('\n') + 1 < csv.size()) std::cout << "Figure " << f << " (CSV)\n" << csv << "\n";
+        }
+      }
+      if (!message.empty()) note(message);
+      print_saved(fgc.out, "figN.csv, figN.gp" + std::string(pngs.empty() ? "" : ", figN.png"));
+      return 0;
+    }
+    if (pe->parsed()) {
+      Progress::set_quiet(pec.quiet);
+      check_backend(pec.backend, {"threads", "opencl", "both", "auto"});
+      PeersConfig c;
+      c.run = pec.run();
+      c.run.backend.kind = "threads";
+      c.targets = pec.quick && pe->count("--targets") == 0 ? quick.peers_targets : pe_targets;
+      c.batch = pec.quick && pe->count("--batch") == 0 ? quick.peers_batch : pe_batch;
+      c.kdl_max_iterations = pe_kdl_iter;
+      c.opencl_latency_targets = pec.quick && pe->count("--opencl-latency-targets") == 0 ? quick.peers_opencl_latency : pe_ocl_lat;
+      if (!pe_robots.empty()) c.robots = split(pe_robots);
+      std::vector<std::string> notes;
+      c.evoik_threads = pec.backend != "opencl";
+      c.evoik_opencl = pec.backend == "opencl" || pec.backend == "both";
+      if (pec.backend == "auto") {
+        const std::string probe = probe_opencl(c.run.backend);
+        c.evoik_opencl = probe.rfind("none", 0) != 0;
+        notes.push_back("evoik OpenCL: " + probe);
+      }
+      if (c.targets < 1) throw InputError("--targets: expected >= 1");
+      const auto rows = run_peers(c, &notes);
+      save_peers(rows, notes, pec.out);
+      if (pec.json) {
+        std::cout << nlohmann::json{{"rows", peers_json(rows)}, {"notes", notes}}.dump(2) << std::endl;
+      } else {
+        std::cout << "Peers: " << c.targets << " targets per robot, start at home; latency = single solve, one thread\n\n"
+                  << peers_markdown(rows) << "\n";
+        for (const auto& n : notes) std::cout << "- " << n << "\n";
+      }
+      print_saved(pec.out, "peers.csv, peers.json");
+      return 0;
+    }
+    if (tp->parsed()) {
+      Progress::set_quiet(tpc.quiet);
+      check_backend(tpc.backend, {"threads", "opencl", "both"});
+      ThroughputConfig c;
+      c.robot = tp_robot;
+      c.batch = tpc.quick && tp->count("--batch") == 0 ? 2000 : tp_batch;
+      c.threads = tp_threads;
+      c.method = method_from_string(tpc.method);
+      c.tolerance = {tp_tol_pos, tp_tol_ori};
+      c.seed = tpc.seed;
+      c.max_generations = tpc.max_generations;
+      c.warmup = std::max(0, tp_warmup);
+      c.repeat = std::max(1, tp_repeat);
+      BackendChoice b;
+      b.device = tpc.device;
+      b.precision = tpc.precision;
+      c.backends.clear();
+      for (const char* k : {"threads", "opencl"})
+        if (tpc.backend == k || tpc.backend == "both") {
+          b.kind = k;
+          c.backends.push_back(b);
+        }
+      if (c.batch < 1) throw InputError("--batch: expected >= 1");
+      const auto rows = run_throughput(c);
+      save_throughput(rows, tpc.out);
+      const auto ratio = opencl_to_threads_ratio(rows);
+      if (tpc.json) {
+        nlohmann::json j = {{"rows", throughput_json(rows)}};
+        if (ratio) j["opencl_to_threads"] = *ratio;
+        std::cout << j.dump(2) << std::endl;
+      } else {
+        std::cout << throughput_markdown(rows);
+        for (const auto& r : rows)
+          std::cout << r.robot << " " << r.backend << ": " << fmt(r.solves_per_s, 0) << " solves/s (batch " << r.batch
+                    << ", " << fmt(r.seconds, 3) << " s)\n";
+        if (ratio) std::cout << "opencl / threads = " << fmt(*ratio, 3) << "\n";
+      }
+      print_saved(tpc.out, "throughput.csv, throughput.json");
+      return 0;
+    }
+    if (rp->parsed()) {
+      Progress::set_quiet(rpc.quiet);
+      ReportConfig c;
+      c.out_dir = rpc.out;
+      c.seed = rpc.seed;
+      c.backend.device = rpc.device;
+      c.backend.precision = rpc.precision;
+      c.opencl = !rp_no_opencl;
+      c.command_line = command_line;
+      if (rp_tiny) c.sizes = QuickSizes::tiny();
+      const nlohmann::json summary = run_report(c);
+      if (rpc.json) std::cout << summary.dump(2) << std::endl;
+      else std::cout << "report written to " << join_path(rpc.out, "report.md") << " in " << fmt(summary["seconds"].get<double>(), 1) << " s\n";
+      return 0;
+    }
+  } catch (const DeviceError& e) {
+    std::cerr << "evoik-bench: " << e.what() << std::endl;
+    return 3;
+  } catch (const InputError& e) {
+    std::cerr << "evoik-bench: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "evoik-bench: " << e.what() << std::endl;
+    return 1;
+  }
+  return 2;
+}

@@ -1,0 +1,31 @@
+// Uses only the installed headers and library: a catalog robot, its FK, and a
+// solve back to the same pose with the threads backend. Prints "ok".
+#include <evoik/kinematics.hpp>
+#include <evoik/robot_file.hpp>
+#include <evoik/solver.hpp>
+
+#include <cstdio>
+
+int main() {
+  const evoik::RobotModel robot = evoik::load_robot("puma560");
+  Eigen::VectorXd q(6);
+  q << 0.3, -0.8, 0.9, 0.2, 0.7, -0.4;
+  const Eigen::Isometry3d target = evoik::tool_pose(robot, q);
+
+  evoik::SolverOptions options;
+  options.seed = 1;
+  evoik::Solver solver(robot, options, evoik::make_threads_backend(1));
+  const evoik::Result result = solver.solve(target);
+  if (!result.converged()) {
+    std::printf("not converged: %.3f mm, %.3f deg after %d generations\n", result.position_error_mm,
+                result.orientation_error_deg, result.generations);
+    return 1;
+  }
+  const double error_mm = (evoik::tool_pose(robot, result.joints).translation() - target.translation()).norm() * 1000.0;
+  if (!(error_mm <= 1.0 * 1.01)) {
+    std::printf("solution misses the target by %.3f mm\n", error_mm);
+    return 1;
+  }
+  std::printf("ok\n");
+  return 0;
+}

@@ -1,0 +1,43 @@
+# cmake -P script run by the install_consumer test:
+#   -DBUILD_DIR=<evoik build tree> -DPREFIX=<install prefix> -DCONSUMER_SRC=<tests/consumer>
+#   -DCONSUMER_BUILD=<scratch build dir> -DCXX=<compiler> -DGENERATOR=<generator>
+# Installs the build tree into PREFIX, then configures, builds and runs the
+# consumer against it through find_package(evoik).
+foreach(v BUILD_DIR PREFIX CONSUMER_SRC CONSUMER_BUILD CXX GENERATOR)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "run.cmake: -D${v}=... is required")
+  endif()
+endforeach()
+
+function(step what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "install_consumer: ${what} failed (${rc})\n$ ${ARGN}\n${out}\n${err}")
+  endif()
+  set(step_output "${out}" PARENT_SCOPE)
+endfunction()
+
+# Fresh each time, so that a stale prefix or cache cannot hide a broken package.
+file(REMOVE_RECURSE "${PREFIX}" "${CONSUMER_BUILD}")
+
+step("cmake --install" ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${PREFIX}")
+foreach(f include/evoik/robot_model.hpp include/evoik/solver.hpp)
+  if(NOT EXISTS "${PREFIX}/${f}")
+    message(FATAL_ERROR "install_consumer: ${PREFIX}/${f} was not installed")
+  endif()
+endforeach()
+file(GLOB_RECURSE config "${PREFIX}/*/evoikConfig.cmake")
+if(NOT config)
+  message(FATAL_ERROR "install_consumer: no evoikConfig.cmake under ${PREFIX}")
+endif()
+
+# Only the install prefix on the search path: the build tree must not leak in.
+step("configure the consumer" ${CMAKE_COMMAND} -S "${CONSUMER_SRC}" -B "${CONSUMER_BUILD}" -G "${GENERATOR}"
+     "-DCMAKE_PREFIX_PATH=${PREFIX}" "-DCMAKE_CXX_COMPILER=${CXX}" -DCMAKE_BUILD_TYPE=Release
+     -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
+step("build the consumer" ${CMAKE_COMMAND} --build "${CONSUMER_BUILD}")
+step("run the consumer" "${CONSUMER_BUILD}/app")
+if(NOT step_output MATCHES "^ok")
+  message(FATAL_ERROR "install_consumer: app printed '${step_output}', expected 'ok'")
+endif()
+message(STATUS "install_consumer: ${step_output}")

@@ -1,0 +1,15 @@
+# The installed package works: `cmake --install` the build tree into a scratch
+# prefix, then build and run tests/consumer against it with find_package(evoik).
+# One sequential test (tests/consumer/run.cmake does the steps). Included by
+# tests/CMakeLists.txt.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${CMAKE_BINARY_DIR}
+    -DPREFIX=${CMAKE_BINARY_DIR}/install-test
+    -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DCONSUMER_BUILD=${CMAKE_BINARY_DIR}/install-test-consumer
+    -DCXX=${CMAKE_CXX_COMPILER}
+    "-DGENERATOR=${CMAKE_GENERATOR}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+# It installs what the build produced (library, headers, CLI): those must exist.
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 LABELS install)

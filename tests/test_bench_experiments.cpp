@@ -1,0 +1,166 @@
+// evoik-bench experiment plumbing at tiny sizes: targets, verification, the
+// KDL chain, the JSON shape of table2. No timing assertions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+
+#include "bench/common.hpp"
+#include "bench/experiments.hpp"
+#include "bench/kdl_peer.hpp"
+#include "evoik/kinematics.hpp"
+#include "evoik/robot_file.hpp"
+#include "test_helpers.hpp"
+
+namespace eb = evoik::bench;
+
+TEST(BenchTargets, DeterministicWithinLimitsAndPerRobot) {
+  for (const std::string& name : eb::peer_robots()) {
+    const evoik::RobotModel robot = evoik::load_robot(name);
+    const auto a = eb::make_targets(robot, 8, 42);
+    const auto b = eb::make_targets(robot, 8, 42);
+    const auto c = eb::make_targets(robot, 8, 43);
+    ASSERT_EQ(a.size(), 8u);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_TRUE(robot.within_limits(a[i].joints)) << name;
+      EXPECT_EQ(a[i].joints, b[i].joints) << name;
+      EXPECT_POSE_NEAR(a[i].pose, evoik::tool_pose(robot, a[i].joints), 1e-12, 1e-12);
+    }
+    EXPECT_NE(a[0].joints, c[0].joints) << name;
+  }
+}
+
+TEST(BenchTargets, ToleranceLabels) {
+  EXPECT_EQ(eb::paper_tolerance().label(), "1mm/0.5deg");
+  EXPECT_EQ(eb::tight_tolerance().label(), "1e-5m/1e-5rad");
+  EXPECT_DOUBLE_EQ(eb::tight_tolerance().position_mm, 0.01);
+  EXPECT_NEAR(eb::tight_tolerance().orientation_deg, 0.000572958, 1e-9);
+}
+
+TEST(BenchVerify, PoseErrorAndLimitsModTwoPi) {
+  const evoik::RobotModel robot = evoik::load_robot("puma560");
+  const auto t = eb::make_targets(robot, 1, 7).front();
+  const eb::PoseError zero = eb::pose_error(robot, t.joints, t.pose);
+  EXPECT_NEAR(zero.position_mm, 0, 1e-9);
+  EXPECT_NEAR(zero.orientation_deg, 0, 1e-6);
+  EXPECT_TRUE(eb::within(zero, eb::tight_tolerance()));
+  EXPECT_FALSE(eb::within({2.0, 0.1}, eb::paper_tolerance()));
+  EXPECT_FALSE(eb::within({0.5, 0.6}, eb::paper_tolerance()));
+  EXPECT_TRUE(std::isinf(eb::pose_error(robot, Eigen::VectorXd::Zero(3), t.pose).position_mm));
+  // joint 1 of the Puma is limited to +-160 deg: +-360 deg more is the same pose
+  Eigen::VectorXd q = t.joints;
+  q[0] += 2 * M_PI;
+  EXPECT_FALSE(robot.within_limits(q));
+  EXPECT_TRUE(eb::within_limits_mod_2pi(robot, q));
+  q[0] = 170 * M_PI / 180;
+  EXPECT_FALSE(eb::within_limits_mod_2pi(robot, q));
+}
+
+TEST(BenchKdl, ChainMatchesEvoikForwardKinematics) {
+  if (!eb::kdl_built()) GTEST_SKIP() << eb::kdl_description();
+  for (const std::string& name : eb::peer_robots()) {
+    const evoik::RobotModel robot = evoik::load_robot(name);
+    for (const auto& t : eb::make_targets(robot, 5, 3))
+      EXPECT_POSE_NEAR(eb::kdl_tool_pose(robot, t.joints), t.pose, 1e-9, 1e-9) << name;
+  }
+}
+
+TEST(BenchKdl, SolversFindAnEasyTarget) {
+  if (!eb::kdl_built()) GTEST_SKIP() << eb::kdl_description();
+  const evoik::RobotModel robot = evoik::load_robot("kuka");
+  // a target a small step away from a regular configuration
+  Eigen::VectorXd q0(6);
+  q0 << 0.3, -0.4, 0.5, 0.2, 0.6, -0.3;
+  Eigen::VectorXd q1 = q0;
+  q1.array() += 0.05;
+  const Eigen::Isometry3d target = evoik::tool_pose(robot, q1);
+  for (auto& s : eb::make_kdl_solvers(robot, eb::paper_tolerance(), 500)) {
+    Eigen::VectorXd q;
+    s->solve(target, q0, q);
+    EXPECT_TRUE(eb::within(eb::pose_error(robot, q, target), eb::paper_tolerance())) << s->name();
+    EXPECT_FALSE(s->settings().empty());
+  }
+}
+
+TEST(BenchTable2, TinyRunHasTheDocumentedJsonShape) {
+  eb::Table2Config c;
+  c.robots = {"scara"};
+  c.targets = 2;
+  c.seeds = 1;
+  c.run.max_generations = 300;
+  eb::Progress::set_quiet(true);
+  const auto rows = eb::run_table2(c);
+  // paper u=4, paper u=1, evoik u=4, evoik u=1, evoik u=4 tight
+  ASSERT_EQ(rows.size(), 5u);
+  const nlohmann::json j = eb::table2_json(rows);
+  ASSERT_TRUE(j.is_array());
+  ASSERT_EQ(j.size(), 5u);
+  for (const char* key : {"robot", "method", "parents", "trials", "success_rate", "mean_generations",
+                          "paper_mean_generations", "mean_position_error_mm", "mean_orientation_error_deg",
+                          "median_time_us", "p95_time_us", "tolerance"})
+    for (const auto& o : j) EXPECT_TRUE(o.contains(key)) << key;
+  EXPECT_EQ(j[0]["robot"], "scara");
+  EXPECT_EQ(j[0]["method"], "paper");
+  EXPECT_EQ(j[0]["parents"], 4);
+  EXPECT_EQ(j[0]["trials"], 2);
+  EXPECT_DOUBLE_EQ(j[0]["paper_mean_generations"].get<double>(), 11.79);
+  EXPECT_DOUBLE_EQ(j[1]["paper_mean_generations"].get<double>(), 22.75);
+  EXPECT_TRUE(j[4]["paper_mean_generations"].is_null());
+  EXPECT_EQ(j[4]["tolerance"], "1e-5m/1e-5rad");
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.stats.trials, 2u);
+    EXPECT_EQ(r.stats.generations.size(), 2u);
+    EXPECT_EQ(r.stats.time_us.size(), 2u);
+    EXPECT_EQ(r.stats.unverified, 0u);
+  }
+  const std::string csv = eb::table2_csv(rows);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
+}
+
+TEST(BenchFigures, SingleSolvesAndBatchesAgree) {
+  // Table II runs single solves, the figures batches: the same problem ids
+  // must give the same generation counts.
+  eb::Progress::set_quiet(true);
+  eb::Table2Config t;
+  t.robots = {"puma560"};
+  t.targets = 3;
+  t.seeds = 2;
+  t.parents = {4};
+  t.tight = false;
+  t.run.methods = {evoik::Method::Evoik};
+  const auto rows = eb::run_table2(t);
+  eb::FiguresConfig f;
+  f.run.methods = {evoik::Method::Evoik};
+  f.targets = 3;
+  f.seeds = 2;
+  f.fig1 = f.fig3 = false;
+  f.robots = {"puma560"};
+  f.tolerances = {eb::paper_tolerance()};
+  const auto points = eb::run_figures(f);
+  ASSERT_EQ(rows.size(), 1u);
+  ASSERT_EQ(points.size(), 1u);
+  EXPECT_EQ(rows[0].stats.generations, points[0].stats.generations);
+}
+
+TEST(BenchFigures, DefaultGrids) {
+  const auto tols = eb::FiguresConfig::default_tolerances();
+  ASSERT_FALSE(tols.empty());
+  EXPECT_DOUBLE_EQ(tols.front().position_mm, 10);
+  EXPECT_DOUBLE_EQ(tols.front().orientation_deg, 5);
+  EXPECT_DOUBLE_EQ(tols.back().position_mm, 0.01);
+  EXPECT_DOUBLE_EQ(tols.back().orientation_deg, 0.005);
+  const auto n = eb::FiguresConfig::default_noises(0.25);
+  ASSERT_EQ(n.size(), 9u);
+  EXPECT_DOUBLE_EQ(n.front(), 0);
+  EXPECT_DOUBLE_EQ(n.back(), 2);
+  EXPECT_EQ(eb::FiguresConfig::default_noises(0.1).size(), 21u);
+}
+
+TEST(BenchTables, MarkdownTableIsAligned) {
+  const std::string t = eb::markdown_table({"a", "bb"}, {{"xxxx", "1"}, {"y", "22"}});
+  EXPECT_EQ(t,
+            "| a    | bb  |\n"
+            "|------|-----|\n"
+            "| xxxx | 1   |\n"
+            "| y    | 22  |\n");
+}

@@ -1,0 +1,364 @@
+// The evoik CLI (host/cli), run as a process: stdout, stderr and exit codes.
+// Exit codes: 0 success / converged, 1 not converged, 2 bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "evoik/kinematics.hpp"
+#include "evoik/pose.hpp"
+#include "evoik/robot_file.hpp"
+#include "test_helpers.hpp"
+
+namespace evoik {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+constexpr double kDeg = M_PI / 180.0;
+
+const std::string kCli = EVOIK_CLI;
+const std::string kSourceDir = EVOIK_SOURCE_DIR;
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+  std::string command;
+};
+
+std::ostream& operator<<(std::ostream& os, const CliRun& r) {
+  return os << "$ " << r.command << "\nexit " << r.code << "\n--- stdout\n" << r.out << "--- stderr\n" << r.err << "---";
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Runs the CLI with `args` in working directory `cwd` (default: the current one).
+CliRun run_cli(const std::vector<std::string>& args, const std::string& cwd = "") {
+  static std::atomic<int> counter{0};
+  const fs::path dir = fs::temp_directory_path() / ("evoik-cli-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  fs::create_directories(dir);
+  CliRun r;
+  std::string cmd = quote(kCli);
+  for (const auto& a : args) cmd += " " + quote(a);
+  r.command = (cwd.empty() ? "" : "cd " + quote(cwd) + " && ") + cmd;
+  const std::string full = r.command + " >" + quote((dir / "out").string()) + " 2>" + quote((dir / "err").string()) + " </dev/null";
+  const int status = std::system(full.c_str());
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(dir / "out");
+  r.err = slurp(dir / "err");
+  fs::remove_all(dir);
+  return r;
+}
+
+bool one_line(const std::string& s) { return !s.empty() && s.back() == '\n' && s.find('\n') == s.size() - 1; }
+
+json parse_json(const CliRun& r) {
+  try {
+    return json::parse(r.out);
+  } catch (const json::exception& e) {
+    ADD_FAILURE() << "stdout is not JSON (" << e.what() << ")\n" << r;
+    return json();
+  }
+}
+
+Eigen::Vector3d vec3(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+
+// ---------------------------------------------------------------------------
+// robots
+
+TEST(CliRobots, ListsTheWholeCatalog) {
+  const CliRun r = run_cli({"robots"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_EQ(r.err, "") << r;
+  for (const std::string& name : catalog_names()) {
+    const RobotModel m = load_catalog_robot(name);
+    // one row per robot: name, DoF, joint types, convention
+    std::istringstream lines(r.out);
+    std::string line;
+    bool found = false;
+    while (std::getline(lines, line)) {
+      std::istringstream words(line);
+      std::string n, dof, types, conv;
+      words >> n >> dof >> types >> conv;
+      if (n != name) continue;
+      found = true;
+      EXPECT_EQ(dof, std::to_string(m.dof())) << line;
+      EXPECT_EQ(types, m.joint_types_string()) << line;
+      EXPECT_EQ(conv, m.convention() == DhConvention::Standard ? "standard" : "modified") << line;
+    }
+    EXPECT_TRUE(found) << name << " missing\n" << r;
+  }
+  EXPECT_EQ(catalog_names().size(), 7u);
+}
+
+TEST(CliRobots, JsonListHasAllSeven) {
+  const CliRun r = run_cli({"robots", "--json"});
+  ASSERT_EQ(r.code, 0) << r;
+  const json j = parse_json(r);
+  ASSERT_TRUE(j.is_array()) << r;
+  std::vector<std::string> names;
+  for (const auto& e : j) names.push_back(e.at("name").get<std::string>());
+  EXPECT_EQ(names, catalog_names());
+}
+
+TEST(CliRobots, PrintsTheKukaTable) {
+  const CliRun r = run_cli({"robots", "kuka"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.out.find("kuka: 6 joints (RRRRRR), standard D-H"), std::string::npos) << r;
+  EXPECT_NE(r.out.find("lengths in mm, angles in deg"), std::string::npos) << r;
+  // Table I(b): the six rows, in order, with a, alpha, d, theta, min, max, home
+  const std::vector<std::vector<std::string>> rows = {
+      {"1", "revolute", "750.0000", "-90.0000", "700.0000", "0.0000"},
+      {"2", "revolute", "1250.0000", "0.0000", "0.0000", "0.0000"},
+      {"3", "revolute", "-55.0000", "-90.0000", "0.0000", "0.0000"},
+      {"4", "revolute", "0.0000", "90.0000", "1500.0000", "0.0000"},
+      {"5", "revolute", "0.0000", "90.0000", "0.0000", "0.0000"},
+      {"6", "revolute", "0.0000", "180.0000", "-230.0000", "0.0000"},
+  };
+  std::istringstream lines(r.out);
+  std::string line;
+  size_t next = 0;
+  while (std::getline(lines, line) && next < rows.size()) {
+    std::istringstream words(line);
+    std::vector<std::string> w;
+    for (std::string x; words >> x;) w.push_back(x);
+    if (w.size() >= 6 && w[0] == rows[next][0]) {
+      EXPECT_EQ(std::vector<std::string>(w.begin(), w.begin() + 6), rows[next]) << line;
+      ++next;
+    }
+  }
+  EXPECT_EQ(next, rows.size()) << r;
+}
+
+TEST(CliRobots, PrintsARobotFileAndRejectsABadOne) {
+  const CliRun good = run_cli({"robots", kSourceDir + "/tests/data/good_rrp.yaml"});
+  EXPECT_EQ(good.code, 0) << good;
+  EXPECT_NE(good.out.find("good-rrp: 3 joints (RRP)"), std::string::npos) << good;
+  const std::string bad = kSourceDir + "/tests/data/bad_alpha_typo.yaml";
+  const CliRun r = run_cli({"robots", bad});
+  EXPECT_EQ(r.code, 2) << r;
+  EXPECT_EQ(r.out, "") << r;
+  EXPECT_TRUE(one_line(r.err)) << r;
+  EXPECT_NE(r.err.find(bad + ":7: unknown key 'alpah'"), std::string::npos) << r;
+}
+
+// ---------------------------------------------------------------------------
+// fk
+
+struct KukaRow {
+  const char* joints;
+  double x, y, z, a, b, c;
+};
+
+// Table II(b) of the paper: joint solutions and the poses they were found for.
+const KukaRow kKukaTableII[] = {
+    {"123.12,-163.63,68.77,159.31,120.49,74.31", -560, 730, 1300, 45, -30, 30},
+    {"40.04,174.40,65.23,-71.62,-61.03,142.04", 560, 720, 1400, 30, 15, -60},
+    {"78.96,-136.20,70.48,11.59,-104.05,-44.84", 280, 1200, 1120, -60, 0, -15},
+    {"-161.98,131.60,99.47,147.37,87.36,104.31", -920, -430, 822, 75, -15, 45},
+};
+
+TEST(CliFk, KukaTableIIRow1AsJson) {
+  const CliRun r = run_cli({"fk", "--robot", "kuka", "--joints", "123.12,-163.63,68.77,159.31,120.49,74.31", "--json"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_EQ(r.err, "") << r;
+  const json j = parse_json(r);
+  EXPECT_EQ(j.at("robot"), "kuka");
+  EXPECT_EQ(j.at("units").at("length"), "mm");
+  EXPECT_EQ(j.at("units").at("angle"), "deg");
+  const Eigen::Vector3d p = vec3(j.at("position"));
+  EXPECT_LE((p - Eigen::Vector3d(-560, 730, 1300)).norm(), 1.0) << "position " << p.transpose() << "\n" << r;
+  // the matrix: 4 rows, translation column equals the position (mm), last row 0 0 0 1
+  const json& m = j.at("matrix");
+  ASSERT_EQ(m.size(), 4u);
+  Eigen::Matrix4d M;
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_EQ(m.at(i).size(), 4u);
+    for (int k = 0; k < 4; ++k) M(i, k) = m.at(i).at(k).get<double>();
+  }
+  EXPECT_MATRIX_NEAR(Eigen::Vector3d(M.block<3, 1>(0, 3)), p, 1e-9);
+  EXPECT_MATRIX_NEAR(M.row(3), Eigen::RowVector4d(0, 0, 0, 1), 0.0);
+  // zyx is the rotation block, in degrees
+  const Eigen::Vector3d zyx = vec3(j.at("zyx")) * kDeg;
+  const Eigen::Matrix3d R = M.topLeftCorner(3, 3);
+  EXPECT_MATRIX_NEAR(rotation_from_zyx(zyx[0], zyx[1], zyx[2]), R, 1e-9);
+  // and it is the library's FK
+  const RobotModel kuka = load_catalog_robot("kuka");
+  Eigen::VectorXd q(6);
+  q << 123.12, -163.63, 68.77, 159.31, 120.49, 74.31;
+  const Eigen::Isometry3d T = tool_pose(kuka, kuka.joints_from_declared(q));
+  EXPECT_MATRIX_NEAR(p, T.translation() * 1000.0, 1e-9);
+}
+
+TEST(CliFk, ReproducesEveryKukaTableIIPose) {
+  for (const KukaRow& row : kKukaTableII) {
+    const CliRun r = run_cli({"fk", "--robot", "kuka", "--joints=" + std::string(row.joints), "--json"});
+    ASSERT_EQ(r.code, 0) << r;
+    const json j = parse_json(r);
+    const Eigen::Vector3d p = vec3(j.at("position"));
+    EXPECT_LE((p - Eigen::Vector3d(row.x, row.y, row.z)).norm(), 1.0) << "position " << p.transpose() << "\n" << r;
+    const Eigen::Vector3d zyx = vec3(j.at("zyx")) * kDeg;
+    const double deg = rotation_distance(rotation_from_zyx(zyx[0], zyx[1], zyx[2]),
+                                         rotation_from_zyx(row.a * kDeg, row.b * kDeg, row.c * kDeg)) / kDeg;
+    // row 1 is 1.15 deg off in the paper itself (it prints 0.54 deg)
+    EXPECT_LE(deg, 1.2) << "zyx " << (zyx / kDeg).transpose() << "\n" << r;
+  }
+}
+
+TEST(CliFk, PlainTextOutput) {
+  const CliRun r = run_cli({"fk", "--robot", "puma560", "--joints=-85.4,-97.5,-23.19,122.12,92.59,3.47"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.out.find("robot     puma560"), std::string::npos) << r;
+  EXPECT_NE(r.out.find("position  163.8898, 415.4621, 165.2179  (mm)"), std::string::npos) << r;
+  EXPECT_NE(r.out.find("zyx"), std::string::npos) << r;
+}
+
+struct BadFk {
+  const char* name;
+  std::vector<std::string> args;
+  std::string says;
+};
+
+void PrintTo(const BadFk& b, std::ostream* os) { *os << b.name; }
+
+class CliFkError : public ::testing::TestWithParam<BadFk> {};
+
+TEST_P(CliFkError, ExitsWithCode2AndAOneLineMessage) {
+  const CliRun r = run_cli(GetParam().args);
+  EXPECT_EQ(r.code, 2) << r;
+  EXPECT_EQ(r.out, "") << r;
+  EXPECT_TRUE(one_line(r.err)) << r;
+  EXPECT_NE(r.err.find(GetParam().says), std::string::npos) << "expected \"" << GetParam().says << "\"\n" << r;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliFkError,
+    ::testing::Values(
+        BadFk{"TooFewJoints", {"fk", "--robot", "kuka", "--joints", "1,2,3"}, "--joints: expected 6 values"},
+        BadFk{"TooManyJoints", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,5,6,7"}, "--joints: expected 6 values"},
+        BadFk{"NotANumber", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,5,x"}, "found 'x'"},
+        BadFk{"NotFinite", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,5,nan"}, "found 'nan'"},
+        BadFk{"TrailingComma", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,5,6,"}, "trailing comma"},
+        BadFk{"OutsideLimits", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,500,6"}, "expected joint 5 within [-125, 125], found 500"},
+        BadFk{"PrismaticOutsideLimits", {"fk", "--robot", "scara", "--joints", "0,0,150,0"}, "expected joint 3 within [-550, 100], found 150"},
+        BadFk{"UnknownRobot", {"fk", "--robot", "puma600", "--joints", "1"}, "unknown robot 'puma600'"},
+        BadFk{"BadRobotFile",
+              {"fk", "--robot", EVOIK_SOURCE_DIR "/tests/data/bad_min_max.yaml", "--joints", "0,0,0"},
+              EVOIK_SOURCE_DIR "/tests/data/bad_min_max.yaml:8: expected joint 3 min < max"},
+        BadFk{"MissingRobotFile", {"fk", "--robot", "/nonexistent/robot.yaml", "--joints", "0"}, "/nonexistent/robot.yaml:1: expected a readable robot file"},
+        BadFk{"MissingJointsFlag", {"fk", "--robot", "kuka"}, "--joints"},
+        BadFk{"UnknownSubcommand", {"frobnicate"}, "evoik: "}),
+    [](const ::testing::TestParamInfo<BadFk>& info) { return std::string(info.param.name); });
+
+TEST(CliFk, WorksFromAnotherWorkingDirectory) {
+  // the catalog is embedded: no files needed from /tmp
+  const CliRun catalog = run_cli({"fk", "--robot", "kuka", "--joints", "0,0,0,0,0,0", "--json"}, "/tmp");
+  ASSERT_EQ(catalog.code, 0) << catalog;
+  EXPECT_EQ(parse_json(catalog).at("robot"), "kuka");
+  // an absolute path works from anywhere
+  const CliRun file = run_cli({"fk", "--robot", kSourceDir + "/tests/data/good_rrp.yaml", "--joints", "10,20,30", "--json"}, "/tmp");
+  ASSERT_EQ(file.code, 0) << file;
+  const json j = parse_json(file);
+  EXPECT_EQ(j.at("robot"), "good-rrp");
+  const RobotModel m = load_robot(kSourceDir + "/tests/data/good_rrp.yaml");
+  const Eigen::Vector3d expected = tool_pose(m, m.joints_from_declared(Eigen::Vector3d(10, 20, 30))).translation() * 1000.0;
+  EXPECT_MATRIX_NEAR(vec3(j.at("position")), expected, 1e-9);
+  // a relative path is relative to the working directory
+  const CliRun rel = run_cli({"fk", "--robot", "data/good_rrp.yaml", "--joints", "10,20,30"}, kSourceDir + "/tests");
+  EXPECT_EQ(rel.code, 0) << rel;
+  const CliRun wrong_dir = run_cli({"fk", "--robot", "data/good_rrp.yaml", "--joints", "10,20,30"}, "/tmp");
+  EXPECT_EQ(wrong_dir.code, 2) << wrong_dir;
+  EXPECT_NE(wrong_dir.err.find("data/good_rrp.yaml:1: expected a readable robot file, found no such file"), std::string::npos) << wrong_dir;
+}
+
+// ---------------------------------------------------------------------------
+// solve
+
+TEST(CliSolve, KukaTargetConvergesWithAllJsonFields) {
+  const CliRun r = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--json", "--threads", "2"});
+  ASSERT_EQ(r.code, 0) << r;
+  const json j = parse_json(r);
+  for (const char* field : {"robot", "backend", "method", "converged", "generations", "joints", "position_error_mm",
+                            "orientation_error_deg", "time_ms"})
+    EXPECT_TRUE(j.contains(field)) << "missing field " << field << "\n" << r;
+  EXPECT_EQ(j.at("robot"), "kuka");
+  EXPECT_EQ(j.at("backend"), "threads");
+  EXPECT_EQ(j.at("method"), "evoik");
+  EXPECT_EQ(j.at("converged"), true);
+  EXPECT_TRUE(j.at("generations").is_number_integer());
+  EXPECT_GE(j.at("generations").get<int>(), 1);
+  EXPECT_LE(j.at("position_error_mm").get<double>(), 1.0);
+  EXPECT_LE(j.at("orientation_error_deg").get<double>(), 0.5);
+  EXPECT_GE(j.at("time_ms").get<double>(), 0.0);
+  ASSERT_EQ(j.at("joints").size(), 6u);
+  // The printed joints (deg) really reach the target, by the reference FK.
+  const RobotModel kuka = load_catalog_robot("kuka");
+  Eigen::VectorXd q(6);
+  for (int i = 0; i < 6; ++i) q[i] = j.at("joints").at(static_cast<size_t>(i)).get<double>();
+  const Eigen::VectorXd q_si = kuka.joints_from_declared(q);
+  EXPECT_TRUE(kuka.within_limits(q_si, 1e-9)) << q.transpose();
+  const Eigen::Isometry3d T = tool_pose(kuka, q_si);
+  const Eigen::Isometry3d target = pose_from_xyz_zyx(Eigen::Vector3d(-0.560, 0.730, 1.300), Eigen::Vector3d(45, -30, 30) * kDeg);
+  EXPECT_POSE_NEAR(T, target, 1.0e-3 * 1.01, 0.5 * kDeg * 1.01);
+}
+
+TEST(CliSolve, UnreachableTargetExitsWith1AndFiniteErrors) {
+  const CliRun r = run_cli({"solve", "--robot", "kuka", "--target", "100000,730,1300,45,-30,30", "--json", "--threads", "2"});
+  EXPECT_EQ(r.code, 1) << r;
+  const json j = parse_json(r);
+  EXPECT_EQ(j.at("converged"), false) << r;
+  const double pos = j.at("position_error_mm").get<double>(), ori = j.at("orientation_error_deg").get<double>();
+  EXPECT_TRUE(std::isfinite(pos) && std::isfinite(ori)) << r;
+  // the arm reaches about 3.4 m at most
+  EXPECT_GT(pos, 90000.0) << r;
+  EXPECT_GE(ori, 0.0);
+  EXPECT_LE(ori, 180.0);
+  for (const auto& q : j.at("joints")) EXPECT_TRUE(std::isfinite(q.get<double>())) << r;
+}
+
+TEST(CliSolve, BadTargetsExitWith2AndOneLine) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"1,2,3,4,5", "--target: expected 6 values"},
+      {"abc", "--target: expected x,y,z (mm),a,b,c (deg, ZYX), found 'abc'"},
+      {"1,2,3,4,5,inf", "found 'inf'"},
+      {"", "--target: expected 6 values"},
+  };
+  for (const auto& [target, says] : cases) {
+    const CliRun r = run_cli({"solve", "--robot", "kuka", "--target", target});
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_EQ(r.out, "") << r;
+    EXPECT_TRUE(one_line(r.err)) << r;
+    EXPECT_NE(r.err.find(says), std::string::npos) << "expected \"" << says << "\"\n" << r;
+  }
+}
+
+TEST(Cli, VersionAndHelpExitWith0) {
+  const CliRun v = run_cli({"--version"});
+  EXPECT_EQ(v.code, 0) << v;
+  EXPECT_NE(v.out.find("evoik"), std::string::npos) << v;
+  const CliRun h = run_cli({"fk", "--help"});
+  EXPECT_EQ(h.code, 0) << h;
+  EXPECT_NE(h.out.find("--joints"), std::string::npos) << h;
+}
+
+}  // namespace
+}  // namespace evoik

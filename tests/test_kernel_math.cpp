@@ -1,0 +1,548 @@
+// The kernels' per-child math (kernels/evk_math.h, evk_common.h) compiled as
+// C++ (host/src/kernel_math.hpp: evoik::kern::d in double, ::f in float),
+// checked against the Eigen reference and Eigen's decompositions.
+//
+// Kernel units: joints rad (revolute) / mm (prismatic), positions mm, rotations
+// row-major. evk_fk_jacobian is in "scaled" units: rows mm and deg, per joint
+// unit deg (revolute) or mm (prismatic), column-major J[6 * c + r].
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "evoik/kinematics.hpp"
+#include "evoik/pose.hpp"
+#include "evoik/robot_file.hpp"
+#include "kernel_math.hpp"
+#include "test_helpers.hpp"
+
+namespace evoik {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+Eigen::VectorXd random_joints(const RobotModel& r, std::mt19937_64& rng) {
+  Eigen::VectorXd q(r.dof());
+  for (int i = 0; i < r.dof(); ++i) {
+    const Joint& j = r.joint(i);
+    const double lo = j.limited ? j.min : -M_PI, hi = j.limited ? j.max : M_PI;
+    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+  }
+  return q;
+}
+
+/// SI joints -> kernel units (rad, mm).
+template <typename Real>
+std::vector<Real> kernel_joints(const RobotModel& r, const Eigen::VectorXd& q) {
+  std::vector<Real> k(static_cast<size_t>(r.dof()));
+  for (int j = 0; j < r.dof(); ++j) k[static_cast<size_t>(j)] = static_cast<Real>(q[j] * kern::to_kernel_unit(r, j));
+  return k;
+}
+
+/// A kernel frame as an Isometry in metres.
+template <typename Frame>
+Eigen::Isometry3d to_iso(const Frame& T) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) X.linear()(i, j) = static_cast<double>(T.r[3 * i + j]);
+    X.translation()[i] = static_cast<double>(T.p[i]) * 1e-3;
+  }
+  return X;
+}
+
+/// The reference Jacobian (SI) converted to the kernel's scaled units.
+Eigen::MatrixXd scaled_reference_jacobian(const RobotModel& r, const Eigen::VectorXd& q) {
+  Eigen::MatrixXd J = geometric_jacobian(r, q);
+  for (int c = 0; c < r.dof(); ++c) {
+    if (r.joint(c).type == JointType::Revolute) {
+      J.col(c).head<3>() *= 1000.0 * kDeg;  // m/rad -> mm/deg
+      // angular rows: rad/rad = deg/deg
+    } else {
+      // linear rows: m/m = mm/mm; angular rows are zero (deg/mm)
+      J.col(c).tail<3>() *= (180.0 / M_PI) / 1000.0;
+    }
+  }
+  return J;
+}
+
+template <typename Real>
+Eigen::MatrixXd from_column_major(const std::vector<Real>& J, int rows, int cols) {
+  Eigen::MatrixXd M(rows, cols);
+  for (int c = 0; c < cols; ++c)
+    for (int r = 0; r < rows; ++r) M(r, c) = static_cast<double>(J[static_cast<size_t>(rows * c + r)]);
+  return M;
+}
+
+class KernelFk : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(KernelFk, DoubleFkAndJacobianEqualTheEigenReference) {
+  const RobotModel r = load_catalog_robot(GetParam());
+  const std::vector<double> blob = kern::robot_blob<double>(r);
+  const int modified = r.convention() == DhConvention::Modified;
+  std::mt19937_64 rng(21);
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd q = k == 0 ? r.home() : random_joints(r, rng);
+    SCOPED_TRACE("q = [" + std::to_string(k) + "]");
+    const std::vector<double> qk = kernel_joints<double>(r, q);
+    kern::d::evk_frame T;
+    kern::d::evk_fk(blob.data(), r.dof(), modified, qk.data(), &T);
+    EXPECT_POSE_NEAR(to_iso(T), tool_pose(r, q), 1e-12, 1e-12);
+
+    std::vector<double> J(static_cast<size_t>(6 * r.dof()));
+    kern::d::evk_frame TJ;
+    kern::d::evk_fk_jacobian(blob.data(), r.dof(), modified, qk.data(), &TJ, J.data());
+    EXPECT_POSE_NEAR(to_iso(TJ), tool_pose(r, q), 1e-12, 1e-12);
+    EXPECT_MATRIX_NEAR(from_column_major(J, 6, r.dof()), scaled_reference_jacobian(r, q), 1e-9);
+  }
+}
+
+TEST_P(KernelFk, FloatFkAndJacobianAreCloseToTheEigenReference) {
+  const RobotModel r = load_catalog_robot(GetParam());
+  const std::vector<float> blob = kern::robot_blob<float>(r);
+  const int modified = r.convention() == DhConvention::Modified;
+  std::mt19937_64 rng(22);
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd q = random_joints(r, rng);
+    const std::vector<float> qk = kernel_joints<float>(r, q);
+    kern::f::evk_frame T;
+    kern::f::evk_fk(blob.data(), r.dof(), modified, qk.data(), &T);
+    // float: ~1e-7 relative per operation over reaches of up to 3 m
+    EXPECT_POSE_NEAR(to_iso(T), tool_pose(r, q), 5e-6, 5e-6) << "sample " << k;
+    std::vector<float> J(static_cast<size_t>(6 * r.dof()));
+    kern::f::evk_frame TJ;
+    kern::f::evk_fk_jacobian(blob.data(), r.dof(), modified, qk.data(), &TJ, J.data());
+    // linear rows ~ reach * pi/180 ~ 50 mm/deg at most
+    EXPECT_MATRIX_NEAR(from_column_major(J, 6, r.dof()), scaled_reference_jacobian(r, q), 2e-4) << "sample " << k;
+  }
+}
+
+TEST_P(KernelFk, NumericJacobianOfEq4IsCloseToTheAnalyticOne) {
+  // Forward differences with a 0.01 deg / 0.01 mm step: first-order accurate.
+  const RobotModel r = load_catalog_robot(GetParam());
+  const std::vector<double> blob = kern::robot_blob<double>(r);
+  const int modified = r.convention() == DhConvention::Modified;
+  std::mt19937_64 rng(23);
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::VectorXd q = random_joints(r, rng);
+    const std::vector<double> qk = kernel_joints<double>(r, q);
+    std::vector<double> Jn(static_cast<size_t>(6 * r.dof()));
+    kern::d::evk_frame T;
+    kern::d::evk_fk_numeric_jacobian(blob.data(), r.dof(), modified, qk.data(), &T, Jn.data());
+    EXPECT_POSE_NEAR(to_iso(T), tool_pose(r, q), 1e-12, 1e-12);
+    EXPECT_MATRIX_NEAR(from_column_major(Jn, 6, r.dof()), scaled_reference_jacobian(r, q), 1e-2) << "sample " << k;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalog, KernelFk, ::testing::ValuesIn(catalog_names()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string s = info.param;
+                           for (char& c : s)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return s;
+                         });
+
+TEST(KernelFk, PrismaticAndToolRobotInBothConventions) {
+  // RPRPR with offsets, a continuous joint and a rotated tool.
+  for (const char* convention : {"standard", "modified"}) {
+    const RobotModel r = parse_robot_yaml(std::string("name: rprpr\nconvention: ") + convention +
+                                              "\nunits: {length: mm, angle: deg}\njoints:\n"
+                                              "  - {type: revolute,  a: 120, alpha: -90, d: 300, theta: 15, min: -170, max: 170}\n"
+                                              "  - {type: prismatic, a: 40,  alpha: 90,  d: 200, theta: -30, min: -150, max: 250}\n"
+                                              "  - {type: revolute,  a: 250, alpha: 45,  d: -60, theta: 0}\n"
+                                              "  - {type: prismatic, a: 0,   alpha: -90, d: 80,  theta: 90, min: 0, max: 300}\n"
+                                              "  - {type: revolute,  a: 30,  alpha: 0,   d: 90,  theta: 10, min: -180, max: 180}\n"
+                                              "tool: {xyz: [10, -20, 55], zyx: [30, -20, 10]}\n",
+                                          "rprpr");
+    const std::vector<double> blob = kern::robot_blob<double>(r);
+    const int modified = r.convention() == DhConvention::Modified;
+    std::mt19937_64 rng(24);
+    for (int k = 0; k < 10; ++k) {
+      const Eigen::VectorXd q = random_joints(r, rng);
+      const std::vector<double> qk = kernel_joints<double>(r, q);
+      std::vector<double> J(30);
+      kern::d::evk_frame T;
+      kern::d::evk_fk_jacobian(blob.data(), r.dof(), modified, qk.data(), &T, J.data());
+      EXPECT_POSE_NEAR(to_iso(T), tool_pose(r, q), 1e-12, 1e-12) << convention;
+      EXPECT_MATRIX_NEAR(from_column_major(J, 6, 5), scaled_reference_jacobian(r, q), 1e-9) << convention;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------
+// evk_log_rotation: rotation vector of a row-major rotation matrix.
+
+template <typename Real>
+std::array<Real, 9> row_major(const Eigen::Matrix3d& R) {
+  std::array<Real, 9> m{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m[static_cast<size_t>(3 * i + j)] = static_cast<Real>(R(i, j));
+  return m;
+}
+
+Eigen::Vector3d random_axis(std::mt19937_64& rng) {
+  std::normal_distribution<double> n;
+  return Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+}
+
+Eigen::Matrix3d exp_rotation(const Eigen::Vector3d& w) {
+  const double angle = w.norm();
+  return angle == 0 ? Eigen::Matrix3d::Identity() : Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+}
+
+class LogRotation : public ::testing::TestWithParam<double> {};
+
+TEST_P(LogRotation, DoubleEqualsEigenAngleAxis) {
+  const double angle = GetParam();
+  std::mt19937_64 rng(31);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::Vector3d axis = random_axis(rng);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+    const auto m = row_major<double>(R);
+    double w[3];
+    const double got_angle = kern::d::evk_log_rotation(m.data(), w);
+    const Eigen::Vector3d wv(w[0], w[1], w[2]);
+    SCOPED_TRACE("angle " + std::to_string(angle) + ", axis " + std::to_string(axis.x()) + " " + std::to_string(axis.y()) +
+                 " " + std::to_string(axis.z()));
+    // Near pi the angle is ill-conditioned in the entries (~ eps / (pi - angle)
+    // in the axis, ~ sqrt(eps) in the angle at exactly pi).
+    const double tol = angle > M_PI - 1e-3 ? 2e-8 : 1e-12;
+    EXPECT_NEAR(got_angle, angle, tol);
+    EXPECT_NEAR(wv.norm(), angle, tol);
+    if (angle < M_PI - 1e-9) {
+      const Eigen::AngleAxisd ref(R);
+      EXPECT_MATRIX_NEAR(wv, ref.angle() * ref.axis(), angle > M_PI - 1e-3 ? 1e-7 : 1e-12);
+    }
+    // In every case exp(w) gives R back (at exactly pi, w and -w both do).
+    EXPECT_MATRIX_NEAR(exp_rotation(wv), R, angle > M_PI - 1e-3 ? 1e-7 : 1e-12);
+  }
+}
+
+TEST_P(LogRotation, FloatIsCloseToEigenAngleAxis) {
+  const double angle = GetParam();
+  std::mt19937_64 rng(32);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::Vector3d axis = random_axis(rng);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+    const auto m = row_major<float>(R);
+    float w[3];
+    const float got_angle = kern::f::evk_log_rotation(m.data(), w);
+    const Eigen::Vector3d wv(w[0], w[1], w[2]);
+    EXPECT_TRUE(std::isfinite(got_angle) && wv.allFinite()) << "angle " << angle;
+    // float near pi: the rounding of R to float alone moves the angle by ~sqrt(6e-8)
+    const double tol = angle > M_PI - 1e-2 ? 1e-3 : 1e-5;
+    EXPECT_NEAR(got_angle, angle, tol) << "angle " << angle;
+    EXPECT_MATRIX_NEAR(exp_rotation(wv), R, tol) << "angle " << angle;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Angles, LogRotation,
+                         ::testing::Values(0.0, 1e-12, 1e-9, 1e-6, 1e-3, 0.3, 1.0, 2.0,
+                                           // either side of the c = -0.8 switch (143.13 deg)
+                                           std::acos(-0.8) - 1e-6, std::acos(-0.8) + 1e-6, 3.0, M_PI - 1e-3,
+                                           M_PI - 1e-6, M_PI));
+
+TEST(LogRotation, IdentityGivesZero) {
+  const auto m = row_major<double>(Eigen::Matrix3d::Identity());
+  double w[3] = {1, 1, 1};
+  EXPECT_EQ(kern::d::evk_log_rotation(m.data(), w), 0.0);
+  EXPECT_EQ(w[0], 0.0);
+  EXPECT_EQ(w[1], 0.0);
+  EXPECT_EQ(w[2], 0.0);
+}
+
+TEST(PoseError, PositionAndRotationErrorAgainstEigen) {
+  std::mt19937_64 rng(33);
+  std::uniform_real_distribution<double> u(-1000, 1000);
+  for (int k = 0; k < 50; ++k) {
+    kern::d::evk_frame T;
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(3.0 * (k + 1) / 51.0, random_axis(rng)).toRotationMatrix();
+    const Eigen::Matrix3d Rt = Eigen::AngleAxisd(2.0, random_axis(rng)).toRotationMatrix();
+    const auto r = row_major<double>(R), rt = row_major<double>(Rt);
+    for (int i = 0; i < 9; ++i) T.r[i] = r[static_cast<size_t>(i)];
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng)), pt(u(rng), u(rng), u(rng));
+    for (int i = 0; i < 3; ++i) T.p[i] = p[i];
+    double e[6], pos_err;
+    const double ori_deg = kern::d::evk_pose_error(&T, rt.data(), pt.data(), e, &pos_err);
+    EXPECT_MATRIX_NEAR(Eigen::Vector3d(e[0], e[1], e[2]), pt - p, 1e-12);
+    EXPECT_NEAR(pos_err, (pt - p).norm(), 1e-9);
+    // e[3..5] = log(Rt R^T) in degrees
+    const Eigen::AngleAxisd ref(Rt * R.transpose());
+    EXPECT_MATRIX_NEAR(Eigen::Vector3d(e[3], e[4], e[5]), ref.angle() * ref.axis() / kDeg, 1e-9);
+    EXPECT_NEAR(ori_deg, rotation_distance(Rt, R) / kDeg, 1e-9);
+  }
+}
+
+// ---------------------------------------------------------------------------
+// evk_damped_step: damped (pseudo-)inverse step.
+
+/// A random 6 x n column-major J with singular values in [1, 10] (well conditioned).
+std::vector<double> random_jacobian(int n, std::mt19937_64& rng) {
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd A(6, n);
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < n; ++c) A(r, c) = g(rng);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const int k = std::min(6, n);
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(6, n);
+  for (int i = 0; i < k; ++i) S(i, i) = 1.0 + 9.0 * i / std::max(1, k - 1);
+  const Eigen::MatrixXd J = svd.matrixU() * S * svd.matrixV().transpose();
+  std::vector<double> out(static_cast<size_t>(6 * n));
+  for (int c = 0; c < n; ++c)
+    for (int r = 0; r < 6; ++r) out[static_cast<size_t>(6 * c + r)] = J(r, c);
+  return out;
+}
+
+Eigen::VectorXd random_error(std::mt19937_64& rng) {
+  std::normal_distribution<double> g;
+  Eigen::VectorXd e(6);
+  for (int i = 0; i < 6; ++i) e[i] = 10 * g(rng);
+  return e;
+}
+
+Eigen::VectorXd damped_step_d(const std::vector<double>& J, int n, const Eigen::VectorXd& e, double l2) {
+  std::vector<double> dq(static_cast<size_t>(n));
+  kern::d::evk_damped_step(n, J.data(), e.data(), l2, dq.data());
+  return Eigen::Map<Eigen::VectorXd>(dq.data(), n);
+}
+
+TEST(DampedStep, SixJointsWithTinyDampingIsTheInverse) {
+  std::mt19937_64 rng(41);
+  for (int k = 0; k < 20; ++k) {
+    const std::vector<double> Jv = random_jacobian(6, rng);
+    const Eigen::MatrixXd J = from_column_major(Jv, 6, 6);
+    const Eigen::VectorXd e = random_error(rng);
+    const Eigen::VectorXd expected = J.partialPivLu().solve(e);
+    EXPECT_MATRIX_NEAR(damped_step_d(Jv, 6, e, 0.0), expected, 1e-6 * expected.norm());
+  }
+}
+
+TEST(DampedStep, SevenJointsWithTinyDampingIsTheRightPseudoInverse) {
+  std::mt19937_64 rng(42);
+  for (int k = 0; k < 20; ++k) {
+    const std::vector<double> Jv = random_jacobian(7, rng);
+    const Eigen::MatrixXd J = from_column_major(Jv, 6, 7);
+    const Eigen::VectorXd e = random_error(rng);
+    const Eigen::VectorXd expected = J.transpose() * (J * J.transpose()).ldlt().solve(e);
+    // the minimum-norm solution, as the complete orthogonal decomposition has it
+    EXPECT_MATRIX_NEAR(J.completeOrthogonalDecomposition().pseudoInverse() * e, expected, 1e-9 * expected.norm());
+    const Eigen::VectorXd dq = damped_step_d(Jv, 7, e, 0.0);
+    EXPECT_MATRIX_NEAR(dq, expected, 1e-6 * expected.norm());
+    EXPECT_MATRIX_NEAR(J * dq, e, 1e-6 * e.norm()) << "J dq = e";
+  }
+}
+
+TEST(DampedStep, FourJointsWithTinyDampingIsTheLeftPseudoInverse) {
+  std::mt19937_64 rng(43);
+  for (int k = 0; k < 20; ++k) {
+    const std::vector<double> Jv = random_jacobian(4, rng);
+    const Eigen::MatrixXd J = from_column_major(Jv, 6, 4);
+    const Eigen::VectorXd e = random_error(rng);
+    const Eigen::VectorXd expected = (J.transpose() * J).ldlt().solve(J.transpose() * e);
+    EXPECT_MATRIX_NEAR(J.completeOrthogonalDecomposition().pseudoInverse() * e, expected, 1e-9 * expected.norm());
+    EXPECT_MATRIX_NEAR(damped_step_d(Jv, 4, e, 0.0), expected, 1e-6 * expected.norm());
+  }
+}
+
+// Damping semantics, as evk_math.h documents them (Marquardt's scale-free
+// damping): A = J J^T (dim 6) for n >= 6, A = J^T J (dim n) for n < 6, and
+//   D = mu diag(A) + 1e-9 trace(A) I,  mu = max(l2, 1e-9).
+Eigen::MatrixXd marquardt_damping(const Eigen::MatrixXd& A, double l2) {
+  const double mu = std::max(l2, 1e-9);
+  return mu * Eigen::MatrixXd(A.diagonal().asDiagonal()) + 1e-9 * A.trace() * Eigen::MatrixXd::Identity(A.rows(), A.cols());
+}
+
+Eigen::VectorXd reference_damped_step(const Eigen::MatrixXd& J, const Eigen::VectorXd& e, double l2) {
+  if (J.cols() >= 6) {
+    const Eigen::MatrixXd A = J * J.transpose();
+    return J.transpose() * (A + marquardt_damping(A, l2)).ldlt().solve(e);
+  }
+  const Eigen::MatrixXd A = J.transpose() * J;
+  return (A + marquardt_damping(A, l2)).ldlt().solve(J.transpose() * e);
+}
+
+TEST(DampedStep, DampingIsMarquardtsDiagonalPlusTraceFloor) {
+  std::mt19937_64 rng(44);
+  for (int n : {4, 6, 7}) {
+    for (double l2 : {0.0, 1e-4, 1e-2, 1e-1, 1.0}) {
+      const std::vector<double> Jv = random_jacobian(n, rng);
+      const Eigen::MatrixXd J = from_column_major(Jv, 6, n);
+      const Eigen::VectorXd e = random_error(rng);
+      const Eigen::VectorXd expected = reference_damped_step(J, e, l2);
+      EXPECT_MATRIX_NEAR(damped_step_d(Jv, n, e, l2), expected, 1e-9 * expected.norm()) << "n = " << n << ", l2 = " << l2;
+    }
+  }
+  // and it is not plain isotropic damping (l2 + floor) I, which differs visibly at l2 = 0.1
+  const std::vector<double> Jv = random_jacobian(6, rng);
+  const Eigen::MatrixXd J = from_column_major(Jv, 6, 6);
+  const Eigen::VectorXd e = random_error(rng);
+  const Eigen::MatrixXd A = J * J.transpose();
+  const Eigen::VectorXd isotropic = J.transpose() * (A + 0.1 * A.trace() / 6 * Eigen::MatrixXd::Identity(6, 6)).ldlt().solve(e);
+  EXPECT_GT((damped_step_d(Jv, 6, e, 0.1) - isotropic).norm(), 1e-3 * isotropic.norm());
+}
+
+TEST(DampedStep, DampingScalesWithTheJacobian) {
+  // Scaling J by s scales the step by 1/s exactly.
+  std::mt19937_64 rng(45);
+  for (int n : {4, 6, 7}) {
+    const std::vector<double> Jv = random_jacobian(n, rng);
+    std::vector<double> Js = Jv;
+    for (double& x : Js) x *= 100.0;
+    const Eigen::VectorXd e = random_error(rng);
+    const Eigen::VectorXd dq = damped_step_d(Jv, n, e, 1e-2), dqs = damped_step_d(Js, n, e, 1e-2);
+    EXPECT_MATRIX_NEAR(100.0 * dqs, dq, 1e-9 * dq.norm()) << "n = " << n;
+  }
+}
+
+TEST(DampedStep, DampingDoesNotDependOnUnits) {
+  // "millimetres and degrees need no common scale": for n >= 6, measuring the
+  // position rows in other units (rows and error scaled by s) leaves the step
+  // unchanged; for n < 6, other joint units (columns scaled by s) scale the
+  // step by 1/s. Only the 1e-9 trace floor breaks the invariance, by ~1e-5 here.
+  std::mt19937_64 rng(48);
+  const double s = 10.0, l2 = 0.1;
+  for (int n : {6, 7}) {
+    const std::vector<double> Jv = random_jacobian(n, rng);
+    const Eigen::VectorXd e = random_error(rng);
+    std::vector<double> Js = Jv;
+    Eigen::VectorXd es = e;
+    for (int c = 0; c < n; ++c)
+      for (int r = 0; r < 3; ++r) Js[static_cast<size_t>(6 * c + r)] *= s;
+    es.head<3>() *= s;
+    const Eigen::VectorXd dq = damped_step_d(Jv, n, e, l2);
+    EXPECT_MATRIX_NEAR(damped_step_d(Js, n, es, l2), dq, 1e-4 * dq.norm()) << "n = " << n;
+  }
+  const int n = 4;
+  const std::vector<double> Jv = random_jacobian(n, rng);
+  const Eigen::VectorXd e = random_error(rng);
+  std::vector<double> Js = Jv;
+  for (int r = 0; r < 6; ++r) Js[static_cast<size_t>(6 * 2 + r)] *= s;  // joint 3 in other units
+  Eigen::VectorXd expected = damped_step_d(Jv, n, e, l2);
+  expected[2] /= s;
+  EXPECT_MATRIX_NEAR(damped_step_d(Js, n, e, l2), expected, 1e-4 * expected.norm());
+}
+
+// With D >= lambda I (lambda = the smallest diagonal entry of D),
+// |J^T (J J^T + D)^-1 e| <= |e| / (2 sqrt(lambda)), and likewise for the left
+// pseudo-inverse: a singular J gives a finite, bounded step.
+void expect_bounded_step(const std::vector<double>& Jv, int n, const Eigen::VectorXd& e, double l2) {
+  const Eigen::MatrixXd J = from_column_major(Jv, 6, n);
+  const Eigen::MatrixXd A = n >= 6 ? Eigen::MatrixXd(J * J.transpose()) : Eigen::MatrixXd(J.transpose() * J);
+  const double lambda = marquardt_damping(A, l2).diagonal().minCoeff();
+  const Eigen::VectorXd dq = damped_step_d(Jv, n, e, l2);
+  EXPECT_TRUE(dq.allFinite()) << dq.transpose();
+  EXPECT_LE(dq.norm(), 1.01 * e.norm() / (2 * std::sqrt(lambda))) << "l2 = " << l2 << ", dq = " << dq.transpose();
+}
+
+TEST(DampedStep, SingularJacobianWithTwoEqualColumnsGivesABoundedStep) {
+  std::mt19937_64 rng(46);
+  for (int n : {4, 6, 7}) {
+    std::vector<double> Jv = random_jacobian(n, rng);
+    for (int r = 0; r < 6; ++r) Jv[static_cast<size_t>(6 * 1 + r)] = Jv[static_cast<size_t>(r)];  // column 1 = column 0
+    const Eigen::VectorXd e = random_error(rng);
+    for (double l2 : {0.0, 1e-6, 1e-2}) {
+      SCOPED_TRACE("n = " + std::to_string(n));
+      expect_bounded_step(Jv, n, e, l2);
+    }
+  }
+}
+
+TEST(DampedStep, PumaAtZeroIsSingularAndGivesABoundedStep) {
+  // q = 0: joints 4 and 6 are aligned (wrist singularity).
+  const RobotModel r = load_catalog_robot("puma560");
+  const std::vector<double> blob = kern::robot_blob<double>(r);
+  const std::vector<double> q(6, 0.0);
+  std::vector<double> J(36);
+  kern::d::evk_frame T;
+  kern::d::evk_fk_jacobian(blob.data(), 6, 0, q.data(), &T, J.data());
+  const Eigen::MatrixXd Jm = from_column_major(J, 6, 6);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jm);
+  ASSERT_LT(svd.singularValues()[5], 1e-9 * svd.singularValues()[0]) << "expected singular: " << svd.singularValues().transpose();
+  Eigen::VectorXd e(6);
+  e << 10, -20, 30, 5, -5, 8;
+  for (double l2 : {0.0, 1e-6, 1e-3}) expect_bounded_step(J, 6, e, l2);
+}
+
+TEST(DampedStep, FloatInverseIsCloseAndSingularIsFinite) {
+  std::mt19937_64 rng(47);
+  for (int n : {4, 6, 7}) {
+    const std::vector<double> Jd = random_jacobian(n, rng);
+    std::vector<float> Jf(Jd.begin(), Jd.end());
+    const Eigen::VectorXd e = random_error(rng);
+    const std::vector<float> ef(e.data(), e.data() + 6);
+    std::vector<float> dqf(static_cast<size_t>(n));
+    kern::f::evk_damped_step(n, Jf.data(), ef.data(), 1e-3f, dqf.data());
+    const Eigen::VectorXd dq = damped_step_d(Jd, n, e, 1e-3);
+    for (int i = 0; i < n; ++i) EXPECT_NEAR(dqf[static_cast<size_t>(i)], dq[i], 1e-4 * dq.norm()) << "n = " << n << ", i = " << i;
+    // singular in float: two equal columns, no damping asked for
+    for (int r = 0; r < 6; ++r) Jf[static_cast<size_t>(6 + r)] = Jf[static_cast<size_t>(r)];
+    kern::f::evk_damped_step(n, Jf.data(), ef.data(), 0.0f, dqf.data());
+    for (float x : dqf) EXPECT_TRUE(std::isfinite(x)) << "n = " << n;
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Philox4x32-10 against the Random123 known-answer vectors (kat_vectors,
+// "philox4x32 10 ..."): counter c0..c3, key k0 k1 -> out0..out3.
+
+struct PhiloxKat {
+  std::array<std::uint32_t, 4> counter;
+  std::array<std::uint32_t, 2> key;
+  std::array<std::uint32_t, 4> expected;
+};
+
+TEST(Philox, Random123KnownAnswers) {
+  const PhiloxKat kats[] = {
+      {{0, 0, 0, 0}, {0, 0}, {0x6627e8d5u, 0xe169c58du, 0xbc57ac4cu, 0x9b00dbd8u}},
+      {{0xffffffffu, 0xffffffffu, 0xffffffffu, 0xffffffffu},
+       {0xffffffffu, 0xffffffffu},
+       {0x408f276du, 0x41c83b0eu, 0xa20bc7c6u, 0x6d5451fdu}},
+      {{0x243f6a88u, 0x85a308d3u, 0x13198a2eu, 0x03707344u},
+       {0xa4093822u, 0x299f31d0u},
+       {0xd16cfe09u, 0x94fdccebu, 0x5001e420u, 0x24126ea1u}},
+  };
+  for (const PhiloxKat& k : kats) {
+    kern::evk_u32 out[4];
+    kern::evk_philox4x32(k.counter[0], k.counter[1], k.counter[2], k.counter[3], k.key[0], k.key[1], out);
+    for (int i = 0; i < 4; ++i)
+      EXPECT_EQ(out[i], k.expected[static_cast<size_t>(i)])
+          << std::hex << "counter " << k.counter[0] << " " << k.counter[1] << " " << k.counter[2] << " " << k.counter[3]
+          << " key " << k.key[0] << " " << k.key[1] << ": word " << i << " is 0x" << out[i] << ", expected 0x"
+          << k.expected[static_cast<size_t>(i)];
+  }
+}
+
+TEST(Philox, DifferentCountersGiveDifferentWords) {
+  kern::evk_u32 a[4], b[4];
+  kern::evk_philox4x32(0, 1, 2, 3, 7, 9, a);
+  kern::evk_philox4x32(1, 1, 2, 3, 7, 9, b);
+  EXPECT_NE(std::vector<kern::evk_u32>(a, a + 4), std::vector<kern::evk_u32>(b, b + 4));
+}
+
+// ---------------------------------------------------------------------------
+// evk_limit_joint: clamps limited joints, wraps continuous revolute joints.
+
+TEST(LimitJoint, ClampsLimitedAndWrapsContinuousJoints) {
+  const RobotModel r = parse_robot_yaml(
+      "name: lim\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n"
+      "  - {type: revolute,  a: 0, alpha: 0, d: 0, theta: 0, min: -90, max: 45}\n"
+      "  - {type: revolute,  a: 0, alpha: 0, d: 0, theta: 0}\n"
+      "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0, min: -10, max: 20}\n",
+      "lim");
+  const std::vector<double> blob = kern::robot_blob<double>(r);
+  EXPECT_NEAR(kern::d::evk_limit_joint(blob.data(), 0, 1.0), 45 * kDeg, 1e-15);
+  EXPECT_NEAR(kern::d::evk_limit_joint(blob.data(), 0, -2.0), -90 * kDeg, 1e-15);
+  EXPECT_EQ(kern::d::evk_limit_joint(blob.data(), 0, 0.25), 0.25);
+  EXPECT_NEAR(kern::d::evk_limit_joint(blob.data(), 1, 3 * M_PI / 2), -M_PI / 2, 1e-12);
+  EXPECT_NEAR(kern::d::evk_limit_joint(blob.data(), 1, -3 * M_PI / 2), M_PI / 2, 1e-12);
+  EXPECT_NEAR(kern::d::evk_limit_joint(blob.data(), 1, 7 * M_PI), M_PI, 1e-12);
+  EXPECT_EQ(kern::d::evk_limit_joint(blob.data(), 1, std::nan("")), 0.0);
+  EXPECT_EQ(kern::d::evk_limit_joint(blob.data(), 2, 25.0), 20.0);  // mm
+  EXPECT_EQ(kern::d::evk_limit_joint(blob.data(), 2, -11.0), -10.0);
+}
+
+}  // namespace
+}  // namespace evoik

@@ -1,0 +1,455 @@
+// Robot description files (host/src/robot_file.cpp) and the catalog.
+//
+// Every validation error of the file format is a one-line InputError
+// "ORIGIN:LINE: what was expected, what was found". Each case below names the
+// line it must point at; the base file starts with two comment lines so that
+// "line of the enclosing mapping" is not simply line 1.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "evoik/errors.hpp"
+#include "evoik/kinematics.hpp"
+#include "evoik/robot_file.hpp"
+#include "evoik/robot_model.hpp"
+#include "test_helpers.hpp"
+
+namespace evoik {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = M_PI / 180.0;
+
+const std::string kSourceDir = EVOIK_SOURCE_DIR;
+const std::string kDataDir = kSourceDir + "/tests/data";
+
+// Line numbers of the base file, used by the cases below.
+const char* kBase =
+    "# a 3-joint test robot\n"                                                              // 1
+    "\n"                                                                                     // 2
+    "name: test\n"                                                                           // 3
+    "convention: standard\n"                                                                 // 4
+    "units: {length: mm, angle: deg}\n"                                                      // 5
+    "joints:\n"                                                                              // 6
+    "  - {type: revolute, a: 0, alpha: -90, d: 0, theta: 0, min: -160, max: 160}\n"          // 7
+    "  - {type: revolute, a: 431.8, alpha: 0, d: 149.09, theta: 0, min: -225, max: 45}\n"    // 8
+    "  - {type: prismatic, a: 0, alpha: 0, d: 10, theta: 0, min: 0, max: 300}\n"             // 9
+    "home: [0, 0, 10]\n"                                                                     // 10
+    "tool: {xyz: [0, 0, 10], zyx: [0, 0, 0]}\n";                                             // 11
+
+const char* kJointsBlock =
+    "joints:\n"
+    "  - {type: revolute, a: 0, alpha: -90, d: 0, theta: 0, min: -160, max: 160}\n"
+    "  - {type: revolute, a: 431.8, alpha: 0, d: 149.09, theta: 0, min: -225, max: 45}\n"
+    "  - {type: prismatic, a: 0, alpha: 0, d: 10, theta: 0, min: 0, max: 300}\n";
+
+/// The base file with `from` (which must occur exactly once) replaced by `to`.
+std::string edit(const std::string& from, const std::string& to, std::string text = kBase) {
+  const size_t at = text.find(from);
+  if (at == std::string::npos || text.find(from, at + 1) != std::string::npos)
+    throw std::logic_error("test bug: '" + from + "' must occur exactly once");
+  return text.replace(at, from.size(), to);
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The message of the InputError that parse() throws, or a failure.
+template <typename F>
+::testing::AssertionResult input_error(F&& parse, const std::string& prefix, const std::vector<std::string>& parts,
+                                       std::string* message = nullptr) {
+  std::string what;
+  try {
+    parse();
+    return ::testing::AssertionFailure() << "no exception; expected \"" << prefix << "...\"";
+  } catch (const InputError& e) {
+    what = e.what();
+  } catch (const std::exception& e) {
+    return ::testing::AssertionFailure() << "not an InputError: " << e.what();
+  }
+  if (message) *message = what;
+  if (what.rfind(prefix, 0) != 0)
+    return ::testing::AssertionFailure() << "message \"" << what << "\" does not start with \"" << prefix << "\"";
+  for (const std::string& p : parts)
+    if (what.find(p) == std::string::npos)
+      return ::testing::AssertionFailure() << "message \"" << what << "\" does not contain \"" << p << "\"";
+  if (what.find('\n') != std::string::npos) return ::testing::AssertionFailure() << "message is not one line: \"" << what << "\"";
+  return ::testing::AssertionSuccess() << what;
+}
+
+TEST(RobotFile, TheBaseFileIsValid) {
+  const RobotModel r = parse_robot_yaml(kBase, "base.yaml");
+  EXPECT_EQ(r.name(), "test");
+  EXPECT_EQ(r.dof(), 3);
+  EXPECT_EQ(r.joint_types_string(), "RRP");
+  EXPECT_NEAR(r.joint(1).a, 0.4318, 1e-15);
+  EXPECT_NEAR(r.joint(0).alpha, -M_PI / 2, 1e-15);
+  EXPECT_NEAR(r.joint(1).d, 0.14909, 1e-15);
+  EXPECT_TRUE(r.joint(0).limited);
+  EXPECT_NEAR(r.joint(1).min, -225 * kDeg, 1e-15);
+  EXPECT_NEAR(r.joint(2).max, 0.3, 1e-15) << "prismatic limits are lengths";
+  EXPECT_NEAR(r.home()[2], 0.01, 1e-15) << "prismatic home is a length";
+  EXPECT_NEAR(r.T_flange_tool().translation().z(), 0.01, 1e-15);
+}
+
+// ---------------------------------------------------------------------------
+// One case per validation error: the file, the line, and what the message says.
+
+struct BadFile {
+  std::string name;  // gtest name
+  std::string text;
+  int line;
+  std::vector<std::string> says;  // substrings of the message after "ORIGIN:LINE: "
+};
+
+void PrintTo(const BadFile& b, std::ostream* os) { *os << b.name; }
+
+std::string many_joints(int n) {
+  std::string s = "name: many\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";
+  for (int i = 0; i < n; ++i) s += "  - {type: revolute, a: 10, alpha: 0, d: 0, theta: 0}\n";
+  return s;
+}
+
+std::vector<BadFile> bad_files() {
+  const std::string J2 = "  - {type: revolute, a: 431.8, alpha: 0, d: 149.09, theta: 0, min: -225, max: 45}";
+  const std::string joint_keys = "expected one of: a, alpha, d, max, min, theta, type";
+  return {
+      // missing required fields: the line of the mapping that lacks them
+      {"MissingName", edit("name: test\n", ""), 3, {"missing required field 'name' in the robot"}},
+      {"MissingConvention", edit("convention: standard\n", ""), 3, {"missing required field 'convention'"}},
+      {"MissingUnits", edit("units: {length: mm, angle: deg}\n", ""), 3, {"missing required field 'units'"}},
+      {"MissingJoints", edit(kJointsBlock, ""), 3, {"missing required field 'joints'"}},
+      {"MissingUnitsLength", edit("{length: mm, angle: deg}", "{angle: deg}"), 5, {"missing required field 'length' in units"}},
+      {"MissingUnitsAngle", edit("{length: mm, angle: deg}", "{length: mm}"), 5, {"missing required field 'angle' in units"}},
+      {"MissingJointType", edit("{type: revolute, a: 431.8", "{a: 431.8"), 8, {"missing required field 'type' in joint 2"}},
+      {"MissingJointA", edit("a: 431.8, ", ""), 8, {"missing required field 'a' in joint 2"}},
+      {"MissingJointAlpha", edit("alpha: 0, d: 149.09", "d: 149.09"), 8, {"missing required field 'alpha' in joint 2"}},
+      {"MissingJointD", edit("d: 149.09, ", ""), 8, {"missing required field 'd' in joint 2"}},
+      {"MissingJointTheta", edit("d: 10, theta: 0, ", "d: 10, "), 9, {"missing required field 'theta' in joint 3"}},
+      {"MissingFieldInBlockStyleJoint",
+       edit("  - {type: prismatic, a: 0, alpha: 0, d: 10, theta: 0, min: 0, max: 300}\n",
+            "  - type: prismatic\n    a: 0\n    alpha: 0\n    theta: 0\n"),
+       9, {"missing required field 'd' in joint 3"}},
+      // unknown keys: a typo must not silently default
+      {"UnknownJointKeyTypo", edit("alpha: 0, d: 149.09", "alpah: 0, d: 149.09"), 8, {"unknown key 'alpah' in joint 2", joint_keys}},
+      {"UnknownTopLevelKey", edit("home: [0, 0, 10]\n", "home: [0, 0, 10]\nmass: 12\n"), 11,
+       {"unknown key 'mass' in the robot", "expected one of: convention, home, joints, name, tool, units"}},
+      {"UnknownUnitsKey", edit("{length: mm, angle: deg}", "{length: mm, angle: deg, time: s}"), 5,
+       {"unknown key 'time' in units", "expected one of: angle, length"}},
+      {"UnknownToolKey", edit("zyx: [0, 0, 0]", "rpy: [0, 0, 0]"), 11, {"unknown key 'rpy' in tool", "expected one of: xyz, zyx"}},
+      {"DuplicateJointKey", edit("alpha: 0, d: 149.09", "alpha: 0, alpha: 90, d: 149.09"), 8, {"expected each key once in joint 2", "'alpha' again"}},
+      {"DuplicateTopLevelKey", std::string(kBase) + "name: other\n", 12, {"expected each key once in the robot", "'name' again (first on line 3)"}},
+      // numbers
+      {"NonNumericNumber", edit("d: 149.09", "d: 149.09mm"), 8, {"expected a number for joint 2 d, found '149.09mm'"}},
+      {"NonNumericWord", edit("a: 431.8", "a: long"), 8, {"expected a number for joint 2 a, found 'long'"}},
+      {"NumberIsAList", edit("a: 431.8", "a: [1, 2]"), 8, {"expected a number for joint 2 a, found a list"}},
+      {"NumberIsEmpty", edit("a: 431.8", "a: "), 8, {"expected a number for joint 2 a, found nothing"}},
+      {"NonNumericHomeInBlockList", edit("home: [0, 0, 10]\n", "home:\n  - 0\n  - zero\n  - 10\n"), 12,
+       {"expected a number for home[1], found 'zero'"}},
+      {"NonFiniteYamlInf", edit("a: 0, alpha: -90", "a: .inf, alpha: -90"), 7, {"expected a finite number for joint 1 a, found '.inf'"}},
+      {"NonFiniteYamlMinusInf", edit("max: 300", "max: -.inf"), 9, {"expected a finite number for joint 3 max, found '-.inf'"}},
+      {"NonFiniteYamlNan", edit("theta: 0, min: -225", "theta: .nan, min: -225"), 8, {"expected a finite number for joint 2 theta, found '.nan'"}},
+      {"NonFiniteNan", edit("min: -160", "min: nan"), 7, {"expected a finite number for joint 1 min, found 'nan'"}},
+      {"NonFiniteOverflow", edit("d: 149.09", "d: 1e999"), 8, {"expected a finite number for joint 2 d, found '1e999'"}},
+      {"NonFiniteHome", edit("home: [0, 0, 10]", "home: [0, .inf, 10]"), 10, {"expected a finite number for home[1], found '.inf'"}},
+      // limits and home
+      {"MinAboveMax", edit("min: 0, max: 300", "min: 300, max: 0"), 9, {"expected joint 3 min < max, found min 300 >= max 0"}},
+      {"MinEqualsMax", edit("min: -160, max: 160", "min: 5, max: 5"), 7, {"expected joint 1 min < max, found min 5 >= max 5"}},
+      {"OnlyMin", edit("min: -160, max: 160", "min: -160"), 7, {"expected both 'min' and 'max' or neither, found only 'min'"}},
+      {"OnlyMax", edit(", min: -225, max: 45", ", max: 45"), 8, {"expected both 'min' and 'max' or neither, found only 'max'"}},
+      {"HomeOutsideRevoluteLimits", edit("home: [0, 0, 10]", "home: [170, 0, 10]"), 10,
+       {"expected home[0] within joint 1's limits [-160, 160], found 170"}},
+      {"HomeOutsidePrismaticLimitsBlockList", edit("home: [0, 0, 10]\n", "home:\n  - 0\n  - 0\n  - 301\n"), 13,
+       {"expected home[2] within joint 3's limits [0, 300], found 301"}},
+      {"HomeTooShort", edit("home: [0, 0, 10]", "home: [0, 0]"), 10, {"expected 3 numbers for home, found 2"}},
+      {"HomeTooLong", edit("home: [0, 0, 10]", "home: [0, 0, 10, 0]"), 10, {"expected 3 numbers for home, found 4"}},
+      {"HomeNotAList", edit("home: [0, 0, 10]", "home: 0"), 10, {"expected a list of 3 numbers for home, found '0'"}},
+      {"ToolXyzWrongLength", edit("xyz: [0, 0, 10]", "xyz: [0, 10]"), 11, {"expected 3 numbers for tool xyz, found 2"}},
+      // joint count
+      {"ZeroJoints", "name: none\nconvention: standard\nunits: {length: mm, angle: deg}\njoints: []\n", 4,
+       {"expected 1 to 32 joints, found 0"}},
+      {"ThirtyThreeJoints", many_joints(33), 5, {"expected 1 to 32 joints, found 33"}},  // where the list starts
+      // unknown names
+      {"UnknownJointType", edit("{type: revolute, a: 431.8", "{type: rotary, a: 431.8"), 8,
+       {"expected joint type 'revolute' or 'prismatic', found 'rotary'"}},
+      {"UnknownConvention", edit("convention: standard", "convention: craig"), 4,
+       {"expected convention 'standard' or 'modified', found 'craig'"}},
+      {"UnknownLengthUnit", edit("length: mm", "length: inch"), 5, {"expected length unit 'mm' or 'm', found 'inch'"}},
+      {"UnknownAngleUnit", edit("angle: deg", "angle: grad"), 5, {"expected angle unit 'deg' or 'rad', found 'grad'"}},
+      // wrong shapes
+      {"TopLevelIsAList", "# a list\n- name: test\n- convention: standard\n", 2,
+       {"expected a robot description as a YAML mapping, found a list"}},
+      {"TopLevelIsAScalar", "# just a name\npuma560\n", 2, {"expected a robot description as a YAML mapping, found 'puma560'"}},
+      {"OnlyComments", "# nothing here\n# at all\n", 1, {"expected a robot description as a YAML mapping, found nothing"}},
+      {"UnitsNotAMapping", edit("units: {length: mm, angle: deg}", "units: mm"), 5, {"expected units as a mapping, found 'mm'"}},
+      {"UnitsEmptyValue", edit("units: {length: mm, angle: deg}", "units:"), 5, {"expected units as a mapping, found nothing"}},
+      {"JointsNotAList", edit(kJointsBlock, "joints: {type: revolute}\n"), 6, {"expected 'joints' as a list, found a mapping"}},
+      {"JointNotAMapping", edit("  - {type: revolute, a: 0, alpha: -90, d: 0, theta: 0, min: -160, max: 160}", "  - revolute"), 7,
+       {"expected joint 1 as a mapping, found 'revolute'"}},
+      {"EmptyName", edit("name: test", "name: ''"), 3, {"expected a robot name, found ''"}},
+      // empty files
+      {"EmptyFile", "", 1, {"expected a robot description, found an empty file"}},
+      {"WhitespaceOnlyFile", "  \n\t\n   \n", 1, {"expected a robot description, found an empty file"}},
+      // YAML syntax errors: the line where the parser noticed
+      {"SyntaxErrorMapValue", edit("convention: standard", "convention: standard: extra"), 4, {"expected valid YAML, found a syntax error"}},
+      {"SyntaxErrorFlowEnd", edit("home: [0, 0, 10]", "home: [0, 0, 10]]"), 10, {"expected valid YAML, found a syntax error"}},
+      {"SyntaxErrorTab", edit("convention: standard", "\tconvention: standard"), 4, {"expected valid YAML, found a syntax error", "tab"}},
+  };
+}
+
+class BadRobotFile : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(BadRobotFile, IsAOneLineErrorNamingOriginAndLine) {
+  const BadFile& b = GetParam();
+  const std::string origin = "robots/" + b.name + ".yaml";
+  EXPECT_TRUE(input_error([&] { parse_robot_yaml(b.text, origin); }, origin + ":" + std::to_string(b.line) + ": ", b.says))
+      << "file:\n" << b.text;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, BadRobotFile, ::testing::ValuesIn(bad_files()),
+                         [](const ::testing::TestParamInfo<BadFile>& info) { return info.param.name; });
+
+TEST(RobotFile, ThirtyTwoJointsAreAllowed) {
+  EXPECT_EQ(parse_robot_yaml(many_joints(32), "many").dof(), 32);
+}
+
+TEST(RobotFile, JointsWithoutLimitsAreContinuousAndHomeDefaultsToZero) {
+  const RobotModel r = parse_robot_yaml(
+      "name: free\nconvention: modified\nunits: {length: m, angle: rad}\njoints:\n"
+      "  - {type: revolute, a: 0, alpha: 0, d: 0.1, theta: 0}\n"
+      "  - {type: revolute, a: 0.2, alpha: 1.5707963267948966, d: 0, theta: 0}\n",
+      "free");
+  EXPECT_FALSE(r.joint(0).limited);
+  EXPECT_FALSE(r.joint(1).limited);
+  EXPECT_EQ(r.convention(), DhConvention::Modified);
+  EXPECT_MATRIX_NEAR(r.home(), Eigen::VectorXd::Zero(2), 0.0);
+  EXPECT_TRUE(r.within_limits(Eigen::Vector2d(100.0, -100.0)));
+  EXPECT_MATRIX_NEAR(r.T_flange_tool().matrix(), Eigen::Matrix4d::Identity(), 0.0);
+}
+
+TEST(RobotFile, UnitsAreConvertedToSi) {
+  // The same arm in mm/deg and in m/rad.
+  const RobotModel mm = parse_robot_yaml(
+      "name: u\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n"
+      "  - {type: revolute, a: 250, alpha: 180, d: 100, theta: 30, min: -90, max: 90}\n"
+      "  - {type: prismatic, a: 0, alpha: 0, d: 50, theta: 45, min: -200, max: 100}\n"
+      "home: [10, -20]\ntool: {xyz: [1, 2, 3], zyx: [10, 20, 30]}\n",
+      "u-mm");
+  const RobotModel m = parse_robot_yaml(
+      "name: u\nconvention: standard\nunits: {length: m, angle: rad}\njoints:\n"
+      "  - {type: revolute, a: 0.25, alpha: 3.141592653589793, d: 0.1, theta: 0.5235987755982988, min: -1.5707963267948966, max: 1.5707963267948966}\n"
+      "  - {type: prismatic, a: 0, alpha: 0, d: 0.05, theta: 0.7853981633974483, min: -0.2, max: 0.1}\n"
+      "home: [0.17453292519943295, -0.02]\ntool: {xyz: [0.001, 0.002, 0.003], zyx: [0.17453292519943295, 0.3490658503988659, 0.5235987755982988]}\n",
+      "u-m");
+  EXPECT_EQ(mm.declared_units().length, LengthUnit::Millimetre);
+  EXPECT_EQ(mm.declared_units().angle, AngleUnit::Degree);
+  EXPECT_EQ(m.declared_units().length, LengthUnit::Metre);
+  EXPECT_EQ(m.declared_units().angle, AngleUnit::Radian);
+  for (int i = 0; i < 2; ++i) {
+    const Joint &a = mm.joint(i), &b = m.joint(i);
+    EXPECT_NEAR(a.a, b.a, 1e-15);
+    EXPECT_NEAR(a.alpha, b.alpha, 1e-15);
+    EXPECT_NEAR(a.d, b.d, 1e-15);
+    EXPECT_NEAR(a.theta, b.theta, 1e-15);
+    EXPECT_NEAR(a.min, b.min, 1e-15);
+    EXPECT_NEAR(a.max, b.max, 1e-15);
+  }
+  EXPECT_MATRIX_NEAR(mm.home(), m.home(), 1e-15);
+  EXPECT_MATRIX_NEAR(mm.T_flange_tool().matrix(), m.T_flange_tool().matrix(), 1e-15);
+  // declared joint units: deg for the revolute joint, mm for the prismatic one
+  EXPECT_MATRIX_NEAR(mm.joints_to_declared(mm.home()), Eigen::Vector2d(10, -20), 1e-12);
+  EXPECT_MATRIX_NEAR(mm.joints_from_declared(Eigen::Vector2d(90, 100)), Eigen::Vector2d(M_PI / 2, 0.1), 1e-15);
+}
+
+TEST(RobotModel, ConstructorValidatesDirectly) {
+  Joint j;
+  j.a = 0.1;
+  EXPECT_THROW(RobotModel("x", DhConvention::Standard, Units{}, {}), InputError);
+  EXPECT_THROW(RobotModel("x", DhConvention::Standard, Units{}, std::vector<Joint>(33, j)), InputError);
+  EXPECT_THROW(RobotModel("", DhConvention::Standard, Units{}, {j}), InputError);
+  EXPECT_THROW(RobotModel("x", DhConvention::Standard, Units{}, {j}, Eigen::VectorXd::Zero(2)), InputError);
+  Joint bad = j;
+  bad.limited = true;
+  bad.min = 1;
+  bad.max = 1;
+  EXPECT_THROW(RobotModel("x", DhConvention::Standard, Units{}, {bad}), InputError);
+  Joint nan = j;
+  nan.d = std::nan("");
+  EXPECT_THROW(RobotModel("x", DhConvention::Standard, Units{}, {nan}), InputError);
+  Joint lim = j;
+  lim.limited = true;
+  lim.min = -1;
+  lim.max = 1;
+  EXPECT_THROW(RobotModel("x", DhConvention::Standard, Units{}, {lim}, Eigen::VectorXd::Constant(1, 2.0)), InputError);
+  EXPECT_NO_THROW(RobotModel("x", DhConvention::Standard, Units{}, {lim}, Eigen::VectorXd::Constant(1, 0.5)));
+}
+
+// ---------------------------------------------------------------------------
+// Files on disk: the path is the origin.
+
+TEST(RobotFileOnDisk, BadFilesNameThePathAndLine) {
+  struct {
+    const char* file;
+    int line;
+    const char* says;
+  } cases[] = {
+      {"bad_alpha_typo.yaml", 7, "unknown key 'alpah' in joint 2"},
+      {"bad_min_max.yaml", 8, "expected joint 3 min < max, found min 300 >= max -300"},
+      {"bad_not_a_mapping.yaml", 2, "expected a robot description as a YAML mapping, found a list"},
+      {"bad_missing_theta.yaml", 6, "missing required field 'theta' in joint 1"},
+      {"bad_home_outside.yaml", 10, "expected home[1] within joint 2's limits [-90, 90], found 95"},
+      {"empty.yaml", 1, "expected a robot description, found an empty file"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = kDataDir + "/" + c.file;
+    const std::string prefix = path + ":" + std::to_string(c.line) + ": ";
+    EXPECT_TRUE(input_error([&] { load_robot_file(path); }, prefix, {c.says}));
+    EXPECT_TRUE(input_error([&] { load_robot(path); }, prefix, {c.says})) << "via load_robot";
+  }
+}
+
+TEST(RobotFileOnDisk, AGoodFileLoadsByPath) {
+  const RobotModel r = load_robot(kDataDir + "/good_rrp.yaml");
+  EXPECT_EQ(r.name(), "good-rrp");
+  EXPECT_EQ(r.joint_types_string(), "RRP");
+}
+
+TEST(RobotFileOnDisk, UnreadablePathsAreErrors) {
+  // Tests may run as root, so no permission tricks: a directory and a missing file.
+  EXPECT_TRUE(input_error([&] { load_robot_file(kDataDir); }, kDataDir + ":1: ",
+                          {"expected a readable robot file, found a directory"}));
+  EXPECT_TRUE(input_error([&] { load_robot(kDataDir + "/"); }, kDataDir + "/:1: ",
+                          {"expected a readable robot file, found a directory"}));
+  const std::string missing = kDataDir + "/no-such-robot.yaml";
+  EXPECT_TRUE(input_error([&] { load_robot_file(missing); }, missing + ":1: ", {"expected a readable robot file, found no such file"}));
+  EXPECT_TRUE(input_error([&] { load_robot("no-such-robot.yaml"); }, "no-such-robot.yaml:1: ", {"found no such file"}));
+}
+
+TEST(RobotFileOnDisk, WhitespaceOnlyFileInATempDir) {
+  const fs::path dir = fs::temp_directory_path() / ("evoik-robot-file-test-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string path = (dir / "blank.yaml").string();
+  std::ofstream(path) << "\n   \n\t\n";
+  EXPECT_TRUE(input_error([&] { load_robot_file(path); }, path + ":1: ", {"found an empty file"}));
+  fs::remove_all(dir);
+}
+
+// ---------------------------------------------------------------------------
+// The catalog.
+
+std::vector<std::string> robot_files_on_disk() {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(kSourceDir + "/host/robots"))
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(Catalog, NamesAreTheFilesInHostRobots) {
+  EXPECT_EQ(catalog_names(), robot_files_on_disk());
+  EXPECT_EQ(catalog_names(), (std::vector<std::string>{"iiwa14", "kuka", "pa10-7c", "panda", "puma560", "scara", "ur5"}));
+}
+
+void expect_same_model(const RobotModel& a, const RobotModel& b) {
+  EXPECT_EQ(a.name(), b.name());
+  EXPECT_EQ(a.convention(), b.convention());
+  EXPECT_EQ(a.declared_units().length, b.declared_units().length);
+  EXPECT_EQ(a.declared_units().angle, b.declared_units().angle);
+  ASSERT_EQ(a.dof(), b.dof());
+  for (int i = 0; i < a.dof(); ++i) {
+    const Joint &x = a.joint(i), &y = b.joint(i);
+    EXPECT_EQ(x.type, y.type);
+    EXPECT_EQ(x.a, y.a);
+    EXPECT_EQ(x.alpha, y.alpha);
+    EXPECT_EQ(x.d, y.d);
+    EXPECT_EQ(x.theta, y.theta);
+    EXPECT_EQ(x.limited, y.limited);
+    EXPECT_EQ(x.min, y.min);
+    EXPECT_EQ(x.max, y.max);
+  }
+  EXPECT_EQ(a.home(), b.home());
+  EXPECT_EQ(a.T_flange_tool().matrix(), b.T_flange_tool().matrix());
+}
+
+class CatalogRobot : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CatalogRobot, LoadsByNameAndByPathToTheSameModel) {
+  const std::string name = GetParam();
+  const std::string path = kSourceDir + "/host/robots/" + name + ".yaml";
+  const RobotModel by_name = load_robot(name);
+  EXPECT_EQ(by_name.name(), name);
+  expect_same_model(by_name, load_catalog_robot(name));
+  expect_same_model(by_name, load_robot(path));
+  expect_same_model(by_name, load_robot_file(path));
+  EXPECT_TRUE(by_name.within_limits(by_name.home())) << "home inside the limits";
+  EXPECT_GT(by_name.reach_bound(), 0.1);
+}
+
+TEST_P(CatalogRobot, EmbeddedTextEqualsTheFile) {
+  const std::string name = GetParam();
+  const std::string file = read_file(kSourceDir + "/host/robots/" + name + ".yaml");
+  ASSERT_FALSE(file.empty());
+  EXPECT_EQ(catalog_yaml(name), file) << "rebuild to re-embed host/robots/" << name << ".yaml";
+}
+
+INSTANTIATE_TEST_SUITE_P(All, CatalogRobot, ::testing::ValuesIn(catalog_names()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string s = info.param;
+                           for (char& c : s)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return s;
+                         });
+
+TEST(Catalog, UnknownNameListsTheCatalog) {
+  std::string msg;
+  EXPECT_TRUE(input_error([] { load_robot("puma600"); }, "unknown robot 'puma600'",
+                          {"iiwa14, kuka, pa10-7c, panda, puma560, scara, ur5", "or a path to a robot file"}, &msg));
+  EXPECT_THROW(catalog_yaml("puma600"), InputError);
+  EXPECT_THROW(load_catalog_robot("puma600"), InputError);
+}
+
+// The paper's robots carry Table I exactly (standard D-H, mm, deg, theta offsets 0).
+struct DhRow {
+  double d, a, alpha;
+};
+
+void expect_table(const std::string& name, const std::string& types, const std::vector<DhRow>& rows) {
+  SCOPED_TRACE(name);
+  const RobotModel r = load_catalog_robot(name);
+  EXPECT_EQ(r.convention(), DhConvention::Standard);
+  EXPECT_EQ(r.declared_units().length, LengthUnit::Millimetre);
+  EXPECT_EQ(r.declared_units().angle, AngleUnit::Degree);
+  EXPECT_EQ(r.joint_types_string(), types);
+  ASSERT_EQ(r.dof(), static_cast<int>(rows.size()));
+  for (int i = 0; i < r.dof(); ++i) {
+    SCOPED_TRACE("joint " + std::to_string(i + 1));
+    EXPECT_NEAR(r.joint(i).d, rows[static_cast<size_t>(i)].d * 1e-3, 1e-15);
+    EXPECT_NEAR(r.joint(i).a, rows[static_cast<size_t>(i)].a * 1e-3, 1e-15);
+    EXPECT_NEAR(r.joint(i).alpha, rows[static_cast<size_t>(i)].alpha * kDeg, 1e-15);
+    EXPECT_EQ(r.joint(i).theta, 0.0);
+  }
+  EXPECT_EQ(r.T_flange_tool().matrix(), Eigen::Matrix4d::Identity());
+}
+
+TEST(Catalog, PaperRobotsCarryTableIExactly) {
+  expect_table("puma560", "RRRRRR",
+               {{0, 0, -90}, {149.09, 431.8, 0}, {0, -20.3, 90}, {433.07, 0, -90}, {0, 0, 90}, {56.25, 0, 0}});
+  expect_table("kuka", "RRRRRR", {{700, 750, -90}, {0, 1250, 0}, {0, -55, -90}, {1500, 0, 90}, {0, 0, 90}, {-230, 0, 180}});
+  expect_table("pa10-7c", "RRRRRRR",
+               {{317, 0, -90}, {0, 0, 90}, {450, 0, -90}, {0, 0, 90}, {480, 0, -90}, {0, 0, 90}, {70, 0, 0}});
+  expect_table("scara", "RRPR", {{0, 250, 0}, {0, 350, 180}, {0, 0, 0}, {114.5, 0, 0}});
+}
+
+}  // namespace
+}  // namespace evoik
