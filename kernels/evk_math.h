@@ -411,6 +411,9 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const evk_real* robot, int n, int m
      * (otherwise a joint pressed into its limit stalls the whole chain). */
     evk_real eg[6];
     for (int r = 0; r < 6; ++r) eg[r] = gain * e[r];
+    /* Gc: the Gram matrix with the fixed joints' columns removed, downdated
+     * from Gs rather than recomputed. */
+    evk_real Gc[36];
     int clamped = 0;
     for (int j = 0; j < n; ++j) {
       EVK_ROBOT_AS const evk_real* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
@@ -418,6 +421,14 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const evk_real* robot, int n, int m
       const evk_real v = qp[j] + gain * dq[j] * s;
       if (P[EVK_J_LIMITED] > EVK_C(0.5) && (v < P[EVK_J_MIN] || v > P[EVK_J_MAX])) {
         const evk_real delta = (fmin(P[EVK_J_MAX], fmax(P[EVK_J_MIN], v)) - qp[j]) / s;
+        if (!clamped)
+          for (int i = 0; i < 36; ++i) Gc[i] = Gs[i];
+        if (n >= 6) {
+          for (int r = 0; r < 6; ++r)
+            for (int c = 0; c < 6; ++c) Gc[6 * r + c] -= J[6 * j + r] * J[6 * j + c];
+        } else {
+          for (int i = 0; i < n; ++i) Gc[n * j + i] = Gc[n * i + j] = EVK_C(0);
+        }
         for (int r = 0; r < 6; ++r) {
           eg[r] -= J[6 * j + r] * delta;
           J[6 * j + r] = EVK_C(0);
@@ -427,7 +438,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const evk_real* robot, int n, int m
     }
     if (clamped) {
       evk_real dq2[EVK_MAX_JOINTS];
-      evk_damped_step(n, J, eg, l2, dq2);
+      evk_damped_solve(n, J, Gc, eg, l2, dq2);
       for (int j = 0; j < n; ++j) {
         const evk_real s = evk_joint_scale(robot, j);
         const int fixed = J[6 * j] == EVK_C(0) && J[6 * j + 1] == EVK_C(0) && J[6 * j + 2] == EVK_C(0) &&
