@@ -34,7 +34,7 @@ if(EVOIK_WITH_OPENCL)
 endif()
 set_target_properties(evoik PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_executable(evoik-cli cli/main.cpp cli/commands.cpp cli/extra_commands.cpp)
+add_executable(evoik-cli cli/main.cpp cli/commands.cpp cli/extra_commands.cpp cli/batch_command.cpp)
 set_target_properties(evoik-cli PROPERTIES OUTPUT_NAME evoik)
 target_link_libraries(evoik-cli PRIVATE evoik CLI11::CLI11 nlohmann_json::nlohmann_json)
 

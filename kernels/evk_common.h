@@ -9,10 +9,9 @@
 
 #ifdef __OPENCL_C_VERSION__
 #define EVK_OPENCL 1
-/* static: C99 "inline" alone gives no external definition (a link error where
- * the compiler declines to inline); always_inline: the fixed sizes (-D build
- * options) reach every loop, so they unroll and private arrays stay in registers. */
-#define EVK_FN static inline __attribute__((always_inline))
+/* static: in OpenCL C (C99 semantics) "inline" alone gives no external
+ * definition, a link error wherever the compiler declines to inline. */
+#define EVK_FN static inline
 #define EVK_ROBOT_AS __constant
 typedef uint evk_u32;
 #define EVK_MULHI(a, b) mul_hi((uint)(a), (uint)(b))

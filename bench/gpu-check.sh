@@ -1,0 +1,154 @@
+#!/usr/bin/env bash
+# The OpenCL backend on a lent NVIDIA GPU machine (see /work/shared/GPU.md):
+# what is there, the device, the OpenCL tests, the throughput bench, a table.
+# Prepare HERE first with bench/gpu-prepare.sh (Release build/ and .gpu-libs/),
+# carry ["build", ".gpu-libs"], then run on the GPU machine from the repository
+# root:  bash bench/gpu-check.sh        (about 5 minutes at most)
+# Environment: GPU_CHECK_BATCH (default 200000) problems in the bench batch.
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+ROOT=$PWD
+LIBS=$ROOT/.gpu-libs
+BATCH=${GPU_CHECK_BATCH:-200000}
+START=$(date +%s)
+TMP=$(mktemp -d /tmp/evoik-gpu-check.XXXXXX)
+export EVOIK_CACHE_DIR=$TMP/cache
+declare -A RESULT
+
+section() { echo; echo "== $* ($(( $(date +%s) - START )) s)"; }
+
+section "machine"
+uname -srm
+nvidia-smi -L 2>&1 || echo "nvidia-smi: not available"
+nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader 2>/dev/null
+GPU=$(nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)
+RESULT[gpu]=${GPU:-none found}
+echo "glibc: $(ldd --version 2>/dev/null | head -1)"
+
+section "NVIDIA OpenCL driver"
+NV_OCL=$(ldconfig -p 2>/dev/null | awk '/libnvidia-opencl\.so\.1/ {print $NF; exit}')
+echo "ldconfig: ${NV_OCL:-no libnvidia-opencl.so.1}"
+echo "find / -name 'libnvidia-opencl*':"
+FOUND=$(timeout 60 find / \( -path /proc -o -path /sys -o -path /dev -o -path "$ROOT" \) -prune -o -name 'libnvidia-opencl*' -print 2>/dev/null)
+echo "${FOUND:-  (none)}"
+[ -z "$NV_OCL" ] && NV_OCL=$(echo "$FOUND" | grep 'libnvidia-opencl\.so\.1$' | head -1)
+[ -z "$NV_OCL" ] && NV_OCL=$(echo "$FOUND" | grep 'libnvidia-opencl\.so' | head -1)
+echo "ls /etc/OpenCL/vendors:"
+ls -l /etc/OpenCL/vendors 2>&1
+for f in /etc/OpenCL/vendors/*.icd; do [ -f "$f" ] && echo "  $f: $(cat "$f")"; done
+
+# The ICD loader finds drivers through .icd files: write one for NVIDIA where
+# the image has none.
+if ! grep -qs nvidia /etc/OpenCL/vendors/*.icd; then
+  if [ -n "$NV_OCL" ]; then
+    mkdir -p "$TMP/vendors"
+    echo "$NV_OCL" > "$TMP/vendors/nvidia.icd"
+    export OCL_ICD_VENDORS=$TMP/vendors
+    echo "wrote $TMP/vendors/nvidia.icd -> $NV_OCL; OCL_ICD_VENDORS=$OCL_ICD_VENDORS"
+  else
+    echo "FINDING: no NVIDIA OpenCL driver (libnvidia-opencl.so*) on this machine"
+  fi
+fi
+
+section "libraries"
+if [ ! -d "$LIBS" ] || [ ! -x build/host/evoik ]; then
+  echo "missing build/ or .gpu-libs/: run bench/gpu-prepare.sh on the build machine and carry both" >&2
+  exit 2
+fi
+# Our libraries without the carried libc (mixing a libc with another ld.so
+# breaks); the carried libstdc++ only where the image's is older than GCC 12's.
+mkdir -p "$TMP/lib"
+for f in "$LIBS"/usr/lib/x86_64-linux-gnu/*.so* "$LIBS"/lib/x86_64-linux-gnu/libgcc_s.so.1; do
+  case $(basename "$f") in libstdc++*) continue ;; esac
+  ln -sf "$f" "$TMP/lib/"
+done
+SYS_CXX=$(ldconfig -p 2>/dev/null | awk '/libstdc\+\+\.so\.6 .*x86-64/ {print $NF; exit}')
+if [ -z "$SYS_CXX" ] || ! grep -qa GLIBCXX_3.4.30 "$SYS_CXX"; then
+  ln -sf "$LIBS"/usr/lib/x86_64-linux-gnu/libstdc++.so.6 "$TMP/lib/"
+  echo "using the carried libstdc++ (image: ${SYS_CXX:-none})"
+fi
+export LD_LIBRARY_PATH=$TMP/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+# The binaries need glibc >= 2.35; on an older image run them with the carried
+# loader and libc.
+RUN=()
+if ! build/host/evoik --version >/dev/null 2>&1; then
+  LOADER=$(ls "$LIBS"/lib64/ld-linux-x86-64.so.2 "$LIBS"/lib/x86_64-linux-gnu/ld-linux-x86-64.so.2 2>/dev/null | head -1)
+  RUN=("$LOADER" --library-path "$TMP/lib:$LIBS/lib/x86_64-linux-gnu:$LIBS/usr/lib/x86_64-linux-gnu")
+  echo "the image's glibc is too old: running through $LOADER (CLI tests that start evoik themselves will fail)"
+fi
+"${RUN[@]}" build/host/evoik --version || { echo "evoik does not start" >&2; exit 2; }
+# The tests run the CLI and read the kernels at the paths they were built with.
+BUILT_SRC=$(grep -ao '/[[:alnum:]_./-]*/build/host/evoik' build/tests/evoik_tests 2>/dev/null | head -1)
+BUILT_SRC=${BUILT_SRC%/build/host/evoik}
+BUILT_SRC=${BUILT_SRC:-/work/main}
+if [ "$(readlink -f "$BUILT_SRC" 2>/dev/null)" != "$ROOT" ]; then
+  if [ ! -e "$BUILT_SRC" ]; then
+    mkdir -p "$(dirname "$BUILT_SRC")" && ln -s "$ROOT" "$BUILT_SRC" && echo "linked $BUILT_SRC -> $ROOT (the tests' build paths)"
+  else
+    echo "note: $BUILT_SRC exists and is not this checkout; the CLI tests may run another evoik"
+  fi
+fi
+
+section "devices"
+[ -x "$LIBS/usr/bin/clinfo" ] && "${RUN[@]}" "$LIBS/usr/bin/clinfo" -l 2>&1
+"${RUN[@]}" build/host/evoik devices
+RC=$?
+RESULT[devices]="exit $RC"
+DEVICE=$("${RUN[@]}" build/host/evoik devices --json 2>/dev/null | grep -o '"name": "[^"]*"' | head -1 | cut -d'"' -f4)
+RESULT[device]=${DEVICE:-none}
+
+section "OpenCL tests (EVOIK_REQUIRE_OPENCL=1)"
+EVOIK_REQUIRE_OPENCL=1 timeout 200 "${RUN[@]}" build/tests/evoik_tests --gtest_filter='*OpenCl*:*opencl*' 2>&1 | tee "$TMP/tests.log" |
+  grep -E '^\[ *(OpenCL|parity|equiv|  FAILED|  PASSED|==========)' || true
+TESTS_RC=${PIPESTATUS[0]}
+PASSED=$(grep -o '\[  PASSED  \] [0-9]* tests' "$TMP/tests.log" | grep -o '[0-9]*' | head -1)
+FAILED=$(grep -c '^\[  FAILED  \] .*(' "$TMP/tests.log")
+RESULT[tests]="exit $TESTS_RC: ${PASSED:-0} passed, $FAILED failed"
+if [ "$TESTS_RC" -ne 0 ]; then
+  echo "--- failures:"
+  grep -B2 -A12 'Failure$\|Failure\b' "$TMP/tests.log" | head -80
+fi
+
+section "throughput (batch $BATCH)"
+ELAPSED=$(( $(date +%s) - START ))
+LEFT=$(( 290 - ELAPSED ))
+if [ "$LEFT" -lt 30 ]; then
+  echo "skipped: $ELAPSED s used"
+elif [ -x build/bench/evoik-bench ]; then
+  timeout "$LEFT" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend both --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench.log"
+  RESULT[threads]=$(grep -o 'threads: [0-9]* solves/s' "$TMP/bench.log" | head -1)
+  RESULT[opencl]=$(grep -o 'opencl: [0-9]* solves/s' "$TMP/bench.log" | head -1)
+else
+  echo "no build/bench/evoik-bench: timing evoik batch on $BATCH generated puma560 targets"
+  python3 - "$BATCH" > "$TMP/targets.csv" <<'PY'
+import math, random, sys
+# puma560 (host/robots/puma560.yaml): standard D-H, mm and deg
+dh = [(0, -90, 0, -160, 160), (431.8, 0, 149.09, -225, 45), (-20.3, 90, 0, -45, 225),
+      (0, -90, 433.07, -180, 180), (0, 90, 0, -125, 125), (0, 0, 56.25, -266, 266)]
+def mul(A, B): return [[sum(A[i][k] * B[k][j] for k in range(4)) for j in range(4)] for i in range(4)]
+random.seed(1)
+print("x,y,z,a,b,c")
+for _ in range(int(sys.argv[1])):
+    T = [[1.0 if i == j else 0.0 for j in range(4)] for i in range(4)]
+    for a, al, d, lo, hi in dh:
+        t, al = math.radians(random.uniform(lo, hi)), math.radians(al)
+        ct, st, ca, sa = math.cos(t), math.sin(t), math.cos(al), math.sin(al)
+        T = mul(T, [[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d], [0, 0, 0, 1]])
+    b = math.asin(max(-1.0, min(1.0, -T[2][0])))
+    print("%.6f,%.6f,%.6f,%.6f,%.6f,%.6f" % (T[0][3], T[1][3], T[2][3], math.degrees(math.atan2(T[1][0], T[0][0])),
+          math.degrees(b), math.degrees(math.atan2(T[2][1], T[2][2]))))
+PY
+  for backend in opencl threads; do
+    t0=$(date +%s.%N)
+    timeout "$(( LEFT / 2 ))" "${RUN[@]}" build/host/evoik batch --robot puma560 --targets "$TMP/targets.csv" --out "$TMP/out-$backend.csv" \
+      --backend "$backend" --chunk "$BATCH"
+    rc=$?
+    t1=$(date +%s.%N)
+    RESULT[$backend]=$(awk -v n="$BATCH" -v a="$t0" -v b="$t1" -v rc="$rc" 'BEGIN {printf "%.0f rows/s (evoik batch, exit %d)", n / (b - a), rc}')
+  done
+fi
+
+section "summary"
+printf '%-10s %s\n' "GPU" "${RESULT[gpu]}" "device" "${RESULT[device]}" "devices" "${RESULT[devices]}" \
+  "tests" "${RESULT[tests]}" "threads" "${RESULT[threads]:-not run}" "opencl" "${RESULT[opencl]:-not run}" \
+  "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg)" "time" "$(( $(date +%s) - START )) s"
+rm -rf "$TMP"

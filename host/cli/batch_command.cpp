@@ -1,0 +1,274 @@
+// evoik batch --robot R --targets IN.csv --out OUT.csv [--chunk N] [--start q] [--progress]
+//
+// IN: a header line, then one target per row: x,y,z,a,b,c (robot units, ZYX),
+// optionally followed by n start joints (robot units). Rows are read, solved
+// and written one chunk at a time, so memory is bounded by the chunk size.
+// OUT: index,converged,generations,q1..qn,position_error_mm,orientation_error_deg,
+// written to OUT.tmp and renamed at the end. A malformed row is written as
+// `index,invalid,` and empty fields, and reported on stderr as
+// IN:LINE: expected ..., found ...
+// Exit: 0 every valid row converged, 1 some did not, 2 IN unreadable.
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "batch_command.hpp"
+#include "evoik/errors.hpp"
+#include "evoik/pose.hpp"
+#include "evoik/robot_file.hpp"
+
+namespace evoik::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Removes the temporary output unless committed (renamed into place).
+class TempOutput {
+ public:
+  explicit TempOutput(std::string final_path) : final_(std::move(final_path)), tmp_(final_ + ".tmp") {}
+  ~TempOutput() {
+    if (!committed_) {
+      if (out_.is_open()) out_.close();
+      std::error_code ec;
+      fs::remove(tmp_, ec);
+    }
+  }
+  TempOutput(const TempOutput&) = delete;
+  TempOutput& operator=(const TempOutput&) = delete;
+
+  std::ostream& open() {
+    out_.open(tmp_, std::ios::out | std::ios::trunc);
+    if (!out_) throw InputError(tmp_ + ": cannot be written: " + std::strerror(errno));
+    return out_;
+  }
+  void commit() {
+    out_.close();
+    if (!out_) throw InputError(tmp_ + ": write failed");
+    std::error_code ec;
+    fs::rename(tmp_, final_, ec);
+    if (ec) throw InputError(final_ + ": cannot rename " + tmp_ + " to it: " + ec.message());
+    committed_ = true;
+  }
+
+ private:
+  std::string final_, tmp_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+std::string trim(const std::string& s) {
+  const size_t b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  const size_t e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::string duration_text(double seconds) {
+  std::ostringstream s;
+  const long t = std::lround(std::max(0.0, seconds));
+  if (t >= 3600) s << t / 3600 << "h " << std::setw(2) << std::setfill('0') << (t % 3600) / 60 << "m";
+  else if (t >= 60) s << t / 60 << "m " << std::setw(2) << std::setfill('0') << t % 60 << "s";
+  else s << t << "s";
+  return s.str();
+}
+
+/// One data row: a problem, or the reason it is invalid.
+struct Row {
+  std::uint64_t index = 0;
+  bool valid = false;
+  ProblemSetup problem;
+};
+
+class BatchCommand : public Command {
+ public:
+  explicit BatchCommand(CLI::App& app)
+      : Command(app.add_subcommand("batch", "Inverse kinematics of many targets: CSV in, CSV out, streamed in chunks")) {
+    sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
+    sub_->add_option("--targets", in_, "Input CSV: a header line, then x,y,z,a,b,c[,q1,...,qn] per row (robot units, ZYX)")
+        ->required();
+    sub_->add_option("--out", out_, "Output CSV: index,converged,generations,q1..qn,position_error_mm,orientation_error_deg")
+        ->required();
+    sub_->add_option("--chunk", chunk_, "Rows solved together (default 4096); memory is bounded by it")
+        ->check(CLI::Range(1, 1 << 24));
+    sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units for rows without their own (default: home)");
+    sub_->add_flag("--progress", progress_, "Report progress on stderr even when it is not a terminal");
+    flags_.add_to(sub_);
+  }
+
+  int run() override {
+    const RobotModel robot = load_robot(robot_);
+    const Eigen::VectorXd default_start = start_.empty() ? robot.home() : parse_joints(robot, "--start", start_);
+    const SolverOptions options = flags_.options();
+
+    std::error_code ec;
+    if (fs::is_directory(in_, ec)) throw InputError(in_ + ": expected a CSV file, found a folder");
+    std::ifstream in(in_);
+    if (!in) throw InputError(in_ + ": cannot be read: " + std::strerror(errno));
+    std::string header;
+    if (!std::getline(in, header)) throw InputError(in_ + ": expected a header line, found an empty file");
+    const std::uintmax_t file_size = fs::file_size(in_, ec);
+
+    std::string note;
+    auto backend = make_backend(flags_, &note);
+    if (!note.empty()) std::cerr << note << "\n";
+    Solver solver(robot, options, std::move(backend));
+
+    TempOutput output(out_);
+    std::ostream& out = output.open();
+    const int n = robot.dof();
+    out << "index,converged,generations";
+    for (int j = 1; j <= n; ++j) out << ",q" << j;
+    out << ",position_error_mm,orientation_error_deg\n";
+    out << std::setprecision(10);
+
+    const bool show_progress = progress_ || ::isatty(STDERR_FILENO);
+    const bool terminal = ::isatty(STDERR_FILENO);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::uint64_t line_number = 1, next_index = 0, rows = 0, invalid = 0, valid = 0, converged = 0;
+    std::vector<Row> chunk;
+    std::vector<ProblemSetup> problems;
+    chunk.reserve(static_cast<size_t>(chunk_));
+    std::string line;
+    bool more = true;
+    while (more) {
+      chunk.clear();
+      while (chunk.size() < static_cast<size_t>(chunk_) && (more = static_cast<bool>(std::getline(in, line)))) {
+        ++line_number;
+        if (trim(line).empty()) continue;  // blank lines are not rows
+        Row r;
+        r.index = next_index++;
+        r.valid = parse_row(robot, line, line_number, default_start, r.problem);
+        r.problem.id = static_cast<std::uint32_t>(r.index);
+        chunk.push_back(std::move(r));
+      }
+      if (chunk.empty()) break;
+      problems.clear();
+      for (const Row& r : chunk)
+        if (r.valid) problems.push_back(r.problem);
+      const std::vector<Result> results = solver.solve_batch(problems);
+      size_t next_result = 0;
+      for (const Row& r : chunk) {
+        ++rows;
+        if (!r.valid) {
+          ++invalid;
+          out << r.index << ",invalid,";
+          for (int j = 0; j < n + 2; ++j) out << ',';
+          out << '\n';
+          continue;
+        }
+        const Result& res = results[next_result++];
+        ++valid;
+        if (res.converged()) ++converged;
+        const Eigen::VectorXd q = robot.joints_to_declared(res.joints);
+        out << r.index << ',' << (res.converged() ? "true" : "false") << ',' << res.generations;
+        for (int j = 0; j < n; ++j) out << ',' << q[j];
+        out << ',' << res.position_error_mm << ',' << res.orientation_error_deg << '\n';
+      }
+      if (!out) throw InputError(out_ + ".tmp: write failed");
+      if (show_progress) report(rows, t0, in, file_size, more, terminal);
+    }
+    if (in.bad()) throw InputError(in_ + ": read failed after line " + std::to_string(line_number));
+    output.commit();
+    if (show_progress) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::cerr << (terminal ? "\r\033[K" : "") << "evoik batch: " << rows << " rows (" << valid << " valid, " << converged
+                << " converged, " << invalid << " invalid) in " << std::fixed << std::setprecision(1) << s << " s -> "
+                << out_ << "\n";
+    }
+    return converged == valid ? 0 : 1;
+  }
+
+ private:
+  /// Parses one data row into `p`; on error prints IN:LINE: expected ..., found ... and returns false.
+  bool parse_row(const RobotModel& robot, const std::string& line, std::uint64_t line_number,
+                 const Eigen::VectorXd& default_start, ProblemSetup& p) const {
+    const int n = robot.dof();
+    const auto fail = [&](const std::string& what) {
+      std::cerr << in_ << ":" << line_number << ": " << what << "\n";
+      return false;
+    };
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    std::string f;
+    while (std::getline(ss, f, ',')) fields.push_back(trim(f));
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    const size_t count = fields.size();
+    if (count != 6 && count != static_cast<size_t>(6 + n))
+      return fail("expected 6 values (x,y,z,a,b,c) or " + std::to_string(6 + n) + " (x,y,z,a,b,c,q1..q" +
+                  std::to_string(n) + "), found " + std::to_string(count));
+    static const char* names[] = {"x", "y", "z", "a", "b", "c"};
+    std::vector<double> v(count);
+    for (size_t i = 0; i < count; ++i) {
+      const std::string& s = fields[i];
+      const std::string column = i < 6 ? std::string(names[i]) : "q" + std::to_string(i - 5);
+      char* end = nullptr;
+      const double x = s.empty() ? 0.0 : std::strtod(s.c_str(), &end);
+      if (s.empty() || end != s.c_str() + s.size())
+        return fail("expected a number in column " + std::to_string(i + 1) + " (" + column + "), found '" + s + "'");
+      if (!std::isfinite(x))
+        return fail("expected a finite number in column " + std::to_string(i + 1) + " (" + column + "), found '" + s + "'");
+      v[i] = x;
+    }
+    const Units u = robot.declared_units();
+    p.target = pose_from_xyz_zyx(Eigen::Vector3d(v[0], v[1], v[2]) * u.metres_per_unit(),
+                                 Eigen::Vector3d(v[3], v[4], v[5]) * u.radians_per_unit());
+    if (count == 6) {
+      p.start = default_start;
+      return true;
+    }
+    Eigen::VectorXd declared(n);
+    for (int j = 0; j < n; ++j) declared[j] = v[static_cast<size_t>(6 + j)];
+    p.start = robot.joints_from_declared(declared);
+    for (int j = 0; j < n; ++j) {
+      const Joint& J = robot.joint(j);
+      const bool checked = J.limited && !(flags_.ignore_limits && J.type == JointType::Revolute);
+      if (checked && (p.start[j] < J.min - 1e-12 || p.start[j] > J.max + 1e-12)) {
+        const double k = robot.joint_unit_scale(j);
+        std::ostringstream s;
+        s << "expected q" << j + 1 << " within [" << J.min / k << ", " << J.max / k << "], found " << declared[j];
+        return fail(s.str());
+      }
+    }
+    return true;
+  }
+
+  static void report(std::uint64_t rows, std::chrono::steady_clock::time_point t0, std::ifstream& in,
+                     std::uintmax_t file_size, bool more, bool terminal) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double rate = s > 0 ? static_cast<double>(rows) / s : 0.0;
+    std::ostringstream m;
+    m << "evoik batch: " << rows << " rows, " << std::fixed << std::setprecision(0) << rate << " rows/s";
+    if (more && file_size > 0) {
+      const std::streamoff pos = in.tellg();
+      if (pos > 0) {
+        const double fraction = static_cast<double>(pos) / static_cast<double>(file_size);
+        if (fraction > 0 && fraction < 1) m << ", ETA " << duration_text(s / fraction - s);
+      }
+    }
+    if (terminal)
+      std::cerr << "\r\033[K" << m.str() << std::flush;
+    else
+      std::cerr << m.str() << "\n";
+  }
+
+  std::string robot_, in_, out_, start_;
+  int chunk_ = 4096;
+  bool progress_ = false;
+  SolverFlags flags_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_batch_command(CLI::App& app) { return std::make_unique<BatchCommand>(app); }
+
+}  // namespace evoik::cli

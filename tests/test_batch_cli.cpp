@@ -1,0 +1,214 @@
+// evoik batch: CSV in, CSV out, streamed in chunks; on the threads backend,
+// and on OpenCL where a device exists.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <random>
+#include <sstream>
+
+#include "cli_process.hpp"
+#include "evoik/kinematics.hpp"
+#include "evoik/pose.hpp"
+#include "evoik/robot_file.hpp"
+#include "test_helpers.hpp"
+#if EVOIK_HAS_OPENCL
+#include "opencl_test_support.hpp"
+#endif
+
+namespace evoik {
+namespace {
+
+namespace fs = std::filesystem;
+using test::Process;
+using test::read_text;
+using test::run_evoik;
+using test::TempDir;
+
+constexpr double kDeg = M_PI / 180.0;
+
+/// x,y,z (mm),a,b,c (deg) of the puma560's tool at random joints.
+std::vector<std::string> target_rows(int count, std::uint64_t seed, std::vector<Eigen::Isometry3d>* poses = nullptr) {
+  const RobotModel r = load_catalog_robot("puma560");
+  std::mt19937_64 rng(seed);
+  std::vector<std::string> rows;
+  for (int i = 0; i < count; ++i) {
+    Eigen::VectorXd q(r.dof());
+    for (int j = 0; j < r.dof(); ++j) q[j] = std::uniform_real_distribution<double>(r.joint(j).min, r.joint(j).max)(rng);
+    const Eigen::Isometry3d T = tool_pose(r, q);
+    if (poses) poses->push_back(T);
+    const Eigen::Vector3d p = T.translation() * 1000.0, zyx = zyx_from_rotation(T.linear()) / kDeg;
+    std::ostringstream s;
+    s << std::setprecision(12) << p.x() << "," << p.y() << "," << p.z() << "," << zyx.x() << "," << zyx.y() << "," << zyx.z();
+    rows.push_back(s.str());
+  }
+  return rows;
+}
+
+void write_file(const fs::path& p, const std::string& header, const std::vector<std::string>& rows) {
+  std::ofstream f(p);
+  f << header << "\n";
+  for (const auto& r : rows) f << r << "\n";
+}
+
+std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
+  std::vector<std::vector<std::string>> out;
+  std::ifstream in(p);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    std::string f;
+    while (std::getline(ss, f, ',')) fields.push_back(f);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    out.push_back(fields);
+  }
+  return out;
+}
+
+const std::string kHeader = "index,converged,generations,q1,q2,q3,q4,q5,q6,position_error_mm,orientation_error_deg";
+
+class BatchCli : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+#if EVOIK_HAS_OPENCL
+    if (GetParam() == "opencl") EVOIK_NEED_OPENCL();
+#else
+    if (GetParam() == "opencl") GTEST_SKIP() << "built without OpenCL";
+#endif
+  }
+  Process batch(const fs::path& in, const fs::path& out, std::vector<std::string> extra = {}) const {
+    std::vector<std::string> args = {"batch", "--robot", "puma560", "--targets", in.string(), "--out", out.string(), "--backend", GetParam()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_evoik(args);
+  }
+};
+
+TEST_P(BatchCli, ChunkBoundariesDoNotChangeTheAnswers) {
+  TempDir dir("batch");
+  std::vector<Eigen::Isometry3d> poses;
+  write_file(dir / "in.csv", "x,y,z,a,b,c", target_rows(10, 7, &poses));
+  const Process small = batch(dir / "in.csv", dir / "out3.csv", {"--chunk", "3"});
+  ASSERT_EQ(small.code, 0) << small;
+  EXPECT_EQ(small.err, "") << "quiet when stderr is not a terminal\n" << small;
+  const Process big = batch(dir / "in.csv", dir / "out100.csv", {"--chunk", "100"});
+  ASSERT_EQ(big.code, 0) << big;
+  const std::string a = read_text(dir / "out3.csv"), b = read_text(dir / "out100.csv");
+  EXPECT_EQ(a, b) << "chunk 3 and chunk 100 differ";
+  EXPECT_FALSE(fs::exists(dir / "out3.csv.tmp"));
+  const auto rows = read_csv(dir / "out3.csv");
+  ASSERT_EQ(rows.size(), 11u);
+  std::string header;
+  for (size_t i = 0; i < rows[0].size(); ++i) header += (i ? "," : "") + rows[0][i];
+  EXPECT_EQ(header, kHeader);
+  const RobotModel r = load_catalog_robot("puma560");
+  for (size_t i = 1; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].size(), 11u) << i;
+    EXPECT_EQ(rows[i][0], std::to_string(i - 1));
+    EXPECT_EQ(rows[i][1], "true");
+    Eigen::VectorXd q(6);
+    for (int j = 0; j < 6; ++j) q[j] = std::stod(rows[i][static_cast<size_t>(3 + j)]) * kDeg;
+    EXPECT_POSE_NEAR(tool_pose(r, q), poses[i - 1], 1.01e-3 + 1e-6, 0.505 * kDeg) << "row " << i - 1;
+    EXPECT_LE(std::stod(rows[i][9]), 1.0);
+    EXPECT_LE(std::stod(rows[i][10]), 0.5);
+  }
+}
+
+TEST_P(BatchCli, InvalidRowsAreReportedAndTheRunGoesOn) {
+  TempDir dir("batch");
+  const std::vector<std::string> good = target_rows(3, 11);
+  const std::vector<std::string> rows = {
+      good[0],
+      "1,2,3",                                  // line 3: wrong column count
+      "730.9,308.4,abc,129.5,0.48,92.1",        // line 4: not a number
+      "730.9,308.4,144.2,129.5,0.48,nan",       // line 5: NaN
+      good[1] + ",10,300,30,40,50,60",          // line 6: start q2 outside [-225, 45]
+      good[2] + ",10,-20,30,40,50,60",          // line 7: valid, with its own start
+      "",                                       // a blank line is not a row
+      good[1],
+  };
+  write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
+  const Process r = batch(dir / "in.csv", dir / "out.csv", {"--chunk", "2"});
+  EXPECT_EQ(r.code, 0) << "every valid row converged\n" << r;
+  const std::string in = (dir / "in.csv").string();
+  for (const std::string& expected : {in + ":3: expected 6 values (x,y,z,a,b,c) or 12 (x,y,z,a,b,c,q1..q6), found 3",
+                                      in + ":4: expected a number in column 3 (z), found 'abc'",
+                                      in + ":5: expected a finite number in column 6 (c), found 'nan'",
+                                      in + ":6: expected q2 within [-225, 45], found 300"})
+    EXPECT_NE(r.err.find(expected + "\n"), std::string::npos) << expected << "\n" << r;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 4) << r;
+  const auto out = read_csv(dir / "out.csv");
+  ASSERT_EQ(out.size(), 8u) << read_text(dir / "out.csv");
+  const std::vector<std::string> status = {"true", "invalid", "invalid", "invalid", "invalid", "true", "true"};
+  for (size_t i = 0; i < status.size(); ++i) {
+    ASSERT_EQ(out[i + 1].size(), 11u) << i;
+    EXPECT_EQ(out[i + 1][0], std::to_string(i));
+    EXPECT_EQ(out[i + 1][1], status[i]) << "row " << i;
+    if (status[i] == "invalid") {
+      for (size_t f = 2; f < 11; ++f) EXPECT_EQ(out[i + 1][f], "") << "row " << i << " field " << f;
+    }
+  }
+  // an unreachable target: written, not converged, exit 1
+  write_file(dir / "far.csv", "x,y,z,a,b,c", {good[0], "5000,0,0,0,0,0"});
+  const Process far = batch(dir / "far.csv", dir / "far-out.csv");
+  EXPECT_EQ(far.code, 1) << far;
+  const auto fo = read_csv(dir / "far-out.csv");
+  ASSERT_EQ(fo.size(), 3u);
+  EXPECT_EQ(fo[2][1], "false");
+}
+
+TEST_P(BatchCli, EmptyHeaderOnlyAndOneRowFiles) {
+  TempDir dir("batch");
+  std::ofstream(dir / "empty.csv").close();
+  const Process e = batch(dir / "empty.csv", dir / "out.csv");
+  EXPECT_EQ(e.code, 2) << e;
+  EXPECT_NE(e.err.find("expected a header line"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(dir / "out.csv"));
+  EXPECT_FALSE(fs::exists(dir / "out.csv.tmp"));
+
+  write_file(dir / "header.csv", "x,y,z,a,b,c", {});
+  const Process h = batch(dir / "header.csv", dir / "out.csv");
+  EXPECT_EQ(h.code, 0) << h;
+  EXPECT_EQ(read_text(dir / "out.csv"), kHeader + "\n");
+
+  write_file(dir / "one.csv", "x,y,z,a,b,c", target_rows(1, 3));
+  const Process o = batch(dir / "one.csv", dir / "one-out.csv", {"--start", "10,-20,30,0,10,0"});
+  EXPECT_EQ(o.code, 0) << o;
+  const auto rows = read_csv(dir / "one-out.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1][0], "0");
+  EXPECT_EQ(rows[1][1], "true");
+}
+
+TEST_P(BatchCli, UnreadableInputLeavesNoOutput) {
+  TempDir dir("batch");
+  const Process m = batch(dir / "missing.csv", dir / "out.csv");
+  EXPECT_EQ(m.code, 2) << m;
+  EXPECT_NE(m.err.find("missing.csv"), std::string::npos) << m;
+  EXPECT_FALSE(fs::exists(dir / "out.csv"));
+  EXPECT_FALSE(fs::exists(dir / "out.csv.tmp"));
+  // an error after the output was opened (here: an unusable device) leaves no file either
+  write_file(dir / "in.csv", "x,y,z,a,b,c", target_rows(2, 5));
+  const Process d = batch(dir / "in.csv", dir / "out.csv", {"--device", "no-such-device"});
+  if (GetParam() == "opencl") {
+    EXPECT_EQ(d.code, 3) << d;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out.csv.tmp"));
+}
+
+TEST_P(BatchCli, ProgressOnRequest) {
+  TempDir dir("batch");
+  write_file(dir / "in.csv", "x,y,z,a,b,c", target_rows(5, 9));
+  const Process r = batch(dir / "in.csv", dir / "out.csv", {"--progress", "--chunk", "2"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.err.find("rows/s"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("5 rows (5 valid, 5 converged, 0 invalid)"), std::string::npos) << r;
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, BatchCli, ::testing::Values("threads", "opencl"),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace evoik

@@ -1,0 +1,470 @@
+// The OpenCL backend against the threads backend (parity), and its device,
+// program cache, memory and error handling. Runs on PoCL without a GPU.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <unistd.h>
+
+#include "evoik/errors.hpp"
+#include "evoik/kinematics.hpp"
+#include "evoik/opencl_backend.hpp"
+#include "evoik/pose.hpp"
+#include "evoik/robot_file.hpp"
+#include "evoik/solver.hpp"
+#include "evoik/threads_backend.hpp"
+#include "opencl_test_support.hpp"
+#include "test_helpers.hpp"
+
+namespace evoik {
+namespace {
+
+namespace fs = std::filesystem;
+using test::ScopedEnv;
+
+Eigen::VectorXd random_joints(const RobotModel& r, std::mt19937_64& rng) {
+  Eigen::VectorXd q(r.dof());
+  for (int i = 0; i < r.dof(); ++i) {
+    const Joint& j = r.joint(i);
+    const double lo = j.limited ? j.min : -M_PI, hi = j.limited ? j.max : M_PI;
+    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+  }
+  return q;
+}
+
+std::vector<ProblemSetup> random_problems(const RobotModel& r, int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<ProblemSetup> p;
+  for (int i = 0; i < count; ++i) p.push_back({static_cast<std::uint32_t>(i), tool_pose(r, random_joints(r, rng)), r.home()});
+  return p;
+}
+
+/// The reference FK of a converged answer meets both tolerances (float errors
+/// reported by a kernel may differ from the double reference in the last digits).
+::testing::AssertionResult reaches(const RobotModel& r, const Result& res, const Eigen::Isometry3d& target, const SolverOptions& o) {
+  if (!r.within_limits(res.joints, 1e-6)) return ::testing::AssertionFailure() << "joints outside the limits: " << res.joints.transpose();
+  const Eigen::Isometry3d T = tool_pose(r, res.joints);
+  const double dp_mm = (T.translation() - target.translation()).norm() * 1000.0;
+  const double da_deg = rotation_distance(T.linear(), target.linear()) * 180.0 / M_PI;
+  if (dp_mm > o.tolerance_position_mm * 1.01 + 1e-3 || da_deg > o.tolerance_orientation_deg * 1.01 + 1e-3)
+    return ::testing::AssertionFailure() << "reference FK misses the target by " << dp_mm << " mm, " << da_deg << " deg (solver said "
+                                         << res.position_error_mm << " mm, " << res.orientation_error_deg << " deg)";
+  return ::testing::AssertionSuccess();
+}
+
+/// Largest joint difference, continuous revolute joints compared modulo 2 pi.
+double joint_distance(const RobotModel& r, const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  double d = 0;
+  for (int j = 0; j < r.dof(); ++j) {
+    double x = std::abs(a[j] - b[j]);
+    if (r.joint(j).type == JointType::Revolute && !r.joint(j).limited) x = std::min(x, std::abs(2 * M_PI - x));
+    d = std::max(d, x);
+  }
+  return d;
+}
+
+struct ParityCase {
+  std::string robot;
+  Method method;
+  Precision precision;
+};
+
+std::string case_name(const ParityCase& c) {
+  std::string n = c.robot + "_" + to_string(c.method) + (c.precision == Precision::Double ? "_double" : "_float");
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return n;
+}
+
+class OpenClParity : public ::testing::TestWithParam<ParityCase> {};
+
+// Whole solves, threads (double) against OpenCL, 40 random reachable targets
+// from the home pose, every converged answer checked with the reference FK.
+// The evolutionary loop amplifies rounding differences wherever a selection is
+// a near tie, so how close the two runs stay depends on the method:
+//  - evoik in float (damped steps): the same status for every target, the same
+//    generation count for >= 90 %, joints within 1e-3 for >= 90 % of the
+//    targets that converged after the same generation count (the others are
+//    different answers among children that met the tolerance in the same
+//    generation: 2 pi turns of wide joints, wrist flips, self-motion of 7-DoF
+//    arms);
+//  - the paper's method (undamped steps of noisy Jacobians) is chaotic in float;
+//    in double the same three checks hold for >= 90 % of the targets; in float
+//    only the success rates are compared.
+TEST_P(OpenClParity, SameAnswersAsThreads) {
+  EVOIK_NEED_OPENCL();
+  const ParityCase& pc = GetParam();
+  if (pc.precision == Precision::Double && !test::opencl_device()->fp64) GTEST_SKIP() << "the device has no fp64";
+  const RobotModel r = load_catalog_robot(pc.robot);
+  SolverOptions o;
+  o.method = pc.method;
+  o.seed = 20261212;
+  o.precision = pc.precision;
+  if (o.method == Method::Paper) o.max_generations = 400;
+  const std::vector<ProblemSetup> problems = random_problems(r, 40, 4242);
+  const std::vector<Result> ref = Solver(r, o, make_threads_backend(2)).solve_batch(problems);
+  Solver cl(r, o, make_opencl_backend());
+  const std::vector<Result> got = cl.solve_batch(problems);
+  ASSERT_EQ(ref.size(), got.size());
+  const bool strict = pc.method == Method::Evoik;
+  const bool close = strict || pc.precision == Precision::Double;
+  int same_status = 0, same_generations = 0, both_converged = 0, same_joints = 0, converged_ref = 0, converged_cl = 0;
+  for (size_t i = 0; i < problems.size(); ++i) {
+    converged_ref += ref[i].converged();
+    converged_cl += got[i].converged();
+    if (got[i].converged()) {
+      EXPECT_TRUE(reaches(r, got[i], problems[i].target, o)) << "opencl, target " << i;
+    }
+    if (ref[i].converged()) {
+      EXPECT_TRUE(reaches(r, ref[i], problems[i].target, o)) << "threads, target " << i;
+    }
+    EXPECT_TRUE(r.within_limits(got[i].joints, 1e-6)) << "opencl, target " << i << ": " << got[i].joints.transpose();
+    if (ref[i].converged() == got[i].converged()) {
+      ++same_status;
+    } else if (strict) {
+      ADD_FAILURE() << "target " << i << ": threads " << to_string(ref[i].status) << " after " << ref[i].generations << ", opencl "
+                    << to_string(got[i].status) << " after " << got[i].generations;
+    }
+    if (ref[i].generations != got[i].generations) continue;
+    ++same_generations;
+    if (!ref[i].converged() || !got[i].converged()) continue;
+    ++both_converged;
+    if (joint_distance(r, ref[i].joints, got[i].joints) <= 1e-3) ++same_joints;
+  }
+  const int n = static_cast<int>(problems.size());
+  std::cout << "[ parity   ] " << r.name() << "/" << to_string(o.method) << " on " << cl.backend().description() << ": status "
+            << same_status << "/" << n << ", generations " << same_generations << "/" << n << ", joints within 1e-3 "
+            << same_joints << "/" << both_converged << ", converged threads " << converged_ref << " opencl " << converged_cl
+            << std::endl;
+  const auto ninety = [](int of) { return (9 * of + 9) / 10; };
+  if (close) {
+    EXPECT_GE(same_status, ninety(n));
+    EXPECT_GE(same_generations, ninety(n)) << "generation counts agree for " << same_generations << " of " << n;
+    EXPECT_GE(same_joints, ninety(both_converged))
+        << "joints within 1e-3 for " << same_joints << " of the " << both_converged
+        << " targets that converged after the same generation count";
+  } else {
+    EXPECT_LE(std::abs(converged_ref - converged_cl), n / 4) << "success rates differ: threads " << converged_ref << ", opencl " << converged_cl;
+  }
+}
+
+std::vector<ParityCase> parity_cases() {
+  std::vector<ParityCase> c;
+  for (const char* robot : {"puma560", "kuka", "pa10-7c", "scara", "panda"}) {
+    c.push_back({robot, Method::Evoik, Precision::Float});
+    c.push_back({robot, Method::Paper, Precision::Float});
+    c.push_back({robot, Method::Paper, Precision::Double});
+  }
+  return c;
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalog, OpenClParity, ::testing::ValuesIn(parity_cases()),
+                         [](const auto& info) { return case_name(info.param); });
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+class OpenClEquivalence : public ::testing::TestWithParam<std::string> {};
+
+// Three generations on both backends from the same population, with the same
+// parents, modes and child parameters (no selection, so no amplification by
+// the loop): every kernel path (analytic and eq. (4) Jacobians, noise, the
+// damping ladder, the limit re-solve, restarts of a whole problem and of one
+// family, an inactive problem, the ping-pong buffers) agrees with the threads
+// backend to float accuracy. A few children take steps near a singularity or
+// into a limit, where float and double part ways; the quantiles bound the rest.
+TEST_P(OpenClEquivalence, SameChildrenFromTheSameParents) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel r = load_catalog_robot(GetParam());
+  for (bool numeric : {false, true}) {
+    KernelConfig c;
+    c.population = 24;
+    c.parents = 4;
+    c.numeric_jacobian = numeric;
+    c.precision = Precision::Float;
+    c.seed = 0x123456789abcdefull;
+    auto ref = make_threads_backend(1);
+    auto cl = make_opencl_backend();
+    ref->configure(r, c);
+    cl->configure(r, c);
+    std::mt19937_64 rng(99);
+    std::vector<ProblemSetup> problems;
+    for (int i = 0; i < 16; ++i) {
+      // starts near an answer: the regime the solver spends its generations in
+      const Eigen::VectorXd q = random_joints(r, rng);
+      Eigen::VectorXd start = q;
+      for (int j = 0; j < r.dof(); ++j)
+        start[j] += std::normal_distribution<double>(0.0, r.joint(j).type == JointType::Prismatic ? 0.01 : 0.1)(rng);
+      problems.push_back({static_cast<std::uint32_t>(1000 + 7 * i), tool_pose(r, q), r.normalized(start)});
+    }
+    ref->load(problems);
+    cl->load(problems);
+    GenerationRequest rq;
+    static const double gain[] = {0.0, 1.0, 1.0, 0.7, 0.6, 1.0};
+    static const double damping[] = {0.0, 1e-4, 1e-2, 1e-3, 1e-1, 1e-5};
+    for (int k = 0; k < c.population; ++k) rq.children.push_back({gain[k % 6], damping[k % 6], k % 6 == 5 ? 0.5 : 0.0});
+    for (int i = 0; i < 16; ++i)
+      if (i != 2) rq.active.push_back(i);  // one problem sits out
+    std::vector<ChildError> ea, eb;
+    std::vector<double> dpos, dori, dq;
+    int restarts_compared = 0;
+    for (int g = 0; g < 3; ++g) {
+      rq.generation = 5 + g;
+      rq.parents.clear();
+      rq.modes.clear();
+      for (size_t i = 0; i < rq.active.size(); ++i) {
+        for (int l = 0; l < c.parents; ++l) {
+          int p = g == 0 ? 0 : (static_cast<int>(i) * 5 + l * 7 + g) % c.population;
+          if (i == 3 && l == 2) p = -1;  // this family restarts from random joints
+          rq.parents.push_back(p);
+        }
+        rq.modes.push_back(i == 5 && g == 1 ? ChildMode::Random : ChildMode::Step);
+      }
+      ref->evaluate(rq, ea);
+      cl->evaluate(rq, eb);
+      ASSERT_EQ(ea.size(), rq.active.size() * 24);
+      ASSERT_EQ(ea.size(), eb.size());
+      std::vector<std::pair<int, int>> all;
+      for (int slot : rq.active)
+        for (int k = 0; k < c.population; ++k) all.push_back({slot, k});
+      const auto qa = ref->gather_joints(all), qb = cl->gather_joints(all);
+      ASSERT_EQ(qa.size(), qb.size());
+      for (size_t i = 0; i < ea.size(); ++i) {
+        const int slot_index = static_cast<int>(i) / c.population, k = static_cast<int>(i) % c.population;
+        dpos.push_back(std::abs(ea[i].position_mm - eb[i].position_mm) / (1.0 + ea[i].position_mm));
+        dori.push_back(std::abs(ea[i].orientation_deg - eb[i].orientation_deg) / (1.0 + ea[i].orientation_deg));
+        dq.push_back(joint_distance(r, qa[i], qb[i]));
+        // random restarts use the same Philox words on both: the same joints to float rounding
+        if ((slot_index == 5 && g == 1) || (slot_index == 3 && k * c.parents / c.population == 2)) {
+          EXPECT_LT(joint_distance(r, qa[i], qb[i]), 1e-5) << "restart child " << k << " of problem " << rq.active[static_cast<size_t>(slot_index)];
+          ++restarts_compared;
+        }
+      }
+    }
+    EXPECT_EQ(restarts_compared, 6 * 3 + 24);
+    const double scale = numeric ? 100.0 : 1.0;  // eq. (4) differences in float carry ~1e-3 relative error
+    std::cout << "[ equiv    ] " << r.name() << (numeric ? " numeric" : " analytic") << " Jacobian: relative error difference median "
+              << quantile(dpos, 0.5) << " / " << quantile(dori, 0.5) << ", 90% " << quantile(dpos, 0.9) << " / " << quantile(dori, 0.9)
+              << "; joints median " << quantile(dq, 0.5) << ", 90% " << quantile(dq, 0.9) << std::endl;
+    EXPECT_LT(quantile(dpos, 0.5), 5e-5 * scale);
+    EXPECT_LT(quantile(dori, 0.5), 5e-5 * scale);
+    EXPECT_LT(quantile(dpos, 0.9), 1e-3 * scale);
+    EXPECT_LT(quantile(dori, 0.9), 1e-3 * scale);
+    EXPECT_LT(quantile(dq, 0.5), 2e-6 * scale);
+    EXPECT_LT(quantile(dq, 0.9), 1e-4 * scale);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalog, OpenClEquivalence, ::testing::ValuesIn(catalog_names()), [](const auto& info) {
+  std::string n = info.param;
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return n;
+});
+
+}  // namespace
+}  // namespace evoik
+
+namespace evoik {
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("evoik-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+Result solve_one(std::unique_ptr<Backend> b, const RobotModel& r, const Eigen::Isometry3d& target) {
+  SolverOptions o;
+  o.precision = Precision::Float;
+  return Solver(r, o, std::move(b)).solve(target);
+}
+
+TEST(OpenClBackend, DeviceByIndexNameAndEnvironment) {
+  EVOIK_NEED_OPENCL();
+  const DeviceInfo& d = *test::opencl_device();
+  EXPECT_EQ(select_opencl_device(std::to_string(d.index)).name, d.name);
+  std::string part = d.name.substr(0, std::min<size_t>(6, d.name.size()));
+  for (char& c : part) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  EXPECT_EQ(select_opencl_device(part).name, d.name) << "name substrings are case-insensitive";
+  const int count = static_cast<int>(list_opencl_devices().size());
+  try {
+    select_opencl_device(std::to_string(count));
+    ADD_FAILURE() << "an index past the last device must throw";
+  } catch (const DeviceError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected a device index"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(select_opencl_device("no-such-device-anywhere"), DeviceError);
+  {
+    ScopedEnv env("EVOIK_DEVICE", std::to_string(d.index));
+    EXPECT_EQ(OpenClBackend().device().name, d.name);
+  }
+  {
+    ScopedEnv env("EVOIK_DEVICE", "no-such-device-anywhere");
+    try {
+      OpenClBackend b;
+      ADD_FAILURE() << "EVOIK_DEVICE naming no device must throw";
+    } catch (const DeviceError& e) {
+      EXPECT_NE(std::string(e.what()).find("EVOIK_DEVICE"), std::string::npos) << e.what();
+    }
+    OpenClOptions o;
+    o.device = std::to_string(d.index);  // an explicit device wins over the environment
+    EXPECT_EQ(OpenClBackend(o).device().name, d.name);
+  }
+  const DeviceInfo listed = list_opencl_devices()[static_cast<size_t>(d.index)];
+  EXPECT_GT(listed.compute_units, 0);
+  EXPECT_GT(listed.global_memory, 0u);
+  EXPECT_FALSE(listed.driver_version.empty());
+}
+
+TEST(OpenClBackend, ProgramCacheHitsMissesAndSurvivesCorruption) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel r = load_catalog_robot("scara");
+  const Eigen::Isometry3d target = tool_pose(r, (Eigen::VectorXd(4) << 0.3, -0.5, -0.1, 0.7).finished());
+  const fs::path dir = fresh_dir("cache");
+  ScopedEnv env("EVOIK_CACHE_DIR", dir.string());
+  KernelConfig c;
+  c.precision = Precision::Float;
+  auto configure = [&]() {
+    auto b = std::make_unique<OpenClBackend>();
+    b->configure(r, c);
+    return b;
+  };
+  EXPECT_FALSE(configure()->program_from_cache()) << "an empty cache folder";
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path());
+  ASSERT_EQ(files.size(), 1u) << "one cached binary";
+  EXPECT_TRUE(configure()->program_from_cache());
+  const Result cached = solve_one(configure(), r, target);
+  EXPECT_TRUE(cached.converged());
+
+  // corrupt: flip bytes in the middle, then truncate
+  {
+    std::fstream f(files[0], std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(files[0]) / 2));
+    f.write("garbage!", 8);
+  }
+  EXPECT_FALSE(configure()->program_from_cache()) << "a corrupt binary is rebuilt";
+  EXPECT_TRUE(configure()->program_from_cache()) << "and stored again";
+  fs::resize_file(files[0], 100);
+  const Result rebuilt = solve_one(std::make_unique<OpenClBackend>(), r, target);
+  EXPECT_EQ(rebuilt.generations, cached.generations);
+  EXPECT_EQ(rebuilt.joints, cached.joints);
+
+  // a cache "folder" that is a file: nothing can be stored, the build still works
+  const fs::path not_a_dir = dir / "plain-file";
+  std::ofstream(not_a_dir) << "x";
+  ScopedEnv env2("EVOIK_CACHE_DIR", not_a_dir.string());
+  EXPECT_FALSE(configure()->program_from_cache());
+  EXPECT_TRUE(solve_one(std::make_unique<OpenClBackend>(), r, target).converged());
+  fs::remove_all(dir);
+}
+
+TEST(OpenClBackend, KernelDirectoryReplacesEmbeddedKernels) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel r = load_catalog_robot("puma560");
+  KernelConfig c;
+  c.precision = Precision::Float;
+  const fs::path dir = fresh_dir("kernels");
+  // a copy of the sources works like the embedded ones
+  for (const auto& e : fs::directory_iterator(fs::path(EVOIK_SOURCE_DIR) / "kernels")) fs::copy(e.path(), dir / e.path().filename());
+  {
+    ScopedEnv env("EVOIK_KERNEL_DIR", dir.string());
+    OpenClBackend b;
+    EXPECT_NO_THROW(b.configure(r, c));
+  }
+  // a broken generation.cl: the error carries the compiler's build log
+  std::ofstream(dir / "generation.cl") << "#include \"evk_math.h\"\n__kernel void evk_generation(__global float* x) { x[0] = undeclared_thing; }\n";
+  {
+    ScopedEnv env("EVOIK_KERNEL_DIR", dir.string());
+    OpenClBackend b;
+    try {
+      b.configure(r, c);
+      ADD_FAILURE() << "a broken kernel must not build";
+    } catch (const DeviceError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("build log"), std::string::npos) << what;
+      EXPECT_NE(what.find("undeclared_thing"), std::string::npos) << what;
+    }
+  }
+  {
+    ScopedEnv env("EVOIK_KERNEL_DIR", (dir / "missing").string());
+    OpenClBackend b;
+    EXPECT_THROW(b.configure(r, c), DeviceError);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(OpenClBackend, BatchTooLargeForTheDeviceNamesOneThatFits) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel r = load_catalog_robot("puma560");
+  OpenClOptions opt;
+  opt.memory_limit = 1 << 20;  // 1 MiB of "device memory"
+  OpenClBackend b(opt);
+  KernelConfig c;
+  c.precision = Precision::Float;
+  b.configure(r, c);
+  const size_t fit = b.max_batch();
+  ASSERT_GT(fit, 10u);
+  ASSERT_LT(fit, 5000u);
+  std::vector<ProblemSetup> problems = random_problems(r, static_cast<int>(fit) + 1, 1);
+  try {
+    b.load(problems);
+    ADD_FAILURE() << "a batch over the memory limit must throw";
+  } catch (const DeviceError& e) {
+    EXPECT_NE(std::string(e.what()).find("at most " + std::to_string(fit)), std::string::npos) << e.what();
+  }
+  problems.pop_back();
+  EXPECT_NO_THROW(b.load(problems));
+}
+
+TEST(OpenClBackend, BuffersGrowAndAnswersDoNotDependOnTheBatch) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel r = load_catalog_robot("kuka");
+  SolverOptions o;
+  o.precision = Precision::Float;
+  Solver s(r, o, make_opencl_backend());
+  EXPECT_NE(s.backend().description().find("float"), std::string::npos) << s.backend().description();
+  const std::vector<ProblemSetup> big = random_problems(r, 300, 5);
+  const std::vector<ProblemSetup> small(big.begin() + 100, big.begin() + 103);
+  const auto a = s.solve_batch(small);
+  const auto b = s.solve_batch(big);  // grows the buffers
+  const auto c = s.solve_batch(small);  // reuses them
+  const auto alone = s.solve_batch({big[101]});
+  for (size_t i = 0; i < small.size(); ++i) {
+    EXPECT_EQ(a[i].generations, b[100 + i].generations) << i;
+    EXPECT_EQ(a[i].joints, b[100 + i].joints) << i;
+    EXPECT_EQ(a[i].joints, c[i].joints) << i;
+  }
+  EXPECT_EQ(alone[0].joints, a[1].joints);
+  EXPECT_TRUE(s.solve_batch({}).empty());
+}
+
+TEST(OpenClBackend, DoublePrecisionWhereTheDeviceHasFp64) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel r = load_catalog_robot("panda");
+  KernelConfig c;
+  c.precision = Precision::Double;
+  OpenClBackend b;
+  if (!b.device().fp64) {
+    try {
+      b.configure(r, c);
+      ADD_FAILURE() << "double without cl_khr_fp64 must throw";
+    } catch (const DeviceError& e) {
+      EXPECT_NE(std::string(e.what()).find("cl_khr_fp64"), std::string::npos) << e.what();
+    }
+    return;
+  }
+  b.configure(r, c);
+  EXPECT_NE(b.description().find("double"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace evoik
