@@ -53,8 +53,9 @@ constexpr double kProgress = 0.7;
 constexpr int kOutOfReachStop = 20;
 constexpr double kImprovement = 1e-3;
 
-/// The paper's attenuation: 1 at first, decreasing towards a floor.
-double paper_alpha(int t) { return std::max(0.3, 0.7 * std::pow(0.98, t)); }
+/// The paper's attenuation: 1 at first, decreasing towards a floor. Calibrated on
+/// Table II (without joint limits, as the paper ran): alpha_t = max(0.6, 0.8^t).
+double paper_alpha(int t) { return std::max(0.6, std::pow(0.8, t)); }
 
 int family_of(int k, int m, int u) { return k * u / m; }
 int first_of_family(int l, int m, int u) { return (l * m + u - 1) / u; }
