@@ -46,7 +46,7 @@ std::vector<ProblemSetup> random_problems(const RobotModel& r, int count, std::u
 /// The reference FK of a converged answer meets both tolerances (float errors
 /// reported by a kernel may differ from the double reference in the last digits).
 ::testing::AssertionResult reaches(const RobotModel& r, const Result& res, const Eigen::Isometry3d& target, const SolverOptions& o) {
-  if (!r.within_limits(res.joints, 1e-6)) return ::testing::AssertionFailure() << "joints outside the limits: " << res.joints.transpose();
+  if (o.joint_limits && !r.within_limits(res.joints, 1e-6)) return ::testing::AssertionFailure() << "joints outside the limits: " << res.joints.transpose();
   const Eigen::Isometry3d T = tool_pose(r, res.joints);
   const double dp_mm = (T.translation() - target.translation()).norm() * 1000.0;
   const double da_deg = rotation_distance(T.linear(), target.linear()) * 180.0 / M_PI;
@@ -105,6 +105,7 @@ TEST_P(OpenClParity, SameAnswersAsThreads) {
   o.seed = 20261212;
   o.precision = pc.precision;
   if (o.method == Method::Paper) o.max_generations = 400;
+  o.joint_limits = o.method == Method::Evoik;  // the paper's method as the bench runs it
   const std::vector<ProblemSetup> problems = random_problems(r, 40, 4242);
   const std::vector<Result> ref = Solver(r, o, make_threads_backend(2)).solve_batch(problems);
   Solver cl(r, o, make_opencl_backend());
@@ -122,7 +123,9 @@ TEST_P(OpenClParity, SameAnswersAsThreads) {
     if (ref[i].converged()) {
       EXPECT_TRUE(reaches(r, ref[i], problems[i].target, o)) << "threads, target " << i;
     }
-    EXPECT_TRUE(r.within_limits(got[i].joints, 1e-6)) << "opencl, target " << i << ": " << got[i].joints.transpose();
+    if (o.joint_limits) {
+      EXPECT_TRUE(r.within_limits(got[i].joints, 1e-6)) << "opencl, target " << i << ": " << got[i].joints.transpose();
+    }
     if (ref[i].converged() == got[i].converged()) {
       ++same_status;
     } else if (strict) {
