@@ -3,11 +3,24 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <random>
 #include <sstream>
 
 #include "evoik/pose.hpp"
+#include "evoik/robot_model.hpp"
 
 namespace evoik::test {
+
+/// Uniform joints within the limits; continuous revolute joints in [-pi, pi].
+inline Eigen::VectorXd random_joints(const RobotModel& r, std::mt19937_64& rng) {
+  Eigen::VectorXd q(r.dof());
+  for (int i = 0; i < r.dof(); ++i) {
+    const Joint& j = r.joint(i);
+    const double lo = j.limited ? j.min : -M_PI, hi = j.limited ? j.max : M_PI;
+    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+  }
+  return q;
+}
 
 inline ::testing::AssertionResult pose_near(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b,
                                             double tol_position_m, double tol_angle_rad) {

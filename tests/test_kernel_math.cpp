@@ -25,15 +25,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-Eigen::VectorXd random_joints(const RobotModel& r, std::mt19937_64& rng) {
-  Eigen::VectorXd q(r.dof());
-  for (int i = 0; i < r.dof(); ++i) {
-    const Joint& j = r.joint(i);
-    const double lo = j.limited ? j.min : -M_PI, hi = j.limited ? j.max : M_PI;
-    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
-  }
-  return q;
-}
+using test::random_joints;
 
 /// SI joints -> kernel units (rad, mm).
 template <typename Real>

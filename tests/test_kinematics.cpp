@@ -74,16 +74,7 @@ Eigen::Isometry3d iso(const Eigen::Matrix4d& M) {
   return T;
 }
 
-/// Uniform joints within the limits; continuous revolute joints in [-pi, pi].
-Eigen::VectorXd random_joints(const RobotModel& r, std::mt19937_64& rng) {
-  Eigen::VectorXd q(r.dof());
-  for (int i = 0; i < r.dof(); ++i) {
-    const Joint& j = r.joint(i);
-    const double lo = j.limited ? j.min : -M_PI, hi = j.limited ? j.max : M_PI;
-    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
-  }
-  return q;
-}
+using test::random_joints;
 
 std::string joints_str(const Eigen::VectorXd& q) {
   std::ostringstream s;

@@ -14,15 +14,7 @@
 namespace evoik {
 namespace {
 
-Eigen::VectorXd random_joints(const RobotModel& r, std::mt19937_64& rng) {
-  Eigen::VectorXd q(r.dof());
-  for (int i = 0; i < r.dof(); ++i) {
-    const Joint& j = r.joint(i);
-    const double lo = j.limited ? j.min : -M_PI, hi = j.limited ? j.max : M_PI;
-    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
-  }
-  return q;
-}
+using test::random_joints;
 
 ::testing::AssertionResult solved(const RobotModel& r, const Result& res, const Eigen::Isometry3d& target,
                                   const SolverOptions& o) {
