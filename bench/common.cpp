@@ -164,6 +164,21 @@ std::string probe_opencl(const BackendChoice& choice) {
   }
 }
 
+/// Trial (target t, seed s) of a targets x seeds experiment is problem id
+/// t * seeds + s, so a single solve and a batch see the same random stream.
+std::vector<ProblemSetup> trial_problems(const std::vector<Target>& targets, int seeds, const Eigen::VectorXd& home) {
+  std::vector<ProblemSetup> p;
+  for (std::size_t t = 0; t < targets.size(); ++t)
+    for (int s = 0; s < seeds; ++s) {
+      ProblemSetup q;
+      q.id = static_cast<std::uint32_t>(t * static_cast<std::size_t>(seeds) + static_cast<std::size_t>(s));
+      q.target = targets[t].pose;
+      q.start = home;
+      p.push_back(q);
+    }
+  return p;
+}
+
 std::vector<ProblemSetup> make_problems(const std::vector<Target>& targets, std::size_t count,
                                         const Eigen::VectorXd& start, std::uint32_t first_id) {
   std::vector<ProblemSetup> p(count);

@@ -72,6 +72,8 @@ SolverOptions base_options(const BackendChoice& choice, Method method, std::uint
 std::string probe_opencl(const BackendChoice& choice);
 
 /// Problems for solve_batch: targets[i % targets.size()] with id first_id + i.
+/// targets x seeds problems, trial (t, s) with id t * seeds + s.
+std::vector<ProblemSetup> trial_problems(const std::vector<Target>& targets, int seeds, const Eigen::VectorXd& home);
 std::vector<ProblemSetup> make_problems(const std::vector<Target>& targets, std::size_t count,
                                         const Eigen::VectorXd& start, std::uint32_t first_id = 0);
 

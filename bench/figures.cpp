@@ -27,18 +27,6 @@ std::vector<double> FiguresConfig::default_noises(double step) {
 
 namespace {
 
-std::vector<ProblemSetup> problems_for(const std::vector<Target>& targets, int seeds, const Eigen::VectorXd& home) {
-  std::vector<ProblemSetup> p;
-  for (std::size_t t = 0; t < targets.size(); ++t)
-    for (int s = 0; s < seeds; ++s) {
-      ProblemSetup q;
-      q.id = static_cast<std::uint32_t>(t * static_cast<std::size_t>(seeds) + static_cast<std::size_t>(s));
-      q.target = targets[t].pose;
-      q.start = home;
-      p.push_back(q);
-    }
-  return p;
-}
 
 TrialStats batch_point(const RobotModel& robot, const RunConfig& run, Method method, int m, int u, const Tolerance& tol,
                        double noise, const std::vector<ProblemSetup>& problems) {
@@ -67,7 +55,7 @@ std::vector<FigurePoint> run_figures(const FiguresConfig& c) {
     auto it = robots.find(name);
     if (it == robots.end()) {
       it = robots.emplace(name, load_robot(name)).first;
-      problems[name] = problems_for(make_targets(it->second, c.targets, c.run.seed), c.seeds, it->second.home());
+      problems[name] = trial_problems(make_targets(it->second, c.targets, c.run.seed), c.seeds, it->second.home());
     }
     return {&it->second, &problems[name]};
   };

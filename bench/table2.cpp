@@ -50,18 +50,6 @@ void single_solves(Solver& solver, const std::vector<ProblemSetup>& problems, co
 
 namespace {
 
-std::vector<ProblemSetup> trial_problems(const std::vector<Target>& targets, int seeds, const Eigen::VectorXd& home) {
-  std::vector<ProblemSetup> p;
-  for (std::size_t t = 0; t < targets.size(); ++t)
-    for (int s = 0; s < seeds; ++s) {
-      ProblemSetup q;
-      q.id = static_cast<std::uint32_t>(t * static_cast<std::size_t>(seeds) + static_cast<std::size_t>(s));
-      q.target = targets[t].pose;
-      q.start = home;
-      p.push_back(q);
-    }
-  return p;
-}
 
 }  // namespace
 
