@@ -181,7 +181,7 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--method", method, "evoik (default) or paper")->check(CLI::IsMember({"evoik", "paper"}));
   sub->add_option("--population", population, "m: children per generation (default 24)");
   sub->add_option("--parents", parents, "u: parents kept per generation (default 4)");
-  sub->add_option("--noise", noise, "sigma of the Jacobian noise, in mm and deg per joint unit (default 0.5)");
+  sub->add_option("--noise", noise, "--method paper: sigma of the Jacobian noise (eq. 6), mm and deg per joint unit (default 0.5)");
   sub->add_option("--tol-pos", tol_pos, "position tolerance in mm (default 1)");
   sub->add_option("--tol-ori", tol_ori, "orientation tolerance in degrees (default 0.5)");
   sub->add_option("--weight-pos", weight_pos, "fitness weight per mm of position error (default 1)");
