@@ -14,8 +14,46 @@
 
 #define EVK_C(x) ((evk_real)(x))
 #ifdef EVK_OPENCL
+#if EVK_DOUBLE
 #define EVK_SINCOS(x, s, c) (*(s) = sincos((x), (c)))
 #else
+/* float: branch-free polynomial sincos (Cephes' sinf/cosf on [-pi/4, pi/4]),
+ * so that a compiler can vectorize across work-items without a library call. */
+EVK_FN void evk_sincos_f(float x, float* s, float* c) {
+  const float j = rint(x * 0.636619772367581343f);
+  const float y = (x - j * 1.5707963705062866f) + j * 4.37113900018624283e-8f;
+  const float z = y * y;
+  const float sy = y + y * z * (-1.6666654611e-1f + z * (8.3321608736e-3f + z * -1.9515295891e-4f));
+  const float cy = 1.0f - 0.5f * z + z * z * (4.166664568298827e-2f + z * (-1.388731625493765e-3f + z * 2.443315711809948e-5f));
+  const int q = ((int)j) & 3;
+  const float a = (q & 1) ? cy : sy; /* sin up to sign */
+  const float b = (q & 1) ? sy : cy; /* cos up to sign */
+  *s = (q & 2) ? -a : a;
+  *c = ((q + 1) & 2) ? -b : b;
+}
+#define EVK_SINCOS(x, s, c) evk_sincos_f((x), (s), (c))
+/* float: branch-free atan2 (Cephes' atanf polynomial after reduction to
+ * |t| <= tan(pi/8)), for the same reason. */
+EVK_FN float evk_atan2_f(float y, float x) {
+  const float ax = fabs(x), ay = fabs(y);
+  const float mx = fmax(ax, ay), mn = fmin(ax, ay);
+  const float a = mn / fmax(mx, 1e-30f); /* [0, 1] */
+  const int big = a > 0.414213562373095f;
+  const float t = big ? (a - 1.0f) / (a + 1.0f) : a;
+  const float z = t * t;
+  float r = (big ? 0.785398163397448f : 0.0f) +
+            t + t * z * (-3.33329491539e-1f + z * (1.99777106478e-1f + z * (-1.38776856032e-1f + z * 8.05374449538e-2f)));
+  r = ay > ax ? 1.57079632679490f - r : r;
+  r = x < 0.0f ? 3.14159265358979f - r : r;
+  return y < 0.0f ? -r : r;
+}
+#define EVK_ATAN2(y, x) evk_atan2_f((y), (x))
+#endif
+#endif
+#ifndef EVK_ATAN2
+#define EVK_ATAN2(y, x) atan2((y), (x))
+#endif
+#ifndef EVK_OPENCL
 #define EVK_SINCOS(x, s, c) evk_sincos((x), (s), (c)) /* defined by the C++ includer */
 #endif
 #define EVK_PI EVK_C(3.14159265358979323846)
@@ -134,7 +172,7 @@ EVK_FN evk_real evk_log_rotation(const evk_real* R, evk_real* w) {
   evk_real c = (R[0] + R[4] + R[8] - EVK_C(1)) * EVK_C(0.5);
   c = fmin(EVK_C(1), fmax(EVK_C(-1), c));
   const evk_real s2 = sqrt(vx * vx + vy * vy + vz * vz); /* 2 sin(t) */
-  const evk_real angle = atan2(EVK_C(0.5) * s2, c);
+  const evk_real angle = EVK_ATAN2(EVK_C(0.5) * s2, c);
   if (c > EVK_C(-0.8)) {
     /* angle/(2 sin(angle)), -> 1/2 as angle -> 0 */
     const evk_real f = s2 > EVK_C(1e-6) ? angle / s2 : EVK_C(0.5);
