@@ -82,7 +82,21 @@ std::vector<PeerRow> run_peers(const PeersConfig& c, std::vector<std::string>* n
           row.throughput_per_s = s > 0 ? static_cast<double>(batch.size()) / s : 0;
           row.throughput_note = "solve_batch of " + std::to_string(batch.size()) + " (targets repeated), " + many.backend().description();
         }
-        rows.push_back(std::move(row));
+        if (b.kind == "threads") {
+          // the same single solves with every core on each generation (the
+          // pool splits one problem's parent families over the workers)
+          PeerRow all = row;
+          all.solver = "evoik threads, all cores";
+          all.stats = TrialStats{};
+          Solver single(robot, o, make_backend(b, 0));
+          all.settings = single.backend().description() + "; single solves, the families of each generation split over the workers";
+          Progress progress("[peers] " + name + " " + row.tolerance + " " + all.solver + " latency", lat.size());
+          single_solves(single, lat, tol, all.stats, progress);
+          rows.push_back(std::move(row));
+          rows.push_back(std::move(all));
+        } else {
+          rows.push_back(std::move(row));
+        }
       }
       for (auto& peer : make_kdl_solvers(robot, tol, c.kdl_max_iterations)) {
         PeerRow row;

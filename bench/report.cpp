@@ -216,19 +216,23 @@ nlohmann::json run_report(const ReportConfig& rc) {
       const PeerRow* lma = find_peer(peers, r, "KDL LMA", tol1);
       const PeerRow* nr = find_peer(peers, r, "KDL NR_JL", tol1);
       const PeerRow* et = find_peer(peers, r, "evoik threads", tol1);
+      const PeerRow* eta = find_peer(peers, r, "evoik threads, all cores", tol1);
       auto gen = [](const Table2Row* x) { return x ? fmt(x->mean_generations(), 2) : std::string("-"); };
       auto kdl = [](const PeerRow* x) {
         return x ? pct(x->stats) + ", " + fmt(median(x->stats.time_us), 1) + " us" : std::string("not built");
       };
       body.push_back({r, fmt(paper_mean_generations(r, 4), 2), gen(pp), gen(ev), gen(evt),
                       ev ? pct(ev->stats) : "-", ev ? fmt(median(ev->stats.time_us), 1) : "-",
+                      eta ? fmt(median(eta->stats.time_us), 1) : "-",
                       et ? fmt(et->throughput_per_s, 0) : "-", kdl(lma), kdl(nr)});
     }
     md << markdown_table({"robot", "paper Table II gen", "evoik --method paper gen", "evoik default gen",
-                          "default gen at " + tol5, "default success", "default median us", "default solves/s (all cores)",
+                          "default gen at " + tol5, "default success", "default median us", "default median us (all cores)",
+                          "default solves/s (all cores)",
                           "KDL LMA success, median", "KDL NR_JL success, median"},
                          body)
-       << "\nGenerations: mean over all trials of Table II below; latency: single solves on one thread; solves/s: "
+       << "\nGenerations: mean over all trials of Table II below; latency: single solves on one thread (Table II), "
+       << "and on all cores (peers: a generation's parent families split over the workers); solves/s: "
        << "`solve_batch` on all cores (peers experiment). KDL: one attempt from home, single thread.\n\n";
   }
 

@@ -1,8 +1,21 @@
 #include "thread_pool.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 namespace evoik::detail {
+
+namespace {
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+// How long an idle worker spins for the next job before it sleeps.
+constexpr std::chrono::microseconds kSpin{200};
+}  // namespace
 
 ThreadPool::ThreadPool(int threads) {
   for (int i = 1; i < std::max(1, threads); ++i) workers_.emplace_back([this, i] { worker_loop(i); });
@@ -17,34 +30,38 @@ ThreadPool::~ThreadPool() {
   for (auto& t : workers_) t.join();
 }
 
+void ThreadPool::run_part(int index) {
+  if (index >= parts_) return;
+  const int begin = static_cast<int>(static_cast<long>(count_) * index / parts_);
+  const int end = static_cast<int>(static_cast<long>(count_) * (index + 1) / parts_);
+  try {
+    if (begin < end) (*job_)(begin, end);
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(error_mutex_);
+    if (!error_) error_ = std::current_exception();
+  }
+}
+
 void ThreadPool::worker_loop(int index) {
   long seen = 0;
   for (;;) {
-    const std::function<void(int, int)>* job;
-    int count, parts;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stop_ || epoch_ != seen; });
-      if (stop_) return;
-      seen = epoch_;
-      job = job_;
-      count = count_;
-      parts = parts_;
-    }
-    if (index < parts) {
-      const int begin = static_cast<int>(static_cast<long>(count) * index / parts);
-      const int end = static_cast<int>(static_cast<long>(count) * (index + 1) / parts);
-      try {
-        if (begin < end) (*job)(begin, end);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (!error_) error_ = std::current_exception();
+    // spin for a while, then sleep until the epoch moves
+    const auto until = std::chrono::steady_clock::now() + kSpin;
+    int spins = 0;
+    while (epoch_.load() == seen && !stop_.load()) {
+      cpu_relax();
+      if (++spins % 64 == 0 && std::chrono::steady_clock::now() > until) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        ++sleeping_;
+        wake_.wait(lock, [&] { return stop_.load() || epoch_.load() != seen; });
+        --sleeping_;
+        break;
       }
     }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (--pending_ == 0) done_.notify_one();
-    }
+    if (stop_.load()) return;
+    seen = epoch_.load();
+    run_part(index);
+    pending_.fetch_sub(1);
   }
 }
 
@@ -55,27 +72,23 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& fn
     fn(0, count);
     return;
   }
-  {
+  job_ = &fn;
+  count_ = count;
+  parts_ = parts;
+  error_ = nullptr;
+  pending_.store(static_cast<int>(workers_.size()));
+  epoch_.fetch_add(1);  // publishes the job (sequentially consistent)
+  if (sleeping_.load() > 0) {
     std::lock_guard<std::mutex> lock(mutex_);
-    job_ = &fn;
-    count_ = count;
-    parts_ = parts;
-    pending_ = static_cast<int>(workers_.size());
-    error_ = nullptr;
-    ++epoch_;
+    wake_.notify_all();
   }
-  wake_.notify_all();
-  std::exception_ptr mine;
-  try {
-    const int end = static_cast<int>(static_cast<long>(count) / parts);
-    fn(0, end);
-  } catch (...) {
-    mine = std::current_exception();
+  run_part(0);
+  int spins = 0;
+  while (pending_.load() > 0) {
+    cpu_relax();
+    if (++spins > 4096) std::this_thread::yield();
   }
-  std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [&] { return pending_ == 0; });
   job_ = nullptr;
-  if (mine) std::rethrow_exception(mine);
   if (error_) std::rethrow_exception(error_);
 }
 

@@ -1,6 +1,11 @@
 #pragma once
-// A persistent pool of worker threads: created once, woken per parallel_for.
+// A persistent pool of worker threads: created once, handed work per
+// parallel_for. Workers spin briefly for the next job before they sleep, so
+// that the generations of one solve (a few microseconds each) can be split
+// over the cores without paying a wake-up each time.
+#include <atomic>
 #include <condition_variable>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -17,20 +22,24 @@ class ThreadPool {
 
   int size() const { return static_cast<int>(workers_.size()) + 1; }
   /// Calls fn(begin, end) on contiguous ranges covering [0, count), the caller
-  /// taking one of them; returns when all are done. Exceptions are rethrown.
+  /// taking the first; returns when all are done. Exceptions are rethrown.
+  /// Not reentrant: one parallel_for at a time per pool.
   void parallel_for(int count, const std::function<void(int, int)>& fn);
 
  private:
   void worker_loop(int index);
+  void run_part(int index);
   std::vector<std::thread> workers_;
   std::mutex mutex_;
-  std::condition_variable wake_, done_;
+  std::condition_variable wake_;
   const std::function<void(int, int)>* job_ = nullptr;
   int count_ = 0;
   int parts_ = 0;
-  long epoch_ = 0;
-  int pending_ = 0;
-  bool stop_ = false;
+  std::atomic<long> epoch_{0};
+  std::atomic<int> pending_{0};
+  std::atomic<int> sleeping_{0};
+  std::atomic<bool> stop_{false};
+  std::mutex error_mutex_;
   std::exception_ptr error_;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <thread>
+#include <type_traits>
 
 #include "evoik/errors.hpp"
 #include "kernel_math.hpp"
@@ -27,6 +28,11 @@ struct ThreadsBackend::Impl {
     return population[buffer].data() + (static_cast<size_t>(slot) * static_cast<size_t>(m) + static_cast<size_t>(child)) * static_cast<size_t>(n);
   }
 
+  // Work items are (active problem i, family l), item = i * u + l: a family's
+  // parent is evaluated once (pose, error, Jacobian, Gram matrix), then each
+  // of its children, exactly as one OpenCL work-item does. Items are
+  // independent, so any split over threads gives the same result; a single
+  // problem still spreads over the workers.
   // N > 0: the joint count as a compile-time constant, so that the kernels'
   // loops unroll as they do in OpenCL; N = 0: any n.
   template <int N>
@@ -36,56 +42,40 @@ struct ThreadsBackend::Impl {
     using kern::evk_rng;
     using kern::evk_u32;
     const int next = 1 - current;
-    std::vector<double> Jp(static_cast<size_t>(6 * n) * static_cast<size_t>(u));
-    std::vector<double> ep(static_cast<size_t>(6 * u));
-    std::vector<double> Gp(static_cast<size_t>(36 * u));
-    std::vector<double> perr(static_cast<size_t>(2 * u));  // parents' own errors
-    double J[6 * EVK_MAX_JOINTS];
-    for (int i = begin; i < end; ++i) {
+    double Jp[6 * EVK_MAX_JOINTS] = {}, J[6 * EVK_MAX_JOINTS] = {}, G[36] = {}, e[6] = {};
+    for (int item = begin; item < end; ++item) {
+      const int i = item / u, l = item - i * u;
       const int slot = rq.active[static_cast<size_t>(i)];
       const double* Rt = targets.data() + 12 * static_cast<size_t>(slot);
       const double* pt = Rt + 9;
-      const int mode = rq.modes[static_cast<size_t>(i)] == ChildMode::Random ? EVK_MODE_RANDOM : EVK_MODE_STEP;
-      const int* parents = rq.parents.data() + static_cast<size_t>(i) * static_cast<size_t>(u);
+      const int parent = rq.parents[static_cast<size_t>(i) * static_cast<size_t>(u) + static_cast<size_t>(l)];
+      // a negative parent index restarts the family: random children
+      const int mode = rq.modes[static_cast<size_t>(i)] == ChildMode::Random || parent < 0 ? EVK_MODE_RANDOM : EVK_MODE_STEP;
+      const double* qp = joints(current, slot, std::max(0, parent));
+      double parent_pos = 0, parent_ori = 0;
       if (mode == EVK_MODE_STEP) {
-        for (int l = 0; l < u; ++l) {
-          if (parents[l] < 0) continue;  // this family restarts from random joints
-          double* Jl = Jp.data() + static_cast<size_t>(6 * n * l);
-          double* el = ep.data() + 6 * l;
-          if (l > 0 && parents[l] == parents[l - 1]) {  // same parent: same Jacobian and error
-            std::copy(Jl - 6 * n, Jl, Jl);
-            std::copy(el - 6, el, el);
-            std::copy_n(Gp.data() + 36 * (l - 1), 36, Gp.data() + 36 * l);
-            perr[2 * l] = perr[2 * l - 2];
-            perr[2 * l + 1] = perr[2 * l - 1];
-            continue;
-          }
-          evk_parent_eval_errors(robot.data(), n, modified, numeric, joints(current, slot, parents[l]), Rt, pt, Jl,
-                                 el, &perr[2 * l], &perr[2 * l + 1]);
-          evk_gram(n, Jl, Gp.data() + 36 * l);  // shared by the unmutated children
-        }
+        evk_parent_eval_errors(robot.data(), n, modified, numeric, qp, Rt, pt, Jp, e, &parent_pos, &parent_ori);
+        evk_gram(n, Jp, G);  // shared by the unmutated children
       }
       const evk_rng base{k0, k1, ids[static_cast<size_t>(slot)], static_cast<evk_u32>(rq.generation), 0};
-      for (int k = 0; k < m; ++k) {
-        const int l = k * u / m;
+      const int first = (l * m + u - 1) / u, last = ((l + 1) * m + u - 1) / u;
+      for (int k = first; k < last; ++k) {
         const ChildParams& cp = rq.children[static_cast<size_t>(k)];
-        evk_rng rng = base;
-        rng.child = static_cast<evk_u32>(k);
-        const int child_mode = parents[l] < 0 ? EVK_MODE_RANDOM : mode;
-        if (child_mode == EVK_MODE_STEP && cp.gain == 0.0) {
+        ChildError& out = errors[static_cast<size_t>(i) * static_cast<size_t>(m) + static_cast<size_t>(k)];
+        if (mode == EVK_MODE_STEP && cp.gain == 0.0) {
           // the child copies its parent: same joints, and the errors the
           // parent's evaluation computed with the same FK
-          std::copy_n(joints(current, slot, parents[l]), n, joints(next, slot, k));
-          errors[static_cast<size_t>(i) * static_cast<size_t>(m) + static_cast<size_t>(k)] = {
-              static_cast<float>(perr[2 * l]), static_cast<float>(perr[2 * l + 1])};
+          std::copy_n(qp, n, joints(next, slot, k));
+          out = {static_cast<float>(parent_pos), static_cast<float>(parent_ori)};
           continue;
         }
-        if (child_mode == EVK_MODE_STEP) std::copy_n(Jp.data() + static_cast<size_t>(6 * n * l), 6 * n, J);
+        evk_rng rng = base;
+        rng.child = static_cast<evk_u32>(k);
+        if (mode == EVK_MODE_STEP) std::copy_n(Jp, 6 * n, J);
         double pos, ori;
-        evk_child_eval_gram(robot.data(), n, modified, child_mode, joints(current, slot, std::max(0, parents[l])), J,
-                       Gp.data() + 36 * l, ep.data() + 6 * l, cp.gain, cp.damping, cp.noise, rng, Rt, pt,
-                       joints(next, slot, k), &pos, &ori);
-        errors[static_cast<size_t>(i) * static_cast<size_t>(m) + static_cast<size_t>(k)] = {static_cast<float>(pos), static_cast<float>(ori)};
+        evk_child_eval_gram(robot.data(), n, modified, mode, qp, J, G, e, cp.gain, cp.damping, cp.noise, rng, Rt, pt,
+                            joints(next, slot, k), &pos, &ori);
+        out = {static_cast<float>(pos), static_cast<float>(ori)};
       }
     }
   }
@@ -142,13 +132,16 @@ void ThreadsBackend::evaluate(const GenerationRequest& rq, std::vector<ChildErro
   Impl& s = *impl_;
   const int count = static_cast<int>(rq.active.size());
   errors.resize(static_cast<size_t>(count) * static_cast<size_t>(s.m));
-  s.pool.parallel_for(count, [&](int begin, int end) {
+  auto dispatch = [&](auto&& body) {
     switch (s.n) {
-      case 4: s.evaluate_range<4>(rq, errors, begin, end); break;
-      case 6: s.evaluate_range<6>(rq, errors, begin, end); break;
-      case 7: s.evaluate_range<7>(rq, errors, begin, end); break;
-      default: s.evaluate_range<0>(rq, errors, begin, end); break;
+      case 4: body(std::integral_constant<int, 4>{}); break;
+      case 6: body(std::integral_constant<int, 6>{}); break;
+      case 7: body(std::integral_constant<int, 7>{}); break;
+      default: body(std::integral_constant<int, 0>{}); break;
     }
+  };
+  dispatch([&](auto N) {
+    s.pool.parallel_for(count * s.u, [&](int b, int e) { s.evaluate_range<decltype(N)::value>(rq, errors, b, e); });
   });
   s.current = 1 - s.current;
 }
