@@ -358,9 +358,22 @@ EVK_FN void evk_normal2(evk_u32 a, evk_u32 b, evk_real* z0, evk_real* z1) {
 }
 
 /* Keeps joint j inside its limits; continuous revolute joints wrap to (-pi, pi]. */
+/* A revolute joint whose range spans more than a turn reaches the same pose
+ * a turn away: a value past one limit moves a turn back when that lands
+ * inside the range (the step is then not stopped by the limit). */
+EVK_FN evk_real evk_turn_into_range(EVK_ROBOT_AS const evk_real* P, evk_real v) {
+  const evk_real two_pi = EVK_C(6.283185307179586477);
+  if (P[EVK_J_TYPE] < EVK_C(0.5) && P[EVK_J_LIMITED] > EVK_C(0.5) && P[EVK_J_MAX] - P[EVK_J_MIN] > two_pi) {
+    if (v > P[EVK_J_MAX] && v - two_pi >= P[EVK_J_MIN]) v -= two_pi;
+    else if (v < P[EVK_J_MIN] && v + two_pi <= P[EVK_J_MAX]) v += two_pi;
+  }
+  return v;
+}
+
 EVK_FN evk_real evk_limit_joint(EVK_ROBOT_AS const evk_real* robot, int j, evk_real v) {
   EVK_ROBOT_AS const evk_real* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
   if (P[EVK_J_LIMITED] > EVK_C(0.5)) {
+    v = evk_turn_into_range(P, v);
     if (!(v >= P[EVK_J_MIN])) v = P[EVK_J_MIN]; /* also NaN */
     if (!(v <= P[EVK_J_MAX])) v = P[EVK_J_MAX];
     return v;
@@ -456,7 +469,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const evk_real* robot, int n, int m
     for (int j = 0; j < n; ++j) {
       EVK_ROBOT_AS const evk_real* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
       const evk_real s = evk_joint_scale(robot, j);
-      const evk_real v = qp[j] + gain * dq[j] * s;
+      const evk_real v = evk_turn_into_range(P, qp[j] + gain * dq[j] * s);
       if (P[EVK_J_LIMITED] > EVK_C(0.5) && (v < P[EVK_J_MIN] || v > P[EVK_J_MAX])) {
         const evk_real delta = (fmin(P[EVK_J_MAX], fmax(P[EVK_J_MIN], v)) - qp[j]) / s;
         if (!clamped)
