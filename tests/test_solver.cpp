@@ -276,3 +276,29 @@ TEST(Solver, BadInputIsAnInputError) {
 
 }  // namespace
 }  // namespace evoik
+
+namespace evoik {
+namespace {
+
+TEST(Solver, ChainsOfOneAndThirtyTwoJoints) {
+  // The smallest and the largest chains a robot file may describe.
+  std::string snake = "name: snake32\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";
+  for (int i = 0; i < kMaxJoints; ++i)
+    snake += std::string("  - {type: revolute, a: 40, alpha: ") + (i % 2 ? "90" : "-90") + ", d: 0, theta: 0, min: -120, max: 120}\n";
+  const RobotModel r32 = parse_robot_yaml(snake, "test:snake32");
+  const RobotModel r1 = parse_robot_yaml(
+      "name: one\nconvention: modified\nunits: {length: m, angle: rad}\n"
+      "joints:\n  - {type: prismatic, a: 0.1, alpha: 0.3, d: 0, theta: 0, min: 0, max: 1}\n",
+      "test:one");
+  SolverOptions o;
+  for (const RobotModel* r : {&r32, &r1}) {
+    Solver solver(*r, o, make_threads_backend(2));
+    for (int i = 0; i < 5; ++i) {
+      const Eigen::Isometry3d target = random_target(*r, 1000 + i);
+      EXPECT_TRUE(solved(*r, solver.solve(target), target, o)) << r->name() << " target " << i;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace evoik
