@@ -161,7 +161,7 @@ struct Solver::Impl {
     int t = 0;
     for (; t < o.max_generations && !active.empty(); ++t) {
       rq.generation = t;
-      rq.children = schedule(o, t);
+      if (!evoik || t == 0) rq.children = schedule(o, t);  // evoik's does not change with t
       rq.active = active;
       rq.parents.resize(active.size() * static_cast<size_t>(u));
       rq.modes.assign(active.size(), ChildMode::Step);
