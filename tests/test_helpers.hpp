@@ -5,11 +5,24 @@
 #include <Eigen/Geometry>
 #include <random>
 #include <sstream>
+#include <string>
 
 #include "evoik/pose.hpp"
 #include "evoik/robot_model.hpp"
 
 namespace evoik::test {
+
+/// A gtest parameter name from any text: letters and digits kept, the rest '_'.
+inline std::string test_name(std::string s) {
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return s;
+}
+
+/// Name generator for suites parameterised by a string (a catalog robot name).
+struct StringParamName {
+  std::string operator()(const ::testing::TestParamInfo<std::string>& info) const { return test_name(info.param); }
+};
 
 /// Uniform joints within the limits; continuous revolute joints in [-pi, pi].
 inline Eigen::VectorXd random_joints(const RobotModel& r, std::mt19937_64& rng) {

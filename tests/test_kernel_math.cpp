@@ -130,12 +130,7 @@ TEST_P(KernelFk, NumericJacobianOfEq4IsCloseToTheAnalyticOne) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalog, KernelFk, ::testing::ValuesIn(catalog_names()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string s = info.param;
-                           for (char& c : s)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return s;
-                         });
+                         test::StringParamName());
 
 TEST(KernelFk, PrismaticAndToolRobotInBothConventions) {
   // RPRPR with offsets, a continuous joint and a rotated tool.

@@ -132,12 +132,7 @@ TEST_P(CatalogFk, JacobianMatchesCentralDifferencesOfFk) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalog, CatalogFk, ::testing::ValuesIn(catalog_names()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string s = info.param;
-                           for (char& c : s)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return s;
-                         });
+                         test::StringParamName());
 
 // Poses documented by the manufacturers (and in the catalog files' comments).
 TEST(CatalogFk, KnownHomePosesOfTheModernArms) {
@@ -519,12 +514,7 @@ TEST_P(TableII, FkOfPrintedJointsReproducesPrintedOrientation) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Paper, TableII, ::testing::ValuesIn(table_ii()),
-                         [](const ::testing::TestParamInfo<TableRow>& info) {
-                           std::string s = info.param.robot + "_row" + std::to_string(info.param.row);
-                           for (char& ch : s)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return s;
-                         });
+                         [](const ::testing::TestParamInfo<TableRow>& info) { return test::test_name(info.param.robot + "_row" + std::to_string(info.param.row)); });
 
 }  // namespace
 }  // namespace evoik

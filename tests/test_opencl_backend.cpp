@@ -65,12 +65,7 @@ struct ParityCase {
   Precision precision;
 };
 
-std::string case_name(const ParityCase& c) {
-  std::string n = c.robot + "_" + to_string(c.method) + (c.precision == Precision::Double ? "_double" : "_float");
-  for (char& ch : n)
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  return n;
-}
+std::string case_name(const ParityCase& c) { return test::test_name(c.robot + "_" + to_string(c.method) + (c.precision == Precision::Double ? "_double" : "_float")); }
 
 class OpenClParity : public ::testing::TestWithParam<ParityCase> {};
 
@@ -256,12 +251,7 @@ TEST_P(OpenClEquivalence, SameChildrenFromTheSameParents) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalog, OpenClEquivalence, ::testing::ValuesIn(catalog_names()), [](const auto& info) {
-  std::string n = info.param;
-  for (char& ch : n)
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  return n;
-});
+INSTANTIATE_TEST_SUITE_P(Catalog, OpenClEquivalence, ::testing::ValuesIn(catalog_names()), test::StringParamName());
 
 }  // namespace
 }  // namespace evoik

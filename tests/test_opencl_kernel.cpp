@@ -236,12 +236,7 @@ TEST_P(OpenClKernel, DampedStepMatchesAnEigenSolve) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalog, OpenClKernel, ::testing::ValuesIn(catalog_names()), [](const auto& info) {
-  std::string n = info.param;
-  for (char& ch : n)
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  return n;
-});
+INSTANTIATE_TEST_SUITE_P(Catalog, OpenClKernel, ::testing::ValuesIn(catalog_names()), test::StringParamName());
 
 }  // namespace
 }  // namespace evoik

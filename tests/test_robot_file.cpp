@@ -404,12 +404,7 @@ TEST_P(CatalogRobot, EmbeddedTextEqualsTheFile) {
 }
 
 INSTANTIATE_TEST_SUITE_P(All, CatalogRobot, ::testing::ValuesIn(catalog_names()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string s = info.param;
-                           for (char& c : s)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return s;
-                         });
+                         test::StringParamName());
 
 TEST(Catalog, UnknownNameListsTheCatalog) {
   std::string msg;

@@ -72,12 +72,7 @@ std::vector<Case> all_cases() {
   return c;
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalog, RoundTrip, ::testing::ValuesIn(all_cases()), [](const auto& info) {
-  std::string n = info.param.robot + "_" + to_string(info.param.method);
-  for (char& ch : n)
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  return n;
-});
+INSTANTIATE_TEST_SUITE_P(Catalog, RoundTrip, ::testing::ValuesIn(all_cases()), [](const auto& info) { return test::test_name(info.param.robot + "_" + to_string(info.param.method)); });
 
 }  // namespace
 }  // namespace evoik
