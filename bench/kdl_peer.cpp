@@ -80,10 +80,31 @@ KDL::JntArray to_jnt(const Eigen::VectorXd& q) {
   return a;
 }
 
-class KdlLma final : public PeerSolver {
+/// What both KDL peers share: the chain (KDL's solvers keep a reference to it,
+/// so it is declared first and destroyed last), its size, the solver, the
+/// settings line, and the call.
+template <class IkSolver>
+class KdlPeer : public PeerSolver {
  public:
-  KdlLma(const RobotModel& robot, const Tolerance& tol, int max_iterations)
-      : chain_(make_chain(robot)), n_(robot.dof()) {
+  explicit KdlPeer(const RobotModel& robot) : chain_(make_chain(robot)), n_(robot.dof()) {}
+  std::string settings() const override { return settings_; }
+  bool solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& start, Eigen::VectorXd& q_out) override {
+    KDL::JntArray qi = to_jnt(start), qo(static_cast<unsigned>(n_));
+    const int rc = solver_->CartToJnt(qi, to_kdl(target), qo);
+    q_out = qo.data;
+    return rc >= 0;
+  }
+
+ protected:
+  KDL::Chain chain_;
+  int n_;
+  std::unique_ptr<IkSolver> solver_;
+  std::string settings_;
+};
+
+class KdlLma final : public KdlPeer<KDL::ChainIkSolverPos_LMA> {
+ public:
+  KdlLma(const RobotModel& robot, const Tolerance& tol, int max_iterations) : KdlPeer(robot) {
     // E = |L * twist| < eps with L = (1, 1, 1, w, w, w), w = tol_pos / tol_ori (m per rad),
     // eps = tol_pos: then |dp| < tol_pos and |dr| < tol_ori both hold at success.
     const double tp = tol.position_mm * 1e-3, tr = tol.orientation_deg * M_PI / 180.0;
@@ -97,25 +118,12 @@ class KdlLma final : public PeerSolver {
   }
   std::string name() const override { return "KDL LMA"; }
   bool respects_limits() const override { return false; }
-  std::string settings() const override { return settings_; }
-  bool solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& start, Eigen::VectorXd& q_out) override {
-    KDL::JntArray qi = to_jnt(start), qo(static_cast<unsigned>(n_));
-    const int rc = solver_->CartToJnt(qi, to_kdl(target), qo);
-    q_out = qo.data;
-    return rc >= 0;
-  }
-
- private:
-  KDL::Chain chain_;  // the solver keeps a reference: declared first, destroyed last
-  int n_;
-  std::unique_ptr<KDL::ChainIkSolverPos_LMA> solver_;
-  std::string settings_;
 };
 
-class KdlNrJl final : public PeerSolver {
+class KdlNrJl final : public KdlPeer<KDL::ChainIkSolverPos_NR_JL> {
  public:
   KdlNrJl(const RobotModel& robot, const Tolerance& tol, int max_iterations)
-      : chain_(make_chain(robot)), n_(robot.dof()), qmin_(static_cast<unsigned>(n_)), qmax_(static_cast<unsigned>(n_)) {
+      : KdlPeer(robot), qmin_(static_cast<unsigned>(n_)), qmax_(static_cast<unsigned>(n_)) {
     for (int i = 0; i < n_; ++i) {
       const Joint& j = robot.joint(i);
       const double big = 1e9;  // continuous joints: no clamp
@@ -135,24 +143,15 @@ class KdlNrJl final : public PeerSolver {
       << ", ChainIkSolverVel_pinv defaults";
     settings_ = s.str();
   }
+  // the solver refers to fk_ and vel_, which die before the base's solver_
+  ~KdlNrJl() override { solver_.reset(); }
   std::string name() const override { return "KDL NR_JL"; }
   bool respects_limits() const override { return true; }
-  std::string settings() const override { return settings_; }
-  bool solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& start, Eigen::VectorXd& q_out) override {
-    KDL::JntArray qi = to_jnt(start), qo(static_cast<unsigned>(n_));
-    const int rc = solver_->CartToJnt(qi, to_kdl(target), qo);
-    q_out = qo.data;
-    return rc >= 0;
-  }
 
  private:
-  KDL::Chain chain_;
-  int n_;
   KDL::JntArray qmin_, qmax_;
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk_;
   std::unique_ptr<KDL::ChainIkSolverVel_pinv> vel_;
-  std::unique_ptr<KDL::ChainIkSolverPos_NR_JL> solver_;
-  std::string settings_;
 };
 
 }  // namespace
