@@ -157,6 +157,7 @@ struct Solver::Impl {
     std::vector<double> fitness(static_cast<size_t>(m));
     std::vector<std::pair<int, int>> to_gather;
     std::vector<int> gather_slot;
+    std::vector<int> still;  // the problems that stay active
 
     int t = 0;
     for (; t < o.max_generations && !active.empty(); ++t) {
@@ -261,7 +262,7 @@ struct Solver::Impl {
           }
         }
       }
-      std::vector<int> still;
+      still.clear();
       for (int slot : active) {
         ProblemState& s = state[static_cast<size_t>(slot)];
         if (!s.done) still.push_back(slot);

@@ -62,6 +62,7 @@ struct OpenClBackend::Impl {
   std::vector<cl_int> control_host;
   std::vector<unsigned char> params_host, staging;
   std::vector<cl_int> which_host;
+  std::vector<double> params_values;  // gain, damping, noise per child, before conversion
 
   size_t bytes_per_problem() const {
     return 2 * static_cast<size_t>(n) * static_cast<size_t>(m) * rs + 12 * rs + sizeof(cl_uint) +
@@ -179,7 +180,8 @@ struct OpenClBackend::Impl {
       if (parent >= m) throw Error("OpenClBackend::evaluate: parent index " + std::to_string(parent) + " outside 0..m-1");
       control_host[2 * static_cast<size_t>(active) + p] = parent < 0 ? -1 : parent;
     }
-    std::vector<double> pv(3 * static_cast<size_t>(m));
+    std::vector<double>& pv = params_values;  // reused: no allocation per generation
+    pv.resize(3 * static_cast<size_t>(m));
     for (int k = 0; k < m; ++k) {
       const ChildParams& c = rq.children[static_cast<size_t>(k)];
       pv[static_cast<size_t>(k)] = c.gain;
