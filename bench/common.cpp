@@ -111,15 +111,6 @@ bool within_limits_mod_2pi(const RobotModel& robot, const Eigen::VectorXd& q) {
 
 bool opencl_built() { return EVOIK_BENCH_OPENCL != 0; }
 
-#if EVOIK_BENCH_OPENCL
-namespace {
-std::unique_ptr<Backend> make_opencl(const std::string& device) {
-  OpenClOptions o;
-  o.device = device;  // empty: $EVOIK_DEVICE, else the first GPU, else the first device
-  return std::make_unique<OpenClBackend>(o);
-}
-}  // namespace
-#endif
 
 static Precision precision_of(const BackendChoice& c) {
   if (c.precision == "float") return Precision::Float;
@@ -132,7 +123,9 @@ std::unique_ptr<Backend> make_backend(const BackendChoice& choice, int threads) 
   if (choice.kind == "opencl") {
 #if EVOIK_BENCH_OPENCL
     (void)precision_of(choice);  // validated here; the precision reaches the backend through SolverOptions
-    return make_opencl(choice.device);
+    OpenClOptions o;
+    o.device = choice.device;  // empty: $EVOIK_DEVICE, else the first GPU, else the first device
+    return make_opencl_backend(o);
 #else
     throw DeviceError("--backend opencl: evoik was built without the OpenCL backend (configure with -DEVOIK_WITH_OPENCL=ON)");
 #endif
