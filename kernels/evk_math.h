@@ -321,9 +321,16 @@ EVK_FN void evk_damped_solve(int n, const evk_real* J, const evk_real* G, const 
   for (int r = 0; r < dim; ++r) tr += A[(dim + 1) * r];
   const evk_real mu = fmax(l2, EVK_DAMPING_FLOOR);
   for (int r = 0; r < dim; ++r) A[(dim + 1) * r] += mu * A[(dim + 1) * r] + EVK_DAMPING_FLOOR * tr;
+  /* Jacobi equilibration: S A S with S = diag(A)^-1/2 has a unit diagonal, so
+   * that rows in mm and in degrees lose no precision to each other (float). */
+  evk_real sc[6];
+  for (int r = 0; r < dim; ++r) sc[r] = EVK_C(1) / sqrt(fmax(A[(dim + 1) * r], EVK_C(1e-30)));
+  for (int r = 0; r < dim; ++r)
+    for (int c = 0; c < dim; ++c) A[dim * r + c] *= sc[r] * sc[c];
   if (n >= 6) {
-    for (int r = 0; r < 6; ++r) b[r] = e[r];
+    for (int r = 0; r < 6; ++r) b[r] = e[r] * sc[r];
     evk_cholesky_solve(6, A, b);
+    for (int r = 0; r < 6; ++r) b[r] *= sc[r];
     for (int c = 0; c < n; ++c) {
       evk_real t = EVK_C(0);
       for (int r = 0; r < 6; ++r) t += J[6 * c + r] * b[r];
@@ -333,10 +340,10 @@ EVK_FN void evk_damped_solve(int n, const evk_real* J, const evk_real* G, const 
     for (int r = 0; r < n; ++r) {
       evk_real t = EVK_C(0);
       for (int k = 0; k < 6; ++k) t += J[6 * r + k] * e[k];
-      b[r] = t;
+      b[r] = t * sc[r];
     }
     evk_cholesky_solve(n, A, b);
-    for (int c = 0; c < n; ++c) dq[c] = b[c];
+    for (int c = 0; c < n; ++c) dq[c] = b[c] * sc[c];
   }
 }
 
@@ -433,7 +440,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const evk_real* robot, int n, int m
                                 const evk_real* qp, evk_real* J, const evk_real* G,
                                 const evk_real* e, evk_real gain, evk_real l2, evk_real sigma,
                                 evk_rng rng, const evk_real* Rt, const evk_real* pt, evk_real* qc,
-                                evk_real* pos_err, evk_real* ori_err) {
+                                evk_real* ec, evk_real* pos_err, evk_real* ori_err) {
   evk_u32 words[4];
   if (mode == EVK_MODE_RANDOM) {
     evk_random_joints(robot, n, rng, qc);
@@ -503,7 +510,6 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const evk_real* robot, int n, int m
   }
   evk_frame T;
   evk_fk(robot, n, modified, qc, &T);
-  evk_real ec[6];
   *ori_err = evk_pose_error(&T, Rt, pt, ec, pos_err);
 }
 
@@ -514,7 +520,8 @@ EVK_FN void evk_child_eval(EVK_ROBOT_AS const evk_real* robot, int n, int modifi
                            const evk_real* pt, evk_real* qc, evk_real* pos_err,
                            evk_real* ori_err) {
   evk_real G[36];
+  evk_real ec[6];
   if (mode == EVK_MODE_STEP && sigma == EVK_C(0) && gain != EVK_C(0)) evk_gram(n, J, G);
-  evk_child_eval_gram(robot, n, modified, mode, qp, J, G, e, gain, l2, sigma, rng, Rt, pt, qc,
+  evk_child_eval_gram(robot, n, modified, mode, qp, J, G, e, gain, l2, sigma, rng, Rt, pt, qc, ec,
                       pos_err, ori_err);
 }

@@ -25,7 +25,7 @@
  *   population  [n][m][S]       joint j of child k of problem slot s at (j * m + k) * S + s
  *   control     [count] active slots, [count] modes, [count][u] parent indices
  *               (a negative parent index: that family's children are random restarts)
- *   params      [3][m]          gain, damping, noise per child
+ *   params      [4][m]          gain, damping, noise, chain (0 or 1) per child
  *   errors      [count][m]      (position mm, orientation deg), the host's order
  */
 #if EVK_DOUBLE
@@ -79,21 +79,29 @@ __kernel void evk_generation(__constant evk_real* robot, __global const evk_real
   rng.generation = generation;
   const int first = (l * EVK_M + EVK_U - 1) / EVK_U;
   const int last = ((l + 1) * EVK_M + EVK_U - 1) / EVK_U;
+  /* the previous child's joints and error, where a chord step starts */
+  evk_real qc[EVK_N], ec[6];
+  for (int j = 0; j < EVK_N; ++j) qc[j] = qp[j];
+  for (int c = 0; c < 6; ++c) ec[c] = e[c];
   for (int k = first; k < last; ++k) {
     const evk_real gain = params[k];
-    evk_real qc[EVK_N];
     evk_real pos, ori;
     if (mode == EVK_MODE_STEP && gain == (evk_real)0) {
       /* the child copies its parent: its joints, and the errors of the parent's evaluation */
       for (int j = 0; j < EVK_N; ++j) qc[j] = qp[j];
+      for (int c = 0; c < 6; ++c) ec[c] = e[c];
       pos = parent_pos;
       ori = parent_ori;
     } else {
       evk_real J[6 * EVK_N]; /* evk_child_eval_gram mutates its Jacobian */
       for (int c = 0; c < 6 * EVK_N; ++c) J[c] = Jp[c];
       rng.child = (uint)k;
-      evk_child_eval_gram(robot, EVK_N, EVK_MODIFIED, mode, qp, J, G, e, gain, params[EVK_M + k],
-                          params[2 * EVK_M + k], rng, Rt, pt, qc, &pos, &ori);
+      const int chain = params[3 * EVK_M + k] != (evk_real)0 && k > first;
+      evk_real q0[EVK_N], e0[6];
+      for (int j = 0; j < EVK_N; ++j) q0[j] = chain ? qc[j] : qp[j];
+      for (int c = 0; c < 6; ++c) e0[c] = chain ? ec[c] : e[c];
+      evk_child_eval_gram(robot, EVK_N, EVK_MODIFIED, mode, q0, J, G, e0, gain, params[EVK_M + k],
+                          params[2 * EVK_M + k], rng, Rt, pt, qc, ec, &pos, &ori);
     }
     for (int j = 0; j < EVK_N; ++j) next[(j * EVK_M + k) * stride + slot] = qc[j];
     errors[i * EVK_M + k] = (float2)((float)pos, (float)ori);

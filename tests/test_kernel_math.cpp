@@ -17,6 +17,8 @@
 #include "evoik/kinematics.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
+#include "evoik/solver.hpp"
+#include "evoik/threads_backend.hpp"
 #include "kernel_math.hpp"
 #include "test_helpers.hpp"
 
@@ -468,6 +470,81 @@ TEST(DampedStep, FloatInverseIsCloseAndSingularIsFinite) {
     for (int r = 0; r < 6; ++r) Jf[static_cast<size_t>(6 + r)] = Jf[static_cast<size_t>(r)];
     kern::f::evk_damped_step(n, Jf.data(), ef.data(), 0.0f, dqf.data());
     for (float x : dqf) EXPECT_TRUE(std::isfinite(x)) << "n = " << n;
+  }
+}
+
+// ---------------------------------------------------------------------------
+// One family of the threads backend against an independent computation: the
+// Eigen reference FK, Jacobian and damped step. Child 1 is a damped Newton
+// step from the parent; children 2 and 3 are chord steps (each from the
+// previous child, with the parent's Jacobian); child 4 a step with other
+// damping and child 5 its chord step.
+
+/// Pose error in the kernels' scaled units: [pt - p (mm); log(Rt R^T) (deg)].
+Eigen::VectorXd scaled_error(const Eigen::Isometry3d& target, const Eigen::Isometry3d& T) {
+  Eigen::VectorXd e(6);
+  e.head<3>() = (target.translation() - T.translation()) * 1000.0;
+  const Eigen::AngleAxisd aa(target.linear() * T.linear().transpose());
+  e.tail<3>() = aa.axis() * aa.angle() / kDeg;
+  return e;
+}
+
+TEST(ThreadsFamily, DampedAndChordStepsEqualTheEigenReference) {
+  for (const char* name : {"puma560", "pa10-7c", "scara"}) {
+    const RobotModel r = load_catalog_robot(name);
+    const int n = r.dof();
+    std::mt19937_64 rng(48);
+    Eigen::VectorXd q0(n), qt(n);
+    for (int j = 0; j < n; ++j) {  // well inside the limits, so that no step reaches one
+      const Joint& J = r.joint(j);
+      const double mid = 0.5 * (J.min + J.max), half = 0.25 * (J.max - J.min);
+      q0[j] = mid + std::uniform_real_distribution<double>(-half, half)(rng);
+      qt[j] = q0[j] + (J.type == JointType::Prismatic ? 0.01 : 0.15) * (j % 2 ? 1.0 : -1.0);
+    }
+    const Eigen::Isometry3d target = tool_pose(r, qt);
+    KernelConfig config;
+    config.population = 6;
+    config.parents = 1;
+    auto backend = make_threads_backend(1);
+    backend->configure(r, config);
+    backend->load({{7, target, q0}});
+    GenerationRequest rq;
+    rq.children = {{0.0, 0.0, 0.0, false}, {1.0, 1e-4, 0.0, false}, {1.0, 1e-4, 0.0, true},
+                   {1.0, 1e-4, 0.0, true}, {1.0, 1e-1, 0.0, false}, {1.0, 1e-1, 0.0, true}};
+    rq.active = {0};
+    rq.parents = {0};
+    rq.modes = {ChildMode::Step};
+    std::vector<ChildError> errors;
+    backend->evaluate(rq, errors);
+    const auto got = backend->gather_joints({{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}});
+
+    // reference: J in scaled units (rows mm and deg, per deg or mm)
+    Eigen::MatrixXd Js = geometric_jacobian(r, q0);
+    Eigen::VectorXd unit(n);  // scaled joint unit in SI: deg -> rad, mm -> m
+    for (int j = 0; j < n; ++j) unit[j] = r.joint(j).type == JointType::Prismatic ? 1e-3 : kDeg;
+    Js.topRows<3>() *= 1000.0;
+    Js.bottomRows<3>() /= kDeg;
+    Js = Js * unit.asDiagonal();
+    const auto step = [&](const Eigen::VectorXd& q, double l2) {
+      return Eigen::VectorXd(q + unit.cwiseProduct(reference_damped_step(Js, scaled_error(target, tool_pose(r, q)), l2)));
+    };
+    std::vector<Eigen::VectorXd> expected(6);
+    expected[0] = q0;
+    expected[1] = step(q0, 1e-4);
+    expected[2] = step(expected[1], 1e-4);
+    expected[3] = step(expected[2], 1e-4);
+    expected[4] = step(q0, 1e-1);
+    expected[5] = step(expected[4], 1e-1);
+    for (int k = 0; k < 6; ++k) {
+      EXPECT_MATRIX_NEAR(got[static_cast<size_t>(k)], expected[static_cast<size_t>(k)], 1e-9) << name << ", child " << k;
+      const Eigen::VectorXd e = scaled_error(target, tool_pose(r, expected[static_cast<size_t>(k)]));
+      const double pos = e.head<3>().norm(), ori = e.tail<3>().norm();  // mm, deg
+      EXPECT_NEAR(errors[static_cast<size_t>(k)].position_mm, pos, 1e-4 * (1.0 + pos)) << name << ", child " << k;
+      EXPECT_NEAR(errors[static_cast<size_t>(k)].orientation_deg, ori, 1e-4 * (1.0 + ori)) << name << ", child " << k;
+    }
+    // the chord steps converge: each child of the chain is closer than the one before
+    EXPECT_LT(errors[2].position_mm, errors[1].position_mm) << name;
+    EXPECT_LT(errors[3].position_mm, errors[2].position_mm) << name;
   }
 }
 

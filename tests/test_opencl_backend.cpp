@@ -79,6 +79,8 @@ class OpenClParity : public ::testing::TestWithParam<ParityCase> {};
 //    different answers among children that met the tolerance in the same
 //    generation: 2 pi turns of wide joints, wrist flips, self-motion of 7-DoF
 //    arms);
+//  - evoik in double: the same three checks (the runs are expected to agree
+//    on every target, as the two backends then do the same arithmetic);
 //  - the paper's method (undamped steps of noisy Jacobians) is chaotic in float;
 //    in double the same three checks hold for >= 90 % of the targets; in float
 //    only the success rates are compared.
@@ -124,6 +126,11 @@ TEST_P(OpenClParity, SameAnswersAsThreads) {
     if (!ref[i].converged() || !got[i].converged()) continue;
     ++both_converged;
     if (joint_distance(r, ref[i].joints, got[i].joints) <= 1e-3) ++same_joints;
+    else  // a different answer: print both sides (the assertion below decides)
+      std::cout << "[ differs  ] target " << i << " after " << ref[i].generations << " generations, distance "
+                << joint_distance(r, ref[i].joints, got[i].joints) << ": threads " << ref[i].joints.transpose() << " ("
+                << ref[i].position_error_mm << " mm), opencl " << got[i].joints.transpose() << " (" << got[i].position_error_mm
+                << " mm)" << std::endl;
   }
   const int n = static_cast<int>(problems.size());
   std::cout << "[ parity   ] " << r.name() << "/" << to_string(o.method) << " on " << cl.backend().description() << ": status "
@@ -146,6 +153,7 @@ std::vector<ParityCase> parity_cases() {
   std::vector<ParityCase> c;
   for (const char* robot : {"puma560", "kuka", "pa10-7c", "scara", "panda"}) {
     c.push_back({robot, Method::Evoik, Precision::Float});
+    c.push_back({robot, Method::Evoik, Precision::Double});
     c.push_back({robot, Method::Paper, Precision::Float});
     c.push_back({robot, Method::Paper, Precision::Double});
   }
@@ -198,7 +206,8 @@ TEST_P(OpenClEquivalence, SameChildrenFromTheSameParents) {
     GenerationRequest rq;
     static const double gain[] = {0.0, 1.0, 1.0, 0.7, 0.6, 1.0};
     static const double damping[] = {0.0, 1e-4, 1e-2, 1e-3, 1e-1, 1e-5};
-    for (int k = 0; k < c.population; ++k) rq.children.push_back({gain[k % 6], damping[k % 6], k % 6 == 5 ? 0.5 : 0.0});
+    for (int k = 0; k < c.population; ++k)  // children 2 and 3: chord steps
+      rq.children.push_back({gain[k % 6], damping[k % 6], k % 6 == 5 ? 0.5 : 0.0, k % 6 == 2 || k % 6 == 3});
     for (int i = 0; i < 16; ++i)
       if (i != 2) rq.active.push_back(i);  // one problem sits out
     std::vector<ChildError> ea, eb;

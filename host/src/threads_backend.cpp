@@ -59,6 +59,8 @@ struct ThreadsBackend::Impl {
       }
       const evk_rng base{k0, k1, ids[static_cast<size_t>(slot)], static_cast<evk_u32>(rq.generation), 0};
       const int first = (l * m + u - 1) / u, last = ((l + 1) * m + u - 1) / u;
+      double prev_e[6] = {};
+      const double* prev_q = qp;
       for (int k = first; k < last; ++k) {
         const ChildParams& cp = rq.children[static_cast<size_t>(k)];
         ChildError& out = errors[static_cast<size_t>(i) * static_cast<size_t>(m) + static_cast<size_t>(k)];
@@ -67,14 +69,19 @@ struct ThreadsBackend::Impl {
           // parent's evaluation computed with the same FK
           std::copy_n(qp, n, joints(next, slot, k));
           out = {static_cast<float>(parent_pos), static_cast<float>(parent_ori)};
+          std::copy_n(e, 6, prev_e);
+          prev_q = qp;
           continue;
         }
         evk_rng rng = base;
         rng.child = static_cast<evk_u32>(k);
         if (mode == EVK_MODE_STEP) std::copy_n(Jp, 6 * n, J);
-        double pos, ori;
-        evk_child_eval_gram(robot.data(), n, modified, mode, qp, J, G, e, cp.gain, cp.damping, cp.noise, rng, Rt, pt,
-                            joints(next, slot, k), &pos, &ori);
+        double pos, ori, ec[6];
+        const bool chain = cp.chain && k > first;  // a chord step from the previous child
+        evk_child_eval_gram(robot.data(), n, modified, mode, chain ? prev_q : qp, J, G, chain ? prev_e : e, cp.gain,
+                            cp.damping, cp.noise, rng, Rt, pt, joints(next, slot, k), ec, &pos, &ori);
+        std::copy_n(ec, 6, prev_e);
+        prev_q = joints(next, slot, k);
         out = {static_cast<float>(pos), static_cast<float>(ori)};
       }
     }

@@ -40,6 +40,11 @@ struct ChildParams {
   double gain = 1;       ///< step multiplier alpha_t * alpha_k (0: the child copies its parent)
   double damping = 0;    ///< Marquardt's mu: the damped system is A + mu diag(A) (see evk_damped_solve)
   double noise = 0;      ///< sigma of the white noise added to each Jacobian entry (eq. 6)
+  /// true: a chord step. The child starts from the previous child of its family
+  /// (that child's joints and pose error) and steps with the parent's Jacobian
+  /// (and the same mutation, if any): a second Newton step for the price of one
+  /// solve and one FK, no new Jacobian. Ignored for the first child of a family.
+  bool chain = false;
 };
 
 enum class ChildMode : std::uint8_t { Step = 0, Random = 1 };

@@ -62,7 +62,7 @@ struct OpenClBackend::Impl {
   std::vector<cl_int> control_host;
   std::vector<unsigned char> params_host, staging;
   std::vector<cl_int> which_host;
-  std::vector<double> params_values;  // gain, damping, noise per child, before conversion
+  std::vector<double> params_values;  // gain, damping, noise, chain per child, before conversion
 
   size_t bytes_per_problem() const {
     return 2 * static_cast<size_t>(n) * static_cast<size_t>(m) * rs + 12 * rs + sizeof(cl_uint) +
@@ -181,12 +181,13 @@ struct OpenClBackend::Impl {
       control_host[2 * static_cast<size_t>(active) + p] = parent < 0 ? -1 : parent;
     }
     std::vector<double>& pv = params_values;  // reused: no allocation per generation
-    pv.resize(3 * static_cast<size_t>(m));
+    pv.resize(4 * static_cast<size_t>(m));
     for (int k = 0; k < m; ++k) {
       const ChildParams& c = rq.children[static_cast<size_t>(k)];
       pv[static_cast<size_t>(k)] = c.gain;
       pv[static_cast<size_t>(m + k)] = c.damping;
       pv[static_cast<size_t>(2 * m + k)] = c.noise;
+      pv[static_cast<size_t>(3 * m + k)] = c.chain ? 1.0 : 0.0;
     }
     to_device_reals(params_host, pv);
     write(control, control_host.size() * sizeof(cl_int), control_host.data(), "control");
@@ -396,7 +397,7 @@ void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& confi
   std::vector<unsigned char> rb;
   s.to_device_reals(rb, kern::robot_blob<double>(robot));
   s.robot = s.create_buffer(CL_MEM_READ_ONLY, rb.size(), "robot", rb.data());
-  s.params = s.create_buffer(CL_MEM_READ_ONLY, 3 * static_cast<size_t>(s.m) * s.rs, "child parameters");
+  s.params = s.create_buffer(CL_MEM_READ_ONLY, 4 * static_cast<size_t>(s.m) * s.rs, "child parameters");
   s.capacity = 0;
   s.gather_capacity = 0;
   s.count = 0;
