@@ -12,7 +12,27 @@
  */
 #include "evk_common.h"
 
+/* Lane-parallel instantiation (C++ only): an includer that defines EVK_PACK
+ * also defines evk_real as a pack of lanes and these macros; otherwise they
+ * take their scalar meaning. Data-dependent control flow is written with them,
+ * so that one source serves OpenCL (one work-item), scalar C++ and packs:
+ *   EVK_MASK            a per-lane truth value (scalar: int)
+ *   EVK_SELECT(m, a, b) per lane, m ? a : b
+ *   EVK_ANY(m)          whether any lane's m holds (guards work that only some
+ *                       lanes need; scalar: m)
+ *   EVK_SCALAR          the type of the robot blob (scalar in every lane)
+ *   EVK_RNG             the random stream of a child (a pack: one per lane)
+ * and the function evk_stream_words (below). */
+#ifndef EVK_PACK
+#define EVK_MASK int
+#define EVK_SELECT(m, a, b) ((m) ? (a) : (b))
+#define EVK_ANY(m) (m)
+#define EVK_SCALAR evk_real
+#define EVK_RNG evk_rng
+#endif
+
 #define EVK_C(x) ((evk_real)(x))
+#define EVK_S(x) ((EVK_SCALAR)(x))
 #ifdef EVK_OPENCL
 #if EVK_DOUBLE
 #define EVK_SINCOS(x, s, c) (*(s) = sincos((x), (c)))
@@ -56,9 +76,10 @@ EVK_FN float evk_atan2_f(float y, float x) {
 #ifndef EVK_OPENCL
 #define EVK_SINCOS(x, s, c) evk_sincos((x), (s), (c)) /* defined by the C++ includer */
 #endif
-#define EVK_PI EVK_C(3.14159265358979323846)
-#define EVK_DEG EVK_C(57.295779513082320877) /* degrees per radian */
-#define EVK_RAD EVK_C(0.017453292519943295769) /* radians per degree */
+#define EVK_PI EVK_S(3.14159265358979323846)
+#define EVK_TWO_PI EVK_S(6.283185307179586477)
+#define EVK_DEG EVK_S(57.295779513082320877) /* degrees per radian */
+#define EVK_RAD EVK_S(0.017453292519943295769) /* radians per degree */
 
 typedef struct {
   evk_real r[9]; /* row-major rotation */
@@ -85,15 +106,15 @@ EVK_FN void evk_frame_mul(evk_frame* T, const evk_real* m, const evk_real* t) {
 }
 
 /* T <- T * A_j(q) for joint j of the robot blob. */
-EVK_FN void evk_apply_joint(evk_frame* T, EVK_ROBOT_AS const evk_real* robot, int j, int modified,
+EVK_FN void evk_apply_joint(evk_frame* T, EVK_ROBOT_AS const EVK_SCALAR* robot, int j, int modified,
                             evk_real q) {
-  EVK_ROBOT_AS const evk_real* J = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
-  const int prismatic = J[EVK_J_TYPE] > EVK_C(0.5);
+  EVK_ROBOT_AS const EVK_SCALAR* J = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
+  const int prismatic = J[EVK_J_TYPE] > EVK_S(0.5);
   const evk_real theta = J[EVK_J_THETA] + (prismatic ? EVK_C(0) : q);
   const evk_real d = J[EVK_J_D] + (prismatic ? q : EVK_C(0));
   evk_real ct, st;
   EVK_SINCOS(theta, &st, &ct);
-  const evk_real ca = J[EVK_J_COS_ALPHA], sa = J[EVK_J_SIN_ALPHA], a = J[EVK_J_A];
+  const EVK_SCALAR ca = J[EVK_J_COS_ALPHA], sa = J[EVK_J_SIN_ALPHA], a = J[EVK_J_A];
   /* Column by column (X, Y, Z are the columns of T's rotation): cheaper than
    * a general product, and the values stay in registers. */
   evk_real* r = T->r;
@@ -117,16 +138,21 @@ EVK_FN void evk_apply_joint(evk_frame* T, EVK_ROBOT_AS const evk_real* robot, in
   }
 }
 
-EVK_FN void evk_apply_tool(evk_frame* T, EVK_ROBOT_AS const evk_real* robot) {
-  evk_real m[9];
-  evk_real t[3];
-  for (int i = 0; i < 9; ++i) m[i] = robot[i];
-  for (int i = 0; i < 3; ++i) t[i] = robot[9 + i];
-  evk_frame_mul(T, m, t);
+EVK_FN void evk_apply_tool(evk_frame* T, EVK_ROBOT_AS const EVK_SCALAR* robot) {
+  /* T <- T * [m t] with the flange-to-tool transform of the blob */
+  evk_real r[9];
+  evk_real p[3];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j)
+      r[3 * i + j] = T->r[3 * i] * robot[j] + T->r[3 * i + 1] * robot[3 + j] + T->r[3 * i + 2] * robot[6 + j];
+    p[i] = T->r[3 * i] * robot[9] + T->r[3 * i + 1] * robot[10] + T->r[3 * i + 2] * robot[11] + T->p[i];
+  }
+  for (int i = 0; i < 9; ++i) T->r[i] = r[i];
+  for (int i = 0; i < 3; ++i) T->p[i] = p[i];
 }
 
 /* Tool pose T_base_tool at q. */
-EVK_FN void evk_fk(EVK_ROBOT_AS const evk_real* robot, int n, int modified, const evk_real* q,
+EVK_FN void evk_fk(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified, const evk_real* q,
                    evk_frame* T) {
   evk_frame_identity(T);
   for (int j = 0; j < n; ++j) evk_apply_joint(T, robot, j, modified, q[j]);
@@ -135,7 +161,7 @@ EVK_FN void evk_fk(EVK_ROBOT_AS const evk_real* robot, int n, int modified, cons
 
 /* Tool pose and the geometric Jacobian in scaled units (rows: mm and deg per
  * joint unit, joint units deg or mm), column-major J[6 * c + r]. */
-EVK_FN void evk_fk_jacobian(EVK_ROBOT_AS const evk_real* robot, int n, int modified,
+EVK_FN void evk_fk_jacobian(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified,
                             const evk_real* q, evk_frame* T, evk_real* J) {
   evk_real z[3 * EVK_MAX_JOINTS];
   evk_real o[3 * EVK_MAX_JOINTS];
@@ -150,10 +176,10 @@ EVK_FN void evk_fk_jacobian(EVK_ROBOT_AS const evk_real* robot, int n, int modif
   }
   evk_apply_tool(T, robot);
   for (int j = 0; j < n; ++j) {
-    EVK_ROBOT_AS const evk_real* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
+    EVK_ROBOT_AS const EVK_SCALAR* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
     const evk_real zx = z[3 * j], zy = z[3 * j + 1], zz = z[3 * j + 2];
     evk_real* c = J + 6 * j;
-    if (P[EVK_J_TYPE] > EVK_C(0.5)) {
+    if (P[EVK_J_TYPE] > EVK_S(0.5)) {
       c[0] = zx; c[1] = zy; c[2] = zz;
       c[3] = EVK_C(0); c[4] = EVK_C(0); c[5] = EVK_C(0);
     } else {
@@ -173,30 +199,30 @@ EVK_FN evk_real evk_log_rotation(const evk_real* R, evk_real* w) {
   c = fmin(EVK_C(1), fmax(EVK_C(-1), c));
   const evk_real s2 = sqrt(vx * vx + vy * vy + vz * vz); /* 2 sin(t) */
   const evk_real angle = EVK_ATAN2(EVK_C(0.5) * s2, c);
-  if (c > EVK_C(-0.8)) {
-    /* angle/(2 sin(angle)), -> 1/2 as angle -> 0 */
-    const evk_real f = s2 > EVK_C(1e-6) ? angle / s2 : EVK_C(0.5);
-    w[0] = vx * f; w[1] = vy * f; w[2] = vz * f;
-  } else {
+  /* angle/(2 sin(angle)), -> 1/2 as angle -> 0 */
+  const evk_real f = EVK_SELECT(s2 > EVK_C(1e-6), angle / s2, EVK_C(0.5));
+  w[0] = vx * f; w[1] = vy * f; w[2] = vz * f;
+  const EVK_MASK near_pi = !(c > EVK_C(-0.8));
+  if (EVK_ANY(near_pi)) {
     /* near pi: axis from the symmetric part, sign from the skew part */
     const evk_real omc = EVK_C(1) - c;
-    evk_real ax = sqrt(fmax(EVK_C(0), (R[0] - c) / omc));
-    evk_real ay = sqrt(fmax(EVK_C(0), (R[4] - c) / omc));
-    evk_real az = sqrt(fmax(EVK_C(0), (R[8] - c) / omc));
-    if (ax >= ay && ax >= az) {
-      ay = (R[1] + R[3]) / (EVK_C(2) * omc * ax);
-      az = (R[2] + R[6]) / (EVK_C(2) * omc * ax);
-    } else if (ay >= az) {
-      ax = (R[1] + R[3]) / (EVK_C(2) * omc * ay);
-      az = (R[5] + R[7]) / (EVK_C(2) * omc * ay);
-    } else {
-      ax = (R[2] + R[6]) / (EVK_C(2) * omc * az);
-      ay = (R[5] + R[7]) / (EVK_C(2) * omc * az);
-    }
+    const evk_real sx = sqrt(fmax(EVK_C(0), (R[0] - c) / omc));
+    const evk_real sy = sqrt(fmax(EVK_C(0), (R[4] - c) / omc));
+    const evk_real sz = sqrt(fmax(EVK_C(0), (R[8] - c) / omc));
+    const EVK_MASK use_x = (sx >= sy) & (sx >= sz);
+    const EVK_MASK use_y = !use_x & (sy >= sz);
+    const evk_real pivot = EVK_SELECT(use_x, sx, EVK_SELECT(use_y, sy, sz));
+    const evk_real h = EVK_C(1) / (EVK_C(2) * omc * pivot);
+    const evk_real xy = (R[1] + R[3]) * h, xz = (R[2] + R[6]) * h, yz = (R[5] + R[7]) * h;
+    const evk_real ax = EVK_SELECT(use_x, sx, EVK_SELECT(use_y, xy, xz));
+    const evk_real ay = EVK_SELECT(use_y, sy, EVK_SELECT(use_x, xy, yz));
+    const evk_real az = EVK_SELECT(use_x, xz, EVK_SELECT(use_y, yz, sz));
     const evk_real norm = sqrt(ax * ax + ay * ay + az * az);
-    const evk_real sign = (ax * vx + ay * vy + az * vz) < EVK_C(0) ? EVK_C(-1) : EVK_C(1);
-    const evk_real f = sign * angle / norm;
-    w[0] = ax * f; w[1] = ay * f; w[2] = az * f;
+    const evk_real sign = EVK_SELECT((ax * vx + ay * vy + az * vz) < EVK_C(0), EVK_C(-1), EVK_C(1));
+    const evk_real g = sign * angle / norm;
+    w[0] = EVK_SELECT(near_pi, ax * g, w[0]);
+    w[1] = EVK_SELECT(near_pi, ay * g, w[1]);
+    w[2] = EVK_SELECT(near_pi, az * g, w[2]);
   }
   return angle;
 }
@@ -224,15 +250,14 @@ EVK_FN evk_real evk_pose_error(const evk_frame* T, const evk_real* Rt, const evk
 }
 
 /* Scaled joint unit -> internal unit for joint j (deg -> rad, mm -> mm). */
-EVK_FN evk_real evk_joint_scale(EVK_ROBOT_AS const evk_real* robot, int j) {
-  return robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_C(0.5) ? EVK_C(1)
-                                                                                : EVK_RAD;
+EVK_FN EVK_SCALAR evk_joint_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int j) {
+  return robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_S(0.5) ? EVK_S(1) : EVK_RAD;
 }
 
 /* The paper's eq. (4): forward differences of the pose with a step of 0.01
  * scaled joint units (0.01 deg or 0.01 mm), in scaled units. */
 #define EVK_NUMERIC_STEP EVK_C(0.01)
-EVK_FN void evk_fk_numeric_jacobian(EVK_ROBOT_AS const evk_real* robot, int n, int modified,
+EVK_FN void evk_fk_numeric_jacobian(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified,
                                     const evk_real* q, evk_frame* T, evk_real* J) {
   evk_fk(robot, n, modified, q, T);
   evk_real qh[EVK_MAX_JOINTS];
@@ -354,57 +379,64 @@ EVK_FN void evk_damped_step(int n, const evk_real* J, const evk_real* e, evk_rea
   evk_damped_solve(n, J, G, e, l2, dq);
 }
 
+/* The four words of block `block` of a child's random stream, as reals
+ * (Philox4x32-10, counter (block, child, generation, problem), key = seed). A
+ * pack instantiation provides its own, one stream per lane. */
+#ifndef EVK_PACK
+EVK_FN void evk_stream_words(EVK_RNG rng, evk_u32 block, evk_real* w) {
+  evk_u32 words[4];
+  evk_philox4x32(block, rng.child, rng.generation, rng.problem, rng.k0, rng.k1, words);
+  for (int i = 0; i < 4; ++i) w[i] = (evk_real)words[i];
+}
+#endif
+
 /* Two standard normals from two uniform words (Box-Muller). */
-EVK_FN void evk_normal2(evk_u32 a, evk_u32 b, evk_real* z0, evk_real* z1) {
-  const evk_real u1 = ((evk_real)a + EVK_C(1)) * EVK_C(2.3283064365386963e-10); /* (0, 1] */
-  const evk_real u2 = (evk_real)b * EVK_C(2.3283064365386963e-10);              /* [0, 1) */
+EVK_FN void evk_normal2(evk_real a, evk_real b, evk_real* z0, evk_real* z1) {
+  const evk_real u1 = (a + EVK_C(1)) * EVK_C(2.3283064365386963e-10); /* (0, 1] */
+  const evk_real u2 = b * EVK_C(2.3283064365386963e-10);              /* [0, 1) */
   const evk_real r = sqrt(EVK_C(-2) * log(u1));
   const evk_real t = EVK_C(6.283185307179586477) * u2;
   *z0 = r * cos(t);
   *z1 = r * sin(t);
 }
 
-/* Keeps joint j inside its limits; continuous revolute joints wrap to (-pi, pi]. */
 /* A revolute joint whose range spans more than a turn reaches the same pose
  * a turn away: a value past one limit moves a turn back when that lands
  * inside the range (the step is then not stopped by the limit). */
-EVK_FN evk_real evk_turn_into_range(EVK_ROBOT_AS const evk_real* P, evk_real v) {
-  const evk_real two_pi = EVK_C(6.283185307179586477);
-  if (P[EVK_J_TYPE] < EVK_C(0.5) && P[EVK_J_LIMITED] > EVK_C(0.5) && P[EVK_J_MAX] - P[EVK_J_MIN] > two_pi) {
-    if (v > P[EVK_J_MAX] && v - two_pi >= P[EVK_J_MIN]) v -= two_pi;
-    else if (v < P[EVK_J_MIN] && v + two_pi <= P[EVK_J_MAX]) v += two_pi;
+EVK_FN evk_real evk_turn_into_range(EVK_ROBOT_AS const EVK_SCALAR* P, evk_real v) {
+  if (P[EVK_J_TYPE] < EVK_S(0.5) && P[EVK_J_LIMITED] > EVK_S(0.5) && P[EVK_J_MAX] - P[EVK_J_MIN] > EVK_TWO_PI) {
+    const EVK_MASK down = (v > P[EVK_J_MAX]) & (v - EVK_TWO_PI >= P[EVK_J_MIN]);
+    const EVK_MASK up = (v < P[EVK_J_MIN]) & (v + EVK_TWO_PI <= P[EVK_J_MAX]);
+    v = EVK_SELECT(down, v - EVK_TWO_PI, EVK_SELECT(up, v + EVK_TWO_PI, v));
   }
   return v;
 }
 
-EVK_FN evk_real evk_limit_joint(EVK_ROBOT_AS const evk_real* robot, int j, evk_real v) {
-  EVK_ROBOT_AS const evk_real* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
-  if (P[EVK_J_LIMITED] > EVK_C(0.5)) {
+/* Keeps joint j inside its limits; continuous revolute joints wrap to (-pi, pi]. */
+EVK_FN evk_real evk_limit_joint(EVK_ROBOT_AS const EVK_SCALAR* robot, int j, evk_real v) {
+  EVK_ROBOT_AS const EVK_SCALAR* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
+  if (P[EVK_J_LIMITED] > EVK_S(0.5)) {
     v = evk_turn_into_range(P, v);
-    if (!(v >= P[EVK_J_MIN])) v = P[EVK_J_MIN]; /* also NaN */
-    if (!(v <= P[EVK_J_MAX])) v = P[EVK_J_MAX];
+    v = EVK_SELECT(!(v >= P[EVK_J_MIN]), EVK_C(P[EVK_J_MIN]), v); /* also NaN */
+    v = EVK_SELECT(!(v <= P[EVK_J_MAX]), EVK_C(P[EVK_J_MAX]), v);
     return v;
   }
-  if (P[EVK_J_TYPE] > EVK_C(0.5)) return v;
-  if (!(fabs(v) < EVK_C(1e6))) return EVK_C(0); /* not finite or absurd: back to zero */
-  const evk_real two_pi = EVK_C(6.283185307179586477);
-  v = v - two_pi * floor(v / two_pi); /* [0, 2pi) */
-  if (v > EVK_PI) v -= two_pi;
-  return v;
+  if (P[EVK_J_TYPE] > EVK_S(0.5)) return v;
+  v = EVK_SELECT(!(fabs(v) < EVK_C(1e6)), EVK_C(0), v); /* not finite or absurd: back to zero */
+  v = v - EVK_TWO_PI * floor(v / EVK_TWO_PI); /* [0, 2pi) */
+  return EVK_SELECT(v > EVK_PI, v - EVK_TWO_PI, v);
 }
 
 /* Uniform random joints within the limits (continuous joints: (-pi, pi]),
  * from the stream rng. */
-EVK_FN void evk_random_joints(EVK_ROBOT_AS const evk_real* robot, int n, evk_rng rng, evk_real* q) {
-  evk_u32 words[4];
+EVK_FN void evk_random_joints(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, EVK_RNG rng, evk_real* q) {
+  evk_real words[4];
   for (int j = 0; j < n; ++j) {
-    if ((j & 3) == 0)
-      evk_philox4x32((evk_u32)(j >> 2) | 0x80000000u, rng.child, rng.generation, rng.problem, rng.k0,
-                     rng.k1, words);
-    const evk_real u = (evk_real)words[j & 3] * EVK_C(2.3283064365386963e-10);
-    EVK_ROBOT_AS const evk_real* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
-    const evk_real lo = P[EVK_J_LIMITED] > EVK_C(0.5) ? P[EVK_J_MIN] : -EVK_PI;
-    const evk_real hi = P[EVK_J_LIMITED] > EVK_C(0.5) ? P[EVK_J_MAX] : EVK_PI;
+    if ((j & 3) == 0) evk_stream_words(rng, (evk_u32)(j >> 2) | 0x80000000u, words);
+    const evk_real u = words[j & 3] * EVK_C(2.3283064365386963e-10);
+    EVK_ROBOT_AS const EVK_SCALAR* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
+    const EVK_SCALAR lo = P[EVK_J_LIMITED] > EVK_S(0.5) ? P[EVK_J_MIN] : -EVK_PI;
+    const EVK_SCALAR hi = P[EVK_J_LIMITED] > EVK_S(0.5) ? P[EVK_J_MAX] : EVK_PI;
     q[j] = evk_limit_joint(robot, j, lo + (hi - lo) * u);
   }
 }
@@ -412,7 +444,7 @@ EVK_FN void evk_random_joints(EVK_ROBOT_AS const evk_real* robot, int n, evk_rng
 /* Per-parent part of a child's evaluation: the parent's pose, its error e
  * against the target (scaled units) and the Jacobian (analytic or eq. (4));
  * *pos_err and *ori_err get the parent's own errors (mm, deg). */
-EVK_FN void evk_parent_eval_errors(EVK_ROBOT_AS const evk_real* robot, int n, int modified,
+EVK_FN void evk_parent_eval_errors(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified,
                                    int numeric_jacobian, const evk_real* qp, const evk_real* Rt,
                                    const evk_real* pt, evk_real* J, evk_real* e,
                                    evk_real* pos_err, evk_real* ori_err) {
@@ -424,7 +456,7 @@ EVK_FN void evk_parent_eval_errors(EVK_ROBOT_AS const evk_real* robot, int n, in
   *ori_err = evk_pose_error(&T, Rt, pt, e, pos_err);
 }
 
-EVK_FN void evk_parent_eval(EVK_ROBOT_AS const evk_real* robot, int n, int modified,
+EVK_FN void evk_parent_eval(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified,
                             int numeric_jacobian, const evk_real* qp, const evk_real* Rt,
                             const evk_real* pt, evk_real* J, evk_real* e) {
   evk_real pos, ori;
@@ -433,27 +465,28 @@ EVK_FN void evk_parent_eval(EVK_ROBOT_AS const evk_real* robot, int n, int modif
 
 /* Per-child part: mutation J + sigma N(0, 1) (eq. (6)), damped (pseudo-)inverse
  * step scaled by `gain` (eq. (7)), limits, the child's FK and its errors.
- * J is modified in place (pass a copy); G is the Gram matrix of the unmutated
- * J (evk_gram), used when sigma == 0. gain == 0 copies the parent.
- * mode: EVK_MODE_STEP or EVK_MODE_RANDOM. */
-EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const evk_real* robot, int n, int modified, int mode,
-                                const evk_real* qp, evk_real* J, const evk_real* G,
-                                const evk_real* e, evk_real gain, evk_real l2, evk_real sigma,
-                                evk_rng rng, const evk_real* Rt, const evk_real* pt, evk_real* qc,
-                                evk_real* ec, evk_real* pos_err, evk_real* ori_err) {
-  evk_u32 words[4];
-  if (mode == EVK_MODE_RANDOM) {
-    evk_random_joints(robot, n, rng, qc);
-  } else if (gain == EVK_C(0)) {
-    for (int j = 0; j < n; ++j) qc[j] = qp[j];
-  } else {
+ * The step starts from q0 with the error e0 there: the parent and its error,
+ * or, for a chord step, the previous child and its error. J is modified in
+ * place (pass a copy); G is the Gram matrix of the unmutated J (evk_gram),
+ * used where sigma == 0. gain == 0 copies q0. random: the child is uniform
+ * random joints instead (a restart). ec gets the child's error (scaled units). */
+EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified,
+                                EVK_MASK random, const evk_real* q0, evk_real* J,
+                                const evk_real* G, const evk_real* e0, evk_real gain, evk_real l2,
+                                evk_real sigma, EVK_RNG rng, const evk_real* Rt,
+                                const evk_real* pt, evk_real* qc, evk_real* ec,
+                                evk_real* pos_err, evk_real* ori_err) {
+  const EVK_MASK step = !random & (gain != EVK_C(0));
+  for (int j = 0; j < n; ++j) qc[j] = q0[j];
+  if (EVK_ANY(step)) {
     evk_real Gm[36];
     const evk_real* Gs = G;
-    if (sigma > EVK_C(0)) {
+    if (EVK_ANY(sigma > EVK_C(0))) {
+      /* sigma == 0 lanes of a pack add zeros and get G again */
       const int count = 6 * n;
       for (int i = 0; i < count; i += 4) {
-        evk_philox4x32((evk_u32)(i >> 2), rng.child, rng.generation, rng.problem, rng.k0, rng.k1,
-                       words);
+        evk_real words[4];
+        evk_stream_words(rng, (evk_u32)(i >> 2), words);
         evk_real z[4];
         evk_normal2(words[0], words[1], &z[0], &z[1]);
         evk_normal2(words[2], words[3], &z[2], &z[3]);
@@ -463,65 +496,76 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const evk_real* robot, int n, int m
       Gs = Gm;
     }
     evk_real dq[EVK_MAX_JOINTS];
-    evk_damped_solve(n, J, Gs, e, l2, dq);
+    evk_damped_solve(n, J, Gs, e0, l2, dq);
     /* Joints whose step would leave their limits are fixed at the limit and
      * the remaining joints re-solved once for what is left of the step
      * (otherwise a joint pressed into its limit stalls the whole chain). */
     evk_real eg[6];
-    for (int r = 0; r < 6; ++r) eg[r] = gain * e[r];
+    for (int r = 0; r < 6; ++r) eg[r] = gain * e0[r];
     /* Gc: the Gram matrix with the fixed joints' columns removed, downdated
      * from Gs rather than recomputed. */
     evk_real Gc[36];
-    int clamped = 0;
+    int have_gc = 0;
+    const EVK_MASK none = step & !step; /* false in every lane */
+    EVK_MASK clamped = none;
+    EVK_MASK fixed[EVK_MAX_JOINTS];
+    evk_real plain[EVK_MAX_JOINTS];
     for (int j = 0; j < n; ++j) {
-      EVK_ROBOT_AS const evk_real* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
-      const evk_real s = evk_joint_scale(robot, j);
-      const evk_real v = evk_turn_into_range(P, qp[j] + gain * dq[j] * s);
-      if (P[EVK_J_LIMITED] > EVK_C(0.5) && (v < P[EVK_J_MIN] || v > P[EVK_J_MAX])) {
-        const evk_real delta = (fmin(P[EVK_J_MAX], fmax(P[EVK_J_MIN], v)) - qp[j]) / s;
-        if (!clamped)
-          for (int i = 0; i < 36; ++i) Gc[i] = Gs[i];
-        if (n >= 6) {
-          for (int r = 0; r < 6; ++r)
-            for (int c = 0; c < 6; ++c) Gc[6 * r + c] -= J[6 * j + r] * J[6 * j + c];
-        } else {
-          for (int i = 0; i < n; ++i) Gc[n * j + i] = Gc[n * i + j] = EVK_C(0);
+      EVK_ROBOT_AS const EVK_SCALAR* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
+      const EVK_SCALAR s = evk_joint_scale(robot, j);
+      plain[j] = q0[j] + gain * dq[j] * s;
+      fixed[j] = none;
+      if (P[EVK_J_LIMITED] > EVK_S(0.5)) {
+        const evk_real v = evk_turn_into_range(P, plain[j]);
+        const EVK_MASK out = step & ((v < P[EVK_J_MIN]) | (v > P[EVK_J_MAX]));
+        if (EVK_ANY(out)) {
+          const evk_real delta = (fmin(EVK_C(P[EVK_J_MAX]), fmax(EVK_C(P[EVK_J_MIN]), v)) - q0[j]) / s;
+          if (!have_gc)
+            for (int i = 0; i < 36; ++i) Gc[i] = Gs[i];
+          have_gc = 1;
+          if (n >= 6) {
+            for (int r = 0; r < 6; ++r)
+              for (int c = 0; c < 6; ++c)
+                Gc[6 * r + c] = EVK_SELECT(out, Gc[6 * r + c] - J[6 * j + r] * J[6 * j + c], Gc[6 * r + c]);
+          } else {
+            for (int i = 0; i < n; ++i) {
+              Gc[n * j + i] = EVK_SELECT(out, EVK_C(0), Gc[n * j + i]);
+              Gc[n * i + j] = EVK_SELECT(out, EVK_C(0), Gc[n * i + j]);
+            }
+          }
+          for (int r = 0; r < 6; ++r) {
+            eg[r] = EVK_SELECT(out, eg[r] - J[6 * j + r] * delta, eg[r]);
+            J[6 * j + r] = EVK_SELECT(out, EVK_C(0), J[6 * j + r]);
+          }
+          fixed[j] = out;
+          clamped = clamped | out;
         }
-        for (int r = 0; r < 6; ++r) {
-          eg[r] -= J[6 * j + r] * delta;
-          J[6 * j + r] = EVK_C(0);
-        }
-        clamped = 1;
       }
     }
-    if (clamped) {
+    if (EVK_ANY(clamped)) {
       evk_real dq2[EVK_MAX_JOINTS];
       evk_damped_solve(n, J, Gc, eg, l2, dq2);
       for (int j = 0; j < n; ++j) {
-        const evk_real s = evk_joint_scale(robot, j);
-        const int fixed = J[6 * j] == EVK_C(0) && J[6 * j + 1] == EVK_C(0) && J[6 * j + 2] == EVK_C(0) &&
-                          J[6 * j + 3] == EVK_C(0) && J[6 * j + 4] == EVK_C(0) && J[6 * j + 5] == EVK_C(0);
-        qc[j] = evk_limit_joint(robot, j, fixed ? qp[j] + gain * dq[j] * s : qp[j] + dq2[j] * s);
+        const evk_real resolved = EVK_SELECT(fixed[j], plain[j], q0[j] + dq2[j] * evk_joint_scale(robot, j));
+        plain[j] = EVK_SELECT(clamped, resolved, plain[j]);
       }
-    } else {
-      for (int j = 0; j < n; ++j)
-        qc[j] = evk_limit_joint(robot, j, qp[j] + gain * dq[j] * evk_joint_scale(robot, j));
     }
+    for (int j = 0; j < n; ++j) qc[j] = EVK_SELECT(step, evk_limit_joint(robot, j, plain[j]), qc[j]);
+  }
+  if (EVK_ANY(random)) {
+    evk_real qr[EVK_MAX_JOINTS];
+    evk_random_joints(robot, n, rng, qr);
+    for (int j = 0; j < n; ++j) qc[j] = EVK_SELECT(random, qr[j], qc[j]);
   }
   evk_frame T;
   evk_fk(robot, n, modified, qc, &T);
   *ori_err = evk_pose_error(&T, Rt, pt, ec, pos_err);
 }
 
-/* evk_child_eval_gram computing the Gram matrix itself (one work-item per child). */
-EVK_FN void evk_child_eval(EVK_ROBOT_AS const evk_real* robot, int n, int modified, int mode,
-                           const evk_real* qp, evk_real* J, const evk_real* e, evk_real gain,
-                           evk_real l2, evk_real sigma, evk_rng rng, const evk_real* Rt,
-                           const evk_real* pt, evk_real* qc, evk_real* pos_err,
-                           evk_real* ori_err) {
-  evk_real G[36];
-  evk_real ec[6];
-  if (mode == EVK_MODE_STEP && sigma == EVK_C(0) && gain != EVK_C(0)) evk_gram(n, J, G);
-  evk_child_eval_gram(robot, n, modified, mode, qp, J, G, e, gain, l2, sigma, rng, Rt, pt, qc, ec,
-                      pos_err, ori_err);
-}
+#ifndef EVK_PACK
+#undef EVK_MASK
+#undef EVK_SELECT
+#undef EVK_ANY
+#undef EVK_SCALAR
+#undef EVK_RNG
+#endif

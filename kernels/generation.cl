@@ -100,7 +100,7 @@ __kernel void evk_generation(__constant evk_real* robot, __global const evk_real
       evk_real q0[EVK_N], e0[6];
       for (int j = 0; j < EVK_N; ++j) q0[j] = chain ? qc[j] : qp[j];
       for (int c = 0; c < 6; ++c) e0[c] = chain ? ec[c] : e[c];
-      evk_child_eval_gram(robot, EVK_N, EVK_MODIFIED, mode, q0, J, G, e0, gain, params[EVK_M + k],
+      evk_child_eval_gram(robot, EVK_N, EVK_MODIFIED, mode == EVK_MODE_RANDOM, q0, J, G, e0, gain, params[EVK_M + k],
                           params[2 * EVK_M + k], rng, Rt, pt, qc, ec, &pos, &ori);
     }
     for (int j = 0; j < EVK_N; ++j) next[(j * EVK_M + k) * stride + slot] = qc[j];

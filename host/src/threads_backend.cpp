@@ -78,7 +78,7 @@ struct ThreadsBackend::Impl {
         if (mode == EVK_MODE_STEP) std::copy_n(Jp, 6 * n, J);
         double pos, ori, ec[6];
         const bool chain = cp.chain && k > first;  // a chord step from the previous child
-        evk_child_eval_gram(robot.data(), n, modified, mode, chain ? prev_q : qp, J, G, chain ? prev_e : e, cp.gain,
+        evk_child_eval_gram(robot.data(), n, modified, mode == EVK_MODE_RANDOM, chain ? prev_q : qp, J, G, chain ? prev_e : e, cp.gain,
                             cp.damping, cp.noise, rng, Rt, pt, joints(next, slot, k), ec, &pos, &ori);
         std::copy_n(ec, 6, prev_e);
         prev_q = joints(next, slot, k);
