@@ -33,6 +33,12 @@ if(EVOIK_WITH_OPENCL)
   target_compile_definitions(evoik PUBLIC EVOIK_HAS_OPENCL=1 PRIVATE CL_TARGET_OPENCL_VERSION=120)
 endif()
 set_target_properties(evoik PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The kernels in C++ (kernel_math.hpp, kernel_pack.hpp): sqrt without errno,
+# so that packs get the vector instruction, and no FMA contraction, so that
+# every build and every x86-64 (with or without AVX2) rounds alike.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(evoik PRIVATE -fno-math-errno -ffp-contract=off)
+endif()
 
 add_executable(evoik-cli cli/main.cpp cli/commands.cpp cli/extra_commands.cpp cli/batch_command.cpp)
 set_target_properties(evoik-cli PROPERTIES OUTPUT_NAME evoik)

@@ -210,7 +210,7 @@ EVK_FN evk_real evk_log_rotation(const evk_real* R, evk_real* w) {
     const evk_real sy = sqrt(fmax(EVK_C(0), (R[4] - c) / omc));
     const evk_real sz = sqrt(fmax(EVK_C(0), (R[8] - c) / omc));
     const EVK_MASK use_x = (sx >= sy) & (sx >= sz);
-    const EVK_MASK use_y = !use_x & (sy >= sz);
+    const EVK_MASK use_y = (!use_x) & (sy >= sz);
     const evk_real pivot = EVK_SELECT(use_x, sx, EVK_SELECT(use_y, sy, sz));
     const evk_real h = EVK_C(1) / (EVK_C(2) * omc * pivot);
     const evk_real xy = (R[1] + R[3]) * h, xz = (R[2] + R[6]) * h, yz = (R[5] + R[7]) * h;
@@ -275,31 +275,32 @@ EVK_FN void evk_fk_numeric_jacobian(EVK_ROBOT_AS const EVK_SCALAR* robot, int n,
   }
 }
 
-/* Solves the symmetric positive definite system A x = b in place (A is dim x dim,
- * row-major, dim <= 6) by Cholesky; b becomes x. Pivots are floored so that a
- * singular A gives a bounded x rather than NaN. */
-EVK_FN void evk_cholesky_solve(int dim, evk_real* A, evk_real* b) {
-  /* L overwrites the lower triangle; inv holds 1 / L(j, j). */
-  evk_real inv[6];
+/* Cholesky factorisation A = L L^T in place (A is dim x dim, row-major,
+ * dim <= 6; L overwrites the lower triangle), inv[j] = 1 / L(j, j). Pivots
+ * are floored so that a singular A gives a bounded solution rather than NaN. */
+EVK_FN void evk_cholesky_factor(int dim, evk_real* A, evk_real* inv) {
   for (int j = 0; j < dim; ++j) {
     evk_real s = A[dim * j + j];
     for (int k = 0; k < j; ++k) s -= A[dim * j + k] * A[dim * j + k];
-    const evk_real floor_ = EVK_C(1e-12);
-    inv[j] = EVK_C(1) / sqrt(fmax(s, floor_));
+    inv[j] = EVK_C(1) / sqrt(fmax(s, EVK_C(1e-12)));
     for (int i = j + 1; i < dim; ++i) {
       evk_real t = A[dim * i + j];
       for (int k = 0; k < j; ++k) t -= A[dim * i + k] * A[dim * j + k];
       A[dim * i + j] = t * inv[j];
     }
   }
+}
+
+/* b <- (L L^T)^-1 b with the factor of evk_cholesky_factor. */
+EVK_FN void evk_cholesky_solve(int dim, const evk_real* L, const evk_real* inv, evk_real* b) {
   for (int i = 0; i < dim; ++i) { /* L y = b */
     evk_real t = b[i];
-    for (int k = 0; k < i; ++k) t -= A[dim * i + k] * b[k];
+    for (int k = 0; k < i; ++k) t -= L[dim * i + k] * b[k];
     b[i] = t * inv[i];
   }
   for (int i = dim - 1; i >= 0; --i) { /* L^T x = y */
     evk_real t = b[i];
-    for (int k = i + 1; k < dim; ++k) t -= A[dim * k + i] * b[k];
+    for (int k = i + 1; k < dim; ++k) t -= L[dim * k + i] * b[k];
     b[i] = t * inv[i];
   }
 }
@@ -335,27 +336,39 @@ EVK_FN void evk_gram(int n, const evk_real* J, evk_real* G) {
   }
 }
 
-/* The damped step with the Gram matrix G of J given (G is not modified). */
-EVK_FN void evk_damped_solve(int n, const evk_real* J, const evk_real* G, const evk_real* e,
-                             evk_real l2, evk_real* dq) {
-  evk_real A[36];
-  evk_real b[6];
+/* The damped system D(G) = G + mu diag(G) + 1e-9 trace(G) I of a Gram matrix
+ * G, factorised once and shared by every child that steps with the same G
+ * and damping (the chord steps reuse their predecessor's). Jacobi
+ * equilibration first: S D S with S = diag(D)^-1/2 has a unit diagonal, so
+ * that rows in mm and in degrees lose no precision to each other (float). */
+typedef struct {
+  evk_real L[36];  /* Cholesky factor of S D S, lower triangle, row-major dim x dim */
+  evk_real inv[6]; /* 1 / L(j, j) */
+  evk_real sc[6];  /* S */
+} evk_factor;
+
+EVK_FN void evk_damped_factor(int n, const evk_real* G, evk_real l2, evk_factor* F) {
   const int dim = n >= 6 ? 6 : n;
+  evk_real* A = F->L;
   for (int i = 0; i < dim * dim; ++i) A[i] = G[i];
   evk_real tr = EVK_C(0);
   for (int r = 0; r < dim; ++r) tr += A[(dim + 1) * r];
   const evk_real mu = fmax(l2, EVK_DAMPING_FLOOR);
   for (int r = 0; r < dim; ++r) A[(dim + 1) * r] += mu * A[(dim + 1) * r] + EVK_DAMPING_FLOOR * tr;
-  /* Jacobi equilibration: S A S with S = diag(A)^-1/2 has a unit diagonal, so
-   * that rows in mm and in degrees lose no precision to each other (float). */
-  evk_real sc[6];
-  for (int r = 0; r < dim; ++r) sc[r] = EVK_C(1) / sqrt(fmax(A[(dim + 1) * r], EVK_C(1e-30)));
+  for (int r = 0; r < dim; ++r) F->sc[r] = EVK_C(1) / sqrt(fmax(A[(dim + 1) * r], EVK_C(1e-30)));
   for (int r = 0; r < dim; ++r)
-    for (int c = 0; c < dim; ++c) A[dim * r + c] *= sc[r] * sc[c];
+    for (int c = 0; c < dim; ++c) A[dim * r + c] *= F->sc[r] * F->sc[c];
+  evk_cholesky_factor(dim, A, F->inv);
+}
+
+/* The damped step dq for the error e with a factorisation of J's system. */
+EVK_FN void evk_damped_apply(int n, const evk_real* J, const evk_factor* F, const evk_real* e,
+                             evk_real* dq) {
+  evk_real b[6];
   if (n >= 6) {
-    for (int r = 0; r < 6; ++r) b[r] = e[r] * sc[r];
-    evk_cholesky_solve(6, A, b);
-    for (int r = 0; r < 6; ++r) b[r] *= sc[r];
+    for (int r = 0; r < 6; ++r) b[r] = e[r] * F->sc[r];
+    evk_cholesky_solve(6, F->L, F->inv, b);
+    for (int r = 0; r < 6; ++r) b[r] *= F->sc[r];
     for (int c = 0; c < n; ++c) {
       evk_real t = EVK_C(0);
       for (int r = 0; r < 6; ++r) t += J[6 * c + r] * b[r];
@@ -365,11 +378,19 @@ EVK_FN void evk_damped_solve(int n, const evk_real* J, const evk_real* G, const 
     for (int r = 0; r < n; ++r) {
       evk_real t = EVK_C(0);
       for (int k = 0; k < 6; ++k) t += J[6 * r + k] * e[k];
-      b[r] = t * sc[r];
+      b[r] = t * F->sc[r];
     }
-    evk_cholesky_solve(n, A, b);
-    for (int c = 0; c < n; ++c) dq[c] = b[c] * sc[c];
+    evk_cholesky_solve(n, F->L, F->inv, b);
+    for (int c = 0; c < n; ++c) dq[c] = b[c] * F->sc[c];
   }
+}
+
+/* The damped step with the Gram matrix G of J given (G is not modified). */
+EVK_FN void evk_damped_solve(int n, const evk_real* J, const evk_real* G, const evk_real* e,
+                             evk_real l2, evk_real* dq) {
+  evk_factor F;
+  evk_damped_factor(n, G, l2, &F);
+  evk_damped_apply(n, J, &F, e, dq);
 }
 
 EVK_FN void evk_damped_step(int n, const evk_real* J, const evk_real* e, evk_real l2,
@@ -466,23 +487,26 @@ EVK_FN void evk_parent_eval(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int mod
 /* Per-child part: mutation J + sigma N(0, 1) (eq. (6)), damped (pseudo-)inverse
  * step scaled by `gain` (eq. (7)), limits, the child's FK and its errors.
  * The step starts from q0 with the error e0 there: the parent and its error,
- * or, for a chord step, the previous child and its error. J is modified in
- * place (pass a copy); G is the Gram matrix of the unmutated J (evk_gram),
- * used where sigma == 0. gain == 0 copies q0. random: the child is uniform
- * random joints instead (a restart). ec gets the child's error (scaled units). */
+ * or, for a chord step, the previous child and its error. G is the Gram
+ * matrix of J (evk_gram) and F the factorisation of its damped system with
+ * damping l2 (evk_damped_factor), both used where sigma == 0; J is modified
+ * only by the mutation (pass a copy where sigma > 0). gain == 0 copies q0.
+ * random: the child is uniform random joints instead (a restart). ec gets the
+ * child's error (scaled units). */
 EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified,
                                 EVK_MASK random, const evk_real* q0, evk_real* J,
-                                const evk_real* G, const evk_real* e0, evk_real gain, evk_real l2,
-                                evk_real sigma, EVK_RNG rng, const evk_real* Rt,
-                                const evk_real* pt, evk_real* qc, evk_real* ec,
-                                evk_real* pos_err, evk_real* ori_err) {
-  const EVK_MASK step = !random & (gain != EVK_C(0));
+                                const evk_real* G, const evk_factor* F, const evk_real* e0,
+                                evk_real gain, evk_real l2, evk_real sigma, EVK_RNG rng,
+                                const evk_real* Rt, const evk_real* pt, evk_real* qc,
+                                evk_real* ec, evk_real* pos_err, evk_real* ori_err) {
+  const EVK_MASK step = (!random) & (gain != EVK_C(0));
   for (int j = 0; j < n; ++j) qc[j] = q0[j];
   if (EVK_ANY(step)) {
+    evk_real dq[EVK_MAX_JOINTS];
     evk_real Gm[36];
     const evk_real* Gs = G;
     if (EVK_ANY(sigma > EVK_C(0))) {
-      /* sigma == 0 lanes of a pack add zeros and get G again */
+      /* sigma == 0 lanes of a pack add zeros and get G and F again */
       const int count = 6 * n;
       for (int i = 0; i < count; i += 4) {
         evk_real words[4];
@@ -494,9 +518,10 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
       }
       evk_gram(n, J, Gm);
       Gs = Gm;
+      evk_damped_solve(n, J, Gm, e0, l2, dq);
+    } else {
+      evk_damped_apply(n, J, F, e0, dq);
     }
-    evk_real dq[EVK_MAX_JOINTS];
-    evk_damped_solve(n, J, Gs, e0, l2, dq);
     /* Joints whose step would leave their limits are fixed at the limit and
      * the remaining joints re-solved once for what is left of the step
      * (otherwise a joint pressed into its limit stalls the whole chain). */
@@ -506,7 +531,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
      * from Gs rather than recomputed. */
     evk_real Gc[36];
     int have_gc = 0;
-    const EVK_MASK none = step & !step; /* false in every lane */
+    const EVK_MASK none = step & (!step); /* false in every lane */
     EVK_MASK clamped = none;
     EVK_MASK fixed[EVK_MAX_JOINTS];
     evk_real plain[EVK_MAX_JOINTS];
@@ -533,18 +558,19 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
               Gc[n * i + j] = EVK_SELECT(out, EVK_C(0), Gc[n * i + j]);
             }
           }
-          for (int r = 0; r < 6; ++r) {
-            eg[r] = EVK_SELECT(out, eg[r] - J[6 * j + r] * delta, eg[r]);
-            J[6 * j + r] = EVK_SELECT(out, EVK_C(0), J[6 * j + r]);
-          }
+          for (int r = 0; r < 6; ++r) eg[r] = EVK_SELECT(out, eg[r] - J[6 * j + r] * delta, eg[r]);
           fixed[j] = out;
           clamped = clamped | out;
         }
       }
     }
     if (EVK_ANY(clamped)) {
+      /* the free joints' system: the fixed joints' columns zeroed */
+      evk_real Jc[6 * EVK_MAX_JOINTS];
+      for (int j = 0; j < n; ++j)
+        for (int r = 0; r < 6; ++r) Jc[6 * j + r] = EVK_SELECT(fixed[j], EVK_C(0), J[6 * j + r]);
       evk_real dq2[EVK_MAX_JOINTS];
-      evk_damped_solve(n, J, Gc, eg, l2, dq2);
+      evk_damped_solve(n, Jc, Gc, eg, l2, dq2);
       for (int j = 0; j < n; ++j) {
         const evk_real resolved = EVK_SELECT(fixed[j], plain[j], q0[j] + dq2[j] * evk_joint_scale(robot, j));
         plain[j] = EVK_SELECT(clamped, resolved, plain[j]);

@@ -83,8 +83,12 @@ __kernel void evk_generation(__constant evk_real* robot, __global const evk_real
   evk_real qc[EVK_N], ec[6];
   for (int j = 0; j < EVK_N; ++j) qc[j] = qp[j];
   for (int c = 0; c < 6; ++c) ec[c] = e[c];
+  /* the factorised damped system, shared by consecutive children with the same damping */
+  evk_factor F;
+  evk_real factored = (evk_real)-1;
   for (int k = first; k < last; ++k) {
     const evk_real gain = params[k];
+    const evk_real l2 = params[EVK_M + k];
     evk_real pos, ori;
     if (mode == EVK_MODE_STEP && gain == (evk_real)0) {
       /* the child copies its parent: its joints, and the errors of the parent's evaluation */
@@ -93,14 +97,18 @@ __kernel void evk_generation(__constant evk_real* robot, __global const evk_real
       pos = parent_pos;
       ori = parent_ori;
     } else {
-      evk_real J[6 * EVK_N]; /* evk_child_eval_gram mutates its Jacobian */
+      if (mode == EVK_MODE_STEP && l2 != factored) {
+        evk_damped_factor(EVK_N, G, l2, &F);
+        factored = l2;
+      }
+      evk_real J[6 * EVK_N]; /* the mutation (noise) changes its Jacobian */
       for (int c = 0; c < 6 * EVK_N; ++c) J[c] = Jp[c];
       rng.child = (uint)k;
       const int chain = params[3 * EVK_M + k] != (evk_real)0 && k > first;
       evk_real q0[EVK_N], e0[6];
       for (int j = 0; j < EVK_N; ++j) q0[j] = chain ? qc[j] : qp[j];
       for (int c = 0; c < 6; ++c) e0[c] = chain ? ec[c] : e[c];
-      evk_child_eval_gram(robot, EVK_N, EVK_MODIFIED, mode == EVK_MODE_RANDOM, q0, J, G, e0, gain, params[EVK_M + k],
+      evk_child_eval_gram(robot, EVK_N, EVK_MODIFIED, mode == EVK_MODE_RANDOM, q0, J, G, &F, e0, gain, l2,
                           params[2 * EVK_M + k], rng, Rt, pt, qc, ec, &pos, &ori);
     }
     for (int j = 0; j < EVK_N; ++j) next[(j * EVK_M + k) * stride + slot] = qc[j];

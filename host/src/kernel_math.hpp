@@ -11,6 +11,20 @@
 namespace evoik::kern {
 #include "evk_common.h"
 
+/// The minimax polynomials of Cephes' sin and cos on [-pi/4, pi/4], for
+/// double and for packs of doubles (kernel_pack.hpp): the same operations in
+/// the same order, so every lane rounds as the scalar does.
+template <class T>
+inline void evk_sincos_poly(T y, T* s, T* c) {
+  const T z = y * y;
+  *s = y + y * z * (((((1.58962301576546568060e-10 * z - 2.50507477628578072866e-8) * z +
+                       2.75573136213857245213e-6) * z - 1.98412698295895385996e-4) * z +
+                     8.33333333332211858878e-3) * z - 1.66666666666666307295e-1);
+  *c = 1.0 - 0.5 * z + z * z * (((((-1.13585365213876817300e-11 * z + 2.08757008419747316778e-9) * z -
+                                   2.75573141792967388112e-7) * z + 2.48015872888517045348e-5) * z -
+                                 1.38888888888730564116e-3) * z + 4.16666666666665929218e-2);
+}
+
 /// sin and cos of x together, double precision (about 1 ulp for |x| < 1e5):
 /// Cody-Waite reduction by pi/2 and Cephes' minimax polynomials on
 /// [-pi/4, pi/4]. glibc's sincos is several times slower and dominated the
@@ -23,13 +37,8 @@ inline void evk_sincos(double x, double* s, double* c) {
   }
   const double j = std::nearbyint(x * 0.63661977236758134308);  // 2/pi
   const double y = (x - j * 1.57079632673412561417e+00) - j * 6.07710050650619224932e-11;
-  const double z = y * y;
-  const double sy = y + y * z * (((((1.58962301576546568060e-10 * z - 2.50507477628578072866e-8) * z +
-                                    2.75573136213857245213e-6) * z - 1.98412698295895385996e-4) * z +
-                                  8.33333333332211858878e-3) * z - 1.66666666666666307295e-1);
-  const double cy = 1.0 - 0.5 * z + z * z * (((((-1.13585365213876817300e-11 * z + 2.08757008419747316778e-9) * z -
-                                                2.75573141792967388112e-7) * z + 2.48015872888517045348e-5) * z -
-                                              1.38888888888730564116e-3) * z + 4.16666666666665929218e-2);
+  double sy, cy;
+  evk_sincos_poly(y, &sy, &cy);
   switch (static_cast<long long>(j) & 3) {
     case 0: *s = sy; *c = cy; break;
     case 1: *s = cy; *c = -sy; break;
@@ -37,13 +46,44 @@ inline void evk_sincos(double x, double* s, double* c) {
     default: *s = -cy; *c = sy; break;
   }
 }
+
+inline double evk_sel(bool m, double a, double b) { return m ? a : b; }
+
+/// atan2 for double and for packs of doubles, within a few ulp of libm's:
+/// reduction to t = min/max in [0, 1], Cephes' atan (t > 0.66 reduced by
+/// pi/4, then its rational minimax approximation), and the octant. The same
+/// operations in every lane, so scalar and packs round alike. Returns +pi for
+/// y = -0, x < 0 (libm: -pi); the kernels pass y >= 0.
+template <class T>
+inline T evk_atan2_generic(T y, T x) {
+  using std::fabs;
+  const T ax = fabs(x), ay = fabs(y);
+  const auto swap = ay > ax;
+  const T num = evk_sel(swap, ax, ay), den = evk_sel(swap, ay, ax);
+  const T t = evk_sel(den > 0.0, num / den, T(0.0));
+  const auto big = t > 0.66;
+  const T xr = evk_sel(big, (t - 1.0) / (t + 1.0), t);
+  const T z = xr * xr;
+  const T pn = (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) * z -
+                1.228866684490136173410e2) * z - 6.485021904942025371773e1;
+  const T qd = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z + 4.328810604912902668951e2) * z +
+                4.853903996359136964868e2) * z + 1.945506571482613964425e2;
+  const double pio2 = 1.57079632679489661923, pio4 = 7.85398163397448309616e-1, more = 6.123233995736765886130e-17;
+  T r = xr * (z * pn / qd) + xr;
+  r = evk_sel(big, T(pio4) + (r + 0.5 * more), r);
+  r = evk_sel(swap, T(pio2) - r + more, r);
+  r = evk_sel(x < 0.0, T(2.0 * pio2) - r + 2.0 * more, r);
+  return evk_sel(y < 0.0, -r, r);
+}
+
 inline void evk_sincos(float x, float* s, float* c) {
   *s = std::sin(x);
   *c = std::cos(x);
 }
 
 namespace d {
-using std::atan2; using std::cos; using std::fabs; using std::floor; using std::log; using std::sin;
+inline double atan2(double y, double x) { return evk_atan2_generic(y, x); }
+using std::cos; using std::fabs; using std::floor; using std::log; using std::sin;
 using std::sqrt;
 typedef double evk_real;
 // inlined max/min (std::fmax is a libm call); the kernels never pass NaN here

@@ -5,7 +5,7 @@
 #include <type_traits>
 
 #include "evoik/errors.hpp"
-#include "kernel_math.hpp"
+#include "kernel_pack.hpp"
 #include "thread_pool.hpp"
 
 namespace evoik {
@@ -30,63 +30,161 @@ struct ThreadsBackend::Impl {
 
   // Work items are (active problem i, family l), item = i * u + l: a family's
   // parent is evaluated once (pose, error, Jacobian, Gram matrix), then each
-  // of its children, exactly as one OpenCL work-item does. Items are
-  // independent, so any split over threads gives the same result; a single
-  // problem still spreads over the workers.
+  // of its children, exactly as one OpenCL work-item does. kLanes consecutive
+  // items form a pack, evaluated together in SIMD lanes (kernel_pack.hpp);
+  // lanes are independent, and packs are fixed groups of items, so any split
+  // of the packs over threads, and any batch around a problem, gives the same
+  // result. A single solve with u = 4 is one pack.
   // N > 0: the joint count as a compile-time constant, so that the kernels'
   // loops unroll as they do in OpenCL; N = 0: any n.
   template <int N>
-  void evaluate_range(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end) {
-    using namespace kern::d;
-    const int n = N > 0 ? N : this->n;
-    using kern::evk_rng;
-    using kern::evk_u32;
-    const int next = 1 - current;
-    double Jp[6 * EVK_MAX_JOINTS] = {}, J[6 * EVK_MAX_JOINTS] = {}, G[36] = {}, e[6] = {};
-    for (int item = begin; item < end; ++item) {
+  void evaluate_packs(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end);
+};
+
+namespace {
+
+using kern::p::kLanes;
+using kern::p::Mask;
+using kern::p::Pack;
+
+Mask mask_of(const bool (&b)[kLanes]) {
+  Mask m;
+  for (int i = 0; i < kLanes; ++i) m.m[i] = b[i] ? -1 : 0;
+  return m;
+}
+
+Pack pack_of(const double (&v)[kLanes]) {
+  Pack p;
+  for (int i = 0; i < kLanes; ++i) p.v[i] = v[i];
+  return p;
+}
+
+}  // namespace
+
+// Compiled for AVX2 and for the baseline of the target; the loader picks the
+// AVX2 clone where the CPU has it. Both do the same IEEE operations (no FMA).
+template <int N>
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin,
+                                          int end) {
+  using namespace kern::p;
+  const int n = N > 0 ? N : this->n;
+  const int next = 1 - current;
+  const int items = static_cast<int>(rq.active.size()) * u;
+  Pack Jp[6 * EVK_MAX_JOINTS], J[6 * EVK_MAX_JOINTS], G[36], e[6], qp[EVK_MAX_JOINTS];
+  Pack Rt[9], pt[3], prev_q[EVK_MAX_JOINTS], prev_e[6], qc[EVK_MAX_JOINTS], ec[6];
+  for (int pack = begin; pack < end; ++pack) {
+    // the lanes: items pack * kLanes + lane; past the end, copies of the last item whose results are dropped
+    bool valid[kLanes], random[kLanes];
+    int slot[kLanes], first[kLanes], size[kLanes], problem[kLanes];
+    const double* qpl[kLanes];
+    evk_rng_pack rng{k0, k1, static_cast<kern::evk_u32>(rq.generation), {}, {}};
+    int max_size = 0;
+    for (int lane = 0; lane < kLanes; ++lane) {
+      const int item0 = pack * kLanes + lane;
+      valid[lane] = item0 < items;
+      const int item = valid[lane] ? item0 : items - 1;
       const int i = item / u, l = item - i * u;
-      const int slot = rq.active[static_cast<size_t>(i)];
-      const double* Rt = targets.data() + 12 * static_cast<size_t>(slot);
-      const double* pt = Rt + 9;
-      const int parent = rq.parents[static_cast<size_t>(i) * static_cast<size_t>(u) + static_cast<size_t>(l)];
-      // a negative parent index restarts the family: random children
-      const int mode = rq.modes[static_cast<size_t>(i)] == ChildMode::Random || parent < 0 ? EVK_MODE_RANDOM : EVK_MODE_STEP;
-      const double* qp = joints(current, slot, std::max(0, parent));
-      double parent_pos = 0, parent_ori = 0;
-      if (mode == EVK_MODE_STEP) {
-        evk_parent_eval_errors(robot.data(), n, modified, numeric, qp, Rt, pt, Jp, e, &parent_pos, &parent_ori);
-        evk_gram(n, Jp, G);  // shared by the unmutated children
-      }
-      const evk_rng base{k0, k1, ids[static_cast<size_t>(slot)], static_cast<evk_u32>(rq.generation), 0};
-      const int first = (l * m + u - 1) / u, last = ((l + 1) * m + u - 1) / u;
-      double prev_e[6] = {};
-      const double* prev_q = qp;
-      for (int k = first; k < last; ++k) {
+      problem[lane] = i;
+      slot[lane] = rq.active[static_cast<size_t>(i)];
+      const int parent = rq.parents[static_cast<size_t>(item)];
+      random[lane] = rq.modes[static_cast<size_t>(i)] == ChildMode::Random || parent < 0;
+      qpl[lane] = joints(current, slot[lane], std::max(0, parent));
+      first[lane] = (l * m + u - 1) / u;
+      size[lane] = ((l + 1) * m + u - 1) / u - first[lane];
+      max_size = std::max(max_size, size[lane]);
+      rng.problem[lane] = ids[static_cast<size_t>(slot[lane])];
+      const double* t = targets.data() + 12 * static_cast<size_t>(slot[lane]);
+      for (int c = 0; c < 9; ++c) Rt[c].v[lane] = t[c];
+      for (int c = 0; c < 3; ++c) pt[c].v[lane] = t[9 + c];
+      for (int j = 0; j < n; ++j) qp[j].v[lane] = qpl[lane][j];
+    }
+    const Mask random_mask = mask_of(random);
+    Pack parent_pos(0.0), parent_ori(0.0);
+    for (int c = 0; c < 6; ++c) e[c] = Pack(0.0);
+    if (any(!random_mask)) {
+      evk_parent_eval_errors(robot.data(), n, modified, numeric, qp, Rt, pt, Jp, e, &parent_pos, &parent_ori);
+      evk_gram(n, Jp, G);  // shared by the unmutated children
+    } else {  // every lane restarts: no parent, nothing to step from
+      std::fill_n(Jp, 6 * n, Pack(0.0));
+      std::fill_n(G, 36, Pack(0.0));
+    }
+    for (int j = 0; j < n; ++j) prev_q[j] = qp[j];
+    for (int c = 0; c < 6; ++c) prev_e[c] = e[c];
+    // the factorised damped system, shared by consecutive children with the same damping
+    evk_factor F;
+    double factored[kLanes];
+    bool have_factor = false;
+    for (int r = 0; r < max_size; ++r) {
+      bool live[kLanes], copy[kLanes], chain[kLanes];
+      double gain[kLanes], damping[kLanes], noise[kLanes];
+      bool all_copy = true;
+      for (int lane = 0; lane < kLanes; ++lane) {
+        live[lane] = valid[lane] && r < size[lane];
+        const int k = first[lane] + std::min(r, size[lane] - 1);
         const ChildParams& cp = rq.children[static_cast<size_t>(k)];
-        ChildError& out = errors[static_cast<size_t>(i) * static_cast<size_t>(m) + static_cast<size_t>(k)];
-        if (mode == EVK_MODE_STEP && cp.gain == 0.0) {
-          // the child copies its parent: same joints, and the errors the
-          // parent's evaluation computed with the same FK
-          std::copy_n(qp, n, joints(next, slot, k));
-          out = {static_cast<float>(parent_pos), static_cast<float>(parent_ori)};
-          std::copy_n(e, 6, prev_e);
-          prev_q = qp;
-          continue;
+        rng.child[lane] = static_cast<kern::evk_u32>(k);
+        gain[lane] = cp.gain;
+        damping[lane] = cp.damping;
+        noise[lane] = cp.noise;
+        chain[lane] = cp.chain && r > 0;  // a chord step from the previous child
+        // the child copies its parent: same joints, and the errors the parent's evaluation computed
+        copy[lane] = !random[lane] && cp.gain == 0.0;
+        all_copy = all_copy && (copy[lane] || !live[lane]);
+      }
+      const Mask copy_mask = mask_of(copy);
+      Pack pos, ori;
+      if (all_copy) {
+        for (int j = 0; j < n; ++j) qc[j] = qp[j];
+        for (int c = 0; c < 6; ++c) ec[c] = e[c];
+        pos = parent_pos;
+        ori = parent_ori;
+      } else {
+        if (!have_factor || !std::equal(damping, damping + kLanes, factored)) {
+          evk_damped_factor(n, G, pack_of(damping), &F);
+          std::copy_n(damping, kLanes, factored);
+          have_factor = true;
         }
-        evk_rng rng = base;
-        rng.child = static_cast<evk_u32>(k);
-        if (mode == EVK_MODE_STEP) std::copy_n(Jp, 6 * n, J);
-        double pos, ori, ec[6];
-        const bool chain = cp.chain && k > first;  // a chord step from the previous child
-        evk_child_eval_gram(robot.data(), n, modified, mode == EVK_MODE_RANDOM, chain ? prev_q : qp, J, G, chain ? prev_e : e, cp.gain,
-                            cp.damping, cp.noise, rng, Rt, pt, joints(next, slot, k), ec, &pos, &ori);
-        std::copy_n(ec, 6, prev_e);
-        prev_q = joints(next, slot, k);
-        out = {static_cast<float>(pos), static_cast<float>(ori)};
+        // where every lane agrees, no per-lane selection
+        const bool any_chain = std::count(chain, chain + kLanes, true) > 0;
+        const bool all_chain = std::count(chain, chain + kLanes, true) == kLanes;
+        const Pack* q0 = all_chain ? prev_q : qp;
+        const Pack* e0 = all_chain ? prev_e : e;
+        Pack q0m[EVK_MAX_JOINTS], e0m[6];
+        if (any_chain && !all_chain) {
+          const Mask chain_mask = mask_of(chain);
+          for (int j = 0; j < n; ++j) q0m[j] = evk_sel(chain_mask, prev_q[j], qp[j]);
+          for (int c = 0; c < 6; ++c) e0m[c] = evk_sel(chain_mask, prev_e[c], e[c]);
+          q0 = q0m;
+          e0 = e0m;
+        }
+        // the mutation changes the Jacobian: a copy where some lane has noise
+        const bool noisy = std::any_of(noise, noise + kLanes, [](double s) { return s > 0.0; });
+        if (noisy) std::copy_n(Jp, 6 * n, J);
+        evk_child_eval_gram(robot.data(), n, modified, random_mask, q0, noisy ? J : Jp, G, &F, e0, pack_of(gain),
+                            pack_of(damping), pack_of(noise), rng, Rt, pt, qc, ec, &pos, &ori);
+        if (std::count(copy, copy + kLanes, true) > 0) {
+          for (int j = 0; j < n; ++j) qc[j] = evk_sel(copy_mask, qp[j], qc[j]);
+          for (int c = 0; c < 6; ++c) ec[c] = evk_sel(copy_mask, e[c], ec[c]);
+          pos = evk_sel(copy_mask, parent_pos, pos);
+          ori = evk_sel(copy_mask, parent_ori, ori);
+        }
+      }
+      for (int j = 0; j < n; ++j) prev_q[j] = qc[j];
+      for (int c = 0; c < 6; ++c) prev_e[c] = ec[c];
+      for (int lane = 0; lane < kLanes; ++lane) {
+        if (!live[lane]) continue;
+        const int k = first[lane] + r;
+        double* out = joints(next, slot[lane], k);
+        for (int j = 0; j < n; ++j) out[j] = qc[j].v[lane];
+        errors[static_cast<size_t>(problem[lane]) * static_cast<size_t>(m) + static_cast<size_t>(k)] = {
+            static_cast<float>(pos.v[lane]), static_cast<float>(ori.v[lane])};
       }
     }
   }
-};
+}
 
 ThreadsBackend::ThreadsBackend(int threads)
     : impl_(std::make_unique<Impl>(threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency()))) {}
@@ -147,8 +245,9 @@ void ThreadsBackend::evaluate(const GenerationRequest& rq, std::vector<ChildErro
       default: body(std::integral_constant<int, 0>{}); break;
     }
   };
+  const int packs = (count * s.u + kern::p::kLanes - 1) / kern::p::kLanes;
   dispatch([&](auto N) {
-    s.pool.parallel_for(count * s.u, [&](int b, int e) { s.evaluate_range<decltype(N)::value>(rq, errors, b, e); });
+    s.pool.parallel_for(packs, [&](int b, int e) { s.evaluate_packs<decltype(N)::value>(rq, errors, b, e); });
   });
   s.current = 1 - s.current;
 }
