@@ -75,6 +75,10 @@ EVK_FN float evk_atan2_f(float y, float x) {
 #endif
 #ifndef EVK_OPENCL
 #define EVK_SINCOS(x, s, c) evk_sincos((x), (s), (c)) /* defined by the C++ includer */
+#define EVK_POW2_RSQRT(x) evk_pow2_rsqrt(x)           /* defined by the C++ includer */
+#else
+/* The power of two p with p^2 x in [1, 4), x > 0 normal: an exact scaling. */
+#define EVK_POW2_RSQRT(x) ldexp(EVK_C(1), -(ilogb(x) >> 1))
 #endif
 #define EVK_PI EVK_S(3.14159265358979323846)
 #define EVK_TWO_PI EVK_S(6.283185307179586477)
@@ -275,33 +279,41 @@ EVK_FN void evk_fk_numeric_jacobian(EVK_ROBOT_AS const EVK_SCALAR* robot, int n,
   }
 }
 
-/* Cholesky factorisation A = L L^T in place (A is dim x dim, row-major,
- * dim <= 6; L overwrites the lower triangle), inv[j] = 1 / L(j, j). Pivots
- * are floored so that a singular A gives a bounded solution rather than NaN. */
-EVK_FN void evk_cholesky_factor(int dim, evk_real* A, evk_real* inv) {
+/* Factorisation A = L D L^T in place (A is dim x dim, row-major, dim <= 6;
+ * the unit lower triangle L overwrites A's strict lower triangle), inv[j] =
+ * 1 / D(j, j). No square roots. Pivots are floored so that a singular A gives
+ * a bounded solution rather than NaN. */
+EVK_FN void evk_ldl_factor(int dim, evk_real* A, evk_real* inv) {
+  evk_real D[6];
   for (int j = 0; j < dim; ++j) {
-    evk_real s = A[dim * j + j];
-    for (int k = 0; k < j; ++k) s -= A[dim * j + k] * A[dim * j + k];
-    inv[j] = EVK_C(1) / sqrt(fmax(s, EVK_C(1e-12)));
+    evk_real w[6]; /* L(j, k) D(k, k) */
+    evk_real d = A[dim * j + j];
+    for (int k = 0; k < j; ++k) {
+      w[k] = A[dim * j + k] * D[k];
+      d -= A[dim * j + k] * w[k];
+    }
+    D[j] = fmax(d, EVK_C(1e-12));
+    inv[j] = EVK_C(1) / D[j];
     for (int i = j + 1; i < dim; ++i) {
       evk_real t = A[dim * i + j];
-      for (int k = 0; k < j; ++k) t -= A[dim * i + k] * A[dim * j + k];
+      for (int k = 0; k < j; ++k) t -= A[dim * i + k] * w[k];
       A[dim * i + j] = t * inv[j];
     }
   }
 }
 
-/* b <- (L L^T)^-1 b with the factor of evk_cholesky_factor. */
-EVK_FN void evk_cholesky_solve(int dim, const evk_real* L, const evk_real* inv, evk_real* b) {
-  for (int i = 0; i < dim; ++i) { /* L y = b */
+/* b <- (L D L^T)^-1 b with the factor of evk_ldl_factor. */
+EVK_FN void evk_ldl_solve(int dim, const evk_real* L, const evk_real* inv, evk_real* b) {
+  for (int i = 0; i < dim; ++i) { /* L z = b */
     evk_real t = b[i];
     for (int k = 0; k < i; ++k) t -= L[dim * i + k] * b[k];
-    b[i] = t * inv[i];
+    b[i] = t;
   }
-  for (int i = dim - 1; i >= 0; --i) { /* L^T x = y */
+  for (int i = 0; i < dim; ++i) b[i] *= inv[i]; /* D w = z */
+  for (int i = dim - 1; i >= 0; --i) { /* L^T x = w */
     evk_real t = b[i];
     for (int k = i + 1; k < dim; ++k) t -= L[dim * k + i] * b[k];
-    b[i] = t * inv[i];
+    b[i] = t;
   }
 }
 
@@ -338,12 +350,13 @@ EVK_FN void evk_gram(int n, const evk_real* J, evk_real* G) {
 
 /* The damped system D(G) = G + mu diag(G) + 1e-9 trace(G) I of a Gram matrix
  * G, factorised once and shared by every child that steps with the same G
- * and damping (the chord steps reuse their predecessor's). Jacobi
- * equilibration first: S D S with S = diag(D)^-1/2 has a unit diagonal, so
- * that rows in mm and in degrees lose no precision to each other (float). */
+ * and damping (the chord steps reuse their predecessor's). Equilibrated
+ * first: S D S with S a power of two per row (exact) has its diagonal in
+ * [1, 4), so that rows in mm and in degrees lose no precision to each other
+ * in float. */
 typedef struct {
-  evk_real L[36];  /* Cholesky factor of S D S, lower triangle, row-major dim x dim */
-  evk_real inv[6]; /* 1 / L(j, j) */
+  evk_real L[36];  /* L D L^T factor of S D S: unit lower triangle, row-major dim x dim */
+  evk_real inv[6]; /* 1 / D(j, j) of the factor */
   evk_real sc[6];  /* S */
 } evk_factor;
 
@@ -355,10 +368,10 @@ EVK_FN void evk_damped_factor(int n, const evk_real* G, evk_real l2, evk_factor*
   for (int r = 0; r < dim; ++r) tr += A[(dim + 1) * r];
   const evk_real mu = fmax(l2, EVK_DAMPING_FLOOR);
   for (int r = 0; r < dim; ++r) A[(dim + 1) * r] += mu * A[(dim + 1) * r] + EVK_DAMPING_FLOOR * tr;
-  for (int r = 0; r < dim; ++r) F->sc[r] = EVK_C(1) / sqrt(fmax(A[(dim + 1) * r], EVK_C(1e-30)));
+  for (int r = 0; r < dim; ++r) F->sc[r] = EVK_POW2_RSQRT(fmax(A[(dim + 1) * r], EVK_C(1e-30)));
   for (int r = 0; r < dim; ++r)
     for (int c = 0; c < dim; ++c) A[dim * r + c] *= F->sc[r] * F->sc[c];
-  evk_cholesky_factor(dim, A, F->inv);
+  evk_ldl_factor(dim, A, F->inv);
 }
 
 /* The damped step dq for the error e with a factorisation of J's system. */
@@ -367,7 +380,7 @@ EVK_FN void evk_damped_apply(int n, const evk_real* J, const evk_factor* F, cons
   evk_real b[6];
   if (n >= 6) {
     for (int r = 0; r < 6; ++r) b[r] = e[r] * F->sc[r];
-    evk_cholesky_solve(6, F->L, F->inv, b);
+    evk_ldl_solve(6, F->L, F->inv, b);
     for (int r = 0; r < 6; ++r) b[r] *= F->sc[r];
     for (int c = 0; c < n; ++c) {
       evk_real t = EVK_C(0);
@@ -380,7 +393,7 @@ EVK_FN void evk_damped_apply(int n, const evk_real* J, const evk_factor* F, cons
       for (int k = 0; k < 6; ++k) t += J[6 * r + k] * e[k];
       b[r] = t * F->sc[r];
     }
-    evk_cholesky_solve(n, F->L, F->inv, b);
+    evk_ldl_solve(n, F->L, F->inv, b);
     for (int c = 0; c < n; ++c) dq[c] = b[c] * F->sc[c];
   }
 }

@@ -4,6 +4,7 @@
 // kernels compute, on the CPU).
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "evoik/robot_model.hpp"
@@ -48,6 +49,19 @@ inline void evk_sincos(double x, double* s, double* c) {
 }
 
 inline double evk_sel(bool m, double a, double b) { return m ? a : b; }
+
+/// The power of two p with p^2 x in [1, 4), for x > 0 normal (evk_math.h's
+/// equilibration): from the exponent bits, exact.
+inline double evk_pow2_rsqrt(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  const long long e = static_cast<long long>((b >> 52) & 0x7ff) - 1023;
+  const std::uint64_t r = static_cast<std::uint64_t>(1023 - (e >> 1)) << 52;
+  double p;
+  std::memcpy(&p, &r, sizeof p);
+  return p;
+}
+inline float evk_pow2_rsqrt(float x) { return std::ldexp(1.0f, -(std::ilogb(x) >> 1)); }
 
 /// atan2 for double and for packs of doubles, within a few ulp of libm's:
 /// reduction to t = min/max in [0, 1], Cephes' atan (t > 0.66 reduced by

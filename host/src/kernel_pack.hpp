@@ -96,6 +96,11 @@ EVK_PACK_LANEWISE(sin)
 EVK_PACK_LANEWISE(cos)
 #undef EVK_PACK_LANEWISE
 EVK_PACK_FN Pack atan2(Pack y, Pack x) { return evk_atan2_generic(y, x); }
+/// kern::evk_pow2_rsqrt in every lane.
+EVK_PACK_FN Pack evk_pow2_rsqrt(Pack x) {
+  const vl e = (((vl)x.v >> 52) & 0x7ff) - 1023;
+  return Pack((vd)((1023 - (e >> 1)) << 52));
+}
 
 /// kern::d's evk_sincos in every lane (the same reduction and polynomials).
 EVK_PACK_FN void evk_sincos(Pack x, Pack* s, Pack* c) {

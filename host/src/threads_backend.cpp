@@ -30,13 +30,19 @@ struct ThreadsBackend::Impl {
 
   // Work items are (active problem i, family l), item = i * u + l: a family's
   // parent is evaluated once (pose, error, Jacobian, Gram matrix), then each
-  // of its children, exactly as one OpenCL work-item does. kLanes consecutive
-  // items form a pack, evaluated together in SIMD lanes (kernel_pack.hpp);
-  // lanes are independent, and packs are fixed groups of items, so any split
-  // of the packs over threads, and any batch around a problem, gives the same
-  // result. A single solve with u = 4 is one pack.
+  // of its children, exactly as one OpenCL work-item does. kLanes items form
+  // a pack, evaluated together in SIMD lanes (kernel_pack.hpp); lanes are
+  // independent, so any split of the packs over threads, and any batch around
+  // a problem, gives the same result.
   // N > 0: the joint count as a compile-time constant, so that the kernels'
   // loops unroll as they do in OpenCL; N = 0: any n.
+  // Which items share a pack: with at least kLanes active problems, the same
+  // family of kLanes problems (their lanes then mostly take the same branches:
+  // restarts together, steps together); otherwise the families of a problem
+  // (a single solve with u = 4 is one pack). Lanes are independent, so the
+  // choice changes only the speed, never a result.
+  static bool lanes_by_problem(int count) { return count >= kern::p::kLanes; }
+
   template <int N>
   void evaluate_packs(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end);
 };
@@ -72,7 +78,8 @@ void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vect
   using namespace kern::p;
   const int n = N > 0 ? N : this->n;
   const int next = 1 - current;
-  const int items = static_cast<int>(rq.active.size()) * u;
+  const int count = static_cast<int>(rq.active.size()), items = count * u;
+  const bool by_problem = lanes_by_problem(count);
   Pack Jp[6 * EVK_MAX_JOINTS], J[6 * EVK_MAX_JOINTS], G[36], e[6], qp[EVK_MAX_JOINTS];
   Pack Rt[9], pt[3], prev_q[EVK_MAX_JOINTS], prev_e[6], qc[EVK_MAX_JOINTS], ec[6];
   for (int pack = begin; pack < end; ++pack) {
@@ -83,10 +90,22 @@ void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vect
     evk_rng_pack rng{k0, k1, static_cast<kern::evk_u32>(rq.generation), {}, {}};
     int max_size = 0;
     for (int lane = 0; lane < kLanes; ++lane) {
-      const int item0 = pack * kLanes + lane;
-      valid[lane] = item0 < items;
-      const int item = valid[lane] ? item0 : items - 1;
-      const int i = item / u, l = item - i * u;
+      // by problem: pack = group * u + family, lanes = problems group * kLanes + lane;
+      // else lanes = items pack * kLanes + lane (item = problem * u + family)
+      int i, l;
+      if (by_problem) {
+        const int group = pack / u, i0 = group * kLanes + lane;
+        l = pack - group * u;
+        valid[lane] = i0 < count;
+        i = valid[lane] ? i0 : count - 1;
+      } else {
+        const int item0 = pack * kLanes + lane;
+        valid[lane] = item0 < items;
+        const int item = valid[lane] ? item0 : items - 1;
+        i = item / u;
+        l = item - i * u;
+      }
+      const int item = i * u + l;
       problem[lane] = i;
       slot[lane] = rq.active[static_cast<size_t>(i)];
       const int parent = rq.parents[static_cast<size_t>(item)];
@@ -245,7 +264,8 @@ void ThreadsBackend::evaluate(const GenerationRequest& rq, std::vector<ChildErro
       default: body(std::integral_constant<int, 0>{}); break;
     }
   };
-  const int packs = (count * s.u + kern::p::kLanes - 1) / kern::p::kLanes;
+  const int lanes = kern::p::kLanes;
+  const int packs = Impl::lanes_by_problem(count) ? (count + lanes - 1) / lanes * s.u : (count * s.u + lanes - 1) / lanes;
   dispatch([&](auto N) {
     s.pool.parallel_for(packs, [&](int b, int e) { s.evaluate_packs<decltype(N)::value>(rq, errors, b, e); });
   });
