@@ -69,7 +69,7 @@ std::string case_name(const ParityCase& c) { return test::test_name(c.robot + "_
 
 class OpenClParity : public ::testing::TestWithParam<ParityCase> {};
 
-// Whole solves, threads (double) against OpenCL, 40 random reachable targets
+// Whole solves, threads (double) against OpenCL, 120 random reachable targets
 // from the home pose, every converged answer checked with the reference FK.
 // The evolutionary loop amplifies rounding differences wherever a selection is
 // a near tie, so how close the two runs stay depends on the method:
@@ -95,7 +95,7 @@ TEST_P(OpenClParity, SameAnswersAsThreads) {
   o.precision = pc.precision;
   if (o.method == Method::Paper) o.max_generations = 400;
   o.joint_limits = o.method == Method::Evoik;  // the paper's method as the bench runs it
-  const std::vector<ProblemSetup> problems = random_problems(r, 40, 4242);
+  const std::vector<ProblemSetup> problems = random_problems(r, 120, 4242);
   const std::vector<Result> ref = Solver(r, o, make_threads_backend(2)).solve_batch(problems);
   Solver cl(r, o, make_opencl_backend());
   const std::vector<Result> got = cl.solve_batch(problems);

@@ -69,7 +69,7 @@ std::vector<ChildParams> schedule(const SolverOptions& o, int t) {
   }
   // evoik: each parent's children span a trust region: rank 0 copies the
   // parent (elitism); ranks 1 and 4 take damped Newton steps (Marquardt
-  // damping 1e-6 and 1e-1); ranks 2-3 and 5 are chord steps, each continuing
+  // damping 1e-4 and 1e-1); ranks 2-3 and 5 are chord steps, each continuing
   // from the previous child with the parent's Jacobian, so one Jacobian buys
   // up to three Newton steps. Measured with the bench's table2 (20 x 20 trials,
   // 1 mm / 0.5 deg): the chord steps cut the mean generations by 15-20 % on the
@@ -132,6 +132,8 @@ struct Solver::Impl {
     const SolverOptions& o = options;
     const int m = o.population, u = o.parents;
     const bool evoik = o.method == Method::Evoik;
+    const double exact_fitness =
+        1e-3 * (o.weight_position * o.tolerance_position_mm + o.weight_orientation * o.tolerance_orientation_deg);
     std::vector<ProblemSetup> problems = input;
     for (auto& p : problems) {
       if (p.start.size() == 0) p.start = robot.home();
@@ -190,15 +192,22 @@ struct Solver::Impl {
         // that has one. Islands hold different solution branches, so the
         // island order, not a near tie in fitness between branches, decides
         // which branch is returned; island 0 is the one that set out from
-        // the start configuration.
+        // the start configuration. Fitness below a thousandth of the
+        // tolerance's counts as exact (rounding noise, in float): among such
+        // children the first in index order wins, so that float and double,
+        // or two devices, return the same child where they can.
         int winner = -1;
+        double winner_key = 0.0;
         for (int k = 0; k < m; ++k) {
           const double f = o.weight_position * e[k].position_mm + o.weight_orientation * e[k].orientation_deg;
           fitness[static_cast<size_t>(k)] = std::isfinite(f) ? f : std::numeric_limits<double>::infinity();
-          if (e[k].position_mm <= o.tolerance_position_mm && e[k].orientation_deg <= o.tolerance_orientation_deg &&
-              (winner < 0 || (family_of(k, m, u) == family_of(winner, m, u) &&
-                              fitness[static_cast<size_t>(k)] < fitness[static_cast<size_t>(winner)])))
-            winner = k;
+          if (e[k].position_mm <= o.tolerance_position_mm && e[k].orientation_deg <= o.tolerance_orientation_deg) {
+            const double key = f <= exact_fitness ? 0.0 : f;
+            if (winner < 0 || (family_of(k, m, u) == family_of(winner, m, u) && key < winner_key)) {
+              winner = k;
+              winner_key = key;
+            }
+          }
         }
         if (winner >= 0) {  // termination: a child within both tolerances
           r.status = Status::Converged;
