@@ -20,6 +20,7 @@
 #include "evoik/solver.hpp"
 #include "evoik/threads_backend.hpp"
 #include "kernel_math.hpp"
+#include "kernel_pack.hpp"
 #include "test_helpers.hpp"
 
 namespace evoik {
@@ -584,6 +585,29 @@ TEST(Philox, DifferentCountersGiveDifferentWords) {
   kern::evk_philox4x32(0, 1, 2, 3, 7, 9, a);
   kern::evk_philox4x32(1, 1, 2, 3, 7, 9, b);
   EXPECT_NE(std::vector<kern::evk_u32>(a, a + 4), std::vector<kern::evk_u32>(b, b + 4));
+}
+
+// The threads backend's packs run Philox on all lanes at once (64-bit vector
+// lanes): every lane gives the scalar generator's words.
+TEST(Philox, PackLanesEqualTheScalarGenerator) {
+  std::mt19937_64 rng(99);
+  for (int trial = 0; trial < 200; ++trial) {
+    kern::p::evk_rng_pack pack{static_cast<kern::evk_u32>(rng()), static_cast<kern::evk_u32>(rng()),
+                               static_cast<kern::evk_u32>(rng()), {}, {}};
+    for (int lane = 0; lane < kern::p::kLanes; ++lane) {
+      pack.problem[lane] = trial == 0 ? 0xffffffffu : static_cast<kern::evk_u32>(rng());
+      pack.child[lane] = trial == 0 ? 0xffffffffu : static_cast<kern::evk_u32>(rng());
+    }
+    const kern::evk_u32 block = trial == 0 ? 0xffffffffu : static_cast<kern::evk_u32>(rng());
+    kern::p::Pack w[4];
+    kern::p::evk_stream_words(pack, block, w);
+    for (int lane = 0; lane < kern::p::kLanes; ++lane) {
+      kern::evk_u32 out[4];
+      kern::evk_philox4x32(block, pack.child[lane], pack.generation, pack.problem[lane], pack.k0, pack.k1, out);
+      for (int k = 0; k < 4; ++k)
+        ASSERT_EQ(w[k].v[lane], static_cast<double>(out[k])) << "trial " << trial << ", lane " << lane << ", word " << k;
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------

@@ -131,12 +131,37 @@ struct evk_rng_pack {
   evk_u32 child[kLanes];
 };
 
-EVK_PACK_FN void evk_stream_words(const evk_rng_pack& rng, evk_u32 block, Pack* w) {
-  for (int i = 0; i < kLanes; ++i) {
-    evk_u32 words[4];
-    evk_philox4x32(block, rng.child[i], rng.generation, rng.problem[i], rng.k0, rng.k1, words);
-    for (int k = 0; k < 4; ++k) w[k].v[i] = static_cast<double>(words[k]);
+/// Philox4x32-10 of evk_common.h in every lane at once: 32-bit words held in
+/// 64-bit lanes, so that a 32 x 32 -> 64 bit product is one vector multiply
+/// (vpmuludq). Same words as the scalar evk_philox4x32 (a test checks).
+typedef unsigned long long vu __attribute__((vector_size(8 * kLanes)));
+EVK_PACK_FN void evk_philox4x32_pack(vu c0, vu c1, vu c2, vu c3, evk_u32 k0, evk_u32 k1, vu* out) {
+  const vu low = vu{} + 0xffffffffull;
+  for (int r = 0; r < 10; ++r) {
+    const vu p0 = c0 * (vu{} + EVK_PHILOX_M0);
+    const vu p1 = c2 * (vu{} + EVK_PHILOX_M1);
+    c0 = (p1 >> 32) ^ c1 ^ (vu{} + k0);
+    c1 = p1 & low;
+    c2 = (p0 >> 32) ^ c3 ^ (vu{} + k1);
+    c3 = p0 & low;
+    k0 = static_cast<evk_u32>(k0 + EVK_PHILOX_W0);
+    k1 = static_cast<evk_u32>(k1 + EVK_PHILOX_W1);
   }
+  out[0] = c0;
+  out[1] = c1;
+  out[2] = c2;
+  out[3] = c3;
+}
+
+EVK_PACK_FN void evk_stream_words(const evk_rng_pack& rng, evk_u32 block, Pack* w) {
+  vu child, problem;
+  for (int i = 0; i < kLanes; ++i) {
+    child[i] = rng.child[i];
+    problem[i] = rng.problem[i];
+  }
+  vu words[4];
+  evk_philox4x32_pack(vu{} + block, child, vu{} + rng.generation, problem, rng.k0, rng.k1, words);
+  for (int k = 0; k < 4; ++k) w[k] = Pack(__builtin_convertvector((vl)words[k], vd));
 }
 
 typedef Pack evk_real;
