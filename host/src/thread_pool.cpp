@@ -18,7 +18,7 @@ constexpr std::chrono::microseconds kSpin{200};
 }  // namespace
 
 ThreadPool::ThreadPool(int threads) {
-  for (int i = 1; i < std::max(1, threads); ++i) workers_.emplace_back([this, i] { worker_loop(i); });
+  for (int i = 1; i < std::max(1, threads); ++i) workers_.emplace_back([this] { worker_loop(); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -30,19 +30,24 @@ ThreadPool::~ThreadPool() {
   for (auto& t : workers_) t.join();
 }
 
-void ThreadPool::run_part(int index) {
-  if (index >= parts_) return;
-  const int begin = static_cast<int>(static_cast<long>(count_) * index / parts_);
-  const int end = static_cast<int>(static_cast<long>(count_) * (index + 1) / parts_);
-  try {
-    if (begin < end) (*job_)(begin, end);
-  } catch (...) {
-    std::lock_guard<std::mutex> lock(error_mutex_);
-    if (!error_) error_ = std::current_exception();
+void ThreadPool::run_parts() {
+  // chunks are claimed, not assigned: a core slowed down by another process
+  // takes fewer of them (which thread runs a chunk does not change its result)
+  for (;;) {
+    const int index = next_.fetch_add(1);
+    if (index >= parts_) return;
+    const int begin = static_cast<int>(static_cast<long>(count_) * index / parts_);
+    const int end = static_cast<int>(static_cast<long>(count_) * (index + 1) / parts_);
+    try {
+      if (begin < end) (*job_)(begin, end);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex_);
+      if (!error_) error_ = std::current_exception();
+    }
   }
 }
 
-void ThreadPool::worker_loop(int index) {
+void ThreadPool::worker_loop() {
   long seen = 0;
   for (;;) {
     // spin for a while, then sleep until the epoch moves
@@ -60,21 +65,23 @@ void ThreadPool::worker_loop(int index) {
     }
     if (stop_.load()) return;
     seen = epoch_.load();
-    run_part(index);
+    run_parts();
     pending_.fetch_sub(1);
   }
 }
 
 void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& fn) {
   if (count <= 0) return;
-  const int parts = std::min(size(), count);
-  if (parts == 1) {
+  if (size() == 1 || count == 1) {
     fn(0, count);
     return;
   }
   job_ = &fn;
   count_ = count;
-  parts_ = parts;
+  // a few chunks per thread: small enough to balance, large enough that
+  // claiming one costs nothing next to running it
+  parts_ = std::min(count, 8 * size());
+  next_.store(0);
   error_ = nullptr;
   pending_.store(static_cast<int>(workers_.size()));
   epoch_.fetch_add(1);  // publishes the job (sequentially consistent)
@@ -82,7 +89,7 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& fn
     std::lock_guard<std::mutex> lock(mutex_);
     wake_.notify_all();
   }
-  run_part(0);
+  run_parts();
   int spins = 0;
   while (pending_.load() > 0) {
     cpu_relax();

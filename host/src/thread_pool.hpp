@@ -21,14 +21,15 @@ class ThreadPool {
   ThreadPool& operator=(const ThreadPool&) = delete;
 
   int size() const { return static_cast<int>(workers_.size()) + 1; }
-  /// Calls fn(begin, end) on contiguous ranges covering [0, count), the caller
-  /// taking the first; returns when all are done. Exceptions are rethrown.
+  /// Calls fn(begin, end) on contiguous ranges covering [0, count), claimed
+  /// by the threads (the caller among them) as they get free; returns when
+  /// all are done. Exceptions are rethrown.
   /// Not reentrant: one parallel_for at a time per pool.
   void parallel_for(int count, const std::function<void(int, int)>& fn);
 
  private:
-  void worker_loop(int index);
-  void run_part(int index);
+  void worker_loop();
+  void run_parts();
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_;
@@ -36,6 +37,7 @@ class ThreadPool {
   int count_ = 0;
   int parts_ = 0;
   std::atomic<long> epoch_{0};
+  std::atomic<int> next_{0};  // the next chunk to claim
   std::atomic<int> pending_{0};
   std::atomic<int> sleeping_{0};
   std::atomic<bool> stop_{false};
