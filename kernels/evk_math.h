@@ -12,8 +12,10 @@
  */
 #include "evk_common.h"
 
-/* Lane-parallel instantiation (C++ only): an includer that defines EVK_PACK
- * also defines evk_real as a pack of lanes and these macros; otherwise they
+/* Lane-parallel instantiation (the C++ packs of kernel_pack.hpp, OpenCL
+ * vector types in generation.cl with EVK_W > 1): an includer that defines
+ * EVK_PACK also defines evk_real as a pack of lanes and these macros, and its
+ * own evk_stream_words; otherwise they
  * take their scalar meaning. Data-dependent control flow is written with them,
  * so that one source serves OpenCL (one work-item), scalar C++ and packs:
  *   EVK_MASK            a per-lane truth value (scalar: int)
@@ -38,34 +40,36 @@
 #define EVK_SINCOS(x, s, c) (*(s) = sincos((x), (c)))
 #else
 /* float: branch-free polynomial sincos (Cephes' sinf/cosf on [-pi/4, pi/4]),
- * so that a compiler can vectorize across work-items without a library call. */
-EVK_FN void evk_sincos_f(float x, float* s, float* c) {
-  const float j = rint(x * 0.636619772367581343f);
-  const float y = (x - j * 1.5707963705062866f) + j * 4.37113900018624283e-8f;
-  const float z = y * y;
-  const float sy = y + y * z * (-1.6666654611e-1f + z * (8.3321608736e-3f + z * -1.9515295891e-4f));
-  const float cy = 1.0f - 0.5f * z + z * z * (4.166664568298827e-2f + z * (-1.388731625493765e-3f + z * 2.443315711809948e-5f));
-  const int q = ((int)j) & 3;
-  const float a = (q & 1) ? cy : sy; /* sin up to sign */
-  const float b = (q & 1) ? sy : cy; /* cos up to sign */
-  *s = (q & 2) ? -a : a;
-  *c = ((q + 1) & 2) ? -b : b;
+ * so that a compiler can vectorize across work-items without a library call;
+ * written with EVK_SELECT, so that it also serves vector types (EVK_W > 1). */
+EVK_FN void evk_sincos_f(evk_real x, evk_real* s, evk_real* c) {
+  const evk_real j = rint(x * 0.636619772367581343f);
+  const evk_real y = (x - j * 1.5707963705062866f) + j * 4.37113900018624283e-8f;
+  const evk_real z = y * y;
+  const evk_real sy = y + y * z * (-1.6666654611e-1f + z * (8.3321608736e-3f + z * -1.9515295891e-4f));
+  const evk_real cy = 1.0f - 0.5f * z + z * z * (4.166664568298827e-2f + z * (-1.388731625493765e-3f + z * 2.443315711809948e-5f));
+  const evk_real q = j - 4.0f * floor(j * 0.25f); /* the quadrant, 0 to 3 (exact) */
+  const EVK_MASK odd = (q == 1.0f) | (q == 3.0f);
+  const evk_real a = EVK_SELECT(odd, cy, sy); /* sin up to sign */
+  const evk_real b = EVK_SELECT(odd, sy, cy); /* cos up to sign */
+  *s = EVK_SELECT(q >= 2.0f, -a, a);
+  *c = EVK_SELECT((q == 1.0f) | (q == 2.0f), -b, b);
 }
 #define EVK_SINCOS(x, s, c) evk_sincos_f((x), (s), (c))
 /* float: branch-free atan2 (Cephes' atanf polynomial after reduction to
  * |t| <= tan(pi/8)), for the same reason. */
-EVK_FN float evk_atan2_f(float y, float x) {
-  const float ax = fabs(x), ay = fabs(y);
-  const float mx = fmax(ax, ay), mn = fmin(ax, ay);
-  const float a = mn / fmax(mx, 1e-30f); /* [0, 1] */
-  const int big = a > 0.414213562373095f;
-  const float t = big ? (a - 1.0f) / (a + 1.0f) : a;
-  const float z = t * t;
-  float r = (big ? 0.785398163397448f : 0.0f) +
-            t + t * z * (-3.33329491539e-1f + z * (1.99777106478e-1f + z * (-1.38776856032e-1f + z * 8.05374449538e-2f)));
-  r = ay > ax ? 1.57079632679490f - r : r;
-  r = x < 0.0f ? 3.14159265358979f - r : r;
-  return y < 0.0f ? -r : r;
+EVK_FN evk_real evk_atan2_f(evk_real y, evk_real x) {
+  const evk_real ax = fabs(x), ay = fabs(y);
+  const evk_real mx = fmax(ax, ay), mn = fmin(ax, ay);
+  const evk_real a = mn / fmax(mx, (evk_real)1e-30f); /* [0, 1] */
+  const EVK_MASK big = a > 0.414213562373095f;
+  const evk_real t = EVK_SELECT(big, (a - 1.0f) / (a + 1.0f), a);
+  const evk_real z = t * t;
+  evk_real r = EVK_SELECT(big, (evk_real)0.785398163397448f, (evk_real)0.0f) +
+               t + t * z * (-3.33329491539e-1f + z * (1.99777106478e-1f + z * (-1.38776856032e-1f + z * 8.05374449538e-2f)));
+  r = EVK_SELECT(ay > ax, 1.57079632679490f - r, r);
+  r = EVK_SELECT(x < 0.0f, 3.14159265358979f - r, r);
+  return EVK_SELECT(y < 0.0f, -r, r);
 }
 #define EVK_ATAN2(y, x) evk_atan2_f((y), (x))
 #endif

@@ -262,6 +262,107 @@ TEST_P(OpenClEquivalence, SameChildrenFromTheSameParents) {
 
 INSTANTIATE_TEST_SUITE_P(Catalog, OpenClEquivalence, ::testing::ValuesIn(catalog_names()), test::StringParamName());
 
+/// Three generations of one backend from a fixed population and fixed
+/// parents, modes and child parameters (as above): every child's errors and
+/// joints, in order.
+struct GenerationsOut {
+  std::vector<ChildError> errors;
+  std::vector<Eigen::VectorXd> joints;
+};
+GenerationsOut three_generations(Backend& b, const RobotModel& r, const KernelConfig& c) {
+  b.configure(r, c);
+  std::mt19937_64 rng(7);
+  std::vector<ProblemSetup> problems;
+  for (int i = 0; i < 37; ++i) {  // not a multiple of any lane count
+    const Eigen::VectorXd q = random_joints(r, rng);
+    Eigen::VectorXd start = q;
+    for (int j = 0; j < r.dof(); ++j) start[j] += std::normal_distribution<double>(0.0, 0.3)(rng);
+    problems.push_back({static_cast<std::uint32_t>(50 + i), tool_pose(r, q), r.normalized(start)});
+  }
+  b.load(problems);
+  GenerationRequest rq;
+  static const double gain[] = {0.0, 1.0, 1.0, 0.7, 0.6, 1.0};
+  static const double damping[] = {0.0, 1e-4, 1e-2, 1e-3, 1e-1, 1e-5};
+  for (int k = 0; k < c.population; ++k)
+    rq.children.push_back({gain[k % 6], damping[k % 6], k % 6 == 5 ? 0.5 : 0.0, k % 6 == 2 || k % 6 == 3});
+  for (int i = 0; i < 37; ++i)
+    if (i % 9 != 4) rq.active.push_back(i);
+  GenerationsOut out;
+  std::vector<ChildError> e;
+  for (int g = 0; g < 3; ++g) {
+    rq.generation = 11 + g;
+    rq.parents.clear();
+    rq.modes.clear();
+    for (size_t i = 0; i < rq.active.size(); ++i) {
+      for (int l = 0; l < c.parents; ++l)
+        rq.parents.push_back((i + static_cast<size_t>(l)) % 5 == 0 ? -1 : (g == 0 ? 0 : static_cast<int>((i * 3 + static_cast<size_t>(l) * 7 + static_cast<size_t>(g)) % 24)));
+      rq.modes.push_back(static_cast<int>(i % 11) == g ? ChildMode::Random : ChildMode::Step);
+    }
+    b.evaluate(rq, e);
+    out.errors.insert(out.errors.end(), e.begin(), e.end());
+    std::vector<std::pair<int, int>> all;
+    for (int slot : rq.active)
+      for (int k = 0; k < c.population; ++k) all.push_back({slot, k});
+    const auto q = b.gather_joints(all);
+    out.joints.insert(out.joints.end(), q.begin(), q.end());
+  }
+  return out;
+}
+
+// The kernel runs one problem per work-item (GPUs) or several in OpenCL
+// vector types (CPU devices, PoCL): the same arithmetic per lane, so the same
+// bits, with lanes mixing restarts and steps and the last group part empty.
+TEST(OpenClLanes, VectorKernelGivesTheScalarKernelsBits) {
+  EVOIK_NEED_OPENCL();
+  struct Case {
+    const char* robot;
+    bool numeric;
+    Precision precision;
+    std::vector<int> lanes;
+  };
+  const Case cases[] = {{"puma560", false, Precision::Float, {2, 8, 16}},
+                        {"puma560", true, Precision::Float, {8}},
+                        {"scara", false, Precision::Float, {4, 16}},
+                        {"panda", false, Precision::Float, {8}},
+                        {"kuka", false, Precision::Double, {4, 8}}};
+  for (const Case& cs : cases) {
+    if (cs.precision == Precision::Double && !test::opencl_device()->fp64) continue;
+    const RobotModel r = load_catalog_robot(cs.robot);
+    KernelConfig c;
+    c.numeric_jacobian = cs.numeric;
+    c.precision = cs.precision;
+    c.seed = 0xfeedbeefull;
+    OpenClOptions one;
+    one.lanes = 1;
+    OpenClBackend scalar(one);
+    const GenerationsOut want = three_generations(scalar, r, c);
+    for (int w : cs.lanes) {
+      OpenClOptions o;
+      o.lanes = w;
+      OpenClBackend vec(o);
+      const GenerationsOut got = three_generations(vec, r, c);
+      ASSERT_EQ(got.errors.size(), want.errors.size());
+      int differ = 0;
+      for (size_t i = 0; i < want.errors.size(); ++i) {
+        // float: bit for bit. double: the device's sincos (a library call
+        // there) may round its vector and scalar versions differently in
+        // the last bit, which the next steps carry on.
+        const bool dbl = cs.precision == Precision::Double;
+        const auto near = [&](double a, double b) { return dbl ? std::abs(a - b) <= 1e-9 * (1.0 + std::abs(b)) : a == b; };
+        const bool same = near(got.errors[i].position_mm, want.errors[i].position_mm) &&
+                          near(got.errors[i].orientation_deg, want.errors[i].orientation_deg) &&
+                          (dbl ? (got.joints[i] - want.joints[i]).lpNorm<Eigen::Infinity>() <= 1e-8 : got.joints[i] == want.joints[i]);
+        if (!same && ++differ <= 3)
+          ADD_FAILURE() << cs.robot << (cs.numeric ? " numeric" : "") << ", " << w << " lanes, child " << i << ": lanes "
+                        << got.errors[i].position_mm << " mm " << got.errors[i].orientation_deg << " deg, joints "
+                        << got.joints[i].transpose() << "; one lane " << want.errors[i].position_mm << " mm "
+                        << want.errors[i].orientation_deg << " deg, joints " << want.joints[i].transpose();
+      }
+      EXPECT_EQ(differ, 0) << cs.robot << ", " << w << " lanes: children that differ from the scalar kernel's";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace evoik
 

@@ -46,6 +46,10 @@ struct OpenClOptions {
   std::uint64_t memory_limit = 0;
   /// Work-group size of the generation kernel; 0: chosen per device.
   int work_group_size = 0;
+  /// Problems per work-item (1, 2, 4, 8, or 16 in float), in OpenCL vector types; 0:
+  /// $EVOIK_OPENCL_LANES, else chosen per device (CPU devices: 8 in float, 4
+  /// in double; GPUs: 1).
+  int lanes = 0;
 };
 
 /// Kernel sources: embedded at build time; $EVOIK_KERNEL_DIR may name a folder

@@ -1,6 +1,7 @@
 #include "evoik/opencl_backend.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <sstream>
@@ -47,6 +48,7 @@ struct OpenClBackend::Impl {
   Program program;
   Kernel generation, gather;
   size_t local_size = 0, gather_local_size = 0;
+  int lanes = 1;  // problems per work-item (EVK_W)
   Mem robot, params;
   size_t max_problems = 0;
 
@@ -210,8 +212,8 @@ struct OpenClBackend::Impl {
     set_arg(kg, 10, c_gen, kn);
     set_arg(kg, 11, key0, kn);
     set_arg(kg, 12, key1, kn);
-    // one work-item per (problem, family)
-    const size_t work_items = static_cast<size_t>(active) * static_cast<size_t>(u);
+    // one work-item per (problem, family), or per (lanes problems, family)
+    const size_t work_items = static_cast<size_t>((active + lanes - 1) / lanes) * static_cast<size_t>(u);
     const size_t global = round_up(work_items, local_size);
     check(clEnqueueNDRangeKernel(queue.get(), kg, 1, nullptr, &global, &local_size, 0, nullptr, nullptr),
           "clEnqueueNDRangeKernel", std::string(kn) + ", " + std::to_string(work_items) + " work-items");
@@ -330,7 +332,10 @@ OpenClBackend::~OpenClBackend() = default;
 std::string OpenClBackend::description() const {
   const Impl& s = *impl_;
   std::string d = "opencl (" + s.device.info.name + ", " + s.device.info.platform;
-  if (s.configured) d += s.dbl ? ", double" : ", float";
+  if (s.configured) {
+    d += s.dbl ? ", double" : ", float";
+    if (s.lanes > 1) d += " x" + std::to_string(s.lanes);
+  }
   return d + ")";
 }
 
@@ -360,6 +365,28 @@ void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& confi
   opt << "-cl-std=CL1.2 -DEVK_N=" << s.n << " -DEVK_M=" << s.m << " -DEVK_U=" << s.u
       << " -DEVK_MODIFIED=" << (robot.convention() == DhConvention::Modified ? 1 : 0)
       << " -DEVK_NUMERIC=" << (config.numeric_jacobian ? 1 : 0) << " -DEVK_DOUBLE=" << (s.dbl ? 1 : 0);
+  // Lanes: a CPU device (PoCL) gets problems in OpenCL vector types, which it
+  // compiles to SIMD instructions (it does not vectorize the scalar kernel
+  // across work-items: its control flow is data dependent); a GPU gets one
+  // problem per work-item, its own SIMD being the work-items.
+  s.lanes = s.options.lanes;
+  std::string lanes_from = "OpenClOptions::lanes";
+  if (s.lanes == 0) {
+    if (const char* env = std::getenv("EVOIK_OPENCL_LANES"); env && *env) {
+      lanes_from = "EVOIK_OPENCL_LANES";
+      char* end = nullptr;
+      const long v = std::strtol(env, &end, 10);
+      s.lanes = *end == '\0' && v > 0 && v <= 16 ? static_cast<int>(v) : -1;
+    } else {
+      s.lanes = s.device.info.type == "CPU" ? (s.dbl ? 4 : 8) : 1;
+    }
+  }
+  // at most 64-byte vectors: PoCL 3.1 crashed running double16 code (7 joints)
+  const int max_lanes = s.dbl ? 8 : 16;
+  if ((s.lanes != 1 && s.lanes != 2 && s.lanes != 4 && s.lanes != 8 && s.lanes != 16) || s.lanes > max_lanes)
+    throw InputError(lanes_from + ": expected " + (s.dbl ? "1, 2, 4 or 8" : "1, 2, 4, 8 or 16") + " problems per work-item in " +
+                     (s.dbl ? "double" : "float"));
+  opt << " -DEVK_W=" << s.lanes;
   // float division and sqrt as the C++ side computes them, where the device can
   const auto single = device_value<cl_device_fp_config>(s.device.id, CL_DEVICE_SINGLE_FP_CONFIG, "CL_DEVICE_SINGLE_FP_CONFIG");
   if (!s.dbl && (single & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT)) opt << " -cl-fp32-correctly-rounded-divide-sqrt";
