@@ -12,7 +12,7 @@ set grid
 set key outside right top box spacing 1.2 width 1
 set logscale y
 $s0 << EOD
-0 13.7
+0 14.3
 0.25 8.975
 0.5 15.625
 0.75 23.825
