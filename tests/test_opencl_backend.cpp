@@ -382,6 +382,37 @@ Result solve_one(std::unique_ptr<Backend> b, const RobotModel& r, const Eigen::I
   return Solver(r, o, std::move(b)).solve(target);
 }
 
+TEST(OpenClBackend, LanesOutsideTheChoicesAreAnInputError) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel r = load_catalog_robot("puma560");
+  KernelConfig c;
+  c.precision = Precision::Float;
+  const auto message = [&](const OpenClOptions& o) {
+    try {
+      OpenClBackend b(o);
+      b.configure(r, c);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  {
+    ScopedEnv env("EVOIK_OPENCL_LANES", "3");
+    EXPECT_NE(message({}).find("EVOIK_OPENCL_LANES: expected 1, 2, 4, 8 or 16"), std::string::npos) << message({});
+  }
+  {
+    ScopedEnv env("EVOIK_OPENCL_LANES", "eight");
+    EXPECT_NE(message({}).find("EVOIK_OPENCL_LANES"), std::string::npos) << message({});
+  }
+  if (test::opencl_device()->fp64) {
+    c.precision = Precision::Double;
+    OpenClOptions o;
+    o.lanes = 16;
+    EXPECT_NE(message(o).find("OpenClOptions::lanes: expected 1, 2, 4 or 8 problems per work-item in double"), std::string::npos)
+        << message(o);
+  }
+}
+
 TEST(OpenClBackend, DeviceByIndexNameAndEnvironment) {
   EVOIK_NEED_OPENCL();
   const DeviceInfo& d = *test::opencl_device();
