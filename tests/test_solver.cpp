@@ -85,14 +85,27 @@ Eigen::Isometry3d random_target(const RobotModel& r, std::uint64_t seed) {
   return tool_pose(r, random_joints(r, rng));
 }
 
+// 300 problems: large enough that the host loop's selection also runs on the
+// workers (and the threads backend packs four problems per lane group); the
+// same answers, bit for bit, at any thread count and in batches of 100, where
+// the host loop runs on the caller alone.
 TEST(Solver, SameSeedSameJointsAtAnyThreadCount) {
   const RobotModel r = load_catalog_robot("kuka");
   std::vector<ProblemSetup> batch;
-  for (int i = 0; i < 40; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(r, 100 + i), r.home()});
+  for (int i = 0; i < 300; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(r, 100 + i), r.home()});
   SolverOptions o;
   o.seed = 99;
   std::vector<std::vector<Result>> runs;
   for (int threads : {1, 2, 4}) runs.push_back(Solver(r, o, make_threads_backend(threads)).solve_batch(batch));
+  {
+    Solver small(r, o, make_threads_backend(2));
+    std::vector<Result> chunked;
+    for (size_t b = 0; b < batch.size(); b += 100) {
+      const std::vector<Result> part = small.solve_batch(std::vector<ProblemSetup>(batch.begin() + b, batch.begin() + b + 100));
+      chunked.insert(chunked.end(), part.begin(), part.end());
+    }
+    runs.push_back(chunked);
+  }
   for (size_t t = 1; t < runs.size(); ++t)
     for (size_t i = 0; i < batch.size(); ++i) {
       EXPECT_EQ(runs[0][i].generations, runs[t][i].generations) << "target " << i;

@@ -51,6 +51,9 @@ constexpr int kWindow = 2;
 constexpr double kProgress = 0.7;
 constexpr int kOutOfReachStop = 20;
 constexpr double kImprovement = 1e-3;
+// Batches of at least this many active problems run the host loop's
+// per-problem work on the backend's threads (smaller ones: not worth a wake-up).
+constexpr int kParallelHostLoop = 256;
 
 /// The paper's attenuation: 1 at first, decreasing towards a floor. Calibrated on
 /// Table II (without joint limits, as the paper ran): alpha_t = max(0.6, 0.8^t).
@@ -163,7 +166,7 @@ struct Solver::Impl {
     std::iota(active.begin(), active.end(), 0);
     GenerationRequest rq;
     std::vector<ChildError> errors;
-    std::vector<double> fitness(static_cast<size_t>(m));
+    std::vector<int> gather_child;  // per active problem: the child to read back, or -1
     std::vector<std::pair<int, int>> to_gather;
     std::vector<int> gather_slot;
     std::vector<int> still;  // the problems that stay active
@@ -181,94 +184,105 @@ struct Solver::Impl {
       }
       backend->evaluate(rq, errors);
 
-      to_gather.clear();
-      gather_slot.clear();
-      for (size_t i = 0; i < active.size(); ++i) {
-        const int slot = active[i];
-        ProblemState& s = state[static_cast<size_t>(slot)];
-        Result& r = results[static_cast<size_t>(slot)];
-        const ChildError* e = errors.data() + i * static_cast<size_t>(m);
-        // The answer: the fittest converged child of the first island (family)
-        // that has one. Islands hold different solution branches, so the
-        // island order, not a near tie in fitness between branches, decides
-        // which branch is returned; island 0 is the one that set out from
-        // the start configuration. Fitness below a thousandth of the
-        // tolerance's counts as exact (rounding noise, in float): among such
-        // children the first in index order wins, so that float and double,
-        // or two devices, return the same child where they can.
-        int winner = -1;
-        double winner_key = 0.0;
-        for (int k = 0; k < m; ++k) {
-          const double f = o.weight_position * e[k].position_mm + o.weight_orientation * e[k].orientation_deg;
-          fitness[static_cast<size_t>(k)] = std::isfinite(f) ? f : std::numeric_limits<double>::infinity();
-          if (e[k].position_mm <= o.tolerance_position_mm && e[k].orientation_deg <= o.tolerance_orientation_deg) {
-            const double key = f <= exact_fitness ? 0.0 : f;
-            if (winner < 0 || (family_of(k, m, u) == family_of(winner, m, u) && key < winner_key)) {
-              winner = k;
-              winner_key = key;
+      // Per problem: termination, selection, restarts; independent across
+      // problems, so run on the backend's threads for large batches. What
+      // each needs read back is noted per problem and gathered in order.
+      gather_child.assign(active.size(), -1);
+      const auto decide = [&](int begin, int end) {
+        std::vector<double> fitness(static_cast<size_t>(m));
+        for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
+          const int slot = active[i];
+          ProblemState& s = state[static_cast<size_t>(slot)];
+          Result& r = results[static_cast<size_t>(slot)];
+          const ChildError* e = errors.data() + i * static_cast<size_t>(m);
+          // The answer: the fittest converged child of the first island (family)
+          // that has one. Islands hold different solution branches, so the
+          // island order, not a near tie in fitness between branches, decides
+          // which branch is returned; island 0 is the one that set out from
+          // the start configuration. Fitness below a thousandth of the
+          // tolerance's counts as exact (rounding noise, in float): among such
+          // children the first in index order wins, so that float and double,
+          // or two devices, return the same child where they can.
+          int winner = -1;
+          double winner_key = 0.0;
+          for (int k = 0; k < m; ++k) {
+            const double f = o.weight_position * e[k].position_mm + o.weight_orientation * e[k].orientation_deg;
+            fitness[static_cast<size_t>(k)] = std::isfinite(f) ? f : std::numeric_limits<double>::infinity();
+            if (e[k].position_mm <= o.tolerance_position_mm && e[k].orientation_deg <= o.tolerance_orientation_deg) {
+              const double key = f <= exact_fitness ? 0.0 : f;
+              if (winner < 0 || (family_of(k, m, u) == family_of(winner, m, u) && key < winner_key)) {
+                winner = k;
+                winner_key = key;
+              }
             }
           }
-        }
-        if (winner >= 0) {  // termination: a child within both tolerances
-          r.status = Status::Converged;
-          r.generations = t + 1;
-          r.position_error_mm = e[winner].position_mm;
-          r.orientation_error_deg = e[winner].orientation_deg;
-          s.done = true;
-          to_gather.push_back({slot, winner});
-          gather_slot.push_back(slot);
-          continue;
-        }
-        // selection (Algorithm 1): each parent's best child becomes that parent
-        int best = -1;
-        bool best_leaves = false;
-        for (int l = 0; l < u; ++l) {
-          Island& isl = s.islands[static_cast<size_t>(l)];
-          int b = first_of_family(l, m, u);
-          for (int k = b + 1; k < first_of_family(l + 1, m, u); ++k)
-            if (fitness[static_cast<size_t>(k)] < fitness[static_cast<size_t>(b)]) b = k;
-          isl.parent = b;
-          isl.fitness = fitness[static_cast<size_t>(b)];
-          isl.history[isl.age % (kWindow + 1)] = isl.fitness;
-          ++isl.age;
-          bool restart = false;
-          if (evoik && !s.out_of_reach && isl.age > kWindow &&
-              isl.fitness > kProgress * isl.history[(isl.age - 1 - kWindow) % (kWindow + 1)]) {
-            restart = true;
+          if (winner >= 0) {  // termination: a child within both tolerances
+            r.status = Status::Converged;
+            r.generations = t + 1;
+            r.position_error_mm = e[winner].position_mm;
+            r.orientation_error_deg = e[winner].orientation_deg;
+            s.done = true;
+            gather_child[i] = winner;
+            continue;
           }
-          if (best < 0 || fitness[static_cast<size_t>(b)] < fitness[static_cast<size_t>(best)]) {
-            best = b;
-            best_leaves = restart;
+          // selection (Algorithm 1): each parent's best child becomes that parent
+          int best = -1;
+          bool best_leaves = false;
+          for (int l = 0; l < u; ++l) {
+            Island& isl = s.islands[static_cast<size_t>(l)];
+            int b = first_of_family(l, m, u);
+            for (int k = b + 1; k < first_of_family(l + 1, m, u); ++k)
+              if (fitness[static_cast<size_t>(k)] < fitness[static_cast<size_t>(b)]) b = k;
+            isl.parent = b;
+            isl.fitness = fitness[static_cast<size_t>(b)];
+            isl.history[isl.age % (kWindow + 1)] = isl.fitness;
+            ++isl.age;
+            bool restart = false;
+            if (evoik && !s.out_of_reach && isl.age > kWindow &&
+                isl.fitness > kProgress * isl.history[(isl.age - 1 - kWindow) % (kWindow + 1)]) {
+              restart = true;
+            }
+            if (best < 0 || fitness[static_cast<size_t>(b)] < fitness[static_cast<size_t>(best)]) {
+              best = b;
+              best_leaves = restart;
+            }
+            if (restart) {
+              isl.parent = -1;
+              isl.age = 0;
+            }
           }
-          if (restart) {
-            isl.parent = -1;
-            isl.age = 0;
+          s.best_child = best;
+          s.best_fitness = fitness[static_cast<size_t>(best)];
+          s.best_pos = e[best].position_mm;
+          s.best_ori = e[best].orientation_deg;
+          if (s.best_fitness < s.reference * (1.0 - kImprovement)) {
+            s.reference = s.best_fitness;
+            s.stagnant = 0;
+          } else {
+            ++s.stagnant;
+          }
+          // Keep the best pose found when it may leave the population: always
+          // in paper mode (no elitism), in evoik when its island restarts.
+          const bool improves_saved = s.best_fitness < s.saved_fitness;
+          const bool stop = s.out_of_reach && s.stagnant >= kOutOfReachStop;
+          if (improves_saved && (!evoik || best_leaves || stop)) gather_child[i] = best;
+          if (stop) {
+            r.status = Status::OutOfReach;
+            r.generations = t + 1;
+            s.done = true;
           }
         }
-        s.best_child = best;
-        s.best_fitness = fitness[static_cast<size_t>(best)];
-        s.best_pos = e[best].position_mm;
-        s.best_ori = e[best].orientation_deg;
-        if (s.best_fitness < s.reference * (1.0 - kImprovement)) {
-          s.reference = s.best_fitness;
-          s.stagnant = 0;
-        } else {
-          ++s.stagnant;
+      };
+      const int n_active = static_cast<int>(active.size());
+      if (n_active >= kParallelHostLoop) backend->host_parallel_for(n_active, decide);
+      else decide(0, n_active);
+      to_gather.clear();
+      gather_slot.clear();
+      for (size_t i = 0; i < active.size(); ++i)
+        if (gather_child[i] >= 0) {
+          to_gather.push_back({active[i], gather_child[i]});
+          gather_slot.push_back(active[i]);
         }
-        // Keep the best pose found when it may leave the population: always
-        // in paper mode (no elitism), in evoik when its island restarts.
-        const bool improves_saved = s.best_fitness < s.saved_fitness;
-        const bool stop = s.out_of_reach && s.stagnant >= kOutOfReachStop;
-        if (improves_saved && (!evoik || best_leaves || stop)) {
-          to_gather.push_back({slot, best});
-          gather_slot.push_back(slot);
-        }
-        if (stop) {
-          r.status = Status::OutOfReach;
-          r.generations = t + 1;
-          s.done = true;
-        }
-      }
       if (!to_gather.empty()) {
         const std::vector<Eigen::VectorXd> q = backend->gather_joints(to_gather);
         for (size_t g = 0; g < q.size(); ++g) {

@@ -211,6 +211,10 @@ ThreadsBackend::~ThreadsBackend() = default;
 
 int ThreadsBackend::threads() const { return impl_->pool.size(); }
 
+void ThreadsBackend::host_parallel_for(int count, const std::function<void(int, int)>& fn) {
+  impl_->pool.parallel_for(count, fn);
+}
+
 std::string ThreadsBackend::description() const {
   return "threads (" + std::to_string(threads()) + " worker" + (threads() == 1 ? "" : "s") + ", double)";
 }

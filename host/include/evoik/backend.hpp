@@ -8,6 +8,7 @@
 // Joints cross back only for the children the host asks for.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -83,6 +84,12 @@ class Backend {
   /// SI joints of (slot, child) pairs from the last evaluated generation.
   virtual std::vector<Eigen::VectorXd> gather_joints(
       const std::vector<std::pair<int, int>>& slot_child) = 0;
+  /// Runs fn(begin, end) on ranges covering [0, count), possibly at once on
+  /// several host threads: the Solver's per-problem selection and termination
+  /// (fn touches each index's own state only). Default: fn(0, count) here.
+  virtual void host_parallel_for(int count, const std::function<void(int, int)>& fn) {
+    if (count > 0) fn(0, count);
+  }
 };
 
 }  // namespace evoik

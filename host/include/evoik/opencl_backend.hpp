@@ -73,6 +73,9 @@ class OpenClBackend : public Backend {
   void evaluate(const GenerationRequest& request, std::vector<ChildError>& errors) override;
   std::vector<Eigen::VectorXd> gather_joints(
       const std::vector<std::pair<int, int>>& slot_child) override;
+  /// On a pool of host threads (one per core), made at the first call: the
+  /// device is idle while the host selects.
+  void host_parallel_for(int count, const std::function<void(int, int)>& fn) override;
 
   const DeviceInfo& device() const;
   /// Whether configure() took the program binary from the on-disk cache.

@@ -23,6 +23,8 @@ class ThreadsBackend : public Backend {
   void evaluate(const GenerationRequest& request, std::vector<ChildError>& errors) override;
   std::vector<Eigen::VectorXd> gather_joints(
       const std::vector<std::pair<int, int>>& slot_child) override;
+  /// On the backend's workers (the caller among them).
+  void host_parallel_for(int count, const std::function<void(int, int)>& fn) override;
   int threads() const;
 
  private:

@@ -5,8 +5,10 @@
 #include <cstring>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #include "kernel_math.hpp"
+#include "thread_pool.hpp"
 #include "opencl/cl_util.hpp"
 #include "opencl/device.hpp"
 #include "opencl/program.hpp"
@@ -49,6 +51,7 @@ struct OpenClBackend::Impl {
   Kernel generation, gather;
   size_t local_size = 0, gather_local_size = 0;
   int lanes = 1;  // problems per work-item (EVK_W)
+  std::unique_ptr<detail::ThreadPool> host_pool;  // for host_parallel_for, made on first use
   Mem robot, params;
   size_t max_problems = 0;
 
@@ -456,6 +459,12 @@ void OpenClBackend::evaluate(const GenerationRequest& request, std::vector<Child
 std::vector<Eigen::VectorXd> OpenClBackend::gather_joints(const std::vector<std::pair<int, int>>& slot_child) {
   if (!impl_->configured) throw Error("OpenClBackend::gather_joints before configure");
   return impl_->gather_joints(slot_child);
+}
+
+void OpenClBackend::host_parallel_for(int count, const std::function<void(int, int)>& fn) {
+  Impl& s = *impl_;
+  if (!s.host_pool) s.host_pool = std::make_unique<detail::ThreadPool>(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  s.host_pool->parallel_for(count, fn);
 }
 
 std::unique_ptr<Backend> make_opencl_backend(const OpenClOptions& options) {
