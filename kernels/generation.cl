@@ -27,7 +27,11 @@
  * does not vectorize the scalar kernel across work-items (its per-child
  * control flow defeats its loop vectorizer); vector types it compiles to
  * SIMD instructions: 3.7x the scalar kernel's throughput with 8 float lanes
- * (AVX-512 Xeon, PoCL 3.1). Per lane the arithmetic is the scalar kernel's.
+ * (AVX-512 Xeon, PoCL 3.1). Per lane the arithmetic is the scalar kernel's:
+ * the same bits in float where the device's vector and scalar built-ins
+ * (sqrt, division, and log/sin/cos of the noise) round alike, as PoCL's do;
+ * in double the library's sincos may differ in the last bit between its
+ * vector and scalar versions (tests/test_opencl_backend.cpp, OpenClLanes).
  *
  * Data layout, structure of arrays (S = problems in the loaded batch):
  *   targets     [12][S]         R row-major (9), p in mm (3)
@@ -186,8 +190,6 @@ __kernel void evk_generation(__constant evk_real* robot, __global const evk_real
   }
 }
 
-/* Joints of the requested (slot, child) pairs: out[r * n + j]. */
-
 #else /* EVK_W > 1 */
 /* Work-item g takes family l = g / groups of the EVK_W active problems
  * i = (g % groups) * EVK_W + lane, groups = ceil(count / EVK_W): the lanes
@@ -306,6 +308,7 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
 }
 #endif
 
+/* Joints of the requested (slot, child) pairs: out[r * n + j]. */
 __kernel void evk_gather(__global const evk_elem* population, __global const int2* which,
                          __global evk_elem* out, int count, int stride) {
   const int r = (int)get_global_id(0);

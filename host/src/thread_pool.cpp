@@ -13,11 +13,9 @@ inline void cpu_relax() {
   std::this_thread::yield();
 #endif
 }
-// How long an idle worker spins for the next job before it sleeps.
-constexpr std::chrono::microseconds kSpin{200};
 }  // namespace
 
-ThreadPool::ThreadPool(int threads) {
+ThreadPool::ThreadPool(int threads, std::chrono::microseconds spin) : spin_(spin) {
   for (int i = 1; i < std::max(1, threads); ++i) workers_.emplace_back([this] { worker_loop(); });
 }
 
@@ -51,7 +49,7 @@ void ThreadPool::worker_loop() {
   long seen = 0;
   for (;;) {
     // spin for a while, then sleep until the epoch moves
-    const auto until = std::chrono::steady_clock::now() + kSpin;
+    const auto until = std::chrono::steady_clock::now() + spin_;
     int spins = 0;
     while (epoch_.load() == seen && !stop_.load()) {
       cpu_relax();

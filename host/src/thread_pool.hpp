@@ -4,6 +4,7 @@
 // that the generations of one solve (a few microseconds each) can be split
 // over the cores without paying a wake-up each time.
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <exception>
 #include <functional>
@@ -15,7 +16,9 @@ namespace evoik::detail {
 
 class ThreadPool {
  public:
-  explicit ThreadPool(int threads);  ///< total threads including the caller
+  /// threads: total, the caller included; spin: how long an idle worker waits
+  /// for the next job before it sleeps.
+  explicit ThreadPool(int threads, std::chrono::microseconds spin = std::chrono::microseconds{200});
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
@@ -37,6 +40,7 @@ class ThreadPool {
   int count_ = 0;
   int parts_ = 0;
   std::atomic<long> epoch_{0};
+  std::chrono::microseconds spin_;
   std::atomic<int> next_{0};  // the next chunk to claim
   std::atomic<int> pending_{0};
   std::atomic<int> sleeping_{0};

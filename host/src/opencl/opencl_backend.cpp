@@ -463,7 +463,11 @@ std::vector<Eigen::VectorXd> OpenClBackend::gather_joints(const std::vector<std:
 
 void OpenClBackend::host_parallel_for(int count, const std::function<void(int, int)>& fn) {
   Impl& s = *impl_;
-  if (!s.host_pool) s.host_pool = std::make_unique<detail::ThreadPool>(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  // no spinning after a job: the next dispatch follows at once, and on a CPU
+  // device (PoCL) spinning workers would take its cores
+  if (!s.host_pool)
+    s.host_pool = std::make_unique<detail::ThreadPool>(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())),
+                                                       std::chrono::microseconds{0});
   s.host_pool->parallel_for(count, fn);
 }
 
