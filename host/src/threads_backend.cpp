@@ -240,7 +240,9 @@ void ThreadsBackend::load(const std::vector<ProblemSetup>& problems) {
   const size_t count = problems.size();
   s.ids.resize(count);
   s.targets.resize(12 * count);
-  for (auto& b : s.population) b.assign(count * static_cast<size_t>(s.m) * static_cast<size_t>(s.n), 0.0);
+  // every entry a generation reads is written first (child 0 here, the rest by
+  // the previous generation): no clearing, so a reused batch size costs no memset
+  for (auto& b : s.population) b.resize(count * static_cast<size_t>(s.m) * static_cast<size_t>(s.n));
   s.current = 0;
   for (size_t i = 0; i < count; ++i) {
     const ProblemSetup& p = problems[i];
