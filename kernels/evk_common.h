@@ -58,20 +58,29 @@ typedef std::uint32_t evk_u32;
 #define EVK_PHILOX_W0 0x9E3779B9u
 #define EVK_PHILOX_W1 0xBB67AE85u
 
+/* The ten rounds on the counter words c0..c3 (lvalues of type T: one word,
+ * or one per lane) with the key k0, k1 (evk_u32 lvalues); MULHI(M, c) and
+ * MULLO(M, c) give the high and low 32 bits of the 32 x 32-bit product M c.
+ * Written once for the scalar generator below, the OpenCL kernel's vector
+ * lanes (generation.cl) and the C++ packs (kernel_pack.hpp). */
+#define EVK_PHILOX_ROUNDS(T, c0, c1, c2, c3, k0, k1, MULHI, MULLO) \
+  for (int evk_round_ = 0; evk_round_ < 10; ++evk_round_) {        \
+    const T hi0_ = MULHI(EVK_PHILOX_M0, c0);                          \
+    const T lo0_ = MULLO(EVK_PHILOX_M0, c0);                          \
+    const T hi1_ = MULHI(EVK_PHILOX_M1, c2);                          \
+    const T lo1_ = MULLO(EVK_PHILOX_M1, c2);                          \
+    c0 = hi1_ ^ c1 ^ k0;                                              \
+    c1 = lo1_;                                                        \
+    c2 = hi0_ ^ c3 ^ k1;                                              \
+    c3 = lo0_;                                                        \
+    k0 = (evk_u32)(k0 + EVK_PHILOX_W0);                               \
+    k1 = (evk_u32)(k1 + EVK_PHILOX_W1);                               \
+  }
+
+#define EVK_MULLO(a, b) ((evk_u32)((evk_u32)(a) * (evk_u32)(b)))
 EVK_FN void evk_philox4x32(evk_u32 c0, evk_u32 c1, evk_u32 c2, evk_u32 c3, evk_u32 k0, evk_u32 k1,
                            evk_u32* out) {
-  for (int r = 0; r < 10; ++r) {
-    const evk_u32 hi0 = EVK_MULHI(EVK_PHILOX_M0, c0);
-    const evk_u32 lo0 = (evk_u32)(EVK_PHILOX_M0 * c0);
-    const evk_u32 hi1 = EVK_MULHI(EVK_PHILOX_M1, c2);
-    const evk_u32 lo1 = (evk_u32)(EVK_PHILOX_M1 * c2);
-    c0 = hi1 ^ c1 ^ k0;
-    c1 = lo1;
-    c2 = hi0 ^ c3 ^ k1;
-    c3 = lo0;
-    k0 = (evk_u32)(k0 + EVK_PHILOX_W0);
-    k1 = (evk_u32)(k1 + EVK_PHILOX_W1);
-  }
+  EVK_PHILOX_ROUNDS(evk_u32, c0, c1, c2, c3, k0, k1, EVK_MULHI, EVK_MULLO)
   out[0] = c0;
   out[1] = c1;
   out[2] = c2;

@@ -135,23 +135,17 @@ struct evk_rng_pack {
 /// 64-bit lanes, so that a 32 x 32 -> 64 bit product is one vector multiply
 /// (vpmuludq). Same words as the scalar evk_philox4x32 (a test checks).
 typedef unsigned long long vu __attribute__((vector_size(8 * kLanes)));
+#define EVK_PACK_MULHI(m, c) (((c) * (vu{} + (m))) >> 32)
+#define EVK_PACK_MULLO(m, c) (((c) * (vu{} + (m))) & (vu{} + 0xffffffffull))
 EVK_PACK_FN void evk_philox4x32_pack(vu c0, vu c1, vu c2, vu c3, evk_u32 k0, evk_u32 k1, vu* out) {
-  const vu low = vu{} + 0xffffffffull;
-  for (int r = 0; r < 10; ++r) {
-    const vu p0 = c0 * (vu{} + EVK_PHILOX_M0);
-    const vu p1 = c2 * (vu{} + EVK_PHILOX_M1);
-    c0 = (p1 >> 32) ^ c1 ^ (vu{} + k0);
-    c1 = p1 & low;
-    c2 = (p0 >> 32) ^ c3 ^ (vu{} + k1);
-    c3 = p0 & low;
-    k0 = static_cast<evk_u32>(k0 + EVK_PHILOX_W0);
-    k1 = static_cast<evk_u32>(k1 + EVK_PHILOX_W1);
-  }
+  EVK_PHILOX_ROUNDS(vu, c0, c1, c2, c3, k0, k1, EVK_PACK_MULHI, EVK_PACK_MULLO)
   out[0] = c0;
   out[1] = c1;
   out[2] = c2;
   out[3] = c3;
 }
+#undef EVK_PACK_MULHI
+#undef EVK_PACK_MULLO
 
 EVK_PACK_FN void evk_stream_words(const evk_rng_pack& rng, evk_u32 block, Pack* w) {
   vu child, problem;
