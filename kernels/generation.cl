@@ -12,26 +12,26 @@
  *   -DEVK_W=1|2|4|8|16   problems per work-item (OpenCL vector types, see below)
  * The robot blob (evk_common.h layout, mm and rad) is a __constant argument.
  *
- * Work (EVK_W == 1, GPUs): one work-item per (problem, family). A family is a parent and the
- * children k with k * u / m == l. The work-item evaluates the parent once
+ * Work: one work-item per (EVK_W problems, family). A family is a parent and
+ * the children k with k * u / m == l. The work-item evaluates the parent once
  * (evk_parent_eval_errors: pose, error, Jacobian; evk_gram) and then each of
  * its children (evk_child_eval_gram, or a copy of the parent and its errors
- * where the child's gain is 0), as the threads backend does per problem.
- * Work-item g takes family l = g / count of active problem i = g % count, so
- * neighbouring work-items run the same children (same parameters, same
+ * where the child's gain is 0), as the threads backend does per family.
+ * Neighbouring work-items run the same children (same parameters, same
  * control flow) for neighbouring problems.
  *
- * EVK_W > 1 (CPU devices): one work-item per (EVK_W problems, family), the
- * problems in the lanes of OpenCL vector types, data-dependent branches as
- * lane masks (EVK_SELECT / EVK_ANY), as the threads backend's packs do. PoCL
- * does not vectorize the scalar kernel across work-items (its per-child
- * control flow defeats its loop vectorizer); vector types it compiles to
- * SIMD instructions: 3.7x the scalar kernel's throughput with 8 float lanes
- * (AVX-512 Xeon, PoCL 3.1). Per lane the arithmetic is the scalar kernel's:
- * the same bits in float where the device's vector and scalar built-ins
- * (sqrt, division, and log/sin/cos of the noise) round alike, as PoCL's do;
- * in double the library's sincos may differ in the last bit between its
- * vector and scalar versions (tests/test_opencl_backend.cpp, OpenClLanes).
+ * EVK_W == 1 (GPUs): scalar types, a problem per work-item. EVK_W > 1 (CPU
+ * devices): the problems in the lanes of OpenCL vector types, data-dependent
+ * branches as lane masks (EVK_SELECT / EVK_ANY), as the threads backend's
+ * packs do; one source for both. PoCL does not vectorize the scalar kernel
+ * across work-items (its per-child control flow defeats its loop
+ * vectorizer); vector types it compiles to SIMD instructions: 3.7x the
+ * scalar throughput with 8 float lanes (AVX-512 Xeon, PoCL 3.1). Per lane
+ * the arithmetic is the scalar instance's: the same bits in float where the
+ * device's vector and scalar built-ins (sqrt, division, and log/sin/cos of
+ * the noise) round alike, as PoCL's do; in double the library's sincos may
+ * differ in the last bit between its vector and scalar versions
+ * (tests/test_opencl_backend.cpp, OpenClLanes).
  *
  * Data layout, structure of arrays (S = problems in the loaded batch):
  *   targets     [12][S]         R row-major (9), p in mm (3)
@@ -48,154 +48,65 @@
 #define EVK_W 1
 #endif
 
-#if EVK_W == 1
-#if EVK_DOUBLE
-typedef double evk_real;
-#else
-typedef float evk_real;
-#endif
-#include "evk_math.h"
-typedef evk_real evk_elem; /* one real of a buffer */
-
-#else /* EVK_W lanes per work-item: OpenCL vector types, as the threads backend's packs */
 #include "evk_common.h"
 #define EVK_CAT_(a, b) a##b
 #define EVK_CAT(a, b) EVK_CAT_(a, b)
 #if EVK_DOUBLE
-typedef EVK_CAT(double, EVK_W) evk_real;
-typedef EVK_CAT(long, EVK_W) evk_mask;
 #define EVK_SCALAR double
-#define EVK_CONVERT_REAL EVK_CAT(convert_double, EVK_W)
 #else
-typedef EVK_CAT(float, EVK_W) evk_real;
-typedef EVK_CAT(int, EVK_W) evk_mask;
 #define EVK_SCALAR float
-#define EVK_CONVERT_REAL EVK_CAT(convert_float, EVK_W)
+#endif
+typedef EVK_SCALAR evk_elem; /* one real of a buffer */
+#if EVK_W == 1 /* one problem per work-item: scalar types */
+typedef EVK_SCALAR evk_real;
+typedef int evk_mask;
+typedef uint evk_uvec;
+#define EVK_LOAD(p) ((p)[0])
+#define EVK_STORE(v, p) ((p)[0] = (v))
+#define EVK_CONVERT_REAL(x) ((evk_real)(x))
+#define EVK_SELECT(m, a, b) ((m) ? (a) : (b))
+#define EVK_ANY(m) (m)
+#else /* EVK_W lanes: OpenCL vector types, as the threads backend's packs */
+typedef EVK_CAT(EVK_SCALAR, EVK_W) evk_real;
+#if EVK_DOUBLE
+typedef EVK_CAT(long, EVK_W) evk_mask; /* what comparisons of doubleN give */
+#else
+typedef EVK_CAT(int, EVK_W) evk_mask;
 #endif
 typedef EVK_CAT(uint, EVK_W) evk_uvec;
-#define EVK_VLOAD EVK_CAT(vload, EVK_W)
-#define EVK_VSTORE EVK_CAT(vstore, EVK_W)
-#define EVK_PACK 1
-#define EVK_MASK evk_mask
+#define EVK_LOAD(p) EVK_CAT(vload, EVK_W)(0, (p))
+#define EVK_STORE(v, p) EVK_CAT(vstore, EVK_W)((v), 0, (p))
+#define EVK_CONVERT_REAL EVK_CAT(EVK_CAT(convert_, EVK_SCALAR), EVK_W)
 #define EVK_SELECT(m, a, b) select((evk_real)(b), (evk_real)(a), (m))
 #define EVK_ANY(m) any(m)
+#endif
+/* evk_math.h with the lane macros above (see its header) */
+#define EVK_PACK 1
+#define EVK_MASK evk_mask
 /* the lanes' random streams: key and generation shared, problem and child per lane */
 typedef struct {
   uint k0, k1, generation;
   evk_uvec problem, child;
 } evk_rng_v;
 #define EVK_RNG evk_rng_v
-/* Philox4x32-10 of evk_common.h on every lane (mul_hi of vectors). */
+#define EVK_VEC_MULHI(m, c) mul_hi((evk_uvec)(m), (c))
+#define EVK_VEC_MULLO(m, c) ((evk_uvec)(m) * (c))
+/* Philox4x32-10 (evk_common.h's rounds) on every lane. */
 EVK_FN void evk_stream_words(evk_rng_v rng, uint block, evk_real* w) {
   evk_uvec c0 = (evk_uvec)(block), c1 = rng.child, c2 = (evk_uvec)(rng.generation), c3 = rng.problem;
   uint k0 = rng.k0, k1 = rng.k1;
-  for (int r = 0; r < 10; ++r) {
-    const evk_uvec hi0 = mul_hi((evk_uvec)(EVK_PHILOX_M0), c0);
-    const evk_uvec lo0 = (evk_uvec)(EVK_PHILOX_M0) * c0;
-    const evk_uvec hi1 = mul_hi((evk_uvec)(EVK_PHILOX_M1), c2);
-    const evk_uvec lo1 = (evk_uvec)(EVK_PHILOX_M1) * c2;
-    c0 = hi1 ^ c1 ^ (evk_uvec)(k0);
-    c1 = lo1;
-    c2 = hi0 ^ c3 ^ (evk_uvec)(k1);
-    c3 = lo0;
-    k0 += EVK_PHILOX_W0;
-    k1 += EVK_PHILOX_W1;
-  }
+  EVK_PHILOX_ROUNDS(evk_uvec, c0, c1, c2, c3, k0, k1, EVK_VEC_MULHI, EVK_VEC_MULLO)
   w[0] = EVK_CONVERT_REAL(c0);
   w[1] = EVK_CONVERT_REAL(c1);
   w[2] = EVK_CONVERT_REAL(c2);
   w[3] = EVK_CONVERT_REAL(c3);
 }
 #include "evk_math.h"
-typedef EVK_SCALAR evk_elem;
-#endif
 
-#if EVK_W == 1
-__kernel void evk_generation(__constant evk_real* robot, __global const evk_real* targets,
-                             __global const uint* ids, __global const evk_real* current,
-                             __global evk_real* next,
-                             __global const int* control, __global const evk_real* params,
-                             __global float2* errors, int count, int stride, uint generation,
-                             uint key0, uint key1) {
-  const int g = (int)get_global_id(0);
-  if (g >= count * EVK_U) return;
-  const int l = g / count;
-  const int i = g - l * count;
-  const int slot = control[i];
-  const int family_parent = control[2 * count + i * EVK_U + l];
-  const int mode = family_parent < 0 ? EVK_MODE_RANDOM : control[count + i];
-  const int parent = max(family_parent, 0);
-
-  evk_real Rt[9], pt[3];
-  for (int c = 0; c < 9; ++c) Rt[c] = targets[c * stride + slot];
-  for (int c = 0; c < 3; ++c) pt[c] = targets[(9 + c) * stride + slot];
-  evk_real qp[EVK_N];
-  for (int j = 0; j < EVK_N; ++j) qp[j] = current[(j * EVK_M + parent) * stride + slot];
-
-  evk_real Jp[6 * EVK_N];
-  evk_real G[36]; /* Gram matrix of Jp, shared by the children without noise */
-  evk_real e[6];
-  evk_real parent_pos = (evk_real)0, parent_ori = (evk_real)0; /* the parent's own errors */
-  if (mode == EVK_MODE_STEP) {
-    evk_parent_eval_errors(robot, EVK_N, EVK_MODIFIED, EVK_NUMERIC, qp, Rt, pt, Jp, e, &parent_pos,
-                           &parent_ori);
-    evk_gram(EVK_N, Jp, G);
-  } else {
-    for (int c = 0; c < 6 * EVK_N; ++c) Jp[c] = (evk_real)0;
-    for (int c = 0; c < 36; ++c) G[c] = (evk_real)0;
-    for (int c = 0; c < 6; ++c) e[c] = (evk_real)0;
-  }
-
-  evk_rng rng;
-  rng.k0 = key0;
-  rng.k1 = key1;
-  rng.problem = ids[slot];
-  rng.generation = generation;
-  const int first = (l * EVK_M + EVK_U - 1) / EVK_U;
-  const int last = ((l + 1) * EVK_M + EVK_U - 1) / EVK_U;
-  /* the previous child's joints and error, where a chord step starts */
-  evk_real qc[EVK_N], ec[6];
-  for (int j = 0; j < EVK_N; ++j) qc[j] = qp[j];
-  for (int c = 0; c < 6; ++c) ec[c] = e[c];
-  /* the factorised damped system, shared by consecutive children with the same damping */
-  evk_factor F;
-  evk_real factored = (evk_real)-1;
-  for (int k = first; k < last; ++k) {
-    const evk_real gain = params[k];
-    const evk_real l2 = params[EVK_M + k];
-    evk_real pos, ori;
-    if (mode == EVK_MODE_STEP && gain == (evk_real)0) {
-      /* the child copies its parent: its joints, and the errors of the parent's evaluation */
-      for (int j = 0; j < EVK_N; ++j) qc[j] = qp[j];
-      for (int c = 0; c < 6; ++c) ec[c] = e[c];
-      pos = parent_pos;
-      ori = parent_ori;
-    } else {
-      if (mode == EVK_MODE_STEP && l2 != factored) {
-        evk_damped_factor(EVK_N, G, l2, &F);
-        factored = l2;
-      }
-      evk_real J[6 * EVK_N]; /* the mutation (noise) changes its Jacobian */
-      for (int c = 0; c < 6 * EVK_N; ++c) J[c] = Jp[c];
-      rng.child = (uint)k;
-      const int chain = params[3 * EVK_M + k] != (evk_real)0 && k > first;
-      evk_real q0[EVK_N], e0[6];
-      for (int j = 0; j < EVK_N; ++j) q0[j] = chain ? qc[j] : qp[j];
-      for (int c = 0; c < 6; ++c) e0[c] = chain ? ec[c] : e[c];
-      evk_child_eval_gram(robot, EVK_N, EVK_MODIFIED, mode == EVK_MODE_RANDOM, q0, J, G, &F, e0, gain, l2,
-                          params[2 * EVK_M + k], rng, Rt, pt, qc, ec, &pos, &ori);
-    }
-    for (int j = 0; j < EVK_N; ++j) next[(j * EVK_M + k) * stride + slot] = qc[j];
-    errors[i * EVK_M + k] = (float2)((float)pos, (float)ori);
-  }
-}
-
-#else /* EVK_W > 1 */
 /* Work-item g takes family l = g / groups of the EVK_W active problems
  * i = (g % groups) * EVK_W + lane, groups = ceil(count / EVK_W): the lanes
  * share the family, so its children's parameters and control flow; lanes
- * past the last problem repeat it and write nothing. Per lane, the same
- * arithmetic as the scalar kernel (EVK_W == 1). */
+ * past the last problem repeat it and write nothing. */
 __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SCALAR* targets,
                              __global const uint* ids, __global const EVK_SCALAR* current,
                              __global EVK_SCALAR* next,
@@ -222,18 +133,18 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
     any_step |= !random;
     tmp[v] = random ? (EVK_SCALAR)1 : (EVK_SCALAR)0;
   }
-  const evk_mask random = EVK_VLOAD(0, tmp) != (evk_real)0;
+  const evk_mask random = EVK_LOAD(tmp) != (evk_real)0;
 
   evk_real Rt[9], pt[3];
   for (int c = 0; c < 12; ++c) {
     for (int v = 0; v < EVK_W; ++v) tmp[v] = targets[c * stride + lane_slot[v]];
-    if (c < 9) Rt[c] = EVK_VLOAD(0, tmp);
-    else pt[c - 9] = EVK_VLOAD(0, tmp);
+    if (c < 9) Rt[c] = EVK_LOAD(tmp);
+    else pt[c - 9] = EVK_LOAD(tmp);
   }
   evk_real qp[EVK_N];
   for (int j = 0; j < EVK_N; ++j) {
     for (int v = 0; v < EVK_W; ++v) tmp[v] = current[(j * EVK_M + max(lane_parent[v], 0)) * stride + lane_slot[v]];
-    qp[j] = EVK_VLOAD(0, tmp);
+    qp[j] = EVK_LOAD(tmp);
   }
 
   evk_real Jp[6 * EVK_N];
@@ -255,7 +166,7 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
   rng.k1 = key1;
   rng.generation = generation;
   for (int v = 0; v < EVK_W; ++v) utmp[v] = ids[lane_slot[v]];
-  rng.problem = EVK_CAT(vload, EVK_W)(0, utmp);
+  rng.problem = EVK_LOAD(utmp);
   const int first = (l * EVK_M + EVK_U - 1) / EVK_U;
   const int last = ((l + 1) * EVK_M + EVK_U - 1) / EVK_U;
   evk_real qc[EVK_N], ec[6];
@@ -295,19 +206,17 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
       }
     }
     for (int j = 0; j < EVK_N; ++j) {
-      EVK_VSTORE(qc[j], 0, tmp);
+      EVK_STORE(qc[j], tmp);
       for (int v = 0; v < EVK_W; ++v)
         if (i0 + v < count) next[(j * EVK_M + k) * stride + lane_slot[v]] = tmp[v];
     }
     EVK_SCALAR ptmp[EVK_W];
-    EVK_VSTORE(pos, 0, tmp);
-    EVK_VSTORE(ori, 0, ptmp);
+    EVK_STORE(pos, tmp);
+    EVK_STORE(ori, ptmp);
     for (int v = 0; v < EVK_W; ++v)
       if (i0 + v < count) errors[lane_i[v] * EVK_M + k] = (float2)((float)tmp[v], (float)ptmp[v]);
   }
 }
-#endif
-
 /* Joints of the requested (slot, child) pairs: out[r * n + j]. */
 __kernel void evk_gather(__global const evk_elem* population, __global const int2* which,
                          __global evk_elem* out, int count, int stride) {

@@ -309,9 +309,10 @@ GenerationsOut three_generations(Backend& b, const RobotModel& r, const KernelCo
   return out;
 }
 
-// The kernel runs one problem per work-item (GPUs) or several in OpenCL
-// vector types (CPU devices, PoCL): the same arithmetic per lane, so the same
-// bits, with lanes mixing restarts and steps and the last group part empty.
+// The kernel runs one problem per work-item in scalar types (GPUs) or several
+// in OpenCL vector types (CPU devices, PoCL), from one source: the same
+// arithmetic per lane, so the same bits, with lanes mixing restarts and steps
+// and the last group part empty.
 TEST(OpenClLanes, VectorKernelGivesTheScalarKernelsBits) {
   EVOIK_NEED_OPENCL();
   struct Case {
