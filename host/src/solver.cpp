@@ -167,6 +167,7 @@ struct Solver::Impl {
     GenerationRequest rq;
     std::vector<ChildError> errors;
     std::vector<int> gather_child;  // per active problem: the child to read back, or -1
+    std::vector<double> fitness_all(count * static_cast<size_t>(m));  // per active problem, m children
     std::vector<std::pair<int, int>> to_gather;
     std::vector<int> gather_slot;
     std::vector<int> still;  // the problems that stay active
@@ -189,12 +190,12 @@ struct Solver::Impl {
       // each needs read back is noted per problem and gathered in order.
       gather_child.assign(active.size(), -1);
       const auto decide = [&](int begin, int end) {
-        std::vector<double> fitness(static_cast<size_t>(m));
         for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
           const int slot = active[i];
           ProblemState& s = state[static_cast<size_t>(slot)];
           Result& r = results[static_cast<size_t>(slot)];
           const ChildError* e = errors.data() + i * static_cast<size_t>(m);
+          double* fitness = fitness_all.data() + i * static_cast<size_t>(m);
           // The answer: the fittest converged child of the first island (family)
           // that has one. Islands hold different solution branches, so the
           // island order, not a near tie in fitness between branches, decides
@@ -207,7 +208,7 @@ struct Solver::Impl {
           double winner_key = 0.0;
           for (int k = 0; k < m; ++k) {
             const double f = o.weight_position * e[k].position_mm + o.weight_orientation * e[k].orientation_deg;
-            fitness[static_cast<size_t>(k)] = std::isfinite(f) ? f : std::numeric_limits<double>::infinity();
+            fitness[k] = std::isfinite(f) ? f : std::numeric_limits<double>::infinity();
             if (e[k].position_mm <= o.tolerance_position_mm && e[k].orientation_deg <= o.tolerance_orientation_deg) {
               const double key = f <= exact_fitness ? 0.0 : f;
               if (winner < 0 || (family_of(k, m, u) == family_of(winner, m, u) && key < winner_key)) {
@@ -232,9 +233,9 @@ struct Solver::Impl {
             Island& isl = s.islands[static_cast<size_t>(l)];
             int b = first_of_family(l, m, u);
             for (int k = b + 1; k < first_of_family(l + 1, m, u); ++k)
-              if (fitness[static_cast<size_t>(k)] < fitness[static_cast<size_t>(b)]) b = k;
+              if (fitness[k] < fitness[b]) b = k;
             isl.parent = b;
-            isl.fitness = fitness[static_cast<size_t>(b)];
+            isl.fitness = fitness[b];
             isl.history[isl.age % (kWindow + 1)] = isl.fitness;
             ++isl.age;
             bool restart = false;
@@ -242,7 +243,7 @@ struct Solver::Impl {
                 isl.fitness > kProgress * isl.history[(isl.age - 1 - kWindow) % (kWindow + 1)]) {
               restart = true;
             }
-            if (best < 0 || fitness[static_cast<size_t>(b)] < fitness[static_cast<size_t>(best)]) {
+            if (best < 0 || fitness[b] < fitness[best]) {
               best = b;
               best_leaves = restart;
             }
@@ -252,7 +253,7 @@ struct Solver::Impl {
             }
           }
           s.best_child = best;
-          s.best_fitness = fitness[static_cast<size_t>(best)];
+          s.best_fitness = fitness[best];
           s.best_pos = e[best].position_mm;
           s.best_ori = e[best].orientation_deg;
           if (s.best_fitness < s.reference * (1.0 - kImprovement)) {
