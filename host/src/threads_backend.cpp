@@ -42,6 +42,11 @@ struct ThreadsBackend::Impl {
   // (a single solve with u = 4 is one pack). Lanes are independent, so the
   // choice changes only the speed, never a result.
   static bool lanes_by_problem(int count) { return count >= kern::p::kLanes; }
+  /// Packs of a generation of `count` active problems, in either layout.
+  int pack_count(int count) const {
+    const int lanes = kern::p::kLanes;
+    return lanes_by_problem(count) ? (count + lanes - 1) / lanes * u : (count * u + lanes - 1) / lanes;
+  }
 
   template <int N>
   void evaluate_packs(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end);
@@ -270,8 +275,7 @@ void ThreadsBackend::evaluate(const GenerationRequest& rq, std::vector<ChildErro
       default: body(std::integral_constant<int, 0>{}); break;
     }
   };
-  const int lanes = kern::p::kLanes;
-  const int packs = Impl::lanes_by_problem(count) ? (count + lanes - 1) / lanes * s.u : (count * s.u + lanes - 1) / lanes;
+  const int packs = s.pack_count(count);
   dispatch([&](auto N) {
     s.pool.parallel_for(packs, [&](int b, int e) { s.evaluate_packs<decltype(N)::value>(rq, errors, b, e); });
   });
