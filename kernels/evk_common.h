@@ -47,6 +47,15 @@ typedef std::uint32_t evk_u32;
 /* Largest chain the kernels handle (robot files are validated against it). */
 #define EVK_MAX_JOINTS 32
 
+/* Chord steps of chains with at most this many joints take the secant-updated
+ * Jacobian of their predecessor's step (evk_secant_update); longer (redundant)
+ * chains take the parent's. Measured on the 7-DoF arms, the update saved
+ * about 5 % of the generations but made the returned point on the
+ * self-motion manifold depend on float rounding when the start is singular:
+ * the OpenCL float answers then left the threads backend's on 15-25 % of
+ * the targets (tests/test_opencl_backend.cpp, OpenClParity). */
+#define EVK_SECANT_MAX_JOINTS 6
+
 /* Per-child mode, sent by the host per problem and generation. */
 #define EVK_MODE_STEP 0    /* child = parent + damped step of a mutated Jacobian */
 #define EVK_MODE_RANDOM 1  /* child = uniform random joints within the limits (restart) */

@@ -479,6 +479,38 @@ EVK_FN void evk_random_joints(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, EVK_R
   }
 }
 
+/* The step from q0 to qc in scaled units (dq; revolute differences taken in
+ * (-pi, pi]); returns its squared length dq^T dq. */
+EVK_FN evk_real evk_joint_step(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, const evk_real* q0,
+                               const evk_real* qc, evk_real* dq) {
+  evk_real ss = EVK_C(0);
+  for (int j = 0; j < n; ++j) {
+    evk_real d = qc[j] - q0[j];
+    if (robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] < EVK_S(0.5))
+      d = d - EVK_TWO_PI * floor(d / EVK_TWO_PI + EVK_C(0.5));
+    dq[j] = d / evk_joint_scale(robot, j);
+    ss += dq[j] * dq[j];
+  }
+  return ss;
+}
+
+/* Broyden's rank-one secant update of the Jacobian J whose step dq (squared
+ * length ss, evk_joint_step) changed the error from e0 to ec:
+ * Jn = J + ((e0 - ec) - J dq) dq^T / ss, so that Jn dq = e0 - ec and Jn w = J w
+ * for every w orthogonal to dq. Jn is J where the step is (near) zero. */
+EVK_FN void evk_secant_update(int n, const evk_real* J, const evk_real* dq, evk_real ss, const evk_real* e0,
+                              const evk_real* ec, evk_real* Jn) {
+  evk_real r[6];
+  for (int k = 0; k < 6; ++k) r[k] = e0[k] - ec[k];
+  for (int j = 0; j < n; ++j)
+    for (int k = 0; k < 6; ++k) r[k] -= J[6 * j + k] * dq[j];
+  const evk_real inv = EVK_SELECT(ss > EVK_C(1e-12), EVK_C(1) / fmax(ss, EVK_C(1e-12)), EVK_C(0));
+  for (int j = 0; j < n; ++j) {
+    const evk_real w = dq[j] * inv;
+    for (int k = 0; k < 6; ++k) Jn[6 * j + k] = J[6 * j + k] + r[k] * w;
+  }
+}
+
 /* Per-parent part of a child's evaluation: the parent's pose, its error e
  * against the target (scaled units) and the Jacobian (analytic or eq. (4));
  * *pos_err and *ori_err get the parent's own errors (mm, deg). */
@@ -513,7 +545,7 @@ EVK_FN void evk_parent_eval(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int mod
 EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified,
                                 EVK_MASK random, const evk_real* q0, evk_real* J,
                                 const evk_real* G, const evk_factor* F, const evk_real* e0,
-                                evk_real gain, evk_real l2, evk_real sigma, EVK_RNG rng,
+                                evk_real gain, evk_real max_step2, evk_real l2, evk_real sigma, EVK_RNG rng,
                                 const evk_real* Rt, const evk_real* pt, evk_real* qc,
                                 evk_real* ec, evk_real* pos_err, evk_real* ori_err) {
   const EVK_MASK step = (!random) & (gain != EVK_C(0));
@@ -539,6 +571,10 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
     } else {
       evk_damped_apply(n, J, F, e0, dq);
     }
+    /* a step longer than max_step2^(1/2) (scaled units) is shortened to it */
+    evk_real d2 = EVK_C(0);
+    for (int j = 0; j < n; ++j) d2 += dq[j] * dq[j];
+    gain = EVK_SELECT(d2 > max_step2, gain * sqrt(max_step2 / d2), gain);
     /* Joints whose step would leave their limits are fixed at the limit and
      * the remaining joints re-solved once for what is left of the step
      * (otherwise a joint pressed into its limit stalls the whole chain). */

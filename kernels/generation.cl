@@ -16,7 +16,9 @@
  * the children k with k * u / m == l. The work-item evaluates the parent once
  * (evk_parent_eval_errors: pose, error, Jacobian; evk_gram) and then each of
  * its children (evk_child_eval_gram, or a copy of the parent and its errors
- * where the child's gain is 0), as the threads backend does per family.
+ * where the child's gain is 0; a chord step with the Jacobian of its
+ * predecessor's step after evk_broyden's secant update), as the threads
+ * backend does per family.
  * Neighbouring work-items run the same children (same parameters, same
  * control flow) for neighbouring problems.
  *
@@ -172,11 +174,19 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
   evk_real qc[EVK_N], ec[6];
   for (int j = 0; j < EVK_N; ++j) qc[j] = qp[j];
   for (int c = 0; c < 6; ++c) ec[c] = e[c];
+  /* F: the factorised damped system of the parent's Jacobian with damping
+   * `factored` (shared by consecutive children), or of a chord step's. */
   evk_factor F;
   EVK_SCALAR factored = (EVK_SCALAR)-1;
+  evk_real Jb[6 * EVK_N]; /* the secant-updated Jacobian a chord step takes */
+  evk_real prev_step2 = (evk_real)0; /* squared length of the step before it (scaled units) */
   for (int k = first; k < last; ++k) {
     const EVK_SCALAR gain = params[k];
     const EVK_SCALAR l2 = params[EVK_M + k];
+    const EVK_SCALAR sigma = params[2 * EVK_M + k];
+    const int chain = params[3 * EVK_M + k] != (EVK_SCALAR)0 && k > first;
+    const int secant = chain && EVK_N <= EVK_SECANT_MAX_JOINTS; /* the secant-updated Jacobian */
+    const int next_chain = k + 1 < last && params[3 * EVK_M + k + 1] != (EVK_SCALAR)0;
     evk_real pos, ori;
     if (gain == (EVK_SCALAR)0 && !any_random) {
       /* every lane copies its parent */
@@ -184,25 +194,42 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
       for (int c = 0; c < 6; ++c) ec[c] = e[c];
       pos = parent_pos;
       ori = parent_ori;
+      if (next_chain) { /* a zero step: the secant update leaves J as it is */
+        for (int c = 0; c < 6 * EVK_N; ++c) Jb[c] = Jp[c];
+        prev_step2 = (evk_real)0;
+      }
     } else {
-      if (any_step && l2 != factored) {
+      evk_real J[6 * EVK_N];
+      for (int c = 0; c < 6 * EVK_N; ++c) J[c] = secant ? Jb[c] : Jp[c];
+      evk_real Gb[36];
+      if (secant) {
+        if (sigma == (EVK_SCALAR)0) {
+          evk_gram(EVK_N, J, Gb);
+          evk_damped_factor(EVK_N, Gb, (evk_real)l2, &F);
+          factored = (EVK_SCALAR)-1; /* F no longer holds the parent's system */
+        }
+      } else if (any_step && l2 != factored) {
         evk_damped_factor(EVK_N, G, (evk_real)l2, &F);
         factored = l2;
       }
-      evk_real J[6 * EVK_N];
-      for (int c = 0; c < 6 * EVK_N; ++c) J[c] = Jp[c];
       rng.child = (evk_uvec)((uint)k);
-      const int chain = params[3 * EVK_M + k] != (EVK_SCALAR)0 && k > first;
       evk_real q0[EVK_N], e0[6];
       for (int j = 0; j < EVK_N; ++j) q0[j] = chain ? qc[j] : qp[j];
       for (int c = 0; c < 6; ++c) e0[c] = chain ? ec[c] : e[c];
-      evk_child_eval_gram(robot, EVK_N, EVK_MODIFIED, random, q0, J, G, &F, e0, (evk_real)gain, (evk_real)l2,
-                          (evk_real)params[2 * EVK_M + k], rng, Rt, pt, qc, ec, &pos, &ori);
+      /* a chord step is no longer than the (non-zero) step before it */
+      const evk_real max_step2 = chain ? EVK_SELECT(prev_step2 > (evk_real)0, prev_step2, (evk_real)1e30) : (evk_real)1e30;
+      evk_child_eval_gram(robot, EVK_N, EVK_MODIFIED, random, q0, J, secant ? Gb : G, &F, e0, (evk_real)gain,
+                          max_step2, (evk_real)l2, (evk_real)sigma, rng, Rt, pt, qc, ec, &pos, &ori);
       if (gain == (EVK_SCALAR)0) { /* the lanes that do not restart copy their parent */
         for (int j = 0; j < EVK_N; ++j) qc[j] = EVK_SELECT(random, qc[j], qp[j]);
         for (int c = 0; c < 6; ++c) ec[c] = EVK_SELECT(random, ec[c], e[c]);
         pos = EVK_SELECT(random, pos, parent_pos);
         ori = EVK_SELECT(random, ori, parent_ori);
+      }
+      if (next_chain) { /* the step's length, and the secant update of the Jacobian it took (mutated, if so) */
+        evk_real dq[EVK_N];
+        prev_step2 = evk_joint_step(robot, EVK_N, q0, qc, dq);
+        if (EVK_N <= EVK_SECANT_MAX_JOINTS) evk_secant_update(EVK_N, J, dq, prev_step2, e0, ec, Jb);
       }
     }
     for (int j = 0; j < EVK_N; ++j) {

@@ -478,8 +478,10 @@ TEST(DampedStep, FloatInverseIsCloseAndSingularIsFinite) {
 // One family of the threads backend against an independent computation: the
 // Eigen reference FK, Jacobian and damped step. Child 1 is a damped Newton
 // step from the parent; children 2 and 3 are chord steps (each from the
-// previous child, with the parent's Jacobian); child 4 a step with other
-// damping and child 5 its chord step.
+// previous child, no longer than the step before it, with the Jacobian of the
+// previous step after Broyden's secant update for chains of up to 6 joints,
+// the parent's for longer ones); child 4 a step with other damping and
+// child 5 its chord step.
 
 /// Pose error in the kernels' scaled units: [pt - p (mm); log(Rt R^T) (deg)].
 Eigen::VectorXd scaled_error(const Eigen::Isometry3d& target, const Eigen::Isometry3d& T) {
@@ -526,16 +528,31 @@ TEST(ThreadsFamily, DampedAndChordStepsEqualTheEigenReference) {
     Js.topRows<3>() *= 1000.0;
     Js.bottomRows<3>() /= kDeg;
     Js = Js * unit.asDiagonal();
-    const auto step = [&](const Eigen::VectorXd& q, double l2) {
-      return Eigen::VectorXd(q + unit.cwiseProduct(reference_damped_step(Js, scaled_error(target, tool_pose(r, q)), l2)));
+    const auto error = [&](const Eigen::VectorXd& q) { return scaled_error(target, tool_pose(r, q)); };
+    const auto scaled_step = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+      return Eigen::VectorXd((b - a).cwiseQuotient(unit));
+    };
+    // a step of J from q, shortened to the length of the step from `before` to q where that is shorter
+    const auto step = [&](const Eigen::MatrixXd& J, const Eigen::VectorXd& q, double l2, const Eigen::VectorXd* before) {
+      Eigen::VectorXd dq = reference_damped_step(J, error(q), l2);
+      if (before) dq *= std::min(1.0, scaled_step(*before, q).norm() / dq.norm());
+      return Eigen::VectorXd(q + unit.cwiseProduct(dq));
+    };
+    // Broyden: J + ((e(a) - e(b)) - J dq) dq^T / (dq^T dq), dq = b - a in scaled units
+    const bool secant_chords = n <= 6;
+    const auto secant = [&](const Eigen::MatrixXd& J, const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+      if (!secant_chords) return J;
+      const Eigen::VectorXd dq = scaled_step(a, b);
+      return Eigen::MatrixXd(J + (error(a) - error(b) - J * dq) * dq.transpose() / dq.squaredNorm());
     };
     std::vector<Eigen::VectorXd> expected(6);
     expected[0] = q0;
-    expected[1] = step(q0, 1e-4);
-    expected[2] = step(expected[1], 1e-4);
-    expected[3] = step(expected[2], 1e-4);
-    expected[4] = step(q0, 1e-1);
-    expected[5] = step(expected[4], 1e-1);
+    expected[1] = step(Js, q0, 1e-4, nullptr);
+    const Eigen::MatrixXd J2 = secant(Js, q0, expected[1]);
+    expected[2] = step(J2, expected[1], 1e-4, &q0);
+    expected[3] = step(secant(J2, expected[1], expected[2]), expected[2], 1e-4, &expected[1]);
+    expected[4] = step(Js, q0, 1e-1, nullptr);
+    expected[5] = step(secant(Js, q0, expected[4]), expected[4], 1e-1, &q0);
     for (int k = 0; k < 6; ++k) {
       EXPECT_MATRIX_NEAR(got[static_cast<size_t>(k)], expected[static_cast<size_t>(k)], 1e-9) << name << ", child " << k;
       const Eigen::VectorXd e = scaled_error(target, tool_pose(r, expected[static_cast<size_t>(k)]));
@@ -612,6 +629,53 @@ TEST(Philox, PackLanesEqualTheScalarGenerator) {
 
 // ---------------------------------------------------------------------------
 // evk_limit_joint: clamps limited joints, wraps continuous revolute joints.
+
+// Broyden's update against its defining properties, computed with Eigen: the
+// secant condition Jn dq = e0 - ec, and Jn w = J w for every w orthogonal to
+// dq; the step of a continuous joint is taken the short way round.
+TEST(Secant, JointStepAndBroydensUpdate) {
+  const RobotModel r = parse_robot_yaml(
+      "name: b\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n"
+      "  - {type: revolute,  a: 100, alpha: 90, d: 50, theta: 0, min: -170, max: 170}\n"
+      "  - {type: revolute,  a: 200, alpha: 0, d: 0, theta: 0}\n"
+      "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0, min: -10, max: 200}\n",
+      "b");
+  const std::vector<double> blob = kern::robot_blob<double>(r);
+  const int n = 3;
+  // joint 1 crosses +-180 deg: 179 -> -179 is a step of +2 deg
+  const std::vector<double> q0 = {0.3, 179.0 * kDeg, 12.0}, qc = {0.2, -179.0 * kDeg, 15.5};
+  const Eigen::Vector3d expected_dq(-0.1 / kDeg, 2.0, 3.5);  // scaled units: deg, deg, mm
+  std::vector<double> dq(n);
+  const double ss = kern::d::evk_joint_step(blob.data(), n, q0.data(), qc.data(), dq.data());
+  const Eigen::Vector3d got_dq(dq[0], dq[1], dq[2]);
+  EXPECT_MATRIX_NEAR(got_dq, expected_dq, 1e-9);
+  EXPECT_NEAR(ss, expected_dq.squaredNorm(), 1e-9);
+
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixXd J(6, n);
+  for (int c = 0; c < n; ++c)
+    for (int k = 0; k < 6; ++k) J(k, c) = 10.0 * u(rng);
+  Eigen::VectorXd e0(6), ec(6);
+  for (int k = 0; k < 6; ++k) {
+    e0[k] = 5.0 * u(rng);
+    ec[k] = 5.0 * u(rng);
+  }
+  std::vector<double> Jk(6 * n), Jn(6 * n);
+  for (int c = 0; c < n; ++c)
+    for (int k = 0; k < 6; ++k) Jk[static_cast<size_t>(6 * c + k)] = J(k, c);
+  kern::d::evk_secant_update(n, Jk.data(), dq.data(), ss, e0.data(), ec.data(), Jn.data());
+  Eigen::MatrixXd Jnew(6, n);
+  for (int c = 0; c < n; ++c)
+    for (int k = 0; k < 6; ++k) Jnew(k, c) = Jn[static_cast<size_t>(6 * c + k)];
+  EXPECT_MATRIX_NEAR(Eigen::VectorXd(Jnew * expected_dq), Eigen::VectorXd(e0 - ec), 1e-10);
+  const Eigen::Vector3d w = Eigen::Vector3d(1.0, -2.0, 0.5).cross(expected_dq);  // orthogonal to dq
+  EXPECT_MATRIX_NEAR(Eigen::VectorXd(Jnew * w), Eigen::VectorXd(J * w), 1e-10);
+  // a zero step leaves J as it is
+  const std::vector<double> zero(n, 0.0);
+  kern::d::evk_secant_update(n, Jk.data(), zero.data(), 0.0, e0.data(), ec.data(), Jn.data());
+  for (size_t i = 0; i < Jk.size(); ++i) EXPECT_EQ(Jn[i], Jk[i]) << "entry " << i;
+}
 
 TEST(LimitJoint, ClampsLimitedAndWrapsContinuousJoints) {
   const RobotModel r = parse_robot_yaml(

@@ -7,6 +7,7 @@
 
 #include "evoik/errors.hpp"
 #include "evoik/threads_backend.hpp"
+#include "kernel_math.hpp"
 
 namespace evoik {
 
@@ -63,7 +64,7 @@ int family_of(int k, int m, int u) { return k * u / m; }
 int first_of_family(int l, int m, int u) { return (l * m + u - 1) / u; }
 
 /// Per-child parameters of generation t.
-std::vector<ChildParams> schedule(const SolverOptions& o, int t) {
+std::vector<ChildParams> schedule(const SolverOptions& o, int t, int dof) {
   const int m = o.population, u = o.parents;
   std::vector<ChildParams> c(static_cast<size_t>(m));
   if (o.method == Method::Paper) {
@@ -71,20 +72,25 @@ std::vector<ChildParams> schedule(const SolverOptions& o, int t) {
     return c;
   }
   // evoik: each parent's children span a trust region: rank 0 copies the
-  // parent (elitism); ranks 1 and 4 take damped Newton steps (Marquardt
-  // damping 1e-4 and 1e-1); ranks 2-3 and 5 are chord steps, each continuing
-  // from the previous child with the parent's Jacobian, so one Jacobian buys
-  // up to three Newton steps. Measured with the bench's table2 (20 x 20 trials,
-  // 1 mm / 0.5 deg): the chord steps cut the mean generations by 15-20 % on the
-  // paper's robots and the time per solve about as much. No Jacobian noise:
-  // measured, it only costs generations once the Jacobian is exact (the bench's
-  // figure 3 shows the paper's method, where noise is the only exploration).
+  // parent (elitism); ranks 1 and 5 take damped Newton steps (Marquardt
+  // damping 1e-2 and 3e-1); ranks 2-4 are chord steps, each continuing from
+  // the previous child, no longer than the step before it. For chains of up
+  // to 6 joints a chord takes the Jacobian of the previous child's step after
+  // Broyden's secant update (damping 1e-4), for longer ones the parent's
+  // Jacobian with the previous step's damping (see EVK_SECANT_MAX_JOINTS).
+  // One Jacobian buys up to four Newton-like steps. Measured with the bench's
+  // table2 (20 x 20 trials, 1 mm / 0.5 deg, seeds 1-8, see README): against
+  // plain chords after a 1e-4 step, the mean generations fall by 10-15 % on
+  // the 6-DoF arms (Kuka 4.8-5.6 -> 4.3-4.7) and the Scara. No Jacobian noise:
+  // measured, it only costs generations once the Jacobian is exact (the
+  // bench's figure 3 shows the paper's method, where noise is the only
+  // exploration).
   struct Rung {
     double gain, damping;
     bool chain;
   };
-  static const Rung ladder[] = {{0.0, 0.0, false},  {1.0, 1e-4, false}, {1.0, 1e-4, true}, {1.0, 1e-4, true},
-                                {1.0, 1e-1, false}, {1.0, 1e-1, true},  {1.0, 1e-5, false}};
+  static const Rung ladder[] = {{0.0, 0.0, false}, {1.0, 1e-2, false}, {1.0, 1e-4, true}, {1.0, 1e-4, true},
+                                {1.0, 1e-4, true}, {1.0, 3e-1, false}, {1.0, 1e-5, false}};
   for (int k = 0; k < m; ++k) {
     const int l = family_of(k, m, u);
     const int size = first_of_family(l + 1, m, u) - first_of_family(l, m, u);
@@ -93,6 +99,9 @@ std::vector<ChildParams> schedule(const SolverOptions& o, int t) {
       c[static_cast<size_t>(k)] = {1.0, 1e-4, 0.0, false};
     } else if (r < 7) {
       c[static_cast<size_t>(k)] = {ladder[r].gain, ladder[r].damping, 0.0, ladder[r].chain};
+      // chains longer than EVK_SECANT_MAX_JOINTS: a chord takes the parent's
+      // Jacobian, and with the damping of the step before it its factorisation
+      if (ladder[r].chain && dof > EVK_SECANT_MAX_JOINTS) c[static_cast<size_t>(k)].damping = c[static_cast<size_t>(k - 1)].damping;
     } else {  // larger families: shorter steps
       c[static_cast<size_t>(k)] = {std::pow(0.8, r - 6), 1e-3, 0.0, false};
     }
@@ -175,7 +184,7 @@ struct Solver::Impl {
     int t = 0;
     for (; t < o.max_generations && !active.empty(); ++t) {
       rq.generation = t;
-      if (!evoik || t == 0) rq.children = schedule(o, t);  // evoik's does not change with t
+      if (!evoik || t == 0) rq.children = schedule(o, t, robot.dof());  // evoik's does not change with t
       rq.active = active;
       rq.parents.resize(active.size() * static_cast<size_t>(u));
       rq.modes.assign(active.size(), ChildMode::Step);

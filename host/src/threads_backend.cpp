@@ -55,6 +55,7 @@ struct ThreadsBackend::Impl {
 namespace {
 
 using kern::p::kLanes;
+constexpr double kNoCap = 1e30;  // max_step2 of a step that is not shortened
 using kern::p::Mask;
 using kern::p::Pack;
 
@@ -87,6 +88,9 @@ void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vect
   const bool by_problem = lanes_by_problem(count);
   Pack Jp[6 * EVK_MAX_JOINTS], J[6 * EVK_MAX_JOINTS], G[36], e[6], qp[EVK_MAX_JOINTS];
   Pack Rt[9], pt[3], prev_q[EVK_MAX_JOINTS], prev_e[6], qc[EVK_MAX_JOINTS], ec[6];
+  Pack Jb[6 * EVK_MAX_JOINTS], Gb[36];  // a chord step's Jacobian (secant-updated) and its Gram matrix
+  Pack prev_step2(0.0);                 // squared length of the step before a chord step (scaled units)
+  const bool secant = n <= EVK_SECANT_MAX_JOINTS;
   for (int pack = begin; pack < end; ++pack) {
     // the lanes: items pack * kLanes + lane; past the end, copies of the last item whose results are dropped
     bool valid[kLanes], random[kLanes];
@@ -137,12 +141,13 @@ void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vect
     }
     for (int j = 0; j < n; ++j) prev_q[j] = qp[j];
     for (int c = 0; c < 6; ++c) prev_e[c] = e[c];
-    // the factorised damped system, shared by consecutive children with the same damping
+    // the factorised damped system of the parent's Jacobian, shared by
+    // consecutive children with the same damping
     evk_factor F;
     double factored[kLanes];
     bool have_factor = false;
     for (int r = 0; r < max_size; ++r) {
-      bool live[kLanes], copy[kLanes], chain[kLanes];
+      bool live[kLanes], copy[kLanes], chain[kLanes], next_chain = false;
       double gain[kLanes], damping[kLanes], noise[kLanes];
       bool all_copy = true;
       for (int lane = 0; lane < kLanes; ++lane) {
@@ -154,6 +159,8 @@ void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vect
         damping[lane] = cp.damping;
         noise[lane] = cp.noise;
         chain[lane] = cp.chain && r > 0;  // a chord step from the previous child
+        // whether the next child chains from this one (then it needs this step's secant update)
+        next_chain = next_chain || (r + 1 < size[lane] && rq.children[static_cast<size_t>(k + 1)].chain);
         // the child copies its parent: same joints, and the errors the parent's evaluation computed
         copy[lane] = !random[lane] && cp.gain == 0.0;
         all_copy = all_copy && (copy[lane] || !live[lane]);
@@ -165,30 +172,61 @@ void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vect
         for (int c = 0; c < 6; ++c) ec[c] = e[c];
         pos = parent_pos;
         ori = parent_ori;
-      } else {
-        if (!have_factor || !std::equal(damping, damping + kLanes, factored)) {
-          evk_damped_factor(n, G, pack_of(damping), &F);
-          std::copy_n(damping, kLanes, factored);
-          have_factor = true;
+        if (next_chain) {  // a zero step: the secant update leaves J as it is
+          std::copy_n(Jp, 6 * n, Jb);
+          prev_step2 = Pack(0.0);
         }
+      } else {
         // where every lane agrees, no per-lane selection
         const bool any_chain = std::count(chain, chain + kLanes, true) > 0;
         const bool all_chain = std::count(chain, chain + kLanes, true) == kLanes;
         const Pack* q0 = all_chain ? prev_q : qp;
         const Pack* e0 = all_chain ? prev_e : e;
         Pack q0m[EVK_MAX_JOINTS], e0m[6];
+        const Mask chain_mask = mask_of(chain);
         if (any_chain && !all_chain) {
-          const Mask chain_mask = mask_of(chain);
           for (int j = 0; j < n; ++j) q0m[j] = evk_sel(chain_mask, prev_q[j], qp[j]);
           for (int c = 0; c < 6; ++c) e0m[c] = evk_sel(chain_mask, prev_e[c], e[c]);
           q0 = q0m;
           e0 = e0m;
         }
-        // the mutation changes the Jacobian: a copy where some lane has noise
+        // the Jacobian: the parent's, or for a chord step of a chain of up
+        // to 6 joints the secant-updated one of the previous child (Jb, with
+        // its own Gram matrix and factor); the mutation changes it: a copy
+        // where some lane has noise
         const bool noisy = std::any_of(noise, noise + kLanes, [](double s) { return s > 0.0; });
-        if (noisy) std::copy_n(Jp, 6 * n, J);
-        evk_child_eval_gram(robot.data(), n, modified, random_mask, q0, noisy ? J : Jp, G, &F, e0, pack_of(gain),
+        Pack* Jc = Jp;
+        const Pack* Gc = G;
+        if (any_chain && secant) {
+          for (int i = 0; i < 6 * n; ++i) J[i] = all_chain ? Jb[i] : evk_sel(chain_mask, Jb[i], Jp[i]);
+          Jc = J;
+          if (!noisy) {
+            evk_gram(n, J, Gb);
+            Gc = Gb;
+            evk_damped_factor(n, Gb, pack_of(damping), &F);
+            have_factor = false;  // F no longer holds the parent's system
+          }
+        } else {
+          if (noisy) {
+            std::copy_n(Jp, 6 * n, J);
+            Jc = J;
+          }
+          if (!have_factor || !std::equal(damping, damping + kLanes, factored)) {
+            evk_damped_factor(n, G, pack_of(damping), &F);
+            std::copy_n(damping, kLanes, factored);
+            have_factor = true;
+          }
+        }
+        // a chord step is no longer than the (non-zero) step before it
+        const Pack max_step2 =
+            any_chain ? evk_sel(chain_mask & (prev_step2 > Pack(0.0)), prev_step2, Pack(kNoCap)) : Pack(kNoCap);
+        evk_child_eval_gram(robot.data(), n, modified, random_mask, q0, Jc, Gc, &F, e0, pack_of(gain), max_step2,
                             pack_of(damping), pack_of(noise), rng, Rt, pt, qc, ec, &pos, &ori);
+        if (next_chain) {  // the step's length, and the secant update of the Jacobian it took (mutated, if so)
+          Pack dq[EVK_MAX_JOINTS];
+          prev_step2 = evk_joint_step(robot.data(), n, q0, qc, dq);
+          if (secant) evk_secant_update(n, Jc, dq, prev_step2, e0, ec, Jb);
+        }
         if (std::count(copy, copy + kLanes, true) > 0) {
           for (int j = 0; j < n; ++j) qc[j] = evk_sel(copy_mask, qp[j], qc[j]);
           for (int c = 0; c < 6; ++c) ec[c] = evk_sel(copy_mask, e[c], ec[c]);

@@ -42,9 +42,11 @@ struct ChildParams {
   double damping = 0;    ///< Marquardt's mu: the damped system is A + mu diag(A) (see evk_damped_solve)
   double noise = 0;      ///< sigma of the white noise added to each Jacobian entry (eq. 6)
   /// true: a chord step. The child starts from the previous child of its family
-  /// (that child's joints and pose error) and steps with the parent's Jacobian
-  /// (and the same mutation, if any): a second Newton step for the price of one
-  /// solve and one FK, no new Jacobian. Ignored for the first child of a family.
+  /// (that child's joints and pose error) and steps with the Jacobian the
+  /// previous child stepped with, corrected by Broyden's rank-one secant update
+  /// along that step (evk_broyden): another Newton-like step for the price of
+  /// one small factorisation and one FK, no new Jacobian. Its own noise, if
+  /// any, mutates that Jacobian. Ignored for the first child of a family.
   bool chain = false;
 };
 
