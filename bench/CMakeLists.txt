@@ -9,6 +9,7 @@ add_library(evoik_bench_core STATIC
   common.cpp
   kdl_peer.cpp
   table2.cpp
+  table2_rows.cpp
   figures.cpp
   peers.cpp
   report.cpp)

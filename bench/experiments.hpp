@@ -69,6 +69,31 @@ std::string table2_markdown(const std::vector<Table2Row>& rows);
 /// generations, time) and the target joints in the robot's declared units.
 std::string table2_trials_csv(const std::vector<Table2Row>& rows);
 
+// ---- Table II's printed rows -------------------------------------------------------
+
+/// The paper's own targets: the FK of the joint solutions printed in Table II
+/// (four rows per robot), each solved from home with `seeds` seeds per method
+/// (u = 4, m = 24, 1 mm / 0.5 deg; the paper method without joint limits, as
+/// in run_table2), problem id = row index * seeds + seed.
+struct PrintedRowsConfig {
+  RunConfig run;
+  std::vector<std::string> robots = paper_robots();
+  int seeds = 20;
+};
+
+struct PrintedRowResult {
+  std::string robot, method;
+  int row = 0;               ///< 1-based, as in the paper
+  int paper_iterations = 0;  ///< the count the paper printed for this row (one run)
+  TrialStats stats;
+};
+
+std::vector<PrintedRowResult> run_printed_rows(const PrintedRowsConfig& config);
+nlohmann::json printed_rows_json(const std::vector<PrintedRowResult>& rows);
+std::string printed_rows_csv(const std::vector<PrintedRowResult>& rows);
+/// One line per printed row and a mean per robot.
+std::string printed_rows_markdown(const std::vector<PrintedRowResult>& rows);
+
 // ---- Figures 1-3 ----------------------------------------------------------------
 
 struct FiguresConfig {

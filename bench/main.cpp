@@ -98,6 +98,16 @@ int main(int argc, char** argv) {
   t2->add_option("--robots", t2_robots, "comma-separated robots (default: puma560,kuka,pa10-7c,scara)");
   t2->add_flag("--no-tight", t2_no_tight, "skip the rows at 1e-5 m / 1e-5 rad");
 
+  // rows
+  Common rwc;
+  int rw_seeds = 20;
+  std::string rw_robots;
+  CLI::App* rw = app.add_subcommand(
+      "rows", "Table II's printed rows: the paper's own targets (FK of its printed joints), solved from home, beside its counts");
+  rwc.add(rw, "both", "threads | opencl");
+  rw->add_option("--seeds", rw_seeds, "runs (seeds) per row")->capture_default_str();
+  rw->add_option("--robots", rw_robots, "comma-separated robots (default: puma560,kuka,pa10-7c,scara)");
+
   // figures
   Common fgc;
   int fg_targets = 20, fg_seeds = 20;
@@ -180,6 +190,26 @@ int main(int argc, char** argv) {
                   << table2_markdown(rows);
       }
       print_saved(t2c.out, "table2.csv, table2.json, table2_trials.csv");
+      return 0;
+    }
+    if (rw->parsed()) {
+      Progress::set_quiet(rwc.quiet);
+      check_backend(rwc.backend, {"threads", "opencl"});
+      PrintedRowsConfig c;
+      c.run = rwc.run();
+      c.seeds = rw_seeds;
+      if (!rw_robots.empty()) c.robots = split(rw_robots);
+      if (c.seeds < 1) throw InputError("--seeds: expected >= 1");
+      const auto rows = run_printed_rows(c);
+      save_printed_rows(rows, rwc.out);
+      if (rwc.json) {
+        std::cout << printed_rows_json(rows).dump(2) << std::endl;
+      } else {
+        std::cout << "Table II's printed rows: the FK of the paper's printed joints as targets, " << c.seeds
+                  << " seeds each, from home, m = 24, u = 4, 1 mm / 0.5 deg (the paper's count is one run)\n\n"
+                  << printed_rows_markdown(rows);
+      }
+      print_saved(rwc.out, "table2_rows.csv, table2_rows.json");
       return 0;
     }
     if (fg->parsed()) {

@@ -14,6 +14,7 @@ QuickSizes QuickSizes::tiny() {
   QuickSizes q;
   q.table2_targets = 1;
   q.table2_seeds = 1;
+  q.printed_rows_seeds = 1;
   q.figures_targets = 1;
   q.figures_seeds = 1;
   q.figures_noise_step = 1.0;
@@ -31,6 +32,12 @@ void save_table2(const std::vector<Table2Row>& rows, const std::string& dir) {
   write_file(dir, "table2.csv", table2_csv(rows));
   write_file(dir, "table2.json", table2_json(rows).dump(2) + "\n");
   write_file(dir, "table2_trials.csv", table2_trials_csv(rows));
+}
+
+void save_printed_rows(const std::vector<PrintedRowResult>& rows, const std::string& dir) {
+  if (dir.empty()) return;
+  write_file(dir, "table2_rows.csv", printed_rows_csv(rows));
+  write_file(dir, "table2_rows.json", printed_rows_json(rows).dump(2) + "\n");
 }
 
 void save_peers(const std::vector<PeerRow>& rows, const std::vector<std::string>& notes, const std::string& dir) {
@@ -136,6 +143,12 @@ nlohmann::json run_report(const ReportConfig& rc) {
   t2.seeds = rc.sizes.table2_seeds;
   const std::vector<Table2Row> table2 = run_table2(t2);
   save_table2(table2, dir);
+  // Table II's printed rows (cheap: four targets per robot)
+  PrintedRowsConfig pr;
+  pr.run = t2.run;
+  pr.seeds = rc.sizes.printed_rows_seeds;
+  const std::vector<PrintedRowResult> printed = run_printed_rows(pr);
+  save_printed_rows(printed, dir);
   phase_s.push_back((now_us() - t0) * 1e-6);
 
   // Figures 1-3, the paper's method.
@@ -246,6 +259,13 @@ nlohmann::json run_report(const ReportConfig& rc) {
         "(what `Solver::solve` does), median and p95 over all trials.\n"
      << "- Files: [table2.csv](table2.csv), [table2.json](table2.json), every trial (target joints, seed, generations, "
         "time): [table2_trials.csv](table2_trials.csv).\n\n";
+
+  md << "## Table II's printed rows (" << pr.seeds << " seeds per row, m = 24, u = 4, " << tol1 << ")\n\n"
+     << "The paper prints four test cases per robot with their iteration counts (one run each). Here the targets are "
+        "the FK of the joints it printed for them (the pose its solution reached), each solved from home with both "
+        "methods, the paper's without joint limits as above.\n\n"
+     << printed_rows_markdown(printed)
+     << "\n- Files: [table2_rows.csv](table2_rows.csv), [table2_rows.json](table2_rows.json).\n\n";
 
   md << "## Figures (" << fc.targets << " targets x " << fc.seeds << " seeds per point, --method paper)\n\n";
   if (!fig_message.empty()) md << "**No images:** " << fig_message << ".\n\n";

@@ -10,6 +10,7 @@ namespace evoik::bench {
 /// Sizes of the quick runs (also used by each subcommand's --quick).
 struct QuickSizes {
   int table2_targets = 20, table2_seeds = 5;
+  int printed_rows_seeds = 20;  ///< Table II's printed rows: four targets per robot, so the full size
   int figures_targets = 10, figures_seeds = 4;
   double figures_noise_step = 0.25;
   int peers_targets = 40, peers_batch = 2000, peers_opencl_latency = 10;
@@ -30,6 +31,7 @@ struct ReportConfig {
 
 /// Writes NAME.csv and NAME.json for an experiment's rows into dir.
 void save_table2(const std::vector<Table2Row>& rows, const std::string& dir);
+void save_printed_rows(const std::vector<PrintedRowResult>& rows, const std::string& dir);
 void save_peers(const std::vector<PeerRow>& rows, const std::vector<std::string>& notes, const std::string& dir);
 void save_throughput(const std::vector<ThroughputRow>& rows, const std::string& dir);
 /// figures.json and, through write_figures, figN.csv/.gp/.png; returns the PNGs.

@@ -16,6 +16,9 @@ if(EVOIK_BUILD_BENCH AND TARGET evoik-bench)
     -DOUT=${_bench_out}/table2 -DJSON=array "-DFILES=table2.csv|table2.json")
   evoik_bench_smoke(bench.table2_paper_only
     "table2|--targets|1|--seeds|1|--method|paper|--robots|scara|--no-tight|--quiet")
+  evoik_bench_smoke(bench.rows
+    "rows|--seeds|1|--quiet|--json|--out|${_bench_out}/rows"
+    -DOUT=${_bench_out}/rows -DJSON=array "-DFILES=table2_rows.csv|table2_rows.json")
   evoik_bench_smoke(bench.figures
     "figures|--targets|1|--seeds|1|--noise-step|1|--max-generations|200|--quiet|--json|--out|${_bench_out}/figures"
     -DOUT=${_bench_out}/figures -DJSON=object "-DFILES=fig1.csv|fig2.csv|fig3.csv|fig1.gp|fig2.gp|fig3.gp|figures.json")

@@ -117,6 +117,33 @@ TEST(BenchTable2, TinyRunHasTheDocumentedJsonShape) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
 }
 
+// Table II's printed rows: four per robot, each the FK of the printed joints,
+// solved by both methods; every evoik answer reaches that pose.
+TEST(BenchPrintedRows, EveryRowOfEveryRobotIsSolved) {
+  eb::PrintedRowsConfig c;
+  c.seeds = 2;
+  eb::Progress::set_quiet(true);
+  const auto rows = eb::run_printed_rows(c);
+  ASSERT_EQ(rows.size(), 4u * 4u * 2u);  // robots x rows x methods
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.stats.trials, 2u) << r.robot << " row " << r.row;
+    EXPECT_EQ(r.stats.unverified, 0u) << r.robot << " row " << r.row << " " << r.method;
+    if (r.method == "evoik") {
+      EXPECT_EQ(r.stats.successes, 2u) << r.robot << " row " << r.row;
+    }
+    EXPECT_GT(r.paper_iterations, 0);
+  }
+  EXPECT_EQ(rows.front().robot, "puma560");
+  EXPECT_EQ(rows.front().row, 1);
+  EXPECT_EQ(rows.front().paper_iterations, 11);
+  const nlohmann::json j = eb::printed_rows_json(rows);
+  ASSERT_EQ(j.size(), rows.size());
+  for (const char* key : {"robot", "row", "method", "paper_iterations", "trials", "successes", "mean_generations"})
+    EXPECT_TRUE(j[0].contains(key)) << key;
+  const std::string md = eb::printed_rows_markdown(rows);
+  EXPECT_NE(md.find("| kuka    | mean | 12.50"), std::string::npos) << md;  // the paper's mean of rows 9, 14, 11, 16
+}
+
 TEST(BenchFigures, SingleSolvesAndBatchesAgree) {
   // Table II runs single solves, the figures batches: the same problem ids
   // must give the same generation counts.

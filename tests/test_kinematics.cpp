@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/paper_table2.hpp"
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
 #include "evoik/pose.hpp"
@@ -413,38 +414,9 @@ TEST(Jacobian, ScaraPrismaticColumnIsTheQuillAxis) {
 // rounding of the printed joints (0.01 deg, 0.1 deg in places), and in any case
 // within 1.1 mm (the largest printed error is 1.02 mm).
 
-struct TableRow {
-  std::string robot;
-  int row;                   // 1-based row within the robot's sub-table
-  std::vector<double> pose;  // x, y, z (mm), phi_r, phi_p, phi_y (deg)
-  std::vector<double> joints;
-  double error_mm;  // the paper's "Error Position" column
-  double error_deg;
-};
+using TableRow = bench::PaperRow;
+const std::vector<TableRow>& table_ii() { return bench::paper_table2_rows(); }
 
-const std::vector<TableRow>& table_ii() {
-  static const std::vector<TableRow> rows = {
-      {"puma560", 1, {164, 415, 165, 90, 30, 60}, {-85.4, -97.5, -23.19, 122.12, 92.59, 3.47}, 0.51, 0.41},
-      {"puma560", 2, {543, -587, 43, 45, -15, 60}, {143.52, -143.21, 30.13, -178.31, 5.07, -74.51}, 0.72, 0.42},
-      {"puma560", 3, {-280, 360, 700, 30, 15, -60}, {108.33, -33.85, 39.54, 3.92, 55.36, -73.34}, 1.02, 0.22},
-      {"puma560", 4, {140, 600, 560, -60, 0, -15}, {-87.95, -122.70, 70.64, 165.35, 120.04, 143.79}, 1.01, 0.26},
-      {"kuka", 1, {-560, 730, 1300, 45, -30, 30}, {123.12, -163.63, 68.77, 159.31, 120.49, 74.31}, 0.84, 0.54},
-      {"kuka", 2, {560, 720, 1400, 30, 15, -60}, {40.04, 174.40, 65.23, -71.62, -61.03, 142.04}, 0.02, 0.00},
-      {"kuka", 3, {280, 1200, 1120, -60, 0, -15}, {78.96, -136.20, 70.48, 11.59, -104.05, -44.84}, 0.52, 0.02},
-      {"kuka", 4, {-920, -430, 822, 75, -15, 45}, {-161.98, 131.60, 99.47, 147.37, 87.36, 104.31}, 0.54, 0.01},
-      {"pa10-7c", 1, {450, 80, 120, 90, 15, -60}, {158.49, -177.72, -35.12, 124.77, 158.94, 69.23, 92.62}, 0.02, 0.54},
-      {"pa10-7c", 2, {-180, -260, 200, -90, -30, 90}, {108.97, -74.95, -64.13, -131.99, 57.32, -144.37, -152.85}, 0.94, 0.05},
-      {"pa10-7c", 3, {-140, 275, 140, -90, 0, -15}, {68.16, 74.34, 36.42, 130.90, 69.87, 125.83, 71.63}, 0.75, 0.11},
-      {"pa10-7c", 4, {-170, 100, 60, -30, 30, 15}, {83.80, -116.41, -37.95, -148.13, -21.30, 59.07, -46.61}, 0.75, 0.07},
-      {"scara", 1, {350, 250, 120, 75, 0, 0}, {-18.89, 89.98, -34.50, -3.07}, 0.18, 0.28},
-      {"scara", 2, {-175, -250, -200, 90, 0, 0}, {157.57, 121.64, 85.50, -170.03}, 0.14, 0.26},
-      {"scara", 3, {300, -475, -140, 30, 0, 0}, {-33.48, -41.41, 25.50, 75.38}, 0.87, 0.09},
-      {"scara", 4, {175, 450, 400, -30, 0, 0}, {24.65, 74.05, -314.50, 128.63}, 0.72, 0.02},
-  };
-  return rows;
-}
-
-void PrintTo(const TableRow& r, std::ostream* os) { *os << r.robot << " row " << r.row; }
 
 struct TableIiFk {
   RobotModel robot;
@@ -518,3 +490,8 @@ INSTANTIATE_TEST_SUITE_P(Paper, TableII, ::testing::ValuesIn(table_ii()),
 
 }  // namespace
 }  // namespace evoik
+
+// gtest's name for a Table II row (found by argument-dependent lookup)
+namespace evoik::bench {
+void PrintTo(const PaperRow& r, std::ostream* os) { *os << r.robot << " row " << r.row; }
+}  // namespace evoik::bench
