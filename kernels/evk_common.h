@@ -49,11 +49,12 @@ typedef std::uint32_t evk_u32;
 
 /* Chord steps of chains with at most this many joints take the secant-updated
  * Jacobian of their predecessor's step (evk_secant_update); longer (redundant)
- * chains take the parent's. Measured on the 7-DoF arms, the update saved
- * about 5 % of the generations but made the returned point on the
- * self-motion manifold depend on float rounding when the start is singular:
- * the OpenCL float answers then left the threads backend's on 15-25 % of
- * the targets (tests/test_opencl_backend.cpp, OpenClParity). */
+ * chains take the parent's. Measured on the PA10 (bench table2, seeds 1-8),
+ * the update saves 5 % of the generations (3.66 against 3.87), but the
+ * returned point on the self-motion manifold then depends on float rounding
+ * when the start is singular: the OpenCL float answers left the threads
+ * backend's on half of the targets (tests/test_opencl_backend.cpp,
+ * OpenClParity: joints within 1e-3 for 53 of 105, against 120 of 120). */
 #define EVK_SECANT_MAX_JOINTS 6
 
 /* Per-child mode, sent by the host per problem and generation. */

@@ -329,6 +329,21 @@ EVK_FN void evk_ldl_solve(int dim, const evk_real* L, const evk_real* inv, evk_r
  * and degrees need no common scale. */
 #define EVK_DAMPING_FLOOR EVK_C(1e-9)
 
+/* The damping of a step vanishes with the error (Levenberg-Marquardt with
+ * mu proportional to |e|, Yamashita & Fukushima 2001: fast convergence also
+ * where the Jacobian is singular at the solution): a step's mu is its rung's
+ * times min(1, |e| / EVK_DAMPING_ERROR), |e| the error (mm and deg, as the
+ * fitness mixes them) at the point whose Jacobian the step takes. Measured on
+ * the paper's robots (bench table2, seeds 1-8): a fixed mu of 1e-2 stalled near
+ * singular solutions at 1e-5 m / 1e-5 rad (Puma means up to 16 generations),
+ * one of 1e-4 cost 5-10 % of the generations far from the target. */
+#define EVK_DAMPING_ERROR EVK_C(300)
+EVK_FN evk_real evk_damping_scale(const evk_real* e) {
+  evk_real s = EVK_C(0);
+  for (int k = 0; k < 6; ++k) s += e[k] * e[k];
+  return fmin(EVK_C(1), sqrt(s) / EVK_DAMPING_ERROR);
+}
+
 /* Gram matrix of the damped system: J J^T (6 x 6) for n >= 6, J^T J (n x n)
  * for n < 6, row-major. Children of one parent share it when their Jacobian
  * is not mutated. */

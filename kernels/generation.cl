@@ -178,6 +178,7 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
    * `factored` (shared by consecutive children), or of a chord step's. */
   evk_factor F;
   EVK_SCALAR factored = (EVK_SCALAR)-1;
+  const evk_real parent_scale = evk_damping_scale(e); /* of the steps that take the parent's Jacobian */
   evk_real Jb[6 * EVK_N]; /* the secant-updated Jacobian a chord step takes */
   evk_real prev_step2 = (evk_real)0; /* squared length of the step before it (scaled units) */
   for (int k = first; k < last; ++k) {
@@ -199,27 +200,29 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
         prev_step2 = (evk_real)0;
       }
     } else {
+      evk_real q0[EVK_N], e0[6];
+      for (int j = 0; j < EVK_N; ++j) q0[j] = chain ? qc[j] : qp[j];
+      for (int c = 0; c < 6; ++c) e0[c] = chain ? ec[c] : e[c];
+      /* the damping, scaled by the error where the step's Jacobian was taken */
+      const evk_real l2v = (evk_real)l2 * (secant ? evk_damping_scale(e0) : parent_scale);
       evk_real J[6 * EVK_N];
       for (int c = 0; c < 6 * EVK_N; ++c) J[c] = secant ? Jb[c] : Jp[c];
       evk_real Gb[36];
       if (secant) {
         if (sigma == (EVK_SCALAR)0) {
           evk_gram(EVK_N, J, Gb);
-          evk_damped_factor(EVK_N, Gb, (evk_real)l2, &F);
+          evk_damped_factor(EVK_N, Gb, l2v, &F);
           factored = (EVK_SCALAR)-1; /* F no longer holds the parent's system */
         }
-      } else if (any_step && l2 != factored) {
-        evk_damped_factor(EVK_N, G, (evk_real)l2, &F);
+      } else if (any_step && l2 != factored) { /* the same rung damping gives the same l2v */
+        evk_damped_factor(EVK_N, G, l2v, &F);
         factored = l2;
       }
       rng.child = (evk_uvec)((uint)k);
-      evk_real q0[EVK_N], e0[6];
-      for (int j = 0; j < EVK_N; ++j) q0[j] = chain ? qc[j] : qp[j];
-      for (int c = 0; c < 6; ++c) e0[c] = chain ? ec[c] : e[c];
       /* a chord step is no longer than the (non-zero) step before it */
       const evk_real max_step2 = chain ? EVK_SELECT(prev_step2 > (evk_real)0, prev_step2, (evk_real)1e30) : (evk_real)1e30;
       evk_child_eval_gram(robot, EVK_N, EVK_MODIFIED, random, q0, J, secant ? Gb : G, &F, e0, (evk_real)gain,
-                          max_step2, (evk_real)l2, (evk_real)sigma, rng, Rt, pt, qc, ec, &pos, &ori);
+                          max_step2, l2v, (evk_real)sigma, rng, Rt, pt, qc, ec, &pos, &ori);
       if (gain == (EVK_SCALAR)0) { /* the lanes that do not restart copy their parent */
         for (int j = 0; j < EVK_N; ++j) qc[j] = EVK_SELECT(random, qc[j], qp[j]);
         for (int c = 0; c < 6; ++c) ec[c] = EVK_SELECT(random, ec[c], e[c]);

@@ -481,7 +481,8 @@ TEST(DampedStep, FloatInverseIsCloseAndSingularIsFinite) {
 // previous child, no longer than the step before it, with the Jacobian of the
 // previous step after Broyden's secant update for chains of up to 6 joints,
 // the parent's for longer ones); child 4 a step with other damping and
-// child 5 its chord step.
+// child 5 its chord step. Each step's damping is scaled by the error where its
+// Jacobian was taken (evk_damping_scale).
 
 /// Pose error in the kernels' scaled units: [pt - p (mm); log(Rt R^T) (deg)].
 Eigen::VectorXd scaled_error(const Eigen::Isometry3d& target, const Eigen::Isometry3d& T) {
@@ -532,9 +533,11 @@ TEST(ThreadsFamily, DampedAndChordStepsEqualTheEigenReference) {
     const auto scaled_step = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
       return Eigen::VectorXd((b - a).cwiseQuotient(unit));
     };
-    // a step of J from q, shortened to the length of the step from `before` to q where that is shorter
-    const auto step = [&](const Eigen::MatrixXd& J, const Eigen::VectorXd& q, double l2, const Eigen::VectorXd* before) {
-      Eigen::VectorXd dq = reference_damped_step(J, error(q), l2);
+    // a step of J, taken at the joints `at`, from q: damping l2 scaled by min(1, |e(at)| / 300),
+    // shortened to the length of the step from `before` to q where that is shorter
+    const auto step = [&](const Eigen::MatrixXd& J, const Eigen::VectorXd& at, const Eigen::VectorXd& q, double l2,
+                          const Eigen::VectorXd* before) {
+      Eigen::VectorXd dq = reference_damped_step(J, error(q), l2 * std::min(1.0, error(at).norm() / 300.0));
       if (before) dq *= std::min(1.0, scaled_step(*before, q).norm() / dq.norm());
       return Eigen::VectorXd(q + unit.cwiseProduct(dq));
     };
@@ -547,12 +550,14 @@ TEST(ThreadsFamily, DampedAndChordStepsEqualTheEigenReference) {
     };
     std::vector<Eigen::VectorXd> expected(6);
     expected[0] = q0;
-    expected[1] = step(Js, q0, 1e-4, nullptr);
+    // a chord's Jacobian is taken at the previous child (secant update) or at the parent
+    const auto at = [&](const Eigen::VectorXd& previous) { return secant_chords ? previous : q0; };
+    expected[1] = step(Js, q0, q0, 1e-4, nullptr);
     const Eigen::MatrixXd J2 = secant(Js, q0, expected[1]);
-    expected[2] = step(J2, expected[1], 1e-4, &q0);
-    expected[3] = step(secant(J2, expected[1], expected[2]), expected[2], 1e-4, &expected[1]);
-    expected[4] = step(Js, q0, 1e-1, nullptr);
-    expected[5] = step(secant(Js, q0, expected[4]), expected[4], 1e-1, &q0);
+    expected[2] = step(J2, at(expected[1]), expected[1], 1e-4, &q0);
+    expected[3] = step(secant(J2, expected[1], expected[2]), at(expected[2]), expected[2], 1e-4, &expected[1]);
+    expected[4] = step(Js, q0, q0, 1e-1, nullptr);
+    expected[5] = step(secant(Js, q0, expected[4]), at(expected[4]), expected[4], 1e-1, &q0);
     for (int k = 0; k < 6; ++k) {
       EXPECT_MATRIX_NEAR(got[static_cast<size_t>(k)], expected[static_cast<size_t>(k)], 1e-9) << name << ", child " << k;
       const Eigen::VectorXd e = scaled_error(target, tool_pose(r, expected[static_cast<size_t>(k)]));

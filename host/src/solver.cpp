@@ -73,15 +73,16 @@ std::vector<ChildParams> schedule(const SolverOptions& o, int t, int dof) {
   }
   // evoik: each parent's children span a trust region: rank 0 copies the
   // parent (elitism); ranks 1 and 5 take damped Newton steps (Marquardt
-  // damping 1e-2 and 3e-1); ranks 2-4 are chord steps, each continuing from
-  // the previous child, no longer than the step before it. For chains of up
-  // to 6 joints a chord takes the Jacobian of the previous child's step after
-  // Broyden's secant update (damping 1e-4), for longer ones the parent's
-  // Jacobian with the previous step's damping (see EVK_SECANT_MAX_JOINTS).
-  // One Jacobian buys up to four Newton-like steps. Measured with the bench's
-  // table2 (20 x 20 trials, 1 mm / 0.5 deg, seeds 1-8, see README): against
-  // plain chords after a 1e-4 step, the mean generations fall by 10-15 % on
-  // the 6-DoF arms (Kuka 4.8-5.6 -> 4.3-4.7) and the Scara. No Jacobian noise:
+  // damping 5e-2 and 1, each scaled down with the error, evk_damping_scale);
+  // ranks 2-4 are chord steps, each continuing from the previous child, no
+  // longer than the step before it. For chains of up to 6 joints a chord takes
+  // the Jacobian of the previous child's step after Broyden's secant update
+  // (damping 1e-4), for longer ones the parent's Jacobian with the previous
+  // step's damping (see EVK_SECANT_MAX_JOINTS). One Jacobian buys up to four
+  // Newton-like steps. Measured with the bench's table2 (20 x 20 trials, seeds
+  // 1-8) against plain chords after a fixed-damping 1e-4 step: mean generations
+  // Kuka 5.25 -> 4.34, Puma 4.84 -> 3.93, PA10 4.20 -> 3.87, Scara 2.72 -> 2.30 at
+  // 1 mm / 0.5 deg, and as much less at 1e-5 m / 1e-5 rad. No Jacobian noise:
   // measured, it only costs generations once the Jacobian is exact (the
   // bench's figure 3 shows the paper's method, where noise is the only
   // exploration).
@@ -89,8 +90,8 @@ std::vector<ChildParams> schedule(const SolverOptions& o, int t, int dof) {
     double gain, damping;
     bool chain;
   };
-  static const Rung ladder[] = {{0.0, 0.0, false}, {1.0, 1e-2, false}, {1.0, 1e-4, true}, {1.0, 1e-4, true},
-                                {1.0, 1e-4, true}, {1.0, 3e-1, false}, {1.0, 1e-5, false}};
+  static const Rung ladder[] = {{0.0, 0.0, false}, {1.0, 5e-2, false}, {1.0, 1e-4, true}, {1.0, 1e-4, true},
+                                {1.0, 1e-4, true}, {1.0, 1.0, false},  {1.0, 1e-5, false}};
   for (int k = 0; k < m; ++k) {
     const int l = family_of(k, m, u);
     const int size = first_of_family(l + 1, m, u) - first_of_family(l, m, u);

@@ -141,6 +141,7 @@ void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vect
     }
     for (int j = 0; j < n; ++j) prev_q[j] = qp[j];
     for (int c = 0; c < 6; ++c) prev_e[c] = e[c];
+    const Pack parent_scale = evk_damping_scale(e);  // of the steps that take the parent's Jacobian
     // the factorised damped system of the parent's Jacobian, shared by
     // consecutive children with the same damping
     evk_factor F;
@@ -197,13 +198,16 @@ void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vect
         const bool noisy = std::any_of(noise, noise + kLanes, [](double s) { return s > 0.0; });
         Pack* Jc = Jp;
         const Pack* Gc = G;
+        // the damping, scaled by the error where the step's Jacobian was taken
+        Pack l2 = pack_of(damping) * parent_scale;
+        if (any_chain && secant) l2 = evk_sel(chain_mask, pack_of(damping) * evk_damping_scale(e0), l2);
         if (any_chain && secant) {
           for (int i = 0; i < 6 * n; ++i) J[i] = all_chain ? Jb[i] : evk_sel(chain_mask, Jb[i], Jp[i]);
           Jc = J;
           if (!noisy) {
             evk_gram(n, J, Gb);
             Gc = Gb;
-            evk_damped_factor(n, Gb, pack_of(damping), &F);
+            evk_damped_factor(n, Gb, l2, &F);
             have_factor = false;  // F no longer holds the parent's system
           }
         } else {
@@ -211,8 +215,8 @@ void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vect
             std::copy_n(Jp, 6 * n, J);
             Jc = J;
           }
-          if (!have_factor || !std::equal(damping, damping + kLanes, factored)) {
-            evk_damped_factor(n, G, pack_of(damping), &F);
+          if (!have_factor || !std::equal(damping, damping + kLanes, factored)) {  // same rung damping: same l2
+            evk_damped_factor(n, G, l2, &F);
             std::copy_n(damping, kLanes, factored);
             have_factor = true;
           }
@@ -220,8 +224,8 @@ void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vect
         // a chord step is no longer than the (non-zero) step before it
         const Pack max_step2 =
             any_chain ? evk_sel(chain_mask & (prev_step2 > Pack(0.0)), prev_step2, Pack(kNoCap)) : Pack(kNoCap);
-        evk_child_eval_gram(robot.data(), n, modified, random_mask, q0, Jc, Gc, &F, e0, pack_of(gain), max_step2,
-                            pack_of(damping), pack_of(noise), rng, Rt, pt, qc, ec, &pos, &ori);
+        evk_child_eval_gram(robot.data(), n, modified, random_mask, q0, Jc, Gc, &F, e0, pack_of(gain), max_step2, l2,
+                            pack_of(noise), rng, Rt, pt, qc, ec, &pos, &ori);
         if (next_chain) {  // the step's length, and the secant update of the Jacobian it took (mutated, if so)
           Pack dq[EVK_MAX_JOINTS];
           prev_step2 = evk_joint_step(robot.data(), n, q0, qc, dq);
