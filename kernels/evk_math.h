@@ -381,15 +381,20 @@ typedef struct {
 
 EVK_FN void evk_damped_factor(int n, const evk_real* G, evk_real l2, evk_factor* F) {
   const int dim = n >= 6 ? 6 : n;
-  evk_real* A = F->L;
-  for (int i = 0; i < dim * dim; ++i) A[i] = G[i];
   evk_real tr = EVK_C(0);
-  for (int r = 0; r < dim; ++r) tr += A[(dim + 1) * r];
+  for (int r = 0; r < dim; ++r) tr += G[(dim + 1) * r];
   const evk_real mu = fmax(l2, EVK_DAMPING_FLOOR);
-  for (int r = 0; r < dim; ++r) A[(dim + 1) * r] += mu * A[(dim + 1) * r] + EVK_DAMPING_FLOOR * tr;
-  for (int r = 0; r < dim; ++r) F->sc[r] = EVK_POW2_RSQRT(fmax(A[(dim + 1) * r], EVK_C(1e-30)));
-  for (int r = 0; r < dim; ++r)
-    for (int c = 0; c < dim; ++c) A[dim * r + c] *= F->sc[r] * F->sc[c];
+  evk_real d[6]; /* the damped diagonal */
+  for (int r = 0; r < dim; ++r) {
+    d[r] = G[(dim + 1) * r] + (mu * G[(dim + 1) * r] + EVK_DAMPING_FLOOR * tr);
+    F->sc[r] = EVK_POW2_RSQRT(fmax(d[r], EVK_C(1e-30)));
+  }
+  /* S D S in one pass over G (the lower triangle is all the factorisation reads) */
+  evk_real* A = F->L;
+  for (int r = 0; r < dim; ++r) {
+    for (int c = 0; c < r; ++c) A[dim * r + c] = G[dim * r + c] * (F->sc[r] * F->sc[c]);
+    A[(dim + 1) * r] = d[r] * (F->sc[r] * F->sc[r]);
+  }
   evk_ldl_factor(dim, A, F->inv);
 }
 
