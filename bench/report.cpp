@@ -216,7 +216,7 @@ nlohmann::json run_report(const ReportConfig& rc) {
      << "- Peer: " << kdl_description() << "\n"
      << "- Plots: " << (have_gnuplot ? gnuplot_version : std::string("gnuplot not found")) << "\n"
      << "- Load average (1, 5, 15 min) at the start: " << load_at_start << ", at the end: " << load_average()
-     << " (above the core count, other work shared the CPUs and the timings are inflated)\n"
+     << " (where these approach the core count, other work shared the CPUs and inflated the timings)\n"
      << "- Timings are wall-clock on a shared machine; compare rows of the same run (ratios), not across runs.\n\n";
 
   md << "## Headline (" << tol1 << ", start at home)\n\n";
