@@ -500,7 +500,7 @@ EVK_FN void evk_random_joints(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, EVK_R
 }
 
 /* The step from q0 to qc in scaled units (dq; revolute differences taken in
- * (-pi, pi]); returns its squared length dq^T dq. */
+ * [-pi, pi)); returns its squared length dq^T dq. */
 EVK_FN evk_real evk_joint_step(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, const evk_real* q0,
                                const evk_real* qc, evk_real* dq) {
   evk_real ss = EVK_C(0);
@@ -529,6 +529,27 @@ EVK_FN void evk_secant_update(int n, const evk_real* J, const evk_real* dq, evk_
     const evk_real w = dq[j] * inv;
     for (int k = 0; k < 6; ++k) Jn[6 * j + k] = J[6 * j + k] + r[k] * w;
   }
+}
+
+/* The chord-step bookkeeping both backends share. A child's step from q0
+ * (error e0) to qc (error ec) with the Jacobian J: returns its squared length
+ * (the next chord's cap, see evk_chord_cap) and, for a chain with secant
+ * chords (at most EVK_SECANT_MAX_JOINTS joints), gives the next chord's
+ * Jacobian in Jn (which may be J itself). */
+EVK_FN evk_real evk_after_step(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, const evk_real* J, const evk_real* q0,
+                               const evk_real* qc, const evk_real* e0, const evk_real* ec, evk_real* Jn) {
+  evk_real dq[EVK_MAX_JOINTS];
+  const evk_real ss = evk_joint_step(robot, n, q0, qc, dq);
+  if (n <= EVK_SECANT_MAX_JOINTS) evk_secant_update(n, J, dq, ss, e0, ec, Jn);
+  return ss;
+}
+
+/* max_step2 of a step that is not shortened */
+#define EVK_NO_CAP EVK_C(1e30)
+/* A chord's cap: no longer than the step before it where that was not zero
+ * (after a copy, nothing to measure). */
+EVK_FN evk_real evk_chord_cap(evk_real prev_step2) {
+  return EVK_SELECT(prev_step2 > EVK_C(0), prev_step2, EVK_NO_CAP);
 }
 
 /* Per-parent part of a child's evaluation: the parent's pose, its error e
@@ -591,10 +612,12 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
     } else {
       evk_damped_apply(n, J, F, e0, dq);
     }
-    /* a step longer than max_step2^(1/2) (scaled units) is shortened to it */
+    /* a step (gain dq) longer than max_step2^(1/2), scaled units, is
+     * shortened to it; no division by zero in lanes that are not */
     evk_real d2 = EVK_C(0);
     for (int j = 0; j < n; ++j) d2 += dq[j] * dq[j];
-    gain = EVK_SELECT(d2 > max_step2, gain * sqrt(max_step2 / d2), gain);
+    d2 *= gain * gain;
+    gain = EVK_SELECT(d2 > max_step2, gain * sqrt(max_step2 / fmax(d2, max_step2)), gain);
     /* Joints whose step would leave their limits are fixed at the limit and
      * the remaining joints re-solved once for what is left of the step
      * (otherwise a joint pressed into its limit stalls the whole chain). */

@@ -17,7 +17,7 @@
  * (evk_parent_eval_errors: pose, error, Jacobian; evk_gram) and then each of
  * its children (evk_child_eval_gram, or a copy of the parent and its errors
  * where the child's gain is 0; a chord step with the Jacobian of its
- * predecessor's step after evk_broyden's secant update), as the threads
+ * predecessor's step after evk_secant_update), as the threads
  * backend does per family.
  * Neighbouring work-items run the same children (same parameters, same
  * control flow) for neighbouring problems.
@@ -209,7 +209,7 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
       for (int c = 0; c < 6 * EVK_N; ++c) J[c] = secant ? Jb[c] : Jp[c];
       evk_real Gb[36];
       if (secant) {
-        if (sigma == (EVK_SCALAR)0) {
+        if (!(sigma > (EVK_SCALAR)0)) { /* as evk_child_eval_gram decides: no mutation */
           evk_gram(EVK_N, J, Gb);
           evk_damped_factor(EVK_N, Gb, l2v, &F);
           factored = (EVK_SCALAR)-1; /* F no longer holds the parent's system */
@@ -220,7 +220,7 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
       }
       rng.child = (evk_uvec)((uint)k);
       /* a chord step is no longer than the (non-zero) step before it */
-      const evk_real max_step2 = chain ? EVK_SELECT(prev_step2 > (evk_real)0, prev_step2, (evk_real)1e30) : (evk_real)1e30;
+      const evk_real max_step2 = chain ? evk_chord_cap(prev_step2) : EVK_NO_CAP;
       evk_child_eval_gram(robot, EVK_N, EVK_MODIFIED, random, q0, J, secant ? Gb : G, &F, e0, (evk_real)gain,
                           max_step2, l2v, (evk_real)sigma, rng, Rt, pt, qc, ec, &pos, &ori);
       if (gain == (EVK_SCALAR)0) { /* the lanes that do not restart copy their parent */
@@ -229,11 +229,8 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
         pos = EVK_SELECT(random, pos, parent_pos);
         ori = EVK_SELECT(random, ori, parent_ori);
       }
-      if (next_chain) { /* the step's length, and the secant update of the Jacobian it took (mutated, if so) */
-        evk_real dq[EVK_N];
-        prev_step2 = evk_joint_step(robot, EVK_N, q0, qc, dq);
-        if (EVK_N <= EVK_SECANT_MAX_JOINTS) evk_secant_update(EVK_N, J, dq, prev_step2, e0, ec, Jb);
-      }
+      /* the step's length, and the secant update of the Jacobian it took (mutated, if so) */
+      if (next_chain) prev_step2 = evk_after_step(robot, EVK_N, J, q0, qc, e0, ec, Jb);
     }
     for (int j = 0; j < EVK_N; ++j) {
       EVK_STORE(qc[j], tmp);

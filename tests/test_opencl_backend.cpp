@@ -262,6 +262,90 @@ TEST_P(OpenClEquivalence, SameChildrenFromTheSameParents) {
 
 INSTANTIATE_TEST_SUITE_P(Catalog, OpenClEquivalence, ::testing::ValuesIn(catalog_names()), test::StringParamName());
 
+class OpenClChildren : public ::testing::TestWithParam<std::string> {};
+
+// One generation in double on both backends, from the same parents: every
+// child's joints agree to 1e-5 (rad or mm) and its errors to 1e-6 relative, so
+// the kernel's chord bookkeeping (which Jacobian, damping and cap a chord
+// takes, what a copy resets) cannot drift from the threads backend's. Two
+// schedules: the solver's own (child_schedule: secant chords on up to 6
+// joints, the parent's Jacobian with the previous step's damping on longer
+// chains), and one with a chord right after a copy, a short step followed by
+// a chord that the cap shortens, a chord with noise and a chord after it
+// (the secant update of the mutated Jacobian). Far and near starts,
+// one family restarting, one problem inactive. Most children agree to 1e-14;
+// steps from starts at a singularity or at limits reach 2e-6, where PoCL's
+// double sincos and the C++ one differ in the last bit and the nearly
+// singular solve amplifies it (a wrong chord rule moves joints by 1e-3 or
+// more).
+TEST_P(OpenClChildren, FirstGenerationEqualsThreadsInDouble) {
+  EVOIK_NEED_OPENCL();
+  if (!test::opencl_device()->fp64) GTEST_SKIP() << "the device has no fp64";
+  const RobotModel r = load_catalog_robot(GetParam());
+  const int m = 24, u = 4;
+  SolverOptions evoik_options;
+  evoik_options.population = m;
+  evoik_options.parents = u;
+  std::vector<std::vector<ChildParams>> schedules{child_schedule(evoik_options, 0, r.dof()), {}};
+  static const ChildParams odd[] = {{0.0, 0.0, 0.0, false}, {1.0, 1e-4, 0.0, true}, {0.1, 1e-2, 0.0, false},
+                                    {1.0, 1e-4, 0.0, true}, {1.0, 1e-4, 0.5, true}, {1.0, 1e-4, 0.0, true}};
+  for (int k = 0; k < m; ++k) schedules[1].push_back(odd[k % 6]);
+  std::mt19937_64 rng(31);
+  std::vector<ProblemSetup> problems;
+  for (int i = 0; i < 13; ++i) {  // not a multiple of the lane counts
+    const Eigen::VectorXd q = random_joints(r, rng);
+    Eigen::VectorXd start = i % 3 == 0 ? r.home() : q;
+    if (i % 3 != 0)
+      for (int j = 0; j < r.dof(); ++j) start[j] += std::normal_distribution<double>(0.0, i % 3 == 1 ? 0.05 : 0.4)(rng);
+    problems.push_back({static_cast<std::uint32_t>(300 + i), tool_pose(r, q), r.normalized(start)});
+  }
+  for (size_t sch = 0; sch < schedules.size(); ++sch) {
+    KernelConfig c;
+    c.population = m;
+    c.parents = u;
+    c.precision = Precision::Double;
+    c.seed = 77;
+    auto ref = make_threads_backend(2);
+    auto cl = make_opencl_backend();
+    ref->configure(r, c);
+    cl->configure(r, c);
+    ref->load(problems);
+    cl->load(problems);
+    GenerationRequest rq;
+    rq.generation = 3;
+    rq.children = schedules[sch];
+    for (int i = 0; i < 13; ++i)
+      if (i != 4) rq.active.push_back(i);
+    for (size_t i = 0; i < rq.active.size(); ++i) {
+      for (int l = 0; l < u; ++l) rq.parents.push_back(i == 2 && l == 3 ? -1 : 0);  // one family restarts
+      rq.modes.push_back(ChildMode::Step);
+    }
+    std::vector<ChildError> ea, eb;
+    ref->evaluate(rq, ea);
+    cl->evaluate(rq, eb);
+    ASSERT_EQ(ea.size(), eb.size());
+    std::vector<std::pair<int, int>> all;
+    for (int slot : rq.active)
+      for (int k = 0; k < m; ++k) all.push_back({slot, k});
+    const auto qa = ref->gather_joints(all), qb = cl->gather_joints(all);
+    ASSERT_EQ(qa.size(), qb.size());
+    double worst = 0;
+    for (size_t i = 0; i < qa.size(); ++i) {
+      const int k = static_cast<int>(i) % m;
+      const double d = joint_distance(r, qa[i], qb[i]);
+      worst = std::max(worst, d);
+      EXPECT_LT(d, 1e-5) << "schedule " << sch << ", problem " << all[i].first << ", child " << k << ": threads "
+                         << qa[i].transpose() << ", opencl " << qb[i].transpose();
+      EXPECT_NEAR(ea[i].position_mm, eb[i].position_mm, 1e-6 * (1.0 + ea[i].position_mm)) << "schedule " << sch << ", child " << k;
+      EXPECT_NEAR(ea[i].orientation_deg, eb[i].orientation_deg, 1e-6 * (1.0 + ea[i].orientation_deg))
+          << "schedule " << sch << ", child " << k;
+    }
+    std::cout << "[ children ] " << r.name() << " schedule " << sch << ": largest joint difference " << worst << std::endl;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalog, OpenClChildren, ::testing::ValuesIn(catalog_names()), test::StringParamName());
+
 /// Three generations of one backend from a fixed population and fixed
 /// parents, modes and child parameters (as above): every child's errors and
 /// joints, in order.

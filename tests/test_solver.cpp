@@ -89,6 +89,41 @@ Eigen::Isometry3d random_target(const RobotModel& r, std::uint64_t seed) {
 // workers (and the threads backend packs four problems per lane group); the
 // same answers, bit for bit, at any thread count and in batches of 100, where
 // the host loop runs on the caller alone.
+// evoik's ladder per family of 6: copy, a 5e-2 step, three chords, a step of 1;
+// the chords of chains of up to 6 joints carry their own damping (1e-4, for
+// the secant-updated Jacobian), those of longer chains the previous step's
+// (they share its factorisation). The paper's method: alpha_t and the noise.
+TEST(ChildSchedule, EvoikLadderAndThePapersAttenuation) {
+  SolverOptions o;
+  for (int dof : {4, 6, 7}) {
+    const std::vector<ChildParams> c = child_schedule(o, 0, dof);
+    ASSERT_EQ(c.size(), 24u);
+    for (int l = 0; l < 4; ++l) {
+      const ChildParams* f = c.data() + 6 * l;
+      EXPECT_EQ(f[0].gain, 0.0) << "dof " << dof;
+      EXPECT_FALSE(f[1].chain);
+      EXPECT_EQ(f[1].damping, 5e-2);
+      for (int r = 2; r <= 4; ++r) {
+        EXPECT_TRUE(f[r].chain) << "dof " << dof << ", rank " << r;
+        EXPECT_EQ(f[r].damping, dof <= 6 ? 1e-4 : 5e-2) << "dof " << dof << ", rank " << r;
+        EXPECT_EQ(f[r].noise, 0.0);
+      }
+      EXPECT_FALSE(f[5].chain);
+      EXPECT_EQ(f[5].damping, 1.0);
+    }
+  }
+  o.method = Method::Paper;
+  const std::vector<ChildParams> p0 = child_schedule(o, 0, 6), p5 = child_schedule(o, 5, 6);
+  for (const ChildParams& c : p0) {
+    EXPECT_EQ(c.gain, 1.0);
+    EXPECT_EQ(c.noise, 0.5);
+    EXPECT_FALSE(c.chain);
+  }
+  EXPECT_NEAR(p5[0].gain, 0.6, 1e-12);  // max(0.6, 0.8^5 = 0.328)
+  o.population = 0;
+  EXPECT_THROW(child_schedule(o, 0, 6), InputError);
+}
+
 TEST(Solver, SameSeedSameJointsAtAnyThreadCount) {
   const RobotModel r = load_catalog_robot("kuka");
   std::vector<ProblemSetup> batch;

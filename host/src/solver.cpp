@@ -7,9 +7,12 @@
 
 #include "evoik/errors.hpp"
 #include "evoik/threads_backend.hpp"
-#include "kernel_math.hpp"
 
 namespace evoik {
+
+namespace kern {
+#include "evk_common.h"  // EVK_SECANT_MAX_JOINTS
+}  // namespace kern
 
 std::string to_string(Method m) { return m == Method::Evoik ? "evoik" : "paper"; }
 
@@ -346,6 +349,11 @@ struct Solver::Impl {
     r.orientation_error_deg = s.saved_ori;
   }
 };
+
+std::vector<ChildParams> child_schedule(const SolverOptions& options, int generation, int dof) {
+  options.validate();
+  return schedule(options, generation, dof);
+}
 
 namespace {
 RobotModel without_revolute_limits(const RobotModel& r) {

@@ -55,7 +55,6 @@ struct ThreadsBackend::Impl {
 namespace {
 
 using kern::p::kLanes;
-constexpr double kNoCap = 1e30;  // max_step2 of a step that is not shortened
 using kern::p::Mask;
 using kern::p::Pack;
 
@@ -200,12 +199,16 @@ void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vect
         const Pack* Gc = G;
         // the damping, scaled by the error where the step's Jacobian was taken
         Pack l2 = pack_of(damping) * parent_scale;
-        if (any_chain && secant) l2 = evk_sel(chain_mask, pack_of(damping) * evk_damping_scale(e0), l2);
         if (any_chain && secant) {
-          for (int i = 0; i < 6 * n; ++i) J[i] = all_chain ? Jb[i] : evk_sel(chain_mask, Jb[i], Jp[i]);
-          Jc = J;
+          l2 = evk_sel(chain_mask, pack_of(damping) * evk_damping_scale(e0), l2);
+          if (all_chain && !noisy) {
+            Jc = Jb;  // not modified by the step (no mutation); updated in place after it
+          } else {
+            for (int i = 0; i < 6 * n; ++i) J[i] = all_chain ? Jb[i] : evk_sel(chain_mask, Jb[i], Jp[i]);
+            Jc = J;
+          }
           if (!noisy) {
-            evk_gram(n, J, Gb);
+            evk_gram(n, Jc, Gb);
             Gc = Gb;
             evk_damped_factor(n, Gb, l2, &F);
             have_factor = false;  // F no longer holds the parent's system
@@ -222,15 +225,11 @@ void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vect
           }
         }
         // a chord step is no longer than the (non-zero) step before it
-        const Pack max_step2 =
-            any_chain ? evk_sel(chain_mask & (prev_step2 > Pack(0.0)), prev_step2, Pack(kNoCap)) : Pack(kNoCap);
+        const Pack max_step2 = any_chain ? evk_sel(chain_mask, evk_chord_cap(prev_step2), EVK_NO_CAP) : EVK_NO_CAP;
         evk_child_eval_gram(robot.data(), n, modified, random_mask, q0, Jc, Gc, &F, e0, pack_of(gain), max_step2, l2,
                             pack_of(noise), rng, Rt, pt, qc, ec, &pos, &ori);
-        if (next_chain) {  // the step's length, and the secant update of the Jacobian it took (mutated, if so)
-          Pack dq[EVK_MAX_JOINTS];
-          prev_step2 = evk_joint_step(robot.data(), n, q0, qc, dq);
-          if (secant) evk_secant_update(n, Jc, dq, prev_step2, e0, ec, Jb);
-        }
+        // the step's length, and the secant update of the Jacobian it took (mutated, if so)
+        if (next_chain) prev_step2 = evk_after_step(robot.data(), n, Jc, q0, qc, e0, ec, Jb);
         if (std::count(copy, copy + kLanes, true) > 0) {
           for (int j = 0; j < n; ++j) qc[j] = evk_sel(copy_mask, qp[j], qc[j]);
           for (int c = 0; c < 6; ++c) ec[c] = evk_sel(copy_mask, e[c], ec[c]);

@@ -39,13 +39,17 @@ struct ProblemSetup {
 /// Parameters of one child slot k in 0..m-1, identical for every problem.
 struct ChildParams {
   double gain = 1;       ///< step multiplier alpha_t * alpha_k (0: the child copies its parent)
-  double damping = 0;    ///< Marquardt's mu: the damped system is A + mu diag(A) (see evk_damped_solve)
+  /// Marquardt's mu of the child's damped system A + mu diag(A) (see evk_damped_solve), scaled by
+  /// min(1, |e| / 300) with |e| the error (mm, deg) where the step's Jacobian was taken (evk_damping_scale)
+  double damping = 0;
   double noise = 0;      ///< sigma of the white noise added to each Jacobian entry (eq. 6)
   /// true: a chord step. The child starts from the previous child of its family
-  /// (that child's joints and pose error) and steps with the Jacobian the
-  /// previous child stepped with, corrected by Broyden's rank-one secant update
-  /// along that step (evk_broyden): another Newton-like step for the price of
-  /// one small factorisation and one FK, no new Jacobian. Its own noise, if
+  /// (that child's joints and pose error) and takes a step no longer than the
+  /// previous one. On chains of up to EVK_SECANT_MAX_JOINTS (6) joints it steps
+  /// with the Jacobian the previous child stepped with, corrected by Broyden's
+  /// rank-one secant update along that step (evk_secant_update): another
+  /// Newton-like step for one small factorisation and one FK, no new Jacobian.
+  /// On longer chains it steps with the parent's Jacobian. Its own noise, if
   /// any, mutates that Jacobian. Ignored for the first child of a family.
   bool chain = false;
 };

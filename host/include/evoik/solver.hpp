@@ -79,6 +79,11 @@ class Solver {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The per-child parameters the solver sends with generation `generation` for a
+/// chain of `dof` joints: the paper's attenuation and noise, or evoik's ladder
+/// (host/src/solver.cpp). For writers and testers of backends.
+std::vector<ChildParams> child_schedule(const SolverOptions& options, int generation, int dof);
+
 /// Makes a backend by name: "threads" (threads: worker count, 0 = all cores).
 /// "opencl" and "auto" are handled by make_backend in opencl_backend.hpp when
 /// built with OpenCL.
