@@ -334,9 +334,10 @@ EVK_FN void evk_ldl_solve(int dim, const evk_real* L, const evk_real* inv, evk_r
  * where the Jacobian is singular at the solution): a step's mu is its rung's
  * times min(1, |e| / EVK_DAMPING_ERROR), |e| the error (mm and deg, as the
  * fitness mixes them) at the point whose Jacobian the step takes. Measured on
- * the paper's robots (bench table2, seeds 1-8): a fixed mu of 1e-2 stalled near
- * singular solutions at 1e-5 m / 1e-5 rad (Puma means up to 16 generations),
- * one of 1e-4 cost 5-10 % of the generations far from the target. */
+ * the paper's robots (bench table2, seeds 1-8): a fixed first-step mu of 1e-2
+ * or 1e-3 stalled near singular solutions at 1e-5 m / 1e-5 rad (Kuka seed 4:
+ * 24.5 mean generations; Puma seed 7: 16.3), one of 1e-4 cost 8-9 % more
+ * generations at 1 mm / 0.5 deg than this scaling. */
 #define EVK_DAMPING_ERROR EVK_C(300)
 EVK_FN evk_real evk_damping_scale(const evk_real* e) {
   evk_real s = EVK_C(0);
