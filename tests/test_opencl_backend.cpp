@@ -48,6 +48,14 @@ std::vector<ProblemSetup> random_problems(const RobotModel& r, int count, std::u
   return ::testing::AssertionSuccess();
 }
 
+/// (slot, child) of every child of the active problems, in the order of the errors.
+std::vector<std::pair<int, int>> every_child(const std::vector<int>& active, int population) {
+  std::vector<std::pair<int, int>> all;
+  for (int slot : active)
+    for (int k = 0; k < population; ++k) all.push_back({slot, k});
+  return all;
+}
+
 /// Largest joint difference, continuous revolute joints compared modulo 2 pi.
 double joint_distance(const RobotModel& r, const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   double d = 0;
@@ -229,9 +237,7 @@ TEST_P(OpenClEquivalence, SameChildrenFromTheSameParents) {
       cl->evaluate(rq, eb);
       ASSERT_EQ(ea.size(), rq.active.size() * 24);
       ASSERT_EQ(ea.size(), eb.size());
-      std::vector<std::pair<int, int>> all;
-      for (int slot : rq.active)
-        for (int k = 0; k < c.population; ++k) all.push_back({slot, k});
+      const auto all = every_child(rq.active, c.population);
       const auto qa = ref->gather_joints(all), qb = cl->gather_joints(all);
       ASSERT_EQ(qa.size(), qb.size());
       for (size_t i = 0; i < ea.size(); ++i) {
@@ -324,9 +330,7 @@ TEST_P(OpenClChildren, FirstGenerationEqualsThreadsInDouble) {
     ref->evaluate(rq, ea);
     cl->evaluate(rq, eb);
     ASSERT_EQ(ea.size(), eb.size());
-    std::vector<std::pair<int, int>> all;
-    for (int slot : rq.active)
-      for (int k = 0; k < m; ++k) all.push_back({slot, k});
+    const auto all = every_child(rq.active, m);
     const auto qa = ref->gather_joints(all), qb = cl->gather_joints(all);
     ASSERT_EQ(qa.size(), qb.size());
     double worst = 0;
@@ -384,10 +388,7 @@ GenerationsOut three_generations(Backend& b, const RobotModel& r, const KernelCo
     }
     b.evaluate(rq, e);
     out.errors.insert(out.errors.end(), e.begin(), e.end());
-    std::vector<std::pair<int, int>> all;
-    for (int slot : rq.active)
-      for (int k = 0; k < c.population; ++k) all.push_back({slot, k});
-    const auto q = b.gather_joints(all);
+    const auto q = b.gather_joints(every_child(rq.active, c.population));
     out.joints.insert(out.joints.end(), q.begin(), q.end());
   }
   return out;

@@ -181,8 +181,7 @@ struct Solver::Impl {
     std::vector<ChildError> errors;
     std::vector<int> gather_child;  // per active problem: the child to read back, or -1
     std::vector<double> fitness_all(count * static_cast<size_t>(m));  // per active problem, m children
-    std::vector<std::pair<int, int>> to_gather;
-    std::vector<int> gather_slot;
+    std::vector<std::pair<int, int>> to_gather;  // (slot, child) to read back, in the order of `active`
     std::vector<int> still;  // the problems that stay active
 
     int t = 0;
@@ -291,16 +290,12 @@ struct Solver::Impl {
       if (n_active >= kParallelHostLoop) backend->host_parallel_for(n_active, decide);
       else decide(0, n_active);
       to_gather.clear();
-      gather_slot.clear();
       for (size_t i = 0; i < active.size(); ++i)
-        if (gather_child[i] >= 0) {
-          to_gather.push_back({active[i], gather_child[i]});
-          gather_slot.push_back(active[i]);
-        }
+        if (gather_child[i] >= 0) to_gather.push_back({active[i], gather_child[i]});
       if (!to_gather.empty()) {
         const std::vector<Eigen::VectorXd> q = backend->gather_joints(to_gather);
         for (size_t g = 0; g < q.size(); ++g) {
-          const int slot = gather_slot[g];
+          const int slot = to_gather[g].first;
           ProblemState& s = state[static_cast<size_t>(slot)];
           if (results[static_cast<size_t>(slot)].status == Status::Converged && s.done) {
             results[static_cast<size_t>(slot)].joints = robot.normalized(q[g]);
