@@ -2,6 +2,8 @@
 // singular starts, workspace edges, limits, unreachable targets, determinism.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <iostream>
 #include <random>
 
 #include "evoik/errors.hpp"
@@ -322,6 +324,55 @@ TEST(Solver, BadInputIsAnInputError) {
 
 namespace evoik {
 namespace {
+
+// The threads backend compiles its pack loop per instruction set (AVX-512,
+// AVX2, the baseline) and promises the same bits on each. Every set this CPU
+// has, on a chain of each compiled joint count (4, 6, 7) and a generic one (5).
+TEST(ThreadsBackend, SameBitsOnEveryInstructionSet) {
+  struct SimdEnv {
+    explicit SimdEnv(const char* v) { setenv("EVOIK_THREADS_SIMD", v, 1); }
+    ~SimdEnv() { unsetenv("EVOIK_THREADS_SIMD"); }
+  };
+  std::string five = "name: five\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";
+  for (int i = 0; i < 5; ++i)
+    five += std::string("  - {type: revolute, a: 120, alpha: ") + (i % 2 ? "90" : "-90") + ", d: 30, theta: 0, min: -170, max: 170}\n";
+  std::vector<RobotModel> robots{parse_robot_yaml(five, "test:five")};
+  for (const char* name : {"scara", "puma560", "pa10-7c", "panda"}) robots.push_back(load_catalog_robot(name));
+  std::vector<std::string> sets;
+  for (const char* set : {"avx512", "avx2", "baseline"}) {
+    SimdEnv env(set);
+    try {
+      ThreadsBackend probe(1);
+      EXPECT_NE(probe.description().find(set), std::string::npos) << probe.description();
+      sets.push_back(set);
+    } catch (const InputError& e) {
+      std::cout << "[ skipped  ] " << set << ": " << e.what() << "\n";
+    }
+  }
+  ASSERT_FALSE(sets.empty());
+  ASSERT_EQ(sets.back(), "baseline") << "the baseline is compiled on every CPU";
+  if (sets.size() == 1) GTEST_SKIP() << "only the baseline on this CPU or build";
+  for (const RobotModel& r : robots) {
+    std::vector<ProblemSetup> batch;  // 42: packs of four problems and a ragged last pack
+    for (int i = 0; i < 42; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(r, 500 + i), r.home()});
+    SolverOptions o;
+    o.seed = 5;
+    std::vector<std::vector<Result>> runs;
+    for (const std::string& set : sets) {
+      SimdEnv env(set.c_str());
+      runs.push_back(Solver(r, o, make_threads_backend(2)).solve_batch(batch));
+      runs.push_back(Solver(r, o, make_threads_backend(1)).solve_batch({batch[3]}));  // one problem: lanes by family
+    }
+    for (size_t t = 2; t < runs.size(); ++t)
+      for (size_t i = 0; i < runs[t].size(); ++i) {
+        const Result& a = runs[t % 2][i];
+        const Result& b = runs[t][i];
+        EXPECT_EQ(a.generations, b.generations) << r.name() << " target " << i << ": " << sets[0] << " vs " << sets[t / 2];
+        EXPECT_EQ(a.joints, b.joints) << r.name() << " target " << i << ": " << sets[0] << " [" << a.joints.transpose()
+                                      << "] vs " << sets[t / 2] << " [" << b.joints.transpose() << "]";
+      }
+  }
+}
 
 TEST(Solver, ChainsOfOneAndThirtyTwoJoints) {
   // The smallest and the largest chains a robot file may describe.

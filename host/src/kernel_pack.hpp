@@ -4,8 +4,8 @@
 // as the scalar double instantiation (kern::d) does for one item. Built on the
 // GCC/Clang vector extensions, so the compiler emits SSE2, AVX2 or NEON
 // instructions, whichever the function being compiled targets; the threads
-// backend compiles its pack loop for AVX2 and for the baseline and picks one
-// when it loads (results are bit-identical: no FMA, IEEE operations only).
+// backend compiles its pack loop for AVX-512, AVX2 and the baseline and picks
+// one when it starts (results are bit-identical: no FMA, IEEE operations only).
 //
 // Data-dependent branches of evk_math.h are EVK_SELECT / EVK_ANY (see its
 // header): a lane takes a branch's value only where its mask holds, and the

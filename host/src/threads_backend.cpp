@@ -1,6 +1,8 @@
 #include "evoik/threads_backend.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <string>
 #include <thread>
 #include <type_traits>
 
@@ -10,9 +12,59 @@
 
 namespace evoik {
 
+namespace {
+
+// The pack loop is compiled once per instruction set (x86-64 with GCC:
+// AVX-512, AVX2 and the baseline) and the best one the CPU has is taken, or
+// the one $EVOIK_THREADS_SIMD names. Each does the same IEEE operations in
+// the same order (no FMA contraction): the same bits on every set, which a
+// test checks; only the speed differs.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define EVOIK_X86_SIMD 1
+#endif
+
+enum class Simd { Baseline, Avx2, Avx512 };
+
+const char* simd_name(Simd s) {
+  switch (s) {
+    case Simd::Avx512: return "avx512";
+    case Simd::Avx2: return "avx2";
+    default: return "baseline";
+  }
+}
+
+bool cpu_has(Simd s) {
+#ifdef EVOIK_X86_SIMD
+  if (s == Simd::Avx512) return __builtin_cpu_supports("x86-64-v4");
+  if (s == Simd::Avx2) return __builtin_cpu_supports("avx2");
+#endif
+  return s == Simd::Baseline;
+}
+
+Simd choose_simd() {
+  const char* env = std::getenv("EVOIK_THREADS_SIMD");
+  const std::string want = env ? env : "";
+  if (want.empty() || want == "auto") {
+    for (Simd s : {Simd::Avx512, Simd::Avx2})
+      if (cpu_has(s)) return s;
+    return Simd::Baseline;
+  }
+  for (Simd s : {Simd::Avx512, Simd::Avx2, Simd::Baseline}) {
+    if (want != simd_name(s)) continue;
+    if (!cpu_has(s))
+      throw InputError(std::string("EVOIK_THREADS_SIMD=") + want + ": this CPU or build lacks it (" +
+                       (s == Simd::Avx512 ? "x86-64-v4: AVX-512 F, BW, CD, DQ, VL" : "AVX2") + ")");
+    return s;
+  }
+  throw InputError("EVOIK_THREADS_SIMD: expected auto, avx512, avx2 or baseline, got '" + want + "'");
+}
+
+}  // namespace
+
 struct ThreadsBackend::Impl {
-  explicit Impl(int threads) : pool(threads) {}
+  explicit Impl(int threads) : pool(threads), simd(choose_simd()) {}
   detail::ThreadPool pool;
+  Simd simd;
   bool configured = false;
   int n = 0, m = 0, u = 0;
   int modified = 0, numeric = 0;
@@ -50,6 +102,20 @@ struct ThreadsBackend::Impl {
 
   template <int N>
   void evaluate_packs(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end);
+  /// evaluate_packs compiled for `simd`.
+  template <int N>
+  void evaluate_packs_for(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end);
+  template <int N>
+  void evaluate_packs_baseline(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end);
+#ifdef EVOIK_X86_SIMD
+  template <int N>
+  __attribute__((target("avx2"))) void evaluate_packs_avx2(const GenerationRequest& rq,
+                                                             std::vector<ChildError>& errors, int begin, int end);
+  template <int N>
+  __attribute__((target("arch=x86-64-v4"))) void evaluate_packs_avx512(const GenerationRequest& rq,
+                                                                       std::vector<ChildError>& errors, int begin,
+                                                                       int end);
+#endif
 };
 
 namespace {
@@ -72,13 +138,9 @@ Pack pack_of(const double (&v)[kLanes]) {
 
 }  // namespace
 
-// Compiled for AVX2 and for the baseline of the target; the loader picks the
-// AVX2 clone where the CPU has it. Both do the same IEEE operations (no FMA).
+// Inlined into one function per instruction set (evaluate_packs_for below).
 template <int N>
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin,
+inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin,
                                           int end) {
   using namespace kern::p;
   const int n = N > 0 ? N : this->n;
@@ -251,6 +313,37 @@ void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vect
   }
 }
 
+template <int N>
+void ThreadsBackend::Impl::evaluate_packs_baseline(const GenerationRequest& rq, std::vector<ChildError>& errors,
+                                                   int begin, int end) {
+  evaluate_packs<N>(rq, errors, begin, end);
+}
+
+#ifdef EVOIK_X86_SIMD
+template <int N>
+__attribute__((target("avx2"))) void ThreadsBackend::Impl::evaluate_packs_avx2(const GenerationRequest& rq,
+                                                                                std::vector<ChildError>& errors,
+                                                                                int begin, int end) {
+  evaluate_packs<N>(rq, errors, begin, end);
+}
+
+template <int N>
+__attribute__((target("arch=x86-64-v4"))) void ThreadsBackend::Impl::evaluate_packs_avx512(
+    const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end) {
+  evaluate_packs<N>(rq, errors, begin, end);
+}
+#endif
+
+template <int N>
+void ThreadsBackend::Impl::evaluate_packs_for(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin,
+                                              int end) {
+#ifdef EVOIK_X86_SIMD
+  if (simd == Simd::Avx512) return evaluate_packs_avx512<N>(rq, errors, begin, end);
+  if (simd == Simd::Avx2) return evaluate_packs_avx2<N>(rq, errors, begin, end);
+#endif
+  evaluate_packs_baseline<N>(rq, errors, begin, end);
+}
+
 ThreadsBackend::ThreadsBackend(int threads)
     : impl_(std::make_unique<Impl>(threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency()))) {}
 ThreadsBackend::~ThreadsBackend() = default;
@@ -262,7 +355,8 @@ void ThreadsBackend::host_parallel_for(int count, const std::function<void(int, 
 }
 
 std::string ThreadsBackend::description() const {
-  return "threads (" + std::to_string(threads()) + " worker" + (threads() == 1 ? "" : "s") + ", double)";
+  return "threads (" + std::to_string(threads()) + " worker" + (threads() == 1 ? "" : "s") + ", double, " +
+         simd_name(impl_->simd) + ")";
 }
 
 void ThreadsBackend::configure(const RobotModel& robot, const KernelConfig& config) {
@@ -318,7 +412,7 @@ void ThreadsBackend::evaluate(const GenerationRequest& rq, std::vector<ChildErro
   };
   const int packs = s.pack_count(count);
   dispatch([&](auto N) {
-    s.pool.parallel_for(packs, [&](int b, int e) { s.evaluate_packs<decltype(N)::value>(rq, errors, b, e); });
+    s.pool.parallel_for(packs, [&](int b, int e) { s.evaluate_packs_for<decltype(N)::value>(rq, errors, b, e); });
   });
   s.current = 1 - s.current;
 }
