@@ -186,7 +186,7 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
     const EVK_SCALAR l2 = params[EVK_M + k];
     const EVK_SCALAR sigma = params[2 * EVK_M + k];
     const int chain = params[3 * EVK_M + k] != (EVK_SCALAR)0 && k > first;
-    const int secant = chain && EVK_N <= EVK_SECANT_MAX_JOINTS; /* the secant-updated Jacobian */
+    const int secant = EVK_N <= EVK_SECANT_MAX_JOINTS ? chain : 0; /* the secant-updated Jacobian */
     const int next_chain = k + 1 < last && params[3 * EVK_M + k + 1] != (EVK_SCALAR)0;
     evk_real pos, ori;
     if (gain == (EVK_SCALAR)0 && !any_random) {

@@ -94,5 +94,34 @@ TEST(OpenClCli, AutoSaysWhichBackendItPicked) {
   EXPECT_NE(d.err.find("picked opencl"), std::string::npos) << d;
 }
 
+// Development knobs: $EVOIK_OPENCL_OPTIONS reaches the kernel build (and its
+// cache key), $EVOIK_OPENCL_BUILD_LOG=1 prints the log of each build from source.
+TEST(OpenClCli, BuildOptionsAndBuildLogFromTheEnvironment) {
+  EVOIK_NEED_OPENCL();
+  test::TempDir cache("options-cache");
+  const std::vector<std::string> solve = {"solve", "--robot", "puma560", "--target", "351.4,-55.6,-395.5,-138,64,-116",
+                                          "--backend", "opencl", "--json"};
+  auto env = [&](const std::string& options) {
+    return std::vector<std::pair<std::string, std::string>>{{"EVOIK_CACHE_DIR", cache.path().string()},
+                                                            {"EVOIK_OPENCL_OPTIONS", options},
+                                                            {"EVOIK_OPENCL_BUILD_LOG", "1"}};
+  };
+  const Process bad = run_evoik(solve, env("-cl-evoik-no-such-option"));
+  EXPECT_EQ(bad.code, 3) << bad;
+  EXPECT_NE(bad.err.find("-cl-evoik-no-such-option"), std::string::npos) << bad;
+  EXPECT_EQ(bad.out, "") << bad;
+  const Process first = run_evoik(solve, env("-DEVK_TEST_EXTRA=1"));
+  ASSERT_EQ(first.code, 0) << first;
+  EXPECT_NE(first.err.find("build log of generation"), std::string::npos) << first;
+  EXPECT_NE(first.err.find("-DEVK_TEST_EXTRA=1"), std::string::npos) << first;
+  const Process cached = run_evoik(solve, env("-DEVK_TEST_EXTRA=1"));
+  ASSERT_EQ(cached.code, 0) << cached;
+  EXPECT_EQ(cached.err.find("build log of generation"), std::string::npos) << "loaded from the cache\n" << cached;
+  EXPECT_EQ(json::parse(cached.out).at("joints"), json::parse(first.out).at("joints"));
+  const Process other = run_evoik(solve, env("-DEVK_TEST_EXTRA=2"));  // other options: another program
+  ASSERT_EQ(other.code, 0) << other;
+  EXPECT_NE(other.err.find("-DEVK_TEST_EXTRA=2"), std::string::npos) << other;
+}
+
 }  // namespace
 }  // namespace evoik

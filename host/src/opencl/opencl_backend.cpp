@@ -390,6 +390,10 @@ void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& confi
     throw InputError(lanes_from + ": expected " + (s.dbl ? "1, 2, 4 or 8" : "1, 2, 4, 8 or 16") + " problems per work-item in " +
                      (s.dbl ? "double" : "float"));
   opt << " -DEVK_W=" << s.lanes;
+  // development: options appended as given (e.g. NVIDIA's -cl-nv-verbose,
+  // which puts ptxas's register and spill counts in the build log, or
+  // -cl-nv-maxrregcount=N); part of the program cache's key
+  if (const char* extra = std::getenv("EVOIK_OPENCL_OPTIONS"); extra && *extra) opt << ' ' << extra;
   // float division and sqrt as the C++ side computes them, where the device can
   const auto single = device_value<cl_device_fp_config>(s.device.id, CL_DEVICE_SINGLE_FP_CONFIG, "CL_DEVICE_SINGLE_FP_CONFIG");
   if (!s.dbl && (single & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT)) opt << " -cl-fp32-correctly-rounded-divide-sqrt";

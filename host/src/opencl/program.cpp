@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <sstream>
 #include <system_error>
@@ -238,6 +239,10 @@ BuiltProgram build_program(cl_context context, const DeviceRef& device, const st
                         error_name(rc) + ") with options '" + options + "'; build log:\n" + build_log(p.get(), dev));
     check(rc, "clBuildProgram", label);
   }
+  // development: the compiler's log of every build from source ($EVOIK_OPENCL_BUILD_LOG=1)
+  if (const char* show = std::getenv("EVOIK_OPENCL_BUILD_LOG"); show && std::string(show) == "1")
+    std::cerr << "evoik: build log of " << label << " on '" << device.info.name << "' (options '" << options
+              << "'):\n" << build_log(p.get(), dev) << "\n";
   store_cached(out.cache_file, identity, program_binary(p.get()));
   out.program = std::move(p);
   return out;
