@@ -96,6 +96,23 @@ RESULT[devices]="exit $RC"
 DEVICE=$("${RUN[@]}" build/host/evoik devices --json 2>/dev/null | grep -o '"name": "[^"]*"' | head -1 | cut -d'"' -f4)
 RESULT[device]=${DEVICE:-none}
 
+section "kernel resources (the driver's compiler, -cl-nv-verbose)"
+# ptxas's registers, stack and spills per configuration, from the build log
+# of a solve (any target: the kernel is built before the first generation)
+for cfg in "puma560 float" "puma560 double" "pa10-7c float"; do
+  set -- $cfg
+  LOG=$(EVOIK_OPENCL_OPTIONS=-cl-nv-verbose EVOIK_OPENCL_BUILD_LOG=1 EVOIK_CACHE_DIR=$TMP/cache-verbose timeout 60 \
+    "${RUN[@]}" build/host/evoik solve --robot "$1" --target 0.3,0.1,0.4,0,90,0 --backend opencl --precision "$2" 2>&1 >/dev/null)
+  echo "$1 $2:"
+  if echo "$LOG" | grep -qE 'registers|spill'; then
+    echo "$LOG" | grep -iE 'registers|spill|stack|lmem' | sed 's/^/  /' | head -12
+  else
+    echo "$LOG" | head -4 | cut -c1-300 | sed 's/^/  (no ptxas lines) /'
+  fi
+  REGS=$(echo "$LOG" | grep -o 'Used [0-9]* registers' | sort -t' ' -k2 -n | tail -1)
+  RESULT[res_$1_$2]=${REGS:-no ptxas lines in the build log}
+done
+
 section "OpenCL tests (EVOIK_REQUIRE_OPENCL=1)"
 EVOIK_REQUIRE_OPENCL=1 timeout 200 "${RUN[@]}" build/tests/evoik_tests --gtest_filter='*OpenCl*:*opencl*' 2>&1 | tee "$TMP/tests.log" |
   grep -E '^\[ *(OpenCL|parity|equiv|  FAILED|  PASSED|==========)' || true
@@ -147,8 +164,37 @@ PY
   done
 fi
 
+section "kernel variants (opencl only, batch $BATCH)"
+# The same bench with the kernel built otherwise, to choose by measurement
+# (bench/ptx-resources.sh estimates registers offline, without a GPU):
+#   maxrreg128  -cl-nv-maxrregcount=128: twice the resident work-items, some spills
+#   inline      every kernel function always_inline (bench/ptx-resources.sh,
+#               6 joints, float: 207 registers and 1,992 bytes of stack against
+#               162 and 2,888; on PoCL it cost 3 % more instructions, so it is
+#               not the default)
+mkdir -p "$TMP/k-inline"
+cp "$ROOT"/kernels/*.cl "$ROOT"/kernels/*.h "$TMP/k-inline/"
+sed -i 's|^#define EVK_FN static inline$|#define EVK_FN static inline __attribute__((always_inline))|' "$TMP/k-inline/evk_common.h"
+grep -q 'always_inline))$' "$TMP/k-inline/evk_common.h" || echo "note: the inline variant did not apply (EVK_FN changed?)"
+for variant in maxrreg128 inline; do
+  LEFT=$(( 290 - ( $(date +%s) - START ) ))
+  if [ "$LEFT" -lt 40 ] || [ ! -x build/bench/evoik-bench ]; then
+    echo "$variant: skipped ($(( $(date +%s) - START )) s used)"
+    continue
+  fi
+  case $variant in
+    maxrreg128) VENV=(EVOIK_OPENCL_OPTIONS=-cl-nv-maxrregcount=128) ;;
+    inline) VENV=(EVOIK_KERNEL_DIR=$TMP/k-inline) ;;
+  esac
+  env "${VENV[@]}" timeout "$(( LEFT - 10 ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend opencl \
+    --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench-$variant.log" | tail -1
+  RESULT[$variant]=$(grep -o 'opencl: [0-9]* solves/s' "$TMP/bench-$variant.log" | head -1)
+done
+
 section "summary"
 printf '%-10s %s\n' "GPU" "${RESULT[gpu]}" "device" "${RESULT[device]}" "devices" "${RESULT[devices]}" \
   "tests" "${RESULT[tests]}" "threads" "${RESULT[threads]:-not run}" "opencl" "${RESULT[opencl]:-not run}" \
+  "maxrreg128" "${RESULT[maxrreg128]:-not run}" "inline" "${RESULT[inline]:-not run}" \
+  "regs" "puma560 float: ${RESULT[res_puma560_float]:-?}; double: ${RESULT[res_puma560_double]:-?}; pa10-7c float: ${RESULT[res_pa10-7c_float]:-?}" \
   "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg)" "time" "$(( $(date +%s) - START )) s"
 rm -rf "$TMP"

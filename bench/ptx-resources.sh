@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# An estimate, without a GPU, of what the generation kernel costs an NVIDIA GPU
+# per work-item: registers, stack (local memory) and spills, per joint count
+# and precision, for the GPU build (one problem per work-item, EVOIK_W=1).
+#
+# clang compiles kernels/generation.cl to PTX for the OpenCL-on-NVPTX target,
+# linked with libclc's built-ins; ptxas (CUDA toolkit) assembles it for the
+# architecture and reports its resources. NVIDIA's driver compiles the same
+# source with its own front end and inliner, so the figures are a guide for
+# comparing kernel variants, not the driver's: on a GPU, bench/gpu-check.sh
+# prints the driver's own (-cl-nv-verbose).
+#
+# Needs (not project dependencies): clang-14 and libclc-14 (Debian), ptxas.
+#   bench/ptx-resources.sh [ARCH]          ARCH: sm_90 (H100, default), sm_80, ...
+# Environment: EVOIK_KERNEL_DIR, a folder of kernel files to measure instead
+# of kernels/ (as the backend takes it).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+ARCH=${1:-sm_90}
+CLANG=${CLANG:-$(command -v clang-14 || command -v clang || true)}
+PTXAS=${PTXAS:-$(command -v ptxas || ls /usr/local/cuda/bin/ptxas 2>/dev/null || true)}
+CLC=/usr/lib/clc/nvptx64--nvidiacl.bc
+KDIR=${EVOIK_KERNEL_DIR:-kernels}
+[ -n "$CLANG" ] || { echo "ptx-resources: no clang (apt-get install clang-14)" >&2; exit 2; }
+[ -n "$PTXAS" ] || { echo "ptx-resources: no ptxas (CUDA toolkit; Debian: nvidia-cuda-toolkit)" >&2; exit 2; }
+[ -f "$CLC" ] || { echo "ptx-resources: no $CLC (apt-get install libclc-14)" >&2; exit 2; }
+TMP=$(mktemp -d /tmp/evoik-ptx.XXXXXX)
+trap 'rm -rf "$TMP"' EXIT
+# kernels/ first, then EVOIK_KERNEL_DIR's files over them
+cp kernels/*.cl kernels/*.h "$TMP/"
+[ "$KDIR" != kernels ] && cp "$KDIR"/*.cl "$KDIR"/*.h "$TMP/" 2>/dev/null
+echo "generation kernel, EVK_W=1, m=24, u=4, standard D-H, analytic Jacobian; $("$CLANG" --version | head -1); $ARCH"
+printf '%-6s %-7s %10s %12s %14s\n' joints real registers "stack bytes" "spill st/ld"
+for n in 4 6 7; do
+  for dbl in 0 1; do
+    "$CLANG" -x cl -cl-std=CL1.2 -target nvptx64-nvidia-nvcl -O3 -Xclang -finclude-default-header \
+      -Xclang -mlink-builtin-bitcode -Xclang "$CLC" -I"$TMP" -DEVK_N=$n -DEVK_M=24 -DEVK_U=4 -DEVK_MODIFIED=0 \
+      -DEVK_NUMERIC=0 -DEVK_DOUBLE=$dbl -DEVK_W=1 -Wno-everything -S "$TMP/generation.cl" -o "$TMP/g.ptx"
+    # clang 14 writes PTX 3.2 for sm_20; the code is the same for newer targets
+    sed -i "s/^\.version .*/.version 7.8/; s/^\.target .*/.target $ARCH/" "$TMP/g.ptx"
+    INFO=$("$PTXAS" -arch="$ARCH" -v "$TMP/g.ptx" -o "$TMP/g.cubin" 2>&1)
+    # the generation kernel's block of ptxas's report
+    K=$(echo "$INFO" | awk '/Compiling entry function .evk_generation./ {on = 1} on && /Used [0-9]+ registers/ {print; exit} on {print}')
+    REGS=$(echo "$K" | grep -o 'Used [0-9]* registers' | grep -o '[0-9]*' | head -1)
+    STACK=$(echo "$K" | grep -o '[0-9]* bytes stack frame' | grep -o '^[0-9]*' | head -1)
+    SPILL=$(echo "$K" | sed -n 's/.* \([0-9]*\) bytes spill stores, \([0-9]*\) bytes spill loads.*/\1\/\2/p' | head -1)
+    printf '%-6s %-7s %10s %12s %14s\n' "$n" "$([ $dbl = 1 ] && echo double || echo float)" "${REGS:-?}" "${STACK:-?}" "${SPILL:-?}"
+  done
+done
