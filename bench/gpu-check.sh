@@ -98,11 +98,13 @@ RESULT[device]=${DEVICE:-none}
 
 section "kernel resources (the driver's compiler, -cl-nv-verbose)"
 # ptxas's registers, stack and spills per configuration, from the build log
-# of a solve (any target: the kernel is built before the first generation)
+# of a small bench batch (at most 20 s each)
 for cfg in "puma560 float" "puma560 double" "pa10-7c float"; do
   set -- $cfg
-  LOG=$(EVOIK_OPENCL_OPTIONS=-cl-nv-verbose EVOIK_OPENCL_BUILD_LOG=1 EVOIK_CACHE_DIR=$TMP/cache-verbose timeout 60 \
-    "${RUN[@]}" build/host/evoik solve --robot "$1" --target 0.3,0.1,0.4,0,90,0 --backend opencl --precision "$2" 2>&1 >/dev/null)
+  [ -x build/bench/evoik-bench ] || { echo "no build/bench/evoik-bench: skipped"; break; }
+  LOG=$(EVOIK_OPENCL_OPTIONS=-cl-nv-verbose EVOIK_OPENCL_BUILD_LOG=1 EVOIK_CACHE_DIR=$TMP/cache-verbose timeout 20 \
+    "${RUN[@]}" build/bench/evoik-bench throughput --robot "$1" --backend opencl --precision "$2" --batch 16 --warmup 0 \
+    --quiet 2>&1 >/dev/null)
   echo "$1 $2:"
   if echo "$LOG" | grep -qE 'registers|spill'; then
     echo "$LOG" | grep -iE 'registers|spill|stack|lmem' | sed 's/^/  /' | head -12
@@ -114,7 +116,7 @@ for cfg in "puma560 float" "puma560 double" "pa10-7c float"; do
 done
 
 section "OpenCL tests (EVOIK_REQUIRE_OPENCL=1)"
-EVOIK_REQUIRE_OPENCL=1 timeout 200 "${RUN[@]}" build/tests/evoik_tests --gtest_filter='*OpenCl*:*opencl*' 2>&1 | tee "$TMP/tests.log" |
+EVOIK_REQUIRE_OPENCL=1 timeout 150 "${RUN[@]}" build/tests/evoik_tests --gtest_filter='*OpenCl*:*opencl*' 2>&1 | tee "$TMP/tests.log" |
   grep -E '^\[ *(OpenCL|parity|equiv|  FAILED|  PASSED|==========)' || true
 TESTS_RC=${PIPESTATUS[0]}
 PASSED=$(grep -o '\[  PASSED  \] [0-9]* tests' "$TMP/tests.log" | grep -o '[0-9]*' | head -1)
@@ -131,7 +133,9 @@ LEFT=$(( 290 - ELAPSED ))
 if [ "$LEFT" -lt 30 ]; then
   echo "skipped: $ELAPSED s used"
 elif [ -x build/bench/evoik-bench ]; then
-  timeout "$LEFT" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend both --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench.log"
+  # 50 s kept for the kernel variants below
+  timeout "$(( LEFT > 100 ? LEFT - 50 : LEFT ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend both \
+    --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench.log"
   RESULT[threads]=$(grep -o 'threads: [0-9]* solves/s' "$TMP/bench.log" | head -1)
   RESULT[opencl]=$(grep -o 'opencl: [0-9]* solves/s' "$TMP/bench.log" | head -1)
 else
@@ -167,7 +171,8 @@ fi
 section "kernel variants (opencl only, batch $BATCH)"
 # The same bench with the kernel built otherwise, to choose by measurement
 # (bench/ptx-resources.sh estimates registers offline, without a GPU):
-#   maxrreg128  -cl-nv-maxrregcount=128: twice the resident work-items, some spills
+#   maxrreg128  -cl-nv-maxrregcount=128: more resident work-items (at 162 registers
+#               12 warps per SM, at 128 16), some spills
 #   inline      every kernel function always_inline (bench/ptx-resources.sh,
 #               6 joints, float: 207 registers and 1,992 bytes of stack against
 #               162 and 2,888; on PoCL it cost 3 % more instructions, so it is
@@ -175,7 +180,8 @@ section "kernel variants (opencl only, batch $BATCH)"
 mkdir -p "$TMP/k-inline"
 cp "$ROOT"/kernels/*.cl "$ROOT"/kernels/*.h "$TMP/k-inline/"
 sed -i 's|^#define EVK_FN static inline$|#define EVK_FN static inline __attribute__((always_inline))|' "$TMP/k-inline/evk_common.h"
-grep -q 'always_inline))$' "$TMP/k-inline/evk_common.h" || echo "note: the inline variant did not apply (EVK_FN changed?)"
+grep -q '^#define EVK_FN static inline __attribute__((always_inline))$' "$TMP/k-inline/evk_common.h" ||
+  echo "note: the inline variant did not apply (EVK_FN changed?)"
 for variant in maxrreg128 inline; do
   LEFT=$(( 290 - ( $(date +%s) - START ) ))
   if [ "$LEFT" -lt 40 ] || [ ! -x build/bench/evoik-bench ]; then

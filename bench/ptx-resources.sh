@@ -15,35 +15,43 @@
 # Environment: EVOIK_KERNEL_DIR, a folder of kernel files to measure instead
 # of kernels/ (as the backend takes it).
 set -euo pipefail
+# a relative EVOIK_KERNEL_DIR is relative to where the script was started
+KDIR=${EVOIK_KERNEL_DIR:-}
+[ -n "$KDIR" ] && KDIR=$(cd "$KDIR" && pwd)
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ARCH=${1:-sm_90}
 CLANG=${CLANG:-$(command -v clang-14 || command -v clang || true)}
 PTXAS=${PTXAS:-$(command -v ptxas || ls /usr/local/cuda/bin/ptxas 2>/dev/null || true)}
 CLC=/usr/lib/clc/nvptx64--nvidiacl.bc
-KDIR=${EVOIK_KERNEL_DIR:-kernels}
 [ -n "$CLANG" ] || { echo "ptx-resources: no clang (apt-get install clang-14)" >&2; exit 2; }
 [ -n "$PTXAS" ] || { echo "ptx-resources: no ptxas (CUDA toolkit; Debian: nvidia-cuda-toolkit)" >&2; exit 2; }
 [ -f "$CLC" ] || { echo "ptx-resources: no $CLC (apt-get install libclc-14)" >&2; exit 2; }
 TMP=$(mktemp -d /tmp/evoik-ptx.XXXXXX)
 trap 'rm -rf "$TMP"' EXIT
-# kernels/ first, then EVOIK_KERNEL_DIR's files over them
+# kernels/ first, then EVOIK_KERNEL_DIR's .cl/.h files over them (either kind may be missing there)
 cp kernels/*.cl kernels/*.h "$TMP/"
-[ "$KDIR" != kernels ] && cp "$KDIR"/*.cl "$KDIR"/*.h "$TMP/" 2>/dev/null
+if [ -n "$KDIR" ]; then
+  shopt -s nullglob
+  for f in "$KDIR"/*.cl "$KDIR"/*.h; do cp "$f" "$TMP/"; done
+  shopt -u nullglob
+fi
 echo "generation kernel, EVK_W=1, m=24, u=4, standard D-H, analytic Jacobian; $("$CLANG" --version | head -1); $ARCH"
 printf '%-6s %-7s %10s %12s %14s\n' joints real registers "stack bytes" "spill st/ld"
 for n in 4 6 7; do
   for dbl in 0 1; do
+    # the backend's options for a GPU (NVIDIA's devices report correctly rounded float division and sqrt)
     "$CLANG" -x cl -cl-std=CL1.2 -target nvptx64-nvidia-nvcl -O3 -Xclang -finclude-default-header \
       -Xclang -mlink-builtin-bitcode -Xclang "$CLC" -I"$TMP" -DEVK_N=$n -DEVK_M=24 -DEVK_U=4 -DEVK_MODIFIED=0 \
-      -DEVK_NUMERIC=0 -DEVK_DOUBLE=$dbl -DEVK_W=1 -Wno-everything -S "$TMP/generation.cl" -o "$TMP/g.ptx"
+      -DEVK_NUMERIC=0 -DEVK_DOUBLE=$dbl -DEVK_W=1 -cl-fp32-correctly-rounded-divide-sqrt -Wno-everything \
+      -S "$TMP/generation.cl" -o "$TMP/g.ptx"
     # clang 14 writes PTX 3.2 for sm_20; the code is the same for newer targets
     sed -i "s/^\.version .*/.version 7.8/; s/^\.target .*/.target $ARCH/" "$TMP/g.ptx"
-    INFO=$("$PTXAS" -arch="$ARCH" -v "$TMP/g.ptx" -o "$TMP/g.cubin" 2>&1)
+    INFO=$("$PTXAS" -arch="$ARCH" -v "$TMP/g.ptx" -o "$TMP/g.cubin" 2>&1) || { echo "$INFO" >&2; echo "ptx-resources: ptxas failed" >&2; exit 1; }
     # the generation kernel's block of ptxas's report
     K=$(echo "$INFO" | awk '/Compiling entry function .evk_generation./ {on = 1} on && /Used [0-9]+ registers/ {print; exit} on {print}')
-    REGS=$(echo "$K" | grep -o 'Used [0-9]* registers' | grep -o '[0-9]*' | head -1)
-    STACK=$(echo "$K" | grep -o '[0-9]* bytes stack frame' | grep -o '^[0-9]*' | head -1)
-    SPILL=$(echo "$K" | sed -n 's/.* \([0-9]*\) bytes spill stores, \([0-9]*\) bytes spill loads.*/\1\/\2/p' | head -1)
+    REGS=$(echo "$K" | grep -o 'Used [0-9]* registers' | grep -o '[0-9]*' | head -1 || true)
+    STACK=$(echo "$K" | grep -o '[0-9]* bytes stack frame' | grep -o '^[0-9]*' | head -1 || true)
+    SPILL=$(echo "$K" | sed -n 's/.* \([0-9]*\) bytes spill stores, \([0-9]*\) bytes spill loads.*/\1\/\2/p' | head -1 || true)
     printf '%-6s %-7s %10s %12s %14s\n' "$n" "$([ $dbl = 1 ] && echo double || echo float)" "${REGS:-?}" "${STACK:-?}" "${SPILL:-?}"
   done
 done

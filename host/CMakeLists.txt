@@ -35,7 +35,7 @@ endif()
 set_target_properties(evoik PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The kernels in C++ (kernel_math.hpp, kernel_pack.hpp): sqrt without errno,
 # so that packs get the vector instruction, and no FMA contraction, so that
-# every build and every x86-64 instruction set (baseline, AVX2, AVX-512) rounds alike.
+# the threads backend's instruction sets (baseline, AVX2, AVX-512) round alike.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(evoik PRIVATE -fno-math-errno -ffp-contract=off)
 endif()

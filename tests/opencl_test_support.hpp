@@ -11,6 +11,7 @@
 
 #include "evoik/errors.hpp"
 #include "evoik/opencl_backend.hpp"
+#include "test_helpers.hpp"
 
 namespace evoik::test {
 
@@ -38,28 +39,6 @@ inline const std::optional<DeviceInfo>& opencl_device(std::string* why = nullptr
   if (why) *why = reason;
   return device;
 }
-
-/// Scoped environment variable (restored on destruction).
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const std::string& value) : name_(name) {
-    const char* old = std::getenv(name);
-    if (old) old_ = old;
-    ::setenv(name, value.c_str(), 1);
-  }
-  ~ScopedEnv() {
-    if (old_)
-      ::setenv(name_, old_->c_str(), 1);
-    else
-      ::unsetenv(name_);
-  }
-  ScopedEnv(const ScopedEnv&) = delete;
-  ScopedEnv& operator=(const ScopedEnv&) = delete;
-
- private:
-  const char* name_;
-  std::optional<std::string> old_;
-};
 
 }  // namespace evoik::test
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cstdlib>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -11,6 +13,28 @@
 #include "evoik/robot_model.hpp"
 
 namespace evoik::test {
+
+/// Scoped environment variable (restored on destruction).
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    const char* old = std::getenv(name);
+    if (old) old_ = old;
+    ::setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (old_)
+      ::setenv(name_, old_->c_str(), 1);
+    else
+      ::unsetenv(name_);
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
 
 /// A gtest parameter name from any text: letters and digits kept, the rest '_'.
 inline std::string test_name(std::string s) {

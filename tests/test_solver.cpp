@@ -2,7 +2,7 @@
 // singular starts, workspace edges, limits, unreachable targets, determinism.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
+#include <algorithm>
 #include <iostream>
 #include <random>
 
@@ -327,12 +327,9 @@ namespace {
 
 // The threads backend compiles its pack loop per instruction set (AVX-512,
 // AVX2, the baseline) and promises the same bits on each. Every set this CPU
-// has, on a chain of each compiled joint count (4, 6, 7) and a generic one (5).
+// has, on a chain of each compiled joint count (4, 6, 7) and a generic one (5);
+// the backend's description names the set whose loop ran.
 TEST(ThreadsBackend, SameBitsOnEveryInstructionSet) {
-  struct SimdEnv {
-    explicit SimdEnv(const char* v) { setenv("EVOIK_THREADS_SIMD", v, 1); }
-    ~SimdEnv() { unsetenv("EVOIK_THREADS_SIMD"); }
-  };
   std::string five = "name: five\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";
   for (int i = 0; i < 5; ++i)
     five += std::string("  - {type: revolute, a: 120, alpha: ") + (i % 2 ? "90" : "-90") + ", d: 30, theta: 0, min: -170, max: 170}\n";
@@ -340,10 +337,9 @@ TEST(ThreadsBackend, SameBitsOnEveryInstructionSet) {
   for (const char* name : {"scara", "puma560", "pa10-7c", "panda"}) robots.push_back(load_catalog_robot(name));
   std::vector<std::string> sets;
   for (const char* set : {"avx512", "avx2", "baseline"}) {
-    SimdEnv env(set);
+    test::ScopedEnv env("EVOIK_THREADS_SIMD", set);
     try {
       ThreadsBackend probe(1);
-      EXPECT_NE(probe.description().find(set), std::string::npos) << probe.description();
       sets.push_back(set);
     } catch (const InputError& e) {
       std::cout << "[ skipped  ] " << set << ": " << e.what() << "\n";
@@ -351,6 +347,12 @@ TEST(ThreadsBackend, SameBitsOnEveryInstructionSet) {
   }
   ASSERT_FALSE(sets.empty());
   ASSERT_EQ(sets.back(), "baseline") << "the baseline is compiled on every CPU";
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  // with GCC on x86-64 every set the CPU has is compiled
+  __builtin_cpu_init();
+  EXPECT_EQ(std::count(sets.begin(), sets.end(), "avx2"), __builtin_cpu_supports("avx2") ? 1 : 0);
+  EXPECT_EQ(std::count(sets.begin(), sets.end(), "avx512"), __builtin_cpu_supports("x86-64-v4") ? 1 : 0);
+#endif
   if (sets.size() == 1) GTEST_SKIP() << "only the baseline on this CPU or build";
   for (const RobotModel& r : robots) {
     std::vector<ProblemSetup> batch;  // 42: packs of four problems and a ragged last pack
@@ -359,9 +361,13 @@ TEST(ThreadsBackend, SameBitsOnEveryInstructionSet) {
     o.seed = 5;
     std::vector<std::vector<Result>> runs;
     for (const std::string& set : sets) {
-      SimdEnv env(set.c_str());
-      runs.push_back(Solver(r, o, make_threads_backend(2)).solve_batch(batch));
-      runs.push_back(Solver(r, o, make_threads_backend(1)).solve_batch({batch[3]}));  // one problem: lanes by family
+      test::ScopedEnv env("EVOIK_THREADS_SIMD", set);
+      Solver many(r, o, make_threads_backend(2));
+      runs.push_back(many.solve_batch(batch));
+      EXPECT_NE(many.backend().description().find(", " + set + ")"), std::string::npos) << many.backend().description();
+      Solver one(r, o, make_threads_backend(1));
+      runs.push_back(one.solve_batch({batch[3]}));  // one problem: lanes by family
+      EXPECT_NE(one.backend().description().find(", " + set + ")"), std::string::npos) << one.backend().description();
     }
     for (size_t t = 2; t < runs.size(); ++t)
       for (size_t i = 0; i < runs[t].size(); ++i) {
@@ -372,6 +378,15 @@ TEST(ThreadsBackend, SameBitsOnEveryInstructionSet) {
                                       << "] vs " << sets[t / 2] << " [" << b.joints.transpose() << "]";
       }
   }
+}
+
+TEST(ThreadsBackend, UnknownInstructionSetIsAnInputError) {
+  for (const char* bad : {"bogus", "AVX2", "sse"}) {
+    test::ScopedEnv env("EVOIK_THREADS_SIMD", bad);
+    EXPECT_THROW(ThreadsBackend(1), InputError) << bad;
+  }
+  test::ScopedEnv env("EVOIK_THREADS_SIMD", "auto");
+  EXPECT_NO_THROW(ThreadsBackend(1));
 }
 
 TEST(Solver, ChainsOfOneAndThirtyTwoJoints) {

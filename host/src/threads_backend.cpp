@@ -1,6 +1,7 @@
 #include "evoik/threads_backend.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <string>
 #include <thread>
@@ -35,6 +36,7 @@ const char* simd_name(Simd s) {
 
 bool cpu_has(Simd s) {
 #ifdef EVOIK_X86_SIMD
+  __builtin_cpu_init();  // also when a backend is made by a static constructor
   if (s == Simd::Avx512) return __builtin_cpu_supports("x86-64-v4");
   if (s == Simd::Avx2) return __builtin_cpu_supports("avx2");
 #endif
@@ -62,9 +64,10 @@ Simd choose_simd() {
 }  // namespace
 
 struct ThreadsBackend::Impl {
-  explicit Impl(int threads) : pool(threads), simd(choose_simd()) {}
+  explicit Impl(int threads) : simd(choose_simd()), ran(simd), pool(threads) {}
+  Simd simd;              // the instruction set chosen (before the pool starts: choosing may throw)
+  std::atomic<Simd> ran;  // the one whose pack loop ran last (description(); a test checks the dispatch)
   detail::ThreadPool pool;
-  Simd simd;
   bool configured = false;
   int n = 0, m = 0, u = 0;
   int modified = 0, numeric = 0;
@@ -138,7 +141,8 @@ Pack pack_of(const double (&v)[kLanes]) {
 
 }  // namespace
 
-// Inlined into one function per instruction set (evaluate_packs_for below).
+// Inlined into one function per instruction set (evaluate_packs_baseline,
+// _avx2, _avx512 below; evaluate_packs_for calls the chosen one).
 template <int N>
 inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin,
                                           int end) {
@@ -316,6 +320,7 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
 template <int N>
 void ThreadsBackend::Impl::evaluate_packs_baseline(const GenerationRequest& rq, std::vector<ChildError>& errors,
                                                    int begin, int end) {
+  if (ran.load(std::memory_order_relaxed) != Simd::Baseline) ran.store(Simd::Baseline, std::memory_order_relaxed);
   evaluate_packs<N>(rq, errors, begin, end);
 }
 
@@ -324,12 +329,14 @@ template <int N>
 __attribute__((target("avx2"))) void ThreadsBackend::Impl::evaluate_packs_avx2(const GenerationRequest& rq,
                                                                                 std::vector<ChildError>& errors,
                                                                                 int begin, int end) {
+  if (ran.load(std::memory_order_relaxed) != Simd::Avx2) ran.store(Simd::Avx2, std::memory_order_relaxed);
   evaluate_packs<N>(rq, errors, begin, end);
 }
 
 template <int N>
 __attribute__((target("arch=x86-64-v4"))) void ThreadsBackend::Impl::evaluate_packs_avx512(
     const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end) {
+  if (ran.load(std::memory_order_relaxed) != Simd::Avx512) ran.store(Simd::Avx512, std::memory_order_relaxed);
   evaluate_packs<N>(rq, errors, begin, end);
 }
 #endif
@@ -356,7 +363,7 @@ void ThreadsBackend::host_parallel_for(int count, const std::function<void(int, 
 
 std::string ThreadsBackend::description() const {
   return "threads (" + std::to_string(threads()) + " worker" + (threads() == 1 ? "" : "s") + ", double, " +
-         simd_name(impl_->simd) + ")";
+         simd_name(impl_->ran.load(std::memory_order_relaxed)) + ")";
 }
 
 void ThreadsBackend::configure(const RobotModel& robot, const KernelConfig& config) {
