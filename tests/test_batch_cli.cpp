@@ -205,6 +205,42 @@ TEST_P(BatchCli, ProgressOnRequest) {
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_NE(r.err.find("rows/s"), std::string::npos) << r;
   EXPECT_NE(r.err.find("5 rows (5 valid, 5 converged, 0 invalid)"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("chunks of 2 ->"), std::string::npos) << r;
+  // without --chunk: 4096 rows on the threads backend and on CPU OpenCL devices (GPUs get more)
+  const Process d = batch(dir / "in.csv", dir / "out2.csv", {"--progress"});
+  ASSERT_EQ(d.code, 0) << d;
+  bool gpu = false;
+#if EVOIK_HAS_OPENCL
+  gpu = GetParam() == "opencl" && test::opencl_device() && test::opencl_device()->type == "GPU";
+#endif
+  EXPECT_EQ(d.err.find("chunks of 4096 ->") != std::string::npos, !gpu) << d;
+}
+
+// Reading, solving and writing overlap across chunks: rows, the messages of
+// invalid rows and the output keep the file's order over many chunks.
+TEST_P(BatchCli, ManyChunksKeepTheFilesOrder) {
+  TempDir dir("batch");
+  std::vector<std::string> rows = target_rows(23, 31);
+  for (size_t i : {2u, 9u, 10u, 17u}) rows[i] = "1,2,three,4,5,6";
+  write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
+  const Process r = batch(dir / "in.csv", dir / "out.csv", {"--chunk", "3"});
+  EXPECT_EQ(r.code, 0) << r;
+  std::ifstream out(dir / "out.csv");
+  std::string line;
+  std::getline(out, line);  // header
+  for (int i = 0; i < 23; ++i) {
+    ASSERT_TRUE(std::getline(out, line)) << "row " << i;
+    EXPECT_EQ(line.substr(0, line.find(',')), std::to_string(i)) << line;
+    const bool bad = i == 2 || i == 9 || i == 10 || i == 17;
+    EXPECT_EQ(line.find(",invalid,") != std::string::npos, bad) << line;
+  }
+  EXPECT_FALSE(std::getline(out, line)) << "extra row: " << line;
+  size_t at = 0;
+  for (int i : {2, 9, 10, 17}) {  // IN:LINE messages in order; line = row + 2 (header, 1-based)
+    const size_t p = r.err.find("in.csv:" + std::to_string(i + 2) + ": expected a number in column 3", at);
+    ASSERT_NE(p, std::string::npos) << "row " << i << "\n" << r;
+    at = p;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, BatchCli, ::testing::Values("threads", "opencl"),

@@ -8,6 +8,10 @@
 // `index,invalid,` and empty fields, and reported on stderr as
 // IN:LINE: expected ..., found ...
 // Exit: 0 every valid row converged, 1 some did not, 2 IN unreadable.
+//
+// Reading, solving and writing overlap: while the solver works on chunk k, one
+// thread parses chunk k + 1 and another formats and writes chunk k - 1 (so
+// memory holds three chunks). Rows, messages and output keep the file's order.
 #include <unistd.h>
 
 #include <cerrno>
@@ -17,6 +21,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -25,6 +30,9 @@
 #include "evoik/errors.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
+#if EVOIK_HAS_OPENCL
+#include "evoik/opencl_backend.hpp"
+#endif
 
 namespace evoik::cli {
 
@@ -89,6 +97,27 @@ struct Row {
   ProblemSetup problem;
 };
 
+/// Rows read together, with what their reading had to say.
+struct Chunk {
+  std::vector<Row> rows;
+  std::string messages;           ///< IN:LINE: ... lines of its invalid rows, printed when it is written
+  std::streamoff position = -1;   ///< input position after it (progress: ETA)
+  bool more = false;              ///< whether the input may have rows after it
+};
+
+/// Rows per chunk when --chunk is not given: enough for the device. A GPU
+/// wants many work-items per dispatch (4 per problem): 4096 problems would
+/// fill a few percent of a large one; CPUs are saturated by a few thousand.
+int default_chunk(const Solver& solver) {
+#if EVOIK_HAS_OPENCL
+  if (const auto* cl = dynamic_cast<const OpenClBackend*>(&solver.backend()); cl && cl->device().type == "GPU")
+    return static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(cl->max_batch(), 1), 1 << 17));
+#else
+  (void)solver;
+#endif
+  return 4096;
+}
+
 class BatchCommand : public Command {
  public:
   explicit BatchCommand(CLI::App& app)
@@ -98,7 +127,9 @@ class BatchCommand : public Command {
         ->required();
     sub_->add_option("--out", out_, "Output CSV: index,converged,generations,q1..qn,position_error_mm,orientation_error_deg")
         ->required();
-    sub_->add_option("--chunk", chunk_, "Rows solved together (default 4096); memory is bounded by it")
+    sub_->add_option("--chunk", chunk_,
+                     "Rows solved together (default 4096; on an OpenCL GPU 131072, or what fits its memory); memory is "
+                     "bounded by three chunks")
         ->check(CLI::Range(1, 1 << 24));
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units for rows without their own (default: home)");
     sub_->add_flag("--progress", progress_, "Report progress on stderr even when it is not a terminal");
@@ -131,70 +162,91 @@ class BatchCommand : public Command {
     out << ",position_error_mm,orientation_error_deg\n";
     out << std::setprecision(10);
 
-    const bool show_progress = progress_ || ::isatty(STDERR_FILENO);
-    const bool terminal = ::isatty(STDERR_FILENO);
-    const auto t0 = std::chrono::steady_clock::now();
-    std::uint64_t line_number = 1, next_index = 0, rows = 0, invalid = 0, valid = 0, converged = 0;
-    std::vector<Row> chunk;
-    std::vector<ProblemSetup> problems;
-    chunk.reserve(static_cast<size_t>(chunk_));
-    std::string line;
-    bool more = true;
-    while (more) {
-      chunk.clear();
-      while (chunk.size() < static_cast<size_t>(chunk_) && (more = static_cast<bool>(std::getline(in, line)))) {
-        ++line_number;
-        if (trim(line).empty()) continue;  // blank lines are not rows
-        Row r;
-        r.index = next_index++;
-        r.valid = parse_row(robot, line, line_number, default_start, r.problem);
-        r.problem.id = static_cast<std::uint32_t>(r.index);
-        chunk.push_back(std::move(r));
-      }
-      if (chunk.empty()) break;
-      problems.clear();
-      for (const Row& r : chunk)
+    show_progress_ = progress_ || ::isatty(STDERR_FILENO);
+    terminal_ = ::isatty(STDERR_FILENO);
+    t0_ = std::chrono::steady_clock::now();
+    if (chunk_ == 0) chunk_ = default_chunk(solver);
+    // one reader and one writer at a time: each future is collected before the next is started
+    std::future<Chunk> reading = std::async(std::launch::async, [&] { return read_chunk(in, robot, default_start); });
+    std::future<void> writing;
+    for (;;) {
+      Chunk chunk = reading.get();
+      if (chunk.rows.empty()) break;
+      if (chunk.more) reading = std::async(std::launch::async, [&] { return read_chunk(in, robot, default_start); });
+      std::vector<ProblemSetup> problems;
+      for (const Row& r : chunk.rows)
         if (r.valid) problems.push_back(r.problem);
-      const std::vector<Result> results = solver.solve_batch(problems);
-      size_t next_result = 0;
-      for (const Row& r : chunk) {
-        ++rows;
-        if (!r.valid) {
-          ++invalid;
-          out << r.index << ",invalid,";
-          for (int j = 0; j < n + 2; ++j) out << ',';
-          out << '\n';
-          continue;
-        }
-        const Result& res = results[next_result++];
-        ++valid;
-        if (res.converged()) ++converged;
-        const Eigen::VectorXd q = robot.joints_to_declared(res.joints);
-        out << r.index << ',' << (res.converged() ? "true" : "false") << ',' << res.generations;
-        for (int j = 0; j < n; ++j) out << ',' << q[j];
-        out << ',' << res.position_error_mm << ',' << res.orientation_error_deg << '\n';
-      }
-      if (!out) throw InputError(out_ + ".tmp: write failed");
-      if (show_progress) report(rows, t0, in, file_size, more, terminal);
+      std::vector<Result> results = solver.solve_batch(problems);
+      if (writing.valid()) writing.get();
+      writing = std::async(std::launch::async, [&, c = std::move(chunk), res = std::move(results)] {
+        write_chunk(out, robot, c, res, file_size);
+      });
+      if (!reading.valid()) break;
     }
-    if (in.bad()) throw InputError(in_ + ": read failed after line " + std::to_string(line_number));
+    if (writing.valid()) writing.get();
+    if (in.bad()) throw InputError(in_ + ": read failed after line " + std::to_string(line_number_));
     output.commit();
-    if (show_progress) {
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::cerr << (terminal ? "\r\033[K" : "") << "evoik batch: " << rows << " rows (" << valid << " valid, " << converged
-                << " converged, " << invalid << " invalid) in " << std::fixed << std::setprecision(1) << s << " s -> "
-                << out_ << "\n";
+    if (show_progress_) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+      std::cerr << (terminal_ ? "\r\033[K" : "") << "evoik batch: " << rows_ << " rows (" << valid_ << " valid, "
+                << converged_ << " converged, " << invalid_ << " invalid) in " << std::fixed << std::setprecision(1) << s
+                << " s, chunks of " << chunk_ << " -> " << out_ << "\n";
     }
-    return converged == valid ? 0 : 1;
+    return converged_ == valid_ ? 0 : 1;
   }
 
  private:
-  /// Parses one data row into `p`; on error prints IN:LINE: expected ..., found ... and returns false.
+  /// The next chunk_ rows of `in` (on the reader thread).
+  Chunk read_chunk(std::istream& in, const RobotModel& robot, const Eigen::VectorXd& default_start) {
+    Chunk c;
+    c.rows.reserve(static_cast<size_t>(chunk_));
+    std::string line;
+    while (c.rows.size() < static_cast<size_t>(chunk_) && (c.more = static_cast<bool>(std::getline(in, line)))) {
+      ++line_number_;
+      if (trim(line).empty()) continue;  // blank lines are not rows
+      Row r;
+      r.index = next_index_++;
+      r.valid = parse_row(robot, line, line_number_, default_start, r.problem, c.messages);
+      r.problem.id = static_cast<std::uint32_t>(r.index);
+      c.rows.push_back(std::move(r));
+    }
+    c.position = c.more ? static_cast<std::streamoff>(in.tellg()) : -1;
+    return c;
+  }
+
+  /// Writes a solved chunk, its messages and the progress (on the writer thread).
+  void write_chunk(std::ostream& out, const RobotModel& robot, const Chunk& c, const std::vector<Result>& results,
+                   std::uintmax_t file_size) {
+    const int n = robot.dof();
+    std::cerr << c.messages;
+    size_t next_result = 0;
+    for (const Row& r : c.rows) {
+      ++rows_;
+      if (!r.valid) {
+        ++invalid_;
+        out << r.index << ",invalid,";
+        for (int j = 0; j < n + 2; ++j) out << ',';
+        out << '\n';
+        continue;
+      }
+      const Result& res = results[next_result++];
+      ++valid_;
+      if (res.converged()) ++converged_;
+      const Eigen::VectorXd q = robot.joints_to_declared(res.joints);
+      out << r.index << ',' << (res.converged() ? "true" : "false") << ',' << res.generations;
+      for (int j = 0; j < n; ++j) out << ',' << q[j];
+      out << ',' << res.position_error_mm << ',' << res.orientation_error_deg << '\n';
+    }
+    if (!out) throw InputError(out_ + ".tmp: write failed");
+    if (show_progress_) report(c.position, file_size, c.more);
+  }
+
+  /// Parses one data row into `p`; on error appends IN:LINE: expected ..., found ... to `messages` and returns false.
   bool parse_row(const RobotModel& robot, const std::string& line, std::uint64_t line_number,
-                 const Eigen::VectorXd& default_start, ProblemSetup& p) const {
+                 const Eigen::VectorXd& default_start, ProblemSetup& p, std::string& messages) const {
     const int n = robot.dof();
     const auto fail = [&](const std::string& what) {
-      std::cerr << in_ << ":" << line_number << ": " << what << "\n";
+      messages += in_ + ":" + std::to_string(line_number) + ": " + what + "\n";
       return false;
     };
     std::vector<std::string> fields;
@@ -242,29 +294,32 @@ class BatchCommand : public Command {
     return true;
   }
 
-  static void report(std::uint64_t rows, std::chrono::steady_clock::time_point t0, std::ifstream& in,
-                     std::uintmax_t file_size, bool more, bool terminal) {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double rate = s > 0 ? static_cast<double>(rows) / s : 0.0;
+  void report(std::streamoff pos, std::uintmax_t file_size, bool more) const {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    const double rate = s > 0 ? static_cast<double>(rows_) / s : 0.0;
     std::ostringstream m;
-    m << "evoik batch: " << rows << " rows, " << std::fixed << std::setprecision(0) << rate << " rows/s";
+    m << "evoik batch: " << rows_ << " rows, " << std::fixed << std::setprecision(0) << rate << " rows/s";
     if (more && file_size > 0) {
-      const std::streamoff pos = in.tellg();
       if (pos > 0) {
         const double fraction = static_cast<double>(pos) / static_cast<double>(file_size);
         if (fraction > 0 && fraction < 1) m << ", ETA " << duration_text(s / fraction - s);
       }
     }
-    if (terminal)
+    if (terminal_)
       std::cerr << "\r\033[K" << m.str() << std::flush;
     else
       std::cerr << m.str() << "\n";
   }
 
   std::string robot_, in_, out_, start_;
-  int chunk_ = 4096;
+  int chunk_ = 0;  // 0: default_chunk()
   bool progress_ = false;
   SolverFlags flags_;
+  // the run's state: the reader's (line_number_, next_index_) and the writer's (the rest)
+  std::uint64_t line_number_ = 1, next_index_ = 0;
+  std::uint64_t rows_ = 0, invalid_ = 0, valid_ = 0, converged_ = 0;
+  bool show_progress_ = false, terminal_ = false;
+  std::chrono::steady_clock::time_point t0_;
 };
 
 }  // namespace
