@@ -2,16 +2,20 @@
 //
 // IN: a header line, then one target per row: x,y,z,a,b,c (robot units, ZYX),
 // optionally followed by n start joints (robot units). Rows are read, solved
-// and written one chunk at a time, so memory is bounded by the chunk size.
+// and written one chunk at a time, so memory is bounded by the chunk size
+// (three chunks: see below).
 // OUT: index,converged,generations,q1..qn,position_error_mm,orientation_error_deg,
 // written to OUT.tmp and renamed at the end. A malformed row is written as
 // `index,invalid,` and empty fields, and reported on stderr as
 // IN:LINE: expected ..., found ...
-// Exit: 0 every valid row converged, 1 some did not, 2 IN unreadable.
+// Exit: 0 every valid row converged, 1 some did not, 2 IN unreadable or OUT
+// unwritable, 3 no usable OpenCL device (main.cpp maps the errors).
 //
 // Reading, solving and writing overlap: while the solver works on chunk k, one
 // thread parses chunk k + 1 and another formats and writes chunk k - 1 (so
 // memory holds three chunks). Rows, messages and output keep the file's order.
+// Chunks under kThreadedChunk rows are read and written on the caller instead,
+// in the same order (a thread per chunk would cost more than it overlaps).
 #include <unistd.h>
 
 #include <cerrno>
@@ -21,6 +25,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <atomic>
 #include <future>
 #include <iomanip>
 #include <iostream>
@@ -97,6 +102,8 @@ struct Row {
   ProblemSetup problem;
 };
 
+constexpr int kThreadedChunk = 256;
+
 /// Rows read together, with what their reading had to say.
 struct Chunk {
   std::vector<Row> rows;
@@ -167,19 +174,40 @@ class BatchCommand : public Command {
     t0_ = std::chrono::steady_clock::now();
     if (chunk_ == 0) chunk_ = default_chunk(solver);
     // one reader and one writer at a time: each future is collected before the next is started
-    std::future<Chunk> reading = std::async(std::launch::async, [&] { return read_chunk(in, robot, default_start); });
+    const auto policy = chunk_ >= kThreadedChunk ? std::launch::async : std::launch::deferred;
+    const auto read_next = [&] { return std::async(policy, [&] { return read_chunk(in, robot, default_start); }); };
+    std::future<Chunk> reading = read_next();
     std::future<void> writing;
     for (;;) {
       Chunk chunk = reading.get();
       if (chunk.rows.empty()) break;
-      if (chunk.more) reading = std::async(std::launch::async, [&] { return read_chunk(in, robot, default_start); });
+      if (chunk.more) reading = read_next();
+      if (write_failed_.load()) writing.get();  // rethrows: no solve for an output that cannot be written
       std::vector<ProblemSetup> problems;
-      for (const Row& r : chunk.rows)
-        if (r.valid) problems.push_back(r.problem);
-      std::vector<Result> results = solver.solve_batch(problems);
+      for (Row& r : chunk.rows)
+        if (r.valid) problems.push_back(std::move(r.problem));  // the writer needs rows' indices, not problems
+      std::vector<Result> results;
+      try {
+        results = solver.solve_batch(problems);
+      } catch (...) {
+        // the rows before this chunk are written and this chunk's messages said, then the error
+        if (writing.valid()) {
+          try {
+            writing.get();
+          } catch (...) {
+          }
+        }
+        std::cerr << chunk.messages;
+        throw;
+      }
       if (writing.valid()) writing.get();
-      writing = std::async(std::launch::async, [&, c = std::move(chunk), res = std::move(results)] {
-        write_chunk(out, robot, c, res, file_size);
+      writing = std::async(policy, [&, c = std::move(chunk), res = std::move(results)] {
+        try {
+          write_chunk(out, robot, c, res, file_size);
+        } catch (...) {
+          write_failed_ = true;
+          throw;
+        }
       });
       if (!reading.valid()) break;
     }
@@ -319,6 +347,7 @@ class BatchCommand : public Command {
   std::uint64_t line_number_ = 1, next_index_ = 0;
   std::uint64_t rows_ = 0, invalid_ = 0, valid_ = 0, converged_ = 0;
   bool show_progress_ = false, terminal_ = false;
+  std::atomic<bool> write_failed_{false};  // set by the writer; the caller stops solving
   std::chrono::steady_clock::time_point t0_;
 };
 
