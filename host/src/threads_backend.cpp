@@ -67,6 +67,9 @@ struct ThreadsBackend::Impl {
   explicit Impl(int threads) : simd(choose_simd()), ran(simd), pool(threads) {}
   Simd simd;              // the instruction set chosen (before the pool starts: choosing may throw)
   std::atomic<Simd> ran;  // the one whose pack loop ran last (description(); a test checks the dispatch)
+  void note_ran(Simd s) {  // no store, so no shared cache line written, once it holds
+    if (ran.load(std::memory_order_relaxed) != s) ran.store(s, std::memory_order_relaxed);
+  }
   detail::ThreadPool pool;
   bool configured = false;
   int n = 0, m = 0, u = 0;
@@ -144,8 +147,9 @@ Pack pack_of(const double (&v)[kLanes]) {
 // Inlined into one function per instruction set (evaluate_packs_baseline,
 // _avx2, _avx512 below; evaluate_packs_for calls the chosen one).
 template <int N>
-inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin,
-                                          int end) {
+inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq,
+                                                                                std::vector<ChildError>& errors,
+                                                                                int begin, int end) {
   using namespace kern::p;
   const int n = N > 0 ? N : this->n;
   const int next = 1 - current;
@@ -320,7 +324,7 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
 template <int N>
 void ThreadsBackend::Impl::evaluate_packs_baseline(const GenerationRequest& rq, std::vector<ChildError>& errors,
                                                    int begin, int end) {
-  if (ran.load(std::memory_order_relaxed) != Simd::Baseline) ran.store(Simd::Baseline, std::memory_order_relaxed);
+  note_ran(Simd::Baseline);
   evaluate_packs<N>(rq, errors, begin, end);
 }
 
@@ -329,14 +333,14 @@ template <int N>
 __attribute__((target("avx2"))) void ThreadsBackend::Impl::evaluate_packs_avx2(const GenerationRequest& rq,
                                                                                 std::vector<ChildError>& errors,
                                                                                 int begin, int end) {
-  if (ran.load(std::memory_order_relaxed) != Simd::Avx2) ran.store(Simd::Avx2, std::memory_order_relaxed);
+  note_ran(Simd::Avx2);
   evaluate_packs<N>(rq, errors, begin, end);
 }
 
 template <int N>
 __attribute__((target("arch=x86-64-v4"))) void ThreadsBackend::Impl::evaluate_packs_avx512(
     const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end) {
-  if (ran.load(std::memory_order_relaxed) != Simd::Avx512) ran.store(Simd::Avx512, std::memory_order_relaxed);
+  note_ran(Simd::Avx512);
   evaluate_packs<N>(rq, errors, begin, end);
 }
 #endif
