@@ -106,9 +106,12 @@ TEST(OpenClCli, BuildOptionsAndBuildLogFromTheEnvironment) {
                                                             {"EVOIK_OPENCL_OPTIONS", options},
                                                             {"EVOIK_OPENCL_BUILD_LOG", "1"}};
   };
-  const Process bad = run_evoik(solve, env("-cl-evoik-no-such-option"));
+  // a macro that turns the kernel's name into a number: a failed build on every compiler
+  // (an unknown -cl- option might be ignored by some drivers)
+  const Process bad = run_evoik(solve, env("-Devk_generation=1"));
   EXPECT_EQ(bad.code, 3) << bad;
-  EXPECT_NE(bad.err.find("-cl-evoik-no-such-option"), std::string::npos) << bad;
+  EXPECT_NE(bad.err.find("-Devk_generation=1"), std::string::npos) << bad;
+  EXPECT_NE(bad.err.find("build log"), std::string::npos) << bad;
   EXPECT_EQ(bad.out, "") << bad;
   const Process first = run_evoik(solve, env("-DEVK_TEST_EXTRA=1"));
   ASSERT_EQ(first.code, 0) << first;
