@@ -25,6 +25,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <atomic>
 #include <future>
 #include <iomanip>
@@ -35,9 +36,6 @@
 #include "evoik/errors.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
-#if EVOIK_HAS_OPENCL
-#include "evoik/opencl_backend.hpp"
-#endif
 
 namespace evoik::cli {
 
@@ -112,18 +110,6 @@ struct Chunk {
   bool more = false;              ///< whether the input may have rows after it
 };
 
-/// Rows per chunk when --chunk is not given: enough for the device. A GPU
-/// wants many work-items per dispatch (4 per problem): 4096 problems would
-/// fill a few percent of a large one; CPUs are saturated by a few thousand.
-int default_chunk(const Solver& solver) {
-#if EVOIK_HAS_OPENCL
-  if (const auto* cl = dynamic_cast<const OpenClBackend*>(&solver.backend()); cl && cl->device().type == "GPU")
-    return static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(cl->max_batch(), 1), 1 << 17));
-#else
-  (void)solver;
-#endif
-  return 4096;
-}
 
 class BatchCommand : public Command {
  public:
@@ -172,7 +158,7 @@ class BatchCommand : public Command {
     show_progress_ = progress_ || ::isatty(STDERR_FILENO);
     terminal_ = ::isatty(STDERR_FILENO);
     t0_ = std::chrono::steady_clock::now();
-    if (chunk_ == 0) chunk_ = default_chunk(solver);
+    if (chunk_ == 0) chunk_ = static_cast<int>(std::min<std::size_t>(solver.backend().preferred_batch(), 1 << 24));
     // one reader and one writer at a time: each future is collected before the next is started
     const auto policy = chunk_ >= kThreadedChunk ? std::launch::async : std::launch::deferred;
     const auto read_next = [&] { return std::async(policy, [&] { return read_chunk(in, robot, default_start); }); };
@@ -340,7 +326,7 @@ class BatchCommand : public Command {
   }
 
   std::string robot_, in_, out_, start_;
-  int chunk_ = 0;  // 0: default_chunk()
+  int chunk_ = 0;  // 0: the backend's preferred_batch()
   bool progress_ = false;
   SolverFlags flags_;
   // the run's state: the reader's (line_number_, next_index_) and the writer's (the rest)

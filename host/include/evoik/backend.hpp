@@ -7,6 +7,7 @@
 // parent indices and per-child parameters, and returns only the errors.
 // Joints cross back only for the children the host asks for.
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -96,6 +97,10 @@ class Backend {
   virtual void host_parallel_for(int count, const std::function<void(int, int)>& fn) {
     if (count > 0) fn(0, count);
   }
+  /// Problems per solve_batch that keep this backend busy (after configure()):
+  /// what a streaming caller such as `evoik batch` takes per chunk. CPUs are
+  /// saturated by a few thousand.
+  virtual std::size_t preferred_batch() const { return 4096; }
 };
 
 }  // namespace evoik

@@ -82,6 +82,9 @@ class OpenClBackend : public Backend {
   bool program_from_cache() const;
   /// The largest batch that fits the device memory (after configure()).
   std::size_t max_batch() const;
+  /// GPUs: 131072 problems (4 work-items each), or max_batch() where less; a
+  /// few thousand would fill a few percent of a large GPU. CPU devices: 4096.
+  std::size_t preferred_batch() const override;
 
  private:
   struct Impl;

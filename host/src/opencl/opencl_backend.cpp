@@ -345,6 +345,10 @@ std::string OpenClBackend::description() const {
 const DeviceInfo& OpenClBackend::device() const { return impl_->device.info; }
 bool OpenClBackend::program_from_cache() const { return impl_->from_cache; }
 std::size_t OpenClBackend::max_batch() const { return impl_->max_problems; }
+std::size_t OpenClBackend::preferred_batch() const {
+  if (impl_->device.info.type != "GPU") return Backend::preferred_batch();
+  return std::min<std::size_t>(std::max<std::size_t>(impl_->max_problems, 1), std::size_t{1} << 17);
+}
 
 void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& config) {
   Impl& s = *impl_;
