@@ -351,6 +351,24 @@ TEST(CliSolve, BadTargetsExitWith2AndOneLine) {
   }
 }
 
+// Solver flags out of range are bad input, found before any work starts
+// (--threads 100000 once started 100,000 threads).
+TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--threads", "100000"}, "--threads: expected 0 (all cores) to 1024, found 100000"},
+      {{"--threads", "-1"}, "--threads: expected 0 (all cores) to 1024, found -1"},
+  };
+  for (const auto& [flags, says] : cases) {
+    std::vector<std::string> args{"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_EQ(r.out, "") << r;
+    EXPECT_TRUE(one_line(r.err)) << r;
+    EXPECT_NE(r.err.find(says), std::string::npos) << "expected \"" << says << "\"\n" << r;
+  }
+}
+
 TEST(Cli, VersionAndHelpExitWith0) {
   const CliRun v = run_cli({"--version"});
   EXPECT_EQ(v.code, 0) << v;

@@ -389,6 +389,21 @@ TEST(ThreadsBackend, UnknownInstructionSetIsAnInputError) {
   EXPECT_NO_THROW(ThreadsBackend(1));
 }
 
+TEST(ThreadsBackend, WorkerCountOutsideItsRangeIsAnInputError) {
+  for (int bad : {-1, ThreadsBackend::kMaxThreads + 1, 100000}) {
+    try {
+      ThreadsBackend b(bad);
+      ADD_FAILURE() << bad << " workers: no error, " << b.threads() << " workers";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("expected 0 (all cores) to 1024 worker threads, found " + std::to_string(bad)),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(ThreadsBackend(3).threads(), 3);
+  EXPECT_GE(ThreadsBackend(0).threads(), 1);
+}
+
 TEST(Solver, ChainsOfOneAndThirtyTwoJoints) {
   // The smallest and the largest chains a robot file may describe.
   std::string snake = "name: snake32\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";

@@ -209,7 +209,6 @@ SolverOptions SolverFlags::options() const {
   o.seed = seed;
   o.precision = precision == "double" ? Precision::Double : Precision::Float;
   o.joint_limits = !ignore_limits;
-  if (threads < 0) throw InputError("--threads: expected >= 0, found " + std::to_string(threads));
   o.validate();
   return o;
 }

@@ -355,8 +355,16 @@ void ThreadsBackend::Impl::evaluate_packs_for(const GenerationRequest& rq, std::
   evaluate_packs_baseline<N>(rq, errors, begin, end);
 }
 
-ThreadsBackend::ThreadsBackend(int threads)
-    : impl_(std::make_unique<Impl>(threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency()))) {}
+namespace {
+int checked_workers(int threads) {
+  if (threads < 0 || threads > ThreadsBackend::kMaxThreads)
+    throw InputError("threads backend: expected 0 (all cores) to " + std::to_string(ThreadsBackend::kMaxThreads) +
+                     " worker threads, found " + std::to_string(threads));
+  return threads > 0 ? threads : std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, ThreadsBackend::kMaxThreads);
+}
+}  // namespace
+
+ThreadsBackend::ThreadsBackend(int threads) : impl_(std::make_unique<Impl>(checked_workers(threads))) {}
 ThreadsBackend::~ThreadsBackend() = default;
 
 int ThreadsBackend::threads() const { return impl_->pool.size(); }

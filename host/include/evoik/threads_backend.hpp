@@ -10,7 +10,11 @@ namespace evoik {
 /// not depend on the thread count.
 class ThreadsBackend : public Backend {
  public:
-  /// threads = 0: std::thread::hardware_concurrency().
+  /// The most workers a backend takes (far more than any machine's cores:
+  /// more threads than cores only add switching).
+  static constexpr int kMaxThreads = 1024;
+  /// threads = 0: std::thread::hardware_concurrency(). Outside 0 to
+  /// kMaxThreads: an InputError.
   explicit ThreadsBackend(int threads = 0);
   ~ThreadsBackend() override;
   ThreadsBackend(const ThreadsBackend&) = delete;
