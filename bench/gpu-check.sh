@@ -95,6 +95,9 @@ RC=$?
 RESULT[devices]="exit $RC"
 DEVICE=$("${RUN[@]}" build/host/evoik devices --json 2>/dev/null | grep -o '"name": "[^"]*"' | head -1 | cut -d'"' -f4)
 RESULT[device]=${DEVICE:-none}
+# NVIDIA's build option for ptxas's resource report (other drivers reject it)
+NV_VERBOSE=
+"${RUN[@]}" build/host/evoik devices 2>/dev/null | grep -qi nvidia && NV_VERBOSE=-cl-nv-verbose
 
 section "kernel resources (the driver's compiler, -cl-nv-verbose)"
 # ptxas's registers, stack and spills per configuration, from the build log
@@ -102,7 +105,7 @@ section "kernel resources (the driver's compiler, -cl-nv-verbose)"
 for cfg in "puma560 float" "puma560 double" "pa10-7c float"; do
   set -- $cfg
   [ -x build/bench/evoik-bench ] || { echo "no build/bench/evoik-bench: skipped"; break; }
-  LOG=$(EVOIK_OPENCL_OPTIONS=-cl-nv-verbose EVOIK_OPENCL_BUILD_LOG=1 EVOIK_CACHE_DIR=$TMP/cache-verbose timeout 20 \
+  LOG=$(EVOIK_OPENCL_OPTIONS=$NV_VERBOSE EVOIK_OPENCL_BUILD_LOG=1 EVOIK_CACHE_DIR=$TMP/cache-verbose timeout 20 \
     "${RUN[@]}" build/bench/evoik-bench throughput --robot "$1" --backend opencl --precision "$2" --batch 16 --warmup 0 \
     --quiet 2>&1 >/dev/null)
   echo "$1 $2:"
@@ -133,8 +136,8 @@ LEFT=$(( 290 - ELAPSED ))
 if [ "$LEFT" -lt 30 ]; then
   echo "skipped: $ELAPSED s used"
 elif [ -x build/bench/evoik-bench ]; then
-  # 50 s kept for the kernel variants below
-  timeout "$(( LEFT > 100 ? LEFT - 50 : LEFT ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend both \
+  # 75 s kept for the kernel variants below
+  timeout "$(( LEFT > 125 ? LEFT - 75 : LEFT ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend both \
     --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench.log"
   RESULT[threads]=$(grep -o 'threads: [0-9]* solves/s' "$TMP/bench.log" | head -1)
   RESULT[opencl]=$(grep -o 'opencl: [0-9]* solves/s' "$TMP/bench.log" | head -1)
@@ -169,38 +172,42 @@ PY
 fi
 
 section "kernel variants (opencl only, batch $BATCH)"
-# The same bench with the kernel built otherwise, to choose by measurement
-# (bench/ptx-resources.sh estimates registers offline, without a GPU):
-#   maxrreg128  -cl-nv-maxrregcount=128: more resident work-items (at 162 registers
-#               12 warps per SM, at 128 16), some spills
-#   inline      every kernel function always_inline (bench/ptx-resources.sh,
-#               6 joints, float: 207 registers and 1,992 bytes of stack against
-#               162 and 2,888; on PoCL it cost 3 % more instructions, so it is
-#               not the default)
-mkdir -p "$TMP/k-inline"
-cp "$ROOT"/kernels/*.cl "$ROOT"/kernels/*.h "$TMP/k-inline/"
-sed -i 's|^#define EVK_FN static inline$|#define EVK_FN static inline __attribute__((always_inline))|' "$TMP/k-inline/evk_common.h"
-grep -q '^#define EVK_FN static inline __attribute__((always_inline))$' "$TMP/k-inline/evk_common.h" ||
-  echo "note: the inline variant did not apply (EVK_FN changed?)"
-for variant in maxrreg128 inline; do
+# The same bench with the kernel built otherwise, to choose by measurement;
+# each prints the driver's registers and local memory (-cl-nv-verbose) too.
+# bench/ptx-resources.sh's offline estimates (clang 14 + ptxas, sm_90, 6
+# joints, float; registers / stack bytes / spill bytes):
+#   default     162 / 2,888 / 0
+#   maxrreg128  -cl-nv-maxrregcount=128: more resident work-items (at 162
+#               registers 12 warps per SM, at 128 16), some spills
+#   inline      -DEVK_INLINE=1, every function always_inline: 207 / 1,992 / 0
+#               (on PoCL it cost 3 % more instructions)
+#   unroll      -DEVK_UNROLL=1, joint loops and 6 x 6 algebra unrolled:
+#               255 / 712 / 200 (a quarter of the local memory)
+for variant in maxrreg128 inline unroll; do
   LEFT=$(( 290 - ( $(date +%s) - START ) ))
-  if [ "$LEFT" -lt 40 ] || [ ! -x build/bench/evoik-bench ]; then
+  if [ "$LEFT" -lt 30 ] || [ ! -x build/bench/evoik-bench ]; then
     echo "$variant: skipped ($(( $(date +%s) - START )) s used)"
     continue
   fi
   case $variant in
-    maxrreg128) VENV=(EVOIK_OPENCL_OPTIONS=-cl-nv-maxrregcount=128) ;;
-    inline) VENV=(EVOIK_KERNEL_DIR=$TMP/k-inline) ;;
+    maxrreg128) VOPT=-cl-nv-maxrregcount=128 ;;
+    inline) VOPT=-DEVK_INLINE=1 ;;
+    unroll) VOPT=-DEVK_UNROLL=1 ;;
   esac
-  env "${VENV[@]}" timeout "$(( LEFT - 10 ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend opencl \
-    --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench-$variant.log" | tail -1
+  echo "$variant ($VOPT):"
+  EVOIK_OPENCL_OPTIONS="$VOPT $NV_VERBOSE" EVOIK_OPENCL_BUILD_LOG=1 timeout "$(( LEFT > 80 ? 25 : LEFT - 5 ))" \
+    "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend opencl --batch "$BATCH" --quiet \
+    > "$TMP/bench-$variant.log" 2>&1
+  grep -iE 'registers|spill|stack' "$TMP/bench-$variant.log" | sed 's/^/  /' | head -6
+  grep -E 'opencl' "$TMP/bench-$variant.log" | tail -1
   RESULT[$variant]=$(grep -o 'opencl: [0-9]* solves/s' "$TMP/bench-$variant.log" | head -1)
+  [ -n "${RESULT[$variant]}" ] || echo "  no result: $(grep -v '^ *$' "$TMP/bench-$variant.log" | tail -1 | cut -c1-300)"
 done
 
 section "summary"
 printf '%-10s %s\n' "GPU" "${RESULT[gpu]}" "device" "${RESULT[device]}" "devices" "${RESULT[devices]}" \
   "tests" "${RESULT[tests]}" "threads" "${RESULT[threads]:-not run}" "opencl" "${RESULT[opencl]:-not run}" \
-  "maxrreg128" "${RESULT[maxrreg128]:-not run}" "inline" "${RESULT[inline]:-not run}" \
+  "maxrreg128" "${RESULT[maxrreg128]:-not run}" "inline" "${RESULT[inline]:-not run}" "unroll" "${RESULT[unroll]:-not run}" \
   "regs" "puma560 float: ${RESULT[res_puma560_float]:-?}; double: ${RESULT[res_puma560_double]:-?}; pa10-7c float: ${RESULT[res_pa10-7c_float]:-?}" \
   "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg)" "time" "$(( $(date +%s) - START )) s"
 rm -rf "$TMP"

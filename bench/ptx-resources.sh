@@ -12,8 +12,11 @@
 #
 # Needs (not project dependencies): clang-14 and libclc-14 (Debian), ptxas.
 #   bench/ptx-resources.sh [ARCH]          ARCH: sm_90 (H100, default), sm_80, ...
+# Each row is measured for the default build and for the GPU tuning options
+# of kernels/evk_common.h (-DEVK_INLINE=1, -DEVK_UNROLL=1).
 # Environment: EVOIK_KERNEL_DIR, a folder of kernel files to measure instead
-# of kernels/ (as the backend takes it).
+# of kernels/ (as the backend takes it); EVOIK_OPENCL_OPTIONS, build options
+# added to every row (as the backend adds them).
 set -euo pipefail
 # a relative EVOIK_KERNEL_DIR is relative to where the script was started
 KDIR=${EVOIK_KERNEL_DIR:-}
@@ -36,13 +39,14 @@ if [ -n "$KDIR" ]; then
   shopt -u nullglob
 fi
 echo "generation kernel, EVK_W=1, m=24, u=4, standard D-H, analytic Jacobian; $("$CLANG" --version | head -1); $ARCH"
-printf '%-6s %-7s %10s %12s %14s\n' joints real registers "stack bytes" "spill st/ld"
+printf '%-6s %-7s %-15s %10s %12s %14s\n' joints real options registers "stack bytes" "spill st/ld"
 for n in 4 6 7; do
   for dbl in 0 1; do
+  for tuning in "" -DEVK_INLINE=1 -DEVK_UNROLL=1; do
     # the backend's options for a GPU (NVIDIA's devices report correctly rounded float division and sqrt)
     "$CLANG" -x cl -cl-std=CL1.2 -target nvptx64-nvidia-nvcl -O3 -Xclang -finclude-default-header \
       -Xclang -mlink-builtin-bitcode -Xclang "$CLC" -I"$TMP" -DEVK_N=$n -DEVK_M=24 -DEVK_U=4 -DEVK_MODIFIED=0 \
-      -DEVK_NUMERIC=0 -DEVK_DOUBLE=$dbl -DEVK_W=1 -cl-fp32-correctly-rounded-divide-sqrt -Wno-everything \
+      -DEVK_NUMERIC=0 -DEVK_DOUBLE=$dbl -DEVK_W=1 -cl-fp32-correctly-rounded-divide-sqrt -Wno-everything $tuning ${EVOIK_OPENCL_OPTIONS:-} \
       -S "$TMP/generation.cl" -o "$TMP/g.ptx"
     # clang 14 writes PTX 3.2 for sm_20; the code is the same for newer targets
     sed -i "s/^\.version .*/.version 7.8/; s/^\.target .*/.target $ARCH/" "$TMP/g.ptx"
@@ -52,6 +56,8 @@ for n in 4 6 7; do
     REGS=$(echo "$K" | grep -o 'Used [0-9]* registers' | grep -o '[0-9]*' | head -1 || true)
     STACK=$(echo "$K" | grep -o '[0-9]* bytes stack frame' | grep -o '^[0-9]*' | head -1 || true)
     SPILL=$(echo "$K" | sed -n 's/.* \([0-9]*\) bytes spill stores, \([0-9]*\) bytes spill loads.*/\1\/\2/p' | head -1 || true)
-    printf '%-6s %-7s %10s %12s %14s\n' "$n" "$([ $dbl = 1 ] && echo double || echo float)" "${REGS:-?}" "${STACK:-?}" "${SPILL:-?}"
+    printf '%-6s %-7s %-15s %10s %12s %14s\n' "$n" "$([ $dbl = 1 ] && echo double || echo float)" "${tuning:-default}" \
+      "${REGS:-?}" "${STACK:-?}" "${SPILL:-?}"
+  done
   done
 done

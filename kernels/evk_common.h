@@ -10,8 +10,25 @@
 #ifdef __OPENCL_C_VERSION__
 #define EVK_OPENCL 1
 /* static: in OpenCL C (C99 semantics) "inline" alone gives no external
- * definition, a link error wherever the compiler declines to inline. */
+ * definition, a link error wherever the compiler declines to inline.
+ * Two build options for GPUs, off by default until measured on one
+ * (bench/gpu-check.sh times both; bench/ptx-resources.sh estimates their
+ * registers and local memory offline; they change no result):
+ *   -DEVK_INLINE=1   every function always_inline, so that the arrays they
+ *                    take by pointer can live in registers
+ *   -DEVK_UNROLL=1   the loops over joints and the 6 x 6 algebra fully
+ *                    unrolled (#pragma unroll), so that no array is indexed
+ *                    at run time (which puts it in local memory on a GPU) */
+#if defined(EVK_INLINE) && EVK_INLINE
+#define EVK_FN static inline __attribute__((always_inline))
+#else
 #define EVK_FN static inline
+#endif
+#if defined(EVK_UNROLL) && EVK_UNROLL
+#define EVK_UNROLLED _Pragma("unroll")
+#else
+#define EVK_UNROLLED
+#endif
 #define EVK_ROBOT_AS __constant
 typedef uint evk_u32;
 #define EVK_MULHI(a, b) mul_hi((uint)(a), (uint)(b))
@@ -25,6 +42,7 @@ typedef uint evk_u32;
 #define EVK_FN inline
 #endif
 #define EVK_ROBOT_AS
+#define EVK_UNROLLED /* GCC unrolls the loops of the instantiated packs itself */
 typedef std::uint32_t evk_u32;
 #define EVK_MULHI(a, b) \
   ((evk_u32)(((std::uint64_t)(evk_u32)(a) * (std::uint64_t)(evk_u32)(b)) >> 32))

@@ -163,7 +163,7 @@ EVK_FN void evk_apply_tool(evk_frame* T, EVK_ROBOT_AS const EVK_SCALAR* robot) {
 EVK_FN void evk_fk(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified, const evk_real* q,
                    evk_frame* T) {
   evk_frame_identity(T);
-  for (int j = 0; j < n; ++j) evk_apply_joint(T, robot, j, modified, q[j]);
+  EVK_UNROLLED for (int j = 0; j < n; ++j) evk_apply_joint(T, robot, j, modified, q[j]);
   evk_apply_tool(T, robot);
 }
 
@@ -174,7 +174,7 @@ EVK_FN void evk_fk_jacobian(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int mod
   evk_real z[3 * EVK_MAX_JOINTS];
   evk_real o[3 * EVK_MAX_JOINTS];
   evk_frame_identity(T);
-  for (int j = 0; j < n; ++j) {
+  EVK_UNROLLED for (int j = 0; j < n; ++j) {
     if (modified) evk_apply_joint(T, robot, j, modified, q[j]);
     for (int i = 0; i < 3; ++i) {
       z[3 * j + i] = T->r[3 * i + 2];
@@ -183,7 +183,7 @@ EVK_FN void evk_fk_jacobian(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int mod
     if (!modified) evk_apply_joint(T, robot, j, modified, q[j]);
   }
   evk_apply_tool(T, robot);
-  for (int j = 0; j < n; ++j) {
+  EVK_UNROLLED for (int j = 0; j < n; ++j) {
     EVK_ROBOT_AS const EVK_SCALAR* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
     const evk_real zx = z[3 * j], zy = z[3 * j + 1], zz = z[3 * j + 2];
     evk_real* c = J + 6 * j;
@@ -269,8 +269,8 @@ EVK_FN void evk_fk_numeric_jacobian(EVK_ROBOT_AS const EVK_SCALAR* robot, int n,
                                     const evk_real* q, evk_frame* T, evk_real* J) {
   evk_fk(robot, n, modified, q, T);
   evk_real qh[EVK_MAX_JOINTS];
-  for (int j = 0; j < n; ++j) qh[j] = q[j];
-  for (int c = 0; c < n; ++c) {
+  EVK_UNROLLED for (int j = 0; j < n; ++j) qh[j] = q[j];
+  EVK_UNROLLED for (int c = 0; c < n; ++c) {
     qh[c] = q[c] + EVK_NUMERIC_STEP * evk_joint_scale(robot, c);
     evk_frame Th;
     evk_fk(robot, n, modified, qh, &Th);
@@ -289,18 +289,18 @@ EVK_FN void evk_fk_numeric_jacobian(EVK_ROBOT_AS const EVK_SCALAR* robot, int n,
  * a bounded solution rather than NaN. */
 EVK_FN void evk_ldl_factor(int dim, evk_real* A, evk_real* inv) {
   evk_real D[6];
-  for (int j = 0; j < dim; ++j) {
+  EVK_UNROLLED for (int j = 0; j < dim; ++j) {
     evk_real w[6]; /* L(j, k) D(k, k) */
     evk_real d = A[dim * j + j];
-    for (int k = 0; k < j; ++k) {
+    EVK_UNROLLED for (int k = 0; k < j; ++k) {
       w[k] = A[dim * j + k] * D[k];
       d -= A[dim * j + k] * w[k];
     }
     D[j] = fmax(d, EVK_C(1e-12));
     inv[j] = EVK_C(1) / D[j];
-    for (int i = j + 1; i < dim; ++i) {
+    EVK_UNROLLED for (int i = j + 1; i < dim; ++i) {
       evk_real t = A[dim * i + j];
-      for (int k = 0; k < j; ++k) t -= A[dim * i + k] * w[k];
+      EVK_UNROLLED for (int k = 0; k < j; ++k) t -= A[dim * i + k] * w[k];
       A[dim * i + j] = t * inv[j];
     }
   }
@@ -308,15 +308,15 @@ EVK_FN void evk_ldl_factor(int dim, evk_real* A, evk_real* inv) {
 
 /* b <- (L D L^T)^-1 b with the factor of evk_ldl_factor. */
 EVK_FN void evk_ldl_solve(int dim, const evk_real* L, const evk_real* inv, evk_real* b) {
-  for (int i = 0; i < dim; ++i) { /* L z = b */
+  EVK_UNROLLED for (int i = 0; i < dim; ++i) { /* L z = b */
     evk_real t = b[i];
-    for (int k = 0; k < i; ++k) t -= L[dim * i + k] * b[k];
+    EVK_UNROLLED for (int k = 0; k < i; ++k) t -= L[dim * i + k] * b[k];
     b[i] = t;
   }
-  for (int i = 0; i < dim; ++i) b[i] *= inv[i]; /* D w = z */
-  for (int i = dim - 1; i >= 0; --i) { /* L^T x = w */
+  EVK_UNROLLED for (int i = 0; i < dim; ++i) b[i] *= inv[i]; /* D w = z */
+  EVK_UNROLLED for (int i = dim - 1; i >= 0; --i) { /* L^T x = w */
     evk_real t = b[i];
-    for (int k = i + 1; k < dim; ++k) t -= L[dim * k + i] * b[k];
+    EVK_UNROLLED for (int k = i + 1; k < dim; ++k) t -= L[dim * k + i] * b[k];
     b[i] = t;
   }
 }
@@ -350,18 +350,18 @@ EVK_FN evk_real evk_damping_scale(const evk_real* e) {
  * is not mutated. */
 EVK_FN void evk_gram(int n, const evk_real* J, evk_real* G) {
   if (n >= 6) {
-    for (int r = 0; r < 6; ++r)
-      for (int s = 0; s <= r; ++s) {
+    EVK_UNROLLED for (int r = 0; r < 6; ++r)
+      EVK_UNROLLED for (int s = 0; s <= r; ++s) {
         evk_real t = EVK_C(0);
-        for (int c = 0; c < n; ++c) t += J[6 * c + r] * J[6 * c + s];
+        EVK_UNROLLED for (int c = 0; c < n; ++c) t += J[6 * c + r] * J[6 * c + s];
         G[6 * r + s] = t;
         G[6 * s + r] = t;
       }
   } else {
-    for (int r = 0; r < n; ++r)
-      for (int s = 0; s <= r; ++s) {
+    EVK_UNROLLED for (int r = 0; r < n; ++r)
+      EVK_UNROLLED for (int s = 0; s <= r; ++s) {
         evk_real t = EVK_C(0);
-        for (int k = 0; k < 6; ++k) t += J[6 * r + k] * J[6 * s + k];
+        EVK_UNROLLED for (int k = 0; k < 6; ++k) t += J[6 * r + k] * J[6 * s + k];
         G[n * r + s] = t;
         G[n * s + r] = t;
       }
@@ -383,17 +383,17 @@ typedef struct {
 EVK_FN void evk_damped_factor(int n, const evk_real* G, evk_real l2, evk_factor* F) {
   const int dim = n >= 6 ? 6 : n;
   evk_real tr = EVK_C(0);
-  for (int r = 0; r < dim; ++r) tr += G[(dim + 1) * r];
+  EVK_UNROLLED for (int r = 0; r < dim; ++r) tr += G[(dim + 1) * r];
   const evk_real mu = fmax(l2, EVK_DAMPING_FLOOR);
   evk_real d[6]; /* the damped diagonal */
-  for (int r = 0; r < dim; ++r) {
+  EVK_UNROLLED for (int r = 0; r < dim; ++r) {
     d[r] = G[(dim + 1) * r] + (mu * G[(dim + 1) * r] + EVK_DAMPING_FLOOR * tr);
     F->sc[r] = EVK_POW2_RSQRT(fmax(d[r], EVK_C(1e-30)));
   }
   /* S D S in one pass over G (the lower triangle is all the factorisation reads) */
   evk_real* A = F->L;
-  for (int r = 0; r < dim; ++r) {
-    for (int c = 0; c < r; ++c) A[dim * r + c] = G[dim * r + c] * (F->sc[r] * F->sc[c]);
+  EVK_UNROLLED for (int r = 0; r < dim; ++r) {
+    EVK_UNROLLED for (int c = 0; c < r; ++c) A[dim * r + c] = G[dim * r + c] * (F->sc[r] * F->sc[c]);
     A[(dim + 1) * r] = d[r] * (F->sc[r] * F->sc[r]);
   }
   evk_ldl_factor(dim, A, F->inv);
@@ -404,22 +404,22 @@ EVK_FN void evk_damped_apply(int n, const evk_real* J, const evk_factor* F, cons
                              evk_real* dq) {
   evk_real b[6];
   if (n >= 6) {
-    for (int r = 0; r < 6; ++r) b[r] = e[r] * F->sc[r];
+    EVK_UNROLLED for (int r = 0; r < 6; ++r) b[r] = e[r] * F->sc[r];
     evk_ldl_solve(6, F->L, F->inv, b);
-    for (int r = 0; r < 6; ++r) b[r] *= F->sc[r];
-    for (int c = 0; c < n; ++c) {
+    EVK_UNROLLED for (int r = 0; r < 6; ++r) b[r] *= F->sc[r];
+    EVK_UNROLLED for (int c = 0; c < n; ++c) {
       evk_real t = EVK_C(0);
-      for (int r = 0; r < 6; ++r) t += J[6 * c + r] * b[r];
+      EVK_UNROLLED for (int r = 0; r < 6; ++r) t += J[6 * c + r] * b[r];
       dq[c] = t;
     }
   } else {
-    for (int r = 0; r < n; ++r) {
+    EVK_UNROLLED for (int r = 0; r < n; ++r) {
       evk_real t = EVK_C(0);
-      for (int k = 0; k < 6; ++k) t += J[6 * r + k] * e[k];
+      EVK_UNROLLED for (int k = 0; k < 6; ++k) t += J[6 * r + k] * e[k];
       b[r] = t * F->sc[r];
     }
     evk_ldl_solve(n, F->L, F->inv, b);
-    for (int c = 0; c < n; ++c) dq[c] = b[c] * F->sc[c];
+    EVK_UNROLLED for (int c = 0; c < n; ++c) dq[c] = b[c] * F->sc[c];
   }
 }
 
@@ -490,7 +490,7 @@ EVK_FN evk_real evk_limit_joint(EVK_ROBOT_AS const EVK_SCALAR* robot, int j, evk
  * from the stream rng. */
 EVK_FN void evk_random_joints(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, EVK_RNG rng, evk_real* q) {
   evk_real words[4];
-  for (int j = 0; j < n; ++j) {
+  EVK_UNROLLED for (int j = 0; j < n; ++j) {
     if ((j & 3) == 0) evk_stream_words(rng, (evk_u32)(j >> 2) | 0x80000000u, words);
     const evk_real u = words[j & 3] * EVK_C(2.3283064365386963e-10);
     EVK_ROBOT_AS const EVK_SCALAR* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
@@ -505,7 +505,7 @@ EVK_FN void evk_random_joints(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, EVK_R
 EVK_FN evk_real evk_joint_step(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, const evk_real* q0,
                                const evk_real* qc, evk_real* dq) {
   evk_real ss = EVK_C(0);
-  for (int j = 0; j < n; ++j) {
+  EVK_UNROLLED for (int j = 0; j < n; ++j) {
     evk_real d = qc[j] - q0[j];
     if (robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] < EVK_S(0.5))
       d = d - EVK_TWO_PI * floor(d / EVK_TWO_PI + EVK_C(0.5));
@@ -523,10 +523,10 @@ EVK_FN void evk_secant_update(int n, const evk_real* J, const evk_real* dq, evk_
                               const evk_real* ec, evk_real* Jn) {
   evk_real r[6];
   for (int k = 0; k < 6; ++k) r[k] = e0[k] - ec[k];
-  for (int j = 0; j < n; ++j)
+  EVK_UNROLLED for (int j = 0; j < n; ++j)
     for (int k = 0; k < 6; ++k) r[k] -= J[6 * j + k] * dq[j];
   const evk_real inv = EVK_SELECT(ss > EVK_C(1e-12), EVK_C(1) / fmax(ss, EVK_C(1e-12)), EVK_C(0));
-  for (int j = 0; j < n; ++j) {
+  EVK_UNROLLED for (int j = 0; j < n; ++j) {
     const evk_real w = dq[j] * inv;
     for (int k = 0; k < 6; ++k) Jn[6 * j + k] = J[6 * j + k] + r[k] * w;
   }
@@ -591,7 +591,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
                                 const evk_real* Rt, const evk_real* pt, evk_real* qc,
                                 evk_real* ec, evk_real* pos_err, evk_real* ori_err) {
   const EVK_MASK step = (!random) & (gain != EVK_C(0));
-  for (int j = 0; j < n; ++j) qc[j] = q0[j];
+  EVK_UNROLLED for (int j = 0; j < n; ++j) qc[j] = q0[j];
   if (EVK_ANY(step)) {
     evk_real dq[EVK_MAX_JOINTS];
     evk_real Gm[36];
@@ -616,7 +616,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
     /* a step (gain dq) longer than max_step2^(1/2), scaled units, is
      * shortened to it; no division by zero in lanes that are not */
     evk_real d2 = EVK_C(0);
-    for (int j = 0; j < n; ++j) d2 += dq[j] * dq[j];
+    EVK_UNROLLED for (int j = 0; j < n; ++j) d2 += dq[j] * dq[j];
     d2 *= gain * gain;
     gain = EVK_SELECT(d2 > max_step2, gain * sqrt(max_step2 / fmax(d2, max_step2)), gain);
     /* Joints whose step would leave their limits are fixed at the limit and
@@ -632,7 +632,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
     EVK_MASK clamped = none;
     EVK_MASK fixed[EVK_MAX_JOINTS];
     evk_real plain[EVK_MAX_JOINTS];
-    for (int j = 0; j < n; ++j) {
+    EVK_UNROLLED for (int j = 0; j < n; ++j) {
       EVK_ROBOT_AS const EVK_SCALAR* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
       const EVK_SCALAR s = evk_joint_scale(robot, j);
       plain[j] = q0[j] + gain * dq[j] * s;
@@ -664,21 +664,21 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
     if (EVK_ANY(clamped)) {
       /* the free joints' system: the fixed joints' columns zeroed */
       evk_real Jc[6 * EVK_MAX_JOINTS];
-      for (int j = 0; j < n; ++j)
+      EVK_UNROLLED for (int j = 0; j < n; ++j)
         for (int r = 0; r < 6; ++r) Jc[6 * j + r] = EVK_SELECT(fixed[j], EVK_C(0), J[6 * j + r]);
       evk_real dq2[EVK_MAX_JOINTS];
       evk_damped_solve(n, Jc, Gc, eg, l2, dq2);
-      for (int j = 0; j < n; ++j) {
+      EVK_UNROLLED for (int j = 0; j < n; ++j) {
         const evk_real resolved = EVK_SELECT(fixed[j], plain[j], q0[j] + dq2[j] * evk_joint_scale(robot, j));
         plain[j] = EVK_SELECT(clamped, resolved, plain[j]);
       }
     }
-    for (int j = 0; j < n; ++j) qc[j] = EVK_SELECT(step, evk_limit_joint(robot, j, plain[j]), qc[j]);
+    EVK_UNROLLED for (int j = 0; j < n; ++j) qc[j] = EVK_SELECT(step, evk_limit_joint(robot, j, plain[j]), qc[j]);
   }
   if (EVK_ANY(random)) {
     evk_real qr[EVK_MAX_JOINTS];
     evk_random_joints(robot, n, rng, qr);
-    for (int j = 0; j < n; ++j) qc[j] = EVK_SELECT(random, qr[j], qc[j]);
+    EVK_UNROLLED for (int j = 0; j < n; ++j) qc[j] = EVK_SELECT(random, qr[j], qc[j]);
   }
   evk_frame T;
   evk_fk(robot, n, modified, qc, &T);

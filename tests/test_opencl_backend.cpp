@@ -449,6 +449,49 @@ TEST(OpenClLanes, VectorKernelGivesTheScalarKernelsBits) {
   }
 }
 
+// The GPU tuning build options (evk_common.h: -DEVK_INLINE=1, -DEVK_UNROLL=1)
+// only inline and unroll: the scalar kernel built with them gives the same
+// bits, on a short chain (left pseudo-inverse, a prismatic joint, analytic
+// Jacobian) and a redundant modified-D-H one (right pseudo-inverse, eq. (4)'s
+// numeric Jacobian). Two builds of a kernel per case: some 10 s on PoCL.
+TEST(OpenClTuning, InlineAndUnrollOptionsChangeNoBits) {
+  EVOIK_NEED_OPENCL();
+  struct Case {
+    const char* robot;
+    bool numeric;
+  };
+  for (const Case cs : {Case{"scara", false}, Case{"panda", true}}) {
+    const RobotModel r = load_catalog_robot(cs.robot);
+    KernelConfig c;
+    c.numeric_jacobian = cs.numeric;
+    c.precision = Precision::Float;
+    c.seed = 0x5eedull;
+    OpenClOptions one;
+    one.lanes = 1;
+    GenerationsOut want;
+    {
+      ScopedEnv env("EVOIK_OPENCL_OPTIONS", "");
+      OpenClBackend plain(one);
+      want = three_generations(plain, r, c);
+    }
+    ScopedEnv env("EVOIK_OPENCL_OPTIONS", "-DEVK_INLINE=1 -DEVK_UNROLL=1");
+    OpenClBackend tuned(one);
+    const GenerationsOut got = three_generations(tuned, r, c);
+    ASSERT_EQ(got.errors.size(), want.errors.size());
+    int differ = 0;
+    for (size_t i = 0; i < want.errors.size(); ++i) {
+      const bool same = got.errors[i].position_mm == want.errors[i].position_mm &&
+                        got.errors[i].orientation_deg == want.errors[i].orientation_deg && got.joints[i] == want.joints[i];
+      if (!same && ++differ <= 3)
+        ADD_FAILURE() << cs.robot << (cs.numeric ? " numeric" : "") << ", child " << i << ": inlined and unrolled "
+                      << got.errors[i].position_mm << " mm " << got.errors[i].orientation_deg << " deg, joints "
+                      << got.joints[i].transpose() << "; default build " << want.errors[i].position_mm << " mm "
+                      << want.errors[i].orientation_deg << " deg, joints " << want.joints[i].transpose();
+    }
+    EXPECT_EQ(differ, 0) << cs.robot << ": children that differ between the builds";
+  }
+}
+
 }  // namespace
 }  // namespace evoik
 
