@@ -60,10 +60,14 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-/// Runs EVOIK_CLI with `args`; `env` entries are NAME=VALUE settings for the child.
-inline Process run_evoik(const std::vector<std::string>& args, const std::vector<std::pair<std::string, std::string>>& env = {}) {
+/// Runs EVOIK_CLI with `args`; `env` entries are NAME=VALUE settings for the
+/// child; `shell_prefix`, shell commands run before it in the same shell (e.g.
+/// limits: "ulimit -f 16; ").
+inline Process run_evoik(const std::vector<std::string>& args, const std::vector<std::pair<std::string, std::string>>& env = {},
+                         const std::string& shell_prefix = "") {
   TempDir dir("cli");
   Process r;
+  r.command = shell_prefix;
   for (const auto& [name, value] : env) r.command += name + "=" + shell_quote(value) + " ";
   r.command += shell_quote(EVOIK_CLI);
   for (const auto& a : args) r.command += " " + shell_quote(a);

@@ -2,6 +2,7 @@
 // and on OpenCL where a device exists.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -79,10 +80,11 @@ class BatchCli : public ::testing::TestWithParam<std::string> {
     if (GetParam() == "opencl") GTEST_SKIP() << "built without OpenCL";
 #endif
   }
-  Process batch(const fs::path& in, const fs::path& out, std::vector<std::string> extra = {}) const {
+  Process batch(const fs::path& in, const fs::path& out, std::vector<std::string> extra = {},
+                const std::string& shell_prefix = "") const {
     std::vector<std::string> args = {"batch", "--robot", "puma560", "--targets", in.string(), "--out", out.string(), "--backend", GetParam()};
     args.insert(args.end(), extra.begin(), extra.end());
-    return run_evoik(args);
+    return run_evoik(args, {}, shell_prefix);
   }
 };
 
@@ -196,6 +198,24 @@ TEST_P(BatchCli, UnreadableInputLeavesNoOutput) {
     EXPECT_EQ(d.code, 3) << d;
   }
   EXPECT_FALSE(fs::exists(dir / "out.csv.tmp"));
+}
+
+// A write that fails midway (here: the file size limit, its signal ignored,
+// so that writes fail with EFBIG) is an error naming the output, exit 2, and
+// leaves neither the output nor its temporary behind; with chunks written on
+// the caller (64 rows) and overlapped with the solve (256 rows).
+TEST_P(BatchCli, FailedWriteLeavesNoOutput) {
+  TempDir dir("batch");
+  write_file(dir / "in.csv", "x,y,z,a,b,c", target_rows(1200, 41));
+  for (const char* chunk : {"64", "256"}) {
+    // 16 blocks of 512 bytes (dash) or 1 KiB (bash): far less than 1,200 rows
+    const Process r = batch(dir / "in.csv", dir / "out.csv", {"--chunk", chunk}, "trap '' XFSZ; ulimit -f 16; ");
+    EXPECT_EQ(r.code, 2) << "chunks of " << chunk << "\n" << r;
+    EXPECT_NE(r.err.find("out.csv.tmp: write failed: File too large"), std::string::npos) << r;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line\n" << r;
+    EXPECT_FALSE(fs::exists(dir / "out.csv")) << chunk;
+    EXPECT_FALSE(fs::exists(dir / "out.csv.tmp")) << chunk;
+  }
 }
 
 TEST_P(BatchCli, ProgressOnRequest) {

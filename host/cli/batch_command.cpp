@@ -43,6 +43,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// "PATH: write failed", with the cause where the failed write left one in errno.
+std::string write_failed(const std::string& path) {
+  return path + ": write failed" + (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string());
+}
+
 /// Removes the temporary output unless committed (renamed into place).
 class TempOutput {
  public:
@@ -63,8 +68,9 @@ class TempOutput {
     return out_;
   }
   void commit() {
+    errno = 0;
     out_.close();
-    if (!out_) throw InputError(tmp_ + ": write failed");
+    if (!out_) throw InputError(write_failed(tmp_));
     std::error_code ec;
     fs::rename(tmp_, final_, ec);
     if (ec) throw InputError(final_ + ": cannot rename " + tmp_ + " to it: " + ec.message());
@@ -233,6 +239,7 @@ class BatchCommand : public Command {
                    std::uintmax_t file_size) {
     const int n = robot.dof();
     std::cerr << c.messages;
+    errno = 0;  // what a failed write sets names the cause (errno is per thread)
     size_t next_result = 0;
     for (const Row& r : c.rows) {
       ++rows_;
@@ -251,7 +258,7 @@ class BatchCommand : public Command {
       for (int j = 0; j < n; ++j) out << ',' << q[j];
       out << ',' << res.position_error_mm << ',' << res.orientation_error_deg << '\n';
     }
-    if (!out) throw InputError(out_ + ".tmp: write failed");
+    if (!out) throw InputError(write_failed(out_ + ".tmp"));
     if (show_progress_) report(c.position, file_size, c.more);
   }
 
