@@ -355,8 +355,8 @@ TEST(CliSolve, BadTargetsExitWith2AndOneLine) {
 // (--threads 100000 once started 100,000 threads).
 TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"--threads", "100000"}, "--threads: expected 0 (all cores) to 1024, found 100000"},
-      {{"--threads", "-1"}, "--threads: expected 0 (all cores) to 1024, found -1"},
+      {{"--threads", "100000"}, "--threads: expected 0 (all cores) to 1024 worker threads, found 100000"},
+      {{"--threads", "-1"}, "--threads: expected 0 (all cores) to 1024 worker threads, found -1"},
   };
   for (const auto& [flags, says] : cases) {
     std::vector<std::string> args{"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30"};

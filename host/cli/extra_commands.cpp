@@ -89,9 +89,7 @@ std::vector<std::unique_ptr<Command>> make_extra_commands(CLI::App& app) {
 
 std::unique_ptr<Backend> make_backend(const SolverFlags& flags, std::string* note) {
   // before anything is built, whichever backend is asked for
-  if (flags.threads < 0 || flags.threads > ThreadsBackend::kMaxThreads)
-    throw InputError("--threads: expected 0 (all cores) to " + std::to_string(ThreadsBackend::kMaxThreads) + ", found " +
-                     std::to_string(flags.threads));
+  ThreadsBackend::check_thread_count(flags.threads, "--threads");
   if (flags.backend == "threads") return make_threads_backend(flags.threads);
 #if EVOIK_HAS_OPENCL
   OpenClOptions o;

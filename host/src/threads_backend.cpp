@@ -355,11 +355,15 @@ void ThreadsBackend::Impl::evaluate_packs_for(const GenerationRequest& rq, std::
   evaluate_packs_baseline<N>(rq, errors, begin, end);
 }
 
+void ThreadsBackend::check_thread_count(int threads, const std::string& what) {
+  if (threads < 0 || threads > kMaxThreads)
+    throw InputError(what + ": expected 0 (all cores) to " + std::to_string(kMaxThreads) + " worker threads, found " +
+                     std::to_string(threads));
+}
+
 namespace {
 int checked_workers(int threads) {
-  if (threads < 0 || threads > ThreadsBackend::kMaxThreads)
-    throw InputError("threads backend: expected 0 (all cores) to " + std::to_string(ThreadsBackend::kMaxThreads) +
-                     " worker threads, found " + std::to_string(threads));
+  ThreadsBackend::check_thread_count(threads, "threads backend");
   return threads > 0 ? threads : std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, ThreadsBackend::kMaxThreads);
 }
 }  // namespace

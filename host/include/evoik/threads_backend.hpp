@@ -1,5 +1,6 @@
 #pragma once
 #include <memory>
+#include <string>
 
 #include "evoik/backend.hpp"
 
@@ -16,6 +17,9 @@ class ThreadsBackend : public Backend {
   /// threads = 0: std::thread::hardware_concurrency(). Outside 0 to
   /// kMaxThreads: an InputError.
   explicit ThreadsBackend(int threads = 0);
+  /// The InputError "WHAT: expected 0 (all cores) to 1024 worker threads,
+  /// found N" where `threads` is outside 0 to kMaxThreads.
+  static void check_thread_count(int threads, const std::string& what);
   ~ThreadsBackend() override;
   ThreadsBackend(const ThreadsBackend&) = delete;
   ThreadsBackend& operator=(const ThreadsBackend&) = delete;
