@@ -263,6 +263,32 @@ TEST_P(BatchCli, ManyChunksKeepTheFilesOrder) {
   }
 }
 
+// --ignore-limits lets revolute start joints outside the limits through, in
+// --start as in a row's start columns; prismatic limits still hold.
+TEST(BatchCliLimits, IgnoreLimitsCoversStartAndRows) {
+  TempDir dir("batch");
+  const std::vector<std::string> rows = target_rows(2, 12);
+  write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
+  const auto run = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"batch", "--robot", "puma560", "--targets", (dir / "in.csv").string(),
+                                     "--out", (dir / "out.csv").string(), "--threads", "1"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_evoik(args);
+  };
+  const Process checked = run({"--start", "170,0,0,0,0,0"});
+  EXPECT_EQ(checked.code, 2) << checked;
+  EXPECT_NE(checked.err.find("--start: expected q1 within [-160, 160], found 170"), std::string::npos) << checked;
+  const Process ignored = run({"--start", "170,0,0,0,0,0", "--ignore-limits"});
+  EXPECT_EQ(ignored.code, 0) << ignored;
+  write_file(dir / "in.csv", "x,y,z,a,b,c,q1,q2,q3,q4,q5,q6", {rows[0] + ",170,0,0,0,0,0"});
+  const Process row_checked = run({});
+  EXPECT_NE(row_checked.err.find("in.csv:2: expected q1 within [-160, 160], found 170"), std::string::npos) << row_checked;
+  EXPECT_NE(read_text(dir / "out.csv").find("0,invalid"), std::string::npos) << read_text(dir / "out.csv");
+  const Process row_ignored = run({"--ignore-limits"});
+  EXPECT_EQ(row_ignored.code, 0) << row_ignored;
+  EXPECT_EQ(read_text(dir / "out.csv").find("invalid"), std::string::npos) << read_text(dir / "out.csv");
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, BatchCli, ::testing::Values("threads", "opencl"),
                          [](const auto& info) { return info.param; });
 

@@ -258,8 +258,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadFk{"NotANumber", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,5,x"}, "found 'x'"},
         BadFk{"NotFinite", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,5,nan"}, "found 'nan'"},
         BadFk{"TrailingComma", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,5,6,"}, "trailing comma"},
-        BadFk{"OutsideLimits", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,500,6"}, "expected joint 5 within [-125, 125], found 500"},
-        BadFk{"PrismaticOutsideLimits", {"fk", "--robot", "scara", "--joints", "0,0,150,0"}, "expected joint 3 within [-550, 100], found 150"},
+        BadFk{"OutsideLimits", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,500,6"}, "--joints: expected q5 within [-125, 125], found 500"},
+        BadFk{"PrismaticOutsideLimits", {"fk", "--robot", "scara", "--joints", "0,0,150,0"}, "--joints: expected q3 within [-550, 100], found 150"},
+        BadFk{"PrismaticOutsideLimitsIgnoringRevolute", {"fk", "--robot", "scara", "--joints", "0,0,150,0", "--ignore-limits"},
+              "--joints: expected q3 within [-550, 100], found 150"},
         BadFk{"UnknownRobot", {"fk", "--robot", "puma600", "--joints", "1"}, "unknown robot 'puma600'"},
         BadFk{"BadRobotFile",
               {"fk", "--robot", EVOIK_SOURCE_DIR "/tests/data/bad_min_max.yaml", "--joints", "0,0,0"},
@@ -268,6 +270,24 @@ INSTANTIATE_TEST_SUITE_P(
         BadFk{"MissingJointsFlag", {"fk", "--robot", "kuka"}, "--joints"},
         BadFk{"UnknownSubcommand", {"frobnicate"}, "evoik: "}),
     [](const ::testing::TestParamInfo<BadFk>& info) { return std::string(info.param.name); });
+
+// --ignore-limits covers revolute joints wherever joints are given: fk's
+// --joints, solve's --start (and batch's, test_batch_cli.cpp).
+TEST(CliFk, IgnoreLimitsAcceptsRevoluteJointsOutsideThem) {
+  const CliRun r = run_cli({"fk", "--robot", "kuka", "--joints", "1,2,3,4,400,6", "--ignore-limits", "--json"});
+  ASSERT_EQ(r.code, 0) << r;
+  const CliRun wrapped = run_cli({"fk", "--robot", "kuka", "--joints", "1,2,3,4,40,6", "--json"});
+  ASSERT_EQ(wrapped.code, 0) << wrapped;
+  // 400 deg is 40 deg a turn on: the same pose
+  const json a = json::parse(r.out), b = json::parse(wrapped.out);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a["position"][i].get<double>(), b["position"][i].get<double>(), 1e-9) << r << wrapped;
+  const CliRun s = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--start", "170,0,0,0,0,0",
+                            "--ignore-limits", "--threads", "1"});
+  EXPECT_EQ(s.code, 0) << s;
+  const CliRun checked = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--start", "170,0,0,0,0,0"});
+  EXPECT_EQ(checked.code, 2) << checked;
+  EXPECT_NE(checked.err.find("--start: expected q1 within [-160, 160], found 170"), std::string::npos) << checked;
+}
 
 TEST(CliFk, WorksFromAnotherWorkingDirectory) {
   // the catalog is embedded: no files needed from /tmp

@@ -137,7 +137,7 @@ class BatchCommand : public Command {
 
   int run() override {
     const RobotModel robot = load_robot(robot_);
-    const Eigen::VectorXd default_start = start_.empty() ? robot.home() : parse_joints(robot, "--start", start_);
+    const Eigen::VectorXd default_start = start_.empty() ? robot.home() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
     const SolverOptions options = flags_.options();
 
     std::error_code ec;
@@ -302,16 +302,7 @@ class BatchCommand : public Command {
     Eigen::VectorXd declared(n);
     for (int j = 0; j < n; ++j) declared[j] = v[static_cast<size_t>(6 + j)];
     p.start = robot.joints_from_declared(declared);
-    for (int j = 0; j < n; ++j) {
-      const Joint& J = robot.joint(j);
-      const bool checked = J.limited && !(flags_.ignore_limits && J.type == JointType::Revolute);
-      if (checked && (p.start[j] < J.min - 1e-12 || p.start[j] > J.max + 1e-12)) {
-        const double k = robot.joint_unit_scale(j);
-        std::ostringstream s;
-        s << "expected q" << j + 1 << " within [" << J.min / k << ", " << J.max / k << "], found " << declared[j];
-        return fail(s.str());
-      }
-    }
+    if (const std::string why = limits_violation(robot, p.start, flags_.ignore_limits); !why.empty()) return fail(why);
     return true;
   }
 

@@ -33,8 +33,14 @@ std::vector<std::unique_ptr<Command>> make_extra_commands(CLI::App& app);
 
 /// Comma-separated numbers; throws InputError naming the flag.
 std::vector<double> parse_list(const std::string& flag, const std::string& text, int expected, const std::string& what);
-/// Joint values in the robot's declared units -> SI, checked against the limits.
-Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, const std::string& text);
+/// Joint values in the robot's declared units -> SI, checked against the limits
+/// (revolute joints' not where ignore_revolute_limits, as --ignore-limits says).
+Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, const std::string& text,
+                             bool ignore_revolute_limits);
+/// "expected qJ within [min, max], found v" (declared units) for the first joint
+/// of q (SI) outside its limits, revolute joints skipped where
+/// ignore_revolute_limits; empty when every joint is within.
+std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, bool ignore_revolute_limits);
 /// x,y,z,a,b,c in the robot's declared units (ZYX) -> T_base_tool.
 Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag, const std::string& text);
 std::string joint_units(const RobotModel& robot);

@@ -93,11 +93,12 @@ class FkCommand : public Command {
   explicit FkCommand(CLI::App& app) : Command(app.add_subcommand("fk", "Forward kinematics: the tool pose at the given joints")) {
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
     sub_->add_option("--joints", joints_, "q1,...,qn in the robot's units (deg or rad; mm or m for prismatic)")->required()->allow_extra_args(false);
+    sub_->add_flag("--ignore-limits", ignore_limits_, "accept revolute joints outside their limits (default: an error, exit 2)");
     sub_->add_flag("--json", json_, "Print JSON");
   }
   int run() override {
     const RobotModel r = load_robot(robot_);
-    const Eigen::VectorXd q = parse_joints(r, "--joints", joints_);
+    const Eigen::VectorXd q = parse_joints(r, "--joints", joints_, ignore_limits_);
     const Eigen::Isometry3d T = tool_pose(r, q);
     if (json_) {
       json out = {{"robot", r.name()}, {"units", units_json(r)}};
@@ -118,7 +119,7 @@ class FkCommand : public Command {
 
  private:
   std::string robot_, joints_;
-  bool json_ = false;
+  bool json_ = false, ignore_limits_ = false;
 };
 
 class SolveCommand : public Command {
@@ -133,7 +134,7 @@ class SolveCommand : public Command {
   int run() override {
     const RobotModel r = load_robot(robot_);
     const Eigen::Isometry3d target = parse_target(r, "--target", target_);
-    const Eigen::VectorXd start = start_.empty() ? r.home() : parse_joints(r, "--start", start_);
+    const Eigen::VectorXd start = start_.empty() ? r.home() : parse_joints(r, "--start", start_, flags_.ignore_limits);
     std::string note;
     auto backend = make_backend(flags_, &note);
     if (!note.empty()) std::cerr << note << "\n";
@@ -188,7 +189,7 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--weight-ori", weight_ori, "fitness weight per degree of orientation error (default 0.5)");
   sub->add_option("--max-generations", max_generations, "generation cap (default 1000)");
   sub->add_option("--seed", seed, "random seed (default 0)");
-  sub->add_flag("--ignore-limits", ignore_limits, "ignore revolute joint limits, as the paper's experiments did");
+  sub->add_flag("--ignore-limits", ignore_limits, "ignore revolute joint limits (in the solve and in --start; prismatic limits hold), as the paper's experiments did");
   sub->add_option("--backend", backend, "threads (default), opencl or auto")->check(CLI::IsMember({"threads", "opencl", "auto"}));
   sub->add_option("--threads", threads, "worker threads for the threads backend (default: all cores)");
   sub->add_option("--device", device, "OpenCL device: index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)");

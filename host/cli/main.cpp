@@ -44,19 +44,26 @@ std::vector<double> parse_list(const std::string& flag, const std::string& text,
   return v;
 }
 
-Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, const std::string& text) {
+std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, bool ignore_revolute_limits) {
+  for (int i = 0; i < robot.dof(); ++i) {
+    const Joint& j = robot.joint(i);
+    if (!j.limited || (ignore_revolute_limits && j.type == JointType::Revolute)) continue;
+    if (q[i] < j.min - 1e-12 || q[i] > j.max + 1e-12) {
+      std::ostringstream s;
+      const double k = robot.joint_unit_scale(i);
+      s << "expected q" << i + 1 << " within [" << j.min / k << ", " << j.max / k << "], found " << q[i] / k;
+      return s.str();
+    }
+  }
+  return "";
+}
+
+Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, const std::string& text,
+                             bool ignore_revolute_limits) {
   const std::vector<double> v = parse_list(flag, text, robot.dof(),
                                            "joint values q1,...,q" + std::to_string(robot.dof()) + " in " + joint_units(robot));
   Eigen::VectorXd q = robot.joints_from_declared(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
-  for (int i = 0; i < robot.dof(); ++i) {
-    const Joint& j = robot.joint(i);
-    if (j.limited && (q[i] < j.min - 1e-12 || q[i] > j.max + 1e-12)) {
-      std::ostringstream s;
-      const double k = robot.joint_unit_scale(i);
-      s << flag << ": expected joint " << i + 1 << " within [" << j.min / k << ", " << j.max / k << "], found " << v[static_cast<size_t>(i)];
-      throw InputError(s.str());
-    }
-  }
+  if (const std::string why = limits_violation(robot, q, ignore_revolute_limits); !why.empty()) throw InputError(flag + ": " + why);
   return q;
 }
 
