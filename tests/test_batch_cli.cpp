@@ -129,6 +129,7 @@ TEST_P(BatchCli, InvalidRowsAreReportedAndTheRunGoesOn) {
       good[1] + ",10,300,30,40,50,60",          // line 6: start q2 outside [-225, 45]
       good[2] + ",10,-20,30,40,50,60",          // line 7: valid, with its own start
       "",                                       // a blank line is not a row
+      "1e39,0,0,0,0,0",                         // line 9: farther than any target may be
       good[1],
   };
   write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
@@ -138,12 +139,13 @@ TEST_P(BatchCli, InvalidRowsAreReportedAndTheRunGoesOn) {
   for (const std::string& expected : {in + ":3: expected 6 values (x,y,z,a,b,c) or 12 (x,y,z,a,b,c,q1..q6), found 3",
                                       in + ":4: expected a number in column 3 (z), found 'abc'",
                                       in + ":5: expected a finite number in column 6 (c), found 'nan'",
-                                      in + ":6: expected q2 within [-225, 45], found 300"})
+                                      in + ":6: expected q2 within [-225, 45], found 300",
+                                      in + ":9: expected a position within 1e+06 m of the base, found 1e+36 m"})
     EXPECT_NE(r.err.find(expected + "\n"), std::string::npos) << expected << "\n" << r;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 4) << r;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 5) << r;
   const auto out = read_csv(dir / "out.csv");
-  ASSERT_EQ(out.size(), 8u) << read_text(dir / "out.csv");
-  const std::vector<std::string> status = {"true", "invalid", "invalid", "invalid", "invalid", "true", "true"};
+  ASSERT_EQ(out.size(), 9u) << read_text(dir / "out.csv");
+  const std::vector<std::string> status = {"true", "invalid", "invalid", "invalid", "invalid", "true", "invalid", "true"};
   for (size_t i = 0; i < status.size(); ++i) {
     ASSERT_EQ(out[i + 1].size(), 11u) << i;
     EXPECT_EQ(out[i + 1][0], std::to_string(i));

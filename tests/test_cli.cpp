@@ -360,6 +360,7 @@ TEST(CliSolve, BadTargetsExitWith2AndOneLine) {
       {"1,2,3,4,5", "--target: expected 6 values"},
       {"abc", "--target: expected x,y,z (mm),a,b,c (deg, ZYX), found 'abc'"},
       {"1,2,3,4,5,inf", "found 'inf'"},
+      {"1e39,0,0,0,0,0", "--target: expected a position within 1e+06 m of the base, found 1e+36 m"},
       {"", "--target: expected 6 values"},
   };
   for (const auto& [target, says] : cases) {

@@ -268,6 +268,32 @@ TEST(Solver, UnreachableTargetEndsWithBestPoseWithinTheCap) {
   }
 }
 
+// As far as a target may be (kMaxTargetDistance), still a best pose with
+// finite errors; farther, bad input (a target 1e36 m away once came back
+// "out of reach" with no joints and zero error).
+TEST(Solver, FarthestTargetsGiveABestPoseFartherOnesAreBadInput) {
+  const RobotModel r = load_catalog_robot("puma560");
+  Solver solver(r, SolverOptions{}, make_threads_backend(1));
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(0.6, -0.8, 0.0) * kMaxTargetDistance;
+  const Result a = solver.solve(far);
+  EXPECT_EQ(a.status, Status::OutOfReach);
+  ASSERT_EQ(a.joints.size(), r.dof());
+  EXPECT_TRUE(a.joints.allFinite()) << a.joints.transpose();
+  EXPECT_NEAR(a.position_error_mm, kMaxTargetDistance * 1000.0, 1e3 * 1000.0) << a.position_error_mm;
+  EXPECT_TRUE(std::isfinite(a.orientation_error_deg));
+  for (double d : {kMaxTargetDistance * 1.001, 1e36}) {
+    far.translation() = Eigen::Vector3d(d, 0, 0);
+    try {
+      solver.solve(far);
+      ADD_FAILURE() << d << " m: no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("target: expected a position within 1e+06 m of the base, found"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(Solver, ContinuousJointsReportedInMinusPiToPi) {
   const RobotModel r = parse_robot_yaml(R"(
 name: planar3

@@ -295,6 +295,7 @@ class BatchCommand : public Command {
     const Units u = robot.declared_units();
     p.target = pose_from_xyz_zyx(Eigen::Vector3d(v[0], v[1], v[2]) * u.metres_per_unit(),
                                  Eigen::Vector3d(v[3], v[4], v[5]) * u.radians_per_unit());
+    if (const std::string why = target_problem(p.target); !why.empty()) return fail(why);
     if (count == 6) {
       p.start = default_start;
       return true;

@@ -79,8 +79,10 @@ std::string joint_units(const RobotModel& robot) {
 Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag, const std::string& text) {
   const auto u = robot.declared_units();
   const std::vector<double> v = parse_list(flag, text, 6, "x,y,z (" + u.length_name() + "),a,b,c (" + u.angle_name() + ", ZYX)");
-  return pose_from_xyz_zyx(Eigen::Vector3d(v[0], v[1], v[2]) * u.metres_per_unit(),
-                           Eigen::Vector3d(v[3], v[4], v[5]) * u.radians_per_unit());
+  const Eigen::Isometry3d T = pose_from_xyz_zyx(Eigen::Vector3d(v[0], v[1], v[2]) * u.metres_per_unit(),
+                                                Eigen::Vector3d(v[3], v[4], v[5]) * u.radians_per_unit());
+  if (const std::string why = target_problem(T); !why.empty()) throw InputError(flag + ": " + why);
+  return T;
 }
 
 json units_json(const RobotModel& robot) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <sstream>
 
 #include "evoik/errors.hpp"
 #include "evoik/threads_backend.hpp"
@@ -156,7 +157,7 @@ struct Solver::Impl {
       if (p.start.size() != robot.dof())
         throw InputError("start: expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(p.start.size()));
       if (!robot.within_limits(p.start, 1e-9)) throw InputError("start: expected joint values within the limits");
-      if (!p.target.matrix().allFinite()) throw InputError("target: expected finite values");
+      if (const std::string why = target_problem(p.target); !why.empty()) throw InputError("target: " + why);
     }
     const size_t count = problems.size();
     std::vector<Result> results(count);
@@ -276,7 +277,8 @@ struct Solver::Impl {
           }
           // Keep the best pose found when it may leave the population: always
           // in paper mode (no elitism), in evoik when its island restarts.
-          const bool improves_saved = s.best_fitness < s.saved_fitness;
+          // (or where nothing is saved yet: every child's fitness may be infinite)
+          const bool improves_saved = s.best_fitness < s.saved_fitness || s.saved_joints.size() == 0;
           const bool stop = s.out_of_reach && s.stagnant >= kOutOfReachStop;
           if (improves_saved && (!evoik || best_leaves || stop)) gather_child[i] = best;
           if (stop) {
@@ -344,6 +346,17 @@ struct Solver::Impl {
     r.orientation_error_deg = s.saved_ori;
   }
 };
+
+std::string target_problem(const Eigen::Isometry3d& target) {
+  if (!target.matrix().allFinite()) return "expected finite values";
+  const double d = target.translation().norm();
+  if (d > kMaxTargetDistance) {
+    std::ostringstream s;
+    s << "expected a position within " << kMaxTargetDistance << " m of the base, found " << d << " m";
+    return s.str();
+  }
+  return "";
+}
 
 std::vector<ChildParams> child_schedule(const SolverOptions& options, int generation, int dof) {
   options.validate();

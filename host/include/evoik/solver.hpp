@@ -28,6 +28,14 @@ std::string to_string(Method m);
 std::string to_string(Status s);
 Method method_from_string(const std::string& s);  ///< throws InputError
 
+/// The farthest target position a solver takes, metres from the base: the
+/// float kernels square errors in mm, and (1e9 mm)^2 stays far inside float.
+inline constexpr double kMaxTargetDistance = 1e6;
+/// What is wrong with a target pose ("expected finite values ..." or
+/// "expected a position within 1e+06 m of the base, found ... m"); empty when
+/// nothing is.
+std::string target_problem(const Eigen::Isometry3d& target);
+
 struct SolverOptions {
   Method method = Method::Evoik;
   int population = 24;               ///< m
