@@ -3,12 +3,20 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <random>
 #include <sstream>
+#include <thread>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli_process.hpp"
 #include "evoik/kinematics.hpp"
@@ -67,6 +75,14 @@ std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
     out.push_back(fields);
   }
   return out;
+}
+
+/// The names in a folder, sorted (temporaries included: they start with '.').
+std::vector<std::string> files_in(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 const std::string kHeader = "index,converged,generations,q1,q2,q3,q4,q5,q6,position_error_mm,orientation_error_deg";
@@ -191,15 +207,13 @@ TEST_P(BatchCli, UnreadableInputLeavesNoOutput) {
   const Process m = batch(dir / "missing.csv", dir / "out.csv");
   EXPECT_EQ(m.code, 2) << m;
   EXPECT_NE(m.err.find("missing.csv"), std::string::npos) << m;
-  EXPECT_FALSE(fs::exists(dir / "out.csv"));
-  EXPECT_FALSE(fs::exists(dir / "out.csv.tmp"));
+  EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{});
   // an error after the output was opened (here: an unusable device) leaves no file either
   write_file(dir / "in.csv", "x,y,z,a,b,c", target_rows(2, 5));
+  // (threads: --device does not apply, bad input)
   const Process d = batch(dir / "in.csv", dir / "out.csv", {"--device", "no-such-device"});
-  if (GetParam() == "opencl") {
-    EXPECT_EQ(d.code, 3) << d;
-  }
-  EXPECT_FALSE(fs::exists(dir / "out.csv.tmp"));
+  EXPECT_EQ(d.code, GetParam() == "opencl" ? 3 : 2) << d;
+  EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{"in.csv"});
 }
 
 // A write that fails midway (here: the file size limit, its signal ignored,
@@ -213,10 +227,9 @@ TEST_P(BatchCli, FailedWriteLeavesNoOutput) {
     // 16 blocks of 512 bytes (dash) or 1 KiB (bash): far less than 1,200 rows
     const Process r = batch(dir / "in.csv", dir / "out.csv", {"--chunk", chunk}, "trap '' XFSZ; ulimit -f 16; ");
     EXPECT_EQ(r.code, 2) << "chunks of " << chunk << "\n" << r;
-    EXPECT_NE(r.err.find("out.csv.tmp: write failed: File too large"), std::string::npos) << r;
+    EXPECT_NE(r.err.find("out.csv: write failed: File too large"), std::string::npos) << r;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line\n" << r;
-    EXPECT_FALSE(fs::exists(dir / "out.csv")) << chunk;
-    EXPECT_FALSE(fs::exists(dir / "out.csv.tmp")) << chunk;
+    EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{"in.csv"}) << chunk;
   }
 }
 
@@ -263,6 +276,71 @@ TEST_P(BatchCli, ManyChunksKeepTheFilesOrder) {
     ASSERT_NE(p, std::string::npos) << "row " << i << "\n" << r;
     at = p;
   }
+}
+
+// --out as the user means it: "-" is standard output; a link's file is
+// replaced and the link kept; a FIFO is written in place, not replaced.
+TEST(BatchCliOutput, StandardOutputLinksAndFifos) {
+  TempDir dir("batch");
+  write_file(dir / "in.csv", "x,y,z,a,b,c", target_rows(3, 17));
+  const auto run = [&](const std::string& out) {
+    return run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--out", out, "--threads", "1"});
+  };
+  const Process ref = run((dir / "ref.csv").string());
+  ASSERT_EQ(ref.code, 0) << ref;
+  const std::string want = read_text(dir / "ref.csv");
+  ASSERT_EQ(want.substr(0, kHeader.size()), kHeader);
+
+  const Process to_stdout = run("-");
+  EXPECT_EQ(to_stdout.code, 0) << to_stdout;
+  EXPECT_EQ(to_stdout.out, want);
+
+  fs::create_directory(dir / "data");
+  { std::ofstream(dir / "data" / "old.csv") << "old\n"; }
+  fs::create_symlink("data/old.csv", dir / "link.csv");
+  const Process via_link = run((dir / "link.csv").string());
+  EXPECT_EQ(via_link.code, 0) << via_link;
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir / "link.csv")));
+  EXPECT_EQ(read_text(dir / "data" / "old.csv"), want);
+  EXPECT_EQ(files_in(dir / "data"), std::vector<std::string>{"old.csv"});
+
+  // a FIFO: a reader drains it while evoik writes (non-blocking, so that a
+  // regression that replaced the FIFO cannot hang the test)
+  const fs::path fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+  const int fd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+  ASSERT_GE(fd, 0) << std::strerror(errno);
+  std::atomic<bool> done{false};
+  std::string got;
+  std::thread reader([&] {
+    char buf[4096];
+    for (;;) {
+      const ssize_t k = ::read(fd, buf, sizeof buf);
+      if (k > 0) got.append(buf, static_cast<size_t>(k));
+      else if (done.load() && k <= 0) break;
+      else std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  const Process to_fifo = run(fifo.string());
+  done = true;
+  reader.join();
+  ::close(fd);
+  EXPECT_EQ(to_fifo.code, 0) << to_fifo;
+  EXPECT_TRUE(fs::is_fifo(fifo)) << "the FIFO was replaced";
+  EXPECT_EQ(got, want);
+}
+
+// An interrupted batch (SIGINT, as Ctrl-C) leaves no temporary file behind.
+TEST(BatchCliOutput, InterruptLeavesNoTemporary) {
+  TempDir dir("batch");
+  // inside the reach sphere, an orientation the wrist cannot take: each row
+  // runs to the generation cap, many seconds on one thread in all
+  write_file(dir / "in.csv", "x,y,z,a,b,c", std::vector<std::string>(3000, "0,0,0,0,0,0"));
+  const Process r = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--out",
+                               (dir / "out.csv").string(), "--threads", "1"},
+                              {}, "timeout -s INT 1 ");
+  ASSERT_EQ(r.code, 124) << "interrupted by timeout\n" << r;
+  EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{"in.csv"});
 }
 
 // --ignore-limits lets revolute start joints outside the limits through, in

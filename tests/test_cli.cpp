@@ -378,6 +378,12 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"--threads", "100000"}, "--threads: expected 0 (all cores) to 1024 worker threads, found 100000"},
       {{"--threads", "-1"}, "--threads: expected 0 (all cores) to 1024 worker threads, found -1"},
+      {{"--seed", "-1"}, "--seed: expected an integer from 0 to 18446744073709551615, found '-1'"},
+      {{"--seed", "18446744073709551616"}, "--seed: expected an integer from 0 to 18446744073709551615, found '18446744073709551616'"},
+      {{"--seed", "0x10"}, "--seed: expected an integer"},
+      {{"--noise", "2"}, "--noise: applies to --method paper"},
+      {{"--device", "0"}, "--device: applies to the OpenCL backend, and the threads backend was chosen"},
+      {{"--precision", "double"}, "--precision: applies to the OpenCL backend; the threads backend always computes in double"},
   };
   for (const auto& [flags, says] : cases) {
     std::vector<std::string> args{"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30"};
@@ -388,6 +394,11 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
     EXPECT_TRUE(one_line(r.err)) << r;
     EXPECT_NE(r.err.find(says), std::string::npos) << "expected \"" << says << "\"\n" << r;
   }
+}
+
+TEST(CliSolve, LargestSeedIsTaken) {
+  const CliRun r = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--seed", "18446744073709551615"});
+  EXPECT_EQ(r.code, 0) << r;
 }
 
 TEST(Cli, VersionAndHelpExitWith0) {

@@ -79,6 +79,12 @@ TEST(OpenClCli, SolveWithTheOpenClBackend) {
   const Process bad = run_evoik({"solve", "--robot", "puma560", "--target", "351.4,-55.6,-395.5,-138,64,-116", "--backend", "opencl", "--device", "99"});
   EXPECT_EQ(bad.code, 3) << bad;
   EXPECT_NE(bad.err.find("--device 99"), std::string::npos) << bad;
+  // a threads-backend flag with --backend opencl is bad input (with auto it is not: either may be picked)
+  const Process threads = run_evoik({"solve", "--robot", "puma560", "--target", "351.4,-55.6,-395.5,-138,64,-116", "--backend", "opencl", "--threads", "2"});
+  EXPECT_EQ(threads.code, 2) << threads;
+  EXPECT_NE(threads.err.find("--threads: applies to the threads backend, and the OpenCL backend was chosen"), std::string::npos) << threads;
+  const Process either = run_evoik({"solve", "--robot", "puma560", "--target", "351.4,-55.6,-395.5,-138,64,-116", "--backend", "auto", "--threads", "2", "--precision", "float"});
+  EXPECT_EQ(either.code, 0) << either;
 }
 
 TEST(OpenClCli, AutoSaysWhichBackendItPicked) {

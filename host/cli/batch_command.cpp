@@ -5,7 +5,8 @@
 // and written one chunk at a time, so memory is bounded by the chunk size
 // (three chunks: see below).
 // OUT: index,converged,generations,q1..qn,position_error_mm,orientation_error_deg,
-// written to OUT.tmp and renamed at the end. A malformed row is written as
+// written to a temporary file and renamed onto OUT at the end (output_file.hpp:
+// also "-" for standard output, links, FIFOs). A malformed row is written as
 // `index,invalid,` and empty fields, and reported on stderr as
 // IN:LINE: expected ..., found ...
 // Exit: 0 every valid row converged, 1 some did not, 2 IN unreadable or OUT
@@ -33,6 +34,7 @@
 #include <sstream>
 
 #include "batch_command.hpp"
+#include "output_file.hpp"
 #include "evoik/errors.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
@@ -43,45 +45,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// "PATH: write failed", with the cause where the failed write left one in errno.
-std::string write_failed(const std::string& path) {
-  return path + ": write failed" + (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string());
-}
-
-/// Removes the temporary output unless committed (renamed into place).
-class TempOutput {
- public:
-  explicit TempOutput(std::string final_path) : final_(std::move(final_path)), tmp_(final_ + ".tmp") {}
-  ~TempOutput() {
-    if (!committed_) {
-      if (out_.is_open()) out_.close();
-      std::error_code ec;
-      fs::remove(tmp_, ec);
-    }
-  }
-  TempOutput(const TempOutput&) = delete;
-  TempOutput& operator=(const TempOutput&) = delete;
-
-  std::ostream& open() {
-    out_.open(tmp_, std::ios::out | std::ios::trunc);
-    if (!out_) throw InputError(tmp_ + ": cannot be written: " + std::strerror(errno));
-    return out_;
-  }
-  void commit() {
-    errno = 0;
-    out_.close();
-    if (!out_) throw InputError(write_failed(tmp_));
-    std::error_code ec;
-    fs::rename(tmp_, final_, ec);
-    if (ec) throw InputError(final_ + ": cannot rename " + tmp_ + " to it: " + ec.message());
-    committed_ = true;
-  }
-
- private:
-  std::string final_, tmp_;
-  std::ofstream out_;
-  bool committed_ = false;
-};
 
 std::string trim(const std::string& s) {
   const size_t b = s.find_first_not_of(" \t\r");
@@ -153,8 +116,8 @@ class BatchCommand : public Command {
     if (!note.empty()) std::cerr << note << "\n";
     Solver solver(robot, options, std::move(backend));
 
-    TempOutput output(out_);
-    std::ostream& out = output.open();
+    OutputFile output(out_);
+    std::ostream& out = output.stream();
     const int n = robot.dof();
     out << "index,converged,generations";
     for (int j = 1; j <= n; ++j) out << ",q" << j;
@@ -195,7 +158,7 @@ class BatchCommand : public Command {
       if (writing.valid()) writing.get();
       writing = std::async(policy, [&, c = std::move(chunk), res = std::move(results)] {
         try {
-          write_chunk(out, robot, c, res, file_size);
+          write_chunk(output, robot, c, res, file_size);
         } catch (...) {
           write_failed_ = true;
           throw;
@@ -235,8 +198,9 @@ class BatchCommand : public Command {
   }
 
   /// Writes a solved chunk, its messages and the progress (on the writer thread).
-  void write_chunk(std::ostream& out, const RobotModel& robot, const Chunk& c, const std::vector<Result>& results,
+  void write_chunk(OutputFile& output, const RobotModel& robot, const Chunk& c, const std::vector<Result>& results,
                    std::uintmax_t file_size) {
+    std::ostream& out = output.stream();
     const int n = robot.dof();
     std::cerr << c.messages;
     errno = 0;  // what a failed write sets names the cause (errno is per thread)
@@ -253,12 +217,13 @@ class BatchCommand : public Command {
       const Result& res = results[next_result++];
       ++valid_;
       if (res.converged()) ++converged_;
+      if (res.joints.size() != n) throw Error("row " + std::to_string(r.index) + ": the solver returned no joints");
       const Eigen::VectorXd q = robot.joints_to_declared(res.joints);
       out << r.index << ',' << (res.converged() ? "true" : "false") << ',' << res.generations;
       for (int j = 0; j < n; ++j) out << ',' << q[j];
       out << ',' << res.position_error_mm << ',' << res.orientation_error_deg << '\n';
     }
-    if (!out) throw InputError(write_failed(out_ + ".tmp"));
+    output.check();
     if (show_progress_) report(c.position, file_size, c.more);
   }
 

@@ -54,14 +54,23 @@ struct SolverFlags {
   int population = 24, parents = 4, max_generations = 1000;
   double noise = 0.5, tol_pos = 1.0, tol_ori = 0.5;
   double weight_pos = 1.0, weight_ori = 0.5;
-  std::uint64_t seed = 0;
+  std::string seed = "0";  // parsed by options(): 0 to 2^64 - 1, nothing else
   std::string backend = "threads";
   int threads = 0;
   std::string device;
   std::string precision = "float";
   bool ignore_limits = false;
   void add_to(CLI::App* sub);
+  /// The options; throws InputError for a flag that does not apply (--noise
+  /// without --method paper) or is out of range.
   SolverOptions options() const;
+  /// Flags given on the command line that only one backend reads: an
+  /// InputError where the backend asked for by name ("threads" or "opencl")
+  /// ignores them (--backend auto takes both kinds).
+  void check_backend_flags(const std::string& chosen) const;
+
+ private:
+  CLI::Option *noise_opt_ = nullptr, *threads_opt_ = nullptr, *device_opt_ = nullptr, *precision_opt_ = nullptr;
 };
 
 /// The backend the flags ask for: threads, opencl or auto (auto reports its

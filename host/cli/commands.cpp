@@ -1,4 +1,5 @@
 // robots, fk and solve.
+#include <charconv>
 #include <chrono>
 #include <iomanip>
 #include <iostream>
@@ -182,18 +183,18 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--method", method, "evoik (default) or paper")->check(CLI::IsMember({"evoik", "paper"}));
   sub->add_option("--population", population, "m: children per generation (default 24)");
   sub->add_option("--parents", parents, "u: parents kept per generation (default 4)");
-  sub->add_option("--noise", noise, "--method paper: sigma of the Jacobian noise (eq. 6), mm and deg per joint unit (default 0.5)");
+  noise_opt_ = sub->add_option("--noise", noise, "--method paper: sigma of the Jacobian noise (eq. 6), mm and deg per joint unit (default 0.5)");
   sub->add_option("--tol-pos", tol_pos, "position tolerance in mm (default 1)");
   sub->add_option("--tol-ori", tol_ori, "orientation tolerance in degrees (default 0.5)");
   sub->add_option("--weight-pos", weight_pos, "fitness weight per mm of position error (default 1)");
   sub->add_option("--weight-ori", weight_ori, "fitness weight per degree of orientation error (default 0.5)");
   sub->add_option("--max-generations", max_generations, "generation cap (default 1000)");
-  sub->add_option("--seed", seed, "random seed (default 0)");
+  sub->add_option("--seed", seed, "random seed, 0 to 2^64 - 1 (default 0)");
   sub->add_flag("--ignore-limits", ignore_limits, "ignore revolute joint limits (in the solve and in --start; prismatic limits hold), as the paper's experiments did");
   sub->add_option("--backend", backend, "threads (default), opencl or auto")->check(CLI::IsMember({"threads", "opencl", "auto"}));
-  sub->add_option("--threads", threads, "worker threads for the threads backend (default: all cores)");
-  sub->add_option("--device", device, "OpenCL device: index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)");
-  sub->add_option("--precision", precision, "OpenCL kernel precision: float (default) or double")->check(CLI::IsMember({"float", "double"}));
+  threads_opt_ = sub->add_option("--threads", threads, "worker threads for the threads backend (default: all cores)");
+  device_opt_ = sub->add_option("--device", device, "OpenCL device: index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)");
+  precision_opt_ = sub->add_option("--precision", precision, "OpenCL kernel precision: float (default) or double")->check(CLI::IsMember({"float", "double"}));
 }
 
 SolverOptions SolverFlags::options() const {
@@ -207,11 +208,31 @@ SolverOptions SolverFlags::options() const {
   o.weight_position = weight_pos;
   o.weight_orientation = weight_ori;
   o.max_generations = max_generations;
-  o.seed = seed;
+  {
+    std::uint64_t v = 0;
+    const char* end = seed.data() + seed.size();
+    const auto [at, ec] = std::from_chars(seed.data(), end, v);
+    if (seed.empty() || ec != std::errc() || at != end)
+      throw InputError("--seed: expected an integer from 0 to 18446744073709551615, found '" + seed + "'");
+    o.seed = v;
+  }
+  if (noise_opt_ && noise_opt_->count() > 0 && o.method != Method::Paper)
+    throw InputError("--noise: applies to --method paper (the evoik method adds no Jacobian noise)");
   o.precision = precision == "double" ? Precision::Double : Precision::Float;
   o.joint_limits = !ignore_limits;
   o.validate();
   return o;
+}
+
+void SolverFlags::check_backend_flags(const std::string& chosen) const {
+  const auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
+  if (chosen == "threads") {
+    if (given(device_opt_)) throw InputError("--device: applies to the OpenCL backend, and the threads backend was chosen");
+    if (given(precision_opt_))
+      throw InputError("--precision: applies to the OpenCL backend; the threads backend always computes in double");
+  } else if (given(threads_opt_)) {
+    throw InputError("--threads: applies to the threads backend, and the OpenCL backend was chosen");
+  }
 }
 
 std::unique_ptr<Command> make_robots_command(CLI::App& app) { return std::make_unique<RobotsCommand>(app); }

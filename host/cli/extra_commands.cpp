@@ -90,11 +90,17 @@ std::vector<std::unique_ptr<Command>> make_extra_commands(CLI::App& app) {
 std::unique_ptr<Backend> make_backend(const SolverFlags& flags, std::string* note) {
   // before anything is built, whichever backend is asked for
   ThreadsBackend::check_thread_count(flags.threads, "--threads");
-  if (flags.backend == "threads") return make_threads_backend(flags.threads);
+  if (flags.backend == "threads") {
+    flags.check_backend_flags("threads");
+    return make_threads_backend(flags.threads);
+  }
 #if EVOIK_HAS_OPENCL
   OpenClOptions o;
   o.device = flags.device;
-  if (flags.backend == "opencl") return make_opencl_backend(o);
+  if (flags.backend == "opencl") {
+    flags.check_backend_flags("opencl");
+    return make_opencl_backend(o);
+  }
   if (flags.backend == "auto") {
     // an explicit --device asks for OpenCL on that device; otherwise OpenCL only where a GPU is
     if (!flags.device.empty() || opencl_gpu_available()) {
