@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -394,6 +395,22 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
     EXPECT_TRUE(one_line(r.err)) << r;
     EXPECT_NE(r.err.find(says), std::string::npos) << "expected \"" << says << "\"\n" << r;
   }
+}
+
+// Threads the system will not start (here: 64 MiB stacks in 1 GB of address
+// space) are bad input naming the count, not a hang (the pool once waited
+// forever on workers it had not stopped).
+TEST(CliSolve, ThreadsTheSystemRefusesAreAnError) {
+  const std::string cmd = "ulimit -s 65536; ulimit -v 1000000; timeout 60 '" + kCli + "'" +
+                          " solve --robot puma560 --target=-280,360,700,30,15,-60 --threads 1024 2>&1";
+  std::string out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int status = ::pclose(p);
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << out;
+  EXPECT_NE(out.find("1024 worker threads: the system started only"), std::string::npos) << out;
 }
 
 TEST(CliSolve, LargestSeedIsTaken) {

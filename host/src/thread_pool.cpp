@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <string>
+#include <system_error>
+
+#include "evoik/errors.hpp"
 
 namespace evoik::detail {
 
@@ -16,10 +20,18 @@ inline void cpu_relax() {
 }  // namespace
 
 ThreadPool::ThreadPool(int threads, std::chrono::microseconds spin) : spin_(spin) {
-  for (int i = 1; i < std::max(1, threads); ++i) workers_.emplace_back([this] { worker_loop(); });
+  try {
+    for (int i = 1; i < std::max(1, threads); ++i) workers_.emplace_back([this] { worker_loop(); });
+  } catch (const std::system_error& e) {
+    // the system refused a thread (limits, memory): stop the ones started, or
+    // their destruction would terminate (or hang on the condition variable)
+    stop_workers();
+    throw InputError(std::to_string(threads) + " worker threads: the system started only " + std::to_string(workers_.size() + 1) +
+                     " (" + e.what() + "); ask for fewer");
+  }
 }
 
-ThreadPool::~ThreadPool() {
+void ThreadPool::stop_workers() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
@@ -27,6 +39,8 @@ ThreadPool::~ThreadPool() {
   wake_.notify_all();
   for (auto& t : workers_) t.join();
 }
+
+ThreadPool::~ThreadPool() { stop_workers(); }
 
 void ThreadPool::run_parts() {
   // chunks are claimed, not assigned: a core slowed down by another process

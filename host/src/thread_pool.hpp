@@ -18,6 +18,7 @@ class ThreadPool {
  public:
   /// threads: total, the caller included; spin: how long an idle worker waits
   /// for the next job before it sleeps.
+  /// Throws InputError where the system starts fewer threads.
   explicit ThreadPool(int threads, std::chrono::microseconds spin = std::chrono::microseconds{200});
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
@@ -33,6 +34,7 @@ class ThreadPool {
  private:
   void worker_loop();
   void run_parts();
+  void stop_workers();
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_;
