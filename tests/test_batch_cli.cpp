@@ -278,6 +278,55 @@ TEST_P(BatchCli, ManyChunksKeepTheFilesOrder) {
   }
 }
 
+// The header is checked (a headerless file would lose its first row), no
+// line can take unbounded memory, messages show at most 40 characters of a
+// value, and a file whose every row is invalid does not exit 0.
+TEST(BatchCliInput, HeaderLongLinesAndNothingValid) {
+  TempDir dir("batch");
+  const auto run = [&](const std::string& in) {
+    return run_evoik({"batch", "--robot", "puma560", "--targets", (dir / in).string(), "--out", (dir / "out.csv").string(),
+                      "--threads", "1"});
+  };
+  const std::vector<std::string> rows = target_rows(2, 21);
+  write_file(dir / "noheader.csv", rows[0], {rows[1]});
+  const Process noheader = run("noheader.csv");
+  EXPECT_EQ(noheader.code, 2) << noheader;
+  EXPECT_NE(noheader.err.find("noheader.csv:1: expected a header line of 6 columns (x,y,z,a,b,c) or 12 (x,y,z,a,b,c,q1..q6), "
+                              "found a row of numbers"),
+            std::string::npos)
+      << noheader;
+  write_file(dir / "foo.csv", "foo", {rows[0]});
+  const Process foo = run("foo.csv");
+  EXPECT_EQ(foo.code, 2) << foo;
+  EXPECT_NE(foo.err.find("foo.csv:1: expected a header line of 6 columns"), std::string::npos) << foo;
+  EXPECT_NE(foo.err.find("found 1 in 'foo'"), std::string::npos) << foo;
+  write_file(dir / "bom.csv", "\xEF\xBB\xBF" + rows[0], {rows[1]});  // a byte order mark does not hide a missing header
+  EXPECT_EQ(run("bom.csv").code, 2);
+  const Process zero = run_evoik({"batch", "--robot", "puma560", "--targets", "/dev/zero", "--out", (dir / "out.csv").string()});
+  EXPECT_EQ(zero.code, 2) << zero;
+  EXPECT_NE(zero.err.find("/dev/zero:1: expected a header line"), std::string::npos) << zero;
+  EXPECT_NE(zero.err.find("found a line of more than 65536 characters"), std::string::npos) << zero;
+
+  write_file(dir / "long.csv", "x,y,z,a,b,c",
+             {"1,2," + std::string(100000, '9') + ",4,5,6", "1,2," + std::string(1000, 'x') + ",4,5,6", rows[0]});
+  const Process longer = run("long.csv");
+  EXPECT_EQ(longer.code, 0) << "the valid row converged\n" << longer;
+  EXPECT_NE(longer.err.find("long.csv:2: expected a row of at most 65536 characters, found a longer one\n"), std::string::npos) << longer;
+  EXPECT_NE(longer.err.find("long.csv:3: expected a number in column 3 (z), found '" + std::string(40, 'x') + "...' (1000 characters)\n"),
+            std::string::npos)
+      << longer;
+  const auto out = read_csv(dir / "out.csv");
+  ASSERT_EQ(out.size(), 4u);
+  EXPECT_EQ(out[1][1], "invalid");
+  EXPECT_EQ(out[2][1], "invalid");
+  EXPECT_EQ(out[3][1], "true");
+
+  write_file(dir / "bad.csv", "x,y,z,a,b,c", {"1,2,3", "x,y,z,a,b,c"});
+  const Process bad = run("bad.csv");
+  EXPECT_EQ(bad.code, 1) << "rows, none valid\n" << bad;
+  EXPECT_EQ(read_csv(dir / "out.csv").size(), 3u);
+}
+
 // --out as the user means it: "-" is standard output; a link's file is
 // replaced and the link kept; a FIFO is written in place, not replaced.
 TEST(BatchCliOutput, StandardOutputLinksAndFifos) {

@@ -31,7 +31,9 @@
 #include <future>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
+#include <vector>
 
 #include "batch_command.hpp"
 #include "output_file.hpp"
@@ -45,6 +47,32 @@ namespace {
 
 namespace fs = std::filesystem;
 
+
+/// The longest line read (a header or a row), characters.
+constexpr std::size_t kMaxLine = std::size_t{1} << 16;
+
+/// The next line of `in` into `line` (false at the end of the input). A line
+/// longer than kMaxLine sets `too_long`, leaves `line` empty and, where
+/// skip_long, is skipped to its end: no input makes a line take unbounded
+/// memory.
+bool read_line(std::istream& in, std::string& line, bool& too_long, bool skip_long = true) {
+  thread_local std::vector<char> buf(kMaxLine + 1);
+  too_long = false;
+  line.clear();
+  in.getline(buf.data(), static_cast<std::streamsize>(buf.size()));
+  const std::streamsize got = in.gcount();
+  if (in.fail() && !in.eof()) {  // kMaxLine characters and no end of line yet
+    in.clear();
+    if (skip_long) in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+    too_long = true;
+    return true;
+  }
+  if (got == 0 && in.eof()) return false;
+  const bool delimited = !in.eof();  // the newline was extracted, not stored
+  line.assign(buf.data(), static_cast<size_t>(got - (delimited ? 1 : 0)));
+  in.clear(in.rdstate() & ~std::ios::failbit);  // a last line without a newline is a line
+  return true;
+}
 
 std::string trim(const std::string& s) {
   const size_t b = s.find_first_not_of(" \t\r");
@@ -108,7 +136,10 @@ class BatchCommand : public Command {
     std::ifstream in(in_);
     if (!in) throw InputError(in_ + ": cannot be read: " + std::strerror(errno));
     std::string header;
-    if (!std::getline(in, header)) throw InputError(in_ + ": expected a header line, found an empty file");
+    bool too_long = false;
+    if (!read_line(in, header, too_long, false)) throw InputError(in_ + ": expected a header line, found an empty file");
+    if (header.rfind("\xEF\xBB\xBF", 0) == 0) header.erase(0, 3);  // a UTF-8 byte order mark
+    check_header(robot, header, too_long);
     const std::uintmax_t file_size = fs::file_size(in_, ec);
 
     std::string note;
@@ -175,21 +206,52 @@ class BatchCommand : public Command {
                 << converged_ << " converged, " << invalid_ << " invalid) in " << std::fixed << std::setprecision(1) << s
                 << " s, chunks of " << chunk_ << " -> " << out_ << "\n";
     }
-    return converged_ == valid_ ? 0 : 1;
+    // 0: every valid row converged (invalid rows are reported, not failures);
+    // 1: some did not, or rows there were and none was valid
+    return converged_ == valid_ && (valid_ > 0 || rows_ == 0) ? 0 : 1;
   }
 
  private:
+  /// The header line: as many columns as rows may have, not a row of numbers
+  /// (a file without a header would lose its first row).
+  void check_header(const RobotModel& robot, const std::string& header, bool too_long) const {
+    const int n = robot.dof();
+    const std::string expected = "expected a header line of 6 columns (x,y,z,a,b,c) or " + std::to_string(6 + n) +
+                                 " (x,y,z,a,b,c,q1..q" + std::to_string(n) + ")";
+    if (too_long) throw InputError(in_ + ":1: " + expected + ", found a line of more than " + std::to_string(kMaxLine) + " characters");
+    std::vector<std::string> fields;
+    std::stringstream ss(header);
+    std::string f;
+    while (std::getline(ss, f, ',')) fields.push_back(trim(f));
+    if (!header.empty() && header.back() == ',') fields.emplace_back();
+    if (fields.size() != 6 && fields.size() != static_cast<size_t>(6 + n))
+      throw InputError(in_ + ":1: " + expected + ", found " + std::to_string(fields.size()) + " in " + quote_value(header));
+    const bool numbers = std::all_of(fields.begin(), fields.end(), [](const std::string& s) {
+      char* end = nullptr;
+      std::strtod(s.c_str(), &end);
+      return !s.empty() && end == s.c_str() + s.size();
+    });
+    if (numbers) throw InputError(in_ + ":1: " + expected + ", found a row of numbers (the first line is the header)");
+  }
+
   /// The next chunk_ rows of `in` (on the reader thread).
   Chunk read_chunk(std::istream& in, const RobotModel& robot, const Eigen::VectorXd& default_start) {
     Chunk c;
     c.rows.reserve(static_cast<size_t>(chunk_));
     std::string line;
-    while (c.rows.size() < static_cast<size_t>(chunk_) && (c.more = static_cast<bool>(std::getline(in, line)))) {
+    bool too_long = false;
+    while (c.rows.size() < static_cast<size_t>(chunk_) && (c.more = read_line(in, line, too_long))) {
       ++line_number_;
-      if (trim(line).empty()) continue;  // blank lines are not rows
+      if (!too_long && trim(line).empty()) continue;  // blank lines are not rows
       Row r;
       r.index = next_index_++;
-      r.valid = parse_row(robot, line, line_number_, default_start, r.problem, c.messages);
+      if (too_long) {
+        c.messages += in_ + ":" + std::to_string(line_number_) + ": expected a row of at most " + std::to_string(kMaxLine) +
+                      " characters, found a longer one\n";
+        r.valid = false;
+      } else {
+        r.valid = parse_row(robot, line, line_number_, default_start, r.problem, c.messages);
+      }
       r.problem.id = static_cast<std::uint32_t>(r.index);
       c.rows.push_back(std::move(r));
     }
@@ -252,9 +314,9 @@ class BatchCommand : public Command {
       char* end = nullptr;
       const double x = s.empty() ? 0.0 : std::strtod(s.c_str(), &end);
       if (s.empty() || end != s.c_str() + s.size())
-        return fail("expected a number in column " + std::to_string(i + 1) + " (" + column + "), found '" + s + "'");
+        return fail("expected a number in column " + std::to_string(i + 1) + " (" + column + "), found " + quote_value(s));
       if (!std::isfinite(x))
-        return fail("expected a finite number in column " + std::to_string(i + 1) + " (" + column + "), found '" + s + "'");
+        return fail("expected a finite number in column " + std::to_string(i + 1) + " (" + column + "), found " + quote_value(s));
       v[i] = x;
     }
     const Units u = robot.declared_units();

@@ -34,13 +34,13 @@ std::vector<double> parse_list(const std::string& flag, const std::string& text,
     const double x = std::strtod(b, &e);
     while (e && *e && std::isspace(static_cast<unsigned char>(*e))) ++e;
     if (item.empty() || e == b || *e != '\0' || !std::isfinite(x))
-      throw InputError(flag + ": expected " + what + ", found '" + item + "' in '" + text + "'");
+      throw InputError(flag + ": expected " + what + ", found " + quote_value(item) + " in " + quote_value(text));
     v.push_back(x);
   }
-  if (!text.empty() && text.back() == ',') throw InputError(flag + ": expected " + what + ", found a trailing comma in '" + text + "'");
+  if (!text.empty() && text.back() == ',') throw InputError(flag + ": expected " + what + ", found a trailing comma in " + quote_value(text));
   if (expected >= 0 && static_cast<int>(v.size()) != expected)
     throw InputError(flag + ": expected " + std::to_string(expected) + " values (" + what + "), found " +
-                     std::to_string(v.size()) + " in '" + text + "'");
+                     std::to_string(v.size()) + " in " + quote_value(text));
   return v;
 }
 
@@ -56,6 +56,23 @@ std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, 
     }
   }
   return "";
+}
+
+std::string quote_value(const std::string& text) {
+  constexpr size_t kShown = 40;
+  std::string q = "'";
+  for (size_t i = 0; i < text.size() && i < kShown; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 || c >= 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      q += hex;
+    } else {
+      q += static_cast<char>(c);
+    }
+  }
+  if (text.size() <= kShown) return q + "'";
+  return q + "...' (" + std::to_string(text.size()) + " characters)";
 }
 
 Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, const std::string& text,
