@@ -48,6 +48,9 @@ std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, 
 Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag, const std::string& text);
 std::string joint_units(const RobotModel& robot);
 nlohmann::json units_json(const RobotModel& robot);
+/// JSON text for stdout, indented; bytes that are not UTF-8 (a robot name in
+/// Latin-1) become U+FFFD instead of an exception.
+std::string json_text(const nlohmann::json& j);
 nlohmann::json pose_json(const RobotModel& robot, const Eigen::Isometry3d& T);
 std::string format_vector(const Eigen::VectorXd& v, int precision);
 

@@ -32,7 +32,7 @@ class RobotsCommand : public Command {
           const RobotModel r = load_catalog_robot(n);
           out.push_back({{"name", n}, {"dof", r.dof()}, {"joints", r.joint_types_string()}, {"convention", convention_name(r.convention())}});
         }
-        std::cout << out.dump(2) << "\n";
+        std::cout << json_text(out) << "\n";
         return 0;
       }
       std::cout << std::left << std::setw(10) << "name" << std::setw(5) << "dof" << std::setw(10) << "joints"
@@ -56,8 +56,8 @@ class RobotsCommand : public Command {
         joints.push_back(o);
       }
       const Eigen::VectorXd home = r.joints_to_declared(r.home());
-      std::cout << json{{"name", r.name()}, {"convention", convention_name(r.convention())}, {"units", units_json(r)}, {"joints", joints},
-                        {"home", std::vector<double>(home.data(), home.data() + home.size())}}.dump(2)
+      std::cout << json_text({{"name", r.name()}, {"convention", convention_name(r.convention())}, {"units", units_json(r)}, {"joints", joints},
+                              {"home", std::vector<double>(home.data(), home.data() + home.size())}})
                 << "\n";
       return 0;
     }
@@ -104,7 +104,7 @@ class FkCommand : public Command {
     if (json_) {
       json out = {{"robot", r.name()}, {"units", units_json(r)}};
       out.update(pose_json(r, T));
-      std::cout << out.dump(2) << "\n";
+      std::cout << json_text(out) << "\n";
       return 0;
     }
     const json p = pose_json(r, T);
@@ -157,7 +157,7 @@ class SolveCommand : public Command {
                   {"position_error_mm", res.position_error_mm},
                   {"orientation_error_deg", res.orientation_error_deg},
                   {"time_ms", ms}};
-      std::cout << out.dump(2) << "\n";
+      std::cout << json_text(out) << "\n";
     } else {
       std::cout << std::fixed << std::setprecision(4);
       std::cout << "robot        " << r.name() << "  (backend " << solver.backend().description() << ", method "

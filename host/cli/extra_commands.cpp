@@ -52,7 +52,7 @@ class DevicesCommand : public Command {
                        {"opencl_version", d.opencl_version},
                        {"global_memory_bytes", d.global_memory},
                        {"default", d.index == chosen}});
-      std::cout << out.dump(2) << "\n";
+      std::cout << json_text(out) << "\n";
       return 0;
     }
     std::string platform;

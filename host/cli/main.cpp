@@ -102,6 +102,8 @@ Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag,
   return T;
 }
 
+std::string json_text(const json& j) { return j.dump(2, ' ', false, json::error_handler_t::replace); }
+
 json units_json(const RobotModel& robot) {
   return {{"length", robot.declared_units().length_name()}, {"angle", robot.declared_units().angle_name()}};
 }
