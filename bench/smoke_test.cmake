@@ -3,7 +3,8 @@
 #         [-DFILES="x|y"] [-DCONTAINS="file|text"] [-DPATH_OVERRIDE=dir] -P smoke_test.cmake
 # Checks the exit code, that stdout parses as JSON of the given type, that the
 # files exist under OUT and that a file contains a text. Exit code 3 (no
-# usable OpenCL device) prints BENCH_SKIP, which ctest maps to "skipped".
+# usable OpenCL device) prints BENCH_SKIP, which ctest maps to "skipped",
+# or fails where EVOIK_REQUIRE_OPENCL=1.
 if(NOT DEFINED EXPECT_RC)
   set(EXPECT_RC 0)
 endif()
@@ -19,6 +20,10 @@ endif()
 execute_process(COMMAND ${cmd} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("stderr:\n${err}")
 if(rc EQUAL 3 AND NOT EXPECT_RC EQUAL 3)
+  # as the unit tests: with EVOIK_REQUIRE_OPENCL=1 (CI) a missing device fails
+  if("$ENV{EVOIK_REQUIRE_OPENCL}" STREQUAL "1")
+    message(FATAL_ERROR "no usable OpenCL device (exit 3) and EVOIK_REQUIRE_OPENCL=1\nstdout:\n${out}")
+  endif()
   message("BENCH_SKIP: no usable OpenCL device (exit 3)")
   return()
 endif()
