@@ -111,11 +111,12 @@ struct Chunk {
 class BatchCommand : public Command {
  public:
   explicit BatchCommand(CLI::App& app)
-      : Command(app.add_subcommand("batch", "Inverse kinematics of many targets: CSV in, CSV out, streamed in chunks")) {
+      : Command(app.add_subcommand("batch", "Inverse kinematics of many targets: CSV in, CSV out, streamed in chunks. Exit 0: every valid row "
+                                            "converged; 1: some did not, or none was valid; 2: bad input; 3: no usable OpenCL device")) {
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
-    sub_->add_option("--targets", in_, "Input CSV: a header line, then x,y,z,a,b,c[,q1,...,qn] per row (robot units, ZYX)")
+    sub_->add_option("--targets", in_, "Input CSV: a header line of 6 or 6+n columns, then x,y,z,a,b,c[,q1,...,qn] per row (robot units, ZYX); malformed rows are written as 'index,invalid' and reported on stderr")
         ->required();
-    sub_->add_option("--out", out_, "Output CSV: index,converged,generations,q1..qn,position_error_mm,orientation_error_deg")
+    sub_->add_option("--out", out_, "Output CSV (- for standard output): index,converged,generations,q1..qn,position_error_mm,orientation_error_deg; written to a temporary file and renamed into place at the end")
         ->required();
     sub_->add_option("--chunk", chunk_,
                      "Rows solved together (default 4096; on an OpenCL GPU 131072, or what fits its memory); memory is "

@@ -93,7 +93,7 @@ class FkCommand : public Command {
  public:
   explicit FkCommand(CLI::App& app) : Command(app.add_subcommand("fk", "Forward kinematics: the tool pose at the given joints")) {
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
-    sub_->add_option("--joints", joints_, "q1,...,qn in the robot's units (deg or rad; mm or m for prismatic)")->required()->allow_extra_args(false);
+    sub_->add_option("--joints", joints_, "q1,...,qn in the robot's units (deg or rad; mm or m for prismatic), within the limits")->required()->allow_extra_args(false);
     sub_->add_flag("--ignore-limits", ignore_limits_, "accept revolute joints outside their limits (default: an error, exit 2)");
     sub_->add_flag("--json", json_, "Print JSON");
   }
@@ -191,10 +191,10 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--max-generations", max_generations, "generation cap (default 1000)");
   sub->add_option("--seed", seed, "random seed, 0 to 2^64 - 1 (default 0)");
   sub->add_flag("--ignore-limits", ignore_limits, "ignore revolute joint limits (in the solve and in --start; prismatic limits hold), as the paper's experiments did");
-  sub->add_option("--backend", backend, "threads (default), opencl or auto")->check(CLI::IsMember({"threads", "opencl", "auto"}));
-  threads_opt_ = sub->add_option("--threads", threads, "worker threads for the threads backend (default: all cores)");
-  device_opt_ = sub->add_option("--device", device, "OpenCL device: index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)");
-  precision_opt_ = sub->add_option("--precision", precision, "OpenCL kernel precision: float (default) or double")->check(CLI::IsMember({"float", "double"}));
+  sub->add_option("--backend", backend, "threads (default), opencl, or auto: OpenCL where a GPU is found (or --device is given), else threads")->check(CLI::IsMember({"threads", "opencl", "auto"}));
+  threads_opt_ = sub->add_option("--threads", threads, "worker threads for the threads backend, 1 to 1024 (default 0: all cores)");
+  device_opt_ = sub->add_option("--device", device, "OpenCL device (--backend opencl or auto): index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)");
+  precision_opt_ = sub->add_option("--precision", precision, "OpenCL kernel precision (--backend opencl or auto): float (default) or double; the threads backend is double")->check(CLI::IsMember({"float", "double"}));
 }
 
 SolverOptions SolverFlags::options() const {
