@@ -5,7 +5,11 @@
 // line it must point at; the base file starts with two comment lines so that
 // "line of the enclosing mapping" is not simply line 1.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +17,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "evoik/errors.hpp"
@@ -343,6 +348,80 @@ TEST(RobotFileOnDisk, WhitespaceOnlyFileInATempDir) {
   std::ofstream(path) << "\n   \n\t\n";
   EXPECT_TRUE(input_error([&] { load_robot_file(path); }, path + ":1: ", {"found an empty file"}));
   fs::remove_all(dir);
+}
+
+// ---------------------------------------------------------------------------
+// Size: at most kMaxRobotFileBytes are read, whatever the file is.
+
+/// The base file padded with a comment to exactly `bytes` bytes: a valid robot.
+std::string padded_robot(size_t bytes) {
+  std::string s = std::string(kBase) + "#";
+  s.resize(bytes - 1, 'x');
+  return s + "\n";
+}
+
+const std::string kTooLarge = "expected a robot file of at most 1 MiB, found more";
+
+struct TempDir {
+  fs::path dir = fs::temp_directory_path() / ("evoik-robot-size-test-" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(dir); }
+  ~TempDir() { fs::remove_all(dir); }
+  std::string file(const std::string& name, const std::string& text) const {
+    const std::string path = (dir / name).string();
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+  }
+};
+
+TEST(RobotFile, TextOverOneMebibyteIsRejected) {
+  EXPECT_EQ(parse_robot_yaml(padded_robot(kMaxRobotFileBytes), "max").name(), "test");
+  EXPECT_TRUE(input_error([] { parse_robot_yaml(padded_robot(kMaxRobotFileBytes + 1), "big"); }, "big:1: ", {kTooLarge}));
+}
+
+TEST(RobotFileOnDisk, FileOverOneMebibyteIsRejected) {
+  const TempDir t;
+  EXPECT_EQ(load_robot(t.file("max.yaml", padded_robot(kMaxRobotFileBytes))).name(), "test");
+  const std::string big = t.file("big.yaml", padded_robot(kMaxRobotFileBytes + 1));
+  EXPECT_TRUE(input_error([&] { load_robot(big); }, big + ":1: ", {kTooLarge}));
+}
+
+TEST(RobotFileOnDisk, DevZeroIsRejectedAfterOneMebibyte) {
+  // Before the cap this read grew to 16 GB; a character device has no size to stat.
+  if (!fs::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero";
+  EXPECT_TRUE(input_error([] { load_robot("/dev/zero"); }, "/dev/zero:1: ", {kTooLarge}));
+}
+
+/// Loads `path`, a FIFO, while a thread writes `text` into it; the writer stops
+/// at the first failed write (the reader closed early: EPIPE, SIGPIPE ignored).
+RobotModel load_through_fifo(const std::string& path, const std::string& text) {
+  if (::mkfifo(path.c_str(), 0600) != 0) throw std::runtime_error("mkfifo " + path + " failed");
+  void (*old_handler)(int) = std::signal(SIGPIPE, SIG_IGN);
+  std::thread writer([&] {
+    const int fd = ::open(path.c_str(), O_WRONLY);  // waits for the reader
+    if (fd < 0) return;
+    for (size_t at = 0; at < text.size();) {
+      const ssize_t n = ::write(fd, text.data() + at, std::min<size_t>(text.size() - at, 65536));
+      if (n <= 0) break;
+      at += static_cast<size_t>(n);
+    }
+    ::close(fd);
+  });
+  struct Cleanup {
+    std::thread& writer;
+    void (*old_handler)(int);
+    ~Cleanup() {
+      writer.join();
+      std::signal(SIGPIPE, old_handler);
+    }
+  } cleanup{writer, old_handler};
+  return load_robot(path);
+}
+
+TEST(RobotFileOnDisk, FifoIsReadUpToTheCap) {
+  const TempDir t;
+  EXPECT_EQ(load_through_fifo((t.dir / "small.yaml").string(), kBase).name(), "test");
+  const std::string big = (t.dir / "big.yaml").string();
+  EXPECT_TRUE(input_error([&] { load_through_fifo(big, padded_robot(2 * kMaxRobotFileBytes)); }, big + ":1: ", {kTooLarge}));
 }
 
 // ---------------------------------------------------------------------------

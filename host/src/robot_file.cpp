@@ -110,6 +110,7 @@ class Parser {
   }
 
   RobotModel parse(const std::string& content) {
+    if (content.size() > kMaxRobotFileBytes) fail_line(1, "expected a robot file of at most 1 MiB, found more");
     if (content.find_first_not_of(" \t\r\n") == std::string::npos)
       fail_line(1, "expected a robot description, found an empty file");
     YAML::Node root;
@@ -241,10 +242,13 @@ RobotModel load_robot_file(const std::string& path) {
   if (!in)
     throw InputError(path + ":1: expected a readable robot file, found " +
                      (std::filesystem::exists(path, ec) ? "a file that cannot be opened" : "no such file"));
-  std::ostringstream s;
-  s << in.rdbuf();
+  // Read at most the cap and one byte more, whatever the file is (a FIFO or a
+  // device has no size to check beforehand).
+  std::string text(kMaxRobotFileBytes + 1, '\0');
+  in.read(&text[0], static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw InputError(path + ":1: expected a readable robot file, found a read error");
-  return parse_robot_yaml(s.str(), path);
+  text.resize(static_cast<size_t>(in.gcount()));
+  return parse_robot_yaml(text, path);
 }
 
 std::vector<std::string> catalog_names() {
@@ -277,7 +281,9 @@ RobotModel load_robot(const std::string& spec) {
   if (!looks_like_path) {
     for (const auto& n : catalog_names())
       if (n == spec) return load_catalog_robot(spec);
-    if (!std::ifstream(spec).good()) return load_catalog_robot(spec);  // throws with the list
+    // exists() rather than opening: opening a FIFO blocks until a writer comes.
+    std::error_code ec;
+    if (!std::filesystem::exists(spec, ec)) return load_catalog_robot(spec);  // throws with the list
   }
   return load_robot_file(spec);
 }

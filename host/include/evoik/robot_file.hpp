@@ -1,5 +1,6 @@
 #pragma once
 // Robot description files (YAML) and the built-in catalog.
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -7,11 +8,15 @@
 
 namespace evoik {
 
+/// The largest robot file (and YAML text) accepted: 1 MiB.
+inline constexpr std::size_t kMaxRobotFileBytes = std::size_t{1} << 20;
+
 /// Parses YAML text. `origin` names the source in error messages (a path or
 /// "catalog:NAME"). Throws InputError "ORIGIN:LINE: expected ..., found ...".
 RobotModel parse_robot_yaml(const std::string& text, const std::string& origin);
 
-/// Reads and parses a robot file. Throws InputError.
+/// Reads (at most kMaxRobotFileBytes, a larger file is an error) and parses a
+/// robot file. Throws InputError.
 RobotModel load_robot_file(const std::string& path);
 
 /// Names of the robots embedded in the library (host/robots/*.yaml).
