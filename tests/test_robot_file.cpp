@@ -168,6 +168,21 @@ std::vector<BadFile> bad_files() {
       {"NonFiniteNan", edit("min: -160", "min: nan"), 7, {"expected a finite number for joint 1 min, found 'nan'"}},
       {"NonFiniteOverflow", edit("d: 149.09", "d: 1e999"), 8, {"expected a finite number for joint 2 d, found '1e999'"}},
       {"NonFiniteHome", edit("home: [0, 0, 10]", "home: [0, .inf, 10]"), 10, {"expected a finite number for home[1], found '.inf'"}},
+      // magnitudes: at most 1e6 m and 1e6 rad (in the declared unit), so no finite value overflows a float
+      {"LengthTooLarge", edit("a: 431.8", "a: 1e308"), 8, {"expected |joint 2 a| <= 1e+06 m (1e+09 mm), found 1e+308"}},
+      {"LengthTooLargeInMetres", edit("d: 149.09", "d: -1000000.5", edit("length: mm", "length: m")), 8,
+       {"expected |joint 2 d| <= 1e+06 m, found -1000000.5"}},
+      {"PrismaticLimitTooLarge", edit("min: 0, max: 300", "min: 0, max: 2e9"), 9, {"expected |joint 3 max| <= 1e+06 m (1e+09 mm), found 2e+09"}},
+      {"RevoluteLimitTooLarge", edit("min: -160, max: 160", "min: -1e8, max: 160"), 7,
+       {"expected |joint 1 min| <= 1e+06 rad (5.72958e+07 deg), found -1e+08"}},
+      {"AlphaTooLarge", edit("alpha: -90", "alpha: -1e300"), 7, {"expected |joint 1 alpha| <= 1e+06 rad (5.72958e+07 deg), found -1e+300"}},
+      {"PrismaticThetaTooLarge", edit("d: 10, theta: 0", "d: 10, theta: 6e7"), 9,
+       {"expected |joint 3 theta| <= 1e+06 rad (5.72958e+07 deg), found 6e+07"}},
+      {"AngleTooLargeInRadians", edit("theta: 0, min: -225", "theta: 1000001, min: -225", edit("angle: deg", "angle: rad")), 8,
+       {"expected |joint 2 theta| <= 1e+06 rad, found 1000001"}},
+      {"HomeTooLarge", edit("home: [0, 0, 10]", "home: [0, 0, 1e300]"), 10, {"expected |home[2]| <= 1e+06 m (1e+09 mm), found 1e+300"}},
+      {"ToolXyzTooLarge", edit("xyz: [0, 0, 10]", "xyz: [0, -1e10, 10]"), 11, {"expected |tool xyz[1]| <= 1e+06 m (1e+09 mm), found -1e+10"}},
+      {"ToolZyxTooLarge", edit("zyx: [0, 0, 0]", "zyx: [0, 0, 1e20]"), 11, {"expected |tool zyx[2]| <= 1e+06 rad (5.72958e+07 deg), found 1e+20"}},
       // limits and home
       {"MinAboveMax", edit("min: 0, max: 300", "min: 300, max: 0"), 9, {"expected joint 3 min < max, found min 300 >= max 0"}},
       {"MinEqualsMax", edit("min: -160, max: 160", "min: 5, max: 5"), 7, {"expected joint 1 min < max, found min 5 >= max 5"}},
@@ -227,6 +242,25 @@ INSTANTIATE_TEST_SUITE_P(Cases, BadRobotFile, ::testing::ValuesIn(bad_files()),
 
 TEST(RobotFile, ThirtyTwoJointsAreAllowed) {
   EXPECT_EQ(parse_robot_yaml(many_joints(32), "many").dof(), 32);
+}
+
+TEST(RobotFile, MagnitudesUpToTheBoundAreAllowed) {
+  // 1e6 m and 1e6 rad, in mm/deg and in m/rad; unlimited joints so home may be anywhere within the bound.
+  const RobotModel mm = parse_robot_yaml(
+      "name: big\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n"
+      "  - {type: revolute, a: 1e9, alpha: -57295779.5, d: -1e9, theta: 57295779.5}\n"
+      "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0, min: -1e9, max: 1e9}\n"
+      "home: [-57295779.5, 1e9]\ntool: {xyz: [1e9, -1e9, 1e9], zyx: [57295779.5, 0, -57295779.5]}\n",
+      "big-mm");
+  EXPECT_EQ(mm.joint(0).a, 1e6);
+  EXPECT_EQ(mm.joint(1).max, 1e6);
+  const RobotModel m = parse_robot_yaml(
+      "name: big\nconvention: standard\nunits: {length: m, angle: rad}\njoints:\n"
+      "  - {type: revolute, a: 1e6, alpha: 1e6, d: -1e6, theta: -1e6, min: -1e6, max: 1e6}\n"
+      "home: [1e6]\ntool: {xyz: [1e6, 0, -1e6], zyx: [1e6, -1e6, 0]}\n",
+      "big-m");
+  EXPECT_EQ(m.joint(0).d, -1e6);
+  EXPECT_TRUE(std::isfinite(m.reach_bound()));
 }
 
 TEST(RobotFile, JointsWithoutLimitsAreContinuousAndHomeDefaultsToZero) {

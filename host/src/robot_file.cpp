@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -22,6 +23,25 @@ const std::vector<EmbeddedFile>& embedded_robots();  // generated from host/robo
 }
 
 namespace {
+
+// The largest magnitudes a file may give, so that no finite value overflows the
+// float kernels: lengths in metres, angles in radians.
+constexpr double kMaxLengthMetres = 1e6;
+constexpr double kMaxAngleRadians = 1e6;
+
+/// The shortest text that reads back as v (1e+308, 1000000.5).
+std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+/// A length or an angle in the file's declared unit.
+struct Quantity {
+  double si_per_unit;   // metres or radians per declared unit
+  double max_declared;  // the largest magnitude, in the declared unit
+  std::string bound;    // "1e+06 m (1e+09 mm)"
+};
 
 class Parser {
  public:
@@ -95,6 +115,17 @@ class Parser {
     return v;
   }
 
+  /// v, a number of `n` in q's declared unit, within q's bound.
+  void check_bound(const YAML::Node& n, const std::string& what, double v, const Quantity& q) const {
+    if (!(std::abs(v) <= q.max_declared)) fail(n, "expected |" + what + "| <= " + q.bound + ", found " + shortest(v));
+  }
+  /// A number within q's bound, converted to SI.
+  double quantity(const YAML::Node& n, const std::string& what, const Quantity& q) const {
+    const double v = number(n, what);
+    check_bound(n, what, v, q);
+    return v * q.si_per_unit;
+  }
+
   std::string text(const YAML::Node& n, const std::string& what) const {
     if (!n.IsScalar() || n.Scalar().empty()) fail(n, "expected " + what + ", found " + describe(n));
     return n.Scalar();
@@ -146,6 +177,14 @@ class Parser {
     else if (ang_s == "rad") units.angle = AngleUnit::Radian;
     else fail(ang, "expected angle unit 'deg' or 'rad', found '" + ang_s + "'");
     const double L = units.metres_per_unit(), A = units.radians_per_unit();
+    std::ostringstream lb, ab;
+    lb << kMaxLengthMetres << " m";
+    if (units.length != LengthUnit::Metre) lb << " (" << kMaxLengthMetres / L << " " << len_s << ")";
+    ab << kMaxAngleRadians << " rad";
+    if (units.angle != AngleUnit::Radian) ab << " (" << kMaxAngleRadians / A << " " << ang_s << ")";
+    // The bounds in declared units, exactly: 1e6 m is 1e9 mm, not 1e6 / 1e-3.
+    const Quantity length{L, units.length == LengthUnit::Metre ? kMaxLengthMetres : kMaxLengthMetres * 1e3, lb.str()};
+    const Quantity angle{A, kMaxAngleRadians / A, ab.str()};
 
     const YAML::Node joints_n = require(root, "joints", "the robot");
     if (!joints_n.IsSequence()) fail(joints_n, "expected 'joints' as a list, found " + describe(joints_n));
@@ -163,23 +202,25 @@ class Parser {
       if (type_s == "revolute") j.type = JointType::Revolute;
       else if (type_s == "prismatic") j.type = JointType::Prismatic;
       else fail(type, "expected joint type 'revolute' or 'prismatic', found '" + type_s + "'");
-      j.a = number(require(jn, "a", where), where + " a") * L;
-      j.alpha = number(require(jn, "alpha", where), where + " alpha") * A;
-      j.d = number(require(jn, "d", where), where + " d") * L;
-      j.theta = number(require(jn, "theta", where), where + " theta") * A;
-      const double unit = j.type == JointType::Revolute ? A : L;
+      j.a = quantity(require(jn, "a", where), where + " a", length);
+      j.alpha = quantity(require(jn, "alpha", where), where + " alpha", angle);
+      j.d = quantity(require(jn, "d", where), where + " d", length);
+      j.theta = quantity(require(jn, "theta", where), where + " theta", angle);
+      const Quantity& variable = j.type == JointType::Revolute ? angle : length;
       const bool has_min = static_cast<bool>(jn["min"]), has_max = static_cast<bool>(jn["max"]);
       if (has_min != has_max) fail(jn, where + ": expected both 'min' and 'max' or neither, found only '" + std::string(has_min ? "min" : "max") + "'");
       if (has_min) {
         const double lo = number(jn["min"], where + " min"), hi = number(jn["max"], where + " max");
+        check_bound(jn["min"], where + " min", lo, variable);
+        check_bound(jn["max"], where + " max", hi, variable);
         if (!(lo < hi)) {
           std::ostringstream s;
           s << "expected " << where << " min < max, found min " << lo << " >= max " << hi;
           fail(jn["min"], s.str());
         }
         j.limited = true;
-        j.min = lo * unit;
-        j.max = hi * unit;
+        j.min = lo * variable.si_per_unit;
+        j.max = hi * variable.si_per_unit;
       }
       joints.push_back(j);
     }
@@ -190,6 +231,7 @@ class Parser {
       home.resize(static_cast<Eigen::Index>(v.size()));
       for (size_t i = 0; i < v.size(); ++i) {
         const Joint& j = joints[i];
+        check_bound(h[i], "home[" + std::to_string(i) + "]", v[i], j.type == JointType::Revolute ? angle : length);
         home[static_cast<Eigen::Index>(i)] = v[i] * (j.type == JointType::Revolute ? A : L);
         if (j.limited && (home[static_cast<Eigen::Index>(i)] < j.min - 1e-12 || home[static_cast<Eigen::Index>(i)] > j.max + 1e-12)) {
           std::ostringstream s;
@@ -207,10 +249,12 @@ class Parser {
       Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), zyx = Eigen::Vector3d::Zero();
       if (t["xyz"]) {
         const auto v = numbers(t["xyz"], "tool xyz", 3);
+        for (size_t i = 0; i < 3; ++i) check_bound(t["xyz"][i], "tool xyz[" + std::to_string(i) + "]", v[i], length);
         xyz = Eigen::Vector3d(v[0], v[1], v[2]) * L;
       }
       if (t["zyx"]) {
         const auto v = numbers(t["zyx"], "tool zyx", 3);
+        for (size_t i = 0; i < 3; ++i) check_bound(t["zyx"][i], "tool zyx[" + std::to_string(i) + "]", v[i], angle);
         zyx = Eigen::Vector3d(v[0], v[1], v[2]) * A;
       }
       tool = pose_from_xyz_zyx(xyz, zyx);
