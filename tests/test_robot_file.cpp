@@ -218,6 +218,12 @@ std::vector<BadFile> bad_files() {
       {"JointNotAMapping", edit("  - {type: revolute, a: 0, alpha: -90, d: 0, theta: 0, min: -160, max: 160}", "  - revolute"), 7,
        {"expected joint 1 as a mapping, found 'revolute'"}},
       {"EmptyName", edit("name: test", "name: ''"), 3, {"expected a robot name, found ''"}},
+      // one YAML document: a second one was silently ignored
+      {"SecondDocument", std::string(kBase) + "---\nname: other\n", 12, {"expected one YAML document, found another"}},
+      {"SecondDocumentEmpty", std::string(kBase) + "---\n", 12, {"expected one YAML document, found another"}},
+      {"SecondDocumentAfterEndMarker", std::string(kBase) + "...\n---\n# other\nname: other\n", 13,
+       {"expected one YAML document, found another"}},
+      {"RobotInTheSecondDocument", "---\n---\n" + std::string(kBase), 2, {"expected one YAML document, found another"}},
       // empty files
       {"EmptyFile", "", 1, {"expected a robot description, found an empty file"}},
       {"WhitespaceOnlyFile", "  \n\t\n   \n", 1, {"expected a robot description, found an empty file"}},
@@ -239,6 +245,10 @@ TEST_P(BadRobotFile, IsAOneLineErrorNamingOriginAndLine) {
 
 INSTANTIATE_TEST_SUITE_P(Cases, BadRobotFile, ::testing::ValuesIn(bad_files()),
                          [](const ::testing::TestParamInfo<BadFile>& info) { return info.param.name; });
+
+TEST(RobotFile, OneDocumentMayHaveItsMarkers) {
+  EXPECT_EQ(parse_robot_yaml("---\n" + std::string(kBase) + "...\n", "markers").name(), "test");
+}
 
 TEST(RobotFile, ThirtyTwoJointsAreAllowed) {
   EXPECT_EQ(parse_robot_yaml(many_joints(32), "many").dof(), 32);

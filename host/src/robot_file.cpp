@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -67,6 +68,23 @@ class Parser {
       case YAML::NodeType::Map: return "a mapping";
       default: return "an undefined value";
     }
+  }
+
+  /// The line where `doc` starts: its mark, or the last document marker ("---"
+  /// or "...") at or before it (an empty document's mark is where the next one,
+  /// or the text, ends).
+  static int document_start_line(const std::string& content, const YAML::Node& doc) {
+    const int mark = doc.Mark().line >= 0 ? doc.Mark().line + 1 : 1;
+    int line = 1, found = mark;
+    for (size_t at = 0; at < content.size() && line <= mark; ++line) {
+      const bool marker = (content.compare(at, 3, "---") == 0 || content.compare(at, 3, "...") == 0) &&
+                          (at + 3 == content.size() || std::isspace(static_cast<unsigned char>(content[at + 3])));
+      if (marker) found = line;
+      const size_t nl = content.find('\n', at);
+      if (nl == std::string::npos) break;
+      at = nl + 1;
+    }
+    return found;
   }
 
   void expect_map(const YAML::Node& n, const std::string& what) const {
@@ -144,12 +162,16 @@ class Parser {
     if (content.size() > kMaxRobotFileBytes) fail_line(1, "expected a robot file of at most 1 MiB, found more");
     if (content.find_first_not_of(" \t\r\n") == std::string::npos)
       fail_line(1, "expected a robot description, found an empty file");
-    YAML::Node root;
+    // All documents: YAML::Load would read the first and silently ignore the rest.
+    std::vector<YAML::Node> documents;
     try {
-      root = YAML::Load(content);
+      documents = YAML::LoadAll(content);
     } catch (const YAML::Exception& e) {
       fail_line(e.mark.line >= 0 ? e.mark.line + 1 : 1, "expected valid YAML, found a syntax error: " + e.msg);
     }
+    if (documents.size() > 1)
+      fail_line(document_start_line(content, documents[1]), "expected one YAML document, found another");
+    const YAML::Node root = documents.empty() ? YAML::Node() : documents[0];
     if (!root.IsMap()) fail(root, "expected a robot description as a YAML mapping, found " + describe(root));
     check_keys(root, {"name", "convention", "units", "joints", "home", "tool"}, "the robot");
 
