@@ -224,6 +224,19 @@ std::vector<BadFile> bad_files() {
       {"SecondDocumentAfterEndMarker", std::string(kBase) + "...\n---\n# other\nname: other\n", 13,
        {"expected one YAML document, found another"}},
       {"RobotInTheSecondDocument", "---\n---\n" + std::string(kBase), 2, {"expected one YAML document, found another"}},
+      // the name goes into JSON: UTF-8 without control characters; what a message echoes is escaped, one line
+      {"NameNotUtf8", edit("name: test", "name: caf\xe9"), 3, {"expected a UTF-8 name without control characters, found 'caf\\xe9'"}},
+      {"NameTruncatedUtf8", edit("name: test", "name: \xc3"), 3, {"found '\\xc3'"}},
+      {"NameOverlongUtf8", edit("name: test", "name: a\xc0\xaf" "b"), 3, {"found 'a\\xc0\\xafb'"}},
+      {"NameSurrogateUtf8", edit("name: test", "name: \xed\xa0\x80"), 3, {"found '\\xed\\xa0\\x80'"}},
+      {"NameWithTab", edit("name: test", "name: \"a\\tb\""), 3, {"expected a UTF-8 name without control characters, found 'a\\x09b'"}},
+      {"NameWithNewline", edit("name: test", "name: \"two\\nlines\""), 3, {"found 'two\\x0alines'"}},
+      {"NameWithC1Control", edit("name: test", "name: \"a\\x85b\""), 3, {"found 'a\\xc2\\x85b'"}},
+      {"NameWithDel", edit("name: test", "name: \"a\\x7fb\""), 3, {"found 'a\\x7fb'"}},
+      {"EchoedKeyIsEscaped", edit("alpha: 0, d: 149.09", "\"al\\npha\\\\\": 0, d: 149.09"), 8, {"'al\\x0apha\\\\'"}},
+      {"EchoedValueIsEscaped", edit("convention: standard", "convention: caf\xe9"), 4, {"found 'caf\\xe9'"}},
+      {"EchoedValueIsCut", edit("convention: standard", "convention: " + std::string(1000, 'x')), 4,
+       {"found '" + std::string(100, 'x') + "...'"}},
       // empty files
       {"EmptyFile", "", 1, {"expected a robot description, found an empty file"}},
       {"WhitespaceOnlyFile", "  \n\t\n   \n", 1, {"expected a robot description, found an empty file"}},
@@ -245,6 +258,11 @@ TEST_P(BadRobotFile, IsAOneLineErrorNamingOriginAndLine) {
 
 INSTANTIATE_TEST_SUITE_P(Cases, BadRobotFile, ::testing::ValuesIn(bad_files()),
                          [](const ::testing::TestParamInfo<BadFile>& info) { return info.param.name; });
+
+TEST(RobotFile, UnicodeNamesAreAllowed) {
+  const std::string name = "Greifarm caf\xc3\xa9 \xe2\x86\x92 \xf0\x9f\xa4\x96";  // é, →, a robot face
+  EXPECT_EQ(parse_robot_yaml(edit("name: test", "name: " + name), "utf8").name(), name);
+}
 
 TEST(RobotFile, OneDocumentMayHaveItsMarkers) {
   EXPECT_EQ(parse_robot_yaml("---\n" + std::string(kBase) + "...\n", "markers").name(), "test");

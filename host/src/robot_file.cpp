@@ -37,6 +37,64 @@ std::string shortest(double v) {
   return std::string(buf, r.ptr);
 }
 
+/// The length of the UTF-8 sequence at s[i] (its code point in *cp), or 0 if
+/// it is not one: a stray or missing continuation byte, an overlong form, a
+/// surrogate or a code point above U+10FFFF.
+size_t utf8_at(const std::string& s, size_t i, char32_t* cp) {
+  const auto b = [&](size_t k) { return static_cast<unsigned char>(s[i + k]); };
+  const unsigned char c = b(0);
+  if (c < 0x80) {
+    *cp = c;
+    return 1;
+  }
+  const size_t n = (c & 0xe0) == 0xc0 ? 2 : (c & 0xf0) == 0xe0 ? 3 : (c & 0xf8) == 0xf0 ? 4 : 0;
+  if (n == 0) return 0;
+  const char32_t min = n == 2 ? 0x80 : n == 3 ? 0x800 : 0x10000;
+  char32_t v = c & (0x7f >> n);
+  if (i + n > s.size()) return 0;
+  for (size_t k = 1; k < n; ++k) {
+    if ((b(k) & 0xc0) != 0x80) return 0;
+    v = (v << 6) | (b(k) & 0x3f);
+  }
+  if (v < min || v > 0x10ffff || (v >= 0xd800 && v <= 0xdfff)) return 0;
+  *cp = v;
+  return n;
+}
+
+bool is_control(char32_t c) { return c < 0x20 || (c >= 0x7f && c < 0xa0); }  // C0, DEL, C1
+
+bool utf8_without_controls(const std::string& s) {
+  char32_t cp;
+  for (size_t i = 0, n; i < s.size(); i += n)
+    if ((n = utf8_at(s, i, &cp)) == 0 || is_control(cp)) return false;
+  return true;
+}
+
+/// Text from the file as a message may show it, on one line: valid UTF-8
+/// without control characters as it is, every other byte as \xHH (a
+/// backslash as \\), cut with "..." after about 100 bytes.
+std::string printable(const std::string& s) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  char32_t cp;
+  for (size_t i = 0, n; i < s.size(); i += n) {
+    if (out.size() >= 100) return out + "...";
+    n = utf8_at(s, i, &cp);
+    if (n == 0 || is_control(cp)) {
+      for (size_t k = 0; k < std::max<size_t>(n, 1); ++k) {
+        const auto c = static_cast<unsigned char>(s[i + k]);
+        out += {'\\', 'x', hex[c >> 4], hex[c & 15]};
+      }
+      n = std::max<size_t>(n, 1);
+    } else if (cp == '\\') {
+      out += "\\\\";
+    } else {
+      out.append(s, i, n);
+    }
+  }
+  return out;
+}
+
 /// A length or an angle in the file's declared unit.
 struct Quantity {
   double si_per_unit;   // metres or radians per declared unit
@@ -63,7 +121,7 @@ class Parser {
   static std::string describe(const YAML::Node& n) {
     switch (n.Type()) {
       case YAML::NodeType::Null: return "nothing";
-      case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+      case YAML::NodeType::Scalar: return "'" + printable(n.Scalar()) + "'";
       case YAML::NodeType::Sequence: return "a list";
       case YAML::NodeType::Map: return "a mapping";
       default: return "an undefined value";
@@ -100,11 +158,11 @@ class Parser {
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, "unknown key '" + key + "' in " + where + ", expected one of: " + list);
+        fail(kv.first, "unknown key '" + printable(key) + "' in " + where + ", expected one of: " + list);
       }
       // yaml-cpp keeps duplicate keys and lookups see only the first: reject them.
       if (!seen.emplace(key, line).second)
-        fail(kv.first, "expected each key once in " + where + ", found '" + key + "' again (first on line " +
+        fail(kv.first, "expected each key once in " + where + ", found '" + printable(key) + "' again (first on line " +
                            std::to_string(seen[key]) + ")");
       if (kv.second.IsNull()) null_value_lines_.emplace_back(kv.second, line);
     }
@@ -128,8 +186,8 @@ class Parser {
                                                           "-.inf", "-.Inf", "-.INF", ".nan", ".NaN", ".NAN"};
     // Overflow gives +-HUGE_VAL (not finite); underflow to 0 is a finite number.
     if (yaml_non_finite.count(s) || (whole && !std::isfinite(v)))
-      fail(n, "expected a finite number for " + what + ", found '" + s + "'");
-    if (!whole || s.empty()) fail(n, "expected a number for " + what + ", found '" + s + "'");
+      fail(n, "expected a finite number for " + what + ", found '" + printable(s) + "'");
+    if (!whole || s.empty()) fail(n, "expected a number for " + what + ", found '" + printable(s) + "'");
     return v;
   }
 
@@ -175,14 +233,18 @@ class Parser {
     if (!root.IsMap()) fail(root, "expected a robot description as a YAML mapping, found " + describe(root));
     check_keys(root, {"name", "convention", "units", "joints", "home", "tool"}, "the robot");
 
-    const std::string name = text(require(root, "name", "the robot"), "a robot name");
+    const YAML::Node name_n = require(root, "name", "the robot");
+    const std::string name = text(name_n, "a robot name");
+    // The name goes into JSON and terminal output.
+    if (!utf8_without_controls(name))
+      fail(name_n, "expected a UTF-8 name without control characters, found '" + printable(name) + "'");
 
     const YAML::Node conv = require(root, "convention", "the robot");
     const std::string conv_s = text(conv, "a convention");
     DhConvention convention;
     if (conv_s == "standard") convention = DhConvention::Standard;
     else if (conv_s == "modified") convention = DhConvention::Modified;
-    else fail(conv, "expected convention 'standard' or 'modified', found '" + conv_s + "'");
+    else fail(conv, "expected convention 'standard' or 'modified', found '" + printable(conv_s) + "'");
 
     const YAML::Node units_n = require(root, "units", "the robot");
     expect_map(units_n, "units");
@@ -192,12 +254,12 @@ class Parser {
     const std::string len_s = text(len, "a length unit");
     if (len_s == "mm") units.length = LengthUnit::Millimetre;
     else if (len_s == "m") units.length = LengthUnit::Metre;
-    else fail(len, "expected length unit 'mm' or 'm', found '" + len_s + "'");
+    else fail(len, "expected length unit 'mm' or 'm', found '" + printable(len_s) + "'");
     const YAML::Node ang = require(units_n, "angle", "units");
     const std::string ang_s = text(ang, "an angle unit");
     if (ang_s == "deg") units.angle = AngleUnit::Degree;
     else if (ang_s == "rad") units.angle = AngleUnit::Radian;
-    else fail(ang, "expected angle unit 'deg' or 'rad', found '" + ang_s + "'");
+    else fail(ang, "expected angle unit 'deg' or 'rad', found '" + printable(ang_s) + "'");
     const double L = units.metres_per_unit(), A = units.radians_per_unit();
     std::ostringstream lb, ab;
     lb << kMaxLengthMetres << " m";
@@ -223,7 +285,7 @@ class Parser {
       const std::string type_s = text(type, "a joint type");
       if (type_s == "revolute") j.type = JointType::Revolute;
       else if (type_s == "prismatic") j.type = JointType::Prismatic;
-      else fail(type, "expected joint type 'revolute' or 'prismatic', found '" + type_s + "'");
+      else fail(type, "expected joint type 'revolute' or 'prismatic', found '" + printable(type_s) + "'");
       j.a = quantity(require(jn, "a", where), where + " a", length);
       j.alpha = quantity(require(jn, "alpha", where), where + " alpha", angle);
       j.d = quantity(require(jn, "d", where), where + " d", length);
@@ -333,7 +395,7 @@ const std::string& catalog_yaml(const std::string& name) {
     if (f.name == name + ".yaml") return f.contents;
   std::string list;
   for (const auto& n : catalog_names()) list += (list.empty() ? "" : ", ") + n;
-  throw InputError("unknown robot '" + name + "': expected a catalog name (" + list + ") or a path to a robot file");
+  throw InputError("unknown robot '" + printable(name) + "': expected a catalog name (" + list + ") or a path to a robot file");
 }
 
 RobotModel load_catalog_robot(const std::string& name) {
