@@ -159,7 +159,7 @@ TEST(CliRobots, PrintsARobotFileAndRejectsABadOne) {
   EXPECT_EQ(r.code, 2) << r;
   EXPECT_EQ(r.out, "") << r;
   EXPECT_TRUE(one_line(r.err)) << r;
-  EXPECT_NE(r.err.find(bad + ":7: unknown key 'alpah'"), std::string::npos) << r;
+  EXPECT_NE(r.err.find(bad + ":7: expected a key in joint 2 (one of: a, alpha, d, max, min, theta, type), found 'alpah'"), std::string::npos) << r;
 }
 
 // ---------------------------------------------------------------------------
@@ -263,7 +263,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFk{"PrismaticOutsideLimits", {"fk", "--robot", "scara", "--joints", "0,0,150,0"}, "--joints: expected q3 within [-550, 100], found 150"},
         BadFk{"PrismaticOutsideLimitsIgnoringRevolute", {"fk", "--robot", "scara", "--joints", "0,0,150,0", "--ignore-limits"},
               "--joints: expected q3 within [-550, 100], found 150"},
-        BadFk{"UnknownRobot", {"fk", "--robot", "puma600", "--joints", "1"}, "unknown robot 'puma600'"},
+        BadFk{"UnknownRobot", {"fk", "--robot", "puma600", "--joints", "1"}, "or a path to a robot file, found 'puma600'"},
         BadFk{"BadRobotFile",
               {"fk", "--robot", EVOIK_SOURCE_DIR "/tests/data/bad_min_max.yaml", "--joints", "0,0,0"},
               EVOIK_SOURCE_DIR "/tests/data/bad_min_max.yaml:8: expected joint 3 min < max"},

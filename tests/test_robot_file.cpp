@@ -128,31 +128,30 @@ std::string many_joints(int n) {
 
 std::vector<BadFile> bad_files() {
   const std::string J2 = "  - {type: revolute, a: 431.8, alpha: 0, d: 149.09, theta: 0, min: -225, max: 45}";
-  const std::string joint_keys = "expected one of: a, alpha, d, max, min, theta, type";
   return {
-      // missing required fields: the line of the mapping that lacks them
-      {"MissingName", edit("name: test\n", ""), 3, {"missing required field 'name' in the robot"}},
-      {"MissingConvention", edit("convention: standard\n", ""), 3, {"missing required field 'convention'"}},
-      {"MissingUnits", edit("units: {length: mm, angle: deg}\n", ""), 3, {"missing required field 'units'"}},
-      {"MissingJoints", edit(kJointsBlock, ""), 3, {"missing required field 'joints'"}},
-      {"MissingUnitsLength", edit("{length: mm, angle: deg}", "{angle: deg}"), 5, {"missing required field 'length' in units"}},
-      {"MissingUnitsAngle", edit("{length: mm, angle: deg}", "{length: mm}"), 5, {"missing required field 'angle' in units"}},
-      {"MissingJointType", edit("{type: revolute, a: 431.8", "{a: 431.8"), 8, {"missing required field 'type' in joint 2"}},
-      {"MissingJointA", edit("a: 431.8, ", ""), 8, {"missing required field 'a' in joint 2"}},
-      {"MissingJointAlpha", edit("alpha: 0, d: 149.09", "d: 149.09"), 8, {"missing required field 'alpha' in joint 2"}},
-      {"MissingJointD", edit("d: 149.09, ", ""), 8, {"missing required field 'd' in joint 2"}},
-      {"MissingJointTheta", edit("d: 10, theta: 0, ", "d: 10, "), 9, {"missing required field 'theta' in joint 3"}},
+      // missing required fields: "expected field ..., found none" on the line of the mapping that lacks them
+      {"MissingName", edit("name: test\n", ""), 3, {"expected field 'name' in the robot (name, convention, units, joints are required), found none"}},
+      {"MissingConvention", edit("convention: standard\n", ""), 3, {"expected field 'convention' in the robot (name, convention, units, joints are required), found none"}},
+      {"MissingUnits", edit("units: {length: mm, angle: deg}\n", ""), 3, {"expected field 'units' in the robot (name, convention, units, joints are required), found none"}},
+      {"MissingJoints", edit(kJointsBlock, ""), 3, {"expected field 'joints' in the robot (name, convention, units, joints are required), found none"}},
+      {"MissingUnitsLength", edit("{length: mm, angle: deg}", "{angle: deg}"), 5, {"expected field 'length' in units (length, angle are required), found none"}},
+      {"MissingUnitsAngle", edit("{length: mm, angle: deg}", "{length: mm}"), 5, {"expected field 'angle' in units (length, angle are required), found none"}},
+      {"MissingJointType", edit("{type: revolute, a: 431.8", "{a: 431.8"), 8, {"expected field 'type' in joint 2 (type, a, alpha, d, theta are required), found none"}},
+      {"MissingJointA", edit("a: 431.8, ", ""), 8, {"expected field 'a' in joint 2 (type, a, alpha, d, theta are required), found none"}},
+      {"MissingJointAlpha", edit("alpha: 0, d: 149.09", "d: 149.09"), 8, {"expected field 'alpha' in joint 2 (type, a, alpha, d, theta are required), found none"}},
+      {"MissingJointD", edit("d: 149.09, ", ""), 8, {"expected field 'd' in joint 2 (type, a, alpha, d, theta are required), found none"}},
+      {"MissingJointTheta", edit("d: 10, theta: 0, ", "d: 10, "), 9, {"expected field 'theta' in joint 3 (type, a, alpha, d, theta are required), found none"}},
       {"MissingFieldInBlockStyleJoint",
        edit("  - {type: prismatic, a: 0, alpha: 0, d: 10, theta: 0, min: 0, max: 300}\n",
             "  - type: prismatic\n    a: 0\n    alpha: 0\n    theta: 0\n"),
-       9, {"missing required field 'd' in joint 3"}},
+       9, {"expected field 'd' in joint 3 (type, a, alpha, d, theta are required), found none"}},
       // unknown keys: a typo must not silently default
-      {"UnknownJointKeyTypo", edit("alpha: 0, d: 149.09", "alpah: 0, d: 149.09"), 8, {"unknown key 'alpah' in joint 2", joint_keys}},
+      {"UnknownJointKeyTypo", edit("alpha: 0, d: 149.09", "alpah: 0, d: 149.09"), 8, {"expected a key in joint 2 (one of: a, alpha, d, max, min, theta, type), found 'alpah'"}},
       {"UnknownTopLevelKey", edit("home: [0, 0, 10]\n", "home: [0, 0, 10]\nmass: 12\n"), 11,
-       {"unknown key 'mass' in the robot", "expected one of: convention, home, joints, name, tool, units"}},
+       {"expected a key in the robot (one of: convention, home, joints, name, tool, units), found 'mass'"}},
       {"UnknownUnitsKey", edit("{length: mm, angle: deg}", "{length: mm, angle: deg, time: s}"), 5,
-       {"unknown key 'time' in units", "expected one of: angle, length"}},
-      {"UnknownToolKey", edit("zyx: [0, 0, 0]", "rpy: [0, 0, 0]"), 11, {"unknown key 'rpy' in tool", "expected one of: xyz, zyx"}},
+       {"expected a key in units (one of: angle, length), found 'time'"}},
+      {"UnknownToolKey", edit("zyx: [0, 0, 0]", "rpy: [0, 0, 0]"), 11, {"expected a key in tool (one of: xyz, zyx), found 'rpy'"}},
       {"DuplicateJointKey", edit("alpha: 0, d: 149.09", "alpha: 0, alpha: 90, d: 149.09"), 8, {"expected each key once in joint 2", "'alpha' again"}},
       {"DuplicateTopLevelKey", std::string(kBase) + "name: other\n", 12, {"expected each key once in the robot", "'name' again (first on line 3)"}},
       // numbers
@@ -186,8 +185,8 @@ std::vector<BadFile> bad_files() {
       // limits and home
       {"MinAboveMax", edit("min: 0, max: 300", "min: 300, max: 0"), 9, {"expected joint 3 min < max, found min 300 >= max 0"}},
       {"MinEqualsMax", edit("min: -160, max: 160", "min: 5, max: 5"), 7, {"expected joint 1 min < max, found min 5 >= max 5"}},
-      {"OnlyMin", edit("min: -160, max: 160", "min: -160"), 7, {"expected both 'min' and 'max' or neither, found only 'min'"}},
-      {"OnlyMax", edit(", min: -225, max: 45", ", max: 45"), 8, {"expected both 'min' and 'max' or neither, found only 'max'"}},
+      {"OnlyMin", edit("min: -160, max: 160", "min: -160"), 7, {"expected both 'min' and 'max' or neither in joint 1, found only 'min'"}},
+      {"OnlyMax", edit(", min: -225, max: 45", ", max: 45"), 8, {"expected both 'min' and 'max' or neither in joint 2, found only 'max'"}},
       {"HomeOutsideRevoluteLimits", edit("home: [0, 0, 10]", "home: [170, 0, 10]"), 10,
        {"expected home[0] within joint 1's limits [-160, 160], found 170"}},
       {"HomeOutsidePrismaticLimitsBlockList", edit("home: [0, 0, 10]\n", "home:\n  - 0\n  - 0\n  - 301\n"), 13,
@@ -371,10 +370,10 @@ TEST(RobotFileOnDisk, BadFilesNameThePathAndLine) {
     int line;
     const char* says;
   } cases[] = {
-      {"bad_alpha_typo.yaml", 7, "unknown key 'alpah' in joint 2"},
+      {"bad_alpha_typo.yaml", 7, "expected a key in joint 2 (one of: a, alpha, d, max, min, theta, type), found 'alpah'"},
       {"bad_min_max.yaml", 8, "expected joint 3 min < max, found min 300 >= max -300"},
       {"bad_not_a_mapping.yaml", 2, "expected a robot description as a YAML mapping, found a list"},
-      {"bad_missing_theta.yaml", 6, "missing required field 'theta' in joint 1"},
+      {"bad_missing_theta.yaml", 6, "expected field 'theta' in joint 1 (type, a, alpha, d, theta are required), found none"},
       {"bad_home_outside.yaml", 10, "expected home[1] within joint 2's limits [-90, 90], found 95"},
       {"empty.yaml", 1, "expected a robot description, found an empty file"},
   };
@@ -549,8 +548,10 @@ INSTANTIATE_TEST_SUITE_P(All, CatalogRobot, ::testing::ValuesIn(catalog_names())
 
 TEST(Catalog, UnknownNameListsTheCatalog) {
   std::string msg;
-  EXPECT_TRUE(input_error([] { load_robot("puma600"); }, "unknown robot 'puma600'",
-                          {"iiwa14, kuka, pa10-7c, panda, puma560, scara, ur5", "or a path to a robot file"}, &msg));
+  EXPECT_TRUE(input_error([] { load_robot("puma600"); },
+                          "expected a catalog robot (iiwa14, kuka, pa10-7c, panda, puma560, scara, ur5) or a path to a robot file, "
+                          "found 'puma600'",
+                          {}, &msg));
   EXPECT_THROW(catalog_yaml("puma600"), InputError);
   EXPECT_THROW(load_catalog_robot("puma600"), InputError);
 }

@@ -102,6 +102,10 @@ struct Quantity {
   std::string bound;    // "1e+06 m (1e+09 mm)"
 };
 
+const char* const kRobotRequired = "name, convention, units, joints";
+const char* const kUnitsRequired = "length, angle";
+const char* const kJointRequired = "type, a, alpha, d, theta";
+
 class Parser {
  public:
   explicit Parser(std::string origin) : origin_(std::move(origin)) {}
@@ -158,7 +162,7 @@ class Parser {
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, "unknown key '" + printable(key) + "' in " + where + ", expected one of: " + list);
+        fail(kv.first, "expected a key in " + where + " (one of: " + list + "), found '" + printable(key) + "'");
       }
       // yaml-cpp keeps duplicate keys and lookups see only the first: reject them.
       if (!seen.emplace(key, line).second)
@@ -168,9 +172,11 @@ class Parser {
     }
   }
 
-  YAML::Node require(const YAML::Node& map, const std::string& key, const std::string& where) const {
+  /// map[key], which must be there; `required` lists all of where's required keys.
+  YAML::Node require(const YAML::Node& map, const std::string& key, const std::string& where,
+                     const std::string& required) const {
     const YAML::Node n = map[key];
-    if (!n) fail(map, "missing required field '" + key + "' in " + where);
+    if (!n) fail(map, "expected field '" + key + "' in " + where + " (" + required + " are required), found none");
     return n;
   }
 
@@ -233,29 +239,29 @@ class Parser {
     if (!root.IsMap()) fail(root, "expected a robot description as a YAML mapping, found " + describe(root));
     check_keys(root, {"name", "convention", "units", "joints", "home", "tool"}, "the robot");
 
-    const YAML::Node name_n = require(root, "name", "the robot");
+    const YAML::Node name_n = require(root, "name", "the robot", kRobotRequired);
     const std::string name = text(name_n, "a robot name");
     // The name goes into JSON and terminal output.
     if (!utf8_without_controls(name))
       fail(name_n, "expected a UTF-8 name without control characters, found '" + printable(name) + "'");
 
-    const YAML::Node conv = require(root, "convention", "the robot");
+    const YAML::Node conv = require(root, "convention", "the robot", kRobotRequired);
     const std::string conv_s = text(conv, "a convention");
     DhConvention convention;
     if (conv_s == "standard") convention = DhConvention::Standard;
     else if (conv_s == "modified") convention = DhConvention::Modified;
     else fail(conv, "expected convention 'standard' or 'modified', found '" + printable(conv_s) + "'");
 
-    const YAML::Node units_n = require(root, "units", "the robot");
+    const YAML::Node units_n = require(root, "units", "the robot", kRobotRequired);
     expect_map(units_n, "units");
     check_keys(units_n, {"length", "angle"}, "units");
     Units units;
-    const YAML::Node len = require(units_n, "length", "units");
+    const YAML::Node len = require(units_n, "length", "units", kUnitsRequired);
     const std::string len_s = text(len, "a length unit");
     if (len_s == "mm") units.length = LengthUnit::Millimetre;
     else if (len_s == "m") units.length = LengthUnit::Metre;
     else fail(len, "expected length unit 'mm' or 'm', found '" + printable(len_s) + "'");
-    const YAML::Node ang = require(units_n, "angle", "units");
+    const YAML::Node ang = require(units_n, "angle", "units", kUnitsRequired);
     const std::string ang_s = text(ang, "an angle unit");
     if (ang_s == "deg") units.angle = AngleUnit::Degree;
     else if (ang_s == "rad") units.angle = AngleUnit::Radian;
@@ -270,7 +276,7 @@ class Parser {
     const Quantity length{L, units.length == LengthUnit::Metre ? kMaxLengthMetres : kMaxLengthMetres * 1e3, lb.str()};
     const Quantity angle{A, kMaxAngleRadians / A, ab.str()};
 
-    const YAML::Node joints_n = require(root, "joints", "the robot");
+    const YAML::Node joints_n = require(root, "joints", "the robot", kRobotRequired);
     if (!joints_n.IsSequence()) fail(joints_n, "expected 'joints' as a list, found " + describe(joints_n));
     if (joints_n.size() == 0 || joints_n.size() > static_cast<size_t>(kMaxJoints))
       fail(joints_n, "expected 1 to " + std::to_string(kMaxJoints) + " joints, found " + std::to_string(joints_n.size()));
@@ -281,18 +287,18 @@ class Parser {
       expect_map(jn, where);
       check_keys(jn, {"type", "a", "alpha", "d", "theta", "min", "max"}, where);
       Joint j;
-      const YAML::Node type = require(jn, "type", where);
+      const YAML::Node type = require(jn, "type", where, kJointRequired);
       const std::string type_s = text(type, "a joint type");
       if (type_s == "revolute") j.type = JointType::Revolute;
       else if (type_s == "prismatic") j.type = JointType::Prismatic;
       else fail(type, "expected joint type 'revolute' or 'prismatic', found '" + printable(type_s) + "'");
-      j.a = quantity(require(jn, "a", where), where + " a", length);
-      j.alpha = quantity(require(jn, "alpha", where), where + " alpha", angle);
-      j.d = quantity(require(jn, "d", where), where + " d", length);
-      j.theta = quantity(require(jn, "theta", where), where + " theta", angle);
+      j.a = quantity(require(jn, "a", where, kJointRequired), where + " a", length);
+      j.alpha = quantity(require(jn, "alpha", where, kJointRequired), where + " alpha", angle);
+      j.d = quantity(require(jn, "d", where, kJointRequired), where + " d", length);
+      j.theta = quantity(require(jn, "theta", where, kJointRequired), where + " theta", angle);
       const Quantity& variable = j.type == JointType::Revolute ? angle : length;
       const bool has_min = static_cast<bool>(jn["min"]), has_max = static_cast<bool>(jn["max"]);
-      if (has_min != has_max) fail(jn, where + ": expected both 'min' and 'max' or neither, found only '" + std::string(has_min ? "min" : "max") + "'");
+      if (has_min != has_max) fail(jn, "expected both 'min' and 'max' or neither in " + where + ", found only '" + std::string(has_min ? "min" : "max") + "'");
       if (has_min) {
         const double lo = number(jn["min"], where + " min"), hi = number(jn["max"], where + " max");
         check_bound(jn["min"], where + " min", lo, variable);
@@ -395,7 +401,7 @@ const std::string& catalog_yaml(const std::string& name) {
     if (f.name == name + ".yaml") return f.contents;
   std::string list;
   for (const auto& n : catalog_names()) list += (list.empty() ? "" : ", ") + n;
-  throw InputError("unknown robot '" + printable(name) + "': expected a catalog name (" + list + ") or a path to a robot file");
+  throw InputError("expected a catalog robot (" + list + ") or a path to a robot file, found '" + printable(name) + "'");
 }
 
 RobotModel load_catalog_robot(const std::string& name) {
