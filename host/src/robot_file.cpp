@@ -316,7 +316,20 @@ class Parser {
     }
 
     Eigen::VectorXd home;
-    if (const YAML::Node h = root["home"]) {
+    const YAML::Node h = root["home"];
+    if (!h)  // the default home, all zeros, must lie within the limits too
+      for (size_t i = 0; i < joints.size(); ++i) {
+        const Joint& j = joints[i];
+        if (j.limited && (j.min - 1e-12 > 0 || j.max + 1e-12 < 0)) {
+          const bool revolute = j.type == JointType::Revolute;
+          const double unit = revolute ? A : L;
+          std::ostringstream s;
+          s << "expected joint " << i + 1 << "'s limits [" << j.min / unit << ", " << j.max / unit << "] ("
+            << (revolute ? ang_s : len_s) << ") to contain 0, the default home; give a home: within the limits";
+          fail(joints_n[i], s.str());
+        }
+      }
+    if (h) {
       const std::vector<double> v = numbers(h, "home", joints.size());
       home.resize(static_cast<Eigen::Index>(v.size()));
       for (size_t i = 0; i < v.size(); ++i) {
@@ -352,7 +365,7 @@ class Parser {
     try {
       return RobotModel(name, convention, units, std::move(joints), home, tool);
     } catch (const InputError& e) {
-      fail(root, e.what());
+      fail(root, e.what());  // not reached: the checks above cover the model's, with lines
     }
   }
 
