@@ -216,8 +216,8 @@ TEST_P(BatchCli, UnreadableInputLeavesNoOutput) {
   EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{"in.csv"});
 }
 
-// A write that fails midway (here: the file size limit, its signal ignored,
-// so that writes fail with EFBIG) is an error naming the output, exit 2, and
+// A write that fails midway (here: the file size limit; evoik ignores its
+// signal, so that the write fails with EFBIG) is an error naming the output, exit 2, and
 // leaves neither the output nor its temporary behind; with chunks written on
 // the caller (64 rows) and overlapped with the solve (256 rows).
 TEST_P(BatchCli, FailedWriteLeavesNoOutput) {
@@ -225,7 +225,7 @@ TEST_P(BatchCli, FailedWriteLeavesNoOutput) {
   write_file(dir / "in.csv", "x,y,z,a,b,c", target_rows(1200, 41));
   for (const char* chunk : {"64", "256"}) {
     // 16 blocks of 512 bytes (dash) or 1 KiB (bash): far less than 1,200 rows
-    const Process r = batch(dir / "in.csv", dir / "out.csv", {"--chunk", chunk}, "trap '' XFSZ; ulimit -f 16; ");
+    const Process r = batch(dir / "in.csv", dir / "out.csv", {"--chunk", chunk}, "ulimit -f 16; ");
     EXPECT_EQ(r.code, 2) << "chunks of " << chunk << "\n" << r;
     EXPECT_NE(r.err.find("out.csv: write failed: File too large"), std::string::npos) << r;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line\n" << r;
@@ -347,11 +347,30 @@ TEST(BatchCliOutput, StandardOutputLinksAndFifos) {
   fs::create_directory(dir / "data");
   { std::ofstream(dir / "data" / "old.csv") << "old\n"; }
   fs::create_symlink("data/old.csv", dir / "link.csv");
-  const Process via_link = run((dir / "link.csv").string());
+  fs::permissions(dir / "data" / "old.csv", fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  fs::create_symlink("link.csv", dir / "chain.csv");  // chain.csv -> link.csv -> data/old.csv
+  const Process via_link = run((dir / "chain.csv").string());
   EXPECT_EQ(via_link.code, 0) << via_link;
   EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir / "link.csv")));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir / "chain.csv")));
   EXPECT_EQ(read_text(dir / "data" / "old.csv"), want);
   EXPECT_EQ(files_in(dir / "data"), std::vector<std::string>{"old.csv"});
+  EXPECT_EQ(fs::status(dir / "data" / "old.csv").permissions(), fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read)
+      << "a replaced file keeps its permissions";
+  if (::geteuid() == 0) {  // root replacing another user's file keeps its owner
+    ASSERT_EQ(::chown((dir / "data" / "old.csv").c_str(), 65534, 65534), 0) << std::strerror(errno);
+    EXPECT_EQ(run((dir / "link.csv").string()).code, 0);
+    struct stat st {};
+    ASSERT_EQ(::stat((dir / "data" / "old.csv").c_str(), &st), 0);
+    EXPECT_EQ(st.st_uid, 65534u);
+    EXPECT_EQ(st.st_gid, 65534u);
+  }
+
+  // /dev/stdout redirected to a file: written through, not replaced
+  const std::string cmd = "'" + std::string(EVOIK_CLI) + "' batch --robot puma560 --targets " + test::shell_quote((dir / "in.csv").string()) +
+                          " --out /dev/stdout --threads 1 > " + test::shell_quote((dir / "redirected.csv").string());
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  EXPECT_EQ(read_text(dir / "redirected.csv"), want);
 
   // a FIFO: a reader drains it while evoik writes (non-blocking, so that a
   // regression that replaced the FIFO cannot hang the test)
@@ -390,6 +409,19 @@ TEST(BatchCliOutput, InterruptLeavesNoTemporary) {
                               {}, "timeout -s INT 1 ");
   ASSERT_EQ(r.code, 124) << "interrupted by timeout\n" << r;
   EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{"in.csv"});
+  // a signal ignored when evoik starts (nohup: SIGHUP) stays ignored
+  write_file(dir / "in.csv", "x,y,z,a,b,c", std::vector<std::string>(1500, "0,0,0,0,0,0"));  // about a second
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string cmd = "trap '' HUP; '" + std::string(EVOIK_CLI) + "' batch --robot puma560 --targets " +
+                          test::shell_quote((dir / "in.csv").string()) + " --out " + test::shell_quote((dir / "out.csv").string()) +
+                          " --threads 1 --max-generations 200 2>/dev/null & pid=$!; sleep 0.2; kill -HUP $pid; wait $pid";
+  const int status = std::system(cmd.c_str());
+  Process kept;
+  kept.command = cmd;
+  kept.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  EXPECT_GT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(200)) << "ran past the signal";
+  EXPECT_EQ(kept.code, 1) << "not killed (129): finished, the targets unreachable\n" << kept;
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"in.csv", "out.csv"}));
 }
 
 // --ignore-limits lets revolute start joints outside the limits through, in

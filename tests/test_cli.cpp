@@ -383,8 +383,7 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--seed", "18446744073709551616"}, "--seed: expected an integer from 0 to 18446744073709551615, found '18446744073709551616'"},
       {{"--seed", "0x10"}, "--seed: expected an integer"},
       {{"--noise", "2"}, "--noise: applies to --method paper"},
-      {{"--device", "0"}, "--device: applies to the OpenCL backend, and the threads backend was chosen"},
-      {{"--precision", "double"}, "--precision: applies to the OpenCL backend; the threads backend always computes in double"},
+      {{"--device", "0"}, "--device: applies to the OpenCL backend, and the threads backend was chosen (add --backend opencl)"},
   };
   for (const auto& [flags, says] : cases) {
     std::vector<std::string> args{"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30"};
@@ -416,6 +415,12 @@ TEST(CliSolve, ThreadsTheSystemRefusesAreAnError) {
 TEST(CliSolve, LargestSeedIsTaken) {
   const CliRun r = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--seed", "18446744073709551615"});
   EXPECT_EQ(r.code, 0) << r;
+  // what a user may reasonably type: a '+', blanks; --precision with threads (double, at least what was asked)
+  const CliRun plus = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--seed", " +7 ", "--json",
+                               "--precision", "float"});
+  const CliRun seven = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--seed", "7", "--json"});
+  ASSERT_EQ(plus.code, 0) << plus;
+  EXPECT_EQ(json::parse(plus.out).at("joints"), json::parse(seven.out).at("joints"));
 }
 
 TEST(Cli, VersionAndHelpExitWith0) {

@@ -83,6 +83,8 @@ TEST(OpenClCli, SolveWithTheOpenClBackend) {
   const Process threads = run_evoik({"solve", "--robot", "puma560", "--target", "351.4,-55.6,-395.5,-138,64,-116", "--backend", "opencl", "--threads", "2"});
   EXPECT_EQ(threads.code, 2) << threads;
   EXPECT_NE(threads.err.find("--threads: applies to the threads backend, and the OpenCL backend was chosen"), std::string::npos) << threads;
+  const Process zero = run_evoik({"solve", "--robot", "puma560", "--target", "351.4,-55.6,-395.5,-138,64,-116", "--backend", "opencl", "--threads", "0"});
+  EXPECT_EQ(zero.code, 0) << "--threads 0 is the default\n" << zero;
   const Process either = run_evoik({"solve", "--robot", "puma560", "--target", "351.4,-55.6,-395.5,-138,64,-116", "--backend", "auto", "--threads", "2", "--precision", "float"});
   EXPECT_EQ(either.code, 0) << either;
 }

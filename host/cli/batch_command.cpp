@@ -265,8 +265,9 @@ class BatchCommand : public Command {
                    std::uintmax_t file_size) {
     std::ostream& out = output.stream();
     const int n = robot.dof();
-    std::cerr << c.messages;
-    errno = 0;  // what a failed write sets names the cause (errno is per thread)
+    std::cerr << c.messages;  // (flushes a tied std::cout: --out -)
+    output.check();           // a failed earlier write, with its cause still in errno
+    errno = 0;                // what a failed write sets names the cause (errno is per thread)
     size_t next_result = 0;
     for (const Row& r : c.rows) {
       ++rows_;

@@ -76,7 +76,7 @@ struct SolverFlags {
   void check_backend_flags(const std::string& chosen) const;
 
  private:
-  CLI::Option *noise_opt_ = nullptr, *threads_opt_ = nullptr, *device_opt_ = nullptr, *precision_opt_ = nullptr;
+  CLI::Option *noise_opt_ = nullptr, *threads_opt_ = nullptr, *device_opt_ = nullptr;
 };
 
 /// The backend the flags ask for: threads, opencl or auto (auto reports its

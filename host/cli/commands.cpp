@@ -194,7 +194,7 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--backend", backend, "threads (default), opencl, or auto: OpenCL where a GPU is found (or --device is given), else threads")->check(CLI::IsMember({"threads", "opencl", "auto"}));
   threads_opt_ = sub->add_option("--threads", threads, "worker threads for the threads backend, 1 to 1024 (default 0: all cores)");
   device_opt_ = sub->add_option("--device", device, "OpenCL device (--backend opencl or auto): index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)");
-  precision_opt_ = sub->add_option("--precision", precision, "OpenCL kernel precision (--backend opencl or auto): float (default) or double; the threads backend is double")->check(CLI::IsMember({"float", "double"}));
+  sub->add_option("--precision", precision, "OpenCL kernel precision: float (default) or double; the threads backend computes in double either way")->check(CLI::IsMember({"float", "double"}));
 }
 
 SolverOptions SolverFlags::options() const {
@@ -209,11 +209,15 @@ SolverOptions SolverFlags::options() const {
   o.weight_orientation = weight_ori;
   o.max_generations = max_generations;
   {
+    // digits, a leading '+' and surrounding blanks allowed; no sign, no wrap, no saturation
+    const size_t first = seed.find_first_not_of(" \t"), last = seed.find_last_not_of(" \t");
+    std::string digits = first == std::string::npos ? "" : seed.substr(first, last - first + 1);
+    if (!digits.empty() && digits[0] == '+') digits.erase(0, 1);
     std::uint64_t v = 0;
-    const char* end = seed.data() + seed.size();
-    const auto [at, ec] = std::from_chars(seed.data(), end, v);
-    if (seed.empty() || ec != std::errc() || at != end)
-      throw InputError("--seed: expected an integer from 0 to 18446744073709551615, found '" + seed + "'");
+    const char* end = digits.data() + digits.size();
+    const auto [at, ec] = std::from_chars(digits.data(), end, v);
+    if (digits.empty() || ec != std::errc() || at != end)
+      throw InputError("--seed: expected an integer from 0 to 18446744073709551615, found " + quote_value(seed));
     o.seed = v;
   }
   if (noise_opt_ && noise_opt_->count() > 0 && o.method != Method::Paper)
@@ -226,13 +230,11 @@ SolverOptions SolverFlags::options() const {
 
 void SolverFlags::check_backend_flags(const std::string& chosen) const {
   const auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
-  if (chosen == "threads") {
-    if (given(device_opt_)) throw InputError("--device: applies to the OpenCL backend, and the threads backend was chosen");
-    if (given(precision_opt_))
-      throw InputError("--precision: applies to the OpenCL backend; the threads backend always computes in double");
-  } else if (given(threads_opt_)) {
+  // (--precision is no error with threads: that backend computes in double, at least what was asked)
+  if (chosen == "threads" && given(device_opt_))
+    throw InputError("--device: applies to the OpenCL backend, and the threads backend was chosen (add --backend opencl)");
+  if (chosen == "opencl" && given(threads_opt_) && threads != 0)
     throw InputError("--threads: applies to the threads backend, and the OpenCL backend was chosen");
-  }
 }
 
 std::unique_ptr<Command> make_robots_command(CLI::App& app) { return std::make_unique<RobotsCommand>(app); }

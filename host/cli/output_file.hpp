@@ -7,13 +7,17 @@
 namespace evoik::cli {
 
 /// An output path as the user means it:
-/// - a regular file, new or existing, is written to a unique temporary file
+/// - a regular file, new or existing, is written to a new temporary file
 ///   beside it and renamed into place by commit(); until then, and on
-///   SIGINT, SIGTERM or SIGHUP, the temporary is removed and the path is
-///   untouched;
-/// - a symbolic link: the same for the file it points to (the link stays);
-/// - "-": standard output; another special file (a FIFO, /dev/null, a
-///   terminal) is written in place, since it cannot be replaced.
+///   SIGINT, SIGTERM, SIGHUP or SIGQUIT (where not ignored, as under nohup),
+///   the temporary is removed and the path is untouched; past the file size
+///   limit a write fails (SIGXFSZ ignored) and is reported. A file replaced
+///   keeps its permissions (and, replaced by root, its owner);
+/// - a symbolic link, or a chain of them: the same for the file at the end
+///   (the links stay);
+/// - "-": standard output; files under /dev and /proc (/dev/stdout,
+///   /dev/null, /proc/self/fd/1) and other special files (a FIFO) are
+///   written in place, since they cannot be replaced.
 /// Errors name the path the user gave: "PATH: write failed: No space left on device".
 class OutputFile {
  public:
@@ -30,8 +34,6 @@ class OutputFile {
   void check() const;
   /// Flushes, closes and renames the temporary into place.
   void commit();
-  /// Whether the output goes to a temporary file first (a regular file).
-  bool replaced_at_commit() const { return !temp_.empty(); }
 
  private:
   std::string path_;   // as given

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <string>
-#include <system_error>
 
 #include "evoik/errors.hpp"
 
@@ -20,9 +20,10 @@ inline void cpu_relax() {
 }  // namespace
 
 ThreadPool::ThreadPool(int threads, std::chrono::microseconds spin) : spin_(spin) {
+  workers_.reserve(static_cast<size_t>(std::max(1, threads) - 1));
   try {
     for (int i = 1; i < std::max(1, threads); ++i) workers_.emplace_back([this] { worker_loop(); });
-  } catch (const std::system_error& e) {
+  } catch (const std::exception& e) {
     // the system refused a thread (limits, memory): stop the ones started, or
     // their destruction would terminate (or hang on the condition variable)
     stop_workers();
