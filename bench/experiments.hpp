@@ -179,6 +179,7 @@ struct ThroughputRow {
   double seconds = 0, solves_per_s = 0;  ///< median over the repeats
   std::vector<double> all_seconds;
   TrialStats stats;
+  SolveProfile profile;  ///< of the last timed solve_batch: backend against host loop
 };
 
 /// Times only Solver::solve_batch on `batch` random reachable targets from

@@ -312,9 +312,16 @@ int main(int argc, char** argv) {
         std::cout << j.dump(2) << std::endl;
       } else {
         std::cout << throughput_markdown(rows);
-        for (const auto& r : rows)
+        for (const auto& r : rows) {
           std::cout << r.robot << " " << r.backend << ": " << fmt(r.solves_per_s, 0) << " solves/s (batch " << r.batch
                     << ", " << fmt(r.seconds, 3) << " s)\n";
+          const SolveProfile& p = r.profile;
+          const auto share = [&](double x) { return fmt(p.total_s > 0 ? 100.0 * x / p.total_s : 0.0, 1) + " %"; };
+          std::cout << "  time: backend evaluate " << share(p.evaluate_s) << ", host loop " << share(p.select_s) << ", gather "
+                    << share(p.gather_s) << ", load " << share(p.load_s) << "; " << p.generations << " generations, "
+                    << fmt(p.generations > 0 ? static_cast<double>(p.evaluated) / p.generations : 0.0, 0)
+                    << " problems per generation on average\n";
+        }
         if (ratio) std::cout << "opencl / threads = " << fmt(*ratio, 3) << "\n";
       }
       print_saved(tpc.out, "throughput.csv, throughput.json");

@@ -217,6 +217,7 @@ std::vector<ThroughputRow> run_throughput(const ThroughputConfig& c) {
     std::vector<Result> results;
     for (int k = 0; k < std::max(1, c.repeat); ++k) {
       row.all_seconds.push_back(timed_batch(solver, problems, &results, k == 0 ? static_cast<std::size_t>(c.warmup) : 0));
+      row.profile = solver.last_profile();
       progress.step();
     }
     progress.finish();
@@ -244,7 +245,10 @@ nlohmann::json throughput_json(const std::vector<ThroughputRow>& rows) {
                  {"solves_per_s", r.solves_per_s},
                  {"success_rate", json_num(r.stats.success_rate())},
                  {"successes", r.stats.successes},
-                 {"generations", {{"mean", json_num(g.mean)}, {"p50", json_num(g.p50)}, {"p95", json_num(g.p95)}, {"max", json_num(g.max)}}}});
+                 {"generations", {{"mean", json_num(g.mean)}, {"p50", json_num(g.p50)}, {"p95", json_num(g.p95)}, {"max", json_num(g.max)}}},
+                 {"profile_s", {{"load", r.profile.load_s}, {"evaluate", r.profile.evaluate_s}, {"select", r.profile.select_s},
+                                {"gather", r.profile.gather_s}, {"total", r.profile.total_s},
+                                {"generations", r.profile.generations}, {"problem_generations", r.profile.evaluated}}}});
   }
   return a;
 }
@@ -252,13 +256,14 @@ nlohmann::json throughput_json(const std::vector<ThroughputRow>& rows) {
 std::string throughput_csv(const std::vector<ThroughputRow>& rows) {
   std::ostringstream s;
   s << "robot,backend,method,tolerance,batch,threads,seconds,solves_per_s,success_rate,mean_generations,p50_generations,"
-       "p95_generations,max_generations,description\n";
+       "p95_generations,max_generations,description,load_s,evaluate_s,select_s,gather_s\n";
   for (const ThroughputRow& r : rows) {
     const Summary g = summarize(r.stats.generations);
     s << r.robot << ',' << r.backend << ',' << r.method << ',' << r.tolerance << ',' << r.batch << ',' << r.threads << ','
       << csv_num(r.seconds) << ',' << csv_num(r.solves_per_s) << ',' << csv_num(r.stats.success_rate()) << ','
       << csv_num(g.mean) << ',' << csv_num(g.p50) << ',' << csv_num(g.p95) << ',' << csv_num(g.max) << ",\"" << r.description
-      << "\"\n";
+      << "\"," << csv_num(r.profile.load_s) << ',' << csv_num(r.profile.evaluate_s) << ',' << csv_num(r.profile.select_s) << ','
+      << csv_num(r.profile.gather_s) << "\n";
   }
   return s.str();
 }
@@ -267,12 +272,14 @@ std::string throughput_markdown(const std::vector<ThroughputRow>& rows) {
   std::vector<std::vector<std::string>> body;
   for (const ThroughputRow& r : rows) {
     const Summary g = summarize(r.stats.generations);
+    const SolveProfile& p = r.profile;
+    const double in_backend = p.total_s > 0 ? 100.0 * (p.load_s + p.evaluate_s + p.gather_s) / p.total_s : 0.0;
     body.push_back({r.robot, r.description, r.method, r.tolerance, std::to_string(r.batch), fmt(r.seconds, 3),
                     fmt(r.solves_per_s, 0), std::to_string(r.stats.successes) + "/" + std::to_string(r.stats.trials),
-                    fmt(g.mean, 2), fmt(g.p50, 1), fmt(g.p95, 1), fmt(g.max, 0)});
+                    fmt(g.mean, 2), fmt(g.p50, 1), fmt(g.p95, 1), fmt(g.max, 0), fmt(in_backend, 0) + " %"});
   }
   return markdown_table({"robot", "backend", "method", "tolerance", "batch", "seconds", "solves/s", "success", "mean gen",
-                         "p50 gen", "p95 gen", "max gen"},
+                         "p50 gen", "p95 gen", "max gen", "in backend"},
                         body);
 }
 

@@ -430,6 +430,37 @@ TEST(ThreadsBackend, WorkerCountOutsideItsRangeIsAnInputError) {
   EXPECT_GE(ThreadsBackend(0).threads(), 1);
 }
 
+// The profile of a solve_batch counts every problem-generation once (the sum
+// of the results' generations) and its parts add up to no more than the call.
+TEST(Solver, ProfileAccountsForEveryGeneration) {
+  const RobotModel r = load_catalog_robot("puma560");
+  SolverOptions o;
+  o.max_generations = 30;
+  Solver solver(r, o, make_threads_backend(2));
+  std::vector<ProblemSetup> batch;
+  for (int i = 0; i < 40; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(r, 900 + i), r.home()});
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(0, 0, 0);  // inside the reach sphere, unreachable orientation: to the cap
+  batch.push_back({40, far, r.home()});
+  const std::vector<Result> res = solver.solve_batch(batch);
+  const SolveProfile& p = solver.last_profile();
+  long long sum = 0;
+  int longest = 0;
+  for (const Result& x : res) {
+    sum += x.generations;
+    longest = std::max(longest, x.generations);
+  }
+  EXPECT_EQ(p.evaluated, sum);
+  EXPECT_EQ(p.generations, longest);
+  EXPECT_EQ(p.generations, o.max_generations);
+  EXPECT_GT(p.evaluate_s, 0.0);
+  EXPECT_GT(p.total_s, 0.0);
+  EXPECT_LE(p.load_s + p.evaluate_s + p.select_s + p.gather_s, p.total_s * (1 + 1e-9)) << p.total_s;
+  EXPECT_GE(p.load_s + p.evaluate_s + p.select_s + p.gather_s, p.total_s * 0.9) << "the parts cover the call";
+  solver.solve(batch[0].target);
+  EXPECT_EQ(solver.last_profile().evaluated, solver.last_profile().generations) << "one problem: one per generation";
+}
+
 TEST(Solver, ChainsOfOneAndThirtyTwoJoints) {
   // The smallest and the largest chains a robot file may describe.
   std::string snake = "name: snake32\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";

@@ -1,6 +1,7 @@
 #include "evoik/solver.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -141,11 +142,30 @@ struct Solver::Impl {
   RobotModel robot;
   SolverOptions options;
   std::unique_ptr<Backend> backend;
+  SolveProfile profile;
 
   Impl(RobotModel r, SolverOptions o, std::unique_ptr<Backend> b)
       : robot(std::move(r)), options(o), backend(std::move(b)) {}
 
+  using Clock = std::chrono::steady_clock;
+  static double seconds_since(Clock::time_point& t) {
+    const Clock::time_point now = Clock::now();
+    const double s = std::chrono::duration<double>(now - t).count();
+    t = now;
+    return s;
+  }
+
   std::vector<Result> run(const std::vector<ProblemSetup>& input) {
+    profile = SolveProfile{};
+    const Clock::time_point start = Clock::now();
+    Clock::time_point mark = start;
+    std::vector<Result> results = run_timed(input, mark);
+    profile.total_s = std::chrono::duration<double>(Clock::now() - start).count();
+    return results;
+  }
+
+  /// run(), with the profile's parts measured from `mark` on.
+  std::vector<Result> run_timed(const std::vector<ProblemSetup>& input, Clock::time_point& mark) {
     const SolverOptions& o = options;
     const int m = o.population, u = o.parents;
     const bool evoik = o.method == Method::Evoik;
@@ -162,7 +182,9 @@ struct Solver::Impl {
     const size_t count = problems.size();
     std::vector<Result> results(count);
     if (count == 0) return results;
+    seconds_since(mark);
     backend->load(problems);
+    profile.load_s = seconds_since(mark);
 
     std::vector<ProblemState> state(count);
     for (size_t i = 0; i < count; ++i) {
@@ -196,7 +218,11 @@ struct Solver::Impl {
         const ProblemState& s = state[static_cast<size_t>(active[i])];
         for (int l = 0; l < u; ++l) rq.parents[i * static_cast<size_t>(u) + static_cast<size_t>(l)] = s.islands[static_cast<size_t>(l)].parent;
       }
+      profile.select_s += seconds_since(mark);
       backend->evaluate(rq, errors);
+      profile.evaluate_s += seconds_since(mark);
+      profile.evaluated += static_cast<long long>(active.size());
+      profile.generations = t + 1;
 
       // Per problem: termination, selection, restarts; independent across
       // problems, so run on the backend's threads for large batches. What
@@ -295,7 +321,9 @@ struct Solver::Impl {
       for (size_t i = 0; i < active.size(); ++i)
         if (gather_child[i] >= 0) to_gather.push_back({active[i], gather_child[i]});
       if (!to_gather.empty()) {
+        profile.select_s += seconds_since(mark);
         const std::vector<Eigen::VectorXd> q = backend->gather_joints(to_gather);
+        profile.gather_s += seconds_since(mark);
         for (size_t g = 0; g < q.size(); ++g) {
           const int slot = to_gather[g].first;
           ProblemState& s = state[static_cast<size_t>(slot)];
@@ -321,7 +349,9 @@ struct Solver::Impl {
       // Generation cap: the best of the last generation, or a better saved one.
       std::vector<std::pair<int, int>> which;
       for (int slot : active) which.push_back({slot, state[static_cast<size_t>(slot)].best_child});
+      profile.select_s += seconds_since(mark);
       const std::vector<Eigen::VectorXd> q = backend->gather_joints(which);
+      profile.gather_s += seconds_since(mark);
       for (size_t g = 0; g < q.size(); ++g) {
         const int slot = active[g];
         ProblemState& s = state[static_cast<size_t>(slot)];
@@ -337,6 +367,7 @@ struct Solver::Impl {
         fill_best(r, s);
       }
     }
+    profile.select_s += seconds_since(mark);
     return results;
   }
 
@@ -403,5 +434,6 @@ std::vector<Result> Solver::solve_batch(const std::vector<ProblemSetup>& problem
 const RobotModel& Solver::robot() const { return impl_->robot; }
 const SolverOptions& Solver::options() const { return impl_->options; }
 const Backend& Solver::backend() const { return *impl_->backend; }
+const SolveProfile& Solver::last_profile() const { return impl_->profile; }
 
 }  // namespace evoik

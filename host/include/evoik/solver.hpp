@@ -65,6 +65,18 @@ struct Result {
   bool converged() const { return status == Status::Converged; }
 };
 
+/// Where the last solve or solve_batch spent its time (seconds, steady clock):
+/// to tell a slow backend from a slow host loop (bench throughput prints it).
+struct SolveProfile {
+  int generations = 0;         ///< generations run (the longest problem's)
+  long long evaluated = 0;     ///< problem-generations evaluated (active problems summed over generations)
+  double load_s = 0;           ///< Backend::load: the problems to the backend
+  double evaluate_s = 0;       ///< Backend::evaluate: the generation's dispatch (OpenCL: transfers and the wait included)
+  double select_s = 0;         ///< the host loop: termination, selection, restarts, the next request
+  double gather_s = 0;         ///< Backend::gather_joints: the answers read back
+  double total_s = 0;          ///< the whole call
+};
+
 class Solver {
  public:
   /// The solver keeps a copy of the robot and owns the backend.
@@ -81,6 +93,8 @@ class Solver {
   const RobotModel& robot() const;
   const SolverOptions& options() const;
   const Backend& backend() const;
+  /// Of the last solve or solve_batch.
+  const SolveProfile& last_profile() const;
 
  private:
   struct Impl;
