@@ -412,6 +412,36 @@ TEST(CliSolve, ThreadsTheSystemRefusesAreAnError) {
   EXPECT_NE(out.find("1024 worker threads: the system started only"), std::string::npos) << out;
 }
 
+// --solutions K lists up to K distinct solutions (JSON "solutions"), each
+// reaching the target by the reference FK; the first is the answer.
+TEST(CliSolve, SeveralSolutionsAreListed) {
+  const CliRun r = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--solutions", "8", "--json"});
+  ASSERT_EQ(r.code, 0) << r;
+  const json j = json::parse(r.out);
+  const json& all = j.at("solutions");
+  ASSERT_GE(all.size(), 4u) << r.out;
+  ASSERT_LE(all.size(), 8u) << r.out;
+  EXPECT_EQ(all[0].at("joints"), j.at("joints"));
+  const RobotModel puma = load_catalog_robot("puma560");
+  const Eigen::Isometry3d target = pose_from_xyz_zyx(Eigen::Vector3d(-0.280, 0.360, 0.700), Eigen::Vector3d(30, 15, -60) * M_PI / 180);
+  for (const json& x : all) {
+    Eigen::VectorXd q(6);
+    for (int i = 0; i < 6; ++i) q[i] = x.at("joints")[i].get<double>() * M_PI / 180;
+    const Eigen::Isometry3d T = tool_pose(puma, q);
+    EXPECT_LE((T.translation() - target.translation()).norm() * 1000, 1.0 + 1e-3) << x;
+    EXPECT_LE(x.at("position_error_mm").get<double>(), 1.0) << x;
+    EXPECT_GE(x.at("generation").get<int>(), 1) << x;
+  }
+  const CliRun text = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--solutions", "3"});
+  ASSERT_EQ(text.code, 0) << text;
+  EXPECT_NE(text.out.find("solutions    3 distinct (of 3 asked)"), std::string::npos) << text;
+  for (const char* bad : {"0", "65"}) {
+    const CliRun b = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--solutions", bad});
+    EXPECT_EQ(b.code, 2) << b;
+    EXPECT_NE(b.err.find(std::string("solutions: expected 1 to 64, found ") + bad), std::string::npos) << b;
+  }
+}
+
 TEST(CliSolve, LargestSeedIsTaken) {
   const CliRun r = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--seed", "18446744073709551615"});
   EXPECT_EQ(r.code, 0) << r;

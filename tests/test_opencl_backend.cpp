@@ -702,6 +702,35 @@ TEST(OpenClBackend, BuffersGrowAndAnswersDoNotDependOnTheBatch) {
   EXPECT_TRUE(s.solve_batch({}).empty());
 }
 
+// Several solutions through the OpenCL backend (float): the same host loop,
+// so the same rules; each solution meets the target by the reference FK.
+TEST(OpenClBackend, SeveralSolutions) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel r = load_catalog_robot("puma560");
+  SolverOptions o;
+  o.precision = Precision::Float;
+  o.solutions = 8;
+  Solver solver(r, o, make_opencl_backend());
+  std::mt19937_64 rng(77);
+  int total = 0;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Isometry3d target = tool_pose(r, random_joints(r, rng));
+    const Result res = solver.solve(target);
+    ASSERT_TRUE(res.converged()) << i;
+    ASSERT_FALSE(res.solutions.empty());
+    EXPECT_EQ(res.solutions.front().joints, res.joints);
+    for (const Solution& x : res.solutions) {
+      Result one = res;
+      one.joints = x.joints;
+      one.position_error_mm = x.position_error_mm;
+      one.orientation_error_deg = x.orientation_error_deg;
+      EXPECT_TRUE(reaches(r, one, target, o)) << "target " << i;
+    }
+    total += static_cast<int>(res.solutions.size());
+  }
+  EXPECT_GE(total, 4 * 4) << "a Puma 560 has 8 branches: at least 4 found per target on average";
+}
+
 TEST(OpenClBackend, DoublePrecisionWhereTheDeviceHasFp64) {
   EVOIK_NEED_OPENCL();
   const RobotModel r = load_catalog_robot("panda");

@@ -461,6 +461,74 @@ TEST(Solver, ProfileAccountsForEveryGeneration) {
   EXPECT_EQ(solver.last_profile().evaluated, solver.last_profile().generations) << "one problem: one per generation";
 }
 
+// Several solutions: each meets the target by the reference FK and the
+// limits, no two are within the separation of each other, the first is the
+// single-solution answer, and the same seed gives the same list on any
+// thread count. A Puma 560 has 8 arm and wrist branches (more with its
+// joint 6 range of more than a turn).
+TEST(Solver, SeveralDistinctSolutions) {
+  for (const char* name : {"puma560", "kuka", "pa10-7c", "scara"}) {
+    const RobotModel r = load_catalog_robot(name);
+    SolverOptions one;
+    SolverOptions many;
+    many.solutions = 8;
+    Solver single(r, one, make_threads_backend(1));
+    Solver multi(r, many, make_threads_backend(1));
+    Solver multi2(r, many, make_threads_backend(2));
+    int total = 0;
+    for (int i = 0; i < 6; ++i) {
+      const Eigen::Isometry3d target = random_target(r, 4000 + i);
+      const Result a = single.solve(target);
+      const Result b = multi.solve(target);
+      ASSERT_TRUE(solved(r, b, target, many)) << name << " target " << i;
+      ASSERT_FALSE(b.solutions.empty());
+      EXPECT_LE(b.solutions.size(), 8u);
+      EXPECT_EQ(b.solutions.front().joints, b.joints);
+      EXPECT_EQ(b.joints, a.joints) << name << " target " << i << ": the first is the single answer";
+      ASSERT_EQ(a.solutions.size(), 1u);
+      EXPECT_EQ(a.solutions.front().joints, a.joints);
+      for (size_t k = 0; k < b.solutions.size(); ++k) {
+        Result one_of = b;
+        one_of.joints = b.solutions[k].joints;
+        EXPECT_TRUE(solved(r, one_of, target, many)) << name << " target " << i << " solution " << k;
+        EXPECT_LE(b.solutions[k].generation, b.generations);
+        for (size_t l = 0; l < k; ++l) {
+          double far = 0;
+          for (int j = 0; j < r.dof(); ++j) {
+            double d = b.solutions[k].joints[j] - b.solutions[l].joints[j];
+            if (r.joint(j).type == JointType::Revolute) {
+              if (!r.joint(j).limited) d = std::remainder(d, 2 * M_PI);
+              d *= 180 / M_PI;
+            } else {
+              d *= 1000;
+            }
+            far = std::max(far, std::abs(d));
+          }
+          EXPECT_GE(far, many.solution_separation) << name << " target " << i << ": solutions " << l << " and " << k;
+        }
+      }
+      const Result c = multi2.solve(target);
+      ASSERT_EQ(c.solutions.size(), b.solutions.size()) << name << " target " << i;
+      for (size_t k = 0; k < b.solutions.size(); ++k) EXPECT_EQ(c.solutions[k].joints, b.solutions[k].joints);
+      total += static_cast<int>(b.solutions.size());
+    }
+    EXPECT_GE(total, 6 * 2) << name << ": at least two branches per target on average";
+  }
+  // unreachable: no solutions
+  SolverOptions many;
+  many.solutions = 4;
+  many.max_generations = 60;
+  const RobotModel r = load_catalog_robot("puma560");
+  Solver multi(r, many, make_threads_backend(1));
+  Eigen::Isometry3d inside = Eigen::Isometry3d::Identity();
+  const Result u = multi.solve(inside);
+  EXPECT_FALSE(u.converged());
+  EXPECT_TRUE(u.solutions.empty());
+  EXPECT_EQ(u.joints.size(), r.dof());
+  many.solutions = 65;
+  EXPECT_THROW(many.validate(), InputError);
+}
+
 TEST(Solver, ChainsOfOneAndThirtyTwoJoints) {
   // The smallest and the largest chains a robot file may describe.
   std::string snake = "name: snake32\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";

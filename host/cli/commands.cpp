@@ -130,17 +130,28 @@ class SolveCommand : public Command {
     sub_->add_option("--target", target_, "x,y,z,a,b,c: position in the robot's length unit, ZYX angles in its angle unit")->required();
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units (default: home)");
     sub_->add_flag("--json", json_, "Print JSON");
+    sub_->add_option("--solutions", solutions_,
+                     "distinct solutions to look for, 1 to 64 (default 1); more than one: listed, the first is the answer");
+    sub_->add_option("--solution-generations", solution_generations_,
+                     "with --solutions: generations to search after the first solution (default 50)");
+    sub_->add_option("--solution-separation", solution_separation_,
+                     "with --solutions: joints closer than this, in deg (revolute) or mm (prismatic), are one solution (default 1)");
     flags_.add_to(sub_);
   }
   int run() override {
     const RobotModel r = load_robot(robot_);
     const Eigen::Isometry3d target = parse_target(r, "--target", target_);
+    SolverOptions options = flags_.options();
+    options.solutions = solutions_;
+    options.solution_generations = solution_generations_;
+    options.solution_separation = solution_separation_;
+    options.validate();
     const Eigen::VectorXd start = start_.empty() ? r.home() : parse_joints(r, "--start", start_, flags_.ignore_limits);
     std::string note;
     auto backend = make_backend(flags_, &note);
     if (!note.empty()) std::cerr << note << "\n";
     const std::string backend_name = backend->name();
-    Solver solver(r, flags_.options(), std::move(backend));
+    Solver solver(r, options, std::move(backend));
     const auto t0 = std::chrono::steady_clock::now();
     const Result res = solver.solve(target, start);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -157,6 +168,17 @@ class SolveCommand : public Command {
                   {"position_error_mm", res.position_error_mm},
                   {"orientation_error_deg", res.orientation_error_deg},
                   {"time_ms", ms}};
+      if (solutions_ > 1) {
+        json all = json::array();
+        for (const Solution& x : res.solutions) {
+          const Eigen::VectorXd d = r.joints_to_declared(x.joints);
+          all.push_back({{"joints", std::vector<double>(d.data(), d.data() + d.size())},
+                         {"position_error_mm", x.position_error_mm},
+                         {"orientation_error_deg", x.orientation_error_deg},
+                         {"generation", x.generation}});
+        }
+        out["solutions"] = all;
+      }
       std::cout << json_text(out) << "\n";
     } else {
       std::cout << std::fixed << std::setprecision(4);
@@ -166,6 +188,14 @@ class SolveCommand : public Command {
                 << (res.generations == 1 ? "" : "s") << "\n";
       std::cout << "joints       " << format_vector(q, 4) << "  (" << joint_units(r) << ")\n";
       std::cout << "error        " << res.position_error_mm << " mm, " << res.orientation_error_deg << " deg\n";
+      if (solutions_ > 1) {
+        std::cout << "solutions    " << res.solutions.size() << " distinct (of " << solutions_ << " asked)\n";
+        for (size_t i = 0; i < res.solutions.size(); ++i) {
+          const Solution& x = res.solutions[i];
+          std::cout << "  " << std::setw(2) << i + 1 << "  " << format_vector(r.joints_to_declared(x.joints), 4) << "  ("
+                    << x.position_error_mm << " mm, " << x.orientation_error_deg << " deg, generation " << x.generation << ")\n";
+        }
+      }
       std::cout << std::setprecision(3) << "time         " << ms << " ms\n";
     }
     return res.converged() ? 0 : 1;
@@ -174,6 +204,8 @@ class SolveCommand : public Command {
  private:
   std::string robot_, target_, start_;
   bool json_ = false;
+  int solutions_ = 1, solution_generations_ = 50;
+  double solution_separation_ = 1.0;
   SolverFlags flags_;
 };
 

@@ -44,6 +44,10 @@ void SolverOptions::validate() const {
   if (!(weight_position >= 0) || !(weight_orientation >= 0) || weight_position + weight_orientation <= 0)
     fail("fitness weights: expected values >= 0, not both 0");
   if (max_generations < 1) fail("max-generations: expected >= 1, found " + std::to_string(max_generations));
+  if (solutions < 1 || solutions > 64) fail("solutions: expected 1 to 64, found " + std::to_string(solutions));
+  if (solution_generations < 1) fail("solution-generations: expected >= 1, found " + std::to_string(solution_generations));
+  if (!(solution_separation > 0) || !std::isfinite(solution_separation))
+    fail("solution-separation: expected a finite value > 0 (deg or mm)");
 }
 
 namespace {
@@ -134,7 +138,27 @@ struct ProblemState {
   double saved_pos = 0, saved_ori = 0;
   double reference = std::numeric_limits<double>::infinity();
   int stagnant = 0;
+  // several solutions: the one this generation found (read back with the gather), when the first was found
+  bool pending = false;
+  Solution candidate;
+  int first_solution = -1;
 };
+
+/// Whether two solutions are the same configuration (SolverOptions::solution_separation).
+bool same_solution(const RobotModel& robot, const Eigen::VectorXd& a, const Eigen::VectorXd& b, double separation) {
+  for (int j = 0; j < robot.dof(); ++j) {
+    const Joint& J = robot.joint(j);
+    double d = a[j] - b[j];
+    if (J.type == JointType::Revolute) {
+      if (!J.limited) d = std::remainder(d, 2.0 * M_PI);
+      d *= 180.0 / M_PI;
+    } else {
+      d *= 1000.0;
+    }
+    if (std::abs(d) >= separation) return false;
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -257,12 +281,25 @@ struct Solver::Impl {
             }
           }
           if (winner >= 0) {  // termination: a child within both tolerances
-            r.status = Status::Converged;
-            r.generations = t + 1;
-            r.position_error_mm = e[winner].position_mm;
-            r.orientation_error_deg = e[winner].orientation_deg;
-            s.done = true;
+            if (r.status != Status::Converged) {  // the first: the answer
+              r.status = Status::Converged;
+              r.generations = t + 1;
+              r.position_error_mm = e[winner].position_mm;
+              r.orientation_error_deg = e[winner].orientation_deg;
+              s.first_solution = t;
+            }
             gather_child[i] = winner;
+            s.pending = true;
+            s.candidate.position_error_mm = e[winner].position_mm;
+            s.candidate.orientation_error_deg = e[winner].orientation_deg;
+            s.candidate.generation = t + 1;
+            if (o.solutions <= 1) {
+              s.done = true;
+              continue;
+            }
+          }
+          if (r.status == Status::Converged && t + 1 - s.first_solution >= o.solution_generations) {
+            s.done = true;  // several solutions: the search after the first is over
             continue;
           }
           // selection (Algorithm 1): each parent's best child becomes that parent
@@ -290,6 +327,14 @@ struct Solver::Impl {
               isl.parent = -1;
               isl.age = 0;
             }
+          }
+          if (r.status == Status::Converged) {  // several solutions: looking for more
+            if (winner >= 0) {  // the island that found one looks for another branch
+              Island& found = s.islands[static_cast<size_t>(family_of(winner, m, u))];
+              found.parent = -1;
+              found.age = 0;
+            }
+            continue;  // a converged problem needs no best pose
           }
           s.best_child = best;
           s.best_fitness = fitness[best];
@@ -327,8 +372,18 @@ struct Solver::Impl {
         for (size_t g = 0; g < q.size(); ++g) {
           const int slot = to_gather[g].first;
           ProblemState& s = state[static_cast<size_t>(slot)];
-          if (results[static_cast<size_t>(slot)].status == Status::Converged && s.done) {
-            results[static_cast<size_t>(slot)].joints = robot.normalized(q[g]);
+          Result& r = results[static_cast<size_t>(slot)];
+          if (s.pending) {  // a solution
+            s.pending = false;
+            s.candidate.joints = robot.normalized(q[g]);
+            bool known = false;
+            for (const Solution& x : r.solutions) known = known || same_solution(robot, x.joints, s.candidate.joints, o.solution_separation);
+            if (!known) r.solutions.push_back(s.candidate);
+            if (static_cast<int>(r.solutions.size()) >= o.solutions) s.done = true;
+            if (s.done) {
+              r.joints = r.solutions.front().joints;
+              if (o.solutions > 1) r.generations = t + 1;
+            }
           } else {
             s.saved_joints = q[g];
             s.saved_fitness = s.best_fitness;
@@ -340,13 +395,32 @@ struct Solver::Impl {
       still.clear();
       for (int slot : active) {
         ProblemState& s = state[static_cast<size_t>(slot)];
-        if (!s.done) still.push_back(slot);
-        else if (results[static_cast<size_t>(slot)].status != Status::Converged) fill_best(results[static_cast<size_t>(slot)], s);
+        Result& r = results[static_cast<size_t>(slot)];
+        if (!s.done) {
+          still.push_back(slot);
+        } else if (r.status != Status::Converged) {
+          fill_best(r, s);
+        } else if (o.solutions > 1) {  // the search after the first solution ended
+          r.joints = r.solutions.front().joints;
+          r.generations = t + 1;
+        }
       }
       active.swap(still);
     }
+    // Generation cap. Several solutions: those found. Else the best of the
+    // last generation, or a better saved one.
+    std::vector<int> capped;
+    for (int slot : active) {
+      Result& r = results[static_cast<size_t>(slot)];
+      if (r.status != Status::Converged) {
+        capped.push_back(slot);
+      } else {
+        r.joints = r.solutions.front().joints;
+        r.generations = t;
+      }
+    }
+    active.swap(capped);
     if (!active.empty()) {
-      // Generation cap: the best of the last generation, or a better saved one.
       std::vector<std::pair<int, int>> which;
       for (int slot : active) which.push_back({slot, state[static_cast<size_t>(slot)].best_child});
       profile.select_s += seconds_since(mark);

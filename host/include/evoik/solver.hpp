@@ -52,8 +52,27 @@ struct SolverOptions {
   /// in the paper's experiments, whose Table II needs no limits to reproduce.
   /// Prismatic limits always hold.
   bool joint_limits = true;
+  /// Distinct solutions to look for per target (1 to 64). Beyond the first
+  /// (the answer, as with 1), each island that converges is recorded where it
+  /// differs from those found and restarts from random joints to look for
+  /// another branch, until `solutions` are found or `solution_generations`
+  /// generations after the first have passed (or max_generations).
+  int solutions = 1;
+  int solution_generations = 50;
+  /// Two solutions are the same where every joint differs by less than this,
+  /// in degrees (revolute; continuous joints modulo a turn) or millimetres
+  /// (prismatic).
+  double solution_separation = 1.0;
   /// Throws InputError naming the offending field.
   void validate() const;
+};
+
+/// One inverse-kinematics solution of a target.
+struct Solution {
+  Eigen::VectorXd joints;          ///< SI: rad for revolute, m for prismatic
+  double position_error_mm = 0;
+  double orientation_error_deg = 0;
+  int generation = 0;              ///< the generation that found it (1 = the first)
 };
 
 struct Result {
@@ -62,6 +81,9 @@ struct Result {
   double position_error_mm = 0;
   double orientation_error_deg = 0;
   int generations = 0;             ///< generations evaluated
+  /// Converged: the distinct solutions found, in the order found; the first
+  /// is `joints` (one unless SolverOptions::solutions asks for more).
+  std::vector<Solution> solutions;
   bool converged() const { return status == Status::Converged; }
 };
 
