@@ -12,6 +12,7 @@ add_library(evoik_bench_core STATIC
   table2_rows.cpp
   figures.cpp
   peers.cpp
+  solutions.cpp
   report.cpp)
 # users include "bench/stats.hpp" etc.
 target_include_directories(evoik_bench_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -189,6 +189,29 @@ nlohmann::json throughput_json(const std::vector<ThroughputRow>& rows);
 std::string throughput_csv(const std::vector<ThroughputRow>& rows);
 std::string throughput_markdown(const std::vector<ThroughputRow>& rows);
 
+// ---- several solutions per target -----------------------------------------------
+
+struct SolutionsConfig {
+  std::vector<std::string> robots;
+  int targets = 50;
+  int solutions = 8;  ///< SolverOptions::solutions
+  Tolerance tolerance = paper_tolerance();
+  std::uint64_t seed = 1;
+};
+
+struct SolutionsRow {
+  std::string robot, tolerance;
+  int dof = 0, asked = 0;
+  std::vector<double> found, time_us, generations;  ///< per target
+  int solutions = 0, valid = 0;  ///< all solutions, and those the reference FK and the limits confirm
+};
+
+/// Single solves from home on one thread, `solutions` asked per target.
+std::vector<SolutionsRow> run_solutions(const SolutionsConfig& config);
+nlohmann::json solutions_json(const std::vector<SolutionsRow>& rows);
+std::string solutions_csv(const std::vector<SolutionsRow>& rows);
+std::string solutions_markdown(const std::vector<SolutionsRow>& rows);
+
 // ---- helpers --------------------------------------------------------------------
 
 /// A Markdown table with padded columns.

@@ -149,6 +149,19 @@ int main(int argc, char** argv) {
   tp->add_option("--warmup", tp_warmup, "problems in the untimed warm-up batch")->capture_default_str();
   tp->add_option("--repeat", tp_repeat, "timed solve_batch calls (the median is reported)")->capture_default_str();
 
+  // solutions
+  Common slc;
+  int sl_targets = 50, sl_solutions = 8;
+  std::string sl_robots;
+  CLI::App* sl = app.add_subcommand("solutions", "distinct solutions found per target (solve --solutions), checked, timed");
+  sl->add_option("--targets", sl_targets, "targets per robot")->capture_default_str();
+  sl->add_option("--solutions", sl_solutions, "solutions asked per target (1 to 64)")->capture_default_str();
+  sl->add_option("--robots", sl_robots, "comma-separated robots (default: the whole catalog)");
+  sl->add_option("--seed", slc.seed, "seed of the targets and of the solver's random streams")->capture_default_str();
+  sl->add_option("--out", slc.out, "directory for solutions.csv and solutions.json");
+  sl->add_flag("--json", slc.json, "print JSON on stdout instead of a table");
+  sl->add_flag("--quiet", slc.quiet, "no progress on stderr");
+
   // report
   Common rpc;
   bool rp_no_opencl = false, rp_tiny = false;
@@ -325,6 +338,25 @@ int main(int argc, char** argv) {
         if (ratio) std::cout << "opencl / threads = " << fmt(*ratio, 3) << "\n";
       }
       print_saved(tpc.out, "throughput.csv, throughput.json");
+      return 0;
+    }
+    if (sl->parsed()) {
+      Progress::set_quiet(slc.quiet);
+      SolutionsConfig c;
+      c.robots = sl_robots.empty() ? peer_robots() : split(sl_robots);
+      c.targets = sl_targets;
+      c.solutions = sl_solutions;
+      c.seed = slc.seed;
+      if (c.targets < 1) throw InputError("--targets: expected >= 1");
+      const auto rows = run_solutions(c);
+      if (!slc.out.empty()) {
+        ensure_dir(slc.out);
+        write_file(slc.out, "solutions.csv", solutions_csv(rows));
+        write_file(slc.out, "solutions.json", solutions_json(rows).dump(2) + "\n");
+      }
+      if (slc.json) std::cout << nlohmann::json{{"rows", solutions_json(rows)}}.dump(2) << std::endl;
+      else std::cout << solutions_markdown(rows);
+      print_saved(slc.out, "solutions.csv, solutions.json");
       return 0;
     }
     if (rp->parsed()) {

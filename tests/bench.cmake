@@ -28,6 +28,10 @@ if(EVOIK_BUILD_BENCH AND TARGET evoik-bench)
   evoik_bench_smoke(bench.throughput
     "throughput|--robot|scara|--batch|16|--threads|2|--quiet|--json|--out|${_bench_out}/throughput"
     -DOUT=${_bench_out}/throughput -DJSON=object "-DFILES=throughput.csv|throughput.json")
+  evoik_bench_smoke(bench.solutions
+    "solutions|--robots|scara,ur5|--targets|3|--quiet|--json|--out|${_bench_out}/solutions"
+    -DOUT=${_bench_out}/solutions -DJSON=object "-DFILES=solutions.csv|solutions.json"
+    "-DCONTAINS=solutions.csv|robot,dof,targets,asked")
   evoik_bench_smoke(bench.report
     "report|--tiny|--no-opencl|--quiet|--out|${_bench_out}/report"
     -DOUT=${_bench_out}/report "-DFILES=report.md|table2.csv|fig1.csv|peers.csv|throughput.csv"

@@ -1,0 +1,94 @@
+// How many distinct solutions evoik finds per target (SolverOptions::solutions),
+// each checked against the target with the reference FK, and how long it takes.
+#include <algorithm>
+#include <sstream>
+
+#include "bench/common.hpp"
+#include "bench/experiments.hpp"
+#include "bench/stats.hpp"
+#include "evoik/robot_file.hpp"
+#include "evoik/threads_backend.hpp"
+
+namespace evoik::bench {
+
+std::vector<SolutionsRow> run_solutions(const SolutionsConfig& c) {
+  std::vector<SolutionsRow> rows;
+  for (const std::string& name : c.robots) {
+    const RobotModel robot = load_robot(name);
+    const std::vector<Target> targets = make_targets(robot, c.targets, c.seed);
+    SolverOptions o;
+    o.seed = c.seed;
+    o.solutions = c.solutions;
+    o.tolerance_position_mm = c.tolerance.position_mm;
+    o.tolerance_orientation_deg = c.tolerance.orientation_deg;
+    Solver solver(robot, o, make_threads_backend(1));
+    SolutionsRow row;
+    row.robot = name;
+    row.dof = robot.dof();
+    row.asked = c.solutions;
+    row.tolerance = c.tolerance.label();
+    Progress progress("[solutions] " + name, targets.size());
+    (void)solver.solve(targets.front().pose);  // warm-up
+    for (const Target& t : targets) {
+      const double t0 = now_us();
+      const Result r = solver.solve(t.pose);
+      row.time_us.push_back(now_us() - t0);
+      row.generations.push_back(r.generations);
+      row.found.push_back(static_cast<double>(r.solutions.size()));
+      for (const Solution& s : r.solutions) {
+        ++row.solutions;
+        if (within(pose_error(robot, s.joints, t.pose), c.tolerance) && robot.within_limits(s.joints, 1e-9)) ++row.valid;
+      }
+      progress.step();
+    }
+    progress.finish();
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+nlohmann::json solutions_json(const std::vector<SolutionsRow>& rows) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const SolutionsRow& r : rows) {
+    const Summary f = summarize(r.found), t = summarize(r.time_us), g = summarize(r.generations);
+    a.push_back({{"robot", r.robot},
+                 {"dof", r.dof},
+                 {"targets", r.found.size()},
+                 {"asked", r.asked},
+                 {"tolerance", r.tolerance},
+                 {"found", {{"mean", json_num(f.mean)}, {"min", json_num(f.min)}, {"max", json_num(f.max)}}},
+                 {"solutions", r.solutions},
+                 {"valid", r.valid},
+                 {"time_us", {{"p50", json_num(t.p50)}, {"p95", json_num(t.p95)}}},
+                 {"generations", {{"p50", json_num(g.p50)}, {"max", json_num(g.max)}}}});
+  }
+  return a;
+}
+
+std::string solutions_csv(const std::vector<SolutionsRow>& rows) {
+  std::ostringstream s;
+  s << "robot,dof,targets,asked,tolerance,mean_found,min_found,max_found,solutions,valid,p50_time_us,p95_time_us,"
+       "p50_generations,max_generations\n";
+  for (const SolutionsRow& r : rows) {
+    const Summary f = summarize(r.found), t = summarize(r.time_us), g = summarize(r.generations);
+    s << r.robot << ',' << r.dof << ',' << r.found.size() << ',' << r.asked << ',' << r.tolerance << ',' << csv_num(f.mean) << ','
+      << csv_num(f.min) << ',' << csv_num(f.max) << ',' << r.solutions << ',' << r.valid << ',' << csv_num(t.p50) << ','
+      << csv_num(t.p95) << ',' << csv_num(g.p50) << ',' << csv_num(g.max) << "\n";
+  }
+  return s.str();
+}
+
+std::string solutions_markdown(const std::vector<SolutionsRow>& rows) {
+  std::vector<std::vector<std::string>> body;
+  for (const SolutionsRow& r : rows) {
+    const Summary f = summarize(r.found), t = summarize(r.time_us), g = summarize(r.generations);
+    body.push_back({r.robot, std::to_string(r.dof), std::to_string(r.found.size()), std::to_string(r.asked), fmt(f.mean, 2),
+                    fmt(f.min, 0) + "-" + fmt(f.max, 0), std::to_string(r.valid) + "/" + std::to_string(r.solutions),
+                    fmt(t.p50, 0), fmt(t.p95, 0), fmt(g.p50, 0)});
+  }
+  return markdown_table({"robot", "DoF", "targets", "asked", "mean found", "range", "valid (reference FK)", "p50 us",
+                         "p95 us", "p50 gen"},
+                        body);
+}
+
+}  // namespace evoik::bench
