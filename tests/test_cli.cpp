@@ -435,6 +435,9 @@ TEST(CliSolve, SeveralSolutionsAreListed) {
   const CliRun text = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--solutions", "3"});
   ASSERT_EQ(text.code, 0) << text;
   EXPECT_NE(text.out.find("solutions    3 distinct (of 3 asked)"), std::string::npos) << text;
+  const CliRun nearest = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--nearest"});
+  EXPECT_EQ(nearest.code, 2) << nearest;
+  EXPECT_NE(nearest.err.find("--nearest: applies to --solutions 2 or more"), std::string::npos) << nearest;
   for (const char* bad : {"0", "65"}) {
     const CliRun b = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--solutions", bad});
     EXPECT_EQ(b.code, 2) << b;

@@ -529,6 +529,49 @@ TEST(Solver, SeveralDistinctSolutions) {
   EXPECT_THROW(many.validate(), InputError);
 }
 
+// nearest_first: the same solutions, ordered by distance to the start, and
+// the answer is the nearest of them.
+TEST(Solver, NearestSolutionFirst) {
+  const RobotModel r = load_catalog_robot("kuka");
+  SolverOptions found, nearest;
+  found.solutions = nearest.solutions = 8;
+  nearest.nearest_first = true;
+  Solver a(r, found, make_threads_backend(1));
+  Solver b(r, nearest, make_threads_backend(1));
+  std::mt19937_64 rng(31);
+  int ran = 0;
+  for (int i = 0; i < 5; ++i) {
+    const Eigen::VectorXd q = random_joints(r, rng);
+    const Eigen::Isometry3d target = tool_pose(r, q);
+    Eigen::VectorXd start = q;  // near one of the solutions
+    for (int j = 0; j < r.dof(); ++j) start[j] += 0.05;
+    start = r.normalized(start);
+    if (!r.within_limits(start, 0)) continue;
+    ++ran;
+    const Result x = a.solve(target, start), y = b.solve(target, start);
+    ASSERT_TRUE(y.converged()) << i;
+    ASSERT_EQ(x.solutions.size(), y.solutions.size()) << i;
+    const auto distance = [&](const Eigen::VectorXd& s) {
+      Eigen::VectorXd d = s - start;
+      for (int j = 0; j < r.dof(); ++j) d[j] *= 180 / M_PI;  // all revolute, limited
+      return d.norm();
+    };
+    for (size_t k = 1; k < y.solutions.size(); ++k)
+      EXPECT_LE(distance(y.solutions[k - 1].joints), distance(y.solutions[k].joints)) << i << ": " << k;
+    for (const Solution& s : x.solutions) EXPECT_LE(distance(y.joints), distance(s.joints)) << i;
+    EXPECT_EQ(y.joints, y.solutions.front().joints);
+    EXPECT_EQ(y.position_error_mm, y.solutions.front().position_error_mm);
+    // every solution of one order is in the other
+    for (const Solution& s : x.solutions) {
+      bool in = false;
+      for (const Solution& t : y.solutions) in = in || s.joints == t.joints;
+      EXPECT_TRUE(in) << i;
+    }
+    EXPECT_LT(distance(y.joints), 20.0) << i << ": the branch the start is on";
+  }
+  EXPECT_GE(ran, 3);
+}
+
 TEST(Solver, ChainsOfOneAndThirtyTwoJoints) {
   // The smallest and the largest chains a robot file may describe.
   std::string snake = "name: snake32\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";

@@ -136,6 +136,8 @@ class SolveCommand : public Command {
                      "with --solutions: generations to search after the first solution (default 50)");
     sub_->add_option("--solution-separation", solution_separation_,
                      "with --solutions: joints closer than this, in deg (revolute) or mm (prismatic), are one solution (default 1)");
+    sub_->add_flag("--nearest", nearest_,
+                   "with --solutions: list the solutions nearest --start (or home) first and answer with the nearest");
     flags_.add_to(sub_);
   }
   int run() override {
@@ -145,6 +147,8 @@ class SolveCommand : public Command {
     options.solutions = solutions_;
     options.solution_generations = solution_generations_;
     options.solution_separation = solution_separation_;
+    options.nearest_first = nearest_;
+    if (nearest_ && solutions_ < 2) throw InputError("--nearest: applies to --solutions 2 or more");
     options.validate();
     const Eigen::VectorXd start = start_.empty() ? r.home() : parse_joints(r, "--start", start_, flags_.ignore_limits);
     std::string note;
@@ -206,6 +210,7 @@ class SolveCommand : public Command {
   bool json_ = false;
   int solutions_ = 1, solution_generations_ = 50;
   double solution_separation_ = 1.0;
+  bool nearest_ = false;
   SolverFlags flags_;
 };
 

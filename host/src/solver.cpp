@@ -144,20 +144,25 @@ struct ProblemState {
   int first_solution = -1;
 };
 
-/// Whether two solutions are the same configuration (SolverOptions::solution_separation).
-bool same_solution(const RobotModel& robot, const Eigen::VectorXd& a, const Eigen::VectorXd& b, double separation) {
+/// a - b per joint in degrees (revolute; continuous joints the short way
+/// round) or millimetres (prismatic).
+Eigen::VectorXd joint_difference(const RobotModel& robot, const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  Eigen::VectorXd d = a - b;
   for (int j = 0; j < robot.dof(); ++j) {
     const Joint& J = robot.joint(j);
-    double d = a[j] - b[j];
     if (J.type == JointType::Revolute) {
-      if (!J.limited) d = std::remainder(d, 2.0 * M_PI);
-      d *= 180.0 / M_PI;
+      if (!J.limited) d[j] = std::remainder(d[j], 2.0 * M_PI);
+      d[j] *= 180.0 / M_PI;
     } else {
-      d *= 1000.0;
+      d[j] *= 1000.0;
     }
-    if (std::abs(d) >= separation) return false;
   }
-  return true;
+  return d;
+}
+
+/// Whether two solutions are the same configuration (SolverOptions::solution_separation).
+bool same_solution(const RobotModel& robot, const Eigen::VectorXd& a, const Eigen::VectorXd& b, double separation) {
+  return joint_difference(robot, a, b).lpNorm<Eigen::Infinity>() < separation;
 }
 
 }  // namespace
@@ -420,6 +425,25 @@ struct Solver::Impl {
       }
     }
     active.swap(capped);
+    if (o.solutions > 1 && o.nearest_first) {
+      // the solutions nearest the start first (stable: equally near ones in the order found); the answer is the nearest
+      for (size_t i = 0; i < count; ++i) {
+        Result& r = results[i];
+        if (!r.converged()) continue;
+        const Eigen::VectorXd start = robot.normalized(problems[i].start);
+        std::vector<std::pair<double, size_t>> by_distance;
+        for (size_t k = 0; k < r.solutions.size(); ++k)
+          by_distance.push_back({joint_difference(robot, r.solutions[k].joints, start).norm(), k});
+        std::stable_sort(by_distance.begin(), by_distance.end(),
+                         [](const auto& a, const auto& b) { return a.first < b.first; });
+        std::vector<Solution> sorted;
+        for (const auto& [d, k] : by_distance) sorted.push_back(std::move(r.solutions[k]));
+        r.solutions = std::move(sorted);
+        r.joints = r.solutions.front().joints;
+        r.position_error_mm = r.solutions.front().position_error_mm;
+        r.orientation_error_deg = r.solutions.front().orientation_error_deg;
+      }
+    }
     if (!active.empty()) {
       std::vector<std::pair<int, int>> which;
       for (int slot : active) which.push_back({slot, state[static_cast<size_t>(slot)].best_child});

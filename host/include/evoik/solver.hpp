@@ -63,6 +63,10 @@ struct SolverOptions {
   /// in degrees (revolute; continuous joints modulo a turn) or millimetres
   /// (prismatic).
   double solution_separation = 1.0;
+  /// With several solutions: list them nearest the start first (Euclidean,
+  /// in degrees and millimetres), and answer with the nearest; else in the
+  /// order found, the answer being the first found.
+  bool nearest_first = false;
   /// Throws InputError naming the offending field.
   void validate() const;
 };
@@ -81,8 +85,9 @@ struct Result {
   double position_error_mm = 0;
   double orientation_error_deg = 0;
   int generations = 0;             ///< generations evaluated
-  /// Converged: the distinct solutions found, in the order found; the first
-  /// is `joints` (one unless SolverOptions::solutions asks for more).
+  /// Converged: the distinct solutions found, in the order found (or nearest
+  /// the start first: SolverOptions::nearest_first); the first is `joints`
+  /// (one unless SolverOptions::solutions asks for more).
   std::vector<Solution> solutions;
   bool converged() const { return status == Status::Converged; }
 };
