@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -325,6 +326,45 @@ TEST(BatchCliInput, HeaderLongLinesAndNothingValid) {
   const Process bad = run("bad.csv");
   EXPECT_EQ(bad.code, 1) << "rows, none valid\n" << bad;
   EXPECT_EQ(read_csv(dir / "out.csv").size(), 3u);
+}
+
+// --solutions K: a line per solution, numbered from 0 (0: the answer), each
+// reaching its row's target by the reference FK; other rows one line, the
+// solution field empty.
+TEST(BatchCliSolutions, ALinePerSolution) {
+  TempDir dir("batch");
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<std::string> rows = target_rows(3, 51, &poses);
+  rows.insert(rows.begin() + 1, "1,2,3");
+  write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
+  const Process r = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--out",
+                               (dir / "out.csv").string(), "--threads", "1", "--solutions", "4"});
+  ASSERT_EQ(r.code, 0) << r;
+  const auto out = read_csv(dir / "out.csv");
+  ASSERT_FALSE(out.empty());
+  EXPECT_EQ(out[0][0] + "," + out[0][1], "index,solution");
+  ASSERT_EQ(out[0].size(), 12u);
+  const RobotModel puma = load_catalog_robot("puma560");
+  std::map<int, int> lines;
+  for (size_t i = 1; i < out.size(); ++i) {
+    ASSERT_EQ(out[i].size(), 12u) << i;
+    const int index = std::stoi(out[i][0]);
+    if (index == 1) {
+      EXPECT_EQ(out[i][1], "");
+      EXPECT_EQ(out[i][2], "invalid");
+      continue;
+    }
+    EXPECT_EQ(out[i][1], std::to_string(lines[index]++)) << "numbered in order";
+    EXPECT_EQ(out[i][2], "true");
+    Eigen::VectorXd q(6);
+    for (int j = 0; j < 6; ++j) q[j] = std::stod(out[i][4 + static_cast<size_t>(j)]) * kDeg;
+    const Eigen::Isometry3d& target = poses[static_cast<size_t>(index == 0 ? 0 : index - 1)];
+    EXPECT_LE((tool_pose(puma, q).translation() - target.translation()).norm() * 1000, 1.0 + 1e-3) << i;
+  }
+  for (int index : {0, 2, 3}) {
+    EXPECT_GE(lines[index], 2) << "row " << index;
+    EXPECT_LE(lines[index], 4) << "row " << index;
+  }
 }
 
 // --out as the user means it: "-" is standard output; a link's file is

@@ -116,7 +116,7 @@ class BatchCommand : public Command {
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
     sub_->add_option("--targets", in_, "Input CSV: a header line of 6 or 6+n columns, then x,y,z,a,b,c[,q1,...,qn] per row (robot units, ZYX); malformed rows are written as 'index,invalid' and reported on stderr")
         ->required();
-    sub_->add_option("--out", out_, "Output CSV (- for standard output): index,converged,generations,q1..qn,position_error_mm,orientation_error_deg; written to a temporary file and renamed into place at the end")
+    sub_->add_option("--out", out_, "Output CSV (- for standard output): index,converged,generations,q1..qn,position_error_mm,orientation_error_deg (with --solutions K: index,solution,..., a line per solution); written to a temporary file and renamed into place at the end")
         ->required();
     sub_->add_option("--chunk", chunk_,
                      "Rows solved together (default 4096; on an OpenCL GPU 131072, or what fits its memory); memory is "
@@ -151,7 +151,8 @@ class BatchCommand : public Command {
     OutputFile output(out_);
     std::ostream& out = output.stream();
     const int n = robot.dof();
-    out << "index,converged,generations";
+    several_ = options.solutions > 1;
+    out << (several_ ? "index,solution,converged,generations" : "index,converged,generations");
     for (int j = 1; j <= n; ++j) out << ",q" << j;
     out << ",position_error_mm,orientation_error_deg\n";
     out << std::setprecision(10);
@@ -273,7 +274,7 @@ class BatchCommand : public Command {
       ++rows_;
       if (!r.valid) {
         ++invalid_;
-        out << r.index << ",invalid,";
+        out << r.index << (several_ ? ",," : ",") << "invalid,";
         for (int j = 0; j < n + 2; ++j) out << ',';
         out << '\n';
         continue;
@@ -282,10 +283,18 @@ class BatchCommand : public Command {
       ++valid_;
       if (res.converged()) ++converged_;
       if (res.joints.size() != n) throw Error("row " + std::to_string(r.index) + ": the solver returned no joints");
-      const Eigen::VectorXd q = robot.joints_to_declared(res.joints);
-      out << r.index << ',' << (res.converged() ? "true" : "false") << ',' << res.generations;
-      for (int j = 0; j < n; ++j) out << ',' << q[j];
-      out << ',' << res.position_error_mm << ',' << res.orientation_error_deg << '\n';
+      const auto line = [&](const std::string& solution, const Eigen::VectorXd& joints, double pos, double ori) {
+        const Eigen::VectorXd q = robot.joints_to_declared(joints);
+        out << r.index << (several_ ? "," + solution : "") << ',' << (res.converged() ? "true" : "false") << ',' << res.generations;
+        for (int j = 0; j < n; ++j) out << ',' << q[j];
+        out << ',' << pos << ',' << ori << '\n';
+      };
+      if (several_ && res.converged()) {  // a line per solution, numbered from 0 (0: the answer)
+        for (size_t k = 0; k < res.solutions.size(); ++k)
+          line(std::to_string(k), res.solutions[k].joints, res.solutions[k].position_error_mm, res.solutions[k].orientation_error_deg);
+      } else {
+        line("", res.joints, res.position_error_mm, res.orientation_error_deg);
+      }
     }
     output.check();
     if (show_progress_) report(c.position, file_size, c.more);
@@ -361,6 +370,7 @@ class BatchCommand : public Command {
   std::uint64_t line_number_ = 1, next_index_ = 0;
   std::uint64_t rows_ = 0, invalid_ = 0, valid_ = 0, converged_ = 0;
   bool show_progress_ = false, terminal_ = false;
+  bool several_ = false;  // --solutions > 1: a line per solution, with its number
   std::atomic<bool> write_failed_{false};  // set by the writer; the caller stops solving
   std::chrono::steady_clock::time_point t0_;
 };

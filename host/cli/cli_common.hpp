@@ -66,6 +66,9 @@ struct SolverFlags {
   std::string device;
   std::string precision = "float";
   bool ignore_limits = false;
+  int solutions = 1, solution_generations = 50;
+  double solution_separation = 1.0;
+  bool nearest = false;
   void add_to(CLI::App* sub);
   /// The options; throws InputError for a flag that does not apply (--noise
   /// without --method paper) or is out of range.

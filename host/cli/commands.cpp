@@ -130,26 +130,13 @@ class SolveCommand : public Command {
     sub_->add_option("--target", target_, "x,y,z,a,b,c: position in the robot's length unit, ZYX angles in its angle unit")->required();
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units (default: home)");
     sub_->add_flag("--json", json_, "Print JSON");
-    sub_->add_option("--solutions", solutions_,
-                     "distinct solutions to look for, 1 to 64 (default 1); more than one: listed, the first is the answer");
-    sub_->add_option("--solution-generations", solution_generations_,
-                     "with --solutions: generations to search after the first solution (default 50)");
-    sub_->add_option("--solution-separation", solution_separation_,
-                     "with --solutions: joints closer than this, in deg (revolute) or mm (prismatic), are one solution (default 1)");
-    sub_->add_flag("--nearest", nearest_,
-                   "with --solutions: list the solutions nearest --start (or home) first and answer with the nearest");
     flags_.add_to(sub_);
   }
   int run() override {
     const RobotModel r = load_robot(robot_);
     const Eigen::Isometry3d target = parse_target(r, "--target", target_);
-    SolverOptions options = flags_.options();
-    options.solutions = solutions_;
-    options.solution_generations = solution_generations_;
-    options.solution_separation = solution_separation_;
-    options.nearest_first = nearest_;
-    if (nearest_ && solutions_ < 2) throw InputError("--nearest: applies to --solutions 2 or more");
-    options.validate();
+    const SolverOptions options = flags_.options();
+    const int solutions = options.solutions;
     const Eigen::VectorXd start = start_.empty() ? r.home() : parse_joints(r, "--start", start_, flags_.ignore_limits);
     std::string note;
     auto backend = make_backend(flags_, &note);
@@ -172,7 +159,7 @@ class SolveCommand : public Command {
                   {"position_error_mm", res.position_error_mm},
                   {"orientation_error_deg", res.orientation_error_deg},
                   {"time_ms", ms}};
-      if (solutions_ > 1) {
+      if (solutions > 1) {
         json all = json::array();
         for (const Solution& x : res.solutions) {
           const Eigen::VectorXd d = r.joints_to_declared(x.joints);
@@ -192,8 +179,8 @@ class SolveCommand : public Command {
                 << (res.generations == 1 ? "" : "s") << "\n";
       std::cout << "joints       " << format_vector(q, 4) << "  (" << joint_units(r) << ")\n";
       std::cout << "error        " << res.position_error_mm << " mm, " << res.orientation_error_deg << " deg\n";
-      if (solutions_ > 1) {
-        std::cout << "solutions    " << res.solutions.size() << " distinct (of " << solutions_ << " asked)\n";
+      if (solutions > 1) {
+        std::cout << "solutions    " << res.solutions.size() << " distinct (of " << solutions << " asked)\n";
         for (size_t i = 0; i < res.solutions.size(); ++i) {
           const Solution& x = res.solutions[i];
           std::cout << "  " << std::setw(2) << i + 1 << "  " << format_vector(r.joints_to_declared(x.joints), 4) << "  ("
@@ -208,9 +195,6 @@ class SolveCommand : public Command {
  private:
   std::string robot_, target_, start_;
   bool json_ = false;
-  int solutions_ = 1, solution_generations_ = 50;
-  double solution_separation_ = 1.0;
-  bool nearest_ = false;
   SolverFlags flags_;
 };
 
@@ -227,6 +211,13 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--weight-ori", weight_ori, "fitness weight per degree of orientation error (default 0.5)");
   sub->add_option("--max-generations", max_generations, "generation cap (default 1000)");
   sub->add_option("--seed", seed, "random seed, 0 to 2^64 - 1 (default 0)");
+  sub->add_option("--solutions", solutions,
+                  "distinct solutions to look for, 1 to 64 (default 1); more than one: listed, the first is the answer");
+  sub->add_option("--solution-generations", solution_generations,
+                  "with --solutions: generations to search after the first solution (default 50)");
+  sub->add_option("--solution-separation", solution_separation,
+                  "with --solutions: joints closer than this, in deg (revolute) or mm (prismatic), are one solution (default 1)");
+  sub->add_flag("--nearest", nearest, "with --solutions: list the solutions nearest the start first and answer with the nearest");
   sub->add_flag("--ignore-limits", ignore_limits, "ignore revolute joint limits (in the solve and in --start; prismatic limits hold), as the paper's experiments did");
   sub->add_option("--backend", backend, "threads (default), opencl, or auto: OpenCL where a GPU is found (or --device is given), else threads")->check(CLI::IsMember({"threads", "opencl", "auto"}));
   threads_opt_ = sub->add_option("--threads", threads, "worker threads for the threads backend, 1 to 1024 (default 0: all cores)");
@@ -261,6 +252,11 @@ SolverOptions SolverFlags::options() const {
     throw InputError("--noise: applies to --method paper (the evoik method adds no Jacobian noise)");
   o.precision = precision == "double" ? Precision::Double : Precision::Float;
   o.joint_limits = !ignore_limits;
+  o.solutions = solutions;
+  o.solution_generations = solution_generations;
+  o.solution_separation = solution_separation;
+  o.nearest_first = nearest;
+  if (nearest && solutions < 2) throw InputError("--nearest: applies to --solutions 2 or more");
   o.validate();
   return o;
 }
