@@ -164,6 +164,11 @@ TEST(Kinematics, WrongJointCountIsAnInputError) {
   EXPECT_THROW(frame_poses(r, q5), InputError);
   EXPECT_THROW(tool_pose(r, q5), InputError);
   EXPECT_THROW(geometric_jacobian(r, q5), InputError);
+  Eigen::VectorXd nan = Eigen::VectorXd::Zero(6);
+  nan[3] = std::nan("");
+  EXPECT_THROW(frame_poses(r, nan), InputError);
+  EXPECT_THROW(tool_pose(r, nan), InputError);
+  EXPECT_THROW(geometric_jacobian(r, nan), InputError);
   try {
     tool_pose(r, Eigen::VectorXd::Zero(7));
     FAIL() << "no exception";

@@ -678,6 +678,54 @@ TEST(OpenClBackend, BatchTooLargeForTheDeviceNamesOneThatFits) {
   }
   problems.pop_back();
   EXPECT_NO_THROW(b.load(problems));
+  // a limit no problem fits in is said when the backend is configured, not as "a batch of at most 1"
+  OpenClOptions tiny;
+  tiny.memory_limit = 1;
+  OpenClBackend t(tiny);
+  try {
+    t.configure(r, c);
+    ADD_FAILURE() << "1 byte of device memory must throw";
+  } catch (const DeviceError& e) {
+    EXPECT_NE(std::string(e.what()).find("not one problem fits"), std::string::npos) << e.what();
+  }
+}
+
+// Work-group sizes outside what the kernel and the device take are bad input:
+// on PoCL, beyond about 1,600 problems per work-group (work-items x lanes)
+// the kernel crashed (a thread's stack holds the group's private arrays).
+TEST(OpenClBackend, WorkGroupSizeOutsideTheDevicesRangeIsAnInputError) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel r = load_catalog_robot("puma560");
+  KernelConfig c;
+  c.precision = Precision::Float;
+  for (int bad : {-1, 100000}) {
+    OpenClOptions o;
+    o.work_group_size = bad;
+    OpenClBackend b(o);
+    try {
+      b.configure(r, c);
+      ADD_FAILURE() << bad << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("OpenClOptions::work_group_size: expected 0 (chosen per device) or 1 to"), std::string::npos)
+          << e.what();
+    }
+  }
+  if (test::opencl_device()->type == "CPU") {  // the sizes that crashed PoCL: refused, and the largest allowed runs
+    OpenClOptions o;
+    o.lanes = 4;
+    o.work_group_size = 512;
+    OpenClBackend b(o);
+    EXPECT_THROW(b.configure(r, c), InputError);
+    o.work_group_size = 256;
+    SolverOptions so;
+    so.precision = Precision::Float;
+    Solver solver(r, so, std::make_unique<OpenClBackend>(o));
+    const std::vector<ProblemSetup> problems = random_problems(r, 1100, 3);
+    const std::vector<Result> res = solver.solve_batch(problems);
+    int converged = 0;
+    for (const Result& x : res) converged += x.converged();
+    EXPECT_EQ(converged, 1100);
+  }
 }
 
 TEST(OpenClBackend, BuffersGrowAndAnswersDoNotDependOnTheBatch) {

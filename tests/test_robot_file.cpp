@@ -345,6 +345,49 @@ TEST(RobotFile, UnitsAreConvertedToSi) {
   EXPECT_MATRIX_NEAR(mm.joints_from_declared(Eigen::Vector2d(90, 100)), Eigen::Vector2d(M_PI / 2, 0.1), 1e-15);
 }
 
+// A model built in code meets the bounds a file does (robot_model.hpp:
+// kMaxLength, kMaxAngle), and its tool is a rotation: a joint of a = 1e20 m
+// once gave infinite errors, a sheared tool kernels and host FK that disagree.
+TEST(RobotModel, DirectConstructionIsBoundedAndTheToolIsARotation) {
+  Joint j;
+  j.a = 0.1;
+  const auto says = [&](const std::vector<Joint>& joints, const Eigen::Isometry3d& tool, const std::string& text) {
+    try {
+      RobotModel("x", DhConvention::Standard, Units{}, joints, {}, tool);
+      ADD_FAILURE() << "no error, expected: " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  Joint far = j;
+  far.a = 1e20;
+  says({j, far}, Eigen::Isometry3d::Identity(), "expected |joint 2 a| <= 1e+06 m, found 1e+20");
+  Joint turned = j;
+  turned.alpha = 2e6;
+  says({turned}, Eigen::Isometry3d::Identity(), "expected |joint 1 alpha| <= 1e+06 rad");
+  Joint slide = j;
+  slide.type = JointType::Prismatic;
+  slide.limited = true;
+  slide.min = 0;
+  slide.max = 1e7;
+  says({slide}, Eigen::Isometry3d::Identity(), "expected |joint 1 max| <= 1e+06 m");
+  Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
+  tool.translation() << 1e300, 0, 0;
+  says({j}, tool, "expected |tool xyz[0]| <= 1e+06 m");
+  for (const char* kind : {"sheared", "scaled", "zero", "mirrored"}) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    if (kind == std::string("sheared")) t.matrix()(0, 1) = 0.7;
+    if (kind == std::string("scaled")) t.linear() *= 2;
+    if (kind == std::string("zero")) t.linear().setZero();
+    if (kind == std::string("mirrored")) t.linear() *= -1;
+    says({j}, t, "tool: expected a rotation (orthonormal, determinant +1)");
+  }
+  // rounding is no error
+  Eigen::Isometry3d rounded = Eigen::Isometry3d::Identity();
+  rounded.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix() * (1 + 1e-9);
+  EXPECT_NO_THROW(RobotModel("x", DhConvention::Standard, Units{}, {j}, {}, rounded));
+}
+
 TEST(RobotModel, ConstructorValidatesDirectly) {
   Joint j;
   j.a = 0.1;

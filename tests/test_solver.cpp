@@ -572,6 +572,45 @@ TEST(Solver, NearestSolutionFirst) {
   EXPECT_GE(ran, 3);
 }
 
+// Bad input through the API: a target that is no rigid pose, fitness weights
+// that are not finite, a problem of a batch (named), a moved-from solver.
+TEST(Solver, ApiMisuseIsAClearError) {
+  const RobotModel r = load_catalog_robot("puma560");
+  Solver solver(r, SolverOptions{}, make_threads_backend(1));
+  const Eigen::Isometry3d good = random_target(r, 12);
+  for (const char* kind : {"sheared", "scaled", "mirrored"}) {
+    Eigen::Isometry3d t = good;
+    if (kind == std::string("sheared")) t.matrix()(0, 1) += 0.7;
+    if (kind == std::string("scaled")) t.linear() *= 2;
+    if (kind == std::string("mirrored")) t.linear() *= -1;
+    try {
+      solver.solve(t);
+      ADD_FAILURE() << kind << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("target: expected a rotation (orthonormal, determinant +1)"), std::string::npos) << e.what();
+    }
+  }
+  std::vector<ProblemSetup> batch{{5, good, r.home()}, {9, good, Eigen::VectorXd::Zero(5)}};
+  try {
+    solver.solve_batch(batch);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("problem 1 (id 9): start: expected 6 joint values, got 5"), std::string::npos) << e.what();
+  }
+  batch[1].start = r.home();
+  batch[1].start[2] = std::nan("");
+  EXPECT_THROW(solver.solve_batch(batch), InputError);
+  for (double w : {std::numeric_limits<double>::infinity(), 1e308}) {
+    SolverOptions o;
+    o.weight_position = w;
+    EXPECT_THROW(o.validate(), InputError) << w;
+  }
+  Solver moved = std::move(solver);
+  EXPECT_TRUE(moved.solve(good).converged());
+  EXPECT_THROW(solver.solve(good), Error);
+  EXPECT_THROW(solver.robot(), Error);
+}
+
 TEST(Solver, ChainsOfOneAndThirtyTwoJoints) {
   // The smallest and the largest chains a robot file may describe.
   std::string snake = "name: snake32\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";

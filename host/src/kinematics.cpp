@@ -25,6 +25,7 @@ void check_size(const RobotModel& robot, const Eigen::VectorXd& q) {
   if (q.size() != robot.dof())
     throw InputError("robot '" + robot.name() + "': expected " + std::to_string(robot.dof()) +
                      " joint values, got " + std::to_string(q.size()));
+  if (!q.allFinite()) throw InputError("robot '" + robot.name() + "': expected finite joint values");
 }
 
 }  // namespace

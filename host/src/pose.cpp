@@ -1,5 +1,7 @@
 #include "evoik/pose.hpp"
 
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 
@@ -45,6 +47,16 @@ double rotation_distance(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
   const Eigen::Matrix3d E = A * B.transpose();
   const Eigen::Vector3d v(E(2, 1) - E(1, 2), E(0, 2) - E(2, 0), E(1, 0) - E(0, 1));
   return std::atan2(0.5 * v.norm(), 0.5 * (E.trace() - 1.0));
+}
+
+std::string rotation_problem(const Eigen::Matrix3d& R) {
+  if (!R.allFinite()) return "expected a rotation, found non-finite values";
+  const double off = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double det = R.determinant();
+  if (off <= 1e-6 && det > 0) return "";
+  std::ostringstream s;
+  s << "expected a rotation (orthonormal, determinant +1), found |R^T R - I| = " << off << " and det R = " << det;
+  return s.str();
 }
 
 }  // namespace evoik

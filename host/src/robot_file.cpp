@@ -25,10 +25,10 @@ const std::vector<EmbeddedFile>& embedded_robots();  // generated from host/robo
 
 namespace {
 
-// The largest magnitudes a file may give, so that no finite value overflows the
-// float kernels: lengths in metres, angles in radians.
-constexpr double kMaxLengthMetres = 1e6;
-constexpr double kMaxAngleRadians = 1e6;
+// The largest magnitudes a file may give (robot_model.hpp), checked here in the
+// file's own units so that the message can name the line.
+constexpr double kMaxLengthMetres = kMaxLength;
+constexpr double kMaxAngleRadians = kMaxAngle;
 
 /// The shortest text that reads back as v (1e+308, 1000000.5).
 std::string shortest(double v) {

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "evoik/errors.hpp"
+#include "evoik/pose.hpp"
 
 namespace evoik {
 
@@ -28,14 +29,31 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
     throw InputError(pre + "expected 1 to " + std::to_string(kMaxJoints) + " joints, found " +
                      std::to_string(dof()));
   }
+  // |v| within kMaxLength (m) or kMaxAngle (rad)
+  const auto bounded = [&](double v, bool length, const std::string& what) {
+    const double bound = length ? kMaxLength : kMaxAngle;
+    if (std::abs(v) > bound) {
+      std::ostringstream s;
+      s << pre << "expected |" << what << "| <= " << bound << (length ? " m" : " rad") << ", found " << v;
+      throw InputError(s.str());
+    }
+  };
   for (int i = 0; i < dof(); ++i) {
     const Joint& j = joints_[static_cast<size_t>(i)];
     for (double v : {j.a, j.alpha, j.d, j.theta})
       if (!std::isfinite(v))
         throw InputError(pre + "joint " + std::to_string(i + 1) + ": expected finite D-H values");
+    const std::string name = "joint " + std::to_string(i + 1) + " ";
+    const bool prismatic = j.type == JointType::Prismatic;
+    bounded(j.a, true, name + "a");
+    bounded(j.d, true, name + "d");
+    bounded(j.alpha, false, name + "alpha");
+    bounded(j.theta, false, name + "theta");
     if (j.limited) {
       if (!std::isfinite(j.min) || !std::isfinite(j.max))
         throw InputError(pre + "joint " + std::to_string(i + 1) + ": expected finite limits");
+      bounded(j.min, prismatic, name + "min");
+      bounded(j.max, prismatic, name + "max");
       if (!(j.min < j.max)) {
         std::ostringstream s;
         s << pre << "joint " << i + 1 << ": expected min < max, found min " << j.min << " >= max "
@@ -54,7 +72,11 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
       throw InputError(pre + "home: joint " + std::to_string(i + 1) + " outside its limits");
     }
   }
+  for (int i = 0; i < dof(); ++i)
+    if (std::isfinite(home_[i])) bounded(home_[i], joints_[static_cast<size_t>(i)].type == JointType::Prismatic, "home[" + std::to_string(i) + "]");
   if (!T_flange_tool_.matrix().allFinite()) throw InputError(pre + "tool: expected finite values");
+  for (int k = 0; k < 3; ++k) bounded(T_flange_tool_.translation()[k], true, "tool xyz[" + std::to_string(k) + "]");
+  if (const std::string why = rotation_problem(T_flange_tool_.linear()); !why.empty()) throw InputError(pre + "tool: " + why);
 
   // Reach bound: each D-H step moves the origin by at most sqrt(a^2 + d^2),
   // with d at its largest magnitude for a prismatic joint.

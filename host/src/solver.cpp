@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "evoik/errors.hpp"
+#include "evoik/pose.hpp"
 #include "evoik/threads_backend.hpp"
 
 namespace evoik {
@@ -41,8 +42,9 @@ void SolverOptions::validate() const {
   if (!(noise >= 0) || !std::isfinite(noise)) fail("noise: expected a finite value >= 0");
   if (!(tolerance_position_mm > 0) || !std::isfinite(tolerance_position_mm)) fail("tol-pos: expected a finite value > 0 (mm)");
   if (!(tolerance_orientation_deg > 0) || !std::isfinite(tolerance_orientation_deg)) fail("tol-ori: expected a finite value > 0 (deg)");
-  if (!(weight_position >= 0) || !(weight_orientation >= 0) || weight_position + weight_orientation <= 0)
-    fail("fitness weights: expected values >= 0, not both 0");
+  if (!(weight_position >= 0) || !(weight_orientation >= 0) || weight_position + weight_orientation <= 0 ||
+      !(weight_position <= 1e6) || !(weight_orientation <= 1e6))
+    fail("fitness weights: expected values from 0 to 1e6, not both 0");
   if (max_generations < 1) fail("max-generations: expected >= 1, found " + std::to_string(max_generations));
   if (solutions < 1 || solutions > 64) fail("solutions: expected 1 to 64, found " + std::to_string(solutions));
   if (solution_generations < 1) fail("solution-generations: expected >= 1, found " + std::to_string(solution_generations));
@@ -201,12 +203,16 @@ struct Solver::Impl {
     const double exact_fitness =
         1e-3 * (o.weight_position * o.tolerance_position_mm + o.weight_orientation * o.tolerance_orientation_deg);
     std::vector<ProblemSetup> problems = input;
-    for (auto& p : problems) {
+    for (size_t i = 0; i < problems.size(); ++i) {
+      ProblemSetup& p = problems[i];
+      // a batch names the problem at fault
+      const std::string which = input.size() > 1 ? "problem " + std::to_string(i) + " (id " + std::to_string(p.id) + "): " : "";
       if (p.start.size() == 0) p.start = robot.home();
       if (p.start.size() != robot.dof())
-        throw InputError("start: expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(p.start.size()));
-      if (!robot.within_limits(p.start, 1e-9)) throw InputError("start: expected joint values within the limits");
-      if (const std::string why = target_problem(p.target); !why.empty()) throw InputError("target: " + why);
+        throw InputError(which + "start: expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(p.start.size()));
+      if (!p.start.allFinite() || !robot.within_limits(p.start, 1e-9))
+        throw InputError(which + "start: expected joint values within the limits");
+      if (const std::string why = target_problem(p.target); !why.empty()) throw InputError(which + "target: " + why);
     }
     const size_t count = problems.size();
     std::vector<Result> results(count);
@@ -478,6 +484,7 @@ struct Solver::Impl {
 
 std::string target_problem(const Eigen::Isometry3d& target) {
   if (!target.matrix().allFinite()) return "expected finite values";
+  if (std::string why = rotation_problem(target.linear()); !why.empty()) return why;
   const double d = target.translation().norm();
   if (d > kMaxTargetDistance) {
     std::ostringstream s;
@@ -519,19 +526,24 @@ Solver::~Solver() = default;
 Solver::Solver(Solver&&) noexcept = default;
 Solver& Solver::operator=(Solver&&) noexcept = default;
 
+Solver::Impl& Solver::impl() const {
+  if (!impl_) throw Error("Solver: used after it was moved from");
+  return *impl_;
+}
+
 Result Solver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& start) {
   ProblemSetup p;
   p.id = 0;
   p.target = target;
   p.start = start;
-  return impl_->run({p})[0];
+  return impl().run({p})[0];
 }
 
-std::vector<Result> Solver::solve_batch(const std::vector<ProblemSetup>& problems) { return impl_->run(problems); }
+std::vector<Result> Solver::solve_batch(const std::vector<ProblemSetup>& problems) { return impl().run(problems); }
 
-const RobotModel& Solver::robot() const { return impl_->robot; }
-const SolverOptions& Solver::options() const { return impl_->options; }
-const Backend& Solver::backend() const { return *impl_->backend; }
-const SolveProfile& Solver::last_profile() const { return impl_->profile; }
+const RobotModel& Solver::robot() const { return impl().robot; }
+const SolverOptions& Solver::options() const { return impl().options; }
+const Backend& Solver::backend() const { return *impl().backend; }
+const SolveProfile& Solver::last_profile() const { return impl().profile; }
 
 }  // namespace evoik

@@ -3,6 +3,7 @@
 // ZYX, R = Rz(a) * Ry(b) * Rx(c), which is the (phi_r, phi_p, phi_y) triple of
 // the paper's Table II.
 #include <Eigen/Geometry>
+#include <string>
 
 namespace evoik {
 
@@ -17,5 +18,9 @@ Eigen::Isometry3d pose_from_xyz_zyx(const Eigen::Vector3d& xyz, const Eigen::Vec
 
 /// Geodesic angle between two rotations (radians, in [0, pi]).
 double rotation_distance(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B);
+
+/// What keeps R from being a rotation ("expected a rotation (orthonormal, determinant +1), found ..."), allowing
+/// 1e-6 of rounding; empty for a rotation. A scaled, sheared or mirrored "pose" is not one.
+std::string rotation_problem(const Eigen::Matrix3d& R);
 
 }  // namespace evoik

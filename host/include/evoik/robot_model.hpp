@@ -38,6 +38,11 @@ struct Joint {
 };
 
 inline constexpr int kMaxJoints = 32;
+/// The largest magnitudes a robot may have, so that no finite value overflows
+/// the float kernels: lengths (a, d, prismatic limits and home, the tool's
+/// offset) in metres, angles (alpha, theta, revolute limits and home) in radians.
+inline constexpr double kMaxLength = 1e6;
+inline constexpr double kMaxAngle = 1e6;
 
 /// Validated once when built, immutable afterwards. Throws InputError.
 class RobotModel {

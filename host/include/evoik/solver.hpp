@@ -125,6 +125,7 @@ class Solver {
 
  private:
   struct Impl;
+  Impl& impl() const;  ///< throws Error on a moved-from solver
   std::unique_ptr<Impl> impl_;
 };
 

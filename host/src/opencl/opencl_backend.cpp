@@ -80,8 +80,8 @@ struct OpenClBackend::Impl {
   DeviceError too_big(size_t problems, const std::string& cause) const {
     const size_t fit = std::max<size_t>(1, problems > max_problems ? max_problems : problems / 2);
     return DeviceError("a batch of " + std::to_string(problems) + " problems needs " + mib(problems * bytes_per_problem()) +
-                       " on OpenCL device '" + device.info.name + "' (" + cause + "); use a batch (--chunk) of at most " +
-                       std::to_string(fit) + " problems");
+                       " on OpenCL device '" + device.info.name + "' (" + cause + "); use batches of at most " +
+                       std::to_string(fit) + " problems (evoik batch --chunk " + std::to_string(fit) + ")");
   }
 
   template <typename Real>
@@ -416,8 +416,16 @@ void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& confi
   check(clGetKernelWorkGroupInfo(s.generation.get(), s.device.id, CL_KERNEL_WORK_GROUP_SIZE, sizeof max_wg, &max_wg, nullptr),
         "clGetKernelWorkGroupInfo", "CL_KERNEL_WORK_GROUP_SIZE");
   // 64: measured best on PoCL (32 to 128 within 1 %), a multiple of every GPU's SIMD width
-  const size_t want = s.options.work_group_size > 0 ? static_cast<size_t>(s.options.work_group_size) : 64;
-  s.local_size = std::max<size_t>(1, std::min(want, max_wg));
+  const int asked = s.options.work_group_size;
+  // PoCL keeps a work-group's private arrays on one thread's stack: beyond about
+  // 1,600 problems per work-group (work-items x lanes) its kernel crashed
+  const size_t cpu_cap = s.device.info.type == "CPU" ? std::max<size_t>(1, 1024 / static_cast<size_t>(s.lanes)) : max_wg;
+  if (asked < 0 || static_cast<size_t>(asked) > std::min(max_wg, cpu_cap))
+    throw InputError("OpenClOptions::work_group_size: expected 0 (chosen per device) or 1 to " +
+                     std::to_string(std::min(max_wg, cpu_cap)) + " on '" + s.device.info.name + "' with " +
+                     std::to_string(s.lanes) + " problem(s) per work-item, found " + std::to_string(asked));
+  const size_t want = asked > 0 ? static_cast<size_t>(asked) : 64;
+  s.local_size = std::max<size_t>(1, std::min({want, max_wg, cpu_cap}));
   check(clGetKernelWorkGroupInfo(s.gather.get(), s.device.id, CL_KERNEL_WORK_GROUP_SIZE, sizeof max_wg, &max_wg, nullptr),
         "clGetKernelWorkGroupInfo", "CL_KERNEL_WORK_GROUP_SIZE");
   s.gather_local_size = std::max<size_t>(1, std::min<size_t>(32, max_wg));
@@ -431,6 +439,9 @@ void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& confi
   if (s.device.info.max_allocation) fit = std::min<size_t>(fit, static_cast<size_t>(s.device.info.max_allocation / pop_per));
   fit = std::min<size_t>(fit, static_cast<size_t>(std::numeric_limits<cl_int>::max()) / (static_cast<size_t>(s.n) * static_cast<size_t>(s.m)));
   s.max_problems = fit;
+  if (fit == 0)
+    throw DeviceError("OpenCL device '" + s.device.info.name + "': not one problem fits in " + mib(limit) +
+                      " (one needs " + mib(fixed + per) + "); raise OpenClOptions::memory_limit or take another device");
 
   std::vector<unsigned char> rb;
   s.to_device_reals(rb, kern::robot_blob<double>(robot));
