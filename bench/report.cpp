@@ -23,6 +23,7 @@ QuickSizes QuickSizes::tiny() {
   q.peers_opencl_latency = 1;
   q.throughput_batch = 16;
   q.throughput_repeat = 1;
+  q.solutions_targets = 1;
   q.max_generations = 200;
   return q;
 }
@@ -196,6 +197,18 @@ nlohmann::json run_report(const ReportConfig& rc) {
   const std::vector<ThroughputRow> tput = run_throughput(tc);
   save_throughput(tput, dir);
   phase_s.push_back((now_us() - t0) * 1e-6);
+
+  // Several solutions per target.
+  t0 = now_us();
+  SolutionsConfig sc;
+  sc.robots = peer_robots();
+  sc.targets = rc.sizes.solutions_targets;
+  sc.solutions = rc.sizes.solutions_asked;
+  sc.seed = rc.seed;
+  const std::vector<SolutionsRow> sols = run_solutions(sc);
+  write_file(dir, "solutions.csv", solutions_csv(sols));
+  write_file(dir, "solutions.json", solutions_json(sols).dump(2) + "\n");
+  phase_s.push_back((now_us() - t0) * 1e-6);
   const double total_s = (now_us() - t_start) * 1e-6;
 
   // ---- report.md ----
@@ -204,7 +217,7 @@ nlohmann::json run_report(const ReportConfig& rc) {
   md << "# evoik-bench report\n\n"
      << "Generated " << today() << " by `" << rc.command_line << "` in " << fmt(total_s, 1) << " s (Table II "
      << fmt(phase_s[0], 1) << " s, figures " << fmt(phase_s[1], 1) << " s, peers " << fmt(phase_s[2], 1)
-     << " s, throughput " << fmt(phase_s[3], 1) << " s). "
+     << " s, throughput " << fmt(phase_s[3], 1) << " s, solutions " << fmt(phase_s[4], 1) << " s). "
      << (rc.sizes.table2_targets < 5 ? "**Smoke-test sizes (--tiny): these numbers mean nothing.**"
                                        : "This is the *quick* version of every experiment: smaller samples than the paper's "
                                          "20 x 20, so means carry sampling noise of several percent.")
@@ -300,7 +313,15 @@ nlohmann::json run_report(const ReportConfig& rc) {
   md << "## Throughput (" << tc.robot << ", batch " << tc.batch << ", random reachable targets from home, " << tol1 << ")\n\n"
      << throughput_markdown(tput) << "\n";
   if (const auto r = opencl_to_threads_ratio(tput)) md << "OpenCL / threads: " << fmt(*r, 2) << "\n\n";
-  md << "Only `Solver::solve_batch` is timed, after a warm-up solve.\n\n";
+  md << "Only `Solver::solve_batch` is timed, after a warm-up solve. *in backend*: the share of that time spent in the "
+        "backend (load, evaluate, gather; `Solver::last_profile`), the rest in the host loop.\n\n";
+
+  md << "## Several solutions per target (" << sc.solutions << " asked, " << sc.targets << " targets per robot, " << tol1
+     << ")\n\n"
+     << solutions_markdown(sols)
+     << "\n`solve --solutions " << sc.solutions << "`: single solves from home on one thread; every solution is checked "
+        "with `evoik::tool_pose` against both tolerances and the limits. Files: [solutions.csv](solutions.csv), "
+        "[solutions.json](solutions.json).\n\n";
 
   md << "## Regenerate\n\n```sh\n"
      << "cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build -j\n"
@@ -312,6 +333,8 @@ nlohmann::json run_report(const ReportConfig& rc) {
      << " --out " << dir << "\n"
      << "build/bench/evoik-bench throughput --robot " << tc.robot << " --batch " << tc.batch
      << (have_opencl ? " --backend both" : " --backend threads") << " --seed " << rc.seed << " --out " << dir << "\n"
+     << "build/bench/evoik-bench solutions --targets " << sc.targets << " --solutions " << sc.solutions << " --seed " << rc.seed
+     << " --out " << dir << "\n"
      << "# full sizes (20 x 20 as in the paper): drop --quick\n```\n\n";
 
   md << "## Definitions\n\n"
@@ -334,7 +357,8 @@ nlohmann::json run_report(const ReportConfig& rc) {
                             {"figures_message", fig_message},
                             {"table2", table2_json(table2)},
                             {"peers", peers_json(peers)},
-                            {"throughput", throughput_json(tput)}};
+                            {"throughput", throughput_json(tput)},
+                            {"solutions", solutions_json(sols)}};
   return summary;
 }
 

@@ -15,6 +15,7 @@ struct QuickSizes {
   double figures_noise_step = 0.25;
   int peers_targets = 40, peers_batch = 2000, peers_opencl_latency = 10;
   int throughput_batch = 10000, throughput_repeat = 3;
+  int solutions_targets = 20, solutions_asked = 8;
   int max_generations = 1000;
   /// The smallest sizes that still run every code path (smoke tests).
   static QuickSizes tiny();

@@ -34,7 +34,7 @@ if(EVOIK_BUILD_BENCH AND TARGET evoik-bench)
     "-DCONTAINS=solutions.csv|robot,dof,targets,asked")
   evoik_bench_smoke(bench.report
     "report|--tiny|--no-opencl|--quiet|--out|${_bench_out}/report"
-    -DOUT=${_bench_out}/report "-DFILES=report.md|table2.csv|fig1.csv|peers.csv|throughput.csv"
+    -DOUT=${_bench_out}/report "-DFILES=report.md|table2.csv|fig1.csv|peers.csv|throughput.csv|solutions.csv"
     "-DCONTAINS=report.md|## Regenerate")
   # without gnuplot the report is still written, and says so
   evoik_bench_smoke(bench.report_without_gnuplot
