@@ -292,11 +292,9 @@ struct Solver::Impl {
             }
           }
           if (winner >= 0) {  // termination: a child within both tolerances
-            if (r.status != Status::Converged) {  // the first: the answer
+            if (r.status != Status::Converged) {  // the first (the answer, unless nearest_first)
               r.status = Status::Converged;
               r.generations = t + 1;
-              r.position_error_mm = e[winner].position_mm;
-              r.orientation_error_deg = e[winner].orientation_deg;
               s.first_solution = t;
             }
             gather_child[i] = winner;
@@ -391,10 +389,6 @@ struct Solver::Impl {
             for (const Solution& x : r.solutions) known = known || same_solution(robot, x.joints, s.candidate.joints, o.solution_separation);
             if (!known) r.solutions.push_back(s.candidate);
             if (static_cast<int>(r.solutions.size()) >= o.solutions) s.done = true;
-            if (s.done) {
-              r.joints = r.solutions.front().joints;
-              if (o.solutions > 1) r.generations = t + 1;
-            }
           } else {
             s.saved_joints = q[g];
             s.saved_fitness = s.best_fitness;
@@ -412,7 +406,6 @@ struct Solver::Impl {
         } else if (r.status != Status::Converged) {
           fill_best(r, s);
         } else if (o.solutions > 1) {  // the search after the first solution ended
-          r.joints = r.solutions.front().joints;
           r.generations = t + 1;
         }
       }
@@ -423,33 +416,12 @@ struct Solver::Impl {
     std::vector<int> capped;
     for (int slot : active) {
       Result& r = results[static_cast<size_t>(slot)];
-      if (r.status != Status::Converged) {
-        capped.push_back(slot);
-      } else {
-        r.joints = r.solutions.front().joints;
-        r.generations = t;
-      }
+      if (r.status != Status::Converged) capped.push_back(slot);
+      else r.generations = t;
     }
     active.swap(capped);
-    if (o.solutions > 1 && o.nearest_first) {
-      // the solutions nearest the start first (stable: equally near ones in the order found); the answer is the nearest
-      for (size_t i = 0; i < count; ++i) {
-        Result& r = results[i];
-        if (!r.converged()) continue;
-        const Eigen::VectorXd start = robot.normalized(problems[i].start);
-        std::vector<std::pair<double, size_t>> by_distance;
-        for (size_t k = 0; k < r.solutions.size(); ++k)
-          by_distance.push_back({joint_difference(robot, r.solutions[k].joints, start).norm(), k});
-        std::stable_sort(by_distance.begin(), by_distance.end(),
-                         [](const auto& a, const auto& b) { return a.first < b.first; });
-        std::vector<Solution> sorted;
-        for (const auto& [d, k] : by_distance) sorted.push_back(std::move(r.solutions[k]));
-        r.solutions = std::move(sorted);
-        r.joints = r.solutions.front().joints;
-        r.position_error_mm = r.solutions.front().position_error_mm;
-        r.orientation_error_deg = r.solutions.front().orientation_error_deg;
-      }
-    }
+    for (size_t i = 0; i < count; ++i)
+      if (results[i].converged()) answer_from_solutions(results[i], problems[i].start);
     if (!active.empty()) {
       std::vector<std::pair<int, int>> which;
       for (int slot : active) which.push_back({slot, state[static_cast<size_t>(slot)].best_child});
@@ -473,6 +445,27 @@ struct Solver::Impl {
     }
     profile.select_s += seconds_since(mark);
     return results;
+  }
+
+  /// A converged result's answer: its first solution, where nearest_first
+  /// after ordering them by distance to the start (stable: equally near ones
+  /// in the order found).
+  void answer_from_solutions(Result& r, const Eigen::VectorXd& start_joints) const {
+    if (options.solutions > 1 && options.nearest_first) {
+      const Eigen::VectorXd start = robot.normalized(start_joints);
+      std::vector<double> distance;
+      for (const Solution& x : r.solutions) distance.push_back(joint_difference(robot, x.joints, start).norm());
+      std::vector<size_t> order(r.solutions.size());
+      std::iota(order.begin(), order.end(), size_t{0});
+      std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return distance[a] < distance[b]; });
+      std::vector<Solution> sorted;
+      for (size_t k : order) sorted.push_back(std::move(r.solutions[k]));
+      r.solutions = std::move(sorted);
+    }
+    const Solution& answer = r.solutions.front();
+    r.joints = answer.joints;
+    r.position_error_mm = answer.position_error_mm;
+    r.orientation_error_deg = answer.orientation_error_deg;
   }
 
   void fill_best(Result& r, const ProblemState& s) const {
