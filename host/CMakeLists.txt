@@ -4,6 +4,7 @@ evoik_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_robots.cpp
   NAMESPACE evoik::detail FUNCTION embedded_robots FILES ${EVOIK_ROBOT_FILES})
 
 set(EVOIK_SOURCES
+  src/errors.cpp
   src/pose.cpp
   src/robot_model.cpp
   src/robot_file.cpp

@@ -31,8 +31,8 @@ std::unique_ptr<Command> make_solve_command(CLI::App& app);
 /// batch, devices, ... (cli/extra_commands.cpp)
 std::vector<std::unique_ptr<Command>> make_extra_commands(CLI::App& app);
 
-/// A value for a message: 'text' with control and non-ASCII bytes as \xNN,
-/// at most 40 characters of it ('abc...' (N characters) beyond).
+/// A value for a message: 'text' escaped as evoik::printable does, at most
+/// about 40 bytes of it ('abc...' (N characters) beyond).
 std::string quote_value(const std::string& text);
 /// Comma-separated numbers; throws InputError naming the flag.
 std::vector<double> parse_list(const std::string& flag, const std::string& text, int expected, const std::string& what);

@@ -59,20 +59,9 @@ std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, 
 }
 
 std::string quote_value(const std::string& text) {
-  constexpr size_t kShown = 40;
-  std::string q = "'";
-  for (size_t i = 0; i < text.size() && i < kShown; ++i) {
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    if (c < 0x20 || c >= 0x7f) {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "\\x%02x", c);
-      q += hex;
-    } else {
-      q += static_cast<char>(c);
-    }
-  }
-  if (text.size() <= kShown) return q + "'";
-  return q + "...' (" + std::to_string(text.size()) + " characters)";
+  bool cut = false;
+  const std::string shown = "'" + printable(text, 40, &cut) + "'";
+  return cut ? shown + " (" + std::to_string(text.size()) + " characters)" : shown;
 }
 
 Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, const std::string& text,

@@ -1,6 +1,7 @@
 #pragma once
 // Error types. Every error the library throws is an evoik::Error; the CLI maps
 // InputError to exit code 2 and DeviceError to exit code 3.
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -24,5 +25,13 @@ class DeviceError : public Error {
  public:
   using Error::Error;
 };
+
+/// Whether `text` is valid UTF-8 without control characters (C0, DEL, C1).
+bool utf8_without_controls(const std::string& text);
+
+/// `text` as a one-line message may show it: valid UTF-8 without control
+/// characters as it is, every other byte as \xHH (a backslash as \\), cut with
+/// "..." after about max_bytes (*cut, where given, says whether it was).
+std::string printable(const std::string& text, std::size_t max_bytes = 100, bool* cut = nullptr);
 
 }  // namespace evoik
