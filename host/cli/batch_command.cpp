@@ -81,6 +81,23 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
+/// The comma-separated fields of a line, trimmed (a trailing comma ends in an empty field).
+std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) fields.push_back(trim(f));
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+/// Whether the whole of `s` reads as a number (into *x).
+bool read_number(const std::string& s, double* x) {
+  char* end = nullptr;
+  *x = std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size();
+}
+
 std::string duration_text(double seconds) {
   std::ostringstream s;
   const long t = std::lround(std::max(0.0, seconds));
@@ -221,17 +238,12 @@ class BatchCommand : public Command {
     const std::string expected = "expected a header line of 6 columns (x,y,z,a,b,c) or " + std::to_string(6 + n) +
                                  " (x,y,z,a,b,c,q1..q" + std::to_string(n) + ")";
     if (too_long) throw InputError(in_ + ":1: " + expected + ", found a line of more than " + std::to_string(kMaxLine) + " characters");
-    std::vector<std::string> fields;
-    std::stringstream ss(header);
-    std::string f;
-    while (std::getline(ss, f, ',')) fields.push_back(trim(f));
-    if (!header.empty() && header.back() == ',') fields.emplace_back();
+    const std::vector<std::string> fields = split_fields(header);
     if (fields.size() != 6 && fields.size() != static_cast<size_t>(6 + n))
       throw InputError(in_ + ":1: " + expected + ", found " + std::to_string(fields.size()) + " in " + quote_value(header));
     const bool numbers = std::all_of(fields.begin(), fields.end(), [](const std::string& s) {
-      char* end = nullptr;
-      std::strtod(s.c_str(), &end);
-      return !s.empty() && end == s.c_str() + s.size();
+      double x;
+      return read_number(s, &x);
     });
     if (numbers) throw InputError(in_ + ":1: " + expected + ", found a row of numbers (the first line is the header)");
   }
@@ -308,11 +320,7 @@ class BatchCommand : public Command {
       messages += in_ + ":" + std::to_string(line_number) + ": " + what + "\n";
       return false;
     };
-    std::vector<std::string> fields;
-    std::stringstream ss(line);
-    std::string f;
-    while (std::getline(ss, f, ',')) fields.push_back(trim(f));
-    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    const std::vector<std::string> fields = split_fields(line);
     const size_t count = fields.size();
     if (count != 6 && count != static_cast<size_t>(6 + n))
       return fail("expected 6 values (x,y,z,a,b,c) or " + std::to_string(6 + n) + " (x,y,z,a,b,c,q1..q" +
@@ -322,9 +330,8 @@ class BatchCommand : public Command {
     for (size_t i = 0; i < count; ++i) {
       const std::string& s = fields[i];
       const std::string column = i < 6 ? std::string(names[i]) : "q" + std::to_string(i - 5);
-      char* end = nullptr;
-      const double x = s.empty() ? 0.0 : std::strtod(s.c_str(), &end);
-      if (s.empty() || end != s.c_str() + s.size())
+      double x = 0;
+      if (!read_number(s, &x))
         return fail("expected a number in column " + std::to_string(i + 1) + " (" + column + "), found " + quote_value(s));
       if (!std::isfinite(x))
         return fail("expected a finite number in column " + std::to_string(i + 1) + " (" + column + "), found " + quote_value(s));
