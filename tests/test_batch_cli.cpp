@@ -19,6 +19,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "batch_test_support.hpp"
 #include "cli_process.hpp"
 #include "evoik/kinematics.hpp"
 #include "evoik/pose.hpp"
@@ -35,48 +36,12 @@ namespace fs = std::filesystem;
 using test::Process;
 using test::read_text;
 using test::run_evoik;
+using test::read_csv;
+using test::target_rows;
 using test::TempDir;
+using test::write_file;
 
 constexpr double kDeg = M_PI / 180.0;
-
-/// x,y,z (mm),a,b,c (deg) of the puma560's tool at random joints.
-std::vector<std::string> target_rows(int count, std::uint64_t seed, std::vector<Eigen::Isometry3d>* poses = nullptr) {
-  const RobotModel r = load_catalog_robot("puma560");
-  std::mt19937_64 rng(seed);
-  std::vector<std::string> rows;
-  for (int i = 0; i < count; ++i) {
-    Eigen::VectorXd q(r.dof());
-    for (int j = 0; j < r.dof(); ++j) q[j] = std::uniform_real_distribution<double>(r.joint(j).min, r.joint(j).max)(rng);
-    const Eigen::Isometry3d T = tool_pose(r, q);
-    if (poses) poses->push_back(T);
-    const Eigen::Vector3d p = T.translation() * 1000.0, zyx = zyx_from_rotation(T.linear()) / kDeg;
-    std::ostringstream s;
-    s << std::setprecision(12) << p.x() << "," << p.y() << "," << p.z() << "," << zyx.x() << "," << zyx.y() << "," << zyx.z();
-    rows.push_back(s.str());
-  }
-  return rows;
-}
-
-void write_file(const fs::path& p, const std::string& header, const std::vector<std::string>& rows) {
-  std::ofstream f(p);
-  f << header << "\n";
-  for (const auto& r : rows) f << r << "\n";
-}
-
-std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
-  std::vector<std::vector<std::string>> out;
-  std::ifstream in(p);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> fields;
-    std::stringstream ss(line);
-    std::string f;
-    while (std::getline(ss, f, ',')) fields.push_back(f);
-    if (!line.empty() && line.back() == ',') fields.emplace_back();
-    out.push_back(fields);
-  }
-  return out;
-}
 
 /// The names in a folder, sorted (temporaries included: they start with '.').
 std::vector<std::string> files_in(const fs::path& dir) {
