@@ -50,7 +50,13 @@ typedef std::uint32_t evk_u32;
 
 /* Robot blob layout: EVK_ROBOT_HEADER reals, then EVK_JOINT_STRIDE per joint.
  * Units: millimetres and radians. */
-#define EVK_ROBOT_HEADER 12 /* T_flange_tool: R row-major (9), p (3) */
+#define EVK_ROBOT_HEADER 13 /* T_flange_tool: R row-major (9), p (3); the orientation target (1) */
+#define EVK_ROBOT_ORIENTATION 12
+/* What of the target's orientation a solve must reach (the blob's
+ * EVK_ROBOT_ORIENTATION, from KernelConfig::orientation). */
+#define EVK_ORIENT_FULL 0   /* the whole rotation */
+#define EVK_ORIENT_Z_AXIS 1 /* the tool's z axis along the target's; the rotation about it is free */
+#define EVK_ORIENT_NONE 2   /* none: position only */
 #define EVK_JOINT_STRIDE 9
 #define EVK_J_TYPE 0     /* 0 revolute, 1 prismatic */
 #define EVK_J_A 1

@@ -236,19 +236,46 @@ EVK_FN evk_real evk_log_rotation(const evk_real* R, evk_real* w) {
 }
 
 /* Pose error of T against the target (Rt row-major, pt mm):
- * e = [pt - p (mm); log(Rt * R^T) (deg)]. Returns the geodesic angle in deg;
- * *pos_err gets |pt - p| in mm. */
-EVK_FN evk_real evk_pose_error(const evk_frame* T, const evk_real* Rt, const evk_real* pt,
+ * e = [pt - p (mm); w (deg)] with w the rotation vector (base frame) that
+ * takes T's orientation to the one sought, as `orientation` says:
+ *   EVK_ORIENT_FULL    log(Rt * R^T): the whole rotation;
+ *   EVK_ORIENT_Z_AXIS  the shortest rotation taking the tool's z axis onto the
+ *                      target's: axis z x zt, angle atan2(|z x zt|, z . zt)
+ *                      (anti-parallel axes: about the tool's x axis), so that
+ *                      a step leaves the rotation about z as it is;
+ *   EVK_ORIENT_NONE    w = 0, and the orientation error is 0.
+ * Returns that rotation's angle in deg (the orientation error); *pos_err gets
+ * |pt - p| in mm. */
+EVK_FN evk_real evk_pose_error(const evk_frame* T, const evk_real* Rt, const evk_real* pt, int orientation,
                                evk_real* e, evk_real* pos_err) {
+  e[0] = pt[0] - T->p[0];
+  e[1] = pt[1] - T->p[1];
+  e[2] = pt[2] - T->p[2];
+  *pos_err = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+  if (orientation == EVK_ORIENT_NONE) {
+    e[3] = e[4] = e[5] = EVK_C(0);
+    return EVK_C(0);
+  }
+  if (orientation == EVK_ORIENT_Z_AXIS) {
+    const evk_real zx = T->r[2], zy = T->r[5], zz = T->r[8];
+    const evk_real cx = zy * Rt[8] - zz * Rt[5], cy = zz * Rt[2] - zx * Rt[8], cz = zx * Rt[5] - zy * Rt[2];
+    const evk_real s = sqrt(cx * cx + cy * cy + cz * cz);          /* sin(angle) */
+    const evk_real c = zx * Rt[2] + zy * Rt[5] + zz * Rt[8];      /* cos(angle) */
+    const evk_real angle = EVK_ATAN2(s, c);
+    const EVK_MASK apart = s > EVK_C(1e-6);
+    const evk_real f = EVK_SELECT(apart, angle / s, EVK_C(1)) * EVK_DEG; /* angle / sin(angle) -> 1 */
+    const EVK_MASK flip = (!apart) & (c < EVK_C(0));               /* anti-parallel: a half turn about x */
+    const evk_real h = angle * EVK_DEG;
+    e[3] = EVK_SELECT(flip, T->r[0] * h, cx * f);
+    e[4] = EVK_SELECT(flip, T->r[3] * h, cy * f);
+    e[5] = EVK_SELECT(flip, T->r[6] * h, cz * f);
+    return h;
+  }
   evk_real E[9];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       E[3 * i + j] = Rt[3 * i] * T->r[3 * j] + Rt[3 * i + 1] * T->r[3 * j + 1] +
                      Rt[3 * i + 2] * T->r[3 * j + 2];
-  e[0] = pt[0] - T->p[0];
-  e[1] = pt[1] - T->p[1];
-  e[2] = pt[2] - T->p[2];
-  *pos_err = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
   evk_real w[3];
   const evk_real angle = evk_log_rotation(E, w);
   e[3] = w[0] * EVK_DEG;
@@ -256,6 +283,9 @@ EVK_FN evk_real evk_pose_error(const evk_frame* T, const evk_real* Rt, const evk
   e[5] = w[2] * EVK_DEG;
   return angle * EVK_DEG;
 }
+
+/* The orientation target of the robot blob (EVK_ORIENT_*). */
+EVK_FN int evk_orientation(EVK_ROBOT_AS const EVK_SCALAR* robot) { return (int)robot[EVK_ROBOT_ORIENTATION]; }
 
 /* Scaled joint unit -> internal unit for joint j (deg -> rad, mm -> mm). */
 EVK_FN EVK_SCALAR evk_joint_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int j) {
@@ -278,7 +308,7 @@ EVK_FN void evk_fk_numeric_jacobian(EVK_ROBOT_AS const EVK_SCALAR* robot, int n,
     evk_real e[6];
     evk_real unused;
     /* error of T against Th as target = [ph - p; log(Rh R^T)] */
-    evk_pose_error(T, Th.r, Th.p, e, &unused);
+    evk_pose_error(T, Th.r, Th.p, EVK_ORIENT_FULL, e, &unused);
     for (int r = 0; r < 6; ++r) J[6 * c + r] = e[r] / EVK_NUMERIC_STEP;
   }
 }
@@ -565,7 +595,7 @@ EVK_FN void evk_parent_eval_errors(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, 
     evk_fk_numeric_jacobian(robot, n, modified, qp, &T, J);
   else
     evk_fk_jacobian(robot, n, modified, qp, &T, J);
-  *ori_err = evk_pose_error(&T, Rt, pt, e, pos_err);
+  *ori_err = evk_pose_error(&T, Rt, pt, evk_orientation(robot), e, pos_err);
 }
 
 EVK_FN void evk_parent_eval(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified,
@@ -682,7 +712,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
   }
   evk_frame T;
   evk_fk(robot, n, modified, qc, &T);
-  *ori_err = evk_pose_error(&T, Rt, pt, ec, pos_err);
+  *ori_err = evk_pose_error(&T, Rt, pt, evk_orientation(robot), ec, pos_err);
 }
 
 #ifndef EVK_PACK

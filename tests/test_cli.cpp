@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -318,12 +319,13 @@ TEST(CliSolve, KukaTargetConvergesWithAllJsonFields) {
   const CliRun r = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--json", "--threads", "2"});
   ASSERT_EQ(r.code, 0) << r;
   const json j = parse_json(r);
-  for (const char* field : {"robot", "backend", "method", "converged", "generations", "joints", "position_error_mm",
+  for (const char* field : {"robot", "backend", "method", "orientation", "converged", "generations", "joints", "position_error_mm",
                             "orientation_error_deg", "time_ms"})
     EXPECT_TRUE(j.contains(field)) << "missing field " << field << "\n" << r;
   EXPECT_EQ(j.at("robot"), "kuka");
   EXPECT_EQ(j.at("backend"), "threads");
   EXPECT_EQ(j.at("method"), "evoik");
+  EXPECT_EQ(j.at("orientation"), "full");
   EXPECT_EQ(j.at("converged"), true);
   EXPECT_TRUE(j.at("generations").is_number_integer());
   EXPECT_GE(j.at("generations").get<int>(), 1);
@@ -384,6 +386,10 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--seed", "0x10"}, "--seed: expected an integer"},
       {{"--noise", "2"}, "--noise: applies to --method paper"},
       {{"--device", "0"}, "--device: applies to the OpenCL backend, and the threads backend was chosen (add --backend opencl)"},
+      {{"--orientation", "y-axis"}, "--orientation: y-axis not in {full,z-axis,none}"},
+      {{"--orientation", "none", "--tol-ori", "1"}, "--tol-ori: does not apply with --orientation none (position only)"},
+      {{"--orientation", "none", "--weight-ori", "1"}, "--weight-ori: does not apply with --orientation none (position only)"},
+      {{"--orientation", "none", "--weight-pos", "0"}, "weight-pos: expected a value > 0 with orientation none (position only), found 0"},
   };
   for (const auto& [flags, says] : cases) {
     std::vector<std::string> args{"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30"};
@@ -410,6 +416,47 @@ TEST(CliSolve, ThreadsTheSystemRefusesAreAnError) {
   const int status = ::pclose(p);
   EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << out;
   EXPECT_NE(out.find("1024 worker threads: the system started only"), std::string::npos) << out;
+}
+
+// --orientation z-axis: the Kuka target turned by 70 deg about its own z axis
+// is reached by its z axis (reference FK), not as a whole rotation; none: the
+// position alone, given as x,y,z.
+TEST(CliSolve, OrientationZAxisAndPositionOnly) {
+  const RobotModel kuka = load_catalog_robot("kuka");
+  const Eigen::Isometry3d target = pose_from_xyz_zyx(Eigen::Vector3d(-0.560, 0.730, 1.300), Eigen::Vector3d(45, -30, 30) * kDeg);
+  Eigen::Isometry3d turned = target;
+  turned.linear() = target.linear() * Eigen::AngleAxisd(70 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d zyx = zyx_from_rotation(turned.linear()) / kDeg;
+  std::ostringstream t;
+  t << std::setprecision(17) << "-560,730,1300," << zyx[0] << "," << zyx[1] << "," << zyx[2];
+  const auto joints_of = [&](const json& j) {
+    Eigen::VectorXd q(6);
+    for (int i = 0; i < 6; ++i) q[i] = j.at("joints").at(static_cast<size_t>(i)).get<double>();
+    return kuka.joints_from_declared(q);
+  };
+  const CliRun z = run_cli({"solve", "--robot", "kuka", "--target", t.str(), "--orientation", "z-axis", "--json"});
+  ASSERT_EQ(z.code, 0) << z;
+  const json jz = parse_json(z);
+  EXPECT_EQ(jz.at("orientation"), "z-axis");
+  const Eigen::Isometry3d Tz = tool_pose(kuka, joints_of(jz));
+  EXPECT_LE((Tz.translation() - turned.translation()).norm(), 1.01e-3);
+  EXPECT_LE(test::reference_orientation_error_deg(Tz, turned, Orientation::ZAxis), 0.5 * 1.01) << z;
+  EXPECT_NEAR(jz.at("orientation_error_deg").get<double>(), test::reference_orientation_error_deg(Tz, turned, Orientation::ZAxis), 1e-3);
+  const CliRun text = run_cli({"solve", "--robot", "kuka", "--target", t.str(), "--orientation", "z-axis"});
+  EXPECT_NE(text.out.find(" deg  (z axis)"), std::string::npos) << text;
+
+  const CliRun p = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300", "--orientation", "none", "--json"});
+  ASSERT_EQ(p.code, 0) << p;
+  const json jp = parse_json(p);
+  EXPECT_EQ(jp.at("orientation"), "none");
+  EXPECT_EQ(jp.at("orientation_error_deg").get<double>(), 0.0);
+  EXPECT_LE((tool_pose(kuka, joints_of(jp)).translation() - target.translation()).norm(), 1.01e-3);
+  const CliRun two = run_cli({"solve", "--robot", "kuka", "--target", "-560,730", "--orientation", "none"});
+  EXPECT_EQ(two.code, 2) << two;
+  EXPECT_TRUE(one_line(two.err)) << two;
+  EXPECT_NE(two.err.find("--target: expected 3 values (x,y,z in mm) or 6"), std::string::npos) << two;
+  const CliRun three = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300"});
+  EXPECT_EQ(three.code, 2) << "x,y,z only with --orientation none\n" << three;
 }
 
 // --solutions K lists up to K distinct solutions (JSON "solutions"), each

@@ -256,13 +256,66 @@ TEST(PoseError, PositionAndRotationErrorAgainstEigen) {
     const Eigen::Vector3d p(u(rng), u(rng), u(rng)), pt(u(rng), u(rng), u(rng));
     for (int i = 0; i < 3; ++i) T.p[i] = p[i];
     double e[6], pos_err;
-    const double ori_deg = kern::d::evk_pose_error(&T, rt.data(), pt.data(), e, &pos_err);
+    const double ori_deg = kern::d::evk_pose_error(&T, rt.data(), pt.data(), EVK_ORIENT_FULL, e, &pos_err);
     EXPECT_MATRIX_NEAR(Eigen::Vector3d(e[0], e[1], e[2]), pt - p, 1e-12);
     EXPECT_NEAR(pos_err, (pt - p).norm(), 1e-9);
     // e[3..5] = log(Rt R^T) in degrees
     const Eigen::AngleAxisd ref(Rt * R.transpose());
     EXPECT_MATRIX_NEAR(Eigen::Vector3d(e[3], e[4], e[5]), ref.angle() * ref.axis() / kDeg, 1e-9);
     EXPECT_NEAR(ori_deg, rotation_distance(Rt, R) / kDeg, 1e-9);
+  }
+}
+
+// The tool-z-axis target: the rotation vector is Eigen's shortest rotation
+// taking z onto zt (Quaternion::FromTwoVectors), rotating T by it puts its z
+// on zt, and the angle between the axes is the error; anti-parallel axes turn
+// half a turn about the tool's x. Position only: no rotation, no error.
+TEST(PoseError, ZAxisAndPositionOnlyTargetsAgainstEigen) {
+  std::mt19937_64 rng(34);
+  std::uniform_real_distribution<double> u(-1000, 1000);
+  // angles between the axes from 0 to pi, the last ones (anti-)parallel to float precision
+  std::vector<double> angles;
+  for (int k = 0; k <= 40; ++k) angles.push_back(M_PI * k / 40.0);
+  for (const double a : {1e-9, 1e-7, M_PI - 1e-7, M_PI - 1e-9}) angles.push_back(a);
+  for (const double angle : angles) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(u(rng) / 300.0, random_axis(rng)).toRotationMatrix();
+    const Eigen::Vector3d z = R.col(2);
+    Eigen::Vector3d perp = z.cross(random_axis(rng)).normalized();
+    // a target whose z makes `angle` with the tool's, turned about its own z at random
+    const Eigen::Matrix3d Rt = Eigen::AngleAxisd(angle, perp).toRotationMatrix() * R *
+                               Eigen::AngleAxisd(u(rng) / 300.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d zt = Rt.col(2);
+    kern::d::evk_frame T;
+    const auto r = row_major<double>(R), rt = row_major<double>(Rt);
+    for (int i = 0; i < 9; ++i) T.r[i] = r[static_cast<size_t>(i)];
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng)), pt(u(rng), u(rng), u(rng));
+    for (int i = 0; i < 3; ++i) T.p[i] = p[i];
+    double e[6], pos_err;
+    const double ori_deg = kern::d::evk_pose_error(&T, rt.data(), pt.data(), EVK_ORIENT_Z_AXIS, e, &pos_err);
+    EXPECT_MATRIX_NEAR(Eigen::Vector3d(e[0], e[1], e[2]), pt - p, 1e-12);
+    EXPECT_NEAR(pos_err, (pt - p).norm(), 1e-9);
+    const double ref_angle = std::atan2(z.cross(zt).norm(), z.dot(zt));
+    EXPECT_NEAR(ori_deg, ref_angle / kDeg, 1e-6) << "angle " << angle;
+    const Eigen::Vector3d w = Eigen::Vector3d(e[3], e[4], e[5]) * kDeg;
+    EXPECT_NEAR(w.norm(), ref_angle, 1e-6) << "angle " << angle;
+    // the step's rotation takes z onto zt
+    const Eigen::Matrix3d turned =
+        w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * R : R;
+    EXPECT_MATRIX_NEAR(turned.col(2), zt, 1e-6) << "angle " << angle;
+    if (angle > 1e-3 && angle < M_PI - 1e-3) {
+      // away from (anti-)parallel: Eigen's shortest rotation, which has no part about z
+      const Eigen::AngleAxisd shortest(Eigen::Quaterniond::FromTwoVectors(z, zt));
+      EXPECT_MATRIX_NEAR(w, shortest.angle() * shortest.axis(), 1e-9) << "angle " << angle;
+      EXPECT_NEAR(w.dot(z), 0.0, 1e-9);
+    }
+    if (angle > M_PI - 1e-6) {
+      EXPECT_MATRIX_NEAR(w.normalized(), R.col(0), 1e-9) << "anti-parallel: about x";
+    }
+    // position only
+    double e2[6], pos2;
+    EXPECT_EQ(kern::d::evk_pose_error(&T, rt.data(), pt.data(), EVK_ORIENT_NONE, e2, &pos2), 0.0);
+    EXPECT_EQ(pos2, pos_err);
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(e2[i], i < 3 ? e[i] : 0.0) << i;
   }
 }
 

@@ -41,7 +41,7 @@ std::vector<ProblemSetup> random_problems(const RobotModel& r, int count, std::u
   if (o.joint_limits && !r.within_limits(res.joints, 1e-6)) return ::testing::AssertionFailure() << "joints outside the limits: " << res.joints.transpose();
   const Eigen::Isometry3d T = tool_pose(r, res.joints);
   const double dp_mm = (T.translation() - target.translation()).norm() * 1000.0;
-  const double da_deg = rotation_distance(T.linear(), target.linear()) * 180.0 / M_PI;
+  const double da_deg = test::reference_orientation_error_deg(T, target, o.orientation);
   if (dp_mm > o.tolerance_position_mm * 1.01 + 1e-3 || da_deg > o.tolerance_orientation_deg * 1.01 + 1e-3)
     return ::testing::AssertionFailure() << "reference FK misses the target by " << dp_mm << " mm, " << da_deg << " deg (solver said "
                                          << res.position_error_mm << " mm, " << res.orientation_error_deg << " deg)";
@@ -71,9 +71,13 @@ struct ParityCase {
   std::string robot;
   Method method;
   Precision precision;
+  Orientation orientation = Orientation::Full;
 };
 
-std::string case_name(const ParityCase& c) { return test::test_name(c.robot + "_" + to_string(c.method) + (c.precision == Precision::Double ? "_double" : "_float")); }
+std::string case_name(const ParityCase& c) {
+  return test::test_name(c.robot + "_" + to_string(c.method) + (c.precision == Precision::Double ? "_double" : "_float") +
+                         (c.orientation == Orientation::ZAxis ? "_z_axis" : c.orientation == Orientation::None ? "_position" : ""));
+}
 
 class OpenClParity : public ::testing::TestWithParam<ParityCase> {};
 
@@ -89,6 +93,10 @@ class OpenClParity : public ::testing::TestWithParam<ParityCase> {};
 //    arms);
 //  - evoik in double: the same three checks (the runs are expected to agree
 //    on every target, as the two backends then do the same arithmetic);
+//  - evoik with a free orientation (z axis only, position only): the answers
+//    form a continuum (turns about the free axis), along which float rounding
+//    moves them: the same status and generation checks, joints within 1e-3
+//    for >= 80 % (88 % measured on the Puma, 97 % on the Panda and Scara);
 //  - the paper's method (undamped steps of noisy Jacobians) is chaotic in float;
 //    in double the same three checks hold for >= 90 % of the targets; in float
 //    only the success rates are compared.
@@ -101,9 +109,18 @@ TEST_P(OpenClParity, SameAnswersAsThreads) {
   o.method = pc.method;
   o.seed = 20261212;
   o.precision = pc.precision;
+  o.orientation = pc.orientation;
   if (o.method == Method::Paper) o.max_generations = 400;
   o.joint_limits = o.method == Method::Evoik;  // the paper's method as the bench runs it
-  const std::vector<ProblemSetup> problems = random_problems(r, 120, 4242);
+  std::vector<ProblemSetup> problems = random_problems(r, 120, 4242);
+  if (o.orientation != Orientation::Full) {  // the rest of the rotation at random: free
+    std::mt19937_64 rng(99);
+    std::uniform_real_distribution<double> turn(-M_PI, M_PI);
+    for (ProblemSetup& p : problems)
+      p.target.linear() = o.orientation == Orientation::ZAxis
+                              ? Eigen::Matrix3d(p.target.linear() * Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitZ()))
+                              : Eigen::Matrix3d(Eigen::AngleAxisd(turn(rng), Eigen::Vector3d(turn(rng), turn(rng), turn(rng)).normalized()));
+  }
   const std::vector<Result> ref = Solver(r, o, make_threads_backend(2)).solve_batch(problems);
   Solver cl(r, o, make_opencl_backend());
   const std::vector<Result> got = cl.solve_batch(problems);
@@ -149,7 +166,8 @@ TEST_P(OpenClParity, SameAnswersAsThreads) {
   if (close) {
     EXPECT_GE(same_status, ninety(n));
     EXPECT_GE(same_generations, ninety(n)) << "generation counts agree for " << same_generations << " of " << n;
-    EXPECT_GE(same_joints, ninety(both_converged))
+    const int needed = o.orientation == Orientation::Full ? ninety(both_converged) : (8 * both_converged + 9) / 10;
+    EXPECT_GE(same_joints, needed)
         << "joints within 1e-3 for " << same_joints << " of the " << both_converged
         << " targets that converged after the same generation count";
   } else {
@@ -164,6 +182,10 @@ std::vector<ParityCase> parity_cases() {
     c.push_back({robot, Method::Evoik, Precision::Double});
     c.push_back({robot, Method::Paper, Precision::Float});
     c.push_back({robot, Method::Paper, Precision::Double});
+  }
+  for (const char* robot : {"puma560", "panda", "scara"}) {
+    c.push_back({robot, Method::Evoik, Precision::Float, Orientation::ZAxis});
+    c.push_back({robot, Method::Evoik, Precision::Float, Orientation::None});
   }
   return c;
 }

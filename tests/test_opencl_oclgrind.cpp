@@ -5,8 +5,9 @@
 // on: this is the check that the GPU kernel, the host's buffers and its calls
 // fit together, for every path of the kernel (analytic and eq. (4) Jacobians,
 // inverse, left and right pseudo-inverse, both D-H conventions, a prismatic
-// joint, float and double, random restarts, several solutions, a batch with
-// invalid rows and partly filled work-groups). Each answer is also compared
+// joint, float and double, z-axis and position-only targets, random restarts,
+// several solutions, a batch with invalid rows and partly filled work-groups).
+// Each answer is also compared
 // with PoCL running the same scalar kernel (EVOIK_OPENCL_LANES=1).
 //
 // Oclgrind 21.10 (Debian 12) limits what it can check:
@@ -144,6 +145,9 @@ INSTANTIATE_TEST_SUITE_P(
                   0, 1e-2},
         SolveCase{"ScaraPrismaticLeftPseudoInverseDouble",
                   {"--robot", "scara", "--target", "300,200,-200,30,0,180", "--precision", "double"}, 0, 1e-6},
+        SolveCase{"KukaToolZAxisOnly",
+                  {"--robot", "kuka", "--target", "-560,730,1300,45,-30,100", "--orientation", "z-axis"}, 0, 1e-3},
+        SolveCase{"PumaPositionOnly", {"--robot", "puma560", "--target", "300,-200,500", "--orientation", "none"}, 0, 1e-3},
         SolveCase{"Pa10SevenJoints", {"--robot", "pa10-7c", "--target", "300,200,500,10,20,30"}, 0, 1e-3},
         SolveCase{"Ur5UnreachableGivesABestPose", {"--robot", "ur5", "--target", "3,0,0,0,0,0", "--max-generations", "60"}, 1, 1e-3}),
     [](const ::testing::TestParamInfo<SolveCase>& i) { return i.param.name; });

@@ -28,7 +28,7 @@ using test::random_joints;
   // The FK of the answer, recomputed with the Eigen reference, meets both tolerances.
   const Eigen::Isometry3d T = tool_pose(r, res.joints);
   const double dp_mm = (T.translation() - target.translation()).norm() * 1000.0;
-  const double da_deg = rotation_distance(T.linear(), target.linear()) * 180.0 / M_PI;
+  const double da_deg = test::reference_orientation_error_deg(T, target, o.orientation);
   // float errors reported by a kernel may differ from the double reference in the last digits
   if (dp_mm > o.tolerance_position_mm * 1.01 + 1e-4 || da_deg > o.tolerance_orientation_deg * 1.01 + 1e-4)
     return ::testing::AssertionFailure() << "reference FK of the answer misses the target: " << dp_mm << " mm, " << da_deg
@@ -65,6 +65,79 @@ TEST_P(RoundTrip, RandomTargetsFromHome) {
   }
   const std::vector<Result> results = solver.solve_batch(batch);
   for (size_t i = 0; i < batch.size(); ++i) EXPECT_TRUE(solved(r, results[i], batch[i].target, o)) << "target " << i;
+}
+
+// Orientation targets on every catalog robot. The tool's z axis only: the FK
+// of random joints turned about its own z axis at random (in general out of
+// reach as a whole rotation for the Scara). Position only: the position of the
+// FK of random joints with a random orientation. Each answer is checked with
+// the reference FK: position, limits, and the angle between the z axes.
+class OrientationTargets : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(OrientationTargets, ZAxisOnlyAndPositionOnly) {
+  const RobotModel r = load_catalog_robot(GetParam());
+  for (const Orientation orientation : {Orientation::ZAxis, Orientation::None}) {
+    SolverOptions o;
+    o.orientation = orientation;
+    o.seed = 3;
+    Solver solver(r, o, make_threads_backend(1));
+    std::mt19937_64 rng(77);
+    std::uniform_real_distribution<double> turn(-M_PI, M_PI);
+    std::vector<ProblemSetup> batch;
+    for (int i = 0; i < 16; ++i) {
+      ProblemSetup p;
+      p.id = static_cast<std::uint32_t>(i);
+      p.target = tool_pose(r, random_joints(r, rng));
+      if (orientation == Orientation::ZAxis)
+        p.target.linear() = p.target.linear() * Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      else
+        p.target.linear() = Eigen::AngleAxisd(turn(rng), Eigen::Vector3d(turn(rng), turn(rng), turn(rng)).normalized()).toRotationMatrix();
+      p.start = r.home();
+      batch.push_back(p);
+    }
+    const std::vector<Result> results = solver.solve_batch(batch);
+    int whole_rotation_missed = 0;
+    for (size_t i = 0; i < batch.size(); ++i) {
+      EXPECT_TRUE(solved(r, results[i], batch[i].target, o)) << (orientation == Orientation::ZAxis ? "z axis" : "position only")
+                                                             << ", target " << i;
+      if (orientation == Orientation::None) {
+        EXPECT_EQ(results[i].orientation_error_deg, 0.0);
+      }
+      const Eigen::Isometry3d T = tool_pose(r, results[i].joints);
+      if (rotation_distance(T.linear(), batch[i].target.linear()) * 180.0 / M_PI > 1.0) ++whole_rotation_missed;
+    }
+    // the rest of the rotation is free indeed: most answers do not reach the whole target rotation
+    EXPECT_GE(whole_rotation_missed, 12) << (orientation == Orientation::ZAxis ? "z axis" : "position only");
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalog, OrientationTargets, ::testing::ValuesIn(catalog_names()),
+                         [](const auto& info) { return test::test_name(info.param); });
+
+// The Scara's tool z axis is vertical at any joints: a tilted target is out of
+// reach as a whole rotation and by its z axis, and reached by position.
+TEST(OrientationTargets, TiltedTargetOfTheScaraByPositionOnly) {
+  const RobotModel r = load_catalog_robot("scara");
+  std::mt19937_64 rng(5);
+  Eigen::Isometry3d target = tool_pose(r, random_joints(r, rng));
+  target.linear() = target.linear() * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  for (const Orientation orientation : {Orientation::Full, Orientation::ZAxis, Orientation::None}) {
+    SolverOptions o;
+    o.orientation = orientation;
+    o.max_generations = 100;
+    Solver solver(r, o, make_threads_backend(1));
+    const Result res = solver.solve(target);
+    if (orientation == Orientation::None) {
+      EXPECT_TRUE(solved(r, res, target, o));
+    } else {
+      EXPECT_FALSE(res.converged()) << "tilted by 11.5 deg";
+      EXPECT_NEAR(res.orientation_error_deg, 0.2 * 180.0 / M_PI, 0.05);
+    }
+  }
+  SolverOptions bad;
+  bad.orientation = Orientation::None;
+  bad.weight_position = 0;
+  EXPECT_THROW(bad.validate(), InputError);
 }
 
 std::vector<Case> all_cases() {

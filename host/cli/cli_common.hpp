@@ -45,7 +45,9 @@ Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, c
 /// ignore_revolute_limits; empty when every joint is within.
 std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, bool ignore_revolute_limits);
 /// x,y,z,a,b,c in the robot's declared units (ZYX) -> T_base_tool.
-Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag, const std::string& text);
+/// x,y,z,a,b,c in the robot's units; position_only: x,y,z alone is also taken (angles 0).
+Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag, const std::string& text,
+                               bool position_only = false);
 std::string joint_units(const RobotModel& robot);
 nlohmann::json units_json(const RobotModel& robot);
 /// JSON text for stdout, indented; bytes that are not UTF-8 (a robot name in
@@ -69,6 +71,7 @@ struct SolverFlags {
   int solutions = 1, solution_generations = 50;
   double solution_separation = 1.0;
   bool nearest = false;
+  std::string orientation = "full";
   void add_to(CLI::App* sub);
   /// The options; throws InputError for a flag that does not apply (--noise
   /// without --method paper) or is out of range.
@@ -79,7 +82,8 @@ struct SolverFlags {
   void check_backend_flags(const std::string& chosen) const;
 
  private:
-  CLI::Option *noise_opt_ = nullptr, *threads_opt_ = nullptr, *device_opt_ = nullptr;
+  CLI::Option *noise_opt_ = nullptr, *threads_opt_ = nullptr, *device_opt_ = nullptr, *tol_ori_opt_ = nullptr,
+              *weight_ori_opt_ = nullptr;
 };
 
 /// The backend the flags ask for: threads, opencl or auto (auto reports its

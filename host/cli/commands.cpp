@@ -127,15 +127,17 @@ class SolveCommand : public Command {
  public:
   explicit SolveCommand(CLI::App& app) : Command(app.add_subcommand("solve", "Inverse kinematics of one target pose")) {
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
-    sub_->add_option("--target", target_, "x,y,z,a,b,c: position in the robot's length unit, ZYX angles in its angle unit")->required();
+    sub_->add_option("--target", target_,
+                     "x,y,z,a,b,c: position in the robot's length unit, ZYX angles in its angle unit (x,y,z with --orientation none)")
+        ->required();
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units (default: home)");
     sub_->add_flag("--json", json_, "Print JSON");
     flags_.add_to(sub_);
   }
   int run() override {
     const RobotModel r = load_robot(robot_);
-    const Eigen::Isometry3d target = parse_target(r, "--target", target_);
     const SolverOptions options = flags_.options();
+    const Eigen::Isometry3d target = parse_target(r, "--target", target_, options.orientation == Orientation::None);
     const int solutions = options.solutions;
     const Eigen::VectorXd start = start_.empty() ? r.home() : parse_joints(r, "--start", start_, flags_.ignore_limits);
     std::string note;
@@ -151,6 +153,7 @@ class SolveCommand : public Command {
       json out = {{"robot", r.name()},
                   {"backend", backend_name},
                   {"method", to_string(solver.options().method)},
+                  {"orientation", flags_.orientation},
                   {"converged", res.converged()},
                   {"status", to_string(res.status)},
                   {"generations", res.generations},
@@ -178,7 +181,11 @@ class SolveCommand : public Command {
       std::cout << "status       " << to_string(res.status) << " after " << res.generations << " generation"
                 << (res.generations == 1 ? "" : "s") << "\n";
       std::cout << "joints       " << format_vector(q, 4) << "  (" << joint_units(r) << ")\n";
-      std::cout << "error        " << res.position_error_mm << " mm, " << res.orientation_error_deg << " deg\n";
+      std::cout << "error        " << res.position_error_mm << " mm";
+      if (options.orientation == Orientation::None)
+        std::cout << "  (position only)\n";
+      else
+        std::cout << ", " << res.orientation_error_deg << " deg" << (options.orientation == Orientation::ZAxis ? "  (z axis)" : "") << "\n";
       if (solutions > 1) {
         std::cout << "solutions    " << res.solutions.size() << " distinct (of " << solutions << " asked)\n";
         for (size_t i = 0; i < res.solutions.size(); ++i) {
@@ -206,9 +213,13 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--parents", parents, "u: parents kept per generation (default 4)");
   noise_opt_ = sub->add_option("--noise", noise, "--method paper: sigma of the Jacobian noise (eq. 6), mm and deg per joint unit (default 0.5)");
   sub->add_option("--tol-pos", tol_pos, "position tolerance in mm (default 1)");
-  sub->add_option("--tol-ori", tol_ori, "orientation tolerance in degrees (default 0.5)");
+  tol_ori_opt_ = sub->add_option("--tol-ori", tol_ori, "orientation tolerance in degrees (default 0.5)");
   sub->add_option("--weight-pos", weight_pos, "fitness weight per mm of position error (default 1)");
-  sub->add_option("--weight-ori", weight_ori, "fitness weight per degree of orientation error (default 0.5)");
+  weight_ori_opt_ = sub->add_option("--weight-ori", weight_ori, "fitness weight per degree of orientation error (default 0.5)");
+  sub->add_option("--orientation", orientation,
+                  "what of the target's orientation to reach: full (default), z-axis (the tool's z axis along the target's, "
+                  "the rotation about it free; the orientation error is the angle between the axes) or none (position only)")
+      ->check(CLI::IsMember({"full", "z-axis", "none"}));
   sub->add_option("--max-generations", max_generations, "generation cap (default 1000)");
   sub->add_option("--seed", seed, "random seed, 0 to 2^64 - 1 (default 0)");
   sub->add_option("--solutions", solutions,
@@ -256,6 +267,12 @@ SolverOptions SolverFlags::options() const {
   o.solution_generations = solution_generations;
   o.solution_separation = solution_separation;
   o.nearest_first = nearest;
+  o.orientation = orientation == "z-axis" ? Orientation::ZAxis : orientation == "none" ? Orientation::None : Orientation::Full;
+  if (o.orientation == Orientation::None) {
+    for (const CLI::Option* opt : {tol_ori_opt_, weight_ori_opt_})
+      if (opt && opt->count() > 0)
+        throw InputError(opt->get_name() + ": does not apply with --orientation none (position only)");
+  }
   if (nearest && solutions < 2) throw InputError("--nearest: applies to --solutions 2 or more");
   o.validate();
   return o;

@@ -82,9 +82,14 @@ std::string joint_units(const RobotModel& robot) {
   return s;
 }
 
-Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag, const std::string& text) {
+Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag, const std::string& text, bool position_only) {
   const auto u = robot.declared_units();
-  const std::vector<double> v = parse_list(flag, text, 6, "x,y,z (" + u.length_name() + "),a,b,c (" + u.angle_name() + ", ZYX)");
+  const std::string what = "x,y,z (" + u.length_name() + "),a,b,c (" + u.angle_name() + ", ZYX)";
+  std::vector<double> v = parse_list(flag, text, position_only ? -1 : 6, what);
+  if (position_only && v.size() != 3 && v.size() != 6)
+    throw InputError(flag + ": expected 3 values (x,y,z in " + u.length_name() + ") or 6 (" + what + "), found " +
+                     std::to_string(v.size()) + " in " + quote_value(text));
+  v.resize(6, 0.0);  // position only: the angles are not used
   const Eigen::Isometry3d T = pose_from_xyz_zyx(Eigen::Vector3d(v[0], v[1], v[2]) * u.metres_per_unit(),
                                                 Eigen::Vector3d(v[3], v[4], v[5]) * u.radians_per_unit());
   if (const std::string why = target_problem(T); !why.empty()) throw InputError(flag + ": " + why);

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <vector>
 
+#include "evoik/backend.hpp"
 #include "evoik/robot_model.hpp"
 
 namespace evoik::kern {
@@ -118,10 +119,13 @@ inline evk_real fmin(evk_real a, evk_real b) { return a < b ? a : b; }
 #include "evk_math.h"
 }  // namespace f
 
-/// The robot blob of evk_common.h (mm, rad) for a model.
+/// The robot blob of evk_common.h (mm, rad) for a model, with the orientation target of its solves.
 template <typename Real>
-std::vector<Real> robot_blob(const RobotModel& robot) {
+std::vector<Real> robot_blob(const RobotModel& robot, Orientation orientation = Orientation::Full) {
   std::vector<Real> b(EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * static_cast<size_t>(robot.dof()));
+  b[EVK_ROBOT_ORIENTATION] = static_cast<Real>(orientation == Orientation::ZAxis  ? EVK_ORIENT_Z_AXIS
+                                               : orientation == Orientation::None ? EVK_ORIENT_NONE
+                                                                                  : EVK_ORIENT_FULL);
   const Eigen::Isometry3d& T = robot.T_flange_tool();
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) b[static_cast<size_t>(3 * i + j)] = static_cast<Real>(T.linear()(i, j));

@@ -45,6 +45,8 @@ void SolverOptions::validate() const {
   if (!(weight_position >= 0) || !(weight_orientation >= 0) || weight_position + weight_orientation <= 0 ||
       !(weight_position <= 1e6) || !(weight_orientation <= 1e6))
     fail("fitness weights: expected values from 0 to 1e6, not both 0");
+  if (orientation == Orientation::None && !(weight_position > 0))
+    fail("weight-pos: expected a value > 0 with orientation none (position only), found 0");
   if (max_generations < 1) fail("max-generations: expected >= 1, found " + std::to_string(max_generations));
   if (solutions < 1 || solutions > 64) fail("solutions: expected 1 to 64, found " + std::to_string(solutions));
   if (solution_generations < 1) fail("solution-generations: expected >= 1, found " + std::to_string(solution_generations));
@@ -511,6 +513,7 @@ Solver::Solver(RobotModel robot_in, SolverOptions options, std::unique_ptr<Backe
   config.numeric_jacobian = options.method == Method::Paper;
   config.precision = options.precision;
   config.seed = options.seed;
+  config.orientation = options.orientation;
   backend->configure(robot, config);
   impl_ = std::make_unique<Impl>(std::move(robot), options, std::move(backend));
 }

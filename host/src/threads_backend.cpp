@@ -391,7 +391,7 @@ void ThreadsBackend::configure(const RobotModel& robot, const KernelConfig& conf
   s.numeric = config.numeric_jacobian;
   s.k0 = static_cast<std::uint32_t>(config.seed);
   s.k1 = static_cast<std::uint32_t>(config.seed >> 32);
-  s.robot = kern::robot_blob<double>(robot);
+  s.robot = kern::robot_blob<double>(robot, config.orientation);
   s.scale.resize(static_cast<size_t>(s.n));
   for (int j = 0; j < s.n; ++j) s.scale[static_cast<size_t>(j)] = kern::to_kernel_unit(robot, j);
   s.configured = true;

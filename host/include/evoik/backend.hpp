@@ -20,6 +20,13 @@ namespace evoik {
 
 enum class Precision { Float, Double };
 
+/// What of a target's orientation a solve must reach.
+enum class Orientation {
+  Full,   ///< the whole rotation (the default)
+  ZAxis,  ///< the tool's z axis along the target's; the rotation about it is free (drilling, welding, suction)
+  None,   ///< none: position only
+};
+
 /// Fixed for the life of a solver (a device backend builds its program from it).
 struct KernelConfig {
   int population = 24;            ///< m: children per problem and generation
@@ -27,6 +34,7 @@ struct KernelConfig {
   bool numeric_jacobian = false;  ///< eq. (4) finite differences instead of the analytic Jacobian
   Precision precision = Precision::Double;
   std::uint64_t seed = 0;
+  Orientation orientation = Orientation::Full;
 };
 
 /// One problem of a batch. `id` keys its random stream, so the same problem

@@ -48,6 +48,11 @@ struct SolverOptions {
   int max_generations = 1000;
   std::uint64_t seed = 0;
   Precision precision = Precision::Double;
+  /// What of the target's orientation to reach: all of it, only the tool's z
+  /// axis (the rotation about it free: the answer's orientation error is then
+  /// the angle between the two z axes), or none (position only, orientation
+  /// error 0). The tolerance and weight apply to that angle.
+  Orientation orientation = Orientation::Full;
   /// false: revolute joint limits are ignored (joints become continuous), as
   /// in the paper's experiments, whose Table II needs no limits to reproduce.
   /// Prismatic limits always hold.

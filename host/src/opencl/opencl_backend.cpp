@@ -444,7 +444,7 @@ void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& confi
                       " (one needs " + mib(fixed + per) + "); raise OpenClOptions::memory_limit or take another device");
 
   std::vector<unsigned char> rb;
-  s.to_device_reals(rb, kern::robot_blob<double>(robot));
+  s.to_device_reals(rb, kern::robot_blob<double>(robot, config.orientation));
   s.robot = s.create_buffer(CL_MEM_READ_ONLY, rb.size(), "robot", rb.data());
   s.params = s.create_buffer(CL_MEM_READ_ONLY, 4 * static_cast<size_t>(s.m) * s.rs, "child parameters");
   s.capacity = 0;
