@@ -13,6 +13,7 @@ add_library(evoik_bench_core STATIC
   figures.cpp
   peers.cpp
   solutions.cpp
+  orientation.cpp
   report.cpp)
 # users include "bench/stats.hpp" etc.
 target_include_directories(evoik_bench_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -212,6 +212,34 @@ nlohmann::json solutions_json(const std::vector<SolutionsRow>& rows);
 std::string solutions_csv(const std::vector<SolutionsRow>& rows);
 std::string solutions_markdown(const std::vector<SolutionsRow>& rows);
 
+// ---- orientation targets (SolverOptions::orientation) -----------------------------
+
+struct OrientationConfig {
+  std::vector<std::string> robots;
+  int targets = 100;
+  Tolerance tolerance = paper_tolerance();
+  std::uint64_t seed = 1;
+  int kdl_max_iterations = 500;
+};
+
+/// One solver on one task: "z-axis" targets are reachable poses turned about
+/// their own z axis at random, "position" targets reachable positions with a
+/// random orientation; "full" the reachable poses themselves (the baseline).
+struct OrientationRow {
+  std::string robot, task, solver, tolerance;
+  int dof = 0, targets = 0, solved = 0;  ///< solved: confirmed by the reference FK (and the limits)
+  int outside_limits = 0;                ///< reached the target, but outside the joint limits
+  std::vector<double> time_us, generations;  ///< per target (generations: evoik only)
+};
+
+/// Single solves from home on one thread; every answer checked with the
+/// reference FK for what its task asks (the angle between the z axes, the
+/// position), KDL's LMA with rotation weights 0 as the position-only peer.
+std::vector<OrientationRow> run_orientation(const OrientationConfig& config);
+nlohmann::json orientation_json(const std::vector<OrientationRow>& rows);
+std::string orientation_csv(const std::vector<OrientationRow>& rows);
+std::string orientation_markdown(const std::vector<OrientationRow>& rows);
+
 // ---- helpers --------------------------------------------------------------------
 
 /// A Markdown table with padded columns.

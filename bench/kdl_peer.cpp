@@ -104,11 +104,12 @@ class KdlPeer : public PeerSolver {
 
 class KdlLma final : public KdlPeer<KDL::ChainIkSolverPos_LMA> {
  public:
-  KdlLma(const RobotModel& robot, const Tolerance& tol, int max_iterations) : KdlPeer(robot) {
+  /// position_only: rotation weights 0 (|dp| < tol_pos at success).
+  KdlLma(const RobotModel& robot, const Tolerance& tol, int max_iterations, bool position_only = false) : KdlPeer(robot) {
     // E = |L * twist| < eps with L = (1, 1, 1, w, w, w), w = tol_pos / tol_ori (m per rad),
     // eps = tol_pos: then |dp| < tol_pos and |dr| < tol_ori both hold at success.
     const double tp = tol.position_mm * 1e-3, tr = tol.orientation_deg * M_PI / 180.0;
-    const double w = tp / tr;
+    const double w = position_only ? 0.0 : tp / tr;
     Eigen::Matrix<double, 6, 1> L;
     L << 1, 1, 1, w, w, w;
     solver_ = std::make_unique<KDL::ChainIkSolverPos_LMA>(chain_, L, tp, max_iterations);
@@ -174,6 +175,10 @@ std::vector<std::unique_ptr<PeerSolver>> make_kdl_solvers(const RobotModel& robo
   return v;
 }
 
+std::unique_ptr<PeerSolver> make_kdl_position_solver(const RobotModel& robot, const Tolerance& tol, int max_iterations) {
+  return std::make_unique<KdlLma>(robot, tol, max_iterations, true);
+}
+
 Eigen::Isometry3d kdl_tool_pose(const RobotModel& robot, const Eigen::VectorXd& q) {
   const KDL::Chain chain = make_chain(robot);
   KDL::ChainFkSolverPos_recursive fk(chain);
@@ -187,6 +192,7 @@ Eigen::Isometry3d kdl_tool_pose(const RobotModel& robot, const Eigen::VectorXd& 
 bool kdl_built() { return false; }
 std::string kdl_description() { return "KDL: not built"; }
 std::vector<std::unique_ptr<PeerSolver>> make_kdl_solvers(const RobotModel&, const Tolerance&, int) { return {}; }
+std::unique_ptr<PeerSolver> make_kdl_position_solver(const RobotModel&, const Tolerance&, int) { return nullptr; }
 Eigen::Isometry3d kdl_tool_pose(const RobotModel&, const Eigen::VectorXd&) {
   throw Error("KDL: not built (install liborocos-kdl-dev and reconfigure)");
 }

@@ -35,6 +35,9 @@ std::string kdl_description();
 /// max_iterations: the iteration budget of each solve.
 std::vector<std::unique_ptr<PeerSolver>> make_kdl_solvers(const RobotModel& robot, const Tolerance& tol,
                                                           int max_iterations);
+/// KDL's LMA for the position alone (rotation weights 0, eps = tol_pos); null
+/// when KDL is not built.
+std::unique_ptr<PeerSolver> make_kdl_position_solver(const RobotModel& robot, const Tolerance& tol, int max_iterations);
 /// KDL's forward kinematics of the chain built from the robot (tests); throws
 /// evoik::Error when KDL is not built.
 Eigen::Isometry3d kdl_tool_pose(const RobotModel& robot, const Eigen::VectorXd& q);

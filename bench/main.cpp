@@ -162,6 +162,19 @@ int main(int argc, char** argv) {
   sl->add_flag("--json", slc.json, "print JSON on stdout instead of a table");
   sl->add_flag("--quiet", slc.quiet, "no progress on stderr");
 
+  // orientation
+  Common orc;
+  int or_targets = 100, or_kdl_iter = 500;
+  std::string or_robots;
+  CLI::App* orr = app.add_subcommand("orientation", "z-axis-only and position-only targets (solve --orientation), checked, timed, beside KDL");
+  orr->add_option("--targets", or_targets, "targets per robot and task")->capture_default_str();
+  orr->add_option("--robots", or_robots, "comma-separated robots (default: the whole catalog)");
+  orr->add_option("--kdl-max-iterations", or_kdl_iter, "KDL iteration budget per solve")->capture_default_str();
+  orr->add_option("--seed", orc.seed, "seed of the targets and of the solver's random streams")->capture_default_str();
+  orr->add_option("--out", orc.out, "directory for orientation.csv and orientation.json");
+  orr->add_flag("--json", orc.json, "print JSON on stdout instead of a table");
+  orr->add_flag("--quiet", orc.quiet, "no progress on stderr");
+
   // report
   Common rpc;
   bool rp_no_opencl = false, rp_tiny = false;
@@ -357,6 +370,26 @@ int main(int argc, char** argv) {
       if (slc.json) std::cout << nlohmann::json{{"rows", solutions_json(rows)}}.dump(2) << std::endl;
       else std::cout << solutions_markdown(rows);
       print_saved(slc.out, "solutions.csv, solutions.json");
+      return 0;
+    }
+    if (orr->parsed()) {
+      Progress::set_quiet(orc.quiet);
+      OrientationConfig c;
+      c.robots = or_robots.empty() ? peer_robots() : split(or_robots);
+      c.targets = or_targets;
+      c.kdl_max_iterations = or_kdl_iter;
+      c.seed = orc.seed;
+      if (c.targets < 1) throw InputError("--targets: expected >= 1");
+      if (c.kdl_max_iterations < 1) throw InputError("--kdl-max-iterations: expected >= 1");
+      const auto rows = run_orientation(c);
+      if (!orc.out.empty()) {
+        ensure_dir(orc.out);
+        write_file(orc.out, "orientation.csv", orientation_csv(rows));
+        write_file(orc.out, "orientation.json", orientation_json(rows).dump(2) + "\n");
+      }
+      if (orc.json) std::cout << nlohmann::json{{"kdl", kdl_description()}, {"rows", orientation_json(rows)}}.dump(2) << std::endl;
+      else std::cout << orientation_markdown(rows);
+      print_saved(orc.out, "orientation.csv, orientation.json");
       return 0;
     }
     if (rp->parsed()) {

@@ -32,6 +32,10 @@ if(EVOIK_BUILD_BENCH AND TARGET evoik-bench)
     "solutions|--robots|scara,ur5|--targets|3|--quiet|--json|--out|${_bench_out}/solutions"
     -DOUT=${_bench_out}/solutions -DJSON=object "-DFILES=solutions.csv|solutions.json"
     "-DCONTAINS=solutions.csv|robot,dof,targets,asked")
+  evoik_bench_smoke(bench.orientation
+    "orientation|--robots|scara,panda|--targets|3|--kdl-max-iterations|50|--quiet|--json|--out|${_bench_out}/orientation"
+    -DOUT=${_bench_out}/orientation -DJSON=object "-DFILES=orientation.csv|orientation.json"
+    "-DCONTAINS=orientation.csv|robot,dof,task,solver")
   evoik_bench_smoke(bench.report
     "report|--tiny|--no-opencl|--quiet|--out|${_bench_out}/report"
     -DOUT=${_bench_out}/report "-DFILES=report.md|table2.csv|fig1.csv|peers.csv|throughput.csv|solutions.csv"
