@@ -78,6 +78,24 @@ void print_saved(const std::string& dir, const std::string& what) {
   if (!dir.empty()) note(what + " written to " + dir);
 }
 
+/// An experiment's rows: NAME.csv and NAME.json in --out (if given), then JSON
+/// ({"rows": ...} and `extra`) or the Markdown table on stdout.
+void emit_rows(const Common& c, const std::string& name, const std::string& csv, const nlohmann::json& rows,
+               const std::string& markdown, nlohmann::json extra = nlohmann::json::object()) {
+  if (!c.out.empty()) {
+    ensure_dir(c.out);
+    write_file(c.out, name + ".csv", csv);
+    write_file(c.out, name + ".json", rows.dump(2) + "\n");
+  }
+  if (c.json) {
+    extra["rows"] = rows;
+    std::cout << extra.dump(2) << std::endl;
+  } else {
+    std::cout << markdown;
+  }
+  print_saved(c.out, name + ".csv, " + name + ".json");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -362,14 +380,7 @@ int main(int argc, char** argv) {
       c.seed = slc.seed;
       if (c.targets < 1) throw InputError("--targets: expected >= 1");
       const auto rows = run_solutions(c);
-      if (!slc.out.empty()) {
-        ensure_dir(slc.out);
-        write_file(slc.out, "solutions.csv", solutions_csv(rows));
-        write_file(slc.out, "solutions.json", solutions_json(rows).dump(2) + "\n");
-      }
-      if (slc.json) std::cout << nlohmann::json{{"rows", solutions_json(rows)}}.dump(2) << std::endl;
-      else std::cout << solutions_markdown(rows);
-      print_saved(slc.out, "solutions.csv, solutions.json");
+      emit_rows(slc, "solutions", solutions_csv(rows), solutions_json(rows), solutions_markdown(rows));
       return 0;
     }
     if (orr->parsed()) {
@@ -382,14 +393,8 @@ int main(int argc, char** argv) {
       if (c.targets < 1) throw InputError("--targets: expected >= 1");
       if (c.kdl_max_iterations < 1) throw InputError("--kdl-max-iterations: expected >= 1");
       const auto rows = run_orientation(c);
-      if (!orc.out.empty()) {
-        ensure_dir(orc.out);
-        write_file(orc.out, "orientation.csv", orientation_csv(rows));
-        write_file(orc.out, "orientation.json", orientation_json(rows).dump(2) + "\n");
-      }
-      if (orc.json) std::cout << nlohmann::json{{"kdl", kdl_description()}, {"rows", orientation_json(rows)}}.dump(2) << std::endl;
-      else std::cout << orientation_markdown(rows);
-      print_saved(orc.out, "orientation.csv, orientation.json");
+      emit_rows(orc, "orientation", orientation_csv(rows), orientation_json(rows), orientation_markdown(rows),
+                {{"kdl", kdl_description()}});
       return 0;
     }
     if (rp->parsed()) {
