@@ -220,6 +220,7 @@ struct OrientationConfig {
   Tolerance tolerance = paper_tolerance();
   std::uint64_t seed = 1;
   int kdl_max_iterations = 500;
+  bool derived = true;  ///< also the Puma without J6 and the UR5 with a tilted tool
 };
 
 /// One solver on one task: "z-axis" targets are reachable poses turned about

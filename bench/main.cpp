@@ -188,6 +188,8 @@ int main(int argc, char** argv) {
   orr->add_option("--targets", or_targets, "targets per robot and task")->capture_default_str();
   orr->add_option("--robots", or_robots, "comma-separated robots (default: the whole catalog)");
   orr->add_option("--kdl-max-iterations", or_kdl_iter, "KDL iteration budget per solve")->capture_default_str();
+  bool or_no_derived = false;
+  orr->add_flag("--no-derived", or_no_derived, "leave out the Puma without J6 and the UR5 with its tool at 60 deg");
   orr->add_option("--seed", orc.seed, "seed of the targets and of the solver's random streams")->capture_default_str();
   orr->add_option("--out", orc.out, "directory for orientation.csv and orientation.json");
   orr->add_flag("--json", orc.json, "print JSON on stdout instead of a table");
@@ -389,6 +391,7 @@ int main(int argc, char** argv) {
       c.robots = or_robots.empty() ? peer_robots() : split(or_robots);
       c.targets = or_targets;
       c.kdl_max_iterations = or_kdl_iter;
+      c.derived = !or_no_derived;
       c.seed = orc.seed;
       if (c.targets < 1) throw InputError("--targets: expected >= 1");
       if (c.kdl_max_iterations < 1) throw InputError("--kdl-max-iterations: expected >= 1");

@@ -82,13 +82,32 @@ OrientationRow time_solver(const RobotModel& robot, const std::string& task, Ori
   return row;
 }
 
+/// Two arms where the rest of the rotation matters: the Puma without its last
+/// joint (five joints reach a position and a tool axis, not a whole pose), and
+/// the UR5 with its tool set at 60 deg to the last joint's axis.
+std::vector<RobotModel> derived_robots() {
+  const RobotModel puma = load_catalog_robot("puma560");
+  std::vector<Joint> five(puma.joints().begin(), puma.joints().end() - 1);
+  Eigen::Isometry3d flange = Eigen::Isometry3d::Identity();
+  flange.translation() = Eigen::Vector3d(0, 0, puma.joints().back().d);  // J6's d: the flange
+  const RobotModel ur5 = load_catalog_robot("ur5");
+  Eigen::Isometry3d tilted = ur5.T_flange_tool();
+  tilted.linear() = tilted.linear() * Eigen::AngleAxisd(M_PI / 3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  return {RobotModel("puma560 J1-J5", puma.convention(), puma.declared_units(), five, puma.home().head(5), flange),
+          RobotModel("ur5 tool at 60 deg", ur5.convention(), ur5.declared_units(), ur5.joints(), ur5.home(), tilted)};
+}
+
 }  // namespace
 
 std::vector<OrientationRow> run_orientation(const OrientationConfig& c) {
   std::vector<OrientationRow> rows;
   const std::vector<Task> tasks = {{"full", Orientation::Full}, {"z-axis", Orientation::ZAxis}, {"position", Orientation::None}};
-  for (const std::string& name : c.robots) {
-    const RobotModel robot = load_robot(name);
+  std::vector<RobotModel> robots;
+  for (const std::string& name : c.robots) robots.push_back(load_robot(name));
+  if (c.derived)
+    for (RobotModel& r : derived_robots()) robots.push_back(std::move(r));
+  for (const RobotModel& robot : robots) {
+    const std::string name = robot.name();
     const std::vector<Target> reachable = make_targets(robot, c.targets, c.seed);
     for (const Task& task : tasks) {
       const std::vector<Eigen::Isometry3d> targets = task_targets(reachable, task.orientation, c.seed ^ fnv1a(name + task.name));

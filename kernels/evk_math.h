@@ -240,10 +240,11 @@ EVK_FN evk_real evk_log_rotation(const evk_real* R, evk_real* w) {
  * takes T's orientation to the one sought, as `orientation` says:
  *   EVK_ORIENT_FULL    log(Rt * R^T): the whole rotation;
  *   EVK_ORIENT_Z_AXIS  the shortest rotation taking the tool's z axis onto the
- *                      target's: axis z x zt, angle atan2(|z x zt|, z . zt)
- *                      (anti-parallel axes: about the tool's x axis), so that
- *                      a step leaves the rotation about z as it is;
+ *                      target's: axis z x zt (its part along z, rounding,
+ *                      removed), angle atan2(|z x zt|, z . zt) (anti-parallel
+ *                      axes: about the tool's x axis); w is normal to z;
  *   EVK_ORIENT_NONE    w = 0, and the orientation error is 0.
+ * The Jacobian's rotation rows are reduced to match (evk_free_rotation).
  * Returns that rotation's angle in deg (the orientation error); *pos_err gets
  * |pt - p| in mm. */
 EVK_FN evk_real evk_pose_error(const evk_frame* T, const evk_real* Rt, const evk_real* pt, int orientation,
@@ -258,7 +259,13 @@ EVK_FN evk_real evk_pose_error(const evk_frame* T, const evk_real* Rt, const evk
   }
   if (orientation == EVK_ORIENT_Z_AXIS) {
     const evk_real zx = T->r[2], zy = T->r[5], zz = T->r[8];
-    const evk_real cx = zy * Rt[8] - zz * Rt[5], cy = zz * Rt[2] - zx * Rt[8], cz = zx * Rt[5] - zy * Rt[2];
+    evk_real cx = zy * Rt[8] - zz * Rt[5], cy = zz * Rt[2] - zx * Rt[8], cz = zx * Rt[5] - zy * Rt[2];
+    /* normal to z also in float: near anti-parallel axes the rounding of the
+     * cross product is as large as the product, and would tilt the half turn */
+    const evk_real along = cx * zx + cy * zy + cz * zz;
+    cx -= along * zx;
+    cy -= along * zy;
+    cz -= along * zz;
     const evk_real s = sqrt(cx * cx + cy * cy + cz * cz);          /* sin(angle) */
     const evk_real c = zx * Rt[2] + zy * Rt[5] + zz * Rt[8];      /* cos(angle) */
     const evk_real angle = EVK_ATAN2(s, c);
@@ -286,6 +293,26 @@ EVK_FN evk_real evk_pose_error(const evk_frame* T, const evk_real* Rt, const evk
 
 /* The orientation target of the robot blob (EVK_ORIENT_*). */
 EVK_FN int evk_orientation(EVK_ROBOT_AS const EVK_SCALAR* robot) { return (int)robot[EVK_ROBOT_ORIENTATION]; }
+
+/* The Jacobian (6 x n column-major, scaled units) of what evk_pose_error asks
+ * for, from the whole pose's at T: position only, rotation rows 0; the z axis
+ * only, rotation rows projected normal to the tool's z axis (I - z z^T), the
+ * turn about z being free. Otherwise the steps would ask for no rotation (or
+ * no turn about z) and spend the free joints on holding it: 3-10x the
+ * generations for targets near the workspace boundary. */
+EVK_FN void evk_free_rotation(int orientation, int n, const evk_frame* T, evk_real* J) {
+  if (orientation == EVK_ORIENT_NONE) {
+    EVK_UNROLLED for (int c = 0; c < n; ++c) J[6 * c + 3] = J[6 * c + 4] = J[6 * c + 5] = EVK_C(0);
+  } else if (orientation == EVK_ORIENT_Z_AXIS) {
+    const evk_real zx = T->r[2], zy = T->r[5], zz = T->r[8];
+    EVK_UNROLLED for (int c = 0; c < n; ++c) {
+      const evk_real along = zx * J[6 * c + 3] + zy * J[6 * c + 4] + zz * J[6 * c + 5];
+      J[6 * c + 3] -= along * zx;
+      J[6 * c + 4] -= along * zy;
+      J[6 * c + 5] -= along * zz;
+    }
+  }
+}
 
 /* Scaled joint unit -> internal unit for joint j (deg -> rad, mm -> mm). */
 EVK_FN EVK_SCALAR evk_joint_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int j) {
@@ -584,7 +611,8 @@ EVK_FN evk_real evk_chord_cap(evk_real prev_step2) {
 }
 
 /* Per-parent part of a child's evaluation: the parent's pose, its error e
- * against the target (scaled units) and the Jacobian (analytic or eq. (4));
+ * against the target (scaled units) and the Jacobian (analytic or eq. (4)),
+ * reduced to what the orientation target asks for (evk_free_rotation);
  * *pos_err and *ori_err get the parent's own errors (mm, deg). */
 EVK_FN void evk_parent_eval_errors(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified,
                                    int numeric_jacobian, const evk_real* qp, const evk_real* Rt,
@@ -595,7 +623,9 @@ EVK_FN void evk_parent_eval_errors(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, 
     evk_fk_numeric_jacobian(robot, n, modified, qp, &T, J);
   else
     evk_fk_jacobian(robot, n, modified, qp, &T, J);
-  *ori_err = evk_pose_error(&T, Rt, pt, evk_orientation(robot), e, pos_err);
+  const int orientation = evk_orientation(robot);
+  *ori_err = evk_pose_error(&T, Rt, pt, orientation, e, pos_err);
+  evk_free_rotation(orientation, n, &T, J);
 }
 
 EVK_FN void evk_parent_eval(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified,

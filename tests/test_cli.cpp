@@ -418,39 +418,45 @@ TEST(CliSolve, ThreadsTheSystemRefusesAreAnError) {
   EXPECT_NE(out.find("1024 worker threads: the system started only"), std::string::npos) << out;
 }
 
-// --orientation z-axis: the Kuka target turned by 70 deg about its own z axis
-// is reached by its z axis (reference FK), not as a whole rotation; none: the
-// position alone, given as x,y,z.
+// --orientation z-axis: a five-joint arm (tests/data/puma5.yaml) reaches a
+// pose of its own turned by 70 deg about the tool's z axis by that axis
+// (reference FK), not as a whole pose; none: the Kuka's position alone, given
+// as x,y,z.
 TEST(CliSolve, OrientationZAxisAndPositionOnly) {
-  const RobotModel kuka = load_catalog_robot("kuka");
-  const Eigen::Isometry3d target = pose_from_xyz_zyx(Eigen::Vector3d(-0.560, 0.730, 1.300), Eigen::Vector3d(45, -30, 30) * kDeg);
-  Eigen::Isometry3d turned = target;
-  turned.linear() = target.linear() * Eigen::AngleAxisd(70 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d zyx = zyx_from_rotation(turned.linear()) / kDeg;
+  const std::string puma5_file = kSourceDir + "/tests/data/puma5.yaml";
+  const RobotModel puma5 = load_robot(puma5_file);
+  Eigen::Isometry3d turned = tool_pose(puma5, puma5.joints_from_declared((Eigen::VectorXd(5) << 20, -100, 80, 30, 40).finished()));
+  turned.linear() = turned.linear() * Eigen::AngleAxisd(70 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d p_mm = turned.translation() * 1000.0, zyx = zyx_from_rotation(turned.linear()) / kDeg;
   std::ostringstream t;
-  t << std::setprecision(17) << "-560,730,1300," << zyx[0] << "," << zyx[1] << "," << zyx[2];
-  const auto joints_of = [&](const json& j) {
-    Eigen::VectorXd q(6);
-    for (int i = 0; i < 6; ++i) q[i] = j.at("joints").at(static_cast<size_t>(i)).get<double>();
-    return kuka.joints_from_declared(q);
+  t << std::setprecision(17) << p_mm[0] << "," << p_mm[1] << "," << p_mm[2] << "," << zyx[0] << "," << zyx[1] << "," << zyx[2];
+  const auto joints_of = [](const RobotModel& r, const json& j) {
+    Eigen::VectorXd q(r.dof());
+    for (int i = 0; i < r.dof(); ++i) q[i] = j.at("joints").at(static_cast<size_t>(i)).get<double>();
+    return r.joints_from_declared(q);
   };
-  const CliRun z = run_cli({"solve", "--robot", "kuka", "--target", t.str(), "--orientation", "z-axis", "--json"});
+  const CliRun z = run_cli({"solve", "--robot", puma5_file, "--target", t.str(), "--orientation", "z-axis", "--json"});
   ASSERT_EQ(z.code, 0) << z;
   const json jz = parse_json(z);
   EXPECT_EQ(jz.at("orientation"), "z-axis");
-  const Eigen::Isometry3d Tz = tool_pose(kuka, joints_of(jz));
+  const Eigen::Isometry3d Tz = tool_pose(puma5, joints_of(puma5, jz));
   EXPECT_LE((Tz.translation() - turned.translation()).norm(), 1.01e-3);
   EXPECT_LE(test::reference_orientation_error_deg(Tz, turned, Orientation::ZAxis), 0.5 * 1.01) << z;
   EXPECT_NEAR(jz.at("orientation_error_deg").get<double>(), test::reference_orientation_error_deg(Tz, turned, Orientation::ZAxis), 1e-3);
-  const CliRun text = run_cli({"solve", "--robot", "kuka", "--target", t.str(), "--orientation", "z-axis"});
-  EXPECT_NE(text.out.find(" deg  (z axis)"), std::string::npos) << text;
+  EXPECT_GT(test::reference_orientation_error_deg(Tz, turned, Orientation::Full), 10.0) << "the turn about z is free";
+  const CliRun full = run_cli({"solve", "--robot", puma5_file, "--target", t.str(), "--max-generations", "100"});
+  EXPECT_EQ(full.code, 1) << "five joints do not reach the whole pose\n" << full;
+  const CliRun text = run_cli({"solve", "--robot", puma5_file, "--target", t.str(), "--orientation", "z-axis"});
+  EXPECT_NE(text.out.find(" deg (z axis)"), std::string::npos) << text;
 
+  const RobotModel kuka = load_catalog_robot("kuka");
+  const Eigen::Isometry3d target = pose_from_xyz_zyx(Eigen::Vector3d(-0.560, 0.730, 1.300), Eigen::Vector3d(45, -30, 30) * kDeg);
   const CliRun p = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300", "--orientation", "none", "--json"});
   ASSERT_EQ(p.code, 0) << p;
   const json jp = parse_json(p);
   EXPECT_EQ(jp.at("orientation"), "none");
   EXPECT_EQ(jp.at("orientation_error_deg").get<double>(), 0.0);
-  EXPECT_LE((tool_pose(kuka, joints_of(jp)).translation() - target.translation()).norm(), 1.01e-3);
+  EXPECT_LE((tool_pose(kuka, joints_of(kuka, jp)).translation() - target.translation()).norm(), 1.01e-3);
   const CliRun two = run_cli({"solve", "--robot", "kuka", "--target", "-560,730", "--orientation", "none"});
   EXPECT_EQ(two.code, 2) << two;
   EXPECT_TRUE(one_line(two.err)) << two;

@@ -319,6 +319,47 @@ TEST(PoseError, ZAxisAndPositionOnlyTargetsAgainstEigen) {
   }
 }
 
+// In float (what the OpenCL kernels compute), near parallel and anti-parallel
+// axes too: the rotation vector is normal to the tool's z axis and turns it
+// onto the target's within 1e-3 deg (before its part along z was removed, a
+// half turn about an axis tilted by the cross product's rounding missed by
+// up to 4.5 deg at pi - 1e-6).
+TEST(PoseError, ZAxisTargetInFloatNearParallelAndAntiParallelAxes) {
+  std::mt19937_64 rng(35);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double worst_miss = 0, worst_along = 0;
+  for (const double angle : {0.0, 1e-7, 1e-6, 1e-5, 1e-3, 0.5, 2.0, M_PI - 1e-3, M_PI - 1e-5, M_PI - 1.01e-6, M_PI - 1e-6,
+                             M_PI - 1e-7, M_PI}) {
+    for (int k = 0; k < 500; ++k) {
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(3 * u(rng), random_axis(rng)).toRotationMatrix();
+      const Eigen::Vector3d perp = R.col(2).cross(random_axis(rng)).normalized();
+      const Eigen::Matrix3d Rt = Eigen::AngleAxisd(angle, perp).toRotationMatrix() * R;
+      const auto r = row_major<float>(R), rt = row_major<float>(Rt);
+      kern::f::evk_frame T;
+      for (int i = 0; i < 9; ++i) T.r[i] = r[static_cast<size_t>(i)];
+      for (int i = 0; i < 3; ++i) T.p[i] = 0.0f;
+      const float pt[3] = {0, 0, 0};
+      float e[6], pos;
+      const float deg = kern::f::evk_pose_error(&T, rt.data(), pt, EVK_ORIENT_Z_AXIS, e, &pos);
+      // the frames as float holds them
+      Eigen::Matrix3d Rf, Rtf;
+      for (int i = 0; i < 9; ++i) {
+        Rf(i / 3, i % 3) = r[static_cast<size_t>(i)];
+        Rtf(i / 3, i % 3) = rt[static_cast<size_t>(i)];
+      }
+      const Eigen::Vector3d z = Rf.col(2).normalized(), zt = Rtf.col(2).normalized();
+      const Eigen::Vector3d w = Eigen::Vector3d(e[3], e[4], e[5]) * kDeg;
+      const double ref = std::atan2(z.cross(zt).norm(), z.dot(zt));
+      EXPECT_NEAR(deg * kDeg, ref, 1e-5) << "angle " << angle;
+      const Eigen::Vector3d turned = w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()) * z : z;
+      worst_miss = std::max(worst_miss, std::atan2(turned.cross(zt).norm(), turned.dot(zt)) / kDeg);
+      if (w.norm() > 0) worst_along = std::max(worst_along, std::abs(w.normalized().dot(z)));
+    }
+  }
+  EXPECT_LT(worst_miss, 1e-3) << "deg";
+  EXPECT_LT(worst_along, 1e-5);
+}
+
 // ---------------------------------------------------------------------------
 // evk_damped_step: damped (pseudo-)inverse step.
 

@@ -94,9 +94,13 @@ class OpenClParity : public ::testing::TestWithParam<ParityCase> {};
 //  - evoik in double: the same three checks (the runs are expected to agree
 //    on every target, as the two backends then do the same arithmetic);
 //  - evoik with a free orientation (z axis only, position only): the answers
-//    form a continuum (turns about the free axis), along which float rounding
-//    moves them: the same status and generation checks, joints within 1e-3
-//    for >= 80 % (88 % measured on the Puma, 97 % on the Panda and Scara);
+//    form a continuum (turns about the free axis), and the steps, free along
+//    it (evk_free_rotation), leave children spread along it that all meet the
+//    tolerance, so a near tie in fitness picks a different point of it in
+//    float and in double: the same status for every target, the same
+//    generation count for >= 80 % (86-100 % measured), joints not compared
+//    (within 1e-3 for 10 of 103 Puma z-axis targets, 78-113 of ~118 for the
+//    others), every answer checked with the reference FK;
 //  - the paper's method (undamped steps of noisy Jacobians) is chaotic in float;
 //    in double the same three checks hold for >= 90 % of the targets; in float
 //    only the success rates are compared.
@@ -151,7 +155,7 @@ TEST_P(OpenClParity, SameAnswersAsThreads) {
     if (!ref[i].converged() || !got[i].converged()) continue;
     ++both_converged;
     if (joint_distance(r, ref[i].joints, got[i].joints) <= 1e-3) ++same_joints;
-    else  // a different answer: print both sides (the assertion below decides)
+    else if (o.orientation == Orientation::Full)  // a different answer: print both sides (the assertion below decides)
       std::cout << "[ differs  ] target " << i << " after " << ref[i].generations << " generations, distance "
                 << joint_distance(r, ref[i].joints, got[i].joints) << ": threads " << ref[i].joints.transpose() << " ("
                 << ref[i].position_error_mm << " mm), opencl " << got[i].joints.transpose() << " (" << got[i].position_error_mm
@@ -164,12 +168,15 @@ TEST_P(OpenClParity, SameAnswersAsThreads) {
             << std::endl;
   const auto ninety = [](int of) { return (9 * of + 9) / 10; };
   if (close) {
+    const bool free_rotation = o.orientation != Orientation::Full;
     EXPECT_GE(same_status, ninety(n));
-    EXPECT_GE(same_generations, ninety(n)) << "generation counts agree for " << same_generations << " of " << n;
-    const int needed = o.orientation == Orientation::Full ? ninety(both_converged) : (8 * both_converged + 9) / 10;
-    EXPECT_GE(same_joints, needed)
-        << "joints within 1e-3 for " << same_joints << " of the " << both_converged
-        << " targets that converged after the same generation count";
+    EXPECT_GE(same_generations, free_rotation ? (8 * n + 9) / 10 : ninety(n))
+        << "generation counts agree for " << same_generations << " of " << n;
+    if (!free_rotation) {
+      EXPECT_GE(same_joints, ninety(both_converged))
+          << "joints within 1e-3 for " << same_joints << " of the " << both_converged
+          << " targets that converged after the same generation count";
+    }
   } else {
     EXPECT_LE(std::abs(converged_ref - converged_cl), n / 4) << "success rates differ: threads " << converged_ref << ", opencl " << converged_cl;
   }

@@ -3,10 +3,11 @@
 // against its buffer's bounds, reports data races between work-items and
 // misuse of the OpenCL API. No GPU is attached to the machines these tests run
 // on: this is the check that the GPU kernel, the host's buffers and its calls
-// fit together, for every path of the kernel (analytic and eq. (4) Jacobians,
+// fit together, on the kernel's main paths (analytic and eq. (4) Jacobians,
 // inverse, left and right pseudo-inverse, both D-H conventions, a prismatic
-// joint, float and double, z-axis and position-only targets, random restarts,
-// several solutions, a batch with invalid rows and partly filled work-groups).
+// joint, float, and double on the Scara, z-axis and position-only targets,
+// random restarts, several solutions, a batch with invalid rows and partly
+// filled work-groups, the GPU tuning switches).
 // Each answer is also compared
 // with PoCL running the same scalar kernel (EVOIK_OPENCL_LANES=1).
 //
@@ -80,9 +81,11 @@ Checked under_oclgrind(const std::vector<std::string>& args, const Env& env = {}
 }
 
 /// The same command on the default device (PoCL in tests), scalar kernel.
-Process on_pocl(const std::vector<std::string>& args) {
+Process on_pocl(const std::vector<std::string>& args, Env env = {}) {
   TempDir dir("pocl-ref");
-  return run_evoik(args, {{"EVOIK_OPENCL_LANES", "1"}, {"EVOIK_CACHE_DIR", (dir / "cache").string()}});
+  env.push_back({"EVOIK_OPENCL_LANES", "1"});
+  env.push_back({"EVOIK_CACHE_DIR", (dir / "cache").string()});
+  return run_evoik(args, env);
 }
 
 std::string log_head(const std::string& log) { return log.substr(0, 4000); }
@@ -92,6 +95,7 @@ struct SolveCase {
   std::vector<std::string> args;  // after `solve --backend opencl --json`
   int code;                       // expected exit code
   double joint_tol;               // robot units, where the generation counts agree
+  Env env = {};                   // more settings for both runs
 };
 
 void PrintTo(const SolveCase& c, std::ostream* os) { *os << c.name; }
@@ -110,10 +114,12 @@ TEST_P(OclgrindSolve, SolveHasNoMemoryErrorsRacesOrApiMisuseAndAgreesWithPocl) {
   EVOIK_NEED_OCLGRIND();
   std::vector<std::string> args = {"solve", "--backend", "opencl", "--json"};
   args.insert(args.end(), GetParam().args.begin(), GetParam().args.end());
-  const Checked g = under_oclgrind(args, {{"EVOIK_OPENCL_LANES", "1"}});
+  Env env = GetParam().env;
+  env.push_back({"EVOIK_OPENCL_LANES", "1"});
+  const Checked g = under_oclgrind(args, env);
   EXPECT_EQ(g.log, "") << "Oclgrind found:\n" << log_head(g.log) << "\n" << g.run;
   ASSERT_EQ(g.run.code, GetParam().code) << g.run;
-  const Process p = on_pocl(args);
+  const Process p = on_pocl(args, GetParam().env);
   ASSERT_EQ(p.code, GetParam().code) << p;
   const json a = json::parse(g.run.out), b = json::parse(p.out);
   EXPECT_EQ(a["status"], b["status"]) << g.run << "\n" << p;
@@ -145,6 +151,9 @@ INSTANTIATE_TEST_SUITE_P(
                   0, 1e-2},
         SolveCase{"ScaraPrismaticLeftPseudoInverseDouble",
                   {"--robot", "scara", "--target", "300,200,-200,30,0,180", "--precision", "double"}, 0, 1e-6},
+        // the GPU tuning switches (bench/gpu-check.sh times them)
+        SolveCase{"PumaInlinedAndUnrolled", {"--robot", "puma560", "--target", "-280,360,700,30,15,-60"}, 0, 1e-3,
+                  {{"EVOIK_OPENCL_OPTIONS", "-DEVK_INLINE=1 -DEVK_UNROLL=1"}}},
         SolveCase{"KukaToolZAxisOnly",
                   {"--robot", "kuka", "--target", "-560,730,1300,45,-30,100", "--orientation", "z-axis"}, 0, 1e-3},
         SolveCase{"PumaPositionOnly", {"--robot", "puma560", "--target", "300,-200,500", "--orientation", "none"}, 0, 1e-3},

@@ -68,8 +68,7 @@ TEST_P(RoundTrip, RandomTargetsFromHome) {
 }
 
 // Orientation targets on every catalog robot. The tool's z axis only: the FK
-// of random joints turned about its own z axis at random (in general out of
-// reach as a whole rotation for the Scara). Position only: the position of the
+// of random joints turned about its own z axis at random. Position only: the position of the
 // FK of random joints with a random orientation. Each answer is checked with
 // the reference FK: position, limits, and the angle between the z axes.
 class OrientationTargets : public ::testing::TestWithParam<std::string> {};
@@ -113,6 +112,71 @@ TEST_P(OrientationTargets, ZAxisOnlyAndPositionOnly) {
 
 INSTANTIATE_TEST_SUITE_P(Catalog, OrientationTargets, ::testing::ValuesIn(catalog_names()),
                          [](const auto& info) { return test::test_name(info.param); });
+
+/// The robot with its tool turned 60 deg about the flange's y axis (a tool set
+/// at an angle to the last joint: turns about its z axis move the wrist).
+RobotModel with_tilted_tool(const RobotModel& r) {
+  Eigen::Isometry3d tool = r.T_flange_tool();
+  tool.linear() = tool.linear() * Eigen::AngleAxisd(M_PI / 3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  return RobotModel(r.name() + "-tilted", r.convention(), r.declared_units(), r.joints(), r.home(), tool);
+}
+
+// Targets at the edge of the workspace (the farthest of 2000 random
+// configurations along a random direction), by position (random orientation)
+// and by the z axis (turned about it), also with a tilted tool: the free
+// rotation must not be held by the steps. With the whole Jacobian (each step
+// asking for no rotation, or no turn about z) position-only targets took
+// 8-12 mean generations here, and z-axis ones of the tilted UR5 16.7; with its
+// rotation rows reduced to what is asked (evk_free_rotation), 3.1-5.4.
+TEST(OrientationTargets, FreeRotationIsNotHeldNearTheWorkspaceBoundary) {
+  std::vector<RobotModel> robots;
+  for (const char* name : {"puma560", "ur5", "kuka", "panda"}) robots.push_back(load_catalog_robot(name));
+  for (const char* name : {"puma560", "ur5"}) robots.push_back(with_tilted_tool(load_catalog_robot(name)));
+  for (const RobotModel& r : robots) {
+    const std::string name = r.name();
+    std::mt19937_64 rng(91);
+    std::normal_distribution<double> g;
+    std::uniform_real_distribution<double> turn(-M_PI, M_PI);
+    std::vector<Eigen::Isometry3d> edge;
+    for (int t = 0; t < 20; ++t) {
+      const Eigen::Vector3d d = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      Eigen::Isometry3d best = Eigen::Isometry3d::Identity();
+      double far = -1e300;
+      for (int k = 0; k < 2000; ++k) {
+        const Eigen::Isometry3d T = tool_pose(r, random_joints(r, rng));
+        if (d.dot(T.translation()) > far) {
+          far = d.dot(T.translation());
+          best = T;
+        }
+      }
+      edge.push_back(best);
+    }
+    for (const Orientation orientation : {Orientation::None, Orientation::ZAxis}) {
+      SolverOptions o;
+      o.orientation = orientation;
+      o.seed = 4;
+      Solver solver(r, o, make_threads_backend(1));
+      std::vector<ProblemSetup> batch;
+      for (size_t t = 0; t < edge.size(); ++t) {
+        Eigen::Isometry3d target = edge[t];
+        target.linear() = orientation == Orientation::None
+                              ? Eigen::Matrix3d(Eigen::AngleAxisd(turn(rng), Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized()))
+                              : Eigen::Matrix3d(target.linear() * Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitZ()));
+        batch.push_back({static_cast<std::uint32_t>(t), target, r.home()});
+      }
+      const std::vector<Result> results = solver.solve_batch(batch);
+      double generations = 0;
+      for (size_t t = 0; t < batch.size(); ++t) {
+        EXPECT_TRUE(solved(r, results[t], batch[t].target, o)) << name << ", target " << t;
+        generations += results[t].generations;
+      }
+      generations /= static_cast<double>(batch.size());
+      std::cout << "[ edge     ] " << name << (orientation == Orientation::None ? " position only" : " z axis") << ": mean "
+                << generations << " generations" << std::endl;
+      EXPECT_LE(generations, 6.0) << name;
+    }
+  }
+}
 
 // The Scara's tool z axis is vertical at any joints: a tilted target is out of
 // reach as a whole rotation and by its z axis, and reached by position.
@@ -453,30 +517,34 @@ TEST(ThreadsBackend, SameBitsOnEveryInstructionSet) {
   EXPECT_EQ(std::count(sets.begin(), sets.end(), "avx512"), __builtin_cpu_supports("x86-64-v4") ? 1 : 0);
 #endif
   if (sets.size() == 1) GTEST_SKIP() << "only the baseline on this CPU or build";
-  for (const RobotModel& r : robots) {
-    std::vector<ProblemSetup> batch;  // 42: packs of four problems and a ragged last pack
-    for (int i = 0; i < 42; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(r, 500 + i), r.home()});
-    SolverOptions o;
-    o.seed = 5;
-    std::vector<std::vector<Result>> runs;
-    for (const std::string& set : sets) {
-      test::ScopedEnv env("EVOIK_THREADS_SIMD", set);
-      Solver many(r, o, make_threads_backend(2));
-      runs.push_back(many.solve_batch(batch));
-      EXPECT_NE(many.backend().description().find(", " + set + ")"), std::string::npos) << many.backend().description();
-      Solver one(r, o, make_threads_backend(1));
-      runs.push_back(one.solve_batch({batch[3]}));  // one problem: lanes by family
-      EXPECT_NE(one.backend().description().find(", " + set + ")"), std::string::npos) << one.backend().description();
-    }
-    for (size_t t = 2; t < runs.size(); ++t)
-      for (size_t i = 0; i < runs[t].size(); ++i) {
-        const Result& a = runs[t % 2][i];
-        const Result& b = runs[t][i];
-        EXPECT_EQ(a.generations, b.generations) << r.name() << " target " << i << ": " << sets[0] << " vs " << sets[t / 2];
-        EXPECT_EQ(a.joints, b.joints) << r.name() << " target " << i << ": " << sets[0] << " [" << a.joints.transpose()
-                                      << "] vs " << sets[t / 2] << " [" << b.joints.transpose() << "]";
+  for (const RobotModel& r : robots)
+    for (const Orientation orientation : {Orientation::Full, Orientation::ZAxis, Orientation::None}) {
+      std::vector<ProblemSetup> batch;  // 42: packs of four problems and a ragged last pack
+      for (int i = 0; i < 42; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(r, 500 + i), r.home()});
+      SolverOptions o;
+      o.seed = 5;
+      o.orientation = orientation;
+      std::vector<std::vector<Result>> runs;
+      for (const std::string& set : sets) {
+        test::ScopedEnv env("EVOIK_THREADS_SIMD", set);
+        Solver many(r, o, make_threads_backend(2));
+        runs.push_back(many.solve_batch(batch));
+        EXPECT_NE(many.backend().description().find(", " + set + ")"), std::string::npos) << many.backend().description();
+        Solver one(r, o, make_threads_backend(1));
+        runs.push_back(one.solve_batch({batch[3]}));  // one problem: lanes by family
+        EXPECT_NE(one.backend().description().find(", " + set + ")"), std::string::npos) << one.backend().description();
       }
-  }
+      for (size_t t = 2; t < runs.size(); ++t)
+        for (size_t i = 0; i < runs[t].size(); ++i) {
+          const Result& a = runs[t % 2][i];
+          const Result& b = runs[t][i];
+          EXPECT_EQ(a.generations, b.generations) << r.name() << " target " << i << ", orientation " << static_cast<int>(orientation)
+                                                  << ": " << sets[0] << " vs " << sets[t / 2];
+          EXPECT_EQ(a.joints, b.joints) << r.name() << " target " << i << ", orientation " << static_cast<int>(orientation) << ": "
+                                        << sets[0] << " [" << a.joints.transpose() << "] vs " << sets[t / 2] << " ["
+                                        << b.joints.transpose() << "]";
+        }
+    }
 }
 
 TEST(ThreadsBackend, UnknownInstructionSetIsAnInputError) {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include "cli_common.hpp"
 #include "evoik/errors.hpp"
@@ -181,17 +182,21 @@ class SolveCommand : public Command {
       std::cout << "status       " << to_string(res.status) << " after " << res.generations << " generation"
                 << (res.generations == 1 ? "" : "s") << "\n";
       std::cout << "joints       " << format_vector(q, 4) << "  (" << joint_units(r) << ")\n";
-      std::cout << "error        " << res.position_error_mm << " mm";
-      if (options.orientation == Orientation::None)
-        std::cout << "  (position only)\n";
-      else
-        std::cout << ", " << res.orientation_error_deg << " deg" << (options.orientation == Orientation::ZAxis ? "  (z axis)" : "") << "\n";
+      // the errors as asked: position only, or with the angle between the z axes
+      const auto errors = [&](double mm, double deg) {
+        std::ostringstream e;
+        e << std::fixed << std::setprecision(4) << mm << " mm";
+        if (options.orientation == Orientation::None) e << " (position only)";
+        else e << ", " << deg << " deg" << (options.orientation == Orientation::ZAxis ? " (z axis)" : "");
+        return e.str();
+      };
+      std::cout << "error        " << errors(res.position_error_mm, res.orientation_error_deg) << "\n";
       if (solutions > 1) {
         std::cout << "solutions    " << res.solutions.size() << " distinct (of " << solutions << " asked)\n";
         for (size_t i = 0; i < res.solutions.size(); ++i) {
           const Solution& x = res.solutions[i];
           std::cout << "  " << std::setw(2) << i + 1 << "  " << format_vector(r.joints_to_declared(x.joints), 4) << "  ("
-                    << x.position_error_mm << " mm, " << x.orientation_error_deg << " deg, generation " << x.generation << ")\n";
+                    << errors(x.position_error_mm, x.orientation_error_deg) << ", generation " << x.generation << ")\n";
         }
       }
       std::cout << std::setprecision(3) << "time         " << ms << " ms\n";

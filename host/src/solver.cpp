@@ -203,7 +203,8 @@ struct Solver::Impl {
     const int m = o.population, u = o.parents;
     const bool evoik = o.method == Method::Evoik;
     const double exact_fitness =
-        1e-3 * (o.weight_position * o.tolerance_position_mm + o.weight_orientation * o.tolerance_orientation_deg);
+        1e-3 * (o.weight_position * o.tolerance_position_mm +
+                (o.orientation == Orientation::None ? 0.0 : o.weight_orientation * o.tolerance_orientation_deg));
     std::vector<ProblemSetup> problems = input;
     for (size_t i = 0; i < problems.size(); ++i) {
       ProblemSetup& p = problems[i];
