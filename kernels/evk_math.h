@@ -298,10 +298,15 @@ EVK_FN int evk_orientation(EVK_ROBOT_AS const EVK_SCALAR* robot) { return (int)r
  * for, from the whole pose's at T: position only, rotation rows 0; the z axis
  * only, rotation rows projected normal to the tool's z axis (I - z z^T), the
  * turn about z being free. Otherwise the steps would ask for no rotation (or
- * no turn about z) and spend the free joints on holding it: 3-10x the
- * generations for targets near the workspace boundary. */
+ * no turn about z) and spend the free joints on holding it: 2.6-4.4x the
+ * generations for targets near the workspace boundary (tests/test_solver.cpp,
+ * OrientationTargets). Position only with 4 or 5 joints keeps the rows: the
+ * left pseudo-inverse's n x n system would have rank 3, singular in float
+ * (runaway steps on the Puma's first five joints in a review); its steps hold
+ * the rotation instead, as before this reduction (2.8 against 3.2 mean
+ * generations there). */
 EVK_FN void evk_free_rotation(int orientation, int n, const evk_frame* T, evk_real* J) {
-  if (orientation == EVK_ORIENT_NONE) {
+  if (orientation == EVK_ORIENT_NONE && (n <= 3 || n >= 6)) {
     EVK_UNROLLED for (int c = 0; c < n; ++c) J[6 * c + 3] = J[6 * c + 4] = J[6 * c + 5] = EVK_C(0);
   } else if (orientation == EVK_ORIENT_Z_AXIS) {
     const evk_real zx = T->r[2], zy = T->r[5], zz = T->r[8];

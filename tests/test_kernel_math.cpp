@@ -323,7 +323,7 @@ TEST(PoseError, ZAxisAndPositionOnlyTargetsAgainstEigen) {
 // axes too: the rotation vector is normal to the tool's z axis and turns it
 // onto the target's within 1e-3 deg (before its part along z was removed, a
 // half turn about an axis tilted by the cross product's rounding missed by
-// up to 4.5 deg at pi - 1e-6).
+// up to 3.1 deg at pi - 1.01e-6).
 TEST(PoseError, ZAxisTargetInFloatNearParallelAndAntiParallelAxes) {
   std::mt19937_64 rng(35);
   std::uniform_real_distribution<double> u(-1, 1);

@@ -94,13 +94,15 @@ class OpenClParity : public ::testing::TestWithParam<ParityCase> {};
 //  - evoik in double: the same three checks (the runs are expected to agree
 //    on every target, as the two backends then do the same arithmetic);
 //  - evoik with a free orientation (z axis only, position only): the answers
-//    form a continuum (turns about the free axis), and the steps, free along
-//    it (evk_free_rotation), leave children spread along it that all meet the
-//    tolerance, so a near tie in fitness picks a different point of it in
-//    float and in double: the same status for every target, the same
-//    generation count for >= 80 % (86-100 % measured), joints not compared
-//    (within 1e-3 for 10 of 103 Puma z-axis targets, 78-113 of ~118 for the
-//    others), every answer checked with the reference FK;
+//    form a continuum (turns about the free axis), and nothing holds the
+//    steps to one point of it. Position only on 6- and 7-joint arms: the same
+//    three checks. z-axis: a chord step's secant-updated Jacobian turns the
+//    free direction, and its float and double steps differ by ~3e-3 (a
+//    review's measurement), so the free joint drifts apart (within 1e-3 for
+//    10 of 103 Puma targets, the other joints agreeing); the Scara's joint 4
+//    is free altogether with position only (78 of 117). There: the same
+//    status for every target, the same generation count for >= 80 % (86-98 %
+//    measured), joints not compared; every answer checked with the reference FK;
 //  - the paper's method (undamped steps of noisy Jacobians) is chaotic in float;
 //    in double the same three checks hold for >= 90 % of the targets; in float
 //    only the success rates are compared.
@@ -155,7 +157,8 @@ TEST_P(OpenClParity, SameAnswersAsThreads) {
     if (!ref[i].converged() || !got[i].converged()) continue;
     ++both_converged;
     if (joint_distance(r, ref[i].joints, got[i].joints) <= 1e-3) ++same_joints;
-    else if (o.orientation == Orientation::Full)  // a different answer: print both sides (the assertion below decides)
+    else if (o.orientation == Orientation::Full || (o.orientation == Orientation::None && r.dof() >= 6))
+      // a different answer: print both sides (the assertion below decides)
       std::cout << "[ differs  ] target " << i << " after " << ref[i].generations << " generations, distance "
                 << joint_distance(r, ref[i].joints, got[i].joints) << ": threads " << ref[i].joints.transpose() << " ("
                 << ref[i].position_error_mm << " mm), opencl " << got[i].joints.transpose() << " (" << got[i].position_error_mm
@@ -168,7 +171,8 @@ TEST_P(OpenClParity, SameAnswersAsThreads) {
             << std::endl;
   const auto ninety = [](int of) { return (9 * of + 9) / 10; };
   if (close) {
-    const bool free_rotation = o.orientation != Orientation::Full;
+    // joints compared where one point of the answers' continuum is reached the same way (see above)
+    const bool free_rotation = o.orientation == Orientation::ZAxis || (o.orientation == Orientation::None && r.dof() < 6);
     EXPECT_GE(same_status, ninety(n));
     EXPECT_GE(same_generations, free_rotation ? (8 * n + 9) / 10 : ninety(n))
         << "generation counts agree for " << same_generations << " of " << n;

@@ -173,7 +173,8 @@ TEST(OrientationTargets, FreeRotationIsNotHeldNearTheWorkspaceBoundary) {
       generations /= static_cast<double>(batch.size());
       std::cout << "[ edge     ] " << name << (orientation == Orientation::None ? " position only" : " z axis") << ": mean "
                 << generations << " generations" << std::endl;
-      EXPECT_LE(generations, 6.0) << name;
+      // position only: 3.1 measured (8-12 with the whole Jacobian); z axis: 3.6-5.4 (the tilted UR5: 16.7)
+      EXPECT_LE(generations, orientation == Orientation::None ? 4.5 : 6.0) << name;
     }
   }
 }
