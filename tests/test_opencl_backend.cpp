@@ -99,7 +99,10 @@ class OpenClParity : public ::testing::TestWithParam<ParityCase> {};
 //    three checks. z-axis: a chord step's secant-updated Jacobian turns the
 //    free direction, and its float and double steps differ by ~3e-3 (a
 //    review's measurement), so the free joint drifts apart (within 1e-3 for
-//    10 of 103 Puma targets, the other joints agreeing); the Scara's joint 4
+//    10 of 103 Puma targets, the other joints agreeing; projecting the
+//    updated Jacobian normal to the child's z again gave 91 of 114, for 0.1-0.15
+//    more mean generations, 7.2 against 5.35 on the UR5's edge targets: not
+//    taken); the Scara's joint 4
 //    is free altogether with position only (78 of 117). There: the same
 //    status for every target, the same generation count for >= 80 % (86-98 %
 //    measured), joints not compared; every answer checked with the reference FK;
