@@ -203,6 +203,9 @@ TEST(OrientationTargets, TiltedTargetOfTheScaraByPositionOnly) {
   bad.orientation = Orientation::None;
   bad.weight_position = 0;
   EXPECT_THROW(bad.validate(), InputError);
+  SolverOptions unknown;
+  unknown.orientation = static_cast<Orientation>(7);
+  EXPECT_THROW(unknown.validate(), InputError);
 }
 
 std::vector<Case> all_cases() {

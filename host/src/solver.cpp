@@ -45,6 +45,8 @@ void SolverOptions::validate() const {
   if (!(weight_position >= 0) || !(weight_orientation >= 0) || weight_position + weight_orientation <= 0 ||
       !(weight_position <= 1e6) || !(weight_orientation <= 1e6))
     fail("fitness weights: expected values from 0 to 1e6, not both 0");
+  if (orientation != Orientation::Full && orientation != Orientation::ZAxis && orientation != Orientation::None)
+    fail("orientation: expected Full, ZAxis or None, found " + std::to_string(static_cast<int>(orientation)));
   if (orientation == Orientation::None && !(weight_position > 0))
     fail("weight-pos: expected a value > 0 with orientation none (position only), found 0");
   if (max_generations < 1) fail("max-generations: expected >= 1, found " + std::to_string(max_generations));
