@@ -71,6 +71,22 @@ inline Eigen::VectorXd random_joints(const RobotModel& r, std::mt19937_64& rng) 
   return q;
 }
 
+/// The target with the rotation its orientation mode leaves free drawn at
+/// random: turned about its own z axis (ZAxis), any rotation (None), as it is
+/// (Full). The draws are sequenced, so every compiler gives the same targets.
+inline Eigen::Isometry3d with_free_rotation_drawn(Eigen::Isometry3d T, Orientation o, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> turn(-M_PI, M_PI);
+  if (o == Orientation::ZAxis) {
+    T.linear() = T.linear() * Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  } else if (o == Orientation::None) {
+    const double angle = turn(rng);
+    Eigen::Vector3d axis;
+    for (int i = 0; i < 3; ++i) axis[i] = turn(rng);
+    T.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  }
+  return T;
+}
+
 inline ::testing::AssertionResult pose_near(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b,
                                             double tol_position_m, double tol_angle_rad) {
   const double dp = (a.translation() - b.translation()).norm();

@@ -122,14 +122,8 @@ TEST_P(OpenClParity, SameAnswersAsThreads) {
   if (o.method == Method::Paper) o.max_generations = 400;
   o.joint_limits = o.method == Method::Evoik;  // the paper's method as the bench runs it
   std::vector<ProblemSetup> problems = random_problems(r, 120, 4242);
-  if (o.orientation != Orientation::Full) {  // the rest of the rotation at random: free
-    std::mt19937_64 rng(99);
-    std::uniform_real_distribution<double> turn(-M_PI, M_PI);
-    for (ProblemSetup& p : problems)
-      p.target.linear() = o.orientation == Orientation::ZAxis
-                              ? Eigen::Matrix3d(p.target.linear() * Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitZ()))
-                              : Eigen::Matrix3d(Eigen::AngleAxisd(turn(rng), Eigen::Vector3d(turn(rng), turn(rng), turn(rng)).normalized()));
-  }
+  std::mt19937_64 rng(99);  // the rest of the rotation at random: free
+  for (ProblemSetup& p : problems) p.target = test::with_free_rotation_drawn(p.target, o.orientation, rng);
   const std::vector<Result> ref = Solver(r, o, make_threads_backend(2)).solve_batch(problems);
   Solver cl(r, o, make_opencl_backend());
   const std::vector<Result> got = cl.solve_batch(problems);

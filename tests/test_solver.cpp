@@ -81,16 +81,11 @@ TEST_P(OrientationTargets, ZAxisOnlyAndPositionOnly) {
     o.seed = 3;
     Solver solver(r, o, make_threads_backend(1));
     std::mt19937_64 rng(77);
-    std::uniform_real_distribution<double> turn(-M_PI, M_PI);
     std::vector<ProblemSetup> batch;
     for (int i = 0; i < 16; ++i) {
       ProblemSetup p;
       p.id = static_cast<std::uint32_t>(i);
-      p.target = tool_pose(r, random_joints(r, rng));
-      if (orientation == Orientation::ZAxis)
-        p.target.linear() = p.target.linear() * Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      else
-        p.target.linear() = Eigen::AngleAxisd(turn(rng), Eigen::Vector3d(turn(rng), turn(rng), turn(rng)).normalized()).toRotationMatrix();
+      p.target = test::with_free_rotation_drawn(tool_pose(r, random_joints(r, rng)), orientation, rng);
       p.start = r.home();
       batch.push_back(p);
     }
@@ -126,8 +121,8 @@ RobotModel with_tilted_tool(const RobotModel& r) {
 // and by the z axis (turned about it), also with a tilted tool: the free
 // rotation must not be held by the steps. With the whole Jacobian (each step
 // asking for no rotation, or no turn about z) position-only targets took
-// 8-12 mean generations here, and z-axis ones of the tilted UR5 16.7; with its
-// rotation rows reduced to what is asked (evk_free_rotation), 3.1-5.4.
+// 6.5-16.6 mean generations here, and z-axis ones of the tilted UR5 15.8; with
+// its rotation rows reduced to what is asked (evk_free_rotation), 3.0-4.9.
 TEST(OrientationTargets, FreeRotationIsNotHeldNearTheWorkspaceBoundary) {
   std::vector<RobotModel> robots;
   for (const char* name : {"puma560", "ur5", "kuka", "panda"}) robots.push_back(load_catalog_robot(name));
@@ -136,10 +131,11 @@ TEST(OrientationTargets, FreeRotationIsNotHeldNearTheWorkspaceBoundary) {
     const std::string name = r.name();
     std::mt19937_64 rng(91);
     std::normal_distribution<double> g;
-    std::uniform_real_distribution<double> turn(-M_PI, M_PI);
     std::vector<Eigen::Isometry3d> edge;
     for (int t = 0; t < 20; ++t) {
-      const Eigen::Vector3d d = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      Eigen::Vector3d d;
+      for (int i = 0; i < 3; ++i) d[i] = g(rng);  // sequenced draws
+      d.normalize();
       Eigen::Isometry3d best = Eigen::Isometry3d::Identity();
       double far = -1e300;
       for (int k = 0; k < 2000; ++k) {
@@ -158,11 +154,7 @@ TEST(OrientationTargets, FreeRotationIsNotHeldNearTheWorkspaceBoundary) {
       Solver solver(r, o, make_threads_backend(1));
       std::vector<ProblemSetup> batch;
       for (size_t t = 0; t < edge.size(); ++t) {
-        Eigen::Isometry3d target = edge[t];
-        target.linear() = orientation == Orientation::None
-                              ? Eigen::Matrix3d(Eigen::AngleAxisd(turn(rng), Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized()))
-                              : Eigen::Matrix3d(target.linear() * Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitZ()));
-        batch.push_back({static_cast<std::uint32_t>(t), target, r.home()});
+        batch.push_back({static_cast<std::uint32_t>(t), test::with_free_rotation_drawn(edge[t], orientation, rng), r.home()});
       }
       const std::vector<Result> results = solver.solve_batch(batch);
       double generations = 0;
@@ -173,7 +165,7 @@ TEST(OrientationTargets, FreeRotationIsNotHeldNearTheWorkspaceBoundary) {
       generations /= static_cast<double>(batch.size());
       std::cout << "[ edge     ] " << name << (orientation == Orientation::None ? " position only" : " z axis") << ": mean "
                 << generations << " generations" << std::endl;
-      // position only: 3.1 measured (8-12 with the whole Jacobian); z axis: 3.6-5.4 (the tilted UR5: 16.7)
+      // position only: 3.0-3.45 measured (6.5-16.6 with the whole Jacobian); z axis: 3.7-4.9 (the tilted UR5: 15.8)
       EXPECT_LE(generations, orientation == Orientation::None ? 4.5 : 6.0) << name;
     }
   }
