@@ -235,6 +235,15 @@ EVK_FN evk_real evk_log_rotation(const evk_real* R, evk_real* w) {
   return angle;
 }
 
+/* v (3 reals) <- v - (v . z) z, z the tool's z axis of T: the part of v
+ * normal to it. */
+EVK_FN void evk_normal_to_tool_z(const evk_frame* T, evk_real* v) {
+  const evk_real along = v[0] * T->r[2] + v[1] * T->r[5] + v[2] * T->r[8];
+  v[0] -= along * T->r[2];
+  v[1] -= along * T->r[5];
+  v[2] -= along * T->r[8];
+}
+
 /* Pose error of T against the target (Rt row-major, pt mm):
  * e = [pt - p (mm); w (deg)] with w the rotation vector (base frame) that
  * takes T's orientation to the one sought, as `orientation` says:
@@ -259,13 +268,11 @@ EVK_FN evk_real evk_pose_error(const evk_frame* T, const evk_real* Rt, const evk
   }
   if (orientation == EVK_ORIENT_Z_AXIS) {
     const evk_real zx = T->r[2], zy = T->r[5], zz = T->r[8];
-    evk_real cx = zy * Rt[8] - zz * Rt[5], cy = zz * Rt[2] - zx * Rt[8], cz = zx * Rt[5] - zy * Rt[2];
+    evk_real axis[3] = {zy * Rt[8] - zz * Rt[5], zz * Rt[2] - zx * Rt[8], zx * Rt[5] - zy * Rt[2]};
     /* normal to z also in float: near anti-parallel axes the rounding of the
      * cross product is as large as the product, and would tilt the half turn */
-    const evk_real along = cx * zx + cy * zy + cz * zz;
-    cx -= along * zx;
-    cy -= along * zy;
-    cz -= along * zz;
+    evk_normal_to_tool_z(T, axis);
+    const evk_real cx = axis[0], cy = axis[1], cz = axis[2];
     const evk_real s = sqrt(cx * cx + cy * cy + cz * cz);          /* sin(angle) */
     const evk_real c = zx * Rt[2] + zy * Rt[5] + zz * Rt[8];      /* cos(angle) */
     const evk_real angle = EVK_ATAN2(s, c);
@@ -298,7 +305,7 @@ EVK_FN int evk_orientation(EVK_ROBOT_AS const EVK_SCALAR* robot) { return (int)r
  * for, from the whole pose's at T: position only, rotation rows 0; the z axis
  * only, rotation rows projected normal to the tool's z axis (I - z z^T), the
  * turn about z being free. Otherwise the steps would ask for no rotation (or
- * no turn about z) and spend the free joints on holding it: 2.6-4.4x the
+ * no turn about z) and spend the free joints on holding it: 2-5.5x the
  * generations for targets near the workspace boundary (tests/test_solver.cpp,
  * OrientationTargets). Position only with 4 or 5 joints keeps the rows: the
  * left pseudo-inverse's n x n system would have rank 3, singular in float
@@ -309,13 +316,7 @@ EVK_FN void evk_free_rotation(int orientation, int n, const evk_frame* T, evk_re
   if (orientation == EVK_ORIENT_NONE && (n <= 3 || n >= 6)) {
     EVK_UNROLLED for (int c = 0; c < n; ++c) J[6 * c + 3] = J[6 * c + 4] = J[6 * c + 5] = EVK_C(0);
   } else if (orientation == EVK_ORIENT_Z_AXIS) {
-    const evk_real zx = T->r[2], zy = T->r[5], zz = T->r[8];
-    EVK_UNROLLED for (int c = 0; c < n; ++c) {
-      const evk_real along = zx * J[6 * c + 3] + zy * J[6 * c + 4] + zz * J[6 * c + 5];
-      J[6 * c + 3] -= along * zx;
-      J[6 * c + 4] -= along * zy;
-      J[6 * c + 5] -= along * zz;
-    }
+    EVK_UNROLLED for (int c = 0; c < n; ++c) evk_normal_to_tool_z(T, J + 6 * c + 3);
   }
 }
 
