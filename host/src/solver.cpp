@@ -234,8 +234,7 @@ struct Solver::Impl {
       // limit is still reached in a few generations.
       if (evoik)
         for (int l = 1; l < u; ++l) state[i].islands[static_cast<size_t>(l)].parent = -1;
-      state[i].out_of_reach = problems[i].target.translation().norm() * 1000.0 >
-                              robot.reach_bound() * 1000.0 + o.tolerance_position_mm;
+      state[i].out_of_reach = robot.beyond_reach(problems[i].target.translation(), o.tolerance_position_mm);
     }
 
     std::vector<int> active(count);

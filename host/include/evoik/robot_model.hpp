@@ -62,6 +62,12 @@ class RobotModel {
 
   /// Upper bound on the distance from the base origin to the tool point (m).
   double reach_bound() const { return reach_bound_; }
+  /// True where no joint values bring the tool point within tolerance_mm of
+  /// the position p (m, base frame): p is farther from the base than
+  /// reach_bound() plus the tolerance.
+  bool beyond_reach(const Eigen::Vector3d& p, double tolerance_mm) const {
+    return p.norm() * 1000.0 > reach_bound_ * 1000.0 + tolerance_mm;
+  }
   /// True if q has dof() finite entries inside the limits (tolerance in joint units).
   bool within_limits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
   /// Clamps to limits and wraps continuous revolute joints into (-pi, pi].
