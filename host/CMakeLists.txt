@@ -12,6 +12,7 @@ set(EVOIK_SOURCES
   src/thread_pool.cpp
   src/threads_backend.cpp
   src/solver.cpp
+  src/reach.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_robots.cpp)
 
 if(EVOIK_WITH_OPENCL)
@@ -41,7 +42,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(evoik PRIVATE -fno-math-errno -ffp-contract=off)
 endif()
 
-add_executable(evoik-cli cli/main.cpp cli/commands.cpp cli/extra_commands.cpp cli/batch_command.cpp cli/output_file.cpp)
+add_executable(evoik-cli cli/main.cpp cli/commands.cpp cli/extra_commands.cpp cli/batch_command.cpp cli/reach_command.cpp
+  cli/output_file.cpp)
 set_target_properties(evoik-cli PROPERTIES OUTPUT_NAME evoik)
 target_link_libraries(evoik-cli PRIVATE evoik CLI11::CLI11 nlohmann_json::nlohmann_json)
 

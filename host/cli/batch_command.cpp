@@ -98,15 +98,6 @@ bool read_number(const std::string& s, double* x) {
   return !s.empty() && end == s.c_str() + s.size();
 }
 
-std::string duration_text(double seconds) {
-  std::ostringstream s;
-  const long t = std::lround(std::max(0.0, seconds));
-  if (t >= 3600) s << t / 3600 << "h " << std::setw(2) << std::setfill('0') << (t % 3600) / 60 << "m";
-  else if (t >= 60) s << t / 60 << "m " << std::setw(2) << std::setfill('0') << t % 60 << "s";
-  else s << t << "s";
-  return s.str();
-}
-
 /// One data row: a problem, or the reason it is invalid.
 struct Row {
   std::uint64_t index = 0;

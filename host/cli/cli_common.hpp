@@ -28,6 +28,7 @@ class Command {
 std::unique_ptr<Command> make_robots_command(CLI::App& app);
 std::unique_ptr<Command> make_fk_command(CLI::App& app);
 std::unique_ptr<Command> make_solve_command(CLI::App& app);
+std::unique_ptr<Command> make_reach_command(CLI::App& app);
 /// batch, devices, ... (cli/extra_commands.cpp)
 std::vector<std::unique_ptr<Command>> make_extra_commands(CLI::App& app);
 
@@ -55,6 +56,8 @@ nlohmann::json units_json(const RobotModel& robot);
 std::string json_text(const nlohmann::json& j);
 nlohmann::json pose_json(const RobotModel& robot, const Eigen::Isometry3d& T);
 std::string format_vector(const Eigen::VectorXd& v, int precision);
+/// "42s", "3m 07s", "2h 05m" (progress reports' ETA).
+std::string duration_text(double seconds);
 
 /// Solver flags shared by solve and batch.
 struct SolverFlags {

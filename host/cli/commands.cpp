@@ -1,5 +1,7 @@
 // robots, fk and solve.
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <chrono>
 #include <iomanip>
 #include <iostream>
@@ -225,7 +227,7 @@ void SolverFlags::add_to(CLI::App* sub) {
                   "what of the target's orientation to reach: full (default), z-axis (the tool's z axis along the target's, "
                   "the rotation about it free; the orientation error is the angle between the axes) or none (position only)")
       ->check(CLI::IsMember({"full", "z-axis", "none"}));
-  sub->add_option("--max-generations", max_generations, "generation cap (default 1000)");
+  sub->add_option("--max-generations", max_generations, "generation cap (default " + std::to_string(max_generations) + ")");
   sub->add_option("--seed", seed, "random seed, 0 to 2^64 - 1 (default 0)");
   sub->add_option("--solutions", solutions,
                   "distinct solutions to look for, 1 to 64 (default 1); more than one: listed, the first is the answer");
@@ -290,6 +292,15 @@ void SolverFlags::check_backend_flags(const std::string& chosen) const {
     throw InputError("--device: applies to the OpenCL backend, and the threads backend was chosen (add --backend opencl)");
   if (chosen == "opencl" && given(threads_opt_) && threads != 0)
     throw InputError("--threads: applies to the threads backend, and the OpenCL backend was chosen");
+}
+
+std::string duration_text(double seconds) {
+  std::ostringstream s;
+  const long t = std::lround(std::max(0.0, seconds));
+  if (t >= 3600) s << t / 3600 << "h " << std::setw(2) << std::setfill('0') << (t % 3600) / 60 << "m";
+  else if (t >= 60) s << t / 60 << "m " << std::setw(2) << std::setfill('0') << t % 60 << "s";
+  else s << t << "s";
+  return s.str();
 }
 
 std::unique_ptr<Command> make_robots_command(CLI::App& app) { return std::make_unique<RobotsCommand>(app); }

@@ -1,0 +1,223 @@
+// evoik reach --robot R --voxel V --out MAP.csv [--box x0,y0,z0,x1,y1,z1]
+//             [--directions 26] [--rolls 1] [--reached-only] [solver flags]
+//
+// A reachability map (evoik/reach.hpp): the voxels of a box, and per voxel how
+// many of a fixed set of tool orientations at its centre the solver reaches.
+// MAP: ix,iy,iz,x,y,z,reached,reachability, one line per voxel (x fastest), or
+// per reached voxel with --reached-only; centres in the robot's length unit.
+// Written to a temporary file and renamed into place at the end (output_file.hpp).
+// A summary goes to stdout (stderr with --out -), or JSON with --json.
+// Exit: 0 the map is written (unreachable voxels are a result), 2 bad input,
+// 3 no usable OpenCL device.
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "output_file.hpp"
+#include "evoik/errors.hpp"
+#include "evoik/reach.hpp"
+#include "evoik/robot_file.hpp"
+
+namespace evoik::cli {
+
+namespace {
+
+using json = nlohmann::json;
+
+/// A generation cap that keeps unreachable targets, most of a map, cheap: every
+/// reachable target of `evoik-bench throughput` (5,000 per catalog robot) took
+/// at most 47 generations from home.
+constexpr int kReachMaxGenerations = 100;
+
+class ReachCommand : public Command {
+ public:
+  explicit ReachCommand(CLI::App& app)
+      : Command(app.add_subcommand("reach", "Reachability map: per voxel of a box, how many of a set of tool orientations at its "
+                                            "centre are reached. Exit 0: the map is written; 2: bad input; 3: no usable OpenCL device")) {
+    sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
+    sub_->add_option("--voxel", voxel_, "Voxel edge in the robot's length unit")->required();
+    sub_->add_option("--out", out_, "Output CSV (- for standard output): ix,iy,iz,x,y,z,reached,reachability per voxel, x fastest "
+                                    "(centres in the robot's length unit; reachability = reached / orientations per voxel)")
+        ->required();
+    box_opt_ = sub_->add_option("--box", box_, "x0,y0,z0,x1,y1,z1: the box the voxels cover, in the robot's length unit "
+                                               "(default: the cube of half-side the robot's reach bound about its base)");
+    directions_opt_ = sub_->add_option("--directions", options_.directions,
+                                       "tool z axes per voxel, spread over the sphere with straight up and straight down among them (default 26)");
+    rolls_opt_ = sub_->add_option("--rolls", options_.rolls, "with --orientation full: turns about each tool z axis, evenly spaced (default 1)");
+    sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units (default: home)");
+    sub_->add_option("--chunk", options_.chunk, "Targets solved together, whole voxels (default 4096; on an OpenCL GPU 131072, or what fits its memory)")
+        ->check(CLI::Range(1, 1 << 24));
+    sub_->add_flag("--reached-only", reached_only_, "Write only the voxels with at least one orientation reached");
+    sub_->add_flag("--progress", progress_, "Report progress on stderr even when it is not a terminal");
+    sub_->add_flag("--json", json_, "Print the summary as JSON");
+    flags_.max_generations = kReachMaxGenerations;
+    flags_.add_to(sub_);
+  }
+
+  int run() override {
+    const RobotModel robot = load_robot(robot_);
+    const SolverOptions options = flags_.options();
+    if (options.solutions > 1) throw InputError("--solutions: does not apply to reach (a voxel counts the orientations reached)");
+    if (options.orientation == Orientation::None && directions_opt_->count() > 0)
+      throw InputError("--directions: does not apply with --orientation none (position only: one target per voxel)");
+    if (options.orientation != Orientation::Full && rolls_opt_->count() > 0)
+      throw InputError("--rolls: applies to --orientation full (the rotation about the tool's z axis is free otherwise)");
+    if (json_ && out_ == "-") throw InputError("--json: prints to standard output, where --out - writes the map");
+    if (!start_.empty()) options_.start = parse_joints(robot, "--start", start_, flags_.ignore_limits);
+    const std::vector<Eigen::Matrix3d> orientations = reach_orientations(options.orientation, options_.directions, options_.rolls);
+
+    const Units u = robot.declared_units();
+    const double m = u.metres_per_unit();
+    const auto in_metres = [&](const std::string& flag, double x) {
+      std::ostringstream s;
+      s << x;
+      if (!(x > 0) || !std::isfinite(x)) throw InputError(flag + ": expected a length above 0 (" + u.length_name() + "), found " + s.str());
+      return x * m;
+    };
+    const double voxel = in_metres("--voxel", voxel_);
+    // the library's messages name "voxel" and "box": the flags here
+    const auto flag_error = [](const InputError& e) { return InputError("--" + std::string(e.what())); };
+    const auto grid = [&] {
+      if (box_opt_->count() == 0) {
+        try {
+          return ReachGrid::around(robot, voxel);
+        } catch (const InputError& e) {
+          throw flag_error(e);
+        }
+      }
+      const std::vector<double> b = parse_list("--box", box_, 6, "x0,y0,z0,x1,y1,z1 in " + u.length_name());
+      for (int k = 0; k < 3; ++k)
+        if (b[static_cast<size_t>(k)] > b[static_cast<size_t>(k + 3)]) {
+          std::ostringstream s;
+          s << "--box: expected " << "xyz"[k] << "0 <= " << "xyz"[k] << "1, found " << b[static_cast<size_t>(k)] << " > " << b[static_cast<size_t>(k + 3)];
+          throw InputError(s.str());
+        }
+      try {
+        return ReachGrid(Eigen::Vector3d(b[0], b[1], b[2]) * m, Eigen::Vector3d(b[3], b[4], b[5]) * m, voxel);
+      } catch (const InputError& e) {
+        throw flag_error(e);
+      }
+    }();
+    const auto k_count = static_cast<std::int64_t>(orientations.size());
+    if (grid.size() > kMaxReachTargets / k_count)
+      throw InputError("--voxel: expected at most " + std::to_string(kMaxReachTargets) + " targets (voxels x orientations), found " +
+                       std::to_string(grid.size()) + " x " + std::to_string(k_count) + " (a larger --voxel or a smaller --box)");
+
+    std::string note;
+    auto backend = make_backend(flags_, &note);
+    if (!note.empty()) std::cerr << note << "\n";
+    const std::string backend_name = backend->name();
+    Solver solver(robot, options, std::move(backend));
+
+    OutputFile output(out_);
+    std::ostream& out = output.stream();
+    out << "ix,iy,iz,x,y,z,reached,reachability\n" << std::setprecision(10);
+    show_progress_ = progress_ || ::isatty(STDERR_FILENO);
+    terminal_ = ::isatty(STDERR_FILENO);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto last_report = t0;
+    errno = 0;
+    const ReachSummary sum = map_reach(solver, grid, options_, [&](const ReachCell& c) {
+      if (!reached_only_ || c.reached > 0) {
+        out << c.cell[0] << ',' << c.cell[1] << ',' << c.cell[2];
+        for (int k = 0; k < 3; ++k) out << ',' << c.centre[k] / m;
+        out << ',' << c.reached << ',' << static_cast<double>(c.reached) / static_cast<double>(k_count) << '\n';
+      }
+      if (show_progress_) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_report >= std::chrono::seconds(1)) {
+          last_report = now;
+          output.check();
+          report(c.index + 1, grid.size(), std::chrono::duration<double>(now - t0).count());
+        }
+      }
+    });
+    output.check();
+    output.commit();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (show_progress_ && terminal_) std::cerr << "\r\033[K";
+
+    const double voxel_m = grid.voxel();
+    const double volume = static_cast<double>(sum.voxels_reached) * voxel_m * voxel_m * voxel_m;
+    const double mean_generations = sum.targets_tried > 0 ? static_cast<double>(sum.generations) / static_cast<double>(sum.targets_tried) : 0.0;
+    const double rate = seconds > 0 ? static_cast<double>(sum.targets_tried) / seconds : 0.0;
+    const auto box_units = [&](const Eigen::Vector3d& p) { return std::vector<double>{p[0] / m, p[1] / m, p[2] / m}; };
+    if (json_) {
+      json j = {{"robot", robot.name()},
+                {"backend", backend_name},
+                {"method", to_string(options.method)},
+                {"orientation", flags_.orientation},
+                {"length_unit", u.length_name()},
+                {"voxel", voxel_m / m},
+                {"box_min", box_units(grid.lo())},
+                {"box_max", box_units(grid.hi())},
+                {"grid", {grid.counts()[0], grid.counts()[1], grid.counts()[2]}},
+                {"orientations_per_voxel", k_count},
+                {"directions", options.orientation == Orientation::None ? 1 : options_.directions},
+                {"rolls", options_.rolls},
+                {"max_generations", options.max_generations},
+                {"voxels", sum.voxels},
+                {"voxels_within_reach_bound", sum.voxels_tried},
+                {"voxels_reached", sum.voxels_reached},
+                {"volume_reached_m3", volume},
+                {"targets_solved", sum.targets_tried},
+                {"targets_reached", sum.targets_reached},
+                {"mean_generations", mean_generations},
+                {"time_s", seconds},
+                {"targets_per_s", rate},
+                {"out", out_}};
+      std::cout << json_text(j) << "\n";
+      return 0;
+    }
+    std::ostream& s = out_ == "-" ? std::cerr : std::cout;
+    const std::string lu = u.length_name();
+    s << "robot         " << robot.name() << "  (backend " << solver.backend().description() << ", method "
+      << to_string(options.method) << ", orientation " << flags_.orientation << ")\n";
+    s << "grid          " << grid.counts()[0] << " x " << grid.counts()[1] << " x " << grid.counts()[2] << " voxels of "
+      << voxel_m / m << " " << lu << " over [" << grid.lo()[0] / m << ", " << grid.hi()[0] / m << "] x [" << grid.lo()[1] / m
+      << ", " << grid.hi()[1] / m << "] x [" << grid.lo()[2] / m << ", " << grid.hi()[2] / m << "] " << lu << "\n";
+    s << "orientations  " << k_count << " per voxel";
+    if (options.orientation == Orientation::Full) s << " (" << options_.directions << " tool z axes x " << options_.rolls << " roll" << (options_.rolls == 1 ? "" : "s") << ")";
+    else if (options.orientation == Orientation::ZAxis) s << " (tool z axes, the rotation about them free)";
+    else s << " (position only)";
+    s << "\n";
+    s << "voxels        " << sum.voxels << ": " << sum.voxels_tried << " within the reach bound, " << sum.voxels_reached
+      << " reached (" << std::setprecision(4) << volume << " m^3)\n";
+    s << "targets       " << sum.targets_tried << " solved, " << sum.targets_reached << " reached, " << std::fixed
+      << std::setprecision(1) << mean_generations << " generations on average (cap " << options.max_generations << ")\n";
+    s << "time          " << std::setprecision(2) << seconds << " s (" << std::setprecision(0) << rate << " targets/s) -> " << out_ << "\n";
+    return 0;
+  }
+
+ private:
+  void report(std::int64_t done, std::int64_t total, double seconds) const {
+    std::ostringstream m;
+    const double fraction = static_cast<double>(done) / static_cast<double>(total);
+    m << "evoik reach: " << done << " of " << total << " voxels (" << std::fixed << std::setprecision(1) << 100.0 * fraction << " %)";
+    if (fraction > 0 && fraction < 1) m << ", ETA " << duration_text(seconds / fraction - seconds);
+    if (terminal_)
+      std::cerr << "\r\033[K" << m.str() << std::flush;
+    else
+      std::cerr << m.str() << "\n";
+  }
+
+  std::string robot_, out_, box_, start_;
+  double voxel_ = 0;
+  ReachOptions options_;
+  CLI::Option *box_opt_ = nullptr, *directions_opt_ = nullptr, *rolls_opt_ = nullptr;
+  bool reached_only_ = false, progress_ = false, json_ = false;
+  bool show_progress_ = false, terminal_ = false;
+  SolverFlags flags_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_reach_command(CLI::App& app) { return std::make_unique<ReachCommand>(app); }
+
+}  // namespace evoik::cli

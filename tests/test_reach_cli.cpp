@@ -1,0 +1,170 @@
+// evoik reach: the map file, its summary, and bad input.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "batch_test_support.hpp"
+#include "cli_process.hpp"
+#include "evoik/reach.hpp"
+#include "evoik/robot_file.hpp"
+#include "evoik/solver.hpp"
+#include "test_helpers.hpp"
+
+namespace evoik {
+namespace {
+
+namespace fs = std::filesystem;
+using test::read_csv;
+using test::run_evoik;
+using test::TempDir;
+
+const std::vector<std::string> kHeader = {"ix", "iy", "iz", "x", "y", "z", "reached", "reachability"};
+
+TEST(ReachCli, WritesTheMapTheLibraryMakes) {
+  // the UR5 declares metres: the voxel, the box and the centres are in metres
+  TempDir dir("reach");
+  const fs::path out = dir / "map.csv";
+  const std::vector<std::string> args = {"reach", "--robot", "ur5", "--voxel", "0.25", "--box", "-0.9,-0.9,-0.4,0.9,0.9,1.0",
+                                         "--directions", "5", "--rolls", "2", "--max-generations", "60", "--seed", "3",
+                                         "--threads", "2", "--out", out.string()};
+  const test::Process p = run_evoik(args);
+  ASSERT_EQ(p.code, 0) << p;
+  EXPECT_NE(p.out.find("grid          8 x 8 x 6 voxels of 0.25 m over [-0.9, 0.9] x [-0.9, 0.9] x [-0.4, 1] m"), std::string::npos) << p;
+  EXPECT_NE(p.out.find("orientations  10 per voxel (5 tool z axes x 2 rolls)"), std::string::npos) << p;
+  const auto rows = read_csv(out);
+  ASSERT_EQ(rows.size(), 1u + 8 * 8 * 6);
+  EXPECT_EQ(rows[0], kHeader);
+
+  SolverOptions o;
+  o.max_generations = 60;
+  o.seed = 3;
+  o.precision = Precision::Float;
+  Solver solver(load_robot("ur5"), o, make_threads_backend(2));
+  const ReachGrid grid({-0.9, -0.9, -0.4}, {0.9, 0.9, 1.0}, 0.25);
+  ReachOptions ro;
+  ro.directions = 5;
+  ro.rolls = 2;
+  size_t line = 1;
+  int reached_voxels = 0;
+  map_reach(solver, grid, ro, [&](const ReachCell& c) {
+    ASSERT_LT(line, rows.size());
+    const auto& r = rows[line++];
+    ASSERT_EQ(r.size(), 8u);
+    EXPECT_EQ(std::stoi(r[0]), c.cell[0]);
+    EXPECT_EQ(std::stoi(r[1]), c.cell[1]);
+    EXPECT_EQ(std::stoi(r[2]), c.cell[2]);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::stod(r[static_cast<size_t>(3 + k)]), c.centre[k], 1e-9) << "line " << line;
+    EXPECT_EQ(std::stoi(r[6]), c.reached) << "line " << line;
+    EXPECT_NEAR(std::stod(r[7]), c.reached / 10.0, 1e-9);
+    reached_voxels += c.reached > 0;
+  });
+  EXPECT_GT(reached_voxels, 20);
+  EXPECT_LT(reached_voxels, 8 * 8 * 6 - 20);
+}
+
+TEST(ReachCli, ReachedOnlyAndJson) {
+  TempDir dir("reach");
+  const std::vector<std::string> common = {"reach", "--robot", "puma560", "--voxel", "250", "--orientation", "z-axis",
+                                           "--directions", "4", "--max-generations", "40"};
+  auto with = [&](std::vector<std::string> more) {
+    std::vector<std::string> a = common;
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  const test::Process all = run_evoik(with({"--out", (dir / "all.csv").string()}));
+  ASSERT_EQ(all.code, 0) << all;
+  EXPECT_NE(all.out.find("orientations  4 per voxel (tool z axes, the rotation about them free)"), std::string::npos) << all;
+  const test::Process some = run_evoik(with({"--out", (dir / "some.csv").string(), "--reached-only", "--json"}));
+  ASSERT_EQ(some.code, 0) << some;
+  const auto a = read_csv(dir / "all.csv"), s = read_csv(dir / "some.csv");
+  std::vector<std::vector<std::string>> reached = {a[0]};
+  long targets = 0;
+  for (size_t i = 1; i < a.size(); ++i) {
+    targets += std::stoi(a[i][6]);
+    if (a[i][6] != "0") reached.push_back(a[i]);
+  }
+  EXPECT_EQ(s, reached) << "--reached-only: the lines of the reached voxels";
+  ASSERT_GT(reached.size(), 10u);
+
+  const auto j = nlohmann::json::parse(some.out);
+  EXPECT_EQ(j["robot"], "puma560");
+  EXPECT_EQ(j["orientation"], "z-axis");
+  EXPECT_EQ(j["length_unit"], "mm");
+  EXPECT_DOUBLE_EQ(j["voxel"].get<double>(), 250.0);
+  EXPECT_EQ(j["orientations_per_voxel"], 4);
+  EXPECT_EQ(j["max_generations"], 40);
+  const auto grid = j["grid"].get<std::vector<int>>();
+  ASSERT_EQ(grid.size(), 3u);
+  EXPECT_EQ(j["voxels"].get<long>(), static_cast<long>(grid[0]) * grid[1] * grid[2]);
+  EXPECT_EQ(j["voxels"].get<size_t>(), a.size() - 1);
+  EXPECT_EQ(j["voxels_reached"].get<size_t>(), reached.size() - 1);
+  EXPECT_EQ(j["targets_reached"].get<long>(), targets);
+  EXPECT_NEAR(j["volume_reached_m3"].get<double>(), (reached.size() - 1) * 0.25 * 0.25 * 0.25, 1e-12);
+  const double bound_mm = load_robot("puma560").reach_bound() * 1000;
+  EXPECT_NEAR(j["box_min"][0].get<double>(), -bound_mm, 1e-6);
+  EXPECT_NEAR(j["box_max"][2].get<double>(), bound_mm, 1e-6);
+  EXPECT_LE(j["voxels_within_reach_bound"].get<long>(), j["voxels"].get<long>());
+  EXPECT_EQ(j["targets_solved"].get<long>(), 4 * j["voxels_within_reach_bound"].get<long>());
+}
+
+TEST(ReachCli, BadInputIsExitTwoWithNoMapLeft) {
+  TempDir dir("reach");
+  const fs::path out = dir / "map.csv";
+  const std::string slide = (dir / "slide.yaml").string();
+  std::ofstream(slide) << "name: slide\nconvention: standard\nunits: {length: mm, angle: deg}\n"
+                          "joints:\n  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0}\n";
+  const std::vector<std::string> base = {"reach", "--robot", "puma560", "--out", out.string()};
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--voxel", "0"}, "--voxel: expected a length above 0 (mm), found 0"},
+      {{"--voxel", "-5"}, "--voxel: expected a length above 0 (mm), found -5"},
+      {{"--voxel", "100", "--box", "0,0,0,1,1"}, "--box: expected 6 values"},
+      {{"--voxel", "100", "--box", "0,0,0,1,-1,1"}, "--box: expected y0 <= y1, found 0 > -1"},
+      {{"--voxel", "100", "--box", "0,0,0,1,1,x"}, "--box: expected x0,y0,z0,x1,y1,z1 in mm, found 'x'"},
+      {{"--voxel", "100", "--box", "0,0,0,2e9,1,1"}, "--box x: expected finite bounds within"},
+      {{"--voxel", "0.001"}, "--voxel: expected at most 2147483648 voxels"},
+      {{"--voxel", "10", "--directions", "1000"}, "--voxel: expected at most 4294967296 targets"},
+      {{"--voxel", "100", "--directions", "0"}, "directions: expected 1 to 100000, found 0"},
+      {{"--voxel", "100", "--orientation", "z-axis", "--rolls", "2"}, "--rolls: applies to --orientation full"},
+      {{"--voxel", "100", "--orientation", "none", "--directions", "4"}, "--directions: does not apply with --orientation none"},
+      {{"--voxel", "100", "--solutions", "2"}, "--solutions: does not apply to reach"},
+      {{"--voxel", "100", "--start", "0,0,0,0,0,999"}, "--start: expected q6 within"},
+      {{"--voxel", "100", "--backend", "threads", "--device", "0"}, "--device: applies to the OpenCL backend"},
+  };
+  for (const auto& [more, says] : cases) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), more.begin(), more.end());
+    const test::Process p = run_evoik(a);
+    EXPECT_EQ(p.code, 2) << p;
+    EXPECT_NE(p.err.find(says), std::string::npos) << "expected: " << says << "\n" << p;
+    EXPECT_EQ(std::count(p.err.begin(), p.err.end(), '\n'), 1) << "one line\n" << p;
+    EXPECT_FALSE(fs::exists(out)) << p;
+  }
+  const test::Process unbounded = run_evoik({"reach", "--robot", slide, "--voxel", "10", "--out", out.string()});
+  EXPECT_EQ(unbounded.code, 2) << unbounded;
+  EXPECT_NE(unbounded.err.find("--box: slide's reach is unbounded (a prismatic joint without limits): give the box"), std::string::npos) << unbounded;
+  const test::Process json_out = run_evoik({"reach", "--robot", "scara", "--voxel", "100", "--json", "--out", "-"});
+  EXPECT_EQ(json_out.code, 2) << json_out;
+  EXPECT_NE(json_out.err.find("--json: prints to standard output, where --out - writes the map"), std::string::npos) << json_out;
+  EXPECT_TRUE(fs::is_empty(dir.path()) || fs::directory_iterator(dir.path())->path().filename() == "slide.yaml");
+  // the generation cap's default is the map's, and --help says it
+  const test::Process help = run_evoik({"reach", "--help"});
+  EXPECT_EQ(help.code, 0) << help;
+  EXPECT_NE(help.out.find("generation cap (default 100)"), std::string::npos) << help;
+}
+
+TEST(ReachCli, MapOnStandardOutputSummaryOnStderr) {
+  const test::Process p = run_evoik({"reach", "--robot", "scara", "--voxel", "200", "--box", "-600,-600,0,600,600,0",
+                                     "--orientation", "none", "--out", "-", "--progress"});
+  ASSERT_EQ(p.code, 0) << p;
+  EXPECT_EQ(p.out.substr(0, p.out.find('\n')), "ix,iy,iz,x,y,z,reached,reachability") << p;
+  EXPECT_EQ(std::count(p.out.begin(), p.out.end(), '\n'), 1 + 6 * 6) << p;
+  EXPECT_NE(p.err.find("orientations  1 per voxel (position only)"), std::string::npos) << p;
+  EXPECT_NE(p.err.find("-> -"), std::string::npos) << p;
+}
+
+}  // namespace
+}  // namespace evoik
