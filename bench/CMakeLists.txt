@@ -14,6 +14,7 @@ add_library(evoik_bench_core STATIC
   peers.cpp
   solutions.cpp
   orientation.cpp
+  reach.cpp
   report.cpp)
 # users include "bench/stats.hpp" etc.
 target_include_directories(evoik_bench_core PUBLIC ${PROJECT_SOURCE_DIR})

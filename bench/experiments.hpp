@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common.hpp"
+#include "evoik/reach.hpp"
 #include "evoik/solver.hpp"
 #include "stats.hpp"
 
@@ -240,6 +241,33 @@ std::vector<OrientationRow> run_orientation(const OrientationConfig& config);
 nlohmann::json orientation_json(const std::vector<OrientationRow>& rows);
 std::string orientation_csv(const std::vector<OrientationRow>& rows);
 std::string orientation_markdown(const std::vector<OrientationRow>& rows);
+
+// ---- reachability maps (evoik/reach.hpp) -----------------------------------------
+
+struct ReachConfig {
+  std::vector<std::string> robots;
+  std::vector<BackendChoice> backends{BackendChoice{}};
+  int threads = 0;         ///< threads backend workers (0 = all cores)
+  int cells = 6;           ///< voxels per half side of the robot's cube: voxel = reach bound / cells
+  int directions = 26;     ///< tool z axes per voxel
+  Orientation orientation = Orientation::Full;
+  std::vector<int> caps{30, 100, 1000};  ///< generation caps, one map each
+  std::uint64_t seed = 1;
+};
+
+struct ReachRow {
+  std::string robot, backend, description, orientation;
+  double voxel_mm = 0;
+  int grid = 0;  ///< voxels per axis
+  int cap = 0;   ///< max_generations
+  ReachSummary summary;
+};
+
+/// A map of each robot's cube (ReachGrid::around) per backend and cap, from home.
+std::vector<ReachRow> run_reach(const ReachConfig& config);
+nlohmann::json reach_json(const std::vector<ReachRow>& rows);
+std::string reach_csv(const std::vector<ReachRow>& rows);
+std::string reach_markdown(const std::vector<ReachRow>& rows);
 
 // ---- helpers --------------------------------------------------------------------
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The OpenCL backend on a lent NVIDIA GPU machine (see /work/shared/GPU.md):
-# what is there, the device, the OpenCL tests, the throughput bench, a table.
+# what is there, the device, the OpenCL tests, the throughput bench, a
+# reachability map, a table.
 # Prepare HERE first with bench/gpu-prepare.sh (Release build/ and .gpu-libs/),
 # carry ["build", ".gpu-libs"], then run on the GPU machine from the repository
 # root:  bash bench/gpu-check.sh        (about 5 minutes at most)
@@ -205,9 +206,27 @@ for variant in maxrreg128 inline unroll; do
   [ -n "${RESULT[$variant]}" ] || echo "  no result: $(grep -v '^ *$' "$TMP/bench-$variant.log" | tail -1 | cut -c1-300)"
 done
 
+section "reachability map (evoik reach, puma560, 80 mm voxels, 26 orientations, cap 100)"
+for backend in opencl threads; do
+  LEFT=$(( 290 - ( $(date +%s) - START ) ))
+  if [ "$LEFT" -lt 20 ]; then
+    echo "$backend: skipped ($(( $(date +%s) - START )) s used)"
+    continue
+  fi
+  timeout "$(( LEFT > 45 ? 40 : LEFT - 5 ))" "${RUN[@]}" build/host/evoik reach --robot puma560 --voxel 80 --backend "$backend" \
+    --json --out "$TMP/map-$backend.csv" > "$TMP/reach-$backend.json" 2>&1
+  rc=$?
+  grep -E '"(backend|voxels|voxels_reached|targets_solved|targets_reached|time_s|targets_per_s)"' "$TMP/reach-$backend.json" | sed 's/^/  /'
+  RESULT[reach_$backend]="exit $rc: $(grep -o '"targets_per_s": [0-9.]*' "$TMP/reach-$backend.json" | grep -o '[0-9.]*$' | cut -d. -f1) targets/s, $(grep -o '"targets_reached": [0-9]*' "$TMP/reach-$backend.json" | grep -o '[0-9]*$') reached"
+done
+if [ -f "$TMP/map-opencl.csv" ] && [ -f "$TMP/map-threads.csv" ]; then
+  echo "voxels whose count differs between the backends: $(paste -d, "$TMP/map-opencl.csv" "$TMP/map-threads.csv" | awk -F, 'NR > 1 && $7 != $15' | wc -l)"
+fi
+
 section "summary"
 printf '%-10s %s\n' "GPU" "${RESULT[gpu]}" "device" "${RESULT[device]}" "devices" "${RESULT[devices]}" \
   "tests" "${RESULT[tests]}" "threads" "${RESULT[threads]:-not run}" "opencl" "${RESULT[opencl]:-not run}" "" "${RESULT[opencl_time]:-}" \
+  "reach" "opencl ${RESULT[reach_opencl]:-not run}; threads ${RESULT[reach_threads]:-not run}" \
   "maxrreg128" "${RESULT[maxrreg128]:-not run}" "inline" "${RESULT[inline]:-not run}" "unroll" "${RESULT[unroll]:-not run}" \
   "regs" "puma560 float: ${RESULT[res_puma560_float]:-?}; double: ${RESULT[res_puma560_double]:-?}; pa10-7c float: ${RESULT[res_pa10-7c_float]:-?}" \
   "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg)" "time" "$(( $(date +%s) - START )) s"

@@ -195,6 +195,19 @@ int main(int argc, char** argv) {
   orr->add_flag("--json", orc.json, "print JSON on stdout instead of a table");
   orr->add_flag("--quiet", orc.quiet, "no progress on stderr");
 
+  // reach
+  Common rcc;
+  std::string rc_robots, rc_caps = "30,100,1000", rc_orientation = "full";
+  int rc_cells = 6, rc_directions = 26, rc_threads = 0;
+  CLI::App* rc = app.add_subcommand("reach", "reachability maps (evoik reach) of each robot's cube at several generation caps, timed");
+  rcc.add(rc, "evoik", "threads | opencl | both", "evoik");
+  rc->add_option("--robots", rc_robots, "comma-separated robots (default: puma560,ur5)");
+  rc->add_option("--cells", rc_cells, "voxels per half side of the robot's cube (voxel = reach bound / cells)")->capture_default_str();
+  rc->add_option("--directions", rc_directions, "tool z axes per voxel")->capture_default_str();
+  rc->add_option("--orientation", rc_orientation, "full | z-axis | none")->capture_default_str();
+  rc->add_option("--caps", rc_caps, "comma-separated generation caps, a map each")->capture_default_str();
+  rc->add_option("--threads", rc_threads, "threads backend workers (0: all cores)")->capture_default_str();
+
   // report
   Common rpc;
   bool rp_no_opencl = false, rp_tiny = false;
@@ -398,6 +411,50 @@ int main(int argc, char** argv) {
       const auto rows = run_orientation(c);
       emit_rows(orc, "orientation", orientation_csv(rows), orientation_json(rows), orientation_markdown(rows),
                 {{"kdl", kdl_description()}});
+      return 0;
+    }
+    if (rc->parsed()) {
+      Progress::set_quiet(rcc.quiet);
+      check_backend(rcc.backend, {"threads", "opencl", "both"});
+      if (rcc.method != "evoik") throw InputError("--method: reach maps run the evoik method");
+      if (rc->count("--max-generations") > 0) throw InputError("--max-generations: reach takes --caps");
+      ReachConfig c;
+      c.robots = rc_robots.empty() ? std::vector<std::string>{"puma560", "ur5"} : split(rc_robots);
+      c.cells = rc_cells;
+      c.directions = rc_directions;
+      c.threads = rc_threads;
+      c.seed = rcc.seed;
+      if (rc_orientation == "full") c.orientation = Orientation::Full;
+      else if (rc_orientation == "z-axis") c.orientation = Orientation::ZAxis;
+      else if (rc_orientation == "none") c.orientation = Orientation::None;
+      else throw InputError("--orientation: expected full, z-axis or none, found '" + rc_orientation + "'");
+      c.caps.clear();
+      for (const std::string& cap : split(rc_caps)) {
+        std::size_t used = 0;
+        int v = 0;
+        try {
+          v = std::stoi(cap, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != cap.size() || v < 1) throw InputError("--caps: expected positive integers, found '" + cap + "'");
+        c.caps.push_back(v);
+      }
+      if (c.caps.empty()) throw InputError("--caps: expected at least one cap");
+      if (c.cells < 1 || c.cells > 200) throw InputError("--cells: expected 1 to 200");
+      BackendChoice b;
+      b.device = rcc.device;
+      b.precision = rcc.precision;
+      c.backends.clear();
+      for (const char* k : {"threads", "opencl"})
+        if (rcc.backend == k || rcc.backend == "both") {
+          b.kind = k;
+          c.backends.push_back(b);
+        }
+      const auto rows = run_reach(c);
+      nlohmann::json backends = nlohmann::json::object();
+      for (const ReachRow& r : rows) backends[r.backend] = r.description;
+      emit_rows(rcc, "reach", reach_csv(rows), reach_json(rows), reach_markdown(rows), {{"backends", backends}});
       return 0;
     }
     if (rp->parsed()) {

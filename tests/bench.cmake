@@ -36,6 +36,10 @@ if(EVOIK_BUILD_BENCH AND TARGET evoik-bench)
     "orientation|--robots|scara,panda|--targets|3|--kdl-max-iterations|50|--quiet|--json|--out|${_bench_out}/orientation"
     -DOUT=${_bench_out}/orientation -DJSON=object "-DFILES=orientation.csv|orientation.json"
     "-DCONTAINS=orientation.csv|robot,dof,task,solver")
+  evoik_bench_smoke(bench.reach
+    "reach|--robots|scara|--cells|2|--directions|2|--caps|5,20|--quiet|--json|--out|${_bench_out}/reach"
+    -DOUT=${_bench_out}/reach -DJSON=object "-DFILES=reach.csv|reach.json"
+    "-DCONTAINS=reach.csv|robot,backend,orientation,voxel_mm")
   evoik_bench_smoke(bench.report
     "report|--tiny|--no-opencl|--quiet|--out|${_bench_out}/report"
     -DOUT=${_bench_out}/report "-DFILES=report.md|table2.csv|fig1.csv|peers.csv|throughput.csv|solutions.csv"
