@@ -54,6 +54,19 @@ struct Common {
     s->add_option("--precision", precision, "OpenCL kernel precision: float | double")->capture_default_str();
     s->add_option("--max-generations", max_generations, "generation cap per solve")->capture_default_str();
   }
+  /// --backend threads|opencl|both as the backends to run, with --device and --precision.
+  std::vector<BackendChoice> backends() const {
+    std::vector<BackendChoice> out;
+    for (const char* k : {"threads", "opencl"})
+      if (backend == k || backend == "both") {
+        BackendChoice b;
+        b.kind = k;
+        b.device = device;
+        b.precision = precision;
+        out.push_back(b);
+      }
+    return out;
+  }
   RunConfig run() const {
     RunConfig r;
     r.backend.kind = backend;
@@ -352,15 +365,7 @@ int main(int argc, char** argv) {
       c.max_generations = tpc.max_generations;
       c.warmup = std::max(0, tp_warmup);
       c.repeat = std::max(1, tp_repeat);
-      BackendChoice b;
-      b.device = tpc.device;
-      b.precision = tpc.precision;
-      c.backends.clear();
-      for (const char* k : {"threads", "opencl"})
-        if (tpc.backend == k || tpc.backend == "both") {
-          b.kind = k;
-          c.backends.push_back(b);
-        }
+      c.backends = tpc.backends();
       if (c.batch < 1) throw InputError("--batch: expected >= 1");
       const auto rows = run_throughput(c);
       save_throughput(rows, tpc.out);
@@ -442,15 +447,7 @@ int main(int argc, char** argv) {
       }
       if (c.caps.empty()) throw InputError("--caps: expected at least one cap");
       if (c.cells < 1 || c.cells > 200) throw InputError("--cells: expected 1 to 200");
-      BackendChoice b;
-      b.device = rcc.device;
-      b.precision = rcc.precision;
-      c.backends.clear();
-      for (const char* k : {"threads", "opencl"})
-        if (rcc.backend == k || rcc.backend == "both") {
-          b.kind = k;
-          c.backends.push_back(b);
-        }
+      c.backends = rcc.backends();
       const auto rows = run_reach(c);
       nlohmann::json backends = nlohmann::json::object();
       for (const ReachRow& r : rows) backends[r.backend] = r.description;

@@ -390,6 +390,14 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--orientation", "none", "--tol-ori", "1"}, "--tol-ori: does not apply with --orientation none (position only)"},
       {{"--orientation", "none", "--weight-ori", "1"}, "--weight-ori: does not apply with --orientation none (position only)"},
       {{"--orientation", "none", "--weight-pos", "0"}, "weight-pos: expected a value > 0 with orientation none (position only), found 0"},
+      // numbers in decimal only (CLI11 alone reads 0x10 as 16, 010 as 8, 0x1p-1 as 0.5)
+      {{"--population", "0x10"}, "--population: expected a decimal integer, found '0x10'"},
+      {{"--max-generations", "0b11"}, "--max-generations: expected a decimal integer, found '0b11'"},
+      {{"--parents", "2.5"}, "--parents: expected a decimal integer, found '2.5'"},
+      {{"--solutions", "99999999999"}, "--solutions: expected an integer from -2147483648 to 2147483647, found '99999999999'"},
+      {{"--tol-pos", "0x1p-1"}, "--tol-pos: expected a decimal number, found '0x1p-1'"},
+      {{"--weight-ori", "nan"}, "--weight-ori: expected a decimal number, found 'nan'"},
+      {{"--solution-separation", ""}, "--solution-separation: expected a decimal number, found ''"},
   };
   for (const auto& [flags, says] : cases) {
     std::vector<std::string> args{"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30"};

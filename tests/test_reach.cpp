@@ -60,6 +60,8 @@ TEST(ReachOrientations, CountsAxesAndRolls) {
   EXPECT_THROW(reach_orientations(Orientation::Full, 26, 0), InputError);
   EXPECT_THROW(reach_orientations(Orientation::Full, 26, kMaxReachRolls + 1), InputError);
   EXPECT_THROW(reach_orientations(Orientation::ZAxis, 26, 2), InputError);
+  EXPECT_EQ(reach_orientations(Orientation::Full, 1000, 100).size(), static_cast<size_t>(kMaxReachOrientations));
+  EXPECT_THROW(reach_orientations(Orientation::Full, 1000, 101), InputError) << "more than kMaxReachOrientations in all";
 }
 
 TEST(ReachOrientations, SpreadEvenlyOverTheSphere) {
@@ -120,10 +122,17 @@ TEST(ReachGrid, CoversTheBoxCentredOnIt) {
   bad({0, 0, 0}, {1, -1, 1}, 0.1, "box y: expected min <= max");
   bad({0, 0, NAN}, {1, 1, 1}, 0.1, "box z: expected finite bounds");
   bad({0, 0, 0}, {2e6, 1, 1}, 0.1, "box x: expected finite bounds within");
-  bad({0, 0, 0}, {10, 10, 10}, 1e-5, "voxel: expected at most 2147483648 voxels");
+  bad({0, 0, 0}, {10, 10, 10}, 1e-5, "voxel: expected at most 2147483647 voxels in the box, found 1e+18");
+  // the counts stay ints: 2^31 along one axis is one too many, 2^30 is fine
+  bad({-1e6, 0, 0}, {1e6, 0, 0}, 2e6 / 2147483648.0, "voxel: expected at most 2147483647 voxels in the box, found 2.15e+09");
+  EXPECT_EQ(ReachGrid({-1e6, 0, 0}, {1e6, 0, 0}, 2e6 / 1073741824.0).counts(), Eigen::Vector3i(1073741824, 1, 1));
 
   const RobotModel free_slide("slide", DhConvention::Standard, {}, {Joint{JointType::Prismatic, 0, 0, 0, 0, false, 0, 0}});
   EXPECT_THROW(ReachGrid::around(free_slide, 0.1), InputError);
+  // a reach bound beyond where targets may lie (1e6 m): the box must be given
+  const Joint far_slide{JointType::Prismatic, 0, 0, 0, 0, true, -9e5, 9e5};
+  const RobotModel far("far", DhConvention::Standard, {}, {far_slide, far_slide, far_slide});
+  EXPECT_THROW(ReachGrid::around(far, 1000.0), InputError);
 }
 
 /// The Scara's workspace, worked out from its D-H table (host/robots/scara.yaml):
@@ -252,7 +261,8 @@ TEST(ReachMap, SameMapForAnyChunkAndThreadCount) {
   const ReachGrid grid({-0.9, -0.9, -0.5}, {0.9, 0.9, 0.9}, 0.3);
   std::vector<std::vector<int>> maps;
   std::vector<ReachSummary> sums;
-  for (const auto& [threads, chunk] : std::vector<std::pair<int, int>>{{2, 0}, {1, 7}, {2, 1}}) {
+  // 180 voxels of 6 orientations: all in one batch, 7 voxels a batch (the last one 5), one voxel a batch
+  for (const auto& [threads, chunk] : std::vector<std::pair<int, int>>{{2, 0}, {1, 45}, {2, 1}}) {
     SolverOptions o;
     o.max_generations = 60;
     o.seed = 5;
@@ -261,8 +271,17 @@ TEST(ReachMap, SameMapForAnyChunkAndThreadCount) {
     ro.directions = 6;
     ro.chunk = chunk;
     std::vector<int> map;
-    sums.push_back(map_reach(solver, grid, ro, [&](const ReachCell& c) { map.push_back(c.reached); }));
+    long within = 0;  // centres within the reach bound, counted here
+    sums.push_back(map_reach(solver, grid, ro, [&](const ReachCell& c) {
+      map.push_back(c.reached);
+      const bool in = c.centre.norm() <= puma.reach_bound() + o.tolerance_position_mm / 1000.0;
+      within += in;
+      EXPECT_EQ(c.tried, in ? 6 : 0) << "voxel " << c.index;
+    }));
     maps.push_back(map);
+    EXPECT_EQ(sums.back().voxels_tried, within);
+    EXPECT_GT(within, 20);
+    EXPECT_LT(within, grid.size());
     long reached = 0, voxels = 0;
     for (int v : map) reached += v, voxels += v > 0;
     EXPECT_EQ(sums.back().targets_reached, reached);
@@ -272,8 +291,37 @@ TEST(ReachMap, SameMapForAnyChunkAndThreadCount) {
   EXPECT_EQ(maps[0], maps[1]);
   EXPECT_EQ(maps[0], maps[2]);
   EXPECT_EQ(sums[0].generations, sums[1].generations);
+  EXPECT_EQ(sums[0].generations, sums[2].generations);
   EXPECT_GT(sums[0].targets_reached, 0);
   EXPECT_LT(sums[0].targets_reached, sums[0].targets_tried) << "the box holds unreachable targets too";
+}
+
+TEST(ReachMap, StartsFromTheStartGiven) {
+  // the robot's home given as the start is the default exactly; another start
+  // takes other generation counts to much the same map
+  const RobotModel puma = load_robot("puma560");
+  const ReachGrid grid({-0.6, -0.6, 0.0}, {0.6, 0.6, 0.6}, 0.3);
+  SolverOptions o;
+  o.max_generations = 40;
+  Solver solver(puma, o, make_threads_backend(2));
+  const auto run = [&](const Eigen::VectorXd& start) {
+    ReachOptions ro;
+    ro.directions = 3;
+    ro.start = start;
+    std::vector<int> map;
+    const ReachSummary sum = map_reach(solver, grid, ro, [&](const ReachCell& c) { map.push_back(c.reached); });
+    return std::make_pair(map, sum);
+  };
+  const auto home = run({}), given_home = run(puma.home());
+  Eigen::VectorXd other(6);
+  other << 90 * kDeg, -60 * kDeg, 120 * kDeg, 45 * kDeg, -60 * kDeg, 30 * kDeg;
+  const auto moved = run(other);
+  EXPECT_EQ(home.first, given_home.first);
+  EXPECT_EQ(home.second.generations, given_home.second.generations);
+  EXPECT_NE(home.second.generations, moved.second.generations) << "the start is used";
+  EXPECT_NEAR(static_cast<double>(moved.second.targets_reached), static_cast<double>(home.second.targets_reached),
+              0.05 * static_cast<double>(home.second.targets_reached));
+  EXPECT_GT(home.second.targets_reached, 20);
 }
 
 TEST(ReachMap, RefusesBeforeSolvingWhatItCannotNumber) {
@@ -287,6 +335,12 @@ TEST(ReachMap, RefusesBeforeSolvingWhatItCannotNumber) {
   ro.directions = 1;
   ro.chunk = -1;
   EXPECT_THROW(map_reach(solver, ReachGrid({0, 0, 0}, {0, 0, 0}, 0.1), ro, [&](const ReachCell&) { ++calls; }), InputError);
+  // a bad start, with the first voxels beyond the reach bound (not solved): refused before any voxel
+  ro.chunk = 1;
+  ro.start = Eigen::VectorXd::Constant(6, 100.0);
+  EXPECT_THROW(map_reach(solver, ReachGrid({-5, 0, 0}, {0.1, 0, 0}, 0.1), ro, [&](const ReachCell&) { ++calls; }), InputError);
+  ro.start = Eigen::VectorXd::Zero(5);
+  EXPECT_THROW(map_reach(solver, ReachGrid({-5, 0, 0}, {0.1, 0, 0}, 0.1), ro, [&](const ReachCell&) { ++calls; }), InputError);
   EXPECT_EQ(calls, 0);
 }
 

@@ -3,6 +3,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -107,27 +109,50 @@ TEST(ReachCli, ReachedOnlyAndJson) {
   const double bound_mm = load_robot("puma560").reach_bound() * 1000;
   EXPECT_NEAR(j["box_min"][0].get<double>(), -bound_mm, 1e-6);
   EXPECT_NEAR(j["box_max"][2].get<double>(), bound_mm, 1e-6);
-  EXPECT_LE(j["voxels_within_reach_bound"].get<long>(), j["voxels"].get<long>());
+  long within = 0;  // centres within the reach bound (+ the 1 mm tolerance), counted here
+  for (size_t i = 1; i < a.size(); ++i)
+    within += std::hypot(std::stod(a[i][3]), std::stod(a[i][4]), std::stod(a[i][5])) <= bound_mm + 1.0;
+  EXPECT_EQ(j["voxels_within_reach_bound"].get<long>(), within);
+  EXPECT_LT(within, j["voxels"].get<long>());
   EXPECT_EQ(j["targets_solved"].get<long>(), 4 * j["voxels_within_reach_bound"].get<long>());
 }
 
 TEST(ReachCli, BadInputIsExitTwoWithNoMapLeft) {
   TempDir dir("reach");
   const fs::path out = dir / "map.csv";
-  const std::string slide = (dir / "slide.yaml").string();
+  const std::string slide = (dir / "slide.yaml").string(), far = (dir / "far.yaml").string();
   std::ofstream(slide) << "name: slide\nconvention: standard\nunits: {length: mm, angle: deg}\n"
                           "joints:\n  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0}\n";
+  std::ofstream(far) << "name: far\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
+                        "  - {type: prismatic, a: 0, alpha: 90, d: 0, theta: 0, min: -9e5, max: 9e5}\n"
+                        "  - {type: prismatic, a: 0, alpha: 90, d: 0, theta: 90, min: -9e5, max: 9e5}\n";
+  const std::vector<std::string> robot_files = {"far.yaml", "slide.yaml"};
+  const auto files = [&] {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir.path())) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  };
   const std::vector<std::string> base = {"reach", "--robot", "puma560", "--out", out.string()};
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"--voxel", "0"}, "--voxel: expected a length above 0 (mm), found 0"},
-      {{"--voxel", "-5"}, "--voxel: expected a length above 0 (mm), found -5"},
+      {{"--voxel", "0"}, "--voxel: expected a length above 0 and at most 1e+09 mm, found 0"},
+      {{"--voxel", "-5"}, "--voxel: expected a length above 0 and at most 1e+09 mm, found -5"},
+      {{"--voxel", "2e9"}, "--voxel: expected a length above 0 and at most 1e+09 mm, found 2e+09"},
+      {{"--voxel", "0x10"}, "--voxel: expected a decimal number, found '0x10'"},
+      {{"--voxel", ""}, "--voxel: expected a decimal number, found ''"},
+      {{"--voxel", "inf"}, "--voxel: expected a decimal number, found 'inf'"},
       {{"--voxel", "100", "--box", "0,0,0,1,1"}, "--box: expected 6 values"},
-      {{"--voxel", "100", "--box", "0,0,0,1,-1,1"}, "--box: expected y0 <= y1, found 0 > -1"},
+      {{"--voxel", "100", "--box", "0,0,0,1,-1,1"}, "--box: expected y0 <= y1, found 0 mm > -1 mm"},
       {{"--voxel", "100", "--box", "0,0,0,1,1,x"}, "--box: expected x0,y0,z0,x1,y1,z1 in mm, found 'x'"},
-      {{"--voxel", "100", "--box", "0,0,0,2e9,1,1"}, "--box x: expected finite bounds within"},
-      {{"--voxel", "0.001"}, "--voxel: expected at most 2147483648 voxels"},
+      {{"--voxel", "100", "--box", "0,0,0,2e9,1,1"}, "--box: expected coordinates within 1e+09 mm of the base, found 2e+09"},
+      {{"--voxel", "0.001"}, "--voxel: expected at most 2147483647 voxels in the box, found 7.22e+18"},
       {{"--voxel", "10", "--directions", "1000"}, "--voxel: expected at most 4294967296 targets"},
-      {{"--voxel", "100", "--directions", "0"}, "directions: expected 1 to 100000, found 0"},
+      {{"--voxel", "100", "--directions", "0"}, "--directions: expected an integer from 1 to 100000, found '0'"},
+      {{"--voxel", "100", "--directions", "1.5"}, "--directions: expected a decimal integer, found '1.5'"},
+      {{"--voxel", "100", "--directions", "0x10"}, "--directions: expected a decimal integer, found '0x10'"},
+      {{"--voxel", "100", "--directions", "1000", "--rolls", "101"}, "--directions x rolls: expected at most 100000 orientations per voxel, found 101000"},
+      {{"--voxel", "100", "--rolls", "3601"}, "--rolls: expected an integer from 1 to 3600, found '3601'"},
+      {{"--voxel", "100", "--chunk", "0"}, "--chunk: expected an integer from 1 to 16777216, found '0'"},
       {{"--voxel", "100", "--orientation", "z-axis", "--rolls", "2"}, "--rolls: applies to --orientation full"},
       {{"--voxel", "100", "--orientation", "none", "--directions", "4"}, "--directions: does not apply with --orientation none"},
       {{"--voxel", "100", "--solutions", "2"}, "--solutions: does not apply to reach"},
@@ -141,15 +166,21 @@ TEST(ReachCli, BadInputIsExitTwoWithNoMapLeft) {
     EXPECT_EQ(p.code, 2) << p;
     EXPECT_NE(p.err.find(says), std::string::npos) << "expected: " << says << "\n" << p;
     EXPECT_EQ(std::count(p.err.begin(), p.err.end(), '\n'), 1) << "one line\n" << p;
-    EXPECT_FALSE(fs::exists(out)) << p;
+    EXPECT_EQ(files(), robot_files) << "no map, no temporary\n" << p;
   }
   const test::Process unbounded = run_evoik({"reach", "--robot", slide, "--voxel", "10", "--out", out.string()});
   EXPECT_EQ(unbounded.code, 2) << unbounded;
   EXPECT_NE(unbounded.err.find("--box: slide's reach is unbounded (a prismatic joint without limits): give the box"), std::string::npos) << unbounded;
-  const test::Process json_out = run_evoik({"reach", "--robot", "scara", "--voxel", "100", "--json", "--out", "-"});
-  EXPECT_EQ(json_out.code, 2) << json_out;
-  EXPECT_NE(json_out.err.find("--json: prints to standard output, where --out - writes the map"), std::string::npos) << json_out;
-  EXPECT_TRUE(fs::is_empty(dir.path()) || fs::directory_iterator(dir.path())->path().filename() == "slide.yaml");
+  const test::Process beyond = run_evoik({"reach", "--robot", far, "--voxel", "1000", "--out", out.string()});
+  EXPECT_EQ(beyond.code, 2) << beyond;
+  EXPECT_NE(beyond.err.find("--box: far's reach bound is beyond the 1e+06 m from the base that targets may lie within: give the box"),
+            std::string::npos) << beyond;
+  for (const std::string to : {"-", "/dev/stdout"}) {
+    const test::Process json_out = run_evoik({"reach", "--robot", "scara", "--voxel", "100", "--json", "--out", to});
+    EXPECT_EQ(json_out.code, 2) << json_out;
+    EXPECT_NE(json_out.err.find("--json: prints to standard output, where --out " + to + " writes the map"), std::string::npos) << json_out;
+  }
+  EXPECT_EQ(files(), robot_files);
   // the generation cap's default is the map's, and --help says it
   const test::Process help = run_evoik({"reach", "--help"});
   EXPECT_EQ(help.code, 0) << help;
@@ -157,13 +188,47 @@ TEST(ReachCli, BadInputIsExitTwoWithNoMapLeft) {
 }
 
 TEST(ReachCli, MapOnStandardOutputSummaryOnStderr) {
-  const test::Process p = run_evoik({"reach", "--robot", "scara", "--voxel", "200", "--box", "-600,-600,0,600,600,0",
-                                     "--orientation", "none", "--out", "-", "--progress"});
+  for (const std::string to : {"-", "/dev/stdout"}) {
+    const test::Process p = run_evoik({"reach", "--robot", "scara", "--voxel", "200", "--box", "-600,-600,0,600,600,0",
+                                       "--orientation", "none", "--out", to, "--progress"});
+    ASSERT_EQ(p.code, 0) << p;
+    EXPECT_EQ(p.out.substr(0, p.out.find('\n')), "ix,iy,iz,x,y,z,reached,reachability") << p;
+    EXPECT_EQ(std::count(p.out.begin(), p.out.end(), '\n'), 1 + 6 * 6) << "the map alone on stdout\n" << p;
+    EXPECT_NE(p.err.find("orientations  1 per voxel (position only)"), std::string::npos) << p;
+    EXPECT_NE(p.err.find("-> " + to), std::string::npos) << p;
+    EXPECT_NE(p.err.find("evoik reach: 36 of 36 voxels (100.0 %)\n"), std::string::npos) << "--progress: the last line\n" << p;
+  }
+}
+
+TEST(ReachCli, CentresAndBoxInTheRobotsUnits) {
+  // the Puma declares mm: --box and --voxel in mm, centres written in mm, and
+  // integer flags read in decimal (010 is ten)
+  TempDir dir("reach");
+  const fs::path out = dir / "map.csv";
+  const test::Process p = run_evoik({"reach", "--robot", "puma560", "--voxel", "300", "--box", "-600,-600,0,600,600,900",
+                                     "--directions", "03", "--max-generations", "030", "--out", out.string()});
   ASSERT_EQ(p.code, 0) << p;
-  EXPECT_EQ(p.out.substr(0, p.out.find('\n')), "ix,iy,iz,x,y,z,reached,reachability") << p;
-  EXPECT_EQ(std::count(p.out.begin(), p.out.end(), '\n'), 1 + 6 * 6) << p;
-  EXPECT_NE(p.err.find("orientations  1 per voxel (position only)"), std::string::npos) << p;
-  EXPECT_NE(p.err.find("-> -"), std::string::npos) << p;
+  EXPECT_NE(p.out.find("orientations  3 per voxel"), std::string::npos) << p;
+  EXPECT_NE(p.out.find("cap 30)"), std::string::npos) << p;
+  const auto rows = read_csv(out);
+  SolverOptions o;
+  o.max_generations = 30;
+  o.precision = Precision::Float;
+  Solver solver(load_robot("puma560"), o, make_threads_backend(2));
+  ReachOptions ro;
+  ro.directions = 3;
+  size_t line = 1;
+  int reached = 0;
+  map_reach(solver, ReachGrid({-0.6, -0.6, 0}, {0.6, 0.6, 0.9}, 0.3), ro, [&](const ReachCell& c) {
+    ASSERT_LT(line, rows.size());
+    const auto& r = rows[line++];
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::stod(r[static_cast<size_t>(3 + k)]), c.centre[k] * 1000.0, 1e-6) << "line " << line;
+    EXPECT_EQ(std::stoi(r[6]), c.reached) << "line " << line;
+    reached += c.reached;
+  });
+  EXPECT_EQ(line, rows.size());
+  EXPECT_EQ(rows.size(), 1u + 4 * 4 * 3);
+  EXPECT_GT(reached, 0);
 }
 
 }  // namespace

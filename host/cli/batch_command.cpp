@@ -129,7 +129,7 @@ class BatchCommand : public Command {
     sub_->add_option("--chunk", chunk_,
                      "Rows solved together (default 4096; on an OpenCL GPU 131072, or what fits its memory); memory is "
                      "bounded by three chunks")
-        ->check(CLI::Range(1, 1 << 24));
+        ->transform(decimal_integer(1, 1 << 24));
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units for rows without their own (default: home)");
     sub_->add_flag("--progress", progress_, "Report progress on stderr even when it is not a terminal");
     flags_.add_to(sub_);
@@ -354,10 +354,7 @@ class BatchCommand : public Command {
         if (fraction > 0 && fraction < 1) m << ", ETA " << duration_text(s / fraction - s);
       }
     }
-    if (terminal_)
-      std::cerr << "\r\033[K" << m.str() << std::flush;
-    else
-      std::cerr << m.str() << "\n";
+    progress_line(m.str(), terminal_);
   }
 
   std::string robot_, in_, out_, start_;

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -58,6 +59,17 @@ nlohmann::json pose_json(const RobotModel& robot, const Eigen::Isometry3d& T);
 std::string format_vector(const Eigen::VectorXd& v, int precision);
 /// "42s", "3m 07s", "2h 05m" (progress reports' ETA).
 std::string duration_text(double seconds);
+/// CLI11 transforms for numeric flags: plain decimal numbers only. CLI11 alone
+/// reads integers in any base (0x10 as 16, 010 as 8, 0b1) and floating values
+/// in hex (0x1p-1) or as inf/nan; these refuse all of that ("--flag: expected a
+/// decimal integer, found '0x10'"), and read leading zeros as decimal (010 is ten).
+CLI::Validator decimal_integer(long long lo = std::numeric_limits<int>::min(), long long hi = std::numeric_limits<int>::max());
+CLI::Validator decimal_number();
+/// Whether `path` (as --out takes it) writes to this process's standard output:
+/// "-", or a path to the file or pipe standard output is (/dev/stdout).
+bool writes_to_stdout(const std::string& path);
+/// A progress line on stderr: rewritten in place on a terminal, else a line each.
+void progress_line(const std::string& text, bool terminal);
 
 /// Solver flags shared by solve and batch.
 struct SolverFlags {

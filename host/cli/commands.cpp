@@ -1,10 +1,15 @@
 // robots, fk and solve.
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <chrono>
 #include <iomanip>
 #include <iostream>
+#include <limits>
+#include <regex>
 #include <sstream>
 
 #include "cli_common.hpp"
@@ -216,29 +221,29 @@ class SolveCommand : public Command {
 
 void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--method", method, "evoik (default) or paper")->check(CLI::IsMember({"evoik", "paper"}));
-  sub->add_option("--population", population, "m: children per generation (default 24)");
-  sub->add_option("--parents", parents, "u: parents kept per generation (default 4)");
-  noise_opt_ = sub->add_option("--noise", noise, "--method paper: sigma of the Jacobian noise (eq. 6), mm and deg per joint unit (default 0.5)");
-  sub->add_option("--tol-pos", tol_pos, "position tolerance in mm (default 1)");
-  tol_ori_opt_ = sub->add_option("--tol-ori", tol_ori, "orientation tolerance in degrees (default 0.5)");
-  sub->add_option("--weight-pos", weight_pos, "fitness weight per mm of position error (default 1)");
-  weight_ori_opt_ = sub->add_option("--weight-ori", weight_ori, "fitness weight per degree of orientation error (default 0.5)");
+  sub->add_option("--population", population, "m: children per generation (default 24)")->transform(decimal_integer());
+  sub->add_option("--parents", parents, "u: parents kept per generation (default 4)")->transform(decimal_integer());
+  noise_opt_ = sub->add_option("--noise", noise, "--method paper: sigma of the Jacobian noise (eq. 6), mm and deg per joint unit (default 0.5)")->transform(decimal_number());
+  sub->add_option("--tol-pos", tol_pos, "position tolerance in mm (default 1)")->transform(decimal_number());
+  tol_ori_opt_ = sub->add_option("--tol-ori", tol_ori, "orientation tolerance in degrees (default 0.5)")->transform(decimal_number());
+  sub->add_option("--weight-pos", weight_pos, "fitness weight per mm of position error (default 1)")->transform(decimal_number());
+  weight_ori_opt_ = sub->add_option("--weight-ori", weight_ori, "fitness weight per degree of orientation error (default 0.5)")->transform(decimal_number());
   sub->add_option("--orientation", orientation,
                   "what of the target's orientation to reach: full (default), z-axis (the tool's z axis along the target's, "
                   "the rotation about it free; the orientation error is the angle between the axes) or none (position only)")
       ->check(CLI::IsMember({"full", "z-axis", "none"}));
-  sub->add_option("--max-generations", max_generations, "generation cap (default " + std::to_string(max_generations) + ")");
+  sub->add_option("--max-generations", max_generations, "generation cap (default " + std::to_string(max_generations) + ")")->transform(decimal_integer());
   sub->add_option("--seed", seed, "random seed, 0 to 2^64 - 1 (default 0)");
   sub->add_option("--solutions", solutions,
-                  "distinct solutions to look for, 1 to 64 (default 1); more than one: listed, the first is the answer");
+                  "distinct solutions to look for, 1 to 64 (default 1); more than one: listed, the first is the answer")->transform(decimal_integer());
   sub->add_option("--solution-generations", solution_generations,
-                  "with --solutions: generations to search after the first solution (default 50)");
+                  "with --solutions: generations to search after the first solution (default 50)")->transform(decimal_integer());
   sub->add_option("--solution-separation", solution_separation,
-                  "with --solutions: joints closer than this, in deg (revolute) or mm (prismatic), are one solution (default 1)");
+                  "with --solutions: joints closer than this, in deg (revolute) or mm (prismatic), are one solution (default 1)")->transform(decimal_number());
   sub->add_flag("--nearest", nearest, "with --solutions: list the solutions nearest the start first and answer with the nearest");
   sub->add_flag("--ignore-limits", ignore_limits, "ignore revolute joint limits (in the solve and in --start; prismatic limits hold), as the paper's experiments did");
   sub->add_option("--backend", backend, "threads (default), opencl, or auto: OpenCL where a GPU is found (or --device is given), else threads")->check(CLI::IsMember({"threads", "opencl", "auto"}));
-  threads_opt_ = sub->add_option("--threads", threads, "worker threads for the threads backend, 1 to 1024 (default 0: all cores)");
+  threads_opt_ = sub->add_option("--threads", threads, "worker threads for the threads backend, 1 to 1024 (default 0: all cores)")->transform(decimal_integer());
   device_opt_ = sub->add_option("--device", device, "OpenCL device (--backend opencl or auto): index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)");
   sub->add_option("--precision", precision, "OpenCL kernel precision: float (default) or double; the threads backend computes in double either way")->check(CLI::IsMember({"float", "double"}));
 }
@@ -301,6 +306,47 @@ std::string duration_text(double seconds) {
   else if (t >= 60) s << t / 60 << "m " << std::setw(2) << std::setfill('0') << t % 60 << "s";
   else s << t << "s";
   return s.str();
+}
+
+CLI::Validator decimal_integer(long long lo, long long hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& s) -> std::string {
+        static const std::regex re(R"(^\s*([+-]?)0*([0-9]+)\s*$)");
+        std::smatch m;
+        const std::string range = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
+        if (!std::regex_match(s, m, re)) return "expected a decimal integer, found " + quote_value(s);
+        const std::string digits = m[1].str() + m[2].str();  // no leading zeros: CLI11 would read them as octal
+        long long v = 0;
+        const auto [at, ec] = std::from_chars(digits.data() + (digits[0] == '+' ? 1 : 0), digits.data() + digits.size(), v);
+        if (ec != std::errc() || at != digits.data() + digits.size() || v < lo || v > hi)
+          return "expected " + range + ", found " + quote_value(s);
+        s = digits;
+        return {};
+      },
+      "INT");
+}
+
+CLI::Validator decimal_number() {
+  return CLI::Validator(
+      [](const std::string& s) -> std::string {
+        static const std::regex re(R"(^\s*[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?\s*$)");
+        if (!std::regex_match(s, re)) return "expected a decimal number, found " + quote_value(s);
+        return {};
+      },
+      "NUMBER");
+}
+
+bool writes_to_stdout(const std::string& path) {
+  if (path == "-") return true;
+  struct stat a {}, b {};
+  return ::stat(path.c_str(), &a) == 0 && ::fstat(STDOUT_FILENO, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+}
+
+void progress_line(const std::string& text, bool terminal) {
+  if (terminal)
+    std::cerr << "\r\033[K" << text << std::flush;
+  else
+    std::cerr << text << "\n";
 }
 
 std::unique_ptr<Command> make_robots_command(CLI::App& app) { return std::make_unique<RobotsCommand>(app); }

@@ -30,9 +30,9 @@ namespace {
 
 using json = nlohmann::json;
 
-/// A generation cap that keeps unreachable targets, most of a map, cheap: every
-/// reachable target of `evoik-bench throughput` (5,000 per catalog robot) took
-/// at most 47 generations from home.
+/// A generation cap that keeps unreachable targets, most of a map, cheap: the
+/// reachable targets of `evoik-bench throughput` took at most 47 generations
+/// from home in 5,000 per robot, 80 in the Puma's 10,000 (README, "Reachability maps").
 constexpr int kReachMaxGenerations = 100;
 
 class ReachCommand : public Command {
@@ -41,18 +41,20 @@ class ReachCommand : public Command {
       : Command(app.add_subcommand("reach", "Reachability map: per voxel of a box, how many of a set of tool orientations at its "
                                             "centre are reached. Exit 0: the map is written; 2: bad input; 3: no usable OpenCL device")) {
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
-    sub_->add_option("--voxel", voxel_, "Voxel edge in the robot's length unit")->required();
+    sub_->add_option("--voxel", voxel_, "Voxel edge in the robot's length unit")->required()->transform(decimal_number());
     sub_->add_option("--out", out_, "Output CSV (- for standard output): ix,iy,iz,x,y,z,reached,reachability per voxel, x fastest "
                                     "(centres in the robot's length unit; reachability = reached / orientations per voxel)")
         ->required();
     box_opt_ = sub_->add_option("--box", box_, "x0,y0,z0,x1,y1,z1: the box the voxels cover, in the robot's length unit "
                                                "(default: the cube of half-side the robot's reach bound about its base)");
     directions_opt_ = sub_->add_option("--directions", options_.directions,
-                                       "tool z axes per voxel, spread over the sphere with straight up and straight down among them (default 26)");
-    rolls_opt_ = sub_->add_option("--rolls", options_.rolls, "with --orientation full: turns about each tool z axis, evenly spaced (default 1)");
+                                       "tool z axes per voxel, spread over the sphere with straight up and straight down among them (default 26)")
+                          ->transform(decimal_integer(1, kMaxReachDirections));
+    rolls_opt_ = sub_->add_option("--rolls", options_.rolls, "with --orientation full: turns about each tool z axis, evenly spaced (default 1)")
+                     ->transform(decimal_integer(1, kMaxReachRolls));
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units (default: home)");
     sub_->add_option("--chunk", options_.chunk, "Targets solved together, whole voxels (default 4096; on an OpenCL GPU 131072, or what fits its memory)")
-        ->check(CLI::Range(1, 1 << 24));
+        ->transform(decimal_integer(1, 1 << 24));
     sub_->add_flag("--reached-only", reached_only_, "Write only the voxels with at least one orientation reached");
     sub_->add_flag("--progress", progress_, "Report progress on stderr even when it is not a terminal");
     sub_->add_flag("--json", json_, "Print the summary as JSON");
@@ -68,21 +70,31 @@ class ReachCommand : public Command {
       throw InputError("--directions: does not apply with --orientation none (position only: one target per voxel)");
     if (options.orientation != Orientation::Full && rolls_opt_->count() > 0)
       throw InputError("--rolls: applies to --orientation full (the rotation about the tool's z axis is free otherwise)");
-    if (json_ && out_ == "-") throw InputError("--json: prints to standard output, where --out - writes the map");
+    const bool map_on_stdout = writes_to_stdout(out_);
+    if (json_ && map_on_stdout) throw InputError("--json: prints to standard output, where --out " + out_ + " writes the map");
     if (!start_.empty()) options_.start = parse_joints(robot, "--start", start_, flags_.ignore_limits);
-    const std::vector<Eigen::Matrix3d> orientations = reach_orientations(options.orientation, options_.directions, options_.rolls);
+    // the library's messages name "voxel", "box", "directions" and "rolls": the flags here
+    const auto flag_error = [](const InputError& e) { return InputError("--" + std::string(e.what())); };
+    const std::vector<Eigen::Matrix3d> orientations = [&] {
+      try {
+        return reach_orientations(options.orientation, options_.directions, options_.rolls);
+      } catch (const InputError& e) {
+        throw flag_error(e);
+      }
+    }();
 
+    // lengths in the robot's unit, checked in it (the library's bounds are in metres)
     const Units u = robot.declared_units();
     const double m = u.metres_per_unit();
-    const auto in_metres = [&](const std::string& flag, double x) {
+    const std::string lu = u.length_name();
+    const auto text = [](double x) {
       std::ostringstream s;
       s << x;
-      if (!(x > 0) || !std::isfinite(x)) throw InputError(flag + ": expected a length above 0 (" + u.length_name() + "), found " + s.str());
-      return x * m;
+      return s.str();
     };
-    const double voxel = in_metres("--voxel", voxel_);
-    // the library's messages name "voxel" and "box": the flags here
-    const auto flag_error = [](const InputError& e) { return InputError("--" + std::string(e.what())); };
+    if (!(voxel_ > 0) || !(voxel_ * m <= kMaxLength))
+      throw InputError("--voxel: expected a length above 0 and at most " + text(kMaxLength / m) + " " + lu + ", found " + text(voxel_));
+    const double voxel = voxel_ * m;
     const auto grid = [&] {
       if (box_opt_->count() == 0) {
         try {
@@ -91,13 +103,14 @@ class ReachCommand : public Command {
           throw flag_error(e);
         }
       }
-      const std::vector<double> b = parse_list("--box", box_, 6, "x0,y0,z0,x1,y1,z1 in " + u.length_name());
+      const std::vector<double> b = parse_list("--box", box_, 6, "x0,y0,z0,x1,y1,z1 in " + lu);
+      for (double x : b)
+        if (!(std::abs(x) * m <= kMaxTargetDistance))
+          throw InputError("--box: expected coordinates within " + text(kMaxTargetDistance / m) + " " + lu + " of the base, found " + text(x));
       for (int k = 0; k < 3; ++k)
-        if (b[static_cast<size_t>(k)] > b[static_cast<size_t>(k + 3)]) {
-          std::ostringstream s;
-          s << "--box: expected " << "xyz"[k] << "0 <= " << "xyz"[k] << "1, found " << b[static_cast<size_t>(k)] << " > " << b[static_cast<size_t>(k + 3)];
-          throw InputError(s.str());
-        }
+        if (b[static_cast<size_t>(k)] > b[static_cast<size_t>(k + 3)])
+          throw InputError(std::string("--box: expected ") + "xyz"[k] + "0 <= " + "xyz"[k] + "1, found " + text(b[static_cast<size_t>(k)]) +
+                           " " + lu + " > " + text(b[static_cast<size_t>(k + 3)]) + " " + lu);
       try {
         return ReachGrid(Eigen::Vector3d(b[0], b[1], b[2]) * m, Eigen::Vector3d(b[3], b[4], b[5]) * m, voxel);
       } catch (const InputError& e) {
@@ -141,7 +154,10 @@ class ReachCommand : public Command {
     output.check();
     output.commit();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (show_progress_ && terminal_) std::cerr << "\r\033[K";
+    if (show_progress_) {
+      if (terminal_) std::cerr << "\r\033[K";
+      else report(grid.size(), grid.size(), seconds);
+    }
 
     const double voxel_m = grid.voxel();
     const double volume = static_cast<double>(sum.voxels_reached) * voxel_m * voxel_m * voxel_m;
@@ -175,8 +191,7 @@ class ReachCommand : public Command {
       std::cout << json_text(j) << "\n";
       return 0;
     }
-    std::ostream& s = out_ == "-" ? std::cerr : std::cout;
-    const std::string lu = u.length_name();
+    std::ostream& s = map_on_stdout ? std::cerr : std::cout;
     s << "robot         " << robot.name() << "  (backend " << solver.backend().description() << ", method "
       << to_string(options.method) << ", orientation " << flags_.orientation << ")\n";
     s << "grid          " << grid.counts()[0] << " x " << grid.counts()[1] << " x " << grid.counts()[2] << " voxels of "
@@ -201,10 +216,7 @@ class ReachCommand : public Command {
     const double fraction = static_cast<double>(done) / static_cast<double>(total);
     m << "evoik reach: " << done << " of " << total << " voxels (" << std::fixed << std::setprecision(1) << 100.0 * fraction << " %)";
     if (fraction > 0 && fraction < 1) m << ", ETA " << duration_text(seconds / fraction - seconds);
-    if (terminal_)
-      std::cerr << "\r\033[K" << m.str() << std::flush;
-    else
-      std::cerr << m.str() << "\n";
+    progress_line(m.str(), terminal_);
   }
 
   std::string robot_, out_, box_, start_;

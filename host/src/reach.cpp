@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "evoik/errors.hpp"
@@ -16,6 +17,9 @@ std::vector<Eigen::Matrix3d> reach_orientations(Orientation mode, int directions
     throw InputError("directions: expected 1 to " + std::to_string(kMaxReachDirections) + ", found " + std::to_string(directions));
   if (rolls < 1 || rolls > kMaxReachRolls)
     throw InputError("rolls: expected 1 to " + std::to_string(kMaxReachRolls) + ", found " + std::to_string(rolls));
+  if (static_cast<std::int64_t>(directions) * rolls > kMaxReachOrientations)
+    throw InputError("directions x rolls: expected at most " + std::to_string(kMaxReachOrientations) + " orientations per voxel, found " +
+                     std::to_string(static_cast<std::int64_t>(directions) * rolls));
   if (rolls > 1 && mode != Orientation::Full)
     throw InputError("rolls: expected 1 with a free rotation about the tool's z axis, found " + std::to_string(rolls));
   const double golden = M_PI * (3.0 - std::sqrt(5.0));
@@ -56,12 +60,14 @@ ReachGrid::ReachGrid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, doubl
     // the tolerance keeps an extent that is a whole number of voxels (up to rounding) from gaining one
     const double n = std::max(1.0, std::ceil((hi[k] - lo[k]) / voxel - 1e-9));
     voxels *= n;
-    if (voxels > static_cast<double>(kMaxReachVoxels)) {
-      std::ostringstream s;
-      s << "voxel: expected at most " << kMaxReachVoxels << " voxels in the box, found more (an edge of " << voxel << " m)";
-      throw InputError(s.str());
-    }
-    counts_[k] = static_cast<int>(n);
+    counts_[k] = voxels > static_cast<double>(kMaxReachVoxels) ? 0 : static_cast<int>(n);  // (an int: checked below)
+  }
+  if (voxels > static_cast<double>(kMaxReachVoxels)) {
+    std::ostringstream s;
+    s << "voxel: expected at most " << kMaxReachVoxels << " voxels in the box, found ";
+    if (std::isfinite(voxels)) s << std::setprecision(3) << voxels;
+    else s << "more than 1e+308";
+    throw InputError(s.str());
   }
 }
 
@@ -69,6 +75,11 @@ ReachGrid ReachGrid::around(const RobotModel& robot, double voxel) {
   const double b = robot.reach_bound();
   if (!std::isfinite(b))
     throw InputError("box: " + robot.name() + "'s reach is unbounded (a prismatic joint without limits): give the box");
+  if (b > kMaxTargetDistance) {
+    std::ostringstream s;
+    s << "box: " << robot.name() << "'s reach bound is beyond the " << kMaxTargetDistance << " m from the base that targets may lie within: give the box";
+    throw InputError(s.str());
+  }
   return ReachGrid(Eigen::Vector3d::Constant(-b), Eigen::Vector3d::Constant(b), voxel);
 }
 
@@ -95,6 +106,12 @@ ReachSummary map_reach(Solver& solver, const ReachGrid& grid, const ReachOptions
     throw InputError("expected at most " + std::to_string(kMaxReachTargets) + " targets (voxels x orientations), found " +
                      std::to_string(grid.size()) + " x " + std::to_string(k_count));
   if (options.chunk < 0) throw InputError("chunk: expected 0 (the backend's batch) or more targets, found " + std::to_string(options.chunk));
+  if (options.start.size() > 0) {  // as solve_batch checks it, before the sink has any voxel
+    if (options.start.size() != robot.dof())
+      throw InputError("start: expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(options.start.size()));
+    if (!options.start.allFinite() || !robot.within_limits(options.start, 1e-9))
+      throw InputError("start: expected joint values within the limits");
+  }
   const std::int64_t chunk = options.chunk > 0 ? options.chunk : static_cast<std::int64_t>(solver.backend().preferred_batch());
   const std::int64_t per_batch = std::max<std::int64_t>(1, chunk / k_count);  // whole voxels
 

@@ -21,11 +21,13 @@ namespace evoik {
 
 class Solver;
 
-/// The most voxels a grid may hold, and the most targets a map may solve
-/// (voxels times orientations: a problem's id is voxel * orientations + k).
-inline constexpr std::int64_t kMaxReachVoxels = std::int64_t{1} << 31;
+/// The most voxels a grid may hold, the most targets a map may solve
+/// (voxels times orientations: a problem's id is voxel * orientations + k),
+/// and the most orientations per voxel (directions times rolls).
+inline constexpr std::int64_t kMaxReachVoxels = (std::int64_t{1} << 31) - 1;
 inline constexpr std::int64_t kMaxReachTargets = std::int64_t{1} << 32;
-inline constexpr int kMaxReachDirections = 100000;
+inline constexpr int kMaxReachOrientations = 100000;
+inline constexpr int kMaxReachDirections = kMaxReachOrientations;
 inline constexpr int kMaxReachRolls = 3600;
 
 /// The tool orientations tried at every voxel centre, base frame:
@@ -38,7 +40,8 @@ inline constexpr int kMaxReachRolls = 3600;
 /// both poles: the tool straight up first, straight down last); one direction
 /// is straight down. Its rotation is Rz(p) Ry(t) Rz(2 pi r / rolls), r = 0..rolls-1.
 /// Throws InputError for directions outside 1..kMaxReachDirections, rolls
-/// outside 1..kMaxReachRolls, or rolls > 1 without Full.
+/// outside 1..kMaxReachRolls, more than kMaxReachOrientations in all, or
+/// rolls > 1 without Full.
 std::vector<Eigen::Matrix3d> reach_orientations(Orientation mode, int directions, int rolls);
 
 /// Cubes of one edge covering a box, centred on it, x varying fastest, then y, then z.
@@ -50,7 +53,8 @@ class ReachGrid {
   /// where the grid would exceed kMaxReachVoxels.
   ReachGrid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double voxel);
   /// The cube [-B, B]^3 about the base, B = robot.reach_bound(). Throws
-  /// InputError where the reach is unbounded (a prismatic joint without limits).
+  /// InputError where the reach is unbounded (a prismatic joint without
+  /// limits) or B is beyond kMaxTargetDistance: give the box then.
   static ReachGrid around(const RobotModel& robot, double voxel);
 
   const Eigen::Vector3d& lo() const { return lo_; }
@@ -73,7 +77,8 @@ struct ReachOptions {
   int directions = 26;  ///< tool z axes per voxel (Full, ZAxis)
   int rolls = 1;        ///< turns about each axis (Full)
   /// Targets per Solver::solve_batch call (whole voxels; at least one voxel);
-  /// 0: the backend's preferred batch. Memory is bounded by it.
+  /// 0: the backend's preferred batch. Memory is bounded by it, or by one
+  /// voxel's orientations (at most kMaxReachOrientations) where they are more.
   int chunk = 0;
   Eigen::VectorXd start;  ///< SI joints every target starts from; empty: the robot's home
 };
@@ -104,7 +109,8 @@ struct ReachSummary {
 /// the position tolerance) is not solved: no answer could converge there. The
 /// answers do not depend on the chunk or the thread count: target k of voxel v
 /// is problem id v * orientations + k. Throws InputError beyond
-/// kMaxReachTargets or for a bad start; what solve_batch and `sink` throw.
+/// kMaxReachTargets or for a bad start, before `sink` is called; what
+/// solve_batch and `sink` throw.
 ReachSummary map_reach(Solver& solver, const ReachGrid& grid, const ReachOptions& options,
                        const std::function<void(const ReachCell&)>& sink);
 
