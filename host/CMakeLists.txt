@@ -13,6 +13,7 @@ set(EVOIK_SOURCES
   src/threads_backend.cpp
   src/solver.cpp
   src/reach.cpp
+  src/path.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_robots.cpp)
 
 if(EVOIK_WITH_OPENCL)
@@ -43,7 +44,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 add_executable(evoik-cli cli/main.cpp cli/commands.cpp cli/extra_commands.cpp cli/batch_command.cpp cli/reach_command.cpp
-  cli/output_file.cpp)
+  cli/csv_rows.cpp cli/output_file.cpp)
 set_target_properties(evoik-cli PROPERTIES OUTPUT_NAME evoik)
 target_link_libraries(evoik-cli PRIVATE evoik CLI11::CLI11 nlohmann_json::nlohmann_json)
 

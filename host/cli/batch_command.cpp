@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "batch_command.hpp"
+#include "csv_rows.hpp"
 #include "output_file.hpp"
 #include "evoik/errors.hpp"
 #include "evoik/pose.hpp"
@@ -47,56 +48,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
-/// The longest line read (a header or a row), characters.
-constexpr std::size_t kMaxLine = std::size_t{1} << 16;
-
-/// The next line of `in` into `line` (false at the end of the input). A line
-/// longer than kMaxLine sets `too_long`, leaves `line` empty and, where
-/// skip_long, is skipped to its end: no input makes a line take unbounded
-/// memory.
-bool read_line(std::istream& in, std::string& line, bool& too_long, bool skip_long = true) {
-  thread_local std::vector<char> buf(kMaxLine + 1);
-  too_long = false;
-  line.clear();
-  in.getline(buf.data(), static_cast<std::streamsize>(buf.size()));
-  const std::streamsize got = in.gcount();
-  if (in.fail() && !in.eof()) {  // kMaxLine characters and no end of line yet
-    in.clear();
-    if (skip_long) in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
-    too_long = true;
-    return true;
-  }
-  if (got == 0 && in.eof()) return false;
-  const bool delimited = !in.eof();  // the newline was extracted, not stored
-  line.assign(buf.data(), static_cast<size_t>(got - (delimited ? 1 : 0)));
-  in.clear(in.rdstate() & ~std::ios::failbit);  // a last line without a newline is a line
-  return true;
-}
-
-std::string trim(const std::string& s) {
-  const size_t b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  const size_t e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-/// The comma-separated fields of a line, trimmed (a trailing comma ends in an empty field).
-std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream ss(line);
-  std::string f;
-  while (std::getline(ss, f, ',')) fields.push_back(trim(f));
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
-/// Whether the whole of `s` reads as a number (into *x).
-bool read_number(const std::string& s, double* x) {
-  char* end = nullptr;
-  *x = std::strtod(s.c_str(), &end);
-  return !s.empty() && end == s.c_str() + s.size();
-}
 
 /// One data row: a problem, or the reason it is invalid.
 struct Row {
@@ -316,22 +267,9 @@ class BatchCommand : public Command {
     if (count != 6 && count != static_cast<size_t>(6 + n))
       return fail("expected 6 values (x,y,z,a,b,c) or " + std::to_string(6 + n) + " (x,y,z,a,b,c,q1..q" +
                   std::to_string(n) + "), found " + std::to_string(count));
-    static const char* names[] = {"x", "y", "z", "a", "b", "c"};
-    std::vector<double> v(count);
-    for (size_t i = 0; i < count; ++i) {
-      const std::string& s = fields[i];
-      const std::string column = i < 6 ? std::string(names[i]) : "q" + std::to_string(i - 5);
-      double x = 0;
-      if (!read_number(s, &x))
-        return fail("expected a number in column " + std::to_string(i + 1) + " (" + column + "), found " + quote_value(s));
-      if (!std::isfinite(x))
-        return fail("expected a finite number in column " + std::to_string(i + 1) + " (" + column + "), found " + quote_value(s));
-      v[i] = x;
-    }
-    const Units u = robot.declared_units();
-    p.target = pose_from_xyz_zyx(Eigen::Vector3d(v[0], v[1], v[2]) * u.metres_per_unit(),
-                                 Eigen::Vector3d(v[3], v[4], v[5]) * u.radians_per_unit());
-    if (const std::string why = target_problem(p.target); !why.empty()) return fail(why);
+    std::vector<double> v;
+    if (const std::string why = row_numbers(fields, v); !why.empty()) return fail(why);
+    if (const std::string why = row_pose(robot, v, p.target); !why.empty()) return fail(why);
     if (count == 6) {
       p.start = default_start;
       return true;

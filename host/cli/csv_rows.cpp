@@ -1,0 +1,76 @@
+#include "csv_rows.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "evoik/pose.hpp"
+#include "evoik/solver.hpp"
+
+namespace evoik::cli {
+
+bool read_line(std::istream& in, std::string& line, bool& too_long, bool skip_long) {
+  thread_local std::vector<char> buf(kMaxLine + 1);
+  too_long = false;
+  line.clear();
+  in.getline(buf.data(), static_cast<std::streamsize>(buf.size()));
+  const std::streamsize got = in.gcount();
+  if (in.fail() && !in.eof()) {  // kMaxLine characters and no end of line yet
+    in.clear();
+    if (skip_long) in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+    too_long = true;
+    return true;
+  }
+  if (got == 0 && in.eof()) return false;
+  const bool delimited = !in.eof();  // the newline was extracted, not stored
+  line.assign(buf.data(), static_cast<size_t>(got - (delimited ? 1 : 0)));
+  in.clear(in.rdstate() & ~std::ios::failbit);  // a last line without a newline is a line
+  return true;
+}
+
+std::string trim(const std::string& s) {
+  const size_t b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  const size_t e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) fields.push_back(trim(f));
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+bool read_number(const std::string& s, double* x) {
+  char* end = nullptr;
+  *x = std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size() && s.find_first_of("xX") == std::string::npos;
+}
+
+std::string row_numbers(const std::vector<std::string>& fields, std::vector<double>& v) {
+  static const char* names[] = {"x", "y", "z", "a", "b", "c"};
+  v.resize(fields.size());
+  for (size_t i = 0; i < fields.size(); ++i) {
+    const std::string& s = fields[i];
+    const std::string column = i < 6 ? std::string(names[i]) : "q" + std::to_string(i - 5);
+    double x = 0;
+    if (!read_number(s, &x)) return "expected a number in column " + std::to_string(i + 1) + " (" + column + "), found " + quote_value(s);
+    if (!std::isfinite(x))
+      return "expected a finite number in column " + std::to_string(i + 1) + " (" + column + "), found " + quote_value(s);
+    v[i] = x;
+  }
+  return {};
+}
+
+std::string row_pose(const RobotModel& robot, const std::vector<double>& v, Eigen::Isometry3d& T) {
+  const Units u = robot.declared_units();
+  T = pose_from_xyz_zyx(Eigen::Vector3d(v[0], v[1], v[2]) * u.metres_per_unit(), Eigen::Vector3d(v[3], v[4], v[5]) * u.radians_per_unit());
+  return target_problem(T);
+}
+
+}  // namespace evoik::cli

@@ -1,0 +1,179 @@
+#include "evoik/path.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "evoik/errors.hpp"
+
+namespace evoik {
+
+void PathOptions::validate() const {
+  const auto bad = [](const std::string& what, double v) {
+    std::ostringstream s;
+    s << what << ", found " << v;
+    throw InputError(s.str());
+  };
+  if (!(max_step_rad > 0) || !std::isfinite(max_step_rad)) bad("max_step_rad: expected a finite angle > 0 (rad)", max_step_rad);
+  if (!(max_step_m > 0) || !std::isfinite(max_step_m)) bad("max_step_m: expected a finite length > 0 (m)", max_step_m);
+  if (search_solutions < 2 || search_solutions > 64) bad("search_solutions: expected 2 to 64", search_solutions);
+  if (search_generations < 1) bad("search_generations: expected 1 or more", search_generations);
+}
+
+std::pair<int, double> largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to,
+                                    const PathOptions& o) {
+  int joint = -1;
+  double most = 0;
+  for (int j = 0; j < robot.dof(); ++j) {
+    const Joint& jt = robot.joint(j);
+    double d = to[j] - from[j];
+    if (jt.type == JointType::Revolute && !jt.limited) d = std::remainder(d, 2.0 * M_PI);
+    const double ratio = std::abs(d) / (jt.type == JointType::Revolute ? o.max_step_rad : o.max_step_m);
+    if (ratio > most) {
+      most = ratio;
+      joint = j;
+    }
+  }
+  return {joint, most};
+}
+
+namespace {
+
+/// `q` with its revolute joints moved by whole turns (the same pose) to lie
+/// nearest `previous`: any number of turns for a continuous joint, within the
+/// limits for a joint whose range exceeds a turn.
+Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& previous, Eigen::VectorXd q) {
+  for (int j = 0; j < robot.dof(); ++j) {
+    const Joint& jt = robot.joint(j);
+    if (jt.type != JointType::Revolute) continue;
+    const double turn = 2.0 * M_PI;
+    const double best = q[j] + turn * std::round((previous[j] - q[j]) / turn);
+    if (!jt.limited) {
+      q[j] = best;
+      continue;
+    }
+    if (jt.max - jt.min <= turn) continue;
+    // a turn from an answer at a limit lands past the other by the answer's
+    // rounding (a joint at +360 deg found at 1e-7 rad): clamped, within 1e-6 rad
+    // (1 micrometre at a metre)
+    constexpr double kSlack = 1e-6;
+    double chosen = q[j];
+    for (double c : {best, best - turn, best + turn})
+      if (c >= jt.min - kSlack && c <= jt.max + kSlack && std::abs(c - previous[j]) < std::abs(chosen - previous[j]))
+        chosen = std::clamp(c, jt.min, jt.max);
+    q[j] = chosen;
+  }
+  return q;
+}
+
+}  // namespace
+
+struct PathSolver::Impl {
+  Impl(RobotModel r, SolverOptions o, std::function<std::unique_ptr<Backend>()> m, PathOptions p)
+      : options(o), make_backend(std::move(m)), path(p), main(std::move(r), o, make_backend()), previous(main.robot().home()) {}
+  SolverOptions options;
+  std::function<std::unique_ptr<Backend>()> make_backend;
+  PathOptions path;
+  Solver main;
+  std::unique_ptr<Solver> search;  // built on first use
+  Eigen::VectorXd previous;        // the last converged answer, or the start
+  std::uint64_t count = 0;         // waypoints since restart()
+
+  Solver& searcher() {
+    if (!search) {
+      SolverOptions s = options;
+      s.solutions = path.search_solutions;
+      s.solution_generations = path.search_generations;
+      s.nearest_first = true;
+      search = std::make_unique<Solver>(main.robot(), s, make_backend());
+    }
+    return *search;
+  }
+};
+
+namespace {
+
+PathOptions checked(const PathOptions& p, const SolverOptions& o) {
+  p.validate();
+  if (o.solutions != 1)
+    throw InputError("solutions: expected 1 for a path (the search for the nearest solution is PathOptions::search_solutions), found " +
+                     std::to_string(o.solutions));
+  return p;
+}
+
+}  // namespace
+
+PathSolver::PathSolver(RobotModel robot, SolverOptions options, std::function<std::unique_ptr<Backend>()> make_backend,
+                       PathOptions path)
+    : impl_(std::make_unique<Impl>(std::move(robot), options, std::move(make_backend), checked(path, options))) {}
+PathSolver::~PathSolver() = default;
+PathSolver::PathSolver(PathSolver&&) noexcept = default;
+PathSolver& PathSolver::operator=(PathSolver&&) noexcept = default;
+
+const RobotModel& PathSolver::robot() const { return impl_->main.robot(); }
+const SolverOptions& PathSolver::options() const { return impl_->main.options(); }
+const PathOptions& PathSolver::path_options() const { return impl_->path; }
+std::string PathSolver::backend_description() const { return impl_->main.backend().description(); }
+
+std::vector<PathPoint> PathSolver::solve(const std::vector<Eigen::Isometry3d>& waypoints, const Eigen::VectorXd& start) {
+  restart(start);
+  std::vector<PathPoint> out;
+  out.reserve(waypoints.size());
+  for (const Eigen::Isometry3d& w : waypoints) out.push_back(next(w));
+  return out;
+}
+
+void PathSolver::restart(const Eigen::VectorXd& start) {
+  if (!impl_) throw Error("PathSolver: used after a move");
+  const RobotModel& robot = impl_->main.robot();
+  const Eigen::VectorXd q = start.size() == 0 ? robot.home() : start;
+  if (q.size() != robot.dof())
+    throw InputError("start: expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(q.size()));
+  if (!q.allFinite() || !robot.within_limits(q, 1e-9)) throw InputError("start: expected joint values within the limits");
+  impl_->previous = q;
+  impl_->count = 0;
+}
+
+PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
+  if (!impl_) throw Error("PathSolver: used after a move");
+  Impl& m = *impl_;
+  const RobotModel& robot = m.main.robot();
+  ProblemSetup p;
+  p.id = static_cast<std::uint32_t>(m.count);
+  p.target = waypoint;
+  p.start = m.previous;
+  PathPoint pt;
+  pt.result = std::move(m.main.solve_batch({p}).front());
+  pt.result.joints = nearest_turns(robot, m.previous, pt.result.joints);
+  auto [joint, ratio] = largest_step(robot, m.previous, pt.result.joints, m.path);
+  if (pt.result.converged() && ratio > 1.0) {
+    // jumped: the solutions nearest the previous answer, and the one that moves least
+    pt.searched = true;
+    Result s = std::move(m.searcher().solve_batch({p}).front());
+    const Solution* best = nullptr;
+    for (Solution& x : s.solutions) {
+      x.joints = nearest_turns(robot, m.previous, x.joints);
+      const auto [j, r] = largest_step(robot, m.previous, x.joints, m.path);
+      if (r < ratio) {
+        best = &x;
+        joint = j;
+        ratio = r;
+      }
+    }
+    if (best) {
+      pt.result.joints = best->joints;
+      pt.result.position_error_mm = best->position_error_mm;
+      pt.result.orientation_error_deg = best->orientation_error_deg;
+    }
+    pt.result.generations += s.generations;
+    pt.result.solutions = std::move(s.solutions);
+  }
+  pt.step_joint = joint;
+  pt.step = joint < 0 ? 0.0 : ratio * (robot.joint(joint).type == JointType::Revolute ? m.path.max_step_rad : m.path.max_step_m);
+  pt.continuous = pt.result.converged() && ratio <= 1.0;
+  if (pt.result.converged()) m.previous = pt.result.joints;
+  ++m.count;
+  return pt;
+}
+
+}  // namespace evoik

@@ -1,0 +1,234 @@
+// Paths (evoik/path.hpp): waypoints solved in order, each from the answer to
+// the one before; checked with the reference FK, against joint-space paths
+// whose every waypoint has a known continuous solution, and the search's
+// choice against the solver's own answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "evoik/errors.hpp"
+#include "evoik/kinematics.hpp"
+#include "evoik/path.hpp"
+#include "evoik/robot_file.hpp"
+#include "evoik/solver.hpp"
+#include "test_helpers.hpp"
+
+namespace evoik {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+std::function<std::unique_ptr<Backend>()> threads(int n = 1) {
+  return [n] { return make_threads_backend(n); };
+}
+
+/// A joint-space segment from random joints to random joints at most `reach`
+/// away per joint (within the limits), `count` waypoints: the FK of each is a
+/// target whose joints move continuously, by at most reach / (count - 1) a step.
+std::vector<Eigen::VectorXd> joint_segment(const RobotModel& r, std::mt19937_64& rng, int count, double reach) {
+  const Eigen::VectorXd a = test::random_joints(r, rng);
+  Eigen::VectorXd b = a;
+  for (int j = 0; j < r.dof(); ++j) {
+    const Joint& jt = r.joint(j);
+    const double span = jt.type == JointType::Revolute ? reach : 0.1 * reach / (60 * kDeg);  // 0.1 m for 60 deg
+    double x = a[j] + std::uniform_real_distribution<double>(-span, span)(rng);
+    if (jt.limited) x = std::clamp(x, jt.min, jt.max);
+    b[j] = x;
+  }
+  std::vector<Eigen::VectorXd> q;
+  for (int i = 0; i < count; ++i) q.push_back(a + (b - a) * (static_cast<double>(i) / (count - 1)));
+  return q;
+}
+
+TEST(PathStep, JointsInTheirOwnUnits) {
+  const RobotModel scara = load_robot("scara");  // RRPR, J4 limited to +-360 deg
+  PathOptions o;
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(4), b = a;
+  b << 10 * kDeg, -12 * kDeg, -0.05, 0;
+  auto [j, r] = largest_step(scara, a, b, o);
+  EXPECT_EQ(j, 2) << "5 cm of 10 cm beats 12 deg of 30";
+  EXPECT_NEAR(r, 0.5, 1e-12);
+  b[3] = 350 * kDeg;  // a limited joint goes the whole way
+  std::tie(j, r) = largest_step(scara, a, b, o);
+  EXPECT_EQ(j, 3);
+  EXPECT_NEAR(r, 350.0 / 30.0, 1e-12);
+  // a continuous joint (no limits) is measured modulo a turn
+  const RobotModel spin("spin", DhConvention::Standard, {}, {Joint{JointType::Revolute, 0.1, 0, 0, 0, false, 0, 0}});
+  std::tie(j, r) = largest_step(spin, Eigen::VectorXd::Constant(1, 175 * kDeg), Eigen::VectorXd::Constant(1, -175 * kDeg), o);
+  EXPECT_EQ(j, 0);
+  EXPECT_NEAR(r, 10.0 / 30.0, 1e-12);
+  std::tie(j, r) = largest_step(scara, a, a, o);
+  EXPECT_EQ(j, -1);
+  EXPECT_EQ(r, 0.0);
+}
+
+class PathCatalog : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PathCatalog, JointSpacePathsAreFollowedContinuously) {
+  const RobotModel r = load_robot(GetParam());
+  std::mt19937_64 rng(21);
+  SolverOptions so;
+  PathSolver path(r, so, threads());
+  Solver independent(r, so, make_threads_backend(1));
+  int points = 0, continuous = 0, searched = 0, independent_jumps = 0;
+  double largest = 0;
+  for (int k = 0; k < 6; ++k) {
+    const std::vector<Eigen::VectorXd> q = joint_segment(r, rng, 30, 60 * kDeg);
+    std::vector<Eigen::Isometry3d> targets;
+    for (const auto& x : q) targets.push_back(tool_pose(r, x));
+    const std::vector<PathPoint> got = path.solve(targets, q.front());
+    ASSERT_EQ(got.size(), targets.size());
+    Eigen::VectorXd previous = q.front();
+    for (size_t i = 0; i < got.size(); ++i) {
+      const PathPoint& p = got[i];
+      ++points;
+      ASSERT_TRUE(p.result.converged()) << GetParam() << " path " << k << " waypoint " << i;
+      const Eigen::Isometry3d T = tool_pose(r, p.result.joints);
+      EXPECT_LE((T.translation() - targets[i].translation()).norm() * 1000, 1.0 * 1.001) << "reference FK, waypoint " << i;
+      EXPECT_LE(rotation_distance(T.linear(), targets[i].linear()) / kDeg, 0.5 * 1.001) << "reference FK, waypoint " << i;
+      EXPECT_TRUE(r.within_limits(p.result.joints, 1e-9));
+      const auto [j, ratio] = largest_step(r, previous, p.result.joints, path.path_options());
+      EXPECT_EQ(p.step_joint, j);
+      EXPECT_NEAR(p.step, ratio * (j >= 0 && r.joint(j).type == JointType::Prismatic ? 0.1 : 30 * kDeg), 1e-12);
+      EXPECT_EQ(p.continuous, ratio <= 1.0);
+      continuous += p.continuous;
+      searched += p.searched;
+      largest = std::max(largest, p.step);
+      previous = p.result.joints;
+      // the same waypoint solved from home, as a batch would
+      ProblemSetup alone;
+      alone.id = static_cast<std::uint32_t>(i);
+      alone.target = targets[i];
+      const Result from_home = independent.solve_batch({alone}).front();
+      if (i > 0 && from_home.converged() && largest_step(r, got[i - 1].result.joints, from_home.joints, path.path_options()).second > 1)
+        ++independent_jumps;
+    }
+  }
+  std::cout << "[ path     ] " << GetParam() << ": " << continuous << "/" << points << " continuous, " << searched
+            << " searched, largest step " << largest / kDeg << " (deg or 1/30 of 0.1 m); solved from home instead, "
+            << independent_jumps << " would jump" << std::endl;
+  // every waypoint has a continuous solution (the segment's joints, about 2 deg a step)
+  EXPECT_EQ(continuous, points);
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalog, PathCatalog, ::testing::ValuesIn(catalog_names()), test::StringParamName());
+
+TEST(PathSearch, TakesTheSolutionThatMovesLeast) {
+  // a step allowed so small that every waypoint searches: the answer is the
+  // one of the plain solve's and the search's solutions that moves least
+  const RobotModel puma = load_robot("puma560");
+  SolverOptions so;
+  PathOptions po;
+  po.max_step_rad = 1e-9;
+  po.max_step_m = 1e-9;
+  PathSolver path(puma, so, threads(), po);
+  Solver plain(puma, so, make_threads_backend(1));
+  std::mt19937_64 rng(5);
+  const std::vector<Eigen::VectorXd> q = joint_segment(puma, rng, 8, 40 * kDeg);
+  std::vector<Eigen::Isometry3d> targets;
+  for (const auto& x : q) targets.push_back(tool_pose(puma, x));
+  const std::vector<PathPoint> got = path.solve(targets, q.front());
+  Eigen::VectorXd previous = q.front();
+  for (size_t i = 0; i < got.size(); ++i) {
+    const PathPoint& p = got[i];
+    ASSERT_TRUE(p.result.converged());
+    if (i == 0) {  // the start reaches the first waypoint as it is: no step
+      EXPECT_FALSE(p.searched);
+      EXPECT_EQ(p.step_joint, -1);
+      EXPECT_TRUE(p.continuous);
+      continue;
+    }
+    EXPECT_TRUE(p.searched);
+    EXPECT_FALSE(p.continuous);
+    ASSERT_GE(p.result.solutions.size(), 2u) << "the search's solutions are kept";
+    ProblemSetup same;
+    same.id = static_cast<std::uint32_t>(i);
+    same.target = targets[i];
+    same.start = previous;
+    const Result alone = plain.solve_batch({same}).front();
+    double least = largest_step(puma, previous, alone.joints, po).second;  // (the plain answer, before whole turns)
+    for (const Solution& x : p.result.solutions) least = std::min(least, largest_step(puma, previous, x.joints, po).second);
+    const double chosen = largest_step(puma, previous, p.result.joints, po).second;
+    EXPECT_LE(chosen, least * (1 + 1e-12)) << "waypoint " << i;
+    EXPECT_GE(p.result.generations, alone.generations) << "both solves' generations";
+    const Eigen::Isometry3d T = tool_pose(puma, p.result.joints);
+    EXPECT_LE((T.translation() - targets[i].translation()).norm() * 1000, 1.001);
+    previous = p.result.joints;
+  }
+}
+
+TEST(PathSearch, AnUnreachableWaypointIsSkippedOver) {
+  const RobotModel puma = load_robot("puma560");
+  std::mt19937_64 rng(9);
+  const std::vector<Eigen::VectorXd> q = joint_segment(puma, rng, 3, 10 * kDeg);
+  std::vector<Eigen::Isometry3d> targets = {tool_pose(puma, q[0]), tool_pose(puma, q[1]), tool_pose(puma, q[2])};
+  targets[1].translation() = Eigen::Vector3d(0, 0, 5.0);  // 5 m up: beyond the reach bound
+  SolverOptions so;
+  so.max_generations = 50;
+  PathSolver path(puma, so, threads());
+  const std::vector<PathPoint> got = path.solve(targets, q[0]);
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_TRUE(got[0].continuous);
+  EXPECT_FALSE(got[1].result.converged());
+  EXPECT_FALSE(got[1].continuous);
+  EXPECT_FALSE(got[1].searched);
+  ASSERT_TRUE(got[2].result.converged());
+  // measured from the last converged answer, waypoint 0's
+  const auto [j, r] = largest_step(puma, got[0].result.joints, got[2].result.joints, path.path_options());
+  EXPECT_EQ(got[2].step_joint, j);
+  EXPECT_NEAR(got[2].step, r * 30 * kDeg, 1e-12);
+  EXPECT_TRUE(got[2].continuous);
+}
+
+TEST(PathSearch, SameAnswersEveryRunAndBadInputRefused) {
+  const RobotModel ur5 = load_robot("ur5");
+  std::mt19937_64 rng(3);
+  const std::vector<Eigen::VectorXd> q = joint_segment(ur5, rng, 10, 60 * kDeg);
+  std::vector<Eigen::Isometry3d> targets;
+  for (const auto& x : q) targets.push_back(tool_pose(ur5, x));
+  PathSolver one(ur5, SolverOptions{}, threads(1)), two(ur5, SolverOptions{}, threads(2));
+  const auto a = one.solve(targets, q.front()), b = one.solve(targets, q.front()), c = two.solve(targets, q.front());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].result.joints, b[i].result.joints) << "restart: the same ids again";
+    EXPECT_EQ(a[i].result.joints, c[i].result.joints) << "any thread count";
+  }
+  EXPECT_THROW(one.restart(Eigen::VectorXd::Zero(5)), InputError);
+  EXPECT_THROW(one.restart(Eigen::VectorXd::Constant(6, 100.0)), InputError);
+  SolverOptions several;
+  several.solutions = 2;
+  EXPECT_THROW(PathSolver(ur5, several, threads()), InputError);
+  PathOptions bad;
+  bad.max_step_rad = 0;
+  EXPECT_THROW(PathSolver(ur5, SolverOptions{}, threads(), bad), InputError);
+  bad = {};
+  bad.search_solutions = 1;
+  EXPECT_THROW(PathSolver(ur5, SolverOptions{}, threads(), bad), InputError);
+}
+
+TEST(PathTurns, AContinuousJointIsUnwrapped) {
+  // one continuous joint turning 720 deg in 5 deg steps: the answers count the turns
+  const RobotModel spin("spin", DhConvention::Standard, {}, {Joint{JointType::Revolute, 0.3, 0, 0, 0, false, 0, 0},
+                                                              Joint{JointType::Revolute, 0.2, 0, 0, 0, true, -2.0, 2.0}});
+  SolverOptions so;
+  so.orientation = Orientation::None;
+  PathSolver path(spin, so, threads());
+  std::vector<Eigen::Isometry3d> targets;
+  std::vector<double> angle;
+  for (int i = 0; i <= 144; ++i) {
+    Eigen::VectorXd q(2);
+    q << i * 5 * kDeg, 0.5;
+    angle.push_back(q[0]);
+    targets.push_back(tool_pose(spin, q));
+  }
+  Eigen::VectorXd start(2);
+  start << 0, 0.5;
+  const auto got = path.solve(targets, start);
+  for (size_t i = 0; i < got.size(); ++i) {
+    ASSERT_TRUE(got[i].continuous) << i;
+    EXPECT_NEAR(got[i].result.joints[0], angle[i], 0.02) << "waypoint " << i;
+  }
+}
+
+}  // namespace
+}  // namespace evoik
