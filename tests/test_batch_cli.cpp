@@ -113,6 +113,7 @@ TEST_P(BatchCli, InvalidRowsAreReportedAndTheRunGoesOn) {
       "",                                       // a blank line is not a row
       "1e39,0,0,0,0,0",                         // line 9: farther than any target may be
       good[1],
+      "0x2D8,308.4,144.2,129.5,0.48,92.1",      // line 11: hex is not a number here
   };
   write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
   const Process r = batch(dir / "in.csv", dir / "out.csv", {"--chunk", "2"});
@@ -122,12 +123,13 @@ TEST_P(BatchCli, InvalidRowsAreReportedAndTheRunGoesOn) {
                                       in + ":4: expected a number in column 3 (z), found 'abc'",
                                       in + ":5: expected a finite number in column 6 (c), found 'nan'",
                                       in + ":6: expected q2 within [-225, 45], found 300",
-                                      in + ":9: expected a position within 1e+06 m of the base, found 1e+36 m"})
+                                      in + ":9: expected a position within 1e+06 m of the base, found 1e+36 m",
+                                      in + ":11: expected a number in column 1 (x), found '0x2D8'"})
     EXPECT_NE(r.err.find(expected + "\n"), std::string::npos) << expected << "\n" << r;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 5) << r;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 6) << r;
   const auto out = read_csv(dir / "out.csv");
-  ASSERT_EQ(out.size(), 9u) << read_text(dir / "out.csv");
-  const std::vector<std::string> status = {"true", "invalid", "invalid", "invalid", "invalid", "true", "invalid", "true"};
+  ASSERT_EQ(out.size(), 10u) << read_text(dir / "out.csv");
+  const std::vector<std::string> status = {"true", "invalid", "invalid", "invalid", "invalid", "true", "invalid", "true", "invalid"};
   for (size_t i = 0; i < status.size(); ++i) {
     ASSERT_EQ(out[i + 1].size(), 11u) << i;
     EXPECT_EQ(out[i + 1][0], std::to_string(i));

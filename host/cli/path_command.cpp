@@ -1,0 +1,219 @@
+// evoik path --robot R --targets IN.csv --out OUT.csv [--start q] [--max-step-angle A]
+//            [--max-step-length L] [--search-solutions 8] [solver flags]
+//
+// A path (evoik/path.hpp): the rows of IN are waypoints, solved in order, each
+// from the answer to the one before, so that the joints move continuously.
+// IN: a header line of 6 columns, then x,y,z,a,b,c per row (robot units, ZYX).
+// Rows are solved as they are read. A malformed row is bad input (a path with a
+// hole is not the path asked for): IN:LINE: expected ..., found ..., exit 2, and
+// no OUT.
+// OUT: index,converged,continuous,searched,generations,q1..qn,position_error_mm,
+// orientation_error_deg,step_joint,step (the joint that moved most from the
+// previous answer, 1-based, and by how much in its unit), written to a
+// temporary file and renamed into place at the end (output_file.hpp).
+// Exit: 0 every waypoint converged without a jump, 1 some did not, 2 bad
+// input, 3 no usable OpenCL device.
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "csv_rows.hpp"
+#include "output_file.hpp"
+#include "evoik/errors.hpp"
+#include "evoik/path.hpp"
+#include "evoik/robot_file.hpp"
+
+namespace evoik::cli {
+
+namespace {
+
+class PathCommand : public Command {
+ public:
+  explicit PathCommand(CLI::App& app)
+      : Command(app.add_subcommand("path", "A path of targets solved in order, each from the answer to the one before, so that the "
+                                           "joints move continuously. Exit 0: every waypoint converged without a jump; 1: some did "
+                                           "not; 2: bad input; 3: no usable OpenCL device")) {
+    sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
+    sub_->add_option("--targets", in_, "Input CSV: a header line of 6 columns, then x,y,z,a,b,c per waypoint (robot units, ZYX)")->required();
+    sub_->add_option("--out", out_, "Output CSV (- for standard output): index,converged,continuous,searched,generations,q1..qn,"
+                                    "position_error_mm,orientation_error_deg,step_joint,step")
+        ->required();
+    sub_->add_option("--start", start_, "Joints q1,...,qn the path starts from, in the robot's units (default: home)");
+    angle_opt_ = sub_->add_option("--max-step-angle", max_angle_,
+                                  "the most a revolute joint may turn between waypoints, in the robot's angle unit (default 30 deg)")
+                     ->transform(decimal_number());
+    length_opt_ = sub_->add_option("--max-step-length", max_length_,
+                                   "the most a prismatic joint may slide between waypoints, in the robot's length unit (default 100 mm)")
+                      ->transform(decimal_number());
+    sub_->add_option("--search-solutions", path_.search_solutions,
+                     "solutions searched, nearest the previous answer, where a joint jumps (2 to 64, default 8)")
+        ->transform(decimal_integer(2, 64));
+    sub_->add_flag("--progress", progress_, "Report progress on stderr even when it is not a terminal");
+    flags_.add_to(sub_);
+  }
+
+  int run() override {
+    const RobotModel robot = load_robot(robot_);
+    const SolverOptions options = flags_.options();
+    if (options.solutions > 1)
+      throw InputError("--solutions: does not apply to path (--search-solutions is the search where a joint jumps)");
+    const Units u = robot.declared_units();
+    if (angle_opt_->count() > 0) {
+      if (!(max_angle_ > 0)) throw InputError("--max-step-angle: expected an angle above 0 (" + u.angle_name() + "), found " + text(max_angle_));
+      path_.max_step_rad = max_angle_ * u.radians_per_unit();
+    }
+    if (length_opt_->count() > 0) {
+      if (!(max_length_ > 0)) throw InputError("--max-step-length: expected a length above 0 (" + u.length_name() + "), found " + text(max_length_));
+      path_.max_step_m = max_length_ * u.metres_per_unit();
+    }
+    path_.search_generations = options.solution_generations;
+    const Eigen::VectorXd start = start_.empty() ? Eigen::VectorXd() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
+
+    std::ifstream in;
+    open_input(in);
+
+    std::string note;
+    auto first = make_backend(flags_, &note);
+    if (!note.empty()) std::cerr << note << "\n";
+    // the search's solver gets a backend of the same kind (and device) when it is first needed
+    SolverFlags quiet = flags_;
+    quiet.backend = first->name() == "opencl" ? "opencl" : "threads";
+    if (quiet.backend == "opencl") quiet.threads = 0;
+    PathSolver solver(robot, options, [&, made = false]() mutable -> std::unique_ptr<Backend> {
+      if (!made) {
+        made = true;
+        return std::move(first);
+      }
+      return make_backend(quiet, nullptr);
+    }, path_);
+    solver.restart(start);
+
+    OutputFile output(out_);
+    std::ostream& out = output.stream();
+    const int n = robot.dof();
+    out << "index,converged,continuous,searched,generations";
+    for (int j = 1; j <= n; ++j) out << ",q" << j;
+    out << ",position_error_mm,orientation_error_deg,step_joint,step\n" << std::setprecision(10);
+    const bool show_progress = progress_ || ::isatty(STDERR_FILENO), terminal = ::isatty(STDERR_FILENO);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto last_report = t0;
+    std::size_t converged = 0, continuous = 0, searched = 0;
+    double largest = 0;  // in units of the allowed step
+    int largest_joint = -1;
+    errno = 0;
+    std::size_t i = 0;
+    // rows are solved as they are read; a malformed row ends the run (exit 2) and leaves no OUT
+    for (Eigen::Isometry3d target; next_waypoint(in, robot, target); ++i) {
+      const PathPoint p = solver.next(target);
+      converged += p.result.converged();
+      continuous += p.continuous;
+      searched += p.searched;
+      const Eigen::VectorXd q = robot.joints_to_declared(p.result.joints);
+      out << i << ',' << (p.result.converged() ? "true" : "false") << ',' << (p.continuous ? "true" : "false") << ','
+          << (p.searched ? "true" : "false") << ',' << p.result.generations;
+      for (int j = 0; j < n; ++j) out << ',' << q[j];
+      out << ',' << p.result.position_error_mm << ',' << p.result.orientation_error_deg << ',';
+      if (p.step_joint >= 0) {
+        out << p.step_joint + 1 << ',' << p.step / robot.joint_unit_scale(p.step_joint);
+        const double ratio = p.step / (robot.joint(p.step_joint).type == JointType::Revolute ? path_.max_step_rad : path_.max_step_m);
+        if (ratio > largest) largest = ratio, largest_joint = p.step_joint;
+      } else {
+        out << ',';
+      }
+      out << '\n';
+      if (show_progress) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_report >= std::chrono::seconds(1)) {
+          last_report = now;
+          output.check();
+          progress_line("evoik path: " + std::to_string(i + 1) + " waypoints", terminal);
+        }
+      }
+    }
+    output.check();
+    output.commit();
+    if (show_progress) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::ostringstream m;
+      m << "evoik path: " << i << " waypoints (" << converged << " converged, " << i - continuous
+        << " not continuous, " << searched << " searched)";
+      if (largest_joint >= 0) {
+        const double allowed = robot.joint(largest_joint).type == JointType::Revolute ? path_.max_step_rad : path_.max_step_m;
+        m << ", largest step q" << largest_joint + 1 << " " << largest * allowed / robot.joint_unit_scale(largest_joint) << " "
+          << (robot.joint(largest_joint).type == JointType::Revolute ? u.angle_name() : u.length_name());
+      }
+      m << " in " << std::fixed << std::setprecision(2) << s << " s -> " << out_;
+      if (terminal) std::cerr << "\r\033[K";
+      std::cerr << m.str() << "\n";
+    }
+    return continuous == i ? 0 : 1;
+  }
+
+ private:
+  static std::string text(double x) {
+    std::ostringstream s;
+    s << x;
+    return s.str();
+  }
+
+  /// Opens IN and checks its header line.
+  void open_input(std::ifstream& in) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(in_, ec)) throw InputError(in_ + ": expected a CSV file, found a folder");
+    in.open(in_);
+    if (!in) throw InputError(in_ + ": cannot be read: " + std::strerror(errno));
+    std::string line;
+    bool too_long = false;
+    const std::string expected = "expected a header line of 6 columns (x,y,z,a,b,c)";
+    if (!read_line(in, line, too_long, false)) throw InputError(in_ + ": expected a header line, found an empty file");
+    if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte order mark
+    if (too_long) throw InputError(in_ + ":1: " + expected + ", found a line of more than " + std::to_string(kMaxLine) + " characters");
+    const std::vector<std::string> fields = split_fields(line);
+    std::vector<double> v;
+    if (fields.size() != 6) throw InputError(in_ + ":1: " + expected + ", found " + std::to_string(fields.size()) + " in " + quote_value(line));
+    if (row_numbers(fields, v).empty()) throw InputError(in_ + ":1: " + expected + ", found a row of numbers (the first line is the header)");
+    line_ = 1;
+  }
+
+  /// The next waypoint of IN into T (false at the end); a malformed row throws IN:LINE: expected ..., found ...
+  bool next_waypoint(std::ifstream& in, const RobotModel& robot, Eigen::Isometry3d& T) {
+    std::string line;
+    bool too_long = false;
+    while (read_line(in, line, too_long)) {
+      const std::string at = in_ + ":" + std::to_string(++line_) + ": ";
+      if (too_long) throw InputError(at + "expected a row of at most " + std::to_string(kMaxLine) + " characters, found a longer one");
+      if (trim(line).empty()) continue;  // blank lines are not waypoints
+      const std::vector<std::string> fields = split_fields(line);
+      if (fields.size() != 6) throw InputError(at + "expected 6 values (x,y,z,a,b,c), found " + std::to_string(fields.size()));
+      std::vector<double> v;
+      if (const std::string why = row_numbers(fields, v); !why.empty()) throw InputError(at + why);
+      if (const std::string why = row_pose(robot, v, T); !why.empty()) throw InputError(at + why);
+      return true;
+    }
+    if (in.bad()) throw InputError(in_ + ": read failed after line " + std::to_string(line_));
+    return false;
+  }
+
+  std::string robot_, in_, out_, start_;
+  std::uint64_t line_ = 0;  // of IN, read so far
+  double max_angle_ = 0, max_length_ = 0;
+  CLI::Option *angle_opt_ = nullptr, *length_opt_ = nullptr;
+  PathOptions path_;
+  bool progress_ = false;
+  SolverFlags flags_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_path_command(CLI::App& app) { return std::make_unique<PathCommand>(app); }
+
+}  // namespace evoik::cli

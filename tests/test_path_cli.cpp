@@ -1,0 +1,189 @@
+// evoik path: waypoints CSV in, joints CSV out, the library's answers, units and bad input.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <random>
+#include <sstream>
+
+#include "batch_test_support.hpp"
+#include "cli_process.hpp"
+#include "evoik/kinematics.hpp"
+#include "evoik/path.hpp"
+#include "evoik/pose.hpp"
+#include "evoik/robot_file.hpp"
+#include "test_helpers.hpp"
+
+namespace evoik {
+namespace {
+
+namespace fs = std::filesystem;
+using test::read_csv;
+using test::run_evoik;
+using test::TempDir;
+
+/// Waypoints from joints interpolated between two random configurations, as
+/// CSV rows in the robot's units; their poses in `poses`.
+std::vector<std::string> path_rows(const RobotModel& r, int count, double reach_rad, std::uint64_t seed, Eigen::VectorXd* first,
+                                   std::vector<Eigen::Isometry3d>* poses) {
+  std::mt19937_64 rng(seed);
+  const Eigen::VectorXd a = test::random_joints(r, rng);
+  Eigen::VectorXd b = a;
+  for (int j = 0; j < r.dof(); ++j) {
+    const Joint& jt = r.joint(j);
+    const double span = jt.type == JointType::Revolute ? reach_rad : 0.1;
+    b[j] = a[j] + std::uniform_real_distribution<double>(-span, span)(rng);
+    if (jt.limited) b[j] = std::clamp(b[j], jt.min, jt.max);
+  }
+  *first = a;
+  std::vector<std::string> rows;
+  const Units u = r.declared_units();
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Isometry3d T = tool_pose(r, a + (b - a) * (static_cast<double>(i) / (count - 1)));
+    poses->push_back(T);
+    const Eigen::Vector3d p = T.translation() / u.metres_per_unit(), zyx = zyx_from_rotation(T.linear()) / u.radians_per_unit();
+    std::ostringstream s;
+    s << std::setprecision(15) << p.x() << "," << p.y() << "," << p.z() << "," << zyx.x() << "," << zyx.y() << "," << zyx.z();
+    rows.push_back(s.str());
+  }
+  return rows;
+}
+
+std::string joints_text(const RobotModel& r, const Eigen::VectorXd& q_si) {
+  const Eigen::VectorXd q = r.joints_to_declared(q_si);
+  std::ostringstream s;
+  s << std::setprecision(17);
+  for (int j = 0; j < q.size(); ++j) s << (j ? "," : "") << q[j];
+  return s.str();
+}
+
+TEST(PathCli, WritesThePathTheLibrarySolves) {
+  for (const std::string name : {"puma560", "ur5", "panda"}) {  // mm/deg, m/deg, m/rad
+    TempDir dir("path");
+    const RobotModel r = load_robot(name);
+    Eigen::VectorXd start;
+    std::vector<Eigen::Isometry3d> poses;
+    test::write_file(dir / "in.csv", "x,y,z,a,b,c", path_rows(r, 25, 50 * M_PI / 180, 4, &start, &poses));
+    const test::Process p = run_evoik({"path", "--robot", name, "--targets", (dir / "in.csv").string(), "--out",
+                                       (dir / "out.csv").string(), "--start", joints_text(r, start), "--threads", "2"});
+    ASSERT_EQ(p.code, 0) << p;
+    const auto rows = read_csv(dir / "out.csv");
+    ASSERT_EQ(rows.size(), 26u) << name;
+    std::vector<std::string> header = {"index", "converged", "continuous", "searched", "generations"};
+    for (int j = 1; j <= r.dof(); ++j) header.push_back("q" + std::to_string(j));
+    for (const char* h : {"position_error_mm", "orientation_error_deg", "step_joint", "step"}) header.push_back(h);
+    EXPECT_EQ(rows[0], header);
+
+    SolverOptions o;
+    o.precision = Precision::Float;
+    PathSolver lib(r, o, [] { return make_threads_backend(2); });
+    const std::vector<PathPoint> want = lib.solve(poses, start);
+    const int n = r.dof();
+    for (size_t i = 0; i < want.size(); ++i) {
+      const auto& row = rows[i + 1];
+      ASSERT_EQ(row.size(), header.size());
+      EXPECT_EQ(row[0], std::to_string(i));
+      EXPECT_EQ(row[1], "true");
+      EXPECT_EQ(row[2], want[i].continuous ? "true" : "false");
+      EXPECT_EQ(row[4], std::to_string(want[i].result.generations));
+      const Eigen::VectorXd q = r.joints_to_declared(want[i].result.joints);
+      for (int j = 0; j < n; ++j) EXPECT_NEAR(std::stod(row[static_cast<size_t>(5 + j)]), q[j], 1e-7 * (1 + std::abs(q[j]))) << name << " row " << i;
+      if (want[i].step_joint >= 0) {
+        EXPECT_EQ(row[static_cast<size_t>(7 + n)], std::to_string(want[i].step_joint + 1));
+        EXPECT_NEAR(std::stod(row[static_cast<size_t>(8 + n)]), want[i].step / r.joint_unit_scale(want[i].step_joint), 1e-7);
+      } else {
+        EXPECT_EQ(row[static_cast<size_t>(7 + n)], "");
+      }
+      // the answer reaches its waypoint (reference FK)
+      const Eigen::Isometry3d T = tool_pose(r, want[i].result.joints);
+      EXPECT_LE((T.translation() - poses[i].translation()).norm() * 1000, 1.001) << name << " row " << i;
+    }
+  }
+}
+
+TEST(PathCli, StepLimitsInTheRobotsUnits) {
+  // the Panda declares rad: a path of about 0.035 rad steps is continuous
+  // within 0.1 rad a step and searched (and jumps) within 0.01
+  TempDir dir("path");
+  const RobotModel r = load_robot("panda");
+  Eigen::VectorXd start;
+  std::vector<Eigen::Isometry3d> poses;
+  test::write_file(dir / "in.csv", "x,y,z,a,b,c", path_rows(r, 11, 0.35, 8, &start, &poses));
+  const auto run = [&](const std::string& step) {
+    return run_evoik({"path", "--robot", "panda", "--targets", (dir / "in.csv").string(), "--out", (dir / "out.csv").string(),
+                      "--start", joints_text(r, start), "--max-step-angle", step, "--progress"});
+  };
+  const test::Process loose = run("0.1");
+  EXPECT_EQ(loose.code, 0) << loose;
+  EXPECT_NE(loose.err.find("evoik path: 11 waypoints (11 converged, 0 not continuous, 0 searched), largest step q"), std::string::npos) << loose;
+  EXPECT_NE(loose.err.find(" rad in "), std::string::npos) << loose;
+  const test::Process tight = run("0.01");
+  EXPECT_EQ(tight.code, 1) << "some waypoints jump\n" << tight;
+  const auto rows = read_csv(dir / "out.csv");
+  int searched = 0, discontinuous = 0;
+  for (size_t i = 1; i < rows.size(); ++i) searched += rows[i][3] == "true", discontinuous += rows[i][2] == "false";
+  EXPECT_GE(searched, 5) << tight;
+  EXPECT_GE(discontinuous, 5) << tight;
+}
+
+TEST(PathCli, AnUnreachableWaypointIsExitOne) {
+  TempDir dir("path");
+  const RobotModel r = load_robot("puma560");
+  Eigen::VectorXd start;
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<std::string> rows = path_rows(r, 5, 0.2, 2, &start, &poses);
+  rows[2] = "0,0,5000,0,0,0";  // 5 m up
+  test::write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
+  const test::Process p = run_evoik({"path", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--out",
+                                     (dir / "out.csv").string(), "--start", joints_text(r, start), "--max-generations", "60"});
+  EXPECT_EQ(p.code, 1) << p;
+  const auto out = read_csv(dir / "out.csv");
+  ASSERT_EQ(out.size(), 6u);
+  EXPECT_EQ(out[3][1], "false");
+  EXPECT_EQ(out[3][2], "false");
+  for (size_t i : {1u, 2u, 4u, 5u}) EXPECT_EQ(out[i][2], "true") << "row " << i - 1;
+}
+
+TEST(PathCli, BadInputIsExitTwoWithNoFileLeft) {
+  TempDir dir("path");
+  const fs::path out = dir / "out.csv";
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const std::string good = write("good.csv", "x,y,z,a,b,c\n500,0,500,0,180,0\n");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--targets", write("cols.csv", "x,y,z,a,b,c\n500,0,500,0,180,0\n500,0,500,0,180\n")}, "cols.csv:3: expected 6 values (x,y,z,a,b,c), found 5"},
+      {{"--targets", write("num.csv", "x,y,z,a,b,c\n500,0,500,0,180,0\n\n500,0,abc,0,180,0\n")},
+       "num.csv:4: expected a number in column 3 (z), found 'abc'"},
+      {{"--targets", write("hex.csv", "x,y,z,a,b,c\n0x10,0,500,0,180,0\n")}, "hex.csv:2: expected a number in column 1 (x), found '0x10'"},
+      {{"--targets", write("nan.csv", "x,y,z,a,b,c\n500,0,nan,0,180,0\n")}, "nan.csv:2: expected a finite number in column 3 (z)"},
+      {{"--targets", write("far.csv", "x,y,z,a,b,c\n2e9,0,0,0,0,0\n")}, "far.csv:2: expected a position within"},
+      {{"--targets", write("head.csv", "x,y,z,a,b,c,q1\n500,0,500,0,180,0\n")}, "head.csv:1: expected a header line of 6 columns (x,y,z,a,b,c), found 7"},
+      {{"--targets", write("nohead.csv", "500,0,500,0,180,0\n")}, "nohead.csv:1: expected a header line of 6 columns (x,y,z,a,b,c), found a row of numbers"},
+      {{"--targets", write("empty.csv", "")}, "empty.csv: expected a header line, found an empty file"},
+      {{"--targets", (dir / "missing.csv").string()}, "missing.csv: cannot be read"},
+      {{"--targets", good, "--solutions", "2"}, "--solutions: does not apply to path"},
+      {{"--targets", good, "--max-step-angle", "0"}, "--max-step-angle: expected an angle above 0 (deg), found 0"},
+      {{"--targets", good, "--max-step-length", "-1"}, "--max-step-length: expected a length above 0 (mm), found -1"},
+      {{"--targets", good, "--search-solutions", "1"}, "--search-solutions: expected an integer from 2 to 64, found '1'"},
+      {{"--targets", good, "--start", "0,0,0,0,0,999"}, "--start: expected q6 within"},
+  };
+  for (const auto& [more, says] : cases) {
+    std::vector<std::string> a = {"path", "--robot", "puma560", "--out", out.string()};
+    a.insert(a.end(), more.begin(), more.end());
+    const test::Process p = run_evoik(a);
+    EXPECT_EQ(p.code, 2) << p;
+    EXPECT_NE(p.err.find(says), std::string::npos) << "expected: " << says << "\n" << p;
+    EXPECT_EQ(std::count(p.err.begin(), p.err.end(), '\n'), 1) << "one line\n" << p;
+    EXPECT_FALSE(fs::exists(out)) << p;
+    for (const auto& e : fs::directory_iterator(dir.path()))
+      EXPECT_NE(e.path().filename().string().rfind(".out.csv", 0), 0u) << "a temporary left: " << e.path() << "\n" << p;
+  }
+}
+
+}  // namespace
+}  // namespace evoik
