@@ -15,6 +15,7 @@ add_library(evoik_bench_core STATIC
   solutions.cpp
   orientation.cpp
   reach.cpp
+  path.cpp
   report.cpp)
 # users include "bench/stats.hpp" etc.
 target_include_directories(evoik_bench_core PUBLIC ${PROJECT_SOURCE_DIR})

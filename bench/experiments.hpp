@@ -269,6 +269,35 @@ nlohmann::json reach_json(const std::vector<ReachRow>& rows);
 std::string reach_csv(const std::vector<ReachRow>& rows);
 std::string reach_markdown(const std::vector<ReachRow>& rows);
 
+// ---- paths (evoik/path.hpp) -------------------------------------------------------
+
+struct PathConfig {
+  std::vector<std::string> robots;
+  int paths = 20;           ///< joint-space segments per robot
+  int waypoints = 50;       ///< per segment
+  double reach_deg = 60;    ///< how far each joint moves along a segment, at most (0.1 m per 60 deg for prismatic)
+  Tolerance tolerance = paper_tolerance();
+  std::uint64_t seed = 1;
+  int kdl_max_iterations = 500;
+};
+
+struct PathRow {
+  std::string robot, solver, tolerance;
+  int dof = 0, waypoints = 0;
+  int solved = 0;      ///< reference FK within both tolerances, and the limits
+  int continuous = 0;  ///< solved, no joint more than 30 deg / 0.1 m from the previous solved answer
+  int searched = 0;    ///< evoik path: waypoints where the nearest-solutions search ran
+  double largest_step = 0;  ///< over solved waypoints, in units of the allowed step
+  std::vector<double> time_us;  ///< per waypoint
+};
+
+/// One thread, every waypoint timed: evoik's PathSolver, evoik from home per
+/// waypoint, and KDL's LMA and NR_JL from the previous answer.
+std::vector<PathRow> run_path(const PathConfig& config);
+nlohmann::json path_json(const std::vector<PathRow>& rows);
+std::string path_csv(const std::vector<PathRow>& rows);
+std::string path_markdown(const std::vector<PathRow>& rows);
+
 // ---- helpers --------------------------------------------------------------------
 
 /// A Markdown table with padded columns.

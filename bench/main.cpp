@@ -221,6 +221,21 @@ int main(int argc, char** argv) {
   rc->add_option("--caps", rc_caps, "comma-separated generation caps, a map each")->capture_default_str();
   rc->add_option("--threads", rc_threads, "threads backend workers (0: all cores)")->capture_default_str();
 
+  // path
+  Common pac;
+  PathConfig pa_c;
+  std::string pa_robots;
+  CLI::App* pa = app.add_subcommand("path", "paths (evoik path) along joint-space segments: continuity and time per waypoint, beside evoik from home and KDL from the previous answer");
+  pa->add_option("--robots", pa_robots, "comma-separated robots (default: the whole catalog)");
+  pa->add_option("--paths", pa_c.paths, "segments per robot")->capture_default_str();
+  pa->add_option("--waypoints", pa_c.waypoints, "waypoints per segment")->capture_default_str();
+  pa->add_option("--reach", pa_c.reach_deg, "how far each joint moves along a segment at most, deg")->capture_default_str();
+  pa->add_option("--kdl-max-iterations", pa_c.kdl_max_iterations, "KDL iteration budget per solve")->capture_default_str();
+  pa->add_option("--seed", pac.seed, "seed of the segments and of the solver's random streams")->capture_default_str();
+  pa->add_option("--out", pac.out, "directory for path.csv and path.json");
+  pa->add_flag("--json", pac.json, "print JSON on stdout instead of a table");
+  pa->add_flag("--quiet", pac.quiet, "no progress on stderr");
+
   // report
   Common rpc;
   bool rp_no_opencl = false, rp_tiny = false;
@@ -452,6 +467,19 @@ int main(int argc, char** argv) {
       nlohmann::json backends = nlohmann::json::object();
       for (const ReachRow& r : rows) backends[r.backend] = r.description;
       emit_rows(rcc, "reach", reach_csv(rows), reach_json(rows), reach_markdown(rows), {{"backends", backends}});
+      return 0;
+    }
+    if (pa->parsed()) {
+      Progress::set_quiet(pac.quiet);
+      PathConfig c = pa_c;
+      c.robots = pa_robots.empty() ? peer_robots() : split(pa_robots);
+      c.seed = pac.seed;
+      if (c.paths < 1) throw InputError("--paths: expected >= 1");
+      if (c.waypoints < 2) throw InputError("--waypoints: expected >= 2");
+      if (!(c.reach_deg > 0)) throw InputError("--reach: expected > 0 deg");
+      if (c.kdl_max_iterations < 1) throw InputError("--kdl-max-iterations: expected >= 1");
+      const auto rows = run_path(c);
+      emit_rows(pac, "path", path_csv(rows), path_json(rows), path_markdown(rows), {{"kdl", kdl_description()}});
       return 0;
     }
     if (rp->parsed()) {

@@ -40,6 +40,10 @@ if(EVOIK_BUILD_BENCH AND TARGET evoik-bench)
     "reach|--robots|scara|--cells|2|--directions|2|--caps|5,20|--quiet|--json|--out|${_bench_out}/reach"
     -DOUT=${_bench_out}/reach -DJSON=object "-DFILES=reach.csv|reach.json"
     "-DCONTAINS=reach.csv|robot,backend,orientation,voxel_mm")
+  evoik_bench_smoke(bench.path
+    "path|--robots|scara,ur5|--paths|2|--waypoints|4|--kdl-max-iterations|50|--quiet|--json|--out|${_bench_out}/path"
+    -DOUT=${_bench_out}/path -DJSON=object "-DFILES=path.csv|path.json"
+    "-DCONTAINS=path.csv|robot,dof,solver,tolerance,waypoints")
   evoik_bench_smoke(bench.report
     "report|--tiny|--no-opencl|--quiet|--out|${_bench_out}/report"
     -DOUT=${_bench_out}/report "-DFILES=report.md|table2.csv|fig1.csv|peers.csv|throughput.csv|solutions.csv"

@@ -206,6 +206,32 @@ TEST(PathSearch, SameAnswersEveryRunAndBadInputRefused) {
   EXPECT_THROW(PathSolver(ur5, SolverOptions{}, threads(), bad), InputError);
 }
 
+TEST(PathTurns, WholeTurnsWithinTheLimits) {
+  const RobotModel ur5 = load_robot("ur5");  // every joint +-360 deg
+  Eigen::VectorXd previous = Eigen::VectorXd::Zero(6), q = previous;
+  previous[0] = 359 * kDeg;
+  q[0] = -1e-4 * kDeg;  // a turn up: 359.9999, inside
+  EXPECT_NEAR(nearest_turns(ur5, previous, q)[0], (360 - 1e-4) * kDeg, 1e-12);
+  q[0] = 1e-4 * kDeg;  // a turn up is past +360 by 1e-4 deg: only with slack, and clamped
+  EXPECT_EQ(nearest_turns(ur5, previous, q)[0], q[0]);
+  EXPECT_EQ(nearest_turns(ur5, previous, q, 1e-3 * kDeg)[0], 2 * M_PI);
+  EXPECT_EQ(nearest_turns(ur5, previous, q, 1e-5 * kDeg)[0], q[0]) << "past by more than the slack";
+  q[0] = 100 * kDeg;  // nearer as it is than a turn away
+  EXPECT_EQ(nearest_turns(ur5, previous, q)[0], q[0]);
+  // a joint of a turn or less (the Kuka's J1, +-185 deg is more; the Puma's J1, +-160, less)
+  const RobotModel puma = load_robot("puma560");
+  Eigen::VectorXd pp = Eigen::VectorXd::Zero(6), pq = pp;
+  pp[0] = 150 * kDeg;
+  pq[0] = -150 * kDeg;
+  EXPECT_EQ(nearest_turns(puma, pp, pq)[0], pq[0]);
+  pp[5] = 250 * kDeg;  // the Puma's J6, +-266 deg
+  pq[5] = -100 * kDeg;
+  EXPECT_NEAR(nearest_turns(puma, pp, pq)[5], 260 * kDeg, 1e-12);
+  // a continuous joint: any number of turns
+  const RobotModel spin("spin", DhConvention::Standard, {}, {Joint{JointType::Revolute, 0.1, 0, 0, 0, false, 0, 0}});
+  EXPECT_NEAR(nearest_turns(spin, Eigen::VectorXd::Constant(1, 710 * kDeg), Eigen::VectorXd::Constant(1, 10 * kDeg))[0], 730 * kDeg, 1e-12);
+}
+
 TEST(PathTurns, AContinuousJointIsUnwrapped) {
   // one continuous joint turning 720 deg in 5 deg steps: the answers count the turns
   const RobotModel spin("spin", DhConvention::Standard, {}, {Joint{JointType::Revolute, 0.3, 0, 0, 0, false, 0, 0},

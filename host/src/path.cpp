@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "evoik/errors.hpp"
+#include "evoik/kinematics.hpp"
+#include "evoik/pose.hpp"
 
 namespace evoik {
 
@@ -18,6 +20,26 @@ void PathOptions::validate() const {
   if (!(max_step_m > 0) || !std::isfinite(max_step_m)) bad("max_step_m: expected a finite length > 0 (m)", max_step_m);
   if (search_solutions < 2 || search_solutions > 64) bad("search_solutions: expected 2 to 64", search_solutions);
   if (search_generations < 1) bad("search_generations: expected 1 or more", search_generations);
+}
+
+Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& previous, Eigen::VectorXd q, double slack_rad) {
+  const double turn = 2.0 * M_PI;
+  for (int j = 0; j < robot.dof(); ++j) {
+    const Joint& jt = robot.joint(j);
+    if (jt.type != JointType::Revolute) continue;
+    const double best = q[j] + turn * std::round((previous[j] - q[j]) / turn);
+    if (!jt.limited) {
+      q[j] = best;
+      continue;
+    }
+    if (jt.max - jt.min <= turn) continue;
+    double chosen = q[j];
+    for (double c : {best, best - turn, best + turn})
+      if (c >= jt.min - slack_rad && c <= jt.max + slack_rad && std::abs(c - previous[j]) < std::abs(chosen - previous[j]))
+        chosen = std::clamp(c, jt.min, jt.max);
+    q[j] = chosen;
+  }
+  return q;
 }
 
 std::pair<int, double> largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to,
@@ -39,31 +61,37 @@ std::pair<int, double> largest_step(const RobotModel& robot, const Eigen::Vector
 
 namespace {
 
-/// `q` with its revolute joints moved by whole turns (the same pose) to lie
-/// nearest `previous`: any number of turns for a continuous joint, within the
-/// limits for a joint whose range exceeds a turn.
-Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& previous, Eigen::VectorXd q) {
-  for (int j = 0; j < robot.dof(); ++j) {
-    const Joint& jt = robot.joint(j);
-    if (jt.type != JointType::Revolute) continue;
-    const double turn = 2.0 * M_PI;
-    const double best = q[j] + turn * std::round((previous[j] - q[j]) / turn);
-    if (!jt.limited) {
-      q[j] = best;
-      continue;
-    }
-    if (jt.max - jt.min <= turn) continue;
-    // a turn from an answer at a limit lands past the other by the answer's
-    // rounding (a joint at +360 deg found at 1e-7 rad): clamped, within 1e-6 rad
-    // (1 micrometre at a metre)
-    constexpr double kSlack = 1e-6;
-    double chosen = q[j];
-    for (double c : {best, best - turn, best + turn})
-      if (c >= jt.min - kSlack && c <= jt.max + kSlack && std::abs(c - previous[j]) < std::abs(chosen - previous[j]))
-        chosen = std::clamp(c, jt.min, jt.max);
-    q[j] = chosen;
+/// The errors of joints q at a target, from the reference FK, as the solver
+/// measures them (mm; deg of the whole rotation, of the z axes, or none).
+std::pair<double, double> reference_errors(const RobotModel& robot, const Eigen::VectorXd& q, const Eigen::Isometry3d& target,
+                                           Orientation o) {
+  const Eigen::Isometry3d T = tool_pose(robot, q);
+  const double mm = (T.translation() - target.translation()).norm() * 1000.0;
+  double deg = 0;
+  if (o == Orientation::Full) deg = rotation_distance(T.linear(), target.linear()) * 180.0 / M_PI;
+  if (o == Orientation::ZAxis) {
+    const Eigen::Vector3d z = T.linear().col(2), zt = target.linear().col(2);
+    deg = std::atan2(z.cross(zt).norm(), z.dot(zt)) * 180.0 / M_PI;
   }
-  return q;
+  return {mm, deg};
+}
+
+/// nearest_turns, where a clamped joint keeps the pose within the tolerances
+/// (checked with the reference FK, whose errors are then the answer's).
+void unwind(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target, const Eigen::VectorXd& previous,
+            Eigen::VectorXd& q, double& position_error_mm, double& orientation_error_deg) {
+  const Eigen::VectorXd exact = nearest_turns(robot, previous, q);
+  const Eigen::VectorXd near = nearest_turns(robot, previous, q, o.tolerance_orientation_deg * M_PI / 180.0);
+  if (near != exact) {
+    const auto [mm, deg] = reference_errors(robot, near, target, o.orientation);
+    if (mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg) {
+      q = near;
+      position_error_mm = mm;
+      orientation_error_deg = deg;
+      return;
+    }
+  }
+  q = exact;
 }
 
 }  // namespace
@@ -144,7 +172,8 @@ PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
   p.start = m.previous;
   PathPoint pt;
   pt.result = std::move(m.main.solve_batch({p}).front());
-  pt.result.joints = nearest_turns(robot, m.previous, pt.result.joints);
+  if (pt.result.converged())
+    unwind(robot, m.options, waypoint, m.previous, pt.result.joints, pt.result.position_error_mm, pt.result.orientation_error_deg);
   auto [joint, ratio] = largest_step(robot, m.previous, pt.result.joints, m.path);
   if (pt.result.converged() && ratio > 1.0) {
     // jumped: the solutions nearest the previous answer, and the one that moves least
@@ -152,7 +181,7 @@ PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
     Result s = std::move(m.searcher().solve_batch({p}).front());
     const Solution* best = nullptr;
     for (Solution& x : s.solutions) {
-      x.joints = nearest_turns(robot, m.previous, x.joints);
+      unwind(robot, m.options, waypoint, m.previous, x.joints, x.position_error_mm, x.orientation_error_deg);
       const auto [j, r] = largest_step(robot, m.previous, x.joints, m.path);
       if (r < ratio) {
         best = &x;

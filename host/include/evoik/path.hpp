@@ -7,7 +7,9 @@
 // is then moved by whole turns (the same pose) to lie nearest the previous
 // one: any number of turns for a continuous joint, so that its value passes
 // +-180 deg without a jump, within the limits where a joint's range exceeds a
-// turn (the Puma's J6, the UR5's joints). Where the answer still jumps
+// turn (the Puma's J6, the UR5's joints; a joint a hair past a limit after
+// the turn is clamped to it where the pose stays within the tolerances, by the
+// reference FK). Where the answer still jumps
 // (a joint moves more than the allowed step), the waypoint is solved again
 // asking for several solutions nearest the previous answer (SolverOptions::
 // solutions, nearest_first), and the nearest is taken. A waypoint whose answer
@@ -90,5 +92,13 @@ class PathSolver {
 /// revolute joints modulo a turn): {-1, 0} where none moved.
 std::pair<int, double> largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to,
                                     const PathOptions& options);
+
+/// `q` with its revolute joints moved by whole turns (the same pose) to lie
+/// nearest `previous`: by any number of turns for a continuous joint; within
+/// the limits for a joint whose range exceeds a turn, where a value past a
+/// limit by at most slack_rad counts as at the limit (and is clamped to it:
+/// an answer found a hair beyond the other side of a turn). Other joints are
+/// left as they are.
+Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& previous, Eigen::VectorXd q, double slack_rad = 0);
 
 }  // namespace evoik
