@@ -239,7 +239,7 @@ int main(int argc, char** argv) {
   // report
   Common rpc;
   bool rp_no_opencl = false, rp_tiny = false;
-  CLI::App* rp = app.add_subcommand("report", "quick version of everything, written to DIR/report.md");
+  CLI::App* rp = app.add_subcommand("report", "quick version of table2, rows, figures, peers, throughput and solutions, written to DIR/report.md");
   rp->add_option("--out", rpc.out, "output directory")->required();
   rp->add_option("--seed", rpc.seed, "seed")->capture_default_str();
   rp->add_option("--device", rpc.device, "OpenCL device: index or name substring");
