@@ -77,7 +77,7 @@ PathRow run_solver(const RobotModel& robot, const std::string& solver, const std
       const bool inside = respects_limits ? robot.within_limits(q, 1e-9) : within_limits_mod_2pi(robot, q);
       if (!within(pose_error(robot, q, w), c.tolerance) || !inside) continue;
       ++row.solved;
-      const double ratio = largest_step(robot, previous, q, limits).second;
+      const double ratio = largest_step(robot, previous, q, limits).ratio;
       row.largest_step = std::max(row.largest_step, ratio);
       if (ratio <= 1.0) ++row.continuous;
       previous = q;
@@ -111,9 +111,10 @@ std::vector<PathRow> run_path(const PathConfig& c) {
     }
     {
       Solver solver(robot, o, make_threads_backend(1));
-      rows.push_back(run_solver(robot, "evoik from home (each waypoint alone)", segments, c, [](const Eigen::VectorXd&) {},
-                                [&](const Eigen::Isometry3d& w, const Eigen::VectorXd&, Eigen::VectorXd& q, bool&) {
-                                  q = solver.solve(w).joints;
+      rows.push_back(run_solver(robot, "evoik from home (each waypoint alone, unwound)", segments, c, [](const Eigen::VectorXd&) {},
+                                [&](const Eigen::Isometry3d& w, const Eigen::VectorXd& previous, Eigen::VectorXd& q, bool&) {
+                                  // whole turns taken out, so that the jumps counted are other branches
+                                  q = nearest_turns(robot, previous, solver.solve(w).joints);
                                 },
                                 true));
     }

@@ -46,21 +46,32 @@ TEST(PathStep, JointsInTheirOwnUnits) {
   PathOptions o;
   Eigen::VectorXd a = Eigen::VectorXd::Zero(4), b = a;
   b << 10 * kDeg, -12 * kDeg, -0.05, 0;
-  auto [j, r] = largest_step(scara, a, b, o);
-  EXPECT_EQ(j, 2) << "5 cm of 10 cm beats 12 deg of 30";
-  EXPECT_NEAR(r, 0.5, 1e-12);
+  Step s = largest_step(scara, a, b, o);
+  EXPECT_EQ(s.joint, 2) << "5 cm of 10 cm beats 12 deg of 30";
+  EXPECT_NEAR(s.ratio, 0.5, 1e-12);
+  EXPECT_NEAR(s.amount, 0.05, 1e-15) << "metres";
+  EXPECT_NEAR(s.norm, 1.0 / 3 + 0.4 + 0.5, 1e-12) << "the sum over the joints";
   b[3] = 350 * kDeg;  // a limited joint goes the whole way
-  std::tie(j, r) = largest_step(scara, a, b, o);
-  EXPECT_EQ(j, 3);
-  EXPECT_NEAR(r, 350.0 / 30.0, 1e-12);
+  s = largest_step(scara, a, b, o);
+  EXPECT_EQ(s.joint, 3);
+  EXPECT_NEAR(s.ratio, 350.0 / 30.0, 1e-12);
+  EXPECT_NEAR(s.amount, 350 * kDeg, 1e-12) << "radians";
   // a continuous joint (no limits) is measured modulo a turn
   const RobotModel spin("spin", DhConvention::Standard, {}, {Joint{JointType::Revolute, 0.1, 0, 0, 0, false, 0, 0}});
-  std::tie(j, r) = largest_step(spin, Eigen::VectorXd::Constant(1, 175 * kDeg), Eigen::VectorXd::Constant(1, -175 * kDeg), o);
-  EXPECT_EQ(j, 0);
-  EXPECT_NEAR(r, 10.0 / 30.0, 1e-12);
-  std::tie(j, r) = largest_step(scara, a, a, o);
-  EXPECT_EQ(j, -1);
-  EXPECT_EQ(r, 0.0);
+  s = largest_step(spin, Eigen::VectorXd::Constant(1, 175 * kDeg), Eigen::VectorXd::Constant(1, -175 * kDeg), o);
+  EXPECT_EQ(s.joint, 0);
+  EXPECT_NEAR(s.ratio, 10.0 / 30.0, 1e-12);
+  EXPECT_NEAR(s.amount, 10 * kDeg, 1e-12);
+  s = largest_step(scara, a, a, o);
+  EXPECT_EQ(s.joint, -1);
+  EXPECT_EQ(s.ratio, 0.0);
+  EXPECT_EQ(s.norm, 0.0);
+  // a step of 1e-320 rad allowed: the amount is still the joint's move (not rebuilt from the ratio)
+  PathOptions tiny;
+  tiny.max_step_rad = 1e-300;
+  s = largest_step(scara, a, b, tiny);
+  EXPECT_EQ(s.joint, 3);
+  EXPECT_NEAR(s.amount, 350 * kDeg, 1e-12);
 }
 
 class PathCatalog : public ::testing::TestWithParam<std::string> {};
@@ -70,7 +81,7 @@ TEST_P(PathCatalog, JointSpacePathsAreFollowedContinuously) {
   std::mt19937_64 rng(21);
   SolverOptions so;
   PathSolver path(r, so, threads());
-  Solver independent(r, so, make_threads_backend(1));
+  Solver plain(r, so, make_threads_backend(1));
   int points = 0, continuous = 0, searched = 0, independent_jumps = 0;
   double largest = 0;
   for (int k = 0; k < 6; ++k) {
@@ -88,35 +99,49 @@ TEST_P(PathCatalog, JointSpacePathsAreFollowedContinuously) {
       EXPECT_LE((T.translation() - targets[i].translation()).norm() * 1000, 1.0 * 1.001) << "reference FK, waypoint " << i;
       EXPECT_LE(rotation_distance(T.linear(), targets[i].linear()) / kDeg, 0.5 * 1.001) << "reference FK, waypoint " << i;
       EXPECT_TRUE(r.within_limits(p.result.joints, 1e-9));
-      const auto [j, ratio] = largest_step(r, previous, p.result.joints, path.path_options());
-      EXPECT_EQ(p.step_joint, j);
-      EXPECT_NEAR(p.step, ratio * (j >= 0 && r.joint(j).type == JointType::Prismatic ? 0.1 : 30 * kDeg), 1e-12);
-      EXPECT_EQ(p.continuous, ratio <= 1.0);
+      ASSERT_FALSE(p.result.solutions.empty());
+      EXPECT_EQ(p.result.solutions[0].joints, p.result.joints) << "the answer first";
+      const Step st = largest_step(r, previous, p.result.joints, path.path_options());
+      EXPECT_EQ(p.step.joint, st.joint);
+      EXPECT_EQ(p.step.amount, st.amount);
+      EXPECT_EQ(p.continuous, st.ratio <= 1.0);
       continuous += p.continuous;
       searched += p.searched;
-      largest = std::max(largest, p.step);
-      previous = p.result.joints;
-      // the same waypoint solved from home, as a batch would
-      ProblemSetup alone;
-      alone.id = static_cast<std::uint32_t>(i);
-      alone.target = targets[i];
-      const Result from_home = independent.solve_batch({alone}).front();
-      if (i > 0 && from_home.converged() && largest_step(r, got[i - 1].result.joints, from_home.joints, path.path_options()).second > 1)
+      if (st.joint >= 0 && r.joint(st.joint).type == JointType::Revolute) largest = std::max(largest, st.amount);
+      // waypoint i is problem id i, solved from the previous answer: the same answer, whole turns aside
+      ProblemSetup same;
+      same.id = static_cast<std::uint32_t>(i);
+      same.target = targets[i];
+      same.start = previous;
+      if (!p.searched) {
+        const Result alone = plain.solve_batch({same}).front();
+        EXPECT_TRUE(test::matrix_near(nearest_turns(r, previous, alone.joints, 0.5 * kDeg), p.result.joints, 1e-12)) << "waypoint " << i;
+        EXPECT_EQ(alone.generations, p.result.generations);
+      }
+      // the same waypoint solved from home, as a batch would, whole turns taken out
+      same.start = r.home();
+      const Result from_home = plain.solve_batch({same}).front();
+      if (i > 0 && from_home.converged() &&
+          largest_step(r, previous, nearest_turns(r, previous, from_home.joints), path.path_options()).ratio > 1)
         ++independent_jumps;
+      previous = p.result.joints;
     }
   }
   std::cout << "[ path     ] " << GetParam() << ": " << continuous << "/" << points << " continuous, " << searched
-            << " searched, largest step " << largest / kDeg << " (deg or 1/30 of 0.1 m); solved from home instead, "
-            << independent_jumps << " would jump" << std::endl;
-  // every waypoint has a continuous solution (the segment's joints, about 2 deg a step)
+            << " searched, largest revolute step " << largest / kDeg << " deg; solved from home instead, " << independent_jumps
+            << " would change branch" << std::endl;
+  // every waypoint has a continuous solution (the segment's joints, at most 1.3 deg a step)
   EXPECT_EQ(continuous, points);
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalog, PathCatalog, ::testing::ValuesIn(catalog_names()), test::StringParamName());
 
+/// Candidate a is the better answer: continuous before not, then the smaller move over all joints.
+bool better(const Step& a, const Step& b) { return (a.ratio <= 1) != (b.ratio <= 1) ? a.ratio <= 1 : a.norm < b.norm; }
+
 TEST(PathSearch, TakesTheSolutionThatMovesLeast) {
   // a step allowed so small that every waypoint searches: the answer is the
-  // one of the plain solve's and the search's solutions that moves least
+  // candidate (the plain solve's answer and the search's solutions) that moves least
   const RobotModel puma = load_robot("puma560");
   SolverOptions so;
   PathOptions po;
@@ -135,27 +160,84 @@ TEST(PathSearch, TakesTheSolutionThatMovesLeast) {
     ASSERT_TRUE(p.result.converged());
     if (i == 0) {  // the start reaches the first waypoint as it is: no step
       EXPECT_FALSE(p.searched);
-      EXPECT_EQ(p.step_joint, -1);
+      EXPECT_EQ(p.step.joint, -1);
       EXPECT_TRUE(p.continuous);
       continue;
     }
     EXPECT_TRUE(p.searched);
     EXPECT_FALSE(p.continuous);
-    ASSERT_GE(p.result.solutions.size(), 2u) << "the search's solutions are kept";
+    ASSERT_GE(p.result.solutions.size(), 3u) << "the plain answer and the search's";
+    EXPECT_EQ(p.result.solutions[0].joints, p.result.joints) << "the answer first";
     ProblemSetup same;
     same.id = static_cast<std::uint32_t>(i);
     same.target = targets[i];
     same.start = previous;
     const Result alone = plain.solve_batch({same}).front();
-    double least = largest_step(puma, previous, alone.joints, po).second;  // (the plain answer, before whole turns)
-    for (const Solution& x : p.result.solutions) least = std::min(least, largest_step(puma, previous, x.joints, po).second);
-    const double chosen = largest_step(puma, previous, p.result.joints, po).second;
-    EXPECT_LE(chosen, least * (1 + 1e-12)) << "waypoint " << i;
-    EXPECT_GE(p.result.generations, alone.generations) << "both solves' generations";
-    const Eigen::Isometry3d T = tool_pose(puma, p.result.joints);
-    EXPECT_LE((T.translation() - targets[i].translation()).norm() * 1000, 1.001);
+    EXPECT_GT(p.result.generations, alone.generations) << "both solves' generations";
+    // the plain answer is among the candidates, unwound
+    Solution unwound{alone.joints, alone.position_error_mm, alone.orientation_error_deg, 0};
+    unwind_turns(puma, so, targets[i], previous, unwound);
+    bool found = false;
+    for (const Solution& x : p.result.solutions) found = found || x.joints == unwound.joints;
+    EXPECT_TRUE(found) << "waypoint " << i;
+    const Step chosen = largest_step(puma, previous, p.result.joints, po);
+    EXPECT_EQ(p.step.joint, chosen.joint);
+    for (const Solution& x : p.result.solutions) {
+      EXPECT_EQ(x.joints, nearest_turns(puma, previous, x.joints, 0.5 * kDeg)) << "every candidate unwound";
+      EXPECT_FALSE(better(largest_step(puma, previous, x.joints, po), chosen)) << "waypoint " << i;
+      const Eigen::Isometry3d T = tool_pose(puma, x.joints);
+      EXPECT_LE((T.translation() - targets[i].translation()).norm() * 1000, 1.001);
+    }
     previous = p.result.joints;
   }
+  // searched paths are the same every run
+  const std::vector<PathPoint> again = path.solve(targets, q.front());
+  for (size_t i = 0; i < got.size(); ++i) EXPECT_EQ(again[i].result.joints, got[i].result.joints) << i;
+}
+
+TEST(PathSearch, ContinuousBeforeSmallerOverall) {
+  // the candidate order: any continuous one before any other, then the smaller move over all joints
+  const auto step = [](double ratio, double norm) {
+    Step s;
+    s.joint = 0;
+    s.ratio = ratio;
+    s.norm = norm;
+    return s;
+  };
+  const Step one_far = step(1.2, 1.2), all_near = step(0.9, 2.0), two_far = step(5.0, 7.0);
+  EXPECT_TRUE(better(all_near, one_far));
+  EXPECT_TRUE(better(one_far, two_far));
+  // a UR5 path past its last joint's +360 deg (the targets of a wrist turning on past the limit):
+  // where the wrist cannot go on, the answer turns the wrist back (one joint, 355 deg) rather than
+  // swing the whole arm (each joint less, 600 deg in all)
+  const RobotModel ur5 = load_robot("ur5");
+  RobotModel free_wrist = ur5;  // the same chain with J6 unlimited, to make the targets
+  std::vector<Joint> joints = ur5.joints();
+  joints[5].limited = false;
+  const RobotModel spun("ur5 free J6", ur5.convention(), ur5.declared_units(), joints, ur5.home(), ur5.T_flange_tool());
+  Eigen::VectorXd start(6);
+  start << 10, -60, 80, -20, 30, 340;
+  start *= kDeg;
+  std::vector<Eigen::Isometry3d> targets;
+  for (int i = 0; i <= 8; ++i) {
+    Eigen::VectorXd q = start;
+    q[0] += 0.5 * i * kDeg;
+    q[5] += 5 * i * kDeg;  // 340 to 380 deg
+    targets.push_back(tool_pose(spun, q));
+  }
+  PathSolver path(ur5, SolverOptions{}, threads());
+  const std::vector<PathPoint> got = path.solve(targets, start);
+  int jumps = 0;
+  for (size_t i = 0; i < got.size(); ++i) {
+    ASSERT_TRUE(got[i].result.converged()) << i;
+    if (got[i].continuous) continue;
+    ++jumps;
+    // the jump: J6 back by about a turn, the rest of the arm where it was
+    EXPECT_EQ(got[i].step.joint, 5) << "waypoint " << i;
+    const Eigen::VectorXd d = got[i].result.joints - got[i - 1].result.joints;
+    EXPECT_LT(d.head(5).cwiseAbs().maxCoeff(), 5 * kDeg) << "waypoint " << i << ": " << (d / kDeg).transpose();
+  }
+  EXPECT_EQ(jumps, 1) << "one wrist turn back, where J6 would pass +360 deg";
 }
 
 TEST(PathSearch, AnUnreachableWaypointIsSkippedOver) {
@@ -173,12 +255,19 @@ TEST(PathSearch, AnUnreachableWaypointIsSkippedOver) {
   EXPECT_FALSE(got[1].result.converged());
   EXPECT_FALSE(got[1].continuous);
   EXPECT_FALSE(got[1].searched);
+  EXPECT_EQ(got[1].step.joint, -1) << "a waypoint not reached has no step";
   ASSERT_TRUE(got[2].result.converged());
   // measured from the last converged answer, waypoint 0's
-  const auto [j, r] = largest_step(puma, got[0].result.joints, got[2].result.joints, path.path_options());
-  EXPECT_EQ(got[2].step_joint, j);
-  EXPECT_NEAR(got[2].step, r * 30 * kDeg, 1e-12);
+  const Step st = largest_step(puma, got[0].result.joints, got[2].result.joints, path.path_options());
+  EXPECT_EQ(got[2].step.joint, st.joint);
+  EXPECT_EQ(got[2].step.amount, st.amount);
   EXPECT_TRUE(got[2].continuous);
+  // without a start, the first waypoint has nothing to be continuous with (from home, 100 deg away or not)
+  const std::vector<PathPoint> unstarted = path.solve({targets[0], targets[2]});
+  EXPECT_TRUE(unstarted[0].continuous);
+  EXPECT_FALSE(unstarted[0].searched);
+  EXPECT_EQ(unstarted[0].step.joint, -1);
+  EXPECT_GE(unstarted[1].step.joint, 0) << "the second is measured from the first";
 }
 
 TEST(PathSearch, SameAnswersEveryRunAndBadInputRefused) {
@@ -230,6 +319,35 @@ TEST(PathTurns, WholeTurnsWithinTheLimits) {
   // a continuous joint: any number of turns
   const RobotModel spin("spin", DhConvention::Standard, {}, {Joint{JointType::Revolute, 0.1, 0, 0, 0, false, 0, 0}});
   EXPECT_NEAR(nearest_turns(spin, Eigen::VectorXd::Constant(1, 710 * kDeg), Eigen::VectorXd::Constant(1, 10 * kDeg))[0], 730 * kDeg, 1e-12);
+}
+
+TEST(PathTurns, AClampedTurnKeepsThePoseWithinTheTolerances) {
+  // the UR5's J1 at 0.05 deg, from 359.5: a turn up lands 0.05 deg past +360, within the
+  // 0.5 deg slack; clamped to 360 the tool moves about 0.6 mm (0.05 deg at 0.65 m)
+  const RobotModel ur5 = load_robot("ur5");
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6), previous = q;
+  q << 0.05, -60, 80, -20, 30, 40;
+  q *= kDeg;
+  previous = q;
+  previous[0] = 359.5 * kDeg;
+  const Eigen::Isometry3d target = tool_pose(ur5, q);
+  Eigen::VectorXd at_limit = q;
+  at_limit[0] = 2 * M_PI;
+  const double moved_mm = (tool_pose(ur5, at_limit).translation() - target.translation()).norm() * 1000;
+  ASSERT_GT(moved_mm, 0.3);
+  ASSERT_LT(moved_mm, 1.0);
+  SolverOptions loose;  // 1 mm: clamped, and the errors are the reference's
+  Solution s{q, 0.01, 0.01, 1};
+  unwind_turns(ur5, loose, target, previous, s);
+  EXPECT_EQ(s.joints[0], 2 * M_PI);
+  EXPECT_NEAR(s.position_error_mm, moved_mm, 1e-9);
+  EXPECT_NEAR(s.orientation_error_deg, 0.05, 1e-6);
+  SolverOptions tight;  // 0.2 mm: the clamped pose is out, the joint stays (no turn without the clamp)
+  tight.tolerance_position_mm = 0.2;
+  Solution t{q, 0.01, 0.01, 1};
+  unwind_turns(ur5, tight, target, previous, t);
+  EXPECT_EQ(t.joints, q);
+  EXPECT_EQ(t.position_error_mm, 0.01);
 }
 
 TEST(PathTurns, AContinuousJointIsUnwrapped) {

@@ -91,9 +91,9 @@ TEST(PathCli, WritesThePathTheLibrarySolves) {
       EXPECT_EQ(row[4], std::to_string(want[i].result.generations));
       const Eigen::VectorXd q = r.joints_to_declared(want[i].result.joints);
       for (int j = 0; j < n; ++j) EXPECT_NEAR(std::stod(row[static_cast<size_t>(5 + j)]), q[j], 1e-7 * (1 + std::abs(q[j]))) << name << " row " << i;
-      if (want[i].step_joint >= 0) {
-        EXPECT_EQ(row[static_cast<size_t>(7 + n)], std::to_string(want[i].step_joint + 1));
-        EXPECT_NEAR(std::stod(row[static_cast<size_t>(8 + n)]), want[i].step / r.joint_unit_scale(want[i].step_joint), 1e-7);
+      if (want[i].step.joint >= 0) {
+        EXPECT_EQ(row[static_cast<size_t>(7 + n)], std::to_string(want[i].step.joint + 1));
+        EXPECT_NEAR(std::stod(row[static_cast<size_t>(8 + n)]), want[i].step.amount / r.joint_unit_scale(want[i].step.joint), 1e-7);
       } else {
         EXPECT_EQ(row[static_cast<size_t>(7 + n)], "");
       }
@@ -129,6 +129,80 @@ TEST(PathCli, StepLimitsInTheRobotsUnits) {
   EXPECT_GE(discontinuous, 5) << tight;
 }
 
+TEST(PathCli, StepLimitsInDegreesAndMillimetres) {
+  // the Puma (deg): steps of at most 1.2 deg are continuous within 5 deg, not within 0.5
+  TempDir dir("path");
+  const RobotModel puma = load_robot("puma560");
+  Eigen::VectorXd start;
+  std::vector<Eigen::Isometry3d> poses;
+  test::write_file(dir / "in.csv", "x,y,z,a,b,c", path_rows(puma, 11, 12 * M_PI / 180, 6, &start, &poses));
+  const auto run = [&](const std::string& robot, const std::string& start_text, std::vector<std::string> more) {
+    std::vector<std::string> a = {"path", "--robot", robot, "--targets", (dir / "in.csv").string(), "--out", (dir / "out.csv").string(),
+                                  "--start", start_text, "--progress"};
+    a.insert(a.end(), more.begin(), more.end());
+    return run_evoik(a);
+  };
+  EXPECT_EQ(run("puma560", joints_text(puma, start), {"--max-step-angle", "5"}).code, 0);
+  const test::Process tight = run("puma560", joints_text(puma, start), {"--max-step-angle", "0.5"});
+  EXPECT_EQ(tight.code, 1) << tight;
+  EXPECT_NE(tight.err.find(" deg in "), std::string::npos) << tight;
+  // the Scara's prismatic J3 (mm): a path lowering the quill 20 mm a waypoint
+  const RobotModel scara = load_robot("scara");
+  std::vector<std::string> rows;
+  for (int i = 0; i <= 5; ++i) {
+    Eigen::VectorXd q(4);
+    q << 0.3, 0.5, -0.02 * i, 0.2;
+    const Eigen::Isometry3d T = tool_pose(scara, q);
+    const Eigen::Vector3d p = T.translation() * 1000, zyx = zyx_from_rotation(T.linear()) * 180 / M_PI;
+    std::ostringstream r;
+    r << std::setprecision(15) << p.x() << "," << p.y() << "," << p.z() << "," << zyx.x() << "," << zyx.y() << "," << zyx.z();
+    rows.push_back(r.str());
+  }
+  test::write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
+  const std::string scara_start = joints_text(scara, Eigen::Vector4d(0.3, 0.5, 0, 0.2));
+  const test::Process loose = run("scara", scara_start, {"--max-step-length", "25"});
+  EXPECT_EQ(loose.code, 0) << loose;
+  EXPECT_NE(loose.err.find("largest step q3 20"), std::string::npos) << loose;
+  EXPECT_NE(loose.err.find(" mm in "), std::string::npos) << "a prismatic step in mm\n" << loose;
+  const auto out = read_csv(dir / "out.csv");
+  EXPECT_EQ(out[3][11], "3");
+  EXPECT_NEAR(std::stod(out[3][12]), 20.0, 0.5) << "mm";
+  EXPECT_EQ(run("scara", scara_start, {"--max-step-length", "15"}).code, 1);
+}
+
+TEST(PathCli, InputFormsStartAndStandardOutput) {
+  TempDir dir("path");
+  const RobotModel puma = load_robot("puma560");
+  Eigen::VectorXd start;
+  std::vector<Eigen::Isometry3d> poses;
+  const std::vector<std::string> rows = path_rows(puma, 6, 0.2, 12, &start, &poses);
+  // a byte order mark, CRLF line ends, a blank and a blank-looking line, no newline at the end
+  std::string text = "\xEF\xBB\xBFx,y,z,a,b,c\r\n";
+  for (size_t i = 0; i < rows.size(); ++i) text += rows[i] + (i == 2 ? "\r\n\r\n  \t \r\n" : i + 1 < rows.size() ? "\r\n" : "");
+  std::ofstream(dir / "in.csv", std::ios::binary) << text;
+  // no --start: from home, and the first waypoint has nothing to be continuous with
+  const test::Process p = run_evoik({"path", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--out", "-"});
+  EXPECT_EQ(p.code, 0) << p;
+  std::istringstream lines(p.out);
+  std::string line;
+  std::vector<std::string> got;
+  while (std::getline(lines, line)) got.push_back(line);
+  ASSERT_EQ(got.size(), 7u) << p;
+  EXPECT_EQ(got[1].substr(0, 16), "0,true,true,fals") << got[1];
+  EXPECT_EQ(got[1].substr(got[1].size() - 2), ",,") << "no step for the first waypoint without a start: " << got[1];
+  // the same to /dev/stdout; z-axis targets and ignored limits work too
+  const test::Process z = run_evoik({"path", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--out", "/dev/stdout",
+                                     "--start", joints_text(puma, start), "--orientation", "z-axis", "--ignore-limits"});
+  EXPECT_EQ(z.code, 0) << z;
+  EXPECT_EQ(std::count(z.out.begin(), z.out.end(), '\n'), 7) << z;
+  // a bad row after good ones: nothing on stdout, not even the header
+  std::ofstream(dir / "bad.csv") << "x,y,z,a,b,c\n" << rows[0] << "\n" << rows[1] << "\n1,2,abc,0,0,0\n";
+  const test::Process bad = run_evoik({"path", "--robot", "puma560", "--targets", (dir / "bad.csv").string(), "--out", "-"});
+  EXPECT_EQ(bad.code, 2) << bad;
+  EXPECT_EQ(bad.out, "") << bad;
+  EXPECT_NE(bad.err.find("bad.csv:4: expected a number in column 3 (z), found 'abc'"), std::string::npos) << bad;
+}
+
 TEST(PathCli, AnUnreachableWaypointIsExitOne) {
   TempDir dir("path");
   const RobotModel r = load_robot("puma560");
@@ -144,6 +218,8 @@ TEST(PathCli, AnUnreachableWaypointIsExitOne) {
   ASSERT_EQ(out.size(), 6u);
   EXPECT_EQ(out[3][1], "false");
   EXPECT_EQ(out[3][2], "false");
+  EXPECT_EQ(out[3][13], "") << "no step for a waypoint not reached";
+  EXPECT_EQ(out[3][14], "");
   for (size_t i : {1u, 2u, 4u, 5u}) EXPECT_EQ(out[i][2], "true") << "row " << i - 1;
 }
 
@@ -167,8 +243,10 @@ TEST(PathCli, BadInputIsExitTwoWithNoFileLeft) {
       {{"--targets", write("empty.csv", "")}, "empty.csv: expected a header line, found an empty file"},
       {{"--targets", (dir / "missing.csv").string()}, "missing.csv: cannot be read"},
       {{"--targets", good, "--solutions", "2"}, "--solutions: does not apply to path"},
-      {{"--targets", good, "--max-step-angle", "0"}, "--max-step-angle: expected an angle above 0 (deg), found 0"},
-      {{"--targets", good, "--max-step-length", "-1"}, "--max-step-length: expected a length above 0 (mm), found -1"},
+      {{"--targets", good, "--max-step-angle", "0"}, "--max-step-angle: expected a finite angle above 0 (deg), found 0"},
+      {{"--targets", good, "--max-step-angle", "1e400"}, "--max-step-angle: expected a finite angle above 0 (deg), found inf"},
+      {{"--targets", good, "--max-step-length", "-1"}, "--max-step-length: expected a finite length above 0 (mm), found -1"},
+      {{"--targets", write("nanhead.csv", "0,0,0,0,0,nan\n500,0,500,0,180,0\n")}, "nanhead.csv:1: expected a header line of 6 columns (x,y,z,a,b,c), found a row of numbers"},
       {{"--targets", good, "--search-solutions", "1"}, "--search-solutions: expected an integer from 2 to 64, found '1'"},
       {{"--targets", good, "--start", "0,0,0,0,0,999"}, "--start: expected q6 within"},
   };

@@ -183,11 +183,7 @@ class BatchCommand : public Command {
     const std::vector<std::string> fields = split_fields(header);
     if (fields.size() != 6 && fields.size() != static_cast<size_t>(6 + n))
       throw InputError(in_ + ":1: " + expected + ", found " + std::to_string(fields.size()) + " in " + quote_value(header));
-    const bool numbers = std::all_of(fields.begin(), fields.end(), [](const std::string& s) {
-      double x;
-      return read_number(s, &x);
-    });
-    if (numbers) throw InputError(in_ + ":1: " + expected + ", found a row of numbers (the first line is the header)");
+    if (all_numbers(fields)) throw InputError(in_ + ":1: " + expected + ", found a row of numbers (the first line is the header)");
   }
 
   /// The next chunk_ rows of `in` (on the reader thread).

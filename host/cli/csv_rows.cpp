@@ -52,6 +52,13 @@ bool read_number(const std::string& s, double* x) {
   return !s.empty() && end == s.c_str() + s.size() && s.find_first_of("xX") == std::string::npos;
 }
 
+bool all_numbers(const std::vector<std::string>& fields) {
+  double x = 0;
+  for (const std::string& f : fields)
+    if (!read_number(f, &x)) return false;
+  return true;
+}
+
 std::string row_numbers(const std::vector<std::string>& fields, std::vector<double>& v) {
   static const char* names[] = {"x", "y", "z", "a", "b", "c"};
   v.resize(fields.size());

@@ -26,6 +26,9 @@ std::vector<std::string> split_fields(const std::string& line);
 /// Whether the whole of `s` reads as a decimal number (into *x): hex (0x10,
 /// 0x1p-1) is not one; inf and nan are, to be refused as not finite.
 bool read_number(const std::string& s, double* x);
+/// Whether every field reads as a number (a header line must not: a file
+/// without a header would lose its first row).
+bool all_numbers(const std::vector<std::string>& fields);
 /// The fields of a target row as numbers into `v`: empty where they all are,
 /// else "expected a [finite] number in column C (NAME), found 'S'"; columns 1
 /// to 6 are x,y,z,a,b,c, the rest q1, q2, ...

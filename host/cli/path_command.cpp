@@ -4,9 +4,10 @@
 // A path (evoik/path.hpp): the rows of IN are waypoints, solved in order, each
 // from the answer to the one before, so that the joints move continuously.
 // IN: a header line of 6 columns, then x,y,z,a,b,c per row (robot units, ZYX).
-// Rows are solved as they are read. A malformed row is bad input (a path with a
-// hole is not the path asked for): IN:LINE: expected ..., found ..., exit 2, and
-// no OUT.
+// Every row is read and checked before the first solve (48 bytes a waypoint
+// are kept): a malformed row is bad input (a path with a hole is not the path
+// asked for): IN:LINE: expected ..., found ..., exit 2, and no OUT, on standard
+// output either.
 // OUT: index,converged,continuous,searched,generations,q1..qn,position_error_mm,
 // orientation_error_deg,step_joint,step (the joint that moved most from the
 // previous answer, 1-based, and by how much in its unit), written to a
@@ -15,6 +16,7 @@
 // input, 3 no usable OpenCL device.
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -30,6 +32,7 @@
 #include "output_file.hpp"
 #include "evoik/errors.hpp"
 #include "evoik/path.hpp"
+#include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
 
 namespace evoik::cli {
@@ -59,6 +62,8 @@ class PathCommand : public Command {
         ->transform(decimal_integer(2, 64));
     sub_->add_flag("--progress", progress_, "Report progress on stderr even when it is not a terminal");
     flags_.add_to(sub_);
+    sub_->get_option("--solution-generations")
+        ->description("generations the nearest-solutions search runs after its first solution, where a joint jumps (default 50)");
   }
 
   int run() override {
@@ -68,18 +73,19 @@ class PathCommand : public Command {
       throw InputError("--solutions: does not apply to path (--search-solutions is the search where a joint jumps)");
     const Units u = robot.declared_units();
     if (angle_opt_->count() > 0) {
-      if (!(max_angle_ > 0)) throw InputError("--max-step-angle: expected an angle above 0 (" + u.angle_name() + "), found " + text(max_angle_));
+      if (!(max_angle_ > 0) || !std::isfinite(max_angle_ * u.radians_per_unit()))
+        throw InputError("--max-step-angle: expected a finite angle above 0 (" + u.angle_name() + "), found " + text(max_angle_));
       path_.max_step_rad = max_angle_ * u.radians_per_unit();
     }
     if (length_opt_->count() > 0) {
-      if (!(max_length_ > 0)) throw InputError("--max-step-length: expected a length above 0 (" + u.length_name() + "), found " + text(max_length_));
+      if (!(max_length_ > 0) || !std::isfinite(max_length_ * u.metres_per_unit()))
+        throw InputError("--max-step-length: expected a finite length above 0 (" + u.length_name() + "), found " + text(max_length_));
       path_.max_step_m = max_length_ * u.metres_per_unit();
     }
     path_.search_generations = options.solution_generations;
     const Eigen::VectorXd start = start_.empty() ? Eigen::VectorXd() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
 
-    std::ifstream in;
-    open_input(in);
+    const std::vector<std::array<double, 6>> rows = read_rows(robot);
 
     std::string note;
     auto first = make_backend(flags_, &note);
@@ -107,13 +113,14 @@ class PathCommand : public Command {
     const auto t0 = std::chrono::steady_clock::now();
     auto last_report = t0;
     std::size_t converged = 0, continuous = 0, searched = 0;
-    double largest = 0;  // in units of the allowed step
+    double largest = 0, largest_amount = 0;  // the largest step's ratio to its allowed step, and its amount (SI)
     int largest_joint = -1;
     errno = 0;
     std::size_t i = 0;
-    // rows are solved as they are read; a malformed row ends the run (exit 2) and leaves no OUT
-    for (Eigen::Isometry3d target; next_waypoint(in, robot, target); ++i) {
-      const PathPoint p = solver.next(target);
+    for (; i < rows.size(); ++i) {
+      const std::array<double, 6>& v = rows[i];
+      const PathPoint p = solver.next(pose_from_xyz_zyx(Eigen::Vector3d(v[0], v[1], v[2]) * u.metres_per_unit(),
+                                                        Eigen::Vector3d(v[3], v[4], v[5]) * u.radians_per_unit()));
       converged += p.result.converged();
       continuous += p.continuous;
       searched += p.searched;
@@ -122,10 +129,9 @@ class PathCommand : public Command {
           << (p.searched ? "true" : "false") << ',' << p.result.generations;
       for (int j = 0; j < n; ++j) out << ',' << q[j];
       out << ',' << p.result.position_error_mm << ',' << p.result.orientation_error_deg << ',';
-      if (p.step_joint >= 0) {
-        out << p.step_joint + 1 << ',' << p.step / robot.joint_unit_scale(p.step_joint);
-        const double ratio = p.step / (robot.joint(p.step_joint).type == JointType::Revolute ? path_.max_step_rad : path_.max_step_m);
-        if (ratio > largest) largest = ratio, largest_joint = p.step_joint;
+      if (p.step.joint >= 0) {
+        out << p.step.joint + 1 << ',' << p.step.amount / robot.joint_unit_scale(p.step.joint);
+        if (p.step.ratio > largest) largest = p.step.ratio, largest_joint = p.step.joint, largest_amount = p.step.amount;
       } else {
         out << ',';
       }
@@ -146,11 +152,9 @@ class PathCommand : public Command {
       std::ostringstream m;
       m << "evoik path: " << i << " waypoints (" << converged << " converged, " << i - continuous
         << " not continuous, " << searched << " searched)";
-      if (largest_joint >= 0) {
-        const double allowed = robot.joint(largest_joint).type == JointType::Revolute ? path_.max_step_rad : path_.max_step_m;
-        m << ", largest step q" << largest_joint + 1 << " " << largest * allowed / robot.joint_unit_scale(largest_joint) << " "
+      if (largest_joint >= 0)
+        m << ", largest step q" << largest_joint + 1 << " " << largest_amount / robot.joint_unit_scale(largest_joint) << " "
           << (robot.joint(largest_joint).type == JointType::Revolute ? u.angle_name() : u.length_name());
-      }
       m << " in " << std::fixed << std::setprecision(2) << s << " s -> " << out_;
       if (terminal) std::cerr << "\r\033[K";
       std::cerr << m.str() << "\n";
@@ -165,11 +169,11 @@ class PathCommand : public Command {
     return s.str();
   }
 
-  /// Opens IN and checks its header line.
-  void open_input(std::ifstream& in) {
+  /// Every row of IN (robot units), checked: IN:LINE: expected ..., found ...
+  std::vector<std::array<double, 6>> read_rows(const RobotModel& robot) const {
     std::error_code ec;
     if (std::filesystem::is_directory(in_, ec)) throw InputError(in_ + ": expected a CSV file, found a folder");
-    in.open(in_);
+    std::ifstream in(in_);
     if (!in) throw InputError(in_ + ": cannot be read: " + std::strerror(errno));
     std::string line;
     bool too_long = false;
@@ -177,34 +181,34 @@ class PathCommand : public Command {
     if (!read_line(in, line, too_long, false)) throw InputError(in_ + ": expected a header line, found an empty file");
     if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte order mark
     if (too_long) throw InputError(in_ + ":1: " + expected + ", found a line of more than " + std::to_string(kMaxLine) + " characters");
-    const std::vector<std::string> fields = split_fields(line);
-    std::vector<double> v;
+    std::vector<std::string> fields = split_fields(line);
     if (fields.size() != 6) throw InputError(in_ + ":1: " + expected + ", found " + std::to_string(fields.size()) + " in " + quote_value(line));
-    if (row_numbers(fields, v).empty()) throw InputError(in_ + ":1: " + expected + ", found a row of numbers (the first line is the header)");
-    line_ = 1;
-  }
-
-  /// The next waypoint of IN into T (false at the end); a malformed row throws IN:LINE: expected ..., found ...
-  bool next_waypoint(std::ifstream& in, const RobotModel& robot, Eigen::Isometry3d& T) {
-    std::string line;
-    bool too_long = false;
+    if (all_numbers(fields)) throw InputError(in_ + ":1: " + expected + ", found a row of numbers (the first line is the header)");
+    std::vector<std::array<double, 6>> rows;
+    std::vector<double> v;
+    std::uint64_t number = 1;
     while (read_line(in, line, too_long)) {
-      const std::string at = in_ + ":" + std::to_string(++line_) + ": ";
+      ++number;
+      const std::string at = in_ + ":" + std::to_string(number) + ": ";
       if (too_long) throw InputError(at + "expected a row of at most " + std::to_string(kMaxLine) + " characters, found a longer one");
       if (trim(line).empty()) continue;  // blank lines are not waypoints
-      const std::vector<std::string> fields = split_fields(line);
+      fields = split_fields(line);
       if (fields.size() != 6) throw InputError(at + "expected 6 values (x,y,z,a,b,c), found " + std::to_string(fields.size()));
-      std::vector<double> v;
       if (const std::string why = row_numbers(fields, v); !why.empty()) throw InputError(at + why);
+      Eigen::Isometry3d T;
       if (const std::string why = row_pose(robot, v, T); !why.empty()) throw InputError(at + why);
-      return true;
+      if (rows.size() == kMaxWaypoints)
+        throw InputError(at + "expected at most " + std::to_string(kMaxWaypoints) + " waypoints in a path, found more");
+      rows.push_back({v[0], v[1], v[2], v[3], v[4], v[5]});
     }
-    if (in.bad()) throw InputError(in_ + ": read failed after line " + std::to_string(line_));
-    return false;
+    if (in.bad()) throw InputError(in_ + ": read failed after line " + std::to_string(number));
+    return rows;
   }
 
+  /// The most waypoints a path may have (48 bytes each are kept: 480 MB).
+  static constexpr std::size_t kMaxWaypoints = 10'000'000;
+
   std::string robot_, in_, out_, start_;
-  std::uint64_t line_ = 0;  // of IN, read so far
   double max_angle_ = 0, max_length_ = 0;
   CLI::Option *angle_opt_ = nullptr, *length_opt_ = nullptr;
   PathOptions path_;

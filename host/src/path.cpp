@@ -32,7 +32,6 @@ Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& pr
       q[j] = best;
       continue;
     }
-    if (jt.max - jt.min <= turn) continue;
     double chosen = q[j];
     for (double c : {best, best - turn, best + turn})
       if (c >= jt.min - slack_rad && c <= jt.max + slack_rad && std::abs(c - previous[j]) < std::abs(chosen - previous[j]))
@@ -42,21 +41,23 @@ Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& pr
   return q;
 }
 
-std::pair<int, double> largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to,
-                                    const PathOptions& o) {
-  int joint = -1;
-  double most = 0;
+Step largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to, const PathOptions& o) {
+  Step s;
+  double sum = 0;
   for (int j = 0; j < robot.dof(); ++j) {
     const Joint& jt = robot.joint(j);
     double d = to[j] - from[j];
     if (jt.type == JointType::Revolute && !jt.limited) d = std::remainder(d, 2.0 * M_PI);
     const double ratio = std::abs(d) / (jt.type == JointType::Revolute ? o.max_step_rad : o.max_step_m);
-    if (ratio > most) {
-      most = ratio;
-      joint = j;
+    sum += ratio;
+    if (ratio > s.ratio) {
+      s.ratio = ratio;
+      s.joint = j;
+      s.amount = std::abs(d);
     }
   }
-  return {joint, most};
+  s.norm = sum;
+  return s;
 }
 
 namespace {
@@ -76,25 +77,30 @@ std::pair<double, double> reference_errors(const RobotModel& robot, const Eigen:
   return {mm, deg};
 }
 
-/// nearest_turns, where a clamped joint keeps the pose within the tolerances
-/// (checked with the reference FK, whose errors are then the answer's).
-void unwind(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target, const Eigen::VectorXd& previous,
-            Eigen::VectorXd& q, double& position_error_mm, double& orientation_error_deg) {
-  const Eigen::VectorXd exact = nearest_turns(robot, previous, q);
-  const Eigen::VectorXd near = nearest_turns(robot, previous, q, o.tolerance_orientation_deg * M_PI / 180.0);
-  if (near != exact) {
-    const auto [mm, deg] = reference_errors(robot, near, target, o.orientation);
-    if (mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg) {
-      q = near;
-      position_error_mm = mm;
-      orientation_error_deg = deg;
-      return;
-    }
-  }
-  q = exact;
+/// Whether step a is the better answer: continuous before not, then the smaller move over all joints.
+bool moves_less(const Step& a, const Step& b) {
+  const bool ca = a.ratio <= 1.0, cb = b.ratio <= 1.0;
+  if (ca != cb) return ca;
+  return a.norm < b.norm;
 }
 
 }  // namespace
+
+void unwind_turns(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target, const Eigen::VectorXd& previous,
+                  Solution& s) {
+  const Eigen::VectorXd exact = nearest_turns(robot, previous, s.joints);
+  const Eigen::VectorXd near = nearest_turns(robot, previous, s.joints, o.tolerance_orientation_deg * M_PI / 180.0);
+  if (near != exact) {
+    const auto [mm, deg] = reference_errors(robot, near, target, o.orientation);
+    if (mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg) {
+      s.joints = near;
+      s.position_error_mm = mm;
+      s.orientation_error_deg = deg;
+      return;
+    }
+  }
+  s.joints = exact;
+}
 
 struct PathSolver::Impl {
   Impl(RobotModel r, SolverOptions o, std::function<std::unique_ptr<Backend>()> m, PathOptions p)
@@ -105,6 +111,7 @@ struct PathSolver::Impl {
   Solver main;
   std::unique_ptr<Solver> search;  // built on first use
   Eigen::VectorXd previous;        // the last converged answer, or the start
+  bool measured = false;           // whether `previous` is known (a start was given, or a waypoint converged)
   std::uint64_t count = 0;         // waypoints since restart()
 
   Solver& searcher() {
@@ -159,6 +166,7 @@ void PathSolver::restart(const Eigen::VectorXd& start) {
     throw InputError("start: expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(q.size()));
   if (!q.allFinite() || !robot.within_limits(q, 1e-9)) throw InputError("start: expected joint values within the limits");
   impl_->previous = q;
+  impl_->measured = start.size() != 0;
   impl_->count = 0;
 }
 
@@ -167,41 +175,46 @@ PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
   Impl& m = *impl_;
   const RobotModel& robot = m.main.robot();
   ProblemSetup p;
-  p.id = static_cast<std::uint32_t>(m.count);
+  p.id = static_cast<std::uint32_t>(m.count++);
   p.target = waypoint;
   p.start = m.previous;
   PathPoint pt;
   pt.result = std::move(m.main.solve_batch({p}).front());
-  if (pt.result.converged())
-    unwind(robot, m.options, waypoint, m.previous, pt.result.joints, pt.result.position_error_mm, pt.result.orientation_error_deg);
-  auto [joint, ratio] = largest_step(robot, m.previous, pt.result.joints, m.path);
-  if (pt.result.converged() && ratio > 1.0) {
-    // jumped: the solutions nearest the previous answer, and the one that moves least
-    pt.searched = true;
-    Result s = std::move(m.searcher().solve_batch({p}).front());
-    const Solution* best = nullptr;
-    for (Solution& x : s.solutions) {
-      unwind(robot, m.options, waypoint, m.previous, x.joints, x.position_error_mm, x.orientation_error_deg);
-      const auto [j, r] = largest_step(robot, m.previous, x.joints, m.path);
-      if (r < ratio) {
-        best = &x;
-        joint = j;
-        ratio = r;
-      }
-    }
-    if (best) {
-      pt.result.joints = best->joints;
-      pt.result.position_error_mm = best->position_error_mm;
-      pt.result.orientation_error_deg = best->orientation_error_deg;
-    }
-    pt.result.generations += s.generations;
-    pt.result.solutions = std::move(s.solutions);
+  Result& r = pt.result;
+  if (!r.converged()) {  // its best pose; no step, and the next waypoint starts from the last converged answer
+    pt.continuous = false;
+    return pt;
   }
-  pt.step_joint = joint;
-  pt.step = joint < 0 ? 0.0 : ratio * (robot.joint(joint).type == JointType::Revolute ? m.path.max_step_rad : m.path.max_step_m);
-  pt.continuous = pt.result.converged() && ratio <= 1.0;
-  if (pt.result.converged()) m.previous = pt.result.joints;
-  ++m.count;
+  std::vector<Solution> candidates = {Solution{r.joints, r.position_error_mm, r.orientation_error_deg, r.generations}};
+  unwind_turns(robot, m.options, waypoint, m.previous, candidates[0]);
+  size_t chosen = 0;
+  if (m.measured) {
+    Step best = largest_step(robot, m.previous, candidates[0].joints, m.path);
+    if (best.ratio > 1.0) {  // jumped: the solutions nearest the previous answer, and the one that moves least
+      pt.searched = true;
+      const Result s = m.searcher().solve_batch({p}).front();
+      r.generations += s.generations;
+      if (s.converged())
+        for (Solution x : s.solutions) {
+          unwind_turns(robot, m.options, waypoint, m.previous, x);
+          const Step st = largest_step(robot, m.previous, x.joints, m.path);
+          if (moves_less(st, best)) {
+            best = st;
+            chosen = candidates.size();
+          }
+          candidates.push_back(std::move(x));
+        }
+    }
+    pt.step = best;
+    pt.continuous = best.ratio <= 1.0;
+  }
+  std::rotate(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(chosen), candidates.begin() + static_cast<std::ptrdiff_t>(chosen) + 1);
+  r.joints = candidates[0].joints;
+  r.position_error_mm = candidates[0].position_error_mm;
+  r.orientation_error_deg = candidates[0].orientation_error_deg;
+  r.solutions = std::move(candidates);
+  m.previous = r.joints;
+  m.measured = true;
   return pt;
 }
 

@@ -5,16 +5,16 @@
 //
 // Each waypoint is solved from the previous answer; a revolute joint's value
 // is then moved by whole turns (the same pose) to lie nearest the previous
-// one: any number of turns for a continuous joint, so that its value passes
-// +-180 deg without a jump, within the limits where a joint's range exceeds a
-// turn (the Puma's J6, the UR5's joints; a joint a hair past a limit after
-// the turn is clamped to it where the pose stays within the tolerances, by the
-// reference FK). Where the answer still jumps
-// (a joint moves more than the allowed step), the waypoint is solved again
-// asking for several solutions nearest the previous answer (SolverOptions::
-// solutions, nearest_first), and the nearest is taken. A waypoint whose answer
+// one (unwind_turns). Where a joint still moves more than the allowed step,
+// the waypoint is solved again asking for several solutions nearest the
+// previous answer (SolverOptions::solutions, nearest_first), and the answer is
+// the candidate that moves least: a continuous one (no joint beyond its step)
+// before any other, then the smallest move over all joints (the sum of each
+// joint's move over its allowed step: a wrist turned back beats the whole arm
+// swung round). A waypoint whose answer
 // still jumps is marked as a discontinuity: the path has no continuous joint
-// motion there within the search (a branch change, a limit, a singularity).
+// motion there that the search found (a branch change forced by a limit or a
+// singularity, or a redundant arm's drift along its self-motion into a limit).
 #include <Eigen/Geometry>
 #include <functional>
 #include <memory>
@@ -32,24 +32,36 @@ struct PathOptions {
   double max_step_rad = 30.0 * M_PI / 180.0;
   double max_step_m = 0.1;
   /// Solutions searched, nearest first, where the answer from the previous
-  /// waypoint's joints jumps (2 to 64); their generations as
-  /// SolverOptions::solution_generations.
+  /// waypoint's joints jumps (2 to 64), and the generations the search runs
+  /// after its first solution (SolverOptions::solution_generations).
   int search_solutions = 8;
   int search_generations = 50;
   /// Throws InputError naming the offending field.
   void validate() const;
 };
 
+/// How far joints moved between two configurations, against the allowed step.
+struct Step {
+  int joint = -1;      ///< the joint that moved most for its allowed step, 0-based; -1: none moved (or not measured)
+  double amount = 0;   ///< how far that joint moved: radians (revolute) or metres (prismatic)
+  double ratio = 0;    ///< amount over its allowed step: 1 or less is continuous
+  double norm = 0;     ///< the sum over the joints of each one's move over its allowed step
+};
+
 struct PathPoint {
-  /// The answer (joints SI). Where searched: the search's solution that moves
-  /// least, the search's solutions, and the generations of both solves.
+  /// The answer (joints SI; generations of both solves where searched).
+  /// Converged: `solutions` holds the candidates, the answer first, then the
+  /// plain solve's answer (where the search's won) and the search's others,
+  /// each unwound by whole turns as the answer is.
   Result result;
-  /// Converged, and no joint moved more than the allowed step from the
-  /// previous converged answer (or the start).
+  /// Converged, and no joint moved more than its allowed step from the
+  /// previous converged answer (or the start given to restart()).
   bool continuous = true;
   bool searched = false;  ///< the nearest-solutions search ran
-  int step_joint = -1;    ///< the joint that moved most, 0-based (-1: none moved)
-  double step = 0;        ///< how far it moved: radians (revolute) or metres (prismatic)
+  /// From the previous converged answer, or the start given to restart();
+  /// not measured (joint -1) for a waypoint that did not converge, or for the
+  /// first waypoint where restart() was given no start.
+  Step step;
 };
 
 /// Solves paths. The solver's options apply to every waypoint (their
@@ -66,8 +78,10 @@ class PathSolver {
   /// The waypoints in order, from `start` (SI; empty: the robot's home):
   /// restart(start), then next() for each.
   std::vector<PathPoint> solve(const std::vector<Eigen::Isometry3d>& waypoints, const Eigen::VectorXd& start = {});
-  /// A new path from `start` (SI; empty: the robot's home). Throws InputError
-  /// for a start of the wrong size or outside the limits.
+  /// A new path from `start` (SI). Empty: the first waypoint is solved from
+  /// the robot's home and has no step to measure (nothing is known of where
+  /// the robot is). Throws InputError for a start of the wrong size or
+  /// outside the limits.
   void restart(const Eigen::VectorXd& start = {});
   /// The path's next waypoint (T_base_tool, metres), solved from the last
   /// converged answer (or the start): a waypoint that does not converge keeps
@@ -87,18 +101,22 @@ class PathSolver {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The joint of `to` that moved most from `from`, and how far in units of its
-/// allowed step (radians over max_step_rad, metres over max_step_m; continuous
-/// revolute joints modulo a turn): {-1, 0} where none moved.
-std::pair<int, double> largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to,
-                                    const PathOptions& options);
+/// How far the joints moved from `from` to `to`, for the allowed steps of
+/// `options` (continuous revolute joints modulo a turn).
+Step largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to, const PathOptions& options);
 
 /// `q` with its revolute joints moved by whole turns (the same pose) to lie
 /// nearest `previous`: by any number of turns for a continuous joint; within
-/// the limits for a joint whose range exceeds a turn, where a value past a
-/// limit by at most slack_rad counts as at the limit (and is clamped to it:
-/// an answer found a hair beyond the other side of a turn). Other joints are
-/// left as they are.
+/// the limits otherwise, where a value past a limit by at most slack_rad
+/// counts as at the limit (and is clamped to it: an answer found a hair
+/// beyond the other side of a turn). Prismatic joints are left as they are.
 Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& previous, Eigen::VectorXd q, double slack_rad = 0);
+
+/// What PathSolver does to each converged solution of `target`: its joints
+/// moved by whole turns nearest `previous`, with a slack of the orientation
+/// tolerance where the pose so clamped stays within both tolerances by the
+/// reference FK (the solution then takes the reference's errors), else without.
+void unwind_turns(const RobotModel& robot, const SolverOptions& options, const Eigen::Isometry3d& target,
+                  const Eigen::VectorXd& previous, Solution& solution);
 
 }  // namespace evoik
