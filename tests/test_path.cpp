@@ -13,6 +13,9 @@
 #include "evoik/robot_file.hpp"
 #include "evoik/solver.hpp"
 #include "test_helpers.hpp"
+#if EVOIK_HAS_OPENCL
+#include "opencl_test_support.hpp"
+#endif
 
 namespace evoik {
 namespace {
@@ -373,6 +376,35 @@ TEST(PathTurns, AContinuousJointIsUnwrapped) {
     EXPECT_NEAR(got[i].result.joints[0], angle[i], 0.02) << "waypoint " << i;
   }
 }
+
+#if EVOIK_HAS_OPENCL
+TEST(PathOpenCl, FollowsThePathsAsThreadsDo) {
+  // float kernels: the same continuity, answers within float rounding of the threads backend's where no search ran
+  EVOIK_NEED_OPENCL();
+  for (const std::string name : {"puma560", "panda"}) {
+    const RobotModel r = load_robot(name);
+    std::mt19937_64 rng(33);
+    SolverOptions so;
+    so.precision = Precision::Float;
+    PathSolver cl(r, so, [] { return make_opencl_backend(); });
+    PathSolver th(r, so, threads(2));
+    for (int k = 0; k < 2; ++k) {
+      const std::vector<Eigen::VectorXd> q = joint_segment(r, rng, 20, 60 * kDeg);
+      std::vector<Eigen::Isometry3d> targets;
+      for (const auto& x : q) targets.push_back(tool_pose(r, x));
+      const auto a = cl.solve(targets, q.front()), b = th.solve(targets, q.front());
+      for (size_t i = 0; i < a.size(); ++i) {
+        ASSERT_TRUE(a[i].result.converged()) << name << " waypoint " << i;
+        EXPECT_TRUE(a[i].continuous) << name << " waypoint " << i;
+        const Eigen::Isometry3d T = tool_pose(r, a[i].result.joints);
+        EXPECT_LE((T.translation() - targets[i].translation()).norm() * 1000, 1.001) << name << " waypoint " << i;
+        EXPECT_LE(rotation_distance(T.linear(), targets[i].linear()) / kDeg, 0.5 * 1.001) << name << " waypoint " << i;
+        EXPECT_LT((a[i].result.joints - b[i].result.joints).cwiseAbs().maxCoeff(), 2 * kDeg) << name << " waypoint " << i;
+      }
+    }
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace evoik
