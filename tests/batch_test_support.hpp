@@ -19,6 +19,15 @@
 
 namespace evoik::test {
 
+/// A pose as a CSV row x,y,z,a,b,c in the robot's units (ZYX angles).
+inline std::string pose_row(const RobotModel& r, const Eigen::Isometry3d& T) {
+  const Units u = r.declared_units();
+  const Eigen::Vector3d p = T.translation() / u.metres_per_unit(), zyx = zyx_from_rotation(T.linear()) / u.radians_per_unit();
+  std::ostringstream s;
+  s << std::setprecision(15) << p.x() << "," << p.y() << "," << p.z() << "," << zyx.x() << "," << zyx.y() << "," << zyx.z();
+  return s.str();
+}
+
 /// x,y,z (mm),a,b,c (deg) of the puma560's tool at random joints.
 inline std::vector<std::string> target_rows(int count, std::uint64_t seed, std::vector<Eigen::Isometry3d>* poses = nullptr) {
   const RobotModel r = load_catalog_robot("puma560");
@@ -29,10 +38,7 @@ inline std::vector<std::string> target_rows(int count, std::uint64_t seed, std::
     for (int j = 0; j < r.dof(); ++j) q[j] = std::uniform_real_distribution<double>(r.joint(j).min, r.joint(j).max)(rng);
     const Eigen::Isometry3d T = tool_pose(r, q);
     if (poses) poses->push_back(T);
-    const Eigen::Vector3d p = T.translation() * 1000.0, zyx = zyx_from_rotation(T.linear()) * (180.0 / M_PI);
-    std::ostringstream s;
-    s << std::setprecision(12) << p.x() << "," << p.y() << "," << p.z() << "," << zyx.x() << "," << zyx.y() << "," << zyx.z();
-    rows.push_back(s.str());
+    rows.push_back(pose_row(r, T));
   }
   return rows;
 }

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstdlib>
 #include <optional>
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "evoik/backend.hpp"
 #include "evoik/pose.hpp"
@@ -68,6 +70,25 @@ inline Eigen::VectorXd random_joints(const RobotModel& r, std::mt19937_64& rng) 
     const double lo = j.limited ? j.min : -M_PI, hi = j.limited ? j.max : M_PI;
     q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
   }
+  return q;
+}
+
+/// A joint-space segment from random joints to random joints at most `reach`
+/// (rad) away per revolute joint and 0.1 m per 60 deg of `reach` per prismatic
+/// one, clamped to the limits, in `count` waypoints: the FK of each is a target
+/// whose joints move continuously, by at most reach / (count - 1) a step.
+inline std::vector<Eigen::VectorXd> joint_segment(const RobotModel& r, std::mt19937_64& rng, int count, double reach) {
+  const Eigen::VectorXd a = random_joints(r, rng);
+  Eigen::VectorXd b = a;
+  for (int j = 0; j < r.dof(); ++j) {
+    const Joint& jt = r.joint(j);
+    const double span = jt.type == JointType::Revolute ? reach : 0.1 * reach / (M_PI / 3);
+    double x = a[j] + std::uniform_real_distribution<double>(-span, span)(rng);
+    if (jt.limited) x = std::clamp(x, jt.min, jt.max);
+    b[j] = x;
+  }
+  std::vector<Eigen::VectorXd> q;
+  for (int i = 0; i < count; ++i) q.push_back(a + (b - a) * (static_cast<double>(i) / (count - 1)));
   return q;
 }
 

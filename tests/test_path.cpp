@@ -26,23 +26,7 @@ std::function<std::unique_ptr<Backend>()> threads(int n = 1) {
   return [n] { return make_threads_backend(n); };
 }
 
-/// A joint-space segment from random joints to random joints at most `reach`
-/// away per joint (within the limits), `count` waypoints: the FK of each is a
-/// target whose joints move continuously, by at most reach / (count - 1) a step.
-std::vector<Eigen::VectorXd> joint_segment(const RobotModel& r, std::mt19937_64& rng, int count, double reach) {
-  const Eigen::VectorXd a = test::random_joints(r, rng);
-  Eigen::VectorXd b = a;
-  for (int j = 0; j < r.dof(); ++j) {
-    const Joint& jt = r.joint(j);
-    const double span = jt.type == JointType::Revolute ? reach : 0.1 * reach / (60 * kDeg);  // 0.1 m for 60 deg
-    double x = a[j] + std::uniform_real_distribution<double>(-span, span)(rng);
-    if (jt.limited) x = std::clamp(x, jt.min, jt.max);
-    b[j] = x;
-  }
-  std::vector<Eigen::VectorXd> q;
-  for (int i = 0; i < count; ++i) q.push_back(a + (b - a) * (static_cast<double>(i) / (count - 1)));
-  return q;
-}
+using test::joint_segment;
 
 TEST(PathStep, JointsInTheirOwnUnits) {
   const RobotModel scara = load_robot("scara");  // RRPR, J4 limited to +-360 deg

@@ -25,29 +25,18 @@ using test::read_csv;
 using test::run_evoik;
 using test::TempDir;
 
-/// Waypoints from joints interpolated between two random configurations, as
-/// CSV rows in the robot's units; their poses in `poses`.
+/// Waypoints from joints interpolated between two random configurations
+/// (test::joint_segment), as CSV rows in the robot's units; the first joints
+/// in `first`, the poses in `poses`.
 std::vector<std::string> path_rows(const RobotModel& r, int count, double reach_rad, std::uint64_t seed, Eigen::VectorXd* first,
                                    std::vector<Eigen::Isometry3d>* poses) {
   std::mt19937_64 rng(seed);
-  const Eigen::VectorXd a = test::random_joints(r, rng);
-  Eigen::VectorXd b = a;
-  for (int j = 0; j < r.dof(); ++j) {
-    const Joint& jt = r.joint(j);
-    const double span = jt.type == JointType::Revolute ? reach_rad : 0.1;
-    b[j] = a[j] + std::uniform_real_distribution<double>(-span, span)(rng);
-    if (jt.limited) b[j] = std::clamp(b[j], jt.min, jt.max);
-  }
-  *first = a;
+  const std::vector<Eigen::VectorXd> q = test::joint_segment(r, rng, count, reach_rad);
+  *first = q.front();
   std::vector<std::string> rows;
-  const Units u = r.declared_units();
-  for (int i = 0; i < count; ++i) {
-    const Eigen::Isometry3d T = tool_pose(r, a + (b - a) * (static_cast<double>(i) / (count - 1)));
-    poses->push_back(T);
-    const Eigen::Vector3d p = T.translation() / u.metres_per_unit(), zyx = zyx_from_rotation(T.linear()) / u.radians_per_unit();
-    std::ostringstream s;
-    s << std::setprecision(15) << p.x() << "," << p.y() << "," << p.z() << "," << zyx.x() << "," << zyx.y() << "," << zyx.z();
-    rows.push_back(s.str());
+  for (const Eigen::VectorXd& x : q) {
+    poses->push_back(tool_pose(r, x));
+    rows.push_back(test::pose_row(r, poses->back()));
   }
   return rows;
 }
@@ -152,11 +141,7 @@ TEST(PathCli, StepLimitsInDegreesAndMillimetres) {
   for (int i = 0; i <= 5; ++i) {
     Eigen::VectorXd q(4);
     q << 0.3, 0.5, -0.02 * i, 0.2;
-    const Eigen::Isometry3d T = tool_pose(scara, q);
-    const Eigen::Vector3d p = T.translation() * 1000, zyx = zyx_from_rotation(T.linear()) * 180 / M_PI;
-    std::ostringstream r;
-    r << std::setprecision(15) << p.x() << "," << p.y() << "," << p.z() << "," << zyx.x() << "," << zyx.y() << "," << zyx.z();
-    rows.push_back(r.str());
+    rows.push_back(test::pose_row(scara, tool_pose(scara, q)));
   }
   test::write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
   const std::string scara_start = joints_text(scara, Eigen::Vector4d(0.3, 0.5, 0, 0.2));
