@@ -58,6 +58,8 @@ nlohmann::json units_json(const RobotModel& robot);
 std::string json_text(const nlohmann::json& j);
 nlohmann::json pose_json(const RobotModel& robot, const Eigen::Isometry3d& T);
 std::string format_vector(const Eigen::VectorXd& v, int precision);
+/// A number as a message shows it (std::ostream's default: 1e+09, 0.25).
+std::string number_text(double x);
 /// "42s", "3m 07s", "2h 05m" (progress reports' ETA).
 std::string duration_text(double seconds);
 /// CLI11 transforms for numeric flags: plain decimal numbers only. CLI11 alone

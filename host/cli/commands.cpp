@@ -299,6 +299,12 @@ void SolverFlags::check_backend_flags(const std::string& chosen) const {
     throw InputError("--threads: applies to the threads backend, and the OpenCL backend was chosen");
 }
 
+std::string number_text(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
 std::string duration_text(double seconds) {
   std::ostringstream s;
   const long t = std::lround(std::max(0.0, seconds));

@@ -74,12 +74,12 @@ class PathCommand : public Command {
     const Units u = robot.declared_units();
     if (angle_opt_->count() > 0) {
       if (!(max_angle_ > 0) || !std::isfinite(max_angle_ * u.radians_per_unit()))
-        throw InputError("--max-step-angle: expected a finite angle above 0 (" + u.angle_name() + "), found " + text(max_angle_));
+        throw InputError("--max-step-angle: expected a finite angle above 0 (" + u.angle_name() + "), found " + number_text(max_angle_));
       path_.max_step_rad = max_angle_ * u.radians_per_unit();
     }
     if (length_opt_->count() > 0) {
       if (!(max_length_ > 0) || !std::isfinite(max_length_ * u.metres_per_unit()))
-        throw InputError("--max-step-length: expected a finite length above 0 (" + u.length_name() + "), found " + text(max_length_));
+        throw InputError("--max-step-length: expected a finite length above 0 (" + u.length_name() + "), found " + number_text(max_length_));
       path_.max_step_m = max_length_ * u.metres_per_unit();
     }
     path_.search_generations = options.solution_generations;
@@ -163,12 +163,6 @@ class PathCommand : public Command {
   }
 
  private:
-  static std::string text(double x) {
-    std::ostringstream s;
-    s << x;
-    return s.str();
-  }
-
   /// Every row of IN (robot units), checked: IN:LINE: expected ..., found ...
   std::vector<std::array<double, 6>> read_rows(const RobotModel& robot) const {
     std::error_code ec;

@@ -87,11 +87,7 @@ class ReachCommand : public Command {
     const Units u = robot.declared_units();
     const double m = u.metres_per_unit();
     const std::string lu = u.length_name();
-    const auto text = [](double x) {
-      std::ostringstream s;
-      s << x;
-      return s.str();
-    };
+    const auto text = number_text;
     if (!(voxel_ > 0) || !(voxel_ * m <= kMaxLength))
       throw InputError("--voxel: expected a length above 0 and at most " + text(kMaxLength / m) + " " + lu + ", found " + text(voxel_));
     const double voxel = voxel_ * m;
