@@ -329,7 +329,7 @@ CLI::Validator decimal_integer(long long lo, long long hi) {
         s = digits;
         return {};
       },
-      "INT");
+      "");  // (no description: the help shows the option's type alone)
 }
 
 CLI::Validator decimal_number() {
@@ -339,7 +339,7 @@ CLI::Validator decimal_number() {
         if (!std::regex_match(s, re)) return "expected a decimal number, found " + quote_value(s);
         return {};
       },
-      "NUMBER");
+      "");
 }
 
 bool writes_to_stdout(const std::string& path) {
