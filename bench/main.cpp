@@ -444,10 +444,7 @@ int main(int argc, char** argv) {
       c.directions = rc_directions;
       c.threads = rc_threads;
       c.seed = rcc.seed;
-      if (rc_orientation == "full") c.orientation = Orientation::Full;
-      else if (rc_orientation == "z-axis") c.orientation = Orientation::ZAxis;
-      else if (rc_orientation == "none") c.orientation = Orientation::None;
-      else throw InputError("--orientation: expected full, z-axis or none, found '" + rc_orientation + "'");
+      c.orientation = orientation_from_string(rc_orientation);
       c.caps.clear();
       for (const std::string& cap : split(rc_caps)) {
         std::size_t used = 0;

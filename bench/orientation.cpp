@@ -42,14 +42,9 @@ std::vector<Eigen::Isometry3d> task_targets(const std::vector<Target>& reachable
 /// between the z axes (z-axis) or the geodesic angle (full).
 bool reached(const RobotModel& robot, const Eigen::VectorXd& q, const Eigen::Isometry3d& target, Orientation o, const Tolerance& tol) {
   const Eigen::Isometry3d T = tool_pose(robot, q);
-  const double dp = (T.translation() - target.translation()).norm() * 1000.0;
-  double da = 0;
-  if (o == Orientation::Full) da = pose_error(robot, q, target).orientation_deg;
-  if (o == Orientation::ZAxis) {
-    const Eigen::Vector3d z = T.linear().col(2), zt = target.linear().col(2);
-    da = std::atan2(z.cross(zt).norm(), z.dot(zt)) * 180.0 / M_PI;
-  }
-  return within(PoseError{dp, da}, tol);
+  return within(PoseError{(T.translation() - target.translation()).norm() * 1000.0,
+                          orientation_error_deg(T.linear(), target.linear(), o)},
+                tol);
 }
 
 // one solve: joints out, generations (or NaN), whether the solver claims success
@@ -121,8 +116,7 @@ std::vector<OrientationRow> run_orientation(const OrientationConfig& c) {
         opt.tolerance_position_mm = c.tolerance.position_mm;
         opt.tolerance_orientation_deg = c.tolerance.orientation_deg;
         Solver solver(robot, opt, make_threads_backend(1));
-        const std::string label = std::string("evoik --orientation ") +
-                                  (o == Orientation::Full ? "full" : o == Orientation::ZAxis ? "z-axis" : "none");
+        const std::string label = "evoik --orientation " + to_string(o);
         rows.push_back(time_solver(robot, task.name, task.orientation, label, targets, c,
                                    [&](const Eigen::Isometry3d& t, Eigen::VectorXd& q, double& gens) {
                                      const Result r = solver.solve(t);

@@ -13,12 +13,6 @@
 
 namespace evoik::bench {
 
-namespace {
-
-std::string orientation_name(Orientation o) { return o == Orientation::Full ? "full" : o == Orientation::ZAxis ? "z-axis" : "none"; }
-
-}  // namespace
-
 std::vector<ReachRow> run_reach(const ReachConfig& c) {
   std::vector<ReachRow> rows;
   for (const std::string& name : c.robots) {
@@ -37,7 +31,7 @@ std::vector<ReachRow> run_reach(const ReachConfig& c) {
         row.robot = name;
         row.backend = b.kind;
         row.description = solver.backend().description();
-        row.orientation = orientation_name(c.orientation);
+        row.orientation = to_string(c.orientation);
         row.voxel_mm = voxel * 1000.0;
         row.grid = grid.counts()[0];
         row.cap = cap;

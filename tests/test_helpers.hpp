@@ -12,20 +12,17 @@
 #include <vector>
 
 #include "evoik/backend.hpp"
+#include "evoik/kinematics.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/robot_model.hpp"
 
 namespace evoik::test {
 
-/// The orientation error SolverOptions::orientation asks for, from Eigen:
-/// the geodesic angle, the angle between the tool's and the target's z axes, or none.
+/// The orientation error SolverOptions::orientation asks for, in double
+/// (evoik::orientation_error_deg: the geodesic angle, the angle between the
+/// tool's and the target's z axes, or none).
 inline double reference_orientation_error_deg(const Eigen::Isometry3d& T, const Eigen::Isometry3d& target, Orientation o) {
-  if (o == Orientation::None) return 0.0;
-  if (o == Orientation::ZAxis) {
-    const Eigen::Vector3d z = T.linear().col(2), zt = target.linear().col(2);
-    return std::atan2(z.cross(zt).norm(), z.dot(zt)) * 180.0 / M_PI;
-  }
-  return rotation_distance(T.linear(), target.linear()) * 180.0 / M_PI;
+  return orientation_error_deg(T.linear(), target.linear(), o);
 }
 
 /// Scoped environment variable (restored on destruction).

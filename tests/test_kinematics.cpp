@@ -500,3 +500,29 @@ INSTANTIATE_TEST_SUITE_P(Paper, TableII, ::testing::ValuesIn(table_ii()),
 namespace evoik::bench {
 void PrintTo(const PaperRow& r, std::ostream* os) { *os << r.robot << " row " << r.row; }
 }  // namespace evoik::bench
+
+namespace evoik {
+namespace {
+
+// The reference orientation errors, from rotations built for known angles.
+TEST(OrientationError, GeodesicZAxisAndNone) {
+  const double deg = M_PI / 180.0;
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::Matrix3d target =
+        (Eigen::AngleAxisd(u(rng), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(u(rng), Eigen::Vector3d::UnitY())).toRotationMatrix();
+    const double tilt = (5 + 8 * k) * deg, turn = u(rng);
+    // tilted about the target's x axis, then turned about the tool's own z axis
+    const Eigen::Matrix3d R = target * Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                              Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    EXPECT_NEAR(orientation_error_deg(R, target, Orientation::ZAxis), tilt / deg, 1e-9) << "the turn about z is free";
+    EXPECT_EQ(orientation_error_deg(R, target, Orientation::None), 0.0);
+    const Eigen::Matrix3d only_tilt = target * Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    EXPECT_NEAR(orientation_error_deg(only_tilt, target, Orientation::Full), tilt / deg, 1e-9);
+    EXPECT_GE(orientation_error_deg(R, target, Orientation::Full), orientation_error_deg(R, target, Orientation::ZAxis) - 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace evoik

@@ -279,7 +279,7 @@ SolverOptions SolverFlags::options() const {
   o.solution_generations = solution_generations;
   o.solution_separation = solution_separation;
   o.nearest_first = nearest;
-  o.orientation = orientation == "z-axis" ? Orientation::ZAxis : orientation == "none" ? Orientation::None : Orientation::Full;
+  o.orientation = orientation_from_string(orientation);
   if (o.orientation == Orientation::None) {
     for (const CLI::Option* opt : {tol_ori_opt_, weight_ori_opt_})
       if (opt && opt->count() > 0)

@@ -1,8 +1,10 @@
 #include "evoik/kinematics.hpp"
 
+#include <cmath>
 #include <string>
 
 #include "evoik/errors.hpp"
+#include "evoik/pose.hpp"
 
 namespace evoik {
 
@@ -59,6 +61,15 @@ Eigen::MatrixXd geometric_jacobian(const RobotModel& robot, const Eigen::VectorX
     }
   }
   return J;
+}
+
+double orientation_error_deg(const Eigen::Matrix3d& R, const Eigen::Matrix3d& target, Orientation o) {
+  if (o == Orientation::None) return 0.0;
+  if (o == Orientation::ZAxis) {
+    const Eigen::Vector3d z = R.col(2), zt = target.col(2);
+    return std::atan2(z.cross(zt).norm(), z.dot(zt)) * 180.0 / M_PI;
+  }
+  return rotation_distance(R, target) * 180.0 / M_PI;
 }
 
 }  // namespace evoik

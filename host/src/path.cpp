@@ -6,7 +6,6 @@
 
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
-#include "evoik/pose.hpp"
 
 namespace evoik {
 
@@ -67,14 +66,7 @@ namespace {
 std::pair<double, double> reference_errors(const RobotModel& robot, const Eigen::VectorXd& q, const Eigen::Isometry3d& target,
                                            Orientation o) {
   const Eigen::Isometry3d T = tool_pose(robot, q);
-  const double mm = (T.translation() - target.translation()).norm() * 1000.0;
-  double deg = 0;
-  if (o == Orientation::Full) deg = rotation_distance(T.linear(), target.linear()) * 180.0 / M_PI;
-  if (o == Orientation::ZAxis) {
-    const Eigen::Vector3d z = T.linear().col(2), zt = target.linear().col(2);
-    deg = std::atan2(z.cross(zt).norm(), z.dot(zt)) * 180.0 / M_PI;
-  }
-  return {mm, deg};
+  return {(T.translation() - target.translation()).norm() * 1000.0, orientation_error_deg(T.linear(), target.linear(), o)};
 }
 
 /// Whether step a is the better answer: continuous before not, then the smaller move over all joints.
@@ -162,9 +154,7 @@ void PathSolver::restart(const Eigen::VectorXd& start) {
   if (!impl_) throw Error("PathSolver: used after a move");
   const RobotModel& robot = impl_->main.robot();
   const Eigen::VectorXd q = start.size() == 0 ? robot.home() : start;
-  if (q.size() != robot.dof())
-    throw InputError("start: expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(q.size()));
-  if (!q.allFinite() || !robot.within_limits(q, 1e-9)) throw InputError("start: expected joint values within the limits");
+  if (const std::string why = start_problem(robot, q); !why.empty()) throw InputError("start: " + why);
   impl_->previous = q;
   impl_->measured = start.size() != 0;
   impl_->count = 0;

@@ -106,12 +106,8 @@ ReachSummary map_reach(Solver& solver, const ReachGrid& grid, const ReachOptions
     throw InputError("expected at most " + std::to_string(kMaxReachTargets) + " targets (voxels x orientations), found " +
                      std::to_string(grid.size()) + " x " + std::to_string(k_count));
   if (options.chunk < 0) throw InputError("chunk: expected 0 (the backend's batch) or more targets, found " + std::to_string(options.chunk));
-  if (options.start.size() > 0) {  // as solve_batch checks it, before the sink has any voxel
-    if (options.start.size() != robot.dof())
-      throw InputError("start: expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(options.start.size()));
-    if (!options.start.allFinite() || !robot.within_limits(options.start, 1e-9))
-      throw InputError("start: expected joint values within the limits");
-  }
+  if (options.start.size() > 0)  // as solve_batch checks it, before the sink has any voxel
+    if (const std::string why = start_problem(robot, options.start); !why.empty()) throw InputError("start: " + why);
   const std::int64_t chunk = options.chunk > 0 ? options.chunk : static_cast<std::int64_t>(solver.backend().preferred_batch());
   const std::int64_t per_batch = std::max<std::int64_t>(1, chunk / k_count);  // whole voxels
 

@@ -213,10 +213,7 @@ struct Solver::Impl {
       // a batch names the problem at fault
       const std::string which = input.size() > 1 ? "problem " + std::to_string(i) + " (id " + std::to_string(p.id) + "): " : "";
       if (p.start.size() == 0) p.start = robot.home();
-      if (p.start.size() != robot.dof())
-        throw InputError(which + "start: expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(p.start.size()));
-      if (!p.start.allFinite() || !robot.within_limits(p.start, 1e-9))
-        throw InputError(which + "start: expected joint values within the limits");
+      if (const std::string why = start_problem(robot, p.start); !why.empty()) throw InputError(which + "start: " + why);
       if (const std::string why = target_problem(p.target); !why.empty()) throw InputError(which + "target: " + why);
     }
     const size_t count = problems.size();
@@ -489,6 +486,22 @@ std::string target_problem(const Eigen::Isometry3d& target) {
     return s.str();
   }
   return "";
+}
+
+std::string start_problem(const RobotModel& robot, const Eigen::VectorXd& start) {
+  if (start.size() != robot.dof())
+    return "expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(start.size());
+  if (!start.allFinite() || !robot.within_limits(start, 1e-9)) return "expected joint values within the limits";
+  return "";
+}
+
+std::string to_string(Orientation o) { return o == Orientation::Full ? "full" : o == Orientation::ZAxis ? "z-axis" : "none"; }
+
+Orientation orientation_from_string(const std::string& s) {
+  if (s == "full") return Orientation::Full;
+  if (s == "z-axis") return Orientation::ZAxis;
+  if (s == "none") return Orientation::None;
+  throw InputError("--orientation: expected 'full', 'z-axis' or 'none', found '" + s + "'");
 }
 
 std::vector<ChildParams> child_schedule(const SolverOptions& options, int generation, int dof) {

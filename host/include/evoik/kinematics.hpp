@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "evoik/backend.hpp"
 #include "evoik/robot_model.hpp"
 
 namespace evoik {
@@ -19,5 +20,10 @@ Eigen::Isometry3d tool_pose(const RobotModel& robot, const Eigen::VectorXd& q);
 /// Geometric Jacobian of the tool point in the base frame, 6 x n: rows 0-2 the
 /// linear velocity (m per rad or m per m), rows 3-5 the angular velocity.
 Eigen::MatrixXd geometric_jacobian(const RobotModel& robot, const Eigen::VectorXd& q);
+
+/// The orientation error of rotation R against a target's, in degrees, as
+/// SolverOptions::orientation asks: the geodesic angle (Full), the angle
+/// between the two z axes (ZAxis), 0 (None).
+double orientation_error_deg(const Eigen::Matrix3d& R, const Eigen::Matrix3d& target, Orientation o);
 
 }  // namespace evoik

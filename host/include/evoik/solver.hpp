@@ -35,6 +35,13 @@ inline constexpr double kMaxTargetDistance = 1e6;
 /// "expected a position within 1e+06 m of the base, found ... m"); empty when
 /// nothing is.
 std::string target_problem(const Eigen::Isometry3d& target);
+/// What is wrong with start joints for a robot ("expected N joint values, got
+/// M" or "expected joint values within the limits"); empty when nothing is.
+std::string start_problem(const RobotModel& robot, const Eigen::VectorXd& start);
+
+/// "full", "z-axis", "none" (the CLI's --orientation).
+std::string to_string(Orientation o);
+Orientation orientation_from_string(const std::string& s);  ///< throws InputError
 
 struct SolverOptions {
   Method method = Method::Evoik;
