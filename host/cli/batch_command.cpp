@@ -91,15 +91,11 @@ class BatchCommand : public Command {
     const Eigen::VectorXd default_start = start_.empty() ? robot.home() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
     const SolverOptions options = flags_.options();
 
+    const int n = robot.dof();
+    std::ifstream in = open_targets(in_, {6, static_cast<std::size_t>(6 + n)},
+                                    "a header line of 6 columns (x,y,z,a,b,c) or " + std::to_string(6 + n) + " (x,y,z,a,b,c,q1..q" +
+                                        std::to_string(n) + ")");
     std::error_code ec;
-    if (fs::is_directory(in_, ec)) throw InputError(in_ + ": expected a CSV file, found a folder");
-    std::ifstream in(in_);
-    if (!in) throw InputError(in_ + ": cannot be read: " + std::strerror(errno));
-    std::string header;
-    bool too_long = false;
-    if (!read_line(in, header, too_long, false)) throw InputError(in_ + ": expected a header line, found an empty file");
-    if (header.rfind("\xEF\xBB\xBF", 0) == 0) header.erase(0, 3);  // a UTF-8 byte order mark
-    check_header(robot, header, too_long);
     const std::uintmax_t file_size = fs::file_size(in_, ec);
 
     std::string note;
@@ -109,7 +105,6 @@ class BatchCommand : public Command {
 
     OutputFile output(out_);
     std::ostream& out = output.stream();
-    const int n = robot.dof();
     several_ = options.solutions > 1;
     out << (several_ ? "index,solution,converged,generations" : "index,converged,generations");
     for (int j = 1; j <= n; ++j) out << ",q" << j;
@@ -173,19 +168,6 @@ class BatchCommand : public Command {
   }
 
  private:
-  /// The header line: as many columns as rows may have, not a row of numbers
-  /// (a file without a header would lose its first row).
-  void check_header(const RobotModel& robot, const std::string& header, bool too_long) const {
-    const int n = robot.dof();
-    const std::string expected = "expected a header line of 6 columns (x,y,z,a,b,c) or " + std::to_string(6 + n) +
-                                 " (x,y,z,a,b,c,q1..q" + std::to_string(n) + ")";
-    if (too_long) throw InputError(in_ + ":1: " + expected + ", found a line of more than " + std::to_string(kMaxLine) + " characters");
-    const std::vector<std::string> fields = split_fields(header);
-    if (fields.size() != 6 && fields.size() != static_cast<size_t>(6 + n))
-      throw InputError(in_ + ":1: " + expected + ", found " + std::to_string(fields.size()) + " in " + quote_value(header));
-    if (all_numbers(fields)) throw InputError(in_ + ":1: " + expected + ", found a row of numbers (the first line is the header)");
-  }
-
   /// The next chunk_ rows of `in` (on the reader thread).
   Chunk read_chunk(std::istream& in, const RobotModel& robot, const Eigen::VectorXd& default_start) {
     Chunk c;

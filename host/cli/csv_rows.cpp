@@ -1,11 +1,16 @@
 #include "csv_rows.hpp"
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <cstdlib>
 #include <limits>
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "evoik/errors.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/solver.hpp"
 
@@ -57,6 +62,24 @@ bool all_numbers(const std::vector<std::string>& fields) {
   for (const std::string& f : fields)
     if (!read_number(f, &x)) return false;
   return true;
+}
+
+std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": expected a CSV file, found a folder");
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot be read: " + std::strerror(errno));
+  std::string header;
+  bool too_long = false;
+  if (!read_line(in, header, too_long, false)) throw InputError(path + ": expected a header line, found an empty file");
+  if (header.rfind("\xEF\xBB\xBF", 0) == 0) header.erase(0, 3);  // a UTF-8 byte order mark
+  const std::string at = path + ":1: expected " + expected + ", found ";
+  if (too_long) throw InputError(at + "a line of more than " + std::to_string(kMaxLine) + " characters");
+  const std::vector<std::string> fields = split_fields(header);
+  if (std::find(columns.begin(), columns.end(), fields.size()) == columns.end())
+    throw InputError(at + std::to_string(fields.size()) + " in " + quote_value(header));
+  if (all_numbers(fields)) throw InputError(at + "a row of numbers (the first line is the header)");
+  return in;
 }
 
 std::string row_numbers(const std::vector<std::string>& fields, std::vector<double>& v) {

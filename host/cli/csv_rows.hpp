@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 
 #include <cstddef>
+#include <fstream>
 #include <istream>
 #include <string>
 #include <vector>
@@ -29,6 +30,13 @@ bool read_number(const std::string& s, double* x);
 /// Whether every field reads as a number (a header line must not: a file
 /// without a header would lose its first row).
 bool all_numbers(const std::vector<std::string>& fields);
+/// Opens a CSV file of targets at `path` and reads its header line, which
+/// must have one of the column counts in `columns` and not be a row of
+/// numbers (a file without a header would lose its first row); a UTF-8 byte
+/// order mark is skipped. `expected` names the header ("a header line of 6
+/// columns (x,y,z,a,b,c)"). Throws InputError "PATH: ..." or
+/// "PATH:1: expected ..., found ...".
+std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected);
 /// The fields of a target row as numbers into `v`: empty where they all are,
 /// else "expected a [finite] number in column C (NAME), found 'S'"; columns 1
 /// to 6 are x,y,z,a,b,c, the rest q1, q2, ...

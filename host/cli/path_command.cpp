@@ -20,8 +20,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -165,19 +163,10 @@ class PathCommand : public Command {
  private:
   /// Every row of IN (robot units), checked: IN:LINE: expected ..., found ...
   std::vector<std::array<double, 6>> read_rows(const RobotModel& robot) const {
-    std::error_code ec;
-    if (std::filesystem::is_directory(in_, ec)) throw InputError(in_ + ": expected a CSV file, found a folder");
-    std::ifstream in(in_);
-    if (!in) throw InputError(in_ + ": cannot be read: " + std::strerror(errno));
+    std::ifstream in = open_targets(in_, {6}, "a header line of 6 columns (x,y,z,a,b,c)");
     std::string line;
     bool too_long = false;
-    const std::string expected = "expected a header line of 6 columns (x,y,z,a,b,c)";
-    if (!read_line(in, line, too_long, false)) throw InputError(in_ + ": expected a header line, found an empty file");
-    if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte order mark
-    if (too_long) throw InputError(in_ + ":1: " + expected + ", found a line of more than " + std::to_string(kMaxLine) + " characters");
-    std::vector<std::string> fields = split_fields(line);
-    if (fields.size() != 6) throw InputError(in_ + ":1: " + expected + ", found " + std::to_string(fields.size()) + " in " + quote_value(line));
-    if (all_numbers(fields)) throw InputError(in_ + ":1: " + expected + ", found a row of numbers (the first line is the header)");
+    std::vector<std::string> fields;
     std::vector<std::array<double, 6>> rows;
     std::vector<double> v;
     std::uint64_t number = 1;
