@@ -96,8 +96,7 @@ void unwind_turns(const RobotModel& robot, const SolverOptions& o, const Eigen::
 
 struct PathSolver::Impl {
   Impl(RobotModel r, SolverOptions o, std::function<std::unique_ptr<Backend>()> m, PathOptions p)
-      : options(o), make_backend(std::move(m)), path(p), main(std::move(r), o, make_backend()), previous(main.robot().home()) {}
-  SolverOptions options;
+      : make_backend(std::move(m)), path(p), main(std::move(r), o, make_backend()), previous(main.robot().home()) {}
   std::function<std::unique_ptr<Backend>()> make_backend;
   PathOptions path;
   Solver main;
@@ -108,7 +107,7 @@ struct PathSolver::Impl {
 
   Solver& searcher() {
     if (!search) {
-      SolverOptions s = options;
+      SolverOptions s = main.options();
       s.solutions = path.search_solutions;
       s.solution_generations = path.search_generations;
       s.nearest_first = true;
@@ -176,7 +175,7 @@ PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
     return pt;
   }
   std::vector<Solution> candidates = {Solution{r.joints, r.position_error_mm, r.orientation_error_deg, r.generations}};
-  unwind_turns(robot, m.options, waypoint, m.previous, candidates[0]);
+  unwind_turns(robot, m.main.options(), waypoint, m.previous, candidates[0]);
   size_t chosen = 0;
   if (m.measured) {
     Step best = largest_step(robot, m.previous, candidates[0].joints, m.path);
@@ -186,7 +185,7 @@ PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
       r.generations += s.generations;
       if (s.converged())
         for (Solution x : s.solutions) {
-          unwind_turns(robot, m.options, waypoint, m.previous, x);
+          unwind_turns(robot, m.main.options(), waypoint, m.previous, x);
           const Step st = largest_step(robot, m.previous, x.joints, m.path);
           if (moves_less(st, best)) {
             best = st;
