@@ -17,7 +17,6 @@
 // memory holds three chunks). Rows, messages and output keep the file's order.
 // Chunks under kThreadedChunk rows are read and written on the caller instead,
 // in the same order (a thread per chunk would cost more than it overlaps).
-#include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
@@ -82,7 +81,7 @@ class BatchCommand : public Command {
                      "bounded by three chunks")
         ->transform(decimal_integer(1, 1 << 24));
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units for rows without their own (default: home)");
-    sub_->add_flag("--progress", progress_, "Report progress on stderr even when it is not a terminal");
+    sub_->add_flag("--progress", progress_asked_, "Report progress on stderr even when it is not a terminal");
     flags_.add_to(sub_);
   }
 
@@ -111,9 +110,7 @@ class BatchCommand : public Command {
     out << ",position_error_mm,orientation_error_deg\n";
     out << std::setprecision(10);
 
-    show_progress_ = progress_ || ::isatty(STDERR_FILENO);
-    terminal_ = ::isatty(STDERR_FILENO);
-    t0_ = std::chrono::steady_clock::now();
+    progress_ = Progress(progress_asked_);
     if (chunk_ == 0) chunk_ = static_cast<int>(std::min<std::size_t>(solver.backend().preferred_batch(), 1 << 24));
     // one reader and one writer at a time: each future is collected before the next is started
     const auto policy = chunk_ >= kThreadedChunk ? std::launch::async : std::launch::deferred;
@@ -156,11 +153,11 @@ class BatchCommand : public Command {
     if (writing.valid()) writing.get();
     if (in.bad()) throw InputError(in_ + ": read failed after line " + std::to_string(line_number_));
     output.commit();
-    if (show_progress_) {
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-      std::cerr << (terminal_ ? "\r\033[K" : "") << "evoik batch: " << rows_ << " rows (" << valid_ << " valid, "
-                << converged_ << " converged, " << invalid_ << " invalid) in " << std::fixed << std::setprecision(1) << s
-                << " s, chunks of " << chunk_ << " -> " << out_ << "\n";
+    if (progress_.shown()) {
+      std::ostringstream m;
+      m << "evoik batch: " << rows_ << " rows (" << valid_ << " valid, " << converged_ << " converged, " << invalid_ << " invalid) in "
+        << std::fixed << std::setprecision(1) << progress_.seconds() << " s, chunks of " << chunk_ << " -> " << out_;
+      progress_.last(m.str());
     }
     // 0: every valid row converged (invalid rows are reported, not failures);
     // 1: some did not, or rows there were and none was valid
@@ -229,7 +226,7 @@ class BatchCommand : public Command {
       }
     }
     output.check();
-    if (show_progress_) report(c.position, file_size, c.more);
+    if (progress_.shown()) report(c.position, file_size, c.more);
   }
 
   /// Parses one data row into `p`; on error appends IN:LINE: expected ..., found ... to `messages` and returns false.
@@ -260,7 +257,7 @@ class BatchCommand : public Command {
   }
 
   void report(std::streamoff pos, std::uintmax_t file_size, bool more) const {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    const double s = progress_.seconds();
     const double rate = s > 0 ? static_cast<double>(rows_) / s : 0.0;
     std::ostringstream m;
     m << "evoik batch: " << rows_ << " rows, " << std::fixed << std::setprecision(0) << rate << " rows/s";
@@ -270,20 +267,19 @@ class BatchCommand : public Command {
         if (fraction > 0 && fraction < 1) m << ", ETA " << duration_text(s / fraction - s);
       }
     }
-    progress_line(m.str(), terminal_);
+    progress_.line(m.str());
   }
 
   std::string robot_, in_, out_, start_;
   int chunk_ = 0;  // 0: the backend's preferred_batch()
-  bool progress_ = false;
+  bool progress_asked_ = false;
+  Progress progress_;
   SolverFlags flags_;
   // the run's state: the reader's (line_number_, next_index_) and the writer's (the rest)
   std::uint64_t line_number_ = 1, next_index_ = 0;
   std::uint64_t rows_ = 0, invalid_ = 0, valid_ = 0, converged_ = 0;
-  bool show_progress_ = false, terminal_ = false;
   bool several_ = false;  // --solutions > 1: a line per solution, with its number
   std::atomic<bool> write_failed_{false};  // set by the writer; the caller stops solving
-  std::chrono::steady_clock::time_point t0_;
 };
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <limits>
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -71,8 +72,29 @@ CLI::Validator decimal_number();
 /// Whether `path` (as --out takes it) writes to this process's standard output:
 /// "-", or a path to the file or pipe standard output is (/dev/stdout).
 bool writes_to_stdout(const std::string& path);
-/// A progress line on stderr: rewritten in place on a terminal, else a line each.
-void progress_line(const std::string& text, bool terminal);
+/// Progress of a long command on stderr: shown where stderr is a terminal or
+/// where asked for (--progress); rewritten in place on a terminal, else a
+/// line each.
+class Progress {
+ public:
+  explicit Progress(bool asked = false);
+  bool shown() const { return shown_; }
+  bool terminal() const { return terminal_; }
+  /// Seconds since it was made.
+  double seconds() const;
+  /// Shown, and a second gone since the last time this said so (or since it was made).
+  bool due();
+  /// A progress line (where shown).
+  void line(const std::string& text) const;
+  /// The run's closing line (where shown), after the progress line is cleared on a terminal.
+  void last(const std::string& text) const;
+  /// Clears the progress line on a terminal.
+  void clear() const;
+
+ private:
+  bool shown_ = false, terminal_ = false;
+  std::chrono::steady_clock::time_point t0_, last_;
+};
 
 /// Solver flags shared by solve and batch.
 struct SolverFlags {

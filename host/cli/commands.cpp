@@ -348,11 +348,35 @@ bool writes_to_stdout(const std::string& path) {
   return ::stat(path.c_str(), &a) == 0 && ::fstat(STDOUT_FILENO, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino;
 }
 
-void progress_line(const std::string& text, bool terminal) {
-  if (terminal)
+Progress::Progress(bool asked)
+    : shown_(asked || ::isatty(STDERR_FILENO)), terminal_(::isatty(STDERR_FILENO)), t0_(std::chrono::steady_clock::now()), last_(t0_) {}
+
+double Progress::seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+
+bool Progress::due() {
+  if (!shown_) return false;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_ < std::chrono::seconds(1)) return false;
+  last_ = now;
+  return true;
+}
+
+void Progress::line(const std::string& text) const {
+  if (!shown_) return;
+  if (terminal_)
     std::cerr << "\r\033[K" << text << std::flush;
   else
     std::cerr << text << "\n";
+}
+
+void Progress::clear() const {
+  if (shown_ && terminal_) std::cerr << "\r\033[K";
+}
+
+void Progress::last(const std::string& text) const {
+  if (!shown_) return;
+  clear();
+  std::cerr << text << "\n";
 }
 
 std::unique_ptr<Command> make_robots_command(CLI::App& app) { return std::make_unique<RobotsCommand>(app); }

@@ -14,7 +14,6 @@
 // temporary file and renamed into place at the end (output_file.hpp).
 // Exit: 0 every waypoint converged without a jump, 1 some did not, 2 bad
 // input, 3 no usable OpenCL device.
-#include <unistd.h>
 
 #include <array>
 #include <cerrno>
@@ -107,9 +106,7 @@ class PathCommand : public Command {
     out << "index,converged,continuous,searched,generations";
     for (int j = 1; j <= n; ++j) out << ",q" << j;
     out << ",position_error_mm,orientation_error_deg,step_joint,step\n" << std::setprecision(10);
-    const bool show_progress = progress_ || ::isatty(STDERR_FILENO), terminal = ::isatty(STDERR_FILENO);
-    const auto t0 = std::chrono::steady_clock::now();
-    auto last_report = t0;
+    Progress progress(progress_);
     std::size_t converged = 0, continuous = 0, searched = 0;
     double largest = 0, largest_amount = 0;  // the largest step's ratio to its allowed step, and its amount (SI)
     int largest_joint = -1;
@@ -134,28 +131,22 @@ class PathCommand : public Command {
         out << ',';
       }
       out << '\n';
-      if (show_progress) {
-        const auto now = std::chrono::steady_clock::now();
-        if (now - last_report >= std::chrono::seconds(1)) {
-          last_report = now;
-          output.check();
-          progress_line("evoik path: " + std::to_string(i + 1) + " waypoints", terminal);
-        }
+      if (progress.due()) {
+        output.check();
+        progress.line("evoik path: " + std::to_string(i + 1) + " of " + std::to_string(rows.size()) + " waypoints");
       }
     }
     output.check();
     output.commit();
-    if (show_progress) {
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (progress.shown()) {
       std::ostringstream m;
       m << "evoik path: " << i << " waypoints (" << converged << " converged, " << i - continuous
         << " not continuous, " << searched << " searched)";
       if (largest_joint >= 0)
         m << ", largest step q" << largest_joint + 1 << " " << largest_amount / robot.joint_unit_scale(largest_joint) << " "
           << (robot.joint(largest_joint).type == JointType::Revolute ? u.angle_name() : u.length_name());
-      m << " in " << std::fixed << std::setprecision(2) << s << " s -> " << out_;
-      if (terminal) std::cerr << "\r\033[K";
-      std::cerr << m.str() << "\n";
+      m << " in " << std::fixed << std::setprecision(2) << progress.seconds() << " s -> " << out_;
+      progress.last(m.str());
     }
     return continuous == i ? 0 : 1;
   }

@@ -9,7 +9,6 @@
 // A summary goes to stdout (stderr with --out -), or JSON with --json.
 // Exit: 0 the map is written (unreachable voxels are a result), 2 bad input,
 // 3 no usable OpenCL device.
-#include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
@@ -56,7 +55,7 @@ class ReachCommand : public Command {
     sub_->add_option("--chunk", options_.chunk, "Targets solved together, whole voxels (default 4096; on an OpenCL GPU 131072, or what fits its memory)")
         ->transform(decimal_integer(1, 1 << 24));
     sub_->add_flag("--reached-only", reached_only_, "Write only the voxels with at least one orientation reached");
-    sub_->add_flag("--progress", progress_, "Report progress on stderr even when it is not a terminal");
+    sub_->add_flag("--progress", progress_asked_, "Report progress on stderr even when it is not a terminal");
     sub_->add_flag("--json", json_, "Print the summary as JSON");
     flags_.max_generations = kReachMaxGenerations;
     flags_.add_to(sub_);
@@ -127,10 +126,7 @@ class ReachCommand : public Command {
     OutputFile output(out_);
     std::ostream& out = output.stream();
     out << "ix,iy,iz,x,y,z,reached,reachability\n" << std::setprecision(10);
-    show_progress_ = progress_ || ::isatty(STDERR_FILENO);
-    terminal_ = ::isatty(STDERR_FILENO);
-    const auto t0 = std::chrono::steady_clock::now();
-    auto last_report = t0;
+    progress_ = Progress(progress_asked_);
     errno = 0;
     const ReachSummary sum = map_reach(solver, grid, options_, [&](const ReachCell& c) {
       if (!reached_only_ || c.reached > 0) {
@@ -138,22 +134,16 @@ class ReachCommand : public Command {
         for (int k = 0; k < 3; ++k) out << ',' << c.centre[k] / m;
         out << ',' << c.reached << ',' << static_cast<double>(c.reached) / static_cast<double>(k_count) << '\n';
       }
-      if (show_progress_) {
-        const auto now = std::chrono::steady_clock::now();
-        if (now - last_report >= std::chrono::seconds(1)) {
-          last_report = now;
-          output.check();
-          report(c.index + 1, grid.size(), std::chrono::duration<double>(now - t0).count());
-        }
+      if (progress_.due()) {
+        output.check();
+        report(c.index + 1, grid.size());
       }
     });
     output.check();
     output.commit();
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (show_progress_) {
-      if (terminal_) std::cerr << "\r\033[K";
-      else report(grid.size(), grid.size(), seconds);
-    }
+    const double seconds = progress_.seconds();
+    if (progress_.terminal()) progress_.clear();
+    else report(grid.size(), grid.size());
 
     const double voxel_m = grid.voxel();
     const double volume = static_cast<double>(sum.voxels_reached) * voxel_m * voxel_m * voxel_m;
@@ -207,20 +197,21 @@ class ReachCommand : public Command {
   }
 
  private:
-  void report(std::int64_t done, std::int64_t total, double seconds) const {
+  void report(std::int64_t done, std::int64_t total) const {
+    const double seconds = progress_.seconds();
     std::ostringstream m;
     const double fraction = static_cast<double>(done) / static_cast<double>(total);
     m << "evoik reach: " << done << " of " << total << " voxels (" << std::fixed << std::setprecision(1) << 100.0 * fraction << " %)";
     if (fraction > 0 && fraction < 1) m << ", ETA " << duration_text(seconds / fraction - seconds);
-    progress_line(m.str(), terminal_);
+    progress_.line(m.str());
   }
 
   std::string robot_, out_, box_, start_;
   double voxel_ = 0;
   ReachOptions options_;
   CLI::Option *box_opt_ = nullptr, *directions_opt_ = nullptr, *rolls_opt_ = nullptr;
-  bool reached_only_ = false, progress_ = false, json_ = false;
-  bool show_progress_ = false, terminal_ = false;
+  bool reached_only_ = false, progress_asked_ = false, json_ = false;
+  Progress progress_;
   SolverFlags flags_;
 };
 
