@@ -113,9 +113,8 @@ class ReachCommand : public Command {
       }
     }();
     const auto k_count = static_cast<std::int64_t>(orientations.size());
-    if (grid.size() > kMaxReachTargets / k_count)
-      throw InputError("--voxel: expected at most " + std::to_string(kMaxReachTargets) + " targets (voxels x orientations), found " +
-                       std::to_string(grid.size()) + " x " + std::to_string(k_count) + " (a larger --voxel or a smaller --box)");
+    if (const std::string why = reach_size_problem(grid, orientations.size()); !why.empty())
+      throw InputError("--voxel: " + why + " (a larger --voxel or a smaller --box)");  // before a backend is built
 
     std::string note;
     auto backend = make_backend(flags_, &note);

@@ -96,15 +96,19 @@ Eigen::Vector3d ReachGrid::centre(std::int64_t index) const {
   return p;
 }
 
+std::string reach_size_problem(const ReachGrid& grid, std::size_t orientations) {
+  if (orientations == 0 || grid.size() <= kMaxReachTargets / static_cast<std::int64_t>(orientations)) return "";
+  return "expected at most " + std::to_string(kMaxReachTargets) + " targets (voxels x orientations), found " +
+         std::to_string(grid.size()) + " x " + std::to_string(orientations);
+}
+
 ReachSummary map_reach(Solver& solver, const ReachGrid& grid, const ReachOptions& options,
                        const std::function<void(const ReachCell&)>& sink) {
   const RobotModel& robot = solver.robot();
   const SolverOptions& so = solver.options();
   const std::vector<Eigen::Matrix3d> orientations = reach_orientations(so.orientation, options.directions, options.rolls);
   const auto k_count = static_cast<std::int64_t>(orientations.size());
-  if (grid.size() > kMaxReachTargets / k_count)
-    throw InputError("expected at most " + std::to_string(kMaxReachTargets) + " targets (voxels x orientations), found " +
-                     std::to_string(grid.size()) + " x " + std::to_string(k_count));
+  if (const std::string why = reach_size_problem(grid, orientations.size()); !why.empty()) throw InputError(why);
   if (options.chunk < 0) throw InputError("chunk: expected 0 (the backend's batch) or more targets, found " + std::to_string(options.chunk));
   if (options.start.size() > 0)  // as solve_batch checks it, before the sink has any voxel
     if (const std::string why = start_problem(robot, options.start); !why.empty()) throw InputError("start: " + why);

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "evoik/backend.hpp"
@@ -102,6 +103,11 @@ struct ReachSummary {
   int orientations = 0;             ///< per voxel
   double seconds = 0;               ///< in Solver::solve_batch
 };
+
+/// "expected at most kMaxReachTargets targets (voxels x orientations), found
+/// V x K" where the grid and its orientations are too many to number; empty
+/// otherwise (map_reach refuses such a map).
+std::string reach_size_problem(const ReachGrid& grid, std::size_t orientations);
 
 /// Solves every orientation of reach_orientations(solver.options().orientation,
 /// ...) at every voxel centre of `grid` and hands `sink` each voxel in index
