@@ -43,16 +43,14 @@ Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& pr
 Step largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to, const PathOptions& o) {
   Step s;
   double sum = 0;
+  const Eigen::VectorXd d = robot.joint_difference(to, from);
   for (int j = 0; j < robot.dof(); ++j) {
-    const Joint& jt = robot.joint(j);
-    double d = to[j] - from[j];
-    if (jt.type == JointType::Revolute && !jt.limited) d = std::remainder(d, 2.0 * M_PI);
-    const double ratio = std::abs(d) / (jt.type == JointType::Revolute ? o.max_step_rad : o.max_step_m);
+    const double ratio = std::abs(d[j]) / (robot.joint(j).type == JointType::Revolute ? o.max_step_rad : o.max_step_m);
     sum += ratio;
     if (ratio > s.ratio) {
       s.ratio = ratio;
       s.joint = j;
-      s.amount = std::abs(d);
+      s.amount = std::abs(d[j]);
     }
   }
   s.norm = sum;

@@ -101,6 +101,15 @@ bool RobotModel::within_limits(const Eigen::VectorXd& q, double tolerance) const
   return true;
 }
 
+Eigen::VectorXd RobotModel::joint_difference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+  Eigen::VectorXd d = a - b;
+  for (int i = 0; i < dof() && i < d.size(); ++i) {
+    const Joint& j = joints_[static_cast<size_t>(i)];
+    if (j.type == JointType::Revolute && !j.limited) d[i] = std::remainder(d[i], 2 * M_PI);
+  }
+  return d;
+}
+
 Eigen::VectorXd RobotModel::normalized(const Eigen::VectorXd& q) const {
   Eigen::VectorXd r = q;
   for (int i = 0; i < dof() && i < r.size(); ++i) {

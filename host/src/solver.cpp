@@ -153,16 +153,8 @@ struct ProblemState {
 /// a - b per joint in degrees (revolute; continuous joints the short way
 /// round) or millimetres (prismatic).
 Eigen::VectorXd joint_difference(const RobotModel& robot, const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  Eigen::VectorXd d = a - b;
-  for (int j = 0; j < robot.dof(); ++j) {
-    const Joint& J = robot.joint(j);
-    if (J.type == JointType::Revolute) {
-      if (!J.limited) d[j] = std::remainder(d[j], 2.0 * M_PI);
-      d[j] *= 180.0 / M_PI;
-    } else {
-      d[j] *= 1000.0;
-    }
-  }
+  Eigen::VectorXd d = robot.joint_difference(a, b);
+  for (int j = 0; j < robot.dof(); ++j) d[j] *= robot.joint(j).type == JointType::Revolute ? 180.0 / M_PI : 1000.0;
   return d;
 }
 

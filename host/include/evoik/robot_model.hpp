@@ -70,6 +70,8 @@ class RobotModel {
   }
   /// True if q has dof() finite entries inside the limits (tolerance in joint units).
   bool within_limits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
+  /// a - b per joint (SI), continuous revolute joints the short way round a turn ([-pi, pi]).
+  Eigen::VectorXd joint_difference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
   /// Clamps to limits and wraps continuous revolute joints into (-pi, pi].
   Eigen::VectorXd normalized(const Eigen::VectorXd& q) const;
 
