@@ -358,6 +358,48 @@ TEST(CliSolve, UnreachableTargetExitsWith1AndFiniteErrors) {
   for (const auto& q : j.at("joints")) EXPECT_TRUE(std::isfinite(q.get<double>())) << r;
 }
 
+// --time-limit-ms: a target not reached in time is a result (exit 1,
+// status time-limit, the best pose); batch and reach, which solve chunks of
+// targets at once, refuse it.
+TEST(CliSolve, TimeLimitEndsTheSolveWithItsBestPose) {
+  // inside the reach bound, an orientation the wrist cannot take there: it never converges
+  const std::vector<std::string> never = {"solve", "--robot", "puma560", "--target", "0,0,0,0,0,0", "--json", "--threads", "1"};
+  std::vector<std::string> args = never;
+  args.insert(args.end(), {"--time-limit-ms", "0.000001"});
+  CliRun r = run_cli(args);
+  EXPECT_EQ(r.code, 1) << r;
+  json j = parse_json(r);
+  EXPECT_EQ(j.at("status"), "time-limit") << r;
+  EXPECT_EQ(j.at("generations"), 1) << r;
+  for (const auto& q : j.at("joints")) EXPECT_TRUE(std::isfinite(q.get<double>())) << r;
+  args = never;
+  args.insert(args.end(), {"--time-limit-ms", "30", "--max-generations", "100000000"});
+  r = run_cli(args);
+  EXPECT_EQ(r.code, 1) << r;
+  j = parse_json(r);
+  EXPECT_EQ(j.at("status"), "time-limit") << r;
+  EXPECT_GT(j.at("generations").get<int>(), 1) << r;
+  // a limit that does not run out changes nothing
+  const std::vector<std::string> kuka = {"solve", "--robot", "kuka", "--target=-560,730,1300,45,-30,30", "--json", "--threads", "1"};
+  const CliRun plain = run_cli(kuka);
+  for (const char* ample : {"600000", "1e308"}) {  // (1e308 ms once overflowed the clock: a deadline already past)
+    args = kuka;
+    args.insert(args.end(), {"--time-limit-ms", ample});
+    r = run_cli(args);
+    EXPECT_EQ(r.code, 0) << r;
+    EXPECT_EQ(parse_json(r).at("joints"), parse_json(plain).at("joints")) << r << plain;
+    EXPECT_EQ(parse_json(r).at("status"), "converged") << r;
+  }
+  for (const std::vector<std::string>& other :
+       {std::vector<std::string>{"batch", "--robot", "puma560", "--targets", "in.csv", "--out", "out.csv", "--time-limit-ms", "5"},
+        std::vector<std::string>{"reach", "--robot", "puma560", "--voxel", "100", "--out", "map.csv", "--time-limit-ms", "5"}}) {
+    r = run_cli(other);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_TRUE(one_line(r.err)) << r;
+    EXPECT_NE(r.err.find("--time-limit-ms: does not apply to " + other[0] + " (the limit is per solve"), std::string::npos) << r;
+  }
+}
+
 TEST(CliSolve, BadTargetsExitWith2AndOneLine) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"1,2,3,4,5", "--target: expected 6 values"},
@@ -398,6 +440,8 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--tol-pos", "0x1p-1"}, "--tol-pos: expected a decimal number, found '0x1p-1'"},
       {{"--weight-ori", "nan"}, "--weight-ori: expected a decimal number, found 'nan'"},
       {{"--solution-separation", ""}, "--solution-separation: expected a decimal number, found ''"},
+      {{"--time-limit-ms", "-1"}, "--time-limit-ms: expected a finite number of milliseconds >= 0 (0: none), found -1"},
+      {{"--time-limit-ms", "inf"}, "--time-limit-ms: expected a decimal number, found 'inf'"},
   };
   for (const auto& [flags, says] : cases) {
     std::vector<std::string> args{"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30"};

@@ -780,6 +780,43 @@ TEST(OpenClBackend, BuffersGrowAndAnswersDoNotDependOnTheBatch) {
   EXPECT_TRUE(s.solve_batch({}).empty());
 }
 
+// The time limit through the OpenCL backend: one generation for a limit over
+// before the first ends, the answers of those converged in it unchanged, the
+// others ended as time-limit with a real best pose.
+TEST(OpenClBackend, TimeLimit) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel r = load_catalog_robot("puma560");
+  SolverOptions o;
+  o.precision = Precision::Float;
+  o.max_generations = 200;
+  std::vector<ProblemSetup> problems = random_problems(r, 40, 9);
+  std::mt19937_64 rng(9);
+  for (size_t i = 0; i < problems.size(); i += 2) {  // half start beside a solution
+    const Eigen::VectorXd q = random_joints(r, rng);
+    problems[i].target = tool_pose(r, q);
+    problems[i].start = r.normalized(q + Eigen::VectorXd::Constant(r.dof(), 0.3 * M_PI / 180));
+  }
+  Solver free(r, o, make_opencl_backend());
+  o.time_limit_s = 1e-9;
+  Solver hasty(r, o, make_opencl_backend());
+  const auto a = free.solve_batch(problems), c = hasty.solve_batch(problems);
+  int in_one = 0;
+  for (size_t i = 0; i < problems.size(); ++i) {
+    EXPECT_EQ(c[i].generations, 1) << i;
+    const bool first = a[i].converged() && a[i].generations == 1;
+    in_one += first;
+    EXPECT_EQ(c[i].converged(), first) << i;
+    if (first) EXPECT_EQ(c[i].joints, a[i].joints) << i;
+    else {
+      EXPECT_EQ(c[i].status, Status::TimeLimit) << i;
+      const double mm = (tool_pose(r, c[i].joints).translation() - problems[i].target.translation()).norm() * 1000;
+      EXPECT_NEAR(mm, c[i].position_error_mm, 1e-3 * mm + 1e-3) << i;  // float errors
+    }
+  }
+  EXPECT_GT(in_one, 0);
+  EXPECT_LT(in_one, static_cast<int>(problems.size()));
+}
+
 // Several solutions through the OpenCL backend (float): the same host loop,
 // so the same rules; each solution meets the target by the reference FK.
 TEST(OpenClBackend, SeveralSolutions) {

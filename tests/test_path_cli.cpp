@@ -208,6 +208,38 @@ TEST(PathCli, AnUnreachableWaypointIsExitOne) {
   for (size_t i : {1u, 2u, 4u, 5u}) EXPECT_EQ(out[i][2], "true") << "row " << i - 1;
 }
 
+// --time-limit-ms bounds each waypoint's solve: with a limit over before the
+// first generation ends, one generation each (two where the search ran), and
+// a waypoint not reached in it is not converged (exit 1).
+TEST(PathCli, TimeLimitPerWaypoint) {
+  TempDir dir("path");
+  const RobotModel r = load_robot("puma560");
+  Eigen::VectorXd start;
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<std::string> rows = path_rows(r, 12, 0.6, 4, &start, &poses);
+  rows[6] = test::pose_row(r, tool_pose(r, r.home()));  // far from its neighbours: not in one generation
+  test::write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
+  const test::Process p = run_evoik({"path", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--out",
+                                     (dir / "out.csv").string(), "--start", joints_text(r, start), "--time-limit-ms", "0.000001"});
+  EXPECT_EQ(p.code, 1) << p;
+  const auto out = read_csv(dir / "out.csv");
+  ASSERT_EQ(out.size(), rows.size() + 1);
+  int converged = 0;
+  for (size_t i = 1; i < out.size(); ++i) {
+    const int generations = std::stoi(out[i][4]);
+    EXPECT_EQ(generations, out[i][3] == "true" ? 2 : 1) << "row " << i - 1 << " searched " << out[i][3];
+    converged += out[i][1] == "true";
+  }
+  EXPECT_EQ(out[7][1], "false") << "home's pose, one generation from the waypoint before";
+  EXPECT_GT(converged, 0);
+  // without the limit, every waypoint converges
+  const test::Process q = run_evoik({"path", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--out",
+                                     (dir / "free.csv").string(), "--start", joints_text(r, start)});
+  const auto free = read_csv(dir / "free.csv");
+  ASSERT_EQ(free.size(), rows.size() + 1) << q;
+  for (size_t i = 1; i < free.size(); ++i) EXPECT_EQ(free[i][1], "true") << "row " << i - 1;
+}
+
 TEST(PathCli, BadInputIsExitTwoWithNoFileLeft) {
   TempDir dir("path");
   const fs::path out = dir / "out.csv";

@@ -603,6 +603,107 @@ TEST(Solver, ProfileAccountsForEveryGeneration) {
 // single-solution answer, and the same seed gives the same list on any
 // thread count. A Puma 560 has 8 arm and wrist branches (more with its
 // joint 6 range of more than a turn).
+// A time limit ends the problems not converged by then (after at least one
+// generation) with their best pose, and leaves the answers of those that
+// converge in time as they are without it.
+TEST(Solver, TimeLimitEndsWhatHasNotConvergedAndKeepsTheRest) {
+  const RobotModel r = load_catalog_robot("puma560");
+  std::vector<ProblemSetup> problems;
+  std::mt19937_64 rng(7000);
+  for (int i = 0; i < 48; ++i) {
+    // half from a start near the answer (most converge in one generation), half from home
+    const Eigen::VectorXd q = random_joints(r, rng);
+    ProblemSetup p;
+    p.id = static_cast<std::uint32_t>(i);
+    p.target = tool_pose(r, q);
+    if (i % 2 == 0) p.start = r.normalized(q + Eigen::VectorXd::Constant(r.dof(), 0.3 * M_PI / 180));
+    problems.push_back(p);
+  }
+  ProblemSetup inside;  // within the reach bound, an orientation the wrist cannot take there: never converges
+  inside.id = 48;
+  inside.target = Eigen::Isometry3d::Identity();
+  problems.push_back(inside);
+  ProblemSetup far = inside;  // beyond the reach bound
+  far.id = 49;
+  far.target.translation() = Eigen::Vector3d(3.0, 0, 0);
+  problems.push_back(far);
+
+  SolverOptions free;
+  free.max_generations = 300;
+  Solver unlimited(r, free, make_threads_backend(2));
+  const std::vector<Result> a = unlimited.solve_batch(problems);
+  ASSERT_FALSE(a[48].converged());
+
+  // a limit long past: the very same results (1e300 s once overflowed the clock: a deadline already past)
+  SolverOptions ample = free, endless_limit = free;
+  ample.time_limit_s = 600;
+  endless_limit.time_limit_s = 1e300;
+  Solver patient(r, ample, make_threads_backend(2)), forever(r, endless_limit, make_threads_backend(2));
+  const std::vector<Result> b = patient.solve_batch(problems);
+  const std::vector<Result> b2 = forever.solve_batch(problems);
+  for (size_t i = 0; i < problems.size(); ++i) EXPECT_EQ(b2[i].joints, a[i].joints) << "problem " << i;
+  // a limit over before the first generation ends: exactly one generation
+  SolverOptions tiny = free;
+  tiny.time_limit_s = 1e-9;
+  Solver hasty(r, tiny, make_threads_backend(2));
+  const std::vector<Result> c = hasty.solve_batch(problems);
+  int in_one = 0;
+  for (size_t i = 0; i < problems.size(); ++i) {
+    EXPECT_EQ(b[i].status, a[i].status) << "problem " << i;
+    EXPECT_EQ(b[i].joints, a[i].joints) << "problem " << i;
+    EXPECT_EQ(b[i].generations, a[i].generations) << "problem " << i;
+    EXPECT_EQ(c[i].generations, 1) << "problem " << i;
+    const bool first = a[i].converged() && a[i].generations == 1;
+    in_one += first;
+    EXPECT_EQ(c[i].converged(), first) << "problem " << i;
+    if (first) {
+      EXPECT_EQ(c[i].joints, a[i].joints) << "problem " << i;
+      EXPECT_EQ(c[i].position_error_mm, a[i].position_error_mm) << "problem " << i;
+    } else {
+      EXPECT_EQ(c[i].status, i == 49 ? Status::OutOfReach : Status::TimeLimit) << "problem " << i << ": " << to_string(c[i].status);
+      ASSERT_EQ(c[i].joints.size(), r.dof());
+      EXPECT_TRUE(r.within_limits(c[i].joints, 1e-9)) << "problem " << i;
+      // the best pose is a real pose: the reference FK's error is the one reported
+      const double mm = (tool_pose(r, c[i].joints).translation() - problems[i].target.translation()).norm() * 1000;
+      EXPECT_NEAR(mm, c[i].position_error_mm, 1e-6 * mm + 1e-6) << "problem " << i;
+    }
+  }
+  std::cout << "[ limit    ] " << in_one << " of " << problems.size() << " converge in the first generation" << std::endl;
+  EXPECT_GT(in_one, 0);
+  EXPECT_LT(in_one, 48);
+
+  // a target that never converges, a cap it would take minutes to reach: the limit ends it
+  SolverOptions endless = free;
+  endless.max_generations = 100000000;
+  endless.time_limit_s = 0.05;
+  Solver bounded(r, endless, make_threads_backend(1));
+  const Result d = bounded.solve(inside.target);
+  EXPECT_EQ(d.status, Status::TimeLimit);
+  EXPECT_GT(d.generations, 1);
+  EXPECT_LT(d.generations, endless.max_generations);
+  EXPECT_EQ(to_string(d.status), "time-limit");
+
+  // several solutions: those found in time, the answer first
+  SolverOptions many = tiny;
+  many.solutions = 8;
+  Solver several(r, many, make_threads_backend(1));
+  for (size_t i = 0; i < 48; ++i) {
+    const Result e = several.solve_batch({problems[i]}).front();
+    EXPECT_EQ(e.generations, 1);
+    EXPECT_EQ(e.converged(), c[i].converged()) << "problem " << i;
+    if (e.converged()) {
+      ASSERT_EQ(e.solutions.size(), 1u) << "problem " << i << ": one island can converge in one generation here";
+      EXPECT_EQ(e.joints, c[i].joints) << "problem " << i;
+    }
+  }
+
+  for (double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    SolverOptions o;
+    o.time_limit_s = bad;
+    EXPECT_THROW(o.validate(), InputError) << bad;
+  }
+}
+
 TEST(Solver, SeveralDistinctSolutions) {
   for (const char* name : {"puma560", "kuka", "pa10-7c", "scara"}) {
     const RobotModel r = load_catalog_robot(name);

@@ -89,6 +89,8 @@ class BatchCommand : public Command {
     const RobotModel robot = load_robot(robot_);
     const Eigen::VectorXd default_start = start_.empty() ? robot.home() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
     const SolverOptions options = flags_.options();
+    if (options.time_limit_s > 0)
+      throw InputError("--time-limit-ms: does not apply to batch (the limit is per solve, and batch solves a chunk of rows at once)");
 
     const int n = robot.dof();
     std::ifstream in = open_targets(in_, {6, static_cast<std::size_t>(6 + n)},

@@ -112,6 +112,7 @@ struct SolverFlags {
   double solution_separation = 1.0;
   bool nearest = false;
   std::string orientation = "full";
+  double time_limit_ms = 0;  ///< per solve call (solve: the target; path: each waypoint's solve); 0: none
   void add_to(CLI::App* sub);
   /// The options; throws InputError for a flag that does not apply (--noise
   /// without --method paper) or is out of range.

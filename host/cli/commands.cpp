@@ -240,6 +240,10 @@ void SolverFlags::add_to(CLI::App* sub) {
                   "with --solutions: generations to search after the first solution (default 50)")->transform(decimal_integer());
   sub->add_option("--solution-separation", solution_separation,
                   "with --solutions: joints closer than this, in deg (revolute) or mm (prismatic), are one solution (default 1)")->transform(decimal_number());
+  sub->add_option("--time-limit-ms", time_limit_ms,
+                  "wall-clock budget in milliseconds of each solve (solve: the target; path: each waypoint's), checked after each "
+                  "generation; a target not reached in time ends as time-limit with its best pose (default 0: none)")
+      ->transform(decimal_number());
   sub->add_flag("--nearest", nearest, "with --solutions: list the solutions nearest the start first and answer with the nearest");
   sub->add_flag("--ignore-limits", ignore_limits, "ignore revolute joint limits (in the solve and in --start; prismatic limits hold), as the paper's experiments did");
   sub->add_option("--backend", backend, "threads (default), opencl, or auto: OpenCL where a GPU is found (or --device is given), else threads")->check(CLI::IsMember({"threads", "opencl", "auto"}));
@@ -279,6 +283,9 @@ SolverOptions SolverFlags::options() const {
   o.solution_generations = solution_generations;
   o.solution_separation = solution_separation;
   o.nearest_first = nearest;
+  if (!(time_limit_ms >= 0) || !std::isfinite(time_limit_ms / 1000.0))
+    throw InputError("--time-limit-ms: expected a finite number of milliseconds >= 0 (0: none), found " + number_text(time_limit_ms));
+  o.time_limit_s = time_limit_ms / 1000.0;
   o.orientation = orientation_from_string(orientation);
   if (o.orientation == Orientation::None) {
     for (const CLI::Option* opt : {tol_ori_opt_, weight_ori_opt_})

@@ -65,6 +65,8 @@ class ReachCommand : public Command {
     const RobotModel robot = load_robot(robot_);
     const SolverOptions options = flags_.options();
     if (options.solutions > 1) throw InputError("--solutions: does not apply to reach (a voxel counts the orientations reached)");
+    if (options.time_limit_s > 0)
+      throw InputError("--time-limit-ms: does not apply to reach (the limit is per solve, and reach solves a chunk of targets at once)");
     if (options.orientation == Orientation::None && directions_opt_->count() > 0)
       throw InputError("--directions: does not apply with --orientation none (position only: one target per voxel)");
     if (options.orientation != Orientation::Full && rolls_opt_->count() > 0)

@@ -24,6 +24,7 @@ std::string to_string(Status s) {
     case Status::Converged: return "converged";
     case Status::GenerationCap: return "generation-cap";
     case Status::OutOfReach: return "out-of-reach";
+    case Status::TimeLimit: return "time-limit";
   }
   return "?";
 }
@@ -54,6 +55,7 @@ void SolverOptions::validate() const {
   if (solution_generations < 1) fail("solution-generations: expected >= 1, found " + std::to_string(solution_generations));
   if (!(solution_separation > 0) || !std::isfinite(solution_separation))
     fail("solution-separation: expected a finite value > 0 (deg or mm)");
+  if (!(time_limit_s >= 0) || !std::isfinite(time_limit_s)) fail("time-limit: expected a finite value >= 0 (s; 0: none)");
 }
 
 namespace {
@@ -175,6 +177,8 @@ struct Solver::Impl {
       : robot(std::move(r)), options(o), backend(std::move(b)) {}
 
   using Clock = std::chrono::steady_clock;
+  Clock::time_point deadline;  // of the call in progress, where options.time_limit_s > 0
+
   static double seconds_since(Clock::time_point& t) {
     const Clock::time_point now = Clock::now();
     const double s = std::chrono::duration<double>(now - t).count();
@@ -186,6 +190,10 @@ struct Solver::Impl {
     profile = SolveProfile{};
     const Clock::time_point start = Clock::now();
     Clock::time_point mark = start;
+    // (limits beyond 1e9 s, about 31 years, as never: the clock's nanoseconds would overflow)
+    deadline = options.time_limit_s > 1e9
+                   ? Clock::time_point::max()
+                   : start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit_s));
     std::vector<Result> results = run_timed(input, mark);
     profile.total_s = std::chrono::duration<double>(Clock::now() - start).count();
     return results;
@@ -235,8 +243,14 @@ struct Solver::Impl {
     std::vector<std::pair<int, int>> to_gather;  // (slot, child) to read back, in the order of `active`
     std::vector<int> still;  // the problems that stay active
 
+    const bool limited = o.time_limit_s > 0;
+    bool timed_out = false;
     int t = 0;
     for (; t < o.max_generations && !active.empty(); ++t) {
+      if (limited && t > 0 && Clock::now() >= deadline) {  // after the first generation, between two
+        timed_out = true;
+        break;
+      }
       rq.generation = t;
       if (!evoik || t == 0) rq.children = schedule(o, t, robot.dof());  // evoik's does not change with t
       rq.active = active;
@@ -404,8 +418,8 @@ struct Solver::Impl {
       }
       active.swap(still);
     }
-    // Generation cap. Several solutions: those found. Else the best of the
-    // last generation, or a better saved one.
+    // Generation cap or time limit. Several solutions: those found. Else the
+    // best of the last generation, or a better saved one.
     std::vector<int> capped;
     for (int slot : active) {
       Result& r = results[static_cast<size_t>(slot)];
@@ -431,7 +445,7 @@ struct Solver::Impl {
           s.saved_ori = s.best_ori;
         }
         Result& r = results[static_cast<size_t>(slot)];
-        r.status = s.out_of_reach ? Status::OutOfReach : Status::GenerationCap;
+        r.status = s.out_of_reach ? Status::OutOfReach : timed_out ? Status::TimeLimit : Status::GenerationCap;
         r.generations = t;
         fill_best(r, s);
       }

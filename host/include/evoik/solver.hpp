@@ -22,6 +22,7 @@ enum class Status {
   Converged,      ///< a child is within both tolerances
   GenerationCap,  ///< max_generations reached; the best pose found is returned
   OutOfReach,     ///< the target lies beyond the chain's reach; the best pose found is returned
+  TimeLimit,      ///< SolverOptions::time_limit_s ran out first; the best pose found is returned
 };
 
 std::string to_string(Method m);
@@ -79,6 +80,16 @@ struct SolverOptions {
   /// in degrees and millimetres), and answer with the nearest; else in the
   /// order found, the answer being the first found.
   bool nearest_first = false;
+  /// A wall-clock budget for each solve or solve_batch call, in seconds (0:
+  /// none), as a real-time loop needs. Checked after each generation, so at
+  /// least one generation runs and a call may overrun by up to one: the
+  /// problems not converged by then end with Status::TimeLimit (OutOfReach
+  /// beyond the reach bound) and their best pose; those searching for more
+  /// solutions keep the ones found. A problem that converges in time gets the
+  /// very answer it gets without a limit; which problems do depends on the
+  /// machine's speed and load, so a limited solve is reproducible only for
+  /// those.
+  double time_limit_s = 0;
   /// Throws InputError naming the offending field.
   void validate() const;
 };
