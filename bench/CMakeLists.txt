@@ -16,6 +16,7 @@ add_library(evoik_bench_core STATIC
   orientation.cpp
   reach.cpp
   path.cpp
+  budget.cpp
   report.cpp)
 # users include "bench/stats.hpp" etc.
 target_include_directories(evoik_bench_core PUBLIC ${PROJECT_SOURCE_DIR})

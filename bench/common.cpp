@@ -43,27 +43,32 @@ std::uint64_t fnv1a(const std::string& s) {
   return h;
 }
 
+Eigen::VectorXd random_joints(const RobotModel& robot, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Eigen::VectorXd q(robot.dof());
+  for (int i = 0; i < robot.dof(); ++i) {
+    const Joint& j = robot.joint(i);
+    double lo = j.min, hi = j.max;
+    if (!j.limited) {
+      if (j.type == JointType::Revolute) {
+        lo = -M_PI;
+        hi = M_PI;
+      } else {
+        lo = -0.5;
+        hi = 0.5;
+      }
+    }
+    q[i] = lo + (hi - lo) * unit(rng);
+  }
+  return q;
+}
+
 std::vector<Target> make_targets(const RobotModel& robot, int count, std::uint64_t seed) {
   std::mt19937_64 rng(seed ^ fnv1a(robot.name()));
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<Target> out;
   out.reserve(static_cast<std::size_t>(std::max(0, count)));
   for (int t = 0; t < count; ++t) {
-    Eigen::VectorXd q(robot.dof());
-    for (int i = 0; i < robot.dof(); ++i) {
-      const Joint& j = robot.joint(i);
-      double lo = j.min, hi = j.max;
-      if (!j.limited) {
-        if (j.type == JointType::Revolute) {
-          lo = -M_PI;
-          hi = M_PI;
-        } else {
-          lo = -0.5;
-          hi = 0.5;
-        }
-      }
-      q[i] = lo + (hi - lo) * unit(rng);
-    }
+    const Eigen::VectorXd q = random_joints(robot, rng);
     out.push_back({q, tool_pose(robot, q)});
   }
   return out;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,8 @@ struct Target {
 /// stream depends only on `seed` and the robot's name (FNV-1a), so every
 /// experiment and every solver sees the same targets for the same seed.
 std::vector<Target> make_targets(const RobotModel& robot, int count, std::uint64_t seed);
+/// One configuration drawn as make_targets draws each (rng advanced by dof() draws).
+Eigen::VectorXd random_joints(const RobotModel& robot, std::mt19937_64& rng);
 std::uint64_t fnv1a(const std::string& s);
 
 /// A pair of tolerances.

@@ -298,6 +298,32 @@ nlohmann::json path_json(const std::vector<PathRow>& rows);
 std::string path_csv(const std::vector<PathRow>& rows);
 std::string path_markdown(const std::vector<PathRow>& rows);
 
+// ---- time budgets ---------------------------------------------------------------
+
+struct BudgetConfig {
+  std::vector<std::string> robots;
+  int targets = 200;
+  std::vector<double> budgets_us{20, 50, 100, 200, 500, 1000};
+  std::vector<Tolerance> tolerances{paper_tolerance(), tight_tolerance()};
+  std::uint64_t seed = 1;
+  /// KDL's iteration caps per attempt, before a restart from random joints
+  /// (measured: LMA does best with 30-100, NR_JL with about 10)
+  int lma_iterations = 50, nr_jl_iterations = 10;
+};
+
+struct BudgetRow {
+  std::string robot, tolerance, solver, settings;
+  double budget_us = 0;
+  /// successes: verified answers; time_us: per solve; generations: evoik's
+  /// generations, or KDL's attempts (restarts + 1)
+  TrialStats stats;
+};
+
+std::vector<BudgetRow> run_budget(const BudgetConfig& config);
+nlohmann::json budget_json(const std::vector<BudgetRow>& rows);
+std::string budget_csv(const std::vector<BudgetRow>& rows);
+std::string budget_markdown(const std::vector<BudgetRow>& rows);
+
 // ---- helpers --------------------------------------------------------------------
 
 /// A Markdown table with padded columns.

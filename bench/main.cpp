@@ -236,6 +236,21 @@ int main(int argc, char** argv) {
   pa->add_flag("--json", pac.json, "print JSON on stdout instead of a table");
   pa->add_flag("--quiet", pac.quiet, "no progress on stderr");
 
+  // budget
+  Common buc;
+  BudgetConfig bu_c;
+  std::string bu_robots, bu_budgets;
+  CLI::App* bu = app.add_subcommand("budget", "time budgets: targets solved within a wall-clock budget per solve (evoik --time-limit-ms, one worker) beside KDL restarted from random joints until the budget is spent");
+  bu->add_option("--robots", bu_robots, "comma-separated robots (default: the whole catalog)");
+  bu->add_option("--targets", bu_c.targets, "targets per robot (the FK of random joints, solved from home)")->capture_default_str();
+  bu->add_option("--budgets", bu_budgets, "comma-separated budgets per solve in microseconds (default 20,50,100,200,500,1000)");
+  bu->add_option("--lma-iterations", bu_c.lma_iterations, "KDL LMA's iteration cap per attempt, before a restart")->capture_default_str();
+  bu->add_option("--nr-jl-iterations", bu_c.nr_jl_iterations, "KDL NR_JL's iteration cap per attempt, before a restart")->capture_default_str();
+  bu->add_option("--seed", buc.seed, "seed of the targets and of the solver's random streams")->capture_default_str();
+  bu->add_option("--out", buc.out, "directory for budget.csv and budget.json");
+  bu->add_flag("--json", buc.json, "print JSON on stdout instead of a table");
+  bu->add_flag("--quiet", buc.quiet, "no progress on stderr");
+
   // report
   Common rpc;
   bool rp_no_opencl = false, rp_tiny = false;
@@ -477,6 +492,31 @@ int main(int argc, char** argv) {
       if (c.kdl_max_iterations < 1) throw InputError("--kdl-max-iterations: expected >= 1");
       const auto rows = run_path(c);
       emit_rows(pac, "path", path_csv(rows), path_json(rows), path_markdown(rows), {{"kdl", kdl_description()}});
+      return 0;
+    }
+    if (bu->parsed()) {
+      Progress::set_quiet(buc.quiet);
+      BudgetConfig c = bu_c;
+      c.robots = bu_robots.empty() ? peer_robots() : split(bu_robots);
+      c.seed = buc.seed;
+      if (!bu_budgets.empty()) {
+        c.budgets_us.clear();
+        for (const std::string& b : split(bu_budgets)) {
+          std::size_t used = 0;
+          double v = 0;
+          try {
+            v = std::stod(b, &used);
+          } catch (const std::exception&) {
+            used = 0;
+          }
+          if (used != b.size() || !(v > 0) || !std::isfinite(v)) throw InputError("--budgets: expected microseconds > 0, found '" + b + "'");
+          c.budgets_us.push_back(v);
+        }
+      }
+      if (c.targets < 1) throw InputError("--targets: expected >= 1");
+      if (c.lma_iterations < 1 || c.nr_jl_iterations < 1) throw InputError("--lma-iterations, --nr-jl-iterations: expected >= 1");
+      const auto rows = run_budget(c);
+      emit_rows(buc, "budget", budget_csv(rows), budget_json(rows), budget_markdown(rows), {{"kdl", kdl_description()}});
       return 0;
     }
     if (rp->parsed()) {

@@ -44,6 +44,10 @@ if(EVOIK_BUILD_BENCH AND TARGET evoik-bench)
     "path|--robots|scara,ur5|--paths|2|--waypoints|4|--kdl-max-iterations|50|--quiet|--json|--out|${_bench_out}/path"
     -DOUT=${_bench_out}/path -DJSON=object "-DFILES=path.csv|path.json"
     "-DCONTAINS=path.csv|robot,dof,solver,tolerance,waypoints")
+  evoik_bench_smoke(bench.budget
+    "budget|--robots|scara|--targets|3|--budgets|50,1000|--quiet|--json|--out|${_bench_out}/budget"
+    -DOUT=${_bench_out}/budget -DJSON=object "-DFILES=budget.csv|budget.json"
+    "-DCONTAINS=budget.csv|robot,tolerance,solver,budget_us")
   evoik_bench_smoke(bench.report
     "report|--tiny|--no-opencl|--quiet|--out|${_bench_out}/report"
     -DOUT=${_bench_out}/report "-DFILES=report.md|table2.csv|fig1.csv|peers.csv|throughput.csv|solutions.csv"

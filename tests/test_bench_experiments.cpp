@@ -117,6 +117,36 @@ TEST(BenchTable2, TinyRunHasTheDocumentedJsonShape) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
 }
 
+// Time budgets: a budget nothing reaches solves every target (verified), one
+// over before the first generation ends leaves evoik one generation each and
+// KDL one attempt each; every row counts every target.
+TEST(BenchBudget, BudgetsBoundTheSolvesAndEveryAnswerIsChecked) {
+  eb::BudgetConfig c;
+  c.robots = {"scara"};
+  c.targets = 6;
+  c.budgets_us = {1e-3, 1e7};
+  c.tolerances = {eb::paper_tolerance()};
+  eb::Progress::set_quiet(true);
+  const auto rows = eb::run_budget(c);
+  const std::size_t per_budget = eb::kdl_built() ? 3 : 1;
+  ASSERT_EQ(rows.size(), 2 * per_budget);
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.stats.trials, 6u) << r.solver;
+    EXPECT_EQ(r.stats.time_us.size(), 6u) << r.solver;
+    if (r.budget_us < 1) {
+      for (double g : r.stats.generations) EXPECT_EQ(g, 1.0) << r.solver << ": one generation or attempt";
+    }
+  }
+  EXPECT_EQ(rows[per_budget].solver, "evoik");
+  EXPECT_EQ(rows[per_budget].stats.successes, 6u) << "no budget to run out: every target solved";
+  EXPECT_LT(rows[0].stats.successes, 6u) << "one generation from home does not solve them all";
+  const nlohmann::json j = eb::budget_json(rows);
+  for (const char* key : {"robot", "tolerance", "solver", "settings", "budget_us", "targets", "solved", "success_rate", "time_us"})
+    EXPECT_TRUE(j[0].contains(key)) << key;
+  const std::string csv = eb::budget_csv(rows);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(rows.size() + 1));
+}
+
 // Table II's printed rows: four per robot, each the FK of the printed joints,
 // solved by both methods; every evoik answer reaches that pose.
 TEST(BenchPrintedRows, EveryRowOfEveryRobotIsSolved) {
