@@ -110,7 +110,7 @@ std::string budget_csv(const std::vector<BudgetRow>& rows) {
   s << "robot,tolerance,solver,budget_us,targets,solved,success_rate,p50_time_us,p99_time_us,max_time_us,mean_generations_or_attempts\n";
   for (const BudgetRow& r : rows) {
     const std::vector<double>& t = r.stats.time_us;
-    s << r.robot << ',' << r.tolerance << ',' << r.solver << ',' << csv_num(r.budget_us) << ',' << r.stats.trials << ','
+    s << csv_text(r.robot) << ',' << csv_text(r.tolerance) << ',' << csv_text(r.solver) << ',' << csv_num(r.budget_us) << ',' << r.stats.trials << ','
       << r.stats.successes << ',' << csv_num(r.stats.success_rate()) << ',' << csv_num(percentile(t, 50)) << ','
       << csv_num(percentile(t, 99)) << ',' << csv_num(percentile(t, 100)) << ',' << csv_num(mean(r.stats.generations)) << "\n";
   }

@@ -258,6 +258,13 @@ void write_file(const std::string& dir, const std::string& name, const std::stri
   if (!f) throw InputError("error writing '" + path + "'");
 }
 
+std::string csv_text(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 std::string csv_num(double v) {
   if (!std::isfinite(v)) return "";
   std::ostringstream s;

@@ -111,6 +111,9 @@ void ensure_dir(const std::string& dir);
 void write_file(const std::string& dir, const std::string& name, const std::string& content);
 std::string join_path(const std::string& dir, const std::string& name);
 
+/// CSV cell for text: as it is, or in double quotes (inner quotes doubled,
+/// RFC 4180) where it holds a comma, a quote or a line break.
+std::string csv_text(const std::string& s);
 /// CSV cell for a number: empty for NaN, else full precision.
 std::string csv_num(double v);
 /// JSON number or null for NaN/inf.

@@ -164,7 +164,7 @@ std::string orientation_csv(const std::vector<OrientationRow>& rows) {
   s << "robot,dof,task,solver,tolerance,targets,solved,outside_limits,p50_time_us,p95_time_us,mean_generations,p95_generations,max_generations\n";
   for (const OrientationRow& r : rows) {
     const Summary t = summarize(r.time_us), g = summarize(r.generations);
-    s << r.robot << ',' << r.dof << ',' << r.task << ',' << r.solver << ',' << r.tolerance << ',' << r.targets << ',' << r.solved
+    s << csv_text(r.robot) << ',' << r.dof << ',' << csv_text(r.task) << ',' << csv_text(r.solver) << ',' << csv_text(r.tolerance) << ',' << r.targets << ',' << r.solved
       << ',' << r.outside_limits << ',' << csv_num(t.p50) << ',' << csv_num(t.p95) << ',' << csv_num(g.mean) << ',' << csv_num(g.p95) << ','
       << csv_num(g.max) << "\n";
   }

@@ -152,7 +152,7 @@ std::string path_csv(const std::vector<PathRow>& rows) {
   s << "robot,dof,solver,tolerance,waypoints,solved,continuous,searched,largest_step_of_allowed,mean_time_us,p50_time_us,p95_time_us\n";
   for (const PathRow& r : rows) {
     const Summary t = summarize(r.time_us);
-    s << r.robot << ',' << r.dof << ',' << r.solver << ',' << r.tolerance << ',' << r.waypoints << ',' << r.solved << ','
+    s << csv_text(r.robot) << ',' << r.dof << ',' << csv_text(r.solver) << ',' << csv_text(r.tolerance) << ',' << r.waypoints << ',' << r.solved << ','
       << r.continuous << ',' << r.searched << ',' << csv_num(r.largest_step) << ',' << csv_num(t.mean) << ',' << csv_num(t.p50) << ','
       << csv_num(t.p95) << "\n";
   }

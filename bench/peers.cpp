@@ -168,11 +168,11 @@ std::string peers_csv(const std::vector<PeerRow>& rows) {
        "mean_orientation_error_deg,median_time_us,p95_time_us,throughput_per_s,throughput_note\n";
   for (const PeerRow& r : rows) {
     const TrialStats& t = r.stats;
-    s << r.robot << ',' << r.tolerance << ',' << r.solver << ',' << r.method << ',' << t.trials << ',' << t.successes << ','
+    s << csv_text(r.robot) << ',' << csv_text(r.tolerance) << ',' << csv_text(r.solver) << ',' << csv_text(r.method) << ',' << t.trials << ',' << t.successes << ','
       << csv_num(t.success_rate()) << ',' << (t.generations.empty() ? "" : csv_num(mean(t.generations))) << ','
       << csv_num(mean(t.position_error_mm)) << ',' << csv_num(mean(t.orientation_error_deg)) << ','
       << csv_num(median(t.time_us)) << ',' << csv_num(percentile(t.time_us, 95)) << ',' << csv_num(r.throughput_per_s)
-      << ",\"" << r.throughput_note << "\"\n";
+      << ',' << csv_text(r.throughput_note) << "\n";
   }
   return s.str();
 }
@@ -259,10 +259,10 @@ std::string throughput_csv(const std::vector<ThroughputRow>& rows) {
        "p95_generations,max_generations,description,load_s,evaluate_s,select_s,gather_s\n";
   for (const ThroughputRow& r : rows) {
     const Summary g = summarize(r.stats.generations);
-    s << r.robot << ',' << r.backend << ',' << r.method << ',' << r.tolerance << ',' << r.batch << ',' << r.threads << ','
+    s << csv_text(r.robot) << ',' << csv_text(r.backend) << ',' << csv_text(r.method) << ',' << csv_text(r.tolerance) << ',' << r.batch << ',' << r.threads << ','
       << csv_num(r.seconds) << ',' << csv_num(r.solves_per_s) << ',' << csv_num(r.stats.success_rate()) << ','
-      << csv_num(g.mean) << ',' << csv_num(g.p50) << ',' << csv_num(g.p95) << ',' << csv_num(g.max) << ",\"" << r.description
-      << "\"," << csv_num(r.profile.load_s) << ',' << csv_num(r.profile.evaluate_s) << ',' << csv_num(r.profile.select_s) << ','
+      << csv_num(g.mean) << ',' << csv_num(g.p50) << ',' << csv_num(g.p95) << ',' << csv_num(g.max) << ',' << csv_text(r.description)
+      << ',' << csv_num(r.profile.load_s) << ',' << csv_num(r.profile.evaluate_s) << ',' << csv_num(r.profile.select_s) << ','
       << csv_num(r.profile.gather_s) << "\n";
   }
   return s.str();

@@ -93,7 +93,7 @@ std::string reach_csv(const std::vector<ReachRow>& rows) {
        "voxels_reached,targets_solved,targets_reached,targets_reached_at_largest_cap,mean_generations,seconds,targets_per_s\n";
   for (const ReachRow& r : rows) {
     const ReachSummary& s = r.summary;
-    o << r.robot << ',' << r.backend << ',' << r.orientation << ',' << csv_num(r.voxel_mm) << ',' << r.grid << ',' << s.orientations
+    o << csv_text(r.robot) << ',' << csv_text(r.backend) << ',' << csv_text(r.orientation) << ',' << csv_num(r.voxel_mm) << ',' << r.grid << ',' << s.orientations
       << ',' << r.cap << ',' << s.voxels << ',' << s.voxels_tried << ',' << s.voxels_reached << ',' << s.targets_tried << ','
       << s.targets_reached << ',' << most_reached(rows, r) << ',' << csv_num(mean_generations(s)) << ',' << csv_num(s.seconds)
       << ',' << csv_num(rate(s)) << "\n";

@@ -71,7 +71,7 @@ std::string solutions_csv(const std::vector<SolutionsRow>& rows) {
        "p50_generations,max_generations\n";
   for (const SolutionsRow& r : rows) {
     const Summary f = summarize(r.found), t = summarize(r.time_us), g = summarize(r.generations);
-    s << r.robot << ',' << r.dof << ',' << r.found.size() << ',' << r.asked << ',' << r.tolerance << ',' << csv_num(f.mean) << ','
+    s << csv_text(r.robot) << ',' << r.dof << ',' << r.found.size() << ',' << r.asked << ',' << csv_text(r.tolerance) << ',' << csv_num(f.mean) << ','
       << csv_num(f.min) << ',' << csv_num(f.max) << ',' << r.solutions << ',' << r.valid << ',' << csv_num(t.p50) << ','
       << csv_num(t.p95) << ',' << csv_num(g.p50) << ',' << csv_num(g.max) << "\n";
   }

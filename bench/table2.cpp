@@ -150,7 +150,7 @@ std::string table2_csv(const std::vector<Table2Row>& rows) {
        "max_generations,mean_position_error_mm,mean_orientation_error_deg,median_time_us,p95_time_us,mean_time_us\n";
   for (const Table2Row& r : rows) {
     const TrialStats& t = r.stats;
-    s << r.robot << ',' << r.method << ',' << r.variant << ',' << r.population << ',' << r.parents << ',' << r.tolerance << ','
+    s << csv_text(r.robot) << ',' << csv_text(r.method) << ',' << csv_text(r.variant) << ',' << r.population << ',' << r.parents << ',' << csv_text(r.tolerance) << ','
       << csv_num(r.tol_pos_mm) << ',' << csv_num(r.tol_ori_deg) << ',' << t.trials << ',' << t.successes << ','
       << csv_num(t.success_rate()) << ',' << csv_num(r.mean_generations()) << ',' << (r.paper_mean ? csv_num(*r.paper_mean) : "")
       << ',' << (r.ratio() ? csv_num(*r.ratio()) : "") << ',' << csv_num(median(t.generations)) << ','
@@ -170,7 +170,7 @@ std::string table2_trials_csv(const std::vector<Table2Row>& rows) {
     for (std::size_t i = 0; i < t.ids.size(); ++i) {
       const std::uint32_t id = t.ids[i];
       const std::size_t target = id / static_cast<std::uint32_t>(std::max(1, r.seeds));
-      s << r.robot << ',' << r.method << ',' << r.parents << ',' << r.tolerance << ',' << target << ','
+      s << csv_text(r.robot) << ',' << csv_text(r.method) << ',' << r.parents << ',' << csv_text(r.tolerance) << ',' << target << ','
         << id % static_cast<std::uint32_t>(std::max(1, r.seeds)) << ',' << id << ',' << int(t.ok[i]) << ','
         << t.generations[i] << ',' << (i < t.time_us.size() ? csv_num(t.time_us[i]) : "") << ',';
       if (target < r.target_joints.size()) {

@@ -75,7 +75,7 @@ std::string printed_rows_csv(const std::vector<PrintedRowResult>& rows) {
   std::ostringstream s;
   s << "robot,row,method,paper_iterations,trials,successes,mean_generations,median_generations,p95_generations\n";
   for (const PrintedRowResult& r : rows)
-    s << r.robot << ',' << r.row << ',' << r.method << ',' << r.paper_iterations << ',' << r.stats.trials << ','
+    s << csv_text(r.robot) << ',' << r.row << ',' << csv_text(r.method) << ',' << r.paper_iterations << ',' << r.stats.trials << ','
       << r.stats.successes << ',' << csv_num(mean(r.stats.generations)) << ',' << csv_num(median(r.stats.generations)) << ','
       << csv_num(percentile(r.stats.generations, 95)) << '\n';
   return s.str();

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <algorithm>
+#include <sstream>
 
 #include "bench/common.hpp"
 #include "bench/experiments.hpp"
@@ -117,6 +118,34 @@ TEST(BenchTable2, TinyRunHasTheDocumentedJsonShape) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
 }
 
+/// The cells of one CSV line (RFC 4180 quotes).
+std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (quoted && ch == '"' && i + 1 < line.size() && line[i + 1] == '"') cells.back() += line[++i];
+    else if (ch == '"') quoted = !quoted;
+    else if (ch == ',' && !quoted) cells.emplace_back();
+    else cells.back() += ch;
+  }
+  return cells;
+}
+
+/// A header and `rows` lines, each with as many cells as the header.
+void expect_rectangular_csv(const std::string& csv, std::size_t rows) {
+  std::istringstream in(csv);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  const std::size_t n = csv_cells(line).size();
+  std::size_t count = 0;
+  while (std::getline(in, line)) {
+    ++count;
+    EXPECT_EQ(csv_cells(line).size(), n) << line;
+  }
+  EXPECT_EQ(count, rows);
+}
+
 // Time budgets: a budget nothing reaches solves every target (verified), one
 // over before the first generation ends leaves evoik one generation each and
 // KDL one attempt each; every row counts every target.
@@ -143,8 +172,23 @@ TEST(BenchBudget, BudgetsBoundTheSolvesAndEveryAnswerIsChecked) {
   const nlohmann::json j = eb::budget_json(rows);
   for (const char* key : {"robot", "tolerance", "solver", "settings", "budget_us", "targets", "solved", "success_rate", "time_us"})
     EXPECT_TRUE(j[0].contains(key)) << key;
-  const std::string csv = eb::budget_csv(rows);
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(rows.size() + 1));
+  expect_rectangular_csv(eb::budget_csv(rows), rows.size());
+}
+
+// Solver names with commas ("KDL LMA, random restarts") once split a CSV row
+// into more cells than its header has (budget.csv, path.csv, peers.csv).
+TEST(BenchCsv, TextWithCommasOrQuotesIsQuoted) {
+  EXPECT_EQ(eb::csv_text("evoik"), "evoik");
+  EXPECT_EQ(eb::csv_text("KDL LMA, random restarts"), "\"KDL LMA, random restarts\"");
+  EXPECT_EQ(eb::csv_text("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(eb::csv_text("two\nlines"), "\"two\nlines\"");
+  eb::PathConfig c;
+  c.robots = {"scara"};
+  c.paths = 1;
+  c.waypoints = 3;
+  eb::Progress::set_quiet(true);
+  const auto rows = eb::run_path(c);
+  expect_rectangular_csv(eb::path_csv(rows), rows.size());
 }
 
 // Table II's printed rows: four per robot, each the FK of the printed joints,
