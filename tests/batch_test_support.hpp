@@ -28,6 +28,18 @@ inline std::string pose_row(const RobotModel& r, const Eigen::Isometry3d& T) {
   return s.str();
 }
 
+/// A pose as a CSV row x,y,z,qx,qy,qz,qw (vector part first) or
+/// x,y,z,qw,qx,qy,qz (scalar_first), position in the robot's length unit.
+inline std::string quaternion_row(const RobotModel& r, const Eigen::Isometry3d& T, bool scalar_first = false) {
+  const Eigen::Vector3d p = T.translation() / r.declared_units().metres_per_unit();
+  const Eigen::Quaterniond q(T.linear());
+  std::ostringstream s;
+  s << std::setprecision(17) << p.x() << "," << p.y() << "," << p.z() << ",";
+  if (scalar_first) s << q.w() << "," << q.x() << "," << q.y() << "," << q.z();
+  else s << q.x() << "," << q.y() << "," << q.z() << "," << q.w();
+  return s.str();
+}
+
 /// x,y,z (mm),a,b,c (deg) of the puma560's tool at random joints.
 inline std::vector<std::string> target_rows(int count, std::uint64_t seed, std::vector<Eigen::Isometry3d>* poses = nullptr) {
   const RobotModel r = load_catalog_robot("puma560");

@@ -53,6 +53,57 @@ std::vector<std::string> files_in(const fs::path& dir) {
 
 const std::string kHeader = "index,converged,generations,q1,q2,q3,q4,q5,q6,position_error_mm,orientation_error_deg";
 
+// --rotation quat-xyzw / quat-wxyz: 7 columns (7 + n with start joints); the
+// same targets in both orders give the same answers, each reaching its pose by
+// the reference FK; a row whose quaternion is not a unit one is invalid.
+TEST(BatchCliRotation, QuaternionRowsInBothOrders) {
+  TempDir dir("batch-quat");
+  const RobotModel r = load_catalog_robot("puma560");
+  std::vector<Eigen::Isometry3d> poses;
+  (void)target_rows(6, 71, &poses);
+  std::vector<std::string> xyzw, wxyz;
+  for (const Eigen::Isometry3d& T : poses) {
+    xyzw.push_back(test::quaternion_row(r, T));
+    wxyz.push_back(test::quaternion_row(r, T, true));
+  }
+  xyzw[4] += ",0,0,0,0,0,0";  // a start of its own: home
+  wxyz[4] += ",0,0,0,0,0,0";
+  xyzw.insert(xyzw.begin() + 2, "100,200,300,0,0,0,0");  // no rotation at all
+  wxyz.insert(wxyz.begin() + 2, "100,200,300,2,0,0,0");  // twice a unit quaternion
+  write_file(dir / "xyzw.csv", "x,y,z,qx,qy,qz,qw", xyzw);
+  write_file(dir / "wxyz.csv", "x,y,z,qw,qx,qy,qz", wxyz);
+  const Process a = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "xyzw.csv").string(), "--out", (dir / "a.csv").string(),
+                               "--rotation", "quat-xyzw", "--threads", "2"});
+  const Process b = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "wxyz.csv").string(), "--out", (dir / "b.csv").string(),
+                               "--rotation", "quat-wxyz", "--threads", "2"});
+  EXPECT_EQ(a.code, 0) << a;
+  EXPECT_EQ(b.code, 0) << b;
+  EXPECT_NE(a.err.find("xyzw.csv:4: expected a unit quaternion (qx,qy,qz,qw, norm 1 within 0.001), found norm 0"), std::string::npos) << a;
+  EXPECT_NE(b.err.find("wxyz.csv:4: expected a unit quaternion (qw,qx,qy,qz, norm 1 within 0.001), found norm 2"), std::string::npos) << b;
+  const auto ra = read_csv(dir / "a.csv"), rb = read_csv(dir / "b.csv");
+  ASSERT_EQ(ra.size(), 8u);
+  ASSERT_EQ(rb.size(), 8u);
+  EXPECT_EQ(ra[3][1], "invalid");
+  EXPECT_EQ(rb[3][1], "invalid");
+  for (size_t i = 1; i < ra.size(); ++i) {
+    if (i == 3) continue;
+    EXPECT_EQ(ra[i], rb[i]) << "row " << i - 1 << ": the same quaternion in either order";
+    ASSERT_EQ(ra[i][1], "true") << "row " << i - 1;
+    Eigen::VectorXd q(6);
+    for (int j = 0; j < 6; ++j) q[j] = std::stod(ra[i][static_cast<size_t>(3 + j)]) * kDeg;
+    EXPECT_POSE_NEAR(tool_pose(r, q), poses[i < 3 ? i - 1 : i - 2], 1e-3 * 1.001, 0.5 * kDeg * 1.001) << "row " << i - 1;
+  }
+  // six columns are zyx's, not a quaternion's
+  write_file(dir / "six.csv", "x,y,z,a,b,c", target_rows(2, 5));
+  const Process c = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "six.csv").string(), "--out", (dir / "c.csv").string(),
+                               "--rotation", "quat-xyzw"});
+  EXPECT_EQ(c.code, 2) << c;
+  EXPECT_NE(c.err.find("six.csv:1: expected a header line of 7 columns (x,y,z,qx,qy,qz,qw) or 13 (x,y,z,qx,qy,qz,qw,q1..q6), found 6"),
+            std::string::npos)
+      << c;
+  EXPECT_FALSE(fs::exists(dir / "c.csv"));
+}
+
 class BatchCli : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {

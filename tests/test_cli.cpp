@@ -400,6 +400,62 @@ TEST(CliSolve, TimeLimitEndsTheSolveWithItsBestPose) {
   }
 }
 
+// --rotation quat-xyzw / quat-wxyz: fk's quaternion (checked against its
+// matrix with the quaternion's rotation formula) solved back to the pose; the
+// same quaternion in either order, or negated, gives the same answer.
+TEST(CliSolve, QuaternionTargets) {
+  const RobotModel puma = load_catalog_robot("puma560");
+  const Eigen::VectorXd q_deg = (Eigen::VectorXd(6) << 10, -40, 30, 70, -50, 160).finished();
+  const CliRun f = run_cli({"fk", "--robot", "puma560", "--joints", "10,-40,30,70,-50,160", "--json"});
+  ASSERT_EQ(f.code, 0) << f;
+  const json j = parse_json(f);
+  const double x = j["quaternion_xyzw"][0], y = j["quaternion_xyzw"][1], z = j["quaternion_xyzw"][2], w = j["quaternion_xyzw"][3];
+  EXPECT_GE(w, 0.0);
+  Eigen::Matrix3d R;
+  R << 1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),  //
+      2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),   //
+      2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y);
+  const Eigen::Isometry3d T = tool_pose(puma, q_deg * kDeg);
+  EXPECT_TRUE(test::matrix_near(R, T.linear(), 1e-12));
+  std::ostringstream p, xyzw, wxyz, negated;
+  p << std::setprecision(17) << j["position"][0].get<double>() << "," << j["position"][1].get<double>() << "," << j["position"][2].get<double>();
+  xyzw << std::setprecision(17) << p.str() << "," << x << "," << y << "," << z << "," << w;
+  wxyz << std::setprecision(17) << p.str() << "," << w << "," << x << "," << y << "," << z;
+  negated << std::setprecision(17) << p.str() << "," << -x << "," << -y << "," << -z << "," << -w;
+  const CliRun a = run_cli({"solve", "--robot", "puma560", "--target", xyzw.str(), "--rotation", "quat-xyzw", "--json", "--threads", "1"});
+  const CliRun b = run_cli({"solve", "--robot", "puma560", "--target", wxyz.str(), "--rotation", "quat-wxyz", "--json", "--threads", "1"});
+  const CliRun c = run_cli({"solve", "--robot", "puma560", "--target", negated.str(), "--rotation", "quat-xyzw", "--json", "--threads", "1"});
+  ASSERT_EQ(a.code, 0) << a;
+  EXPECT_EQ(parse_json(a)["joints"], parse_json(b)["joints"]) << a << b;
+  EXPECT_EQ(parse_json(a)["joints"], parse_json(c)["joints"]) << a << c;
+  Eigen::VectorXd answer(6);
+  for (int i = 0; i < 6; ++i) answer[i] = parse_json(a)["joints"][static_cast<size_t>(i)].get<double>() * kDeg;
+  EXPECT_POSE_NEAR(tool_pose(puma, answer), T, 1e-3 * 1.001, 0.5 * kDeg * 1.001);
+  // a quaternion a little off unit length (printed digits) is normalised; farther off is bad input
+  std::ostringstream near_unit;
+  near_unit << std::setprecision(17) << p.str() << "," << x * 1.0004 << "," << y * 1.0004 << "," << z * 1.0004 << "," << w * 1.0004;
+  EXPECT_EQ(run_cli({"solve", "--robot", "puma560", "--target", near_unit.str(), "--rotation", "quat-xyzw"}).code, 0);
+  const std::vector<std::pair<std::vector<std::string>, std::string>> bad = {
+      {{"--target", "100,200,300,0.5,0.5,0.5,0.6", "--rotation", "quat-xyzw"},
+       "--target: expected a unit quaternion (qx,qy,qz,qw, norm 1 within 0.001), found norm 1.05357"},
+      {{"--target", "100,200,300,0,0,0", "--rotation", "quat-wxyz"},
+       "--target: expected 7 values (x,y,z (mm),qw,qx,qy,qz (unit quaternion)), found 6"},
+      {{"--target", "100,200,300,0,0,0,1"}, "--target: expected 6 values (x,y,z (mm),a,b,c (deg, ZYX)), found 7"},
+      {{"--target", "100,200,300,0,0,0,1", "--rotation", "xyzw"}, "--rotation: xyzw not in {zyx,quat-xyzw,quat-wxyz}"},
+  };
+  for (const auto& [flags, says] : bad) {
+    std::vector<std::string> args{"solve", "--robot", "puma560"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_TRUE(one_line(r.err)) << r;
+    EXPECT_NE(r.err.find(says), std::string::npos) << "expected \"" << says << "\"\n" << r;
+  }
+  // position only: x,y,z alone is enough with a quaternion format too
+  const CliRun pos = run_cli({"solve", "--robot", "puma560", "--target", p.str(), "--rotation", "quat-wxyz", "--orientation", "none"});
+  EXPECT_EQ(pos.code, 0) << pos;
+}
+
 TEST(CliSolve, BadTargetsExitWith2AndOneLine) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"1,2,3,4,5", "--target: expected 6 values"},

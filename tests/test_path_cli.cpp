@@ -240,6 +240,32 @@ TEST(PathCli, TimeLimitPerWaypoint) {
   for (size_t i = 1; i < free.size(); ++i) EXPECT_EQ(free[i][1], "true") << "row " << i - 1;
 }
 
+// Waypoints with quaternions (--rotation quat-xyzw): the same path as with ZYX angles.
+TEST(PathCli, QuaternionWaypoints) {
+  TempDir dir("path");
+  const RobotModel r = load_robot("ur5");
+  Eigen::VectorXd start;
+  std::vector<Eigen::Isometry3d> poses;
+  (void)path_rows(r, 15, 0.5, 8, &start, &poses);
+  std::vector<std::string> rows;
+  for (const Eigen::Isometry3d& T : poses) rows.push_back(test::quaternion_row(r, T));
+  test::write_file(dir / "in.csv", "x,y,z,qx,qy,qz,qw", rows);
+  const test::Process p = run_evoik({"path", "--robot", "ur5", "--targets", (dir / "in.csv").string(), "--out",
+                                     (dir / "out.csv").string(), "--start", joints_text(r, start), "--rotation", "quat-xyzw"});
+  EXPECT_EQ(p.code, 0) << p;
+  const auto out = read_csv(dir / "out.csv");
+  ASSERT_EQ(out.size(), rows.size() + 1);
+  for (size_t i = 1; i < out.size(); ++i) {
+    EXPECT_EQ(out[i][2], "true") << "row " << i - 1;
+    Eigen::VectorXd q(r.dof());
+    for (int j = 0; j < r.dof(); ++j) q[j] = std::stod(out[i][static_cast<size_t>(5 + j)]) * M_PI / 180;
+    EXPECT_POSE_NEAR(tool_pose(r, q), poses[i - 1], 1e-3 * 1.001, 0.5 * M_PI / 180 * 1.001) << "row " << i - 1;
+  }
+  const test::Process bad = run_evoik({"path", "--robot", "ur5", "--targets", (dir / "in.csv").string(), "--out", (dir / "zyx.csv").string()});
+  EXPECT_EQ(bad.code, 2) << bad;
+  EXPECT_NE(bad.err.find("in.csv:1: expected a header line of 6 columns (x,y,z,a,b,c), found 7"), std::string::npos) << bad;
+}
+
 TEST(PathCli, BadInputIsExitTwoWithNoFileLeft) {
   TempDir dir("path");
   const fs::path out = dir / "out.csv";

@@ -72,8 +72,9 @@ class BatchCommand : public Command {
       : Command(app.add_subcommand("batch", "Inverse kinematics of many targets: CSV in, CSV out, streamed in chunks. Exit 0: every valid row "
                                             "converged; 1: some did not, or none was valid; 2: bad input; 3: no usable OpenCL device")) {
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
-    sub_->add_option("--targets", in_, "Input CSV: a header line of 6 or 6+n columns, then x,y,z,a,b,c[,q1,...,qn] per row (robot units, ZYX); malformed rows are written as 'index,invalid' and reported on stderr")
+    sub_->add_option("--targets", in_, "Input CSV: a header line of 6 or 6+n columns, then x,y,z,a,b,c[,q1,...,qn] per row (robot units, ZYX; 7 or 7+n columns x,y,z and a quaternion with --rotation); malformed rows are written as 'index,invalid' and reported on stderr")
         ->required();
+    add_rotation_option(sub_, rotation_);
     sub_->add_option("--out", out_, "Output CSV (- for standard output): index,converged,generations,q1..qn,position_error_mm,orientation_error_deg (with --solutions K: index,solution,..., a line per solution); written to a temporary file and renamed into place at the end")
         ->required();
     sub_->add_option("--chunk", chunk_,
@@ -93,9 +94,11 @@ class BatchCommand : public Command {
       throw InputError("--time-limit-ms: does not apply to batch (the limit is per solve, and batch solves a chunk of rows at once)");
 
     const int n = robot.dof();
-    std::ifstream in = open_targets(in_, {6, static_cast<std::size_t>(6 + n)},
-                                    "a header line of 6 columns (x,y,z,a,b,c) or " + std::to_string(6 + n) + " (x,y,z,a,b,c,q1..q" +
-                                        std::to_string(n) + ")");
+    columns_ = PoseColumns{rotation_from_string(rotation_)};
+    const std::size_t k = columns_.count();
+    std::ifstream in = open_targets(in_, {k, k + static_cast<std::size_t>(n)},
+                                    "a header line of " + std::to_string(k) + " columns (" + columns_.list() + ") or " +
+                                        std::to_string(k + n) + " (" + columns_.list() + ",q1..q" + std::to_string(n) + ")");
     std::error_code ec;
     const std::uintmax_t file_size = fs::file_size(in_, ec);
 
@@ -240,19 +243,19 @@ class BatchCommand : public Command {
       return false;
     };
     const std::vector<std::string> fields = split_fields(line);
-    const size_t count = fields.size();
-    if (count != 6 && count != static_cast<size_t>(6 + n))
-      return fail("expected 6 values (x,y,z,a,b,c) or " + std::to_string(6 + n) + " (x,y,z,a,b,c,q1..q" +
-                  std::to_string(n) + "), found " + std::to_string(count));
+    const size_t count = fields.size(), k = columns_.count();
+    if (count != k && count != k + static_cast<size_t>(n))
+      return fail("expected " + std::to_string(k) + " values (" + columns_.list() + ") or " + std::to_string(k + n) + " (" +
+                  columns_.list() + ",q1..q" + std::to_string(n) + "), found " + std::to_string(count));
     std::vector<double> v;
-    if (const std::string why = row_numbers(fields, v); !why.empty()) return fail(why);
-    if (const std::string why = row_pose(robot, v, p.target); !why.empty()) return fail(why);
-    if (count == 6) {
+    if (const std::string why = row_numbers(fields, v, columns_); !why.empty()) return fail(why);
+    if (const std::string why = row_pose(robot, v, p.target, columns_); !why.empty()) return fail(why);
+    if (count == k) {
       p.start = default_start;
       return true;
     }
     Eigen::VectorXd declared(n);
-    for (int j = 0; j < n; ++j) declared[j] = v[static_cast<size_t>(6 + j)];
+    for (int j = 0; j < n; ++j) declared[j] = v[k + static_cast<size_t>(j)];
     p.start = robot.joints_from_declared(declared);
     if (const std::string why = limits_violation(robot, p.start, flags_.ignore_limits); !why.empty()) return fail(why);
     return true;
@@ -280,6 +283,8 @@ class BatchCommand : public Command {
   // the run's state: the reader's (line_number_, next_index_) and the writer's (the rest)
   std::uint64_t line_number_ = 1, next_index_ = 0;
   std::uint64_t rows_ = 0, invalid_ = 0, valid_ = 0, converged_ = 0;
+  std::string rotation_ = "zyx";
+  PoseColumns columns_;  // set by run() from rotation_
   bool several_ = false;  // --solutions > 1: a line per solution, with its number
   std::atomic<bool> write_failed_{false};  // set by the writer; the caller stops solving
 };

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "csv_rows.hpp"
 #include "evoik/backend.hpp"
 #include "evoik/robot_model.hpp"
 #include "evoik/solver.hpp"
@@ -48,10 +49,13 @@ Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, c
 /// of q (SI) outside its limits, revolute joints skipped where
 /// ignore_revolute_limits; empty when every joint is within.
 std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, bool ignore_revolute_limits);
-/// x,y,z,a,b,c in the robot's declared units (ZYX) -> T_base_tool.
-/// x,y,z,a,b,c in the robot's units; position_only: x,y,z alone is also taken (angles 0).
+/// A pose in the robot's declared units, its rotation as `columns` says
+/// (x,y,z,a,b,c ZYX, or x,y,z and a unit quaternion) -> T_base_tool (SI);
+/// position_only: x,y,z alone is also taken (no rotation).
 Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag, const std::string& text,
-                               bool position_only = false);
+                               bool position_only = false, const PoseColumns& columns = {});
+/// --rotation zyx|quat-xyzw|quat-wxyz on a subcommand that reads targets.
+void add_rotation_option(CLI::App* sub, std::string& value);
 std::string joint_units(const RobotModel& robot);
 nlohmann::json units_json(const RobotModel& robot);
 /// JSON text for stdout, indented; bytes that are not UTF-8 (a robot name in

@@ -123,6 +123,9 @@ class FkCommand : public Command {
               << p["position"][2].get<double>() << "  (" << u.length_name() << ")\n";
     std::cout << "zyx       " << p["zyx"][0].get<double>() << ", " << p["zyx"][1].get<double>() << ", " << p["zyx"][2].get<double>()
               << "  (" << u.angle_name() << ", R = Rz(a) Ry(b) Rx(c))\n";
+    std::cout << std::setprecision(6) << "quaternion " << p["quaternion_xyzw"][0].get<double>() << ", "
+              << p["quaternion_xyzw"][1].get<double>() << ", " << p["quaternion_xyzw"][2].get<double>() << ", "
+              << p["quaternion_xyzw"][3].get<double>() << "  (x, y, z, w)\n";
     return 0;
   }
 
@@ -136,8 +139,10 @@ class SolveCommand : public Command {
   explicit SolveCommand(CLI::App& app) : Command(app.add_subcommand("solve", "Inverse kinematics of one target pose")) {
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
     sub_->add_option("--target", target_,
-                     "x,y,z,a,b,c: position in the robot's length unit, ZYX angles in its angle unit (x,y,z with --orientation none)")
+                     "x,y,z,a,b,c: position in the robot's length unit, ZYX angles in its angle unit (x,y,z,qx,qy,qz,qw or "
+                     "x,y,z,qw,qx,qy,qz with --rotation; x,y,z alone with --orientation none)")
         ->required();
+    add_rotation_option(sub_, rotation_);
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units (default: home)");
     sub_->add_flag("--json", json_, "Print JSON");
     flags_.add_to(sub_);
@@ -145,7 +150,8 @@ class SolveCommand : public Command {
   int run() override {
     const RobotModel r = load_robot(robot_);
     const SolverOptions options = flags_.options();
-    const Eigen::Isometry3d target = parse_target(r, "--target", target_, options.orientation == Orientation::None);
+    const Eigen::Isometry3d target =
+        parse_target(r, "--target", target_, options.orientation == Orientation::None, PoseColumns{rotation_from_string(rotation_)});
     const int solutions = options.solutions;
     const Eigen::VectorXd start = start_.empty() ? r.home() : parse_joints(r, "--start", start_, flags_.ignore_limits);
     std::string note;
@@ -212,7 +218,7 @@ class SolveCommand : public Command {
   }
 
  private:
-  std::string robot_, target_, start_;
+  std::string robot_, target_, start_, rotation_ = "zyx";
   bool json_ = false;
   SolverFlags flags_;
 };

@@ -82,12 +82,42 @@ std::ifstream open_targets(const std::string& path, const std::vector<std::size_
   return in;
 }
 
-std::string row_numbers(const std::vector<std::string>& fields, std::vector<double>& v) {
-  static const char* names[] = {"x", "y", "z", "a", "b", "c"};
+Rotation rotation_from_string(const std::string& s) {
+  if (s == "zyx") return Rotation::Zyx;
+  if (s == "quat-xyzw") return Rotation::QuatXyzw;
+  if (s == "quat-wxyz") return Rotation::QuatWxyz;
+  throw InputError("--rotation: expected 'zyx', 'quat-xyzw' or 'quat-wxyz', found " + quote_value(s));
+}
+
+std::vector<std::string> PoseColumns::names() const {
+  switch (rotation) {
+    case Rotation::Zyx: return {"x", "y", "z", "a", "b", "c"};
+    case Rotation::QuatXyzw: return {"x", "y", "z", "qx", "qy", "qz", "qw"};
+    case Rotation::QuatWxyz: return {"x", "y", "z", "qw", "qx", "qy", "qz"};
+  }
+  return {};
+}
+
+std::string PoseColumns::list() const {
+  std::string s;
+  for (const std::string& n : names()) s += (s.empty() ? "" : ",") + n;
+  return s;
+}
+
+std::string PoseColumns::describe(const Units& u) const {
+  const std::vector<std::string> n = names();
+  std::string rotation_part;
+  for (std::size_t i = 3; i < n.size(); ++i) rotation_part += (i > 3 ? "," : "") + n[i];
+  return "x,y,z (" + u.length_name() + ")," + rotation_part +
+         (rotation == Rotation::Zyx ? " (" + u.angle_name() + ", ZYX)" : " (unit quaternion)");
+}
+
+std::string row_numbers(const std::vector<std::string>& fields, std::vector<double>& v, const PoseColumns& columns) {
+  const std::vector<std::string> names = columns.names();
   v.resize(fields.size());
   for (size_t i = 0; i < fields.size(); ++i) {
     const std::string& s = fields[i];
-    const std::string column = i < 6 ? std::string(names[i]) : "q" + std::to_string(i - 5);
+    const std::string column = i < names.size() ? names[i] : "q" + std::to_string(i - names.size() + 1);
     double x = 0;
     if (!read_number(s, &x)) return "expected a number in column " + std::to_string(i + 1) + " (" + column + "), found " + quote_value(s);
     if (!std::isfinite(x))
@@ -97,9 +127,25 @@ std::string row_numbers(const std::vector<std::string>& fields, std::vector<doub
   return {};
 }
 
-std::string row_pose(const RobotModel& robot, const std::vector<double>& v, Eigen::Isometry3d& T) {
+std::string row_pose(const RobotModel& robot, const std::vector<double>& v, Eigen::Isometry3d& T, const PoseColumns& columns) {
   const Units u = robot.declared_units();
-  T = pose_from_xyz_zyx(Eigen::Vector3d(v[0], v[1], v[2]) * u.metres_per_unit(), Eigen::Vector3d(v[3], v[4], v[5]) * u.radians_per_unit());
+  const Eigen::Vector3d p = Eigen::Vector3d(v[0], v[1], v[2]) * u.metres_per_unit();
+  if (columns.rotation == Rotation::Zyx) {
+    T = pose_from_xyz_zyx(p, Eigen::Vector3d(v[3], v[4], v[5]) * u.radians_per_unit());
+  } else {
+    const Eigen::Quaterniond q = columns.rotation == Rotation::QuatXyzw ? Eigen::Quaterniond(v[6], v[3], v[4], v[5])
+                                                                         : Eigen::Quaterniond(v[3], v[4], v[5], v[6]);
+    const double norm = q.norm();
+    if (!(std::abs(norm - 1.0) <= kQuaternionNormSlack)) {
+      std::ostringstream s;
+      s << "expected a unit quaternion (" << columns.list().substr(6) << ", norm 1 within " << kQuaternionNormSlack << "), found norm "
+        << norm;
+      return s.str();
+    }
+    T = Eigen::Isometry3d::Identity();
+    T.linear() = q.normalized().toRotationMatrix();
+    T.translation() = p;
+  }
   return target_problem(T);
 }
 

@@ -37,12 +37,34 @@ bool all_numbers(const std::vector<std::string>& fields);
 /// columns (x,y,z,a,b,c)"). Throws InputError "PATH: ..." or
 /// "PATH:1: expected ..., found ...".
 std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected);
+/// How a target's rotation is written (--rotation): ZYX angles a,b,c in the
+/// robot's angle unit, or a unit quaternion, vector part first (qx,qy,qz,qw:
+/// ROS, tf2, SciPy, Pinocchio's XYZQUAT) or scalar first (qw,qx,qy,qz: Eigen's
+/// constructor, MuJoCo, cuRobo).
+enum class Rotation { Zyx, QuatXyzw, QuatWxyz };
+/// "zyx", "quat-xyzw", "quat-wxyz" (the --rotation values).
+Rotation rotation_from_string(const std::string& s);  ///< throws InputError
+/// The columns of a pose: x,y,z then the rotation's.
+struct PoseColumns {
+  Rotation rotation = Rotation::Zyx;
+  std::size_t count() const { return rotation == Rotation::Zyx ? 6 : 7; }
+  /// The column names, e.g. {"x","y","z","qx","qy","qz","qw"}.
+  std::vector<std::string> names() const;
+  /// "x,y,z,a,b,c".
+  std::string list() const;
+  /// "x,y,z (mm),a,b,c (deg, ZYX)" or "x,y,z (mm),qx,qy,qz,qw (unit quaternion)".
+  std::string describe(const Units& units) const;
+};
 /// The fields of a target row as numbers into `v`: empty where they all are,
-/// else "expected a [finite] number in column C (NAME), found 'S'"; columns 1
-/// to 6 are x,y,z,a,b,c, the rest q1, q2, ...
-std::string row_numbers(const std::vector<std::string>& fields, std::vector<double>& v);
-/// x,y,z,a,b,c in the robot's units (ZYX angles) as T_base_tool (SI) into
-/// `T`: empty, or what is wrong with the target (evoik::target_problem).
-std::string row_pose(const RobotModel& robot, const std::vector<double>& v, Eigen::Isometry3d& T);
+/// else "expected a [finite] number in column C (NAME), found 'S'"; the first
+/// columns are the pose's (columns.names()), the rest q1, q2, ...
+std::string row_numbers(const std::vector<std::string>& fields, std::vector<double>& v, const PoseColumns& columns = {});
+/// The pose in the first columns.count() values of `v` (robot units) as
+/// T_base_tool (SI) into `T`: empty, or what is wrong with it (a quaternion
+/// whose norm is not 1 within 1e-3, evoik::target_problem). A quaternion is
+/// normalised; q and -q are the same rotation.
+std::string row_pose(const RobotModel& robot, const std::vector<double>& v, Eigen::Isometry3d& T, const PoseColumns& columns = {});
+/// How far a quaternion's norm may be from 1 (rounding of printed values).
+inline constexpr double kQuaternionNormSlack = 1e-3;
 
 }  // namespace evoik::cli

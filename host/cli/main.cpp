@@ -82,18 +82,30 @@ std::string joint_units(const RobotModel& robot) {
   return s;
 }
 
-Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag, const std::string& text, bool position_only) {
+Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag, const std::string& text, bool position_only,
+                               const PoseColumns& columns) {
   const auto u = robot.declared_units();
-  const std::string what = "x,y,z (" + u.length_name() + "),a,b,c (" + u.angle_name() + ", ZYX)";
-  std::vector<double> v = parse_list(flag, text, position_only ? -1 : 6, what);
-  if (position_only && v.size() != 3 && v.size() != 6)
-    throw InputError(flag + ": expected 3 values (x,y,z in " + u.length_name() + ") or 6 (" + what + "), found " +
-                     std::to_string(v.size()) + " in " + quote_value(text));
-  v.resize(6, 0.0);  // position only: the angles are not used
-  const Eigen::Isometry3d T = pose_from_xyz_zyx(Eigen::Vector3d(v[0], v[1], v[2]) * u.metres_per_unit(),
-                                                Eigen::Vector3d(v[3], v[4], v[5]) * u.radians_per_unit());
-  if (const std::string why = target_problem(T); !why.empty()) throw InputError(flag + ": " + why);
+  const std::string what = columns.describe(u);
+  const std::size_t n = columns.count();
+  std::vector<double> v = parse_list(flag, text, position_only ? -1 : static_cast<int>(n), what);
+  if (position_only && v.size() != 3 && v.size() != n)
+    throw InputError(flag + ": expected 3 values (x,y,z in " + u.length_name() + ") or " + std::to_string(n) + " (" + what +
+                     "), found " + std::to_string(v.size()) + " in " + quote_value(text));
+  if (v.size() == 3) {  // position only: the rotation is not used
+    v.resize(n, 0.0);
+    if (columns.rotation == Rotation::QuatXyzw) v[6] = 1.0;
+    if (columns.rotation == Rotation::QuatWxyz) v[3] = 1.0;
+  }
+  Eigen::Isometry3d T;
+  if (const std::string why = row_pose(robot, v, T, columns); !why.empty()) throw InputError(flag + ": " + why);
   return T;
+}
+
+void add_rotation_option(CLI::App* sub, std::string& value) {
+  sub->add_option("--rotation", value,
+                  "how targets give their rotation: zyx (default: a,b,c, ZYX angles in the robot's angle unit), quat-xyzw "
+                  "(qx,qy,qz,qw, a unit quaternion vector part first, as ROS and tf2) or quat-wxyz (qw,qx,qy,qz, scalar first)")
+      ->check(CLI::IsMember({"zyx", "quat-xyzw", "quat-wxyz"}));
 }
 
 std::string json_text(const json& j) { return j.dump(2, ' ', false, json::error_handler_t::replace); }
@@ -112,7 +124,13 @@ json pose_json(const RobotModel& robot, const Eigen::Isometry3d& T) {
     for (int c = 0; c < 4; ++c) row.push_back(c == 3 && r < 3 ? T.matrix()(r, c) / u.metres_per_unit() : T.matrix()(r, c));
     m.push_back(row);
   }
-  return {{"position", {p[0], p[1], p[2]}}, {"zyx", {zyx[0], zyx[1], zyx[2]}}, {"matrix", m}};
+  // the unit quaternion with w >= 0 (q and -q are the same rotation), vector part first
+  Eigen::Quaterniond q(T.linear());
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  return {{"position", {p[0], p[1], p[2]}},
+          {"zyx", {zyx[0], zyx[1], zyx[2]}},
+          {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}},
+          {"matrix", m}};
 }
 
 std::string format_vector(const Eigen::VectorXd& v, int precision) {

@@ -3,8 +3,9 @@
 //
 // A path (evoik/path.hpp): the rows of IN are waypoints, solved in order, each
 // from the answer to the one before, so that the joints move continuously.
-// IN: a header line of 6 columns, then x,y,z,a,b,c per row (robot units, ZYX).
-// Every row is read and checked before the first solve (48 bytes a waypoint
+// IN: a header line of 6 columns, then x,y,z,a,b,c per row (robot units, ZYX;
+// with --rotation, 7 columns: x,y,z and a unit quaternion).
+// Every row is read and checked before the first solve (56 bytes a waypoint
 // are kept): a malformed row is bad input (a path with a hole is not the path
 // asked for): IN:LINE: expected ..., found ..., exit 2, and no OUT, on standard
 // output either.
@@ -15,6 +16,7 @@
 // Exit: 0 every waypoint converged without a jump, 1 some did not, 2 bad
 // input, 3 no usable OpenCL device.
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <chrono>
@@ -43,7 +45,10 @@ class PathCommand : public Command {
                                            "joints move continuously. Exit 0: every waypoint converged without a jump; 1: some did "
                                            "not; 2: bad input; 3: no usable OpenCL device")) {
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
-    sub_->add_option("--targets", in_, "Input CSV: a header line of 6 columns, then x,y,z,a,b,c per waypoint (robot units, ZYX)")->required();
+    sub_->add_option("--targets", in_, "Input CSV: a header line of 6 columns, then x,y,z,a,b,c per waypoint (robot units, ZYX; 7 "
+                                       "columns x,y,z and a quaternion with --rotation)")
+        ->required();
+    add_rotation_option(sub_, rotation_);
     sub_->add_option("--out", out_, "Output CSV (- for standard output): index,converged,continuous,searched,generations,q1..qn,"
                                     "position_error_mm,orientation_error_deg,step_joint,step")
         ->required();
@@ -82,7 +87,8 @@ class PathCommand : public Command {
     path_.search_generations = options.solution_generations;
     const Eigen::VectorXd start = start_.empty() ? Eigen::VectorXd() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
 
-    const std::vector<std::array<double, 6>> rows = read_rows(robot);
+    columns_ = PoseColumns{rotation_from_string(rotation_)};
+    const std::vector<Values> rows = read_rows(robot);
 
     std::string note;
     auto first = make_backend(flags_, &note);
@@ -113,9 +119,10 @@ class PathCommand : public Command {
     errno = 0;
     std::size_t i = 0;
     for (; i < rows.size(); ++i) {
-      const std::array<double, 6>& v = rows[i];
-      const PathPoint p = solver.next(pose_from_xyz_zyx(Eigen::Vector3d(v[0], v[1], v[2]) * u.metres_per_unit(),
-                                                        Eigen::Vector3d(v[3], v[4], v[5]) * u.radians_per_unit()));
+      Eigen::Isometry3d T;
+      (void)row_pose(robot, std::vector<double>(rows[i].begin(), rows[i].begin() + static_cast<std::ptrdiff_t>(columns_.count())), T,
+                     columns_);  // checked when read
+      const PathPoint p = solver.next(T);
       converged += p.result.converged();
       continuous += p.continuous;
       searched += p.searched;
@@ -152,13 +159,17 @@ class PathCommand : public Command {
   }
 
  private:
+  /// A waypoint's values as read (6 or 7).
+  using Values = std::array<double, 7>;
+
   /// Every row of IN (robot units), checked: IN:LINE: expected ..., found ...
-  std::vector<std::array<double, 6>> read_rows(const RobotModel& robot) const {
-    std::ifstream in = open_targets(in_, {6}, "a header line of 6 columns (x,y,z,a,b,c)");
+  std::vector<Values> read_rows(const RobotModel& robot) const {
+    const std::size_t k = columns_.count();
+    std::ifstream in = open_targets(in_, {k}, "a header line of " + std::to_string(k) + " columns (" + columns_.list() + ")");
     std::string line;
     bool too_long = false;
     std::vector<std::string> fields;
-    std::vector<std::array<double, 6>> rows;
+    std::vector<Values> rows;
     std::vector<double> v;
     std::uint64_t number = 1;
     while (read_line(in, line, too_long)) {
@@ -167,22 +178,26 @@ class PathCommand : public Command {
       if (too_long) throw InputError(at + "expected a row of at most " + std::to_string(kMaxLine) + " characters, found a longer one");
       if (trim(line).empty()) continue;  // blank lines are not waypoints
       fields = split_fields(line);
-      if (fields.size() != 6) throw InputError(at + "expected 6 values (x,y,z,a,b,c), found " + std::to_string(fields.size()));
-      if (const std::string why = row_numbers(fields, v); !why.empty()) throw InputError(at + why);
+      if (fields.size() != k)
+        throw InputError(at + "expected " + std::to_string(k) + " values (" + columns_.list() + "), found " + std::to_string(fields.size()));
+      if (const std::string why = row_numbers(fields, v, columns_); !why.empty()) throw InputError(at + why);
       Eigen::Isometry3d T;
-      if (const std::string why = row_pose(robot, v, T); !why.empty()) throw InputError(at + why);
+      if (const std::string why = row_pose(robot, v, T, columns_); !why.empty()) throw InputError(at + why);
       if (rows.size() == kMaxWaypoints)
         throw InputError(at + "expected at most " + std::to_string(kMaxWaypoints) + " waypoints in a path, found more");
-      rows.push_back({v[0], v[1], v[2], v[3], v[4], v[5]});
+      Values row{};
+      std::copy(v.begin(), v.end(), row.begin());
+      rows.push_back(row);
     }
     if (in.bad()) throw InputError(in_ + ": read failed after line " + std::to_string(number));
     return rows;
   }
 
-  /// The most waypoints a path may have (48 bytes each are kept: 480 MB).
+  /// The most waypoints a path may have (56 bytes each are kept: 560 MB).
   static constexpr std::size_t kMaxWaypoints = 10'000'000;
 
-  std::string robot_, in_, out_, start_;
+  std::string robot_, in_, out_, start_, rotation_ = "zyx";
+  PoseColumns columns_;  // set by run() from rotation_
   double max_angle_ = 0, max_length_ = 0;
   CLI::Option *angle_opt_ = nullptr, *length_opt_ = nullptr;
   PathOptions path_;
