@@ -599,6 +599,34 @@ TEST(CliSolve, SeveralSolutionsAreListed) {
   const CliRun nearest = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--nearest"});
   EXPECT_EQ(nearest.code, 2) << nearest;
   EXPECT_NE(nearest.err.find("--nearest: applies to --solutions 2 or more"), std::string::npos) << nearest;
+  // --order: the solutions by Yoshikawa's measure, recomputed here as sqrt(det(J J^T))
+  const CliRun manip = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--solutions", "6", "--order",
+                                "manipulability", "--json", "--threads", "1"});
+  ASSERT_EQ(manip.code, 0) << manip;
+  double previous = std::numeric_limits<double>::infinity();
+  for (const json& x : parse_json(manip).at("solutions")) {
+    Eigen::VectorXd q(6);
+    for (int i = 0; i < 6; ++i) q[i] = x.at("joints")[i].get<double>() * M_PI / 180;
+    const Eigen::MatrixXd J = geometric_jacobian(puma, q);
+    const double m = std::sqrt(std::max(0.0, (J * J.transpose()).determinant()));
+    EXPECT_LE(m, previous * (1 + 1e-9)) << manip;
+    previous = m;
+  }
+  EXPECT_EQ(parse_json(manip).at("solutions")[0].at("joints"), parse_json(manip).at("joints"));
+  const CliRun same = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--solutions", "3", "--nearest",
+                               "--order", "nearest"});
+  EXPECT_EQ(same.code, 0) << same;
+  for (const auto& [flags, says] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--order", "isotropy"}, "--order: applies to --solutions 2 or more"},
+           {{"--solutions", "3", "--nearest", "--order", "isotropy"}, "--nearest: is --order nearest, and --order isotropy was given"},
+           {{"--solutions", "3", "--order", "best"}, "--order: best not in {found,nearest,manipulability,isotropy}"}}) {
+    std::vector<std::string> args{"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_TRUE(one_line(r.err)) << r;
+    EXPECT_NE(r.err.find(says), std::string::npos) << "expected \"" << says << "\"\n" << r;
+  }
   for (const char* bad : {"0", "65"}) {
     const CliRun b = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--solutions", bad});
     EXPECT_EQ(b.code, 2) << b;

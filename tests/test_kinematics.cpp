@@ -7,6 +7,8 @@
 //  - the paper's Table II: the FK of its printed joint solutions.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -132,8 +134,38 @@ TEST_P(CatalogFk, JacobianMatchesCentralDifferencesOfFk) {
   }
 }
 
+// Manipulability and isotropy against determinants and eigenvalues: sqrt of
+// det(J J^T) (n >= 6) or det(J^T J) (n < 6), and sqrt(lambda_min / lambda_max)
+// of the same matrix.
+TEST_P(CatalogFk, ManipulabilityAndIsotropyFromTheGramMatrix) {
+  const RobotModel r = load_catalog_robot(GetParam());
+  std::mt19937_64 rng(17);
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::VectorXd q = random_joints(r, rng);
+    const Eigen::MatrixXd J = geometric_jacobian(r, q);
+    const Eigen::MatrixXd G = r.dof() >= 6 ? Eigen::MatrixXd(J * J.transpose()) : Eigen::MatrixXd(J.transpose() * J);
+    const Eigen::VectorXd lambda = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G).eigenvalues();  // ascending
+    const double m = std::sqrt(std::max(0.0, G.determinant()));
+    EXPECT_NEAR(manipulability(r, q), m, 1e-9 * std::max(1.0, m)) << joints_str(q);
+    EXPECT_NEAR(isotropy(r, q), std::sqrt(std::max(0.0, lambda[0]) / lambda[lambda.size() - 1]), 1e-7) << joints_str(q);
+    EXPECT_GE(isotropy(r, q), 0.0);
+    EXPECT_LE(isotropy(r, q), 1.0);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Catalog, CatalogFk, ::testing::ValuesIn(catalog_names()),
                          test::StringParamName());
+
+// At a singularity both measures vanish: the Puma with its wrist joints lined up (q5 = 0).
+TEST(Manipulability, VanishesAtTheWristSingularity) {
+  const RobotModel r = load_catalog_robot("puma560");
+  Eigen::VectorXd q = (Eigen::VectorXd(6) << 0.3, -0.5, 0.4, 0.7, 0.0, -0.2).finished();
+  EXPECT_LT(manipulability(r, q), 1e-12);
+  EXPECT_LT(isotropy(r, q), 1e-9);
+  q[4] = 0.5;
+  EXPECT_GT(manipulability(r, q), 1e-4);
+  EXPECT_GT(isotropy(r, q), 1e-3);
+}
 
 // Poses documented by the manufacturers (and in the catalog files' comments).
 TEST(CatalogFk, KnownHomePosesOfTheModernArms) {

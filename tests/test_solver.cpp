@@ -2,7 +2,9 @@
 // singular starts, workspace edges, limits, unreachable targets, determinism.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <random>
 
@@ -767,13 +769,13 @@ TEST(Solver, SeveralDistinctSolutions) {
   EXPECT_THROW(many.validate(), InputError);
 }
 
-// nearest_first: the same solutions, ordered by distance to the start, and
+// SolutionOrder::Nearest: the same solutions, ordered by distance to the start, and
 // the answer is the nearest of them.
 TEST(Solver, NearestSolutionFirst) {
   const RobotModel r = load_catalog_robot("kuka");
   SolverOptions found, nearest;
   found.solutions = nearest.solutions = 8;
-  nearest.nearest_first = true;
+  nearest.order = SolutionOrder::Nearest;
   Solver a(r, found, make_threads_backend(1));
   Solver b(r, nearest, make_threads_backend(1));
   std::mt19937_64 rng(31);
@@ -808,6 +810,55 @@ TEST(Solver, NearestSolutionFirst) {
     EXPECT_LT(distance(y.joints), 20.0) << i << ": the branch the start is on";
   }
   EXPECT_GE(ran, 3);
+}
+
+// SolutionOrder::Manipulability and ::Isotropy: the solutions found, listed
+// by the measure (recomputed here from det(J J^T) and the eigenvalues of
+// J J^T), largest first; the answer is the first.
+TEST(Solver, SolutionsByManipulabilityAndIsotropy) {
+  const RobotModel r = load_catalog_robot("puma560");
+  SolverOptions found;
+  found.solutions = 8;
+  SolverOptions manip = found, iso = found;
+  manip.order = SolutionOrder::Manipulability;
+  iso.order = SolutionOrder::Isotropy;
+  Solver a(r, found, make_threads_backend(1)), b(r, manip, make_threads_backend(1)), c(r, iso, make_threads_backend(1));
+  const auto gram = [&](const Eigen::VectorXd& q) {
+    const Eigen::MatrixXd J = geometric_jacobian(r, q);
+    return Eigen::MatrixXd(J * J.transpose());
+  };
+  const auto yoshikawa = [&](const Eigen::VectorXd& q) { return std::sqrt(std::max(0.0, gram(q).determinant())); };
+  const auto inverse_condition = [&](const Eigen::VectorXd& q) {
+    const Eigen::VectorXd l = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(gram(q)).eigenvalues();
+    return std::sqrt(std::max(0.0, l[0]) / l[5]);
+  };
+  std::mt19937_64 rng(61);
+  int reordered = 0;
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::Isometry3d target = tool_pose(r, random_joints(r, rng));
+    const Result x = a.solve(target), y = b.solve(target), z = c.solve(target);
+    ASSERT_TRUE(x.converged() && y.converged() && z.converged()) << i;
+    ASSERT_EQ(x.solutions.size(), y.solutions.size()) << i;
+    ASSERT_EQ(x.solutions.size(), z.solutions.size()) << i;
+    for (size_t k = 1; k < y.solutions.size(); ++k) {
+      EXPECT_GE(yoshikawa(y.solutions[k - 1].joints), yoshikawa(y.solutions[k].joints) * (1 - 1e-9)) << i << ": " << k;
+      EXPECT_GE(inverse_condition(z.solutions[k - 1].joints), inverse_condition(z.solutions[k].joints) - 1e-9) << i << ": " << k;
+    }
+    EXPECT_EQ(y.joints, y.solutions.front().joints);
+    EXPECT_EQ(z.joints, z.solutions.front().joints);
+    EXPECT_EQ(y.orientation_error_deg, y.solutions.front().orientation_error_deg);
+    for (const Solution& s : x.solutions) {  // the same solutions, reordered
+      bool in_y = false, in_z = false;
+      for (const Solution& t : y.solutions) in_y = in_y || s.joints == t.joints;
+      for (const Solution& t : z.solutions) in_z = in_z || s.joints == t.joints;
+      EXPECT_TRUE(in_y && in_z) << i;
+    }
+    reordered += x.joints != y.joints;
+  }
+  EXPECT_GT(reordered, 0) << "the first found is not always the most manipulable";
+  EXPECT_EQ(to_string(SolutionOrder::Isotropy), "isotropy");
+  EXPECT_EQ(solution_order_from_string("manipulability"), SolutionOrder::Manipulability);
+  EXPECT_THROW(solution_order_from_string("best"), InputError);
 }
 
 // Bad input through the API: a target that is no rigid pose, fitness weights

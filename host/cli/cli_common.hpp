@@ -115,6 +115,7 @@ struct SolverFlags {
   int solutions = 1, solution_generations = 50;
   double solution_separation = 1.0;
   bool nearest = false;
+  std::string order = "found";
   std::string orientation = "full";
   double time_limit_ms = 0;  ///< per solve call (solve: the target; path: each waypoint's solve); 0: none
   void add_to(CLI::App* sub);
@@ -128,7 +129,7 @@ struct SolverFlags {
 
  private:
   CLI::Option *noise_opt_ = nullptr, *threads_opt_ = nullptr, *device_opt_ = nullptr, *tol_ori_opt_ = nullptr,
-              *weight_ori_opt_ = nullptr;
+              *weight_ori_opt_ = nullptr, *order_opt_ = nullptr;
 };
 
 /// The backend the flags ask for: threads, opencl or auto (auto reports its

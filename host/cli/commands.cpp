@@ -250,7 +250,12 @@ void SolverFlags::add_to(CLI::App* sub) {
                   "wall-clock budget in milliseconds of each solve (solve: the target; path: each waypoint's), checked after each "
                   "generation; a target not reached in time ends as time-limit with its best pose (default 0: none)")
       ->transform(decimal_number());
-  sub->add_flag("--nearest", nearest, "with --solutions: list the solutions nearest the start first and answer with the nearest");
+  order_opt_ = sub->add_option("--order", order,
+                               "with --solutions: how the solutions are listed, the first being the answer: found (default: in the "
+                               "order found), nearest (the start), manipulability (largest Yoshikawa measure first), isotropy "
+                               "(best conditioned Jacobian first)")
+                   ->check(CLI::IsMember({"found", "nearest", "manipulability", "isotropy"}));
+  sub->add_flag("--nearest", nearest, "with --solutions: the same as --order nearest");
   sub->add_flag("--ignore-limits", ignore_limits, "ignore revolute joint limits (in the solve and in --start; prismatic limits hold), as the paper's experiments did");
   sub->add_option("--backend", backend, "threads (default), opencl, or auto: OpenCL where a GPU is found (or --device is given), else threads")->check(CLI::IsMember({"threads", "opencl", "auto"}));
   threads_opt_ = sub->add_option("--threads", threads, "worker threads for the threads backend, 1 to 1024 (default 0: all cores)")->transform(decimal_integer());
@@ -288,7 +293,12 @@ SolverOptions SolverFlags::options() const {
   o.solutions = solutions;
   o.solution_generations = solution_generations;
   o.solution_separation = solution_separation;
-  o.nearest_first = nearest;
+  o.order = solution_order_from_string(order);
+  if (nearest) {
+    if (order_opt_ && order_opt_->count() > 0 && o.order != SolutionOrder::Nearest)
+      throw InputError("--nearest: is --order nearest, and --order " + order + " was given");
+    o.order = SolutionOrder::Nearest;
+  }
   if (!(time_limit_ms >= 0) || !std::isfinite(time_limit_ms / 1000.0))
     throw InputError("--time-limit-ms: expected a finite number of milliseconds >= 0 (0: none), found " + number_text(time_limit_ms));
   o.time_limit_s = time_limit_ms / 1000.0;
@@ -299,6 +309,7 @@ SolverOptions SolverFlags::options() const {
         throw InputError(opt->get_name() + ": does not apply with --orientation none (position only)");
   }
   if (nearest && solutions < 2) throw InputError("--nearest: applies to --solutions 2 or more");
+  if (order_opt_ && order_opt_->count() > 0 && solutions < 2) throw InputError("--order: applies to --solutions 2 or more");
   o.validate();
   return o;
 }

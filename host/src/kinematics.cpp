@@ -1,5 +1,7 @@
 #include "evoik/kinematics.hpp"
 
+#include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -61,6 +63,21 @@ Eigen::MatrixXd geometric_jacobian(const RobotModel& robot, const Eigen::VectorX
     }
   }
   return J;
+}
+
+namespace {
+/// The min(6, n) largest singular values of the geometric Jacobian at q, largest first.
+Eigen::VectorXd jacobian_singular_values(const RobotModel& robot, const Eigen::VectorXd& q) {
+  const Eigen::VectorXd s = Eigen::JacobiSVD<Eigen::MatrixXd>(geometric_jacobian(robot, q)).singularValues();
+  return s.head(std::min<Eigen::Index>(6, robot.dof()));
+}
+}  // namespace
+
+double manipulability(const RobotModel& robot, const Eigen::VectorXd& q) { return jacobian_singular_values(robot, q).prod(); }
+
+double isotropy(const RobotModel& robot, const Eigen::VectorXd& q) {
+  const Eigen::VectorXd s = jacobian_singular_values(robot, q);
+  return s[0] > 0 ? s[s.size() - 1] / s[0] : 0.0;
 }
 
 double orientation_error_deg(const Eigen::Matrix3d& R, const Eigen::Matrix3d& target, Orientation o) {

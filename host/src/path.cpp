@@ -108,7 +108,7 @@ struct PathSolver::Impl {
       SolverOptions s = main.options();
       s.solutions = path.search_solutions;
       s.solution_generations = path.search_generations;
-      s.nearest_first = true;
+      s.order = SolutionOrder::Nearest;
       search = std::make_unique<Solver>(main.robot(), s, make_backend());
     }
     return *search;

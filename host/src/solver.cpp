@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "evoik/errors.hpp"
+#include "evoik/kinematics.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/threads_backend.hpp"
 
@@ -56,6 +57,9 @@ void SolverOptions::validate() const {
   if (!(solution_separation > 0) || !std::isfinite(solution_separation))
     fail("solution-separation: expected a finite value > 0 (deg or mm)");
   if (!(time_limit_s >= 0) || !std::isfinite(time_limit_s)) fail("time-limit: expected a finite value >= 0 (s; 0: none)");
+  if (order != SolutionOrder::Found && order != SolutionOrder::Nearest && order != SolutionOrder::Manipulability &&
+      order != SolutionOrder::Isotropy)
+    fail("order: expected Found, Nearest, Manipulability or Isotropy, found " + std::to_string(static_cast<int>(order)));
 }
 
 namespace {
@@ -299,7 +303,7 @@ struct Solver::Impl {
             }
           }
           if (winner >= 0) {  // termination: a child within both tolerances
-            if (r.status != Status::Converged) {  // the first (the answer, unless nearest_first)
+            if (r.status != Status::Converged) {  // the first (the answer, in the order found)
               r.status = Status::Converged;
               r.generations = t + 1;
               s.first_solution = t;
@@ -454,17 +458,23 @@ struct Solver::Impl {
     return results;
   }
 
-  /// A converged result's answer: its first solution, where nearest_first
-  /// after ordering them by distance to the start (stable: equally near ones
-  /// in the order found).
+  /// A converged result's answer: its first solution, after ordering them as
+  /// options.order says (stable: equal keys in the order found).
   void answer_from_solutions(Result& r, const Eigen::VectorXd& start_joints) const {
-    if (options.solutions > 1 && options.nearest_first) {
+    if (options.solutions > 1 && options.order != SolutionOrder::Found) {
       const Eigen::VectorXd start = robot.normalized(start_joints);
-      std::vector<double> distance;
-      for (const Solution& x : r.solutions) distance.push_back(joint_difference(robot, x.joints, start).norm());
+      std::vector<double> key;  // ascending
+      for (const Solution& x : r.solutions) {
+        switch (options.order) {
+          case SolutionOrder::Nearest: key.push_back(joint_difference(robot, x.joints, start).norm()); break;
+          case SolutionOrder::Manipulability: key.push_back(-manipulability(robot, x.joints)); break;
+          case SolutionOrder::Isotropy: key.push_back(-isotropy(robot, x.joints)); break;
+          case SolutionOrder::Found: key.push_back(0); break;
+        }
+      }
       std::vector<size_t> order(r.solutions.size());
       std::iota(order.begin(), order.end(), size_t{0});
-      std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return distance[a] < distance[b]; });
+      std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key[a] < key[b]; });
       std::vector<Solution> sorted;
       for (size_t k : order) sorted.push_back(std::move(r.solutions[k]));
       r.solutions = std::move(sorted);
@@ -499,6 +509,22 @@ std::string start_problem(const RobotModel& robot, const Eigen::VectorXd& start)
     return "expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(start.size());
   if (!start.allFinite() || !robot.within_limits(start, 1e-9)) return "expected joint values within the limits";
   return "";
+}
+
+std::string to_string(SolutionOrder o) {
+  switch (o) {
+    case SolutionOrder::Found: return "found";
+    case SolutionOrder::Nearest: return "nearest";
+    case SolutionOrder::Manipulability: return "manipulability";
+    case SolutionOrder::Isotropy: return "isotropy";
+  }
+  return "?";
+}
+
+SolutionOrder solution_order_from_string(const std::string& s) {
+  for (SolutionOrder o : {SolutionOrder::Found, SolutionOrder::Nearest, SolutionOrder::Manipulability, SolutionOrder::Isotropy})
+    if (s == to_string(o)) return o;
+  throw InputError("--order: expected 'found', 'nearest', 'manipulability' or 'isotropy', found '" + s + "'");
 }
 
 std::string to_string(Orientation o) { return o == Orientation::Full ? "full" : o == Orientation::ZAxis ? "z-axis" : "none"; }

@@ -21,6 +21,15 @@ Eigen::Isometry3d tool_pose(const RobotModel& robot, const Eigen::VectorXd& q);
 /// linear velocity (m per rad or m per m), rows 3-5 the angular velocity.
 Eigen::MatrixXd geometric_jacobian(const RobotModel& robot, const Eigen::VectorXd& q);
 
+/// Yoshikawa's manipulability at q: the product of the min(6, n) largest
+/// singular values of geometric_jacobian (SI rows: m and rad per joint unit),
+/// that is sqrt(det(J J^T)) for n >= 6; 0 at a singularity.
+double manipulability(const RobotModel& robot, const Eigen::VectorXd& q);
+/// The inverse condition number at q: the smallest of the min(6, n) largest
+/// singular values of geometric_jacobian over the largest, in [0, 1] (1: the
+/// tool moves equally well every way; 0 at a singularity).
+double isotropy(const RobotModel& robot, const Eigen::VectorXd& q);
+
 /// The orientation error of rotation R against a target's, in degrees, as
 /// SolverOptions::orientation asks: the geodesic angle (Full), the angle
 /// between the two z axes (ZAxis), 0 (None).

@@ -7,7 +7,7 @@
 // is then moved by whole turns (the same pose) to lie nearest the previous
 // one (unwind_turns). Where a joint still moves more than the allowed step,
 // the waypoint is solved again asking for several solutions nearest the
-// previous answer (SolverOptions::solutions, nearest_first), and the answer is
+// previous answer (SolverOptions::solutions, SolutionOrder::Nearest), and the answer is
 // the candidate that moves least: a continuous one (no joint beyond its step)
 // before any other, then the smallest move over all joints (the sum of each
 // joint's move over its allowed step: a wrist turned back beats the whole arm

@@ -40,6 +40,17 @@ std::string target_problem(const Eigen::Isometry3d& target);
 /// M" or "expected joint values within the limits"); empty when nothing is.
 std::string start_problem(const RobotModel& robot, const Eigen::VectorXd& start);
 
+/// How several solutions of a target are listed; the first is the answer.
+enum class SolutionOrder {
+  Found,           ///< in the order found (the first found is the answer)
+  Nearest,         ///< nearest the start first (Euclidean, in degrees and millimetres)
+  Manipulability,  ///< most manipulable first: Yoshikawa's measure (evoik::manipulability), as TRAC-IK's Manip1
+  Isotropy,        ///< best conditioned first: sigma_min / sigma_max (evoik::isotropy), as TRAC-IK's Manip2
+};
+/// "found", "nearest", "manipulability", "isotropy" (the CLI's --order).
+std::string to_string(SolutionOrder o);
+SolutionOrder solution_order_from_string(const std::string& s);  ///< throws InputError
+
 /// "full", "z-axis", "none" (the CLI's --orientation).
 std::string to_string(Orientation o);
 Orientation orientation_from_string(const std::string& s);  ///< throws InputError
@@ -76,10 +87,9 @@ struct SolverOptions {
   /// in degrees (revolute; continuous joints modulo a turn) or millimetres
   /// (prismatic).
   double solution_separation = 1.0;
-  /// With several solutions: list them nearest the start first (Euclidean,
-  /// in degrees and millimetres), and answer with the nearest; else in the
-  /// order found, the answer being the first found.
-  bool nearest_first = false;
+  /// With several solutions: the order they are listed in, the first being
+  /// the answer (equal keys keep the order found).
+  SolutionOrder order = SolutionOrder::Found;
   /// A wall-clock budget for each solve or solve_batch call, in seconds (0:
   /// none), as a real-time loop needs. Checked after each generation, so at
   /// least one generation runs and a call may overrun by up to one: the
@@ -108,8 +118,8 @@ struct Result {
   double position_error_mm = 0;
   double orientation_error_deg = 0;
   int generations = 0;             ///< generations evaluated
-  /// Converged: the distinct solutions found, in the order found (or nearest
-  /// the start first: SolverOptions::nearest_first); the first is `joints`
+  /// Converged: the distinct solutions found, in SolverOptions::order; the
+  /// first is `joints`
   /// (one unless SolverOptions::solutions asks for more).
   std::vector<Solution> solutions;
   bool converged() const { return status == Status::Converged; }
