@@ -205,6 +205,9 @@ struct SolutionsRow {
   int dof = 0, asked = 0;
   std::vector<double> found, time_us, generations;  ///< per target
   int solutions = 0, valid = 0;  ///< all solutions, and those the reference FK and the limits confirm
+  /// per target: the best manipulability (isotropy) among the solutions over the
+  /// first found's, what SolutionOrder::Manipulability (Isotropy) gains over Found
+  std::vector<double> manipulability_gain, isotropy_gain;
 };
 
 /// Single solves from home on one thread, `solutions` asked per target.

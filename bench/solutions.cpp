@@ -6,6 +6,7 @@
 #include "bench/common.hpp"
 #include "bench/experiments.hpp"
 #include "bench/stats.hpp"
+#include "evoik/kinematics.hpp"
 #include "evoik/robot_file.hpp"
 #include "evoik/threads_backend.hpp"
 
@@ -35,9 +36,17 @@ std::vector<SolutionsRow> run_solutions(const SolutionsConfig& c) {
       row.time_us.push_back(now_us() - t0);
       row.generations.push_back(r.generations);
       row.found.push_back(static_cast<double>(r.solutions.size()));
+      double best_m = 0, best_i = 0;
       for (const Solution& s : r.solutions) {
         ++row.solutions;
         if (within(pose_error(robot, s.joints, t.pose), c.tolerance) && robot.within_limits(s.joints, 1e-9)) ++row.valid;
+        best_m = std::max(best_m, manipulability(robot, s.joints));
+        best_i = std::max(best_i, isotropy(robot, s.joints));
+      }
+      if (!r.solutions.empty()) {
+        const double m0 = manipulability(robot, r.solutions.front().joints), i0 = isotropy(robot, r.solutions.front().joints);
+        if (m0 > 0) row.manipulability_gain.push_back(best_m / m0);
+        if (i0 > 0) row.isotropy_gain.push_back(best_i / i0);
       }
       progress.step();
     }
@@ -60,7 +69,9 @@ nlohmann::json solutions_json(const std::vector<SolutionsRow>& rows) {
                  {"solutions", r.solutions},
                  {"valid", r.valid},
                  {"time_us", {{"p50", json_num(t.p50)}, {"p95", json_num(t.p95)}}},
-                 {"generations", {{"p50", json_num(g.p50)}, {"max", json_num(g.max)}}}});
+                 {"generations", {{"p50", json_num(g.p50)}, {"max", json_num(g.max)}}},
+                 {"best_over_first_found", {{"manipulability_median", json_num(median(r.manipulability_gain))},
+                                            {"isotropy_median", json_num(median(r.isotropy_gain))}}}});
   }
   return a;
 }
@@ -68,12 +79,13 @@ nlohmann::json solutions_json(const std::vector<SolutionsRow>& rows) {
 std::string solutions_csv(const std::vector<SolutionsRow>& rows) {
   std::ostringstream s;
   s << "robot,dof,targets,asked,tolerance,mean_found,min_found,max_found,solutions,valid,p50_time_us,p95_time_us,"
-       "p50_generations,max_generations\n";
+       "p50_generations,max_generations,best_over_first_manipulability_median,best_over_first_isotropy_median\n";
   for (const SolutionsRow& r : rows) {
     const Summary f = summarize(r.found), t = summarize(r.time_us), g = summarize(r.generations);
     s << csv_text(r.robot) << ',' << r.dof << ',' << r.found.size() << ',' << r.asked << ',' << csv_text(r.tolerance) << ',' << csv_num(f.mean) << ','
       << csv_num(f.min) << ',' << csv_num(f.max) << ',' << r.solutions << ',' << r.valid << ',' << csv_num(t.p50) << ','
-      << csv_num(t.p95) << ',' << csv_num(g.p50) << ',' << csv_num(g.max) << "\n";
+      << csv_num(t.p95) << ',' << csv_num(g.p50) << ',' << csv_num(g.max) << ',' << csv_num(median(r.manipulability_gain)) << ','
+      << csv_num(median(r.isotropy_gain)) << "\n";
   }
   return s.str();
 }
@@ -84,10 +96,11 @@ std::string solutions_markdown(const std::vector<SolutionsRow>& rows) {
     const Summary f = summarize(r.found), t = summarize(r.time_us), g = summarize(r.generations);
     body.push_back({r.robot, std::to_string(r.dof), std::to_string(r.found.size()), std::to_string(r.asked), fmt(f.mean, 2),
                     fmt(f.min, 0) + "-" + fmt(f.max, 0), std::to_string(r.valid) + "/" + std::to_string(r.solutions),
-                    fmt(t.p50, 0), fmt(t.p95, 0), fmt(g.p50, 0)});
+                    fmt(t.p50, 0), fmt(t.p95, 0), fmt(g.p50, 0), fmt(median(r.manipulability_gain), 2),
+                    fmt(median(r.isotropy_gain), 2)});
   }
   return markdown_table({"robot", "DoF", "targets", "asked", "mean found", "range", "valid (reference FK)", "p50 us",
-                         "p95 us", "p50 gen"},
+                         "p95 us", "p50 gen", "best / first manipulability (median)", "best / first isotropy (median)"},
                         body);
 }
 
