@@ -379,6 +379,7 @@ TEST(CliSolve, TimeLimitEndsTheSolveWithItsBestPose) {
   j = parse_json(r);
   EXPECT_EQ(j.at("status"), "time-limit") << r;
   EXPECT_GT(j.at("generations").get<int>(), 1) << r;
+  EXPECT_LT(j.at("time_ms").get<double>(), 3000.0) << r << "30 ms, not 30 s";
   // a limit that does not run out changes nothing
   const std::vector<std::string> kuka = {"solve", "--robot", "kuka", "--target=-560,730,1300,45,-30,30", "--json", "--threads", "1"};
   const CliRun plain = run_cli(kuka);
@@ -496,8 +497,11 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--tol-pos", "0x1p-1"}, "--tol-pos: expected a decimal number, found '0x1p-1'"},
       {{"--weight-ori", "nan"}, "--weight-ori: expected a decimal number, found 'nan'"},
       {{"--solution-separation", ""}, "--solution-separation: expected a decimal number, found ''"},
-      {{"--time-limit-ms", "-1"}, "--time-limit-ms: expected a finite number of milliseconds >= 0 (0: none), found -1"},
+      {{"--time-limit-ms", "-1"}, "--time-limit-ms: expected 0 (no limit) or at least 0.000001 milliseconds (1 ns), found -1"},
+      {{"--time-limit-ms", "1e-322"}, "--time-limit-ms: expected 0 (no limit) or at least 0.000001 milliseconds (1 ns), found 9.88131e-323"},
       {{"--time-limit-ms", "inf"}, "--time-limit-ms: expected a decimal number, found 'inf'"},
+      {{"--time-limit-ms", "1e309"}, "--time-limit-ms: expected a decimal number within the range of a double (below 1.8e308), found '1e309'"},
+      {{"--tol-pos", "-1e400"}, "--tol-pos: expected a decimal number within the range of a double (below 1.8e308), found '-1e400'"},
   };
   for (const auto& [flags, says] : cases) {
     std::vector<std::string> args{"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30"};

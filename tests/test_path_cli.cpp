@@ -238,6 +238,32 @@ TEST(PathCli, TimeLimitPerWaypoint) {
   const auto free = read_csv(dir / "free.csv");
   ASSERT_EQ(free.size(), rows.size() + 1) << q;
   for (size_t i = 1; i < free.size(); ++i) EXPECT_EQ(free[i][1], "true") << "row " << i - 1;
+
+  // every step a jump (--max-step-angle 0.01): the first solve spends the whole budget, no search runs
+  const test::Process s = run_evoik({"path", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--out",
+                                     (dir / "jumps.csv").string(), "--start", joints_text(r, start), "--max-step-angle", "0.01",
+                                     "--time-limit-ms", "0.000001"});
+  EXPECT_EQ(s.code, 1) << s;
+  const auto jumps = read_csv(dir / "jumps.csv");
+  ASSERT_EQ(jumps.size(), rows.size() + 1) << s;
+  for (size_t i = 1; i < jumps.size(); ++i) {
+    EXPECT_EQ(jumps[i][3], "false") << "row " << i - 1 << ": no time left to search";
+    EXPECT_EQ(jumps[i][4], "1") << "row " << i - 1;
+  }
+  // a search that would run a million generations (64 solutions of a 6-joint arm, which has 8 at most) ends with the
+  // waypoint's 20 ms; without the limit each would take seconds
+  const test::Process l = run_evoik({"path", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--out",
+                                     (dir / "long.csv").string(), "--start", joints_text(r, start), "--max-step-angle", "0.01",
+                                     "--search-solutions", "64", "--solution-generations", "1000000", "--max-generations", "100000000",
+                                     "--time-limit-ms", "20"});
+  const auto searched = read_csv(dir / "long.csv");
+  ASSERT_EQ(searched.size(), rows.size() + 1) << l;
+  int ran = 0;
+  for (size_t i = 2; i < 5; ++i) {
+    ran += searched[i][3] == "true";
+    EXPECT_LT(std::stoi(searched[i][4]), 100000) << "row " << i - 1 << ": the search stops with the time limit";
+  }
+  EXPECT_GT(ran, 0) << l;
 }
 
 // Waypoints with quaternions (--rotation quat-xyzw): the same path as with ZYX angles.
@@ -287,7 +313,7 @@ TEST(PathCli, BadInputIsExitTwoWithNoFileLeft) {
       {{"--targets", (dir / "missing.csv").string()}, "missing.csv: cannot be read"},
       {{"--targets", good, "--solutions", "2"}, "--solutions: does not apply to path"},
       {{"--targets", good, "--max-step-angle", "0"}, "--max-step-angle: expected a finite angle above 0 (deg), found 0"},
-      {{"--targets", good, "--max-step-angle", "1e400"}, "--max-step-angle: expected a finite angle above 0 (deg), found inf"},
+      {{"--targets", good, "--max-step-angle", "1e400"}, "--max-step-angle: expected a decimal number within the range of a double (below 1.8e308), found '1e400'"},
       {{"--targets", good, "--max-step-length", "-1"}, "--max-step-length: expected a finite length above 0 (mm), found -1"},
       {{"--targets", write("nanhead.csv", "0,0,0,0,0,nan\n500,0,500,0,180,0\n")}, "nanhead.csv:1: expected a header line of 6 columns (x,y,z,a,b,c), found a row of numbers"},
       {{"--targets", good, "--search-solutions", "1"}, "--search-solutions: expected an integer from 2 to 64, found '1'"},

@@ -600,11 +600,6 @@ TEST(Solver, ProfileAccountsForEveryGeneration) {
   EXPECT_EQ(solver.last_profile().evaluated, solver.last_profile().generations) << "one problem: one per generation";
 }
 
-// Several solutions: each meets the target by the reference FK and the
-// limits, no two are within the separation of each other, the first is the
-// single-solution answer, and the same seed gives the same list on any
-// thread count. A Puma 560 has 8 arm and wrist branches (more with its
-// joint 6 range of more than a turn).
 // A time limit ends the problems not converged by then (after at least one
 // generation) with their best pose, and leaves the answers of those that
 // converge in time as they are without it.
@@ -706,6 +701,11 @@ TEST(Solver, TimeLimitEndsWhatHasNotConvergedAndKeepsTheRest) {
   }
 }
 
+// Several solutions: each meets the target by the reference FK and the
+// limits, no two are within the separation of each other, the first is the
+// single-solution answer, and the same seed gives the same list on any
+// thread count. A Puma 560 has 8 arm and wrist branches (more with its
+// joint 6 range of more than a turn).
 TEST(Solver, SeveralDistinctSolutions) {
   for (const char* name : {"puma560", "kuka", "pa10-7c", "scara"}) {
     const RobotModel r = load_catalog_robot(name);

@@ -62,6 +62,10 @@ nlohmann::json units_json(const RobotModel& robot);
 /// Latin-1) become U+FFFD instead of an exception.
 std::string json_text(const nlohmann::json& j);
 nlohmann::json pose_json(const RobotModel& robot, const Eigen::Isometry3d& T);
+/// A result's fields (robot units): converged, status, generations, joints,
+/// position_error_mm, orientation_error_deg, and where `several` the
+/// solutions (joints, errors, generation of each).
+nlohmann::json result_json(const RobotModel& robot, const Result& result, bool several);
 std::string format_vector(const Eigen::VectorXd& v, int precision);
 /// A number as a message shows it (std::ostream's default: 1e+09, 0.25).
 std::string number_text(double x);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <chrono>
 #include <iomanip>
 #include <iostream>
@@ -168,25 +169,9 @@ class SolveCommand : public Command {
                   {"backend", backend_name},
                   {"method", to_string(solver.options().method)},
                   {"orientation", flags_.orientation},
-                  {"converged", res.converged()},
-                  {"status", to_string(res.status)},
-                  {"generations", res.generations},
-                  {"joints", std::vector<double>(q.data(), q.data() + q.size())},
                   {"joint_units", joint_units(r)},
-                  {"position_error_mm", res.position_error_mm},
-                  {"orientation_error_deg", res.orientation_error_deg},
                   {"time_ms", ms}};
-      if (solutions > 1) {
-        json all = json::array();
-        for (const Solution& x : res.solutions) {
-          const Eigen::VectorXd d = r.joints_to_declared(x.joints);
-          all.push_back({{"joints", std::vector<double>(d.data(), d.data() + d.size())},
-                         {"position_error_mm", x.position_error_mm},
-                         {"orientation_error_deg", x.orientation_error_deg},
-                         {"generation", x.generation}});
-        }
-        out["solutions"] = all;
-      }
+      out.update(result_json(r, res, solutions > 1));
       std::cout << json_text(out) << "\n";
     } else {
       std::cout << std::fixed << std::setprecision(4);
@@ -299,8 +284,9 @@ SolverOptions SolverFlags::options() const {
       throw InputError("--nearest: is --order nearest, and --order " + order + " was given");
     o.order = SolutionOrder::Nearest;
   }
-  if (!(time_limit_ms >= 0) || !std::isfinite(time_limit_ms / 1000.0))
-    throw InputError("--time-limit-ms: expected a finite number of milliseconds >= 0 (0: none), found " + number_text(time_limit_ms));
+  // (below a nanosecond a limit would round to 0, no limit)
+  if (!(time_limit_ms == 0 || time_limit_ms >= 1e-6))
+    throw InputError("--time-limit-ms: expected 0 (no limit) or at least 0.000001 milliseconds (1 ns), found " + number_text(time_limit_ms));
   o.time_limit_s = time_limit_ms / 1000.0;
   o.orientation = orientation_from_string(orientation);
   if (o.orientation == Orientation::None) {
@@ -361,6 +347,8 @@ CLI::Validator decimal_number() {
       [](const std::string& s) -> std::string {
         static const std::regex re(R"(^\s*[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?\s*$)");
         if (!std::regex_match(s, re)) return "expected a decimal number, found " + quote_value(s);
+        if (!std::isfinite(std::strtod(s.c_str(), nullptr)))  // 1e309: no double holds it
+          return "expected a decimal number within the range of a double (below 1.8e308), found " + quote_value(s);
         return {};
       },
       "");

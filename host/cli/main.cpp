@@ -133,6 +133,28 @@ json pose_json(const RobotModel& robot, const Eigen::Isometry3d& T) {
           {"matrix", m}};
 }
 
+json result_json(const RobotModel& robot, const Result& res, bool several) {
+  const Eigen::VectorXd q = robot.joints_to_declared(res.joints);
+  json out = {{"converged", res.converged()},
+              {"status", to_string(res.status)},
+              {"generations", res.generations},
+              {"joints", std::vector<double>(q.data(), q.data() + q.size())},
+              {"position_error_mm", res.position_error_mm},
+              {"orientation_error_deg", res.orientation_error_deg}};
+  if (several) {
+    json all = json::array();
+    for (const Solution& x : res.solutions) {
+      const Eigen::VectorXd d = robot.joints_to_declared(x.joints);
+      all.push_back({{"joints", std::vector<double>(d.data(), d.data() + d.size())},
+                     {"position_error_mm", x.position_error_mm},
+                     {"orientation_error_deg", x.orientation_error_deg},
+                     {"generation", x.generation}});
+    }
+    out["solutions"] = all;
+  }
+  return out;
+}
+
 std::string format_vector(const Eigen::VectorXd& v, int precision) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(precision);

@@ -1,6 +1,7 @@
 #include "evoik/path.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -166,6 +167,7 @@ PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
   p.target = waypoint;
   p.start = m.previous;
   PathPoint pt;
+  const auto t0 = std::chrono::steady_clock::now();
   pt.result = std::move(m.main.solve_batch({p}).front());
   Result& r = pt.result;
   if (!r.converged()) {  // its best pose; no step, and the next waypoint starts from the last converged answer
@@ -177,8 +179,12 @@ PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
   size_t chosen = 0;
   if (m.measured) {
     Step best = largest_step(robot, m.previous, candidates[0].joints, m.path);
-    if (best.ratio > 1.0) {  // jumped: the solutions nearest the previous answer, and the one that moves least
+    // the search gets what is left of the waypoint's time limit (none left: no search)
+    const double limit = m.main.options().time_limit_s;
+    const double left = limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (best.ratio > 1.0 && (limit == 0 || left > 0)) {  // jumped: the solutions nearest the previous answer, and the one that moves least
       pt.searched = true;
+      if (limit > 0) m.searcher().set_time_limit(left);
       const Result s = m.searcher().solve_batch({p}).front();
       r.generations += s.generations;
       if (s.converged())

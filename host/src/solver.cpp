@@ -586,6 +586,12 @@ std::vector<Result> Solver::solve_batch(const std::vector<ProblemSetup>& problem
 
 const RobotModel& Solver::robot() const { return impl().robot; }
 const SolverOptions& Solver::options() const { return impl().options; }
+void Solver::set_time_limit(double seconds) {
+  SolverOptions o = impl().options;
+  o.time_limit_s = seconds;
+  o.validate();
+  impl_->options = o;
+}
 const Backend& Solver::backend() const { return *impl().backend; }
 const SolveProfile& Solver::last_profile() const { return impl().profile; }
 

@@ -66,7 +66,9 @@ struct PathPoint {
 
 /// Solves paths. The solver's options apply to every waypoint (their
 /// `solutions` must be 1); the search runs on a second solver, built on first
-/// use from `make_backend`. Waypoint i is problem id i of both.
+/// use from `make_backend`. Waypoint i is problem id i of both. A time limit
+/// (SolverOptions::time_limit_s) is each waypoint's: the search gets what the
+/// first solve left of it, and does not run where nothing is left.
 class PathSolver {
  public:
   PathSolver(RobotModel robot, SolverOptions options, std::function<std::unique_ptr<Backend>()> make_backend,

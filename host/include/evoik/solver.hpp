@@ -98,7 +98,9 @@ struct SolverOptions {
   /// solutions keep the ones found. A problem that converges in time gets the
   /// very answer it gets without a limit; which problems do depends on the
   /// machine's speed and load, so a limited solve is reproducible only for
-  /// those.
+  /// those. With several solutions the search after the first is cut short
+  /// too, so the solutions listed, and the answer where they are ordered
+  /// (SolutionOrder), may be fewer and other than without the limit.
   double time_limit_s = 0;
   /// Throws InputError naming the offending field.
   void validate() const;
@@ -152,6 +154,9 @@ class Solver {
 
   const RobotModel& robot() const;
   const SolverOptions& options() const;
+  /// options().time_limit_s for the calls that follow (a real-time loop may
+  /// change its budget from call to call). Throws InputError as validate().
+  void set_time_limit(double seconds);
   const Backend& backend() const;
   /// Of the last solve or solve_batch.
   const SolveProfile& last_profile() const;
