@@ -9,11 +9,25 @@
 #include <random>
 #include <sstream>
 
+#include "evoik/errors.hpp"
 #include "evoik/robot_file.hpp"
 #include "experiments.hpp"
 #include "kdl_peer.hpp"
 
 namespace evoik::bench {
+
+namespace {
+
+/// A solve that succeeded within its row's budget counts as solved; one that
+/// succeeded after it (the attempt or generation that crossed it ended late)
+/// as late.
+void count(BudgetRow& row, bool ok, double took_us) {
+  if (!ok) return;
+  if (took_us <= row.budget_us) ++row.stats.successes;
+  else ++row.late;
+}
+
+}  // namespace
 
 std::vector<BudgetRow> run_budget(const BudgetConfig& c) {
   std::vector<BudgetRow> rows;
@@ -39,15 +53,20 @@ std::vector<BudgetRow> run_budget(const BudgetConfig& c) {
         Progress progress("[budget] " + name + " " + row.tolerance + " evoik " + fmt(budget, 0) + " us", problems.size());
         single_solves(solver, problems, tol, row.stats, progress);
         progress.finish();
+        // a solve counts where it succeeded within the budget: single_solves counted every success
+        const std::size_t all = row.stats.successes;
+        row.stats.successes = 0;
+        for (std::size_t i = 0; i < row.stats.trials; ++i) count(row, row.stats.ok[i] != 0, row.stats.time_us[i]);
+        if (row.stats.successes + row.late != all) throw Error("budget: successes miscounted");
         rows.push_back(std::move(row));
         // whole attempts (KDL's solvers take no time limit), the time checked
         // between them; each solver with the iteration cap it does best with
         // in this bench (NR_JL: short attempts, more restarts)
         std::vector<std::unique_ptr<PeerSolver>> peers;
-        for (auto& x : make_kdl_solvers(robot, tol, c.lma_iterations))
-          if (x->name() == "KDL LMA") peers.push_back(std::move(x));
-        for (auto& x : make_kdl_solvers(robot, tol, c.nr_jl_iterations))
-          if (x->name() == "KDL NR_JL") peers.push_back(std::move(x));
+        if (kdl_built()) {
+          peers.push_back(make_kdl_lma(robot, tol, c.lma_iterations));
+          peers.push_back(make_kdl_nr_jl(robot, tol, c.nr_jl_iterations));
+        }
         for (std::unique_ptr<PeerSolver>& kdl : peers) {
           BudgetRow k;
           k.robot = name;
@@ -66,16 +85,16 @@ std::vector<BudgetRow> run_budget(const BudgetConfig& c) {
             int attempts = 1;
             for (;;) {
               (void)kdl->solve(p.target, start, q);
-              const bool inside = kdl->respects_limits() ? robot.within_limits(q, 1e-9) : within_limits_mod_2pi(robot, q);
-              ok = within(pose_error(robot, q, p.target), tol) && inside;
+              ok = within(pose_error(robot, q, p.target), tol) && answer_within_limits(robot, q, kdl->respects_limits());
               if (ok || now_us() - t0 >= budget) break;
               start = random_joints(robot, rng);
               ++attempts;
             }
-            k.stats.time_us.push_back(now_us() - t0);
+            const double took = now_us() - t0;
+            k.stats.time_us.push_back(took);
             k.stats.generations.push_back(attempts);
             ++k.stats.trials;
-            k.stats.successes += ok;
+            count(k, ok, took);
             kp.step();
           }
           kp.finish();
@@ -98,6 +117,7 @@ nlohmann::json budget_json(const std::vector<BudgetRow>& rows) {
                  {"budget_us", r.budget_us},
                  {"targets", r.stats.trials},
                  {"solved", r.stats.successes},
+                 {"solved_late", r.late},
                  {"success_rate", json_num(r.stats.success_rate())},
                  {"time_us", {{"p50", json_num(percentile(t, 50))}, {"p99", json_num(percentile(t, 99))}, {"max", json_num(percentile(t, 100))}}},
                  {"mean_generations_or_attempts", json_num(mean(r.stats.generations))}});
@@ -107,11 +127,11 @@ nlohmann::json budget_json(const std::vector<BudgetRow>& rows) {
 
 std::string budget_csv(const std::vector<BudgetRow>& rows) {
   std::ostringstream s;
-  s << "robot,tolerance,solver,budget_us,targets,solved,success_rate,p50_time_us,p99_time_us,max_time_us,mean_generations_or_attempts\n";
+  s << "robot,tolerance,solver,budget_us,targets,solved,solved_late,success_rate,p50_time_us,p99_time_us,max_time_us,mean_generations_or_attempts\n";
   for (const BudgetRow& r : rows) {
     const std::vector<double>& t = r.stats.time_us;
     s << csv_text(r.robot) << ',' << csv_text(r.tolerance) << ',' << csv_text(r.solver) << ',' << csv_num(r.budget_us) << ',' << r.stats.trials << ','
-      << r.stats.successes << ',' << csv_num(r.stats.success_rate()) << ',' << csv_num(percentile(t, 50)) << ','
+      << r.stats.successes << ',' << r.late << ',' << csv_num(r.stats.success_rate()) << ',' << csv_num(percentile(t, 50)) << ','
       << csv_num(percentile(t, 99)) << ',' << csv_num(percentile(t, 100)) << ',' << csv_num(mean(r.stats.generations)) << "\n";
   }
   return s.str();
@@ -123,9 +143,10 @@ std::string budget_markdown(const std::vector<BudgetRow>& rows) {
     const std::vector<double>& t = r.stats.time_us;
     body.push_back({r.robot, r.tolerance, r.solver, fmt(r.budget_us, 0),
                     std::to_string(r.stats.successes) + "/" + std::to_string(r.stats.trials) + " (" + fmt(100 * r.stats.success_rate(), 1) + " %)",
+                    std::to_string(r.late),
                     fmt(percentile(t, 50), 1), fmt(percentile(t, 99), 1), fmt(percentile(t, 100), 1), fmt(mean(r.stats.generations), 2)});
   }
-  return markdown_table({"robot", "tolerance", "solver", "budget us", "solved", "p50 us", "p99 us", "max us",
+  return markdown_table({"robot", "tolerance", "solver", "budget us", "solved within the budget", "solved late", "p50 us", "p99 us", "max us",
                          "generations (evoik) or attempts (KDL)"},
                         body);
 }

@@ -258,6 +258,10 @@ void write_file(const std::string& dir, const std::string& name, const std::stri
   if (!f) throw InputError("error writing '" + path + "'");
 }
 
+bool answer_within_limits(const RobotModel& robot, const Eigen::VectorXd& q, bool solver_respects_limits) {
+  return solver_respects_limits ? robot.within_limits(q, 1e-9) : within_limits_mod_2pi(robot, q);
+}
+
 std::string csv_text(const std::string& s) {
   if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
   std::string q = "\"";

@@ -57,6 +57,10 @@ bool within(const PoseError& e, const Tolerance& tol);
 /// shifts each one by multiples of 2 pi into its limits where possible, then
 /// checks the limits.
 bool within_limits_mod_2pi(const RobotModel& robot, const Eigen::VectorXd& q);
+/// An answer's limits check: exact where its solver keeps to the limits,
+/// else modulo whole turns (KDL's LMA ignores them, and an answer a turn off
+/// is the same configuration).
+bool answer_within_limits(const RobotModel& robot, const Eigen::VectorXd& q, bool solver_respects_limits);
 
 /// Which backend an experiment runs on.
 struct BackendChoice {

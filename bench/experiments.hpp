@@ -310,16 +310,17 @@ struct BudgetConfig {
   std::vector<Tolerance> tolerances{paper_tolerance(), tight_tolerance()};
   std::uint64_t seed = 1;
   /// KDL's iteration caps per attempt, before a restart from random joints
-  /// (measured: LMA does best with 30-100, NR_JL with about 10)
-  int lma_iterations = 50, nr_jl_iterations = 10;
+  /// (measured, counting only successes within the budget: LMA does best with about 30, NR_JL with about 10)
+  int lma_iterations = 30, nr_jl_iterations = 10;
 };
 
 struct BudgetRow {
   std::string robot, tolerance, solver, settings;
   double budget_us = 0;
-  /// successes: verified answers; time_us: per solve; generations: evoik's
-  /// generations, or KDL's attempts (restarts + 1)
+  /// successes: verified answers within the budget; time_us: per solve;
+  /// generations: evoik's generations, or KDL's attempts (restarts + 1)
   TrialStats stats;
+  int late = 0;  ///< verified answers that came after the budget (the generation or attempt that crossed it)
 };
 
 std::vector<BudgetRow> run_budget(const BudgetConfig& config);

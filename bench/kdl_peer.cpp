@@ -167,11 +167,19 @@ std::string kdl_description() {
 #endif
 }
 
+std::unique_ptr<PeerSolver> make_kdl_lma(const RobotModel& robot, const Tolerance& tol, int max_iterations) {
+  return std::make_unique<KdlLma>(robot, tol, max_iterations);
+}
+
+std::unique_ptr<PeerSolver> make_kdl_nr_jl(const RobotModel& robot, const Tolerance& tol, int max_iterations) {
+  return std::make_unique<KdlNrJl>(robot, tol, max_iterations);
+}
+
 std::vector<std::unique_ptr<PeerSolver>> make_kdl_solvers(const RobotModel& robot, const Tolerance& tol,
                                                           int max_iterations) {
   std::vector<std::unique_ptr<PeerSolver>> v;
-  v.push_back(std::make_unique<KdlLma>(robot, tol, max_iterations));
-  v.push_back(std::make_unique<KdlNrJl>(robot, tol, max_iterations));
+  v.push_back(make_kdl_lma(robot, tol, max_iterations));
+  v.push_back(make_kdl_nr_jl(robot, tol, max_iterations));
   return v;
 }
 
@@ -192,6 +200,8 @@ Eigen::Isometry3d kdl_tool_pose(const RobotModel& robot, const Eigen::VectorXd& 
 bool kdl_built() { return false; }
 std::string kdl_description() { return "KDL: not built"; }
 std::vector<std::unique_ptr<PeerSolver>> make_kdl_solvers(const RobotModel&, const Tolerance&, int) { return {}; }
+std::unique_ptr<PeerSolver> make_kdl_lma(const RobotModel&, const Tolerance&, int) { return nullptr; }
+std::unique_ptr<PeerSolver> make_kdl_nr_jl(const RobotModel&, const Tolerance&, int) { return nullptr; }
 std::unique_ptr<PeerSolver> make_kdl_position_solver(const RobotModel&, const Tolerance&, int) { return nullptr; }
 Eigen::Isometry3d kdl_tool_pose(const RobotModel&, const Eigen::VectorXd&) {
   throw Error("KDL: not built (install liborocos-kdl-dev and reconfigure)");

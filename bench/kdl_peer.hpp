@@ -35,6 +35,10 @@ std::string kdl_description();
 /// max_iterations: the iteration budget of each solve.
 std::vector<std::unique_ptr<PeerSolver>> make_kdl_solvers(const RobotModel& robot, const Tolerance& tol,
                                                           int max_iterations);
+/// Each of them alone; null when KDL is not built.
+std::unique_ptr<PeerSolver> make_kdl_lma(const RobotModel& robot, const Tolerance& tol, int max_iterations);
+std::unique_ptr<PeerSolver> make_kdl_nr_jl(const RobotModel& robot, const Tolerance& tol, int max_iterations);
+
 /// KDL's LMA for the position alone (rotation weights 0, eps = tol_pos); null
 /// when KDL is not built.
 std::unique_ptr<PeerSolver> make_kdl_position_solver(const RobotModel& robot, const Tolerance& tol, int max_iterations);

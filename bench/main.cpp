@@ -28,6 +28,25 @@ std::vector<std::string> split(const std::string& s) {
   return v;
 }
 
+/// A comma-separated list of numbers above 0 (`integers`: whole ones), at least one; throws InputError naming the flag.
+std::vector<double> positive_list(const std::string& flag, const std::string& text, bool integers) {
+  std::vector<double> out;
+  for (const std::string& item : split(text)) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || !(v > 0) || !std::isfinite(v) || (integers && (v != std::floor(v) || v > 2147483647)))
+      throw InputError(flag + ": expected " + (integers ? "positive integers" : "numbers above 0") + ", found '" + item + "'");
+    out.push_back(v);
+  }
+  if (out.empty()) throw InputError(flag + ": expected at least one value, found '" + text + "'");
+  return out;
+}
+
 std::vector<Method> methods_from(const std::string& s) {
   if (s == "both") return {Method::Paper, Method::Evoik};
   return {method_from_string(s)};
@@ -461,18 +480,7 @@ int main(int argc, char** argv) {
       c.seed = rcc.seed;
       c.orientation = orientation_from_string(rc_orientation);
       c.caps.clear();
-      for (const std::string& cap : split(rc_caps)) {
-        std::size_t used = 0;
-        int v = 0;
-        try {
-          v = std::stoi(cap, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != cap.size() || v < 1) throw InputError("--caps: expected positive integers, found '" + cap + "'");
-        c.caps.push_back(v);
-      }
-      if (c.caps.empty()) throw InputError("--caps: expected at least one cap");
+      for (double cap : positive_list("--caps", rc_caps, true)) c.caps.push_back(static_cast<int>(cap));
       if (c.cells < 1 || c.cells > 200) throw InputError("--cells: expected 1 to 200");
       c.backends = rcc.backends();
       const auto rows = run_reach(c);
@@ -499,20 +507,7 @@ int main(int argc, char** argv) {
       BudgetConfig c = bu_c;
       c.robots = bu_robots.empty() ? peer_robots() : split(bu_robots);
       c.seed = buc.seed;
-      if (!bu_budgets.empty()) {
-        c.budgets_us.clear();
-        for (const std::string& b : split(bu_budgets)) {
-          std::size_t used = 0;
-          double v = 0;
-          try {
-            v = std::stod(b, &used);
-          } catch (const std::exception&) {
-            used = 0;
-          }
-          if (used != b.size() || !(v > 0) || !std::isfinite(v)) throw InputError("--budgets: expected microseconds > 0, found '" + b + "'");
-          c.budgets_us.push_back(v);
-        }
-      }
+      if (bu->count("--budgets") > 0) c.budgets_us = positive_list("--budgets", bu_budgets, false);
       if (c.targets < 1) throw InputError("--targets: expected >= 1");
       if (c.lma_iterations < 1 || c.nr_jl_iterations < 1) throw InputError("--lma-iterations, --nr-jl-iterations: expected >= 1");
       const auto rows = run_budget(c);

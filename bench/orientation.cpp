@@ -69,7 +69,7 @@ OrientationRow time_solver(const RobotModel& robot, const std::string& task, Ori
     solve(t, q, gens);
     row.time_us.push_back(now_us() - t0);
     if (!std::isnan(gens)) row.generations.push_back(gens);
-    const bool limits = respects_limits ? robot.within_limits(q, 1e-9) : within_limits_mod_2pi(robot, q);
+    const bool limits = answer_within_limits(robot, q, respects_limits);
     if (reached(robot, q, t, asked, c.tolerance)) ++(limits ? row.solved : row.outside_limits);
     progress.step();
   }

@@ -74,7 +74,7 @@ PathRow run_solver(const RobotModel& robot, const std::string& solver, const std
       row.time_us.push_back(now_us() - t0);
       ++row.waypoints;
       row.searched += searched;
-      const bool inside = respects_limits ? robot.within_limits(q, 1e-9) : within_limits_mod_2pi(robot, q);
+      const bool inside = answer_within_limits(robot, q, respects_limits);
       if (!within(pose_error(robot, q, w), c.tolerance) || !inside) continue;
       ++row.solved;
       const double ratio = largest_step(robot, previous, q, limits).ratio;

@@ -148,7 +148,8 @@ void expect_rectangular_csv(const std::string& csv, std::size_t rows) {
 
 // Time budgets: a budget nothing reaches solves every target (verified), one
 // over before the first generation ends leaves evoik one generation each and
-// KDL one attempt each; every row counts every target.
+// KDL one attempt each, and their successes count as late, not solved; every
+// row counts every target.
 TEST(BenchBudget, BudgetsBoundTheSolvesAndEveryAnswerIsChecked) {
   eb::BudgetConfig c;
   c.robots = {"scara"};
@@ -168,7 +169,9 @@ TEST(BenchBudget, BudgetsBoundTheSolvesAndEveryAnswerIsChecked) {
   }
   EXPECT_EQ(rows[per_budget].solver, "evoik");
   EXPECT_EQ(rows[per_budget].stats.successes, 6u) << "no budget to run out: every target solved";
-  EXPECT_LT(rows[0].stats.successes, 6u) << "one generation from home does not solve them all";
+  for (std::size_t i = 0; i < per_budget; ++i)
+    EXPECT_EQ(rows[i].stats.successes, 0u) << rows[i].solver << ": nothing comes within a nanosecond";
+  EXPECT_EQ(rows[per_budget].late, 0) << "nothing comes after a budget of 10 s";
   const nlohmann::json j = eb::budget_json(rows);
   for (const char* key : {"robot", "tolerance", "solver", "settings", "budget_us", "targets", "solved", "success_rate", "time_us"})
     EXPECT_TRUE(j[0].contains(key)) << key;
@@ -189,6 +192,18 @@ TEST(BenchCsv, TextWithCommasOrQuotesIsQuoted) {
   eb::Progress::set_quiet(true);
   const auto rows = eb::run_path(c);
   expect_rectangular_csv(eb::path_csv(rows), rows.size());
+  eb::PeersConfig p;  // "evoik threads, all cores" and the throughput notes
+  p.robots = {"scara"};
+  p.targets = 2;
+  p.batch = 4;
+  p.tolerances = {eb::paper_tolerance()};
+  const auto peers = eb::run_peers(p, nullptr);
+  expect_rectangular_csv(eb::peers_csv(peers), peers.size());
+  eb::ThroughputConfig t;
+  t.robot = "scara";
+  t.batch = 8;
+  const auto throughput = eb::run_throughput(t);
+  expect_rectangular_csv(eb::throughput_csv(throughput), throughput.size());
 }
 
 // Table II's printed rows: four per robot, each the FK of the printed joints,
