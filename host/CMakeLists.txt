@@ -44,7 +44,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 add_executable(evoik-cli cli/main.cpp cli/commands.cpp cli/extra_commands.cpp cli/batch_command.cpp cli/reach_command.cpp
-  cli/path_command.cpp cli/csv_rows.cpp cli/output_file.cpp)
+  cli/path_command.cpp cli/serve_command.cpp cli/csv_rows.cpp cli/output_file.cpp)
 set_target_properties(evoik-cli PROPERTIES OUTPUT_NAME evoik)
 target_link_libraries(evoik-cli PRIVATE evoik CLI11::CLI11 nlohmann_json::nlohmann_json)
 

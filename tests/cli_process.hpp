@@ -62,16 +62,16 @@ class TempDir {
 
 /// Runs EVOIK_CLI with `args`; `env` entries are NAME=VALUE settings for the
 /// child; `shell_prefix`, shell commands run before it in the same shell (e.g.
-/// limits: "ulimit -f 16; ").
+/// limits: "ulimit -f 16; "); standard input from `input` (default: none).
 inline Process run_evoik(const std::vector<std::string>& args, const std::vector<std::pair<std::string, std::string>>& env = {},
-                         const std::string& shell_prefix = "") {
+                         const std::string& shell_prefix = "", const std::string& input = "/dev/null") {
   TempDir dir("cli");
   Process r;
   r.command = shell_prefix;
   for (const auto& [name, value] : env) r.command += name + "=" + shell_quote(value) + " ";
   r.command += shell_quote(EVOIK_CLI);
   for (const auto& a : args) r.command += " " + shell_quote(a);
-  const std::string full = r.command + " >" + shell_quote((dir / "out").string()) + " 2>" + shell_quote((dir / "err").string()) + " </dev/null";
+  const std::string full = r.command + " >" + shell_quote((dir / "out").string()) + " 2>" + shell_quote((dir / "err").string()) + " <" + shell_quote(input);
   const int status = std::system(full.c_str());
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = read_text(dir / "out");

@@ -33,6 +33,7 @@ std::unique_ptr<Command> make_fk_command(CLI::App& app);
 std::unique_ptr<Command> make_solve_command(CLI::App& app);
 std::unique_ptr<Command> make_reach_command(CLI::App& app);
 std::unique_ptr<Command> make_path_command(CLI::App& app);
+std::unique_ptr<Command> make_serve_command(CLI::App& app);
 /// batch, devices, ... (cli/extra_commands.cpp)
 std::vector<std::unique_ptr<Command>> make_extra_commands(CLI::App& app);
 

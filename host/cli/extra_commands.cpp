@@ -86,6 +86,7 @@ std::vector<std::unique_ptr<Command>> make_extra_commands(CLI::App& app) {
   c.push_back(make_batch_command(app));
   c.push_back(make_reach_command(app));
   c.push_back(make_path_command(app));
+  c.push_back(make_serve_command(app));
   return c;
 }
 

@@ -1,0 +1,194 @@
+// evoik serve --robot R [--start q1,...] [solver flags]
+//
+// A solver that stays up: JSON requests on standard input, one per line, each
+// answered by one JSON line on standard output, flushed at once, so that a
+// program in any language (a Python planner, a ROS node) can drive evoik
+// through two pipes and pay for the robot, the backend and the OpenCL kernel
+// build once. The first line out says the server is ready:
+//   {"ready":true,"robot":...,"dof":n,"units":{...},"joint_units":...,"backend":...}
+// A request: {"id":ANY,"target":{"position":[x,y,z],"zyx":[a,b,c]},"start":[q1,...,qn]}
+// with the rotation as "zyx" (the robot's angle unit, ZYX), "quaternion_xyzw"
+// or "quaternion_wxyz" (a unit quaternion), none with --orientation none;
+// robot units throughout; "id" and "start" optional (start: else --start,
+// else home). The answer: {"id":...,"converged":...,"status":...,
+// "generations":...,"joints":[...],"position_error_mm":...,
+// "orientation_error_deg":...,["solutions":[...],]"time_us":...}, the fields
+// of `solve --json`; every request is problem id 0, so it gets the answer
+// `evoik solve` gives with the same flags. A bad request is answered
+// {"id":...,"error":"stdin:LINE: expected ..., found ..."} and the server goes
+// on. Exit 0 at the end of the input; 2 for bad flags, or when standard
+// output is closed.
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <iostream>
+#include <set>
+
+#include "cli_common.hpp"
+#include "csv_rows.hpp"
+#include "evoik/errors.hpp"
+#include "evoik/robot_file.hpp"
+
+namespace evoik::cli {
+
+namespace {
+
+using json = nlohmann::json;
+
+/// "an array", "a string", ...: a JSON value's type for a message.
+std::string a_type(const json& v) {
+  const std::string t = v.type_name();
+  return (t == "array" || t == "object" ? "an " : t == "null" ? "" : "a ") + t;
+}
+
+/// What is wrong with `v` as an array of `n` finite numbers; empty if nothing.
+std::string numbers_problem(const json& v, std::size_t n, std::vector<double>& out) {
+  if (!v.is_array() || v.size() != n)
+    return "expected an array of " + std::to_string(n) + " numbers, found " + (v.is_array() ? std::to_string(v.size()) + " values" : a_type(v));
+  out.clear();
+  for (const json& x : v) {
+    if (!x.is_number()) return "expected numbers, found " + a_type(x);
+    const double d = x.get<double>();
+    if (!std::isfinite(d)) return "expected finite numbers";
+    out.push_back(d);
+  }
+  return {};
+}
+
+class ServeCommand : public Command {
+ public:
+  explicit ServeCommand(CLI::App& app)
+      : Command(app.add_subcommand("serve", "A solver that stays up: JSON requests on standard input, one per line, each answered by one "
+                                            "JSON line on standard output at once. Exit 0 at the end of the input; 2: bad flags; 3: no "
+                                            "usable OpenCL device")) {
+    sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
+    sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units for requests without their own (default: home)");
+    flags_.add_to(sub_);
+  }
+
+  int run() override {
+    const RobotModel robot = load_robot(robot_);
+    const SolverOptions options = flags_.options();
+    const Eigen::VectorXd default_start = start_.empty() ? robot.home() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
+    std::string note;
+    auto backend = make_backend(flags_, &note);
+    if (!note.empty()) std::cerr << note << "\n";
+    Solver solver(robot, options, std::move(backend));
+    std::signal(SIGPIPE, SIG_IGN);  // a client that goes away is a write error, not a signal
+    if (!say({{"ready", true},
+              {"robot", robot.name()},
+              {"dof", robot.dof()},
+              {"units", units_json(robot)},
+              {"joint_units", joint_units(robot)},
+              {"backend", solver.backend().description()},
+              {"method", to_string(options.method)},
+              {"orientation", to_string(options.orientation)}}))
+      return closed(0);
+    std::string line;
+    bool too_long = false;
+    std::uint64_t number = 0, answered = 0;
+    while (read_line(std::cin, line, too_long)) {
+      ++number;
+      const std::string at = "stdin:" + std::to_string(number) + ": ";
+      if (too_long) {
+        if (!say({{"error", at + "expected a request of at most " + std::to_string(kMaxLine) + " characters, found a longer one"}}))
+          return closed(answered);
+        ++answered;
+        continue;
+      }
+      if (trim(line).empty()) continue;
+      if (!say(answer(robot, solver, options, default_start, line, at))) return closed(answered);
+      ++answered;
+    }
+    if (std::cin.bad()) throw InputError("stdin: read failed after line " + std::to_string(number));
+    return 0;
+  }
+
+ private:
+  /// One response line, flushed; false where standard output is closed.
+  static bool say(const json& j) {
+    std::cout << j.dump(-1, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
+    return static_cast<bool>(std::cout);
+  }
+
+  static int closed(std::uint64_t answered) {
+    std::cerr << "evoik: serve: standard output is closed (after " << answered << " answers)\n";
+    return 2;
+  }
+
+  /// The answer to one request line (or the error, with the request's id where it has one).
+  json answer(const RobotModel& robot, Solver& solver, const SolverOptions& options, const Eigen::VectorXd& default_start,
+              const std::string& line, const std::string& at) const {
+    const json request = json::parse(line, nullptr, false);
+    if (request.is_discarded()) return {{"error", at + "expected a JSON object, found text that is not JSON"}};
+    if (!request.is_object()) return {{"error", at + "expected a JSON object, found " + a_type(request)}};
+    json out = json::object();
+    if (request.contains("id")) out["id"] = request["id"];
+    const auto fail = [&](const std::string& what) {
+      out["error"] = at + what;
+      return out;
+    };
+    for (const auto& [key, value] : request.items())
+      if (key != "id" && key != "target" && key != "start")
+        return fail("expected the keys id, target and start, found " + quote_value(key));
+    if (!request.contains("target")) return fail("expected a target");
+    Eigen::Isometry3d target;
+    if (const std::string why = parse_target(robot, options, request["target"], target); !why.empty()) return fail("target: " + why);
+    Eigen::VectorXd start = default_start;
+    if (request.contains("start")) {
+      std::vector<double> v;
+      if (const std::string why = numbers_problem(request["start"], static_cast<std::size_t>(robot.dof()), v); !why.empty())
+        return fail("start: " + why);
+      start = robot.joints_from_declared(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+      if (const std::string why = limits_violation(robot, start, flags_.ignore_limits); !why.empty()) return fail("start: " + why);
+    }
+    ProblemSetup p;
+    p.id = 0;
+    p.target = target;
+    p.start = start;
+    const auto t0 = std::chrono::steady_clock::now();
+    const Result res = solver.solve_batch({p}).front();
+    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    out.update(result_json(robot, res, options.solutions > 1));
+    out["time_us"] = us;
+    return out;
+  }
+
+  /// A target object {"position":[x,y,z], one of "zyx", "quaternion_xyzw",
+  /// "quaternion_wxyz"} (robot units) into T; what is wrong with it, else empty.
+  static std::string parse_target(const RobotModel& robot, const SolverOptions& options, const json& t, Eigen::Isometry3d& T) {
+    if (!t.is_object()) return "expected an object {\"position\":[x,y,z],\"zyx\":[a,b,c]}, found " + a_type(t);
+    static const std::set<std::string> rotations = {"zyx", "quaternion_xyzw", "quaternion_wxyz"};
+    std::string rotation;
+    for (const auto& [key, value] : t.items()) {
+      if (key == "position") continue;
+      if (!rotations.count(key))
+        return "expected the keys position and one of zyx, quaternion_xyzw, quaternion_wxyz, found " + quote_value(key);
+      if (!rotation.empty()) return "expected one rotation, found " + rotation + " and " + key;
+      rotation = key;
+    }
+    if (!t.contains("position")) return "expected a position";
+    std::vector<double> v, r;
+    if (const std::string why = numbers_problem(t["position"], 3, v); !why.empty()) return "position: " + why;
+    PoseColumns columns;
+    if (rotation.empty()) {
+      if (options.orientation != Orientation::None) return "expected a rotation (zyx, quaternion_xyzw or quaternion_wxyz)";
+      v.insert(v.end(), {0.0, 0.0, 0.0});  // position only: the rotation is not used
+    } else {
+      columns.rotation = rotation == "zyx" ? Rotation::Zyx : rotation == "quaternion_xyzw" ? Rotation::QuatXyzw : Rotation::QuatWxyz;
+      if (const std::string why = numbers_problem(t[rotation], rotation == "zyx" ? 3 : 4, r); !why.empty()) return rotation + ": " + why;
+      v.insert(v.end(), r.begin(), r.end());
+    }
+    return row_pose(robot, v, T, columns);
+  }
+
+  std::string robot_, start_;
+  SolverFlags flags_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_serve_command(CLI::App& app) { return std::make_unique<ServeCommand>(app); }
+
+}  // namespace evoik::cli

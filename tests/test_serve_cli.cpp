@@ -1,0 +1,272 @@
+// evoik serve: JSON requests in, one JSON answer per line out, flushed at
+// once; answers equal `evoik solve`'s; bad requests answered with an error
+// and the server goes on.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "batch_test_support.hpp"
+#include "cli_process.hpp"
+#include "evoik/kinematics.hpp"
+#include "evoik/pose.hpp"
+#include "evoik/robot_file.hpp"
+#include "test_helpers.hpp"
+#if EVOIK_HAS_OPENCL
+#include "opencl_test_support.hpp"
+#endif
+
+extern char** environ;
+
+namespace evoik {
+namespace {
+
+using json = nlohmann::json;
+using test::Process;
+using test::run_evoik;
+using test::TempDir;
+constexpr double kDeg = M_PI / 180.0;
+
+/// The lines of a text.
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) out.push_back(line);
+  return out;
+}
+
+/// The answers of `serve` to `requests` (one per line), the ready line first.
+std::vector<json> serve(const std::vector<std::string>& requests, const std::vector<std::string>& flags, Process* p = nullptr) {
+  TempDir dir("serve");
+  std::ofstream(dir / "in.jsonl") << [&] {
+    std::string s;
+    for (const std::string& r : requests) s += r + "\n";
+    return s;
+  }();
+  std::vector<std::string> args = {"serve", "--robot", "puma560", "--threads", "1"};
+  args.insert(args.end(), flags.begin(), flags.end());
+  const Process run = run_evoik(args, {}, "", (dir / "in.jsonl").string());
+  if (p) *p = run;
+  std::vector<json> out;
+  for (const std::string& line : lines_of(run.out)) out.push_back(json::parse(line));
+  return out;
+}
+
+std::string solve_joints(const std::vector<std::string>& args) {
+  std::vector<std::string> all = {"solve", "--robot", "puma560", "--threads", "1", "--json"};
+  all.insert(all.end(), args.begin(), args.end());
+  const Process p = run_evoik(all);
+  EXPECT_LE(p.code, 1) << p;
+  return json::parse(p.out).at("joints").dump();
+}
+
+TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
+  const RobotModel r = load_catalog_robot("puma560");
+  const Eigen::Isometry3d T = pose_from_xyz_zyx(Eigen::Vector3d(-0.280, 0.360, 0.700), Eigen::Vector3d(30, 15, -60) * kDeg);
+  const Eigen::Quaterniond q(T.linear());
+  std::ostringstream quat;
+  quat << std::setprecision(17) << "[" << q.x() << "," << q.y() << "," << q.z() << "," << q.w() << "]";
+  const std::vector<std::string> requests = {
+      R"({"id":1,"target":{"position":[-280,360,700],"zyx":[30,15,-60]}})",
+      "",
+      R"({"id":"two","target":{"position":[-280,360,700],"zyx":[30,15,-60]},"start":[10,-20,30,0,40,0]})",
+      R"(not json)",
+      R"([1,2])",
+      R"({"id":4,"targt":{}})",
+      R"({"id":5,"target":{"position":[-280,360,"700"],"zyx":[30,15,-60]}})",
+      R"({"id":6,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"start":[0,0,0,0,0,500]})",
+      R"({"id":7,"target":{"position":[-280,360,700],"zyx":[30,15,-60],"quaternion_xyzw":[0,0,0,1]}})",
+      R"({"id":8,"target":{"position":[-280,360,700],"quaternion_wxyz":[2,0,0,0]}})",
+      R"({"id":9,"target":{"position":[-280,360,700]}})",
+      R"({"id":10,"target":{"position":[-280,360,700],"quaternion_xyzw":)" + quat.str() + "}}",
+      R"({"id":11,"target":{"position":[0,0,0],"zyx":[0,0,0]}})",
+      R"({"id":12,"target":{"position":[-280,360,700],"zyx":[30,15]},"start":[1,2]})",
+      R"({"id":1,"target":{"position":[-280,360,700],"zyx":[30,15,-60]}})",
+  };
+  Process p;
+  const std::vector<json> out = serve(requests, {"--max-generations", "200"}, &p);
+  EXPECT_EQ(p.code, 0) << p;
+  ASSERT_EQ(out.size(), requests.size()) << p;  // the ready line, and one answer per non-blank request
+  EXPECT_EQ(out[0].at("ready"), true);
+  EXPECT_EQ(out[0].at("robot"), "puma560");
+  EXPECT_EQ(out[0].at("dof"), 6);
+  EXPECT_EQ(out[0].at("units").at("length"), "mm");
+  EXPECT_EQ(out[0].at("joint_units"), "deg (revolute)");
+
+  // the same answers as evoik solve with the same flags
+  EXPECT_EQ(out[1].at("id"), 1);
+  EXPECT_EQ(out[1].at("status"), "converged");
+  EXPECT_EQ(out[1].at("joints").dump(), solve_joints({"--target=-280,360,700,30,15,-60", "--max-generations", "200"}));
+  EXPECT_GT(out[1].at("time_us").get<double>(), 0.0);
+  EXPECT_EQ(out[2].at("id"), "two");
+  EXPECT_EQ(out[2].at("joints").dump(),
+            solve_joints({"--target=-280,360,700,30,15,-60", "--start", "10,-20,30,0,40,0", "--max-generations", "200"}));
+  EXPECT_EQ(out[14].at("joints"), out[1].at("joints")) << "the same request, the same answer";
+
+  const std::vector<std::pair<std::size_t, std::string>> errors = {
+      {3, "stdin:4: expected a JSON object, found text that is not JSON"},
+      {4, "stdin:5: expected a JSON object, found an array"},
+      {5, "stdin:6: expected the keys id, target and start, found 'targt'"},
+      {6, "stdin:7: target: position: expected numbers, found a string"},
+      {7, "stdin:8: start: expected q6 within [-266, 266], found 500"},
+      {8, "stdin:9: target: expected one rotation, found quaternion_xyzw and zyx"},
+      {9, "stdin:10: target: expected a unit quaternion (qw,qx,qy,qz, norm 1 within 0.001), found norm 2"},
+      {10, "stdin:11: target: expected a rotation (zyx, quaternion_xyzw or quaternion_wxyz)"},
+      {13, "stdin:14: target: zyx: expected an array of 3 numbers, found 2 values"},
+  };
+  for (const auto& [i, says] : errors) {
+    ASSERT_TRUE(out[i].contains("error")) << out[i];
+    EXPECT_EQ(out[i].at("error"), says);
+    EXPECT_FALSE(out[i].contains("joints"));
+  }
+  EXPECT_FALSE(out[3].contains("id")) << "no id in what is not JSON";
+  EXPECT_EQ(out[5].at("id"), 4) << "the id of a bad request is echoed";
+
+  // a quaternion target: the answer reaches the pose by the reference FK
+  ASSERT_EQ(out[11].at("status"), "converged") << out[11];
+  Eigen::VectorXd joints(6);
+  for (int j = 0; j < 6; ++j) joints[j] = out[11].at("joints")[static_cast<std::size_t>(j)].get<double>() * kDeg;
+  EXPECT_POSE_NEAR(tool_pose(r, joints), T, 1e-3 * 1.001, 0.5 * kDeg * 1.001);
+  // an unreachable target is an answer, not an error
+  EXPECT_EQ(out[12].at("converged"), false);
+  EXPECT_EQ(out[12].at("status"), "generation-cap");
+}
+
+TEST(ServeCli, SeveralSolutionsPositionOnlyAndBadFlags) {
+  const std::vector<json> many =
+      serve({R"({"target":{"position":[-280,360,700],"zyx":[30,15,-60]}})"}, {"--solutions", "4", "--order", "manipulability"});
+  ASSERT_EQ(many.size(), 2u);
+  EXPECT_EQ(many[1].at("solutions").size(), 4u) << many[1];
+  EXPECT_EQ(many[1].at("solutions")[0].at("joints"), many[1].at("joints"));
+  const std::vector<json> position = serve({R"({"target":{"position":[-280,360,700]}})"}, {"--orientation", "none"});
+  ASSERT_EQ(position.size(), 2u);
+  EXPECT_EQ(position[1].at("status"), "converged") << position[1];
+  Process p;
+  EXPECT_TRUE(serve({"{}"}, {"--tol-pos", "-1"}, &p).empty());
+  EXPECT_EQ(p.code, 2) << p;
+  EXPECT_NE(p.err.find("tol-pos"), std::string::npos) << p;
+}
+
+/// A child process with pipes to its standard input and output.
+struct Child {
+  pid_t pid = -1;
+  int in = -1, out = -1;
+  std::string buffer;
+  /// The next line of its output, or "" after `seconds` without one.
+  std::string line(int seconds = 30) {
+    for (;;) {
+      const auto nl = buffer.find('\n');
+      if (nl != std::string::npos) {
+        std::string l = buffer.substr(0, nl);
+        buffer.erase(0, nl + 1);
+        return l;
+      }
+      pollfd fd{out, POLLIN, 0};
+      if (::poll(&fd, 1, seconds * 1000) <= 0) return "";
+      char chunk[4096];
+      const ssize_t n = ::read(out, chunk, sizeof chunk);
+      if (n <= 0) return "";
+      buffer.append(chunk, static_cast<std::size_t>(n));
+    }
+  }
+  void send(const std::string& text) const { ASSERT_EQ(::write(in, text.data(), text.size()), static_cast<ssize_t>(text.size())); }
+};
+
+Child spawn(const std::vector<std::string>& args) {
+  int to[2], from[2];
+  EXPECT_EQ(::pipe(to), 0);
+  EXPECT_EQ(::pipe(from), 0);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, to[0], 0);
+  posix_spawn_file_actions_adddup2(&actions, from[1], 1);
+  for (int fd : {to[0], to[1], from[0], from[1]}) posix_spawn_file_actions_addclose(&actions, fd);
+  std::vector<std::string> all = {EVOIK_CLI};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  Child c;
+  EXPECT_EQ(posix_spawn(&c.pid, EVOIK_CLI, &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(to[0]);
+  ::close(from[1]);
+  c.in = to[1];
+  c.out = from[0];
+  return c;
+}
+
+int finish(Child& c) {
+  ::close(c.in);
+  int status = 0;
+  ::waitpid(c.pid, &status, 0);
+  ::close(c.out);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Request, answer, request, answer through two pipes: each answer comes
+// before the next request is written (a planner's loop), then the end of the
+// input ends the server with exit 0.
+void request_by_request(const std::vector<std::string>& flags) {
+  std::vector<std::string> args = {"serve", "--robot", "ur5"};
+  args.insert(args.end(), flags.begin(), flags.end());
+  Child c = spawn(args);
+  const std::string ready = c.line();
+  ASSERT_FALSE(ready.empty()) << "no ready line";
+  EXPECT_EQ(json::parse(ready).at("ready"), true);
+  const RobotModel ur5 = load_catalog_robot("ur5");
+  std::mt19937_64 rng(3);
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Isometry3d T = tool_pose(ur5, test::random_joints(ur5, rng));
+    const Eigen::Vector3d p = T.translation(), zyx = zyx_from_rotation(T.linear()) / kDeg;
+    std::ostringstream request;
+    request << std::setprecision(17) << R"({"id":)" << i << R"(,"target":{"position":[)" << p.x() << "," << p.y() << "," << p.z()
+            << R"(],"zyx":[)" << zyx.x() << "," << zyx.y() << "," << zyx.z() << "]}}\n";
+    c.send(request.str());
+    const std::string answer = c.line();
+    ASSERT_FALSE(answer.empty()) << "no answer to request " << i << " before the next one";
+    const json a = json::parse(answer);
+    EXPECT_EQ(a.at("id"), i);
+    ASSERT_EQ(a.at("status"), "converged") << a;
+    Eigen::VectorXd q(6);
+    for (int j = 0; j < 6; ++j) q[j] = a.at("joints")[static_cast<std::size_t>(j)].get<double>() * kDeg;
+    EXPECT_POSE_NEAR(tool_pose(ur5, q), T, 1e-3 * 1.001, 0.5 * kDeg * 1.001) << "request " << i;
+  }
+  EXPECT_EQ(finish(c), 0);
+}
+
+TEST(ServeCli, RequestByRequestThroughPipes) { request_by_request({"--threads", "1"}); }
+
+#if EVOIK_HAS_OPENCL
+TEST(ServeCli, RequestByRequestOnOpenCl) {
+  EVOIK_NEED_OPENCL();
+  request_by_request({"--backend", "opencl"});
+}
+#endif
+
+// A client that goes away: the server stops with exit 2 and a message, no signal.
+TEST(ServeCli, ClosedOutputStopsTheServer) {
+  Child c = spawn({"serve", "--robot", "puma560", "--threads", "1"});
+  ASSERT_FALSE(c.line().empty());
+  ::close(c.out);
+  c.send(R"({"target":{"position":[-280,360,700],"zyx":[30,15,-60]}})"
+         "\n");
+  ::close(c.in);
+  int status = 0;
+  ::waitpid(c.pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+}
+
+}  // namespace
+}  // namespace evoik
