@@ -66,8 +66,13 @@ TEST(BatchCliRotation, QuaternionRowsInBothOrders) {
     xyzw.push_back(test::quaternion_row(r, T));
     wxyz.push_back(test::quaternion_row(r, T, true));
   }
-  xyzw[4] += ",0,0,0,0,0,0";  // a start of its own: home
-  wxyz[4] += ",0,0,0,0,0,0";
+  // row 4: the pose of known joints, started there: the answer is those joints, in one generation
+  const Eigen::VectorXd known = (Eigen::VectorXd(6) << 10, -20, 30, 40, 50, 60).finished();
+  poses[4] = tool_pose(r, known * kDeg);
+  xyzw[4] = test::quaternion_row(r, poses[4]) + ",10,-20,30,40,50,60";
+  wxyz[4] = test::quaternion_row(r, poses[4], true) + ",10,-20,30,40,50,60";
+  xyzw.push_back(test::quaternion_row(r, poses[0]) + ",0,0,0,0,0,500");  // a start outside the limits
+  wxyz.push_back(test::quaternion_row(r, poses[0], true) + ",0,0,0,0,0,500");
   xyzw.insert(xyzw.begin() + 2, "100,200,300,0,0,0,0");  // no rotation at all
   wxyz.insert(wxyz.begin() + 2, "100,200,300,2,0,0,0");  // twice a unit quaternion
   write_file(dir / "xyzw.csv", "x,y,z,qx,qy,qz,qw", xyzw);
@@ -81,11 +86,15 @@ TEST(BatchCliRotation, QuaternionRowsInBothOrders) {
   EXPECT_NE(a.err.find("xyzw.csv:4: expected a unit quaternion (qx,qy,qz,qw, norm 1 within 0.001), found norm 0"), std::string::npos) << a;
   EXPECT_NE(b.err.find("wxyz.csv:4: expected a unit quaternion (qw,qx,qy,qz, norm 1 within 0.001), found norm 2"), std::string::npos) << b;
   const auto ra = read_csv(dir / "a.csv"), rb = read_csv(dir / "b.csv");
-  ASSERT_EQ(ra.size(), 8u);
-  ASSERT_EQ(rb.size(), 8u);
+  ASSERT_EQ(ra.size(), 9u);
+  ASSERT_EQ(rb.size(), 9u);
   EXPECT_EQ(ra[3][1], "invalid");
   EXPECT_EQ(rb[3][1], "invalid");
-  for (size_t i = 1; i < ra.size(); ++i) {
+  EXPECT_EQ(ra[8][1], "invalid");
+  EXPECT_NE(a.err.find("xyzw.csv:9: expected q6 within [-266, 266], found 500"), std::string::npos) << a;
+  EXPECT_EQ(ra[6][2], "1") << "row 5 starts at its answer";
+  for (int j = 0; j < 6; ++j) EXPECT_NEAR(std::stod(ra[6][static_cast<size_t>(3 + j)]), known[j], 1e-6) << "q" << j + 1;
+  for (size_t i = 1; i < ra.size() - 1; ++i) {
     if (i == 3) continue;
     EXPECT_EQ(ra[i], rb[i]) << "row " << i - 1 << ": the same quaternion in either order";
     ASSERT_EQ(ra[i][1], "true") << "row " << i - 1;
@@ -93,6 +102,15 @@ TEST(BatchCliRotation, QuaternionRowsInBothOrders) {
     for (int j = 0; j < 6; ++j) q[j] = std::stod(ra[i][static_cast<size_t>(3 + j)]) * kDeg;
     EXPECT_POSE_NEAR(tool_pose(r, q), poses[i < 3 ? i - 1 : i - 2], 1e-3 * 1.001, 0.5 * kDeg * 1.001) << "row " << i - 1;
   }
+  // a header naming the other order is refused: its quaternions would be read as other rotations
+  const Process swapped = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "wxyz.csv").string(), "--out",
+                                     (dir / "s.csv").string(), "--rotation", "quat-xyzw"});
+  EXPECT_EQ(swapped.code, 2) << swapped;
+  EXPECT_NE(swapped.err.find("wxyz.csv:1: expected a header line of 7 columns (x,y,z,qx,qy,qz,qw) or 13 (x,y,z,qx,qy,qz,qw,q1..q6), "
+                             "found 7 in 'x,y,z,qw,qx,qy,qz' (the columns of --rotation quat-wxyz)"),
+            std::string::npos)
+      << swapped;
+  EXPECT_FALSE(fs::exists(dir / "s.csv"));
   // six columns are zyx's, not a quaternion's
   write_file(dir / "six.csv", "x,y,z,a,b,c", target_rows(2, 5));
   const Process c = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "six.csv").string(), "--out", (dir / "c.csv").string(),

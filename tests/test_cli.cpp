@@ -229,8 +229,9 @@ TEST(CliFk, ReproducesEveryKukaTableIIPose) {
 TEST(CliFk, PlainTextOutput) {
   const CliRun r = run_cli({"fk", "--robot", "puma560", "--joints=-85.4,-97.5,-23.19,122.12,92.59,3.47"});
   ASSERT_EQ(r.code, 0) << r;
-  EXPECT_NE(r.out.find("robot     puma560"), std::string::npos) << r;
-  EXPECT_NE(r.out.find("position  163.8898, 415.4621, 165.2179  (mm)"), std::string::npos) << r;
+  EXPECT_NE(r.out.find("robot      puma560"), std::string::npos) << r;
+  EXPECT_NE(r.out.find("quaternion "), std::string::npos) << r;
+  EXPECT_NE(r.out.find("position   163.8898, 415.4621, 165.2179  (mm)"), std::string::npos) << r;
   EXPECT_NE(r.out.find("zyx"), std::string::npos) << r;
 }
 
@@ -453,8 +454,10 @@ TEST(CliSolve, QuaternionTargets) {
     EXPECT_NE(r.err.find(says), std::string::npos) << "expected \"" << says << "\"\n" << r;
   }
   // position only: x,y,z alone is enough with a quaternion format too
-  const CliRun pos = run_cli({"solve", "--robot", "puma560", "--target", p.str(), "--rotation", "quat-wxyz", "--orientation", "none"});
-  EXPECT_EQ(pos.code, 0) << pos;
+  for (const char* rotation : {"quat-wxyz", "quat-xyzw"}) {
+    const CliRun pos = run_cli({"solve", "--robot", "puma560", "--target", p.str(), "--rotation", rotation, "--orientation", "none"});
+    EXPECT_EQ(pos.code, 0) << pos;
+  }
 }
 
 TEST(CliSolve, BadTargetsExitWith2AndOneLine) {
@@ -608,14 +611,19 @@ TEST(CliSolve, SeveralSolutionsAreListed) {
                                 "manipulability", "--json", "--threads", "1"});
   ASSERT_EQ(manip.code, 0) << manip;
   double previous = std::numeric_limits<double>::infinity();
-  for (const json& x : parse_json(manip).at("solutions")) {
+  const json listed = parse_json(manip);  // (a loop over parse_json(...).at(...) once ran over a destroyed temporary: no check)
+  ASSERT_EQ(listed.at("solutions").size(), 6u) << manip;
+  int checked = 0;
+  for (const json& x : listed.at("solutions")) {
+    ++checked;
     Eigen::VectorXd q(6);
     for (int i = 0; i < 6; ++i) q[i] = x.at("joints")[i].get<double>() * M_PI / 180;
     const Eigen::MatrixXd J = geometric_jacobian(puma, q);
     const double m = std::sqrt(std::max(0.0, (J * J.transpose()).determinant()));
-    EXPECT_LE(m, previous * (1 + 1e-9)) << manip;
+    EXPECT_LE(m, previous * (1 + 2e-3)) << manip << "(measures within about 0.1 % of each other count as equal)";
     previous = m;
   }
+  EXPECT_EQ(checked, 6);
   EXPECT_EQ(parse_json(manip).at("solutions")[0].at("joints"), parse_json(manip).at("joints"));
   const CliRun same = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--solutions", "3", "--nearest",
                                "--order", "nearest"});

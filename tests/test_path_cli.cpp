@@ -266,7 +266,8 @@ TEST(PathCli, TimeLimitPerWaypoint) {
   EXPECT_GT(ran, 0) << l;
 }
 
-// Waypoints with quaternions (--rotation quat-xyzw): the same path as with ZYX angles.
+// Waypoints with quaternions (--rotation quat-xyzw): followed continuously, each answer at its pose by the
+// reference FK; the same file read as ZYX angles is refused by its header.
 TEST(PathCli, QuaternionWaypoints) {
   TempDir dir("path");
   const RobotModel r = load_robot("ur5");

@@ -92,6 +92,9 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       R"({"id":11,"target":{"position":[0,0,0],"zyx":[0,0,0]}})",
       R"({"id":12,"target":{"position":[-280,360,700],"zyx":[30,15]},"start":[1,2]})",
       R"({"id":1,"target":{"position":[-280,360,700],"zyx":[30,15,-60]}})",
+      R"({"id":16,"target":{"position":[-280,360,700],"zyx":[30,15,-60]}})" + std::string(70000, ' '),
+      R"({"id":17,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"target":{"position":[0,0,0],"zyx":[0,0,0]}})",
+      R"({"id":18,"target":{"position":[1e400,360,700],"zyx":[30,15,-60]}})",
   };
   Process p;
   const std::vector<json> out = serve(requests, {"--max-generations", "200"}, &p);
@@ -114,19 +117,22 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
   EXPECT_EQ(out[14].at("joints"), out[1].at("joints")) << "the same request, the same answer";
 
   const std::vector<std::pair<std::size_t, std::string>> errors = {
-      {3, "stdin:4: expected a JSON object, found text that is not JSON"},
+      {3, "stdin:4: expected a JSON object, found text that is not JSON (parse error at line 1, column 2: "},
       {4, "stdin:5: expected a JSON object, found an array"},
       {5, "stdin:6: expected the keys id, target and start, found 'targt'"},
-      {6, "stdin:7: target: position: expected numbers, found a string"},
+      {6, "stdin:7: target: position[2]: expected a number, found a string"},
       {7, "stdin:8: start: expected q6 within [-266, 266], found 500"},
       {8, "stdin:9: target: expected one rotation, found quaternion_xyzw and zyx"},
       {9, "stdin:10: target: expected a unit quaternion (qw,qx,qy,qz, norm 1 within 0.001), found norm 2"},
       {10, "stdin:11: target: expected a rotation (zyx, quaternion_xyzw or quaternion_wxyz)"},
       {13, "stdin:14: target: zyx: expected an array of 3 numbers, found 2 values"},
+      {15, "stdin:16: expected a request of at most 65536 characters, found a longer one"},
+      {16, "stdin:17: expected each key once in an object, found 'target' twice"},
+      {17, "stdin:18: expected a JSON object, found text that is not JSON (number overflow parsing '1e400')"},
   };
   for (const auto& [i, says] : errors) {
     ASSERT_TRUE(out[i].contains("error")) << out[i];
-    EXPECT_EQ(out[i].at("error"), says);
+    EXPECT_EQ(out[i].at("error").get<std::string>().rfind(says, 0), 0u) << out[i] << "\nexpected it to start with " << says;
     EXPECT_FALSE(out[i].contains("joints"));
   }
   EXPECT_FALSE(out[3].contains("id")) << "no id in what is not JSON";

@@ -841,8 +841,9 @@ TEST(Solver, SolutionsByManipulabilityAndIsotropy) {
     ASSERT_EQ(x.solutions.size(), y.solutions.size()) << i;
     ASSERT_EQ(x.solutions.size(), z.solutions.size()) << i;
     for (size_t k = 1; k < y.solutions.size(); ++k) {
-      EXPECT_GE(yoshikawa(y.solutions[k - 1].joints), yoshikawa(y.solutions[k].joints) * (1 - 1e-9)) << i << ": " << k;
-      EXPECT_GE(inverse_condition(z.solutions[k - 1].joints), inverse_condition(z.solutions[k].joints) - 1e-9) << i << ": " << k;
+      // (measures within 0.1 % of a run's largest tie: listed in the order found)
+      EXPECT_GE(yoshikawa(y.solutions[k - 1].joints), yoshikawa(y.solutions[k].joints) * (1 - 2e-3)) << i << ": " << k;
+      EXPECT_GE(inverse_condition(z.solutions[k - 1].joints), inverse_condition(z.solutions[k].joints) * (1 - 2e-3)) << i << ": " << k;
     }
     EXPECT_EQ(y.joints, y.solutions.front().joints);
     EXPECT_EQ(z.joints, z.solutions.front().joints);
@@ -856,6 +857,20 @@ TEST(Solver, SolutionsByManipulabilityAndIsotropy) {
     reordered += x.joints != y.joints;
   }
   EXPECT_GT(reordered, 0) << "the first found is not always the most manipulable";
+  // ties: the Scara's measure depends on |sin q2| alone, the same for both elbows and for q4 a turn
+  // apart, so every solution ties and the order found stays (rounding once ranked them)
+  const RobotModel scara = load_catalog_robot("scara");
+  SolverOptions sf;
+  sf.solutions = 8;
+  SolverOptions sm = sf;
+  sm.order = SolutionOrder::Manipulability;
+  Solver fs(scara, sf, make_threads_backend(1)), ms(scara, sm, make_threads_backend(1));
+  const Eigen::Isometry3d st =
+      tool_pose(scara, (Eigen::VectorXd(4) << 30 * M_PI / 180, 40 * M_PI / 180, -0.05, 20 * M_PI / 180).finished());
+  const Result f = fs.solve(st), g = ms.solve(st);
+  ASSERT_GE(f.solutions.size(), 3u);
+  ASSERT_EQ(f.solutions.size(), g.solutions.size());
+  for (size_t k = 0; k < f.solutions.size(); ++k) EXPECT_EQ(f.solutions[k].joints, g.solutions[k].joints) << k;
   EXPECT_EQ(to_string(SolutionOrder::Isotropy), "isotropy");
   EXPECT_EQ(solution_order_from_string("manipulability"), SolutionOrder::Manipulability);
   EXPECT_THROW(solution_order_from_string("best"), InputError);

@@ -98,7 +98,8 @@ class BatchCommand : public Command {
     const std::size_t k = columns_.count();
     std::ifstream in = open_targets(in_, {k, k + static_cast<std::size_t>(n)},
                                     "a header line of " + std::to_string(k) + " columns (" + columns_.list() + ") or " +
-                                        std::to_string(k + n) + " (" + columns_.list() + ",q1..q" + std::to_string(n) + ")");
+                                        std::to_string(k + n) + " (" + columns_.list() + ",q1..q" + std::to_string(n) + ")",
+                                    &columns_);
     std::error_code ec;
     const std::uintmax_t file_size = fs::file_size(in_, ec);
 
@@ -254,10 +255,8 @@ class BatchCommand : public Command {
       p.start = default_start;
       return true;
     }
-    Eigen::VectorXd declared(n);
-    for (int j = 0; j < n; ++j) declared[j] = v[k + static_cast<size_t>(j)];
-    p.start = robot.joints_from_declared(declared);
-    if (const std::string why = limits_violation(robot, p.start, flags_.ignore_limits); !why.empty()) return fail(why);
+    const std::vector<double> declared(v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    if (const std::string why = joints_from_values(robot, declared, flags_.ignore_limits, p.start); !why.empty()) return fail(why);
     return true;
   }
 

@@ -119,10 +119,10 @@ class FkCommand : public Command {
     const json p = pose_json(r, T);
     const auto u = r.declared_units();
     std::cout << std::fixed << std::setprecision(4);
-    std::cout << "robot     " << r.name() << "\n";
-    std::cout << "position  " << p["position"][0].get<double>() << ", " << p["position"][1].get<double>() << ", "
+    std::cout << "robot      " << r.name() << "\n";
+    std::cout << "position   " << p["position"][0].get<double>() << ", " << p["position"][1].get<double>() << ", "
               << p["position"][2].get<double>() << "  (" << u.length_name() << ")\n";
-    std::cout << "zyx       " << p["zyx"][0].get<double>() << ", " << p["zyx"][1].get<double>() << ", " << p["zyx"][2].get<double>()
+    std::cout << "zyx        " << p["zyx"][0].get<double>() << ", " << p["zyx"][1].get<double>() << ", " << p["zyx"][2].get<double>()
               << "  (" << u.angle_name() << ", R = Rz(a) Ry(b) Rx(c))\n";
     std::cout << std::setprecision(6) << "quaternion " << p["quaternion_xyzw"][0].get<double>() << ", "
               << p["quaternion_xyzw"][1].get<double>() << ", " << p["quaternion_xyzw"][2].get<double>() << ", "

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cctype>
 #include <cstring>
 #include <filesystem>
 #include <cstdlib>
@@ -64,7 +65,8 @@ bool all_numbers(const std::vector<std::string>& fields) {
   return true;
 }
 
-std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected) {
+std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
+                           const PoseColumns* pose) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": expected a CSV file, found a folder");
   std::ifstream in(path);
@@ -76,8 +78,22 @@ std::ifstream open_targets(const std::string& path, const std::vector<std::size_
   const std::string at = path + ":1: expected " + expected + ", found ";
   if (too_long) throw InputError(at + "a line of more than " + std::to_string(kMaxLine) + " characters");
   const std::vector<std::string> fields = split_fields(header);
-  if (std::find(columns.begin(), columns.end(), fields.size()) == columns.end())
-    throw InputError(at + std::to_string(fields.size()) + " in " + quote_value(header));
+  // the --rotation whose pose columns the header names, if any other than the one asked for
+  std::string written_for;
+  if (pose)
+    for (Rotation r : {Rotation::Zyx, Rotation::QuatXyzw, Rotation::QuatWxyz}) {
+      const std::vector<std::string> names = PoseColumns{r}.names();
+      if (r == pose->rotation || fields.size() < names.size()) continue;
+      bool same = true;
+      for (std::size_t i = 0; i < names.size() && same; ++i) {
+        std::string f = fields[i];
+        std::transform(f.begin(), f.end(), f.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+        same = f == names[i];
+      }
+      if (same) written_for = " (the columns of --rotation " + to_string(r) + ")";
+    }
+  if (std::find(columns.begin(), columns.end(), fields.size()) == columns.end() || !written_for.empty())
+    throw InputError(at + std::to_string(fields.size()) + " in " + quote_value(header) + written_for);
   if (all_numbers(fields)) throw InputError(at + "a row of numbers (the first line is the header)");
   return in;
 }
@@ -87,6 +103,15 @@ Rotation rotation_from_string(const std::string& s) {
   if (s == "quat-xyzw") return Rotation::QuatXyzw;
   if (s == "quat-wxyz") return Rotation::QuatWxyz;
   throw InputError("--rotation: expected 'zyx', 'quat-xyzw' or 'quat-wxyz', found " + quote_value(s));
+}
+
+std::string to_string(Rotation r) {
+  switch (r) {
+    case Rotation::Zyx: return "zyx";
+    case Rotation::QuatXyzw: return "quat-xyzw";
+    case Rotation::QuatWxyz: return "quat-wxyz";
+  }
+  return "?";
 }
 
 std::vector<std::string> PoseColumns::names() const {
@@ -125,6 +150,21 @@ std::string row_numbers(const std::vector<std::string>& fields, std::vector<doub
     v[i] = x;
   }
   return {};
+}
+
+std::string pose_from_values(const RobotModel& robot, std::vector<double> v, Eigen::Isometry3d& T, const PoseColumns& columns) {
+  if (v.size() == 3) {  // no rotation: the identity
+    v.resize(columns.count(), 0.0);
+    if (columns.rotation == Rotation::QuatXyzw) v[6] = 1.0;
+    if (columns.rotation == Rotation::QuatWxyz) v[3] = 1.0;
+  }
+  return row_pose(robot, v, T, columns);
+}
+
+std::string joints_from_values(const RobotModel& robot, const std::vector<double>& declared, bool ignore_revolute_limits,
+                               Eigen::VectorXd& q) {
+  q = robot.joints_from_declared(Eigen::Map<const Eigen::VectorXd>(declared.data(), static_cast<Eigen::Index>(declared.size())));
+  return limits_violation(robot, q, ignore_revolute_limits);
 }
 
 std::string row_pose(const RobotModel& robot, const std::vector<double>& v, Eigen::Isometry3d& T, const PoseColumns& columns) {

@@ -30,13 +30,6 @@ bool read_number(const std::string& s, double* x);
 /// Whether every field reads as a number (a header line must not: a file
 /// without a header would lose its first row).
 bool all_numbers(const std::vector<std::string>& fields);
-/// Opens a CSV file of targets at `path` and reads its header line, which
-/// must have one of the column counts in `columns` and not be a row of
-/// numbers (a file without a header would lose its first row); a UTF-8 byte
-/// order mark is skipped. `expected` names the header ("a header line of 6
-/// columns (x,y,z,a,b,c)"). Throws InputError "PATH: ..." or
-/// "PATH:1: expected ..., found ...".
-std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected);
 /// How a target's rotation is written (--rotation): ZYX angles a,b,c in the
 /// robot's angle unit, or a unit quaternion, vector part first (qx,qy,qz,qw:
 /// ROS, tf2, SciPy, Pinocchio's XYZQUAT) or scalar first (qw,qx,qy,qz: Eigen's
@@ -44,6 +37,7 @@ std::ifstream open_targets(const std::string& path, const std::vector<std::size_
 enum class Rotation { Zyx, QuatXyzw, QuatWxyz };
 /// "zyx", "quat-xyzw", "quat-wxyz" (the --rotation values).
 Rotation rotation_from_string(const std::string& s);  ///< throws InputError
+std::string to_string(Rotation r);
 /// The columns of a pose: x,y,z then the rotation's.
 struct PoseColumns {
   Rotation rotation = Rotation::Zyx;
@@ -55,6 +49,18 @@ struct PoseColumns {
   /// "x,y,z (mm),a,b,c (deg, ZYX)" or "x,y,z (mm),qx,qy,qz,qw (unit quaternion)".
   std::string describe(const Units& units) const;
 };
+/// Opens a CSV file of targets at `path` and reads its header line, which
+/// must have one of the column counts in `columns` and not be a row of
+/// numbers (a file without a header would lose its first row); a UTF-8 byte
+/// order mark is skipped. `expected` names the header ("a header line of 6
+/// columns (x,y,z,a,b,c)"). Throws InputError "PATH: ..." or
+/// "PATH:1: expected ..., found ...".
+/// With `pose`: a header whose first names are another --rotation's pose
+/// columns exactly (x,y,z,qw,qx,qy,qz under quat-xyzw, case aside) is refused
+/// too, naming the --rotation it is written for: a quaternion in the other
+/// order would be read as another rotation without a word.
+std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
+                           const PoseColumns* pose = nullptr);
 /// The fields of a target row as numbers into `v`: empty where they all are,
 /// else "expected a [finite] number in column C (NAME), found 'S'"; the first
 /// columns are the pose's (columns.names()), the rest q1, q2, ...
@@ -64,6 +70,13 @@ std::string row_numbers(const std::vector<std::string>& fields, std::vector<doub
 /// whose norm is not 1 within 1e-3, evoik::target_problem). A quaternion is
 /// normalised; q and -q are the same rotation.
 std::string row_pose(const RobotModel& robot, const std::vector<double>& v, Eigen::Isometry3d& T, const PoseColumns& columns = {});
+/// As row_pose, where `v` may also hold x,y,z alone (a position without a
+/// rotation: the identity, for targets whose orientation is not asked for).
+std::string pose_from_values(const RobotModel& robot, std::vector<double> v, Eigen::Isometry3d& T, const PoseColumns& columns = {});
+/// Joint values in the robot's declared units into `q` (SI): empty, or
+/// "expected qJ within [min, max], found v" (limits_violation).
+std::string joints_from_values(const RobotModel& robot, const std::vector<double>& declared, bool ignore_revolute_limits,
+                               Eigen::VectorXd& q);
 /// How far a quaternion's norm may be from 1 (rounding of printed values).
 inline constexpr double kQuaternionNormSlack = 1e-3;
 

@@ -68,8 +68,8 @@ Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, c
                              bool ignore_revolute_limits) {
   const std::vector<double> v = parse_list(flag, text, robot.dof(),
                                            "joint values q1,...,q" + std::to_string(robot.dof()) + " in " + joint_units(robot));
-  Eigen::VectorXd q = robot.joints_from_declared(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
-  if (const std::string why = limits_violation(robot, q, ignore_revolute_limits); !why.empty()) throw InputError(flag + ": " + why);
+  Eigen::VectorXd q;
+  if (const std::string why = joints_from_values(robot, v, ignore_revolute_limits, q); !why.empty()) throw InputError(flag + ": " + why);
   return q;
 }
 
@@ -91,13 +91,8 @@ Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag,
   if (position_only && v.size() != 3 && v.size() != n)
     throw InputError(flag + ": expected 3 values (x,y,z in " + u.length_name() + ") or " + std::to_string(n) + " (" + what +
                      "), found " + std::to_string(v.size()) + " in " + quote_value(text));
-  if (v.size() == 3) {  // position only: the rotation is not used
-    v.resize(n, 0.0);
-    if (columns.rotation == Rotation::QuatXyzw) v[6] = 1.0;
-    if (columns.rotation == Rotation::QuatWxyz) v[3] = 1.0;
-  }
-  Eigen::Isometry3d T;
-  if (const std::string why = row_pose(robot, v, T, columns); !why.empty()) throw InputError(flag + ": " + why);
+  Eigen::Isometry3d T;  // (x,y,z alone, position only: the rotation is not used)
+  if (const std::string why = pose_from_values(robot, v, T, columns); !why.empty()) throw InputError(flag + ": " + why);
   return T;
 }
 

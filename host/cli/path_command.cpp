@@ -165,7 +165,7 @@ class PathCommand : public Command {
   /// Every row of IN (robot units), checked: IN:LINE: expected ..., found ...
   std::vector<Values> read_rows(const RobotModel& robot) const {
     const std::size_t k = columns_.count();
-    std::ifstream in = open_targets(in_, {k}, "a header line of " + std::to_string(k) + " columns (" + columns_.list() + ")");
+    std::ifstream in = open_targets(in_, {k}, "a header line of " + std::to_string(k) + " columns (" + columns_.list() + ")", &columns_);
     std::string line;
     bool too_long = false;
     std::vector<std::string> fields;

@@ -19,7 +19,12 @@
 // on. Exit 0 at the end of the input; 2 for bad flags, or when standard
 // output is closed.
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <csignal>
 #include <iostream>
@@ -36,32 +41,64 @@ namespace {
 
 using json = nlohmann::json;
 
+/// ": " before a message, nothing before an element's "[i]: ...".
+std::string why_sep(const std::string& why) { return why.rfind("[", 0) == 0 ? "" : ": "; }
+
 /// "an array", "a string", ...: a JSON value's type for a message.
 std::string a_type(const json& v) {
   const std::string t = v.type_name();
   return (t == "array" || t == "object" ? "an " : t == "null" ? "" : "a ") + t;
 }
 
-/// What is wrong with `v` as an array of `n` finite numbers; empty if nothing.
+/// What is wrong with `v` as an array of `n` numbers ("expected an array of
+/// 3 numbers, found 2 values", "[2]: expected a number, found a string");
+/// empty if nothing. (JSON has no NaN or infinity; a number too large for a
+/// double is a parse error.)
 std::string numbers_problem(const json& v, std::size_t n, std::vector<double>& out) {
   if (!v.is_array() || v.size() != n)
-    return "expected an array of " + std::to_string(n) + " numbers, found " + (v.is_array() ? std::to_string(v.size()) + " values" : a_type(v));
+    return "expected an array of " + std::to_string(n) + " numbers, found " +
+           (v.is_array() ? std::to_string(v.size()) + (v.size() == 1 ? " value" : " values") : a_type(v));
   out.clear();
-  for (const json& x : v) {
-    if (!x.is_number()) return "expected numbers, found " + a_type(x);
-    const double d = x.get<double>();
-    if (!std::isfinite(d)) return "expected finite numbers";
-    out.push_back(d);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!v[i].is_number()) return "[" + std::to_string(i) + "]: expected a number, found " + a_type(v[i]);
+    out.push_back(v[i].get<double>());
   }
+  return {};
+}
+
+/// `line` parsed into `out`: empty, or why it is no JSON object (the parser's
+/// reason, or a key given twice in one object, which JSON parsers resolve
+/// differently).
+std::string parse_request(const std::string& line, json& out) {
+  std::vector<std::set<std::string>> keys;  // per open object
+  std::string twice;
+  const json::parser_callback_t note = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) keys.emplace_back();
+    else if (event == json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+    else if (event == json::parse_event_t::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second && twice.empty())
+      twice = parsed.get<std::string>();
+    return true;
+  };
+  try {
+    out = json::parse(line, note);
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number no double holds
+    std::string why = e.what();  // "[json.exception.parse_error.101] parse error at line 1, column 7: ..."
+    if (const auto at = why.find("] "); at != std::string::npos) why.erase(0, at + 2);
+    return "expected a JSON object, found text that is not JSON (" + why + ")";
+  }
+  if (!out.is_object()) return "expected a JSON object, found " + a_type(out);
+  if (!twice.empty()) return "expected each key once in an object, found " + quote_value(twice) + " twice";
   return {};
 }
 
 class ServeCommand : public Command {
  public:
   explicit ServeCommand(CLI::App& app)
-      : Command(app.add_subcommand("serve", "A solver that stays up: JSON requests on standard input, one per line, each answered by one "
-                                            "JSON line on standard output at once. Exit 0 at the end of the input; 2: bad flags; 3: no "
-                                            "usable OpenCL device")) {
+      : Command(app.add_subcommand("serve", "A solver that stays up: JSON requests on standard input, one per line, "
+                                            "{\"id\":ANY,\"target\":{\"position\":[x,y,z],\"zyx\":[a,b,c]},\"start\":[q1,...]} "
+                                            "(or quaternion_xyzw / quaternion_wxyz; robot units), each answered by one JSON line on "
+                                            "standard output at once. Exit 0 at the end of the input; 2: bad flags, or standard output "
+                                            "cannot be written; 3: no usable OpenCL device")) {
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units for requests without their own (default: home)");
     flags_.add_to(sub_);
@@ -76,6 +113,9 @@ class ServeCommand : public Command {
     if (!note.empty()) std::cerr << note << "\n";
     Solver solver(robot, options, std::move(backend));
     std::signal(SIGPIPE, SIG_IGN);  // a client that goes away is a write error, not a signal
+    struct stat in {};
+    if (::fstat(STDIN_FILENO, &in) != 0) throw InputError(std::string("stdin: cannot be read: ") + std::strerror(errno));
+    if (S_ISDIR(in.st_mode)) throw InputError("stdin: expected requests, found a folder");
     if (!say({{"ready", true},
               {"robot", robot.name()},
               {"dof", robot.dof()},
@@ -106,25 +146,30 @@ class ServeCommand : public Command {
   }
 
  private:
-  /// One response line, flushed; false where standard output is closed.
+  /// One response line, flushed; false where it could not be written.
   static bool say(const json& j) {
+    errno = 0;
     std::cout << j.dump(-1, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
     return static_cast<bool>(std::cout);
   }
 
   static int closed(std::uint64_t answered) {
-    std::cerr << "evoik: serve: standard output is closed (after " << answered << " answers)\n";
+    std::cerr << "evoik: serve: cannot write standard output" << (errno ? std::string(": ") + std::strerror(errno) : std::string())
+              << " (after " << answered << " answers)\n";
     return 2;
   }
 
   /// The answer to one request line (or the error, with the request's id where it has one).
   json answer(const RobotModel& robot, Solver& solver, const SolverOptions& options, const Eigen::VectorXd& default_start,
               const std::string& line, const std::string& at) const {
-    const json request = json::parse(line, nullptr, false);
-    if (request.is_discarded()) return {{"error", at + "expected a JSON object, found text that is not JSON"}};
-    if (!request.is_object()) return {{"error", at + "expected a JSON object, found " + a_type(request)}};
+    json request;
+    const std::string bad = parse_request(line, request);
     json out = json::object();
-    if (request.contains("id")) out["id"] = request["id"];
+    if (request.is_object() && request.contains("id")) out["id"] = request["id"];
+    if (!bad.empty()) {
+      out["error"] = at + bad;
+      return out;
+    }
     const auto fail = [&](const std::string& what) {
       out["error"] = at + what;
       return out;
@@ -132,16 +177,15 @@ class ServeCommand : public Command {
     for (const auto& [key, value] : request.items())
       if (key != "id" && key != "target" && key != "start")
         return fail("expected the keys id, target and start, found " + quote_value(key));
-    if (!request.contains("target")) return fail("expected a target");
+    if (!request.contains("target")) return fail("expected a target, found none");
     Eigen::Isometry3d target;
     if (const std::string why = parse_target(robot, options, request["target"], target); !why.empty()) return fail("target: " + why);
     Eigen::VectorXd start = default_start;
     if (request.contains("start")) {
       std::vector<double> v;
       if (const std::string why = numbers_problem(request["start"], static_cast<std::size_t>(robot.dof()), v); !why.empty())
-        return fail("start: " + why);
-      start = robot.joints_from_declared(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
-      if (const std::string why = limits_violation(robot, start, flags_.ignore_limits); !why.empty()) return fail("start: " + why);
+        return fail("start" + why_sep(why) + why);
+      if (const std::string why = joints_from_values(robot, v, flags_.ignore_limits, start); !why.empty()) return fail("start: " + why);
     }
     ProblemSetup p;
     p.id = 0;
@@ -168,19 +212,18 @@ class ServeCommand : public Command {
       if (!rotation.empty()) return "expected one rotation, found " + rotation + " and " + key;
       rotation = key;
     }
-    if (!t.contains("position")) return "expected a position";
+    if (!t.contains("position")) return "expected a position, found none";
     std::vector<double> v, r;
-    if (const std::string why = numbers_problem(t["position"], 3, v); !why.empty()) return "position: " + why;
+    if (const std::string why = numbers_problem(t["position"], 3, v); !why.empty()) return "position" + why_sep(why) + why;
     PoseColumns columns;
-    if (rotation.empty()) {
-      if (options.orientation != Orientation::None) return "expected a rotation (zyx, quaternion_xyzw or quaternion_wxyz)";
-      v.insert(v.end(), {0.0, 0.0, 0.0});  // position only: the rotation is not used
+    if (rotation.empty()) {  // position only: the rotation is not used
+      if (options.orientation != Orientation::None) return "expected a rotation (zyx, quaternion_xyzw or quaternion_wxyz), found none";
     } else {
       columns.rotation = rotation == "zyx" ? Rotation::Zyx : rotation == "quaternion_xyzw" ? Rotation::QuatXyzw : Rotation::QuatWxyz;
-      if (const std::string why = numbers_problem(t[rotation], rotation == "zyx" ? 3 : 4, r); !why.empty()) return rotation + ": " + why;
+      if (const std::string why = numbers_problem(t[rotation], rotation == "zyx" ? 3 : 4, r); !why.empty()) return rotation + why_sep(why) + why;
       v.insert(v.end(), r.begin(), r.end());
     }
-    return row_pose(robot, v, T, columns);
+    return pose_from_values(robot, v, T, columns);
   }
 
   std::string robot_, start_;

@@ -76,6 +76,9 @@ constexpr double kImprovement = 1e-3;
 // Batches of at least this many active problems run the host loop's
 // per-problem work on the backend's threads (smaller ones: not worth a wake-up).
 constexpr int kParallelHostLoop = 256;
+// SolutionOrder::Manipulability / Isotropy: measures within this fraction of
+// each other tie (solutions within the tolerances differ by about that much).
+constexpr double kMeasureTie = 1e-3;
 
 /// The paper's attenuation: 1 at first, decreasing towards a floor. Calibrated on
 /// Table II (without joint limits, as the paper ran): alpha_t = max(0.6, 0.8^t).
@@ -475,6 +478,18 @@ struct Solver::Impl {
       std::vector<size_t> order(r.solutions.size());
       std::iota(order.begin(), order.end(), size_t{0});
       std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key[a] < key[b]; });
+      if (options.order == SolutionOrder::Manipulability || options.order == SolutionOrder::Isotropy) {
+        // Solutions within the tolerances differ in their measures by up to
+        // about 0.1 %: a run of measures within 0.1 % of the run's largest
+        // ties, and keeps the order found (configurations a turn apart, the
+        // Scara's mirrored elbows), instead of being ranked by leftover error.
+        for (size_t first = 0; first < order.size();) {
+          size_t end = first + 1;
+          while (end < order.size() && -key[order[end]] >= -key[order[first]] * (1.0 - kMeasureTie)) ++end;
+          std::sort(order.begin() + static_cast<std::ptrdiff_t>(first), order.begin() + static_cast<std::ptrdiff_t>(end));
+          first = end;
+        }
+      }
       std::vector<Solution> sorted;
       for (size_t k : order) sorted.push_back(std::move(r.solutions[k]));
       r.solutions = std::move(sorted);

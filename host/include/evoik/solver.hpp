@@ -88,7 +88,9 @@ struct SolverOptions {
   /// (prismatic).
   double solution_separation = 1.0;
   /// With several solutions: the order they are listed in, the first being
-  /// the answer (equal keys keep the order found).
+  /// the answer (equal keys keep the order found; manipulability and
+  /// isotropy within 0.1 % of the largest of a run tie, since solutions
+  /// within the tolerances differ by about that much).
   SolutionOrder order = SolutionOrder::Found;
   /// A wall-clock budget for each solve or solve_batch call, in seconds (0:
   /// none), as a real-time loop needs. Checked after each generation, so at
