@@ -94,11 +94,13 @@ std::string parse_request(const std::string& line, json& out) {
 class ServeCommand : public Command {
  public:
   explicit ServeCommand(CLI::App& app)
-      : Command(app.add_subcommand("serve", "A solver that stays up: JSON requests on standard input, one per line, "
-                                            "{\"id\":ANY,\"target\":{\"position\":[x,y,z],\"zyx\":[a,b,c]},\"start\":[q1,...]} "
-                                            "(or quaternion_xyzw / quaternion_wxyz; robot units), each answered by one JSON line on "
-                                            "standard output at once. Exit 0 at the end of the input; 2: bad flags, or standard output "
-                                            "cannot be written; 3: no usable OpenCL device")) {
+      : Command(app.add_subcommand("serve", "A solver that stays up: JSON requests on standard input, one per line, each answered by "
+                                            "one JSON line on standard output at once. Exit 0 at the end of the input; 2: bad flags, or "
+                                            "standard output cannot be written; 3: no usable OpenCL device")) {
+    sub_->footer("A request: {\"id\":ANY,\"target\":{\"position\":[x,y,z],\"zyx\":[a,b,c]},\"start\":[q1,...,qn]}, the "
+                 "rotation as zyx, quaternion_xyzw or quaternion_wxyz (none with --orientation none), robot units; id and start "
+                 "optional. The answer has solve --json's fields and time_us, or \"error\":\"stdin:LINE: ...\" (README: Serving "
+                 "requests).");
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units for requests without their own (default: home)");
     flags_.add_to(sub_);
