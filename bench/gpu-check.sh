@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The OpenCL backend on a lent NVIDIA GPU machine (see /work/shared/GPU.md):
 # what is there, the device, the OpenCL tests, the throughput bench, a
-# reachability map, a table.
+# reachability map, single solves through evoik serve, a table.
 # Prepare HERE first with bench/gpu-prepare.sh (Release build/ and .gpu-libs/),
 # carry ["build", ".gpu-libs"], then run on the GPU machine from the repository
 # root:  bash bench/gpu-check.sh        (about 5 minutes at most)
@@ -223,10 +223,30 @@ if [ -f "$TMP/map-opencl.csv" ] && [ -f "$TMP/map-threads.csv" ]; then
   echo "voxels whose count differs between the backends: $(paste -d, "$TMP/map-opencl.csv" "$TMP/map-threads.csv" | awk -F, 'NR > 1 && $7 != $15' | wc -l)"
 fi
 
+section "single solves through evoik serve (puma560, 200 requests near one pose; time_us of each)"
+awk 'BEGIN { for (i = 0; i < 200; i++) printf "{\"id\":%d,\"target\":{\"position\":[%.1f,360,700],\"zyx\":[30,15,-60]}}\n", i, -300 + 0.2 * i }' \
+  > "$TMP/requests.jsonl"
+for backend in opencl threads; do
+  LEFT=$(( 290 - ( $(date +%s) - START ) ))
+  if [ "$LEFT" -lt 15 ]; then
+    echo "$backend: skipped ($(( $(date +%s) - START )) s used)"
+    continue
+  fi
+  timeout "$(( LEFT > 30 ? 25 : LEFT - 5 ))" "${RUN[@]}" build/host/evoik serve --robot puma560 --backend "$backend" \
+    < "$TMP/requests.jsonl" > "$TMP/answers-$backend.jsonl" 2> "$TMP/serve-$backend.err"
+  rc=$?
+  head -1 "$TMP/answers-$backend.jsonl" | cut -c1-200 | sed 's/^/  /'
+  MEDIAN=$(grep -o '"time_us":[0-9.e+-]*' "$TMP/answers-$backend.jsonl" | cut -d: -f2 | sort -g | awk '{ v[NR] = $1 } END { if (NR) print v[int((NR + 1) / 2)] }')
+  CONVERGED=$(grep -c '"converged":true' "$TMP/answers-$backend.jsonl")
+  RESULT[serve_$backend]="exit $rc: median ${MEDIAN:-?} us a solve, $CONVERGED of 200 converged"
+  echo "  ${RESULT[serve_$backend]}"
+done
+
 section "summary"
 printf '%-10s %s\n' "GPU" "${RESULT[gpu]}" "device" "${RESULT[device]}" "devices" "${RESULT[devices]}" \
   "tests" "${RESULT[tests]}" "threads" "${RESULT[threads]:-not run}" "opencl" "${RESULT[opencl]:-not run}" "" "${RESULT[opencl_time]:-}" \
   "reach" "opencl ${RESULT[reach_opencl]:-not run}; threads ${RESULT[reach_threads]:-not run}" \
+  "serve" "opencl ${RESULT[serve_opencl]:-not run}; threads ${RESULT[serve_threads]:-not run}" \
   "maxrreg128" "${RESULT[maxrreg128]:-not run}" "inline" "${RESULT[inline]:-not run}" "unroll" "${RESULT[unroll]:-not run}" \
   "regs" "puma560 float: ${RESULT[res_puma560_float]:-?}; double: ${RESULT[res_puma560_double]:-?}; pa10-7c float: ${RESULT[res_pa10-7c_float]:-?}" \
   "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg)" "time" "$(( $(date +%s) - START )) s"
