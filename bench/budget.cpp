@@ -9,7 +9,6 @@
 #include <random>
 #include <sstream>
 
-#include "evoik/errors.hpp"
 #include "evoik/robot_file.hpp"
 #include "experiments.hpp"
 #include "kdl_peer.hpp"
@@ -37,11 +36,15 @@ std::vector<BudgetRow> run_budget(const BudgetConfig& c) {
     const std::vector<ProblemSetup> problems = make_problems(targets, targets.size(), robot.home());
     for (const Tolerance& tol : c.tolerances) {
       for (double budget : c.budgets_us) {
-        BudgetRow row;
-        row.robot = name;
-        row.tolerance = tol.label();
-        row.budget_us = budget;
-        row.solver = "evoik";
+        const auto new_row = [&](const std::string& solver) {
+          BudgetRow r;
+          r.robot = name;
+          r.tolerance = tol.label();
+          r.budget_us = budget;
+          r.solver = solver;
+          return r;
+        };
+        BudgetRow row = new_row("evoik");
         SolverOptions o;
         o.seed = c.seed;
         o.tolerance_position_mm = tol.position_mm;
@@ -53,11 +56,9 @@ std::vector<BudgetRow> run_budget(const BudgetConfig& c) {
         Progress progress("[budget] " + name + " " + row.tolerance + " evoik " + fmt(budget, 0) + " us", problems.size());
         single_solves(solver, problems, tol, row.stats, progress);
         progress.finish();
-        // a solve counts where it succeeded within the budget: single_solves counted every success
-        const std::size_t all = row.stats.successes;
+        // a solve counts where it succeeded within the budget (single_solves counted every success)
         row.stats.successes = 0;
         for (std::size_t i = 0; i < row.stats.trials; ++i) count(row, row.stats.ok[i] != 0, row.stats.time_us[i]);
-        if (row.stats.successes + row.late != all) throw Error("budget: successes miscounted");
         rows.push_back(std::move(row));
         // whole attempts (KDL's solvers take no time limit), the time checked
         // between them; each solver with the iteration cap it does best with
@@ -68,11 +69,7 @@ std::vector<BudgetRow> run_budget(const BudgetConfig& c) {
           peers.push_back(make_kdl_nr_jl(robot, tol, c.nr_jl_iterations));
         }
         for (std::unique_ptr<PeerSolver>& kdl : peers) {
-          BudgetRow k;
-          k.robot = name;
-          k.tolerance = tol.label();
-          k.budget_us = budget;
-          k.solver = kdl->name() + ", random restarts";
+          BudgetRow k = new_row(kdl->name() + ", random restarts");
           k.settings = kdl->settings() + "; from home, then from random joints until the budget is spent";
           std::mt19937_64 rng(c.seed ^ fnv1a(name + " budget"));
           Eigen::VectorXd q;

@@ -36,18 +36,17 @@ std::vector<SolutionsRow> run_solutions(const SolutionsConfig& c) {
       row.time_us.push_back(now_us() - t0);
       row.generations.push_back(r.generations);
       row.found.push_back(static_cast<double>(r.solutions.size()));
-      double best_m = 0, best_i = 0;
+      double best_m = 0, best_i = 0, m0 = 0, i0 = 0;  // the best, and the first found's
       for (const Solution& s : r.solutions) {
         ++row.solutions;
         if (within(pose_error(robot, s.joints, t.pose), c.tolerance) && robot.within_limits(s.joints, 1e-9)) ++row.valid;
-        best_m = std::max(best_m, manipulability(robot, s.joints));
-        best_i = std::max(best_i, isotropy(robot, s.joints));
+        const double m = manipulability(robot, s.joints), i = isotropy(robot, s.joints);
+        if (&s == &r.solutions.front()) m0 = m, i0 = i;
+        best_m = std::max(best_m, m);
+        best_i = std::max(best_i, i);
       }
-      if (!r.solutions.empty()) {
-        const double m0 = manipulability(robot, r.solutions.front().joints), i0 = isotropy(robot, r.solutions.front().joints);
-        if (m0 > 0) row.manipulability_gain.push_back(best_m / m0);
-        if (i0 > 0) row.isotropy_gain.push_back(best_i / i0);
-      }
+      if (m0 > 0) row.manipulability_gain.push_back(best_m / m0);
+      if (i0 > 0) row.isotropy_gain.push_back(best_i / i0);
       progress.step();
     }
     progress.finish();

@@ -82,7 +82,7 @@ std::ifstream open_targets(const std::string& path, const std::vector<std::size_
   std::string written_for;
   if (pose)
     for (Rotation r : {Rotation::Zyx, Rotation::QuatXyzw, Rotation::QuatWxyz}) {
-      const std::vector<std::string> names = PoseColumns{r}.names();
+      const std::vector<std::string>& names = PoseColumns{r}.names();
       if (r == pose->rotation || fields.size() < names.size()) continue;
       bool same = true;
       for (std::size_t i = 0; i < names.size() && same; ++i) {
@@ -114,13 +114,10 @@ std::string to_string(Rotation r) {
   return "?";
 }
 
-std::vector<std::string> PoseColumns::names() const {
-  switch (rotation) {
-    case Rotation::Zyx: return {"x", "y", "z", "a", "b", "c"};
-    case Rotation::QuatXyzw: return {"x", "y", "z", "qx", "qy", "qz", "qw"};
-    case Rotation::QuatWxyz: return {"x", "y", "z", "qw", "qx", "qy", "qz"};
-  }
-  return {};
+const std::vector<std::string>& PoseColumns::names() const {
+  static const std::vector<std::string> zyx = {"x", "y", "z", "a", "b", "c"}, xyzw = {"x", "y", "z", "qx", "qy", "qz", "qw"},
+                                        wxyz = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+  return rotation == Rotation::Zyx ? zyx : rotation == Rotation::QuatXyzw ? xyzw : wxyz;
 }
 
 std::string PoseColumns::list() const {
@@ -130,7 +127,7 @@ std::string PoseColumns::list() const {
 }
 
 std::string PoseColumns::describe(const Units& u) const {
-  const std::vector<std::string> n = names();
+  const std::vector<std::string>& n = names();
   std::string rotation_part;
   for (std::size_t i = 3; i < n.size(); ++i) rotation_part += (i > 3 ? "," : "") + n[i];
   return "x,y,z (" + u.length_name() + ")," + rotation_part +
@@ -138,15 +135,17 @@ std::string PoseColumns::describe(const Units& u) const {
 }
 
 std::string row_numbers(const std::vector<std::string>& fields, std::vector<double>& v, const PoseColumns& columns) {
-  const std::vector<std::string> names = columns.names();
+  const std::vector<std::string>& names = columns.names();
   v.resize(fields.size());
   for (size_t i = 0; i < fields.size(); ++i) {
     const std::string& s = fields[i];
-    const std::string column = i < names.size() ? names[i] : "q" + std::to_string(i - names.size() + 1);
+    // "column 3 (z)", named only for a message
+    const auto column = [&] {
+      return "column " + std::to_string(i + 1) + " (" + (i < names.size() ? names[i] : "q" + std::to_string(i - names.size() + 1)) + ")";
+    };
     double x = 0;
-    if (!read_number(s, &x)) return "expected a number in column " + std::to_string(i + 1) + " (" + column + "), found " + quote_value(s);
-    if (!std::isfinite(x))
-      return "expected a finite number in column " + std::to_string(i + 1) + " (" + column + "), found " + quote_value(s);
+    if (!read_number(s, &x)) return "expected a number in " + column() + ", found " + quote_value(s);
+    if (!std::isfinite(x)) return "expected a finite number in " + column() + ", found " + quote_value(s);
     v[i] = x;
   }
   return {};

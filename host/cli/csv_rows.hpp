@@ -43,7 +43,7 @@ struct PoseColumns {
   Rotation rotation = Rotation::Zyx;
   std::size_t count() const { return rotation == Rotation::Zyx ? 6 : 7; }
   /// The column names, e.g. {"x","y","z","qx","qy","qz","qw"}.
-  std::vector<std::string> names() const;
+  const std::vector<std::string>& names() const;
   /// "x,y,z,a,b,c".
   std::string list() const;
   /// "x,y,z (mm),a,b,c (deg, ZYX)" or "x,y,z (mm),qx,qy,qz,qw (unit quaternion)".

@@ -118,10 +118,11 @@ class PathCommand : public Command {
     int largest_joint = -1;
     errno = 0;
     std::size_t i = 0;
+    std::vector<double> values(columns_.count());
     for (; i < rows.size(); ++i) {
       Eigen::Isometry3d T;
-      (void)row_pose(robot, std::vector<double>(rows[i].begin(), rows[i].begin() + static_cast<std::ptrdiff_t>(columns_.count())), T,
-                     columns_);  // checked when read
+      std::copy(rows[i].begin(), rows[i].begin() + static_cast<std::ptrdiff_t>(values.size()), values.begin());
+      (void)row_pose(robot, values, T, columns_);  // checked when read
       const PathPoint p = solver.next(T);
       converged += p.result.converged();
       continuous += p.continuous;

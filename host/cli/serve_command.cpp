@@ -189,12 +189,8 @@ class ServeCommand : public Command {
         return fail("start" + why_sep(why) + why);
       if (const std::string why = joints_from_values(robot, v, flags_.ignore_limits, start); !why.empty()) return fail("start: " + why);
     }
-    ProblemSetup p;
-    p.id = 0;
-    p.target = target;
-    p.start = start;
     const auto t0 = std::chrono::steady_clock::now();
-    const Result res = solver.solve_batch({p}).front();
+    const Result res = solver.solve(target, start);  // problem id 0, as evoik solve
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     out.update(result_json(robot, res, options.solutions > 1));
     out["time_us"] = us;

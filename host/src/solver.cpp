@@ -184,8 +184,6 @@ struct Solver::Impl {
       : robot(std::move(r)), options(o), backend(std::move(b)) {}
 
   using Clock = std::chrono::steady_clock;
-  Clock::time_point deadline;  // of the call in progress, where options.time_limit_s > 0
-
   static double seconds_since(Clock::time_point& t) {
     const Clock::time_point now = Clock::now();
     const double s = std::chrono::duration<double>(now - t).count();
@@ -198,16 +196,17 @@ struct Solver::Impl {
     const Clock::time_point start = Clock::now();
     Clock::time_point mark = start;
     // (limits beyond 1e9 s, about 31 years, as never: the clock's nanoseconds would overflow)
-    deadline = options.time_limit_s > 1e9
-                   ? Clock::time_point::max()
-                   : start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit_s));
-    std::vector<Result> results = run_timed(input, mark);
+    const Clock::time_point deadline =
+        options.time_limit_s > 1e9 ? Clock::time_point::max()
+                                   : start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit_s));
+    std::vector<Result> results = run_timed(input, mark, deadline);
     profile.total_s = std::chrono::duration<double>(Clock::now() - start).count();
     return results;
   }
 
-  /// run(), with the profile's parts measured from `mark` on.
-  std::vector<Result> run_timed(const std::vector<ProblemSetup>& input, Clock::time_point& mark) {
+  /// run(), with the profile's parts measured from `mark` on; generations
+  /// stop at `deadline` where options.time_limit_s > 0.
+  std::vector<Result> run_timed(const std::vector<ProblemSetup>& input, Clock::time_point& mark, Clock::time_point deadline) {
     const SolverOptions& o = options;
     const int m = o.population, u = o.parents;
     const bool evoik = o.method == Method::Evoik;
