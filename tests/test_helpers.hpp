@@ -14,7 +14,10 @@
 #include "evoik/backend.hpp"
 #include "evoik/kinematics.hpp"
 #include "evoik/pose.hpp"
+#include "evoik/robot_file.hpp"
 #include "evoik/robot_model.hpp"
+#include "evoik/solver.hpp"
+#include "bench/random_chains.hpp"
 
 namespace evoik::test {
 
@@ -23,6 +26,42 @@ namespace evoik::test {
 /// tool's and the target's z axes, or none).
 inline double reference_orientation_error_deg(const Eigen::Isometry3d& T, const Eigen::Isometry3d& target, Orientation o) {
   return orientation_error_deg(T.linear(), target.linear(), o);
+}
+
+/// The seed of the random chains the tests draw (bench/random_chains.hpp).
+inline constexpr std::uint64_t kRandomChainSeed = 20261216;
+
+/// A robot by test name: a catalog name, or "random<DOF>-<INDEX>", chain INDEX
+/// of DOF joints drawn by bench::random_chain with kRandomChainSeed.
+inline RobotModel robot_named(const std::string& name) {
+  int dof = 0, index = 0;
+  char dash = 0;
+  std::istringstream s(name.rfind("random", 0) == 0 ? name.substr(6) : std::string());
+  if (s >> dof >> dash >> index && dash == '-' && s.peek() == std::char_traits<char>::eof())
+    return bench::random_chain(kRandomChainSeed, dof, index);
+  return load_catalog_robot(name);
+}
+
+/// A converged answer within the limits (limits_tolerance, SI) whose tool
+/// pose, recomputed with the double-precision reference FK, meets both
+/// tolerances of `o` for what its orientation mode asks, within 1 % plus
+/// `slack` (mm, deg): float errors reported by a kernel may differ from the
+/// reference in the last digits.
+inline ::testing::AssertionResult solved(const RobotModel& r, const Result& res, const Eigen::Isometry3d& target,
+                                         const SolverOptions& o, double slack = 1e-4, double limits_tolerance = 1e-9) {
+  if (!res.converged())
+    return ::testing::AssertionFailure() << "status " << to_string(res.status) << " after " << res.generations
+                                         << " generations, errors " << res.position_error_mm << " mm / "
+                                         << res.orientation_error_deg << " deg";
+  if (o.joint_limits && !r.within_limits(res.joints, limits_tolerance))
+    return ::testing::AssertionFailure() << "joints outside the limits: " << res.joints.transpose();
+  const Eigen::Isometry3d T = tool_pose(r, res.joints);
+  const double dp_mm = (T.translation() - target.translation()).norm() * 1000.0;
+  const double da_deg = orientation_error_deg(T.linear(), target.linear(), o.orientation);
+  if (dp_mm > o.tolerance_position_mm * 1.01 + slack || da_deg > o.tolerance_orientation_deg * 1.01 + slack)
+    return ::testing::AssertionFailure() << "reference FK of the answer misses the target: " << dp_mm << " mm, " << da_deg
+                                         << " deg; solver said " << res.position_error_mm << " mm, " << res.orientation_error_deg << " deg";
+  return ::testing::AssertionSuccess();
 }
 
 /// Scoped environment variable (restored on destruction).

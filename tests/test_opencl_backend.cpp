@@ -2,6 +2,7 @@
 // program cache, memory and error handling. Runs on PoCL without a GPU.
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -35,17 +36,10 @@ std::vector<ProblemSetup> random_problems(const RobotModel& r, int count, std::u
   return p;
 }
 
-/// The reference FK of a converged answer meets both tolerances (float errors
-/// reported by a kernel may differ from the double reference in the last digits).
+/// A converged answer checked with the reference FK (float errors reported by
+/// a kernel differ from the double reference in the last digits; float limits).
 ::testing::AssertionResult reaches(const RobotModel& r, const Result& res, const Eigen::Isometry3d& target, const SolverOptions& o) {
-  if (o.joint_limits && !r.within_limits(res.joints, 1e-6)) return ::testing::AssertionFailure() << "joints outside the limits: " << res.joints.transpose();
-  const Eigen::Isometry3d T = tool_pose(r, res.joints);
-  const double dp_mm = (T.translation() - target.translation()).norm() * 1000.0;
-  const double da_deg = test::reference_orientation_error_deg(T, target, o.orientation);
-  if (dp_mm > o.tolerance_position_mm * 1.01 + 1e-3 || da_deg > o.tolerance_orientation_deg * 1.01 + 1e-3)
-    return ::testing::AssertionFailure() << "reference FK misses the target by " << dp_mm << " mm, " << da_deg << " deg (solver said "
-                                         << res.position_error_mm << " mm, " << res.orientation_error_deg << " deg)";
-  return ::testing::AssertionSuccess();
+  return test::solved(r, res, target, o, 1e-3, 1e-6);
 }
 
 /// (slot, child) of every child of the active problems, in the order of the errors.
@@ -65,6 +59,18 @@ double joint_distance(const RobotModel& r, const Eigen::VectorXd& a, const Eigen
     d = std::max(d, x);
   }
   return d;
+}
+
+/// A chain of at most 6 joints whose Jacobian has rank below its joint count
+/// everywhere (coaxial revolute joints, parallel prismatic ones: random
+/// chains draw such), so that every answer lies on a continuum of them, as
+/// with a free rotation (checked at one generic configuration).
+bool self_motion(const RobotModel& r) {
+  if (r.dof() > 6) return false;
+  Eigen::VectorXd q(r.dof());
+  for (int j = 0; j < r.dof(); ++j) q[j] = 0.3 + 0.1 * j;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(geometric_jacobian(r, r.normalized(q)));
+  return svd.singularValues()[r.dof() - 1] < 1e-9 * svd.singularValues()[0];
 }
 
 struct ParityCase {
@@ -113,7 +119,7 @@ TEST_P(OpenClParity, SameAnswersAsThreads) {
   EVOIK_NEED_OPENCL();
   const ParityCase& pc = GetParam();
   if (pc.precision == Precision::Double && !test::opencl_device()->fp64) GTEST_SKIP() << "the device has no fp64";
-  const RobotModel r = load_catalog_robot(pc.robot);
+  const RobotModel r = test::robot_named(pc.robot);
   SolverOptions o;
   o.method = pc.method;
   o.seed = 20261212;
@@ -169,7 +175,8 @@ TEST_P(OpenClParity, SameAnswersAsThreads) {
   const auto ninety = [](int of) { return (9 * of + 9) / 10; };
   if (close) {
     // joints compared where one point of the answers' continuum is reached the same way (see above)
-    const bool free_rotation = o.orientation == Orientation::ZAxis || (o.orientation == Orientation::None && r.dof() < 6);
+    const bool free_rotation = o.orientation == Orientation::ZAxis || (o.orientation == Orientation::None && r.dof() < 6) ||
+                               self_motion(r);
     EXPECT_GE(same_status, ninety(n));
     EXPECT_GE(same_generations, free_rotation ? (8 * n + 9) / 10 : ninety(n))
         << "generation counts agree for " << same_generations << " of " << n;
@@ -194,6 +201,11 @@ std::vector<ParityCase> parity_cases() {
   for (const char* robot : {"puma560", "panda", "scara"}) {
     c.push_back({robot, Method::Evoik, Precision::Float, Orientation::ZAxis});
     c.push_back({robot, Method::Evoik, Precision::Float, Orientation::None});
+  }
+  // random chains (bench/random_chains.hpp): prismatic joints anywhere, skew axes, both conventions
+  for (const char* robot : {"random2-0", "random3-1", "random4-2", "random5-3", "random6-4", "random6-5", "random7-6", "random9-7", "random12-8"}) {
+    c.push_back({robot, Method::Evoik, Precision::Float});
+    c.push_back({robot, Method::Evoik, Precision::Double});
   }
   return c;
 }

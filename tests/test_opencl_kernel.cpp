@@ -6,6 +6,8 @@
 // __constant argument (generation.cl has them as build options).
 #include <gtest/gtest.h>
 
+#include <cfloat>
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <random>
@@ -147,7 +149,7 @@ class OpenClKernel : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(OpenClKernel, ForwardKinematicsAndJacobiansMatchTheReference) {
   EVOIK_NEED_OPENCL();
-  const RobotModel r = load_catalog_robot(GetParam());
+  const RobotModel r = test::robot_named(GetParam());
   const int n = r.dof(), count = 16;
   std::mt19937_64 rng(31337);
   std::vector<Eigen::VectorXd> qs;
@@ -188,14 +190,16 @@ TEST_P(OpenClKernel, ForwardKinematicsAndJacobiansMatchTheReference) {
       }
     const double scale = 1.0 + ref.cwiseAbs().maxCoeff();
     EXPECT_MATRIX_NEAR(J, ref, 2e-6 * scale) << "analytic Jacobian, configuration " << i;
-    // eq. (4): forward differences of 0.01 deg (or mm) in float, truncation and cancellation
-    EXPECT_MATRIX_NEAR(Jn, ref, 2e-3 * scale) << "eq. (4) Jacobian, configuration " << i;
+    // eq. (4): forward differences of 0.01 deg (or mm) in float: truncation, and
+    // cancellation of two float tool positions (mm, up to the reach bound) over 0.01
+    const double cancellation = 2 * FLT_EPSILON * r.reach_bound() * 1000.0 / 0.01;
+    EXPECT_MATRIX_NEAR(Jn, ref, 2e-3 * scale + cancellation) << "eq. (4) Jacobian, configuration " << i;
   }
 }
 
 TEST_P(OpenClKernel, DampedStepMatchesAnEigenSolve) {
   EVOIK_NEED_OPENCL();
-  const RobotModel r = load_catalog_robot(GetParam());
+  const RobotModel r = test::robot_named(GetParam());
   const int n = r.dof();
   std::mt19937_64 rng(4711);
   std::vector<Eigen::MatrixXd> Js;
@@ -237,6 +241,10 @@ TEST_P(OpenClKernel, DampedStepMatchesAnEigenSolve) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalog, OpenClKernel, ::testing::ValuesIn(catalog_names()), test::StringParamName());
+INSTANTIATE_TEST_SUITE_P(RandomChains, OpenClKernel,
+                         ::testing::Values("random1-0", "random2-1", "random3-2", "random5-3", "random6-4", "random7-5", "random8-6",
+                                           "random12-7", "random32-8"),
+                         test::StringParamName());
 
 }  // namespace
 }  // namespace evoik

@@ -20,23 +20,7 @@ namespace {
 
 using test::random_joints;
 
-::testing::AssertionResult solved(const RobotModel& r, const Result& res, const Eigen::Isometry3d& target,
-                                  const SolverOptions& o) {
-  if (!res.converged())
-    return ::testing::AssertionFailure() << "status " << to_string(res.status) << " after " << res.generations
-                                         << " generations, errors " << res.position_error_mm << " mm / "
-                                         << res.orientation_error_deg << " deg";
-  if (o.joint_limits && !r.within_limits(res.joints, 1e-9)) return ::testing::AssertionFailure() << "joints outside the limits: " << res.joints.transpose();
-  // The FK of the answer, recomputed with the Eigen reference, meets both tolerances.
-  const Eigen::Isometry3d T = tool_pose(r, res.joints);
-  const double dp_mm = (T.translation() - target.translation()).norm() * 1000.0;
-  const double da_deg = test::reference_orientation_error_deg(T, target, o.orientation);
-  // float errors reported by a kernel may differ from the double reference in the last digits
-  if (dp_mm > o.tolerance_position_mm * 1.01 + 1e-4 || da_deg > o.tolerance_orientation_deg * 1.01 + 1e-4)
-    return ::testing::AssertionFailure() << "reference FK of the answer misses the target: " << dp_mm << " mm, " << da_deg
-                                         << " deg; solver said " << res.position_error_mm << " mm, " << res.orientation_error_deg << " deg";
-  return ::testing::AssertionSuccess();
-}
+using test::solved;
 
 struct Case {
   std::string robot;

@@ -1,0 +1,200 @@
+// "Any serial manipulator": random chains of 1 to 32 joints, revolute and
+// prismatic in any mix, both D-H conventions, random tools
+// (bench/random_chains.hpp). Their kinematics against independent
+// computations, their robot files in every unit, and round trips
+// q -> FK -> IK -> FK from home on the threads backend (the OpenCL backend's
+// parity on random chains is in test_opencl_backend.cpp).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "bench/random_chains.hpp"
+#include "evoik/kinematics.hpp"
+#include "evoik/robot_file.hpp"
+#include "evoik/solver.hpp"
+#include "evoik/threads_backend.hpp"
+#include "test_helpers.hpp"
+
+namespace evoik {
+namespace {
+
+using test::kRandomChainSeed;
+using test::random_joints;
+
+/// The chain's tool pose as a plain product of 4x4 matrices, the D-H rows
+/// written out (independent of the library's frame code).
+Eigen::Matrix4d plain_chain(const RobotModel& r, const Eigen::VectorXd& q) {
+  const auto rz = [](double t) { Eigen::Matrix4d m = Eigen::Matrix4d::Identity(); m.block<2, 2>(0, 0) << std::cos(t), -std::sin(t), std::sin(t), std::cos(t); return m; };
+  const auto rx = [](double t) { Eigen::Matrix4d m = Eigen::Matrix4d::Identity(); m.block<2, 2>(1, 1) << std::cos(t), -std::sin(t), std::sin(t), std::cos(t); return m; };
+  const auto tz = [](double d) { Eigen::Matrix4d m = Eigen::Matrix4d::Identity(); m(2, 3) = d; return m; };
+  const auto tx = [](double a) { Eigen::Matrix4d m = Eigen::Matrix4d::Identity(); m(0, 3) = a; return m; };
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  for (int i = 0; i < r.dof(); ++i) {
+    const Joint& j = r.joint(i);
+    const double theta = j.theta + (j.type == JointType::Revolute ? q[i] : 0.0);
+    const double d = j.d + (j.type == JointType::Prismatic ? q[i] : 0.0);
+    T = r.convention() == DhConvention::Standard ? T * rz(theta) * tz(d) * tx(j.a) * rx(j.alpha)
+                                                 : T * rx(j.alpha) * tx(j.a) * rz(theta) * tz(d);
+  }
+  return T * r.T_flange_tool().matrix();
+}
+
+const std::vector<int>& chain_sizes() {
+  static const std::vector<int> sizes{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 16, 24, 32};
+  return sizes;
+}
+
+TEST(RandomChains, ForwardKinematicsAndJacobianAgainstPlainMatricesAndFiniteDifferences) {
+  int prismatic = 0, modified = 0, chains = 0;
+  for (int n : chain_sizes()) {
+    for (int c = 0; c < 10; ++c, ++chains) {
+      const RobotModel r = bench::random_chain(kRandomChainSeed, n, c);
+      prismatic += static_cast<int>(std::count(r.joint_types_string().begin(), r.joint_types_string().end(), 'P'));
+      modified += r.convention() == DhConvention::Modified;
+      std::mt19937_64 rng(static_cast<std::uint64_t>(100 * n + c));
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::VectorXd q = random_joints(r, rng);
+        const Eigen::Isometry3d T = tool_pose(r, q);
+        EXPECT_MATRIX_NEAR(T.matrix(), plain_chain(r, q), 1e-12) << r.name() << " " << r.joint_types_string() << " q " << q.transpose();
+        // the geometric Jacobian: central differences of the position and of the rotation (R(q + h) R(q - h)^T)
+        const Eigen::MatrixXd J = geometric_jacobian(r, q);
+        Eigen::MatrixXd Jd(6, n);
+        const double h = 1e-6;
+        for (int i = 0; i < n; ++i) {
+          Eigen::VectorXd qp = q, qm = q;
+          qp[i] += h;
+          qm[i] -= h;
+          const Eigen::Isometry3d Tp = tool_pose(r, qp), Tm = tool_pose(r, qm);
+          Jd.block<3, 1>(0, i) = (Tp.translation() - Tm.translation()) / (2 * h);
+          const Eigen::AngleAxisd w(Tp.linear() * Tm.linear().transpose());
+          Jd.block<3, 1>(3, i) = w.axis() * w.angle() / (2 * h);
+        }
+        EXPECT_MATRIX_NEAR(J, Jd, 1e-6 * (1.0 + n)) << r.name() << " " << r.joint_types_string() << " q " << q.transpose();
+      }
+    }
+  }
+  // the draw covers what it claims
+  EXPECT_GT(prismatic, chains / 2);
+  EXPECT_GT(modified, chains / 4);
+  EXPECT_LT(modified, 3 * chains / 4);
+}
+
+/// The chain as a robot file in the given units, every number printed with 17 digits.
+std::string robot_file(const RobotModel& r, bool mm, bool deg) {
+  const double L = mm ? 1000.0 : 1.0, A = deg ? 180.0 / M_PI : 1.0;
+  const auto num = [](double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+  std::ostringstream s;
+  s << "name: " << r.name() << "\nconvention: " << (r.convention() == DhConvention::Standard ? "standard" : "modified")
+    << "\nunits: {length: " << (mm ? "mm" : "m") << ", angle: " << (deg ? "deg" : "rad") << "}\njoints:\n";
+  for (const Joint& j : r.joints()) {
+    const bool rev = j.type == JointType::Revolute;
+    s << "  - {type: " << (rev ? "revolute" : "prismatic") << ", a: " << num(j.a * L) << ", alpha: " << num(j.alpha * A)
+      << ", d: " << num(j.d * L) << ", theta: " << num(j.theta * A);
+    if (j.limited) s << ", min: " << num(j.min * (rev ? A : L)) << ", max: " << num(j.max * (rev ? A : L));
+    s << "}\n";
+  }
+  const Eigen::Vector3d p = r.T_flange_tool().translation() * L;
+  const Eigen::Vector3d zyx = zyx_from_rotation(r.T_flange_tool().linear()) * A;
+  s << "tool: {xyz: [" << num(p[0]) << ", " << num(p[1]) << ", " << num(p[2]) << "], zyx: [" << num(zyx[0]) << ", "
+    << num(zyx[1]) << ", " << num(zyx[2]) << "]}\n";
+  return s.str();
+}
+
+TEST(RandomChains, RobotFilesInEveryUnitGiveTheSameChain) {
+  for (int n : {1, 3, 6, 7, 11}) {
+    for (int c = 0; c < 6; ++c) {
+      const RobotModel r = bench::random_chain(kRandomChainSeed, n, c);
+      std::mt19937_64 rng(static_cast<std::uint64_t>(7 * n + c));
+      const Eigen::VectorXd q = random_joints(r, rng);
+      for (bool mm : {false, true})
+        for (bool deg : {false, true}) {
+          const std::string text = robot_file(r, mm, deg);
+          const RobotModel f = parse_robot_yaml(text, "test:" + r.name());
+          ASSERT_EQ(f.dof(), n);
+          for (int i = 0; i < n; ++i) {
+            const Joint &a = r.joint(i), &b = f.joint(i);
+            EXPECT_EQ(a.type, b.type);
+            EXPECT_EQ(a.limited, b.limited);
+            for (auto [x, y] : {std::pair{a.a, b.a}, {a.d, b.d}, {a.alpha, b.alpha}, {a.theta, b.theta}, {a.min, b.min}, {a.max, b.max}})
+              EXPECT_NEAR(x, y, 1e-12) << "joint " << i << " of\n" << text;
+          }
+          // joints in the file's units, converted by the model, give the same pose
+          const Eigen::VectorXd qd = f.joints_to_declared(q);
+          EXPECT_POSE_NEAR(tool_pose(f, f.joints_from_declared(qd)), tool_pose(r, q), 1e-12, 1e-12) << text;
+        }
+    }
+  }
+}
+
+/// Round trips on random chains from home: every target the FK of random
+/// joints within the limits, every answer checked with the reference FK and
+/// the limits; counts and generations printed per size.
+void round_trips(const SolverOptions& o, int chains, int targets, const std::vector<int>& sizes) {
+  for (int n : sizes) {
+    int solved = 0, total = 0, worst = 0;
+    double generations = 0;
+    for (int c = 0; c < chains; ++c) {
+      const RobotModel r = bench::random_chain(kRandomChainSeed, n, c);
+      Solver solver(r, o, make_threads_backend(2));
+      std::mt19937_64 rng(static_cast<std::uint64_t>(1000 * n + c));
+      for (int t = 0; t < targets; ++t, ++total) {
+        const Eigen::Isometry3d target = tool_pose(r, random_joints(r, rng));
+        const Result res = solver.solve(target);
+        const ::testing::AssertionResult ok = test::solved(r, res, target, o);
+        EXPECT_TRUE(ok) << r.name() << " (" << r.joint_types_string() << ", "
+                        << (r.convention() == DhConvention::Standard ? "standard" : "modified") << ") target " << t;
+        if (!ok) continue;
+        ++solved;
+        generations += res.generations;
+        worst = std::max(worst, res.generations);
+      }
+    }
+    std::cout << "[ chains   ] " << n << " joints, " << o.tolerance_position_mm << " mm / " << o.tolerance_orientation_deg
+              << " deg: " << solved << "/" << total << " solved, mean " << (solved ? generations / solved : 0.0)
+              << " generations, worst " << worst << std::endl;
+  }
+}
+
+TEST(RandomChains, RoundTripsFromHome) {
+  round_trips(SolverOptions{}, 60, 5, chain_sizes());
+}
+
+TEST(RandomChains, RoundTripsAtTracIksTolerance) {
+  SolverOptions o;
+  o.tolerance_position_mm = 1e-2;                  // 1e-5 m
+  o.tolerance_orientation_deg = 1e-5 * 180 / M_PI;  // 1e-5 rad
+  round_trips(o, 12, 4, {1, 2, 3, 4, 5, 6, 7, 8, 9, 10});
+}
+
+TEST(RandomChains, ZAxisAndPositionOnlyTargets) {
+  for (Orientation orientation : {Orientation::ZAxis, Orientation::None}) {
+    SolverOptions o;
+    o.orientation = orientation;
+    std::mt19937_64 turn(5);
+    for (int n : {2, 3, 4, 5, 6, 7, 9}) {
+      for (int c = 0; c < 10; ++c) {
+        const RobotModel r = bench::random_chain(kRandomChainSeed, n, c);
+        Solver solver(r, o, make_threads_backend(1));
+        std::mt19937_64 rng(static_cast<std::uint64_t>(3000 * n + c));
+        for (int t = 0; t < 3; ++t) {
+          const Eigen::Isometry3d target = test::with_free_rotation_drawn(tool_pose(r, random_joints(r, rng)), orientation, turn);
+          EXPECT_TRUE(test::solved(r, solver.solve(target), target, o))
+              << r.name() << " (" << r.joint_types_string() << ") " << to_string(orientation) << " target " << t;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace evoik
