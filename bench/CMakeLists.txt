@@ -17,6 +17,7 @@ add_library(evoik_bench_core STATIC
   reach.cpp
   path.cpp
   budget.cpp
+  chains.cpp
   report.cpp)
 # users include "bench/stats.hpp" etc.
 target_include_directories(evoik_bench_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -3,6 +3,7 @@
 // batch throughput. Each returns rows; the writers turn rows into JSON, CSV
 // and Markdown tables.
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -14,6 +15,8 @@
 #include "stats.hpp"
 
 namespace evoik::bench {
+
+class PeerSolver;
 
 /// Settings shared by every experiment.
 struct RunConfig {
@@ -28,6 +31,7 @@ struct TrialStats {
   std::size_t trials = 0;
   std::size_t successes = 0;     ///< converged and verified with evoik::tool_pose, within limits
   std::size_t unverified = 0;    ///< reported converged but failed the independent check
+  std::size_t outside_limits = 0;  ///< peers: answers within both tolerances that the limits check refused
   std::vector<double> generations;             ///< every trial
   std::vector<double> position_error_mm;       ///< successful trials, reference FK
   std::vector<double> orientation_error_deg;   ///< successful trials, reference FK
@@ -328,6 +332,31 @@ nlohmann::json budget_json(const std::vector<BudgetRow>& rows);
 std::string budget_csv(const std::vector<BudgetRow>& rows);
 std::string budget_markdown(const std::vector<BudgetRow>& rows);
 
+// ---- random chains -----------------------------------------------------------------
+
+/// Random serial chains (bench/random_chains.hpp), `chains` of each size with
+/// `targets` targets each (the FK of random joints, solved from home): evoik
+/// on one worker beside KDL's LMA and NR_JL, one attempt from home each.
+struct ChainsConfig {
+  std::vector<int> sizes{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 16, 32};
+  int chains = 20, targets = 10;
+  std::vector<Tolerance> tolerances{paper_tolerance(), tight_tolerance()};
+  int kdl_max_iterations = 500;
+  std::uint64_t seed = 1;  ///< the chains, the targets and the solver's random streams
+};
+
+struct ChainsRow {
+  int dof = 0, chains = 0;
+  int prismatic = 0;  ///< prismatic joints over the chains
+  std::string solver, tolerance, settings;
+  TrialStats stats;   ///< generations: evoik's only
+};
+
+std::vector<ChainsRow> run_chains(const ChainsConfig& config);
+nlohmann::json chains_json(const std::vector<ChainsRow>& rows);
+std::string chains_csv(const std::vector<ChainsRow>& rows);
+std::string chains_markdown(const std::vector<ChainsRow>& rows);
+
 // ---- helpers --------------------------------------------------------------------
 
 /// A Markdown table with padded columns.
@@ -335,6 +364,11 @@ std::string markdown_table(const std::vector<std::string>& header, const std::ve
 /// Checks each result against its target (reference FK, both tolerances, limits).
 void add_results(TrialStats& stats, const RobotModel& robot, const std::vector<Result>& results,
                  const std::vector<ProblemSetup>& problems, const Tolerance& tol);
+/// Times one solve of each problem by a peer from the problem's start, after
+/// one untimed warm-up solve; a success is an answer that the reference FK
+/// finds within both tolerances and `limits_ok` accepts.
+void peer_solves(PeerSolver& peer, const RobotModel& robot, const std::vector<ProblemSetup>& problems, const Tolerance& tol,
+                 const std::function<bool(const Eigen::VectorXd&)>& limits_ok, TrialStats& stats, Progress& progress);
 /// Times each problem as its own solve (a batch of one, keeping the problem's
 /// id), after one untimed warm-up solve.
 void single_solves(Solver& solver, const std::vector<ProblemSetup>& problems, const Tolerance& tol,

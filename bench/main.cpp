@@ -270,6 +270,20 @@ int main(int argc, char** argv) {
   bu->add_flag("--json", buc.json, "print JSON on stdout instead of a table");
   bu->add_flag("--quiet", buc.quiet, "no progress on stderr");
 
+  // chains
+  Common chc;
+  ChainsConfig ch_c;
+  std::string ch_sizes;
+  CLI::App* ch = app.add_subcommand("chains", "random serial chains of 1 to 32 joints, revolute and prismatic in any mix (bench/random_chains.hpp): evoik beside KDL on the same targets");
+  ch->add_option("--sizes", ch_sizes, "comma-separated joint counts, 1 to 32 (default 1-10,12,16,32)");
+  ch->add_option("--chains", ch_c.chains, "chains per size")->capture_default_str();
+  ch->add_option("--targets", ch_c.targets, "targets per chain (the FK of random joints, solved from home)")->capture_default_str();
+  ch->add_option("--kdl-max-iterations", ch_c.kdl_max_iterations, "KDL iteration budget per solve")->capture_default_str();
+  ch->add_option("--seed", chc.seed, "seed of the chains, the targets and the solver's random streams")->capture_default_str();
+  ch->add_option("--out", chc.out, "directory for chains.csv and chains.json");
+  ch->add_flag("--json", chc.json, "print JSON on stdout instead of a table");
+  ch->add_flag("--quiet", chc.quiet, "no progress on stderr");
+
   // report
   Common rpc;
   bool rp_no_opencl = false, rp_tiny = false;
@@ -512,6 +526,23 @@ int main(int argc, char** argv) {
       if (c.lma_iterations < 1 || c.nr_jl_iterations < 1) throw InputError("--lma-iterations, --nr-jl-iterations: expected >= 1");
       const auto rows = run_budget(c);
       emit_rows(buc, "budget", budget_csv(rows), budget_json(rows), budget_markdown(rows), {{"kdl", kdl_description()}});
+      return 0;
+    }
+    if (ch->parsed()) {
+      Progress::set_quiet(chc.quiet);
+      ChainsConfig c = ch_c;
+      c.seed = chc.seed;
+      if (ch->count("--sizes") > 0) {
+        c.sizes.clear();
+        for (double n : positive_list("--sizes", ch_sizes, true)) {
+          if (n > kMaxJoints) throw InputError("--sizes: expected joint counts from 1 to " + std::to_string(kMaxJoints) + ", found " + fmt(n, 0));
+          c.sizes.push_back(static_cast<int>(n));
+        }
+      }
+      if (c.chains < 1 || c.targets < 1) throw InputError("--chains, --targets: expected >= 1");
+      if (c.kdl_max_iterations < 1) throw InputError("--kdl-max-iterations: expected >= 1");
+      const auto rows = run_chains(c);
+      emit_rows(chc, "chains", chains_csv(rows), chains_json(rows), chains_markdown(rows), {{"kdl", kdl_description()}});
       return 0;
     }
     if (rp->parsed()) {

@@ -33,6 +33,30 @@ SolverOptions options_for(const RunConfig& run, const BackendChoice& b, Method m
 
 }  // namespace
 
+void peer_solves(PeerSolver& peer, const RobotModel& robot, const std::vector<ProblemSetup>& problems, const Tolerance& tol,
+                 const std::function<bool(const Eigen::VectorXd&)>& limits_ok, TrialStats& stats, Progress& progress) {
+  if (problems.empty()) return;
+  Eigen::VectorXd q;
+  (void)peer.solve(problems.front().target, problems.front().start, q);  // warm-up
+  for (const ProblemSetup& p : problems) {
+    const double t0 = now_us();
+    (void)peer.solve(p.target, p.start, q);
+    stats.time_us.push_back(now_us() - t0);
+    ++stats.trials;
+    const PoseError e = pose_error(robot, q, p.target);
+    const bool reached = within(e, tol), ok = reached && limits_ok(q);
+    stats.outside_limits += reached && !ok;
+    stats.ids.push_back(p.id);
+    stats.ok.push_back(ok);
+    if (ok) {
+      ++stats.successes;
+      stats.position_error_mm.push_back(e.position_mm);
+      stats.orientation_error_deg.push_back(e.orientation_deg);
+    }
+    progress.step();
+  }
+}
+
 std::vector<PeerRow> run_peers(const PeersConfig& c, std::vector<std::string>* notes) {
   std::vector<PeerRow> rows;
   const std::vector<Method> methods = c.run.methods.empty() ? std::vector<Method>{Method::Evoik} : c.run.methods;
@@ -108,25 +132,11 @@ std::vector<PeerRow> run_peers(const PeersConfig& c, std::vector<std::string>* n
         row.method = "-";
         row.settings = peer->settings() + "; start at home, one attempt, no restarts";
         Progress progress("[peers] " + name + " " + row.tolerance + " " + row.solver, problems.size());
-        Eigen::VectorXd q;
-        (void)peer->solve(problems.front().target, robot.home(), q);  // warm-up
+        const bool strict = peer->respects_limits();  // LMA's answers are not held to the limits here
+        peer_solves(*peer, robot, problems, tol, [&](const Eigen::VectorXd& q) { return !strict || robot.within_limits(q, 1e-9); },
+                    row.stats, progress);
         double total_us = 0;
-        for (const ProblemSetup& p : problems) {
-          const double t0 = now_us();
-          (void)peer->solve(p.target, robot.home(), q);
-          const double t1 = now_us();
-          row.stats.time_us.push_back(t1 - t0);
-          total_us += t1 - t0;
-          ++row.stats.trials;
-          const PoseError e = pose_error(robot, q, p.target);
-          const bool limits_ok = peer->respects_limits() ? robot.within_limits(q, 1e-9) : true;
-          if (within(e, tol) && limits_ok) {
-            ++row.stats.successes;
-            row.stats.position_error_mm.push_back(e.position_mm);
-            row.stats.orientation_error_deg.push_back(e.orientation_deg);
-          }
-          progress.step();
-        }
+        for (double t : row.stats.time_us) total_us += t;
         row.throughput_per_s = total_us > 0 ? static_cast<double>(problems.size()) / (total_us * 1e-6) : 0;
         row.throughput_note = "single thread (solves/s x 1: KDL solvers are not batched)";
         rows.push_back(std::move(row));

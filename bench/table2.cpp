@@ -48,11 +48,6 @@ void single_solves(Solver& solver, const std::vector<ProblemSetup>& problems, co
   }
 }
 
-namespace {
-
-
-}  // namespace
-
 std::optional<double> Table2Row::ratio() const {
   if (!paper_mean || *paper_mean == 0) return std::nullopt;
   return mean_generations() / *paper_mean;

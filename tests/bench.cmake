@@ -48,6 +48,11 @@ if(EVOIK_BUILD_BENCH AND TARGET evoik-bench)
     "budget|--robots|scara|--targets|3|--budgets|50,1000|--quiet|--json|--out|${_bench_out}/budget"
     -DOUT=${_bench_out}/budget -DJSON=object "-DFILES=budget.csv|budget.json"
     "-DCONTAINS=budget.csv|robot,tolerance,solver,budget_us")
+  evoik_bench_smoke(bench.chains
+    "chains|--sizes|2,7|--chains|2|--targets|2|--kdl-max-iterations|50|--quiet|--json|--out|${_bench_out}/chains"
+    -DOUT=${_bench_out}/chains -DJSON=object "-DFILES=chains.csv|chains.json"
+    "-DCONTAINS=chains.csv|dof,chains,prismatic_joints,tolerance,solver")
+  evoik_bench_smoke(bench.chains_bad_size "chains|--sizes|33|--quiet" -DEXPECT_RC=2)
   evoik_bench_smoke(bench.report
     "report|--tiny|--no-opencl|--quiet|--out|${_bench_out}/report"
     -DOUT=${_bench_out}/report "-DFILES=report.md|table2.csv|fig1.csv|peers.csv|throughput.csv|solutions.csv"

@@ -178,6 +178,41 @@ TEST(BenchBudget, BudgetsBoundTheSolvesAndEveryAnswerIsChecked) {
   expect_rectangular_csv(eb::budget_csv(rows), rows.size());
 }
 
+// Random chains: one row per size, tolerance and solver, every target of
+// every chain counted; evoik's answers checked (a wrong one would count as
+// unverified); KDL's LMA, which ignores limits, is checked modulo whole turns,
+// and its answers outside the limits are counted apart.
+TEST(BenchChains, EverySizeToleranceAndSolverCountsEveryTarget) {
+  eb::ChainsConfig c;
+  c.sizes = {1, 4, 8};
+  c.chains = 2;
+  c.targets = 3;
+  c.kdl_max_iterations = 50;
+  eb::Progress::set_quiet(true);
+  const auto rows = eb::run_chains(c);
+  const std::size_t per = eb::kdl_built() ? 3 : 1;
+  ASSERT_EQ(rows.size(), c.sizes.size() * c.tolerances.size() * per);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    EXPECT_EQ(r.dof, c.sizes[i / (per * c.tolerances.size())]) << i;
+    EXPECT_EQ(r.stats.trials, 6u) << r.solver << " " << r.dof;
+    EXPECT_EQ(r.stats.time_us.size(), 6u) << r.solver;
+    if (i % per == 0) {
+      EXPECT_EQ(r.solver, "evoik");
+      EXPECT_EQ(r.stats.successes, 6u) << r.dof << " joints " << r.tolerance;
+      EXPECT_EQ(r.stats.unverified, 0u);
+      EXPECT_EQ(r.stats.generations.size(), 6u);
+    } else {
+      EXPECT_TRUE(r.stats.generations.empty()) << r.solver;
+      EXPECT_LE(r.stats.successes + r.stats.outside_limits, 6u) << r.solver;
+    }
+  }
+  const nlohmann::json j = eb::chains_json(rows);
+  for (const char* key : {"dof", "chains", "prismatic_joints", "tolerance", "solver", "targets", "solved", "reached_outside_limits", "time_us"})
+    EXPECT_TRUE(j[0].contains(key)) << key;
+  expect_rectangular_csv(eb::chains_csv(rows), rows.size());
+}
+
 // Solver names with commas ("KDL LMA, random restarts") once split a CSV row
 // into more cells than its header has (budget.csv, path.csv, peers.csv).
 TEST(BenchCsv, TextWithCommasOrQuotesIsQuoted) {
