@@ -8,6 +8,7 @@
 
 #include "bench/common.hpp"
 #include "bench/experiments.hpp"
+#include "bench/random_chains.hpp"
 #include "bench/kdl_peer.hpp"
 #include "evoik/kinematics.hpp"
 #include "evoik/robot_file.hpp"
@@ -64,6 +65,13 @@ TEST(BenchKdl, ChainMatchesEvoikForwardKinematics) {
     for (const auto& t : eb::make_targets(robot, 5, 3))
       EXPECT_POSE_NEAR(eb::kdl_tool_pose(robot, t.joints), t.pose, 1e-9, 1e-9) << name;
   }
+  // the chains experiment's robots: prismatic joints anywhere, both conventions, tools
+  for (int n : {1, 2, 5, 7, 12})
+    for (int k = 0; k < 4; ++k) {
+      const evoik::RobotModel robot = eb::random_chain(1, n, k);
+      for (const auto& t : eb::make_targets(robot, 3, 3))
+        EXPECT_POSE_NEAR(eb::kdl_tool_pose(robot, t.joints), t.pose, 1e-9, 1e-9) << robot.name() << " " << robot.joint_types_string();
+    }
 }
 
 TEST(BenchKdl, SolversFindAnEasyTarget) {
