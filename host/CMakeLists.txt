@@ -43,14 +43,35 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(evoik PRIVATE -fno-math-errno -ffp-contract=off)
 endif()
 
-add_executable(evoik-cli cli/main.cpp cli/commands.cpp cli/extra_commands.cpp cli/batch_command.cpp cli/reach_command.cpp
-  cli/path_command.cpp cli/serve_command.cpp cli/csv_rows.cpp cli/output_file.cpp)
+# The CLI's commands and flags, also behind the C interface (its options are the solver flags)
+add_library(evoik_cli_core STATIC cli/cli_common.cpp cli/commands.cpp cli/extra_commands.cpp cli/batch_command.cpp
+  cli/reach_command.cpp cli/path_command.cpp cli/serve_command.cpp cli/csv_rows.cpp cli/output_file.cpp)
+target_link_libraries(evoik_cli_core PUBLIC evoik CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(evoik_cli_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_definitions(evoik_cli_core PUBLIC EVOIK_VERSION_STRING="${PROJECT_VERSION}")
+
+add_executable(evoik-cli cli/main.cpp)
 set_target_properties(evoik-cli PROPERTIES OUTPUT_NAME evoik)
-target_link_libraries(evoik-cli PRIVATE evoik CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(evoik-cli PRIVATE evoik_cli_core)
+
+# The C interface (evoik/evoik.h): a shared library exporting the evoik_*
+# functions only (the C++ libraries inside it stay hidden), for foreign-function
+# callers (Python's ctypes) and C programs.
+add_library(evoik_c SHARED capi/c_api.cpp)
+add_library(evoik::evoik_c ALIAS evoik_c)
+target_include_directories(evoik_c PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(evoik_c PRIVATE evoik_cli_core)
+set_target_properties(evoik_c PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  VERSION ${PROJECT_VERSION} SOVERSION 1)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # the C++ inside (ours, the standard library's templates) stays local
+  target_link_options(evoik_c PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/capi/evoik_c.map)
+  set_property(TARGET evoik_c APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/capi/evoik_c.map)
+endif()
 
 # install: headers, library, CLI and a CMake package (find_package(evoik))
 install(DIRECTORY include/evoik DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS evoik EXPORT evoikTargets
+install(TARGETS evoik evoik_c EXPORT evoikTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS evoik-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

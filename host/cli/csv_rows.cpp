@@ -174,18 +174,22 @@ std::string row_pose(const RobotModel& robot, const std::vector<double>& v, Eige
   } else {
     const Eigen::Quaterniond q = columns.rotation == Rotation::QuatXyzw ? Eigen::Quaterniond(v[6], v[3], v[4], v[5])
                                                                          : Eigen::Quaterniond(v[3], v[4], v[5], v[6]);
-    const double norm = q.norm();
-    if (!(std::abs(norm - 1.0) <= kQuaternionNormSlack)) {
-      std::ostringstream s;
-      s << "expected a unit quaternion (" << columns.list().substr(6) << ", norm 1 within " << kQuaternionNormSlack << "), found norm "
-        << norm;
-      return s.str();
-    }
     T = Eigen::Isometry3d::Identity();
-    T.linear() = q.normalized().toRotationMatrix();
+    if (std::string why = unit_quaternion_rotation(q, columns.list().substr(6), T.linear()); !why.empty()) return why;
     T.translation() = p;
   }
   return target_problem(T);
+}
+
+std::string unit_quaternion_rotation(const Eigen::Quaterniond& q, const std::string& names, Eigen::Ref<Eigen::Matrix3d> R) {
+  const double norm = q.norm();
+  if (!(std::abs(norm - 1.0) <= kQuaternionNormSlack)) {
+    std::ostringstream s;
+    s << "expected a unit quaternion (" << names << ", norm 1 within " << kQuaternionNormSlack << "), found norm " << norm;
+    return s.str();
+  }
+  R = q.normalized().toRotationMatrix();
+  return {};
 }
 
 }  // namespace evoik::cli

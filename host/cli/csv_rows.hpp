@@ -79,5 +79,9 @@ std::string joints_from_values(const RobotModel& robot, const std::vector<double
                                Eigen::VectorXd& q);
 /// How far a quaternion's norm may be from 1 (rounding of printed values).
 inline constexpr double kQuaternionNormSlack = 1e-3;
+/// The rotation of a quaternion whose norm is within kQuaternionNormSlack of 1
+/// (normalised) into R: empty, or "expected a unit quaternion (NAMES, norm 1
+/// within 0.001), found norm N" (NaN components included).
+std::string unit_quaternion_rotation(const Eigen::Quaterniond& q, const std::string& names, Eigen::Ref<Eigen::Matrix3d> R);
 
 }  // namespace evoik::cli

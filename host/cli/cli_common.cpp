@@ -1,0 +1,155 @@
+// Shared pieces of the evoik CLI (cli_common.hpp): parsing of lists, joints
+// and targets, units and JSON of results, used by the subcommands and by the
+// C interface (host/capi).
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "evoik/errors.hpp"
+#include "evoik/kinematics.hpp"
+#include "evoik/pose.hpp"
+#include "cli_common.hpp"
+
+using evoik::InputError;
+using json = nlohmann::json;
+
+namespace evoik::cli {
+
+std::vector<double> parse_list(const std::string& flag, const std::string& text, int expected,
+                               const std::string& what) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const char* b = item.c_str();
+    char* e = nullptr;
+    const double x = std::strtod(b, &e);
+    while (e && *e && std::isspace(static_cast<unsigned char>(*e))) ++e;
+    if (item.empty() || e == b || *e != '\0' || !std::isfinite(x))
+      throw InputError(flag + ": expected " + what + ", found " + quote_value(item) + " in " + quote_value(text));
+    v.push_back(x);
+  }
+  if (!text.empty() && text.back() == ',') throw InputError(flag + ": expected " + what + ", found a trailing comma in " + quote_value(text));
+  if (expected >= 0 && static_cast<int>(v.size()) != expected)
+    throw InputError(flag + ": expected " + std::to_string(expected) + " values (" + what + "), found " +
+                     std::to_string(v.size()) + " in " + quote_value(text));
+  return v;
+}
+
+std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, bool ignore_revolute_limits) {
+  for (int i = 0; i < robot.dof(); ++i) {
+    const Joint& j = robot.joint(i);
+    if (!j.limited || (ignore_revolute_limits && j.type == JointType::Revolute)) continue;
+    if (q[i] < j.min - 1e-12 || q[i] > j.max + 1e-12) {
+      std::ostringstream s;
+      const double k = robot.joint_unit_scale(i);
+      s << "expected q" << i + 1 << " within [" << j.min / k << ", " << j.max / k << "], found " << q[i] / k;
+      return s.str();
+    }
+  }
+  return "";
+}
+
+std::string quote_value(const std::string& text) {
+  bool cut = false;
+  const std::string shown = "'" + printable(text, 40, &cut) + "'";
+  return cut ? shown + " (" + std::to_string(text.size()) + " characters)" : shown;
+}
+
+Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, const std::string& text,
+                             bool ignore_revolute_limits) {
+  const std::vector<double> v = parse_list(flag, text, robot.dof(),
+                                           "joint values q1,...,q" + std::to_string(robot.dof()) + " in " + joint_units(robot));
+  Eigen::VectorXd q;
+  if (const std::string why = joints_from_values(robot, v, ignore_revolute_limits, q); !why.empty()) throw InputError(flag + ": " + why);
+  return q;
+}
+
+std::string joint_units(const RobotModel& robot) {
+  std::string s;
+  bool rev = false, pri = false;
+  for (const auto& j : robot.joints()) (j.type == JointType::Revolute ? rev : pri) = true;
+  if (rev) s += robot.declared_units().angle_name() + " (revolute)";
+  if (pri) s += std::string(rev ? ", " : "") + robot.declared_units().length_name() + " (prismatic)";
+  return s;
+}
+
+Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag, const std::string& text, bool position_only,
+                               const PoseColumns& columns) {
+  const auto u = robot.declared_units();
+  const std::string what = columns.describe(u);
+  const std::size_t n = columns.count();
+  std::vector<double> v = parse_list(flag, text, position_only ? -1 : static_cast<int>(n), what);
+  if (position_only && v.size() != 3 && v.size() != n)
+    throw InputError(flag + ": expected 3 values (x,y,z in " + u.length_name() + ") or " + std::to_string(n) + " (" + what +
+                     "), found " + std::to_string(v.size()) + " in " + quote_value(text));
+  Eigen::Isometry3d T;  // (x,y,z alone, position only: the rotation is not used)
+  if (const std::string why = pose_from_values(robot, v, T, columns); !why.empty()) throw InputError(flag + ": " + why);
+  return T;
+}
+
+void add_rotation_option(CLI::App* sub, std::string& value) {
+  sub->add_option("--rotation", value,
+                  "how targets give their rotation: zyx (default: a,b,c, ZYX angles in the robot's angle unit), quat-xyzw "
+                  "(qx,qy,qz,qw, a unit quaternion vector part first, as ROS and tf2) or quat-wxyz (qw,qx,qy,qz, scalar first)")
+      ->check(CLI::IsMember({"zyx", "quat-xyzw", "quat-wxyz"}));
+}
+
+std::string json_text(const json& j) { return j.dump(2, ' ', false, json::error_handler_t::replace); }
+
+json units_json(const RobotModel& robot) {
+  return {{"length", robot.declared_units().length_name()}, {"angle", robot.declared_units().angle_name()}};
+}
+
+json pose_json(const RobotModel& robot, const Eigen::Isometry3d& T) {
+  const auto u = robot.declared_units();
+  const Eigen::Vector3d p = T.translation() / u.metres_per_unit();
+  const Eigen::Vector3d zyx = zyx_from_rotation(T.linear()) / u.radians_per_unit();
+  json m = json::array();
+  for (int r = 0; r < 4; ++r) {
+    json row = json::array();
+    for (int c = 0; c < 4; ++c) row.push_back(c == 3 && r < 3 ? T.matrix()(r, c) / u.metres_per_unit() : T.matrix()(r, c));
+    m.push_back(row);
+  }
+  // the unit quaternion with w >= 0 (q and -q are the same rotation), vector part first
+  Eigen::Quaterniond q(T.linear());
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  return {{"position", {p[0], p[1], p[2]}},
+          {"zyx", {zyx[0], zyx[1], zyx[2]}},
+          {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}},
+          {"matrix", m}};
+}
+
+json result_json(const RobotModel& robot, const Result& res, bool several) {
+  const Eigen::VectorXd q = robot.joints_to_declared(res.joints);
+  json out = {{"converged", res.converged()},
+              {"status", to_string(res.status)},
+              {"generations", res.generations},
+              {"joints", std::vector<double>(q.data(), q.data() + q.size())},
+              {"position_error_mm", res.position_error_mm},
+              {"orientation_error_deg", res.orientation_error_deg}};
+  if (several) {
+    json all = json::array();
+    for (const Solution& x : res.solutions) {
+      const Eigen::VectorXd d = robot.joints_to_declared(x.joints);
+      all.push_back({{"joints", std::vector<double>(d.data(), d.data() + d.size())},
+                     {"position_error_mm", x.position_error_mm},
+                     {"orientation_error_deg", x.orientation_error_deg},
+                     {"generation", x.generation}});
+    }
+    out["solutions"] = all;
+  }
+  return out;
+}
+
+std::string format_vector(const Eigen::VectorXd& v, int precision) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(precision);
+  for (Eigen::Index i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
+  return s.str();
+}
+
+}  // namespace evoik::cli

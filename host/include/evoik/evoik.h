@@ -1,0 +1,120 @@
+/* evoik's C interface: the solver behind a stable C ABI (libevoik_c.so), for
+ * callers through a foreign-function interface (Python's ctypes, Julia's
+ * ccall, Rust, MATLAB) and for C programs. C99 and C++.
+ *
+ * Units are SI throughout, as in the C++ API: metres and radians, joints in
+ * rad (revolute) or m (prismatic). A pose is 7 doubles: x, y, z, then a unit
+ * quaternion qx, qy, qz, qw (vector part first, as ROS and SciPy write it); a
+ * quaternion whose norm is within 1e-3 of 1 is normalised, one farther off is
+ * bad input. Arrays are row-major: pose i at poses + 7 i, joints of problem i
+ * at joints + dof i.
+ *
+ * Errors: every function that can fail returns an evoik_error code and leaves
+ * a one-line message for evoik_last_error() (per thread); on an error nothing
+ * is written to the output arrays. A target that is not reached is no error:
+ * its status says why, and its joints are the best pose found.
+ *
+ * A solver is not safe to use from two threads at once; make one per thread
+ * (each has its own backend), or let one solve a batch: the batch is what
+ * runs in parallel (on the threads backend's workers, or on an OpenCL device).
+ */
+#ifndef EVOIK_EVOIK_H
+#define EVOIK_EVOIK_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#if defined(__GNUC__) || defined(__clang__)
+#define EVOIK_C_EXPORT __attribute__((visibility("default")))
+#else
+#define EVOIK_C_EXPORT
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** The version of this interface: functions are only ever added. */
+#define EVOIK_C_API_VERSION 1
+
+/** Return codes, the same numbers as the CLI's exit codes. */
+enum evoik_error {
+  EVOIK_OK = 0,
+  EVOIK_BAD_INPUT = 2,   /**< a bad argument, option, robot file, target or start */
+  EVOIK_NO_DEVICE = 3,   /**< no usable OpenCL device (the message names the fix) */
+  EVOIK_INTERNAL = 4     /**< a bug: please report it */
+};
+
+/** Per target: why its solve ended. */
+enum evoik_status {
+  EVOIK_CONVERGED = 0,       /**< within both tolerances */
+  EVOIK_GENERATION_CAP = 1,  /**< max-generations reached; the best pose found */
+  EVOIK_OUT_OF_REACH = 2,    /**< beyond the chain's reach; the best pose found */
+  EVOIK_TIME_LIMIT = 3       /**< time-limit-ms ran out; the best pose found */
+};
+
+typedef struct evoik_solver evoik_solver;
+
+/** "0.1.0": the library's version. */
+EVOIK_C_EXPORT const char* evoik_version(void);
+
+/** The message of the last failed call on this thread ("" when none). */
+EVOIK_C_EXPORT const char* evoik_last_error(void);
+
+/**
+ * A solver for a robot: a catalog name ("puma560") or a robot file's path.
+ * options: NULL for the defaults, or a JSON object whose keys are the CLI's
+ * solver flags without the dashes, with the CLI's defaults and checks:
+ * "backend" ("threads" | "opencl" | "auto"), "threads", "device",
+ * "precision" ("float" | "double"), "method" ("evoik" | "paper"),
+ * "population", "parents", "noise", "tol-pos" (mm), "tol-ori" (deg),
+ * "weight-pos", "weight-ori", "max-generations", "seed" (0 to 2^64 - 1),
+ * "orientation" ("full" | "z-axis" | "none"), "ignore-limits" (true | false),
+ * "time-limit-ms" (solves of one target only). An unknown key, a value of the
+ * wrong type and a flag that the chosen backend ignores are bad input.
+ * On success *solver is the new solver (free it with evoik_solver_destroy);
+ * on an error it is set to NULL.
+ */
+EVOIK_C_EXPORT int evoik_solver_create(evoik_solver** solver, const char* robot, const char* options);
+
+/** Frees the solver (NULL is fine). */
+EVOIK_C_EXPORT void evoik_solver_destroy(evoik_solver* solver);
+
+/** Joints of the solver's robot (0 for NULL). */
+EVOIK_C_EXPORT int evoik_dof(const evoik_solver* solver);
+
+/** The backend, e.g. "threads (2 workers, double, avx512)" (valid until the solver is destroyed; "" for NULL). */
+EVOIK_C_EXPORT const char* evoik_backend_description(const evoik_solver* solver);
+
+/**
+ * The joint limits (dof values each; SI). A joint without limits (a
+ * continuous revolute joint, or any revolute joint with "ignore-limits") has
+ * -INFINITY and +INFINITY. home: the robot's home joints. Any pointer may be
+ * NULL.
+ */
+EVOIK_C_EXPORT int evoik_joint_limits(const evoik_solver* solver, double* min, double* max, double* home);
+
+/** Tool poses of `count` joint vectors (count x dof) into poses (count x 7). Joints outside the limits are bad input. */
+EVOIK_C_EXPORT int evoik_fk(const evoik_solver* solver, size_t count, const double* joints, double* poses);
+
+/**
+ * Inverse kinematics of `count` targets (count x 7 poses).
+ * starts: count x dof start joints, or NULL for the robot's home.
+ * first_id: problem i has id first_id + i, which keys its random numbers, so
+ *   that the same id, target and start give the same answer in any call and
+ *   at any thread count (and as `evoik batch` gives row first_id + i with the
+ *   same flags). first_id + count must not pass 2^32.
+ * joints: count x dof answers (required). status (evoik_status), generations,
+ * position_error_mm and orientation_error_deg: count values each, or NULL.
+ * The targets are solved in chunks of the backend's preferred batch (the
+ * GPU's memory bounds a chunk, not the call). Returns EVOIK_OK when every
+ * target was solved, converged or not.
+ */
+EVOIK_C_EXPORT int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const double* starts, uint32_t first_id,
+                double* joints, int* status, int* generations, double* position_error_mm, double* orientation_error_deg);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* EVOIK_EVOIK_H */

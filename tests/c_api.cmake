@@ -1,0 +1,27 @@
+# The C interface from C and from Python: tests/c_api/example.c built as C99
+# against libevoik_c.so and run; tests/c_api/example.py run with the Python 3
+# interpreter where one is found (ctypes, no other module). Included by
+# tests/CMakeLists.txt.
+enable_language(C)
+add_executable(evoik_c_example ${CMAKE_CURRENT_SOURCE_DIR}/c_api/example.c)
+set_target_properties(evoik_c_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(evoik_c_example PRIVATE -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(evoik_c_example PRIVATE evoik_c m)
+add_test(NAME c_api.example_c COMMAND evoik_c_example)
+set_tests_properties(c_api.example_c PROPERTIES PASS_REGULAR_EXPRESSION "batch: 1000 of 1000 converged" LABELS c_api)
+
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME c_api.example_python
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/c_api/example.py $<TARGET_FILE:evoik_c>)
+  set_tests_properties(c_api.example_python PROPERTIES PASS_REGULAR_EXPRESSION "500 of 500 converged" LABELS c_api)
+else()
+  message(STATUS "evoik tests: no Python 3 interpreter: tests/c_api/example.py is not run (apt-get install python3)")
+endif()
+
+# only the interface's functions are exported
+if(CMAKE_NM)
+  add_test(NAME c_api.exports COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:evoik_c> -DNM=${CMAKE_NM}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/c_api/exports.cmake)
+  set_tests_properties(c_api.exports PROPERTIES LABELS c_api)
+endif()

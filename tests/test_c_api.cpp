@@ -1,0 +1,334 @@
+// The C interface (evoik/evoik.h, libevoik_c.so) against the C++ solver it
+// wraps: the same answers bit for bit for the same ids and options, its FK
+// against the reference, its options parsed as the CLI's flags, and every
+// error a code and a message with nothing written.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "evoik/evoik.h"
+#include "evoik/kinematics.hpp"
+#include "evoik/robot_file.hpp"
+#include "evoik/solver.hpp"
+#include "evoik/threads_backend.hpp"
+#include "test_helpers.hpp"
+#if EVOIK_HAS_OPENCL
+#include "opencl_test_support.hpp"
+#endif
+
+namespace evoik {
+namespace {
+
+struct SolverDeleter {
+  void operator()(evoik_solver* s) const { evoik_solver_destroy(s); }
+};
+using CSolver = std::unique_ptr<evoik_solver, SolverDeleter>;
+
+CSolver make(const char* robot, const char* options) {
+  evoik_solver* s = nullptr;
+  EXPECT_EQ(evoik_solver_create(&s, robot, options), EVOIK_OK) << robot << " " << (options ? options : "NULL") << ": " << evoik_last_error();
+  return CSolver(s);
+}
+
+/// The message of a call that must fail with `code`, checked to contain `part`.
+::testing::AssertionResult fails(int rc, int code, const std::string& part) {
+  const std::string message = evoik_last_error();
+  if (rc != code) return ::testing::AssertionFailure() << "returned " << rc << ", expected " << code << " (" << message << ")";
+  if (message.find(part) == std::string::npos)
+    return ::testing::AssertionFailure() << "message '" << message << "' does not contain '" << part << "'";
+  return ::testing::AssertionSuccess();
+}
+
+::testing::AssertionResult create_fails(const char* robot, const char* options, const std::string& part, int code = EVOIK_BAD_INPUT) {
+  evoik_solver* s = reinterpret_cast<evoik_solver*>(&code);  // set to NULL on an error
+  const int rc = evoik_solver_create(&s, robot, options);
+  CSolver owned(rc == EVOIK_OK ? s : nullptr);
+  if (rc == EVOIK_OK) return ::testing::AssertionFailure() << "created a solver for " << (options ? options : "NULL");
+  if (s) return ::testing::AssertionFailure() << "*solver not set to NULL on an error";
+  return fails(rc, code, part);
+}
+
+/// x, y, z, qx, qy, qz, qw of a pose.
+std::vector<double> pose7(const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond q(T.linear());
+  return {T.translation().x(), T.translation().y(), T.translation().z(), q.x(), q.y(), q.z(), q.w()};
+}
+
+struct Targets {
+  std::vector<ProblemSetup> problems;
+  std::vector<double> poses;  ///< count x 7
+};
+
+Targets random_targets(const RobotModel& r, int count, std::uint32_t first_id, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  Targets t;
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Isometry3d T = tool_pose(r, test::random_joints(r, rng));
+    const std::vector<double> p = pose7(T);
+    t.poses.insert(t.poses.end(), p.begin(), p.end());
+    // the pose as the interface reads it back (a unit quaternion, normalised)
+    Eigen::Isometry3d back = Eigen::Isometry3d::Identity();
+    back.linear() = Eigen::Quaterniond(p[6], p[3], p[4], p[5]).normalized().toRotationMatrix();
+    back.translation() = T.translation();
+    t.problems.push_back({first_id + static_cast<std::uint32_t>(i), back, r.home()});
+  }
+  return t;
+}
+
+TEST(CApi, VersionAndRobot) {
+  EXPECT_STREQ(evoik_version(), EVOIK_VERSION_STRING);
+  CSolver s = make("puma560", nullptr);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(evoik_dof(s.get()), 6);
+  EXPECT_NE(std::string(evoik_backend_description(s.get())).find("threads"), std::string::npos) << evoik_backend_description(s.get());
+  EXPECT_EQ(evoik_dof(nullptr), 0);
+  EXPECT_STREQ(evoik_backend_description(nullptr), "");
+  const std::string path = std::string(EVOIK_SOURCE_DIR) + "/host/robots/scara.yaml";
+  CSolver by_path = make(path.c_str(), nullptr);
+  ASSERT_TRUE(by_path);
+  EXPECT_EQ(evoik_dof(by_path.get()), 4);
+}
+
+// The same ids, targets and options: the C++ solver's answers, bit for bit.
+TEST(CApi, SolveGivesTheSolversAnswers) {
+  for (const char* options : {static_cast<const char*>(nullptr),
+                              "{\"tol-pos\": 0.01, \"tol-ori\": 0.001, \"max-generations\": 300, \"seed\": 77, \"threads\": 1}",
+                              "{\"method\": \"paper\", \"noise\": 0.25, \"ignore-limits\": true, \"seed\": \"18446744073709551615\"}"}) {
+    CSolver s = make("kuka", options);
+    ASSERT_TRUE(s);
+    const RobotModel r = load_catalog_robot("kuka");
+    SolverOptions o;
+    o.precision = Precision::Float;  // the CLI's default (the threads backend computes in double either way)
+    if (options && std::string(options).find("tol-pos") != std::string::npos) {
+      o.tolerance_position_mm = 0.01;
+      o.tolerance_orientation_deg = 0.001;
+      o.max_generations = 300;
+      o.seed = 77;
+    } else if (options) {
+      o.method = Method::Paper;
+      o.noise = 0.25;
+      o.joint_limits = false;
+      o.seed = std::numeric_limits<std::uint64_t>::max();
+    }
+    const Targets t = random_targets(r, 40, 1000, 5);
+    const std::vector<Result> ref = Solver(r, o, make_threads_backend(2)).solve_batch(t.problems);
+    const std::size_t n = 6, count = t.problems.size();
+    std::vector<double> q(count * n), ep(count), eo(count);
+    std::vector<int> status(count), gens(count);
+    ASSERT_EQ(evoik_solve(s.get(), count, t.poses.data(), nullptr, 1000, q.data(), status.data(), gens.data(), ep.data(), eo.data()), EVOIK_OK)
+        << evoik_last_error();
+    int converged = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::string which = std::string(options ? options : "defaults") + ", target " + std::to_string(i);
+      EXPECT_EQ(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(q.data() + n * i, 6)), ref[i].joints) << which;
+      const int expected = ref[i].status == Status::Converged       ? EVOIK_CONVERGED
+                           : ref[i].status == Status::GenerationCap ? EVOIK_GENERATION_CAP
+                           : ref[i].status == Status::OutOfReach    ? EVOIK_OUT_OF_REACH
+                                                                    : EVOIK_TIME_LIMIT;
+      EXPECT_EQ(status[i], expected) << which;
+      EXPECT_EQ(gens[i], ref[i].generations) << which;
+      EXPECT_EQ(ep[i], ref[i].position_error_mm) << which;
+      EXPECT_EQ(eo[i], ref[i].orientation_error_deg) << which;
+      converged += status[i] == EVOIK_CONVERGED;
+    }
+    EXPECT_GE(converged, 36) << (options ? options : "defaults");
+    // outputs other than the joints are optional; starts given explicitly (home) change nothing
+    std::vector<double> starts, q2(count * n);
+    for (std::size_t i = 0; i < count; ++i) starts.insert(starts.end(), r.home().data(), r.home().data() + 6);
+    ASSERT_EQ(evoik_solve(s.get(), count, t.poses.data(), starts.data(), 1000, q2.data(), nullptr, nullptr, nullptr, nullptr), EVOIK_OK);
+    EXPECT_EQ(q2, q);
+  }
+}
+
+TEST(CApi, StatusOfAnUnreachableTargetAndTheTimeLimit) {
+  CSolver s = make("puma560", "{\"max-generations\": 30}");
+  ASSERT_TRUE(s);
+  const double far[7] = {5.0, 0, 0, 0, 0, 0, 1};  // 5 m: beyond the Puma's reach
+  const double near_edge[7] = {0.5, 0.5, 0.5, 0, 0, 0, 1};
+  double q[6];
+  int status = -1, gens = 0;
+  ASSERT_EQ(evoik_solve(s.get(), 1, far, nullptr, 0, q, &status, &gens, nullptr, nullptr), EVOIK_OK);
+  EXPECT_EQ(status, EVOIK_OUT_OF_REACH);
+  ASSERT_EQ(evoik_solve(s.get(), 1, near_edge, nullptr, 0, q, &status, &gens, nullptr, nullptr), EVOIK_OK);
+  EXPECT_TRUE(status == EVOIK_GENERATION_CAP || status == EVOIK_CONVERGED) << status;
+  // a time limit of a microsecond ends the solve after its first generation
+  CSolver limited = make("puma560", "{\"time-limit-ms\": 0.001, \"max-generations\": 100000}");
+  ASSERT_TRUE(limited);
+  ASSERT_EQ(evoik_solve(limited.get(), 1, near_edge, nullptr, 0, q, &status, &gens, nullptr, nullptr), EVOIK_OK) << evoik_last_error();
+  EXPECT_TRUE(status == EVOIK_TIME_LIMIT || status == EVOIK_CONVERGED) << status;
+  const double two[14] = {0.5, 0.5, 0.5, 0, 0, 0, 1, 0.4, 0.4, 0.4, 0, 0, 0, 1};
+  double q2[12];
+  EXPECT_TRUE(fails(evoik_solve(limited.get(), 2, two, nullptr, 0, q2, nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
+                    "time-limit-ms: applies to solves of one target (count 1)"));
+}
+
+TEST(CApi, ForwardKinematicsAndLimits) {
+  CSolver s = make("scara", nullptr);
+  ASSERT_TRUE(s);
+  const RobotModel r = load_catalog_robot("scara");
+  std::mt19937_64 rng(3);
+  std::vector<double> q, poses(5 * 7);
+  for (int i = 0; i < 5; ++i) {
+    const Eigen::VectorXd x = test::random_joints(r, rng);
+    q.insert(q.end(), x.data(), x.data() + 4);
+  }
+  ASSERT_EQ(evoik_fk(s.get(), 5, q.data(), poses.data()), EVOIK_OK) << evoik_last_error();
+  for (int i = 0; i < 5; ++i) {
+    const double* p = poses.data() + 7 * i;
+    EXPECT_GE(p[6], 0.0) << "w >= 0";
+    EXPECT_NEAR(std::hypot(std::hypot(p[3], p[4]), std::hypot(p[5], p[6])), 1.0, 1e-12);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::Quaterniond(p[6], p[3], p[4], p[5]).toRotationMatrix();
+    T.translation() << p[0], p[1], p[2];
+    EXPECT_POSE_NEAR(T, tool_pose(r, Eigen::Map<const Eigen::VectorXd>(q.data() + 4 * i, 4)), 1e-12, 1e-12) << i;
+  }
+  std::vector<double> mn(4), mx(4), home(4, -1);
+  ASSERT_EQ(evoik_joint_limits(s.get(), mn.data(), mx.data(), home.data()), EVOIK_OK);
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_EQ(mn[j], r.joint(j).min);
+    EXPECT_EQ(mx[j], r.joint(j).max);
+    EXPECT_EQ(home[j], r.home()[j]);
+  }
+  ASSERT_EQ(evoik_joint_limits(s.get(), nullptr, mx.data(), nullptr), EVOIK_OK);
+  // without revolute limits: +-inf for the revolute joints, the quill's stroke kept
+  CSolver free = make("scara", "{\"ignore-limits\": true}");
+  ASSERT_TRUE(free);
+  ASSERT_EQ(evoik_joint_limits(free.get(), mn.data(), mx.data(), nullptr), EVOIK_OK);
+  for (int j = 0; j < 4; ++j) {
+    if (r.joint(j).type == JointType::Revolute) {
+      EXPECT_EQ(mn[j], -std::numeric_limits<double>::infinity());
+      EXPECT_EQ(mx[j], std::numeric_limits<double>::infinity());
+    } else {
+      EXPECT_EQ(mn[j], r.joint(j).min);
+    }
+  }
+  // joints outside the limits, or not finite: bad input, nothing written
+  std::vector<double> bad = q, out(5 * 7, 42.0);
+  bad[4 * 3 + 2] = 10.0;  // joint 3 (the quill) of configuration 3, 10 m
+  EXPECT_TRUE(fails(evoik_fk(s.get(), 5, bad.data(), out.data()), EVOIK_BAD_INPUT, "joints 3: expected q3 within ["));
+  bad[4 * 3 + 2] = std::nan("");
+  EXPECT_TRUE(fails(evoik_fk(s.get(), 5, bad.data(), out.data()), EVOIK_BAD_INPUT, "joints 3: expected q3"));
+  for (double v : out) EXPECT_EQ(v, 42.0);
+  EXPECT_TRUE(fails(evoik_fk(nullptr, 1, q.data(), out.data()), EVOIK_BAD_INPUT, "solver: expected a pointer, found NULL"));
+  EXPECT_TRUE(fails(evoik_fk(s.get(), 1, nullptr, out.data()), EVOIK_BAD_INPUT, "joints: expected a pointer"));
+  EXPECT_EQ(evoik_fk(s.get(), 0, nullptr, nullptr), EVOIK_OK) << "nothing to do";
+}
+
+TEST(CApi, OptionsAreTheCliFlags) {
+  EXPECT_TRUE(create_fails("puma560", "{\"tol_pos\": 1}", "options: expected one of "));
+  EXPECT_TRUE(create_fails("puma560", "{\"tol_pos\": 1}", "tol-pos"));  // the list names the keys
+  EXPECT_TRUE(create_fails("puma560", "{\"solutions\": 4}", "one answer per target"));
+  EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": \"1\"}", "options: tol-pos: expected a number, found \"1\""));
+  EXPECT_TRUE(create_fails("puma560", "{\"ignore-limits\": 1}", "options: ignore-limits: expected true or false"));
+  EXPECT_TRUE(create_fails("puma560", "{\"backend\": 1}", "options: backend: expected a string"));
+  EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 1,}", "options: expected a JSON object, found text that is not JSON"));
+  EXPECT_TRUE(create_fails("puma560", "[1, 2]", "options: expected a JSON object, found array"));
+  // the CLI's own checks and messages
+  EXPECT_TRUE(create_fails("puma560", "{\"population\": 0}", "population: expected 1 to 4096, found 0"));
+  EXPECT_TRUE(create_fails("puma560", "{\"noise\": 0.3}", "--noise: applies to --method paper"));
+  EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"threads\", \"device\": \"0\"}", "--device: applies to the OpenCL backend"));
+  EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"gpu\"}", "--backend"));
+  EXPECT_TRUE(create_fails("puma560", "{\"seed\": -1}", "--seed"));
+  EXPECT_TRUE(create_fails("puma560", "{\"orientation\": \"none\", \"tol-ori\": 1}", "--tol-ori: does not apply with --orientation none"));
+  EXPECT_TRUE(create_fails("nope", nullptr, "nope"));
+  EXPECT_TRUE(create_fails(nullptr, nullptr, "robot: expected a pointer, found NULL"));
+  EXPECT_EQ(evoik_solver_create(nullptr, "puma560", nullptr), EVOIK_BAD_INPUT);
+  EXPECT_NE(std::string(evoik_last_error()).find("solver: expected a pointer"), std::string::npos) << evoik_last_error();
+  CSolver ok = make("puma560", "{}");
+  EXPECT_TRUE(ok);
+  CSolver none = make("puma560", "{\"orientation\": \"none\", \"tol-pos\": 0.5}");
+  ASSERT_TRUE(none);
+  const double target[7] = {0.3, 0.2, 0.4, 0.3, 0.1, 0.2, 0.9};  // the rotation is not asked for
+  double q[6];
+  int status = -1;
+  const double norm = std::sqrt(0.3 * 0.3 + 0.1 * 0.1 + 0.2 * 0.2 + 0.9 * 0.9);
+  double unit[7];
+  std::copy(target, target + 7, unit);
+  for (int k = 3; k < 7; ++k) unit[k] /= norm;
+  ASSERT_EQ(evoik_solve(none.get(), 1, unit, nullptr, 0, q, &status, nullptr, nullptr, nullptr), EVOIK_OK) << evoik_last_error();
+  EXPECT_EQ(status, EVOIK_CONVERGED);
+  const Eigen::Vector3d p = tool_pose(load_catalog_robot("puma560"), Eigen::Map<const Eigen::VectorXd>(q, 6)).translation();
+  EXPECT_LE((p - Eigen::Vector3d(0.3, 0.2, 0.4)).norm() * 1000.0, 0.5 * 1.01);
+}
+
+TEST(CApi, BadTargetsAndStartsWriteNothing) {
+  CSolver s = make("puma560", nullptr);
+  ASSERT_TRUE(s);
+  const RobotModel r = load_catalog_robot("puma560");
+  Targets t = random_targets(r, 4, 0, 9);
+  std::vector<double> q(4 * 6, 42.0);
+  std::vector<int> status(4, 42);
+  const auto untouched = [&] {
+    for (double v : q) EXPECT_EQ(v, 42.0);
+    for (int v : status) EXPECT_EQ(v, 42);
+  };
+  std::vector<double> bad = t.poses;
+  bad[7 * 2 + 6] = 2.0;  // target 2: |q| far from 1
+  EXPECT_TRUE(fails(evoik_solve(s.get(), 4, bad.data(), nullptr, 0, q.data(), status.data(), nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
+                    "target 2: expected a unit quaternion (qx,qy,qz,qw, norm 1 within 0.001), found norm"));
+  untouched();
+  bad = t.poses;
+  bad[7 * 3 + 1] = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(fails(evoik_solve(s.get(), 4, bad.data(), nullptr, 0, q.data(), status.data(), nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
+                    "target 3: expected 7 finite numbers"));
+  bad = t.poses;
+  bad[7 * 1 + 0] = 2e6;  // 2,000 km
+  EXPECT_TRUE(fails(evoik_solve(s.get(), 4, bad.data(), nullptr, 0, q.data(), status.data(), nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
+                    "target 1: expected a position within"));
+  std::vector<double> starts(4 * 6, 0.0);
+  starts[6 * 2 + 0] = 10.0;  // 10 rad on joint 1 (limits +-160 deg)
+  EXPECT_TRUE(fails(evoik_solve(s.get(), 4, t.poses.data(), starts.data(), 0, q.data(), status.data(), nullptr, nullptr, nullptr),
+                    EVOIK_BAD_INPUT, "start 2: expected joint values within the limits"));
+  EXPECT_TRUE(fails(evoik_solve(s.get(), 2, t.poses.data(), nullptr, 0xFFFFFFFFu, q.data(), nullptr, nullptr, nullptr, nullptr),
+                    EVOIK_BAD_INPUT, "first_id: expected first_id + count within 2^32"));
+  EXPECT_TRUE(fails(evoik_solve(s.get(), 4, t.poses.data(), nullptr, 0, nullptr, nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
+                    "joints: expected a pointer"));
+  EXPECT_TRUE(fails(evoik_solve(nullptr, 4, t.poses.data(), nullptr, 0, q.data(), nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
+                    "solver: expected a pointer"));
+  untouched();
+  // the last id a problem may have
+  ASSERT_EQ(evoik_solve(s.get(), 1, t.poses.data(), nullptr, 0xFFFFFFFFu, q.data(), status.data(), nullptr, nullptr, nullptr), EVOIK_OK)
+      << evoik_last_error();
+  EXPECT_EQ(status[0], EVOIK_CONVERGED);
+}
+
+TEST(CApi, TheLastErrorIsPerThread) {
+  EXPECT_TRUE(create_fails("puma560", "{\"bogus\": 1}", "bogus"));
+  std::string other = "unset";
+  std::thread([&] { other = evoik_last_error(); }).join();
+  EXPECT_EQ(other, "") << "a thread without a failed call";
+  EXPECT_NE(std::string(evoik_last_error()).find("bogus"), std::string::npos);
+}
+
+#if EVOIK_HAS_OPENCL
+TEST(CApi, OpenClBackend) {
+  EVOIK_NEED_OPENCL();
+  CSolver s = make("panda", "{\"backend\": \"opencl\"}");
+  ASSERT_TRUE(s);
+  EXPECT_NE(std::string(evoik_backend_description(s.get())).find("opencl"), std::string::npos) << evoik_backend_description(s.get());
+  const RobotModel r = load_catalog_robot("panda");
+  const Targets t = random_targets(r, 50, 0, 21);
+  std::vector<double> q(50 * 7);
+  std::vector<int> status(50);
+  ASSERT_EQ(evoik_solve(s.get(), 50, t.poses.data(), nullptr, 0, q.data(), status.data(), nullptr, nullptr, nullptr), EVOIK_OK)
+      << evoik_last_error();
+  SolverOptions o;
+  o.precision = Precision::Float;
+  for (int i = 0; i < 50; ++i) {
+    Result res;
+    res.status = status[static_cast<size_t>(i)] == EVOIK_CONVERGED ? Status::Converged : Status::GenerationCap;
+    res.joints = Eigen::Map<const Eigen::VectorXd>(q.data() + 7 * i, 7);
+    EXPECT_TRUE(test::solved(r, res, t.problems[static_cast<size_t>(i)].target, o, 1e-3, 1e-6)) << "target " << i;
+  }
+  EXPECT_TRUE(create_fails("panda", "{\"backend\": \"opencl\", \"device\": \"no-such-device\"}", "no-such-device", EVOIK_NO_DEVICE));
+}
+#endif
+
+}  // namespace
+}  // namespace evoik
