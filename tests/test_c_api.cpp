@@ -224,6 +224,8 @@ TEST(CApi, OptionsAreTheCliFlags) {
   EXPECT_TRUE(create_fails("puma560", "{\"tol_pos\": 1}", "options: expected one of "));
   EXPECT_TRUE(create_fails("puma560", "{\"tol_pos\": 1}", "tol-pos"));  // the list names the keys
   EXPECT_TRUE(create_fails("puma560", "{\"solutions\": 4}", "one answer per target"));
+  EXPECT_TRUE(create_fails("puma560", "{\"help\": true}", "found key 'help'"));
+  EXPECT_TRUE(create_fails("puma560", "{\"population\": 24.5}", "--population"));
   EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": \"1\"}", "options: tol-pos: expected a number, found \"1\""));
   EXPECT_TRUE(create_fails("puma560", "{\"ignore-limits\": 1}", "options: ignore-limits: expected true or false"));
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": 1}", "options: backend: expected a string"));

@@ -85,6 +85,8 @@ std::string case_name(const ParityCase& c) {
                          (c.orientation == Orientation::ZAxis ? "_z_axis" : c.orientation == Orientation::None ? "_position" : ""));
 }
 
+void PrintTo(const ParityCase& c, std::ostream* os) { *os << case_name(c); }
+
 class OpenClParity : public ::testing::TestWithParam<ParityCase> {};
 
 // Whole solves, threads (double) against OpenCL, 120 random reachable targets

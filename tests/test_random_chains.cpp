@@ -55,7 +55,8 @@ TEST(RandomChains, ForwardKinematicsAndJacobianAgainstPlainMatricesAndFiniteDiff
   for (int n : chain_sizes()) {
     for (int c = 0; c < 10; ++c, ++chains) {
       const RobotModel r = bench::random_chain(kRandomChainSeed, n, c);
-      prismatic += static_cast<int>(std::count(r.joint_types_string().begin(), r.joint_types_string().end(), 'P'));
+      const std::string types = r.joint_types_string();
+      prismatic += static_cast<int>(std::count(types.begin(), types.end(), 'P'));
       modified += r.convention() == DhConvention::Modified;
       std::mt19937_64 rng(static_cast<std::uint64_t>(100 * n + c));
       for (int k = 0; k < 3; ++k) {

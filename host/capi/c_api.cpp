@@ -64,6 +64,10 @@ evoik::Solver& solver_of(evoik_solver* s) {
   require(s, "solver");
   return *s->solver;
 }
+const evoik::Solver& solver_of(const evoik_solver* s) {
+  require(s, "solver");
+  return *s->solver;
+}
 
 /// Flags that give several solutions per target: not in this interface,
 /// which returns one answer per target.
@@ -71,6 +75,10 @@ bool several_solutions_flag(const std::string& key) {
   return key == "solutions" || key == "solution-generations" || key == "solution-separation" || key == "order" ||
          key == "nearest";
 }
+
+/// A key of the options object: a solver flag of the CLI, other than the
+/// several-solutions ones and CLI11's --help.
+bool option_key(const std::string& key) { return !several_solutions_flag(key) && key != "help"; }
 
 /// The solver flags of a JSON options object, parsed as the CLI parses them
 /// into `flags` (registered on `app`, which must outlive their use).
@@ -86,12 +94,11 @@ void parse_options(const char* text, CLI::App& app, evoik::cli::SolverFlags& fla
   if (!j.is_object()) throw InputError("options: expected a JSON object, found " + std::string(j.type_name()));
   std::vector<std::string> args;
   for (const auto& [key, value] : j.items()) {
-    const CLI::Option* opt = several_solutions_flag(key) ? nullptr : app.get_option_no_throw("--" + key);
+    const CLI::Option* opt = option_key(key) ? app.get_option_no_throw("--" + key) : nullptr;
     if (!opt) {
       std::string known;
       for (const CLI::Option* o : app.get_options())
-        if (o->get_lnames().size() == 1 && !several_solutions_flag(o->get_lnames()[0]) && o->get_lnames()[0] != "help")
-          known += (known.empty() ? "" : ", ") + o->get_lnames()[0];
+        if (o->get_lnames().size() == 1 && option_key(o->get_lnames()[0])) known += (known.empty() ? "" : ", ") + o->get_lnames()[0];
       throw InputError("options: expected one of " + known + ", found key '" + key + "'" +
                        (several_solutions_flag(key) ? " (the C interface returns one answer per target)" : ""));
     }
@@ -188,7 +195,7 @@ const char* evoik_backend_description(const evoik_solver* solver) { return solve
 
 int evoik_joint_limits(const evoik_solver* solver, double* min, double* max, double* home) {
   return guarded([&] {
-    const evoik::RobotModel& r = solver_of(const_cast<evoik_solver*>(solver)).robot();  // without revolute limits where ignore-limits
+    const evoik::RobotModel& r = solver_of(solver).robot();  // without revolute limits where ignore-limits
     const double inf = std::numeric_limits<double>::infinity();
     for (int i = 0; i < r.dof(); ++i) {
       const evoik::Joint& j = r.joint(i);
@@ -201,7 +208,7 @@ int evoik_joint_limits(const evoik_solver* solver, double* min, double* max, dou
 
 int evoik_fk(const evoik_solver* solver, size_t count, const double* joints, double* poses) {
   return guarded([&] {
-    const evoik::RobotModel& r = solver_of(const_cast<evoik_solver*>(solver)).robot();
+    const evoik::RobotModel& r = solver_of(solver).robot();
     if (count == 0) return;
     require(joints, "joints");
     require(poses, "poses");

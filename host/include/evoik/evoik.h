@@ -58,7 +58,7 @@ typedef struct evoik_solver evoik_solver;
 /** "0.1.0": the library's version. */
 EVOIK_C_EXPORT const char* evoik_version(void);
 
-/** The message of the last failed call on this thread ("" when none). */
+/** The message of the last failed call on this thread ("" when none); valid until the next failed call on it. */
 EVOIK_C_EXPORT const char* evoik_last_error(void);
 
 /**
