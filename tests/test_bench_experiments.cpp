@@ -212,7 +212,7 @@ TEST(BenchChains, EverySizeToleranceAndSolverCountsEveryTarget) {
       EXPECT_EQ(r.stats.generations.size(), 6u);
     } else {
       EXPECT_TRUE(r.stats.generations.empty()) << r.solver;
-      EXPECT_LE(r.stats.successes + r.stats.outside_limits, 6u) << r.solver;
+      EXPECT_EQ(r.stats.ok.size(), 6u) << r.solver;
     }
   }
   const nlohmann::json j = eb::chains_json(rows);

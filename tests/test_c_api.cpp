@@ -4,7 +4,9 @@
 // error a code and a message with nothing written.
 #include <gtest/gtest.h>
 
+#include <clocale>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <random>
@@ -147,25 +149,52 @@ TEST(CApi, SolveGivesTheSolversAnswers) {
 }
 
 TEST(CApi, StatusOfAnUnreachableTargetAndTheTimeLimit) {
-  CSolver s = make("puma560", "{\"max-generations\": 30}");
+  // the Scara turns its tool about z only: a tilted tool inside its reach is unreachable, and runs to the cap
+  CSolver s = make("scara", "{\"max-generations\": 30}");
   ASSERT_TRUE(s);
-  const double far[7] = {5.0, 0, 0, 0, 0, 0, 1};  // 5 m: beyond the Puma's reach
-  const double near_edge[7] = {0.5, 0.5, 0.5, 0, 0, 0, 1};
-  double q[6];
+  const double far[7] = {5.0, 0, 0, 0, 0, 0, 1};                  // 5 m: beyond the reach bound
+  const double tilted[7] = {0.4, 0.2, 0.1, 0.3826834, 0, 0, 0.9238795};  // 45 deg about x
+  double q[4];
   int status = -1, gens = 0;
   ASSERT_EQ(evoik_solve(s.get(), 1, far, nullptr, 0, q, &status, &gens, nullptr, nullptr), EVOIK_OK);
   EXPECT_EQ(status, EVOIK_OUT_OF_REACH);
-  ASSERT_EQ(evoik_solve(s.get(), 1, near_edge, nullptr, 0, q, &status, &gens, nullptr, nullptr), EVOIK_OK);
-  EXPECT_TRUE(status == EVOIK_GENERATION_CAP || status == EVOIK_CONVERGED) << status;
-  // a time limit of a microsecond ends the solve after its first generation
-  CSolver limited = make("puma560", "{\"time-limit-ms\": 0.001, \"max-generations\": 100000}");
+  ASSERT_EQ(evoik_solve(s.get(), 1, tilted, nullptr, 0, q, &status, &gens, nullptr, nullptr), EVOIK_OK);
+  EXPECT_EQ(status, EVOIK_GENERATION_CAP);
+  EXPECT_EQ(gens, 30);
+  // a time limit of a microsecond ends it after its first generation
+  CSolver limited = make("scara", "{\"time-limit-ms\": 0.001, \"max-generations\": 100000}");
   ASSERT_TRUE(limited);
-  ASSERT_EQ(evoik_solve(limited.get(), 1, near_edge, nullptr, 0, q, &status, &gens, nullptr, nullptr), EVOIK_OK) << evoik_last_error();
-  EXPECT_TRUE(status == EVOIK_TIME_LIMIT || status == EVOIK_CONVERGED) << status;
-  const double two[14] = {0.5, 0.5, 0.5, 0, 0, 0, 1, 0.4, 0.4, 0.4, 0, 0, 0, 1};
-  double q2[12];
+  ASSERT_EQ(evoik_solve(limited.get(), 1, tilted, nullptr, 0, q, &status, &gens, nullptr, nullptr), EVOIK_OK) << evoik_last_error();
+  EXPECT_EQ(status, EVOIK_TIME_LIMIT);
+  EXPECT_EQ(gens, 1);
+  const double two[14] = {0.4, 0.2, 0.1, 0, 0, 0, 1, 0.4, 0.3, 0.1, 0, 0, 0, 1};
+  double q2[8];
   EXPECT_TRUE(fails(evoik_solve(limited.get(), 2, two, nullptr, 0, q2, nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
                     "time-limit-ms: applies to solves of one target (count 1)"));
+}
+
+// The chunks (the backend's preferred batch, 4096 on threads) and the way the
+// calls split the targets change no answer.
+TEST(CApi, AnswersDoNotDependOnChunksOrCalls) {
+  CSolver s = make("ur5", "{\"threads\": 2}");
+  ASSERT_TRUE(s);
+  const RobotModel r = load_catalog_robot("ur5");
+  const std::size_t count = 4100, n = 6;
+  const Targets t = random_targets(r, static_cast<int>(count), 0, 17);
+  std::vector<double> whole(count * n), parts(count * n);
+  ASSERT_EQ(evoik_solve(s.get(), count, t.poses.data(), nullptr, 0, whole.data(), nullptr, nullptr, nullptr, nullptr), EVOIK_OK);
+  const std::size_t half = 2050;
+  ASSERT_EQ(evoik_solve(s.get(), half, t.poses.data(), nullptr, 0, parts.data(), nullptr, nullptr, nullptr, nullptr), EVOIK_OK);
+  ASSERT_EQ(evoik_solve(s.get(), count - half, t.poses.data() + 7 * half, nullptr, static_cast<std::uint32_t>(half), parts.data() + n * half,
+                        nullptr, nullptr, nullptr, nullptr),
+            EVOIK_OK);
+  EXPECT_EQ(whole, parts);
+  // and the last chunk's answers are the solver's
+  SolverOptions o;
+  const std::vector<ProblemSetup> tail(t.problems.end() - 4, t.problems.end());
+  const std::vector<Result> ref = Solver(r, o, make_threads_backend(1)).solve_batch(tail);
+  for (std::size_t i = 0; i < 4; ++i)
+    EXPECT_EQ(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(whole.data() + n * (count - 4 + i), 6)), ref[i].joints) << i;
 }
 
 TEST(CApi, ForwardKinematicsAndLimits) {
@@ -226,11 +255,11 @@ TEST(CApi, OptionsAreTheCliFlags) {
   EXPECT_TRUE(create_fails("puma560", "{\"solutions\": 4}", "one answer per target"));
   EXPECT_TRUE(create_fails("puma560", "{\"help\": true}", "found key 'help'"));
   EXPECT_TRUE(create_fails("puma560", "{\"population\": 24.5}", "--population"));
-  EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": \"1\"}", "options: tol-pos: expected a number, found \"1\""));
+  EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": \"1\"}", "options: tol-pos: expected a number, found a string"));
   EXPECT_TRUE(create_fails("puma560", "{\"ignore-limits\": 1}", "options: ignore-limits: expected true or false"));
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": 1}", "options: backend: expected a string"));
   EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 1,}", "options: expected a JSON object, found text that is not JSON"));
-  EXPECT_TRUE(create_fails("puma560", "[1, 2]", "options: expected a JSON object, found array"));
+  EXPECT_TRUE(create_fails("puma560", "[1, 2]", "options: expected a JSON object, found an array"));
   // the CLI's own checks and messages
   EXPECT_TRUE(create_fails("puma560", "{\"population\": 0}", "population: expected 1 to 4096, found 0"));
   EXPECT_TRUE(create_fails("puma560", "{\"noise\": 0.3}", "--noise: applies to --method paper"));
@@ -238,12 +267,22 @@ TEST(CApi, OptionsAreTheCliFlags) {
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"gpu\"}", "--backend"));
   EXPECT_TRUE(create_fails("puma560", "{\"seed\": -1}", "--seed"));
   EXPECT_TRUE(create_fails("puma560", "{\"orientation\": \"none\", \"tol-ori\": 1}", "--tol-ori: does not apply with --orientation none"));
+  EXPECT_TRUE(create_fails("puma560", "{\"threads\": 1, \"threads\": 2}", "options: expected each key once in an object, found 'threads' twice"));
+  EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 1e400}", "options: expected a JSON object, found text that is not JSON"));
+  EXPECT_TRUE(create_fails("puma560", "{\"device\": \"\", \"method\": \"paper\"}", "options: device: expected a non-empty string"));
+  EXPECT_TRUE(create_fails("puma560", "{\"seed\": \"\"}", "options: seed: expected a non-empty string"));
+  EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"threads\\u0000x\"}", "expected text without NUL characters"));
+  EXPECT_TRUE(create_fails("puma560", "{\"seed\": 1e19}", "--seed"));
   EXPECT_TRUE(create_fails("nope", nullptr, "nope"));
   EXPECT_TRUE(create_fails(nullptr, nullptr, "robot: expected a pointer, found NULL"));
   EXPECT_EQ(evoik_solver_create(nullptr, "puma560", nullptr), EVOIK_BAD_INPUT);
   EXPECT_NE(std::string(evoik_last_error()).find("solver: expected a pointer"), std::string::npos) << evoik_last_error();
   CSolver ok = make("puma560", "{}");
   EXPECT_TRUE(ok);
+  // numbers as Python's json writes floats: integral ones are integers
+  CSolver floats = make("puma560", "{\"max-generations\": 1000.0, \"population\": 24.0, \"seed\": 5.0, \"tol-pos\": 1}");
+  EXPECT_TRUE(floats);
+  EXPECT_EQ(evoik_api_version(), EVOIK_C_API_VERSION);
   CSolver none = make("puma560", "{\"orientation\": \"none\", \"tol-pos\": 0.5}");
   ASSERT_TRUE(none);
   const double target[7] = {0.3, 0.2, 0.4, 0.3, 0.1, 0.2, 0.9};  // the rotation is not asked for
@@ -278,7 +317,7 @@ TEST(CApi, BadTargetsAndStartsWriteNothing) {
   bad = t.poses;
   bad[7 * 3 + 1] = std::numeric_limits<double>::infinity();
   EXPECT_TRUE(fails(evoik_solve(s.get(), 4, bad.data(), nullptr, 0, q.data(), status.data(), nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
-                    "target 3: expected 7 finite numbers"));
+                    "target 3: expected finite numbers (x, y, z, qx, qy, qz, qw), found y = inf"));
   bad = t.poses;
   bad[7 * 1 + 0] = 2e6;  // 2,000 km
   EXPECT_TRUE(fails(evoik_solve(s.get(), 4, bad.data(), nullptr, 0, q.data(), status.data(), nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
@@ -286,7 +325,14 @@ TEST(CApi, BadTargetsAndStartsWriteNothing) {
   std::vector<double> starts(4 * 6, 0.0);
   starts[6 * 2 + 0] = 10.0;  // 10 rad on joint 1 (limits +-160 deg)
   EXPECT_TRUE(fails(evoik_solve(s.get(), 4, t.poses.data(), starts.data(), 0, q.data(), status.data(), nullptr, nullptr, nullptr),
-                    EVOIK_BAD_INPUT, "start 2: expected joint values within the limits"));
+                    EVOIK_BAD_INPUT, "start 2: expected q1 within [-2.79253, 2.79253] rad, found 10"));
+  starts[6 * 2 + 0] = std::nan("");
+  EXPECT_TRUE(fails(evoik_solve(s.get(), 4, t.poses.data(), starts.data(), 0, q.data(), status.data(), nullptr, nullptr, nullptr),
+                    EVOIK_BAD_INPUT, "start 2: expected q1 finite, found nan"));
+  const std::size_t huge = std::numeric_limits<std::size_t>::max() / 7 + 2;  // 7 x huge wraps round
+  EXPECT_TRUE(fails(evoik_solve(s.get(), huge, t.poses.data(), nullptr, 0, q.data(), nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
+                    "count: expected at most"));
+  EXPECT_TRUE(fails(evoik_fk(s.get(), huge, q.data(), q.data()), EVOIK_BAD_INPUT, "count: expected at most"));
   EXPECT_TRUE(fails(evoik_solve(s.get(), 2, t.poses.data(), nullptr, 0xFFFFFFFFu, q.data(), nullptr, nullptr, nullptr, nullptr),
                     EVOIK_BAD_INPUT, "first_id: expected first_id + count within 2^32"));
   EXPECT_TRUE(fails(evoik_solve(s.get(), 4, t.poses.data(), nullptr, 0, nullptr, nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
@@ -300,12 +346,36 @@ TEST(CApi, BadTargetsAndStartsWriteNothing) {
   EXPECT_EQ(status[0], EVOIK_CONVERGED);
 }
 
+// A host with a decimal comma (a GUI, setlocale(LC_ALL, "") in Python) once
+// made every robot file and numeric option a bad number.
+TEST(CApi, NumbersReadTheSameInACommaLocale) {
+  const std::string comma = test::comma_locale();
+  if (comma.empty()) GTEST_SKIP() << "no de_DE.UTF-8 locale and no localedef to make one";
+  const std::string previous = std::setlocale(LC_ALL, nullptr);
+  ASSERT_NE(std::setlocale(LC_ALL, comma.c_str()), nullptr);
+  evoik_solver* s = nullptr;
+  const int rc = evoik_solver_create(&s, "puma560", "{\"tol-pos\": 0.01, \"tol-ori\": 0.25}");
+  const std::string message = evoik_last_error();
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.1f", 0.5);
+  const std::string after = buf;
+  std::setlocale(LC_ALL, previous.c_str());
+  CSolver owned(s);
+  EXPECT_EQ(rc, EVOIK_OK) << message;
+  EXPECT_EQ(after, "0,5") << "the host's locale is back after the call";
+}
+
 TEST(CApi, TheLastErrorIsPerThread) {
   EXPECT_TRUE(create_fails("puma560", "{\"bogus\": 1}", "bogus"));
   std::string other = "unset";
   std::thread([&] { other = evoik_last_error(); }).join();
   EXPECT_EQ(other, "") << "a thread without a failed call";
   EXPECT_NE(std::string(evoik_last_error()).find("bogus"), std::string::npos);
+  // the pointer stays valid: the next failed call writes over its text
+  const char* before = evoik_last_error();
+  EXPECT_TRUE(create_fails("puma560", "{\"other\": 1}", "other"));
+  EXPECT_EQ(before, evoik_last_error());
+  EXPECT_NE(std::string(before).find("other"), std::string::npos);
 }
 
 #if EVOIK_HAS_OPENCL

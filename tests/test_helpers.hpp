@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <locale.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <optional>
@@ -62,6 +65,29 @@ inline ::testing::AssertionResult solved(const RobotModel& r, const Result& res,
     return ::testing::AssertionFailure() << "reference FK of the answer misses the target: " << dp_mm << " mm, " << da_deg
                                          << " deg; solver said " << res.position_error_mm << " mm, " << res.orientation_error_deg << " deg";
   return ::testing::AssertionSuccess();
+}
+
+/// A locale whose decimal separator is a comma (de_DE.UTF-8), to check that
+/// numbers are read with a decimal point whatever locale a host sets: the
+/// installed one, else one compiled with localedef (glibc's, from Debian's
+/// locale sources) into a temporary LOCPATH. Empty when neither works.
+inline std::string comma_locale() {
+  static const std::string name = [] {
+    const auto works = [] {
+      const locale_t l = newlocale(LC_NUMERIC_MASK, "de_DE.UTF-8", static_cast<locale_t>(nullptr));
+      if (!l) return false;
+      freelocale(l);
+      return true;
+    };
+    if (works()) return std::string("de_DE.UTF-8");
+    static const std::string dir = "/tmp/evoik-test-locale-" + std::to_string(::getpid());
+    std::atexit([] { (void)std::system(("rm -rf " + dir).c_str()); });
+    if (std::system(("mkdir -p " + dir + " && localedef -c -i de_DE -f UTF-8 " + dir + "/de_DE.UTF-8 >/dev/null 2>&1").c_str()) == -1)
+      return std::string();
+    ::setenv("LOCPATH", dir.c_str(), 1);  // read by each newlocale and setlocale
+    return works() ? std::string("de_DE.UTF-8") : std::string();
+  }();
+  return name;
 }
 
 /// Scoped environment variable (restored on destruction).

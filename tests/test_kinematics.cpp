@@ -1,7 +1,8 @@
 // Forward kinematics and the geometric Jacobian of the Eigen reference
 // (host/src/kinematics.cpp), checked against computations written here:
 //  - a chain of plain 4x4 matrices, each filled element by element from the
-//    D-H formulas, for every catalog robot at home and at random joints;
+//    D-H formulas, for every catalog robot and random chains of 1 to 32
+//    joints (bench/random_chains.hpp) at home and at random joints;
 //  - the same physical arm written in standard and in modified D-H;
 //  - the Jacobian against central finite differences of the FK;
 //  - the paper's Table II: the FK of its printed joint solutions.
@@ -85,11 +86,28 @@ std::string joints_str(const Eigen::VectorXd& q) {
   return s.str();
 }
 
+/// Central differences of the FK: positions, and the rotation vector of
+/// R(q + h) R(q - h)^T in the base frame.
+Eigen::MatrixXd finite_difference_jacobian(const RobotModel& r, const Eigen::VectorXd& q, double h) {
+  Eigen::MatrixXd J(6, r.dof());
+  for (int c = 0; c < r.dof(); ++c) {
+    Eigen::VectorXd qp = q, qm = q;
+    qp[c] += h;
+    qm[c] -= h;
+    const Eigen::Isometry3d Tp = tool_pose(r, qp), Tm = tool_pose(r, qm);
+    J.col(c).head<3>() = (Tp.translation() - Tm.translation()) / (2 * h);
+    // rotation vector of the relative rotation R(q + h) R(q - h)^T, in the base frame
+    const Eigen::AngleAxisd w(Tp.linear() * Tm.linear().transpose());
+    J.col(c).tail<3>() = w.angle() * w.axis() / (2 * h);
+  }
+  return J;
+}
+
 // Every catalog robot, one gtest parameter each.
 class CatalogFk : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(CatalogFk, ToolAndFramePosesEqualPlainMatrixChainAtHomeAndRandomJoints) {
-  const RobotModel r = load_catalog_robot(GetParam());
+  const RobotModel r = test::robot_named(GetParam());
   std::mt19937_64 rng(20240611);
   std::vector<Eigen::VectorXd> configs{r.home(), Eigen::VectorXd::Zero(r.dof())};
   for (int k = 0; k < 20; ++k) configs.push_back(random_joints(r, rng));
@@ -107,30 +125,19 @@ TEST_P(CatalogFk, ToolAndFramePosesEqualPlainMatrixChainAtHomeAndRandomJoints) {
 }
 
 TEST_P(CatalogFk, FirstFrameIsTheBaseAndToolIsLastFrameTimesFlangeTool) {
-  const RobotModel r = load_catalog_robot(GetParam());
+  const RobotModel r = test::robot_named(GetParam());
   const std::vector<Eigen::Isometry3d> frames = frame_poses(r, r.home());
   EXPECT_MATRIX_NEAR(frames.front().matrix(), Eigen::Matrix4d::Identity(), 0.0);
   EXPECT_MATRIX_NEAR(tool_pose(r, r.home()).matrix(), (frames.back() * r.T_flange_tool()).matrix(), 1e-15);
 }
 
 TEST_P(CatalogFk, JacobianMatchesCentralDifferencesOfFk) {
-  const RobotModel r = load_catalog_robot(GetParam());
+  const RobotModel r = test::robot_named(GetParam());
   std::mt19937_64 rng(99);
   for (int k = 0; k < 5; ++k) {
     const Eigen::VectorXd q = random_joints(r, rng);
     SCOPED_TRACE(joints_str(q));
-    const double h = 1e-6;
-    Eigen::MatrixXd fd(6, r.dof());
-    for (int c = 0; c < r.dof(); ++c) {
-      Eigen::VectorXd qp = q, qm = q;
-      qp[c] += h;
-      qm[c] -= h;
-      const Eigen::Isometry3d Tp = tool_pose(r, qp), Tm = tool_pose(r, qm);
-      fd.col(c).head<3>() = (Tp.translation() - Tm.translation()) / (2 * h);
-      const Eigen::AngleAxisd w(Tp.linear() * Tm.linear().transpose());
-      fd.col(c).tail<3>() = w.angle() * w.axis() / (2 * h);
-    }
-    EXPECT_MATRIX_NEAR(geometric_jacobian(r, q), fd, 1e-7);
+    EXPECT_MATRIX_NEAR(geometric_jacobian(r, q), finite_difference_jacobian(r, q, 1e-6), 1e-7);
   }
 }
 
@@ -138,7 +145,7 @@ TEST_P(CatalogFk, JacobianMatchesCentralDifferencesOfFk) {
 // det(J J^T) (n >= 6) or det(J^T J) (n < 6), and sqrt(lambda_min / lambda_max)
 // of the same matrix.
 TEST_P(CatalogFk, ManipulabilityAndIsotropyFromTheGramMatrix) {
-  const RobotModel r = load_catalog_robot(GetParam());
+  const RobotModel r = test::robot_named(GetParam());
   std::mt19937_64 rng(17);
   for (int k = 0; k < 5; ++k) {
     const Eigen::VectorXd q = random_joints(r, rng);
@@ -155,6 +162,17 @@ TEST_P(CatalogFk, ManipulabilityAndIsotropyFromTheGramMatrix) {
 
 INSTANTIATE_TEST_SUITE_P(Catalog, CatalogFk, ::testing::ValuesIn(catalog_names()),
                          test::StringParamName());
+
+/// Random chains (bench/random_chains.hpp), three of each size from 1 to 12,
+/// 16, 24 and 32 joints: prismatic joints anywhere, skew axes, both
+/// conventions, tools.
+std::vector<std::string> random_chain_names() {
+  std::vector<std::string> names;
+  for (int n : {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 16, 24, 32})
+    for (int k = 0; k < 3; ++k) names.push_back("random" + std::to_string(n) + "-" + std::to_string(k));
+  return names;
+}
+INSTANTIATE_TEST_SUITE_P(RandomChains, CatalogFk, ::testing::ValuesIn(random_chain_names()), test::StringParamName());
 
 // At a singularity both measures vanish: the Puma with its wrist joints lined up (q5 = 0).
 TEST(Manipulability, VanishesAtTheWristSingularity) {
@@ -390,21 +408,6 @@ std::string rprpr_yaml(const std::string& convention) {
          "  - {type: prismatic, a: 0,   alpha: -90, d: 80,  theta: 90, min: 0, max: 300}\n"
          "  - {type: revolute,  a: 30,  alpha: 0,   d: 90,  theta: 10, min: -180, max: 180}\n"
          "tool: {xyz: [10, -20, 55], zyx: [30, -20, 10]}\n";
-}
-
-Eigen::MatrixXd finite_difference_jacobian(const RobotModel& r, const Eigen::VectorXd& q, double h) {
-  Eigen::MatrixXd J(6, r.dof());
-  for (int c = 0; c < r.dof(); ++c) {
-    Eigen::VectorXd qp = q, qm = q;
-    qp[c] += h;
-    qm[c] -= h;
-    const Eigen::Isometry3d Tp = tool_pose(r, qp), Tm = tool_pose(r, qm);
-    J.col(c).head<3>() = (Tp.translation() - Tm.translation()) / (2 * h);
-    // rotation vector of the relative rotation R(q + h) R(q - h)^T, in the base frame
-    const Eigen::AngleAxisd w(Tp.linear() * Tm.linear().transpose());
-    J.col(c).tail<3>() = w.angle() * w.axis() / (2 * h);
-  }
-  return J;
 }
 
 class JacobianRprpr : public ::testing::TestWithParam<std::string> {};

@@ -190,10 +190,12 @@ TEST_P(OpenClKernel, ForwardKinematicsAndJacobiansMatchTheReference) {
       }
     const double scale = 1.0 + ref.cwiseAbs().maxCoeff();
     EXPECT_MATRIX_NEAR(J, ref, 2e-6 * scale) << "analytic Jacobian, configuration " << i;
-    // eq. (4): forward differences of 0.01 deg (or mm) in float: truncation, and
-    // cancellation of two float tool positions (mm, up to the reach bound) over 0.01
+    // eq. (4): forward differences of 0.01 deg (or mm) in float: truncation, and in
+    // the position rows cancellation of two float tool positions (mm, up to the
+    // reach bound) over 0.01
     const double cancellation = 2 * FLT_EPSILON * r.reach_bound() * 1000.0 / 0.01;
-    EXPECT_MATRIX_NEAR(Jn, ref, 2e-3 * scale + cancellation) << "eq. (4) Jacobian, configuration " << i;
+    EXPECT_MATRIX_NEAR(Jn.topRows(3), ref.topRows(3), 2e-3 * scale + cancellation) << "eq. (4) Jacobian, position rows, configuration " << i;
+    EXPECT_MATRIX_NEAR(Jn.bottomRows(3), ref.bottomRows(3), 2e-3 * scale) << "eq. (4) Jacobian, rotation rows, configuration " << i;
   }
 }
 

@@ -1,9 +1,10 @@
 // "Any serial manipulator": random chains of 1 to 32 joints, revolute and
 // prismatic in any mix, both D-H conventions, random tools
-// (bench/random_chains.hpp). Their kinematics against independent
-// computations, their robot files in every unit, and round trips
-// q -> FK -> IK -> FK from home on the threads backend (the OpenCL backend's
-// parity on random chains is in test_opencl_backend.cpp).
+// (bench/random_chains.hpp). Their robot files in every unit, and round trips
+// q -> FK -> IK -> FK from home on the threads backend. Their FK and
+// Jacobians against plain matrices and finite differences are CatalogFk's
+// (test_kinematics.cpp); the OpenCL kernels' and backend's on random chains
+// are in test_opencl_kernel.cpp and test_opencl_backend.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -27,63 +28,29 @@ namespace {
 using test::kRandomChainSeed;
 using test::random_joints;
 
-/// The chain's tool pose as a plain product of 4x4 matrices, the D-H rows
-/// written out (independent of the library's frame code).
-Eigen::Matrix4d plain_chain(const RobotModel& r, const Eigen::VectorXd& q) {
-  const auto rz = [](double t) { Eigen::Matrix4d m = Eigen::Matrix4d::Identity(); m.block<2, 2>(0, 0) << std::cos(t), -std::sin(t), std::sin(t), std::cos(t); return m; };
-  const auto rx = [](double t) { Eigen::Matrix4d m = Eigen::Matrix4d::Identity(); m.block<2, 2>(1, 1) << std::cos(t), -std::sin(t), std::sin(t), std::cos(t); return m; };
-  const auto tz = [](double d) { Eigen::Matrix4d m = Eigen::Matrix4d::Identity(); m(2, 3) = d; return m; };
-  const auto tx = [](double a) { Eigen::Matrix4d m = Eigen::Matrix4d::Identity(); m(0, 3) = a; return m; };
-  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-  for (int i = 0; i < r.dof(); ++i) {
-    const Joint& j = r.joint(i);
-    const double theta = j.theta + (j.type == JointType::Revolute ? q[i] : 0.0);
-    const double d = j.d + (j.type == JointType::Prismatic ? q[i] : 0.0);
-    T = r.convention() == DhConvention::Standard ? T * rz(theta) * tz(d) * tx(j.a) * rx(j.alpha)
-                                                 : T * rx(j.alpha) * tx(j.a) * rz(theta) * tz(d);
-  }
-  return T * r.T_flange_tool().matrix();
-}
-
 const std::vector<int>& chain_sizes() {
   static const std::vector<int> sizes{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 16, 24, 32};
   return sizes;
 }
 
-TEST(RandomChains, ForwardKinematicsAndJacobianAgainstPlainMatricesAndFiniteDifferences) {
-  int prismatic = 0, modified = 0, chains = 0;
+// The draw covers what it claims (FK and Jacobians of random chains: CatalogFk in test_kinematics.cpp).
+TEST(RandomChains, TheDrawHasPrismaticJointsAndBothConventions) {
+  int prismatic = 0, modified = 0, chains = 0, tools = 0;
   for (int n : chain_sizes()) {
     for (int c = 0; c < 10; ++c, ++chains) {
       const RobotModel r = bench::random_chain(kRandomChainSeed, n, c);
       const std::string types = r.joint_types_string();
       prismatic += static_cast<int>(std::count(types.begin(), types.end(), 'P'));
       modified += r.convention() == DhConvention::Modified;
-      std::mt19937_64 rng(static_cast<std::uint64_t>(100 * n + c));
-      for (int k = 0; k < 3; ++k) {
-        const Eigen::VectorXd q = random_joints(r, rng);
-        const Eigen::Isometry3d T = tool_pose(r, q);
-        EXPECT_MATRIX_NEAR(T.matrix(), plain_chain(r, q), 1e-12) << r.name() << " " << r.joint_types_string() << " q " << q.transpose();
-        // the geometric Jacobian: central differences of the position and of the rotation (R(q + h) R(q - h)^T)
-        const Eigen::MatrixXd J = geometric_jacobian(r, q);
-        Eigen::MatrixXd Jd(6, n);
-        const double h = 1e-6;
-        for (int i = 0; i < n; ++i) {
-          Eigen::VectorXd qp = q, qm = q;
-          qp[i] += h;
-          qm[i] -= h;
-          const Eigen::Isometry3d Tp = tool_pose(r, qp), Tm = tool_pose(r, qm);
-          Jd.block<3, 1>(0, i) = (Tp.translation() - Tm.translation()) / (2 * h);
-          const Eigen::AngleAxisd w(Tp.linear() * Tm.linear().transpose());
-          Jd.block<3, 1>(3, i) = w.axis() * w.angle() / (2 * h);
-        }
-        EXPECT_MATRIX_NEAR(J, Jd, 1e-6 * (1.0 + n)) << r.name() << " " << r.joint_types_string() << " q " << q.transpose();
-      }
+      tools += !r.T_flange_tool().isApprox(Eigen::Isometry3d::Identity());
+      EXPECT_EQ(r.home(), Eigen::VectorXd::Zero(n)) << r.name();
+      EXPECT_EQ(bench::random_chain(kRandomChainSeed, n, c).joints().front().a, r.joints().front().a) << "reproducible";
     }
   }
-  // the draw covers what it claims
   EXPECT_GT(prismatic, chains / 2);
   EXPECT_GT(modified, chains / 4);
   EXPECT_LT(modified, 3 * chains / 4);
+  EXPECT_GT(tools, chains / 4);
 }
 
 /// The chain as a robot file in the given units, every number printed with 17 digits.
@@ -129,8 +96,12 @@ TEST(RandomChains, RobotFilesInEveryUnitGiveTheSameChain) {
             for (auto [x, y] : {std::pair{a.a, b.a}, {a.d, b.d}, {a.alpha, b.alpha}, {a.theta, b.theta}, {a.min, b.min}, {a.max, b.max}})
               EXPECT_NEAR(x, y, 1e-12) << "joint " << i << " of\n" << text;
           }
-          // joints in the file's units, converted by the model, give the same pose
+          // joints in the file's units: degrees or radians, millimetres or metres
           const Eigen::VectorXd qd = f.joints_to_declared(q);
+          for (int i = 0; i < n; ++i) {
+            const double factor = r.joint(i).type == JointType::Revolute ? (deg ? 180.0 / M_PI : 1.0) : (mm ? 1000.0 : 1.0);
+            EXPECT_NEAR(qd[i], q[i] * factor, 1e-12 * std::max(1.0, std::abs(q[i] * factor))) << "joint " << i;
+          }
           EXPECT_POSE_NEAR(tool_pose(f, f.joints_from_declared(qd)), tool_pose(r, q), 1e-12, 1e-12) << text;
         }
     }

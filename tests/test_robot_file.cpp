@@ -9,7 +9,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <clocale>
 #include <csignal>
+#include <cstdio>
 
 #include <algorithm>
 #include <cmath>
@@ -309,6 +311,30 @@ TEST(RobotFile, JointsWithoutLimitsAreContinuousAndHomeDefaultsToZero) {
   EXPECT_MATRIX_NEAR(r.home(), Eigen::VectorXd::Zero(2), 0.0);
   EXPECT_TRUE(r.within_limits(Eigen::Vector2d(100.0, -100.0)));
   EXPECT_MATRIX_NEAR(r.T_flange_tool().matrix(), Eigen::Matrix4d::Identity(), 0.0);
+}
+
+// A host that sets a locale with a decimal comma (a GUI, a Python program's
+// setlocale(LC_ALL, "")) once made "431.8" a bad number.
+TEST(RobotFile, NumbersReadTheSameInACommaLocale) {
+  const std::string comma = test::comma_locale();
+  if (comma.empty()) GTEST_SKIP() << "no de_DE.UTF-8 locale and no localedef to make one";
+  const RobotModel plain = parse_robot_yaml(kBase, "test:base");
+  const std::string previous = std::setlocale(LC_ALL, nullptr);
+  ASSERT_NE(std::setlocale(LC_ALL, comma.c_str()), nullptr);
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.1f", 0.5);
+  EXPECT_STREQ(buf, "0,5") << "the locale is in effect";
+  RobotModel inside = plain;
+  std::string error;
+  try {
+    inside = parse_robot_yaml(kBase, "test:base");
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  std::setlocale(LC_ALL, previous.c_str());
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(inside.joint(1).a, plain.joint(1).a);
+  EXPECT_EQ(inside.joint(1).d, plain.joint(1).d);
 }
 
 TEST(RobotFile, UnitsAreConvertedToSi) {

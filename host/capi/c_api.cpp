@@ -1,17 +1,23 @@
 // evoik's C interface (evoik/evoik.h) over the C++ library. The options are
-// the CLI's solver flags: a JSON object's keys become "--key=value" arguments
-// for the very SolverFlags the CLI parses, so that names, defaults, ranges,
-// the backend's checks and the messages are the CLI's.
+// the CLI's solver flags: a JSON object's keys (a fixed list, kOptionKeys)
+// become "--key=value" arguments for the very SolverFlags the CLI parses, so
+// that names, defaults, ranges, the backend's checks and the messages are
+// the CLI's; values are type-checked here first (no empty strings, which the
+// command line's tokens could not carry).
 #include "evoik/evoik.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+
+#include <clocale>
+#include <locale.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <new>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,28 +36,64 @@ namespace {
 
 using evoik::InputError;
 
-thread_local std::string last_error;
+/// The last failed call's message on this thread, overwritten in place, so a
+/// pointer evoik_last_error() returned stays valid (its text changes).
+thread_local char last_error[16384] = "";
+
+void set_last_error(const std::string& message) {
+  const std::size_t room = sizeof last_error - 1;
+  if (message.size() <= room) {
+    std::copy(message.begin(), message.end(), last_error);
+    last_error[message.size()] = '\0';
+  } else {
+    const std::string tail = " ... (" + std::to_string(message.size()) + " bytes)";
+    std::copy(message.begin(), message.begin() + static_cast<std::ptrdiff_t>(room - tail.size()), last_error);
+    std::copy(tail.begin(), tail.end(), last_error + room - tail.size());
+    last_error[room] = '\0';
+  }
+}
+
+/// The "C" locale for this thread during a call, whatever the host set
+/// (setlocale(LC_ALL, "") in a GUI or a Python program): numbers in robot
+/// files and options read with a decimal point.
+class CLocale {
+ public:
+  CLocale() : previous_(c_locale() ? uselocale(c_locale()) : nullptr) {}
+  ~CLocale() {
+    if (previous_) uselocale(previous_);
+  }
+  CLocale(const CLocale&) = delete;
+  CLocale& operator=(const CLocale&) = delete;
+
+ private:
+  static locale_t c_locale() {
+    static const locale_t c = newlocale(LC_ALL_MASK, "C", static_cast<locale_t>(nullptr));
+    return c;
+  }
+  locale_t previous_;
+};
 
 /// Runs f, turning exceptions into the interface's codes and messages.
 template <class F>
 int guarded(F&& f) noexcept {
   try {
+    const CLocale c;
     f();
     return EVOIK_OK;
   } catch (const evoik::InputError& e) {
-    last_error = e.what();
+    set_last_error(e.what());
     return EVOIK_BAD_INPUT;
   } catch (const evoik::DeviceError& e) {
-    last_error = e.what();
+    set_last_error(e.what());
     return EVOIK_NO_DEVICE;
   } catch (const std::bad_alloc&) {
-    last_error = "out of memory";
+    set_last_error("out of memory");
     return EVOIK_INTERNAL;
   } catch (const std::exception& e) {
-    last_error = std::string("internal error (a bug: please report it): ") + e.what();
+    set_last_error(std::string("internal error (a bug: please report it): ") + e.what());
     return EVOIK_INTERNAL;
   } catch (...) {
-    last_error = "internal error (a bug: please report it): an unknown exception";
+    set_last_error("internal error (a bug: please report it): an unknown exception");
     return EVOIK_INTERNAL;
   }
 }
@@ -69,50 +111,79 @@ const evoik::Solver& solver_of(const evoik_solver* s) {
   return *s->solver;
 }
 
-/// Flags that give several solutions per target: not in this interface,
-/// which returns one answer per target.
-bool several_solutions_flag(const std::string& key) {
-  return key == "solutions" || key == "solution-generations" || key == "solution-separation" || key == "order" ||
-         key == "nearest";
+/// `count` arrays of `width` doubles must be addressable.
+void check_count(std::size_t count, std::size_t width) {
+  const std::size_t most = std::numeric_limits<std::size_t>::max() / (sizeof(double) * width);
+  if (count > most) throw InputError("count: expected at most " + std::to_string(most) + ", found " + std::to_string(count));
 }
 
-/// A key of the options object: a solver flag of the CLI, other than the
-/// several-solutions ones and CLI11's --help.
-bool option_key(const std::string& key) { return !several_solutions_flag(key) && key != "help"; }
+/// The options this interface takes: the CLI's solver flags but those for
+/// several solutions per target, and how their JSON values are written.
+enum class Kind { Text, Number, Flag, Seed };
+struct OptionKey {
+  const char* name;
+  Kind kind;
+};
+constexpr OptionKey kOptionKeys[] = {
+    {"backend", Kind::Text},       {"threads", Kind::Number},      {"device", Kind::Text},
+    {"precision", Kind::Text},     {"method", Kind::Text},         {"population", Kind::Number},
+    {"parents", Kind::Number},     {"noise", Kind::Number},        {"tol-pos", Kind::Number},
+    {"tol-ori", Kind::Number},     {"weight-pos", Kind::Number},   {"weight-ori", Kind::Number},
+    {"max-generations", Kind::Number}, {"seed", Kind::Seed},       {"orientation", Kind::Text},
+    {"ignore-limits", Kind::Flag}, {"time-limit-ms", Kind::Number},
+};
 
-/// The solver flags of a JSON options object, parsed as the CLI parses them
-/// into `flags` (registered on `app`, which must outlive their use).
+const OptionKey* option_key(const std::string& key) {
+  for (const OptionKey& k : kOptionKeys)
+    if (key == k.name) return &k;
+  return nullptr;
+}
+
+/// A JSON number as the CLI's flags read it: integral values below 2^53
+/// without a fraction (1000.0, as Python writes a float, is 1000).
+std::string number_argument(const nlohmann::json& v) {
+  if (v.is_number_float()) {
+    const double x = v.get<double>();
+    if (std::floor(x) == x && std::abs(x) < 9007199254740992.0) return std::to_string(static_cast<long long>(x));
+  }
+  return v.dump();
+}
+
+/// The solver flags of a JSON options object, parsed by the CLI's own
+/// SolverFlags (registered on `app`, which must outlive their use).
 void parse_options(const char* text, CLI::App& app, evoik::cli::SolverFlags& flags) {
   flags.add_to(&app);
+  for (const OptionKey& k : kOptionKeys)
+    if (!app.get_option_no_throw(std::string("--") + k.name)) throw std::logic_error(std::string("no solver flag --") + k.name);
   if (!text) return;
   nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(std::string("options: expected a JSON object, found text that is not JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw InputError("options: expected a JSON object, found " + std::string(j.type_name()));
+  if (const std::string why = evoik::cli::parse_json_object(text, j); !why.empty()) throw InputError("options: " + why);
   std::vector<std::string> args;
   for (const auto& [key, value] : j.items()) {
-    const CLI::Option* opt = option_key(key) ? app.get_option_no_throw("--" + key) : nullptr;
-    if (!opt) {
+    const OptionKey* k = option_key(key);
+    if (!k) {
       std::string known;
-      for (const CLI::Option* o : app.get_options())
-        if (o->get_lnames().size() == 1 && option_key(o->get_lnames()[0])) known += (known.empty() ? "" : ", ") + o->get_lnames()[0];
-      throw InputError("options: expected one of " + known + ", found key '" + key + "'" +
-                       (several_solutions_flag(key) ? " (the C interface returns one answer per target)" : ""));
+      for (const OptionKey& o : kOptionKeys) known += (known.empty() ? "" : ", ") + std::string(o.name);
+      const bool several = key == "solutions" || key == "solution-generations" || key == "solution-separation" || key == "order" ||
+                           key == "nearest";
+      throw InputError("options: expected one of " + known + ", found key " + evoik::cli::quote_value(key) +
+                       (several ? " (the C interface returns one answer per target)" : ""));
     }
-    const bool flag = opt->get_expected_max() == 0;
-    const bool text_value = key == "backend" || key == "device" || key == "precision" || key == "method" || key == "orientation";
-    if (flag) {
-      if (!value.is_boolean()) throw InputError("options: " + key + ": expected true or false, found " + value.dump());
+    const std::string what = "options: " + key + ": ";
+    if (k->kind == Kind::Flag) {
+      if (!value.is_boolean()) throw InputError(what + "expected true or false, found " + evoik::cli::a_json_type(value));
       if (value.get<bool>()) args.push_back("--" + key);
-    } else if (text_value || (key == "seed" && value.is_string())) {
-      if (!value.is_string()) throw InputError("options: " + key + ": expected a string, found " + value.dump());
-      args.push_back("--" + key + "=" + value.get<std::string>());
+    } else if (k->kind == Kind::Text || (k->kind == Kind::Seed && value.is_string())) {
+      if (!value.is_string()) throw InputError(what + "expected a string, found " + evoik::cli::a_json_type(value));
+      const std::string v = value.get<std::string>();
+      if (v.empty()) throw InputError(what + "expected a non-empty string (leave the key out for the default), found \"\"");
+      if (v.find('\0') != std::string::npos) throw InputError(what + "expected text without NUL characters, found " + evoik::cli::quote_value(v));
+      args.push_back("--" + key + "=" + v);
     } else {
-      if (!value.is_number()) throw InputError("options: " + key + ": expected a number, found " + value.dump());
-      args.push_back("--" + key + "=" + value.dump());
+      if (!value.is_number())
+        throw InputError(what + "expected a number" + (k->kind == Kind::Seed ? " or a string of digits" : "") + ", found " +
+                         evoik::cli::a_json_type(value));
+      args.push_back("--" + key + "=" + number_argument(value));
     }
   }
   std::reverse(args.begin(), args.end());  // CLI11 takes a vector in reverse order
@@ -126,8 +197,10 @@ void parse_options(const char* text, CLI::App& app, evoik::cli::SolverFlags& fla
 /// Target i (7 doubles, SI) as a pose; InputError naming it.
 Eigen::Isometry3d target_pose(const double* v, std::size_t i) {
   const std::string which = "target " + std::to_string(i) + ": ";
+  static const char* const names[7] = {"x", "y", "z", "qx", "qy", "qz", "qw"};
   for (int k = 0; k < 7; ++k)
-    if (!std::isfinite(v[k])) throw InputError(which + "expected 7 finite numbers (x, y, z, qx, qy, qz, qw), found " + std::to_string(v[k]) + " at " + std::to_string(k));
+    if (!std::isfinite(v[k]))
+      throw InputError(which + "expected finite numbers (x, y, z, qx, qy, qz, qw), found " + names[k] + " = " + evoik::cli::number_text(v[k]));
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   if (const std::string why = evoik::cli::unit_quaternion_rotation(Eigen::Quaterniond(v[6], v[3], v[4], v[5]), "qx,qy,qz,qw", T.linear());
       !why.empty())
@@ -135,18 +208,6 @@ Eigen::Isometry3d target_pose(const double* v, std::size_t i) {
   T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
   if (const std::string why = evoik::target_problem(T); !why.empty()) throw InputError(which + why);
   return T;
-}
-
-/// "expected qJ within [min, max] (SI), found v" for the first joint of q
-/// outside its limits or not finite.
-std::string limits_problem(const evoik::RobotModel& r, const Eigen::VectorXd& q) {
-  for (int j = 0; j < r.dof(); ++j) {
-    const evoik::Joint& jt = r.joint(j);
-    if (std::isfinite(q[j]) && (!jt.limited || (q[j] >= jt.min - 1e-9 && q[j] <= jt.max + 1e-9))) continue;
-    return "expected q" + std::to_string(j + 1) + (jt.limited ? " within [" + evoik::cli::number_text(jt.min) + ", " + evoik::cli::number_text(jt.max) + "]" : " finite") +
-           (jt.type == evoik::JointType::Revolute ? " rad" : " m") + ", found " + evoik::cli::number_text(q[j]);
-  }
-  return "expected joint values within the limits";
 }
 
 int status_code(evoik::Status s) {
@@ -165,7 +226,9 @@ extern "C" {
 
 const char* evoik_version(void) { return EVOIK_VERSION_STRING; }
 
-const char* evoik_last_error(void) { return last_error.c_str(); }
+const char* evoik_last_error(void) { return last_error; }
+
+int evoik_api_version(void) { return EVOIK_C_API_VERSION; }
 
 int evoik_solver_create(evoik_solver** solver, const char* robot, const char* options) {
   if (solver) *solver = nullptr;
@@ -176,9 +239,19 @@ int evoik_solver_create(evoik_solver** solver, const char* robot, const char* op
     CLI::App app{"evoik options"};
     evoik::cli::SolverFlags flags;
     parse_options(options, app, flags);
-    const evoik::SolverOptions o = flags.options();
+    evoik::SolverOptions o;
+    try {
+      o = flags.options();
+    } catch (const InputError& e) {
+      throw InputError(std::string("options: ") + e.what());
+    }
     evoik::RobotModel model = evoik::load_robot(robot);
-    std::unique_ptr<evoik::Backend> backend = evoik::cli::make_backend(flags, nullptr);
+    std::unique_ptr<evoik::Backend> backend;
+    try {
+      backend = evoik::cli::make_backend(flags, nullptr);
+    } catch (const InputError& e) {
+      throw InputError(std::string("options: ") + e.what());
+    }
     s = std::make_unique<evoik_solver>();
     s->solver = std::make_unique<evoik::Solver>(std::move(model), o, std::move(backend));
     s->description = s->solver->backend().description();
@@ -213,10 +286,12 @@ int evoik_fk(const evoik_solver* solver, size_t count, const double* joints, dou
     require(joints, "joints");
     require(poses, "poses");
     const auto n = static_cast<std::size_t>(r.dof());
+    check_count(count, std::max<std::size_t>(7, n));
     std::vector<double> out(7 * count);
     for (std::size_t i = 0; i < count; ++i) {
       const Eigen::Map<const Eigen::VectorXd> q(joints + n * i, static_cast<Eigen::Index>(n));
-      if (!r.within_limits(q)) throw InputError("joints " + std::to_string(i) + ": " + limits_problem(r, q));
+      if (const std::string why = evoik::cli::limits_violation(r, q, false, true); !why.empty())
+        throw InputError("joints " + std::to_string(i) + ": " + why);
       const Eigen::Isometry3d T = evoik::tool_pose(r, q);
       Eigen::Quaterniond quat(T.linear());
       if (quat.w() < 0) quat.coeffs() = -quat.coeffs();
@@ -234,6 +309,7 @@ int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const
     if (count == 0) return;
     require(targets, "targets");
     require(joints, "joints");
+    check_count(count, std::max<std::size_t>(7, static_cast<std::size_t>(s.robot().dof())));
     if (count - 1 > std::numeric_limits<std::uint32_t>::max() - static_cast<std::size_t>(first_id))
       throw InputError("first_id: expected first_id + count within 2^32, found " + std::to_string(first_id) + " + " + std::to_string(count));
     if (count > 1 && s.options().time_limit_s > 0)
@@ -245,7 +321,7 @@ int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const
       problems[i].id = first_id + static_cast<std::uint32_t>(i);
       problems[i].target = target_pose(targets + 7 * i, i);
       problems[i].start = starts ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(starts + n * i, static_cast<Eigen::Index>(n))) : r.home();
-      if (const std::string why = evoik::start_problem(r, problems[i].start); !why.empty())
+      if (const std::string why = evoik::cli::limits_violation(r, problems[i].start, false, true); !why.empty())
         throw InputError("start " + std::to_string(i) + ": " + why);
     }
     // every answer first, then the outputs: nothing written on an error

@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <iomanip>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
@@ -39,14 +41,19 @@ std::vector<double> parse_list(const std::string& flag, const std::string& text,
   return v;
 }
 
-std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, bool ignore_revolute_limits) {
+std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, bool ignore_revolute_limits, bool si) {
   for (int i = 0; i < robot.dof(); ++i) {
     const Joint& j = robot.joint(i);
+    const double k = si ? 1.0 : robot.joint_unit_scale(i);
+    const std::string unit = si ? (j.type == JointType::Revolute ? " rad" : " m") : "";
+    std::ostringstream s;
+    if (!std::isfinite(q[i])) {
+      s << "expected q" << i + 1 << " finite, found " << q[i];
+      return s.str();
+    }
     if (!j.limited || (ignore_revolute_limits && j.type == JointType::Revolute)) continue;
     if (q[i] < j.min - 1e-12 || q[i] > j.max + 1e-12) {
-      std::ostringstream s;
-      const double k = robot.joint_unit_scale(i);
-      s << "expected q" << i + 1 << " within [" << j.min / k << ", " << j.max / k << "], found " << q[i] / k;
+      s << "expected q" << i + 1 << " within [" << j.min / k << ", " << j.max / k << "]" << unit << ", found " << q[i] / k;
       return s.str();
     }
   }
@@ -150,6 +157,33 @@ std::string format_vector(const Eigen::VectorXd& v, int precision) {
   s << std::fixed << std::setprecision(precision);
   for (Eigen::Index i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
   return s.str();
+}
+
+std::string a_json_type(const json& v) {
+  const std::string t = v.type_name();
+  return (t == "array" || t == "object" ? "an " : t == "null" ? "" : "a ") + t;
+}
+
+std::string parse_json_object(const std::string& text, json& out) {
+  std::vector<std::set<std::string>> keys;  // per open object
+  std::string twice;
+  const json::parser_callback_t note = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) keys.emplace_back();
+    else if (event == json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+    else if (event == json::parse_event_t::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second && twice.empty())
+      twice = parsed.get<std::string>();
+    return true;
+  };
+  try {
+    out = json::parse(text, note);
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number no double holds
+    std::string why = e.what();  // "[json.exception.parse_error.101] parse error at line 1, column 7: ..."
+    if (const auto at = why.find("] "); at != std::string::npos) why.erase(0, at + 2);
+    return "expected a JSON object, found text that is not JSON (" + why + ")";
+  }
+  if (!out.is_object()) return "expected a JSON object, found " + a_json_type(out);
+  if (!twice.empty()) return "expected each key once in an object, found " + quote_value(twice) + " twice";
+  return {};
 }
 
 }  // namespace evoik::cli

@@ -46,10 +46,17 @@ std::vector<double> parse_list(const std::string& flag, const std::string& text,
 /// (revolute joints' not where ignore_revolute_limits, as --ignore-limits says).
 Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, const std::string& text,
                              bool ignore_revolute_limits);
-/// "expected qJ within [min, max], found v" (declared units) for the first joint
-/// of q (SI) outside its limits, revolute joints skipped where
-/// ignore_revolute_limits; empty when every joint is within.
-std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, bool ignore_revolute_limits);
+/// "expected qJ within [min, max], found v" (declared units; `si`: SI, with
+/// "rad" or "m") for the first joint of q (SI) outside its limits, revolute
+/// joints' limits skipped where ignore_revolute_limits, or "expected qJ
+/// finite, found nan"; empty when every joint is within.
+std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, bool ignore_revolute_limits, bool si = false);
+/// `text` parsed into `out`: empty, or why it is no JSON object ("expected a
+/// JSON object, found ..." with the parser's reason; a key given twice in one
+/// object, which JSON parsers resolve differently).
+std::string parse_json_object(const std::string& text, nlohmann::json& out);
+/// "an array", "a string", "null", ...: a JSON value's type for a message.
+std::string a_json_type(const nlohmann::json& v);
 /// A pose in the robot's declared units, its rotation as `columns` says
 /// (x,y,z,a,b,c ZYX, or x,y,z and a unit quaternion) -> T_base_tool (SI);
 /// position_only: x,y,z alone is also taken (no rotation).

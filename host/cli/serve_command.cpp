@@ -44,12 +44,6 @@ using json = nlohmann::json;
 /// ": " before a message, nothing before an element's "[i]: ...".
 std::string why_sep(const std::string& why) { return why.rfind("[", 0) == 0 ? "" : ": "; }
 
-/// "an array", "a string", ...: a JSON value's type for a message.
-std::string a_type(const json& v) {
-  const std::string t = v.type_name();
-  return (t == "array" || t == "object" ? "an " : t == "null" ? "" : "a ") + t;
-}
-
 /// What is wrong with `v` as an array of `n` numbers ("expected an array of
 /// 3 numbers, found 2 values", "[2]: expected a number, found a string");
 /// empty if nothing. (JSON has no NaN or infinity; a number too large for a
@@ -57,37 +51,12 @@ std::string a_type(const json& v) {
 std::string numbers_problem(const json& v, std::size_t n, std::vector<double>& out) {
   if (!v.is_array() || v.size() != n)
     return "expected an array of " + std::to_string(n) + " numbers, found " +
-           (v.is_array() ? std::to_string(v.size()) + (v.size() == 1 ? " value" : " values") : a_type(v));
+           (v.is_array() ? std::to_string(v.size()) + (v.size() == 1 ? " value" : " values") : a_json_type(v));
   out.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    if (!v[i].is_number()) return "[" + std::to_string(i) + "]: expected a number, found " + a_type(v[i]);
+    if (!v[i].is_number()) return "[" + std::to_string(i) + "]: expected a number, found " + a_json_type(v[i]);
     out.push_back(v[i].get<double>());
   }
-  return {};
-}
-
-/// `line` parsed into `out`: empty, or why it is no JSON object (the parser's
-/// reason, or a key given twice in one object, which JSON parsers resolve
-/// differently).
-std::string parse_request(const std::string& line, json& out) {
-  std::vector<std::set<std::string>> keys;  // per open object
-  std::string twice;
-  const json::parser_callback_t note = [&](int, json::parse_event_t event, json& parsed) {
-    if (event == json::parse_event_t::object_start) keys.emplace_back();
-    else if (event == json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
-    else if (event == json::parse_event_t::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second && twice.empty())
-      twice = parsed.get<std::string>();
-    return true;
-  };
-  try {
-    out = json::parse(line, note);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number no double holds
-    std::string why = e.what();  // "[json.exception.parse_error.101] parse error at line 1, column 7: ..."
-    if (const auto at = why.find("] "); at != std::string::npos) why.erase(0, at + 2);
-    return "expected a JSON object, found text that is not JSON (" + why + ")";
-  }
-  if (!out.is_object()) return "expected a JSON object, found " + a_type(out);
-  if (!twice.empty()) return "expected each key once in an object, found " + quote_value(twice) + " twice";
   return {};
 }
 
@@ -165,7 +134,7 @@ class ServeCommand : public Command {
   json answer(const RobotModel& robot, Solver& solver, const SolverOptions& options, const Eigen::VectorXd& default_start,
               const std::string& line, const std::string& at) const {
     json request;
-    const std::string bad = parse_request(line, request);
+    const std::string bad = parse_json_object(line, request);
     json out = json::object();
     if (request.is_object() && request.contains("id")) out["id"] = request["id"];
     if (!bad.empty()) {
@@ -200,7 +169,7 @@ class ServeCommand : public Command {
   /// A target object {"position":[x,y,z], one of "zyx", "quaternion_xyzw",
   /// "quaternion_wxyz"} (robot units) into T; what is wrong with it, else empty.
   static std::string parse_target(const RobotModel& robot, const SolverOptions& options, const json& t, Eigen::Isometry3d& T) {
-    if (!t.is_object()) return "expected an object {\"position\":[x,y,z],\"zyx\":[a,b,c]}, found " + a_type(t);
+    if (!t.is_object()) return "expected an object {\"position\":[x,y,z],\"zyx\":[a,b,c]}, found " + a_json_type(t);
     static const std::set<std::string> rotations = {"zyx", "quaternion_xyzw", "quaternion_wxyz"};
     std::string rotation;
     for (const auto& [key, value] : t.items()) {

@@ -3,6 +3,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <locale.h>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -24,6 +26,14 @@ const std::vector<EmbeddedFile>& embedded_robots();  // generated from host/robo
 }
 
 namespace {
+
+/// strtod in the "C" locale: a host that set another (setlocale(LC_ALL, "")
+/// in a GUI, or a German desktop) must not turn "431.8" into 431 and ".8".
+double c_strtod(const char* s, char** end) {
+  static const locale_t c = newlocale(LC_ALL_MASK, "C", static_cast<locale_t>(nullptr));
+  return c ? strtod_l(s, end, c) : std::strtod(s, end);
+}
+
 
 // The largest magnitudes a file may give (robot_model.hpp), checked here in the
 // file's own units so that the message can name the line.
@@ -127,7 +137,7 @@ class Parser {
     const std::string& s = n.Scalar();
     const char* begin = s.c_str();
     char* end = nullptr;
-    const double v = std::strtod(begin, &end);
+    const double v = c_strtod(begin, &end);
     const bool whole = end != begin && std::all_of(static_cast<const char*>(end), begin + s.size(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); });
     // YAML's own spellings of infinity and not-a-number (strtod does not know them)
     static const std::set<std::string> yaml_non_finite = {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF",

@@ -509,7 +509,7 @@ struct Solver::Impl {
 std::string target_problem(const Eigen::Isometry3d& target) {
   if (!target.matrix().allFinite()) return "expected finite values";
   if (std::string why = rotation_problem(target.linear()); !why.empty()) return why;
-  const double d = target.translation().norm();
+  const double d = target.translation().stableNorm();  // 1e300 m is 1e300 m, not inf
   if (d > kMaxTargetDistance) {
     std::ostringstream s;
     s << "expected a position within " << kMaxTargetDistance << " m of the base, found " << d << " m";

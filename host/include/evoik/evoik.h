@@ -10,13 +10,18 @@
  * at joints + dof i.
  *
  * Errors: every function that can fail returns an evoik_error code and leaves
- * a one-line message for evoik_last_error() (per thread); on an error nothing
- * is written to the output arrays. A target that is not reached is no error:
- * its status says why, and its joints are the best pose found.
+ * a message for evoik_last_error() (per thread): one line, except a kernel
+ * that does not build, whose build log follows; on an error nothing is
+ * written to the output arrays. A target that is not reached is no error:
+ * its status says why, and its joints are the best pose found. Calls read
+ * numbers (robot files, options) in the "C" locale whatever the host's.
  *
  * A solver is not safe to use from two threads at once; make one per thread
- * (each has its own backend), or let one solve a batch: the batch is what
+ * (each has its own backend: give each "threads": 1, or N solvers start N
+ * times the cores in workers), or let one solve a batch: the batch is what
  * runs in parallel (on the threads backend's workers, or on an OpenCL device).
+ * A call runs to its end: there is no cancelling a batch (bound it with
+ * "max-generations", or solve it in smaller calls).
  */
 #ifndef EVOIK_EVOIK_H
 #define EVOIK_EVOIK_H
@@ -42,7 +47,7 @@ enum evoik_error {
   EVOIK_OK = 0,
   EVOIK_BAD_INPUT = 2,   /**< a bad argument, option, robot file, target or start */
   EVOIK_NO_DEVICE = 3,   /**< no usable OpenCL device (the message names the fix) */
-  EVOIK_INTERNAL = 4     /**< a bug: please report it */
+  EVOIK_INTERNAL = 4     /**< out of memory, or a bug (please report it) */
 };
 
 /** Per target: why its solve ended. */
@@ -58,20 +63,30 @@ typedef struct evoik_solver evoik_solver;
 /** "0.1.0": the library's version. */
 EVOIK_C_EXPORT const char* evoik_version(void);
 
-/** The message of the last failed call on this thread ("" when none); valid until the next failed call on it. */
+/** The message of the last failed call on this thread ("" when none). The
+ * pointer stays valid for the thread's life; the next failed call overwrites
+ * the text (16 KiB at most, a longer message cut short). */
 EVOIK_C_EXPORT const char* evoik_last_error(void);
+
+/** EVOIK_C_API_VERSION of the library loaded (a caller's header may be older). */
+EVOIK_C_EXPORT int evoik_api_version(void);
 
 /**
  * A solver for a robot: a catalog name ("puma560") or a robot file's path.
  * options: NULL for the defaults, or a JSON object whose keys are the CLI's
- * solver flags without the dashes, with the CLI's defaults and checks:
- * "backend" ("threads" | "opencl" | "auto"), "threads", "device",
- * "precision" ("float" | "double"), "method" ("evoik" | "paper"),
- * "population", "parents", "noise", "tol-pos" (mm), "tol-ori" (deg),
- * "weight-pos", "weight-ori", "max-generations", "seed" (0 to 2^64 - 1),
- * "orientation" ("full" | "z-axis" | "none"), "ignore-limits" (true | false),
- * "time-limit-ms" (solves of one target only). An unknown key, a value of the
- * wrong type and a flag that the chosen backend ignores are bad input.
+ * solver flags without the dashes, with the CLI's defaults, checks and
+ * messages (which name the flags as the CLI spells them, "--tol-pos"):
+ * "backend" ("threads" | "opencl" | "auto"), "threads" (workers of the threads
+ * backend, 0 = every core), "device", "precision" ("float" | "double"; the
+ * threads backend computes in double either way), "method" ("evoik" |
+ * "paper"), "population", "parents", "noise", "tol-pos" (mm), "tol-ori" (deg),
+ * "weight-pos", "weight-ori", "max-generations", "seed" (0 to 2^64 - 1, a
+ * number or a string of digits: above 2^53 a string, which JavaScript and
+ * MATLAB numbers cannot hold exactly), "orientation" ("full" | "z-axis" |
+ * "none"), "ignore-limits" (true | false), "time-limit-ms" (solves of one
+ * target only). Bad input: an unknown key, a key twice, a value of the wrong
+ * type, an empty string, and, as on the command line, "device" with backend
+ * "threads" or "threads" with backend "opencl" ("auto" takes both).
  * On success *solver is the new solver (free it with evoik_solver_destroy);
  * on an error it is set to NULL.
  */
