@@ -7,12 +7,15 @@
 #include <clocale>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <random>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <unistd.h>
 
 #include "evoik/evoik.h"
 #include "evoik/kinematics.hpp"
@@ -399,6 +402,32 @@ TEST(CApi, OpenClBackend) {
     EXPECT_TRUE(test::solved(r, res, t.problems[static_cast<size_t>(i)].target, o, 1e-3, 1e-6)) << "target " << i;
   }
   EXPECT_TRUE(create_fails("panda", "{\"backend\": \"opencl\", \"device\": \"no-such-device\"}", "no-such-device", EVOIK_NO_DEVICE));
+}
+
+// One solver per thread, as the header says: two threads building the same
+// program into an empty cache and solving give the answers of one thread.
+TEST(CApi, OneSolverPerThread) {
+  EVOIK_NEED_OPENCL();
+  const std::string cache = ::testing::TempDir() + "/evoik-c-api-cache-" + std::to_string(::getpid());
+  test::ScopedEnv env("EVOIK_CACHE_DIR", cache);
+  const RobotModel r = load_catalog_robot("kuka");
+  const Targets t = random_targets(r, 64, 0, 23);
+  const auto solve_all = [&](const char* options, std::vector<double>& q) {
+    CSolver s = make("kuka", options);
+    q.assign(64 * 6, 0.0);
+    if (s) (void)evoik_solve(s.get(), 64, t.poses.data(), nullptr, 0, q.data(), nullptr, nullptr, nullptr, nullptr);
+  };
+  for (const char* options : {"{\"backend\": \"opencl\"}", "{\"threads\": 1}"}) {
+    std::vector<double> alone, a, b;
+    solve_all(options, alone);
+    std::filesystem::remove_all(cache);
+    std::thread ta([&] { solve_all(options, a); }), tb([&] { solve_all(options, b); });
+    ta.join();
+    tb.join();
+    EXPECT_EQ(a, alone) << options;
+    EXPECT_EQ(b, alone) << options;
+  }
+  std::filesystem::remove_all(cache);
 }
 #endif
 

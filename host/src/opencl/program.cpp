@@ -1,5 +1,6 @@
 #include "opencl/program.hpp"
 
+#include <atomic>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -88,7 +89,9 @@ void store_cached(const std::string& file, const std::string& identity, const st
   put_u64(s, binary.size());
   put_u64(s, fnv1a(binary.data(), binary.size()));
   s.append(reinterpret_cast<const char*>(binary.data()), binary.size());
-  const fs::path tmp = path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  // unique per process and per call: solvers on two threads may store the same program at once
+  static std::atomic<unsigned long> serial{0};
+  const fs::path tmp = path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid())) + "." + std::to_string(serial++);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) return;
