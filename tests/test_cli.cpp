@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -311,6 +313,108 @@ TEST(CliFk, WorksFromAnotherWorkingDirectory) {
   const CliRun wrong_dir = run_cli({"fk", "--robot", "data/good_rrp.yaml", "--joints", "10,20,30"}, "/tmp");
   EXPECT_EQ(wrong_dir.code, 2) << wrong_dir;
   EXPECT_NE(wrong_dir.err.find("data/good_rrp.yaml:1: expected a readable robot file, found no such file"), std::string::npos) << wrong_dir;
+}
+
+// A file of joints, one pose per row: rows of the robot's units, a blank line
+// and CRLF line ends; the output is a file of targets that batch solves.
+TEST(CliFk, JointsFileGivesAPoseForEveryRowThatBatchTakesAsTargets) {
+  const RobotModel r = load_robot("ur5");  // m, deg
+  const fs::path dir = fs::temp_directory_path() / ("evoik-fk-file-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::mt19937_64 rng(12);
+  std::vector<Eigen::VectorXd> qs;
+  {
+    std::ofstream in(dir / "q.csv", std::ios::binary);
+    in << "q1,q2,q3,q4,q5,q6\r\n";
+    for (int i = 0; i < 40; ++i) {
+      qs.push_back(test::random_joints(r, rng));
+      const Eigen::VectorXd d = r.joints_to_declared(qs.back());
+      in << std::setprecision(17) << d[0] << "," << d[1] << "," << d[2] << "," << d[3] << "," << d[4] << "," << d[5] << (i % 2 ? "\n" : "\r\n");
+      if (i == 10) in << "\n";
+    }
+  }
+  const std::string in = (dir / "q.csv").string(), out = (dir / "p.csv").string(), quat = (dir / "pq.csv").string();
+  const CliRun zyx = run_cli({"fk", "--robot", "ur5", "--joints-file", in, "--out", out});
+  ASSERT_EQ(zyx.code, 0) << zyx;
+  const CliRun xyzw = run_cli({"fk", "--robot", "ur5", "--joints-file", in, "--out", quat, "--rotation", "quat-xyzw"});
+  ASSERT_EQ(xyzw.code, 0) << xyzw;
+  std::ifstream a(out), b(quat);
+  std::string la, lb;
+  std::getline(a, la);
+  std::getline(b, lb);
+  EXPECT_EQ(la, "x,y,z,a,b,c");
+  EXPECT_EQ(lb, "x,y,z,qx,qy,qz,qw");
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    ASSERT_TRUE(std::getline(a, la) && std::getline(b, lb)) << "row " << i;
+    std::vector<double> va, vb;
+    for (const auto& [line, v] : {std::pair<const std::string&, std::vector<double>&>{la, va}, {lb, vb}}) {
+      std::stringstream ss(line);
+      std::string f;
+      while (std::getline(ss, f, ',')) v.push_back(std::stod(f));
+    }
+    ASSERT_EQ(va.size(), 6u);
+    ASSERT_EQ(vb.size(), 7u);
+    const Eigen::Isometry3d T = tool_pose(r, qs[i]);
+    const Eigen::Isometry3d Ta = pose_from_xyz_zyx(Eigen::Vector3d(va[0], va[1], va[2]), Eigen::Vector3d(va[3], va[4], va[5]) * kDeg);
+    EXPECT_POSE_NEAR(Ta, T, 1e-9, 1e-9) << "row " << i << ": " << la;
+    EXPECT_GE(vb[6], 0.0) << lb;
+    Eigen::Isometry3d Tb = Eigen::Isometry3d::Identity();
+    Tb.linear() = Eigen::Quaterniond(vb[6], vb[3], vb[4], vb[5]).normalized().toRotationMatrix();
+    Tb.translation() << vb[0], vb[1], vb[2];
+    EXPECT_POSE_NEAR(Tb, T, 1e-9, 1e-9) << "row " << i << ": " << lb;
+  }
+  EXPECT_FALSE(std::getline(a, la)) << "one pose per row";
+  for (const auto& [file, rotation] : {std::pair{out, "zyx"}, {quat, "quat-xyzw"}}) {
+    const CliRun batch = run_cli({"batch", "--robot", "ur5", "--targets", file, "--out", "-", "--rotation", rotation, "--threads", "2"});
+    EXPECT_EQ(batch.code, 0) << batch;
+    EXPECT_EQ(std::count(batch.out.begin(), batch.out.end(), '\n'), 41) << batch;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(CliFk, JointsFileErrorsAreBadInputWithNoOutputLeft) {
+  const fs::path dir = fs::temp_directory_path() / ("evoik-fk-file-bad-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+    return (dir / name).string();
+  };
+  const std::string out = (dir / "p.csv").string();
+  const std::string header = "q1,q2,q3,q4,q5,q6\n";
+  const struct {
+    std::string text, message;
+  } cases[] = {
+      {header + "0,0,0,0,0,0\n1,2,x,4,5,6\n", ":3: expected a number in column 3 (q3), found 'x'"},
+      {header + "0,0,0,0,0,0\n1,2,3\n", ":3: expected 6 columns (q1..q6), found 3"},
+      {header + "0,0,0,0,0,500\n", ":2: expected q6 within [-266, 266], found 500"},
+      {header + "0,0,0,0,nan,0\n", ":2: expected a finite number in column 5 (q5), found 'nan'"},
+      {"1,2,3,4,5,6\n", ":1: expected a header line of 6 columns (q1..q6), found a row of numbers"},
+      {"", ": expected a header line, found an empty file"},
+  };
+  for (const auto& c : cases) {
+    const std::string in = write("q.csv", c.text);
+    const CliRun r = run_cli({"fk", "--robot", "puma560", "--joints-file", in, "--out", out});
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_TRUE(one_line(r.err)) << r;
+    EXPECT_NE(r.err.find(in + c.message), std::string::npos) << r;
+    EXPECT_FALSE(fs::exists(out)) << "no partial output: " << r;
+  }
+  // revolute limits dropped where asked, as with --joints
+  const std::string beyond = write("q.csv", header + "0,0,0,0,0,500\n");
+  const CliRun ignored = run_cli({"fk", "--robot", "puma560", "--joints-file", beyond, "--out", out, "--ignore-limits"});
+  EXPECT_EQ(ignored.code, 0) << ignored;
+  // the flags
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"fk", "--robot", "puma560"},
+        {"fk", "--robot", "puma560", "--joints-file", beyond},
+        {"fk", "--robot", "puma560", "--joints", "0,0,0,0,0,0", "--joints-file", beyond, "--out", out},
+        {"fk", "--robot", "puma560", "--joints-file", beyond, "--out", out, "--json"},
+        {"fk", "--robot", "puma560", "--joints", "0,0,0,0,0,0", "--out", out}}) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_TRUE(one_line(r.err)) << r;
+  }
+  fs::remove_all(dir);
 }
 
 // ---------------------------------------------------------------------------

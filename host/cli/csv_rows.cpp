@@ -135,7 +135,10 @@ std::string PoseColumns::describe(const Units& u) const {
 }
 
 std::string row_numbers(const std::vector<std::string>& fields, std::vector<double>& v, const PoseColumns& columns) {
-  const std::vector<std::string>& names = columns.names();
+  return row_numbers(fields, v, columns.names());
+}
+
+std::string row_numbers(const std::vector<std::string>& fields, std::vector<double>& v, const std::vector<std::string>& names) {
   v.resize(fields.size());
   for (size_t i = 0; i < fields.size(); ++i) {
     const std::string& s = fields[i];

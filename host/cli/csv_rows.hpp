@@ -65,6 +65,8 @@ std::ifstream open_targets(const std::string& path, const std::vector<std::size_
 /// else "expected a [finite] number in column C (NAME), found 'S'"; the first
 /// columns are the pose's (columns.names()), the rest q1, q2, ...
 std::string row_numbers(const std::vector<std::string>& fields, std::vector<double>& v, const PoseColumns& columns = {});
+/// As above, the first columns named by `names` (none: every column is q1, q2, ...).
+std::string row_numbers(const std::vector<std::string>& fields, std::vector<double>& v, const std::vector<std::string>& names);
 /// The pose in the first columns.count() values of `v` (robot units) as
 /// T_base_tool (SI) into `T`: empty, or what is wrong with it (a quaternion
 /// whose norm is not 1 within 1e-3, evoik::target_problem). A quaternion is
