@@ -316,31 +316,32 @@ int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const
       throw InputError("time-limit-ms: applies to solves of one target (count 1), found count " + std::to_string(count));
     const evoik::RobotModel& r = s.robot();
     const auto n = static_cast<std::size_t>(r.dof());
-    std::vector<evoik::ProblemSetup> problems(count);
-    for (std::size_t i = 0; i < count; ++i) {
-      problems[i].id = first_id + static_cast<std::uint32_t>(i);
-      problems[i].target = target_pose(targets + 7 * i, i);
-      problems[i].start = starts ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(starts + n * i, static_cast<Eigen::Index>(n))) : r.home();
-      if (const std::string why = evoik::cli::limits_violation(r, problems[i].start, false, true); !why.empty())
+    const auto problem = [&](std::size_t i) {
+      evoik::ProblemSetup p;
+      p.id = first_id + static_cast<std::uint32_t>(i);
+      p.target = target_pose(targets + 7 * i, i);
+      p.start = starts ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(starts + n * i, static_cast<Eigen::Index>(n))) : r.home();
+      if (const std::string why = evoik::cli::limits_violation(r, p.start, false, true); !why.empty())
         throw InputError("start " + std::to_string(i) + ": " + why);
-    }
-    // every answer first, then the outputs: nothing written on an error
-    std::vector<evoik::Result> results;
-    results.reserve(count);
+      return p;
+    };
+    for (std::size_t i = 0; i < count; ++i) (void)problem(i);  // bad input: nothing written
+    // a chunk at a time, so that memory is bounded by the chunk, not the call
     const std::size_t chunk = std::max<std::size_t>(1, s.backend().preferred_batch());
+    std::vector<evoik::ProblemSetup> part;
     for (std::size_t at = 0; at < count; at += chunk) {
-      const auto first = problems.begin() + static_cast<std::ptrdiff_t>(at);
-      std::vector<evoik::Result> part =
-          s.solve_batch(std::vector<evoik::ProblemSetup>(first, first + static_cast<std::ptrdiff_t>(std::min(chunk, count - at))));
-      std::move(part.begin(), part.end(), std::back_inserter(results));
-    }
-    for (std::size_t i = 0; i < count; ++i) {
-      const evoik::Result& x = results[i];
-      std::copy(x.joints.data(), x.joints.data() + n, joints + n * i);
-      if (status) status[i] = status_code(x.status);
-      if (generations) generations[i] = x.generations;
-      if (position_error_mm) position_error_mm[i] = x.position_error_mm;
-      if (orientation_error_deg) orientation_error_deg[i] = x.orientation_error_deg;
+      part.clear();
+      for (std::size_t i = at; i < std::min(count, at + chunk); ++i) part.push_back(problem(i));
+      const std::vector<evoik::Result> results = s.solve_batch(part);
+      for (std::size_t k = 0; k < results.size(); ++k) {
+        const evoik::Result& x = results[k];
+        const std::size_t i = at + k;
+        std::copy(x.joints.data(), x.joints.data() + n, joints + n * i);
+        if (status) status[i] = status_code(x.status);
+        if (generations) generations[i] = x.generations;
+        if (position_error_mm) position_error_mm[i] = x.position_error_mm;
+        if (orientation_error_deg) orientation_error_deg[i] = x.orientation_error_deg;
+      }
     }
   });
 }

@@ -12,7 +12,8 @@
  * Errors: every function that can fail returns an evoik_error code and leaves
  * a message for evoik_last_error() (per thread): one line, except a kernel
  * that does not build, whose build log follows; on an error nothing is
- * written to the output arrays. A target that is not reached is no error:
+ * written to the output arrays (but see evoik_solve on a device that fails
+ * part-way). A target that is not reached is no error:
  * its status says why, and its joints are the best pose found. Calls read
  * numbers (robot files, options) in the "C" locale whatever the host's.
  *
@@ -121,9 +122,11 @@ EVOIK_C_EXPORT int evoik_fk(const evoik_solver* solver, size_t count, const doub
  *   same flags). first_id + count must not pass 2^32.
  * joints: count x dof answers (required). status (evoik_status), generations,
  * position_error_mm and orientation_error_deg: count values each, or NULL.
- * The targets are solved in chunks of the backend's preferred batch (the
- * GPU's memory bounds a chunk, not the call). Returns EVOIK_OK when every
- * target was solved, converged or not.
+ * The targets are checked first (bad input writes nothing), then solved in
+ * chunks of the backend's preferred batch, so that the device's and the
+ * host's memory bound a chunk, not the call; a device that fails part-way
+ * (EVOIK_NO_DEVICE, EVOIK_INTERNAL) leaves the chunks before it written.
+ * Returns EVOIK_OK when every target was solved, converged or not.
  */
 EVOIK_C_EXPORT int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const double* starts, uint32_t first_id,
                 double* joints, int* status, int* generations, double* position_error_mm, double* orientation_error_deg);
