@@ -15,6 +15,10 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME c_api.example_python
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/c_api/example.py $<TARGET_FILE:evoik_c>)
   set_tests_properties(c_api.example_python PROPERTIES PASS_REGULAR_EXPRESSION "500 of 500 converged" LABELS c_api)
+  # the latency script of bench/ at a smoke-test size (no timing checked)
+  add_test(NAME c_api.latency_python
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/c_api_latency.py $<TARGET_FILE:evoik_c> scara 50)
+  set_tests_properties(c_api.latency_python PROPERTIES PASS_REGULAR_EXPRESSION "50 converged" LABELS "c_api;bench")
 else()
   message(STATUS "evoik tests: no Python 3 interpreter: tests/c_api/example.py is not run (apt-get install python3)")
 endif()
