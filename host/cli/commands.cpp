@@ -301,8 +301,9 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--solution-separation", solution_separation,
                   "with --solutions: joints closer than this, in deg (revolute) or mm (prismatic), are one solution (default 1)")->transform(decimal_number());
   sub->add_option("--time-limit-ms", time_limit_ms,
-                  "wall-clock budget in milliseconds of each solve (solve: the target; path: each waypoint's), checked after each "
-                  "generation; a target not reached in time ends as time-limit with its best pose (default 0: none)")
+                  "wall-clock budget in milliseconds of each solve (solve and serve: the target; path: each waypoint's; not batch "
+                  "or reach, which solve chunks at once), checked after each generation; a target not reached in time ends as "
+                  "time-limit with its best pose (default 0: none)")
       ->transform(decimal_number());
   order_opt_ = sub->add_option("--order", order,
                                "with --solutions: how the solutions are listed, the first being the answer: found (default: in the "
