@@ -6,9 +6,11 @@ worker, beside one call for all of them.
     python3 bench/c_api_latency.py build/host/libevoik_c.so puma560 [count]
 
 Compare with the C++ single solves of `evoik-bench peers --robots ROBOT` run
-in the same minutes: the difference is what ctypes costs a call.
+in the same minutes: the difference is what the C interface and ctypes cost a
+call.
 """
 import ctypes
+import math
 import random
 import sys
 import time
@@ -26,30 +28,40 @@ lib.evoik_joint_limits.argtypes = [ctypes.c_void_p, dp, dp, dp]
 lib.evoik_fk.argtypes = [ctypes.c_void_p, ctypes.c_size_t, dp, dp]
 lib.evoik_solve.argtypes = [ctypes.c_void_p, ctypes.c_size_t, dp, dp, ctypes.c_uint32, dp, ip, ip, dp, dp]
 
+
+
+def check(rc):
+    if rc != 0:
+        sys.exit("evoik error %d: %s" % (rc, lib.evoik_last_error().decode()))
+
+
 solver = ctypes.c_void_p()
-if lib.evoik_solver_create(ctypes.byref(solver), robot, b'{"threads": 1}') != 0:
-    sys.exit("evoik: " + lib.evoik_last_error().decode())
+check(lib.evoik_solver_create(ctypes.byref(solver), robot, b'{"threads": 1}'))
 n = lib.evoik_dof(solver)
 lo, hi = (ctypes.c_double * n)(), (ctypes.c_double * n)()
-lib.evoik_joint_limits(solver, lo, hi, None)
+check(lib.evoik_joint_limits(solver, lo, hi, None))
 rng = random.Random(1)
-joints = (ctypes.c_double * (count * n))(*[rng.uniform(lo[j], hi[j]) for _ in range(count) for j in range(n)])
+bounds = [(max(lo[j], -math.pi), min(hi[j], math.pi)) for j in range(n)]  # a joint without limits: one turn
+joints = (ctypes.c_double * (count * n))(*[rng.uniform(*bounds[j]) for _ in range(count) for j in range(n)])
 poses = (ctypes.c_double * (count * 7))()
-lib.evoik_fk(solver, count, joints, poses)
+check(lib.evoik_fk(solver, count, joints, poses))
 
 one, answer, status = (ctypes.c_double * 7)(), (ctypes.c_double * n)(), ctypes.c_int()
 times, converged = [], 0
 for i in range(count):
     ctypes.memmove(one, ctypes.addressof(poses) + 8 * 7 * i, 8 * 7)
+    status.value = -1
     t0 = time.perf_counter()
-    lib.evoik_solve(solver, 1, one, None, i, answer, ctypes.byref(status), None, None, None)
+    rc = lib.evoik_solve(solver, 1, one, None, i, answer, ctypes.byref(status), None, None, None)
     times.append(time.perf_counter() - t0)
+    check(rc)
     converged += status.value == 0
 times.sort()
 answers = (ctypes.c_double * (count * n))()
 t0 = time.perf_counter()
-lib.evoik_solve(solver, count, poses, None, 0, answers, None, None, None, None)
+rc = lib.evoik_solve(solver, count, poses, None, 0, answers, None, None, None, None)
 batch = time.perf_counter() - t0
+check(rc)
 lib.evoik_solver_destroy(solver)
 print("%s: %d single solves through ctypes, one worker: %d converged, median %.1f us, p95 %.1f us; one call of %d: %.1f us a target"
       % (robot.decode(), count, converged, times[count // 2] * 1e6, times[int(count * 0.95)] * 1e6, count, batch / count * 1e6))

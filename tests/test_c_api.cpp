@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <locale>
 #include <memory>
 #include <random>
 #include <string>
@@ -271,7 +272,7 @@ TEST(CApi, OptionsAreTheCliFlags) {
   EXPECT_TRUE(create_fails("puma560", "{\"seed\": -1}", "--seed"));
   EXPECT_TRUE(create_fails("puma560", "{\"orientation\": \"none\", \"tol-ori\": 1}", "--tol-ori: does not apply with --orientation none"));
   EXPECT_TRUE(create_fails("puma560", "{\"threads\": 1, \"threads\": 2}", "options: expected each key once in an object, found 'threads' twice"));
-  EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 1e400}", "options: expected a JSON object, found text that is not JSON"));
+  EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 1e400}", "options: expected numbers a double holds, found number overflow parsing '1e400'"));
   EXPECT_TRUE(create_fails("puma560", "{\"device\": \"\", \"method\": \"paper\"}", "options: device: expected a non-empty string"));
   EXPECT_TRUE(create_fails("puma560", "{\"seed\": \"\"}", "options: seed: expected a non-empty string"));
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"threads\\u0000x\"}", "expected text without NUL characters"));
@@ -412,22 +413,64 @@ TEST(CApi, OneSolverPerThread) {
   test::ScopedEnv env("EVOIK_CACHE_DIR", cache);
   const RobotModel r = load_catalog_robot("kuka");
   const Targets t = random_targets(r, 64, 0, 23);
-  const auto solve_all = [&](const char* options, std::vector<double>& q) {
+  const auto solve_all = [&](const char* options, std::vector<double>& q, int& rc) {
     CSolver s = make("kuka", options);
     q.assign(64 * 6, 0.0);
-    if (s) (void)evoik_solve(s.get(), 64, t.poses.data(), nullptr, 0, q.data(), nullptr, nullptr, nullptr, nullptr);
+    rc = s ? evoik_solve(s.get(), 64, t.poses.data(), nullptr, 0, q.data(), nullptr, nullptr, nullptr, nullptr) : -1;
+  };
+  // the two stores of one program leave one cache file, whole (a new solver loads it), and no temporary
+  const auto check_cache = [&] {
+    int programs = 0;
+    for (const auto& e : std::filesystem::directory_iterator(cache)) {
+      EXPECT_EQ(e.path().extension(), ".bin") << e.path();
+      programs += e.path().extension() == ".bin";
+    }
+    EXPECT_EQ(programs, 1);
+    std::vector<double> q;
+    int rc = -1;
+    solve_all("{\"backend\": \"opencl\"}", q, rc);
+    EXPECT_EQ(rc, EVOIK_OK);
   };
   for (const char* options : {"{\"backend\": \"opencl\"}", "{\"threads\": 1}"}) {
     std::vector<double> alone, a, b;
-    solve_all(options, alone);
+    int rc = -1, rca = -1, rcb = -1;
+    solve_all(options, alone, rc);
+    ASSERT_EQ(rc, EVOIK_OK) << options;
     std::filesystem::remove_all(cache);
-    std::thread ta([&] { solve_all(options, a); }), tb([&] { solve_all(options, b); });
+    std::thread ta([&] { solve_all(options, a, rca); }), tb([&] { solve_all(options, b, rcb); });
     ta.join();
     tb.join();
+    EXPECT_EQ(rca, EVOIK_OK) << options;
+    EXPECT_EQ(rcb, EVOIK_OK) << options;
     EXPECT_EQ(a, alone) << options;
     EXPECT_EQ(b, alone) << options;
+    if (std::string(options).find("opencl") != std::string::npos) check_cache();
   }
   std::filesystem::remove_all(cache);
+}
+
+// A C++ host's global locale (std::locale::global) with a decimal comma once
+// wrote the kernels' build options as -DEVK_M=1.024.
+TEST(CApi, OpenClUnderAHostsGlobalCppLocale) {
+  EVOIK_NEED_OPENCL();
+  const std::string comma = test::comma_locale();
+  if (comma.empty()) GTEST_SKIP() << "no de_DE.UTF-8 locale and no localedef to make one";
+  const std::locale previous = std::locale::global(std::locale(comma));
+  evoik_solver* s = nullptr;
+  const int rc = evoik_solver_create(&s, "puma560", "{\"backend\": \"opencl\", \"population\": 1024, \"max-generations\": 20}");
+  const std::string message = evoik_last_error();
+  CSolver owned(s);
+  double q[6];
+  const double target[7] = {0.5, 0.2, 0.4, 0, 0, 0, 1};
+  const int solved = s ? evoik_solve(s, 1, target, nullptr, 0, q, nullptr, nullptr, nullptr, nullptr) : -1;
+  double bad[6] = {10, 0, 0, 0, 0, 0};
+  const int fk = s ? evoik_fk(s, 1, bad, q) : -1;
+  const std::string fk_message = evoik_last_error();
+  std::locale::global(previous);
+  EXPECT_EQ(rc, EVOIK_OK) << message;
+  EXPECT_EQ(solved, EVOIK_OK);
+  EXPECT_EQ(fk, EVOIK_BAD_INPUT);
+  EXPECT_NE(fk_message.find("within [-2.79253, 2.79253] rad, found 10"), std::string::npos) << fk_message;
 }
 #endif
 

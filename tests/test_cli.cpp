@@ -385,7 +385,8 @@ TEST(CliFk, JointsFileErrorsAreBadInputWithNoOutputLeft) {
     std::string text, message;
   } cases[] = {
       {header + "0,0,0,0,0,0\n1,2,x,4,5,6\n", ":3: expected a number in column 3 (q3), found 'x'"},
-      {header + "0,0,0,0,0,0\n1,2,3\n", ":3: expected 6 columns (q1..q6), found 3"},
+      {header + "0,0,0,0,0,0\n1,2,3\n", ":3: expected 6 values (q1..q6), found 3"},
+      {"x,y,z,a,b,c\n0,0,0,0,0,0\n", ":1: expected a header line of joints (q1..q6), found the pose columns of --rotation zyx"},
       {header + "0,0,0,0,0,500\n", ":2: expected q6 within [-266, 266], found 500"},
       {header + "0,0,0,0,nan,0\n", ":2: expected a finite number in column 5 (q5), found 'nan'"},
       {"1,2,3,4,5,6\n", ":1: expected a header line of 6 columns (q1..q6), found a row of numbers"},
@@ -403,13 +404,19 @@ TEST(CliFk, JointsFileErrorsAreBadInputWithNoOutputLeft) {
   const std::string beyond = write("q.csv", header + "0,0,0,0,0,500\n");
   const CliRun ignored = run_cli({"fk", "--robot", "puma560", "--joints-file", beyond, "--out", out, "--ignore-limits"});
   EXPECT_EQ(ignored.code, 0) << ignored;
+  const std::string quill = write("s.csv", "q1,q2,q3,q4\n0,0,200,0\n");  // the Scara's quill: 200 mm past its stroke
+  const CliRun prismatic = run_cli({"fk", "--robot", "scara", "--joints-file", quill, "--out", out, "--ignore-limits"});
+  EXPECT_EQ(prismatic.code, 2) << prismatic;
+  EXPECT_NE(prismatic.err.find("(--ignore-limits drops revolute joints' limits only)"), std::string::npos) << prismatic;
   // the flags
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"fk", "--robot", "puma560"},
         {"fk", "--robot", "puma560", "--joints-file", beyond},
         {"fk", "--robot", "puma560", "--joints", "0,0,0,0,0,0", "--joints-file", beyond, "--out", out},
         {"fk", "--robot", "puma560", "--joints-file", beyond, "--out", out, "--json"},
-        {"fk", "--robot", "puma560", "--joints", "0,0,0,0,0,0", "--out", out}}) {
+        {"fk", "--robot", "puma560", "--joints", "0,0,0,0,0,0", "--out", out},
+        {"fk", "--robot", "puma560", "--joints", "0,0,0,0,0,0", "--rotation", "quat-xyzw"},
+        {"fk", "--robot", "puma560", "--joints", ""}}) {
     const CliRun r = run_cli(args);
     EXPECT_EQ(r.code, 2) << r;
     EXPECT_TRUE(one_line(r.err)) << r;

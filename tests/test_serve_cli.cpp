@@ -128,7 +128,7 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       {13, "stdin:14: target: zyx: expected an array of 3 numbers, found 2 values"},
       {15, "stdin:16: expected a request of at most 65536 characters, found a longer one"},
       {16, "stdin:17: expected each key once in an object, found 'target' twice"},
-      {17, "stdin:18: expected a JSON object, found text that is not JSON (number overflow parsing '1e400')"},
+      {17, "stdin:18: expected numbers a double holds, found number overflow parsing '1e400'"},
   };
   for (const auto& [i, says] : errors) {
     ASSERT_TRUE(out[i].contains("error")) << out[i];

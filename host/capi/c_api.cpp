@@ -14,6 +14,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <new>
@@ -24,6 +26,7 @@
 #include "../cli/cli_common.hpp"
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
+#include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
 #include "evoik/solver.hpp"
 
@@ -40,17 +43,11 @@ using evoik::InputError;
 /// pointer evoik_last_error() returned stays valid (its text changes).
 thread_local char last_error[16384] = "";
 
-void set_last_error(const std::string& message) {
-  const std::size_t room = sizeof last_error - 1;
-  if (message.size() <= room) {
-    std::copy(message.begin(), message.end(), last_error);
-    last_error[message.size()] = '\0';
-  } else {
-    const std::string tail = " ... (" + std::to_string(message.size()) + " bytes)";
-    std::copy(message.begin(), message.begin() + static_cast<std::ptrdiff_t>(room - tail.size()), last_error);
-    std::copy(tail.begin(), tail.end(), last_error + room - tail.size());
-    last_error[room] = '\0';
-  }
+/// Copies `prefix` and `message` into last_error (cut short past its size),
+/// allocating nothing: it runs in the catch handlers, out of memory too.
+void set_last_error(const char* prefix, const char* message) noexcept {
+  const int written = std::snprintf(last_error, sizeof last_error, "%s%s", prefix, message);
+  if (written >= static_cast<int>(sizeof last_error)) std::memcpy(last_error + sizeof last_error - 5, " ...", 5);
 }
 
 /// The "C" locale for this thread during a call, whatever the host set
@@ -81,19 +78,19 @@ int guarded(F&& f) noexcept {
     f();
     return EVOIK_OK;
   } catch (const evoik::InputError& e) {
-    set_last_error(e.what());
+    set_last_error("", e.what());
     return EVOIK_BAD_INPUT;
   } catch (const evoik::DeviceError& e) {
-    set_last_error(e.what());
+    set_last_error("", e.what());
     return EVOIK_NO_DEVICE;
   } catch (const std::bad_alloc&) {
-    set_last_error("out of memory");
+    set_last_error("", "out of memory");
     return EVOIK_INTERNAL;
   } catch (const std::exception& e) {
-    set_last_error(std::string("internal error (a bug: please report it): ") + e.what());
+    set_last_error("internal error (a bug: please report it): ", e.what());
     return EVOIK_INTERNAL;
   } catch (...) {
-    set_last_error("internal error (a bug: please report it): an unknown exception");
+    set_last_error("internal error (a bug: please report it): ", "an unknown exception");
     return EVOIK_INTERNAL;
   }
 }
@@ -287,18 +284,16 @@ int evoik_fk(const evoik_solver* solver, size_t count, const double* joints, dou
     require(poses, "poses");
     const auto n = static_cast<std::size_t>(r.dof());
     check_count(count, std::max<std::size_t>(7, n));
-    std::vector<double> out(7 * count);
-    for (std::size_t i = 0; i < count; ++i) {
-      const Eigen::Map<const Eigen::VectorXd> q(joints + n * i, static_cast<Eigen::Index>(n));
-      if (const std::string why = evoik::cli::limits_violation(r, q, false, true); !why.empty())
+    const auto at = [&](std::size_t i) { return Eigen::Map<const Eigen::VectorXd>(joints + n * i, static_cast<Eigen::Index>(n)); };
+    for (std::size_t i = 0; i < count; ++i)  // bad input: nothing written
+      if (const std::string why = evoik::cli::limits_violation(r, at(i), false, true); !why.empty())
         throw InputError("joints " + std::to_string(i) + ": " + why);
-      const Eigen::Isometry3d T = evoik::tool_pose(r, q);
-      Eigen::Quaterniond quat(T.linear());
-      if (quat.w() < 0) quat.coeffs() = -quat.coeffs();
+    for (std::size_t i = 0; i < count; ++i) {
+      const Eigen::Isometry3d T = evoik::tool_pose(r, at(i));
+      const Eigen::Quaterniond quat = evoik::positive_quaternion(T.linear());
       const double v[7] = {T.translation().x(), T.translation().y(), T.translation().z(), quat.x(), quat.y(), quat.z(), quat.w()};
-      std::copy(v, v + 7, out.begin() + static_cast<std::ptrdiff_t>(7 * i));
+      std::copy(v, v + 7, poses + 7 * i);
     }
-    std::copy(out.begin(), out.end(), poses);
   });
 }
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <locale>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -44,18 +45,21 @@ std::vector<double> parse_list(const std::string& flag, const std::string& text,
 std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, bool ignore_revolute_limits, bool si) {
   for (int i = 0; i < robot.dof(); ++i) {
     const Joint& j = robot.joint(i);
+    const bool finite = std::isfinite(q[i]);
+    if (finite && (!j.limited || (ignore_revolute_limits && j.type == JointType::Revolute))) continue;
+    if (finite && q[i] >= j.min - 1e-12 && q[i] <= j.max + 1e-12) continue;
+    // a message (streams only here: this runs for every start and row)
     const double k = si ? 1.0 : robot.joint_unit_scale(i);
-    const std::string unit = si ? (j.type == JointType::Revolute ? " rad" : " m") : "";
     std::ostringstream s;
-    if (!std::isfinite(q[i])) {
+    s.imbue(std::locale::classic());
+    if (!finite) {
       s << "expected q" << i + 1 << " finite, found " << q[i];
-      return s.str();
+    } else {
+      s << "expected q" << i + 1 << " within [" << j.min / k << ", " << j.max / k << "]"
+        << (si ? (j.type == JointType::Revolute ? " rad" : " m") : "") << ", found " << q[i] / k;
+      if (ignore_revolute_limits && j.type == JointType::Prismatic) s << " (--ignore-limits drops revolute joints' limits only)";
     }
-    if (!j.limited || (ignore_revolute_limits && j.type == JointType::Revolute)) continue;
-    if (q[i] < j.min - 1e-12 || q[i] > j.max + 1e-12) {
-      s << "expected q" << i + 1 << " within [" << j.min / k << ", " << j.max / k << "]" << unit << ", found " << q[i] / k;
-      return s.str();
-    }
+    return s.str();
   }
   return "";
 }
@@ -121,9 +125,7 @@ json pose_json(const RobotModel& robot, const Eigen::Isometry3d& T) {
     for (int c = 0; c < 4; ++c) row.push_back(c == 3 && r < 3 ? T.matrix()(r, c) / u.metres_per_unit() : T.matrix()(r, c));
     m.push_back(row);
   }
-  // the unit quaternion with w >= 0 (q and -q are the same rotation), vector part first
-  Eigen::Quaterniond q(T.linear());
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  const Eigen::Quaterniond q = positive_quaternion(T.linear());  // w >= 0, vector part first
   return {{"position", {p[0], p[1], p[2]}},
           {"zyx", {zyx[0], zyx[1], zyx[2]}},
           {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}},
@@ -179,6 +181,7 @@ std::string parse_json_object(const std::string& text, json& out) {
   } catch (const json::exception& e) {  // parse_error, or out_of_range for a number no double holds
     std::string why = e.what();  // "[json.exception.parse_error.101] parse error at line 1, column 7: ..."
     if (const auto at = why.find("] "); at != std::string::npos) why.erase(0, at + 2);
+    if (dynamic_cast<const json::out_of_range*>(&e)) return "expected numbers a double holds, found " + why;
     return "expected a JSON object, found text that is not JSON (" + why + ")";
   }
   if (!out.is_object()) return "expected a JSON object, found " + a_json_type(out);

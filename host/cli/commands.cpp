@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <locale>
 #include <regex>
 #include <sstream>
 
@@ -104,25 +106,29 @@ class FkCommand : public Command {
   explicit FkCommand(CLI::App& app)
       : Command(app.add_subcommand("fk", "Forward kinematics: the tool pose at the given joints, or at each row of a CSV file of joints")) {
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
-    CLI::Option* one = sub_->add_option("--joints", joints_, "q1,...,qn in the robot's units (deg or rad; mm or m for prismatic), within the limits")
-                           ->allow_extra_args(false);
-    CLI::Option* file = sub_->add_option("--joints-file", joints_file_,
-                                         "CSV file: a header line of n columns, then q1,...,qn per row (robot units); writes --out");
-    one->excludes(file);
+    one_ = sub_->add_option("--joints", joints_, "q1,...,qn in the robot's units (deg or rad; mm or m for prismatic), within the limits")
+               ->allow_extra_args(false);
+    file_ = sub_->add_option("--joints-file", joints_file_,
+                             "CSV file: a header line of n columns, then q1,...,qn per row (robot units); writes --out");
+    one_->excludes(file_);
     CLI::Option* out = sub_->add_option("--out", out_, "with --joints-file: the poses, a row per input row (x,y,z and the --rotation's "
-                                                       "columns, robot units), '-' for standard output; a file batch reads as targets");
-    out->needs(file);
-    file->needs(out);
-    add_rotation_option(sub_, rotation_);
+                                                       "columns, robot units), a file batch and path read as targets; '-' for "
+                                                       "standard output, which a bad row cuts short");
+    out->needs(file_);
+    file_->needs(out);
+    sub_->add_option("--rotation", rotation_,
+                     "with --joints-file: the rotation columns written: zyx (default: a,b,c, ZYX angles in the robot's angle unit), "
+                     "quat-xyzw (qx,qy,qz,qw, w >= 0) or quat-wxyz (qw,qx,qy,qz)")
+        ->check(CLI::IsMember({"zyx", "quat-xyzw", "quat-wxyz"}))
+        ->needs(file_);
     sub_->add_flag("--ignore-limits", ignore_limits_, "accept revolute joints outside their limits (default: an error, exit 2)");
-    sub_->add_flag("--progress", progress_asked_, "with --joints-file: progress on stderr (default: only when it is a terminal)");
-    json_opt_ = sub_->add_flag("--json", json_, "Print JSON (--joints)");
-    json_opt_->excludes(file);
+    sub_->add_flag("--progress", progress_asked_, "with --joints-file: progress on stderr (default: only when it is a terminal)")->needs(file_);
+    sub_->add_flag("--json", json_, "Print JSON (--joints)")->excludes(file_);
   }
   int run() override {
     const RobotModel r = load_robot(robot_);
-    if (!joints_file_.empty()) return run_file(r);
-    if (joints_.empty()) throw InputError("fk: expected --joints q1,...,qn or --joints-file IN.csv --out OUT.csv");
+    if (file_->count() > 0) return run_file(r);
+    if (one_->count() == 0) throw InputError("fk: expected --joints q1,...,qn or --joints-file IN.csv --out OUT.csv");
     const Eigen::VectorXd q = parse_joints(r, "--joints", joints_, ignore_limits_);
     const Eigen::Isometry3d T = tool_pose(r, q);
     if (json_) {
@@ -151,57 +157,53 @@ class FkCommand : public Command {
   /// a file of targets row for row.
   int run_file(const RobotModel& r) {
     const int n = r.dof();
+    const std::string names = "q1..q" + std::to_string(n);
     const PoseColumns columns{rotation_from_string(rotation_)};
     std::ifstream in = open_targets(joints_file_, {static_cast<std::size_t>(n)},
-                                    "a header line of " + std::to_string(n) + " columns (q1..q" + std::to_string(n) + ")");
+                                    "a header line of " + std::to_string(n) + " columns (" + names + ")");
+    {
+      // a file of poses with as many columns as joints (x,y,z,a,b,c for a 6-joint arm) is no file of joints
+      std::ifstream again(joints_file_);
+      std::string header;
+      bool too_long = false;
+      read_line(again, header, too_long, false);
+      if (header.rfind("\xEF\xBB\xBF", 0) == 0) header.erase(0, 3);
+      Rotation named = Rotation::Zyx;
+      if (names_pose_columns(split_fields(header), &named))
+        throw InputError(joints_file_ + ":1: expected a header line of joints (" + names + "), found the pose columns of --rotation " +
+                         to_string(named) + " in " + quote_value(header) + " (a file of targets)");
+    }
     OutputFile output(out_);
     std::ostream& out = output.stream();
-    const std::vector<std::string>& names = columns.names();
-    for (std::size_t i = 0; i < names.size(); ++i) out << (i ? "," : "") << names[i];
+    const std::vector<std::string>& header = columns.names();
+    for (std::size_t i = 0; i < header.size(); ++i) out << (i ? "," : "") << header[i];
     out << "\n" << std::setprecision(12);
-    const Units u = r.declared_units();
     Progress progress(progress_asked_);
-    std::string line;
+    StrictRows rows(in, joints_file_, static_cast<std::size_t>(n), names);
+    std::vector<std::string> fields;
     std::vector<double> v;
     Eigen::VectorXd q;
-    bool too_long = false;
-    std::uint64_t line_number = 1, rows = 0;
-    while (read_line(in, line, too_long)) {
-      ++line_number;
-      const std::string at = joints_file_ + ":" + std::to_string(line_number) + ": ";
-      if (too_long) throw InputError(at + "expected a row of at most " + std::to_string(kMaxLine) + " characters, found a longer one");
-      if (trim(line).empty()) continue;
-      const std::vector<std::string> fields = split_fields(line);
-      if (fields.size() != static_cast<std::size_t>(n))
-        throw InputError(at + "expected " + std::to_string(n) + " columns (q1..q" + std::to_string(n) + "), found " + std::to_string(fields.size()));
+    std::uint64_t count = 0;
+    errno = 0;  // OutputFile::check names errno's cause
+    while (rows.next(fields)) {
       std::string why = row_numbers(fields, v, std::vector<std::string>{});
       if (why.empty()) why = joints_from_values(r, v, ignore_limits_, q);
-      if (!why.empty()) throw InputError(at + why);
-      const Eigen::Isometry3d T = tool_pose(r, q);
-      const Eigen::Vector3d p = T.translation() / u.metres_per_unit();
-      out << p.x() << ',' << p.y() << ',' << p.z();
-      if (columns.rotation == Rotation::Zyx) {
-        const Eigen::Vector3d a = zyx_from_rotation(T.linear()) / u.radians_per_unit();
-        out << ',' << a.x() << ',' << a.y() << ',' << a.z() << '\n';
-      } else {
-        Eigen::Quaterniond h(T.linear());
-        if (h.w() < 0) h.coeffs() = -h.coeffs();  // w >= 0, as fk --json
-        if (columns.rotation == Rotation::QuatXyzw) out << ',' << h.x() << ',' << h.y() << ',' << h.z() << ',' << h.w() << '\n';
-        else out << ',' << h.w() << ',' << h.x() << ',' << h.y() << ',' << h.z() << '\n';
-      }
-      ++rows;
-      if (progress.due()) progress.line("evoik fk: " + std::to_string(rows) + " rows");
+      if (!why.empty()) throw InputError(rows.at() + why);
+      const std::vector<double> pose = pose_values(r, tool_pose(r, q), columns);
+      for (std::size_t i = 0; i < pose.size(); ++i) out << (i ? "," : "") << pose[i];
+      out << '\n';
+      ++count;
+      if (progress.due()) progress.line("evoik fk: " + std::to_string(count) + " rows");
       if (!out) output.check();
     }
-    if (in.bad()) throw InputError(joints_file_ + ": read failed after line " + std::to_string(line_number));
     output.commit();
-    progress.last("evoik fk: " + std::to_string(rows) + " rows in " + number_text(progress.seconds()) + " s -> " + out_);
+    progress.last("evoik fk: " + std::to_string(count) + " rows in " + number_text(progress.seconds()) + " s -> " + out_);
     return 0;
   }
 
   std::string robot_, joints_, joints_file_, out_, rotation_ = "zyx";
   bool json_ = false, ignore_limits_ = false, progress_asked_ = false;
-  CLI::Option* json_opt_ = nullptr;
+  CLI::Option *one_ = nullptr, *file_ = nullptr;
 };
 
 class SolveCommand : public Command {
@@ -381,6 +383,7 @@ void SolverFlags::check_backend_flags(const std::string& chosen) const {
 
 std::string number_text(double x) {
   std::ostringstream s;
+  s.imbue(std::locale::classic());
   s << x;
   return s.str();
 }

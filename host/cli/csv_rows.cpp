@@ -65,6 +65,24 @@ bool all_numbers(const std::vector<std::string>& fields) {
   return true;
 }
 
+bool names_pose_columns(const std::vector<std::string>& header, Rotation* rotation) {
+  for (Rotation r : {Rotation::QuatXyzw, Rotation::QuatWxyz, Rotation::Zyx}) {
+    const std::vector<std::string>& names = PoseColumns{r}.names();
+    if (header.size() < names.size()) continue;
+    bool same = true;
+    for (std::size_t i = 0; i < names.size() && same; ++i) {
+      std::string f = header[i];
+      std::transform(f.begin(), f.end(), f.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+      same = f == names[i];
+    }
+    if (same) {
+      if (rotation) *rotation = r;
+      return true;
+    }
+  }
+  return false;
+}
+
 std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
                            const PoseColumns* pose) {
   std::error_code ec;
@@ -80,18 +98,9 @@ std::ifstream open_targets(const std::string& path, const std::vector<std::size_
   const std::vector<std::string> fields = split_fields(header);
   // the --rotation whose pose columns the header names, if any other than the one asked for
   std::string written_for;
-  if (pose)
-    for (Rotation r : {Rotation::Zyx, Rotation::QuatXyzw, Rotation::QuatWxyz}) {
-      const std::vector<std::string>& names = PoseColumns{r}.names();
-      if (r == pose->rotation || fields.size() < names.size()) continue;
-      bool same = true;
-      for (std::size_t i = 0; i < names.size() && same; ++i) {
-        std::string f = fields[i];
-        std::transform(f.begin(), f.end(), f.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-        same = f == names[i];
-      }
-      if (same) written_for = " (the columns of --rotation " + to_string(r) + ")";
-    }
+  Rotation named = Rotation::Zyx;
+  if (pose && names_pose_columns(fields, &named) && named != pose->rotation)
+    written_for = " (the columns of --rotation " + to_string(named) + ")";
   if (std::find(columns.begin(), columns.end(), fields.size()) == columns.end() || !written_for.empty())
     throw InputError(at + std::to_string(fields.size()) + " in " + quote_value(header) + written_for);
   if (all_numbers(fields)) throw InputError(at + "a row of numbers (the first line is the header)");
@@ -193,6 +202,38 @@ std::string unit_quaternion_rotation(const Eigen::Quaterniond& q, const std::str
   }
   R = q.normalized().toRotationMatrix();
   return {};
+}
+
+bool StrictRows::next(std::vector<std::string>& fields) {
+  bool too_long = false;
+  while (read_line(in_, line_, too_long)) {
+    ++number_;
+    at_ = path_ + ":" + std::to_string(number_) + ": ";
+    if (too_long) throw InputError(at_ + "expected a row of at most " + std::to_string(kMaxLine) + " characters, found a longer one");
+    if (trim(line_).empty()) continue;  // blank lines are not rows
+    fields = split_fields(line_);
+    if (fields.size() != columns_)
+      throw InputError(at_ + "expected " + std::to_string(columns_) + " values (" + names_ + "), found " + std::to_string(fields.size()));
+    return true;
+  }
+  if (in_.bad()) throw InputError(path_ + ": read failed after line " + std::to_string(number_));
+  return false;
+}
+
+std::vector<double> pose_values(const RobotModel& robot, const Eigen::Isometry3d& T, const PoseColumns& columns) {
+  const Units u = robot.declared_units();
+  const Eigen::Vector3d p = T.translation() / u.metres_per_unit();
+  std::vector<double> v{p.x(), p.y(), p.z()};
+  if (columns.rotation == Rotation::Zyx) {
+    const Eigen::Vector3d a = zyx_from_rotation(T.linear()) / u.radians_per_unit();
+    v.insert(v.end(), {a.x(), a.y(), a.z()});
+  } else {
+    const Eigen::Quaterniond q = positive_quaternion(T.linear());
+    if (columns.rotation == Rotation::QuatXyzw) v.insert(v.end(), {q.x(), q.y(), q.z(), q.w()});
+    else v.insert(v.end(), {q.w(), q.x(), q.y(), q.z()});
+  }
+  for (double& x : v) x += 0.0;  // -0 -> 0
+  return v;
 }
 
 }  // namespace evoik::cli

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 
 #include <cstddef>
+#include <cstdint>
 #include <fstream>
 #include <istream>
 #include <string>
@@ -61,6 +62,35 @@ struct PoseColumns {
 /// order would be read as another rotation without a word.
 std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
                            const PoseColumns* pose = nullptr);
+/// Whether a header's first fields are a pose's columns, as some --rotation
+/// names them (case aside): into *rotation where they are.
+bool names_pose_columns(const std::vector<std::string>& header, Rotation* rotation = nullptr);
+/// The data rows of a CSV file after its header, for the commands that refuse
+/// a bad row (path, fk --joints-file): the fields of each row that is not
+/// blank, with "PATH:LINE: " for its messages; a line over kMaxLine
+/// characters, a row of another column count and a failed read are
+/// InputErrors naming the line.
+class StrictRows {
+ public:
+  /// `names`: the columns for a message ("x,y,z,a,b,c", "q1..q6").
+  StrictRows(std::istream& in, std::string path, std::size_t columns, std::string names)
+      : in_(in), path_(std::move(path)), columns_(columns), names_(std::move(names)) {}
+  /// The next row's fields; false at the end of the input.
+  bool next(std::vector<std::string>& fields);
+  /// "PATH:LINE: " of the row last read.
+  const std::string& at() const { return at_; }
+
+ private:
+  std::istream& in_;
+  std::string path_;
+  std::size_t columns_;
+  std::string names_, line_, at_;
+  std::uint64_t number_ = 1;
+};
+/// A pose as the columns write it, in the robot's declared units: x,y,z then
+/// ZYX angles or the unit quaternion with w >= 0 in the columns' order
+/// (-0 written as 0).
+std::vector<double> pose_values(const RobotModel& robot, const Eigen::Isometry3d& T, const PoseColumns& columns);
 /// The fields of a target row as numbers into `v`: empty where they all are,
 /// else "expected a [finite] number in column C (NAME), found 'S'"; the first
 /// columns are the pose's (columns.names()), the rest q1, q2, ...

@@ -167,20 +167,12 @@ class PathCommand : public Command {
   std::vector<Values> read_rows(const RobotModel& robot) const {
     const std::size_t k = columns_.count();
     std::ifstream in = open_targets(in_, {k}, "a header line of " + std::to_string(k) + " columns (" + columns_.list() + ")", &columns_);
-    std::string line;
-    bool too_long = false;
+    StrictRows lines(in, in_, k, columns_.list());
     std::vector<std::string> fields;
     std::vector<Values> rows;
     std::vector<double> v;
-    std::uint64_t number = 1;
-    while (read_line(in, line, too_long)) {
-      ++number;
-      const std::string at = in_ + ":" + std::to_string(number) + ": ";
-      if (too_long) throw InputError(at + "expected a row of at most " + std::to_string(kMaxLine) + " characters, found a longer one");
-      if (trim(line).empty()) continue;  // blank lines are not waypoints
-      fields = split_fields(line);
-      if (fields.size() != k)
-        throw InputError(at + "expected " + std::to_string(k) + " values (" + columns_.list() + "), found " + std::to_string(fields.size()));
+    while (lines.next(fields)) {
+      const std::string& at = lines.at();
       if (const std::string why = row_numbers(fields, v, columns_); !why.empty()) throw InputError(at + why);
       Eigen::Isometry3d T;
       if (const std::string why = row_pose(robot, v, T, columns_); !why.empty()) throw InputError(at + why);
@@ -190,7 +182,6 @@ class PathCommand : public Command {
       std::copy(v.begin(), v.end(), row.begin());
       rows.push_back(row);
     }
-    if (in.bad()) throw InputError(in_ + ": read failed after line " + std::to_string(number));
     return rows;
   }
 

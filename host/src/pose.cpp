@@ -59,4 +59,10 @@ std::string rotation_problem(const Eigen::Matrix3d& R) {
   return s.str();
 }
 
+Eigen::Quaterniond positive_quaternion(const Eigen::Matrix3d& R) {
+  Eigen::Quaterniond q(R);
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  return q;
+}
+
 }  // namespace evoik

@@ -15,7 +15,9 @@
  * written to the output arrays (but see evoik_solve on a device that fails
  * part-way). A target that is not reached is no error:
  * its status says why, and its joints are the best pose found. Calls read
- * numbers (robot files, options) in the "C" locale whatever the host's.
+ * numbers (robot files, options) and write them (kernel build options,
+ * messages) in the "C" locale whatever the host set (setlocale, or C++'s
+ * std::locale::global).
  *
  * A solver is not safe to use from two threads at once; make one per thread
  * (each has its own backend: give each "threads": 1, or N solvers start N

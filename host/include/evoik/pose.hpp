@@ -16,6 +16,10 @@ Eigen::Vector3d zyx_from_rotation(const Eigen::Matrix3d& R);
 /// Pose from x, y, z (metres) and ZYX angles (radians).
 Eigen::Isometry3d pose_from_xyz_zyx(const Eigen::Vector3d& xyz, const Eigen::Vector3d& zyx);
 
+/// The unit quaternion of a rotation with w >= 0 (q and -q are the same
+/// rotation: this one is what evoik prints).
+Eigen::Quaterniond positive_quaternion(const Eigen::Matrix3d& R);
+
 /// Geodesic angle between two rotations (radians, in [0, pi]).
 double rotation_distance(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B);
 

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <locale>
 #include <sstream>
 #include <thread>
 
@@ -23,6 +24,7 @@ namespace {
 
 std::string mib(std::uint64_t bytes) {
   std::ostringstream s;
+  s.imbue(std::locale::classic());
   s.setf(std::ios::fixed);
   s.precision(bytes < 10 * 1024 * 1024 ? 1 : 0);
   s << static_cast<double>(bytes) / (1024.0 * 1024.0) << " MiB";
@@ -369,6 +371,7 @@ void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& confi
   for (int j = 0; j < s.n; ++j) s.scale[static_cast<size_t>(j)] = kern::to_kernel_unit(robot, j);
 
   std::ostringstream opt;
+  opt.imbue(std::locale::classic());  // a host's global locale must not write 1024 as 1.024
   opt << "-cl-std=CL1.2 -DEVK_N=" << s.n << " -DEVK_M=" << s.m << " -DEVK_U=" << s.u
       << " -DEVK_MODIFIED=" << (robot.convention() == DhConvention::Modified ? 1 : 0)
       << " -DEVK_NUMERIC=" << (config.numeric_jacobian ? 1 : 0) << " -DEVK_DOUBLE=" << (s.dbl ? 1 : 0);
