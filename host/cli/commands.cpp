@@ -159,20 +159,13 @@ class FkCommand : public Command {
     const int n = r.dof();
     const std::string names = "q1..q" + std::to_string(n);
     const PoseColumns columns{rotation_from_string(rotation_)};
+    std::vector<std::string> fields;
     std::ifstream in = open_targets(joints_file_, {static_cast<std::size_t>(n)},
-                                    "a header line of " + std::to_string(n) + " columns (" + names + ")");
-    {
-      // a file of poses with as many columns as joints (x,y,z,a,b,c for a 6-joint arm) is no file of joints
-      std::ifstream again(joints_file_);
-      std::string header;
-      bool too_long = false;
-      read_line(again, header, too_long, false);
-      if (header.rfind("\xEF\xBB\xBF", 0) == 0) header.erase(0, 3);
-      Rotation named = Rotation::Zyx;
-      if (names_pose_columns(split_fields(header), &named))
-        throw InputError(joints_file_ + ":1: expected a header line of joints (" + names + "), found the pose columns of --rotation " +
-                         to_string(named) + " in " + quote_value(header) + " (a file of targets)");
-    }
+                                    "a header line of " + std::to_string(n) + " columns (" + names + ")", nullptr, &fields);
+    // a file of poses with as many columns as joints (x,y,z,a,b,c for a 6-joint arm) is no file of joints
+    if (Rotation named = Rotation::Zyx; names_pose_columns(fields, &named))
+      throw InputError(joints_file_ + ":1: expected a header line of joints (" + names + "), found the pose columns of --rotation " +
+                       to_string(named) + " (a file of targets)");
     OutputFile output(out_);
     std::ostream& out = output.stream();
     const std::vector<std::string>& header = columns.names();
@@ -180,7 +173,6 @@ class FkCommand : public Command {
     out << "\n" << std::setprecision(12);
     Progress progress(progress_asked_);
     StrictRows rows(in, joints_file_, static_cast<std::size_t>(n), names);
-    std::vector<std::string> fields;
     std::vector<double> v;
     Eigen::VectorXd q;
     std::uint64_t count = 0;

@@ -84,7 +84,7 @@ bool names_pose_columns(const std::vector<std::string>& header, Rotation* rotati
 }
 
 std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
-                           const PoseColumns* pose) {
+                           const PoseColumns* pose, std::vector<std::string>* header_fields) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": expected a CSV file, found a folder");
   std::ifstream in(path);
@@ -104,6 +104,7 @@ std::ifstream open_targets(const std::string& path, const std::vector<std::size_
   if (std::find(columns.begin(), columns.end(), fields.size()) == columns.end() || !written_for.empty())
     throw InputError(at + std::to_string(fields.size()) + " in " + quote_value(header) + written_for);
   if (all_numbers(fields)) throw InputError(at + "a row of numbers (the first line is the header)");
+  if (header_fields) *header_fields = fields;
   return in;
 }
 

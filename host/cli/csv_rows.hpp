@@ -60,8 +60,9 @@ struct PoseColumns {
 /// columns exactly (x,y,z,qw,qx,qy,qz under quat-xyzw, case aside) is refused
 /// too, naming the --rotation it is written for: a quaternion in the other
 /// order would be read as another rotation without a word.
+/// `header`, where given, receives the header's fields.
 std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
-                           const PoseColumns* pose = nullptr);
+                           const PoseColumns* pose = nullptr, std::vector<std::string>* header = nullptr);
 /// Whether a header's first fields are a pose's columns, as some --rotation
 /// names them (case aside): into *rotation where they are.
 bool names_pose_columns(const std::vector<std::string>& header, Rotation* rotation = nullptr);
