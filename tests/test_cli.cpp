@@ -20,6 +20,7 @@
 #include "evoik/kinematics.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
+#include "cli_process.hpp"
 #include "test_helpers.hpp"
 
 namespace evoik {
@@ -32,45 +33,11 @@ constexpr double kDeg = M_PI / 180.0;
 const std::string kCli = EVOIK_CLI;
 const std::string kSourceDir = EVOIK_SOURCE_DIR;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-  std::string command;
-};
-
-std::ostream& operator<<(std::ostream& os, const CliRun& r) {
-  return os << "$ " << r.command << "\nexit " << r.code << "\n--- stdout\n" << r.out << "--- stderr\n" << r.err << "---";
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using CliRun = test::Process;
 
 /// Runs the CLI with `args` in working directory `cwd` (default: the current one).
 CliRun run_cli(const std::vector<std::string>& args, const std::string& cwd = "") {
-  static std::atomic<int> counter{0};
-  const fs::path dir = fs::temp_directory_path() / ("evoik-cli-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-  fs::create_directories(dir);
-  CliRun r;
-  std::string cmd = quote(kCli);
-  for (const auto& a : args) cmd += " " + quote(a);
-  r.command = (cwd.empty() ? "" : "cd " + quote(cwd) + " && ") + cmd;
-  const std::string full = r.command + " >" + quote((dir / "out").string()) + " 2>" + quote((dir / "err").string()) + " </dev/null";
-  const int status = std::system(full.c_str());
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(dir / "out");
-  r.err = slurp(dir / "err");
-  fs::remove_all(dir);
-  return r;
+  return test::run_evoik(args, {}, cwd.empty() ? "" : "cd " + test::shell_quote(cwd) + " && ");
 }
 
 bool one_line(const std::string& s) { return !s.empty() && s.back() == '\n' && s.find('\n') == s.size() - 1; }
@@ -319,8 +286,7 @@ TEST(CliFk, WorksFromAnotherWorkingDirectory) {
 // and CRLF line ends; the output is a file of targets that batch solves.
 TEST(CliFk, JointsFileGivesAPoseForEveryRowThatBatchTakesAsTargets) {
   const RobotModel r = load_robot("ur5");  // m, deg
-  const fs::path dir = fs::temp_directory_path() / ("evoik-fk-file-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const test::TempDir dir("fk-file");
   std::mt19937_64 rng(12);
   std::vector<Eigen::VectorXd> qs;
   {
@@ -369,12 +335,10 @@ TEST(CliFk, JointsFileGivesAPoseForEveryRowThatBatchTakesAsTargets) {
     EXPECT_EQ(batch.code, 0) << batch;
     EXPECT_EQ(std::count(batch.out.begin(), batch.out.end(), '\n'), 41) << batch;
   }
-  fs::remove_all(dir);
 }
 
 TEST(CliFk, JointsFileErrorsAreBadInputWithNoOutputLeft) {
-  const fs::path dir = fs::temp_directory_path() / ("evoik-fk-file-bad-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const test::TempDir dir("fk-file-bad");
   const auto write = [&](const std::string& name, const std::string& text) {
     std::ofstream(dir / name, std::ios::binary) << text;
     return (dir / name).string();
@@ -421,7 +385,6 @@ TEST(CliFk, JointsFileErrorsAreBadInputWithNoOutputLeft) {
     EXPECT_EQ(r.code, 2) << r;
     EXPECT_TRUE(one_line(r.err)) << r;
   }
-  fs::remove_all(dir);
 }
 
 // ---------------------------------------------------------------------------

@@ -320,10 +320,12 @@ int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const
         throw InputError("start " + std::to_string(i) + ": " + why);
       return p;
     };
-    for (std::size_t i = 0; i < count; ++i) (void)problem(i);  // bad input: nothing written
-    // a chunk at a time, so that memory is bounded by the chunk, not the call
+    // a chunk at a time, so that memory is bounded by the chunk, not the call;
+    // bad input writes nothing, so a call of several chunks checks them all first
     const std::size_t chunk = std::max<std::size_t>(1, s.backend().preferred_batch());
     std::vector<evoik::ProblemSetup> part;
+    if (count > chunk)
+      for (std::size_t i = 0; i < count; ++i) (void)problem(i);
     for (std::size_t at = 0; at < count; at += chunk) {
       part.clear();
       for (std::size_t i = at; i < std::min(count, at + chunk); ++i) part.push_back(problem(i));

@@ -117,18 +117,17 @@ json units_json(const RobotModel& robot) {
 
 json pose_json(const RobotModel& robot, const Eigen::Isometry3d& T) {
   const auto u = robot.declared_units();
-  const Eigen::Vector3d p = T.translation() / u.metres_per_unit();
-  const Eigen::Vector3d zyx = zyx_from_rotation(T.linear()) / u.radians_per_unit();
+  const std::vector<double> zyx = pose_values(robot, T, PoseColumns{Rotation::Zyx});        // x,y,z,a,b,c
+  const std::vector<double> xyzw = pose_values(robot, T, PoseColumns{Rotation::QuatXyzw});  // x,y,z,qx,qy,qz,qw (w >= 0)
   json m = json::array();
   for (int r = 0; r < 4; ++r) {
     json row = json::array();
     for (int c = 0; c < 4; ++c) row.push_back(c == 3 && r < 3 ? T.matrix()(r, c) / u.metres_per_unit() : T.matrix()(r, c));
     m.push_back(row);
   }
-  const Eigen::Quaterniond q = positive_quaternion(T.linear());  // w >= 0, vector part first
-  return {{"position", {p[0], p[1], p[2]}},
-          {"zyx", {zyx[0], zyx[1], zyx[2]}},
-          {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}},
+  return {{"position", {zyx[0], zyx[1], zyx[2]}},
+          {"zyx", {zyx[3], zyx[4], zyx[5]}},
+          {"quaternion_xyzw", {xyzw[3], xyzw[4], xyzw[5], xyzw[6]}},
           {"matrix", m}};
 }
 

@@ -16,8 +16,8 @@
  * part-way). A target that is not reached is no error:
  * its status says why, and its joints are the best pose found. Calls read
  * numbers (robot files, options) and write them (kernel build options,
- * messages) in the "C" locale whatever the host set (setlocale, or C++'s
- * std::locale::global).
+ * joint-limit messages) in the "C" locale whatever the host set (setlocale,
+ * or C++'s std::locale::global; other messages follow a C++ global locale).
  *
  * A solver is not safe to use from two threads at once; make one per thread
  * (each has its own backend: give each "threads": 1, or N solvers start N
