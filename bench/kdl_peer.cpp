@@ -44,7 +44,8 @@ Eigen::Isometry3d from_kdl(const KDL::Frame& F) {
 ///   (and Tz(q) commutes with Rz(theta) Tz(d) for a prismatic joint);
 /// modified: T = DHC(1) * prod_i [ Rz(q_i) * DHC(i + 1) ] * T_tool, a fixed
 ///   first segment, where DHC = Rx(alpha) Tx(a) Rz(theta) Tz(d) and
-///   Rz(theta) Tz(d) Rz(q) = Rz(theta + q) Tz(d).
+///   Rz(theta) Tz(d) Rz(q) = Rz(theta + q) Tz(d);
+/// a robot's base, T_base_0, is a fixed segment before all of them.
 KDL::Chain make_chain(const RobotModel& robot) {
   KDL::Chain chain;
   const int n = robot.dof();
@@ -52,6 +53,7 @@ KDL::Chain make_chain(const RobotModel& robot) {
     return KDL::Joint(j.type == JointType::Revolute ? KDL::Joint::RotZ : KDL::Joint::TransZ);
   };
   const KDL::Frame tool = to_kdl(robot.T_flange_tool());
+  if (robot.has_base()) chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), to_kdl(robot.T_base_0())));  // a fixed first segment
   if (robot.convention() == DhConvention::Standard) {
     for (int i = 0; i < n; ++i) {
       const Joint& j = robot.joint(i);

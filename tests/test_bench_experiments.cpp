@@ -72,6 +72,18 @@ TEST(BenchKdl, ChainMatchesEvoikForwardKinematics) {
       for (const auto& t : eb::make_targets(robot, 3, 3))
         EXPECT_POSE_NEAR(eb::kdl_tool_pose(robot, t.joints), t.pose, 1e-9, 1e-9) << robot.name() << " " << robot.joint_types_string();
     }
+  // a base: KDL's chain starts with it as a fixed segment
+  for (const char* convention : {"standard", "modified"}) {
+    const evoik::RobotModel robot = evoik::parse_robot_yaml(
+        std::string("name: based\nconvention: ") + convention +
+            "\nunits: {length: m, angle: deg}\njoints:\n"
+            "  - {type: revolute, a: 0.3, alpha: 90, d: 0.2, theta: 10, min: -170, max: 170}\n"
+            "  - {type: prismatic, a: 0.1, alpha: -90, d: 0.1, theta: 0, min: 0, max: 0.5}\n"
+            "  - {type: revolute, a: 0.2, alpha: 0, d: 0, theta: 0}\n"
+            "tool: {xyz: [0, 0, 0.1]}\nbase: {xyz: [1, -2, 0.5], zyx: [30, 180, -45]}\n",
+        "based");
+    for (const auto& t : eb::make_targets(robot, 5, 3)) EXPECT_POSE_NEAR(eb::kdl_tool_pose(robot, t.joints), t.pose, 1e-9, 1e-9) << convention;
+  }
 }
 
 TEST(BenchKdl, SolversFindAnEasyTarget) {

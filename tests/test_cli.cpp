@@ -132,6 +132,44 @@ TEST(CliRobots, PrintsARobotFileAndRejectsABadOne) {
   EXPECT_NE(r.err.find(bad + ":7: expected a key in joint 2 (one of: a, alpha, d, max, min, theta, type), found 'alpah'"), std::string::npos) << r;
 }
 
+// A robot file with a base: the Kuka on a 500 mm pedestal, turned 90 degrees
+// about z. robots prints the base, fk gives base-frame poses (the Kuka's,
+// moved), solve takes base-frame targets.
+TEST(CliRobots, ARobotOnABase) {
+  const test::TempDir dir("base");
+  const std::string file = (dir / "kuka-pedestal.yaml").string();
+  std::ofstream(file) << catalog_yaml("kuka") << "base: {xyz: [0, 0, 500], zyx: [90, 0, 0]}\n";
+  const CliRun table = run_cli({"robots", file});
+  ASSERT_EQ(table.code, 0) << table;
+  EXPECT_NE(table.out.find("base: xyz [0.0000, 0.0000, 500.0000] mm, zyx [90.0000, 0.0000, 0.0000] deg"), std::string::npos) << table;
+  const CliRun j = run_cli({"robots", file, "--json"});
+  ASSERT_EQ(j.code, 0) << j;
+  const json base = parse_json(j).at("base");
+  EXPECT_EQ(base.at("xyz"), json::parse("[0.0, 0.0, 500.0]")) << j;
+  EXPECT_NEAR(base.at("zyx")[0].get<double>(), 90.0, 1e-12) << j;
+  EXPECT_EQ(parse_json(run_cli({"robots", "kuka", "--json"})).at("base"), json::parse(R"({"xyz": [0.0, 0.0, 0.0], "zyx": [0.0, 0.0, 0.0]})"));
+
+  const std::string q = "10,-100,20,30,40,50";
+  const json plain = parse_json(run_cli({"fk", "--robot", "kuka", "--joints", q, "--json"}));
+  const CliRun moved = run_cli({"fk", "--robot", file, "--joints", q, "--json"});
+  ASSERT_EQ(moved.code, 0) << moved;
+  const json p = parse_json(moved);
+  // (x, y, z) -> (-y, x, z + 500); the yaw turns by 90 degrees
+  EXPECT_NEAR(p.at("position")[0].get<double>(), -plain.at("position")[1].get<double>(), 1e-9) << moved;
+  EXPECT_NEAR(p.at("position")[1].get<double>(), plain.at("position")[0].get<double>(), 1e-9) << moved;
+  EXPECT_NEAR(p.at("position")[2].get<double>(), plain.at("position")[2].get<double>() + 500.0, 1e-9) << moved;
+  EXPECT_NEAR(std::remainder(p.at("zyx")[0].get<double>() - plain.at("zyx")[0].get<double>() - 90.0, 360.0), 0.0, 1e-9) << moved;
+  EXPECT_NEAR(p.at("zyx")[1].get<double>(), plain.at("zyx")[1].get<double>(), 1e-9) << moved;
+
+  std::ostringstream target;
+  target << std::setprecision(12);
+  for (int i = 0; i < 3; ++i) target << p.at("position")[i].get<double>() << ",";
+  for (int i = 0; i < 3; ++i) target << p.at("zyx")[i].get<double>() << (i < 2 ? "," : "");
+  const CliRun solve = run_cli({"solve", "--robot", file, "--target", target.str(), "--json", "--threads", "1"});
+  EXPECT_EQ(solve.code, 0) << solve;
+  EXPECT_TRUE(parse_json(solve).at("converged").get<bool>()) << solve;
+}
+
 // ---------------------------------------------------------------------------
 // fk
 

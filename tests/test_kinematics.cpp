@@ -397,7 +397,10 @@ TEST(BothConventions, CatalogPandaEqualsItsHandDerivedStandardTable) {
 // both conventions (a custom RPRPR chain with offsets, a continuous joint and a
 // rotated tool).
 
-std::string rprpr_yaml(const std::string& convention) {
+/// "standard" or "modified", with "+base" a base (frame 0 moved and turned).
+std::string rprpr_yaml(const std::string& variant) {
+  const bool base = variant.size() > 5 && variant.substr(variant.size() - 5) == "+base";
+  const std::string convention = base ? variant.substr(0, variant.size() - 5) : variant;
   return "name: rprpr\n"
          "convention: " + convention + "\n"
          "units: {length: mm, angle: deg}\n"
@@ -407,7 +410,8 @@ std::string rprpr_yaml(const std::string& convention) {
          "  - {type: revolute,  a: 250, alpha: 45,  d: -60, theta: 0}\n"
          "  - {type: prismatic, a: 0,   alpha: -90, d: 80,  theta: 90, min: 0, max: 300}\n"
          "  - {type: revolute,  a: 30,  alpha: 0,   d: 90,  theta: 10, min: -180, max: 180}\n"
-         "tool: {xyz: [10, -20, 55], zyx: [30, -20, 10]}\n";
+         "tool: {xyz: [10, -20, 55], zyx: [30, -20, 10]}\n" +
+         std::string(base ? "base: {xyz: [400, -250, 1200], zyx: [-120, 35, 170]}\n" : "");
 }
 
 class JacobianRprpr : public ::testing::TestWithParam<std::string> {};
@@ -433,7 +437,12 @@ TEST_P(JacobianRprpr, MatchesCentralDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Conventions, JacobianRprpr, ::testing::Values("standard", "modified"));
+INSTANTIATE_TEST_SUITE_P(Conventions, JacobianRprpr, ::testing::Values("standard", "modified", "standard+base", "modified+base"),
+                         [](const ::testing::TestParamInfo<std::string>& i) {
+                           std::string n = i.param;
+                           std::replace(n.begin(), n.end(), '+', '_');
+                           return n;
+                         });
 
 TEST(Jacobian, ScaraPrismaticColumnIsTheQuillAxis) {
   // Scara: alpha_2 = 180, so joint 3 slides along -z of the base.

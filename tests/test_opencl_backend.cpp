@@ -794,6 +794,21 @@ TEST(OpenClBackend, BuffersGrowAndAnswersDoNotDependOnTheBatch) {
   EXPECT_TRUE(s.solve_batch({}).empty());
 }
 
+// A robot on a base: the solver hands the kernels frame-0 targets; the answers
+// are checked with the reference FK in the base frame.
+TEST(OpenClBackend, RobotOnABase) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel plain = load_catalog_robot("puma560");
+  const RobotModel r("puma-on-a-base", plain.convention(), plain.declared_units(), plain.joints(), plain.home(), plain.T_flange_tool(),
+                     pose_from_xyz_zyx(Eigen::Vector3d(2.0, -1.0, 0.8), Eigen::Vector3d(0.3, M_PI, -0.2)));
+  SolverOptions o;
+  o.precision = Precision::Float;
+  Solver s(r, o, make_opencl_backend());
+  const std::vector<ProblemSetup> problems = random_problems(r, 40, 9);
+  const std::vector<Result> results = s.solve_batch(problems);
+  for (size_t i = 0; i < problems.size(); ++i) EXPECT_TRUE(reaches(r, results[i], problems[i].target, o)) << i;
+}
+
 // The time limit through the OpenCL backend: one generation for a limit over
 // before the first ends, the answers of those converged in it unchanged, the
 // others ended as time-limit with a real best pose.

@@ -17,6 +17,7 @@
 
 #include "bench/random_chains.hpp"
 #include "evoik/kinematics.hpp"
+#include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
 #include "evoik/solver.hpp"
 #include "evoik/threads_backend.hpp"
@@ -75,7 +76,22 @@ std::string robot_file(const RobotModel& r, bool mm, bool deg) {
   const Eigen::Vector3d zyx = zyx_from_rotation(r.T_flange_tool().linear()) * A;
   s << "tool: {xyz: [" << num(p[0]) << ", " << num(p[1]) << ", " << num(p[2]) << "], zyx: [" << num(zyx[0]) << ", "
     << num(zyx[1]) << ", " << num(zyx[2]) << "]}\n";
+  if (r.has_base()) {
+    const Eigen::Vector3d b = r.T_base_0().translation() * L;
+    const Eigen::Vector3d bz = zyx_from_rotation(r.T_base_0().linear()) * A;
+    s << "base: {xyz: [" << num(b[0]) << ", " << num(b[1]) << ", " << num(b[2]) << "], zyx: [" << num(bz[0]) << ", "
+      << num(bz[1]) << ", " << num(bz[2]) << "]}\n";
+  }
   return s.str();
+}
+
+/// Chain c of n joints on a base drawn from rng: frame 0 up to 1 m away, turned any way.
+RobotModel on_a_base(int n, int c, std::mt19937_64& rng) {
+  const RobotModel r = bench::random_chain(kRandomChainSeed, n, c);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Isometry3d base = pose_from_xyz_zyx(Eigen::Vector3d(u(rng), u(rng), u(rng)),
+                                                   Eigen::Vector3d(u(rng) * M_PI, u(rng) * M_PI / 2, u(rng) * M_PI));
+  return RobotModel(r.name() + "-on-a-base", r.convention(), r.declared_units(), r.joints(), r.home(), r.T_flange_tool(), base);
 }
 
 TEST(RandomChains, RobotFilesInEveryUnitGiveTheSameChain) {
@@ -106,6 +122,66 @@ TEST(RandomChains, RobotFilesInEveryUnitGiveTheSameChain) {
         }
     }
   }
+}
+
+// A base moves the whole chain rigidly: the tool pose is T_base_0 times the
+// chain's, the Jacobian turns with it (the same Jacobian seen from the base
+// frame, checked against central differences too), the robot file keeps it in
+// every unit, and the solver takes targets in the base frame on both of its
+// reach tests (frame 0's origin, not the base's, is what the reach bound is about).
+TEST(RandomChains, ABaseMovesTheWholeChainRigidly) {
+  std::mt19937_64 rng(77);
+  for (int n : {1, 2, 4, 6, 7, 9}) {
+    for (int c = 0; c < 4; ++c) {
+      const RobotModel plain = bench::random_chain(kRandomChainSeed, n, c);
+      const RobotModel r = on_a_base(n, c, rng);
+      ASSERT_TRUE(r.has_base());
+      ASSERT_FALSE(plain.has_base());
+      const Eigen::Isometry3d& B = r.T_base_0();
+      for (int k = 0; k < 5; ++k) {
+        const Eigen::VectorXd q = random_joints(r, rng);
+        EXPECT_POSE_NEAR(tool_pose(r, q), B * tool_pose(plain, q), 1e-12, 1e-12) << r.name();
+        Eigen::MatrixXd turned(6, n);
+        const Eigen::MatrixXd J = geometric_jacobian(plain, q);
+        turned << B.linear() * J.topRows<3>(), B.linear() * J.bottomRows<3>();
+        EXPECT_MATRIX_NEAR(geometric_jacobian(r, q), turned, 1e-12);
+        EXPECT_NEAR(manipulability(r, q), manipulability(plain, q), 1e-9 * std::max(1.0, manipulability(plain, q)));
+      }
+      for (bool mm : {false, true})
+        for (bool deg : {false, true}) {
+          const RobotModel f = parse_robot_yaml(robot_file(r, mm, deg), "test:" + r.name());
+          EXPECT_POSE_NEAR(f.T_base_0(), B, 1e-12, 1e-12) << robot_file(r, mm, deg);
+        }
+      SolverOptions o;
+      Solver solver(r, o, make_threads_backend(1));
+      for (int t = 0; t < 3; ++t) {
+        const Eigen::Isometry3d target = tool_pose(r, random_joints(r, rng));
+        EXPECT_TRUE(test::solved(r, solver.solve(target), target, o)) << r.name() << " target " << t;
+      }
+    }
+  }
+}
+
+TEST(RandomChains, ReachIsMeasuredFromFrameZero) {
+  // a 2-joint planar arm (reach 1 m) whose frame 0 sits 5 m up the base's x axis
+  Joint j;
+  j.a = 0.5;
+  const Eigen::Isometry3d base(Eigen::Translation3d(5, 0, 0));
+  const RobotModel r("far", DhConvention::Standard, Units{}, {j, j}, {}, Eigen::Isometry3d::Identity(), base);
+  EXPECT_NEAR(r.reach_bound(), 1.0, 1e-15);
+  EXPECT_FALSE(r.beyond_reach(Eigen::Vector3d(5.9, 0, 0), 1.0));
+  EXPECT_TRUE(r.beyond_reach(Eigen::Vector3d(0.5, 0, 0), 1.0)) << "1 m from the base's origin, 4.5 m from frame 0's";
+  SolverOptions o;
+  o.orientation = Orientation::None;
+  Solver solver(r, o, make_threads_backend(1));
+  Eigen::Isometry3d near = Eigen::Isometry3d::Identity();
+  near.translation() << 5.3, 0.6, 0;
+  EXPECT_TRUE(test::solved(r, solver.solve(near), near, o));
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
+  origin.translation() << 0.5, 0, 0;
+  const Result far = solver.solve(origin);
+  EXPECT_EQ(far.status, Status::OutOfReach) << to_string(far.status);
+  EXPECT_GT(far.position_error_mm, 3000.0);
 }
 
 /// Round trips on random chains from home: every target the FK of random

@@ -150,10 +150,17 @@ std::vector<BadFile> bad_files() {
       // unknown keys: a typo must not silently default
       {"UnknownJointKeyTypo", edit("alpha: 0, d: 149.09", "alpah: 0, d: 149.09"), 8, {"expected a key in joint 2 (one of: a, alpha, d, max, min, theta, type), found 'alpah'"}},
       {"UnknownTopLevelKey", edit("home: [0, 0, 10]\n", "home: [0, 0, 10]\nmass: 12\n"), 11,
-       {"expected a key in the robot (one of: convention, home, joints, name, tool, units), found 'mass'"}},
+       {"expected a key in the robot (one of: base, convention, home, joints, name, tool, units), found 'mass'"}},
       {"UnknownUnitsKey", edit("{length: mm, angle: deg}", "{length: mm, angle: deg, time: s}"), 5,
        {"expected a key in units (one of: angle, length), found 'time'"}},
       {"UnknownToolKey", edit("zyx: [0, 0, 0]", "rpy: [0, 0, 0]"), 11, {"expected a key in tool (one of: xyz, zyx), found 'rpy'"}},
+      {"UnknownBaseKey", edit("home: [0, 0, 10]\n", "home: [0, 0, 10]\nbase: {xyz: [0, 0, 1], rpy: [0, 0, 0]}\n"), 11,
+       {"expected a key in base (one of: xyz, zyx), found 'rpy'"}},
+      {"BaseNotAMap", edit("home: [0, 0, 10]\n", "home: [0, 0, 10]\nbase: [0, 0, 1]\n"), 11, {"base"}},
+      {"BaseXyzTooLarge", edit("home: [0, 0, 10]\n", "home: [0, 0, 10]\nbase: {xyz: [2e9, 0, 0]}\n"), 11,
+       {"expected |base xyz[0]| <= 1e+06 m (1e+09 mm), found 2e+09"}},
+      {"BaseZyxWrongLength", edit("home: [0, 0, 10]\n", "home: [0, 0, 10]\nbase: {zyx: [0, 90]}\n"), 11,
+       {"expected 3 numbers for base zyx, found 2"}},
       {"DuplicateJointKey", edit("alpha: 0, d: 149.09", "alpha: 0, alpha: 90, d: 149.09"), 8, {"expected each key once in joint 2", "'alpha' again"}},
       {"DuplicateTopLevelKey", std::string(kBase) + "name: other\n", 12, {"expected each key once in the robot", "'name' again (first on line 3)"}},
       // numbers
@@ -343,13 +350,14 @@ TEST(RobotFile, UnitsAreConvertedToSi) {
       "name: u\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n"
       "  - {type: revolute, a: 250, alpha: 180, d: 100, theta: 30, min: -90, max: 90}\n"
       "  - {type: prismatic, a: 0, alpha: 0, d: 50, theta: 45, min: -200, max: 100}\n"
-      "home: [10, -20]\ntool: {xyz: [1, 2, 3], zyx: [10, 20, 30]}\n",
+      "home: [10, -20]\ntool: {xyz: [1, 2, 3], zyx: [10, 20, 30]}\nbase: {xyz: [100, -200, 300], zyx: [90, 0, 180]}\n",
       "u-mm");
   const RobotModel m = parse_robot_yaml(
       "name: u\nconvention: standard\nunits: {length: m, angle: rad}\njoints:\n"
       "  - {type: revolute, a: 0.25, alpha: 3.141592653589793, d: 0.1, theta: 0.5235987755982988, min: -1.5707963267948966, max: 1.5707963267948966}\n"
       "  - {type: prismatic, a: 0, alpha: 0, d: 0.05, theta: 0.7853981633974483, min: -0.2, max: 0.1}\n"
-      "home: [0.17453292519943295, -0.02]\ntool: {xyz: [0.001, 0.002, 0.003], zyx: [0.17453292519943295, 0.3490658503988659, 0.5235987755982988]}\n",
+      "home: [0.17453292519943295, -0.02]\ntool: {xyz: [0.001, 0.002, 0.003], zyx: [0.17453292519943295, 0.3490658503988659, 0.5235987755982988]}\n"
+      "base: {xyz: [0.1, -0.2, 0.3], zyx: [1.5707963267948966, 0, 3.141592653589793]}\n",
       "u-m");
   EXPECT_EQ(mm.declared_units().length, LengthUnit::Millimetre);
   EXPECT_EQ(mm.declared_units().angle, AngleUnit::Degree);
@@ -366,6 +374,12 @@ TEST(RobotFile, UnitsAreConvertedToSi) {
   }
   EXPECT_MATRIX_NEAR(mm.home(), m.home(), 1e-15);
   EXPECT_MATRIX_NEAR(mm.T_flange_tool().matrix(), m.T_flange_tool().matrix(), 1e-15);
+  // base: Rz(90) Rx(180) at (0.1, -0.2, 0.3) m, written out
+  Eigen::Matrix4d base;
+  base << 0, 1, 0, 0.1, 1, 0, 0, -0.2, 0, 0, -1, 0.3, 0, 0, 0, 1;
+  EXPECT_MATRIX_NEAR(mm.T_base_0().matrix(), base, 1e-15);
+  EXPECT_MATRIX_NEAR(m.T_base_0().matrix(), base, 1e-15);
+  EXPECT_TRUE(mm.has_base());
   // declared joint units: deg for the revolute joint, mm for the prismatic one
   EXPECT_MATRIX_NEAR(mm.joints_to_declared(mm.home()), Eigen::Vector2d(10, -20), 1e-12);
   EXPECT_MATRIX_NEAR(mm.joints_from_declared(Eigen::Vector2d(90, 100)), Eigen::Vector2d(M_PI / 2, 0.1), 1e-15);
@@ -407,6 +421,12 @@ TEST(RobotModel, DirectConstructionIsBoundedAndTheToolIsARotation) {
     if (kind == std::string("zero")) t.linear().setZero();
     if (kind == std::string("mirrored")) t.linear() *= -1;
     says({j}, t, "tool: expected a rotation (orthonormal, determinant +1)");
+    try {
+      RobotModel("x", DhConvention::Standard, Units{}, {j}, {}, Eigen::Isometry3d::Identity(), t);
+      ADD_FAILURE() << "no error for a " << kind << " base";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("base: expected a rotation (orthonormal, determinant +1)"), std::string::npos) << e.what();
+    }
   }
   // rounding is no error
   Eigen::Isometry3d rounded = Eigen::Isometry3d::Identity();

@@ -68,8 +68,14 @@ class RobotsCommand : public Command {
         joints.push_back(o);
       }
       const Eigen::VectorXd home = r.joints_to_declared(r.home());
+      // tool and base as the robot file writes them: xyz in the length unit, ZYX angles in the angle unit
+      const auto transform = [&](const Eigen::Isometry3d& T) {
+        const Eigen::Vector3d p = T.translation() / L, a = zyx_from_rotation(T.linear()) / A;
+        return json{{"xyz", {p.x(), p.y(), p.z()}}, {"zyx", {a.x(), a.y(), a.z()}}};
+      };
       std::cout << json_text({{"name", r.name()}, {"convention", convention_name(r.convention())}, {"units", units_json(r)}, {"joints", joints},
-                              {"home", std::vector<double>(home.data(), home.data() + home.size())}})
+                              {"home", std::vector<double>(home.data(), home.data() + home.size())}, {"tool", transform(r.T_flange_tool())},
+                              {"base", transform(r.T_base_0())}})
                 << "\n";
       return 0;
     }
@@ -89,10 +95,15 @@ class RobotsCommand : public Command {
       else std::cout << std::setw(11) << "-" << std::setw(11) << "-";
       std::cout << std::setw(11) << home[i] << "\n";
     }
-    const Eigen::Vector3d tp = r.T_flange_tool().translation() / L;
-    const Eigen::Vector3d tz = zyx_from_rotation(r.T_flange_tool().linear()) / A;
-    std::cout << "tool: xyz [" << tp.x() << ", " << tp.y() << ", " << tp.z() << "] " << u.length_name() << ", zyx [" << tz.x() << ", "
-              << tz.y() << ", " << tz.z() << "] " << u.angle_name() << "\n";
+    const auto print = [&](const char* what, const Eigen::Isometry3d& T, const char* note) {
+      // rounding below the printed digits is not a sign: no "-0.0000"
+      const Eigen::Vector3d p = (T.translation() / L).unaryExpr([](double v) { return std::abs(v) < 5e-5 ? 0.0 : v; });
+      const Eigen::Vector3d a = (zyx_from_rotation(T.linear()) / A).unaryExpr([](double v) { return std::abs(v) < 5e-5 ? 0.0 : v; });
+      std::cout << what << ": xyz [" << p.x() << ", " << p.y() << ", " << p.z() << "] " << u.length_name() << ", zyx [" << a.x() << ", "
+                << a.y() << ", " << a.z() << "] " << u.angle_name() << note << "\n";
+    };
+    print("tool", r.T_flange_tool(), "");
+    if (r.has_base()) print("base", r.T_base_0(), " (the D-H table's frame 0 in the base frame)");
     return 0;
   }
 

@@ -37,7 +37,7 @@ void check_size(const RobotModel& robot, const Eigen::VectorXd& q) {
 std::vector<Eigen::Isometry3d> frame_poses(const RobotModel& robot, const Eigen::VectorXd& q) {
   check_size(robot, q);
   std::vector<Eigen::Isometry3d> T(static_cast<size_t>(robot.dof()) + 1);
-  T[0] = Eigen::Isometry3d::Identity();
+  T[0] = robot.T_base_0();
   for (int i = 0; i < robot.dof(); ++i)
     T[static_cast<size_t>(i) + 1] = T[static_cast<size_t>(i)] * dh_transform(robot.convention(), robot.joint(i), q[i]);
   return T;

@@ -75,12 +75,13 @@ ReachGrid ReachGrid::around(const RobotModel& robot, double voxel) {
   const double b = robot.reach_bound();
   if (!std::isfinite(b))
     throw InputError("box: " + robot.name() + "'s reach is unbounded (a prismatic joint without limits): give the box");
-  if (b > kMaxTargetDistance) {
+  const Eigen::Vector3d c = robot.T_base_0().translation();  // frame 0's origin, which the reach bound is about
+  if (b + c.cwiseAbs().maxCoeff() > kMaxTargetDistance) {
     std::ostringstream s;
     s << "box: " << robot.name() << "'s reach bound is beyond the " << kMaxTargetDistance << " m from the base that targets may lie within: give the box";
     throw InputError(s.str());
   }
-  return ReachGrid(Eigen::Vector3d::Constant(-b), Eigen::Vector3d::Constant(b), voxel);
+  return ReachGrid(c - Eigen::Vector3d::Constant(b), c + Eigen::Vector3d::Constant(b), voxel);
 }
 
 Eigen::Vector3i ReachGrid::cell(std::int64_t index) const {

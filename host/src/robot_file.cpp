@@ -189,7 +189,7 @@ class Parser {
       fail_line(document_start_line(content, documents[1]), "expected one YAML document, found another");
     const YAML::Node root = documents.empty() ? YAML::Node() : documents[0];
     if (!root.IsMap()) fail(root, "expected a robot description as a YAML mapping, found " + describe(root));
-    check_keys(root, {"name", "convention", "units", "joints", "home", "tool"}, "the robot");
+    check_keys(root, {"name", "convention", "units", "joints", "home", "tool", "base"}, "the robot");
 
     const YAML::Node name_n = require(root, "name", "the robot", kRobotRequired);
     const std::string name = text(name_n, "a robot name");
@@ -297,25 +297,30 @@ class Parser {
       }
     }
 
-    Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
-    if (const YAML::Node t = root["tool"]) {
-      expect_map(t, "tool");
-      check_keys(t, {"xyz", "zyx"}, "tool");
+    // tool (flange to tool) and base (base frame to the D-H table's frame 0): xyz in the length unit, ZYX angles
+    const auto transform = [&](const char* key) {
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      const YAML::Node t = root[key];
+      if (!t) return T;
+      const std::string k = key;
+      expect_map(t, k);
+      check_keys(t, {"xyz", "zyx"}, k);
       Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), zyx = Eigen::Vector3d::Zero();
       if (t["xyz"]) {
-        const auto v = numbers(t["xyz"], "tool xyz", 3);
-        for (size_t i = 0; i < 3; ++i) check_bound(t["xyz"][i], "tool xyz[" + std::to_string(i) + "]", v[i], length);
+        const auto v = numbers(t["xyz"], k + " xyz", 3);
+        for (size_t i = 0; i < 3; ++i) check_bound(t["xyz"][i], k + " xyz[" + std::to_string(i) + "]", v[i], length);
         xyz = Eigen::Vector3d(v[0], v[1], v[2]) * L;
       }
       if (t["zyx"]) {
-        const auto v = numbers(t["zyx"], "tool zyx", 3);
-        for (size_t i = 0; i < 3; ++i) check_bound(t["zyx"][i], "tool zyx[" + std::to_string(i) + "]", v[i], angle);
+        const auto v = numbers(t["zyx"], k + " zyx", 3);
+        for (size_t i = 0; i < 3; ++i) check_bound(t["zyx"][i], k + " zyx[" + std::to_string(i) + "]", v[i], angle);
         zyx = Eigen::Vector3d(v[0], v[1], v[2]) * A;
       }
-      tool = pose_from_xyz_zyx(xyz, zyx);
-    }
+      return pose_from_xyz_zyx(xyz, zyx);
+    };
+    const Eigen::Isometry3d tool = transform("tool"), base = transform("base");
     try {
-      return RobotModel(name, convention, units, std::move(joints), home, tool);
+      return RobotModel(name, convention, units, std::move(joints), home, tool, base);
     } catch (const InputError& e) {
       fail(root, e.what());  // not reached: the checks above cover the model's, with lines
     }

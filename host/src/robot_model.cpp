@@ -16,13 +16,14 @@ std::string fail_prefix(const std::string& name) { return "robot '" + name + "':
 
 RobotModel::RobotModel(std::string name, DhConvention convention, Units declared_units,
                        std::vector<Joint> joints, Eigen::VectorXd home,
-                       Eigen::Isometry3d T_flange_tool)
+                       Eigen::Isometry3d T_flange_tool, Eigen::Isometry3d T_base_0)
     : name_(std::move(name)),
       convention_(convention),
       units_(declared_units),
       joints_(std::move(joints)),
       home_(std::move(home)),
-      T_flange_tool_(T_flange_tool) {
+      T_flange_tool_(T_flange_tool),
+      T_base_0_(T_base_0) {
   const std::string pre = fail_prefix(name_);
   if (name_.empty()) throw InputError("robot: expected a non-empty name");
   if (joints_.empty() || dof() > kMaxJoints) {
@@ -74,9 +75,12 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
   }
   for (int i = 0; i < dof(); ++i)
     if (std::isfinite(home_[i])) bounded(home_[i], joints_[static_cast<size_t>(i)].type == JointType::Prismatic, "home[" + std::to_string(i) + "]");
-  if (!T_flange_tool_.matrix().allFinite()) throw InputError(pre + "tool: expected finite values");
-  for (int k = 0; k < 3; ++k) bounded(T_flange_tool_.translation()[k], true, "tool xyz[" + std::to_string(k) + "]");
-  if (const std::string why = rotation_problem(T_flange_tool_.linear()); !why.empty()) throw InputError(pre + "tool: " + why);
+  for (const auto& [T, what] : {std::pair<const Eigen::Isometry3d&, const char*>{T_flange_tool_, "tool"}, {T_base_0_, "base"}}) {
+    if (!T.matrix().allFinite()) throw InputError(pre + what + ": expected finite values");
+    for (int k = 0; k < 3; ++k) bounded(T.translation()[k], true, std::string(what) + " xyz[" + std::to_string(k) + "]");
+    if (const std::string why = rotation_problem(T.linear()); !why.empty()) throw InputError(pre + what + ": " + why);
+  }
+  T_0_base_ = T_base_0_.inverse(Eigen::Isometry);
 
   // Reach bound: each D-H step moves the origin by at most sqrt(a^2 + d^2),
   // with d at its largest magnitude for a prismatic joint.

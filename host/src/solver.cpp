@@ -221,6 +221,8 @@ struct Solver::Impl {
       if (p.start.size() == 0) p.start = robot.home();
       if (const std::string why = start_problem(robot, p.start); !why.empty()) throw InputError(which + "start: " + why);
       if (const std::string why = target_problem(p.target); !why.empty()) throw InputError(which + "target: " + why);
+      // the backends work in the D-H table's frame 0; errors (distances, angles) are the same in either frame
+      if (robot.has_base()) p.target = robot.in_frame0(p.target);
     }
     const size_t count = problems.size();
     std::vector<Result> results(count);
@@ -237,7 +239,7 @@ struct Solver::Impl {
       // limit is still reached in a few generations.
       if (evoik)
         for (int l = 1; l < u; ++l) state[i].islands[static_cast<size_t>(l)].parent = -1;
-      state[i].out_of_reach = robot.beyond_reach(problems[i].target.translation(), o.tolerance_position_mm);
+      state[i].out_of_reach = robot.beyond_reach(input[i].target.translation(), o.tolerance_position_mm);
     }
 
     std::vector<int> active(count);
@@ -560,7 +562,7 @@ RobotModel without_revolute_limits(const RobotModel& r) {
   std::vector<Joint> joints = r.joints();
   for (Joint& j : joints)
     if (j.type == JointType::Revolute) j.limited = false;
-  return RobotModel(r.name(), r.convention(), r.declared_units(), joints, r.normalized(r.home()), r.T_flange_tool());
+  return RobotModel(r.name(), r.convention(), r.declared_units(), joints, r.normalized(r.home()), r.T_flange_tool(), r.T_base_0());
 }
 }  // namespace
 

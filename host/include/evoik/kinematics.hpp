@@ -10,11 +10,12 @@
 
 namespace evoik {
 
-/// T_base_i for i = 0..n: element 0 is the identity (the base frame), element i
-/// the frame after joint i's D-H transform. Throws InputError on a size mismatch.
+/// T_base_i for i = 0..n: element 0 is the D-H table's frame 0 (robot.T_base_0(),
+/// the identity unless the robot has a base), element i the frame after joint
+/// i's D-H transform. Throws InputError on a size mismatch.
 std::vector<Eigen::Isometry3d> frame_poses(const RobotModel& robot, const Eigen::VectorXd& q);
 
-/// T_base_tool = T_base_n * T_flange_tool.
+/// T_base_tool = T_base_0 * T_0_n * T_flange_tool.
 Eigen::Isometry3d tool_pose(const RobotModel& robot, const Eigen::VectorXd& q);
 
 /// Geometric Jacobian of the tool point in the base frame, 6 x n: rows 0-2 the

@@ -53,7 +53,8 @@ class ReachGrid {
   /// cubes per axis (at least 1). Throws InputError naming what is wrong, or
   /// where the grid would exceed kMaxReachVoxels.
   ReachGrid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double voxel);
-  /// The cube [-B, B]^3 about the base, B = robot.reach_bound(). Throws
+  /// The cube of half-edge B = robot.reach_bound() about the D-H table's
+  /// frame 0 (the base origin, unless the robot has a base). Throws
   /// InputError where the reach is unbounded (a prismatic joint without
   /// limits) or B is beyond kMaxTargetDistance: give the box then.
   static ReachGrid around(const RobotModel& robot, double voxel);

@@ -49,7 +49,8 @@ class RobotModel {
  public:
   RobotModel(std::string name, DhConvention convention, Units declared_units,
              std::vector<Joint> joints, Eigen::VectorXd home = {},
-             Eigen::Isometry3d T_flange_tool = Eigen::Isometry3d::Identity());
+             Eigen::Isometry3d T_flange_tool = Eigen::Isometry3d::Identity(),
+             Eigen::Isometry3d T_base_0 = Eigen::Isometry3d::Identity());
 
   const std::string& name() const { return name_; }
   DhConvention convention() const { return convention_; }
@@ -59,14 +60,23 @@ class RobotModel {
   const Joint& joint(int i) const { return joints_.at(static_cast<size_t>(i)); }
   const Eigen::VectorXd& home() const { return home_; }
   const Eigen::Isometry3d& T_flange_tool() const { return T_flange_tool_; }
+  /// Where the D-H table's frame 0 lies in the base frame, the frame that
+  /// targets and tool poses are given in (identity unless the robot file has
+  /// a `base`: a robot on a pedestal or tilted, a URDF's base link). The
+  /// solver's backends work in frame 0: Solver maps each target into it.
+  const Eigen::Isometry3d& T_base_0() const { return T_base_0_; }
+  bool has_base() const { return T_base_0_.matrix() != Eigen::Matrix4d::Identity(); }
+  /// A base-frame pose in frame 0: T_base_0()^-1 * T_base_x.
+  Eigen::Isometry3d in_frame0(const Eigen::Isometry3d& T_base_x) const { return T_0_base_ * T_base_x; }
 
-  /// Upper bound on the distance from the base origin to the tool point (m).
+  /// Upper bound on the distance from frame 0's origin (the base origin
+  /// without a `base`) to the tool point (m).
   double reach_bound() const { return reach_bound_; }
   /// True where no joint values bring the tool point within tolerance_mm of
-  /// the position p (m, base frame): p is farther from the base than
+  /// the position p (m, base frame): p is farther from frame 0's origin than
   /// reach_bound() plus the tolerance.
   bool beyond_reach(const Eigen::Vector3d& p, double tolerance_mm) const {
-    return p.norm() * 1000.0 > reach_bound_ * 1000.0 + tolerance_mm;
+    return (T_0_base_ * p).norm() * 1000.0 > reach_bound_ * 1000.0 + tolerance_mm;
   }
   /// True if q has dof() finite entries inside the limits (tolerance in joint units).
   bool within_limits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
@@ -90,6 +100,7 @@ class RobotModel {
   std::vector<Joint> joints_;
   Eigen::VectorXd home_;
   Eigen::Isometry3d T_flange_tool_;
+  Eigen::Isometry3d T_base_0_, T_0_base_;
   double reach_bound_ = 0;
 };
 
