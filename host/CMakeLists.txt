@@ -75,6 +75,8 @@ install(TARGETS evoik evoik_c EXPORT evoikTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS evoik-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# the URDF converter (Python 3, standard library only), as evoik-urdf
+install(PROGRAMS tools/urdf_to_evoik.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME evoik-urdf)
 install(EXPORT evoikTargets NAMESPACE evoik:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/evoik)
 set(EVOIK_CONFIG_WITH_OPENCL ${EVOIK_WITH_OPENCL})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/evoikConfig.cmake.in

@@ -21,7 +21,7 @@ endfunction()
 file(REMOVE_RECURSE "${PREFIX}" "${CONSUMER_BUILD}")
 
 step("cmake --install" ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${PREFIX}")
-foreach(f include/evoik/robot_model.hpp include/evoik/solver.hpp include/evoik/evoik.h)
+foreach(f include/evoik/robot_model.hpp include/evoik/solver.hpp include/evoik/evoik.h bin/evoik bin/evoik-urdf)
   if(NOT EXISTS "${PREFIX}/${f}")
     message(FATAL_ERROR "install_consumer: ${PREFIX}/${f} was not installed")
   endif()
