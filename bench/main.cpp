@@ -39,7 +39,9 @@ std::vector<double> positive_list(const std::string& flag, const std::string& te
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != item.size() || !(v > 0) || !std::isfinite(v) || (integers && (v != std::floor(v) || v > 2147483647)))
+    // integers are written in digits: 1e1 and 2.0 are not counts
+    const bool digits = item.find_first_not_of("0123456789") == std::string::npos;
+    if (used != item.size() || !(v > 0) || !std::isfinite(v) || (integers && (!digits || v > 2147483647)))
       throw InputError(flag + ": expected " + (integers ? "positive integers" : "numbers above 0") + ", found '" + item + "'");
     out.push_back(v);
   }

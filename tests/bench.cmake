@@ -53,6 +53,7 @@ if(EVOIK_BUILD_BENCH AND TARGET evoik-bench)
     -DOUT=${_bench_out}/chains -DJSON=object "-DFILES=chains.csv|chains.json"
     "-DCONTAINS=chains.csv|dof,chains,prismatic_joints,tolerance,solver")
   evoik_bench_smoke(bench.chains_bad_size "chains|--sizes|33|--quiet" -DEXPECT_RC=2)
+  evoik_bench_smoke(bench.chains_size_not_digits "chains|--sizes|1e1|--quiet" -DEXPECT_RC=2)
   evoik_bench_smoke(bench.report
     "report|--tiny|--no-opencl|--quiet|--out|${_bench_out}/report"
     -DOUT=${_bench_out}/report "-DFILES=report.md|table2.csv|fig1.csv|peers.csv|throughput.csv|solutions.csv"
