@@ -107,6 +107,15 @@ TEST(ReachGrid, CoversTheBoxCentredOnIt) {
   EXPECT_MATRIX_NEAR(around.lo(), Eigen::Vector3d::Constant(-puma.reach_bound()), 0);
   EXPECT_MATRIX_NEAR(around.hi(), Eigen::Vector3d::Constant(puma.reach_bound()), 0);
   EXPECT_MATRIX_NEAR(around.centre(0), -around.centre(around.size() - 1), 1e-12);
+  // on a base: the cube is about frame 0's origin; one whose corners would lie beyond 1e6 m is refused
+  const Eigen::Isometry3d up(Eigen::Translation3d(2, -1, 0.5));
+  const RobotModel raised("raised", puma.convention(), puma.declared_units(), puma.joints(), puma.home(), puma.T_flange_tool(), up);
+  const ReachGrid around_raised = ReachGrid::around(raised, 0.1);
+  EXPECT_MATRIX_NEAR(around_raised.lo(), up.translation() - Eigen::Vector3d::Constant(puma.reach_bound()), 1e-12);
+  EXPECT_MATRIX_NEAR(around_raised.hi(), up.translation() + Eigen::Vector3d::Constant(puma.reach_bound()), 1e-12);
+  const RobotModel afar("afar", puma.convention(), puma.declared_units(), puma.joints(), puma.home(), puma.T_flange_tool(),
+                        Eigen::Isometry3d(Eigen::Translation3d(6e5, 6e5, 6e5)));
+  EXPECT_THROW(ReachGrid::around(afar, 1000.0), InputError) << "each coordinate within 1e6 m, the distance 1.04e6 m";
 
   const auto bad = [](Eigen::Vector3d lo, Eigen::Vector3d hi, double v, const std::string& says) {
     try {

@@ -5,7 +5,7 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME urdf.to_evoik
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/urdf/test_urdf_to_evoik.py $<TARGET_FILE:evoik-cli>)
-  set_tests_properties(urdf.to_evoik PROPERTIES LABELS urdf TIMEOUT 300 PASS_REGULAR_EXPRESSION "OK\n*$" FAIL_REGULAR_EXPRESSION "FAILED")
+  set_tests_properties(urdf.to_evoik PROPERTIES LABELS urdf TIMEOUT 300)  # unittest's exit code
   # the installed converter runs and says where it is
   add_test(NAME urdf.help COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/host/tools/urdf_to_evoik.py --help)
   set_tests_properties(urdf.help PROPERTIES LABELS urdf PASS_REGULAR_EXPRESSION "URDF chain")

@@ -69,8 +69,8 @@ class RobotsCommand : public Command {
       }
       const Eigen::VectorXd home = r.joints_to_declared(r.home());
       // tool and base as the robot file writes them: xyz in the length unit, ZYX angles in the angle unit
-      const auto transform = [&](const Eigen::Isometry3d& T) {
-        const Eigen::Vector3d p = T.translation() / L, a = zyx_from_rotation(T.linear()) / A;
+      const auto transform = [&](const Eigen::Isometry3d& T) {  // (-0 written as 0)
+        const Eigen::Vector3d p = (T.translation() / L).array() + 0.0, a = (zyx_from_rotation(T.linear()) / A).array() + 0.0;
         return json{{"xyz", {p.x(), p.y(), p.z()}}, {"zyx", {a.x(), a.y(), a.z()}}};
       };
       std::cout << json_text({{"name", r.name()}, {"convention", convention_name(r.convention())}, {"units", units_json(r)}, {"joints", joints},

@@ -45,7 +45,7 @@ class ReachCommand : public Command {
                                     "(centres in the robot's length unit; reachability = reached / orientations per voxel)")
         ->required();
     box_opt_ = sub_->add_option("--box", box_, "x0,y0,z0,x1,y1,z1: the box the voxels cover, in the robot's length unit "
-                                               "(default: the cube of half-side the robot's reach bound about its base)");
+                                               "(default: the cube of half-side the robot's reach bound about its D-H frame 0, the base origin unless the robot file has a base)");
     directions_opt_ = sub_->add_option("--directions", options_.directions,
                                        "tool z axes per voxel, spread over the sphere with straight up and straight down among them (default 26)")
                           ->transform(decimal_integer(1, kMaxReachDirections));

@@ -76,7 +76,7 @@ ReachGrid ReachGrid::around(const RobotModel& robot, double voxel) {
   if (!std::isfinite(b))
     throw InputError("box: " + robot.name() + "'s reach is unbounded (a prismatic joint without limits): give the box");
   const Eigen::Vector3d c = robot.T_base_0().translation();  // frame 0's origin, which the reach bound is about
-  if (b + c.cwiseAbs().maxCoeff() > kMaxTargetDistance) {
+  if (c.norm() + std::sqrt(3.0) * b > kMaxTargetDistance) {  // the box's corners, from the base origin
     std::ostringstream s;
     s << "box: " << robot.name() << "'s reach bound is beyond the " << kMaxTargetDistance << " m from the base that targets may lie within: give the box";
     throw InputError(s.str());

@@ -135,11 +135,17 @@ def rpy_matrix(rpy):
 
 
 def zyx_angles(R):
-    """(a, b, c) with R = Rz(a) Ry(b) Rx(c), evoik's ZYX angles (radians)."""
-    b = math.atan2(-R[2][0], math.hypot(R[0][0], R[1][0]))
-    if math.hypot(R[0][0], R[1][0]) < 1e-12:  # gimbal lock: c = 0
+    """(a, b, c) with R = Rz(a) Ry(b) Rx(c), evoik's ZYX angles (radians), as evoik's zyx_from_rotation.
+
+    c comes from Rx(c) = Ry(b)^T Rz(a)^T R, not from R[2][1], R[2][2] = cos b (sin c, cos c): near the
+    gimbal lock those are tiny, and a and c would carry independent rounding errors of order eps / cos b."""
+    cb = math.hypot(R[0][0], R[1][0])
+    b = math.atan2(max(-1.0, min(1.0, -R[2][0])), cb)
+    if cb <= 1e-9:  # gimbal lock: only a - c or a + c is defined; put it in a
         return (math.atan2(-R[0][1], R[1][1]), b, 0.0)
-    return (math.atan2(R[1][0], R[0][0]), b, math.atan2(R[2][1], R[2][2]))
+    a = math.atan2(R[1][0], R[0][0])
+    sa, ca = math.sin(a), math.cos(a)
+    return (a, b, math.atan2(sa * R[0][2] - ca * R[1][2], ca * R[1][1] - sa * R[0][1]))
 
 
 def translation(p):
@@ -292,15 +298,22 @@ class Chain:
     def __init__(self, path, robot, base=None, tip=None):
         self.path = path
         self.robot_name = robot.attrs.get("name", "").strip()
+        self.robot_line = robot.line
         links = {}
         for e in robot.find("link"):
             name = attribute(path, e, "name")
             if name in links:
                 raise InputError(f"{path}:{e.line}: expected link names to be unique, found '{name}' again")
             links[name] = e
-        by_child, children = {}, {name: [] for name in links}
+        by_child, children, joint_names = {}, {name: [] for name in links}, set()
         for e in robot.find("joint"):
             j = Joint(path, e)
+            if j.name in joint_names:
+                raise InputError(f"{path}:{e.line}: expected joint names to be unique, found '{j.name}' again")
+            joint_names.add(j.name)
+            if j.parent == j.child:
+                raise InputError(f"{path}:{e.line}: expected joint '{j.name}' to join two links, found '{j.parent}' as "
+                                 f"its parent and child")
             for role, link in (("parent", j.parent), ("child", j.child)):
                 if link not in links:
                     raise InputError(f"{path}:{e.line}: expected joint '{j.name}''s {role} to be a link of the robot, found '{link}'")
@@ -314,6 +327,15 @@ class Chain:
         if len(roots) != 1:
             raise InputError(f"{path}:{robot.line}: expected one root link (a tree), found {len(roots)}" +
                              (": " + ", ".join(roots) if roots else " (the joints form a loop)"))
+        reached, todo = {roots[0]}, [roots[0]]
+        while todo:
+            for c in children[todo.pop()]:
+                reached.add(c)
+                todo.append(c)
+        for n in links:  # a link the root does not reach hangs on a loop of joints
+            if n not in reached:
+                raise InputError(f"{path}:{by_child[n].line}: expected the joints to form a tree, found joint "
+                                 f"'{by_child[n].name}' on a loop of joints that the root '{roots[0]}' does not reach")
         self.base = base if base is not None else roots[0]
         if self.base not in links:
             raise InputError(f"{path}: --base: expected a link of the robot, found '{self.base}'")
@@ -387,7 +409,8 @@ class Chain:
 
 MEET = 1e-12  # metres: axes nearer than this meet
 PARALLEL = 1e-9  # radians: axes within this angle are parallel (a common normal through the previous origin); --parallel-within
-MAX_LENGTH = 1e6  # metres: evoik's kMaxLength, the largest a or d a robot file holds
+MAX_LENGTH = 1e6  # metres: evoik's kMaxLength, the largest length a robot file holds
+MAX_ANGLE = 1e6  # radians: evoik's kMaxAngle
 
 
 def perpendicular_part(v, z):
@@ -483,9 +506,29 @@ def is_identity(T):
     return d[0] < 1e-12 and d[1] < 1e-12
 
 
+def is_control(ch):
+    """C0, DEL and C1 controls, and the line and paragraph separators: what evoik refuses in a name."""
+    o = ord(ch)
+    return o < 32 or 127 <= o <= 159 or o in (0x2028, 0x2029)
+
+
 def printable(s):
-    """s for a YAML comment: control characters (a newline would end the comment) as '?'."""
-    return "".join("?" if ord(ch) < 32 or ord(ch) == 127 else ch for ch in s)
+    """s for a YAML comment: control characters (a newline would end the comment) and text that is not
+    UTF-8 (bytes of a command line that Python keeps as surrogates) as '?'."""
+    return "".join("?" if is_control(ch) or 0xD800 <= ord(ch) <= 0xDFFF else ch for ch in s)
+
+
+def name_problem(name):
+    """Why evoik would refuse the robot name, or None."""
+    if not name:
+        return "expected a non-empty name, found none"
+    try:
+        name.encode("utf-8")
+    except UnicodeEncodeError:
+        return f"expected a UTF-8 name, found {ascii(name)}"
+    if any(is_control(ch) for ch in name):
+        return f"expected a name without control characters, found {json.dumps(name)}"
+    return None
 
 
 def chain_size(chain):
@@ -493,26 +536,39 @@ def chain_size(chain):
     return max([norm(p) for p, _ in chain.axes()] + [norm(chain.fk([0.0] * len(chain.moving))[1]), 1e-3])
 
 
-def far_offsets(chain, rows):
+def far_offsets(chain, rows, base, tool):
     """Rows whose a or d lies far beyond the chain's own size: two nearly parallel axes, whose common
-    normal lies far away. Exact in double, but float kernels (OpenCL) lose digits to it. Beyond what a
-    robot file holds, bad input naming the way out."""
+    normal lies far away. Exact in double, but float kernels (OpenCL) lose digits to it. Beyond the
+    lengths a robot file holds (MAX_LENGTH), bad input: naming --parallel-within where nearly parallel
+    axes put it there."""
     size = chain_size(chain)
+    axes = chain.axes()
     far = []
     for i, (a, _, d, _) in enumerate(rows):
-        if max(abs(a), abs(d)) > MAX_LENGTH:
-            names = f"'{chain.moving[i].name}' and '{chain.moving[i + 1].name}'" if i + 1 < len(rows) else f"'{chain.moving[i].name}'"
-            raise InputError(f"{chain.path}: expected a D-H table within {MAX_LENGTH:g} m, found joints {names} with axes "
-                             f"so nearly parallel that their common normal lies {max(abs(a), abs(d)):.3g} m away; give "
-                             f"--parallel-within RAD to take such axes as parallel")
-        if max(abs(a), abs(d)) > 100.0 * size:
+        v = max(abs(a), abs(d))
+        if v > MAX_LENGTH:
+            if i + 1 < len(rows) and norm(cross(axes[i][1], axes[i + 1][1])) < 1e-3:
+                raise InputError(f"{chain.path}: expected a D-H table within {MAX_LENGTH:g} m, found joints "
+                                 f"'{chain.moving[i].name}' and '{chain.moving[i + 1].name}' with axes so nearly parallel "
+                                 f"that their common normal lies {v:.3g} m away; give --parallel-within RAD to take such "
+                                 f"axes as parallel")
+            raise InputError(f"{chain.path}: expected a chain within {MAX_LENGTH:g} m (the lengths a robot file holds), "
+                             f"found D-H row {i + 1} ('{chain.moving[i].name}') with {'a' if abs(a) >= abs(d) else 'd'} = "
+                             f"{v:.3g} m")
+        if v > 100.0 * size:
             far.append(i)
+    for T, what in ((base, f"frame 0 (the base) from '{chain.base}''s origin"), (tool, f"'{chain.tip}' from the last D-H frame")):
+        v = max(abs(x) for x in T[1])
+        if v > MAX_LENGTH:
+            raise InputError(f"{chain.path}: expected a chain within {MAX_LENGTH:g} m (the lengths a robot file holds), "
+                             f"found {what} {v:.3g} m out")
     return far
 
 
 def robot_file(chain, path, name, length, angle, parallel=PARALLEL):
     """The robot file's text and the rows far out (far_offsets)."""
     rows, base, tool = dh_table(chain, parallel)
+    far = far_offsets(chain, rows, base, tool)
     L = 1000.0 if length == "mm" else 1.0
     A = 180.0 / math.pi if angle == "deg" else 1.0
     lines = [
@@ -535,7 +591,15 @@ def robot_file(chain, path, name, length, angle, parallel=PARALLEL):
                 f"theta: {clean(theta * A)}")
         h = 0.0
         if j.type != "continuous":
-            text += f", min: {clean(j.lower * k)}, max: {clean(j.upper * k)}"
+            bound = MAX_LENGTH if kind == "prismatic" else MAX_ANGLE
+            if max(abs(j.lower), abs(j.upper)) > bound:
+                raise InputError(f"{path}:{j.limit_line}: expected limits within {bound:g} {'m' if kind == 'prismatic' else 'rad'} "
+                                 f"for joint '{j.name}' (what a robot file holds), found [{j.lower}, {j.upper}]")
+            lo, hi = clean(j.lower * k), clean(j.upper * k)
+            if not float(lo) < float(hi):
+                raise InputError(f"{path}:{j.limit_line}: expected limits for joint '{j.name}' that differ in 15 significant "
+                                 f"digits, found [{j.lower!r}, {j.upper!r}]")
+            text += f", min: {lo}, max: {hi}"
             if not j.lower <= 0.0 <= j.upper:
                 h = 0.5 * (j.lower + j.upper)
                 notes.append(j.name)
@@ -547,7 +611,7 @@ def robot_file(chain, path, name, length, angle, parallel=PARALLEL):
     lines.append("tool: " + transform_text(tool, L, A))
     if not is_identity(base):
         lines.append("base: " + transform_text(base, L, A))
-    return "\n".join(lines) + "\n", far_offsets(chain, rows)
+    return "\n".join(lines) + "\n", far
 
 
 def written_chain(text):
@@ -563,7 +627,7 @@ def written_chain(text):
         a, b, c = values(s[s.index("zyx:"):])
         return (mat_mul(rot_z(a * A), mat_mul(rot_y(b * A), rot_x(c * A))), scale(xyz, L))
 
-    for line in text.splitlines():
+    for line in text.split("\n"):  # (not splitlines, which would also split at separators a name may hold)
         if line.startswith("units:"):
             L = 1e-3 if "length: mm" in line else 1.0
             A = math.pi / 180.0 if "angle: deg" in line else 1.0
@@ -602,8 +666,34 @@ def check(chain, text, samples=64):
     return worst
 
 
+class Arguments(argparse.ArgumentParser):
+    """argparse, with a bad flag as one line and exit 2, as every other bad input."""
+
+    def error(self, message):
+        print(f"urdf_to_evoik: {message} (see --help)", file=sys.stderr)
+        sys.exit(2)
+
+
+def write_file(path, text):
+    """text into path through a temporary file beside it, renamed into place (no partial file is left), with
+    the permissions a new file gets (mkstemp's are 0600)."""
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".urdf_to_evoik-", dir=folder)
+    try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.fchmod(fd, 0o666 & ~umask)
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
 def main(argv=None):
-    p = argparse.ArgumentParser(description="An evoik robot file (standard D-H table, base, tool) from a URDF chain.")
+    p = Arguments(description="An evoik robot file (standard D-H table, base, tool) from a URDF chain.")
     p.add_argument("urdf", help="the URDF file (plain XML: expand xacro files first, e.g. with `xacro`)")
     p.add_argument("--base", help="the link the chain starts at (default: the root link)")
     p.add_argument("--tip", help="the link the chain ends at (default: the one leaf under --base)")
@@ -612,47 +702,54 @@ def main(argv=None):
     p.add_argument("--angle", choices=["deg", "rad"], default="deg", help="the file's angle unit (default deg)")
     p.add_argument("--out", default="-", help="the robot file to write, or - for standard output (default)")
     p.add_argument("--parallel-within", type=float, default=PARALLEL, metavar="RAD",
-                   help="axes within this angle are taken as parallel (default 1e-9 rad); the file's FK is then checked "
-                        "within 1e-9 + 10 RAD times the chain's size (m) and joint count (rad)")
+                   help="axes within this angle are taken as parallel (default 1e-9 rad); where it is given, the "
+                        "file's FK is checked within 1e-9 + 10 RAD times the chain's size (m) and joint count (rad)")
     args = p.parse_args(argv)
     try:
         chain = Chain(args.urdf, read_xml(args.urdf), args.base, args.tip)
-        name = args.name if args.name is not None else (chain.robot_name or os.path.splitext(os.path.basename(args.urdf))[0])
-        if not name or any(ord(ch) < 32 or ord(ch) == 127 for ch in name):
-            raise InputError(f"{args.urdf}: --name: expected a name without control characters, found {json.dumps(name)}")
+        if args.name is not None:
+            name, where = args.name, f"{args.urdf}: --name: "
+        else:
+            name = chain.robot_name or os.path.splitext(os.path.basename(args.urdf))[0]
+            where = f"{args.urdf}:{chain.robot_line}: the robot's name: " if chain.robot_name else f"{args.urdf}: the file's name: "
+        why = name_problem(name)
+        if why:
+            raise InputError(where + why + ("" if args.name is not None else "; give --name"))
         if not (math.isfinite(args.parallel_within) and 0 <= args.parallel_within <= 0.1):
             raise InputError(f"{args.urdf}: --parallel-within: expected an angle in [0, 0.1] rad, found {args.parallel_within}")
         text, far = robot_file(chain, args.urdf, name, args.length, args.angle, args.parallel_within)
     except InputError as e:
-        print(f"urdf_to_evoik: {e}", file=sys.stderr)
+        print(f"urdf_to_evoik: {printable(str(e))}", file=sys.stderr)  # one line, whatever the names hold
         return 2
     dp, da, q = check(chain, text)
-    # axes taken as parallel within --parallel-within turn the chain by up to that much per joint
-    tol_p = CHECK_TOLERANCE + 10 * args.parallel_within * chain_size(chain) * len(chain.moving)
-    tol_a = CHECK_TOLERANCE + 10 * args.parallel_within * len(chain.moving)
-    if dp > tol_p or da > tol_a:
+    # axes taken as parallel within a given --parallel-within turn the chain by up to that much per joint
+    slack = 0.0 if args.parallel_within <= PARALLEL else 10 * args.parallel_within * len(chain.moving)
+    if dp > CHECK_TOLERANCE + slack * chain_size(chain) or da > CHECK_TOLERANCE + slack:
         print(f"urdf_to_evoik: internal error: the D-H chain misses the URDF's FK by {dp:.3g} m / {da:.3g} rad at joints "
               f"{q} (a bug: please report it with the URDF)", file=sys.stderr)
         return 4
     for i in far:
-        print(f"urdf_to_evoik: warning: joints {i + 1} and {i + 2} ('{chain.moving[i].name}', "
-              f"'{chain.moving[min(i + 1, len(chain.moving) - 1)].name}') have nearly parallel axes: D-H row {i + 1}'s "
-              f"common normal lies far out (exact in double; the float kernels, --backend opencl, lose precision to it)",
-              file=sys.stderr)
-    if args.out == "-":
-        sys.stdout.write(text)
-        return 0
-    # written beside the target and renamed, so that no partial file is left
-    folder = os.path.dirname(os.path.abspath(args.out))
+        if i + 1 < len(chain.moving):
+            print(f"urdf_to_evoik: warning: joints {i + 1} and {i + 2} ('{printable(chain.moving[i].name)}', "
+                  f"'{printable(chain.moving[i + 1].name)}') have nearly parallel axes: D-H row {i + 1}'s common normal "
+                  f"lies far out (exact in double; the float kernels, --backend opencl, lose precision to it)", file=sys.stderr)
+        else:
+            print(f"urdf_to_evoik: warning: '{printable(chain.tip)}' lies far along the last joint's axis: D-H row {i + 1}'s "
+                  f"d is far beyond the chain's size (the float kernels, --backend opencl, lose precision to it)", file=sys.stderr)
     try:
-        fd, tmp = tempfile.mkstemp(prefix=".urdf_to_evoik-", dir=folder)
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, args.out)
-    except OSError as e:
-        print(f"urdf_to_evoik: {args.out}: expected a writable file, found {e.strerror.lower()}", file=sys.stderr)
+        if args.out == "-":
+            sys.stdout.write(text)
+            sys.stdout.flush()
+            return 0
+        write_file(args.out, text)
+    except BrokenPipeError:
+        sys.stderr.write("urdf_to_evoik: standard output: expected an open pipe, found it closed\n")
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # so that Python's own flush at exit is quiet
         return 2
-    print(f"urdf_to_evoik: {args.out}: {len(chain.moving)} joints ('{chain.base}' -> '{chain.tip}'), "
+    except OSError as e:
+        print(f"urdf_to_evoik: {args.out}: expected a writable file, found {(e.strerror or str(e)).lower()}", file=sys.stderr)
+        return 2
+    print(f"urdf_to_evoik: {args.out}: {len(chain.moving)} joints ('{printable(chain.base)}' -> '{printable(chain.tip)}'), "
           f"the URDF's FK matched within {dp:.1g} m / {da:.1g} rad", file=sys.stderr)
     return 0
 

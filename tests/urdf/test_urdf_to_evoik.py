@@ -84,6 +84,8 @@ def random_urdf(rng, moving):
     parent, k = "root", 0
 
     def vec(scale):
+        if scale > 3 and rng.random() < 0.15:  # an rpy at the gimbal lock, or a rounding away from it
+            return f"{rng.uniform(-3, 3)!r} {rng.choice([1, -1]) * (math.pi / 2 + rng.choice([0, 1e-9, -3e-8])) !r} {rng.uniform(-3, 3)!r}"
         return " ".join(repr(rng.uniform(-scale, scale)) for _ in range(3))
 
     previous_axis = "0 0 1"
@@ -100,9 +102,11 @@ def random_urdf(rng, moving):
             axis = vec(1.0) if shape < 0.4 else rng.choice(["1 0 0", "0 1 0", "0 0 1", "0 0 -1"]) if shape < 0.7 else previous_axis
             origin = "" if rng.random() < 0.25 else f'<origin xyz="{vec(0.4)}" rpy="{vec(3.1) if rng.random() < 0.6 else "0 0 0"}"/>'
             limit = ""
-            if kind == "revolute":
-                lo = rng.uniform(-3.0, 0.0)
-                limit = f'<limit lower="{lo!r}" upper="{rng.uniform(0.2, 3.0)!r}" effort="1" velocity="1"/>'
+            if kind == "revolute":  # limits about 0, or (a fifth of them) beside it
+                lo, hi = rng.uniform(-3.0, 0.0), rng.uniform(0.2, 3.0)
+                if rng.random() < 0.2:
+                    lo, hi = (0.3, 2.5) if rng.random() < 0.5 else (-2.5, -0.3)
+                limit = f'<limit lower="{lo!r}" upper="{hi!r}" effort="1" velocity="1"/>'
             elif kind == "prismatic":
                 limit = f'<limit lower="{rng.uniform(-0.4, 0.1)!r}" upper="{rng.uniform(0.15, 0.5)!r}" effort="1" velocity="1"/>'
             joints.append(f'<joint name="j{k}" type="{kind}"><parent link="{parent}"/><child link="{link}"/>{origin}'
@@ -115,10 +119,12 @@ def random_urdf(rng, moving):
             joints.append(f'<joint name="s{len(joints)}" type="revolute"><parent link="{parent}"/><child link="{side}"/>'
                           f'<axis xyz="0 0 1"/><limit lower="-1" upper="1"/></joint>')
         parent = link
-    tip = f"tip{len(links)}"
-    links.append(tip)
-    joints.append(f'<joint name="tool" type="fixed"><parent link="{parent}"/><child link="{tip}"/>'
-                  f'<origin xyz="{vec(0.2)}" rpy="{vec(3.1)}"/></joint>')
+    tip = parent  # the last moving joint's child, or (mostly) a tool link fixed to it
+    if rng.random() < 0.8:
+        tip = f"tip{len(links)}"
+        links.append(tip)
+        joints.append(f'<joint name="tool" type="fixed"><parent link="{parent}"/><child link="{tip}"/>'
+                      f'<origin xyz="{vec(0.2)}" rpy="{vec(3.1)}"/></joint>')
     body = "\n".join(f'  <link name="{n}"/>' for n in links) + "\n" + "\n".join("  " + j for j in joints)
     return f'<?xml version="1.0"?>\n<robot name="random">\n{body}\n</robot>\n', tip
 
@@ -188,6 +194,33 @@ class Ur5(unittest.TestCase):
                 Distances.assert_poses_near(self, mine, chain.fk(q), 1e-9, f"ur5 at {q}")
 
 
+class Ur5Variants(unittest.TestCase):
+    def test_tilted_mount_near_gimbal_lock_and_a_base_mid_tree(self):
+        # the UR5 on a tilted mount, its ee_link yaw written 1.570796327 (the tool then lies 3e-10 off the gimbal
+        # lock of its ZYX angles); and the chain from the upper arm on. Each file within 1e-9 of its URDF.
+        with open(os.path.join(HERE, "ur5.urdf")) as f:
+            text = f.read()
+        variants = {
+            "tilted": (text.replace('<origin xyz="0 0 0" rpy="0 0 0"/>', '<origin xyz="0.1 -0.2 0.3" rpy="0.3 0.2 0.1"/>', 1)
+                       .replace('rpy="0 0 1.570796325"', 'rpy="0 0 1.570796327"'), []),
+            "upper arm on": (text, ["--base", "upper_arm_link"]),
+        }
+        with tempfile.TemporaryDirectory() as d:
+            for name, (urdf, flags) in variants.items():
+                path = os.path.join(d, "v.urdf")
+                with open(path, "w") as f:
+                    f.write(urdf)
+                chain = u.Chain(path, u.read_xml(path), *(flags[1:] if flags else []))
+                converted = os.path.join(d, "v.yaml")
+                with open(converted, "w") as f:
+                    f.write(convert(path, *flags))
+                rng = random.Random(9)
+                rows = [(random_q(chain, rng), kinds(chain)) for _ in range(20)]
+                self.assertEqual(len(chain.moving), 6 if name == "tilted" else 4)
+                for (q, _), mine in zip(rows, evoik_fk(converted, rows)):
+                    Distances.assert_poses_near(self, mine, chain.fk(q), 1e-9, f"{name} at {q}")
+
+
 class Panda(unittest.TestCase):
     def test_matches_franka_dh_table(self):
         # franka_description's URDF and Franka's published (Craig) table, the catalog's panda (m, rad): the same
@@ -243,6 +276,7 @@ class RandomTrees(unittest.TestCase):
                 self.assertIn(r.returncode, (0, 1), r.stderr)
                 with open(out) as f:
                     answers = list(csv.reader(f))[1:]
+                self.assertEqual(len(answers), len(goals), r.stderr)
                 for goal, row in zip(goals, answers):
                     total += 1
                     if row[1] != "true":
@@ -252,7 +286,8 @@ class RandomTrees(unittest.TestCase):
                     dp, da = u.pose_distance(chain.fk(q), goal)
                     self.assertLess(dp, 1.1e-5, f"{converted}: answer {q}")
                     self.assertLess(da, 1.1e-3 * math.pi / 180, f"{converted}: answer {q}")
-        print(f"random URDF trees: {len(sizes) * 2} chains, {solved}/{total} round trips solved at 0.01 mm / 0.001 deg")
+        print(f"random URDF trees: {len(sizes) * 2} chains, {solved}/{total} round trips solved at 0.01 mm / 0.001 deg",
+              file=sys.stderr, flush=True)
         self.assertEqual(solved, total)
 
 
@@ -315,6 +350,52 @@ class BadInput(unittest.TestCase):
             f'<link name="l{i + 1}"/><joint name="j{i}" type="continuous"><parent link="l{i}"/><child link="l{i + 1}"/></joint>'
             for i in range(33)) + "</robot>"
         self.expect(many, 0, "expected at most 32 moving joints between 'l0' and 'l33', found 33")
+        # a loop of joints beside the tree, and a joint on one link
+        loop = b.replace("</robot>", '<link name="c"/><link name="d"/>\n<joint name="k" type="fixed"><parent link="c"/>'
+                         '<child link="d"/></joint>\n<joint name="m" type="fixed"><parent link="d"/><child link="c"/></joint>\n</robot>')
+        self.expect(loop, 12, "expected the joints to form a tree, found joint 'm' on a loop of joints that the root 'a' does not reach")
+        self.expect(loop, 12, "expected the joints to form a tree", "--tip", "c")
+        self_joint = b.replace("</robot>", '<joint name="k" type="fixed">\n<parent link="b"/><child link="b"/></joint>\n</robot>')
+        self.expect(self_joint, 10, "expected joint 'k' to join two links, found 'b' as its parent and child")
+        twice = b.replace("</robot>", '<link name="c"/><joint name="j" type="fixed">\n<parent link="b"/><child link="c"/></joint>\n</robot>')
+        self.expect(twice, 10, "expected joint names to be unique, found 'j' again")
+        # what a robot file cannot hold
+        self.expect(b.replace('lower="-1" upper="1"', 'lower="-1e9" upper="1e9"'), 8,
+                    "expected limits within 1e+06 rad for joint 'j' (what a robot file holds), found [-1000000000.0, 1000000000.0]")
+        self.expect(b.replace('type="revolute"', 'type="prismatic"').replace('lower="-1" upper="1"', 'lower="-1e-13" upper="-5e-14"'), 8,
+                    "expected limits for joint 'j' that differ in 15 significant digits")
+        far = b.replace('<axis xyz="0 0 1"/>', '<origin xyz="2e6 0 0"/><axis xyz="0 0 1"/>')
+        self.expect(far, 0, "expected a chain within 1e+06 m (the lengths a robot file holds), found frame 0 (the base) from 'a''s origin 2e+06 m out")
+        self.expect(b.replace('<robot name="b">', '<robot name="x&#133;y">'), 1, "the robot's name: expected a name without control characters")
+        self.expect(b, 0, "--name: expected a name without control characters", "--name", "x\ny")
+        self.expect(b, 0, "--name: expected a UTF-8 name", "--name", os.fsdecode(b"a\xffb"))
+        # a bad flag: one line too
+        r = run([sys.executable, TOOL, "x.urdf", "--length", "km"])
+        self.assertEqual((r.returncode, r.stderr.count("\n")), (2, 1), r.stderr)
+        self.assertIn("urdf_to_evoik: argument --length: invalid choice: 'km'", r.stderr)
+
+    def test_output_files(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "b.urdf")
+            with open(path, "w") as f:
+                f.write(self.BASE)
+            # a folder as --out: an error, and no temporary file left beside it
+            os.mkdir(os.path.join(d, "dir"))
+            r = run([sys.executable, TOOL, path, "--out", os.path.join(d, "dir")])
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertEqual(r.stderr.count("\n"), 1, r.stderr)
+            self.assertEqual(sorted(os.listdir(d)), ["b.urdf", "dir"])
+            # a new file gets the permissions the umask gives, not mkstemp's 0600
+            out = os.path.join(d, "b.yaml")
+            r = run([sys.executable, TOOL, path, "--out", out], preexec_fn=lambda: os.umask(0o022))
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertEqual(os.stat(out).st_mode & 0o777, 0o644)
+            # standard output closed: one line, exit 2, no traceback
+            with subprocess.Popen([sys.executable, TOOL, path], stdout=subprocess.PIPE, stderr=subprocess.PIPE) as proc:
+                proc.stdout.close()
+                err = proc.stderr.read().decode()
+                self.assertEqual(proc.wait(), 2, err)
+                self.assertNotIn("Traceback", err)
 
     def test_nearly_parallel_axes(self):
         # joint 2's axis 1e-5 rad off joint 1's, 0.1 m away: the common normal lies about 1e4 m out
