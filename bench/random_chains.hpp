@@ -30,32 +30,34 @@ namespace evoik::bench {
 /// stream, so that each chain is reproducible on its own). SI units declared.
 inline RobotModel random_chain(std::uint64_t seed, int dof, int index = 0) {
   std::mt19937_64 g(seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(dof) * 1000003ull + static_cast<std::uint64_t>(index));
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const auto in = [&](double lo, double hi) { return lo + (hi - lo) * u(g); };
+  // uniform in [0, 1) from the engine's top 53 bits: mt19937_64's output is fixed by the standard, where
+  // std::uniform_real_distribution's is not, so every standard library draws the same chains
+  const auto u = [&g] { return static_cast<double>(g() >> 11) * 0x1.0p-53; };
+  const auto in = [&](double lo, double hi) { return lo + (hi - lo) * u(); };
   const double deg = M_PI / 180.0;
   std::vector<Joint> joints;
   for (int i = 0; i < dof; ++i) {
     Joint j;
-    j.type = u(g) < 0.3 ? JointType::Prismatic : JointType::Revolute;
-    j.a = u(g) < 0.4 ? 0.0 : in(0.05, 0.5);
-    j.d = u(g) < 0.5 ? 0.0 : in(0.05, 0.4);
-    const double pick = u(g);
+    j.type = u() < 0.3 ? JointType::Prismatic : JointType::Revolute;
+    j.a = u() < 0.4 ? 0.0 : in(0.05, 0.5);
+    j.d = u() < 0.5 ? 0.0 : in(0.05, 0.4);
+    const double pick = u();
     j.alpha = pick < 0.25 ? 0.0 : pick < 0.5 ? 90 * deg : pick < 0.75 ? -90 * deg : in(-180, 180) * deg;
-    j.theta = u(g) < 0.5 ? 0.0 : in(-180, 180) * deg;
+    j.theta = u() < 0.5 ? 0.0 : in(-180, 180) * deg;
     if (j.type == JointType::Prismatic) {
       j.limited = true;
       j.min = -in(0.1, 0.4);
       j.max = in(0.1, 0.4);
-    } else if (u(g) < 0.8) {
+    } else if (u() < 0.8) {
       j.limited = true;
       j.max = in(90, 180) * deg;
       j.min = -j.max;
     }
     joints.push_back(j);
   }
-  const DhConvention convention = u(g) < 0.5 ? DhConvention::Standard : DhConvention::Modified;
+  const DhConvention convention = u() < 0.5 ? DhConvention::Standard : DhConvention::Modified;
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
-  if (u(g) < 0.5) {
+  if (u() < 0.5) {
     const Eigen::Vector3d xyz(in(-0.1, 0.1), in(-0.1, 0.1), in(-0.1, 0.1));
     const Eigen::Vector3d zyx(in(-M_PI, M_PI), in(-M_PI / 2, M_PI / 2), in(-M_PI, M_PI));
     tool = pose_from_xyz_zyx(xyz, zyx);
