@@ -3,7 +3,10 @@ library only): the time of one evoik_solve call of one target, over `count`
 random reachable targets (the FK of random joints within the limits), on one
 worker, beside one call for all of them.
 
-    python3 bench/c_api_latency.py build/host/libevoik_c.so puma560 [count]
+    python3 bench/c_api_latency.py build/host/libevoik_c.so puma560 [count] [build/python]
+
+With the folder of the evoik Python module (the build tree's python/) as the
+fourth argument, the same single solves through evoik.Solver.solve too.
 
 Compare with the C++ single solves of `evoik-bench peers --robots ROBOT` run
 in the same minutes: the difference is what the C interface and ctypes cost a
@@ -63,5 +66,26 @@ rc = lib.evoik_solve(solver, count, poses, None, 0, answers, None, None, None, N
 batch = time.perf_counter() - t0
 check(rc)
 lib.evoik_solver_destroy(solver)
+module = ""
+if len(sys.argv) > 4:
+    sys.path.insert(0, sys.argv[4])
+    import evoik
+
+    s = evoik.Solver(robot.decode(), library=sys.argv[1], threads=1)
+    targets = [tuple(poses[7 * i:7 * i + 7]) for i in range(count)]
+    mtimes, mconverged = [], 0
+    for i, t in enumerate(targets):
+        t0 = time.perf_counter()
+        r = s.solve(t, id=i)
+        mtimes.append(time.perf_counter() - t0)
+        mconverged += r.converged
+    mtimes.sort()
+    t0 = time.perf_counter()
+    s.solve_many(targets)
+    mbatch = time.perf_counter() - t0
+    s.close()
+    module = ("; through evoik.Solver: %d converged, median %.1f us, p95 %.1f us, solve_many %.1f us a target"
+              % (mconverged, mtimes[count // 2] * 1e6, mtimes[int(count * 0.95)] * 1e6, mbatch / count * 1e6))
 print("%s: %d single solves through ctypes, one worker: %d converged, median %.1f us, p95 %.1f us; one call of %d: %.1f us a target"
-      % (robot.decode(), count, converged, times[count // 2] * 1e6, times[int(count * 0.95)] * 1e6, count, batch / count * 1e6))
+      % (robot.decode(), count, converged, times[count // 2] * 1e6, times[int(count * 0.95)] * 1e6, count, batch / count * 1e6)
+      + module)

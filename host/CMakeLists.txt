@@ -77,6 +77,19 @@ install(TARGETS evoik evoik_c EXPORT evoikTargets
 install(TARGETS evoik-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # the URDF converter (Python 3, standard library only), as evoik-urdf
 install(PROGRAMS tools/urdf_to_evoik.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME evoik-urdf)
+# the Python module (ctypes over evoik_c, the standard library only): it finds the installed
+# library by the relative path from its folder, so the install prefix may move
+set(EVOIK_PYTHON_DIR "lib/python3/dist-packages" CACHE STRING "where the evoik Python module is installed, under the prefix")
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(EVOIK_PY_TO_LIB "${CMAKE_INSTALL_LIBDIR}")
+else()
+  file(RELATIVE_PATH EVOIK_PY_TO_LIB "/prefix/${EVOIK_PYTHON_DIR}" "/prefix/${CMAKE_INSTALL_LIBDIR}")
+endif()
+set(EVOIK_C_LIBRARY_NAME "${CMAKE_SHARED_LIBRARY_PREFIX}evoik_c${CMAKE_SHARED_LIBRARY_SUFFIX}.1")  # the soname (SOVERSION 1)
+file(STRINGS include/evoik/evoik.h _api REGEX "^#define EVOIK_C_API_VERSION [0-9]+")
+string(REGEX REPLACE ".* ([0-9]+)$" "\\1" EVOIK_C_API_VERSION "${_api}")
+configure_file(python/evoik.py.in ${CMAKE_BINARY_DIR}/python/evoik.py @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/python/evoik.py DESTINATION ${EVOIK_PYTHON_DIR})
 install(EXPORT evoikTargets NAMESPACE evoik:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/evoik)
 set(EVOIK_CONFIG_WITH_OPENCL ${EVOIK_WITH_OPENCL})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/evoikConfig.cmake.in

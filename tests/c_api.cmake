@@ -19,6 +19,11 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME c_api.latency_python
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/c_api_latency.py $<TARGET_FILE:evoik_c> scara 50)
   set_tests_properties(c_api.latency_python PROPERTIES PASS_REGULAR_EXPRESSION "50 converged" LABELS "c_api;bench")
+  # the Python module (host/python/evoik.py.in, configured into the build tree's python/)
+  add_test(NAME c_api.python_module
+    COMMAND ${CMAKE_COMMAND} -E env EVOIK_C_LIBRARY=$<TARGET_FILE:evoik_c>
+      ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/c_api/test_python_module.py ${CMAKE_BINARY_DIR}/python $<TARGET_FILE:evoik-cli>)
+  set_tests_properties(c_api.python_module PROPERTIES LABELS c_api TIMEOUT 300)
 else()
   message(STATUS "evoik tests: no Python 3 interpreter: tests/c_api/example.py is not run (apt-get install python3)")
 endif()

@@ -10,6 +10,7 @@ add_test(NAME install_consumer
     -DCONSUMER_BUILD=${CMAKE_BINARY_DIR}/install-test-consumer
     -DCXX=${CMAKE_CXX_COMPILER}
     "-DGENERATOR=${CMAKE_GENERATOR}"
+    "-DPYTHON=${Python3_EXECUTABLE}" "-DPYTHON_DIR=${EVOIK_PYTHON_DIR}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 # It installs what the build produced (library, headers, CLI): those must exist.
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 LABELS install)

@@ -1,0 +1,169 @@
+#!/usr/bin/env python3
+"""The evoik Python module (host/python/evoik.py.in) against the C interface it wraps and against the CLI.
+
+    EVOIK_C_LIBRARY=libevoik_c.so python3 test_python_module.py BUILD/python EVOIK_CLI
+
+Run by ctest (tests/c_api.cmake). The module is checked against raw ctypes calls of the same library (bit for
+bit), its FK against `evoik fk --json` (17 digits), its answers with its FK, and its errors.
+"""
+import array
+import ctypes
+import json
+import math
+import os
+import random
+import subprocess
+import sys
+import unittest
+
+sys.path.insert(0, sys.argv.pop(1))
+EVOIK = sys.argv.pop(1)
+import evoik  # noqa: E402
+
+
+def reachable(solver, count, seed):
+    """Targets: the FK of random joints within the limits (continuous joints within a turn)."""
+    rng = random.Random(seed)
+    lo, hi = solver.limits
+    joints = [[rng.uniform(max(a, -math.pi), min(b, math.pi)) for a, b in zip(lo, hi)] for _ in range(count)]
+    return joints, solver.fk_many(joints)
+
+
+class Solve(unittest.TestCase):
+    def test_same_answers_as_the_c_interface_bit_for_bit(self):
+        lib = evoik.load_library()
+        with evoik.Solver("kuka", threads=1, tol_pos=0.01) as s:
+            _, targets = reachable(s, 50, 1)
+            mine = s.solve_many(targets, first_id=7)
+            # the same call through ctypes by hand
+            handle = ctypes.c_void_p()
+            self.assertEqual(lib.evoik_solver_create(ctypes.byref(handle), b"kuka", b'{"threads": 1, "tol-pos": 0.01}'), 0)
+            try:
+                n = 6
+                flat = (ctypes.c_double * (7 * len(targets)))(*[v for t in targets for v in t])
+                q = (ctypes.c_double * (n * len(targets)))()
+                status, gens = (ctypes.c_int * len(targets))(), (ctypes.c_int * len(targets))()
+                self.assertEqual(lib.evoik_solve(handle, len(targets), flat, None, 7, q, status, gens, None, None), 0)
+            finally:
+                lib.evoik_solver_destroy(handle)
+            for k, r in enumerate(mine):
+                self.assertEqual(r.joints, tuple(q[n * k:n * k + n]), k)
+                self.assertEqual(r.status, evoik.STATUS[status[k]])
+                self.assertEqual(r.generations, gens[k])
+            # one at a time with the same ids: the same answers
+            for k in (0, 13, 49):
+                self.assertEqual(s.solve(targets[k], id=7 + k).joints, mine[k].joints)
+
+    def test_answers_reach_their_targets_and_fk_is_the_clis(self):
+        with evoik.Solver("panda", tol_pos=0.01, tol_ori=0.001, threads=1) as s:
+            self.assertEqual(s.dof, 7)
+            self.assertIn("threads", s.backend)
+            joints, targets = reachable(s, 100, 2)
+            results = s.solve_many(targets)
+            self.assertTrue(all(r.converged for r in results), [r for r in results if not r.converged])
+            for r, t, p in zip(results, targets, s.fk_many([r.joints for r in results])):
+                self.assertLess(math.dist(p[:3], t[:3]) * 1000, 0.0101)
+                self.assertLess(r.position_error_mm, 0.0101)
+                dot = abs(sum(a * b for a, b in zip(p[3:], t[3:])))
+                self.assertLess(2 * math.degrees(math.acos(min(1.0, dot))), 0.00101)
+            # fk against the CLI's (the panda file is in m and rad, as the module)
+            for q in joints[:5]:
+                out = subprocess.run([EVOIK, "fk", "--robot", "panda", "--joints", ",".join(repr(v) for v in q), "--json"],
+                                     capture_output=True, text=True, check=True).stdout
+                cli = json.loads(out)
+                mine = s.fk(q)
+                for a, b in zip(mine[:3], cli["position"]):
+                    self.assertAlmostEqual(a, b, places=12)
+                w = cli["quaternion_xyzw"]
+                sign = 1.0 if sum(a * b for a, b in zip(mine[3:], w)) >= 0 else -1.0
+                for a, b in zip(mine[3:], w):
+                    self.assertAlmostEqual(a, sign * b, places=12)
+
+    def test_starts_unreachable_targets_and_options(self):
+        with evoik.Solver("ur5", threads=1, ignore_limits=True, seed=2 ** 63 + 5) as s:
+            self.assertEqual(s.limits, ((-math.inf,) * 6, (math.inf,) * 6))  # ignore_limits: revolute joints unlimited
+            r = s.solve([5.0, 0, 0, 0, 0, 0, 1])  # 5 m out
+            self.assertEqual(r.status, "out-of-reach")
+            self.assertFalse(r.converged)
+            self.assertGreater(r.position_error_mm, 3000)
+            joints, targets = reachable(s, 3, 3)
+            # from a start at the answer itself: converged at once
+            r = s.solve(targets[0], start=joints[0])
+            self.assertTrue(r.converged)
+            self.assertLessEqual(r.generations, 1)
+        # a seed above 2^53 as a Python int is the seed the C interface takes as a string of digits
+        with evoik.Solver("ur5", threads=1, seed=2 ** 63 + 5) as a, evoik.Solver("ur5", threads=1, seed=str(2 ** 63 + 5)) as b:
+            _, targets = reachable(a, 5, 4)
+            self.assertEqual([r.joints for r in a.solve_many(targets)], [r.joints for r in b.solve_many(targets)])
+
+    def test_opencl(self):
+        try:
+            s = evoik.Solver("puma560", backend="opencl")
+        except evoik.DeviceError as e:
+            if os.environ.get("EVOIK_REQUIRE_OPENCL") == "1":
+                raise
+            self.skipTest(str(e))
+        with s:
+            self.assertIn("opencl", s.backend.lower())
+            _, targets = reachable(s, 20, 5)
+            self.assertTrue(all(r.converged for r in s.solve_many(targets)))
+
+
+class Buffers(unittest.TestCase):
+    def test_buffers_and_sequences_give_the_same(self):
+        with evoik.Solver("scara", threads=1) as s:
+            joints, targets = reachable(s, 10, 6)
+            flat = array.array("d", [v for t in targets for v in t])
+            two_d = memoryview(flat).cast("B").cast("d", shape=[10, 7])  # as a numpy array of shape (10, 7) presents itself
+            a = [r.joints for r in s.solve_many(targets)]
+            self.assertEqual([r.joints for r in s.solve_many(flat)], a)
+            self.assertEqual([r.joints for r in s.solve_many(two_d)], a)
+            self.assertEqual(s.fk_many(array.array("d", [v for q in joints for v in q])), s.fk_many(joints))
+            self.assertEqual(s.solve_many([]), [])
+            self.assertEqual(s.fk_many([]), [])
+
+    def test_shapes_and_formats(self):
+        with evoik.Solver("scara", threads=1) as s:
+            with self.assertRaisesRegex(evoik.InputError, "expected float64 values, found a buffer of format 'f'"):
+                s.solve_many(array.array("f", [0.0] * 7))
+            with self.assertRaisesRegex(evoik.InputError, "expected rows of 7 values"):
+                s.solve_many(array.array("d", [0.0] * 8))
+            with self.assertRaisesRegex(evoik.InputError, "target 1: expected 7 numbers, found 6"):
+                s.solve_many([[0.5, 0, 0, 0, 0, 0, 1], [0.5, 0, 0, 0, 0, 0]])
+            with self.assertRaisesRegex(evoik.InputError, "joints 0: expected 4 numbers"):
+                s.fk_many([["a", 0, 0, 0]])
+            with self.assertRaisesRegex(evoik.InputError, r"starts: expected one start per target \(1\), found 2"):
+                s.solve_many([[0.5, 0, 0, 0, 0, 0, 1]], starts=[s.home, s.home])
+            self.assertIsInstance(evoik.InputError(2, "x"), ValueError)
+
+
+class Errors(unittest.TestCase):
+    def test_evoiks_messages(self):
+        with self.assertRaises(evoik.InputError) as e:
+            evoik.Solver("puma600")
+        self.assertEqual(e.exception.code, 2)
+        self.assertIn("puma600", str(e.exception))
+        with self.assertRaisesRegex(evoik.InputError, "tol-poss"):
+            evoik.Solver("ur5", tol_poss=1)
+        with self.assertRaisesRegex(evoik.InputError, "--threads"):
+            evoik.Solver("ur5", backend="opencl", threads=2)
+        with evoik.Solver("ur5", threads=1) as s:
+            with self.assertRaisesRegex(evoik.InputError, "target 0: expected a unit quaternion"):
+                s.solve([0.3, 0, 0.3, 0, 0, 0, 2])
+            with self.assertRaisesRegex(evoik.InputError, "start 0: expected q1 within"):
+                s.solve([0.3, 0, 0.3, 0, 0, 0, 1], start=[100, 0, 0, 0, 0, 0])
+            with self.assertRaisesRegex(evoik.InputError, "first_id"):
+                s.solve_many([[0.3, 0, 0.3, 0, 0, 0, 1]], first_id=2 ** 32)
+        s.close()
+        s.close()  # twice is fine
+        with self.assertRaisesRegex(evoik.InputError, "the solver was closed"):
+            s.fk(s.home)
+
+    def test_a_library_that_is_not_there(self):
+        with self.assertRaisesRegex(evoik.InputError, "expected libevoik_c.so .* found none: /nowhere/libevoik_c.so"):
+            evoik.Solver("ur5", library="/nowhere/libevoik_c.so")
+        self.assertRegex(evoik.version(), r"^\d+\.\d+\.\d+")
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
