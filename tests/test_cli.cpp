@@ -132,6 +132,17 @@ TEST(CliRobots, PrintsARobotFileAndRejectsABadOne) {
   EXPECT_NE(r.err.find(bad + ":7: expected a key in joint 2 (one of: a, alpha, d, max, min, theta, type), found 'alpah'"), std::string::npos) << r;
 }
 
+TEST(CliRobots, JsonWritesNoNegativeZero) {
+  const test::TempDir dir("neg0");
+  const std::string file = (dir / "z.yaml").string();
+  std::ofstream(file) << "name: z\nconvention: standard\nunits: {length: m, angle: rad}\njoints:\n"
+                         "  - {type: revolute, a: -0, alpha: -0, d: -0, theta: -0, min: -0, max: 1}\nhome: [-0]\n"
+                         "tool: {xyz: [-0, 0, 0]}\n";
+  const CliRun r = run_cli({"robots", file, "--json"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_EQ(r.out.find("-0"), std::string::npos) << r;
+}
+
 // A robot file with a base: the Kuka on a 500 mm pedestal, turned 90 degrees
 // about z. robots prints the base, fk gives base-frame poses (the Kuka's,
 // moved), solve takes base-frame targets.

@@ -124,10 +124,11 @@ TEST_P(GimbalLock, NearPlusMinus90DegreesTheRotationRoundTrips) {
       const Eigen::Matrix3d R = rotation_from_zyx(a, b, c);
       const Eigen::Vector3d zyx = zyx_from_rotation(R);
       SCOPED_TRACE(angles_str(a, b, c) + " -> " + angles_str(zyx[0], zyx[1], zyx[2]));
-      // Within 1e-9 rad of the lock (|cos b| <= 1e-9) the rotation is treated as
-      // locked (c = 0), which costs up to about |cos b| rad; elsewhere the round
-      // trip is exact to rounding.
-      const double tol = offset <= 1e-9 ? 2.5 * offset + 1e-12 : 1e-12;
+      // Within 1e-12 rad of the lock (|cos b| <= 1e-12) the rotation is treated as
+      // locked (c = 0), which costs up to about 2 |cos b| rad; elsewhere the round
+      // trip is exact to rounding (with the lock at 1e-9, 2e-9 rad: robot files
+      // written by the URDF converter missed its 1e-9 check).
+      const double tol = offset <= 1e-12 ? 2.5 * offset + 1e-12 : 1e-12;
       EXPECT_LE(rotation_distance(rotation_from_zyx(zyx[0], zyx[1], zyx[2]), R), tol) << "offset " << offset;
       EXPECT_NEAR(zyx[1], b, 1e-8);
     }

@@ -63,11 +63,13 @@ class RobotsCommand : public Command {
       json joints = json::array();
       for (const auto& j : r.joints()) {
         const double k = j.type == JointType::Revolute ? A : L;
-        json o = {{"type", j.type == JointType::Revolute ? "revolute" : "prismatic"}, {"a", j.a / L}, {"alpha", j.alpha / A}, {"d", j.d / L}, {"theta", j.theta / A}};
-        if (j.limited) { o["min"] = j.min / k; o["max"] = j.max / k; }
+        // (x + 0.0: -0 written as 0)
+        json o = {{"type", j.type == JointType::Revolute ? "revolute" : "prismatic"}, {"a", j.a / L + 0.0}, {"alpha", j.alpha / A + 0.0},
+                  {"d", j.d / L + 0.0}, {"theta", j.theta / A + 0.0}};
+        if (j.limited) { o["min"] = j.min / k + 0.0; o["max"] = j.max / k + 0.0; }
         joints.push_back(o);
       }
-      const Eigen::VectorXd home = r.joints_to_declared(r.home());
+      const Eigen::VectorXd home = r.joints_to_declared(r.home()).array() + 0.0;
       // tool and base as the robot file writes them: xyz in the length unit, ZYX angles in the angle unit
       const auto transform = [&](const Eigen::Isometry3d& T) {  // (-0 written as 0)
         const Eigen::Vector3d p = (T.translation() / L).array() + 0.0, a = (zyx_from_rotation(T.linear()) / A).array() + 0.0;

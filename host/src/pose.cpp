@@ -20,7 +20,7 @@ Eigen::Vector3d zyx_from_rotation(const Eigen::Matrix3d& R) {
   const double cb = std::hypot(R(0, 0), R(1, 0));
   const double b = std::atan2(sb, cb);
   double a, c;
-  if (cb > 1e-9) {
+  if (cb > 1e-12) {  // (the lock branch errs by up to 2 cb rad)
     a = std::atan2(R(1, 0), R(0, 0));
     // c from Rx(c) = Ry(b)^T Rz(a)^T R (its row 1 is (0, cos c, -sin c)), not from
     // R(2,1), R(2,2) = cos b (sin c, cos c): near the gimbal lock those are tiny and

@@ -25,10 +25,12 @@ what was found); 4 an internal error (a bug: please report it).
 Only Python's standard library is used (xml.parsers.expat reads the XML).
 """
 import argparse
+import errno
 import json
 import math
 import os
 import random
+import stat
 import sys
 import tempfile
 import xml.parsers.expat
@@ -141,7 +143,7 @@ def zyx_angles(R):
     gimbal lock those are tiny, and a and c would carry independent rounding errors of order eps / cos b."""
     cb = math.hypot(R[0][0], R[1][0])
     b = math.atan2(max(-1.0, min(1.0, -R[2][0])), cb)
-    if cb <= 1e-9:  # gimbal lock: only a - c or a + c is defined; put it in a
+    if cb <= 1e-12:  # gimbal lock: only a - c or a + c is defined; put it in a (an error of 2 cb rad at most)
         return (math.atan2(-R[0][1], R[1][1]), b, 0.0)
     a = math.atan2(R[1][0], R[0][0])
     sa, ca = math.sin(a), math.cos(a)
@@ -423,7 +425,8 @@ def signed_angle(a, b, axis):
 
 
 def dh_table(chain, parallel=PARALLEL):
-    """(rows [(a, alpha, d, theta)], T_base_0, T_n_tip) for the standard convention, SI units.
+    """(rows [(a, alpha, d, theta)], T_base_0, T_n_tip, the largest angle between axes taken as parallel)
+    for the standard convention, SI units.
 
     Frame i-1's z axis is joint i's axis; frame i's x axis lies along the common
     normal of axes i and i+1, from axis i to axis i+1 (across the two axes
@@ -442,7 +445,7 @@ def dh_table(chain, parallel=PARALLEL):
         x0 = perpendicular_part([0.0, 1.0, 0.0], z0)
     x0 = unit(x0)
     base = (from_columns(x0, cross(z0, x0), z0), o0)
-    frame, rows = base, []
+    frame, rows, snapped = base, [], 0.0
     n = len(axes)
     for i in range(n):
         R, o = frame
@@ -462,7 +465,8 @@ def dh_table(chain, parallel=PARALLEL):
                 a = dot(gap, normal)
                 xn = normal if a >= 0 or abs(a) <= MEET else scale(normal, -1.0)
                 zn, d, a = u, t, abs(a) if abs(a) > MEET else 0.0
-            else:  # parallel: the normal through o
+            else:  # parallel (within `parallel`): the normal through o
+                snapped = max(snapped, norm(c))
                 gap = perpendicular_part(sub(p, o), z)
                 xn = unit(gap) if norm(gap) > MEET else x
                 zn, d, a = u, 0.0, dot(gap, xn)
@@ -481,23 +485,24 @@ def dh_table(chain, parallel=PARALLEL):
         rows.append([a, alpha, d, theta])
         frame = compose(frame, dh_standard(a, alpha, d, theta))  # the frame as the table gives it, not as constructed
     tool = compose(inverse(frame), tip)
-    return rows, base, tool
+    return rows, base, tool, snapped
 
 
 # --- writing ------------------------------------------------------------------------
 
-def clean(v):
-    """v as written: 15 significant digits, no -0, rounding noise below 1e-12 as 0."""
-    if abs(v) < 1e-12:
-        return "0"
-    s = "%.15g" % v
-    return s
+def clean(v, exact=False):
+    """v as written: 15 significant digits (90, not 90.00000000000001), or with `exact` all of its digits
+    (where a common normal lies far out, the last digits of an angle move the tool by its lever); no -0;
+    without `exact`, rounding noise below 1e-12 as 0."""
+    if exact:
+        return repr(v + 0.0)  # (-0.0 + 0.0 is 0.0)
+    return "0" if abs(v) < 1e-12 else "%.15g" % v
 
 
-def transform_text(T, L, A):
+def transform_text(T, L, A, exact):
     a, b, c = zyx_angles(T[0])
-    xyz = ", ".join(clean(v * L) for v in T[1])
-    zyx = ", ".join(clean(v * A) for v in (a, b, c))
+    xyz = ", ".join(clean(v * L, exact) for v in T[1])
+    zyx = ", ".join(clean(v * A, exact) for v in (a, b, c))
     return "{xyz: [" + xyz + "], zyx: [" + zyx + "]}"
 
 
@@ -507,7 +512,8 @@ def is_identity(T):
 
 
 def is_control(ch):
-    """C0, DEL and C1 controls, and the line and paragraph separators: what evoik refuses in a name."""
+    """C0, DEL and C1 controls (what evoik refuses in a name), and the line and paragraph separators (which
+    evoik takes, but which would break a line of text here)."""
     o = ord(ch)
     return o < 32 or 127 <= o <= 159 or o in (0x2028, 0x2029)
 
@@ -554,21 +560,22 @@ def far_offsets(chain, rows, base, tool):
                                  f"axes as parallel")
             raise InputError(f"{chain.path}: expected a chain within {MAX_LENGTH:g} m (the lengths a robot file holds), "
                              f"found D-H row {i + 1} ('{chain.moving[i].name}') with {'a' if abs(a) >= abs(d) else 'd'} = "
-                             f"{v:.3g} m")
+                             f"{v:.10g} m")
         if v > 100.0 * size:
             far.append(i)
     for T, what in ((base, f"frame 0 (the base) from '{chain.base}''s origin"), (tool, f"'{chain.tip}' from the last D-H frame")):
         v = max(abs(x) for x in T[1])
         if v > MAX_LENGTH:
             raise InputError(f"{chain.path}: expected a chain within {MAX_LENGTH:g} m (the lengths a robot file holds), "
-                             f"found {what} {v:.3g} m out")
+                             f"found {what} {v:.10g} m out")
     return far
 
 
 def robot_file(chain, path, name, length, angle, parallel=PARALLEL):
     """The robot file's text and the rows far out (far_offsets)."""
-    rows, base, tool = dh_table(chain, parallel)
+    rows, base, tool, snapped = dh_table(chain, parallel)
     far = far_offsets(chain, rows, base, tool)
+    exact = bool(far)
     L = 1000.0 if length == "mm" else 1.0
     A = 180.0 / math.pi if angle == "deg" else 1.0
     lines = [
@@ -587,15 +594,15 @@ def robot_file(chain, path, name, length, angle, parallel=PARALLEL):
     for j, (a, alpha, d, theta) in zip(chain.moving, rows):
         kind = "prismatic" if j.type == "prismatic" else "revolute"
         k = L if kind == "prismatic" else A
-        text = (f"  - {{type: {kind}, a: {clean(a * L)}, alpha: {clean(alpha * A)}, d: {clean(d * L)}, "
-                f"theta: {clean(theta * A)}")
+        text = (f"  - {{type: {kind}, a: {clean(a * L, exact)}, alpha: {clean(alpha * A, exact)}, d: {clean(d * L, exact)}, "
+                f"theta: {clean(theta * A, exact)}")
         h = 0.0
         if j.type != "continuous":
             bound = MAX_LENGTH if kind == "prismatic" else MAX_ANGLE
             if max(abs(j.lower), abs(j.upper)) > bound:
                 raise InputError(f"{path}:{j.limit_line}: expected limits within {bound:g} {'m' if kind == 'prismatic' else 'rad'} "
                                  f"for joint '{j.name}' (what a robot file holds), found [{j.lower}, {j.upper}]")
-            lo, hi = clean(j.lower * k), clean(j.upper * k)
+            lo, hi = clean(j.lower * k, exact), clean(j.upper * k, exact)
             if not float(lo) < float(hi):
                 raise InputError(f"{path}:{j.limit_line}: expected limits for joint '{j.name}' that differ in 15 significant "
                                  f"digits, found [{j.lower!r}, {j.upper!r}]")
@@ -604,14 +611,14 @@ def robot_file(chain, path, name, length, angle, parallel=PARALLEL):
                 h = 0.5 * (j.lower + j.upper)
                 notes.append(j.name)
         lines.append(text + printable(f"}}   # {j.name} ({j.type})"))
-        home.append(clean(h * k))
+        home.append(clean(h * k, exact))
     if notes:
         lines.append(printable("# home: the URDF's zero lies outside these joints' limits, so home is their midpoint: " + ", ".join(notes)))
     lines.append("home: [" + ", ".join(home) + "]")
-    lines.append("tool: " + transform_text(tool, L, A))
+    lines.append("tool: " + transform_text(tool, L, A, exact))
     if not is_identity(base):
-        lines.append("base: " + transform_text(base, L, A))
-    return "\n".join(lines) + "\n", far
+        lines.append("base: " + transform_text(base, L, A, exact))
+    return "\n".join(lines) + "\n", far, snapped
 
 
 def written_chain(text):
@@ -670,22 +677,37 @@ class Arguments(argparse.ArgumentParser):
     """argparse, with a bad flag as one line and exit 2, as every other bad input."""
 
     def error(self, message):
-        print(f"urdf_to_evoik: {message} (see --help)", file=sys.stderr)
+        print(printable(f"urdf_to_evoik: {message} (see --help)"), file=sys.stderr)
         sys.exit(2)
 
 
 def write_file(path, text):
-    """text into path through a temporary file beside it, renamed into place (no partial file is left), with
-    the permissions a new file gets (mkstemp's are 0600)."""
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".urdf_to_evoik-", dir=folder)
+    """text into path. A regular file (new, or replaced: it keeps its permissions; a symbolic link keeps
+    pointing at it) through a temporary file beside it, renamed into place, so that no partial file is left;
+    anything else (a FIFO, /dev/stdout) is written in place, as evoik's own outputs are."""
+    target = os.path.realpath(path)
     try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.fchmod(fd, 0o666 & ~umask)
+        st = os.stat(target)
+    except FileNotFoundError:
+        st = None
+    if st is not None and stat.S_ISDIR(st.st_mode):
+        raise IsADirectoryError(errno.EISDIR, "a folder")
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        with open(target, "w", encoding="utf-8") as f:
+            f.write(text)
+        return
+    fd, tmp = tempfile.mkstemp(prefix=".urdf_to_evoik-", dir=os.path.dirname(target))
+    try:
+        if st is not None:
+            mode = stat.S_IMODE(st.st_mode)
+        else:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = 0o666 & ~umask
+        os.fchmod(fd, mode)
         with os.fdopen(fd, "w", encoding="utf-8") as f:
             f.write(text)
-        os.replace(tmp, path)
+        os.replace(tmp, target)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
@@ -702,8 +724,8 @@ def main(argv=None):
     p.add_argument("--angle", choices=["deg", "rad"], default="deg", help="the file's angle unit (default deg)")
     p.add_argument("--out", default="-", help="the robot file to write, or - for standard output (default)")
     p.add_argument("--parallel-within", type=float, default=PARALLEL, metavar="RAD",
-                   help="axes within this angle are taken as parallel (default 1e-9 rad); where it is given, the "
-                        "file's FK is checked within 1e-9 + 10 RAD times the chain's size (m) and joint count (rad)")
+                   help="axes within this angle are taken as parallel (default 1e-9 rad); the FK check then allows "
+                        "10 n A rad and 10 n A L m more, for n joints, A the largest angle taken so and L the chain's size")
     args = p.parse_args(argv)
     try:
         chain = Chain(args.urdf, read_xml(args.urdf), args.base, args.tip)
@@ -717,13 +739,13 @@ def main(argv=None):
             raise InputError(where + why + ("" if args.name is not None else "; give --name"))
         if not (math.isfinite(args.parallel_within) and 0 <= args.parallel_within <= 0.1):
             raise InputError(f"{args.urdf}: --parallel-within: expected an angle in [0, 0.1] rad, found {args.parallel_within}")
-        text, far = robot_file(chain, args.urdf, name, args.length, args.angle, args.parallel_within)
+        text, far, snapped = robot_file(chain, args.urdf, name, args.length, args.angle, args.parallel_within)
     except InputError as e:
         print(f"urdf_to_evoik: {printable(str(e))}", file=sys.stderr)  # one line, whatever the names hold
         return 2
     dp, da, q = check(chain, text)
-    # axes taken as parallel within a given --parallel-within turn the chain by up to that much per joint
-    slack = 0.0 if args.parallel_within <= PARALLEL else 10 * args.parallel_within * len(chain.moving)
+    # axes taken as parallel turn the chain by up to the angle between them, at each such joint
+    slack = 10 * snapped * len(chain.moving)
     if dp > CHECK_TOLERANCE + slack * chain_size(chain) or da > CHECK_TOLERANCE + slack:
         print(f"urdf_to_evoik: internal error: the D-H chain misses the URDF's FK by {dp:.3g} m / {da:.3g} rad at joints "
               f"{q} (a bug: please report it with the URDF)", file=sys.stderr)
@@ -733,11 +755,14 @@ def main(argv=None):
             print(f"urdf_to_evoik: warning: joints {i + 1} and {i + 2} ('{printable(chain.moving[i].name)}', "
                   f"'{printable(chain.moving[i + 1].name)}') have nearly parallel axes: D-H row {i + 1}'s common normal "
                   f"lies far out (exact in double; the float kernels, --backend opencl, lose precision to it)", file=sys.stderr)
-        else:
+        elif i - 1 not in far:  # (where the row before is far out, its warning says why)
             print(f"urdf_to_evoik: warning: '{printable(chain.tip)}' lies far along the last joint's axis: D-H row {i + 1}'s "
                   f"d is far beyond the chain's size (the float kernels, --backend opencl, lose precision to it)", file=sys.stderr)
     try:
         if args.out == "-":
+            if sys.stdout is None:  # started with standard output closed
+                print("urdf_to_evoik: standard output: expected an open file, found it closed", file=sys.stderr)
+                return 2
             sys.stdout.write(text)
             sys.stdout.flush()
             return 0
@@ -747,10 +772,10 @@ def main(argv=None):
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # so that Python's own flush at exit is quiet
         return 2
     except OSError as e:
-        print(f"urdf_to_evoik: {args.out}: expected a writable file, found {(e.strerror or str(e)).lower()}", file=sys.stderr)
+        print(printable(f"urdf_to_evoik: {args.out}: expected a writable file, found {(e.strerror or str(e)).lower()}"), file=sys.stderr)
         return 2
-    print(f"urdf_to_evoik: {args.out}: {len(chain.moving)} joints ('{printable(chain.base)}' -> '{printable(chain.tip)}'), "
-          f"the URDF's FK matched within {dp:.1g} m / {da:.1g} rad", file=sys.stderr)
+    print(printable(f"urdf_to_evoik: {args.out}: {len(chain.moving)} joints ('{chain.base}' -> '{chain.tip}'), "
+                    f"the URDF's FK matched within {dp:.1g} m / {da:.1g} rad"), file=sys.stderr)
     return 0
 
 

@@ -20,6 +20,7 @@ import io
 import math
 import os
 import random
+import stat
 import subprocess
 import sys
 import tempfile
@@ -221,6 +222,27 @@ class Ur5Variants(unittest.TestCase):
                     Distances.assert_poses_near(self, mine, chain.fk(q), 1e-9, f"{name} at {q}")
 
 
+class HardCases(unittest.TestCase):
+    def test_found_by_fuzzing(self):
+        """URDFs a reviewer's fuzzing found exit 4 on: a tool 1e-10 rad from the ZYX gimbal lock; axes 9e-10 rad from
+        parallel (taken as parallel); common normals 1e5 m out (every digit written); rpy rounded to 4 decimals."""
+        folder = os.path.join(HERE, "hard")
+        with tempfile.TemporaryDirectory() as d:
+            for name in sorted(os.listdir(folder)):
+                path = os.path.join(folder, name)
+                chain = u.Chain(path, u.read_xml(path))
+                converted = os.path.join(d, name + ".yaml")
+                with open(converted, "w") as f:
+                    f.write(convert(path))
+                rng = random.Random(11)
+                rows = [(random_q(chain, rng), kinds(chain)) for _ in range(10)]
+                # within 1e-9, as the converter checked; the axes taken as parallel move the tool by 9e-10 rad times
+                # its lever, and evoik's FK through frames 1e5 m out rounds at 1e5 m
+                tol = 1e-8 if name in ("par.urdf", "far15.urdf") else 1e-9
+                for (q, _), mine in zip(rows, evoik_fk(converted, rows)):
+                    Distances.assert_poses_near(self, mine, chain.fk(q), tol, f"{name} at {q}")
+
+
 class Panda(unittest.TestCase):
     def test_matches_franka_dh_table(self):
         # franka_description's URDF and Franka's published (Craig) table, the catalog's panda (m, rad): the same
@@ -365,7 +387,7 @@ class BadInput(unittest.TestCase):
         self.expect(b.replace('type="revolute"', 'type="prismatic"').replace('lower="-1" upper="1"', 'lower="-1e-13" upper="-5e-14"'), 8,
                     "expected limits for joint 'j' that differ in 15 significant digits")
         far = b.replace('<axis xyz="0 0 1"/>', '<origin xyz="2e6 0 0"/><axis xyz="0 0 1"/>')
-        self.expect(far, 0, "expected a chain within 1e+06 m (the lengths a robot file holds), found frame 0 (the base) from 'a''s origin 2e+06 m out")
+        self.expect(far, 0, "expected a chain within 1e+06 m (the lengths a robot file holds), found frame 0 (the base) from 'a''s origin 2000000 m out")
         self.expect(b.replace('<robot name="b">', '<robot name="x&#133;y">'), 1, "the robot's name: expected a name without control characters")
         self.expect(b, 0, "--name: expected a name without control characters", "--name", "x\ny")
         self.expect(b, 0, "--name: expected a UTF-8 name", "--name", os.fsdecode(b"a\xffb"))
@@ -390,7 +412,28 @@ class BadInput(unittest.TestCase):
             r = run([sys.executable, TOOL, path, "--out", out], preexec_fn=lambda: os.umask(0o022))
             self.assertEqual(r.returncode, 0, r.stderr)
             self.assertEqual(os.stat(out).st_mode & 0o777, 0o644)
-            # standard output closed: one line, exit 2, no traceback
+            # an existing file keeps its permissions; a symbolic link keeps pointing at the file it names; a FIFO
+            # is written in place
+            os.chmod(out, 0o640)
+            self.assertEqual(run([sys.executable, TOOL, path, "--out", out]).returncode, 0)
+            self.assertEqual(os.stat(out).st_mode & 0o777, 0o640)
+            link = os.path.join(d, "link.yaml")
+            os.symlink(out, link)
+            os.unlink(out)
+            self.assertEqual(run([sys.executable, TOOL, path, "--out", link]).returncode, 0)
+            self.assertTrue(os.path.islink(link) and os.path.isfile(out))
+            fifo = os.path.join(d, "fifo")
+            os.mkfifo(fifo)
+            with subprocess.Popen([sys.executable, TOOL, path, "--out", fifo], stderr=subprocess.PIPE) as proc:
+                with open(fifo) as f:
+                    self.assertIn("name: \"b\"", f.read())
+                self.assertEqual(proc.wait(), 0, proc.stderr.read())
+            self.assertTrue(stat.S_ISFIFO(os.stat(fifo).st_mode))
+            # standard output closed (not a pipe: no file at all): one line, exit 2
+            r = subprocess.run(f"{sys.executable} {TOOL} {path} >&-", shell=True, capture_output=True, text=True)
+            self.assertEqual((r.returncode, r.stderr.count("\n")), (2, 1), r.stderr)
+            self.assertIn("standard output: expected an open file, found it closed", r.stderr)
+            # standard output a closed pipe: one line, exit 2, no traceback
             with subprocess.Popen([sys.executable, TOOL, path], stdout=subprocess.PIPE, stderr=subprocess.PIPE) as proc:
                 proc.stdout.close()
                 err = proc.stderr.read().decode()
