@@ -177,6 +177,83 @@ TEST(CApi, StatusOfAnUnreachableTargetAndTheTimeLimit) {
                     "time-limit-ms: applies to solves of one target (count 1)"));
 }
 
+// Several solutions of a target: the C++ solver's with solutions = K, bit for
+// bit; the first is evoik_solve's answer; the order option applies; evoik_solve
+// keeps one answer after them; an unreached target writes its best pose only.
+TEST(CApi, SolutionsAreTheSolversWithSeveral) {
+  EXPECT_EQ(evoik_api_version(), 2);
+  const RobotModel r = load_catalog_robot("ur5");
+  for (const char* order : {"found", "nearest", "manipulability"}) {
+    const std::string options = std::string("{\"threads\": 1, \"order\": \"") + order + "\", \"solution-generations\": 40}";
+    CSolver s = make("ur5", options.c_str());
+    ASSERT_TRUE(s);
+    SolverOptions o;
+    o.precision = Precision::Float;
+    o.solutions = 6;
+    o.solution_generations = 40;
+    o.order = solution_order_from_string(order);
+    Solver reference(r, o, make_threads_backend(1));
+    const Targets t = random_targets(r, 5, 30, 8);
+    for (std::size_t i = 0; i < t.problems.size(); ++i) {
+      const Result want = reference.solve_batch({t.problems[i]})[0];
+      ASSERT_TRUE(want.converged());
+      std::vector<double> q(6 * 6, -7.0), pos(6, -1), ori(6, -1);
+      std::vector<int> gens(6, -1);
+      int found = -1, status = -1;
+      ASSERT_EQ(evoik_solutions(s.get(), t.poses.data() + 7 * i, nullptr, 30 + static_cast<std::uint32_t>(i), 6, q.data(), &found, &status,
+                                gens.data(), pos.data(), ori.data()),
+                EVOIK_OK)
+          << evoik_last_error();
+      EXPECT_EQ(status, EVOIK_CONVERGED);
+      ASSERT_EQ(found, static_cast<int>(want.solutions.size())) << order;
+      EXPECT_GE(found, 2) << "the UR5 has up to 8 solutions per pose";
+      for (int k = 0; k < found; ++k) {
+        EXPECT_EQ(Eigen::Map<const Eigen::VectorXd>(q.data() + 6 * k, 6), want.solutions[static_cast<std::size_t>(k)].joints) << order << " " << k;
+        EXPECT_EQ(pos[static_cast<std::size_t>(k)], want.solutions[static_cast<std::size_t>(k)].position_error_mm);
+        EXPECT_EQ(ori[static_cast<std::size_t>(k)], want.solutions[static_cast<std::size_t>(k)].orientation_error_deg);
+        EXPECT_EQ(gens[static_cast<std::size_t>(k)], want.solutions[static_cast<std::size_t>(k)].generation);
+      }
+      for (std::size_t k = static_cast<std::size_t>(found); k < 6; ++k) EXPECT_EQ(q[6 * k], -7.0) << "rows past found are not written";
+      // found order: the first is evoik_solve's answer
+      double one[6];
+      ASSERT_EQ(evoik_solve(s.get(), 1, t.poses.data() + 7 * i, nullptr, 30 + static_cast<std::uint32_t>(i), one, nullptr, nullptr, nullptr,
+                            nullptr),
+                EVOIK_OK);
+      if (std::string(order) == "found") {
+        EXPECT_EQ(Eigen::Map<const Eigen::VectorXd>(one, 6), Eigen::Map<const Eigen::VectorXd>(q.data(), 6));
+      }
+    }
+    // evoik_solve after evoik_solutions: still one answer, the same as a solver that never listed several
+    SolverOptions one_o;
+    one_o.precision = Precision::Float;
+    Solver single(r, one_o, make_threads_backend(1));
+    double a[6];
+    ASSERT_EQ(evoik_solve(s.get(), 1, t.poses.data(), nullptr, 30, a, nullptr, nullptr, nullptr, nullptr), EVOIK_OK);
+    EXPECT_EQ(Eigen::Map<const Eigen::VectorXd>(a, 6), single.solve_batch({t.problems[0]})[0].joints);
+  }
+  // unreachable: row 0 holds the best pose found, found 0
+  CSolver s = make("scara", "{\"max-generations\": 20}");
+  const double tilted[7] = {0.4, 0.2, 0.1, 0.3826834, 0, 0, 0.9238795};
+  double q[8] = {9, 9, 9, 9, 9, 9, 9, 9};
+  int found = -1, status = -1;
+  int gens = -1;
+  ASSERT_EQ(evoik_solutions(s.get(), tilted, nullptr, 0, 2, q, &found, &status, &gens, nullptr, nullptr), EVOIK_OK);
+  EXPECT_EQ(found, 0);
+  EXPECT_EQ(status, EVOIK_GENERATION_CAP);
+  EXPECT_EQ(gens, 20);
+  EXPECT_NE(q[0], 9.0);
+  EXPECT_EQ(q[4], 9.0);
+  // bad input
+  EXPECT_TRUE(fails(evoik_solutions(s.get(), tilted, nullptr, 0, 0, q, &found, nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
+                    "max_solutions: expected 1 to 64, found 0"));
+  EXPECT_TRUE(fails(evoik_solutions(s.get(), tilted, nullptr, 0, 2, q, nullptr, nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
+                    "found: expected a pointer"));
+  const double bad_start[4] = {100, 0, 0, 0};
+  EXPECT_TRUE(fails(evoik_solutions(s.get(), tilted, bad_start, 0, 2, q, &found, nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT, "start: "));
+  EXPECT_TRUE(create_fails("ur5", "{\"nearest\": true}", "give \"order\": \"nearest\""));
+  EXPECT_TRUE(create_fails("ur5", "{\"order\": \"random\"}", "--order"));
+}
+
 // The chunks (the backend's preferred batch, 4096 on threads) and the way the
 // calls split the targets change no answer.
 TEST(CApi, AnswersDoNotDependOnChunksOrCalls) {

@@ -31,8 +31,9 @@
 #include "evoik/solver.hpp"
 
 struct evoik_solver {
-  std::unique_ptr<evoik::Solver> solver;
+  std::unique_ptr<evoik::Solver> solver;  // with options.solutions 1 and order Found, but in evoik_solutions
   std::string description;
+  evoik::SolutionOrder order = evoik::SolutionOrder::Found;  // the "order" evoik_solutions lists by
 };
 
 namespace {
@@ -114,8 +115,9 @@ void check_count(std::size_t count, std::size_t width) {
   if (count > most) throw InputError("count: expected at most " + std::to_string(most) + ", found " + std::to_string(count));
 }
 
-/// The options this interface takes: the CLI's solver flags but those for
-/// several solutions per target, and how their JSON values are written.
+/// The options this interface takes: the CLI's solver flags but --solutions
+/// (evoik_solutions' max_solutions) and --nearest ("order": "nearest"), and
+/// how their JSON values are written.
 enum class Kind { Text, Number, Flag, Seed };
 struct OptionKey {
   const char* name;
@@ -127,8 +129,12 @@ constexpr OptionKey kOptionKeys[] = {
     {"parents", Kind::Number},     {"noise", Kind::Number},        {"tol-pos", Kind::Number},
     {"tol-ori", Kind::Number},     {"weight-pos", Kind::Number},   {"weight-ori", Kind::Number},
     {"max-generations", Kind::Number}, {"seed", Kind::Seed},       {"orientation", Kind::Text},
-    {"ignore-limits", Kind::Flag}, {"time-limit-ms", Kind::Number},
+    {"ignore-limits", Kind::Flag}, {"time-limit-ms", Kind::Number}, {"solution-generations", Kind::Number},
+    {"solution-separation", Kind::Number}, {"order", Kind::Text},
 };
+
+/// The keys that apply to evoik_solutions only (the CLI's "with --solutions" flags).
+bool for_several(const std::string& key) { return key == "solution-generations" || key == "solution-separation" || key == "order"; }
 
 const OptionKey* option_key(const std::string& key) {
   for (const OptionKey& k : kOptionKeys)
@@ -161,10 +167,10 @@ void parse_options(const char* text, CLI::App& app, evoik::cli::SolverFlags& fla
     if (!k) {
       std::string known;
       for (const OptionKey& o : kOptionKeys) known += (known.empty() ? "" : ", ") + std::string(o.name);
-      const bool several = key == "solutions" || key == "solution-generations" || key == "solution-separation" || key == "order" ||
-                           key == "nearest";
-      throw InputError("options: expected one of " + known + ", found key " + evoik::cli::quote_value(key) +
-                       (several ? " (the C interface returns one answer per target)" : ""));
+      const char* why = key == "solutions" ? " (evoik_solve returns one answer per target; evoik_solutions takes the count)"
+                        : key == "nearest" ? " (give \"order\": \"nearest\")"
+                                           : "";
+      throw InputError("options: expected one of " + known + ", found key " + evoik::cli::quote_value(key) + why);
     }
     const std::string what = "options: " + key + ": ";
     if (k->kind == Kind::Flag) {
@@ -183,6 +189,10 @@ void parse_options(const char* text, CLI::App& app, evoik::cli::SolverFlags& fla
       args.push_back("--" + key + "=" + number_argument(value));
     }
   }
+  // the several-solutions flags are the CLI's "with --solutions", checked as such; the solver made of them
+  // gives one answer (evoik_solve), and evoik_solutions asks for more per call
+  if (std::any_of(j.items().begin(), j.items().end(), [](const auto& kv) { return for_several(kv.key()); }))
+    args.push_back("--solutions=2");
   std::reverse(args.begin(), args.end());  // CLI11 takes a vector in reverse order
   try {
     app.parse(args);
@@ -250,6 +260,9 @@ int evoik_solver_create(evoik_solver** solver, const char* robot, const char* op
       throw InputError(std::string("options: ") + e.what());
     }
     s = std::make_unique<evoik_solver>();
+    s->order = o.order;
+    o.solutions = 1;  // evoik_solve: one answer per target (evoik_solutions sets its count per call)
+    o.order = evoik::SolutionOrder::Found;
     s->solver = std::make_unique<evoik::Solver>(std::move(model), o, std::move(backend));
     s->description = s->solver->backend().description();
   });
@@ -340,6 +353,50 @@ int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const
         if (orientation_error_deg) orientation_error_deg[i] = x.orientation_error_deg;
       }
     }
+  });
+}
+
+int evoik_solutions(evoik_solver* solver, const double* target, const double* start, uint32_t id, int max_solutions, double* joints,
+                    int* found, int* status, int* generations, double* position_error_mm, double* orientation_error_deg) {
+  if (found) *found = 0;
+  return guarded([&] {
+    evoik::Solver& s = solver_of(solver);
+    require(target, "target");
+    require(joints, "joints");
+    require(found, "found");
+    if (max_solutions < 1 || max_solutions > 64)
+      throw InputError("max_solutions: expected 1 to 64, found " + std::to_string(max_solutions));
+    const evoik::RobotModel& r = s.robot();
+    const auto n = static_cast<std::size_t>(r.dof());
+    evoik::ProblemSetup p;
+    p.id = id;
+    p.target = target_pose(target, 0);
+    p.start = start ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(start, static_cast<Eigen::Index>(n))) : r.home();
+    if (const std::string why = evoik::cli::limits_violation(r, p.start, false, true); !why.empty()) throw InputError("start: " + why);
+    // the count and order for this call only: evoik_solve keeps one answer
+    struct Restore {
+      evoik::Solver& s;
+      ~Restore() { s.set_solutions(1); }
+    } restore{s};
+    s.set_solutions(max_solutions, solver->order);
+    const evoik::Result x = s.solve_batch({p})[0];
+    if (status) *status = status_code(x.status);
+    const auto row = [&](std::size_t k, const Eigen::VectorXd& q, int gen, double pos, double ori) {
+      std::copy(q.data(), q.data() + n, joints + n * k);
+      if (generations) generations[k] = gen;
+      if (position_error_mm) position_error_mm[k] = pos;
+      if (orientation_error_deg) orientation_error_deg[k] = ori;
+    };
+    if (!x.converged()) {
+      row(0, x.joints, x.generations, x.position_error_mm, x.orientation_error_deg);
+      return;
+    }
+    const std::size_t count = std::min<std::size_t>(x.solutions.size(), static_cast<std::size_t>(max_solutions));
+    for (std::size_t k = 0; k < count; ++k) {
+      const evoik::Solution& y = x.solutions[k];
+      row(k, y.joints, y.generation, y.position_error_mm, y.orientation_error_deg);
+    }
+    *found = static_cast<int>(count);
   });
 }
 

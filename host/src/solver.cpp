@@ -608,6 +608,13 @@ void Solver::set_time_limit(double seconds) {
   o.validate();
   impl_->options = o;
 }
+void Solver::set_solutions(int count, SolutionOrder order) {
+  SolverOptions o = impl().options;
+  o.solutions = count;
+  o.order = order;
+  o.validate();
+  impl_->options = o;
+}
 const Backend& Solver::backend() const { return *impl().backend; }
 const SolveProfile& Solver::last_profile() const { return impl().profile; }
 

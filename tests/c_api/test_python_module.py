@@ -96,6 +96,34 @@ class Solve(unittest.TestCase):
             _, targets = reachable(a, 5, 4)
             self.assertEqual([r.joints for r in a.solve_many(targets)], [r.joints for r in b.solve_many(targets)])
 
+    def test_solutions_are_the_clis(self):
+        # the CLI's solve --solutions 5 (the ur5 file's joints in degrees) and the module's, for the same target
+        target_cli = "0.3,0.2,0.4,10,170,0"
+        out = subprocess.run([EVOIK, "solve", "--robot", "ur5", "--target", target_cli, "--solutions", "5", "--order", "nearest",
+                              "--json", "--threads", "1"], capture_output=True, text=True)
+        self.assertEqual(out.returncode, 0, out.stderr)
+        cli = json.loads(out.stdout)["solutions"]
+        with evoik.Solver("ur5", threads=1, order="nearest") as s:
+            # the same pose as a quaternion: Rz(10 deg) Ry(170 deg)
+            a, b = math.radians(10) / 2, math.radians(170) / 2
+            q = (-math.sin(a) * math.sin(b), math.cos(a) * math.sin(b), math.sin(a) * math.cos(b), math.cos(a) * math.cos(b))
+            mine = s.solutions((0.3, 0.2, 0.4) + q, max_solutions=5)
+            self.assertEqual(len(mine), len(cli))
+            self.assertGreaterEqual(len(mine), 2)
+            for m, c in zip(mine, cli):
+                self.assertTrue(m.converged)
+                self.assertEqual(m.generations, c["generation"])
+                for x, y in zip(m.joints, c["joints"]):
+                    self.assertAlmostEqual(math.degrees(x), y, places=6)
+            # the first of the found order is solve()'s answer
+            with evoik.Solver("ur5", threads=1) as found:
+                self.assertEqual(found.solutions((0.3, 0.2, 0.4) + q, 4)[0].joints, found.solve((0.3, 0.2, 0.4) + q).joints)
+            # out of reach: the best pose, not converged
+            far = s.solutions((5.0, 0, 0, 0, 0, 0, 1), 3)
+            self.assertEqual([r.status for r in far], ["out-of-reach"])
+            with self.assertRaisesRegex(evoik.InputError, "max_solutions: expected 1 to 64"):
+                s.solutions((0.3, 0.2, 0.4) + q, 65)
+
     def test_opencl(self):
         try:
             s = evoik.Solver("puma560", backend="opencl")

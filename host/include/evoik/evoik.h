@@ -43,7 +43,7 @@ extern "C" {
 #endif
 
 /** The version of this interface: functions are only ever added. */
-#define EVOIK_C_API_VERSION 1
+#define EVOIK_C_API_VERSION 2  /* 2: evoik_solutions */
 
 /** Return codes, the same numbers as the CLI's exit codes. */
 enum evoik_error {
@@ -132,6 +132,28 @@ EVOIK_C_EXPORT int evoik_fk(const evoik_solver* solver, size_t count, const doub
  */
 EVOIK_C_EXPORT int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const double* starts, uint32_t first_id,
                 double* joints, int* status, int* generations, double* position_error_mm, double* orientation_error_deg);
+
+/**
+ * Up to max_solutions (1 to 64) distinct solutions of one target (7 doubles),
+ * as `evoik solve --solutions K` lists them: the first is evoik_solve's answer
+ * for the same id, target and start (with the default "order" "found"); then
+ * each island that converges elsewhere is recorded where its joints differ from
+ * those found by "solution-separation" (1 deg or 1 mm per joint; continuous
+ * joints modulo a turn) and restarts, until max_solutions are found or
+ * "solution-generations" (50) generations have passed. "order" ("found",
+ * "nearest" to start, "manipulability", "isotropy") says how they are listed.
+ * start: dof joints or NULL (home); id keys the random numbers as in evoik_solve.
+ * joints: max_solutions x dof (required); row 0 is always written: the first
+ * solution, or the best pose found where the target was not reached.
+ * found (required): the solutions written, 0 where the target was not reached.
+ * status: as evoik_solve's (or NULL). generations (the generation that found
+ * each solution, 1 for the first found in generation 1; row 0 of an unreached
+ * target: the generations run), position_error_mm, orientation_error_deg:
+ * max_solutions values each (row 0 at least), or NULL. API version 2.
+ */
+EVOIK_C_EXPORT int evoik_solutions(evoik_solver* solver, const double* target, const double* start, uint32_t id, int max_solutions,
+                                   double* joints, int* found, int* status, int* generations, double* position_error_mm,
+                                   double* orientation_error_deg);
 
 #ifdef __cplusplus
 }

@@ -159,6 +159,10 @@ class Solver {
   /// options().time_limit_s for the calls that follow (a real-time loop may
   /// change its budget from call to call). Throws InputError as validate().
   void set_time_limit(double seconds);
+  /// options().solutions and options().order for the calls that follow (the
+  /// C interface's evoik_solutions asks for several solutions per call).
+  /// Throws InputError as validate().
+  void set_solutions(int count, SolutionOrder order = SolutionOrder::Found);
   const Backend& backend() const;
   /// Of the last solve or solve_batch.
   const SolveProfile& last_profile() const;
