@@ -80,8 +80,8 @@ install(PROGRAMS tools/urdf_to_evoik.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENA
 # the Python module (ctypes over evoik_c, the standard library only): it finds the installed
 # library by the relative path from its folder, so the install prefix may move
 set(EVOIK_PYTHON_DIR "lib/python3/dist-packages" CACHE STRING "where the evoik Python module is installed, under the prefix")
-if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
-  set(EVOIK_PY_TO_LIB "${CMAKE_INSTALL_LIBDIR}")
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}" OR IS_ABSOLUTE "${EVOIK_PYTHON_DIR}")
+  set(EVOIK_PY_TO_LIB "${CMAKE_INSTALL_FULL_LIBDIR}")  # (an absolute path: os.path.join keeps it)
 else()
   file(RELATIVE_PATH EVOIK_PY_TO_LIB "/prefix/${EVOIK_PYTHON_DIR}" "/prefix/${CMAKE_INSTALL_LIBDIR}")
 endif()

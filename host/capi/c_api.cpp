@@ -201,9 +201,8 @@ void parse_options(const char* text, CLI::App& app, evoik::cli::SolverFlags& fla
   }
 }
 
-/// Target i (7 doubles, SI) as a pose; InputError naming it.
-Eigen::Isometry3d target_pose(const double* v, std::size_t i) {
-  const std::string which = "target " + std::to_string(i) + ": ";
+/// A target (7 doubles, SI) as a pose; InputError naming it (`which`: "target 3: ").
+Eigen::Isometry3d target_pose(const double* v, const std::string& which) {
   static const char* const names[7] = {"x", "y", "z", "qx", "qy", "qz", "qw"};
   for (int k = 0; k < 7; ++k)
     if (!std::isfinite(v[k]))
@@ -327,7 +326,7 @@ int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const
     const auto problem = [&](std::size_t i) {
       evoik::ProblemSetup p;
       p.id = first_id + static_cast<std::uint32_t>(i);
-      p.target = target_pose(targets + 7 * i, i);
+      p.target = target_pose(targets + 7 * i, "target " + std::to_string(i) + ": ");
       p.start = starts ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(starts + n * i, static_cast<Eigen::Index>(n))) : r.home();
       if (const std::string why = evoik::cli::limits_violation(r, p.start, false, true); !why.empty())
         throw InputError("start " + std::to_string(i) + ": " + why);
@@ -370,7 +369,7 @@ int evoik_solutions(evoik_solver* solver, const double* target, const double* st
     const auto n = static_cast<std::size_t>(r.dof());
     evoik::ProblemSetup p;
     p.id = id;
-    p.target = target_pose(target, 0);
+    p.target = target_pose(target, "target: ");
     p.start = start ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(start, static_cast<Eigen::Index>(n))) : r.home();
     if (const std::string why = evoik::cli::limits_violation(r, p.start, false, true); !why.empty()) throw InputError("start: " + why);
     // the count and order for this call only: evoik_solve keeps one answer

@@ -163,6 +163,55 @@ class Buffers(unittest.TestCase):
             with self.assertRaisesRegex(evoik.InputError, r"starts: expected one start per target \(1\), found 2"):
                 s.solve_many([[0.5, 0, 0, 0, 0, 0, 1]], starts=[s.home, s.home])
             self.assertIsInstance(evoik.InputError(2, "x"), ValueError)
+            # text, mappings and sets are not rows of numbers
+            for bad in ("0000", b"\x00" * 4, {0: 1, 1: 2, 2: 3, 3: 4}, {1.0, 2.0, 3.0, 4.0}):
+                with self.assertRaises(evoik.InputError):
+                    s.fk(bad)
+            with self.assertRaises(evoik.InputError):
+                s.fk_many(["0000"])
+            # one target or start as a buffer of any shape
+            pose = s.fk(s.home)
+            one = memoryview(array.array("d", pose)).cast("B").cast("d", shape=[1, 7])
+            self.assertEqual(s.solve(one).joints, s.solve(pose).joints)
+            self.assertEqual(s.solutions(one, 2)[0].joints, s.solutions(pose, 2)[0].joints)
+            start = memoryview(array.array("d", s.home)).cast("B").cast("d", shape=[1, 4])
+            self.assertEqual(s.solve(pose, start=start).joints, s.solve(pose, start=s.home).joints)
+            with self.assertRaisesRegex(evoik.InputError, "id: expected an integer from 0 to 2\\^32 - 1"):
+                s.solve(pose, id=2 ** 32)
+
+
+class Sharing(unittest.TestCase):
+    def test_threads_take_a_shared_solver_in_turn_and_copies_are_refused(self):
+        import copy
+        import pickle
+        import threading
+        with evoik.Solver("ur5", threads=1) as s:
+            _, targets = reachable(s, 40, 12)
+            want = [s.solve(t, id=k).joints for k, t in enumerate(targets)]
+            batch = [r.joints for r in s.solve_many(targets)]
+            got, errors = {}, []
+
+            def work(name):
+                try:
+                    for _ in range(3):
+                        got.setdefault(name, []).append(([s.solve(t, id=k).joints for k, t in enumerate(targets)],
+                                                         [r.joints for r in s.solve_many(targets)]))
+                except Exception as e:  # noqa: BLE001 (reported below)
+                    errors.append(e)
+
+            workers = [threading.Thread(target=work, args=(n,)) for n in range(3)]
+            for w in workers:
+                w.start()
+            for w in workers:
+                w.join()
+            self.assertEqual(errors, [])
+            for runs in got.values():
+                for singles, many in runs:
+                    self.assertEqual(singles, want)
+                    self.assertEqual(many, batch)
+            for f in (copy.copy, copy.deepcopy, pickle.dumps):
+                with self.assertRaisesRegex(TypeError, "cannot be copied"):
+                    f(s)
 
 
 class Errors(unittest.TestCase):
@@ -175,6 +224,10 @@ class Errors(unittest.TestCase):
             evoik.Solver("ur5", tol_poss=1)
         with self.assertRaisesRegex(evoik.InputError, "--threads"):
             evoik.Solver("ur5", backend="opencl", threads=2)
+        with self.assertRaisesRegex(evoik.InputError, "options: expected strings, finite numbers and booleans"):
+            evoik.Solver("ur5", tol_pos=float("nan"))
+        with self.assertRaisesRegex(evoik.InputError, "options: expected strings, finite numbers and booleans"):
+            evoik.Solver("ur5", device=object())
         with evoik.Solver("ur5", threads=1) as s:
             with self.assertRaisesRegex(evoik.InputError, "target 0: expected a unit quaternion"):
                 s.solve([0.3, 0, 0.3, 0, 0, 0, 2])

@@ -87,9 +87,13 @@ EVOIK_C_EXPORT int evoik_api_version(void);
  * number or a string of digits: above 2^53 a string, which JavaScript and
  * MATLAB numbers cannot hold exactly), "orientation" ("full" | "z-axis" |
  * "none"), "ignore-limits" (true | false), "time-limit-ms" (solves of one
- * target only). Bad input: an unknown key, a key twice, a value of the wrong
- * type, an empty string, and, as on the command line, "device" with backend
- * "threads" or "threads" with backend "opencl" ("auto" takes both).
+ * target only), and for evoik_solutions only "solution-generations",
+ * "solution-separation" and "order" ("found" | "nearest" | "manipulability" |
+ * "isotropy"). Bad input: an unknown key, a key twice, a value of the wrong
+ * type, an empty string, "solutions" (evoik_solutions takes the count per
+ * call), "nearest" (write "order": "nearest"), and, as on the command line,
+ * "device" with backend "threads" or "threads" with backend "opencl" ("auto"
+ * takes both).
  * On success *solver is the new solver (free it with evoik_solver_destroy);
  * on an error it is set to NULL.
  */
@@ -145,7 +149,8 @@ EVOIK_C_EXPORT int evoik_solve(evoik_solver* solver, size_t count, const double*
  * start: dof joints or NULL (home); id keys the random numbers as in evoik_solve.
  * joints: max_solutions x dof (required); row 0 is always written: the first
  * solution, or the best pose found where the target was not reached.
- * found (required): the solutions written, 0 where the target was not reached.
+ * found (required): the solutions written, 0 where the target was not reached
+ * (always written: 0 on an error too).
  * status: as evoik_solve's (or NULL). generations (the generation that found
  * each solution, 1 for the first found in generation 1; row 0 of an unreached
  * target: the generations run), position_error_mm, orientation_error_deg:
