@@ -243,6 +243,17 @@ TEST(CApi, SolutionsAreTheSolversWithSeveral) {
   EXPECT_EQ(gens, 20);
   EXPECT_NE(q[0], 9.0);
   EXPECT_EQ(q[4], 9.0);
+  // a time limit cuts the search short, and a failed call leaves evoik_solve as it was
+  CSolver timed = make("ur5", "{\"time-limit-ms\": 0.001}");
+  const Targets u5 = random_targets(load_catalog_robot("ur5"), 1, 0, 9);
+  double before[6], after[6], many[6 * 8];
+  ASSERT_EQ(evoik_solve(timed.get(), 1, u5.poses.data(), nullptr, 0, before, nullptr, nullptr, nullptr, nullptr), EVOIK_OK);
+  ASSERT_EQ(evoik_solutions(timed.get(), u5.poses.data(), nullptr, 0, 8, many, &found, &status, nullptr, nullptr, nullptr), EVOIK_OK);
+  EXPECT_TRUE(status == EVOIK_TIME_LIMIT || (status == EVOIK_CONVERGED && found >= 1)) << status << " " << found;
+  EXPECT_EQ(evoik_solutions(timed.get(), u5.poses.data(), nullptr, 0, 99, many, &found, &status, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT);
+  ASSERT_EQ(evoik_solve(timed.get(), 1, u5.poses.data(), nullptr, 0, after, nullptr, nullptr, nullptr, nullptr), EVOIK_OK);
+  // (a microsecond: both end after one generation, with the same best pose)
+  EXPECT_EQ(Eigen::Map<const Eigen::VectorXd>(before, 6), Eigen::Map<const Eigen::VectorXd>(after, 6));
   // bad input
   EXPECT_TRUE(fails(evoik_solutions(s.get(), tilted, nullptr, 0, 0, q, &found, nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
                     "max_solutions: expected 1 to 64, found 0"));
