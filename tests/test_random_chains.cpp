@@ -72,16 +72,13 @@ std::string robot_file(const RobotModel& r, bool mm, bool deg) {
     if (j.limited) s << ", min: " << num(j.min * (rev ? A : L)) << ", max: " << num(j.max * (rev ? A : L));
     s << "}\n";
   }
-  const Eigen::Vector3d p = r.T_flange_tool().translation() * L;
-  const Eigen::Vector3d zyx = zyx_from_rotation(r.T_flange_tool().linear()) * A;
-  s << "tool: {xyz: [" << num(p[0]) << ", " << num(p[1]) << ", " << num(p[2]) << "], zyx: [" << num(zyx[0]) << ", "
-    << num(zyx[1]) << ", " << num(zyx[2]) << "]}\n";
-  if (r.has_base()) {
-    const Eigen::Vector3d b = r.T_base_0().translation() * L;
-    const Eigen::Vector3d bz = zyx_from_rotation(r.T_base_0().linear()) * A;
-    s << "base: {xyz: [" << num(b[0]) << ", " << num(b[1]) << ", " << num(b[2]) << "], zyx: [" << num(bz[0]) << ", "
-      << num(bz[1]) << ", " << num(bz[2]) << "]}\n";
-  }
+  const auto transform = [&](const char* key, const Eigen::Isometry3d& T) {
+    const Eigen::Vector3d p = T.translation() * L, zyx = zyx_from_rotation(T.linear()) * A;
+    s << key << ": {xyz: [" << num(p[0]) << ", " << num(p[1]) << ", " << num(p[2]) << "], zyx: [" << num(zyx[0]) << ", "
+      << num(zyx[1]) << ", " << num(zyx[2]) << "]}\n";
+  };
+  transform("tool", r.T_flange_tool());
+  if (r.has_base()) transform("base", r.T_base_0());
   return s.str();
 }
 

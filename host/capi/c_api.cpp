@@ -216,6 +216,19 @@ Eigen::Isometry3d target_pose(const double* v, const std::string& which) {
   return T;
 }
 
+/// A problem of `target` (7 doubles) from `start` (dof doubles, or NULL: home), checked;
+/// InputError naming them "target<tag>: ", "start<tag>: " (tag " 3" in a batch, "" alone).
+evoik::ProblemSetup problem_setup(const evoik::RobotModel& r, const double* target, const double* start, std::uint32_t id,
+                                  const std::string& tag) {
+  evoik::ProblemSetup p;
+  p.id = id;
+  p.target = target_pose(target, "target" + tag + ": ");
+  p.start = start ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(start, r.dof())) : r.home();
+  if (const std::string why = evoik::cli::limits_violation(r, p.start, false, true); !why.empty())
+    throw InputError("start" + tag + ": " + why);
+  return p;
+}
+
 int status_code(evoik::Status s) {
   switch (s) {
     case evoik::Status::Converged: return EVOIK_CONVERGED;
@@ -324,13 +337,8 @@ int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const
     const evoik::RobotModel& r = s.robot();
     const auto n = static_cast<std::size_t>(r.dof());
     const auto problem = [&](std::size_t i) {
-      evoik::ProblemSetup p;
-      p.id = first_id + static_cast<std::uint32_t>(i);
-      p.target = target_pose(targets + 7 * i, "target " + std::to_string(i) + ": ");
-      p.start = starts ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(starts + n * i, static_cast<Eigen::Index>(n))) : r.home();
-      if (const std::string why = evoik::cli::limits_violation(r, p.start, false, true); !why.empty())
-        throw InputError("start " + std::to_string(i) + ": " + why);
-      return p;
+      return problem_setup(r, targets + 7 * i, starts ? starts + n * i : nullptr, first_id + static_cast<std::uint32_t>(i),
+                           " " + std::to_string(i));
     };
     // a chunk at a time, so that memory is bounded by the chunk, not the call;
     // bad input writes nothing, so a call of several chunks checks them all first
@@ -367,11 +375,7 @@ int evoik_solutions(evoik_solver* solver, const double* target, const double* st
       throw InputError("max_solutions: expected 1 to 64, found " + std::to_string(max_solutions));
     const evoik::RobotModel& r = s.robot();
     const auto n = static_cast<std::size_t>(r.dof());
-    evoik::ProblemSetup p;
-    p.id = id;
-    p.target = target_pose(target, "target: ");
-    p.start = start ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(start, static_cast<Eigen::Index>(n))) : r.home();
-    if (const std::string why = evoik::cli::limits_violation(r, p.start, false, true); !why.empty()) throw InputError("start: " + why);
+    const evoik::ProblemSetup p = problem_setup(r, target, start, id, "");
     // the count and order for this call only: evoik_solve keeps one answer
     struct Restore {
       evoik::Solver& s;

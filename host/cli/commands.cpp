@@ -59,6 +59,10 @@ class RobotsCommand : public Command {
     const RobotModel r = load_robot(name_);
     const Units u = r.declared_units();
     const double L = u.metres_per_unit(), A = u.radians_per_unit();
+    // tool and base as the robot file writes them: xyz in the length unit, ZYX angles in the angle unit (-0 as 0)
+    const auto declared = [&](const Eigen::Isometry3d& T) {
+      return std::pair<Eigen::Vector3d, Eigen::Vector3d>((T.translation() / L).array() + 0.0, (zyx_from_rotation(T.linear()) / A).array() + 0.0);
+    };
     if (json_) {
       json joints = json::array();
       for (const auto& j : r.joints()) {
@@ -70,9 +74,8 @@ class RobotsCommand : public Command {
         joints.push_back(o);
       }
       const Eigen::VectorXd home = r.joints_to_declared(r.home()).array() + 0.0;
-      // tool and base as the robot file writes them: xyz in the length unit, ZYX angles in the angle unit
-      const auto transform = [&](const Eigen::Isometry3d& T) {  // (-0 written as 0)
-        const Eigen::Vector3d p = (T.translation() / L).array() + 0.0, a = (zyx_from_rotation(T.linear()) / A).array() + 0.0;
+      const auto transform = [&](const Eigen::Isometry3d& T) {
+        const auto [p, a] = declared(T);
         return json{{"xyz", {p.x(), p.y(), p.z()}}, {"zyx", {a.x(), a.y(), a.z()}}};
       };
       std::cout << json_text({{"name", r.name()}, {"convention", convention_name(r.convention())}, {"units", units_json(r)}, {"joints", joints},
@@ -99,8 +102,9 @@ class RobotsCommand : public Command {
     }
     const auto print = [&](const char* what, const Eigen::Isometry3d& T, const char* note) {
       // rounding below the printed digits is not a sign: no "-0.0000"
-      const Eigen::Vector3d p = (T.translation() / L).unaryExpr([](double v) { return std::abs(v) < 5e-5 ? 0.0 : v; });
-      const Eigen::Vector3d a = (zyx_from_rotation(T.linear()) / A).unaryExpr([](double v) { return std::abs(v) < 5e-5 ? 0.0 : v; });
+      const auto shown = [](const Eigen::Vector3d& v) { return v.unaryExpr([](double x) { return std::abs(x) < 5e-5 ? 0.0 : x; }).eval(); };
+      const auto [xyz, zyx] = declared(T);
+      const Eigen::Vector3d p = shown(xyz), a = shown(zyx);
       std::cout << what << ": xyz [" << p.x() << ", " << p.y() << ", " << p.z() << "] " << u.length_name() << ", zyx [" << a.x() << ", "
                 << a.y() << ", " << a.z() << "] " << u.angle_name() << note << "\n";
     };
