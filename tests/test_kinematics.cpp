@@ -138,6 +138,9 @@ TEST_P(CatalogFk, JacobianMatchesCentralDifferencesOfFk) {
     const Eigen::VectorXd q = random_joints(r, rng);
     SCOPED_TRACE(joints_str(q));
     EXPECT_MATRIX_NEAR(geometric_jacobian(r, q), finite_difference_jacobian(r, q, 1e-6), 1e-7);
+    const auto [T, J] = tool_pose_and_jacobian(r, q);  // both from one pass
+    EXPECT_MATRIX_NEAR(T.matrix(), tool_pose(r, q).matrix(), 0.0);
+    EXPECT_MATRIX_NEAR(J, finite_difference_jacobian(r, q, 1e-6), 1e-7);
   }
 }
 

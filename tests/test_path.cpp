@@ -100,9 +100,14 @@ TEST_P(PathCatalog, JointSpacePathsAreFollowedContinuously) {
       same.id = static_cast<std::uint32_t>(i);
       same.target = targets[i];
       same.start = previous;
-      if (!p.searched) {
+      if (!p.searched) {  // its joints unwound, then moved toward the middle of the limits unless that makes a jump
         const Result alone = plain.solve_batch({same}).front();
-        EXPECT_TRUE(test::matrix_near(nearest_turns(r, previous, alone.joints, 0.5 * kDeg), p.result.joints, 1e-12)) << "waypoint " << i;
+        Solution want{alone.joints, alone.position_error_mm, alone.orientation_error_deg, alone.generations};
+        unwind_turns(r, so, targets[i], previous, want);
+        if (Solution moved = want; toward_mid_range(r, so, path.path_options(), targets[i], moved) &&
+                                   largest_step(r, previous, moved.joints, path.path_options()).ratio <= 1.0)
+          want = moved;
+        EXPECT_TRUE(test::matrix_near(want.joints, p.result.joints, 1e-12)) << "waypoint " << i;
         EXPECT_EQ(alone.generations, p.result.generations);
       }
       // the same waypoint solved from home, as a batch would, whole turns taken out
@@ -280,6 +285,145 @@ TEST(PathSearch, SameAnswersEveryRunAndBadInputRefused) {
   bad = {};
   bad.search_solutions = 1;
   EXPECT_THROW(PathSolver(ur5, SolverOptions{}, threads(), bad), InputError);
+}
+
+/// The sum over the limited joints of (q - middle)^2 in half ranges: what Redundancy::MidRange lowers.
+double limit_cost(const RobotModel& r, const Eigen::VectorXd& q) {
+  double sum = 0;
+  for (int j = 0; j < r.dof(); ++j)
+    if (const Joint& jt = r.joint(j); jt.limited) sum += std::pow((q[j] - 0.5 * (jt.max + jt.min)) / (0.5 * (jt.max - jt.min)), 2);
+  return sum;
+}
+
+/// Reference errors of q at a target, as the solver measures them (mm; deg as the orientation asks).
+std::pair<double, double> errors_at(const RobotModel& r, const Eigen::VectorXd& q, const Eigen::Isometry3d& target, Orientation o) {
+  const Eigen::Isometry3d T = tool_pose(r, q);
+  return {(T.translation() - target.translation()).norm() * 1000, orientation_error_deg(T.linear(), target.linear(), o)};
+}
+
+TEST(PathRedundancy, MovesAlongTheSelfMotionTowardTheMiddle) {
+  // 7 joints with the whole pose; 6 joints with the z axis or the position only; the Scara's prismatic joint in metres
+  const std::vector<std::pair<std::string, Orientation>> cases = {
+      {"iiwa14", Orientation::Full},   {"panda", Orientation::Full}, {"pa10-7c", Orientation::Full}, {"puma560", Orientation::ZAxis},
+      {"kuka", Orientation::ZAxis},    {"ur5", Orientation::None},   {"scara", Orientation::None}};
+  for (const auto& [name, o] : cases) {
+    const RobotModel r = load_robot(name);
+    SolverOptions so;
+    so.orientation = o;
+    const PathOptions po;
+    std::mt19937_64 rng(5);
+    int moved = 0;
+    for (int k = 0; k < 20; ++k) {
+      Eigen::VectorXd q = test::random_joints(r, rng);
+      const Eigen::Isometry3d target = tool_pose(r, q);
+      Solution s{q, 0.4, o == Orientation::None ? 0.0 : 0.2, 3};  // as if the solver had answered within the tolerances
+      if (!toward_mid_range(r, so, po, target, s)) {
+        EXPECT_EQ(s.joints, q) << name << ": kept as it was";
+        continue;
+      }
+      ++moved;
+      const auto [mm, deg] = errors_at(r, s.joints, target, o);
+      EXPECT_LE(mm, so.tolerance_position_mm) << name << " " << k;
+      EXPECT_LE(deg, so.tolerance_orientation_deg) << name << " " << k;
+      EXPECT_NEAR(s.position_error_mm, mm, 1e-9) << "the reference FK's errors";
+      EXPECT_NEAR(s.orientation_error_deg, deg, 1e-9);
+      EXPECT_EQ(s.generation, 3);
+      EXPECT_TRUE(r.within_limits(s.joints, 0)) << name << " " << k << "\n" << s.joints.transpose();
+      EXPECT_LT(limit_cost(r, s.joints), limit_cost(r, q)) << name << " " << k << ": nearer the middle";
+      const Step st = largest_step(r, q, s.joints, po);
+      EXPECT_LE(st.ratio, 0.55) << name << " " << k << ": at most half a step, and the correction of what that moved";
+      EXPECT_GT(st.amount, 0);
+    }
+    std::cout << "[ redund   ] " << name << ": " << moved << " of 20 moved" << std::endl;
+    EXPECT_GE(moved, 18) << name;  // random joints are seldom where the self-motion cannot move them
+  }
+}
+
+TEST(PathRedundancy, NothingToMoveOrNothingToMoveFor) {
+  std::mt19937_64 rng(2);
+  const RobotModel puma = load_robot("puma560"), iiwa = load_robot("iiwa14");
+  const Eigen::VectorXd q = test::random_joints(puma, rng), qi = test::random_joints(iiwa, rng);
+  Solution s{q, 0.1, 0.1, 1};
+  EXPECT_FALSE(toward_mid_range(puma, SolverOptions{}, PathOptions{}, tool_pose(puma, q), s)) << "6 joints, the whole pose: no self-motion";
+  EXPECT_EQ(s.joints, q);
+  PathOptions none;
+  none.redundancy = Redundancy::None;
+  s = {qi, 0.1, 0.1, 1};
+  EXPECT_FALSE(toward_mid_range(iiwa, SolverOptions{}, none, tool_pose(iiwa, qi), s));
+  EXPECT_EQ(s.joints, qi);
+  // four continuous joints reaching a point: redundant, but no limit to keep off
+  std::vector<Joint> spin(4, Joint{JointType::Revolute, 0.2, M_PI / 2, 0.1, 0, false, 0, 0});
+  const RobotModel free("free", DhConvention::Standard, {}, spin);
+  SolverOptions position;
+  position.orientation = Orientation::None;
+  const Eigen::VectorXd qf = Eigen::VectorXd::Constant(4, 0.3);
+  s = {qf, 0.1, 0, 1};
+  EXPECT_FALSE(toward_mid_range(free, position, PathOptions{}, tool_pose(free, qf), s));
+  EXPECT_EQ(s.joints, qf);
+  // the gain is a fraction in (0, 1]
+  for (double g : {0.0, -0.1, 1.5, std::nan("")}) {
+    PathOptions bad;
+    bad.redundancy_gain = g;
+    EXPECT_THROW(bad.validate(), InputError) << g;
+  }
+  PathOptions one;
+  one.redundancy_gain = 1;
+  EXPECT_NO_THROW(one.validate());
+}
+
+TEST(PathRedundancy, ACyclicPathRepeatsItself) {
+  // The tool traces a closed loop 8 times. Following the least motion, a
+  // 7-joint arm's joints drift along the self-motion from lap to lap (the
+  // pseudo-inverse's known lack of repeatability); pulled toward the middle
+  // of the limits they settle on one joint loop.
+  const RobotModel r = load_robot("iiwa14");
+  std::mt19937_64 rng(11);
+  const int laps = 8, per_lap = 60;
+  Solver alone(r, SolverOptions{}, make_threads_backend(1));
+  int drifting = 0, tries = 0;
+  for (int k = 0; k < 4; ++k) {
+    // a start within the middle half of each range, whose loop is reachable (every point solved alone, from home)
+    Eigen::VectorXd a(r.dof());
+    std::vector<Eigen::Isometry3d> loop;
+    for (bool reachable = false; !reachable;) {
+      ASSERT_LT(++tries, 40) << "no start found whose loop is reachable";
+      for (int j = 0; j < r.dof(); ++j) a[j] = std::uniform_real_distribution<double>(0.5 * r.joint(j).min, 0.5 * r.joint(j).max)(rng);
+      const Eigen::Isometry3d T0 = tool_pose(r, a);
+      loop.clear();
+      for (int i = 1; i <= laps * per_lap; ++i) {
+        const double t = 2 * M_PI * i / per_lap;
+        Eigen::Isometry3d T = T0;
+        T.translation() += Eigen::Vector3d(0.05 * (std::cos(t) - 1), 0.05 * std::sin(t), 0.02 * std::sin(2 * t));
+        loop.push_back(T);
+      }
+      reachable = true;
+      for (int i = 0; i < per_lap && reachable; ++i) reachable = alone.solve(loop[static_cast<size_t>(i)]).converged();
+    }
+    double drift[2];
+    for (Redundancy mode : {Redundancy::MidRange, Redundancy::None}) {
+      PathOptions po;
+      po.redundancy = mode;
+      PathSolver path(r, SolverOptions{}, threads(), po);
+      const std::vector<PathPoint> got = path.solve(loop, a);
+      for (size_t i = 0; i < got.size(); ++i) {
+        ASSERT_TRUE(got[i].result.converged()) << "start " << k << " waypoint " << i;
+        const auto [mm, deg] = errors_at(r, got[i].result.joints, loop[i], Orientation::Full);
+        EXPECT_LE(mm, 1.0) << i;
+        EXPECT_LE(deg, 0.5) << i;
+        EXPECT_TRUE(r.within_limits(got[i].result.joints, 0)) << i;
+        if (mode == Redundancy::MidRange) EXPECT_TRUE(got[i].continuous) << "start " << k << " waypoint " << i;
+      }
+      // how far the last lap's end lies from the lap's before (the same pose)
+      const Eigen::VectorXd& last = got[laps * per_lap - 1].result.joints;
+      const Eigen::VectorXd& before = got[(laps - 1) * per_lap - 1].result.joints;
+      drift[mode == Redundancy::None] = (last - before).cwiseAbs().maxCoeff();
+    }
+    std::cout << "[ cyclic   ] start " << k << ": last lap's drift " << drift[0] / kDeg << " deg mid-range, " << drift[1] / kDeg
+              << " deg least motion" << std::endl;
+    EXPECT_LT(drift[0], 1e-3 * kDeg) << "start " << k << ": mid-range repeats its joints lap after lap";
+    drifting += drift[1] > 0.1 * kDeg;
+  }
+  EXPECT_GE(drifting, 2) << "the least motion drifts: what the pull toward the middle is for";
 }
 
 TEST(PathTurns, WholeTurnsWithinTheLimits) {

@@ -93,6 +93,41 @@ TEST(PathCli, WritesThePathTheLibrarySolves) {
   }
 }
 
+TEST(PathCli, RedundancyAsAsked) {
+  // a 7-joint arm: mid-range (the default), a gain, and the least motion each give the library's joints for them
+  TempDir dir("path");
+  const RobotModel r = load_robot("panda");
+  Eigen::VectorXd start;
+  std::vector<Eigen::Isometry3d> poses;
+  test::write_file(dir / "in.csv", "x,y,z,a,b,c", path_rows(r, 30, 50 * M_PI / 180, 9, &start, &poses));
+  const std::vector<std::pair<std::vector<std::string>, PathOptions>> cases = [] {
+    PathOptions half, none;
+    half.redundancy_gain = 0.5;
+    none.redundancy = Redundancy::None;
+    return std::vector<std::pair<std::vector<std::string>, PathOptions>>{
+        {{}, PathOptions{}}, {{"--redundancy-gain", "0.5"}, half}, {{"--redundancy", "none"}, none}};
+  }();
+  std::vector<std::vector<std::vector<std::string>>> outputs;
+  for (const auto& [flags, po] : cases) {
+    std::vector<std::string> a = {"path", "--robot", "panda", "--targets", (dir / "in.csv").string(), "--out", (dir / "out.csv").string(),
+                                  "--start", joints_text(r, start)};
+    a.insert(a.end(), flags.begin(), flags.end());
+    const test::Process p = run_evoik(a);
+    ASSERT_EQ(p.code, 0) << p;
+    outputs.push_back(read_csv(dir / "out.csv"));
+    SolverOptions o;
+    o.precision = Precision::Float;
+    PathSolver lib(r, o, [] { return make_threads_backend(0); }, po);
+    const std::vector<PathPoint> want = lib.solve(poses, start);
+    ASSERT_EQ(outputs.back().size(), want.size() + 1);
+    for (size_t i = 0; i < want.size(); ++i)
+      for (int j = 0; j < r.dof(); ++j)
+        EXPECT_NEAR(std::stod(outputs.back()[i + 1][static_cast<size_t>(5 + j)]), want[i].result.joints[j], 1e-8) << flags.size() << " row " << i;
+  }
+  EXPECT_NE(outputs[0], outputs[2]) << "the least motion is another joint path than mid-range's";
+  EXPECT_NE(outputs[0], outputs[1]) << "and the gain changes it";
+}
+
 TEST(PathCli, StepLimitsInTheRobotsUnits) {
   // the Panda declares rad: a path of about 0.035 rad steps is continuous
   // within 0.1 rad a step and searched (and jumps) within 0.01
@@ -318,6 +353,11 @@ TEST(PathCli, BadInputIsExitTwoWithNoFileLeft) {
       {{"--targets", good, "--max-step-length", "-1"}, "--max-step-length: expected a finite length above 0 (mm), found -1"},
       {{"--targets", write("nanhead.csv", "0,0,0,0,0,nan\n500,0,500,0,180,0\n")}, "nanhead.csv:1: expected a header line of 6 columns (x,y,z,a,b,c), found a row of numbers"},
       {{"--targets", good, "--search-solutions", "1"}, "--search-solutions: expected an integer from 2 to 64, found '1'"},
+      {{"--targets", good, "--redundancy", "sideways"}, "--redundancy: sideways not in {mid-range,none}"},
+      {{"--targets", good, "--redundancy-gain", "0"}, "--redundancy-gain: expected a fraction above 0 and at most 1, found 0"},
+      {{"--targets", good, "--redundancy-gain", "1.5"}, "--redundancy-gain: expected a fraction above 0 and at most 1, found 1.5"},
+      {{"--targets", good, "--redundancy-gain", "0x1"}, "--redundancy-gain: expected a decimal number"},
+      {{"--targets", good, "--redundancy", "none", "--redundancy-gain", "0.2"}, "--redundancy-gain: applies to --redundancy mid-range only"},
       {{"--targets", good, "--start", "0,0,0,0,0,999"}, "--start: expected q6 within"},
   };
   for (const auto& [more, says] : cases) {

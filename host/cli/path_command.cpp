@@ -1,5 +1,6 @@
 // evoik path --robot R --targets IN.csv --out OUT.csv [--start q] [--max-step-angle A]
-//            [--max-step-length L] [--search-solutions 8] [solver flags]
+//            [--max-step-length L] [--search-solutions 8] [--redundancy mid-range|none]
+//            [--redundancy-gain 0.1] [solver flags]
 //
 // A path (evoik/path.hpp): the rows of IN are waypoints, solved in order, each
 // from the answer to the one before, so that the joints move continuously.
@@ -62,6 +63,15 @@ class PathCommand : public Command {
     sub_->add_option("--search-solutions", path_.search_solutions,
                      "solutions searched, nearest the previous answer, where a joint jumps (2 to 64, default 8)")
         ->transform(decimal_integer(2, 64));
+    sub_->add_option("--redundancy", redundancy_,
+                     "where the task leaves joints free (7 joints, or --orientation z-axis|none): mid-range (default) moves each "
+                     "answer along the self-motion toward the middle of the joints' limits, so that cyclic paths repeat and "
+                     "joints keep off their limits; none keeps the solver's nearest answer (the least motion)")
+        ->check(CLI::IsMember({"mid-range", "none"}));
+    gain_opt_ = sub_->add_option("--redundancy-gain", gain_,
+                                 "the fraction of the way to the middle of the limits taken per waypoint with --redundancy "
+                                 "mid-range, in (0, 1] (default 0.1)")
+                    ->transform(decimal_number());
     sub_->add_flag("--progress", progress_, "Report progress on stderr even when it is not a terminal");
     flags_.add_to(sub_);
     sub_->get_option("--solution-generations")
@@ -85,6 +95,12 @@ class PathCommand : public Command {
       path_.max_step_m = max_length_ * u.metres_per_unit();
     }
     path_.search_generations = options.solution_generations;
+    path_.redundancy = redundancy_ == "none" ? Redundancy::None : Redundancy::MidRange;
+    if (gain_opt_->count() > 0) {
+      if (redundancy_ == "none") throw InputError("--redundancy-gain: applies to --redundancy mid-range only");
+      if (!(gain_ > 0 && gain_ <= 1)) throw InputError("--redundancy-gain: expected a fraction above 0 and at most 1, found " + number_text(gain_));
+      path_.redundancy_gain = gain_;
+    }
     const Eigen::VectorXd start = start_.empty() ? Eigen::VectorXd() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
 
     columns_ = PoseColumns{rotation_from_string(rotation_)};
@@ -190,8 +206,9 @@ class PathCommand : public Command {
 
   std::string robot_, in_, out_, start_, rotation_ = "zyx";
   PoseColumns columns_;  // set by run() from rotation_
-  double max_angle_ = 0, max_length_ = 0;
-  CLI::Option *angle_opt_ = nullptr, *length_opt_ = nullptr;
+  double max_angle_ = 0, max_length_ = 0, gain_ = 0;
+  std::string redundancy_ = "mid-range";
+  CLI::Option *angle_opt_ = nullptr, *length_opt_ = nullptr, *gain_opt_ = nullptr;
   PathOptions path_;
   bool progress_ = false;
   SolverFlags flags_;

@@ -47,9 +47,12 @@ Eigen::Isometry3d tool_pose(const RobotModel& robot, const Eigen::VectorXd& q) {
   return frame_poses(robot, q).back() * robot.T_flange_tool();
 }
 
-Eigen::MatrixXd geometric_jacobian(const RobotModel& robot, const Eigen::VectorXd& q) {
+Eigen::MatrixXd geometric_jacobian(const RobotModel& robot, const Eigen::VectorXd& q) { return tool_pose_and_jacobian(robot, q).second; }
+
+std::pair<Eigen::Isometry3d, Eigen::MatrixXd> tool_pose_and_jacobian(const RobotModel& robot, const Eigen::VectorXd& q) {
   const std::vector<Eigen::Isometry3d> T = frame_poses(robot, q);
-  const Eigen::Vector3d p_tool = (T.back() * robot.T_flange_tool()).translation();
+  const Eigen::Isometry3d tool = T.back() * robot.T_flange_tool();
+  const Eigen::Vector3d p_tool = tool.translation();
   Eigen::MatrixXd J(6, robot.dof());
   for (int i = 0; i < robot.dof(); ++i) {
     // Standard D-H: joint i moves about z of frame i-1. Modified (Craig): about z of frame i.
@@ -62,7 +65,7 @@ Eigen::MatrixXd geometric_jacobian(const RobotModel& robot, const Eigen::VectorX
       J.col(i) << z, Eigen::Vector3d::Zero();
     }
   }
-  return J;
+  return {tool, J};
 }
 
 namespace {

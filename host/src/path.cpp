@@ -1,9 +1,11 @@
 #include "evoik/path.hpp"
 
 #include <algorithm>
+#include <Eigen/Cholesky>
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
@@ -20,6 +22,9 @@ void PathOptions::validate() const {
   if (!(max_step_m > 0) || !std::isfinite(max_step_m)) bad("max_step_m: expected a finite length > 0 (m)", max_step_m);
   if (search_solutions < 2 || search_solutions > 64) bad("search_solutions: expected 2 to 64", search_solutions);
   if (search_generations < 1) bad("search_generations: expected 1 or more", search_generations);
+  if (redundancy != Redundancy::None && redundancy != Redundancy::MidRange)
+    bad("redundancy: expected None or MidRange", static_cast<double>(redundancy));
+  if (!(redundancy_gain > 0 && redundancy_gain <= 1)) bad("redundancy_gain: expected a fraction in (0, 1]", redundancy_gain);
 }
 
 Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& previous, Eigen::VectorXd q, double slack_rad) {
@@ -75,7 +80,97 @@ bool moves_less(const Step& a, const Step& b) {
   return a.norm < b.norm;
 }
 
+// the task's sizes: at most 6 rows, at most kMaxJoints columns (no heap)
+using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+using TaskMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, kMaxJoints>;
+using TaskSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+
+/// The rows of the task that `o` asks for: 6 (the whole pose), 5 (the z
+/// axis: position and two rotations normal to it), 3 (position).
+int task_rows(Orientation o) { return o == Orientation::Full ? 6 : o == Orientation::ZAxis ? 5 : 3; }
+
+/// The task at q for a target, in the base frame: its error e (m, rad) and
+/// Jacobian A, as task_rows(o) rows, and the tool's errors as the solver
+/// measures them (mm, deg). The z axis's rows are the rotations about the
+/// tool's x and y axes: the shortest rotation taking its z axis onto the
+/// target's, and what the joints do to it (the rotation about z is free).
+std::pair<double, double> task(const RobotModel& robot, const Eigen::VectorXd& q, const Eigen::Isometry3d& target, Orientation o,
+                               TaskVector& e, TaskMatrix& A) {
+  const auto [T, J] = tool_pose_and_jacobian(robot, q);
+  e.resize(task_rows(o));
+  A.resize(task_rows(o), robot.dof());
+  e.head<3>() = target.translation() - T.translation();
+  A.topRows<3>() = J.topRows<3>();
+  if (o == Orientation::Full) {
+    const Eigen::AngleAxisd r(target.linear() * T.linear().transpose());
+    e.tail<3>() = r.angle() * r.axis();
+    A.bottomRows<3>() = J.bottomRows<3>();
+  } else if (o == Orientation::ZAxis) {
+    const Eigen::Vector3d z = T.linear().col(2), w = z.cross(target.linear().col(2));
+    const double sine = w.norm(), angle = std::atan2(sine, z.dot(target.linear().col(2)));
+    // opposite axes: any rotation normal to z, here about the tool's x axis
+    const Eigen::Vector3d r = sine > 0 ? Eigen::Vector3d(w * (angle / sine)) : Eigen::Vector3d(T.linear().col(0) * angle);
+    for (int k = 0; k < 2; ++k) {
+      e[3 + k] = T.linear().col(k).dot(r);
+      A.row(3 + k) = T.linear().col(k).transpose() * J.bottomRows<3>();
+    }
+  }
+  return {e.head<3>().norm() * 1000.0, orientation_error_deg(T.linear(), target.linear(), o)};
+}
+
+double allowed_step(const RobotModel& robot, int j, const PathOptions& p) {
+  return robot.joint(j).type == JointType::Revolute ? p.max_step_rad : p.max_step_m;
+}
+
 }  // namespace
+
+bool toward_mid_range(const RobotModel& robot, const SolverOptions& o, const PathOptions& p, const Eigen::Isometry3d& target,
+                      Solution& s) {
+  const int n = robot.dof(), rows = task_rows(o.orientation);
+  if (p.redundancy != Redundancy::MidRange || n <= rows) return false;
+  // Each joint measured in half its range (limited), or in its allowed step: the
+  // pull -gain * u toward the middle, u = (q - middle) / half range.
+  Eigen::VectorXd scale(n), pull = Eigen::VectorXd::Zero(n);
+  bool limited = false;
+  for (int j = 0; j < n; ++j) {
+    const Joint& jt = robot.joint(j);
+    const double half = 0.5 * (jt.max - jt.min);
+    scale[j] = jt.limited && half > 0 ? half : allowed_step(robot, j, p);
+    if (jt.limited && half > 0) {
+      pull[j] = -p.redundancy_gain * (s.joints[j] - 0.5 * (jt.max + jt.min)) / half;
+      limited = true;
+    }
+  }
+  if (!limited) return false;
+  Eigen::VectorXd q = s.joints;
+  TaskVector e;
+  TaskMatrix A;
+  double mm = 0, deg = 0;
+  // The first step moves along the null space and corrects the pose; the
+  // others correct it, until it is as close as the solver's answer was.
+  for (int it = 0; it <= 4; ++it) {
+    std::tie(mm, deg) = task(robot, q, target, o.orientation, e, A);
+    if (it == 4 || (it > 0 && mm <= s.position_error_mm && deg <= s.orientation_error_deg)) break;
+    const TaskMatrix Au = A * scale.asDiagonal();
+    const Eigen::LDLT<TaskSquare> f(Au * Au.transpose() + 1e-12 * TaskSquare::Identity(rows, rows));
+    Eigen::VectorXd du = Au.transpose() * f.solve(e);
+    if (it == 0) {
+      Eigen::VectorXd null = pull - Au.transpose() * f.solve(Au * pull);  // (I - Au^+ Au) pull
+      double worst = 0;  // no joint more than half its allowed step
+      for (int j = 0; j < n; ++j) worst = std::max(worst, std::abs(scale[j] * null[j]) / allowed_step(robot, j, p));
+      if (worst > 0.5) null *= 0.5 / worst;
+      du += null;
+    }
+    q += scale.cwiseProduct(du);
+    for (int j = 0; j < n; ++j)
+      if (robot.joint(j).limited) q[j] = std::clamp(q[j], robot.joint(j).min, robot.joint(j).max);
+  }
+  if (!(mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg)) return false;
+  s.joints = q;
+  s.position_error_mm = mm;
+  s.orientation_error_deg = deg;
+  return true;
+}
 
 void unwind_turns(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target, const Eigen::VectorXd& previous,
                   Solution& s) {
@@ -202,6 +297,15 @@ PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
     pt.continuous = best.ratio <= 1.0;
   }
   std::rotate(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(chosen), candidates.begin() + static_cast<std::ptrdiff_t>(chosen) + 1);
+  if (Solution moved = candidates[0]; toward_mid_range(robot, m.main.options(), m.path, waypoint, moved)) {
+    // kept unless it turns a continuous step into a jump
+    const Step st = m.measured ? largest_step(robot, m.previous, moved.joints, m.path) : Step{};
+    if (!m.measured || st.ratio <= 1.0 || !pt.continuous) {
+      candidates[0] = std::move(moved);
+      if (m.measured) pt.step = st;
+      pt.continuous = !m.measured || st.ratio <= 1.0;
+    }
+  }
   r.joints = candidates[0].joints;
   r.position_error_mm = candidates[0].position_error_mm;
   r.orientation_error_deg = candidates[0].orientation_error_deg;

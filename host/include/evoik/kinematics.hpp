@@ -3,6 +3,7 @@
 // solver's kernels (both backends) are tested against. SI units throughout.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <utility>
 #include <vector>
 
 #include "evoik/backend.hpp"
@@ -21,6 +22,8 @@ Eigen::Isometry3d tool_pose(const RobotModel& robot, const Eigen::VectorXd& q);
 /// Geometric Jacobian of the tool point in the base frame, 6 x n: rows 0-2 the
 /// linear velocity (m per rad or m per m), rows 3-5 the angular velocity.
 Eigen::MatrixXd geometric_jacobian(const RobotModel& robot, const Eigen::VectorXd& q);
+/// tool_pose and geometric_jacobian at q from one pass along the chain.
+std::pair<Eigen::Isometry3d, Eigen::MatrixXd> tool_pose_and_jacobian(const RobotModel& robot, const Eigen::VectorXd& q);
 
 /// Yoshikawa's manipulability at q: the product of the min(6, n) largest
 /// singular values of geometric_jacobian (SI rows: m and rad per joint unit),

@@ -26,6 +26,23 @@
 
 namespace evoik {
 
+/// What a path does with a redundant task (more joints than the task's
+/// dimensions: a 7-joint arm, or any arm where the orientation is partly or
+/// wholly free), where the joints could follow the target many ways.
+enum class Redundancy {
+  /// Each waypoint's answer is the solver's nearest one: the least motion.
+  /// Along a long or cyclic path it drifts along the self-motion, and may
+  /// run into a limit, where the path must change branch.
+  None,
+  /// After each waypoint, the answer is moved along the self-motion (the
+  /// task Jacobian's null space: the same pose) toward the middle of the
+  /// limited joints' ranges (Liegeois' gradient projection), and the pose
+  /// corrected back onto the target by Newton steps of the reference
+  /// kinematics. Kept only where the reference FK finds it within both
+  /// tolerances and the limits; else the solver's answer stands.
+  MidRange,
+};
+
 struct PathOptions {
   /// The most a joint may move between waypoints: radians (revolute) and
   /// metres (prismatic). Continuous revolute joints are measured modulo a turn.
@@ -36,6 +53,11 @@ struct PathOptions {
   /// after its first solution (SolverOptions::solution_generations).
   int search_solutions = 8;
   int search_generations = 50;
+  Redundancy redundancy = Redundancy::MidRange;
+  /// The fraction of the way to the middle of the limits (in the null space,
+  /// each joint measured in half ranges) taken per waypoint, in (0, 1]; a
+  /// joint moves at most half its allowed step for it.
+  double redundancy_gain = 0.1;
   /// Throws InputError naming the offending field.
   void validate() const;
 };
@@ -120,5 +142,16 @@ Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& pr
 /// reference FK (the solution then takes the reference's errors), else without.
 void unwind_turns(const RobotModel& robot, const SolverOptions& options, const Eigen::Isometry3d& target,
                   const Eigen::VectorXd& previous, Solution& solution);
+
+/// What PathSolver does with Redundancy::MidRange to each waypoint's answer:
+/// `solution` moved along the self-motion of the task (`options.orientation`)
+/// toward the middle of its limited joints' ranges by `path.redundancy_gain`
+/// of the way (no joint more than half its allowed step), then corrected onto
+/// `target` by Newton steps. Returns whether it moved: the moved joints are
+/// kept, with the reference FK's errors, only within both tolerances and the
+/// limits. A task without redundancy (6 joints, the whole pose) or a robot
+/// without limited joints does not move.
+bool toward_mid_range(const RobotModel& robot, const SolverOptions& options, const PathOptions& path, const Eigen::Isometry3d& target,
+                      Solution& solution);
 
 }  // namespace evoik
