@@ -286,20 +286,36 @@ struct PathConfig {
   Tolerance tolerance = paper_tolerance();
   std::uint64_t seed = 1;
   int kdl_max_iterations = 500;
+  /// Closed loops: the tool traces a loop (a circle of `loop_radius_m` in the
+  /// base's x-y plane with a figure-eight's rise in z) `laps` times, from a start
+  /// within the middle half of each joint's range; `lap_waypoints` per lap.
+  int loops = 10;
+  int laps = 8;
+  int lap_waypoints = 60;
+  double loop_radius_m = 0.05;
 };
 
 struct PathRow {
   std::string robot, solver, tolerance;
+  std::string kind;    ///< "segments" (joint-space segments) or "loops" (closed Cartesian loops, traced lap after lap)
   int dof = 0, waypoints = 0;
   int solved = 0;      ///< reference FK within both tolerances, and the limits
   int continuous = 0;  ///< solved, no joint more than 30 deg / 0.1 m from the previous solved answer
   int searched = 0;    ///< evoik path: waypoints where the nearest-solutions search ran
   double largest_step = 0;  ///< over solved waypoints, in units of the allowed step
+  /// Over solved waypoints, the limited joints' least distance to a limit in
+  /// half ranges (1: every joint in the middle of its range; 0: one at a limit),
+  /// whole turns taken out for solvers that ignore the limits.
+  double closest_to_limit = 1;
+  /// Loops: per loop, how far the joints at the last lap's end lie from the
+  /// lap's before (the same pose; the largest joint's, deg or mm), where both were solved.
+  std::vector<double> lap_drift;
   std::vector<double> time_us;  ///< per waypoint
 };
 
-/// One thread, every waypoint timed: evoik's PathSolver, evoik from home per
-/// waypoint, and KDL's LMA and NR_JL from the previous answer.
+/// One thread, every waypoint timed: evoik's PathSolver (mid-range and least
+/// motion), evoik from home per waypoint (segments), and KDL's LMA and NR_JL
+/// from the previous answer; on joint-space segments and on closed loops.
 std::vector<PathRow> run_path(const PathConfig& config);
 nlohmann::json path_json(const std::vector<PathRow>& rows);
 std::string path_csv(const std::vector<PathRow>& rows);

@@ -246,11 +246,15 @@ int main(int argc, char** argv) {
   Common pac;
   PathConfig pa_c;
   std::string pa_robots;
-  CLI::App* pa = app.add_subcommand("path", "paths (evoik path) along joint-space segments: continuity and time per waypoint, beside evoik from home and KDL from the previous answer");
+  CLI::App* pa = app.add_subcommand("path", "paths (evoik path) along joint-space segments and around closed loops: continuity, repeatability, distance to the limits and time per waypoint, beside evoik from home and KDL from the previous answer");
   pa->add_option("--robots", pa_robots, "comma-separated robots (default: the whole catalog)");
   pa->add_option("--paths", pa_c.paths, "segments per robot")->capture_default_str();
   pa->add_option("--waypoints", pa_c.waypoints, "waypoints per segment")->capture_default_str();
   pa->add_option("--reach", pa_c.reach_deg, "how far each joint moves along a segment at most, deg")->capture_default_str();
+  pa->add_option("--loops", pa_c.loops, "closed loops per robot (0: none), each traced --laps times")->capture_default_str();
+  pa->add_option("--laps", pa_c.laps, "laps per loop")->capture_default_str();
+  pa->add_option("--lap-waypoints", pa_c.lap_waypoints, "waypoints per lap")->capture_default_str();
+  pa->add_option("--loop-radius", pa_c.loop_radius_m, "the loop's radius, m (a circle in x-y, rising and falling in z by 0.4 of it)")->capture_default_str();
   pa->add_option("--kdl-max-iterations", pa_c.kdl_max_iterations, "KDL iteration budget per solve")->capture_default_str();
   pa->add_option("--seed", pac.seed, "seed of the segments and of the solver's random streams")->capture_default_str();
   pa->add_option("--out", pac.out, "directory for path.csv and path.json");
@@ -514,6 +518,10 @@ int main(int argc, char** argv) {
       if (c.waypoints < 2) throw InputError("--waypoints: expected >= 2");
       if (!(c.reach_deg > 0)) throw InputError("--reach: expected > 0 deg");
       if (c.kdl_max_iterations < 1) throw InputError("--kdl-max-iterations: expected >= 1");
+      if (c.loops < 0) throw InputError("--loops: expected >= 0");
+      if (c.laps < 2) throw InputError("--laps: expected >= 2 (the drift is measured between the last two)");
+      if (c.lap_waypoints < 3) throw InputError("--lap-waypoints: expected >= 3");
+      if (!(c.loop_radius_m > 0 && c.loop_radius_m < 10)) throw InputError("--loop-radius: expected a radius above 0 and below 10 m");
       const auto rows = run_path(c);
       emit_rows(pac, "path", path_csv(rows), path_json(rows), path_markdown(rows), {{"kdl", kdl_description()}});
       return 0;

@@ -41,9 +41,9 @@ if(EVOIK_BUILD_BENCH AND TARGET evoik-bench)
     -DOUT=${_bench_out}/reach -DJSON=object "-DFILES=reach.csv|reach.json"
     "-DCONTAINS=reach.csv|robot,backend,orientation,voxel_mm")
   evoik_bench_smoke(bench.path
-    "path|--robots|scara,ur5|--paths|2|--waypoints|4|--kdl-max-iterations|50|--quiet|--json|--out|${_bench_out}/path"
+    "path|--robots|scara,ur5|--paths|2|--waypoints|4|--loops|1|--laps|2|--lap-waypoints|6|--kdl-max-iterations|50|--quiet|--json|--out|${_bench_out}/path"
     -DOUT=${_bench_out}/path -DJSON=object "-DFILES=path.csv|path.json"
-    "-DCONTAINS=path.csv|robot,dof,solver,tolerance,waypoints")
+    "-DCONTAINS=path.csv|robot,dof,solver,kind,tolerance,waypoints")
   evoik_bench_smoke(bench.budget
     "budget|--robots|scara|--targets|3|--budgets|50,1000|--quiet|--json|--out|${_bench_out}/budget"
     -DOUT=${_bench_out}/budget -DJSON=object "-DFILES=budget.csv|budget.json"

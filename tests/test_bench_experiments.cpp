@@ -233,6 +233,39 @@ TEST(BenchChains, EverySizeToleranceAndSolverCountsEveryTarget) {
   expect_rectangular_csv(eb::chains_csv(rows), rows.size());
 }
 
+// Closed loops: a 7-joint arm pulled toward the middle of its limits repeats
+// its joints lap after lap; the least motion's drift is measured the same way.
+TEST(BenchPath, LoopsMeasureTheLastLapsDrift) {
+  eb::PathConfig c;
+  c.robots = {"iiwa14"};
+  c.paths = 1;
+  c.waypoints = 3;
+  c.loops = 2;
+  c.laps = 4;
+  c.lap_waypoints = 30;
+  eb::Progress::set_quiet(true);
+  const auto rows = eb::run_path(c);
+  int seen = 0;
+  for (const auto& r : rows) {
+    if (r.kind != "loops") {
+      EXPECT_EQ(r.kind, "segments");
+      EXPECT_TRUE(r.lap_drift.empty());
+      continue;
+    }
+    EXPECT_EQ(r.waypoints, 2 * 4 * 30) << r.solver;
+    if (r.solver.rfind("evoik path", 0) != 0) continue;
+    ++seen;
+    EXPECT_EQ(r.solved, r.waypoints) << r.solver;
+    ASSERT_EQ(r.lap_drift.size(), 2u) << r.solver;
+    if (r.solver == "evoik path") {
+      for (double d : r.lap_drift) EXPECT_LT(d, 0.01) << "mid-range repeats";
+    }
+    EXPECT_GT(r.closest_to_limit, 0) << r.solver;
+    EXPECT_LE(r.closest_to_limit, 1) << r.solver;
+  }
+  EXPECT_EQ(seen, 2) << "mid-range and the least motion";
+}
+
 // Solver names with commas ("KDL LMA, random restarts") once split a CSV row
 // into more cells than its header has (budget.csv, path.csv, peers.csv).
 TEST(BenchCsv, TextWithCommasOrQuotesIsQuoted) {
@@ -244,6 +277,9 @@ TEST(BenchCsv, TextWithCommasOrQuotesIsQuoted) {
   c.robots = {"scara"};
   c.paths = 1;
   c.waypoints = 3;
+  c.loops = 1;
+  c.laps = 2;
+  c.lap_waypoints = 4;
   eb::Progress::set_quiet(true);
   const auto rows = eb::run_path(c);
   expect_rectangular_csv(eb::path_csv(rows), rows.size());
