@@ -12,6 +12,7 @@
 
 #include "csv_rows.hpp"
 #include "evoik/backend.hpp"
+#include "evoik/path.hpp"
 #include "evoik/robot_model.hpp"
 #include "evoik/solver.hpp"
 
@@ -142,6 +143,23 @@ struct SolverFlags {
  private:
   CLI::Option *noise_opt_ = nullptr, *threads_opt_ = nullptr, *device_opt_ = nullptr, *tol_ori_opt_ = nullptr,
               *weight_ori_opt_ = nullptr, *order_opt_ = nullptr;
+};
+
+/// The path flags of `evoik path` (and the C interface's evoik_path):
+/// --max-step-angle and --max-step-length in the robot's units,
+/// --search-solutions, --redundancy and --redundancy-gain.
+struct PathFlags {
+  double max_step_angle = 0, max_step_length = 0, redundancy_gain = 0;
+  int search_solutions = 8;
+  std::string redundancy = "mid-range";
+  void add_to(CLI::App* sub);
+  /// The path options for `robot`'s units, the search's generations from
+  /// `solver` (its --solution-generations); throws InputError for a value out
+  /// of range, or --redundancy-gain with --redundancy none.
+  PathOptions options(const RobotModel& robot, const SolverOptions& solver) const;
+
+ private:
+  CLI::Option *angle_opt_ = nullptr, *length_opt_ = nullptr, *gain_opt_ = nullptr;
 };
 
 /// The backend the flags ask for: threads, opencl or auto (auto reports its

@@ -381,6 +381,53 @@ SolverOptions SolverFlags::options() const {
   return o;
 }
 
+void PathFlags::add_to(CLI::App* sub) {
+  angle_opt_ = sub->add_option("--max-step-angle", max_step_angle,
+                               "the most a revolute joint may turn between waypoints, in the robot's angle unit (default 30 deg)")
+                   ->transform(decimal_number());
+  length_opt_ = sub->add_option("--max-step-length", max_step_length,
+                                "the most a prismatic joint may slide between waypoints, in the robot's length unit (default 100 mm)")
+                    ->transform(decimal_number());
+  sub->add_option("--search-solutions", search_solutions,
+                  "solutions searched, nearest the previous answer, where a joint jumps (2 to 64, default 8)")
+      ->transform(decimal_integer(2, 64));
+  sub->add_option("--redundancy", redundancy,
+                  "where the task leaves joints free (more joints than it constrains: 7 for the whole pose, 6 with --orientation "
+                  "z-axis, 4 with none): mid-range (default) moves each answer along the self-motion toward the middle of the "
+                  "joints' limits, so that cyclic paths repeat and joints keep off their limits; none keeps the solver's nearest "
+                  "answer (the least motion)")
+      ->check(CLI::IsMember({"mid-range", "none"}));
+  gain_opt_ = sub->add_option("--redundancy-gain", redundancy_gain,
+                              "the fraction of the way to the middle of the limits taken per waypoint with --redundancy mid-range, "
+                              "in (0, 1] (default 0.1)")
+                  ->transform(decimal_number());
+}
+
+PathOptions PathFlags::options(const RobotModel& robot, const SolverOptions& solver) const {
+  PathOptions p;
+  const Units u = robot.declared_units();
+  if (angle_opt_ && angle_opt_->count() > 0) {
+    if (!(max_step_angle > 0) || !std::isfinite(max_step_angle * u.radians_per_unit()))
+      throw InputError("--max-step-angle: expected a finite angle above 0 (" + u.angle_name() + "), found " + number_text(max_step_angle));
+    p.max_step_rad = max_step_angle * u.radians_per_unit();
+  }
+  if (length_opt_ && length_opt_->count() > 0) {
+    if (!(max_step_length > 0) || !std::isfinite(max_step_length * u.metres_per_unit()))
+      throw InputError("--max-step-length: expected a finite length above 0 (" + u.length_name() + "), found " + number_text(max_step_length));
+    p.max_step_m = max_step_length * u.metres_per_unit();
+  }
+  p.search_solutions = search_solutions;
+  p.search_generations = solver.solution_generations;
+  p.redundancy = redundancy == "none" ? Redundancy::None : Redundancy::MidRange;
+  if (gain_opt_ && gain_opt_->count() > 0) {
+    if (redundancy == "none") throw InputError("--redundancy-gain: applies to --redundancy mid-range only");
+    if (!(redundancy_gain > 0 && redundancy_gain <= 1))
+      throw InputError("--redundancy-gain: expected a fraction above 0 and at most 1, found " + number_text(redundancy_gain));
+    p.redundancy_gain = redundancy_gain;
+  }
+  return p;
+}
+
 void SolverFlags::check_backend_flags(const std::string& chosen) const {
   const auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
   // (--precision is no error with threads: that backend computes in double, at least what was asked)

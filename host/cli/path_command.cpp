@@ -54,24 +54,7 @@ class PathCommand : public Command {
                                     "position_error_mm,orientation_error_deg,step_joint,step")
         ->required();
     sub_->add_option("--start", start_, "Joints q1,...,qn the path starts from, in the robot's units (default: home)");
-    angle_opt_ = sub_->add_option("--max-step-angle", max_angle_,
-                                  "the most a revolute joint may turn between waypoints, in the robot's angle unit (default 30 deg)")
-                     ->transform(decimal_number());
-    length_opt_ = sub_->add_option("--max-step-length", max_length_,
-                                   "the most a prismatic joint may slide between waypoints, in the robot's length unit (default 100 mm)")
-                      ->transform(decimal_number());
-    sub_->add_option("--search-solutions", path_.search_solutions,
-                     "solutions searched, nearest the previous answer, where a joint jumps (2 to 64, default 8)")
-        ->transform(decimal_integer(2, 64));
-    sub_->add_option("--redundancy", redundancy_,
-                     "where the task leaves joints free (7 joints, or --orientation z-axis|none): mid-range (default) moves each "
-                     "answer along the self-motion toward the middle of the joints' limits, so that cyclic paths repeat and "
-                     "joints keep off their limits; none keeps the solver's nearest answer (the least motion)")
-        ->check(CLI::IsMember({"mid-range", "none"}));
-    gain_opt_ = sub_->add_option("--redundancy-gain", gain_,
-                                 "the fraction of the way to the middle of the limits taken per waypoint with --redundancy "
-                                 "mid-range, in (0, 1] (default 0.1)")
-                    ->transform(decimal_number());
+    path_flags_.add_to(sub_);
     sub_->add_flag("--progress", progress_, "Report progress on stderr even when it is not a terminal");
     flags_.add_to(sub_);
     sub_->get_option("--solution-generations")
@@ -84,23 +67,7 @@ class PathCommand : public Command {
     if (options.solutions > 1)
       throw InputError("--solutions: does not apply to path (--search-solutions is the search where a joint jumps)");
     const Units u = robot.declared_units();
-    if (angle_opt_->count() > 0) {
-      if (!(max_angle_ > 0) || !std::isfinite(max_angle_ * u.radians_per_unit()))
-        throw InputError("--max-step-angle: expected a finite angle above 0 (" + u.angle_name() + "), found " + number_text(max_angle_));
-      path_.max_step_rad = max_angle_ * u.radians_per_unit();
-    }
-    if (length_opt_->count() > 0) {
-      if (!(max_length_ > 0) || !std::isfinite(max_length_ * u.metres_per_unit()))
-        throw InputError("--max-step-length: expected a finite length above 0 (" + u.length_name() + "), found " + number_text(max_length_));
-      path_.max_step_m = max_length_ * u.metres_per_unit();
-    }
-    path_.search_generations = options.solution_generations;
-    path_.redundancy = redundancy_ == "none" ? Redundancy::None : Redundancy::MidRange;
-    if (gain_opt_->count() > 0) {
-      if (redundancy_ == "none") throw InputError("--redundancy-gain: applies to --redundancy mid-range only");
-      if (!(gain_ > 0 && gain_ <= 1)) throw InputError("--redundancy-gain: expected a fraction above 0 and at most 1, found " + number_text(gain_));
-      path_.redundancy_gain = gain_;
-    }
+    const PathOptions path = path_flags_.options(robot, options);
     const Eigen::VectorXd start = start_.empty() ? Eigen::VectorXd() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
 
     columns_ = PoseColumns{rotation_from_string(rotation_)};
@@ -119,7 +86,7 @@ class PathCommand : public Command {
         return std::move(first);
       }
       return make_backend(quiet, nullptr);
-    }, path_);
+    }, path);
     solver.restart(start);
 
     OutputFile output(out_);
@@ -206,10 +173,7 @@ class PathCommand : public Command {
 
   std::string robot_, in_, out_, start_, rotation_ = "zyx";
   PoseColumns columns_;  // set by run() from rotation_
-  double max_angle_ = 0, max_length_ = 0, gain_ = 0;
-  std::string redundancy_ = "mid-range";
-  CLI::Option *angle_opt_ = nullptr, *length_opt_ = nullptr, *gain_opt_ = nullptr;
-  PathOptions path_;
+  PathFlags path_flags_;
   bool progress_ = false;
   SolverFlags flags_;
 };
