@@ -20,6 +20,7 @@
 
 #include "evoik/evoik.h"
 #include "evoik/kinematics.hpp"
+#include "evoik/path.hpp"
 #include "evoik/robot_file.hpp"
 #include "evoik/solver.hpp"
 #include "evoik/threads_backend.hpp"
@@ -181,7 +182,7 @@ TEST(CApi, StatusOfAnUnreachableTargetAndTheTimeLimit) {
 // bit; the first is evoik_solve's answer; the order option applies; evoik_solve
 // keeps one answer after them; an unreached target writes its best pose only.
 TEST(CApi, SolutionsAreTheSolversWithSeveral) {
-  EXPECT_EQ(evoik_api_version(), 2);
+  EXPECT_GE(evoik_api_version(), 2);
   const RobotModel r = load_catalog_robot("ur5");
   for (const char* order : {"found", "nearest", "manipulability"}) {
     const std::string options = std::string("{\"threads\": 1, \"order\": \"") + order + "\", \"solution-generations\": 40}";
@@ -267,6 +268,132 @@ TEST(CApi, SolutionsAreTheSolversWithSeveral) {
 
 // The chunks (the backend's preferred batch, 4096 on threads) and the way the
 // calls split the targets change no answer.
+/// Waypoints along a joint-space segment (test::joint_segment): the poses as
+/// 7 doubles each, and as the interface reads them back (normalised quaternions).
+std::pair<std::vector<double>, std::vector<Eigen::Isometry3d>> segment_waypoints(const RobotModel& r, int count, std::uint64_t seed,
+                                                                                  Eigen::VectorXd* first) {
+  std::mt19937_64 rng(seed);
+  const std::vector<Eigen::VectorXd> q = test::joint_segment(r, rng, count, 50 * M_PI / 180);
+  *first = q.front();
+  std::vector<double> poses;
+  std::vector<Eigen::Isometry3d> back;
+  for (const Eigen::VectorXd& x : q) {
+    const std::vector<double> p = pose7(tool_pose(r, x));
+    poses.insert(poses.end(), p.begin(), p.end());
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::Quaterniond(p[6], p[3], p[4], p[5]).normalized().toRotationMatrix();
+    T.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+    back.push_back(T);
+  }
+  return {poses, back};
+}
+
+// A path: PathSolver's answers bit for bit with the same options (solver and
+// path flags), from a start and from home, twice (each call starts anew).
+TEST(CApi, PathIsThePathSolvers) {
+  struct Case {
+    const char* robot;
+    const char* options;
+    PathOptions path;
+  };
+  PathOptions least, tight;
+  least.redundancy = Redundancy::None;
+  tight.max_step_rad = 0.2 * M_PI / 180;  // the Puma's angles are in degrees: 0.2 deg, so that steps jump and the search runs
+  tight.search_solutions = 3;
+  tight.search_generations = 20;
+  const std::vector<Case> cases = {
+      {"panda", "{\"threads\": 1}", PathOptions{}},
+      {"panda", "{\"threads\": 1, \"redundancy\": \"none\"}", least},
+      {"puma560", "{\"threads\": 1, \"max-step-angle\": 0.2, \"search-solutions\": 3, \"solution-generations\": 20}", tight},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(std::string(c.robot) + " " + c.options);
+    CSolver s = make(c.robot, c.options);
+    ASSERT_TRUE(s);
+    const RobotModel r = load_catalog_robot(c.robot);
+    const int n = r.dof(), count = 20;
+    Eigen::VectorXd first;
+    const auto [poses, back] = segment_waypoints(r, count, 31, &first);
+    SolverOptions o;
+    o.precision = Precision::Float;
+    PathSolver lib(r, o, [] { return make_threads_backend(1); }, c.path);
+    for (const bool from_start : {true, false, true}) {
+      std::vector<double> q(static_cast<size_t>(count * n)), pos(count), ori(count);
+      std::vector<int> status(count), cont(count), searched(count), gens(count);
+      ASSERT_EQ(evoik_path(s.get(), count, poses.data(), from_start ? first.data() : nullptr, q.data(), status.data(), cont.data(),
+                           searched.data(), gens.data(), pos.data(), ori.data()),
+                EVOIK_OK)
+          << evoik_last_error();
+      const std::vector<PathPoint> want = lib.solve(back, from_start ? first : Eigen::VectorXd());
+      int searches = 0;
+      for (int i = 0; i < count; ++i) {
+        const auto k = static_cast<size_t>(i);
+        EXPECT_EQ(Eigen::Map<const Eigen::VectorXd>(q.data() + n * i, n), want[k].result.joints) << "waypoint " << i;
+        EXPECT_EQ(status[k], want[k].result.converged() ? EVOIK_CONVERGED : EVOIK_GENERATION_CAP);
+        EXPECT_EQ(cont[k], want[k].continuous ? 1 : 0) << i;
+        EXPECT_EQ(searched[k], want[k].searched ? 1 : 0) << i;
+        EXPECT_EQ(gens[k], want[k].result.generations) << i;
+        EXPECT_EQ(pos[k], want[k].result.position_error_mm) << i;
+        EXPECT_EQ(ori[k], want[k].result.orientation_error_deg) << i;
+        searches += searched[k];
+      }
+      if (c.path.search_solutions == 3) EXPECT_GT(searches, 0) << "the step limit of 0.2 deg reached the search";
+    }
+  }
+  // the outputs but joints may be NULL
+  CSolver s = make("ur5", nullptr);
+  ASSERT_TRUE(s);
+  const RobotModel r = load_catalog_robot("ur5");
+  Eigen::VectorXd first;
+  const auto [poses, back] = segment_waypoints(r, 5, 2, &first);
+  std::vector<double> q(5 * 6);
+  ASSERT_EQ(evoik_path(s.get(), 5, poses.data(), first.data(), q.data(), nullptr, nullptr, nullptr, nullptr, nullptr, nullptr), EVOIK_OK)
+      << evoik_last_error();
+  for (int i = 0; i < 5; ++i)
+    EXPECT_LE((tool_pose(r, Eigen::Map<const Eigen::VectorXd>(q.data() + 6 * i, 6)).translation() - back[static_cast<size_t>(i)].translation()).norm(),
+              1e-3 * 1.001)
+        << "reference FK, waypoint " << i;
+  EXPECT_EQ(evoik_path(s.get(), 0, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr), EVOIK_OK);
+}
+
+TEST(CApi, BadPathsWriteNothing) {
+  EXPECT_TRUE(create_fails("panda", "{\"redundancy\": \"sideways\"}", "--redundancy: sideways not in {mid-range,none}"));
+  EXPECT_TRUE(create_fails("panda", "{\"redundancy\": \"none\", \"redundancy-gain\": 0.2}",
+                           "options: --redundancy-gain: applies to --redundancy mid-range only"));
+  EXPECT_TRUE(create_fails("panda", "{\"redundancy-gain\": 2}", "--redundancy-gain: expected a fraction above 0 and at most 1, found 2"));
+  EXPECT_TRUE(create_fails("puma560", "{\"max-step-angle\": 0}", "--max-step-angle: expected a finite angle above 0 (deg), found 0"));
+  EXPECT_TRUE(create_fails("panda", "{\"max-step-length\": -1}", "--max-step-length: expected a finite length above 0 (m), found -1"));
+  EXPECT_TRUE(create_fails("puma560", "{\"search-solutions\": 1}", "--search-solutions"));
+  EXPECT_TRUE(create_fails("puma560", "{\"redundancy\": 1}", "options: redundancy: expected a string"));
+  CSolver s = make("puma560", nullptr);
+  ASSERT_TRUE(s);
+  const RobotModel r = load_catalog_robot("puma560");
+  Eigen::VectorXd first;
+  const auto [poses, back] = segment_waypoints(r, 4, 3, &first);
+  std::vector<double> q(4 * 6, 42.0);
+  std::vector<int> status(4, 42);
+  std::vector<double> bad = poses;
+  bad[7 * 3 + 2] = std::nan("");
+  EXPECT_TRUE(fails(evoik_path(s.get(), 4, bad.data(), nullptr, q.data(), status.data(), nullptr, nullptr, nullptr, nullptr, nullptr),
+                    EVOIK_BAD_INPUT, "waypoint 3: expected finite numbers (x, y, z, qx, qy, qz, qw), found z = nan"));
+  bad = poses;
+  bad[7 * 1 + 6] = 3.0;
+  EXPECT_TRUE(fails(evoik_path(s.get(), 4, bad.data(), nullptr, q.data(), status.data(), nullptr, nullptr, nullptr, nullptr, nullptr),
+                    EVOIK_BAD_INPUT, "waypoint 1: expected a unit quaternion"));
+  Eigen::VectorXd out = first;
+  out[0] = 10.0;
+  EXPECT_TRUE(fails(evoik_path(s.get(), 4, poses.data(), out.data(), q.data(), status.data(), nullptr, nullptr, nullptr, nullptr, nullptr),
+                    EVOIK_BAD_INPUT, "start: expected q1 within [-2.79253, 2.79253] rad, found 10"));
+  EXPECT_TRUE(fails(evoik_path(s.get(), 4, nullptr, nullptr, q.data(), nullptr, nullptr, nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
+                    "waypoints: expected a pointer"));
+  EXPECT_TRUE(fails(evoik_path(s.get(), 4, poses.data(), nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr),
+                    EVOIK_BAD_INPUT, "joints: expected a pointer"));
+  EXPECT_TRUE(fails(evoik_path(nullptr, 4, poses.data(), nullptr, q.data(), nullptr, nullptr, nullptr, nullptr, nullptr, nullptr),
+                    EVOIK_BAD_INPUT, "solver: expected a pointer"));
+  for (double v : q) EXPECT_EQ(v, 42.0);
+  for (int v : status) EXPECT_EQ(v, 42);
+}
+
 TEST(CApi, AnswersDoNotDependOnChunksOrCalls) {
   CSolver s = make("ur5", "{\"threads\": 2}");
   ASSERT_TRUE(s);
@@ -491,6 +618,32 @@ TEST(CApi, OpenClBackend) {
     EXPECT_TRUE(test::solved(r, res, t.problems[static_cast<size_t>(i)].target, o, 1e-3, 1e-6)) << "target " << i;
   }
   EXPECT_TRUE(create_fails("panda", "{\"backend\": \"opencl\", \"device\": \"no-such-device\"}", "no-such-device", EVOIK_NO_DEVICE));
+}
+
+// evoik_path on an OpenCL solver: the path solver's backends are OpenCL's too.
+TEST(CApi, PathOnOpenCl) {
+  EVOIK_NEED_OPENCL();
+  CSolver s = make("puma560", "{\"backend\": \"opencl\"}");
+  ASSERT_TRUE(s);
+  const RobotModel r = load_catalog_robot("puma560");
+  Eigen::VectorXd first;
+  const auto [poses, back] = segment_waypoints(r, 6, 3, &first);
+  std::vector<double> q(6 * 6);
+  std::vector<int> status(6), cont(6);
+  ASSERT_EQ(evoik_path(s.get(), 6, poses.data(), first.data(), q.data(), status.data(), cont.data(), nullptr, nullptr, nullptr, nullptr),
+            EVOIK_OK)
+      << evoik_last_error();
+  SolverOptions o;
+  o.precision = Precision::Float;
+  for (int i = 0; i < 6; ++i) {
+    const auto k = static_cast<size_t>(i);
+    EXPECT_EQ(status[k], EVOIK_CONVERGED) << i;
+    EXPECT_EQ(cont[k], 1) << i;
+    Result res;
+    res.status = Status::Converged;
+    res.joints = Eigen::Map<const Eigen::VectorXd>(q.data() + 6 * i, 6);
+    EXPECT_TRUE(test::solved(r, res, back[k], o, 1e-3, 1e-6)) << "reference FK, waypoint " << i;
+  }
 }
 
 // One solver per thread, as the header says: two threads building the same

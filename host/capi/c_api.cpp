@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <new>
@@ -26,14 +27,23 @@
 #include "../cli/cli_common.hpp"
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
+#include "evoik/path.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
 #include "evoik/solver.hpp"
+#include "evoik/threads_backend.hpp"
+#if EVOIK_HAS_OPENCL
+#include "evoik/opencl_backend.hpp"
+#endif
 
 struct evoik_solver {
   std::unique_ptr<evoik::Solver> solver;  // with options.solutions 1 and order Found, but in evoik_solutions
   std::string description;
   evoik::SolutionOrder order = evoik::SolutionOrder::Found;  // the "order" evoik_solutions lists by
+  // evoik_path: the path options, and the path solver (its own backends, of the same kind) built on first use
+  evoik::PathOptions path_options;
+  std::function<std::unique_ptr<evoik::Backend>()> make_backend;
+  std::unique_ptr<evoik::PathSolver> path;
 };
 
 namespace {
@@ -117,7 +127,7 @@ void check_count(std::size_t count, std::size_t width) {
 
 /// The options this interface takes: the CLI's solver flags but --solutions
 /// (evoik_solutions' max_solutions) and --nearest ("order": "nearest"), and
-/// how their JSON values are written.
+/// evoik path's flags (for evoik_path), and how their JSON values are written.
 enum class Kind { Text, Number, Flag, Seed };
 struct OptionKey {
   const char* name;
@@ -130,7 +140,9 @@ constexpr OptionKey kOptionKeys[] = {
     {"tol-ori", Kind::Number},     {"weight-pos", Kind::Number},   {"weight-ori", Kind::Number},
     {"max-generations", Kind::Number}, {"seed", Kind::Seed},       {"orientation", Kind::Text},
     {"ignore-limits", Kind::Flag}, {"time-limit-ms", Kind::Number}, {"solution-generations", Kind::Number},
-    {"solution-separation", Kind::Number}, {"order", Kind::Text},
+    {"solution-separation", Kind::Number}, {"order", Kind::Text},  {"max-step-angle", Kind::Number},
+    {"max-step-length", Kind::Number}, {"search-solutions", Kind::Number}, {"redundancy", Kind::Text},
+    {"redundancy-gain", Kind::Number},
 };
 
 /// The keys that apply to evoik_solutions only (the CLI's "with --solutions" flags).
@@ -152,10 +164,11 @@ std::string number_argument(const nlohmann::json& v) {
   return v.dump();
 }
 
-/// The solver flags of a JSON options object, parsed by the CLI's own
-/// SolverFlags (registered on `app`, which must outlive their use).
-void parse_options(const char* text, CLI::App& app, evoik::cli::SolverFlags& flags) {
+/// The solver and path flags of a JSON options object, parsed by the CLI's
+/// own SolverFlags and PathFlags (registered on `app`, which must outlive their use).
+void parse_options(const char* text, CLI::App& app, evoik::cli::SolverFlags& flags, evoik::cli::PathFlags& path) {
   flags.add_to(&app);
+  path.add_to(&app);
   for (const OptionKey& k : kOptionKeys)
     if (!app.get_option_no_throw(std::string("--") + k.name)) throw std::logic_error(std::string("no solver flag --") + k.name);
   if (!text) return;
@@ -257,22 +270,34 @@ int evoik_solver_create(evoik_solver** solver, const char* robot, const char* op
     require(robot, "robot");
     CLI::App app{"evoik options"};
     evoik::cli::SolverFlags flags;
-    parse_options(options, app, flags);
+    evoik::cli::PathFlags path;
+    parse_options(options, app, flags, path);
     evoik::SolverOptions o;
-    try {
-      o = flags.options();
-    } catch (const InputError& e) {
-      throw InputError(std::string("options: ") + e.what());
-    }
     evoik::RobotModel model = evoik::load_robot(robot);
+    evoik::PathOptions po;
     std::unique_ptr<evoik::Backend> backend;
     try {
+      o = flags.options();
+      po = path.options(model, o);
       backend = evoik::cli::make_backend(flags, nullptr);
     } catch (const InputError& e) {
       throw InputError(std::string("options: ") + e.what());
     }
     s = std::make_unique<evoik_solver>();
     s->order = o.order;
+    s->path_options = po;
+    // evoik_path's backends: the kind the flags gave this one (auto's choice), on the same device
+    if (backend->name() == "opencl") {
+#if EVOIK_HAS_OPENCL
+      s->make_backend = [device = flags.device] {
+        evoik::OpenClOptions c;
+        c.device = device;
+        return evoik::make_opencl_backend(c);
+      };
+#endif
+    } else {
+      s->make_backend = [threads = flags.threads] { return evoik::make_threads_backend(threads); };
+    }
     o.solutions = 1;  // evoik_solve: one answer per target (evoik_solutions sets its count per call)
     o.order = evoik::SolutionOrder::Found;
     s->solver = std::make_unique<evoik::Solver>(std::move(model), o, std::move(backend));
@@ -400,6 +425,45 @@ int evoik_solutions(evoik_solver* solver, const double* target, const double* st
       row(k, y.joints, y.generation, y.position_error_mm, y.orientation_error_deg);
     }
     *found = static_cast<int>(count);
+  });
+}
+
+int evoik_path(evoik_solver* solver, size_t count, const double* waypoints, const double* start, double* joints, int* status,
+               int* continuous, int* searched, int* generations, double* position_error_mm, double* orientation_error_deg) {
+  return guarded([&] {
+    evoik::Solver& s = solver_of(solver);
+    if (count == 0) return;
+    require(waypoints, "waypoints");
+    require(joints, "joints");
+    const evoik::RobotModel& r = s.robot();
+    const auto n = static_cast<std::size_t>(r.dof());
+    check_count(count, std::max<std::size_t>(7, n));
+    if (count - 1 > std::numeric_limits<std::uint32_t>::max())
+      throw InputError("count: expected at most 2^32 waypoints (waypoint k is problem id k), found " + std::to_string(count));
+    // bad input writes nothing: every waypoint and the start checked first
+    for (std::size_t i = 0; i < count; ++i) (void)target_pose(waypoints + 7 * i, "waypoint " + std::to_string(i) + ": ");
+    Eigen::VectorXd q0;
+    if (start) {
+      q0 = Eigen::Map<const Eigen::VectorXd>(start, static_cast<Eigen::Index>(n));
+      if (const std::string why = evoik::cli::limits_violation(r, q0, false, true); !why.empty()) throw InputError("start: " + why);
+    }
+    if (!solver->path) {
+      if (!solver->make_backend) throw evoik::DeviceError("evoik_path: this build has no OpenCL backend");
+      solver->path = std::make_unique<evoik::PathSolver>(r, s.options(), solver->make_backend, solver->path_options);
+    }
+    evoik::PathSolver& path = *solver->path;
+    path.restart(q0);
+    for (std::size_t i = 0; i < count; ++i) {
+      const evoik::PathPoint p = path.next(target_pose(waypoints + 7 * i, ""));
+      const evoik::Result& x = p.result;
+      std::copy(x.joints.data(), x.joints.data() + n, joints + n * i);
+      if (status) status[i] = status_code(x.status);
+      if (continuous) continuous[i] = p.continuous ? 1 : 0;
+      if (searched) searched[i] = p.searched ? 1 : 0;
+      if (generations) generations[i] = x.generations;
+      if (position_error_mm) position_error_mm[i] = x.position_error_mm;
+      if (orientation_error_deg) orientation_error_deg[i] = x.orientation_error_deg;
+    }
   });
 }
 

@@ -43,7 +43,7 @@ extern "C" {
 #endif
 
 /** The version of this interface: functions are only ever added. */
-#define EVOIK_C_API_VERSION 2  /* 2: evoik_solutions */
+#define EVOIK_C_API_VERSION 3  /* 2: evoik_solutions; 3: evoik_path */
 
 /** Return codes, the same numbers as the CLI's exit codes. */
 enum evoik_error {
@@ -89,7 +89,11 @@ EVOIK_C_EXPORT int evoik_api_version(void);
  * "none"), "ignore-limits" (true | false), "time-limit-ms" (solves of one
  * target only), and for evoik_solutions only "solution-generations",
  * "solution-separation" and "order" ("found" | "nearest" | "manipulability" |
- * "isotropy"). Bad input: an unknown key, a key twice, a value of the wrong
+ * "isotropy"), and for evoik_path only evoik path's flags: "max-step-angle"
+ * and "max-step-length" (in the robot file's angle and length units, as on
+ * the command line: 30 deg and 100 mm by default), "search-solutions" (2 to
+ * 64), "redundancy" ("mid-range" | "none") and "redundancy-gain" (0 to 1).
+ * Bad input: an unknown key, a key twice, a value of the wrong
  * type, an empty string, "solutions" (evoik_solutions takes the count per
  * call), "nearest" (write "order": "nearest"), and, as on the command line,
  * "device" with backend "threads" or "threads" with backend "opencl" ("auto"
@@ -159,6 +163,31 @@ EVOIK_C_EXPORT int evoik_solve(evoik_solver* solver, size_t count, const double*
 EVOIK_C_EXPORT int evoik_solutions(evoik_solver* solver, const double* target, const double* start, uint32_t id, int max_solutions,
                                    double* joints, int* found, int* status, int* generations, double* position_error_mm,
                                    double* orientation_error_deg);
+
+/**
+ * A path: `count` waypoints (count x 7 poses) solved in order, each from the
+ * answer to the one before, so that the joints move continuously, as
+ * `evoik path` solves the rows of its file with the same options: answers
+ * unwound by whole turns, the nearest-solutions search where a joint moves
+ * more than its allowed step, and with "redundancy" "mid-range" (the default)
+ * each answer moved along the self-motion toward the middle of the limits.
+ * start: dof joints the path starts from, or NULL (home; the first waypoint's
+ * step is then not measured). Waypoint k is problem id k. "time-limit-ms" is
+ * each waypoint's. The path solver (with its own backends, of the kind this
+ * solver took) is built on the first call.
+ * joints: count x dof answers (required): a waypoint not reached has its best
+ * pose, and the next starts from the last converged answer. status,
+ * continuous (1: converged, and no joint moved more than its allowed step
+ * from the previous converged answer or the start; 0 otherwise), searched
+ * (1 where the search ran), generations (of both solves where searched),
+ * position_error_mm, orientation_error_deg: count values each, or NULL.
+ * Every waypoint and the start are checked first (bad input writes nothing).
+ * Returns EVOIK_OK when every waypoint was solved, converged or not.
+ * API version 3.
+ */
+EVOIK_C_EXPORT int evoik_path(evoik_solver* solver, size_t count, const double* waypoints, const double* start, double* joints,
+                              int* status, int* continuous, int* searched, int* generations, double* position_error_mm,
+                              double* orientation_error_deg);
 
 #ifdef __cplusplus
 }
