@@ -124,6 +124,51 @@ class Solve(unittest.TestCase):
             with self.assertRaisesRegex(evoik.InputError, "max_solutions: expected 1 to 64"):
                 s.solutions((0.3, 0.2, 0.4) + q, 65)
 
+    def test_path_is_the_clis(self):
+        # a 7-joint arm along a joint-space segment: the module's path and `evoik path` on the same waypoints, in
+        # both redundancy modes (the panda file's joints are in radians, as the module's)
+        import tempfile
+        with evoik.Solver("panda", threads=1) as s:
+            lo, hi = s.limits
+            a = [l + 0.3 * (h - l) for l, h in zip(lo, hi)]
+            b = [l + 0.6 * (h - l) for l, h in zip(lo, hi)]
+            joints = [[x + (y - x) * k / 19 for x, y in zip(a, b)] for k in range(20)]
+            waypoints = s.fk_many(joints)
+        with tempfile.TemporaryDirectory() as d:
+            path_csv = os.path.join(d, "in.csv")
+            with open(path_csv, "w") as f:
+                f.write("x,y,z,qx,qy,qz,qw\n" + "".join(",".join(repr(v) for v in w) + "\n" for w in waypoints))
+            answers = {}
+            for mode in ("mid-range", "none"):
+                out = subprocess.run([EVOIK, "path", "--robot", "panda", "--targets", path_csv, "--rotation", "quat-xyzw", "--out", "-",
+                                      "--start", ",".join(repr(v) for v in a), "--threads", "1", "--redundancy", mode],
+                                     capture_output=True, text=True)
+                self.assertEqual(out.returncode, 0, out.stderr)
+                rows = [line.split(",") for line in out.stdout.splitlines()[1:]]
+                with evoik.Solver("panda", threads=1, redundancy=mode) as s:
+                    mine = s.path(waypoints, start=a)
+                self.assertEqual(len(mine), len(rows))
+                for p, row in zip(mine, rows):
+                    self.assertIsInstance(p, evoik.PathPoint)
+                    self.assertTrue(p.converged)
+                    self.assertEqual(p.continuous, row[2] == "true")
+                    self.assertEqual(p.searched, row[3] == "true")
+                    self.assertEqual(p.generations, int(row[4]))
+                    for x, y in zip(p.joints, row[5:12]):
+                        self.assertAlmostEqual(x, float(y), places=8)
+                answers[mode] = [p.joints for p in mine]
+            self.assertNotEqual(answers["mid-range"], answers["none"], "the pull toward the middle moves a 7-joint arm's answers")
+        with evoik.Solver("panda") as s:
+            bad = [list(w) for w in waypoints[:3]]
+            bad[2][1] = float("nan")
+            with self.assertRaisesRegex(evoik.InputError, "waypoint 2: expected finite numbers"):
+                s.path(bad)
+            with self.assertRaisesRegex(evoik.InputError, "start 0: expected 7 numbers, found 2"):
+                s.path(waypoints[:3], start=[0, 0])
+            self.assertEqual(s.path([]), [])
+        with self.assertRaisesRegex(evoik.InputError, "--redundancy-gain: applies to --redundancy mid-range only"):
+            evoik.Solver("panda", redundancy="none", redundancy_gain=0.3)
+
     def test_opencl(self):
         try:
             s = evoik.Solver("puma560", backend="opencl")
