@@ -45,6 +45,16 @@ inline RobotModel robot_named(const std::string& name) {
   return load_catalog_robot(name);
 }
 
+/// Chain c of n joints (bench::random_chain with kRandomChainSeed) on a base
+/// drawn from rng: frame 0 up to 1 m away, turned any way.
+inline RobotModel on_a_base(int n, int c, std::mt19937_64& rng) {
+  const RobotModel r = bench::random_chain(kRandomChainSeed, n, c);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Isometry3d base = pose_from_xyz_zyx(Eigen::Vector3d(u(rng), u(rng), u(rng)),
+                                                   Eigen::Vector3d(u(rng) * M_PI, u(rng) * M_PI / 2, u(rng) * M_PI));
+  return RobotModel(r.name() + "-on-a-base", r.convention(), r.declared_units(), r.joints(), r.home(), r.T_flange_tool(), base);
+}
+
 /// A converged answer within the limits (limits_tolerance, SI) whose tool
 /// pose, recomputed with the double-precision reference FK, meets both
 /// tolerances of `o` for what its orientation mode asks, within 1 % plus

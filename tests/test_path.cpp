@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
+#include <set>
 
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
@@ -301,6 +303,26 @@ std::pair<double, double> errors_at(const RobotModel& r, const Eigen::VectorXd& 
   return {(T.translation() - target.translation()).norm() * 1000, orientation_error_deg(T.linear(), target.linear(), o)};
 }
 
+/// What toward_mid_range must give, when it moves an answer: within both tolerances by the reference FK, with
+/// those errors, no worse than the answer's own (or within 1e-6), within the limits, nearer the middle, and no
+/// joint more than half its allowed step away.
+void expect_a_good_move(const RobotModel& r, const SolverOptions& so, const PathOptions& po, const Eigen::Isometry3d& target,
+                        const Solution& before, const Solution& after, const std::string& what) {
+  const auto [mm, deg] = errors_at(r, after.joints, target, so.orientation);
+  EXPECT_LE(mm, so.tolerance_position_mm) << what;
+  EXPECT_LE(deg, so.tolerance_orientation_deg) << what;
+  EXPECT_NEAR(after.position_error_mm, mm, 1e-9) << what << ": the reference FK's errors";
+  EXPECT_NEAR(after.orientation_error_deg, deg, 1e-9) << what;
+  EXPECT_LE(mm, std::max(before.position_error_mm, 1e-6)) << what << ": no less accurate than the answer";
+  EXPECT_LE(deg, std::max(before.orientation_error_deg, 1e-6)) << what;
+  EXPECT_EQ(after.generation, before.generation) << what;
+  EXPECT_TRUE(r.within_limits(after.joints, 0)) << what << "\n" << after.joints.transpose();
+  EXPECT_LT(limit_cost(r, after.joints), limit_cost(r, before.joints)) << what << ": nearer the middle";
+  const Step st = largest_step(r, before.joints, after.joints, po);
+  EXPECT_LE(st.ratio, 0.5) << what << ": at most half a step";
+  EXPECT_GT(st.amount, 0) << what;
+}
+
 TEST(PathRedundancy, MovesAlongTheSelfMotionTowardTheMiddle) {
   // 7 joints with the whole pose; 6 joints with the z axis or the position only; the Scara's prismatic joint in metres
   const std::vector<std::pair<std::string, Orientation>> cases = {
@@ -312,30 +334,37 @@ TEST(PathRedundancy, MovesAlongTheSelfMotionTowardTheMiddle) {
     so.orientation = o;
     const PathOptions po;
     std::mt19937_64 rng(5);
-    int moved = 0;
-    for (int k = 0; k < 20; ++k) {
-      Eigen::VectorXd q = test::random_joints(r, rng);
+    std::normal_distribution<double> noise(0.0, 2e-5);
+    int moved = 0, at_limits = 0, tried_at_limits = 0;
+    for (int k = 0; k < 40; ++k) {
+      const Eigen::VectorXd exact = test::random_joints(r, rng);
+      Eigen::VectorXd q = exact;
+      if (k >= 20)  // one or two joints at a limit
+        for (int t = 0; t < 1 + k % 2; ++t) {
+          const int j = static_cast<int>(rng() % static_cast<std::uint64_t>(r.dof()));
+          if (r.joint(j).limited) q[j] = rng() % 2 ? r.joint(j).max : r.joint(j).min;
+        }
       const Eigen::Isometry3d target = tool_pose(r, q);
-      Solution s{q, 0.4, o == Orientation::None ? 0.0 : 0.2, 3};  // as if the solver had answered within the tolerances
+      // an answer as the solver gives one: near the target, its errors measured
+      for (int j = 0; j < r.dof(); ++j)
+        if (!r.joint(j).limited || (q[j] != r.joint(j).max && q[j] != r.joint(j).min)) q[j] += noise(rng);
+      for (int j = 0; j < r.dof(); ++j)
+        if (r.joint(j).limited) q[j] = std::clamp(q[j], r.joint(j).min, r.joint(j).max);
+      Solution s{q, 0, 0, 3};
+      std::tie(s.position_error_mm, s.orientation_error_deg) = errors_at(r, q, target, o);
+      const Solution before = s;
+      tried_at_limits += k >= 20;
       if (!toward_mid_range(r, so, po, target, s)) {
         EXPECT_EQ(s.joints, q) << name << ": kept as it was";
         continue;
       }
       ++moved;
-      const auto [mm, deg] = errors_at(r, s.joints, target, o);
-      EXPECT_LE(mm, so.tolerance_position_mm) << name << " " << k;
-      EXPECT_LE(deg, so.tolerance_orientation_deg) << name << " " << k;
-      EXPECT_NEAR(s.position_error_mm, mm, 1e-9) << "the reference FK's errors";
-      EXPECT_NEAR(s.orientation_error_deg, deg, 1e-9);
-      EXPECT_EQ(s.generation, 3);
-      EXPECT_TRUE(r.within_limits(s.joints, 0)) << name << " " << k << "\n" << s.joints.transpose();
-      EXPECT_LT(limit_cost(r, s.joints), limit_cost(r, q)) << name << " " << k << ": nearer the middle";
-      const Step st = largest_step(r, q, s.joints, po);
-      EXPECT_LE(st.ratio, 0.55) << name << " " << k << ": at most half a step, and the correction of what that moved";
-      EXPECT_GT(st.amount, 0);
+      at_limits += k >= 20;
+      expect_a_good_move(r, so, po, target, before, s, name + " " + std::to_string(k));
     }
-    std::cout << "[ redund   ] " << name << ": " << moved << " of 20 moved" << std::endl;
-    EXPECT_GE(moved, 18) << name;  // random joints are seldom where the self-motion cannot move them
+    std::cout << "[ redund   ] " << name << ": " << moved << " of 40 moved, " << at_limits << " of " << tried_at_limits
+              << " with joints at a limit" << std::endl;
+    EXPECT_GE(moved, 30) << name;  // random joints are seldom where the self-motion cannot move them
   }
 }
 
@@ -369,6 +398,139 @@ TEST(PathRedundancy, NothingToMoveOrNothingToMoveFor) {
   PathOptions one;
   one.redundancy_gain = 1;
   EXPECT_NO_THROW(one.validate());
+}
+
+/// A backend whose every child is the joints that `answer` gives for its
+/// problem's target: the solver's answer is exactly those joints (errors by
+/// the reference FK), so that the path's own choices can be tested apart from
+/// what the evolutionary search finds.
+class ScriptedBackend : public Backend {
+ public:
+  explicit ScriptedBackend(std::function<Eigen::VectorXd(const Eigen::Isometry3d&)> answer) : answer_(std::move(answer)) {}
+  std::string name() const override { return "threads"; }
+  std::string description() const override { return "scripted"; }
+  void configure(const RobotModel& robot, const KernelConfig& config) override {
+    robot_.emplace(robot);
+    config_ = config;
+  }
+  void load(const std::vector<ProblemSetup>& problems) override {
+    answers_.clear();
+    errors_.clear();
+    for (const ProblemSetup& p : problems) {
+      answers_.push_back(answer_(p.target));
+      const Eigen::Isometry3d T = tool_pose(*robot_, answers_.back());
+      errors_.push_back({static_cast<float>((T.translation() - p.target.translation()).norm() * 1000),
+                         static_cast<float>(orientation_error_deg(T.linear(), p.target.linear(), config_.orientation))});
+    }
+  }
+  void evaluate(const GenerationRequest& request, std::vector<ChildError>& errors) override {
+    errors.clear();
+    for (int slot : request.active)
+      for (size_t c = 0; c < request.children.size(); ++c) errors.push_back(errors_[static_cast<size_t>(slot)]);
+  }
+  std::vector<Eigen::VectorXd> gather_joints(const std::vector<std::pair<int, int>>& slot_child) override {
+    std::vector<Eigen::VectorXd> out;
+    for (const auto& [slot, child] : slot_child) out.push_back(answers_[static_cast<size_t>(slot)]);
+    return out;
+  }
+
+ private:
+  std::function<Eigen::VectorXd(const Eigen::Isometry3d&)> answer_;
+  std::optional<RobotModel> robot_;
+  KernelConfig config_;
+  std::vector<Eigen::VectorXd> answers_;
+  std::vector<ChildError> errors_;
+};
+
+TEST(PathRedundancy, AMoveNeverMakesAJump) {
+  // The solver's answers scripted: joints from far out in their ranges (0.7 of each half range), every joint
+  // moving 0.9 of its allowed step a waypoint, one way or the other. Moving them toward the middle (the whole
+  // way asked for, gain 1) would often make a step a jump; where it would, the answer stays the solver's.
+  const RobotModel r = load_robot("iiwa14");  // limits symmetric about 0
+  SolverOptions so;
+  PathOptions po;
+  po.max_step_rad = 2 * kDeg;
+  po.redundancy_gain = 1;
+  std::mt19937_64 rng(8);
+  int refused = 0, moved = 0;
+  for (int k = 0; k < 4; ++k) {
+    std::vector<Eigen::VectorXd> q(1, Eigen::VectorXd(r.dof()));
+    Eigen::VectorXd delta(r.dof());
+    for (int j = 0; j < r.dof(); ++j) {
+      q[0][j] = 0.7 * (rng() % 2 ? 1.0 : -1.0) * r.joint(j).max;
+      delta[j] = (rng() % 2 ? 0.9 : -0.9) * po.max_step_rad;
+    }
+    for (int i = 1; i < 12; ++i) q.push_back(q.back() + delta);
+    std::vector<Eigen::Isometry3d> targets;
+    for (const auto& x : q) targets.push_back(tool_pose(r, x));
+    const auto script = [&](const Eigen::Isometry3d& T) {  // the segment's joints for that waypoint
+      for (size_t i = 0; i < targets.size(); ++i)
+        if (targets[i].isApprox(T, 1e-12)) return q[i];
+      ADD_FAILURE() << "a target not on the segment";
+      return q[0];
+    };
+    PathSolver path(r, so, [&] { return std::make_unique<ScriptedBackend>(script); }, po);
+    const std::vector<PathPoint> got = path.solve(targets, q.front());
+    Eigen::VectorXd previous = q.front();
+    for (size_t i = 0; i < got.size(); ++i) {
+      ASSERT_TRUE(got[i].result.converged()) << i;
+      // from the previous answer (moved or not), the solver's answer steps `before`, the moved one `after`
+      Solution x{q[i], 0, 0, 1};
+      const bool moves = toward_mid_range(r, so, po, targets[i], x);
+      const double before = largest_step(r, previous, q[i], po).ratio, after = largest_step(r, previous, x.joints, po).ratio;
+      const std::string what = "segment " + std::to_string(k) + " waypoint " + std::to_string(i);
+      if (moves && after > std::max(1.0, before)) {
+        refused += before <= 1;
+        EXPECT_EQ(got[i].result.joints, q[i]) << what << ": the move would make a jump, or a larger one";
+      } else if (moves) {
+        ++moved;
+        EXPECT_EQ(got[i].result.joints, x.joints) << what;
+      } else {
+        EXPECT_EQ(got[i].result.joints, q[i]) << what;
+      }
+      EXPECT_EQ(got[i].continuous, largest_step(r, previous, got[i].result.joints, po).ratio <= 1) << what;
+      if (before <= 1) EXPECT_TRUE(got[i].continuous) << what << ": a continuous answer stays continuous";
+      previous = got[i].result.joints;
+    }
+  }
+  std::cout << "[ redund   ] " << moved << " moves kept, " << refused << " refused as jumps" << std::endl;
+  EXPECT_GT(refused, 0) << "the case this test is for";
+  EXPECT_GT(moved, 0);
+}
+
+TEST(PathRedundancy, PathsOnRandomChainsOnABase) {
+  // random chains on random bases, both D-H conventions, prismatic joints, each orientation mode where the chain
+  // is redundant for it: every answer within the tolerances (reference FK) and the limits, and moved
+  std::mt19937_64 rng(17);
+  const std::vector<std::pair<int, Orientation>> sizes = {{7, Orientation::Full}, {8, Orientation::Full}, {6, Orientation::ZAxis},
+                                                          {5, Orientation::None}};
+  std::set<DhConvention> conventions;
+  for (const auto& [n, o] : sizes)
+    for (int c = 0; c < 3; ++c) {
+      const RobotModel r = test::on_a_base(n, c, rng);
+      conventions.insert(r.convention());
+      SolverOptions so;
+      so.orientation = o;
+      PathOptions none;
+      none.redundancy = Redundancy::None;
+      PathSolver mid(r, so, threads()), least(r, so, threads(), none);
+      const std::vector<Eigen::VectorXd> q = joint_segment(r, rng, 25, 40 * kDeg);
+      std::vector<Eigen::Isometry3d> targets;
+      for (const auto& x : q) targets.push_back(tool_pose(r, x));
+      const auto a = mid.solve(targets, q.front()), b = least.solve(targets, q.front());
+      int differ = 0;
+      for (size_t i = 0; i < a.size(); ++i) {
+        const std::string what = r.name() + " waypoint " + std::to_string(i);
+        ASSERT_TRUE(a[i].result.converged()) << what;
+        const auto [mm, deg] = errors_at(r, a[i].result.joints, targets[i], o);
+        EXPECT_LE(mm, so.tolerance_position_mm) << what;
+        EXPECT_LE(deg, so.tolerance_orientation_deg) << what;
+        EXPECT_TRUE(r.within_limits(a[i].result.joints, 1e-9)) << what;
+        differ += a[i].result.joints != b[i].result.joints;
+      }
+      EXPECT_GT(differ, 0) << r.name() << ": mid-range moved some answers";
+    }
+  EXPECT_EQ(conventions.size(), 2u) << "both D-H conventions";
 }
 
 TEST(PathRedundancy, ACyclicPathRepeatsItself) {

@@ -82,15 +82,6 @@ std::string robot_file(const RobotModel& r, bool mm, bool deg) {
   return s.str();
 }
 
-/// Chain c of n joints on a base drawn from rng: frame 0 up to 1 m away, turned any way.
-RobotModel on_a_base(int n, int c, std::mt19937_64& rng) {
-  const RobotModel r = bench::random_chain(kRandomChainSeed, n, c);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const Eigen::Isometry3d base = pose_from_xyz_zyx(Eigen::Vector3d(u(rng), u(rng), u(rng)),
-                                                   Eigen::Vector3d(u(rng) * M_PI, u(rng) * M_PI / 2, u(rng) * M_PI));
-  return RobotModel(r.name() + "-on-a-base", r.convention(), r.declared_units(), r.joints(), r.home(), r.T_flange_tool(), base);
-}
-
 TEST(RandomChains, RobotFilesInEveryUnitGiveTheSameChain) {
   for (int n : {1, 3, 6, 7, 11}) {
     for (int c = 0; c < 6; ++c) {
@@ -131,7 +122,7 @@ TEST(RandomChains, ABaseMovesTheWholeChainRigidly) {
   for (int n : {1, 2, 4, 6, 7, 9}) {
     for (int c = 0; c < 4; ++c) {
       const RobotModel plain = bench::random_chain(kRandomChainSeed, n, c);
-      const RobotModel r = on_a_base(n, c, rng);
+      const RobotModel r = test::on_a_base(n, c, rng);
       ASSERT_TRUE(r.has_base());
       ASSERT_FALSE(plain.has_base());
       const Eigen::Isometry3d& B = r.T_base_0();

@@ -128,44 +128,78 @@ bool toward_mid_range(const RobotModel& robot, const SolverOptions& o, const Pat
                       Solution& s) {
   const int n = robot.dof(), rows = task_rows(o.orientation);
   if (p.redundancy != Redundancy::MidRange || n <= rows) return false;
+  // the limits the solver keeps: without joint_limits, the prismatic joints' only
+  const auto limited = [&](int j) {
+    const Joint& jt = robot.joint(j);
+    return jt.limited && jt.max > jt.min && (o.joint_limits || jt.type == JointType::Prismatic);
+  };
   // Each joint measured in half its range (limited), or in its allowed step: the
   // pull -gain * u toward the middle, u = (q - middle) / half range.
   Eigen::VectorXd scale(n), pull = Eigen::VectorXd::Zero(n);
-  bool limited = false;
+  bool any = false;
   for (int j = 0; j < n; ++j) {
     const Joint& jt = robot.joint(j);
-    const double half = 0.5 * (jt.max - jt.min);
-    scale[j] = jt.limited && half > 0 ? half : allowed_step(robot, j, p);
-    if (jt.limited && half > 0) {
-      pull[j] = -p.redundancy_gain * (s.joints[j] - 0.5 * (jt.max + jt.min)) / half;
-      limited = true;
+    scale[j] = limited(j) ? 0.5 * (jt.max - jt.min) : allowed_step(robot, j, p);
+    if (limited(j)) {
+      pull[j] = -p.redundancy_gain * (s.joints[j] - 0.5 * (jt.max + jt.min)) / scale[j];
+      any = true;
     }
   }
-  if (!limited) return false;
+  if (!any) return false;
+  // a step moves no joint more than `most` of its allowed step
+  const auto cap = [&](Eigen::VectorXd& du, const Eigen::VectorXd& unit, double most) {
+    double worst = 0;
+    for (int j = 0; j < n; ++j) worst = std::max(worst, std::abs(unit[j] * du[j]) / allowed_step(robot, j, p));
+    if (worst > most) du *= most / worst;
+  };
   Eigen::VectorXd q = s.joints;
   TaskVector e;
   TaskMatrix A;
   double mm = 0, deg = 0;
   // The first step moves along the null space and corrects the pose; the
-  // others correct it, until it is as close as the solver's answer was.
+  // others correct it, until it is as close as the solver's answer was. A
+  // joint that a step would take past a limit is held where it is (its column
+  // zero) and the step taken again without it, so that the others make up for
+  // it: gradient projection with the joints at their limits set aside.
   for (int it = 0; it <= 4; ++it) {
     std::tie(mm, deg) = task(robot, q, target, o.orientation, e, A);
     if (it == 4 || (it > 0 && mm <= s.position_error_mm && deg <= s.orientation_error_deg)) break;
-    const TaskMatrix Au = A * scale.asDiagonal();
-    const Eigen::LDLT<TaskSquare> f(Au * Au.transpose() + 1e-12 * TaskSquare::Identity(rows, rows));
-    Eigen::VectorXd du = Au.transpose() * f.solve(e);
-    if (it == 0) {
-      Eigen::VectorXd null = pull - Au.transpose() * f.solve(Au * pull);  // (I - Au^+ Au) pull
-      double worst = 0;  // no joint more than half its allowed step
-      for (int j = 0; j < n; ++j) worst = std::max(worst, std::abs(scale[j] * null[j]) / allowed_step(robot, j, p));
-      if (worst > 0.5) null *= 0.5 / worst;
-      du += null;
+    Eigen::VectorXd du;
+    for (int pass = 0;; ++pass) {
+      const TaskMatrix Au = A * scale.asDiagonal();
+      const Eigen::LDLT<TaskSquare> f(Au * Au.transpose() + 1e-9 * TaskSquare::Identity(rows, rows));
+      du = Au.transpose() * f.solve(e);
+      cap(du, scale, 0.25);
+      if (it == 0) {
+        const Eigen::VectorXd z = (scale.array() > 0).select(pull, 0.0);
+        Eigen::VectorXd null = z - Au.transpose() * f.solve(Au * z);  // (I - Au^+ Au) z
+        cap(null, scale, 0.25);
+        du += null;
+      }
+      bool held = false;
+      for (int j = 0; j < n; ++j)
+        if (limited(j) && scale[j] > 0) {
+          const double x = q[j] + scale[j] * du[j];
+          if (x < robot.joint(j).min || x > robot.joint(j).max) scale[j] = 0, held = true;
+        }
+      if (!held || pass == n) break;
     }
     q += scale.cwiseProduct(du);
     for (int j = 0; j < n; ++j)
-      if (robot.joint(j).limited) q[j] = std::clamp(q[j], robot.joint(j).min, robot.joint(j).max);
+      if (limited(j)) q[j] = std::clamp(q[j], robot.joint(j).min, robot.joint(j).max);
   }
-  if (!(mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg)) return false;
+  // kept: within the tolerances, as close as the solver's answer (or within 1e-6 mm and deg of the
+  // target), no joint more than half its allowed step from the answer, and nearer the middle
+  const auto cost = [&](const Eigen::VectorXd& x) {
+    double c = 0;
+    for (int j = 0; j < n; ++j)
+      if (limited(j)) c += std::pow((x[j] - 0.5 * (robot.joint(j).max + robot.joint(j).min)) / (0.5 * (robot.joint(j).max - robot.joint(j).min)), 2);
+    return c;
+  };
+  const bool close = mm <= std::max(s.position_error_mm, 1e-6) && deg <= std::max(s.orientation_error_deg, 1e-6);
+  if (!(mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg) || !close ||
+      largest_step(robot, s.joints, q, p).ratio > 0.5 || !(cost(q) < cost(s.joints)))
+    return false;
   s.joints = q;
   s.position_error_mm = mm;
   s.orientation_error_deg = deg;
@@ -298,9 +332,9 @@ PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
   }
   std::rotate(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(chosen), candidates.begin() + static_cast<std::ptrdiff_t>(chosen) + 1);
   if (Solution moved = candidates[0]; toward_mid_range(robot, m.main.options(), m.path, waypoint, moved)) {
-    // kept unless it turns a continuous step into a jump
+    // kept unless it turns a continuous step into a jump, or makes a jump larger
     const Step st = m.measured ? largest_step(robot, m.previous, moved.joints, m.path) : Step{};
-    if (!m.measured || st.ratio <= 1.0 || !pt.continuous) {
+    if (!m.measured || st.ratio <= std::max(1.0, pt.step.ratio)) {
       candidates[0] = std::move(moved);
       if (m.measured) pt.step = st;
       pt.continuous = !m.measured || st.ratio <= 1.0;

@@ -38,8 +38,10 @@ enum class Redundancy {
   /// task Jacobian's null space: the same pose) toward the middle of the
   /// limited joints' ranges (Liegeois' gradient projection), and the pose
   /// corrected back onto the target by Newton steps of the reference
-  /// kinematics. Kept only where the reference FK finds it within both
-  /// tolerances and the limits; else the solver's answer stands.
+  /// kinematics (toward_mid_range). Kept where it stays continuous (or makes
+  /// a jump no larger); else the solver's answer stands. A local rule: it
+  /// keeps cyclic paths repeatable and joints off their limits, but it can
+  /// steer a path toward a jump later that the least motion would not meet.
   MidRange,
 };
 
@@ -72,9 +74,10 @@ struct Step {
 
 struct PathPoint {
   /// The answer (joints SI; generations of both solves where searched).
-  /// Converged: `solutions` holds the candidates, the answer first, then the
-  /// plain solve's answer (where the search's won) and the search's others,
-  /// each unwound by whole turns as the answer is.
+  /// Converged: `solutions` holds the candidates, the answer first (as moved
+  /// by Redundancy::MidRange), then the plain solve's answer (where the
+  /// search's won) and the search's others, each unwound by whole turns as
+  /// the answer is.
   Result result;
   /// Converged, and no joint moved more than its allowed step from the
   /// previous converged answer (or the start given to restart()).
@@ -145,12 +148,20 @@ void unwind_turns(const RobotModel& robot, const SolverOptions& options, const E
 
 /// What PathSolver does with Redundancy::MidRange to each waypoint's answer:
 /// `solution` moved along the self-motion of the task (`options.orientation`)
-/// toward the middle of its limited joints' ranges by `path.redundancy_gain`
-/// of the way (no joint more than half its allowed step), then corrected onto
-/// `target` by Newton steps. Returns whether it moved: the moved joints are
-/// kept, with the reference FK's errors, only within both tolerances and the
-/// limits. A task without redundancy (6 joints, the whole pose) or a robot
-/// without limited joints does not move.
+/// toward the middle of its limited joints' ranges (the limits the solver
+/// keeps: revolute ones only with `options.joint_limits`) by
+/// `path.redundancy_gain` of the way, then corrected onto `target` by up to
+/// four Newton steps of the reference kinematics (each step at most a quarter
+/// of a joint's allowed step; a joint a step would take past a limit is held
+/// and the step taken without it). Returns whether it moved: the moved joints
+/// are kept, with the reference FK's errors, only where they are within both
+/// tolerances and the limits, as close to the target as the solution was (or
+/// within 1e-6 mm and deg), nearer the middle of the limits (the sum of
+/// squares in half ranges), and no joint more than half its allowed step from
+/// the solution. A task without redundancy (6 joints, the whole pose) or a
+/// robot without limited joints does not move. It takes five evaluations of
+/// the reference kinematics at most (a few microseconds), outside the solver's
+/// time limit.
 bool toward_mid_range(const RobotModel& robot, const SolverOptions& options, const PathOptions& path, const Eigen::Isometry3d& target,
                       Solution& solution);
 
