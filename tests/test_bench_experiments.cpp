@@ -235,16 +235,21 @@ TEST(BenchChains, EverySizeToleranceAndSolverCountsEveryTarget) {
 
 // Closed loops: a 7-joint arm pulled toward the middle of its limits repeats
 // its joints lap after lap; the least motion's drift is measured the same way.
-TEST(BenchPath, LoopsMeasureTheLastLapsDrift) {
+/// The path bench on one robot, quietly: one segment of 3 waypoints and `loops` loops of `laps` x `lap_waypoints`.
+std::vector<eb::PathRow> small_path_run(const std::string& robot, int loops, int laps, int lap_waypoints) {
   eb::PathConfig c;
-  c.robots = {"iiwa14"};
+  c.robots = {robot};
   c.paths = 1;
   c.waypoints = 3;
-  c.loops = 2;
-  c.laps = 4;
-  c.lap_waypoints = 30;
+  c.loops = loops;
+  c.laps = laps;
+  c.lap_waypoints = lap_waypoints;
   eb::Progress::set_quiet(true);
-  const auto rows = eb::run_path(c);
+  return eb::run_path(c);
+}
+
+TEST(BenchPath, LoopsMeasureTheLastLapsDrift) {
+  const auto rows = small_path_run("iiwa14", 2, 4, 30);
   int seen = 0;
   for (const auto& r : rows) {
     if (r.kind != "loops") {
@@ -273,15 +278,7 @@ TEST(BenchCsv, TextWithCommasOrQuotesIsQuoted) {
   EXPECT_EQ(eb::csv_text("KDL LMA, random restarts"), "\"KDL LMA, random restarts\"");
   EXPECT_EQ(eb::csv_text("say \"hi\""), "\"say \"\"hi\"\"\"");
   EXPECT_EQ(eb::csv_text("two\nlines"), "\"two\nlines\"");
-  eb::PathConfig c;
-  c.robots = {"scara"};
-  c.paths = 1;
-  c.waypoints = 3;
-  c.loops = 1;
-  c.laps = 2;
-  c.lap_waypoints = 4;
-  eb::Progress::set_quiet(true);
-  const auto rows = eb::run_path(c);
+  const auto rows = small_path_run("scara", 1, 2, 4);
   expect_rectangular_csv(eb::path_csv(rows), rows.size());
   eb::PeersConfig p;  // "evoik threads, all cores" and the throughput notes
   p.robots = {"scara"};
