@@ -365,6 +365,7 @@ TEST(CApi, BadPathsWriteNothing) {
   EXPECT_TRUE(create_fails("panda", "{\"max-step-length\": -1}", "--max-step-length: expected a finite length above 0 (m), found -1"));
   EXPECT_TRUE(create_fails("puma560", "{\"search-solutions\": 1}", "--search-solutions"));
   EXPECT_TRUE(create_fails("puma560", "{\"redundancy\": 1}", "options: redundancy: expected a string"));
+  EXPECT_TRUE(create_fails("puma560", "{\"max-step-angle\": 5e-324}", "--max-step-angle: expected a finite angle above 0 (deg)"));
   CSolver s = make("puma560", nullptr);
   ASSERT_TRUE(s);
   const RobotModel r = load_catalog_robot("puma560");
@@ -384,6 +385,9 @@ TEST(CApi, BadPathsWriteNothing) {
   out[0] = 10.0;
   EXPECT_TRUE(fails(evoik_path(s.get(), 4, poses.data(), out.data(), q.data(), status.data(), nullptr, nullptr, nullptr, nullptr, nullptr),
                     EVOIK_BAD_INPUT, "start: expected q1 within [-2.79253, 2.79253] rad, found 10"));
+  EXPECT_TRUE(fails(evoik_path(s.get(), 0, nullptr, out.data(), nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr),
+                    EVOIK_BAD_INPUT, "start: expected q1 within"))
+      << "a bad start with no waypoints";
   EXPECT_TRUE(fails(evoik_path(s.get(), 4, nullptr, nullptr, q.data(), nullptr, nullptr, nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
                     "waypoints: expected a pointer"));
   EXPECT_TRUE(fails(evoik_path(s.get(), 4, poses.data(), nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr),
@@ -620,30 +624,45 @@ TEST(CApi, OpenClBackend) {
   EXPECT_TRUE(create_fails("panda", "{\"backend\": \"opencl\", \"device\": \"no-such-device\"}", "no-such-device", EVOIK_NO_DEVICE));
 }
 
-// evoik_path on an OpenCL solver: the path solver's backends are OpenCL's too.
+// evoik_path on an OpenCL solver: the path solver's backends, its search's
+// too, are OpenCL's on the solver's device: PathSolver's answers on OpenCL bit
+// for bit (float kernels; the threads backend's double answers differ).
 TEST(CApi, PathOnOpenCl) {
   EVOIK_NEED_OPENCL();
-  CSolver s = make("puma560", "{\"backend\": \"opencl\"}");
+  CSolver s = make("puma560", "{\"backend\": \"opencl\", \"max-step-angle\": 0.2, \"search-solutions\": 3, \"solution-generations\": 20}");
   ASSERT_TRUE(s);
   const RobotModel r = load_catalog_robot("puma560");
   Eigen::VectorXd first;
-  const auto [poses, back] = segment_waypoints(r, 6, 3, &first);
-  std::vector<double> q(6 * 6);
-  std::vector<int> status(6), cont(6);
-  ASSERT_EQ(evoik_path(s.get(), 6, poses.data(), first.data(), q.data(), status.data(), cont.data(), nullptr, nullptr, nullptr, nullptr),
+  const auto [poses, back] = segment_waypoints(r, 8, 3, &first);
+  std::vector<double> q(8 * 6);
+  std::vector<int> status(8), cont(8), searched(8), gens(8);
+  ASSERT_EQ(evoik_path(s.get(), 8, poses.data(), first.data(), q.data(), status.data(), cont.data(), searched.data(), gens.data(), nullptr,
+                       nullptr),
             EVOIK_OK)
       << evoik_last_error();
   SolverOptions o;
   o.precision = Precision::Float;
-  for (int i = 0; i < 6; ++i) {
+  PathOptions po;
+  po.max_step_rad = 0.2 * M_PI / 180;
+  po.search_solutions = 3;
+  po.search_generations = 20;
+  const OpenClOptions device{std::to_string(test::opencl_device()->index)};
+  PathSolver cl(r, o, [&] { return make_opencl_backend(device); }, po);
+  const std::vector<PathPoint> want = cl.solve(back, first);
+  int searches = 0;
+  for (int i = 0; i < 8; ++i) {
     const auto k = static_cast<size_t>(i);
     EXPECT_EQ(status[k], EVOIK_CONVERGED) << i;
-    EXPECT_EQ(cont[k], 1) << i;
+    EXPECT_EQ(Eigen::Map<const Eigen::VectorXd>(q.data() + 6 * i, 6), want[k].result.joints) << "waypoint " << i;
+    EXPECT_EQ(searched[k], want[k].searched ? 1 : 0) << i;
+    EXPECT_EQ(gens[k], want[k].result.generations) << i;
+    searches += searched[k];
     Result res;
     res.status = Status::Converged;
     res.joints = Eigen::Map<const Eigen::VectorXd>(q.data() + 6 * i, 6);
     EXPECT_TRUE(test::solved(r, res, back[k], o, 1e-3, 1e-6)) << "reference FK, waypoint " << i;
   }
+  EXPECT_GT(searches, 0) << "steps of 0.2 deg: the search ran, on its own OpenCL backend";
 }
 
 // One solver per thread, as the header says: two threads building the same

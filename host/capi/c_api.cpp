@@ -289,7 +289,9 @@ int evoik_solver_create(evoik_solver** solver, const char* robot, const char* op
     // evoik_path's backends: the kind the flags gave this one (auto's choice), on the same device
     if (backend->name() == "opencl") {
 #if EVOIK_HAS_OPENCL
-      s->make_backend = [device = flags.device] {
+      // the device this solver's backend took, by its index (not the flag's text, which an
+      // empty value or $EVOIK_DEVICE could later resolve to another device)
+      s->make_backend = [device = std::to_string(dynamic_cast<const evoik::OpenClBackend&>(*backend).device().index)] {
         evoik::OpenClOptions c;
         c.device = device;
         return evoik::make_opencl_backend(c);
@@ -432,21 +434,21 @@ int evoik_path(evoik_solver* solver, size_t count, const double* waypoints, cons
                int* continuous, int* searched, int* generations, double* position_error_mm, double* orientation_error_deg) {
   return guarded([&] {
     evoik::Solver& s = solver_of(solver);
-    if (count == 0) return;
-    require(waypoints, "waypoints");
-    require(joints, "joints");
     const evoik::RobotModel& r = s.robot();
     const auto n = static_cast<std::size_t>(r.dof());
-    check_count(count, std::max<std::size_t>(7, n));
-    if (count - 1 > std::numeric_limits<std::uint32_t>::max())
-      throw InputError("count: expected at most 2^32 waypoints (waypoint k is problem id k), found " + std::to_string(count));
-    // bad input writes nothing: every waypoint and the start checked first
-    for (std::size_t i = 0; i < count; ++i) (void)target_pose(waypoints + 7 * i, "waypoint " + std::to_string(i) + ": ");
+    // bad input writes nothing: the start and every waypoint checked first
     Eigen::VectorXd q0;
     if (start) {
       q0 = Eigen::Map<const Eigen::VectorXd>(start, static_cast<Eigen::Index>(n));
       if (const std::string why = evoik::cli::limits_violation(r, q0, false, true); !why.empty()) throw InputError("start: " + why);
     }
+    if (count == 0) return;
+    require(waypoints, "waypoints");
+    require(joints, "joints");
+    check_count(count, std::max<std::size_t>(7, n));
+    if (count - 1 > std::numeric_limits<std::uint32_t>::max())
+      throw InputError("count: expected at most 2^32 waypoints (waypoint k is problem id k), found " + std::to_string(count));
+    for (std::size_t i = 0; i < count; ++i) (void)target_pose(waypoints + 7 * i, "waypoint " + std::to_string(i) + ": ");
     if (!solver->path) {
       if (!solver->make_backend) throw evoik::DeviceError("evoik_path: this build has no OpenCL backend");
       solver->path = std::make_unique<evoik::PathSolver>(r, s.options(), solver->make_backend, solver->path_options);

@@ -407,12 +407,12 @@ PathOptions PathFlags::options(const RobotModel& robot, const SolverOptions& sol
   PathOptions p;
   const Units u = robot.declared_units();
   if (angle_opt_ && angle_opt_->count() > 0) {
-    if (!(max_step_angle > 0) || !std::isfinite(max_step_angle * u.radians_per_unit()))
+    if (!(max_step_angle * u.radians_per_unit() > 0) || !std::isfinite(max_step_angle * u.radians_per_unit()))
       throw InputError("--max-step-angle: expected a finite angle above 0 (" + u.angle_name() + "), found " + number_text(max_step_angle));
     p.max_step_rad = max_step_angle * u.radians_per_unit();
   }
   if (length_opt_ && length_opt_->count() > 0) {
-    if (!(max_step_length > 0) || !std::isfinite(max_step_length * u.metres_per_unit()))
+    if (!(max_step_length * u.metres_per_unit() > 0) || !std::isfinite(max_step_length * u.metres_per_unit()))
       throw InputError("--max-step-length: expected a finite length above 0 (" + u.length_name() + "), found " + number_text(max_step_length));
     p.max_step_m = max_step_length * u.metres_per_unit();
   }
@@ -425,6 +425,7 @@ PathOptions PathFlags::options(const RobotModel& robot, const SolverOptions& sol
       throw InputError("--redundancy-gain: expected a fraction above 0 and at most 1, found " + number_text(redundancy_gain));
     p.redundancy_gain = redundancy_gain;
   }
+  p.validate();  // what the flags cannot give: the search's generations (SolverFlags checks them)
   return p;
 }
 

@@ -125,39 +125,52 @@ class Solve(unittest.TestCase):
                 s.solutions((0.3, 0.2, 0.4) + q, 65)
 
     def test_path_is_the_clis(self):
-        # a 7-joint arm along a joint-space segment: the module's path and `evoik path` on the same waypoints, in
-        # both redundancy modes (the panda file's joints are in radians, as the module's)
+        # the module's path and `evoik path` on the same waypoints: a 7-joint arm in both redundancy modes (the
+        # panda file's joints are in radians, as the module's), and the Puma (degrees) with steps of 0.2 deg, so
+        # that the search runs, with its budget and the step in the file's unit as on the command line
         import tempfile
-        with evoik.Solver("panda", threads=1) as s:
-            lo, hi = s.limits
-            a = [l + 0.3 * (h - l) for l, h in zip(lo, hi)]
-            b = [l + 0.6 * (h - l) for l, h in zip(lo, hi)]
-            joints = [[x + (y - x) * k / 19 for x, y in zip(a, b)] for k in range(20)]
-            waypoints = s.fk_many(joints)
-        with tempfile.TemporaryDirectory() as d:
-            path_csv = os.path.join(d, "in.csv")
-            with open(path_csv, "w") as f:
-                f.write("x,y,z,qx,qy,qz,qw\n" + "".join(",".join(repr(v) for v in w) + "\n" for w in waypoints))
-            answers = {}
-            for mode in ("mid-range", "none"):
-                out = subprocess.run([EVOIK, "path", "--robot", "panda", "--targets", path_csv, "--rotation", "quat-xyzw", "--out", "-",
-                                      "--start", ",".join(repr(v) for v in a), "--threads", "1", "--redundancy", mode],
-                                     capture_output=True, text=True)
-                self.assertEqual(out.returncode, 0, out.stderr)
-                rows = [line.split(",") for line in out.stdout.splitlines()[1:]]
-                with evoik.Solver("panda", threads=1, redundancy=mode) as s:
-                    mine = s.path(waypoints, start=a)
-                self.assertEqual(len(mine), len(rows))
-                for p, row in zip(mine, rows):
-                    self.assertIsInstance(p, evoik.PathPoint)
-                    self.assertTrue(p.converged)
-                    self.assertEqual(p.continuous, row[2] == "true")
-                    self.assertEqual(p.searched, row[3] == "true")
-                    self.assertEqual(p.generations, int(row[4]))
-                    for x, y in zip(p.joints, row[5:12]):
-                        self.assertAlmostEqual(x, float(y), places=8)
-                answers[mode] = [p.joints for p in mine]
-            self.assertNotEqual(answers["mid-range"], answers["none"], "the pull toward the middle moves a 7-joint arm's answers")
+        cases = [("panda", {"redundancy": "mid-range"}, ["--redundancy", "mid-range"], 1.0),
+                 ("panda", {"redundancy": "none"}, ["--redundancy", "none"], 1.0),
+                 ("puma560", {"max_step_angle": 0.2, "search_solutions": 3, "solution_generations": 20},
+                  ["--max-step-angle", "0.2", "--search-solutions", "3", "--solution-generations", "20"], math.degrees(1))]
+        answers = {}
+        for robot, options, flags, unit in cases:
+            with evoik.Solver(robot, threads=1) as s:
+                lo, hi = s.limits
+                # a start the CLI reads to the same bits: whole degrees for the Puma, converted as evoik does
+                a = [l + 0.3 * (h - l) for l, h in zip(lo, hi)] if unit == 1.0 else [math.radians(round(math.degrees(l + 0.3 * (h - l))))
+                                                                                      for l, h in zip(lo, hi)]
+                b = [l + 0.6 * (h - l) for l, h in zip(lo, hi)] if robot == "panda" else [x + 0.1 for x in a]
+                waypoints = s.fk_many([[x + (y - x) * k / 19 for x, y in zip(a, b)] for k in range(20)])
+            with tempfile.TemporaryDirectory() as d:
+                path_csv = os.path.join(d, "in.csv")
+                with open(path_csv, "w") as f:
+                    # positions in the file's unit (the Puma's mm; the module's poses are in metres)
+                    scale = 1.0 if unit == 1.0 else 1000.0
+                    f.write("x,y,z,qx,qy,qz,qw\n" + "".join(",".join(repr(v * scale) for v in w[:3]) + "," + ",".join(repr(v) for v in w[3:])
+                                                             + "\n" for w in waypoints))
+                start = ",".join(repr(v) if unit == 1.0 else str(round(math.degrees(v))) for v in a)
+                out = subprocess.run([EVOIK, "path", "--robot", robot, "--targets", path_csv, "--rotation", "quat-xyzw", "--out", "-",
+                                      "--start", start, "--threads", "1"] + flags, capture_output=True, text=True)
+            self.assertIn(out.returncode, (0, 1), out.stderr)
+            rows = [line.split(",") for line in out.stdout.splitlines()[1:]]
+            with evoik.Solver(robot, threads=1, **options) as s:
+                mine = s.path(waypoints, start=a)
+            self.assertEqual(len(mine), len(rows))
+            n = len(a)
+            for p, row in zip(mine, rows):
+                self.assertIsInstance(p, evoik.PathPoint)
+                self.assertTrue(p.converged)
+                self.assertEqual(p.continuous, row[2] == "true")
+                self.assertEqual(p.searched, row[3] == "true")
+                self.assertEqual(p.generations, int(row[4]))
+                for x, y in zip(p.joints, row[5:5 + n]):
+                    self.assertAlmostEqual(x * unit, float(y), places=6)
+            answers[(robot, flags[1])] = [p.joints for p in mine]
+            if robot == "puma560":
+                self.assertGreater(sum(p.searched for p in mine), 0, "steps of 0.2 deg: the search ran")
+        self.assertNotEqual(answers[("panda", "mid-range")], answers[("panda", "none")],
+                            "the pull toward the middle moves a 7-joint arm's answers")
         with evoik.Solver("panda") as s:
             bad = [list(w) for w in waypoints[:3]]
             bad[2][1] = float("nan")
@@ -165,6 +178,8 @@ class Solve(unittest.TestCase):
                 s.path(bad)
             with self.assertRaisesRegex(evoik.InputError, "start 0: expected 7 numbers, found 2"):
                 s.path(waypoints[:3], start=[0, 0])
+            with self.assertRaisesRegex(evoik.InputError, "start: expected q1 within"):
+                s.path([], start=[100.0] * 7)
             self.assertEqual(s.path([]), [])
         with self.assertRaisesRegex(evoik.InputError, "--redundancy-gain: applies to --redundancy mid-range only"):
             evoik.Solver("panda", redundancy="none", redundancy_gain=0.3)

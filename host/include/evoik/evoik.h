@@ -21,8 +21,10 @@
  *
  * A solver is not safe to use from two threads at once; make one per thread
  * (each has its own backend: give each "threads": 1, or N solvers start N
- * times the cores in workers), or let one solve a batch: the batch is what
- * runs in parallel (on the threads backend's workers, or on an OpenCL device).
+ * times the cores in workers; a solver that has run evoik_path holds two
+ * more backends, the path's and its search's, of the same kind), or let one
+ * solve a batch: the batch is what runs in parallel (on the threads backend's
+ * workers, or on an OpenCL device).
  * A call runs to its end: there is no cancelling a batch (bound it with
  * "max-generations", or solve it in smaller calls).
  */
@@ -87,9 +89,10 @@ EVOIK_C_EXPORT int evoik_api_version(void);
  * number or a string of digits: above 2^53 a string, which JavaScript and
  * MATLAB numbers cannot hold exactly), "orientation" ("full" | "z-axis" |
  * "none"), "ignore-limits" (true | false), "time-limit-ms" (solves of one
- * target only), and for evoik_solutions only "solution-generations",
- * "solution-separation" and "order" ("found" | "nearest" | "manipulability" |
- * "isotropy"), and for evoik_path only evoik path's flags: "max-step-angle"
+ * target only; evoik_path: each waypoint's), "solution-generations" and
+ * "solution-separation" (for evoik_solutions, and evoik_path's search where a
+ * joint jumps), "order" ("found" | "nearest" | "manipulability" | "isotropy";
+ * for evoik_solutions only), and for evoik_path only evoik path's flags: "max-step-angle"
  * and "max-step-length" (in the robot file's angle and length units, as on
  * the command line: 30 deg and 100 mm by default), "search-solutions" (2 to
  * 64), "redundancy" ("mid-range" | "none") and "redundancy-gain" (0 to 1).
@@ -181,7 +184,10 @@ EVOIK_C_EXPORT int evoik_solutions(evoik_solver* solver, const double* target, c
  * from the previous converged answer or the start; 0 otherwise), searched
  * (1 where the search ran), generations (of both solves where searched),
  * position_error_mm, orientation_error_deg: count values each, or NULL.
- * Every waypoint and the start are checked first (bad input writes nothing).
+ * The start and every waypoint are checked first (bad input writes nothing,
+ * and is bad input with count 0 too); a device that fails part-way
+ * (EVOIK_NO_DEVICE, EVOIK_INTERNAL: the search's backend is made at the first
+ * jump) leaves the waypoints before it written.
  * Returns EVOIK_OK when every waypoint was solved, converged or not.
  * API version 3.
  */
