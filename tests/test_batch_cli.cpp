@@ -92,8 +92,8 @@ TEST(BatchCliRotation, QuaternionRowsInBothOrders) {
   EXPECT_EQ(rb[3][1], "invalid");
   EXPECT_EQ(ra[8][1], "invalid");
   EXPECT_NE(a.err.find("xyzw.csv:9: expected q6 within [-266, 266], found 500"), std::string::npos) << a;
-  EXPECT_EQ(ra[6][2], "1") << "row 5 starts at its answer";
-  for (int j = 0; j < 6; ++j) EXPECT_NEAR(std::stod(ra[6][static_cast<size_t>(3 + j)]), known[j], 1e-6) << "q" << j + 1;
+  EXPECT_EQ(ra[6][2], "0") << "row 5 starts at its answer: the start itself, in generation 0";
+  for (int j = 0; j < 6; ++j) EXPECT_NEAR(std::stod(ra[6][static_cast<size_t>(3 + j)]), known[j], 1e-9) << "q" << j + 1;
   for (size_t i = 1; i < ra.size() - 1; ++i) {
     if (i == 3) continue;
     EXPECT_EQ(ra[i], rb[i]) << "row " << i - 1 << ": the same quaternion in either order";

@@ -442,6 +442,26 @@ GenerationsOut three_generations(Backend& b, const RobotModel& r, const KernelCo
 // in OpenCL vector types (CPU devices, PoCL), from one source: the same
 // arithmetic per lane, so the same bits, with lanes mixing restarts and steps
 // and the last group part empty.
+// A start that meets its target is the answer on OpenCL too (checked on the host, in double), beside evolved problems.
+TEST(OpenClSolver, AStartAtItsTargetIsTheAnswer) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel r = load_catalog_robot("panda");
+  std::mt19937_64 rng(43);
+  std::vector<ProblemSetup> batch;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::VectorXd q = test::random_joints(r, rng);
+    batch.push_back({static_cast<std::uint32_t>(i), tool_pose(r, q), i < 2 ? q : r.home()});
+  }
+  SolverOptions o;
+  o.precision = Precision::Float;
+  const std::vector<Result> cl = Solver(r, o, make_opencl_backend()).solve_batch(batch);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(cl[static_cast<size_t>(i)].generations, 0) << i;
+    EXPECT_EQ(cl[static_cast<size_t>(i)].joints, r.normalized(batch[static_cast<size_t>(i)].start)) << i;
+  }
+  for (int i = 2; i < 4; ++i) EXPECT_TRUE(test::solved(r, cl[static_cast<size_t>(i)], batch[static_cast<size_t>(i)].target, o)) << i;
+}
+
 TEST(OpenClLanes, VectorKernelGivesTheScalarKernelsBits) {
   EVOIK_NEED_OPENCL();
   struct Case {

@@ -260,7 +260,8 @@ TEST(PathCli, TimeLimitPerWaypoint) {
   const auto out = read_csv(dir / "out.csv");
   ASSERT_EQ(out.size(), rows.size() + 1);
   int converged = 0;
-  for (size_t i = 1; i < out.size(); ++i) {
+  EXPECT_EQ(out[1][4], "0") << "the first waypoint is the start's pose: the start, in generation 0";
+  for (size_t i = 2; i < out.size(); ++i) {
     const int generations = std::stoi(out[i][4]);
     EXPECT_EQ(generations, out[i][3] == "true" ? 2 : 1) << "row " << i - 1 << " searched " << out[i][3];
     converged += out[i][1] == "true";
@@ -283,7 +284,7 @@ TEST(PathCli, TimeLimitPerWaypoint) {
   ASSERT_EQ(jumps.size(), rows.size() + 1) << s;
   for (size_t i = 1; i < jumps.size(); ++i) {
     EXPECT_EQ(jumps[i][3], "false") << "row " << i - 1 << ": no time left to search";
-    EXPECT_EQ(jumps[i][4], "1") << "row " << i - 1;
+    EXPECT_EQ(jumps[i][4], i == 1 ? "0" : "1") << "row " << i - 1;
   }
   // a search that would run a million generations (64 solutions of a 6-joint arm, which has 8 at most) ends with the
   // waypoint's 20 ms; without the limit each would take seconds

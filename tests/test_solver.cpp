@@ -281,6 +281,49 @@ TEST(Solver, SameProblemIdSameAnswerInAnyBatch) {
   EXPECT_EQ(alone.joints, inside.joints);
 }
 
+// A start that already meets its target is the answer, in generation 0: the
+// start's own joints (continuous ones in -pi..pi), its reference errors, on
+// every robot; the other problems of the batch as they are alone; several
+// solutions are still searched for.
+TEST(Solver, AStartAtItsTargetIsTheAnswer) {
+  for (const std::string& name : catalog_names()) {
+    const RobotModel r = load_catalog_robot(name);
+    std::mt19937_64 rng(41);
+    SolverOptions o;
+    Solver solver(r, o, make_threads_backend(2));
+    std::vector<ProblemSetup> batch;
+    for (int i = 0; i < 6; ++i) {
+      const Eigen::VectorXd q = random_joints(r, rng);
+      Eigen::Isometry3d target = tool_pose(r, q);
+      if (i % 2) target.translation() += Eigen::Vector3d(0.0004, 0, 0);  // 0.4 mm off: within the 1 mm tolerance
+      batch.push_back({static_cast<std::uint32_t>(i), target, i < 4 ? q : r.home()});
+    }
+    const std::vector<Result> got = solver.solve_batch(batch);
+    for (int i = 0; i < 4; ++i) {
+      const Result& x = got[static_cast<size_t>(i)];
+      EXPECT_TRUE(x.converged()) << name << " " << i;
+      EXPECT_EQ(x.generations, 0) << name << " " << i;
+      EXPECT_EQ(x.joints, r.normalized(batch[static_cast<size_t>(i)].start)) << name << " " << i << ": the start itself";
+      const Eigen::Isometry3d T = tool_pose(r, x.joints);
+      EXPECT_NEAR(x.position_error_mm, (T.translation() - batch[static_cast<size_t>(i)].target.translation()).norm() * 1000, 1e-9);
+      EXPECT_NEAR(x.orientation_error_deg, rotation_distance(T.linear(), batch[static_cast<size_t>(i)].target.linear()) * 180 / M_PI, 1e-9);
+      ASSERT_EQ(x.solutions.size(), 1u);
+      EXPECT_EQ(x.solutions[0].generation, 0);
+    }
+    for (int i = 4; i < 6; ++i) {  // from home: evolved, as alone
+      const Result alone = solver.solve_batch({batch[static_cast<size_t>(i)]})[0];
+      EXPECT_GE(got[static_cast<size_t>(i)].generations, 1) << name << " " << i;
+      EXPECT_EQ(got[static_cast<size_t>(i)].joints, alone.joints) << name << " " << i;
+      EXPECT_EQ(got[static_cast<size_t>(i)].generations, alone.generations) << name << " " << i;
+    }
+    SolverOptions several = o;
+    several.solutions = 3;
+    const Result many = Solver(r, several, make_threads_backend(1)).solve_batch({batch[0]})[0];
+    EXPECT_TRUE(many.converged()) << name;
+    EXPECT_GE(many.generations, 1) << name << ": several solutions are searched for";
+  }
+}
+
 TEST(Solver, DifferentSeedsExploreDifferently) {
   const RobotModel r = load_catalog_robot("kuka");
   std::vector<ProblemSetup> batch;

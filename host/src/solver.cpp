@@ -227,6 +227,28 @@ struct Solver::Impl {
     const size_t count = problems.size();
     std::vector<Result> results(count);
     if (count == 0) return results;
+    // A start that already meets its target is the answer, found in generation
+    // 0 (where one answer is asked for): measured with the reference FK on the
+    // host, in double, so the same on every backend; those problems are not
+    // evolved. Solving again where the robot is, a planner gets its joints back.
+    std::vector<char> at_start(count, 0);
+    if (o.solutions <= 1) {
+      const auto check = [&](int begin, int end) {
+        for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
+          const Eigen::Isometry3d T = tool_pose(robot, problems[i].start);
+          const double mm = (T.translation() - input[i].target.translation()).norm() * 1000.0;
+          const double deg = orientation_error_deg(T.linear(), input[i].target.linear(), o.orientation);
+          if (!(mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg)) continue;
+          Result& r = results[i];
+          r.status = Status::Converged;
+          r.generations = 0;
+          r.solutions = {Solution{robot.normalized(problems[i].start), mm, deg, 0}};
+          at_start[i] = 1;
+        }
+      };
+      if (count >= static_cast<size_t>(kParallelHostLoop)) backend->host_parallel_for(static_cast<int>(count), check);
+      else check(0, static_cast<int>(count));
+    }
     seconds_since(mark);
     backend->load(problems);
     profile.load_s = seconds_since(mark);
@@ -242,8 +264,9 @@ struct Solver::Impl {
       state[i].out_of_reach = robot.beyond_reach(input[i].target.translation(), o.tolerance_position_mm);
     }
 
-    std::vector<int> active(count);
-    std::iota(active.begin(), active.end(), 0);
+    std::vector<int> active;
+    for (size_t i = 0; i < count; ++i)
+      if (!at_start[i]) active.push_back(static_cast<int>(i));
     GenerationRequest rq;
     std::vector<ChildError> errors;
     std::vector<int> gather_child;  // per active problem: the child to read back, or -1
