@@ -233,9 +233,10 @@ struct Solver::Impl {
     // evolved. Solving again where the robot is, a planner gets its joints back.
     std::vector<char> at_start(count, 0);
     if (o.solutions <= 1) {
+      const Eigen::Isometry3d at_home = tool_pose(robot, robot.home());  // most batches start there: one FK for them all
       const auto check = [&](int begin, int end) {
         for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
-          const Eigen::Isometry3d T = tool_pose(robot, problems[i].start);
+          const Eigen::Isometry3d T = problems[i].start == robot.home() ? at_home : tool_pose(robot, problems[i].start);
           const double mm = (T.translation() - input[i].target.translation()).norm() * 1000.0;
           const double deg = orientation_error_deg(T.linear(), input[i].target.linear(), o.orientation);
           if (!(mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg)) continue;
