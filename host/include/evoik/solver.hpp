@@ -94,7 +94,8 @@ struct SolverOptions {
   SolutionOrder order = SolutionOrder::Found;
   /// A wall-clock budget for each solve or solve_batch call, in seconds (0:
   /// none), as a real-time loop needs. Checked after each generation, so at
-  /// least one generation runs and a call may overrun by up to one: the
+  /// least one generation runs (unless every start already meets its target)
+  /// and a call may overrun by up to one: the
   /// problems not converged by then end with Status::TimeLimit (OutOfReach
   /// beyond the reach bound) and their best pose; those searching for more
   /// solutions keep the ones found. A problem that converges in time gets the
@@ -113,7 +114,7 @@ struct Solution {
   Eigen::VectorXd joints;          ///< SI: rad for revolute, m for prismatic
   double position_error_mm = 0;
   double orientation_error_deg = 0;
-  int generation = 0;              ///< the generation that found it (1 = the first)
+  int generation = 0;              ///< the generation that found it (1 = the first; 0: the start, which met the target)
 };
 
 struct Result {
@@ -121,7 +122,7 @@ struct Result {
   Eigen::VectorXd joints;          ///< SI: rad for revolute, m for prismatic
   double position_error_mm = 0;
   double orientation_error_deg = 0;
-  int generations = 0;             ///< generations evaluated
+  int generations = 0;             ///< generations evaluated (0: the start met the target and is the answer)
   /// Converged: the distinct solutions found, in SolverOptions::order; the
   /// first is `joints`
   /// (one unless SolverOptions::solutions asks for more).
