@@ -41,10 +41,8 @@ std::vector<Eigen::Isometry3d> task_targets(const std::vector<Target>& reachable
 /// Reached as the task asks, by the reference FK: position, and the angle
 /// between the z axes (z-axis) or the geodesic angle (full).
 bool reached(const RobotModel& robot, const Eigen::VectorXd& q, const Eigen::Isometry3d& target, Orientation o, const Tolerance& tol) {
-  const Eigen::Isometry3d T = tool_pose(robot, q);
-  return within(PoseError{(T.translation() - target.translation()).norm() * 1000.0,
-                          orientation_error_deg(T.linear(), target.linear(), o)},
-                tol);
+  const auto [mm, deg] = pose_errors(tool_pose(robot, q), target, o);
+  return within(PoseError{mm, deg}, tol);
 }
 
 // one solve: joints out, generations (or NaN), whether the solver claims success

@@ -337,7 +337,9 @@ TEST(CApi, PathIsThePathSolvers) {
         EXPECT_EQ(ori[k], want[k].result.orientation_error_deg) << i;
         searches += searched[k];
       }
-      if (c.path.search_solutions == 3) EXPECT_GT(searches, 0) << "the step limit of 0.2 deg reached the search";
+      if (c.path.search_solutions == 3) {
+        EXPECT_GT(searches, 0) << "the step limit of 0.2 deg reached the search";
+      }
     }
   }
   // the outputs but joints may be NULL

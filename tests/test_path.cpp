@@ -489,7 +489,9 @@ TEST(PathRedundancy, AMoveNeverMakesAJump) {
         EXPECT_EQ(got[i].result.joints, q[i]) << what;
       }
       EXPECT_EQ(got[i].continuous, largest_step(r, previous, got[i].result.joints, po).ratio <= 1) << what;
-      if (before <= 1) EXPECT_TRUE(got[i].continuous) << what << ": a continuous answer stays continuous";
+      if (before <= 1) {
+        EXPECT_TRUE(got[i].continuous) << what << ": a continuous answer stays continuous";
+      }
       previous = got[i].result.joints;
     }
   }
@@ -573,7 +575,9 @@ TEST(PathRedundancy, ACyclicPathRepeatsItself) {
         EXPECT_LE(mm, 1.0) << i;
         EXPECT_LE(deg, 0.5) << i;
         EXPECT_TRUE(r.within_limits(got[i].result.joints, 0)) << i;
-        if (mode == Redundancy::MidRange) EXPECT_TRUE(got[i].continuous) << "start " << k << " waypoint " << i;
+        if (mode == Redundancy::MidRange) {
+          EXPECT_TRUE(got[i].continuous) << "start " << k << " waypoint " << i;
+        }
       }
       // how far the last lap's end lies from the lap's before (the same pose)
       const Eigen::VectorXd& last = got[laps * per_lap - 1].result.joints;

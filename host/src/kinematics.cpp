@@ -92,4 +92,8 @@ double orientation_error_deg(const Eigen::Matrix3d& R, const Eigen::Matrix3d& ta
   return rotation_distance(R, target) * 180.0 / M_PI;
 }
 
+std::pair<double, double> pose_errors(const Eigen::Isometry3d& T, const Eigen::Isometry3d& target, Orientation o) {
+  return {(T.translation() - target.translation()).norm() * 1000.0, orientation_error_deg(T.linear(), target.linear(), o)};
+}
+
 }  // namespace evoik

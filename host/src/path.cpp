@@ -65,14 +65,6 @@ Step largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Ei
 
 namespace {
 
-/// The errors of joints q at a target, from the reference FK, as the solver
-/// measures them (mm; deg of the whole rotation, of the z axes, or none).
-std::pair<double, double> reference_errors(const RobotModel& robot, const Eigen::VectorXd& q, const Eigen::Isometry3d& target,
-                                           Orientation o) {
-  const Eigen::Isometry3d T = tool_pose(robot, q);
-  return {(T.translation() - target.translation()).norm() * 1000.0, orientation_error_deg(T.linear(), target.linear(), o)};
-}
-
 /// Whether step a is the better answer: continuous before not, then the smaller move over all joints.
 bool moves_less(const Step& a, const Step& b) {
   const bool ca = a.ratio <= 1.0, cb = b.ratio <= 1.0;
@@ -115,7 +107,7 @@ std::pair<double, double> task(const RobotModel& robot, const Eigen::VectorXd& q
       A.row(3 + k) = T.linear().col(k).transpose() * J.bottomRows<3>();
     }
   }
-  return {e.head<3>().norm() * 1000.0, orientation_error_deg(T.linear(), target.linear(), o)};
+  return pose_errors(T, target, o);
 }
 
 double allowed_step(const RobotModel& robot, int j, const PathOptions& p) {
@@ -133,19 +125,25 @@ bool toward_mid_range(const RobotModel& robot, const SolverOptions& o, const Pat
     const Joint& jt = robot.joint(j);
     return jt.limited && jt.max > jt.min && (o.joint_limits || jt.type == JointType::Prismatic);
   };
-  // Each joint measured in half its range (limited), or in its allowed step: the
-  // pull -gain * u toward the middle, u = (q - middle) / half range.
-  Eigen::VectorXd scale(n), pull = Eigen::VectorXd::Zero(n);
+  // Each joint measured in half its range (limited), or in its allowed step:
+  // u = (q - middle) / half range, the cost the sum of u^2 over the limited
+  // joints, and the pull -gain * u toward the middle.
+  Eigen::VectorXd middle = Eigen::VectorXd::Zero(n), half = Eigen::VectorXd::Zero(n), scale(n);
   bool any = false;
   for (int j = 0; j < n; ++j) {
     const Joint& jt = robot.joint(j);
-    scale[j] = limited(j) ? 0.5 * (jt.max - jt.min) : allowed_step(robot, j, p);
     if (limited(j)) {
-      pull[j] = -p.redundancy_gain * (s.joints[j] - 0.5 * (jt.max + jt.min)) / scale[j];
+      middle[j] = 0.5 * (jt.max + jt.min);
+      half[j] = 0.5 * (jt.max - jt.min);
       any = true;
     }
+    scale[j] = limited(j) ? half[j] : allowed_step(robot, j, p);
   }
   if (!any) return false;
+  const auto in_half_ranges = [&](const Eigen::VectorXd& x) {  // u, 0 for the joints without limits
+    return Eigen::VectorXd((half.array() > 0).select((x - middle).array() / half.array(), 0.0));
+  };
+  const Eigen::VectorXd pull = -p.redundancy_gain * in_half_ranges(s.joints);
   // a step moves no joint more than `most` of its allowed step
   const auto cap = [&](Eigen::VectorXd& du, const Eigen::VectorXd& unit, double most) {
     double worst = 0;
@@ -190,12 +188,7 @@ bool toward_mid_range(const RobotModel& robot, const SolverOptions& o, const Pat
   }
   // kept: within the tolerances, as close as the solver's answer (or within 1e-6 mm and deg of the
   // target), no joint more than half its allowed step from the answer, and nearer the middle
-  const auto cost = [&](const Eigen::VectorXd& x) {
-    double c = 0;
-    for (int j = 0; j < n; ++j)
-      if (limited(j)) c += std::pow((x[j] - 0.5 * (robot.joint(j).max + robot.joint(j).min)) / (0.5 * (robot.joint(j).max - robot.joint(j).min)), 2);
-    return c;
-  };
+  const auto cost = [&](const Eigen::VectorXd& x) { return in_half_ranges(x).squaredNorm(); };
   const bool close = mm <= std::max(s.position_error_mm, 1e-6) && deg <= std::max(s.orientation_error_deg, 1e-6);
   if (!(mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg) || !close ||
       largest_step(robot, s.joints, q, p).ratio > 0.5 || !(cost(q) < cost(s.joints)))
@@ -211,7 +204,7 @@ void unwind_turns(const RobotModel& robot, const SolverOptions& o, const Eigen::
   const Eigen::VectorXd exact = nearest_turns(robot, previous, s.joints);
   const Eigen::VectorXd near = nearest_turns(robot, previous, s.joints, o.tolerance_orientation_deg * M_PI / 180.0);
   if (near != exact) {
-    const auto [mm, deg] = reference_errors(robot, near, target, o.orientation);
+    const auto [mm, deg] = pose_errors(tool_pose(robot, near), target, o.orientation);
     if (mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg) {
       s.joints = near;
       s.position_error_mm = mm;

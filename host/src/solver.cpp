@@ -231,20 +231,17 @@ struct Solver::Impl {
     // 0 (where one answer is asked for): measured with the reference FK on the
     // host, in double, so the same on every backend; those problems are not
     // evolved. Solving again where the robot is, a planner gets its joints back.
-    std::vector<char> at_start(count, 0);
     if (o.solutions <= 1) {
       const Eigen::Isometry3d at_home = tool_pose(robot, robot.home());  // most batches start there: one FK for them all
       const auto check = [&](int begin, int end) {
         for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
           const Eigen::Isometry3d T = problems[i].start == robot.home() ? at_home : tool_pose(robot, problems[i].start);
-          const double mm = (T.translation() - input[i].target.translation()).norm() * 1000.0;
-          const double deg = orientation_error_deg(T.linear(), input[i].target.linear(), o.orientation);
+          const auto [mm, deg] = pose_errors(T, input[i].target, o.orientation);
           if (!(mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg)) continue;
           Result& r = results[i];
           r.status = Status::Converged;
           r.generations = 0;
           r.solutions = {Solution{robot.normalized(problems[i].start), mm, deg, 0}};
-          at_start[i] = 1;
         }
       };
       if (count >= static_cast<size_t>(kParallelHostLoop)) backend->host_parallel_for(static_cast<int>(count), check);
@@ -267,7 +264,7 @@ struct Solver::Impl {
 
     std::vector<int> active;
     for (size_t i = 0; i < count; ++i)
-      if (!at_start[i]) active.push_back(static_cast<int>(i));
+      if (!results[i].converged()) active.push_back(static_cast<int>(i));  // converged: its start is the answer
     GenerationRequest rq;
     std::vector<ChildError> errors;
     std::vector<int> gather_child;  // per active problem: the child to read back, or -1

@@ -39,4 +39,8 @@ double isotropy(const RobotModel& robot, const Eigen::VectorXd& q);
 /// between the two z axes (ZAxis), 0 (None).
 double orientation_error_deg(const Eigen::Matrix3d& R, const Eigen::Matrix3d& target, Orientation o);
 
+/// The errors of tool pose T at a target as the solver measures them: the
+/// distance in mm, and orientation_error_deg for `o`.
+std::pair<double, double> pose_errors(const Eigen::Isometry3d& T, const Eigen::Isometry3d& target, Orientation o);
+
 }  // namespace evoik
