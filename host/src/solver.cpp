@@ -180,8 +180,14 @@ struct Solver::Impl {
   std::unique_ptr<Backend> backend;
   SolveProfile profile;
 
+  // per solver, not per call: the tool pose at home (most problems start
+  // there) and evoik's ladder (the same every generation)
+  Eigen::Isometry3d home_pose;
+  std::vector<ChildParams> ladder;
+
   Impl(RobotModel r, SolverOptions o, std::unique_ptr<Backend> b)
-      : robot(std::move(r)), options(o), backend(std::move(b)) {}
+      : robot(std::move(r)), options(o), backend(std::move(b)), home_pose(tool_pose(robot, robot.home())),
+        ladder(schedule(options, 0, robot.dof())) {}
 
   using Clock = std::chrono::steady_clock;
   static double seconds_since(Clock::time_point& t) {
@@ -232,10 +238,9 @@ struct Solver::Impl {
     // host, in double, so the same on every backend; those problems are not
     // evolved. Solving again where the robot is, a planner gets its joints back.
     if (o.solutions <= 1) {
-      const Eigen::Isometry3d at_home = tool_pose(robot, robot.home());  // most batches start there: one FK for them all
       const auto check = [&](int begin, int end) {
         for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
-          const Eigen::Isometry3d T = problems[i].start == robot.home() ? at_home : tool_pose(robot, problems[i].start);
+          const Eigen::Isometry3d T = problems[i].start == robot.home() ? home_pose : tool_pose(robot, problems[i].start);
           const auto [mm, deg] = pose_errors(T, input[i].target, o.orientation);
           if (!(mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg)) continue;
           Result& r = results[i];
@@ -281,7 +286,8 @@ struct Solver::Impl {
         break;
       }
       rq.generation = t;
-      if (!evoik || t == 0) rq.children = schedule(o, t, robot.dof());  // evoik's does not change with t
+      if (!evoik) rq.children = schedule(o, t, robot.dof());
+      else if (t == 0) rq.children = ladder;  // evoik's does not change with t
       rq.active = active;
       rq.parents.resize(active.size() * static_cast<size_t>(u));
       rq.modes.assign(active.size(), ChildMode::Step);

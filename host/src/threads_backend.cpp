@@ -79,11 +79,16 @@ struct ThreadsBackend::Impl {
   std::vector<double> scale;         // SI -> kernel unit per joint
   std::vector<std::uint32_t> ids;
   std::vector<double> targets;       // per slot: R row-major (9), p mm (3)
-  std::vector<double> population[2]; // per slot, child, joint (kernel units)
+  // per slot, child, joint (kernel units); grown, never cleared: every entry
+  // a generation reads is written first (child 0 by load, the rest by the
+  // generation before), so a batch pays no memset, and its pages are first
+  // touched by the workers that write them
+  std::unique_ptr<double[]> population[2];
+  size_t population_size = 0;
   int current = 0;
 
   double* joints(int buffer, int slot, int child) {
-    return population[buffer].data() + (static_cast<size_t>(slot) * static_cast<size_t>(m) + static_cast<size_t>(child)) * static_cast<size_t>(n);
+    return population[buffer].get() + (static_cast<size_t>(slot) * static_cast<size_t>(m) + static_cast<size_t>(child)) * static_cast<size_t>(n);
   }
 
   // Work items are (active problem i, family l), item = i * u + l: a family's
@@ -403,9 +408,14 @@ void ThreadsBackend::load(const std::vector<ProblemSetup>& problems) {
   const size_t count = problems.size();
   s.ids.resize(count);
   s.targets.resize(12 * count);
-  // every entry a generation reads is written first (child 0 here, the rest by
-  // the previous generation): no clearing, so a reused batch size costs no memset
-  for (auto& b : s.population) b.resize(count * static_cast<size_t>(s.m) * static_cast<size_t>(s.n));
+  const size_t size = count * static_cast<size_t>(s.m) * static_cast<size_t>(s.n);
+  if (size > s.population_size) {
+    for (auto& b : s.population) {
+      b.reset();  // the old one first: never both in memory
+      b.reset(new double[size]);  // uninitialised (see population)
+    }
+    s.population_size = size;
+  }
   s.current = 0;
   for (size_t i = 0; i < count; ++i) {
     const ProblemSetup& p = problems[i];
