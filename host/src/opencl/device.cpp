@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
+#include <mutex>
 
 namespace evoik {
 namespace opencl {
@@ -35,6 +36,12 @@ std::string device_list(const std::vector<DeviceRef>& all) {
 }  // namespace
 
 std::vector<DeviceRef> enumerate_devices() {
+  // One enumeration at a time in the process: an ICD may start up lazily on
+  // the first call, and PoCL's start-up is not thread-safe (two solvers made
+  // on two threads at once crashed in clGetDeviceInfo, or one saw no device;
+  // tests/c_api/create_on_threads.c)
+  static std::mutex enumerating;
+  const std::lock_guard<std::mutex> lock(enumerating);
   cl_uint count = 0;
   const cl_int rc = clGetPlatformIDs(0, nullptr, &count);
   if (rc == -1001 /* CL_PLATFORM_NOT_FOUND_KHR */ || (rc == CL_SUCCESS && count == 0))
