@@ -621,7 +621,7 @@ TEST(CApi, OpenClBackend) {
     Result res;
     res.status = status[static_cast<size_t>(i)] == EVOIK_CONVERGED ? Status::Converged : Status::GenerationCap;
     res.joints = Eigen::Map<const Eigen::VectorXd>(q.data() + 7 * i, 7);
-    EXPECT_TRUE(test::solved(r, res, t.problems[static_cast<size_t>(i)].target, o, 1e-3, 1e-6)) << "target " << i;
+    EXPECT_TRUE(test::solved(r, res, t.problems[static_cast<size_t>(i)].target, o, 1e-6)) << "target " << i;
   }
   EXPECT_TRUE(create_fails("panda", "{\"backend\": \"opencl\", \"device\": \"no-such-device\"}", "no-such-device", EVOIK_NO_DEVICE));
 }
@@ -662,7 +662,7 @@ TEST(CApi, PathOnOpenCl) {
     Result res;
     res.status = Status::Converged;
     res.joints = Eigen::Map<const Eigen::VectorXd>(q.data() + 6 * i, 6);
-    EXPECT_TRUE(test::solved(r, res, back[k], o, 1e-3, 1e-6)) << "reference FK, waypoint " << i;
+    EXPECT_TRUE(test::solved(r, res, back[k], o, 1e-6)) << "reference FK, waypoint " << i;
   }
   EXPECT_GT(searches, 0) << "steps of 0.2 deg: the search ran, on its own OpenCL backend";
 }

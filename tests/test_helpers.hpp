@@ -57,11 +57,10 @@ inline RobotModel on_a_base(int n, int c, std::mt19937_64& rng) {
 
 /// A converged answer within the limits (limits_tolerance, SI) whose tool
 /// pose, recomputed with the double-precision reference FK, meets both
-/// tolerances of `o` for what its orientation mode asks, within 1 % plus
-/// `slack` (mm, deg): float errors reported by a kernel may differ from the
-/// reference in the last digits.
+/// tolerances of `o` for what its orientation mode asks (on a float backend
+/// too: the Solver allows for float rounding, float_margins).
 inline ::testing::AssertionResult solved(const RobotModel& r, const Result& res, const Eigen::Isometry3d& target,
-                                         const SolverOptions& o, double slack = 1e-4, double limits_tolerance = 1e-9) {
+                                         const SolverOptions& o, double limits_tolerance = 1e-9) {
   if (!res.converged())
     return ::testing::AssertionFailure() << "status " << to_string(res.status) << " after " << res.generations
                                          << " generations, errors " << res.position_error_mm << " mm / "
@@ -71,7 +70,9 @@ inline ::testing::AssertionResult solved(const RobotModel& r, const Result& res,
   const Eigen::Isometry3d T = tool_pose(r, res.joints);
   const double dp_mm = (T.translation() - target.translation()).norm() * 1000.0;
   const double da_deg = orientation_error_deg(T.linear(), target.linear(), o.orientation);
-  if (dp_mm > o.tolerance_position_mm * 1.01 + slack || da_deg > o.tolerance_orientation_deg * 1.01 + slack)
+  // within the tolerances, but for the float rounding of the errors the solver decides on
+  const double rounding = 1 + 1e-6;
+  if (dp_mm > o.tolerance_position_mm * rounding || da_deg > o.tolerance_orientation_deg * rounding)
     return ::testing::AssertionFailure() << "reference FK of the answer misses the target: " << dp_mm << " mm, " << da_deg
                                          << " deg; solver said " << res.position_error_mm << " mm, " << res.orientation_error_deg << " deg";
   return ::testing::AssertionSuccess();

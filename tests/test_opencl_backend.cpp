@@ -36,10 +36,10 @@ std::vector<ProblemSetup> random_problems(const RobotModel& r, int count, std::u
   return p;
 }
 
-/// A converged answer checked with the reference FK (float errors reported by
-/// a kernel differ from the double reference in the last digits; float limits).
+/// A converged answer checked with the reference FK (float joints: within the
+/// limits to 1e-6).
 ::testing::AssertionResult reaches(const RobotModel& r, const Result& res, const Eigen::Isometry3d& target, const SolverOptions& o) {
-  return test::solved(r, res, target, o, 1e-3, 1e-6);
+  return test::solved(r, res, target, o, 1e-6);
 }
 
 /// (slot, child) of every child of the active problems, in the order of the errors.
@@ -460,6 +460,49 @@ TEST(OpenClSolver, AStartAtItsTargetIsTheAnswer) {
     EXPECT_EQ(cl[static_cast<size_t>(i)].joints, r.normalized(batch[static_cast<size_t>(i)].start)) << i;
   }
   for (int i = 2; i < 4; ++i) EXPECT_TRUE(test::solved(r, cl[static_cast<size_t>(i)], batch[static_cast<size_t>(i)].target, o)) << i;
+}
+
+// At the finest tolerances float takes (twice float_margins), every answer
+// that converges on the float kernel is within them by the reference FK, on
+// every catalog robot in each orientation mode; a finer tolerance is refused
+// on float and taken in double. (Before the margins, answers 28 times the
+// tolerance off came back converged, their errors reported as 0.)
+TEST(OpenClSolver, FloatAnswersMeetTheFinestToleranceItTakes) {
+  EVOIK_NEED_OPENCL();
+  for (const std::string& name : catalog_names()) {
+    const RobotModel r = load_catalog_robot(name);
+    const FloatMargins f = float_margins(r, Eigen::Isometry3d::Identity());
+    for (Orientation mode : {Orientation::Full, Orientation::ZAxis, Orientation::None}) {
+      SolverOptions o;
+      o.precision = Precision::Float;
+      o.orientation = mode;
+      o.tolerance_position_mm = 2 * f.position_mm;
+      o.tolerance_orientation_deg = 2 * f.orientation_deg;
+      o.max_generations = 60;
+      const std::vector<ProblemSetup> batch = random_problems(r, 60, 91);
+      const std::vector<Result> res = Solver(r, o, make_opencl_backend()).solve_batch(batch);
+      int converged = 0;
+      for (size_t i = 0; i < res.size(); ++i) {
+        if (!res[i].converged()) continue;
+        ++converged;
+        EXPECT_TRUE(reaches(r, res[i], batch[i].target, o)) << name << " " << to_string(mode) << " target " << i;
+      }
+      EXPECT_GE(converged, 57) << name << " " << to_string(mode);
+    }
+  }
+  const RobotModel r = load_catalog_robot("kuka");
+  SolverOptions o;
+  o.precision = Precision::Float;
+  o.tolerance_position_mm = 1e-5;
+  EXPECT_THROW(Solver(r, o, make_opencl_backend()), InputError);
+  o.tolerance_position_mm = 1;
+  o.tolerance_orientation_deg = 1e-5;
+  EXPECT_THROW(Solver(r, o, make_opencl_backend()), InputError);
+  if (test::opencl_device()->fp64) {
+    o.precision = Precision::Double;
+    o.tolerance_position_mm = 1e-5;
+    EXPECT_NO_THROW(Solver(r, o, make_opencl_backend()));
+  }
 }
 
 TEST(OpenClLanes, VectorKernelGivesTheScalarKernelsBits) {

@@ -4,7 +4,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
+#include <optional>
 #include <iostream>
 #include <random>
 
@@ -505,6 +507,101 @@ TEST(Solver, BadInputIsAnInputError) {
   SolverOptions bad;
   bad.parents = 30;
   EXPECT_THROW(Solver(r, bad, make_threads_backend(1)), InputError);
+}
+
+/// A float backend whose every child reports the same errors, and whose
+/// joints are home's: what the Solver makes of a float backend's errors.
+class FloatErrorsBackend : public Backend {
+ public:
+  explicit FloatErrorsBackend(ChildError e) : e_(e) {}
+  std::string name() const override { return "opencl"; }
+  std::string description() const override { return "float errors"; }
+  void configure(const RobotModel& robot, const KernelConfig&) override { robot_.emplace(robot); }
+  void load(const std::vector<ProblemSetup>&) override {}
+  void evaluate(const GenerationRequest& rq, std::vector<ChildError>& errors) override {
+    errors.assign(rq.active.size() * rq.children.size(), e_);
+  }
+  std::vector<Eigen::VectorXd> gather_joints(const std::vector<std::pair<int, int>>& which) override {
+    return std::vector<Eigen::VectorXd>(which.size(), robot_->home());
+  }
+  Precision precision() const override { return Precision::Float; }
+
+ private:
+  ChildError e_;
+  std::optional<RobotModel> robot_;
+};
+
+// A float backend's errors are within a few float roundings of the double
+// truth: a child converges within the tolerances less float_margins, and a
+// tolerance below twice the margin is refused as finer than float resolves.
+TEST(Solver, AFloatBackendConvergesWithinTheTolerancesLessItsMargins) {
+  const RobotModel r = load_catalog_robot("puma560");
+  const Eigen::Isometry3d target = random_target(r, 3);
+  const FloatMargins f = float_margins(r, target);
+  EXPECT_NEAR(f.position_mm, 4 * FLT_EPSILON * r.reach_bound() * 1000, 1e-15);
+  EXPECT_NEAR(f.orientation_deg, 4 * FLT_EPSILON * 180 / M_PI, 1e-15);
+  SolverOptions o;
+  o.tolerance_position_mm = 0.01;
+  o.tolerance_orientation_deg = 0.001;
+  o.max_generations = 5;
+  const auto solve = [&](double mm, double deg) {
+    Solver s(r, o, std::make_unique<FloatErrorsBackend>(ChildError{static_cast<float>(mm), static_cast<float>(deg)}));
+    return s.solve(target).status;
+  };
+  const double mm = o.tolerance_position_mm, deg = o.tolerance_orientation_deg;
+  EXPECT_EQ(solve(mm - 1.5 * f.position_mm, deg - 1.5 * f.orientation_deg), Status::Converged);
+  EXPECT_EQ(solve(mm - 0.5 * f.position_mm, deg - 1.5 * f.orientation_deg), Status::GenerationCap);
+  EXPECT_EQ(solve(mm - 1.5 * f.position_mm, deg - 0.5 * f.orientation_deg), Status::GenerationCap);
+  o.orientation = Orientation::None;  // no orientation margin where orientation is not asked for
+  EXPECT_EQ(solve(mm - 1.5 * f.position_mm, 0), Status::Converged);
+  // below twice the margin: refused on a float backend, taken on the (double) threads backend
+  o.orientation = Orientation::Full;
+  o.tolerance_position_mm = 2 * f.position_mm * 0.99;
+  try {
+    Solver(r, o, std::make_unique<FloatErrorsBackend>(ChildError{0, 0}));
+    ADD_FAILURE() << "a position tolerance below twice the float margin was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("tol-pos: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("finer than a float backend resolves on puma560"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(Solver(r, o, make_threads_backend(1)));
+  o.tolerance_position_mm = 2 * f.position_mm * 1.01;
+  EXPECT_NO_THROW(Solver(r, o, std::make_unique<FloatErrorsBackend>(ChildError{0, 0})));
+  o.tolerance_orientation_deg = 2 * f.orientation_deg * 0.99;
+  EXPECT_THROW(Solver(r, o, std::make_unique<FloatErrorsBackend>(ChildError{0, 0})), InputError);
+  o.orientation = Orientation::None;
+  EXPECT_NO_THROW(Solver(r, o, std::make_unique<FloatErrorsBackend>(ChildError{0, 0})));
+}
+
+// Without a reach bound (an unlimited prismatic joint) the margin grows with
+// the target's distance, and a target too far for the tolerance is refused.
+TEST(Solver, AFloatBackendsMarginWithoutAReachBoundIsTheTargets) {
+  std::vector<Joint> joints(2);
+  joints[0].type = JointType::Revolute;
+  joints[0].a = 0.5;
+  joints[0].limited = true;
+  joints[0].min = -3;
+  joints[0].max = 3;
+  joints[1].type = JointType::Prismatic;  // along z, without limits
+  const RobotModel r("rp", DhConvention::Standard, Units{}, joints, Eigen::VectorXd::Zero(2));
+  ASSERT_FALSE(std::isfinite(r.reach_bound()));
+  Eigen::Isometry3d near = Eigen::Isometry3d::Identity(), far = near;
+  near.translation() = Eigen::Vector3d(0.5, 0, 1);
+  far.translation() = Eigen::Vector3d(0.5, 0, 1e5);
+  EXPECT_NEAR(float_margins(r, near).position_mm, 4 * FLT_EPSILON * 2 * (std::hypot(0.5, 1.0) + 0.5) * 1000, 1e-12);
+  SolverOptions o;
+  o.orientation = Orientation::None;
+  o.tolerance_position_mm = 1;
+  o.max_generations = 3;
+  Solver s(r, o, std::make_unique<FloatErrorsBackend>(ChildError{0.5f, 0}));
+  EXPECT_EQ(s.solve(near).status, Status::Converged);
+  try {
+    s.solve(far);
+    ADD_FAILURE() << "a target too far for float resolution at 1 mm was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("tol-pos: 1 mm is finer than a float backend resolves on rp"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

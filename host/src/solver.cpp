@@ -1,6 +1,7 @@
 #include "evoik/solver.hpp"
 
 #include <algorithm>
+#include <cfloat>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -142,6 +143,8 @@ struct Island {
 };
 
 struct ProblemState {
+  // a child converges within these: the tolerances, less a float backend's margins (float_margins)
+  double converged_mm = 0, converged_deg = 0;
   bool done = false;
   bool out_of_reach = false;
   std::vector<Island> islands;
@@ -172,7 +175,36 @@ bool same_solution(const RobotModel& robot, const Eigen::VectorXd& a, const Eige
   return joint_difference(robot, a, b).lpNorm<Eigen::Infinity>() < separation;
 }
 
+/// "" where the tolerances are at least twice a float backend's margins at
+/// this target; else why not.
+std::string float_resolution_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target) {
+  const FloatMargins f = float_margins(robot, target);
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  if (o.tolerance_position_mm < 2 * f.position_mm)
+    s << "tol-pos: " << o.tolerance_position_mm << " mm is finer than a float backend resolves on " << robot.name()
+      << " (its errors may be " << f.position_mm << " mm off; at least " << 2 * f.position_mm << " mm)";
+  else if (o.orientation != Orientation::None && o.tolerance_orientation_deg < 2 * f.orientation_deg)
+    s << "tol-ori: " << o.tolerance_orientation_deg << " deg is finer than a float backend resolves"
+      << " (its errors may be " << f.orientation_deg << " deg off; at least " << 2 * f.orientation_deg << " deg)";
+  else
+    return "";
+  s << ": use double precision (--precision double, a device with fp64) or the threads backend";
+  return s.str();
+}
+
 }  // namespace
+
+FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& target) {
+  double scale_m = robot.reach_bound();
+  if (!std::isfinite(scale_m)) {  // an unlimited prismatic joint: as long as the target needs
+    double fixed = robot.T_flange_tool().translation().norm();
+    for (int j = 0; j < robot.dof(); ++j) fixed += std::hypot(robot.joint(j).a, robot.joint(j).d);
+    scale_m = 2 * (robot.in_frame0(target).translation().norm() + fixed);
+  }
+  constexpr double kRoundings = 4;
+  return {kRoundings * FLT_EPSILON * scale_m * 1000.0, kRoundings * FLT_EPSILON * 180.0 / M_PI};
+}
 
 struct Solver::Impl {
   RobotModel robot;
@@ -219,6 +251,7 @@ struct Solver::Impl {
     const double exact_fitness =
         1e-3 * (o.weight_position * o.tolerance_position_mm +
                 (o.orientation == Orientation::None ? 0.0 : o.weight_orientation * o.tolerance_orientation_deg));
+    const bool single = backend->precision() == Precision::Float;
     std::vector<ProblemSetup> problems = input;
     for (size_t i = 0; i < problems.size(); ++i) {
       ProblemSetup& p = problems[i];
@@ -227,6 +260,9 @@ struct Solver::Impl {
       if (p.start.size() == 0) p.start = robot.home();
       if (const std::string why = start_problem(robot, p.start); !why.empty()) throw InputError(which + "start: " + why);
       if (const std::string why = target_problem(p.target); !why.empty()) throw InputError(which + "target: " + why);
+      // (robots with a reach bound are checked once, when the solver is made)
+      if (single && !std::isfinite(robot.reach_bound()))
+        if (const std::string why = float_resolution_problem(robot, o, p.target); !why.empty()) throw InputError(which + why);
       // the backends work in the D-H table's frame 0; errors (distances, angles) are the same in either frame
       if (robot.has_base()) p.target = robot.in_frame0(p.target);
     }
@@ -265,6 +301,9 @@ struct Solver::Impl {
       if (evoik)
         for (int l = 1; l < u; ++l) state[i].islands[static_cast<size_t>(l)].parent = -1;
       state[i].out_of_reach = robot.beyond_reach(input[i].target.translation(), o.tolerance_position_mm);
+      const FloatMargins f = single ? float_margins(robot, input[i].target) : FloatMargins{};
+      state[i].converged_mm = o.tolerance_position_mm - f.position_mm;
+      state[i].converged_deg = o.tolerance_orientation_deg - (o.orientation == Orientation::None ? 0.0 : f.orientation_deg);
     }
 
     std::vector<int> active;
@@ -325,7 +364,7 @@ struct Solver::Impl {
           for (int k = 0; k < m; ++k) {
             const double f = o.weight_position * e[k].position_mm + o.weight_orientation * e[k].orientation_deg;
             fitness[k] = std::isfinite(f) ? f : std::numeric_limits<double>::infinity();
-            if (e[k].position_mm <= o.tolerance_position_mm && e[k].orientation_deg <= o.tolerance_orientation_deg) {
+            if (e[k].position_mm <= s.converged_mm && e[k].orientation_deg <= s.converged_deg) {
               const double key = f <= exact_fitness ? 0.0 : f;
               if (winner < 0 || (family_of(k, m, u) == family_of(winner, m, u) && key < winner_key)) {
                 winner = k;
@@ -605,6 +644,9 @@ Solver::Solver(RobotModel robot_in, SolverOptions options, std::unique_ptr<Backe
   config.seed = options.seed;
   config.orientation = options.orientation;
   backend->configure(robot, config);
+  if (backend->precision() == Precision::Float && std::isfinite(robot.reach_bound()))
+    if (const std::string why = float_resolution_problem(robot, options, Eigen::Isometry3d::Identity()); !why.empty())
+      throw InputError(why);
   impl_ = std::make_unique<Impl>(std::move(robot), options, std::move(backend));
 }
 

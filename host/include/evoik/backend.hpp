@@ -109,6 +109,9 @@ class Backend {
   /// what a streaming caller such as `evoik batch` takes per chunk. CPUs are
   /// saturated by a few thousand.
   virtual std::size_t preferred_batch() const { return 4096; }
+  /// What the errors are computed in (after configure()): with Float the
+  /// Solver allows for their rounding (float_margins in solver.hpp).
+  virtual Precision precision() const { return Precision::Double; }
 };
 
 }  // namespace evoik

@@ -85,6 +85,7 @@ class OpenClBackend : public Backend {
   /// GPUs: 131072 problems (4 work-items each), or max_batch() where less; a
   /// few thousand would fill a few percent of a large GPU. CPU devices: 4096.
   std::size_t preferred_batch() const override;
+  Precision precision() const override;
 
  private:
   struct Impl;

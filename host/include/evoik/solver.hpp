@@ -174,6 +174,22 @@ class Solver {
   std::unique_ptr<Impl> impl_;
 };
 
+/// A float backend's errors lie within these of the double truth (the
+/// reference FK of the joints it returns): 4 float roundings (FLT_EPSILON) of
+/// the chain's scale in mm (its reach bound; without one, twice the target's
+/// distance from frame 0 plus the chain's fixed lengths) and of a radian in
+/// degrees. On the catalog robots the largest differences measured were 1.3
+/// and 1.4 roundings. With such a backend the Solver counts a child as
+/// converged only within the tolerances less these margins, so that every
+/// converged answer is within the tolerances by the reference FK, and refuses
+/// (InputError) a tolerance below twice its margin as finer than float
+/// resolves. `target` is T_base_tool (m).
+struct FloatMargins {
+  double position_mm = 0;
+  double orientation_deg = 0;
+};
+FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& target);
+
 /// The per-child parameters the solver sends with generation `generation` for a
 /// chain of `dof` joints: the paper's attenuation and noise, or evoik's ladder
 /// (host/src/solver.cpp). For writers and testers of backends.

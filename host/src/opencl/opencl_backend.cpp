@@ -352,6 +352,8 @@ std::size_t OpenClBackend::preferred_batch() const {
   return std::min<std::size_t>(std::max<std::size_t>(impl_->max_problems, 1), std::size_t{1} << 17);
 }
 
+Precision OpenClBackend::precision() const { return impl_->dbl ? Precision::Double : Precision::Float; }
+
 void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& config) {
   Impl& s = *impl_;
   s.configured = false;
