@@ -16,7 +16,8 @@ import subprocess
 import sys
 import unittest
 
-sys.path.insert(0, sys.argv.pop(1))
+MODULE_DIR = sys.argv.pop(1)
+sys.path.insert(0, MODULE_DIR)
 EVOIK = sys.argv.pop(1)
 import evoik  # noqa: E402
 
@@ -272,6 +273,51 @@ class Sharing(unittest.TestCase):
             for f in (copy.copy, copy.deepcopy, pickle.dumps):
                 with self.assertRaisesRegex(TypeError, "cannot be copied"):
                     f(s)
+
+    def test_close_waits_for_a_call_in_progress(self):
+        # a thread inside a long solve_many while another closes the solver: the call completes (close waits for
+        # it: it once freed the C solver under the call, a segfault), then every call raises; in a child process,
+        # so that a crash is this test's failure
+        child = """if True:
+            import math, random, sys, threading, time
+            sys.path.insert(0, sys.argv[1])
+            import evoik
+            s = evoik.Solver("puma560", threads=1)
+            rng, (lo, hi) = random.Random(14), s.limits
+            targets = s.fk_many([[rng.uniform(max(a, -math.pi), min(b, math.pi)) for a, b in zip(lo, hi)] for _ in range(20000)])
+            outcome = []
+
+            def work():
+                try:
+                    outcome.append(len(s.solve_many(targets)))
+                except evoik.InputError as e:
+                    outcome.append(str(e))
+
+            worker = threading.Thread(target=work)
+            worker.start()
+            while not s._busy.locked() and worker.is_alive():  # until the worker is inside the call
+                time.sleep(0.0005)
+            closers = [threading.Thread(target=s.close) for _ in range(4)]  # (twice at once once could free twice)
+            for c in closers:
+                c.start()
+            s.close()
+            for t in closers + [worker]:
+                t.join()
+            print(outcome)
+            for call in (lambda: s.solve(targets[0]), lambda: s.solve(targets[0], start=s.home), lambda: s.solve_many(targets[:2]),
+                         lambda: s.fk(s.home), lambda: s.solutions(targets[0]), lambda: s.path(targets[:2])):
+                try:
+                    call()
+                    print("no error")
+                except evoik.InputError as e:
+                    print(e)
+            s.close()
+            with s:
+                pass
+        """
+        out = subprocess.run([sys.executable, "-c", child, MODULE_DIR], capture_output=True, text=True, timeout=120)
+        self.assertEqual(out.returncode, 0, out.stderr)
+        self.assertEqual(out.stdout.splitlines(), ["[20000]"] + ["the solver was closed"] * 6)
 
 
 class Errors(unittest.TestCase):
