@@ -240,6 +240,37 @@ class Buffers(unittest.TestCase):
             with self.assertRaisesRegex(evoik.InputError, "id: expected an integer from 0 to 2\\^32 - 1"):
                 s.solve(pose, id=2 ** 32)
 
+    def test_one_rule_for_numbers_in_every_call(self):
+        # solve's fast path (a list or tuple into the kept buffer) once took a float32 or integer buffer and text
+        # ("1.5"), which the other calls refused but for text (_rows took float("1.5")): now every call refuses them
+        # alike
+        import fractions
+        with evoik.Solver("scara", threads=1) as s:
+            pose, start = s.fk(s.home), list(s.home)
+            want = s.solve(pose).joints
+            for kind in ("f", "l", "q", "i"):
+                with self.assertRaisesRegex(evoik.InputError, f"target: expected float64 values, found a buffer of format '{kind}'"):
+                    s.solve(array.array(kind, [int(v) for v in pose] if kind != "f" else pose))
+                with self.assertRaisesRegex(evoik.InputError, f"target 0: expected float64 values, found a buffer of format '{kind}'"):
+                    s.solve_many([array.array(kind, [0] * 7)])  # a row that is a buffer: float64 too
+            with self.assertRaisesRegex(evoik.InputError, "joints: expected float64 values, found a buffer of format 'f'"):
+                s.fk(array.array("f", start))
+            with self.assertRaisesRegex(evoik.InputError, "start 0: expected float64 values, found a buffer of format 'f'"):
+                s.solve_many([pose], starts=[array.array("f", start)])
+            for text in ("1.5", b"1.5"):
+                bad = [text] + list(pose[1:])
+                for call in (lambda: s.solve(bad), lambda: s.solve(tuple(bad)), lambda: s.solve(iter(bad)), lambda: s.solve_many([bad]),
+                             lambda: s.solutions(bad, 2), lambda: s.path([bad]), lambda: s.solve(pose, start=[text] + start[1:]),
+                             lambda: s.fk([text] + start[1:]), lambda: s.fk_many([[text] + start[1:]])):
+                    with self.assertRaisesRegex(evoik.InputError, r"(target|waypoint|start|joints) 0: expected (7|4) numbers, found "):
+                        call()
+            # numbers: floats, ints, bools, anything with __float__ or __index__ (numpy's scalars), in every call alike
+            exact = [fractions.Fraction(v) for v in pose]
+            self.assertEqual(s.solve(exact).joints, want)
+            self.assertEqual(s.solve_many([exact])[0].joints, want)
+            self.assertEqual(s.solve(array.array("d", pose)).joints, want)
+            self.assertEqual(s.fk([int(v) for v in start]), s.fk([float(int(v)) for v in start]))
+
 
 class Sharing(unittest.TestCase):
     def test_threads_take_a_shared_solver_in_turn_and_copies_are_refused(self):
