@@ -242,8 +242,8 @@ class Buffers(unittest.TestCase):
 
     def test_one_rule_for_numbers_in_every_call(self):
         # solve's fast path (a list or tuple into the kept buffer) once took a float32 or integer buffer and text
-        # ("1.5"), which the other calls refused but for text (_rows took float("1.5")): now every call refuses them
-        # alike
+        # ("1.5"), which the other calls refused but for text (_rows took float("1.5")), and 10**400 raised a bare
+        # OverflowError: now every call refuses them alike, with InputError
         import fractions
         with evoik.Solver("scara", threads=1) as s:
             pose, start = s.fk(s.home), list(s.home)
@@ -263,6 +263,12 @@ class Buffers(unittest.TestCase):
                              lambda: s.solutions(bad, 2), lambda: s.path([bad]), lambda: s.solve(pose, start=[text] + start[1:]),
                              lambda: s.fk([text] + start[1:]), lambda: s.fk_many([[text] + start[1:]])):
                     with self.assertRaisesRegex(evoik.InputError, r"(target|waypoint|start|joints) 0: expected (7|4) numbers, found "):
+                        call()
+            for huge in (10 ** 400, -10 ** 400, 10 ** 5000):  # (10**5000 has no repr: a message all the same)
+                bad = [huge] + list(pose[1:])
+                for call in (lambda: s.solve(bad), lambda: s.solve(tuple(bad)), lambda: s.solve_many([bad]), lambda: s.solutions(bad, 2),
+                             lambda: s.path([bad]), lambda: s.solve(pose, start=[huge] + start[1:]), lambda: s.fk([huge] + start[1:])):
+                    with self.assertRaisesRegex(evoik.InputError, "0: expected numbers within float64's range"):
                         call()
             # numbers: floats, ints, bools, anything with __float__ or __index__ (numpy's scalars), in every call alike
             exact = [fractions.Fraction(v) for v in pose]
