@@ -383,6 +383,26 @@ class Errors(unittest.TestCase):
         with self.assertRaisesRegex(evoik.InputError, "the solver was closed"):
             s.fk(s.home)
 
+    def test_a_nul_in_the_robot_argument_is_refused(self):
+        # C reads a string up to its first NUL: "ur5\0garbage" once made a ur5, and "robot.yaml\0x" read robot.yaml
+        import pathlib
+        import tempfile
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "arm.yaml")
+            with open(path, "w") as f:
+                f.write("name: arm\nconvention: standard\nunits: {length: m, angle: rad}\njoints:\n"
+                        "  - {type: revolute, a: 0.5, alpha: 0, d: 0, theta: 0}\n  - {type: revolute, a: 0.4, alpha: 0, d: 0, theta: 0}\n")
+            with evoik.Solver(path) as s, evoik.Solver(pathlib.Path(path)) as p:
+                self.assertEqual((s.dof, p.dof), (2, 2))
+            for bad in ("ur5\0garbage", "ur5\0", path + "\0x", pathlib.Path(path + "\0x")):
+                with self.assertRaisesRegex(evoik.InputError, "robot: expected a name or path without a NUL character"):
+                    evoik.Solver(bad)
+        with self.assertRaisesRegex(evoik.InputError, "robot: expected a catalog name or a robot file's path"):
+            evoik.Solver("ur5\ud800")  # (no file system encoding of a lone surrogate outside surrogateescape's)
+        # the options' strings go as JSON escapes (\u0000), which evoik refuses itself
+        with self.assertRaisesRegex(evoik.InputError, "without NUL"):
+            evoik.Solver("ur5", backend="threads\0x")
+
     def test_a_library_that_is_not_there(self):
         with self.assertRaisesRegex(evoik.InputError, "expected libevoik_c.so .* found none: /nowhere/libevoik_c.so"):
             evoik.Solver("ur5", library="/nowhere/libevoik_c.so")
