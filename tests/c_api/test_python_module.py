@@ -8,6 +8,7 @@ bit), its FK against `evoik fk --json` (17 digits), its answers with its FK, and
 """
 import array
 import ctypes
+import ctypes.util
 import json
 import math
 import os
@@ -404,8 +405,35 @@ class Errors(unittest.TestCase):
             evoik.Solver("ur5", backend="threads\0x")
 
     def test_a_library_that_is_not_there(self):
-        with self.assertRaisesRegex(evoik.InputError, "expected libevoik_c.so .* found none: /nowhere/libevoik_c.so"):
+        # not bad input (it once was InputError, code 2): LibraryError, an OSError, naming every place looked
+        import tempfile
+        from unittest import mock
+        with self.assertRaisesRegex(evoik.LibraryError, "expected libevoik_c.so .* found none: library=/nowhere/libevoik_c.so "
+                                                        r"\(.*No such file"):
             evoik.Solver("ur5", library="/nowhere/libevoik_c.so")
+        self.assertTrue(issubclass(evoik.LibraryError, OSError))
+        self.assertFalse(issubclass(evoik.LibraryError, (evoik.Error, ValueError)))
+        with tempfile.TemporaryDirectory() as d:
+            with self.assertRaisesRegex(evoik.LibraryError, f"found none: library={d} \\(a directory: expected the library's file"):
+                evoik.load_library(d)
+            with mock.patch.dict(os.environ, {"EVOIK_C_LIBRARY": d}):
+                with self.assertRaisesRegex(evoik.LibraryError, f"found none: EVOIK_C_LIBRARY={d} \\(a directory"):
+                    evoik.Solver("ur5")
+            # no EVOIK_C_LIBRARY: the installed path, then the system's, both named
+            installed = os.path.join(d, "libevoik_c.so.1")
+            with mock.patch.dict(os.environ, {"EVOIK_C_LIBRARY": ""}), mock.patch.object(evoik, "_INSTALLED_LIBRARY", installed):
+                with mock.patch("ctypes.util.find_library", return_value=None):
+                    with self.assertRaisesRegex(evoik.LibraryError, f"found none: installed at {installed} \\(.*\\); not found on the "
+                                                                    r"system's library path \(find_library\('evoik_c'\) found none\)$"):
+                        evoik.load_library()
+                with mock.patch("ctypes.util.find_library", return_value="libevoik_c_nowhere.so.1"):
+                    with self.assertRaisesRegex(evoik.LibraryError, f"installed at {installed} \\(.*\\); on the system's library path: "
+                                                                    r"libevoik_c_nowhere.so.1 \(.*\)$"):
+                        evoik.load_library()
+        libm = ctypes.util.find_library("m")
+        if libm:
+            with self.assertRaisesRegex(evoik.LibraryError, f"library={libm}: expected evoik's C library .* without evoik_api_version"):
+                evoik.load_library(libm)
         self.assertRegex(evoik.version(), r"^\d+\.\d+\.\d+")
 
 
