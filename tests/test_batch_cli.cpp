@@ -526,6 +526,56 @@ TEST(BatchCliLimits, IgnoreLimitsCoversStartAndRows) {
   EXPECT_EQ(read_text(dir / "out.csv").find("invalid"), std::string::npos) << read_text(dir / "out.csv");
 }
 
+// Joints are printed so that they read back as the answer: an answer at a
+// limit given to many digits is taken back by fk and batch (10 significant
+// digits printed it past the limit, refused), and at a tolerance of 1e-6 mm
+// the printed joints meet it (23 of 100 Kuka rows did not).
+TEST(BatchCliOutput, PrintedJointsAreTheAnswer) {
+  TempDir dir("batch-exact");
+  write_file(dir / "pl.yaml",
+             "name: pl\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
+             "  - {type: revolute, a: 0.3, alpha: 0, d: 0, theta: 0, min: -170, max: 170}\n"
+             "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0, min: -0.1, max: 0.123456789056}\n",
+             {});
+  write_file(dir / "in.csv", "x,y,z,a,b,c", {"0.3,0,0.2,0,0,0"});  // beyond the quill's stroke: it ends at its limit
+  const Process pl = run_evoik({"batch", "--robot", (dir / "pl.yaml").string(), "--targets", (dir / "in.csv").string(), "--out",
+                                (dir / "out.csv").string(), "--orientation", "none", "--threads", "1", "--max-generations", "50"});
+  EXPECT_EQ(pl.code, 1) << pl;
+  const auto rows = read_csv(dir / "out.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1][4], "0.123456789056") << "the limit, as the file gives it";
+  write_file(dir / "q.csv", "q1,q2", {rows[1][3] + "," + rows[1][4]});
+  const Process back = run_evoik({"fk", "--robot", (dir / "pl.yaml").string(), "--joints-file", (dir / "q.csv").string(), "--out",
+                                  (dir / "fk.csv").string()});
+  EXPECT_EQ(back.code, 0) << back;
+
+  const RobotModel kuka = load_catalog_robot("kuka");
+  std::mt19937_64 rng(5);
+  std::vector<Eigen::Isometry3d> targets;
+  std::vector<std::string> lines;
+  for (int i = 0; i < 20; ++i) {
+    targets.push_back(tool_pose(kuka, test::random_joints(kuka, rng)));
+    const Eigen::Vector3d p = targets.back().translation() * 1000, zyx = zyx_from_rotation(targets.back().linear()) / kDeg;
+    std::ostringstream line;  // the Kuka's file is in mm and degrees
+    line << std::setprecision(17) << p[0] << ',' << p[1] << ',' << p[2] << ',' << zyx[0] << ',' << zyx[1] << ',' << zyx[2];
+    lines.push_back(line.str());
+  }
+  write_file(dir / "kuka.csv", "x,y,z,a,b,c", lines);
+  const Process tight = run_evoik({"batch", "--robot", "kuka", "--targets", (dir / "kuka.csv").string(), "--out",
+                                   (dir / "kuka-out.csv").string(), "--tol-pos", "1e-6", "--tol-ori", "1e-6", "--threads", "1"});
+  EXPECT_EQ(tight.code, 0) << tight;
+  const auto out = read_csv(dir / "kuka-out.csv");
+  ASSERT_EQ(out.size(), 21u);
+  for (size_t i = 1; i < out.size(); ++i) {
+    Eigen::VectorXd q(6);
+    for (int j = 0; j < 6; ++j) q[j] = std::stod(out[i][3 + static_cast<size_t>(j)]);
+    const Eigen::Isometry3d T = tool_pose(kuka, kuka.joints_from_declared(q));
+    const auto [mm, deg] = pose_errors(T, targets[i - 1], Orientation::Full);
+    EXPECT_LE(mm, 1e-6 * (1 + 1e-6)) << "row " << i;
+    EXPECT_LE(deg, 1e-6 * (1 + 1e-6)) << "row " << i;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, BatchCli, ::testing::Values("threads", "opencl"),
                          [](const auto& info) { return info.param; });
 

@@ -114,7 +114,7 @@ class BatchCommand : public Command {
     out << (several_ ? "index,solution,converged,generations" : "index,converged,generations");
     for (int j = 1; j <= n; ++j) out << ",q" << j;
     out << ",position_error_mm,orientation_error_deg\n";
-    out << std::setprecision(10);
+    out << std::setprecision(10);  // the errors; joints Exact, to read back as they are
 
     progress_ = Progress(progress_asked_);
     if (chunk_ == 0) chunk_ = static_cast<int>(std::min<std::size_t>(solver.backend().preferred_batch(), 1 << 24));
@@ -221,7 +221,7 @@ class BatchCommand : public Command {
       const auto line = [&](const std::string& solution, const Eigen::VectorXd& joints, double pos, double ori) {
         const Eigen::VectorXd q = robot.joints_to_declared(joints);
         out << r.index << (several_ ? "," + solution : "") << ',' << (res.converged() ? "true" : "false") << ',' << res.generations;
-        for (int j = 0; j < n; ++j) out << ',' << q[j];
+        for (int j = 0; j < n; ++j) out << ',' << Exact{q[j]};
         out << ',' << pos << ',' << ori << '\n';
       };
       if (several_ && res.converged()) {  // a line per solution, numbered from 0 (0: the answer)

@@ -16,6 +16,8 @@
 #include "evoik/pose.hpp"
 #include "cli_common.hpp"
 
+#include <charconv>
+
 using evoik::InputError;
 using json = nlohmann::json;
 
@@ -151,6 +153,12 @@ json result_json(const RobotModel& robot, const Result& res, bool several) {
     out["solutions"] = all;
   }
   return out;
+}
+
+std::ostream& operator<<(std::ostream& out, Exact x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x.value);
+  return out.write(buf, r.ptr - buf);
 }
 
 std::string format_vector(const Eigen::VectorXd& v, int precision) {

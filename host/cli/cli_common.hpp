@@ -78,6 +78,14 @@ nlohmann::json result_json(const RobotModel& robot, const Result& result, bool s
 std::string format_vector(const Eigen::VectorXd& v, int precision);
 /// A number as a message shows it (std::ostream's default: 1e+09, 0.25).
 std::string number_text(double x);
+/// `out << Exact{x}`: the shortest text that reads back as x (std::to_chars),
+/// for the joints (and voxel centres) of output files, so that an answer read
+/// back is the answer: a joint at its limit is not printed past it, and the
+/// printed joints meet the tolerances the row says they meet.
+struct Exact {
+  double value;
+};
+std::ostream& operator<<(std::ostream& out, Exact x);
 /// "42s", "3m 07s", "2h 05m" (progress reports' ETA).
 std::string duration_text(double seconds);
 /// CLI11 transforms for numeric flags: plain decimal numbers only. CLI11 alone

@@ -94,7 +94,7 @@ class PathCommand : public Command {
     const int n = robot.dof();
     out << "index,converged,continuous,searched,generations";
     for (int j = 1; j <= n; ++j) out << ",q" << j;
-    out << ",position_error_mm,orientation_error_deg,step_joint,step\n" << std::setprecision(10);
+    out << ",position_error_mm,orientation_error_deg,step_joint,step\n" << std::setprecision(10);  // joints Exact
     Progress progress(progress_);
     std::size_t converged = 0, continuous = 0, searched = 0;
     double largest = 0, largest_amount = 0;  // the largest step's ratio to its allowed step, and its amount (SI)
@@ -113,7 +113,7 @@ class PathCommand : public Command {
       const Eigen::VectorXd q = robot.joints_to_declared(p.result.joints);
       out << i << ',' << (p.result.converged() ? "true" : "false") << ',' << (p.continuous ? "true" : "false") << ','
           << (p.searched ? "true" : "false") << ',' << p.result.generations;
-      for (int j = 0; j < n; ++j) out << ',' << q[j];
+      for (int j = 0; j < n; ++j) out << ',' << Exact{q[j]};
       out << ',' << p.result.position_error_mm << ',' << p.result.orientation_error_deg << ',';
       if (p.step.joint >= 0) {
         out << p.step.joint + 1 << ',' << p.step.amount / robot.joint_unit_scale(p.step.joint);

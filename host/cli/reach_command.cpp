@@ -126,13 +126,13 @@ class ReachCommand : public Command {
 
     OutputFile output(out_);
     std::ostream& out = output.stream();
-    out << "ix,iy,iz,x,y,z,reached,reachability\n" << std::setprecision(10);
+    out << "ix,iy,iz,x,y,z,reached,reachability\n" << std::setprecision(10);  // centres Exact
     progress_ = Progress(progress_asked_);
     errno = 0;
     const ReachSummary sum = map_reach(solver, grid, options_, [&](const ReachCell& c) {
       if (!reached_only_ || c.reached > 0) {
         out << c.cell[0] << ',' << c.cell[1] << ',' << c.cell[2];
-        for (int k = 0; k < 3; ++k) out << ',' << c.centre[k] / m;
+        for (int k = 0; k < 3; ++k) out << ',' << Exact{c.centre[k] / m};
         out << ',' << c.reached << ',' << static_cast<double>(c.reached) / static_cast<double>(k_count) << '\n';
       }
       if (progress_.due()) {
