@@ -91,7 +91,7 @@ TEST(BatchCliRotation, QuaternionRowsInBothOrders) {
   EXPECT_EQ(ra[3][1], "invalid");
   EXPECT_EQ(rb[3][1], "invalid");
   EXPECT_EQ(ra[8][1], "invalid");
-  EXPECT_NE(a.err.find("xyzw.csv:9: expected q6 within [-266, 266], found 500"), std::string::npos) << a;
+  EXPECT_NE(a.err.find("xyzw.csv:9: expected q6 within [-266, 266] deg, found 500"), std::string::npos) << a;
   EXPECT_EQ(ra[6][2], "0") << "row 5 starts at its answer: the start itself, in generation 0";
   for (int j = 0; j < 6; ++j) EXPECT_NEAR(std::stod(ra[6][static_cast<size_t>(3 + j)]), known[j], 1e-9) << "q" << j + 1;
   for (size_t i = 1; i < ra.size() - 1; ++i) {
@@ -191,7 +191,7 @@ TEST_P(BatchCli, InvalidRowsAreReportedAndTheRunGoesOn) {
   for (const std::string& expected : {in + ":3: expected 6 values (x,y,z,a,b,c) or 12 (x,y,z,a,b,c,q1..q6), found 3",
                                       in + ":4: expected a number in column 3 (z), found 'abc'",
                                       in + ":5: expected a finite number in column 6 (c), found 'nan'",
-                                      in + ":6: expected q2 within [-225, 45], found 300",
+                                      in + ":6: expected q2 within [-225, 45] deg, found 300",
                                       in + ":9: expected a position within 1e+06 m of the base, found 1e+36 m",
                                       in + ":11: expected a number in column 1 (x), found '0x2D8'"})
     EXPECT_NE(r.err.find(expected + "\n"), std::string::npos) << expected << "\n" << r;
@@ -514,12 +514,12 @@ TEST(BatchCliLimits, IgnoreLimitsCoversStartAndRows) {
   };
   const Process checked = run({"--start", "170,0,0,0,0,0"});
   EXPECT_EQ(checked.code, 2) << checked;
-  EXPECT_NE(checked.err.find("--start: expected q1 within [-160, 160], found 170"), std::string::npos) << checked;
+  EXPECT_NE(checked.err.find("--start: expected q1 within [-160, 160] deg, found 170"), std::string::npos) << checked;
   const Process ignored = run({"--start", "170,0,0,0,0,0", "--ignore-limits"});
   EXPECT_EQ(ignored.code, 0) << ignored;
   write_file(dir / "in.csv", "x,y,z,a,b,c,q1,q2,q3,q4,q5,q6", {rows[0] + ",170,0,0,0,0,0"});
   const Process row_checked = run({});
-  EXPECT_NE(row_checked.err.find("in.csv:2: expected q1 within [-160, 160], found 170"), std::string::npos) << row_checked;
+  EXPECT_NE(row_checked.err.find("in.csv:2: expected q1 within [-160, 160] deg, found 170"), std::string::npos) << row_checked;
   EXPECT_NE(read_text(dir / "out.csv").find("0,invalid"), std::string::npos) << read_text(dir / "out.csv");
   const Process row_ignored = run({"--ignore-limits"});
   EXPECT_EQ(row_ignored.code, 0) << row_ignored;

@@ -279,10 +279,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadFk{"NotANumber", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,5,x"}, "found 'x'"},
         BadFk{"NotFinite", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,5,nan"}, "found 'nan'"},
         BadFk{"TrailingComma", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,5,6,"}, "trailing comma"},
-        BadFk{"OutsideLimits", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,500,6"}, "--joints: expected q5 within [-125, 125], found 500"},
-        BadFk{"PrismaticOutsideLimits", {"fk", "--robot", "scara", "--joints", "0,0,150,0"}, "--joints: expected q3 within [-550, 100], found 150"},
+        BadFk{"OutsideLimits", {"fk", "--robot", "kuka", "--joints", "1,2,3,4,500,6"}, "--joints: expected q5 within [-125, 125] deg, found 500"},
+        BadFk{"PrismaticOutsideLimits", {"fk", "--robot", "scara", "--joints", "0,0,150,0"}, "--joints: expected q3 within [-550, 100] mm, found 150"},
         BadFk{"PrismaticOutsideLimitsIgnoringRevolute", {"fk", "--robot", "scara", "--joints", "0,0,150,0", "--ignore-limits"},
-              "--joints: expected q3 within [-550, 100], found 150"},
+              "--joints: expected q3 within [-550, 100] mm, found 150"},
         BadFk{"UnknownRobot", {"fk", "--robot", "puma600", "--joints", "1"}, "or a path to a robot file, found 'puma600'"},
         BadFk{"BadRobotFile",
               {"fk", "--robot", EVOIK_SOURCE_DIR "/tests/data/bad_min_max.yaml", "--joints", "0,0,0"},
@@ -307,7 +307,7 @@ TEST(CliFk, IgnoreLimitsAcceptsRevoluteJointsOutsideThem) {
   EXPECT_EQ(s.code, 0) << s;
   const CliRun checked = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--start", "170,0,0,0,0,0"});
   EXPECT_EQ(checked.code, 2) << checked;
-  EXPECT_NE(checked.err.find("--start: expected q1 within [-160, 160], found 170"), std::string::npos) << checked;
+  EXPECT_NE(checked.err.find("--start: expected q1 within [-160, 160] deg, found 170"), std::string::npos) << checked;
 }
 
 TEST(CliFk, WorksFromAnotherWorkingDirectory) {
@@ -400,7 +400,7 @@ TEST(CliFk, JointsFileErrorsAreBadInputWithNoOutputLeft) {
       {header + "0,0,0,0,0,0\n1,2,x,4,5,6\n", ":3: expected a number in column 3 (q3), found 'x'"},
       {header + "0,0,0,0,0,0\n1,2,3\n", ":3: expected 6 values (q1..q6), found 3"},
       {"x,y,z,a,b,c\n0,0,0,0,0,0\n", ":1: expected a header line of joints (q1..q6), found the pose columns of --rotation zyx"},
-      {header + "0,0,0,0,0,500\n", ":2: expected q6 within [-266, 266], found 500"},
+      {header + "0,0,0,0,0,500\n", ":2: expected q6 within [-266, 266] deg, found 500"},
       {header + "0,0,0,0,nan,0\n", ":2: expected a finite number in column 5 (q5), found 'nan'"},
       {"1,2,3,4,5,6\n", ":1: expected a header line of 6 columns (q1..q6), found a row of numbers"},
       {"", ": expected a header line, found an empty file"},

@@ -671,6 +671,36 @@ TEST(PathTurns, AContinuousJointIsUnwrapped) {
   }
 }
 
+// A continuous joint far out (many turns from 0): the unwound answer is
+// measured again, so that its reported errors are its own and it is kept only
+// within the tolerances; a start beyond 1e6 rad is bad input (a start of 1e17
+// came back converged, 905 mm off).
+TEST(PathTurns, AContinuousJointFarOutIsMeasuredAgain) {
+  const RobotModel spin("spin", DhConvention::Standard, {}, {Joint{JointType::Revolute, 0.3, 0, 0, 0, false, 0, 0},
+                                                              Joint{JointType::Revolute, 0.2, 0, 0, 0, true, -2.0, 2.0}});
+  SolverOptions so;
+  so.orientation = Orientation::None;
+  so.tolerance_position_mm = 1e-3;
+  Eigen::VectorXd q(2);
+  q << 0.3, 0.5;
+  const Eigen::Isometry3d target = tool_pose(spin, q);
+  for (double turns : {1e3, 1e5}) {
+    Eigen::VectorXd start(2);
+    start << 0.3 + 2 * M_PI * turns, 0.5;
+    PathSolver path(spin, so, threads());
+    const auto got = path.solve({target}, start);
+    ASSERT_TRUE(got[0].result.converged()) << turns;
+    EXPECT_NEAR(got[0].result.joints[0], start[0], 1e-3) << "unwound to the start's turn, " << turns;
+    const auto [mm, deg] = pose_errors(tool_pose(spin, got[0].result.joints), target, so.orientation);
+    EXPECT_EQ(mm, got[0].result.position_error_mm) << "the unwound joints' own error, " << turns;
+    EXPECT_LE(mm, so.tolerance_position_mm) << turns;
+  }
+  Eigen::VectorXd far(2);
+  far << 1e17, 0.5;
+  PathSolver path(spin, so, threads());
+  EXPECT_THROW(path.solve({target}, far), InputError);
+}
+
 #if EVOIK_HAS_OPENCL
 TEST(PathOpenCl, FollowsThePathsAsThreadsDo) {
   // float kernels: the same continuity, answers within float rounding of the threads backend's where no search ran

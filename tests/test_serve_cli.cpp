@@ -121,7 +121,7 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       {4, "stdin:5: expected a JSON object, found an array"},
       {5, "stdin:6: expected the keys id, target and start, found 'targt'"},
       {6, "stdin:7: target: position[2]: expected a number, found a string"},
-      {7, "stdin:8: start: expected q6 within [-266, 266], found 500"},
+      {7, "stdin:8: start: expected q6 within [-266, 266] deg, found 500"},
       {8, "stdin:9: target: expected one rotation, found quaternion_xyzw and zyx"},
       {9, "stdin:10: target: expected a unit quaternion (qw,qx,qy,qz, norm 1 within 0.001), found norm 2"},
       {10, "stdin:11: target: expected a rotation (zyx, quaternion_xyzw or quaternion_wxyz)"},

@@ -48,17 +48,22 @@ std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, 
   for (int i = 0; i < robot.dof(); ++i) {
     const Joint& j = robot.joint(i);
     const bool finite = std::isfinite(q[i]);
-    if (finite && (!j.limited || (ignore_revolute_limits && j.type == JointType::Revolute))) continue;
-    if (finite && q[i] >= j.min - 1e-12 && q[i] <= j.max + 1e-12) continue;
+    const double bound = j.type == JointType::Revolute ? kMaxAngle : kMaxLength;  // SI, as RobotModel::within_limits
+    const bool free = !j.limited || (ignore_revolute_limits && j.type == JointType::Revolute);
+    if (finite && free && std::abs(q[i]) <= bound) continue;
+    if (finite && !free && q[i] >= j.min - 1e-12 && q[i] <= j.max + 1e-12) continue;
     // a message (streams only here: this runs for every start and row)
     const double k = si ? 1.0 : robot.joint_unit_scale(i);
+    const Units& u = robot.declared_units();
+    const std::string unit = " " + (j.type == JointType::Revolute ? (si ? "rad" : u.angle_name()) : (si ? "m" : u.length_name()));
     std::ostringstream s;
     s.imbue(std::locale::classic());
     if (!finite) {
       s << "expected q" << i + 1 << " finite, found " << q[i];
+    } else if (free) {
+      s << "expected q" << i + 1 << " within " << bound / k << unit << " of 0 (a joint without limits), found " << q[i] / k;
     } else {
-      s << "expected q" << i + 1 << " within [" << j.min / k << ", " << j.max / k << "]"
-        << (si ? (j.type == JointType::Revolute ? " rad" : " m") : "") << ", found " << q[i] / k;
+      s << "expected q" << i + 1 << " within [" << j.min / k << ", " << j.max / k << "]" << unit << ", found " << q[i] / k;
       if (ignore_revolute_limits && j.type == JointType::Prismatic) s << " (--ignore-limits drops revolute joints' limits only)";
     }
     return s.str();

@@ -203,16 +203,20 @@ void unwind_turns(const RobotModel& robot, const SolverOptions& o, const Eigen::
                   Solution& s) {
   const Eigen::VectorXd exact = nearest_turns(robot, previous, s.joints);
   const Eigen::VectorXd near = nearest_turns(robot, previous, s.joints, o.tolerance_orientation_deg * M_PI / 180.0);
-  if (near != exact) {
-    const auto [mm, deg] = pose_errors(tool_pose(robot, near), target, o.orientation);
+  // whole turns leave the pose as it is, but for rounding: far from 0 (a
+  // continuous joint many turns out) a turn's fraction is rounded away, so
+  // the unwound joints are measured again, and taken only within the tolerances
+  for (const Eigen::VectorXd* q : {&near, &exact}) {
+    if (*q == s.joints) return;
+    if (q == &near && near == exact) continue;
+    const auto [mm, deg] = pose_errors(tool_pose(robot, *q), target, o.orientation);
     if (mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg) {
-      s.joints = near;
+      s.joints = *q;
       s.position_error_mm = mm;
       s.orientation_error_deg = deg;
       return;
     }
   }
-  s.joints = exact;
 }
 
 struct PathSolver::Impl {

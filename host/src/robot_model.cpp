@@ -101,6 +101,7 @@ bool RobotModel::within_limits(const Eigen::VectorXd& q, double tolerance) const
     if (!std::isfinite(q[i])) return false;
     const Joint& j = joints_[static_cast<size_t>(i)];
     if (j.limited && (q[i] < j.min - tolerance || q[i] > j.max + tolerance)) return false;
+    if (!j.limited && std::abs(q[i]) > (j.type == JointType::Revolute ? kMaxAngle : kMaxLength)) return false;
   }
   return true;
 }

@@ -589,7 +589,8 @@ std::string target_problem(const Eigen::Isometry3d& target) {
 std::string start_problem(const RobotModel& robot, const Eigen::VectorXd& start) {
   if (start.size() != robot.dof())
     return "expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(start.size());
-  if (!start.allFinite() || !robot.within_limits(start, 1e-9)) return "expected joint values within the limits";
+  if (!start.allFinite() || !robot.within_limits(start, 1e-9))
+    return "expected joint values within the limits (a joint without limits: within 1e6 rad or m of 0)";
   return "";
 }
 

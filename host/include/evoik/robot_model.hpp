@@ -78,7 +78,9 @@ class RobotModel {
   bool beyond_reach(const Eigen::Vector3d& p, double tolerance_mm) const {
     return (T_0_base_ * p).norm() * 1000.0 > reach_bound_ * 1000.0 + tolerance_mm;
   }
-  /// True if q has dof() finite entries inside the limits (tolerance in joint units).
+  /// True if q has dof() finite entries inside the limits (tolerance in joint
+  /// units); a joint without limits within kMaxAngle rad or kMaxLength m, as
+  /// a file's values (beyond, a turn's fraction is lost to rounding).
   bool within_limits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
   /// a - b per joint (SI), continuous revolute joints the short way round a turn ([-pi, pi]).
   Eigen::VectorXd joint_difference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
