@@ -1,24 +1,34 @@
 #pragma once
 // The file a command writes (evoik batch --out), never left half-written.
 #include <fstream>
+#include <memory>
 #include <ostream>
+#include <streambuf>
 #include <string>
 
 namespace evoik::cli {
 
-/// An output path as the user means it:
+/// An output path as the user means it, by the type of the file it names
+/// (links followed):
 /// - a regular file, new or existing, is written to a new temporary file
 ///   beside it and renamed into place by commit(); until then, and on
 ///   SIGINT, SIGTERM, SIGHUP or SIGQUIT (where not ignored, as under nohup),
 ///   the temporary is removed and the path is untouched; past the file size
 ///   limit a write fails (SIGXFSZ ignored) and is reported. A file replaced
-///   keeps its permissions (and, replaced by root, its owner);
+///   keeps its permissions (and, replaced by root, its owner). So is a file
+///   that is also the input (through /proc/self/cwd, a link): it is read
+///   until the end, from the file as it was;
 /// - a symbolic link, or a chain of them: the same for the file at the end
 ///   (the links stay);
-/// - "-": standard output; files under /dev and /proc (/dev/stdout,
-///   /dev/null, /proc/self/fd/1) and other special files (a FIFO) are
-///   written in place, since they cannot be replaced.
-/// Errors name the path the user gave: "PATH: write failed: No space left on device".
+/// - "-" and the other names of this process's descriptors (/dev/stdout,
+///   /dev/stderr, /dev/fd/N, /proc/self/fd/N) are written through the
+///   descriptor, in place, whatever it is (a terminal, a pipe, the file the
+///   shell redirected into), except a file this process also reads (the
+///   input: `--out - >> IN`), which is replaced as above;
+/// - anything else that is not a regular file (/dev/null, a FIFO, a socket)
+///   is written in place, since it cannot be replaced.
+/// Errors name the path the user gave:
+/// "PATH: write failed: No space left on device".
 class OutputFile {
  public:
   /// Opens the output; throws InputError where it cannot be written.
@@ -40,6 +50,8 @@ class OutputFile {
   std::string target_; // the file renamed onto (links resolved)
   std::string temp_;   // empty where written in place
   std::ofstream file_;
+  std::unique_ptr<std::streambuf> buf_;  // a descriptor's, written through (/dev/stderr, /dev/fd/3)
+  std::unique_ptr<std::ostream> own_;    // over buf_
   std::ostream* stream_ = nullptr;
   bool committed_ = false;
 };
