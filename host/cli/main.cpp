@@ -3,9 +3,12 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -24,6 +27,10 @@ using json = nlohmann::json;
 int main(int argc, char** argv) {
   using namespace evoik;
   using namespace evoik::cli;
+  // a reader that goes away (`evoik ... | head -1`) is a write that fails
+  // (EPIPE), reported with exit 2 and the output's temporary removed, not a
+  // signal that kills the process half way
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"evoik: parallel evolutionary inverse kinematics for any serial manipulator"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("evoik ") + EVOIK_VERSION_STRING);
@@ -47,8 +54,20 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    for (auto& c : commands)
-      if (c->parsed()) return c->run();
+    for (auto& c : commands) {
+      if (!c->parsed()) continue;
+      const int code = c->run();
+      // what went to standard output (a summary, --json) got there; exit 2
+      // says so already where a command reported a failure of its own
+      errno = 0;
+      std::cout.flush();
+      if (!std::cout && code != 2) {
+        std::cerr << "evoik: standard output: write failed" << (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string())
+                  << "\n";
+        return 2;
+      }
+      return code;
+    }
     return 2;
   } catch (const InputError& e) {
     std::cerr << "evoik: " << e.what() << "\n";

@@ -259,6 +259,9 @@ OutputFile::~OutputFile() {
 
 void OutputFile::check() const {
   if (!*stream_) throw InputError(write_failed(path_));
+  // the messages about the rows (stderr) are lost: the output stops too, as a
+  // signal (SIGPIPE) would stop it, but with its temporary removed
+  if (!std::cerr) throw InputError(path_ + ": not written: standard error cannot be written");
 }
 
 void OutputFile::commit() {

@@ -28,7 +28,8 @@ namespace evoik::cli {
 /// - anything else that is not a regular file (/dev/null, a FIFO, a socket)
 ///   is written in place, since it cannot be replaced.
 /// Errors name the path the user gave:
-/// "PATH: write failed: No space left on device".
+/// "PATH: write failed: No space left on device". SIGPIPE is to be ignored
+/// (main does): a reader gone is a write that fails ("Broken pipe").
 class OutputFile {
  public:
   /// Opens the output; throws InputError where it cannot be written.
@@ -40,7 +41,8 @@ class OutputFile {
 
   std::ostream& stream() { return *stream_; }
   /// Throws InputError "PATH: write failed[: cause]" if a write failed (errno
-  /// gives the cause: clear it before the writes to check).
+  /// gives the cause: clear it before the writes to check), and where a write
+  /// to standard error failed (the messages about the output are lost).
   void check() const;
   /// Flushes, closes and renames the temporary into place.
   void commit();
