@@ -165,6 +165,20 @@ class FdBuf : public std::streambuf {
   char buf_[1 << 16];
 };
 
+/// A name for the temporary file of `name` with `suffix` added:
+/// ".NAME.evoik-DIGITS", NAME cut short (at a UTF-8 character's start) where
+/// the whole would pass `limit`, the folder's limit on a name.
+std::string temporary_name(long limit, const std::string& name, const std::string& suffix) {
+  const long room = limit - 1 - static_cast<long>(suffix.size());
+  std::string part = name;
+  if (static_cast<long>(part.size()) > room) {
+    std::size_t cut = static_cast<std::size_t>(std::max(room, 0L));
+    while (cut > 0 && (static_cast<unsigned char>(part[cut]) & 0xC0) == 0x80) --cut;
+    part.resize(cut);
+  }
+  return "." + part + suffix;
+}
+
 }  // namespace
 
 OutputFile::OutputFile(const std::string& path) : path_(path) {
@@ -215,11 +229,17 @@ OutputFile::OutputFile(const std::string& path) : path_(path) {
   target_ = target.string();
   // a new name beside the target, created with O_EXCL (the umask applies, as to any new file)
   const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const std::string name = target.filename().string();
+  // the folder's limit on a name (255 bytes on most file systems): the
+  // output's name within it, the temporary's made to fit
+  long name_max = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+  if (name_max <= 0 || name_max > 4096) name_max = 255;
+  if (static_cast<long>(name.size()) > name_max) throw InputError(path_ + ": cannot be written: " + std::strerror(ENAMETOOLONG));
   std::mt19937_64 rng(static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()) ^
                       (static_cast<std::uint64_t>(::getpid()) << 32));
   int temp_fd = -1;
   for (int attempt = 0; temp_fd < 0 && attempt < 100; ++attempt) {
-    temp_ = (dir / ("." + target.filename().string() + ".evoik-" + std::to_string(rng() % 1000000000))).string();
+    temp_ = (dir / temporary_name(name_max, name, ".evoik-" + std::to_string(rng() % 1000000000))).string();
     guard(temp_);  // before the file exists: a signal in between leaves nothing
     temp_fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (temp_fd < 0) {

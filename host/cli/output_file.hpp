@@ -27,7 +27,8 @@ namespace evoik::cli {
 ///   input: `--out - >> IN`), which is replaced as above;
 /// - anything else that is not a regular file (/dev/null, a FIFO, a socket)
 ///   is written in place, since it cannot be replaced.
-/// Errors name the path the user gave:
+/// A temporary's name is ".NAME.evoik-DIGITS", NAME shortened where the whole
+/// would be too long a name. Errors name the path the user gave:
 /// "PATH: write failed: No space left on device". SIGPIPE is to be ignored
 /// (main does): a reader gone is a write that fails ("Broken pipe").
 class OutputFile {
