@@ -124,7 +124,7 @@ TEST(OutputFilesCli, DevShmFileUntouchedOnABadRow) {
   const Process r = shell(fk_to(dir / "bad.csv", (shm / "p.csv").string()) + " 2>" + q(dir / "err"), dir / "err");
   EXPECT_EQ(r.code, 2) << r;
   EXPECT_EQ(lines(r.err), 1u) << r;
-  EXPECT_NE(r.err.find("bad.csv:3: expected q1 within [-160, 160], found 999"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("bad.csv:3: expected q1 within [-160, 160] deg, found 999"), std::string::npos) << r;
   EXPECT_EQ(read_text(shm / "p.csv"), "old\n");
   EXPECT_EQ(files_in(shm), std::vector<std::string>{"p.csv"});
   // and where it works, replaced
