@@ -111,6 +111,15 @@ TEST(BatchCliRotation, QuaternionRowsInBothOrders) {
             std::string::npos)
       << swapped;
   EXPECT_FALSE(fs::exists(dir / "s.csv"));
+  // quoted names too, as Python's csv.QUOTE_NONNUMERIC writes them (they were taken, and the rotations misread)
+  std::string rows = read_text(dir / "wxyz.csv");
+  rows = "\"x\",\"y\",\"z\",\" qw\",\"qx\",\"QY\",\"qz\"" + rows.substr(rows.find('\n'));
+  write_file(dir / "quoted.csv", rows, {});
+  const Process quoted = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "quoted.csv").string(), "--out",
+                                    (dir / "s.csv").string(), "--rotation", "quat-xyzw"});
+  EXPECT_EQ(quoted.code, 2) << quoted;
+  EXPECT_NE(quoted.err.find("(the columns of --rotation quat-wxyz)"), std::string::npos) << quoted;
+  EXPECT_FALSE(fs::exists(dir / "s.csv"));
   // six columns are zyx's, not a quaternion's
   write_file(dir / "six.csv", "x,y,z,a,b,c", target_rows(2, 5));
   const Process c = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "six.csv").string(), "--out", (dir / "c.csv").string(),

@@ -588,6 +588,7 @@ TEST(CliSolve, BadTargetsExitWith2AndOneLine) {
       {"1,2,3,4,5", "--target: expected 6 values"},
       {"abc", "--target: expected x,y,z (mm),a,b,c (deg, ZYX), found 'abc'"},
       {"1,2,3,4,5,inf", "found 'inf'"},
+      {"-560,730,1300,45,-30,0x10", "found '0x10'"},  // read as 16 before
       {"1e39,0,0,0,0,0", "--target: expected a position within 1e+06 m of the base, found 1e+36 m"},
       {"", "--target: expected 6 values"},
   };
@@ -628,6 +629,9 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--time-limit-ms", "inf"}, "--time-limit-ms: expected a decimal number, found 'inf'"},
       {{"--time-limit-ms", "1e309"}, "--time-limit-ms: expected a decimal number within the range of a double (below 1.8e308), found '1e309'"},
       {{"--tol-pos", "-1e400"}, "--tol-pos: expected a decimal number within the range of a double (below 1.8e308), found '-1e400'"},
+      // lists too (strtod alone read 0x10 as 16)
+      {{"--start", "0x0,0,0,0,0,0"}, "--start: expected joint values q1,...,q6 in deg (revolute), found '0x0' in '0x0,0,0,0,0,0'"},
+      {{"--start", "0,0,0,0,0,0X1P-1"}, "--start: expected joint values q1,...,q6 in deg (revolute), found '0X1P-1'"},
   };
   for (const auto& [flags, says] : cases) {
     std::vector<std::string> args{"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30"};

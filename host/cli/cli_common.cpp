@@ -33,7 +33,8 @@ std::vector<double> parse_list(const std::string& flag, const std::string& text,
     char* e = nullptr;
     const double x = std::strtod(b, &e);
     while (e && *e && std::isspace(static_cast<unsigned char>(*e))) ++e;
-    if (item.empty() || e == b || *e != '\0' || !std::isfinite(x))
+    // plain decimal numbers only, as the single-number flags (strtod alone reads 0x10 as 16)
+    if (item.empty() || e == b || *e != '\0' || !std::isfinite(x) || item.find_first_of("xX") != std::string::npos)
       throw InputError(flag + ": expected " + what + ", found " + quote_value(item) + " in " + quote_value(text));
     v.push_back(x);
   }

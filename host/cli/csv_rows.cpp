@@ -72,6 +72,8 @@ bool names_pose_columns(const std::vector<std::string>& header, Rotation* rotati
     bool same = true;
     for (std::size_t i = 0; i < names.size() && same; ++i) {
       std::string f = header[i];
+      // a quoted name is the name ("qw", as Python's csv.QUOTE_NONNUMERIC writes it)
+      if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = trim(f.substr(1, f.size() - 2));
       std::transform(f.begin(), f.end(), f.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
       same = f == names[i];
     }
