@@ -143,6 +143,27 @@ TEST(CliRobots, JsonWritesNoNegativeZero) {
   EXPECT_EQ(r.out.find("-0"), std::string::npos) << r;
 }
 
+// robots prints the reach bound (frame 0 to the tool point, the file's length
+// unit): the Puma's a and d summed as the bound sums them, none where a
+// prismatic joint has no limits.
+TEST(CliRobots, TheReachBound) {
+  const RobotModel puma = load_catalog_robot("puma560");
+  double mm = 0;
+  for (const Joint& j : puma.joints()) mm += std::hypot(j.a, j.d) * 1000;
+  const CliRun table = run_cli({"robots", "puma560"});
+  ASSERT_EQ(table.code, 0) << table;
+  std::ostringstream line;
+  line << std::fixed << std::setprecision(4) << "reach bound: " << mm << " mm from frame 0's origin";
+  EXPECT_NE(table.out.find(line.str()), std::string::npos) << line.str() << "\n" << table;
+  EXPECT_NEAR(parse_json(run_cli({"robots", "puma560", "--json"})).at("reach_bound").get<double>(), mm, 1e-9);
+  const test::TempDir dir("reach");
+  const std::string file = (dir / "free.yaml").string();
+  std::ofstream(file) << "name: free\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
+                         "  - {type: revolute, a: 0.3, alpha: 0, d: 0, theta: 0}\n  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0}\n";
+  EXPECT_NE(run_cli({"robots", file}).out.find("reach bound: none (a prismatic joint without limits)"), std::string::npos);
+  EXPECT_TRUE(parse_json(run_cli({"robots", file, "--json"})).at("reach_bound").is_null());
+}
+
 // A robot file with a base: the Kuka on a 500 mm pedestal, turned 90 degrees
 // about z. robots prints the base, fk gives base-frame poses (the Kuka's,
 // moved), solve takes base-frame targets.

@@ -80,7 +80,9 @@ class RobotsCommand : public Command {
       };
       std::cout << json_text({{"name", r.name()}, {"convention", convention_name(r.convention())}, {"units", units_json(r)}, {"joints", joints},
                               {"home", std::vector<double>(home.data(), home.data() + home.size())}, {"tool", transform(r.T_flange_tool())},
-                              {"base", transform(r.T_base_0())}})
+                              {"base", transform(r.T_base_0())},
+                              // in the length unit, as a and d; null without one (a prismatic joint without limits)
+                              {"reach_bound", std::isfinite(r.reach_bound()) ? json(r.reach_bound() / L) : json(nullptr)}})
                 << "\n";
       return 0;
     }
@@ -110,6 +112,10 @@ class RobotsCommand : public Command {
     };
     print("tool", r.T_flange_tool(), "");
     if (r.has_base()) print("base", r.T_base_0(), " (the D-H table's frame 0 in the base frame)");
+    std::cout << "reach bound: ";
+    if (std::isfinite(r.reach_bound())) std::cout << r.reach_bound() / L << " " << u.length_name() << " from frame 0's origin";
+    else std::cout << "none (a prismatic joint without limits)";
+    std::cout << " (targets beyond it plus the tolerance are out of reach at once)\n";
     return 0;
   }
 
