@@ -498,6 +498,10 @@ TEST(CApi, OptionsAreTheCliFlags) {
   EXPECT_TRUE(create_fails("puma560", "{\"seed\": \"\"}", "options: seed: expected a non-empty string"));
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"threads\\u0000x\"}", "expected text without NUL characters"));
   EXPECT_TRUE(create_fails("puma560", "{\"seed\": 1e19}", "--seed"));
+  // one line, whatever a value or a robot's name holds (CLI11 quoted values as typed; a path was shown raw)
+  EXPECT_TRUE(create_fails("puma560", "{\"method\": \"evoik\\nsecond\\u001b[31m\"}", "--method: evoik\\x0asecond\\x1b[31m not in"));
+  EXPECT_TRUE(create_fails("/tmp/no\nsuch.yaml", nullptr, "/tmp/no\\x0asuch.yaml:1: expected a readable robot file"));
+  EXPECT_EQ(std::string(evoik_last_error()).find('\n'), std::string::npos) << evoik_last_error();
   EXPECT_TRUE(create_fails("nope", nullptr, "nope"));
   EXPECT_TRUE(create_fails(nullptr, nullptr, "robot: expected a pointer, found NULL"));
   EXPECT_EQ(evoik_solver_create(nullptr, "puma560", nullptr), EVOIK_BAD_INPUT);

@@ -143,6 +143,20 @@ TEST(CliRobots, JsonWritesNoNegativeZero) {
   EXPECT_EQ(r.out.find("-0"), std::string::npos) << r;
 }
 
+// Messages are one line whatever a name or a value holds: a newline in a
+// robot file's path, a control character in a flag's value (CLI11 quoted it
+// as typed).
+TEST(CliRobots, MessagesAreOneLineWhateverTheyQuote) {
+  const CliRun path = run_cli({"robots", "/tmp/no\nsuch.yaml"});
+  EXPECT_EQ(path.code, 2) << path;
+  EXPECT_TRUE(one_line(path.err)) << path;
+  EXPECT_NE(path.err.find("/tmp/no\\x0asuch.yaml:1: expected a readable robot file, found no such file"), std::string::npos) << path;
+  const CliRun flag = run_cli({"solve", "--robot", "puma560", "--target", "1,2,3,4,5,6", "--method", "evoik\nsecond"});
+  EXPECT_EQ(flag.code, 2) << flag;
+  EXPECT_TRUE(one_line(flag.err)) << flag;
+  EXPECT_NE(flag.err.find("--method: evoik\\x0asecond not in {evoik,paper}"), std::string::npos) << flag;
+}
+
 // robots prints the reach bound (frame 0 to the tool point, the file's length
 // unit): the Puma's a and d summed as the bound sums them, none where a
 // prismatic joint has no limits.

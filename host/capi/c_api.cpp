@@ -210,7 +210,7 @@ void parse_options(const char* text, CLI::App& app, evoik::cli::SolverFlags& fla
   try {
     app.parse(args);
   } catch (const CLI::ParseError& e) {
-    throw InputError(std::string("options: ") + e.what());
+    throw InputError(std::string("options: ") + evoik::one_line(e.what()));  // CLI11 quotes values as they were typed
   }
 }
 

@@ -50,7 +50,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "evoik: " << e.what() << "\n";
+    // one line: CLI11 quotes a value as it was typed, control characters too
+    std::cerr << "evoik: " << one_line(e.what()) << "\n";
     return 2;
   }
   try {

@@ -69,4 +69,15 @@ std::string printable(const std::string& s, std::size_t max_bytes, bool* cut) {
 }
 
 
+std::string one_line(const std::string& message) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (const char ch : message) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f) out += {'\\', 'x', hex[c >> 4], hex[c & 15]};
+    else out += ch;
+  }
+  return out;
+}
+
 }  // namespace evoik

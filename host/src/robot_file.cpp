@@ -338,21 +338,22 @@ RobotModel parse_robot_yaml(const std::string& text, const std::string& origin) 
 }
 
 RobotModel load_robot_file(const std::string& path) {
+  const std::string shown = printable(path, 4096);  // messages are one line: a newline in a name is escaped
   std::error_code ec;
   // A directory opens and reads as an empty stream: say what it is.
   if (std::filesystem::is_directory(path, ec))
-    throw InputError(path + ":1: expected a readable robot file, found a directory");
+    throw InputError(shown + ":1: expected a readable robot file, found a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in)
-    throw InputError(path + ":1: expected a readable robot file, found " +
+    throw InputError(shown + ":1: expected a readable robot file, found " +
                      (std::filesystem::exists(path, ec) ? "a file that cannot be opened" : "no such file"));
   // Read at most the cap and one byte more, whatever the file is (a FIFO or a
   // device has no size to check beforehand).
   std::string text(kMaxRobotFileBytes + 1, '\0');
   in.read(&text[0], static_cast<std::streamsize>(text.size()));
-  if (in.bad()) throw InputError(path + ":1: expected a readable robot file, found a read error");
+  if (in.bad()) throw InputError(shown + ":1: expected a readable robot file, found a read error");
   text.resize(static_cast<size_t>(in.gcount()));
-  return parse_robot_yaml(text, path);
+  return parse_robot_yaml(text, shown);
 }
 
 std::vector<std::string> catalog_names() {

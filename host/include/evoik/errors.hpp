@@ -34,4 +34,10 @@ bool utf8_without_controls(const std::string& text);
 /// "..." after about max_bytes (*cut, where given, says whether it was).
 std::string printable(const std::string& text, std::size_t max_bytes = 100, bool* cut = nullptr);
 
+/// A message made one line: ASCII control characters (a newline, a tab, ESC)
+/// as \xHH, the rest as it is (backslashes too, so that text printable()
+/// showed is not shown twice): for messages of other libraries (CLI11), which
+/// quote a value as it was typed.
+std::string one_line(const std::string& message);
+
 }  // namespace evoik
