@@ -147,7 +147,9 @@ EVOIK_C_EXPORT int evoik_solve(evoik_solver* solver, size_t count, const double*
 /**
  * Up to max_solutions (1 to 64) distinct solutions of one target (7 doubles),
  * as `evoik solve --solutions K` lists them: the first is evoik_solve's answer
- * for the same id, target and start (with the default "order" "found"); then
+ * for the same id, target and start (with the default "order" "found"; a
+ * start that already meets the target is that answer, found here in
+ * generation 1 by the copy of the start, where evoik_solve says 0); then
  * each island that converges elsewhere is recorded where its joints differ from
  * those found by "solution-separation" (1 deg or 1 mm per joint; continuous
  * joints modulo a turn) and restarts, until max_solutions are found or
