@@ -664,6 +664,9 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--time-limit-ms", "inf"}, "--time-limit-ms: expected a decimal number, found 'inf'"},
       {{"--time-limit-ms", "1e309"}, "--time-limit-ms: expected a decimal number within the range of a double (below 1.8e308), found '1e309'"},
       {{"--tol-pos", "-1e400"}, "--tol-pos: expected a decimal number within the range of a double (below 1.8e308), found '-1e400'"},
+      // the several-solutions flags without --solutions (taken and ignored before)
+      {{"--solution-generations", "5"}, "--solution-generations: applies to --solutions 2 or more"},
+      {{"--solution-separation", "5"}, "--solution-separation: applies to --solutions 2 or more"},
       // lists too (strtod alone read 0x10 as 16)
       {{"--start", "0x0,0,0,0,0,0"}, "--start: expected joint values q1,...,q6 in deg (revolute), found '0x0' in '0x0,0,0,0,0,0'"},
       {{"--start", "0,0,0,0,0,0X1P-1"}, "--start: expected joint values q1,...,q6 in deg (revolute), found '0X1P-1'"},

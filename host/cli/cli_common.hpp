@@ -139,6 +139,10 @@ struct SolverFlags {
   std::string order = "found";
   std::string orientation = "full";
   double time_limit_ms = 0;  ///< per solve call (solve: the target; path: each waypoint's solve); 0: none
+  /// Whether --solution-generations and --solution-separation apply without
+  /// --solutions (path: they set the search where a joint jumps); elsewhere
+  /// they are refused without it, as --order is.
+  bool search_flags_alone = false;
   void add_to(CLI::App* sub);
   /// The options; throws InputError for a flag that does not apply (--noise
   /// without --method paper) or is out of range.
@@ -150,7 +154,7 @@ struct SolverFlags {
 
  private:
   CLI::Option *noise_opt_ = nullptr, *threads_opt_ = nullptr, *device_opt_ = nullptr, *tol_ori_opt_ = nullptr,
-              *weight_ori_opt_ = nullptr, *order_opt_ = nullptr;
+              *weight_ori_opt_ = nullptr, *order_opt_ = nullptr, *generations_opt_ = nullptr, *separation_opt_ = nullptr;
 };
 
 /// The path flags of `evoik path` (and the C interface's evoik_path):

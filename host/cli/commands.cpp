@@ -313,9 +313,9 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--seed", seed, "random seed, 0 to 2^64 - 1 (default 0)");
   sub->add_option("--solutions", solutions,
                   "distinct solutions to look for, 1 to 64 (default 1); more than one: listed, the first is the answer")->transform(decimal_integer());
-  sub->add_option("--solution-generations", solution_generations,
+  generations_opt_ = sub->add_option("--solution-generations", solution_generations,
                   "with --solutions: generations to search after the first solution (default 50)")->transform(decimal_integer());
-  sub->add_option("--solution-separation", solution_separation,
+  separation_opt_ = sub->add_option("--solution-separation", solution_separation,
                   "with --solutions: joints closer than this, in deg (revolute) or mm (prismatic), are one solution (default 1)")->transform(decimal_number());
   sub->add_option("--time-limit-ms", time_limit_ms,
                   "wall-clock budget in milliseconds of each solve (solve and serve: the target; path: each waypoint's; not batch "
@@ -383,6 +383,9 @@ SolverOptions SolverFlags::options() const {
   }
   if (nearest && solutions < 2) throw InputError("--nearest: applies to --solutions 2 or more");
   if (order_opt_ && order_opt_->count() > 0 && solutions < 2) throw InputError("--order: applies to --solutions 2 or more");
+  if (!search_flags_alone && solutions < 2)
+    for (const CLI::Option* opt : {generations_opt_, separation_opt_})
+      if (opt && opt->count() > 0) throw InputError(opt->get_name() + ": applies to --solutions 2 or more");
   o.validate();
   return o;
 }

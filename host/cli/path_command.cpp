@@ -57,6 +57,7 @@ class PathCommand : public Command {
     path_flags_.add_to(sub_);
     sub_->add_flag("--progress", progress_, "Report progress on stderr even when it is not a terminal");
     flags_.add_to(sub_);
+    flags_.search_flags_alone = true;
     sub_->get_option("--solution-generations")
         ->description("generations the nearest-solutions search runs after its first solution, where a joint jumps (default 50)");
   }
