@@ -168,6 +168,11 @@ std::vector<BadFile> bad_files() {
       {"NonNumericWord", edit("a: 431.8", "a: long"), 8, {"expected a number for joint 2 a, found 'long'"}},
       {"NumberIsAList", edit("a: 431.8", "a: [1, 2]"), 8, {"expected a number for joint 2 a, found a list"}},
       {"NumberIsEmpty", edit("a: 431.8", "a: "), 8, {"expected a number for joint 2 a, found nothing"}},
+      // text is not a number, nor is hexadecimal (strtod alone read 0x10 as 16, "100" as 100)
+      {"NumberIsQuoted", edit("a: 431.8", "a: \"431.8\""), 8, {"expected a number for joint 2 a, found the quoted text '431.8'"}},
+      {"NumberIsTaggedText", edit("a: 431.8", "a: !!str 431.8"), 8,
+       {"expected a number for joint 2 a, found a scalar tagged tag:yaml.org,2002:str: '431.8'"}},
+      {"NumberIsHexadecimal", edit("a: 431.8", "a: 0x1p3"), 8, {"expected a number for joint 2 a, found '0x1p3'"}},
       {"NonNumericHomeInBlockList", edit("home: [0, 0, 10]\n", "home:\n  - 0\n  - zero\n  - 10\n"), 12,
        {"expected a number for home[1], found 'zero'"}},
       {"NonFiniteYamlInf", edit("a: 0, alpha: -90", "a: .inf, alpha: -90"), 7, {"expected a finite number for joint 1 a, found '.inf'"}},

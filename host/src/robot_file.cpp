@@ -145,7 +145,14 @@ class Parser {
     // Overflow gives +-HUGE_VAL (not finite); underflow to 0 is a finite number.
     if (yaml_non_finite.count(s) || (whole && !std::isfinite(v)))
       fail(n, "expected a finite number for " + what + ", found '" + printable(s) + "'");
-    if (!whole || s.empty()) fail(n, "expected a number for " + what + ", found '" + printable(s) + "'");
+    // decimal only (strtod alone reads 0x10 as 16, as the CLI's flags do not)
+    if (!whole || s.empty() || s.find_first_of("xX") != std::string::npos)
+      fail(n, "expected a number for " + what + ", found '" + printable(s) + "'");
+    // a quoted or tagged scalar is text, not a number ("100", !!str 100); plain, !!int or !!float are numbers
+    const std::string& tag = n.Tag();
+    if (tag != "?" && tag != "tag:yaml.org,2002:int" && tag != "tag:yaml.org,2002:float")
+      fail(n, "expected a number for " + what + ", found " + (tag == "!" ? "the quoted text '" : "a scalar tagged " + printable(tag) + ": '") +
+                  printable(s) + "'");
     return v;
   }
 

@@ -288,7 +288,7 @@ struct Solver::Impl {
       if (count >= static_cast<size_t>(kParallelHostLoop)) backend->host_parallel_for(static_cast<int>(count), check);
       else check(0, static_cast<int>(count));
     }
-    seconds_since(mark);
+    profile.select_s += seconds_since(mark);  // the checks and the start check: host work, as selection
     backend->load(problems);
     profile.load_s = seconds_since(mark);
 

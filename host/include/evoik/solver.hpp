@@ -137,7 +137,7 @@ struct SolveProfile {
   long long evaluated = 0;     ///< problem-generations evaluated (active problems summed over generations)
   double load_s = 0;           ///< Backend::load: the problems to the backend
   double evaluate_s = 0;       ///< Backend::evaluate: the generation's dispatch (OpenCL: transfers and the wait included)
-  double select_s = 0;         ///< the host loop: termination, selection, restarts, the next request
+  double select_s = 0;         ///< the host loop: the problems checked (starts that meet their targets), termination, selection, restarts, the next request
   double gather_s = 0;         ///< Backend::gather_joints: the answers read back
   double total_s = 0;          ///< the whole call
 };
