@@ -585,6 +585,32 @@ TEST(BatchCliOutput, PrintedJointsAreTheAnswer) {
   }
 }
 
+#if EVOIK_HAS_OPENCL
+// On a float backend a robot without a reach bound (an unlimited prismatic
+// joint) has a float margin that grows with the target's distance: a row too
+// far for the tolerance is an invalid row, and the run goes on (the Solver
+// refused the whole chunk, and no output was left).
+TEST(BatchCliFloat, ARowTooFarForTheToleranceIsInvalid) {
+  EVOIK_NEED_OPENCL();
+  TempDir dir("batch-float");
+  write_file(dir / "lin.yaml",
+             "name: lin\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
+             "  - {type: revolute, a: 0.5, alpha: 0, d: 0, theta: 0, min: -170, max: 170}\n"
+             "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0}\n",
+             {});
+  write_file(dir / "in.csv", "x,y,z,a,b,c", {"0.5,0,0.5,0,0,0", "0.5,0,8000,0,0,0", "0,0.5,0.3,0,0,0"});
+  const Process r = run_evoik({"batch", "--robot", (dir / "lin.yaml").string(), "--targets", (dir / "in.csv").string(), "--out",
+                               (dir / "out.csv").string(), "--orientation", "none", "--backend", "opencl", "--tol-pos", "0.01"});
+  EXPECT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.err.find("in.csv:3: tol-pos: 0.01 mm is finer than a float backend resolves on lin"), std::string::npos) << r;
+  const auto rows = read_csv(dir / "out.csv");
+  ASSERT_EQ(rows.size(), 4u) << r;
+  EXPECT_EQ(rows[1][1], "true");
+  EXPECT_EQ(rows[2][1], "invalid");
+  EXPECT_EQ(rows[3][1], "true");
+}
+#endif
+
 INSTANTIATE_TEST_SUITE_P(Backends, BatchCli, ::testing::Values("threads", "opencl"),
                          [](const auto& info) { return info.param; });
 

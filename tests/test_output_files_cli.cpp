@@ -149,6 +149,18 @@ TEST(OutputFilesCli, BrokenPipeOnStandardErrorLeavesNothing) {
 }
 
 // Standard output a closed pipe (--out -, a summary): one line, exit 2.
+// A note on stderr before the output is opened ("--backend auto picked
+// threads") that cannot be written is not about the rows: the output is
+// written (stderr's failure is sticky, and it threw the output away).
+TEST(OutputFilesCli, ALostNoteBeforeTheOutputKeepsIt) {
+  TempDir dir("out-note");
+  std::ofstream(dir / "t.csv") << "x,y,z,a,b,c\n-280,360,700,30,15,-60\n";
+  const Process r = shell(cli() + " batch --robot puma560 --backend auto --threads 1 --targets " + q(dir / "t.csv") + " --out " +
+                          q(dir / "o.csv") + " 2>/dev/full");
+  EXPECT_EQ(r.code, 0) << r;
+  EXPECT_EQ(lines(read_text(dir / "o.csv")), 2u);
+}
+
 TEST(OutputFilesCli, BrokenPipeOnStandardOutput) {
   TempDir dir("out-pipe");
   write_file(dir / "in.csv", "x,y,z,a,b,c", test::target_rows(20, 4));

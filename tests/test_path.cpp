@@ -699,6 +699,22 @@ TEST(PathTurns, AContinuousJointFarOutIsMeasuredAgain) {
   far << 1e17, 0.5;
   PathSolver path(spin, so, threads());
   EXPECT_THROW(path.solve({target}, far), InputError);
+  // wound up to the 1e6 rad a joint without limits may take, and on: past it, the solver's joints (a jump),
+  // not a waypoint that the next one's start check would refuse
+  Eigen::VectorXd edge(2);
+  edge << 1e6 - 0.5, 0.5;
+  std::vector<Eigen::Isometry3d> turning;
+  for (int i = 1; i <= 6; ++i) {
+    Eigen::VectorXd x(2);
+    x << edge[0] + 0.2 * i, 0.5;
+    turning.push_back(tool_pose(spin, x));
+  }
+  PathSolver winding(spin, so, threads());
+  const auto wound = winding.solve(turning, edge);
+  for (size_t i = 0; i < wound.size(); ++i) {
+    EXPECT_TRUE(wound[i].result.converged()) << i;
+    EXPECT_LE(std::abs(wound[i].result.joints[0]), 1e6) << i;
+  }
 }
 
 #if EVOIK_HAS_OPENCL

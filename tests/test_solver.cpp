@@ -1039,6 +1039,33 @@ TEST(Solver, ApiMisuseIsAClearError) {
   EXPECT_THROW(solver.robot(), Error);
 }
 
+// A batch whose population the system will not allocate (bad_alloc) leaves
+// the solver usable: the next batch gets buffers of its own (the size of the
+// freed ones was kept, and the next solve wrote through a null pointer).
+TEST(ThreadsBackend, AFailedAllocationLeavesTheSolverUsable) {
+  std::string snake = "name: snake32\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";
+  for (int i = 0; i < kMaxJoints; ++i) snake += "  - {type: revolute, a: 40, alpha: 90, d: 0, theta: 0, min: -120, max: 120}\n";
+  const RobotModel r = parse_robot_yaml(snake, "test:snake32");
+  SolverOptions o;
+  o.population = 4096;
+  o.max_generations = 2;
+  Solver solver(r, o, make_threads_backend(1));
+  const Eigen::Isometry3d target = random_target(r, 3);
+  const std::vector<ProblemSetup> some(20, ProblemSetup{0, target, r.home()});
+  EXPECT_EQ(solver.solve_batch(some).size(), 20u);  // buffers for 20 problems
+  // 60,000 problems x 4096 children x 32 joints x 2 buffers: 126 GB of doubles, more than a machine here has
+  const std::vector<ProblemSetup> huge(60000, ProblemSetup{0, target, r.home()});
+  bool refused = false;
+  try {
+    solver.solve_batch(huge);
+  } catch (const std::bad_alloc&) {
+    refused = true;
+  }
+  if (!refused) GTEST_SKIP() << "the system allocated 126 GB (overcommit): nothing to test";
+  EXPECT_EQ(solver.solve(target).joints.size(), kMaxJoints);  // fits the 20 problems' size, freed
+  EXPECT_EQ(solver.solve_batch(some).size(), 20u);
+}
+
 TEST(Solver, ChainsOfOneAndThirtyTwoJoints) {
   // The smallest and the largest chains a robot file may describe.
   std::string snake = "name: snake32\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";

@@ -113,9 +113,11 @@ class RobotsCommand : public Command {
     print("tool", r.T_flange_tool(), "");
     if (r.has_base()) print("base", r.T_base_0(), " (the D-H table's frame 0 in the base frame)");
     std::cout << "reach bound: ";
-    if (std::isfinite(r.reach_bound())) std::cout << r.reach_bound() / L << " " << u.length_name() << " from frame 0's origin";
-    else std::cout << "none (a prismatic joint without limits)";
-    std::cout << " (targets beyond it plus the tolerance are out of reach at once)\n";
+    if (std::isfinite(r.reach_bound()))
+      std::cout << r.reach_bound() / L << " " << u.length_name()
+                << " from frame 0's origin (targets beyond it plus the tolerance are out of reach at once)\n";
+    else
+      std::cout << "none (a prismatic joint without limits)\n";
     return 0;
   }
 

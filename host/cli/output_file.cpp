@@ -181,7 +181,7 @@ std::string temporary_name(long limit, const std::string& name, const std::strin
 
 }  // namespace
 
-OutputFile::OutputFile(const std::string& path) : path_(path) {
+OutputFile::OutputFile(const std::string& path) : path_(path), stderr_was_good_(static_cast<bool>(std::cerr)) {
   if (path_.empty()) throw InputError("--out: expected a file name, found ''");
   std::error_code ec;
   // the file the path names, links followed (also a link to a file not there yet);
@@ -280,8 +280,9 @@ OutputFile::~OutputFile() {
 void OutputFile::check() const {
   if (!*stream_) throw InputError(write_failed(path_));
   // the messages about the rows (stderr) are lost: the output stops too, as a
-  // signal (SIGPIPE) would stop it, but with its temporary removed
-  if (!std::cerr) throw InputError(path_ + ": not written: standard error cannot be written");
+  // signal (SIGPIPE) would stop it, but with its temporary removed (a note
+  // written before the output was opened, lost already, is not about the rows)
+  if (stderr_was_good_ && !std::cerr) throw InputError(path_ + ": not written: standard error cannot be written");
 }
 
 void OutputFile::commit() {

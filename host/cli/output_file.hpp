@@ -57,6 +57,7 @@ class OutputFile {
   std::unique_ptr<std::ostream> own_;    // over buf_
   std::ostream* stream_ = nullptr;
   bool committed_ = false;
+  bool stderr_was_good_ = true;  // whether standard error could be written when the output was opened
 };
 
 }  // namespace evoik::cli

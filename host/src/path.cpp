@@ -209,6 +209,7 @@ void unwind_turns(const RobotModel& robot, const SolverOptions& o, const Eigen::
   for (const Eigen::VectorXd* q : {&near, &exact}) {
     if (*q == s.joints) return;
     if (q == &near && near == exact) continue;
+    if (!robot.within_limits(*q)) continue;  // a continuous joint wound past 1e6 rad: the solver's joints stand
     const auto [mm, deg] = pose_errors(tool_pose(robot, *q), target, o.orientation);
     if (mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg) {
       s.joints = *q;

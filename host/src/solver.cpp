@@ -175,9 +175,20 @@ bool same_solution(const RobotModel& robot, const Eigen::VectorXd& a, const Eige
   return joint_difference(robot, a, b).lpNorm<Eigen::Infinity>() < separation;
 }
 
-/// "" where the tolerances are at least twice a float backend's margins at
-/// this target; else why not.
-std::string float_resolution_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target) {
+}  // namespace
+
+FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& target) {
+  double scale_m = robot.reach_bound();
+  if (!std::isfinite(scale_m)) {  // an unlimited prismatic joint: as long as the target needs
+    double fixed = robot.T_flange_tool().translation().norm();
+    for (int j = 0; j < robot.dof(); ++j) fixed += std::hypot(robot.joint(j).a, robot.joint(j).d);
+    scale_m = 2 * (robot.in_frame0(target).translation().norm() + fixed);
+  }
+  constexpr double kRoundings = 4;
+  return {kRoundings * FLT_EPSILON * scale_m * 1000.0, kRoundings * FLT_EPSILON * 180.0 / M_PI};
+}
+
+std::string float_tolerance_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target) {
   const FloatMargins f = float_margins(robot, target);
   std::ostringstream s;
   s.imbue(std::locale::classic());
@@ -191,19 +202,6 @@ std::string float_resolution_problem(const RobotModel& robot, const SolverOption
     return "";
   s << ": use double precision (--precision double, a device with fp64) or the threads backend";
   return s.str();
-}
-
-}  // namespace
-
-FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& target) {
-  double scale_m = robot.reach_bound();
-  if (!std::isfinite(scale_m)) {  // an unlimited prismatic joint: as long as the target needs
-    double fixed = robot.T_flange_tool().translation().norm();
-    for (int j = 0; j < robot.dof(); ++j) fixed += std::hypot(robot.joint(j).a, robot.joint(j).d);
-    scale_m = 2 * (robot.in_frame0(target).translation().norm() + fixed);
-  }
-  constexpr double kRoundings = 4;
-  return {kRoundings * FLT_EPSILON * scale_m * 1000.0, kRoundings * FLT_EPSILON * 180.0 / M_PI};
 }
 
 struct Solver::Impl {
@@ -262,7 +260,7 @@ struct Solver::Impl {
       if (const std::string why = target_problem(p.target); !why.empty()) throw InputError(which + "target: " + why);
       // (robots with a reach bound are checked once, when the solver is made)
       if (single && !std::isfinite(robot.reach_bound()))
-        if (const std::string why = float_resolution_problem(robot, o, p.target); !why.empty()) throw InputError(which + why);
+        if (const std::string why = float_tolerance_problem(robot, o, p.target); !why.empty()) throw InputError(which + why);
       // the backends work in the D-H table's frame 0; errors (distances, angles) are the same in either frame
       if (robot.has_base()) p.target = robot.in_frame0(p.target);
     }
@@ -646,7 +644,7 @@ Solver::Solver(RobotModel robot_in, SolverOptions options, std::unique_ptr<Backe
   config.orientation = options.orientation;
   backend->configure(robot, config);
   if (backend->precision() == Precision::Float && std::isfinite(robot.reach_bound()))
-    if (const std::string why = float_resolution_problem(robot, options, Eigen::Isometry3d::Identity()); !why.empty())
+    if (const std::string why = float_tolerance_problem(robot, options, Eigen::Isometry3d::Identity()); !why.empty())
       throw InputError(why);
   impl_ = std::make_unique<Impl>(std::move(robot), options, std::move(backend));
 }

@@ -410,6 +410,7 @@ void ThreadsBackend::load(const std::vector<ProblemSetup>& problems) {
   s.targets.resize(12 * count);
   const size_t size = count * static_cast<size_t>(s.m) * static_cast<size_t>(s.n);
   if (size > s.population_size) {
+    s.population_size = 0;  // until both are made: a failed allocation (bad_alloc) leaves none to reuse
     for (auto& b : s.population) {
       b.reset();  // the old one first: never both in memory
       b.reset(new double[size]);  // uninitialised (see population)

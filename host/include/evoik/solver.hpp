@@ -189,6 +189,9 @@ struct FloatMargins {
   double orientation_deg = 0;
 };
 FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& target);
+/// "" where o's tolerances are at least twice float_margins at `target`;
+/// else why not (the InputError's message), naming --precision double.
+std::string float_tolerance_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target);
 
 /// The per-child parameters the solver sends with generation `generation` for a
 /// chain of `dof` joints: the paper's attenuation and noise, or evoik's ladder
