@@ -157,6 +157,25 @@ TEST(CliRobots, MessagesAreOneLineWhateverTheyQuote) {
   EXPECT_NE(flag.err.find("--method: evoik\\x0asecond not in {evoik,paper}"), std::string::npos) << flag;
 }
 
+// Text output gives a quantity the decimals its unit needs: 4 in mm and deg,
+// 6 in m and rad (the UR5's d1 = 0.089159 m was shown as 0.0892, and metre
+// positions to 0.1 mm).
+TEST(CliRobots, TextDecimalsFollowTheUnits) {
+  const CliRun ur5 = run_cli({"robots", "ur5"});
+  EXPECT_NE(ur5.out.find("   0.000000    90.0000   0.089159     0.0000  -360.0000"), std::string::npos) << ur5;
+  const CliRun fk = run_cli({"fk", "--robot", "ur5", "--joints", "10,20,30,40,50,60"});
+  EXPECT_NE(fk.out.find("position   -0.520253, -0.256286, -0.419726  (m)"), std::string::npos) << fk;
+  EXPECT_NE(fk.out.find("zyx        -146.1413, "), std::string::npos) << fk;
+  const CliRun kuka = run_cli({"robots", "kuka"});
+  EXPECT_NE(kuka.out.find("reach bound: 4060.9142 mm"), std::string::npos) << kuka;
+  const CliRun panda = run_cli({"solve", "--robot", "panda", "--target", "0.4,0.1,0.5,3.14159,0,0", "--threads", "1"});
+  EXPECT_EQ(panda.code, 0) << panda;
+  const size_t at = panda.out.find("joints       ");
+  ASSERT_NE(at, std::string::npos) << panda;
+  const std::string first = panda.out.substr(at + 13, panda.out.find(',', at) - at - 13);
+  EXPECT_EQ(first.size() - first.find('.') - 1, 6u) << "six decimals in rad: " << first;
+}
+
 // robots prints the reach bound (frame 0 to the tool point, the file's length
 // unit): the Puma's a and d summed as the bound sums them, none where a
 // prismatic joint has no limits.

@@ -167,6 +167,20 @@ std::ostream& operator<<(std::ostream& out, Exact x) {
   return out.write(buf, r.ptr - buf);
 }
 
+int text_decimals(const std::string& unit) { return unit == "m" || unit == "rad" ? 6 : 4; }
+
+std::string format_joints(const RobotModel& robot, const Eigen::VectorXd& q_declared) {
+  const Units& u = robot.declared_units();
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  s << std::fixed;
+  for (Eigen::Index i = 0; i < q_declared.size(); ++i)
+    s << (i ? ", " : "")
+      << std::setprecision(text_decimals(robot.joint(static_cast<int>(i)).type == JointType::Revolute ? u.angle_name() : u.length_name()))
+      << q_declared[i];
+  return s.str();
+}
+
 std::string format_vector(const Eigen::VectorXd& v, int precision) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(precision);

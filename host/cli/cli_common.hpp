@@ -76,6 +76,11 @@ nlohmann::json pose_json(const RobotModel& robot, const Eigen::Isometry3d& T);
 /// solutions (joints, errors, generation of each).
 nlohmann::json result_json(const RobotModel& robot, const Result& result, bool several);
 std::string format_vector(const Eigen::VectorXd& v, int precision);
+/// Decimals of text output for a quantity in `unit`: 4 in mm and deg, 6 in m
+/// and rad (both to about a micrometre and 1e-4 deg).
+int text_decimals(const std::string& unit);
+/// Joints (declared units) as text, each to its unit's decimals.
+std::string format_joints(const RobotModel& robot, const Eigen::VectorXd& q_declared);
 /// A number as a message shows it (std::ostream's default: 1e+09, 0.25).
 std::string number_text(double x);
 /// `out << Exact{x}`: the shortest text that reads back as x (std::to_chars),

@@ -92,29 +92,36 @@ class RobotsCommand : public Command {
     std::cout << std::right << std::setw(3) << "#" << std::setw(11) << "type" << std::setw(11) << "a" << std::setw(11) << "alpha"
               << std::setw(11) << "d" << std::setw(11) << "theta" << std::setw(11) << "min" << std::setw(11) << "max" << std::setw(11) << "home" << "\n";
     const Eigen::VectorXd home = r.joints_to_declared(r.home());
-    std::cout << std::fixed << std::setprecision(4);
+    std::cout << std::fixed;
+    const int dl = text_decimals(u.length_name()), da = text_decimals(u.angle_name());
     for (int i = 0; i < r.dof(); ++i) {
       const Joint& j = r.joint(i);
-      const double k = j.type == JointType::Revolute ? A : L;
-      std::cout << std::setw(3) << i + 1 << std::setw(11) << (j.type == JointType::Revolute ? "revolute" : "prismatic") << std::setw(11)
-                << j.a / L << std::setw(11) << j.alpha / A << std::setw(11) << j.d / L << std::setw(11) << j.theta / A;
+      const bool rev = j.type == JointType::Revolute;
+      const double k = rev ? A : L;
+      const int dj = rev ? da : dl;
+      std::cout << std::setw(3) << i + 1 << std::setw(11) << (rev ? "revolute" : "prismatic") << std::setprecision(dl) << std::setw(11)
+                << j.a / L << std::setprecision(da) << std::setw(11) << j.alpha / A << std::setprecision(dl) << std::setw(11) << j.d / L
+                << std::setprecision(da) << std::setw(11) << j.theta / A << std::setprecision(dj);
       if (j.limited) std::cout << std::setw(11) << j.min / k << std::setw(11) << j.max / k;
       else std::cout << std::setw(11) << "-" << std::setw(11) << "-";
       std::cout << std::setw(11) << home[i] << "\n";
     }
     const auto print = [&](const char* what, const Eigen::Isometry3d& T, const char* note) {
       // rounding below the printed digits is not a sign: no "-0.0000"
-      const auto shown = [](const Eigen::Vector3d& v) { return v.unaryExpr([](double x) { return std::abs(x) < 5e-5 ? 0.0 : x; }).eval(); };
+      const auto shown = [](const Eigen::Vector3d& v, int decimals) {
+        const double half = 0.5 * std::pow(10.0, -decimals);
+        return v.unaryExpr([half](double x) { return std::abs(x) < half ? 0.0 : x; }).eval();
+      };
       const auto [xyz, zyx] = declared(T);
-      const Eigen::Vector3d p = shown(xyz), a = shown(zyx);
-      std::cout << what << ": xyz [" << p.x() << ", " << p.y() << ", " << p.z() << "] " << u.length_name() << ", zyx [" << a.x() << ", "
-                << a.y() << ", " << a.z() << "] " << u.angle_name() << note << "\n";
+      const Eigen::Vector3d p = shown(xyz, dl), a = shown(zyx, da);
+      std::cout << what << ": xyz [" << std::setprecision(dl) << p.x() << ", " << p.y() << ", " << p.z() << "] " << u.length_name()
+                << ", zyx [" << std::setprecision(da) << a.x() << ", " << a.y() << ", " << a.z() << "] " << u.angle_name() << note << "\n";
     };
     print("tool", r.T_flange_tool(), "");
     if (r.has_base()) print("base", r.T_base_0(), " (the D-H table's frame 0 in the base frame)");
     std::cout << "reach bound: ";
     if (std::isfinite(r.reach_bound()))
-      std::cout << r.reach_bound() / L << " " << u.length_name()
+      std::cout << std::setprecision(dl) << r.reach_bound() / L << " " << u.length_name()
                 << " from frame 0's origin (targets beyond it plus the tolerance are out of reach at once)\n";
     else
       std::cout << "none (a prismatic joint without limits)\n";
@@ -164,11 +171,11 @@ class FkCommand : public Command {
     }
     const json p = pose_json(r, T);
     const auto u = r.declared_units();
-    std::cout << std::fixed << std::setprecision(4);
+    std::cout << std::fixed << std::setprecision(text_decimals(u.length_name()));
     std::cout << "robot      " << r.name() << "\n";
     std::cout << "position   " << p["position"][0].get<double>() << ", " << p["position"][1].get<double>() << ", "
               << p["position"][2].get<double>() << "  (" << u.length_name() << ")\n";
-    std::cout << "zyx        " << p["zyx"][0].get<double>() << ", " << p["zyx"][1].get<double>() << ", " << p["zyx"][2].get<double>()
+    std::cout << std::setprecision(text_decimals(u.angle_name())) << "zyx        " << p["zyx"][0].get<double>() << ", " << p["zyx"][1].get<double>() << ", " << p["zyx"][2].get<double>()
               << "  (" << u.angle_name() << ", R = Rz(a) Ry(b) Rx(c))\n";
     std::cout << std::setprecision(6) << "quaternion " << p["quaternion_xyzw"][0].get<double>() << ", "
               << p["quaternion_xyzw"][1].get<double>() << ", " << p["quaternion_xyzw"][2].get<double>() << ", "
@@ -267,7 +274,7 @@ class SolveCommand : public Command {
                 << to_string(solver.options().method) << ")\n";
       std::cout << "status       " << to_string(res.status) << " after " << res.generations << " generation"
                 << (res.generations == 1 ? "" : "s") << "\n";
-      std::cout << "joints       " << format_vector(q, 4) << "  (" << joint_units(r) << ")\n";
+      std::cout << "joints       " << format_joints(r, q) << "  (" << joint_units(r) << ")\n";
       // the errors as asked: position only, or with the angle between the z axes
       const auto errors = [&](double mm, double deg) {
         std::ostringstream e;
@@ -281,7 +288,7 @@ class SolveCommand : public Command {
         std::cout << "solutions    " << res.solutions.size() << " distinct (of " << solutions << " asked)\n";
         for (size_t i = 0; i < res.solutions.size(); ++i) {
           const Solution& x = res.solutions[i];
-          std::cout << "  " << std::setw(2) << i + 1 << "  " << format_vector(r.joints_to_declared(x.joints), 4) << "  ("
+          std::cout << "  " << std::setw(2) << i + 1 << "  " << format_joints(r, r.joints_to_declared(x.joints)) << "  ("
                     << errors(x.position_error_mm, x.orientation_error_deg) << ", generation " << x.generation << ")\n";
         }
       }
