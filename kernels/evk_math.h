@@ -5,7 +5,9 @@
  * No include guard: C++ includes it once per scalar type inside a namespace.
  *
  * Internal units: joint values in rad (revolute) or mm (prismatic); positions
- * in mm. The solver works in "scaled" units that make position and orientation
+ * in mm. ("mm" is the kernel length unit: 1 mm, or for a robot of more than
+ * 10 m reach its reach / 10 m, set by the host, kern::kernel_length_mm, which
+ * converts the errors back to mm.) The solver works in "scaled" units that make position and orientation
  * commensurate the way the paper does: pose errors in mm and degrees, joint
  * steps in degrees (revolute) or mm (prismatic). Jacobians are stored
  * column-major, J[6 * c + r].

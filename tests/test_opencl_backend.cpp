@@ -505,6 +505,34 @@ TEST(OpenClSolver, FloatAnswersMeetTheFinestToleranceItTakes) {
   }
 }
 
+// A robot of kilometres on OpenCL: the kernels' length unit is the robot's
+// (kern::kernel_length_mm), and the errors come back in mm (float, at the
+// finest tolerance float takes there; double where the device has fp64).
+TEST(OpenClSolver, RobotsOfKilometresSolveAsArmsDo) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel arm = load_catalog_robot("puma560");
+  std::vector<Joint> joints = arm.joints();
+  for (Joint& j : joints) {
+    j.a *= 1e5;
+    j.d *= 1e5;
+  }
+  const RobotModel huge("puma-x1e5", arm.convention(), arm.declared_units(), joints, arm.home());
+  std::vector<Precision> precisions = {Precision::Float};
+  if (test::opencl_device()->fp64) precisions.push_back(Precision::Double);
+  for (Precision precision : precisions) {
+    SolverOptions o;
+    o.precision = precision;
+    o.max_generations = 300;
+    if (precision == Precision::Float) o.tolerance_position_mm = 2 * float_margins(huge, Eigen::Isometry3d::Identity()).position_mm;
+    const std::vector<ProblemSetup> batch = random_problems(huge, 30, 17);
+    const std::vector<Result> res = Solver(huge, o, make_opencl_backend()).solve_batch(batch);
+    for (size_t i = 0; i < res.size(); ++i) {
+      EXPECT_TRUE(reaches(huge, res[i], batch[i].target, o)) << (precision == Precision::Float ? "float" : "double") << " target " << i;
+      EXPECT_LE(res[i].position_error_mm, o.tolerance_position_mm) << "errors in mm, target " << i;
+    }
+  }
+}
+
 TEST(OpenClLanes, VectorKernelGivesTheScalarKernelsBits) {
   EVOIK_NEED_OPENCL();
   struct Case {

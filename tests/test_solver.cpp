@@ -1066,6 +1066,28 @@ TEST(ThreadsBackend, AFailedAllocationLeavesTheSolverUsable) {
   EXPECT_EQ(solver.solve_batch(some).size(), 20u);
 }
 
+// Robots far larger than an arm (the Puma's lengths times 10^5: 97 km of
+// reach, within the files' bound) solve as the arm does: the kernels work in
+// a length unit of a tenth of a 100 km reach there. In millimetres the damping
+// floor, 1e-9 trace(A), outweighed the orientation rows, and 0 of 50 targets
+// converged (18 of 50 at 10^4).
+TEST(Solver, RobotsOfKilometresSolveAsArmsDo) {
+  const RobotModel arm = load_catalog_robot("puma560");
+  std::vector<Joint> joints = arm.joints();
+  for (Joint& j : joints) {
+    j.a *= 1e5;
+    j.d *= 1e5;
+  }
+  const RobotModel huge("puma-x1e5", arm.convention(), arm.declared_units(), joints, arm.home());
+  SolverOptions o;
+  o.max_generations = 300;
+  Solver solver(huge, o, make_threads_backend(2));
+  std::vector<ProblemSetup> batch;
+  for (int i = 0; i < 30; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(huge, 4000 + i), huge.home()});
+  const std::vector<Result> res = solver.solve_batch(batch);
+  for (size_t i = 0; i < res.size(); ++i) EXPECT_TRUE(solved(huge, res[i], batch[i].target, o)) << "target " << i;
+}
+
 TEST(Solver, ChainsOfOneAndThirtyTwoJoints) {
   // The smallest and the largest chains a robot file may describe.
   std::string snake = "name: snake32\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";

@@ -119,9 +119,22 @@ inline evk_real fmin(evk_real a, evk_real b) { return a < b ? a : b; }
 #include "evk_math.h"
 }  // namespace f
 
-/// The robot blob of evk_common.h (mm, rad) for a model, with the orientation target of its solves.
+/// Millimetres per kernel length unit: 1 (the kernels work in mm), or for a
+/// robot whose reach bound passes 10 m, its reach over 10 m, so that its
+/// lengths in kernel units stay those of a 10 m arm. The damped systems'
+/// floor of 1e-9 trace(A) grows with the square of the lengths: on an arm of
+/// 10 km the position rows outweighed the orientation rows so far that the
+/// orientation never converged (3 of 20 targets at 1 mm / 0.5 deg).
+inline double kernel_length_mm(const RobotModel& robot) {
+  const double reach_mm = robot.reach_bound() * 1000.0;
+  constexpr double kLargest = 1e4;  // mm: robots up to 10 m keep the kernels' bits as they were
+  return std::isfinite(reach_mm) && reach_mm > kLargest ? reach_mm / kLargest : 1.0;
+}
+
+/// The robot blob of evk_common.h (kernel length units, rad) for a model, with the orientation target of its solves.
 template <typename Real>
 std::vector<Real> robot_blob(const RobotModel& robot, Orientation orientation = Orientation::Full) {
+  const double per_m = 1000.0 / kernel_length_mm(robot);  // kernel length units per metre
   std::vector<Real> b(EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * static_cast<size_t>(robot.dof()));
   b[EVK_ROBOT_ORIENTATION] = static_cast<Real>(orientation == Orientation::ZAxis  ? EVK_ORIENT_Z_AXIS
                                                : orientation == Orientation::None ? EVK_ORIENT_NONE
@@ -129,18 +142,18 @@ std::vector<Real> robot_blob(const RobotModel& robot, Orientation orientation = 
   const Eigen::Isometry3d& T = robot.T_flange_tool();
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) b[static_cast<size_t>(3 * i + j)] = static_cast<Real>(T.linear()(i, j));
-    b[static_cast<size_t>(9 + i)] = static_cast<Real>(T.translation()[i] * 1000.0);
+    b[static_cast<size_t>(9 + i)] = static_cast<Real>(T.translation()[i] * per_m);
   }
   for (int j = 0; j < robot.dof(); ++j) {
     const Joint& J = robot.joint(j);
     Real* p = b.data() + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
     const bool prismatic = J.type == JointType::Prismatic;
-    const double unit = prismatic ? 1000.0 : 1.0;
+    const double unit = prismatic ? per_m : 1.0;
     p[EVK_J_TYPE] = prismatic ? Real(1) : Real(0);
-    p[EVK_J_A] = static_cast<Real>(J.a * 1000.0);
+    p[EVK_J_A] = static_cast<Real>(J.a * per_m);
     p[EVK_J_COS_ALPHA] = static_cast<Real>(std::cos(J.alpha));
     p[EVK_J_SIN_ALPHA] = static_cast<Real>(std::sin(J.alpha));
-    p[EVK_J_D] = static_cast<Real>(J.d * 1000.0);
+    p[EVK_J_D] = static_cast<Real>(J.d * per_m);
     p[EVK_J_THETA] = static_cast<Real>(J.theta);
     p[EVK_J_LIMITED] = J.limited ? Real(1) : Real(0);
     p[EVK_J_MIN] = static_cast<Real>(J.min * unit);
@@ -149,9 +162,9 @@ std::vector<Real> robot_blob(const RobotModel& robot, Orientation orientation = 
   return b;
 }
 
-/// SI joint value -> kernel unit (rad, mm) for joint j.
+/// SI joint value -> kernel unit (rad, kernel length unit) for joint j.
 inline double to_kernel_unit(const RobotModel& robot, int j) {
-  return robot.joint(j).type == JointType::Prismatic ? 1000.0 : 1.0;
+  return robot.joint(j).type == JointType::Prismatic ? 1000.0 / kernel_length_mm(robot) : 1.0;
 }
 
 }  // namespace evoik::kern

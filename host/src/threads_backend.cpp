@@ -77,6 +77,7 @@ struct ThreadsBackend::Impl {
   std::uint32_t k0 = 0, k1 = 0;
   std::vector<double> robot;
   std::vector<double> scale;         // SI -> kernel unit per joint
+  double length_mm = 1;              // mm per kernel length unit (kern::kernel_length_mm)
   std::vector<std::uint32_t> ids;
   std::vector<double> targets;       // per slot: R row-major (9), p mm (3)
   // per slot, child, joint (kernel units); grown, never cleared: every entry
@@ -320,7 +321,7 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
         double* out = joints(next, slot[lane], k);
         for (int j = 0; j < n; ++j) out[j] = qc[j].v[lane];
         errors[static_cast<size_t>(problem[lane]) * static_cast<size_t>(m) + static_cast<size_t>(k)] = {
-            static_cast<float>(pos.v[lane]), static_cast<float>(ori.v[lane])};
+            static_cast<float>(pos.v[lane] * length_mm), static_cast<float>(ori.v[lane])};
       }
     }
   }
@@ -397,6 +398,7 @@ void ThreadsBackend::configure(const RobotModel& robot, const KernelConfig& conf
   s.k0 = static_cast<std::uint32_t>(config.seed);
   s.k1 = static_cast<std::uint32_t>(config.seed >> 32);
   s.robot = kern::robot_blob<double>(robot, config.orientation);
+  s.length_mm = kern::kernel_length_mm(robot);
   s.scale.resize(static_cast<size_t>(s.n));
   for (int j = 0; j < s.n; ++j) s.scale[static_cast<size_t>(j)] = kern::to_kernel_unit(robot, j);
   s.configured = true;
@@ -425,7 +427,7 @@ void ThreadsBackend::load(const std::vector<ProblemSetup>& problems) {
     double* t = s.targets.data() + 12 * i;
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) t[3 * r + c] = p.target.linear()(r, c);
-      t[9 + r] = p.target.translation()[r] * 1000.0;
+      t[9 + r] = p.target.translation()[r] * (1000.0 / s.length_mm);
     }
     double* q = s.joints(0, static_cast<int>(i), 0);
     for (int j = 0; j < s.n; ++j) q[j] = p.start[j] * s.scale[static_cast<size_t>(j)];

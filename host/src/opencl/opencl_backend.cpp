@@ -48,6 +48,7 @@ struct OpenClBackend::Impl {
   size_t rs = sizeof(float);  // bytes per real
   cl_uint key0 = 0, key1 = 0;
   std::vector<double> scale;  // SI -> kernel unit per joint
+  double length_mm = 1;       // mm per kernel length unit (kern::kernel_length_mm)
   bool from_cache = false;
   Program program;
   Kernel generation, gather;
@@ -149,7 +150,7 @@ struct OpenClBackend::Impl {
       id[s] = p.id;
       for (int r = 0; r < 3; ++r) {
         for (int c = 0; c < 3; ++c) t[static_cast<size_t>(3 * r + c) * S + s] = p.target.linear()(r, c);
-        t[static_cast<size_t>(9 + r) * S + s] = p.target.translation()[r] * 1000.0;
+        t[static_cast<size_t>(9 + r) * S + s] = p.target.translation()[r] * (1000.0 / length_mm);
       }
       for (int j = 0; j < n; ++j) q[static_cast<size_t>(j) * S + s] = p.start[j] * scale[static_cast<size_t>(j)];
     }
@@ -226,6 +227,8 @@ struct OpenClBackend::Impl {
     check(clEnqueueReadBuffer(queue.get(), errors.get(), CL_TRUE, 0, items * sizeof(ChildError), out.data(), 0, nullptr,
                               nullptr),
           "clEnqueueReadBuffer", "errors");
+    if (length_mm != 1.0)  // positions in kernel length units: to mm
+      for (size_t k = 0; k < items; ++k) out[k].position_mm = static_cast<float>(out[k].position_mm * length_mm);
     current = 1 - current;
   }
 
@@ -371,6 +374,7 @@ void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& confi
   s.key1 = static_cast<cl_uint>(config.seed >> 32);
   s.scale.resize(static_cast<size_t>(s.n));
   for (int j = 0; j < s.n; ++j) s.scale[static_cast<size_t>(j)] = kern::to_kernel_unit(robot, j);
+  s.length_mm = kern::kernel_length_mm(robot);
 
   std::ostringstream opt;
   opt.imbue(std::locale::classic());  // a host's global locale must not write 1024 as 1.024
