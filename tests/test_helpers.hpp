@@ -55,6 +55,16 @@ inline RobotModel on_a_base(int n, int c, std::mt19937_64& rng) {
   return RobotModel(r.name() + "-on-a-base", r.convention(), r.declared_units(), r.joints(), r.home(), r.T_flange_tool(), base);
 }
 
+/// `r` with every length (a, d) times k: the same arm, k times as large.
+inline RobotModel scaled(const RobotModel& r, double k) {
+  std::vector<Joint> joints = r.joints();
+  for (Joint& j : joints) {
+    j.a *= k;
+    j.d *= k;
+  }
+  return RobotModel(r.name() + "-scaled", r.convention(), r.declared_units(), joints, r.home());
+}
+
 /// A converged answer within the limits (limits_tolerance, SI) whose tool
 /// pose, recomputed with the double-precision reference FK, meets both
 /// tolerances of `o` for what its orientation mode asks (on a float backend

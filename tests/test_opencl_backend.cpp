@@ -510,13 +510,7 @@ TEST(OpenClSolver, FloatAnswersMeetTheFinestToleranceItTakes) {
 // finest tolerance float takes there; double where the device has fp64).
 TEST(OpenClSolver, RobotsOfKilometresSolveAsArmsDo) {
   EVOIK_NEED_OPENCL();
-  const RobotModel arm = load_catalog_robot("puma560");
-  std::vector<Joint> joints = arm.joints();
-  for (Joint& j : joints) {
-    j.a *= 1e5;
-    j.d *= 1e5;
-  }
-  const RobotModel huge("puma-x1e5", arm.convention(), arm.declared_units(), joints, arm.home());
+  const RobotModel huge = test::scaled(load_catalog_robot("puma560"), 1e5);
   std::vector<Precision> precisions = {Precision::Float};
   if (test::opencl_device()->fp64) precisions.push_back(Precision::Double);
   for (Precision precision : precisions) {

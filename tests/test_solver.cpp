@@ -1072,13 +1072,7 @@ TEST(ThreadsBackend, AFailedAllocationLeavesTheSolverUsable) {
 // floor, 1e-9 trace(A), outweighed the orientation rows, and 0 of 50 targets
 // converged (18 of 50 at 10^4).
 TEST(Solver, RobotsOfKilometresSolveAsArmsDo) {
-  const RobotModel arm = load_catalog_robot("puma560");
-  std::vector<Joint> joints = arm.joints();
-  for (Joint& j : joints) {
-    j.a *= 1e5;
-    j.d *= 1e5;
-  }
-  const RobotModel huge("puma-x1e5", arm.convention(), arm.declared_units(), joints, arm.home());
+  const RobotModel huge = test::scaled(load_catalog_robot("puma560"), 1e5);
   SolverOptions o;
   o.max_generations = 300;
   Solver solver(huge, o, make_threads_backend(2));
