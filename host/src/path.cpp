@@ -46,12 +46,19 @@ Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& pr
   return q;
 }
 
+namespace {
+/// The most joint j may move between waypoints (rad or m).
+double allowed_step(const RobotModel& robot, int j, const PathOptions& p) {
+  return robot.joint(j).type == JointType::Revolute ? p.max_step_rad : p.max_step_m;
+}
+}  // namespace
+
 Step largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to, const PathOptions& o) {
   Step s;
   double sum = 0;
   const Eigen::VectorXd d = robot.joint_difference(to, from);
   for (int j = 0; j < robot.dof(); ++j) {
-    const double ratio = std::abs(d[j]) / (robot.joint(j).type == JointType::Revolute ? o.max_step_rad : o.max_step_m);
+    const double ratio = std::abs(d[j]) / allowed_step(robot, j, o);
     sum += ratio;
     if (ratio > s.ratio) {
       s.ratio = ratio;
@@ -108,10 +115,6 @@ std::pair<double, double> task(const RobotModel& robot, const Eigen::VectorXd& q
     }
   }
   return pose_errors(T, target, o);
-}
-
-double allowed_step(const RobotModel& robot, int j, const PathOptions& p) {
-  return robot.joint(j).type == JointType::Revolute ? p.max_step_rad : p.max_step_m;
 }
 
 }  // namespace

@@ -190,16 +190,16 @@ FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& tar
 
 std::string float_tolerance_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target) {
   const FloatMargins f = float_margins(robot, target);
-  std::ostringstream s;
+  const bool position = o.tolerance_position_mm < 2 * f.position_mm;
+  if (!position && (o.orientation == Orientation::None || o.tolerance_orientation_deg >= 2 * f.orientation_deg)) return "";
+  std::ostringstream s;  // (only for a message: batch checks every row of some robots)
   s.imbue(std::locale::classic());
-  if (o.tolerance_position_mm < 2 * f.position_mm)
+  if (position)
     s << "tol-pos: " << o.tolerance_position_mm << " mm is finer than a float backend resolves on " << robot.name()
       << " (its errors may be " << f.position_mm << " mm off; at least " << 2 * f.position_mm << " mm)";
-  else if (o.orientation != Orientation::None && o.tolerance_orientation_deg < 2 * f.orientation_deg)
+  else
     s << "tol-ori: " << o.tolerance_orientation_deg << " deg is finer than a float backend resolves"
       << " (its errors may be " << f.orientation_deg << " deg off; at least " << 2 * f.orientation_deg << " deg)";
-  else
-    return "";
   s << ": use double precision (--precision double, a device with fp64) or the threads backend";
   return s.str();
 }
