@@ -11,11 +11,15 @@
 #include <limits>
 #include <locale>
 #include <memory>
+#include <atomic>
+#include <chrono>
 #include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <signal.h>
+#include <sys/time.h>
 #include <unistd.h>
 
 #include "evoik/evoik.h"
@@ -286,6 +290,120 @@ std::pair<std::vector<double>, std::vector<Eigen::Isometry3d>> segment_waypoints
     back.push_back(T);
   }
   return {poses, back};
+}
+
+// A cancel from another thread ends a batch within a generation, with every
+// output written: targets converged by then have the very answers they get
+// alone; the others are stopped, with their best pose (a real pose: the
+// errors are its reference FK's), or their start where not begun. A cancel
+// while no call runs does nothing.
+TEST(CApi, CancelEndsTheCallWithEveryOutputWritten) {
+  CSolver s = make("puma560", "{\"threads\": 1}");
+  ASSERT_TRUE(s);
+  const RobotModel r = load_catalog_robot("puma560");
+  const Targets t = random_targets(r, 60000, 0, 11);  // about half a second on one core: cancelled after 50 ms
+  const std::size_t n = 6, count = t.problems.size();
+  std::vector<double> q(count * n, -99), ep(count, -1), eo(count, -1);
+  std::vector<int> status(count, -1), gens(count, -1);
+  // from 50 ms on, every 5 ms until the call returns (one that came before the call began would be lost)
+  std::atomic<bool> returned{false};
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (; !returned; std::this_thread::sleep_for(std::chrono::milliseconds(5))) evoik_solver_cancel(s.get());
+  });
+  const int rc = evoik_solve(s.get(), count, t.poses.data(), nullptr, 0, q.data(), status.data(), gens.data(), ep.data(), eo.data());
+  returned = true;
+  canceller.join();
+  ASSERT_TRUE(fails(rc, EVOIK_CANCELLED, "cancelled (evoik_solver_cancel)"));
+  int converged = 0, stopped = 0, begun = 0;
+  std::vector<std::size_t> answers;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Eigen::VectorXd qi = Eigen::Map<const Eigen::VectorXd>(q.data() + n * i, 6);
+    ASSERT_TRUE(status[i] == EVOIK_CONVERGED || status[i] == EVOIK_STOPPED) << "target " << i << ": status " << status[i];
+    if (status[i] == EVOIK_CONVERGED) {
+      ++converged;
+      if (answers.size() < 50 || i % 97 == 0) answers.push_back(i);
+      continue;
+    }
+    ++stopped;
+    begun += gens[i] > 0;
+    if (gens[i] == 0) {
+      ASSERT_EQ(qi, r.home()) << "target " << i << ": not begun, its start";
+    }
+    const Eigen::Isometry3d T = tool_pose(r, qi);
+    const double mm = (T.translation() - t.problems[i].target.translation()).norm() * 1000;
+    ASSERT_NEAR(ep[i], mm, 1e-5 * mm) << "target " << i;
+    const double deg = test::reference_orientation_error_deg(T, t.problems[i].target, Orientation::Full);
+    ASSERT_NEAR(eo[i], deg, 1e-5 * deg + 1e-9) << "target " << i;
+  }
+  std::cout << "[ cancel   ] " << converged << " converged, " << stopped << " stopped (" << begun << " of them begun)" << std::endl;
+  EXPECT_GT(converged, 0);
+  EXPECT_GT(stopped, static_cast<int>(count) / 2);
+  for (std::size_t i : answers) {  // alone, in a call of its own: the same answer
+    std::vector<double> q1(n);
+    int st = -1, g = -1;
+    ASSERT_EQ(evoik_solve(s.get(), 1, t.poses.data() + 7 * i, nullptr, static_cast<std::uint32_t>(i), q1.data(), &st, &g, nullptr, nullptr),
+              EVOIK_OK);
+    EXPECT_EQ(st, EVOIK_CONVERGED) << "target " << i;
+    EXPECT_EQ(g, gens[i]) << "target " << i;
+    EXPECT_EQ(q1, std::vector<double>(q.begin() + static_cast<std::ptrdiff_t>(n * i), q.begin() + static_cast<std::ptrdiff_t>(n * i + n)))
+        << "target " << i;
+  }
+  // no call running: the cancel is lost, and the next call runs in full
+  evoik_solver_cancel(s.get());
+  evoik_solver_cancel(nullptr);
+  ASSERT_EQ(evoik_solve(s.get(), 200, t.poses.data(), nullptr, 0, q.data(), status.data(), gens.data(), nullptr, nullptr), EVOIK_OK)
+      << evoik_last_error();
+  for (int i = 0; i < 200; ++i) EXPECT_EQ(status[static_cast<std::size_t>(i)], EVOIK_CONVERGED) << "target " << i;
+}
+
+std::atomic<evoik_solver*> g_to_cancel{nullptr};
+extern "C" void cancel_on_alarm(int) { evoik_solver_cancel(g_to_cancel.load()); }
+
+// A cancel from a signal handler (as a C program's Ctrl-C would) ends a path:
+// the waypoints not begun are the last converged answer, stopped.
+TEST(CApi, CancelFromASignalHandlerEndsAPath) {
+  CSolver s = make("puma560", "{\"threads\": 1}");
+  ASSERT_TRUE(s);
+  const RobotModel r = load_catalog_robot("puma560");
+  const int n = 6, count = 5000;  // random poses (jumps, searched): seconds on one core, cancelled after 50 ms
+  const std::vector<double> poses = random_targets(r, count, 0, 41).poses;
+  const Eigen::VectorXd first = r.home();
+  std::vector<double> q(static_cast<size_t>(count * n));
+  std::vector<int> status(count, -1), gens(count, -1), cont(count, -1);
+  g_to_cancel = s.get();
+  struct sigaction act {};
+  act.sa_handler = cancel_on_alarm;
+  sigemptyset(&act.sa_mask);
+  struct sigaction before {};
+  ASSERT_EQ(sigaction(SIGALRM, &act, &before), 0);
+  itimerval timer{};  // from 50 ms on, every 5 ms until the call returns
+  timer.it_value.tv_usec = 50000;
+  timer.it_interval.tv_usec = 5000;
+  ASSERT_EQ(setitimer(ITIMER_REAL, &timer, nullptr), 0);
+  const int rc = evoik_path(s.get(), count, poses.data(), first.data(), q.data(), status.data(), cont.data(), nullptr, gens.data(), nullptr,
+                            nullptr);
+  timer = itimerval{};
+  setitimer(ITIMER_REAL, &timer, nullptr);
+  sigaction(SIGALRM, &before, nullptr);
+  EXPECT_TRUE(fails(rc, EVOIK_CANCELLED, "cancelled"));
+  int last = -1, stopped = 0;  // the last converged waypoint
+  for (int i = 0; i < count; ++i) {
+    const auto k = static_cast<size_t>(i);
+    if (status[k] != EVOIK_STOPPED) {
+      ASSERT_EQ(stopped, 0) << "waypoint " << i << " solved after a stopped one";
+      if (status[k] == EVOIK_CONVERGED) last = i;
+      continue;
+    }
+    EXPECT_EQ(cont[k], 0) << "waypoint " << i;
+    if (stopped++ == 0) continue;  // the one in progress: its best pose
+    ASSERT_EQ(gens[k], 0) << "waypoint " << i;
+    ASSERT_GE(last, 0);
+    for (int j = 0; j < n; ++j) ASSERT_EQ(q[k * n + static_cast<size_t>(j)], q[static_cast<size_t>(last * n + j)]) << "waypoint " << i;
+  }
+  std::cout << "[ cancel   ] " << count - stopped << " waypoints solved, " << stopped << " stopped" << std::endl;
+  EXPECT_GT(last, 0);
+  EXPECT_GT(stopped, count / 2);
 }
 
 // A path: PathSolver's answers bit for bit with the same options (solver and

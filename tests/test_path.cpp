@@ -264,6 +264,46 @@ TEST(PathSearch, AnUnreachableWaypointIsSkippedOver) {
   EXPECT_GE(unstarted[1].step.joint, 0) << "the second is measured from the first";
 }
 
+// A stop check ends a path's waypoints where it says stop: each one after
+// it is the last converged answer, Stopped, no generation run; once it says
+// go again, the path goes on from that answer.
+TEST(PathSearch, AStopCheckEndsTheWaypoints) {
+  const RobotModel puma = load_robot("puma560");
+  std::mt19937_64 rng(19);
+  const std::vector<Eigen::VectorXd> q = joint_segment(puma, rng, 6, 10 * kDeg);
+  std::vector<Eigen::Isometry3d> targets;
+  for (const Eigen::VectorXd& x : q) targets.push_back(tool_pose(puma, x));
+  SolverOptions so;
+  PathSolver plain(puma, so, threads()), stopping(puma, so, threads());
+  const std::vector<PathPoint> want = plain.solve(targets, q[0]);
+  bool stop = false;
+  stopping.set_stop_check([&] { return stop; });
+  stopping.restart(q[0]);
+  std::vector<PathPoint> got;
+  for (size_t k = 0; k < targets.size(); ++k) {
+    stop = k == 2 || k == 3;
+    got.push_back(stopping.next(targets[k]));
+  }
+  for (size_t k : {0, 1}) {
+    ASSERT_TRUE(got[k].result.converged()) << k;
+    EXPECT_EQ(got[k].result.joints, want[k].result.joints) << k;
+  }
+  for (size_t k : {2, 3}) {
+    EXPECT_EQ(got[k].result.status, Status::Stopped) << k;
+    EXPECT_EQ(got[k].result.generations, 0) << k;
+    EXPECT_EQ(got[k].result.joints, got[1].result.joints) << k << ": from the last converged answer";
+    EXPECT_FALSE(got[k].continuous) << k;
+    EXPECT_FALSE(got[k].searched) << k;
+    const double mm = (tool_pose(puma, got[k].result.joints).translation() - targets[k].translation()).norm() * 1000;
+    EXPECT_NEAR(got[k].result.position_error_mm, mm, 1e-9 * mm) << k;
+  }
+  for (size_t k : {4, 5}) {
+    ASSERT_TRUE(got[k].result.converged()) << k;
+    EXPECT_TRUE(got[k].continuous) << k;
+    EXPECT_TRUE(test::solved(puma, got[k].result, targets[k], so)) << k;
+  }
+}
+
 TEST(PathSearch, SameAnswersEveryRunAndBadInputRefused) {
   const RobotModel ur5 = load_robot("ur5");
   std::mt19937_64 rng(3);

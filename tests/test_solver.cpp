@@ -825,6 +825,95 @@ TEST(Solver, TimeLimitEndsWhatHasNotConvergedAndKeepsTheRest) {
   }
 }
 
+// A stop check ends a call where it says stop: after the generation in
+// progress (problems that converged first keep their very answers; the
+// others end Stopped with their best pose, a real pose), or before anything
+// is evaluated (every problem its start, generations 0, its errors by the
+// reference FK). It is asked once before the problems go to the backend and
+// once after each generation, in the calling thread.
+TEST(Solver, AStopCheckEndsTheCallWhereItSaysStop) {
+  const RobotModel r = load_catalog_robot("puma560");
+  std::vector<ProblemSetup> problems;
+  std::mt19937_64 rng(7100);
+  for (int i = 0; i < 40; ++i) {
+    ProblemSetup p;
+    p.id = static_cast<std::uint32_t>(i);
+    p.target = tool_pose(r, random_joints(r, rng));
+    problems.push_back(p);
+  }
+  ProblemSetup far;  // beyond the reach bound: OutOfReach, stopped or not
+  far.id = 40;
+  far.target.setIdentity();
+  far.target.translation() = Eigen::Vector3d(3.0, 0, 0);
+  problems.push_back(far);
+  ProblemSetup there;  // a start that meets its target: its answer in generation 0, stop or not
+  there.id = 41;
+  there.start = random_joints(r, rng);
+  there.target = tool_pose(r, there.start);
+  problems.push_back(there);
+  SolverOptions o;
+  o.max_generations = 300;
+  Solver plain(r, o, make_threads_backend(2));
+  const std::vector<Result> a = plain.solve_batch(problems);
+  int longest = 0;
+  for (size_t i = 0; i + 2 < problems.size(); ++i) longest = std::max(longest, a[i].generations);
+  ASSERT_GE(longest, 3) << "some problem needs a few generations";
+  ASSERT_EQ(a.back().generations, 0);
+
+  for (int after : {0, 1, 2}) {
+    // the check's first call is before anything is evaluated; call k + 1 comes after generation k
+    int asked = 0;
+    Solver stopping(r, o, make_threads_backend(2));
+    stopping.set_stop_check([&] { return asked++ >= after; });
+    const std::vector<Result> b = stopping.solve_batch(problems);
+    EXPECT_EQ(asked, after + 1) << "stop after " << after << " generations: asked once per generation and once before";
+    for (size_t i = 0; i < problems.size(); ++i) {
+      const std::string what = "stop after " + std::to_string(after) + " generations, problem " + std::to_string(i);
+      if (a[i].converged() && a[i].generations <= after) {
+        EXPECT_EQ(b[i].status, Status::Converged) << what;
+        EXPECT_EQ(b[i].joints, a[i].joints) << what;
+        EXPECT_EQ(b[i].generations, a[i].generations) << what;
+        EXPECT_EQ(b[i].position_error_mm, a[i].position_error_mm) << what;
+        continue;
+      }
+      EXPECT_EQ(b[i].status, i == 40 ? Status::OutOfReach : Status::Stopped) << what << ": " << to_string(b[i].status);
+      EXPECT_EQ(b[i].generations, after) << what;
+      ASSERT_EQ(b[i].joints.size(), r.dof()) << what;
+      EXPECT_TRUE(r.within_limits(b[i].joints, 1e-9)) << what;
+      if (after == 0) {
+        EXPECT_EQ(b[i].joints, r.normalized(problems[i].start.size() ? problems[i].start : r.home())) << what;
+      }
+      // the best pose is a real pose: the reference FK's errors are the ones reported
+      const Eigen::Isometry3d T = tool_pose(r, b[i].joints);
+      const double mm = (T.translation() - problems[i].target.translation()).norm() * 1000;
+      EXPECT_NEAR(mm, b[i].position_error_mm, 1e-6 * mm + 1e-6) << what;
+      const double deg = test::reference_orientation_error_deg(T, problems[i].target, Orientation::Full);
+      EXPECT_NEAR(deg, b[i].orientation_error_deg, 1e-6 * deg + 1e-6) << what;
+    }
+  }
+  EXPECT_EQ(to_string(Status::Stopped), "stopped");
+
+  // several solutions: a stop keeps the ones found, the answer first
+  SolverOptions many = o;
+  many.solutions = 8;
+  Solver several(r, many, make_threads_backend(1));
+  const Result full = several.solve(problems[1].target);
+  ASSERT_TRUE(full.converged());
+  ASSERT_GT(full.solutions.size(), 1u);
+  // stopped the generation before the second solution was found: the first alone
+  const int stop_at = full.solutions[1].generation - 1;
+  ASSERT_GE(stop_at, full.solutions[0].generation);
+  int asked = 0;
+  several.set_stop_check([&] { return asked++ >= stop_at; });
+  const Result cut = several.solve(problems[1].target);
+  ASSERT_TRUE(cut.converged());
+  EXPECT_EQ(cut.generations, stop_at);
+  ASSERT_EQ(cut.solutions.size(), 1u);
+  EXPECT_EQ(cut.joints, full.joints);
+  several.set_stop_check({});  // none: the full search again
+  EXPECT_EQ(several.solve(problems[1].target).solutions.size(), full.solutions.size());
+}
+
 // Several solutions: each meets the target by the reference FK and the
 // limits, no two are within the separation of each other, the first is the
 // single-solution answer, and the same seed gives the same list on any

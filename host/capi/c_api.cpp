@@ -13,6 +13,7 @@
 #include <locale.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -44,7 +45,14 @@ struct evoik_solver {
   evoik::PathOptions path_options;
   std::function<std::unique_ptr<evoik::Backend>()> make_backend;
   std::unique_ptr<evoik::PathSolver> path;
+  // evoik_solver_cancel: 0 no call running, 1 a call running, 2 that call
+  // cancelled. One word, so that a cancel can only ever reach the call that
+  // runs at the instant it is made (never the next one); lock-free, so that a
+  // signal handler may set it.
+  std::atomic<int> call{0};
+  bool cancelled() const { return call.load(std::memory_order_relaxed) == 2; }
 };
+static_assert(std::atomic<int>::is_always_lock_free, "evoik_solver_cancel runs in signal handlers");
 
 namespace {
 
@@ -104,6 +112,21 @@ int guarded(F&& f) noexcept {
     set_last_error("internal error (a bug: please report it): ", "an unknown exception");
     return EVOIK_INTERNAL;
   }
+}
+
+/// guarded(f) as a call evoik_solver_cancel can cut short: EVOIK_CANCELLED
+/// where it did (with every output written), else f's code.
+template <class F>
+int cancellable(evoik_solver* s, F&& f) noexcept {
+  if (!s) return guarded(f);  // (f names the NULL solver)
+  s->call.store(1);
+  int rc = guarded(f);
+  if (rc == EVOIK_OK && s->cancelled()) {
+    set_last_error("", "cancelled (evoik_solver_cancel): the targets not finished have status EVOIK_STOPPED");
+    rc = EVOIK_CANCELLED;
+  }
+  s->call.store(0);
+  return rc;
 }
 
 void require(const void* p, const char* what) {
@@ -248,6 +271,7 @@ int status_code(evoik::Status s) {
     case evoik::Status::GenerationCap: return EVOIK_GENERATION_CAP;
     case evoik::Status::OutOfReach: return EVOIK_OUT_OF_REACH;
     case evoik::Status::TimeLimit: return EVOIK_TIME_LIMIT;
+    case evoik::Status::Stopped: return EVOIK_STOPPED;
   }
   return EVOIK_GENERATION_CAP;
 }
@@ -303,10 +327,17 @@ int evoik_solver_create(evoik_solver** solver, const char* robot, const char* op
     o.solutions = 1;  // evoik_solve: one answer per target (evoik_solutions sets its count per call)
     o.order = evoik::SolutionOrder::Found;
     s->solver = std::make_unique<evoik::Solver>(std::move(model), o, std::move(backend));
+    s->solver->set_stop_check([p = s.get()] { return p->cancelled(); });
     s->description = s->solver->backend().description();
   });
   if (rc == EVOIK_OK) *solver = s.release();
   return rc;
+}
+
+void evoik_solver_cancel(evoik_solver* solver) {
+  if (!solver) return;
+  int running = 1;
+  solver->call.compare_exchange_strong(running, 2);
 }
 
 void evoik_solver_destroy(evoik_solver* solver) { delete solver; }
@@ -351,7 +382,7 @@ int evoik_fk(const evoik_solver* solver, size_t count, const double* joints, dou
 
 int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const double* starts, uint32_t first_id, double* joints,
                 int* status, int* generations, double* position_error_mm, double* orientation_error_deg) {
-  return guarded([&] {
+  return cancellable(solver, [&] {
     evoik::Solver& s = solver_of(solver);
     if (count == 0) return;
     require(targets, "targets");
@@ -393,7 +424,7 @@ int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const
 int evoik_solutions(evoik_solver* solver, const double* target, const double* start, uint32_t id, int max_solutions, double* joints,
                     int* found, int* status, int* generations, double* position_error_mm, double* orientation_error_deg) {
   if (found) *found = 0;
-  return guarded([&] {
+  return cancellable(solver, [&] {
     evoik::Solver& s = solver_of(solver);
     require(target, "target");
     require(joints, "joints");
@@ -432,7 +463,7 @@ int evoik_solutions(evoik_solver* solver, const double* target, const double* st
 
 int evoik_path(evoik_solver* solver, size_t count, const double* waypoints, const double* start, double* joints, int* status,
                int* continuous, int* searched, int* generations, double* position_error_mm, double* orientation_error_deg) {
-  return guarded([&] {
+  return cancellable(solver, [&] {
     evoik::Solver& s = solver_of(solver);
     const evoik::RobotModel& r = s.robot();
     const auto n = static_cast<std::size_t>(r.dof());
@@ -452,6 +483,7 @@ int evoik_path(evoik_solver* solver, size_t count, const double* waypoints, cons
     if (!solver->path) {
       if (!solver->make_backend) throw evoik::DeviceError("evoik_path: this build has no OpenCL backend");
       solver->path = std::make_unique<evoik::PathSolver>(r, s.options(), solver->make_backend, solver->path_options);
+      solver->path->set_stop_check([p = solver] { return p->cancelled(); });
     }
     evoik::PathSolver& path = *solver->path;
     path.restart(q0);

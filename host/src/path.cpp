@@ -233,6 +233,7 @@ struct PathSolver::Impl {
   Eigen::VectorXd previous;        // the last converged answer, or the start
   bool measured = false;           // whether `previous` is known (a start was given, or a waypoint converged)
   std::uint64_t count = 0;         // waypoints since restart()
+  std::function<bool()> stop;      // PathSolver::set_stop_check, for both solvers
 
   Solver& searcher() {
     if (!search) {
@@ -241,6 +242,7 @@ struct PathSolver::Impl {
       s.solution_generations = path.search_generations;
       s.order = SolutionOrder::Nearest;
       search = std::make_unique<Solver>(main.robot(), s, make_backend());
+      search->set_stop_check(stop);
     }
     return *search;
   }
@@ -269,6 +271,12 @@ const RobotModel& PathSolver::robot() const { return impl_->main.robot(); }
 const SolverOptions& PathSolver::options() const { return impl_->main.options(); }
 const PathOptions& PathSolver::path_options() const { return impl_->path; }
 std::string PathSolver::backend_description() const { return impl_->main.backend().description(); }
+void PathSolver::set_stop_check(std::function<bool()> stop) {
+  if (!impl_) throw Error("PathSolver: used after a move");
+  impl_->main.set_stop_check(stop);
+  if (impl_->search) impl_->search->set_stop_check(stop);
+  impl_->stop = std::move(stop);
+}
 
 std::vector<PathPoint> PathSolver::solve(const std::vector<Eigen::Isometry3d>& waypoints, const Eigen::VectorXd& start) {
   restart(start);

@@ -27,6 +27,7 @@ std::string to_string(Status s) {
     case Status::GenerationCap: return "generation-cap";
     case Status::OutOfReach: return "out-of-reach";
     case Status::TimeLimit: return "time-limit";
+    case Status::Stopped: return "stopped";
   }
   return "?";
 }
@@ -214,6 +215,9 @@ struct Solver::Impl {
   // there) and evoik's ladder (the same every generation)
   Eigen::Isometry3d home_pose;
   std::vector<ChildParams> ladder;
+  std::function<bool()> stop;  // Solver::set_stop_check
+
+  bool stop_asked() const { return stop && stop(); }
 
   Impl(RobotModel r, SolverOptions o, std::unique_ptr<Backend> b)
       : robot(std::move(r)), options(o), backend(std::move(b)), home_pose(tool_pose(robot, robot.home())),
@@ -286,6 +290,22 @@ struct Solver::Impl {
       if (count >= static_cast<size_t>(kParallelHostLoop)) backend->host_parallel_for(static_cast<int>(count), check);
       else check(0, static_cast<int>(count));
     }
+    if (stop_asked()) {  // before anything goes to the backend: each problem's start is its best pose
+      for (size_t i = 0; i < count; ++i) {
+        Result& r = results[i];
+        if (r.converged()) continue;
+        const auto [mm, deg] = pose_errors(tool_pose(robot, problems[i].start), input[i].target, o.orientation);
+        r.status = robot.beyond_reach(input[i].target.translation(), o.tolerance_position_mm) ? Status::OutOfReach : Status::Stopped;
+        r.generations = 0;
+        r.joints = robot.normalized(problems[i].start);
+        r.position_error_mm = mm;
+        r.orientation_error_deg = deg;
+      }
+      for (size_t i = 0; i < count; ++i)
+        if (results[i].converged()) answer_from_solutions(results[i], problems[i].start);
+      profile.select_s += seconds_since(mark);
+      return results;
+    }
     profile.select_s += seconds_since(mark);  // the checks and the start check: host work, as selection
     backend->load(problems);
     profile.load_s = seconds_since(mark);
@@ -315,11 +335,15 @@ struct Solver::Impl {
     std::vector<int> still;  // the problems that stay active
 
     const bool limited = o.time_limit_s > 0;
-    bool timed_out = false;
+    bool timed_out = false, stopped = false;
     int t = 0;
     for (; t < o.max_generations && !active.empty(); ++t) {
-      if (limited && t > 0 && Clock::now() >= deadline) {  // after the first generation, between two
+      if (t > 0 && limited && Clock::now() >= deadline) {  // after the first generation, between two
         timed_out = true;
+        break;
+      }
+      if (t > 0 && stop_asked()) {
+        stopped = true;
         break;
       }
       rq.generation = t;
@@ -517,7 +541,10 @@ struct Solver::Impl {
           s.saved_ori = s.best_ori;
         }
         Result& r = results[static_cast<size_t>(slot)];
-        r.status = s.out_of_reach ? Status::OutOfReach : timed_out ? Status::TimeLimit : Status::GenerationCap;
+        r.status = s.out_of_reach ? Status::OutOfReach
+                   : stopped      ? Status::Stopped
+                   : timed_out    ? Status::TimeLimit
+                                  : Status::GenerationCap;
         r.generations = t;
         fill_best(r, s);
       }
@@ -683,6 +710,7 @@ void Solver::set_solutions(int count, SolutionOrder order) {
   o.validate();
   impl_->options = o;
 }
+void Solver::set_stop_check(std::function<bool()> stop) { impl().stop = std::move(stop); }
 const Backend& Solver::backend() const { return *impl().backend; }
 const SolveProfile& Solver::last_profile() const { return impl().profile; }
 

@@ -16,7 +16,7 @@ foreach(line IN LISTS lines)
 endforeach()
 list(SORT exported)
 set(expected evoik_api_version evoik_backend_description evoik_dof evoik_fk evoik_joint_limits evoik_last_error evoik_path evoik_solutions
-    evoik_solve evoik_solver_create evoik_solver_destroy evoik_version)
+    evoik_solve evoik_solver_cancel evoik_solver_create evoik_solver_destroy evoik_version)
 if(NOT exported STREQUAL expected)
   message(FATAL_ERROR "libevoik_c exports ${exported}, expected ${expected}")
 endif()

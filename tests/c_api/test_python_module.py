@@ -7,6 +7,7 @@ Run by ctest (tests/c_api.cmake). The module is checked against raw ctypes calls
 bit), its FK against `evoik fk --json` (17 digits), its answers with its FK, and its errors.
 """
 import array
+import collections
 import ctypes
 import ctypes.util
 import json
@@ -15,6 +16,8 @@ import os
 import random
 import subprocess
 import sys
+import threading
+import time
 import unittest
 
 MODULE_DIR = sys.argv.pop(1)
@@ -356,6 +359,82 @@ class Sharing(unittest.TestCase):
         out = subprocess.run([sys.executable, "-c", child, MODULE_DIR], capture_output=True, text=True, timeout=120)
         self.assertEqual(out.returncode, 0, out.stderr)
         self.assertEqual(out.stdout.splitlines(), ["[20000]"] + ["the solver was closed"] * 6)
+
+
+class Cancel(unittest.TestCase):
+    def test_cancel_from_another_thread_raises_cancelled_with_the_results(self):
+        with evoik.Solver("puma560", threads=1) as s:
+            _, targets = reachable(s, 60000, 21)  # about half a second on one core: cancelled after 50 ms
+            flat = array.array("d", [v for t in targets for v in t])
+            returned = threading.Event()
+
+            def cancel():  # from 50 ms on, until the call returns (a cancel before the call begins is lost)
+                time.sleep(0.05)
+                while not returned.is_set():
+                    s.cancel()
+                    time.sleep(0.005)
+            canceller = threading.Thread(target=cancel)
+            canceller.start()
+            try:
+                with self.assertRaises(evoik.Cancelled) as caught:
+                    s.solve_many(flat)
+            finally:
+                returned.set()
+                canceller.join()
+            e = caught.exception
+            self.assertIsInstance(e, evoik.Error)
+            self.assertEqual(e.code, 5)
+            self.assertIn("cancelled (evoik_solver_cancel)", str(e))
+            self.assertEqual(len(e.results), len(targets))
+            counts = collections.Counter(r.status for r in e.results)
+            self.assertLessEqual(set(counts), {"converged", "stopped"}, counts)
+            self.assertGreater(counts["stopped"], len(targets) // 2, counts)
+            for r in e.results:
+                if r.status == "stopped" and r.generations == 0:
+                    self.assertEqual(r.joints, s.home)  # not begun: its start
+            # the converged answers are the ones each gets alone
+            converged = [k for k, r in enumerate(e.results) if r.converged]
+            self.assertTrue(converged, counts)
+            for k in converged[:20]:
+                self.assertEqual(s.solve(targets[k], id=k).joints, e.results[k].joints, k)
+            s.cancel()  # no call running: nothing happens, the next call runs in full
+            self.assertTrue(all(r.converged for r in s.solve_many(targets[:300])))
+            self.assertEqual(evoik.STATUS[4], "stopped")
+
+    def test_ctrl_c_cancels_a_long_call_and_goes_on(self):
+        # SIGINT to the main thread 100 ms into a solve_many of seconds: KeyboardInterrupt within a generation or
+        # two, the solver free for the next call; in a child process (its KeyboardInterrupt is its own)
+        child = """if True:
+            import array, math, random, signal, sys, threading, time
+            sys.path.insert(0, sys.argv[1])
+            import evoik
+            s = evoik.Solver("puma560", threads=1)
+            rng, (lo, hi) = random.Random(15), s.limits
+            targets = s.fk_many([[rng.uniform(max(a, -math.pi), min(b, math.pi)) for a, b in zip(lo, hi)] for _ in range(200000)])
+            flat = array.array("d", [v for t in targets for v in t])
+            main = threading.main_thread().ident
+            threading.Timer(0.1, lambda: signal.pthread_kill(main, signal.SIGINT)).start()
+            began = time.perf_counter()
+            try:
+                s.solve_many(flat)
+                print("not interrupted")
+            except KeyboardInterrupt:
+                print("interrupted after", round(time.perf_counter() - began, 3), "s")
+            began = time.perf_counter()
+            print(sum(r.converged for r in s.solve_many(targets[:2000])), "of 2000 converged in",
+                  round(time.perf_counter() - began, 3), "s")
+            print([t.name for t in threading.enumerate()])
+        """
+        out = subprocess.run([sys.executable, "-c", child, MODULE_DIR], capture_output=True, text=True, timeout=120)
+        self.assertEqual(out.returncode, 0, out.stderr)
+        lines = out.stdout.splitlines()
+        self.assertEqual(len(lines), 3, out.stdout)
+        self.assertTrue(lines[0].startswith("interrupted after"), lines[0])
+        # 200,000 targets take seconds on one core (2,000 take about 1 % of that): cut short well before
+        interrupted, later = float(lines[0].split()[2]), float(lines[1].split()[-2])
+        self.assertTrue(lines[1].startswith("2000 of 2000 converged"), lines[1])
+        self.assertLess(interrupted, 0.1 + 20 * later, out.stdout)
+        self.assertEqual(lines[2], "['MainThread']", "no helper thread left behind")
 
 
 class Errors(unittest.TestCase):

@@ -25,8 +25,8 @@
  * more backends, the path's and its search's, of the same kind), or let one
  * solve a batch: the batch is what runs in parallel (on the threads backend's
  * workers, or on an OpenCL device).
- * A call runs to its end: there is no cancelling a batch (bound it with
- * "max-generations", or solve it in smaller calls).
+ * A long call (a large batch, a long path) can be cut short from another
+ * thread, or a signal handler, with evoik_solver_cancel.
  */
 #ifndef EVOIK_EVOIK_H
 #define EVOIK_EVOIK_H
@@ -45,14 +45,15 @@ extern "C" {
 #endif
 
 /** The version of this interface: functions are only ever added. */
-#define EVOIK_C_API_VERSION 3  /* 2: evoik_solutions; 3: evoik_path */
+#define EVOIK_C_API_VERSION 4  /* 2: evoik_solutions; 3: evoik_path; 4: evoik_solver_cancel */
 
 /** Return codes, the same numbers as the CLI's exit codes. */
 enum evoik_error {
   EVOIK_OK = 0,
   EVOIK_BAD_INPUT = 2,   /**< a bad argument, option, robot file, target or start */
   EVOIK_NO_DEVICE = 3,   /**< no usable OpenCL device (the message names the fix) */
-  EVOIK_INTERNAL = 4     /**< out of memory, or a bug (please report it) */
+  EVOIK_INTERNAL = 4,    /**< out of memory, or a bug (please report it) */
+  EVOIK_CANCELLED = 5    /**< evoik_solver_cancel ended the call: every output is written (API version 4) */
 };
 
 /** Per target: why its solve ended. */
@@ -60,7 +61,8 @@ enum evoik_status {
   EVOIK_CONVERGED = 0,       /**< within both tolerances */
   EVOIK_GENERATION_CAP = 1,  /**< max-generations reached; the best pose found */
   EVOIK_OUT_OF_REACH = 2,    /**< beyond the chain's reach; the best pose found */
-  EVOIK_TIME_LIMIT = 3       /**< time-limit-ms ran out; the best pose found */
+  EVOIK_TIME_LIMIT = 3,      /**< time-limit-ms ran out; the best pose found */
+  EVOIK_STOPPED = 4          /**< the call was cancelled first (evoik_solver_cancel); the best pose found (API version 4) */
 };
 
 typedef struct evoik_solver evoik_solver;
@@ -106,6 +108,21 @@ EVOIK_C_EXPORT int evoik_api_version(void);
  */
 EVOIK_C_EXPORT int evoik_solver_create(evoik_solver** solver, const char* robot, const char* options);
 
+/**
+ * Cancels the call running on `solver` (evoik_solve, evoik_solutions,
+ * evoik_path), from another thread or a signal handler (it takes no lock and
+ * allocates nothing): the call ends after the generation in progress and
+ * returns EVOIK_CANCELLED, with every output written. Targets (waypoints)
+ * that converged first keep the answers they get without a cancel; those
+ * still being solved end with status EVOIK_STOPPED (EVOIK_OUT_OF_REACH beyond
+ * the reach bound) and their best pose, and those not begun with
+ * EVOIK_STOPPED, generations 0 and their start (a path's: the last converged
+ * answer), its errors measured. Where no call is running the cancel does
+ * nothing: the next call runs in full. NULL is fine. It must not race with
+ * evoik_solver_destroy. API version 4.
+ */
+EVOIK_C_EXPORT void evoik_solver_cancel(evoik_solver* solver);
+
 /** Frees the solver (NULL is fine). */
 EVOIK_C_EXPORT void evoik_solver_destroy(evoik_solver* solver);
 
@@ -139,7 +156,8 @@ EVOIK_C_EXPORT int evoik_fk(const evoik_solver* solver, size_t count, const doub
  * chunks of the backend's preferred batch, so that the device's and the
  * host's memory bound a chunk, not the call; a device that fails part-way
  * (EVOIK_NO_DEVICE, EVOIK_INTERNAL) leaves the chunks before it written.
- * Returns EVOIK_OK when every target was solved, converged or not.
+ * Returns EVOIK_OK when every target was solved, converged or not
+ * (EVOIK_CANCELLED where evoik_solver_cancel cut the call short).
  */
 EVOIK_C_EXPORT int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const double* starts, uint32_t first_id,
                 double* joints, int* status, int* generations, double* position_error_mm, double* orientation_error_deg);
@@ -163,7 +181,8 @@ EVOIK_C_EXPORT int evoik_solve(evoik_solver* solver, size_t count, const double*
  * status: as evoik_solve's (or NULL). generations (the generation that found
  * each solution, 1 for the first found in generation 1; row 0 of an unreached
  * target: the generations run), position_error_mm, orientation_error_deg:
- * max_solutions values each (row 0 at least), or NULL. API version 2.
+ * max_solutions values each (row 0 at least), or NULL. EVOIK_CANCELLED
+ * (evoik_solver_cancel): the solutions found by then. API version 2.
  */
 EVOIK_C_EXPORT int evoik_solutions(evoik_solver* solver, const double* target, const double* start, uint32_t id, int max_solutions,
                                    double* joints, int* found, int* status, int* generations, double* position_error_mm,
@@ -190,7 +209,8 @@ EVOIK_C_EXPORT int evoik_solutions(evoik_solver* solver, const double* target, c
  * and is bad input with count 0 too); a device that fails part-way
  * (EVOIK_NO_DEVICE, EVOIK_INTERNAL: the search's backend is made at the first
  * jump) leaves the waypoints before it written.
- * Returns EVOIK_OK when every waypoint was solved, converged or not.
+ * Returns EVOIK_OK when every waypoint was solved, converged or not
+ * (EVOIK_CANCELLED where evoik_solver_cancel cut the call short).
  * API version 3.
  */
 EVOIK_C_EXPORT int evoik_path(evoik_solver* solver, size_t count, const double* waypoints, const double* start, double* joints,

@@ -120,6 +120,12 @@ class PathSolver {
   const RobotModel& robot() const;
   const SolverOptions& options() const;
   const PathOptions& path_options() const;
+  /// Solver::set_stop_check for both solvers: once `stop` says true, the
+  /// waypoint in progress ends (Status::Stopped, its best pose; a search in
+  /// progress keeps the solutions found, and the plain answer stands where it
+  /// found none), and each next() after it is its start (the last converged
+  /// answer), Status::Stopped, with no generation run.
+  void set_stop_check(std::function<bool()> stop);
   /// The backend's description (of the first solver).
   std::string backend_description() const;
 

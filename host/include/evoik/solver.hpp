@@ -4,6 +4,7 @@
 // evaluate each generation for a batch of problems.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@ enum class Status {
   GenerationCap,  ///< max_generations reached; the best pose found is returned
   OutOfReach,     ///< the target lies beyond the chain's reach; the best pose found is returned
   TimeLimit,      ///< SolverOptions::time_limit_s ran out first; the best pose found is returned
+  Stopped,        ///< the solver's stop check (Solver::set_stop_check) said stop first; the best pose found is returned
 };
 
 std::string to_string(Method m);
@@ -164,6 +166,19 @@ class Solver {
   /// C interface's evoik_solutions asks for several solutions per call).
   /// Throws InputError as validate().
   void set_solutions(int count, SolutionOrder order = SolutionOrder::Found);
+  /// A cancel button for the calls that follow: `stop` (empty, the default:
+  /// none) is asked, in the calling thread, before the problems go to the
+  /// backend and after each generation; once it says true the call ends
+  /// there. Its problems not converged by then end with Status::Stopped
+  /// (OutOfReach beyond the reach bound) and their best pose, or their start
+  /// where no generation ran (generations 0, its errors by the reference
+  /// FK); those searching for more solutions keep the ones found. A problem
+  /// that converged first keeps the very answer it gets without a stop. The
+  /// check is the caller's to reset: the solver only reads it. Typically it
+  /// reads a std::atomic<bool> another thread (or a signal handler) sets:
+  ///   std::atomic<bool> cancel{false};
+  ///   solver.set_stop_check([&cancel] { return cancel.load(std::memory_order_relaxed); });
+  void set_stop_check(std::function<bool()> stop);
   const Backend& backend() const;
   /// Of the last solve or solve_batch.
   const SolveProfile& last_profile() const;
