@@ -16,11 +16,14 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
@@ -388,6 +391,55 @@ TEST(RobotFile, UnitsAreConvertedToSi) {
   // declared joint units: deg for the revolute joint, mm for the prismatic one
   EXPECT_MATRIX_NEAR(mm.joints_to_declared(mm.home()), Eigen::Vector2d(10, -20), 1e-12);
   EXPECT_MATRIX_NEAR(mm.joints_from_declared(Eigen::Vector2d(90, 100)), Eigen::Vector2d(M_PI / 2, 0.1), 1e-15);
+}
+
+// Joints back in declared units are the values that read back as the
+// joints: every catalog limit in the file's own numbers (the Puma's and the
+// Kuka's -125 deg divided back were -125.00000000000001, printed past the
+// limit), and random joints exactly where a value within a float step does.
+TEST(RobotFile, JointsInDeclaredUnitsReadBackAsTheJoints) {
+  const RobotModel puma = load_catalog_robot("puma560");
+  EXPECT_EQ(puma.joints_to_declared(Eigen::VectorXd::Constant(6, puma.joint(4).min))[4], -125.0);
+  for (const std::string& name : catalog_names()) {
+    const RobotModel r = load_catalog_robot(name);
+    const YAML::Node file = YAML::LoadFile(std::string(EVOIK_SOURCE_DIR) + "/host/robots/" + name + ".yaml");
+    Eigen::VectorXd lo(r.dof()), hi(r.dof());
+    for (int i = 0; i < r.dof(); ++i) {
+      lo[i] = r.joint(i).limited ? r.joint(i).min : 0;
+      hi[i] = r.joint(i).limited ? r.joint(i).max : 0;
+    }
+    const Eigen::VectorXd dlo = r.joints_to_declared(lo), dhi = r.joints_to_declared(hi);
+    for (int i = 0; i < r.dof(); ++i) {
+      if (!r.joint(i).limited) continue;
+      const YAML::Node j = file["joints"][static_cast<std::size_t>(i)];
+      EXPECT_EQ(dlo[i], j["min"].as<double>()) << name << " joint " << i + 1;
+      EXPECT_EQ(dhi[i], j["max"].as<double>()) << name << " joint " << i + 1;
+    }
+    EXPECT_EQ(r.joints_from_declared(dlo), lo) << name;
+    EXPECT_EQ(r.joints_from_declared(dhi), hi) << name;
+  }
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> angle(-6.0, 6.0);
+  int exact = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Eigen::VectorXd q(6);
+    for (int i = 0; i < 6; ++i) q[i] = angle(rng);
+    const Eigen::VectorXd d = puma.joints_to_declared(q), back = puma.joints_from_declared(d);
+    for (int i = 0; i < 6; ++i) {
+      ASSERT_NEAR(d[i], q[i] * 180 / M_PI, 1e-13) << q[i];
+      if (back[i] == q[i]) {
+        ++exact;
+        continue;
+      }
+      // none reads back: no value within two float steps of the quotient does
+      double c = std::nextafter(std::nextafter(q[i] / puma.joint_unit_scale(i), -HUGE_VAL), -HUGE_VAL);
+      for (int step = 0; step < 5; ++step, c = std::nextafter(c, HUGE_VAL))
+        ASSERT_NE(c * puma.joint_unit_scale(i), q[i]) << "q " << q[i] << " reads back from " << c << ", given " << d[i];
+    }
+  }
+  // (a degree is coarser in floats than its radians: about a tenth of the values in radians have no degree value)
+  std::cout << "[ units    ] " << exact << " of 120000 random joints read back exactly" << std::endl;
+  EXPECT_GT(exact, 100000);
 }
 
 // A model built in code meets the bounds a file does (robot_model.hpp:

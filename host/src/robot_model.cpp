@@ -1,5 +1,6 @@
 #include "evoik/robot_model.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
@@ -139,9 +140,40 @@ Eigen::VectorXd RobotModel::joints_from_declared(const Eigen::VectorXd& q) const
   return r;
 }
 
+namespace {
+/// Digits of the shortest text that reads back as x.
+std::ptrdiff_t shortest_length(double x) {
+  char buf[32];
+  return std::to_chars(buf, buf + sizeof buf, x).ptr - buf;
+}
+
+/// q (SI) in a unit of `scale` SI: of q / scale and its neighbours a float
+/// step either side, those that read back (times scale, as a file's values
+/// are read) as q itself, the shortest in text. A limit of -125 deg is
+/// -125 * (pi / 180) rad; divided back it is -125.00000000000001, which a
+/// controller checking degrees against the file takes for past the limit.
+double in_unit(double q, double scale) {
+  if (scale == 1.0 || !std::isfinite(q)) return q;
+  const double d = q / scale;
+  double best = d;
+  bool exact = d * scale == q;
+  std::ptrdiff_t length = shortest_length(d);
+  for (const double c : {std::nextafter(d, -HUGE_VAL), std::nextafter(d, HUGE_VAL)}) {
+    if (c * scale != q) continue;
+    const std::ptrdiff_t l = shortest_length(c);
+    if (!exact || l < length) {
+      best = c;
+      length = l;
+      exact = true;
+    }
+  }
+  return best;
+}
+}  // namespace
+
 Eigen::VectorXd RobotModel::joints_to_declared(const Eigen::VectorXd& q) const {
   Eigen::VectorXd r = q;
-  for (int i = 0; i < dof() && i < r.size(); ++i) r[i] /= joint_unit_scale(i);
+  for (int i = 0; i < dof() && i < r.size(); ++i) r[i] = in_unit(r[i], joint_unit_scale(i));
   return r;
 }
 

@@ -87,7 +87,11 @@ class RobotModel {
   /// Clamps to limits and wraps continuous revolute joints into (-pi, pi].
   Eigen::VectorXd normalized(const Eigen::VectorXd& q) const;
 
-  /// Joint values in the file's declared units <-> SI.
+  /// Joint values in the file's declared units <-> SI. To declared units: the
+  /// value that reads back (joints_from_declared) as q_si itself where one
+  /// lies within a float step of q_si / scale, the shortest in text among
+  /// them, so that a joint at a limit of -125 deg prints as -125, not as
+  /// -125.00000000000001 (the quotient's rounding).
   Eigen::VectorXd joints_from_declared(const Eigen::VectorXd& q_declared) const;
   Eigen::VectorXd joints_to_declared(const Eigen::VectorXd& q_si) const;
   double joint_unit_scale(int i) const;  ///< SI per declared unit for joint i
