@@ -733,9 +733,9 @@ TEST(CApi, OpenClBackend) {
   EXPECT_NE(std::string(evoik_backend_description(s.get())).find("opencl"), std::string::npos) << evoik_backend_description(s.get());
   const RobotModel r = load_catalog_robot("panda");
   const Targets t = random_targets(r, 50, 0, 21);
-  std::vector<double> q(50 * 7);
+  std::vector<double> q(50 * 7), ep(50), eo(50);
   std::vector<int> status(50);
-  ASSERT_EQ(evoik_solve(s.get(), 50, t.poses.data(), nullptr, 0, q.data(), status.data(), nullptr, nullptr, nullptr), EVOIK_OK)
+  ASSERT_EQ(evoik_solve(s.get(), 50, t.poses.data(), nullptr, 0, q.data(), status.data(), nullptr, ep.data(), eo.data()), EVOIK_OK)
       << evoik_last_error();
   SolverOptions o;
   o.precision = Precision::Float;
@@ -743,6 +743,8 @@ TEST(CApi, OpenClBackend) {
     Result res;
     res.status = status[static_cast<size_t>(i)] == EVOIK_CONVERGED ? Status::Converged : Status::GenerationCap;
     res.joints = Eigen::Map<const Eigen::VectorXd>(q.data() + 7 * i, 7);
+    res.position_error_mm = ep[static_cast<size_t>(i)];
+    res.orientation_error_deg = eo[static_cast<size_t>(i)];
     EXPECT_TRUE(test::solved(r, res, t.problems[static_cast<size_t>(i)].target, o, 1e-6)) << "target " << i;
   }
   EXPECT_TRUE(create_fails("panda", "{\"backend\": \"opencl\", \"device\": \"no-such-device\"}", "no-such-device", EVOIK_NO_DEVICE));
@@ -781,8 +783,7 @@ TEST(CApi, PathOnOpenCl) {
     EXPECT_EQ(searched[k], want[k].searched ? 1 : 0) << i;
     EXPECT_EQ(gens[k], want[k].result.generations) << i;
     searches += searched[k];
-    Result res;
-    res.status = Status::Converged;
+    Result res = want[k].result;  // (its errors: those of the same joints)
     res.joints = Eigen::Map<const Eigen::VectorXd>(q.data() + 6 * i, 6);
     EXPECT_TRUE(test::solved(r, res, back[k], o, 1e-6)) << "reference FK, waypoint " << i;
   }

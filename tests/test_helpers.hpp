@@ -2,6 +2,8 @@
 // Assertions that print both sides and the difference on failure.
 #include <gtest/gtest.h>
 
+#include <iomanip>
+
 #include <Eigen/Geometry>
 #include <locale.h>
 #include <unistd.h>
@@ -80,11 +82,16 @@ inline ::testing::AssertionResult solved(const RobotModel& r, const Result& res,
   const Eigen::Isometry3d T = tool_pose(r, res.joints);
   const double dp_mm = (T.translation() - target.translation()).norm() * 1000.0;
   const double da_deg = orientation_error_deg(T.linear(), target.linear(), o.orientation);
-  // within the tolerances, but for the float rounding of the errors the solver decides on
-  const double rounding = 1 + 1e-6;
-  if (dp_mm > o.tolerance_position_mm * rounding || da_deg > o.tolerance_orientation_deg * rounding)
+  if (dp_mm > o.tolerance_position_mm || da_deg > o.tolerance_orientation_deg)
     return ::testing::AssertionFailure() << "reference FK of the answer misses the target: " << dp_mm << " mm, " << da_deg
                                          << " deg; solver said " << res.position_error_mm << " mm, " << res.orientation_error_deg << " deg";
+  // the errors reported are the answer's own: by the reference FK, or a double backend's rounded to float (ChildError),
+  // whose double arithmetic rounds positions to a few 1e-16 of the chain's size (a robot of kilometres: 1e-9 mm)
+  const double size_mm = std::isfinite(r.reach_bound()) ? r.reach_bound() * 1000 : 0;
+  if (std::abs(res.position_error_mm - dp_mm) > 1e-7 * dp_mm + 1e-13 * size_mm + 1e-12 ||
+      std::abs(res.orientation_error_deg - da_deg) > 1e-7 * da_deg + 1e-12)
+    return ::testing::AssertionFailure() << std::setprecision(17) << "errors reported " << res.position_error_mm << " mm, "
+                                         << res.orientation_error_deg << " deg; the reference FK's " << dp_mm << " mm, " << da_deg << " deg";
   return ::testing::AssertionSuccess();
 }
 

@@ -825,6 +825,34 @@ TEST(Solver, TimeLimitEndsWhatHasNotConvergedAndKeepsTheRest) {
   }
 }
 
+// A child whose error lies a hair past the tolerance is not converged: the
+// backend's errors are floats, and one once rounded onto the tolerance and
+// counted. Each target is solved again with the tolerance just under its
+// answer's error (the same children, generation for generation, until then):
+// that child no longer converges, and whatever does meets the tolerance by
+// the reference FK, which the errors reported are.
+TEST(Solver, AnErrorAHairPastTheToleranceDoesNotConverge) {
+  const RobotModel r = load_catalog_robot("puma560");
+  std::mt19937_64 rng(7200);
+  SolverOptions o;
+  Solver loose(r, o, make_threads_backend(1));
+  int checked = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Isometry3d target = tool_pose(r, random_joints(r, rng));
+    const Result a = loose.solve(target);
+    ASSERT_TRUE(test::solved(r, a, target, o)) << "target " << i;
+    if (a.generations == 0 || a.position_error_mm < 1e-6) continue;
+    SolverOptions tight = o;
+    tight.tolerance_position_mm = a.position_error_mm * (1 - 1e-12);
+    const Result b = Solver(r, tight, make_threads_backend(1)).solve(target);
+    ++checked;
+    if (b.converged()) {
+      EXPECT_TRUE(test::solved(r, b, target, tight)) << "target " << i << ", tolerance " << tight.tolerance_position_mm;
+    }
+  }
+  EXPECT_GT(checked, 150);
+}
+
 // A stop check ends a call where it says stop: after the generation in
 // progress (problems that converged first keep their very answers; the
 // others end Stopped with their best pose, a real pose), or before anything
@@ -943,6 +971,8 @@ TEST(Solver, SeveralDistinctSolutions) {
       for (size_t k = 0; k < b.solutions.size(); ++k) {
         Result one_of = b;
         one_of.joints = b.solutions[k].joints;
+        one_of.position_error_mm = b.solutions[k].position_error_mm;
+        one_of.orientation_error_deg = b.solutions[k].orientation_error_deg;
         EXPECT_TRUE(solved(r, one_of, target, many)) << name << " target " << i << " solution " << k;
         EXPECT_LE(b.solutions[k].generation, b.generations);
         for (size_t l = 0; l < k; ++l) {

@@ -118,7 +118,7 @@ class BatchCommand : public Command {
     out << (several_ ? "index,solution,converged,generations" : "index,converged,generations");
     for (int j = 1; j <= n; ++j) out << ",q" << j;
     out << ",position_error_mm,orientation_error_deg\n";
-    out << std::setprecision(10);  // the errors; joints Exact, to read back as they are
+    out << std::setprecision(7);  // the errors, as the solver carries them (in float); joints Exact, to read back as they are
 
     progress_ = Progress(progress_asked_);
     if (chunk_ == 0) chunk_ = static_cast<int>(std::min<std::size_t>(solver.backend().preferred_batch(), 1 << 24));

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <tuple>
 
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
@@ -144,7 +145,9 @@ struct Island {
 };
 
 struct ProblemState {
-  // a child converges within these: the tolerances, less a float backend's margins (float_margins)
+  // a child converges within these: the tolerances, less a float backend's
+  // margins (float_margins), less a float rounding (ChildError holds floats:
+  // a double error a hair past the tolerance must not round onto it)
   double converged_mm = 0, converged_deg = 0;
   bool done = false;
   bool out_of_reach = false;
@@ -320,8 +323,8 @@ struct Solver::Impl {
         for (int l = 1; l < u; ++l) state[i].islands[static_cast<size_t>(l)].parent = -1;
       state[i].out_of_reach = robot.beyond_reach(input[i].target.translation(), o.tolerance_position_mm);
       const FloatMargins f = single ? float_margins(robot, input[i].target) : FloatMargins{};
-      state[i].converged_mm = o.tolerance_position_mm - f.position_mm;
-      state[i].converged_deg = o.tolerance_orientation_deg - (o.orientation == Orientation::None ? 0.0 : f.orientation_deg);
+      state[i].converged_mm = (o.tolerance_position_mm - f.position_mm) * (1 - FLT_EPSILON);
+      state[i].converged_deg = (o.tolerance_orientation_deg - (o.orientation == Orientation::None ? 0.0 : f.orientation_deg)) * (1 - FLT_EPSILON);
     }
 
     std::vector<int> active;
@@ -523,8 +526,6 @@ struct Solver::Impl {
       else r.generations = t;
     }
     active.swap(capped);
-    for (size_t i = 0; i < count; ++i)
-      if (results[i].converged()) answer_from_solutions(results[i], problems[i].start);
     if (!active.empty()) {
       std::vector<std::pair<int, int>> which;
       for (int slot : active) which.push_back({slot, state[static_cast<size_t>(slot)].best_child});
@@ -549,6 +550,9 @@ struct Solver::Impl {
         fill_best(r, s);
       }
     }
+    if (single) measure(results, input);
+    for (size_t i = 0; i < count; ++i)
+      if (results[i].converged()) answer_from_solutions(results[i], problems[i].start);
     profile.select_s += seconds_since(mark);
     return results;
   }
@@ -590,6 +594,29 @@ struct Solver::Impl {
     r.joints = answer.joints;
     r.position_error_mm = answer.position_error_mm;
     r.orientation_error_deg = answer.orientation_error_deg;
+  }
+
+  /// A float backend's results: the errors they report measured again with
+  /// the reference FK in double, the answers' own errors (the kernel's differ
+  /// from them by up to float_margins). A double backend's are its double
+  /// errors rounded to float (ChildError), 7 significant digits: measuring
+  /// them again would cost a single solve about 4 % (0.4 us of 11 on a Puma).
+  /// The start check's and a stop's are measured with the reference FK.
+  void measure(std::vector<Result>& results, const std::vector<ProblemSetup>& input) {
+    const Orientation o = options.orientation;
+    const auto run = [&](int begin, int end) {
+      for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
+        Result& r = results[i];
+        if (r.generations == 0) continue;  // the start: measured
+        for (Solution& x : r.solutions)
+          std::tie(x.position_error_mm, x.orientation_error_deg) = pose_errors(tool_pose(robot, x.joints), input[i].target, o);
+        if (!r.converged() && r.joints.size())
+          std::tie(r.position_error_mm, r.orientation_error_deg) = pose_errors(tool_pose(robot, r.joints), input[i].target, o);
+      }
+    };
+    const int count = static_cast<int>(results.size());
+    if (count >= kParallelHostLoop) backend->host_parallel_for(count, run);
+    else run(0, count);
   }
 
   void fill_best(Result& r, const ProblemState& s) const {
