@@ -103,10 +103,11 @@ TEST_P(PathCatalog, JointSpacePathsAreFollowedContinuously) {
       same.target = targets[i];
       same.start = previous;
       if (!p.searched) {  // its joints unwound, then moved toward the middle of the limits unless that makes a jump
+        // (or the previous answer already met it: the joints held)
         const Result alone = plain.solve_batch({same}).front();
         Solution want{alone.joints, alone.position_error_mm, alone.orientation_error_deg, alone.generations};
         unwind_turns(r, so, targets[i], previous, want);
-        if (Solution moved = want; toward_mid_range(r, so, path.path_options(), targets[i], moved) &&
+        if (Solution moved = want; alone.generations > 0 && toward_mid_range(r, so, path.path_options(), targets[i], moved) &&
                                    largest_step(r, previous, moved.joints, path.path_options()).ratio <= 1.0)
           want = moved;
         EXPECT_TRUE(test::matrix_near(want.joints, p.result.joints, 1e-12)) << "waypoint " << i;
@@ -440,6 +441,37 @@ TEST(PathRedundancy, NothingToMoveOrNothingToMoveFor) {
   EXPECT_NO_THROW(one.validate());
 }
 
+// A path that holds its pose holds its joints, with the default mid-range
+// redundancy too: a waypoint the last answer already meets is that answer
+// (generations 0, no step), not a move along the self-motion (the iiwa's
+// joints once drifted 5.9, 5.2, 4.5 deg... on a dwell, from a start that met
+// the pose exactly; hunt). Where the dwell follows a solved waypoint too.
+TEST(PathRedundancy, AHeldPoseHoldsItsJoints) {
+  for (const auto& [name, o] : std::vector<std::pair<std::string, Orientation>>{{"iiwa14", Orientation::Full}, {"ur5", Orientation::ZAxis}}) {
+    const RobotModel r = load_robot(name);
+    SolverOptions so;
+    so.orientation = o;
+    std::mt19937_64 rng(23);
+    const Eigen::VectorXd start = test::random_joints(r, rng), other = test::random_joints(r, rng);
+    PathSolver path(r, so, threads());
+    const std::vector<PathPoint> held = path.solve(std::vector<Eigen::Isometry3d>(5, tool_pose(r, start)), start);
+    for (size_t k = 0; k < held.size(); ++k) {
+      EXPECT_EQ(held[k].result.generations, 0) << name << " waypoint " << k;
+      EXPECT_EQ(held[k].result.joints, r.normalized(start)) << name << " waypoint " << k;
+      EXPECT_TRUE(held[k].continuous) << name << " waypoint " << k;
+      EXPECT_EQ(held[k].step.joint, -1) << name << " waypoint " << k;
+    }
+    // a dwell after a waypoint solved (and moved toward the middle): the answer stays
+    std::vector<Eigen::Isometry3d> dwell(4, tool_pose(r, other));
+    const std::vector<PathPoint> after = path.solve(dwell, start);
+    ASSERT_TRUE(after[0].result.converged()) << name;
+    for (size_t k = 1; k < after.size(); ++k) {
+      EXPECT_EQ(after[k].result.generations, 0) << name << " waypoint " << k;
+      EXPECT_EQ(after[k].result.joints, after[0].result.joints) << name << " waypoint " << k;
+    }
+  }
+}
+
 /// A backend whose every child is the joints that `answer` gives for its
 /// problem's target: the solver's answer is exactly those joints (errors by
 /// the reference FK), so that the path's own choices can be tested apart from
@@ -516,7 +548,8 @@ TEST(PathRedundancy, AMoveNeverMakesAJump) {
       ASSERT_TRUE(got[i].result.converged()) << i;
       // from the previous answer (moved or not), the solver's answer steps `before`, the moved one `after`
       Solution x{q[i], 0, 0, 1};
-      const bool moves = toward_mid_range(r, so, po, targets[i], x);
+      // (not the first: its start meets it, generations 0, and a held pose holds its joints)
+      const bool moves = got[i].result.generations > 0 && toward_mid_range(r, so, po, targets[i], x);
       const double before = largest_step(r, previous, q[i], po).ratio, after = largest_step(r, previous, x.joints, po).ratio;
       const std::string what = "segment " + std::to_string(k) + " waypoint " + std::to_string(i);
       if (moves && after > std::max(1.0, before)) {

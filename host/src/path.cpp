@@ -340,7 +340,8 @@ PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
     pt.continuous = best.ratio <= 1.0;
   }
   std::rotate(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(chosen), candidates.begin() + static_cast<std::ptrdiff_t>(chosen) + 1);
-  if (Solution moved = candidates[0]; toward_mid_range(robot, m.main.options(), m.path, waypoint, moved)) {
+  // (not where the last answer already met the waypoint: a path that holds its pose holds its joints)
+  if (Solution moved = candidates[0]; r.generations > 0 && toward_mid_range(robot, m.main.options(), m.path, waypoint, moved)) {
     // kept unless it turns a continuous step into a jump, or makes a jump larger
     const Step st = m.measured ? largest_step(robot, m.previous, moved.joints, m.path) : Step{};
     if (!m.measured || st.ratio <= std::max(1.0, pt.step.ratio)) {
