@@ -30,6 +30,7 @@ import json
 import math
 import os
 import random
+import re
 import stat
 import sys
 import tempfile
@@ -269,11 +270,14 @@ def one_child(path, e, tag):
     return found[0] if found else None
 
 
+# A plain decimal number, as evoik's robot files and flags take them: optional sign, ASCII digits, an optional
+# fraction and exponent. Python's float() alone also reads 1_0 (as 10), other scripts' digits ("\u0661" as 1),
+# inf, nan and infinity.
+DECIMAL = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+
+
 def parse_number(path, e, name, text):
-    try:
-        v = float(text)
-    except ValueError:
-        v = math.nan
+    v = float(text) if DECIMAL.fullmatch(text) else math.nan  # (1e400 reads as inf: not finite either)
     if not math.isfinite(v):
         raise InputError(f"{path}:{e.line}: expected finite numbers in {name}=\"...\" of <{e.tag}>, found '{text}'")
     return v

@@ -396,6 +396,17 @@ class BadInput(unittest.TestCase):
         self.assertEqual((r.returncode, r.stderr.count("\n")), (2, 1), r.stderr)
         self.assertIn("urdf_to_evoik: argument --length: invalid choice: 'km'", r.stderr)
 
+    def test_numbers_are_plain_decimals(self):
+        # as evoik's robot files read them: float() alone took 1_0 as 10, other scripts' digits, inf and nan spellings
+        b = self.BASE
+        for bad in ["1_0", "\u0661", "\uff11", "1e400", "inf", "-Infinity", "nan", "+NaN", "0x10", "1.0f", "1..0", "e5", ".", "+"]:
+            self.expect(b.replace('<axis xyz="0 0 1"/>', f'<origin xyz="0 0 {bad}"/><axis xyz="0 0 1"/>'), 7,
+                        f"expected finite numbers in xyz=\"...\" of <origin>, found '{bad}'")
+        self.expect(b.replace('upper="1"', 'upper="\u0661"'), 8, "expected finite numbers in upper=\"...\" of <limit>, found '\u0661'")
+        at = u.Element("origin", {}, 3, None)
+        for good, v in [("1", 1.0), ("-2.5", -2.5), ("+.5", 0.5), ("3.", 3.0), ("007", 7.0), ("1e-3", 1e-3), ("-2E+2", -200.0)]:
+            self.assertEqual(u.parse_number("f.urdf", at, "xyz", good), v)
+
     def test_output_files(self):
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "b.urdf")
