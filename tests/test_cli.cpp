@@ -176,6 +176,47 @@ TEST(CliRobots, TextDecimalsFollowTheUnits) {
   EXPECT_EQ(first.size() - first.find('.') - 1, 6u) << "six decimals in rad: " << first;
 }
 
+// The D-H table keeps its columns apart whatever the magnitudes: a length of
+// 1e5 or more in the file's unit (d = -399999.7 m, as the URDF converter writes
+// for nearly parallel axes) ran into the column before it ("0.0001-399999.700000").
+TEST(CliRobots, TableColumnsStayApartWhateverTheMagnitude) {
+  const test::TempDir dir("wide");
+  const std::string file = (dir / "wide.yaml").string();
+  std::ofstream(file) << "name: wide\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
+                         "  - {type: revolute, a: 0, alpha: 0.0001, d: -399999.7, theta: 90, min: -171.8873, max: 171.8873}\n"
+                         "  - {type: revolute, a: -999999.5, alpha: -123456.5, d: 400000, theta: -99999.25, min: -1000000, max: 999999}\n"
+                         "  - {type: prismatic, a: 0.3, alpha: 0, d: 0, theta: 0, min: -999999.999, max: 0}\n";
+  const CliRun r = run_cli({"robots", file});
+  ASSERT_EQ(r.code, 0) << r;
+  std::istringstream lines(r.out);
+  std::string line;
+  std::getline(lines, line);  // "wide: 3 joints ..."
+  std::vector<std::vector<std::string>> table;
+  std::size_t length = 0;
+  while (std::getline(lines, line) && line.rfind("tool:", 0) != 0) {
+    std::istringstream fields(line);
+    std::vector<std::string> row;
+    for (std::string f; fields >> f;) row.push_back(f);
+    EXPECT_EQ(row.size(), 9u) << "columns run together in '" << line << "'\n" << r;
+    if (length == 0) length = line.size();
+    EXPECT_EQ(line.size(), length) << "the columns line up: '" << line << "'\n" << r;
+    table.push_back(row);
+  }
+  ASSERT_EQ(table.size(), 4u) << r;
+  EXPECT_EQ(table[0], (std::vector<std::string>{"#", "type", "a", "alpha", "d", "theta", "min", "max", "home"}));
+  EXPECT_EQ(table[1][3], "0.0001") << r;
+  EXPECT_EQ(table[1][4], "-399999.700000") << r;
+  EXPECT_EQ(table[2][2], "-999999.500000") << r;
+  EXPECT_EQ(table[2][3], "-123456.5000") << r;
+  EXPECT_EQ(table[2][5], "-99999.2500") << r;
+  EXPECT_EQ(table[2][6], "-1000000.0000") << r;
+  EXPECT_EQ(table[3][6], "-999999.999000") << r;
+  // a table of usual values prints as before: 3 characters for '#', 11 for every other column
+  const CliRun kuka = run_cli({"robots", "kuka"});
+  EXPECT_NE(kuka.out.find("\n  #       type          a      alpha          d      theta        min        max       home\n"),
+            std::string::npos) << kuka;
+}
+
 // robots prints the reach bound (frame 0 to the tool point, the file's length
 // unit): the Puma's a and d summed as the bound sums them, none where a
 // prismatic joint has no limits.

@@ -89,23 +89,37 @@ class RobotsCommand : public Command {
     std::cout << r.name() << ": " << r.dof() << " joints (" << r.joint_types_string() << "), " << convention_name(r.convention())
               << " D-H (" << (r.convention() == DhConvention::Standard ? "Rz(theta) Tz(d) Tx(a) Rx(alpha)" : "Rx(alpha) Tx(a) Rz(theta) Tz(d)")
               << "), lengths in " << u.length_name() << ", angles in " << u.angle_name() << "\n";
-    std::cout << std::right << std::setw(3) << "#" << std::setw(11) << "type" << std::setw(11) << "a" << std::setw(11) << "alpha"
-              << std::setw(11) << "d" << std::setw(11) << "theta" << std::setw(11) << "min" << std::setw(11) << "max" << std::setw(11) << "home" << "\n";
+    // The table: each column as wide as its widest cell (at least 10), one space before it, so that a
+    // value of any magnitude (d = -399999.7 m, which a URDF's nearly parallel axes give) stays apart
+    // from its neighbours and the table reads back.
     const Eigen::VectorXd home = r.joints_to_declared(r.home());
-    std::cout << std::fixed;
     const int dl = text_decimals(u.length_name()), da = text_decimals(u.angle_name());
+    std::vector<std::vector<std::string>> cells = {{"#", "type", "a", "alpha", "d", "theta", "min", "max", "home"}};
     for (int i = 0; i < r.dof(); ++i) {
       const Joint& j = r.joint(i);
       const bool rev = j.type == JointType::Revolute;
       const double k = rev ? A : L;
       const int dj = rev ? da : dl;
-      std::cout << std::setw(3) << i + 1 << std::setw(11) << (rev ? "revolute" : "prismatic") << std::setprecision(dl) << std::setw(11)
-                << j.a / L << std::setprecision(da) << std::setw(11) << j.alpha / A << std::setprecision(dl) << std::setw(11) << j.d / L
-                << std::setprecision(da) << std::setw(11) << j.theta / A << std::setprecision(dj);
-      if (j.limited) std::cout << std::setw(11) << j.min / k << std::setw(11) << j.max / k;
-      else std::cout << std::setw(11) << "-" << std::setw(11) << "-";
-      std::cout << std::setw(11) << home[i] << "\n";
+      const auto fixed = [](double x, int decimals) {
+        std::ostringstream s;
+        s.imbue(std::locale::classic());
+        s << std::fixed << std::setprecision(decimals) << x;
+        return s.str();
+      };
+      cells.push_back({std::to_string(i + 1), rev ? "revolute" : "prismatic", fixed(j.a / L, dl), fixed(j.alpha / A, da),
+                       fixed(j.d / L, dl), fixed(j.theta / A, da), j.limited ? fixed(j.min / k, dj) : "-",
+                       j.limited ? fixed(j.max / k, dj) : "-", fixed(home[i], dj)});
     }
+    std::vector<std::size_t> width(cells[0].size(), 10);
+    width[0] = 3;  // "#": no space before it
+    for (const auto& row : cells)
+      for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+    for (const auto& row : cells) {
+      for (std::size_t c = 0; c < row.size(); ++c)
+        std::cout << (c ? " " : "") << std::string(width[c] - row[c].size(), ' ') << row[c];
+      std::cout << "\n";
+    }
+    std::cout << std::fixed;
     const auto print = [&](const char* what, const Eigen::Isometry3d& T, const char* note) {
       // rounding below the printed digits is not a sign: no "-0.0000"
       const auto shown = [](const Eigen::Vector3d& v, int decimals) {
