@@ -604,7 +604,14 @@ TEST(CApi, OptionsAreTheCliFlags) {
   EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 1,}", "options: expected a JSON object, found text that is not JSON"));
   EXPECT_TRUE(create_fails("puma560", "[1, 2]", "options: expected a JSON object, found an array"));
   // the CLI's own checks and messages
-  EXPECT_TRUE(create_fails("puma560", "{\"population\": 0}", "population: expected 1 to 4096, found 0"));
+  EXPECT_TRUE(create_fails("puma560", "{\"population\": 0}", "options: --population: expected an integer from 1 to 4096, found '0'"));
+  EXPECT_TRUE(create_fails("puma560", "{\"parents\": 30}", "options: --parents: expected 1 to population (24), found 30"));
+  EXPECT_TRUE(create_fails("puma560", "{\"max-generations\": 99999999999}",
+                           "options: --max-generations: expected an integer from 1 to 2147483647, found '99999999999'"));
+  EXPECT_TRUE(create_fails("puma560", "{\"solution-generations\": 0}",
+                           "options: --solution-generations: expected an integer from 1 to 2147483647, found '0'"));
+  EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 0}", "options: --tol-pos: expected a finite value > 0 (mm), found 0"));
+  EXPECT_TRUE(create_fails("puma560", "{\"threads\": 2000}", "options: --threads: expected an integer from 0 (all cores) to 1024, found '2000'"));
   EXPECT_TRUE(create_fails("puma560", "{\"noise\": 0.3}", "--noise: applies to --method paper"));
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"threads\", \"device\": \"0\"}", "--device: applies to the OpenCL backend"));
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"gpu\"}", "--backend"));

@@ -700,8 +700,9 @@ TEST(CliSolve, BadTargetsExitWith2AndOneLine) {
 // (--threads 100000 once started 100,000 threads).
 TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"--threads", "100000"}, "--threads: expected 0 (all cores) to 1024 worker threads, found 100000"},
-      {{"--threads", "-1"}, "--threads: expected 0 (all cores) to 1024 worker threads, found -1"},
+      {{"--threads", "100000"}, "--threads: expected an integer from 0 (all cores) to 1024, found '100000'"},
+      {{"--threads", "-1"}, "--threads: expected an integer from 0 (all cores) to 1024, found '-1'"},
+      {{"--threads", "99999999999"}, "--threads: expected an integer from 0 (all cores) to 1024, found '99999999999'"},
       {{"--seed", "-1"}, "--seed: expected an integer from 0 to 18446744073709551615, found '-1'"},
       {{"--seed", "18446744073709551616"}, "--seed: expected an integer from 0 to 18446744073709551615, found '18446744073709551616'"},
       {{"--seed", "0x10"}, "--seed: expected an integer"},
@@ -710,12 +711,28 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--orientation", "y-axis"}, "--orientation: y-axis not in {full,z-axis,none}"},
       {{"--orientation", "none", "--tol-ori", "1"}, "--tol-ori: does not apply with --orientation none (position only)"},
       {{"--orientation", "none", "--weight-ori", "1"}, "--weight-ori: does not apply with --orientation none (position only)"},
-      {{"--orientation", "none", "--weight-pos", "0"}, "weight-pos: expected a value > 0 with orientation none (position only), found 0"},
+      {{"--orientation", "none", "--weight-pos", "0"}, "--weight-pos: expected a value > 0 with orientation none (position only), found 0"},
       // numbers in decimal only (CLI11 alone reads 0x10 as 16, 010 as 8, 0x1p-1 as 0.5)
       {{"--population", "0x10"}, "--population: expected a decimal integer, found '0x10'"},
       {{"--max-generations", "0b11"}, "--max-generations: expected a decimal integer, found '0b11'"},
       {{"--parents", "2.5"}, "--parents: expected a decimal integer, found '2.5'"},
-      {{"--solutions", "99999999999"}, "--solutions: expected an integer from -2147483648 to 2147483647, found '99999999999'"},
+      // each integer flag's own range in its first message (not int's -2147483648 to 2147483647), flags named with their dashes
+      {{"--solutions", "99999999999"}, "--solutions: expected an integer from 1 to 64, found '99999999999'"},
+      {{"--solutions", "0"}, "--solutions: expected an integer from 1 to 64, found '0'"},
+      {{"--solutions", "2", "--solution-generations", "99999999999"},
+       "--solution-generations: expected an integer from 1 to 2147483647, found '99999999999'"},
+      {{"--solutions", "2", "--solution-generations", "0"}, "--solution-generations: expected an integer from 1 to 2147483647, found '0'"},
+      {{"--population", "0"}, "--population: expected an integer from 1 to 4096, found '0'"},
+      {{"--population", "4097"}, "--population: expected an integer from 1 to 4096, found '4097'"},
+      {{"--parents", "-3"}, "--parents: expected an integer from 1 to 4096 (and at most --population), found '-3'"},
+      {{"--parents", "30"}, "--parents: expected 1 to population (24), found 30"},
+      {{"--max-generations", "0"}, "--max-generations: expected an integer from 1 to 2147483647, found '0'"},
+      {{"--max-generations", "-99999999999"}, "--max-generations: expected an integer from 1 to 2147483647, found '-99999999999'"},
+      {{"--tol-pos", "0"}, "--tol-pos: expected a finite value > 0 (mm), found 0"},
+      {{"--tol-ori", "-1"}, "--tol-ori: expected a finite value > 0 (deg), found -1"},
+      {{"--weight-pos", "0", "--weight-ori", "0"}, "--weight-pos and --weight-ori: expected values from 0 to 1e6, not both 0, found weight-pos 0 and weight-ori 0"},
+      {{"--solutions", "2", "--solution-separation", "0"}, "--solution-separation: expected a finite value > 0 (deg or mm), found 0"},
+      {{"--method", "paper", "--noise", "-1"}, "--noise: expected a finite value >= 0, found -1"},
       {{"--tol-pos", "0x1p-1"}, "--tol-pos: expected a decimal number, found '0x1p-1'"},
       {{"--weight-ori", "nan"}, "--weight-ori: expected a decimal number, found 'nan'"},
       {{"--solution-separation", ""}, "--solution-separation: expected a decimal number, found ''"},
@@ -867,7 +884,7 @@ TEST(CliSolve, SeveralSolutionsAreListed) {
   for (const char* bad : {"0", "65"}) {
     const CliRun b = run_cli({"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--solutions", bad});
     EXPECT_EQ(b.code, 2) << b;
-    EXPECT_NE(b.err.find(std::string("solutions: expected 1 to 64, found ") + bad), std::string::npos) << b;
+    EXPECT_NE(b.err.find(std::string("evoik: --solutions: expected an integer from 1 to 64, found '") + bad + "'"), std::string::npos) << b;
   }
 }
 

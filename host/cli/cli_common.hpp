@@ -97,7 +97,12 @@ std::string duration_text(double seconds);
 /// reads integers in any base (0x10 as 16, 010 as 8, 0b1) and floating values
 /// in hex (0x1p-1) or as inf/nan; these refuse all of that ("--flag: expected a
 /// decimal integer, found '0x10'"), and read leading zeros as decimal (010 is ten).
-CLI::Validator decimal_integer(long long lo = std::numeric_limits<int>::min(), long long hi = std::numeric_limits<int>::max());
+/// An integer outside [lo, hi] is "--flag: expected an integer from LO to HI,
+/// found 'S'" (`range`, where given, says what stands after "expected": "an
+/// integer from 0 (all cores) to 1024"): give each flag its real range, so
+/// that the first message a value gets is the one that holds.
+CLI::Validator decimal_integer(long long lo = std::numeric_limits<int>::min(), long long hi = std::numeric_limits<int>::max(),
+                               const std::string& range = "");
 CLI::Validator decimal_number();
 /// Whether `path` (as --out takes it) writes to this process's standard output:
 /// "-", or a path to the file or pipe standard output is (/dev/stdout).

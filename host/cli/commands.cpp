@@ -21,6 +21,7 @@
 #include "evoik/kinematics.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
+#include "evoik/threads_backend.hpp"
 
 namespace evoik::cli {
 using json = nlohmann::json;
@@ -317,12 +318,27 @@ class SolveCommand : public Command {
   SolverFlags flags_;
 };
 
+/// A SolverOptions::validate message as the CLI says it: the field it names
+/// ("tol-pos: ...", the C interface's option key) is the flag --tol-pos.
+InputError flag_error(const InputError& e) {
+  static const char* const flags[] = {"population", "parents", "noise", "tol-pos", "tol-ori", "weight-pos", "max-generations",
+                                      "solutions", "solution-generations", "solution-separation"};
+  const std::string what = e.what();
+  for (const char* f : flags)
+    if (what.rfind(std::string(f) + ": ", 0) == 0) return InputError("--" + what);
+  if (const std::string w = "fitness weights: "; what.rfind(w, 0) == 0) return InputError("--weight-pos and --weight-ori: " + what.substr(w.size()));
+  return e;
+}
+
 }  // namespace
 
 void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--method", method, "evoik (default) or paper")->check(CLI::IsMember({"evoik", "paper"}));
-  sub->add_option("--population", population, "m: children per generation (default 24)")->transform(decimal_integer());
-  sub->add_option("--parents", parents, "u: parents kept per generation (default 4)")->transform(decimal_integer());
+  constexpr long long most = std::numeric_limits<int>::max();
+  sub->add_option("--population", population, "m: children per generation, 1 to " + std::to_string(kMaxPopulation) + " (default 24)")
+      ->transform(decimal_integer(1, kMaxPopulation));
+  sub->add_option("--parents", parents, "u: parents kept per generation, 1 to --population (default 4)")
+      ->transform(decimal_integer(1, kMaxPopulation, "an integer from 1 to " + std::to_string(kMaxPopulation) + " (and at most --population)"));
   noise_opt_ = sub->add_option("--noise", noise, "--method paper: sigma of the Jacobian noise (eq. 6), mm and deg per joint unit (default 0.5)")->transform(decimal_number());
   sub->add_option("--tol-pos", tol_pos, "position tolerance in mm (default 1)")->transform(decimal_number());
   tol_ori_opt_ = sub->add_option("--tol-ori", tol_ori, "orientation tolerance in degrees (default 0.5)")->transform(decimal_number());
@@ -332,12 +348,14 @@ void SolverFlags::add_to(CLI::App* sub) {
                   "what of the target's orientation to reach: full (default), z-axis (the tool's z axis along the target's, "
                   "the rotation about it free; the orientation error is the angle between the axes) or none (position only)")
       ->check(CLI::IsMember({"full", "z-axis", "none"}));
-  sub->add_option("--max-generations", max_generations, "generation cap (default " + std::to_string(max_generations) + ")")->transform(decimal_integer());
+  sub->add_option("--max-generations", max_generations, "generation cap (default " + std::to_string(max_generations) + ")")
+      ->transform(decimal_integer(1, most));
   sub->add_option("--seed", seed, "random seed, 0 to 2^64 - 1 (default 0)");
   sub->add_option("--solutions", solutions,
-                  "distinct solutions to look for, 1 to 64 (default 1); more than one: listed, the first is the answer")->transform(decimal_integer());
+                  "distinct solutions to look for, 1 to " + std::to_string(kMaxSolutions) + " (default 1); more than one: listed, the first is the answer")
+      ->transform(decimal_integer(1, kMaxSolutions));
   generations_opt_ = sub->add_option("--solution-generations", solution_generations,
-                  "with --solutions: generations to search after the first solution (default 50)")->transform(decimal_integer());
+                  "with --solutions: generations to search after the first solution (default 50)")->transform(decimal_integer(1, most));
   separation_opt_ = sub->add_option("--solution-separation", solution_separation,
                   "with --solutions: joints closer than this, in deg (revolute) or mm (prismatic), are one solution (default 1)")->transform(decimal_number());
   sub->add_option("--time-limit-ms", time_limit_ms,
@@ -353,7 +371,10 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_flag("--nearest", nearest, "with --solutions: the same as --order nearest");
   sub->add_flag("--ignore-limits", ignore_limits, "ignore revolute joint limits (in the solve and in --start; prismatic limits hold), as the paper's experiments did");
   sub->add_option("--backend", backend, "threads (default), opencl, or auto: OpenCL where a GPU is found (or --device is given), else threads")->check(CLI::IsMember({"threads", "opencl", "auto"}));
-  threads_opt_ = sub->add_option("--threads", threads, "worker threads for the threads backend, 1 to 1024 (default 0: all cores)")->transform(decimal_integer());
+  threads_opt_ = sub->add_option("--threads", threads, "worker threads for the threads backend, 1 to " + std::to_string(ThreadsBackend::kMaxThreads) +
+                                                           " (default 0: all cores)")
+                     ->transform(decimal_integer(0, ThreadsBackend::kMaxThreads,
+                                                 "an integer from 0 (all cores) to " + std::to_string(ThreadsBackend::kMaxThreads)));
   device_opt_ = sub->add_option("--device", device, "OpenCL device (--backend opencl or auto): index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)");
   sub->add_option("--precision", precision, "OpenCL kernel precision: float (default) or double; the threads backend computes in double either way")->check(CLI::IsMember({"float", "double"}));
 }
@@ -409,7 +430,11 @@ SolverOptions SolverFlags::options() const {
   if (!search_flags_alone && solutions < 2)
     for (const CLI::Option* opt : {generations_opt_, separation_opt_})
       if (opt && opt->count() > 0) throw InputError(opt->get_name() + ": applies to --solutions 2 or more");
-  o.validate();
+  try {
+    o.validate();
+  } catch (const InputError& e) {
+    throw flag_error(e);
+  }
   return o;
 }
 
@@ -486,12 +511,12 @@ std::string duration_text(double seconds) {
   return s.str();
 }
 
-CLI::Validator decimal_integer(long long lo, long long hi) {
+CLI::Validator decimal_integer(long long lo, long long hi, const std::string& range_text) {
   return CLI::Validator(
-      [lo, hi](std::string& s) -> std::string {
+      [lo, hi, range_text](std::string& s) -> std::string {
         static const std::regex re(R"(^\s*([+-]?)0*([0-9]+)\s*$)");
         std::smatch m;
-        const std::string range = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
+        const std::string range = !range_text.empty() ? range_text : "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
         if (!std::regex_match(s, m, re)) return "expected a decimal integer, found " + quote_value(s);
         const std::string digits = m[1].str() + m[2].str();  // no leading zeros: CLI11 would read them as octal
         long long v = 0;

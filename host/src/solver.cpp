@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <locale>
 #include <numeric>
 #include <sstream>
 #include <tuple>
@@ -41,25 +42,36 @@ Method method_from_string(const std::string& s) {
 
 void SolverOptions::validate() const {
   auto fail = [](const std::string& what) { throw InputError(what); };
-  if (population < 1 || population > 4096) fail("population: expected 1 to 4096, found " + std::to_string(population));
+  const auto text = [](double x) {
+    std::ostringstream s;
+    s.imbue(std::locale::classic());
+    s << x;
+    return s.str();
+  };
+  if (population < 1 || population > kMaxPopulation)
+    fail("population: expected 1 to " + std::to_string(kMaxPopulation) + ", found " + std::to_string(population));
   if (parents < 1 || parents > population)
     fail("parents: expected 1 to population (" + std::to_string(population) + "), found " + std::to_string(parents));
-  if (!(noise >= 0) || !std::isfinite(noise)) fail("noise: expected a finite value >= 0");
-  if (!(tolerance_position_mm > 0) || !std::isfinite(tolerance_position_mm)) fail("tol-pos: expected a finite value > 0 (mm)");
-  if (!(tolerance_orientation_deg > 0) || !std::isfinite(tolerance_orientation_deg)) fail("tol-ori: expected a finite value > 0 (deg)");
+  if (!(noise >= 0) || !std::isfinite(noise)) fail("noise: expected a finite value >= 0, found " + text(noise));
+  if (!(tolerance_position_mm > 0) || !std::isfinite(tolerance_position_mm))
+    fail("tol-pos: expected a finite value > 0 (mm), found " + text(tolerance_position_mm));
+  if (!(tolerance_orientation_deg > 0) || !std::isfinite(tolerance_orientation_deg))
+    fail("tol-ori: expected a finite value > 0 (deg), found " + text(tolerance_orientation_deg));
   if (!(weight_position >= 0) || !(weight_orientation >= 0) || weight_position + weight_orientation <= 0 ||
       !(weight_position <= 1e6) || !(weight_orientation <= 1e6))
-    fail("fitness weights: expected values from 0 to 1e6, not both 0");
+    fail("fitness weights: expected values from 0 to 1e6, not both 0, found weight-pos " + text(weight_position) + " and weight-ori " +
+         text(weight_orientation));
   if (orientation != Orientation::Full && orientation != Orientation::ZAxis && orientation != Orientation::None)
     fail("orientation: expected Full, ZAxis or None, found " + std::to_string(static_cast<int>(orientation)));
   if (orientation == Orientation::None && !(weight_position > 0))
     fail("weight-pos: expected a value > 0 with orientation none (position only), found 0");
   if (max_generations < 1) fail("max-generations: expected >= 1, found " + std::to_string(max_generations));
-  if (solutions < 1 || solutions > 64) fail("solutions: expected 1 to 64, found " + std::to_string(solutions));
+  if (solutions < 1 || solutions > kMaxSolutions)
+    fail("solutions: expected 1 to " + std::to_string(kMaxSolutions) + ", found " + std::to_string(solutions));
   if (solution_generations < 1) fail("solution-generations: expected >= 1, found " + std::to_string(solution_generations));
   if (!(solution_separation > 0) || !std::isfinite(solution_separation))
-    fail("solution-separation: expected a finite value > 0 (deg or mm)");
-  if (!(time_limit_s >= 0) || !std::isfinite(time_limit_s)) fail("time-limit: expected a finite value >= 0 (s; 0: none)");
+    fail("solution-separation: expected a finite value > 0 (deg or mm), found " + text(solution_separation));
+  if (!(time_limit_s >= 0) || !std::isfinite(time_limit_s)) fail("time-limit: expected a finite value >= 0 (s; 0: none), found " + text(time_limit_s));
   if (order != SolutionOrder::Found && order != SolutionOrder::Nearest && order != SolutionOrder::Manipulability &&
       order != SolutionOrder::Isotropy)
     fail("order: expected Found, Nearest, Manipulability or Isotropy, found " + std::to_string(static_cast<int>(order)));

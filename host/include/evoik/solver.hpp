@@ -34,6 +34,10 @@ Method method_from_string(const std::string& s);  ///< throws InputError
 /// The farthest target position a solver takes, metres from the base: the
 /// float kernels square errors in mm, and (1e9 mm)^2 stays far inside float.
 inline constexpr double kMaxTargetDistance = 1e6;
+/// The largest SolverOptions::population (children per generation).
+inline constexpr int kMaxPopulation = 4096;
+/// The most SolverOptions::solutions (distinct solutions per target).
+inline constexpr int kMaxSolutions = 64;
 /// What is wrong with a target pose ("expected finite values ..." or
 /// "expected a position within 1e+06 m of the base, found ... m"); empty when
 /// nothing is.
