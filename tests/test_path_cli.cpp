@@ -329,6 +329,25 @@ TEST(PathCli, QuaternionWaypoints) {
   EXPECT_NE(bad.err.find("in.csv:1: expected a header line of 6 columns (x,y,z,a,b,c), found 7"), std::string::npos) << bad;
 }
 
+// path --help offers only what path takes: not --solutions, --order or
+// --nearest, which it always refuses; the search flags say what they do in a
+// path (the search where a joint jumps), not "with --solutions".
+TEST(PathCli, HelpOffersOnlyWhatPathTakes) {
+  const test::Process h = run_evoik({"path", "--help"});
+  ASSERT_EQ(h.code, 0) << h;
+  for (const char* absent : {"--solutions ", "--order", "--nearest", "with --solutions"})
+    EXPECT_EQ(h.out.find(absent), std::string::npos) << absent << "\n" << h;
+  for (const char* flag : {"--solution-generations", "--solution-separation"}) {
+    const std::size_t at = h.out.find(flag);
+    ASSERT_NE(at, std::string::npos) << flag << "\n" << h;
+    EXPECT_NE(h.out.substr(at, 200).find("where a joint jumps"), std::string::npos) << flag << "\n" << h;
+  }
+  EXPECT_NE(h.out.find("--search-solutions"), std::string::npos) << h;
+  // solve still offers them
+  const test::Process s = run_evoik({"solve", "--help"});
+  for (const char* flag : {"--solutions", "--order", "--nearest", "with --solutions"}) EXPECT_NE(s.out.find(flag), std::string::npos) << flag;
+}
+
 TEST(PathCli, BadInputIsExitTwoWithNoFileLeft) {
   TempDir dir("path");
   const fs::path out = dir / "out.csv";
@@ -349,6 +368,8 @@ TEST(PathCli, BadInputIsExitTwoWithNoFileLeft) {
       {{"--targets", write("empty.csv", "")}, "empty.csv: expected a header line, found an empty file"},
       {{"--targets", (dir / "missing.csv").string()}, "missing.csv: cannot be read"},
       {{"--targets", good, "--solutions", "2"}, "--solutions: does not apply to path"},
+      {{"--targets", good, "--order", "nearest"}, "--order: does not apply to path"},
+      {{"--targets", good, "--nearest"}, "--nearest: does not apply to path"},
       {{"--targets", good, "--max-step-angle", "0"}, "--max-step-angle: expected a finite angle above 0 (deg), found 0"},
       {{"--targets", good, "--max-step-angle", "1e400"}, "--max-step-angle: expected a decimal number within the range of a double (below 1.8e308), found '1e400'"},
       {{"--targets", good, "--max-step-length", "-1"}, "--max-step-length: expected a finite length above 0 (mm), found -1"},

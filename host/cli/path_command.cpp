@@ -58,11 +58,22 @@ class PathCommand : public Command {
     sub_->add_flag("--progress", progress_, "Report progress on stderr even when it is not a terminal");
     flags_.add_to(sub_);
     flags_.search_flags_alone = true;
+    // A path has one answer per waypoint: --solutions, --order and --nearest never apply (run() says so
+    // where they are given) and are not offered; the two search flags say what they do here.
+    for (const char* name : {"--solutions", "--order", "--nearest"}) sub_->get_option(name)->group("");
     sub_->get_option("--solution-generations")
-        ->description("generations the nearest-solutions search runs after its first solution, where a joint jumps (default 50)");
+        ->description("where a joint jumps, the search for the solutions nearest the previous answer: the generations it runs "
+                      "after its first solution (default 50)");
+    sub_->get_option("--solution-separation")
+        ->description("where a joint jumps, the search for the solutions nearest the previous answer: joints closer than this, "
+                      "in deg (revolute) or mm (prismatic), are one solution (default 1)");
   }
 
   int run() override {
+    for (const char* name : {"--order", "--nearest"})
+      if (sub_->get_option(name)->count() > 0)
+        throw InputError(std::string(name) + ": does not apply to path (where a joint jumps, the search takes the solutions nearest "
+                                             "the previous answer)");
     const RobotModel robot = load_robot(robot_);
     const SolverOptions options = flags_.options();
     if (options.solutions > 1)
