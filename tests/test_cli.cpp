@@ -387,6 +387,33 @@ INSTANTIATE_TEST_SUITE_P(
         BadFk{"UnknownSubcommand", {"frobnicate"}, "evoik: "}),
     [](const ::testing::TestParamInfo<BadFk>& info) { return std::string(info.param.name); });
 
+// A joint past its bound is shown with as many digits as tell it from the
+// bound: at 6 significant digits a joint without limits said "expected q1
+// within 5.72958e+07 deg of 0 ..., found 5.72958e+07".
+TEST(CliFk, AJointPastItsBoundIsShownApartFromIt) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--robot", "kuka", "--ignore-limits", "--joints", "57295780,0,0,0,0,0"},
+       "--joints: expected q1 within 57295779.5 deg of 0 (a joint without limits), found 57295780"},
+      {{"--robot", "kuka", "--ignore-limits", "--joints", "0,-57295779.6,0,0,0,0"},
+       "--joints: expected q2 within 57295779.5 deg of 0 (a joint without limits), found -57295779.6"},
+      {{"--robot", "kuka", "--ignore-limits", "--joints", "1e17,0,0,0,0,0"},
+       "--joints: expected q1 within 5.72958e+07 deg of 0 (a joint without limits), found 1e+17"},
+      {{"--robot", "panda", "--ignore-limits", "--joints", "1000000.5,0,0,-1,0,1,0"},
+       "--joints: expected q1 within 1000000 rad of 0 (a joint without limits), found 1000000.5"},
+      {{"--robot", "kuka", "--joints", "0,0,0,0,125.0000001,0"}, "--joints: expected q5 within [-125, 125] deg, found 125.0000001"},
+      {{"--robot", "kuka", "--joints", "0,0,0,0,-125.00001,0"}, "--joints: expected q5 within [-125, 125] deg, found -125.00001"},
+      {{"--robot", "kuka", "--joints", "0,0,0,0,500,0"}, "--joints: expected q5 within [-125, 125] deg, found 500\n"},
+  };
+  for (const auto& [flags, says] : cases) {
+    std::vector<std::string> args{"fk"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_TRUE(one_line(r.err)) << r;
+    EXPECT_NE(r.err.find(says), std::string::npos) << "expected \"" << says << "\"\n" << r;
+  }
+}
+
 // --ignore-limits covers revolute joints wherever joints are given: fk's
 // --joints, solve's --start (and batch's, test_batch_cli.cpp).
 TEST(CliFk, IgnoreLimitsAcceptsRevoluteJointsOutsideThem) {

@@ -45,6 +45,20 @@ std::vector<double> parse_list(const std::string& flag, const std::string& text,
   return v;
 }
 
+int digits_apart(double bound, double value) {
+  std::ostringstream a, b;
+  a.imbue(std::locale::classic());
+  b.imbue(std::locale::classic());
+  for (int p = 6; p < 17; ++p) {
+    a.str("");
+    b.str("");
+    a << std::setprecision(p) << bound;
+    b << std::setprecision(p) << value;
+    if (a.str() != b.str()) return p;
+  }
+  return 17;
+}
+
 std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, bool ignore_revolute_limits, bool si) {
   for (int i = 0; i < robot.dof(); ++i) {
     const Joint& j = robot.joint(i);
@@ -62,9 +76,12 @@ std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, 
     if (!finite) {
       s << "expected q" << i + 1 << " finite, found " << q[i];
     } else if (free) {
-      s << "expected q" << i + 1 << " within " << bound / k << unit << " of 0 (a joint without limits), found " << q[i] / k;
+      // (as many digits as show the value past the bound: at 6, 5.72958e+07 deg and 5.72958e+07 looked alike)
+      s << std::setprecision(digits_apart(bound / k, std::abs(q[i]) / k)) << "expected q" << i + 1 << " within " << bound / k << unit
+        << " of 0 (a joint without limits), found " << q[i] / k;
     } else {
-      s << "expected q" << i + 1 << " within [" << j.min / k << ", " << j.max / k << "]" << unit << ", found " << q[i] / k;
+      s << std::setprecision(digits_apart((q[i] < j.min ? j.min : j.max) / k, q[i] / k)) << "expected q" << i + 1 << " within ["
+        << j.min / k << ", " << j.max / k << "]" << unit << ", found " << q[i] / k;
       if (ignore_revolute_limits && j.type == JointType::Prismatic) s << " (--ignore-limits drops revolute joints' limits only)";
     }
     return s.str();

@@ -52,6 +52,10 @@ Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, c
 /// joints' limits skipped where ignore_revolute_limits, or "expected qJ
 /// finite, found nan"; empty when every joint is within.
 std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, bool ignore_revolute_limits, bool si = false);
+/// The significant digits (6, std::ostream's default, to 17) at which `value`
+/// prints otherwise than `bound`, for a message that says a value is past a
+/// bound: at 6 digits 57295779.6 and a bound of 57295779.5 both read 5.72958e+07.
+int digits_apart(double bound, double value);
 /// `text` parsed into `out`: empty, or why it is no JSON object ("expected a
 /// JSON object, found ..." with the parser's reason; a key given twice in one
 /// object, which JSON parsers resolve differently).
