@@ -915,6 +915,52 @@ TEST(CliSolve, SeveralSolutionsAreListed) {
   }
 }
 
+// Target angles (ZYX, the robot's angle unit) beyond 1e6 rad are bad input at
+// every entry point, as joint values are: a yaw of 1e17 deg was taken and read
+// as -84.4 deg (1e17 mod 360 is -80), the answer "converged" 4.4 deg off.
+TEST(CliSolve, TargetAnglesBeyondAMillionRadiansAreBadInput) {
+  const std::string far = "expected ZYX angle a within 5.72958e+07 deg (1e6 rad) of 0 (beyond, a turn's fraction is lost to rounding), found 1e+17";
+  for (const auto& [target, says] : std::vector<std::pair<std::string, std::string>>{
+           {"400,100,300,1e17,0,0", "--target: " + far},
+           {"400,100,300,0,57295780,0", "--target: expected ZYX angle b within 57295779.5 deg (1e6 rad) of 0"},
+           {"400,100,300,0,0,-1e300", "--target: expected ZYX angle c within 5.72958e+07 deg (1e6 rad) of 0"}}) {
+    const CliRun r = run_cli({"solve", "--robot", "puma560", "--target", target, "--threads", "1"});
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_EQ(r.out, "") << r;
+    EXPECT_TRUE(one_line(r.err)) << r;
+    EXPECT_NE(r.err.find(says), std::string::npos) << "expected \"" << says << "\"\n" << r;
+  }
+  // in rad; --orientation none too (the angles are read, as a quaternion's norm is checked)
+  const CliRun rad = run_cli({"solve", "--robot", "panda", "--target", "0.4,0.1,0.5,0,0,-1000000.5", "--orientation", "none"});
+  EXPECT_EQ(rad.code, 2) << rad;
+  EXPECT_NE(rad.err.find("--target: expected ZYX angle c within 1000000 rad of 0 (beyond, a turn's fraction is lost to rounding), found -1000000.5"),
+            std::string::npos) << rad;
+  // up to the bound, a target as any other (57295779 deg is 1e6 rad less a hair, 279 deg a turn's fraction)
+  EXPECT_EQ(run_cli({"solve", "--robot", "puma560", "--target", "400,100,300,57295779,0,0", "--threads", "1"}).code, 0);
+
+  const test::TempDir dir("angles");
+  const std::string in = (dir / "in.csv").string();
+  std::ofstream(in) << "x,y,z,a,b,c\n400,100,300,1e17,0,0\n400,100,300,10,0,0\n";
+  // batch: the row is invalid, reported, and the run goes on
+  const CliRun batch = run_cli({"batch", "--robot", "puma560", "--targets", in, "--out", "-", "--threads", "1"});
+  EXPECT_NE(batch.out.find("\n0,invalid,"), std::string::npos) << batch;
+  EXPECT_NE(batch.out.find("\n1,true,"), std::string::npos) << batch;
+  EXPECT_NE(batch.err.find(in + ":2: " + far), std::string::npos) << batch;
+  // path: bad input, no output
+  const CliRun path = run_cli({"path", "--robot", "puma560", "--targets", in, "--out", "-", "--threads", "1"});
+  EXPECT_EQ(path.code, 2) << path;
+  EXPECT_EQ(path.out, "") << path;
+  EXPECT_EQ(path.err, "evoik: " + in + ":2: " + far + "\n") << path;
+  // serve: the request's error, and the server goes on
+  const std::string requests = (dir / "req.jsonl").string();
+  std::ofstream(requests) << "{\"id\":1,\"target\":{\"position\":[400,100,300],\"zyx\":[1e17,0,0]}}\n"
+                             "{\"id\":2,\"target\":{\"position\":[400,100,300],\"zyx\":[10,0,0]}}\n";
+  const CliRun serve = test::run_evoik({"serve", "--robot", "puma560", "--threads", "1"}, {}, "", requests);
+  EXPECT_EQ(serve.code, 0) << serve;
+  EXPECT_NE(serve.out.find("{\"error\":\"stdin:1: target: " + far + "\",\"id\":1}"), std::string::npos) << serve;
+  EXPECT_NE(serve.out.find("\"id\":2,"), std::string::npos) << serve;
+}
+
 TEST(CliSolve, LargestSeedIsTaken) {
   const CliRun r = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--seed", "18446744073709551615"});
   EXPECT_EQ(r.code, 0) << r;

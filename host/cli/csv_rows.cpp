@@ -7,7 +7,9 @@
 #include <cstring>
 #include <filesystem>
 #include <cstdlib>
+#include <iomanip>
 #include <limits>
+#include <locale>
 #include <sstream>
 
 #include "cli_common.hpp"
@@ -185,6 +187,19 @@ std::string row_pose(const RobotModel& robot, const std::vector<double>& v, Eige
   const Units u = robot.declared_units();
   const Eigen::Vector3d p = Eigen::Vector3d(v[0], v[1], v[2]) * u.metres_per_unit();
   if (columns.rotation == Rotation::Zyx) {
+    // Within 1e6 rad, as joint values and a robot file's angles: beyond, a turn's fraction is lost to
+    // rounding (a yaw of 1e17 deg was read as -84.4 deg, where 1e17 mod 360 is -80).
+    for (int k = 3; k < 6; ++k) {
+      if (std::abs(v[k] * u.radians_per_unit()) <= kMaxAngle) continue;
+      const double bound = kMaxAngle / u.radians_per_unit();
+      std::ostringstream s;
+      s.imbue(std::locale::classic());
+      s << std::setprecision(digits_apart(bound, std::abs(v[k]))) << "expected ZYX angle " << columns.names()[k] << " within " << bound
+        << " " << u.angle_name();
+      if (u.angle_name() != "rad") s << " (1e6 rad)";
+      s << " of 0 (beyond, a turn's fraction is lost to rounding), found " << v[k];
+      return s.str();
+    }
     T = pose_from_xyz_zyx(p, Eigen::Vector3d(v[3], v[4], v[5]) * u.radians_per_unit());
   } else {
     const Eigen::Quaterniond q = columns.rotation == Rotation::QuatXyzw ? Eigen::Quaterniond(v[6], v[3], v[4], v[5])
