@@ -784,10 +784,17 @@ TEST(PathTurns, AContinuousJointFarOutIsMeasuredAgain) {
   }
   PathSolver winding(spin, so, threads());
   const auto wound = winding.solve(turning, edge);
+  int jumps = 0;
   for (size_t i = 0; i < wound.size(); ++i) {
     EXPECT_TRUE(wound[i].result.converged()) << i;
     EXPECT_LE(std::abs(wound[i].result.joints[0]), 1e6) << i;
+    // past the edge the numbers jump back by some 159,000 turns: not continuous for whoever reads them (it was; hunt)
+    const double previous = i == 0 ? edge[0] : wound[i - 1].result.joints[0];
+    const bool jumped = std::abs(wound[i].result.joints[0] - previous) > M_PI;
+    EXPECT_EQ(wound[i].continuous, !jumped) << i << ": " << previous << " to " << wound[i].result.joints[0];
+    jumps += jumped;
   }
+  EXPECT_EQ(jumps, 1);
 }
 
 #if EVOIK_HAS_OPENCL

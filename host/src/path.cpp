@@ -350,6 +350,12 @@ PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
       pt.continuous = !m.measured || st.ratio <= 1.0;
     }
   }
+  // a continuous joint left a turn or more from the last answer in its numbers (not unwound: past the 1e6 rad
+  // a joint without limits may take) jumps for whoever reads them, however small its step modulo a turn
+  if (m.measured && pt.continuous)
+    for (int j = 0; j < robot.dof(); ++j)
+      if (robot.joint(j).type == JointType::Revolute && !robot.joint(j).limited && std::abs(candidates[0].joints[j] - m.previous[j]) > M_PI)
+        pt.continuous = false;
   r.joints = candidates[0].joints;
   r.position_error_mm = candidates[0].position_error_mm;
   r.orientation_error_deg = candidates[0].orientation_error_deg;
