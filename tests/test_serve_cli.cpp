@@ -260,6 +260,39 @@ TEST(ServeCli, RequestByRequestOnOpenCl) {
 }
 #endif
 
+#if EVOIK_HAS_OPENCL
+// A request the solver refuses (a float backend's tolerance too fine that far
+// out, on a robot without a reach bound) is answered with its error, and the
+// server goes on; it once stopped the server (exit 2) with no answer.
+TEST(ServeCli, ARequestTheSolverRefusesIsAnsweredAndTheServerGoesOn) {
+  EVOIK_NEED_OPENCL();
+  TempDir dir("serve-float");
+  test::write_file(dir / "lin.yaml",
+             "name: lin\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
+             "  - {type: revolute, a: 0.5, alpha: 0, d: 0, theta: 0, min: -170, max: 170}\n"
+             "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0}\n",
+             {});
+  test::write_file(dir / "in.jsonl", R"({"id":"near","target":{"position":[0.5,0,0.5]}})",
+             {R"({"id":"far","target":{"position":[0.5,0,8000]}})", R"({"id":"after","target":{"position":[0,0.5,0.3]}})"});
+  const Process r = run_evoik({"serve", "--robot", (dir / "lin.yaml").string(), "--orientation", "none", "--backend", "opencl", "--tol-pos",
+                               "0.01"},
+                              {}, "", (dir / "in.jsonl").string());
+  EXPECT_EQ(r.code, 0) << r;
+  const std::vector<std::string> lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 4u) << r;
+  const json near = json::parse(lines[1]), far = json::parse(lines[2]), after = json::parse(lines[3]);
+  EXPECT_EQ(near.at("id"), "near");
+  EXPECT_EQ(near.at("converged"), true) << lines[1];
+  EXPECT_EQ(far.at("id"), "far");
+  EXPECT_NE(far.at("error").get<std::string>().find("stdin:2: tol-pos: 0.01 mm is finer than a float backend resolves on lin"),
+            std::string::npos)
+      << lines[2];
+  EXPECT_EQ(after.at("id"), "after");
+  EXPECT_EQ(after.at("converged"), true) << lines[3];
+}
+
+#endif
+
 // A client that goes away: the server stops with exit 2 and a message, no signal.
 TEST(ServeCli, ClosedOutputStopsTheServer) {
   Child c = spawn({"serve", "--robot", "puma560", "--threads", "1"});

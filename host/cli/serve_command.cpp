@@ -159,7 +159,12 @@ class ServeCommand : public Command {
       if (const std::string why = joints_from_values(robot, v, flags_.ignore_limits, start); !why.empty()) return fail("start: " + why);
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const Result res = solver.solve(target, start);  // problem id 0, as evoik solve
+    Result res;
+    try {
+      res = solver.solve(target, start);  // problem id 0, as evoik solve
+    } catch (const InputError& e) {  // what the solver refuses for this request alone (a float backend's tolerance this far out)
+      return fail(e.what());
+    }
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     out.update(result_json(robot, res, options.solutions > 1));
     out["time_us"] = us;
