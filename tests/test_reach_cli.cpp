@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "batch_test_support.hpp"
 #include "cli_process.hpp"
@@ -15,6 +16,9 @@
 #include "evoik/robot_file.hpp"
 #include "evoik/solver.hpp"
 #include "test_helpers.hpp"
+#if EVOIK_HAS_OPENCL
+#include "opencl_test_support.hpp"
+#endif
 
 namespace evoik {
 namespace {
@@ -230,6 +234,54 @@ TEST(ReachCli, CentresAndBoxInTheRobotsUnits) {
   EXPECT_EQ(rows.size(), 1u + 4 * 4 * 3);
   EXPECT_GT(reached, 0);
 }
+
+// Centres in the robot's unit are the box's numbers, without the rounding of
+// the way through metres (150.00000000000014, -899.9999999999999 and, in
+// metres, 0.04999999999999993 were printed; hunt).
+TEST(ReachCli, CentresAreTheBoxsNumbers) {
+  const test::Process mm = run_evoik({"reach", "--robot", "puma560", "--voxel", "300", "--box", "0,0,0,2100,300,300", "--orientation", "none",
+                                      "--max-generations", "5", "--threads", "1", "--out", "-"});
+  ASSERT_EQ(mm.code, 0) << mm;
+  std::vector<std::string> xs;
+  std::istringstream in(mm.out);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) xs.push_back(line.substr(6, line.find(',', 6) - 6));
+  EXPECT_EQ(xs, (std::vector<std::string>{"150", "450", "750", "1050", "1350", "1650", "1950"})) << mm.out;
+  const test::Process m = run_evoik({"reach", "--robot", "ur5", "--voxel", "0.1", "--box", "0,0,0,0.7,0.1,0.1", "--orientation", "none",
+                                     "--max-generations", "5", "--threads", "1", "--out", "-"});
+  ASSERT_EQ(m.code, 0) << m;
+  EXPECT_NE(m.out.find("\n0,0,0,0.05,0.05,0.05,"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("\n1,0,0,0.15,0.05,0.05,"), std::string::npos) << m.out;
+}
+
+#if EVOIK_HAS_OPENCL
+// A float backend on a robot without a reach bound: a tolerance too fine at
+// the grid's far corner is bad input before any voxel is solved, naming it.
+TEST(ReachCli, AToleranceTooFineFarOutIsRefusedBeforeSolving) {
+  EVOIK_NEED_OPENCL();
+  TempDir dir("reach-float");
+  test::write_file(dir / "lin.yaml",
+                   "name: lin\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
+                   "  - {type: revolute, a: 0.5, alpha: 0, d: 0, theta: 0, min: -170, max: 170}\n"
+                   "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0}\n",
+                   {});
+  const fs::path out = dir / "map.csv";
+  const test::Process p = run_evoik({"reach", "--robot", (dir / "lin.yaml").string(), "--backend", "opencl", "--orientation", "none",
+                                     "--tol-pos", "0.01", "--voxel", "2", "--box", "0.5,0,0,0.5,0,8000", "--chunk", "1", "--out",
+                                     out.string()});
+  EXPECT_EQ(p.code, 2) << p;
+  EXPECT_NE(p.err.find("voxel (0, 0, 3999) at (0.5, 0, 7999) m: tol-pos: 0.01 mm is finer than a float backend resolves on lin"),
+            std::string::npos)
+      << p;
+  EXPECT_EQ(std::count(p.err.begin(), p.err.end(), '\n'), 1) << p;
+  EXPECT_FALSE(fs::exists(out));
+  // near the base the same tolerance is fine
+  const test::Process near = run_evoik({"reach", "--robot", (dir / "lin.yaml").string(), "--backend", "opencl", "--orientation", "none",
+                                        "--tol-pos", "0.01", "--voxel", "0.5", "--box", "0,0,0,1,1,1", "--out", out.string()});
+  EXPECT_EQ(near.code, 0) << near;
+}
+#endif
 
 }  // namespace
 }  // namespace evoik

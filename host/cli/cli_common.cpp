@@ -184,6 +184,15 @@ std::ostream& operator<<(std::ostream& out, Exact x) {
   return out.write(buf, r.ptr - buf);
 }
 
+double user_digits(double x) {
+  if (!std::isfinite(x) || x == 0) return x;
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 15);
+  double y = x;
+  std::from_chars(buf, r.ptr, y);
+  return y;
+}
+
 int text_decimals(const std::string& unit) { return unit == "m" || unit == "rad" ? 6 : 4; }
 
 std::string format_joints(const RobotModel& robot, const Eigen::VectorXd& q_declared) {

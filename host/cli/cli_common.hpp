@@ -95,6 +95,11 @@ struct Exact {
   double value;
 };
 std::ostream& operator<<(std::ostream& out, Exact x);
+/// x to 15 significant digits: a length the CLI computed from the user's
+/// numbers through metres (a voxel centre, a box corner), without the
+/// conversion's rounding (150, not 150.00000000000014; 0.05, not
+/// 0.04999999999999993), which 15 digits leave out and 17 would show.
+double user_digits(double x);
 /// "42s", "3m 07s", "2h 05m" (progress reports' ETA).
 std::string duration_text(double seconds);
 /// CLI11 transforms for numeric flags: plain decimal numbers only. CLI11 alone

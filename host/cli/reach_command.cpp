@@ -132,7 +132,7 @@ class ReachCommand : public Command {
     const ReachSummary sum = map_reach(solver, grid, options_, [&](const ReachCell& c) {
       if (!reached_only_ || c.reached > 0) {
         out << c.cell[0] << ',' << c.cell[1] << ',' << c.cell[2];
-        for (int k = 0; k < 3; ++k) out << ',' << Exact{c.centre[k] / m};
+        for (int k = 0; k < 3; ++k) out << ',' << Exact{user_digits(c.centre[k] / m)};
         out << ',' << c.reached << ',' << static_cast<double>(c.reached) / static_cast<double>(k_count) << '\n';
       }
       if (progress_.due()) {
@@ -150,14 +150,16 @@ class ReachCommand : public Command {
     const double volume = static_cast<double>(sum.voxels_reached) * voxel_m * voxel_m * voxel_m;
     const double mean_generations = sum.targets_tried > 0 ? static_cast<double>(sum.generations) / static_cast<double>(sum.targets_tried) : 0.0;
     const double rate = seconds > 0 ? static_cast<double>(sum.targets_tried) / seconds : 0.0;
-    const auto box_units = [&](const Eigen::Vector3d& p) { return std::vector<double>{p[0] / m, p[1] / m, p[2] / m}; };
+    const auto box_units = [&](const Eigen::Vector3d& p) {
+      return std::vector<double>{user_digits(p[0] / m), user_digits(p[1] / m), user_digits(p[2] / m)};
+    };
     if (json_) {
       json j = {{"robot", robot.name()},
                 {"backend", backend_name},
                 {"method", to_string(options.method)},
                 {"orientation", flags_.orientation},
                 {"length_unit", u.length_name()},
-                {"voxel", voxel_m / m},
+                {"voxel", user_digits(voxel_m / m)},
                 {"box_min", box_units(grid.lo())},
                 {"box_max", box_units(grid.hi())},
                 {"grid", {grid.counts()[0], grid.counts()[1], grid.counts()[2]}},

@@ -91,9 +91,15 @@ Eigen::Vector3i ReachGrid::cell(std::int64_t index) const {
 
 Eigen::Vector3d ReachGrid::centre(std::int64_t index) const {
   const Eigen::Vector3i c = cell(index);
-  const Eigen::Vector3d mid = 0.5 * (lo_ + hi_);
   Eigen::Vector3d p;
-  for (int k = 0; k < 3; ++k) p[k] = mid[k] + (c[k] - 0.5 * (counts_[k] - 1)) * voxel_;
+  for (int k = 0; k < 3; ++k) {
+    // from the grid's low face, half its overhang of the box below lo (none where the voxels fit the box, but
+    // for rounding): lo + (i + 1/2) voxel, within a rounding or two (from the box's middle, the difference of
+    // two larger numbers, 0.05 m came out as 0.04999999999999993)
+    const double over = counts_[k] * voxel_ - (hi_[k] - lo_[k]);
+    const double low = lo_[k] - (std::abs(over) <= 1e-9 * voxel_ ? 0.0 : 0.5 * over);
+    p[k] = low + (c[k] + 0.5) * voxel_;
+  }
   return p;
 }
 
@@ -113,6 +119,23 @@ ReachSummary map_reach(Solver& solver, const ReachGrid& grid, const ReachOptions
   if (options.chunk < 0) throw InputError("chunk: expected 0 (the backend's batch) or more targets, found " + std::to_string(options.chunk));
   if (options.start.size() > 0)  // as solve_batch checks it, before the sink has any voxel
     if (const std::string why = start_problem(robot, options.start); !why.empty()) throw InputError("start: " + why);
+  if (solver.backend().precision() == Precision::Float && !std::isfinite(robot.reach_bound())) {
+    // a float backend's finest tolerance grows with the distance (a robot without a reach bound): checked at the
+    // corners of the grid, the farthest centres, before any voxel is solved (it once failed a chunk part-way)
+    const Eigen::Vector3i n = grid.counts();
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3i c((corner & 1) ? n[0] - 1 : 0, (corner & 2) ? n[1] - 1 : 0, (corner & 4) ? n[2] - 1 : 0);
+      const std::int64_t v = c[0] + static_cast<std::int64_t>(n[0]) * (c[1] + static_cast<std::int64_t>(n[1]) * c[2]);
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translation() = grid.centre(v);
+      if (const std::string why = float_tolerance_problem(robot, so, T); !why.empty()) {
+        std::ostringstream s;
+        s << "voxel (" << c[0] << ", " << c[1] << ", " << c[2] << ") at (" << T.translation()[0] << ", " << T.translation()[1] << ", "
+          << T.translation()[2] << ") m: " << why;
+        throw InputError(s.str());
+      }
+    }
+  }
   const std::int64_t chunk = options.chunk > 0 ? options.chunk : static_cast<std::int64_t>(solver.backend().preferred_batch());
   const std::int64_t per_batch = std::max<std::int64_t>(1, chunk / k_count);  // whole voxels
 
