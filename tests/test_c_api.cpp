@@ -74,13 +74,15 @@ std::vector<double> pose7(const Eigen::Isometry3d& T) {
 struct Targets {
   std::vector<ProblemSetup> problems;
   std::vector<double> poses;  ///< count x 7
+  std::vector<Eigen::VectorXd> joints;  ///< whose FK each target is
 };
 
 Targets random_targets(const RobotModel& r, int count, std::uint32_t first_id, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   Targets t;
   for (int i = 0; i < count; ++i) {
-    const Eigen::Isometry3d T = tool_pose(r, test::random_joints(r, rng));
+    t.joints.push_back(test::random_joints(r, rng));
+    const Eigen::Isometry3d T = tool_pose(r, t.joints.back());
     const std::vector<double> p = pose7(T);
     t.poses.insert(t.poses.end(), p.begin(), p.end());
     // the pose as the interface reads it back (a unit quaternion, normalised)
@@ -303,6 +305,13 @@ TEST(CApi, CancelEndsTheCallWithEveryOutputWritten) {
   const RobotModel r = load_catalog_robot("puma560");
   const Targets t = random_targets(r, 60000, 0, 11);  // about half a second on one core: cancelled after 50 ms
   const std::size_t n = 6, count = t.problems.size();
+  // every other target starts beside its answer (most of those converge in the first generation), the rest from home
+  std::mt19937_64 rng(12);
+  std::vector<double> starts;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Eigen::VectorXd q = i % 2 ? r.home() : r.normalized(t.joints[i] + Eigen::VectorXd::Constant(6, 0.3 * M_PI / 180));
+    starts.insert(starts.end(), q.data(), q.data() + n);
+  }
   std::vector<double> q(count * n, -99), ep(count, -1), eo(count, -1);
   std::vector<int> status(count, -1), gens(count, -1);
   // from 50 ms on, every 5 ms until the call returns (one that came before the call began would be lost)
@@ -311,7 +320,7 @@ TEST(CApi, CancelEndsTheCallWithEveryOutputWritten) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     for (; !returned; std::this_thread::sleep_for(std::chrono::milliseconds(5))) evoik_solver_cancel(s.get());
   });
-  const int rc = evoik_solve(s.get(), count, t.poses.data(), nullptr, 0, q.data(), status.data(), gens.data(), ep.data(), eo.data());
+  const int rc = evoik_solve(s.get(), count, t.poses.data(), starts.data(), 0, q.data(), status.data(), gens.data(), ep.data(), eo.data());
   returned = true;
   canceller.join();
   ASSERT_TRUE(fails(rc, EVOIK_CANCELLED, "cancelled (evoik_solver_cancel)"));
@@ -328,7 +337,7 @@ TEST(CApi, CancelEndsTheCallWithEveryOutputWritten) {
     ++stopped;
     begun += gens[i] > 0;
     if (gens[i] == 0) {
-      ASSERT_EQ(qi, r.home()) << "target " << i << ": not begun, its start";
+      ASSERT_EQ(qi, Eigen::Map<const Eigen::VectorXd>(starts.data() + n * i, 6)) << "target " << i << ": not begun, its start";
     }
     const Eigen::Isometry3d T = tool_pose(r, qi);
     const double mm = (T.translation() - t.problems[i].target.translation()).norm() * 1000;
@@ -336,13 +345,15 @@ TEST(CApi, CancelEndsTheCallWithEveryOutputWritten) {
     const double deg = test::reference_orientation_error_deg(T, t.problems[i].target, Orientation::Full);
     ASSERT_NEAR(eo[i], deg, 1e-5 * deg + 1e-9) << "target " << i;
   }
+  // (how many converged first depends on the machine's load: none where the cancel came before the first
+  // generation ended; the Solver's stop check is tested generation by generation in test_solver.cpp)
   std::cout << "[ cancel   ] " << converged << " converged, " << stopped << " stopped (" << begun << " of them begun)" << std::endl;
-  EXPECT_GT(converged, 0);
   EXPECT_GT(stopped, static_cast<int>(count) / 2);
   for (std::size_t i : answers) {  // alone, in a call of its own: the same answer
     std::vector<double> q1(n);
     int st = -1, g = -1;
-    ASSERT_EQ(evoik_solve(s.get(), 1, t.poses.data() + 7 * i, nullptr, static_cast<std::uint32_t>(i), q1.data(), &st, &g, nullptr, nullptr),
+    ASSERT_EQ(evoik_solve(s.get(), 1, t.poses.data() + 7 * i, starts.data() + n * i, static_cast<std::uint32_t>(i), q1.data(), &st, &g,
+                          nullptr, nullptr),
               EVOIK_OK);
     EXPECT_EQ(st, EVOIK_CONVERGED) << "target " << i;
     EXPECT_EQ(g, gens[i]) << "target " << i;
@@ -387,22 +398,22 @@ TEST(CApi, CancelFromASignalHandlerEndsAPath) {
   setitimer(ITIMER_REAL, &timer, nullptr);
   sigaction(SIGALRM, &before, nullptr);
   EXPECT_TRUE(fails(rc, EVOIK_CANCELLED, "cancelled"));
-  int last = -1, stopped = 0;  // the last converged waypoint
+  std::vector<double> last(first.data(), first.data() + n);  // the last converged answer (the start before any)
+  int stopped = 0;
   for (int i = 0; i < count; ++i) {
     const auto k = static_cast<size_t>(i);
+    const std::vector<double> qk(q.begin() + i * n, q.begin() + (i + 1) * n);
     if (status[k] != EVOIK_STOPPED) {
       ASSERT_EQ(stopped, 0) << "waypoint " << i << " solved after a stopped one";
-      if (status[k] == EVOIK_CONVERGED) last = i;
+      if (status[k] == EVOIK_CONVERGED) last = qk;
       continue;
     }
     EXPECT_EQ(cont[k], 0) << "waypoint " << i;
-    if (stopped++ == 0) continue;  // the one in progress: its best pose
+    if (stopped++ == 0 && gens[k] > 0) continue;  // the one in progress: its best pose
     ASSERT_EQ(gens[k], 0) << "waypoint " << i;
-    ASSERT_GE(last, 0);
-    for (int j = 0; j < n; ++j) ASSERT_EQ(q[k * n + static_cast<size_t>(j)], q[static_cast<size_t>(last * n + j)]) << "waypoint " << i;
+    ASSERT_EQ(qk, last) << "waypoint " << i << ": not begun, from the last converged answer";
   }
   std::cout << "[ cancel   ] " << count - stopped << " waypoints solved, " << stopped << " stopped" << std::endl;
-  EXPECT_GT(last, 0);
   EXPECT_GT(stopped, count / 2);
 }
 

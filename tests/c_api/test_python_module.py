@@ -364,8 +364,11 @@ class Sharing(unittest.TestCase):
 class Cancel(unittest.TestCase):
     def test_cancel_from_another_thread_raises_cancelled_with_the_results(self):
         with evoik.Solver("puma560", threads=1) as s:
-            _, targets = reachable(s, 60000, 21)  # about half a second on one core: cancelled after 50 ms
+            joints, targets = reachable(s, 60000, 21)  # about half a second on one core: cancelled after 50 ms
             flat = array.array("d", [v for t in targets for v in t])
+            # every other target starts beside its answer (most of those converge in the first generation), the rest from home
+            lo, hi = s.limits
+            starts = [s.home if k % 2 else [min(max(x + 0.005, a), b) for x, a, b in zip(q, lo, hi)] for k, q in enumerate(joints)]
             returned = threading.Event()
 
             def cancel():  # from 50 ms on, until the call returns (a cancel before the call begins is lost)
@@ -377,7 +380,7 @@ class Cancel(unittest.TestCase):
             canceller.start()
             try:
                 with self.assertRaises(evoik.Cancelled) as caught:
-                    s.solve_many(flat)
+                    s.solve_many(flat, starts)
             finally:
                 returned.set()
                 canceller.join()
@@ -389,14 +392,13 @@ class Cancel(unittest.TestCase):
             counts = collections.Counter(r.status for r in e.results)
             self.assertLessEqual(set(counts), {"converged", "stopped"}, counts)
             self.assertGreater(counts["stopped"], len(targets) // 2, counts)
-            for r in e.results:
+            for k, r in enumerate(e.results):
                 if r.status == "stopped" and r.generations == 0:
-                    self.assertEqual(r.joints, s.home)  # not begun: its start
-            # the converged answers are the ones each gets alone
+                    self.assertEqual(r.joints, tuple(starts[k]), k)  # not begun: its start
+            # the converged answers are the ones each gets alone (how many converged first depends on the load)
             converged = [k for k, r in enumerate(e.results) if r.converged]
-            self.assertTrue(converged, counts)
             for k in converged[:20]:
-                self.assertEqual(s.solve(targets[k], id=k).joints, e.results[k].joints, k)
+                self.assertEqual(s.solve(targets[k], start=starts[k], id=k).joints, e.results[k].joints, k)
             s.cancel()  # no call running: nothing happens, the next call runs in full
             self.assertTrue(all(r.converged for r in s.solve_many(targets[:300])))
             self.assertEqual(evoik.STATUS[4], "stopped")
