@@ -409,9 +409,15 @@ TEST(RobotFile, JointsInDeclaredUnitsReadBackAsTheJoints) {
       hi[i] = r.joint(i).limited ? r.joint(i).max : 0;
     }
     const Eigen::VectorXd dlo = r.joints_to_declared(lo), dhi = r.joints_to_declared(hi);
+    const double L = r.declared_units().metres_per_unit(), A = r.declared_units().radians_per_unit();
     for (int i = 0; i < r.dof(); ++i) {
-      if (!r.joint(i).limited) continue;
       const YAML::Node j = file["joints"][static_cast<std::size_t>(i)];
+      // the D-H table as the file gives it (evoik robots --json prints these)
+      EXPECT_EQ(declared_value(r.joint(i).a, L), j["a"].as<double>()) << name << " joint " << i + 1;
+      EXPECT_EQ(declared_value(r.joint(i).alpha, A), j["alpha"].as<double>()) << name << " joint " << i + 1;
+      EXPECT_EQ(declared_value(r.joint(i).d, L), j["d"].as<double>()) << name << " joint " << i + 1;
+      EXPECT_EQ(declared_value(r.joint(i).theta, A), j["theta"].as<double>()) << name << " joint " << i + 1;
+      if (!r.joint(i).limited) continue;
       EXPECT_EQ(dlo[i], j["min"].as<double>()) << name << " joint " << i + 1;
       EXPECT_EQ(dhi[i], j["max"].as<double>()) << name << " joint " << i + 1;
     }

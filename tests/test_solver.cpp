@@ -842,8 +842,11 @@ TEST(Solver, AnErrorAHairPastTheToleranceDoesNotConverge) {
     const Result a = loose.solve(target);
     ASSERT_TRUE(test::solved(r, a, target, o)) << "target " << i;
     if (a.generations == 0 || a.position_error_mm < 1e-6) continue;
+    // just under the answer's true error (its double, reference FK's): the float it is handed over as may round
+    // onto or below that tolerance
+    const double truth = pose_errors(tool_pose(r, a.joints), target, o.orientation).first;
     SolverOptions tight = o;
-    tight.tolerance_position_mm = a.position_error_mm * (1 - 1e-12);
+    tight.tolerance_position_mm = truth * (1 - 1e-12);
     const Result b = Solver(r, tight, make_threads_backend(1)).solve(target);
     ++checked;
     if (b.converged()) {

@@ -50,7 +50,14 @@ struct evoik_solver {
   // runs at the instant it is made (never the next one); lock-free, so that a
   // signal handler may set it.
   std::atomic<int> call{0};
-  bool cancelled() const { return call.load(std::memory_order_relaxed) == 2; }
+  // whether the call's stop check said stop (read and written on the calling thread): a cancel that came after
+  // every target was finished leaves the call EVOIK_OK
+  bool stopped = false;
+  bool stop() {
+    if (call.load(std::memory_order_relaxed) != 2) return false;
+    stopped = true;
+    return true;
+  }
 };
 static_assert(std::atomic<int>::is_always_lock_free, "evoik_solver_cancel runs in signal handlers");
 
@@ -119,9 +126,10 @@ int guarded(F&& f) noexcept {
 template <class F>
 int cancellable(evoik_solver* s, F&& f) noexcept {
   if (!s) return guarded(f);  // (f names the NULL solver)
+  s->stopped = false;
   s->call.store(1);
   int rc = guarded(f);
-  if (rc == EVOIK_OK && s->cancelled()) {
+  if (rc == EVOIK_OK && s->stopped) {
     set_last_error("", "cancelled (evoik_solver_cancel): the targets not finished have status EVOIK_STOPPED");
     rc = EVOIK_CANCELLED;
   }
@@ -254,11 +262,14 @@ Eigen::Isometry3d target_pose(const double* v, const std::string& which) {
 
 /// A problem of `target` (7 doubles) from `start` (dof doubles, or NULL: home), checked;
 /// InputError naming them "target<tag>: ", "start<tag>: " (tag " 3" in a batch, "" alone).
-evoik::ProblemSetup problem_setup(const evoik::RobotModel& r, const double* target, const double* start, std::uint32_t id,
+evoik::ProblemSetup problem_setup(const evoik::Solver& s, const double* target, const double* start, std::uint32_t id,
                                   const std::string& tag) {
+  const evoik::RobotModel& r = s.robot();
   evoik::ProblemSetup p;
   p.id = id;
   p.target = target_pose(target, "target" + tag + ": ");
+  // (a float backend's tolerance that far out: checked with the rest, before any chunk is solved)
+  if (const std::string why = s.target_tolerance_problem(p.target); !why.empty()) throw InputError("target" + tag + ": " + why);
   p.start = start ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(start, r.dof())) : r.home();
   if (const std::string why = evoik::cli::limits_violation(r, p.start, false, true); !why.empty())
     throw InputError("start" + tag + ": " + why);
@@ -327,7 +338,7 @@ int evoik_solver_create(evoik_solver** solver, const char* robot, const char* op
     o.solutions = 1;  // evoik_solve: one answer per target (evoik_solutions sets its count per call)
     o.order = evoik::SolutionOrder::Found;
     s->solver = std::make_unique<evoik::Solver>(std::move(model), o, std::move(backend));
-    s->solver->set_stop_check([p = s.get()] { return p->cancelled(); });
+    s->solver->set_stop_check([p = s.get()] { return p->stop(); });
     s->description = s->solver->backend().description();
   });
   if (rc == EVOIK_OK) *solver = s.release();
@@ -395,7 +406,7 @@ int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const
     const evoik::RobotModel& r = s.robot();
     const auto n = static_cast<std::size_t>(r.dof());
     const auto problem = [&](std::size_t i) {
-      return problem_setup(r, targets + 7 * i, starts ? starts + n * i : nullptr, first_id + static_cast<std::uint32_t>(i),
+      return problem_setup(s, targets + 7 * i, starts ? starts + n * i : nullptr, first_id + static_cast<std::uint32_t>(i),
                            " " + std::to_string(i));
     };
     // a chunk at a time, so that memory is bounded by the chunk, not the call;
@@ -433,7 +444,7 @@ int evoik_solutions(evoik_solver* solver, const double* target, const double* st
       throw InputError("max_solutions: expected 1 to 64, found " + std::to_string(max_solutions));
     const evoik::RobotModel& r = s.robot();
     const auto n = static_cast<std::size_t>(r.dof());
-    const evoik::ProblemSetup p = problem_setup(r, target, start, id, "");
+    const evoik::ProblemSetup p = problem_setup(s, target, start, id, "");
     // the count and order for this call only: evoik_solve keeps one answer
     struct Restore {
       evoik::Solver& s;
@@ -483,7 +494,7 @@ int evoik_path(evoik_solver* solver, size_t count, const double* waypoints, cons
     if (!solver->path) {
       if (!solver->make_backend) throw evoik::DeviceError("evoik_path: this build has no OpenCL backend");
       solver->path = std::make_unique<evoik::PathSolver>(r, s.options(), solver->make_backend, solver->path_options);
-      solver->path->set_stop_check([p = solver] { return p->cancelled(); });
+      solver->path->set_stop_check([p = solver] { return p->stop(); });
     }
     evoik::PathSolver& path = *solver->path;
     path.restart(q0);

@@ -69,9 +69,16 @@ class RobotsCommand : public Command {
       for (const auto& j : r.joints()) {
         const double k = j.type == JointType::Revolute ? A : L;
         // (x + 0.0: -0 written as 0)
-        json o = {{"type", j.type == JointType::Revolute ? "revolute" : "prismatic"}, {"a", j.a / L + 0.0}, {"alpha", j.alpha / A + 0.0},
-                  {"d", j.d / L + 0.0}, {"theta", j.theta / A + 0.0}};
-        if (j.limited) { o["min"] = j.min / k + 0.0; o["max"] = j.max / k + 0.0; }
+        // (as the file gives them: the values that read back as the model's; x + 0.0: -0 written as 0)
+        json o = {{"type", j.type == JointType::Revolute ? "revolute" : "prismatic"},
+                  {"a", declared_value(j.a, L) + 0.0},
+                  {"alpha", declared_value(j.alpha, A) + 0.0},
+                  {"d", declared_value(j.d, L) + 0.0},
+                  {"theta", declared_value(j.theta, A) + 0.0}};
+        if (j.limited) {
+          o["min"] = declared_value(j.min, k) + 0.0;
+          o["max"] = declared_value(j.max, k) + 0.0;
+        }
         joints.push_back(o);
       }
       const Eigen::VectorXd home = r.joints_to_declared(r.home()).array() + 0.0;

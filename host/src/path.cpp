@@ -242,7 +242,7 @@ struct PathSolver::Impl {
       s.solution_generations = path.search_generations;
       s.order = SolutionOrder::Nearest;
       search = std::make_unique<Solver>(main.robot(), s, make_backend());
-      search->set_stop_check(stop);
+      search->set_stop_check([this] { return stop && stop(); });
     }
     return *search;
   }
@@ -273,9 +273,12 @@ const PathOptions& PathSolver::path_options() const { return impl_->path; }
 std::string PathSolver::backend_description() const { return impl_->main.backend().description(); }
 void PathSolver::set_stop_check(std::function<bool()> stop) {
   if (!impl_) throw Error("PathSolver: used after a move");
-  impl_->main.set_stop_check(stop);
-  if (impl_->search) impl_->search->set_stop_check(stop);
-  impl_->stop = std::move(stop);
+  Impl& m = *impl_;
+  m.stop = std::move(stop);
+  // both solvers ask the one check (a check with state of its own is not copied)
+  const auto ask = [&m] { return m.stop && m.stop(); };
+  m.main.set_stop_check(ask);
+  if (m.search) m.search->set_stop_check(ask);
 }
 
 std::vector<PathPoint> PathSolver::solve(const std::vector<Eigen::Isometry3d>& waypoints, const Eigen::VectorXd& start) {

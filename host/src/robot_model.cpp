@@ -147,12 +147,9 @@ std::ptrdiff_t shortest_length(double x) {
   return std::to_chars(buf, buf + sizeof buf, x).ptr - buf;
 }
 
-/// q (SI) in a unit of `scale` SI: of q / scale and its neighbours a float
-/// step either side, those that read back (times scale, as a file's values
-/// are read) as q itself, the shortest in text. A limit of -125 deg is
-/// -125 * (pi / 180) rad; divided back it is -125.00000000000001, which a
-/// controller checking degrees against the file takes for past the limit.
-double in_unit(double q, double scale) {
+}  // namespace
+
+double declared_value(double q, double scale) {
   if (scale == 1.0 || !std::isfinite(q)) return q;
   const double d = q / scale;
   double best = d;
@@ -169,11 +166,10 @@ double in_unit(double q, double scale) {
   }
   return best;
 }
-}  // namespace
 
 Eigen::VectorXd RobotModel::joints_to_declared(const Eigen::VectorXd& q) const {
   Eigen::VectorXd r = q;
-  for (int i = 0; i < dof() && i < r.size(); ++i) r[i] = in_unit(r[i], joint_unit_scale(i));
+  for (int i = 0; i < dof() && i < r.size(); ++i) r[i] = declared_value(r[i], joint_unit_scale(i));
   return r;
 }
 

@@ -750,6 +750,11 @@ void Solver::set_solutions(int count, SolutionOrder order) {
   impl_->options = o;
 }
 void Solver::set_stop_check(std::function<bool()> stop) { impl().stop = std::move(stop); }
+std::string Solver::target_tolerance_problem(const Eigen::Isometry3d& target) const {
+  const Impl& m = impl();
+  if (m.backend->precision() != Precision::Float || std::isfinite(m.robot.reach_bound())) return "";
+  return float_tolerance_problem(m.robot, m.options, target);
+}
 const Backend& Solver::backend() const { return *impl().backend; }
 const SolveProfile& Solver::last_profile() const { return impl().profile; }
 

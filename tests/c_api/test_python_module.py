@@ -426,11 +426,23 @@ class Cancel(unittest.TestCase):
             print(sum(r.converged for r in s.solve_many(targets[:2000])), "of 2000 converged in",
                   round(time.perf_counter() - began, 3), "s")
             print([t.name for t in threading.enumerate()])
+            # any exception a signal handler raises (here SIGALRM's TimeoutError), inside a with block that closes
+            # the solver: the call is cancelled and waited for first (it once went on, the solver freed under it)
+            def deadline(*args):
+                raise TimeoutError("deadline")
+            signal.signal(signal.SIGALRM, deadline)
+            try:
+                with s:
+                    signal.setitimer(signal.ITIMER_REAL, 0.1)
+                    s.solve_many(flat)
+            except TimeoutError:
+                print("timeout:", [t.name for t in threading.enumerate()])
         """
         out = subprocess.run([sys.executable, "-c", child, MODULE_DIR], capture_output=True, text=True, timeout=120)
         self.assertEqual(out.returncode, 0, out.stderr)
         lines = out.stdout.splitlines()
-        self.assertEqual(len(lines), 3, out.stdout)
+        self.assertEqual(len(lines), 4, out.stdout)
+        self.assertEqual(lines[3], "timeout: ['MainThread']", out.stdout)
         self.assertTrue(lines[0].startswith("interrupted after"), lines[0])
         # 200,000 targets take seconds on one core (2,000 take about 1 % of that): cut short well before
         interrupted, later = float(lines[0].split()[2]), float(lines[1].split()[-2])

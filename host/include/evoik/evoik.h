@@ -112,14 +112,17 @@ EVOIK_C_EXPORT int evoik_solver_create(evoik_solver** solver, const char* robot,
  * Cancels the call running on `solver` (evoik_solve, evoik_solutions,
  * evoik_path), from another thread or a signal handler (it takes no lock and
  * allocates nothing): the call ends after the generation in progress and
- * returns EVOIK_CANCELLED, with every output written. Targets (waypoints)
- * that converged first keep the answers they get without a cancel; those
- * still being solved end with status EVOIK_STOPPED (EVOIK_OUT_OF_REACH beyond
- * the reach bound) and their best pose, and those not begun with
- * EVOIK_STOPPED, generations 0 and their start (a path's: the last converged
- * answer), its errors measured. Where no call is running the cancel does
- * nothing: the next call runs in full. NULL is fine. It must not race with
- * evoik_solver_destroy. API version 4.
+ * returns EVOIK_CANCELLED, with every output written (EVOIK_OK where every
+ * target was finished before the cancel took effect). Targets that converged
+ * first keep the answers they get without a cancel; those still being solved
+ * end with status EVOIK_STOPPED (EVOIK_OUT_OF_REACH beyond the reach bound)
+ * and their best pose, and those not begun with EVOIK_STOPPED, generations 0
+ * and their start (a path's waypoints: the last converged answer), its errors
+ * measured. A waypoint whose solve converged but whose nearest-solutions
+ * search was cut short keeps the candidates found by then (the plain answer
+ * where the search found none), converged. Where no call is running the
+ * cancel does nothing: the next call runs in full. NULL is fine. It must not
+ * race with evoik_solver_destroy. API version 4.
  */
 EVOIK_C_EXPORT void evoik_solver_cancel(evoik_solver* solver);
 

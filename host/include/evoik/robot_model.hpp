@@ -45,6 +45,15 @@ inline constexpr double kMaxLength = 1e6;
 inline constexpr double kMaxAngle = 1e6;
 
 /// Validated once when built, immutable afterwards. Throws InputError.
+/// `si` (a value in SI) in a unit of `si_per_unit` SI, as a file declares it:
+/// of si / si_per_unit and its neighbours a float step either side, the one
+/// that reads back (times si_per_unit, as a file's values are read) as `si`
+/// itself, the shortest in text where several do (else the quotient). A
+/// limit of -125 deg is -125 * (pi / 180) rad, which divided back is
+/// -125.00000000000001: a controller checking degrees against the file takes
+/// it for past the limit.
+double declared_value(double si, double si_per_unit);
+
 class RobotModel {
  public:
   RobotModel(std::string name, DhConvention convention, Units declared_units,
@@ -87,11 +96,8 @@ class RobotModel {
   /// Clamps to limits and wraps continuous revolute joints into (-pi, pi].
   Eigen::VectorXd normalized(const Eigen::VectorXd& q) const;
 
-  /// Joint values in the file's declared units <-> SI. To declared units: the
-  /// value that reads back (joints_from_declared) as q_si itself where one
-  /// lies within a float step of q_si / scale, the shortest in text among
-  /// them, so that a joint at a limit of -125 deg prints as -125, not as
-  /// -125.00000000000001 (the quotient's rounding).
+  /// Joint values in the file's declared units <-> SI; to declared units by
+  /// declared_value, so that a joint at a limit of -125 deg prints as -125.
   Eigen::VectorXd joints_from_declared(const Eigen::VectorXd& q_declared) const;
   Eigen::VectorXd joints_to_declared(const Eigen::VectorXd& q_si) const;
   double joint_unit_scale(int i) const;  ///< SI per declared unit for joint i

@@ -184,6 +184,11 @@ class Solver {
   ///   solver.set_stop_check([&cancel] { return cancel.load(std::memory_order_relaxed); });
   void set_stop_check(std::function<bool()> stop);
   const Backend& backend() const;
+  /// What this solver would refuse in `target` (T_base_tool, m) alone: on a
+  /// float backend, for a robot without a reach bound, a tolerance finer than
+  /// float resolves that far out (float_tolerance_problem); "" otherwise. For
+  /// callers that check a batch before solving any of it.
+  std::string target_tolerance_problem(const Eigen::Isometry3d& target) const;
   /// Of the last solve or solve_batch.
   const SolveProfile& last_profile() const;
 
