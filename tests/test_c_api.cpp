@@ -8,9 +8,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <locale>
 #include <memory>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <random>
@@ -744,6 +746,35 @@ TEST(CApi, TheLastErrorIsPerThread) {
 }
 
 #if EVOIK_HAS_OPENCL
+// On a float backend, a robot without a reach bound: a target whose
+// tolerance float cannot resolve is bad input before any chunk is solved,
+// named by its index (it failed after 4096 rows, as "problem 903"; review).
+TEST(CApi, AFloatToleranceTooFineFarOutWritesNothing) {
+  EVOIK_NEED_OPENCL();
+  const std::string path = ::testing::TempDir() + "/evoik-c-api-lin-" + std::to_string(::getpid()) + ".yaml";
+  {
+    std::ofstream f(path);
+    f << "name: lin\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
+         "  - {type: revolute, a: 0.5, alpha: 0, d: 0, theta: 0, min: -170, max: 170}\n"
+         "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0}\n";
+  }
+  CSolver s = make(path.c_str(), "{\"backend\": \"opencl\", \"orientation\": \"none\", \"tol-pos\": 0.01}");
+  std::filesystem::remove(path);
+  ASSERT_TRUE(s);
+  const std::size_t count = 5000;
+  std::vector<double> poses;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double z = i + 1 == count ? 8000.0 : 0.3;  // the last one 8 km up the rail
+    poses.insert(poses.end(), {0.5, 0.0, z, 0.0, 0.0, 0.0, 1.0});
+  }
+  std::vector<double> q(2 * count, -99);
+  EXPECT_TRUE(fails(evoik_solve(s.get(), count, poses.data(), nullptr, 0, q.data(), nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
+                    "target 4999: tol-pos: 0.01 mm is finer than a float backend resolves on lin"));
+  EXPECT_EQ(std::count(q.begin(), q.end(), -99.0), static_cast<std::ptrdiff_t>(q.size())) << "bad input writes nothing";
+  ASSERT_EQ(evoik_solve(s.get(), count - 1, poses.data(), nullptr, 0, q.data(), nullptr, nullptr, nullptr, nullptr), EVOIK_OK)
+      << evoik_last_error();
+}
+
 TEST(CApi, OpenClBackend) {
   EVOIK_NEED_OPENCL();
   CSolver s = make("panda", "{\"backend\": \"opencl\"}");
