@@ -593,11 +593,7 @@ TEST(BatchCliOutput, PrintedJointsAreTheAnswer) {
 TEST(BatchCliFloat, ARowTooFarForTheToleranceIsInvalid) {
   EVOIK_NEED_OPENCL();
   TempDir dir("batch-float");
-  write_file(dir / "lin.yaml",
-             "name: lin\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
-             "  - {type: revolute, a: 0.5, alpha: 0, d: 0, theta: 0, min: -170, max: 170}\n"
-             "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0}\n",
-             {});
+  write_file(dir / "lin.yaml", test::kRailRobot, {});
   write_file(dir / "in.csv", "x,y,z,a,b,c", {"0.5,0,0.5,0,0,0", "0.5,0,8000,0,0,0", "0,0.5,0.3,0,0,0"});
   const Process r = run_evoik({"batch", "--robot", (dir / "lin.yaml").string(), "--targets", (dir / "in.csv").string(), "--out",
                                (dir / "out.csv").string(), "--orientation", "none", "--backend", "opencl", "--tol-pos", "0.01"});

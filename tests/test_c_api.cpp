@@ -754,9 +754,7 @@ TEST(CApi, AFloatToleranceTooFineFarOutWritesNothing) {
   const std::string path = ::testing::TempDir() + "/evoik-c-api-lin-" + std::to_string(::getpid()) + ".yaml";
   {
     std::ofstream f(path);
-    f << "name: lin\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
-         "  - {type: revolute, a: 0.5, alpha: 0, d: 0, theta: 0, min: -170, max: 170}\n"
-         "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0}\n";
+    f << test::kRailRobot;
   }
   CSolver s = make(path.c_str(), "{\"backend\": \"opencl\", \"orientation\": \"none\", \"tol-pos\": 0.01}");
   std::filesystem::remove(path);

@@ -67,6 +67,14 @@ inline RobotModel scaled(const RobotModel& r, double k) {
   return RobotModel(r.name() + "-scaled", r.convention(), r.declared_units(), joints, r.home());
 }
 
+/// A robot without a reach bound: an arm of 0.5 m on a prismatic joint
+/// without limits (a rail), for the float backends' tolerance that grows with
+/// the distance (float_margins).
+inline const char* const kRailRobot =
+    "name: lin\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
+    "  - {type: revolute, a: 0.5, alpha: 0, d: 0, theta: 0, min: -170, max: 170}\n"
+    "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0}\n";
+
 /// A converged answer within the limits (limits_tolerance, SI) whose tool
 /// pose, recomputed with the double-precision reference FK, meets both
 /// tolerances of `o` for what its orientation mode asks (on a float backend

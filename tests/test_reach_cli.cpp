@@ -261,11 +261,7 @@ TEST(ReachCli, CentresAreTheBoxsNumbers) {
 TEST(ReachCli, AToleranceTooFineFarOutIsRefusedBeforeSolving) {
   EVOIK_NEED_OPENCL();
   TempDir dir("reach-float");
-  test::write_file(dir / "lin.yaml",
-                   "name: lin\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
-                   "  - {type: revolute, a: 0.5, alpha: 0, d: 0, theta: 0, min: -170, max: 170}\n"
-                   "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0}\n",
-                   {});
+  test::write_file(dir / "lin.yaml", test::kRailRobot, {});
   const fs::path out = dir / "map.csv";
   const test::Process p = run_evoik({"reach", "--robot", (dir / "lin.yaml").string(), "--backend", "opencl", "--orientation", "none",
                                      "--tol-pos", "0.01", "--voxel", "2", "--box", "0.5,0,0,0.5,0,8000", "--chunk", "1", "--out",

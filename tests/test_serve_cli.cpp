@@ -267,11 +267,7 @@ TEST(ServeCli, RequestByRequestOnOpenCl) {
 TEST(ServeCli, ARequestTheSolverRefusesIsAnsweredAndTheServerGoesOn) {
   EVOIK_NEED_OPENCL();
   TempDir dir("serve-float");
-  test::write_file(dir / "lin.yaml",
-             "name: lin\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
-             "  - {type: revolute, a: 0.5, alpha: 0, d: 0, theta: 0, min: -170, max: 170}\n"
-             "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0}\n",
-             {});
+  test::write_file(dir / "lin.yaml", test::kRailRobot, {});
   test::write_file(dir / "in.jsonl", R"({"id":"near","target":{"position":[0.5,0,0.5]}})",
              {R"({"id":"far","target":{"position":[0.5,0,8000]}})", R"({"id":"after","target":{"position":[0,0.5,0.3]}})"});
   const Process r = run_evoik({"serve", "--robot", (dir / "lin.yaml").string(), "--orientation", "none", "--backend", "opencl", "--tol-pos",
