@@ -235,6 +235,18 @@ TEST(ReachCli, CentresAndBoxInTheRobotsUnits) {
   EXPECT_GT(reached, 0);
 }
 
+// reach --help offers only what reach takes: one answer per target, so none
+// of the several-solutions flags (which it refuses where given).
+TEST(ReachCli, HelpOffersOnlyWhatReachTakes) {
+  const test::Process help = run_evoik({"reach", "--help"});
+  ASSERT_EQ(help.code, 0) << help;
+  for (const char* flag : {"--solutions", "--solution-generations", "--solution-separation", "--order", "--nearest"})
+    EXPECT_EQ(help.out.find(flag), std::string::npos) << flag << " offered:\n" << help.out;
+  EXPECT_NE(help.out.find("--voxel"), std::string::npos) << help.out;
+  const test::Process two = run_evoik({"reach", "--robot", "puma560", "--voxel", "300", "--solutions", "2", "--out", "-"});
+  EXPECT_EQ(two.code, 2) << two;
+}
+
 // Centres in the robot's unit are the box's numbers, without the rounding of
 // the way through metres (150.00000000000014, -899.9999999999999 and, in
 // metres, 0.04999999999999993 were printed; hunt).

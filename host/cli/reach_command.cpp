@@ -59,6 +59,9 @@ class ReachCommand : public Command {
     sub_->add_flag("--json", json_, "Print the summary as JSON");
     flags_.max_generations = kReachMaxGenerations;
     flags_.add_to(sub_);
+    // one answer per target: the several-solutions flags never apply (refused where given) and are not offered
+    for (const char* name : {"--solutions", "--solution-generations", "--solution-separation", "--order", "--nearest"})
+      sub_->get_option(name)->group("");
   }
 
   int run() override {
