@@ -28,7 +28,6 @@
 #include <algorithm>
 #include <atomic>
 #include <future>
-#include <optional>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -108,9 +107,9 @@ class BatchCommand : public Command {
     auto backend = make_backend(flags_, &note);
     if (!note.empty()) std::cerr << note << "\n";
     Solver solver(robot, options, std::move(backend));
-    // a float backend on a robot without a reach bound: a target too far for
-    // the tolerances is an invalid row (the Solver would refuse the chunk)
-    if (solver.backend().precision() == Precision::Float && !std::isfinite(robot.reach_bound())) float_rows_ = options;
+    // a target the solver would refuse alone (a float backend's tolerance too
+    // far out) is an invalid row, not a refused chunk
+    row_solver_ = &solver;
 
     OutputFile output(out_);
     std::ostream& out = output.stream();
@@ -255,8 +254,8 @@ class BatchCommand : public Command {
     std::vector<double> v;
     if (const std::string why = row_numbers(fields, v, columns_); !why.empty()) return fail(why);
     if (const std::string why = row_pose(robot, v, p.target, columns_); !why.empty()) return fail(why);
-    if (float_rows_)
-      if (const std::string why = float_tolerance_problem(robot, *float_rows_, p.target); !why.empty()) return fail(why);
+    if (row_solver_)
+      if (const std::string why = row_solver_->target_tolerance_problem(p.target); !why.empty()) return fail(why);
     if (count == k) {
       p.start = default_start;
       return true;
@@ -291,7 +290,7 @@ class BatchCommand : public Command {
   std::string rotation_ = "zyx";
   PoseColumns columns_;  // set by run() from rotation_
   bool several_ = false;  // --solutions > 1: a line per solution, with its number
-  std::optional<SolverOptions> float_rows_;  // set: each row's target checked with float_tolerance_problem
+  const Solver* row_solver_ = nullptr;  // run()'s, while it runs: each row's target checked with target_tolerance_problem
   std::atomic<bool> write_failed_{false};  // set by the writer; the caller stops solving
 };
 

@@ -119,7 +119,7 @@ ReachSummary map_reach(Solver& solver, const ReachGrid& grid, const ReachOptions
   if (options.chunk < 0) throw InputError("chunk: expected 0 (the backend's batch) or more targets, found " + std::to_string(options.chunk));
   if (options.start.size() > 0)  // as solve_batch checks it, before the sink has any voxel
     if (const std::string why = start_problem(robot, options.start); !why.empty()) throw InputError("start: " + why);
-  if (solver.backend().precision() == Precision::Float && !std::isfinite(robot.reach_bound())) {
+  {
     // a float backend's finest tolerance grows with the distance (a robot without a reach bound): checked at the
     // corners of the grid, the farthest centres, before any voxel is solved (it once failed a chunk part-way)
     const Eigen::Vector3i n = grid.counts();
@@ -128,7 +128,7 @@ ReachSummary map_reach(Solver& solver, const ReachGrid& grid, const ReachOptions
       const std::int64_t v = c[0] + static_cast<std::int64_t>(n[0]) * (c[1] + static_cast<std::int64_t>(n[1]) * c[2]);
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
       T.translation() = grid.centre(v);
-      if (const std::string why = float_tolerance_problem(robot, so, T); !why.empty()) {
+      if (const std::string why = solver.target_tolerance_problem(T); !why.empty()) {
         std::ostringstream s;
         s << "voxel (" << c[0] << ", " << c[1] << ", " << c[2] << ") at (" << T.translation()[0] << ", " << T.translation()[1] << ", "
           << T.translation()[2] << ") m: " << why;

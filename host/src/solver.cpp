@@ -234,6 +234,13 @@ struct Solver::Impl {
 
   bool stop_asked() const { return stop && stop(); }
 
+  /// Solver::target_tolerance_problem: robots with a reach bound are checked
+  /// once, when the solver is made; without one, per target.
+  std::string tolerance_problem(const Eigen::Isometry3d& target) const {
+    if (backend->precision() != Precision::Float || std::isfinite(robot.reach_bound())) return "";
+    return float_tolerance_problem(robot, options, target);
+  }
+
   Impl(RobotModel r, SolverOptions o, std::unique_ptr<Backend> b)
       : robot(std::move(r)), options(o), backend(std::move(b)), home_pose(tool_pose(robot, robot.home())),
         ladder(schedule(options, 0, robot.dof())) {}
@@ -277,9 +284,7 @@ struct Solver::Impl {
       if (p.start.size() == 0) p.start = robot.home();
       if (const std::string why = start_problem(robot, p.start); !why.empty()) throw InputError(which + "start: " + why);
       if (const std::string why = target_problem(p.target); !why.empty()) throw InputError(which + "target: " + why);
-      // (robots with a reach bound are checked once, when the solver is made)
-      if (single && !std::isfinite(robot.reach_bound()))
-        if (const std::string why = float_tolerance_problem(robot, o, p.target); !why.empty()) throw InputError(which + why);
+      if (const std::string why = tolerance_problem(p.target); !why.empty()) throw InputError(which + why);
       // the backends work in the D-H table's frame 0; errors (distances, angles) are the same in either frame
       if (robot.has_base()) p.target = robot.in_frame0(p.target);
     }
@@ -750,11 +755,7 @@ void Solver::set_solutions(int count, SolutionOrder order) {
   impl_->options = o;
 }
 void Solver::set_stop_check(std::function<bool()> stop) { impl().stop = std::move(stop); }
-std::string Solver::target_tolerance_problem(const Eigen::Isometry3d& target) const {
-  const Impl& m = impl();
-  if (m.backend->precision() != Precision::Float || std::isfinite(m.robot.reach_bound())) return "";
-  return float_tolerance_problem(m.robot, m.options, target);
-}
+std::string Solver::target_tolerance_problem(const Eigen::Isometry3d& target) const { return impl().tolerance_problem(target); }
 const Backend& Solver::backend() const { return *impl().backend; }
 const SolveProfile& Solver::last_profile() const { return impl().profile; }
 

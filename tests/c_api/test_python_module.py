@@ -34,6 +34,19 @@ def reachable(solver, count, seed):
     return joints, solver.fk_many(joints)
 
 
+def puma_child(count, seed, body):
+    """A script for a child process (where a crash or a KeyboardInterrupt is the child's own): a Puma solver `s` on one
+    thread and `targets`, `count` reachable poses drawn with `seed`, then `body` (indented 12 spaces, as here)."""
+    return f"""if True:
+            import array, math, random, signal, sys, threading, time
+            sys.path.insert(0, sys.argv[1])
+            import evoik
+            s = evoik.Solver("puma560", threads=1)
+            rng, (lo, hi) = random.Random({seed}), s.limits
+            targets = s.fk_many([[rng.uniform(max(a, -math.pi), min(b, math.pi)) for a, b in zip(lo, hi)] for _ in range({count})])
+""" + body
+
+
 class Solve(unittest.TestCase):
     def test_same_answers_as_the_c_interface_bit_for_bit(self):
         lib = evoik.load_library()
@@ -319,13 +332,7 @@ class Sharing(unittest.TestCase):
         # a thread inside a long solve_many while another closes the solver: the call completes (close waits for
         # it: it once freed the C solver under the call, a segfault), then every call raises; in a child process,
         # so that a crash is this test's failure
-        child = """if True:
-            import math, random, sys, threading, time
-            sys.path.insert(0, sys.argv[1])
-            import evoik
-            s = evoik.Solver("puma560", threads=1)
-            rng, (lo, hi) = random.Random(14), s.limits
-            targets = s.fk_many([[rng.uniform(max(a, -math.pi), min(b, math.pi)) for a, b in zip(lo, hi)] for _ in range(20000)])
+        child = puma_child(20000, 14, """
             outcome = []
 
             def work():
@@ -355,7 +362,7 @@ class Sharing(unittest.TestCase):
             s.close()
             with s:
                 pass
-        """
+        """)
         out = subprocess.run([sys.executable, "-c", child, MODULE_DIR], capture_output=True, text=True, timeout=120)
         self.assertEqual(out.returncode, 0, out.stderr)
         self.assertEqual(out.stdout.splitlines(), ["[20000]"] + ["the solver was closed"] * 6)
@@ -406,13 +413,7 @@ class Cancel(unittest.TestCase):
     def test_ctrl_c_cancels_a_long_call_and_goes_on(self):
         # SIGINT to the main thread 100 ms into a solve_many of seconds: KeyboardInterrupt within a generation or
         # two, the solver free for the next call; in a child process (its KeyboardInterrupt is its own)
-        child = """if True:
-            import array, math, random, signal, sys, threading, time
-            sys.path.insert(0, sys.argv[1])
-            import evoik
-            s = evoik.Solver("puma560", threads=1)
-            rng, (lo, hi) = random.Random(15), s.limits
-            targets = s.fk_many([[rng.uniform(max(a, -math.pi), min(b, math.pi)) for a, b in zip(lo, hi)] for _ in range(200000)])
+        child = puma_child(200000, 15, """
             flat = array.array("d", [v for t in targets for v in t])
             main = threading.main_thread().ident
             threading.Timer(0.1, lambda: signal.pthread_kill(main, signal.SIGINT)).start()
@@ -437,7 +438,7 @@ class Cancel(unittest.TestCase):
                     s.solve_many(flat)
             except TimeoutError:
                 print("timeout:", [t.name for t in threading.enumerate()])
-        """
+        """)
         out = subprocess.run([sys.executable, "-c", child, MODULE_DIR], capture_output=True, text=True, timeout=120)
         self.assertEqual(out.returncode, 0, out.stderr)
         lines = out.stdout.splitlines()
