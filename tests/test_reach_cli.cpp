@@ -284,6 +284,17 @@ TEST(ReachCli, AToleranceTooFineFarOutIsRefusedBeforeSolving) {
       << p;
   EXPECT_EQ(std::count(p.err.begin(), p.err.end(), '\n'), 1) << p;
   EXPECT_FALSE(fs::exists(out));
+  // the corner in the robot's length unit, as --box and the CSV give it
+  std::string in_mm = test::kRailRobot;
+  in_mm.replace(in_mm.find("length: m"), 9, "length: mm");
+  in_mm.replace(in_mm.find("a: 0.5"), 6, "a: 500");
+  test::write_file(dir / "lin_mm.yaml", in_mm, {});
+  const test::Process mm = run_evoik({"reach", "--robot", (dir / "lin_mm.yaml").string(), "--backend", "opencl", "--orientation",
+                                      "none", "--tol-pos", "0.01", "--voxel", "2000", "--box", "500,0,0,500,0,8000000", "--chunk",
+                                      "1", "--out", out.string()});
+  EXPECT_EQ(mm.code, 2) << mm;
+  EXPECT_NE(mm.err.find("voxel (0, 0, 3999) at (500, 0, 7999000) mm: tol-pos: 0.01 mm is finer"), std::string::npos) << mm;
+  EXPECT_FALSE(fs::exists(out));
   // near the base the same tolerance is fine
   const test::Process near = run_evoik({"reach", "--robot", (dir / "lin.yaml").string(), "--backend", "opencl", "--orientation", "none",
                                         "--tol-pos", "0.01", "--voxel", "0.5", "--box", "0,0,0,1,1,1", "--out", out.string()});

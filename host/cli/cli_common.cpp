@@ -128,6 +128,10 @@ Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag,
   return T;
 }
 
+void hide_options(CLI::App* sub, std::initializer_list<const char*> names) {
+  for (const char* name : names) sub->get_option(name)->group("");
+}
+
 void add_rotation_option(CLI::App* sub, std::string& value) {
   sub->add_option("--rotation", value,
                   "how targets give their rotation: zyx (default: a,b,c, ZYX angles in the robot's angle unit), quat-xyzw "

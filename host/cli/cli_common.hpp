@@ -6,6 +6,7 @@
 
 #include <limits>
 #include <chrono>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <vector>
@@ -69,6 +70,9 @@ Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag,
                                bool position_only = false, const PoseColumns& columns = {});
 /// --rotation zyx|quat-xyzw|quat-wxyz on a subcommand that reads targets.
 void add_rotation_option(CLI::App* sub, std::string& value);
+/// Leaves the options named out of the subcommand's --help (a flag a command
+/// refuses where it is given, so that the help offers only what it takes).
+void hide_options(CLI::App* sub, std::initializer_list<const char*> names);
 std::string joint_units(const RobotModel& robot);
 nlohmann::json units_json(const RobotModel& robot);
 /// JSON text for stdout, indented; bytes that are not UTF-8 (a robot name in

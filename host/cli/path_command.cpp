@@ -60,7 +60,7 @@ class PathCommand : public Command {
     flags_.search_flags_alone = true;
     // A path has one answer per waypoint: --solutions, --order and --nearest never apply (run() says so
     // where they are given) and are not offered; the two search flags say what they do here.
-    for (const char* name : {"--solutions", "--order", "--nearest"}) sub_->get_option(name)->group("");
+    hide_options(sub_, {"--solutions", "--order", "--nearest"});
     sub_->get_option("--solution-generations")
         ->description("where a joint jumps, the search for the solutions nearest the previous answer: the generations it runs "
                       "after its first solution (default 50)");

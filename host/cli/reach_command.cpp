@@ -60,8 +60,7 @@ class ReachCommand : public Command {
     flags_.max_generations = kReachMaxGenerations;
     flags_.add_to(sub_);
     // one answer per target: the several-solutions flags never apply (refused where given) and are not offered
-    for (const char* name : {"--solutions", "--solution-generations", "--solution-separation", "--order", "--nearest"})
-      sub_->get_option(name)->group("");
+    hide_options(sub_, {"--solutions", "--solution-generations", "--solution-separation", "--order", "--nearest"});
   }
 
   int run() override {

@@ -129,9 +129,11 @@ ReachSummary map_reach(Solver& solver, const ReachGrid& grid, const ReachOptions
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
       T.translation() = grid.centre(v);
       if (const std::string why = solver.target_tolerance_problem(T); !why.empty()) {
+        const Units& u = robot.declared_units();  // the centre as the CSV writes it, in the robot's length unit
+        const Eigen::Vector3d at = T.translation() / u.metres_per_unit();
         std::ostringstream s;
-        s << "voxel (" << c[0] << ", " << c[1] << ", " << c[2] << ") at (" << T.translation()[0] << ", " << T.translation()[1] << ", "
-          << T.translation()[2] << ") m: " << why;
+        s << std::setprecision(15) << "voxel (" << c[0] << ", " << c[1] << ", " << c[2] << ") at (" << at[0] << ", " << at[1] << ", " << at[2] << ") "
+          << u.length_name() << ": " << why;
         throw InputError(s.str());
       }
     }
