@@ -598,7 +598,7 @@ TEST(BatchCliFloat, ARowTooFarForTheToleranceIsInvalid) {
   const Process r = run_evoik({"batch", "--robot", (dir / "lin.yaml").string(), "--targets", (dir / "in.csv").string(), "--out",
                                (dir / "out.csv").string(), "--orientation", "none", "--backend", "opencl", "--tol-pos", "0.01"});
   EXPECT_EQ(r.code, 0) << r;
-  EXPECT_NE(r.err.find("in.csv:3: tol-pos: 0.01 mm is finer than a float backend resolves on lin"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("in.csv:3: --tol-pos: 0.01 mm is finer than a float backend resolves on lin"), std::string::npos) << r;
   const auto rows = read_csv(dir / "out.csv");
   ASSERT_EQ(rows.size(), 4u) << r;
   EXPECT_EQ(rows[1][1], "true");

@@ -767,10 +767,18 @@ TEST(CApi, AFloatToleranceTooFineFarOutWritesNothing) {
   }
   std::vector<double> q(2 * count, -99);
   EXPECT_TRUE(fails(evoik_solve(s.get(), count, poses.data(), nullptr, 0, q.data(), nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
-                    "target 4999: tol-pos: 0.01 mm is finer than a float backend resolves on lin"));
+                    "target 4999: --tol-pos: 0.01 mm is finer than a float backend resolves on lin"));
   EXPECT_EQ(std::count(q.begin(), q.end(), -99.0), static_cast<std::ptrdiff_t>(q.size())) << "bad input writes nothing";
   ASSERT_EQ(evoik_solve(s.get(), count - 1, poses.data(), nullptr, 0, q.data(), nullptr, nullptr, nullptr, nullptr), EVOIK_OK)
       << evoik_last_error();
+  // a path likewise, before any waypoint is written (waypoint 0 was, then 1 failed)
+  std::vector<double> pq(2 * 3, -99);
+  std::vector<int> st(3, -99);
+  const std::vector<double> waypoints = {0.5, 0, 0.3, 0, 0, 0, 1, 0.5, 0, 8000, 0, 0, 0, 1, 0.5, 0, 0.4, 0, 0, 0, 1};
+  EXPECT_TRUE(fails(evoik_path(s.get(), 3, waypoints.data(), nullptr, pq.data(), st.data(), nullptr, nullptr, nullptr, nullptr, nullptr),
+                    EVOIK_BAD_INPUT, "waypoint 1: --tol-pos: 0.01 mm is finer than a float backend resolves on lin"));
+  EXPECT_EQ(std::count(pq.begin(), pq.end(), -99.0), 6) << "bad input writes nothing";
+  EXPECT_EQ(std::count(st.begin(), st.end(), -99), 3) << "bad input writes nothing";
 }
 
 TEST(CApi, OpenClBackend) {
@@ -795,6 +803,14 @@ TEST(CApi, OpenClBackend) {
     EXPECT_TRUE(test::solved(r, res, t.problems[static_cast<size_t>(i)].target, o, 1e-6)) << "target " << i;
   }
   EXPECT_TRUE(create_fails("panda", "{\"backend\": \"opencl\", \"device\": \"no-such-device\"}", "no-such-device", EVOIK_NO_DEVICE));
+  // the device by its index, a JSON number as --device 0 (it had to be the string "0")
+  CSolver first = make("panda", "{\"backend\": \"opencl\", \"device\": 0}");
+  EXPECT_TRUE(first) << evoik_last_error();
+  EXPECT_TRUE(create_fails("panda", "{\"backend\": \"opencl\", \"device\": 99}", "--device", EVOIK_NO_DEVICE));
+  for (const char* bad : {"-1", "0.5", "true", "[0]"})
+    EXPECT_TRUE(create_fails("panda", (std::string("{\"backend\": \"opencl\", \"device\": ") + bad + "}").c_str(),
+                             "options: device: expected a device index (an integer from 0, as evoik devices lists them) or a name substring"))
+        << bad;
 }
 
 // evoik_path on an OpenCL solver: the path solver's backends, its search's

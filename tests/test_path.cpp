@@ -824,6 +824,37 @@ TEST(PathOpenCl, FollowsThePathsAsThreadsDo) {
     }
   }
 }
+
+// A float backend on a robot without a reach bound: a waypoint too far out
+// for the tolerance is bad input before any waypoint is solved, named by its
+// index (next() threw at it, after the waypoints before it were solved).
+TEST(PathOpenCl, AToleranceTooFineFarOutIsRefusedBeforeSolving) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel r = parse_robot_yaml(test::kRailRobot, "lin.yaml");
+  SolverOptions so;
+  so.precision = Precision::Float;
+  so.orientation = Orientation::None;
+  so.tolerance_position_mm = 0.01;
+  PathSolver cl(r, so, [] { return make_opencl_backend(); });
+  int stop_checks = 0;  // asked once per solve before its problems go to the backend
+  cl.set_stop_check([&] { return ++stop_checks, false; });
+  std::vector<Eigen::Isometry3d> waypoints(3, Eigen::Isometry3d::Identity());
+  waypoints[0].translation() = Eigen::Vector3d(0.5, 0, 0.3);
+  waypoints[1].translation() = Eigen::Vector3d(0.5, 0, 0.4);
+  waypoints[2].translation() = Eigen::Vector3d(0.5, 0, 8000);
+  try {
+    (void)cl.solve(waypoints);
+    FAIL() << "solved a path whose last waypoint float cannot resolve to 0.01 mm";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("waypoint 2: tol-pos: 0.01 mm is finer than a float backend resolves on lin", 0), 0u) << e.what();
+  }
+  EXPECT_EQ(stop_checks, 0) << "no waypoint is solved";
+  EXPECT_EQ(cl.target_tolerance_problem(waypoints[1]), "");
+  EXPECT_NE(cl.target_tolerance_problem(waypoints[2]), "");
+  waypoints.pop_back();
+  for (const PathPoint& p : cl.solve(waypoints)) EXPECT_TRUE(p.result.converged());
+  EXPECT_GT(stop_checks, 0);
+}
 #endif
 
 }  // namespace

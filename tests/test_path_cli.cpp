@@ -16,6 +16,9 @@
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
 #include "test_helpers.hpp"
+#if EVOIK_HAS_OPENCL
+#include "opencl_test_support.hpp"
+#endif
 
 namespace evoik {
 namespace {
@@ -394,6 +397,24 @@ TEST(PathCli, BadInputIsExitTwoWithNoFileLeft) {
       EXPECT_NE(e.path().filename().string().rfind(".out.csv", 0), 0u) << "a temporary left: " << e.path() << "\n" << p;
   }
 }
+
+#if EVOIK_HAS_OPENCL
+// A float backend on a robot without a reach bound: a waypoint too far out
+// for --tol-pos is bad input naming its line, before any waypoint is solved or
+// written, on standard output too (the rows before it were written).
+TEST(PathCli, AToleranceTooFineFarOutIsRefusedBeforeSolving) {
+  EVOIK_NEED_OPENCL();
+  TempDir dir("path-float");
+  test::write_file(dir / "lin.yaml", test::kRailRobot, {});
+  test::write_file(dir / "in.csv", "x,y,z,a,b,c", {"0.5,0,0.3,0,0,0", "0.5,0,0.4,0,0,0", "0.5,0,8000,0,0,0"});
+  const test::Process p = run_evoik({"path", "--robot", (dir / "lin.yaml").string(), "--targets", (dir / "in.csv").string(), "--out", "-",
+                                     "--orientation", "none", "--backend", "opencl", "--tol-pos", "0.01"});
+  EXPECT_EQ(p.code, 2) << p;
+  EXPECT_NE(p.err.find("in.csv:4: --tol-pos: 0.01 mm is finer than a float backend resolves on lin"), std::string::npos) << p;
+  EXPECT_EQ(std::count(p.err.begin(), p.err.end(), '\n'), 1) << p;
+  EXPECT_EQ(p.out, "") << p;
+}
+#endif
 
 }  // namespace
 }  // namespace evoik

@@ -240,9 +240,14 @@ TEST(ReachCli, CentresAndBoxInTheRobotsUnits) {
 TEST(ReachCli, HelpOffersOnlyWhatReachTakes) {
   const test::Process help = run_evoik({"reach", "--help"});
   ASSERT_EQ(help.code, 0) << help;
-  for (const char* flag : {"--solutions", "--solution-generations", "--solution-separation", "--order", "--nearest"})
+  for (const char* flag : {"--solutions", "--solution-generations", "--solution-separation", "--order", "--nearest", "--time-limit-ms"})
     EXPECT_EQ(help.out.find(flag), std::string::npos) << flag << " offered:\n" << help.out;
   EXPECT_NE(help.out.find("--voxel"), std::string::npos) << help.out;
+  // batch refuses --time-limit-ms too, and does not offer it
+  const test::Process batch = run_evoik({"batch", "--help"});
+  ASSERT_EQ(batch.code, 0) << batch;
+  EXPECT_EQ(batch.out.find("--time-limit-ms"), std::string::npos) << batch.out;
+  EXPECT_NE(batch.out.find("--solutions"), std::string::npos) << batch.out;
   const test::Process two = run_evoik({"reach", "--robot", "puma560", "--voxel", "300", "--solutions", "2", "--out", "-"});
   EXPECT_EQ(two.code, 2) << two;
 }
@@ -279,7 +284,7 @@ TEST(ReachCli, AToleranceTooFineFarOutIsRefusedBeforeSolving) {
                                      "--tol-pos", "0.01", "--voxel", "2", "--box", "0.5,0,0,0.5,0,8000", "--chunk", "1", "--out",
                                      out.string()});
   EXPECT_EQ(p.code, 2) << p;
-  EXPECT_NE(p.err.find("voxel (0, 0, 3999) at (0.5, 0, 7999) m: tol-pos: 0.01 mm is finer than a float backend resolves on lin"),
+  EXPECT_NE(p.err.find("voxel (0, 0, 3999) at (0.5, 0, 7999) m: --tol-pos: 0.01 mm is finer than a float backend resolves on lin"),
             std::string::npos)
       << p;
   EXPECT_EQ(std::count(p.err.begin(), p.err.end(), '\n'), 1) << p;
@@ -293,7 +298,7 @@ TEST(ReachCli, AToleranceTooFineFarOutIsRefusedBeforeSolving) {
                                       "none", "--tol-pos", "0.01", "--voxel", "2000", "--box", "500,0,0,500,0,8000000", "--chunk",
                                       "1", "--out", out.string()});
   EXPECT_EQ(mm.code, 2) << mm;
-  EXPECT_NE(mm.err.find("voxel (0, 0, 3999) at (500, 0, 7999000) mm: tol-pos: 0.01 mm is finer"), std::string::npos) << mm;
+  EXPECT_NE(mm.err.find("voxel (0, 0, 3999) at (500, 0, 7999000) mm: --tol-pos: 0.01 mm is finer"), std::string::npos) << mm;
   EXPECT_FALSE(fs::exists(out));
   // near the base the same tolerance is fine
   const test::Process near = run_evoik({"reach", "--robot", (dir / "lin.yaml").string(), "--backend", "opencl", "--orientation", "none",

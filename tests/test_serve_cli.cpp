@@ -280,7 +280,7 @@ TEST(ServeCli, ARequestTheSolverRefusesIsAnsweredAndTheServerGoesOn) {
   EXPECT_EQ(near.at("id"), "near");
   EXPECT_EQ(near.at("converged"), true) << lines[1];
   EXPECT_EQ(far.at("id"), "far");
-  EXPECT_NE(far.at("error").get<std::string>().find("stdin:2: tol-pos: 0.01 mm is finer than a float backend resolves on lin"),
+  EXPECT_NE(far.at("error").get<std::string>().find("stdin:2: --tol-pos: 0.01 mm is finer than a float backend resolves on lin"),
             std::string::npos)
       << lines[2];
   EXPECT_EQ(after.at("id"), "after");

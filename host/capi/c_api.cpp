@@ -101,7 +101,11 @@ template <class F>
 int guarded(F&& f) noexcept {
   try {
     const CLocale c;
-    f();
+    try {
+      f();
+    } catch (const evoik::InputError& e) {  // a solver option the library names, as its flag: "--tol-pos: ..."
+      throw evoik::InputError(evoik::cli::flag_message(e.what()));
+    }
     return EVOIK_OK;
   } catch (const evoik::InputError& e) {
     set_last_error("", e.what());
@@ -159,13 +163,13 @@ void check_count(std::size_t count, std::size_t width) {
 /// The options this interface takes: the CLI's solver flags but --solutions
 /// (evoik_solutions' max_solutions) and --nearest ("order": "nearest"), and
 /// evoik path's flags (for evoik_path), and how their JSON values are written.
-enum class Kind { Text, Number, Flag, Seed };
+enum class Kind { Text, Number, Flag, Seed, Device };  // Seed: a number or digits; Device: an index or a name
 struct OptionKey {
   const char* name;
   Kind kind;
 };
 constexpr OptionKey kOptionKeys[] = {
-    {"backend", Kind::Text},       {"threads", Kind::Number},      {"device", Kind::Text},
+    {"backend", Kind::Text},       {"threads", Kind::Number},      {"device", Kind::Device},
     {"precision", Kind::Text},     {"method", Kind::Text},         {"population", Kind::Number},
     {"parents", Kind::Number},     {"noise", Kind::Number},        {"tol-pos", Kind::Number},
     {"tol-ori", Kind::Number},     {"weight-pos", Kind::Number},   {"weight-ori", Kind::Number},
@@ -220,7 +224,12 @@ void parse_options(const char* text, CLI::App& app, evoik::cli::SolverFlags& fla
     if (k->kind == Kind::Flag) {
       if (!value.is_boolean()) throw InputError(what + "expected true or false, found " + evoik::cli::a_json_type(value));
       if (value.get<bool>()) args.push_back("--" + key);
-    } else if (k->kind == Kind::Text || (k->kind == Kind::Seed && value.is_string())) {
+    } else if (k->kind == Kind::Device && !value.is_string()) {  // an index, as --device takes it
+      if (!value.is_number_integer() || value.get<long long>() < 0)
+        throw InputError(what + "expected a device index (an integer from 0, as evoik devices lists them) or a name substring, found " +
+                         (value.is_number() ? value.dump() : evoik::cli::a_json_type(value)));
+      args.push_back("--" + key + "=" + value.dump());
+    } else if (k->kind == Kind::Text || ((k->kind == Kind::Seed || k->kind == Kind::Device) && value.is_string())) {
       if (!value.is_string()) throw InputError(what + "expected a string, found " + evoik::cli::a_json_type(value));
       const std::string v = value.get<std::string>();
       if (v.empty()) throw InputError(what + "expected a non-empty string (leave the key out for the default), found \"\"");
@@ -497,6 +506,9 @@ int evoik_path(evoik_solver* solver, size_t count, const double* waypoints, cons
       solver->path->set_stop_check([p = solver] { return p->stop(); });
     }
     evoik::PathSolver& path = *solver->path;
+    for (std::size_t i = 0; i < count; ++i)  // (a float backend's finest tolerance far out, before any waypoint is solved)
+      if (const std::string why = path.target_tolerance_problem(target_pose(waypoints + 7 * i, "")); !why.empty())
+        throw InputError("waypoint " + std::to_string(i) + ": " + why);
     path.restart(q0);
     for (std::size_t i = 0; i < count; ++i) {
       const evoik::PathPoint p = path.next(target_pose(waypoints + 7 * i, ""));

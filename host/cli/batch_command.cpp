@@ -70,7 +70,7 @@ class BatchCommand : public Command {
  public:
   explicit BatchCommand(CLI::App& app)
       : Command(app.add_subcommand("batch", "Inverse kinematics of many targets: CSV in, CSV out, streamed in chunks. Exit 0: every valid row "
-                                            "converged; 1: some did not, or none was valid; 2: bad input; 3: no usable OpenCL device")) {
+                                            "converged (a header alone too); 1: some did not, or none of the rows was valid; 2: bad input; 3: no usable OpenCL device")) {
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
     sub_->add_option("--targets", in_, "Input CSV: a header line of 6 or 6+n columns, then x,y,z,a,b,c[,q1,...,qn] per row (robot units, ZYX; 7 or 7+n columns x,y,z and a quaternion with --rotation); malformed rows are written as 'index,invalid' and reported on stderr")
         ->required();
@@ -84,6 +84,7 @@ class BatchCommand : public Command {
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units for rows without their own (default: home)");
     sub_->add_flag("--progress", progress_asked_, "Report progress on stderr even when it is not a terminal");
     flags_.add_to(sub_);
+    hide_options(sub_, {"--time-limit-ms"});  // per solve call, and a chunk is one call: refused where given
   }
 
   int run() override {
@@ -255,7 +256,7 @@ class BatchCommand : public Command {
     if (const std::string why = row_numbers(fields, v, columns_); !why.empty()) return fail(why);
     if (const std::string why = row_pose(robot, v, p.target, columns_); !why.empty()) return fail(why);
     if (row_solver_)
-      if (const std::string why = row_solver_->target_tolerance_problem(p.target); !why.empty()) return fail(why);
+      if (const std::string why = row_solver_->target_tolerance_problem(p.target); !why.empty()) return fail(flag_message(why));
     if (count == k) {
       p.start = default_start;
       return true;

@@ -128,6 +128,19 @@ Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag,
   return T;
 }
 
+std::string flag_message(const std::string& what) {
+  static const char* const flags[] = {"population", "parents", "noise", "tol-pos", "tol-ori", "weight-pos", "max-generations",
+                                      "solutions", "solution-generations", "solution-separation"};
+  for (const char* f : flags)
+    if (what.rfind(std::string(f) + ": ", 0) == 0) return "--" + what;
+  if (const std::string w = "fitness weights: "; what.rfind(w, 0) == 0) return "--weight-pos and --weight-ori: " + what.substr(w.size());
+  // a float backend's tolerance check behind the place it names ("voxel (0, 0, 3) at (...) m: tol-pos: ..."); not
+  // the C interface's "options: tol-pos: expected a number", which names the key of its options object
+  if (const size_t at = what.find(": tol-pos: "); at != std::string::npos && what.rfind("options: ", 0) != 0)
+    return what.substr(0, at + 2) + "--" + what.substr(at + 2);
+  return what;
+}
+
 void hide_options(CLI::App* sub, std::initializer_list<const char*> names) {
   for (const char* name : names) sub->get_option(name)->group("");
 }

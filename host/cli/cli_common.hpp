@@ -70,6 +70,13 @@ Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag,
                                bool position_only = false, const PoseColumns& columns = {});
 /// --rotation zyx|quat-xyzw|quat-wxyz on a subcommand that reads targets.
 void add_rotation_option(CLI::App* sub, std::string& value);
+/// A library message as the CLI says it: one that starts with a solver
+/// option's name ("tol-pos: ...", the C interface's option key, from
+/// SolverOptions::validate or a float backend's tolerance check, also behind
+/// the place it names: "voxel (...) at (...) m: tol-pos: ...") names the flag,
+/// --tol-pos; any other comes back as it is ("options: tol-pos: ..." too: the
+/// C interface's options object has that key).
+std::string flag_message(const std::string& library_message);
 /// Leaves the options named out of the subcommand's --help (a flag a command
 /// refuses where it is given, so that the help offers only what it takes).
 void hide_options(CLI::App* sub, std::initializer_list<const char*> names);

@@ -325,18 +325,6 @@ class SolveCommand : public Command {
   SolverFlags flags_;
 };
 
-/// A SolverOptions::validate message as the CLI says it: the field it names
-/// ("tol-pos: ...", the C interface's option key) is the flag --tol-pos.
-InputError flag_error(const InputError& e) {
-  static const char* const flags[] = {"population", "parents", "noise", "tol-pos", "tol-ori", "weight-pos", "max-generations",
-                                      "solutions", "solution-generations", "solution-separation"};
-  const std::string what = e.what();
-  for (const char* f : flags)
-    if (what.rfind(std::string(f) + ": ", 0) == 0) return InputError("--" + what);
-  if (const std::string w = "fitness weights: "; what.rfind(w, 0) == 0) return InputError("--weight-pos and --weight-ori: " + what.substr(w.size()));
-  return e;
-}
-
 }  // namespace
 
 void SolverFlags::add_to(CLI::App* sub) {
@@ -378,8 +366,8 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_flag("--nearest", nearest, "with --solutions: the same as --order nearest");
   sub->add_flag("--ignore-limits", ignore_limits, "ignore revolute joint limits (in the solve and in --start; prismatic limits hold), as the paper's experiments did");
   sub->add_option("--backend", backend, "threads (default), opencl, or auto: OpenCL where a GPU is found (or --device is given), else threads")->check(CLI::IsMember({"threads", "opencl", "auto"}));
-  threads_opt_ = sub->add_option("--threads", threads, "worker threads for the threads backend, 1 to " + std::to_string(ThreadsBackend::kMaxThreads) +
-                                                           " (default 0: all cores)")
+  threads_opt_ = sub->add_option("--threads", threads, "worker threads for the threads backend, 0 (all cores, the default) to " +
+                                                           std::to_string(ThreadsBackend::kMaxThreads))
                      ->transform(decimal_integer(0, ThreadsBackend::kMaxThreads,
                                                  "an integer from 0 (all cores) to " + std::to_string(ThreadsBackend::kMaxThreads)));
   device_opt_ = sub->add_option("--device", device, "OpenCL device (--backend opencl or auto): index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)");
@@ -440,7 +428,7 @@ SolverOptions SolverFlags::options() const {
   try {
     o.validate();
   } catch (const InputError& e) {
-    throw flag_error(e);
+    throw InputError(flag_message(e.what()));
   }
   return o;
 }

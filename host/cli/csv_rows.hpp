@@ -80,6 +80,8 @@ class StrictRows {
   bool next(std::vector<std::string>& fields);
   /// "PATH:LINE: " of the row last read.
   const std::string& at() const { return at_; }
+  /// Its line number (from 1, the header's).
+  std::uint64_t line() const { return number_; }
 
  private:
   std::istream& in_;

@@ -50,8 +50,18 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    // one line: CLI11 quotes a value as it was typed, control characters too
-    std::cerr << "evoik: " << one_line(e.what()) << "\n";
+    if (!app.get_subcommands().empty()) {  // one line: CLI11 quotes a value as it was typed, control characters too
+      std::cerr << "evoik: " << one_line(e.what()) << "\n";
+      return 2;
+    }
+    // no subcommand parsed ("A subcommand is required"): what was there instead
+    std::string names;
+    const auto subs = app.get_subcommands([](const CLI::App*) { return true; });
+    for (size_t i = 0; i < subs.size(); ++i) names += (i == 0 ? "" : i + 1 == subs.size() ? " or " : ", ") + subs[i]->get_name();
+    const std::string first = argc > 1 ? argv[1] : "";
+    std::cerr << "evoik: expected a subcommand (" << names << "; evoik --help says what each does), found "
+              << (argc < 2 ? std::string("none") : "'" + printable(first) + "'" + (first.rfind('-', 0) == 0 ? ", an option evoik does not take" : ""))
+              << "\n";
     return 2;
   }
   try {
@@ -70,8 +80,8 @@ int main(int argc, char** argv) {
       return code;
     }
     return 2;
-  } catch (const InputError& e) {
-    std::cerr << "evoik: " << e.what() << "\n";
+  } catch (const InputError& e) {  // (a solver option the library names, as its flag)
+    std::cerr << "evoik: " << flag_message(e.what()) << "\n";
     return 2;
   } catch (const DeviceError& e) {
     std::cerr << "evoik: " << e.what() << "\n";

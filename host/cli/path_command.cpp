@@ -83,7 +83,7 @@ class PathCommand : public Command {
     const Eigen::VectorXd start = start_.empty() ? Eigen::VectorXd() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
 
     columns_ = PoseColumns{rotation_from_string(rotation_)};
-    const std::vector<Values> rows = read_rows(robot);
+    const std::vector<Row> rows = read_rows(robot);
 
     std::string note;
     auto first = make_backend(flags_, &note);
@@ -100,6 +100,10 @@ class PathCommand : public Command {
       return make_backend(quiet, nullptr);
     }, path);
     solver.restart(start);
+    // a float backend's finest tolerance far out: bad input before any waypoint is solved or written
+    for (const Row& row : rows)
+      if (const std::string why = solver.target_tolerance_problem(pose_of(robot, row)); !why.empty())
+        throw InputError(in_ + ":" + std::to_string(row.line) + ": " + why);
 
     OutputFile output(out_);
     std::ostream& out = output.stream();
@@ -113,12 +117,8 @@ class PathCommand : public Command {
     int largest_joint = -1;
     errno = 0;
     std::size_t i = 0;
-    std::vector<double> values(columns_.count());
     for (; i < rows.size(); ++i) {
-      Eigen::Isometry3d T;
-      std::copy(rows[i].begin(), rows[i].begin() + static_cast<std::ptrdiff_t>(values.size()), values.begin());
-      (void)row_pose(robot, values, T, columns_);  // checked when read
-      const PathPoint p = solver.next(T);
+      const PathPoint p = solver.next(pose_of(robot, rows[i]));
       converged += p.result.converged();
       continuous += p.continuous;
       searched += p.searched;
@@ -157,16 +157,27 @@ class PathCommand : public Command {
   }
 
  private:
-  /// A waypoint's values as read (6 or 7).
-  using Values = std::array<double, 7>;
+  /// A waypoint's values as read (6 or 7), and its line in IN.
+  struct Row {
+    std::array<double, 7> values;
+    std::uint64_t line;
+  };
+
+  /// A row's pose, T_base_tool (SI); checked when read.
+  Eigen::Isometry3d pose_of(const RobotModel& robot, const Row& row) const {
+    const std::vector<double> v(row.values.begin(), row.values.begin() + static_cast<std::ptrdiff_t>(columns_.count()));
+    Eigen::Isometry3d T;
+    (void)row_pose(robot, v, T, columns_);
+    return T;
+  }
 
   /// Every row of IN (robot units), checked: IN:LINE: expected ..., found ...
-  std::vector<Values> read_rows(const RobotModel& robot) const {
+  std::vector<Row> read_rows(const RobotModel& robot) const {
     const std::size_t k = columns_.count();
     std::ifstream in = open_targets(in_, {k}, "a header line of " + std::to_string(k) + " columns (" + columns_.list() + ")", &columns_);
     StrictRows lines(in, in_, k, columns_.list());
     std::vector<std::string> fields;
-    std::vector<Values> rows;
+    std::vector<Row> rows;
     std::vector<double> v;
     while (lines.next(fields)) {
       const std::string& at = lines.at();
@@ -175,14 +186,14 @@ class PathCommand : public Command {
       if (const std::string why = row_pose(robot, v, T, columns_); !why.empty()) throw InputError(at + why);
       if (rows.size() == kMaxWaypoints)
         throw InputError(at + "expected at most " + std::to_string(kMaxWaypoints) + " waypoints in a path, found more");
-      Values row{};
-      std::copy(v.begin(), v.end(), row.begin());
+      Row row{{}, lines.line()};
+      std::copy(v.begin(), v.end(), row.values.begin());
       rows.push_back(row);
     }
     return rows;
   }
 
-  /// The most waypoints a path may have (56 bytes each are kept: 560 MB).
+  /// The most waypoints a path may have (64 bytes each are kept: 640 MB).
   static constexpr std::size_t kMaxWaypoints = 10'000'000;
 
   std::string robot_, in_, out_, start_, rotation_ = "zyx";

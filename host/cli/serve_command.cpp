@@ -163,7 +163,7 @@ class ServeCommand : public Command {
     try {
       res = solver.solve(target, start);  // problem id 0, as evoik solve
     } catch (const InputError& e) {  // what the solver refuses for this request alone (a float backend's tolerance this far out)
-      return fail(e.what());
+      return fail(flag_message(e.what()));
     }
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     out.update(result_json(robot, res, options.solutions > 1));

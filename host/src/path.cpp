@@ -270,6 +270,11 @@ PathSolver& PathSolver::operator=(PathSolver&&) noexcept = default;
 const RobotModel& PathSolver::robot() const { return impl_->main.robot(); }
 const SolverOptions& PathSolver::options() const { return impl_->main.options(); }
 const PathOptions& PathSolver::path_options() const { return impl_->path; }
+std::string PathSolver::target_tolerance_problem(const Eigen::Isometry3d& waypoint) const {
+  if (!impl_) throw Error("PathSolver: used after a move");
+  return impl_->main.target_tolerance_problem(waypoint);
+}
+
 std::string PathSolver::backend_description() const { return impl_->main.backend().description(); }
 void PathSolver::set_stop_check(std::function<bool()> stop) {
   if (!impl_) throw Error("PathSolver: used after a move");
@@ -283,6 +288,9 @@ void PathSolver::set_stop_check(std::function<bool()> stop) {
 
 std::vector<PathPoint> PathSolver::solve(const std::vector<Eigen::Isometry3d>& waypoints, const Eigen::VectorXd& start) {
   restart(start);
+  for (std::size_t i = 0; i < waypoints.size(); ++i)
+    if (const std::string why = target_tolerance_problem(waypoints[i]); !why.empty())
+      throw InputError("waypoint " + std::to_string(i) + ": " + why);
   std::vector<PathPoint> out;
   out.reserve(waypoints.size());
   for (const Eigen::Isometry3d& w : waypoints) out.push_back(next(w));

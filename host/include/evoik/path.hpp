@@ -103,7 +103,8 @@ class PathSolver {
   PathSolver& operator=(PathSolver&&) noexcept;
 
   /// The waypoints in order, from `start` (SI; empty: the robot's home):
-  /// restart(start), then next() for each.
+  /// restart(start), then next() for each. Every waypoint is checked with
+  /// target_tolerance_problem before any is solved (InputError "waypoint K: ...").
   std::vector<PathPoint> solve(const std::vector<Eigen::Isometry3d>& waypoints, const Eigen::VectorXd& start = {});
   /// A new path from `start` (SI). Empty: the first waypoint is solved from
   /// the robot's home and has no step to measure (nothing is known of where
@@ -120,6 +121,11 @@ class PathSolver {
   const RobotModel& robot() const;
   const SolverOptions& options() const;
   const PathOptions& path_options() const;
+  /// Solver::target_tolerance_problem of the waypoints' solver: on a float
+  /// backend, for a robot without a reach bound, a tolerance finer than float
+  /// resolves that far out; "" otherwise. For callers that check a whole path
+  /// before solving any of it (next() throws InputError for such a waypoint).
+  std::string target_tolerance_problem(const Eigen::Isometry3d& waypoint) const;
   /// Solver::set_stop_check for both solvers: once `stop` says true, the
   /// waypoint in progress ends (Status::Stopped, its best pose; a search in
   /// progress keeps the solutions found, and the plain answer stands where it
