@@ -660,13 +660,15 @@ TEST(OpenClBackend, LanesOutsideTheChoicesAreAnInputError) {
   }
   {
     ScopedEnv env("EVOIK_OPENCL_LANES", "eight");
-    EXPECT_NE(message({}).find("EVOIK_OPENCL_LANES"), std::string::npos) << message({});
+    EXPECT_NE(message({}).find("EVOIK_OPENCL_LANES: expected 1, 2, 4, 8 or 16 problems per work-item in float, found 'eight'"),
+              std::string::npos)
+        << message({});
   }
   if (test::opencl_device()->fp64) {
     c.precision = Precision::Double;
     OpenClOptions o;
     o.lanes = 16;
-    EXPECT_NE(message(o).find("OpenClOptions::lanes: expected 1, 2, 4 or 8 problems per work-item in double"), std::string::npos)
+    EXPECT_NE(message(o).find("OpenClOptions::lanes: expected 1, 2, 4 or 8 problems per work-item in double, found 16"), std::string::npos)
         << message(o);
   }
 }
@@ -779,9 +781,15 @@ TEST(OpenClBackend, KernelDirectoryReplacesEmbeddedKernels) {
     }
   }
   {
+    // a folder that is not there is bad input (exit 2), not a missing device (exit 3)
     ScopedEnv env("EVOIK_KERNEL_DIR", (dir / "missing").string());
     OpenClBackend b;
-    EXPECT_THROW(b.configure(r, c), DeviceError);
+    try {
+      b.configure(r, c);
+      ADD_FAILURE() << "kernels from a folder that is not there";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("missing: expected a folder of .cl/.h kernel files, found none"), std::string::npos) << e.what();
+    }
   }
   fs::remove_all(dir);
 }

@@ -386,10 +386,11 @@ void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& confi
   // across work-items: its control flow is data dependent); a GPU gets one
   // problem per work-item, its own SIMD being the work-items.
   s.lanes = s.options.lanes;
-  std::string lanes_from = "OpenClOptions::lanes";
+  std::string lanes_from = "OpenClOptions::lanes", lanes_text = std::to_string(s.lanes);
   if (s.lanes == 0) {
     if (const char* env = std::getenv("EVOIK_OPENCL_LANES"); env && *env) {
       lanes_from = "EVOIK_OPENCL_LANES";
+      lanes_text = "'" + printable(env) + "'";
       char* end = nullptr;
       const long v = std::strtol(env, &end, 10);
       s.lanes = *end == '\0' && v > 0 && v <= 16 ? static_cast<int>(v) : -1;
@@ -401,7 +402,7 @@ void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& confi
   const int max_lanes = s.dbl ? 8 : 16;
   if ((s.lanes != 1 && s.lanes != 2 && s.lanes != 4 && s.lanes != 8 && s.lanes != 16) || s.lanes > max_lanes)
     throw InputError(lanes_from + ": expected " + (s.dbl ? "1, 2, 4 or 8" : "1, 2, 4, 8 or 16") + " problems per work-item in " +
-                     (s.dbl ? "double" : "float"));
+                     (s.dbl ? "double" : "float") + ", found " + lanes_text);
   opt << " -DEVK_W=" << s.lanes;
   // development: options appended as given (e.g. NVIDIA's -cl-nv-verbose,
   // which puts ptxas's register and spill counts in the build log, or

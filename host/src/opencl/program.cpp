@@ -137,14 +137,15 @@ std::map<std::string, std::string> kernel_files() {
   const char* dir = std::getenv("EVOIK_KERNEL_DIR");
   if (dir && *dir) {
     std::error_code ec;
+    // a development setting the user gave: bad input (exit 2), as a bad EVOIK_OPENCL_LANES is, not a missing device
     if (!fs::is_directory(dir, ec))
-      throw DeviceError(std::string("EVOIK_KERNEL_DIR=") + dir + ": expected a folder of .cl/.h kernel files, found none");
+      throw InputError(std::string("EVOIK_KERNEL_DIR=") + printable(dir) + ": expected a folder of .cl/.h kernel files, found none");
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
       const std::string ext = entry.path().extension().string();
       if (!entry.is_regular_file() || (ext != ".cl" && ext != ".h")) continue;
       std::string text;
       if (!read_file(entry.path(), text))
-        throw DeviceError("EVOIK_KERNEL_DIR: cannot read " + entry.path().string());
+        throw InputError("EVOIK_KERNEL_DIR: cannot read " + printable(entry.path().string()));
       files[entry.path().filename().string()] = text;
     }
   }
