@@ -685,10 +685,49 @@ class Arguments(argparse.ArgumentParser):
         sys.exit(2)
 
 
+def own_descriptor(path):
+    """The descriptor that an alias of one names, as evoik's own outputs take them: /dev/stdin, /dev/stdout,
+    /dev/stderr, /dev/fd/N, /proc/self/fd/N (also /proc/thread-self/fd/N, and /proc/PID/fd/N or
+    /proc/PID/task/TID/fd/N with this process's PID) give N; -1 for any other path. Such a path names whatever
+    the descriptor is (a terminal, a pipe, or the file the shell redirected into, `>> x.yaml` appending)."""
+    parts = os.path.normpath(os.path.abspath(path)).split("/")[1:]
+
+    def number(s):
+        return int(s) if s.isascii() and s.isdigit() and len(s) <= 9 else -1
+
+    def fd_at(i):  # "fd", N as the last two parts from i
+        return number(parts[i + 1]) if len(parts) == i + 2 and parts[i] == "fd" else -1
+
+    if len(parts) == 2 and parts[0] == "dev" and parts[1] in ("stdin", "stdout", "stderr"):
+        return ("stdin", "stdout", "stderr").index(parts[1])
+    if len(parts) >= 2 and parts[0] == "dev":
+        return fd_at(1)
+    if len(parts) < 3 or parts[0] != "proc" or not (parts[1] in ("self", "thread-self") or number(parts[1]) == os.getpid()):
+        return -1
+    if len(parts) == 6 and parts[2] == "task" and number(parts[3]) >= 0:
+        return fd_at(4)
+    return fd_at(2)
+
+
 def write_file(path, text):
-    """text into path. A regular file (new, or replaced: it keeps its permissions; a symbolic link keeps
-    pointing at it) through a temporary file beside it, renamed into place, so that no partial file is left;
-    anything else (a FIFO, /dev/stdout) is written in place, as evoik's own outputs are."""
+    """text into path. A descriptor's alias (/dev/stdout, /dev/fd/N; also at a symbolic link's end) is written
+    through the descriptor, in place; a regular file (new, or replaced: it keeps its permissions; a symbolic
+    link keeps pointing at it) through a temporary file beside it, renamed into place, so that no partial file
+    is left; anything else (a FIFO, /dev/null) is written in place, as evoik's own outputs are."""
+    link, fd = path, own_descriptor(path)
+    for _ in range(40):
+        if fd >= 0 or not os.path.islink(link):
+            break
+        link = os.path.join(os.path.dirname(link), os.readlink(link))  # (an absolute link replaces the folder)
+        fd = own_descriptor(link)
+    if fd >= 0:
+        import fcntl
+        if fcntl.fcntl(fd, fcntl.F_GETFL) & os.O_ACCMODE == os.O_RDONLY:  # (a closed descriptor: OSError EBADF)
+            raise OSError(errno.EBADF, "a descriptor open for reading only")
+        data = text.encode("utf-8")
+        while data:
+            data = data[os.write(fd, data):]
+        return
     target = os.path.realpath(path)
     try:
         st = os.stat(target)
@@ -772,7 +811,8 @@ def main(argv=None):
             return 0
         write_file(args.out, text)
     except BrokenPipeError:
-        sys.stderr.write("urdf_to_evoik: standard output: expected an open pipe, found it closed\n")
+        where = "standard output" if args.out == "-" else printable(args.out)
+        sys.stderr.write(f"urdf_to_evoik: {where}: expected an open pipe, found it closed\n")
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # so that Python's own flush at exit is quiet
         return 2
     except OSError as e:

@@ -440,6 +440,30 @@ class BadInput(unittest.TestCase):
                     self.assertIn("name: \"b\"", f.read())
                 self.assertEqual(proc.wait(), 0, proc.stderr.read())
             self.assertTrue(stat.S_ISFIFO(os.stat(fifo).st_mode))
+            # a descriptor's name is written through the descriptor, as evoik's outputs are: /dev/stdout into a
+            # pipe (it named the pipe's /proc entry and failed), >> appends (it replaced the file), /dev/fd/N of
+            # a process substitution, and a link to /dev/stdout
+            r = subprocess.run([sys.executable, TOOL, path, "--out", "/dev/stdout"], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn('name: "b"', r.stdout)
+            kept = os.path.join(d, "kept.yaml")
+            with open(kept, "w") as f:
+                f.write("# before\n")
+            r = subprocess.run(f"{sys.executable} {TOOL} {path} --out /dev/stdout >> {kept}", shell=True, capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(kept) as f:
+                appended = f.read()
+            self.assertTrue(appended.startswith("# before\n") and 'name: "b"' in appended, appended)
+            r = subprocess.run(["bash", "-c", f"{sys.executable} {TOOL} {path} --out >(wc -c > {d}/count); wait; sleep 0.2; cat {d}/count"],
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            os.symlink("/dev/stdout", os.path.join(d, "to_stdout"))
+            r2 = subprocess.run([sys.executable, TOOL, path, "--out", os.path.join(d, "to_stdout")], capture_output=True, text=True)
+            self.assertEqual((r2.returncode, int(r.stdout.split()[-1])), (0, len(r2.stdout.encode())), (r.stderr, r2.stderr))
+            # a descriptor open for reading only, or closed: one line, exit 2
+            r = subprocess.run(f"{sys.executable} {TOOL} {path} --out /dev/fd/5 5<{path}", shell=True, capture_output=True, text=True)
+            self.assertEqual((r.returncode, r.stderr.count("\n")), (2, 1), r.stderr)
+            self.assertIn("/dev/fd/5: expected a writable file, found a descriptor open for reading only", r.stderr)
             # standard output closed (not a pipe: no file at all): one line, exit 2
             r = subprocess.run(f"{sys.executable} {TOOL} {path} >&-", shell=True, capture_output=True, text=True)
             self.assertEqual((r.returncode, r.stderr.count("\n")), (2, 1), r.stderr)
