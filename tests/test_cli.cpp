@@ -53,6 +53,23 @@ json parse_json(const CliRun& r) {
 
 Eigen::Vector3d vec3(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
 
+// Without a subcommand the message says which there are and what was found
+// instead (CLI11's was "A subcommand is required", for a mistyped one too).
+TEST(Cli, AMissingOrUnknownSubcommandNamesTheSubcommands) {
+  const std::string names = "(robots, fk, solve, devices, batch, reach, path or serve; evoik --help says what each does)";
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{}, "evoik: expected a subcommand " + names + ", found none\n"},
+      {{"slove", "--robot", "puma560"}, "evoik: expected a subcommand " + names + ", found 'slove'\n"},
+      {{"--robot", "puma560"}, "evoik: expected a subcommand " + names + ", found '--robot', an option evoik does not take\n"},
+  };
+  for (const auto& [args, says] : cases) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_EQ(r.err, says) << r;
+    EXPECT_EQ(r.out, "") << r;
+  }
+}
+
 // ---------------------------------------------------------------------------
 // robots
 

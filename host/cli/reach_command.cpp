@@ -60,7 +60,8 @@ class ReachCommand : public Command {
     flags_.max_generations = kReachMaxGenerations;
     flags_.add_to(sub_);
     // one answer per target: the several-solutions flags never apply (refused where given) and are not offered
-    hide_options(sub_, {"--solutions", "--solution-generations", "--solution-separation", "--order", "--nearest"});
+    // (nor --time-limit-ms: the limit is per solve call, and a chunk is one)
+    hide_options(sub_, {"--solutions", "--solution-generations", "--solution-separation", "--order", "--nearest", "--time-limit-ms"});
   }
 
   int run() override {
