@@ -481,6 +481,64 @@ joints:
   }
 }
 
+// A limited joint that spans more than a turn (the UR5's +-360 deg): of the
+// answer's values a whole turn apart within the limits, the one nearest the
+// start (157 of 200 UR5 answers from home had a joint beyond +-180 deg where
+// its value a turn the other way lay nearer; a walk-through); the same pose,
+// measured again. Several solutions too, which are distinct modulo a turn.
+TEST(Solver, AJointOfMoreThanATurnTakesTheTurnNearestTheStart) {
+  const RobotModel r = load_catalog_robot("ur5");
+  std::mt19937_64 rng(8);
+  std::vector<ProblemSetup> problems;
+  for (std::uint32_t i = 0; i < 120; ++i) {
+    ProblemSetup p;
+    p.id = i;
+    p.target = tool_pose(r, test::random_joints(r, rng));
+    p.start = i % 2 ? test::random_joints(r, rng) : r.home();
+    problems.push_back(p);
+  }
+  SolverOptions o;
+  {  // (the host loop's, so on OpenCL too)
+    Solver solver(r, o, make_threads_backend(2));
+    const bool opencl = false;
+    const std::vector<Result> results = solver.solve_batch(problems);
+    for (size_t i = 0; i < problems.size(); ++i) {
+      const Result& res = results[i];
+      ASSERT_TRUE(solved(r, res, problems[i].target, o)) << (opencl ? "opencl" : "threads") << " target " << i;
+      for (int j = 0; j < r.dof(); ++j) {
+        const Joint& jt = r.joint(j);
+        for (double other : {res.joints[j] - 2 * M_PI, res.joints[j] + 2 * M_PI})
+          if (other >= jt.min && other <= jt.max)
+            EXPECT_LE(std::abs(res.joints[j] - problems[i].start[j]), std::abs(other - problems[i].start[j]))
+                << (opencl ? "opencl" : "threads") << " target " << i << " joint " << j + 1 << ": " << res.joints[j] << " rad, start "
+                << problems[i].start[j] << " rad, where " << other << " rad is nearer";
+      }
+      EXPECT_EQ(res.solutions.front().joints, res.joints);
+    }
+  }
+  // several solutions: each nearest the start, and no two the same modulo a turn
+  o.solutions = 4;
+  Solver several(r, o, make_threads_backend(2));
+  const std::vector<ProblemSetup> some(problems.begin(), problems.begin() + 20);
+  const std::vector<Result> all = several.solve_batch(some);
+  int listed = 0;
+  for (size_t i = 0; i < some.size(); ++i)
+    for (size_t k = 0; k < all[i].solutions.size(); ++k) {
+      const Solution& x = all[i].solutions[k];
+      ++listed;
+      for (int j = 0; j < r.dof(); ++j)
+        for (double other : {x.joints[j] - 2 * M_PI, x.joints[j] + 2 * M_PI})
+          if (other >= r.joint(j).min && other <= r.joint(j).max)
+            EXPECT_LE(std::abs(x.joints[j] - some[i].start[j]), std::abs(other - some[i].start[j])) << "target " << i << " solution " << k;
+      for (size_t m = 0; m < k; ++m) {
+        Eigen::ArrayXd d = (x.joints - all[i].solutions[m].joints).array() * 180 / M_PI;
+        for (int j = 0; j < r.dof(); ++j) d[j] = std::remainder(d[j], 360.0);
+        EXPECT_GE(d.abs().maxCoeff(), o.solution_separation) << "target " << i << ": solutions " << m << " and " << k << " a turn apart";
+      }
+    }
+  EXPECT_GT(listed, 40);
+}
+
 TEST(Solver, TightToleranceOfTracIk) {
   const RobotModel r = load_catalog_robot("pa10-7c");
   SolverOptions o;
@@ -1103,8 +1161,8 @@ TEST(Solver, SolutionsByManipulabilityAndIsotropy) {
     reordered += x.joints != y.joints;
   }
   EXPECT_GT(reordered, 0) << "the first found is not always the most manipulable";
-  // ties: the Scara's measure depends on |sin q2| alone, the same for both elbows and for q4 a turn
-  // apart, so every solution ties and the order found stays (rounding once ranked them)
+  // ties: the Scara's measure depends on |sin q2| alone, the same for both elbows, so every solution ties
+  // and the order found stays (rounding once ranked them); q4 a turn apart is no other solution
   const RobotModel scara = load_catalog_robot("scara");
   SolverOptions sf;
   sf.solutions = 8;
@@ -1114,7 +1172,7 @@ TEST(Solver, SolutionsByManipulabilityAndIsotropy) {
   const Eigen::Isometry3d st =
       tool_pose(scara, (Eigen::VectorXd(4) << 30 * M_PI / 180, 40 * M_PI / 180, -0.05, 20 * M_PI / 180).finished());
   const Result f = fs.solve(st), g = ms.solve(st);
-  ASSERT_GE(f.solutions.size(), 3u);
+  ASSERT_EQ(f.solutions.size(), 2u);
   ASSERT_EQ(f.solutions.size(), g.solutions.size());
   for (size_t k = 0; k < f.solutions.size(); ++k) EXPECT_EQ(f.solutions[k].joints, g.solutions[k].joints) << k;
   EXPECT_EQ(to_string(SolutionOrder::Isotropy), "isotropy");

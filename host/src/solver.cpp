@@ -186,9 +186,14 @@ Eigen::VectorXd joint_difference(const RobotModel& robot, const Eigen::VectorXd&
   return d;
 }
 
-/// Whether two solutions are the same configuration (SolverOptions::solution_separation).
+/// Whether two solutions are the same configuration (SolverOptions::solution_separation):
+/// revolute joints modulo a turn, limited ones too (the answers take the turn
+/// nearest the start, nearest_turns_to_start: two a turn apart would be one).
 bool same_solution(const RobotModel& robot, const Eigen::VectorXd& a, const Eigen::VectorXd& b, double separation) {
-  return joint_difference(robot, a, b).lpNorm<Eigen::Infinity>() < separation;
+  Eigen::VectorXd d = joint_difference(robot, a, b);
+  for (int j = 0; j < robot.dof(); ++j)
+    if (robot.joint(j).type == JointType::Revolute) d[j] = std::remainder(d[j], 360.0);
+  return d.lpNorm<Eigen::Infinity>() < separation;
 }
 
 }  // namespace
@@ -230,6 +235,7 @@ struct Solver::Impl {
   // there) and evoik's ladder (the same every generation)
   Eigen::Isometry3d home_pose;
   std::vector<ChildParams> ladder;
+  bool wide_limits = false;    // a limited revolute joint spans more than a turn (nearest_turns_to_start)
   std::function<bool()> stop;  // Solver::set_stop_check
 
   bool stop_asked() const { return stop && stop(); }
@@ -243,7 +249,10 @@ struct Solver::Impl {
 
   Impl(RobotModel r, SolverOptions o, std::unique_ptr<Backend> b)
       : robot(std::move(r)), options(o), backend(std::move(b)), home_pose(tool_pose(robot, robot.home())),
-        ladder(schedule(options, 0, robot.dof())) {}
+        ladder(schedule(options, 0, robot.dof())) {
+    for (int j = 0; j < robot.dof(); ++j)
+      wide_limits |= robot.joint(j).type == JointType::Revolute && robot.joint(j).limited && robot.joint(j).max - robot.joint(j).min > 2.0 * M_PI;
+  }
 
   using Clock = std::chrono::steady_clock;
   static double seconds_since(Clock::time_point& t) {
@@ -568,10 +577,48 @@ struct Solver::Impl {
       }
     }
     if (single) measure(results, input);
-    for (size_t i = 0; i < count; ++i)
-      if (results[i].converged()) answer_from_solutions(results[i], problems[i].start);
+    const auto finish = [&](int begin, int end) {
+      for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
+        if (!results[i].converged()) continue;
+        if (results[i].generations > 0)
+          for (Solution& x : results[i].solutions) nearest_turns_to_start(x, problems[i].start, input[i].target);
+        answer_from_solutions(results[i], problems[i].start);
+      }
+    };
+    if (count >= static_cast<size_t>(kParallelHostLoop) && wide_limits) backend->host_parallel_for(static_cast<int>(count), finish);
+    else finish(0, static_cast<int>(count));
     profile.select_s += seconds_since(mark);
     return results;
+  }
+
+  /// A solution's limited revolute joints whose range spans more than a turn
+  /// (the UR5's +-360 deg) each take, of their values a whole turn apart within
+  /// the limits (the same pose), the one nearest the start. An island that
+  /// started at random joints reaches, say, 289.8 deg where -70.2 deg lies
+  /// nearer home: a controller would turn the joint round for nothing. The
+  /// joints moved are measured again with the reference FK, and taken only
+  /// within the tolerances (a turn added to a value is rounded). Continuous
+  /// joints stay in (-pi, pi] (normalized); a path unwinds them itself.
+  void nearest_turns_to_start(Solution& x, const Eigen::VectorXd& start, const Eigen::Isometry3d& target) const {
+    if (!wide_limits) return;
+    const double turn = 2.0 * M_PI;
+    Eigen::VectorXd q = x.joints;
+    for (int j = 0; j < robot.dof(); ++j) {
+      const Joint& jt = robot.joint(j);
+      if (jt.type != JointType::Revolute || !jt.limited || jt.max - jt.min <= turn) continue;
+      double best = q[j];
+      for (double k = std::floor((jt.min - q[j]) / turn); q[j] + k * turn <= jt.max; ++k) {
+        const double c = q[j] + k * turn;
+        if (c >= jt.min && std::abs(c - start[j]) < std::abs(best - start[j])) best = c;
+      }
+      q[j] = best;
+    }
+    if (q == x.joints) return;
+    const auto [mm, deg] = pose_errors(tool_pose(robot, q), target, options.orientation);
+    if (!(mm <= options.tolerance_position_mm && deg <= options.tolerance_orientation_deg)) return;
+    x.joints = q;
+    x.position_error_mm = mm;
+    x.orientation_error_deg = deg;
   }
 
   /// A converged result's answer: its first solution, after ordering them as
