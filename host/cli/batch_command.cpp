@@ -242,28 +242,10 @@ class BatchCommand : public Command {
   /// Parses one data row into `p`; on error appends IN:LINE: expected ..., found ... to `messages` and returns false.
   bool parse_row(const RobotModel& robot, const std::string& line, std::uint64_t line_number,
                  const Eigen::VectorXd& default_start, ProblemSetup& p, std::string& messages) const {
-    const int n = robot.dof();
-    const auto fail = [&](const std::string& what) {
-      messages += in_ + ":" + std::to_string(line_number) + ": " + what + "\n";
-      return false;
-    };
-    const std::vector<std::string> fields = split_fields(line);
-    const size_t count = fields.size(), k = columns_.count();
-    if (count != k && count != k + static_cast<size_t>(n))
-      return fail("expected " + std::to_string(k) + " values (" + columns_.list() + ") or " + std::to_string(k + n) + " (" +
-                  columns_.list() + ",q1..q" + std::to_string(n) + "), found " + std::to_string(count));
-    std::vector<double> v;
-    if (const std::string why = row_numbers(fields, v, columns_); !why.empty()) return fail(why);
-    if (const std::string why = row_pose(robot, v, p.target, columns_); !why.empty()) return fail(why);
-    if (row_solver_)
-      if (const std::string why = row_solver_->target_tolerance_problem(p.target); !why.empty()) return fail(flag_message(why));
-    if (count == k) {
-      p.start = default_start;
-      return true;
-    }
-    const std::vector<double> declared(v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-    if (const std::string why = joints_from_values(robot, declared, flags_.ignore_limits, p.start); !why.empty()) return fail(why);
-    return true;
+    const std::string why = batch_row(robot, columns_, line, default_start, flags_.ignore_limits, row_solver_, p);
+    if (why.empty()) return true;
+    messages += in_ + ":" + std::to_string(line_number) + ": " + why + "\n";
+    return false;
   }
 
   void report(std::streamoff pos, std::uintmax_t file_size, bool more) const {
@@ -296,6 +278,27 @@ class BatchCommand : public Command {
 };
 
 }  // namespace
+
+std::string batch_row(const RobotModel& robot, const PoseColumns& columns, const std::string& line, const Eigen::VectorXd& default_start,
+                      bool ignore_limits, const Solver* solver, ProblemSetup& p) {
+  const int n = robot.dof();
+  const std::vector<std::string> fields = split_fields(line);
+  const size_t count = fields.size(), k = columns.count();
+  if (count != k && count != k + static_cast<size_t>(n))
+    return "expected " + std::to_string(k) + " values (" + columns.list() + ") or " + std::to_string(k + n) + " (" + columns.list() +
+           ",q1..q" + std::to_string(n) + "), found " + std::to_string(count);
+  std::vector<double> v;
+  if (std::string why = row_numbers(fields, v, columns); !why.empty()) return why;
+  if (std::string why = row_pose(robot, v, p.target, columns); !why.empty()) return why;
+  if (solver)
+    if (std::string why = solver->target_tolerance_problem(p.target); !why.empty()) return flag_message(why);
+  if (count == k) {
+    p.start = default_start;
+    return {};
+  }
+  const std::vector<double> declared(v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return joints_from_values(robot, declared, ignore_limits, p.start);
+}
 
 std::unique_ptr<Command> make_batch_command(CLI::App& app) { return std::make_unique<BatchCommand>(app); }
 

@@ -93,6 +93,12 @@ std::ifstream open_targets(const std::string& path, const std::vector<std::size_
   if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": expected a CSV file, found a folder");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot be read: " + std::strerror(errno));
+  read_targets_header(in, path, columns, expected, pose, header_fields);
+  return in;
+}
+
+void read_targets_header(std::istream& in, const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
+                         const PoseColumns* pose, std::vector<std::string>* header_fields) {
   std::string header;
   bool too_long = false;
   if (!read_line(in, header, too_long, false)) throw InputError(path + ": expected a header line, found an empty file");
@@ -109,7 +115,6 @@ std::ifstream open_targets(const std::string& path, const std::vector<std::size_
     throw InputError(at + std::to_string(fields.size()) + " in " + quote_value(header) + written_for);
   if (all_numbers(fields)) throw InputError(at + "a row of numbers (the first line is the header)");
   if (header_fields) *header_fields = fields;
-  return in;
 }
 
 Rotation rotation_from_string(const std::string& s) {

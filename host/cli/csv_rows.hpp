@@ -63,6 +63,10 @@ struct PoseColumns {
 /// `header`, where given, receives the header's fields.
 std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
                            const PoseColumns* pose = nullptr, std::vector<std::string>* header = nullptr);
+/// open_targets on an open stream (`path` for its messages): reads and checks
+/// the header line, leaving `in` at the first data row.
+void read_targets_header(std::istream& in, const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
+                         const PoseColumns* pose = nullptr, std::vector<std::string>* header = nullptr);
 /// Whether a header's first fields are a pose's columns, as some --rotation
 /// names them (case aside): into *rotation where they are.
 bool names_pose_columns(const std::vector<std::string>& header, Rotation* rotation = nullptr);

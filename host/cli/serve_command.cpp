@@ -30,7 +30,7 @@
 #include <iostream>
 #include <set>
 
-#include "cli_common.hpp"
+#include "serve_command.hpp"
 #include "csv_rows.hpp"
 #include "evoik/errors.hpp"
 #include "evoik/robot_file.hpp"
@@ -58,6 +58,33 @@ std::string numbers_problem(const json& v, std::size_t n, std::vector<double>& o
     out.push_back(v[i].get<double>());
   }
   return {};
+}
+
+/// A target object {"position":[x,y,z], one of "zyx", "quaternion_xyzw",
+/// "quaternion_wxyz"} (robot units) into T; what is wrong with it, else empty.
+std::string parse_target(const RobotModel& robot, const SolverOptions& options, const json& t, Eigen::Isometry3d& T) {
+  if (!t.is_object()) return "expected an object {\"position\":[x,y,z],\"zyx\":[a,b,c]}, found " + a_json_type(t);
+  static const std::set<std::string> rotations = {"zyx", "quaternion_xyzw", "quaternion_wxyz"};
+  std::string rotation;
+  for (const auto& [key, value] : t.items()) {
+    if (key == "position") continue;
+    if (!rotations.count(key))
+      return "expected the keys position and one of zyx, quaternion_xyzw, quaternion_wxyz, found " + quote_value(key);
+    if (!rotation.empty()) return "expected one rotation, found " + rotation + " and " + key;
+    rotation = key;
+  }
+  if (!t.contains("position")) return "expected a position, found none";
+  std::vector<double> v, r;
+  if (const std::string why = numbers_problem(t["position"], 3, v); !why.empty()) return "position" + why_sep(why) + why;
+  PoseColumns columns;
+  if (rotation.empty()) {  // position only: the rotation is not used
+    if (options.orientation != Orientation::None) return "expected a rotation (zyx, quaternion_xyzw or quaternion_wxyz), found none";
+  } else {
+    columns.rotation = rotation == "zyx" ? Rotation::Zyx : rotation == "quaternion_xyzw" ? Rotation::QuatXyzw : Rotation::QuatWxyz;
+    if (const std::string why = numbers_problem(t[rotation], rotation == "zyx" ? 3 : 4, r); !why.empty()) return rotation + why_sep(why) + why;
+    v.insert(v.end(), r.begin(), r.end());
+  }
+  return pose_from_values(robot, v, T, columns);
 }
 
 class ServeCommand : public Command {
@@ -109,7 +136,7 @@ class ServeCommand : public Command {
         continue;
       }
       if (trim(line).empty()) continue;
-      if (!say(answer(robot, solver, options, default_start, line, at))) return closed(answered);
+      if (!say(serve_answer(robot, solver, options, flags_.ignore_limits, default_start, line, at))) return closed(answered);
       ++answered;
     }
     if (std::cin.bad()) throw InputError("stdin: read failed after line " + std::to_string(number));
@@ -130,79 +157,51 @@ class ServeCommand : public Command {
     return 2;
   }
 
-  /// The answer to one request line (or the error, with the request's id where it has one).
-  json answer(const RobotModel& robot, Solver& solver, const SolverOptions& options, const Eigen::VectorXd& default_start,
-              const std::string& line, const std::string& at) const {
-    json request;
-    const std::string bad = parse_json_object(line, request);
-    json out = json::object();
-    if (request.is_object() && request.contains("id")) out["id"] = request["id"];
-    if (!bad.empty()) {
-      out["error"] = at + bad;
-      return out;
-    }
-    const auto fail = [&](const std::string& what) {
-      out["error"] = at + what;
-      return out;
-    };
-    for (const auto& [key, value] : request.items())
-      if (key != "id" && key != "target" && key != "start")
-        return fail("expected the keys id, target and start, found " + quote_value(key));
-    if (!request.contains("target")) return fail("expected a target, found none");
-    Eigen::Isometry3d target;
-    if (const std::string why = parse_target(robot, options, request["target"], target); !why.empty()) return fail("target: " + why);
-    Eigen::VectorXd start = default_start;
-    if (request.contains("start")) {
-      std::vector<double> v;
-      if (const std::string why = numbers_problem(request["start"], static_cast<std::size_t>(robot.dof()), v); !why.empty())
-        return fail("start" + why_sep(why) + why);
-      if (const std::string why = joints_from_values(robot, v, flags_.ignore_limits, start); !why.empty()) return fail("start: " + why);
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    Result res;
-    try {
-      res = solver.solve(target, start);  // problem id 0, as evoik solve
-    } catch (const InputError& e) {  // what the solver refuses for this request alone (a float backend's tolerance this far out)
-      return fail(flag_message(e.what()));
-    }
-    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-    out.update(result_json(robot, res, options.solutions > 1));
-    out["time_us"] = us;
-    return out;
-  }
-
-  /// A target object {"position":[x,y,z], one of "zyx", "quaternion_xyzw",
-  /// "quaternion_wxyz"} (robot units) into T; what is wrong with it, else empty.
-  static std::string parse_target(const RobotModel& robot, const SolverOptions& options, const json& t, Eigen::Isometry3d& T) {
-    if (!t.is_object()) return "expected an object {\"position\":[x,y,z],\"zyx\":[a,b,c]}, found " + a_json_type(t);
-    static const std::set<std::string> rotations = {"zyx", "quaternion_xyzw", "quaternion_wxyz"};
-    std::string rotation;
-    for (const auto& [key, value] : t.items()) {
-      if (key == "position") continue;
-      if (!rotations.count(key))
-        return "expected the keys position and one of zyx, quaternion_xyzw, quaternion_wxyz, found " + quote_value(key);
-      if (!rotation.empty()) return "expected one rotation, found " + rotation + " and " + key;
-      rotation = key;
-    }
-    if (!t.contains("position")) return "expected a position, found none";
-    std::vector<double> v, r;
-    if (const std::string why = numbers_problem(t["position"], 3, v); !why.empty()) return "position" + why_sep(why) + why;
-    PoseColumns columns;
-    if (rotation.empty()) {  // position only: the rotation is not used
-      if (options.orientation != Orientation::None) return "expected a rotation (zyx, quaternion_xyzw or quaternion_wxyz), found none";
-    } else {
-      columns.rotation = rotation == "zyx" ? Rotation::Zyx : rotation == "quaternion_xyzw" ? Rotation::QuatXyzw : Rotation::QuatWxyz;
-      if (const std::string why = numbers_problem(t[rotation], rotation == "zyx" ? 3 : 4, r); !why.empty()) return rotation + why_sep(why) + why;
-      v.insert(v.end(), r.begin(), r.end());
-    }
-    return pose_from_values(robot, v, T, columns);
-  }
-
   std::string robot_, start_;
   SolverFlags flags_;
 };
 
 }  // namespace
+
+json serve_answer(const RobotModel& robot, Solver& solver, const SolverOptions& options, bool ignore_limits,
+                  const Eigen::VectorXd& default_start, const std::string& line, const std::string& at) {
+  json request;
+  const std::string bad = parse_json_object(line, request);
+  json out = json::object();
+  if (request.is_object() && request.contains("id")) out["id"] = request["id"];
+  if (!bad.empty()) {
+    out["error"] = at + bad;
+    return out;
+  }
+  const auto fail = [&](const std::string& what) {
+    out["error"] = at + what;
+    return out;
+  };
+  for (const auto& [key, value] : request.items())
+    if (key != "id" && key != "target" && key != "start")
+      return fail("expected the keys id, target and start, found " + quote_value(key));
+  if (!request.contains("target")) return fail("expected a target, found none");
+  Eigen::Isometry3d target;
+  if (const std::string why = parse_target(robot, options, request["target"], target); !why.empty()) return fail("target: " + why);
+  Eigen::VectorXd start = default_start;
+  if (request.contains("start")) {
+    std::vector<double> v;
+    if (const std::string why = numbers_problem(request["start"], static_cast<std::size_t>(robot.dof()), v); !why.empty())
+      return fail("start" + why_sep(why) + why);
+    if (const std::string why = joints_from_values(robot, v, ignore_limits, start); !why.empty()) return fail("start: " + why);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  Result res;
+  try {
+    res = solver.solve(target, start);  // problem id 0, as evoik solve
+  } catch (const InputError& e) {  // what the solver refuses for this request alone (a float backend's tolerance this far out)
+    return fail(flag_message(e.what()));
+  }
+  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  out.update(result_json(robot, res, options.solutions > 1));
+  out["time_us"] = us;
+  return out;
+}
 
 std::unique_ptr<Command> make_serve_command(CLI::App& app) { return std::make_unique<ServeCommand>(app); }
 
