@@ -105,7 +105,12 @@ EVK_PACK_FN Pack evk_pow2_rsqrt(Pack x) {
 /// kern::d's evk_sincos in every lane (the same reduction and polynomials).
 EVK_PACK_FN void evk_sincos(Pack x, Pack* s, Pack* c) {
   if (any(!(fabs(x) < 1e5))) {  // huge or not finite in some lane: the scalar function per lane
-    for (int i = 0; i < kLanes; ++i) kern::evk_sincos(x.v[i], &s->v[i], &c->v[i]);
+    for (int i = 0; i < kLanes; ++i) {
+      double si, ci;  // (Clang takes no address of a vector's element)
+      kern::evk_sincos(x.v[i], &si, &ci);
+      s->v[i] = si;
+      c->v[i] = ci;
+    }
     return;
   }
   const vd magic = vd{} + 6755399441055744.0;
