@@ -149,6 +149,21 @@ TEST(CliRobots, PrintsARobotFileAndRejectsABadOne) {
   EXPECT_NE(r.err.find(bad + ":7: expected a key in joint 2 (one of: a, alpha, d, max, min, theta, type), found 'alpah'"), std::string::npos) << r;
 }
 
+// A value a hair past a bound in degrees (57295779.513082325 deg is 1000000.0000000001 rad) is refused on its
+// line, saying the bound to the digits that tell (it was "FILE:1: robot 'edge': expected |joint 1 alpha| <= 1e+06
+// rad, found 1e+06", from the model).
+TEST(CliRobots, AnAngleAHairPastTheBoundNamesItsLine) {
+  const std::string bad = kSourceDir + "/tests/data/bad_angle_past_bound.yaml";
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"robots", bad}, {"solve", "--robot", bad, "--target", "0,0,0,0,0,0"}}) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_EQ(r.out, "") << r;
+    EXPECT_TRUE(one_line(r.err)) << r;
+    EXPECT_EQ(r.err, "evoik: " + bad + ":6: expected |joint 1 alpha| <= 1e+06 rad (57295779.51308232 deg), found 57295779.513082325\n") << r;
+  }
+}
+
 TEST(CliRobots, JsonWritesNoNegativeZero) {
   const test::TempDir dir("neg0");
   const std::string file = (dir / "z.yaml").string();

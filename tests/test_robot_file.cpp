@@ -199,6 +199,16 @@ std::vector<BadFile> bad_files() {
       {"HomeTooLarge", edit("home: [0, 0, 10]", "home: [0, 0, 1e300]"), 10, {"expected |home[2]| <= 1e+06 m (1e+09 mm), found 1e+300"}},
       {"ToolXyzTooLarge", edit("xyz: [0, 0, 10]", "xyz: [0, -1e10, 10]"), 11, {"expected |tool xyz[1]| <= 1e+06 m (1e+09 mm), found -1e+10"}},
       {"ToolZyxTooLarge", edit("zyx: [0, 0, 0]", "zyx: [0, 0, 1e20]"), 11, {"expected |tool zyx[2]| <= 1e+06 rad (5.72958e+07 deg), found 1e+20"}},
+      // a hair past the bound: 57295779.513082325 deg, the double nearest 1e6 rad in degrees, is 1000000.0000000001 rad
+      // (it was refused as past 1e6 rad by the model, on line 1, "found 1e+06"); the bound is shown to the digits that tell
+      {"AlphaJustPastTheBound", edit("alpha: -90", "alpha: -57295779.513082325"), 7,
+       {"expected |joint 1 alpha| <= 1e+06 rad (57295779.51308232 deg), found -57295779.513082325"}},
+      {"RevoluteLimitJustPastTheBound", edit("min: -225, max: 45", "min: -57295779.513082325, max: 45"), 8,
+       {"expected |joint 2 min| <= 1e+06 rad (57295779.51308232 deg), found -57295779.513082325"}},
+      {"HomeJustPastTheBound", edit("home: [0, 0, 10]", "home: [57295779.513082325, 0, 10]"), 10,
+       {"expected |home[0]| <= 1e+06 rad (57295779.51308232 deg), found 57295779.513082325"}},
+      {"PrismaticThetaJustPastTheBound", edit("d: 10, theta: 0", "d: 10, theta: 57295779.51308233"), 9,
+       {"expected |joint 3 theta| <= 1e+06 rad (57295779.51308232 deg), found 57295779.51308233"}},
       // limits and home
       {"MinAboveMax", edit("min: 0, max: 300", "min: 300, max: 0"), 9, {"expected joint 3 min < max, found min 300 >= max 0"}},
       {"MinEqualsMax", edit("min: -160, max: 160", "min: 5, max: 5"), 7, {"expected joint 1 min < max, found min 5 >= max 5"}},
@@ -312,6 +322,21 @@ TEST(RobotFile, MagnitudesUpToTheBoundAreAllowed) {
       "big-m");
   EXPECT_EQ(m.joint(0).d, -1e6);
   EXPECT_TRUE(std::isfinite(m.reach_bound()));
+}
+
+TEST(RobotFile, AnglesToTheLastDoubleWithinTheBoundAreAllowed) {
+  // 57295779.51308232 deg is the largest double whose value in radians (times pi / 180) is within 1e6 rad
+  const RobotModel r = parse_robot_yaml(
+      "name: big\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n"
+      "  - {type: revolute, a: 0, alpha: 57295779.51308232, d: 0, theta: -57295779.51308232}\n"
+      "  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0, min: -57295779.51308232, max: 57295779.51308232}\n"
+      "  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n"
+      "home: [0, 57295779.51308232, -57295779.51308232]\ntool: {zyx: [57295779.51308232, 0, 0]}\n",
+      "big-deg");
+  EXPECT_LE(r.joint(0).alpha, kMaxAngle);
+  EXPECT_GT(std::nextafter(57295779.51308232, HUGE_VAL) * (M_PI / 180), kMaxAngle) << "not the last double within the bound";
+  EXPECT_EQ(r.joint(1).max, r.home()[1]);
+  EXPECT_TRUE(r.within_limits(r.home()));
 }
 
 TEST(RobotFile, JointsWithoutLimitsAreContinuousAndHomeDefaultsToZero) {

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <set>
 #include <sstream>
@@ -49,9 +50,38 @@ std::string shortest(double v) {
 
 /// A length or an angle in the file's declared unit.
 struct Quantity {
+  Quantity(double max_si, const char* si_unit, double si_per_unit, const std::string& unit)
+      : si_per_unit(si_per_unit), max_si(max_si), si_unit(si_unit), unit(si_per_unit == 1.0 ? "" : unit) {
+    // The largest magnitude whose value in SI (times si_per_unit, as the file's values are converted) is
+    // within max_si, so that what passes here passes RobotModel's check of the SI value: max_si /
+    // si_per_unit is not that (1e6 rad / (pi / 180) is 57295779.513082325 deg, 1000000.0000000001 rad).
+    max_declared = max_si / si_per_unit;
+    while (max_declared * si_per_unit > max_si) max_declared = std::nextafter(max_declared, 0.0);
+    while (std::nextafter(max_declared, HUGE_VAL) * si_per_unit <= max_si) max_declared = std::nextafter(max_declared, HUGE_VAL);
+  }
   double si_per_unit;   // metres or radians per declared unit
-  double max_declared;  // the largest magnitude, in the declared unit
-  std::string bound;    // "1e+06 m (1e+09 mm)"
+  double max_si;        // the largest magnitude in SI (kMaxLength m, kMaxAngle rad)
+  double max_declared;  // the largest magnitude in the declared unit
+  std::string si_unit, unit;  // "m", "mm" ("" where the file's unit is SI's)
+
+  /// "1e+06 m (1e+09 mm)" for a message saying that v is past the bound: the
+  /// bound in the declared unit to as many digits as tell it from v (at 6,
+  /// 57295779.5130823 and 57295779.51308232 both read 5.72958e+07).
+  std::string bound(double v) const {
+    std::ostringstream s;
+    s << max_si << " " << si_unit;
+    if (unit.empty()) return s.str();
+    int digits = 6;
+    for (std::ostringstream a, b; digits < 17; ++digits) {
+      a.str("");
+      b.str("");
+      a << std::setprecision(digits) << max_declared;
+      b << std::setprecision(digits) << std::abs(v);
+      if (a.str() != b.str()) break;
+    }
+    s << " (" << std::setprecision(digits) << max_declared << " " << unit << ")";
+    return s.str();
+  }
 };
 
 const char* const kRobotRequired = "name, convention, units, joints";
@@ -158,7 +188,7 @@ class Parser {
 
   /// v, a number of `n` in q's declared unit, within q's bound.
   void check_bound(const YAML::Node& n, const std::string& what, double v, const Quantity& q) const {
-    if (!(std::abs(v) <= q.max_declared)) fail(n, "expected |" + what + "| <= " + q.bound + ", found " + shortest(v));
+    if (!(std::abs(v) <= q.max_declared)) fail(n, "expected |" + what + "| <= " + q.bound(v) + ", found " + shortest(v));
   }
   /// A number within q's bound, converted to SI.
   double quantity(const YAML::Node& n, const std::string& what, const Quantity& q) const {
@@ -226,14 +256,7 @@ class Parser {
     else if (ang_s == "rad") units.angle = AngleUnit::Radian;
     else fail(ang, "expected angle unit 'deg' or 'rad', found '" + printable(ang_s) + "'");
     const double L = units.metres_per_unit(), A = units.radians_per_unit();
-    std::ostringstream lb, ab;
-    lb << kMaxLengthMetres << " m";
-    if (units.length != LengthUnit::Metre) lb << " (" << kMaxLengthMetres / L << " " << len_s << ")";
-    ab << kMaxAngleRadians << " rad";
-    if (units.angle != AngleUnit::Radian) ab << " (" << kMaxAngleRadians / A << " " << ang_s << ")";
-    // The bounds in declared units, exactly: 1e6 m is 1e9 mm, not 1e6 / 1e-3.
-    const Quantity length{L, units.length == LengthUnit::Metre ? kMaxLengthMetres : kMaxLengthMetres * 1e3, lb.str()};
-    const Quantity angle{A, kMaxAngleRadians / A, ab.str()};
+    const Quantity length(kMaxLengthMetres, "m", L, len_s), angle(kMaxAngleRadians, "rad", A, ang_s);
 
     const YAML::Node joints_n = require(root, "joints", "the robot", kRobotRequired);
     if (!joints_n.IsSequence()) fail(joints_n, "expected 'joints' as a list, found " + describe(joints_n));
