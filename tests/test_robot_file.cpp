@@ -277,6 +277,11 @@ std::vector<BadFile> bad_files() {
       {"SyntaxErrorMapValue", edit("convention: standard", "convention: standard: extra"), 4, {"expected valid YAML, found a syntax error"}},
       {"SyntaxErrorFlowEnd", edit("home: [0, 0, 10]", "home: [0, 0, 10]]"), 10, {"expected valid YAML, found a syntax error"}},
       {"SyntaxErrorTab", edit("convention: standard", "\tconvention: standard"), 4, {"expected valid YAML, found a syntax error", "tab"}},
+      // the parser's message quotes the byte after a backslash: escaped, as what the messages echo (it was raw: an ESC, a non-UTF-8 byte)
+      {"SyntaxErrorEscapeEchoedEscaped", edit("name: test", "name: \"a\\\x1b[31m\""), 3,
+       {"expected valid YAML, found a syntax error: unknown escape character: \\x1b"}},
+      {"SyntaxErrorEscapeEchoedNoUtf8", edit("name: test", "name: \"a\\\xc0\""), 3,
+       {"expected valid YAML, found a syntax error: unknown escape character: \\xc0"}},
   };
 }
 

@@ -220,7 +220,8 @@ class Parser {
     try {
       documents = YAML::LoadAll(content);
     } catch (const YAML::Exception& e) {
-      fail_line(e.mark.line >= 0 ? e.mark.line + 1 : 1, "expected valid YAML, found a syntax error: " + e.msg);
+      // (the parser's message may quote the text: "unknown escape character: " and the byte after the backslash)
+      fail_line(e.mark.line >= 0 ? e.mark.line + 1 : 1, "expected valid YAML, found a syntax error: " + printable(e.msg));
     }
     if (documents.size() > 1)
       fail_line(document_start_line(content, documents[1]), "expected one YAML document, found another");

@@ -1,0 +1,2 @@
+name: "a\[31m"
+convention: standard
