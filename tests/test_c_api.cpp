@@ -616,6 +616,8 @@ TEST(CApi, OptionsAreTheCliFlags) {
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": 1}", "options: backend: expected a string"));
   EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 1,}", "options: expected a JSON object, found text that is not JSON"));
   EXPECT_TRUE(create_fails("puma560", "[1, 2]", "options: expected a JSON object, found an array"));
+  // the parser's reason shows the text it read: bytes that are no UTF-8 escaped, so that the message is UTF-8
+  EXPECT_TRUE(create_fails("puma560", "{\"\x8c\": 1}", "ill-formed UTF-8 byte; last read: '\"\\x8c'; expected string literal)"));
   // the CLI's own checks and messages
   EXPECT_TRUE(create_fails("puma560", "{\"population\": 0}", "options: --population: expected an integer from 1 to 4096, found '0'"));
   EXPECT_TRUE(create_fails("puma560", "{\"parents\": 30}", "options: --parents: expected 1 to population (24), found 30"));

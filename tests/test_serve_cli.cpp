@@ -148,6 +148,21 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
   EXPECT_EQ(out[12].at("status"), "generation-cap");
 }
 
+// A request whose bytes are no UTF-8 is answered with the parser's reason, the bytes escaped (the reason echoed
+// them: U+FFFD in the answer, and raw in the C interface's evoik_last_error).
+TEST(ServeCli, ARequestThatIsNoUtf8IsAnsweredWithItsBytesEscaped) {
+  Process p;
+  const std::vector<json> out = serve({"{\"\x8c\x9e\": 1}", R"({"id":2,"target":{"position":[-280,360,700],"zyx":[30,15,-60]}})"},
+                                      {"--max-generations", "20"}, &p);
+  EXPECT_EQ(p.code, 0) << p;
+  ASSERT_EQ(out.size(), 3u) << p;
+  EXPECT_EQ(out[1].at("error"), "stdin:1: expected a JSON object, found text that is not JSON (parse error at line 1, column 3: syntax "
+                                "error while parsing object key - invalid string: ill-formed UTF-8 byte; last read: '\"\\x8c'; "
+                                "expected string literal)")
+      << out[1];
+  EXPECT_EQ(out[2].at("id"), 2) << "the server goes on";
+}
+
 TEST(ServeCli, SeveralSolutionsPositionOnlyAndBadFlags) {
   const std::vector<json> many =
       serve({R"({"target":{"position":[-280,360,700],"zyx":[30,15,-60]}})"}, {"--solutions", "4", "--order", "manipulability"});

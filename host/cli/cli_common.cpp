@@ -252,6 +252,8 @@ std::string parse_json_object(const std::string& text, json& out) {
   } catch (const json::exception& e) {  // parse_error, or out_of_range for a number no double holds
     std::string why = e.what();  // "[json.exception.parse_error.101] parse error at line 1, column 7: ..."
     if (const auto at = why.find("] "); at != std::string::npos) why.erase(0, at + 2);
+    // its "last read: '...'" is the text as it came (control characters as <U+0001>): bytes that are no UTF-8 escaped
+    if (!utf8_without_controls(why)) why = printable(why, std::string::npos);
     if (dynamic_cast<const json::out_of_range*>(&e)) return "expected numbers a double holds, found " + why;
     return "expected a JSON object, found text that is not JSON (" + why + ")";
   }
