@@ -11,6 +11,8 @@ target_link_libraries(evoik_fuzz_corpus PRIVATE evoik_cli_core evoik_c)
 foreach(src IN LISTS EVOIK_FUZZ_HARNESSES)
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "^fuzz_" "" name ${name})
-  add_test(NAME fuzz.corpus.${name} COMMAND evoik_fuzz_corpus ${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name})
+  # on a stack of 1 MiB, an eighth of the usual, so that a recursion as deep as the input shows here too
+  add_test(NAME fuzz.corpus.${name} COMMAND sh -c "ulimit -s 1024 && exec \"$0\" \"$@\"" $<TARGET_FILE:evoik_fuzz_corpus> ${name}
+                                                 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name})
   set_tests_properties(fuzz.corpus.${name} PROPERTIES LABELS fuzz TIMEOUT 300 PASS_REGULAR_EXPRESSION "^${name}: [0-9]+ inputs run")
 endforeach()

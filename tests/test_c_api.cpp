@@ -616,6 +616,11 @@ TEST(CApi, OptionsAreTheCliFlags) {
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": 1}", "options: backend: expected a string"));
   EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 1,}", "options: expected a JSON object, found text that is not JSON"));
   EXPECT_TRUE(create_fails("puma560", "[1, 2]", "options: expected a JSON object, found an array"));
+  // at most 100 deep, the object counted
+  EXPECT_TRUE(create_fails("puma560", ("{\"seed\":" + std::string(100, '[') + std::string(100, ']') + "}").c_str(),
+                           "options: expected JSON nested at most 100 deep, found arrays or objects nested deeper"));
+  EXPECT_TRUE(create_fails("puma560", ("{\"seed\":" + std::string(99, '[') + std::string(99, ']') + "}").c_str(),
+                           "options: seed: expected a number or a string of digits, found an array"));
   // the parser's reason shows the text it read: bytes that are no UTF-8 escaped, so that the message is UTF-8
   EXPECT_TRUE(create_fails("puma560", "{\"\x8c\": 1}", "ill-formed UTF-8 byte; last read: '\"\\x8c'; expected string literal)"));
   // the CLI's own checks and messages

@@ -163,6 +163,27 @@ TEST(ServeCli, ARequestThatIsNoUtf8IsAnsweredWithItsBytesEscaped) {
   EXPECT_EQ(out[2].at("id"), 2) << "the server goes on";
 }
 
+// An id (or any value) of arrays nested deeper than 100 is a bad request: the server copied and wrote it
+// recursively, and a line of 32700 arrays overflowed a stack of 1 MiB (a segfault); 100 deep is echoed.
+TEST(ServeCli, ARequestNestedTooDeepIsAnsweredAndTheServerGoesOn) {
+  const auto nested = [](int n) { return std::string(static_cast<std::size_t>(n), '[') + std::string(static_cast<std::size_t>(n), ']'); };
+  const std::string target = R"("target":{"position":[-280,360,700],"zyx":[30,15,-60]})";
+  TempDir dir("serve-deep");
+  std::ofstream(dir / "in.jsonl") << "{\"id\":" << nested(32700) << "," << target << "}\n"
+                                  << "{\"id\":" << nested(99) << "," << target << "}\n"
+                                  << "{\"id\":3," << target << ",\"start\":" << nested(100) << "}\n";
+  const Process p = run_evoik({"serve", "--robot", "puma560", "--threads", "1", "--max-generations", "20"}, {}, "ulimit -s 1024; ",
+                              (dir / "in.jsonl").string());
+  EXPECT_EQ(p.code, 0) << p.command << "\n" << p.err;
+  const std::vector<std::string> lines = lines_of(p.out);
+  ASSERT_EQ(lines.size(), 4u) << p.err;
+  const json deep = json::parse(lines[1]), echoed = json::parse(lines[2]), start = json::parse(lines[3]);
+  EXPECT_EQ(deep, json({{"error", "stdin:1: expected JSON nested at most 100 deep, found arrays or objects nested deeper"}}));
+  EXPECT_EQ(echoed.at("id").dump(), nested(99)) << "100 deep with the request's object";
+  EXPECT_TRUE(echoed.contains("joints"));
+  EXPECT_EQ(start.at("error"), "stdin:3: expected JSON nested at most 100 deep, found arrays or objects nested deeper");
+}
+
 TEST(ServeCli, SeveralSolutionsPositionOnlyAndBadFlags) {
   const std::vector<json> many =
       serve({R"({"target":{"position":[-280,360,700],"zyx":[30,15,-60]}})"}, {"--solutions", "4", "--order", "manipulability"});

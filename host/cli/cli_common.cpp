@@ -240,7 +240,14 @@ std::string a_json_type(const json& v) {
 std::string parse_json_object(const std::string& text, json& out) {
   std::vector<std::set<std::string>> keys;  // per open object
   std::string twice;
-  const json::parser_callback_t note = [&](int, json::parse_event_t event, json& parsed) {
+  bool too_deep = false;
+  const json::parser_callback_t note = [&](int depth, json::parse_event_t event, json& parsed) {
+    // (depth: the arrays and objects around this one) deeper values are dropped, not kept: copying and writing a value
+    // recurse, and 32000 arrays in a line of serve's overflowed a stack of 1 MiB
+    if ((event == json::parse_event_t::object_start || event == json::parse_event_t::array_start) && depth >= kMaxJsonDepth) {
+      too_deep = true;
+      return false;
+    }
     if (event == json::parse_event_t::object_start) keys.emplace_back();
     else if (event == json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
     else if (event == json::parse_event_t::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second && twice.empty())
@@ -256,6 +263,10 @@ std::string parse_json_object(const std::string& text, json& out) {
     if (!utf8_without_controls(why)) why = printable(why, std::string::npos);
     if (dynamic_cast<const json::out_of_range*>(&e)) return "expected numbers a double holds, found " + why;
     return "expected a JSON object, found text that is not JSON (" + why + ")";
+  }
+  if (too_deep) {
+    out = json();
+    return "expected JSON nested at most " + std::to_string(kMaxJsonDepth) + " deep, found arrays or objects nested deeper";
   }
   if (!out.is_object()) return "expected a JSON object, found " + a_json_type(out);
   if (!twice.empty()) return "expected each key once in an object, found " + quote_value(twice) + " twice";

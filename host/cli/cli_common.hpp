@@ -57,9 +57,13 @@ std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, 
 /// prints otherwise than `bound`, for a message that says a value is past a
 /// bound: at 6 digits 57295779.6 and a bound of 57295779.5 both read 5.72958e+07.
 int digits_apart(double bound, double value);
+/// The deepest nesting of arrays and objects parse_json_object takes (the
+/// object itself is 1).
+inline constexpr int kMaxJsonDepth = 100;
 /// `text` parsed into `out`: empty, or why it is no JSON object ("expected a
 /// JSON object, found ..." with the parser's reason; a key given twice in one
-/// object, which JSON parsers resolve differently).
+/// object, which JSON parsers resolve differently; arrays and objects nested
+/// deeper than kMaxJsonDepth, where `out` is null).
 std::string parse_json_object(const std::string& text, nlohmann::json& out);
 /// "an array", "a string", "null", ...: a JSON value's type for a message.
 std::string a_json_type(const nlohmann::json& v);
