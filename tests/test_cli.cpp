@@ -164,6 +164,17 @@ TEST(CliRobots, AnAngleAHairPastTheBoundNamesItsLine) {
   }
 }
 
+// A robot file of one comma: yaml-cpp's LoadAll read it as empty documents without end, and `evoik robots`
+// took all memory (run here within 20 s and 1 GB).
+TEST(CliRobots, ACommaWhereAValueMayBeginIsASyntaxError) {
+  const test::TempDir dir("comma");
+  const std::string file = (dir / "comma.yaml").string();
+  std::ofstream(file) << "- 1\n,\n";
+  const CliRun r = test::run_evoik({"robots", file}, {}, "ulimit -v 1000000; timeout 20 ");
+  EXPECT_EQ(r.code, 2) << r;
+  EXPECT_EQ(r.err, "evoik: " + file + ":2: expected valid YAML, found a syntax error: ',' where a value was expected\n") << r;
+}
+
 TEST(CliRobots, JsonWritesNoNegativeZero) {
   const test::TempDir dir("neg0");
   const std::string file = (dir / "z.yaml").string();

@@ -277,6 +277,11 @@ std::vector<BadFile> bad_files() {
       {"SyntaxErrorMapValue", edit("convention: standard", "convention: standard: extra"), 4, {"expected valid YAML, found a syntax error"}},
       {"SyntaxErrorFlowEnd", edit("home: [0, 0, 10]", "home: [0, 0, 10]]"), 10, {"expected valid YAML, found a syntax error"}},
       {"SyntaxErrorTab", edit("convention: standard", "\tconvention: standard"), 4, {"expected valid YAML, found a syntax error", "tab"}},
+      // a ',' where a value may begin, outside [ ] and { }: yaml-cpp's LoadAll read it as empty documents without end
+      // (all memory taken)
+      {"OnlyAComma", ",\n", 1, {"expected valid YAML, found a syntax error: ',' where a value was expected"}},
+      {"ACommaAfterAFlowRobot", "{name: x, convention: standard}\n,\n", 2, {"expected valid YAML, found a syntax error: ',' where a value was expected"}},
+      {"ACommaAfterAnEndMarker", std::string(kBase) + "... ,\n", 12, {"expected valid YAML, found a syntax error: ',' where a value was expected"}},
       // the parser's message quotes the byte after a backslash: escaped, as what the messages echo (it was raw: an ESC, a non-UTF-8 byte)
       {"SyntaxErrorEscapeEchoedEscaped", edit("name: test", "name: \"a\\\x1b[31m\""), 3,
        {"expected valid YAML, found a syntax error: unknown escape character: \\x1b"}},

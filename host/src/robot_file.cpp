@@ -1,6 +1,7 @@
 // Robot description files: YAML -> RobotModel, strictly validated.
 #include "evoik/robot_file.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <locale.h>
@@ -131,6 +132,36 @@ class Parser {
     return found;
   }
 
+  /// yaml-cpp (0.7) reads a ',' where a node may begin outside [ ] and { } (",", "- 1\n,") as an empty document
+  /// that consumes nothing, for ever: YAML::LoadAll's list of documents grew without end (a robot file of one
+  /// comma took all memory). Reads the documents' events, and fails where a document begins where the one
+  /// before it did.
+  void check_progress(const std::string& content) const {
+    struct DocumentStarts : YAML::EventHandler {
+      std::vector<YAML::Mark> starts;
+      void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+      void OnDocumentEnd() override {}
+      void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+      void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+      void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+      void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+      void OnSequenceEnd() override {}
+      void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+      void OnMapEnd() override {}
+    } documents;
+    std::istringstream in(content);
+    YAML::Parser parser(in);
+    while (parser.HandleNextDocument(documents)) {
+      const std::vector<YAML::Mark>& m = documents.starts;
+      if (m.size() < 2 || m[m.size() - 1].pos != m[m.size() - 2].pos) continue;
+      const YAML::Mark& at = m.back();
+      const bool known = at.pos >= 0 && static_cast<size_t>(at.pos) < content.size();  // (the byte there, for UTF-8 text)
+      fail_line(at.line + 1, "expected valid YAML, found a syntax error: " +
+                                 (known ? "'" + printable(content.substr(static_cast<size_t>(at.pos), 1)) + "'" : std::string("a token")) +
+                                 " where a value was expected");
+    }
+  }
+
   void expect_map(const YAML::Node& n, const std::string& what) const {
     if (!n.IsMap()) fail(n, "expected " + what + " as a mapping, found " + describe(n));
   }
@@ -218,6 +249,7 @@ class Parser {
     // All documents: YAML::Load would read the first and silently ignore the rest.
     std::vector<YAML::Node> documents;
     try {
+      check_progress(content);  // (before LoadAll, which would not end)
       documents = YAML::LoadAll(content);
     } catch (const YAML::Exception& e) {
       // (the parser's message may quote the text: "unknown escape character: " and the byte after the backslash)
