@@ -607,6 +607,23 @@ TEST(BatchCliFloat, ARowTooFarForTheToleranceIsInvalid) {
 }
 #endif
 
+// A file name with a line break in it: every message stays one line, the
+// name's control characters escaped (a row's message and the command's were
+// two lines; the fuzz hunt).
+TEST(BatchCliNames, AFileNameWithALineBreakKeepsEachMessageOneLine) {
+  TempDir dir("batch-names");
+  const fs::path in = dir / "in\nx.csv";
+  write_file(in, "x,y,z,a,b,c", {"1,2", "-280,360,700,30,15,-60"});
+  const Process bad_row = run_evoik({"batch", "--robot", "puma560", "--targets", in.string(), "--out", (dir / "o.csv").string()});
+  EXPECT_EQ(bad_row.code, 0) << bad_row;
+  EXPECT_NE(bad_row.err.find("in\\x0ax.csv:2: expected 6 values"), std::string::npos) << bad_row;
+  EXPECT_EQ(std::count(bad_row.err.begin(), bad_row.err.end(), '\n'), 1) << bad_row;
+  const Process missing = run_evoik({"batch", "--robot", (dir / "no\nne.yaml").string(), "--targets", in.string(), "--out", "-"});
+  EXPECT_EQ(missing.code, 2) << missing;
+  EXPECT_NE(missing.err.find("no\\x0ane.yaml:1: expected a readable robot file"), std::string::npos) << missing;
+  EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << missing;
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, BatchCli, ::testing::Values("threads", "opencl"),
                          [](const auto& info) { return info.param; });
 

@@ -187,8 +187,8 @@ class BatchCommand : public Command {
       Row r;
       r.index = next_index_++;
       if (too_long) {
-        c.messages += in_ + ":" + std::to_string(line_number_) + ": expected a row of at most " + std::to_string(kMaxLine) +
-                      " characters, found a longer one\n";
+        c.messages += one_line(in_ + ":" + std::to_string(line_number_) + ": expected a row of at most " + std::to_string(kMaxLine) +
+                               " characters, found a longer one") + "\n";
         r.valid = false;
       } else {
         r.valid = parse_row(robot, line, line_number_, default_start, r.problem, c.messages);
@@ -244,7 +244,7 @@ class BatchCommand : public Command {
                  const Eigen::VectorXd& default_start, ProblemSetup& p, std::string& messages) const {
     const std::string why = batch_row(robot, columns_, line, default_start, flags_.ignore_limits, row_solver_, p);
     if (why.empty()) return true;
-    messages += in_ + ":" + std::to_string(line_number) + ": " + why + "\n";
+    messages += one_line(in_ + ":" + std::to_string(line_number) + ": " + why) + "\n";
     return false;
   }
 

@@ -81,13 +81,14 @@ int main(int argc, char** argv) {
     }
     return 2;
   } catch (const InputError& e) {  // (a solver option the library names, as its flag)
-    std::cerr << "evoik: " << flag_message(e.what()) << "\n";
+    // one line whatever a message quotes as given (a file name with a line break in it)
+    std::cerr << "evoik: " << one_line(flag_message(e.what())) << "\n";
     return 2;
   } catch (const DeviceError& e) {
-    std::cerr << "evoik: " << e.what() << "\n";
+    std::cerr << "evoik: " << one_line(e.what()) << "\n";
     return 3;
   } catch (const std::exception& e) {
-    std::cerr << "evoik: internal error: " << e.what() << "\n";
+    std::cerr << "evoik: internal error: " << one_line(e.what()) << "\n";
     return 4;
   }
 }
