@@ -28,6 +28,33 @@ target_compile_definitions(evoik_tests PRIVATE
 add_dependencies(evoik_tests evoik-cli)
 gtest_discover_tests(evoik_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+# A sanitized build (CMakePresets.json's asan, tsan): Python, not built with the
+# sanitizer, loads the sanitized libevoik_c.so only with the sanitizer's runtime
+# preloaded, and with libstdc++ (the runtime finds the __cxa_throw it wraps when
+# it starts, or fails its check at the library's first throw).
+# EVOIK_SANITIZER_PRELOAD is that LD_PRELOAD ("" in other builds); the Python
+# tests that load the library set it, and nothing else does (it would run
+# cmake, make and the compiler under the sanitizer too).
+set(EVOIK_SANITIZER_PRELOAD "")
+foreach(_san_flag_runtime "address;libasan.so" "thread;libtsan.so")
+  list(GET _san_flag_runtime 0 _san)
+  list(GET _san_flag_runtime 1 _runtime)
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=([a-z,]*,)?${_san}(,|$| )" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${_runtime} OUTPUT_VARIABLE _runtime_path
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6 OUTPUT_VARIABLE _libstdcxx_path
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(EVOIK_SANITIZER_PRELOAD "${_runtime_path}:${_libstdcxx_path}")
+  endif()
+endforeach()
+# LSan would report the Python interpreter's own allocations, never freed at exit
+# (it is not built with ASan), as leaks: leak checking stays on in every sanitized
+# program but the interpreter.
+set(EVOIK_PYTHON_SANITIZER_ENV "")
+if(EVOIK_SANITIZER_PRELOAD)
+  set(EVOIK_PYTHON_SANITIZER_ENV "LD_PRELOAD=set:${EVOIK_SANITIZER_PRELOAD}" "ASAN_OPTIONS=string_append::detect_leaks=0")
+endif()
+
 # Further ctest entries (CLI scripts, install consumer, bench smoke tests) live
 # in tests/*.cmake, one file per area.
 file(GLOB EVOIK_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)

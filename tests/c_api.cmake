@@ -24,6 +24,10 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${CMAKE_COMMAND} -E env EVOIK_C_LIBRARY=$<TARGET_FILE:evoik_c>
       ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/c_api/test_python_module.py ${CMAKE_BINARY_DIR}/python $<TARGET_FILE:evoik-cli>)
   set_tests_properties(c_api.python_module PROPERTIES LABELS c_api TIMEOUT 300)
+  if(EVOIK_PYTHON_SANITIZER_ENV)  # (tests/CMakeLists.txt)
+    set_tests_properties(c_api.example_python c_api.latency_python c_api.python_module
+      PROPERTIES ENVIRONMENT_MODIFICATION "${EVOIK_PYTHON_SANITIZER_ENV}")
+  endif()
 else()
   message(STATUS "evoik tests: no Python 3 interpreter: tests/c_api/example.py is not run (apt-get install python3)")
 endif()

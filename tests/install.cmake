@@ -9,6 +9,9 @@ add_test(NAME install_consumer
     -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DCONSUMER_BUILD=${CMAKE_BINARY_DIR}/install-test-consumer
     -DCXX=${CMAKE_CXX_COMPILER}
+    # a sanitized build's static libevoik.a links only into a program built with the same flags
+    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DC_FLAGS=${CMAKE_C_FLAGS}" "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+    "-DPYTHON_PRELOAD=${EVOIK_SANITIZER_PRELOAD}"
     "-DGENERATOR=${CMAKE_GENERATOR}"
     "-DPYTHON=${Python3_EXECUTABLE}" "-DPYTHON_DIR=$<IF:$<BOOL:${EVOIK_PYTHON_DIR}>,${EVOIK_PYTHON_DIR},lib/python3/dist-packages>"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)

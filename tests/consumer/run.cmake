@@ -1,6 +1,8 @@
 # cmake -P script run by the install_consumer test:
 #   -DBUILD_DIR=<evoik build tree> -DPREFIX=<install prefix> -DCONSUMER_SRC=<tests/consumer>
 #   -DCONSUMER_BUILD=<scratch build dir> -DCXX=<compiler> -DGENERATOR=<generator>
+#   optional: -DCXX_FLAGS, -DC_FLAGS, -DEXE_LINKER_FLAGS (the build's: a sanitizer's),
+#   -DPYTHON=<interpreter> -DPYTHON_DIR=<module dir under the prefix>, -DPYTHON_PRELOAD=<sanitizer runtime>
 # Installs the build tree into PREFIX, then configures, builds and runs the
 # consumer against it through find_package(evoik).
 foreach(v BUILD_DIR PREFIX CONSUMER_SRC CONSUMER_BUILD CXX GENERATOR)
@@ -34,6 +36,7 @@ endif()
 # Only the install prefix on the search path: the build tree must not leak in.
 step("configure the consumer" ${CMAKE_COMMAND} -S "${CONSUMER_SRC}" -B "${CONSUMER_BUILD}" -G "${GENERATOR}"
      "-DCMAKE_PREFIX_PATH=${PREFIX}" "-DCMAKE_CXX_COMPILER=${CXX}" -DCMAKE_BUILD_TYPE=Release
+     "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_C_FLAGS=${C_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${EXE_LINKER_FLAGS}"
      -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
 step("build the consumer" ${CMAKE_COMMAND} --build "${CONSUMER_BUILD}")
 step("run the consumer" "${CONSUMER_BUILD}/app")
@@ -55,7 +58,12 @@ if(PYTHON)
   file(WRITE "${CONSUMER_BUILD}/use_evoik.py"
        "import sys\nsys.path.insert(0, '${PREFIX}/${PYTHON_DIR}')\nimport evoik\n"
        "s = evoik.Solver('ur5', threads=1)\nprint('python:', s.solve(s.fk(s.home)).status, evoik.__file__)\n")
-  step("run the installed Python module" ${CMAKE_COMMAND} -E env --unset=EVOIK_C_LIBRARY ${PYTHON} "${CONSUMER_BUILD}/use_evoik.py")
+  # (a sanitized build: the interpreter with the sanitizer's runtime preloaded, as tests/CMakeLists.txt says)
+  set(preload "")
+  if(PYTHON_PRELOAD)
+    set(preload "LD_PRELOAD=${PYTHON_PRELOAD}" "ASAN_OPTIONS=$ENV{ASAN_OPTIONS}:detect_leaks=0")
+  endif()
+  step("run the installed Python module" ${CMAKE_COMMAND} -E env --unset=EVOIK_C_LIBRARY ${preload} ${PYTHON} "${CONSUMER_BUILD}/use_evoik.py")
   if(NOT step_output MATCHES "^python: converged ${PREFIX}")
     message(FATAL_ERROR "install_consumer: the installed Python module printed '${step_output}'")
   endif()
