@@ -833,6 +833,7 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
 // space) are bad input naming the count, not a hang (the pool once waited
 // forever on workers it had not stopped).
 TEST(CliSolve, ThreadsTheSystemRefusesAreAnError) {
+  if (test::kSanitizerRuntime) GTEST_SKIP() << "a sanitizer's runtime does not start under ulimit -v";
   const std::string cmd = "ulimit -s 65536; ulimit -v 1000000; timeout 60 '" + kCli + "'" +
                           " solve --robot puma560 --target=-280,360,700,30,15,-60 --threads 1024 2>&1";
   std::string out;

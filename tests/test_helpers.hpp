@@ -33,6 +33,23 @@ inline double reference_orientation_error_deg(const Eigen::Isometry3d& T, const 
   return orientation_error_deg(T.linear(), target.linear(), o);
 }
 
+/// Built with AddressSanitizer or ThreadSanitizer (CMakePresets.json's asan,
+/// tsan). Their runtime aborts where an allocation fails (operator new reports
+/// out of memory, never throws std::bad_alloc), and maps terabytes of shadow
+/// memory at start, which `ulimit -v` refuses: the tests of what the system
+/// refuses skip there.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kSanitizerRuntime = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+inline constexpr bool kSanitizerRuntime = true;
+#else
+inline constexpr bool kSanitizerRuntime = false;
+#endif
+#else
+inline constexpr bool kSanitizerRuntime = false;
+#endif
+
 /// The seed of the random chains the tests draw (bench/random_chains.hpp).
 inline constexpr std::uint64_t kRandomChainSeed = 20261216;
 

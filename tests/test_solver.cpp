@@ -1223,6 +1223,7 @@ TEST(Solver, ApiMisuseIsAClearError) {
 // the solver usable: the next batch gets buffers of its own (the size of the
 // freed ones was kept, and the next solve wrote through a null pointer).
 TEST(ThreadsBackend, AFailedAllocationLeavesTheSolverUsable) {
+  if (test::kSanitizerRuntime) GTEST_SKIP() << "a sanitizer's operator new aborts where the system refuses, never throws bad_alloc";
   std::string snake = "name: snake32\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";
   for (int i = 0; i < kMaxJoints; ++i) snake += "  - {type: revolute, a: 40, alpha: 90, d: 0, theta: 0, min: -120, max: 120}\n";
   const RobotModel r = parse_robot_yaml(snake, "test:snake32");
