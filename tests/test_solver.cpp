@@ -537,6 +537,25 @@ TEST(Solver, AJointOfMoreThanATurnTakesTheTurnNearestTheStart) {
       }
     }
   EXPECT_GT(listed, 40);
+  // limits of many turns (up to the 1e6 rad any value may take): the turn nearest a start far out, within them
+  const RobotModel wide = parse_robot_yaml(R"(
+name: wide
+convention: standard
+units: {length: m, angle: rad}
+joints:
+  - {type: revolute, a: 0.4, alpha: 0, d: 0, theta: 0, min: -1000000, max: 1000000}
+  - {type: revolute, a: 0.3, alpha: 0, d: 0, theta: 0, min: -3, max: 3}
+)", "test:wide");
+  SolverOptions po;
+  po.orientation = Orientation::None;
+  Solver far(wide, po, make_threads_backend(1));
+  for (const double s0 : {-999990.0, -12.0, 0.0, 31.4, 999990.0}) {
+    const Eigen::Vector2d start(s0, 0.2);
+    const Eigen::Isometry3d target = tool_pose(wide, Eigen::Vector2d(2.0, -1.0));
+    const Result res = far.solve(target, start);
+    ASSERT_TRUE(solved(wide, res, target, po)) << "start " << s0;
+    EXPECT_LE(std::abs(res.joints[0] - s0), M_PI + 1e-9) << "start " << s0 << ": " << res.joints[0] << " rad";
+  }
 }
 
 TEST(Solver, TightToleranceOfTracIk) {

@@ -606,12 +606,11 @@ struct Solver::Impl {
     for (int j = 0; j < robot.dof(); ++j) {
       const Joint& jt = robot.joint(j);
       if (jt.type != JointType::Revolute || !jt.limited || jt.max - jt.min <= turn) continue;
-      double best = q[j];
-      for (double k = std::floor((jt.min - q[j]) / turn); q[j] + k * turn <= jt.max; ++k) {
-        const double c = q[j] + k * turn;
-        if (c >= jt.min && std::abs(c - start[j]) < std::abs(best - start[j])) best = c;
-      }
-      q[j] = best;
+      // the value nearest the start, limits aside, then whole turns back within them (the start is within them)
+      double c = q[j] + turn * std::round((start[j] - q[j]) / turn);
+      if (c > jt.max) c -= turn * std::ceil((c - jt.max) / turn);
+      if (c < jt.min) c += turn * std::ceil((jt.min - c) / turn);
+      if (c >= jt.min && c <= jt.max && std::abs(c - start[j]) < std::abs(q[j] - start[j])) q[j] = c;
     }
     if (q == x.joints) return;
     const auto [mm, deg] = pose_errors(tool_pose(robot, q), target, options.orientation);
