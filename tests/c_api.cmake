@@ -20,10 +20,11 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/c_api_latency.py $<TARGET_FILE:evoik_c> scara 50)
   set_tests_properties(c_api.latency_python PROPERTIES PASS_REGULAR_EXPRESSION "50 converged" LABELS "c_api;bench")
   # the Python module (host/python/evoik.py.in, configured into the build tree's python/)
+  # (EVOIK_C_LIBRARY as a test property, not through `cmake -E env`: with a sanitizer's runtime preloaded, below,
+  # cmake would run under ThreadSanitizer too, and never reaped the interpreter that had exited)
   add_test(NAME c_api.python_module
-    COMMAND ${CMAKE_COMMAND} -E env EVOIK_C_LIBRARY=$<TARGET_FILE:evoik_c>
-      ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/c_api/test_python_module.py ${CMAKE_BINARY_DIR}/python $<TARGET_FILE:evoik-cli>)
-  set_tests_properties(c_api.python_module PROPERTIES LABELS c_api TIMEOUT 300)
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/c_api/test_python_module.py ${CMAKE_BINARY_DIR}/python $<TARGET_FILE:evoik-cli>)
+  set_tests_properties(c_api.python_module PROPERTIES LABELS c_api TIMEOUT 300 ENVIRONMENT "EVOIK_C_LIBRARY=$<TARGET_FILE:evoik_c>")
   if(EVOIK_PYTHON_SANITIZER_ENV)  # (tests/CMakeLists.txt)
     set_tests_properties(c_api.example_python c_api.latency_python c_api.python_module
       PROPERTIES ENVIRONMENT_MODIFICATION "${EVOIK_PYTHON_SANITIZER_ENV}")
