@@ -689,6 +689,22 @@ TEST(PathTurns, WholeTurnsWithinTheLimits) {
   // a continuous joint: any number of turns
   const RobotModel spin("spin", DhConvention::Standard, {}, {Joint{JointType::Revolute, 0.1, 0, 0, 0, false, 0, 0}});
   EXPECT_NEAR(nearest_turns(spin, Eigen::VectorXd::Constant(1, 710 * kDeg), Eigen::VectorXd::Constant(1, 10 * kDeg))[0], 730 * kDeg, 1e-12);
+  // ... except where only limited joints are moved (the Solver's answers: continuous ones stay in (-180, 180])
+  EXPECT_EQ(nearest_turns(spin, Eigen::VectorXd::Constant(1, 710 * kDeg), Eigen::VectorXd::Constant(1, 10 * kDeg), 0,
+                          TurnJoints::Limited)[0],
+            10 * kDeg);
+  // limits of many turns: the turn nearest the reference, however far out, and the fewest turns back
+  // within the limits where that lies past one (in closed form: no loop over the turns between)
+  const RobotModel wide("wide", DhConvention::Standard, {}, {Joint{JointType::Revolute, 0.1, 0, 0, 0, true, -1e5, 1e5}});
+  const auto moved = [&](double reference, double q) {
+    return nearest_turns(wide, Eigen::VectorXd::Constant(1, reference), Eigen::VectorXd::Constant(1, q), 0, TurnJoints::Limited)[0];
+  };
+  EXPECT_NEAR(moved(9e4, 1), 1 + 2 * M_PI * std::round((9e4 - 1) / (2 * M_PI)), 1e-9);
+  EXPECT_NEAR(std::abs(moved(9e4, 1) - 9e4), std::abs(std::remainder(9e4 - 1, 2 * M_PI)), 1e-9);
+  const double top = moved(1e5, 1);  // the nearest value lies past +1e5 or not: either way within, at most a turn below
+  EXPECT_LE(top, 1e5);
+  EXPECT_GT(top, 1e5 - 2 * M_PI);
+  EXPECT_NEAR(std::remainder(top - 1, 2 * M_PI), 0, 1e-9);
 }
 
 TEST(PathTurns, AClampedTurnKeepsThePoseWithinTheTolerances) {

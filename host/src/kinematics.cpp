@@ -96,4 +96,26 @@ std::pair<double, double> pose_errors(const Eigen::Isometry3d& T, const Eigen::I
   return {(T.translation() - target.translation()).norm() * 1000.0, orientation_error_deg(T.linear(), target.linear(), o)};
 }
 
+Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& reference, Eigen::VectorXd q, double slack_rad,
+                              TurnJoints which) {
+  check_size(robot, q);
+  check_size(robot, reference);
+  const double turn = 2.0 * M_PI;
+  for (int j = 0; j < robot.dof(); ++j) {
+    const Joint& jt = robot.joint(j);
+    if (jt.type != JointType::Revolute || (!jt.limited && which == TurnJoints::Limited)) continue;
+    // the value nearest the reference, limits aside
+    double c = q[j] + turn * std::round((reference[j] - q[j]) / turn);
+    if (jt.limited) {  // then the fewest whole turns back within them
+      const double lo = jt.min - slack_rad, hi = jt.max + slack_rad;
+      if (c > hi) c -= turn * std::ceil((c - hi) / turn);
+      if (c < lo) c += turn * std::ceil((lo - c) / turn);
+      if (!(c >= lo && c <= hi)) continue;  // a range narrower than a turn: only q itself
+      c = std::clamp(c, jt.min, jt.max);
+    }
+    if (std::abs(c - reference[j]) < std::abs(q[j] - reference[j])) q[j] = c;
+  }
+  return q;
+}
+
 }  // namespace evoik

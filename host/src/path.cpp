@@ -27,25 +27,6 @@ void PathOptions::validate() const {
   if (!(redundancy_gain > 0 && redundancy_gain <= 1)) bad("redundancy_gain: expected a fraction in (0, 1]", redundancy_gain);
 }
 
-Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& previous, Eigen::VectorXd q, double slack_rad) {
-  const double turn = 2.0 * M_PI;
-  for (int j = 0; j < robot.dof(); ++j) {
-    const Joint& jt = robot.joint(j);
-    if (jt.type != JointType::Revolute) continue;
-    const double best = q[j] + turn * std::round((previous[j] - q[j]) / turn);
-    if (!jt.limited) {
-      q[j] = best;
-      continue;
-    }
-    double chosen = q[j];
-    for (double c : {best, best - turn, best + turn})
-      if (c >= jt.min - slack_rad && c <= jt.max + slack_rad && std::abs(c - previous[j]) < std::abs(chosen - previous[j]))
-        chosen = std::clamp(c, jt.min, jt.max);
-    q[j] = chosen;
-  }
-  return q;
-}
-
 namespace {
 /// The most joint j may move between waypoints (rad or m).
 double allowed_step(const RobotModel& robot, int j, const PathOptions& p) {
@@ -200,27 +181,6 @@ bool toward_mid_range(const RobotModel& robot, const SolverOptions& o, const Pat
   s.position_error_mm = mm;
   s.orientation_error_deg = deg;
   return true;
-}
-
-void unwind_turns(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target, const Eigen::VectorXd& previous,
-                  Solution& s) {
-  const Eigen::VectorXd exact = nearest_turns(robot, previous, s.joints);
-  const Eigen::VectorXd near = nearest_turns(robot, previous, s.joints, o.tolerance_orientation_deg * M_PI / 180.0);
-  // whole turns leave the pose as it is, but for rounding: far from 0 (a
-  // continuous joint many turns out) a turn's fraction is rounded away, so
-  // the unwound joints are measured again, and taken only within the tolerances
-  for (const Eigen::VectorXd* q : {&near, &exact}) {
-    if (*q == s.joints) return;
-    if (q == &near && near == exact) continue;
-    if (!robot.within_limits(*q)) continue;  // a continuous joint wound past 1e6 rad: the solver's joints stand
-    const auto [mm, deg] = pose_errors(tool_pose(robot, *q), target, o.orientation);
-    if (mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg) {
-      s.joints = *q;
-      s.position_error_mm = mm;
-      s.orientation_error_deg = deg;
-      return;
-    }
-  }
 }
 
 struct PathSolver::Impl {

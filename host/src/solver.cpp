@@ -188,7 +188,7 @@ Eigen::VectorXd joint_difference(const RobotModel& robot, const Eigen::VectorXd&
 
 /// Whether two solutions are the same configuration (SolverOptions::solution_separation):
 /// revolute joints modulo a turn, limited ones too (the answers take the turn
-/// nearest the start, nearest_turns_to_start: two a turn apart would be one).
+/// nearest the start, unwind_turns: two a turn apart would be one).
 bool same_solution(const RobotModel& robot, const Eigen::VectorXd& a, const Eigen::VectorXd& b, double separation) {
   Eigen::VectorXd d = joint_difference(robot, a, b);
   for (int j = 0; j < robot.dof(); ++j)
@@ -235,7 +235,7 @@ struct Solver::Impl {
   // there) and evoik's ladder (the same every generation)
   Eigen::Isometry3d home_pose;
   std::vector<ChildParams> ladder;
-  bool wide_limits = false;    // a limited revolute joint spans more than a turn (nearest_turns_to_start)
+  bool wide_limits = false;    // a limited revolute joint spans more than a turn: answers take the turn nearest the start
   std::function<bool()> stop;  // Solver::set_stop_check
 
   bool stop_asked() const { return stop && stop(); }
@@ -304,11 +304,20 @@ struct Solver::Impl {
     // 0 (where one answer is asked for): measured with the reference FK on the
     // host, in double, so the same on every backend; those problems are not
     // evolved. Solving again where the robot is, a planner gets its joints back.
+    // The start's errors (mm, deg), kept for a stop before the first generation.
+    std::vector<std::pair<double, double>> start_errors(count, {std::nan(""), std::nan("")});
+    const auto measure_start = [&](size_t i) {
+      const Eigen::Isometry3d T = problems[i].start == robot.home() ? home_pose : tool_pose(robot, problems[i].start);
+      return start_errors[i] = pose_errors(T, input[i].target, o.orientation);
+    };
+    const auto on_host = [&](const std::function<void(int, int)>& f) {
+      if (count >= static_cast<size_t>(kParallelHostLoop)) backend->host_parallel_for(static_cast<int>(count), f);
+      else f(0, static_cast<int>(count));
+    };
     if (o.solutions <= 1) {
       const auto check = [&](int begin, int end) {
         for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
-          const Eigen::Isometry3d T = problems[i].start == robot.home() ? home_pose : tool_pose(robot, problems[i].start);
-          const auto [mm, deg] = pose_errors(T, input[i].target, o.orientation);
+          const auto [mm, deg] = measure_start(i);
           if (!(mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg)) continue;
           Result& r = results[i];
           r.status = Status::Converged;
@@ -316,22 +325,24 @@ struct Solver::Impl {
           r.solutions = {Solution{robot.normalized(problems[i].start), mm, deg, 0}};
         }
       };
-      if (count >= static_cast<size_t>(kParallelHostLoop)) backend->host_parallel_for(static_cast<int>(count), check);
-      else check(0, static_cast<int>(count));
+      on_host(check);
     }
     if (stop_asked()) {  // before anything goes to the backend: each problem's start is its best pose
-      for (size_t i = 0; i < count; ++i) {
-        Result& r = results[i];
-        if (r.converged()) continue;
-        const auto [mm, deg] = pose_errors(tool_pose(robot, problems[i].start), input[i].target, o.orientation);
-        r.status = robot.beyond_reach(input[i].target.translation(), o.tolerance_position_mm) ? Status::OutOfReach : Status::Stopped;
-        r.generations = 0;
-        r.joints = robot.normalized(problems[i].start);
-        r.position_error_mm = mm;
-        r.orientation_error_deg = deg;
-      }
-      for (size_t i = 0; i < count; ++i)
-        if (results[i].converged()) answer_from_solutions(results[i], problems[i].start);
+      on_host([&](int begin, int end) {
+        for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
+          Result& r = results[i];
+          if (r.converged()) {
+            answer_from_solutions(r, problems[i].start);
+            continue;
+          }
+          const auto [mm, deg] = std::isnan(start_errors[i].first) ? measure_start(i) : start_errors[i];
+          r.status = robot.beyond_reach(input[i].target.translation(), o.tolerance_position_mm) ? Status::OutOfReach : Status::Stopped;
+          r.generations = 0;
+          r.joints = robot.normalized(problems[i].start);
+          r.position_error_mm = mm;
+          r.orientation_error_deg = deg;
+        }
+      });
       profile.select_s += seconds_since(mark);
       return results;
     }
@@ -580,8 +591,13 @@ struct Solver::Impl {
     const auto finish = [&](int begin, int end) {
       for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
         if (!results[i].converged()) continue;
-        if (results[i].generations > 0)
-          for (Solution& x : results[i].solutions) nearest_turns_to_start(x, problems[i].start, input[i].target);
+        // A limited revolute joint whose range spans more than a turn (the
+        // UR5's +-360 deg) takes the turn nearest the start: an island that
+        // started at random joints reaches, say, 289.8 deg where -70.2 deg
+        // lies nearer home, and a controller would turn the joint round for nothing.
+        if (results[i].generations > 0 && wide_limits)
+          for (Solution& x : results[i].solutions)
+            unwind_turns(robot, options, input[i].target, problems[i].start, x, TurnJoints::Limited);
         answer_from_solutions(results[i], problems[i].start);
       }
     };
@@ -589,35 +605,6 @@ struct Solver::Impl {
     else finish(0, static_cast<int>(count));
     profile.select_s += seconds_since(mark);
     return results;
-  }
-
-  /// A solution's limited revolute joints whose range spans more than a turn
-  /// (the UR5's +-360 deg) each take, of their values a whole turn apart within
-  /// the limits (the same pose), the one nearest the start. An island that
-  /// started at random joints reaches, say, 289.8 deg where -70.2 deg lies
-  /// nearer home: a controller would turn the joint round for nothing. The
-  /// joints moved are measured again with the reference FK, and taken only
-  /// within the tolerances (a turn added to a value is rounded). Continuous
-  /// joints stay in (-pi, pi] (normalized); a path unwinds them itself.
-  void nearest_turns_to_start(Solution& x, const Eigen::VectorXd& start, const Eigen::Isometry3d& target) const {
-    if (!wide_limits) return;
-    const double turn = 2.0 * M_PI;
-    Eigen::VectorXd q = x.joints;
-    for (int j = 0; j < robot.dof(); ++j) {
-      const Joint& jt = robot.joint(j);
-      if (jt.type != JointType::Revolute || !jt.limited || jt.max - jt.min <= turn) continue;
-      // the value nearest the start, limits aside, then whole turns back within them (the start is within them)
-      double c = q[j] + turn * std::round((start[j] - q[j]) / turn);
-      if (c > jt.max) c -= turn * std::ceil((c - jt.max) / turn);
-      if (c < jt.min) c += turn * std::ceil((jt.min - c) / turn);
-      if (c >= jt.min && c <= jt.max && std::abs(c - start[j]) < std::abs(q[j] - start[j])) q[j] = c;
-    }
-    if (q == x.joints) return;
-    const auto [mm, deg] = pose_errors(tool_pose(robot, q), target, options.orientation);
-    if (!(mm <= options.tolerance_position_mm && deg <= options.tolerance_orientation_deg)) return;
-    x.joints = q;
-    x.position_error_mm = mm;
-    x.orientation_error_deg = deg;
   }
 
   /// A converged result's answer: its first solution, after ordering them as
@@ -688,6 +675,24 @@ struct Solver::Impl {
     r.orientation_error_deg = s.saved_ori;
   }
 };
+
+void unwind_turns(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target, const Eigen::VectorXd& reference,
+                  Solution& s, TurnJoints which) {
+  const Eigen::VectorXd exact = nearest_turns(robot, reference, s.joints, 0, which);
+  const Eigen::VectorXd near = nearest_turns(robot, reference, s.joints, o.tolerance_orientation_deg * M_PI / 180.0, which);
+  for (const Eigen::VectorXd* q : {&near, &exact}) {
+    if (*q == s.joints) return;
+    if (q == &near && near == exact) continue;
+    if (!robot.within_limits(*q)) continue;  // a continuous joint wound past 1e6 rad: the solver's joints stand
+    const auto [mm, deg] = pose_errors(tool_pose(robot, *q), target, o.orientation);
+    if (mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg) {
+      s.joints = *q;
+      s.position_error_mm = mm;
+      s.orientation_error_deg = deg;
+      return;
+    }
+  }
+}
 
 std::string target_problem(const Eigen::Isometry3d& target) {
   if (!target.matrix().allFinite()) return "expected finite values";

@@ -43,4 +43,21 @@ double orientation_error_deg(const Eigen::Matrix3d& R, const Eigen::Matrix3d& ta
 /// distance in mm, and orientation_error_deg for `o`.
 std::pair<double, double> pose_errors(const Eigen::Isometry3d& T, const Eigen::Isometry3d& target, Orientation o);
 
+/// Which revolute joints nearest_turns moves by whole turns.
+enum class TurnJoints {
+  All,      ///< continuous ones too, by any number of turns (a path unwinds them)
+  Limited,  ///< limited ones only: continuous ones keep their value, in (-pi, pi] as the solver answers
+};
+
+/// `q` with its revolute joints moved by whole turns (the same pose) to lie
+/// nearest `reference`: a continuous joint by any number of turns (with
+/// TurnJoints::All); a limited one to its value nearest the reference within
+/// the limits, where a value past a limit by at most slack_rad counts as at
+/// the limit (and is clamped to it: an answer found a hair beyond the other
+/// side of a turn). In closed form, so limits of many turns cost no more. A
+/// joint is moved only where that brings it nearer; prismatic joints are left
+/// as they are. Whole turns change the pose only by rounding: measure again.
+Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& reference, Eigen::VectorXd q, double slack_rad = 0,
+                              TurnJoints which = TurnJoints::All);
+
 }  // namespace evoik

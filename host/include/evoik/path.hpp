@@ -144,20 +144,6 @@ class PathSolver {
 /// `options` (continuous revolute joints modulo a turn).
 Step largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to, const PathOptions& options);
 
-/// `q` with its revolute joints moved by whole turns (the same pose) to lie
-/// nearest `previous`: by any number of turns for a continuous joint; within
-/// the limits otherwise, where a value past a limit by at most slack_rad
-/// counts as at the limit (and is clamped to it: an answer found a hair
-/// beyond the other side of a turn). Prismatic joints are left as they are.
-Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& previous, Eigen::VectorXd q, double slack_rad = 0);
-
-/// What PathSolver does to each converged solution of `target`: its joints
-/// moved by whole turns nearest `previous`, with a slack of the orientation
-/// tolerance where the pose so clamped stays within both tolerances by the
-/// reference FK (the solution then takes the reference's errors), else without.
-void unwind_turns(const RobotModel& robot, const SolverOptions& options, const Eigen::Isometry3d& target,
-                  const Eigen::VectorXd& previous, Solution& solution);
-
 /// What PathSolver does with Redundancy::MidRange to each waypoint's answer:
 /// `solution` moved along the self-motion of the task (`options.orientation`)
 /// toward the middle of its limited joints' ranges (the limits the solver

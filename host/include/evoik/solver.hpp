@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "evoik/backend.hpp"
+#include "evoik/kinematics.hpp"  // TurnJoints
 #include "evoik/robot_model.hpp"
 
 namespace evoik {
@@ -216,6 +217,17 @@ FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& tar
 /// "" where o's tolerances are at least twice float_margins at `target`;
 /// else why not (the InputError's message), naming --precision double.
 std::string float_tolerance_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target);
+
+/// A converged solution of `target` moved by whole turns nearest `reference`
+/// (nearest_turns, <evoik/kinematics.hpp>): first with a slack of the
+/// orientation tolerance at the limits, then without, each taken only where
+/// the reference FK keeps it within o's tolerances (the solution then takes
+/// its errors; a turn added is rounded). What the Solver does to each answer
+/// with TurnJoints::Limited (the turn nearest the start; continuous joints
+/// stay in (-pi, pi]), and PathSolver with TurnJoints::All (nearest the
+/// previous waypoint's answer).
+void unwind_turns(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target, const Eigen::VectorXd& reference,
+                  Solution& solution, TurnJoints which = TurnJoints::All);
 
 /// The per-child parameters the solver sends with generation `generation` for a
 /// chain of `dof` joints: the paper's attenuation and noise, or evoik's ladder
