@@ -70,6 +70,29 @@ TEST(Cli, AMissingOrUnknownSubcommandNamesTheSubcommands) {
   }
 }
 
+// Arguments a subcommand does not take are named as given, and before a
+// required option that is missing (CLI11 checks those first: "--robot is
+// required" for `solve --bogus`, and for `solve --robto puma560`; and it
+// listed unknown arguments backwards, "x --bogus").
+TEST(Cli, AnUnknownArgumentIsNamedBeforeAMissingRequiredOne) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"solve", "--bogus"}, "evoik: solve does not take --bogus (evoik solve --help lists what it takes)\n"},
+      {{"solve", "--robto", "puma560", "--target", "0.4,0,0.3,0,0,0"},
+       "evoik: solve does not take --robto puma560 (evoik solve --help lists what it takes)\n"},
+      {{"fk", "--robot", "puma560", "--joints", "0,0,0,0,0,0", "--bogus", "x"},
+       "evoik: fk does not take --bogus x (evoik fk --help lists what it takes)\n"},
+      {{"batch", "--robot", "puma560", "--target", "x.csv"},
+       "evoik: batch does not take --target x.csv (evoik batch --help lists what it takes)\n"},
+      {{"solve", "--target", "0.4,0,0.3,0,0,0"}, "evoik: --robot is required\n"},  // nothing unknown: what is missing
+  };
+  for (const auto& [args, says] : cases) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_EQ(r.err, says) << r;
+    EXPECT_EQ(r.out, "") << r;
+  }
+}
+
 // ---------------------------------------------------------------------------
 // robots
 
