@@ -3,18 +3,22 @@
 // whose path is passed; the catalog's puma560 where the rest is empty). What
 // is asked of a solver that is made: a robot of 1 to 32 joints whose home lies
 // within its limits, FK of home a finite pose with a unit quaternion, and a
-// few generations' solve of two targets with finite joints within the limits.
+// few generations' solve of two targets with finite joints within the limits;
+// then, of the second target, evoik_solutions (up to 3: distinct solutions
+// within the limits, the count and statuses in range) and evoik_path over
+// the two targets and back (answers within the limits, flags 0 or 1).
 //
 // So that no input makes a call slow, options without "max-generations",
-// "population" or "threads" get 5, 8 (parents 2) and 1 (inserted into the
-// text), and a solver with more than 20 generations or 64 children is made
-// but not asked to solve. OpenCL is out of reach (OCL_ICD_VENDORS names no
+// "population", "threads" or "solution-generations" get 5, 8 (parents 2), 1
+// and 5 (inserted into the text), and a solver with more than 20 generations
+// (or solution generations) or 64 children is made but not asked to solve. OpenCL is out of reach (OCL_ICD_VENDORS names no
 // folder): "backend": "opencl" is EVOIK_NO_DEVICE, "auto" the threads backend.
 // EVOIK_INTERNAL (a bug, or out of memory) is a finding.
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -69,13 +73,12 @@ void check_joints(const Limits& l, const double* q, const std::string& what) {
   }
 }
 
-/// A solve of the pose of joints q from home.
-void solve_pose_of(evoik_solver* s, const Limits& l, const std::vector<double>& q, const std::string& what) {
-  double pose[7];
+/// A solve of the pose of joints q from home; the pose is left in `pose`.
+void solve_pose_of(evoik_solver* s, const Limits& l, const std::vector<double>& q, const std::string& what, double* pose) {
   int rc = evoik_fk(s, 1, q.data(), pose);
   check_rc(rc, what + ": evoik_fk");
   check(rc == EVOIK_OK, what + ": evoik_fk of joints within the limits: " + evoik_last_error());
-  for (double v : pose) check(std::isfinite(v), what + ": evoik_fk: a pose with non-finite values");
+  for (int k = 0; k < 7; ++k) check(std::isfinite(pose[k]), what + ": evoik_fk: a pose with non-finite values");
   const double norm = std::sqrt(pose[3] * pose[3] + pose[4] * pose[4] + pose[5] * pose[5] + pose[6] * pose[6]);
   check(std::abs(norm - 1) <= 1e-9 && pose[6] >= 0, what + ": evoik_fk: a quaternion of norm " + std::to_string(norm));
   std::vector<double> joints(l.home.size());
@@ -87,6 +90,52 @@ void solve_pose_of(evoik_solver* s, const Limits& l, const std::vector<double>& 
   check_joints(l, joints.data(), what + ": evoik_solve");
   check(status >= EVOIK_CONVERGED && status <= EVOIK_STOPPED, what + ": evoik_solve: status " + std::to_string(status));
   check(generations >= 0 && std::isfinite(pos) && pos >= 0 && std::isfinite(ori) && ori >= 0, what + ": evoik_solve: bad errors");
+}
+
+void check_errors(double pos, double ori, const std::string& what) {
+  check(std::isfinite(pos) && pos >= 0 && std::isfinite(ori) && ori >= 0, what + ": bad errors");
+}
+
+/// evoik_solutions of `pose` from home, up to 3.
+void solutions_of(evoik_solver* s, const Limits& l, const double* pose) {
+  constexpr int kMost = 3;
+  const size_t n = l.home.size();
+  std::vector<double> joints(kMost * n), pos(kMost, -1), ori(kMost, -1);
+  std::vector<int> gens(kMost, -1);
+  int found = -1, status = -1;
+  const int rc = evoik_solutions(s, pose, nullptr, 1, kMost, joints.data(), &found, &status, gens.data(), pos.data(), ori.data());
+  check_rc(rc, "evoik_solutions");
+  if (rc != EVOIK_OK) return;
+  check(found >= 0 && found <= kMost, "evoik_solutions: found " + std::to_string(found));
+  check(status >= EVOIK_CONVERGED && status <= EVOIK_STOPPED, "evoik_solutions: status " + std::to_string(status));
+  check((found > 0) == (status == EVOIK_CONVERGED), "evoik_solutions: found " + std::to_string(found) + " with status " + std::to_string(status));
+  for (int k = 0; k < std::max(found, 1); ++k) {
+    const std::string what = "evoik_solutions: solution " + std::to_string(k);
+    check_joints(l, &joints[static_cast<size_t>(k) * n], what);
+    check_errors(pos[static_cast<size_t>(k)], ori[static_cast<size_t>(k)], what);
+    check(gens[static_cast<size_t>(k)] >= 0, what + ": generation " + std::to_string(gens[static_cast<size_t>(k)]));
+  }
+}
+
+/// evoik_path over `count` poses (7 each) from home.
+void path_of(evoik_solver* s, const Limits& l, const std::vector<double>& poses) {
+  const size_t count = poses.size() / 7, n = l.home.size();
+  std::vector<double> joints(count * n), pos(count, -1), ori(count, -1);
+  std::vector<int> status(count, -1), continuous(count, -1), searched(count, -1), gens(count, -1);
+  const int rc = evoik_path(s, count, poses.data(), nullptr, joints.data(), status.data(), continuous.data(), searched.data(), gens.data(),
+                            pos.data(), ori.data());
+  check_rc(rc, "evoik_path");
+  if (rc != EVOIK_OK) return;
+  for (size_t k = 0; k < count; ++k) {
+    const std::string what = "evoik_path: waypoint " + std::to_string(k);
+    check_joints(l, &joints[k * n], what);
+    check_errors(pos[k], ori[k], what);
+    check(status[k] >= EVOIK_CONVERGED && status[k] <= EVOIK_STOPPED, what + ": status " + std::to_string(status[k]));
+    check(continuous[k] == 0 || continuous[k] == 1, what + ": continuous " + std::to_string(continuous[k]));
+    check(searched[k] == 0 || searched[k] == 1, what + ": searched " + std::to_string(searched[k]));
+    check(continuous[k] == 0 || status[k] == EVOIK_CONVERGED, what + ": continuous but not converged");
+    check(gens[k] >= 0, what + ": generations " + std::to_string(gens[k]));
+  }
 }
 
 }  // namespace
@@ -108,7 +157,9 @@ EVOIK_FUZZ_TARGET(capi) {
     if (!parsed.contains("population")) insert_absent(options, "parents", "2");
     insert_absent(options, "population", "8");
     insert_absent(options, "threads", "1");
-    for (const auto& [key, most] : {std::pair<const char*, double>{"max-generations", 20}, {"population", 64}})
+    insert_absent(options, "solution-generations", "5");
+    for (const auto& [key, most] :
+         {std::pair<const char*, double>{"max-generations", 20}, {"population", 64}, {"solution-generations", 20}})
       if (parsed.contains(key) && !(parsed[key].is_number() && parsed[key].get<double>() <= most)) solve = false;
   }
   if (options.empty()) solve = false;  // NULL: the defaults, 1000 generations
@@ -124,11 +175,15 @@ EVOIK_FUZZ_TARGET(capi) {
   for (int i = 0; i < n; ++i) check(l.min[static_cast<size_t>(i)] < l.max[static_cast<size_t>(i)], "limits with min >= max");
   check_joints(l, l.home.data(), "home");
   if (solve) {
-    solve_pose_of(s, l, l.home, "home");
+    std::vector<double> poses(3 * 7);
+    solve_pose_of(s, l, l.home, "home", &poses[0]);
     std::vector<double> mid(static_cast<size_t>(n));
     for (size_t i = 0; i < mid.size(); ++i)
       mid[i] = std::isfinite(l.min[i]) && std::isfinite(l.max[i]) ? 0.5 * (l.min[i] + l.max[i]) : l.home[i] + (l.home[i] > 0 ? -0.5 : 0.5);
-    solve_pose_of(s, l, mid, "the middle of the limits");
+    solve_pose_of(s, l, mid, "the middle of the limits", &poses[7]);
+    std::copy(poses.begin(), poses.begin() + 7, poses.begin() + 14);
+    solutions_of(s, l, &poses[7]);
+    path_of(s, l, poses);
   }
   evoik_solver_destroy(s);
   return 0;
