@@ -412,8 +412,10 @@ class Cancel(unittest.TestCase):
 
     def test_ctrl_c_cancels_a_long_call_and_goes_on(self):
         # SIGINT to the main thread 100 ms into a solve_many of seconds: KeyboardInterrupt within a generation or
-        # two, the solver free for the next call; in a child process (its KeyboardInterrupt is its own)
-        child = puma_child(200000, 15, """
+        # two, the solver free for the next call; in a child process (its KeyboardInterrupt is its own). 100,000
+        # targets: the time after the cancel is mostly Python's building of their results (200,000 took 0.75 s of
+        # a 0.76 s bound on a loaded machine)
+        child = puma_child(100000, 15, """
             flat = array.array("d", [v for t in targets for v in t])
             main = threading.main_thread().ident
             threading.Timer(0.1, lambda: signal.pthread_kill(main, signal.SIGINT)).start()
@@ -445,7 +447,7 @@ class Cancel(unittest.TestCase):
         self.assertEqual(len(lines), 4, out.stdout)
         self.assertEqual(lines[3], "timeout: ['MainThread']", out.stdout)
         self.assertTrue(lines[0].startswith("interrupted after"), lines[0])
-        # 200,000 targets take seconds on one core (2,000 take about 1 % of that): cut short well before
+        # 100,000 targets take seconds on one core (2,000 take about 2 % of that): cut short well before
         interrupted, later = float(lines[0].split()[2]), float(lines[1].split()[-2])
         self.assertTrue(lines[1].startswith("2000 of 2000 converged"), lines[1])
         self.assertLess(interrupted, 0.1 + 20 * later, out.stdout)
