@@ -104,6 +104,8 @@ Eigen::VectorXd nearest_turns(const RobotModel& robot, const Eigen::VectorXd& re
   for (int j = 0; j < robot.dof(); ++j) {
     const Joint& jt = robot.joint(j);
     if (jt.type != JointType::Revolute || (!jt.limited && which == TurnJoints::Limited)) continue;
+    // q within limits narrower than a turn (with the slack): no other turn fits
+    if (jt.limited && jt.max - jt.min + 2 * slack_rad < turn && q[j] >= jt.min && q[j] <= jt.max) continue;
     // the value nearest the reference, limits aside
     double c = q[j] + turn * std::round((reference[j] - q[j]) / turn);
     if (jt.limited) {  // then the fewest whole turns back within them
