@@ -678,20 +678,20 @@ struct Solver::Impl {
 
 void unwind_turns(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target, const Eigen::VectorXd& reference,
                   Solution& s, TurnJoints which) {
-  const Eigen::VectorXd exact = nearest_turns(robot, reference, s.joints, 0, which);
+  const auto take = [&](const Eigen::VectorXd& q) {
+    if (!robot.within_limits(q)) return false;  // a continuous joint wound past 1e6 rad: the solver's joints stand
+    const auto [mm, deg] = pose_errors(tool_pose(robot, q), target, o.orientation);
+    if (!(mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg)) return false;
+    s.joints = q;
+    s.position_error_mm = mm;
+    s.orientation_error_deg = deg;
+    return true;
+  };
+  // with the slack first; where nothing moves with it, nothing moves without (the common case: one call)
   const Eigen::VectorXd near = nearest_turns(robot, reference, s.joints, o.tolerance_orientation_deg * M_PI / 180.0, which);
-  for (const Eigen::VectorXd* q : {&near, &exact}) {
-    if (*q == s.joints) return;
-    if (q == &near && near == exact) continue;
-    if (!robot.within_limits(*q)) continue;  // a continuous joint wound past 1e6 rad: the solver's joints stand
-    const auto [mm, deg] = pose_errors(tool_pose(robot, *q), target, o.orientation);
-    if (mm <= o.tolerance_position_mm && deg <= o.tolerance_orientation_deg) {
-      s.joints = *q;
-      s.position_error_mm = mm;
-      s.orientation_error_deg = deg;
-      return;
-    }
-  }
+  if (near == s.joints || take(near)) return;
+  const Eigen::VectorXd exact = nearest_turns(robot, reference, s.joints, 0, which);
+  if (exact != near && exact != s.joints) take(exact);
 }
 
 std::string target_problem(const Eigen::Isometry3d& target) {
