@@ -734,6 +734,25 @@ TEST(PathTurns, AClampedTurnKeepsThePoseWithinTheTolerances) {
   unwind_turns(ur5, tight, target, previous, t);
   EXPECT_EQ(t.joints, q);
   EXPECT_EQ(t.position_error_mm, 0.01);
+  // the Solver's answers (TurnJoints::Limited) are never clamped: the joint stays, within 1 mm too
+  Solution u{q, 0.01, 0.01, 1};
+  unwind_turns(ur5, loose, target, previous, u, TurnJoints::Limited);
+  EXPECT_EQ(u.joints, q);
+  EXPECT_EQ(u.position_error_mm, 0.01);
+  // the Puma's J4 (+-180 deg, a turn exactly) at 179.9 deg from a start at -10 deg: -180.1 is past the limit,
+  // so it stays for the Solver, and the path takes -180 (clamped within the slack)
+  const RobotModel puma = load_robot("puma560");
+  Eigen::VectorXd pq(6), start = Eigen::VectorXd::Zero(6);
+  pq << 10, -40, 150, 179.9, 30, 20;
+  pq *= kDeg;
+  start[3] = -10 * kDeg;
+  const Eigen::Isometry3d pt = tool_pose(puma, pq);
+  Solution v{pq, 0.0, 0.0, 1};
+  unwind_turns(puma, loose, pt, start, v, TurnJoints::Limited);
+  EXPECT_EQ(v.joints, pq);
+  unwind_turns(puma, loose, pt, start, v, TurnJoints::All);
+  EXPECT_EQ(v.joints[3], puma.joint(3).min);
+  EXPECT_GT(v.orientation_error_deg, 0.05);
 }
 
 TEST(PathTurns, AContinuousJointIsUnwrapped) {

@@ -687,8 +687,10 @@ void unwind_turns(const RobotModel& robot, const SolverOptions& o, const Eigen::
     s.orientation_error_deg = deg;
     return true;
   };
-  // with the slack first; where nothing moves with it, nothing moves without (the common case: one call)
-  const Eigen::VectorXd near = nearest_turns(robot, reference, s.joints, o.tolerance_orientation_deg * M_PI / 180.0, which);
+  // a path's answers with the slack first; where nothing moves with it, nothing moves without (the
+  // common case: one call). The Solver's without: an answer keeps the accuracy it was found with.
+  const double slack = which == TurnJoints::All ? o.tolerance_orientation_deg * M_PI / 180.0 : 0.0;
+  const Eigen::VectorXd near = nearest_turns(robot, reference, s.joints, slack, which);
   if (near == s.joints || take(near)) return;
   const Eigen::VectorXd exact = nearest_turns(robot, reference, s.joints, 0, which);
   if (exact != near && exact != s.joints) take(exact);

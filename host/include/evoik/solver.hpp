@@ -219,13 +219,13 @@ FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& tar
 std::string float_tolerance_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target);
 
 /// A converged solution of `target` moved by whole turns nearest `reference`
-/// (nearest_turns, <evoik/kinematics.hpp>): first with a slack of the
-/// orientation tolerance at the limits, then without, each taken only where
-/// the reference FK keeps it within o's tolerances (the solution then takes
-/// its errors; a turn added is rounded). What the Solver does to each answer
+/// (nearest_turns, <evoik/kinematics.hpp>), taken only where the reference FK
+/// keeps it within o's tolerances (the solution then takes its errors; a turn
+/// added is rounded). What PathSolver does with TurnJoints::All (nearest the
+/// previous waypoint's answer): first with a slack of the orientation
+/// tolerance at the limits, then without. What the Solver does to each answer
 /// with TurnJoints::Limited (the turn nearest the start; continuous joints
-/// stay in (-pi, pi]), and PathSolver with TurnJoints::All (nearest the
-/// previous waypoint's answer).
+/// stay in (-pi, pi]): without a slack, so no answer is clamped to a limit.
 void unwind_turns(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target, const Eigen::VectorXd& reference,
                   Solution& solution, TurnJoints which = TurnJoints::All);
 
