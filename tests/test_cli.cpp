@@ -70,19 +70,23 @@ TEST(Cli, AMissingOrUnknownSubcommandNamesTheSubcommands) {
   }
 }
 
-// Arguments a subcommand does not take are named as given, and before a
-// required option that is missing (CLI11 checks those first: "--robot is
-// required" for `solve --bogus`, and for `solve --robto puma560`; and it
-// listed unknown arguments backwards, "x --bogus").
+// Arguments a subcommand does not take are named as given, each quoted, and
+// before a required option that is missing or one another needs (CLI11 checks
+// those first: "--robot is required" for `solve --bogus`, and for `solve
+// --robto puma560`; and it listed unknown arguments backwards, "x --bogus").
 TEST(Cli, AnUnknownArgumentIsNamedBeforeAMissingRequiredOne) {
+  const std::string help = " (evoik solve --help lists what it takes)\n";
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"solve", "--bogus"}, "evoik: solve does not take --bogus (evoik solve --help lists what it takes)\n"},
-      {{"solve", "--robto", "puma560", "--target", "0.4,0,0.3,0,0,0"},
-       "evoik: solve does not take --robto puma560 (evoik solve --help lists what it takes)\n"},
+      {{"solve", "--bogus"}, "evoik: solve does not take '--bogus'" + help},
+      {{"solve", "--robto", "puma560", "--target", "0.4,0,0.3,0,0,0"}, "evoik: solve does not take '--robto' 'puma560'" + help},
+      {{"solve", "--bogus", "", "a b", "\x1b"}, "evoik: solve does not take '--bogus' '' 'a b' '\\x1b'" + help},
       {{"fk", "--robot", "puma560", "--joints", "0,0,0,0,0,0", "--bogus", "x"},
-       "evoik: fk does not take --bogus x (evoik fk --help lists what it takes)\n"},
+       "evoik: fk does not take '--bogus' 'x' (evoik fk --help lists what it takes)\n"},
+      {{"fk", "--robot", "puma560", "--joints-fle", "j.csv", "--progress"},  // not "--progress requires --joints-file"
+       "evoik: fk does not take '--joints-fle' 'j.csv' (evoik fk --help lists what it takes)\n"},
       {{"batch", "--robot", "puma560", "--target", "x.csv"},
-       "evoik: batch does not take --target x.csv (evoik batch --help lists what it takes)\n"},
+       "evoik: batch does not take '--target' 'x.csv' (evoik batch --help lists what it takes)\n"},
+      {{"robots", "--", "puma560", "x"}, "evoik: robots does not take 'x' (evoik robots --help lists what it takes)\n"},
       {{"solve", "--target", "0.4,0,0.3,0,0,0"}, "evoik: --robot is required\n"},  // nothing unknown: what is missing
   };
   for (const auto& [args, says] : cases) {

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -52,17 +53,20 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (!app.get_subcommands().empty()) {  // one line: CLI11 quotes a value as it was typed, control characters too
       // Arguments the subcommand does not take are the mistake to name, in
-      // the order given (CLI11 lists them backwards), and before a required
-      // option that is missing: CLI11 checks those first, so `evoik solve
-      // --robto puma560` said "--robot is required".
+      // the order given (CLI11 lists them backwards), each quoted, and before
+      // a required option that is missing or one that another needs: CLI11
+      // checks those first, so `evoik solve --robto puma560` said "--robot is
+      // required". (remaining() also lists the "--" that ends the options.)
       const CLI::App* sub = app.get_subcommands().front();
-      const std::vector<std::string> extras = sub->remaining();
-      if ((dynamic_cast<const CLI::RequiredError*>(&e) != nullptr || dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) &&
+      std::vector<std::string> extras = sub->remaining();
+      if (const auto dashes = std::find(extras.begin(), extras.end(), "--"); dashes != extras.end()) extras.erase(dashes);
+      if ((dynamic_cast<const CLI::RequiredError*>(&e) != nullptr || dynamic_cast<const CLI::RequiresError*>(&e) != nullptr ||
+           dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) &&
           !extras.empty()) {
         std::string given;
-        for (const std::string& x : extras) given += (given.empty() ? "" : " ") + x;
-        std::cerr << "evoik: " << one_line(sub->get_name() + " does not take " + given + " (evoik " + sub->get_name() + " --help lists what it takes)")
-                  << "\n";
+        for (const std::string& x : extras) given += (given.empty() ? "" : " ") + quote_value(x);
+        std::cerr << "evoik: " << sub->get_name() << " does not take " << given << " (evoik " << sub->get_name()
+                  << " --help lists what it takes)\n";
         return 2;
       }
       std::cerr << "evoik: " << one_line(e.what()) << "\n";
