@@ -114,6 +114,32 @@ class Solve(unittest.TestCase):
             _, targets = reachable(a, 5, 4)
             self.assertEqual([r.joints for r in a.solve_many(targets)], [r.joints for r in b.solve_many(targets)])
 
+    def test_solve_arrays_is_solve_many_as_flat_arrays(self):
+        with evoik.Solver("ur5", threads=2, tol_pos=0.05) as s:
+            joints, targets = reachable(s, 300, 6)
+            starts = [s.home if k % 3 else [x + 0.01 for x in q] for k, q in enumerate(joints)]
+            targets = targets + [[5.0, 0, 0, 0, 0, 0, 1]]  # one out of reach
+            starts = starts + [s.home]
+            many = s.solve_many(targets, starts, first_id=9)
+            b = s.solve_arrays(targets, starts, first_id=9)
+            self.assertIsInstance(b, evoik.Batch)
+            self.assertEqual(len(b), len(targets))
+            self.assertEqual((b.joints.typecode, b.status.typecode, b.generations.typecode), ("d", "i", "i"))
+            self.assertEqual(len(b.joints), 6 * len(targets))
+            self.assertEqual(b.converged(), sum(r.converged for r in many))
+            self.assertEqual(evoik.STATUS[b.status[-1]], "out-of-reach")
+            for k, r in enumerate(many):  # bit for bit
+                got = b.result(k)
+                self.assertEqual((got.joints, got.status, got.generations), (r.joints, r.status, r.generations), k)
+                self.assertEqual((got.position_error_mm, got.orientation_error_deg), (r.position_error_mm, r.orientation_error_deg), k)
+                self.assertEqual(tuple(b.joints[6 * k:6 * k + 6]), r.joints, k)
+            flat = array.array("d", [v for t in targets for v in t])  # a buffer in: the same
+            self.assertEqual(s.solve_arrays(flat, starts, first_id=9).joints, b.joints)
+            self.assertEqual(len(s.solve_arrays([])), 0)
+            b.joints.append(0.0)  # the arrays are the caller's, free of evoik's views
+            with self.assertRaisesRegex(evoik.InputError, "starts: expected one start per target"):
+                s.solve_arrays(targets, starts[:-1])
+
     def test_solutions_are_the_clis(self):
         # the CLI's solve --solutions 5 (the ur5 file's joints in degrees) and the module's, for the same target
         target_cli = "0.3,0.2,0.4,10,170,0"
@@ -406,6 +432,23 @@ class Cancel(unittest.TestCase):
             converged = [k for k, r in enumerate(e.results) if r.converged]
             for k in converged[:20]:
                 self.assertEqual(s.solve(targets[k], start=starts[k], id=k).joints, e.results[k].joints, k)
+            # solve_arrays, cancelled the same way: its Batch is the Cancelled's results
+            returned.clear()
+            canceller = threading.Thread(target=cancel)
+            canceller.start()
+            try:
+                with self.assertRaises(evoik.Cancelled) as caught:
+                    s.solve_arrays(flat, starts)
+            finally:
+                returned.set()
+                canceller.join()
+            b = caught.exception.results
+            self.assertIsInstance(b, evoik.Batch)
+            self.assertEqual(len(b), len(targets))
+            self.assertLessEqual(set(b.status), {0, 4})
+            self.assertGreater(b.status.count(4), len(targets) // 2)
+            for k in [k for k in range(len(b)) if b.status[k] == 0][:20]:
+                self.assertEqual(b.result(k).joints, s.solve(targets[k], start=starts[k], id=k).joints, k)
             s.cancel()  # no call running: nothing happens, the next call runs in full
             self.assertTrue(all(r.converged for r in s.solve_many(targets[:300])))
             self.assertEqual(evoik.STATUS[4], "stopped")
