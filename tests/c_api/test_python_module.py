@@ -135,6 +135,10 @@ class Solve(unittest.TestCase):
                 self.assertEqual(tuple(b.joints[6 * k:6 * k + 6]), r.joints, k)
             flat = array.array("d", [v for t in targets for v in t])  # a buffer in: the same
             self.assertEqual(s.solve_arrays(flat, starts, first_id=9).joints, b.joints)
+            poses = s.fk_arrays(joints)  # fk_many's poses, flat
+            self.assertEqual(poses.typecode, "d")
+            self.assertEqual(tuple(poses), tuple(v for p in s.fk_many(joints) for v in p))
+            self.assertEqual(len(s.fk_arrays([])), 0)
             self.assertEqual(len(s.solve_arrays([])), 0)
             b.joints.append(0.0)  # the arrays are the caller's, free of evoik's views
             with self.assertRaisesRegex(evoik.InputError, "starts: expected one start per target"):
