@@ -709,11 +709,17 @@ TEST(ThreadsBackend, SameBitsOnEveryInstructionSet) {
   }
   ASSERT_FALSE(sets.empty());
   ASSERT_EQ(sets.back(), "baseline") << "the baseline is compiled on every CPU";
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-  // with GCC on x86-64 every set the CPU has is compiled
+#if defined(__x86_64__) && defined(__GNUC__)
+  // with GCC or Clang on x86-64 every set the CPU has is compiled
   __builtin_cpu_init();
   EXPECT_EQ(std::count(sets.begin(), sets.end(), "avx2"), __builtin_cpu_supports("avx2") ? 1 : 0);
-  EXPECT_EQ(std::count(sets.begin(), sets.end(), "avx512"), __builtin_cpu_supports("x86-64-v4") ? 1 : 0);
+#ifdef __clang__
+  const bool v4 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512cd") &&
+                  __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+#else
+  const bool v4 = __builtin_cpu_supports("x86-64-v4");
+#endif
+  EXPECT_EQ(std::count(sets.begin(), sets.end(), "avx512"), v4 ? 1 : 0);
 #endif
   if (sets.size() == 1) GTEST_SKIP() << "only the baseline on this CPU or build";
   for (const RobotModel& r : robots)

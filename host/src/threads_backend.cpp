@@ -15,12 +15,12 @@ namespace evoik {
 
 namespace {
 
-// The pack loop is compiled once per instruction set (x86-64 with GCC:
-// AVX-512, AVX2 and the baseline) and the best one the CPU has is taken, or
+// The pack loop is compiled once per instruction set (x86-64 with GCC or
+// Clang: AVX-512, AVX2 and the baseline) and the best one the CPU has is taken, or
 // the one $EVOIK_THREADS_SIMD names. Each does the same IEEE operations in
 // the same order (no FMA contraction): the same bits on every set, which a
 // test checks; only the speed differs.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#if defined(__x86_64__) && defined(__GNUC__)
 #define EVOIK_X86_SIMD 1
 #endif
 
@@ -37,7 +37,14 @@ const char* simd_name(Simd s) {
 bool cpu_has(Simd s) {
 #ifdef EVOIK_X86_SIMD
   __builtin_cpu_init();  // also when a backend is made by a static constructor
+#ifdef __clang__  // (Clang 14 knows no x86-64-v4 here: its AVX-512 parts, as GCC's x86-64-v4 has them)
+  if (s == Simd::Avx512)
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("avx512f") &&
+           __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
+           __builtin_cpu_supports("avx512vl");
+#else
   if (s == Simd::Avx512) return __builtin_cpu_supports("x86-64-v4");
+#endif
   if (s == Simd::Avx2) return __builtin_cpu_supports("avx2");
 #endif
   return s == Simd::Baseline;
