@@ -406,22 +406,27 @@ class Cancel(unittest.TestCase):
             # every other target starts beside its answer (most of those converge in the first generation), the rest from home
             lo, hi = s.limits
             starts = [s.home if k % 2 else [min(max(x + 0.005, a), b) for x, a, b in zip(q, lo, hi)] for k, q in enumerate(joints)]
-            returned = threading.Event()
 
-            def cancel():  # from 50 ms on, until the call returns (a cancel before the call begins is lost)
-                time.sleep(0.05)
-                while not returned.is_set():
-                    s.cancel()
-                    time.sleep(0.005)
-            canceller = threading.Thread(target=cancel)
-            canceller.start()
-            try:
-                with self.assertRaises(evoik.Cancelled) as caught:
-                    s.solve_many(flat, starts)
-            finally:
-                returned.set()
-                canceller.join()
-            e = caught.exception
+            def cancelled(call):
+                """The Cancelled that call() raises, cancelled from another thread from 50 ms on until it returns
+                (a cancel before the call begins is lost)."""
+                returned = threading.Event()
+
+                def cancel():
+                    time.sleep(0.05)
+                    while not returned.is_set():
+                        s.cancel()
+                        time.sleep(0.005)
+                canceller = threading.Thread(target=cancel)
+                canceller.start()
+                try:
+                    with self.assertRaises(evoik.Cancelled) as caught:
+                        call()
+                finally:
+                    returned.set()
+                    canceller.join()
+                return caught.exception
+            e = cancelled(lambda: s.solve_many(flat, starts))
             self.assertIsInstance(e, evoik.Error)
             self.assertEqual(e.code, 5)
             self.assertIn("cancelled (evoik_solver_cancel)", str(e))
@@ -437,16 +442,7 @@ class Cancel(unittest.TestCase):
             for k in converged[:20]:
                 self.assertEqual(s.solve(targets[k], start=starts[k], id=k).joints, e.results[k].joints, k)
             # solve_arrays, cancelled the same way: its Batch is the Cancelled's results
-            returned.clear()
-            canceller = threading.Thread(target=cancel)
-            canceller.start()
-            try:
-                with self.assertRaises(evoik.Cancelled) as caught:
-                    s.solve_arrays(flat, starts)
-            finally:
-                returned.set()
-                canceller.join()
-            b = caught.exception.results
+            b = cancelled(lambda: s.solve_arrays(flat, starts)).results
             self.assertIsInstance(b, evoik.Batch)
             self.assertEqual(len(b), len(targets))
             self.assertLessEqual(set(b.status), {0, 4})
