@@ -53,6 +53,16 @@ json parse_json(const CliRun& r) {
 
 Eigen::Vector3d vec3(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
 
+/// Each (arguments, stderr) case: exit 2, that one line on stderr, nothing on stdout.
+void expect_refused(const std::vector<std::pair<std::vector<std::string>, std::string>>& cases) {
+  for (const auto& [args, says] : cases) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_EQ(r.err, says) << r;
+    EXPECT_EQ(r.out, "") << r;
+  }
+}
+
 // Without a subcommand the message says which there are and what was found
 // instead (CLI11's was "A subcommand is required", for a mistyped one too).
 TEST(Cli, AMissingOrUnknownSubcommandNamesTheSubcommands) {
@@ -62,12 +72,7 @@ TEST(Cli, AMissingOrUnknownSubcommandNamesTheSubcommands) {
       {{"slove", "--robot", "puma560"}, "evoik: expected a subcommand " + names + ", found 'slove'\n"},
       {{"--robot", "puma560"}, "evoik: expected a subcommand " + names + ", found '--robot', an option evoik does not take\n"},
   };
-  for (const auto& [args, says] : cases) {
-    const CliRun r = run_cli(args);
-    EXPECT_EQ(r.code, 2) << r;
-    EXPECT_EQ(r.err, says) << r;
-    EXPECT_EQ(r.out, "") << r;
-  }
+  expect_refused(cases);
 }
 
 // Arguments a subcommand does not take are named as given, each quoted, and
@@ -89,12 +94,7 @@ TEST(Cli, AnUnknownArgumentIsNamedBeforeAMissingRequiredOne) {
       {{"robots", "--", "puma560", "x"}, "evoik: robots does not take 'x' (evoik robots --help lists what it takes)\n"},
       {{"solve", "--target", "0.4,0,0.3,0,0,0"}, "evoik: --robot is required\n"},  // nothing unknown: what is missing
   };
-  for (const auto& [args, says] : cases) {
-    const CliRun r = run_cli(args);
-    EXPECT_EQ(r.code, 2) << r;
-    EXPECT_EQ(r.err, says) << r;
-    EXPECT_EQ(r.out, "") << r;
-  }
+  expect_refused(cases);
 }
 
 // ---------------------------------------------------------------------------
