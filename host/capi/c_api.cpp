@@ -499,16 +499,16 @@ int evoik_path(evoik_solver* solver, size_t count, const double* waypoints, cons
     check_count(count, std::max<std::size_t>(7, n));
     if (count - 1 > std::numeric_limits<std::uint32_t>::max())
       throw InputError("count: expected at most 2^32 waypoints (waypoint k is problem id k), found " + std::to_string(count));
-    for (std::size_t i = 0; i < count; ++i) (void)target_pose(waypoints + 7 * i, "waypoint " + std::to_string(i) + ": ");
+    for (std::size_t i = 0; i < count; ++i) {  // (also a float backend's finest tolerance far out: the path's backends are s's kind)
+      const std::string at = "waypoint " + std::to_string(i) + ": ";
+      if (const std::string why = s.target_tolerance_problem(target_pose(waypoints + 7 * i, at)); !why.empty()) throw InputError(at + why);
+    }
     if (!solver->path) {
       if (!solver->make_backend) throw evoik::DeviceError("evoik_path: this build has no OpenCL backend");
       solver->path = std::make_unique<evoik::PathSolver>(r, s.options(), solver->make_backend, solver->path_options);
       solver->path->set_stop_check([p = solver] { return p->stop(); });
     }
     evoik::PathSolver& path = *solver->path;
-    for (std::size_t i = 0; i < count; ++i)  // (a float backend's finest tolerance far out, before any waypoint is solved)
-      if (const std::string why = path.target_tolerance_problem(target_pose(waypoints + 7 * i, "")); !why.empty())
-        throw InputError("waypoint " + std::to_string(i) + ": " + why);
     path.restart(q0);
     for (std::size_t i = 0; i < count; ++i) {
       const evoik::PathPoint p = path.next(target_pose(waypoints + 7 * i, ""));
