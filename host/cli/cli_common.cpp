@@ -45,20 +45,6 @@ std::vector<double> parse_list(const std::string& flag, const std::string& text,
   return v;
 }
 
-int digits_apart(double bound, double value) {
-  std::ostringstream a, b;
-  a.imbue(std::locale::classic());
-  b.imbue(std::locale::classic());
-  for (int p = 6; p < 17; ++p) {
-    a.str("");
-    b.str("");
-    a << std::setprecision(p) << bound;
-    b << std::setprecision(p) << value;
-    if (a.str() != b.str()) return p;
-  }
-  return 17;
-}
-
 std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, bool ignore_revolute_limits, bool si) {
   for (int i = 0; i < robot.dof(); ++i) {
     const Joint& j = robot.joint(i);

@@ -53,10 +53,6 @@ Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, c
 /// joints' limits skipped where ignore_revolute_limits, or "expected qJ
 /// finite, found nan"; empty when every joint is within.
 std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, bool ignore_revolute_limits, bool si = false);
-/// The significant digits (6, std::ostream's default, to 17) at which `value`
-/// prints otherwise than `bound`, for a message that says a value is past a
-/// bound: at 6 digits 57295779.6 and a bound of 57295779.5 both read 5.72958e+07.
-int digits_apart(double bound, double value);
 /// The deepest nesting of arrays and objects parse_json_object takes (the
 /// object itself is 1).
 inline constexpr int kMaxJsonDepth = 100;

@@ -1,5 +1,8 @@
-// Text in error messages (errors.hpp): UTF-8 checks and escaping.
+// Text in error messages (errors.hpp): UTF-8 checks and escaping, digits that tell a value from a bound.
 #include <algorithm>
+#include <iomanip>
+#include <locale>
+#include <sstream>
 #include <string>
 
 #include "evoik/errors.hpp"
@@ -78,6 +81,20 @@ std::string one_line(const std::string& message) {
     else out += ch;
   }
   return out;
+}
+
+int digits_apart(double bound, double value) {
+  std::ostringstream a, b;
+  a.imbue(std::locale::classic());
+  b.imbue(std::locale::classic());
+  for (int p = 6; p < 17; ++p) {
+    a.str("");
+    b.str("");
+    a << std::setprecision(p) << bound;
+    b << std::setprecision(p) << value;
+    if (a.str() != b.str()) return p;
+  }
+  return 17;
 }
 
 }  // namespace evoik

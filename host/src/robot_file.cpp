@@ -72,15 +72,7 @@ struct Quantity {
     std::ostringstream s;
     s << max_si << " " << si_unit;
     if (unit.empty()) return s.str();
-    int digits = 6;
-    for (std::ostringstream a, b; digits < 17; ++digits) {
-      a.str("");
-      b.str("");
-      a << std::setprecision(digits) << max_declared;
-      b << std::setprecision(digits) << std::abs(v);
-      if (a.str() != b.str()) break;
-    }
-    s << " (" << std::setprecision(digits) << max_declared << " " << unit << ")";
+    s << " (" << std::setprecision(digits_apart(max_declared, std::abs(v))) << max_declared << " " << unit << ")";
     return s.str();
   }
 };

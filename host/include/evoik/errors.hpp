@@ -34,6 +34,11 @@ bool utf8_without_controls(const std::string& text);
 /// "..." after about max_bytes (*cut, where given, says whether it was).
 std::string printable(const std::string& text, std::size_t max_bytes = 100, bool* cut = nullptr);
 
+/// The significant digits (6, std::ostream's default, to 17) at which `value`
+/// prints otherwise than `bound`, for a message that says a value is past a
+/// bound: at 6 digits 57295779.6 and a bound of 57295779.5 both read 5.72958e+07.
+int digits_apart(double bound, double value);
+
 /// A message made one line: ASCII control characters (a newline, a tab, ESC)
 /// as \xHH, the rest as it is (backslashes too, so that text printable()
 /// showed is not shown twice): for messages of other libraries (CLI11), which
