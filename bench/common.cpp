@@ -118,6 +118,7 @@ bool opencl_built() { return EVOIK_BENCH_OPENCL != 0; }
 
 
 static Precision precision_of(const BackendChoice& c) {
+  if (c.precision.empty()) return c.kind == "opencl" ? Precision::Float : Precision::Double;  // each backend's default
   if (c.precision == "float") return Precision::Float;
   if (c.precision == "double") return Precision::Double;
   throw InputError("--precision: expected 'float' or 'double', found '" + c.precision + "'");
@@ -142,7 +143,7 @@ SolverOptions base_options(const BackendChoice& choice, Method method, std::uint
   SolverOptions o;
   o.method = method;
   o.seed = seed;
-  o.precision = choice.kind == "opencl" ? precision_of(choice) : Precision::Double;
+  o.precision = precision_of(choice);
   // The paper's experiments reproduce only without joint limits (its method
   // has no answer to them; README "Results"): paper mode runs on the chain with
   // its revolute limits removed, evoik with every limit.

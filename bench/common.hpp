@@ -66,7 +66,7 @@ bool answer_within_limits(const RobotModel& robot, const Eigen::VectorXd& q, boo
 struct BackendChoice {
   std::string kind = "threads";   ///< threads | opencl
   std::string device;             ///< OpenCL device selector ("" = the backend's default)
-  std::string precision = "float";  ///< OpenCL kernel precision (the threads backend is always double)
+  std::string precision;  ///< float | double; empty: each backend's default (OpenCL float, threads double)
 };
 /// True when evoik was built with the OpenCL backend and its header exists.
 bool opencl_built();

@@ -56,7 +56,7 @@ std::vector<Method> methods_from(const std::string& s) {
 
 /// Flags every experiment takes.
 struct Common {
-  std::string backend = "threads", method, device, precision = "float", out;
+  std::string backend = "threads", method, device, precision, out;
   std::uint64_t seed = 1;
   bool json = false, quick = false, quiet = false;
   int max_generations = 1000;
@@ -72,7 +72,8 @@ struct Common {
     s->add_flag("--quick", quick, "the quick version (smaller samples)");
     s->add_flag("--quiet", quiet, "no progress on stderr");
     s->add_option("--device", device, "OpenCL device: index or name substring");
-    s->add_option("--precision", precision, "OpenCL kernel precision: float | double")->capture_default_str();
+    s->add_option("--precision", precision, "kernel precision: float | double (default: float on OpenCL, double on threads)")
+        ->check(CLI::IsMember({"float", "double"}));
     s->add_option("--max-generations", max_generations, "generation cap per solve")->capture_default_str();
   }
   /// --backend threads|opencl|both as the backends to run, with --device and --precision.
@@ -297,7 +298,8 @@ int main(int argc, char** argv) {
   rp->add_option("--out", rpc.out, "output directory")->required();
   rp->add_option("--seed", rpc.seed, "seed")->capture_default_str();
   rp->add_option("--device", rpc.device, "OpenCL device: index or name substring");
-  rp->add_option("--precision", rpc.precision, "OpenCL kernel precision: float | double")->capture_default_str();
+  rp->add_option("--precision", rpc.precision, "kernel precision: float | double (default: float on OpenCL, double on threads)")
+      ->check(CLI::IsMember({"float", "double"}));
   rp->add_flag("--no-opencl", rp_no_opencl, "leave out the OpenCL rows");
   rp->add_flag("--tiny", rp_tiny, "smoke-test sizes (seconds; the numbers mean nothing)");
   rp->add_flag("--json", rpc.json, "print the report's JSON summary on stdout");

@@ -37,13 +37,14 @@
 
 #define EVK_C(x) ((evk_real)(x))
 #define EVK_S(x) ((EVK_SCALAR)(x))
-#ifdef EVK_OPENCL
-#if EVK_DOUBLE
+#if defined(EVK_OPENCL) && EVK_DOUBLE
 #define EVK_SINCOS(x, s, c) (*(s) = sincos((x), (c)))
-#else
-/* float: branch-free polynomial sincos (Cephes' sinf/cosf on [-pi/4, pi/4]),
- * so that a compiler can vectorize across work-items without a library call;
- * written with EVK_SELECT, so that it also serves vector types (EVK_W > 1). */
+#elif defined(EVK_OPENCL) || defined(EVK_FLOAT_POLYNOMIALS)
+/* float (OpenCL, and the threads backend's float packs, which define
+ * EVK_FLOAT_POLYNOMIALS): branch-free polynomial sincos (Cephes' sinf/cosf on
+ * [-pi/4, pi/4]), so that a compiler can vectorize across work-items without
+ * a library call; written with EVK_SELECT, so that it also serves vector
+ * types (EVK_W > 1, the C++ packs). */
 EVK_FN void evk_sincos_f(evk_real x, evk_real* s, evk_real* c) {
   const evk_real j = rint(x * 0.636619772367581343f);
   const evk_real y = (x - j * 1.5707963705062866f) + j * 4.37113900018624283e-8f;
@@ -75,12 +76,13 @@ EVK_FN evk_real evk_atan2_f(evk_real y, evk_real x) {
 }
 #define EVK_ATAN2(y, x) evk_atan2_f((y), (x))
 #endif
-#endif
 #ifndef EVK_ATAN2
 #define EVK_ATAN2(y, x) atan2((y), (x))
 #endif
 #ifndef EVK_OPENCL
+#ifndef EVK_SINCOS
 #define EVK_SINCOS(x, s, c) evk_sincos((x), (s), (c)) /* defined by the C++ includer */
+#endif
 #define EVK_POW2_RSQRT(x) evk_pow2_rsqrt(x)           /* defined by the C++ includer */
 #else
 /* The power of two p with p^2 x in [1, 4), x > 0 normal: an exact scaling. */
@@ -760,3 +762,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
 #undef EVK_SCALAR
 #undef EVK_RNG
 #endif
+/* (C++ includes this file once per scalar type: each chooses its own) */
+#undef EVK_SINCOS
+#undef EVK_ATAN2
+#undef EVK_POW2_RSQRT

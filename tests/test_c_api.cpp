@@ -119,7 +119,6 @@ TEST(CApi, SolveGivesTheSolversAnswers) {
     ASSERT_TRUE(s);
     const RobotModel r = load_catalog_robot("kuka");
     SolverOptions o;
-    o.precision = Precision::Float;  // the CLI's default (the threads backend computes in double either way)
     if (options && std::string(options).find("tol-pos") != std::string::npos) {
       o.tolerance_position_mm = 0.01;
       o.tolerance_orientation_deg = 0.001;
@@ -197,7 +196,6 @@ TEST(CApi, SolutionsAreTheSolversWithSeveral) {
     CSolver s = make("ur5", options.c_str());
     ASSERT_TRUE(s);
     SolverOptions o;
-    o.precision = Precision::Float;
     o.solutions = 6;
     o.solution_generations = 40;
     o.order = solution_order_from_string(order);
@@ -234,7 +232,6 @@ TEST(CApi, SolutionsAreTheSolversWithSeveral) {
     }
     // evoik_solve after evoik_solutions: still one answer, the same as a solver that never listed several
     SolverOptions one_o;
-    one_o.precision = Precision::Float;
     Solver single(r, one_o, make_threads_backend(1));
     double a[6];
     ASSERT_EQ(evoik_solve(s.get(), 1, t.poses.data(), nullptr, 30, a, nullptr, nullptr, nullptr, nullptr), EVOIK_OK);
@@ -446,7 +443,6 @@ TEST(CApi, PathIsThePathSolvers) {
     Eigen::VectorXd first;
     const auto [poses, back] = segment_waypoints(r, count, 31, &first);
     SolverOptions o;
-    o.precision = Precision::Float;
     PathSolver lib(r, o, [] { return make_threads_backend(1); }, c.path);
     for (const bool from_start : {true, false, true}) {
       std::vector<double> q(static_cast<size_t>(count * n)), pos(count), ori(count);
@@ -800,7 +796,7 @@ TEST(CApi, OpenClBackend) {
   ASSERT_EQ(evoik_solve(s.get(), 50, t.poses.data(), nullptr, 0, q.data(), status.data(), nullptr, ep.data(), eo.data()), EVOIK_OK)
       << evoik_last_error();
   SolverOptions o;
-  o.precision = Precision::Float;
+  o.precision = Precision::Float;  // the OpenCL backend's default
   for (int i = 0; i < 50; ++i) {
     Result res;
     res.status = status[static_cast<size_t>(i)] == EVOIK_CONVERGED ? Status::Converged : Status::GenerationCap;
@@ -837,7 +833,7 @@ TEST(CApi, PathOnOpenCl) {
             EVOIK_OK)
       << evoik_last_error();
   SolverOptions o;
-  o.precision = Precision::Float;
+  o.precision = Precision::Float;  // the OpenCL backend's default
   PathOptions po;
   po.max_step_rad = 0.2 * M_PI / 180;
   po.search_solutions = 3;

@@ -635,11 +635,12 @@ TEST(CliSolve, KukaTargetConvergesWithAllJsonFields) {
   const CliRun r = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--json", "--threads", "2"});
   ASSERT_EQ(r.code, 0) << r;
   const json j = parse_json(r);
-  for (const char* field : {"robot", "backend", "method", "orientation", "converged", "generations", "joints", "position_error_mm",
-                            "orientation_error_deg", "time_ms"})
+  for (const char* field : {"robot", "backend", "precision", "method", "orientation", "converged", "generations", "joints",
+                            "position_error_mm", "orientation_error_deg", "time_ms"})
     EXPECT_TRUE(j.contains(field)) << "missing field " << field << "\n" << r;
   EXPECT_EQ(j.at("robot"), "kuka");
   EXPECT_EQ(j.at("backend"), "threads");
+  EXPECT_EQ(j.at("precision"), "double");
   EXPECT_EQ(j.at("method"), "evoik");
   EXPECT_EQ(j.at("orientation"), "full");
   EXPECT_EQ(j.at("converged"), true);
@@ -1035,12 +1036,33 @@ TEST(CliSolve, TargetAnglesBeyondAMillionRadiansAreBadInput) {
 TEST(CliSolve, LargestSeedIsTaken) {
   const CliRun r = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--seed", "18446744073709551615"});
   EXPECT_EQ(r.code, 0) << r;
-  // what a user may reasonably type: a '+', blanks; --precision with threads (double, at least what was asked)
-  const CliRun plus = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--seed", " +7 ", "--json",
-                               "--precision", "float"});
+  // what a user may reasonably type: a '+', blanks
+  const CliRun plus = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--seed", " +7 ", "--json"});
   const CliRun seven = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--seed", "7", "--json"});
   ASSERT_EQ(plus.code, 0) << plus;
   EXPECT_EQ(json::parse(plus.out).at("joints"), json::parse(seven.out).at("joints"));
+}
+
+// --precision on the threads backend: double by default (its reference
+// arithmetic), float when asked (packs of 8 floats): the answer line names it,
+// and the float answer meets the tolerances (measured with the reference FK).
+TEST(CliSolve, PrecisionFloatRunsTheThreadsBackendInFloat) {
+  const std::vector<std::string> solve{"solve", "--robot", "puma560", "--target", "351.4,-55.6,-395.5,-138,64,-116"};
+  const CliRun plain = run_cli(solve);
+  ASSERT_EQ(plain.code, 0) << plain;
+  EXPECT_NE(plain.out.find("(backend threads ("), std::string::npos) << plain;
+  EXPECT_NE(plain.out.find(", double, "), std::string::npos) << plain;
+  std::vector<std::string> f = solve;
+  f.insert(f.end(), {"--precision", "float"});
+  const CliRun single = run_cli(f);
+  ASSERT_EQ(single.code, 0) << single;
+  EXPECT_NE(single.out.find(", float, "), std::string::npos) << single;
+  f.push_back("--json");
+  const json j = json::parse(run_cli(f).out);
+  EXPECT_EQ(j.at("precision"), "float") << j.dump();
+  EXPECT_EQ(j.at("status"), "converged") << j.dump();
+  EXPECT_LE(j.at("position_error_mm").get<double>(), 1.0) << j.dump();
+  EXPECT_LE(j.at("orientation_error_deg").get<double>(), 0.5) << j.dump();
 }
 
 TEST(Cli, VersionAndHelpExitWith0) {

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <optional>
 #include <random>
@@ -176,6 +177,17 @@ inline std::string test_name(std::string s) {
 struct StringParamName {
   std::string operator()(const ::testing::TestParamInfo<std::string>& info) const { return test_name(info.param); }
 };
+
+/// Largest joint difference, continuous revolute joints compared modulo 2 pi.
+inline double joint_distance(const RobotModel& r, const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  double d = 0;
+  for (int j = 0; j < r.dof(); ++j) {
+    double x = std::abs(a[j] - b[j]);
+    if (r.joint(j).type == JointType::Revolute && !r.joint(j).limited) x = std::min(x, std::abs(2 * M_PI - x));
+    d = std::max(d, x);
+  }
+  return d;
+}
 
 /// Uniform joints within the limits; continuous revolute joints in [-pi, pi].
 inline Eigen::VectorXd random_joints(const RobotModel& r, std::mt19937_64& rng) {

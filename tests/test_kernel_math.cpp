@@ -704,24 +704,146 @@ TEST(Philox, DifferentCountersGiveDifferentWords) {
 }
 
 // The threads backend's packs run Philox on all lanes at once (64-bit vector
-// lanes): every lane gives the scalar generator's words.
-TEST(Philox, PackLanesEqualTheScalarGenerator) {
+// lanes): every lane gives the scalar generator's words, as the kind's reals
+// (the float packs: rounded as the scalar conversion rounds).
+template <class K>
+void expect_pack_lanes_equal_the_scalar_generator() {
   std::mt19937_64 rng(99);
   for (int trial = 0; trial < 200; ++trial) {
-    kern::p::evk_rng_pack pack{static_cast<kern::evk_u32>(rng()), static_cast<kern::evk_u32>(rng()),
-                               static_cast<kern::evk_u32>(rng()), {}, {}};
-    for (int lane = 0; lane < kern::p::kLanes; ++lane) {
+    typename K::Rng pack{static_cast<kern::evk_u32>(rng()), static_cast<kern::evk_u32>(rng()),
+                         static_cast<kern::evk_u32>(rng()), {}, {}};
+    for (int lane = 0; lane < K::kLanes; ++lane) {
+      // (trial 1: words near 2^32, which float rounds up to 2^32)
       pack.problem[lane] = trial == 0 ? 0xffffffffu : static_cast<kern::evk_u32>(rng());
       pack.child[lane] = trial == 0 ? 0xffffffffu : static_cast<kern::evk_u32>(rng());
     }
     const kern::evk_u32 block = trial == 0 ? 0xffffffffu : static_cast<kern::evk_u32>(rng());
-    kern::p::Pack w[4];
-    kern::p::evk_stream_words(pack, block, w);
-    for (int lane = 0; lane < kern::p::kLanes; ++lane) {
+    typename K::Pack w[4];
+    evk_stream_words(pack, block, w);
+    for (int lane = 0; lane < K::kLanes; ++lane) {
       kern::evk_u32 out[4];
       kern::evk_philox4x32(block, pack.child[lane], pack.generation, pack.problem[lane], pack.k0, pack.k1, out);
       for (int k = 0; k < 4; ++k)
-        ASSERT_EQ(w[k].v[lane], static_cast<double>(out[k])) << "trial " << trial << ", lane " << lane << ", word " << k;
+        ASSERT_EQ(w[k].v[lane], static_cast<typename K::Real>(out[k])) << "trial " << trial << ", lane " << lane << ", word " << k;
+    }
+  }
+}
+
+TEST(Philox, PackLanesEqualTheScalarGenerator) { expect_pack_lanes_equal_the_scalar_generator<kern::p::Kind>(); }
+TEST(Philox, FloatPackLanesEqualTheScalarGeneratorRounded) { expect_pack_lanes_equal_the_scalar_generator<kern::pf::Kind>(); }
+
+// ---------------------------------------------------------------------------
+// The float packs (kern::pf, --precision float on the threads backend): their
+// own rounding, exponent bits, sincos and atan2, lane by lane against libm,
+// and their FK and Jacobian against the Eigen reference.
+
+/// A pack of kern::pf with lane i = v[i % v.size()].
+kern::pf::Pack float_pack(const std::vector<float>& v, size_t first) {
+  kern::pf::Pack p;
+  for (int i = 0; i < kern::pf::kLanes; ++i) p.v[i] = v[(first + static_cast<size_t>(i)) % v.size()];
+  return p;
+}
+
+TEST(FloatPacks, RintFloorAndExponentBitsEqualLibm) {
+  std::vector<float> x{0.0f, -0.0f, 0.5f, -0.5f, 1.5f, 2.5f, -2.5f, 0.49999997f, 3.7f, -3.7f, 1e-30f, -7.25f,
+                       4194303.5f, 4194304.5f, -4194304.5f, 8388607.5f, 8388608.0f, 1e7f, -1e7f, 3e38f,
+                       INFINITY, -INFINITY, NAN};
+  std::mt19937 rng(5);
+  for (int i = 0; i < 2000; ++i) x.push_back(std::uniform_real_distribution<float>(-1e4f, 1e4f)(rng));
+  const auto same = [](float a, float b) {
+    return (a == b && std::signbit(a) == std::signbit(b)) || (std::isnan(a) && std::isnan(b));
+  };
+  for (size_t first = 0; first < x.size(); first += kern::pf::kLanes) {
+    const kern::pf::Pack p = float_pack(x, first);
+    const kern::pf::Pack r = kern::pf::rint(p), f = kern::pf::floor(p);
+    for (int i = 0; i < kern::pf::kLanes; ++i) {
+      EXPECT_TRUE(same(r.v[i], std::rint(p.v[i]))) << "rint(" << p.v[i] << ") = " << r.v[i] << ", libm " << std::rint(p.v[i]);
+      EXPECT_TRUE(same(f.v[i], std::floor(p.v[i]))) << "floor(" << p.v[i] << ") = " << f.v[i] << ", libm " << std::floor(p.v[i]);
+    }
+  }
+  // evk_pow2_rsqrt: the power of two p with p^2 x in [1, 4), for positive normal x, as kern::f computes it
+  std::vector<float> positive{1.0f, 2.0f, 3.999f, 4.0f, 0.25f, 1.17549435e-38f, 3.4e38f, 7e-3f, 12345.678f};
+  for (int i = 0; i < 200; ++i) positive.push_back(std::exp2(std::uniform_real_distribution<float>(-120.0f, 120.0f)(rng)));
+  for (size_t first = 0; first < positive.size(); first += kern::pf::kLanes) {
+    const kern::pf::Pack p = float_pack(positive, first);
+    const kern::pf::Pack q = kern::pf::evk_pow2_rsqrt(p);
+    for (int i = 0; i < kern::pf::kLanes; ++i) {
+      EXPECT_EQ(q.v[i], kern::evk_pow2_rsqrt(p.v[i])) << "x = " << p.v[i];
+      const float scaled = q.v[i] * q.v[i] * p.v[i];
+      EXPECT_TRUE(scaled >= 1.0f && scaled < 4.0f) << "x = " << p.v[i] << ": p^2 x = " << scaled;
+    }
+  }
+}
+
+TEST(FloatPacks, SincosAndAtan2AreCloseToLibm) {
+  std::mt19937 rng(6);
+  std::vector<float> x{0.0f, -0.0f, 0.7853982f, 1.5707964f, 3.1415927f, -3.1415927f, 6.2831855f, 100.0f, -1000.0f};
+  for (int i = 0; i < 4000; ++i) x.push_back(std::uniform_real_distribution<float>(-4.0f * static_cast<float>(M_PI), 4.0f * static_cast<float>(M_PI))(rng));
+  for (int i = 0; i < 400; ++i) x.push_back(std::uniform_real_distribution<float>(-1e4f, 1e4f)(rng));
+  double worst = 0;
+  for (size_t first = 0; first < x.size(); first += kern::pf::kLanes) {
+    const kern::pf::Pack p = float_pack(x, first);
+    kern::pf::Pack s, c;
+    kern::pf::evk_sincos_f(p, &s, &c);
+    for (int i = 0; i < kern::pf::kLanes; ++i) {
+      const double xi = p.v[i];
+      // the reduction by pi/2 in float rounds j * (pi/2) to half an ulp of x: the error grows with |x|
+      // (less than the float rounding of x itself)
+      const double bound = 3e-7 + 6e-8 * std::abs(xi);
+      const double es = std::abs(s.v[i] - std::sin(xi)), ec = std::abs(c.v[i] - std::cos(xi));
+      worst = std::max(worst, std::max(es, ec) / bound);
+      EXPECT_LE(es, bound) << "sin(" << xi << ") = " << s.v[i] << ", libm " << std::sin(xi);
+      EXPECT_LE(ec, bound) << "cos(" << xi << ") = " << c.v[i] << ", libm " << std::cos(xi);
+    }
+  }
+  std::cout << "[ sincos   ] worst error " << worst << " of the bound" << std::endl;
+  std::vector<float> y;
+  for (int i = 0; i < 4000; ++i) y.push_back(std::uniform_real_distribution<float>(-2.0f, 2.0f)(rng));
+  for (float special : {0.0f, -0.0f, 1.0f, -1.0f, 1e-20f}) y.push_back(special);
+  for (size_t first = 0; first + 1 < y.size(); first += kern::pf::kLanes) {
+    const kern::pf::Pack a = float_pack(y, first), b = float_pack(y, first + 1);
+    const kern::pf::Pack t = kern::pf::evk_atan2_f(a, b);
+    for (int i = 0; i < kern::pf::kLanes; ++i) {
+      const double want = std::atan2(static_cast<double>(a.v[i]), static_cast<double>(b.v[i]));
+      // atan2(+-0, x <= -0) = +-pi in libm: the kernels pass y >= 0 (the log of a rotation) and x = -0 is not met there
+      if (a.v[i] == 0.0f && (b.v[i] < 0.0f || std::signbit(b.v[i]))) continue;
+      EXPECT_LE(std::abs(t.v[i] - want), 4e-7 * std::max(1.0, std::abs(want))) << "atan2(" << a.v[i] << ", " << b.v[i] << ") = " << t.v[i]
+                                                                               << ", libm " << want;
+    }
+  }
+}
+
+TEST_P(KernelFk, FloatPackFkAndJacobianAreCloseToTheEigenReference) {
+  const RobotModel r = load_catalog_robot(GetParam());
+  const std::vector<float> blob = kern::robot_blob<float>(r);
+  const int modified = r.convention() == DhConvention::Modified, n = r.dof();
+  std::mt19937_64 rng(24);
+  for (int k = 0; k < 4; ++k) {
+    std::vector<Eigen::VectorXd> q;
+    kern::pf::Pack qk[EVK_MAX_JOINTS];
+    for (int lane = 0; lane < kern::pf::kLanes; ++lane) {
+      q.push_back(random_joints(r, rng));
+      const std::vector<float> ql = kernel_joints<float>(r, q.back());
+      for (int j = 0; j < n; ++j) qk[j].v[lane] = ql[static_cast<size_t>(j)];
+    }
+    kern::pf::evk_frame T, TJ;
+    kern::pf::Pack J[6 * EVK_MAX_JOINTS];
+    kern::pf::evk_fk(blob.data(), n, modified, qk, &T);
+    kern::pf::evk_fk_jacobian(blob.data(), n, modified, qk, &TJ, J);
+    for (int lane = 0; lane < kern::pf::kLanes; ++lane) {
+      const auto lane_of = [lane](const kern::pf::evk_frame& F) {
+        kern::f::evk_frame x;
+        for (int i = 0; i < 9; ++i) x.r[i] = F.r[i].v[lane];
+        for (int i = 0; i < 3; ++i) x.p[i] = F.p[i].v[lane];
+        return x;
+      };
+      // float, as kern::f: ~1e-7 relative per operation over reaches of up to 3 m
+      EXPECT_POSE_NEAR(to_iso(lane_of(T)), tool_pose(r, q[static_cast<size_t>(lane)]), 5e-6, 5e-6) << "sample " << k << ", lane " << lane;
+      EXPECT_POSE_NEAR(to_iso(lane_of(TJ)), tool_pose(r, q[static_cast<size_t>(lane)]), 5e-6, 5e-6) << "sample " << k << ", lane " << lane;
+      std::vector<float> Jl(static_cast<size_t>(6 * n));
+      for (size_t i = 0; i < Jl.size(); ++i) Jl[i] = J[i].v[lane];
+      EXPECT_MATRIX_NEAR(from_column_major(Jl, 6, n), scaled_reference_jacobian(r, q[static_cast<size_t>(lane)]), 2e-4)
+          << "sample " << k << ", lane " << lane;
     }
   }
 }

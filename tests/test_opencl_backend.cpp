@@ -27,6 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::ScopedEnv;
 
+using test::joint_distance;
 using test::random_joints;
 
 std::vector<ProblemSetup> random_problems(const RobotModel& r, int count, std::uint64_t seed) {
@@ -48,17 +49,6 @@ std::vector<std::pair<int, int>> every_child(const std::vector<int>& active, int
   for (int slot : active)
     for (int k = 0; k < population; ++k) all.push_back({slot, k});
   return all;
-}
-
-/// Largest joint difference, continuous revolute joints compared modulo 2 pi.
-double joint_distance(const RobotModel& r, const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  double d = 0;
-  for (int j = 0; j < r.dof(); ++j) {
-    double x = std::abs(a[j] - b[j]);
-    if (r.joint(j).type == JointType::Revolute && !r.joint(j).limited) x = std::min(x, std::abs(2 * M_PI - x));
-    d = std::max(d, x);
-  }
-  return d;
 }
 
 /// A chain of at most 6 joints whose Jacobian has rank below its joint count
@@ -132,7 +122,9 @@ TEST_P(OpenClParity, SameAnswersAsThreads) {
   std::vector<ProblemSetup> problems = random_problems(r, 120, 4242);
   std::mt19937_64 rng(99);  // the rest of the rotation at random: free
   for (ProblemSetup& p : problems) p.target = test::with_free_rotation_drawn(p.target, o.orientation, rng);
-  const std::vector<Result> ref = Solver(r, o, make_threads_backend(2)).solve_batch(problems);
+  SolverOptions reference = o;  // the threads backend's reference arithmetic, whatever the OpenCL precision
+  reference.precision = Precision::Double;
+  const std::vector<Result> ref = Solver(r, reference, make_threads_backend(2)).solve_batch(problems);
   Solver cl(r, o, make_opencl_backend());
   const std::vector<Result> got = cl.solve_batch(problems);
   ASSERT_EQ(ref.size(), got.size());
@@ -241,7 +233,9 @@ TEST_P(OpenClEquivalence, SameChildrenFromTheSameParents) {
     c.seed = 0x123456789abcdefull;
     auto ref = make_threads_backend(1);
     auto cl = make_opencl_backend();
-    ref->configure(r, c);
+    KernelConfig reference = c;  // the threads backend in double, its reference arithmetic
+    reference.precision = Precision::Double;
+    ref->configure(r, reference);
     cl->configure(r, c);
     std::mt19937_64 rng(99);
     std::vector<ProblemSetup> problems;

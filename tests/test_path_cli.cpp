@@ -70,7 +70,6 @@ TEST(PathCli, WritesThePathTheLibrarySolves) {
     EXPECT_EQ(rows[0], header);
 
     SolverOptions o;
-    o.precision = Precision::Float;
     PathSolver lib(r, o, [] { return make_threads_backend(2); });
     const std::vector<PathPoint> want = lib.solve(poses, start);
     const int n = r.dof();
@@ -119,7 +118,6 @@ TEST(PathCli, RedundancyAsAsked) {
     ASSERT_EQ(p.code, 0) << p;
     outputs.push_back(read_csv(dir / "out.csv"));
     SolverOptions o;
-    o.precision = Precision::Float;
     PathSolver lib(r, o, [] { return make_threads_backend(0); }, po);
     const std::vector<PathPoint> want = lib.solve(poses, start);
     ASSERT_EQ(outputs.back().size(), want.size() + 1);

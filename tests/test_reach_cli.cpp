@@ -48,7 +48,6 @@ TEST(ReachCli, WritesTheMapTheLibraryMakes) {
   SolverOptions o;
   o.max_generations = 60;
   o.seed = 3;
-  o.precision = Precision::Float;
   Solver solver(load_robot("ur5"), o, make_threads_backend(2));
   const ReachGrid grid({-0.9, -0.9, -0.4}, {0.9, 0.9, 1.0}, 0.25);
   ReachOptions ro;
@@ -217,7 +216,6 @@ TEST(ReachCli, CentresAndBoxInTheRobotsUnits) {
   const auto rows = read_csv(out);
   SolverOptions o;
   o.max_generations = 30;
-  o.precision = Precision::Float;
   Solver solver(load_robot("puma560"), o, make_threads_backend(2));
   ReachOptions ro;
   ro.directions = 3;

@@ -508,10 +508,11 @@ TEST(Solver, AJointOfMoreThanATurnTakesTheTurnNearestTheStart) {
       for (int j = 0; j < r.dof(); ++j) {
         const Joint& jt = r.joint(j);
         for (double other : {res.joints[j] - 2 * M_PI, res.joints[j] + 2 * M_PI})
-          if (other >= jt.min && other <= jt.max)
+          if (other >= jt.min && other <= jt.max) {
             EXPECT_LE(std::abs(res.joints[j] - problems[i].start[j]), std::abs(other - problems[i].start[j]))
                 << (opencl ? "opencl" : "threads") << " target " << i << " joint " << j + 1 << ": " << res.joints[j] << " rad, start "
                 << problems[i].start[j] << " rad, where " << other << " rad is nearer";
+          }
       }
       EXPECT_EQ(res.solutions.front().joints, res.joints);
     }
@@ -528,8 +529,9 @@ TEST(Solver, AJointOfMoreThanATurnTakesTheTurnNearestTheStart) {
       ++listed;
       for (int j = 0; j < r.dof(); ++j)
         for (double other : {x.joints[j] - 2 * M_PI, x.joints[j] + 2 * M_PI})
-          if (other >= r.joint(j).min && other <= r.joint(j).max)
+          if (other >= r.joint(j).min && other <= r.joint(j).max) {
             EXPECT_LE(std::abs(x.joints[j] - some[i].start[j]), std::abs(other - some[i].start[j])) << "target " << i << " solution " << k;
+          }
       for (size_t m = 0; m < k; ++m) {
         Eigen::ArrayXd d = (x.joints - all[i].solutions[m].joints).array() * 180 / M_PI;
         for (int j = 0; j < r.dof(); ++j) d[j] = std::remainder(d[j], 360.0);
@@ -722,34 +724,104 @@ TEST(ThreadsBackend, SameBitsOnEveryInstructionSet) {
   EXPECT_EQ(std::count(sets.begin(), sets.end(), "avx512"), v4 ? 1 : 0);
 #endif
   if (sets.size() == 1) GTEST_SKIP() << "only the baseline on this CPU or build";
-  for (const RobotModel& r : robots)
-    for (const Orientation orientation : {Orientation::Full, Orientation::ZAxis, Orientation::None}) {
-      std::vector<ProblemSetup> batch;  // 42: packs of four problems and a ragged last pack
-      for (int i = 0; i < 42; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(r, 500 + i), r.home()});
-      SolverOptions o;
-      o.seed = 5;
-      o.orientation = orientation;
-      std::vector<std::vector<Result>> runs;
-      for (const std::string& set : sets) {
-        test::ScopedEnv env("EVOIK_THREADS_SIMD", set);
-        Solver many(r, o, make_threads_backend(2));
-        runs.push_back(many.solve_batch(batch));
-        EXPECT_NE(many.backend().description().find(", " + set + ")"), std::string::npos) << many.backend().description();
-        Solver one(r, o, make_threads_backend(1));
-        runs.push_back(one.solve_batch({batch[3]}));  // one problem: lanes by family
-        EXPECT_NE(one.backend().description().find(", " + set + ")"), std::string::npos) << one.backend().description();
-      }
-      for (size_t t = 2; t < runs.size(); ++t)
-        for (size_t i = 0; i < runs[t].size(); ++i) {
-          const Result& a = runs[t % 2][i];
-          const Result& b = runs[t][i];
-          EXPECT_EQ(a.generations, b.generations) << r.name() << " target " << i << ", orientation " << static_cast<int>(orientation)
-                                                  << ": " << sets[0] << " vs " << sets[t / 2];
-          EXPECT_EQ(a.joints, b.joints) << r.name() << " target " << i << ", orientation " << static_cast<int>(orientation) << ": "
-                                        << sets[0] << " [" << a.joints.transpose() << "] vs " << sets[t / 2] << " ["
-                                        << b.joints.transpose() << "]";
+  for (const Precision precision : {Precision::Double, Precision::Float})  // packs of 4 doubles, of 8 floats
+    for (const RobotModel& r : robots)
+      for (const Orientation orientation : {Orientation::Full, Orientation::ZAxis, Orientation::None}) {
+        std::vector<ProblemSetup> batch;  // 42: packs of four (eight) problems and a ragged last pack
+        for (int i = 0; i < 42; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(r, 500 + i), r.home()});
+        SolverOptions o;
+        o.seed = 5;
+        o.orientation = orientation;
+        o.precision = precision;
+        const std::string kind = precision == Precision::Float ? "float" : "double";
+        std::vector<std::vector<Result>> runs;
+        for (const std::string& set : sets) {
+          test::ScopedEnv env("EVOIK_THREADS_SIMD", set);
+          Solver many(r, o, make_threads_backend(2));
+          runs.push_back(many.solve_batch(batch));
+          EXPECT_NE(many.backend().description().find(", " + kind + ", " + set + ")"), std::string::npos) << many.backend().description();
+          Solver one(r, o, make_threads_backend(1));
+          runs.push_back(one.solve_batch({batch[3]}));  // one problem: lanes by family
+          EXPECT_NE(one.backend().description().find(", " + kind + ", " + set + ")"), std::string::npos) << one.backend().description();
         }
+        for (size_t t = 2; t < runs.size(); ++t)
+          for (size_t i = 0; i < runs[t].size(); ++i) {
+            const Result& a = runs[t % 2][i];
+            const Result& b = runs[t][i];
+            const std::string where = kind + " " + r.name() + " target " + std::to_string(i) + ", orientation " +
+                                      std::to_string(static_cast<int>(orientation)) + ": " + sets[0] + " vs " + sets[t / 2];
+            EXPECT_EQ(a.generations, b.generations) << where;
+            EXPECT_EQ(a.joints, b.joints) << where << " [" << a.joints.transpose() << "] vs [" << b.joints.transpose() << "]";
+          }
+      }
+}
+
+// --precision float on the threads backend: packs of 8 floats with the float
+// kernels' arithmetic, against the double reference on the same targets,
+// seed and method. As the OpenCL float parity (test_opencl_backend.cpp): the
+// same status for every target, the same generation count for >= 90 % of them
+// and joints within 1e-3 for >= 90 % of those that converged after the same
+// count (the others: another answer among children that met the tolerances
+// in the same generation); every converged float answer checked with the
+// reference FK. The free orientations (z axis, position only) and the
+// self-motion of 7-joint arms form continua of answers: there the joints are
+// not compared and >= 80 % of the generation counts agree (the z axis: below).
+TEST(ThreadsBackend, FloatPacksAgreeWithTheDoubleReference) {
+  struct Case {
+    const char* robot;
+    Orientation orientation;
+  };
+  const std::vector<Case> cases{{"puma560", Orientation::Full}, {"kuka", Orientation::Full},     {"ur5", Orientation::Full},
+                                {"scara", Orientation::Full},   {"pa10-7c", Orientation::Full},  {"panda", Orientation::Full},
+                                {"iiwa14", Orientation::Full},  {"puma560", Orientation::ZAxis}, {"panda", Orientation::None},
+                                {"random6-4", Orientation::Full}, {"random9-7", Orientation::Full}};
+  for (const Case& c : cases) {
+    const RobotModel r = test::robot_named(c.robot);
+    std::vector<ProblemSetup> batch;
+    std::mt19937_64 rng(4243);
+    for (int i = 0; i < 120; ++i)
+      batch.push_back({static_cast<std::uint32_t>(i), test::with_free_rotation_drawn(tool_pose(r, test::random_joints(r, rng)), c.orientation, rng),
+                       r.home()});
+    SolverOptions o;
+    o.seed = 20261217;
+    o.orientation = c.orientation;
+    const std::vector<Result> ref = Solver(r, o, make_threads_backend(2)).solve_batch(batch);
+    o.precision = Precision::Float;
+    Solver fl(r, o, make_threads_backend(2));
+    const std::vector<Result> got = fl.solve_batch(batch);
+    ASSERT_NE(fl.backend().description().find(", float, "), std::string::npos) << fl.backend().description();
+    int same_generations = 0, both = 0, same_joints = 0;
+    double generations_ref = 0, generations_got = 0;
+    for (size_t i = 0; i < batch.size(); ++i) {
+      generations_ref += ref[i].generations;
+      generations_got += got[i].generations;
+      EXPECT_EQ(ref[i].converged(), got[i].converged()) << c.robot << " target " << i << ": double " << to_string(ref[i].status) << " after "
+                                                        << ref[i].generations << ", float " << to_string(got[i].status) << " after "
+                                                        << got[i].generations;
+      if (got[i].converged()) {
+        EXPECT_TRUE(test::solved(r, got[i], batch[i].target, o, 1e-6)) << c.robot << " float, target " << i;
+      }
+      if (ref[i].generations != got[i].generations) continue;
+      ++same_generations;
+      if (!ref[i].converged() || !got[i].converged()) continue;
+      ++both;
+      same_joints += test::joint_distance(r, ref[i].joints, got[i].joints) <= 1e-3;
     }
+    const int n = static_cast<int>(batch.size());
+    const bool continuum = c.orientation != Orientation::Full || r.dof() > 6;
+    // the z axis: a chord step's secant-updated Jacobian turns the free direction, and float and double part
+    // there (89 of 120 generation counts agree on these targets, 98 on the OpenCL parity test's; OpenCL's float
+    // kernels 103 on those): >= 70 %, and float may take at most 10 % more generations on average
+    const int at_least = c.orientation == Orientation::ZAxis ? (7 * n + 9) / 10 : continuum ? (8 * n + 9) / 10 : (9 * n + 9) / 10;
+    std::cout << "[ float    ] " << c.robot << " orientation " << to_string(c.orientation) << ": generations " << same_generations << "/" << n
+              << ", joints within 1e-3 " << same_joints << "/" << both << "; mean generations double "
+              << generations_ref / n << ", float " << generations_got / n << std::endl;
+    EXPECT_GE(same_generations, at_least) << c.robot;
+    EXPECT_LE(generations_got, 1.1 * generations_ref) << c.robot;
+    if (!continuum) {
+      EXPECT_GE(same_joints, (9 * both + 9) / 10) << c.robot;
+    }
+  }
 }
 
 TEST(ThreadsBackend, UnknownInstructionSetIsAnInputError) {

@@ -90,7 +90,7 @@ class BatchCommand : public Command {
   int run() override {
     const RobotModel robot = load_robot(robot_);
     const Eigen::VectorXd default_start = start_.empty() ? robot.home() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
-    const SolverOptions options = flags_.options();
+    SolverOptions options = flags_.options();
     if (options.time_limit_s > 0)
       throw InputError("--time-limit-ms: does not apply to batch (the limit is per solve, and batch solves a chunk of rows at once)");
 
@@ -107,6 +107,7 @@ class BatchCommand : public Command {
     std::string note;
     auto backend = make_backend(flags_, &note);
     if (!note.empty()) std::cerr << note << "\n";
+    options.precision = flags_.precision_on(*backend);
     Solver solver(robot, options, std::move(backend));
     // a target the solver would refuse alone (a float backend's tolerance too
     // far out) is an invalid row, not a refused chunk

@@ -161,7 +161,7 @@ struct SolverFlags {
   std::string backend = "threads";
   int threads = 0;
   std::string device;
-  std::string precision = "float";
+  std::string precision;  ///< float | double; empty: the backend's default (OpenCL float, threads double)
   bool ignore_limits = false;
   int solutions = 1, solution_generations = 50;
   double solution_separation = 1.0;
@@ -177,6 +177,10 @@ struct SolverFlags {
   /// The options; throws InputError for a flag that does not apply (--noise
   /// without --method paper) or is out of range.
   SolverOptions options() const;
+  /// --precision, or where it was not given the chosen backend's default:
+  /// float on OpenCL, double on threads (--backend auto's choice is known once
+  /// the backend is made: options() takes double for it until then).
+  Precision precision_on(const Backend& chosen) const;
   /// Flags given on the command line that only one backend reads: an
   /// InputError where the backend asked for by name ("threads" or "opencl")
   /// ignores them (--backend auto takes both kinds).

@@ -267,7 +267,7 @@ class SolveCommand : public Command {
   }
   int run() override {
     const RobotModel r = load_robot(robot_);
-    const SolverOptions options = flags_.options();
+    SolverOptions options = flags_.options();
     const Eigen::Isometry3d target =
         parse_target(r, "--target", target_, options.orientation == Orientation::None, PoseColumns{rotation_from_string(rotation_)});
     const int solutions = options.solutions;
@@ -276,6 +276,7 @@ class SolveCommand : public Command {
     auto backend = make_backend(flags_, &note);
     if (!note.empty()) std::cerr << note << "\n";
     const std::string backend_name = backend->name();
+    options.precision = flags_.precision_on(*backend);
     Solver solver(r, options, std::move(backend));
     const auto t0 = std::chrono::steady_clock::now();
     const Result res = solver.solve(target, start);
@@ -284,6 +285,7 @@ class SolveCommand : public Command {
     if (json_) {
       json out = {{"robot", r.name()},
                   {"backend", backend_name},
+                  {"precision", solver.backend().precision() == Precision::Float ? "float" : "double"},
                   {"method", to_string(solver.options().method)},
                   {"orientation", flags_.orientation},
                   {"joint_units", joint_units(r)},
@@ -371,7 +373,10 @@ void SolverFlags::add_to(CLI::App* sub) {
                      ->transform(decimal_integer(0, ThreadsBackend::kMaxThreads,
                                                  "an integer from 0 (all cores) to " + std::to_string(ThreadsBackend::kMaxThreads)));
   device_opt_ = sub->add_option("--device", device, "OpenCL device (--backend opencl or auto): index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)");
-  sub->add_option("--precision", precision, "OpenCL kernel precision: float (default) or double; the threads backend computes in double either way")->check(CLI::IsMember({"float", "double"}));
+  sub->add_option("--precision", precision,
+                  "kernel precision: float (OpenCL's default; on threads, packs of 8 floats: about twice the solves per "
+                  "second) or double (the threads backend's default, its reference arithmetic)")
+      ->check(CLI::IsMember({"float", "double"}));
 }
 
 SolverOptions SolverFlags::options() const {
@@ -399,7 +404,7 @@ SolverOptions SolverFlags::options() const {
   }
   if (noise_opt_ && noise_opt_->count() > 0 && o.method != Method::Paper)
     throw InputError("--noise: applies to --method paper (the evoik method adds no Jacobian noise)");
-  o.precision = precision == "double" ? Precision::Double : Precision::Float;
+  o.precision = precision == "float" || (precision.empty() && backend == "opencl") ? Precision::Float : Precision::Double;
   o.joint_limits = !ignore_limits;
   o.solutions = solutions;
   o.solution_generations = solution_generations;
@@ -481,9 +486,13 @@ PathOptions PathFlags::options(const RobotModel& robot, const SolverOptions& sol
   return p;
 }
 
+Precision SolverFlags::precision_on(const Backend& chosen) const {
+  if (!precision.empty()) return precision == "float" ? Precision::Float : Precision::Double;
+  return chosen.name() == "opencl" ? Precision::Float : Precision::Double;
+}
+
 void SolverFlags::check_backend_flags(const std::string& chosen) const {
   const auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
-  // (--precision is no error with threads: that backend computes in double, at least what was asked)
   if (chosen == "threads" && given(device_opt_))
     throw InputError("--device: applies to the OpenCL backend, and the threads backend was chosen (add --backend opencl)");
   if (chosen == "opencl" && given(threads_opt_) && threads != 0)

@@ -75,7 +75,7 @@ class PathCommand : public Command {
         throw InputError(std::string(name) + ": does not apply to path (where a joint jumps, the search takes the solutions nearest "
                                              "the previous answer)");
     const RobotModel robot = load_robot(robot_);
-    const SolverOptions options = flags_.options();
+    SolverOptions options = flags_.options();
     if (options.solutions > 1)
       throw InputError("--solutions: does not apply to path (--search-solutions is the search where a joint jumps)");
     const Units u = robot.declared_units();
@@ -88,6 +88,7 @@ class PathCommand : public Command {
     std::string note;
     auto first = make_backend(flags_, &note);
     if (!note.empty()) std::cerr << note << "\n";
+    options.precision = flags_.precision_on(*first);
     // the search's solver gets a backend of the same kind (and device) when it is first needed
     SolverFlags quiet = flags_;
     quiet.backend = first->name() == "opencl" ? "opencl" : "threads";

@@ -66,7 +66,7 @@ class ReachCommand : public Command {
 
   int run() override {
     const RobotModel robot = load_robot(robot_);
-    const SolverOptions options = flags_.options();
+    SolverOptions options = flags_.options();
     if (options.solutions > 1) throw InputError("--solutions: does not apply to reach (a voxel counts the orientations reached)");
     if (options.time_limit_s > 0)
       throw InputError("--time-limit-ms: does not apply to reach (the limit is per solve, and reach solves a chunk of targets at once)");
@@ -125,6 +125,7 @@ class ReachCommand : public Command {
     auto backend = make_backend(flags_, &note);
     if (!note.empty()) std::cerr << note << "\n";
     const std::string backend_name = backend->name();
+    options.precision = flags_.precision_on(*backend);
     Solver solver(robot, options, std::move(backend));
 
     OutputFile output(out_);

@@ -1,11 +1,17 @@
 #pragma once
-// The kernels' per-child math (kernels/evk_math.h) on packs of kLanes doubles:
-// one lane per (problem, family) work item, the same arithmetic in every lane
-// as the scalar double instantiation (kern::d) does for one item. Built on the
-// GCC/Clang vector extensions, so the compiler emits SSE2, AVX2 or NEON
-// instructions, whichever the function being compiled targets; the threads
-// backend compiles its pack loop for AVX-512, AVX2 and the baseline and picks
-// one when it starts (results are bit-identical: no FMA, IEEE operations only).
+// The kernels' per-child math (kernels/evk_math.h) on packs of lanes: one lane
+// per (problem, family) work item, the same arithmetic in every lane as the
+// scalar instantiation does for one item. Two kinds, one namespace each:
+//   kern::p   4 doubles: the threads backend's reference (--precision double),
+//             lane for lane the arithmetic of kern::d;
+//   kern::pf  8 floats: --precision float, the float kernels' arithmetic (the
+//             branch-free polynomials of the OpenCL float build,
+//             EVK_FLOAT_POLYNOMIALS), twice the lanes per instruction.
+// Built on the GCC/Clang vector extensions, so the compiler emits SSE2, AVX2
+// or NEON instructions, whichever the function being compiled targets; the
+// threads backend compiles its pack loop for AVX-512, AVX2 and the baseline
+// and picks one when it starts (results are bit-identical: no FMA, IEEE
+// operations only).
 //
 // Data-dependent branches of evk_math.h are EVK_SELECT / EVK_ANY (see its
 // header): a lane takes a branch's value only where its mask holds, and the
@@ -21,61 +27,20 @@
 
 #define EVK_PACK_FN inline __attribute__((always_inline))
 
+// What evk_math.h needs of a pack kind beyond kernel_pack_lanes.inc.
+#define EVK_PACK 1
+#define EVK_MASK Mask
+#define EVK_SELECT(m, a, b) evk_sel((m), (a), (b))
+#define EVK_ANY(m) any(m)
+#define EVK_RNG const evk_rng_pack&
+
 namespace evoik::kern::p {
 
+typedef double evk_lane;
+typedef long long evk_lane_int;
 constexpr int kLanes = 4;
-typedef double vd __attribute__((vector_size(8 * kLanes)));
-typedef long long vl __attribute__((vector_size(8 * kLanes)));
+#include "kernel_pack_lanes.inc"
 
-/// Per-lane truth value: all bits set (true) or clear (false).
-struct Mask {
-  vl m;
-};
-EVK_PACK_FN Mask operator&(Mask a, Mask b) { return {a.m & b.m}; }
-EVK_PACK_FN Mask operator|(Mask a, Mask b) { return {a.m | b.m}; }
-EVK_PACK_FN Mask operator!(Mask a) { return {~a.m}; }
-EVK_PACK_FN bool any(Mask a) {
-  vl r = a.m;
-  for (int i = 1; i < kLanes; ++i) r[0] |= a.m[i];
-  return r[0] != 0;
-}
-
-/// kLanes doubles; a double converts to a pack of that value in every lane.
-struct Pack {
-  vd v;
-  Pack() = default;
-  EVK_PACK_FN Pack(double x) : v(vd{} + x) {}
-  EVK_PACK_FN explicit Pack(vd x) : v(x) {}
-  EVK_PACK_FN Pack& operator+=(Pack b) { v += b.v; return *this; }
-  EVK_PACK_FN Pack& operator-=(Pack b) { v -= b.v; return *this; }
-  EVK_PACK_FN Pack& operator*=(Pack b) { v *= b.v; return *this; }
-};
-EVK_PACK_FN Pack operator+(Pack a, Pack b) { return Pack(a.v + b.v); }
-EVK_PACK_FN Pack operator-(Pack a, Pack b) { return Pack(a.v - b.v); }
-EVK_PACK_FN Pack operator*(Pack a, Pack b) { return Pack(a.v * b.v); }
-EVK_PACK_FN Pack operator/(Pack a, Pack b) { return Pack(a.v / b.v); }
-EVK_PACK_FN Pack operator-(Pack a) { return Pack(-a.v); }
-EVK_PACK_FN Mask operator<(Pack a, Pack b) { return {a.v < b.v}; }
-EVK_PACK_FN Mask operator>(Pack a, Pack b) { return {a.v > b.v}; }
-EVK_PACK_FN Mask operator<=(Pack a, Pack b) { return {a.v <= b.v}; }
-EVK_PACK_FN Mask operator>=(Pack a, Pack b) { return {a.v >= b.v}; }
-EVK_PACK_FN Mask operator==(Pack a, Pack b) { return {a.v == b.v}; }
-EVK_PACK_FN Mask operator!=(Pack a, Pack b) { return {a.v != b.v}; }
-
-EVK_PACK_FN Pack evk_sel(Mask m, Pack a, Pack b) { return Pack(m.m ? a.v : b.v); }
-
-// The functions evk_math.h calls, lane by lane with the scalar semantics of
-// kern::d (fmax/fmin there are a > b ? a : b).
-EVK_PACK_FN Pack fmax(Pack a, Pack b) { return evk_sel(a > b, a, b); }
-EVK_PACK_FN Pack fmin(Pack a, Pack b) { return evk_sel(a < b, a, b); }
-EVK_PACK_FN Pack fabs(Pack a) {
-  return Pack((vd)((vl)a.v & (vl{} + 0x7fffffffffffffffLL)));
-}
-EVK_PACK_FN Pack sqrt(Pack a) {
-  Pack r;
-  for (int i = 0; i < kLanes; ++i) r.v[i] = __builtin_sqrt(a.v[i]);
-  return r;
-}
 /// Round to nearest even, |x| < 2^51: the addition rounds away the fraction.
 EVK_PACK_FN Pack round_even(Pack x) {
   const vd magic = vd{} + 6755399441055744.0;  // 1.5 * 2^52
@@ -85,16 +50,6 @@ EVK_PACK_FN Pack floor(Pack x) {  // |x| < 2^51 (evk_limit_joint checks |v| < 1e
   const Pack r = round_even(x);
   return evk_sel(r > x, r - 1.0, r);
 }
-#define EVK_PACK_LANEWISE(f)                                  \
-  EVK_PACK_FN Pack f(Pack a) {                                \
-    Pack r;                                                   \
-    for (int i = 0; i < kLanes; ++i) r.v[i] = std::f(a.v[i]); \
-    return r;                                                 \
-  }
-EVK_PACK_LANEWISE(log)
-EVK_PACK_LANEWISE(sin)
-EVK_PACK_LANEWISE(cos)
-#undef EVK_PACK_LANEWISE
 EVK_PACK_FN Pack atan2(Pack y, Pack x) { return evk_atan2_generic(y, x); }
 /// kern::evk_pow2_rsqrt in every lane.
 EVK_PACK_FN Pack evk_pow2_rsqrt(Pack x) {
@@ -128,54 +83,72 @@ EVK_PACK_FN void evk_sincos(Pack x, Pack* s, Pack* c) {
   *c = evk_sel(cos_neg, -b, b);
 }
 
-/// The random streams of the lanes: the key and generation are shared, the
-/// problem and child differ per lane.
-struct evk_rng_pack {
-  evk_u32 k0, k1, generation;
-  evk_u32 problem[kLanes];
-  evk_u32 child[kLanes];
+typedef Pack evk_real;
+#define EVK_SCALAR double
+#include "evk_math.h"
+#undef EVK_SCALAR
+
+/// What the threads backend's pack loop takes of this kind.
+struct Kind {
+  typedef kern::p::Pack Pack;
+  typedef kern::p::Mask Mask;
+  typedef kern::p::evk_rng_pack Rng;
+  typedef kern::p::evk_factor Factor;
+  typedef double Real;
+  static constexpr int kLanes = p::kLanes;
 };
 
-/// Philox4x32-10 of evk_common.h in every lane at once: 32-bit words held in
-/// 64-bit lanes, so that a 32 x 32 -> 64 bit product is one vector multiply
-/// (vpmuludq). Same words as the scalar evk_philox4x32 (a test checks).
-typedef unsigned long long vu __attribute__((vector_size(8 * kLanes)));
-#define EVK_PACK_MULHI(m, c) (((c) * (vu{} + (m))) >> 32)
-#define EVK_PACK_MULLO(m, c) (((c) * (vu{} + (m))) & (vu{} + 0xffffffffull))
-EVK_PACK_FN void evk_philox4x32_pack(vu c0, vu c1, vu c2, vu c3, evk_u32 k0, evk_u32 k1, vu* out) {
-  EVK_PHILOX_ROUNDS(vu, c0, c1, c2, c3, k0, k1, EVK_PACK_MULHI, EVK_PACK_MULLO)
-  out[0] = c0;
-  out[1] = c1;
-  out[2] = c2;
-  out[3] = c3;
-}
-#undef EVK_PACK_MULHI
-#undef EVK_PACK_MULLO
+}  // namespace evoik::kern::p
 
-EVK_PACK_FN void evk_stream_words(const evk_rng_pack& rng, evk_u32 block, Pack* w) {
-  vu child, problem;
-  for (int i = 0; i < kLanes; ++i) {
-    child[i] = rng.child[i];
-    problem[i] = rng.problem[i];
-  }
-  vu words[4];
-  evk_philox4x32_pack(vu{} + block, child, vu{} + rng.generation, problem, rng.k0, rng.k1, words);
-  for (int k = 0; k < 4; ++k) w[k] = Pack(__builtin_convertvector((vl)words[k], vd));
+namespace evoik::kern::pf {
+
+typedef float evk_lane;
+typedef int evk_lane_int;
+constexpr int kLanes = 8;
+#include "kernel_pack_lanes.inc"
+
+/// rint (round to nearest even) of every lane, as libm's: below 2^23 adding
+/// 2^23 to |x| rounds away the fraction (the sign is put back, so -0.3 gives
+/// -0); from 2^23 on every float is an integer.
+EVK_PACK_FN Pack rint(Pack x) {
+  const vd big = vd{} + 8388608.0f;  // 2^23
+  const vl sign = (vl)x.v & (vl)(-vd{});
+  const Pack a = fabs(x);
+  const Pack r((vd)((vl)((a.v + big) - big) | sign));
+  return evk_sel(a < 8388608.0f, r, x);
+}
+EVK_PACK_FN Pack floor(Pack x) {
+  const Pack r = rint(x);
+  return evk_sel(r > x, r - 1.0f, r);
+}
+/// The power of two p with p^2 x in [1, 4), x > 0 normal, from the exponent
+/// bits: kern::f's ldexp(1, -(ilogb(x) >> 1)) in every lane.
+EVK_PACK_FN Pack evk_pow2_rsqrt(Pack x) {
+  const vl e = (((vl)x.v >> 23) & 0xff) - 127;
+  return Pack((vd)((127 - (e >> 1)) << 23));
 }
 
 typedef Pack evk_real;
-#define EVK_PACK 1
-#define EVK_MASK ::evoik::kern::p::Mask
-#define EVK_SELECT(m, a, b) ::evoik::kern::p::evk_sel((m), (a), (b))
-#define EVK_ANY(m) ::evoik::kern::p::any(m)
-#define EVK_SCALAR double
-#define EVK_RNG const ::evoik::kern::p::evk_rng_pack&
+#define EVK_SCALAR float
+#define EVK_FLOAT_POLYNOMIALS 1
 #include "evk_math.h"
+#undef EVK_FLOAT_POLYNOMIALS
+#undef EVK_SCALAR
+
+/// What the threads backend's pack loop takes of this kind.
+struct Kind {
+  typedef kern::pf::Pack Pack;
+  typedef kern::pf::Mask Mask;
+  typedef kern::pf::evk_rng_pack Rng;
+  typedef kern::pf::evk_factor Factor;
+  typedef float Real;
+  static constexpr int kLanes = pf::kLanes;
+};
+
+}  // namespace evoik::kern::pf
+
 #undef EVK_PACK
 #undef EVK_MASK
 #undef EVK_SELECT
 #undef EVK_ANY
-#undef EVK_SCALAR
 #undef EVK_RNG
-
-}  // namespace evoik::kern::p

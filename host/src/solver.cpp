@@ -221,7 +221,7 @@ std::string float_tolerance_problem(const RobotModel& robot, const SolverOptions
   else
     s << "tol-ori: " << o.tolerance_orientation_deg << " deg is finer than a float backend resolves"
       << " (its errors may be " << f.orientation_deg << " deg off; at least " << 2 * f.orientation_deg << " deg)";
-  s << ": use double precision (--precision double, a device with fp64) or the threads backend";
+  s << ": use double precision (--precision double: the threads backend's default, or an OpenCL device with fp64)";
   return s.str();
 }
 

@@ -82,7 +82,9 @@ struct ThreadsBackend::Impl {
   int n = 0, m = 0, u = 0;
   int modified = 0, numeric = 0;
   std::uint32_t k0 = 0, k1 = 0;
+  bool single = false;               // --precision float: the float packs (kern::pf)
   std::vector<double> robot;
+  std::vector<float> robot_f;        // the blob in float, for the float packs
   std::vector<double> scale;         // SI -> kernel unit per joint
   double length_mm = 1;              // mm per kernel length unit (kern::kernel_length_mm)
   std::vector<std::uint32_t> ids;
@@ -112,25 +114,32 @@ struct ThreadsBackend::Impl {
   // restarts together, steps together); otherwise the families of a problem
   // (a single solve with u = 4 is one pack). Lanes are independent, so the
   // choice changes only the speed, never a result.
-  static bool lanes_by_problem(int count) { return count >= kern::p::kLanes; }
+  // K: the pack kind (kern::p::Kind, 4 doubles; kern::pf::Kind, 8 floats).
+  static bool lanes_by_problem(int count, int lanes) { return count >= lanes; }
+  int lanes() const { return single ? kern::pf::kLanes : kern::p::kLanes; }
   /// Packs of a generation of `count` active problems, in either layout.
   int pack_count(int count) const {
-    const int lanes = kern::p::kLanes;
-    return lanes_by_problem(count) ? (count + lanes - 1) / lanes * u : (count * u + lanes - 1) / lanes;
+    const int l = lanes();
+    return lanes_by_problem(count, l) ? (count + l - 1) / l * u : (count * u + l - 1) / l;
+  }
+  template <class K>
+  const typename K::Real* blob() const {
+    if constexpr (sizeof(typename K::Real) == sizeof(float)) return robot_f.data();
+    else return robot.data();
   }
 
-  template <int N>
+  template <class K, int N>
   void evaluate_packs(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end);
   /// evaluate_packs compiled for `simd`.
-  template <int N>
+  template <class K, int N>
   void evaluate_packs_for(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end);
-  template <int N>
+  template <class K, int N>
   void evaluate_packs_baseline(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end);
 #ifdef EVOIK_X86_SIMD
-  template <int N>
+  template <class K, int N>
   __attribute__((target("avx2"))) void evaluate_packs_avx2(const GenerationRequest& rq,
                                                              std::vector<ChildError>& errors, int begin, int end);
-  template <int N>
+  template <class K, int N>
   __attribute__((target("arch=x86-64-v4"))) void evaluate_packs_avx512(const GenerationRequest& rq,
                                                                        std::vector<ChildError>& errors, int begin,
                                                                        int end);
@@ -139,19 +148,17 @@ struct ThreadsBackend::Impl {
 
 namespace {
 
-using kern::p::kLanes;
-using kern::p::Mask;
-using kern::p::Pack;
-
-Mask mask_of(const bool (&b)[kLanes]) {
-  Mask m;
-  for (int i = 0; i < kLanes; ++i) m.m[i] = b[i] ? -1 : 0;
+template <class K>
+typename K::Mask mask_of(const bool (&b)[K::kLanes]) {
+  typename K::Mask m;
+  for (int i = 0; i < K::kLanes; ++i) m.m[i] = b[i] ? -1 : 0;
   return m;
 }
 
-Pack pack_of(const double (&v)[kLanes]) {
-  Pack p;
-  for (int i = 0; i < kLanes; ++i) p.v[i] = v[i];
+template <class K>
+typename K::Pack pack_of(const double (&v)[K::kLanes]) {
+  typename K::Pack p;
+  for (int i = 0; i < K::kLanes; ++i) p.v[i] = static_cast<typename K::Real>(v[i]);
   return p;
 }
 
@@ -159,15 +166,21 @@ Pack pack_of(const double (&v)[kLanes]) {
 
 // Inlined into one function per instruction set (evaluate_packs_baseline,
 // _avx2, _avx512 below; evaluate_packs_for calls the chosen one).
-template <int N>
+template <class K, int N>
 inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(const GenerationRequest& rq,
                                                                                 std::vector<ChildError>& errors,
                                                                                 int begin, int end) {
-  using namespace kern::p;
+  using Pack = typename K::Pack;
+  using Mask = typename K::Mask;
+  using evk_real = Pack;  // (the kernels' constants: EVK_NO_CAP)
+  constexpr int kLanes = K::kLanes;
+  const auto mask_of = [](const bool (&b)[kLanes]) { return evoik::mask_of<K>(b); };
+  const auto pack_of = [](const double (&v)[kLanes]) { return evoik::pack_of<K>(v); };
+  const typename K::Real* blob_k = blob<K>();  // the robot in the kind's reals
   const int n = N > 0 ? N : this->n;
   const int next = 1 - current;
   const int count = static_cast<int>(rq.active.size()), items = count * u;
-  const bool by_problem = lanes_by_problem(count);
+  const bool by_problem = lanes_by_problem(count, kLanes);
   Pack Jp[6 * EVK_MAX_JOINTS], J[6 * EVK_MAX_JOINTS], G[36], e[6], qp[EVK_MAX_JOINTS];
   Pack Rt[9], pt[3], prev_q[EVK_MAX_JOINTS], prev_e[6], qc[EVK_MAX_JOINTS], ec[6];
   Pack Jb[6 * EVK_MAX_JOINTS], Gb[36];  // a chord step's Jacobian (secant-updated) and its Gram matrix
@@ -178,7 +191,7 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
     bool valid[kLanes], random[kLanes];
     int slot[kLanes], first[kLanes], size[kLanes], problem[kLanes];
     const double* qpl[kLanes];
-    evk_rng_pack rng{k0, k1, static_cast<kern::evk_u32>(rq.generation), {}, {}};
+    typename K::Rng rng{k0, k1, static_cast<kern::evk_u32>(rq.generation), {}, {}};
     int max_size = 0;
     for (int lane = 0; lane < kLanes; ++lane) {
       // by problem: pack = group * u + family, lanes = problems group * kLanes + lane;
@@ -215,7 +228,7 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
     Pack parent_pos(0.0), parent_ori(0.0);
     for (int c = 0; c < 6; ++c) e[c] = Pack(0.0);
     if (any(!random_mask)) {
-      evk_parent_eval_errors(robot.data(), n, modified, numeric, qp, Rt, pt, Jp, e, &parent_pos, &parent_ori);
+      evk_parent_eval_errors(blob_k, n, modified, numeric, qp, Rt, pt, Jp, e, &parent_pos, &parent_ori);
       evk_gram(n, Jp, G);  // shared by the unmutated children
     } else {  // every lane restarts: no parent, nothing to step from
       std::fill_n(Jp, 6 * n, Pack(0.0));
@@ -226,7 +239,7 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
     const Pack parent_scale = evk_damping_scale(e);  // of the steps that take the parent's Jacobian
     // the factorised damped system of the parent's Jacobian, shared by
     // consecutive children with the same damping
-    evk_factor F;
+    typename K::Factor F;
     double factored[kLanes];
     bool have_factor = false;
     for (int r = 0; r < max_size; ++r) {
@@ -309,10 +322,10 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
         }
         // a chord step is no longer than the (non-zero) step before it
         const Pack max_step2 = any_chain ? evk_sel(chain_mask, evk_chord_cap(prev_step2), EVK_NO_CAP) : EVK_NO_CAP;
-        evk_child_eval_gram(robot.data(), n, modified, random_mask, q0, Jc, Gc, &F, e0, pack_of(gain), max_step2, l2,
+        evk_child_eval_gram(blob_k, n, modified, random_mask, q0, Jc, Gc, &F, e0, pack_of(gain), max_step2, l2,
                             pack_of(noise), rng, Rt, pt, qc, ec, &pos, &ori);
         // the step's length, and the secant update of the Jacobian it took (mutated, if so)
-        if (next_chain) prev_step2 = evk_after_step(robot.data(), n, Jc, q0, qc, e0, ec, Jb);
+        if (next_chain) prev_step2 = evk_after_step(blob_k, n, Jc, q0, qc, e0, ec, Jb);
         if (std::count(copy, copy + kLanes, true) > 0) {
           for (int j = 0; j < n; ++j) qc[j] = evk_sel(copy_mask, qp[j], qc[j]);
           for (int c = 0; c < 6; ++c) ec[c] = evk_sel(copy_mask, e[c], ec[c]);
@@ -334,38 +347,38 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
   }
 }
 
-template <int N>
+template <class K, int N>
 void ThreadsBackend::Impl::evaluate_packs_baseline(const GenerationRequest& rq, std::vector<ChildError>& errors,
                                                    int begin, int end) {
   note_ran(Simd::Baseline);
-  evaluate_packs<N>(rq, errors, begin, end);
+  evaluate_packs<K, N>(rq, errors, begin, end);
 }
 
 #ifdef EVOIK_X86_SIMD
-template <int N>
+template <class K, int N>
 __attribute__((target("avx2"))) void ThreadsBackend::Impl::evaluate_packs_avx2(const GenerationRequest& rq,
                                                                                 std::vector<ChildError>& errors,
                                                                                 int begin, int end) {
   note_ran(Simd::Avx2);
-  evaluate_packs<N>(rq, errors, begin, end);
+  evaluate_packs<K, N>(rq, errors, begin, end);
 }
 
-template <int N>
+template <class K, int N>
 __attribute__((target("arch=x86-64-v4"))) void ThreadsBackend::Impl::evaluate_packs_avx512(
     const GenerationRequest& rq, std::vector<ChildError>& errors, int begin, int end) {
   note_ran(Simd::Avx512);
-  evaluate_packs<N>(rq, errors, begin, end);
+  evaluate_packs<K, N>(rq, errors, begin, end);
 }
 #endif
 
-template <int N>
+template <class K, int N>
 void ThreadsBackend::Impl::evaluate_packs_for(const GenerationRequest& rq, std::vector<ChildError>& errors, int begin,
                                               int end) {
 #ifdef EVOIK_X86_SIMD
-  if (simd == Simd::Avx512) return evaluate_packs_avx512<N>(rq, errors, begin, end);
-  if (simd == Simd::Avx2) return evaluate_packs_avx2<N>(rq, errors, begin, end);
+  if (simd == Simd::Avx512) return evaluate_packs_avx512<K, N>(rq, errors, begin, end);
+  if (simd == Simd::Avx2) return evaluate_packs_avx2<K, N>(rq, errors, begin, end);
 #endif
-  evaluate_packs_baseline<N>(rq, errors, begin, end);
+  evaluate_packs_baseline<K, N>(rq, errors, begin, end);
 }
 
 void ThreadsBackend::check_thread_count(int threads, const std::string& what) {
@@ -386,12 +399,14 @@ ThreadsBackend::~ThreadsBackend() = default;
 
 int ThreadsBackend::threads() const { return impl_->pool.size(); }
 
+Precision ThreadsBackend::precision() const { return impl_->single ? Precision::Float : Precision::Double; }
+
 void ThreadsBackend::host_parallel_for(int count, const std::function<void(int, int)>& fn) {
   impl_->pool.parallel_for(count, fn);
 }
 
 std::string ThreadsBackend::description() const {
-  return "threads (" + std::to_string(threads()) + " worker" + (threads() == 1 ? "" : "s") + ", double, " +
+  return "threads (" + std::to_string(threads()) + " worker" + (threads() == 1 ? "" : "s") + (impl_->single ? ", float, " : ", double, ") +
          simd_name(impl_->ran.load(std::memory_order_relaxed)) + ")";
 }
 
@@ -404,7 +419,9 @@ void ThreadsBackend::configure(const RobotModel& robot, const KernelConfig& conf
   s.numeric = config.numeric_jacobian;
   s.k0 = static_cast<std::uint32_t>(config.seed);
   s.k1 = static_cast<std::uint32_t>(config.seed >> 32);
+  s.single = config.precision == Precision::Float;
   s.robot = kern::robot_blob<double>(robot, config.orientation);
+  s.robot_f = kern::robot_blob<float>(robot, config.orientation);
   s.length_mm = kern::kernel_length_mm(robot);
   s.scale.resize(static_cast<size_t>(s.n));
   for (int j = 0; j < s.n; ++j) s.scale[static_cast<size_t>(j)] = kern::to_kernel_unit(robot, j);
@@ -455,7 +472,11 @@ void ThreadsBackend::evaluate(const GenerationRequest& rq, std::vector<ChildErro
   };
   const int packs = s.pack_count(count);
   dispatch([&](auto N) {
-    s.pool.parallel_for(packs, [&](int b, int e) { s.evaluate_packs_for<decltype(N)::value>(rq, errors, b, e); });
+    constexpr int n = decltype(N)::value;
+    if (s.single)
+      s.pool.parallel_for(packs, [&](int b, int e) { s.evaluate_packs_for<kern::pf::Kind, n>(rq, errors, b, e); });
+    else
+      s.pool.parallel_for(packs, [&](int b, int e) { s.evaluate_packs_for<kern::p::Kind, n>(rq, errors, b, e); });
   });
   s.current = 1 - s.current;
 }

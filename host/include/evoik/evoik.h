@@ -84,8 +84,8 @@ EVOIK_C_EXPORT int evoik_api_version(void);
  * solver flags without the dashes, with the CLI's defaults, checks and
  * messages (which name the flags as the CLI spells them, "--tol-pos"):
  * "backend" ("threads" | "opencl" | "auto"), "threads" (workers of the threads
- * backend, 0 = every core), "device", "precision" ("float" | "double"; the
- * threads backend computes in double either way), "method" ("evoik" |
+ * backend, 0 = every core), "device", "precision" ("float" | "double"; by
+ * default float on OpenCL, double on threads), "method" ("evoik" |
  * "paper"), "population", "parents", "noise", "tol-pos" (mm), "tol-ori" (deg),
  * "weight-pos", "weight-ori", "max-generations", "seed" (0 to 2^64 - 1, a
  * number or a string of digits: above 2^53 a string, which JavaScript and

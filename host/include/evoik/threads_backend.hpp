@@ -6,9 +6,10 @@
 
 namespace evoik {
 
-/// The C++ reference backend: the kernels' per-child math compiled as C++ in
-/// double precision, run by a persistent pool of worker threads. Results do
-/// not depend on the thread count.
+/// The C++ reference backend: the kernels' per-child math compiled as C++,
+/// run by a persistent pool of worker threads, in double precision (packs of
+/// 4 lanes) unless KernelConfig::precision is Float (packs of 8 floats, the
+/// float kernels' arithmetic). Results do not depend on the thread count.
 class ThreadsBackend : public Backend {
  public:
   /// The most workers a backend takes (far more than any machine's cores:
@@ -34,6 +35,8 @@ class ThreadsBackend : public Backend {
   /// On the backend's workers (the caller among them).
   void host_parallel_for(int count, const std::function<void(int, int)>& fn) override;
   int threads() const;
+  /// KernelConfig::precision (after configure()).
+  Precision precision() const override;
 
  private:
   struct Impl;
