@@ -118,7 +118,7 @@ bool opencl_built() { return EVOIK_BENCH_OPENCL != 0; }
 
 
 static Precision precision_of(const BackendChoice& c) {
-  if (c.precision.empty()) return c.kind == "opencl" ? Precision::Float : Precision::Double;  // each backend's default
+  if (c.precision.empty()) return default_precision(c.kind);
   if (c.precision == "float") return Precision::Float;
   if (c.precision == "double") return Precision::Double;
   throw InputError("--precision: expected 'float' or 'double', found '" + c.precision + "'");

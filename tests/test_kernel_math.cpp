@@ -713,7 +713,6 @@ void expect_pack_lanes_equal_the_scalar_generator() {
     typename K::Rng pack{static_cast<kern::evk_u32>(rng()), static_cast<kern::evk_u32>(rng()),
                          static_cast<kern::evk_u32>(rng()), {}, {}};
     for (int lane = 0; lane < K::kLanes; ++lane) {
-      // (trial 1: words near 2^32, which float rounds up to 2^32)
       pack.problem[lane] = trial == 0 ? 0xffffffffu : static_cast<kern::evk_u32>(rng());
       pack.child[lane] = trial == 0 ? 0xffffffffu : static_cast<kern::evk_u32>(rng());
     }
@@ -813,37 +812,82 @@ TEST(FloatPacks, SincosAndAtan2AreCloseToLibm) {
   }
 }
 
-TEST_P(KernelFk, FloatPackFkAndJacobianAreCloseToTheEigenReference) {
+TEST(FloatPacks, WordsRoundAsTheScalarConversion) {
+  // the words nearest 2^32 and 2^24, where float rounds: to nearest, ties to even
+  const kern::evk_u32 words[] = {0xffffffffu, 0xffffff80u, 0xffffff7fu, 0xffffff7fu + 2, (1u << 24) + 1, (1u << 24) + 3, 0, 1,
+                                 0x80000000u, 0x7fffffc0u, 0x7fffffbfu, 12345678u, 0xdeadbeefu, (1u << 25) + 2, 16777217u, 4u};
+  typedef unsigned long long vu __attribute__((vector_size(8 * kern::pf::kLanes)));
+  for (size_t first = 0; first < std::size(words); first += kern::pf::kLanes) {
+    vu w;
+    for (int i = 0; i < kern::pf::kLanes; ++i) w[i] = words[first + static_cast<size_t>(i)];
+    const kern::pf::Pack p = kern::pf::evk_lanes_of_words(w);
+    for (int i = 0; i < kern::pf::kLanes; ++i)
+      EXPECT_EQ(p.v[i], static_cast<float>(words[first + static_cast<size_t>(i)])) << "word " << words[first + static_cast<size_t>(i)];
+  }
+}
+
+// Every lane of the float packs computes what kern::f (the OpenCL float
+// kernels' arithmetic) computes for it, bit for bit: FK and the Jacobian
+// (the polynomial sincos), the pose error (the polynomial atan2 of the
+// rotation's log), the damped system's factor and step (the exponent bits of
+// the equilibration); kern::f itself is checked against the Eigen reference
+// above. Eight different joint vectors and targets per pack, every catalog
+// robot and orientation mode.
+TEST_P(KernelFk, FloatPackLanesEqualTheScalarFloatKernel) {
   const RobotModel r = load_catalog_robot(GetParam());
-  const std::vector<float> blob = kern::robot_blob<float>(r);
-  const int modified = r.convention() == DhConvention::Modified, n = r.dof();
+  const int modified = r.convention() == DhConvention::Modified, n = r.dof(), dim = std::min(n, 6);
+  constexpr int L = kern::pf::kLanes;
   std::mt19937_64 rng(24);
-  for (int k = 0; k < 4; ++k) {
-    std::vector<Eigen::VectorXd> q;
-    kern::pf::Pack qk[EVK_MAX_JOINTS];
-    for (int lane = 0; lane < kern::pf::kLanes; ++lane) {
-      q.push_back(random_joints(r, rng));
-      const std::vector<float> ql = kernel_joints<float>(r, q.back());
-      for (int j = 0; j < n; ++j) qk[j].v[lane] = ql[static_cast<size_t>(j)];
-    }
-    kern::pf::evk_frame T, TJ;
-    kern::pf::Pack J[6 * EVK_MAX_JOINTS];
-    kern::pf::evk_fk(blob.data(), n, modified, qk, &T);
-    kern::pf::evk_fk_jacobian(blob.data(), n, modified, qk, &TJ, J);
-    for (int lane = 0; lane < kern::pf::kLanes; ++lane) {
-      const auto lane_of = [lane](const kern::pf::evk_frame& F) {
-        kern::f::evk_frame x;
-        for (int i = 0; i < 9; ++i) x.r[i] = F.r[i].v[lane];
-        for (int i = 0; i < 3; ++i) x.p[i] = F.p[i].v[lane];
-        return x;
-      };
-      // float, as kern::f: ~1e-7 relative per operation over reaches of up to 3 m
-      EXPECT_POSE_NEAR(to_iso(lane_of(T)), tool_pose(r, q[static_cast<size_t>(lane)]), 5e-6, 5e-6) << "sample " << k << ", lane " << lane;
-      EXPECT_POSE_NEAR(to_iso(lane_of(TJ)), tool_pose(r, q[static_cast<size_t>(lane)]), 5e-6, 5e-6) << "sample " << k << ", lane " << lane;
-      std::vector<float> Jl(static_cast<size_t>(6 * n));
-      for (size_t i = 0; i < Jl.size(); ++i) Jl[i] = J[i].v[lane];
-      EXPECT_MATRIX_NEAR(from_column_major(Jl, 6, n), scaled_reference_jacobian(r, q[static_cast<size_t>(lane)]), 2e-4)
-          << "sample " << k << ", lane " << lane;
+  for (const Orientation mode : {Orientation::Full, Orientation::ZAxis, Orientation::None}) {
+    const std::vector<float> blob = kern::robot_blob<float>(r, mode);
+    for (int k = 0; k < 4; ++k) {
+      std::vector<std::vector<float>> q, target;
+      kern::pf::Pack qk[EVK_MAX_JOINTS], Rt[9], pt[3];
+      for (int lane = 0; lane < L; ++lane) {
+        q.push_back(kernel_joints<float>(r, random_joints(r, rng)));
+        const Eigen::Isometry3d T = tool_pose(r, random_joints(r, rng));
+        target.push_back({});
+        for (int i = 0; i < 9; ++i) target.back().push_back(static_cast<float>(T.linear()(i / 3, i % 3)));
+        for (int i = 0; i < 3; ++i) target.back().push_back(static_cast<float>(T.translation()[i] * 1000.0));
+        for (int j = 0; j < n; ++j) qk[j].v[lane] = q.back()[static_cast<size_t>(j)];
+        for (int i = 0; i < 9; ++i) Rt[i].v[lane] = target.back()[static_cast<size_t>(i)];
+        for (int i = 0; i < 3; ++i) pt[i].v[lane] = target.back()[static_cast<size_t>(9 + i)];
+      }
+      kern::pf::evk_frame T;
+      kern::pf::Pack J[6 * EVK_MAX_JOINTS], e[6], pos, G[36], dq[EVK_MAX_JOINTS];
+      kern::pf::evk_fk_jacobian(blob.data(), n, modified, qk, &T, J);
+      const kern::pf::Pack ori = kern::pf::evk_pose_error(&T, Rt, pt, mode == Orientation::ZAxis ? EVK_ORIENT_Z_AXIS
+                                                                      : mode == Orientation::None ? EVK_ORIENT_NONE
+                                                                                                  : EVK_ORIENT_FULL,
+                                                          e, &pos);
+      kern::pf::evk_gram(n, J, G);
+      kern::pf::evk_factor F;
+      kern::pf::evk_damped_factor(n, G, kern::pf::Pack(1e-3f), &F);
+      kern::pf::evk_damped_apply(n, J, &F, e, dq);
+      for (int lane = 0; lane < L; ++lane) {
+        SCOPED_TRACE(GetParam() + " " + to_string(mode) + ", sample " + std::to_string(k) + ", lane " + std::to_string(lane));
+        kern::f::evk_frame t;
+        std::vector<float> j(static_cast<size_t>(6 * n)), g(36), d(static_cast<size_t>(n));
+        float es[6], ps;
+        kern::f::evk_fk_jacobian(blob.data(), n, modified, q[static_cast<size_t>(lane)].data(), &t, j.data());
+        const float os = kern::f::evk_pose_error(&t, target[static_cast<size_t>(lane)].data(), target[static_cast<size_t>(lane)].data() + 9,
+                                                 mode == Orientation::ZAxis ? EVK_ORIENT_Z_AXIS
+                                                 : mode == Orientation::None ? EVK_ORIENT_NONE
+                                                                             : EVK_ORIENT_FULL,
+                                                 es, &ps);
+        kern::f::evk_gram(n, j.data(), g.data());
+        kern::f::evk_factor f;
+        kern::f::evk_damped_factor(n, g.data(), 1e-3f, &f);
+        kern::f::evk_damped_apply(n, j.data(), &f, es, d.data());
+        for (int i = 0; i < 9; ++i) EXPECT_EQ(T.r[i].v[lane], t.r[i]) << "R[" << i << "]";
+        for (int i = 0; i < 3; ++i) EXPECT_EQ(T.p[i].v[lane], t.p[i]) << "p[" << i << "]";
+        for (int i = 0; i < 6 * n; ++i) EXPECT_EQ(J[i].v[lane], j[static_cast<size_t>(i)]) << "J[" << i << "]";
+        for (int i = 0; i < 6; ++i) EXPECT_EQ(e[i].v[lane], es[i]) << "e[" << i << "]";
+        EXPECT_EQ(pos.v[lane], ps);
+        EXPECT_EQ(ori.v[lane], os);
+        for (int i = 0; i < dim; ++i) EXPECT_EQ(F.sc[i].v[lane], f.sc[i]) << "sc[" << i << "]";
+        for (int i = 0; i < n; ++i) EXPECT_EQ(dq[i].v[lane], d[static_cast<size_t>(i)]) << "dq[" << i << "]";
+      }
     }
   }
 }

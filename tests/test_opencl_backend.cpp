@@ -219,12 +219,16 @@ class OpenClEquivalence : public ::testing::TestWithParam<std::string> {};
 // the loop): every kernel path (analytic and eq. (4) Jacobians, noise, the
 // damping ladder, the limit re-solve, restarts of a whole problem and of one
 // family, an inactive problem, the ping-pong buffers) agrees with the threads
-// backend to float accuracy. A few children take steps near a singularity or
+// backend, in double and in float, to float accuracy. A few children take steps near a singularity or
 // into a limit, where float and double part ways; the quantiles bound the rest.
 TEST_P(OpenClEquivalence, SameChildrenFromTheSameParents) {
   EVOIK_NEED_OPENCL();
   const RobotModel r = load_catalog_robot(GetParam());
-  for (bool numeric : {false, true}) {
+  // threads in double (its reference arithmetic), then in float (its packs of floats, the OpenCL float kernels'
+  // arithmetic but for contraction and the library's log), each with both Jacobians
+  for (int pass = 0; pass < 4; ++pass) {
+    const Precision threads_precision = pass < 2 ? Precision::Double : Precision::Float;
+    const bool numeric = pass % 2 == 1;
     KernelConfig c;
     c.population = 24;
     c.parents = 4;
@@ -233,8 +237,8 @@ TEST_P(OpenClEquivalence, SameChildrenFromTheSameParents) {
     c.seed = 0x123456789abcdefull;
     auto ref = make_threads_backend(1);
     auto cl = make_opencl_backend();
-    KernelConfig reference = c;  // the threads backend in double, its reference arithmetic
-    reference.precision = Precision::Double;
+    KernelConfig reference = c;
+    reference.precision = threads_precision;
     ref->configure(r, reference);
     cl->configure(r, c);
     std::mt19937_64 rng(99);
@@ -292,7 +296,8 @@ TEST_P(OpenClEquivalence, SameChildrenFromTheSameParents) {
     }
     EXPECT_EQ(restarts_compared, 6 * 3 + 24);
     const double scale = numeric ? 100.0 : 1.0;  // eq. (4) differences in float carry ~1e-3 relative error
-    std::cout << "[ equiv    ] " << r.name() << (numeric ? " numeric" : " analytic") << " Jacobian: relative error difference median "
+    std::cout << "[ equiv    ] " << r.name() << (numeric ? " numeric" : " analytic") << " Jacobian, threads in "
+              << (threads_precision == Precision::Float ? "float" : "double") << ": relative error difference median "
               << quantile(dpos, 0.5) << " / " << quantile(dori, 0.5) << ", 90% " << quantile(dpos, 0.9) << " / " << quantile(dori, 0.9)
               << "; joints median " << quantile(dq, 0.5) << ", 90% " << quantile(dq, 0.9) << std::endl;
     EXPECT_LT(quantile(dpos, 0.5), 5e-5 * scale);

@@ -842,7 +842,9 @@ TEST(PathOpenCl, FollowsThePathsAsThreadsDo) {
     SolverOptions so;
     so.precision = Precision::Float;
     PathSolver cl(r, so, [] { return make_opencl_backend(); });
-    PathSolver th(r, so, threads(2));
+    SolverOptions reference = so;  // the threads backend in double, its reference arithmetic
+    reference.precision = Precision::Double;
+    PathSolver th(r, reference, threads(2));
     for (int k = 0; k < 2; ++k) {
       const std::vector<Eigen::VectorXd> q = joint_segment(r, rng, 20, 60 * kDeg);
       std::vector<Eigen::Isometry3d> targets;

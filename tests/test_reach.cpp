@@ -201,7 +201,7 @@ TEST_P(ReachScara, MapMatchesTheWorkspaceWorkedOutByHand) {
     SolverOptions o;
     o.orientation = c.orientation;
     o.max_generations = 100;
-    o.precision = Precision::Float;
+    o.precision = default_precision(GetParam());  // OpenCL in float, threads in double (its reference)
     Solver solver(scara, o, backend());
     ReachOptions ro;
     ro.directions = c.directions;

@@ -811,7 +811,9 @@ TEST(ThreadsBackend, FloatPacksAgreeWithTheDoubleReference) {
     const bool continuum = c.orientation != Orientation::Full || r.dof() > 6;
     // the z axis: a chord step's secant-updated Jacobian turns the free direction, and float and double part
     // there (89 of 120 generation counts agree on these targets, 98 on the OpenCL parity test's; OpenCL's float
-    // kernels 103 on those): >= 70 %, and float may take at most 10 % more generations on average
+    // kernels 103 on those). These floors are measurements less a margin, not derived bounds: >= 70 % there,
+    // and float's mean generation count at most 10 % above double's (7 % measured with the z axis, under 1 %
+    // elsewhere), so that a float path that works but converges worse shows
     const int at_least = c.orientation == Orientation::ZAxis ? (7 * n + 9) / 10 : continuum ? (8 * n + 9) / 10 : (9 * n + 9) / 10;
     std::cout << "[ float    ] " << c.robot << " orientation " << to_string(c.orientation) << ": generations " << same_generations << "/" << n
               << ", joints within 1e-3 " << same_joints << "/" << both << "; mean generations double "
@@ -822,6 +824,47 @@ TEST(ThreadsBackend, FloatPacksAgreeWithTheDoubleReference) {
       EXPECT_GE(same_joints, (9 * both + 9) / 10) << c.robot;
     }
   }
+}
+
+// The float margins (float_margins) on the threads backend's float packs, as
+// OpenClSolver.FloatAnswersMeetTheFinestToleranceItTakes checks them on
+// OpenCL: at the finest tolerances float takes, every converged answer is
+// within them by the reference FK; finer ones are bad input in float and
+// taken in double.
+TEST(ThreadsBackend, FloatAnswersMeetTheFinestToleranceItTakes) {
+  for (const std::string& name : catalog_names()) {
+    const RobotModel r = load_catalog_robot(name);
+    const FloatMargins f = float_margins(r, Eigen::Isometry3d::Identity());
+    for (Orientation mode : {Orientation::Full, Orientation::ZAxis, Orientation::None}) {
+      SolverOptions o;
+      o.precision = Precision::Float;
+      o.orientation = mode;
+      o.tolerance_position_mm = 2 * f.position_mm;
+      o.tolerance_orientation_deg = 2 * f.orientation_deg;
+      o.max_generations = 60;
+      std::vector<ProblemSetup> batch;
+      for (int i = 0; i < 60; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(r, 9100 + i), r.home()});
+      const std::vector<Result> res = Solver(r, o, make_threads_backend(2)).solve_batch(batch);
+      int converged = 0;
+      for (size_t i = 0; i < res.size(); ++i) {
+        if (!res[i].converged()) continue;
+        ++converged;
+        EXPECT_TRUE(test::solved(r, res[i], batch[i].target, o, 1e-6)) << name << " " << to_string(mode) << " target " << i;
+      }
+      EXPECT_GE(converged, 57) << name << " " << to_string(mode);  // (as on OpenCL: the finest tolerance within 60 generations)
+    }
+  }
+  const RobotModel r = load_catalog_robot("kuka");
+  SolverOptions o;
+  o.precision = Precision::Float;
+  o.tolerance_position_mm = 1e-5;
+  EXPECT_THROW(Solver(r, o, make_threads_backend(1)), InputError);
+  o.tolerance_position_mm = 1;
+  o.tolerance_orientation_deg = 1e-5;
+  EXPECT_THROW(Solver(r, o, make_threads_backend(1)), InputError);
+  o.precision = Precision::Double;
+  o.tolerance_position_mm = 1e-5;
+  EXPECT_NO_THROW(Solver(r, o, make_threads_backend(1)));
 }
 
 TEST(ThreadsBackend, UnknownInstructionSetIsAnInputError) {

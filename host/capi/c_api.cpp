@@ -324,7 +324,7 @@ int evoik_solver_create(evoik_solver** solver, const char* robot, const char* op
       o = flags.options();
       po = path.options(model, o);
       backend = evoik::cli::make_backend(flags, nullptr);
-      o.precision = flags.precision_on(*backend);
+      o.precision = flags.precision_on(backend->name());
     } catch (const InputError& e) {
       throw InputError(std::string("options: ") + e.what());
     }

@@ -107,7 +107,7 @@ class BatchCommand : public Command {
     std::string note;
     auto backend = make_backend(flags_, &note);
     if (!note.empty()) std::cerr << note << "\n";
-    options.precision = flags_.precision_on(*backend);
+    options.precision = flags_.precision_on(backend->name());
     Solver solver(robot, options, std::move(backend));
     // a target the solver would refuse alone (a float backend's tolerance too
     // far out) is an invalid row, not a refused chunk

@@ -177,10 +177,10 @@ struct SolverFlags {
   /// The options; throws InputError for a flag that does not apply (--noise
   /// without --method paper) or is out of range.
   SolverOptions options() const;
-  /// --precision, or where it was not given the chosen backend's default:
-  /// float on OpenCL, double on threads (--backend auto's choice is known once
-  /// the backend is made: options() takes double for it until then).
-  Precision precision_on(const Backend& chosen) const;
+  /// --precision, or where it was not given the backend's default
+  /// (evoik::default_precision: float on OpenCL, double on threads). Pass the
+  /// made backend's name(): --backend auto's choice is known only then.
+  Precision precision_on(const std::string& backend_name) const;
   /// Flags given on the command line that only one backend reads: an
   /// InputError where the backend asked for by name ("threads" or "opencl")
   /// ignores them (--backend auto takes both kinds).

@@ -276,7 +276,7 @@ class SolveCommand : public Command {
     auto backend = make_backend(flags_, &note);
     if (!note.empty()) std::cerr << note << "\n";
     const std::string backend_name = backend->name();
-    options.precision = flags_.precision_on(*backend);
+    options.precision = flags_.precision_on(backend->name());
     Solver solver(r, options, std::move(backend));
     const auto t0 = std::chrono::steady_clock::now();
     const Result res = solver.solve(target, start);
@@ -374,8 +374,8 @@ void SolverFlags::add_to(CLI::App* sub) {
                                                  "an integer from 0 (all cores) to " + std::to_string(ThreadsBackend::kMaxThreads)));
   device_opt_ = sub->add_option("--device", device, "OpenCL device (--backend opencl or auto): index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)");
   sub->add_option("--precision", precision,
-                  "kernel precision: float (OpenCL's default; on threads, packs of 8 floats: about twice the solves per "
-                  "second) or double (the threads backend's default, its reference arithmetic)")
+                  "kernel precision: float (OpenCL's default; on threads, packs of 8 floats: 1.3-1.5 times the solves per "
+                  "second of double in batches) or double (the threads backend's default, its reference arithmetic)")
       ->check(CLI::IsMember({"float", "double"}));
 }
 
@@ -404,7 +404,7 @@ SolverOptions SolverFlags::options() const {
   }
   if (noise_opt_ && noise_opt_->count() > 0 && o.method != Method::Paper)
     throw InputError("--noise: applies to --method paper (the evoik method adds no Jacobian noise)");
-  o.precision = precision == "float" || (precision.empty() && backend == "opencl") ? Precision::Float : Precision::Double;
+  o.precision = precision_on(backend);  // (auto: double until the backend is made)
   o.joint_limits = !ignore_limits;
   o.solutions = solutions;
   o.solution_generations = solution_generations;
@@ -486,9 +486,9 @@ PathOptions PathFlags::options(const RobotModel& robot, const SolverOptions& sol
   return p;
 }
 
-Precision SolverFlags::precision_on(const Backend& chosen) const {
+Precision SolverFlags::precision_on(const std::string& backend_name) const {
   if (!precision.empty()) return precision == "float" ? Precision::Float : Precision::Double;
-  return chosen.name() == "opencl" ? Precision::Float : Precision::Double;
+  return default_precision(backend_name);
 }
 
 void SolverFlags::check_backend_flags(const std::string& chosen) const {

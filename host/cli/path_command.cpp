@@ -88,7 +88,7 @@ class PathCommand : public Command {
     std::string note;
     auto first = make_backend(flags_, &note);
     if (!note.empty()) std::cerr << note << "\n";
-    options.precision = flags_.precision_on(*first);
+    options.precision = flags_.precision_on(first->name());
     // the search's solver gets a backend of the same kind (and device) when it is first needed
     SolverFlags quiet = flags_;
     quiet.backend = first->name() == "opencl" ? "opencl" : "threads";

@@ -109,7 +109,7 @@ class ServeCommand : public Command {
     std::string note;
     auto backend = make_backend(flags_, &note);
     if (!note.empty()) std::cerr << note << "\n";
-    options.precision = flags_.precision_on(*backend);
+    options.precision = flags_.precision_on(backend->name());
     Solver solver(robot, options, std::move(backend));
     std::signal(SIGPIPE, SIG_IGN);  // a client that goes away is a write error, not a signal
     struct stat in {};

@@ -1,7 +1,7 @@
 #pragma once
 // The kernels' per-child math (kernels/evk_math.h) compiled as C++, once for
-// double (the threads backend) and once for float (to test what the OpenCL
-// kernels compute, on the CPU).
+// double (the threads backend's scalar reference) and once for float (what
+// the OpenCL float kernels and the threads backend's float packs compute).
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -91,11 +91,6 @@ inline T evk_atan2_generic(T y, T x) {
   return evk_sel(y < 0.0, -r, r);
 }
 
-inline void evk_sincos(float x, float* s, float* c) {
-  *s = std::sin(x);
-  *c = std::cos(x);
-}
-
 namespace d {
 inline double atan2(double y, double x) { return evk_atan2_generic(y, x); }
 using std::cos; using std::fabs; using std::floor; using std::log; using std::sin;
@@ -108,15 +103,20 @@ inline evk_real fmin(evk_real a, evk_real b) { return a < b ? a : b; }
 #include "evk_math.h"
 }  // namespace d
 
+// float: the OpenCL float kernels' arithmetic, their branch-free polynomial
+// sincos and atan2 included (EVK_FLOAT_POLYNOMIALS), as the threads backend's
+// float packs (kern::pf) compute it in every lane
 namespace f {
-using std::atan2; using std::cos; using std::fabs; using std::floor; using std::log; using std::sin;
+using std::cos; using std::fabs; using std::floor; using std::log; using std::rint; using std::sin;
 using std::sqrt;
 typedef float evk_real;
 // inlined max/min (std::fmax is a libm call); the kernels never pass NaN here
 // where it matters: evk_limit_joint handles NaN explicitly.
 inline evk_real fmax(evk_real a, evk_real b) { return a > b ? a : b; }
 inline evk_real fmin(evk_real a, evk_real b) { return a < b ? a : b; }
+#define EVK_FLOAT_POLYNOMIALS 1
 #include "evk_math.h"
+#undef EVK_FLOAT_POLYNOMIALS
 }  // namespace f
 
 /// Millimetres per kernel length unit: 1 (the kernels work in mm), or for a

@@ -4,9 +4,10 @@
 // scalar instantiation does for one item. Two kinds, one namespace each:
 //   kern::p   4 doubles: the threads backend's reference (--precision double),
 //             lane for lane the arithmetic of kern::d;
-//   kern::pf  8 floats: --precision float, the float kernels' arithmetic (the
-//             branch-free polynomials of the OpenCL float build,
-//             EVK_FLOAT_POLYNOMIALS), twice the lanes per instruction.
+//   kern::pf  8 floats: --precision float, lane for lane the arithmetic of
+//             kern::f, which is the OpenCL float kernels' (their branch-free
+//             polynomial sincos and atan2, EVK_FLOAT_POLYNOMIALS): twice the
+//             lanes per instruction.
 // Built on the GCC/Clang vector extensions, so the compiler emits SSE2, AVX2
 // or NEON instructions, whichever the function being compiled targets; the
 // threads backend compiles its pack loop for AVX-512, AVX2 and the baseline
@@ -18,6 +19,7 @@
 // branch is computed when any lane needs it.
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "kernel_math.hpp"
 
@@ -51,12 +53,6 @@ EVK_PACK_FN Pack floor(Pack x) {  // |x| < 2^51 (evk_limit_joint checks |v| < 1e
   return evk_sel(r > x, r - 1.0, r);
 }
 EVK_PACK_FN Pack atan2(Pack y, Pack x) { return evk_atan2_generic(y, x); }
-/// kern::evk_pow2_rsqrt in every lane.
-EVK_PACK_FN Pack evk_pow2_rsqrt(Pack x) {
-  const vl e = (((vl)x.v >> 52) & 0x7ff) - 1023;
-  return Pack((vd)((1023 - (e >> 1)) << 52));
-}
-
 /// kern::d's evk_sincos in every lane (the same reduction and polynomials).
 EVK_PACK_FN void evk_sincos(Pack x, Pack* s, Pack* c) {
   if (any(!(fabs(x) < 1e5))) {  // huge or not finite in some lane: the scalar function per lane
@@ -121,13 +117,6 @@ EVK_PACK_FN Pack floor(Pack x) {
   const Pack r = rint(x);
   return evk_sel(r > x, r - 1.0f, r);
 }
-/// The power of two p with p^2 x in [1, 4), x > 0 normal, from the exponent
-/// bits: kern::f's ldexp(1, -(ilogb(x) >> 1)) in every lane.
-EVK_PACK_FN Pack evk_pow2_rsqrt(Pack x) {
-  const vl e = (((vl)x.v >> 23) & 0xff) - 127;
-  return Pack((vd)((127 - (e >> 1)) << 23));
-}
-
 typedef Pack evk_real;
 #define EVK_SCALAR float
 #define EVK_FLOAT_POLYNOMIALS 1

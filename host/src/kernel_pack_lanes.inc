@@ -68,6 +68,15 @@ EVK_PACK_LANEWISE(sin)
 EVK_PACK_LANEWISE(cos)
 #undef EVK_PACK_LANEWISE
 
+/// kern::evk_pow2_rsqrt in every lane: the power of two p with p^2 x in
+/// [1, 4), for x > 0 normal and finite, from the exponent bits.
+EVK_PACK_FN Pack evk_pow2_rsqrt(Pack x) {
+  constexpr int mantissa = std::numeric_limits<evk_lane>::digits - 1;                 // 52, 23
+  constexpr evk_lane_int bias = std::numeric_limits<evk_lane>::max_exponent - 1;      // 1023, 127
+  const vl e = (((vl)x.v >> mantissa) & (2 * bias + 1)) - bias;
+  return Pack((vd)((bias - (e >> 1)) << mantissa));
+}
+
 /// The random streams of the lanes: the key and generation are shared, the
 /// problem and child differ per lane.
 struct evk_rng_pack {

@@ -112,15 +112,13 @@ struct ThreadsBackend::Impl {
   // Which items share a pack: with at least kLanes active problems, the same
   // family of kLanes problems (their lanes then mostly take the same branches:
   // restarts together, steps together); otherwise the families of a problem
-  // (a single solve with u = 4 is one pack). Lanes are independent, so the
+  // (a single solve with u = 4 is one pack of doubles, half a pack of floats). Lanes are independent, so the
   // choice changes only the speed, never a result.
   // K: the pack kind (kern::p::Kind, 4 doubles; kern::pf::Kind, 8 floats).
   static bool lanes_by_problem(int count, int lanes) { return count >= lanes; }
-  int lanes() const { return single ? kern::pf::kLanes : kern::p::kLanes; }
   /// Packs of a generation of `count` active problems, in either layout.
-  int pack_count(int count) const {
-    const int l = lanes();
-    return lanes_by_problem(count, l) ? (count + l - 1) / l * u : (count * u + l - 1) / l;
+  int pack_count(int count, int lanes) const {
+    return lanes_by_problem(count, lanes) ? (count + lanes - 1) / lanes * u : (count * u + lanes - 1) / lanes;
   }
   template <class K>
   const typename K::Real* blob() const {
@@ -470,13 +468,14 @@ void ThreadsBackend::evaluate(const GenerationRequest& rq, std::vector<ChildErro
       default: body(std::integral_constant<int, 0>{}); break;
     }
   };
-  const int packs = s.pack_count(count);
+  const auto run = [&](auto kind, auto N) {
+    using K = decltype(kind);
+    s.pool.parallel_for(s.pack_count(count, K::kLanes),
+                        [&](int b, int e) { s.evaluate_packs_for<K, decltype(N)::value>(rq, errors, b, e); });
+  };
   dispatch([&](auto N) {
-    constexpr int n = decltype(N)::value;
-    if (s.single)
-      s.pool.parallel_for(packs, [&](int b, int e) { s.evaluate_packs_for<kern::pf::Kind, n>(rq, errors, b, e); });
-    else
-      s.pool.parallel_for(packs, [&](int b, int e) { s.evaluate_packs_for<kern::p::Kind, n>(rq, errors, b, e); });
+    if (s.single) run(kern::pf::Kind{}, N);
+    else run(kern::p::Kind{}, N);
   });
   s.current = 1 - s.current;
 }

@@ -19,6 +19,12 @@
 namespace evoik {
 
 enum class Precision { Float, Double };
+/// A backend's precision where none is asked for: float for "opencl" (what
+/// GPU kernels are tuned for), double for "threads" (its reference
+/// arithmetic) and any other name.
+inline Precision default_precision(const std::string& backend_name) {
+  return backend_name == "opencl" ? Precision::Float : Precision::Double;
+}
 
 /// What of a target's orientation a solve must reach.
 enum class Orientation {
