@@ -24,7 +24,7 @@ struct QuickSizes {
 struct ReportConfig {
   std::string out_dir;
   std::uint64_t seed = 1;
-  BackendChoice backend;        ///< OpenCL device / precision for the OpenCL rows
+  BackendChoice backend;        ///< OpenCL device; precision of both backends' rows (empty: each one's default)
   bool opencl = true;           ///< include OpenCL rows when a device works
   std::string command_line;     ///< how this report was asked for
   QuickSizes sizes;

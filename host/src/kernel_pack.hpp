@@ -84,16 +84,6 @@ typedef Pack evk_real;
 #include "evk_math.h"
 #undef EVK_SCALAR
 
-/// What the threads backend's pack loop takes of this kind.
-struct Kind {
-  typedef kern::p::Pack Pack;
-  typedef kern::p::Mask Mask;
-  typedef kern::p::evk_rng_pack Rng;
-  typedef kern::p::evk_factor Factor;
-  typedef double Real;
-  static constexpr int kLanes = p::kLanes;
-};
-
 }  // namespace evoik::kern::p
 
 namespace evoik::kern::pf {
@@ -124,17 +114,26 @@ typedef Pack evk_real;
 #undef EVK_FLOAT_POLYNOMIALS
 #undef EVK_SCALAR
 
-/// What the threads backend's pack loop takes of this kind.
-struct Kind {
-  typedef kern::pf::Pack Pack;
-  typedef kern::pf::Mask Mask;
-  typedef kern::pf::evk_rng_pack Rng;
-  typedef kern::pf::evk_factor Factor;
-  typedef float Real;
-  static constexpr int kLanes = pf::kLanes;
-};
-
 }  // namespace evoik::kern::pf
+
+namespace evoik::kern {
+/// What the threads backend's pack loop (and the tests) take of a pack kind.
+template <class P, class M, class R, class F, class Lane, int Lanes>
+struct PackKind {
+  typedef P Pack;
+  typedef M Mask;
+  typedef R Rng;
+  typedef F Factor;
+  typedef Lane Real;
+  static constexpr int kLanes = Lanes;
+};
+namespace p {
+typedef PackKind<Pack, Mask, evk_rng_pack, evk_factor, evk_lane, kLanes> Kind;
+}
+namespace pf {
+typedef PackKind<Pack, Mask, evk_rng_pack, evk_factor, evk_lane, kLanes> Kind;
+}
+}  // namespace evoik::kern
 
 #undef EVK_PACK
 #undef EVK_MASK
