@@ -276,7 +276,7 @@ class SolveCommand : public Command {
     auto backend = make_backend(flags_, &note);
     if (!note.empty()) std::cerr << note << "\n";
     const std::string backend_name = backend->name();
-    options.precision = flags_.precision_on(backend->name());
+    options.precision = flags_.precision_on(backend_name);
     Solver solver(r, options, std::move(backend));
     const auto t0 = std::chrono::steady_clock::now();
     const Result res = solver.solve(target, start);

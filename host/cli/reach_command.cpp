@@ -125,7 +125,7 @@ class ReachCommand : public Command {
     auto backend = make_backend(flags_, &note);
     if (!note.empty()) std::cerr << note << "\n";
     const std::string backend_name = backend->name();
-    options.precision = flags_.precision_on(backend->name());
+    options.precision = flags_.precision_on(backend_name);
     Solver solver(robot, options, std::move(backend));
 
     OutputFile output(out_);
