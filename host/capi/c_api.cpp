@@ -323,8 +323,7 @@ int evoik_solver_create(evoik_solver** solver, const char* robot, const char* op
     try {
       o = flags.options();
       po = path.options(model, o);
-      backend = evoik::cli::make_backend(flags, nullptr);
-      o.precision = flags.precision_on(backend->name());
+      backend = evoik::cli::make_backend(flags, nullptr, &o);
     } catch (const InputError& e) {
       throw InputError(std::string("options: ") + e.what());
     }

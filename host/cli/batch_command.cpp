@@ -105,9 +105,8 @@ class BatchCommand : public Command {
     const std::uintmax_t file_size = fs::file_size(in_, ec);
 
     std::string note;
-    auto backend = make_backend(flags_, &note);
+    auto backend = make_backend(flags_, &note, &options);
     if (!note.empty()) std::cerr << note << "\n";
-    options.precision = flags_.precision_on(backend->name());
     Solver solver(robot, options, std::move(backend));
     // a target the solver would refuse alone (a float backend's tolerance too
     // far out) is an invalid row, not a refused chunk

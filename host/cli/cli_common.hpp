@@ -210,6 +210,8 @@ struct PathFlags {
 
 /// The backend the flags ask for: threads, opencl or auto (auto reports its
 /// choice on stderr). Throws DeviceError when OpenCL is asked for and unusable.
-std::unique_ptr<Backend> make_backend(const SolverFlags& flags, std::string* chosen_note);
+/// With `options`, sets its precision for the backend made
+/// (SolverFlags::precision_on: --backend auto's choice is known only here).
+std::unique_ptr<Backend> make_backend(const SolverFlags& flags, std::string* chosen_note, SolverOptions* options = nullptr);
 
 }  // namespace evoik::cli

@@ -273,10 +273,9 @@ class SolveCommand : public Command {
     const int solutions = options.solutions;
     const Eigen::VectorXd start = start_.empty() ? r.home() : parse_joints(r, "--start", start_, flags_.ignore_limits);
     std::string note;
-    auto backend = make_backend(flags_, &note);
+    auto backend = make_backend(flags_, &note, &options);
     if (!note.empty()) std::cerr << note << "\n";
     const std::string backend_name = backend->name();
-    options.precision = flags_.precision_on(backend_name);
     Solver solver(r, options, std::move(backend));
     const auto t0 = std::chrono::steady_clock::now();
     const Result res = solver.solve(target, start);

@@ -90,7 +90,8 @@ std::vector<std::unique_ptr<Command>> make_extra_commands(CLI::App& app) {
   return c;
 }
 
-std::unique_ptr<Backend> make_backend(const SolverFlags& flags, std::string* note) {
+namespace {
+std::unique_ptr<Backend> make_backend_of(const SolverFlags& flags, std::string* note) {
   // before anything is built, whichever backend is asked for
   ThreadsBackend::check_thread_count(flags.threads, "--threads");
   if (flags.backend == "threads") {
@@ -123,6 +124,13 @@ std::unique_ptr<Backend> make_backend(const SolverFlags& flags, std::string* not
     throw DeviceError("--backend opencl: this build of evoik has no OpenCL backend (configure with -DEVOIK_WITH_OPENCL=ON)");
 #endif
   throw InputError("--backend: expected threads, opencl or auto, found '" + flags.backend + "'");
+}
+}  // namespace
+
+std::unique_ptr<Backend> make_backend(const SolverFlags& flags, std::string* note, SolverOptions* options) {
+  std::unique_ptr<Backend> backend = make_backend_of(flags, note);
+  if (options) options->precision = flags.precision_on(backend->name());
+  return backend;
 }
 
 }  // namespace evoik::cli

@@ -86,9 +86,8 @@ class PathCommand : public Command {
     const std::vector<Row> rows = read_rows(robot);
 
     std::string note;
-    auto first = make_backend(flags_, &note);
+    auto first = make_backend(flags_, &note, &options);
     if (!note.empty()) std::cerr << note << "\n";
-    options.precision = flags_.precision_on(first->name());
     // the search's solver gets a backend of the same kind (and device) when it is first needed
     SolverFlags quiet = flags_;
     quiet.backend = first->name() == "opencl" ? "opencl" : "threads";

@@ -122,10 +122,9 @@ class ReachCommand : public Command {
       throw InputError("--voxel: " + why + " (a larger --voxel or a smaller --box)");  // before a backend is built
 
     std::string note;
-    auto backend = make_backend(flags_, &note);
+    auto backend = make_backend(flags_, &note, &options);
     if (!note.empty()) std::cerr << note << "\n";
     const std::string backend_name = backend->name();
-    options.precision = flags_.precision_on(backend_name);
     Solver solver(robot, options, std::move(backend));
 
     OutputFile output(out_);

@@ -107,9 +107,8 @@ class ServeCommand : public Command {
     SolverOptions options = flags_.options();
     const Eigen::VectorXd default_start = start_.empty() ? robot.home() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
     std::string note;
-    auto backend = make_backend(flags_, &note);
+    auto backend = make_backend(flags_, &note, &options);
     if (!note.empty()) std::cerr << note << "\n";
-    options.precision = flags_.precision_on(backend->name());
     Solver solver(robot, options, std::move(backend));
     std::signal(SIGPIPE, SIG_IGN);  // a client that goes away is a write error, not a signal
     struct stat in {};
