@@ -43,14 +43,11 @@ typedef long long evk_lane_int;
 constexpr int kLanes = 4;
 #include "kernel_pack_lanes.inc"
 
-/// Round to nearest even, |x| < 2^51: the addition rounds away the fraction.
-EVK_PACK_FN Pack round_even(Pack x) {
+/// Round to nearest even for |x| < 2^51 only (what the kernels pass here:
+/// evk_limit_joint checks |v| < 1e6): the addition rounds away the fraction.
+EVK_PACK_FN Pack rint(Pack x) {
   const vd magic = vd{} + 6755399441055744.0;  // 1.5 * 2^52
   return Pack((x.v + magic) - magic);
-}
-EVK_PACK_FN Pack floor(Pack x) {  // |x| < 2^51 (evk_limit_joint checks |v| < 1e6)
-  const Pack r = round_even(x);
-  return evk_sel(r > x, r - 1.0, r);
 }
 EVK_PACK_FN Pack atan2(Pack y, Pack x) { return evk_atan2_generic(y, x); }
 /// kern::d's evk_sincos in every lane (the same reduction and polynomials).
@@ -102,10 +99,6 @@ EVK_PACK_FN Pack rint(Pack x) {
   const Pack a = fabs(x);
   const Pack r((vd)((vl)((a.v + big) - big) | sign));
   return evk_sel(a < 8388608.0f, r, x);
-}
-EVK_PACK_FN Pack floor(Pack x) {
-  const Pack r = rint(x);
-  return evk_sel(r > x, r - 1.0f, r);
 }
 typedef Pack evk_real;
 #define EVK_SCALAR float

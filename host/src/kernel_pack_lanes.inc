@@ -4,8 +4,7 @@
 //   evk_lane      the real of a lane (double or float)
 //   evk_lane_int  the signed integer of the same width (a lane's mask, its bits)
 //   kLanes        lanes per pack
-// and before the kind's own functions (rounding, sincos, exponent bits) and
-// evk_math.h.
+// and before the kind's own functions (rint, sincos) and evk_math.h.
 
 typedef evk_lane vd __attribute__((vector_size(sizeof(evk_lane) * kLanes)));
 typedef evk_lane_int vl __attribute__((vector_size(sizeof(evk_lane) * kLanes)));
@@ -56,6 +55,12 @@ EVK_PACK_FN Pack sqrt(Pack a) {
   Pack r;
   for (int i = 0; i < kLanes; ++i) r.v[i] = std::sqrt(a.v[i]);
   return r;
+}
+/// Round to nearest even: the kind's own (below).
+EVK_PACK_FN Pack rint(Pack x);
+EVK_PACK_FN Pack floor(Pack x) {
+  const Pack r = rint(x);
+  return evk_sel(r > x, r - evk_lane(1), r);
 }
 #define EVK_PACK_LANEWISE(f)                                  \
   EVK_PACK_FN Pack f(Pack a) {                                \

@@ -122,7 +122,7 @@ struct ThreadsBackend::Impl {
   }
   template <class K>
   const typename K::Real* blob() const {
-    if constexpr (sizeof(typename K::Real) == sizeof(float)) return robot_f.data();
+    if constexpr (std::is_same_v<typename K::Real, float>) return robot_f.data();
     else return robot.data();
   }
 
