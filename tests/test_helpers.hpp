@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "evoik/backend.hpp"
+#include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
@@ -198,6 +201,45 @@ inline Eigen::VectorXd random_joints(const RobotModel& r, std::mt19937_64& rng) 
     q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
   }
   return q;
+}
+
+/// A float backend (`make`) at the finest tolerances float takes
+/// (float_margins): on every catalog robot and orientation mode, 60 random
+/// reachable targets from home, 60 generations: at least 57 converge, each
+/// within the tolerances by the reference FK (float joints: within the
+/// limits to 1e-6); finer tolerances are bad input in float.
+inline void expect_float_answers_meet_the_finest_tolerance(const std::function<std::unique_ptr<Backend>()>& make) {
+  for (const std::string& name : catalog_names()) {
+    const RobotModel r = load_catalog_robot(name);
+    const FloatMargins f = float_margins(r, Eigen::Isometry3d::Identity());
+    for (Orientation mode : {Orientation::Full, Orientation::ZAxis, Orientation::None}) {
+      SolverOptions o;
+      o.precision = Precision::Float;
+      o.orientation = mode;
+      o.tolerance_position_mm = 2 * f.position_mm;
+      o.tolerance_orientation_deg = 2 * f.orientation_deg;
+      o.max_generations = 60;
+      std::mt19937_64 rng(91);
+      std::vector<ProblemSetup> batch;
+      for (int i = 0; i < 60; ++i) batch.push_back({static_cast<std::uint32_t>(i), tool_pose(r, random_joints(r, rng)), r.home()});
+      const std::vector<Result> res = Solver(r, o, make()).solve_batch(batch);
+      int converged = 0;
+      for (size_t i = 0; i < res.size(); ++i) {
+        if (!res[i].converged()) continue;
+        ++converged;
+        EXPECT_TRUE(solved(r, res[i], batch[i].target, o, 1e-6)) << name << " " << to_string(mode) << " target " << i;
+      }
+      EXPECT_GE(converged, 57) << name << " " << to_string(mode);
+    }
+  }
+  const RobotModel r = load_catalog_robot("kuka");
+  SolverOptions o;
+  o.precision = Precision::Float;
+  o.tolerance_position_mm = 1e-5;
+  EXPECT_THROW(Solver(r, o, make()), InputError);
+  o.tolerance_position_mm = 1;
+  o.tolerance_orientation_deg = 1e-5;
+  EXPECT_THROW(Solver(r, o, make()), InputError);
 }
 
 /// A joint-space segment from random joints to random joints at most `reach`

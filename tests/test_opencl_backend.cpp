@@ -468,39 +468,12 @@ TEST(OpenClSolver, AStartAtItsTargetIsTheAnswer) {
 // tolerance off came back converged, their errors reported as 0.)
 TEST(OpenClSolver, FloatAnswersMeetTheFinestToleranceItTakes) {
   EVOIK_NEED_OPENCL();
-  for (const std::string& name : catalog_names()) {
-    const RobotModel r = load_catalog_robot(name);
-    const FloatMargins f = float_margins(r, Eigen::Isometry3d::Identity());
-    for (Orientation mode : {Orientation::Full, Orientation::ZAxis, Orientation::None}) {
-      SolverOptions o;
-      o.precision = Precision::Float;
-      o.orientation = mode;
-      o.tolerance_position_mm = 2 * f.position_mm;
-      o.tolerance_orientation_deg = 2 * f.orientation_deg;
-      o.max_generations = 60;
-      const std::vector<ProblemSetup> batch = random_problems(r, 60, 91);
-      const std::vector<Result> res = Solver(r, o, make_opencl_backend()).solve_batch(batch);
-      int converged = 0;
-      for (size_t i = 0; i < res.size(); ++i) {
-        if (!res[i].converged()) continue;
-        ++converged;
-        EXPECT_TRUE(reaches(r, res[i], batch[i].target, o)) << name << " " << to_string(mode) << " target " << i;
-      }
-      EXPECT_GE(converged, 57) << name << " " << to_string(mode);
-    }
-  }
-  const RobotModel r = load_catalog_robot("kuka");
-  SolverOptions o;
-  o.precision = Precision::Float;
-  o.tolerance_position_mm = 1e-5;
-  EXPECT_THROW(Solver(r, o, make_opencl_backend()), InputError);
-  o.tolerance_position_mm = 1;
-  o.tolerance_orientation_deg = 1e-5;
-  EXPECT_THROW(Solver(r, o, make_opencl_backend()), InputError);
-  if (test::opencl_device()->fp64) {
+  test::expect_float_answers_meet_the_finest_tolerance([] { return make_opencl_backend(); });
+  if (test::opencl_device()->fp64) {  // finer in double
+    SolverOptions o;
     o.precision = Precision::Double;
     o.tolerance_position_mm = 1e-5;
-    EXPECT_NO_THROW(Solver(r, o, make_opencl_backend()));
+    EXPECT_NO_THROW(Solver(load_catalog_robot("kuka"), o, make_opencl_backend()));
   }
 }
 

@@ -832,39 +832,11 @@ TEST(ThreadsBackend, FloatPacksAgreeWithTheDoubleReference) {
 // within them by the reference FK; finer ones are bad input in float and
 // taken in double.
 TEST(ThreadsBackend, FloatAnswersMeetTheFinestToleranceItTakes) {
-  for (const std::string& name : catalog_names()) {
-    const RobotModel r = load_catalog_robot(name);
-    const FloatMargins f = float_margins(r, Eigen::Isometry3d::Identity());
-    for (Orientation mode : {Orientation::Full, Orientation::ZAxis, Orientation::None}) {
-      SolverOptions o;
-      o.precision = Precision::Float;
-      o.orientation = mode;
-      o.tolerance_position_mm = 2 * f.position_mm;
-      o.tolerance_orientation_deg = 2 * f.orientation_deg;
-      o.max_generations = 60;
-      std::vector<ProblemSetup> batch;
-      for (int i = 0; i < 60; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(r, 9100 + i), r.home()});
-      const std::vector<Result> res = Solver(r, o, make_threads_backend(2)).solve_batch(batch);
-      int converged = 0;
-      for (size_t i = 0; i < res.size(); ++i) {
-        if (!res[i].converged()) continue;
-        ++converged;
-        EXPECT_TRUE(test::solved(r, res[i], batch[i].target, o, 1e-6)) << name << " " << to_string(mode) << " target " << i;
-      }
-      EXPECT_GE(converged, 57) << name << " " << to_string(mode);  // (as on OpenCL: the finest tolerance within 60 generations)
-    }
-  }
-  const RobotModel r = load_catalog_robot("kuka");
+  test::expect_float_answers_meet_the_finest_tolerance([] { return make_threads_backend(2); });
   SolverOptions o;
-  o.precision = Precision::Float;
-  o.tolerance_position_mm = 1e-5;
-  EXPECT_THROW(Solver(r, o, make_threads_backend(1)), InputError);
-  o.tolerance_position_mm = 1;
-  o.tolerance_orientation_deg = 1e-5;
-  EXPECT_THROW(Solver(r, o, make_threads_backend(1)), InputError);
   o.precision = Precision::Double;
   o.tolerance_position_mm = 1e-5;
-  EXPECT_NO_THROW(Solver(r, o, make_threads_backend(1)));
+  EXPECT_NO_THROW(Solver(load_catalog_robot("kuka"), o, make_threads_backend(1)));
 }
 
 TEST(ThreadsBackend, UnknownInstructionSetIsAnInputError) {
