@@ -1000,7 +1000,11 @@ TEST(Solver, TimeLimitEndsWhatHasNotConvergedAndKeepsTheRest) {
 // counted. Each target is solved again with the tolerance just under its
 // answer's error (the same children, generation for generation, until then):
 // that child no longer converges, and whatever does meets the tolerance by
-// the reference FK, which the errors reported are.
+// the reference FK, which the errors reported are. Answers within 1e-5 mm
+// are left out: there the kernel's double FK and the reference's, which round
+// positions differently by about 1e-13 mm (1e-16 of the arm), disagree by more
+// than the solver's float margin (FLT_EPSILON of the tolerance) on which side
+// of a tolerance 1e-12 under the error the answer lies.
 TEST(Solver, AnErrorAHairPastTheToleranceDoesNotConverge) {
   const RobotModel r = load_catalog_robot("puma560");
   std::mt19937_64 rng(7200);
@@ -1011,7 +1015,7 @@ TEST(Solver, AnErrorAHairPastTheToleranceDoesNotConverge) {
     const Eigen::Isometry3d target = tool_pose(r, random_joints(r, rng));
     const Result a = loose.solve(target);
     ASSERT_TRUE(test::solved(r, a, target, o)) << "target " << i;
-    if (a.generations == 0 || a.position_error_mm < 1e-6) continue;
+    if (a.generations == 0 || a.position_error_mm < 1e-5) continue;
     // just under the answer's true error (its double, reference FK's): the float it is handed over as may round
     // onto or below that tolerance
     const double truth = pose_errors(tool_pose(r, a.joints), target, o.orientation).first;

@@ -12,17 +12,32 @@ namespace evoik {
 
 namespace {
 
-Eigen::Isometry3d dh_transform(DhConvention convention, const Joint& j, double q) {
+/// T <- T * A_j(q): the D-H transform of joint j applied to T's columns
+/// (x, y, z of its rotation), as a product of the elementary rotations and
+/// translations with their zeros and ones left out. Written out, not as
+/// Eigen products of four transforms: a fifth of the operations, and the
+/// solver measures every float answer with it (tests/test_kinematics.cpp
+/// checks it against the 4x4 matrices multiplied out).
+void apply_joint(Eigen::Isometry3d& T, DhConvention convention, const Joint& j, double q) {
   const bool prismatic = j.type == JointType::Prismatic;
   const double theta = j.theta + (prismatic ? 0.0 : q);
   const double d = j.d + (prismatic ? q : 0.0);
-  const Eigen::Isometry3d Rz(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()));
-  const Eigen::Isometry3d Rx(Eigen::AngleAxisd(j.alpha, Eigen::Vector3d::UnitX()));
-  Eigen::Isometry3d Tz = Eigen::Isometry3d::Identity();
-  Tz.translation() = Eigen::Vector3d(0, 0, d);
-  Eigen::Isometry3d Tx = Eigen::Isometry3d::Identity();
-  Tx.translation() = Eigen::Vector3d(j.a, 0, 0);
-  return convention == DhConvention::Standard ? Rz * Tz * Tx * Rx : Rx * Tx * Rz * Tz;
+  const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(j.alpha), sa = std::sin(j.alpha);
+  auto R = T.linear();
+  const Eigen::Vector3d X = R.col(0), Y = R.col(1), Z = R.col(2);
+  if (convention == DhConvention::Standard) {  // Rz(theta) Tz(d) Tx(a) Rx(alpha)
+    const Eigen::Vector3d X1 = ct * X + st * Y, Y1 = ct * Y - st * X;
+    R.col(0) = X1;
+    R.col(1) = ca * Y1 + sa * Z;
+    R.col(2) = ca * Z - sa * Y1;
+    T.translation() += d * Z + j.a * X1;
+  } else {  // Rx(alpha) Tx(a) Rz(theta) Tz(d)
+    const Eigen::Vector3d Y1 = ca * Y + sa * Z, Z1 = ca * Z - sa * Y;
+    R.col(0) = ct * X + st * Y1;
+    R.col(1) = ct * Y1 - st * X;
+    R.col(2) = Z1;
+    T.translation() += j.a * X + d * Z1;
+  }
 }
 
 void check_size(const RobotModel& robot, const Eigen::VectorXd& q) {
@@ -38,13 +53,18 @@ std::vector<Eigen::Isometry3d> frame_poses(const RobotModel& robot, const Eigen:
   check_size(robot, q);
   std::vector<Eigen::Isometry3d> T(static_cast<size_t>(robot.dof()) + 1);
   T[0] = robot.T_base_0();
-  for (int i = 0; i < robot.dof(); ++i)
-    T[static_cast<size_t>(i) + 1] = T[static_cast<size_t>(i)] * dh_transform(robot.convention(), robot.joint(i), q[i]);
+  for (int i = 0; i < robot.dof(); ++i) {
+    T[static_cast<size_t>(i) + 1] = T[static_cast<size_t>(i)];
+    apply_joint(T[static_cast<size_t>(i) + 1], robot.convention(), robot.joint(i), q[i]);
+  }
   return T;
 }
 
 Eigen::Isometry3d tool_pose(const RobotModel& robot, const Eigen::VectorXd& q) {
-  return frame_poses(robot, q).back() * robot.T_flange_tool();
+  check_size(robot, q);  // frame_poses' last frame, without the others
+  Eigen::Isometry3d T = robot.T_base_0();
+  for (int i = 0; i < robot.dof(); ++i) apply_joint(T, robot.convention(), robot.joint(i), q[i]);
+  return T * robot.T_flange_tool();
 }
 
 Eigen::MatrixXd geometric_jacobian(const RobotModel& robot, const Eigen::VectorXd& q) { return tool_pose_and_jacobian(robot, q).second; }
