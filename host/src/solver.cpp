@@ -240,6 +240,13 @@ struct Solver::Impl {
 
   bool stop_asked() const { return stop && stop(); }
 
+  /// f(begin, end) over [0, count): on the backend's threads for large
+  /// batches (the per-problem host work; each index is its own problem).
+  void on_host(int count, const std::function<void(int, int)>& f) const {
+    if (count >= kParallelHostLoop) backend->host_parallel_for(count, f);
+    else f(0, count);
+  }
+
   /// Solver::target_tolerance_problem: robots with a reach bound are checked
   /// once, when the solver is made; without one, per target.
   std::string tolerance_problem(const Eigen::Isometry3d& target) const {
@@ -285,19 +292,23 @@ struct Solver::Impl {
         1e-3 * (o.weight_position * o.tolerance_position_mm +
                 (o.orientation == Orientation::None ? 0.0 : o.weight_orientation * o.tolerance_orientation_deg));
     const bool single = backend->precision() == Precision::Float;
-    std::vector<ProblemSetup> problems = input;
-    for (size_t i = 0; i < problems.size(); ++i) {
-      ProblemSetup& p = problems[i];
-      // a batch names the problem at fault
-      const std::string which = input.size() > 1 ? "problem " + std::to_string(i) + " (id " + std::to_string(p.id) + "): " : "";
-      if (p.start.size() == 0) p.start = robot.home();
-      if (const std::string why = start_problem(robot, p.start); !why.empty()) throw InputError(which + "start: " + why);
-      if (const std::string why = target_problem(p.target); !why.empty()) throw InputError(which + "target: " + why);
-      if (const std::string why = tolerance_problem(p.target); !why.empty()) throw InputError(which + why);
-      // the backends work in the D-H table's frame 0; errors (distances, angles) are the same in either frame
-      if (robot.has_base()) p.target = robot.in_frame0(p.target);
-    }
-    const size_t count = problems.size();
+    const size_t count = input.size();
+    std::vector<ProblemSetup> problems(count);
+    std::vector<std::string> faults(count);  // what is wrong with each problem, if anything
+    on_host(static_cast<int>(count), [&](int begin, int end) {
+      for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
+        ProblemSetup& p = problems[i] = input[i];
+        if (p.start.size() == 0) p.start = robot.home();
+        if (std::string why = start_problem(robot, p.start); !why.empty()) faults[i] = "start: " + why;
+        else if (why = target_problem(p.target); !why.empty()) faults[i] = "target: " + why;
+        else faults[i] = tolerance_problem(p.target);
+        // the backends work in the D-H table's frame 0; errors (distances, angles) are the same in either frame
+        if (robot.has_base()) p.target = robot.in_frame0(p.target);
+      }
+    });
+    for (size_t i = 0; i < count; ++i)  // the first at fault; a batch names it
+      if (!faults[i].empty())
+        throw InputError((count > 1 ? "problem " + std::to_string(i) + " (id " + std::to_string(problems[i].id) + "): " : "") + faults[i]);
     std::vector<Result> results(count);
     if (count == 0) return results;
     // A start that already meets its target is the answer, found in generation
@@ -310,10 +321,6 @@ struct Solver::Impl {
       const Eigen::Isometry3d T = problems[i].start == robot.home() ? home_pose : tool_pose(robot, problems[i].start);
       return start_errors[i] = pose_errors(T, input[i].target, o.orientation);
     };
-    const auto on_host = [&](const std::function<void(int, int)>& f) {
-      if (count >= static_cast<size_t>(kParallelHostLoop)) backend->host_parallel_for(static_cast<int>(count), f);
-      else f(0, static_cast<int>(count));
-    };
     if (o.solutions <= 1) {
       const auto check = [&](int begin, int end) {
         for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
@@ -325,10 +332,10 @@ struct Solver::Impl {
           r.solutions = {Solution{robot.normalized(problems[i].start), mm, deg, 0}};
         }
       };
-      on_host(check);
+      on_host(static_cast<int>(count), check);
     }
     if (stop_asked()) {  // before anything goes to the backend: each problem's start is its best pose
-      on_host([&](int begin, int end) {
+      on_host(static_cast<int>(count), [&](int begin, int end) {
         for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
           Result& r = results[i];
           if (r.converged()) {
@@ -351,18 +358,20 @@ struct Solver::Impl {
     profile.load_s = seconds_since(mark);
 
     std::vector<ProblemState> state(count);
-    for (size_t i = 0; i < count; ++i) {
-      state[i].islands.assign(static_cast<size_t>(u), Island{});
-      // evoik: island 0 starts at the start configuration, the others from
-      // random joints, so that a target whose nearest solution violates a
-      // limit is still reached in a few generations.
-      if (evoik)
-        for (int l = 1; l < u; ++l) state[i].islands[static_cast<size_t>(l)].parent = -1;
-      state[i].out_of_reach = robot.beyond_reach(input[i].target.translation(), o.tolerance_position_mm);
-      const FloatMargins f = single ? float_margins(robot, input[i].target) : FloatMargins{};
-      state[i].converged_mm = (o.tolerance_position_mm - f.position_mm) * (1 - FLT_EPSILON);
-      state[i].converged_deg = (o.tolerance_orientation_deg - (o.orientation == Orientation::None ? 0.0 : f.orientation_deg)) * (1 - FLT_EPSILON);
-    }
+    on_host(static_cast<int>(count), [&](int begin, int end) {
+      for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
+        state[i].islands.assign(static_cast<size_t>(u), Island{});
+        // evoik: island 0 starts at the start configuration, the others from
+        // random joints, so that a target whose nearest solution violates a
+        // limit is still reached in a few generations.
+        if (evoik)
+          for (int l = 1; l < u; ++l) state[i].islands[static_cast<size_t>(l)].parent = -1;
+        state[i].out_of_reach = robot.beyond_reach(input[i].target.translation(), o.tolerance_position_mm);
+        const FloatMargins f = single ? float_margins(robot, input[i].target) : FloatMargins{};
+        state[i].converged_mm = (o.tolerance_position_mm - f.position_mm) * (1 - FLT_EPSILON);
+        state[i].converged_deg = (o.tolerance_orientation_deg - (o.orientation == Orientation::None ? 0.0 : f.orientation_deg)) * (1 - FLT_EPSILON);
+      }
+    });
 
     std::vector<int> active;
     for (size_t i = 0; i < count; ++i)
@@ -511,9 +520,7 @@ struct Solver::Impl {
           }
         }
       };
-      const int n_active = static_cast<int>(active.size());
-      if (n_active >= kParallelHostLoop) backend->host_parallel_for(n_active, decide);
-      else decide(0, n_active);
+      on_host(static_cast<int>(active.size()), decide);
       to_gather.clear();
       for (size_t i = 0; i < active.size(); ++i)
         if (gather_child[i] >= 0) to_gather.push_back({active[i], gather_child[i]});
@@ -521,24 +528,27 @@ struct Solver::Impl {
         profile.select_s += seconds_since(mark);
         const std::vector<Eigen::VectorXd> q = backend->gather_joints(to_gather);
         profile.gather_s += seconds_since(mark);
-        for (size_t g = 0; g < q.size(); ++g) {
-          const int slot = to_gather[g].first;
-          ProblemState& s = state[static_cast<size_t>(slot)];
-          Result& r = results[static_cast<size_t>(slot)];
-          if (s.pending) {  // a solution
-            s.pending = false;
-            s.candidate.joints = robot.normalized(q[g]);
-            bool known = false;
-            for (const Solution& x : r.solutions) known = known || same_solution(robot, x.joints, s.candidate.joints, o.solution_separation);
-            if (!known) r.solutions.push_back(s.candidate);
-            if (static_cast<int>(r.solutions.size()) >= o.solutions) s.done = true;
-          } else {
-            s.saved_joints = q[g];
-            s.saved_fitness = s.best_fitness;
-            s.saved_pos = s.best_pos;
-            s.saved_ori = s.best_ori;
+        const auto take = [&](int begin, int end) {  // (each entry its own problem)
+          for (size_t g = static_cast<size_t>(begin); g < static_cast<size_t>(end); ++g) {
+            const int slot = to_gather[g].first;
+            ProblemState& s = state[static_cast<size_t>(slot)];
+            Result& r = results[static_cast<size_t>(slot)];
+            if (s.pending) {  // a solution
+              s.pending = false;
+              s.candidate.joints = robot.normalized(q[g]);
+              bool known = false;
+              for (const Solution& x : r.solutions) known = known || same_solution(robot, x.joints, s.candidate.joints, o.solution_separation);
+              if (!known) r.solutions.push_back(std::move(s.candidate));  // (its fields are all set again before the next)
+              if (static_cast<int>(r.solutions.size()) >= o.solutions) s.done = true;
+            } else {
+              s.saved_joints = q[g];
+              s.saved_fitness = s.best_fitness;
+              s.saved_pos = s.best_pos;
+              s.saved_ori = s.best_ori;
+            }
           }
-        }
+        };
+        on_host(static_cast<int>(q.size()), take);
       }
       still.clear();
       for (int slot : active) {
@@ -601,8 +611,7 @@ struct Solver::Impl {
         answer_from_solutions(results[i], problems[i].start);
       }
     };
-    if (count >= static_cast<size_t>(kParallelHostLoop) && wide_limits) backend->host_parallel_for(static_cast<int>(count), finish);
-    else finish(0, static_cast<int>(count));
+    on_host(static_cast<int>(count), finish);
     profile.select_s += seconds_since(mark);
     return results;
   }
@@ -664,9 +673,7 @@ struct Solver::Impl {
           std::tie(r.position_error_mm, r.orientation_error_deg) = pose_errors(tool_pose(robot, r.joints), input[i].target, o);
       }
     };
-    const int count = static_cast<int>(results.size());
-    if (count >= kParallelHostLoop) backend->host_parallel_for(count, run);
-    else run(0, count);
+    on_host(static_cast<int>(results.size()), run);
   }
 
   void fill_best(Result& r, const ProblemState& s) const {
