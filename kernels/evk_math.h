@@ -712,18 +712,19 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
         const EVK_MASK out = step & ((v < P[EVK_J_MIN]) | (v > P[EVK_J_MAX]));
         if (EVK_ANY(out)) {
           const evk_real delta = (fmin(EVK_C(P[EVK_J_MAX]), fmax(EVK_C(P[EVK_J_MIN]), v)) - q0[j]) / s;
+          /* (its lower triangle and diagonal: all evk_damped_factor reads) */
+          const int dim = n >= 6 ? 6 : n;
           if (!have_gc)
-            for (int i = 0; i < 36; ++i) Gc[i] = Gs[i];
+            for (int r = 0; r < dim; ++r)
+              for (int c = 0; c <= r; ++c) Gc[dim * r + c] = Gs[dim * r + c];
           have_gc = 1;
           if (n >= 6) {
             for (int r = 0; r < 6; ++r)
-              for (int c = 0; c < 6; ++c)
+              for (int c = 0; c <= r; ++c)
                 Gc[6 * r + c] = EVK_SELECT(out, Gc[6 * r + c] - J[6 * j + r] * J[6 * j + c], Gc[6 * r + c]);
-          } else {
-            for (int i = 0; i < n; ++i) {
-              Gc[n * j + i] = EVK_SELECT(out, EVK_C(0), Gc[n * j + i]);
-              Gc[n * i + j] = EVK_SELECT(out, EVK_C(0), Gc[n * i + j]);
-            }
+          } else { /* row j left of the diagonal, column j below it */
+            for (int i = 0; i <= j; ++i) Gc[n * j + i] = EVK_SELECT(out, EVK_C(0), Gc[n * j + i]);
+            for (int i = j; i < n; ++i) Gc[n * i + j] = EVK_SELECT(out, EVK_C(0), Gc[n * i + j]);
           }
           for (int r = 0; r < 6; ++r) eg[r] = EVK_SELECT(out, eg[r] - J[6 * j + r] * delta, eg[r]);
           fixed[j] = out;
