@@ -19,6 +19,7 @@
 // branch is computed when any lane needs it.
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "kernel_math.hpp"

@@ -16,10 +16,12 @@ struct Mask {
 EVK_PACK_FN Mask operator&(Mask a, Mask b) { return {a.m & b.m}; }
 EVK_PACK_FN Mask operator|(Mask a, Mask b) { return {a.m | b.m}; }
 EVK_PACK_FN Mask operator!(Mask a) { return {~a.m}; }
-EVK_PACK_FN bool any(Mask a) {
-  vl r = a.m;
-  for (int i = 1; i < kLanes; ++i) r[0] |= a.m[i];
-  return r[0] != 0;
+EVK_PACK_FN bool any(Mask a) {  // (the or of its 64-bit words: half the steps of a lane loop with floats)
+  unsigned long long w[sizeof(vl) / 8];
+  std::memcpy(w, &a.m, sizeof w);
+  unsigned long long r = 0;
+  for (unsigned long long x : w) r |= x;
+  return r != 0;
 }
 
 /// kLanes reals; a real converts to a pack of that value in every lane.
