@@ -3,9 +3,14 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <limits>
+#include <new>
 #include <string>
 #include <thread>
 #include <type_traits>
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 #include "evoik/errors.hpp"
 #include "kernel_pack.hpp"
@@ -68,6 +73,35 @@ Simd choose_simd() {
   throw InputError("EVOIK_THREADS_SIMD: expected auto, avx512, avx2 or baseline, got '" + want + "'");
 }
 
+/// Doubles for a population buffer, uninitialised. Buffers of megabytes are
+/// asked for in transparent huge pages where Linux has them (a hint: else
+/// 4 KiB pages): a batch's first generations touch every page, and a page
+/// fault costs microseconds in a virtual machine (Puma, 10,000 problems: 23 MB,
+/// the first solve_batch 2.3 times the time of the next on machine B).
+struct FreeDoubles {
+  void operator()(double* p) const { std::free(p); }
+};
+using Doubles = std::unique_ptr<double[], FreeDoubles>;
+Doubles allocate_doubles(size_t count) {
+  if (count > std::numeric_limits<size_t>::max() / sizeof(double) / 2) throw std::bad_alloc();
+  size_t bytes = std::max<size_t>(count, 1) * sizeof(double);
+  void* p = nullptr;
+#ifdef __linux__
+  constexpr size_t kHugePage = size_t{2} << 20;
+  if (bytes >= kHugePage) {
+    bytes = (bytes + kHugePage - 1) / kHugePage * kHugePage;  // (aligned_alloc: a multiple of the alignment)
+    p = std::aligned_alloc(kHugePage, bytes);
+    if (p) (void)madvise(p, bytes, MADV_HUGEPAGE);
+  } else {
+    p = std::malloc(bytes);
+  }
+#else
+  p = std::malloc(bytes);
+#endif
+  if (!p) throw std::bad_alloc();
+  return Doubles(static_cast<double*>(p));
+}
+
 }  // namespace
 
 struct ThreadsBackend::Impl {
@@ -93,7 +127,7 @@ struct ThreadsBackend::Impl {
   // a generation reads is written first (child 0 by load, the rest by the
   // generation before), so a batch pays no memset, and its pages are first
   // touched by the workers that write them
-  std::unique_ptr<double[]> population[2];
+  Doubles population[2];
   size_t population_size = 0;
   int current = 0;
 
@@ -187,8 +221,10 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
   for (int pack = begin; pack < end; ++pack) {
     // the lanes: items pack * kLanes + lane; past the end, copies of the last item whose results are dropped
     bool valid[kLanes], random[kLanes];
-    int slot[kLanes], first[kLanes], size[kLanes], problem[kLanes];
+    int slot[kLanes], first[kLanes], size[kLanes];
     const double* qpl[kLanes];
+    double* out[kLanes];            // the lane's children in the next buffer
+    ChildError* out_errors[kLanes];  // and their errors
     typename K::Rng rng{k0, k1, static_cast<kern::evk_u32>(rq.generation), {}, {}};
     int max_size = 0;
     for (int lane = 0; lane < kLanes; ++lane) {
@@ -208,8 +244,9 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
         l = item - i * u;
       }
       const int item = i * u + l;
-      problem[lane] = i;
       slot[lane] = rq.active[static_cast<size_t>(i)];
+      out[lane] = joints(next, slot[lane], 0);
+      out_errors[lane] = errors.data() + static_cast<size_t>(i) * static_cast<size_t>(m);
       const int parent = rq.parents[static_cast<size_t>(item)];
       random[lane] = rq.modes[static_cast<size_t>(i)] == ChildMode::Random || parent < 0;
       qpl[lane] = joints(current, slot[lane], std::max(0, parent));
@@ -336,10 +373,9 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
       for (int lane = 0; lane < kLanes; ++lane) {
         if (!live[lane]) continue;
         const int k = first[lane] + r;
-        double* out = joints(next, slot[lane], k);
-        for (int j = 0; j < n; ++j) out[j] = qc[j].v[lane];
-        errors[static_cast<size_t>(problem[lane]) * static_cast<size_t>(m) + static_cast<size_t>(k)] = {
-            static_cast<float>(pos.v[lane] * length_mm), static_cast<float>(ori.v[lane])};
+        double* q = out[lane] + static_cast<size_t>(k) * static_cast<size_t>(n);
+        for (int j = 0; j < n; ++j) q[j] = qc[j].v[lane];
+        out_errors[lane][k] = {static_cast<float>(pos.v[lane] * length_mm), static_cast<float>(ori.v[lane])};
       }
     }
   }
@@ -437,7 +473,7 @@ void ThreadsBackend::load(const std::vector<ProblemSetup>& problems) {
     s.population_size = 0;  // until both are made: a failed allocation (bad_alloc) leaves none to reuse
     for (auto& b : s.population) {
       b.reset();  // the old one first: never both in memory
-      b.reset(new double[size]);  // uninitialised (see population)
+      b = allocate_doubles(size);  // uninitialised (see population)
     }
     s.population_size = size;
   }
@@ -482,14 +518,18 @@ void ThreadsBackend::evaluate(const GenerationRequest& rq, std::vector<ChildErro
 
 std::vector<Eigen::VectorXd> ThreadsBackend::gather_joints(const std::vector<std::pair<int, int>>& which) {
   Impl& s = *impl_;
-  std::vector<Eigen::VectorXd> out;
-  out.reserve(which.size());
-  for (const auto& [slot, child] : which) {
-    const double* q = s.joints(s.current, slot, child);
-    Eigen::VectorXd v(s.n);
-    for (int j = 0; j < s.n; ++j) v[j] = q[j] / s.scale[static_cast<size_t>(j)];
-    out.push_back(v);
-  }
+  std::vector<Eigen::VectorXd> out(which.size());
+  const auto read = [&](int begin, int end) {
+    for (size_t r = static_cast<size_t>(begin); r < static_cast<size_t>(end); ++r) {
+      const double* q = s.joints(s.current, which[r].first, which[r].second);
+      Eigen::VectorXd& v = out[r];
+      v.resize(s.n);
+      for (int j = 0; j < s.n; ++j) v[j] = q[j] / s.scale[static_cast<size_t>(j)];
+    }
+  };
+  // a batch's answers, thousands at the end of a generation: on the workers (an allocation each)
+  if (which.size() >= 1024) s.pool.parallel_for(static_cast<int>(which.size()), read);
+  else read(0, static_cast<int>(which.size()));
   return out;
 }
 
