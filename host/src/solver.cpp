@@ -377,11 +377,15 @@ struct Solver::Impl {
     for (size_t i = 0; i < count; ++i)
       if (!results[i].converged()) active.push_back(static_cast<int>(i));  // converged: its start is the answer
     GenerationRequest rq;
+    for (int slot : active)  // the first generation's parents; later ones are set where the generation before ends
+      for (const Island& isl : state[static_cast<size_t>(slot)].islands) rq.parents.push_back(isl.parent);
     std::vector<ChildError> errors;
     std::vector<int> gather_child;  // per active problem: the child to read back, or -1
     std::vector<double> fitness_all(count * static_cast<size_t>(m));  // per active problem, m children
     std::vector<std::pair<int, int>> to_gather;  // (slot, child) to read back, in the order of `active`
     std::vector<int> still;  // the problems that stay active
+    std::vector<char> keep;  // per active problem: whether it stays active
+    std::vector<int> next_parents;  // per active problem, u: its islands' parents for the next generation
 
     const bool limited = o.time_limit_s > 0;
     bool timed_out = false, stopped = false;
@@ -399,12 +403,7 @@ struct Solver::Impl {
       if (!evoik) rq.children = schedule(o, t, robot.dof());
       else if (t == 0) rq.children = ladder;  // evoik's does not change with t
       rq.active = active;
-      rq.parents.resize(active.size() * static_cast<size_t>(u));
       rq.modes.assign(active.size(), ChildMode::Step);
-      for (size_t i = 0; i < active.size(); ++i) {
-        const ProblemState& s = state[static_cast<size_t>(active[i])];
-        for (int l = 0; l < u; ++l) rq.parents[i * static_cast<size_t>(u) + static_cast<size_t>(l)] = s.islands[static_cast<size_t>(l)].parent;
-      }
       profile.select_s += seconds_since(mark);
       backend->evaluate(rq, errors);
       profile.evaluate_s += seconds_since(mark);
@@ -550,17 +549,33 @@ struct Solver::Impl {
         };
         on_host(static_cast<int>(q.size()), take);
       }
-      still.clear();
-      for (int slot : active) {
-        ProblemState& s = state[static_cast<size_t>(slot)];
-        Result& r = results[static_cast<size_t>(slot)];
-        if (!s.done) {
-          still.push_back(slot);
-        } else if (r.status != Status::Converged) {
-          fill_best(r, s);
-        } else if (o.solutions > 1) {  // the search after the first solution ended
-          r.generations = t + 1;
+      // What stays active, with its parents for the next generation (per
+      // problem, on the host threads), then gathered in order: the loop's
+      // serial part reads two arrays, not each problem's state.
+      keep.assign(active.size(), 0);
+      next_parents.resize(active.size() * static_cast<size_t>(u));
+      on_host(static_cast<int>(active.size()), [&](int begin, int end) {
+        for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
+          const int slot = active[i];
+          const ProblemState& s = state[static_cast<size_t>(slot)];
+          Result& r = results[static_cast<size_t>(slot)];
+          if (!s.done) {
+            keep[i] = 1;
+            for (int l = 0; l < u; ++l) next_parents[i * static_cast<size_t>(u) + static_cast<size_t>(l)] = s.islands[static_cast<size_t>(l)].parent;
+          } else if (r.status != Status::Converged) {
+            fill_best(r, s);
+          } else if (o.solutions > 1) {  // the search after the first solution ended
+            r.generations = t + 1;
+          }
         }
+      });
+      still.clear();
+      rq.parents.clear();
+      for (size_t i = 0; i < active.size(); ++i) {
+        if (!keep[i]) continue;
+        still.push_back(active[i]);
+        const auto from = next_parents.begin() + static_cast<std::ptrdiff_t>(i) * u;
+        rq.parents.insert(rq.parents.end(), from, from + u);
       }
       active.swap(still);
     }
