@@ -174,7 +174,10 @@ struct ThroughputConfig {
   Tolerance tolerance = paper_tolerance();
   std::uint64_t seed = 1;
   int max_generations = 1000;
-  int warmup = 1;   ///< problems in the untimed warm-up batch
+  /// problems in the untimed warm-up solve_batch; -1: the whole batch, so that
+  /// the timed calls reuse the solver's buffers as a stream of batches does
+  /// (the first call of a process also pays for its memory's page faults)
+  int warmup = -1;
   int repeat = 1;   ///< timed solve_batch calls; the median time is reported
 };
 
@@ -183,6 +186,7 @@ struct ThroughputRow {
   int batch = 0, threads = 0;
   double seconds = 0, solves_per_s = 0;  ///< median over the repeats
   std::vector<double> all_seconds;
+  double first_call_seconds = 0;  ///< the warm-up where it was the whole batch: the solver's first call (else 0)
   TrialStats stats;
   SolveProfile profile;  ///< of the last timed solve_batch: backend against host loop
 };

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "common.hpp"
@@ -190,7 +191,7 @@ int main(int argc, char** argv) {
   // throughput
   Common tpc;
   std::string tp_robot = "puma560";
-  int tp_batch = 10000, tp_threads = 0, tp_warmup = 1, tp_repeat = 1;
+  int tp_batch = 10000, tp_threads = 0, tp_warmup = -1, tp_repeat = 1;
   double tp_tol_pos = 1.0, tp_tol_ori = 0.5;
   CLI::App* tp = app.add_subcommand("throughput", "solves/s of Solver::solve_batch on random reachable targets");
   tpc.add(tp, "evoik", "threads | opencl | both", "evoik | paper");
@@ -199,7 +200,11 @@ int main(int argc, char** argv) {
   tp->add_option("--threads", tp_threads, "threads backend workers (0: all cores)")->capture_default_str();
   tp->add_option("--tol-pos", tp_tol_pos, "position tolerance, mm")->capture_default_str();
   tp->add_option("--tol-ori", tp_tol_ori, "orientation tolerance, deg")->capture_default_str();
-  tp->add_option("--warmup", tp_warmup, "problems in the untimed warm-up batch")->capture_default_str();
+  tp->add_option("--warmup", tp_warmup,
+                 "problems in the warm-up solve_batch before the timed ones; -1: the whole batch, timed and printed as "
+                 "the first call (a process's first call also pays for its memory's page faults)")
+      ->check(CLI::Range(-1, std::numeric_limits<int>::max()))
+      ->capture_default_str();
   tp->add_option("--repeat", tp_repeat, "timed solve_batch calls (the median is reported)")->capture_default_str();
 
   // solutions
@@ -434,7 +439,7 @@ int main(int argc, char** argv) {
       c.tolerance = {tp_tol_pos, tp_tol_ori};
       c.seed = tpc.seed;
       c.max_generations = tpc.max_generations;
-      c.warmup = std::max(0, tp_warmup);
+      c.warmup = tp_warmup;
       c.repeat = std::max(1, tp_repeat);
       c.backends = tpc.backends();
       if (c.batch < 1) throw InputError("--batch: expected >= 1");
@@ -449,7 +454,10 @@ int main(int argc, char** argv) {
         std::cout << throughput_markdown(rows);
         for (const auto& r : rows) {
           std::cout << r.robot << " " << r.backend << ": " << fmt(r.solves_per_s, 0) << " solves/s (batch " << r.batch
-                    << ", " << fmt(r.seconds, 3) << " s)\n";
+                    << ", " << fmt(r.seconds, 3) << " s";
+          if (r.first_call_seconds > 0)
+            std::cout << "; the solver's first call " << fmt(static_cast<double>(r.batch) / r.first_call_seconds, 0) << " solves/s";
+          std::cout << ")\n";
           const SolveProfile& p = r.profile;
           const auto share = [&](double x) { return fmt(p.total_s > 0 ? 100.0 * x / p.total_s : 0.0, 1) + " %"; };
           std::cout << "  time: backend evaluate " << share(p.evaluate_s) << ", host loop " << share(p.select_s) << ", gather "

@@ -225,8 +225,14 @@ std::vector<ThroughputRow> run_throughput(const ThroughputConfig& c) {
     Progress progress("[throughput] " + c.robot + " " + b.kind + " batch " + std::to_string(c.batch),
                       static_cast<std::size_t>(std::max(1, c.repeat)));
     std::vector<Result> results;
+    if (c.warmup < 0) {  // the warm-up is the batch itself: timed too, the solver's first call
+      row.first_call_seconds = timed_batch(solver, problems, nullptr, 0);
+    } else if (c.warmup > 0) {
+      const std::size_t w = std::min(static_cast<std::size_t>(c.warmup), problems.size());
+      (void)solver.solve_batch(std::vector<ProblemSetup>(problems.begin(), problems.begin() + static_cast<long>(w)));
+    }
     for (int k = 0; k < std::max(1, c.repeat); ++k) {
-      row.all_seconds.push_back(timed_batch(solver, problems, &results, k == 0 ? static_cast<std::size_t>(c.warmup) : 0));
+      row.all_seconds.push_back(timed_batch(solver, problems, &results, 0));
       row.profile = solver.last_profile();
       progress.step();
     }
@@ -253,6 +259,7 @@ nlohmann::json throughput_json(const std::vector<ThroughputRow>& rows) {
                  {"seconds", r.seconds},
                  {"all_seconds", r.all_seconds},
                  {"solves_per_s", r.solves_per_s},
+                 {"first_call_seconds", json_num(r.first_call_seconds > 0 ? r.first_call_seconds : std::nan(""))},
                  {"success_rate", json_num(r.stats.success_rate())},
                  {"successes", r.stats.successes},
                  {"generations", {{"mean", json_num(g.mean)}, {"p50", json_num(g.p50)}, {"p95", json_num(g.p95)}, {"max", json_num(g.max)}}},
@@ -266,14 +273,14 @@ nlohmann::json throughput_json(const std::vector<ThroughputRow>& rows) {
 std::string throughput_csv(const std::vector<ThroughputRow>& rows) {
   std::ostringstream s;
   s << "robot,backend,method,tolerance,batch,threads,seconds,solves_per_s,success_rate,mean_generations,p50_generations,"
-       "p95_generations,max_generations,description,load_s,evaluate_s,select_s,gather_s\n";
+       "p95_generations,max_generations,description,load_s,evaluate_s,select_s,gather_s,first_call_seconds\n";
   for (const ThroughputRow& r : rows) {
     const Summary g = summarize(r.stats.generations);
     s << csv_text(r.robot) << ',' << csv_text(r.backend) << ',' << csv_text(r.method) << ',' << csv_text(r.tolerance) << ',' << r.batch << ',' << r.threads << ','
       << csv_num(r.seconds) << ',' << csv_num(r.solves_per_s) << ',' << csv_num(r.stats.success_rate()) << ','
       << csv_num(g.mean) << ',' << csv_num(g.p50) << ',' << csv_num(g.p95) << ',' << csv_num(g.max) << ',' << csv_text(r.description)
       << ',' << csv_num(r.profile.load_s) << ',' << csv_num(r.profile.evaluate_s) << ',' << csv_num(r.profile.select_s) << ','
-      << csv_num(r.profile.gather_s) << "\n";
+      << csv_num(r.profile.gather_s) << ',' << csv_num(r.first_call_seconds > 0 ? r.first_call_seconds : std::nan("")) << "\n";
   }
   return s.str();
 }
@@ -285,11 +292,13 @@ std::string throughput_markdown(const std::vector<ThroughputRow>& rows) {
     const SolveProfile& p = r.profile;
     const double in_backend = p.total_s > 0 ? 100.0 * (p.load_s + p.evaluate_s + p.gather_s) / p.total_s : 0.0;
     body.push_back({r.robot, r.description, r.method, r.tolerance, std::to_string(r.batch), fmt(r.seconds, 3),
-                    fmt(r.solves_per_s, 0), std::to_string(r.stats.successes) + "/" + std::to_string(r.stats.trials),
-                    fmt(g.mean, 2), fmt(g.p50, 1), fmt(g.p95, 1), fmt(g.max, 0), fmt(in_backend, 0) + " %"});
+                    fmt(r.solves_per_s, 0),
+                    r.first_call_seconds > 0 ? fmt(static_cast<double>(r.batch) / r.first_call_seconds, 0) : "-",
+                    std::to_string(r.stats.successes) + "/" + std::to_string(r.stats.trials), fmt(g.mean, 2), fmt(g.p50, 1),
+                    fmt(g.p95, 1), fmt(g.max, 0), fmt(in_backend, 0) + " %"});
   }
-  return markdown_table({"robot", "backend", "method", "tolerance", "batch", "seconds", "solves/s", "success", "mean gen",
-                         "p50 gen", "p95 gen", "max gen", "in backend"},
+  return markdown_table({"robot", "backend", "method", "tolerance", "batch", "seconds", "solves/s", "first call solves/s",
+                         "success", "mean gen", "p50 gen", "p95 gen", "max gen", "in backend"},
                         body);
 }
 
