@@ -1,6 +1,10 @@
 #pragma once
-// Double-precision Eigen reference kinematics: the ground truth that the
-// solver's kernels (both backends) are tested against. SI units throughout.
+// Double-precision reference kinematics: the ground truth that the solver's
+// kernels (both backends) are tested against, and that measures a float
+// backend's answers. SI units throughout. Each D-H transform is applied to
+// the frame's columns, its elementary rotations and translations multiplied
+// out; tests/test_kinematics.cpp checks the frames against the 4x4 D-H
+// matrices multiplied element by element.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <utility>
