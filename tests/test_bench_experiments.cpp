@@ -294,6 +294,33 @@ TEST(BenchCsv, TextWithCommasOrQuotesIsQuoted) {
   expect_rectangular_csv(eb::throughput_csv(throughput), throughput.size());
 }
 
+// The throughput's warm-up: by default the batch itself, timed as the
+// solver's first call and written out; a warm-up of N problems (or none) is
+// not timed, and the first call's fields are empty.
+TEST(BenchThroughput, TheWholeBatchWarmUpIsTheFirstCall) {
+  eb::Progress::set_quiet(true);
+  eb::ThroughputConfig t;
+  t.robot = "scara";
+  t.batch = 8;
+  t.repeat = 2;
+  ASSERT_EQ(t.warmup, -1);
+  const auto warm = eb::run_throughput(t);
+  ASSERT_EQ(warm.size(), 1u);
+  EXPECT_GT(warm[0].first_call_seconds, 0.0);
+  EXPECT_EQ(warm[0].all_seconds.size(), 2u);
+  EXPECT_EQ(warm[0].stats.trials, 8u);
+  EXPECT_TRUE(eb::throughput_json(warm)[0]["first_call_seconds"].is_number());
+  for (int w : {0, 3}) {
+    t.warmup = w;
+    const auto rows = eb::run_throughput(t);
+    EXPECT_EQ(rows[0].first_call_seconds, 0.0) << "warm-up " << w;
+    EXPECT_TRUE(eb::throughput_json(rows)[0]["first_call_seconds"].is_null()) << "warm-up " << w;
+    const std::string csv = eb::throughput_csv(rows);
+    EXPECT_EQ(csv.back(), '\n');
+    EXPECT_EQ(csv[csv.size() - 2], ',') << "the last field, first_call_seconds, empty: " << csv;
+  }
+}
+
 // Table II's printed rows: four per robot, each the FK of the printed joints,
 // solved by both methods; every evoik answer reaches that pose.
 TEST(BenchPrintedRows, EveryRowOfEveryRobotIsSolved) {
