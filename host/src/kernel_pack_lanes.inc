@@ -16,7 +16,7 @@ struct Mask {
 EVK_PACK_FN Mask operator&(Mask a, Mask b) { return {a.m & b.m}; }
 EVK_PACK_FN Mask operator|(Mask a, Mask b) { return {a.m | b.m}; }
 EVK_PACK_FN Mask operator!(Mask a) { return {~a.m}; }
-EVK_PACK_FN bool any(Mask a) {  // (the or of its 64-bit words: half the steps of a lane loop with floats)
+EVK_PACK_FN bool any(Mask a) {  // (the or of its 64-bit words: 4 for either kind, not 8 lanes of floats)
   unsigned long long w[sizeof(vl) / 8];
   std::memcpy(w, &a.m, sizeof w);
   unsigned long long r = 0;

@@ -83,10 +83,11 @@ struct FreeDoubles {
 };
 using Doubles = std::unique_ptr<double[], FreeDoubles>;
 Doubles allocate_doubles(size_t count) {
+  // (half the largest size: room for the rounding up to a whole huge page)
   if (count > std::numeric_limits<size_t>::max() / sizeof(double) / 2) throw std::bad_alloc();
   size_t bytes = std::max<size_t>(count, 1) * sizeof(double);
   void* p = nullptr;
-#ifdef __linux__
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
   constexpr size_t kHugePage = size_t{2} << 20;
   if (bytes >= kHugePage) {
     bytes = (bytes + kHugePage - 1) / kHugePage * kHugePage;  // (aligned_alloc: a multiple of the alignment)
@@ -125,8 +126,9 @@ struct ThreadsBackend::Impl {
   std::vector<double> targets;       // per slot: R row-major (9), p mm (3)
   // per slot, child, joint (kernel units); grown, never cleared: every entry
   // a generation reads is written first (child 0 by load, the rest by the
-  // generation before), so a batch pays no memset, and its pages are first
-  // touched by the workers that write them
+  // generation before), so a batch pays no memset (allocate_doubles: huge
+  // pages for large ones, first touched by load in buffer 0 and by the
+  // workers in buffer 1)
   Doubles population[2];
   size_t population_size = 0;
   int current = 0;

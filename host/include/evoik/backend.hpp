@@ -106,8 +106,10 @@ class Backend {
   virtual std::vector<Eigen::VectorXd> gather_joints(
       const std::vector<std::pair<int, int>>& slot_child) = 0;
   /// Runs fn(begin, end) on ranges covering [0, count), possibly at once on
-  /// several host threads: the Solver's per-problem selection and termination
-  /// (fn touches each index's own state only). Default: fn(0, count) here.
+  /// several host threads: the Solver's per-problem host work (its input
+  /// checks and set-up, also before load(); selection and termination; the
+  /// answers), where fn touches each index's own state only. Never called
+  /// while another call runs. Default: fn(0, count) here.
   virtual void host_parallel_for(int count, const std::function<void(int, int)>& fn) {
     if (count > 0) fn(0, count);
   }
