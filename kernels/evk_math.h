@@ -697,6 +697,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
     /* Gc: the Gram matrix with the fixed joints' columns removed, downdated
      * from Gs rather than recomputed. */
     evk_real Gc[36];
+    const int dim = n >= 6 ? 6 : n; /* Gc's: 6 x 6 (J J^T) or n x n (J^T J) */
     int have_gc = 0;
     const EVK_MASK none = step & (!step); /* false in every lane */
     EVK_MASK clamped = none;
@@ -713,7 +714,6 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
         if (EVK_ANY(out)) {
           const evk_real delta = (fmin(EVK_C(P[EVK_J_MAX]), fmax(EVK_C(P[EVK_J_MIN]), v)) - q0[j]) / s;
           /* (its lower triangle and diagonal: all evk_damped_factor reads) */
-          const int dim = n >= 6 ? 6 : n;
           if (!have_gc)
             for (int r = 0; r < dim; ++r)
               for (int c = 0; c <= r; ++c) Gc[dim * r + c] = Gs[dim * r + c];
