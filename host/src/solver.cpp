@@ -88,9 +88,14 @@ constexpr int kWindow = 2;
 constexpr double kProgress = 0.7;
 constexpr int kOutOfReachStop = 20;
 constexpr double kImprovement = 1e-3;
-// Batches of at least this many active problems run the host loop's
-// per-problem work on the backend's threads (smaller ones: not worth a wake-up).
-constexpr int kParallelHostLoop = 256;
+// The host loop's per-problem work runs on the backend's threads where it has
+// enough problems to pay for waking them (tens of microseconds where they
+// sleep between jobs, as OpenCL's do): 256 for work of about a microsecond a
+// problem (selection and termination, the reference FK), 4096 for
+// bookkeeping of a few hundred nanoseconds (the checks and set-up, the
+// answers read back, which problems stay active).
+constexpr size_t kParallelHostLoop = 256;
+constexpr size_t kParallelBookkeeping = 4096;
 // SolutionOrder::Manipulability / Isotropy: measures within this fraction of
 // each other tie (solutions within the tolerances differ by about that much).
 constexpr double kMeasureTie = 1e-3;
@@ -164,6 +169,10 @@ struct ProblemState {
   bool done = false;
   bool out_of_reach = false;
   std::vector<Island> islands;
+  /// Its islands' parents for the next generation: islands.size() ints at `out`.
+  void parents(int* out) const {
+    for (size_t l = 0; l < islands.size(); ++l) out[l] = islands[l].parent;
+  }
   int best_child = -1;  // best child of the last generation
   double best_fitness = std::numeric_limits<double>::infinity();
   double best_pos = 0, best_ori = 0;
@@ -240,11 +249,11 @@ struct Solver::Impl {
 
   bool stop_asked() const { return stop && stop(); }
 
-  /// f(begin, end) over [0, count): on the backend's threads for large
-  /// batches (the per-problem host work; each index is its own problem).
-  void on_host(int count, const std::function<void(int, int)>& f) const {
-    if (count >= kParallelHostLoop) backend->host_parallel_for(count, f);
-    else f(0, count);
+  /// f(begin, end) over [0, count): on the backend's threads from `parallel`
+  /// problems on (the per-problem host work; each index is its own problem).
+  void on_host(size_t count, const std::function<void(int, int)>& f, size_t parallel = kParallelHostLoop) const {
+    if (count >= parallel) backend->host_parallel_for(static_cast<int>(count), f);
+    else f(0, static_cast<int>(count));
   }
 
   /// Solver::target_tolerance_problem: robots with a reach bound are checked
@@ -295,7 +304,7 @@ struct Solver::Impl {
     const size_t count = input.size();
     std::vector<ProblemSetup> problems(count);
     std::vector<std::string> faults(count);  // what is wrong with each problem, if anything
-    on_host(static_cast<int>(count), [&](int begin, int end) {
+    on_host(count, [&](int begin, int end) {
       for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
         ProblemSetup& p = problems[i] = input[i];
         if (p.start.size() == 0) p.start = robot.home();
@@ -305,7 +314,7 @@ struct Solver::Impl {
         // the backends work in the D-H table's frame 0; errors (distances, angles) are the same in either frame
         if (robot.has_base()) p.target = robot.in_frame0(p.target);
       }
-    });
+    }, kParallelBookkeeping);
     for (size_t i = 0; i < count; ++i)  // the first at fault; a batch names it
       if (!faults[i].empty())
         throw InputError((count > 1 ? "problem " + std::to_string(i) + " (id " + std::to_string(problems[i].id) + "): " : "") + faults[i]);
@@ -332,10 +341,10 @@ struct Solver::Impl {
           r.solutions = {Solution{robot.normalized(problems[i].start), mm, deg, 0}};
         }
       };
-      on_host(static_cast<int>(count), check);
+      on_host(count, check);
     }
     if (stop_asked()) {  // before anything goes to the backend: each problem's start is its best pose
-      on_host(static_cast<int>(count), [&](int begin, int end) {
+      on_host(count, [&](int begin, int end) {
         for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
           Result& r = results[i];
           if (r.converged()) {
@@ -358,7 +367,7 @@ struct Solver::Impl {
     profile.load_s = seconds_since(mark);
 
     std::vector<ProblemState> state(count);
-    on_host(static_cast<int>(count), [&](int begin, int end) {
+    on_host(count, [&](int begin, int end) {
       for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
         state[i].islands.assign(static_cast<size_t>(u), Island{});
         // evoik: island 0 starts at the start configuration, the others from
@@ -371,14 +380,15 @@ struct Solver::Impl {
         state[i].converged_mm = (o.tolerance_position_mm - f.position_mm) * (1 - FLT_EPSILON);
         state[i].converged_deg = (o.tolerance_orientation_deg - (o.orientation == Orientation::None ? 0.0 : f.orientation_deg)) * (1 - FLT_EPSILON);
       }
-    });
+    }, kParallelBookkeeping);
 
     std::vector<int> active;
     for (size_t i = 0; i < count; ++i)
       if (!results[i].converged()) active.push_back(static_cast<int>(i));  // converged: its start is the answer
     GenerationRequest rq;
-    for (int slot : active)  // the first generation's parents; later ones are set where the generation before ends
-      for (const Island& isl : state[static_cast<size_t>(slot)].islands) rq.parents.push_back(isl.parent);
+    // the first generation's parents; later ones are set where the generation before ends
+    rq.parents.resize(active.size() * static_cast<size_t>(u));
+    for (size_t i = 0; i < active.size(); ++i) state[static_cast<size_t>(active[i])].parents(&rq.parents[i * static_cast<size_t>(u)]);
     std::vector<ChildError> errors;
     std::vector<int> gather_child;  // per active problem: the child to read back, or -1
     std::vector<double> fitness_all(count * static_cast<size_t>(m));  // per active problem, m children
@@ -519,7 +529,7 @@ struct Solver::Impl {
           }
         }
       };
-      on_host(static_cast<int>(active.size()), decide);
+      on_host(active.size(), decide);
       to_gather.clear();
       for (size_t i = 0; i < active.size(); ++i)
         if (gather_child[i] >= 0) to_gather.push_back({active[i], gather_child[i]});
@@ -547,28 +557,28 @@ struct Solver::Impl {
             }
           }
         };
-        on_host(static_cast<int>(q.size()), take);
+        on_host(q.size(), take, kParallelBookkeeping);
       }
       // What stays active, with its parents for the next generation (per
       // problem, on the host threads), then gathered in order: the loop's
       // serial part reads two arrays, not each problem's state.
       keep.assign(active.size(), 0);
       next_parents.resize(active.size() * static_cast<size_t>(u));
-      on_host(static_cast<int>(active.size()), [&](int begin, int end) {
+      on_host(active.size(), [&](int begin, int end) {
         for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
           const int slot = active[i];
           const ProblemState& s = state[static_cast<size_t>(slot)];
           Result& r = results[static_cast<size_t>(slot)];
           if (!s.done) {
             keep[i] = 1;
-            for (int l = 0; l < u; ++l) next_parents[i * static_cast<size_t>(u) + static_cast<size_t>(l)] = s.islands[static_cast<size_t>(l)].parent;
+            s.parents(&next_parents[i * static_cast<size_t>(u)]);
           } else if (r.status != Status::Converged) {
             fill_best(r, s);
           } else if (o.solutions > 1) {  // the search after the first solution ended
             r.generations = t + 1;
           }
         }
-      });
+      }, kParallelBookkeeping);
       still.clear();
       rq.parents.clear();
       for (size_t i = 0; i < active.size(); ++i) {
@@ -626,7 +636,7 @@ struct Solver::Impl {
         answer_from_solutions(results[i], problems[i].start);
       }
     };
-    on_host(static_cast<int>(count), finish);
+    on_host(count, finish, wide_limits ? kParallelHostLoop : kParallelBookkeeping);  // (unwind_turns: the reference FK)
     profile.select_s += seconds_since(mark);
     return results;
   }
@@ -688,7 +698,7 @@ struct Solver::Impl {
           std::tie(r.position_error_mm, r.orientation_error_deg) = pose_errors(tool_pose(robot, r.joints), input[i].target, o);
       }
     };
-    on_host(static_cast<int>(results.size()), run);
+    on_host(results.size(), run);
   }
 
   void fill_best(Result& r, const ProblemState& s) const {
