@@ -1027,7 +1027,7 @@ TEST(Solver, AnErrorAHairPastTheToleranceDoesNotConverge) {
       EXPECT_TRUE(test::solved(r, b, target, tight)) << "target " << i << ", tolerance " << tight.tolerance_position_mm;
     }
   }
-  EXPECT_GT(checked, 150);
+  EXPECT_GT(checked, 150);  // (196 of the 200)
 }
 
 // A stop check ends a call where it says stop: after the generation in
@@ -1294,6 +1294,44 @@ TEST(Solver, SolutionsByManipulabilityAndIsotropy) {
   EXPECT_EQ(to_string(SolutionOrder::Isotropy), "isotropy");
   EXPECT_EQ(solution_order_from_string("manipulability"), SolutionOrder::Manipulability);
   EXPECT_THROW(solution_order_from_string("best"), InputError);
+}
+
+// A large batch (4096 problems or more) is checked on the backend's threads
+// (ranges of problems at once): the error still names the first problem at fault in the batch's
+// order, with its first fault (start before target), whichever range a
+// worker reaches first; and a failed batch leaves the solver usable.
+TEST(Solver, ABatchCheckedOnSeveralThreadsNamesItsFirstFault) {
+  const RobotModel r = load_catalog_robot("puma560");
+  Solver solver(r, SolverOptions{}, make_threads_backend(2));
+  const Eigen::Isometry3d good = random_target(r, 12);
+  Eigen::Isometry3d sheared = good;
+  sheared.matrix()(0, 1) += 0.7;
+  std::vector<ProblemSetup> batch;
+  for (int i = 0; i < 5000; ++i) batch.push_back({static_cast<std::uint32_t>(5000 + i), good, r.home()});
+  batch[2700].start = Eigen::VectorXd::Zero(5);  // in the second worker's half
+  batch[300].target = sheared;
+  batch[300].start = Eigen::VectorXd::Zero(4);  // both wrong: the start is named
+  batch[4999].target = sheared;
+  for (int k = 0; k < 5; ++k) {
+    try {
+      solver.solve_batch(batch);
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), "problem 300 (id 5300): start: expected 6 joint values, got 4");
+    }
+  }
+  batch[300].start = r.home();
+  try {
+    solver.solve_batch(batch);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("problem 300 (id 5300): target: expected a rotation"), std::string::npos) << e.what();
+  }
+  batch[300].target = batch[4999].target = good;
+  batch[2700].start = r.home();
+  const std::vector<Result> results = solver.solve_batch(batch);
+  ASSERT_EQ(results.size(), batch.size());
+  EXPECT_TRUE(test::solved(r, results[300], good, SolverOptions{}));
 }
 
 // Bad input through the API: a target that is no rigid pose, fitness weights
