@@ -174,9 +174,10 @@ struct ThroughputConfig {
   Tolerance tolerance = paper_tolerance();
   std::uint64_t seed = 1;
   int max_generations = 1000;
-  /// problems in the untimed warm-up solve_batch; -1: the whole batch, so that
-  /// the timed calls reuse the solver's buffers as a stream of batches does
-  /// (the first call of a process also pays for its memory's page faults)
+  /// the warm-up solve_batch before the timed ones: -1, the whole batch, timed
+  /// as the solver's first call (which also pays for its memory's page
+  /// faults), so that the timed calls reuse the solver's buffers as a stream
+  /// of batches does; N > 0: N problems, untimed; 0: none
   int warmup = -1;
   int repeat = 1;   ///< timed solve_batch calls; the median time is reported
 };
@@ -192,7 +193,7 @@ struct ThroughputRow {
 };
 
 /// Times only Solver::solve_batch on `batch` random reachable targets from
-/// home, after a warm-up solve (of `warmup` problems), `repeat` times.
+/// home, `repeat` times after the warm-up (ThroughputConfig::warmup).
 std::vector<ThroughputRow> run_throughput(const ThroughputConfig& config);
 nlohmann::json throughput_json(const std::vector<ThroughputRow>& rows);
 std::string throughput_csv(const std::vector<ThroughputRow>& rows);

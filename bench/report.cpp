@@ -313,7 +313,8 @@ nlohmann::json run_report(const ReportConfig& rc) {
   md << "## Throughput (" << tc.robot << ", batch " << tc.batch << ", random reachable targets from home, " << tol1 << ")\n\n"
      << throughput_markdown(tput) << "\n";
   if (const auto r = opencl_to_threads_ratio(tput)) md << "OpenCL / threads: " << fmt(*r, 2) << "\n\n";
-  md << "Only `Solver::solve_batch` is timed, after a warm-up solve. *in backend*: the share of that time spent in the "
+  md << "Only `Solver::solve_batch` is timed: *solves/s* after a first call of the same batch, whose rate is *first call "
+        "solves/s* (it also pays for the solver's buffers: page faults). *in backend*: the share of that time spent in the "
         "backend (load, evaluate, gather; `Solver::last_profile`), the rest in the host loop.\n\n";
 
   md << "## Several solutions per target (" << sc.solutions << " asked, " << sc.targets << " targets per robot, " << tol1
