@@ -197,7 +197,8 @@ TEST(CliRobots, ACommaWhereAValueMayBeginIsASyntaxError) {
   const test::TempDir dir("comma");
   const std::string file = (dir / "comma.yaml").string();
   std::ofstream(file) << "- 1\n,\n";
-  const CliRun r = test::run_evoik({"robots", file}, {}, "ulimit -v 1000000; timeout 20 ");
+  // (a sanitizer's runtime does not start under ulimit -v: there the 20 s alone)
+  const CliRun r = test::run_evoik({"robots", file}, {}, test::kSanitizerRuntime ? "timeout 20 " : "ulimit -v 1000000; timeout 20 ");
   EXPECT_EQ(r.code, 2) << r;
   EXPECT_EQ(r.err, "evoik: " + file + ":2: expected valid YAML, found a syntax error: ',' where a value was expected\n") << r;
 }
