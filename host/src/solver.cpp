@@ -622,9 +622,9 @@ struct Solver::Impl {
         fill_best(r, s);
       }
     }
-    if (single) measure(results, input);
     const auto finish = [&](int begin, int end) {
       for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
+        if (single) measure(results[i], input[i].target);
         if (!results[i].converged()) continue;
         // A limited revolute joint whose range spans more than a turn (the
         // UR5's +-360 deg) takes the turn nearest the start: an island that
@@ -636,7 +636,8 @@ struct Solver::Impl {
         answer_from_solutions(results[i], problems[i].start);
       }
     };
-    on_host(count, finish, wide_limits ? kParallelHostLoop : kParallelBookkeeping);  // (unwind_turns: the reference FK)
+    // (the reference FK: measure, unwind_turns)
+    on_host(count, finish, single || wide_limits ? kParallelHostLoop : kParallelBookkeeping);
     profile.select_s += seconds_since(mark);
     return results;
   }
@@ -686,19 +687,14 @@ struct Solver::Impl {
   /// errors rounded to float (ChildError), 7 significant digits: measuring
   /// them again would cost a single solve about 4 % (0.4 us of 11 on a Puma).
   /// The start check's and a stop's are measured with the reference FK.
-  void measure(std::vector<Result>& results, const std::vector<ProblemSetup>& input) {
+  /// (Per result: run_timed's finish calls it, before the answer is chosen.)
+  void measure(Result& r, const Eigen::Isometry3d& target) const {
     const Orientation o = options.orientation;
-    const auto run = [&](int begin, int end) {
-      for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
-        Result& r = results[i];
-        if (r.generations == 0) continue;  // the start: measured
-        for (Solution& x : r.solutions)
-          std::tie(x.position_error_mm, x.orientation_error_deg) = pose_errors(tool_pose(robot, x.joints), input[i].target, o);
-        if (!r.converged() && r.joints.size())
-          std::tie(r.position_error_mm, r.orientation_error_deg) = pose_errors(tool_pose(robot, r.joints), input[i].target, o);
-      }
-    };
-    on_host(results.size(), run);
+    if (r.generations == 0) return;  // the start: measured
+    for (Solution& x : r.solutions)
+      std::tie(x.position_error_mm, x.orientation_error_deg) = pose_errors(tool_pose(robot, x.joints), target, o);
+    if (!r.converged() && r.joints.size())
+      std::tie(r.position_error_mm, r.orientation_error_deg) = pose_errors(tool_pose(robot, r.joints), target, o);
   }
 
   void fill_best(Result& r, const ProblemState& s) const {
