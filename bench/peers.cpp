@@ -225,14 +225,10 @@ std::vector<ThroughputRow> run_throughput(const ThroughputConfig& c) {
     Progress progress("[throughput] " + c.robot + " " + b.kind + " batch " + std::to_string(c.batch),
                       static_cast<std::size_t>(std::max(1, c.repeat)));
     std::vector<Result> results;
-    if (c.warmup < 0) {  // the warm-up is the batch itself: timed too, the solver's first call
-      row.first_call_seconds = timed_batch(solver, problems, nullptr, 0);
-    } else if (c.warmup > 0) {
-      const std::size_t w = std::min(static_cast<std::size_t>(c.warmup), problems.size());
-      (void)solver.solve_batch(std::vector<ProblemSetup>(problems.begin(), problems.begin() + static_cast<long>(w)));
-    }
+    // the warm-up: the batch itself, timed too (the solver's first call), or c.warmup problems before the first timed call
+    if (c.warmup < 0) row.first_call_seconds = timed_batch(solver, problems, nullptr, 0);
     for (int k = 0; k < std::max(1, c.repeat); ++k) {
-      row.all_seconds.push_back(timed_batch(solver, problems, &results, 0));
+      row.all_seconds.push_back(timed_batch(solver, problems, &results, k == 0 && c.warmup > 0 ? static_cast<std::size_t>(c.warmup) : 0));
       row.profile = solver.last_profile();
       progress.step();
     }
