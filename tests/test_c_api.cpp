@@ -144,6 +144,7 @@ TEST(CApi, SolveGivesTheSolversAnswers) {
       const int expected = ref[i].status == Status::Converged       ? EVOIK_CONVERGED
                            : ref[i].status == Status::GenerationCap ? EVOIK_GENERATION_CAP
                            : ref[i].status == Status::OutOfReach    ? EVOIK_OUT_OF_REACH
+                           : ref[i].status == Status::Stalled       ? EVOIK_STALLED
                                                                     : EVOIK_TIME_LIMIT;
       EXPECT_EQ(status[i], expected) << which;
       EXPECT_EQ(gens[i], ref[i].generations) << which;
@@ -179,6 +180,17 @@ TEST(CApi, StatusOfAnUnreachableTargetAndTheTimeLimit) {
   ASSERT_EQ(evoik_solve(limited.get(), 1, tilted, nullptr, 0, q, &status, &gens, nullptr, nullptr), EVOIK_OK) << evoik_last_error();
   EXPECT_EQ(status, EVOIK_TIME_LIMIT);
   EXPECT_EQ(gens, 1);
+  // "stall": 10 generations without progress end it long before the cap (API version 5)
+  CSolver stalling = make("scara", "{\"stall\": 10, \"max-generations\": 100000}");
+  ASSERT_TRUE(stalling) << evoik_last_error();
+  ASSERT_EQ(evoik_solve(stalling.get(), 1, tilted, nullptr, 0, q, &status, &gens, nullptr, nullptr), EVOIK_OK) << evoik_last_error();
+  EXPECT_EQ(status, EVOIK_STALLED);
+  EXPECT_GE(gens, 11);
+  EXPECT_LT(gens, 1000);
+  evoik_solver* bad = nullptr;
+  EXPECT_TRUE(fails(evoik_solver_create(&bad, "scara", "{\"stall\": -1}"), EVOIK_BAD_INPUT,
+                    "--stall: expected an integer from 0 to 2147483647, found '-1'"));
+  EXPECT_EQ(bad, nullptr);
   const double two[14] = {0.4, 0.2, 0.1, 0, 0, 0, 1, 0.4, 0.3, 0.1, 0, 0, 0, 1};
   double q2[8];
   EXPECT_TRUE(fails(evoik_solve(limited.get(), 2, two, nullptr, 0, q2, nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,

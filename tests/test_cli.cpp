@@ -719,6 +719,45 @@ TEST(CliSolve, TimeLimitEndsTheSolveWithItsBestPose) {
   }
 }
 
+// --stall N: a target that makes no progress for N generations is a result
+// too (exit 1, status stalled, the best pose), long before --max-generations;
+// one that converges is answered as without it.
+TEST(CliSolve, StallGivesUpOnATargetThatMakesNoProgress) {
+  const std::vector<std::string> never = {"solve", "--robot", "puma560", "--target", "0,0,0,0,0,0", "--json", "--threads", "1"};
+  std::vector<std::string> args = never;
+  args.insert(args.end(), {"--stall", "20"});
+  CliRun r = run_cli(args);
+  EXPECT_EQ(r.code, 1) << r;
+  json j = parse_json(r);
+  EXPECT_EQ(j.at("status"), "stalled") << r;
+  EXPECT_EQ(j.at("converged"), false) << r;
+  EXPECT_GE(j.at("generations").get<int>(), 21) << r;
+  EXPECT_LT(j.at("generations").get<int>(), 1000) << r;
+  for (const auto& q : j.at("joints")) EXPECT_TRUE(std::isfinite(q.get<double>())) << r;
+  r = run_cli(never);
+  EXPECT_EQ(r.code, 1) << r;
+  EXPECT_EQ(parse_json(r).at("status"), "generation-cap") << r;
+  EXPECT_EQ(parse_json(r).at("generations"), 1000) << r;
+  const std::vector<std::string> kuka = {"solve", "--robot", "kuka", "--target=-560,730,1300,45,-30,30", "--json", "--threads", "1"};
+  const CliRun plain = run_cli(kuka);
+  args = kuka;
+  args.insert(args.end(), {"--stall", "3"});
+  r = run_cli(args);
+  EXPECT_EQ(r.code, 0) << r;
+  EXPECT_EQ(parse_json(r).at("joints"), parse_json(plain).at("joints")) << r << plain;
+  for (const auto& [bad, says] : std::vector<std::pair<std::string, std::string>>{
+           {"-1", "--stall: expected an integer from 0 to 2147483647, found '-1'"},
+           {"1.5", "--stall: expected a decimal integer, found '1.5'"},
+           {"", "--stall: expected a decimal integer, found ''"}}) {
+    args = kuka;
+    args.insert(args.end(), {"--stall", bad});
+    r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_TRUE(one_line(r.err)) << r;
+    EXPECT_NE(r.err.find(says), std::string::npos) << "expected \"" << says << "\"\n" << r;
+  }
+}
+
 // --rotation quat-xyzw / quat-wxyz: fk's quaternion (checked against its
 // matrix with the quaternion's rotation formula) solved back to the pose; the
 // same quaternion in either order, or negated, gives the same answer.

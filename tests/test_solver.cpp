@@ -432,6 +432,82 @@ TEST(Solver, UnreachableTargetEndsWithBestPoseWithinTheCap) {
   }
 }
 
+// SolverOptions::stall_generations: a target that makes no progress for that
+// many generations ends as Stalled with the best pose found, which is the
+// answer a generation cap at that generation gives; every other answer is the
+// one found without it (the stall only stops a search, it steers none).
+TEST(Solver, AStallGivesUpOnTargetsThatMakeNoProgressAndChangesNoOtherAnswer) {
+  const RobotModel r = load_catalog_robot("puma560");
+  // FK of joints drawn over whole turns, past the limits: about 40 % of these
+  // no branch within the limits reaches; and one no joints reach (the origin,
+  // inside the reach bound, in an orientation the wrist cannot take there)
+  std::mt19937_64 rng(99);
+  std::vector<ProblemSetup> batch;
+  for (int i = 0; i < 40; ++i) {
+    Eigen::VectorXd q(r.dof());
+    for (int j = 0; j < r.dof(); ++j) q[j] = std::uniform_real_distribution<double>(-M_PI, M_PI)(rng);
+    batch.push_back({static_cast<std::uint32_t>(i), tool_pose(r, q), r.home()});
+  }
+  batch.push_back({40, Eigen::Isometry3d::Identity(), r.home()});
+  for (Precision precision : {Precision::Double, Precision::Float}) {
+    const std::string name = precision == Precision::Double ? "double" : "float";
+    SolverOptions o;
+    o.precision = precision;
+    o.max_generations = 300;
+    const std::vector<Result> plain = Solver(r, o, make_threads_backend(2)).solve_batch(batch);
+    SolverOptions stall = o;
+    stall.stall_generations = 25;
+    const std::vector<Result> cut = Solver(r, stall, make_threads_backend(2)).solve_batch(batch);
+    int stalled = 0;
+    for (size_t i = 0; i < batch.size(); ++i) {
+      const std::string what = name + " target " + std::to_string(i);
+      if (plain[i].converged()) {  // (these converge within 40 generations: none of them is given up on)
+        ASSERT_EQ(cut[i].status, Status::Converged) << what << ": " << to_string(cut[i].status);
+        EXPECT_EQ(cut[i].generations, plain[i].generations) << what;
+        EXPECT_EQ(cut[i].joints, plain[i].joints) << what << "\n" << cut[i].joints.transpose() << "\n" << plain[i].joints.transpose();
+        continue;
+      }
+      EXPECT_EQ(plain[i].status, Status::GenerationCap) << what;
+      EXPECT_EQ(plain[i].generations, o.max_generations) << what;
+      ASSERT_EQ(cut[i].status, Status::Stalled) << what << ": " << to_string(cut[i].status);
+      ++stalled;
+      // no fall of 0.1 % in 25 generations: the first generation sets the mark, 25 more at least
+      EXPECT_GE(cut[i].generations, 26) << what;
+      EXPECT_LT(cut[i].generations, o.max_generations) << what;
+      // the best pose found by then: what a cap at that generation returns
+      SolverOptions capped = o;
+      capped.max_generations = cut[i].generations;
+      const Result same = Solver(r, capped, make_threads_backend(1)).solve_batch({batch[i]})[0];
+      EXPECT_EQ(same.status, Status::GenerationCap) << what;
+      EXPECT_EQ(cut[i].joints, same.joints) << what << "\n" << cut[i].joints.transpose() << "\n" << same.joints.transpose();
+      EXPECT_EQ(cut[i].position_error_mm, same.position_error_mm) << what;
+      EXPECT_EQ(cut[i].orientation_error_deg, same.orientation_error_deg) << what;
+      // and a real pose: its reference FK errors are the ones reported
+      const Eigen::Isometry3d T = tool_pose(r, cut[i].joints);
+      const double mm = (T.translation() - batch[i].target.translation()).norm() * 1000;
+      EXPECT_NEAR(mm, cut[i].position_error_mm, 1e-6 * mm + 1e-6) << what;
+      EXPECT_TRUE(r.within_limits(cut[i].joints, 1e-12)) << what << ": " << cut[i].joints.transpose();
+    }
+    EXPECT_EQ(cut.back().status, Status::Stalled) << name;
+    EXPECT_GE(stalled, 8) << name << ": fewer targets out of reach of the limits than drawn for";
+  }
+  // beyond the reach bound a target still ends as out-of-reach, after 20 generations without progress
+  SolverOptions o;
+  o.stall_generations = 5;
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(3.0, 0, 0);
+  const Result a = Solver(r, o, make_threads_backend(1)).solve(far);
+  EXPECT_EQ(a.status, Status::OutOfReach);
+  EXPECT_EQ(to_string(Status::Stalled), "stalled");
+  o.stall_generations = -1;
+  try {
+    o.validate();
+    ADD_FAILURE() << "stall -1: no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "stall: expected >= 0 generations (0: never), found -1");
+  }
+}
+
 // As far as a target may be (kMaxTargetDistance), still a best pose with
 // finite errors; farther, bad input (a target 1e36 m away once came back
 // "out of reach" with no joints and zero error).

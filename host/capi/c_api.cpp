@@ -177,7 +177,7 @@ constexpr OptionKey kOptionKeys[] = {
     {"ignore-limits", Kind::Flag}, {"time-limit-ms", Kind::Number}, {"solution-generations", Kind::Number},
     {"solution-separation", Kind::Number}, {"order", Kind::Text},  {"max-step-angle", Kind::Number},
     {"max-step-length", Kind::Number}, {"search-solutions", Kind::Number}, {"redundancy", Kind::Text},
-    {"redundancy-gain", Kind::Number},
+    {"redundancy-gain", Kind::Number}, {"stall", Kind::Number},
 };
 
 /// The keys that apply to evoik_solutions only (the CLI's "with --solutions" flags).
@@ -292,6 +292,7 @@ int status_code(evoik::Status s) {
     case evoik::Status::OutOfReach: return EVOIK_OUT_OF_REACH;
     case evoik::Status::TimeLimit: return EVOIK_TIME_LIMIT;
     case evoik::Status::Stopped: return EVOIK_STOPPED;
+    case evoik::Status::Stalled: return EVOIK_STALLED;
   }
   return EVOIK_GENERATION_CAP;
 }

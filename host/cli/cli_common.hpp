@@ -164,6 +164,7 @@ struct SolverFlags {
   std::string precision;  ///< float | double; empty: the backend's default (OpenCL float, threads double)
   bool ignore_limits = false;
   int solutions = 1, solution_generations = 50;
+  int stall = 0;  ///< --stall: generations without progress before a target is given up (0: never)
   double solution_separation = 1.0;
   bool nearest = false;
   std::string order = "found";

@@ -346,6 +346,11 @@ void SolverFlags::add_to(CLI::App* sub) {
       ->check(CLI::IsMember({"full", "z-axis", "none"}));
   sub->add_option("--max-generations", max_generations, "generation cap (default " + std::to_string(max_generations) + ")")
       ->transform(decimal_integer(1, most));
+  sub->add_option("--stall", stall,
+                  "give up on a target after this many generations in a row without a 0.1 % fall of the best fitness, "
+                  "ending as stalled with its best pose (default 0: never, the search runs to --max-generations); most "
+                  "targets out of reach of the joint limits otherwise cost --max-generations")
+      ->transform(decimal_integer(0, most));
   sub->add_option("--seed", seed, "random seed, 0 to 2^64 - 1 (default 0)");
   sub->add_option("--solutions", solutions,
                   "distinct solutions to look for, 1 to " + std::to_string(kMaxSolutions) + " (default 1); more than one: listed, the first is the answer")
@@ -389,6 +394,7 @@ SolverOptions SolverFlags::options() const {
   o.weight_position = weight_pos;
   o.weight_orientation = weight_ori;
   o.max_generations = max_generations;
+  o.stall_generations = stall;
   {
     // digits, a leading '+' and surrounding blanks allowed; no sign, no wrap, no saturation
     const size_t first = seed.find_first_not_of(" \t"), last = seed.find_last_not_of(" \t");

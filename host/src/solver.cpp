@@ -30,6 +30,7 @@ std::string to_string(Status s) {
     case Status::OutOfReach: return "out-of-reach";
     case Status::TimeLimit: return "time-limit";
     case Status::Stopped: return "stopped";
+    case Status::Stalled: return "stalled";
   }
   return "?";
 }
@@ -72,6 +73,7 @@ void SolverOptions::validate() const {
   if (!(solution_separation > 0) || !std::isfinite(solution_separation))
     fail("solution-separation: expected a finite value > 0 (deg or mm), found " + text(solution_separation));
   if (!(time_limit_s >= 0) || !std::isfinite(time_limit_s)) fail("time-limit: expected a finite value >= 0 (s; 0: none), found " + text(time_limit_s));
+  if (stall_generations < 0) fail("stall: expected >= 0 generations (0: never), found " + std::to_string(stall_generations));
   if (order != SolutionOrder::Found && order != SolutionOrder::Nearest && order != SolutionOrder::Manipulability &&
       order != SolutionOrder::Isotropy)
     fail("order: expected Found, Nearest, Manipulability or Isotropy, found " + std::to_string(static_cast<int>(order)));
@@ -520,10 +522,11 @@ struct Solver::Impl {
           // in paper mode (no elitism), in evoik when its island restarts.
           // (or where nothing is saved yet: every child's fitness may be infinite)
           const bool improves_saved = s.best_fitness < s.saved_fitness || s.saved_joints.size() == 0;
-          const bool stop = s.out_of_reach && s.stagnant >= kOutOfReachStop;
+          const bool stop = (s.out_of_reach && s.stagnant >= kOutOfReachStop) ||
+                            (o.stall_generations > 0 && s.stagnant >= o.stall_generations);
           if (improves_saved && (!evoik || best_leaves || stop)) gather_child[i] = best;
           if (stop) {
-            r.status = Status::OutOfReach;
+            r.status = s.out_of_reach ? Status::OutOfReach : Status::Stalled;
             r.generations = t + 1;
             s.done = true;
           }

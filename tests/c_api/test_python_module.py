@@ -109,6 +109,14 @@ class Solve(unittest.TestCase):
             r = s.solve(targets[0], start=joints[0])
             self.assertTrue(r.converged)
             self.assertLessEqual(r.generations, 1)
+        # stall: a tilted Scara tool (it turns about z only) makes no progress and is given up on, status "stalled"
+        with evoik.Solver("scara", threads=1, stall=10, max_generations=100000) as s:
+            r = s.solve([0.4, 0.2, 0.1, 0.3826834, 0, 0, 0.9238795])
+            self.assertEqual(r.status, "stalled")
+            self.assertFalse(r.converged)
+            self.assertGreaterEqual(r.generations, 11)
+            self.assertLess(r.generations, 1000)
+        self.assertEqual(evoik.STATUS[5], "stalled")
         # a seed above 2^53 as a Python int is the seed the C interface takes as a string of digits
         with evoik.Solver("ur5", threads=1, seed=2 ** 63 + 5) as a, evoik.Solver("ur5", threads=1, seed=str(2 ** 63 + 5)) as b:
             _, targets = reachable(a, 5, 4)

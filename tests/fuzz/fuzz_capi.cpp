@@ -88,7 +88,7 @@ void solve_pose_of(evoik_solver* s, const Limits& l, const std::vector<double>& 
   check_rc(rc, what + ": evoik_solve");
   if (rc != EVOIK_OK) return;  // (a target beyond 1e6 m)
   check_joints(l, joints.data(), what + ": evoik_solve");
-  check(status >= EVOIK_CONVERGED && status <= EVOIK_STOPPED, what + ": evoik_solve: status " + std::to_string(status));
+  check(status >= EVOIK_CONVERGED && status <= EVOIK_STALLED, what + ": evoik_solve: status " + std::to_string(status));
   check(generations >= 0 && std::isfinite(pos) && pos >= 0 && std::isfinite(ori) && ori >= 0, what + ": evoik_solve: bad errors");
 }
 
@@ -107,7 +107,7 @@ void solutions_of(evoik_solver* s, const Limits& l, const double* pose) {
   check_rc(rc, "evoik_solutions");
   if (rc != EVOIK_OK) return;
   check(found >= 0 && found <= kMost, "evoik_solutions: found " + std::to_string(found));
-  check(status >= EVOIK_CONVERGED && status <= EVOIK_STOPPED, "evoik_solutions: status " + std::to_string(status));
+  check(status >= EVOIK_CONVERGED && status <= EVOIK_STALLED, "evoik_solutions: status " + std::to_string(status));
   check((found > 0) == (status == EVOIK_CONVERGED), "evoik_solutions: found " + std::to_string(found) + " with status " + std::to_string(status));
   for (int k = 0; k < std::max(found, 1); ++k) {
     const std::string what = "evoik_solutions: solution " + std::to_string(k);
@@ -130,7 +130,7 @@ void path_of(evoik_solver* s, const Limits& l, const std::vector<double>& poses)
     const std::string what = "evoik_path: waypoint " + std::to_string(k);
     check_joints(l, &joints[k * n], what);
     check_errors(pos[k], ori[k], what);
-    check(status[k] >= EVOIK_CONVERGED && status[k] <= EVOIK_STOPPED, what + ": status " + std::to_string(status[k]));
+    check(status[k] >= EVOIK_CONVERGED && status[k] <= EVOIK_STALLED, what + ": status " + std::to_string(status[k]));
     check(continuous[k] == 0 || continuous[k] == 1, what + ": continuous " + std::to_string(continuous[k]));
     check(searched[k] == 0 || searched[k] == 1, what + ": searched " + std::to_string(searched[k]));
     check(continuous[k] == 0 || status[k] == EVOIK_CONVERGED, what + ": continuous but not converged");

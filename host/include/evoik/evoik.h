@@ -45,7 +45,7 @@ extern "C" {
 #endif
 
 /** The version of this interface: functions are only ever added. */
-#define EVOIK_C_API_VERSION 4  /* 2: evoik_solutions; 3: evoik_path; 4: evoik_solver_cancel */
+#define EVOIK_C_API_VERSION 5  /* 2: evoik_solutions; 3: evoik_path; 4: evoik_solver_cancel; 5: "stall", EVOIK_STALLED */
 
 /** Return codes, the same numbers as the CLI's exit codes. */
 enum evoik_error {
@@ -62,7 +62,8 @@ enum evoik_status {
   EVOIK_GENERATION_CAP = 1,  /**< max-generations reached; the best pose found */
   EVOIK_OUT_OF_REACH = 2,    /**< beyond the chain's reach; the best pose found */
   EVOIK_TIME_LIMIT = 3,      /**< time-limit-ms ran out; the best pose found */
-  EVOIK_STOPPED = 4          /**< the call was cancelled first (evoik_solver_cancel); the best pose found (API version 4) */
+  EVOIK_STOPPED = 4,         /**< the call was cancelled first (evoik_solver_cancel); the best pose found (API version 4) */
+  EVOIK_STALLED = 5          /**< "stall" generations passed without progress; the best pose found (API version 5) */
 };
 
 typedef struct evoik_solver evoik_solver;
@@ -87,7 +88,8 @@ EVOIK_C_EXPORT int evoik_api_version(void);
  * backend, 0 = every core), "device", "precision" ("float" | "double"; by
  * default float on OpenCL, double on threads), "method" ("evoik" |
  * "paper"), "population", "parents", "noise", "tol-pos" (mm), "tol-ori" (deg),
- * "weight-pos", "weight-ori", "max-generations", "seed" (0 to 2^64 - 1, a
+ * "weight-pos", "weight-ori", "max-generations", "stall" (generations without
+ * progress before a target is given up, 0 = never; API version 5), "seed" (0 to 2^64 - 1, a
  * number or a string of digits: above 2^53 a string, which JavaScript and
  * MATLAB numbers cannot hold exactly), "orientation" ("full" | "z-axis" |
  * "none"), "ignore-limits" (true | false), "time-limit-ms" (solves of one

@@ -26,6 +26,7 @@ enum class Status {
   OutOfReach,     ///< the target lies beyond the chain's reach; the best pose found is returned
   TimeLimit,      ///< SolverOptions::time_limit_s ran out first; the best pose found is returned
   Stopped,        ///< the solver's stop check (Solver::set_stop_check) said stop first; the best pose found is returned
+  Stalled,        ///< SolverOptions::stall_generations passed without progress; the best pose found is returned
 };
 
 std::string to_string(Method m);
@@ -112,6 +113,20 @@ struct SolverOptions {
   /// too, so the solutions listed, and the answer where they are ordered
   /// (SolutionOrder), may be fewer and other than without the limit.
   double time_limit_s = 0;
+  /// Give up on a target after this many generations in a row in which the
+  /// best fitness found has not fallen by 0.1 % (0: never; the search runs to
+  /// max_generations). The problem ends with Status::Stalled and its best
+  /// pose. Most targets that cannot be reached within the joint limits (inside
+  /// the chain's reach, so not OutOfReach) cost max_generations without it:
+  /// a batch of such targets spends nearly all of its time on them. A target
+  /// met only after a long search (islands restarting until one lands on a
+  /// branch within the limits) may be given up on too, and a given-up target's
+  /// best pose is a worse one than the whole search finds (`evoik-bench
+  /// stall` measures both; README, "Giving up early"). Only the stop differs:
+  /// an answer found before it is the very answer found without it. After a
+  /// first solution, the search for more is bounded by solution_generations
+  /// instead.
+  int stall_generations = 0;
   /// Throws InputError naming the offending field.
   void validate() const;
 };
