@@ -18,6 +18,7 @@ add_library(evoik_bench_core STATIC
   path.cpp
   budget.cpp
   chains.cpp
+  stall.cpp
   report.cpp)
 # users include "bench/stats.hpp" etc.
 target_include_directories(evoik_bench_core PUBLIC ${PROJECT_SOURCE_DIR})

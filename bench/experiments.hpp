@@ -378,6 +378,43 @@ nlohmann::json chains_json(const std::vector<ChainsRow>& rows);
 std::string chains_csv(const std::vector<ChainsRow>& rows);
 std::string chains_markdown(const std::vector<ChainsRow>& rows);
 
+// ---- giving up early (SolverOptions::stall_generations) ----------------------------
+
+/// Targets that may lie out of reach of the joint limits, as a dataset or a
+/// planner's samples do: the FK of joints drawn over whole turns (revolute:
+/// uniform in [-pi, pi), past their limits; prismatic: within them), solved
+/// within the limits from home in one solve_batch per robot and stall, first
+/// without a stall (the reference) and then with each.
+struct StallConfig {
+  std::vector<std::string> robots;  ///< empty: the whole catalog
+  int targets = 3000;
+  std::vector<int> stalls{25, 50, 100, 200};
+  BackendChoice backend;
+  int threads = 0;          ///< threads backend workers (0: all cores)
+  int max_generations = 1000;
+  std::uint64_t seed = 1;   ///< the targets and the solver's random streams
+};
+
+struct StallRow {
+  std::string robot, description;
+  int dof = 0, stall = 0;        ///< 0: none, the reference row
+  int targets = 0, converged = 0;
+  int verified = 0;              ///< converged answers the reference FK and the limits confirm
+  int lost = 0;                  ///< converged without a stall, given up with it
+  int changed = 0;               ///< converged both ways with other joints (the stall must steer nothing: 0)
+  std::int64_t generations = 0;  ///< summed over the targets
+  double seconds = 0;            ///< the solve_batch call
+  double reference_seconds = 0;  ///< the same robot's call without a stall
+  /// targets converged in neither: their best pose's fitness (the solver's
+  /// weights, reference FK errors) over the one found without a stall
+  std::vector<double> fitness_ratio;
+};
+
+std::vector<StallRow> run_stall(const StallConfig& config);
+nlohmann::json stall_json(const std::vector<StallRow>& rows);
+std::string stall_csv(const std::vector<StallRow>& rows);
+std::string stall_markdown(const std::vector<StallRow>& rows);
+
 // ---- helpers --------------------------------------------------------------------
 
 /// A Markdown table with padded columns.

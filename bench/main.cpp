@@ -296,6 +296,17 @@ int main(int argc, char** argv) {
   ch->add_flag("--json", chc.json, "print JSON on stdout instead of a table");
   ch->add_flag("--quiet", chc.quiet, "no progress on stderr");
 
+  // stall
+  Common stc;
+  StallConfig st_c;
+  std::string st_robots, st_stalls = "25,50,100,200";
+  CLI::App* st = app.add_subcommand("stall", "giving up early (solve --stall): targets drawn past the joint limits, solved without a stall and with each, timed; targets lost, answers changed, best poses of the unreached");
+  stc.add(st, "evoik", "threads | opencl", "evoik");
+  st->add_option("--robots", st_robots, "comma-separated robots (default: the whole catalog)");
+  st->add_option("--targets", st_c.targets, "targets per robot (one solve_batch each)")->capture_default_str();
+  st->add_option("--stalls", st_stalls, "comma-separated stalls, generations (a batch each, beside one without)")->capture_default_str();
+  st->add_option("--threads", st_c.threads, "threads backend workers (0: all cores)")->capture_default_str();
+
   // report
   Common rpc;
   bool rp_no_opencl = false, rp_tiny = false;
@@ -563,6 +574,23 @@ int main(int argc, char** argv) {
       if (c.kdl_max_iterations < 1) throw InputError("--kdl-max-iterations: expected >= 1");
       const auto rows = run_chains(c);
       emit_rows(chc, "chains", chains_csv(rows), chains_json(rows), chains_markdown(rows), {{"kdl", kdl_description()}});
+      return 0;
+    }
+    if (st->parsed()) {
+      Progress::set_quiet(stc.quiet);
+      check_backend(stc.backend, {"threads", "opencl"});
+      if (stc.method != "evoik") throw InputError("--method: the stall is the evoik method's");
+      StallConfig c = st_c;
+      if (!st_robots.empty()) c.robots = split(st_robots);
+      c.seed = stc.seed;
+      c.max_generations = stc.max_generations;
+      c.backend = stc.backends().front();
+      c.stalls.clear();
+      for (double n : positive_list("--stalls", st_stalls, true)) c.stalls.push_back(static_cast<int>(n));
+      if (c.targets < 1) throw InputError("--targets: expected >= 1");
+      if (c.max_generations < 1) throw InputError("--max-generations: expected >= 1");
+      const auto rows = run_stall(c);
+      emit_rows(stc, "stall", stall_csv(rows), stall_json(rows), stall_markdown(rows));
       return 0;
     }
     if (rp->parsed()) {

@@ -32,6 +32,10 @@ if(EVOIK_BUILD_BENCH AND TARGET evoik-bench)
     "solutions|--robots|scara,ur5|--targets|3|--quiet|--json|--out|${_bench_out}/solutions"
     -DOUT=${_bench_out}/solutions -DJSON=object "-DFILES=solutions.csv|solutions.json"
     "-DCONTAINS=solutions.csv|robot,dof,targets,asked")
+  evoik_bench_smoke(bench.stall
+    "stall|--robots|scara|--targets|8|--stalls|5|--max-generations|50|--quiet|--json|--out|${_bench_out}/stall"
+    -DOUT=${_bench_out}/stall -DJSON=object "-DFILES=stall.csv|stall.json"
+    "-DCONTAINS=stall.csv|robot,dof,backend,stall_generations")
   evoik_bench_smoke(bench.orientation
     "orientation|--robots|scara,panda|--targets|3|--kdl-max-iterations|50|--quiet|--json|--out|${_bench_out}/orientation"
     -DOUT=${_bench_out}/orientation -DJSON=object "-DFILES=orientation.csv|orientation.json"

@@ -395,3 +395,47 @@ TEST(BenchTables, MarkdownTableIsAligned) {
             "| xxxx | 1   |\n"
             "| y    | 22  |\n");
 }
+
+// evoik-bench stall: a reference row without a stall, then one per stall; a
+// stall changes no answer found, loses only what it gives up, and the
+// targets past the limits include some no branch within them reaches.
+TEST(BenchStall, EveryStallBesideTheReferenceChangesNoAnswer) {
+  eb::StallConfig c;
+  c.robots = {"puma560", "scara"};
+  c.targets = 60;
+  c.stalls = {10, 40};
+  c.max_generations = 300;
+  c.threads = 2;
+  eb::Progress::set_quiet(true);
+  const auto rows = eb::run_stall(c);
+  ASSERT_EQ(rows.size(), 6u);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    const auto& ref = rows[i - i % 3];
+    const std::string what = r.robot + " stall " + std::to_string(r.stall);
+    EXPECT_EQ(r.robot, c.robots[i / 3]) << what;
+    EXPECT_EQ(r.stall, i % 3 == 0 ? 0 : c.stalls[i % 3 - 1]) << what;
+    EXPECT_EQ(r.targets, 60) << what;
+    EXPECT_EQ(r.verified, r.converged) << what;
+    EXPECT_EQ(r.changed, 0) << what;
+    EXPECT_EQ(r.converged, ref.converged - r.lost) << what << ": a stall converges nothing the search without it misses";
+    EXPECT_EQ(r.reference_seconds, ref.seconds) << what;
+    if (i % 3 == 0) {
+      EXPECT_EQ(r.lost, 0) << what;
+      EXPECT_TRUE(r.fitness_ratio.empty()) << what;
+    } else {
+      EXPECT_LE(r.generations, ref.generations) << what;
+      EXPECT_EQ(r.fitness_ratio.size(), static_cast<std::size_t>(r.targets - ref.converged)) << what;
+      for (double f : r.fitness_ratio) EXPECT_GE(f, 1.0 - 1e-9) << what << ": the stalled search's best is the longer one's, or worse";
+    }
+  }
+  // the Puma's targets past its limits: some out of reach of them, whose full search is the cap
+  EXPECT_LT(rows[0].converged, 60);
+  EXPECT_GE(rows[0].generations, static_cast<std::int64_t>(60 - rows[0].converged) * c.max_generations);
+  EXPECT_LT(rows[1].generations, rows[0].generations / 2);
+  const nlohmann::json j = eb::stall_json(rows);
+  for (const char* key : {"robot", "stall_generations", "targets", "converged", "verified", "lost", "changed", "generations", "time_s",
+                          "speedup_over_no_stall", "unreached_fitness_over_no_stall"})
+    EXPECT_TRUE(j[0].contains(key)) << key;
+  expect_rectangular_csv(eb::stall_csv(rows), rows.size());
+}
