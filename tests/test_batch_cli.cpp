@@ -295,6 +295,25 @@ TEST_P(BatchCli, ProgressOnRequest) {
   gpu = GetParam() == "opencl" && test::opencl_device() && test::opencl_device()->type == "GPU";
 #endif
   EXPECT_EQ(d.err.find("chunks of 4096 ->") != std::string::npos, !gpu) << d;
+  // a row that runs to the cap (the origin: inside the reach bound, an orientation the wrist cannot take there)
+  // is counted, and where such rows take most of the generations the summary names --stall; with it, none runs there
+  std::vector<std::string> capped = target_rows(3, 9);
+  capped.push_back("0,0,0,0,0,0");
+  write_file(dir / "cap.csv", "x,y,z,a,b,c", capped);
+  const Process c = batch(dir / "cap.csv", dir / "out3.csv", {"--progress", "--max-generations", "200"});
+  EXPECT_EQ(c.code, 1) << c;
+  EXPECT_NE(c.err.find("4 rows (4 valid, 3 converged, 0 invalid)"), std::string::npos) << c;
+  EXPECT_NE(c.err.find("; 1 ran to --max-generations 200, "), std::string::npos) << c;
+  EXPECT_NE(c.err.find(" % of the generations (--stall N gives up on targets that make no progress)"), std::string::npos) << c;
+  const Process st = batch(dir / "cap.csv", dir / "out4.csv", {"--progress", "--max-generations", "200", "--stall", "20"});
+  EXPECT_EQ(st.code, 1) << st;
+  EXPECT_NE(st.err.find("4 rows (4 valid, 3 converged, 0 invalid)"), std::string::npos) << st;
+  EXPECT_EQ(st.err.find("ran to --max-generations"), std::string::npos) << st;
+  const std::vector<std::vector<std::string>> out = read_csv(dir / "out4.csv");
+  ASSERT_EQ(out.size(), 5u) << st;
+  EXPECT_EQ(out[4][0], "3");
+  EXPECT_EQ(out[4][1], "false");
+  EXPECT_LT(std::stoi(out[4][2]), 200) << ": stalled before the cap";
 }
 
 // Reading, solving and writing overlap across chunks: rows, the messages of

@@ -167,6 +167,13 @@ class BatchCommand : public Command {
       std::ostringstream m;
       m << "evoik batch: " << rows_ << " rows (" << valid_ << " valid, " << converged_ << " converged, " << invalid_ << " invalid) in "
         << std::fixed << std::setprecision(1) << progress_.seconds() << " s, chunks of " << chunk_ << " -> " << out_;
+      // rows that ran to the cap: where they took most of the time, say what cuts them short
+      if (capped_ > 0) {
+        m << "; " << capped_ << " ran to --max-generations " << flags_.max_generations;
+        if (flags_.stall == 0 && 2 * capped_generations_ > generations_)
+          m << ", " << std::setprecision(0) << 100.0 * static_cast<double>(capped_generations_) / static_cast<double>(generations_)
+            << " % of the generations (--stall N gives up on targets that make no progress)";
+      }
       progress_.last(m.str());
     }
     // 0: every valid row converged (invalid rows are reported, not failures);
@@ -221,6 +228,11 @@ class BatchCommand : public Command {
       const Result& res = results[next_result++];
       ++valid_;
       if (res.converged()) ++converged_;
+      generations_ += static_cast<std::uint64_t>(res.generations);
+      if (res.status == Status::GenerationCap) {
+        ++capped_;
+        capped_generations_ += static_cast<std::uint64_t>(res.generations);
+      }
       if (res.joints.size() != n) throw Error("row " + std::to_string(r.index) + ": the solver returned no joints");
       const auto line = [&](const std::string& solution, const Eigen::VectorXd& joints, double pos, double ori) {
         const Eigen::VectorXd q = robot.joints_to_declared(joints);
@@ -270,6 +282,7 @@ class BatchCommand : public Command {
   // the run's state: the reader's (line_number_, next_index_) and the writer's (the rest)
   std::uint64_t line_number_ = 1, next_index_ = 0;
   std::uint64_t rows_ = 0, invalid_ = 0, valid_ = 0, converged_ = 0;
+  std::uint64_t capped_ = 0, generations_ = 0, capped_generations_ = 0;  // rows at the generation cap, and generations
   std::string rotation_ = "zyx";
   PoseColumns columns_;  // set by run() from rotation_
   bool several_ = false;  // --solutions > 1: a line per solution, with its number
