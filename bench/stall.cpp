@@ -88,11 +88,7 @@ std::vector<StallRow> run_stall(const StallConfig& c) {
 namespace {
 double speedup(const StallRow& r) { return r.seconds > 0 ? r.reference_seconds / r.seconds : 0.0; }
 double solves_per_s(const StallRow& r) { return r.seconds > 0 ? r.targets / r.seconds : 0.0; }
-double p90(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(0.9 * static_cast<double>(v.size() - 1))];
-}
+double p90(const std::vector<double>& v) { return percentile(v, 90.0); }
 }  // namespace
 
 nlohmann::json stall_json(const std::vector<StallRow>& rows) {
