@@ -911,6 +911,44 @@ TEST(OpenClBackend, TimeLimit) {
   EXPECT_LT(in_one, static_cast<int>(problems.size()));
 }
 
+// The stall through the OpenCL backend: targets past the Puma's limits, some
+// no branch within them reaches; the answers of those that converge unchanged,
+// the others ended as stalled with a real best pose long before the cap.
+TEST(OpenClBackend, Stall) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel r = load_catalog_robot("puma560");
+  SolverOptions o;
+  o.precision = Precision::Float;
+  o.max_generations = 300;
+  std::mt19937_64 rng(99);
+  std::vector<ProblemSetup> problems;
+  for (int i = 0; i < 40; ++i) {
+    Eigen::VectorXd q(r.dof());
+    for (int j = 0; j < r.dof(); ++j) q[j] = std::uniform_real_distribution<double>(-M_PI, M_PI)(rng);
+    problems.push_back({static_cast<std::uint32_t>(i), tool_pose(r, q), r.home()});
+  }
+  Solver full(r, o, make_opencl_backend());
+  o.stall_generations = 25;
+  Solver stalling(r, o, make_opencl_backend());
+  const auto a = full.solve_batch(problems), c = stalling.solve_batch(problems);
+  int stalled = 0;
+  for (size_t i = 0; i < problems.size(); ++i) {
+    if (a[i].converged()) {
+      ASSERT_TRUE(c[i].converged()) << i << ": " << to_string(c[i].status);
+      EXPECT_EQ(c[i].joints, a[i].joints) << i;
+      EXPECT_EQ(c[i].generations, a[i].generations) << i;
+      continue;
+    }
+    ASSERT_EQ(c[i].status, Status::Stalled) << i;
+    ++stalled;
+    EXPECT_GE(c[i].generations, 26) << i;
+    EXPECT_LT(c[i].generations, o.max_generations) << i;
+    const double mm = (tool_pose(r, c[i].joints).translation() - problems[i].target.translation()).norm() * 1000;
+    EXPECT_NEAR(mm, c[i].position_error_mm, 1e-3 * mm + 1e-3) << i;  // float errors
+  }
+  EXPECT_GE(stalled, 8);
+}
+
 // Several solutions through the OpenCL backend (float): the same host loop,
 // so the same rules; each solution meets the target by the reference FK.
 TEST(OpenClBackend, SeveralSolutions) {
