@@ -579,7 +579,7 @@ int main(int argc, char** argv) {
     if (st->parsed()) {
       Progress::set_quiet(stc.quiet);
       check_backend(stc.backend, {"threads", "opencl"});
-      if (stc.method != "evoik") throw InputError("--method: the stall is the evoik method's");
+      if (stc.method != "evoik") throw InputError("--method: the stall experiment runs the evoik method only");
       StallConfig c = st_c;
       if (!st_robots.empty()) c.robots = split(st_robots);
       c.seed = stc.seed;

@@ -745,6 +745,7 @@ TEST(CliSolve, StallGivesUpOnATargetThatMakesNoProgress) {
   r = run_cli(args);
   EXPECT_EQ(r.code, 0) << r;
   EXPECT_EQ(parse_json(r).at("joints"), parse_json(plain).at("joints")) << r << plain;
+  EXPECT_EQ(parse_json(r).at("generations"), parse_json(plain).at("generations")) << r << plain;
   for (const auto& [bad, says] : std::vector<std::pair<std::string, std::string>>{
            {"-1", "--stall: expected an integer from 0 to 2147483647, found '-1'"},
            {"1.5", "--stall: expected a decimal integer, found '1.5'"},

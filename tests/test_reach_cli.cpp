@@ -102,6 +102,7 @@ TEST(ReachCli, ReachedOnlyAndJson) {
   EXPECT_DOUBLE_EQ(j["voxel"].get<double>(), 250.0);
   EXPECT_EQ(j["orientations_per_voxel"], 4);
   EXPECT_EQ(j["max_generations"], 40);
+  EXPECT_EQ(j["stall_generations"], 0);
   const auto grid = j["grid"].get<std::vector<int>>();
   ASSERT_EQ(grid.size(), 3u);
   EXPECT_EQ(j["voxels"].get<long>(), static_cast<long>(grid[0]) * grid[1] * grid[2]);

@@ -491,13 +491,51 @@ TEST(Solver, AStallGivesUpOnTargetsThatMakeNoProgressAndChangesNoOtherAnswer) {
     EXPECT_EQ(cut.back().status, Status::Stalled) << name;
     EXPECT_GE(stalled, 8) << name << ": fewer targets out of reach of the limits than drawn for";
   }
-  // beyond the reach bound a target still ends as out-of-reach, after 20 generations without progress
+  // several solutions: the stall ends only the search for the first; after it, solution_generations bounds it
+  // (the same solutions as without a stall); a start that meets its target is the answer, no generation run
+  {
+    SolverOptions o;
+    o.max_generations = 300;
+    o.solutions = 4;
+    o.solution_generations = 60;
+    std::vector<ProblemSetup> some(batch.begin(), batch.begin() + 12);
+    Eigen::VectorXd q = r.home();
+    q[1] += 0.3;
+    some.push_back({50, tool_pose(r, q), q});
+    const std::vector<Result> plain = Solver(r, o, make_threads_backend(2)).solve_batch(some);
+    o.stall_generations = 25;
+    const std::vector<Result> cut = Solver(r, o, make_threads_backend(2)).solve_batch(some);
+    int several = 0;
+    for (size_t i = 0; i < some.size(); ++i) {
+      if (!plain[i].converged()) continue;
+      ASSERT_TRUE(cut[i].converged()) << "target " << i;
+      ASSERT_EQ(cut[i].solutions.size(), plain[i].solutions.size()) << "target " << i;
+      several += plain[i].solutions.size() > 1;
+      for (size_t k = 0; k < plain[i].solutions.size(); ++k)
+        EXPECT_EQ(cut[i].solutions[k].joints, plain[i].solutions[k].joints) << "target " << i << " solution " << k;
+      EXPECT_EQ(cut[i].generations, plain[i].generations) << "target " << i;
+    }
+    EXPECT_GT(several, 3);
+    SolverOptions one = o;
+    one.solutions = 1;
+    const Result met = Solver(r, one, make_threads_backend(1)).solve(some.back().target, q);
+    EXPECT_TRUE(met.converged());
+    EXPECT_EQ(met.generations, 0);
+    EXPECT_EQ(met.joints, q);
+  }
+  // beyond the reach bound a target still ends as out-of-reach: after 20 generations without progress, or the
+  // stall's where fewer
   SolverOptions o;
-  o.stall_generations = 5;
   Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
   far.translation() = Eigen::Vector3d(3.0, 0, 0);
+  const Result b = Solver(r, o, make_threads_backend(1)).solve(far);
+  o.stall_generations = 5;
   const Result a = Solver(r, o, make_threads_backend(1)).solve(far);
   EXPECT_EQ(a.status, Status::OutOfReach);
+  EXPECT_EQ(b.status, Status::OutOfReach);
+  EXPECT_GE(a.generations, 6);
+  EXPECT_LT(a.generations, b.generations);
+  EXPECT_GE(b.generations, 21);
   EXPECT_EQ(to_string(Status::Stalled), "stalled");
   o.stall_generations = -1;
   try {

@@ -170,6 +170,7 @@ class ReachCommand : public Command {
                 {"directions", options.orientation == Orientation::None ? 1 : options_.directions},
                 {"rolls", options_.rolls},
                 {"max_generations", options.max_generations},
+                {"stall_generations", options.stall_generations},
                 {"voxels", sum.voxels},
                 {"voxels_within_reach_bound", sum.voxels_tried},
                 {"voxels_reached", sum.voxels_reached},
@@ -197,7 +198,8 @@ class ReachCommand : public Command {
     s << "voxels        " << sum.voxels << ": " << sum.voxels_tried << " within the reach bound, " << sum.voxels_reached
       << " reached (" << std::setprecision(4) << volume << " m^3)\n";
     s << "targets       " << sum.targets_tried << " solved, " << sum.targets_reached << " reached, " << std::fixed
-      << std::setprecision(1) << mean_generations << " generations on average (cap " << options.max_generations << ")\n";
+      << std::setprecision(1) << mean_generations << " generations on average (cap " << options.max_generations
+      << (options.stall_generations > 0 ? ", stall " + std::to_string(options.stall_generations) : std::string()) << ")\n";
     s << "time          " << std::setprecision(2) << seconds << " s (" << std::setprecision(0) << rate << " targets/s) -> " << out_ << "\n";
     return 0;
   }

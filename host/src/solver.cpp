@@ -520,10 +520,12 @@ struct Solver::Impl {
           }
           // Keep the best pose found when it may leave the population: always
           // in paper mode (no elitism), in evoik when its island restarts.
-          // (or where nothing is saved yet: every child's fitness may be infinite)
-          const bool improves_saved = s.best_fitness < s.saved_fitness || s.saved_joints.size() == 0;
+          // (or where nothing is saved yet: every child's fitness may be infinite).
+          // A stop takes the best child on a tie, as the generation cap does.
           const bool stop = (s.out_of_reach && s.stagnant >= kOutOfReachStop) ||
                             (o.stall_generations > 0 && s.stagnant >= o.stall_generations);
+          const bool improves_saved =
+              (stop ? s.best_fitness <= s.saved_fitness : s.best_fitness < s.saved_fitness) || s.saved_joints.size() == 0;
           if (improves_saved && (!evoik || best_leaves || stop)) gather_child[i] = best;
           if (stop) {
             r.status = s.out_of_reach ? Status::OutOfReach : Status::Stalled;

@@ -44,7 +44,7 @@
 extern "C" {
 #endif
 
-/** The version of this interface: functions are only ever added. */
+/** The version of this interface: functions, options and statuses are only ever added. */
 #define EVOIK_C_API_VERSION 5  /* 2: evoik_solutions; 3: evoik_path; 4: evoik_solver_cancel; 5: "stall", EVOIK_STALLED */
 
 /** Return codes, the same numbers as the CLI's exit codes. */

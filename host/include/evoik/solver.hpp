@@ -121,10 +121,14 @@ struct SolverOptions {
   /// a batch of such targets spends nearly all of its time on them. A target
   /// met only after a long search (islands restarting until one lands on a
   /// branch within the limits) may be given up on too, and a given-up target's
-  /// best pose is a worse one than the whole search finds (`evoik-bench
-  /// stall` measures both; README, "Giving up early"). Only the stop differs:
-  /// an answer found before it is the very answer found without it. After a
-  /// first solution, the search for more is bounded by solution_generations
+  /// best pose is no better than the whole search's (`evoik-bench stall`
+  /// measures both; README, "Giving up early"). Below about 10 generations,
+  /// evoik gives up on reachable targets too (restarts pause the fall), and
+  /// Method::Paper, whose noisy search stalls for long stretches, loses
+  /// reachable targets at any stall. Only the stop differs: an answer found
+  /// before it is the very answer found without it (with time_limit_s, the
+  /// time the stalled ones leave may let more converge). After a first
+  /// solution, the search for more is bounded by solution_generations
   /// instead.
   int stall_generations = 0;
   /// Throws InputError naming the offending field.
