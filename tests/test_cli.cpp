@@ -734,6 +734,12 @@ TEST(CliSolve, StallGivesUpOnATargetThatMakesNoProgress) {
   EXPECT_GE(j.at("generations").get<int>(), 21) << r;
   EXPECT_LT(j.at("generations").get<int>(), 1000) << r;
   for (const auto& q : j.at("joints")) EXPECT_TRUE(std::isfinite(q.get<double>())) << r;
+  // the text says why it stopped
+  r = run_cli({"solve", "--robot", "puma560", "--target", "0,0,0,0,0,0", "--threads", "1", "--stall", "20"});
+  EXPECT_EQ(r.code, 1) << r;
+  EXPECT_NE(r.out.find("status       stalled after " + std::to_string(j.at("generations").get<int>()) +
+                       " generations (the best fitness fell by less than 0.1 % in the last 20)\n"),
+            std::string::npos) << r;
   r = run_cli(never);
   EXPECT_EQ(r.code, 1) << r;
   EXPECT_EQ(parse_json(r).at("status"), "generation-cap") << r;

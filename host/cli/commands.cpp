@@ -296,7 +296,10 @@ class SolveCommand : public Command {
       std::cout << "robot        " << r.name() << "  (backend " << solver.backend().description() << ", method "
                 << to_string(solver.options().method) << ")\n";
       std::cout << "status       " << to_string(res.status) << " after " << res.generations << " generation"
-                << (res.generations == 1 ? "" : "s") << "\n";
+                << (res.generations == 1 ? "" : "s");
+      if (res.status == Status::Stalled)
+        std::cout << " (the best fitness fell by less than 0.1 % in the last " << solver.options().stall_generations << ")";
+      std::cout << "\n";
       std::cout << "joints       " << format_joints(r, q) << "  (" << joint_units(r) << ")\n";
       // the errors as asked: position only, or with the angle between the z axes
       const auto errors = [&](double mm, double deg) {
