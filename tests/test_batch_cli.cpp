@@ -225,6 +225,34 @@ TEST_P(BatchCli, InvalidRowsAreReportedAndTheRunGoesOn) {
   EXPECT_EQ(fo[2][1], "false");
 }
 
+// --status-column: a last column says how each row ended; the others are the
+// ones written without it.
+TEST_P(BatchCli, StatusColumnSaysHowEachRowEnded) {
+  TempDir dir("batch");
+  const std::vector<std::string> good = target_rows(2, 11);
+  // converged, invalid, out of reach, never converging (the origin: an orientation the wrist cannot take there)
+  write_file(dir / "in.csv", "x,y,z,a,b,c", {good[0], "1,2,3", "5000,0,0,0,0,0", "0,0,0,0,0,0", good[1]});
+  const Process plain = batch(dir / "in.csv", dir / "plain.csv", {"--max-generations", "200"});
+  const Process with = batch(dir / "in.csv", dir / "with.csv", {"--max-generations", "200", "--status-column"});
+  const Process stall = batch(dir / "in.csv", dir / "stall.csv", {"--max-generations", "200", "--status-column", "--stall", "20"});
+  for (const Process* p : {&plain, &with, &stall}) EXPECT_EQ(p->code, 1) << *p;
+  const auto a = read_csv(dir / "plain.csv"), b = read_csv(dir / "with.csv"), c = read_csv(dir / "stall.csv");
+  ASSERT_EQ(b.size(), 6u);
+  ASSERT_EQ(c.size(), 6u);
+  EXPECT_EQ(b[0].back(), "status");
+  const std::vector<std::string> capped = {"converged", "invalid", "out-of-reach", "generation-cap", "converged"};
+  const std::vector<std::string> stalled = {"converged", "invalid", "out-of-reach", "stalled", "converged"};
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(b[i].size(), a[i].size() + 1) << "line " << i;
+    EXPECT_EQ(std::vector<std::string>(b[i].begin(), b[i].end() - 1), a[i]) << "line " << i;
+    if (i == 0) continue;
+    EXPECT_EQ(b[i].back(), capped[i - 1]) << "row " << i - 1;
+    EXPECT_EQ(c[i].back(), stalled[i - 1]) << "row " << i - 1;
+  }
+  EXPECT_EQ(b[4][2], "200");
+  EXPECT_LT(std::stoi(c[4][2]), 200);
+}
+
 TEST_P(BatchCli, EmptyHeaderOnlyAndOneRowFiles) {
   TempDir dir("batch");
   std::ofstream(dir / "empty.csv").close();

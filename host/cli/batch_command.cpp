@@ -4,8 +4,8 @@
 // optionally followed by n start joints (robot units). Rows are read, solved
 // and written one chunk at a time, so memory is bounded by the chunk size
 // (three chunks: see below).
-// OUT: index,converged,generations,q1..qn,position_error_mm,orientation_error_deg,
-// written to a temporary file and renamed onto OUT at the end (output_file.hpp:
+// OUT: index,converged,generations,q1..qn,position_error_mm,orientation_error_deg
+// (with --status-column also status, last), written to a temporary file and renamed onto OUT at the end (output_file.hpp:
 // also "-" for standard output, links, FIFOs). A malformed row is written as
 // `index,invalid,` and empty fields, and reported on stderr as
 // IN:LINE: expected ..., found ...
@@ -83,6 +83,8 @@ class BatchCommand : public Command {
         ->transform(decimal_integer(1, 1 << 24));
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units for rows without their own (default: home)");
     sub_->add_flag("--progress", progress_asked_, "Report progress on stderr even when it is not a terminal");
+    sub_->add_flag("--status-column", status_column_,
+                   "Append a status column: converged, generation-cap, out-of-reach, stalled (--stall) or invalid");
     flags_.add_to(sub_);
     hide_options(sub_, {"--time-limit-ms"});  // per solve call, and a chunk is one call: refused where given
   }
@@ -117,7 +119,7 @@ class BatchCommand : public Command {
     several_ = options.solutions > 1;
     out << (several_ ? "index,solution,converged,generations" : "index,converged,generations");
     for (int j = 1; j <= n; ++j) out << ",q" << j;
-    out << ",position_error_mm,orientation_error_deg\n";
+    out << ",position_error_mm,orientation_error_deg" << (status_column_ ? ",status\n" : "\n");
     out << std::setprecision(7);  // the errors, as the solver carries them (in float); joints Exact, to read back as they are
 
     progress_ = Progress(progress_asked_);
@@ -222,7 +224,7 @@ class BatchCommand : public Command {
         ++invalid_;
         out << r.index << (several_ ? ",," : ",") << "invalid,";
         for (int j = 0; j < n + 2; ++j) out << ',';
-        out << '\n';
+        out << (status_column_ ? ",invalid\n" : "\n");
         continue;
       }
       const Result& res = results[next_result++];
@@ -238,7 +240,9 @@ class BatchCommand : public Command {
         const Eigen::VectorXd q = robot.joints_to_declared(joints);
         out << r.index << (several_ ? "," + solution : "") << ',' << (res.converged() ? "true" : "false") << ',' << res.generations;
         for (int j = 0; j < n; ++j) out << ',' << Exact{q[j]};
-        out << ',' << pos << ',' << ori << '\n';
+        out << ',' << pos << ',' << ori;
+        if (status_column_) out << ',' << to_string(res.status);
+        out << '\n';
       };
       if (several_ && res.converged()) {  // a line per solution, numbered from 0 (0: the answer)
         for (size_t k = 0; k < res.solutions.size(); ++k)
@@ -277,6 +281,7 @@ class BatchCommand : public Command {
   std::string robot_, in_, out_, start_;
   int chunk_ = 0;  // 0: the backend's preferred_batch()
   bool progress_asked_ = false;
+  bool status_column_ = false;  // --status-column
   Progress progress_;
   SolverFlags flags_;
   // the run's state: the reader's (line_number_, next_index_) and the writer's (the rest)
