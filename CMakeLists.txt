@@ -27,6 +27,13 @@ if(EVOIK_WITH_OPENCL)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  # Clang warns that a function taking a 256- or 512-bit pack by value passes it
+  # differently with and without AVX. Every such function of the threads
+  # backend's packs is always_inline (EVK_PACK_FN, host/src/kernel_pack.hpp):
+  # no call passes a pack by that ABI, so the warning cannot apply.
+  add_compile_options(-Wno-psabi)
+endif()
 if(EVOIK_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "EVOIK_FUZZ: libFuzzer needs clang (-DCMAKE_CXX_COMPILER=clang++), found ${CMAKE_CXX_COMPILER_ID}")
