@@ -5,8 +5,9 @@
 // and written one chunk at a time, so memory is bounded by the chunk size
 // (three chunks: see below).
 // OUT: index,converged,generations,q1..qn,position_error_mm,orientation_error_deg
-// (with --status-column also status, last), written to a temporary file and renamed onto OUT at the end (output_file.hpp:
-// also "-" for standard output, links, FIFOs). A malformed row is written as
+// (with --status-column also status, last), written to a temporary file and
+// renamed onto OUT at the end (output_file.hpp: also "-" for standard output,
+// links, FIFOs). A malformed row is written as
 // `index,invalid,` and empty fields, and reported on stderr as
 // IN:LINE: expected ..., found ...
 // Exit: 0 every valid row converged, 1 some did not, 2 IN unreadable or OUT
