@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # The OpenCL backend on a lent NVIDIA GPU machine (see /work/shared/GPU.md):
 # what is there, the device, the OpenCL tests, the throughput bench, a
-# reachability map, single solves through evoik serve, a table.
+# reachability map, giving up early (--stall), single solves through evoik
+# serve, a table.
 # Prepare HERE first with bench/gpu-prepare.sh (Release build/ and .gpu-libs/),
 # carry ["build", ".gpu-libs"], then run on the GPU machine from the repository
 # root:  bash bench/gpu-check.sh        (about 5 minutes at most)
-# Environment: GPU_CHECK_BATCH (default 200000) problems in the bench batch.
+# Environment: GPU_CHECK_BATCH (default 200000) problems in the bench batch;
+# GPU_CHECK_STALL_TARGETS (default 20000) targets of the stall section.
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ROOT=$PWD
 LIBS=$ROOT/.gpu-libs
@@ -223,6 +225,19 @@ if [ -f "$TMP/map-opencl.csv" ] && [ -f "$TMP/map-threads.csv" ]; then
   echo "voxels whose count differs between the backends: $(paste -d, "$TMP/map-opencl.csv" "$TMP/map-threads.csv" | awk -F, 'NR > 1 && $7 != $15' | wc -l)"
 fi
 
+section "giving up early (evoik-bench stall, puma560, targets past the limits, opencl, stalls 25 and 100)"
+LEFT=$(( 290 - ( $(date +%s) - START ) ))
+if [ "$LEFT" -lt 25 ] || [ ! -x build/bench/evoik-bench ]; then
+  echo "skipped ($(( $(date +%s) - START )) s used)"
+else
+  timeout "$(( LEFT > 35 ? 30 : LEFT - 5 ))" "${RUN[@]}" build/bench/evoik-bench stall --robots puma560 --targets "${GPU_CHECK_STALL_TARGETS:-20000}" \
+    --stalls 25,100 --backend opencl --quiet > "$TMP/stall.md" 2>&1
+  rc=$?
+  sed 's/^/  /' "$TMP/stall.md" | cut -c1-200
+  # per row: stall, seconds, speed-up (columns 3, 9 and 11 of the table)
+  RESULT[stall]="exit $rc: $(awk -F'|' 'NR > 2 && NF > 10 { gsub(/ /, ""); printf "%s%s %s s (x%s)", sep, $3, $9, $11; sep = "; " }' "$TMP/stall.md")"
+fi
+
 section "single solves through evoik serve (puma560, 200 requests near one pose; time_us of each)"
 awk 'BEGIN { for (i = 0; i < 200; i++) printf "{\"id\":%d,\"target\":{\"position\":[%.1f,360,700],\"zyx\":[30,15,-60]}}\n", i, -300 + 0.2 * i }' \
   > "$TMP/requests.jsonl"
@@ -247,6 +262,7 @@ printf '%-10s %s\n' "GPU" "${RESULT[gpu]}" "device" "${RESULT[device]}" "devices
   "tests" "${RESULT[tests]}" "threads" "${RESULT[threads]:-not run}" "opencl" "${RESULT[opencl]:-not run}" "" "${RESULT[opencl_time]:-}" \
   "reach" "opencl ${RESULT[reach_opencl]:-not run}; threads ${RESULT[reach_threads]:-not run}" \
   "serve" "opencl ${RESULT[serve_opencl]:-not run}; threads ${RESULT[serve_threads]:-not run}" \
+  "stall" "${RESULT[stall]:-not run}" \
   "maxrreg128" "${RESULT[maxrreg128]:-not run}" "inline" "${RESULT[inline]:-not run}" "unroll" "${RESULT[unroll]:-not run}" \
   "regs" "puma560 float: ${RESULT[res_puma560_float]:-?}; double: ${RESULT[res_puma560_double]:-?}; pa10-7c float: ${RESULT[res_pa10-7c_float]:-?}" \
   "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg)" "time" "$(( $(date +%s) - START )) s"
