@@ -174,6 +174,7 @@ struct ThroughputConfig {
   Tolerance tolerance = paper_tolerance();
   std::uint64_t seed = 1;
   int max_generations = 1000;
+  int population = 24, parents = 4;  ///< SolverOptions::population and parents (m, u)
   /// the warm-up solve_batch before the timed ones: -1, the whole batch, timed
   /// as the solver's first call (which also pays for its memory's page
   /// faults), so that the timed calls reuse the solver's buffers as a stream
@@ -185,6 +186,7 @@ struct ThroughputConfig {
 struct ThroughputRow {
   std::string robot, backend, description, method, tolerance;
   int batch = 0, threads = 0;
+  int population = 24, parents = 4;
   double seconds = 0, solves_per_s = 0;  ///< median over the repeats
   std::vector<double> all_seconds;
   double first_call_seconds = 0;  ///< the warm-up where it was the whole batch: the solver's first call (else 0)

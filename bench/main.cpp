@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
   // throughput
   Common tpc;
   std::string tp_robot = "puma560";
-  int tp_batch = 10000, tp_threads = 0, tp_warmup = -1, tp_repeat = 1;
+  int tp_batch = 10000, tp_threads = 0, tp_warmup = -1, tp_repeat = 1, tp_population = 24, tp_parents = 4;
   double tp_tol_pos = 1.0, tp_tol_ori = 0.5;
   CLI::App* tp = app.add_subcommand("throughput", "solves/s of Solver::solve_batch on random reachable targets");
   tpc.add(tp, "evoik", "threads | opencl | both", "evoik | paper");
@@ -200,6 +200,8 @@ int main(int argc, char** argv) {
   tp->add_option("--threads", tp_threads, "threads backend workers (0: all cores)")->capture_default_str();
   tp->add_option("--tol-pos", tp_tol_pos, "position tolerance, mm")->capture_default_str();
   tp->add_option("--tol-ori", tp_tol_ori, "orientation tolerance, deg")->capture_default_str();
+  tp->add_option("--population", tp_population, "m: children per generation (as solve --population)")->capture_default_str();
+  tp->add_option("--parents", tp_parents, "u: parents per generation (as solve --parents)")->capture_default_str();
   tp->add_option("--warmup", tp_warmup,
                  "problems in the warm-up solve_batch before the timed ones; -1: the whole batch, timed and printed as "
                  "the first call (a process's first call also pays for its memory's page faults)")
@@ -452,6 +454,8 @@ int main(int argc, char** argv) {
       c.max_generations = tpc.max_generations;
       c.warmup = tp_warmup;
       c.repeat = std::max(1, tp_repeat);
+      c.population = tp_population;
+      c.parents = tp_parents;
       c.backends = tpc.backends();
       if (c.batch < 1) throw InputError("--batch: expected >= 1");
       const auto rows = run_throughput(c);

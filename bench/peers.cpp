@@ -213,8 +213,12 @@ std::vector<ThroughputRow> run_throughput(const ThroughputConfig& c) {
     o.tolerance_position_mm = c.tolerance.position_mm;
     o.tolerance_orientation_deg = c.tolerance.orientation_deg;
     o.max_generations = c.max_generations;
+    o.population = c.population;
+    o.parents = c.parents;
     Solver solver(robot, o, make_backend(b, c.threads));
     ThroughputRow row;
+    row.population = c.population;
+    row.parents = c.parents;
     row.robot = c.robot;
     row.backend = b.kind;
     row.description = solver.backend().description();
@@ -252,6 +256,8 @@ nlohmann::json throughput_json(const std::vector<ThroughputRow>& rows) {
                  {"tolerance", r.tolerance},
                  {"batch", r.batch},
                  {"threads", r.threads},
+                 {"population", r.population},
+                 {"parents", r.parents},
                  {"seconds", r.seconds},
                  {"all_seconds", r.all_seconds},
                  {"solves_per_s", r.solves_per_s},
@@ -269,14 +275,15 @@ nlohmann::json throughput_json(const std::vector<ThroughputRow>& rows) {
 std::string throughput_csv(const std::vector<ThroughputRow>& rows) {
   std::ostringstream s;
   s << "robot,backend,method,tolerance,batch,threads,seconds,solves_per_s,success_rate,mean_generations,p50_generations,"
-       "p95_generations,max_generations,description,load_s,evaluate_s,select_s,gather_s,first_call_seconds\n";
+       "p95_generations,max_generations,description,load_s,evaluate_s,select_s,gather_s,first_call_seconds,population,parents\n";
   for (const ThroughputRow& r : rows) {
     const Summary g = summarize(r.stats.generations);
     s << csv_text(r.robot) << ',' << csv_text(r.backend) << ',' << csv_text(r.method) << ',' << csv_text(r.tolerance) << ',' << r.batch << ',' << r.threads << ','
       << csv_num(r.seconds) << ',' << csv_num(r.solves_per_s) << ',' << csv_num(r.stats.success_rate()) << ','
       << csv_num(g.mean) << ',' << csv_num(g.p50) << ',' << csv_num(g.p95) << ',' << csv_num(g.max) << ',' << csv_text(r.description)
       << ',' << csv_num(r.profile.load_s) << ',' << csv_num(r.profile.evaluate_s) << ',' << csv_num(r.profile.select_s) << ','
-      << csv_num(r.profile.gather_s) << ',' << csv_num(r.first_call_seconds > 0 ? r.first_call_seconds : std::nan("")) << "\n";
+      << csv_num(r.profile.gather_s) << ',' << csv_num(r.first_call_seconds > 0 ? r.first_call_seconds : std::nan("")) << ','
+      << r.population << ',' << r.parents << "\n";
   }
   return s.str();
 }
