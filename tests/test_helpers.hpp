@@ -192,6 +192,20 @@ inline double joint_distance(const RobotModel& r, const Eigen::VectorXd& a, cons
   return d;
 }
 
+/// `count` problems (ids 0..count-1, from home) whose targets are the FK of
+/// joints drawn over whole turns, past the limits: on the Puma about 40 % of
+/// them no branch within the limits reaches (the stall's tests).
+inline std::vector<ProblemSetup> targets_past_limits(const RobotModel& r, int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<ProblemSetup> out;
+  for (int i = 0; i < count; ++i) {
+    Eigen::VectorXd q(r.dof());
+    for (int j = 0; j < r.dof(); ++j) q[j] = std::uniform_real_distribution<double>(-M_PI, M_PI)(rng);
+    out.push_back({static_cast<std::uint32_t>(i), tool_pose(r, q), r.home()});
+  }
+  return out;
+}
+
 /// Uniform joints within the limits; continuous revolute joints in [-pi, pi].
 inline Eigen::VectorXd random_joints(const RobotModel& r, std::mt19937_64& rng) {
   Eigen::VectorXd q(r.dof());

@@ -920,13 +920,7 @@ TEST(OpenClBackend, Stall) {
   SolverOptions o;
   o.precision = Precision::Float;
   o.max_generations = 300;
-  std::mt19937_64 rng(99);
-  std::vector<ProblemSetup> problems;
-  for (int i = 0; i < 40; ++i) {
-    Eigen::VectorXd q(r.dof());
-    for (int j = 0; j < r.dof(); ++j) q[j] = std::uniform_real_distribution<double>(-M_PI, M_PI)(rng);
-    problems.push_back({static_cast<std::uint32_t>(i), tool_pose(r, q), r.home()});
-  }
+  const std::vector<ProblemSetup> problems = test::targets_past_limits(r, 40, 99);
   Solver full(r, o, make_opencl_backend());
   o.stall_generations = 25;
   Solver stalling(r, o, make_opencl_backend());

@@ -438,16 +438,10 @@ TEST(Solver, UnreachableTargetEndsWithBestPoseWithinTheCap) {
 // one found without it (the stall only stops a search, it steers none).
 TEST(Solver, AStallGivesUpOnTargetsThatMakeNoProgressAndChangesNoOtherAnswer) {
   const RobotModel r = load_catalog_robot("puma560");
-  // FK of joints drawn over whole turns, past the limits: about 40 % of these
-  // no branch within the limits reaches; and one no joints reach (the origin,
-  // inside the reach bound, in an orientation the wrist cannot take there)
-  std::mt19937_64 rng(99);
-  std::vector<ProblemSetup> batch;
-  for (int i = 0; i < 40; ++i) {
-    Eigen::VectorXd q(r.dof());
-    for (int j = 0; j < r.dof(); ++j) q[j] = std::uniform_real_distribution<double>(-M_PI, M_PI)(rng);
-    batch.push_back({static_cast<std::uint32_t>(i), tool_pose(r, q), r.home()});
-  }
+  // targets past the limits, some of which no branch within them reaches; and
+  // one no joints reach (the origin, inside the reach bound, in an orientation
+  // the wrist cannot take there)
+  std::vector<ProblemSetup> batch = test::targets_past_limits(r, 40, 99);
   batch.push_back({40, Eigen::Isometry3d::Identity(), r.home()});
   for (Precision precision : {Precision::Double, Precision::Float}) {
     const std::string name = precision == Precision::Double ? "double" : "float";
