@@ -41,7 +41,8 @@ std::vector<StallRow> run_stall(const StallConfig& c) {
   for (const std::string& name : c.robots.empty() ? peer_robots() : c.robots) {
     const RobotModel robot = load_robot(name);
     const std::vector<ProblemSetup> problems = targets_past_limits(robot, c.targets, c.seed);
-    std::vector<Result> reference;
+    std::vector<Result> reference;  // the answers without a stall, and that batch's time
+    double reference_seconds = 0;
     std::vector<int> stalls{0};
     stalls.insert(stalls.end(), c.stalls.begin(), c.stalls.end());
     for (int stall : stalls) {
@@ -62,15 +63,20 @@ std::vector<StallRow> run_stall(const StallConfig& c) {
       row.stall = stall;
       row.targets = static_cast<int>(problems.size());
       row.seconds = (now_us() - t0) * 1e-6;
-      if (stall == 0) reference = res;
-      row.reference_seconds = stall == 0 ? row.seconds : rows.back().reference_seconds;
+      if (stall == 0) {
+        reference = res;
+        reference_seconds = row.seconds;
+      }
+      row.reference_seconds = reference_seconds;
+      TrialStats checked;  // the reference FK, both tolerances, the limits
+      add_results(checked, robot, res, problems, tol);
+      row.verified = static_cast<int>(checked.successes);
       for (std::size_t i = 0; i < res.size(); ++i) {
         const Result& r = res[i];
         const Result& ref = reference[i];
         row.generations += r.generations;
         if (r.converged()) {
           ++row.converged;
-          if (within(pose_error(robot, r.joints, problems[i].target), tol) && robot.within_limits(r.joints, 1e-9)) ++row.verified;
           if (ref.converged() && r.joints != ref.joints) ++row.changed;
         } else if (ref.converged()) {
           ++row.lost;
