@@ -30,7 +30,7 @@ std::vector<ChainsRow> run_chains(const ChainsConfig& c) {
         o.tolerance_orientation_deg = tol.orientation_deg;
         Solver solver(robot, o, make_threads_backend(1));
         evoik_row.solver = "evoik";
-        evoik_row.settings = solver.backend().description() + "; m = " + std::to_string(o.population) + ", u = " +
+        evoik_row.settings = solver.backend().description() + "; m = " + std::to_string(solver.options().population) + ", u = " +
                              std::to_string(o.parents) + ", cap " + std::to_string(o.max_generations) + " generations";
         single_solves(solver, problems, tol, evoik_row.stats, progress);
         evoik_row.prismatic += prismatic;

@@ -47,7 +47,7 @@ struct Table2Config {
   RunConfig run;
   std::vector<std::string> robots = paper_robots();
   int targets = 20, seeds = 20;
-  int population = 24;
+  int population = 0;              ///< m; 0: each method's default (kPaperPopulation, kEvoikPopulation)
   std::vector<int> parents{4, 1};  ///< 4: proposed method, 1: the predecessor's parallel method
   bool tight = true;               ///< extra rows at 1e-5 m / 1e-5 rad, evoik method, u = 4
 };
@@ -78,7 +78,7 @@ std::string table2_trials_csv(const std::vector<Table2Row>& rows);
 
 /// The paper's own targets: the FK of the joint solutions printed in Table II
 /// (four rows per robot), each solved from home with `seeds` seeds per method
-/// (u = 4, m = 24, 1 mm / 0.5 deg; the paper method without joint limits, as
+/// (u = 4, each method's default m, 1 mm / 0.5 deg; the paper method without joint limits, as
 /// in run_table2), problem id = row index * seeds + seed.
 struct PrintedRowsConfig {
   RunConfig run;
@@ -174,7 +174,7 @@ struct ThroughputConfig {
   Tolerance tolerance = paper_tolerance();
   std::uint64_t seed = 1;
   int max_generations = 1000;
-  int population = 24, parents = 4;  ///< SolverOptions::population and parents (m, u)
+  int population = 0, parents = 4;  ///< SolverOptions::population (0: the method's default) and parents (m, u)
   /// the warm-up solve_batch before the timed ones: -1, the whole batch, timed
   /// as the solver's first call (which also pays for its memory's page
   /// faults), so that the timed calls reuse the solver's buffers as a stream

@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
   // throughput
   Common tpc;
   std::string tp_robot = "puma560";
-  int tp_batch = 10000, tp_threads = 0, tp_warmup = -1, tp_repeat = 1, tp_population = 24, tp_parents = 4;
+  int tp_batch = 10000, tp_threads = 0, tp_warmup = -1, tp_repeat = 1, tp_population = 0, tp_parents = 4;
   double tp_tol_pos = 1.0, tp_tol_ori = 0.5;
   CLI::App* tp = app.add_subcommand("throughput", "solves/s of Solver::solve_batch on random reachable targets");
   tpc.add(tp, "evoik", "threads | opencl | both", "evoik | paper");
@@ -200,7 +200,8 @@ int main(int argc, char** argv) {
   tp->add_option("--threads", tp_threads, "threads backend workers (0: all cores)")->capture_default_str();
   tp->add_option("--tol-pos", tp_tol_pos, "position tolerance, mm")->capture_default_str();
   tp->add_option("--tol-ori", tp_tol_ori, "orientation tolerance, deg")->capture_default_str();
-  tp->add_option("--population", tp_population, "m: children per generation (as solve --population)")->capture_default_str();
+  tp->add_option("--population", tp_population, "m: children per generation (as solve --population); 0: the method's default (evoik 16, paper 24)")
+      ->capture_default_str();
   tp->add_option("--parents", tp_parents, "u: parents per generation (as solve --parents)")->capture_default_str();
   tp->add_option("--warmup", tp_warmup,
                  "problems in the warm-up solve_batch before the timed ones; -1: the whole batch, timed and printed as "
@@ -346,7 +347,8 @@ int main(int argc, char** argv) {
       if (t2c.json) {
         std::cout << table2_json(rows).dump(2) << std::endl;
       } else {
-        std::cout << "Table II: " << c.targets << " targets x " << c.seeds << " seeds per robot, m = 24, start at home; "
+        std::cout << "Table II: " << c.targets << " targets x " << c.seeds << " seeds per robot, m = " << kPaperPopulation << " (paper) and "
+                  << kEvoikPopulation << " (evoik), start at home; "
                   << "time = single solves, one at a time (threads: one worker)\n\n"
                   << table2_markdown(rows);
       }
@@ -367,7 +369,8 @@ int main(int argc, char** argv) {
         std::cout << printed_rows_json(rows).dump(2) << std::endl;
       } else {
         std::cout << "Table II's printed rows: the FK of the paper's printed joints as targets, " << c.seeds
-                  << " seeds each, from home, m = 24, u = 4, 1 mm / 0.5 deg (the paper's count is one run)\n\n"
+                  << " seeds each, from home, m = " << kPaperPopulation << " (paper) and " << kEvoikPopulation
+                  << " (evoik), u = 4, 1 mm / 0.5 deg (the paper's count is one run)\n\n"
                   << printed_rows_markdown(rows);
       }
       print_saved(rwc.out, "table2_rows.csv, table2_rows.json");

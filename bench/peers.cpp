@@ -94,7 +94,7 @@ std::vector<PeerRow> run_peers(const PeersConfig& c, std::vector<std::string>* n
           lat.resize(static_cast<std::size_t>(c.opencl_latency_targets));
         {
           Solver single(robot, o, make_backend(b, 1));
-          row.settings = single.backend().description() + "; m = " + std::to_string(o.population) + ", u = " +
+          row.settings = single.backend().description() + "; m = " + std::to_string(single.options().population) + ", u = " +
                          std::to_string(o.parents) + ", cap " + std::to_string(o.max_generations) + " generations";
           Progress progress("[peers] " + name + " " + row.tolerance + " " + row.solver + " latency", lat.size());
           single_solves(single, lat, tol, row.stats, progress);
@@ -217,7 +217,7 @@ std::vector<ThroughputRow> run_throughput(const ThroughputConfig& c) {
     o.parents = c.parents;
     Solver solver(robot, o, make_backend(b, c.threads));
     ThroughputRow row;
-    row.population = c.population;
+    row.population = solver.options().population;
     row.parents = c.parents;
     row.robot = c.robot;
     row.backend = b.kind;

@@ -1,4 +1,5 @@
-// Table II: the paper's four robots, 20 targets x 20 seeds, m = 24, u = 4 and 1.
+// Table II: the paper's four robots, 20 targets x 20 seeds, u = 4 and 1, each
+// method's default m (the paper's 24; evoik's 16).
 #include <cmath>
 #include <sstream>
 
@@ -73,7 +74,7 @@ std::vector<Table2Row> run_table2(const Table2Config& c) {
     for (const Job& job : jobs) {
       SolverOptions o = base_options(c.run.backend, job.method, c.run.seed);
       o.population = c.population;
-      o.parents = std::min(job.parents, c.population);
+      o.parents = std::min(job.parents, o.resolved_population());
       o.tolerance_position_mm = job.tol.position_mm;
       o.tolerance_orientation_deg = job.tol.orientation_deg;
       o.max_generations = c.run.max_generations;
@@ -84,13 +85,14 @@ std::vector<Table2Row> run_table2(const Table2Config& c) {
       row.variant = o.parents == 4 ? "proposed" : o.parents == 1 ? "parallel" : "u=" + std::to_string(o.parents);
       row.backend = solver.backend().description();
       row.tolerance = job.tol.label();
-      row.population = o.population;
+      row.population = solver.options().population;
       row.parents = o.parents;
       row.seeds = c.seeds;
       for (const Target& t : targets) row.target_joints.push_back(t.joints);
       row.tol_pos_mm = job.tol.position_mm;
       row.tol_ori_deg = job.tol.orientation_deg;
-      if (job.tol.label() == paper_tolerance().label() && o.population == 24)
+      // The paper's counts (m = 24) beside each method's default m.
+      if (job.tol.label() == paper_tolerance().label() && c.population == 0)
         row.paper_mean = paper_mean_generations(name, o.parents);
       Progress progress("[table2] " + name + " " + row.method + " u=" + std::to_string(o.parents) + " " + row.tolerance,
                         problems.size());

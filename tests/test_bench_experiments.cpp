@@ -318,18 +318,19 @@ TEST(BenchThroughput, TheWholeBatchWarmUpIsTheFirstCall) {
     const std::string csv = eb::throughput_csv(rows);
     EXPECT_EQ(csv.back(), '\n');
     EXPECT_NE(csv.find(",first_call_seconds,population,parents\n"), std::string::npos) << csv;
-    EXPECT_EQ(csv.substr(csv.size() - 7), ",,24,4\n") << "first_call_seconds empty, then m and u: " << csv;
+    // the evoik method's default m, resolved
+    EXPECT_EQ(csv.substr(csv.size() - 7), ",,16,4\n") << "first_call_seconds empty, then m and u: " << csv;
   }
   // m and u as asked, recorded in each output
   t.warmup = 0;
-  t.population = 16;
+  t.population = 24;
   t.parents = 2;
   const auto small = eb::run_throughput(t);
   EXPECT_EQ(small[0].stats.successes, 8u);
-  EXPECT_EQ(eb::throughput_json(small)[0]["population"], 16);
+  EXPECT_EQ(eb::throughput_json(small)[0]["population"], 24);
   EXPECT_EQ(eb::throughput_json(small)[0]["parents"], 2);
   const std::string csv = eb::throughput_csv(small);
-  EXPECT_EQ(csv.substr(csv.size() - 7), ",,16,2\n") << csv;
+  EXPECT_EQ(csv.substr(csv.size() - 7), ",,24,2\n") << csv;
 }
 
 // Table II's printed rows: four per robot, each the FK of the printed joints,

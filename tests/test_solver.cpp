@@ -135,9 +135,11 @@ TEST(OrientationTargets, FreeRotationIsNotHeldNearTheWorkspaceBoundary) {
       }
       edge.push_back(best);
     }
-    for (const Orientation orientation : {Orientation::None, Orientation::ZAxis}) {
+    for (const Orientation orientation : {Orientation::None, Orientation::ZAxis})
+    for (const int m : {24, 0}) {
       SolverOptions o;
       o.orientation = orientation;
+      o.population = m;
       o.seed = 4;
       Solver solver(r, o, make_threads_backend(1));
       std::vector<ProblemSetup> batch;
@@ -151,10 +153,16 @@ TEST(OrientationTargets, FreeRotationIsNotHeldNearTheWorkspaceBoundary) {
         generations += results[t].generations;
       }
       generations /= static_cast<double>(batch.size());
-      std::cout << "[ edge     ] " << name << (orientation == Orientation::None ? " position only" : " z axis") << ": mean "
-                << generations << " generations" << std::endl;
-      // position only: 3.0-3.45 measured (6.5-16.6 with the whole Jacobian); z axis: 3.7-4.9 (the tilted UR5: 15.8)
-      EXPECT_LE(generations, orientation == Orientation::None ? 4.5 : 6.0) << name;
+      std::cout << "[ edge     ] " << name << (orientation == Orientation::None ? " position only" : " z axis") << ", m = "
+                << solver.options().population << ": mean " << generations << " generations" << std::endl;
+      // m = 24, position only: 3.0-3.45 measured (6.5-16.6 with the whole
+      // Jacobian); z axis: 3.7-4.9 (the tilted UR5: 15.8). The default m = 16
+      // (families of 4, without the step of damping 1) takes more at the
+      // edge: position only 3.35-5.45, z axis 4.5-6.6.
+      if (m == 24)
+        EXPECT_LE(generations, orientation == Orientation::None ? 4.5 : 6.0) << name;
+      else
+        EXPECT_LE(generations, orientation == Orientation::None ? 6.5 : 7.5) << name;
     }
   }
 }
@@ -188,6 +196,56 @@ TEST(OrientationTargets, TiltedTargetOfTheScaraByPositionOnly) {
   EXPECT_THROW(unknown.validate(), InputError);
 }
 
+// population 0, the default, is the method's m: evoik 16, the paper's 24, as
+// Solver::options() then says; an explicit m is kept. The default solve is an
+// m = 16 solve, bit for bit.
+TEST(SolverOptions, PopulationZeroIsTheMethodsDefault) {
+  const RobotModel r = load_catalog_robot("puma560");
+  SolverOptions o;
+  EXPECT_EQ(o.population, 0);
+  EXPECT_EQ(o.resolved_population(), kEvoikPopulation);
+  EXPECT_EQ(kEvoikPopulation, 16);
+  EXPECT_EQ(kPaperPopulation, 24);
+  const Solver evoik(r, o, make_threads_backend(1));
+  EXPECT_EQ(evoik.options().population, 16);
+  o.method = Method::Paper;
+  EXPECT_EQ(Solver(r, o, make_threads_backend(1)).options().population, 24);
+  o.population = 12;
+  EXPECT_EQ(Solver(r, o, make_threads_backend(1)).options().population, 12);
+
+  SolverOptions by_default, explicit16;
+  explicit16.population = 16;
+  std::mt19937_64 rng(8);
+  std::vector<ProblemSetup> batch;
+  for (std::uint32_t i = 0; i < 40; ++i) batch.push_back({i, tool_pose(r, random_joints(r, rng)), r.home()});
+  const std::vector<Result> a = Solver(r, by_default, make_threads_backend(2)).solve_batch(batch);
+  const std::vector<Result> b = Solver(r, explicit16, make_threads_backend(2)).solve_batch(batch);
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    EXPECT_EQ(a[i].generations, b[i].generations) << "target " << i;
+    EXPECT_EQ(a[i].joints, b[i].joints) << "target " << i << ": " << a[i].joints.transpose() << " against " << b[i].joints.transpose();
+  }
+
+  const auto message = [](const SolverOptions& bad) {
+    try {
+      bad.validate();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  SolverOptions negative;
+  negative.population = -1;
+  EXPECT_EQ(message(negative), "population: expected 1 to 4096 (0: the method's default), found -1");
+  SolverOptions parents;
+  parents.parents = 20;
+  EXPECT_EQ(message(parents), "parents: expected 1 to population (16), found 20");
+  parents.method = Method::Paper;
+  EXPECT_EQ(message(parents), "(no error)");
+  SolverOptions unknown;
+  unknown.method = static_cast<Method>(5);
+  EXPECT_EQ(message(unknown), "method: expected Evoik or Paper, found 5");
+}
+
 std::vector<Case> all_cases() {
   std::vector<Case> c;
   for (const auto& n : catalog_names())
@@ -212,12 +270,30 @@ Eigen::Isometry3d random_target(const RobotModel& r, std::uint64_t seed) {
 // workers (and the threads backend packs four problems per lane group); the
 // same answers, bit for bit, at any thread count and in batches of 100, where
 // the host loop runs on the caller alone.
-// evoik's ladder per family of 6: copy, a 5e-2 step, three chords, a step of 1;
-// the chords of chains of up to 6 joints carry their own damping (1e-4, for
-// the secant-updated Jacobian), those of longer chains the previous step's
-// (they share its factorisation). The paper's method: alpha_t and the noise.
+// evoik's ladder per family of 6 (m = 24): copy, a 5e-2 step, three chords, a
+// step of 1; the chords of chains of up to 6 joints carry their own damping
+// (1e-4, for the secant-updated Jacobian), those of longer chains the previous
+// step's (they share its factorisation). Its default m = 16 makes families of
+// 4: the same ladder's first four rungs (measured against a step of 1, 1e-5 or
+// 5e-2 in the last place: the fewest instructions per solve on the Puma, Kuka,
+// Panda and UR5). The paper's method: alpha_t and the noise, m = 24.
 TEST(ChildSchedule, EvoikLadderAndThePapersAttenuation) {
   SolverOptions o;
+  for (int dof : {4, 6, 7}) {
+    const std::vector<ChildParams> c = child_schedule(o, 0, dof);
+    ASSERT_EQ(c.size(), 16u);
+    for (int l = 0; l < 4; ++l) {
+      const ChildParams* f = c.data() + 4 * l;
+      EXPECT_EQ(f[0].gain, 0.0) << "dof " << dof;
+      EXPECT_FALSE(f[1].chain);
+      EXPECT_EQ(f[1].damping, 5e-2);
+      for (int r = 2; r <= 3; ++r) {
+        EXPECT_TRUE(f[r].chain) << "dof " << dof << ", rank " << r;
+        EXPECT_EQ(f[r].damping, dof <= 6 ? 1e-4 : 5e-2) << "dof " << dof << ", rank " << r;
+      }
+    }
+  }
+  o.population = 24;
   for (int dof : {4, 6, 7}) {
     const std::vector<ChildParams> c = child_schedule(o, 0, dof);
     ASSERT_EQ(c.size(), 24u);
@@ -236,14 +312,16 @@ TEST(ChildSchedule, EvoikLadderAndThePapersAttenuation) {
     }
   }
   o.method = Method::Paper;
+  o.population = 0;
   const std::vector<ChildParams> p0 = child_schedule(o, 0, 6), p5 = child_schedule(o, 5, 6);
+  ASSERT_EQ(p0.size(), 24u);
   for (const ChildParams& c : p0) {
     EXPECT_EQ(c.gain, 1.0);
     EXPECT_EQ(c.noise, 0.5);
     EXPECT_FALSE(c.chain);
   }
   EXPECT_NEAR(p5[0].gain, 0.6, 1e-12);  // max(0.6, 0.8^5 = 0.328)
-  o.population = 0;
+  o.population = -1;
   EXPECT_THROW(child_schedule(o, 0, 6), InputError);
 }
 

@@ -154,7 +154,7 @@ class Progress {
 /// Solver flags shared by solve and batch.
 struct SolverFlags {
   std::string method = "evoik";
-  int population = 24, parents = 4, max_generations = 1000;
+  int population = 0, parents = 4, max_generations = 1000;  // population 0: the method's
   double noise = 0.5, tol_pos = 1.0, tol_ori = 0.5;
   double weight_pos = 1.0, weight_ori = 0.5;
   std::string seed = "0";  // parsed by options(): 0 to 2^64 - 1, nothing else

@@ -334,7 +334,9 @@ class SolveCommand : public Command {
 void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--method", method, "evoik (default) or paper")->check(CLI::IsMember({"evoik", "paper"}));
   constexpr long long most = std::numeric_limits<int>::max();
-  sub->add_option("--population", population, "m: children per generation, 1 to " + std::to_string(kMaxPopulation) + " (default 24)")
+  sub->add_option("--population", population, "m: children per generation, 1 to " + std::to_string(kMaxPopulation) + " (default " +
+                                                   std::to_string(kEvoikPopulation) + " with --method evoik, " +
+                                                   std::to_string(kPaperPopulation) + ", the paper's, with paper)")
       ->transform(decimal_integer(1, kMaxPopulation));
   sub->add_option("--parents", parents, "u: parents kept per generation, 1 to --population (default 4)")
       ->transform(decimal_integer(1, kMaxPopulation, "an integer from 1 to " + std::to_string(kMaxPopulation) + " (and at most --population)"));

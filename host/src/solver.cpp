@@ -22,6 +22,7 @@ namespace kern {
 }  // namespace kern
 
 std::string to_string(Method m) { return m == Method::Evoik ? "evoik" : "paper"; }
+int default_population(Method m) { return m == Method::Paper ? kPaperPopulation : kEvoikPopulation; }
 
 std::string to_string(Status s) {
   switch (s) {
@@ -49,10 +50,13 @@ void SolverOptions::validate() const {
     s << x;
     return s.str();
   };
-  if (population < 1 || population > kMaxPopulation)
-    fail("population: expected 1 to " + std::to_string(kMaxPopulation) + ", found " + std::to_string(population));
-  if (parents < 1 || parents > population)
-    fail("parents: expected 1 to population (" + std::to_string(population) + "), found " + std::to_string(parents));
+  if (method != Method::Evoik && method != Method::Paper)
+    fail("method: expected Evoik or Paper, found " + std::to_string(static_cast<int>(method)));
+  if (population < 0 || population > kMaxPopulation)
+    fail("population: expected 1 to " + std::to_string(kMaxPopulation) + " (0: the method's default), found " + std::to_string(population));
+  const int m = resolved_population();
+  if (parents < 1 || parents > m)
+    fail("parents: expected 1 to population (" + std::to_string(m) + "), found " + std::to_string(parents));
   if (!(noise >= 0) || !std::isfinite(noise)) fail("noise: expected a finite value >= 0, found " + text(noise));
   if (!(tolerance_position_mm > 0) || !std::isfinite(tolerance_position_mm))
     fail("tol-pos: expected a finite value > 0 (mm), found " + text(tolerance_position_mm));
@@ -111,7 +115,7 @@ int first_of_family(int l, int m, int u) { return (l * m + u - 1) / u; }
 
 /// Per-child parameters of generation t.
 std::vector<ChildParams> schedule(const SolverOptions& o, int t, int dof) {
-  const int m = o.population, u = o.parents;
+  const int m = o.resolved_population(), u = o.parents;
   std::vector<ChildParams> c(static_cast<size_t>(m));
   if (o.method == Method::Paper) {
     for (auto& p : c) p = {paper_alpha(t), 0.0, o.noise};
@@ -790,6 +794,7 @@ RobotModel without_revolute_limits(const RobotModel& r) {
 
 Solver::Solver(RobotModel robot_in, SolverOptions options, std::unique_ptr<Backend> backend) {
   options.validate();
+  options.population = options.resolved_population();  // options() says the m it runs
   RobotModel robot = options.joint_limits ? std::move(robot_in) : without_revolute_limits(robot_in);
   if (!backend) throw Error("Solver: no backend");
   KernelConfig config;

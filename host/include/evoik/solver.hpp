@@ -38,6 +38,15 @@ Method method_from_string(const std::string& s);  ///< throws InputError
 inline constexpr double kMaxTargetDistance = 1e6;
 /// The largest SolverOptions::population (children per generation).
 inline constexpr int kMaxPopulation = 4096;
+/// The children per generation a method runs where SolverOptions::population
+/// is 0 (its default): Method::Paper 24, the paper's; Method::Evoik 16. With
+/// evoik's analytic steps and elitism, 16 children (4 per parent) take a few
+/// more generations than 24 (the Puma's mean 4.5 against 3.9) but do about
+/// a fifth fewer instructions per solve at the same success (README "A
+/// smaller population").
+inline constexpr int kEvoikPopulation = 16;
+inline constexpr int kPaperPopulation = 24;
+int default_population(Method m);
 /// The most SolverOptions::solutions (distinct solutions per target).
 inline constexpr int kMaxSolutions = 64;
 /// What is wrong with a target pose ("expected finite values ..." or
@@ -65,7 +74,9 @@ Orientation orientation_from_string(const std::string& s);  ///< throws InputErr
 
 struct SolverOptions {
   Method method = Method::Evoik;
-  int population = 24;               ///< m
+  /// m: children per generation, 1 to kMaxPopulation; 0 (the default): the
+  /// method's, default_population(method). Solver::options() holds it resolved.
+  int population = 0;
   int parents = 4;                   ///< u
   double noise = 0.5;                ///< --method paper: sigma of the Jacobian noise (eq. 6), mm and deg per deg or mm
   double tolerance_position_mm = 1.0;
@@ -131,6 +142,8 @@ struct SolverOptions {
   /// solution, the search for more is bounded by solution_generations
   /// instead.
   int stall_generations = 0;
+  /// population, or the method's default where it is 0: the m a solver runs.
+  int resolved_population() const { return population > 0 ? population : default_population(method); }
   /// Throws InputError naming the offending field.
   void validate() const;
 };
