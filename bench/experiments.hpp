@@ -207,6 +207,8 @@ struct SolutionsConfig {
   std::vector<std::string> robots;
   int targets = 50;
   int solutions = 8;  ///< SolverOptions::solutions
+  int population = 0;             ///< SolverOptions::population (0: evoik's default)
+  int solution_generations = 50;  ///< SolverOptions::solution_generations
   Tolerance tolerance = paper_tolerance();
   std::uint64_t seed = 1;
 };

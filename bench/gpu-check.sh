@@ -139,8 +139,8 @@ LEFT=$(( 290 - ELAPSED ))
 if [ "$LEFT" -lt 30 ]; then
   echo "skipped: $ELAPSED s used"
 elif [ -x build/bench/evoik-bench ]; then
-  # 75 s kept for the kernel variants below
-  timeout "$(( LEFT > 125 ? LEFT - 75 : LEFT ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend both \
+  # 100 s kept for the kernel variants below
+  timeout "$(( LEFT > 150 ? LEFT - 100 : LEFT ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend both \
     --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench.log"
   RESULT[threads]=$(grep -o 'threads: [0-9]* solves/s' "$TMP/bench.log" | head -1)
   RESULT[opencl]=$(grep -o 'opencl: [0-9]* solves/s' "$TMP/bench.log" | head -1)
@@ -187,20 +187,25 @@ section "kernel variants (opencl only, batch $BATCH)"
 #               (on PoCL it cost 3 % more instructions)
 #   unroll      -DEVK_UNROLL=1, joint loops and 6 x 6 algebra unrolled:
 #               255 / 712 / 200 (a quarter of the local memory)
-for variant in maxrreg128 inline unroll; do
+# and the default kernel at m = 24 (--population 24, the paper's and evoik's
+# default before 2026-12-17): on the CPU m = 16 does a fifth fewer
+# instructions a solve, but takes more generations (dispatches) a batch.
+for variant in m24 maxrreg128 inline unroll; do
   LEFT=$(( 290 - ( $(date +%s) - START ) ))
   if [ "$LEFT" -lt 30 ] || [ ! -x build/bench/evoik-bench ]; then
     echo "$variant: skipped ($(( $(date +%s) - START )) s used)"
     continue
   fi
+  EXTRA=()
   case $variant in
+    m24) VOPT=; EXTRA=(--population 24) ;;
     maxrreg128) VOPT=-cl-nv-maxrregcount=128 ;;
     inline) VOPT=-DEVK_INLINE=1 ;;
     unroll) VOPT=-DEVK_UNROLL=1 ;;
   esac
-  echo "$variant ($VOPT):"
+  echo "$variant (${VOPT:-${EXTRA[*]}}):"
   EVOIK_OPENCL_OPTIONS="$VOPT $NV_VERBOSE" EVOIK_OPENCL_BUILD_LOG=1 timeout "$(( LEFT > 80 ? 25 : LEFT - 5 ))" \
-    "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend opencl --batch "$BATCH" --quiet \
+    "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend opencl --batch "$BATCH" --quiet "${EXTRA[@]}" \
     > "$TMP/bench-$variant.log" 2>&1
   grep -iE 'registers|spill|stack' "$TMP/bench-$variant.log" | sed 's/^/  /' | head -6
   grep -E 'opencl' "$TMP/bench-$variant.log" | tail -1
@@ -263,7 +268,7 @@ printf '%-10s %s\n' "GPU" "${RESULT[gpu]}" "device" "${RESULT[device]}" "devices
   "reach" "opencl ${RESULT[reach_opencl]:-not run}; threads ${RESULT[reach_threads]:-not run}" \
   "serve" "opencl ${RESULT[serve_opencl]:-not run}; threads ${RESULT[serve_threads]:-not run}" \
   "stall" "${RESULT[stall]:-not run}" \
-  "maxrreg128" "${RESULT[maxrreg128]:-not run}" "inline" "${RESULT[inline]:-not run}" "unroll" "${RESULT[unroll]:-not run}" \
+  "m24" "${RESULT[m24]:-not run}" "maxrreg128" "${RESULT[maxrreg128]:-not run}" "inline" "${RESULT[inline]:-not run}" "unroll" "${RESULT[unroll]:-not run}" \
   "regs" "puma560 float: ${RESULT[res_puma560_float]:-?}; double: ${RESULT[res_puma560_double]:-?}; pa10-7c float: ${RESULT[res_pa10-7c_float]:-?}" \
-  "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg)" "time" "$(( $(date +%s) - START )) s"
+  "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg, m = 16 but m24)" "time" "$(( $(date +%s) - START )) s"
 rm -rf "$TMP"

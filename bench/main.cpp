@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
 
   // table2
   Common t2c;
-  int t2_targets = 20, t2_seeds = 20;
+  int t2_targets = 20, t2_seeds = 20, t2_population = 0;
   std::string t2_robots;
   bool t2_no_tight = false;
   CLI::App* t2 = app.add_subcommand("table2", "Table II: per paper robot, u = 4 (proposed) and u = 1 (parallel method)");
@@ -151,6 +151,9 @@ int main(int argc, char** argv) {
   t2->add_option("--seeds", t2_seeds, "runs (seeds) per target")->capture_default_str();
   t2->add_option("--robots", t2_robots, "comma-separated robots (default: puma560,kuka,pa10-7c,scara)");
   t2->add_flag("--no-tight", t2_no_tight, "skip the rows at 1e-5 m / 1e-5 rad");
+  t2->add_option("--population", t2_population,
+                 "m of every row; 0: each method's default (paper 24, evoik 16); the paper's averages are shown beside these and m = 24")
+      ->capture_default_str();
 
   // rows
   Common rwc;
@@ -212,11 +215,14 @@ int main(int argc, char** argv) {
 
   // solutions
   Common slc;
-  int sl_targets = 50, sl_solutions = 8;
+  int sl_targets = 50, sl_solutions = 8, sl_population = 0, sl_generations = 50;
   std::string sl_robots;
   CLI::App* sl = app.add_subcommand("solutions", "distinct solutions found per target (solve --solutions), checked, timed");
   sl->add_option("--targets", sl_targets, "targets per robot")->capture_default_str();
   sl->add_option("--solutions", sl_solutions, "solutions asked per target (1 to 64)")->capture_default_str();
+  sl->add_option("--population", sl_population, "m (as solve --population); 0: evoik's default")->capture_default_str();
+  sl->add_option("--solution-generations", sl_generations, "generations searched after the first solution (as solve)")
+      ->capture_default_str();
   sl->add_option("--robots", sl_robots, "comma-separated robots (default: the whole catalog)");
   sl->add_option("--seed", slc.seed, "seed of the targets and of the solver's random streams")->capture_default_str();
   sl->add_option("--out", slc.out, "directory for solutions.csv and solutions.json");
@@ -341,14 +347,17 @@ int main(int argc, char** argv) {
       c.seeds = t2c.quick && t2->count("--seeds") == 0 ? quick.table2_seeds : t2_seeds;
       if (!t2_robots.empty()) c.robots = split(t2_robots);
       c.tight = !t2_no_tight;
+      c.population = t2_population;
       if (c.targets < 1 || c.seeds < 1) throw InputError("--targets and --seeds: expected >= 1");
       const auto rows = run_table2(c);
       save_table2(rows, t2c.out);
       if (t2c.json) {
         std::cout << table2_json(rows).dump(2) << std::endl;
       } else {
-        std::cout << "Table II: " << c.targets << " targets x " << c.seeds << " seeds per robot, m = " << kPaperPopulation << " (paper) and "
-                  << kEvoikPopulation << " (evoik), start at home; "
+        std::cout << "Table II: " << c.targets << " targets x " << c.seeds << " seeds per robot, m = "
+                  << (c.population > 0 ? std::to_string(c.population)
+                                       : std::to_string(kPaperPopulation) + " (paper) and " + std::to_string(kEvoikPopulation) + " (evoik)")
+                  << ", start at home; "
                   << "time = single solves, one at a time (threads: one worker)\n\n"
                   << table2_markdown(rows);
       }
@@ -494,6 +503,8 @@ int main(int argc, char** argv) {
       c.robots = sl_robots.empty() ? peer_robots() : split(sl_robots);
       c.targets = sl_targets;
       c.solutions = sl_solutions;
+      c.population = sl_population;
+      c.solution_generations = sl_generations;
       c.seed = slc.seed;
       if (c.targets < 1) throw InputError("--targets: expected >= 1");
       const auto rows = run_solutions(c);

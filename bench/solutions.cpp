@@ -20,6 +20,8 @@ std::vector<SolutionsRow> run_solutions(const SolutionsConfig& c) {
     SolverOptions o;
     o.seed = c.seed;
     o.solutions = c.solutions;
+    o.population = c.population;
+    o.solution_generations = c.solution_generations;
     o.tolerance_position_mm = c.tolerance.position_mm;
     o.tolerance_orientation_deg = c.tolerance.orientation_deg;
     Solver solver(robot, o, make_threads_backend(1));

@@ -91,8 +91,8 @@ std::vector<Table2Row> run_table2(const Table2Config& c) {
       for (const Target& t : targets) row.target_joints.push_back(t.joints);
       row.tol_pos_mm = job.tol.position_mm;
       row.tol_ori_deg = job.tol.orientation_deg;
-      // The paper's counts (m = 24) beside each method's default m.
-      if (job.tol.label() == paper_tolerance().label() && c.population == 0)
+      // The paper's counts (m = 24) beside each method's default m, or beside m = 24.
+      if (job.tol.label() == paper_tolerance().label() && (c.population == 0 || c.population == kPaperPopulation))
         row.paper_mean = paper_mean_generations(name, o.parents);
       Progress progress("[table2] " + name + " " + row.method + " u=" + std::to_string(o.parents) + " " + row.tolerance,
                         problems.size());
