@@ -3,9 +3,10 @@
 # what is there, the device, the OpenCL tests, the throughput bench, a
 # reachability map, giving up early (--stall), single solves through evoik
 # serve, a table.
-# Prepare HERE first with bench/gpu-prepare.sh (Release build/ and .gpu-libs/),
-# carry ["build", ".gpu-libs"], then run on the GPU machine from the repository
-# root:  bash bench/gpu-check.sh        (about 5 minutes at most)
+# Prepare HERE first with bench/gpu-prepare.sh (a Release build/, its programs
+# copied into .gpu-build/, and .gpu-libs/), carry [".gpu-build", ".gpu-libs"],
+# then run on the GPU machine from the repository root:
+#   bash bench/gpu-check.sh        (about 5 minutes at most)
 # Environment: GPU_CHECK_BATCH (default 200000) problems in the bench batch;
 # GPU_CHECK_STALL_TARGETS (default 20000) targets of the stall section.
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -53,8 +54,13 @@ if ! grep -qs nvidia /etc/OpenCL/vendors/*.icd; then
 fi
 
 section "libraries"
+# The carried programs (.gpu-build/, laid out as build/) where no build/ came
+# along: the tests find the CLI under build/host.
+if [ ! -e build/host/evoik ] && [ -x .gpu-build/host/evoik ]; then
+  rm -rf build && ln -s .gpu-build build && echo "linked build -> .gpu-build"
+fi
 if [ ! -d "$LIBS" ] || [ ! -x build/host/evoik ]; then
-  echo "missing build/ or .gpu-libs/: run bench/gpu-prepare.sh on the build machine and carry both" >&2
+  echo "missing .gpu-build/ (or build/) or .gpu-libs/: run bench/gpu-prepare.sh on the build machine and carry both" >&2
   exit 2
 fi
 # Our libraries without the carried libc (mixing a libc with another ld.so

@@ -6,8 +6,12 @@
 #   2. downloads the Debian packages of the shared libraries those binaries
 #      need (yaml-cpp, the OpenCL ICD loader, KDL for evoik-bench, the C/C++
 #      runtimes in case the image's are older) plus clinfo, and unpacks them
-#      with dpkg -x into .gpu-libs/ (ignored by git), never into /.
-# Then carry ["build", ".gpu-libs"] and run bench/gpu-check.sh there.
+#      with dpkg -x into .gpu-libs/ (ignored by git), never into /;
+#   3. copies the programs gpu-check.sh runs (no object files, static
+#      libraries or install-test trees, which put build/ far over the carry
+#      limit) into .gpu-build/, laid out as in build/.
+# Then carry [".gpu-build", ".gpu-libs"] and run bench/gpu-check.sh there (it
+# links build -> .gpu-build where no build/ came along).
 # PoCL is not carried: with LLVM it is far over the 64 MiB carry limit.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -45,11 +49,22 @@ mkdir -p "$LIBS/debs"
 for deb in "$LIBS"/debs/*.deb; do dpkg -x "$deb" "$LIBS"; done
 rm -rf "$LIBS/debs" "$LIBS/usr/share" "$LIBS/usr/lib/x86_64-linux-gnu/gconv"
 
+echo "== the programs gpu-check.sh runs, into .gpu-build/"
+SLIM=$ROOT/.gpu-build
+rm -rf "$SLIM"
+(cd "$ROOT/build" && for f in host/evoik host/libevoik_c.so* bench/evoik-bench python/evoik.py tests/evoik_tests \
+  tests/evoik_c_create_on_threads tests/evoik_c_example; do
+  [ -e "$f" ] || [ -L "$f" ] || continue
+  mkdir -p "$SLIM/$(dirname "$f")"
+  cp -a "$f" "$SLIM/$f"
+done)
+[ -x "$SLIM/host/evoik" ] && [ -x "$SLIM/tests/evoik_tests" ] || { echo "no evoik or evoik_tests in build/" >&2; exit 1; }
+
 echo "== sizes (carry limit: 64 MiB in all)"
-du -sh "$ROOT/build" "$LIBS"
-total=$(du -sk "$ROOT/build" "$LIBS" | awk '{s += $1} END {print s}')
+du -sh "$SLIM" "$LIBS"
+total=$(du -sk "$SLIM" "$LIBS" | awk '{s += $1} END {print s}')
 if [ "$total" -gt $((62 * 1024)) ]; then
-  echo "WARNING: build/ and .gpu-libs/ together are $((total / 1024)) MiB, over the carry limit" >&2
+  echo "WARNING: .gpu-build/ and .gpu-libs/ together are $((total / 1024)) MiB, over the carry limit" >&2
   exit 1
 fi
-echo "ready: carry [\"build\", \".gpu-libs\"] and run: bash bench/gpu-check.sh"
+echo "ready: carry [\".gpu-build\", \".gpu-libs\"] and run: bash bench/gpu-check.sh"
