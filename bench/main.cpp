@@ -203,7 +203,7 @@ int main(int argc, char** argv) {
   tp->add_option("--threads", tp_threads, "threads backend workers (0: all cores)")->capture_default_str();
   tp->add_option("--tol-pos", tp_tol_pos, "position tolerance, mm")->capture_default_str();
   tp->add_option("--tol-ori", tp_tol_ori, "orientation tolerance, deg")->capture_default_str();
-  tp->add_option("--population", tp_population, "m: children per generation (as solve --population); 0: the method's default (evoik 16, paper 24)")
+  tp->add_option("--population", tp_population, "m: children per generation (as solve --population), or 0: the method's default (evoik 16, paper 24)")
       ->capture_default_str();
   tp->add_option("--parents", tp_parents, "u: parents per generation (as solve --parents)")->capture_default_str();
   tp->add_option("--warmup", tp_warmup,

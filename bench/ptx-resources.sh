@@ -26,6 +26,7 @@ ARCH=${1:-sm_90}
 CLANG=${CLANG:-$(command -v clang-14 || command -v clang || true)}
 PTXAS=${PTXAS:-$(command -v ptxas || ls /usr/local/cuda/bin/ptxas 2>/dev/null || true)}
 CLC=/usr/lib/clc/nvptx64--nvidiacl.bc
+M=${EVK_PTX_M:-16}  # children per problem: evoik's default (EVK_PTX_M=24: the paper's)
 [ -n "$CLANG" ] || { echo "ptx-resources: no clang (apt-get install clang-14)" >&2; exit 2; }
 [ -n "$PTXAS" ] || { echo "ptx-resources: no ptxas (CUDA toolkit; Debian: nvidia-cuda-toolkit)" >&2; exit 2; }
 [ -f "$CLC" ] || { echo "ptx-resources: no $CLC (apt-get install libclc-14)" >&2; exit 2; }
@@ -38,14 +39,14 @@ if [ -n "$KDIR" ]; then
   for f in "$KDIR"/*.cl "$KDIR"/*.h; do cp "$f" "$TMP/"; done
   shopt -u nullglob
 fi
-echo "generation kernel, EVK_W=1, m=24, u=4, standard D-H, analytic Jacobian; $("$CLANG" --version | head -1); $ARCH"
+echo "generation kernel, EVK_W=1, m=$M, u=4, standard D-H, analytic Jacobian; $("$CLANG" --version | head -1); $ARCH"
 printf '%-6s %-7s %-15s %10s %12s %14s\n' joints real options registers "stack bytes" "spill st/ld"
 for n in 4 6 7; do
   for dbl in 0 1; do
   for tuning in "" -DEVK_INLINE=1 -DEVK_UNROLL=1; do
     # the backend's options for a GPU (NVIDIA's devices report correctly rounded float division and sqrt)
     "$CLANG" -x cl -cl-std=CL1.2 -target nvptx64-nvidia-nvcl -O3 -Xclang -finclude-default-header \
-      -Xclang -mlink-builtin-bitcode -Xclang "$CLC" -I"$TMP" -DEVK_N=$n -DEVK_M=24 -DEVK_U=4 -DEVK_MODIFIED=0 \
+      -Xclang -mlink-builtin-bitcode -Xclang "$CLC" -I"$TMP" -DEVK_N=$n -DEVK_M=$M -DEVK_U=4 -DEVK_MODIFIED=0 \
       -DEVK_NUMERIC=0 -DEVK_DOUBLE=$dbl -DEVK_W=1 -cl-fp32-correctly-rounded-divide-sqrt -Wno-everything $tuning ${EVOIK_OPENCL_OPTIONS:-} \
       -S "$TMP/generation.cl" -o "$TMP/g.ptx"
     # clang 14 writes PTX 3.2 for sm_20; the code is the same for newer targets

@@ -633,7 +633,7 @@ TEST(CApi, OptionsAreTheCliFlags) {
   EXPECT_TRUE(create_fails("puma560", "{\"\x8c\": 1}", "ill-formed UTF-8 byte; last read: '\"\\x8c'; expected string literal)"));
   // the CLI's own checks and messages
   EXPECT_TRUE(create_fails("puma560", "{\"population\": 0}", "options: --population: expected an integer from 1 to 4096, found '0'"));
-  EXPECT_TRUE(create_fails("puma560", "{\"parents\": 30}", "options: --parents: expected 1 to population (16), found 30"));
+  EXPECT_TRUE(create_fails("puma560", "{\"parents\": 30}", "options: --parents: expected 1 to population (16, the method's default), found 30"));
   EXPECT_TRUE(create_fails("puma560", "{\"max-generations\": 99999999999}",
                            "options: --max-generations: expected an integer from 1 to 2147483647, found '99999999999'"));
   EXPECT_TRUE(create_fails("puma560", "{\"solution-generations\": 0}",

@@ -235,10 +235,13 @@ TEST(SolverOptions, PopulationZeroIsTheMethodsDefault) {
   };
   SolverOptions negative;
   negative.population = -1;
-  EXPECT_EQ(message(negative), "population: expected 1 to 4096 (0: the method's default), found -1");
+  EXPECT_EQ(message(negative), "population: expected 0 (the method's default) or 1 to 4096, found -1");
   SolverOptions parents;
   parents.parents = 20;
-  EXPECT_EQ(message(parents), "parents: expected 1 to population (16), found 20");
+  EXPECT_EQ(message(parents), "parents: expected 1 to population (16, the method's default), found 20");
+  parents.population = 12;
+  EXPECT_EQ(message(parents), "parents: expected 1 to population (12), found 20");
+  parents.population = 0;
   parents.method = Method::Paper;
   EXPECT_EQ(message(parents), "(no error)");
   SolverOptions unknown;

@@ -53,10 +53,11 @@ void SolverOptions::validate() const {
   if (method != Method::Evoik && method != Method::Paper)
     fail("method: expected Evoik or Paper, found " + std::to_string(static_cast<int>(method)));
   if (population < 0 || population > kMaxPopulation)
-    fail("population: expected 1 to " + std::to_string(kMaxPopulation) + " (0: the method's default), found " + std::to_string(population));
+    fail("population: expected 0 (the method's default) or 1 to " + std::to_string(kMaxPopulation) + ", found " + std::to_string(population));
   const int m = resolved_population();
   if (parents < 1 || parents > m)
-    fail("parents: expected 1 to population (" + std::to_string(m) + "), found " + std::to_string(parents));
+    fail("parents: expected 1 to population (" + std::to_string(m) + (population == 0 ? ", the method's default" : "") + "), found " +
+         std::to_string(parents));
   if (!(noise >= 0) || !std::isfinite(noise)) fail("noise: expected a finite value >= 0, found " + text(noise));
   if (!(tolerance_position_mm > 0) || !std::isfinite(tolerance_position_mm))
     fail("tol-pos: expected a finite value > 0 (mm), found " + text(tolerance_position_mm));
@@ -129,7 +130,7 @@ std::vector<ChildParams> schedule(const SolverOptions& o, int t, int dof) {
   // the Jacobian of the previous child's step after Broyden's secant update
   // (damping 1e-4), for longer ones the parent's Jacobian with the previous
   // step's damping (see EVK_SECANT_MAX_JOINTS). One Jacobian buys up to four
-  // Newton-like steps. The default m = 16 makes families of 4, ranks 0-3 (a
+  // Newton-like steps (three in a family of 4). The default m = 16 makes families of 4, ranks 0-3 (a
   // step of damping 1, 1e-5 or 5e-2 in rank 3's place cost more instructions
   // per solve; README "The two methods"). Measured in families of 6 with the
   // bench's table2 (20 x 20 trials, seeds

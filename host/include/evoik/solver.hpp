@@ -43,7 +43,7 @@ inline constexpr int kMaxPopulation = 4096;
 /// evoik's analytic steps and elitism, 16 children (4 per parent) take a few
 /// more generations than 24 (the Puma's mean 4.5 against 3.9) but do about
 /// a fifth fewer instructions per solve at the same success (README "A
-/// smaller population").
+/// default population", under Results).
 inline constexpr int kEvoikPopulation = 16;
 inline constexpr int kPaperPopulation = 24;
 int default_population(Method m);
@@ -75,7 +75,8 @@ Orientation orientation_from_string(const std::string& s);  ///< throws InputErr
 struct SolverOptions {
   Method method = Method::Evoik;
   /// m: children per generation, 1 to kMaxPopulation; 0 (the default): the
-  /// method's, default_population(method). Solver::options() holds it resolved.
+  /// method's, default_population(method). Solver::options() holds it
+  /// resolved, so a copy of those switched to the other method keeps that m.
   int population = 0;
   int parents = 4;                   ///< u
   double noise = 0.5;                ///< --method paper: sigma of the Jacobian noise (eq. 6), mm and deg per deg or mm
@@ -133,7 +134,7 @@ struct SolverOptions {
   /// met only after a long search (islands restarting until one lands on a
   /// branch within the limits) may be given up on too, and a given-up target's
   /// best pose is no better than the whole search's (`evoik-bench stall`
-  /// measures both; README, "Giving up early"). Below about 10 generations,
+  /// measures both; README, "Giving up early"). Below about 20 generations,
   /// evoik gives up on reachable targets too (restarts pause the fall), and
   /// Method::Paper, whose noisy search stalls for long stretches, loses
   /// reachable targets at any stall. Only the stop differs: an answer found
