@@ -269,10 +269,6 @@ Eigen::Isometry3d random_target(const RobotModel& r, std::uint64_t seed) {
   return tool_pose(r, random_joints(r, rng));
 }
 
-// 300 problems: large enough that the host loop's selection also runs on the
-// workers (and the threads backend packs four problems per lane group); the
-// same answers, bit for bit, at any thread count and in batches of 100, where
-// the host loop runs on the caller alone.
 // evoik's ladder per family of 6 (m = 24): copy, a 5e-2 step, three chords, a
 // step of 1; the chords of chains of up to 6 joints carry their own damping
 // (1e-4, for the secant-updated Jacobian), those of longer chains the previous
@@ -282,36 +278,27 @@ Eigen::Isometry3d random_target(const RobotModel& r, std::uint64_t seed) {
 // Panda and UR5). The paper's method: alpha_t and the noise, m = 24.
 TEST(ChildSchedule, EvoikLadderAndThePapersAttenuation) {
   SolverOptions o;
-  for (int dof : {4, 6, 7}) {
-    const std::vector<ChildParams> c = child_schedule(o, 0, dof);
-    ASSERT_EQ(c.size(), 16u);
-    for (int l = 0; l < 4; ++l) {
-      const ChildParams* f = c.data() + 4 * l;
-      EXPECT_EQ(f[0].gain, 0.0) << "dof " << dof;
-      EXPECT_FALSE(f[1].chain);
-      EXPECT_EQ(f[1].damping, 5e-2);
-      for (int r = 2; r <= 3; ++r) {
-        EXPECT_TRUE(f[r].chain) << "dof " << dof << ", rank " << r;
-        EXPECT_EQ(f[r].damping, dof <= 6 ? 1e-4 : 5e-2) << "dof " << dof << ", rank " << r;
+  for (const int m : {0, 24}) {  // the default (16) and 24
+    o.population = m;
+    const int size = o.resolved_population() / 4;
+    for (int dof : {4, 6, 7}) {
+      const std::vector<ChildParams> c = child_schedule(o, 0, dof);
+      ASSERT_EQ(c.size(), m == 0 ? 16u : 24u);
+      for (int l = 0; l < 4; ++l) {
+        const ChildParams* f = c.data() + size * l;
+        EXPECT_EQ(f[0].gain, 0.0) << "dof " << dof;
+        EXPECT_FALSE(f[1].chain);
+        EXPECT_EQ(f[1].damping, 5e-2);
+        for (int r = 2; r <= std::min(size - 1, 4); ++r) {
+          EXPECT_TRUE(f[r].chain) << "m " << m << ", dof " << dof << ", rank " << r;
+          EXPECT_EQ(f[r].damping, dof <= 6 ? 1e-4 : 5e-2) << "m " << m << ", dof " << dof << ", rank " << r;
+          EXPECT_EQ(f[r].noise, 0.0);
+        }
+        if (size == 6) {
+          EXPECT_FALSE(f[5].chain);
+          EXPECT_EQ(f[5].damping, 1.0);
+        }
       }
-    }
-  }
-  o.population = 24;
-  for (int dof : {4, 6, 7}) {
-    const std::vector<ChildParams> c = child_schedule(o, 0, dof);
-    ASSERT_EQ(c.size(), 24u);
-    for (int l = 0; l < 4; ++l) {
-      const ChildParams* f = c.data() + 6 * l;
-      EXPECT_EQ(f[0].gain, 0.0) << "dof " << dof;
-      EXPECT_FALSE(f[1].chain);
-      EXPECT_EQ(f[1].damping, 5e-2);
-      for (int r = 2; r <= 4; ++r) {
-        EXPECT_TRUE(f[r].chain) << "dof " << dof << ", rank " << r;
-        EXPECT_EQ(f[r].damping, dof <= 6 ? 1e-4 : 5e-2) << "dof " << dof << ", rank " << r;
-        EXPECT_EQ(f[r].noise, 0.0);
-      }
-      EXPECT_FALSE(f[5].chain);
-      EXPECT_EQ(f[5].damping, 1.0);
     }
   }
   o.method = Method::Paper;
@@ -328,6 +315,10 @@ TEST(ChildSchedule, EvoikLadderAndThePapersAttenuation) {
   EXPECT_THROW(child_schedule(o, 0, 6), InputError);
 }
 
+// 300 problems: large enough that the host loop's selection also runs on the
+// workers (and the threads backend packs four problems per lane group); the
+// same answers, bit for bit, at any thread count and in batches of 100, where
+// the host loop runs on the caller alone.
 TEST(Solver, SameSeedSameJointsAtAnyThreadCount) {
   const RobotModel r = load_catalog_robot("kuka");
   std::vector<ProblemSetup> batch;

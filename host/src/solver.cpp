@@ -130,10 +130,10 @@ std::vector<ChildParams> schedule(const SolverOptions& o, int t, int dof) {
   // the Jacobian of the previous child's step after Broyden's secant update
   // (damping 1e-4), for longer ones the parent's Jacobian with the previous
   // step's damping (see EVK_SECANT_MAX_JOINTS). One Jacobian buys up to four
-  // Newton-like steps (three in a family of 4). The default m = 16 makes families of 4, ranks 0-3 (a
-  // step of damping 1, 1e-5 or 5e-2 in rank 3's place cost more instructions
-  // per solve; README "The two methods"). Measured in families of 6 with the
-  // bench's table2 (20 x 20 trials, seeds
+  // Newton-like steps (three in a family of 4). The default m = 16 makes
+  // families of 4, ranks 0-3 (a step of damping 1, 1e-5 or 5e-2 in rank 3's
+  // place cost more instructions per solve; README "The two methods").
+  // Measured in families of 6 with the bench's table2 (20 x 20 trials, seeds
   // 1-8) against plain chords after a fixed-damping 1e-4 step: mean generations
   // Kuka 5.25 -> 4.34, Puma 4.84 -> 3.93, PA10 4.20 -> 3.87, Scara 2.72 -> 2.30 at
   // 1 mm / 0.5 deg, and as much less at 1e-5 m / 1e-5 rad. No Jacobian noise:

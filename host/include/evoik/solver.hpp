@@ -42,7 +42,7 @@ inline constexpr int kMaxPopulation = 4096;
 /// is 0 (its default): Method::Paper 24, the paper's; Method::Evoik 16. With
 /// evoik's analytic steps and elitism, 16 children (4 per parent) take a few
 /// more generations than 24 (the Puma's mean 4.5 against 3.9) but do about
-/// a fifth fewer instructions per solve at the same success (README "A
+/// a fifth fewer instructions per solve at the same success (README "The
 /// default population", under Results).
 inline constexpr int kEvoikPopulation = 16;
 inline constexpr int kPaperPopulation = 24;
