@@ -632,17 +632,31 @@ TEST(CliFk, JointsFileErrorsAreBadInputWithNoOutputLeft) {
 // ---------------------------------------------------------------------------
 // solve
 
+// The JSON says the m that ran: the method's default, or --population.
+TEST(CliSolve, JsonSaysThePopulationThatRan) {
+  for (const auto& [flags, m] : std::vector<std::pair<std::vector<std::string>, int>>{
+           {{}, 16}, {{"--method", "paper"}, 24}, {{"--population", "12"}, 12}, {{"--method", "paper", "--population", "8"}, 8}}) {
+    std::vector<std::string> args{"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60", "--json", "--max-generations", "50"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const CliRun r = run_cli(args);
+    ASSERT_LE(r.code, 1) << r;
+    EXPECT_EQ(parse_json(r).at("population"), m) << r;
+  }
+}
+
 TEST(CliSolve, KukaTargetConvergesWithAllJsonFields) {
   const CliRun r = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--json", "--threads", "2"});
   ASSERT_EQ(r.code, 0) << r;
   const json j = parse_json(r);
-  for (const char* field : {"robot", "backend", "precision", "method", "orientation", "converged", "generations", "joints",
-                            "position_error_mm", "orientation_error_deg", "time_ms"})
+  for (const char* field : {"robot", "backend", "precision", "method", "population", "parents", "orientation", "converged",
+                            "generations", "joints", "position_error_mm", "orientation_error_deg", "time_ms"})
     EXPECT_TRUE(j.contains(field)) << "missing field " << field << "\n" << r;
   EXPECT_EQ(j.at("robot"), "kuka");
   EXPECT_EQ(j.at("backend"), "threads");
   EXPECT_EQ(j.at("precision"), "double");
   EXPECT_EQ(j.at("method"), "evoik");
+  EXPECT_EQ(j.at("population"), 16);  // the method's default m, resolved
+  EXPECT_EQ(j.at("parents"), 4);
   EXPECT_EQ(j.at("orientation"), "full");
   EXPECT_EQ(j.at("converged"), true);
   EXPECT_TRUE(j.at("generations").is_number_integer());

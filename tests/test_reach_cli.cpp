@@ -103,6 +103,8 @@ TEST(ReachCli, ReachedOnlyAndJson) {
   EXPECT_EQ(j["orientations_per_voxel"], 4);
   EXPECT_EQ(j["max_generations"], 40);
   EXPECT_EQ(j["stall_generations"], 0);
+  EXPECT_EQ(j["population"], 16);  // the method's default m, resolved
+  EXPECT_EQ(j["parents"], 4);
   const auto grid = j["grid"].get<std::vector<int>>();
   ASSERT_EQ(grid.size(), 3u);
   EXPECT_EQ(j["voxels"].get<long>(), static_cast<long>(grid[0]) * grid[1] * grid[2]);

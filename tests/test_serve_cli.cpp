@@ -105,6 +105,8 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
   EXPECT_EQ(out[0].at("dof"), 6);
   EXPECT_EQ(out[0].at("units").at("length"), "mm");
   EXPECT_EQ(out[0].at("joint_units"), "deg (revolute)");
+  EXPECT_EQ(out[0].at("population"), 16);  // the method's default m, resolved
+  EXPECT_EQ(out[0].at("parents"), 4);
 
   // the same answers as evoik solve with the same flags
   EXPECT_EQ(out[1].at("id"), 1);

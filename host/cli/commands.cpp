@@ -286,6 +286,8 @@ class SolveCommand : public Command {
                   {"backend", backend_name},
                   {"precision", solver.backend().precision() == Precision::Float ? "float" : "double"},
                   {"method", to_string(solver.options().method)},
+                  {"population", solver.options().population},
+                  {"parents", solver.options().parents},
                   {"orientation", flags_.orientation},
                   {"joint_units", joint_units(r)},
                   {"time_ms", ms}};

@@ -160,6 +160,8 @@ class ReachCommand : public Command {
       json j = {{"robot", robot.name()},
                 {"backend", backend_name},
                 {"method", to_string(options.method)},
+                {"population", options.resolved_population()},
+                {"parents", options.parents},
                 {"orientation", flags_.orientation},
                 {"length_unit", u.length_name()},
                 {"voxel", user_digits(voxel_m / m)},

@@ -121,6 +121,8 @@ class ServeCommand : public Command {
               {"joint_units", joint_units(robot)},
               {"backend", solver.backend().description()},
               {"method", to_string(options.method)},
+              {"population", solver.options().population},
+              {"parents", solver.options().parents},
               {"orientation", to_string(options.orientation)}}))
       return closed(0);
     std::string line;
