@@ -139,6 +139,10 @@ std::unique_ptr<Backend> make_backend(const BackendChoice& choice, int threads) 
   throw InputError("--backend: expected 'threads' or 'opencl', found '" + choice.kind + "'");
 }
 
+std::string default_populations_text() {
+  return std::to_string(kPaperPopulation) + " (paper) and " + std::to_string(kEvoikPopulation) + " (evoik)";
+}
+
 SolverOptions base_options(const BackendChoice& choice, Method method, std::uint64_t seed) {
   SolverOptions o;
   o.method = method;

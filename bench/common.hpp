@@ -74,6 +74,8 @@ bool opencl_built();
 /// Throws evoik::DeviceError when OpenCL is asked for and unusable.
 std::unique_ptr<Backend> make_backend(const BackendChoice& choice, int threads);
 /// Solver options for a choice (precision follows the backend).
+/// "24 (paper) and 16 (evoik)": each method's default m, for titles.
+std::string default_populations_text();
 SolverOptions base_options(const BackendChoice& choice, Method method, std::uint64_t seed);
 /// "opencl: <description>" or "none (<reason>)"; never throws.
 std::string probe_opencl(const BackendChoice& choice);

@@ -54,7 +54,7 @@ struct Table2Config {
 
 struct Table2Row {
   std::string robot, method, variant, backend, tolerance;
-  int population = 24, parents = 4;
+  int population = 0, parents = 4;  ///< as run (the solver's resolved m)
   int seeds = 1;                               ///< trial id = target * seeds + seed
   double tol_pos_mm = 1, tol_ori_deg = 0.5;
   TrialStats stats;
@@ -186,7 +186,7 @@ struct ThroughputConfig {
 struct ThroughputRow {
   std::string robot, backend, description, method, tolerance;
   int batch = 0, threads = 0;
-  int population = 24, parents = 4;
+  int population = 0, parents = 4;  ///< as run (the solver's resolved m)
   double seconds = 0, solves_per_s = 0;  ///< median over the repeats
   std::vector<double> all_seconds;
   double first_call_seconds = 0;  ///< the warm-up where it was the whole batch: the solver's first call (else 0)

@@ -355,8 +355,7 @@ int main(int argc, char** argv) {
         std::cout << table2_json(rows).dump(2) << std::endl;
       } else {
         std::cout << "Table II: " << c.targets << " targets x " << c.seeds << " seeds per robot, m = "
-                  << (c.population > 0 ? std::to_string(c.population)
-                                       : std::to_string(kPaperPopulation) + " (paper) and " + std::to_string(kEvoikPopulation) + " (evoik)")
+                  << (c.population > 0 ? std::to_string(c.population) : default_populations_text())
                   << ", start at home; "
                   << "time = single solves, one at a time (threads: one worker)\n\n"
                   << table2_markdown(rows);
@@ -378,8 +377,8 @@ int main(int argc, char** argv) {
         std::cout << printed_rows_json(rows).dump(2) << std::endl;
       } else {
         std::cout << "Table II's printed rows: the FK of the paper's printed joints as targets, " << c.seeds
-                  << " seeds each, from home, m = " << kPaperPopulation << " (paper) and " << kEvoikPopulation
-                  << " (evoik), u = 4, 1 mm / 0.5 deg (the paper's count is one run)\n\n"
+                  << " seeds each, from home, m = " << default_populations_text()
+                  << ", u = 4, 1 mm / 0.5 deg (the paper's count is one run)\n\n"
                   << printed_rows_markdown(rows);
       }
       print_saved(rwc.out, "table2_rows.csv, table2_rows.json");

@@ -262,8 +262,8 @@ nlohmann::json run_report(const ReportConfig& rc) {
        << "`solve_batch` on all cores (peers experiment). KDL: one attempt from home, single thread.\n\n";
   }
 
-  md << "## Table II (" << t2.targets << " targets x " << t2.seeds << " seeds per robot, m: each method's default, paper "
-     << kPaperPopulation << ", evoik " << kEvoikPopulation << ")\n\n"
+  md << "## Table II (" << t2.targets << " targets x " << t2.seeds << " seeds per robot, m = "
+     << default_populations_text() << ")\n\n"
      << table2_markdown(table2)
      << "\n- *proposed* is u = 4, *parallel* the predecessor's parallel method, u = 1; *paper gen* is the paper's Table II "
         "average for that method (at its m = 24; the evoik rows run evoik's default m) and *ratio* = mean gen / paper gen. "
@@ -275,8 +275,8 @@ nlohmann::json run_report(const ReportConfig& rc) {
      << "- Files: [table2.csv](table2.csv), [table2.json](table2.json), every trial (target joints, seed, generations, "
         "time): [table2_trials.csv](table2_trials.csv).\n\n";
 
-  md << "## Table II's printed rows (" << pr.seeds << " seeds per row, u = 4, m: paper "
-     << kPaperPopulation << ", evoik " << kEvoikPopulation << ", " << tol1 << ")\n\n"
+  md << "## Table II's printed rows (" << pr.seeds << " seeds per row, u = 4, m = "
+     << default_populations_text() << ", " << tol1 << ")\n\n"
      << "The paper prints four test cases per robot with their iteration counts (one run each). Here the targets are "
         "the FK of the joints it printed for them (the pose its solution reached), each solved from home with both "
         "methods, the paper's without joint limits as above.\n\n"
