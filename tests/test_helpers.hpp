@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 #include <locale.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -29,6 +31,29 @@
 #include "bench/random_chains.hpp"
 
 namespace evoik::test {
+
+/// body() run in a fork()'s child of this process: its return value as the
+/// child's exit code, an exception as 101, a hang past `seconds` as SIGALRM
+/// (-14: minus the signal that ended the child).
+inline int in_forked_child(const std::function<int()>& body, unsigned seconds = 60) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    alarm(seconds);
+    int code = 101;
+    try {
+      code = body();
+    } catch (...) {
+    }
+    std::fflush(stdout);
+    std::fflush(stderr);
+    _exit(code);
+  }
+  if (pid < 0) return -1000;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
 
 /// The orientation error SolverOptions::orientation asks for, in double
 /// (evoik::orientation_error_deg: the geodesic angle, the angle between the

@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <optional>
 #include <random>
 
 #include <unistd.h>
@@ -442,6 +444,34 @@ GenerationsOut three_generations(Backend& b, const RobotModel& r, const KernelCo
 // arithmetic per lane, so the same bits, with lanes mixing restarts and steps
 // and the last group part empty.
 // A start that meets its target is the answer on OpenCL too (checked on the host, in double), beside evolved problems.
+// The OpenCL driver's context and threads stay in the parent of a fork():
+// a solver made before it is refused in the child (a DeviceError naming the
+// fork; it hung before), and is freed there without waiting for the driver.
+TEST(OpenClSolver, ASolverMadeBeforeAForkIsRefusedInTheChild) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel r = load_catalog_robot("puma560");
+  const std::vector<ProblemSetup> batch = random_problems(r, 50, 77);
+  std::optional<Solver> solver(std::in_place, r, SolverOptions{}, make_opencl_backend());
+  const std::vector<Result> want = solver->solve_batch(batch);
+  EXPECT_EQ(test::in_forked_child([&] {
+              try {
+                solver->solve_batch(batch);
+              } catch (const DeviceError& e) {
+                const std::string what = e.what();
+                if (what.find("fork()'s child") == std::string::npos || what.find("make the solver after the fork") == std::string::npos) {
+                  std::cerr << "unexpected message: " << what << "\n";
+                  return 2;
+                }
+                solver.reset();
+                return 0;
+              }
+              return 1;
+            }),
+            0);
+  const std::vector<Result> again = solver->solve_batch(batch);
+  for (size_t i = 0; i < batch.size(); ++i) EXPECT_EQ(again[i].joints, want[i].joints) << i;
+}
+
 TEST(OpenClSolver, AStartAtItsTargetIsTheAnswer) {
   EVOIK_NEED_OPENCL();
   const RobotModel r = load_catalog_robot("panda");

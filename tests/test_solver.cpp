@@ -343,6 +343,41 @@ TEST(Solver, SameSeedSameJointsAtAnyThreadCount) {
     }
 }
 
+// fork() copies the calling thread only: a solver made before it (at a
+// Python module's top level, used by multiprocessing's forked workers) once
+// waited for the parent's workers forever in the child. Now the child's
+// first call starts workers of its own, and the answers are the parent's.
+TEST(Solver, AForksChildSolvesOnWorkersOfItsOwn) {
+  const RobotModel r = load_catalog_robot("puma560");
+  std::vector<ProblemSetup> batch;
+  for (int i = 0; i < 300; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(r, 500 + i), r.home()});
+  Solver solver(r, SolverOptions{}, make_threads_backend(2));
+  const std::vector<Result> want = solver.solve_batch(batch);
+  const auto same = [&](const std::vector<Result>& got) {
+    for (size_t i = 0; i < batch.size(); ++i)
+      if (got[i].joints != want[i].joints || got[i].generations != want[i].generations) return false;
+    return true;
+  };
+  // a child's first call; two calls in a child (its own workers, used again); a child of that child
+  EXPECT_EQ(test::in_forked_child([&] { return same(solver.solve_batch(batch)) ? 0 : 1; }), 0);
+  EXPECT_EQ(test::in_forked_child([&] { return same(solver.solve_batch(batch)) && same(solver.solve_batch(batch)) ? 0 : 1; }), 0);
+  EXPECT_EQ(test::in_forked_child([&] {
+              if (!same(solver.solve_batch(batch))) return 1;
+              return test::in_forked_child([&] { return same(solver.solve_batch(batch)) ? 0 : 1; });
+            }),
+            0);
+  // a child that only destroys a solver (a Python child's exit): no wait for the parent's workers
+  {
+    std::optional<Solver> doomed(std::in_place, r, SolverOptions{}, make_threads_backend(2));
+    EXPECT_EQ(test::in_forked_child([&] {
+                doomed.reset();
+                return 0;
+              }),
+              0);
+  }
+  EXPECT_TRUE(same(solver.solve_batch(batch)));  // and the parent's workers are as they were
+}
+
 TEST(Solver, SameProblemIdSameAnswerInAnyBatch) {
   const RobotModel r = load_catalog_robot("puma560");
   SolverOptions o;

@@ -73,7 +73,12 @@ thread_local char last_error[16384] = "";
 /// allocating nothing: it runs in the catch handlers, out of memory too.
 void set_last_error(const char* prefix, const char* message) noexcept {
   const int written = std::snprintf(last_error, sizeof last_error, "%s%s", prefix, message);
-  if (written >= static_cast<int>(sizeof last_error)) std::memcpy(last_error + sizeof last_error - 5, " ...", 5);
+  if (written >= static_cast<int>(sizeof last_error)) {
+    // cut at a character's first byte, not inside a UTF-8 sequence
+    size_t at = sizeof last_error - 5;
+    while (at > 0 && (static_cast<unsigned char>(last_error[at]) & 0xC0) == 0x80) --at;
+    std::memcpy(last_error + at, " ...", 5);
+  }
 }
 
 /// The "C" locale for this thread during a call, whatever the host set
@@ -225,10 +230,11 @@ void parse_options(const char* text, CLI::App& app, evoik::cli::SolverFlags& fla
       if (!value.is_boolean()) throw InputError(what + "expected true or false, found " + evoik::cli::a_json_type(value));
       if (value.get<bool>()) args.push_back("--" + key);
     } else if (k->kind == Kind::Device && !value.is_string()) {  // an index, as --device takes it
-      if (!value.is_number_integer() || value.get<long long>() < 0)
+      const std::string index = value.is_number() ? number_argument(value) : std::string();
+      if (index.empty() || !std::all_of(index.begin(), index.end(), [](char c) { return c >= '0' && c <= '9'; }))
         throw InputError(what + "expected a device index (an integer from 0, as evoik devices lists them) or a name substring, found " +
                          (value.is_number() ? value.dump() : evoik::cli::a_json_type(value)));
-      args.push_back("--" + key + "=" + value.dump());
+      args.push_back("--" + key + "=" + index);
     } else if (k->kind == Kind::Text || ((k->kind == Kind::Seed || k->kind == Kind::Device) && value.is_string())) {
       if (!value.is_string()) throw InputError(what + "expected a string, found " + evoik::cli::a_json_type(value));
       const std::string v = value.get<std::string>();

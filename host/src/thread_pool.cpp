@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <new>
 #include <string>
+
+#include <pthread.h>
 
 #include "evoik/errors.hpp"
 
@@ -17,9 +20,29 @@ inline void cpu_relax() {
   std::this_thread::yield();
 #endif
 }
+std::atomic<unsigned> forks{0};
+void count_fork() { forks.fetch_add(1, std::memory_order_relaxed); }  // (async-signal-safe: lock-free)
+
+/// Thread handles of a parent process, kept and never touched in a fork()'s
+/// child: its threads do not exist there, and glibc may give their stacks, so
+/// their handles' values, to threads started later. (Reachable, not a leak.)
+std::vector<std::thread>& abandoned() {
+  static auto* threads = new std::vector<std::thread>;
+  return *threads;
+}
 }  // namespace
 
-ThreadPool::ThreadPool(int threads, std::chrono::microseconds spin) : spin_(spin) {
+unsigned fork_count() {
+  static const int registered = pthread_atfork(nullptr, nullptr, count_fork);
+  (void)registered;  // (fails only out of memory: then a child's pool is not restarted, as before this)
+  return forks.load(std::memory_order_relaxed);
+}
+
+ThreadPool::ThreadPool(int threads, std::chrono::microseconds spin) : fork_count_(fork_count()), spin_(spin) {
+  start_workers(threads);
+}
+
+void ThreadPool::start_workers(int threads) {
   workers_.reserve(static_cast<size_t>(std::max(1, threads) - 1));
   try {
     for (int i = 1; i < std::max(1, threads); ++i) workers_.emplace_back([this] { worker_loop(); });
@@ -32,7 +55,33 @@ ThreadPool::ThreadPool(int threads, std::chrono::microseconds spin) : spin_(spin
   }
 }
 
+void ThreadPool::forget_parents_workers() {
+  for (auto& t : workers_) abandoned().push_back(std::move(t));
+  workers_.clear();
+  // the parent's synchronisation state, copied mid-use maybe (a condition
+  // variable counting waiters that are not here): made anew, the old objects
+  // ended without their destructors (pthread_cond_destroy would wait for those
+  // waiters forever)
+  new (&mutex_) std::mutex;
+  new (&wake_) std::condition_variable;
+  new (&error_mutex_) std::mutex;
+  job_ = nullptr;
+  error_ = nullptr;
+  epoch_.store(0);  // (a worker starts waiting for epoch 1)
+  pending_.store(0);
+  sleeping_.store(0);
+  stop_.store(false);
+  fork_count_ = fork_count();
+}
+
+void ThreadPool::restart_after_fork() {
+  const int threads = size();
+  forget_parents_workers();
+  start_workers(threads);
+}
+
 void ThreadPool::stop_workers() {
+  if (fork_count_ != fork_count()) forget_parents_workers();  // a fork()'s child that never used the pool
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
@@ -85,6 +134,7 @@ void ThreadPool::worker_loop() {
 
 void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& fn) {
   if (count <= 0) return;
+  if (fork_count_ != fork_count()) restart_after_fork();
   if (size() == 1 || count == 1) {
     fn(0, count);
     return;

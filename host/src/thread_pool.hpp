@@ -3,6 +3,11 @@
 // parallel_for. Workers spin briefly for the next job before they sleep, so
 // that the generations of one solve (a few microseconds each) can be split
 // over the cores without paying a wake-up each time.
+//
+// fork() copies the calling thread only: in a child process a pool made
+// before the fork has no workers. Its first use there starts new ones (the
+// parent's handles abandoned, never joined), so that a solver made at a
+// Python module's top level also runs in multiprocessing's forked workers.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -13,6 +18,10 @@
 #include <vector>
 
 namespace evoik::detail {
+
+/// How many times this process is a fork()'s child of a process that had
+/// loaded evoik (0 in the first process; counted by a pthread_atfork handler).
+unsigned fork_count();
 
 class ThreadPool {
  public:
@@ -32,10 +41,16 @@ class ThreadPool {
   void parallel_for(int count, const std::function<void(int, int)>& fn);
 
  private:
+  void start_workers(int threads);
   void worker_loop();
   void run_parts();
   void stop_workers();
+  /// In a fork()'s child: the parent's workers abandoned (not in this
+  /// process), the synchronisation state made anew; then workers of its own.
+  void forget_parents_workers();
+  void restart_after_fork();
   std::vector<std::thread> workers_;
+  unsigned fork_count_;  // fork_count() when the workers started
   std::mutex mutex_;
   std::condition_variable wake_;
   const std::function<void(int, int)>* job_ = nullptr;

@@ -177,7 +177,7 @@ class Solve(unittest.TestCase):
             # out of reach: the best pose, not converged
             far = s.solutions((5.0, 0, 0, 0, 0, 0, 1), 3)
             self.assertEqual([r.status for r in far], ["out-of-reach"])
-            with self.assertRaisesRegex(evoik.InputError, "max_solutions: expected 1 to 64"):
+            with self.assertRaisesRegex(evoik.InputError, "max_solutions: expected an integer from 1 to 64"):
                 s.solutions((0.3, 0.2, 0.4) + q, 65)
 
     def test_path_is_the_clis(self):
@@ -294,6 +294,65 @@ class Buffers(unittest.TestCase):
             self.assertEqual(s.solve(pose, start=start).joints, s.solve(pose, start=s.home).joints)
             with self.assertRaisesRegex(evoik.InputError, "id: expected an integer from 0 to 2\\^32 - 1"):
                 s.solve(pose, id=2 ** 32)
+            # no rows, in a buffer of shape (0, 7) as numpy.zeros((0, 7)) presents itself (it had no cast to bytes)
+            empty = memoryview((ctypes.c_double * 7 * 0)())
+            self.assertEqual(empty.shape, (0, 7))
+            self.assertEqual(s.solve_many(empty), [])
+            self.assertEqual(len(s.solve_arrays(empty)), 0)
+            self.assertEqual(s.path(empty), [])
+            self.assertEqual(s.fk_many(memoryview((ctypes.c_double * 4 * 0)())), [])
+            with self.assertRaisesRegex(evoik.InputError, r"expected rows of 7 values, found a buffer of shape \(0, 6\)"):
+                s.solve_many(memoryview((ctypes.c_double * 6 * 0)()))
+            # Batch.result as a list indexes: -1 the last (it once gave empty joints), past either end IndexError
+            _, targets = reachable(s, 3, 8)
+            b = s.solve_arrays(targets)
+            self.assertEqual([b.result(k).joints for k in (-3, -2, -1)], [r.joints for r in b.results()])
+            self.assertEqual(len(b.result(-1).joints), 4)
+            for k in (3, -4):
+                with self.assertRaises(IndexError):
+                    b.result(k)
+
+    def test_numpy_like_integers_are_ids_and_options_bools_are_not(self):
+        # numpy's scalars as ids, counts and options (numpy.int64 has __index__, numpy.float32 __float__ and a dtype,
+        # numpy.bool_ is named so): the ones their Python values would be; a bool is no id
+        class Int64:
+            def __init__(self, v):
+                self.v = v
+
+            def __index__(self):
+                return self.v
+
+        class Float32(Int64):
+            dtype = "float32"
+            __index__ = None
+
+            def __float__(self):
+                return float(self.v)
+
+        class bool_(Int64):  # noqa: N801 (numpy's name)
+            __index__ = None
+
+            def __bool__(self):
+                return bool(self.v)
+
+        with evoik.Solver("scara", threads=1) as s:
+            pose = s.fk(s.home)
+            self.assertEqual(s.solve(pose, id=Int64(3)).joints, s.solve(pose, id=3).joints)
+            self.assertEqual(s.solutions(pose, Int64(2), id=Int64(3))[0].joints, s.solutions(pose, 2, id=3)[0].joints)
+            self.assertEqual(s.solve_many([pose], first_id=Int64(3))[0].joints, s.solve(pose, id=3).joints)
+            for bad in (True, 2.0, "3"):
+                with self.assertRaisesRegex(evoik.InputError, "id: expected an integer from 0 to 2\\^32 - 1, found"):
+                    s.solve(pose, id=bad)
+                with self.assertRaisesRegex(evoik.InputError, "first_id: expected an integer"):
+                    s.solve_many([pose], first_id=bad)
+            with self.assertRaisesRegex(evoik.InputError, "max_solutions: expected an integer from 1 to 64, found True"):
+                s.solutions(pose, True)
+        with evoik.Solver("scara", threads=Int64(1), tol_pos=Float32(0.5), ignore_limits=bool_(True)) as a, \
+                evoik.Solver("scara", threads=1, tol_pos=0.5, ignore_limits=True) as b:
+            _, targets = reachable(a, 5, 9)
+            self.assertEqual([r.joints for r in a.solve_many(targets)], [r.joints for r in b.solve_many(targets)])
+        with self.assertRaisesRegex(evoik.InputError, "options: expected strings, finite numbers and booleans, found Object of type"):
+            evoik.Solver("scara", tol_pos=Int64)
 
     def test_one_rule_for_numbers_in_every_call(self):
         # solve's fast path (a list or tuple into the kept buffer) once took a float32 or integer buffer and text
@@ -365,6 +424,37 @@ class Sharing(unittest.TestCase):
             for f in (copy.copy, copy.deepcopy, pickle.dumps):
                 with self.assertRaisesRegex(TypeError, "cannot be copied"):
                     f(s)
+
+    @unittest.skipUnless(hasattr(os, "fork"), "no os.fork")
+    def test_a_solver_made_before_a_fork_solves_in_the_child(self):
+        # multiprocessing's fork start method with a solver made at a module's top level: fork() copies the calling
+        # thread only, and the batch once waited for the parent's workers forever; now the child starts its own.
+        # The OpenCL backend refuses there (DeviceError), its driver's threads being the parent's.
+        with evoik.Solver("puma560", threads=2) as s:
+            _, targets = reachable(s, 300, 10)
+            want = [r.joints for r in s.solve_many(targets)]
+            for used in (False, True):  # the child's first call on the pool; and a pool already restarted once
+                read, write = os.pipe()
+                pid = os.fork()
+                if pid == 0:  # (the child: anything raised ends it with code 1, a hang with SIGALRM)
+                    code = 1
+                    try:
+                        import signal
+                        signal.alarm(60)
+                        os.close(read)
+                        got = [r.joints for r in s.solve_many(targets)] if used else None
+                        got = [r.joints for r in s.solve_many(targets)]
+                        os.write(write, json.dumps(got).encode())
+                        code = 0
+                    finally:
+                        os._exit(code)
+                os.close(write)
+                with os.fdopen(read, "rb") as f:
+                    text = f.read()
+                _, status = os.waitpid(pid, 0)
+                self.assertEqual(os.waitstatus_to_exitcode(status), 0)
+                self.assertEqual([tuple(q) for q in json.loads(text)], want)
+            self.assertEqual([r.joints for r in s.solve_many(targets)], want)  # and the parent's pool still works
 
     def test_close_waits_for_a_call_in_progress(self):
         # a thread inside a long solve_many while another closes the solver: the call completes (close waits for
@@ -526,6 +616,14 @@ class Errors(unittest.TestCase):
                 s.solve([0.3, 0, 0.3, 0, 0, 0, 1], start=[100, 0, 0, 0, 0, 0])
             with self.assertRaisesRegex(evoik.InputError, "first_id"):
                 s.solve_many([[0.3, 0, 0.3, 0, 0, 0, 1]], first_id=2 ** 32)
+        # evoik's errors survive pickling (a process pool sends them back so): their type, code and message
+        import pickle
+        for e in (evoik.InputError(2, "bad"), evoik.DeviceError(3, "no device"), evoik.InternalError(4, "bug"), evoik.Error(2, "x"),
+                  evoik.Cancelled(5, "cancelled", [1, 2])):
+            back = pickle.loads(pickle.dumps(e))
+            self.assertIs(type(back), type(e))
+            self.assertEqual((back.code, str(back)), (e.code, str(e)))
+        self.assertEqual(pickle.loads(pickle.dumps(evoik.Cancelled(5, "c", [1, 2]))).results, [1, 2])
         s.close()
         s.close()  # twice is fine
         with self.assertRaisesRegex(evoik.InputError, "the solver was closed"):

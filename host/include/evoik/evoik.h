@@ -27,6 +27,10 @@
  * workers, or on an OpenCL device).
  * A long call (a large batch, a long path) can be cut short from another
  * thread, or a signal handler, with evoik_solver_cancel.
+ * After fork(), a child may use a threads-backend solver made before it (its
+ * first call there starts workers of its own: fork copies the calling thread
+ * only); an OpenCL one is refused there with EVOIK_NO_DEVICE (the driver's
+ * context and threads stay in the parent), and may only be destroyed.
  */
 #ifndef EVOIK_EVOIK_H
 #define EVOIK_EVOIK_H
@@ -128,7 +132,8 @@ EVOIK_C_EXPORT int evoik_solver_create(evoik_solver** solver, const char* robot,
  */
 EVOIK_C_EXPORT void evoik_solver_cancel(evoik_solver* solver);
 
-/** Frees the solver (NULL is fine). */
+/** Frees the solver (NULL is fine). The handle is gone after it: no other
+ * call may use it, and none may be running on it, cancel included. */
 EVOIK_C_EXPORT void evoik_solver_destroy(evoik_solver* solver);
 
 /** Joints of the solver's robot (0 for NULL). */
@@ -145,7 +150,9 @@ EVOIK_C_EXPORT const char* evoik_backend_description(const evoik_solver* solver)
  */
 EVOIK_C_EXPORT int evoik_joint_limits(const evoik_solver* solver, double* min, double* max, double* home);
 
-/** Tool poses of `count` joint vectors (count x dof) into poses (count x 7). Joints outside the limits are bad input. */
+/** Tool poses of `count` joint vectors (count x dof) into poses (count x 7).
+ * Joints outside the limits are bad input, and so is any joint value past
+ * 1e6 rad or m from 0 (also where evoik_joint_limits says +-INFINITY). */
 EVOIK_C_EXPORT int evoik_fk(const evoik_solver* solver, size_t count, const double* joints, double* poses);
 
 /**

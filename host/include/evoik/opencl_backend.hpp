@@ -88,6 +88,8 @@ class OpenClBackend : public Backend {
   Precision precision() const override;
 
  private:
+  /// DeviceError in a fork()'s child of the process that made this backend.
+  void check_process() const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

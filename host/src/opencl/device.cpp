@@ -115,7 +115,7 @@ DeviceRef select_device(const std::string& requested) {
     if (lower(d.info.name).find(w) != std::string::npos) return d;
   for (const auto& d : all)
     if (lower(d.info.platform).find(w) != std::string::npos) return d;
-  throw DeviceError(source + " '" + want + "': no OpenCL device name contains it; devices: " + device_list(all));
+  throw DeviceError(source + " '" + printable(want, 40) + "': no OpenCL device name contains it; devices: " + device_list(all));
 }
 
 }  // namespace opencl

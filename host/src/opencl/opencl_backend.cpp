@@ -36,6 +36,7 @@ size_t round_up(size_t v, size_t to) { return (v + to - 1) / to * to; }
 }  // namespace
 
 struct OpenClBackend::Impl {
+  unsigned fork_count = detail::fork_count();  // made in this process, or before a fork()
   OpenClOptions options;
   DeviceRef device;
   Context context;
@@ -335,7 +336,18 @@ OpenClBackend::OpenClBackend(const OpenClOptions& options) : impl_(std::make_uni
   check(rc, "clCreateCommandQueue", s.device.info.name);
 }
 
-OpenClBackend::~OpenClBackend() = default;
+OpenClBackend::~OpenClBackend() {
+  // in a fork()'s child the handles are the parent's: releasing them could
+  // wait for the driver's threads, which are not in this process
+  if (impl_ && impl_->fork_count != detail::fork_count()) (void)impl_.release();
+}
+
+void OpenClBackend::check_process() const {
+  if (impl_->fork_count != detail::fork_count())
+    throw DeviceError("the OpenCL backend cannot run in a fork()'s child: its solver was made before the fork, and the "
+                      "OpenCL driver's context and threads stay in the parent; make the solver after the fork (Python: "
+                      "in the worker, or with multiprocessing's \"spawn\" or \"forkserver\" start method)");
+}
 
 std::string OpenClBackend::description() const {
   const Impl& s = *impl_;
@@ -358,6 +370,7 @@ std::size_t OpenClBackend::preferred_batch() const {
 Precision OpenClBackend::precision() const { return impl_->dbl ? Precision::Double : Precision::Float; }
 
 void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& config) {
+  check_process();
   Impl& s = *impl_;
   s.configured = false;
   s.n = robot.dof();
@@ -465,6 +478,7 @@ void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& confi
 }
 
 void OpenClBackend::load(const std::vector<ProblemSetup>& problems) {
+  check_process();
   Impl& s = *impl_;
   if (!s.configured) throw Error("OpenClBackend::load before configure");
   try {
@@ -476,6 +490,7 @@ void OpenClBackend::load(const std::vector<ProblemSetup>& problems) {
 }
 
 void OpenClBackend::evaluate(const GenerationRequest& request, std::vector<ChildError>& errors) {
+  check_process();
   Impl& s = *impl_;
   if (!s.configured) throw Error("OpenClBackend::evaluate before configure");
   try {
@@ -486,6 +501,7 @@ void OpenClBackend::evaluate(const GenerationRequest& request, std::vector<Child
 }
 
 std::vector<Eigen::VectorXd> OpenClBackend::gather_joints(const std::vector<std::pair<int, int>>& slot_child) {
+  check_process();
   if (!impl_->configured) throw Error("OpenClBackend::gather_joints before configure");
   return impl_->gather_joints(slot_child);
 }
