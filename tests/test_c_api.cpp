@@ -758,6 +758,17 @@ TEST(CApi, TheLastErrorIsPerThread) {
   EXPECT_TRUE(create_fails("puma560", "{\"other\": 1}", "other"));
   EXPECT_EQ(before, evoik_last_error());
   EXPECT_NE(std::string(before).find("other"), std::string::npos);
+  // a message past 16 KiB is cut before a whole character, not inside one: what is left is UTF-8
+  std::string e_acute;
+  for (int i = 0; i < 10000; ++i) e_acute += "\xc3\xa9";
+  for (const std::string& pad : {std::string(), std::string("x")}) {  // the cut at either byte of a character
+    EXPECT_TRUE(create_fails("puma560", ("{\"backend\": \"" + pad + e_acute + "\"}").c_str(), "--backend"));
+    const std::string cut = evoik_last_error();
+    EXPECT_GE(cut.size(), 16000u);
+    EXPECT_LE(cut.size(), 16383u);
+    ASSERT_EQ(cut.substr(cut.size() - 4), " ...");
+    EXPECT_TRUE(utf8_without_controls(cut)) << cut.substr(cut.size() - 12);
+  }
 }
 
 #if EVOIK_HAS_OPENCL
@@ -821,8 +832,13 @@ TEST(CApi, OpenClBackend) {
   // the device by its index, a JSON number as --device 0 (it had to be the string "0")
   CSolver first = make("panda", "{\"backend\": \"opencl\", \"device\": 0}");
   EXPECT_TRUE(first) << evoik_last_error();
+  CSolver as_float = make("panda", "{\"backend\": \"opencl\", \"device\": 0.0}");  // (Python's json writes floats so)
+  EXPECT_TRUE(as_float) << evoik_last_error();
+  // a name with a newline: the message stays one line (it held the newline)
+  EXPECT_TRUE(create_fails("panda", "{\"backend\": \"opencl\", \"device\": \"a\\nb\"}", "'a\\x0ab': no OpenCL device name contains it",
+                           EVOIK_NO_DEVICE));
   EXPECT_TRUE(create_fails("panda", "{\"backend\": \"opencl\", \"device\": 99}", "--device", EVOIK_NO_DEVICE));
-  for (const char* bad : {"-1", "0.5", "true", "[0]"})
+  for (const char* bad : {"-1", "0.5", "true", "[0]", "-1.0", "1e300"})
     EXPECT_TRUE(create_fails("panda", (std::string("{\"backend\": \"opencl\", \"device\": ") + bad + "}").c_str(),
                              "options: device: expected a device index (an integer from 0, as evoik devices lists them) or a name substring"))
         << bad;
