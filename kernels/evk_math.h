@@ -329,6 +329,46 @@ EVK_FN EVK_SCALAR evk_joint_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int j) {
   return robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_S(0.5) ? EVK_S(1) : EVK_RAD;
 }
 
+/* The scaled unit of a prismatic joint's steps (kernel length units) at a
+ * configuration whose analytic Jacobian J (scaled units) is given: the norm
+ * of J's largest revolute column (the length its lever moves per degree, the
+ * degree itself included), at least 1. J's prismatic columns are multiplied
+ * by it; returns it (1 where nothing changes: a chain without prismatic or
+ * without revolute joints, and the paper's method, whose eq. (4) steps by
+ * 0.01 mm). Marquardt's damping is relative to each task row: where a row
+ * mixes revolute columns of long levers with a prismatic one (a boom 50 m
+ * out: 870 mm per degree against 1 mm per mm), the directions that only the
+ * prismatic joint reaches were damped to about 1e-4 of the step asked, and
+ * reachable targets stayed millimetres off for 1000 generations (a review's
+ * robot with an unlimited prismatic joint). At one scale the damping treats
+ * the joints alike; a revolute-only chain's arithmetic is unchanged. */
+EVK_FN evk_real evk_prismatic_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int numeric_jacobian, evk_real* J) {
+  int prismatic = 0, revolute = 0;
+  for (int j = 0; j < n; ++j) {
+    if (robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_S(0.5)) prismatic = 1;
+    else revolute = 1;
+  }
+  if (!prismatic || !revolute || numeric_jacobian) return EVK_C(1);
+  evk_real big = EVK_C(1);
+  EVK_UNROLLED for (int j = 0; j < n; ++j) {
+    if (robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_S(0.5)) continue;
+    evk_real n2 = EVK_C(0);
+    for (int r = 0; r < 6; ++r) n2 += J[6 * j + r] * J[6 * j + r];
+    big = fmax(big, n2);
+  }
+  const evk_real ps = sqrt(big);
+  EVK_UNROLLED for (int j = 0; j < n; ++j)
+    if (robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_S(0.5))
+      for (int r = 0; r < 6; ++r) J[6 * j + r] *= ps;
+  return ps;
+}
+
+/* Scaled joint unit of a step -> internal unit for joint j: deg -> rad, and
+ * a prismatic joint's ps (evk_prismatic_scale) -> kernel length units. */
+EVK_FN evk_real evk_step_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int j, evk_real ps) {
+  return robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_S(0.5) ? ps : EVK_C(EVK_RAD);
+}
+
 /* The paper's eq. (4): forward differences of the pose with a step of 0.01
  * scaled joint units (0.01 deg or 0.01 mm), in scaled units. */
 #define EVK_NUMERIC_STEP EVK_C(0.01)
@@ -568,15 +608,16 @@ EVK_FN void evk_random_joints(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, EVK_R
 }
 
 /* The step from q0 to qc in scaled units (dq; revolute differences taken in
- * [-pi, pi)); returns its squared length dq^T dq. */
+ * [-pi, pi); prismatic ones in units of ps, evk_prismatic_scale); returns its
+ * squared length dq^T dq. */
 EVK_FN evk_real evk_joint_step(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, const evk_real* q0,
-                               const evk_real* qc, evk_real* dq) {
+                               const evk_real* qc, evk_real ps, evk_real* dq) {
   evk_real ss = EVK_C(0);
   EVK_UNROLLED for (int j = 0; j < n; ++j) {
     evk_real d = qc[j] - q0[j];
     if (robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] < EVK_S(0.5))
       d = d - EVK_TWO_PI * floor(d / EVK_TWO_PI + EVK_C(0.5));
-    dq[j] = d / evk_joint_scale(robot, j);
+    dq[j] = d / evk_step_scale(robot, j, ps);
     ss += dq[j] * dq[j];
   }
   return ss;
@@ -600,14 +641,15 @@ EVK_FN void evk_secant_update(int n, const evk_real* J, const evk_real* dq, evk_
 }
 
 /* The chord-step bookkeeping both backends share. A child's step from q0
- * (error e0) to qc (error ec) with the Jacobian J: returns its squared length
+ * (error e0) to qc (error ec) with the Jacobian J (prismatic columns scaled by
+ * ps, evk_prismatic_scale): returns its squared length
  * (the next chord's cap, see evk_chord_cap) and, for a chain with secant
  * chords (at most EVK_SECANT_MAX_JOINTS joints), gives the next chord's
  * Jacobian in Jn (which may be J itself). */
 EVK_FN evk_real evk_after_step(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, const evk_real* J, const evk_real* q0,
-                               const evk_real* qc, const evk_real* e0, const evk_real* ec, evk_real* Jn) {
+                               const evk_real* qc, const evk_real* e0, const evk_real* ec, evk_real ps, evk_real* Jn) {
   evk_real dq[EVK_MAX_JOINTS];
-  const evk_real ss = evk_joint_step(robot, n, q0, qc, dq);
+  const evk_real ss = evk_joint_step(robot, n, q0, qc, ps, dq);
   if (n <= EVK_SECANT_MAX_JOINTS) evk_secant_update(n, J, dq, ss, e0, ec, Jn);
   return ss;
 }
@@ -652,12 +694,13 @@ EVK_FN void evk_parent_eval(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int mod
  * matrix of J (evk_gram) and F the factorisation of its damped system with
  * damping l2 (evk_damped_factor), both used where sigma == 0; J is modified
  * only by the mutation (pass a copy where sigma > 0). gain == 0 copies q0.
- * random: the child is uniform random joints instead (a restart). ec gets the
- * child's error (scaled units). */
+ * random: the child is uniform random joints instead (a restart). ps: J's
+ * prismatic unit (evk_prismatic_scale). ec gets the child's error (scaled
+ * units). */
 EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified,
                                 EVK_MASK random, const evk_real* q0, evk_real* J,
                                 const evk_real* G, const evk_factor* F, const evk_real* e0,
-                                evk_real gain, evk_real max_step2, evk_real l2, evk_real sigma, EVK_RNG rng,
+                                evk_real gain, evk_real max_step2, evk_real l2, evk_real sigma, evk_real ps, EVK_RNG rng,
                                 const evk_real* Rt, const evk_real* pt, evk_real* qc,
                                 evk_real* ec, evk_real* pos_err, evk_real* ori_err) {
   const EVK_MASK step = (!random) & (gain != EVK_C(0));
@@ -705,7 +748,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
     evk_real plain[EVK_MAX_JOINTS];
     EVK_UNROLLED for (int j = 0; j < n; ++j) {
       EVK_ROBOT_AS const EVK_SCALAR* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
-      const EVK_SCALAR s = evk_joint_scale(robot, j);
+      const evk_real s = evk_step_scale(robot, j, ps);
       plain[j] = q0[j] + gain * dq[j] * s;
       fixed[j] = none;
       if (P[EVK_J_LIMITED] > EVK_S(0.5)) {
@@ -740,7 +783,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
       evk_real dq2[EVK_MAX_JOINTS];
       evk_damped_solve(n, Jc, Gc, eg, l2, dq2);
       EVK_UNROLLED for (int j = 0; j < n; ++j) {
-        const evk_real resolved = EVK_SELECT(fixed[j], plain[j], q0[j] + dq2[j] * evk_joint_scale(robot, j));
+        const evk_real resolved = EVK_SELECT(fixed[j], plain[j], q0[j] + dq2[j] * evk_step_scale(robot, j, ps));
         plain[j] = EVK_SELECT(clamped, resolved, plain[j]);
       }
     }

@@ -153,9 +153,11 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
   evk_real G[36];
   evk_real e[6];
   evk_real parent_pos = (evk_real)0, parent_ori = (evk_real)0;
+  evk_real ps = (evk_real)1; /* the prismatic joints' step unit */
   if (any_step) {
     evk_parent_eval_errors(robot, EVK_N, EVK_MODIFIED, EVK_NUMERIC, qp, Rt, pt, Jp, e, &parent_pos,
                            &parent_ori);
+    ps = evk_prismatic_scale(robot, EVK_N, EVK_NUMERIC, Jp);
     evk_gram(EVK_N, Jp, G);
   } else {
     for (int c = 0; c < 6 * EVK_N; ++c) Jp[c] = (evk_real)0;
@@ -222,7 +224,7 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
       /* a chord step is no longer than the (non-zero) step before it */
       const evk_real max_step2 = chain ? evk_chord_cap(prev_step2) : EVK_NO_CAP;
       evk_child_eval_gram(robot, EVK_N, EVK_MODIFIED, random, q0, J, secant ? Gb : G, &F, e0, (evk_real)gain,
-                          max_step2, l2v, (evk_real)sigma, rng, Rt, pt, qc, ec, &pos, &ori);
+                          max_step2, l2v, (evk_real)sigma, ps, rng, Rt, pt, qc, ec, &pos, &ori);
       if (gain == (EVK_SCALAR)0) { /* the lanes that do not restart copy their parent */
         for (int j = 0; j < EVK_N; ++j) qc[j] = EVK_SELECT(random, qc[j], qp[j]);
         for (int c = 0; c < 6; ++c) ec[c] = EVK_SELECT(random, ec[c], e[c]);
@@ -230,7 +232,7 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
         ori = EVK_SELECT(random, ori, parent_ori);
       }
       /* the step's length, and the secant update of the Jacobian it took (mutated, if so) */
-      if (next_chain) prev_step2 = evk_after_step(robot, EVK_N, J, q0, qc, e0, ec, Jb);
+      if (next_chain) prev_step2 = evk_after_step(robot, EVK_N, J, q0, qc, e0, ec, ps, Jb);
     }
     for (int j = 0; j < EVK_N; ++j) {
       EVK_STORE(qc[j], tmp);

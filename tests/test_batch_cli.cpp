@@ -414,6 +414,37 @@ TEST(BatchCliInput, HeaderLongLinesAndNothingValid) {
   EXPECT_EQ(out[2][1], "invalid");
   EXPECT_EQ(out[3][1], "true");
 
+  // a row of exactly 65536 characters is taken with either line end (the CR of CRLF once counted); one more is not
+  const std::string full = rows[0] + std::string(65536 - rows[0].size(), ' ');  // (a field's spaces are trimmed)
+  ASSERT_EQ(full.size(), 65536u);
+  for (const char* end : {"\n", "\r\n"}) {
+    std::ofstream(dir / "edge.csv", std::ios::binary) << "x,y,z,a,b,c" << end << full << end << full << " " << end;
+    const Process edge = run("edge.csv");
+    EXPECT_EQ(edge.code, 0) << "every valid row converged\n" << edge;
+    const auto rows_out = read_csv(dir / "out.csv");
+    ASSERT_EQ(rows_out.size(), 3u) << edge;
+    EXPECT_EQ(rows_out[1][1], "true") << (end[0] == '\r' ? "CRLF" : "LF") << "\n" << edge;
+    EXPECT_EQ(rows_out[2][1], "invalid") << edge;
+    EXPECT_NE(edge.err.find("edge.csv:3: expected a row of at most 65536 characters, found a longer one"), std::string::npos) << edge;
+  }
+  // what is no header: a blank first line; UTF-16 (with its byte order mark or without: NUL bytes); exit 2, no OUT
+  std::filesystem::remove(dir / "out.csv");
+  const std::string utf16 = std::string("x\0,\0y\0,\0z\0,\0a\0,\0b\0,\0c\0\n\0", 24);
+  const std::vector<std::pair<std::string, std::string>> no_header = {
+      {"\n" + std::string("x,y,z,a,b,c\n") + rows[0] + "\n", "blank.csv:1: expected a header line of 6 columns (x,y,z,a,b,c) or 12 "
+                                                              "(x,y,z,a,b,c,q1..q6), found a blank line (the header must be the file's first line)"},
+      {"  \r\n" + std::string("x,y,z,a,b,c\n"), "blank.csv:1: expected a header line of 6 columns"},
+      {"\xFF\xFE" + utf16, "blank.csv:1: expected UTF-8 (or ASCII) text, found a UTF-16 byte order mark: save it as UTF-8"},
+      {utf16, "blank.csv:1: expected UTF-8 (or ASCII) text, found a NUL byte (UTF-16 or a binary file?): save it as UTF-8"}};
+  for (const auto& [text, says] : no_header) {
+    std::ofstream(dir / "blank.csv", std::ios::binary) << text;
+    const Process r = run("blank.csv");
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r;
+    EXPECT_NE(r.err.find(says), std::string::npos) << r;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out.csv")) << says;
+  }
+
   write_file(dir / "bad.csv", "x,y,z,a,b,c", {"1,2,3", "x,y,z,a,b,c"});
   const Process bad = run("bad.csv");
   EXPECT_EQ(bad.code, 1) << "rows, none valid\n" << bad;

@@ -168,6 +168,21 @@ TEST(CliRobots, PrintsARobotFileAndRejectsABadOne) {
   const CliRun good = run_cli({"robots", kSourceDir + "/tests/data/good_rrp.yaml"});
   EXPECT_EQ(good.code, 0) << good;
   EXPECT_NE(good.out.find("good-rrp: 3 joints (RRP)"), std::string::npos) << good;
+  {  // one joint, in the singular (and its column q1, not q1..q1)
+    const test::TempDir dir("one-joint");
+    std::ofstream(dir / "one.yaml") << "name: one\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n"
+                                      "  - {type: revolute, a: 100, alpha: 0, d: 0, theta: 0}\n";
+    const CliRun one = run_cli({"robots", (dir / "one.yaml").string()});
+    EXPECT_NE(one.out.find("one: 1 joint (R)"), std::string::npos) << one;
+    std::ofstream(dir / "t.csv") << "x,y,z\n";
+    const CliRun header = run_cli({"batch", "--robot", (dir / "one.yaml").string(), "--targets", (dir / "t.csv").string(), "--out",
+                                   (dir / "o.csv").string()});
+    EXPECT_NE(header.err.find("or 7 (x,y,z,a,b,c,q1)"), std::string::npos) << header;
+    std::ofstream(dir / "home.yaml") << "name: one\nconvention: standard\nunits: {length: mm, angle: deg}\nhome: 3\njoints:\n"
+                                       "  - {type: revolute, a: 100, alpha: 0, d: 0, theta: 0}\n";
+    const CliRun home = run_cli({"robots", (dir / "home.yaml").string()});
+    EXPECT_NE(home.err.find("expected a list of 1 number for home"), std::string::npos) << home;
+  }
   const std::string bad = kSourceDir + "/tests/data/bad_alpha_typo.yaml";
   const CliRun r = run_cli({"robots", bad});
   EXPECT_EQ(r.code, 2) << r;
@@ -817,6 +832,11 @@ TEST(CliSolve, QuaternionTargets) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> bad = {
       {{"--target", "100,200,300,0.5,0.5,0.5,0.6", "--rotation", "quat-xyzw"},
        "--target: expected a unit quaternion (qx,qy,qz,qw, norm 1 within 0.001), found norm 1.05357"},
+      // the norm as it is, not overflowed or underflowed (inf and 0 once)
+      {{"--target", "100,200,300,1e200,1e200,0,0", "--rotation", "quat-xyzw"},
+       "--target: expected a unit quaternion (qx,qy,qz,qw, norm 1 within 0.001), found norm 1.41421e+200"},
+      {{"--target", "100,200,300,1e-200,0,0,0", "--rotation", "quat-xyzw"},
+       "--target: expected a unit quaternion (qx,qy,qz,qw, norm 1 within 0.001), found norm 1e-200"},
       {{"--target", "100,200,300,0,0,0", "--rotation", "quat-wxyz"},
        "--target: expected 7 values (x,y,z (mm),qw,qx,qy,qz (unit quaternion)), found 6"},
       {{"--target", "100,200,300,0,0,0,1"}, "--target: expected 6 values (x,y,z (mm),a,b,c (deg, ZYX)), found 7"},
@@ -867,6 +887,8 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--seed", "0x10"}, "--seed: expected an integer"},
       {{"--noise", "2"}, "--noise: applies to --method paper"},
       {{"--device", "0"}, "--device: applies to the OpenCL backend, and the threads backend was chosen (add --backend opencl)"},
+      {{"--device", "", "--backend", "opencl"}, "--device: expected a device index or a name substring (evoik devices lists them), found ''"},
+      {{"--device", " ", "--backend", "auto"}, "--device: expected a device index or a name substring (evoik devices lists them), found ' '"},
       {{"--orientation", "y-axis"}, "--orientation: y-axis not in {full,z-axis,none}"},
       {{"--orientation", "none", "--tol-ori", "1"}, "--tol-ori: does not apply with --orientation none (position only)"},
       {{"--orientation", "none", "--weight-ori", "1"}, "--weight-ori: does not apply with --orientation none (position only)"},

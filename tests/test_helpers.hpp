@@ -140,8 +140,9 @@ inline ::testing::AssertionResult solved(const RobotModel& r, const Result& res,
     return ::testing::AssertionFailure() << "reference FK of the answer misses the target: " << dp_mm << " mm, " << da_deg
                                          << " deg; solver said " << res.position_error_mm << " mm, " << res.orientation_error_deg << " deg";
   // the errors reported are the answer's own: by the reference FK, or a double backend's rounded to float (ChildError),
-  // whose double arithmetic rounds positions to a few 1e-16 of the chain's size (a robot of kilometres: 1e-9 mm)
-  const double size_mm = std::isfinite(r.reach_bound()) ? r.reach_bound() * 1000 : 0;
+  // whose double arithmetic rounds positions to a few 1e-16 of the chain's size (a robot of kilometres: 1e-9 mm;
+  // without a reach bound, an unlimited prismatic joint, of the target's distance)
+  const double size_mm = 1000 * (std::isfinite(r.reach_bound()) ? r.reach_bound() : 2 * r.in_frame0(target).translation().norm());
   if (std::abs(res.position_error_mm - dp_mm) > 1e-7 * dp_mm + 1e-13 * size_mm + 1e-12 ||
       std::abs(res.orientation_error_deg - da_deg) > 1e-7 * da_deg + 1e-12)
     return ::testing::AssertionFailure() << std::setprecision(17) << "errors reported " << res.position_error_mm << " mm, "

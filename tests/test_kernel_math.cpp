@@ -616,13 +616,26 @@ TEST(ThreadsFamily, DampedAndChordStepsEqualTheEigenReference) {
     backend->evaluate(rq, errors);
     const auto got = backend->gather_joints({{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}});
 
-    // reference: J in scaled units (rows mm and deg, per deg or mm)
+    // reference: J in scaled units (rows mm and deg, per deg or per the prismatic unit)
     Eigen::MatrixXd Js = geometric_jacobian(r, q0);
     Eigen::VectorXd unit(n);  // scaled joint unit in SI: deg -> rad, mm -> m
     for (int j = 0; j < n; ++j) unit[j] = r.joint(j).type == JointType::Prismatic ? 1e-3 : kDeg;
     Js.topRows<3>() *= 1000.0;
     Js.bottomRows<3>() /= kDeg;
     Js = Js * unit.asDiagonal();
+    // where revolute and prismatic joints mix, a prismatic joint's unit is the norm of the largest revolute column
+    // in mm (evk_prismatic_scale), for the whole family
+    double largest = 1.0;
+    bool prismatic = false, revolute = false;
+    for (int j = 0; j < n; ++j) {
+      (r.joint(j).type == JointType::Prismatic ? prismatic : revolute) = true;
+      if (r.joint(j).type == JointType::Revolute) largest = std::max(largest, Js.col(j).norm());
+    }
+    for (int j = 0; j < n; ++j)
+      if (prismatic && revolute && r.joint(j).type == JointType::Prismatic) {
+        unit[j] *= largest;
+        Js.col(j) *= largest;
+      }
     const auto error = [&](const Eigen::VectorXd& q) { return scaled_error(target, tool_pose(r, q)); };
     const auto scaled_step = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
       return Eigen::VectorXd((b - a).cwiseQuotient(unit));
@@ -911,10 +924,15 @@ TEST(Secant, JointStepAndBroydensUpdate) {
   const std::vector<double> q0 = {0.3, 179.0 * kDeg, 12.0}, qc = {0.2, -179.0 * kDeg, 15.5};
   const Eigen::Vector3d expected_dq(-0.1 / kDeg, 2.0, 3.5);  // scaled units: deg, deg, mm
   std::vector<double> dq(n);
-  const double ss = kern::d::evk_joint_step(blob.data(), n, q0.data(), qc.data(), dq.data());
+  const double ss = kern::d::evk_joint_step(blob.data(), n, q0.data(), qc.data(), 1.0, dq.data());
   const Eigen::Vector3d got_dq(dq[0], dq[1], dq[2]);
   EXPECT_MATRIX_NEAR(got_dq, expected_dq, 1e-9);
   EXPECT_NEAR(ss, expected_dq.squaredNorm(), 1e-9);
+  {  // a prismatic unit of 2.5 mm (evk_prismatic_scale): 3.5 mm is 1.4 of them
+    std::vector<double> dq_s(n);
+    kern::d::evk_joint_step(blob.data(), n, q0.data(), qc.data(), 2.5, dq_s.data());
+    EXPECT_MATRIX_NEAR(Eigen::Vector3d(dq_s[0], dq_s[1], dq_s[2]), Eigen::Vector3d(expected_dq[0], expected_dq[1], 1.4), 1e-9);
+  }
 
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -940,6 +958,44 @@ TEST(Secant, JointStepAndBroydensUpdate) {
   const std::vector<double> zero(n, 0.0);
   kern::d::evk_secant_update(n, Jk.data(), zero.data(), 0.0, e0.data(), ec.data(), Jn.data());
   for (size_t i = 0; i < Jk.size(); ++i) EXPECT_EQ(Jn[i], Jk[i]) << "entry " << i;
+}
+
+// evk_prismatic_scale: prismatic columns multiplied by the norm of the
+// largest revolute column (at least 1); nothing changes without a prismatic
+// or a revolute joint, or for eq. (4)'s numeric Jacobian.
+TEST(PrismaticScale, PrismaticColumnsAtTheLargestRevoluteColumnsNorm) {
+  const auto blob_of = [](const std::string& types) {
+    std::string yaml = "name: s\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";
+    for (char t : types)
+      yaml += t == 'R' ? "  - {type: revolute,  a: 100, alpha: 90, d: 0, theta: 0}\n" : "  - {type: prismatic, a: 0, alpha: 90, d: 0, theta: 0}\n";
+    return kern::robot_blob<double>(parse_robot_yaml(yaml, "s"));
+  };
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-50.0, 50.0);
+  for (const std::string types : {"RPR", "PRRP", "RRR", "PPP"}) {
+    const int n = static_cast<int>(types.size());
+    const std::vector<double> blob = blob_of(types);
+    std::vector<double> J(6 * static_cast<size_t>(n));
+    for (double& v : J) v = u(rng);
+    double largest = 1.0;
+    bool prismatic = false, revolute = false;
+    for (int c = 0; c < n; ++c) {
+      (types[static_cast<size_t>(c)] == 'P' ? prismatic : revolute) = true;
+      if (types[static_cast<size_t>(c)] == 'R')
+        largest = std::max(largest, Eigen::Map<const Eigen::VectorXd>(J.data() + 6 * c, 6).norm());
+    }
+    const double want = prismatic && revolute ? largest : 1.0;
+    for (int numeric : {0, 1}) {
+      std::vector<double> Js = J;
+      const double ps = kern::d::evk_prismatic_scale(blob.data(), n, numeric, Js.data());
+      EXPECT_NEAR(ps, numeric ? 1.0 : want, 1e-12 * want) << types << " numeric " << numeric;
+      for (int c = 0; c < n; ++c)
+        for (int k = 0; k < 6; ++k) {
+          const size_t i = static_cast<size_t>(6 * c + k);
+          EXPECT_EQ(Js[i], types[static_cast<size_t>(c)] == 'P' ? J[i] * ps : J[i]) << types << " column " << c << " row " << k;
+        }
+    }
+  }
 }
 
 TEST(LimitJoint, ClampsLimitedAndWrapsContinuousJoints) {

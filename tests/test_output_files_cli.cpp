@@ -186,7 +186,15 @@ TEST(OutputFilesCli, BrokenPipeOnStandardOutput) {
       with_closed_pipe(cli() + " reach --robot puma560 --threads 1 --voxel 600 --out " + q(dir / "map.csv") + err, 1, dir / "err");
   EXPECT_EQ(reach.code, 2) << reach;
   EXPECT_EQ(reach.err, "evoik: standard output: write failed: Broken pipe\n") << reach;
-  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"err", "in.csv", "j.csv", "map.csv"}));
+  // exit 2 leaves no map, as batch leaves no OUT (the map was once renamed into place before its summary failed)
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"err", "in.csv", "j.csv"}));
+  for (const std::string json : {"", " --json"}) {
+    const Process full = shell(cli() + " reach --robot puma560 --threads 1 --voxel 600 --out " + q(dir / "map.csv") + json + " >/dev/full" + err,
+                               dir / "err");
+    EXPECT_EQ(full.code, 2) << full;
+    EXPECT_EQ(full.err, "evoik: standard output: write failed: No space left on device\n") << full;
+    EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"err", "in.csv", "j.csv"})) << json;
+  }
 }
 
 // `| head -1`: the output goes on past what the pipe holds, the reader leaves.

@@ -1632,6 +1632,56 @@ TEST(Solver, RobotsOfKilometresSolveAsArmsDo) {
   for (size_t i = 0; i < res.size(); ++i) EXPECT_TRUE(solved(huge, res[i], batch[i].target, o)) << "target " << i;
 }
 
+// A boom: a prismatic joint without limits between revolute joints, its
+// targets tens of metres out. Marquardt's per-row damping once damped the
+// steps only the prismatic joint can take (its column 1 mm per mm against
+// the revolute ones' 870 mm per degree at 50 m) to nothing: from home, and
+// even from 100 mm off the answer, targets stayed 6 mm off for 1000
+// generations (15 of 60 converged), where limits of +-100 m (another kernel
+// length unit) converged in 15. evk_prismatic_scale puts the prismatic
+// columns at the revolute ones' scale.
+TEST(Solver, AnUnlimitedPrismaticBoomReachesTargetsFarOut) {
+  const RobotModel r = parse_robot_yaml(
+      "name: boom\nconvention: modified\nunits: {length: m, angle: rad}\njoints:\n"
+      "  - {type: revolute, a: 0, alpha: 0, d: 0.3, theta: 0.2}\n"
+      "  - {type: prismatic, a: 0.1, alpha: -1.5707963267948966, d: 0.1, theta: 0.3}\n"
+      "  - {type: revolute, a: 0.4, alpha: 0, d: 0, theta: 0, min: -2, max: 2.5}\n"
+      "  - {type: revolute, a: 0.05, alpha: 1.5707963267948966, d: 0.3, theta: 0}\n"
+      "  - {type: revolute, a: 0, alpha: -1.5707963267948966, d: 0, theta: 0, min: -3, max: 3}\n"
+      "  - {type: revolute, a: 0, alpha: 1.5707963267948966, d: 0.1, theta: 0.1}\n",
+      "boom");
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<ProblemSetup> batch;
+  for (int i = 0; i < 60; ++i) {
+    Eigen::VectorXd q = test::random_joints(r, rng);
+    q[1] = (unit(rng) < 0.5 ? -1.0 : 1.0) * (1.0 + 99.0 * unit(rng));  // 1 to 100 m out, either way
+    batch.push_back({static_cast<std::uint32_t>(i), tool_pose(r, q), r.home()});
+  }
+  Eigen::VectorXd near = r.home();  // 100 mm off the answer of the helper's target
+  near << 0.5, 49.9, 0.5, 0.5, 0.5, 0.5;
+  Eigen::VectorXd answer = near;
+  answer[1] = 50.0;
+  batch.push_back({60, tool_pose(r, answer), near});
+  for (Precision precision : {Precision::Double, Precision::Float}) {
+    SolverOptions o;
+    o.precision = precision;
+    const std::vector<Result> res = Solver(r, o, make_threads_backend(2)).solve_batch(batch);
+    double generations = 0;
+    for (size_t i = 0; i < batch.size(); ++i) {
+      if (res[i].status == Status::Converged) {
+        EXPECT_TRUE(test::solved(r, res[i], batch[i].target, o, 1e-6)) << "target " << i;
+      }
+      EXPECT_EQ(res[i].status, Status::Converged) << "target " << i << " (" << (precision == Precision::Float ? "float" : "double")
+                                                  << "): " << res[i].position_error_mm << " mm off";
+      generations += res[i].generations;
+    }
+    EXPECT_EQ(res.back().status, Status::Converged);
+    EXPECT_LE(res.back().generations, 5) << "100 mm off the answer";
+    EXPECT_LE(generations / static_cast<double>(batch.size()), 20.0);
+  }
+}
+
 TEST(Solver, ChainsOfOneAndThirtyTwoJoints) {
   // The smallest and the largest chains a robot file may describe.
   std::string snake = "name: snake32\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n";

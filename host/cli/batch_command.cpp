@@ -102,7 +102,7 @@ class BatchCommand : public Command {
     const std::size_t k = columns_.count();
     std::ifstream in = open_targets(in_, {k, k + static_cast<std::size_t>(n)},
                                     "a header line of " + std::to_string(k) + " columns (" + columns_.list() + ") or " +
-                                        std::to_string(k + n) + " (" + columns_.list() + ",q1..q" + std::to_string(n) + ")",
+                                        std::to_string(k + n) + " (" + columns_.list() + "," + joint_columns(n) + ")",
                                     &columns_);
     std::error_code ec;
     const std::uintmax_t file_size = fs::file_size(in_, ec);
@@ -305,7 +305,7 @@ std::string batch_row(const RobotModel& robot, const PoseColumns& columns, const
   const size_t count = fields.size(), k = columns.count();
   if (count != k && count != k + static_cast<size_t>(n))
     return "expected " + std::to_string(k) + " values (" + columns.list() + ") or " + std::to_string(k + n) + " (" + columns.list() +
-           ",q1..q" + std::to_string(n) + "), found " + std::to_string(count);
+           "," + joint_columns(n) + "), found " + std::to_string(count);
   std::vector<double> v;
   if (std::string why = row_numbers(fields, v, columns); !why.empty()) return why;
   if (std::string why = row_pose(robot, v, p.target, columns); !why.empty()) return why;

@@ -91,6 +91,8 @@ Eigen::VectorXd parse_joints(const RobotModel& robot, const std::string& flag, c
   return q;
 }
 
+std::string joint_columns(int n) { return n == 1 ? std::string("q1") : "q1..q" + std::to_string(n); }
+
 std::string joint_units(const RobotModel& robot) {
   std::string s;
   bool rev = false, pri = false;

@@ -81,6 +81,8 @@ std::string flag_message(const std::string& library_message);
 /// refuses where it is given, so that the help offers only what it takes).
 void hide_options(CLI::App* sub, std::initializer_list<const char*> names);
 std::string joint_units(const RobotModel& robot);
+/// The joint columns' names: "q1..qN" ("q1" for one joint).
+std::string joint_columns(int n);
 nlohmann::json units_json(const RobotModel& robot);
 /// JSON text for stdout, indented; bytes that are not UTF-8 (a robot name in
 /// Latin-1) become U+FFFD instead of an exception.

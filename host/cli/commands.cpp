@@ -94,7 +94,7 @@ class RobotsCommand : public Command {
                 << "\n";
       return 0;
     }
-    std::cout << r.name() << ": " << r.dof() << " joints (" << r.joint_types_string() << "), " << convention_name(r.convention())
+    std::cout << r.name() << ": " << r.dof() << (r.dof() == 1 ? " joint (" : " joints (") << r.joint_types_string() << "), " << convention_name(r.convention())
               << " D-H (" << (r.convention() == DhConvention::Standard ? "Rz(theta) Tz(d) Tx(a) Rx(alpha)" : "Rx(alpha) Tx(a) Rz(theta) Tz(d)")
               << "), lengths in " << u.length_name() << ", angles in " << u.angle_name() << "\n";
     // The table: each column as wide as its widest cell (at least 10), one space before it, so that a
@@ -211,7 +211,7 @@ class FkCommand : public Command {
   /// a file of targets row for row.
   int run_file(const RobotModel& r) {
     const int n = r.dof();
-    const std::string names = "q1..q" + std::to_string(n);
+    const std::string names = joint_columns(n);
     const PoseColumns columns{rotation_from_string(rotation_)};
     std::vector<std::string> fields;
     std::ifstream in = open_targets(joints_file_, {static_cast<std::size_t>(n)},
@@ -383,7 +383,13 @@ void SolverFlags::add_to(CLI::App* sub) {
                                                            std::to_string(ThreadsBackend::kMaxThreads))
                      ->transform(decimal_integer(0, ThreadsBackend::kMaxThreads,
                                                  "an integer from 0 (all cores) to " + std::to_string(ThreadsBackend::kMaxThreads)));
-  device_opt_ = sub->add_option("--device", device, "OpenCL device (--backend opencl or auto): index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)");
+  device_opt_ = sub->add_option("--device", device, "OpenCL device (--backend opencl or auto): index or name substring (default: $EVOIK_DEVICE, else the first GPU, else the first device)")
+                    ->check(CLI::Validator(
+                        [](std::string& s) -> std::string {  // ('' once picked the first device; ' ' the first name with a space)
+                          if (s.find_first_not_of(" \t") != std::string::npos) return {};
+                          return "expected a device index or a name substring (evoik devices lists them), found " + quote_value(s);
+                        },
+                        ""));
   sub->add_option("--precision", precision,
                   "kernel precision: float (OpenCL's default; on threads, packs of 8 floats: 1.3-1.5 times the solves per "
                   "second of double in batches) or double (the threads backend's default, its reference arithmetic)")

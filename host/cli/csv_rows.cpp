@@ -20,12 +20,13 @@
 namespace evoik::cli {
 
 bool read_line(std::istream& in, std::string& line, bool& too_long, bool skip_long) {
-  thread_local std::vector<char> buf(kMaxLine + 1);
+  // kMaxLine characters, a CR where the line ends in CRLF (not counted), and getline's NUL
+  thread_local std::vector<char> buf(kMaxLine + 2);
   too_long = false;
   line.clear();
   in.getline(buf.data(), static_cast<std::streamsize>(buf.size()));
   const std::streamsize got = in.gcount();
-  if (in.fail() && !in.eof()) {  // kMaxLine characters and no end of line yet
+  if (in.fail() && !in.eof()) {  // kMaxLine + 1 characters and no end of line yet
     in.clear();
     if (skip_long) in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
     too_long = true;
@@ -33,8 +34,13 @@ bool read_line(std::istream& in, std::string& line, bool& too_long, bool skip_lo
   }
   if (got == 0 && in.eof()) return false;
   const bool delimited = !in.eof();  // the newline was extracted, not stored
-  line.assign(buf.data(), static_cast<size_t>(got - (delimited ? 1 : 0)));
+  const size_t length = static_cast<size_t>(got - (delimited ? 1 : 0));
   in.clear(in.rdstate() & ~std::ios::failbit);  // a last line without a newline is a line
+  if (length > kMaxLine && buf[length - 1] != '\r') {  // kMaxLine + 1 characters, the whole line read
+    too_long = true;
+    return true;
+  }
+  line.assign(buf.data(), length);
   return true;
 }
 
@@ -105,6 +111,11 @@ void read_targets_header(std::istream& in, const std::string& path, const std::v
   if (header.rfind("\xEF\xBB\xBF", 0) == 0) header.erase(0, 3);  // a UTF-8 byte order mark
   const std::string at = path + ":1: expected " + expected + ", found ";
   if (too_long) throw InputError(at + "a line of more than " + std::to_string(kMaxLine) + " characters");
+  if (header.rfind("\xFF\xFE", 0) == 0 || header.rfind("\xFE\xFF", 0) == 0 || header.find('\0') != std::string::npos)
+    throw InputError(path + ":1: expected UTF-8 (or ASCII) text, found " +
+                     (header[0] == '\xFF' || header[0] == '\xFE' ? "a UTF-16 byte order mark" : "a NUL byte (UTF-16 or a binary file?)") +
+                     ": save it as UTF-8");
+  if (trim(header).empty()) throw InputError(at + "a blank line (the header must be the file's first line)");
   const std::vector<std::string> fields = split_fields(header);
   // the --rotation whose pose columns the header names, if any other than the one asked for
   std::string written_for;
@@ -217,7 +228,7 @@ std::string row_pose(const RobotModel& robot, const std::vector<double>& v, Eige
 }
 
 std::string unit_quaternion_rotation(const Eigen::Quaterniond& q, const std::string& names, Eigen::Ref<Eigen::Matrix3d> R) {
-  const double norm = q.norm();
+  const double norm = q.coeffs().stableNorm();  // (q.norm() overflows to inf past 1e154, underflows to 0 below 1e-154)
   if (!(std::abs(norm - 1.0) <= kQuaternionNormSlack)) {
     std::ostringstream s;
     s << "expected a unit quaternion (" << names << ", norm 1 within " << kQuaternionNormSlack << "), found norm " << norm;

@@ -18,7 +18,7 @@ namespace evoik::cli {
 inline constexpr std::size_t kMaxLine = std::size_t{1} << 16;
 
 /// The next line of `in` into `line` (false at the end of the input). A line
-/// longer than kMaxLine sets `too_long`, leaves `line` empty and, where
+/// longer than kMaxLine (a CR before its newline not counted) sets `too_long`, leaves `line` empty and, where
 /// skip_long, is skipped to its end: no input makes a line take unbounded
 /// memory. A last line without a newline is a line.
 bool read_line(std::istream& in, std::string& line, bool& too_long, bool skip_long = true);

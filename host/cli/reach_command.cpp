@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -144,7 +145,7 @@ class ReachCommand : public Command {
       }
     });
     output.check();
-    output.commit();
+    if (map_on_stdout) output.commit();  // (the map is what stdout carries; the summary goes to stderr)
     const double seconds = progress_.seconds();
     if (progress_.terminal()) progress_.clear();
     else report(grid.size(), grid.size());
@@ -184,7 +185,7 @@ class ReachCommand : public Command {
                 {"targets_per_s", rate},
                 {"out", out_}};
       std::cout << json_text(j) << "\n";
-      return 0;
+      return commit_after(std::cout, "standard output", map_on_stdout ? nullptr : &output);
     }
     std::ostream& s = map_on_stdout ? std::cerr : std::cout;
     s << "robot         " << robot.name() << "  (backend " << solver.backend().description() << ", method "
@@ -203,10 +204,21 @@ class ReachCommand : public Command {
       << std::setprecision(1) << mean_generations << " generations on average (cap " << options.max_generations
       << (options.stall_generations > 0 ? ", stall " + std::to_string(options.stall_generations) : std::string()) << ")\n";
     s << "time          " << std::setprecision(2) << seconds << " s (" << std::setprecision(0) << rate << " targets/s) -> " << out_ << "\n";
-    return 0;
+    return commit_after(s, map_on_stdout ? "standard error" : "standard output", map_on_stdout ? nullptr : &output);
   }
 
  private:
+  /// The map file (`output`, where not committed already) renamed into place
+  /// once the summary on `summary` got out: where it did not (a full disk),
+  /// bad input, and no map left behind (as batch leaves no OUT).
+  static int commit_after(std::ostream& summary, const char* name, OutputFile* output) {
+    errno = 0;
+    summary.flush();
+    if (!summary) throw InputError(std::string(name) + ": write failed" + (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string()));
+    if (output) output->commit();
+    return 0;
+  }
+
   void report(std::int64_t done, std::int64_t total) const {
     const double seconds = progress_.seconds();
     std::ostringstream m;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cfloat>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -57,8 +58,11 @@ ReachGrid::ReachGrid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, doubl
       s << name << ": expected min <= max, found [" << lo[k] << ", " << hi[k] << "] m";
       throw InputError(s.str());
     }
-    // the tolerance keeps an extent that is a whole number of voxels (up to rounding) from gaining one
-    const double n = std::max(1.0, std::ceil((hi[k] - lo[k]) / voxel - 1e-9));
+    // the tolerance keeps an extent that is a whole number of voxels (up to rounding) from gaining one: the
+    // rounding of the bounds themselves too, converted from the robot's unit (a box 10 mm wide 1e8 mm out
+    // was 0.0100000000093 m: 11 voxels of 1 mm)
+    const double rounding = 8 * DBL_EPSILON * std::max(std::abs(lo[k]), std::abs(hi[k])) / voxel;
+    const double n = std::max(1.0, std::ceil((hi[k] - lo[k]) / voxel - 1e-9 - rounding));
     voxels *= n;
     counts_[k] = voxels > static_cast<double>(kMaxReachVoxels) ? 0 : static_cast<int>(n);  // (an int: checked below)
   }

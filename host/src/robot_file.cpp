@@ -226,9 +226,9 @@ class Parser {
   }
 
   std::vector<double> numbers(const YAML::Node& n, const std::string& what, size_t count) const {
-    if (!n.IsSequence()) fail(n, "expected a list of " + std::to_string(count) + " numbers for " + what + ", found " + describe(n));
+    if (!n.IsSequence()) fail(n, "expected a list of " + std::to_string(count) + (count == 1 ? " number for " : " numbers for ") + what + ", found " + describe(n));
     if (n.size() != count)
-      fail(n, "expected " + std::to_string(count) + " numbers for " + what + ", found " + std::to_string(n.size()));
+      fail(n, "expected " + std::to_string(count) + (count == 1 ? " number for " : " numbers for ") + what + ", found " + std::to_string(n.size()));
     std::vector<double> v;
     for (size_t i = 0; i < n.size(); ++i) v.push_back(number(n[i], what + "[" + std::to_string(i) + "]"));
     return v;

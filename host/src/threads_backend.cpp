@@ -263,9 +263,11 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
     }
     const Mask random_mask = mask_of(random);
     Pack parent_pos(0.0), parent_ori(0.0);
+    Pack ps(1.0);  // the prismatic joints' step unit
     for (int c = 0; c < 6; ++c) e[c] = Pack(0.0);
     if (any(!random_mask)) {
       evk_parent_eval_errors(blob_k, n, modified, numeric, qp, Rt, pt, Jp, e, &parent_pos, &parent_ori);
+      ps = evk_prismatic_scale(blob_k, n, numeric, Jp);
       evk_gram(n, Jp, G);  // shared by the unmutated children
     } else {  // every lane restarts: no parent, nothing to step from
       std::fill_n(Jp, 6 * n, Pack(0.0));
@@ -360,9 +362,9 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
         // a chord step is no longer than the (non-zero) step before it
         const Pack max_step2 = any_chain ? evk_sel(chain_mask, evk_chord_cap(prev_step2), EVK_NO_CAP) : EVK_NO_CAP;
         evk_child_eval_gram(blob_k, n, modified, random_mask, q0, Jc, Gc, &F, e0, pack_of(gain), max_step2, l2,
-                            pack_of(noise), rng, Rt, pt, qc, ec, &pos, &ori);
+                            pack_of(noise), ps, rng, Rt, pt, qc, ec, &pos, &ori);
         // the step's length, and the secant update of the Jacobian it took (mutated, if so)
-        if (next_chain) prev_step2 = evk_after_step(blob_k, n, Jc, q0, qc, e0, ec, Jb);
+        if (next_chain) prev_step2 = evk_after_step(blob_k, n, Jc, q0, qc, e0, ec, ps, Jb);
         if (std::count(copy, copy + kLanes, true) > 0) {
           for (int j = 0; j < n; ++j) qc[j] = evk_sel(copy_mask, qp[j], qc[j]);
           for (int c = 0; c < 6; ++c) ec[c] = evk_sel(copy_mask, e[c], ec[c]);

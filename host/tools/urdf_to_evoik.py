@@ -437,15 +437,18 @@ def dh_table(chain, parallel=PARALLEL):
     where they meet; along frame i-1's x where they coincide); frame i's origin
     is where that normal meets axis i+1 (for parallel axes the normal is taken
     through frame i-1's origin). Frame 0 sits on the first axis at its point
-    nearest the base link's origin, its x axis the base link's x (or y) made
-    normal to the axis; frame n keeps frame n-1's z axis, and its x points at the
+    nearest the base link's origin, its x axis the base link's x made normal to
+    the axis (its y where the x is within 60 degrees of the axis); frame n keeps frame n-1's z axis, and its x points at the
     tip link's origin where it can."""
     axes = chain.axes()
     tip = chain.fk([0.0] * len(axes))
     p1, z0 = axes[0]
     o0 = sub(p1, scale(z0, dot(p1, z0)))  # the point of the first axis nearest the base origin
+    # the base's x made normal to the axis where it is more than 30 degrees off it, else its y: near the axis the
+    # difference cancels (an axis 1e-5 rad off the base's x, a rounded 1.5708 in an rpy, once left frame 0 a few
+    # 1e-11 rad from orthonormal, 1e-9 m at 40 m, and the check refused the file as a bug)
     x0 = perpendicular_part([1.0, 0.0, 0.0], z0)
-    if norm(x0) < 1e-6:
+    if norm(x0) < 0.5:
         x0 = perpendicular_part([0.0, 1.0, 0.0], z0)
     x0 = unit(x0)
     base = (from_columns(x0, cross(z0, x0), z0), o0)

@@ -225,7 +225,8 @@ class Ur5Variants(unittest.TestCase):
 class HardCases(unittest.TestCase):
     def test_found_by_fuzzing(self):
         """URDFs a reviewer's fuzzing found exit 4 on: a tool 1e-10 rad from the ZYX gimbal lock; axes 9e-10 rad from
-        parallel (taken as parallel); common normals 1e5 m out (every digit written); rpy rounded to 4 decimals."""
+        parallel (taken as parallel); common normals 1e5 m out (every digit written); rpy rounded to 4 decimals; a first
+        axis 7e-6 rad off the base's x, 40 m out (frame 0's x from the base's y since)."""
         folder = os.path.join(HERE, "hard")
         with tempfile.TemporaryDirectory() as d:
             for name in sorted(os.listdir(folder)):
