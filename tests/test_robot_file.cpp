@@ -266,6 +266,11 @@ std::vector<BadFile> bad_files() {
       {"NameWithNewline", edit("name: test", "name: \"two\\nlines\""), 3, {"found 'two\\x0alines'"}},
       {"NameWithC1Control", edit("name: test", "name: \"a\\x85b\""), 3, {"found 'a\\xc2\\x85b'"}},
       {"NameWithDel", edit("name: test", "name: \"a\\x7fb\""), 3, {"found 'a\\x7fb'"}},
+      // invisible format characters too: a right-to-left override shows the rest reversed, a line separator breaks it
+      {"NameWithBidiOverride", edit("name: test", "name: \"a\xe2\x80\xae" "b\""), 3, {"found 'a\\xe2\\x80\\xaeb'"}},
+      {"NameWithLineSeparator", edit("name: test", "name: \"a\xe2\x80\xa8" "b\""), 3, {"found 'a\\xe2\\x80\\xa8b'"}},
+      {"NameWithZeroWidthSpace", edit("name: test", "name: \"a\xe2\x80\x8b" "b\""), 3, {"found 'a\\xe2\\x80\\x8bb'"}},
+      {"NameWithByteOrderMark", edit("name: test", "name: \"a\xef\xbb\xbf" "b\""), 3, {"found 'a\\xef\\xbb\\xbfb'"}},
       {"EchoedKeyIsEscaped", edit("alpha: 0, d: 149.09", "\"al\\npha\\\\\": 0, d: 149.09"), 8, {"'al\\x0apha\\\\'"}},
       {"EchoedValueIsEscaped", edit("convention: standard", "convention: caf\xe9"), 4, {"found 'caf\\xe9'"}},
       {"EchoedValueIsCut", edit("convention: standard", "convention: " + std::string(1000, 'x')), 4,
@@ -287,6 +292,11 @@ std::vector<BadFile> bad_files() {
        {"expected valid YAML, found a syntax error: unknown escape character: \\x1b"}},
       {"SyntaxErrorEscapeEchoedNoUtf8", edit("name: test", "name: \"a\\\xc0\""), 3,
        {"expected valid YAML, found a syntax error: unknown escape character: \\xc0"}},
+      // a NUL byte (UTF-16, a binary file): said so, not yaml-cpp's "unknown escape character: \x0a" (a review)
+      {"ANulByte", edit("name: test", std::string("name: test\0", 11)), 3, {"expected UTF-8 (or ASCII) text, found a NUL byte"}},
+      // a tab that indents: yaml-cpp's "illegal map value", and the reason
+      {"ATabIndents", edit("units: {length: mm, angle: deg}", "units:\n\tlength: mm\n\tangle: deg"), 6,
+       {"illegal map value (line 6 is indented with a tab: YAML indents with spaces)"}},
   };
 }
 

@@ -154,6 +154,21 @@ class Parser {
     }
   }
 
+  /// " (line N is indented with a tab: YAML indents with spaces)" for the
+  /// first such line up to `line` (yaml-cpp says "illegal map value"), else "".
+  static std::string tab_hint(const std::string& content, int line) {
+    size_t at = 0;
+    for (int n = 1; n <= line && at < content.size(); ++n) {
+      const size_t end = std::min(content.find('\n', at), content.size());
+      const size_t text = content.find_first_not_of(" \t", at);
+      if (text != std::string::npos && text < end && content[text] != '#' && content[text] != '\r' &&
+          content.find('\t', at) < text)
+        return " (line " + std::to_string(n) + " is indented with a tab: YAML indents with spaces)";
+      at = end + 1;
+    }
+    return {};
+  }
+
   void expect_map(const YAML::Node& n, const std::string& what) const {
     if (!n.IsMap()) fail(n, "expected " + what + " as a mapping, found " + describe(n));
   }
@@ -238,6 +253,10 @@ class Parser {
     if (content.size() > kMaxRobotFileBytes) fail_line(1, "expected a robot file of at most 1 MiB, found more");
     if (content.find_first_not_of(" \t\r\n") == std::string::npos)
       fail_line(1, "expected a robot description, found an empty file");
+    // a NUL byte (no YAML text has one: UTF-16, or a binary file) made yaml-cpp name some other character
+    if (const size_t nul = content.find('\0'); nul != std::string::npos)
+      fail_line(1 + std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(nul), '\n'),
+                "expected UTF-8 (or ASCII) text, found a NUL byte (UTF-16 or a binary file?)");
     // All documents: YAML::Load would read the first and silently ignore the rest.
     std::vector<YAML::Node> documents;
     try {
@@ -245,7 +264,8 @@ class Parser {
       documents = YAML::LoadAll(content);
     } catch (const YAML::Exception& e) {
       // (the parser's message may quote the text: "unknown escape character: " and the byte after the backslash)
-      fail_line(e.mark.line >= 0 ? e.mark.line + 1 : 1, "expected valid YAML, found a syntax error: " + printable(e.msg));
+      const int line = e.mark.line >= 0 ? e.mark.line + 1 : 1;
+      fail_line(line, "expected valid YAML, found a syntax error: " + printable(e.msg) + tab_hint(content, line));
     }
     if (documents.size() > 1)
       fail_line(document_start_line(content, documents[1]), "expected one YAML document, found another");
