@@ -235,6 +235,7 @@ class Joint:
             self.lower = number(path, limit, "lower", 0.0)
             self.upper = number(path, limit, "upper", 0.0)
             self.limit_line = limit.line
+            self.limit_bounds_given = "lower" in limit.attrs or "upper" in limit.attrs
 
     def moves(self):
         return self.type in ("revolute", "continuous", "prismatic")
@@ -279,7 +280,8 @@ DECIMAL = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
 def parse_number(path, e, name, text):
     v = float(text) if DECIMAL.fullmatch(text) else math.nan  # (1e400 reads as inf: not finite either)
     if not math.isfinite(v):
-        raise InputError(f"{path}:{e.line}: expected finite numbers in {name}=\"...\" of <{e.tag}>, found '{text}'")
+        hint = " (a xacro property: expand the file with xacro first)" if "${" in text or "$(" in text else ""
+        raise InputError(f"{path}:{e.line}: expected finite numbers in {name}=\"...\" of <{e.tag}>, found '{text}'{hint}")
     return v
 
 
@@ -382,6 +384,9 @@ class Chain:
                 if j.lower is None:
                     raise InputError(f"{path}:{j.line}: expected a <limit lower=\"...\" upper=\"...\"/> for {j.type} joint "
                                      f"'{j.name}', found none")
+                if not j.lower < j.upper and not j.limit_bounds_given:
+                    raise InputError(f"{path}:{j.limit_line}: expected lower=\"...\" and upper=\"...\" in the <limit> of {j.type} "
+                                     f"joint '{j.name}' (URDF's defaults, 0 and 0, are no range), found neither")
                 if not j.lower < j.upper:
                     raise InputError(f"{path}:{j.limit_line}: expected lower < upper for joint '{j.name}', found lower {j.lower} "
                                      f">= upper {j.upper}")

@@ -358,6 +358,12 @@ class BadInput(unittest.TestCase):
         self.expect(b.replace('<axis xyz="0 0 1"/>', '<axis xyz="0 nan 1"/>'), 7, "expected finite numbers in xyz")
         self.expect(b.replace('<limit lower="-1" upper="1"/>\n', ""), 4, "expected a <limit lower=\"...\" upper=\"...\"/> for revolute joint 'j'")
         self.expect(b.replace('lower="-1"', 'lower="2"'), 8, "expected lower < upper for joint 'j', found lower 2.0 >= upper 1.0")
+        # a <limit> of effort and velocity alone: the bounds missing said so (not "lower 0.0 >= upper 0.0")
+        self.expect(b.replace('<limit lower="-1" upper="1"/>', '<limit effort="1" velocity="1"/>'), 8,
+                    "expected lower=\"...\" and upper=\"...\" in the <limit> of revolute joint 'j' (URDF's defaults, 0 and 0, are no "
+                    "range), found neither")
+        self.expect(b.replace('<axis xyz="0 0 1"/>', '<axis xyz="${ax} 0 1"/>'), 7,
+                    "expected finite numbers in xyz=\"...\" of <axis>, found '${ax}' (a xacro property: expand the file with xacro first)")
         self.expect(b.replace('type="revolute"', 'type="floating"'), 4,
                     "expected revolute, continuous, prismatic or fixed joints along the chain, found joint 'j' of type floating")
         self.expect(b.replace('type="revolute"', 'type="hinge"'), 4, "expected a joint type")
