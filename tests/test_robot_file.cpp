@@ -292,6 +292,8 @@ std::vector<BadFile> bad_files() {
        {"expected valid YAML, found a syntax error: unknown escape character: \\x1b"}},
       {"SyntaxErrorEscapeEchoedNoUtf8", edit("name: test", "name: \"a\\\xc0\""), 3,
        {"expected valid YAML, found a syntax error: unknown escape character: \\xc0"}},
+      // a key that is no name: said so (it read '?')
+      {"AListAsAKey", edit("name: test", "[a]: 1\nname: test"), 3, {"expected a key in the robot (one of: ", "found a list as a key"}},
       // a NUL byte (UTF-16, a binary file): said so, not yaml-cpp's "unknown escape character: \x0a" (a review)
       {"ANulByte", edit("name: test", std::string("name: test\0", 11)), 3, {"expected UTF-8 (or ASCII) text, found a NUL byte"}},
       // a tab that indents: yaml-cpp's "illegal map value", and the reason

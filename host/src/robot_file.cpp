@@ -182,7 +182,8 @@ class Parser {
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, "expected a key in " + where + " (one of: " + list + "), found '" + printable(key) + "'");
+        fail(kv.first, "expected a key in " + where + " (one of: " + list + "), found " +
+                           (kv.first.IsScalar() ? "'" + printable(key) + "'" : describe(kv.first) + " as a key"));
       }
       // yaml-cpp keeps duplicate keys and lookups see only the first: reject them.
       if (!seen.emplace(key, line).second)
