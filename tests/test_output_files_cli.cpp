@@ -197,6 +197,18 @@ TEST(OutputFilesCli, BrokenPipeOnStandardOutput) {
   }
 }
 
+// --help and --version on a full standard output: exit 2 and one line, as every
+// command (they exited 0).
+TEST(OutputFilesCli, HelpAndVersionOnAFullStandardOutput) {
+  TempDir dir("out-help");
+  for (const std::string args : {" --help", " --version", " solve --help", " batch --help"}) {
+    const Process r = shell(cli() + args + " >/dev/full 2>" + q(dir / "err"), dir / "err");
+    EXPECT_EQ(r.code, 2) << args << "\n" << r;
+    EXPECT_EQ(r.err, "evoik: standard output: write failed: No space left on device\n") << args << "\n" << r;
+    EXPECT_EQ(shell(cli() + args + " >/dev/null").code, 0) << args;
+  }
+}
+
 // `| head -1`: the output goes on past what the pipe holds, the reader leaves.
 TEST(OutputFilesCli, HeadClosesThePipe) {
   TempDir dir("out-head");
