@@ -9,7 +9,8 @@
  * 10 m reach its reach / 10 m, set by the host, kern::kernel_length_mm, which
  * converts the errors back to mm.) The solver works in "scaled" units that make position and orientation
  * commensurate the way the paper does: pose errors in mm and degrees, joint
- * steps in degrees (revolute) or mm (prismatic). Jacobians are stored
+ * steps in degrees (revolute) or mm (prismatic; with revolute joints in the
+ * chain, the unit evk_prismatic_scale gives). Jacobians are stored
  * column-major, J[6 * c + r].
  */
 #include "evk_common.h"
@@ -324,9 +325,14 @@ EVK_FN void evk_free_rotation(int orientation, int n, const evk_frame* T, evk_re
   }
 }
 
+/* Whether joint j of the robot blob is prismatic. */
+EVK_FN int evk_is_prismatic(EVK_ROBOT_AS const EVK_SCALAR* robot, int j) {
+  return robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_S(0.5);
+}
+
 /* Scaled joint unit -> internal unit for joint j (deg -> rad, mm -> mm). */
 EVK_FN EVK_SCALAR evk_joint_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int j) {
-  return robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_S(0.5) ? EVK_S(1) : EVK_RAD;
+  return evk_is_prismatic(robot, j) ? EVK_S(1) : EVK_RAD;
 }
 
 /* The scaled unit of a prismatic joint's steps (kernel length units) at a
@@ -345,20 +351,20 @@ EVK_FN EVK_SCALAR evk_joint_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int j) {
 EVK_FN evk_real evk_prismatic_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int numeric_jacobian, evk_real* J) {
   int prismatic = 0, revolute = 0;
   for (int j = 0; j < n; ++j) {
-    if (robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_S(0.5)) prismatic = 1;
+    if (evk_is_prismatic(robot, j)) prismatic = 1;
     else revolute = 1;
   }
   if (!prismatic || !revolute || numeric_jacobian) return EVK_C(1);
   evk_real big = EVK_C(1);
   EVK_UNROLLED for (int j = 0; j < n; ++j) {
-    if (robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_S(0.5)) continue;
+    if (evk_is_prismatic(robot, j)) continue;
     evk_real n2 = EVK_C(0);
     for (int r = 0; r < 6; ++r) n2 += J[6 * j + r] * J[6 * j + r];
     big = fmax(big, n2);
   }
   const evk_real ps = sqrt(big);
   EVK_UNROLLED for (int j = 0; j < n; ++j)
-    if (robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_S(0.5))
+    if (evk_is_prismatic(robot, j))
       for (int r = 0; r < 6; ++r) J[6 * j + r] *= ps;
   return ps;
 }
@@ -366,7 +372,7 @@ EVK_FN evk_real evk_prismatic_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int n,
 /* Scaled joint unit of a step -> internal unit for joint j: deg -> rad, and
  * a prismatic joint's ps (evk_prismatic_scale) -> kernel length units. */
 EVK_FN evk_real evk_step_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int j, evk_real ps) {
-  return robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_S(0.5) ? ps : EVK_C(EVK_RAD);
+  return evk_is_prismatic(robot, j) ? ps : EVK_C(EVK_RAD);
 }
 
 /* The paper's eq. (4): forward differences of the pose with a step of 0.01

@@ -433,7 +433,8 @@ TEST(BatchCliInput, HeaderLongLinesAndNothingValid) {
   const std::vector<std::pair<std::string, std::string>> no_header = {
       {"\n" + std::string("x,y,z,a,b,c\n") + rows[0] + "\n", "blank.csv:1: expected a header line of 6 columns (x,y,z,a,b,c) or 12 "
                                                               "(x,y,z,a,b,c,q1..q6), found a blank line (the header must be the file's first line)"},
-      {"  \r\n" + std::string("x,y,z,a,b,c\n"), "blank.csv:1: expected a header line of 6 columns"},
+      {"  \r\n" + std::string("x,y,z,a,b,c\n"), "blank.csv:1: expected a header line of 6 columns (x,y,z,a,b,c) or 12 "
+                                                 "(x,y,z,a,b,c,q1..q6), found a blank line"},
       {"\xFF\xFE" + utf16, "blank.csv:1: expected UTF-8 (or ASCII) text, found a UTF-16 byte order mark: save it as UTF-8"},
       {utf16, "blank.csv:1: expected UTF-8 (or ASCII) text, found a NUL byte (UTF-16 or a binary file?): save it as UTF-8"}};
   for (const auto& [text, says] : no_header) {

@@ -439,11 +439,6 @@ GenerationsOut three_generations(Backend& b, const RobotModel& r, const KernelCo
   return out;
 }
 
-// The kernel runs one problem per work-item in scalar types (GPUs) or several
-// in OpenCL vector types (CPU devices, PoCL), from one source: the same
-// arithmetic per lane, so the same bits, with lanes mixing restarts and steps
-// and the last group part empty.
-// A start that meets its target is the answer on OpenCL too (checked on the host, in double), beside evolved problems.
 // The OpenCL driver's context and threads stay in the parent of a fork():
 // a solver made before it is refused in the child (a DeviceError naming the
 // fork; it hung before), and is freed there without waiting for the driver.
@@ -458,7 +453,7 @@ TEST(OpenClSolver, ASolverMadeBeforeAForkIsRefusedInTheChild) {
                 solver->solve_batch(batch);
               } catch (const DeviceError& e) {
                 const std::string what = e.what();
-                if (what.find("fork()'s child") == std::string::npos || what.find("make the solver after the fork") == std::string::npos) {
+                if (what.find("fork()'s child") == std::string::npos || what.find("\"spawn\" or \"forkserver\"") == std::string::npos) {
                   std::cerr << "unexpected message: " << what << "\n";
                   return 2;
                 }
@@ -472,6 +467,11 @@ TEST(OpenClSolver, ASolverMadeBeforeAForkIsRefusedInTheChild) {
   for (size_t i = 0; i < batch.size(); ++i) EXPECT_EQ(again[i].joints, want[i].joints) << i;
 }
 
+// The kernel runs one problem per work-item in scalar types (GPUs) or several
+// in OpenCL vector types (CPU devices, PoCL), from one source: the same
+// arithmetic per lane, so the same bits, with lanes mixing restarts and steps
+// and the last group part empty.
+// A start that meets its target is the answer on OpenCL too (checked on the host, in double), beside evolved problems.
 TEST(OpenClSolver, AStartAtItsTargetIsTheAnswer) {
   EVOIK_NEED_OPENCL();
   const RobotModel r = load_catalog_robot("panda");
@@ -705,6 +705,15 @@ TEST(OpenClBackend, DeviceByIndexNameAndEnvironment) {
     OpenClOptions o;
     o.device = std::to_string(d.index);  // an explicit device wins over the environment
     EXPECT_EQ(OpenClBackend(o).device().name, d.name);
+  }
+  {  // blank: refused as --device ' ' is (it matched the first device name with a space)
+    ScopedEnv env("EVOIK_DEVICE", " ");
+    try {
+      OpenClBackend b;
+      ADD_FAILURE() << "a blank EVOIK_DEVICE must throw";
+    } catch (const DeviceError& e) {
+      EXPECT_NE(std::string(e.what()).find("EVOIK_DEVICE ' ': expected a device index or a name substring"), std::string::npos) << e.what();
+    }
   }
   const DeviceInfo listed = list_opencl_devices()[static_cast<size_t>(d.index)];
   EXPECT_GT(listed.compute_units, 0);

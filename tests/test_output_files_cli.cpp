@@ -195,6 +195,14 @@ TEST(OutputFilesCli, BrokenPipeOnStandardOutput) {
     EXPECT_EQ(full.err, "evoik: standard output: write failed: No space left on device\n") << full;
     EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"err", "in.csv", "j.csv"})) << json;
   }
+  // the map's own last bytes that cannot be written (a file size limit): no summary claims the map, exit 2, no map
+  const Process limited = shell("ulimit -f 8; " + cli() + " reach --robot puma560 --threads 1 --voxel 100 --max-generations 2 --out " +
+                                    q(dir / "map.csv") + " 2>" + q(dir / "err"),
+                                dir / "err");
+  EXPECT_EQ(limited.code, 2) << limited;
+  EXPECT_EQ(limited.out, "") << limited;
+  EXPECT_NE(limited.err.find("map.csv: write failed"), std::string::npos) << limited;
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"err", "in.csv", "j.csv"}));
 }
 
 // --help and --version on a full standard output: exit 2 and one line, as every

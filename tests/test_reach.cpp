@@ -101,10 +101,11 @@ TEST(ReachGrid, CoversTheBoxCentredOnIt) {
   EXPECT_MATRIX_NEAR(g.centre(7), Eigen::Vector3d(0.95, 0.15, 0.5), 1e-12);
   // a whole number of voxels, up to rounding, does not gain one
   EXPECT_EQ(ReachGrid({0, 0, 0}, {1.0, 0.3, 0.7}, 0.1).counts(), Eigen::Vector3i(10, 3, 7));
-  // nor far from the base, where the bounds' own rounding (from mm: 1e8 and 100000010) is larger than the extent's
-  EXPECT_EQ(ReachGrid({1e8 / 1000.0, 0, 0}, {100000010 / 1000.0, 0.001, 0.001}, 1 / 1000.0).counts(), Eigen::Vector3i(10, 1, 1));
-  EXPECT_EQ(ReachGrid({10000000 / 1000.0, 0, 0}, {10000000.3 / 1000.0, 1, 1}, 0.1 / 1000.0).counts()[0], 3);
-  EXPECT_EQ(ReachGrid({10000000 / 1000.0, 0, 0}, {10000300 / 1000.0, 1, 1}, 1 / 1000.0).counts()[0], 300);
+  // nor far from the base, where the bounds' own rounding (from mm as the CLI converts them, times 0.001: 1e8 and
+  // 100000010) is larger than the extent's
+  EXPECT_EQ(ReachGrid({1e8 * 0.001, 0, 0}, {100000010 * 0.001, 0.001, 0.001}, 1 * 0.001).counts(), Eigen::Vector3i(10, 1, 1));
+  EXPECT_EQ(ReachGrid({10000000 * 0.001, 0, 0}, {10000000.3 * 0.001, 1, 1}, 0.1 * 0.001).counts()[0], 3);
+  EXPECT_EQ(ReachGrid({10000000 * 0.001, 0, 0}, {10000300 * 0.001, 1, 1}, 1 * 0.001).counts()[0], 300);
   EXPECT_EQ(ReachGrid({1e5, 0, 0}, {1e5 + 0.0105, 1, 1}, 0.001).counts()[0], 11) << "a part voxel still counts";
   // a robot's cube: symmetric about the base
   const RobotModel puma = load_robot("puma560");

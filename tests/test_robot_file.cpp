@@ -317,6 +317,9 @@ INSTANTIATE_TEST_SUITE_P(Cases, BadRobotFile, ::testing::ValuesIn(bad_files()),
 TEST(RobotFile, UnicodeNamesAreAllowed) {
   const std::string name = "Greifarm caf\xc3\xa9 \xe2\x86\x92 \xf0\x9f\xa4\x96";  // é, →, a robot face
   EXPECT_EQ(parse_robot_yaml(edit("name: test", "name: " + name), "utf8").name(), name);
+  // the zero-width non-joiner (Persian spelling) and joiner (emoji sequences) are letters' business, not controls
+  const std::string joined = "\xd9\x85\xdb\x8c\xe2\x80\x8c\xd8\xae \xf0\x9f\xa4\x96\xe2\x80\x8d\xf0\x9f\x94\xa7";
+  EXPECT_EQ(parse_robot_yaml(edit("name: test", "name: \"" + joined + "\""), "utf8").name(), joined);
 }
 
 TEST(RobotFile, OneDocumentMayHaveItsMarkers) {

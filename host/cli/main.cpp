@@ -43,7 +43,9 @@ int main(int argc, char** argv) {
   for (auto& c : make_extra_commands(app)) commands.push_back(std::move(c));
 
   // --help and --version print on standard output: exit 2 where that fails, as every command does (it was 0)
-  const auto printed = [](int code) {  // (errno cleared before the printing: a failed write sets it)
+  const auto print = [&app](const CLI::Error& e) {
+    errno = 0;  // (a failed write sets it)
+    const int code = app.exit(e);
     std::cout.flush();
     if (std::cout) return code;
     std::cerr << "evoik: standard output: write failed" << (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string()) << "\n";
@@ -52,14 +54,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    errno = 0;
-    return printed(app.exit(e));
+    return print(e);
   } catch (const CLI::CallForAllHelp& e) {
-    errno = 0;
-    return printed(app.exit(e));
+    return print(e);
   } catch (const CLI::CallForVersion& e) {
-    errno = 0;
-    return printed(app.exit(e));
+    return print(e);
   } catch (const CLI::ParseError& e) {
     if (!app.get_subcommands().empty()) {  // one line: CLI11 quotes a value as it was typed, control characters too
       // Arguments the subcommand does not take are the mistake to name, in

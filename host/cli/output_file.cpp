@@ -285,12 +285,18 @@ void OutputFile::check() const {
   if (stderr_was_good_ && !std::cerr) throw InputError(path_ + ": not written: standard error cannot be written");
 }
 
-void OutputFile::commit() {
+void OutputFile::finish() {
+  if (finished_) return;
   check();  // a write that failed already: its errno names the cause
   errno = 0;
   if (file_.is_open()) file_.close();
   else stream_->flush();
   check();
+  finished_ = true;
+}
+
+void OutputFile::commit() {
+  finish();
   if (!temp_.empty()) {
     std::error_code ec;
     fs::rename(temp_, target_, ec);

@@ -45,7 +45,11 @@ class OutputFile {
   /// gives the cause: clear it before the writes to check), and where a write
   /// to standard error failed (the messages about the output are lost).
   void check() const;
-  /// Flushes, closes and renames the temporary into place.
+  /// Flushes and closes: every byte is written, or InputError. commit() then
+  /// only renames, so that a summary printed between the two claims a file
+  /// that is whole.
+  void finish();
+  /// Flushes, closes (finish, where not done) and renames the temporary into place.
   void commit();
 
  private:
@@ -56,6 +60,7 @@ class OutputFile {
   std::unique_ptr<std::streambuf> buf_;  // a descriptor's, written through (/dev/stderr, /dev/fd/3)
   std::unique_ptr<std::ostream> own_;    // over buf_
   std::ostream* stream_ = nullptr;
+  bool finished_ = false;
   bool committed_ = false;
   bool stderr_was_good_ = true;  // whether standard error could be written when the output was opened
 };

@@ -145,7 +145,9 @@ class ReachCommand : public Command {
       }
     });
     output.check();
+    // the map whole before the summary says where it went (renamed only after it: exit 2 leaves none)
     if (map_on_stdout) output.commit();  // (the map is what stdout carries; the summary goes to stderr)
+    else output.finish();
     const double seconds = progress_.seconds();
     if (progress_.terminal()) progress_.clear();
     else report(grid.size(), grid.size());

@@ -35,12 +35,14 @@ size_t utf8_at(const std::string& s, size_t i, char32_t* cp) {
 }
 
 /// C0, DEL, C1, and the invisible format characters that change how text
-/// around them reads: the byte order mark, zero-width characters, line and
+/// around them reads: the byte order mark, the zero-width space, line and
 /// paragraph separators, bidirectional marks, embeddings, overrides and
 /// isolates (a name with U+202E shows reversed), the word joiner and its kin.
+/// Not the zero-width non-joiner and joiner (U+200C, U+200D), which Persian
+/// spelling and emoji sequences need.
 bool is_control(char32_t c) {
-  return c < 0x20 || (c >= 0x7f && c < 0xa0) || c == 0xfeff || (c >= 0x200b && c <= 0x200f) || (c >= 0x2028 && c <= 0x202e) ||
-         (c >= 0x2060 && c <= 0x2069);
+  return c < 0x20 || (c >= 0x7f && c < 0xa0) || c == 0xfeff || c == 0x200b || c == 0x200e || c == 0x200f ||
+         (c >= 0x2028 && c <= 0x202e) || (c >= 0x2060 && c <= 0x2069);
 }
 
 }  // namespace

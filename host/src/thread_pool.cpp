@@ -30,13 +30,13 @@ std::vector<std::thread>& abandoned() {
   static auto* threads = new std::vector<std::thread>;
   return *threads;
 }
+
+// registered when the library loads, not at a first use that a fork on another thread could catch half way
+// (fails only out of memory: then a child's pool is not restarted, and waits as before this)
+[[maybe_unused]] const int registered_at_fork = pthread_atfork(nullptr, nullptr, count_fork);
 }  // namespace
 
-unsigned fork_count() {
-  static const int registered = pthread_atfork(nullptr, nullptr, count_fork);
-  (void)registered;  // (fails only out of memory: then a child's pool is not restarted, as before this)
-  return forks.load(std::memory_order_relaxed);
-}
+unsigned fork_count() { return forks.load(std::memory_order_relaxed); }
 
 ThreadPool::ThreadPool(int threads, std::chrono::microseconds spin) : fork_count_(fork_count()), spin_(spin) {
   start_workers(threads);

@@ -443,7 +443,8 @@ def dh_table(chain, parallel=PARALLEL):
     is where that normal meets axis i+1 (for parallel axes the normal is taken
     through frame i-1's origin). Frame 0 sits on the first axis at its point
     nearest the base link's origin, its x axis the base link's x made normal to
-    the axis (its y where the x is within 60 degrees of the axis); frame n keeps frame n-1's z axis, and its x points at the
+    the axis (its y where the x is within 30 degrees of the axis, or of its
+    opposite); frame n keeps frame n-1's z axis, and its x points at the
     tip link's origin where it can."""
     axes = chain.axes()
     tip = chain.fk([0.0] * len(axes))

@@ -329,11 +329,16 @@ class Buffers(unittest.TestCase):
             def __float__(self):
                 return float(self.v)
 
-        class bool_(Int64):  # noqa: N801 (numpy's name)
-            __index__ = None
+        class bool_(Int64):  # noqa: N801 (numpy 1's name; numpy 2's is bool)
+            __module__ = "numpy"
+
+            def __index__(self):  # (numpy 1 deprecated it, numpy 2 refuses it: a bool is no index)
+                raise TypeError("not an index")
 
             def __bool__(self):
                 return bool(self.v)
+
+        numpy2_bool = type("bool", (bool_,), {"__module__": "numpy"})
 
         with evoik.Solver("scara", threads=1) as s:
             pose = s.fk(s.home)
@@ -347,6 +352,11 @@ class Buffers(unittest.TestCase):
                     s.solve_many([pose], first_id=bad)
             with self.assertRaisesRegex(evoik.InputError, "max_solutions: expected an integer from 1 to 64, found True"):
                 s.solutions(pose, True)
+        for true in (bool_(True), numpy2_bool(True)):
+            with evoik.Solver("scara", threads=1, ignore_limits=true) as c:
+                self.assertEqual(c.limits[0][0], -math.inf)  # (ignore_limits took: the Scara's revolute joints unlimited)
+            with self.assertRaisesRegex(evoik.InputError, "id: expected an integer"):
+                evoik.Solver("scara", threads=1).solve([0.5, 0, 0, 0, 0, 0, 1], id=true)
         with evoik.Solver("scara", threads=Int64(1), tol_pos=Float32(0.5), ignore_limits=bool_(True)) as a, \
                 evoik.Solver("scara", threads=1, tol_pos=0.5, ignore_limits=True) as b:
             _, targets = reachable(a, 5, 9)
@@ -455,6 +465,34 @@ class Sharing(unittest.TestCase):
                 self.assertEqual(os.waitstatus_to_exitcode(status), 0)
                 self.assertEqual([tuple(q) for q in json.loads(text)], want)
             self.assertEqual([r.joints for r in s.solve_many(targets)], want)  # and the parent's pool still works
+
+    @unittest.skipUnless(hasattr(os, "fork"), "no os.fork")
+    def test_a_fork_during_another_threads_call_refuses_that_solver_in_the_child(self):
+        # the child inherited the solver's lock held by a thread that is not there: its next call waited forever;
+        # now it refuses (the C solver was copied mid-call), and another solver carries on
+        with evoik.Solver("puma560", threads=2) as s, evoik.Solver("puma560", threads=1) as other:
+            _, targets = reachable(s, 50000, 12)
+            busy = threading.Thread(target=lambda: s.solve_many(targets))
+            busy.start()
+            while not s._busy.locked() and busy.is_alive():
+                time.sleep(0.001)
+            pid = os.fork()
+            if pid == 0:
+                code = 1
+                try:
+                    import signal
+                    signal.alarm(60)
+                    try:
+                        s.solve(targets[0])
+                    except evoik.InputError as e:
+                        code = 0 if "forked" in str(e) and other.solve(targets[0]).converged else 3
+                    s.close()
+                finally:
+                    os._exit(code)
+            busy.join()
+            _, status = os.waitpid(pid, 0)
+            self.assertEqual(os.waitstatus_to_exitcode(status), 0)
+            self.assertTrue(s.solve(targets[0]).converged)  # the parent's solver is as it was
 
     def test_close_waits_for_a_call_in_progress(self):
         # a thread inside a long solve_many while another closes the solver: the call completes (close waits for

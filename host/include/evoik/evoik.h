@@ -30,7 +30,11 @@
  * After fork(), a child may use a threads-backend solver made before it (its
  * first call there starts workers of its own: fork copies the calling thread
  * only); an OpenCL one is refused there with EVOIK_NO_DEVICE (the driver's
- * context and threads stay in the parent), and may only be destroyed.
+ * context and threads stay in the parent), and may only be destroyed. A new
+ * OpenCL solver in such a child may hang in the driver (PoCL's does): start
+ * OpenCL processes afresh (exec), not by fork alone. A fork while another
+ * thread is inside a call on a solver copies that solver mid-call: do not use
+ * it in the child.
  */
 #ifndef EVOIK_EVOIK_H
 #define EVOIK_EVOIK_H

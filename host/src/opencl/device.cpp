@@ -95,6 +95,8 @@ DeviceRef select_device(const std::string& requested) {
     if (env && *env) {
       want = env;
       source = "EVOIK_DEVICE";
+      if (want.find_first_not_of(" \t") == std::string::npos)  // (as --device: ' ' matched the first name with a space)
+        throw DeviceError("EVOIK_DEVICE '" + want + "': expected a device index or a name substring (evoik devices lists them)");
     }
   }
   if (want.empty()) {

@@ -339,14 +339,19 @@ OpenClBackend::OpenClBackend(const OpenClOptions& options) : impl_(std::make_uni
 OpenClBackend::~OpenClBackend() {
   // in a fork()'s child the handles are the parent's: releasing them could
   // wait for the driver's threads, which are not in this process
-  if (impl_ && impl_->fork_count != detail::fork_count()) (void)impl_.release();
+  if (impl_ && impl_->fork_count != detail::fork_count()) {
+    // kept, never destroyed (the vector is never freed), and reachable: no leak for LeakSanitizer to report
+    static auto* abandoned = new std::vector<std::unique_ptr<Impl>>;
+    abandoned->push_back(std::move(impl_));
+  }
 }
 
 void OpenClBackend::check_process() const {
   if (impl_->fork_count != detail::fork_count())
     throw DeviceError("the OpenCL backend cannot run in a fork()'s child: its solver was made before the fork, and the "
-                      "OpenCL driver's context and threads stay in the parent; make the solver after the fork (Python: "
-                      "in the worker, or with multiprocessing's \"spawn\" or \"forkserver\" start method)");
+                      "OpenCL driver's context and threads stay in the parent (a solver made anew in the child may hang in "
+                      "the driver too); make OpenCL solvers in processes started afresh (Python: multiprocessing's "
+                      "\"spawn\" or \"forkserver\" start method)");
 }
 
 std::string OpenClBackend::description() const {
