@@ -187,13 +187,14 @@ section "kernel variants (opencl only, batch $BATCH)"
 # bench/ptx-resources.sh's offline estimates (clang 14 + ptxas, sm_90, 6
 # joints, float, m = 16 and 24 alike, 2026-12-17; registers / stack bytes /
 # spill bytes):
-#   default     160 / 2,888 / 0
-#   maxrreg128  -cl-nv-maxrregcount=128: more resident work-items (at 160
+#   default     164 / 2,888 / 0 (160 before the prismatic step unit, the
+#               same day)
+#   maxrreg128  -cl-nv-maxrregcount=128: more resident work-items (at 164
 #               registers 12 warps per SM, at 128 16), some spills
-#   inline      -DEVK_INLINE=1, every function always_inline: 207 / 1,992 / 0
+#   inline      -DEVK_INLINE=1, every function always_inline: 208 / 1,992 / 0
 #               (on PoCL it cost 3 % more instructions)
 #   unroll      -DEVK_UNROLL=1, joint loops and 6 x 6 algebra unrolled:
-#               235 / 984 / 0 (a third of the local memory)
+#               236 / 984 / 0 (a third of the local memory)
 # and the default kernel at m = 24 (--population 24, the paper's and evoik's
 # default before 2026-12-17): on the CPU m = 16 does a fifth fewer
 # instructions a solve, but takes more generations (dispatches) a batch.
