@@ -292,6 +292,11 @@ std::vector<BadFile> bad_files() {
        {"expected valid YAML, found a syntax error: unknown escape character: \\x1b"}},
       {"SyntaxErrorEscapeEchoedNoUtf8", edit("name: test", "name: \"a\\\xc0\""), 3,
        {"expected valid YAML, found a syntax error: unknown escape character: \\xc0"}},
+      // limits one value in SI units (5e-324 mm is 0 m): the joint's line and the file's values (it named line 1 and 0 >= 0)
+      {"LimitsOneValueInSi",
+       "name: t\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n  - {type: revolute, a: 100, alpha: 0, d: 0, theta: 0}\n"
+       "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0, min: 0, max: 5e-324}\n",
+       6, {"expected joint 2 min < max in SI units too, found min 0 and max 4.9406564584124654e-324 mm, both 0 m"}},
       // a key that is no name: said so (it read '?')
       {"AListAsAKey", edit("name: test", "[a]: 1\nname: test"), 3, {"expected a key in the robot (one of: ", "found a list as a key"}},
       // a NUL byte (UTF-16, a binary file): said so, not yaml-cpp's "unknown escape character: \x0a" (a review)

@@ -339,6 +339,12 @@ class Parser {
         j.limited = true;
         j.min = lo * variable.si_per_unit;
         j.max = hi * variable.si_per_unit;
+        if (!(j.min < j.max)) {  // (min 0, max 5e-324 mm: one value in metres; the model's check named line 1)
+          std::ostringstream s;
+          s << std::setprecision(17) << "expected " << where << " min < max in SI units too, found min " << lo << " and max " << hi
+            << (variable.unit.empty() ? "" : " " + variable.unit) << ", both " << j.min << " " << variable.si_unit;
+          fail(jn["min"], s.str());
+        }
       }
       joints.push_back(j);
     }
