@@ -50,8 +50,9 @@ typedef std::uint32_t evk_u32;
 
 /* Robot blob layout: EVK_ROBOT_HEADER reals, then EVK_JOINT_STRIDE per joint.
  * Units: millimetres and radians. */
-#define EVK_ROBOT_HEADER 13 /* T_flange_tool: R row-major (9), p (3); the orientation target (1) */
+#define EVK_ROBOT_HEADER 14 /* T_flange_tool: R row-major (9), p (3); the orientation target (1); mixed (1) */
 #define EVK_ROBOT_ORIENTATION 12
+#define EVK_ROBOT_MIXED 13 /* 1 where the chain has revolute and prismatic joints (evk_prismatic_scale), else 0 */
 /* What of the target's orientation a solve must reach (the blob's
  * EVK_ROBOT_ORIENTATION, from KernelConfig::orientation). */
 #define EVK_ORIENT_FULL 0   /* the whole rotation */

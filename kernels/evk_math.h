@@ -330,18 +330,13 @@ EVK_FN int evk_is_prismatic(EVK_ROBOT_AS const EVK_SCALAR* robot, int j) {
   return robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] > EVK_S(0.5);
 }
 
-/* Scaled joint unit -> internal unit for joint j (deg -> rad, mm -> mm). */
-EVK_FN EVK_SCALAR evk_joint_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int j) {
-  return evk_is_prismatic(robot, j) ? EVK_S(1) : EVK_RAD;
-}
-
 /* The scaled unit of a prismatic joint's steps (kernel length units) at a
  * configuration whose analytic Jacobian J (scaled units) is given: the norm
  * of J's largest revolute column (the length its lever moves per degree, the
  * degree itself included), at least 1. J's prismatic columns are multiplied
  * by it; returns it (1 where nothing changes: a chain without prismatic or
- * without revolute joints, and the paper's method, whose eq. (4) steps by
- * 0.01 mm). Marquardt's damping is relative to each task row: where a row
+ * without revolute joints (the blob's EVK_ROBOT_MIXED, set once by the host),
+ * and the paper's method, whose eq. (4) steps by 0.01 mm). Marquardt's damping is relative to each task row: where a row
  * mixes revolute columns of long levers with a prismatic one (a boom 50 m
  * out: 870 mm per degree against 1 mm per mm), the directions that only the
  * prismatic joint reaches were damped to about 1e-4 of the step asked, and
@@ -349,12 +344,7 @@ EVK_FN EVK_SCALAR evk_joint_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int j) {
  * robot with an unlimited prismatic joint). At one scale the damping treats
  * the joints alike; a revolute-only chain's arithmetic is unchanged. */
 EVK_FN evk_real evk_prismatic_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int numeric_jacobian, evk_real* J) {
-  int prismatic = 0, revolute = 0;
-  for (int j = 0; j < n; ++j) {
-    if (evk_is_prismatic(robot, j)) prismatic = 1;
-    else revolute = 1;
-  }
-  if (!prismatic || !revolute || numeric_jacobian) return EVK_C(1);
+  if (!(robot[EVK_ROBOT_MIXED] > EVK_S(0.5)) || numeric_jacobian) return EVK_C(1);
   evk_real big = EVK_C(1);
   EVK_UNROLLED for (int j = 0; j < n; ++j) {
     if (evk_is_prismatic(robot, j)) continue;
@@ -369,8 +359,9 @@ EVK_FN evk_real evk_prismatic_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int n,
   return ps;
 }
 
-/* Scaled joint unit of a step -> internal unit for joint j: deg -> rad, and
- * a prismatic joint's ps (evk_prismatic_scale) -> kernel length units. */
+/* Scaled joint unit -> internal unit for joint j: deg -> rad, and a
+ * prismatic joint's ps (evk_prismatic_scale; 1 for eq. (4)) -> kernel length
+ * units. */
 EVK_FN evk_real evk_step_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int j, evk_real ps) {
   return evk_is_prismatic(robot, j) ? ps : EVK_C(EVK_RAD);
 }
@@ -384,7 +375,7 @@ EVK_FN void evk_fk_numeric_jacobian(EVK_ROBOT_AS const EVK_SCALAR* robot, int n,
   evk_real qh[EVK_MAX_JOINTS];
   EVK_UNROLLED for (int j = 0; j < n; ++j) qh[j] = q[j];
   EVK_UNROLLED for (int c = 0; c < n; ++c) {
-    qh[c] = q[c] + EVK_NUMERIC_STEP * evk_joint_scale(robot, c);
+    qh[c] = q[c] + EVK_NUMERIC_STEP * evk_step_scale(robot, c, EVK_C(1));
     evk_frame Th;
     evk_fk(robot, n, modified, qh, &Th);
     qh[c] = q[c];
@@ -621,8 +612,7 @@ EVK_FN evk_real evk_joint_step(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, cons
   evk_real ss = EVK_C(0);
   EVK_UNROLLED for (int j = 0; j < n; ++j) {
     evk_real d = qc[j] - q0[j];
-    if (robot[EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j + EVK_J_TYPE] < EVK_S(0.5))
-      d = d - EVK_TWO_PI * floor(d / EVK_TWO_PI + EVK_C(0.5));
+    if (!evk_is_prismatic(robot, j)) d = d - EVK_TWO_PI * floor(d / EVK_TWO_PI + EVK_C(0.5));
     dq[j] = d / evk_step_scale(robot, j, ps);
     ss += dq[j] * dq[j];
   }

@@ -694,26 +694,24 @@ TEST(OpenClBackend, DeviceByIndexNameAndEnvironment) {
     ScopedEnv env("EVOIK_DEVICE", std::to_string(d.index));
     EXPECT_EQ(OpenClBackend().device().name, d.name);
   }
-  {
-    ScopedEnv env("EVOIK_DEVICE", "no-such-device-anywhere");
+  // a backend made with EVOIK_DEVICE set to `value`: a DeviceError that says `says`
+  const auto env_refused = [](const std::string& value, const std::string& says) {
+    ScopedEnv env("EVOIK_DEVICE", value);
     try {
       OpenClBackend b;
-      ADD_FAILURE() << "EVOIK_DEVICE naming no device must throw";
+      ADD_FAILURE() << "EVOIK_DEVICE '" << value << "' must throw";
     } catch (const DeviceError& e) {
-      EXPECT_NE(std::string(e.what()).find("EVOIK_DEVICE"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
     }
+  };
+  env_refused("no-such-device-anywhere", "EVOIK_DEVICE");
+  // blank: refused as --device ' ' is (it matched the first device name with a space)
+  env_refused(" ", "EVOIK_DEVICE ' ': expected a device index or a name substring");
+  {
+    ScopedEnv env("EVOIK_DEVICE", "no-such-device-anywhere");
     OpenClOptions o;
     o.device = std::to_string(d.index);  // an explicit device wins over the environment
     EXPECT_EQ(OpenClBackend(o).device().name, d.name);
-  }
-  {  // blank: refused as --device ' ' is (it matched the first device name with a space)
-    ScopedEnv env("EVOIK_DEVICE", " ");
-    try {
-      OpenClBackend b;
-      ADD_FAILURE() << "a blank EVOIK_DEVICE must throw";
-    } catch (const DeviceError& e) {
-      EXPECT_NE(std::string(e.what()).find("EVOIK_DEVICE ' ': expected a device index or a name substring"), std::string::npos) << e.what();
-    }
   }
   const DeviceInfo listed = list_opencl_devices()[static_cast<size_t>(d.index)];
   EXPECT_GT(listed.compute_units, 0);

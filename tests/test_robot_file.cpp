@@ -327,6 +327,18 @@ TEST(RobotFile, UnicodeNamesAreAllowed) {
   EXPECT_EQ(parse_robot_yaml(edit("name: test", "name: \"" + joined + "\""), "utf8").name(), joined);
 }
 
+// UTF-16 with its byte order mark is YAML (yaml-cpp decodes it): its NUL bytes are no binary file's
+TEST(RobotFile, Utf16WithItsByteOrderMarkIsRead) {
+  const std::string text = edit("name: test", "name: wide");
+  std::string le = "\xFF\xFE", be = "\xFE\xFF";
+  for (char c : text) {
+    le += std::string{c, '\0'};
+    be += std::string{'\0', c};
+  }
+  EXPECT_EQ(parse_robot_yaml(le, "utf16le").name(), "wide");
+  EXPECT_EQ(parse_robot_yaml(be, "utf16be").name(), "wide");
+}
+
 TEST(RobotFile, OneDocumentMayHaveItsMarkers) {
   EXPECT_EQ(parse_robot_yaml("---\n" + std::string(kBase) + "...\n", "markers").name(), "test");
 }

@@ -21,6 +21,7 @@
 #include "evoik/solver.hpp"
 #include "evoik/threads_backend.hpp"
 #include "cli_common.hpp"
+#include "output_file.hpp"
 
 using evoik::InputError;
 using json = nlohmann::json;
@@ -48,7 +49,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     std::cout.flush();
     if (std::cout) return code;
-    std::cerr << "evoik: standard output: write failed" << (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string()) << "\n";
+    std::cerr << "evoik: " << write_failed("standard output") << "\n";
     return 2;
   };
   try {
@@ -100,8 +101,7 @@ int main(int argc, char** argv) {
       errno = 0;
       std::cout.flush();
       if (!std::cout && code != 2) {
-        std::cerr << "evoik: standard output: write failed" << (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string())
-                  << "\n";
+        std::cerr << "evoik: " << write_failed("standard output") << "\n";
         return 2;
       }
       return code;

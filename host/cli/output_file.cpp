@@ -68,10 +68,6 @@ void unguard() {
   ::sigaction(SIGXFSZ, &g_previous_xfsz, nullptr);
 }
 
-std::string write_failed(const std::string& path) {
-  return path + ": write failed" + (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string());
-}
-
 /// The descriptor an alias of one names: "-", /dev/stdin, /dev/stdout,
 /// /dev/stderr, /dev/fd/N, /proc/self/fd/N (also /proc/thread-self/fd/N and
 /// /proc/PID/fd/N with this process's PID) give N; -1 for any other path.
@@ -180,6 +176,10 @@ std::string temporary_name(long limit, const std::string& name, const std::strin
 }
 
 }  // namespace
+
+std::string write_failed(const std::string& what) {
+  return what + ": write failed" + (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string());
+}
 
 OutputFile::OutputFile(const std::string& path) : path_(path), stderr_was_good_(static_cast<bool>(std::cerr)) {
   if (path_.empty()) throw InputError("--out: expected a file name, found ''");

@@ -31,6 +31,10 @@ namespace evoik::cli {
 /// would be too long a name. Errors name the path the user gave:
 /// "PATH: write failed: No space left on device". SIGPIPE is to be ignored
 /// (main does): a reader gone is a write that fails ("Broken pipe").
+/// "WHAT: write failed[: cause]", the cause from errno (clear it before the
+/// writes to check): "standard output", or a path as the user gave it.
+std::string write_failed(const std::string& what);
+
 class OutputFile {
  public:
   /// Opens the output; throws InputError where it cannot be written.

@@ -13,7 +13,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -216,7 +215,7 @@ class ReachCommand : public Command {
   static int commit_after(std::ostream& summary, const char* name, OutputFile* output) {
     errno = 0;
     summary.flush();
-    if (!summary) throw InputError(std::string(name) + ": write failed" + (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string()));
+    if (!summary) throw InputError(write_failed(name));
     if (output) output->commit();
     return 0;
   }

@@ -139,6 +139,9 @@ std::vector<Real> robot_blob(const RobotModel& robot, Orientation orientation = 
   b[EVK_ROBOT_ORIENTATION] = static_cast<Real>(orientation == Orientation::ZAxis  ? EVK_ORIENT_Z_AXIS
                                                : orientation == Orientation::None ? EVK_ORIENT_NONE
                                                                                   : EVK_ORIENT_FULL);
+  bool revolute = false, prismatic = false;
+  for (const Joint& J : robot.joints()) (J.type == JointType::Prismatic ? prismatic : revolute) = true;
+  b[EVK_ROBOT_MIXED] = revolute && prismatic ? Real(1) : Real(0);
   const Eigen::Isometry3d& T = robot.T_flange_tool();
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) b[static_cast<size_t>(3 * i + j)] = static_cast<Real>(T.linear()(i, j));

@@ -182,8 +182,8 @@ class Parser {
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, "expected a key in " + where + " (one of: " + list + "), found " +
-                           (kv.first.IsScalar() ? "'" + printable(key) + "'" : describe(kv.first) + " as a key"));
+        fail(kv.first, "expected a key in " + where + " (one of: " + list + "), found " + describe(kv.first) +
+                           (kv.first.IsScalar() ? "" : " as a key"));
       }
       // yaml-cpp keeps duplicate keys and lookups see only the first: reject them.
       if (!seen.emplace(key, line).second)
@@ -242,9 +242,9 @@ class Parser {
   }
 
   std::vector<double> numbers(const YAML::Node& n, const std::string& what, size_t count) const {
-    if (!n.IsSequence()) fail(n, "expected a list of " + std::to_string(count) + (count == 1 ? " number for " : " numbers for ") + what + ", found " + describe(n));
-    if (n.size() != count)
-      fail(n, "expected " + std::to_string(count) + (count == 1 ? " number for " : " numbers for ") + what + ", found " + std::to_string(n.size()));
+    const std::string numbers_for = std::to_string(count) + (count == 1 ? " number for " : " numbers for ") + what;
+    if (!n.IsSequence()) fail(n, "expected a list of " + numbers_for + ", found " + describe(n));
+    if (n.size() != count) fail(n, "expected " + numbers_for + ", found " + std::to_string(n.size()));
     std::vector<double> v;
     for (size_t i = 0; i < n.size(); ++i) v.push_back(number(n[i], what + "[" + std::to_string(i) + "]"));
     return v;
@@ -254,8 +254,11 @@ class Parser {
     if (content.size() > kMaxRobotFileBytes) fail_line(1, "expected a robot file of at most 1 MiB, found more");
     if (content.find_first_not_of(" \t\r\n") == std::string::npos)
       fail_line(1, "expected a robot description, found an empty file");
-    // a NUL byte (no YAML text has one: UTF-16, or a binary file) made yaml-cpp name some other character
-    if (const size_t nul = content.find('\0'); nul != std::string::npos)
+    // a NUL byte in text without a UTF-16 or UTF-32 byte order mark (which yaml-cpp decodes: such a file is
+    // YAML): a binary file, or UTF-16 without its mark; yaml-cpp named some other character
+    const bool wide = content.rfind("\xFF\xFE", 0) == 0 || content.rfind("\xFE\xFF", 0) == 0 ||
+                      content.rfind(std::string("\0\0\xFE\xFF", 4), 0) == 0;
+    if (const size_t nul = content.find('\0'); nul != std::string::npos && !wide)
       fail_line(1 + std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(nul), '\n'),
                 "expected UTF-8 (or ASCII) text, found a NUL byte (UTF-16 or a binary file?)");
     // All documents: YAML::Load would read the first and silently ignore the rest.
