@@ -9,9 +9,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <clocale>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 
 #include <algorithm>
 #include <cmath>
@@ -626,6 +628,29 @@ TEST(RobotFileOnDisk, UnreadablePathsAreErrors) {
   const std::string missing = kDataDir + "/no-such-robot.yaml";
   EXPECT_TRUE(input_error([&] { load_robot_file(missing); }, missing + ":1: ", {"expected a readable robot file, found no such file"}));
   EXPECT_TRUE(input_error([&] { load_robot("no-such-robot.yaml"); }, "no-such-robot.yaml:1: ", {"found no such file"}));
+}
+
+TEST(RobotFileOnDisk, ALoopOfLinksIsNamedAsSuch) {
+  // Two links to each other: open() fails with ELOOP. Before, a path said "no
+  // such file" and a bare name "expected a catalog robot".
+  const fs::path dir = fs::temp_directory_path() / ("evoik-robot-loop-test-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::create_symlink("loop-b", dir / "loop-a");
+  fs::create_symlink("loop-a", dir / "loop-b");
+  const std::string path = (dir / "loop-a").string();
+  const std::string says = "expected a readable robot file, found a file that cannot be opened: " + std::string(std::strerror(ELOOP));
+  EXPECT_TRUE(input_error([&] { load_robot_file(path); }, path + ":1: ", {says}));
+  EXPECT_TRUE(input_error([&] { load_robot(path); }, path + ":1: ", {says}));
+  const fs::path was = fs::current_path();
+  fs::current_path(dir);  // a bare name, as --robot loop-a
+  const ::testing::AssertionResult bare = input_error([&] { load_robot("loop-a"); }, "loop-a:1: ", {says});
+  fs::current_path(was);
+  EXPECT_TRUE(bare);
+  // a link to nothing is a missing file
+  fs::create_symlink("nothing-there", dir / "dangling");
+  EXPECT_TRUE(input_error([&] { load_robot((dir / "dangling").string()); }, (dir / "dangling").string() + ":1: ",
+                          {"expected a readable robot file, found no such file"}));
+  fs::remove_all(dir);
 }
 
 TEST(RobotFileOnDisk, WhitespaceOnlyFileInATempDir) {

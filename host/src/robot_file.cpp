@@ -8,9 +8,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -428,10 +430,15 @@ RobotModel load_robot_file(const std::string& path) {
   // A directory opens and reads as an empty stream: say what it is.
   if (std::filesystem::is_directory(path, ec))
     throw InputError(shown + ":1: expected a readable robot file, found a directory");
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in)
+  if (!in) {
+    const int err = errno;  // open()'s (a loop of links, a permission, ...)
     throw InputError(shown + ":1: expected a readable robot file, found " +
-                     (std::filesystem::exists(path, ec) ? "a file that cannot be opened" : "no such file"));
+                     (err == ENOENT || (err == 0 && !std::filesystem::exists(path, ec))
+                          ? std::string("no such file")
+                          : "a file that cannot be opened" + (err != 0 ? std::string(": ") + std::strerror(err) : std::string())));
+  }
   // Read at most the cap and one byte more, whatever the file is (a FIFO or a
   // device has no size to check beforehand).
   std::string text(kMaxRobotFileBytes + 1, '\0');
@@ -471,9 +478,12 @@ RobotModel load_robot(const std::string& spec) {
   if (!looks_like_path) {
     for (const auto& n : catalog_names())
       if (n == spec) return load_catalog_robot(spec);
-    // exists() rather than opening: opening a FIFO blocks until a writer comes.
+    // Whether anything has the name, rather than opening it: opening a FIFO
+    // blocks until a writer comes. A link counts, whatever it leads to (a loop
+    // of links is named as such, not as an unknown catalog robot).
     std::error_code ec;
-    if (!std::filesystem::exists(spec, ec)) return load_catalog_robot(spec);  // throws with the list
+    if (std::filesystem::symlink_status(spec, ec).type() == std::filesystem::file_type::not_found)
+      return load_catalog_robot(spec);  // throws with the list
   }
   return load_robot_file(spec);
 }
