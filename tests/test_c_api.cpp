@@ -498,7 +498,7 @@ TEST(CApi, PathIsThePathSolvers) {
 }
 
 TEST(CApi, BadPathsWriteNothing) {
-  EXPECT_TRUE(create_fails("panda", "{\"redundancy\": \"sideways\"}", "--redundancy: sideways not in {mid-range,none}"));
+  EXPECT_TRUE(create_fails("panda", "{\"redundancy\": \"sideways\"}", "--redundancy: expected mid-range or none, found 'sideways'"));
   EXPECT_TRUE(create_fails("panda", "{\"redundancy\": \"none\", \"redundancy-gain\": 0.2}",
                            "options: --redundancy-gain: applies to --redundancy mid-range only"));
   EXPECT_TRUE(create_fails("panda", "{\"redundancy-gain\": 2}", "--redundancy-gain: expected a fraction above 0 and at most 1, found 2"));
@@ -652,7 +652,7 @@ TEST(CApi, OptionsAreTheCliFlags) {
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"threads\\u0000x\"}", "expected text without NUL characters"));
   EXPECT_TRUE(create_fails("puma560", "{\"seed\": 1e19}", "--seed"));
   // one line, whatever a value or a robot's name holds (CLI11 quoted values as typed; a path was shown raw)
-  EXPECT_TRUE(create_fails("puma560", "{\"method\": \"evoik\\nsecond\\u001b[31m\"}", "--method: evoik\\x0asecond\\x1b[31m not in"));
+  EXPECT_TRUE(create_fails("puma560", "{\"method\": \"evoik\\nsecond\\u001b[31m\"}", "--method: expected evoik or paper, found 'evoik\\x0asecond\\x1b[31m'"));
   EXPECT_TRUE(create_fails("/tmp/no\nsuch.yaml", nullptr, "/tmp/no\\x0asuch.yaml:1: expected a readable robot file"));
   EXPECT_EQ(std::string(evoik_last_error()).find('\n'), std::string::npos) << evoik_last_error();
   EXPECT_TRUE(create_fails("nope", nullptr, "nope"));
@@ -758,17 +758,6 @@ TEST(CApi, TheLastErrorIsPerThread) {
   EXPECT_TRUE(create_fails("puma560", "{\"other\": 1}", "other"));
   EXPECT_EQ(before, evoik_last_error());
   EXPECT_NE(std::string(before).find("other"), std::string::npos);
-  // a message past 16 KiB is cut before a whole character, not inside one: what is left is UTF-8
-  std::string e_acute;
-  for (int i = 0; i < 10000; ++i) e_acute += "\xc3\xa9";
-  for (const std::string& pad : {std::string(), std::string("x")}) {  // the cut at either byte of a character
-    EXPECT_TRUE(create_fails("puma560", ("{\"backend\": \"" + pad + e_acute + "\"}").c_str(), "--backend"));
-    const std::string cut = evoik_last_error();
-    EXPECT_GE(cut.size(), 16000u);
-    EXPECT_LE(cut.size(), 16383u);
-    ASSERT_EQ(cut.substr(cut.size() - 4), " ...");
-    EXPECT_TRUE(utf8_without_controls(cut)) << cut.substr(cut.size() - 12);
-  }
 }
 
 #if EVOIK_HAS_OPENCL
@@ -882,6 +871,34 @@ TEST(CApi, PathOnOpenCl) {
     EXPECT_TRUE(test::solved(r, res, back[k], o, 1e-6)) << "reference FK, waypoint " << i;
   }
   EXPECT_GT(searches, 0) << "steps of 0.2 deg: the search ran, on its own OpenCL backend";
+}
+
+// A message past 16 KiB (a kernel's build log: values in messages are cut at
+// 40 characters) is cut before a whole character, not inside one, so what is
+// left is UTF-8: an undeclared identifier of 9,000 'é' quoted by the compiler,
+// with one byte more before it the second time.
+TEST(CApi, ALongMessageIsCutOnAWholeCharacter) {
+  EVOIK_NEED_OPENCL();
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / ("evoik-c-api-kernels-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const auto& e : fs::directory_iterator(fs::path(EVOIK_SOURCE_DIR) / "kernels"))
+    fs::copy(e.path(), dir / e.path().filename(), fs::copy_options::overwrite_existing);
+  std::string e_acute;
+  for (int i = 0; i < 9000; ++i) e_acute += "\xc3\xa9";
+  test::ScopedEnv env("EVOIK_KERNEL_DIR", dir.string());
+  for (const std::string& pad : {std::string("x"), std::string("xy")}) {  // the cut at either byte of a character
+    std::ofstream(dir / "generation.cl") << "__kernel void evk_generation(__global float* x) { x[0] = " << pad << e_acute << "; }\n";
+    EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"opencl\"}", "build log", EVOIK_NO_DEVICE));
+    std::string cut = evoik_last_error();
+    EXPECT_GE(cut.size(), 16000u);
+    EXPECT_LE(cut.size(), 16383u);
+    ASSERT_EQ(cut.substr(cut.size() - 4), " ...");
+    EXPECT_EQ(cut.substr(cut.size() - 6, 2), "\xc3\xa9") << "the cut falls within the identifier";
+    std::replace(cut.begin(), cut.end(), '\n', ' ');  // (the build log's lines: the one exception to one line)
+    EXPECT_TRUE(utf8_without_controls(cut)) << cut.substr(cut.size() - 12);
+  }
+  fs::remove_all(dir);
 }
 
 // One solver per thread, as the header says: two threads building the same

@@ -240,7 +240,7 @@ TEST(CliRobots, MessagesAreOneLineWhateverTheyQuote) {
   const CliRun flag = run_cli({"solve", "--robot", "puma560", "--target", "1,2,3,4,5,6", "--method", "evoik\nsecond"});
   EXPECT_EQ(flag.code, 2) << flag;
   EXPECT_TRUE(one_line(flag.err)) << flag;
-  EXPECT_NE(flag.err.find("--method: evoik\\x0asecond not in {evoik,paper}"), std::string::npos) << flag;
+  EXPECT_NE(flag.err.find("--method: expected evoik or paper, found 'evoik\\x0asecond'"), std::string::npos) << flag;
 }
 
 // Text output gives a quantity the decimals its unit needs: 4 in mm and deg,
@@ -840,7 +840,7 @@ TEST(CliSolve, QuaternionTargets) {
       {{"--target", "100,200,300,0,0,0", "--rotation", "quat-wxyz"},
        "--target: expected 7 values (x,y,z (mm),qw,qx,qy,qz (unit quaternion)), found 6"},
       {{"--target", "100,200,300,0,0,0,1"}, "--target: expected 6 values (x,y,z (mm),a,b,c (deg, ZYX)), found 7"},
-      {{"--target", "100,200,300,0,0,0,1", "--rotation", "xyzw"}, "--rotation: xyzw not in {zyx,quat-xyzw,quat-wxyz}"},
+      {{"--target", "100,200,300,0,0,0,1", "--rotation", "xyzw"}, "--rotation: expected zyx, quat-xyzw or quat-wxyz, found 'xyzw'"},
   };
   for (const auto& [flags, says] : bad) {
     std::vector<std::string> args{"solve", "--robot", "puma560"};
@@ -889,7 +889,7 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--device", "0"}, "--device: applies to the OpenCL backend, and the threads backend was chosen (add --backend opencl)"},
       {{"--device", "", "--backend", "opencl"}, "--device: expected a device index or a name substring (evoik devices lists them), found ''"},
       {{"--device", " ", "--backend", "auto"}, "--device: expected a device index or a name substring (evoik devices lists them), found ' '"},
-      {{"--orientation", "y-axis"}, "--orientation: y-axis not in {full,z-axis,none}"},
+      {{"--orientation", "y-axis"}, "--orientation: expected full, z-axis or none, found 'y-axis'"},
       {{"--orientation", "none", "--tol-ori", "1"}, "--tol-ori: does not apply with --orientation none (position only)"},
       {{"--orientation", "none", "--weight-ori", "1"}, "--weight-ori: does not apply with --orientation none (position only)"},
       {{"--orientation", "none", "--weight-pos", "0"}, "--weight-pos: expected a value > 0 with orientation none (position only), found 0"},
@@ -924,6 +924,13 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--time-limit-ms", "inf"}, "--time-limit-ms: expected a decimal number, found 'inf'"},
       {{"--time-limit-ms", "1e309"}, "--time-limit-ms: expected a decimal number within the range of a double (below 1.8e308), found '1e309'"},
       {{"--tol-pos", "-1e400"}, "--tol-pos: expected a decimal number within the range of a double (below 1.8e308), found '-1e400'"},
+      // CLI11's own count messages in evoik's words ("At Most 1 required but received 2", "1 required FLOAT missing")
+      {{"--seed", "1", "--seed", "2"}, "--seed: expected once, found 2 times"},
+      {{"--backend", "gpu"}, "--backend: expected threads, opencl or auto, found 'gpu'"},
+      {{"--tol-pos"}, "--tol-pos: expected a number after it, found none"},
+      {{"--threads"}, "--threads: expected an integer after it, found none"},
+      {{"--device"}, "--device: expected a value after it, found none"},
+      {{"--orientation"}, "--orientation: expected full, z-axis or none after it, found none"},
       // the several-solutions flags without --solutions (taken and ignored before)
       {{"--solution-generations", "5"}, "--solution-generations: applies to --solutions 2 or more"},
       {{"--solution-separation", "5"}, "--solution-separation: applies to --solutions 2 or more"},
@@ -1057,7 +1064,7 @@ TEST(CliSolve, SeveralSolutionsAreListed) {
   for (const auto& [flags, says] : std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"--order", "isotropy"}, "--order: applies to --solutions 2 or more"},
            {{"--solutions", "3", "--nearest", "--order", "isotropy"}, "--nearest: is --order nearest, and --order isotropy was given"},
-           {{"--solutions", "3", "--order", "best"}, "--order: best not in {found,nearest,manipulability,isotropy}"}}) {
+           {{"--solutions", "3", "--order", "best"}, "--order: expected found, nearest, manipulability or isotropy, found 'best'"}}) {
     std::vector<std::string> args{"solve", "--robot", "puma560", "--target", "-280,360,700,30,15,-60"};
     args.insert(args.end(), flags.begin(), flags.end());
     const CliRun r = run_cli(args);

@@ -376,7 +376,7 @@ TEST(PathCli, BadInputIsExitTwoWithNoFileLeft) {
       {{"--targets", good, "--max-step-length", "-1"}, "--max-step-length: expected a finite length above 0 (mm), found -1"},
       {{"--targets", write("nanhead.csv", "0,0,0,0,0,nan\n500,0,500,0,180,0\n")}, "nanhead.csv:1: expected a header line of 6 columns (x,y,z,a,b,c), found a row of numbers"},
       {{"--targets", good, "--search-solutions", "1"}, "--search-solutions: expected an integer from 2 to 64, found '1'"},
-      {{"--targets", good, "--redundancy", "sideways"}, "--redundancy: sideways not in {mid-range,none}"},
+      {{"--targets", good, "--redundancy", "sideways"}, "--redundancy: expected mid-range or none, found 'sideways'"},
       {{"--targets", good, "--redundancy-gain", "0"}, "--redundancy-gain: expected a fraction above 0 and at most 1, found 0"},
       {{"--targets", good, "--redundancy-gain", "1.5"}, "--redundancy-gain: expected a fraction above 0 and at most 1, found 1.5"},
       {{"--targets", good, "--redundancy-gain", "0x1"}, "--redundancy-gain: expected a decimal number"},

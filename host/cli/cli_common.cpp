@@ -137,7 +137,7 @@ void add_rotation_option(CLI::App* sub, std::string& value) {
   sub->add_option("--rotation", value,
                   "how targets give their rotation: zyx (default: a,b,c, ZYX angles in the robot's angle unit), quat-xyzw "
                   "(qx,qy,qz,qw, a unit quaternion vector part first, as ROS and tf2) or quat-wxyz (qw,qx,qy,qz, scalar first)")
-      ->check(CLI::IsMember({"zyx", "quat-xyzw", "quat-wxyz"}));
+      ->check(one_of({"zyx", "quat-xyzw", "quat-wxyz"}));
 }
 
 std::string json_text(const json& j) { return j.dump(2, ' ', false, json::error_handler_t::replace); }

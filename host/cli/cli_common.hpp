@@ -126,6 +126,9 @@ std::string duration_text(double seconds);
 CLI::Validator decimal_integer(long long lo = std::numeric_limits<int>::min(), long long hi = std::numeric_limits<int>::max(),
                                const std::string& range = "");
 CLI::Validator decimal_number();
+/// A flag's value from a fixed list: "--flag: expected a, b or c, found 'd'"
+/// (CLI::IsMember said "d not in {a,b,c}"); the help shows TEXT:{a,b,c}.
+CLI::Validator one_of(const std::vector<std::string>& names);
 /// Whether `path` (as --out takes it) writes to this process's standard output:
 /// "-", or a path to the file or pipe standard output is (/dev/stdout).
 bool writes_to_stdout(const std::string& path);

@@ -173,7 +173,7 @@ class FkCommand : public Command {
     sub_->add_option("--rotation", rotation_,
                      "with --joints-file: the rotation columns written: zyx (default: a,b,c, ZYX angles in the robot's angle unit), "
                      "quat-xyzw (qx,qy,qz,qw, w >= 0) or quat-wxyz (qw,qx,qy,qz)")
-        ->check(CLI::IsMember({"zyx", "quat-xyzw", "quat-wxyz"}))
+        ->check(one_of({"zyx", "quat-xyzw", "quat-wxyz"}))
         ->needs(file_);
     sub_->add_flag("--ignore-limits", ignore_limits_, "accept revolute joints outside their limits (default: an error, exit 2)");
     sub_->add_flag("--progress", progress_asked_, "with --joints-file: progress on stderr (default: only when it is a terminal)")->needs(file_);
@@ -334,7 +334,7 @@ class SolveCommand : public Command {
 }  // namespace
 
 void SolverFlags::add_to(CLI::App* sub) {
-  sub->add_option("--method", method, "evoik (default) or paper")->check(CLI::IsMember({"evoik", "paper"}));
+  sub->add_option("--method", method, "evoik (default) or paper")->check(one_of({"evoik", "paper"}));
   constexpr long long most = std::numeric_limits<int>::max();
   sub->add_option("--population", population, "m: children per generation, 1 to " + std::to_string(kMaxPopulation) + " (default " +
                                                    std::to_string(kEvoikPopulation) + " with --method evoik, " +
@@ -350,7 +350,7 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--orientation", orientation,
                   "what of the target's orientation to reach: full (default), z-axis (the tool's z axis along the target's, "
                   "the rotation about it free; the orientation error is the angle between the axes) or none (position only)")
-      ->check(CLI::IsMember({"full", "z-axis", "none"}));
+      ->check(one_of({"full", "z-axis", "none"}));
   sub->add_option("--max-generations", max_generations, "generation cap (default " + std::to_string(max_generations) + ")")
       ->transform(decimal_integer(1, most));
   sub->add_option("--stall", stall,
@@ -375,10 +375,10 @@ void SolverFlags::add_to(CLI::App* sub) {
                                "with --solutions: how the solutions are listed, the first being the answer: found (default: in the "
                                "order found), nearest (the start), manipulability (largest Yoshikawa measure first), isotropy "
                                "(best conditioned Jacobian first)")
-                   ->check(CLI::IsMember({"found", "nearest", "manipulability", "isotropy"}));
+                   ->check(one_of({"found", "nearest", "manipulability", "isotropy"}));
   sub->add_flag("--nearest", nearest, "with --solutions: the same as --order nearest");
   sub->add_flag("--ignore-limits", ignore_limits, "ignore revolute joint limits (in the solve and in --start; prismatic limits hold), as the paper's experiments did");
-  sub->add_option("--backend", backend, "threads (default), opencl, or auto: OpenCL where a GPU is found (or --device is given), else threads")->check(CLI::IsMember({"threads", "opencl", "auto"}));
+  sub->add_option("--backend", backend, "threads (default), opencl, or auto: OpenCL where a GPU is found (or --device is given), else threads")->check(one_of({"threads", "opencl", "auto"}));
   threads_opt_ = sub->add_option("--threads", threads, "worker threads for the threads backend, 0 (all cores, the default) to " +
                                                            std::to_string(ThreadsBackend::kMaxThreads))
                      ->transform(decimal_integer(0, ThreadsBackend::kMaxThreads,
@@ -393,7 +393,7 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--precision", precision,
                   "kernel precision: float (OpenCL's default; on threads, packs of 8 floats: 1.3-1.5 times the solves per "
                   "second of double in batches) or double (the threads backend's default, its reference arithmetic)")
-      ->check(CLI::IsMember({"float", "double"}));
+      ->check(one_of({"float", "double"}));
 }
 
 SolverOptions SolverFlags::options() const {
@@ -471,7 +471,7 @@ void PathFlags::add_to(CLI::App* sub) {
                   "z-axis, 4 with none): mid-range (default) moves each answer along the self-motion toward the middle of the "
                   "joints' limits, so that cyclic paths repeat and joints keep off their limits; none keeps the solver's nearest "
                   "answer (the least motion)")
-      ->check(CLI::IsMember({"mid-range", "none"}));
+      ->check(one_of({"mid-range", "none"}));
   gain_opt_ = sub->add_option("--redundancy-gain", redundancy_gain,
                               "the fraction of the way to the middle of the limits taken per waypoint with --redundancy mid-range, "
                               "in (0, 1] (default 0.1)")
@@ -561,6 +561,20 @@ CLI::Validator decimal_number() {
         return {};
       },
       "");
+}
+
+CLI::Validator one_of(const std::vector<std::string>& names) {
+  std::string listed, braces;
+  for (size_t i = 0; i < names.size(); ++i) {
+    listed += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+    braces += (i == 0 ? "" : ",") + names[i];
+  }
+  return CLI::Validator(
+      [names, listed](const std::string& s) -> std::string {
+        if (std::find(names.begin(), names.end(), s) != names.end()) return {};
+        return "expected " + listed + ", found " + quote_value(s);
+      },
+      "{" + braces + "}");  // (the help's TEXT:{a,b,c}, as CLI::IsMember shows it)
 }
 
 bool writes_to_stdout(const std::string& path) {

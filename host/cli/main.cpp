@@ -12,6 +12,7 @@
 #include <cstring>
 #include <iomanip>
 #include <iostream>
+#include <regex>
 #include <sstream>
 
 #include "evoik/errors.hpp"
@@ -25,6 +26,29 @@
 
 using evoik::InputError;
 using json = nlohmann::json;
+
+/// CLI11's count messages in evoik's words ("--flag: expected ..., found
+/// ..."); its others as they are (the validators' are evoik's already).
+static std::string mismatch_text(const CLI::ParseError& e) {
+  const std::string what = e.what();
+  if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) == nullptr) return what;
+  static const std::regex at_most(R"(^(.+): At Most 1 required but received ([0-9]+)$)");
+  static const std::regex missing(R"(^(.+): 1 required ([A-Z]+)(:\{([^}]*)\})? missing$)");
+  std::smatch m;
+  if (std::regex_match(what, m, at_most)) return m[1].str() + ": expected once, found " + m[2].str() + " times";
+  if (std::regex_match(what, m, missing)) {
+    const std::string type = m[2].str();
+    std::string a = type == "FLOAT" ? "a number" : type == "INT" || type == "UINT" ? "an integer" : "a value";
+    if (m[4].matched) {  // one_of's {a,b,c}: "a, b or c"
+      a = m[4].str();
+      const auto last = a.rfind(',');
+      if (last != std::string::npos) a.replace(last, 1, " or ");
+      a = std::regex_replace(a, std::regex(","), ", ");
+    }
+    return m[1].str() + ": expected " + a + " after it, found none";
+  }
+  return what;
+}
 
 int main(int argc, char** argv) {
   using namespace evoik;
@@ -79,7 +103,7 @@ int main(int argc, char** argv) {
                   << " --help lists what it takes)\n";
         return 2;
       }
-      std::cerr << "evoik: " << one_line(e.what()) << "\n";
+      std::cerr << "evoik: " << one_line(mismatch_text(e)) << "\n";
       return 2;
     }
     // no subcommand parsed ("A subcommand is required"): what was there instead

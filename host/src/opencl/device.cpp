@@ -107,7 +107,7 @@ DeviceRef select_device(const std::string& requested) {
   if (all_digits(want)) {
     const long index = std::strtol(want.c_str(), nullptr, 10);
     if (want.size() > 6 || index >= static_cast<long>(all.size()))
-      throw DeviceError(source + " " + want + ": expected a device index 0 to " + std::to_string(all.size() - 1) +
+      throw DeviceError(source + " " + printable(want, 40) + ": expected a device index 0 to " + std::to_string(all.size() - 1) +
                         " or a name substring, found " + std::to_string(all.size()) + " device" +
                         (all.size() == 1 ? "" : "s") + ": " + device_list(all));
     return all[static_cast<size_t>(index)];
