@@ -341,6 +341,17 @@ TEST(RobotFile, Utf16WithItsByteOrderMarkIsRead) {
   EXPECT_EQ(parse_robot_yaml(be, "utf16be").name(), "wide");
 }
 
+// Lists or mappings nested past yaml-cpp's depth guard: it said "bad file"
+TEST(RobotFile, NestingTooDeepIsNamed) {
+  for (const auto& [open, close] : {std::pair<std::string, std::string>{"[", "]"}, {"{a: ", "}"}}) {
+    std::string deep = "name: x\njoints: ";
+    for (int i = 0; i < 5000; ++i) deep += open;
+    for (int i = 0; i < 5000; ++i) deep += close;
+    EXPECT_TRUE(input_error([&] { parse_robot_yaml(deep + "\n", "deep"); }, "deep:2: ",
+                            {"expected valid YAML, found lists or mappings nested deeper than the YAML parser takes"}));
+  }
+}
+
 TEST(RobotFile, OneDocumentMayHaveItsMarkers) {
   EXPECT_EQ(parse_robot_yaml("---\n" + std::string(kBase) + "...\n", "markers").name(), "test");
 }

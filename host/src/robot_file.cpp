@@ -1,6 +1,7 @@
 // Robot description files: YAML -> RobotModel, strictly validated.
 #include "evoik/robot_file.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
@@ -268,6 +269,9 @@ class Parser {
     try {
       check_progress(content);  // (before LoadAll, which would not end)
       documents = YAML::LoadAll(content);
+    } catch (const YAML::DeepRecursion& e) {  // (its message is "bad file")
+      fail_line(e.mark.line >= 0 ? e.mark.line + 1 : 1,
+                "expected valid YAML, found lists or mappings nested deeper than the YAML parser takes (about 500 levels)");
     } catch (const YAML::Exception& e) {
       // (the parser's message may quote the text: "unknown escape character: " and the byte after the backslash)
       const int line = e.mark.line >= 0 ? e.mark.line + 1 : 1;
