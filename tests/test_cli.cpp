@@ -909,6 +909,7 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--parents", "30"}, "--parents: expected 1 to population (16, the method's default), found 30"},
       {{"--parents", "30", "--method", "paper"}, "--parents: expected 1 to population (24, the method's default), found 30"},
       {{"--parents", "20", "--population", "12"}, "--parents: expected 1 to population (12), found 20"},
+      {{"--population", "3"}, "--parents: expected 1 to population (3), found 4 (the default)"},
       {{"--max-generations", "0"}, "--max-generations: expected an integer from 1 to 2147483647, found '0'"},
       {{"--max-generations", "-99999999999"}, "--max-generations: expected an integer from 1 to 2147483647, found '-99999999999'"},
       {{"--tol-pos", "0"}, "--tol-pos: expected a finite value > 0 (mm), found 0"},

@@ -529,6 +529,25 @@ TEST(OpenClSolver, RobotsOfKilometresSolveAsArmsDo) {
   }
 }
 
+// And one of micrometres (1 um of reach, at 1 % of it): a length unit of a
+// tenth of a 10 mm reach, as on threads.
+TEST(OpenClSolver, RobotsOfMicrometresSolveAsArmsDo) {
+  EVOIK_NEED_OPENCL();
+  const RobotModel tiny = test::scaled(load_catalog_robot("puma560"), 1e-6);
+  std::vector<Precision> precisions = {Precision::Float};
+  if (test::opencl_device()->fp64) precisions.push_back(Precision::Double);
+  for (Precision precision : precisions) {
+    SolverOptions o;
+    o.precision = precision;
+    o.max_generations = 300;
+    o.tolerance_position_mm = 1e-5;
+    const std::vector<ProblemSetup> batch = random_problems(tiny, 30, 19);
+    const std::vector<Result> res = Solver(tiny, o, make_opencl_backend()).solve_batch(batch);
+    for (size_t i = 0; i < res.size(); ++i)
+      EXPECT_TRUE(reaches(tiny, res[i], batch[i].target, o)) << (precision == Precision::Float ? "float" : "double") << " target " << i;
+  }
+}
+
 TEST(OpenClLanes, VectorKernelGivesTheScalarKernelsBits) {
   EVOIK_NEED_OPENCL();
   struct Case {

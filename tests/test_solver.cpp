@@ -867,6 +867,91 @@ TEST(Solver, AFloatBackendConvergesWithinTheTolerancesLessItsMargins) {
   EXPECT_NO_THROW(Solver(r, o, std::make_unique<FloatErrorsBackend>(ChildError{0, 0})));
 }
 
+// What a float kernel holds beyond the chain's scale rounds as coarsely, and
+// the margins say so: revolute limits past a turn (+-1e7 deg: a UR5 solved in
+// float came back "converged" 1.5 mm off at 1 mm), and lengths past the reach
+// (a prismatic joint at 1e4 m against an offset of -1e4 m: a 0.01 mm
+// tolerance was taken and 3 of 100 converged). Limits within a turn, as the
+// catalog's, keep the margins of the reach.
+TEST(Solver, FloatMarginsAllowForLimitsPastATurnAndLengthsPastTheReach) {
+  const auto arm = [](double limit_rad, double offset_m, double prismatic_at_m) {
+    std::vector<Joint> joints(3);
+    for (Joint& J : joints) {
+      J.a = 0.3;
+      J.limited = true;
+      J.min = -limit_rad;
+      J.max = limit_rad;
+    }
+    joints[1].type = JointType::Prismatic;
+    joints[1].a = 0;
+    joints[1].d = offset_m;
+    joints[1].min = prismatic_at_m;
+    joints[1].max = prismatic_at_m + 0.5;
+    Eigen::VectorXd home = Eigen::VectorXd::Zero(3);
+    home[1] = prismatic_at_m;
+    return RobotModel("far", DhConvention::Standard, Units{}, joints, home);
+  };
+  const Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  const RobotModel plain = arm(2 * M_PI, 0, 0), turns = arm(1e7 * M_PI / 180, 0, 0), far = arm(M_PI, -1e4, 1e4);
+  const FloatMargins p = float_margins(plain, target), t = float_margins(turns, target), f = float_margins(far, target);
+  EXPECT_NEAR(p.position_mm, 4 * FLT_EPSILON * plain.reach_bound() * 1000, 1e-15);
+  EXPECT_NEAR(p.orientation_deg, 4 * FLT_EPSILON * 180 / M_PI, 1e-15);
+  EXPECT_NEAR(t.orientation_deg, p.orientation_deg * 1e7 / 360, 1e-9);
+  EXPECT_NEAR(t.position_mm, 4 * FLT_EPSILON * turns.reach_bound() * 1000 * 1e7 / 360, 1e-9);
+  EXPECT_NEAR(f.position_mm, 4 * FLT_EPSILON * (1e4 + 1e4 + 0.5) * 1000, 1e-9);
+  EXPECT_NEAR(f.orientation_deg, p.orientation_deg, 1e-15);
+  SolverOptions o;  // 1 mm, 0.5 deg
+  EXPECT_EQ(float_tolerance_problem(plain, o, target), "");
+  const std::string why = float_tolerance_problem(turns, o, target);
+  EXPECT_NE(why.find("tol-pos: 1 mm is finer than a float backend resolves on far"), std::string::npos) << why;
+  EXPECT_NE(why.find("run to 2.78e+04 turns"), std::string::npos) << why;
+  o.tolerance_position_mm = 0.01;
+  EXPECT_NE(float_tolerance_problem(far, o, target).find("tol-pos: 0.01 mm is finer"), std::string::npos);
+  EXPECT_THROW(Solver(far, o, std::make_unique<FloatErrorsBackend>(ChildError{0, 0})), InputError);
+  EXPECT_NO_THROW(Solver(far, o, make_threads_backend(1)));
+}
+
+// Theta offsets far past a turn (a file's -1e5 rad, the same frame as its
+// remainder) are taken within half a turn in the kernels: theta + q in float
+// lost the joint's value, and 21 of 100 answers came back converged up to
+// 2.2 mm off at 1 mm. Each converged float answer now meets the tolerances by
+// the reference FK, as double's do.
+TEST(Solver, ThetaOffsetsPastATurnKeepFloatAnswersWithinTheTolerances) {
+  std::vector<Joint> joints(3);
+  const double theta[3] = {-1e5, 3e4, 0}, a[3] = {0.3, 0.2, 0.1}, alpha[3] = {0, M_PI / 2, 0};
+  for (int j = 0; j < 3; ++j) {
+    joints[static_cast<size_t>(j)].a = a[j];
+    joints[static_cast<size_t>(j)].alpha = alpha[j];
+    joints[static_cast<size_t>(j)].theta = theta[j];
+    joints[static_cast<size_t>(j)].limited = true;
+    joints[static_cast<size_t>(j)].min = -3;
+    joints[static_cast<size_t>(j)].max = 3;
+  }
+  const RobotModel r("offsets", DhConvention::Standard, Units{}, joints, Eigen::VectorXd::Zero(3));
+  std::mt19937_64 rng(5);
+  std::vector<ProblemSetup> batch;
+  for (int i = 0; i < 60; ++i) {
+    ProblemSetup s;
+    s.id = static_cast<std::uint32_t>(i);
+    s.target = tool_pose(r, random_joints(r, rng));
+    s.start = r.home();
+    batch.push_back(s);
+  }
+  for (Precision precision : {Precision::Float, Precision::Double}) {
+    SolverOptions o;
+    o.precision = precision;
+    Solver solver(r, o, make_threads_backend(1));
+    const std::vector<Result> results = solver.solve_batch(batch);
+    int converged = 0;
+    for (size_t i = 0; i < batch.size(); ++i) {
+      if (!results[i].converged()) continue;
+      ++converged;
+      EXPECT_TRUE(solved(r, results[i], batch[i].target, o)) << (precision == Precision::Float ? "float" : "double") << " target " << i;
+    }
+    EXPECT_GE(converged, 57) << (precision == Precision::Float ? "float" : "double");
+  }
+}
+
 // Without a reach bound (an unlimited prismatic joint) the margin grows with
 // the target's distance, and a target too far for the tolerance is refused.
 TEST(Solver, AFloatBackendsMarginWithoutAReachBoundIsTheTargets) {
@@ -1630,6 +1715,27 @@ TEST(Solver, RobotsOfKilometresSolveAsArmsDo) {
   for (int i = 0; i < 30; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(huge, 4000 + i), huge.home()});
   const std::vector<Result> res = solver.solve_batch(batch);
   for (size_t i = 0; i < res.size(); ++i) EXPECT_TRUE(solved(huge, res[i], batch[i].target, o)) << "target " << i;
+}
+
+// Robots far smaller than an arm (the Puma's lengths times 10^-6: 1 um of
+// reach) solve as the arm does too, at 1 % of their reach: the kernels work in
+// a length unit of a tenth of a 10 mm reach there. In millimetres the
+// orientation rows outweighed the position rows in the damping floor, and 0 of
+// 30 targets converged (7 of 100 on three links of 3 um). Double and float.
+TEST(Solver, RobotsOfMicrometresSolveAsArmsDo) {
+  const RobotModel tiny = test::scaled(load_catalog_robot("puma560"), 1e-6);
+  std::vector<ProblemSetup> batch;
+  for (int i = 0; i < 30; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(tiny, 5000 + i), tiny.home()});
+  for (Precision precision : {Precision::Double, Precision::Float}) {
+    SolverOptions o;
+    o.precision = precision;
+    o.max_generations = 300;
+    o.tolerance_position_mm = 1e-5;
+    Solver solver(tiny, o, make_threads_backend(2));
+    const std::vector<Result> res = solver.solve_batch(batch);
+    for (size_t i = 0; i < res.size(); ++i)
+      EXPECT_TRUE(solved(tiny, res[i], batch[i].target, o)) << (precision == Precision::Float ? "float" : "double") << " target " << i;
+  }
 }
 
 // A boom: a prismatic joint without limits between revolute joints, its

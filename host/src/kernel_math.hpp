@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "evoik/backend.hpp"
+#include "evoik/kinematics.hpp"
 #include "evoik/robot_model.hpp"
 
 namespace evoik::kern {
@@ -121,14 +122,18 @@ inline evk_real fmin(evk_real a, evk_real b) { return a < b ? a : b; }
 
 /// Millimetres per kernel length unit: 1 (the kernels work in mm), or for a
 /// robot whose reach bound passes 10 m, its reach over 10 m, so that its
-/// lengths in kernel units stay those of a 10 m arm. The damped systems'
-/// floor of 1e-9 trace(A) grows with the square of the lengths: on an arm of
-/// 10 km the position rows outweighed the orientation rows so far that the
-/// orientation never converged (3 of 20 targets at 1 mm / 0.5 deg).
+/// lengths in kernel units stay those of a 10 m arm; for one within 10 mm,
+/// its reach over 10 mm, those of a 10 mm arm. The damped systems' floor of
+/// 1e-9 trace(A) grows with the square of the lengths: on an arm of 10 km the
+/// position rows outweighed the orientation rows so far that the orientation
+/// never converged (3 of 20 targets at 1 mm / 0.5 deg), and on one of 3 um
+/// links the orientation rows damped the position away (7 of 100 targets
+/// converged at 1 % of a link).
 inline double kernel_length_mm(const RobotModel& robot) {
   const double reach_mm = robot.reach_bound() * 1000.0;
-  constexpr double kLargest = 1e4;  // mm: robots up to 10 m keep the kernels' bits as they were
-  return std::isfinite(reach_mm) && reach_mm > kLargest ? reach_mm / kLargest : 1.0;
+  constexpr double kLargest = 1e4, kSmallest = 10;  // mm: robots within keep the kernels' bits as they were
+  if (!std::isfinite(reach_mm) || !(reach_mm > 0)) return 1.0;
+  return reach_mm > kLargest ? reach_mm / kLargest : reach_mm < kSmallest ? reach_mm / kSmallest : 1.0;
 }
 
 /// The robot blob of evk_common.h (kernel length units, rad) for a model, with the orientation target of its solves.
@@ -157,7 +162,7 @@ std::vector<Real> robot_blob(const RobotModel& robot, Orientation orientation = 
     p[EVK_J_COS_ALPHA] = static_cast<Real>(std::cos(J.alpha));
     p[EVK_J_SIN_ALPHA] = static_cast<Real>(std::sin(J.alpha));
     p[EVK_J_D] = static_cast<Real>(J.d * per_m);
-    p[EVK_J_THETA] = static_cast<Real>(J.theta);
+    p[EVK_J_THETA] = static_cast<Real>(theta_offset(J));  // (within half a turn, as the reference FK takes it)
     p[EVK_J_LIMITED] = J.limited ? Real(1) : Real(0);
     p[EVK_J_MIN] = static_cast<Real>(J.min * unit);
     p[EVK_J_MAX] = static_cast<Real>(J.max * unit);

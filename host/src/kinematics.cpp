@@ -20,7 +20,7 @@ namespace {
 /// checks it against the 4x4 matrices multiplied out).
 void apply_joint(Eigen::Isometry3d& T, DhConvention convention, const Joint& j, double q) {
   const bool prismatic = j.type == JointType::Prismatic;
-  const double theta = j.theta + (prismatic ? 0.0 : q);
+  const double theta = theta_offset(j) + (prismatic ? 0.0 : q);
   const double d = j.d + (prismatic ? q : 0.0);
   const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(j.alpha), sa = std::sin(j.alpha);
   auto R = T.linear();

@@ -4,6 +4,7 @@
 #include <cfloat>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <locale>
 #include <numeric>
@@ -57,7 +58,7 @@ void SolverOptions::validate() const {
   const int m = resolved_population();
   if (parents < 1 || parents > m)
     fail("parents: expected 1 to population (" + std::to_string(m) + (population == 0 ? ", the method's default" : "") + "), found " +
-         std::to_string(parents));
+         std::to_string(parents) + (parents == SolverOptions{}.parents ? " (the default)" : ""));
   if (!(noise >= 0) || !std::isfinite(noise)) fail("noise: expected a finite value >= 0, found " + text(noise));
   if (!(tolerance_position_mm > 0) || !std::isfinite(tolerance_position_mm))
     fail("tol-pos: expected a finite value > 0 (mm), found " + text(tolerance_position_mm));
@@ -224,8 +225,20 @@ FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& tar
     for (int j = 0; j < robot.dof(); ++j) fixed += std::hypot(robot.joint(j).a, robot.joint(j).d);
     scale_m = 2 * (robot.in_frame0(target).translation().norm() + fixed);
   }
+  // What the kernel holds beyond the chain's scale rounds as coarsely: a
+  // length larger than the reach (a prismatic joint's offset and value,
+  // 1e7 mm each against a reach of 1 m), and revolute values the limits let
+  // run past a turn (+-1e7 deg: 1.7e5 rad resolve to 0.016 rad in float).
+  // Catalog robots hold neither (their limits are within +-360 deg).
+  double largest_m = 0, turns = 1;
+  for (int j = 0; j < robot.dof(); ++j) {
+    const Joint& J = robot.joint(j);
+    const double range = J.limited ? std::max(std::abs(J.min), std::abs(J.max)) : 0.0;
+    largest_m = std::max({largest_m, std::abs(J.a), std::abs(J.d) + (J.type == JointType::Prismatic ? range : 0.0)});
+    if (J.type == JointType::Revolute) turns = std::max(turns, range / (2 * M_PI));
+  }
   constexpr double kRoundings = 4;
-  return {kRoundings * FLT_EPSILON * scale_m * 1000.0, kRoundings * FLT_EPSILON * 180.0 / M_PI};
+  return {kRoundings * FLT_EPSILON * std::max(scale_m, largest_m) * turns * 1000.0, kRoundings * FLT_EPSILON * turns * 180.0 / M_PI};
 }
 
 std::string float_tolerance_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target) {
@@ -236,11 +249,14 @@ std::string float_tolerance_problem(const RobotModel& robot, const SolverOptions
   s.imbue(std::locale::classic());
   if (position)
     s << "tol-pos: " << o.tolerance_position_mm << " mm is finer than a float backend resolves on " << robot.name()
-      << " (its errors may be " << f.position_mm << " mm off; at least " << 2 * f.position_mm << " mm)";
+      << " (its errors may be " << f.position_mm << " mm off; at least " << 2 * f.position_mm << " mm";
   else
     s << "tol-ori: " << o.tolerance_orientation_deg << " deg is finer than a float backend resolves"
-      << " (its errors may be " << f.orientation_deg << " deg off; at least " << 2 * f.orientation_deg << " deg)";
-  s << ": use double precision (--precision double: the threads backend's default, or an OpenCL device with fp64)";
+      << " (its errors may be " << f.orientation_deg << " deg off; at least " << 2 * f.orientation_deg << " deg";
+  if (const double turns = f.orientation_deg / (4 * FLT_EPSILON * 180.0 / M_PI); turns > 1.0001)
+    s << "; its joint limits let values run to " << std::setprecision(3) << turns
+      << " turns, which float resolves as many times more coarsely, where a joint without limits stays within a turn";
+  s << "): use double precision (--precision double: the threads backend's default, or an OpenCL device with fp64)";
   return s.str();
 }
 

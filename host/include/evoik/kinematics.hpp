@@ -7,6 +7,7 @@
 // matrices multiplied element by element.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -14,6 +15,16 @@
 #include "evoik/robot_model.hpp"
 
 namespace evoik {
+
+/// A joint's theta offset (rad) as the kinematics take it: within half a turn,
+/// the same angle (the remainder by 2 pi, in long double where |theta| > pi,
+/// so that -1e5 rad keeps its digits in theta + q; a float kernel's sum lost
+/// the joint's value). Offsets within half a turn are themselves.
+inline double theta_offset(const Joint& j) {
+  constexpr long double kPi = 3.14159265358979323846264338327950288L;
+  return std::abs(j.theta) <= static_cast<double>(kPi) ? j.theta
+                                                       : static_cast<double>(std::remainder(static_cast<long double>(j.theta), 2 * kPi));
+}
 
 /// T_base_i for i = 0..n: element 0 is the D-H table's frame 0 (robot.T_base_0(),
 /// the identity unless the robot has a base), element i the frame after joint
