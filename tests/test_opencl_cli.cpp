@@ -87,6 +87,11 @@ TEST(OpenClCli, SolveWithTheOpenClBackend) {
   EXPECT_EQ(zero.code, 0) << "--threads 0 is the default\n" << zero;
   const Process either = run_evoik({"solve", "--robot", "puma560", "--target", "351.4,-55.6,-395.5,-138,64,-116", "--backend", "auto", "--threads", "2", "--precision", "float"});
   EXPECT_EQ(either.code, 0) << either;
+  // but auto with --device takes OpenCL whatever is found: --threads 2 cannot apply (it was ignored)
+  const Process device = run_evoik({"solve", "--robot", "puma560", "--target", "351.4,-55.6,-395.5,-138,64,-116", "--backend", "auto",
+                                    "--device", std::to_string(test::opencl_device()->index), "--threads", "2"});
+  EXPECT_EQ(device.code, 2) << device;
+  EXPECT_NE(device.err.find("--threads: applies to the threads backend, and the OpenCL backend was chosen"), std::string::npos) << device;
 }
 
 TEST(OpenClCli, AutoSaysWhichBackendItPicked) {

@@ -107,6 +107,7 @@ std::unique_ptr<Backend> make_backend_of(const SolverFlags& flags, std::string* 
   }
   if (flags.backend == "auto") {
     // an explicit --device asks for OpenCL on that device; otherwise OpenCL only where a GPU is
+    if (!flags.device.empty()) flags.check_backend_flags("opencl");  // (--threads N cannot apply)
     if (!flags.device.empty() || opencl_gpu_available()) {
       auto backend = make_opencl_backend(o);
       if (note) *note = "evoik: --backend auto picked opencl (" + dynamic_cast<OpenClBackend&>(*backend).device().name + ")";

@@ -827,7 +827,7 @@ def main(argv=None):
     except OSError as e:
         print(printable(f"urdf_to_evoik: {args.out}: expected a writable file, found {(e.strerror or str(e)).lower()}"), file=sys.stderr)
         return 2
-    print(printable(f"urdf_to_evoik: {args.out}: {len(chain.moving)} joints ('{chain.base}' -> '{chain.tip}'), "
+    print(printable(f"urdf_to_evoik: {args.out}: {len(chain.moving)} joint{'' if len(chain.moving) == 1 else 's'} ('{chain.base}' -> '{chain.tip}'), "
                     f"the URDF's FK matched within {dp:.1g} m / {da:.1g} rad"), file=sys.stderr)
     return 0
 
