@@ -374,6 +374,30 @@ TEST_P(BatchCli, ManyChunksKeepTheFilesOrder) {
 // The header is checked (a headerless file would lose its first row), no
 // line can take unbounded memory, messages show at most 40 characters of a
 // value, and a file whose every row is invalid does not exit 0.
+// '-' reads standard input (batch, path and fk --joints-file), as --out -
+// writes standard output; its messages name /dev/stdin. It said "-: cannot be
+// read: No such file or directory".
+TEST(BatchCliInput, ADashReadsStandardInput) {
+  TempDir dir("dash");
+  write_file(dir / "in.csv", "x,y,z,a,b,c", target_rows(4, 3));
+  const Process file = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--out", "-"});
+  ASSERT_EQ(file.code, 0) << file;
+  const Process dash = run_evoik({"batch", "--robot", "puma560", "--targets", "-", "--out", "-"}, {}, "", (dir / "in.csv").string());
+  EXPECT_EQ(dash.code, 0) << dash;
+  EXPECT_EQ(dash.out, file.out);
+  const Process path = run_evoik({"path", "--robot", "puma560", "--targets", "-", "--out", "-"}, {}, "", (dir / "in.csv").string());
+  EXPECT_NE(path.out.find("index,converged,continuous"), std::string::npos) << path;
+  EXPECT_EQ(std::count(path.out.begin(), path.out.end(), '\n'), 5) << path;
+  write_file(dir / "joints.csv", "q1,q2,q3,q4,q5,q6", {"10,20,30,40,50,60"});
+  const Process fk = run_evoik({"fk", "--robot", "puma560", "--joints-file", "-", "--out", "-"}, {}, "", (dir / "joints.csv").string());
+  EXPECT_EQ(fk.code, 0) << fk;
+  EXPECT_EQ(fk.out.rfind("x,y,z,a,b,c\n", 0), 0u) << fk;
+  write_file(dir / "bad.csv", "x,y", {});
+  const Process bad = run_evoik({"batch", "--robot", "puma560", "--targets", "-", "--out", "-"}, {}, "", (dir / "bad.csv").string());
+  EXPECT_EQ(bad.code, 2) << bad;
+  EXPECT_NE(bad.err.find("/dev/stdin:1: expected a header line of 6 columns"), std::string::npos) << bad;
+}
+
 TEST(BatchCliInput, HeaderLongLinesAndNothingValid) {
   TempDir dir("batch");
   const auto run = [&](const std::string& in) {

@@ -73,8 +73,9 @@ class BatchCommand : public Command {
       : Command(app.add_subcommand("batch", "Inverse kinematics of many targets: CSV in, CSV out, streamed in chunks. Exit 0: every valid row "
                                             "converged (a header alone too); 1: some did not, or none of the rows was valid; 2: bad input; 3: no usable OpenCL device")) {
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
-    sub_->add_option("--targets", in_, "Input CSV: a header line of 6 or 6+n columns, then x,y,z,a,b,c[,q1,...,qn] per row (robot units, ZYX; 7 or 7+n columns x,y,z and a quaternion with --rotation); malformed rows are written as 'index,invalid' and reported on stderr")
-        ->required();
+    sub_->add_option("--targets", in_, "Input CSV ('-' for standard input): a header line of 6 or 6+n columns, then x,y,z,a,b,c[,q1,...,qn] per row (robot units, ZYX; 7 or 7+n columns x,y,z and a quaternion with --rotation); malformed rows are written as 'index,invalid' and reported on stderr")
+        ->required()
+        ->transform(stdin_dash);
     add_rotation_option(sub_, rotation_);
     sub_->add_option("--out", out_, "Output CSV (- for standard output): index,converged,generations,q1..qn,position_error_mm,orientation_error_deg (with --solutions K: index,solution,..., a line per solution); written to a temporary file and renamed into place at the end")
         ->required();

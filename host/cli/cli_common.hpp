@@ -126,6 +126,9 @@ std::string duration_text(double seconds);
 CLI::Validator decimal_integer(long long lo = std::numeric_limits<int>::min(), long long hi = std::numeric_limits<int>::max(),
                                const std::string& range = "");
 CLI::Validator decimal_number();
+/// An input file flag's "-": standard input, read as /dev/stdin (which its
+/// messages then name); any other value as it is.
+std::string stdin_dash(std::string path);
 /// A flag's value from a fixed list: "--flag: expected a, b or c, found 'd'"
 /// (CLI::IsMember said "d not in {a,b,c}"); the help shows TEXT:{a,b,c}.
 CLI::Validator one_of(const std::vector<std::string>& names);

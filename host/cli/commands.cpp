@@ -163,7 +163,8 @@ class FkCommand : public Command {
     one_ = sub_->add_option("--joints", joints_, "q1,...,qn in the robot's units (deg or rad; mm or m for prismatic), within the limits")
                ->allow_extra_args(false);
     file_ = sub_->add_option("--joints-file", joints_file_,
-                             "CSV file: a header line of n columns, then q1,...,qn per row (robot units); writes --out");
+                             "CSV file ('-' for standard input): a header line of n columns, then q1,...,qn per row (robot units); writes --out")
+                ->transform(stdin_dash);
     one_->excludes(file_);
     CLI::Option* out = sub_->add_option("--out", out_, "with --joints-file: the poses, a row per input row (x,y,z and the --rotation's "
                                                        "columns, robot units), a file batch and path read as targets; '-' for "
@@ -562,6 +563,8 @@ CLI::Validator decimal_number() {
       },
       "");
 }
+
+std::string stdin_dash(std::string path) { return path == "-" ? std::string("/dev/stdin") : path; }
 
 CLI::Validator one_of(const std::vector<std::string>& names) {
   std::string listed, braces;

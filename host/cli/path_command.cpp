@@ -46,9 +46,10 @@ class PathCommand : public Command {
                                            "joints move continuously. Exit 0: every waypoint converged without a jump; 1: some did "
                                            "not; 2: bad input; 3: no usable OpenCL device")) {
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
-    sub_->add_option("--targets", in_, "Input CSV: a header line of 6 columns, then x,y,z,a,b,c per waypoint (robot units, ZYX; 7 "
-                                       "columns x,y,z and a quaternion with --rotation)")
-        ->required();
+    sub_->add_option("--targets", in_, "Input CSV ('-' for standard input): a header line of 6 columns, then x,y,z,a,b,c per waypoint "
+                                       "(robot units, ZYX; 7 columns x,y,z and a quaternion with --rotation)")
+        ->required()
+        ->transform(stdin_dash);
     add_rotation_option(sub_, rotation_);
     sub_->add_option("--out", out_, "Output CSV (- for standard output): index,converged,continuous,searched,generations,q1..qn,"
                                     "position_error_mm,orientation_error_deg,step_joint,step")

@@ -235,9 +235,12 @@ class Solver {
 /// A float backend's errors lie within these of the double truth (the
 /// reference FK of the joints it returns): 4 float roundings (FLT_EPSILON) of
 /// the chain's scale in mm (its reach bound; without one, twice the target's
-/// distance from frame 0 plus the chain's fixed lengths) and of a radian in
-/// degrees. On the catalog robots the largest differences measured were 1.3
-/// and 1.4 roundings. With such a backend the Solver counts a child as
+/// distance from frame 0 plus the chain's fixed lengths; a length the kernel
+/// holds past it, such as a prismatic joint's offset or limit, where larger)
+/// and of a radian in degrees, both times the turns revolute limits past a
+/// turn let a joint run to. On the catalog robots (limits within +-360 deg,
+/// lengths within the reach) the largest differences measured were 1.3 and
+/// 1.4 roundings. With such a backend the Solver counts a child as
 /// converged only within the tolerances less these margins, so that every
 /// converged answer is within the tolerances by the reference FK, and refuses
 /// (InputError) a tolerance below twice its margin as finer than float
