@@ -9,6 +9,7 @@
 #include <optional>
 #include <iostream>
 #include <random>
+#include <tuple>
 
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
@@ -625,7 +626,7 @@ TEST(Solver, AStallGivesUpOnTargetsThatMakeNoProgressAndChangesNoOtherAnswer) {
     EXPECT_EQ(met.joints, q);
   }
   // beyond the reach bound a target still ends as out-of-reach: after 20 generations without progress, or the
-  // stall's where fewer
+  // stall's where given
   SolverOptions o;
   Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
   far.translation() = Eigen::Vector3d(3.0, 0, 0);
@@ -644,6 +645,51 @@ TEST(Solver, AStallGivesUpOnTargetsThatMakeNoProgressAndChangesNoOtherAnswer) {
     ADD_FAILURE() << "stall -1: no error";
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "stall: expected >= 0 generations (0: never), found -1");
+  }
+}
+
+// The best pose of a target out of reach is as near as the arm gets, against
+// the nearest of 200,000 random configurations (an independent upper bound of
+// the closest approach), on 40 targets 1.3 to 3 times the reach away, position
+// only: 6 in 10 within 5 % of it and none 15 % off by default (a median
+// 2.3 %), 34 in 40 within 3 % with --stall 200 (a median 1.1 %). Islands out of
+// reach once never restarted and sat in the local minima of the distance: a
+// median 10.9 %, up to 37.5 %.
+TEST(Solver, ATargetOutOfReachGetsTheClosestApproach) {
+  const RobotModel r = load_catalog_robot("puma560");
+  std::mt19937_64 rng(11);
+  std::vector<Eigen::Vector3d> reached;
+  for (int k = 0; k < 200000; ++k) reached.push_back(tool_pose(r, random_joints(r, rng)).translation());
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> scale(1.3, 3.0);
+  std::vector<ProblemSetup> batch;
+  std::vector<double> sampled;
+  for (int i = 0; i < 40; ++i) {
+    const Eigen::Vector3d direction = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    ProblemSetup p;
+    p.id = static_cast<std::uint32_t>(i);
+    p.target = Eigen::Isometry3d::Identity();
+    p.target.translation() = direction * scale(rng) * r.reach_bound();
+    p.start = r.home();
+    batch.push_back(p);
+    double nearest = INFINITY;
+    for (const Eigen::Vector3d& x : reached) nearest = std::min(nearest, (x - p.target.translation()).norm() * 1000);
+    sampled.push_back(nearest);
+  }
+  for (const auto& [stall, within, needed, worst] : {std::tuple<int, double, int, double>{0, 1.05, 24, 1.15}, {200, 1.03, 34, 1.1}}) {
+    SolverOptions o;
+    o.orientation = Orientation::None;
+    o.stall_generations = stall;
+    const std::vector<Result> res = Solver(r, o, make_threads_backend(2)).solve_batch(batch);
+    int near = 0;
+    for (size_t i = 0; i < batch.size(); ++i) {
+      ASSERT_EQ(res[i].status, Status::OutOfReach) << "stall " << stall << ", target " << i;
+      const double mm = (tool_pose(r, res[i].joints).translation() - batch[i].target.translation()).norm() * 1000;
+      EXPECT_NEAR(res[i].position_error_mm, mm, 1e-6 * mm) << "target " << i;
+      EXPECT_LT(mm, worst * sampled[i]) << "stall " << stall << ", target " << i << " (sampled " << sampled[i] << " mm)";
+      near += mm < within * sampled[i];
+    }
+    EXPECT_GE(near, needed) << "stall " << stall << ": best poses within " << within << " times the sampled closest approach";
   }
 }
 

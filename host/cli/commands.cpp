@@ -357,7 +357,8 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--stall", stall,
                   "give up on a target after this many generations in a row without a 0.1 % fall of the best fitness, "
                   "ending as stalled with its best pose (default 0: never, the search runs to --max-generations); most "
-                  "targets out of reach of the joint limits otherwise cost --max-generations")
+                  "targets out of reach of the joint limits otherwise cost --max-generations. A target beyond the reach "
+                  "bound stops after 20 such generations, or after these where given (out-of-reach)")
       ->transform(decimal_integer(0, most));
   sub->add_option("--seed", seed, "random seed, 0 to 2^64 - 1 (default 0)");
   sub->add_option("--solutions", solutions,

@@ -90,8 +90,8 @@ namespace {
 // evoik restarts an island whose best fitness has not fallen below
 // kProgress times its value kWindow generations earlier: Newton steps do far
 // better, so such an island is pressed against a joint limit or in a local
-// minimum. Unreachable targets stop after kOutOfReachStop generations without
-// a relative improvement of kImprovement.
+// minimum (of the distance, for a target out of reach). Unreachable targets stop after kOutOfReachStop generations without
+// a relative improvement of kImprovement (SolverOptions::stall_generations where given).
 constexpr int kWindow = 2;
 constexpr double kProgress = 0.7;
 constexpr int kOutOfReachStop = 20;
@@ -511,7 +511,11 @@ struct Solver::Impl {
             isl.history[isl.age % (kWindow + 1)] = isl.fitness;
             ++isl.age;
             bool restart = false;
-            if (evoik && !s.out_of_reach && isl.age > kWindow &&
+            // (out of reach too: restarts leave the local minima of the
+            // distance, and the best pose found is kept; without them the best
+            // poses of 200 far targets lay a median 8 % farther than the best
+            // of 8 seeds, with them 1 % nearer, in 1.7 times the generations)
+            if (evoik && isl.age > kWindow &&
                 isl.fitness > kProgress * isl.history[(isl.age - 1 - kWindow) % (kWindow + 1)]) {
               restart = true;
             }
@@ -546,8 +550,11 @@ struct Solver::Impl {
           // in paper mode (no elitism), in evoik when its island restarts.
           // (or where nothing is saved yet: every child's fitness may be infinite).
           // A stop takes the best child on a tie, as the generation cap does.
-          const bool stop = (s.out_of_reach && s.stagnant >= kOutOfReachStop) ||
-                            (o.stall_generations > 0 && s.stagnant >= o.stall_generations);
+          // out of reach: after kOutOfReachStop, or --stall's where given (a
+          // longer search comes nearer: 1.1 % off the closest approach at 200
+          // where 2.3 % at 20, the medians of the test's far targets)
+          const bool stop = o.stall_generations > 0 ? s.stagnant >= o.stall_generations
+                                                    : s.out_of_reach && s.stagnant >= kOutOfReachStop;
           const bool improves_saved =
               (stop ? s.best_fitness <= s.saved_fitness : s.best_fitness < s.saved_fitness) || s.saved_joints.size() == 0;
           if (improves_saved && (!evoik || best_leaves || stop)) gather_child[i] = best;

@@ -128,7 +128,9 @@ struct SolverOptions {
   /// Give up on a target after this many generations in a row in which the
   /// best fitness found has not fallen by 0.1 % (0: never; the search runs to
   /// max_generations). The problem ends with Status::Stalled and its best
-  /// pose. Most targets that cannot be reached within the joint limits (inside
+  /// pose; a target beyond the reach bound, which stops after 20 such
+  /// generations without it, after these instead, with Status::OutOfReach
+  /// (a longer search comes nearer its closest approach). Most targets that cannot be reached within the joint limits (inside
   /// the chain's reach, so not OutOfReach) cost max_generations without it:
   /// a batch of such targets spends nearly all of its time on them. A target
   /// met only after a long search (islands restarting until one lands on a
