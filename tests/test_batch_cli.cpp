@@ -398,6 +398,18 @@ TEST(BatchCliInput, ADashReadsStandardInput) {
   EXPECT_NE(bad.err.find("/dev/stdin:1: expected a header line of 6 columns"), std::string::npos) << bad;
 }
 
+// A file of x,y,z alone with --orientation none: refused, saying that the
+// rotation's columns are read there too (it said only "found 3").
+TEST(BatchCliInput, PositionsAloneSayTheRotationIsReadAnyway) {
+  TempDir dir("positions");
+  write_file(dir / "p.csv", "x,y,z", {"-280,360,700"});
+  for (const char* command : {"batch", "path"}) {
+    const Process p = run_evoik({command, "--robot", "puma560", "--targets", (dir / "p.csv").string(), "--out", "-", "--orientation", "none"});
+    EXPECT_EQ(p.code, 2) << p;
+    EXPECT_NE(p.err.find("(the rotation's columns are read with --orientation none too, and ignored), found 3 in 'x,y,z'"), std::string::npos) << p;
+  }
+}
+
 TEST(BatchCliInput, HeaderLongLinesAndNothingValid) {
   TempDir dir("batch");
   const auto run = [&](const std::string& in) {

@@ -103,7 +103,8 @@ class BatchCommand : public Command {
     const std::size_t k = columns_.count();
     std::ifstream in = open_targets(in_, {k, k + static_cast<std::size_t>(n)},
                                     "a header line of " + std::to_string(k) + " columns (" + columns_.list() + ") or " +
-                                        std::to_string(k + n) + " (" + columns_.list() + "," + joint_columns(n) + ")",
+                                        std::to_string(k + n) + " (" + columns_.list() + "," + joint_columns(n) + ")" +
+                                        rotation_read_anyway(options.orientation),
                                     &columns_);
     std::error_code ec;
     const std::uintmax_t file_size = fs::file_size(in_, ec);

@@ -93,6 +93,10 @@ bool names_pose_columns(const std::vector<std::string>& header, Rotation* rotati
   return false;
 }
 
+std::string rotation_read_anyway(Orientation orientation) {
+  return orientation == Orientation::None ? " (the rotation's columns are read with --orientation none too, and ignored)" : "";
+}
+
 std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
                            const PoseColumns* pose, std::vector<std::string>* header_fields) {
   std::error_code ec;

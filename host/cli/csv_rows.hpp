@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "evoik/backend.hpp"
 #include "evoik/robot_model.hpp"
 
 namespace evoik::cli {
@@ -50,6 +51,10 @@ struct PoseColumns {
   /// "x,y,z (mm),a,b,c (deg, ZYX)" or "x,y,z (mm),qx,qy,qz,qw (unit quaternion)".
   std::string describe(const Units& units) const;
 };
+/// " (the rotation's columns are read with --orientation none too, and
+/// ignored)" for a header's message where the orientation is none, else "":
+/// a file of x,y,z alone was refused without a word why.
+std::string rotation_read_anyway(Orientation orientation);
 /// Opens a CSV file of targets at `path` and reads its header line, which
 /// must have one of the column counts in `columns` and not be a row of
 /// numbers (a file without a header would lose its first row); a UTF-8 byte

@@ -84,7 +84,7 @@ class PathCommand : public Command {
     const Eigen::VectorXd start = start_.empty() ? Eigen::VectorXd() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
 
     columns_ = PoseColumns{rotation_from_string(rotation_)};
-    const std::vector<Row> rows = read_rows(robot);
+    const std::vector<Row> rows = read_rows(robot, options.orientation);
 
     std::string note;
     auto first = make_backend(flags_, &note, &options);
@@ -173,9 +173,10 @@ class PathCommand : public Command {
   }
 
   /// Every row of IN (robot units), checked: IN:LINE: expected ..., found ...
-  std::vector<Row> read_rows(const RobotModel& robot) const {
+  std::vector<Row> read_rows(const RobotModel& robot, Orientation orientation) const {
     const std::size_t k = columns_.count();
-    std::ifstream in = open_targets(in_, {k}, "a header line of " + std::to_string(k) + " columns (" + columns_.list() + ")", &columns_);
+    std::ifstream in = open_targets(in_, {k}, "a header line of " + std::to_string(k) + " columns (" + columns_.list() + ")" +
+                                                  rotation_read_anyway(orientation), &columns_);
     StrictRows lines(in, in_, k, columns_.list());
     std::vector<std::string> fields;
     std::vector<Row> rows;
