@@ -194,7 +194,7 @@ TEST(CApi, StatusOfAnUnreachableTargetAndTheTimeLimit) {
   const double two[14] = {0.4, 0.2, 0.1, 0, 0, 0, 1, 0.4, 0.3, 0.1, 0, 0, 0, 1};
   double q2[8];
   EXPECT_TRUE(fails(evoik_solve(limited.get(), 2, two, nullptr, 0, q2, nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
-                    "time-limit-ms: applies to solves of one target (count 1)"));
+                    "options: --time-limit-ms: applies to solves of one target (count 1)"));
 }
 
 // Several solutions of a target: the C++ solver's with solutions = K, bit for

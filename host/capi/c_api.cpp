@@ -418,7 +418,7 @@ int evoik_solve(evoik_solver* solver, size_t count, const double* targets, const
     if (count - 1 > std::numeric_limits<std::uint32_t>::max() - static_cast<std::size_t>(first_id))
       throw InputError("first_id: expected first_id + count within 2^32, found " + std::to_string(first_id) + " + " + std::to_string(count));
     if (count > 1 && s.options().time_limit_s > 0)
-      throw InputError("time-limit-ms: applies to solves of one target (count 1), found count " + std::to_string(count));
+      throw InputError("options: --time-limit-ms: applies to solves of one target (count 1), found count " + std::to_string(count));
     const evoik::RobotModel& r = s.robot();
     const auto n = static_cast<std::size_t>(r.dof());
     const auto problem = [&](std::size_t i) {

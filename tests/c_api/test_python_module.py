@@ -308,9 +308,11 @@ class Buffers(unittest.TestCase):
             b = s.solve_arrays(targets)
             self.assertEqual([b.result(k).joints for k in (-3, -2, -1)], [r.joints for r in b.results()])
             self.assertEqual(len(b.result(-1).joints), 4)
-            for k in (3, -4):
-                with self.assertRaises(IndexError):
+            for k in (3, -4):  # (a message naming the target, not range's)
+                with self.assertRaisesRegex(IndexError, rf"target {k}: expected -3 to 2 \(a batch of 3\)"):
                     b.result(k)
+            with self.assertRaises(TypeError):
+                b.result(1.0)
 
     def test_numpy_like_integers_are_ids_and_options_bools_are_not(self):
         # numpy's scalars as ids, counts and options (numpy.int64 has __index__, numpy.float32 __float__ and a dtype,
