@@ -477,6 +477,25 @@ TEST(RobotFile, UnitsAreConvertedToSi) {
 // joints: every catalog limit in the file's own numbers (the Puma's and the
 // Kuka's -125 deg divided back were -125.00000000000001, printed past the
 // limit), and random joints exactly where a value within a float step does.
+// A limit whose quotient and a neighbour both read back as it, as short:
+// the one within the range (robots --json printed -116.51260542880482 for a
+// file's max of -116.51260542880483 deg, one digit past it, and so did
+// answers at that limit).
+TEST(RobotFile, LimitsPrintWithinTheFilesRange) {
+  const RobotModel r = parse_robot_yaml(
+      "name: ulp\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n"
+      "  - {type: revolute, a: 100, alpha: 0, d: 0, theta: 0, min: -124, max: -116.51260542880483}\n"
+      "home: [-120]\n",
+      "ulp");
+  const double A = r.declared_units().radians_per_unit(), file = -116.51260542880483;
+  ASSERT_NE(declared_value(r.joint(0).max, A), file) << "the quotient alone: the case this test is for";
+  EXPECT_GT(declared_value(r.joint(0).max, A), file);
+  EXPECT_EQ(declared_limit(r.joint(0), true, A), file);
+  EXPECT_EQ(r.joints_to_declared(Eigen::VectorXd::Constant(1, r.joint(0).max))[0], file) << "an answer at the limit";
+  // a min takes the larger of the two: here the quotient
+  EXPECT_EQ(declared_value(r.joint(0).max, A, 1), declared_value(r.joint(0).max, A));
+}
+
 TEST(RobotFile, JointsInDeclaredUnitsReadBackAsTheJoints) {
   const RobotModel puma = load_catalog_robot("puma560");
   EXPECT_EQ(puma.joints_to_declared(Eigen::VectorXd::Constant(6, puma.joint(4).min))[4], -125.0);

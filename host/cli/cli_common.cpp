@@ -66,7 +66,7 @@ std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, 
       s << std::setprecision(digits_apart(bound / k, std::abs(q[i]) / k)) << "expected q" << i + 1 << " within " << bound / k << unit
         << " of 0 (a joint without limits), found " << q[i] / k;
     } else {
-      const double lo = declared_value(j.min, k), hi = declared_value(j.max, k), x = declared_value(q[i], k);
+      const double lo = declared_limit(j, false, k), hi = declared_limit(j, true, k), x = declared_value(q[i], k);
       s << std::setprecision(digits_apart(q[i] < j.min ? lo : hi, x)) << "expected q" << i + 1 << " within [" << lo << ", " << hi << "]"
         << unit << ", found " << x;
       if (ignore_revolute_limits && j.type == JointType::Prismatic) s << " (--ignore-limits drops revolute joints' limits only)";

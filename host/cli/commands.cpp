@@ -76,8 +76,8 @@ class RobotsCommand : public Command {
                   {"d", declared_value(j.d, L) + 0.0},
                   {"theta", declared_value(j.theta, A) + 0.0}};
         if (j.limited) {
-          o["min"] = declared_value(j.min, k) + 0.0;
-          o["max"] = declared_value(j.max, k) + 0.0;
+          o["min"] = declared_limit(j, false, k) + 0.0;
+          o["max"] = declared_limit(j, true, k) + 0.0;
         }
         joints.push_back(o);
       }

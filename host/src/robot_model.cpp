@@ -149,7 +149,7 @@ std::ptrdiff_t shortest_length(double x) {
 
 }  // namespace
 
-double declared_value(double q, double scale) {
+double declared_value(double q, double scale, int prefer) {
   if (scale == 1.0 || !std::isfinite(q)) return q;
   const double d = q / scale;
   double best = d;
@@ -158,7 +158,7 @@ double declared_value(double q, double scale) {
   for (const double c : {std::nextafter(d, -HUGE_VAL), std::nextafter(d, HUGE_VAL)}) {
     if (c * scale != q) continue;
     const std::ptrdiff_t l = shortest_length(c);
-    if (!exact || l < length) {
+    if (!exact || l < length || (l == length && prefer != 0 && (prefer < 0 ? c < best : c > best))) {
       best = c;
       length = l;
       exact = true;
@@ -167,9 +167,16 @@ double declared_value(double q, double scale) {
   return best;
 }
 
+double declared_limit(const Joint& j, bool max, double scale) { return declared_value(max ? j.max : j.min, scale, max ? -1 : 1); }
+
 Eigen::VectorXd RobotModel::joints_to_declared(const Eigen::VectorXd& q) const {
   Eigen::VectorXd r = q;
-  for (int i = 0; i < dof() && i < r.size(); ++i) r[i] = declared_value(r[i], joint_unit_scale(i));
+  for (int i = 0; i < dof() && i < r.size(); ++i) {
+    const Joint& J = joints_[static_cast<size_t>(i)];
+    // a joint at a limit as the limit prints (declared_limit)
+    const int prefer = J.limited && r[i] == J.max ? -1 : J.limited && r[i] == J.min ? 1 : 0;
+    r[i] = declared_value(r[i], joint_unit_scale(i), prefer);
+  }
   return r;
 }
 

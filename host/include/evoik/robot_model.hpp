@@ -51,8 +51,13 @@ inline constexpr double kMaxAngle = 1e6;
 /// itself, the shortest in text where several do (else the quotient). A
 /// limit of -125 deg is -125 * (pi / 180) rad, which divided back is
 /// -125.00000000000001: a controller checking degrees against the file takes
-/// it for past the limit.
-double declared_value(double si, double si_per_unit);
+/// it for past the limit. `prefer` breaks a tie between values as short:
+/// -1 the smaller, 1 the larger, 0 the quotient.
+double declared_value(double si, double si_per_unit, int prefer = 0);
+/// A joint's limit (max, else min) in a unit of `si_per_unit` SI: of the
+/// values as short that read back as it, the one within the range (a file's
+/// max of -116.51260542880483 deg printed as -116.51260542880482, past it).
+double declared_limit(const Joint& j, bool max, double si_per_unit);
 
 class RobotModel {
  public:
