@@ -371,9 +371,6 @@ TEST_P(BatchCli, ManyChunksKeepTheFilesOrder) {
   }
 }
 
-// The header is checked (a headerless file would lose its first row), no
-// line can take unbounded memory, messages show at most 40 characters of a
-// value, and a file whose every row is invalid does not exit 0.
 // '-' reads standard input (batch, path and fk --joints-file), as --out -
 // writes standard output; its messages name /dev/stdin. It said "-: cannot be
 // read: No such file or directory".
@@ -392,6 +389,16 @@ TEST(BatchCliInput, ADashReadsStandardInput) {
   const Process fk = run_evoik({"fk", "--robot", "puma560", "--joints-file", "-", "--out", "-"}, {}, "", (dir / "joints.csv").string());
   EXPECT_EQ(fk.code, 0) << fk;
   EXPECT_EQ(fk.out.rfind("x,y,z,a,b,c\n", 0), 0u) << fk;
+  // descriptor 0 as it is, not opened again: a file the shell read a line of already
+  write_file(dir / "later.csv", "a line before", {"q1,q2,q3,q4,q5,q6", "10,20,30,40,50,60"});
+  const std::string later = "{ read -r line; " + test::shell_quote(EVOIK_CLI) + " fk --robot puma560 --joints-file - --out - >" +
+                            test::shell_quote((dir / "later.out").string()) + " 2>&1; } <" + test::shell_quote((dir / "later.csv").string());
+  EXPECT_EQ(std::system(later.c_str()), 0) << read_text(dir / "later.out");
+  EXPECT_EQ(read_text(dir / "later.out"), fk.out);
+  // a closed standard input says so (it said "No such file or directory")
+  const std::string closed = test::shell_quote(EVOIK_CLI) + " batch --robot puma560 --targets - --out - <&- 2>" + test::shell_quote((dir / "closed.err").string());
+  EXPECT_EQ(WEXITSTATUS(std::system(closed.c_str())), 2);
+  EXPECT_NE(read_text(dir / "closed.err").find("/dev/stdin: cannot be read: Bad file descriptor"), std::string::npos) << read_text(dir / "closed.err");
   write_file(dir / "bad.csv", "x,y", {});
   const Process bad = run_evoik({"batch", "--robot", "puma560", "--targets", "-", "--out", "-"}, {}, "", (dir / "bad.csv").string());
   EXPECT_EQ(bad.code, 2) << bad;
@@ -410,6 +417,9 @@ TEST(BatchCliInput, PositionsAloneSayTheRotationIsReadAnyway) {
   }
 }
 
+// The header is checked (a headerless file would lose its first row), no
+// line can take unbounded memory, messages show at most 40 characters of a
+// value, and a file whose every row is invalid does not exit 0.
 TEST(BatchCliInput, HeaderLongLinesAndNothingValid) {
   TempDir dir("batch");
   const auto run = [&](const std::string& in) {

@@ -211,6 +211,36 @@ TEST(CatalogFk, KnownHomePosesOfTheModernArms) {
   }
 }
 
+// A theta offset far past a turn is taken by its remainder (theta_offset),
+// against a planar chain summed in long double: at -1e6 rad, theta + q in
+// double is off by an ulp of 1e6 (1.2e-10 rad, 3e-11 m at the tool), which
+// the remainder avoids. Offsets a hair past pi (the reduction's edge) and
+// within it keep their frames.
+TEST(Kinematics, ThetaOffsetsPastATurnAreTheirRemainder) {
+  for (const double theta : {-1e6, 3e5 + 0.25, M_PI + 1e-9, -M_PI - 1e-9, M_PI, -2.5}) {
+    std::vector<Joint> joints(2);
+    for (Joint& J : joints) J.a = 0.3;
+    joints[0].theta = theta;
+    joints[1].theta = -theta / 3;
+    const RobotModel r("planar", DhConvention::Standard, Units{}, joints, Eigen::VectorXd::Zero(2));
+    Eigen::VectorXd q(2);
+    q << 0.7, -0.2;
+    long double phi = 0, x = 0, y = 0;
+    for (int j = 0; j < 2; ++j) {
+      phi += static_cast<long double>(joints[static_cast<size_t>(j)].theta) + static_cast<long double>(q[j]);
+      x += 0.3L * std::cos(phi);
+      y += 0.3L * std::sin(phi);
+    }
+    const Eigen::Vector3d p = tool_pose(r, q).translation();
+    EXPECT_NEAR(p.x(), static_cast<double>(x), 2e-13) << "theta " << theta;
+    EXPECT_NEAR(p.y(), static_cast<double>(y), 2e-13) << "theta " << theta;
+    EXPECT_LE(std::abs(theta_offset(joints[0])), M_PI) << "theta " << theta;
+    if (std::abs(theta) <= M_PI) {
+      EXPECT_EQ(theta_offset(joints[0]), theta);
+    }
+  }
+}
+
 TEST(Kinematics, WrongJointCountIsAnInputError) {
   const RobotModel r = load_catalog_robot("puma560");
   const Eigen::VectorXd q5 = Eigen::VectorXd::Zero(5);

@@ -30,6 +30,35 @@ std::function<std::unique_ptr<Backend>()> threads(int n = 1) {
 
 using test::joint_segment;
 
+// A path led out of reach keeps to its branch: each waypoint beyond the reach
+// bound keeps a best pose near the one before (the Solver's restarts out of
+// reach, SolverOptions::out_of_reach_restarts, made them jump from branch to
+// branch: J4 and J6 turned by 100-300 deg between waypoints).
+TEST(PathSolver, APathLedOutOfReachKeepsToItsBranch) {
+  const RobotModel puma = load_catalog_robot("puma560");
+  Eigen::VectorXd q0(6);
+  q0 << 0.3, -0.8, 0.6, 0.2, 0.5, -0.1;
+  const Eigen::Isometry3d T0 = tool_pose(puma, q0);
+  const Eigen::Vector3d out = T0.translation().normalized();
+  std::vector<Eigen::Isometry3d> targets;
+  for (int k = 0; k < 40; ++k) {
+    Eigen::Isometry3d T = T0;
+    T.translation() += out * (0.05 * k);
+    targets.push_back(T);
+  }
+  PathSolver path(puma, SolverOptions{}, threads());
+  const std::vector<PathPoint> got = path.solve(targets, q0);
+  int beyond = 0;
+  for (size_t k = 1; k < got.size(); ++k) {
+    if (got[k].result.status != Status::OutOfReach || got[k - 1].result.status != Status::OutOfReach) continue;
+    ++beyond;
+    const Eigen::VectorXd d = puma.joint_difference(got[k].result.joints, got[k - 1].result.joints);
+    EXPECT_LT(d.cwiseAbs().maxCoeff() * 180 / M_PI, 45) << "waypoint " << k << ": " << got[k].result.joints.transpose() * 180 / M_PI
+                                                        << " after " << got[k - 1].result.joints.transpose() * 180 / M_PI;
+  }
+  EXPECT_GE(beyond, 15);
+}
+
 TEST(PathStep, JointsInTheirOwnUnits) {
   const RobotModel scara = load_robot("scara");  // RRPR, J4 limited to +-360 deg
   PathOptions o;

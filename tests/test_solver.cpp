@@ -651,10 +651,10 @@ TEST(Solver, AStallGivesUpOnTargetsThatMakeNoProgressAndChangesNoOtherAnswer) {
 // The best pose of a target out of reach is as near as the arm gets, against
 // the nearest of 200,000 random configurations (an independent upper bound of
 // the closest approach), on 40 targets 1.3 to 3 times the reach away, position
-// only: 6 in 10 within 5 % of it and none 15 % off by default (a median
-// 2.3 %), 34 in 40 within 3 % with --stall 200 (a median 1.1 %). Islands out of
-// reach once never restarted and sat in the local minima of the distance: a
-// median 10.9 %, up to 37.5 %.
+// only: 6 in 10 within 5 % of it and none 15 % off (a median 2.3 %). Islands
+// out of reach once never restarted and sat in the local minima of the
+// distance (a median 10.9 %, up to 37.5 %), as they still do where
+// out_of_reach_restarts is off (PathSolver).
 TEST(Solver, ATargetOutOfReachGetsTheClosestApproach) {
   const RobotModel r = load_catalog_robot("puma560");
   std::mt19937_64 rng(11);
@@ -676,20 +676,26 @@ TEST(Solver, ATargetOutOfReachGetsTheClosestApproach) {
     for (const Eigen::Vector3d& x : reached) nearest = std::min(nearest, (x - p.target.translation()).norm() * 1000);
     sampled.push_back(nearest);
   }
-  for (const auto& [stall, within, needed, worst] : {std::tuple<int, double, int, double>{0, 1.05, 24, 1.15}, {200, 1.03, 34, 1.1}}) {
+  for (const bool restarts : {true, false}) {
     SolverOptions o;
     o.orientation = Orientation::None;
-    o.stall_generations = stall;
+    o.out_of_reach_restarts = restarts;
     const std::vector<Result> res = Solver(r, o, make_threads_backend(2)).solve_batch(batch);
-    int near = 0;
+    int near = 0, worst = 0;
     for (size_t i = 0; i < batch.size(); ++i) {
-      ASSERT_EQ(res[i].status, Status::OutOfReach) << "stall " << stall << ", target " << i;
+      ASSERT_EQ(res[i].status, Status::OutOfReach) << "target " << i;
       const double mm = (tool_pose(r, res[i].joints).translation() - batch[i].target.translation()).norm() * 1000;
       EXPECT_NEAR(res[i].position_error_mm, mm, 1e-6 * mm) << "target " << i;
-      EXPECT_LT(mm, worst * sampled[i]) << "stall " << stall << ", target " << i << " (sampled " << sampled[i] << " mm)";
-      near += mm < within * sampled[i];
+      near += mm < 1.05 * sampled[i];
+      worst += mm >= 1.15 * sampled[i];
     }
-    EXPECT_GE(near, needed) << "stall " << stall << ": best poses within " << within << " times the sampled closest approach";
+    if (restarts) {
+      EXPECT_GE(near, 24) << "best poses within 5 % of the sampled closest approach";
+      EXPECT_EQ(worst, 0) << "best poses 15 % or more off it";
+    } else {  // (PathSolver's: the old search, which this test failed)
+      EXPECT_LT(near, 24);
+      EXPECT_GT(worst, 0);
+    }
   }
 }
 
@@ -1767,7 +1773,7 @@ TEST(Solver, RobotsOfKilometresSolveAsArmsDo) {
 // reach) solve as the arm does too, at 1 % of their reach: the kernels work in
 // a length unit of a tenth of a 10 mm reach there. In millimetres the
 // orientation rows outweighed the position rows in the damping floor, and 0 of
-// 30 targets converged (7 of 100 on three links of 3 um). Double and float.
+// 30 targets converged (7 of 100 on three links of 1 um). Double and float.
 TEST(Solver, RobotsOfMicrometresSolveAsArmsDo) {
   const RobotModel tiny = test::scaled(load_catalog_robot("puma560"), 1e-6);
   std::vector<ProblemSetup> batch;

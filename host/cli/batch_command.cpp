@@ -101,11 +101,12 @@ class BatchCommand : public Command {
     const int n = robot.dof();
     columns_ = PoseColumns{rotation_from_string(rotation_)};
     const std::size_t k = columns_.count();
-    std::ifstream in = open_targets(in_, {k, k + static_cast<std::size_t>(n)},
+    const std::unique_ptr<std::istream> input = open_targets(in_, {k, k + static_cast<std::size_t>(n)},
                                     "a header line of " + std::to_string(k) + " columns (" + columns_.list() + ") or " +
                                         std::to_string(k + n) + " (" + columns_.list() + "," + joint_columns(n) + ")" +
                                         rotation_read_anyway(options.orientation),
                                     &columns_);
+    std::istream& in = *input;
     std::error_code ec;
     const std::uintmax_t file_size = fs::file_size(in_, ec);
 

@@ -196,7 +196,7 @@ struct SolverFlags {
   void check_backend_flags(const std::string& chosen) const;
 
  private:
-  CLI::Option *noise_opt_ = nullptr, *threads_opt_ = nullptr, *device_opt_ = nullptr, *tol_ori_opt_ = nullptr,
+  CLI::Option *noise_opt_ = nullptr, *parents_opt_ = nullptr, *threads_opt_ = nullptr, *device_opt_ = nullptr, *tol_ori_opt_ = nullptr,
               *weight_ori_opt_ = nullptr, *order_opt_ = nullptr, *generations_opt_ = nullptr, *separation_opt_ = nullptr;
 };
 

@@ -215,8 +215,9 @@ class FkCommand : public Command {
     const std::string names = joint_columns(n);
     const PoseColumns columns{rotation_from_string(rotation_)};
     std::vector<std::string> fields;
-    std::ifstream in = open_targets(joints_file_, {static_cast<std::size_t>(n)},
+    const std::unique_ptr<std::istream> input = open_targets(joints_file_, {static_cast<std::size_t>(n)},
                                     "a header line of " + std::to_string(n) + " columns (" + names + ")", nullptr, &fields);
+    std::istream& in = *input;
     // a file of poses with as many columns as joints (x,y,z,a,b,c for a 6-joint arm) is no file of joints
     if (Rotation named = Rotation::Zyx; names_pose_columns(fields, &named))
       throw InputError(joints_file_ + ":1: expected a header line of joints (" + names + "), found the pose columns of --rotation " +
@@ -341,7 +342,7 @@ void SolverFlags::add_to(CLI::App* sub) {
                                                    std::to_string(kEvoikPopulation) + " with --method evoik, " +
                                                    std::to_string(kPaperPopulation) + ", the paper's, with paper)")
       ->transform(decimal_integer(1, kMaxPopulation));
-  sub->add_option("--parents", parents, "u: parents kept per generation, 1 to --population (default 4)")
+  parents_opt_ = sub->add_option("--parents", parents, "u: parents kept per generation, 1 to --population (default 4)")
       ->transform(decimal_integer(1, kMaxPopulation, "an integer from 1 to " + std::to_string(kMaxPopulation) + " (and at most --population)"));
   noise_opt_ = sub->add_option("--noise", noise, "--method paper: sigma of the Jacobian noise (eq. 6), mm and deg per joint unit (default 0.5)")->transform(decimal_number());
   sub->add_option("--tol-pos", tol_pos, "position tolerance in mm (default 1)")->transform(decimal_number());
@@ -357,8 +358,7 @@ void SolverFlags::add_to(CLI::App* sub) {
   sub->add_option("--stall", stall,
                   "give up on a target after this many generations in a row without a 0.1 % fall of the best fitness, "
                   "ending as stalled with its best pose (default 0: never, the search runs to --max-generations); most "
-                  "targets out of reach of the joint limits otherwise cost --max-generations. A target beyond the reach "
-                  "bound stops after 20 such generations, or after these where given (out-of-reach)")
+                  "targets out of reach of the joint limits otherwise cost --max-generations")
       ->transform(decimal_integer(0, most));
   sub->add_option("--seed", seed, "random seed, 0 to 2^64 - 1 (default 0)");
   sub->add_option("--solutions", solutions,
@@ -422,6 +422,9 @@ SolverOptions SolverFlags::options() const {
       throw InputError("--seed: expected an integer from 0 to 18446744073709551615, found " + quote_value(seed));
     o.seed = v;
   }
+  if (parents_opt_ && parents_opt_->count() == 0 && population > 0 && o.parents > population)  // (the library cannot tell)
+    throw InputError("--parents: expected 1 to population (" + std::to_string(population) + "), found " + std::to_string(o.parents) +
+                     ", its default (give --parents too)");
   if (noise_opt_ && noise_opt_->count() > 0 && o.method != Method::Paper)
     throw InputError("--noise: applies to --method paper (the evoik method adds no Jacobian noise)");
   o.precision = precision_on(backend);  // (auto: double until the backend is made)

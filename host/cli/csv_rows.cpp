@@ -1,11 +1,15 @@
 #include "csv_rows.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cctype>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <cstdlib>
 #include <iomanip>
 #include <limits>
@@ -97,13 +101,51 @@ std::string rotation_read_anyway(Orientation orientation) {
   return orientation == Orientation::None ? " (the rotation's columns are read with --orientation none too, and ignored)" : "";
 }
 
-std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
-                           const PoseColumns* pose, std::vector<std::string>* header_fields) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": expected a CSV file, found a folder");
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot be read: " + std::strerror(errno));
-  read_targets_header(in, path, columns, expected, pose, header_fields);
+namespace {
+
+/// Reads descriptor 0 through a buffer of its own (it is not closed); a
+/// failed read sets the stream's badbit.
+class StdinBuf : public std::streambuf {
+ protected:
+  int_type underflow() override {
+    ssize_t k;
+    do k = ::read(STDIN_FILENO, buf_, sizeof buf_);
+    while (k < 0 && errno == EINTR);
+    if (k < 0) throw std::ios_base::failure(std::strerror(errno));  // (the istream takes it as badbit)
+    if (k == 0) return traits_type::eof();
+    setg(buf_, buf_, buf_ + k);
+    return traits_type::to_int_type(buf_[0]);
+  }
+
+ private:
+  char buf_[1 << 16];
+};
+
+/// An istream that owns its buffer.
+class OwnedInput : public std::istream {
+ public:
+  explicit OwnedInput(std::unique_ptr<std::streambuf> b) : std::istream(b.get()), buf_(std::move(b)) {}
+
+ private:
+  std::unique_ptr<std::streambuf> buf_;
+};
+
+}  // namespace
+
+std::unique_ptr<std::istream> open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
+                                           const PoseColumns* pose, std::vector<std::string>* header_fields) {
+  std::unique_ptr<std::istream> in;
+  if (path == "/dev/stdin") {
+    if (::fcntl(STDIN_FILENO, F_GETFL) < 0) throw InputError(path + ": cannot be read: " + std::strerror(errno));
+    in = std::make_unique<OwnedInput>(std::make_unique<StdinBuf>());
+  } else {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": expected a CSV file, found a folder");
+    auto file = std::make_unique<std::filebuf>();
+    if (!file->open(path, std::ios::in)) throw InputError(path + ": cannot be read: " + std::strerror(errno));
+    in = std::make_unique<OwnedInput>(std::move(file));
+  }
+  read_targets_header(*in, path, columns, expected, pose, header_fields);
   return in;
 }
 

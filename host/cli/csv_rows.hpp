@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <fstream>
 #include <istream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -66,8 +67,10 @@ std::string rotation_read_anyway(Orientation orientation);
 /// too, naming the --rotation it is written for: a quaternion in the other
 /// order would be read as another rotation without a word.
 /// `header`, where given, receives the header's fields.
-std::ifstream open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
-                           const PoseColumns* pose = nullptr, std::vector<std::string>* header = nullptr);
+/// "/dev/stdin" (stdin_dash's "-") is read from descriptor 0 as it is, not
+/// opened again: a socket, and a file already read in part, as they are.
+std::unique_ptr<std::istream> open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
+                                           const PoseColumns* pose = nullptr, std::vector<std::string>* header = nullptr);
 /// open_targets on an open stream (`path` for its messages): reads and checks
 /// the header line, leaving `in` at the first data row.
 void read_targets_header(std::istream& in, const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,

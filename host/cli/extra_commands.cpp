@@ -118,6 +118,8 @@ std::unique_ptr<Backend> make_backend_of(const SolverFlags& flags, std::string* 
   }
 #else
   if (flags.backend == "auto") {
+    if (!flags.device.empty())  // (auto with --device asks for OpenCL, as with the backend built)
+      throw DeviceError("--device: this build of evoik has no OpenCL backend (configure with -DEVOIK_WITH_OPENCL=ON)");
     if (note) *note = "evoik: --backend auto picked threads (this build has no OpenCL backend)";
     return make_threads_backend(flags.threads);
   }

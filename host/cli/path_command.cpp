@@ -175,8 +175,9 @@ class PathCommand : public Command {
   /// Every row of IN (robot units), checked: IN:LINE: expected ..., found ...
   std::vector<Row> read_rows(const RobotModel& robot, Orientation orientation) const {
     const std::size_t k = columns_.count();
-    std::ifstream in = open_targets(in_, {k}, "a header line of " + std::to_string(k) + " columns (" + columns_.list() + ")" +
+    const std::unique_ptr<std::istream> input = open_targets(in_, {k}, "a header line of " + std::to_string(k) + " columns (" + columns_.list() + ")" +
                                                   rotation_read_anyway(orientation), &columns_);
+    std::istream& in = *input;
     StrictRows lines(in, in_, k, columns_.list());
     std::vector<std::string> fields;
     std::vector<Row> rows;

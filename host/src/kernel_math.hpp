@@ -126,9 +126,9 @@ inline evk_real fmin(evk_real a, evk_real b) { return a < b ? a : b; }
 /// its reach over 10 mm, those of a 10 mm arm. The damped systems' floor of
 /// 1e-9 trace(A) grows with the square of the lengths: on an arm of 10 km the
 /// position rows outweighed the orientation rows so far that the orientation
-/// never converged (3 of 20 targets at 1 mm / 0.5 deg), and on one of 3 um
+/// never converged (3 of 20 targets at 1 mm / 0.5 deg), and on one of 1 um
 /// links the orientation rows damped the position away (7 of 100 targets
-/// converged at 1 % of a link).
+/// converged at 1 % of a link, 67 of 100 on links of 3 um).
 inline double kernel_length_mm(const RobotModel& robot) {
   const double reach_mm = robot.reach_bound() * 1000.0;
   constexpr double kLargest = 1e4, kSmallest = 10;  // mm: robots within keep the kernels' bits as they were

@@ -185,7 +185,13 @@ bool toward_mid_range(const RobotModel& robot, const SolverOptions& o, const Pat
 
 struct PathSolver::Impl {
   Impl(RobotModel r, SolverOptions o, std::function<std::unique_ptr<Backend>()> m, PathOptions p)
-      : make_backend(std::move(m)), path(p), main(std::move(r), o, make_backend()), previous(main.robot().home()) {}
+      : make_backend(std::move(m)), path(p), main(std::move(r), kept_to_its_branch(o), make_backend()), previous(main.robot().home()) {}
+  /// A waypoint out of reach keeps the branch the path is on (its best pose
+  /// from the islands' restarts jumped from branch to branch: J6 over 310 deg).
+  static SolverOptions kept_to_its_branch(SolverOptions o) {
+    o.out_of_reach_restarts = false;
+    return o;
+  }
   std::function<std::unique_ptr<Backend>()> make_backend;
   PathOptions path;
   Solver main;

@@ -439,7 +439,7 @@ RobotModel load_robot_file(const std::string& path) {
   if (!in) {
     const int err = errno;  // open()'s (a loop of links, a permission, ...)
     throw InputError(shown + ":1: expected a readable robot file, found " +
-                     (err == ENOENT || (err == 0 && !std::filesystem::exists(path, ec))
+                     (err == ENOENT || err == ENOTDIR || (err == 0 && !std::filesystem::exists(path, ec))
                           ? std::string("no such file")
                           : "a file that cannot be opened" + (err != 0 ? std::string(": ") + std::strerror(err) : std::string())));
   }

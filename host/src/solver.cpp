@@ -58,7 +58,7 @@ void SolverOptions::validate() const {
   const int m = resolved_population();
   if (parents < 1 || parents > m)
     fail("parents: expected 1 to population (" + std::to_string(m) + (population == 0 ? ", the method's default" : "") + "), found " +
-         std::to_string(parents) + (parents == SolverOptions{}.parents ? " (the default)" : ""));
+         std::to_string(parents));
   if (!(noise >= 0) || !std::isfinite(noise)) fail("noise: expected a finite value >= 0, found " + text(noise));
   if (!(tolerance_position_mm > 0) || !std::isfinite(tolerance_position_mm))
     fail("tol-pos: expected a finite value > 0 (mm), found " + text(tolerance_position_mm));
@@ -91,7 +91,7 @@ namespace {
 // kProgress times its value kWindow generations earlier: Newton steps do far
 // better, so such an island is pressed against a joint limit or in a local
 // minimum (of the distance, for a target out of reach). Unreachable targets stop after kOutOfReachStop generations without
-// a relative improvement of kImprovement (SolverOptions::stall_generations where given).
+// a relative improvement of kImprovement (or stall_generations', where fewer).
 constexpr int kWindow = 2;
 constexpr double kProgress = 0.7;
 constexpr int kOutOfReachStop = 20;
@@ -238,7 +238,7 @@ FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& tar
     if (J.type == JointType::Revolute) turns = std::max(turns, range / (2 * M_PI));
   }
   constexpr double kRoundings = 4;
-  return {kRoundings * FLT_EPSILON * std::max(scale_m, largest_m) * turns * 1000.0, kRoundings * FLT_EPSILON * turns * 180.0 / M_PI};
+  return {kRoundings * FLT_EPSILON * std::max(scale_m, largest_m) * turns * 1000.0, kRoundings * FLT_EPSILON * turns * 180.0 / M_PI, turns};
 }
 
 std::string float_tolerance_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target) {
@@ -253,8 +253,8 @@ std::string float_tolerance_problem(const RobotModel& robot, const SolverOptions
   else
     s << "tol-ori: " << o.tolerance_orientation_deg << " deg is finer than a float backend resolves"
       << " (its errors may be " << f.orientation_deg << " deg off; at least " << 2 * f.orientation_deg << " deg";
-  if (const double turns = f.orientation_deg / (4 * FLT_EPSILON * 180.0 / M_PI); turns > 1.0001)
-    s << "; its joint limits let values run to " << std::setprecision(3) << turns
+  if (f.turns > 1)
+    s << "; its joint limits let values run to " << std::setprecision(3) << f.turns
       << " turns, which float resolves as many times more coarsely, where a joint without limits stays within a turn";
   s << "): use double precision (--precision double: the threads backend's default, or an OpenCL device with fp64)";
   return s.str();
@@ -511,11 +511,12 @@ struct Solver::Impl {
             isl.history[isl.age % (kWindow + 1)] = isl.fitness;
             ++isl.age;
             bool restart = false;
-            // (out of reach too: restarts leave the local minima of the
-            // distance, and the best pose found is kept; without them the best
-            // poses of 200 far targets lay a median 8 % farther than the best
-            // of 8 seeds, with them 1 % nearer, in 1.7 times the generations)
-            if (evoik && isl.age > kWindow &&
+            // (out of reach too, unless the options say not: restarts leave
+            // the local minima of the distance, and the best pose found is
+            // kept; without them the best poses of 200 far targets lay a
+            // median 8 % farther than the best of 8 seeds, with them 1 %
+            // nearer, in 1.7 times the generations)
+            if (evoik && (o.out_of_reach_restarts || !s.out_of_reach) && isl.age > kWindow &&
                 isl.fitness > kProgress * isl.history[(isl.age - 1 - kWindow) % (kWindow + 1)]) {
               restart = true;
             }
@@ -550,11 +551,8 @@ struct Solver::Impl {
           // in paper mode (no elitism), in evoik when its island restarts.
           // (or where nothing is saved yet: every child's fitness may be infinite).
           // A stop takes the best child on a tie, as the generation cap does.
-          // out of reach: after kOutOfReachStop, or --stall's where given (a
-          // longer search comes nearer: 1.1 % off the closest approach at 200
-          // where 2.3 % at 20, the medians of the test's far targets)
-          const bool stop = o.stall_generations > 0 ? s.stagnant >= o.stall_generations
-                                                    : s.out_of_reach && s.stagnant >= kOutOfReachStop;
+          const bool stop = (s.out_of_reach && s.stagnant >= kOutOfReachStop) ||
+                            (o.stall_generations > 0 && s.stagnant >= o.stall_generations);
           const bool improves_saved =
               (stop ? s.best_fitness <= s.saved_fitness : s.best_fitness < s.saved_fitness) || s.saved_joints.size() == 0;
           if (improves_saved && (!evoik || best_leaves || stop)) gather_child[i] = best;

@@ -128,9 +128,8 @@ struct SolverOptions {
   /// Give up on a target after this many generations in a row in which the
   /// best fitness found has not fallen by 0.1 % (0: never; the search runs to
   /// max_generations). The problem ends with Status::Stalled and its best
-  /// pose; a target beyond the reach bound, which stops after 20 such
-  /// generations without it, after these instead, with Status::OutOfReach
-  /// (a longer search comes nearer its closest approach). Most targets that cannot be reached within the joint limits (inside
+  /// pose (a target beyond the reach bound stops after 20 such generations,
+  /// or these where fewer, with Status::OutOfReach). Most targets that cannot be reached within the joint limits (inside
   /// the chain's reach, so not OutOfReach) cost max_generations without it:
   /// a batch of such targets spends nearly all of its time on them. A target
   /// met only after a long search (islands restarting until one lands on a
@@ -145,6 +144,13 @@ struct SolverOptions {
   /// solution, the search for more is bounded by solution_generations
   /// instead.
   int stall_generations = 0;
+  /// Beyond the reach bound, whether islands restart as they do on reachable
+  /// targets: the best pose found then leaves the local minima of the
+  /// distance (Puma targets 1.3-3 times the reach away: a median 2.3 % above
+  /// the closest approach sampled, where 10.9 % without), but may lie on
+  /// another branch than the start's. PathSolver turns it off, so that a path
+  /// led out of reach keeps to the branch it was on.
+  bool out_of_reach_restarts = true;
   /// population, or the method's default where it is 0: the m a solver runs.
   int resolved_population() const { return population > 0 ? population : default_population(method); }
   /// Throws InputError naming the offending field.
@@ -250,6 +256,7 @@ class Solver {
 struct FloatMargins {
   double position_mm = 0;
   double orientation_deg = 0;
+  double turns = 1;  ///< the turns the limits let a revolute joint run to, where more than 1 (both margins' factor)
 };
 FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& target);
 /// "" where o's tolerances are at least twice float_margins at `target`;
