@@ -507,45 +507,38 @@ TEST(OpenClSolver, FloatAnswersMeetTheFinestToleranceItTakes) {
   }
 }
 
-// A robot of kilometres on OpenCL: the kernels' length unit is the robot's
-// (kern::kernel_length_mm), and the errors come back in mm (float, at the
-// finest tolerance float takes there; double where the device has fp64).
-TEST(OpenClSolver, RobotsOfKilometresSolveAsArmsDo) {
-  EVOIK_NEED_OPENCL();
-  const RobotModel huge = test::scaled(load_catalog_robot("puma560"), 1e5);
+// Robots of kilometres and of micrometres on OpenCL: the kernels' length unit
+// is the robot's (kern::kernel_length_mm: a tenth of a 10 m reach, or of a
+// 10 mm one), and the errors come back in mm (float, at the finest tolerance
+// float takes on the large one and at 1 % of the small one's reach; double
+// where the device has fp64).
+void expect_robots_of_any_size_solve(double scale, double tolerance_mm, std::uint64_t seed) {
+  const RobotModel r = test::scaled(load_catalog_robot("puma560"), scale);
   std::vector<Precision> precisions = {Precision::Float};
   if (test::opencl_device()->fp64) precisions.push_back(Precision::Double);
   for (Precision precision : precisions) {
     SolverOptions o;
     o.precision = precision;
     o.max_generations = 300;
-    if (precision == Precision::Float) o.tolerance_position_mm = 2 * float_margins(huge, Eigen::Isometry3d::Identity()).position_mm;
-    const std::vector<ProblemSetup> batch = random_problems(huge, 30, 17);
-    const std::vector<Result> res = Solver(huge, o, make_opencl_backend()).solve_batch(batch);
+    if (tolerance_mm > 0) o.tolerance_position_mm = tolerance_mm;
+    else if (precision == Precision::Float) o.tolerance_position_mm = 2 * float_margins(r, Eigen::Isometry3d::Identity()).position_mm;
+    const std::vector<ProblemSetup> batch = random_problems(r, 30, seed);
+    const std::vector<Result> res = Solver(r, o, make_opencl_backend()).solve_batch(batch);
     for (size_t i = 0; i < res.size(); ++i) {
-      EXPECT_TRUE(reaches(huge, res[i], batch[i].target, o)) << (precision == Precision::Float ? "float" : "double") << " target " << i;
+      EXPECT_TRUE(reaches(r, res[i], batch[i].target, o)) << (precision == Precision::Float ? "float" : "double") << " target " << i;
       EXPECT_LE(res[i].position_error_mm, o.tolerance_position_mm) << "errors in mm, target " << i;
     }
   }
 }
 
-// And one of micrometres (1 um of reach, at 1 % of it): a length unit of a
-// tenth of a 10 mm reach, as on threads.
+TEST(OpenClSolver, RobotsOfKilometresSolveAsArmsDo) {
+  EVOIK_NEED_OPENCL();
+  expect_robots_of_any_size_solve(1e5, 0, 17);
+}
+
 TEST(OpenClSolver, RobotsOfMicrometresSolveAsArmsDo) {
   EVOIK_NEED_OPENCL();
-  const RobotModel tiny = test::scaled(load_catalog_robot("puma560"), 1e-6);
-  std::vector<Precision> precisions = {Precision::Float};
-  if (test::opencl_device()->fp64) precisions.push_back(Precision::Double);
-  for (Precision precision : precisions) {
-    SolverOptions o;
-    o.precision = precision;
-    o.max_generations = 300;
-    o.tolerance_position_mm = 1e-5;
-    const std::vector<ProblemSetup> batch = random_problems(tiny, 30, 19);
-    const std::vector<Result> res = Solver(tiny, o, make_opencl_backend()).solve_batch(batch);
-    for (size_t i = 0; i < res.size(); ++i)
-      EXPECT_TRUE(reaches(tiny, res[i], batch[i].target, o)) << (precision == Precision::Float ? "float" : "double") << " target " << i;
-  }
+  expect_robots_of_any_size_solve(1e-6, 1e-5, 19);
 }
 
 TEST(OpenClLanes, VectorKernelGivesTheScalarKernelsBits) {
