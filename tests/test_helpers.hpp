@@ -243,6 +243,15 @@ inline Eigen::VectorXd random_joints(const RobotModel& r, std::mt19937_64& rng) 
   return q;
 }
 
+/// `count` problems (ids 0..count-1, from home) whose targets are the FK of
+/// random_joints drawn from `seed`.
+inline std::vector<ProblemSetup> random_problems(const RobotModel& r, int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<ProblemSetup> p;
+  for (int i = 0; i < count; ++i) p.push_back({static_cast<std::uint32_t>(i), tool_pose(r, random_joints(r, rng)), r.home()});
+  return p;
+}
+
 /// A float backend (`make`) at the finest tolerances float takes
 /// (float_margins): on every catalog robot and orientation mode, 60 random
 /// reachable targets from home, 60 generations: at least 57 converge, each

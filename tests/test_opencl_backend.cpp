@@ -32,12 +32,7 @@ using test::ScopedEnv;
 using test::joint_distance;
 using test::random_joints;
 
-std::vector<ProblemSetup> random_problems(const RobotModel& r, int count, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::vector<ProblemSetup> p;
-  for (int i = 0; i < count; ++i) p.push_back({static_cast<std::uint32_t>(i), tool_pose(r, random_joints(r, rng)), r.home()});
-  return p;
-}
+using test::random_problems;
 
 /// A converged answer checked with the reference FK (float joints: within the
 /// limits to 1e-6).

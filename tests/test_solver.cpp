@@ -43,15 +43,7 @@ TEST_P(RoundTrip, RandomTargetsFromHome) {
   // them; see README): run it on the relaxed chain, as the bench does.
   o.joint_limits = o.method == Method::Evoik;
   Solver solver(r, o, make_threads_backend(1));
-  std::mt19937_64 rng(1234);
-  std::vector<ProblemSetup> batch;
-  for (int i = 0; i < 12; ++i) {
-    ProblemSetup p;
-    p.id = static_cast<std::uint32_t>(i);
-    p.target = tool_pose(r, random_joints(r, rng));
-    p.start = r.home();
-    batch.push_back(p);
-  }
+  const std::vector<ProblemSetup> batch = test::random_problems(r, 12, 1234);
   const std::vector<Result> results = solver.solve_batch(batch);
   for (size_t i = 0; i < batch.size(); ++i) EXPECT_TRUE(solved(r, results[i], batch[i].target, o)) << "target " << i;
 }
@@ -980,15 +972,7 @@ TEST(Solver, ThetaOffsetsPastATurnKeepFloatAnswersWithinTheTolerances) {
     joints[static_cast<size_t>(j)].max = 3;
   }
   const RobotModel r("offsets", DhConvention::Standard, Units{}, joints, Eigen::VectorXd::Zero(3));
-  std::mt19937_64 rng(5);
-  std::vector<ProblemSetup> batch;
-  for (int i = 0; i < 60; ++i) {
-    ProblemSetup s;
-    s.id = static_cast<std::uint32_t>(i);
-    s.target = tool_pose(r, random_joints(r, rng));
-    s.start = r.home();
-    batch.push_back(s);
-  }
+  const std::vector<ProblemSetup> batch = test::random_problems(r, 60, 5);
   for (Precision precision : {Precision::Float, Precision::Double}) {
     SolverOptions o;
     o.precision = precision;

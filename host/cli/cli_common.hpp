@@ -129,6 +129,8 @@ CLI::Validator decimal_number();
 /// An input file flag's "-": standard input, read as /dev/stdin (which its
 /// messages then name); any other value as it is.
 std::string stdin_dash(std::string path);
+/// "a, b or c" (one_of's messages, and CLI11's {a,b,c} in main's).
+std::string spoken_list(const std::vector<std::string>& names);
 /// A flag's value from a fixed list: "--flag: expected a, b or c, found 'd'"
 /// (CLI::IsMember said "d not in {a,b,c}"); the help shows TEXT:{a,b,c}.
 CLI::Validator one_of(const std::vector<std::string>& names);

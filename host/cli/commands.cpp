@@ -570,12 +570,16 @@ CLI::Validator decimal_number() {
 
 std::string stdin_dash(std::string path) { return path == "-" ? std::string("/dev/stdin") : path; }
 
+std::string spoken_list(const std::vector<std::string>& names) {
+  std::string listed;
+  for (size_t i = 0; i < names.size(); ++i) listed += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return listed;
+}
+
 CLI::Validator one_of(const std::vector<std::string>& names) {
-  std::string listed, braces;
-  for (size_t i = 0; i < names.size(); ++i) {
-    listed += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
-    braces += (i == 0 ? "" : ",") + names[i];
-  }
+  std::string braces;
+  for (size_t i = 0; i < names.size(); ++i) braces += (i == 0 ? "" : ",") + names[i];
+  const std::string listed = spoken_list(names);
   return CLI::Validator(
       [names, listed](const std::string& s) -> std::string {
         if (std::find(names.begin(), names.end(), s) != names.end()) return {};

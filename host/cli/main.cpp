@@ -40,10 +40,10 @@ static std::string mismatch_text(const CLI::ParseError& e) {
     const std::string type = m[2].str();
     std::string a = type == "FLOAT" ? "a number" : type == "INT" || type == "UINT" ? "an integer" : "a value";
     if (m[4].matched) {  // one_of's {a,b,c}: "a, b or c"
-      a = m[4].str();
-      const auto last = a.rfind(',');
-      if (last != std::string::npos) a.replace(last, 1, " or ");
-      a = std::regex_replace(a, std::regex(","), ", ");
+      std::vector<std::string> names;
+      std::istringstream list(m[4].str());
+      for (std::string name; std::getline(list, name, ',');) names.push_back(name);
+      a = evoik::cli::spoken_list(names);
     }
     return m[1].str() + ": expected " + a + " after it, found none";
   }

@@ -173,9 +173,8 @@ Eigen::VectorXd RobotModel::joints_to_declared(const Eigen::VectorXd& q) const {
   Eigen::VectorXd r = q;
   for (int i = 0; i < dof() && i < r.size(); ++i) {
     const Joint& J = joints_[static_cast<size_t>(i)];
-    // a joint at a limit as the limit prints (declared_limit)
-    const int prefer = J.limited && r[i] == J.max ? -1 : J.limited && r[i] == J.min ? 1 : 0;
-    r[i] = declared_value(r[i], joint_unit_scale(i), prefer);
+    const bool at_limit = J.limited && (r[i] == J.max || r[i] == J.min);  // (printed as the limit is)
+    r[i] = at_limit ? declared_limit(J, r[i] == J.max, joint_unit_scale(i)) : declared_value(r[i], joint_unit_scale(i));
   }
   return r;
 }
