@@ -1774,6 +1774,41 @@ TEST(Solver, RobotsOfMicrometresSolveAsArmsDo) {
   }
 }
 
+// A micrometre arm with a prismatic joint without limits has no reach bound:
+// its kernel length unit comes from its fixed lengths (RobotModel::
+// fixed_lengths), a tenth of a 10 mm chain's. It kept the millimetre unit,
+// and 12 of 100 targets converged at 10 nm (6 of 100 in float).
+TEST(Solver, MicrometreArmsWithAnUnlimitedPrismaticJointSolveAsArmsDo) {
+  const RobotModel tiny = parse_robot_yaml(
+      "name: tiny\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
+      "  - {type: revolute, a: 0, alpha: -90, d: 0, theta: 0, min: -170, max: 170}\n"
+      "  - {type: revolute, a: 1e-6, alpha: 0, d: 0, theta: 0, min: -170, max: 170}\n"
+      "  - {type: prismatic, a: 0, alpha: 90, d: 0, theta: 0}\n"
+      "  - {type: revolute, a: 0, alpha: -90, d: 1e-6, theta: 0, min: -170, max: 170}\n"
+      "  - {type: revolute, a: 0, alpha: 90, d: 0, theta: 0, min: -170, max: 170}\n"
+      "  - {type: revolute, a: 0, alpha: 0, d: 1e-7, theta: 0, min: -170, max: 170}\n",
+      "tiny");
+  ASSERT_FALSE(std::isfinite(tiny.reach_bound()));
+  EXPECT_NEAR(tiny.fixed_lengths(), 2.1e-6, 1e-18);
+  std::mt19937_64 rng(11);
+  std::vector<ProblemSetup> batch;
+  for (int i = 0; i < 40; ++i) {
+    Eigen::VectorXd q = test::random_joints(tiny, rng);
+    q[2] = std::uniform_real_distribution<double>(-2e-6, 2e-6)(rng);  // the slide within 2 um either way
+    batch.push_back({static_cast<std::uint32_t>(i), tool_pose(tiny, q), tiny.home()});
+  }
+  for (Precision precision : {Precision::Double, Precision::Float}) {
+    SolverOptions o;
+    o.precision = precision;
+    o.max_generations = 300;
+    o.tolerance_position_mm = 1e-5;
+    Solver solver(tiny, o, make_threads_backend(2));
+    const std::vector<Result> res = solver.solve_batch(batch);
+    for (size_t i = 0; i < res.size(); ++i)
+      EXPECT_TRUE(solved(tiny, res[i], batch[i].target, o)) << (precision == Precision::Float ? "float" : "double") << " target " << i;
+  }
+}
+
 // A boom: a prismatic joint without limits between revolute joints, its
 // targets tens of metres out. Marquardt's per-row damping once damped the
 // steps only the prismatic joint can take (its column 1 mm per mm against

@@ -85,15 +85,17 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
 
   // Reach bound: each D-H step moves the origin by at most sqrt(a^2 + d^2),
   // with d at its largest magnitude for a prismatic joint.
-  double reach = 0;
+  double reach = 0, fixed = 0;
   for (const Joint& j : joints_) {
     double dmax = std::abs(j.d);
     if (j.type == JointType::Prismatic)
       dmax = j.limited ? std::max(std::abs(j.d + j.min), std::abs(j.d + j.max))
                        : std::numeric_limits<double>::infinity();
     reach += std::hypot(j.a, dmax);
+    fixed += std::hypot(j.a, j.d);
   }
   reach_bound_ = reach + T_flange_tool_.translation().norm();
+  fixed_lengths_ = fixed + T_flange_tool_.translation().norm();
 }
 
 bool RobotModel::within_limits(const Eigen::VectorXd& q, double tolerance) const {

@@ -220,11 +220,8 @@ bool same_solution(const RobotModel& robot, const Eigen::VectorXd& a, const Eige
 
 FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& target) {
   double scale_m = robot.reach_bound();
-  if (!std::isfinite(scale_m)) {  // an unlimited prismatic joint: as long as the target needs
-    double fixed = robot.T_flange_tool().translation().norm();
-    for (int j = 0; j < robot.dof(); ++j) fixed += std::hypot(robot.joint(j).a, robot.joint(j).d);
-    scale_m = 2 * (robot.in_frame0(target).translation().norm() + fixed);
-  }
+  if (!std::isfinite(scale_m))  // an unlimited prismatic joint: as long as the target needs
+    scale_m = 2 * (robot.in_frame0(target).translation().norm() + robot.fixed_lengths());
   // What the kernel holds beyond the chain's scale rounds as coarsely: a
   // length larger than the reach (a prismatic joint's offset and value,
   // 1e7 mm each against a reach of 1 m), and revolute values the limits let

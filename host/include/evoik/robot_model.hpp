@@ -86,6 +86,11 @@ class RobotModel {
   /// Upper bound on the distance from frame 0's origin (the base origin
   /// without a `base`) to the tool point (m).
   double reach_bound() const { return reach_bound_; }
+  /// The chain's fixed lengths (m): sum of sqrt(a^2 + d^2) over the joints,
+  /// a prismatic joint's d its offset alone, plus the tool's offset. It
+  /// equals reach_bound() without prismatic joints, and stays finite where a
+  /// prismatic joint without limits makes that infinite.
+  double fixed_lengths() const { return fixed_lengths_; }
   /// True where no joint values bring the tool point within tolerance_mm of
   /// the position p (m, base frame): p is farther from frame 0's origin than
   /// reach_bound() plus the tolerance.
@@ -118,7 +123,7 @@ class RobotModel {
   Eigen::VectorXd home_;
   Eigen::Isometry3d T_flange_tool_;
   Eigen::Isometry3d T_base_0_, T_0_base_;
-  double reach_bound_ = 0;
+  double reach_bound_ = 0, fixed_lengths_ = 0;
 };
 
 }  // namespace evoik
