@@ -262,6 +262,40 @@ TEST(CliRobots, TextDecimalsFollowTheUnits) {
   EXPECT_EQ(first.size() - first.find('.') - 1, 6u) << "six decimals in rad: " << first;
 }
 
+// A robot smaller than its length unit shows its lengths to four significant
+// digits, and errors show two digits past their tolerance's first: a 2 um arm
+// in m printed its positions as 0.000001 m, its slide as 0.000000 and its
+// error at a 1e-5 mm tolerance as 0.0000 mm.
+TEST(CliRobots, TextShowsTheDigitsOfARobotSmallerThanItsUnit) {
+  const test::TempDir dir("tiny-text");
+  std::ofstream(dir / "tiny.yaml") << "name: tiny\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
+                                     "  - {type: revolute, a: 1e-6, alpha: 90, d: 0, theta: 0, min: -170, max: 170}\n"
+                                     "  - {type: prismatic, a: 0, alpha: -90, d: 0, theta: 0}\n"
+                                     "  - {type: revolute, a: 1e-6, alpha: 0, d: 0, theta: 0, min: -170, max: 170}\n";
+  const std::string file = (dir / "tiny.yaml").string();
+  const CliRun table = run_cli({"robots", file});
+  EXPECT_NE(table.out.find("  1   revolute 0.000001000    90.0000 0.000000000"), std::string::npos) << table;
+  const CliRun fk = run_cli({"fk", "--robot", file, "--joints", "0,1.5e-6,0"});
+  EXPECT_NE(fk.out.find("position   0.000002000, -0.000001500, 0.000000000  (m)"), std::string::npos) << fk;
+  const CliRun solve = run_cli({"solve", "--robot", file, "--target", "0.000002,-0.0000015,0,0,0,0", "--orientation", "none",
+                                "--tol-pos", "1e-5", "--threads", "1"});
+  EXPECT_EQ(solve.code, 0) << solve;
+  const size_t j = solve.out.find("joints       ");
+  ASSERT_NE(j, std::string::npos) << solve;
+  const size_t slide = solve.out.find(", ", j) + 2;
+  const std::string q2 = solve.out.substr(slide, solve.out.find(',', slide) - slide);
+  EXPECT_EQ(q2.size() - q2.find('.') - 1, 9u) << "the slide to 1 nm: " << q2 << "\n" << solve;
+  EXPECT_NE(q2, "0.000000000") << solve;
+  const size_t at = solve.out.find("error        ");
+  ASSERT_NE(at, std::string::npos) << solve;
+  EXPECT_EQ(solve.out.substr(at + 13, 10), "0.0000000 ") << "seven decimals at 1e-5 mm\n" << solve;
+  const CliRun puma = run_cli({"solve", "--robot", "puma560", "--target", "400,150,480,0,0,0", "--threads", "1"});
+  EXPECT_NE(puma.out.find(" mm, "), std::string::npos) << puma;
+  const size_t e = puma.out.find("error        ");
+  ASSERT_NE(e, std::string::npos) << puma;
+  EXPECT_EQ(puma.out.find('.', e) + 5, puma.out.find(" mm", e)) << "four decimals at 1 mm\n" << puma;
+}
+
 // The D-H table keeps its columns apart whatever the magnitudes: a length of
 // 1e5 or more in the file's unit (d = -399999.7 m, as the URDF converter writes
 // for nearly parallel axes) ran into the column before it ("0.0001-399999.700000").

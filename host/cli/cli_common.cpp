@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <locale>
@@ -201,22 +202,30 @@ double user_digits(double x) {
 
 int text_decimals(const std::string& unit) { return unit == "m" || unit == "rad" ? 6 : 4; }
 
-std::string format_joints(const RobotModel& robot, const Eigen::VectorXd& q_declared) {
+namespace {
+/// At least `decimals`, or as many as show `x`'s first digit and `digits - 1` more (at most 15).
+int decimals_to_show(double x, int digits, int decimals) {
+  if (!std::isfinite(x) || !(x > 0)) return decimals;
+  return std::clamp(digits - 1 - static_cast<int>(std::floor(std::log10(x))), decimals, 15);
+}
+}  // namespace
+
+int length_decimals(const RobotModel& robot) {
+  const double size_m = std::isfinite(robot.reach_bound()) ? robot.reach_bound() : robot.fixed_lengths();
   const Units& u = robot.declared_units();
+  return decimals_to_show(size_m / u.metres_per_unit(), 4, text_decimals(u.length_name()));
+}
+
+int error_decimals(double tolerance) { return decimals_to_show(tolerance, 3, 4); }
+
+std::string format_joints(const RobotModel& robot, const Eigen::VectorXd& q_declared) {
+  const int angle = text_decimals(robot.declared_units().angle_name()), length = length_decimals(robot);
   std::ostringstream s;
   s.imbue(std::locale::classic());
   s << std::fixed;
   for (Eigen::Index i = 0; i < q_declared.size(); ++i)
-    s << (i ? ", " : "")
-      << std::setprecision(text_decimals(robot.joint(static_cast<int>(i)).type == JointType::Revolute ? u.angle_name() : u.length_name()))
+    s << (i ? ", " : "") << std::setprecision(robot.joint(static_cast<int>(i)).type == JointType::Revolute ? angle : length)
       << q_declared[i];
-  return s.str();
-}
-
-std::string format_vector(const Eigen::VectorXd& v, int precision) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(precision);
-  for (Eigen::Index i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
   return s.str();
 }
 

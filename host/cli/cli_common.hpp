@@ -92,11 +92,19 @@ nlohmann::json pose_json(const RobotModel& robot, const Eigen::Isometry3d& T);
 /// position_error_mm, orientation_error_deg, and where `several` the
 /// solutions (joints, errors, generation of each).
 nlohmann::json result_json(const RobotModel& robot, const Result& result, bool several);
-std::string format_vector(const Eigen::VectorXd& v, int precision);
 /// Decimals of text output for a quantity in `unit`: 4 in mm and deg, 6 in m
 /// and rad (both to about a micrometre and 1e-4 deg).
 int text_decimals(const std::string& unit);
-/// Joints (declared units) as text, each to its unit's decimals.
+/// Decimals of a robot's lengths in text output (its declared length unit):
+/// text_decimals, or more on a robot smaller than its unit, so that its size
+/// (the reach bound, else its fixed lengths) shows four significant digits:
+/// a 2 um arm's positions printed as 0.000001 m, its slide as 0.000000.
+int length_decimals(const RobotModel& robot);
+/// Decimals of an error (mm or deg) in text output: 4, or two digits past
+/// its tolerance's first where that is finer than 0.01 (at 1e-5 mm: 7).
+int error_decimals(double tolerance);
+/// Joints (declared units) as text: revolute to the angle unit's decimals,
+/// prismatic to the robot's length_decimals.
 std::string format_joints(const RobotModel& robot, const Eigen::VectorXd& q_declared);
 /// A number as a message shows it (std::ostream's default: 1e+09, 0.25).
 std::string number_text(double x);

@@ -101,7 +101,7 @@ class RobotsCommand : public Command {
     // value of any magnitude (d = -399999.7 m, which a URDF's nearly parallel axes give) stays apart
     // from its neighbours and the table reads back.
     const Eigen::VectorXd home = r.joints_to_declared(r.home());
-    const int dl = text_decimals(u.length_name()), da = text_decimals(u.angle_name());
+    const int dl = length_decimals(r), da = text_decimals(u.angle_name());
     std::vector<std::vector<std::string>> cells = {{"#", "type", "a", "alpha", "d", "theta", "min", "max", "home"}};
     for (int i = 0; i < r.dof(); ++i) {
       const Joint& j = r.joint(i);
@@ -194,7 +194,7 @@ class FkCommand : public Command {
     }
     const json p = pose_json(r, T);
     const auto u = r.declared_units();
-    std::cout << std::fixed << std::setprecision(text_decimals(u.length_name()));
+    std::cout << std::fixed << std::setprecision(length_decimals(r));
     std::cout << "robot      " << r.name() << "\n";
     std::cout << "position   " << p["position"][0].get<double>() << ", " << p["position"][1].get<double>() << ", "
               << p["position"][2].get<double>() << "  (" << u.length_name() << ")\n";
@@ -308,9 +308,10 @@ class SolveCommand : public Command {
       // the errors as asked: position only, or with the angle between the z axes
       const auto errors = [&](double mm, double deg) {
         std::ostringstream e;
-        e << std::fixed << std::setprecision(4) << mm << " mm";
+        e << std::fixed << std::setprecision(error_decimals(options.tolerance_position_mm)) << mm << " mm";
         if (options.orientation == Orientation::None) e << " (position only)";
-        else e << ", " << deg << " deg" << (options.orientation == Orientation::ZAxis ? " (z axis)" : "");
+        else e << ", " << std::setprecision(error_decimals(options.tolerance_orientation_deg)) << deg << " deg"
+               << (options.orientation == Orientation::ZAxis ? " (z axis)" : "");
         return e.str();
       };
       std::cout << "error        " << errors(res.position_error_mm, res.orientation_error_deg) << "\n";
