@@ -819,6 +819,38 @@ joints:
   }
 }
 
+// The best pose of a target not reached takes the turns nearest the start
+// too, the same pose measured again (333 of 399 UR5 rows capped at 2
+// generations had a joint a turn from the value nearer home: -184.5 deg
+// where 175.5 deg lay within the limits; a review). Single solves and batches.
+TEST(Solver, ABestPoseNotReachedTakesTheTurnsNearestTheStart) {
+  const RobotModel r = load_catalog_robot("ur5");
+  SolverOptions o;
+  o.max_generations = 2;
+  Solver solver(r, o, make_threads_backend(2));
+  std::vector<ProblemSetup> problems = test::random_problems(r, 150, 21);
+  problems.push_back({150, Eigen::Translation3d(1.3, 0, 0.1) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()), r.home()});
+  std::vector<Result> results = solver.solve_batch(problems);
+  results.push_back(solver.solve(problems.back().target));  // out of reach, alone
+  int unreached = 0;
+  for (size_t i = 0; i < results.size(); ++i) {
+    const Result& res = results[i];
+    const ProblemSetup& p = problems[std::min(i, problems.size() - 1)];
+    if (res.converged()) continue;
+    ++unreached;
+    for (int j = 0; j < r.dof(); ++j)
+      for (double other : {res.joints[j] - 2 * M_PI, res.joints[j] + 2 * M_PI})
+        if (other >= r.joint(j).min && other <= r.joint(j).max) {
+          EXPECT_LE(std::abs(res.joints[j] - p.start[j]), std::abs(other - p.start[j]))
+              << "target " << i << " joint " << j + 1 << ": " << res.joints[j] << " rad, where " << other << " rad is nearer the start";
+        }
+    const auto [mm, deg] = pose_errors(tool_pose(r, res.joints), p.target, o.orientation);
+    EXPECT_NEAR(res.position_error_mm, mm, 1e-6 * std::max(1.0, mm)) << "target " << i << ": the errors of the joints given";
+    EXPECT_NEAR(res.orientation_error_deg, deg, 1e-5) << "target " << i;
+  }
+  EXPECT_GT(unreached, 50);
+}
+
 TEST(Solver, TightToleranceOfTracIk) {
   const RobotModel r = load_catalog_robot("pa10-7c");
   SolverOptions o;

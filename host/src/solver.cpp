@@ -656,12 +656,18 @@ struct Solver::Impl {
     const auto finish = [&](int begin, int end) {
       for (size_t i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
         if (single) measure(results[i], input[i].target);
-        if (!results[i].converged()) continue;
         // A limited revolute joint whose range spans more than a turn (the
         // UR5's +-360 deg) takes the turn nearest the start: an island that
         // started at random joints reaches, say, 289.8 deg where -70.2 deg
-        // lies nearer home, and a controller would turn the joint round for nothing.
-        if (results[i].generations > 0 && wide_limits)
+        // lies nearer home, and a controller would turn the joint round for
+        // nothing. The best pose of a target not reached too (it kept
+        // -184.5 deg and 242.7 deg where 175.5 and -117.3 lie nearer home).
+        const bool unwind = results[i].generations > 0 && wide_limits;
+        if (!results[i].converged()) {
+          if (unwind) unwind_best_pose(results[i], input[i].target, problems[i].start);
+          continue;
+        }
+        if (unwind)
           for (Solution& x : results[i].solutions)
             unwind_turns(robot, options, input[i].target, problems[i].start, x, TurnJoints::Limited);
         answer_from_solutions(results[i], problems[i].start);
@@ -726,6 +732,16 @@ struct Solver::Impl {
       std::tie(x.position_error_mm, x.orientation_error_deg) = pose_errors(tool_pose(robot, x.joints), target, o);
     if (!r.converged() && r.joints.size())
       std::tie(r.position_error_mm, r.orientation_error_deg) = pose_errors(tool_pose(robot, r.joints), target, o);
+  }
+
+  /// A best pose (not converged) at its limited joints' turns nearest the
+  /// start, measured again with the reference FK (turns change it only by
+  /// rounding); as it was where that lies past a limit.
+  void unwind_best_pose(Result& r, const Eigen::Isometry3d& target, const Eigen::VectorXd& start) const {
+    const Eigen::VectorXd near = nearest_turns(robot, start, r.joints, 0, TurnJoints::Limited);
+    if (near == r.joints || !robot.within_limits(near)) return;
+    r.joints = near;
+    std::tie(r.position_error_mm, r.orientation_error_deg) = pose_errors(tool_pose(robot, near), target, options.orientation);
   }
 
   void fill_best(Result& r, const ProblemState& s) const {
