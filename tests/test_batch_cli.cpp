@@ -15,6 +15,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -369,6 +371,61 @@ TEST_P(BatchCli, ManyChunksKeepTheFilesOrder) {
     ASSERT_NE(p, std::string::npos) << "row " << i << "\n" << r;
     at = p;
   }
+}
+
+// A row's random numbers are keyed by its problem id: its index plus
+// --first-id. The part of a file from row 5 on, given --first-id 5, gets the
+// whole file's answers, and `solve --problem-id 8` and serve's "problem_id"
+// reproduce row 8 (solve and serve were problem 0 alone, and a row moved in
+// its file landed on another branch in 11,675 of 20,000 rows; a review).
+TEST_P(BatchCli, ARowIsTheProblemOfItsIndexPlusTheFirstId) {
+  TempDir dir("batch");
+  const std::vector<std::string> rows = target_rows(12, 41);
+  write_file(dir / "all.csv", "x,y,z,a,b,c", rows);
+  write_file(dir / "part.csv", "x,y,z,a,b,c", std::vector<std::string>(rows.begin() + 5, rows.end()));
+  const Process all = batch(dir / "all.csv", dir / "all.out.csv", {"--seed", "7"});
+  ASSERT_EQ(all.code, 0) << all;
+  const Process part = batch(dir / "part.csv", dir / "part.out.csv", {"--seed", "7", "--first-id", "5"});
+  ASSERT_EQ(part.code, 0) << part;
+  const auto a = read_csv(dir / "all.out.csv"), b = read_csv(dir / "part.out.csv");
+  ASSERT_EQ(a.size(), 13u);
+  ASSERT_EQ(b.size(), 8u);
+  int differ = 0;
+  for (size_t i = 1; i < b.size(); ++i) {
+    EXPECT_EQ(b[i][0], std::to_string(i - 1)) << "the index counts the file's rows";
+    EXPECT_EQ(std::vector<std::string>(b[i].begin() + 1, b[i].end()), std::vector<std::string>(a[i + 5].begin() + 1, a[i + 5].end()))
+        << "row " << i + 4 << " of the whole file";
+  }
+  const Process shifted = batch(dir / "part.csv", dir / "shifted.out.csv", {"--seed", "7"});
+  const auto c = read_csv(dir / "shifted.out.csv");
+  for (size_t i = 1; i < c.size(); ++i) differ += std::vector<std::string>(c[i].begin() + 1, c[i].end()) != std::vector<std::string>(a[i + 5].begin() + 1, a[i + 5].end());
+  EXPECT_GT(differ, 0) << "without --first-id, other ids: the test would not tell";
+  // row 8 alone, by solve and by serve
+  std::vector<std::string> solve = {"solve", "--robot", "puma560", "--target=" + rows[8], "--seed", "7", "--problem-id", "8", "--json",
+                                    "--backend", GetParam()};
+  const Process one = run_evoik(solve);
+  ASSERT_EQ(one.code, 0) << one;
+  const nlohmann::json answer = nlohmann::json::parse(one.out);
+  for (int j = 0; j < 6; ++j) EXPECT_EQ(answer.at("joints")[static_cast<size_t>(j)].get<double>(), std::stod(a[9][static_cast<size_t>(3 + j)])) << one;
+  size_t third = 0;  // past the third comma: x,y,z | a,b,c
+  for (int k = 0; k < 3; ++k) third = rows[8].find(',', third) + 1;
+  const std::string xyz = rows[8].substr(0, third - 1), abc = rows[8].substr(third);
+  write_file(dir / "req.jsonl", R"({"id":"r8","problem_id":8,"target":{"position":[)" + xyz + R"(],"zyx":[)" + abc + "]}}", {});
+  const Process served = run_evoik({"serve", "--robot", "puma560", "--seed", "7", "--backend", GetParam()}, {}, "", (dir / "req.jsonl").string());
+  ASSERT_EQ(served.code, 0) << served;
+  const std::string last = served.out.substr(served.out.rfind('\n', served.out.size() - 2) + 1);
+  EXPECT_EQ(nlohmann::json::parse(last).at("joints"), answer.at("joints")) << served;
+  // ids are 32 bits
+  for (const auto& [args, says] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"batch", "--robot", "puma560", "--targets", (dir / "all.csv").string(), "--out", (dir / "x.csv").string(), "--first-id", "4294967296"},
+            "--first-id: expected an integer from 0 to 4294967295, found '4294967296'"},
+           {{"solve", "--robot", "puma560", "--target=" + rows[8], "--problem-id", "-1"},
+            "--problem-id: expected an integer from 0 to 4294967295, found '-1'"}}) {
+    const Process bad = run_evoik(args);
+    EXPECT_EQ(bad.code, 2) << bad;
+    EXPECT_NE(bad.err.find(says), std::string::npos) << bad;
+  }
+  EXPECT_FALSE(fs::exists(dir / "x.csv"));
 }
 
 // '-' reads standard input (batch, path and fk --joints-file), as --out -

@@ -95,6 +95,10 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       R"({"id":16,"target":{"position":[-280,360,700],"zyx":[30,15,-60]}})" + std::string(70000, ' '),
       R"({"id":17,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"target":{"position":[0,0,0],"zyx":[0,0,0]}})",
       R"({"id":18,"target":{"position":[1e400,360,700],"zyx":[30,15,-60]}})",
+      R"({"id":19,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":-1})",
+      R"({"id":20,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":4294967296})",
+      R"({"id":21,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":"8"})",
+      R"({"id":22,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":0})",
   };
   Process p;
   const std::vector<json> out = serve(requests, {"--max-generations", "200"}, &p);
@@ -117,11 +121,12 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
   EXPECT_EQ(out[2].at("joints").dump(),
             solve_joints({"--target=-280,360,700,30,15,-60", "--start", "10,-20,30,0,40,0", "--max-generations", "200"}));
   EXPECT_EQ(out[14].at("joints"), out[1].at("joints")) << "the same request, the same answer";
+  EXPECT_EQ(out[21].at("joints"), out[1].at("joints")) << "problem_id 0, the default";
 
   const std::vector<std::pair<std::size_t, std::string>> errors = {
       {3, "stdin:4: expected a JSON object, found text that is not JSON (parse error at line 1, column 2: "},
       {4, "stdin:5: expected a JSON object, found an array"},
-      {5, "stdin:6: expected the keys id, target and start, found 'targt'"},
+      {5, "stdin:6: expected the keys id, target, start and problem_id, found 'targt'"},
       {6, "stdin:7: target: position[2]: expected a number, found a string"},
       {7, "stdin:8: start: expected q6 within [-266, 266] deg, found 500"},
       {8, "stdin:9: target: expected one rotation, found quaternion_xyzw and zyx"},
@@ -131,6 +136,9 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       {15, "stdin:16: expected a request of at most 65536 characters, found a longer one"},
       {16, "stdin:17: expected each key once in an object, found 'target' twice"},
       {17, "stdin:18: expected numbers a double holds, found number overflow parsing '1e400'"},
+      {18, "stdin:19: problem_id: expected an integer from 0 to 4294967295, found '-1'"},
+      {19, "stdin:20: problem_id: expected an integer from 0 to 4294967295, found '4294967296'"},
+      {20, "stdin:21: problem_id: expected an integer from 0 to 4294967295, found a string"},
   };
   for (const auto& [i, says] : errors) {
     ASSERT_TRUE(out[i].contains("error")) << out[i];

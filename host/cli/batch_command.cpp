@@ -84,6 +84,11 @@ class BatchCommand : public Command {
                      "bounded by three chunks")
         ->transform(decimal_integer(1, 1 << 24));
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units for rows without their own (default: home)");
+    sub_->add_option("--first-id", first_id_,
+                     "the problem id of the first row, 0 to 2^32 - 1 (default 0): row i (counted from 0, the output's index) "
+                     "is problem N + i, modulo 2^32, which keys its random numbers; the parts of a split file get the whole "
+                     "file's answers with their first row's index here, and solve --problem-id reproduces a row")
+        ->transform(decimal_integer(0, kMaxProblemId));
     sub_->add_flag("--progress", progress_asked_, "Report progress on stderr even when it is not a terminal");
     sub_->add_flag("--status-column", status_column_,
                    "Append a status column: converged, generation-cap, out-of-reach, stalled (--stall) or invalid");
@@ -206,7 +211,7 @@ class BatchCommand : public Command {
       } else {
         r.valid = parse_row(robot, line, line_number_, default_start, r.problem, c.messages);
       }
-      r.problem.id = static_cast<std::uint32_t>(r.index);
+      r.problem.id = static_cast<std::uint32_t>(first_id_ + r.index);  // (modulo 2^32)
       c.rows.push_back(std::move(r));
     }
     c.position = c.more ? static_cast<std::streamoff>(in.tellg()) : -1;
@@ -284,6 +289,7 @@ class BatchCommand : public Command {
 
   std::string robot_, in_, out_, start_;
   int chunk_ = 0;  // 0: the backend's preferred_batch()
+  std::uint32_t first_id_ = 0;  // --first-id
   bool progress_asked_ = false;
   bool status_column_ = false;  // --status-column
   Progress progress_;

@@ -127,6 +127,9 @@ std::string duration_text(double seconds);
 /// reads integers in any base (0x10 as 16, 010 as 8, 0b1) and floating values
 /// in hex (0x1p-1) or as inf/nan; these refuse all of that ("--flag: expected a
 /// decimal integer, found '0x10'"), and read leading zeros as decimal (010 is ten).
+/// The largest problem id (solve --problem-id, batch --first-id, serve's problem_id): ids are 32 bits.
+inline constexpr long long kMaxProblemId = 4294967295LL;
+
 /// An integer outside [lo, hi] is "--flag: expected an integer from LO to HI,
 /// found 'S'" (`range`, where given, says what stands after "expected": "an
 /// integer from 0 (all cores) to 1024"): give each flag its real range, so

@@ -265,6 +265,10 @@ class SolveCommand : public Command {
     add_rotation_option(sub_, rotation_);
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units (default: home)");
     sub_->add_flag("--json", json_, "Print JSON");
+    sub_->add_option("--problem-id", problem_id_,
+                     "the problem id that keys the target's random numbers, 0 to 2^32 - 1 (default 0); a batch's row i is "
+                     "problem --first-id + i, so this reproduces its answer")
+        ->transform(decimal_integer(0, kMaxProblemId));
     flags_.add_to(sub_);
   }
   int run() override {
@@ -280,7 +284,7 @@ class SolveCommand : public Command {
     const std::string backend_name = backend->name();
     Solver solver(r, options, std::move(backend));
     const auto t0 = std::chrono::steady_clock::now();
-    const Result res = solver.solve(target, start);
+    const Result res = solver.solve(target, start, problem_id_);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const Eigen::VectorXd q = r.joints_to_declared(res.joints);
     if (json_) {
@@ -331,6 +335,7 @@ class SolveCommand : public Command {
  private:
   std::string robot_, target_, start_, rotation_ = "zyx";
   bool json_ = false;
+  std::uint32_t problem_id_ = 0;
   SolverFlags flags_;
 };
 

@@ -6,15 +6,16 @@
 // through two pipes and pay for the robot, the backend and the OpenCL kernel
 // build once. The first line out says the server is ready:
 //   {"ready":true,"robot":...,"dof":n,"units":{...},"joint_units":...,"backend":...}
-// A request: {"id":ANY,"target":{"position":[x,y,z],"zyx":[a,b,c]},"start":[q1,...,qn]}
+// A request: {"id":ANY,"target":{"position":[x,y,z],"zyx":[a,b,c]},"start":[q1,...,qn],"problem_id":K}
 // with the rotation as "zyx" (the robot's angle unit, ZYX), "quaternion_xyzw"
 // or "quaternion_wxyz" (a unit quaternion), none with --orientation none;
-// robot units throughout; "id" and "start" optional (start: else --start,
-// else home). The answer: {"id":...,"converged":...,"status":...,
+// robot units throughout; "id", "start" and "problem_id" optional (start:
+// else --start, else home; problem_id, the id that keys the random numbers,
+// else 0). The answer: {"id":...,"converged":...,"status":...,
 // "generations":...,"joints":[...],"position_error_mm":...,
 // "orientation_error_deg":...,["solutions":[...],]"time_us":...}, the fields
-// of `solve --json`; every request is problem id 0, so it gets the answer
-// `evoik solve` gives with the same flags. A bad request is answered
+// of `solve --json`: a request gets the answer `evoik solve` gives with the
+// same flags and --problem-id. A bad request is answered
 // {"id":...,"error":"stdin:LINE: expected ..., found ..."} and the server goes
 // on. Exit 0 at the end of the input; 2 for bad flags, or when standard
 // output is closed.
@@ -180,8 +181,8 @@ json serve_answer(const RobotModel& robot, Solver& solver, const SolverOptions& 
     return out;
   };
   for (const auto& [key, value] : request.items())
-    if (key != "id" && key != "target" && key != "start")
-      return fail("expected the keys id, target and start, found " + quote_value(key));
+    if (key != "id" && key != "target" && key != "start" && key != "problem_id")
+      return fail("expected the keys id, target, start and problem_id, found " + quote_value(key));
   if (!request.contains("target")) return fail("expected a target, found none");
   Eigen::Isometry3d target;
   if (const std::string why = parse_target(robot, options, request["target"], target); !why.empty()) return fail("target: " + why);
@@ -192,10 +193,18 @@ json serve_answer(const RobotModel& robot, Solver& solver, const SolverOptions& 
       return fail("start" + why_sep(why) + why);
     if (const std::string why = joints_from_values(robot, v, ignore_limits, start); !why.empty()) return fail("start: " + why);
   }
+  std::uint32_t problem_id = 0;  // as evoik solve's --problem-id
+  if (request.contains("problem_id")) {
+    const json& v = request["problem_id"];
+    if (!v.is_number_unsigned() || v.get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxProblemId))
+      return fail("problem_id: expected an integer from 0 to " + std::to_string(kMaxProblemId) + ", found " +
+                  (v.is_number() ? quote_value(v.dump()) : a_json_type(v)));
+    problem_id = static_cast<std::uint32_t>(v.get<std::uint64_t>());
+  }
   const auto t0 = std::chrono::steady_clock::now();
   Result res;
   try {
-    res = solver.solve(target, start);  // problem id 0, as evoik solve
+    res = solver.solve(target, start, problem_id);
   } catch (const InputError& e) {  // what the solver refuses for this request alone (a float backend's tolerance this far out)
     return fail(flag_message(e.what()));
   }

@@ -858,9 +858,9 @@ Solver::Impl& Solver::impl() const {
   return *impl_;
 }
 
-Result Solver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& start) {
+Result Solver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& start, std::uint32_t id) {
   ProblemSetup p;
-  p.id = 0;
+  p.id = id;
   p.target = target;
   p.start = start;
   return impl().run({p})[0];

@@ -198,8 +198,10 @@ class Solver {
   Solver(Solver&&) noexcept;
   Solver& operator=(Solver&&) noexcept;
 
-  /// One target (T_base_tool, metres). Empty start: the robot's home.
-  Result solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& start = {});
+  /// One target (T_base_tool, metres). Empty start: the robot's home. `id`
+  /// keys its random stream, as ProblemSetup::id does in a batch: a batch's
+  /// problem of that id, solved alone, gets its answer in the batch.
+  Result solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& start = {}, std::uint32_t id = 0);
   /// A batch; problem.id keys each problem's random stream.
   std::vector<Result> solve_batch(const std::vector<ProblemSetup>& problems);
 
