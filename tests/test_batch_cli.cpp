@@ -206,7 +206,9 @@ TEST_P(BatchCli, InvalidRowsAreReportedAndTheRunGoesOn) {
                                       in + ":9: expected a position within 1e+06 m of the base, found 1e+36 m",
                                       in + ":11: expected a number in column 1 (x), found '0x2D8'"})
     EXPECT_NE(r.err.find(expected + "\n"), std::string::npos) << expected << "\n" << r;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 6) << r;
+  EXPECT_NE(r.err.find("evoik batch: 9 rows (3 valid, 3 converged, 6 invalid) in "), std::string::npos)
+      << "a summary where rows were invalid, without a terminal too\n" << r;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 7) << r;
   const auto out = read_csv(dir / "out.csv");
   ASSERT_EQ(out.size(), 10u) << read_text(dir / "out.csv");
   const std::vector<std::string> status = {"true", "invalid", "invalid", "invalid", "invalid", "true", "invalid", "true", "invalid"};
@@ -222,6 +224,7 @@ TEST_P(BatchCli, InvalidRowsAreReportedAndTheRunGoesOn) {
   write_file(dir / "far.csv", "x,y,z,a,b,c", {good[0], "5000,0,0,0,0,0"});
   const Process far = batch(dir / "far.csv", dir / "far-out.csv");
   EXPECT_EQ(far.code, 1) << far;
+  EXPECT_NE(far.err.find("evoik batch: 2 rows (2 valid, 1 converged, 0 invalid) in "), std::string::npos) << far;
   const auto fo = read_csv(dir / "far-out.csv");
   ASSERT_EQ(fo.size(), 3u);
   EXPECT_EQ(fo[2][1], "false");
@@ -796,10 +799,11 @@ TEST(BatchCliNames, AFileNameWithALineBreakKeepsEachMessageOneLine) {
   TempDir dir("batch-names");
   const fs::path in = dir / "in\nx.csv";
   write_file(in, "x,y,z,a,b,c", {"1,2", "-280,360,700,30,15,-60"});
-  const Process bad_row = run_evoik({"batch", "--robot", "puma560", "--targets", in.string(), "--out", (dir / "o.csv").string()});
+  const Process bad_row = run_evoik({"batch", "--robot", "puma560", "--targets", in.string(), "--out", (dir / "o\ny.csv").string()});
   EXPECT_EQ(bad_row.code, 0) << bad_row;
   EXPECT_NE(bad_row.err.find("in\\x0ax.csv:2: expected 6 values"), std::string::npos) << bad_row;
-  EXPECT_EQ(std::count(bad_row.err.begin(), bad_row.err.end(), '\n'), 1) << bad_row;
+  EXPECT_NE(bad_row.err.find("/o\\x0ay.csv\n"), std::string::npos) << "the summary names the output\n" << bad_row;
+  EXPECT_EQ(std::count(bad_row.err.begin(), bad_row.err.end(), '\n'), 2) << "the row's message and the summary\n" << bad_row;
   const Process missing = run_evoik({"batch", "--robot", (dir / "no\nne.yaml").string(), "--targets", in.string(), "--out", "-"});
   EXPECT_EQ(missing.code, 2) << missing;
   EXPECT_NE(missing.err.find("no\\x0ane.yaml:1: expected a readable robot file"), std::string::npos) << missing;

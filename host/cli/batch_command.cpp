@@ -174,7 +174,12 @@ class BatchCommand : public Command {
     if (writing.valid()) writing.get();
     if (in.bad()) throw InputError(in_ + ": read failed after line " + std::to_string(line_number_));
     output.commit();
-    if (progress_.shown()) {
+    // 0: every valid row converged (invalid rows are reported, not failures);
+    // 1: some did not, or rows there were and none was valid
+    const int code = converged_ == valid_ && (valid_ > 0 || rows_ == 0) ? 0 : 1;
+    // the closing line: with the progress, and where rows failed or were
+    // invalid whether or not stderr is a terminal (a log then has the counts)
+    if (progress_.shown() || code != 0 || invalid_ > 0) {
       std::ostringstream m;
       m << "evoik batch: " << rows_ << " rows (" << valid_ << " valid, " << converged_ << " converged, " << invalid_ << " invalid) in "
         << std::fixed << std::setprecision(1) << progress_.seconds() << " s, chunks of " << chunk_ << " -> " << out_;
@@ -185,11 +190,10 @@ class BatchCommand : public Command {
           m << ", " << std::setprecision(0) << 100.0 * static_cast<double>(capped_generations_) / static_cast<double>(generations_)
             << " % of the generations (--stall N gives up on targets that make no progress)";
       }
-      progress_.last(m.str());
+      if (progress_.shown()) progress_.last(one_line(m.str()));
+      else std::cerr << one_line(m.str()) << "\n";
     }
-    // 0: every valid row converged (invalid rows are reported, not failures);
-    // 1: some did not, or rows there were and none was valid
-    return converged_ == valid_ && (valid_ > 0 || rows_ == 0) ? 0 : 1;
+    return code;
   }
 
  private:
