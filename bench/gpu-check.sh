@@ -9,14 +9,31 @@
 #   bash bench/gpu-check.sh        (about 5 minutes at most)
 # Environment: GPU_CHECK_BATCH (default 200000) problems in the bench batch;
 # GPU_CHECK_STALL_TARGETS (default 20000) targets of the stall section.
+# Order: what the figures need first (machine, driver, devices, registers,
+# throughput), then the OpenCL tests, then the rest in what time is left. The
+# whole output goes to $OUT/gpu-check.log as well (the device tool returns
+# only its tail), and the logs of each section into $OUT/gpu-check/.
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ROOT=$PWD
 LIBS=$ROOT/.gpu-libs
 BATCH=${GPU_CHECK_BATCH:-200000}
 START=$(date +%s)
 TMP=$(mktemp -d /tmp/evoik-gpu-check.XXXXXX)
+KEEP=${OUT:-$TMP}
+mkdir -p "$KEEP"
+exec > >(tee "$KEEP/gpu-check.log") 2>&1
 export EVOIK_CACHE_DIR=$TMP/cache
+# NVIDIA's driver caches built programs itself and then returns an empty
+# build log: -cl-nv-verbose's register counts would be lost on a second try.
+export CUDA_CACHE_DISABLE=1
 declare -A RESULT
+# sources the carried binaries were built from (bench/gpu-prepare.sh writes
+# the same sum into .gpu-build/SOURCES)
+sources_sum() {
+  find kernels host bench tests CMakeLists.txt -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' -o -name '*.cl' \
+    -o -name '*.inc' -o -name '*.in' -o -name '*.txt' -o -name '*.cmake' -o -name '*.yaml' \) -print0 2>/dev/null |
+    LC_ALL=C sort -z | xargs -0 sha256sum | sha256sum | cut -c1-16
+}
 
 section() { echo; echo "== $* ($(( $(date +%s) - START )) s)"; }
 
@@ -29,13 +46,14 @@ RESULT[gpu]=${GPU:-none found}
 echo "glibc: $(ldd --version 2>/dev/null | head -1)"
 
 section "NVIDIA OpenCL driver"
-NV_OCL=$(ldconfig -p 2>/dev/null | awk '/libnvidia-opencl\.so\.1/ {print $NF; exit}')
+NV_OCL=$(ldconfig -p 2>/dev/null | awk '/libnvidia-opencl\.so\.1 .*x86-64/ {print $NF; exit}')
 echo "ldconfig: ${NV_OCL:-no libnvidia-opencl.so.1}"
 echo "find / -name 'libnvidia-opencl*':"
-FOUND=$(timeout 60 find / \( -path /proc -o -path /sys -o -path /dev -o -path "$ROOT" \) -prune -o -name 'libnvidia-opencl*' -print 2>/dev/null)
+FOUND=$(timeout 30 find /usr /lib /lib64 /lib32 /opt /etc /run /usr/local \( -path "$ROOT" \) -prune -o -name 'libnvidia-opencl*' -print 2>/dev/null | sort -u)
 echo "${FOUND:-  (none)}"
-[ -z "$NV_OCL" ] && NV_OCL=$(echo "$FOUND" | grep 'libnvidia-opencl\.so\.1$' | head -1)
-[ -z "$NV_OCL" ] && NV_OCL=$(echo "$FOUND" | grep 'libnvidia-opencl\.so' | head -1)
+[ -z "$NV_OCL" ] && NV_OCL=$(echo "$FOUND" | grep -v -e i386 -e lib32 | grep 'libnvidia-opencl\.so\.1$' | head -1)
+[ -z "$NV_OCL" ] && NV_OCL=$(echo "$FOUND" | grep -v -e i386 -e lib32 | grep 'libnvidia-opencl\.so' | head -1)
+RESULT[driver]=${NV_OCL:-no libnvidia-opencl.so found}
 echo "ls /etc/OpenCL/vendors:"
 ls -l /etc/OpenCL/vendors 2>&1
 for f in /etc/OpenCL/vendors/*.icd; do [ -f "$f" ] && echo "  $f: $(cat "$f")"; done
@@ -48,6 +66,7 @@ if ! grep -qs nvidia /etc/OpenCL/vendors/*.icd; then
     echo "$NV_OCL" > "$TMP/vendors/nvidia.icd"
     export OCL_ICD_VENDORS=$TMP/vendors
     echo "wrote $TMP/vendors/nvidia.icd -> $NV_OCL; OCL_ICD_VENDORS=$OCL_ICD_VENDORS"
+    RESULT[driver]="$NV_OCL (our .icd)"
   else
     echo "FINDING: no NVIDIA OpenCL driver (libnvidia-opencl.so*) on this machine"
   fi
@@ -81,10 +100,18 @@ export LD_LIBRARY_PATH=$TMP/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
 RUN=()
 if ! build/host/evoik --version >/dev/null 2>&1; then
   LOADER=$(ls "$LIBS"/lib64/ld-linux-x86-64.so.2 "$LIBS"/lib/x86_64-linux-gnu/ld-linux-x86-64.so.2 2>/dev/null | head -1)
-  RUN=("$LOADER" --library-path "$TMP/lib:$LIBS/lib/x86_64-linux-gnu:$LIBS/usr/lib/x86_64-linux-gnu")
+  RUN=("$LOADER" --library-path "$TMP/lib:$LIBS/lib/x86_64-linux-gnu:$LIBS/usr/lib/x86_64-linux-gnu${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}")
   echo "the image's glibc is too old: running through $LOADER (CLI tests that start evoik themselves will fail)"
 fi
 "${RUN[@]}" build/host/evoik --version || { echo "evoik does not start" >&2; exit 2; }
+# binaries built from other sources than this checkout's would measure other code
+if [ -f build/SOURCES ]; then
+  if [ "$(cat build/SOURCES)" = "$(sources_sum)" ]; then RESULT[sources]="the checkout's ($(cat build/SOURCES))"
+  else RESULT[sources]="STALE: built from $(cat build/SOURCES), the checkout is $(sources_sum): rerun bench/gpu-prepare.sh"; fi
+else
+  RESULT[sources]="unknown (no build/SOURCES: bench/gpu-prepare.sh writes it)"
+fi
+echo "sources: ${RESULT[sources]}"
 # The tests run the CLI and read the kernels at the paths they were built with.
 BUILT_SRC=$(grep -ao '/[[:alnum:]_./-]*/build/host/evoik' build/tests/evoik_tests 2>/dev/null | head -1)
 BUILT_SRC=${BUILT_SRC%/build/host/evoik}
@@ -101,6 +128,17 @@ section "devices"
 [ -x "$LIBS/usr/bin/clinfo" ] && "${RUN[@]}" "$LIBS/usr/bin/clinfo" -l 2>&1
 "${RUN[@]}" build/host/evoik devices
 RC=$?
+# the image's own nvidia.icd may name a library the loader cannot find
+# (a bare name outside the loader's cache): then ours, with the full path
+if ! "${RUN[@]}" build/host/evoik devices 2>/dev/null | grep -qi nvidia && [ -n "$NV_OCL" ] && [ -z "${OCL_ICD_VENDORS:-}" ]; then
+  mkdir -p "$TMP/vendors"
+  echo "$NV_OCL" > "$TMP/vendors/nvidia.icd"
+  export OCL_ICD_VENDORS=$TMP/vendors
+  echo "no NVIDIA device through the image's .icd files: trying $TMP/vendors/nvidia.icd -> $NV_OCL"
+  RESULT[driver]="$NV_OCL (our .icd, the image's found no device)"
+  "${RUN[@]}" build/host/evoik devices
+  RC=$?
+fi
 RESULT[devices]="exit $RC"
 DEVICE=$("${RUN[@]}" build/host/evoik devices --json 2>/dev/null | grep -o '"name": "[^"]*"' | head -1 | cut -d'"' -f4)
 RESULT[device]=${DEVICE:-none}
@@ -127,27 +165,15 @@ for cfg in "puma560 float" "puma560 double" "pa10-7c float"; do
   RESULT[res_$1_$2]=${REGS:-no ptxas lines in the build log}
 done
 
-section "OpenCL tests (EVOIK_REQUIRE_OPENCL=1)"
-EVOIK_REQUIRE_OPENCL=1 timeout 150 "${RUN[@]}" build/tests/evoik_tests --gtest_filter='*OpenCl*:*opencl*' 2>&1 | tee "$TMP/tests.log" |
-  grep -E '^\[ *(OpenCL|parity|equiv|  FAILED|  PASSED|==========)' || true
-TESTS_RC=${PIPESTATUS[0]}
-PASSED=$(grep -o '\[  PASSED  \] [0-9]* tests' "$TMP/tests.log" | grep -o '[0-9]*' | head -1)
-FAILED=$(grep -c '^\[  FAILED  \] .*(' "$TMP/tests.log")
-RESULT[tests]="exit $TESTS_RC: ${PASSED:-0} passed, $FAILED failed"
-if [ "$TESTS_RC" -ne 0 ]; then
-  echo "--- failures:"
-  grep -B2 -A12 'Failure$\|Failure\b' "$TMP/tests.log" | head -80
-fi
-
 section "throughput (batch $BATCH)"
 ELAPSED=$(( $(date +%s) - START ))
 LEFT=$(( 290 - ELAPSED ))
 if [ "$LEFT" -lt 30 ]; then
   echo "skipped: $ELAPSED s used"
 elif [ -x build/bench/evoik-bench ]; then
-  # 100 s kept for the kernel variants below
-  timeout "$(( LEFT > 150 ? LEFT - 100 : LEFT ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend both \
-    --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench.log"
+  # float on both (threads: its packs of 8 floats), so that the ratio is of one arithmetic; at most 60 s
+  timeout "$(( LEFT > 70 ? 60 : LEFT - 10 ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend both \
+    --precision float --repeat 3 --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench.log"
   RESULT[threads]=$(grep -o 'threads: [0-9]* solves/s' "$TMP/bench.log" | head -1)
   RESULT[opencl]=$(grep -o 'opencl: [0-9]* solves/s' "$TMP/bench.log" | head -1)
   RESULT[opencl_time]=$(grep -A1 'opencl: [0-9]* solves/s' "$TMP/bench.log" | grep -o 'time: .*' | head -1)
@@ -179,6 +205,33 @@ PY
     t1=$(date +%s.%N)
     RESULT[$backend]=$(awk -v n="$BATCH" -v a="$t0" -v b="$t1" -v rc="$rc" 'BEGIN {printf "%.0f rows/s (evoik batch, exit %d)", n / (b - a), rc}')
   done
+fi
+
+section "OpenCL tests (EVOIK_REQUIRE_OPENCL=1; not OpenClLanes: CPU vector widths, a GPU runs one problem a work-item)"
+# at most what is left of 290 s less 70 for the sections after; a test run
+# cut short says so (its last test named), and the counts are of the tests that ran
+LEFT=$(( 290 - ( $(date +%s) - START ) ))
+TEST_S=$(( LEFT > 130 ? LEFT - 70 : LEFT - 10 ))
+if [ "$TEST_S" -lt 20 ]; then
+  echo "skipped: $(( $(date +%s) - START )) s used"
+  RESULT[tests]="not run (no time left)"
+else
+  EVOIK_REQUIRE_OPENCL=1 timeout "$TEST_S" "${RUN[@]}" build/tests/evoik_tests --gtest_filter='*OpenCl*:*opencl*:-OpenClLanes.*' \
+    > "$TMP/tests.log" 2>&1
+  TESTS_RC=$?
+  grep -E '^\[ *(OpenCL|parity|equiv|  FAILED|  PASSED|==========)' "$TMP/tests.log" | cut -c1-200 | head -60
+  PASSED=$(grep -c '^\[       OK \]' "$TMP/tests.log")
+  FAILED=$(grep -cE '^\[  FAILED  \] .*\([0-9]+ ms\)$' "$TMP/tests.log")
+  case $TESTS_RC in
+    0) RESULT[tests]="exit 0: $PASSED passed, $FAILED failed" ;;
+    124) RESULT[tests]="cut short at ${TEST_S} s (last: $(grep -o '^\[ RUN      \] .*' "$TMP/tests.log" | tail -1 | cut -c14-)): $PASSED passed, $FAILED failed" ;;
+    *) RESULT[tests]="exit $TESTS_RC: $PASSED passed, $FAILED failed" ;;
+  esac
+  if [ "$TESTS_RC" -ne 0 ]; then
+    echo "--- failures (all of them in gpu-check/tests.log):"
+    grep -B2 -A12 'Failure$\|Failure\b' "$TMP/tests.log" | cut -c1-300 | head -60
+    [ -s "$TMP/tests.log" ] || echo "(evoik_tests printed nothing)"
+  fi
 fi
 
 section "kernel variants (opencl only, batch $BATCH)"
@@ -271,12 +324,17 @@ for backend in opencl threads; do
 done
 
 section "summary"
-printf '%-10s %s\n' "GPU" "${RESULT[gpu]}" "device" "${RESULT[device]}" "devices" "${RESULT[devices]}" \
+printf '%-10s %s\n' "GPU" "${RESULT[gpu]}" "driver" "${RESULT[driver]}" "device" "${RESULT[device]}" "devices" "${RESULT[devices]}" \
+  "sources" "${RESULT[sources]}" \
   "tests" "${RESULT[tests]}" "threads" "${RESULT[threads]:-not run}" "opencl" "${RESULT[opencl]:-not run}" "" "${RESULT[opencl_time]:-}" \
   "reach" "opencl ${RESULT[reach_opencl]:-not run}; threads ${RESULT[reach_threads]:-not run}" \
   "serve" "opencl ${RESULT[serve_opencl]:-not run}; threads ${RESULT[serve_threads]:-not run}" \
   "stall" "${RESULT[stall]:-not run}" \
   "m24" "${RESULT[m24]:-not run}" "maxrreg128" "${RESULT[maxrreg128]:-not run}" "inline" "${RESULT[inline]:-not run}" "unroll" "${RESULT[unroll]:-not run}" \
   "regs" "puma560 float: ${RESULT[res_puma560_float]:-?}; double: ${RESULT[res_puma560_double]:-?}; pa10-7c float: ${RESULT[res_pa10-7c_float]:-?}" \
-  "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg, m = 16 but m24)" "time" "$(( $(date +%s) - START )) s"
+  "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg, m = 16 but m24; threads and opencl: --precision float --repeat 3)" "time" "$(( $(date +%s) - START )) s"
+if [ "$KEEP" != "$TMP" ]; then
+  mkdir -p "$KEEP/gpu-check"
+  cp "$TMP"/*.log "$TMP"/*.json "$TMP"/*.jsonl "$TMP"/*.md "$TMP"/*.err "$KEEP/gpu-check/" 2>/dev/null
+fi
 rm -rf "$TMP"

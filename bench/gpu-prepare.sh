@@ -59,6 +59,12 @@ rm -rf "$SLIM"
   cp -a "$f" "$SLIM/$f"
 done)
 [ -x "$SLIM/host/evoik" ] && [ -x "$SLIM/tests/evoik_tests" ] || { echo "no evoik or evoik_tests in build/" >&2; exit 1; }
+# the sources these binaries come from, which gpu-check.sh compares with the
+# checkout it runs in (the same sum as its sources_sum)
+find kernels host bench tests CMakeLists.txt -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' -o -name '*.cl' \
+  -o -name '*.inc' -o -name '*.in' -o -name '*.txt' -o -name '*.cmake' -o -name '*.yaml' \) -print0 |
+  LC_ALL=C sort -z | xargs -0 sha256sum | sha256sum | cut -c1-16 > "$SLIM/SOURCES"
+echo "  sources: $(cat "$SLIM/SOURCES")"
 
 echo "== sizes (carry limit: 64 MiB in all)"
 du -sh "$SLIM" "$LIBS"

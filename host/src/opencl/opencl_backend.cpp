@@ -87,6 +87,16 @@ struct OpenClBackend::Impl {
                        " on OpenCL device '" + device.info.name + "' (" + cause + "); use batches of at most " +
                        std::to_string(fit) + " problems (evoik batch --chunk " + std::to_string(fit) + ")");
   }
+  /// A generation's run failed as out of memory: CL_OUT_OF_RESOURCES there
+  /// is, on NVIDIA's driver, also how a kernel that faulted is reported.
+  DeviceError generation_failed(const OutOfDeviceMemory& e) const {
+    if (e.code() != CL_OUT_OF_RESOURCES) return too_big(static_cast<size_t>(count), e.what());
+    const size_t fit = std::max<size_t>(1, static_cast<size_t>(count) / 2);
+    return DeviceError(std::string(e.what()) + " while a generation of " + std::to_string(count) + " problems ran on OpenCL device '" +
+                       device.info.name + "': the device ran out of resources, or (NVIDIA's driver reports it so) the kernel faulted or "
+                       "could not launch; where it is memory, use batches of at most " +
+                       std::to_string(fit) + " problems (evoik batch --chunk " + std::to_string(fit) + ")");
+  }
 
   template <typename Real>
   void put_reals(std::vector<unsigned char>& out, const double* v, size_t count_) {
@@ -501,7 +511,7 @@ void OpenClBackend::evaluate(const GenerationRequest& request, std::vector<Child
   try {
     s.evaluate(request, errors);
   } catch (const OutOfDeviceMemory& e) {
-    throw s.too_big(static_cast<size_t>(s.count), e.what());
+    throw s.generation_failed(e);
   }
 }
 
