@@ -108,8 +108,9 @@ TEST(BatchCliRotation, QuaternionRowsInBothOrders) {
   const Process swapped = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "wxyz.csv").string(), "--out",
                                      (dir / "s.csv").string(), "--rotation", "quat-xyzw"});
   EXPECT_EQ(swapped.code, 2) << swapped;
-  EXPECT_NE(swapped.err.find("wxyz.csv:1: expected a header line of 7 columns (x,y,z,qx,qy,qz,qw) or 13 (x,y,z,qx,qy,qz,qw,q1..q6), "
-                             "found 7 in 'x,y,z,qw,qx,qy,qz' (the columns of --rotation quat-wxyz)"),
+  // (it said "expected ... 7 columns ..., found 7 in ...", which read as a count's error; a review)
+  EXPECT_NE(swapped.err.find("wxyz.csv:1: expected the pose columns of --rotation quat-xyzw (x,y,z,qx,qy,qz,qw), found those of "
+                             "--rotation quat-wxyz in 'x,y,z,qw,qx,qy,qz': give --rotation quat-wxyz, or name the columns as they are"),
             std::string::npos)
       << swapped;
   EXPECT_FALSE(fs::exists(dir / "s.csv"));
@@ -120,7 +121,7 @@ TEST(BatchCliRotation, QuaternionRowsInBothOrders) {
   const Process quoted = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "quoted.csv").string(), "--out",
                                     (dir / "s.csv").string(), "--rotation", "quat-xyzw"});
   EXPECT_EQ(quoted.code, 2) << quoted;
-  EXPECT_NE(quoted.err.find("(the columns of --rotation quat-wxyz)"), std::string::npos) << quoted;
+  EXPECT_NE(quoted.err.find("found those of --rotation quat-wxyz in "), std::string::npos) << quoted;
   EXPECT_FALSE(fs::exists(dir / "s.csv"));
   // six columns are zyx's, not a quaternion's
   write_file(dir / "six.csv", "x,y,z,a,b,c", target_rows(2, 5));

@@ -168,8 +168,12 @@ void read_targets_header(std::istream& in, const std::string& path, const std::v
   Rotation named = Rotation::Zyx;
   if (pose && names_pose_columns(fields, &named) && named != pose->rotation)
     written_for = " (the columns of --rotation " + to_string(named) + ")";
-  if (std::find(columns.begin(), columns.end(), fields.size()) == columns.end() || !written_for.empty())
-    throw InputError(at + std::to_string(fields.size()) + " in " + quote_value(header) + written_for);
+  const bool count_fits = std::find(columns.begin(), columns.end(), fields.size()) != columns.end();
+  if (count_fits && !written_for.empty())  // the count is right, the names are another --rotation's
+    throw InputError(path + ":1: expected the pose columns of --rotation " + to_string(pose->rotation) + " (" + pose->list() +
+                     "), found those of --rotation " + to_string(named) + " in " + quote_value(header) +
+                     ": give --rotation " + to_string(named) + ", or name the columns as they are");
+  if (!count_fits) throw InputError(at + std::to_string(fields.size()) + " in " + quote_value(header) + written_for);
   if (all_numbers(fields)) throw InputError(at + "a row of numbers (the first line is the header)");
   if (header_fields) *header_fields = fields;
 }
