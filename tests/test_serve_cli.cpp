@@ -99,6 +99,7 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       R"({"id":20,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":4294967296})",
       R"({"id":21,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":"8"})",
       R"({"id":22,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":0})",
+      R"({"target":{"position":[-1e999,360,700],"zyx":[30,15,1e400]},"id":"after"})",
   };
   Process p;
   const std::vector<json> out = serve(requests, {"--max-generations", "200"}, &p);
@@ -139,6 +140,7 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       {18, "stdin:19: problem_id: expected an integer from 0 to 4294967295, found '-1'"},
       {19, "stdin:20: problem_id: expected an integer from 0 to 4294967295, found '4294967296'"},
       {20, "stdin:21: problem_id: expected an integer from 0 to 4294967295, found a string"},
+      {22, "stdin:23: expected numbers a double holds, found number overflow parsing '-1e999'"},
   };
   for (const auto& [i, says] : errors) {
     ASSERT_TRUE(out[i].contains("error")) << out[i];
@@ -146,6 +148,8 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
     EXPECT_FALSE(out[i].contains("joints"));
   }
   EXPECT_FALSE(out[3].contains("id")) << "no id in what is not JSON";
+  EXPECT_EQ(out[17].at("id"), 18) << "the id of a request with a number no double holds (it had none; a review)";
+  EXPECT_EQ(out[22].at("id"), "after") << "the id after two such numbers";
   EXPECT_EQ(out[5].at("id"), 4) << "the id of a bad request is echoed";
 
   // a quaternion target: the answer reaches the pose by the reference FK

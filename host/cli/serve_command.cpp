@@ -166,12 +166,37 @@ class ServeCommand : public Command {
 
 }  // namespace
 
+/// The "id" of a request that did not parse because of a number no double
+/// holds (1e400): the line parsed again with each such number read as null,
+/// so that the error answer carries the id a client matches it by.
+json id_past_overflows(std::string line) {
+  for (int tries = 0; tries < 16; ++tries) {
+    try {
+      const json j = json::parse(line);
+      return j.is_object() && j.contains("id") ? j["id"] : json();
+    } catch (const json::out_of_range& e) {  // "... number overflow parsing '1e400'"
+      const std::string what = e.what(), mark = "parsing '";
+      const auto from = what.find(mark);
+      if (from == std::string::npos || what.back() != '\'') return json();
+      const std::string token = what.substr(from + mark.size(), what.size() - from - mark.size() - 1);
+      const auto at = token.empty() ? std::string::npos : line.find(token);
+      if (at == std::string::npos) return json();
+      line.replace(at, token.size(), "null");
+    } catch (const json::exception&) {
+      return json();
+    }
+  }
+  return json();
+}
+
 json serve_answer(const RobotModel& robot, Solver& solver, const SolverOptions& options, bool ignore_limits,
                   const Eigen::VectorXd& default_start, const std::string& line, const std::string& at) {
   json request;
   const std::string bad = parse_json_object(line, request);
   json out = json::object();
   if (request.is_object() && request.contains("id")) out["id"] = request["id"];
+  else if (!bad.empty() && bad.rfind("expected numbers a double holds", 0) == 0)
+    if (json id = id_past_overflows(line); !id.is_null()) out["id"] = std::move(id);
   if (!bad.empty()) {
     out["error"] = at + bad;
     return out;
