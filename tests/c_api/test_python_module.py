@@ -278,6 +278,13 @@ class Buffers(unittest.TestCase):
                 s.fk_many([["a", 0, 0, 0]])
             with self.assertRaisesRegex(evoik.InputError, r"starts: expected one start per target \(1\), found 2"):
                 s.solve_many([[0.5, 0, 0, 0, 0, 0, 1]], starts=[s.home, s.home])
+            # one start's numbers where a start per target was expected (it said "start 0: expected 4 numbers, found 0")
+            with self.assertRaisesRegex(evoik.InputError, r"start 0: expected a row of 4 numbers, found the number 0 \(a sequence of "
+                                                          r"rows is expected, not of numbers; one row for every target is \[row\] \* count\)"):
+                s.solve_many([[0.5, 0, 0, 0, 0, 0, 1]] * 3, starts=[0] * 4)
+            with self.assertRaisesRegex(evoik.InputError, r"target 0: expected a row of 7 numbers, found the number 0.5 \(a sequence of "
+                                                          r"rows is expected, not of numbers; one row"):
+                s.solve_many([0.5, 0, 0, 0, 0, 0, 1])
             self.assertIsInstance(evoik.InputError(2, "x"), ValueError)
             # text, mappings and sets are not rows of numbers
             for bad in ("0000", b"\x00" * 4, {0: 1, 1: 2, 2: 3, 3: 4}, {1.0, 2.0, 3.0, 4.0}):
