@@ -1161,6 +1161,19 @@ TEST(CliSolve, TargetAnglesBeyondAMillionRadiansAreBadInput) {
   EXPECT_NE(serve.out.find("\"id\":2,"), std::string::npos) << serve;
 }
 
+// A target angle past a turn on a robot in rad is noted on stderr (degrees
+// typed for radians, likely: 180 was solved as 180 rad without a word; a
+// review), and solved as given; within a turn, or in deg, nothing is said.
+TEST(CliSolve, AnAnglePastATurnOnARadianRobotIsNoted) {
+  const CliRun past = run_cli({"solve", "--robot", "panda", "--target", "0.4,0.1,0.5,0,180,0", "--threads", "1"});
+  EXPECT_EQ(past.code, 0) << "solved as given\n" << past;
+  EXPECT_EQ(past.err, "evoik: note: --target's b = 180 rad is past a turn (panda's angles are in rad; 180 deg is 3.14159 rad)\n") << past;
+  const CliRun rad = run_cli({"solve", "--robot", "panda", "--target", "0.4,0.1,0.5,0,3.14159,0", "--threads", "1"});
+  EXPECT_EQ(rad.err, "") << rad;
+  const CliRun deg = run_cli({"solve", "--robot", "puma560", "--target", "400,150,480,0,180,0", "--threads", "1"});
+  EXPECT_EQ(deg.err, "") << deg;
+}
+
 TEST(CliSolve, LargestSeedIsTaken) {
   const CliRun r = run_cli({"solve", "--robot", "kuka", "--target", "-560,730,1300,45,-30,30", "--seed", "18446744073709551615"});
   EXPECT_EQ(r.code, 0) << r;

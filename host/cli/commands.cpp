@@ -274,8 +274,18 @@ class SolveCommand : public Command {
   int run() override {
     const RobotModel r = load_robot(robot_);
     SolverOptions options = flags_.options();
-    const Eigen::Isometry3d target =
-        parse_target(r, "--target", target_, options.orientation == Orientation::None, PoseColumns{rotation_from_string(rotation_)});
+    const PoseColumns columns{rotation_from_string(rotation_)};
+    const Eigen::Isometry3d target = parse_target(r, "--target", target_, options.orientation == Orientation::None, columns);
+    // an angle past a turn on a robot in rad is more likely degrees typed than meant: say so, and solve what was given
+    if (r.declared_units().angle == AngleUnit::Radian && columns.rotation == Rotation::Zyx && options.orientation != Orientation::None) {
+      const std::vector<double> v = parse_list("--target", target_, 6, "");
+      for (int k = 3; k < 6; ++k)
+        if (std::abs(v[static_cast<size_t>(k)]) > 2 * M_PI) {
+          std::cerr << "evoik: note: --target's " << "abc"[k - 3] << " = " << number_text(v[static_cast<size_t>(k)])
+                    << " rad is past a turn (" << r.name() << "'s angles are in rad; 180 deg is 3.14159 rad)\n";
+          break;
+        }
+    }
     const int solutions = options.solutions;
     const Eigen::VectorXd start = start_.empty() ? r.home() : parse_joints(r, "--start", start_, flags_.ignore_limits);
     std::string note;
