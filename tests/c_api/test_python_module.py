@@ -278,6 +278,17 @@ class Buffers(unittest.TestCase):
                 s.fk_many([["a", 0, 0, 0]])
             with self.assertRaisesRegex(evoik.InputError, r"starts: expected one start per target \(1\), found 2"):
                 s.solve_many([[0.5, 0, 0, 0, 0, 0, 1]], starts=[s.home, s.home])
+            # one start for every target: the answers of that start given per target (the CLI's --start)
+            q0 = [0.3, -0.4, 0.05, 0.2]
+            poses = [s.fk([0.1 * k, 0.5, 0.1, -0.2]) for k in range(5)]
+            shared = s.solve_many(poses, start=q0, first_id=3)
+            self.assertEqual([r.joints for r in shared], [r.joints for r in s.solve_many(poses, starts=[q0] * 5, first_id=3)])
+            self.assertEqual(list(s.solve_arrays(poses, start=q0, first_id=3).joints), [v for r in shared for v in r.joints])
+            self.assertEqual(s.solve_many([], start=q0), [])
+            with self.assertRaisesRegex(evoik.InputError, "start and starts: expected one of them"):
+                s.solve_many(poses, starts=[q0] * 5, start=q0)
+            with self.assertRaisesRegex(evoik.InputError, "start 0: expected 4 numbers, found 3"):
+                s.solve_many(poses, start=q0[:3])
             # one start's numbers where a start per target was expected (it said "start 0: expected 4 numbers, found 0")
             with self.assertRaisesRegex(evoik.InputError, r"start 0: expected a row of 4 numbers, found the number 0 \(a sequence of "
                                                           r"rows is expected, not of numbers; one row for every target is \[row\] \* count\)"):
