@@ -1785,15 +1785,9 @@ TEST(Solver, RobotsOfKilometresSolveAsArmsDo) {
   for (size_t i = 0; i < res.size(); ++i) EXPECT_TRUE(solved(huge, res[i], batch[i].target, o)) << "target " << i;
 }
 
-// Robots far smaller than an arm (the Puma's lengths times 10^-6: 1 um of
-// reach) solve as the arm does too, at 1 % of their reach: the kernels work in
-// a length unit of a tenth of a 10 mm reach there. In millimetres the
-// orientation rows outweighed the position rows in the damping floor, and 0 of
-// 30 targets converged (7 of 100 on three links of 1 um). Double and float.
-TEST(Solver, RobotsOfMicrometresSolveAsArmsDo) {
-  const RobotModel tiny = test::scaled(load_catalog_robot("puma560"), 1e-6);
-  std::vector<ProblemSetup> batch;
-  for (int i = 0; i < 30; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(tiny, 5000 + i), tiny.home()});
+/// Every target of a micrometre robot solved at 10 nm (1e-5 mm) within 300
+/// generations on threads, in double and in float.
+void expect_micrometre_targets_solved(const RobotModel& tiny, const std::vector<ProblemSetup>& batch) {
   for (Precision precision : {Precision::Double, Precision::Float}) {
     SolverOptions o;
     o.precision = precision;
@@ -1804,6 +1798,18 @@ TEST(Solver, RobotsOfMicrometresSolveAsArmsDo) {
     for (size_t i = 0; i < res.size(); ++i)
       EXPECT_TRUE(solved(tiny, res[i], batch[i].target, o)) << (precision == Precision::Float ? "float" : "double") << " target " << i;
   }
+}
+
+// Robots far smaller than an arm (the Puma's lengths times 10^-6: 1 um of
+// reach) solve as the arm does too, at 1 % of their reach: the kernels work in
+// a length unit of a tenth of a 10 mm reach there. In millimetres the
+// orientation rows outweighed the position rows in the damping floor, and 0 of
+// 30 targets converged (7 of 100 on three links of 1 um). Double and float.
+TEST(Solver, RobotsOfMicrometresSolveAsArmsDo) {
+  const RobotModel tiny = test::scaled(load_catalog_robot("puma560"), 1e-6);
+  std::vector<ProblemSetup> batch;
+  for (int i = 0; i < 30; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(tiny, 5000 + i), tiny.home()});
+  expect_micrometre_targets_solved(tiny, batch);
 }
 
 // A micrometre arm with a prismatic joint without limits has no reach bound:
@@ -1829,16 +1835,7 @@ TEST(Solver, MicrometreArmsWithAnUnlimitedPrismaticJointSolveAsArmsDo) {
     q[2] = std::uniform_real_distribution<double>(-2e-6, 2e-6)(rng);  // the slide within 2 um either way
     batch.push_back({static_cast<std::uint32_t>(i), tool_pose(tiny, q), tiny.home()});
   }
-  for (Precision precision : {Precision::Double, Precision::Float}) {
-    SolverOptions o;
-    o.precision = precision;
-    o.max_generations = 300;
-    o.tolerance_position_mm = 1e-5;
-    Solver solver(tiny, o, make_threads_backend(2));
-    const std::vector<Result> res = solver.solve_batch(batch);
-    for (size_t i = 0; i < res.size(); ++i)
-      EXPECT_TRUE(solved(tiny, res[i], batch[i].target, o)) << (precision == Precision::Float ? "float" : "double") << " target " << i;
-  }
+  expect_micrometre_targets_solved(tiny, batch);
 }
 
 // A boom: a prismatic joint without limits between revolute joints, its
