@@ -31,6 +31,14 @@ target_include_directories(evoik
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/kernels)
 target_link_libraries(evoik PUBLIC Eigen3::Eigen PRIVATE yaml-cpp Threads::Threads)
+# Eigen's alignment of fixed-size types (the layout of evoik's public
+# structs) and its heap allocator (who frees a VectorXd the library made):
+# 16 bytes and malloc itself, x86-64 Linux's defaults without AVX, here and
+# in every program that links evoik, whatever its -m flags. With -mavx a
+# program got 32 bytes and Eigen's own aligned allocator, so its structs did
+# not match the library's and it freed the library's vectors as its own (a
+# crash in its first batch). evoik/detail/eigen_abi.hpp checks both.
+target_compile_definitions(evoik PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
 if(EVOIK_WITH_OPENCL)
   target_link_libraries(evoik PRIVATE OpenCL::OpenCL)
   target_compile_definitions(evoik PUBLIC EVOIK_HAS_OPENCL=1 PRIVATE CL_TARGET_OPENCL_VERSION=120)

@@ -359,6 +359,66 @@ TEST(PathSearch, SameAnswersEveryRunAndBadInputRefused) {
   EXPECT_THROW(PathSolver(ur5, SolverOptions{}, threads(), bad), InputError);
 }
 
+// Bad input in the library's path calls is an evoik error, checked first
+// (a review): a waypoint that is no rigid pose anywhere in the path is
+// named before any solve (a NaN at waypoint 1500 was found after 1500 solves,
+// unnamed), the path's state untouched; a moved-from PathSolver throws from
+// every call (its accessors crashed); steps and joint differences of the
+// wrong size are refused (they read past the shorter vector).
+TEST(PathSolver, BadInputIsNamedBeforeAnySolve) {
+  const RobotModel ur5 = load_robot("ur5");
+  std::mt19937_64 rng(5);
+  const std::vector<Eigen::VectorXd> q = joint_segment(ur5, rng, 40, 60 * kDeg);
+  std::vector<Eigen::Isometry3d> targets;
+  for (const auto& x : q) targets.push_back(tool_pose(ur5, x));
+  PathSolver path(ur5, SolverOptions{}, threads(1));
+  int solves = 0;
+  path.set_stop_check([&solves] { return ++solves < 0; });  // asked each generation: counts the work done
+  const std::vector<PathPoint> good = path.solve(targets, q.front());
+  ASSERT_GT(solves, 0);
+  std::vector<Eigen::Isometry3d> bad = targets;
+  bad[30].matrix()(0, 3) = std::nan("");
+  solves = 0;
+  try {
+    path.solve(bad, q.front());
+    ADD_FAILURE() << "a NaN waypoint was taken";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "waypoint 30: expected finite values");
+  }
+  EXPECT_EQ(solves, 0) << "checked before the first solve";
+  bad[30] = targets[30];
+  bad[31].linear() *= 2;  // not a rotation
+  EXPECT_THROW(path.solve(bad, q.front()), InputError);
+  EXPECT_EQ(solves, 0);
+  EXPECT_EQ(path.solve(targets, q.front()).back().result.joints, good.back().result.joints) << "the state as it was";
+
+  PathSolver moved = std::move(path);
+  EXPECT_EQ(moved.robot().name(), "ur5");
+  EXPECT_THROW(path.robot(), Error);
+  EXPECT_THROW(path.options(), Error);
+  EXPECT_THROW(path.path_options(), Error);
+  EXPECT_THROW(path.backend_description(), Error);
+  EXPECT_THROW(path.next(targets[0]), Error);
+
+  EXPECT_THROW(largest_step(ur5, Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3), PathOptions{}), InputError);
+  EXPECT_THROW(ur5.joint_difference(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(6)), InputError);
+  EXPECT_THROW(ur5.normalized(Eigen::VectorXd::Zero(7)), InputError);
+  EXPECT_THROW(ur5.joints_to_declared(Eigen::VectorXd::Zero(5)), InputError);
+  EXPECT_THROW(ur5.joints_from_declared(Eigen::VectorXd::Zero(5)), InputError);
+  try {
+    ur5.joint(6);
+    ADD_FAILURE() << "joint 6 of 6 taken";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "robot 'ur5': expected a joint index from 0 to 5, found 6");
+  }
+  // a start names its joint (it said "expected joint values within the limits")
+  Eigen::VectorXd start = ur5.home();
+  start[4] = 7.0;
+  EXPECT_EQ(start_problem(ur5, start), "expected q5 within [-6.28318531, 6.28318531] rad, found 7");
+  start[4] = std::nan("");
+  EXPECT_EQ(start_problem(ur5, start), "expected a finite q5, found nan");
+}
+
 /// The sum over the limited joints of (q - middle)^2 in half ranges: what Redundancy::MidRange lowers.
 double limit_cost(const RobotModel& r, const Eigen::VectorXd& q) {
   double sum = 0;

@@ -233,18 +233,26 @@ PathSolver::~PathSolver() = default;
 PathSolver::PathSolver(PathSolver&&) noexcept = default;
 PathSolver& PathSolver::operator=(PathSolver&&) noexcept = default;
 
-const RobotModel& PathSolver::robot() const { return impl_->main.robot(); }
-const SolverOptions& PathSolver::options() const { return impl_->main.options(); }
-const PathOptions& PathSolver::path_options() const { return impl_->path; }
+namespace {
+/// The PathSolver's state, or Error where it was moved from (robot() and the
+/// other accessors crashed there).
+template <typename Impl>
+Impl& live(const std::unique_ptr<Impl>& impl) {
+  if (!impl) throw Error("PathSolver: used after a move");
+  return *impl;
+}
+}  // namespace
+
+const RobotModel& PathSolver::robot() const { return live(impl_).main.robot(); }
+const SolverOptions& PathSolver::options() const { return live(impl_).main.options(); }
+const PathOptions& PathSolver::path_options() const { return live(impl_).path; }
 std::string PathSolver::target_tolerance_problem(const Eigen::Isometry3d& waypoint) const {
-  if (!impl_) throw Error("PathSolver: used after a move");
-  return impl_->main.target_tolerance_problem(waypoint);
+  return live(impl_).main.target_tolerance_problem(waypoint);
 }
 
-std::string PathSolver::backend_description() const { return impl_->main.backend().description(); }
+std::string PathSolver::backend_description() const { return live(impl_).main.backend().description(); }
 void PathSolver::set_stop_check(std::function<bool()> stop) {
-  if (!impl_) throw Error("PathSolver: used after a move");
-  Impl& m = *impl_;
+  Impl& m = live(impl_);
   m.stop = std::move(stop);
   // both solvers ask the one check (a check with state of its own is not copied)
   const auto ask = [&m] { return m.stop && m.stop(); };
@@ -253,10 +261,14 @@ void PathSolver::set_stop_check(std::function<bool()> stop) {
 }
 
 std::vector<PathPoint> PathSolver::solve(const std::vector<Eigen::Isometry3d>& waypoints, const Eigen::VectorXd& start) {
+  // every waypoint checked before the first solve, the path's state untouched by a bad one (a NaN at
+  // waypoint 1500 was found after 1500 solves, as "target: expected finite values")
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    std::string why = target_problem(waypoints[i]);
+    if (why.empty()) why = target_tolerance_problem(waypoints[i]);
+    if (!why.empty()) throw InputError("waypoint " + std::to_string(i) + ": " + why);
+  }
   restart(start);
-  for (std::size_t i = 0; i < waypoints.size(); ++i)
-    if (const std::string why = target_tolerance_problem(waypoints[i]); !why.empty())
-      throw InputError("waypoint " + std::to_string(i) + ": " + why);
   std::vector<PathPoint> out;
   out.reserve(waypoints.size());
   for (const Eigen::Isometry3d& w : waypoints) out.push_back(next(w));
@@ -264,8 +276,7 @@ std::vector<PathPoint> PathSolver::solve(const std::vector<Eigen::Isometry3d>& w
 }
 
 void PathSolver::restart(const Eigen::VectorXd& start) {
-  if (!impl_) throw Error("PathSolver: used after a move");
-  const RobotModel& robot = impl_->main.robot();
+  const RobotModel& robot = live(impl_).main.robot();
   const Eigen::VectorXd q = start.size() == 0 ? robot.home() : start;
   if (const std::string why = start_problem(robot, q); !why.empty()) throw InputError("start: " + why);
   impl_->previous = q;
@@ -274,8 +285,7 @@ void PathSolver::restart(const Eigen::VectorXd& start) {
 }
 
 PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
-  if (!impl_) throw Error("PathSolver: used after a move");
-  Impl& m = *impl_;
+  Impl& m = live(impl_);
   const RobotModel& robot = m.main.robot();
   ProblemSetup p;
   p.id = static_cast<std::uint32_t>(m.count++);

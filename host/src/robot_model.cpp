@@ -109,9 +109,20 @@ bool RobotModel::within_limits(const Eigen::VectorXd& q, double tolerance) const
   return true;
 }
 
+void RobotModel::joint_index_error(int i) const {
+  throw InputError("robot '" + name_ + "': expected a joint index from 0 to " + std::to_string(dof() - 1) + ", found " + std::to_string(i));
+}
+
+void RobotModel::check_count(const Eigen::VectorXd& q) const {
+  if (q.size() != dof())
+    throw InputError("robot '" + name_ + "': expected " + std::to_string(dof()) + " joint values, got " + std::to_string(q.size()));
+}
+
 Eigen::VectorXd RobotModel::joint_difference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+  check_count(a);  // (a - b of other sizes read past the shorter one)
+  check_count(b);
   Eigen::VectorXd d = a - b;
-  for (int i = 0; i < dof() && i < d.size(); ++i) {
+  for (int i = 0; i < dof(); ++i) {
     const Joint& j = joints_[static_cast<size_t>(i)];
     if (j.type == JointType::Revolute && !j.limited) d[i] = std::remainder(d[i], 2 * M_PI);
   }
@@ -119,8 +130,9 @@ Eigen::VectorXd RobotModel::joint_difference(const Eigen::VectorXd& a, const Eig
 }
 
 Eigen::VectorXd RobotModel::normalized(const Eigen::VectorXd& q) const {
+  check_count(q);
   Eigen::VectorXd r = q;
-  for (int i = 0; i < dof() && i < r.size(); ++i) {
+  for (int i = 0; i < dof(); ++i) {
     const Joint& j = joints_[static_cast<size_t>(i)];
     if (j.limited) {
       r[i] = std::min(j.max, std::max(j.min, r[i]));
@@ -137,8 +149,9 @@ double RobotModel::joint_unit_scale(int i) const {
 }
 
 Eigen::VectorXd RobotModel::joints_from_declared(const Eigen::VectorXd& q) const {
+  check_count(q);
   Eigen::VectorXd r = q;
-  for (int i = 0; i < dof() && i < r.size(); ++i) r[i] *= joint_unit_scale(i);
+  for (int i = 0; i < dof(); ++i) r[i] *= joint_unit_scale(i);
   return r;
 }
 
@@ -172,8 +185,9 @@ double declared_value(double q, double scale, int prefer) {
 double declared_limit(const Joint& j, bool max, double scale) { return declared_value(max ? j.max : j.min, scale, max ? -1 : 1); }
 
 Eigen::VectorXd RobotModel::joints_to_declared(const Eigen::VectorXd& q) const {
+  check_count(q);
   Eigen::VectorXd r = q;
-  for (int i = 0; i < dof() && i < r.size(); ++i) {
+  for (int i = 0; i < dof(); ++i) {
     const Joint& J = joints_[static_cast<size_t>(i)];
     const bool at_limit = J.limited && (r[i] == J.max || r[i] == J.min);  // (printed as the limit is)
     r[i] = at_limit ? declared_limit(J, r[i] == J.max, joint_unit_scale(i)) : declared_value(r[i], joint_unit_scale(i));

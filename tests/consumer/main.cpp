@@ -5,6 +5,7 @@
 #include <evoik/solver.hpp>
 
 #include <cstdio>
+#include <vector>
 
 int main() {
   const evoik::RobotModel robot = evoik::load_robot("puma560");
@@ -24,6 +25,13 @@ int main() {
   const double error_mm = (evoik::tool_pose(robot, result.joints).translation() - target.translation()).norm() * 1000.0;
   if (!(error_mm <= 1.0 * 1.01)) {
     std::printf("solution misses the target by %.3f mm\n", error_mm);
+    return 1;
+  }
+  // a batch: ProblemSetup crosses into the library by value (built with AVX, Eigen once laid it out otherwise)
+  const std::vector<evoik::ProblemSetup> batch = {{7, target, robot.home()}, {8, target, q}};
+  const std::vector<evoik::Result> results = solver.solve_batch(batch);
+  if (results.size() != 2 || !results[0].converged() || !results[1].converged() || results[1].generations != 0) {
+    std::printf("the batch of two: %zu results\n", results.size());
     return 1;
   }
   std::printf("ok\n");

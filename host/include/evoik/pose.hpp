@@ -3,6 +3,8 @@
 // ZYX, R = Rz(a) * Ry(b) * Rx(c), which is the (phi_r, phi_p, phi_y) triple of
 // the paper's Table II.
 #include <Eigen/Geometry>
+
+#include "evoik/detail/eigen_abi.hpp"
 #include <string>
 
 namespace evoik {

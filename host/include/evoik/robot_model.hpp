@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "evoik/detail/eigen_abi.hpp"
+
 namespace evoik {
 
 enum class JointType { Revolute, Prismatic };
@@ -71,7 +73,11 @@ class RobotModel {
   const Units& declared_units() const { return units_; }
   int dof() const { return static_cast<int>(joints_.size()); }
   const std::vector<Joint>& joints() const { return joints_; }
-  const Joint& joint(int i) const { return joints_.at(static_cast<size_t>(i)); }
+  /// Joint i, 0 to dof() - 1 (else InputError, as every check of the library).
+  const Joint& joint(int i) const {
+    if (i < 0 || i >= dof()) joint_index_error(i);
+    return joints_[static_cast<size_t>(i)];
+  }
   const Eigen::VectorXd& home() const { return home_; }
   const Eigen::Isometry3d& T_flange_tool() const { return T_flange_tool_; }
   /// Where the D-H table's frame 0 lies in the base frame, the frame that
@@ -102,6 +108,7 @@ class RobotModel {
   /// a file's values (beyond, a turn's fraction is lost to rounding).
   bool within_limits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
   /// a - b per joint (SI), continuous revolute joints the short way round a turn ([-pi, pi]).
+  /// These four take dof() values (else InputError).
   Eigen::VectorXd joint_difference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
   /// Clamps to limits and wraps continuous revolute joints into (-pi, pi].
   Eigen::VectorXd normalized(const Eigen::VectorXd& q) const;
@@ -116,6 +123,10 @@ class RobotModel {
   std::string joint_types_string() const;
 
  private:
+  [[noreturn]] void joint_index_error(int i) const;
+  /// InputError unless q holds dof() values ("robot 'R': expected 6 joint values, got 3").
+  void check_count(const Eigen::VectorXd& q) const;
+
   std::string name_;
   DhConvention convention_;
   Units units_;

@@ -54,7 +54,7 @@ inline constexpr int kMaxSolutions = 64;
 /// nothing is.
 std::string target_problem(const Eigen::Isometry3d& target);
 /// What is wrong with start joints for a robot ("expected N joint values, got
-/// M" or "expected joint values within the limits"); empty when nothing is.
+/// M" or "expected q5 within [-2.96705973, 2.96705973] rad, found 3", SI); empty when nothing is.
 std::string start_problem(const RobotModel& robot, const Eigen::VectorXd& start);
 
 /// How several solutions of a target are listed; the first is the answer.
@@ -190,6 +190,10 @@ struct SolveProfile {
   double total_s = 0;          ///< the whole call
 };
 
+/// One thread at a time: a Solver takes no lock, so give each thread its own
+/// (the RobotModel, the kinematics functions and finished Results may be
+/// shared). A solve on one thread may be stopped from another through
+/// set_stop_check.
 class Solver {
  public:
   /// The solver keeps a copy of the robot and owns the backend.
@@ -281,9 +285,9 @@ void unwind_turns(const RobotModel& robot, const SolverOptions& o, const Eigen::
 /// (host/src/solver.cpp). For writers and testers of backends.
 std::vector<ChildParams> child_schedule(const SolverOptions& options, int generation, int dof);
 
-/// Makes a backend by name: "threads" (threads: worker count, 0 = all cores).
-/// "opencl" and "auto" are handled by make_backend in opencl_backend.hpp when
-/// built with OpenCL.
+/// The threads backend (threads: worker count, 0 = all cores). The OpenCL
+/// one is make_opencl_backend in opencl_backend.hpp (built with OpenCL); the
+/// CLI's and the C interface's "auto" choice between them is theirs.
 std::unique_ptr<Backend> make_threads_backend(int threads = 0);
 
 }  // namespace evoik
