@@ -271,6 +271,15 @@ TEST(ReachCli, CentresAreTheBoxsNumbers) {
   ASSERT_EQ(m.code, 0) << m;
   EXPECT_NE(m.out.find("\n0,0,0,0.05,0.05,0.05,"), std::string::npos) << m.out;
   EXPECT_NE(m.out.find("\n1,0,0,0.15,0.05,0.05,"), std::string::npos) << m.out;
+  // a centre near 0, the difference of larger numbers, to the digits of the box: -3.1, not -3.09999999999999 (a review)
+  const test::Process near0 = run_evoik({"reach", "--robot", "puma560", "--voxel", "7", "--box", "-33.3,0,0,20.1,0,0", "--orientation",
+                                         "none", "--max-generations", "5", "--threads", "1", "--out", "-"});
+  ASSERT_EQ(near0.code, 0) << near0;
+  xs.clear();
+  std::istringstream in0(near0.out);
+  std::getline(in0, line);
+  while (std::getline(in0, line)) xs.push_back(line.substr(6, line.find(',', 6) - 6));
+  EXPECT_EQ(xs, (std::vector<std::string>{"-31.1", "-24.1", "-17.1", "-10.1", "-3.1", "3.9", "10.9", "17.9"})) << near0.out;
 }
 
 #if EVOIK_HAS_OPENCL

@@ -12,6 +12,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -127,6 +128,12 @@ class ReachCommand : public Command {
     const std::string backend_name = backend->name();
     Solver solver(robot, options, std::move(backend));
 
+    // A centre to 15 significant digits of the grid's scale, not of itself: a centre near 0 is a difference of
+    // larger numbers, and its own 15 digits showed their rounding (-3.09999999999999 for -3.1 in a box of 53.4 mm)
+    const double scale = std::max({grid.lo().cwiseAbs().maxCoeff(), grid.hi().cwiseAbs().maxCoeff(), voxel}) / m;
+    const double quantum = std::pow(10.0, std::floor(std::log10(scale)) - 14);
+    const auto box_digits = [quantum](double x) { return user_digits(std::round(x / quantum) * quantum); };
+
     OutputFile output(out_);
     std::ostream& out = output.stream();
     out << "ix,iy,iz,x,y,z,reached,reachability\n" << std::setprecision(10);  // centres Exact
@@ -135,7 +142,7 @@ class ReachCommand : public Command {
     const ReachSummary sum = map_reach(solver, grid, options_, [&](const ReachCell& c) {
       if (!reached_only_ || c.reached > 0) {
         out << c.cell[0] << ',' << c.cell[1] << ',' << c.cell[2];
-        for (int k = 0; k < 3; ++k) out << ',' << Exact{user_digits(c.centre[k] / m)};
+        for (int k = 0; k < 3; ++k) out << ',' << Exact{box_digits(c.centre[k] / m)};
         out << ',' << c.reached << ',' << static_cast<double>(c.reached) / static_cast<double>(k_count) << '\n';
       }
       if (progress_.due()) {
