@@ -19,9 +19,10 @@ LIBS=$ROOT/.gpu-libs
 BATCH=${GPU_CHECK_BATCH:-200000}
 START=$(date +%s)
 TMP=$(mktemp -d /tmp/evoik-gpu-check.XXXXXX)
-KEEP=${OUT:-$TMP}
+KEEP=${OUT:-$(mktemp -d /tmp/evoik-gpu-check-logs.XXXXXX)}  # (kept: $TMP is removed at the end)
 mkdir -p "$KEEP"
 exec > >(tee "$KEEP/gpu-check.log") 2>&1
+TEE=$!
 export EVOIK_CACHE_DIR=$TMP/cache
 # NVIDIA's driver caches built programs itself and then returns an empty
 # build log: -cl-nv-verbose's register counts would be lost on a second try.
@@ -211,7 +212,7 @@ section "OpenCL tests (EVOIK_REQUIRE_OPENCL=1; not OpenClLanes: CPU vector width
 # at most what is left of 290 s less 70 for the sections after; a test run
 # cut short says so (its last test named), and the counts are of the tests that ran
 LEFT=$(( 290 - ( $(date +%s) - START ) ))
-TEST_S=$(( LEFT > 130 ? LEFT - 70 : LEFT - 10 ))
+TEST_S=$(( LEFT - 70 > 60 ? LEFT - 70 : (LEFT - 10 < 60 ? LEFT - 10 : 60) ))  # min(LEFT - 10, max(60, LEFT - 70))
 if [ "$TEST_S" -lt 20 ]; then
   echo "skipped: $(( $(date +%s) - START )) s used"
   RESULT[tests]="not run (no time left)"
@@ -333,8 +334,10 @@ printf '%-10s %s\n' "GPU" "${RESULT[gpu]}" "driver" "${RESULT[driver]}" "device"
   "m24" "${RESULT[m24]:-not run}" "maxrreg128" "${RESULT[maxrreg128]:-not run}" "inline" "${RESULT[inline]:-not run}" "unroll" "${RESULT[unroll]:-not run}" \
   "regs" "puma560 float: ${RESULT[res_puma560_float]:-?}; double: ${RESULT[res_puma560_double]:-?}; pa10-7c float: ${RESULT[res_pa10-7c_float]:-?}" \
   "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg, m = 16 but m24; threads and opencl: --precision float --repeat 3)" "time" "$(( $(date +%s) - START )) s"
-if [ "$KEEP" != "$TMP" ]; then
-  mkdir -p "$KEEP/gpu-check"
-  cp "$TMP"/*.log "$TMP"/*.json "$TMP"/*.jsonl "$TMP"/*.md "$TMP"/*.err "$KEEP/gpu-check/" 2>/dev/null
-fi
+mkdir -p "$KEEP/gpu-check"
+cp "$TMP"/*.log "$TMP"/*.json "$TMP"/*.jsonl "$TMP"/*.md "$TMP"/*.err "$KEEP/gpu-check/" 2>/dev/null
+echo "logs: $KEEP/gpu-check.log and $KEEP/gpu-check/"
 rm -rf "$TMP"
+# the log whole before the script ends: close the pipe to tee and wait for it
+exec >&- 2>&-
+wait "$TEE" 2>/dev/null

@@ -38,7 +38,10 @@ target_link_libraries(evoik PUBLIC Eigen3::Eigen PRIVATE yaml-cpp Threads::Threa
 # program got 32 bytes and Eigen's own aligned allocator, so its structs did
 # not match the library's and it freed the library's vectors as its own (a
 # crash in its first batch). evoik/detail/eigen_abi.hpp checks both.
-target_compile_definitions(evoik PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
+# (x86-64 Linux only: elsewhere Eigen's own choices stand, and the check too.)
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_compile_definitions(evoik PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 if(EVOIK_WITH_OPENCL)
   target_link_libraries(evoik PRIVATE OpenCL::OpenCL)
   target_compile_definitions(evoik PUBLIC EVOIK_HAS_OPENCL=1 PRIVATE CL_TARGET_OPENCL_VERSION=120)

@@ -381,7 +381,7 @@ TEST_P(BatchCli, ManyChunksKeepTheFilesOrder) {
 // --first-id. The part of a file from row 5 on, given --first-id 5, gets the
 // whole file's answers, and `solve --problem-id 8` and serve's "problem_id"
 // reproduce row 8 (solve and serve were problem 0 alone, and a row moved in
-// its file landed on another branch in 11,675 of 20,000 rows; a review).
+// its file landed on another branch in 11,670 of 20,000 rows; a review).
 TEST_P(BatchCli, ARowIsTheProblemOfItsIndexPlusTheFirstId) {
   TempDir dir("batch");
   const std::vector<std::string> rows = target_rows(12, 41);

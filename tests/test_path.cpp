@@ -390,7 +390,11 @@ TEST(PathSolver, BadInputIsNamedBeforeAnySolve) {
   bad[31].linear() *= 2;  // not a rotation
   EXPECT_THROW(path.solve(bad, q.front()), InputError);
   EXPECT_EQ(solves, 0);
-  EXPECT_EQ(path.solve(targets, q.front()).back().result.joints, good.back().result.joints) << "the state as it was";
+  // the state as the good solve left it: the next waypoint from its last answer, as on a path that saw no bad one
+  PathSolver fresh(ur5, SolverOptions{}, threads(1));
+  fresh.solve(targets, q.front());
+  const Eigen::Isometry3d further = tool_pose(ur5, q.back() + Eigen::VectorXd::Constant(6, 0.01));
+  EXPECT_EQ(path.next(further).result.joints, fresh.next(further).result.joints) << "the state as it was";
 
   PathSolver moved = std::move(path);
   EXPECT_EQ(moved.robot().name(), "ur5");

@@ -100,6 +100,8 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       R"({"id":21,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":"8"})",
       R"({"id":22,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":0})",
       R"({"target":{"position":[-1e999,360,700],"zyx":[30,15,1e400]},"id":"after"})",
+      R"({"id":"a \" 1e400","target":{"position":[1e400,360,700],"zyx":[30,15,-60]}})",
+      R"({"id":[1e400,2],"target":{"position":[1e400,360,700],"zyx":[30,15,-60]}})",
   };
   Process p;
   const std::vector<json> out = serve(requests, {"--max-generations", "200"}, &p);
@@ -150,6 +152,8 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
   EXPECT_FALSE(out[3].contains("id")) << "no id in what is not JSON";
   EXPECT_EQ(out[17].at("id"), 18) << "the id of a request with a number no double holds (it had none; a review)";
   EXPECT_EQ(out[22].at("id"), "after") << "the id after two such numbers";
+  EXPECT_EQ(out[23].at("id"), "a \" 1e400") << "a string holding the number is the string";
+  EXPECT_FALSE(out[24].contains("id")) << "an id holding such a number has none to echo";
   EXPECT_EQ(out[5].at("id"), 4) << "the id of a bad request is echoed";
 
   // a quaternion target: the answer reaches the pose by the reference FK

@@ -1785,9 +1785,15 @@ TEST(Solver, RobotsOfKilometresSolveAsArmsDo) {
   for (size_t i = 0; i < res.size(); ++i) EXPECT_TRUE(solved(huge, res[i], batch[i].target, o)) << "target " << i;
 }
 
-/// Every target of a micrometre robot solved at 10 nm (1e-5 mm) within 300
-/// generations on threads, in double and in float.
-void expect_micrometre_targets_solved(const RobotModel& tiny, const std::vector<ProblemSetup>& batch) {
+// Robots far smaller than an arm (the Puma's lengths times 10^-6: 1 um of
+// reach) solve as the arm does too, at 1 % of their reach: the kernels work in
+// a length unit of a tenth of a 10 mm reach there. In millimetres the
+// orientation rows outweighed the position rows in the damping floor, and 0 of
+// 30 targets converged (7 of 100 on three links of 1 um). Double and float.
+TEST(Solver, RobotsOfMicrometresSolveAsArmsDo) {
+  const RobotModel tiny = test::scaled(load_catalog_robot("puma560"), 1e-6);
+  std::vector<ProblemSetup> batch;
+  for (int i = 0; i < 30; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(tiny, 5000 + i), tiny.home()});
   for (Precision precision : {Precision::Double, Precision::Float}) {
     SolverOptions o;
     o.precision = precision;
@@ -1798,44 +1804,6 @@ void expect_micrometre_targets_solved(const RobotModel& tiny, const std::vector<
     for (size_t i = 0; i < res.size(); ++i)
       EXPECT_TRUE(solved(tiny, res[i], batch[i].target, o)) << (precision == Precision::Float ? "float" : "double") << " target " << i;
   }
-}
-
-// Robots far smaller than an arm (the Puma's lengths times 10^-6: 1 um of
-// reach) solve as the arm does too, at 1 % of their reach: the kernels work in
-// a length unit of a tenth of a 10 mm reach there. In millimetres the
-// orientation rows outweighed the position rows in the damping floor, and 0 of
-// 30 targets converged (7 of 100 on three links of 1 um). Double and float.
-TEST(Solver, RobotsOfMicrometresSolveAsArmsDo) {
-  const RobotModel tiny = test::scaled(load_catalog_robot("puma560"), 1e-6);
-  std::vector<ProblemSetup> batch;
-  for (int i = 0; i < 30; ++i) batch.push_back({static_cast<std::uint32_t>(i), random_target(tiny, 5000 + i), tiny.home()});
-  expect_micrometre_targets_solved(tiny, batch);
-}
-
-// A micrometre arm with a prismatic joint without limits has no reach bound:
-// its kernel length unit comes from its fixed lengths (RobotModel::
-// fixed_lengths), a tenth of a 10 mm chain's. It kept the millimetre unit,
-// and 12 of 100 targets converged at 10 nm (6 of 100 in float).
-TEST(Solver, MicrometreArmsWithAnUnlimitedPrismaticJointSolveAsArmsDo) {
-  const RobotModel tiny = parse_robot_yaml(
-      "name: tiny\nconvention: standard\nunits: {length: m, angle: deg}\njoints:\n"
-      "  - {type: revolute, a: 0, alpha: -90, d: 0, theta: 0, min: -170, max: 170}\n"
-      "  - {type: revolute, a: 1e-6, alpha: 0, d: 0, theta: 0, min: -170, max: 170}\n"
-      "  - {type: prismatic, a: 0, alpha: 90, d: 0, theta: 0}\n"
-      "  - {type: revolute, a: 0, alpha: -90, d: 1e-6, theta: 0, min: -170, max: 170}\n"
-      "  - {type: revolute, a: 0, alpha: 90, d: 0, theta: 0, min: -170, max: 170}\n"
-      "  - {type: revolute, a: 0, alpha: 0, d: 1e-7, theta: 0, min: -170, max: 170}\n",
-      "tiny");
-  ASSERT_FALSE(std::isfinite(tiny.reach_bound()));
-  EXPECT_NEAR(tiny.fixed_lengths(), 2.1e-6, 1e-18);
-  std::mt19937_64 rng(11);
-  std::vector<ProblemSetup> batch;
-  for (int i = 0; i < 40; ++i) {
-    Eigen::VectorXd q = test::random_joints(tiny, rng);
-    q[2] = std::uniform_real_distribution<double>(-2e-6, 2e-6)(rng);  // the slide within 2 um either way
-    batch.push_back({static_cast<std::uint32_t>(i), tool_pose(tiny, q), tiny.home()});
-  }
-  expect_micrometre_targets_solved(tiny, batch);
 }
 
 // A boom: a prismatic joint without limits between revolute joints, its

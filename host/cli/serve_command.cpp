@@ -25,6 +25,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <cmath>
 #include <csignal>
@@ -166,27 +167,50 @@ class ServeCommand : public Command {
 
 }  // namespace
 
+/// Whether v is or holds a null.
+bool holds_null(const json& v) {
+  if (v.is_null()) return true;
+  if (v.is_structured())
+    for (const auto& x : v)
+      if (holds_null(x)) return true;
+  return false;
+}
+
 /// The "id" of a request that did not parse because of a number no double
-/// holds (1e400): the line parsed again with each such number read as null,
-/// so that the error answer carries the id a client matches it by.
-json id_past_overflows(std::string line) {
-  for (int tries = 0; tries < 16; ++tries) {
-    try {
-      const json j = json::parse(line);
-      return j.is_object() && j.contains("id") ? j["id"] : json();
-    } catch (const json::out_of_range& e) {  // "... number overflow parsing '1e400'"
-      const std::string what = e.what(), mark = "parsing '";
-      const auto from = what.find(mark);
-      if (from == std::string::npos || what.back() != '\'') return json();
-      const std::string token = what.substr(from + mark.size(), what.size() - from - mark.size() - 1);
-      const auto at = token.empty() ? std::string::npos : line.find(token);
-      if (at == std::string::npos) return json();
-      line.replace(at, token.size(), "null");
-    } catch (const json::exception&) {
-      return json();
+/// holds (1e400): the line parsed again (through parse_json_object, with its
+/// depth guard) with every number outside strings that a double does not
+/// hold read as null, so that the error answer carries the id a client
+/// matches it by; none where the id holds a null (such a number, maybe), or
+/// the line fails otherwise.
+json id_past_overflows(const std::string& line) {
+  std::string safe;
+  safe.reserve(line.size());
+  bool in_string = false;
+  for (std::size_t i = 0; i < line.size();) {
+    const char c = line[i];
+    if (in_string) {
+      safe += c;
+      if (c == '\\' && i + 1 < line.size()) safe += line[++i];
+      else if (c == '"') in_string = false;
+      ++i;
+    } else if (c == '"') {
+      in_string = true;
+      safe += c;
+      ++i;
+    } else if (c == '-' || (c >= '0' && c <= '9')) {
+      std::size_t end = i + 1;
+      while (end < line.size() && std::strchr("0123456789.eE+-", line[end])) ++end;
+      const std::string number = line.substr(i, end - i);
+      safe += std::isinf(std::strtod(number.c_str(), nullptr)) ? "null" : number;  // (strtod: C locale, as the CLI runs)
+      i = end;
+    } else {
+      safe += c;
+      ++i;
     }
   }
-  return json();
+  json request;
+  if (!parse_json_object(safe, request).empty() || !request.contains("id") || holds_null(request["id"])) return json();
+  return request["id"];
 }
 
 json serve_answer(const RobotModel& robot, Solver& solver, const SolverOptions& options, bool ignore_limits,
@@ -221,7 +245,8 @@ json serve_answer(const RobotModel& robot, Solver& solver, const SolverOptions& 
   std::uint32_t problem_id = 0;  // as evoik solve's --problem-id
   if (request.contains("problem_id")) {
     const json& v = request["problem_id"];
-    if (!v.is_number_unsigned() || v.get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxProblemId))
+    const bool whole = v.is_number_unsigned() || (v.is_number_integer() && v.get<std::int64_t>() == 0);  // (-0 is 0)
+    if (!whole || v.get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxProblemId))
       return fail("problem_id: expected an integer from 0 to " + std::to_string(kMaxProblemId) + ", found " +
                   (v.is_number() ? quote_value(v.dump()) : a_json_type(v)));
     problem_id = static_cast<std::uint32_t>(v.get<std::uint64_t>());

@@ -129,11 +129,12 @@ inline evk_real fmin(evk_real a, evk_real b) { return a < b ? a : b; }
 /// never converged (3 of 20 targets at 1 mm / 0.5 deg), and on one of 1 um
 /// links the orientation rows damped the position away (7 of 100 targets
 /// converged at 1 % of a link, 67 of 100 on links of 3 um). A robot whose
-/// reach has no bound (a prismatic joint without limits) is sized by its
-/// fixed lengths: the same 1 um arm given an unlimited prismatic joint
-/// converged on 12 of 100 targets in the millimetre unit.
+/// reach has no bound (a prismatic joint without limits) keeps 1 mm: its
+/// fixed lengths do not size it (a slide of any travel beside offsets of
+/// 1e-9 mm converged on 0 of 30 targets in their unit), and limits on the
+/// slide give it a reach and its unit.
 inline double kernel_length_mm(const RobotModel& robot) {
-  const double reach_mm = (std::isfinite(robot.reach_bound()) ? robot.reach_bound() : robot.fixed_lengths()) * 1000.0;
+  const double reach_mm = robot.reach_bound() * 1000.0;
   constexpr double kLargest = 1e4, kSmallest = 10;  // mm: robots within keep the kernels' bits as they were
   if (!std::isfinite(reach_mm) || !(reach_mm > 0)) return 1.0;
   return reach_mm > kLargest ? reach_mm / kLargest : reach_mm < kSmallest ? reach_mm / kSmallest : 1.0;

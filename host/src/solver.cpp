@@ -786,6 +786,7 @@ std::string target_problem(const Eigen::Isometry3d& target) {
 std::string start_problem(const RobotModel& robot, const Eigen::VectorXd& start) {
   if (start.size() != robot.dof())
     return "expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(start.size());
+  if (robot.within_limits(start, 1e-9)) return "";  // (per problem: the message only for a start at fault)
   // the first joint at fault, in SI (it said "expected joint values within the limits" of them all)
   for (int j = 0; j < robot.dof(); ++j) {
     const Joint& J = robot.joint(j);
@@ -802,7 +803,7 @@ std::string start_problem(const RobotModel& robot, const Eigen::VectorXd& start)
     else continue;
     return s.str();
   }
-  return "";
+  return "expected joint values within the limits";  // (within_limits and the loop agree: not reached)
 }
 
 std::string to_string(SolutionOrder o) {

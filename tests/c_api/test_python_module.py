@@ -294,8 +294,8 @@ class Buffers(unittest.TestCase):
                                                           r"rows is expected, not of numbers; one row for every target is \[row\] \* count\)"):
                 s.solve_many([[0.5, 0, 0, 0, 0, 0, 1]] * 3, starts=[0] * 4)
             with self.assertRaisesRegex(evoik.InputError, r"target 0: expected a row of 7 numbers, found the number 0.5 \(a sequence of "
-                                                          r"rows is expected, not of numbers; one row"):
-                s.solve_many([0.5, 0, 0, 0, 0, 0, 1])
+                                                          r"rows is expected, not of numbers\)$"):
+                s.solve_many([0.5, 0, 0, 0, 0, 0, 1])  # (one target flat: [target] is the call, no hint of repeating it)
             self.assertIsInstance(evoik.InputError(2, "x"), ValueError)
             # text, mappings and sets are not rows of numbers
             for bad in ("0000", b"\x00" * 4, {0: 1, 1: 2, 2: 3, 3: 4}, {1.0, 2.0, 3.0, 4.0}):

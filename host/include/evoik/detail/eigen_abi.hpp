@@ -11,6 +11,8 @@
 // (a crash in its first batch). This stops that build instead.
 #include <Eigen/Core>
 
+#if defined(__x86_64__) && defined(__linux__)  // (where evoik's CMake sets them; elsewhere Eigen's defaults stand)
 static_assert(EIGEN_MAX_STATIC_ALIGN_BYTES == 16 && EIGEN_MAX_ALIGN_BYTES == 16 && EIGEN_MALLOC_ALREADY_ALIGNED == 1,
               "evoik is built with EIGEN_MAX_ALIGN_BYTES=16 and EIGEN_MALLOC_ALREADY_ALIGNED=1: link the evoik::evoik "
               "CMake target (it passes both on), or compile with -DEIGEN_MAX_ALIGN_BYTES=16 -DEIGEN_MALLOC_ALREADY_ALIGNED=1");
+#endif
