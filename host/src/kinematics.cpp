@@ -41,9 +41,7 @@ void apply_joint(Eigen::Isometry3d& T, DhConvention convention, const Joint& j, 
 }
 
 void check_size(const RobotModel& robot, const Eigen::VectorXd& q) {
-  if (q.size() != robot.dof())
-    throw InputError("robot '" + robot.name() + "': expected " + std::to_string(robot.dof()) +
-                     " joint values, got " + std::to_string(q.size()));
+  robot.check_count(q);
   if (!q.allFinite()) throw InputError("robot '" + robot.name() + "': expected finite joint values");
 }
 

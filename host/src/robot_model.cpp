@@ -99,14 +99,18 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
 }
 
 bool RobotModel::within_limits(const Eigen::VectorXd& q, double tolerance) const {
-  if (q.size() != dof()) return false;
+  return q.size() == dof() && first_outside_limits(q, tolerance) < 0;
+}
+
+int RobotModel::first_outside_limits(const Eigen::VectorXd& q, double tolerance) const {
+  check_count(q);
   for (int i = 0; i < dof(); ++i) {
-    if (!std::isfinite(q[i])) return false;
+    if (!std::isfinite(q[i])) return i;
     const Joint& j = joints_[static_cast<size_t>(i)];
-    if (j.limited && (q[i] < j.min - tolerance || q[i] > j.max + tolerance)) return false;
-    if (!j.limited && std::abs(q[i]) > (j.type == JointType::Revolute ? kMaxAngle : kMaxLength)) return false;
+    if (j.limited && (q[i] < j.min - tolerance || q[i] > j.max + tolerance)) return i;
+    if (!j.limited && std::abs(q[i]) > (j.type == JointType::Revolute ? kMaxAngle : kMaxLength)) return i;
   }
-  return true;
+  return -1;
 }
 
 void RobotModel::joint_index_error(int i) const {

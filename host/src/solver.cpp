@@ -786,24 +786,19 @@ std::string target_problem(const Eigen::Isometry3d& target) {
 std::string start_problem(const RobotModel& robot, const Eigen::VectorXd& start) {
   if (start.size() != robot.dof())
     return "expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(start.size());
-  if (robot.within_limits(start, 1e-9)) return "";  // (per problem: the message only for a start at fault)
   // the first joint at fault, in SI (it said "expected joint values within the limits" of them all)
-  for (int j = 0; j < robot.dof(); ++j) {
-    const Joint& J = robot.joint(j);
-    const double x = start[j];
-    const char* unit = J.type == JointType::Revolute ? " rad" : " m";
-    std::ostringstream s;
-    s.imbue(std::locale::classic());
-    s << std::setprecision(9);
-    if (!std::isfinite(x)) s << "expected a finite q" << j + 1 << ", found " << x;
-    else if (J.limited && (x < J.min - 1e-9 || x > J.max + 1e-9))
-      s << "expected q" << j + 1 << " within [" << J.min << ", " << J.max << "]" << unit << ", found " << x;
-    else if (!J.limited && std::abs(x) > (J.type == JointType::Revolute ? kMaxAngle : kMaxLength))
-      s << "expected q" << j + 1 << " within 1e6" << unit << " of 0 (a joint without limits), found " << x;
-    else continue;
-    return s.str();
-  }
-  return "expected joint values within the limits";  // (within_limits and the loop agree: not reached)
+  const int j = robot.first_outside_limits(start, 1e-9);
+  if (j < 0) return "";
+  const Joint& J = robot.joint(j);
+  const double x = start[j];
+  const char* unit = J.type == JointType::Revolute ? " rad" : " m";
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  s << std::setprecision(9);
+  if (!std::isfinite(x)) s << "expected a finite q" << j + 1 << ", found " << x;
+  else if (J.limited) s << "expected q" << j + 1 << " within [" << J.min << ", " << J.max << "]" << unit << ", found " << x;
+  else s << "expected q" << j + 1 << " within 1e6" << unit << " of 0 (a joint without limits), found " << x;
+  return s.str();
 }
 
 std::string to_string(SolutionOrder o) {

@@ -107,6 +107,10 @@ class RobotModel {
   /// units); a joint without limits within kMaxAngle rad or kMaxLength m, as
   /// a file's values (beyond, a turn's fraction is lost to rounding).
   bool within_limits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
+  /// The first joint of q (dof() values, else InputError) that within_limits refuses, or -1.
+  int first_outside_limits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
+  /// InputError unless q holds dof() values ("robot 'R': expected 6 joint values, got 3").
+  void check_count(const Eigen::VectorXd& q) const;
   /// a - b per joint (SI), continuous revolute joints the short way round a turn ([-pi, pi]).
   /// These four take dof() values (else InputError).
   Eigen::VectorXd joint_difference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
@@ -124,8 +128,6 @@ class RobotModel {
 
  private:
   [[noreturn]] void joint_index_error(int i) const;
-  /// InputError unless q holds dof() values ("robot 'R': expected 6 joint values, got 3").
-  void check_count(const Eigen::VectorXd& q) const;
 
   std::string name_;
   DhConvention convention_;
