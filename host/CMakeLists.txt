@@ -56,7 +56,7 @@ endif()
 
 # The CLI's commands and flags, also behind the C interface (its options are the solver flags)
 add_library(evoik_cli_core STATIC cli/cli_common.cpp cli/commands.cpp cli/extra_commands.cpp cli/batch_command.cpp
-  cli/reach_command.cpp cli/path_command.cpp cli/serve_command.cpp cli/csv_rows.cpp cli/output_file.cpp)
+  cli/reach_command.cpp cli/path_command.cpp cli/serve_command.cpp cli/csv_rows.cpp cli/output_file.cpp cli/json_options.cpp)
 target_link_libraries(evoik_cli_core PUBLIC evoik CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(evoik_cli_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(evoik_cli_core PUBLIC EVOIK_VERSION_STRING="${PROJECT_VERSION}")

@@ -129,7 +129,7 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
   const std::vector<std::pair<std::size_t, std::string>> errors = {
       {3, "stdin:4: expected a JSON object, found text that is not JSON (parse error at line 1, column 2: "},
       {4, "stdin:5: expected a JSON object, found an array"},
-      {5, "stdin:6: expected the keys id, target, start and problem_id, found 'targt'"},
+      {5, "stdin:6: expected the keys id, target, start, problem_id and options, found 'targt'"},
       {6, "stdin:7: target: position[2]: expected a number, found a string"},
       {7, "stdin:8: start: expected q6 within [-266, 266] deg, found 500"},
       {8, "stdin:9: target: expected one rotation, found quaternion_xyzw and zyx"},
@@ -215,6 +215,85 @@ TEST(ServeCli, SeveralSolutionsPositionOnlyAndBadFlags) {
   EXPECT_TRUE(serve({"{}"}, {"--tol-pos", "-1"}, &p).empty());
   EXPECT_EQ(p.code, 2) << p;
   EXPECT_NE(p.err.find("tol-pos"), std::string::npos) << p;
+}
+
+// A request's "options" are solver flags for it alone: its answer is solve's with the server's flags and these,
+// the next request without them gets the server's, and what the backend was made with is refused by name.
+TEST(ServeCli, ARequestsOptionsAreItsFlagsForItAlone) {
+  const std::string target = R"("target":{"position":[-280,360,700],"zyx":[30,15,-60]})";
+  const auto request = [&](const std::string& options) { return "{" + target + (options.empty() ? "" : ",\"options\":" + options) + "}"; };
+  std::vector<std::string> requests = {
+      request(""),
+      request(R"({"tol-pos":0.001,"tol-ori":0.001})"),
+      request(""),
+      request(R"({"solutions":3,"order":"nearest","solution-generations":20})"),
+      request(R"({"max-generations":1,"tol-pos":0.0001})"),
+      request(R"({"tol-pos":0.001,"tol-ori":0.001})"),
+      request(R"({"seed":3})"),
+      request(R"({"population":8})"),
+      request(R"({"tol-pos":-1})"),
+      request(R"({"tol-pos":"0.1"})"),
+      request(R"({"order":"nearest"})"),
+      request("5"),
+      request(R"({"start":[0,0,0,0,0,0]})"),
+  };
+  const std::size_t first_many = requests.size();
+  for (int i = 0; i < 70; ++i) requests.push_back(request("{\"tol-pos\":" + std::to_string(0.5 + 0.001 * i) + "}"));  // past the cache
+  requests.push_back(request(""));
+  Process p;
+  const std::vector<json> out = serve(requests, {"--max-generations", "200"}, &p);
+  EXPECT_EQ(p.code, 0) << p;
+  ASSERT_EQ(out.size(), requests.size() + 1) << p;
+  const std::string base = solve_joints({"--target=-280,360,700,30,15,-60", "--max-generations", "200"});
+  const std::string fine =
+      solve_joints({"--target=-280,360,700,30,15,-60", "--max-generations", "200", "--tol-pos", "0.001", "--tol-ori", "0.001"});
+  ASSERT_NE(base, fine) << "the tolerances must change the answer for this test to tell";
+  EXPECT_EQ(out[1].at("joints").dump(), base);
+  EXPECT_EQ(out[2].at("joints").dump(), fine) << out[2];
+  EXPECT_LE(out[2].at("position_error_mm").get<double>(), 0.001);
+  EXPECT_EQ(out[3].at("joints").dump(), base) << "the next request without options gets the server's";
+  EXPECT_EQ(out[6].at("joints").dump(), fine) << "the same options again (parsed once)";
+  {
+    const Process many = run_evoik({"solve", "--robot", "puma560", "--threads", "1", "--json", "--target=-280,360,700,30,15,-60",
+                                    "--max-generations", "200", "--solutions", "3", "--order", "nearest", "--solution-generations", "20"});
+    ASSERT_EQ(many.code, 0) << many;
+    EXPECT_EQ(out[4].at("solutions").dump(), json::parse(many.out).at("solutions").dump());
+  }
+  EXPECT_EQ(out[5].at("generations"), 1);
+  EXPECT_EQ(out[5].at("status"), "generation-cap");
+  const std::vector<std::pair<std::size_t, std::string>> errors = {
+      {7, "stdin:7: options: expected one of tol-pos, tol-ori, weight-pos, weight-ori, max-generations, stall, time-limit-ms, "
+          "solutions, solution-generations, solution-separation, order, nearest, found key 'seed' (--seed is the server's, given "
+          "when it starts)"},
+      {8, "stdin:8: options: expected one of "},
+      {9, "stdin:9: options: --tol-pos: expected a finite value > 0 (mm), found -1"},
+      {10, "stdin:10: options: tol-pos: expected a number, found a string"},
+      {11, "stdin:11: options: --order: applies to --solutions 2 or more"},
+      {12, "stdin:12: options: expected an object of flags, found a number"},
+      {13, "stdin:13: options: expected one of "},
+  };
+  for (const auto& [i, says] : errors) {
+    ASSERT_TRUE(out[i].contains("error")) << out[i];
+    EXPECT_EQ(out[i].at("error").get<std::string>().rfind(says, 0), 0u) << out[i] << "\nexpected it to start with " << says;
+  }
+  EXPECT_NE(out[8].at("error").get<std::string>().find("'population' (--population is the server's"), std::string::npos) << out[8];
+  EXPECT_NE(out[13].at("error").get<std::string>().find("(start is a key of the request itself)"), std::string::npos) << out[13];
+  for (std::size_t i = first_many; i < requests.size() - 1; ++i) {
+    ASSERT_EQ(out[i + 1].at("status"), "converged") << out[i + 1];
+    EXPECT_LE(out[i + 1].at("position_error_mm").get<double>(), 0.5 + 0.001 * static_cast<double>(i - first_many)) << out[i + 1];
+  }
+  EXPECT_EQ(out.back().at("joints").dump(), base) << "the server's options after the cache was emptied";
+
+  // a tolerance finer than a float backend resolves: this request's error, and the server goes on
+  const std::vector<json> in_float = serve({request(R"({"tol-pos":0.00001})"), request("")}, {"--precision", "float"}, &p);
+  ASSERT_EQ(in_float.size(), 3u) << p;
+  ASSERT_TRUE(in_float[1].contains("error")) << in_float[1];
+  EXPECT_NE(in_float[1].at("error").get<std::string>().find("--precision double"), std::string::npos) << in_float[1];
+  EXPECT_EQ(in_float[2].at("status"), "converged") << in_float[2];
+  // a flag that does not apply with the server's: named
+  const std::vector<json> none = serve({R"({"target":{"position":[-280,360,700]},"options":{"tol-ori":1}})"}, {"--orientation", "none"}, &p);
+  ASSERT_EQ(none.size(), 2u) << p;
+  EXPECT_EQ(none[1].value("error", ""), "stdin:1: options: --tol-ori: does not apply with --orientation none (position only)") << none[1];
 }
 
 /// A child process with pipes to its standard input and output.

@@ -383,6 +383,71 @@ TEST(Solver, SameProblemIdSameAnswerInAnyBatch) {
   EXPECT_EQ(alone.joints, inside.joints);
 }
 
+// set_options changes what the host loop reads: a solver switched to other
+// tolerances and budget answers as one made with them, and back; what its
+// backend was configured with is refused by name, the solver left as it was.
+TEST(Solver, SetOptionsAnswersAsASolverMadeWithThem) {
+  const RobotModel r = load_catalog_robot("puma560");
+  SolverOptions o;
+  SolverOptions fine = o;
+  fine.tolerance_position_mm = 1e-4;
+  fine.tolerance_orientation_deg = 1e-4;
+  fine.max_generations = 300;
+  fine.stall_generations = 40;
+  fine.weight_orientation = 2;
+  Solver made_fine(r, fine, make_threads_backend(1));
+  Solver solver(r, o, make_threads_backend(1));
+  Solver made(r, o, make_threads_backend(1));
+  for (int k = 0; k < 6; ++k) {
+    const Eigen::Isometry3d target = random_target(r, 40 + k);
+    solver.set_options(fine);
+    const Result a = solver.solve(target, {}, static_cast<std::uint32_t>(k));
+    const Result b = made_fine.solve(target, {}, static_cast<std::uint32_t>(k));
+    EXPECT_EQ(a.joints, b.joints) << "target " << k;
+    EXPECT_EQ(a.generations, b.generations) << "target " << k;
+    solver.set_options(o);
+    const Result c = solver.solve(target, {}, static_cast<std::uint32_t>(k));
+    const Result d = made.solve(target, {}, static_cast<std::uint32_t>(k));
+    EXPECT_EQ(c.joints, d.joints) << "target " << k;
+  }
+  EXPECT_EQ(solver.options().tolerance_position_mm, o.tolerance_position_mm);
+  EXPECT_EQ(solver.options().population, kEvoikPopulation) << "resolved, as made";
+  const auto refused = [&](const SolverOptions& bad, const std::string& field) {
+    try {
+      solver.set_options(bad);
+      ADD_FAILURE() << field << ": accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(field + ": expected the value this Solver was made with", 0), 0u) << e.what();
+    }
+    EXPECT_EQ(solver.options().tolerance_position_mm, o.tolerance_position_mm) << field << ": the solver as it was";
+  };
+  SolverOptions bad = fine;
+  bad.seed = 5;
+  refused(bad, "seed");
+  bad = fine;
+  bad.population = 24;
+  refused(bad, "population");
+  bad = fine;
+  bad.method = Method::Paper;
+  refused(bad, "method");
+  bad = fine;
+  bad.orientation = Orientation::ZAxis;
+  refused(bad, "orientation");
+  bad = fine;
+  bad.joint_limits = false;
+  refused(bad, "joint_limits");
+  bad = fine;
+  bad.tolerance_position_mm = -1;
+  EXPECT_THROW(solver.set_options(bad), InputError);
+  // a float backend refuses a tolerance finer than it resolves, as when made
+  SolverOptions f = o;
+  f.precision = Precision::Float;
+  Solver in_float(r, f, make_threads_backend(1));
+  f.tolerance_position_mm = 1e-6;
+  EXPECT_THROW(in_float.set_options(f), InputError);
+  EXPECT_EQ(in_float.options().tolerance_position_mm, 1.0);
+}
+
 // A start that already meets its target is the answer, in generation 0: the
 // start's own joints (continuous ones in -pi..pi), its reference errors, on
 // every robot; the other problems of the batch as they are alone; several

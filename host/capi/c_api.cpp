@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "../cli/cli_common.hpp"
+#include "../cli/json_options.hpp"
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
 #include "evoik/path.hpp"
@@ -167,87 +168,38 @@ void check_count(std::size_t count, std::size_t width) {
 
 /// The options this interface takes: the CLI's solver flags but --solutions
 /// (evoik_solutions' max_solutions) and --nearest ("order": "nearest"), and
-/// evoik path's flags (for evoik_path), and how their JSON values are written.
-enum class Kind { Text, Number, Flag, Seed, Device };  // Seed: a number or digits; Device: an index or a name
-struct OptionKey {
-  const char* name;
-  Kind kind;
-};
-constexpr OptionKey kOptionKeys[] = {
-    {"backend", Kind::Text},       {"threads", Kind::Number},      {"device", Kind::Device},
-    {"precision", Kind::Text},     {"method", Kind::Text},         {"population", Kind::Number},
-    {"parents", Kind::Number},     {"noise", Kind::Number},        {"tol-pos", Kind::Number},
-    {"tol-ori", Kind::Number},     {"weight-pos", Kind::Number},   {"weight-ori", Kind::Number},
-    {"max-generations", Kind::Number}, {"seed", Kind::Seed},       {"orientation", Kind::Text},
-    {"ignore-limits", Kind::Flag}, {"time-limit-ms", Kind::Number}, {"solution-generations", Kind::Number},
-    {"solution-separation", Kind::Number}, {"order", Kind::Text},  {"max-step-angle", Kind::Number},
-    {"max-step-length", Kind::Number}, {"search-solutions", Kind::Number}, {"redundancy", Kind::Text},
-    {"redundancy-gain", Kind::Number}, {"stall", Kind::Number},
+/// evoik path's flags (for evoik_path).
+using evoik::cli::OptionKind;
+const std::vector<evoik::cli::OptionKey> kOptionKeys = {
+    {"backend", OptionKind::Text},       {"threads", OptionKind::Number},      {"device", OptionKind::Device},
+    {"precision", OptionKind::Text},     {"method", OptionKind::Text},         {"population", OptionKind::Number},
+    {"parents", OptionKind::Number},     {"noise", OptionKind::Number},        {"tol-pos", OptionKind::Number},
+    {"tol-ori", OptionKind::Number},     {"weight-pos", OptionKind::Number},   {"weight-ori", OptionKind::Number},
+    {"max-generations", OptionKind::Number}, {"seed", OptionKind::Seed},       {"orientation", OptionKind::Text},
+    {"ignore-limits", OptionKind::Flag}, {"time-limit-ms", OptionKind::Number}, {"solution-generations", OptionKind::Number},
+    {"solution-separation", OptionKind::Number}, {"order", OptionKind::Text},  {"max-step-angle", OptionKind::Number},
+    {"max-step-length", OptionKind::Number}, {"search-solutions", OptionKind::Number}, {"redundancy", OptionKind::Text},
+    {"redundancy-gain", OptionKind::Number}, {"stall", OptionKind::Number},
 };
 
 /// The keys that apply to evoik_solutions only (the CLI's "with --solutions" flags).
 bool for_several(const std::string& key) { return key == "solution-generations" || key == "solution-separation" || key == "order"; }
-
-const OptionKey* option_key(const std::string& key) {
-  for (const OptionKey& k : kOptionKeys)
-    if (key == k.name) return &k;
-  return nullptr;
-}
-
-/// A JSON number as the CLI's flags read it: integral values below 2^53
-/// without a fraction (1000.0, as Python writes a float, is 1000).
-std::string number_argument(const nlohmann::json& v) {
-  if (v.is_number_float()) {
-    const double x = v.get<double>();
-    if (std::floor(x) == x && std::abs(x) < 9007199254740992.0) return std::to_string(static_cast<long long>(x));
-  }
-  return v.dump();
-}
 
 /// The solver and path flags of a JSON options object, parsed by the CLI's
 /// own SolverFlags and PathFlags (registered on `app`, which must outlive their use).
 void parse_options(const char* text, CLI::App& app, evoik::cli::SolverFlags& flags, evoik::cli::PathFlags& path) {
   flags.add_to(&app);
   path.add_to(&app);
-  for (const OptionKey& k : kOptionKeys)
+  for (const evoik::cli::OptionKey& k : kOptionKeys)
     if (!app.get_option_no_throw(std::string("--") + k.name)) throw std::logic_error(std::string("no solver flag --") + k.name);
   if (!text) return;
   nlohmann::json j;
   if (const std::string why = evoik::cli::parse_json_object(text, j); !why.empty()) throw InputError("options: " + why);
-  std::vector<std::string> args;
-  for (const auto& [key, value] : j.items()) {
-    const OptionKey* k = option_key(key);
-    if (!k) {
-      std::string known;
-      for (const OptionKey& o : kOptionKeys) known += (known.empty() ? "" : ", ") + std::string(o.name);
-      const char* why = key == "solutions" ? " (evoik_solve returns one answer per target; evoik_solutions takes the count)"
-                        : key == "nearest" ? " (give \"order\": \"nearest\")"
-                                           : "";
-      throw InputError("options: expected one of " + known + ", found key " + evoik::cli::quote_value(key) + why);
-    }
-    const std::string what = "options: " + key + ": ";
-    if (k->kind == Kind::Flag) {
-      if (!value.is_boolean()) throw InputError(what + "expected true or false, found " + evoik::cli::a_json_type(value));
-      if (value.get<bool>()) args.push_back("--" + key);
-    } else if (k->kind == Kind::Device && !value.is_string()) {  // an index, as --device takes it
-      const std::string index = value.is_number() ? number_argument(value) : std::string();
-      if (index.empty() || !std::all_of(index.begin(), index.end(), [](char c) { return c >= '0' && c <= '9'; }))
-        throw InputError(what + "expected a device index (an integer from 0, as evoik devices lists them) or a name substring, found " +
-                         (value.is_number() ? value.dump() : evoik::cli::a_json_type(value)));
-      args.push_back("--" + key + "=" + index);
-    } else if (k->kind == Kind::Text || ((k->kind == Kind::Seed || k->kind == Kind::Device) && value.is_string())) {
-      if (!value.is_string()) throw InputError(what + "expected a string, found " + evoik::cli::a_json_type(value));
-      const std::string v = value.get<std::string>();
-      if (v.empty()) throw InputError(what + "expected a non-empty string (leave the key out for the default), found \"\"");
-      if (v.find('\0') != std::string::npos) throw InputError(what + "expected text without NUL characters, found " + evoik::cli::quote_value(v));
-      args.push_back("--" + key + "=" + v);
-    } else {
-      if (!value.is_number())
-        throw InputError(what + "expected a number" + (k->kind == Kind::Seed ? " or a string of digits" : "") + ", found " +
-                         evoik::cli::a_json_type(value));
-      args.push_back("--" + key + "=" + number_argument(value));
-    }
-  }
+  std::vector<std::string> args = evoik::cli::option_arguments(j, kOptionKeys, "options", [](const std::string& key) -> std::string {
+    return key == "solutions" ? " (evoik_solve returns one answer per target; evoik_solutions takes the count)"
+           : key == "nearest" ? " (give \"order\": \"nearest\")"
+                              : "";
+  });
   // the several-solutions flags are the CLI's "with --solutions", checked as such; the solver made of them
   // gives one answer (evoik_solve), and evoik_solutions asks for more per call
   if (std::any_of(j.items().begin(), j.items().end(), [](const auto& kv) { return for_several(kv.key()); }))

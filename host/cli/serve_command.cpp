@@ -6,12 +6,14 @@
 // through two pipes and pay for the robot, the backend and the OpenCL kernel
 // build once. The first line out says the server is ready:
 //   {"ready":true,"robot":...,"dof":n,"units":{...},"joint_units":...,"backend":...}
-// A request: {"id":ANY,"target":{"position":[x,y,z],"zyx":[a,b,c]},"start":[q1,...,qn],"problem_id":K}
+// A request: {"id":ANY,"target":{"position":[x,y,z],"zyx":[a,b,c]},"start":[q1,...,qn],"problem_id":K,
+//             "options":{"tol-pos":0.01,...}}
 // with the rotation as "zyx" (the robot's angle unit, ZYX), "quaternion_xyzw"
 // or "quaternion_wxyz" (a unit quaternion), none with --orientation none;
 // robot units throughout; "id", "start" and "problem_id" optional (start:
 // else --start, else home; problem_id, the id that keys the random numbers,
-// else 0). The answer: {"id":...,"converged":...,"status":...,
+// else 0; options, solver flags for this request alone, on top of the
+// server's: those the host loop reads, request_option_keys). The answer: {"id":...,"converged":...,"status":...,
 // "generations":...,"joints":[...],"position_error_mm":...,
 // "orientation_error_deg":...,["solutions":[...],]"time_us":...}, the fields
 // of `solve --json`: a request gets the answer `evoik solve` gives with the
@@ -30,6 +32,7 @@
 #include <cmath>
 #include <csignal>
 #include <iostream>
+#include <algorithm>
 #include <set>
 
 #include "serve_command.hpp"
@@ -95,10 +98,12 @@ class ServeCommand : public Command {
       : Command(app.add_subcommand("serve", "A solver that stays up: JSON requests on standard input, one per line, each answered by "
                                             "one JSON line on standard output at once. Exit 0 at the end of the input; 2: bad flags, or "
                                             "standard output cannot be written; 3: no usable OpenCL device")) {
-    sub_->footer("A request: {\"id\":ANY,\"target\":{\"position\":[x,y,z],\"zyx\":[a,b,c]},\"start\":[q1,...,qn]}, the "
-                 "rotation as zyx, quaternion_xyzw or quaternion_wxyz (none with --orientation none), robot units; id and start "
-                 "optional. The answer has solve --json's fields and time_us, or \"error\":\"stdin:LINE: ...\" (README: Serving "
-                 "requests).");
+    sub_->footer("A request: {\"id\":ANY,\"target\":{\"position\":[x,y,z],\"zyx\":[a,b,c]},\"start\":[q1,...,qn],"
+                 "\"problem_id\":K,\"options\":{\"tol-pos\":0.01}}, the rotation as zyx, quaternion_xyzw or quaternion_wxyz (none "
+                 "with --orientation none), robot units; all but target optional; options: solver flags for this request alone, "
+                 "named without their dashes (tol-pos, tol-ori, weight-pos, weight-ori, max-generations, stall, time-limit-ms, "
+                 "solutions, solution-generations, solution-separation, order, nearest). The answer has solve --json's fields and "
+                 "time_us, or \"error\":\"stdin:LINE: ...\" (README: Serving requests).");
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units for requests without their own (default: home)");
     flags_.add_to(sub_);
@@ -127,6 +132,8 @@ class ServeCommand : public Command {
               {"parents", solver.options().parents},
               {"orientation", to_string(options.orientation)}}))
       return closed(0);
+    const SolverOptions made = solver.options();
+    Server server{robot, solver, flags_, made, default_start, {}, nullptr};
     std::string line;
     bool too_long = false;
     std::uint64_t number = 0, answered = 0;
@@ -140,7 +147,7 @@ class ServeCommand : public Command {
         continue;
       }
       if (trim(line).empty()) continue;
-      if (!say(serve_answer(robot, solver, options, flags_.ignore_limits, default_start, line, at))) return closed(answered);
+      if (!say(serve_answer(server, line, at))) return closed(answered);
       ++answered;
     }
     if (std::cin.bad()) throw InputError("stdin: read failed after line " + std::to_string(number));
@@ -213,8 +220,69 @@ json id_past_overflows(const std::string& line) {
   return request["id"];
 }
 
-json serve_answer(const RobotModel& robot, Solver& solver, const SolverOptions& options, bool ignore_limits,
-                  const Eigen::VectorXd& default_start, const std::string& line, const std::string& at) {
+const std::vector<OptionKey>& request_option_keys() {
+  static const std::vector<OptionKey> keys = {
+      {"tol-pos", OptionKind::Number},         {"tol-ori", OptionKind::Number},
+      {"weight-pos", OptionKind::Number},      {"weight-ori", OptionKind::Number},
+      {"max-generations", OptionKind::Number}, {"stall", OptionKind::Number},
+      {"time-limit-ms", OptionKind::Number},   {"solutions", OptionKind::Number},
+      {"solution-generations", OptionKind::Number}, {"solution-separation", OptionKind::Number},
+      {"order", OptionKind::Text},             {"nearest", OptionKind::Flag},
+  };
+  return keys;
+}
+
+namespace {
+
+/// The solver options of a request's "options" object: the server's flags
+/// and these, as the CLI parses them (InputError "options: ...").
+SolverOptions request_options(const Server& server, const json& j) {
+  std::vector<std::string> args = option_arguments(j, request_option_keys(), "options", [](const std::string& key) -> std::string {
+    static const std::set<std::string> fixed = {"method", "population", "parents", "noise",   "seed",     "orientation",
+                                                "ignore-limits", "backend", "threads", "device", "precision"};
+    if (fixed.count(key)) return " (--" + key + " is the server's, given when it starts)";
+    if (key == "start" || key == "problem_id" || key == "id" || key == "target") return " (" + key + " is a key of the request itself)";
+    return "";
+  });
+  SolverFlags flags = server.flags;
+  CLI::App app;
+  flags.add_to(&app);
+  std::reverse(args.begin(), args.end());  // CLI11 takes a vector in reverse order
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    throw InputError("options: " + one_line(e.what()));  // CLI11 quotes values as they were typed
+  }
+  SolverOptions o;
+  try {
+    o = flags.options();
+  } catch (const InputError& e) {
+    throw InputError(std::string("options: ") + e.what());
+  }
+  o.precision = server.options.precision;  // (--backend auto's choice: the backend made says)
+  return o;
+}
+
+/// The most requests' "options" objects a server keeps parsed.
+constexpr std::size_t kMaxParsedOptions = 64;
+
+/// The solver holds `want` (nullptr: the server's options) for the next
+/// solve; what is wrong with them for this solver, else empty.
+std::string hold(Server& server, const SolverOptions* want) {
+  if (want == server.active) return {};
+  try {
+    server.solver.set_options(want ? *want : server.options);
+  } catch (const InputError& e) {
+    return std::string("options: ") + flag_message(e.what());
+  }
+  server.active = want;
+  return {};
+}
+
+}  // namespace
+
+json serve_answer(Server& server, const std::string& line, const std::string& at) {
+  const RobotModel& robot = server.robot;
   json request;
   const std::string bad = parse_json_object(line, request);
   json out = json::object();
@@ -230,17 +298,17 @@ json serve_answer(const RobotModel& robot, Solver& solver, const SolverOptions& 
     return out;
   };
   for (const auto& [key, value] : request.items())
-    if (key != "id" && key != "target" && key != "start" && key != "problem_id")
-      return fail("expected the keys id, target, start and problem_id, found " + quote_value(key));
+    if (key != "id" && key != "target" && key != "start" && key != "problem_id" && key != "options")
+      return fail("expected the keys id, target, start, problem_id and options, found " + quote_value(key));
   if (!request.contains("target")) return fail("expected a target, found none");
   Eigen::Isometry3d target;
-  if (const std::string why = parse_target(robot, options, request["target"], target); !why.empty()) return fail("target: " + why);
-  Eigen::VectorXd start = default_start;
+  if (const std::string why = parse_target(robot, server.options, request["target"], target); !why.empty()) return fail("target: " + why);
+  Eigen::VectorXd start = server.default_start;
   if (request.contains("start")) {
     std::vector<double> v;
     if (const std::string why = numbers_problem(request["start"], static_cast<std::size_t>(robot.dof()), v); !why.empty())
       return fail("start" + why_sep(why) + why);
-    if (const std::string why = joints_from_values(robot, v, ignore_limits, start); !why.empty()) return fail("start: " + why);
+    if (const std::string why = joints_from_values(robot, v, server.flags.ignore_limits, start); !why.empty()) return fail("start: " + why);
   }
   std::uint32_t problem_id = 0;  // as evoik solve's --problem-id
   if (request.contains("problem_id")) {
@@ -251,10 +319,36 @@ json serve_answer(const RobotModel& robot, Solver& solver, const SolverOptions& 
                   (v.is_number() ? quote_value(v.dump()) : a_json_type(v)));
     problem_id = static_cast<std::uint32_t>(v.get<std::uint64_t>());
   }
+  // the request's own flags, parsed once per kind of "options" object; the server's where it has none
+  const SolverOptions* want = nullptr;
+  if (request.contains("options")) {
+    const std::string text = request["options"].dump();
+    auto it = server.parsed.find(text);
+    if (it == server.parsed.end()) {
+      SolverOptions o;
+      try {
+        o = request_options(server, request["options"]);
+      } catch (const InputError& e) {
+        return fail(e.what());
+      }
+      if (server.parsed.size() >= kMaxParsedOptions) {
+        if (const std::string why = hold(server, nullptr); !why.empty()) return fail(why);  // (the server's options held)
+        server.parsed.clear();
+      }
+      it = server.parsed.emplace(text, o).first;
+      if (const std::string why = hold(server, &it->second); !why.empty()) {
+        server.parsed.erase(it);
+        return fail(why);
+      }
+    }
+    want = &it->second;
+  }
+  if (const std::string why = hold(server, want); !why.empty()) return fail(why);
+  const SolverOptions& options = want ? *want : server.options;
   const auto t0 = std::chrono::steady_clock::now();
   Result res;
   try {
-    res = solver.solve(target, start, problem_id);
+    res = server.solver.solve(target, start, problem_id);
   } catch (const InputError& e) {  // what the solver refuses for this request alone (a float backend's tolerance this far out)
     return fail(flag_message(e.what()));
   }

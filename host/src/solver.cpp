@@ -880,18 +880,37 @@ std::vector<Result> Solver::solve_batch(const std::vector<ProblemSetup>& problem
 
 const RobotModel& Solver::robot() const { return impl().robot; }
 const SolverOptions& Solver::options() const { return impl().options; }
+void Solver::set_options(SolverOptions o) {
+  Impl& s = impl();
+  o.validate();
+  o.population = o.resolved_population();
+  const SolverOptions& now = s.options;
+  const char* fixed = o.method != now.method             ? "method"
+                      : o.population != now.population   ? "population"
+                      : o.parents != now.parents         ? "parents"
+                      : o.noise != now.noise             ? "noise"
+                      : o.precision != now.precision     ? "precision"
+                      : o.seed != now.seed               ? "seed"
+                      : o.orientation != now.orientation ? "orientation"
+                      : o.joint_limits != now.joint_limits ? "joint_limits"
+                                                           : nullptr;
+  if (fixed)
+    throw InputError(std::string(fixed) + ": expected the value this Solver was made with (its backend is configured for it; "
+                     "make another Solver to change it)");
+  if (s.backend->precision() == Precision::Float && std::isfinite(s.robot.reach_bound()))
+    if (const std::string why = float_tolerance_problem(s.robot, o, Eigen::Isometry3d::Identity()); !why.empty()) throw InputError(why);
+  s.options = o;
+}
 void Solver::set_time_limit(double seconds) {
   SolverOptions o = impl().options;
   o.time_limit_s = seconds;
-  o.validate();
-  impl_->options = o;
+  set_options(o);
 }
 void Solver::set_solutions(int count, SolutionOrder order) {
   SolverOptions o = impl().options;
   o.solutions = count;
   o.order = order;
-  o.validate();
-  impl_->options = o;
+  set_options(o);
 }
 void Solver::set_stop_check(std::function<bool()> stop) { impl().stop = std::move(stop); }
 std::string Solver::target_tolerance_problem(const Eigen::Isometry3d& target) const { return impl().tolerance_problem(target); }

@@ -10,6 +10,7 @@
 // an object that dumps as serve writes it, with either "error", a one-line
 // "stdin:LINE: expected ...", or a solve's fields: dof finite joints within
 // the limits (robot units), finite errors.
+#include <memory>
 #include <sstream>
 #include <typeinfo>
 #include <string>
@@ -56,17 +57,32 @@ EVOIK_FUZZ_TARGET(serve) {
   if (size == 0) return 0;
   const unsigned mode = data[0];
   const RobotModel& robot = robot_for(mode & 3);
-  SolverOptions o = small_options();
-  o.orientation = (mode >> 2 & 3) == 1 ? Orientation::ZAxis : (mode >> 2 & 3) == 2 ? Orientation::None : Orientation::Full;
-  const bool ignore_limits = mode >> 4 & 1;
-  o.joint_limits = !ignore_limits;
+  // the server's flags (a request's "options" are parsed on top of them), for a solver of a few generations
+  SolverFlags flags;
+  const SolverOptions small = small_options();
+  flags.population = small.population;
+  flags.parents = small.parents;
+  flags.max_generations = small.max_generations;
+  flags.orientation = (mode >> 2 & 3) == 1 ? "z-axis" : (mode >> 2 & 3) == 2 ? "none" : "full";
+  flags.ignore_limits = mode >> 4 & 1;
   if (mode >> 5 & 1) {
-    o.solutions = 2;
-    o.solution_generations = 2;
+    flags.solutions = 2;
+    flags.solution_generations = 2;
   }
-  static Solver* solvers[64] = {};  // one per mode (made once: a solver costs more than a request)
-  Solver*& solver = solvers[mode & 63];
-  if (!solver) solver = new Solver(robot, o, make_threads_backend(1));
+  const SolverOptions o = flags.options();
+  struct Made {
+    SolverFlags flags;
+    Solver solver;
+    SolverOptions options;
+    std::unique_ptr<Server> server;
+  };
+  static Made* made[64] = {};  // one per mode (made once: a solver costs more than a request)
+  Made*& m = made[mode & 63];
+  if (!m) {
+    m = new Made{flags, Solver(robot, o, make_threads_backend(1)), {}, nullptr};
+    m->options = m->solver.options();
+    m->server = std::make_unique<Server>(Server{robot, m->solver, m->flags, m->options, robot.home(), {}, nullptr});
+  }
   std::istringstream in(std::string(reinterpret_cast<const char*>(data) + 1, size - 1));
   std::string line;
   bool too_long = false;
@@ -76,7 +92,7 @@ EVOIK_FUZZ_TARGET(serve) {
     const std::string at = "stdin:" + std::to_string(number) + ": ";
     json out;
     try {  // a bad request is an answer; an exception would end the server
-      out = serve_answer(robot, *solver, o, ignore_limits, robot.home(), line, at);
+      out = serve_answer(*m->server, line, at);
     } catch (const std::exception& e) {
       finding(at + "serve_answer threw (" + typeid(e).name() + "): " + printable(e.what(), 400));
     }

@@ -211,6 +211,16 @@ class Solver {
 
   const RobotModel& robot() const;
   const SolverOptions& options() const;
+  /// The options for the calls that follow, where they differ from options()
+  /// only in what the host loop reads: the tolerances, the fitness weights,
+  /// max_generations, time_limit_s, stall_generations, the several-solutions
+  /// fields and out_of_reach_restarts (a server answering each request with
+  /// its own tolerances or budget). What the backend was configured with
+  /// (method, population, parents, noise, precision, seed, orientation,
+  /// joint_limits) is fixed: a change there throws InputError naming the
+  /// field (make another Solver). Throws InputError as validate(), and as the
+  /// constructor for a tolerance finer than a float backend resolves.
+  void set_options(SolverOptions options);
   /// options().time_limit_s for the calls that follow (a real-time loop may
   /// change its budget from call to call). Throws InputError as validate().
   void set_time_limit(double seconds);
