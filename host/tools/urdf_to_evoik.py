@@ -185,13 +185,18 @@ def read_xml(path):
         with open(path, "rb") as f:
             data = f.read()
     except OSError as e:
-        raise InputError(f"{path}: expected a readable URDF file, found {e.strerror.lower()}")
+        found = "a directory" if isinstance(e, IsADirectoryError) else (e.strerror or str(e)).lower()
+        raise InputError(f"{path}: expected a readable URDF file, found {found}")
     if not data.strip():
         raise InputError(f"{path}:1: expected a URDF (<robot>), found an empty file")
     parser = xml.parsers.expat.ParserCreate()
     root, stack = [], []
 
     def start(tag, attrs):
+        # a xacro element left in (a macro, a condition, an include) would drop what it holds from the chain
+        if tag.startswith("xacro:"):
+            raise InputError(f"{path}:{parser.CurrentLineNumber}: expected plain URDF, found <{tag}> (a xacro file: expand it "
+                             f"with xacro first, e.g. `xacro robot.urdf.xacro > robot.urdf`)")
         e = Element(tag, attrs, parser.CurrentLineNumber, stack[-1] if stack else None)
         (stack[-1].children if stack else root).append(e)
         stack.append(e)
@@ -277,11 +282,18 @@ def one_child(path, e, tag):
 DECIMAL = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
 
 
+def xacro_problem(path, e, name, text):
+    """The error for a xacro expression (${...}, $(arg ...)) in an attribute: the file was not expanded."""
+    return InputError(f"{path}:{e.line}: expected finite numbers in {name}=\"...\" of <{e.tag}>, found '{text}' (a xacro "
+                      f"property: expand the file with xacro first)")
+
+
 def parse_number(path, e, name, text):
     v = float(text) if DECIMAL.fullmatch(text) else math.nan  # (1e400 reads as inf: not finite either)
     if not math.isfinite(v):
-        hint = " (a xacro property: expand the file with xacro first)" if "${" in text or "$(" in text else ""
-        raise InputError(f"{path}:{e.line}: expected finite numbers in {name}=\"...\" of <{e.tag}>, found '{text}'{hint}")
+        if "${" in text or "$(" in text:
+            raise xacro_problem(path, e, name, text)
+        raise InputError(f"{path}:{e.line}: expected finite numbers in {name}=\"...\" of <{e.tag}>, found '{text}'")
     return v
 
 
@@ -289,6 +301,8 @@ def numbers(path, e, name, count):
     text = e.attrs.get(name)
     if text is None:
         return [0.0] * count
+    if "${" in text or "$(" in text:  # ($(arg x) holds a space: before the count)
+        raise xacro_problem(path, e, name, text)
     words = text.split()
     if len(words) != count:
         raise InputError(f"{path}:{e.line}: expected {count} numbers in {name}=\"...\" of <{e.tag}>, found {len(words)}")
@@ -359,7 +373,9 @@ class Chain:
                                  f"{len(leaves)} leaves: {', '.join(leaves)}")
             tip = leaves[0]
         if tip not in links:
-            raise InputError(f"{path}: --tip: expected a link of the robot, found '{tip}'")
+            below = list(links)  # (in the file's order)
+            listed = ", ".join(below[:30]) + (f", and {len(below) - 30} more" if len(below) > 30 else "")
+            raise InputError(f"{path}: --tip: expected a link of the robot ({listed}), found '{tip}'")
         self.tip = tip
         chain, n = [], tip
         while n != self.base:
@@ -512,6 +528,22 @@ def clean(v, exact=False):
     return "0" if abs(v) < 1e-12 else "%.15g" % v
 
 
+def limit_text(v, k, exact, upper):
+    """A limit v (SI) in a unit of 1/k SI, as clean() writes it, but never past v as evoik reads it back (the
+    text times the unit in SI): a limit rounded outward would let evoik return joints a hair past the URDF's,
+    which a bounds check without a margin refuses. The digits that keep it within, else the nearest double
+    inside."""
+    per = 1.0 if k == 1.0 else (1e-3 if k == 1000.0 else math.pi / 180.0)  # (evoik's metres and radians per unit)
+    inside = (lambda t: float(t) * per <= v) if upper else (lambda t: float(t) * per >= v)
+    for text in (clean(v * k, exact), repr(v * k + 0.0)):
+        if inside(text):
+            return text
+    x = v * k
+    while not inside(repr(x)):
+        x = math.nextafter(x, -math.inf if upper else math.inf)
+    return repr(x + 0.0)
+
+
 def transform_text(T, L, A, exact):
     a, b, c = zyx_angles(T[0])
     xyz = ", ".join(clean(v * L, exact) for v in T[1])
@@ -615,7 +647,7 @@ def robot_file(chain, path, name, length, angle, parallel=PARALLEL):
             if max(abs(j.lower), abs(j.upper)) > bound:
                 raise InputError(f"{path}:{j.limit_line}: expected limits within {bound:g} {'m' if kind == 'prismatic' else 'rad'} "
                                  f"for joint '{j.name}' (what a robot file holds), found [{j.lower}, {j.upper}]")
-            lo, hi = clean(j.lower * k, exact), clean(j.upper * k, exact)
+            lo, hi = limit_text(j.lower, k, exact, False), limit_text(j.upper, k, exact, True)
             if not float(lo) < float(hi):
                 raise InputError(f"{path}:{j.limit_line}: expected limits for joint '{j.name}' that differ in 15 significant "
                                  f"digits, found [{j.lower!r}, {j.upper!r}]")

@@ -363,7 +363,13 @@ class BadInput(unittest.TestCase):
                     "expected lower=\"...\" and upper=\"...\" in the <limit> of revolute joint 'j' (URDF's defaults, 0 and 0, are no "
                     "range), found neither")
         self.expect(b.replace('<axis xyz="0 0 1"/>', '<axis xyz="${ax} 0 1"/>'), 7,
-                    "expected finite numbers in xyz=\"...\" of <axis>, found '${ax}' (a xacro property: expand the file with xacro first)")
+                    "expected finite numbers in xyz=\"...\" of <axis>, found '${ax} 0 1' (a xacro property: expand the file with xacro first)")
+        # $(arg x) holds a space: the hint, not a count of words (a review)
+        self.expect(b.replace('<axis xyz="0 0 1"/>', '<origin rpy="$(arg r) 0 0"/><axis xyz="0 0 1"/>'), 7,
+                    "expected finite numbers in rpy=\"...\" of <origin>, found '$(arg r) 0 0' (a xacro property: expand the file with xacro first)")
+        # a xacro element left in would drop what it holds (a tool link inside <xacro:if>: the tool 200 mm off; a review)
+        self.expect(b.replace("</robot>", '<xacro:if value="1">\n<link name="c"/></xacro:if>\n</robot>'), 10,
+                    "expected plain URDF, found <xacro:if> (a xacro file: expand it with xacro first")
         self.expect(b.replace('type="revolute"', 'type="floating"'), 4,
                     "expected revolute, continuous, prismatic or fixed joints along the chain, found joint 'j' of type floating")
         self.expect(b.replace('type="revolute"', 'type="hinge"'), 4, "expected a joint type")
@@ -374,7 +380,7 @@ class BadInput(unittest.TestCase):
         branch = b.replace("</robot>", '<link name="c"/><joint name="k" type="fixed"><parent link="a"/><child link="c"/></joint>\n</robot>')
         self.expect(branch, 0, "--tip: expected the link the chain ends at; the tree under 'a' has 2 leaves: b, c")
         self.expect(branch, 0, "--tip: expected a link below --base 'b', found 'c', which is not", "--base", "b", "--tip", "c")
-        self.expect(b, 0, "--tip: expected a link of the robot, found 'z'", "--tip", "z")
+        self.expect(b, 0, "--tip: expected a link of the robot (a, b), found 'z'", "--tip", "z")
         many = '<robot name="m"><link name="l0"/>' + "".join(
             f'<link name="l{i + 1}"/><joint name="j{i}" type="continuous"><parent link="l{i}"/><child link="l{i + 1}"/></joint>'
             for i in range(33)) + "</robot>"
@@ -509,6 +515,27 @@ class BadInput(unittest.TestCase):
             rows = [([0.3, -1.2], ["revolute", "revolute"])]
             Distances.assert_poses_near(self, evoik_fk(out, rows)[0], chain.fk([0.3, -1.2]), 1e-7, "taken as parallel")
 
+    def test_limits_are_never_rounded_outward(self):
+        # written to 15 digits, 2.5 rad was 143.239448782706 deg, which evoik reads as 2.5000000000000036 rad:
+        # answers a hair past the URDF's limit (a review). Every limit as evoik reads it lies within the URDF's.
+        per = {"deg": math.pi / 180.0, "rad": 1.0, "mm": 1e-3, "m": 1.0}
+        values = [2.5, 6.283185307179586, 1.0000000000000002, 0.1, 1.2345678901234567, math.pi / 3, 3.0543261909900763, 0.7]
+        for kind, unit_flag in (("revolute", "--angle"), ("prismatic", "--length")):
+            for unit in (("deg", "rad") if kind == "revolute" else ("mm", "m")):
+                for v in values:
+                    text = self.BASE.replace('type="revolute"', f'type="{kind}"').replace('lower="-1" upper="1"', f'lower="{-v!r}" upper="{v!r}"')
+                    with tempfile.TemporaryDirectory() as d:
+                        path = os.path.join(d, "l.urdf")
+                        with open(path, "w") as f:
+                            f.write(text)
+                        yaml = convert(path, unit_flag, unit)
+                    line = next(x for x in yaml.splitlines() if "min:" in x)
+                    lo = float(line.split("min: ")[1].split(",")[0])
+                    hi = float(line.split("max: ")[1].split("}")[0])
+                    self.assertGreaterEqual(lo * per[unit], -v, f"{kind} {unit} {v!r}: {line}")
+                    self.assertLessEqual(hi * per[unit], v, f"{kind} {unit} {v!r}: {line}")
+                    self.assertLess(v - hi * per[unit], 4 * v * 2.0 ** -52, f"{kind} {unit} {v!r}: at most a few roundings inside: {line}")
+
     def test_unreadable_and_empty(self):
         with tempfile.TemporaryDirectory() as d:
             missing = os.path.join(d, "none.urdf")
@@ -520,6 +547,9 @@ class BadInput(unittest.TestCase):
             r = run([sys.executable, TOOL, empty])
             self.assertEqual(r.returncode, 2)
             self.assertIn(f"{empty}:1: expected a URDF (<robot>), found an empty file", r.stderr)
+            r = run([sys.executable, TOOL, d])
+            self.assertEqual(r.returncode, 2)
+            self.assertIn(f"{d}: expected a readable URDF file, found a directory\n", r.stderr)
 
 
 if __name__ == "__main__":
