@@ -13,6 +13,7 @@
 
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
+#include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
 #include "evoik/solver.hpp"
 #include "evoik/threads_backend.hpp"
@@ -1620,6 +1621,35 @@ TEST(Solver, SeveralDistinctSolutions) {
   EXPECT_EQ(u.joints.size(), r.dof());
   many.solutions = 65;
   EXPECT_THROW(many.validate(), InputError);
+}
+
+// However many are asked, no more solutions than the arm has branches: a Puma
+// (and a UR5) has at most 8 (shoulder, elbow, wrist; turns of a joint are one
+// solution), a Scara 2 (its elbow). Near a singularity the answers within the
+// tolerances spread over degrees along one configuration: a review's Puma
+// target, whose wrist sits at q5 = 3.5 deg, listed 18 "distinct" solutions
+// (eleven with q4 from 44 to 57 deg), and Scara targets up to 7.
+TEST(Solver, NoMoreSolutionsThanTheArmHasBranches) {
+  const Eigen::Isometry3d near_wrist_singularity =
+      pose_from_xyz_zyx(Eigen::Vector3d(-0.280, 0.360, 0.700), Eigen::Vector3d(30, 15, -60) * (M_PI / 180));
+  for (const auto& [name, branches] : {std::pair<const char*, std::size_t>{"puma560", 8}, {"ur5", 8}, {"scara", 2}}) {
+    const RobotModel r = load_catalog_robot(name);
+    SolverOptions many;
+    many.solutions = 64;
+    many.solution_generations = 300;
+    Solver solver(r, many, make_threads_backend(1));
+    std::vector<Eigen::Isometry3d> targets;
+    for (int i = 0; i < 5; ++i) targets.push_back(random_target(r, 7100 + i));
+    if (std::string(name) == "puma560") targets.push_back(near_wrist_singularity);
+    std::size_t most = 0;
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+      const Result res = solver.solve(targets[i], {}, static_cast<std::uint32_t>(i));
+      ASSERT_TRUE(res.converged()) << name << " target " << i;
+      EXPECT_LE(res.solutions.size(), branches) << name << " target " << i << ": " << res.solutions.size() << " solutions";
+      most = std::max(most, res.solutions.size());
+    }
+    EXPECT_GE(most, std::min<std::size_t>(branches, 4)) << name << ": the search still finds the branches";
+  }
 }
 
 // SolutionOrder::Nearest: the same solutions, ordered by distance to the start, and

@@ -9,6 +9,7 @@
 
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
+#include "task.hpp"
 
 namespace evoik {
 
@@ -60,43 +61,6 @@ bool moves_less(const Step& a, const Step& b) {
   return a.norm < b.norm;
 }
 
-// the task's sizes: at most 6 rows, at most kMaxJoints columns (no heap)
-using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
-using TaskMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, kMaxJoints>;
-using TaskSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
-
-/// The rows of the task that `o` asks for: 6 (the whole pose), 5 (the z
-/// axis: position and two rotations normal to it), 3 (position).
-int task_rows(Orientation o) { return o == Orientation::Full ? 6 : o == Orientation::ZAxis ? 5 : 3; }
-
-/// The task at q for a target, in the base frame: its error e (m, rad) and
-/// Jacobian A, as task_rows(o) rows, and the tool's errors as the solver
-/// measures them (mm, deg). The z axis's rows are the rotations about the
-/// tool's x and y axes: the shortest rotation taking its z axis onto the
-/// target's, and what the joints do to it (the rotation about z is free).
-std::pair<double, double> task(const RobotModel& robot, const Eigen::VectorXd& q, const Eigen::Isometry3d& target, Orientation o,
-                               TaskVector& e, TaskMatrix& A) {
-  const auto [T, J] = tool_pose_and_jacobian(robot, q);
-  e.resize(task_rows(o));
-  A.resize(task_rows(o), robot.dof());
-  e.head<3>() = target.translation() - T.translation();
-  A.topRows<3>() = J.topRows<3>();
-  if (o == Orientation::Full) {
-    const Eigen::AngleAxisd r(target.linear() * T.linear().transpose());
-    e.tail<3>() = r.angle() * r.axis();
-    A.bottomRows<3>() = J.bottomRows<3>();
-  } else if (o == Orientation::ZAxis) {
-    const Eigen::Vector3d z = T.linear().col(2), w = z.cross(target.linear().col(2));
-    const double sine = w.norm(), angle = std::atan2(sine, z.dot(target.linear().col(2)));
-    // opposite axes: any rotation normal to z, here about the tool's x axis
-    const Eigen::Vector3d r = sine > 0 ? Eigen::Vector3d(w * (angle / sine)) : Eigen::Vector3d(T.linear().col(0) * angle);
-    for (int k = 0; k < 2; ++k) {
-      e[3 + k] = T.linear().col(k).dot(r);
-      A.row(3 + k) = T.linear().col(k).transpose() * J.bottomRows<3>();
-    }
-  }
-  return pose_errors(T, target, o);
-}
 
 }  // namespace
 

@@ -13,6 +13,7 @@
 
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
+#include "task.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/threads_backend.hpp"
 
@@ -196,6 +197,7 @@ struct ProblemState {
   bool pending = false;
   Solution candidate;
   int first_solution = -1;
+  std::vector<Eigen::VectorXd> keys;  // the solutions found, polished (what a candidate is compared with)
 };
 
 /// a - b per joint in degrees (revolute; continuous joints the short way
@@ -576,9 +578,16 @@ struct Solver::Impl {
             if (s.pending) {  // a solution
               s.pending = false;
               s.candidate.joints = robot.normalized(q[g]);
+              // compared polished (task.hpp): near a singularity answers within the tolerances spread over
+              // degrees along one configuration (a Puma wrist at q5 = 3.5 deg: q4 over 44-57 deg, eleven
+              // "solutions"), and onto it polishing brings them all
+              Eigen::VectorXd key = polished(robot, s.candidate.joints, input[static_cast<size_t>(slot)].target, o.orientation);
               bool known = false;
-              for (const Solution& x : r.solutions) known = known || same_solution(robot, x.joints, s.candidate.joints, o.solution_separation);
-              if (!known) r.solutions.push_back(std::move(s.candidate));  // (its fields are all set again before the next)
+              for (const Eigen::VectorXd& k : s.keys) known = known || same_solution(robot, k, key, o.solution_separation);
+              if (!known) {
+                r.solutions.push_back(std::move(s.candidate));  // (its fields are all set again before the next)
+                s.keys.push_back(std::move(key));
+              }
               if (static_cast<int>(r.solutions.size()) >= o.solutions) s.done = true;
             } else {
               s.saved_joints = q[g];
