@@ -113,16 +113,35 @@ TEST(CliRobots, ListsTheWholeCatalog) {
     while (std::getline(lines, line)) {
       std::istringstream words(line);
       std::string n, dof, types, conv;
+      std::string units;
       words >> n >> dof >> types >> conv;
+      std::getline(words >> std::ws, units);
       if (n != name) continue;
       found = true;
       EXPECT_EQ(dof, std::to_string(m.dof())) << line;
       EXPECT_EQ(types, m.joint_types_string()) << line;
       EXPECT_EQ(conv, m.convention() == DhConvention::Standard ? "standard" : "modified") << line;
+      EXPECT_EQ(units, m.declared_units().length_name() + ", " + m.declared_units().angle_name()) << line;
     }
     EXPECT_TRUE(found) << name << " missing\n" << r;
   }
   EXPECT_EQ(catalog_names().size(), 7u);
+}
+
+// An empty name (an empty "$ROBOT") is no request for the catalog: it listed it, exit 0 (a review). A catalog
+// name that is also a file here is the catalog's, and a note says how to name the file.
+TEST(CliRobots, AnEmptyNameIsRefusedAndACatalogNameBesideAFileIsNoted) {
+  const CliRun empty = run_cli({"robots", ""});
+  EXPECT_EQ(empty.code, 2) << empty;
+  EXPECT_EQ(empty.out, "") << empty;
+  EXPECT_NE(empty.err.find("found ''"), std::string::npos) << empty;
+  const test::TempDir dir("beside");
+  std::ofstream(dir / "kuka") << "name: mine\n";
+  const CliRun beside = run_cli({"robots", "kuka"}, (dir / "").string());
+  EXPECT_EQ(beside.code, 0) << beside;
+  EXPECT_NE(beside.out.find("kuka: 6 joints"), std::string::npos) << beside;
+  EXPECT_EQ(beside.err, "evoik: note: 'kuka' is the catalog's robot; for the file of that name here, give ./kuka\n") << beside;
+  EXPECT_EQ(run_cli({"robots", "kuka"}).err, "") << "no note without such a file";
 }
 
 TEST(CliRobots, JsonListHasAllSeven) {

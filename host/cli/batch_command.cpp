@@ -97,7 +97,7 @@ class BatchCommand : public Command {
   }
 
   int run() override {
-    const RobotModel robot = load_robot(robot_);
+    const RobotModel robot = load_robot_noted(robot_);
     const Eigen::VectorXd default_start = start_.empty() ? robot.home() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
     SolverOptions options = flags_.options();
     if (options.time_limit_s > 0)

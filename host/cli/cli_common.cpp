@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <iostream>
 #include <iomanip>
 #include <locale>
 #include <set>
@@ -15,6 +17,7 @@
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
 #include "evoik/pose.hpp"
+#include "evoik/robot_file.hpp"
 #include "cli_common.hpp"
 
 #include <charconv>
@@ -23,6 +26,16 @@ using evoik::InputError;
 using json = nlohmann::json;
 
 namespace evoik::cli {
+
+RobotModel load_robot_noted(const std::string& spec) {
+  RobotModel r = load_robot(spec);
+  const std::vector<std::string> names = catalog_names();
+  std::error_code ec;
+  if (std::find(names.begin(), names.end(), spec) != names.end() &&
+      std::filesystem::symlink_status(spec, ec).type() != std::filesystem::file_type::not_found)
+    std::cerr << "evoik: note: " << quote_value(spec) << " is the catalog's robot; for the file of that name here, give ./" << spec << "\n";
+  return r;
+}
 
 std::vector<double> parse_list(const std::string& flag, const std::string& text, int expected,
                                const std::string& what) {

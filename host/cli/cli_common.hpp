@@ -42,6 +42,10 @@ std::vector<std::unique_ptr<Command>> make_extra_commands(CLI::App& app);
 /// A value for a message: 'text' escaped as evoik::printable does, at most
 /// about 40 bytes of it ('abc...' (N characters) beyond).
 std::string quote_value(const std::string& text);
+/// evoik::load_robot(spec), with a note on stderr where `spec` is a catalog
+/// name (which it takes) and also a file in the working directory (which it
+/// does not): "give ./kuka for the file".
+RobotModel load_robot_noted(const std::string& spec);
 /// Comma-separated numbers; throws InputError naming the flag.
 std::vector<double> parse_list(const std::string& flag, const std::string& text, int expected, const std::string& what);
 /// Joint values in the robot's declared units -> SI, checked against the limits

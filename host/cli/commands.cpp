@@ -38,26 +38,28 @@ class RobotsCommand : public Command {
     sub_->add_flag("--json", json_, "Print JSON");
   }
   int run() override {
-    if (name_.empty()) {
+    if (sub_->get_option("name")->count() == 0) {  // (an empty name, as an empty "$ROBOT" gives, is refused as a name)
       if (json_) {
         json out = json::array();
         for (const auto& n : catalog_names()) {
           const RobotModel r = load_catalog_robot(n);
-          out.push_back({{"name", n}, {"dof", r.dof()}, {"joints", r.joint_types_string()}, {"convention", convention_name(r.convention())}});
+          out.push_back({{"name", n}, {"dof", r.dof()}, {"joints", r.joint_types_string()}, {"convention", convention_name(r.convention())},
+                         {"units", units_json(r)}});
         }
         std::cout << json_text(out) << "\n";
         return 0;
       }
-      std::cout << std::left << std::setw(10) << "name" << std::setw(5) << "dof" << std::setw(10) << "joints"
-                << "convention\n";
+      std::cout << std::left << std::setw(10) << "name" << std::setw(5) << "dof" << std::setw(10) << "joints" << std::setw(12)
+                << "convention" << "units\n";
       for (const auto& n : catalog_names()) {
         const RobotModel r = load_catalog_robot(n);
-        std::cout << std::left << std::setw(10) << n << std::setw(5) << r.dof() << std::setw(10) << r.joint_types_string()
-                  << convention_name(r.convention()) << "\n";
+        const Units u = r.declared_units();
+        std::cout << std::left << std::setw(10) << n << std::setw(5) << r.dof() << std::setw(10) << r.joint_types_string() << std::setw(12)
+                  << convention_name(r.convention()) << u.length_name() << ", " << u.angle_name() << "\n";
       }
       return 0;
     }
-    const RobotModel r = load_robot(name_);
+    const RobotModel r = load_robot_noted(name_);
     const Units u = r.declared_units();
     const double L = u.metres_per_unit(), A = u.radians_per_unit();
     // tool and base as the robot file writes them: xyz in the length unit, ZYX angles in the angle unit (-0 as 0)
@@ -144,7 +146,8 @@ class RobotsCommand : public Command {
     std::cout << "reach bound: ";
     if (std::isfinite(r.reach_bound()))
       std::cout << std::setprecision(dl) << r.reach_bound() / L << " " << u.length_name()
-                << " from frame 0's origin (targets beyond it plus the tolerance are out of reach at once)\n";
+                << " from frame 0's origin (a target beyond it plus the tolerance ends out-of-reach, its best pose after at most 20 "
+                   "generations without progress)\n";
     else
       std::cout << "none (a prismatic joint without limits)\n";
     return 0;
@@ -181,7 +184,7 @@ class FkCommand : public Command {
     sub_->add_flag("--json", json_, "Print JSON (--joints)")->excludes(file_);
   }
   int run() override {
-    const RobotModel r = load_robot(robot_);
+    const RobotModel r = load_robot_noted(robot_);
     if (file_->count() > 0) return run_file(r);
     if (one_->count() == 0) throw InputError("fk: expected --joints q1,...,qn or --joints-file IN.csv --out OUT.csv");
     const Eigen::VectorXd q = parse_joints(r, "--joints", joints_, ignore_limits_);
@@ -272,7 +275,7 @@ class SolveCommand : public Command {
     flags_.add_to(sub_);
   }
   int run() override {
-    const RobotModel r = load_robot(robot_);
+    const RobotModel r = load_robot_noted(robot_);
     SolverOptions options = flags_.options();
     const PoseColumns columns{rotation_from_string(rotation_)};
     const Eigen::Isometry3d target = parse_target(r, "--target", target_, options.orientation == Orientation::None, columns);

@@ -75,7 +75,7 @@ class PathCommand : public Command {
       if (sub_->get_option(name)->count() > 0)
         throw InputError(std::string(name) + ": does not apply to path (where a joint jumps, the search takes the solutions nearest "
                                              "the previous answer)");
-    const RobotModel robot = load_robot(robot_);
+    const RobotModel robot = load_robot_noted(robot_);
     SolverOptions options = flags_.options();
     if (options.solutions > 1)
       throw InputError("--solutions: does not apply to path (--search-solutions is the search where a joint jumps)");

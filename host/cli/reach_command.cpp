@@ -66,7 +66,7 @@ class ReachCommand : public Command {
   }
 
   int run() override {
-    const RobotModel robot = load_robot(robot_);
+    const RobotModel robot = load_robot_noted(robot_);
     SolverOptions options = flags_.options();
     if (options.solutions > 1) throw InputError("--solutions: does not apply to reach (a voxel counts the orientations reached)");
     if (options.time_limit_s > 0)

@@ -110,7 +110,7 @@ class ServeCommand : public Command {
   }
 
   int run() override {
-    const RobotModel robot = load_robot(robot_);
+    const RobotModel robot = load_robot_noted(robot_);
     SolverOptions options = flags_.options();
     const Eigen::VectorXd default_start = start_.empty() ? robot.home() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
     std::string note;
