@@ -807,7 +807,12 @@ def main(argv=None):
     p.add_argument("--length", choices=["m", "mm"], default="m", help="the file's length unit (default m)")
     p.add_argument("--angle", choices=["deg", "rad"], default="deg", help="the file's angle unit (default deg)")
     p.add_argument("--out", default="-", help="the robot file to write, or - for standard output (default)")
-    p.add_argument("--parallel-within", type=float, default=PARALLEL, metavar="RAD",
+    def decimal(text):  # as the file's numbers: float() alone also takes 1_0, other scripts' digits, inf and nan
+        if not DECIMAL.fullmatch(text.strip()):
+            raise argparse.ArgumentTypeError(f"expected a decimal number, found '{text}'")
+        return float(text)
+
+    p.add_argument("--parallel-within", type=decimal, default=PARALLEL, metavar="RAD",
                    help="axes within this angle are taken as parallel (default 1e-9 rad); the FK check then allows "
                         "10 n A rad and 10 n A L m more, for n joints, A the largest angle taken so and L the chain's size")
     args = p.parse_args(argv)

@@ -740,5 +740,17 @@ class Errors(unittest.TestCase):
         self.assertRegex(evoik.version(), r"^\d+\.\d+\.\d+")
 
 
+class Readme(unittest.TestCase):
+    def test_the_readmes_example_runs_as_it_is(self):
+        # the README's Python block used names it never defined (a review): it runs now, as written, in a fresh interpreter
+        readme = open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "README.md"), encoding="utf-8").read()
+        block = readme[readme.index("```python\nimport evoik") + len("```python\n"):]
+        block = block[:block.index("```\n")]
+        r = subprocess.run([sys.executable, "-c", f"import sys; sys.path.insert(0, {MODULE_DIR!r})\n" + block],
+                           capture_output=True, text=True, timeout=120)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(r.stdout, "converged 20 8 True\n", r.stderr)
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)

@@ -408,6 +408,9 @@ class BadInput(unittest.TestCase):
         r = run([sys.executable, TOOL, "x.urdf", "--length", "km"])
         self.assertEqual((r.returncode, r.stderr.count("\n")), (2, 1), r.stderr)
         self.assertIn("urdf_to_evoik: argument --length: invalid choice: 'km'", r.stderr)
+        r = run([sys.executable, TOOL, "x.urdf", "--parallel-within", "0_0"])  # (float() took it as 0; a review)
+        self.assertEqual((r.returncode, r.stderr.count("\n")), (2, 1), r.stderr)
+        self.assertIn("urdf_to_evoik: argument --parallel-within: expected a decimal number, found '0_0'", r.stderr)
 
     def test_numbers_are_plain_decimals(self):
         # as evoik's robot files read them: float() alone took 1_0 as 10, other scripts' digits, inf and nan spellings
