@@ -303,6 +303,9 @@ std::vector<BadFile> bad_files() {
       {"AListAsAKey", edit("name: test", "[a]: 1\nname: test"), 3, {"expected a key in the robot (one of: ", "found a list as a key"}},
       // a NUL byte (UTF-16, a binary file): said so, not yaml-cpp's "unknown escape character: \x0a" (a review)
       {"ANulByte", edit("name: test", std::string("name: test\0", 11)), 3, {"expected UTF-8 (or ASCII) text, found a NUL byte"}},
+      // a carriage return alone (old Mac line ends): named at its line, not yaml-cpp's "illegal map value" on line 1 (a review)
+      {"ACarriageReturnAlone", edit("name: test\n", "name: test\r"), 3,
+       {"expected lines that end in LF or CR LF, found a carriage return alone"}},
       // a tab that indents: yaml-cpp's "illegal map value", and the reason
       {"ATabIndents", edit("units: {length: mm, angle: deg}", "units:\n\tlength: mm\n\tangle: deg"), 6,
        {"illegal map value (line 6 is indented with a tab: YAML indents with spaces)"}},

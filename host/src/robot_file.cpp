@@ -264,6 +264,14 @@ class Parser {
     if (const size_t nul = content.find('\0'); nul != std::string::npos && !wide)
       fail_line(1 + std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(nul), '\n'),
                 "expected UTF-8 (or ASCII) text, found a NUL byte (UTF-16 or a binary file?)");
+    // a carriage return alone ends a line in YAML, but yaml-cpp reads on past it ("illegal map value" on line 1
+    // of a file of old Mac line ends): named, at its line (CR LF is fine)
+    if (!wide)
+      for (size_t cr = content.find('\r'); cr != std::string::npos; cr = content.find('\r', cr + 1))
+        if (cr + 1 == content.size() || content[cr + 1] != '\n')
+          fail_line(1 + std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(cr), '\n'),
+                    "expected lines that end in LF or CR LF, found a carriage return alone (old Mac line ends: convert them, "
+                    "e.g. with tr '\\r' '\\n')");
     // All documents: YAML::Load would read the first and silently ignore the rest.
     std::vector<YAML::Node> documents;
     try {
