@@ -244,6 +244,39 @@ TEST(PathCli, AnUnreachableWaypointIsExitOne) {
   for (size_t i : {1u, 2u, 4u, 5u}) EXPECT_EQ(out[i][2], "true") << "row " << i - 1;
 }
 
+// --status-column says how each waypoint's solve ended (converged said only true or false): out-of-reach for a
+// waypoint 5 m up, generation-cap for one not reached in 1 generation, the others converged; the same columns before it.
+TEST(PathCli, AStatusColumnSaysHowEachWaypointEnded) {
+  TempDir dir("path");
+  const RobotModel r = load_robot("puma560");
+  Eigen::VectorXd start;
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<std::string> rows = path_rows(r, 5, 0.2, 2, &start, &poses);
+  rows[2] = "0,0,5000,0,0,0";  // 5 m up
+  rows.push_back("-280,360,700,30,15,-60");  // far from the one before: not reached in 1 generation
+  test::write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
+  const std::vector<std::string> args = {"path", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--start",
+                                         joints_text(r, start), "--max-generations", "1", "--search-solutions", "2"};
+  std::vector<std::string> with = args, without = args;
+  with.insert(with.end(), {"--out", (dir / "with.csv").string(), "--status-column"});
+  without.insert(without.end(), {"--out", (dir / "without.csv").string()});
+  const test::Process a = run_evoik(with), b = run_evoik(without);
+  EXPECT_EQ(a.code, 1) << a;
+  EXPECT_EQ(b.code, 1) << b;
+  const auto out = read_csv(dir / "with.csv"), plain = read_csv(dir / "without.csv");
+  ASSERT_EQ(out.size(), 7u);
+  ASSERT_EQ(plain.size(), 7u);
+  EXPECT_EQ(out[0].back(), "status");
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    ASSERT_EQ(out[i].size(), plain[i].size() + 1) << "row " << i;
+    EXPECT_EQ(std::vector<std::string>(out[i].begin(), out[i].end() - 1), plain[i]) << "row " << i;
+    if (i == 0) continue;
+    const std::string want = i == 3 ? "out-of-reach" : out[i][1] == "true" ? "converged" : "generation-cap";
+    EXPECT_EQ(out[i].back(), want) << "row " << i;
+  }
+  EXPECT_EQ(out[6].back(), "generation-cap");
+}
+
 // --time-limit-ms bounds each waypoint's solve: with a limit over before the
 // first generation ends, one generation each (two where the search ran), and
 // a waypoint not reached in it is not converged (exit 1).

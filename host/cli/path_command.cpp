@@ -12,7 +12,8 @@
 // output either.
 // OUT: index,converged,continuous,searched,generations,q1..qn,position_error_mm,
 // orientation_error_deg,step_joint,step (the joint that moved most from the
-// previous answer, 1-based, and by how much in its unit), written to a
+// previous answer, 1-based, and by how much in its unit)[,status with
+// --status-column: how the waypoint's solve ended], written to a
 // temporary file and renamed into place at the end (output_file.hpp).
 // Exit: 0 every waypoint converged without a jump, 1 some did not, 2 bad
 // input, 3 no usable OpenCL device.
@@ -56,6 +57,8 @@ class PathCommand : public Command {
         ->required();
     sub_->add_option("--start", start_, "Joints q1,...,qn the path starts from, in the robot's units (default: home)");
     path_flags_.add_to(sub_);
+    sub_->add_flag("--status-column", status_column_,
+                   "Append a status column: converged, generation-cap, out-of-reach, time-limit (--time-limit-ms) or stalled (--stall)");
     sub_->add_flag("--progress", progress_, "Report progress on stderr even when it is not a terminal");
     flags_.add_to(sub_);
     flags_.search_flags_alone = true;
@@ -111,7 +114,8 @@ class PathCommand : public Command {
     const int n = robot.dof();
     out << "index,converged,continuous,searched,generations";
     for (int j = 1; j <= n; ++j) out << ",q" << j;
-    out << ",position_error_mm,orientation_error_deg,step_joint,step\n" << std::setprecision(10);  // joints Exact
+    out << ",position_error_mm,orientation_error_deg,step_joint,step" << (status_column_ ? ",status\n" : "\n")
+        << std::setprecision(10);  // joints Exact
     Progress progress(progress_);
     std::size_t converged = 0, continuous = 0, searched = 0;
     double largest = 0, largest_amount = 0;  // the largest step's ratio to its allowed step, and its amount (SI)
@@ -136,6 +140,7 @@ class PathCommand : public Command {
       } else {
         out << ',';
       }
+      if (status_column_) out << ',' << to_string(p.result.status);
       out << '\n';
       if (progress.due()) {
         output.check();
@@ -203,6 +208,7 @@ class PathCommand : public Command {
   PoseColumns columns_;  // set by run() from rotation_
   PathFlags path_flags_;
   bool progress_ = false;
+  bool status_column_ = false;  // --status-column
   SolverFlags flags_;
 };
 
