@@ -197,7 +197,7 @@ struct ProblemState {
   bool pending = false;
   Solution candidate;
   int first_solution = -1;
-  std::vector<Eigen::VectorXd> keys;  // the solutions found, polished (what a candidate is compared with)
+  std::vector<Eigen::VectorXd> keys;  // the solutions found, polished (what a candidate is compared with), once a second comes
 };
 
 /// a - b per joint in degrees (revolute; continuous joints the short way
@@ -581,13 +581,17 @@ struct Solver::Impl {
               // compared polished (task.hpp): near a singularity answers within the tolerances spread over
               // degrees along one configuration (a Puma wrist at q5 = 3.5 deg: q4 over 44-57 deg, eleven
               // "solutions"), and onto it polishing brings them all
-              Eigen::VectorXd key = polished(robot, s.candidate.joints, input[static_cast<size_t>(slot)].target, o.orientation);
+              // (polished only once there is one to compare with: a single solve's answer never is)
               bool known = false;
-              for (const Eigen::VectorXd& k : s.keys) known = known || same_solution(robot, k, key, o.solution_separation);
-              if (!known) {
-                r.solutions.push_back(std::move(s.candidate));  // (its fields are all set again before the next)
-                s.keys.push_back(std::move(key));
+              if (!r.solutions.empty()) {
+                const Eigen::Isometry3d& target = input[static_cast<size_t>(slot)].target;
+                while (s.keys.size() < r.solutions.size())
+                  s.keys.push_back(polished(robot, r.solutions[s.keys.size()].joints, target, o.orientation));
+                Eigen::VectorXd key = polished(robot, s.candidate.joints, target, o.orientation);
+                for (const Eigen::VectorXd& k : s.keys) known = known || same_solution(robot, k, key, o.solution_separation);
+                if (!known) s.keys.push_back(std::move(key));
               }
+              if (!known) r.solutions.push_back(std::move(s.candidate));  // (its fields are all set again before the next)
               if (static_cast<int>(r.solutions.size()) >= o.solutions) s.done = true;
             } else {
               s.saved_joints = q[g];
