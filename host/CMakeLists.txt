@@ -27,8 +27,11 @@ endif()
 
 add_library(evoik ${EVOIK_SOURCES})
 add_library(evoik::evoik ALIAS evoik)
+# evoik/version.hpp: the project's version for consumers' #if (installed beside the other headers)
+configure_file(include/evoik/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/evoik/version.hpp @ONLY)
 target_include_directories(evoik
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/kernels)
 target_link_libraries(evoik PUBLIC Eigen3::Eigen PRIVATE yaml-cpp Threads::Threads)
 # Eigen's alignment of fixed-size types (the layout of evoik's public
@@ -59,7 +62,6 @@ add_library(evoik_cli_core STATIC cli/cli_common.cpp cli/commands.cpp cli/extra_
   cli/reach_command.cpp cli/path_command.cpp cli/serve_command.cpp cli/csv_rows.cpp cli/output_file.cpp cli/json_options.cpp)
 target_link_libraries(evoik_cli_core PUBLIC evoik CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(evoik_cli_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_definitions(evoik_cli_core PUBLIC EVOIK_VERSION_STRING="${PROJECT_VERSION}")
 
 add_executable(evoik-cli cli/main.cpp)
 set_target_properties(evoik-cli PROPERTIES OUTPUT_NAME evoik)
@@ -81,7 +83,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 # install: headers, library, CLI and a CMake package (find_package(evoik))
-install(DIRECTORY include/evoik DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# (detail/embedded.hpp is the library's own: the catalog and kernels built in; version.hpp.in is configured)
+install(DIRECTORY include/evoik DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN "embedded.hpp" EXCLUDE PATTERN "*.in" EXCLUDE)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/evoik/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/evoik)
 install(TARGETS evoik evoik_c EXPORT evoikTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

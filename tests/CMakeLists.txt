@@ -15,7 +15,7 @@ add_executable(evoik_tests ${EVOIK_TEST_SOURCES})
 target_include_directories(evoik_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/host/src ${PROJECT_SOURCE_DIR}/kernels
                                                ${PROJECT_SOURCE_DIR})
 target_link_libraries(evoik_tests PRIVATE evoik evoik_c GTest::gtest GTest::gtest_main)
-target_compile_definitions(evoik_tests PRIVATE EVOIK_VERSION_STRING="${PROJECT_VERSION}")
+target_compile_definitions(evoik_tests PRIVATE EVOIK_TEST_PROJECT_VERSION="${PROJECT_VERSION}")
 if(EVOIK_WITH_OPENCL)
   target_link_libraries(evoik_tests PRIVATE OpenCL::OpenCL)
   target_compile_definitions(evoik_tests PRIVATE CL_TARGET_OPENCL_VERSION=120)

@@ -25,6 +25,7 @@
 #include <unistd.h>
 
 #include "evoik/evoik.h"
+#include "evoik/version.hpp"
 #include "evoik/kinematics.hpp"
 #include "evoik/path.hpp"
 #include "evoik/robot_file.hpp"
@@ -97,7 +98,11 @@ Targets random_targets(const RobotModel& r, int count, std::uint32_t first_id, s
 }
 
 TEST(CApi, VersionAndRobot) {
-  EXPECT_STREQ(evoik_version(), EVOIK_VERSION_STRING);
+  EXPECT_STREQ(evoik_version(), EVOIK_TEST_PROJECT_VERSION);
+  EXPECT_STREQ(EVOIK_VERSION_STRING, EVOIK_TEST_PROJECT_VERSION) << "evoik/version.hpp";
+  EXPECT_EQ(std::to_string(EVOIK_VERSION_MAJOR) + "." + std::to_string(EVOIK_VERSION_MINOR) + "." + std::to_string(EVOIK_VERSION_PATCH),
+            EVOIK_TEST_PROJECT_VERSION);
+  EXPECT_EQ(EVOIK_VERSION, EVOIK_VERSION_MAJOR * 10000 + EVOIK_VERSION_MINOR * 100 + EVOIK_VERSION_PATCH);
   CSolver s = make("puma560", nullptr);
   ASSERT_TRUE(s);
   EXPECT_EQ(evoik_dof(s.get()), 6);

@@ -605,6 +605,14 @@ TEST(RobotModel, ConstructorValidatesDirectly) {
   EXPECT_THROW(RobotModel("x", DhConvention::Standard, Units{}, {}), InputError);
   EXPECT_THROW(RobotModel("x", DhConvention::Standard, Units{}, std::vector<Joint>(33, j)), InputError);
   EXPECT_THROW(RobotModel("", DhConvention::Standard, Units{}, {j}), InputError);
+  // a name with a control character (a newline would break every line of text that names it), as a robot file's
+  try {
+    RobotModel("arm\nx", DhConvention::Standard, Units{}, {j});
+    ADD_FAILURE() << "a newline in the name: accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "robot: expected a name without control characters, found 'arm\\x0ax'");
+  }
+  EXPECT_NO_THROW(RobotModel("arm \xc3\xa9", DhConvention::Standard, Units{}, {j})) << "UTF-8 beyond ASCII is no control character";
   EXPECT_THROW(RobotModel("x", DhConvention::Standard, Units{}, {j}, Eigen::VectorXd::Zero(2)), InputError);
   Joint bad = j;
   bad.limited = true;

@@ -34,6 +34,7 @@
 #include "evoik/robot_file.hpp"
 #include "evoik/solver.hpp"
 #include "evoik/threads_backend.hpp"
+#include "evoik/version.hpp"
 #if EVOIK_HAS_OPENCL
 #include "evoik/opencl_backend.hpp"
 #endif

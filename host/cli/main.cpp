@@ -1,6 +1,7 @@
 // evoik command-line tool. Exit codes: 0 success/converged, 1 not converged,
 // 2 bad input, 3 no usable compute device.
 #include <CLI/CLI.hpp>
+#include "evoik/version.hpp"
 #include <nlohmann/json.hpp>
 
 #include <algorithm>

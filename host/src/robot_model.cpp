@@ -1,5 +1,7 @@
 #include "evoik/robot_model.hpp"
 
+#include <algorithm>
+
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -27,6 +29,9 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
       T_base_0_(T_base_0) {
   const std::string pre = fail_prefix(name_);
   if (name_.empty()) throw InputError("robot: expected a non-empty name");
+  // (as a robot file's name: a newline would break every line of text that names the robot)
+  if (std::any_of(name_.begin(), name_.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+    throw InputError("robot: expected a name without control characters, found '" + printable(name_) + "'");
   if (joints_.empty() || dof() > kMaxJoints) {
     throw InputError(pre + "expected 1 to " + std::to_string(kMaxJoints) + " joints, found " +
                      std::to_string(dof()));

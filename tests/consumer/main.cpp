@@ -3,9 +3,14 @@
 #include <evoik/kinematics.hpp>
 #include <evoik/robot_file.hpp>
 #include <evoik/solver.hpp>
+#include <evoik/version.hpp>
 
 #include <cstdio>
 #include <vector>
+
+// the installed version header (configured, not in the source tree's include folder)
+static_assert(EVOIK_VERSION == EVOIK_VERSION_MAJOR * 10000 + EVOIK_VERSION_MINOR * 100 + EVOIK_VERSION_PATCH && EVOIK_VERSION >= 100,
+              "evoik/version.hpp");
 
 int main() {
   const evoik::RobotModel robot = evoik::load_robot("puma560");

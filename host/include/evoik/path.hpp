@@ -48,7 +48,7 @@ enum class Redundancy {
 struct PathOptions {
   /// The most a joint may move between waypoints: radians (revolute) and
   /// metres (prismatic). Continuous revolute joints are measured modulo a turn.
-  double max_step_rad = 30.0 * M_PI / 180.0;
+  double max_step_rad = 0.52359877559829882;  ///< 30 degrees
   double max_step_m = 0.1;
   /// Solutions searched, nearest first, where the answer from the previous
   /// waypoint's joints jumps (2 to 64), and the generations the search runs
