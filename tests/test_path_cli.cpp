@@ -224,13 +224,19 @@ TEST(PathCli, InputFormsStartAndStandardOutput) {
   EXPECT_NE(bad.err.find("bad.csv:4: expected a number in column 3 (z), found 'abc'"), std::string::npos) << bad;
 }
 
+/// Five Puma waypoints a short step apart, the third 5 m up (out of reach); `start` the path's start.
+std::vector<std::string> rows_with_one_out_of_reach(const RobotModel& r, Eigen::VectorXd& start) {
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<std::string> rows = path_rows(r, 5, 0.2, 2, &start, &poses);
+  rows[2] = "0,0,5000,0,0,0";  // 5 m up
+  return rows;
+}
+
 TEST(PathCli, AnUnreachableWaypointIsExitOne) {
   TempDir dir("path");
   const RobotModel r = load_robot("puma560");
   Eigen::VectorXd start;
-  std::vector<Eigen::Isometry3d> poses;
-  std::vector<std::string> rows = path_rows(r, 5, 0.2, 2, &start, &poses);
-  rows[2] = "0,0,5000,0,0,0";  // 5 m up
+  const std::vector<std::string> rows = rows_with_one_out_of_reach(r, start);
   test::write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
   const test::Process p = run_evoik({"path", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--out",
                                      (dir / "out.csv").string(), "--start", joints_text(r, start), "--max-generations", "60"});
@@ -250,9 +256,7 @@ TEST(PathCli, AStatusColumnSaysHowEachWaypointEnded) {
   TempDir dir("path");
   const RobotModel r = load_robot("puma560");
   Eigen::VectorXd start;
-  std::vector<Eigen::Isometry3d> poses;
-  std::vector<std::string> rows = path_rows(r, 5, 0.2, 2, &start, &poses);
-  rows[2] = "0,0,5000,0,0,0";  // 5 m up
+  std::vector<std::string> rows = rows_with_one_out_of_reach(r, start);
   rows.push_back("-280,360,700,30,15,-60");  // far from the one before: not reached in 1 generation
   test::write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
   const std::vector<std::string> args = {"path", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--start",

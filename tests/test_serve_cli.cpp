@@ -70,6 +70,16 @@ std::string solve_joints(const std::vector<std::string>& args) {
   return json::parse(p.out).at("joints").dump();
 }
 
+/// Each answer out[i] an error (no joints) that starts with its `says`.
+void expect_errors(const std::vector<json>& out, const std::vector<std::pair<std::size_t, std::string>>& errors) {
+  for (const auto& [i, says] : errors) {
+    ASSERT_LT(i, out.size());
+    ASSERT_TRUE(out[i].contains("error")) << out[i];
+    EXPECT_EQ(out[i].at("error").get<std::string>().rfind(says, 0), 0u) << out[i] << "\nexpected it to start with " << says;
+    EXPECT_FALSE(out[i].contains("joints")) << out[i];
+  }
+}
+
 TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
   const RobotModel r = load_catalog_robot("puma560");
   const Eigen::Isometry3d T = pose_from_xyz_zyx(Eigen::Vector3d(-0.280, 0.360, 0.700), Eigen::Vector3d(30, 15, -60) * kDeg);
@@ -144,11 +154,7 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       {20, "stdin:21: problem_id: expected an integer from 0 to 4294967295, found a string"},
       {22, "stdin:23: expected numbers a double holds, found number overflow parsing '-1e999'"},
   };
-  for (const auto& [i, says] : errors) {
-    ASSERT_TRUE(out[i].contains("error")) << out[i];
-    EXPECT_EQ(out[i].at("error").get<std::string>().rfind(says, 0), 0u) << out[i] << "\nexpected it to start with " << says;
-    EXPECT_FALSE(out[i].contains("joints"));
-  }
+  expect_errors(out, errors);
   EXPECT_FALSE(out[3].contains("id")) << "no id in what is not JSON";
   EXPECT_EQ(out[17].at("id"), 18) << "the id of a request with a number no double holds (it had none; a review)";
   EXPECT_EQ(out[22].at("id"), "after") << "the id after two such numbers";
@@ -272,10 +278,7 @@ TEST(ServeCli, ARequestsOptionsAreItsFlagsForItAlone) {
       {12, "stdin:12: options: expected an object of flags, found a number"},
       {13, "stdin:13: options: expected one of "},
   };
-  for (const auto& [i, says] : errors) {
-    ASSERT_TRUE(out[i].contains("error")) << out[i];
-    EXPECT_EQ(out[i].at("error").get<std::string>().rfind(says, 0), 0u) << out[i] << "\nexpected it to start with " << says;
-  }
+  expect_errors(out, errors);
   EXPECT_NE(out[8].at("error").get<std::string>().find("'population' (--population is the server's"), std::string::npos) << out[8];
   EXPECT_NE(out[13].at("error").get<std::string>().find("(start is a key of the request itself)"), std::string::npos) << out[13];
   for (std::size_t i = first_many; i < requests.size() - 1; ++i) {
