@@ -124,6 +124,9 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
   EXPECT_EQ(out[0].at("joint_units"), "deg (revolute)");
   EXPECT_EQ(out[0].at("population"), 16);  // the method's default m, resolved
   EXPECT_EQ(out[0].at("parents"), 4);
+  EXPECT_EQ(out[0].at("request_options").dump(),
+            R"(["tol-pos","tol-ori","weight-pos","weight-ori","max-generations","stall","time-limit-ms","solutions",)"
+            R"("solution-generations","solution-separation","order","nearest"])");
 
   // the same answers as evoik solve with the same flags
   EXPECT_EQ(out[1].at("id"), 1);

@@ -130,7 +130,12 @@ class ServeCommand : public Command {
               {"method", to_string(options.method)},
               {"population", solver.options().population},
               {"parents", solver.options().parents},
-              {"orientation", to_string(options.orientation)}}))
+              {"orientation", to_string(options.orientation)},
+              {"request_options", [] {  // the flags a request's "options" may give
+                 json keys = json::array();
+                 for (const OptionKey& k : request_option_keys()) keys.push_back(k.name);
+                 return keys;
+               }()}}))
       return closed(0);
     const SolverOptions made = solver.options();
     Server server{robot, solver, flags_, made, default_start, {}, nullptr};
