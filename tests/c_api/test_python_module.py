@@ -740,6 +740,25 @@ class Errors(unittest.TestCase):
         self.assertRegex(evoik.version(), r"^\d+\.\d+\.\d+")
 
 
+class Slices(unittest.TestCase):
+    def test_slices_give_the_answers_of_one_call(self):
+        # the README's way to report progress: slices with first_id their offset give one call's answers, bit for bit
+        with evoik.Solver("puma560", threads=2) as s:
+            _, targets = reachable(s, 300, 11)
+            whole = s.solve_arrays(targets)
+            parts = [s.solve_arrays(targets[k:k + 70], first_id=k) for k in range(0, 300, 70)]
+            joined = array.array("d")
+            for p in parts:
+                joined.extend(p.joints)
+            self.assertEqual(joined.tobytes(), whole.joints.tobytes())
+            self.assertEqual(sum((list(p.generations) for p in parts), []), list(whole.generations))
+            # without the offsets, other random numbers: other answers for some targets
+            plain = array.array("d")
+            for k in range(0, 300, 70):
+                plain.extend(s.solve_arrays(targets[k:k + 70]).joints)
+            self.assertNotEqual(plain.tobytes(), whole.joints.tobytes())
+
+
 class Readme(unittest.TestCase):
     def test_the_readmes_example_runs_as_it_is(self):
         # the README's Python block used names it never defined (a review): it runs now, as written, in a fresh interpreter
