@@ -206,6 +206,28 @@ TEST(ReachCli, MapOnStandardOutputSummaryOnStderr) {
   }
 }
 
+// Said before the work (a review): a voxel larger than the box along an axis (one voxel covers it, reaching past
+// it), and a map of many millions of targets (here cut short: the note comes before the first solve).
+TEST(ReachCli, NotesAVoxelPastTheBoxAndAMapOfManyMillions) {
+  const test::Process wide = run_evoik({"reach", "--robot", "scara", "--voxel", "200", "--box", "-600,-600,0,600,-550,0",
+                                        "--orientation", "none", "--out", "-"});
+  ASSERT_EQ(wide.code, 0) << wide;
+  EXPECT_NE(wide.err.find("evoik: note: --voxel 200 mm is larger than the box along y (50 mm): one voxel covers it, its centre the "
+                          "box's middle\n"),
+            std::string::npos) << wide;
+  EXPECT_EQ(wide.err.find("along x"), std::string::npos) << wide;
+  EXPECT_EQ(wide.err.find("along z"), std::string::npos) << "an extent of 0 is a plane, not a voxel too large\n" << wide;
+  const test::TempDir dir("many");
+  const test::Process many = run_evoik({"reach", "--robot", "puma560", "--voxel", "10", "--out", (dir / "map.csv").string()}, {},
+                                       "timeout 3 ");
+  EXPECT_NE(many.err.find("evoik: note: 189835984 targets (7301384 voxels x 26 orientations): a larger --voxel, fewer --directions or a smaller --box for a "
+                          "quicker map\n"),
+            std::string::npos) << many;
+  const test::Process fine = run_evoik({"reach", "--robot", "scara", "--voxel", "200", "--box", "-600,-600,0,600,600,0",
+                                        "--orientation", "none", "--out", "-"});
+  EXPECT_EQ(fine.err.find("note"), std::string::npos) << fine;
+}
+
 TEST(ReachCli, CentresAndBoxInTheRobotsUnits) {
   // the Puma declares mm: --box and --voxel in mm, centres written in mm, and
   // integer flags read in decimal (010 is ten)

@@ -1684,11 +1684,20 @@ TEST(Solver, NearestSolutionFirst) {
     for (const Solution& s : x.solutions) EXPECT_LE(distance(y.joints), distance(s.joints)) << i;
     EXPECT_EQ(y.joints, y.solutions.front().joints);
     EXPECT_EQ(y.position_error_mm, y.solutions.front().position_error_mm);
-    // every solution of one order is in the other
+    // every solution of one order is in the other: the same, or (Nearest) an answer of the same configuration, a
+    // spread of the tolerances apart, no farther from the start
     for (const Solution& s : x.solutions) {
       bool in = false;
-      for (const Solution& t : y.solutions) in = in || s.joints == t.joints;
-      EXPECT_TRUE(in) << i;
+      for (const Solution& t : y.solutions) {
+        double far = 0;
+        for (int j = 0; j < r.dof(); ++j) far = std::max(far, std::abs(std::remainder(t.joints[j] - s.joints[j], 2 * M_PI)) * 180 / M_PI);
+        in = in || s.joints == t.joints || (far < 10 && distance(t.joints) <= distance(s.joints));
+      }
+      EXPECT_TRUE(in) << i << ": " << s.joints.transpose() * 180 / M_PI << " at " << distance(s.joints) << [&] {
+        std::ostringstream o;
+        for (const Solution& t : y.solutions) o << "\n  " << t.joints.transpose() * 180 / M_PI << " at " << distance(t.joints);
+        return o.str();
+      }();
     }
     EXPECT_LT(distance(y.joints), 20.0) << i << ": the branch the start is on";
   }

@@ -122,6 +122,15 @@ class ReachCommand : public Command {
     if (const std::string why = reach_size_problem(grid, orientations.size()); !why.empty())
       throw InputError("--voxel: " + why + " (a larger --voxel or a smaller --box)");  // before a backend is built
 
+    // what a user may not expect of the grid, said before the work: a voxel past the box's extent (one voxel
+    // covers it, reaching past it), and a map of many millions of targets
+    for (int k = 0; k < 3 && box_opt_->count() > 0; ++k)
+      if (const double extent = grid.hi()[k] - grid.lo()[k]; voxel > extent * (1 + 1e-12) && extent > 0)
+        std::cerr << "evoik: note: --voxel " << text(voxel_) << " " << lu << " is larger than the box along " << "xyz"[k] << " ("
+                  << text(extent / m) << " " << lu << "): one voxel covers it, its centre the box's middle\n";
+    if (const std::int64_t targets = grid.size() * k_count; targets > 10'000'000)  // (both bounded: reach_size_problem)
+      std::cerr << "evoik: note: " << targets << " targets (" << grid.size() << " voxels x " << k_count
+                << " orientations): a larger --voxel, fewer --directions or a smaller --box for a quicker map\n";
     std::string note;
     auto backend = make_backend(flags_, &note, &options);
     if (!note.empty()) std::cerr << note << "\n";

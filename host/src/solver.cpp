@@ -218,6 +218,13 @@ bool same_solution(const RobotModel& robot, const Eigen::VectorXd& a, const Eige
   return d.lpNorm<Eigen::Infinity>() < separation;
 }
 
+/// The distance from `start` to `q` at q's turns nearest it within the
+/// limits (degrees and millimetres, Euclidean; continuous joints the short
+/// way): what SolutionOrder::Nearest sorts by once the answers are unwound.
+double turn_distance(const RobotModel& robot, const Eigen::VectorXd& q, const Eigen::VectorXd& start) {
+  return joint_difference(robot, nearest_turns(robot, start, q, 0, TurnJoints::Limited), robot.normalized(start)).norm();
+}
+
 }  // namespace
 
 FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& target) {
@@ -582,16 +589,25 @@ struct Solver::Impl {
               // degrees along one configuration (a Puma wrist at q5 = 3.5 deg: q4 over 44-57 deg, eleven
               // "solutions"), and onto it polishing brings them all
               // (polished only once there is one to compare with: a single solve's answer never is)
+              std::size_t same = 0;
               bool known = false;
               if (!r.solutions.empty()) {
                 const Eigen::Isometry3d& target = input[static_cast<size_t>(slot)].target;
                 while (s.keys.size() < r.solutions.size())
                   s.keys.push_back(polished(robot, r.solutions[s.keys.size()].joints, target, o.orientation));
                 Eigen::VectorXd key = polished(robot, s.candidate.joints, target, o.orientation);
-                for (const Eigen::VectorXd& k : s.keys) known = known || same_solution(robot, k, key, o.solution_separation);
+                while (same < s.keys.size() && !(known = same_solution(robot, s.keys[same], key, o.solution_separation))) ++same;
                 if (!known) s.keys.push_back(std::move(key));
               }
-              if (!known) r.solutions.push_back(std::move(s.candidate));  // (its fields are all set again before the next)
+              if (!known) {
+                r.solutions.push_back(std::move(s.candidate));  // (its fields are all set again before the next)
+              } else if (o.order == SolutionOrder::Nearest) {
+                // of the answers along one configuration, the one nearest the start (a path's search takes the
+                // least motion: the first found, in the spread near a singularity, moved the Puma's wrist more)
+                const Eigen::VectorXd& from = problems[static_cast<size_t>(slot)].start;
+                if (turn_distance(robot, s.candidate.joints, from) < turn_distance(robot, r.solutions[same].joints, from))
+                  r.solutions[same] = std::move(s.candidate);
+              }
               if (static_cast<int>(r.solutions.size()) >= o.solutions) s.done = true;
             } else {
               s.saved_joints = q[g];
