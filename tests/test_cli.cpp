@@ -142,6 +142,9 @@ TEST(CliRobots, AnEmptyNameIsRefusedAndACatalogNameBesideAFileIsNoted) {
   EXPECT_NE(beside.out.find("kuka: 6 joints"), std::string::npos) << beside;
   EXPECT_EQ(beside.err, "evoik: note: 'kuka' is the catalog's robot; for the file of that name here, give ./kuka\n") << beside;
   EXPECT_EQ(run_cli({"robots", "kuka"}).err, "") << "no note without such a file";
+  const test::TempDir folder("beside-folder");
+  std::filesystem::create_directory(folder / "kuka");
+  EXPECT_EQ(run_cli({"robots", "kuka"}, (folder / "").string()).err, "") << "a folder of that name is no robot file (a review)";
 }
 
 TEST(CliRobots, JsonListHasAllSeven) {

@@ -246,8 +246,12 @@ TEST(ServeCli, ARequestsOptionsAreItsFlagsForItAlone) {
       request("5"),
       request(R"({"start":[0,0,0,0,0,0]})"),
   };
+  // past the cache of 64 kinds: each its own tolerance, and a cap of 1 or 2 generations that tells a request
+  // answered with stale options (the answer takes 3)
   const std::size_t first_many = requests.size();
-  for (int i = 0; i < 70; ++i) requests.push_back(request("{\"tol-pos\":" + std::to_string(0.5 + 0.001 * i) + "}"));  // past the cache
+  for (int i = 0; i < 70; ++i)
+    requests.push_back(request("{\"tol-pos\":" + std::to_string(0.5 + 0.001 * i) + ",\"max-generations\":" + std::to_string(1 + i % 2) + "}"));
+  requests.push_back(request(R"({"tol-pos":0.001,"tol-ori":0.001})"));  // a kind parsed before the cache was emptied
   requests.push_back(request(""));
   Process p;
   const std::vector<json> out = serve(requests, {"--max-generations", "200"}, &p);
@@ -275,19 +279,22 @@ TEST(ServeCli, ARequestsOptionsAreItsFlagsForItAlone) {
           "solutions, solution-generations, solution-separation, order, nearest, found key 'seed' (--seed is the server's, given "
           "when it starts)"},
       {8, "stdin:8: options: expected one of "},
-      {9, "stdin:9: options: --tol-pos: expected a finite value > 0 (mm), found -1"},
+      {9, "stdin:9: options: tol-pos: expected a finite value > 0 (mm), found -1"},
       {10, "stdin:10: options: tol-pos: expected a number, found a string"},
-      {11, "stdin:11: options: --order: applies to --solutions 2 or more"},
+      {11, "stdin:11: options: order: applies to --solutions 2 or more"},
       {12, "stdin:12: options: expected an object of flags, found a number"},
       {13, "stdin:13: options: expected one of "},
   };
   expect_errors(out, errors);
   EXPECT_NE(out[8].at("error").get<std::string>().find("'population' (--population is the server's"), std::string::npos) << out[8];
   EXPECT_NE(out[13].at("error").get<std::string>().find("(start is a key of the request itself)"), std::string::npos) << out[13];
-  for (std::size_t i = first_many; i < requests.size() - 1; ++i) {
-    ASSERT_EQ(out[i + 1].at("status"), "converged") << out[i + 1];
-    EXPECT_LE(out[i + 1].at("position_error_mm").get<double>(), 0.5 + 0.001 * static_cast<double>(i - first_many)) << out[i + 1];
+  ASSERT_EQ(out[1].at("generations"), 3) << "the answer the caps below cut short";
+  for (std::size_t i = first_many; i < first_many + 70; ++i) {
+    const int cap = 1 + static_cast<int>(i - first_many) % 2;
+    EXPECT_EQ(out[i + 1].at("generations"), cap) << out[i + 1];
+    EXPECT_EQ(out[i + 1].at("status"), "generation-cap") << out[i + 1];
   }
+  EXPECT_EQ(out[out.size() - 2].at("joints").dump(), fine) << "a kind parsed again after the cache was emptied";
   EXPECT_EQ(out.back().at("joints").dump(), base) << "the server's options after the cache was emptied";
 
   // a tolerance finer than a float backend resolves: this request's error, and the server goes on
@@ -299,7 +306,16 @@ TEST(ServeCli, ARequestsOptionsAreItsFlagsForItAlone) {
   // a flag that does not apply with the server's: named
   const std::vector<json> none = serve({R"({"target":{"position":[-280,360,700]},"options":{"tol-ori":1}})"}, {"--orientation", "none"}, &p);
   ASSERT_EQ(none.size(), 2u) << p;
-  EXPECT_EQ(none[1].value("error", ""), "stdin:1: options: --tol-ori: does not apply with --orientation none (position only)") << none[1];
+  EXPECT_EQ(none[1].value("error", ""), "stdin:1: options: tol-ori: does not apply with --orientation none (position only)") << none[1];
+  // a server's --nearest is its order: a request may ask for one solution or another order (both were refused: a review)
+  const std::vector<json> near = serve({request(R"({"solutions":1})"), request(R"({"order":"found"})"), request("")},
+                                       {"--solutions", "4", "--nearest", "--max-generations", "200"}, &p);
+  ASSERT_EQ(near.size(), 4u) << p;
+  EXPECT_EQ(near[1].at("joints").dump(), base) << near[1];
+  EXPECT_FALSE(near[1].contains("solutions")) << near[1];
+  EXPECT_EQ(near[2].at("solutions").size(), 4u) << near[2];
+  EXPECT_EQ(near[3].at("solutions").size(), 4u) << near[3];
+  EXPECT_FALSE(near[2].contains("error")) << near[2];
 }
 
 /// A child process with pipes to its standard input and output.

@@ -1704,6 +1704,26 @@ TEST(Solver, NearestSolutionFirst) {
   EXPECT_GE(ran, 3);
 }
 
+// Nearest keeps, of the answers along one configuration, one nearer the start only by more than the separation:
+// nearer by less is the tolerances' noise, and keeping it traded accuracy for nothing (a review: these Scara answers
+// came 0.12-0.93 mm off, where the first found was 0.000 mm off).
+TEST(Solver, NearestKeepsNoLessAccurateAnswerForNoise) {
+  const RobotModel r = load_catalog_robot("scara");
+  SolverOptions o;
+  o.solutions = 16;
+  o.order = SolutionOrder::Nearest;
+  Solver solver(r, o, make_threads_backend(1));
+  const Eigen::Isometry3d target =
+      pose_from_xyz_zyx(Eigen::Vector3d(0.3362134, 0.4538924, -0.0645), Eigen::Vector3d(60, 0, 180) * (M_PI / 180));
+  Eigen::VectorXd start(4);
+  start << 100 * M_PI / 180, -100 * M_PI / 180, -0.3, 300 * M_PI / 180;
+  for (std::uint32_t id = 0; id < 8; ++id) {
+    const Result res = solver.solve(target, start, id);
+    ASSERT_TRUE(res.converged()) << id;
+    EXPECT_LT(res.position_error_mm, 0.05) << "problem " << id;
+  }
+}
+
 // SolutionOrder::Manipulability and ::Isotropy: the solutions found, listed
 // by the measure (recomputed here from det(J J^T) and the eigenvalues of
 // J J^T), largest first; the answer is the first.

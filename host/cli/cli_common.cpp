@@ -32,7 +32,7 @@ RobotModel load_robot_noted(const std::string& spec) {
   const std::vector<std::string> names = catalog_names();
   std::error_code ec;
   if (std::find(names.begin(), names.end(), spec) != names.end() &&
-      std::filesystem::symlink_status(spec, ec).type() != std::filesystem::file_type::not_found)
+      std::filesystem::is_regular_file(spec, ec))  // (a folder of that name is no robot file)
     std::cerr << "evoik: note: " << quote_value(spec) << " is the catalog's robot; for the file of that name here, give ./" << spec << "\n";
   return r;
 }

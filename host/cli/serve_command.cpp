@@ -101,9 +101,12 @@ class ServeCommand : public Command {
     sub_->footer("A request: {\"id\":ANY,\"target\":{\"position\":[x,y,z],\"zyx\":[a,b,c]},\"start\":[q1,...,qn],"
                  "\"problem_id\":K,\"options\":{\"tol-pos\":0.01}}, the rotation as zyx, quaternion_xyzw or quaternion_wxyz (none "
                  "with --orientation none), robot units; all but target optional; options: solver flags for this request alone, "
-                 "named without their dashes (tol-pos, tol-ori, weight-pos, weight-ori, max-generations, stall, time-limit-ms, "
-                 "solutions, solution-generations, solution-separation, order, nearest). The answer has solve --json's fields and "
-                 "time_us, or \"error\":\"stdin:LINE: ...\" (README: Serving requests).");
+                 "named without their dashes (" + [] {
+                   std::string keys;
+                   for (const OptionKey& k : request_option_keys()) keys += (keys.empty() ? "" : ", ") + std::string(k.name);
+                   return keys;
+                 }() + "). The answer has solve --json's fields and time_us, or \"error\":\"stdin:LINE: ...\" (README: Serving "
+                 "requests).");
     sub_->add_option("--robot", robot_, "Catalog name or robot file")->required();
     sub_->add_option("--start", start_, "Start joints q1,...,qn in the robot's units for requests without their own (default: home)");
     flags_.add_to(sub_);
@@ -239,30 +242,35 @@ const std::vector<OptionKey>& request_option_keys() {
 
 namespace {
 
+/// A message about a request's flag names it as the request does: "tol-pos: ...", not "--tol-pos: ...".
+std::string as_request_key(const std::string& message) { return message.rfind("--", 0) == 0 ? message.substr(2) : message; }
+
 /// The solver options of a request's "options" object: the server's flags
 /// and these, as the CLI parses them (InputError "options: ...").
 SolverOptions request_options(const Server& server, const json& j) {
-  std::vector<std::string> args = option_arguments(j, request_option_keys(), "options", [](const std::string& key) -> std::string {
-    static const std::set<std::string> fixed = {"method", "population", "parents", "noise",   "seed",     "orientation",
-                                                "ignore-limits", "backend", "threads", "device", "precision"};
-    if (fixed.count(key)) return " (--" + key + " is the server's, given when it starts)";
-    if (key == "start" || key == "problem_id" || key == "id" || key == "target") return " (" + key + " is a key of the request itself)";
-    return "";
-  });
   SolverFlags flags = server.flags;
+  if (flags.nearest) {  // the server's --nearest as the order it is, so that a request may give another order or count
+    flags.nearest = false;
+    flags.order = "nearest";
+  }
   CLI::App app;
   flags.add_to(&app);
+  std::vector<std::string> args = option_arguments(j, request_option_keys(), "options", [&app](const std::string& key) -> std::string {
+    if (key == "start" || key == "problem_id" || key == "id" || key == "target") return " (" + key + " is a key of the request itself)";
+    if (app.get_option_no_throw("--" + key)) return " (--" + key + " is the server's, given when it starts)";
+    return "";
+  });
   std::reverse(args.begin(), args.end());  // CLI11 takes a vector in reverse order
   try {
     app.parse(args);
   } catch (const CLI::ParseError& e) {
-    throw InputError("options: " + one_line(e.what()));  // CLI11 quotes values as they were typed
+    throw InputError("options: " + as_request_key(one_line(e.what())));  // CLI11 quotes values as they were typed
   }
   SolverOptions o;
   try {
     o = flags.options();
   } catch (const InputError& e) {
-    throw InputError(std::string("options: ") + e.what());
+    throw InputError("options: " + as_request_key(e.what()));
   }
   o.precision = server.options.precision;  // (--backend auto's choice: the backend made says)
   return o;
@@ -278,7 +286,7 @@ std::string hold(Server& server, const SolverOptions* want) {
   try {
     server.solver.set_options(want ? *want : server.options);
   } catch (const InputError& e) {
-    return std::string("options: ") + flag_message(e.what());
+    return "options: " + as_request_key(flag_message(e.what()));
   }
   server.active = want;
   return {};

@@ -602,10 +602,12 @@ struct Solver::Impl {
               if (!known) {
                 r.solutions.push_back(std::move(s.candidate));  // (its fields are all set again before the next)
               } else if (o.order == SolutionOrder::Nearest) {
-                // of the answers along one configuration, the one nearest the start (a path's search takes the
-                // least motion: the first found, in the spread near a singularity, moved the Puma's wrist more)
+                // of the answers along one configuration, one nearer the start by more than the separation (a
+                // path's search takes the least motion: in the spread near a singularity the first found moved the
+                // Puma's wrist more); nearer by less is the tolerances' noise, and would trade accuracy for nothing
+                // (a review: Scara answers 0.12-0.93 mm off for 0.1 deg less motion, where 0.000)
                 const Eigen::VectorXd& from = problems[static_cast<size_t>(slot)].start;
-                if (turn_distance(robot, s.candidate.joints, from) < turn_distance(robot, r.solutions[same].joints, from))
+                if (turn_distance(robot, s.candidate.joints, from) + o.solution_separation < turn_distance(robot, r.solutions[same].joints, from))
                   r.solutions[same] = std::move(s.candidate);
               }
               if (static_cast<int>(r.solutions.size()) >= o.solutions) s.done = true;

@@ -521,6 +521,8 @@ class BadInput(unittest.TestCase):
     def test_limits_are_never_rounded_outward(self):
         # written to 15 digits, 2.5 rad was 143.239448782706 deg, which evoik reads as 2.5000000000000036 rad:
         # answers a hair past the URDF's limit (a review). Every limit as evoik reads it lies within the URDF's.
+        # (evoik reads a file's number with strtod and multiplies it by its unit, pi / 180 or 1e-3 in double: what
+        # float() and these products give: the test holds only while it does; RandomTrees reads such files through evoik)
         per = {"deg": math.pi / 180.0, "rad": 1.0, "mm": 1e-3, "m": 1.0}
         values = [2.5, 6.283185307179586, 1.0000000000000002, 0.1, 1.2345678901234567, math.pi / 3, 3.0543261909900763, 0.7]
         for kind, unit_flag in (("revolute", "--angle"), ("prismatic", "--length")):
