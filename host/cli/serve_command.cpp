@@ -65,6 +65,13 @@ std::string numbers_problem(const json& v, std::size_t n, std::vector<double>& o
   return {};
 }
 
+/// request_option_keys' names, in order.
+std::vector<std::string> request_option_names() {
+  std::vector<std::string> names;
+  for (const OptionKey& k : request_option_keys()) names.push_back(k.name);
+  return names;
+}
+
 /// A target object {"position":[x,y,z], one of "zyx", "quaternion_xyzw",
 /// "quaternion_wxyz"} (robot units) into T; what is wrong with it, else empty.
 std::string parse_target(const RobotModel& robot, const SolverOptions& options, const json& t, Eigen::Isometry3d& T) {
@@ -103,7 +110,7 @@ class ServeCommand : public Command {
                  "with --orientation none), robot units; all but target optional; options: solver flags for this request alone, "
                  "named without their dashes (" + [] {
                    std::string keys;
-                   for (const OptionKey& k : request_option_keys()) keys += (keys.empty() ? "" : ", ") + std::string(k.name);
+                   for (const std::string& k : request_option_names()) keys += (keys.empty() ? "" : ", ") + k;
                    return keys;
                  }() + "). The answer has solve --json's fields and time_us, or \"error\":\"stdin:LINE: ...\" (README: Serving "
                  "requests).");
@@ -134,11 +141,7 @@ class ServeCommand : public Command {
               {"population", solver.options().population},
               {"parents", solver.options().parents},
               {"orientation", to_string(options.orientation)},
-              {"request_options", [] {  // the flags a request's "options" may give
-                 json keys = json::array();
-                 for (const OptionKey& k : request_option_keys()) keys.push_back(k.name);
-                 return keys;
-               }()}}))
+              {"request_options", request_option_names()}}))  // the flags a request's "options" may give
       return closed(0);
     const SolverOptions made = solver.options();
     Server server{robot, solver, flags_, made, default_start, {}, nullptr};

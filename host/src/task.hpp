@@ -4,6 +4,7 @@
 // toward_mid_range, solver.cpp's polished solutions). Private to the library.
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -27,7 +28,7 @@ inline int task_rows(Orientation o) { return o == Orientation::Full ? 6 : o == O
 /// tool's x and y axes: the shortest rotation taking its z axis onto the
 /// target's, and what the joints do to it (the rotation about z is free).
 inline std::pair<double, double> task(const RobotModel& robot, const Eigen::VectorXd& q, const Eigen::Isometry3d& target, Orientation o,
-                               TaskVector& e, TaskMatrix& A) {
+                                      TaskVector& e, TaskMatrix& A) {
   const auto [T, J] = tool_pose_and_jacobian(robot, q);
   e.resize(task_rows(o));
   A.resize(task_rows(o), robot.dof());
@@ -56,15 +57,17 @@ inline std::pair<double, double> task(const RobotModel& robot, const Eigen::Vect
 /// one configuration, the solver's tolerances let them differ by degrees near
 /// a singularity, and their polished joints by nothing. Up to 12 steps, each
 /// moving no joint more than 0.2 rad or 0.05 m; `q` itself (unpolished) where
-/// they do not reach 1e-10 m and rad.
+/// they do not reach 1e-10 rad and 1e-10 of the arm's reach (at least 1 m:
+/// double resolves no finer on an arm of kilometres).
 inline Eigen::VectorXd polished(const RobotModel& robot, const Eigen::VectorXd& q, const Eigen::Isometry3d& target, Orientation o) {
   const int rows = task_rows(o);
+  const double reach = std::isfinite(robot.reach_bound()) ? std::max(1.0, robot.reach_bound()) : 1.0;
   Eigen::VectorXd x = q;
   TaskVector e;
   TaskMatrix A;
   for (int it = 0; it <= 12; ++it) {
     (void)task(robot, x, target, o, e, A);
-    if (e.lpNorm<Eigen::Infinity>() <= 1e-10) return x;
+    if (e.head<3>().lpNorm<Eigen::Infinity>() <= 1e-10 * reach && e.tail(rows - 3).lpNorm<Eigen::Infinity>() <= 1e-10) return x;
     if (it == 12) break;
     const Eigen::LDLT<TaskSquare> f(A * A.transpose() + 1e-12 * TaskSquare::Identity(rows, rows));
     Eigen::VectorXd du = A.transpose() * f.solve(e);
