@@ -30,6 +30,13 @@ std::function<std::unique_ptr<Backend>()> threads(int n = 1) {
 
 using test::joint_segment;
 
+/// The tool poses of joint vectors: the targets of a path through them.
+std::vector<Eigen::Isometry3d> poses_of(const RobotModel& r, const std::vector<Eigen::VectorXd>& q) {
+  std::vector<Eigen::Isometry3d> poses;
+  for (const Eigen::VectorXd& x : q) poses.push_back(tool_pose(r, x));
+  return poses;
+}
+
 // A path led out of reach keeps to its branch: each waypoint beyond the reach
 // bound keeps a best pose near the one before (the Solver's restarts out of
 // reach, SolverOptions::out_of_reach_restarts, made them jump from branch to
@@ -104,8 +111,7 @@ TEST_P(PathCatalog, JointSpacePathsAreFollowedContinuously) {
   double largest = 0;
   for (int k = 0; k < 6; ++k) {
     const std::vector<Eigen::VectorXd> q = joint_segment(r, rng, 30, 60 * kDeg);
-    std::vector<Eigen::Isometry3d> targets;
-    for (const auto& x : q) targets.push_back(tool_pose(r, x));
+    const std::vector<Eigen::Isometry3d> targets = poses_of(r, q);
     const std::vector<PathPoint> got = path.solve(targets, q.front());
     ASSERT_EQ(got.size(), targets.size());
     Eigen::VectorXd previous = q.front();
@@ -175,8 +181,7 @@ TEST(PathSearch, TakesTheSolutionThatMovesLeast) {
   Solver plain(puma, so, make_threads_backend(1));
   std::mt19937_64 rng(5);
   const std::vector<Eigen::VectorXd> q = joint_segment(puma, rng, 8, 40 * kDeg);
-  std::vector<Eigen::Isometry3d> targets;
-  for (const auto& x : q) targets.push_back(tool_pose(puma, x));
+  const std::vector<Eigen::Isometry3d> targets = poses_of(puma, q);
   const std::vector<PathPoint> got = path.solve(targets, q.front());
   Eigen::VectorXd previous = q.front();
   for (size_t i = 0; i < got.size(); ++i) {
@@ -301,8 +306,7 @@ TEST(PathSearch, AStopCheckEndsTheWaypoints) {
   const RobotModel puma = load_robot("puma560");
   std::mt19937_64 rng(19);
   const std::vector<Eigen::VectorXd> q = joint_segment(puma, rng, 6, 10 * kDeg);
-  std::vector<Eigen::Isometry3d> targets;
-  for (const Eigen::VectorXd& x : q) targets.push_back(tool_pose(puma, x));
+  const std::vector<Eigen::Isometry3d> targets = poses_of(puma, q);
   SolverOptions so;
   PathSolver plain(puma, so, threads()), stopping(puma, so, threads());
   const std::vector<PathPoint> want = plain.solve(targets, q[0]);
@@ -338,8 +342,7 @@ TEST(PathSearch, SameAnswersEveryRunAndBadInputRefused) {
   const RobotModel ur5 = load_robot("ur5");
   std::mt19937_64 rng(3);
   const std::vector<Eigen::VectorXd> q = joint_segment(ur5, rng, 10, 60 * kDeg);
-  std::vector<Eigen::Isometry3d> targets;
-  for (const auto& x : q) targets.push_back(tool_pose(ur5, x));
+  const std::vector<Eigen::Isometry3d> targets = poses_of(ur5, q);
   PathSolver one(ur5, SolverOptions{}, threads(1)), two(ur5, SolverOptions{}, threads(2));
   const auto a = one.solve(targets, q.front()), b = one.solve(targets, q.front()), c = two.solve(targets, q.front());
   for (size_t i = 0; i < a.size(); ++i) {
@@ -369,8 +372,7 @@ TEST(PathSolver, BadInputIsNamedBeforeAnySolve) {
   const RobotModel ur5 = load_robot("ur5");
   std::mt19937_64 rng(5);
   const std::vector<Eigen::VectorXd> q = joint_segment(ur5, rng, 40, 60 * kDeg);
-  std::vector<Eigen::Isometry3d> targets;
-  for (const auto& x : q) targets.push_back(tool_pose(ur5, x));
+  const std::vector<Eigen::Isometry3d> targets = poses_of(ur5, q);
   PathSolver path(ur5, SolverOptions{}, threads(1));
   int solves = 0;
   path.set_stop_check([&solves] { return ++solves < 0; });  // asked each generation: counts the work done
@@ -626,8 +628,7 @@ TEST(PathRedundancy, AMoveNeverMakesAJump) {
       delta[j] = (rng() % 2 ? 0.9 : -0.9) * po.max_step_rad;
     }
     for (int i = 1; i < 12; ++i) q.push_back(q.back() + delta);
-    std::vector<Eigen::Isometry3d> targets;
-    for (const auto& x : q) targets.push_back(tool_pose(r, x));
+    const std::vector<Eigen::Isometry3d> targets = poses_of(r, q);
     const auto script = [&](const Eigen::Isometry3d& T) {  // the segment's joints for that waypoint
       for (size_t i = 0; i < targets.size(); ++i)
         if (targets[i].isApprox(T, 1e-12)) return q[i];
@@ -683,8 +684,7 @@ TEST(PathRedundancy, PathsOnRandomChainsOnABase) {
       none.redundancy = Redundancy::None;
       PathSolver mid(r, so, threads()), least(r, so, threads(), none);
       const std::vector<Eigen::VectorXd> q = joint_segment(r, rng, 25, 40 * kDeg);
-      std::vector<Eigen::Isometry3d> targets;
-      for (const auto& x : q) targets.push_back(tool_pose(r, x));
+      const std::vector<Eigen::Isometry3d> targets = poses_of(r, q);
       const auto a = mid.solve(targets, q.front()), b = least.solve(targets, q.front());
       int differ = 0;
       for (size_t i = 0; i < a.size(); ++i) {
@@ -940,8 +940,7 @@ TEST(PathOpenCl, FollowsThePathsAsThreadsDo) {
     PathSolver th(r, reference, threads(2));
     for (int k = 0; k < 2; ++k) {
       const std::vector<Eigen::VectorXd> q = joint_segment(r, rng, 20, 60 * kDeg);
-      std::vector<Eigen::Isometry3d> targets;
-      for (const auto& x : q) targets.push_back(tool_pose(r, x));
+      const std::vector<Eigen::Isometry3d> targets = poses_of(r, q);
       const auto a = cl.solve(targets, q.front()), b = th.solve(targets, q.front());
       for (size_t i = 0; i < a.size(); ++i) {
         ASSERT_TRUE(a[i].result.converged()) << name << " waypoint " << i;

@@ -863,6 +863,14 @@ std::vector<ChildParams> child_schedule(const SolverOptions& options, int genera
 }
 
 namespace {
+/// A float backend's finest tolerance on a robot with a reach bound, checked
+/// once for all targets (when a Solver is made, and by set_options); "" where
+/// fine. (Robots without one are checked per target: tolerance_problem.)
+std::string bounded_float_problem(const RobotModel& robot, const SolverOptions& o, const Backend& backend) {
+  if (backend.precision() != Precision::Float || !std::isfinite(robot.reach_bound())) return "";
+  return float_tolerance_problem(robot, o, Eigen::Isometry3d::Identity());
+}
+
 RobotModel without_revolute_limits(const RobotModel& r) {
   std::vector<Joint> joints = r.joints();
   for (Joint& j : joints)
@@ -884,9 +892,7 @@ Solver::Solver(RobotModel robot_in, SolverOptions options, std::unique_ptr<Backe
   config.seed = options.seed;
   config.orientation = options.orientation;
   backend->configure(robot, config);
-  if (backend->precision() == Precision::Float && std::isfinite(robot.reach_bound()))
-    if (const std::string why = float_tolerance_problem(robot, options, Eigen::Isometry3d::Identity()); !why.empty())
-      throw InputError(why);
+  if (const std::string why = bounded_float_problem(robot, options, *backend); !why.empty()) throw InputError(why);
   impl_ = std::make_unique<Impl>(std::move(robot), options, std::move(backend));
 }
 
@@ -928,8 +934,7 @@ void Solver::set_options(SolverOptions o) {
   if (fixed)
     throw InputError(std::string(fixed) + ": expected the value this Solver was made with (its backend is configured for it; "
                      "make another Solver to change it)");
-  if (s.backend->precision() == Precision::Float && std::isfinite(s.robot.reach_bound()))
-    if (const std::string why = float_tolerance_problem(s.robot, o, Eigen::Isometry3d::Identity()); !why.empty()) throw InputError(why);
+  if (const std::string why = bounded_float_problem(s.robot, o, *s.backend); !why.empty()) throw InputError(why);
   s.options = o;
 }
 void Solver::set_time_limit(double seconds) {
