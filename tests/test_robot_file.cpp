@@ -168,6 +168,11 @@ std::vector<BadFile> bad_files() {
        {"expected 3 numbers for base zyx, found 2"}},
       {"DuplicateJointKey", edit("alpha: 0, d: 149.09", "alpha: 0, alpha: 90, d: 149.09"), 8, {"expected each key once in joint 2", "'alpha' again"}},
       {"DuplicateTopLevelKey", std::string(kBase) + "name: other\n", 12, {"expected each key once in the robot", "'name' again (first on line 3)"}},
+      // a quote never closed: yaml-cpp read it to the end of the file ("expected field 'convention'")
+      {"QuoteNotClosed", edit("name: test\n", "name: \"test\n"), 3,
+       {"expected the closing quote (\") on the line where the quoted text starts, found none"}},
+      {"SingleQuoteNotClosed", edit("name: test\n", "name: 'it''s\n"), 3, {"expected the closing quote (') on the line"}},
+      {"QuoteClosedOnTheNextLine", edit("name: test\n", "name: \"te\\\"st\n  more\"\n"), 3, {"expected the closing quote"}},
       // numbers
       {"NonNumericNumber", edit("d: 149.09", "d: 149.09mm"), 8, {"expected a number for joint 2 d, found '149.09mm'"}},
       {"NonNumericWord", edit("a: 431.8", "a: long"), 8, {"expected a number for joint 2 a, found 'long'"}},
@@ -177,6 +182,9 @@ std::vector<BadFile> bad_files() {
       {"NumberIsQuoted", edit("a: 431.8", "a: \"431.8\""), 8, {"expected a number for joint 2 a, found the quoted text '431.8'"}},
       {"NumberIsTaggedText", edit("a: 431.8", "a: !!str 431.8"), 8,
        {"expected a number for joint 2 a, found a scalar tagged tag:yaml.org,2002:str: '431.8'"}},
+      // !!int says whole: 1.5 tagged so read as 1.5 before
+      {"NumberTaggedIntIsNotWhole", edit("a: 431.8", "a: !!int 431.8"), 8,
+       {"expected an integer for joint 2 a (it is tagged !!int), found '431.8'"}},
       {"NumberIsHexadecimal", edit("a: 431.8", "a: 0x1p3"), 8, {"expected a number for joint 2 a, found '0x1p3'"}},
       {"NonNumericHomeInBlockList", edit("home: [0, 0, 10]\n", "home:\n  - 0\n  - zero\n  - 10\n"), 12,
        {"expected a number for home[1], found 'zero'"}},
@@ -357,6 +365,17 @@ TEST(RobotFile, NestingTooDeepIsNamed) {
 
 TEST(RobotFile, OneDocumentMayHaveItsMarkers) {
   EXPECT_EQ(parse_robot_yaml("---\n" + std::string(kBase) + "...\n", "markers").name(), "test");
+}
+
+TEST(RobotFile, QuotedTextClosedOnItsLineIsText) {
+  EXPECT_EQ(parse_robot_yaml(edit("name: test\n", "name: \"a \\\"b\\\" c\"  # \"\n"), "quotes").name(), "a \"b\" c");
+  EXPECT_EQ(parse_robot_yaml(edit("name: test\n", "name: 'it''s'\n"), "quotes").name(), "it's");
+}
+
+TEST(RobotFile, NumbersTaggedIntOrFloatAreNumbers) {
+  const RobotModel r = parse_robot_yaml(edit("d: 149.09", "d: !!int 149", edit("a: 431.8", "a: !!float 431.8")), "tags");
+  EXPECT_NEAR(r.joint(1).a, 0.4318, 1e-15);
+  EXPECT_NEAR(r.joint(1).d, 0.149, 1e-15);
 }
 
 TEST(RobotFile, ThirtyTwoJointsAreAllowed) {

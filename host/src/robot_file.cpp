@@ -20,6 +20,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "evoik/detail/embedded.hpp"
 #include "evoik/errors.hpp"
@@ -193,7 +194,26 @@ class Parser {
         fail(kv.first, "expected each key once in " + where + ", found '" + printable(key) + "' again (first on line " +
                            std::to_string(seen[key]) + ")");
       if (kv.second.IsNull()) null_value_lines_.emplace_back(kv.second, line);
+      if (kv.second.IsScalar() && kv.second.Tag() == "!") check_quote_closes(kv.second);
     }
+  }
+
+  /// yaml-cpp reads a quote that is never closed to the end of the file: name: "puma swallowed the keys after
+  /// it, and the message was "expected field 'convention' ..., found none". No value in a robot file spans
+  /// lines, so a quoted one must close on the line where it opens.
+  void check_quote_closes(const YAML::Node& n) const {
+    const YAML::Mark m = n.Mark();
+    if (m.pos < 0 || static_cast<size_t>(m.pos) >= content_.size()) return;
+    const char quote = content_[static_cast<size_t>(m.pos)];
+    if (quote != '"' && quote != '\'') return;  // (a UTF-16 file's marks do not index its bytes)
+    const size_t end = std::min(content_.find('\n', static_cast<size_t>(m.pos)), content_.size());
+    for (size_t i = static_cast<size_t>(m.pos) + 1; i < end; ++i) {
+      if (quote == '"' && content_[i] == '\\') ++i;                                          // \" within "..."
+      else if (quote == '\'' && content_[i] == '\'' && i + 1 < end && content_[i + 1] == '\'') ++i;  // '' within '...'
+      else if (content_[i] == quote) return;
+    }
+    fail_line(m.line + 1, std::string("expected the closing quote (") + quote +
+                              ") on the line where the quoted text starts, found none (no value in a robot file spans lines)");
   }
 
   /// map[key], which must be there; `required` lists all of where's required keys.
@@ -225,6 +245,9 @@ class Parser {
     if (tag != "?" && tag != "tag:yaml.org,2002:int" && tag != "tag:yaml.org,2002:float")
       fail(n, "expected a number for " + what + ", found " + (tag == "!" ? "the quoted text '" : "a scalar tagged " + printable(tag) + ": '") +
                   printable(s) + "'");
+    // !!int says whole: 1.5 or 1e-3 tagged so is a mistake, not a number to read as it is
+    if (tag == "tag:yaml.org,2002:int" && (s.find_first_of(".eE") != std::string::npos || v != std::trunc(v)))
+      fail(n, "expected an integer for " + what + " (it is tagged !!int), found '" + printable(s) + "'");
     return v;
   }
 
@@ -254,6 +277,7 @@ class Parser {
   }
 
   RobotModel parse(const std::string& content) {
+    content_ = content;
     if (content.size() > kMaxRobotFileBytes) fail_line(1, "expected a robot file of at most 1 MiB, found more");
     if (content.find_first_not_of(" \t\r\n") == std::string::npos)
       fail_line(1, "expected a robot description, found an empty file");
@@ -427,6 +451,7 @@ class Parser {
 
  private:
   std::string origin_;
+  std::string_view content_;  // the text parse() reads, for the quote check
   std::vector<std::pair<YAML::Node, int>> null_value_lines_;  // null values and their keys' lines
 };
 
