@@ -34,6 +34,8 @@ target_include_directories(evoik
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/kernels)
 target_link_libraries(evoik PUBLIC Eigen3::Eigen PRIVATE yaml-cpp Threads::Threads)
+# the public headers are C++17 (inline variables): a consumer gets at least that standard
+target_compile_features(evoik PUBLIC cxx_std_17)
 # Eigen's alignment of fixed-size types (the layout of evoik's public
 # structs) and its heap allocator (who frees a VectorXd the library made):
 # 16 bytes and malloc itself, x86-64 Linux's defaults without AVX, here and

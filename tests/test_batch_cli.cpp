@@ -286,7 +286,14 @@ TEST_P(BatchCli, UnreadableInputLeavesNoOutput) {
   TempDir dir("batch");
   const Process m = batch(dir / "missing.csv", dir / "out.csv");
   EXPECT_EQ(m.code, 2) << m;
-  EXPECT_NE(m.err.find("missing.csv"), std::string::npos) << m;
+  // as a robot file that will not open says it (it said "missing.csv: cannot be read: No such file or directory")
+  EXPECT_NE(m.err.find("missing.csv: expected a readable CSV file, found no such file\n"), std::string::npos) << m;
+  EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{});
+  fs::create_directory(dir / "folder.csv");
+  const Process f = batch(dir / "folder.csv", dir / "out.csv");
+  EXPECT_EQ(f.code, 2) << f;
+  EXPECT_NE(f.err.find("folder.csv: expected a readable CSV file, found a directory\n"), std::string::npos) << f;
+  fs::remove(dir / "folder.csv");
   EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{});
   // an error after the output was opened (here: an unusable device) leaves no file either
   write_file(dir / "in.csv", "x,y,z,a,b,c", target_rows(2, 5));
@@ -459,7 +466,7 @@ TEST(BatchCliInput, ADashReadsStandardInput) {
   // a closed standard input says so (it said "No such file or directory")
   const std::string closed = test::shell_quote(EVOIK_CLI) + " batch --robot puma560 --targets - --out - <&- 2>" + test::shell_quote((dir / "closed.err").string());
   EXPECT_EQ(WEXITSTATUS(std::system(closed.c_str())), 2);
-  EXPECT_NE(read_text(dir / "closed.err").find("/dev/stdin: cannot be read: Bad file descriptor"), std::string::npos) << read_text(dir / "closed.err");
+  EXPECT_NE(read_text(dir / "closed.err").find("/dev/stdin: expected a readable CSV file, found a standard input that cannot be read: Bad file descriptor"), std::string::npos) << read_text(dir / "closed.err");
   write_file(dir / "bad.csv", "x,y", {});
   const Process bad = run_evoik({"batch", "--robot", "puma560", "--targets", "-", "--out", "-"}, {}, "", (dir / "bad.csv").string());
   EXPECT_EQ(bad.code, 2) << bad;
@@ -807,7 +814,7 @@ TEST(BatchCliNames, AFileNameWithALineBreakKeepsEachMessageOneLine) {
   EXPECT_EQ(std::count(bad_row.err.begin(), bad_row.err.end(), '\n'), 2) << "the row's message and the summary\n" << bad_row;
   const Process missing = run_evoik({"batch", "--robot", (dir / "no\nne.yaml").string(), "--targets", in.string(), "--out", "-"});
   EXPECT_EQ(missing.code, 2) << missing;
-  EXPECT_NE(missing.err.find("no\\x0ane.yaml:1: expected a readable robot file"), std::string::npos) << missing;
+  EXPECT_NE(missing.err.find("no\\x0ane.yaml: expected a readable robot file"), std::string::npos) << missing;
   EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << missing;
 }
 

@@ -194,12 +194,12 @@ TEST(CApi, StatusOfAnUnreachableTargetAndTheTimeLimit) {
   EXPECT_LT(gens, 1000);
   evoik_solver* bad = nullptr;
   EXPECT_TRUE(fails(evoik_solver_create(&bad, "scara", "{\"stall\": -1}"), EVOIK_BAD_INPUT,
-                    "--stall: expected an integer from 0 to 2147483647, found '-1'"));
+                    "stall: expected an integer from 0 to 2147483647, found '-1'"));
   EXPECT_EQ(bad, nullptr);
   const double two[14] = {0.4, 0.2, 0.1, 0, 0, 0, 1, 0.4, 0.3, 0.1, 0, 0, 0, 1};
   double q2[8];
   EXPECT_TRUE(fails(evoik_solve(limited.get(), 2, two, nullptr, 0, q2, nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
-                    "options: --time-limit-ms: applies to solves of one target (count 1)"));
+                    "options: time-limit-ms: applies to solves of one target (count 1)"));
 }
 
 // Several solutions of a target: the C++ solver's with solutions = K, bit for
@@ -285,7 +285,7 @@ TEST(CApi, SolutionsAreTheSolversWithSeveral) {
   const double bad_start[4] = {100, 0, 0, 0};
   EXPECT_TRUE(fails(evoik_solutions(s.get(), tilted, bad_start, 0, 2, q, &found, nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT, "start: "));
   EXPECT_TRUE(create_fails("ur5", "{\"nearest\": true}", "give \"order\": \"nearest\""));
-  EXPECT_TRUE(create_fails("ur5", "{\"order\": \"random\"}", "--order"));
+  EXPECT_TRUE(create_fails("ur5", "{\"order\": \"random\"}", "order"));
 }
 
 // The chunks (the backend's preferred batch, 4096 on threads) and the way the
@@ -503,15 +503,15 @@ TEST(CApi, PathIsThePathSolvers) {
 }
 
 TEST(CApi, BadPathsWriteNothing) {
-  EXPECT_TRUE(create_fails("panda", "{\"redundancy\": \"sideways\"}", "--redundancy: expected mid-range or none, found 'sideways'"));
+  EXPECT_TRUE(create_fails("panda", "{\"redundancy\": \"sideways\"}", "redundancy: expected mid-range or none, found 'sideways'"));
   EXPECT_TRUE(create_fails("panda", "{\"redundancy\": \"none\", \"redundancy-gain\": 0.2}",
-                           "options: --redundancy-gain: applies to --redundancy mid-range only"));
-  EXPECT_TRUE(create_fails("panda", "{\"redundancy-gain\": 2}", "--redundancy-gain: expected a fraction above 0 and at most 1, found 2"));
-  EXPECT_TRUE(create_fails("puma560", "{\"max-step-angle\": 0}", "--max-step-angle: expected a finite angle above 0 (deg), found 0"));
-  EXPECT_TRUE(create_fails("panda", "{\"max-step-length\": -1}", "--max-step-length: expected a finite length above 0 (m), found -1"));
-  EXPECT_TRUE(create_fails("puma560", "{\"search-solutions\": 1}", "--search-solutions"));
+                           "options: redundancy-gain: applies to redundancy mid-range only"));
+  EXPECT_TRUE(create_fails("panda", "{\"redundancy-gain\": 2}", "redundancy-gain: expected a fraction above 0 and at most 1, found 2"));
+  EXPECT_TRUE(create_fails("puma560", "{\"max-step-angle\": 0}", "max-step-angle: expected a finite angle above 0 (deg), found 0"));
+  EXPECT_TRUE(create_fails("panda", "{\"max-step-length\": -1}", "max-step-length: expected a finite length above 0 (m), found -1"));
+  EXPECT_TRUE(create_fails("puma560", "{\"search-solutions\": 1}", "search-solutions"));
   EXPECT_TRUE(create_fails("puma560", "{\"redundancy\": 1}", "options: redundancy: expected a string"));
-  EXPECT_TRUE(create_fails("puma560", "{\"max-step-angle\": 5e-324}", "--max-step-angle: expected a finite angle above 0 (deg)"));
+  EXPECT_TRUE(create_fails("puma560", "{\"max-step-angle\": 5e-324}", "max-step-angle: expected a finite angle above 0 (deg)"));
   CSolver s = make("puma560", nullptr);
   ASSERT_TRUE(s);
   const RobotModel r = load_catalog_robot("puma560");
@@ -623,7 +623,7 @@ TEST(CApi, OptionsAreTheCliFlags) {
   EXPECT_TRUE(create_fails("puma560", "{\"tol_pos\": 1}", "tol-pos"));  // the list names the keys
   EXPECT_TRUE(create_fails("puma560", "{\"solutions\": 4}", "one answer per target"));
   EXPECT_TRUE(create_fails("puma560", "{\"help\": true}", "found key 'help'"));
-  EXPECT_TRUE(create_fails("puma560", "{\"population\": 24.5}", "--population"));
+  EXPECT_TRUE(create_fails("puma560", "{\"population\": 24.5}", "population"));
   EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": \"1\"}", "options: tol-pos: expected a number, found a string"));
   EXPECT_TRUE(create_fails("puma560", "{\"ignore-limits\": 1}", "options: ignore-limits: expected true or false"));
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": 1}", "options: backend: expected a string"));
@@ -637,28 +637,30 @@ TEST(CApi, OptionsAreTheCliFlags) {
   // the parser's reason shows the text it read: bytes that are no UTF-8 escaped, so that the message is UTF-8
   EXPECT_TRUE(create_fails("puma560", "{\"\x8c\": 1}", "ill-formed UTF-8 byte; last read: '\"\\x8c'; expected string literal)"));
   // the CLI's own checks and messages
-  EXPECT_TRUE(create_fails("puma560", "{\"population\": 0}", "options: --population: expected an integer from 1 to 4096, found '0'"));
-  EXPECT_TRUE(create_fails("puma560", "{\"parents\": 30}", "options: --parents: expected 1 to population (16, the method's default), found 30"));
+  EXPECT_TRUE(create_fails("puma560", "{\"population\": 0}", "options: population: expected an integer from 1 to 4096, found '0'"));
+  // keys, not flags, wherever a message names one (it said "--parents: ... (give --parents too)")
+  EXPECT_TRUE(create_fails("puma560", "{\"population\": 1}", "options: parents: expected 1 to population (1), found 4, its default (give parents too)"));
+  EXPECT_TRUE(create_fails("puma560", "{\"parents\": 30}", "options: parents: expected 1 to population (16, the method's default), found 30"));
   EXPECT_TRUE(create_fails("puma560", "{\"max-generations\": 99999999999}",
-                           "options: --max-generations: expected an integer from 1 to 2147483647, found '99999999999'"));
+                           "options: max-generations: expected an integer from 1 to 2147483647, found '99999999999'"));
   EXPECT_TRUE(create_fails("puma560", "{\"solution-generations\": 0}",
-                           "options: --solution-generations: expected an integer from 1 to 2147483647, found '0'"));
-  EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 0}", "options: --tol-pos: expected a finite value > 0 (mm), found 0"));
-  EXPECT_TRUE(create_fails("puma560", "{\"threads\": 2000}", "options: --threads: expected an integer from 0 (all cores) to 1024, found '2000'"));
-  EXPECT_TRUE(create_fails("puma560", "{\"noise\": 0.3}", "--noise: applies to --method paper"));
-  EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"threads\", \"device\": \"0\"}", "--device: applies to the OpenCL backend"));
-  EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"gpu\"}", "--backend"));
-  EXPECT_TRUE(create_fails("puma560", "{\"seed\": -1}", "--seed"));
-  EXPECT_TRUE(create_fails("puma560", "{\"orientation\": \"none\", \"tol-ori\": 1}", "--tol-ori: does not apply with --orientation none"));
+                           "options: solution-generations: expected an integer from 1 to 2147483647, found '0'"));
+  EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 0}", "options: tol-pos: expected a finite value > 0 (mm), found 0"));
+  EXPECT_TRUE(create_fails("puma560", "{\"threads\": 2000}", "options: threads: expected an integer from 0 (all cores) to 1024, found '2000'"));
+  EXPECT_TRUE(create_fails("puma560", "{\"noise\": 0.3}", "noise: applies to method paper"));
+  EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"threads\", \"device\": \"0\"}", "device: applies to the OpenCL backend"));
+  EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"gpu\"}", "backend"));
+  EXPECT_TRUE(create_fails("puma560", "{\"seed\": -1}", "seed"));
+  EXPECT_TRUE(create_fails("puma560", "{\"orientation\": \"none\", \"tol-ori\": 1}", "tol-ori: does not apply with orientation none"));
   EXPECT_TRUE(create_fails("puma560", "{\"threads\": 1, \"threads\": 2}", "options: expected each key once in an object, found 'threads' twice"));
   EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 1e400}", "options: expected numbers a double holds, found number overflow parsing '1e400'"));
   EXPECT_TRUE(create_fails("puma560", "{\"device\": \"\", \"method\": \"paper\"}", "options: device: expected a non-empty string"));
   EXPECT_TRUE(create_fails("puma560", "{\"seed\": \"\"}", "options: seed: expected a non-empty string"));
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"threads\\u0000x\"}", "expected text without NUL characters"));
-  EXPECT_TRUE(create_fails("puma560", "{\"seed\": 1e19}", "--seed"));
+  EXPECT_TRUE(create_fails("puma560", "{\"seed\": 1e19}", "seed"));
   // one line, whatever a value or a robot's name holds (CLI11 quoted values as typed; a path was shown raw)
-  EXPECT_TRUE(create_fails("puma560", "{\"method\": \"evoik\\nsecond\\u001b[31m\"}", "--method: expected evoik or paper, found 'evoik\\x0asecond\\x1b[31m'"));
-  EXPECT_TRUE(create_fails("/tmp/no\nsuch.yaml", nullptr, "/tmp/no\\x0asuch.yaml:1: expected a readable robot file"));
+  EXPECT_TRUE(create_fails("puma560", "{\"method\": \"evoik\\nsecond\\u001b[31m\"}", "method: expected evoik or paper, found 'evoik\\x0asecond\\x1b[31m'"));
+  EXPECT_TRUE(create_fails("/tmp/no\nsuch.yaml", nullptr, "/tmp/no\\x0asuch.yaml: expected a readable robot file"));
   EXPECT_EQ(std::string(evoik_last_error()).find('\n'), std::string::npos) << evoik_last_error();
   EXPECT_TRUE(create_fails("nope", nullptr, "nope"));
   EXPECT_TRUE(create_fails(nullptr, nullptr, "robot: expected a pointer, found NULL"));
@@ -787,7 +789,7 @@ TEST(CApi, AFloatToleranceTooFineFarOutWritesNothing) {
   }
   std::vector<double> q(2 * count, -99);
   EXPECT_TRUE(fails(evoik_solve(s.get(), count, poses.data(), nullptr, 0, q.data(), nullptr, nullptr, nullptr, nullptr), EVOIK_BAD_INPUT,
-                    "target 4999: --tol-pos: 0.01 mm is finer than a float backend resolves on lin"));
+                    "target 4999: tol-pos: 0.01 mm is finer than a float backend resolves on lin"));
   EXPECT_EQ(std::count(q.begin(), q.end(), -99.0), static_cast<std::ptrdiff_t>(q.size())) << "bad input writes nothing";
   ASSERT_EQ(evoik_solve(s.get(), count - 1, poses.data(), nullptr, 0, q.data(), nullptr, nullptr, nullptr, nullptr), EVOIK_OK)
       << evoik_last_error();
@@ -796,7 +798,7 @@ TEST(CApi, AFloatToleranceTooFineFarOutWritesNothing) {
   std::vector<int> st(3, -99);
   const std::vector<double> waypoints = {0.5, 0, 0.3, 0, 0, 0, 1, 0.5, 0, 8000, 0, 0, 0, 1, 0.5, 0, 0.4, 0, 0, 0, 1};
   EXPECT_TRUE(fails(evoik_path(s.get(), 3, waypoints.data(), nullptr, pq.data(), st.data(), nullptr, nullptr, nullptr, nullptr, nullptr),
-                    EVOIK_BAD_INPUT, "waypoint 1: --tol-pos: 0.01 mm is finer than a float backend resolves on lin"));
+                    EVOIK_BAD_INPUT, "waypoint 1: tol-pos: 0.01 mm is finer than a float backend resolves on lin"));
   EXPECT_EQ(std::count(pq.begin(), pq.end(), -99.0), 6) << "bad input writes nothing";
   EXPECT_EQ(std::count(st.begin(), st.end(), -99), 3) << "bad input writes nothing";
 }
@@ -823,7 +825,7 @@ TEST(CApi, OpenClBackend) {
     EXPECT_TRUE(test::solved(r, res, t.problems[static_cast<size_t>(i)].target, o, 1e-6)) << "target " << i;
   }
   EXPECT_TRUE(create_fails("panda", "{\"backend\": \"opencl\", \"device\": \"no-such-device\"}", "no-such-device", EVOIK_NO_DEVICE));
-  // the device by its index, a JSON number as --device 0 (it had to be the string "0")
+  // the device by its index, a JSON number as device 0 (it had to be the string "0")
   CSolver first = make("panda", "{\"backend\": \"opencl\", \"device\": 0}");
   EXPECT_TRUE(first) << evoik_last_error();
   CSolver as_float = make("panda", "{\"backend\": \"opencl\", \"device\": 0.0}");  // (Python's json writes floats so)
@@ -831,7 +833,7 @@ TEST(CApi, OpenClBackend) {
   // a name with a newline: the message stays one line (it held the newline)
   EXPECT_TRUE(create_fails("panda", "{\"backend\": \"opencl\", \"device\": \"a\\nb\"}", "'a\\x0ab': no OpenCL device name contains it",
                            EVOIK_NO_DEVICE));
-  EXPECT_TRUE(create_fails("panda", "{\"backend\": \"opencl\", \"device\": 99}", "--device", EVOIK_NO_DEVICE));
+  EXPECT_TRUE(create_fails("panda", "{\"backend\": \"opencl\", \"device\": 99}", "device", EVOIK_NO_DEVICE));
   for (const char* bad : {"-1", "0.5", "true", "[0]", "-1.0", "1e300"})
     EXPECT_TRUE(create_fails("panda", (std::string("{\"backend\": \"opencl\", \"device\": ") + bad + "}").c_str(),
                              "options: device: expected a device index (an integer from 0, as evoik devices lists them) or a name substring"))

@@ -258,7 +258,7 @@ TEST(CliRobots, MessagesAreOneLineWhateverTheyQuote) {
   const CliRun path = run_cli({"robots", "/tmp/no\nsuch.yaml"});
   EXPECT_EQ(path.code, 2) << path;
   EXPECT_TRUE(one_line(path.err)) << path;
-  EXPECT_NE(path.err.find("/tmp/no\\x0asuch.yaml:1: expected a readable robot file, found no such file"), std::string::npos) << path;
+  EXPECT_NE(path.err.find("/tmp/no\\x0asuch.yaml: expected a readable robot file, found no such file"), std::string::npos) << path;
   const CliRun flag = run_cli({"solve", "--robot", "puma560", "--target", "1,2,3,4,5,6", "--method", "evoik\nsecond"});
   EXPECT_EQ(flag.code, 2) << flag;
   EXPECT_TRUE(one_line(flag.err)) << flag;
@@ -524,7 +524,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFk{"BadRobotFile",
               {"fk", "--robot", EVOIK_SOURCE_DIR "/tests/data/bad_min_max.yaml", "--joints", "0,0,0"},
               EVOIK_SOURCE_DIR "/tests/data/bad_min_max.yaml:8: expected joint 3 min < max"},
-        BadFk{"MissingRobotFile", {"fk", "--robot", "/nonexistent/robot.yaml", "--joints", "0"}, "/nonexistent/robot.yaml:1: expected a readable robot file"},
+        BadFk{"MissingRobotFile", {"fk", "--robot", "/nonexistent/robot.yaml", "--joints", "0"}, "/nonexistent/robot.yaml: expected a readable robot file"},
         BadFk{"MissingJointsFlag", {"fk", "--robot", "kuka"}, "--joints"},
         BadFk{"UnknownSubcommand", {"frobnicate"}, "evoik: "}),
     [](const ::testing::TestParamInfo<BadFk>& info) { return std::string(info.param.name); });
@@ -592,7 +592,7 @@ TEST(CliFk, WorksFromAnotherWorkingDirectory) {
   EXPECT_EQ(rel.code, 0) << rel;
   const CliRun wrong_dir = run_cli({"fk", "--robot", "data/good_rrp.yaml", "--joints", "10,20,30"}, "/tmp");
   EXPECT_EQ(wrong_dir.code, 2) << wrong_dir;
-  EXPECT_NE(wrong_dir.err.find("data/good_rrp.yaml:1: expected a readable robot file, found no such file"), std::string::npos) << wrong_dir;
+  EXPECT_NE(wrong_dir.err.find("data/good_rrp.yaml: expected a readable robot file, found no such file"), std::string::npos) << wrong_dir;
 }
 
 // A file of joints, one pose per row: rows of the robot's units, a blank line

@@ -404,7 +404,7 @@ TEST(PathCli, BadInputIsExitTwoWithNoFileLeft) {
       {{"--targets", write("head.csv", "x,y,z,a,b,c,q1\n500,0,500,0,180,0\n")}, "head.csv:1: expected a header line of 6 columns (x,y,z,a,b,c), found 7"},
       {{"--targets", write("nohead.csv", "500,0,500,0,180,0\n")}, "nohead.csv:1: expected a header line of 6 columns (x,y,z,a,b,c), found a row of numbers"},
       {{"--targets", write("empty.csv", "")}, "empty.csv: expected a header line, found an empty file"},
-      {{"--targets", (dir / "missing.csv").string()}, "missing.csv: cannot be read"},
+      {{"--targets", (dir / "missing.csv").string()}, "missing.csv: expected a readable CSV file, found no such file"},
       {{"--targets", good, "--solutions", "2"}, "--solutions: does not apply to path"},
       {{"--targets", good, "--order", "nearest"}, "--order: does not apply to path"},
       {{"--targets", good, "--nearest"}, "--nearest: does not apply to path"},

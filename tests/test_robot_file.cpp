@@ -633,6 +633,13 @@ TEST(RobotModel, ConstructorValidatesDirectly) {
   }
   EXPECT_NO_THROW(RobotModel("arm \xc3\xa9", DhConvention::Standard, Units{}, {j})) << "UTF-8 beyond ASCII is no control character";
   EXPECT_THROW(RobotModel("x", DhConvention::Standard, Units{}, {j}, Eigen::VectorXd::Zero(2)), InputError);
+  // a home that is not a number is named so, not "outside its limits" (of a joint without limits)
+  try {
+    RobotModel("x", DhConvention::Standard, Units{}, {j}, Eigen::VectorXd::Constant(1, std::nan("")));
+    ADD_FAILURE() << "a NaN home: accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "robot 'x': home: joint 1: expected a finite value, found nan");
+  }
   Joint bad = j;
   bad.limited = true;
   bad.min = 1;
@@ -681,13 +688,13 @@ TEST(RobotFileOnDisk, AGoodFileLoadsByPath) {
 
 TEST(RobotFileOnDisk, UnreadablePathsAreErrors) {
   // Tests may run as root, so no permission tricks: a directory and a missing file.
-  EXPECT_TRUE(input_error([&] { load_robot_file(kDataDir); }, kDataDir + ":1: ",
+  EXPECT_TRUE(input_error([&] { load_robot_file(kDataDir); }, kDataDir + ": ",
                           {"expected a readable robot file, found a directory"}));
-  EXPECT_TRUE(input_error([&] { load_robot(kDataDir + "/"); }, kDataDir + "/:1: ",
+  EXPECT_TRUE(input_error([&] { load_robot(kDataDir + "/"); }, kDataDir + "/: ",
                           {"expected a readable robot file, found a directory"}));
   const std::string missing = kDataDir + "/no-such-robot.yaml";
-  EXPECT_TRUE(input_error([&] { load_robot_file(missing); }, missing + ":1: ", {"expected a readable robot file, found no such file"}));
-  EXPECT_TRUE(input_error([&] { load_robot("no-such-robot.yaml"); }, "no-such-robot.yaml:1: ", {"found no such file"}));
+  EXPECT_TRUE(input_error([&] { load_robot_file(missing); }, missing + ": ", {"expected a readable robot file, found no such file"}));
+  EXPECT_TRUE(input_error([&] { load_robot("no-such-robot.yaml"); }, "no-such-robot.yaml: ", {"found no such file"}));
 }
 
 TEST(RobotFileOnDisk, ALoopOfLinksIsNamedAsSuch) {
@@ -699,16 +706,16 @@ TEST(RobotFileOnDisk, ALoopOfLinksIsNamedAsSuch) {
   fs::create_symlink("loop-a", dir / "loop-b");
   const std::string path = (dir / "loop-a").string();
   const std::string says = "expected a readable robot file, found a file that cannot be opened: " + std::string(std::strerror(ELOOP));
-  EXPECT_TRUE(input_error([&] { load_robot_file(path); }, path + ":1: ", {says}));
-  EXPECT_TRUE(input_error([&] { load_robot(path); }, path + ":1: ", {says}));
+  EXPECT_TRUE(input_error([&] { load_robot_file(path); }, path + ": ", {says}));
+  EXPECT_TRUE(input_error([&] { load_robot(path); }, path + ": ", {says}));
   const fs::path was = fs::current_path();
   fs::current_path(dir);  // a bare name, as --robot loop-a
-  const ::testing::AssertionResult bare = input_error([&] { load_robot("loop-a"); }, "loop-a:1: ", {says});
+  const ::testing::AssertionResult bare = input_error([&] { load_robot("loop-a"); }, "loop-a: ", {says});
   fs::current_path(was);
   EXPECT_TRUE(bare);
   // a link to nothing is a missing file
   fs::create_symlink("nothing-there", dir / "dangling");
-  EXPECT_TRUE(input_error([&] { load_robot((dir / "dangling").string()); }, (dir / "dangling").string() + ":1: ",
+  EXPECT_TRUE(input_error([&] { load_robot((dir / "dangling").string()); }, (dir / "dangling").string() + ": ",
                           {"expected a readable robot file, found no such file"}));
   fs::remove_all(dir);
 }

@@ -281,7 +281,7 @@ TEST(ServeCli, ARequestsOptionsAreItsFlagsForItAlone) {
       {8, "stdin:8: options: expected one of "},
       {9, "stdin:9: options: tol-pos: expected a finite value > 0 (mm), found -1"},
       {10, "stdin:10: options: tol-pos: expected a number, found a string"},
-      {11, "stdin:11: options: order: applies to --solutions 2 or more"},
+      {11, "stdin:11: options: order: applies to solutions 2 or more"},  // (a request key: named so, without dashes)
       {12, "stdin:12: options: expected an object of flags, found a number"},
       {13, "stdin:13: options: expected one of "},
   };

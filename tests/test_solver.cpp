@@ -1422,10 +1422,14 @@ TEST(Solver, TimeLimitEndsWhatHasNotConvergedAndKeepsTheRest) {
     }
   }
 
-  for (double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+  // below 1 ns too, as the CLI's --time-limit-ms (the library took 1e-15 s, a deadline that rounds to now)
+  for (double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity(), 1e-10, 1e-300}) {
     SolverOptions o;
     o.time_limit_s = bad;
     EXPECT_THROW(o.validate(), InputError) << bad;
+    Solver s(load_robot("puma560"), SolverOptions{}, make_threads_backend(1));
+    EXPECT_THROW(s.set_time_limit(bad), InputError) << bad;
+    EXPECT_EQ(s.options().time_limit_s, 0) << "a refused limit leaves the solver as it was";
   }
 }
 

@@ -103,6 +103,22 @@ class CLocale {
   locale_t previous_;
 };
 
+/// The options this interface takes: the CLI's solver flags but --solutions
+/// (evoik_solutions' max_solutions) and --nearest ("order": "nearest"), and
+/// evoik path's flags (for evoik_path).
+using evoik::cli::OptionKind;
+const std::vector<evoik::cli::OptionKey> kOptionKeys = {
+    {"backend", OptionKind::Text},       {"threads", OptionKind::Number},      {"device", OptionKind::Device},
+    {"precision", OptionKind::Text},     {"method", OptionKind::Text},         {"population", OptionKind::Number},
+    {"parents", OptionKind::Number},     {"noise", OptionKind::Number},        {"tol-pos", OptionKind::Number},
+    {"tol-ori", OptionKind::Number},     {"weight-pos", OptionKind::Number},   {"weight-ori", OptionKind::Number},
+    {"max-generations", OptionKind::Number}, {"seed", OptionKind::Seed},       {"orientation", OptionKind::Text},
+    {"ignore-limits", OptionKind::Flag}, {"time-limit-ms", OptionKind::Number}, {"solution-generations", OptionKind::Number},
+    {"solution-separation", OptionKind::Number}, {"order", OptionKind::Text},  {"max-step-angle", OptionKind::Number},
+    {"max-step-length", OptionKind::Number}, {"search-solutions", OptionKind::Number}, {"redundancy", OptionKind::Text},
+    {"redundancy-gain", OptionKind::Number}, {"stall", OptionKind::Number},
+};
+
 /// Runs f, turning exceptions into the interface's codes and messages.
 template <class F>
 int guarded(F&& f) noexcept {
@@ -110,8 +126,10 @@ int guarded(F&& f) noexcept {
     const CLocale c;
     try {
       f();
-    } catch (const evoik::InputError& e) {  // a solver option the library names, as its flag: "--tol-pos: ..."
-      throw evoik::InputError(evoik::cli::flag_message(e.what()));
+    } catch (const evoik::InputError& e) {  // a solver option the library or the CLI's flags name: as its key, "tol-pos: ..."
+      throw evoik::InputError(evoik::cli::as_option_keys(evoik::cli::flag_message(e.what()), kOptionKeys));
+    } catch (const evoik::DeviceError& e) {  // "precision double: ... use precision float", "device 'x': ..."
+      throw evoik::DeviceError(evoik::cli::as_option_keys(e.what(), kOptionKeys));
     }
     return EVOIK_OK;
   } catch (const evoik::InputError& e) {
@@ -167,21 +185,6 @@ void check_count(std::size_t count, std::size_t width) {
   if (count > most) throw InputError("count: expected at most " + std::to_string(most) + ", found " + std::to_string(count));
 }
 
-/// The options this interface takes: the CLI's solver flags but --solutions
-/// (evoik_solutions' max_solutions) and --nearest ("order": "nearest"), and
-/// evoik path's flags (for evoik_path).
-using evoik::cli::OptionKind;
-const std::vector<evoik::cli::OptionKey> kOptionKeys = {
-    {"backend", OptionKind::Text},       {"threads", OptionKind::Number},      {"device", OptionKind::Device},
-    {"precision", OptionKind::Text},     {"method", OptionKind::Text},         {"population", OptionKind::Number},
-    {"parents", OptionKind::Number},     {"noise", OptionKind::Number},        {"tol-pos", OptionKind::Number},
-    {"tol-ori", OptionKind::Number},     {"weight-pos", OptionKind::Number},   {"weight-ori", OptionKind::Number},
-    {"max-generations", OptionKind::Number}, {"seed", OptionKind::Seed},       {"orientation", OptionKind::Text},
-    {"ignore-limits", OptionKind::Flag}, {"time-limit-ms", OptionKind::Number}, {"solution-generations", OptionKind::Number},
-    {"solution-separation", OptionKind::Number}, {"order", OptionKind::Text},  {"max-step-angle", OptionKind::Number},
-    {"max-step-length", OptionKind::Number}, {"search-solutions", OptionKind::Number}, {"redundancy", OptionKind::Text},
-    {"redundancy-gain", OptionKind::Number}, {"stall", OptionKind::Number},
-};
 
 /// The keys that apply to evoik_solutions only (the CLI's "with --solutions" flags).
 bool for_several(const std::string& key) { return key == "solution-generations" || key == "solution-separation" || key == "order"; }

@@ -135,14 +135,22 @@ class OwnedInput : public std::istream {
 std::unique_ptr<std::istream> open_targets(const std::string& path, const std::vector<std::size_t>& columns, const std::string& expected,
                                            const PoseColumns* pose, std::vector<std::string>* header_fields) {
   std::unique_ptr<std::istream> in;
+  // as a robot file that cannot be opened is named ("PATH: expected a readable robot file, found no such file")
+  const auto unreadable = [&](const std::string& found) {
+    return InputError(printable(path, 4096) + ": expected a readable CSV file, found " + found);
+  };
   if (path == "/dev/stdin") {
-    if (::fcntl(STDIN_FILENO, F_GETFL) < 0) throw InputError(path + ": cannot be read: " + std::strerror(errno));
+    if (::fcntl(STDIN_FILENO, F_GETFL) < 0)
+      throw unreadable("a standard input that cannot be read: " + std::string(std::strerror(errno)));
     in = std::make_unique<OwnedInput>(std::make_unique<StdinBuf>());
   } else {
     std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": expected a CSV file, found a folder");
+    if (std::filesystem::is_directory(path, ec)) throw unreadable("a directory");
     auto file = std::make_unique<std::filebuf>();
-    if (!file->open(path, std::ios::in)) throw InputError(path + ": cannot be read: " + std::strerror(errno));
+    errno = 0;
+    if (!file->open(path, std::ios::in)) {
+      throw unreadable(unopenable_file(path, errno));
+    }
     in = std::make_unique<OwnedInput>(std::move(file));
   }
   read_targets_header(*in, path, columns, expected, pose, header_fields);

@@ -1,6 +1,7 @@
 #include "json_options.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 
@@ -59,6 +60,30 @@ std::vector<std::string> option_arguments(const nlohmann::json& j, const std::ve
     }
   }
   return args;
+}
+
+std::string as_option_keys(const std::string& message, const std::vector<OptionKey>& keys) {
+  std::string out;
+  for (size_t at = 0; at < message.size();) {
+    const size_t dashes = message.find("--", at);
+    if (dashes == std::string::npos) return out + message.substr(at);
+    out += message.substr(at, dashes - at);
+    // the longest key whose flag begins here and ends at a character that cannot continue a flag's name
+    const char* named = nullptr;
+    for (const OptionKey& k : keys) {
+      const size_t n = std::char_traits<char>::length(k.name), end = dashes + 2 + n;
+      const bool whole = end == message.size() || !(std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '-');
+      if (message.compare(dashes + 2, n, k.name) == 0 && whole && (!named || n > std::char_traits<char>::length(named))) named = k.name;
+    }
+    if (named) {
+      out += named;
+      at = dashes + 2 + std::char_traits<char>::length(named);
+    } else {
+      out += "--";
+      at = dashes + 2;
+    }
+  }
+  return out;
 }
 
 }  // namespace evoik::cli

@@ -33,4 +33,9 @@ struct OptionKey {
 std::vector<std::string> option_arguments(const nlohmann::json& j, const std::vector<OptionKey>& keys, const std::string& what,
                                           const std::function<std::string(const std::string& key)>& hint = {});
 
+/// `message` with each of `keys`' flags named as its key ("--tol-pos: expected ..." as "tol-pos: expected ...",
+/// "(give --parents too)" as "(give parents too)"), for the users of an options object, who give keys, not
+/// flags. Other flags (a server's own, given when it starts) keep their dashes.
+std::string as_option_keys(const std::string& message, const std::vector<OptionKey>& keys);
+
 }  // namespace evoik::cli

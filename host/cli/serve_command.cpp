@@ -246,7 +246,7 @@ const std::vector<OptionKey>& request_option_keys() {
 namespace {
 
 /// A message about a request's flag names it as the request does: "tol-pos: ...", not "--tol-pos: ...".
-std::string as_request_key(const std::string& message) { return message.rfind("--", 0) == 0 ? message.substr(2) : message; }
+std::string as_request_key(const std::string& message) { return as_option_keys(message, request_option_keys()); }
 
 /// The solver options of a request's "options" object: the server's flags
 /// and these, as the CLI parses them (InputError "options: ...").

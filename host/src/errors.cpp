@@ -1,5 +1,8 @@
 // Text in error messages (errors.hpp): UTF-8 checks and escaping, digits that tell a value from a bound.
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <iomanip>
 #include <locale>
 #include <sstream>
@@ -104,6 +107,12 @@ int digits_apart(double bound, double value) {
     if (a.str() != b.str()) return p;
   }
   return 17;
+}
+
+std::string unopenable_file(const std::string& path, int err) {
+  std::error_code ec;
+  if (err == ENOENT || err == ENOTDIR || (err == 0 && !std::filesystem::exists(path, ec))) return "no such file";
+  return "a file that cannot be opened" + (err != 0 ? ": " + std::string(std::strerror(err)) : std::string());
 }
 
 }  // namespace evoik

@@ -466,21 +466,18 @@ RobotModel load_robot_file(const std::string& path) {
   std::error_code ec;
   // A directory opens and reads as an empty stream: say what it is.
   if (std::filesystem::is_directory(path, ec))
-    throw InputError(shown + ":1: expected a readable robot file, found a directory");
+    throw InputError(shown + ": expected a readable robot file, found a directory");
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;  // open()'s (a loop of links, a permission, ...)
-    throw InputError(shown + ":1: expected a readable robot file, found " +
-                     (err == ENOENT || err == ENOTDIR || (err == 0 && !std::filesystem::exists(path, ec))
-                          ? std::string("no such file")
-                          : "a file that cannot be opened" + (err != 0 ? std::string(": ") + std::strerror(err) : std::string())));
+    throw InputError(shown + ": expected a readable robot file, found " + unopenable_file(path, err));
   }
   // Read at most the cap and one byte more, whatever the file is (a FIFO or a
   // device has no size to check beforehand).
   std::string text(kMaxRobotFileBytes + 1, '\0');
   in.read(&text[0], static_cast<std::streamsize>(text.size()));
-  if (in.bad()) throw InputError(shown + ":1: expected a readable robot file, found a read error");
+  if (in.bad()) throw InputError(shown + ": expected a readable robot file, found a read error");
   text.resize(static_cast<size_t>(in.gcount()));
   return parse_robot_yaml(text, shown);
 }

@@ -75,9 +75,11 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
                      std::to_string(home_.size()));
   for (int i = 0; i < dof(); ++i) {
     const Joint& j = joints_[static_cast<size_t>(i)];
-    if (!std::isfinite(home_[i]) || (j.limited && (home_[i] < j.min - 1e-12 || home_[i] > j.max + 1e-12))) {
+    if (!std::isfinite(home_[i]))  // (it said "outside its limits", of a joint without limits too)
+      throw InputError(pre + "home: joint " + std::to_string(i + 1) + ": expected a finite value, found " +
+                       (std::isnan(home_[i]) ? "nan" : home_[i] > 0 ? "inf" : "-inf"));
+    if (j.limited && (home_[i] < j.min - 1e-12 || home_[i] > j.max + 1e-12))
       throw InputError(pre + "home: joint " + std::to_string(i + 1) + " outside its limits");
-    }
   }
   for (int i = 0; i < dof(); ++i)
     if (std::isfinite(home_[i])) bounded(home_[i], joints_[static_cast<size_t>(i)].type == JointType::Prismatic, "home[" + std::to_string(i) + "]");

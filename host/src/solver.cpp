@@ -79,7 +79,9 @@ void SolverOptions::validate() const {
   if (solution_generations < 1) fail("solution-generations: expected >= 1, found " + std::to_string(solution_generations));
   if (!(solution_separation > 0) || !std::isfinite(solution_separation))
     fail("solution-separation: expected a finite value > 0 (deg or mm), found " + text(solution_separation));
-  if (!(time_limit_s >= 0) || !std::isfinite(time_limit_s)) fail("time-limit: expected a finite value >= 0 (s; 0: none), found " + text(time_limit_s));
+  // (below a nanosecond a deadline rounds to now; the CLI's --time-limit-ms refused it, the library took it)
+  if (!(time_limit_s == 0 || time_limit_s * 1e9 >= 1 - 1e-9) || !std::isfinite(time_limit_s))  // (1e-6 ms / 1000 is 1e-9 rounded)
+    fail("time-limit: expected 0 (none) or a finite value of at least 1e-9 s (1 ns), found " + text(time_limit_s));
   if (stall_generations < 0) fail("stall: expected >= 0 generations (0: never), found " + std::to_string(stall_generations));
   if (order != SolutionOrder::Found && order != SolutionOrder::Nearest && order != SolutionOrder::Manipulability &&
       order != SolutionOrder::Isotropy)

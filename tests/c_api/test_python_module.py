@@ -237,7 +237,7 @@ class Solve(unittest.TestCase):
             with self.assertRaisesRegex(evoik.InputError, "start: expected q1 within"):
                 s.path([], start=[100.0] * 7)
             self.assertEqual(s.path([]), [])
-        with self.assertRaisesRegex(evoik.InputError, "--redundancy-gain: applies to --redundancy mid-range only"):
+        with self.assertRaisesRegex(evoik.InputError, "options: redundancy-gain: applies to redundancy mid-range only"):
             evoik.Solver("panda", redundancy="none", redundancy_gain=0.3)
 
     def test_opencl(self):
@@ -661,7 +661,7 @@ class Errors(unittest.TestCase):
         self.assertIn("puma600", str(e.exception))
         with self.assertRaisesRegex(evoik.InputError, "tol-poss"):
             evoik.Solver("ur5", tol_poss=1)
-        with self.assertRaisesRegex(evoik.InputError, "--threads"):
+        with self.assertRaisesRegex(evoik.InputError, "options: threads: applies to the threads backend"):
             evoik.Solver("ur5", backend="opencl", threads=2)
         with self.assertRaisesRegex(evoik.InputError, "options: expected strings, finite numbers and booleans"):
             evoik.Solver("ur5", tol_pos=float("nan"))

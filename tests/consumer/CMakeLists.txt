@@ -4,8 +4,9 @@
 cmake_minimum_required(VERSION 3.25)
 project(evoik_consumer LANGUAGES CXX C)
 
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# An older standard asked for on purpose: evoik::evoik requires C++17 (cxx_std_17), which must win over it
+# (main.cpp asserts it; the installed headers are -isystem, so a C++14 build would only warn, if that).
+set(CMAKE_CXX_STANDARD 14)
 
 find_package(evoik REQUIRED)
 

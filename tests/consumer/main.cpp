@@ -8,6 +8,9 @@
 #include <cstdio>
 #include <vector>
 
+// the headers are C++17: evoik::evoik says so (cxx_std_17), over this project's CMAKE_CXX_STANDARD 14
+static_assert(__cplusplus >= 201703L, "evoik::evoik did not give its C++17 to a C++14 consumer");
+
 // the installed version header (configured, not in the source tree's include folder)
 static_assert(EVOIK_VERSION == EVOIK_VERSION_MAJOR * 10000 + EVOIK_VERSION_MINOR * 100 + EVOIK_VERSION_PATCH && EVOIK_VERSION >= 100,
               "evoik/version.hpp");

@@ -45,4 +45,9 @@ int digits_apart(double bound, double value);
 /// quote a value as it was typed.
 std::string one_line(const std::string& message);
 
+/// What a message says it found at `path`, a file that would not open for
+/// reading, `err` being open()'s errno: "no such file", or "a file that cannot
+/// be opened: Permission denied" (robot files and CSV inputs say it alike).
+std::string unopenable_file(const std::string& path, int err);
+
 }  // namespace evoik

@@ -91,7 +91,7 @@ EVOIK_C_EXPORT int evoik_api_version(void);
  * A solver for a robot: a catalog name ("puma560") or a robot file's path.
  * options: NULL for the defaults, or a JSON object whose keys are the CLI's
  * solver flags without the dashes, with the CLI's defaults, checks and
- * messages (which name the flags as the CLI spells them, "--tol-pos"):
+ * messages (which name them by these keys: "tol-pos: expected ..."):
  * "backend" ("threads" | "opencl" | "auto"), "threads" (workers of the threads
  * backend, 0 = every core), "device", "precision" ("float" | "double"; by
  * default float on OpenCL, double on threads), "method" ("evoik" |

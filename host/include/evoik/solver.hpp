@@ -123,7 +123,8 @@ struct SolverOptions {
   /// machine's speed and load, so a limited solve is reproducible only for
   /// those. With several solutions the search after the first is cut short
   /// too, so the solutions listed, and the answer where they are ordered
-  /// (SolutionOrder), may be fewer and other than without the limit.
+  /// (SolutionOrder), may be fewer and other than without the limit. At
+  /// least 1e-9 s (1 ns), or 0.
   double time_limit_s = 0;
   /// Give up on a target after this many generations in a row in which the
   /// best fitness found has not fallen by 0.1 % (0: never; the search runs to
