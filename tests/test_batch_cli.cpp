@@ -123,6 +123,26 @@ TEST(BatchCliRotation, QuaternionRowsInBothOrders) {
   EXPECT_EQ(quoted.code, 2) << quoted;
   EXPECT_NE(quoted.err.find("found those of --rotation quat-wxyz in "), std::string::npos) << quoted;
   EXPECT_FALSE(fs::exists(dir / "s.csv"));
+  // the quaternion's order by its parts' names, whatever the position's names and the parts' prefix (only the
+  // exact headers were known: px,py,pz,qw,qx,qy,qz was read as xyzw, identity as a half turn; a review)
+  const std::string body = rows.substr(rows.find('\n'));
+  for (const char* header : {"px,py,pz,qw,qx,qy,qz", "x,y,z,quat_w,quat_x,quat_y,quat_z", "pos_x,pos_y,pos_z,W,X,Y,Z"}) {
+    write_file(dir / "named.csv", header + body, {});
+    const Process named = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "named.csv").string(), "--out",
+                                     (dir / "s.csv").string(), "--rotation", "quat-xyzw"});
+    EXPECT_EQ(named.code, 2) << named;
+    EXPECT_NE(named.err.find("found those of --rotation quat-wxyz in '" + std::string(header) + "'"), std::string::npos) << named;
+    EXPECT_FALSE(fs::exists(dir / "s.csv"));
+  }
+  // names of the order asked for are taken, as are names that say no order ("qa,qb,qc,qd", "x,y,z,qx,qy,qz,qx")
+  for (const char* header : {"x,y,z,qw,qx,qy,qz", "p_x,p_y,p_z,quat.w,quat.x,quat.y,quat.z", "x,y,z,qa,qb,qc,qd", "x,y,z,qw,qx,qy,qx"}) {
+    write_file(dir / "named.csv", header + body, {});
+    const Process named = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "named.csv").string(), "--out",
+                                     (dir / "s.csv").string(), "--rotation", "quat-wxyz"});
+    EXPECT_EQ(named.code, 0) << header << "\n" << named;
+    EXPECT_EQ(read_text(dir / "s.csv"), read_text(dir / "b.csv")) << header;
+    fs::remove(dir / "s.csv");
+  }
   // six columns are zyx's, not a quaternion's
   write_file(dir / "six.csv", "x,y,z,a,b,c", target_rows(2, 5));
   const Process c = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "six.csv").string(), "--out", (dir / "c.csv").string(),

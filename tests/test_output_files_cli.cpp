@@ -161,6 +161,21 @@ TEST(OutputFilesCli, ALostNoteBeforeTheOutputKeepsIt) {
   EXPECT_EQ(lines(read_text(dir / "o.csv")), 2u);
 }
 
+// The closing line of a batch whose rows did not all converge is a message about the rows too: lost, it stops the
+// output as the rows' own messages do (it was written after the output was kept: exit 1, a file, no counts).
+TEST(OutputFilesCli, ALostClosingLineStopsTheOutput) {
+  TempDir dir("out-summary");
+  std::ofstream(dir / "t.csv") << "x,y,z,a,b,c\n-280,360,700,30,15,-60\n5000,0,0,0,0,0\n";
+  const Process r = shell(cli() + " batch --robot puma560 --threads 1 --targets " + q(dir / "t.csv") + " --out " + q(dir / "o.csv") +
+                          " 2>/dev/full");
+  EXPECT_EQ(r.code, 2) << r;
+  EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{"t.csv"});
+  const Process kept = shell(cli() + " batch --robot puma560 --threads 1 --targets " + q(dir / "t.csv") + " --out " + q(dir / "o.csv") +
+                             " 2>" + q(dir / "err"), dir / "err");
+  EXPECT_EQ(kept.code, 1) << kept;
+  EXPECT_NE(kept.err.find("evoik batch: 2 rows (2 valid, 1 converged, 0 invalid)"), std::string::npos) << kept;
+}
+
 TEST(OutputFilesCli, BrokenPipeOnStandardOutput) {
   TempDir dir("out-pipe");
   write_file(dir / "in.csv", "x,y,z,a,b,c", test::target_rows(20, 4));

@@ -173,7 +173,6 @@ class BatchCommand : public Command {
     }
     if (writing.valid()) writing.get();
     if (in.bad()) throw InputError(in_ + ": read failed after line " + std::to_string(line_number_));
-    output.commit();
     // 0: every valid row converged (invalid rows are reported, not failures);
     // 1: some did not, or rows there were and none was valid
     const int code = converged_ == valid_ && (valid_ > 0 || rows_ == 0) ? 0 : 1;
@@ -181,7 +180,7 @@ class BatchCommand : public Command {
     // invalid whether or not stderr is a terminal (a log then has the counts)
     if (progress_.shown() || code != 0 || invalid_ > 0) {
       std::ostringstream m;
-      m << "evoik batch: " << rows_ << " rows (" << valid_ << " valid, " << converged_ << " converged, " << invalid_ << " invalid) in "
+      m << "evoik batch: " << rows_ << (rows_ == 1 ? " row (" : " rows (") << valid_ << " valid, " << converged_ << " converged, " << invalid_ << " invalid) in "
         << std::fixed << std::setprecision(1) << progress_.seconds() << " s, chunks of " << chunk_ << " -> " << out_;
       // rows that ran to the cap: where they took most of the time, say what cuts them short
       if (capped_ > 0) {
@@ -193,6 +192,9 @@ class BatchCommand : public Command {
       if (progress_.shown()) progress_.last(one_line(m.str()));
       else std::cerr << one_line(m.str()) << "\n";
     }
+    // after the closing line, which commit() checks was written as every message about the rows is (a
+    // standard error that cannot be written lost it, and the output was kept: exit 1 beside a lost count)
+    output.commit();
     return code;
   }
 

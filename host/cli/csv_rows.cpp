@@ -77,24 +77,47 @@ bool all_numbers(const std::vector<std::string>& fields) {
   return true;
 }
 
-bool names_pose_columns(const std::vector<std::string>& header, Rotation* rotation) {
-  for (Rotation r : {Rotation::QuatXyzw, Rotation::QuatWxyz, Rotation::Zyx}) {
-    const std::vector<std::string>& names = PoseColumns{r}.names();
-    if (header.size() < names.size()) continue;
-    bool same = true;
-    for (std::size_t i = 0; i < names.size() && same; ++i) {
-      std::string f = header[i];
-      // a quoted name is the name ("qw", as Python's csv.QUOTE_NONNUMERIC writes it)
-      if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = trim(f.substr(1, f.size() - 2));
-      std::transform(f.begin(), f.end(), f.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-      same = f == names[i];
-    }
-    if (same) {
-      if (rotation) *rotation = r;
-      return true;
-    }
+namespace {
+
+/// A header field as a name: unquoted ("qw", as Python's csv.QUOTE_NONNUMERIC writes it), lower case.
+std::string column_name(const std::string& field) {
+  std::string f = field;
+  if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = trim(f.substr(1, f.size() - 2));
+  std::transform(f.begin(), f.end(), f.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return f;
+}
+
+/// The order ("wxyz", "xyzw", ...) in which header[3..6] name a quaternion's parts: four names of one prefix
+/// (none, "q", "quat_", "orientation.", ...) each ending in another of x, y, z and w; else "".
+std::string quaternion_order(const std::vector<std::string>& header) {
+  if (header.size() < 7) return {};
+  std::string order, prefix;
+  for (std::size_t i = 3; i < 7; ++i) {
+    const std::string f = column_name(header[i]);
+    if (f.empty() || std::string("xyzw").find(f.back()) == std::string::npos || order.find(f.back()) != std::string::npos) return {};
+    if (i == 3) prefix = f.substr(0, f.size() - 1);
+    else if (f.compare(0, f.size() - 1, prefix) != 0 || f.size() != prefix.size() + 1) return {};
+    order += f.back();
   }
-  return false;
+  return order;
+}
+
+}  // namespace
+
+bool names_pose_columns(const std::vector<std::string>& header, Rotation* rotation) {
+  // a quaternion by its parts' names, whatever names its position and its prefix ("px,py,pz,qw,qx,qy,qz",
+  // "x,y,z,quat_w,quat_x,quat_y,quat_z"): only the exact x,y,z,qx,qy,qz,qw and x,y,z,qw,qx,qy,qz were known
+  const std::string order = quaternion_order(header);
+  if (order == "xyzw" || order == "wxyz") {
+    if (rotation) *rotation = order == "xyzw" ? Rotation::QuatXyzw : Rotation::QuatWxyz;
+    return true;
+  }
+  const std::vector<std::string>& names = PoseColumns{Rotation::Zyx}.names();
+  if (header.size() < names.size()) return false;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (column_name(header[i]) != names[i]) return false;
+  if (rotation) *rotation = Rotation::Zyx;
+  return true;
 }
 
 std::string rotation_read_anyway(Orientation orientation) {
