@@ -171,7 +171,8 @@ struct Result {
   Eigen::VectorXd joints;          ///< SI: rad for revolute, m for prismatic
   double position_error_mm = 0;
   double orientation_error_deg = 0;
-  int generations = 0;             ///< generations evaluated (0: the start met the target and is the answer)
+  int generations = 0;             ///< generations evaluated (0: the start met the target and is the answer, its
+                                   ///< continuous joints in (-pi, pi] as every answer's: nearest_turns keeps the turn)
   /// Converged: the distinct solutions found, in SolverOptions::order; the
   /// first is `joints`
   /// (one unless SolverOptions::solutions asks for more).
