@@ -570,7 +570,10 @@ TEST(BatchCliInput, HeaderLongLinesAndNothingValid) {
       {"  \r\n" + std::string("x,y,z,a,b,c\n"), "blank.csv:1: expected a header line of 6 columns (x,y,z,a,b,c) or 12 "
                                                  "(x,y,z,a,b,c,q1..q6), found a blank line"},
       {"\xFF\xFE" + utf16, "blank.csv:1: expected UTF-8 (or ASCII) text, found a UTF-16 byte order mark: save it as UTF-8"},
-      {utf16, "blank.csv:1: expected UTF-8 (or ASCII) text, found a NUL byte (UTF-16 or a binary file?): save it as UTF-8"}};
+      {utf16, "blank.csv:1: expected UTF-8 (or ASCII) text, found a NUL byte (UTF-16 or a binary file?): save it as UTF-8"},
+      // (UTF-32 LE's mark begins as UTF-16 LE's, and was named so)
+      {std::string("\xFF\xFE\0\0x\0\0\0", 8), "blank.csv:1: expected UTF-8 (or ASCII) text, found a UTF-32 byte order mark"},
+      {std::string("\0\0\xFE\xFF\0\0\0x", 8), "blank.csv:1: expected UTF-8 (or ASCII) text, found a UTF-32 byte order mark"}};
   for (const auto& [text, says] : no_header) {
     std::ofstream(dir / "blank.csv", std::ios::binary) << text;
     const Process r = run("blank.csv");

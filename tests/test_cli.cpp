@@ -920,6 +920,8 @@ TEST(CliSolve, BadTargetsExitWith2AndOneLine) {
       {"1,2,3,4,5,inf", "found 'inf'"},
       {"-560,730,1300,45,-30,0x10", "found '0x10'"},  // read as 16 before
       {"1e39,0,0,0,0,0", "--target: expected a position within 1e+06 m of the base, found 1e+36 m"},
+      // as many digits as tell it from the bound (it said "found 1e+06 m", as the bound reads)
+      {"1e9,100000,0,0,0,0", "--target: expected a position within 1e+06 m of the base, found 1000000.01 m"},
       {"", "--target: expected 6 values"},
   };
   for (const auto& [target, says] : cases) {

@@ -190,7 +190,10 @@ void read_targets_header(std::istream& in, const std::string& path, const std::v
   if (too_long) throw InputError(at + "a line of more than " + std::to_string(kMaxLine) + " characters");
   if (header.rfind("\xFF\xFE", 0) == 0 || header.rfind("\xFE\xFF", 0) == 0 || header.find('\0') != std::string::npos)
     throw InputError(path + ":1: expected UTF-8 (or ASCII) text, found " +
-                     (header[0] == '\xFF' || header[0] == '\xFE' ? "a UTF-16 byte order mark" : "a NUL byte (UTF-16 or a binary file?)") +
+                     (header.rfind(std::string("\xFF\xFE\0\0", 4), 0) == 0 || header.rfind(std::string("\0\0\xFE\xFF", 4), 0) == 0
+                          ? "a UTF-32 byte order mark"
+                      : header[0] == '\xFF' || header[0] == '\xFE' ? "a UTF-16 byte order mark"
+                                                                  : "a NUL byte (UTF-16 or a binary file?)") +
                      ": save it as UTF-8");
   if (trim(header).empty()) throw InputError(at + "a blank line (the header must be the file's first line)");
   const std::vector<std::string> fields = split_fields(header);

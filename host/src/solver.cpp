@@ -810,7 +810,9 @@ std::string target_problem(const Eigen::Isometry3d& target) {
   const double d = target.translation().stableNorm();  // 1e300 m is 1e300 m, not inf
   if (d > kMaxTargetDistance) {
     std::ostringstream s;
-    s << "expected a position within " << kMaxTargetDistance << " m of the base, found " << d << " m";
+    // (to as many digits as tell d from the bound: 1e9 mm read "within 1e+06 m ..., found 1e+06 m")
+    s << "expected a position within " << kMaxTargetDistance << " m of the base, found " << std::setprecision(digits_apart(kMaxTargetDistance, d))
+      << d << " m";
     return s.str();
   }
   return "";
