@@ -1,6 +1,7 @@
 #include "evoik/solver.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <cfloat>
 #include <chrono>
 #include <cmath>
@@ -285,8 +286,11 @@ struct Solver::Impl {
 
   /// f(begin, end) over [0, count): on the backend's threads from `parallel`
   /// problems on (the per-problem host work; each index is its own problem).
-  void on_host(size_t count, const std::function<void(int, int)>& f, size_t parallel = kParallelHostLoop) const {
-    if (count >= parallel) backend->host_parallel_for(static_cast<int>(count), f);
+  /// (A template, and the backend given a reference to f: a std::function made of a lambda that captures more
+  /// than two pointers is a heap allocation, which each call paid, on the threads or not: 9 a single solve.)
+  template <class F>
+  void on_host(size_t count, const F& f, size_t parallel = kParallelHostLoop) const {
+    if (count >= parallel) backend->host_parallel_for(static_cast<int>(count), std::cref(f));
     else f(0, static_cast<int>(count));
   }
 

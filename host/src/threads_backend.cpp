@@ -1,6 +1,7 @@
 #include "evoik/threads_backend.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <atomic>
 #include <cstdlib>
 #include <limits>
@@ -510,8 +511,9 @@ void ThreadsBackend::evaluate(const GenerationRequest& rq, std::vector<ChildErro
   };
   const auto run = [&](auto kind, auto N) {
     using K = decltype(kind);
-    s.pool.parallel_for(s.pack_count(count, K::kLanes),
-                        [&](int b, int e) { s.evaluate_packs_for<K, decltype(N)::value>(rq, errors, b, e); });
+    const auto packs = [&](int b, int e) { s.evaluate_packs_for<K, decltype(N)::value>(rq, errors, b, e); };
+    // (by reference: a std::function of the lambda itself, three pointers, was a heap allocation a generation)
+    s.pool.parallel_for(s.pack_count(count, K::kLanes), std::cref(packs));
   };
   dispatch([&](auto N) {
     if (s.single) run(kern::pf::Kind{}, N);
@@ -532,7 +534,7 @@ std::vector<Eigen::VectorXd> ThreadsBackend::gather_joints(const std::vector<std
     }
   };
   // a batch's answers, thousands at the end of a generation: on the workers (an allocation each)
-  if (which.size() >= 1024) s.pool.parallel_for(static_cast<int>(which.size()), read);
+  if (which.size() >= 1024) s.pool.parallel_for(static_cast<int>(which.size()), std::cref(read));
   else read(0, static_cast<int>(which.size()));
   return out;
 }
