@@ -166,8 +166,10 @@ TEST_P(PathCatalog, JointSpacePathsAreFollowedContinuously) {
 
 INSTANTIATE_TEST_SUITE_P(Catalog, PathCatalog, ::testing::ValuesIn(catalog_names()), test::StringParamName());
 
-/// Candidate a is the better answer: continuous before not, then the smaller move over all joints.
-bool better(const Step& a, const Step& b) { return (a.ratio <= 1) != (b.ratio <= 1) ? a.ratio <= 1 : a.norm < b.norm; }
+/// Candidate a (its step and its sweep) is the better answer: continuous before not, then the smaller sweep.
+bool better(const Step& a, double a_sweep, const Step& b, double b_sweep) {
+  return (a.ratio <= 1) != (b.ratio <= 1) ? a.ratio <= 1 : a_sweep < b_sweep;
+}
 
 TEST(PathSearch, TakesTheSolutionThatMovesLeast) {
   // a step allowed so small that every waypoint searches: the answer is the
@@ -210,10 +212,12 @@ TEST(PathSearch, TakesTheSolutionThatMovesLeast) {
     for (const Solution& x : p.result.solutions) found = found || x.joints == unwound.joints;
     EXPECT_TRUE(found) << "waypoint " << i;
     const Step chosen = largest_step(puma, previous, p.result.joints, po);
+    const double chosen_sweep = arm_sweep(puma, previous, p.result.joints);
     EXPECT_EQ(p.step.joint, chosen.joint);
     for (const Solution& x : p.result.solutions) {
       EXPECT_EQ(x.joints, nearest_turns(puma, previous, x.joints, 0.5 * kDeg)) << "every candidate unwound";
-      EXPECT_FALSE(better(largest_step(puma, previous, x.joints, po), chosen)) << "waypoint " << i;
+      EXPECT_FALSE(better(largest_step(puma, previous, x.joints, po), arm_sweep(puma, previous, x.joints), chosen, chosen_sweep))
+          << "waypoint " << i;
       const Eigen::Isometry3d T = tool_pose(puma, x.joints);
       EXPECT_LE((T.translation() - targets[i].translation()).norm() * 1000, 1.001);
     }
@@ -234,8 +238,9 @@ TEST(PathSearch, ContinuousBeforeSmallerOverall) {
     return s;
   };
   const Step one_far = step(1.2, 1.2), all_near = step(0.9, 2.0), two_far = step(5.0, 7.0);
-  EXPECT_TRUE(better(all_near, one_far));
-  EXPECT_TRUE(better(one_far, two_far));
+  EXPECT_TRUE(better(all_near, 2.0, one_far, 1.0)) << "continuous first, whatever it sweeps";
+  EXPECT_TRUE(better(one_far, 1.0, two_far, 2.0));
+  EXPECT_TRUE(better(two_far, 1.0, one_far, 2.0)) << "then the smaller sweep, not the smaller sum of steps";
   // a UR5 path past its last joint's +360 deg (the targets of a wrist turning on past the limit):
   // where the wrist cannot go on, the answer turns the wrist back (one joint, 355 deg) rather than
   // swing the whole arm (each joint less, 600 deg in all)
@@ -267,6 +272,52 @@ TEST(PathSearch, ContinuousBeforeSmallerOverall) {
     EXPECT_LT(d.head(5).cwiseAbs().maxCoeff(), 5 * kDeg) << "waypoint " << i << ": " << (d / kDeg).transpose();
   }
   EXPECT_EQ(jumps, 1) << "one wrist turn back, where J6 would pass +360 deg";
+}
+
+// The Puma's wrist (J4) driven past its +180 deg limit: the answer turns the wrist back by a turn (one joint, 359
+// deg: 12 allowed steps) rather than swing the shoulder and elbow round (67 and 135 deg, 9 steps in all, which the
+// sum of steps preferred: a review). The arm sweeps least that way.
+TEST(PathSearch, AWristTurnedBackBeatsTheArmSwungRound) {
+  const RobotModel puma = load_robot("puma560");
+  std::vector<Joint> joints = puma.joints();
+  joints[3].limited = false;
+  const RobotModel free_wrist("puma free J4", puma.convention(), puma.declared_units(), joints, puma.home(), puma.T_flange_tool());
+  Eigen::VectorXd start(6);
+  start << 0, -45, 160, 150, 45, 0;
+  start *= kDeg;
+  std::vector<Eigen::Isometry3d> targets;
+  for (int i = 0; i <= 40; ++i) {
+    Eigen::VectorXd q = start;
+    q[3] += i * kDeg;  // 150 to 190 deg
+    targets.push_back(tool_pose(free_wrist, q));
+  }
+  PathSolver path(puma, SolverOptions{}, threads());
+  const std::vector<PathPoint> got = path.solve(targets, start);
+  int jumps = 0;
+  for (size_t i = 1; i < got.size(); ++i) {
+    ASSERT_TRUE(got[i].result.converged()) << i;
+    if (got[i].continuous) continue;
+    ++jumps;
+    EXPECT_EQ(got[i].step.joint, 3) << "waypoint " << i;
+    const Eigen::VectorXd d = got[i].result.joints - got[i - 1].result.joints;
+    for (int j : {0, 1, 2, 4, 5}) EXPECT_LT(std::abs(d[j]), 5 * kDeg) << "waypoint " << i << ", joint " << j + 1 << ": " << (d / kDeg).transpose();
+  }
+  EXPECT_EQ(jumps, 1) << "one wrist turn back, where J4 would pass +180 deg";
+}
+
+TEST(PathSearch, TheSweepIsEachJointsMoveTimesItsLever) {
+  // one joint at a time: its move times the tool point's distance from its axis (the Jacobian's column), plus a
+  // tenth of the chain's fixed lengths per radian for a revolute joint
+  const RobotModel puma = load_robot("puma560");
+  const Eigen::VectorXd q = (Eigen::VectorXd(6) << 10, -30, 120, 20, 40, -10).finished() * kDeg;
+  const Eigen::MatrixXd J = geometric_jacobian(puma, q);
+  for (int j = 0; j < 6; ++j) {
+    Eigen::VectorXd to = q;
+    to[j] += 0.2;
+    EXPECT_NEAR(arm_sweep(puma, q, to), 0.2 * (J.col(j).head<3>().norm() + 0.1 * puma.fixed_lengths()), 1e-12) << "joint " << j + 1;
+  }
+  EXPECT_EQ(arm_sweep(puma, q, q), 0.0);
+  EXPECT_GT(arm_sweep(puma, q, Eigen::VectorXd(q + 0.1 * Eigen::VectorXd::Ones(6))), 0.0);
 }
 
 TEST(PathSearch, AnUnreachableWaypointIsSkippedOver) {

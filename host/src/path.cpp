@@ -35,6 +35,16 @@ double allowed_step(const RobotModel& robot, int j, const PathOptions& p) {
 }
 }  // namespace
 
+double arm_sweep(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
+  const Eigen::MatrixXd J = geometric_jacobian(robot, from);
+  const Eigen::VectorXd d = robot.joint_difference(to, from);
+  const double lever = 0.1 * robot.fixed_lengths();
+  double sweep = 0;
+  for (int j = 0; j < robot.dof(); ++j)
+    sweep += std::abs(d[j]) * (J.col(j).head<3>().norm() + (robot.joint(j).type == JointType::Revolute ? lever : 0.0));
+  return sweep;
+}
+
 Step largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to, const PathOptions& o) {
   Step s;
   double sum = 0;
@@ -54,11 +64,17 @@ Step largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Ei
 
 namespace {
 
-/// Whether step a is the better answer: continuous before not, then the smaller move over all joints.
-bool moves_less(const Step& a, const Step& b) {
-  const bool ca = a.ratio <= 1.0, cb = b.ratio <= 1.0;
+/// A candidate answer as the choice among them sees it: its step, and how far the arm sweeps to reach it.
+struct Move {
+  Step step;
+  double sweep = 0;
+};
+
+/// Whether move a is the better answer: continuous before not, then the smaller sweep.
+bool moves_less(const Move& a, const Move& b) {
+  const bool ca = a.step.ratio <= 1.0, cb = b.step.ratio <= 1.0;
   if (ca != cb) return ca;
-  return a.norm < b.norm;
+  return a.sweep < b.sweep;
 }
 
 
@@ -267,28 +283,33 @@ PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
   unwind_turns(robot, m.main.options(), waypoint, m.previous, candidates[0]);
   size_t chosen = 0;
   if (m.measured) {
-    Step best = largest_step(robot, m.previous, candidates[0].joints, m.path);
+    const auto move_to = [&](const Eigen::VectorXd& q) {
+      return Move{largest_step(robot, m.previous, q, m.path), 0.0};
+    };
+    Move best = move_to(candidates[0].joints);
     // the search gets what is left of the waypoint's time limit (none left: no search)
     const double limit = m.main.options().time_limit_s;
     const double left = limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (best.ratio > 1.0 && (limit == 0 || left > 0)) {  // jumped: the solutions nearest the previous answer, and the one that moves least
+    if (best.step.ratio > 1.0 && (limit == 0 || left > 0)) {  // jumped: the solutions nearest the previous answer, and the one that moves least
       pt.searched = true;
       if (limit > 0) m.searcher().set_time_limit(left);
       const Result s = m.searcher().solve_batch({p}).front();
       r.generations += s.generations;
+      best.sweep = arm_sweep(robot, m.previous, candidates[0].joints);
       if (s.converged())
         for (Solution x : s.solutions) {
           unwind_turns(robot, m.main.options(), waypoint, m.previous, x);
-          const Step st = largest_step(robot, m.previous, x.joints, m.path);
-          if (moves_less(st, best)) {
-            best = st;
+          Move mv = move_to(x.joints);
+          mv.sweep = arm_sweep(robot, m.previous, x.joints);
+          if (moves_less(mv, best)) {
+            best = mv;
             chosen = candidates.size();
           }
           candidates.push_back(std::move(x));
         }
     }
-    pt.step = best;
-    pt.continuous = best.ratio <= 1.0;
+    pt.step = best.step;
+    pt.continuous = best.step.ratio <= 1.0;
   }
   std::rotate(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(chosen), candidates.begin() + static_cast<std::ptrdiff_t>(chosen) + 1);
   // (not where the last answer already met the waypoint: a path that holds its pose holds its joints)

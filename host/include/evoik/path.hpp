@@ -144,6 +144,15 @@ class PathSolver {
 /// `options` (continuous revolute joints modulo a turn).
 Step largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to, const PathOptions& options);
 
+/// How far the arm sweeps from `from` to `to` (m), to first order: each
+/// joint's move times the distance of the tool point from its axis at `from`
+/// (the length of its column of the geometric Jacobian's position rows), a
+/// revolute joint's plus a tenth of the chain's fixed lengths per radian, so
+/// that turning a joint whose axis runs through the tool point is not free.
+/// Where every candidate jumps, a path takes the one that sweeps least: a
+/// wrist turned back by a whole turn before the shoulder and elbow swung round.
+double arm_sweep(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to);
+
 /// What PathSolver does with Redundancy::MidRange to each waypoint's answer:
 /// `solution` moved along the self-motion of the task (`options.orientation`)
 /// toward the middle of its limited joints' ranges (the limits the solver
