@@ -152,6 +152,14 @@ TEST(PathCli, StepLimitsInTheRobotsUnits) {
   for (size_t i = 1; i < rows.size(); ++i) searched += rows[i][3] == "true", discontinuous += rows[i][2] == "false";
   EXPECT_GE(searched, 5) << tight;
   EXPECT_GE(discontinuous, 5) << tight;
+  EXPECT_EQ(loose.err.find("note:"), std::string::npos) << loose;
+  // 30 on a robot in rad (degrees meant, likely): noted, and solved as given (it passed without a word)
+  const test::Process turns = run("30");
+  EXPECT_EQ(turns.code, 0) << turns;
+  EXPECT_NE(turns.err.find("evoik: note: --max-step-angle 30 rad is more than a turn, so no revolute joint's step counts as a jump "
+                           "(panda's angles are in rad; 30 deg is 0.5236 rad)\n"),
+            std::string::npos)
+      << turns;
 }
 
 TEST(PathCli, StepLimitsInDegreesAndMillimetres) {
@@ -248,6 +256,9 @@ TEST(PathCli, AnUnreachableWaypointIsExitOne) {
   EXPECT_EQ(out[3][13], "") << "no step for a waypoint not reached";
   EXPECT_EQ(out[3][14], "");
   for (size_t i : {1u, 2u, 4u, 5u}) EXPECT_EQ(out[i][2], "true") << "row " << i - 1;
+  // the counts on stderr, as batch gives them where a row fails (exit 1 was silent without --progress)
+  EXPECT_NE(p.err.find("evoik path: 5 waypoints (4 converged, 1 not continuous, 0 searched)"), std::string::npos) << p;
+  EXPECT_EQ(std::count(p.err.begin(), p.err.end(), '\n'), 1) << p;
 }
 
 // --status-column says how each waypoint's solve ended (converged said only true or false): out-of-reach for a

@@ -84,6 +84,11 @@ class PathCommand : public Command {
       throw InputError("--solutions: does not apply to path (--search-solutions is the search where a joint jumps)");
     const Units u = robot.declared_units();
     const PathOptions path = path_flags_.options(robot, options);
+    // a step past a turn marks no revolute step as a jump: on a robot in rad more likely degrees typed than meant
+    if (path.max_step_rad > 2 * M_PI)
+      std::cerr << "evoik: note: --max-step-angle " << number_text(path.max_step_rad / u.radians_per_unit()) << " " << u.angle_name()
+                << " is more than a turn, so no revolute joint's step counts as a jump"
+                << (u.angle == AngleUnit::Radian ? " (" + robot.name() + "'s angles are in rad; 30 deg is 0.5236 rad)" : std::string()) << "\n";
     const Eigen::VectorXd start = start_.empty() ? Eigen::VectorXd() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
 
     columns_ = PoseColumns{rotation_from_string(rotation_)};
@@ -149,17 +154,21 @@ class PathCommand : public Command {
     }
     output.check();
     output.commit();
-    if (progress.shown()) {
+    const int code = continuous == i ? 0 : 1;
+    // the closing line: with the progress, and where the path failed whether or not stderr is a terminal (a log
+    // then has the counts, as batch's has; exit 1 was silent)
+    if (progress.shown() || code != 0) {
       std::ostringstream m;
-      m << "evoik path: " << i << " waypoints (" << converged << " converged, " << i - continuous
+      m << "evoik path: " << i << (i == 1 ? " waypoint (" : " waypoints (") << converged << " converged, " << i - continuous
         << " not continuous, " << searched << " searched)";
       if (largest_joint >= 0)
         m << ", largest step q" << largest_joint + 1 << " " << largest_amount / robot.joint_unit_scale(largest_joint) << " "
           << (robot.joint(largest_joint).type == JointType::Revolute ? u.angle_name() : u.length_name());
       m << " in " << std::fixed << std::setprecision(2) << progress.seconds() << " s -> " << out_;
-      progress.last(m.str());
+      if (progress.shown()) progress.last(one_line(m.str()));
+      else std::cerr << one_line(m.str()) << "\n";
     }
-    return continuous == i ? 0 : 1;
+    return code;
   }
 
  private:
