@@ -646,6 +646,9 @@ TEST(CApi, OptionsAreTheCliFlags) {
   EXPECT_TRUE(create_fails("puma560", "{\"solution-generations\": 0}",
                            "options: solution-generations: expected an integer from 1 to 2147483647, found '0'"));
   EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 0}", "options: tol-pos: expected a finite value > 0 (mm), found 0"));
+  // the solver's own check of the options, named as the parser's are (it had no "options: ")
+  EXPECT_TRUE(create_fails("puma560", "{\"precision\": \"float\", \"tol-pos\": 1e-5}",
+                           "options: tol-pos: 1e-05 mm is finer than a float backend resolves on puma560"));
   EXPECT_TRUE(create_fails("puma560", "{\"threads\": 2000}", "options: threads: expected an integer from 0 (all cores) to 1024, found '2000'"));
   EXPECT_TRUE(create_fails("puma560", "{\"noise\": 0.3}", "noise: applies to method paper"));
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"threads\", \"device\": \"0\"}", "device: applies to the OpenCL backend"));

@@ -309,7 +309,11 @@ int evoik_solver_create(evoik_solver** solver, const char* robot, const char* op
     }
     o.solutions = 1;  // evoik_solve: one answer per target (evoik_solutions sets its count per call)
     o.order = evoik::SolutionOrder::Found;
-    s->solver = std::make_unique<evoik::Solver>(std::move(model), o, std::move(backend));
+    try {  // (its checks are of the options: a tolerance finer than a float backend resolves, named as the rest)
+      s->solver = std::make_unique<evoik::Solver>(std::move(model), o, std::move(backend));
+    } catch (const InputError& e) {
+      throw InputError(std::string("options: ") + e.what());
+    }
     s->solver->set_stop_check([p = s.get()] { return p->stop(); });
     s->description = s->solver->backend().description();
   });

@@ -381,7 +381,7 @@ class Buffers(unittest.TestCase):
                 evoik.Solver("scara", threads=1, tol_pos=0.5, ignore_limits=True) as b:
             _, targets = reachable(a, 5, 9)
             self.assertEqual([r.joints for r in a.solve_many(targets)], [r.joints for r in b.solve_many(targets)])
-        with self.assertRaisesRegex(evoik.InputError, "options: expected strings, finite numbers and booleans, found Object of type"):
+        with self.assertRaisesRegex(evoik.InputError, "options: tol-pos: expected a string, a finite number or a boolean, found a value of type type"):
             evoik.Solver("scara", tol_pos=Int64)
 
     def test_one_rule_for_numbers_in_every_call(self):
@@ -663,10 +663,14 @@ class Errors(unittest.TestCase):
             evoik.Solver("ur5", tol_poss=1)
         with self.assertRaisesRegex(evoik.InputError, "options: threads: applies to the threads backend"):
             evoik.Solver("ur5", backend="opencl", threads=2)
-        with self.assertRaisesRegex(evoik.InputError, "options: expected strings, finite numbers and booleans"):
+        # the key named (it said "found Out of range float values are not JSON compliant", Python's json's words)
+        with self.assertRaisesRegex(evoik.InputError, "^options: tol-pos: expected a string, a finite number or a boolean, found nan$"):
             evoik.Solver("ur5", tol_pos=float("nan"))
-        with self.assertRaisesRegex(evoik.InputError, "options: expected strings, finite numbers and booleans"):
+        with self.assertRaisesRegex(evoik.InputError, "^options: device: expected a string, a finite number or a boolean, found a value of type object$"):
             evoik.Solver("ur5", device=object())
+        # one key given twice, as tol_pos and "tol-pos", is refused as the C interface refuses it (the last won)
+        with self.assertRaisesRegex(evoik.InputError, "^options: expected each key once, found tol-pos as 'tol_pos' and as 'tol-pos'$"):
+            evoik.Solver("ur5", tol_pos=1, **{"tol-pos": 0.5})
         with evoik.Solver("ur5", threads=1) as s:
             with self.assertRaisesRegex(evoik.InputError, "target 0: expected a unit quaternion"):
                 s.solve([0.3, 0, 0.3, 0, 0, 0, 2])
