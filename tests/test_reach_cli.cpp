@@ -115,9 +115,12 @@ TEST(ReachCli, ReachedOnlyAndJson) {
   const double bound_mm = load_robot("puma560").reach_bound() * 1000;
   EXPECT_NEAR(j["box_min"][0].get<double>(), -bound_mm, 1e-6);
   EXPECT_NEAR(j["box_max"][2].get<double>(), bound_mm, 1e-6);
+  // the bound and its centre, from which a map's reader tells the voxels not solved from those not reached
+  EXPECT_NEAR(j["reach_bound"].get<double>(), bound_mm, 1e-6);
+  EXPECT_EQ(j["reach_bound_centre"].dump(), "[0.0,0.0,0.0]");
   long within = 0;  // centres within the reach bound (+ the 1 mm tolerance), counted here
   for (size_t i = 1; i < a.size(); ++i)
-    within += std::hypot(std::stod(a[i][3]), std::stod(a[i][4]), std::stod(a[i][5])) <= bound_mm + 1.0;
+    within += std::hypot(std::stod(a[i][3]), std::stod(a[i][4]), std::stod(a[i][5])) <= j["reach_bound"].get<double>() + 1.0;
   EXPECT_EQ(j["voxels_within_reach_bound"].get<long>(), within);
   EXPECT_LT(within, j["voxels"].get<long>());
   EXPECT_EQ(j["targets_solved"].get<long>(), 4 * j["voxels_within_reach_bound"].get<long>());

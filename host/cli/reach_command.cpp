@@ -193,6 +193,9 @@ class ReachCommand : public Command {
                 {"stall_generations", options.stall_generations},
                 {"voxels", sum.voxels},
                 {"voxels_within_reach_bound", sum.voxels_tried},
+                // which voxels were solved: those whose centre lies within reach_bound (+ tol-pos) of its centre
+                {"reach_bound", std::isfinite(robot.reach_bound()) ? json(user_digits(robot.reach_bound() / m)) : json(nullptr)},
+                {"reach_bound_centre", box_units(robot.T_base_0().translation())},
                 {"voxels_reached", sum.voxels_reached},
                 {"volume_reached_m3", volume},
                 {"targets_solved", sum.targets_tried},
