@@ -571,6 +571,9 @@ TEST(BatchCliInput, HeaderLongLinesAndNothingValid) {
                                                  "(x,y,z,a,b,c,q1..q6), found a blank line"},
       {"\xFF\xFE" + utf16, "blank.csv:1: expected UTF-8 (or ASCII) text, found a UTF-16 byte order mark: save it as UTF-8"},
       {utf16, "blank.csv:1: expected UTF-8 (or ASCII) text, found a NUL byte (UTF-16 or a binary file?): save it as UTF-8"},
+      // a CRLF header quoted without its CR (it read 'x,y,z,a,b\x0d')
+      {"x,y,z,a,b\r\n1,2,3,4,5\r\n", "blank.csv:1: expected a header line of 6 columns (x,y,z,a,b,c) or 12 (x,y,z,a,b,c,q1..q6), found 5 in "
+                                     "'x,y,z,a,b'\n"},
       // (UTF-32 LE's mark begins as UTF-16 LE's, and was named so)
       {std::string("\xFF\xFE\0\0x\0\0\0", 8), "blank.csv:1: expected UTF-8 (or ASCII) text, found a UTF-32 byte order mark"},
       {std::string("\0\0\xFE\xFF\0\0\0x", 8), "blank.csv:1: expected UTF-8 (or ASCII) text, found a UTF-32 byte order mark"}};

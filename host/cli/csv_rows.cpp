@@ -186,6 +186,7 @@ void read_targets_header(std::istream& in, const std::string& path, const std::v
   bool too_long = false;
   if (!read_line(in, header, too_long, false)) throw InputError(path + ": expected a header line, found an empty file");
   if (header.rfind("\xEF\xBB\xBF", 0) == 0) header.erase(0, 3);  // a UTF-8 byte order mark
+  if (!header.empty() && header.back() == '\r') header.pop_back();  // CRLF's CR is the line's end, not text a message quotes
   const std::string at = path + ":1: expected " + expected + ", found ";
   if (too_long) throw InputError(at + "a line of more than " + std::to_string(kMaxLine) + " characters");
   if (header.rfind("\xFF\xFE", 0) == 0 || header.rfind("\xFE\xFF", 0) == 0 || header.find('\0') != std::string::npos)
