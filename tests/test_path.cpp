@@ -228,6 +228,34 @@ TEST(PathSearch, TakesTheSolutionThatMovesLeast) {
   for (size_t i = 0; i < got.size(); ++i) EXPECT_EQ(again[i].result.joints, got[i].result.joints) << i;
 }
 
+/// The path of `robot` from `start` through the poses of start + k * per (k = 0..count) made with joint `wrist`
+/// unlimited, so that the targets drive it on past its limit; checks that every waypoint converged and that each
+/// jump moved `wrist` most and left every other joint within 5 deg, and returns the number of jumps.
+int wrist_turns_back(const RobotModel& robot, int wrist, const Eigen::VectorXd& start, const Eigen::VectorXd& per, int count) {
+  std::vector<Joint> joints = robot.joints();
+  joints[static_cast<size_t>(wrist)].limited = false;
+  const RobotModel free_wrist(robot.name() + " free wrist", robot.convention(), robot.declared_units(), joints, robot.home(),
+                              robot.T_flange_tool());
+  std::vector<Eigen::Isometry3d> targets;
+  for (int k = 0; k <= count; ++k) targets.push_back(tool_pose(free_wrist, Eigen::VectorXd(start + k * per)));
+  PathSolver path(robot, SolverOptions{}, threads());
+  const std::vector<PathPoint> got = path.solve(targets, start);
+  int jumps = 0;
+  for (size_t i = 0; i < got.size(); ++i) {
+    EXPECT_TRUE(got[i].result.converged()) << robot.name() << ", waypoint " << i;
+    if (i == 0 || got[i].continuous) continue;
+    ++jumps;
+    // the jump: the wrist back by about a turn, the rest of the arm where it was
+    EXPECT_EQ(got[i].step.joint, wrist) << robot.name() << ", waypoint " << i;
+    const Eigen::VectorXd d = got[i].result.joints - got[i - 1].result.joints;
+    for (int j = 0; j < robot.dof(); ++j) {
+      if (j == wrist) continue;
+      EXPECT_LT(std::abs(d[j]), 5 * kDeg) << robot.name() << ", waypoint " << i << ", joint " << j + 1 << ": " << (d / kDeg).transpose();
+    }
+  }
+  return jumps;
+}
+
 TEST(PathSearch, ContinuousBeforeSmallerOverall) {
   // the candidate order: any continuous one before any other, then the smaller move over all joints
   const auto step = [](double ratio, double norm) {
@@ -244,65 +272,18 @@ TEST(PathSearch, ContinuousBeforeSmallerOverall) {
   // a UR5 path past its last joint's +360 deg (the targets of a wrist turning on past the limit):
   // where the wrist cannot go on, the answer turns the wrist back (one joint, 355 deg) rather than
   // swing the whole arm (each joint less, 600 deg in all)
-  const RobotModel ur5 = load_robot("ur5");
-  RobotModel free_wrist = ur5;  // the same chain with J6 unlimited, to make the targets
-  std::vector<Joint> joints = ur5.joints();
-  joints[5].limited = false;
-  const RobotModel spun("ur5 free J6", ur5.convention(), ur5.declared_units(), joints, ur5.home(), ur5.T_flange_tool());
-  Eigen::VectorXd start(6);
-  start << 10, -60, 80, -20, 30, 340;
-  start *= kDeg;
-  std::vector<Eigen::Isometry3d> targets;
-  for (int i = 0; i <= 8; ++i) {
-    Eigen::VectorXd q = start;
-    q[0] += 0.5 * i * kDeg;
-    q[5] += 5 * i * kDeg;  // 340 to 380 deg
-    targets.push_back(tool_pose(spun, q));
-  }
-  PathSolver path(ur5, SolverOptions{}, threads());
-  const std::vector<PathPoint> got = path.solve(targets, start);
-  int jumps = 0;
-  for (size_t i = 0; i < got.size(); ++i) {
-    ASSERT_TRUE(got[i].result.converged()) << i;
-    if (got[i].continuous) continue;
-    ++jumps;
-    // the jump: J6 back by about a turn, the rest of the arm where it was
-    EXPECT_EQ(got[i].step.joint, 5) << "waypoint " << i;
-    const Eigen::VectorXd d = got[i].result.joints - got[i - 1].result.joints;
-    EXPECT_LT(d.head(5).cwiseAbs().maxCoeff(), 5 * kDeg) << "waypoint " << i << ": " << (d / kDeg).transpose();
-  }
-  EXPECT_EQ(jumps, 1) << "one wrist turn back, where J6 would pass +360 deg";
+  const Eigen::VectorXd start = (Eigen::VectorXd(6) << 10, -60, 80, -20, 30, 340).finished() * kDeg;
+  const Eigen::VectorXd per = (Eigen::VectorXd(6) << 0.5, 0, 0, 0, 0, 5).finished() * kDeg;  // J6 340 to 380 deg
+  EXPECT_EQ(wrist_turns_back(load_robot("ur5"), 5, start, per, 8), 1) << "one wrist turn back, where J6 would pass +360 deg";
 }
 
 // The Puma's wrist (J4) driven past its +180 deg limit: the answer turns the wrist back by a turn (one joint, 359
 // deg: 12 allowed steps) rather than swing the shoulder and elbow round (67 and 135 deg, 9 steps in all, which the
 // sum of steps preferred: a review). The arm sweeps least that way.
 TEST(PathSearch, AWristTurnedBackBeatsTheArmSwungRound) {
-  const RobotModel puma = load_robot("puma560");
-  std::vector<Joint> joints = puma.joints();
-  joints[3].limited = false;
-  const RobotModel free_wrist("puma free J4", puma.convention(), puma.declared_units(), joints, puma.home(), puma.T_flange_tool());
-  Eigen::VectorXd start(6);
-  start << 0, -45, 160, 150, 45, 0;
-  start *= kDeg;
-  std::vector<Eigen::Isometry3d> targets;
-  for (int i = 0; i <= 40; ++i) {
-    Eigen::VectorXd q = start;
-    q[3] += i * kDeg;  // 150 to 190 deg
-    targets.push_back(tool_pose(free_wrist, q));
-  }
-  PathSolver path(puma, SolverOptions{}, threads());
-  const std::vector<PathPoint> got = path.solve(targets, start);
-  int jumps = 0;
-  for (size_t i = 1; i < got.size(); ++i) {
-    ASSERT_TRUE(got[i].result.converged()) << i;
-    if (got[i].continuous) continue;
-    ++jumps;
-    EXPECT_EQ(got[i].step.joint, 3) << "waypoint " << i;
-    const Eigen::VectorXd d = got[i].result.joints - got[i - 1].result.joints;
-    for (int j : {0, 1, 2, 4, 5}) EXPECT_LT(std::abs(d[j]), 5 * kDeg) << "waypoint " << i << ", joint " << j + 1 << ": " << (d / kDeg).transpose();
-  }
-  EXPECT_EQ(jumps, 1) << "one wrist turn back, where J4 would pass +180 deg";
+  const Eigen::VectorXd start = (Eigen::VectorXd(6) << 0, -45, 160, 150, 45, 0).finished() * kDeg;
+  const Eigen::VectorXd per = (Eigen::VectorXd(6) << 0, 0, 0, 1, 0, 0).finished() * kDeg;  // J4 150 to 190 deg
+  EXPECT_EQ(wrist_turns_back(load_robot("puma560"), 3, start, per, 40), 1) << "one wrist turn back, where J4 would pass +180 deg";
 }
 
 TEST(PathSearch, TheSweepIsEachJointsMoveTimesItsLever) {
