@@ -281,6 +281,15 @@ struct Solver::Impl {
   std::vector<ChildParams> ladder;
   bool wide_limits = false;    // a limited revolute joint spans more than a turn: answers take the turn nearest the start
   std::function<bool()> stop;  // Solver::set_stop_check
+  /// run_timed's per-generation buffers, kept between calls (a Solver runs one call at a time).
+  struct Scratch {
+    std::vector<int> active, gather_child, still, next_parents;
+    std::vector<char> keep;
+    std::vector<double> fitness_all;
+    std::vector<std::pair<int, int>> to_gather;
+    std::vector<ChildError> errors;
+    GenerationRequest rq;
+  } scratch;
 
   bool stop_asked() const { return stop && stop(); }
 
@@ -420,20 +429,26 @@ struct Solver::Impl {
       }
     }, kParallelBookkeeping);
 
-    std::vector<int> active;
+    // the generations' buffers, the solver's own (kept from call to call, so that a single solve does not
+    // allocate them anew: a dozen allocations a call); every one is set before it is read
+    Scratch& w = scratch;
+    std::vector<int>& active = w.active;
+    active.clear();
     for (size_t i = 0; i < count; ++i)
       if (!results[i].converged()) active.push_back(static_cast<int>(i));  // converged: its start is the answer
-    GenerationRequest rq;
+    GenerationRequest& rq = w.rq;
+    rq.generation = 0;
     // the first generation's parents; later ones are set where the generation before ends
     rq.parents.resize(active.size() * static_cast<size_t>(u));
     for (size_t i = 0; i < active.size(); ++i) state[static_cast<size_t>(active[i])].parents(&rq.parents[i * static_cast<size_t>(u)]);
-    std::vector<ChildError> errors;
-    std::vector<int> gather_child;  // per active problem: the child to read back, or -1
-    std::vector<double> fitness_all(count * static_cast<size_t>(m));  // per active problem, m children
-    std::vector<std::pair<int, int>> to_gather;  // (slot, child) to read back, in the order of `active`
-    std::vector<int> still;  // the problems that stay active
-    std::vector<char> keep;  // per active problem: whether it stays active
-    std::vector<int> next_parents;  // per active problem, u: its islands' parents for the next generation
+    std::vector<ChildError>& errors = w.errors;
+    std::vector<int>& gather_child = w.gather_child;  // per active problem: the child to read back, or -1
+    std::vector<double>& fitness_all = w.fitness_all;  // per active problem, m children
+    fitness_all.assign(count * static_cast<size_t>(m), 0.0);
+    std::vector<std::pair<int, int>>& to_gather = w.to_gather;  // (slot, child) to read back, in the order of `active`
+    std::vector<int>& still = w.still;  // the problems that stay active
+    std::vector<char>& keep = w.keep;  // per active problem: whether it stays active
+    std::vector<int>& next_parents = w.next_parents;  // per active problem, u: its islands' parents for the next generation
 
     const bool limited = o.time_limit_s > 0;
     bool timed_out = false, stopped = false;
