@@ -173,6 +173,10 @@ std::vector<BadFile> bad_files() {
        {"expected the closing quote (\") on the line where the quoted text starts, found none"}},
       {"SingleQuoteNotClosed", edit("name: test\n", "name: 'it''s\n"), 3, {"expected the closing quote (') on the line"}},
       {"QuoteClosedOnTheNextLine", edit("name: test\n", "name: \"te\\\"st\n  more\"\n"), 3, {"expected the closing quote"}},
+      // after a UTF-8 byte order mark (whose 3 bytes yaml-cpp's marks do not count), an anchor or a tag
+      {"QuoteNotClosedAfterAByteOrderMark", "\xEF\xBB\xBF" + edit("name: test\n", "name: \"test\n"), 3, {"expected the closing quote (\")"}},
+      {"QuoteNotClosedAfterAnAnchor", edit("name: test\n", "name: &n \"test\n"), 3, {"expected the closing quote (\")"}},
+      {"QuoteNotClosedAfterATag", edit("name: test\n", "name: !!str 'test\n"), 3, {"expected the closing quote (')"}},
       // numbers
       {"NonNumericNumber", edit("d: 149.09", "d: 149.09mm"), 8, {"expected a number for joint 2 d, found '149.09mm'"}},
       {"NonNumericWord", edit("a: 431.8", "a: long"), 8, {"expected a number for joint 2 a, found 'long'"}},
@@ -342,7 +346,9 @@ TEST(RobotFile, UnicodeNamesAreAllowed) {
 
 // UTF-16 with its byte order mark is YAML (yaml-cpp decodes it): its NUL bytes are no binary file's
 TEST(RobotFile, Utf16WithItsByteOrderMarkIsRead) {
-  const std::string text = edit("name: test", "name: wide");
+  // (quoted, after a comment with a quote in it: the quote check, whose marks do not index a UTF-16 file's bytes,
+  // refused such files where the mark fell on a quote)
+  const std::string text = "#" + std::string(40, ' ') + "\"\n" + edit("name: test", "name:" + std::string(36, ' ') + "\"wide\"");
   std::string le = "\xFF\xFE", be = "\xFE\xFF";
   for (char c : text) {
     le += std::string{c, '\0'};
@@ -370,6 +376,10 @@ TEST(RobotFile, OneDocumentMayHaveItsMarkers) {
 TEST(RobotFile, QuotedTextClosedOnItsLineIsText) {
   EXPECT_EQ(parse_robot_yaml(edit("name: test\n", "name: \"a \\\"b\\\" c\"  # \"\n"), "quotes").name(), "a \"b\" c");
   EXPECT_EQ(parse_robot_yaml(edit("name: test\n", "name: 'it''s'\n"), "quotes").name(), "it's");
+  // a value on the line after its key, behind a comment that holds a quote, after a byte order mark (the marks,
+  // 3 bytes short there, once pointed at the comment's quote)
+  EXPECT_EQ(parse_robot_yaml("\xEF\xBB\xBF" + edit("name: test\n", "name:  #\"\n  \"arm\"\n"), "quotes").name(), "arm");
+  EXPECT_EQ(parse_robot_yaml(edit("name: test\n", "name: &n !!str \"arm\"\n"), "quotes").name(), "arm");
 }
 
 TEST(RobotFile, NumbersTaggedIntOrFloatAreNumbers) {

@@ -309,10 +309,12 @@ int evoik_solver_create(evoik_solver** solver, const char* robot, const char* op
     }
     o.solutions = 1;  // evoik_solve: one answer per target (evoik_solutions sets its count per call)
     o.order = evoik::SolutionOrder::Found;
-    try {  // (its checks are of the options: a tolerance finer than a float backend resolves, named as the rest)
+    try {
       s->solver = std::make_unique<evoik::Solver>(std::move(model), o, std::move(backend));
-    } catch (const InputError& e) {
-      throw InputError(std::string("options: ") + e.what());
+    } catch (const InputError& e) {  // a tolerance finer than a float backend resolves: an option's, named as the rest
+      const std::string what = e.what();
+      if (what.rfind("tol-pos: ", 0) == 0 || what.rfind("tol-ori: ", 0) == 0) throw InputError("options: " + what);
+      throw;  // (the backend's own: EVOIK_OPENCL_LANES, ...)
     }
     s->solver->set_stop_check([p = s.get()] { return p->stop(); });
     s->description = s->solver->backend().description();

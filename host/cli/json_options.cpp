@@ -68,12 +68,16 @@ std::string as_option_keys(const std::string& message, const std::vector<OptionK
     const size_t dashes = message.find("--", at);
     if (dashes == std::string::npos) return out + message.substr(at);
     out += message.substr(at, dashes - at);
-    // the longest key whose flag begins here and ends at a character that cannot continue a flag's name
+    // the longest key whose flag begins here and ends at a character that cannot continue a flag's name; a flag
+    // where a message names one, at its start or after a space or '(', not inside a value or a path it quotes
+    // ('--threads', /tmp/a--seed.yaml)
+    const bool named_here = dashes == 0 || message[dashes - 1] == ' ' || message[dashes - 1] == '(';
     const char* named = nullptr;
     for (const OptionKey& k : keys) {
       const size_t n = std::char_traits<char>::length(k.name), end = dashes + 2 + n;
       const bool whole = end == message.size() || !(std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '-');
-      if (message.compare(dashes + 2, n, k.name) == 0 && whole && (!named || n > std::char_traits<char>::length(named))) named = k.name;
+      if (named_here && message.compare(dashes + 2, n, k.name) == 0 && whole && (!named || n > std::char_traits<char>::length(named)))
+        named = k.name;
     }
     if (named) {
       out += named;

@@ -194,7 +194,7 @@ class Parser {
         fail(kv.first, "expected each key once in " + where + ", found '" + printable(key) + "' again (first on line " +
                            std::to_string(seen[key]) + ")");
       if (kv.second.IsNull()) null_value_lines_.emplace_back(kv.second, line);
-      if (kv.second.IsScalar() && kv.second.Tag() == "!") check_quote_closes(kv.second);
+      if (kv.second.IsScalar()) check_quote_closes(kv.second);
     }
   }
 
@@ -203,11 +203,20 @@ class Parser {
   /// lines, so a quoted one must close on the line where it opens.
   void check_quote_closes(const YAML::Node& n) const {
     const YAML::Mark m = n.Mark();
-    if (m.pos < 0 || static_cast<size_t>(m.pos) >= content_.size()) return;
-    const char quote = content_[static_cast<size_t>(m.pos)];
-    if (quote != '"' && quote != '\'') return;  // (a UTF-16 file's marks do not index its bytes)
-    const size_t end = std::min(content_.find('\n', static_cast<size_t>(m.pos)), content_.size());
-    for (size_t i = static_cast<size_t>(m.pos) + 1; i < end; ++i) {
+    // yaml-cpp's marks count the characters it read: not a UTF-8 byte order mark's 3 bytes, and not a UTF-16
+    // file's bytes at all (there the check is not made)
+    if (wide_ || m.pos < 0) return;
+    size_t at = static_cast<size_t>(m.pos) + (content_.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0);
+    const size_t end = std::min(content_.find('\n', std::min(at, content_.size())), content_.size());
+    // the value's first character after its anchor or tag (&a "x, !!str "x), if any
+    while (at < end && (content_[at] == '&' || content_[at] == '!')) {
+      while (at < end && content_[at] != ' ' && content_[at] != '\t') ++at;
+      while (at < end && (content_[at] == ' ' || content_[at] == '\t')) ++at;
+    }
+    if (at >= end) return;
+    const char quote = content_[at];
+    if (quote != '"' && quote != '\'') return;
+    for (size_t i = at + 1; i < end; ++i) {
       if (quote == '"' && content_[i] == '\\') ++i;                                          // \" within "..."
       else if (quote == '\'' && content_[i] == '\'' && i + 1 < end && content_[i + 1] == '\'') ++i;  // '' within '...'
       else if (content_[i] == quote) return;
@@ -285,6 +294,7 @@ class Parser {
     // YAML): a binary file, or UTF-16 without its mark; yaml-cpp named some other character
     const bool wide = content.rfind("\xFF\xFE", 0) == 0 || content.rfind("\xFE\xFF", 0) == 0 ||
                       content.rfind(std::string("\0\0\xFE\xFF", 4), 0) == 0;
+    wide_ = wide;
     if (const size_t nul = content.find('\0'); nul != std::string::npos && !wide)
       fail_line(1 + std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(nul), '\n'),
                 "expected UTF-8 (or ASCII) text, found a NUL byte (UTF-16 or a binary file?)");
@@ -452,6 +462,7 @@ class Parser {
  private:
   std::string origin_;
   std::string_view content_;  // the text parse() reads, for the quote check
+  bool wide_ = false;          // UTF-16 or UTF-32 (with its byte order mark): marks do not index content_'s bytes
   std::vector<std::pair<YAML::Node, int>> null_value_lines_;  // null values and their keys' lines
 };
 
