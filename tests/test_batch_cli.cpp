@@ -134,6 +134,16 @@ TEST(BatchCliRotation, QuaternionRowsInBothOrders) {
     EXPECT_NE(named.err.find("found those of --rotation quat-wxyz in '" + std::string(header) + "'"), std::string::npos) << named;
     EXPECT_FALSE(fs::exists(dir / "s.csv"));
   }
+  // an order neither --rotation reads is refused too (x,y,z,qz,qy,qx,qw was read as xyzw: qz as qx; a review)
+  write_file(dir / "named.csv", "x,y,z,qz,qy,qx,qw" + body, {});
+  const Process other = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "named.csv").string(), "--out",
+                                   (dir / "s.csv").string(), "--rotation", "quat-xyzw"});
+  EXPECT_EQ(other.code, 2) << other;
+  EXPECT_NE(other.err.find("named.csv:1: expected the pose columns of --rotation quat-xyzw (x,y,z,qx,qy,qz,qw), found the quaternion's "
+                           "parts in the order zyxw in 'x,y,z,qz,qy,qx,qw': evoik reads xyzw (--rotation quat-xyzw) or wxyz"),
+            std::string::npos)
+      << other;
+  EXPECT_FALSE(fs::exists(dir / "s.csv"));
   // names of the order asked for are taken, as are names that say no order ("qa,qb,qc,qd", "x,y,z,qx,qy,qz,qx")
   for (const char* header : {"x,y,z,qw,qx,qy,qz", "p_x,p_y,p_z,quat.w,quat.x,quat.y,quat.z", "x,y,z,qa,qb,qc,qd", "x,y,z,qw,qx,qy,qx"}) {
     write_file(dir / "named.csv", header + body, {});

@@ -638,6 +638,9 @@ TEST(CApi, OptionsAreTheCliFlags) {
   EXPECT_TRUE(create_fails("puma560", "{\"\x8c\": 1}", "ill-formed UTF-8 byte; last read: '\"\\x8c'; expected string literal)"));
   // the CLI's own checks and messages
   EXPECT_TRUE(create_fails("puma560", "{\"population\": 0}", "options: population: expected an integer from 1 to 4096, found '0'"));
+  // flags in what a message quotes stay as they are: a path, a value (they lost their dashes, a review)
+  EXPECT_TRUE(create_fails("/tmp/no--seed.yaml", nullptr, "/tmp/no--seed.yaml: expected a readable robot file, found no such file"));
+  EXPECT_TRUE(create_fails("puma560", "{\"orientation\": \"--threads\"}", "found '--threads'"));
   // keys, not flags, wherever a message names one (it said "--parents: ... (give --parents too)")
   EXPECT_TRUE(create_fails("puma560", "{\"population\": 1}", "options: parents: expected 1 to population (1), found 4, its default (give parents too)"));
   EXPECT_TRUE(create_fails("puma560", "{\"parents\": 30}", "options: parents: expected 1 to population (16, the method's default), found 30"));
