@@ -174,6 +174,18 @@ TEST(OutputFilesCli, ALostClosingLineStopsTheOutput) {
                              " 2>" + q(dir / "err"), dir / "err");
   EXPECT_EQ(kept.code, 1) << kept;
   EXPECT_NE(kept.err.find("evoik batch: 2 rows (2 valid, 1 converged, 0 invalid)"), std::string::npos) << kept;
+  std::filesystem::remove(dir / "o.csv");
+  std::filesystem::remove(dir / "err");
+  // path's closing line likewise (the file was kept and the counts lost)
+  const Process p = shell(cli() + " path --robot puma560 --threads 1 --max-generations 30 --targets " + q(dir / "t.csv") + " --out " +
+                          q(dir / "o.csv") + " 2>/dev/full");
+  EXPECT_EQ(p.code, 2) << p;
+  EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{"t.csv"});
+  // and where the output cannot be written, the closing line does not claim it (it said "-> /dev/full" first)
+  const Process full = shell(cli() + " batch --robot puma560 --threads 1 --targets " + q(dir / "t.csv") + " --out /dev/full 2>" +
+                             q(dir / "err"), dir / "err");
+  EXPECT_EQ(full.code, 2) << full;
+  EXPECT_EQ(full.err, "evoik: /dev/full: write failed: No space left on device\n") << full;
 }
 
 TEST(OutputFilesCli, BrokenPipeOnStandardOutput) {

@@ -173,6 +173,7 @@ class BatchCommand : public Command {
     }
     if (writing.valid()) writing.get();
     if (in.bad()) throw InputError(in_ + ": read failed after line " + std::to_string(line_number_));
+    output.finish();  // every byte written, so that the closing line claims a whole file
     // 0: every valid row converged (invalid rows are reported, not failures);
     // 1: some did not, or rows there were and none was valid
     const int code = converged_ == valid_ && (valid_ > 0 || rows_ == 0) ? 0 : 1;
@@ -192,8 +193,9 @@ class BatchCommand : public Command {
       if (progress_.shown()) progress_.last(one_line(m.str()));
       else std::cerr << one_line(m.str()) << "\n";
     }
-    // after the closing line, which commit() checks was written as every message about the rows is (a
-    // standard error that cannot be written lost it, and the output was kept: exit 1 beside a lost count)
+    // the closing line checked as every message about the rows is (a standard error that cannot take it lost
+    // it, and the output was kept: exit 1 beside a lost count), then the file put in place
+    output.check();
     output.commit();
     return code;
   }

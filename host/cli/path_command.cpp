@@ -153,7 +153,7 @@ class PathCommand : public Command {
       }
     }
     output.check();
-    output.commit();
+    output.finish();  // every byte written, so that the closing line claims a whole file
     const int code = continuous == i ? 0 : 1;
     // the closing line: with the progress, and where the path failed whether or not stderr is a terminal (a log
     // then has the counts, as batch's has; exit 1 was silent)
@@ -168,6 +168,8 @@ class PathCommand : public Command {
       if (progress.shown()) progress.last(one_line(m.str()));
       else std::cerr << one_line(m.str()) << "\n";
     }
+    output.check();  // (the closing line lost: the counts of a failed path with it; as batch's)
+    output.commit();
     return code;
   }
 
