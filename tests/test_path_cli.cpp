@@ -157,7 +157,7 @@ TEST(PathCli, StepLimitsInTheRobotsUnits) {
   const test::Process turns = run("30");
   EXPECT_EQ(turns.code, 0) << turns;
   EXPECT_NE(turns.err.find("evoik: note: --max-step-angle 30 rad is more than a turn, so no revolute joint's step counts as a jump "
-                           "(panda's angles are in rad; 30 deg is 0.5236 rad)\n"),
+                           "(panda's angles are in rad; 30 deg would be 0.523599 rad)\n"),
             std::string::npos)
       << turns;
 }

@@ -30,6 +30,31 @@ using test::TempDir;
 
 const std::vector<std::string> kHeader = {"ix", "iy", "iz", "x", "y", "z", "reached", "reachability"};
 
+// The voxels solved are those whose centre lies within the reach bound (+ tol-pos) of frame 0's origin, which the
+// summary gives: on a robot with a base off the origin too.
+TEST(ReachCli, TheSummaryGivesTheBoundThatSaysWhichVoxelsWereSolved) {
+  TempDir dir("reach-bound");
+  std::ofstream(dir / "arm.yaml") << "name: arm\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n"
+                                     "  - {type: revolute, a: 300, alpha: 0, d: 0, theta: 0}\n"
+                                     "  - {type: revolute, a: 200, alpha: 0, d: 0, theta: 0}\n"
+                                     "base: {xyz: [400, 0, 0], zyx: [0, 0, 0]}\n";
+  const test::Process p = run_evoik({"reach", "--robot", (dir / "arm.yaml").string(), "--voxel", "100", "--orientation", "none",
+                                     "--tol-pos", "2", "--threads", "1", "--out", (dir / "map.csv").string(), "--json"});
+  ASSERT_EQ(p.code, 0) << p;
+  const nlohmann::json j = nlohmann::json::parse(p.out);
+  EXPECT_DOUBLE_EQ(j["reach_bound"].get<double>(), 500.0);
+  EXPECT_EQ(j["reach_bound_centre"].dump(), "[400.0,0.0,0.0]");
+  EXPECT_DOUBLE_EQ(j["tolerance_position_mm"].get<double>(), 2.0);
+  const auto map = read_csv(dir / "map.csv");
+  long within = 0;
+  for (size_t i = 1; i < map.size(); ++i)
+    within += std::hypot(std::stod(map[i][3]) - 400, std::stod(map[i][4]), std::stod(map[i][5])) <=
+              j["reach_bound"].get<double>() + j["tolerance_position_mm"].get<double>();
+  EXPECT_EQ(j["voxels_within_reach_bound"].get<long>(), within);
+  EXPECT_GT(within, 0);
+  EXPECT_LT(within, j["voxels"].get<long>());
+}
+
 TEST(ReachCli, WritesTheMapTheLibraryMakes) {
   // the UR5 declares metres: the voxel, the box and the centres are in metres
   TempDir dir("reach");

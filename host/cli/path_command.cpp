@@ -88,7 +88,10 @@ class PathCommand : public Command {
     if (path.max_step_rad > 2 * M_PI)
       std::cerr << "evoik: note: --max-step-angle " << number_text(path.max_step_rad / u.radians_per_unit()) << " " << u.angle_name()
                 << " is more than a turn, so no revolute joint's step counts as a jump"
-                << (u.angle == AngleUnit::Radian ? " (" + robot.name() + "'s angles are in rad; 30 deg is 0.5236 rad)" : std::string()) << "\n";
+                << (u.angle == AngleUnit::Radian ? " (" + robot.name() + "'s angles are in rad; " + number_text(path.max_step_rad) +
+                                                       " deg would be " + number_text(path.max_step_rad * M_PI / 180) + " rad)"
+                                                 : std::string())
+                << "\n";
     const Eigen::VectorXd start = start_.empty() ? Eigen::VectorXd() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
 
     columns_ = PoseColumns{rotation_from_string(rotation_)};

@@ -196,6 +196,8 @@ class ReachCommand : public Command {
                 // which voxels were solved: those whose centre lies within reach_bound (+ tol-pos) of its centre
                 {"reach_bound", std::isfinite(robot.reach_bound()) ? json(user_digits(robot.reach_bound() / m)) : json(nullptr)},
                 {"reach_bound_centre", box_units(robot.T_base_0().translation())},
+                {"tolerance_position_mm", options.tolerance_position_mm},
+                {"tolerance_orientation_deg", options.tolerance_orientation_deg},
                 {"voxels_reached", sum.voxels_reached},
                 {"volume_reached_m3", volume},
                 {"targets_solved", sum.targets_tried},

@@ -35,14 +35,20 @@ double allowed_step(const RobotModel& robot, int j, const PathOptions& p) {
 }
 }  // namespace
 
-double arm_sweep(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
-  const Eigen::MatrixXd J = geometric_jacobian(robot, from);
+namespace {
+/// arm_sweep with the geometric Jacobian at `from` given (a path measures every candidate from one configuration).
+double sweep_with(const RobotModel& robot, const Eigen::MatrixXd& J, const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
   const Eigen::VectorXd d = robot.joint_difference(to, from);
   const double lever = 0.1 * robot.fixed_lengths();
   double sweep = 0;
   for (int j = 0; j < robot.dof(); ++j)
     sweep += std::abs(d[j]) * (J.col(j).head<3>().norm() + (robot.joint(j).type == JointType::Revolute ? lever : 0.0));
   return sweep;
+}
+}  // namespace
+
+double arm_sweep(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
+  return sweep_with(robot, geometric_jacobian(robot, from), from, to);
 }
 
 Step largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to, const PathOptions& o) {
@@ -295,12 +301,13 @@ PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
       if (limit > 0) m.searcher().set_time_limit(left);
       const Result s = m.searcher().solve_batch({p}).front();
       r.generations += s.generations;
-      best.sweep = arm_sweep(robot, m.previous, candidates[0].joints);
+      const Eigen::MatrixXd J = geometric_jacobian(robot, m.previous);  // (every candidate's sweep is from here)
+      best.sweep = sweep_with(robot, J, m.previous, candidates[0].joints);
       if (s.converged())
         for (Solution x : s.solutions) {
           unwind_turns(robot, m.main.options(), waypoint, m.previous, x);
           Move mv = move_to(x.joints);
-          mv.sweep = arm_sweep(robot, m.previous, x.joints);
+          mv.sweep = sweep_with(robot, J, m.previous, x.joints);
           if (moves_less(mv, best)) {
             best = mv;
             chosen = candidates.size();

@@ -81,8 +81,8 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
     if (j.limited && (home_[i] < j.min - 1e-12 || home_[i] > j.max + 1e-12))
       throw InputError(pre + "home: joint " + std::to_string(i + 1) + " outside its limits");
   }
-  for (int i = 0; i < dof(); ++i)
-    if (std::isfinite(home_[i])) bounded(home_[i], joints_[static_cast<size_t>(i)].type == JointType::Prismatic, "home[" + std::to_string(i) + "]");
+  for (int i = 0; i < dof(); ++i)  // (finite: checked above)
+    bounded(home_[i], joints_[static_cast<size_t>(i)].type == JointType::Prismatic, "home[" + std::to_string(i) + "]");
   for (const auto& [T, what] : {std::pair<const Eigen::Isometry3d&, const char*>{T_flange_tool_, "tool"}, {T_base_0_, "base"}}) {
     if (!T.matrix().allFinite()) throw InputError(pre + what + ": expected finite values");
     for (int k = 0; k < 3; ++k) bounded(T.translation()[k], true, std::string(what) + " xyz[" + std::to_string(k) + "]");

@@ -674,7 +674,8 @@ struct Solver::Impl {
     }
     // Generation cap or time limit. Several solutions: those found. Else the
     // best of the last generation, or a better saved one.
-    std::vector<int> capped;
+    std::vector<int>& capped = still;  // (a kept buffer: a local one swapped in would leave `active` one to free)
+    capped.clear();
     for (int slot : active) {
       Result& r = results[static_cast<size_t>(slot)];
       if (r.status != Status::Converged) capped.push_back(slot);

@@ -669,7 +669,7 @@ class Errors(unittest.TestCase):
         with self.assertRaisesRegex(evoik.InputError, "^options: device: expected a string, a finite number or a boolean, found a value of type object$"):
             evoik.Solver("ur5", device=object())
         # one key given twice, as tol_pos and "tol-pos", is refused as the C interface refuses it (the last won)
-        with self.assertRaisesRegex(evoik.InputError, "^options: expected each key once, found tol-pos as 'tol_pos' and as 'tol-pos'$"):
+        with self.assertRaisesRegex(evoik.InputError, "^options: expected each key once in an object, found 'tol-pos' twice \\(as tol_pos and as tol-pos\\)$"):
             evoik.Solver("ur5", tol_pos=1, **{"tol-pos": 0.5})
         with evoik.Solver("ur5", threads=1) as s:
             with self.assertRaisesRegex(evoik.InputError, "target 0: expected a unit quaternion"):

@@ -69,7 +69,8 @@ struct Step {
   int joint = -1;      ///< the joint that moved most for its allowed step, 0-based; -1: none moved (or not measured)
   double amount = 0;   ///< how far that joint moved: radians (revolute) or metres (prismatic)
   double ratio = 0;    ///< amount over its allowed step: 1 or less is continuous
-  double norm = 0;     ///< the sum over the joints of each one's move over its allowed step
+  double norm = 0;     ///< the sum over the joints of each one's move over its allowed step (the search
+                       ///< compares candidates by arm_sweep, not by this)
 };
 
 struct PathPoint {
@@ -149,8 +150,10 @@ Step largest_step(const RobotModel& robot, const Eigen::VectorXd& from, const Ei
 /// (the length of its column of the geometric Jacobian's position rows), a
 /// revolute joint's plus a tenth of the chain's fixed lengths per radian, so
 /// that turning a joint whose axis runs through the tool point is not free.
-/// Where every candidate jumps, a path takes the one that sweeps least: a
-/// wrist turned back by a whole turn before the shoulder and elbow swung round.
+/// A path's search takes a continuous candidate before any other, and among
+/// those it prefers (the continuous ones, or where every candidate jumps, all)
+/// the one that sweeps least: a wrist turned back by a whole turn before the
+/// shoulder and elbow swung round.
 double arm_sweep(const RobotModel& robot, const Eigen::VectorXd& from, const Eigen::VectorXd& to);
 
 /// What PathSolver does with Redundancy::MidRange to each waypoint's answer:
