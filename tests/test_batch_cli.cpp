@@ -104,46 +104,33 @@ TEST(BatchCliRotation, QuaternionRowsInBothOrders) {
     for (int j = 0; j < 6; ++j) q[j] = std::stod(ra[i][static_cast<size_t>(3 + j)]) * kDeg;
     EXPECT_POSE_NEAR(tool_pose(r, q), poses[i < 3 ? i - 1 : i - 2], 1e-3 * 1.001, 0.5 * kDeg * 1.001) << "row " << i - 1;
   }
-  // a header naming the other order is refused: its quaternions would be read as other rotations
-  const Process swapped = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "wxyz.csv").string(), "--out",
-                                     (dir / "s.csv").string(), "--rotation", "quat-xyzw"});
-  EXPECT_EQ(swapped.code, 2) << swapped;
+  // a header naming the other order is refused: its quaternions would be read as other rotations (exit 2, no output)
+  const auto refused = [&](const fs::path& in, const std::string& says) {
+    const Process p = run_evoik({"batch", "--robot", "puma560", "--targets", in.string(), "--out", (dir / "s.csv").string(), "--rotation",
+                                 "quat-xyzw"});
+    EXPECT_EQ(p.code, 2) << p;
+    EXPECT_NE(p.err.find(says), std::string::npos) << p;
+    EXPECT_FALSE(fs::exists(dir / "s.csv"));
+  };
   // (it said "expected ... 7 columns ..., found 7 in ...", which read as a count's error; a review)
-  EXPECT_NE(swapped.err.find("wxyz.csv:1: expected the pose columns of --rotation quat-xyzw (x,y,z,qx,qy,qz,qw), found those of "
-                             "--rotation quat-wxyz in 'x,y,z,qw,qx,qy,qz': give --rotation quat-wxyz, or name the columns as they are"),
-            std::string::npos)
-      << swapped;
-  EXPECT_FALSE(fs::exists(dir / "s.csv"));
+  refused(dir / "wxyz.csv", "wxyz.csv:1: expected the pose columns of --rotation quat-xyzw (x,y,z,qx,qy,qz,qw), found those of "
+                            "--rotation quat-wxyz in 'x,y,z,qw,qx,qy,qz': give --rotation quat-wxyz, or name the columns as they are");
   // quoted names too, as Python's csv.QUOTE_NONNUMERIC writes them (they were taken, and the rotations misread)
   std::string rows = read_text(dir / "wxyz.csv");
   rows = "\"x\",\"y\",\"z\",\" qw\",\"qx\",\"QY\",\"qz\"" + rows.substr(rows.find('\n'));
   write_file(dir / "quoted.csv", rows, {});
-  const Process quoted = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "quoted.csv").string(), "--out",
-                                    (dir / "s.csv").string(), "--rotation", "quat-xyzw"});
-  EXPECT_EQ(quoted.code, 2) << quoted;
-  EXPECT_NE(quoted.err.find("found those of --rotation quat-wxyz in "), std::string::npos) << quoted;
-  EXPECT_FALSE(fs::exists(dir / "s.csv"));
+  refused(dir / "quoted.csv", "found those of --rotation quat-wxyz in ");
   // the quaternion's order by its parts' names, whatever the position's names and the parts' prefix (only the
   // exact headers were known: px,py,pz,qw,qx,qy,qz was read as xyzw, identity as a half turn; a review)
   const std::string body = rows.substr(rows.find('\n'));
   for (const char* header : {"px,py,pz,qw,qx,qy,qz", "x,y,z,quat_w,quat_x,quat_y,quat_z", "pos_x,pos_y,pos_z,W,X,Y,Z"}) {
     write_file(dir / "named.csv", header + body, {});
-    const Process named = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "named.csv").string(), "--out",
-                                     (dir / "s.csv").string(), "--rotation", "quat-xyzw"});
-    EXPECT_EQ(named.code, 2) << named;
-    EXPECT_NE(named.err.find("found those of --rotation quat-wxyz in '" + std::string(header) + "'"), std::string::npos) << named;
-    EXPECT_FALSE(fs::exists(dir / "s.csv"));
+    refused(dir / "named.csv", "found those of --rotation quat-wxyz in '" + std::string(header) + "'");
   }
   // an order neither --rotation reads is refused too (x,y,z,qz,qy,qx,qw was read as xyzw: qz as qx; a review)
   write_file(dir / "named.csv", "x,y,z,qz,qy,qx,qw" + body, {});
-  const Process other = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "named.csv").string(), "--out",
-                                   (dir / "s.csv").string(), "--rotation", "quat-xyzw"});
-  EXPECT_EQ(other.code, 2) << other;
-  EXPECT_NE(other.err.find("named.csv:1: expected the pose columns of --rotation quat-xyzw (x,y,z,qx,qy,qz,qw), found the quaternion's "
-                           "parts in the order zyxw in 'x,y,z,qz,qy,qx,qw': evoik reads xyzw (--rotation quat-xyzw) or wxyz"),
-            std::string::npos)
-      << other;
-  EXPECT_FALSE(fs::exists(dir / "s.csv"));
+  refused(dir / "named.csv", "named.csv:1: expected the pose columns of --rotation quat-xyzw (x,y,z,qx,qy,qz,qw), found the quaternion's "
+                             "parts in the order zyxw in 'x,y,z,qz,qy,qx,qw': evoik reads xyzw (--rotation quat-xyzw) or wxyz");
   // names of the order asked for are taken, as are names that say no order ("qa,qb,qc,qd", "x,y,z,qx,qy,qz,qx")
   for (const char* header : {"x,y,z,qw,qx,qy,qz", "p_x,p_y,p_z,quat.w,quat.x,quat.y,quat.z", "x,y,z,qa,qb,qc,qd", "x,y,z,qw,qx,qy,qx"}) {
     write_file(dir / "named.csv", header + body, {});
