@@ -311,9 +311,12 @@ int evoik_solver_create(evoik_solver** solver, const char* robot, const char* op
     o.order = evoik::SolutionOrder::Found;
     try {
       s->solver = std::make_unique<evoik::Solver>(std::move(model), o, std::move(backend));
-    } catch (const InputError& e) {  // a tolerance finer than a float backend resolves: an option's, named as the rest
+    } catch (const InputError& e) {  // one about an option (the float tolerance check) named as the parser's are
       const std::string what = e.what();
-      if (what.rfind("tol-pos: ", 0) == 0 || what.rfind("tol-ori: ", 0) == 0) throw InputError("options: " + what);
+      const bool of_an_option = std::any_of(kOptionKeys.begin(), kOptionKeys.end(), [&](const evoik::cli::OptionKey& k) {
+        return what.rfind(std::string(k.name) + ": ", 0) == 0;
+      });
+      if (of_an_option) throw InputError("options: " + what);
       throw;  // (the backend's own: EVOIK_OPENCL_LANES, ...)
     }
     s->solver->set_stop_check([p = s.get()] { return p->stop(); });

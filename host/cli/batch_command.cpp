@@ -173,7 +173,7 @@ class BatchCommand : public Command {
     }
     if (writing.valid()) writing.get();
     if (in.bad()) throw InputError(in_ + ": read failed after line " + std::to_string(line_number_));
-    output.finish();  // every byte written, so that the closing line claims a whole file
+    output.finish();  // every byte written (a write that failed: its error), so that the closing line claims a whole file
     // 0: every valid row converged (invalid rows are reported, not failures);
     // 1: some did not, or rows there were and none was valid
     const int code = converged_ == valid_ && (valid_ > 0 || rows_ == 0) ? 0 : 1;

@@ -204,16 +204,19 @@ void read_targets_header(std::istream& in, const std::string& path, const std::v
   if (pose && names_pose_columns(fields, &named) && named != pose->rotation)
     written_for = " (the columns of --rotation " + to_string(named) + ")";
   const bool count_fits = std::find(columns.begin(), columns.end(), fields.size()) != columns.end();
+  // the count is right, the names are not --rotation's: `found` in the header, and the way out
+  const auto not_the_pose_columns = [&](const std::string& found, const std::string& fix) {
+    return InputError(path + ":1: expected the pose columns of --rotation " + to_string(pose->rotation) + " (" + pose->list() +
+                      "), found " + found + " in " + quote_value(header) + ": " + fix);
+  };
   // the quaternion's parts named in an order neither --rotation reads (x,y,z,qz,qy,qx,qw): they would be misread
   if (const std::string order = quaternion_order(fields);
       count_fits && pose && pose->rotation != Rotation::Zyx && !order.empty() && order != "xyzw" && order != "wxyz")
-    throw InputError(path + ":1: expected the pose columns of --rotation " + to_string(pose->rotation) + " (" + pose->list() +
-                     "), found the quaternion's parts in the order " + order + " in " + quote_value(header) +
-                     ": evoik reads xyzw (--rotation quat-xyzw) or wxyz (quat-wxyz); reorder the columns");
-  if (count_fits && !written_for.empty())  // the count is right, the names are another --rotation's
-    throw InputError(path + ":1: expected the pose columns of --rotation " + to_string(pose->rotation) + " (" + pose->list() +
-                     "), found those of --rotation " + to_string(named) + " in " + quote_value(header) +
-                     ": give --rotation " + to_string(named) + ", or name the columns as they are");
+    throw not_the_pose_columns("the quaternion's parts in the order " + order,
+                               "evoik reads xyzw (--rotation quat-xyzw) or wxyz (quat-wxyz); reorder the columns");
+  if (count_fits && !written_for.empty())  // another --rotation's
+    throw not_the_pose_columns("those of --rotation " + to_string(named),
+                               "give --rotation " + to_string(named) + ", or name the columns as they are");
   if (!count_fits) throw InputError(at + std::to_string(fields.size()) + " in " + quote_value(header) + written_for);
   if (all_numbers(fields)) throw InputError(at + "a row of numbers (the first line is the header)");
   if (header_fields) *header_fields = fields;

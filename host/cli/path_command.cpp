@@ -155,8 +155,7 @@ class PathCommand : public Command {
         progress.line("evoik path: " + std::to_string(i + 1) + " of " + std::to_string(rows.size()) + " waypoints");
       }
     }
-    output.check();
-    output.finish();  // every byte written, so that the closing line claims a whole file
+    output.finish();  // every byte written (a write that failed: its error), so that the closing line claims a whole file
     const int code = continuous == i ? 0 : 1;
     // the closing line: with the progress, and where the path failed whether or not stderr is a terminal (a log
     // then has the counts, as batch's has; exit 1 was silent)
