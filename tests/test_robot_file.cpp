@@ -196,7 +196,10 @@ std::vector<BadFile> bad_files() {
       {"NonFiniteYamlMinusInf", edit("max: 300", "max: -.inf"), 9, {"expected a finite number for joint 3 max, found '-.inf'"}},
       {"NonFiniteYamlNan", edit("theta: 0, min: -225", "theta: .nan, min: -225"), 8, {"expected a finite number for joint 2 theta, found '.nan'"}},
       {"NonFiniteNan", edit("min: -160", "min: nan"), 7, {"expected a finite number for joint 1 min, found 'nan'"}},
-      {"NonFiniteOverflow", edit("d: 149.09", "d: 1e999"), 8, {"expected a finite number for joint 2 d, found '1e999'"}},
+      {"NonFiniteOverflow", edit("d: 149.09", "d: 1e999"), 8, {"expected a number within a double's range (about 1.8e308 in magnitude) for joint 2 d, found '1e999'"}},
+      // a literal that underflows to 0 was read as 0 (a review): refused; the smallest subnormal is a number
+      {"Underflow", edit("d: 149.09", "d: 1e-400"), 8, {"expected a number a double holds for joint 2 d, found '1e-400', which underflows to 0 (write 0 for zero)"}},
+      {"UnderflowInAList", edit("xyz: [0, 0, 10]", "xyz: [0, 0.0, -2.5e-999]"), 11, {"for tool xyz[2], found '-2.5e-999', which underflows to 0"}},
       {"NonFiniteHome", edit("home: [0, 0, 10]", "home: [0, .inf, 10]"), 10, {"expected a finite number for home[1], found '.inf'"}},
       // magnitudes: at most 1e6 m and 1e6 rad (in the declared unit), so no finite value overflows a float
       {"LengthTooLarge", edit("a: 431.8", "a: 1e308"), 8, {"expected |joint 2 a| <= 1e+06 m (1e+09 mm), found 1e+308"}},
@@ -272,10 +275,11 @@ std::vector<BadFile> bad_files() {
        {"expected one YAML document, found another"}},
       {"RobotInTheSecondDocument", "---\n---\n" + std::string(kBase), 2, {"expected one YAML document, found another"}},
       // the name goes into JSON: UTF-8 without control characters; what a message echoes is escaped, one line
-      {"NameNotUtf8", edit("name: test", "name: caf\xe9"), 3, {"expected a UTF-8 name without control characters, found 'caf\\xe9'"}},
-      {"NameTruncatedUtf8", edit("name: test", "name: \xc3"), 3, {"found '\\xc3'"}},
-      {"NameOverlongUtf8", edit("name: test", "name: a\xc0\xaf" "b"), 3, {"found 'a\\xc0\\xafb'"}},
-      {"NameSurrogateUtf8", edit("name: test", "name: \xed\xa0\x80"), 3, {"found '\\xed\\xa0\\x80'"}},
+      // (bytes that are not UTF-8 are the file's error now, before the name's: see NotUtf8...)
+      {"NameNotUtf8", edit("name: test", "name: caf\xe9"), 3, {"found the byte 0xe9 at byte 10 of the line, which is not UTF-8"}},
+      {"NameTruncatedUtf8", edit("name: test", "name: \xc3"), 3, {"found the byte 0xc3 at byte 7 of the line"}},
+      {"NameOverlongUtf8", edit("name: test", "name: a\xc0\xaf" "b"), 3, {"found the byte 0xc0 at byte 8 of the line"}},
+      {"NameSurrogateUtf8", edit("name: test", "name: \xed\xa0\x80"), 3, {"found the byte 0xed at byte 7 of the line"}},
       {"NameWithTab", edit("name: test", "name: \"a\\tb\""), 3, {"expected a UTF-8 name without control characters, found 'a\\x09b'"}},
       {"NameWithNewline", edit("name: test", "name: \"two\\nlines\""), 3, {"found 'two\\x0alines'"}},
       {"NameWithC1Control", edit("name: test", "name: \"a\\x85b\""), 3, {"found 'a\\xc2\\x85b'"}},
@@ -286,7 +290,7 @@ std::vector<BadFile> bad_files() {
       {"NameWithZeroWidthSpace", edit("name: test", "name: \"a\xe2\x80\x8b" "b\""), 3, {"found 'a\\xe2\\x80\\x8bb'"}},
       {"NameWithByteOrderMark", edit("name: test", "name: \"a\xef\xbb\xbf" "b\""), 3, {"found 'a\\xef\\xbb\\xbfb'"}},
       {"EchoedKeyIsEscaped", edit("alpha: 0, d: 149.09", "\"al\\npha\\\\\": 0, d: 149.09"), 8, {"'al\\x0apha\\\\'"}},
-      {"EchoedValueIsEscaped", edit("convention: standard", "convention: caf\xe9"), 4, {"found 'caf\\xe9'"}},
+      {"EchoedValueIsEscaped", edit("convention: standard", "convention: \"caf\\e\""), 4, {"found 'caf\\x1b'"}},
       {"EchoedValueIsCut", edit("convention: standard", "convention: " + std::string(1000, 'x')), 4,
        {"found '" + std::string(100, 'x') + "...'"}},
       // empty files
@@ -304,8 +308,15 @@ std::vector<BadFile> bad_files() {
       // the parser's message quotes the byte after a backslash: escaped, as what the messages echo (it was raw: an ESC, a non-UTF-8 byte)
       {"SyntaxErrorEscapeEchoedEscaped", edit("name: test", "name: \"a\\\x1b[31m\""), 3,
        {"expected valid YAML, found a syntax error: unknown escape character: \\x1b"}},
-      {"SyntaxErrorEscapeEchoedNoUtf8", edit("name: test", "name: \"a\\\xc0\""), 3,
-       {"expected valid YAML, found a syntax error: unknown escape character: \\xc0"}},
+      // bytes that are not UTF-8 (Latin-1, a binary file without NULs): named at their line (yaml-cpp named a carriage
+      // return alone, a second document or a syntax error, or took a comment's bytes; a review)
+      {"NotUtf8AfterABackslash", edit("name: test", "name: \"a\\\xc0\""), 3,
+       {"expected UTF-8 (or ASCII) text, found the byte 0xc0 at byte 10 of the line, which is not UTF-8 (Latin-1 or another encoding, or a binary file?)"}},
+      {"NotUtf8Latin1Name", edit("name: test", "name: t\xe9st"), 3, {"found the byte 0xe9 at byte 8 of the line, which is not UTF-8"}},
+      {"NotUtf8InAComment", edit("home: [0, 0, 10]\n", "home: [0, 0, 10]  # \xff\xfe\n"), 10, {"found the byte 0xff at byte 21 of the line"}},
+      {"NotUtf8OnTheFirstLine", "\x80" + std::string(kBase), 1, {"found the byte 0x80 at byte 1 of the line"}},
+      // tool: {} said nothing and was taken as none (a review); either key alone is the other at zero
+      {"ToolEmpty", edit("tool: {xyz: [0, 0, 10], zyx: [0, 0, 0]}", "tool: {}"), 11, {"expected xyz or zyx (or both) in tool, found neither (leave tool out for none)"}},
       // limits one value in SI units (5e-324 mm is 0 m): the joint's line and the file's values (it named line 1 and 0 >= 0)
       {"LimitsOneValueInSi",
        "name: t\nconvention: standard\nunits: {length: mm, angle: deg}\njoints:\n  - {type: revolute, a: 100, alpha: 0, d: 0, theta: 0}\n"

@@ -50,6 +50,13 @@ bool is_control(char32_t c) {
 
 }  // namespace
 
+std::size_t first_non_utf8(const std::string& s) {
+  char32_t cp;
+  for (size_t i = 0, n; i < s.size(); i += n)
+    if ((n = utf8_at(s, i, &cp)) == 0) return i;
+  return std::string::npos;
+}
+
 bool utf8_without_controls(const std::string& s) {
   char32_t cp;
   for (size_t i = 0, n; i < s.size(); i += n)

@@ -243,9 +243,13 @@ class Parser {
     // YAML's own spellings of infinity and not-a-number (strtod does not know them)
     static const std::set<std::string> yaml_non_finite = {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF",
                                                           "-.inf", "-.Inf", "-.INF", ".nan", ".NaN", ".NAN"};
-    // Overflow gives +-HUGE_VAL (not finite); underflow to 0 is a finite number.
-    if (yaml_non_finite.count(s) || (whole && !std::isfinite(v)))
-      fail(n, "expected a finite number for " + what + ", found '" + printable(s) + "'");
+    if (yaml_non_finite.count(s) || (whole && !std::isfinite(v))) {
+      // a literal with digits that strtod took to +-HUGE_VAL is finite, but past a double's range (1e400)
+      const bool overflow = std::isinf(v) && s.find_first_of("0123456789") != std::string::npos;
+      fail(n, std::string(overflow ? "expected a number within a double's range (about 1.8e308 in magnitude) for "
+                                   : "expected a finite number for ") +
+                  what + ", found '" + printable(s) + "'");
+    }
     // decimal only (strtod alone reads 0x10 as 16, as the CLI's flags do not)
     if (!whole || s.empty() || s.find_first_of("xX") != std::string::npos)
       fail(n, "expected a number for " + what + ", found '" + printable(s) + "'");
@@ -257,6 +261,9 @@ class Parser {
     // !!int says whole: 1.5 or 1e-3 tagged so is a mistake, not a number to read as it is
     if (tag == "tag:yaml.org,2002:int" && (s.find_first_of(".eE") != std::string::npos || v != std::trunc(v)))
       fail(n, "expected an integer for " + what + " (it is tagged !!int), found '" + printable(s) + "'");
+    // underflow: a literal that is not zero read as 0 (1e-400): not the number written, silently
+    if (whole && v == 0 && s.substr(0, s.find_first_of("eE")).find_first_of("123456789") != std::string::npos)
+      fail(n, "expected a number a double holds for " + what + ", found '" + printable(s) + "', which underflows to 0 (write 0 for zero)");
     return v;
   }
 
@@ -297,7 +304,18 @@ class Parser {
     wide_ = wide;
     if (const size_t nul = content.find('\0'); nul != std::string::npos && !wide)
       fail_line(1 + std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(nul), '\n'),
-                "expected UTF-8 (or ASCII) text, found a NUL byte (UTF-16 or a binary file?)");
+                "expected UTF-8 (or ASCII) text, found a NUL byte (UTF-16 without its byte order mark, or a binary file?)");
+    // any other byte that is not UTF-8 (Latin-1 text, a binary file without NULs): yaml-cpp took some of it
+    // for characters and named a line ending or a second document instead
+    if (const size_t bad = wide ? std::string::npos : first_non_utf8(content); bad != std::string::npos) {
+      const size_t line_start = bad == 0 ? 0 : content.rfind('\n', bad - 1) + 1;  // (npos + 1 == 0: the first line)
+      static const char* hex = "0123456789abcdef";
+      const auto c = static_cast<unsigned char>(content[bad]);
+      fail_line(1 + std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(bad), '\n'),
+                std::string("expected UTF-8 (or ASCII) text, found the byte 0x") + hex[c >> 4] + hex[c & 15] + " at byte " +
+                    std::to_string(bad - line_start + 1) + " of the line, which is not UTF-8 (Latin-1 or another encoding, "
+                    "or a binary file?)");
+    }
     // a carriage return alone ends a line in YAML, but yaml-cpp reads on past it ("illegal map value" on line 1
     // of a file of old Mac line ends): named, at its line (CR LF is fine)
     if (!wide)
@@ -438,6 +456,8 @@ class Parser {
       const std::string k = key;
       expect_map(t, k);
       check_keys(t, {"xyz", "zyx"}, k);
+      // either may be left out (zero, as in a URDF origin), not both: an empty mapping says nothing
+      if (!t["xyz"] && !t["zyx"]) fail(t, "expected xyz or zyx (or both) in " + k + ", found neither (leave " + k + " out for none)");
       Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), zyx = Eigen::Vector3d::Zero();
       if (t["xyz"]) {
         const auto v = numbers(t["xyz"], k + " xyz", 3);

@@ -26,6 +26,11 @@ class DeviceError : public Error {
   using Error::Error;
 };
 
+/// The offset of the first byte of `text` that does not begin a valid UTF-8
+/// sequence (a stray continuation byte, an overlong form, a surrogate...), or
+/// std::string::npos where all of it is UTF-8.
+std::size_t first_non_utf8(const std::string& text);
+
 /// Whether `text` is valid UTF-8 without control characters (C0, DEL, C1).
 bool utf8_without_controls(const std::string& text);
 
