@@ -783,6 +783,41 @@ TEST(Solver, FarthestTargetsGiveABestPoseFartherOnesAreBadInput) {
   }
 }
 
+// A target at the reach bound plus the tolerance is nearest at the tolerance itself, which converges only by
+// rounding: it ran to the cap (1,000 generations, a review); it is out of reach, stopped as those are. Within
+// it converges at once, beyond it stops as before.
+TEST(Solver, ATargetAtTheReachBoundPlusTheToleranceIsOutOfReach) {
+  const RobotModel r = parse_robot_yaml(R"(
+name: two
+convention: standard
+units: {length: mm, angle: deg}
+joints:
+  - {type: revolute, a: 300, alpha: 0, d: 0, theta: 0, min: -170, max: 170}
+  - {type: revolute, a: 200, alpha: 0, d: 0, theta: 0, min: -170, max: 170}
+)", "test:two");
+  ASSERT_DOUBLE_EQ(r.reach_bound(), 0.5);
+  SolverOptions o;
+  o.orientation = Orientation::None;
+  for (const double tol : {1.0, 0.01}) {
+    o.tolerance_position_mm = tol;
+    Solver solver(r, o, make_threads_backend(1));
+    const auto at = [&](double mm) {
+      Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+      t.translation() = Eigen::Vector3d(mm / 1000, 0, 0);
+      Eigen::VectorXd start(2);
+      start << 0.5, 0.5;  // (not home: the arm stretched along x is the edge's nearest pose, at the tolerance by rounding)
+      return solver.solve(t, start);
+    };
+    const Result within = at(500 + tol / 2), edge = at(500 + tol), beyond = at(500 + 2 * tol);
+    EXPECT_EQ(within.status, Status::Converged) << "tol " << tol;
+    for (const Result* x : {&edge, &beyond}) {
+      EXPECT_EQ(x->status, Status::OutOfReach) << "tol " << tol << ", " << to_string(x->status) << " after " << x->generations;
+      EXPECT_LE(x->generations, 100) << "tol " << tol << ": stopped as out of reach, not at the cap (1,000)";
+    }
+    EXPECT_NEAR(edge.position_error_mm, tol, 1e-3) << "the best pose: the arm about stretched";
+  }
+}
+
 TEST(Solver, ContinuousJointsReportedInMinusPiToPi) {
   const RobotModel r = parse_robot_yaml(R"(
 name: planar3

@@ -1,6 +1,7 @@
 #include "evoik/solver.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <functional>
 #include <cfloat>
 #include <chrono>
@@ -47,11 +48,9 @@ Method method_from_string(const std::string& s) {
 
 void SolverOptions::validate() const {
   auto fail = [](const std::string& what) { throw InputError(what); };
-  const auto text = [](double x) {
-    std::ostringstream s;
-    s.imbue(std::locale::classic());
-    s << x;
-    return s.str();
+  const auto text = [](double x) {  // the shortest text that reads back as x: as typed (1000000.1 read "1e+06")
+    char buf[32];
+    return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
   };
   if (method != Method::Evoik && method != Method::Paper)
     fail("method: expected Evoik or Paper, found " + std::to_string(static_cast<int>(method)));
@@ -422,10 +421,12 @@ struct Solver::Impl {
         // limit is still reached in a few generations.
         if (evoik)
           for (int l = 1; l < u; ++l) state[i].islands[static_cast<size_t>(l)].parent = -1;
-        state[i].out_of_reach = robot.beyond_reach(input[i].target.translation(), o.tolerance_position_mm);
         const FloatMargins f = single ? float_margins(robot, input[i].target) : FloatMargins{};
         state[i].converged_mm = (o.tolerance_position_mm - f.position_mm) * (1 - FLT_EPSILON);
         state[i].converged_deg = (o.tolerance_orientation_deg - (o.orientation == Orientation::None ? 0.0 : f.orientation_deg)) * (1 - FLT_EPSILON);
+        // beyond the reach by more than what converges: a target at the bound plus the tolerance itself converged
+        // only by rounding and otherwise ran to the cap (1,000 generations where 21 stop it)
+        state[i].out_of_reach = robot.beyond_reach(input[i].target.translation(), state[i].converged_mm);
       }
     }, kParallelBookkeeping);
 
