@@ -699,7 +699,27 @@ TEST(BatchCliOutput, StandardOutputLinksAndFifos) {
   EXPECT_EQ(got, want);
 }
 
-// An interrupted batch (SIGINT, as Ctrl-C) leaves no temporary file behind.
+// Input whose read fails (a folder as standard input: EISDIR; a hung-up terminal, a reset socket) is bad input,
+// named as a failed read: it was "a line of more than 65536 characters", and mid-file an invalid row and exit 0
+// (a review). batch, path and fk's joints file alike; no output left.
+TEST(BatchCliInput, AReadThatFailsIsNamedAndLeavesNoOutput) {
+  TempDir dir("batch");
+  const std::string folder = (dir / "folder").string();
+  fs::create_directory(folder);
+  const std::vector<std::vector<std::string>> runs = {
+      {"batch", "--robot", "puma560", "--targets", "-", "--out", (dir / "out.csv").string()},
+      {"path", "--robot", "puma560", "--targets", "-", "--out", (dir / "out.csv").string()},
+      {"fk", "--robot", "puma560", "--joints-file", "-", "--out", (dir / "out.csv").string()}};
+  for (const auto& args : runs) {
+    const Process r = run_evoik(args, {}, "", folder);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_NE(r.err.find(": read failed at line 1 (a folder, or a device that failed?)"), std::string::npos) << r;
+    EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{"folder"}) << r;
+  }
+}
+
+// An interrupted batch (SIGINT, as Ctrl-C) leaves no temporary file behind; so do the other signals that end a
+// process and can be caught (SIGXCPU: `ulimit -t`; they left .out.csv.evoik-N, a review).
 TEST(BatchCliOutput, InterruptLeavesNoTemporary) {
   TempDir dir("batch");
   // inside the reach sphere, an orientation the wrist cannot take: each row
@@ -710,6 +730,13 @@ TEST(BatchCliOutput, InterruptLeavesNoTemporary) {
                               {}, "timeout -s INT 1 ");
   ASSERT_EQ(r.code, 124) << "interrupted by timeout\n" << r;
   EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{"in.csv"});
+  for (const char* sig : {"USR1", "ALRM", "XCPU"}) {
+    const Process other = run_evoik({"batch", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--out",
+                                     (dir / "out.csv").string(), "--threads", "1"},
+                                    {}, std::string("timeout -s ") + sig + " 0.5 ");
+    EXPECT_EQ(other.code, 124) << sig << "\n" << other;
+    EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{"in.csv"}) << sig;
+  }
   // a signal ignored when evoik starts (nohup: SIGHUP) stays ignored
   write_file(dir / "in.csv", "x,y,z,a,b,c", std::vector<std::string>(1500, "0,0,0,0,0,0"));  // about a second
   const auto t0 = std::chrono::steady_clock::now();

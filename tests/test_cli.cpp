@@ -186,6 +186,16 @@ TEST(CliRobots, PrintsTheKukaTable) {
   EXPECT_EQ(next, rows.size()) << r;
 }
 
+TEST(CliRobots, TakesTheRobotAsEveryCommandDoesToo) {
+  // `robots --robot FILE`, as the other commands take it, was refused ("robots does not take '--robot'"; a review)
+  const CliRun positional = run_cli({"robots", "kuka"});
+  const CliRun named = run_cli({"robots", "--robot", "kuka"});
+  ASSERT_EQ(named.code, 0) << named;
+  EXPECT_EQ(named.out, positional.out);
+  const CliRun both = run_cli({"robots", "kuka", "--robot", "ur5"});
+  EXPECT_EQ(both.code, 2) << "one robot: " << both;
+}
+
 TEST(CliRobots, PrintsARobotFileAndRejectsABadOne) {
   const CliRun good = run_cli({"robots", kSourceDir + "/tests/data/good_rrp.yaml"});
   EXPECT_EQ(good.code, 0) << good;
@@ -980,7 +990,7 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--weight-ori", "nan"}, "--weight-ori: expected a decimal number, found 'nan'"},
       {{"--solution-separation", ""}, "--solution-separation: expected a decimal number, found ''"},
       {{"--time-limit-ms", "-1"}, "--time-limit-ms: expected 0 (no limit) or at least 0.000001 milliseconds (1 ns), found -1"},
-      {{"--time-limit-ms", "1e-322"}, "--time-limit-ms: expected 0 (no limit) or at least 0.000001 milliseconds (1 ns), found 9.88131e-323"},
+      {{"--time-limit-ms", "1e-322"}, "--time-limit-ms: expected 0 (no limit) or at least 0.000001 milliseconds (1 ns), found 1e-322"},
       {{"--time-limit-ms", "inf"}, "--time-limit-ms: expected a decimal number, found 'inf'"},
       {{"--time-limit-ms", "1e309"}, "--time-limit-ms: expected a decimal number within the range of a double (below 1.8e308), found '1e309'"},
       {{"--tol-pos", "-1e400"}, "--tol-pos: expected a decimal number within the range of a double (below 1.8e308), found '-1e400'"},
@@ -1188,6 +1198,23 @@ TEST(CliSolve, TargetAnglesBeyondAMillionRadiansAreBadInput) {
 // A target angle past a turn on a robot in rad is noted on stderr (degrees
 // typed for radians, likely: 180 was solved as 180 rad without a word; a
 // review), and solved as given; within a turn, or in deg, nothing is said.
+TEST(CliSolve, ARobotOfFewerThanSixJointsNotReachingAFullPoseIsToldWhatElseToAsk) {
+  // the Scara keeps its tool vertical: a tilted target runs to the cap, and the note names --orientation (a
+  // 2-joint arm's user saw 1000 generations and a generation-cap, and no hint; a review)
+  const CliRun tilted = run_cli({"solve", "--robot", "scara", "--target", "460,350,85,40,30,180", "--max-generations", "30", "--threads", "1"});
+  EXPECT_EQ(tilted.code, 1) << tilted;
+  EXPECT_EQ(tilted.err, "evoik: note: scara has 4 joints: a full pose has 6 coordinates, and only poses its joints give are reached "
+                        "(--orientation z-axis asks for 5, none for the position's 3)\n") << tilted;
+  const CliRun position = run_cli({"solve", "--robot", "scara", "--target", "460,350,85,40,30,180", "--orientation", "none", "--threads", "1"});
+  EXPECT_EQ(position.code, 0) << position;
+  EXPECT_EQ(position.err, "") << position;
+  const CliRun far = run_cli({"solve", "--robot", "scara", "--target", "3000,200,-300,0,30,0", "--threads", "1"});
+  EXPECT_EQ(far.code, 1) << far;
+  EXPECT_EQ(far.err, "") << "beyond the reach no orientation helps: " << far;
+  const CliRun puma = run_cli({"solve", "--robot", "puma560", "--target", "300,200,-300,0,30,0", "--max-generations", "5", "--threads", "1"});
+  EXPECT_EQ(puma.err, "") << "six joints: " << puma;
+}
+
 TEST(CliSolve, AnAnglePastATurnOnARadianRobotIsNoted) {
   const CliRun past = run_cli({"solve", "--robot", "panda", "--target", "0.4,0.1,0.5,0,180,0", "--threads", "1"});
   EXPECT_EQ(past.code, 0) << "solved as given\n" << past;

@@ -807,6 +807,24 @@ TEST(OpenClBackend, KernelDirectoryReplacesEmbeddedKernels) {
       EXPECT_NE(std::string(e.what()).find("missing: expected a folder of .cl/.h kernel files, found none"), std::string::npos) << e.what();
     }
   }
+  {
+    // a folder none of whose files is one of evoik's ran the embedded kernels, silently (a review): bad input too
+    const fs::path other = fresh_dir("kernels-other");
+    std::ofstream(other / "other.cl") << "// not one of evoik's\n";
+    ScopedEnv env("EVOIK_KERNEL_DIR", other.string());
+    OpenClBackend b;
+    try {
+      b.configure(r, c);
+      ADD_FAILURE() << "kernels from a folder that replaces none";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(": expected a folder holding some of evoik's kernel files ("),
+                std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("generation.cl"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("), found none of them"), std::string::npos) << e.what();
+    }
+    fs::remove_all(other);
+  }
   fs::remove_all(dir);
 }
 

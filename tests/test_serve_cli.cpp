@@ -458,5 +458,14 @@ TEST(ServeCli, ClosedOutputStopsTheServer) {
   EXPECT_EQ(WEXITSTATUS(status), 2);
 }
 
+// A standard input whose read fails (here /proc/self/mem, the shell's memory after the exec: EIO; a hung-up
+// terminal, a reset socket alike) is no end of the input: exit 2 and the message (it answered what it had and
+// exited 0, silent; a review)
+TEST(ServeCli, AReadThatFailsIsAnErrorNotTheEndOfTheInput) {
+  const Process p = run_evoik({"serve", "--robot", "puma560", "--threads", "1"}, {}, "", "/proc/self/mem");
+  EXPECT_EQ(p.code, 2) << p;
+  EXPECT_NE(p.err.find("evoik: stdin: read failed after line 0"), std::string::npos) << p;
+}
+
 }  // namespace
 }  // namespace evoik

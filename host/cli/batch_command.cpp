@@ -189,6 +189,7 @@ class BatchCommand : public Command {
         if (flags_.stall == 0 && 2 * capped_generations_ > generations_)
           m << ", " << std::setprecision(0) << 100.0 * static_cast<double>(capped_generations_) / static_cast<double>(generations_)
             << " % of the generations (--stall N gives up on targets that make no progress)";
+        if (const std::string hint = fewer_joints_hint(robot, options.orientation); !hint.empty()) m << "; " << hint;
       }
       if (progress_.shown()) progress_.last(one_line(m.str()));
       else std::cerr << one_line(m.str()) << "\n";

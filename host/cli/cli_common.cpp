@@ -27,6 +27,13 @@ using json = nlohmann::json;
 
 namespace evoik::cli {
 
+std::string fewer_joints_hint(const RobotModel& robot, Orientation orientation) {
+  if (robot.dof() >= 6 || orientation != Orientation::Full) return "";
+  return robot.name() + " has " + std::to_string(robot.dof()) + (robot.dof() == 1 ? " joint" : " joints") +
+         ": a full pose has 6 coordinates, and only poses its joints give are reached (--orientation z-axis asks for 5, "
+         "none for the position's 3)";
+}
+
 RobotModel load_robot_noted(const std::string& spec) {
   RobotModel r = load_robot(spec);
   const std::vector<std::string> names = catalog_names();

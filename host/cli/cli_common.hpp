@@ -46,6 +46,10 @@ std::string quote_value(const std::string& text);
 /// name (which it takes) and also a file in the working directory (which it
 /// does not): "give ./kuka for the file".
 RobotModel load_robot_noted(const std::string& spec);
+/// For a robot of fewer than 6 joints asked for full poses: what a target
+/// not reached may have asked beyond it ("; scara has 4 joints: a full pose
+/// has 6 coordinates, ..."); empty otherwise.
+std::string fewer_joints_hint(const RobotModel& robot, Orientation orientation);
 /// Comma-separated numbers; throws InputError naming the flag.
 std::vector<double> parse_list(const std::string& flag, const std::string& text, int expected, const std::string& what);
 /// Joint values in the robot's declared units -> SI, checked against the limits
@@ -112,6 +116,8 @@ int error_decimals(double tolerance);
 std::string format_joints(const RobotModel& robot, const Eigen::VectorXd& q_declared);
 /// A number as a message shows it (std::ostream's default: 1e+09, 0.25).
 std::string number_text(double x);
+/// x as the shortest text that reads back as it (1000000.1, not number_text's 1e+06): a refused value as typed.
+std::string exact_text(double x);
 /// `out << Exact{x}`: the shortest text that reads back as x (std::to_chars),
 /// for the joints (and voxel centres) of output files, so that an answer read
 /// back is the answer: a joint at its limit is not printed past it, and the

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
 #include <cstdlib>
 #include <iomanip>
 #include <limits>
@@ -30,6 +31,12 @@ bool read_line(std::istream& in, std::string& line, bool& too_long, bool skip_lo
   line.clear();
   in.getline(buf.data(), static_cast<std::streamsize>(buf.size()));
   const std::streamsize got = in.gcount();
+  // a read that failed (EIO, a reset socket, a folder as standard input) is no end of the input and no long line:
+  // a file stream says so by badbit; std::cin, on stdio, by stdin's error indicator alone (it said end of input)
+  if (in.bad() || (&in == &std::cin && std::ferror(stdin))) {
+    in.setstate(std::ios::badbit);
+    return false;
+  }
   if (in.fail() && !in.eof()) {  // kMaxLine + 1 characters and no end of line yet
     in.clear();
     if (skip_long) in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
@@ -184,7 +191,8 @@ void read_targets_header(std::istream& in, const std::string& path, const std::v
                          const PoseColumns* pose, std::vector<std::string>* header_fields) {
   std::string header;
   bool too_long = false;
-  if (!read_line(in, header, too_long, false)) throw InputError(path + ": expected a header line, found an empty file");
+  if (!read_line(in, header, too_long, false))
+    throw InputError(path + (in.bad() ? ": read failed at line 1 (a folder, or a device that failed?)" : ": expected a header line, found an empty file"));
   if (header.rfind("\xEF\xBB\xBF", 0) == 0) header.erase(0, 3);  // a UTF-8 byte order mark
   if (!header.empty() && header.back() == '\r') header.pop_back();  // CRLF's CR is the line's end, not text a message quotes
   const std::string at = path + ":1: expected " + expected + ", found ";

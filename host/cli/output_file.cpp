@@ -29,7 +29,9 @@ std::atomic<int> g_have_temp{0};
 static_assert(std::atomic<int>::is_always_lock_free, "the signal handler reads g_have_temp");
 // Signals that end the process: the temporary goes with it. A signal the
 // process inherited as ignored (nohup, `trap '' INT`) stays ignored.
-constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+// Every signal whose default ends the process and that can be caught, but those of a fault (SIGSEGV...: no
+// handler's business) and SIGPIPE (ignored: a write's error is reported); SIGXCPU is `ulimit -t`'s.
+constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU, SIGVTALRM, SIGPROF};
 constexpr int kGuarded = sizeof kSignals / sizeof kSignals[0];
 struct sigaction g_previous[kGuarded];
 bool g_installed[kGuarded];
