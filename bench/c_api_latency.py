@@ -60,6 +60,17 @@ for i in range(count):
     check(rc)
     converged += status.value == 0
 times.sort()
+# seeded, as a tracking loop (TRAC-IK's way) calls it: the start 0.05 rad (or m) from the joints that gave the target
+seeds = [[min(max(joints[n * i + j] + 0.05, lo[j]), hi[j]) for j in range(n)] for i in range(count)]
+seed, stimes = (ctypes.c_double * n)(), []
+for i in range(count):
+    ctypes.memmove(one, ctypes.addressof(poses) + 8 * 7 * i, 8 * 7)
+    seed[:] = seeds[i]
+    t0 = time.perf_counter()
+    rc = lib.evoik_solve(solver, 1, one, seed, i, answer, ctypes.byref(status), None, None, None)
+    stimes.append(time.perf_counter() - t0)
+    check(rc)
+stimes.sort()
 answers = (ctypes.c_double * (count * n))()
 t0 = time.perf_counter()
 rc = lib.evoik_solve(solver, count, poses, None, 0, answers, None, None, None, None)
@@ -80,12 +91,19 @@ if len(sys.argv) > 4:
         mtimes.append(time.perf_counter() - t0)
         mconverged += r.converged
     mtimes.sort()
+    mstimes = []
+    for i, t in enumerate(targets):
+        t0 = time.perf_counter()
+        s.solve(t, start=seeds[i], id=i)
+        mstimes.append(time.perf_counter() - t0)
+    mstimes.sort()
     t0 = time.perf_counter()
     s.solve_many(targets)
     mbatch = time.perf_counter() - t0
     s.close()
-    module = ("; through evoik.Solver: %d converged, median %.1f us, p95 %.1f us, solve_many %.1f us a target"
-              % (mconverged, mtimes[count // 2] * 1e6, mtimes[int(count * 0.95)] * 1e6, mbatch / count * 1e6))
-print("%s: %d single solves through ctypes, one worker: %d converged, median %.1f us, p95 %.1f us; one call of %d: %.1f us a target"
-      % (robot.decode(), count, converged, times[count // 2] * 1e6, times[int(count * 0.95)] * 1e6, count, batch / count * 1e6)
-      + module)
+    module = ("; through evoik.Solver: %d converged, median %.1f us, p95 %.1f us, seeded median %.1f us, solve_many %.1f us a target"
+              % (mconverged, mtimes[count // 2] * 1e6, mtimes[int(count * 0.95)] * 1e6, mstimes[count // 2] * 1e6, mbatch / count * 1e6))
+print("%s: %d single solves through ctypes, one worker: %d converged, median %.1f us, p95 %.1f us, seeded (0.05 off) median %.1f us; "
+      "one call of %d: %.1f us a target"
+      % (robot.decode(), count, converged, times[count // 2] * 1e6, times[int(count * 0.95)] * 1e6, stimes[count // 2] * 1e6, count,
+         batch / count * 1e6) + module)

@@ -109,6 +109,16 @@ class Solve(unittest.TestCase):
             r = s.solve(targets[0], start=joints[0])
             self.assertTrue(r.converged)
             self.assertLessEqual(r.generations, 1)
+            # a start as a list, a tuple or a buffer (the first two straight into the kept buffer, as the target is:
+            # a seeded loop took solve_many's path, 2-3 times as long): solve_many's answers, bit for bit
+            near = [[v + 0.05 for v in q] for q in joints]
+            want = [x.joints for x in s.solve_many(targets, starts=near, first_id=7)]
+            for form in (list, tuple, lambda q: array.array("d", q)):
+                self.assertEqual([s.solve(t, start=form(q), id=7 + k).joints for k, (t, q) in enumerate(zip(targets, near))], want)
+            with self.assertRaisesRegex(evoik.InputError, "^start: expected 6 numbers, found 5$"):
+                s.solve(targets[0], start=near[0][:5])
+            with self.assertRaisesRegex(evoik.InputError, "^start 0: expected q2 finite, found nan"):
+                s.solve(targets[0], start=[0, math.nan, 0, 0, 0, 0])
         # stall: a tilted Scara tool (it turns about z only) makes no progress and is given up on, status "stalled"
         with evoik.Solver("scara", threads=1, stall=10, max_generations=100000) as s:
             r = s.solve([0.4, 0.2, 0.1, 0.3826834, 0, 0, 0.9238795])
@@ -232,7 +242,7 @@ class Solve(unittest.TestCase):
             bad[2][1] = float("nan")
             with self.assertRaisesRegex(evoik.InputError, "waypoint 2: expected finite numbers"):
                 s.path(bad)
-            with self.assertRaisesRegex(evoik.InputError, "start 0: expected 7 numbers, found 2"):
+            with self.assertRaisesRegex(evoik.InputError, "start: expected 7 numbers, found 2"):
                 s.path(waypoints[:3], start=[0, 0])
             with self.assertRaisesRegex(evoik.InputError, "start: expected q1 within"):
                 s.path([], start=[100.0] * 7)
@@ -276,6 +286,11 @@ class Buffers(unittest.TestCase):
                 s.solve_many([[0.5, 0, 0, 0, 0, 0, 1], [0.5, 0, 0, 0, 0, 0]])
             with self.assertRaisesRegex(evoik.InputError, "joints 0: expected 4 numbers"):
                 s.fk_many([["a", 0, 0, 0]])
+            # one target, one joint vector: named without a row index (it said "target 0: ...")
+            with self.assertRaisesRegex(evoik.InputError, "^target: expected 7 numbers, found 6$"):
+                s.solve([0.5, 0, 0, 0, 0, 0])
+            with self.assertRaisesRegex(evoik.InputError, "^joints: expected 4 numbers, found 3$"):
+                s.fk([0.1, 0.2, 0.3])
             with self.assertRaisesRegex(evoik.InputError, r"starts: expected one start per target \(1\), found 2"):
                 s.solve_many([[0.5, 0, 0, 0, 0, 0, 1]], starts=[s.home, s.home])
             # one start for every target: the answers of that start given per target (the CLI's --start)
@@ -287,7 +302,7 @@ class Buffers(unittest.TestCase):
             self.assertEqual(s.solve_many([], start=q0), [])
             with self.assertRaisesRegex(evoik.InputError, "start and starts: expected one of them"):
                 s.solve_many(poses, starts=[q0] * 5, start=q0)
-            with self.assertRaisesRegex(evoik.InputError, "start 0: expected 4 numbers, found 3"):
+            with self.assertRaisesRegex(evoik.InputError, "start: expected 4 numbers, found 3"):
                 s.solve_many(poses, start=q0[:3])
             # one start's numbers where a start per target was expected (it said "start 0: expected 4 numbers, found 0")
             with self.assertRaisesRegex(evoik.InputError, r"start 0: expected a row of 4 numbers, found the number 0 \(a sequence of "
@@ -406,13 +421,13 @@ class Buffers(unittest.TestCase):
                 for call in (lambda: s.solve(bad), lambda: s.solve(tuple(bad)), lambda: s.solve(iter(bad)), lambda: s.solve_many([bad]),
                              lambda: s.solutions(bad, 2), lambda: s.path([bad]), lambda: s.solve(pose, start=[text] + start[1:]),
                              lambda: s.fk([text] + start[1:]), lambda: s.fk_many([[text] + start[1:]])):
-                    with self.assertRaisesRegex(evoik.InputError, r"(target|waypoint|start|joints) 0: expected (7|4) numbers, found "):
+                    with self.assertRaisesRegex(evoik.InputError, r"(target|waypoint|start|joints)( 0)?: expected (7|4) numbers, found "):
                         call()
             for huge in (10 ** 400, -10 ** 400, 10 ** 5000):  # (10**5000 has no repr: a message all the same)
                 bad = [huge] + list(pose[1:])
                 for call in (lambda: s.solve(bad), lambda: s.solve(tuple(bad)), lambda: s.solve_many([bad]), lambda: s.solutions(bad, 2),
                              lambda: s.path([bad]), lambda: s.solve(pose, start=[huge] + start[1:]), lambda: s.fk([huge] + start[1:])):
-                    with self.assertRaisesRegex(evoik.InputError, "0: expected numbers within float64's range"):
+                    with self.assertRaisesRegex(evoik.InputError, r"(target|waypoint|start|joints)( 0)?: expected numbers within float64's range"):
                         call()
             # numbers: floats, ints, bools, anything with __float__ or __index__ (numpy's scalars), in every call alike
             exact = [fractions.Fraction(v) for v in pose]
