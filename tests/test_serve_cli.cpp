@@ -188,6 +188,14 @@ TEST(ServeCli, ARequestThatIsNoUtf8IsAnsweredWithItsBytesEscaped) {
                                 "expected string literal)")
       << out[1];
   EXPECT_EQ(out[2].at("id"), 2) << "the server goes on";
+  // a NUL byte (UTF-16, a binary stream): named, as batch names it (it was "unexpected end of input" at column 1)
+  const std::vector<json> nul = serve({std::string("{\0\0\0", 4), R"({"id":3,"target":{"position":[-280,360,700],"zyx":[30,15,-60]}})"},
+                                      {"--max-generations", "20"}, &p);
+  ASSERT_EQ(nul.size(), 3u) << p;
+  EXPECT_EQ(nul[1].at("error"), "stdin:1: expected a JSON object in UTF-8 (or ASCII) text, found a NUL byte at column 2 (UTF-16, or a "
+                                "binary stream?)")
+      << nul[1];
+  EXPECT_EQ(nul[2].at("id"), 3) << "the server goes on";
 }
 
 // An id (or any value) of arrays nested deeper than 100 is a bad request: the server copied and wrote it

@@ -785,7 +785,7 @@ TEST(Solver, FarthestTargetsGiveABestPoseFartherOnesAreBadInput) {
 
 // A target at the reach bound plus the tolerance is nearest at the tolerance itself, which converges only by
 // rounding: it ran to the cap (1,000 generations, a review); it is out of reach, stopped as those are. Within
-// it converges at once, beyond it stops as before.
+// it converges, beyond it stops as before.
 TEST(Solver, ATargetAtTheReachBoundPlusTheToleranceIsOutOfReach) {
   const RobotModel r = parse_robot_yaml(R"(
 name: two

@@ -255,6 +255,10 @@ std::string a_json_type(const json& v) {
 }
 
 std::string parse_json_object(const std::string& text, json& out) {
+  // (the parser said "unexpected end of input" at the NUL: UTF-16 or binary input named as batch names it)
+  if (const size_t nul = text.find('\0'); nul != std::string::npos)
+    return "expected a JSON object in UTF-8 (or ASCII) text, found a NUL byte at column " + std::to_string(nul + 1) +
+           " (UTF-16, or a binary stream?)";
   std::vector<std::set<std::string>> keys;  // per open object
   std::string twice;
   bool too_deep = false;
