@@ -361,6 +361,8 @@ class Chain:
         self.base = base if base is not None else roots[0]
         if self.base not in links:
             raise InputError(f"{path}: --base: expected a link of the robot, found '{self.base}'")
+        if tip is None and not children[self.base]:  # (it said "expected a moving joint between 'b' and 'b'")
+            raise InputError(f"{path}: --base: expected a link with joints below it, found '{self.base}', a leaf")
         if tip is None:
             leaves, todo = [], [self.base]
             while todo:
@@ -388,7 +390,8 @@ class Chain:
         for j in self.joints:
             if j.type in ("floating", "planar"):
                 raise InputError(f"{path}:{j.line}: expected revolute, continuous, prismatic or fixed joints along the chain, "
-                                 f"found joint '{j.name}' of type {j.type}")
+                                 f"found joint '{j.name}' of type {j.type}" +
+                                 (f" (a mobile base's: --base '{j.child}' starts the chain past it)" if j is self.joints[0] else ""))
             if j.mimic is not None and j.moves():
                 raise InputError(f"{path}:{j.mimic.line}: expected independent joints along the chain, found joint '{j.name}' "
                                  f"mimicking another (<mimic>)")
@@ -702,7 +705,10 @@ def written_fk(written, q):
     return compose(T, tool)
 
 
-def check(chain, text, samples=64):
+CHECK_SAMPLES = 65  # joint vectors check() compares: zero and 64 random
+
+
+def check(chain, text, samples=CHECK_SAMPLES - 1):
     """The worst (m, rad) gap between the URDF's FK and the written chain's, and where: zero and random joints."""
     written = written_chain(text)
     rng = random.Random(1)
@@ -839,6 +845,16 @@ def main(argv=None):
         print(f"urdf_to_evoik: internal error: the D-H chain misses the URDF's FK by {dp:.3g} m / {da:.3g} rad at joints "
               f"{q} (a bug: please report it with the URDF)", file=sys.stderr)
         return 4
+    if snapped > PARALLEL:
+        # the table is the URDF's with those axes made parallel: say by how much it misses, in the file too (the
+        # stderr summary alone gave it, and the check's slack would pass far more)
+        gap = f"{dp:.3g} m / {da:.3g} rad"
+        print(f"urdf_to_evoik: warning: --parallel-within took axes up to {snapped:.3g} rad apart as parallel: the table "
+              f"approximates the URDF, whose FK it misses by up to {gap} over {CHECK_SAMPLES} joint vectors (solves reach the "
+              f"table's poses within the tolerances, the URDF's within that more)", file=sys.stderr)
+        first, rest = text.split("\n", 1)
+        text = (first + "\n" + f"# approximate: --parallel-within {args.parallel_within:g} took axes up to {snapped:.3g} rad apart as "
+                f"parallel; the URDF's FK is missed by up to {gap}\n" + rest)
     for i in far:
         if i + 1 < len(chain.moving):
             print(f"urdf_to_evoik: warning: joints {i + 1} and {i + 2} ('{printable(chain.moving[i].name)}', "

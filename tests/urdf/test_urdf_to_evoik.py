@@ -370,8 +370,12 @@ class BadInput(unittest.TestCase):
         # a xacro element left in would drop what it holds (a tool link inside <xacro:if>: the tool 200 mm off; a review)
         self.expect(b.replace("</robot>", '<xacro:if value="1">\n<link name="c"/></xacro:if>\n</robot>'), 10,
                     "expected plain URDF, found <xacro:if> (a xacro file: expand it with xacro first")
+        # the first joint floating (a mobile base's): the way past it named (a review)
         self.expect(b.replace('type="revolute"', 'type="floating"'), 4,
-                    "expected revolute, continuous, prismatic or fixed joints along the chain, found joint 'j' of type floating")
+                    "expected revolute, continuous, prismatic or fixed joints along the chain, found joint 'j' of type floating "
+                    "(a mobile base's: --base 'b' starts the chain past it)")
+        # a leaf as --base: said so (it said "expected a moving joint between 'b' and 'b'"; a review)
+        self.expect(b, 0, "--base: expected a link with joints below it, found 'b', a leaf", "--base", "b")
         self.expect(b.replace('type="revolute"', 'type="hinge"'), 4, "expected a joint type")
         self.expect(b.replace('<child link="b"/>', '<child link="c"/>'), 4, "expected joint 'j''s child to be a link of the robot, found 'c'")
         self.expect(b.replace('<limit', '<mimic joint="x"/><limit'), 8,
@@ -514,6 +518,13 @@ class BadInput(unittest.TestCase):
             out = os.path.join(d, "p.yaml")
             r = run([sys.executable, TOOL, path, "--parallel-within", "1e-7", "--out", out])
             self.assertEqual(r.returncode, 0, r.stderr)
+            # an approximation, said so on stderr and in the file, with the gap measured (a review: 1.1 mm, silent)
+            self.assertIn("warning: --parallel-within took axes up to 1e-08 rad apart as parallel: the table approximates the URDF, "
+                          "whose FK it misses by up to ", r.stderr)
+            with open(out) as f:
+                head = f.read().splitlines()[1]
+            self.assertRegex(head, r"^# approximate: --parallel-within 1e-07 took axes up to 1e-08 rad apart as parallel; the URDF's FK "
+                                   r"is missed by up to [0-9.e-]+ m / [0-9.e-]+ rad$")
             chain = u.Chain(path, u.read_xml(path))
             rows = [([0.3, -1.2], ["revolute", "revolute"])]
             Distances.assert_poses_near(self, evoik_fk(out, rows)[0], chain.fk([0.3, -1.2]), 1e-7, "taken as parallel")
