@@ -859,7 +859,9 @@ def main(argv=None):
         if i + 1 < len(chain.moving):
             print(f"urdf_to_evoik: warning: joints {i + 1} and {i + 2} ('{printable(chain.moving[i].name)}', "
                   f"'{printable(chain.moving[i + 1].name)}') have nearly parallel axes: D-H row {i + 1}'s common normal "
-                  f"lies far out (exact in double; the float kernels, --backend opencl, lose precision to it)", file=sys.stderr)
+                  f"lies far out (the FK exact in double, but solves converge less often: 6 of 8 reachable targets on one such "
+                  f"chain at 1 mm; the float kernels, --backend opencl, lose precision to it; --parallel-within RAD takes such "
+                  f"axes as parallel)", file=sys.stderr)
         elif i - 1 not in far:  # (where the row before is far out, its warning says why)
             print(f"urdf_to_evoik: warning: '{printable(chain.tip)}' lies far along the last joint's axis: D-H row {i + 1}'s "
                   f"d is far beyond the chain's size (the float kernels, --backend opencl, lose precision to it)", file=sys.stderr)
