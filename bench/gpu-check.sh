@@ -26,7 +26,8 @@ TEE=$!
 export EVOIK_CACHE_DIR=$TMP/cache
 # NVIDIA's driver caches built programs itself and then returns an empty
 # build log: -cl-nv-verbose's register counts would be lost on a second try.
-export CUDA_CACHE_DISABLE=1
+# Only the commands that read those logs set CUDA_CACHE_DISABLE=1: for the
+# whole script it made every test and CLI process pay the JIT again.
 declare -A RESULT
 # sources the carried binaries were built from (bench/gpu-prepare.sh writes
 # the same sum into .gpu-build/SOURCES)
@@ -38,11 +39,35 @@ sources_sum() {
 
 section() { echo; echo "== $* ($(( $(date +%s) - START )) s)"; }
 
+# The summary and the logs, on EXIT: also where a step ends the script early (exit 2 below), with what ran.
+finish() {
+  section "summary"
+  printf '%-10s %s\n' "GPU" "${RESULT[gpu]}" "driver" "${RESULT[driver]}" "device" "${RESULT[device]}" "devices" "${RESULT[devices]}" \
+    "sources" "${RESULT[sources]}" \
+    "tests" "${RESULT[tests]}" "threads" "${RESULT[threads]:-not run}" "opencl" "${RESULT[opencl]:-not run}" "" "${RESULT[opencl_time]:-}" \
+    "" "${RESULT[opencl_device]:-}" \
+    "reach" "opencl ${RESULT[reach_opencl]:-not run}; threads ${RESULT[reach_threads]:-not run}" \
+    "serve" "opencl ${RESULT[serve_opencl]:-not run}; threads ${RESULT[serve_threads]:-not run}" \
+    "stall" "${RESULT[stall]:-not run}" \
+    "m24" "${RESULT[m24]:-not run}" "maxrreg128" "${RESULT[maxrreg128]:-not run}" "inline" "${RESULT[inline]:-not run}" "unroll" "${RESULT[unroll]:-not run}" \
+    "regs" "puma560 float: ${RESULT[res_puma560_float]:-?}; double: ${RESULT[res_puma560_double]:-?}; pa10-7c float: ${RESULT[res_pa10-7c_float]:-?}" \
+    "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg, m = 16 but m24; threads and opencl: --precision float --repeat 3)" "time" "$(( $(date +%s) - START )) s"
+  mkdir -p "$KEEP/gpu-check"
+  cp "$TMP"/*.log "$TMP"/*.json "$TMP"/*.jsonl "$TMP"/*.md "$TMP"/*.err "$KEEP/gpu-check/" 2>/dev/null
+  echo "logs: $KEEP/gpu-check.log and $KEEP/gpu-check/"
+  rm -rf "$TMP"
+  # the log whole before the script ends: close the pipe to tee and wait for it
+  exec >&- 2>&-
+  wait "$TEE" 2>/dev/null
+}
+trap finish EXIT
+
 section "machine"
 uname -srm
-nvidia-smi -L 2>&1 || echo "nvidia-smi: not available"
-nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader 2>/dev/null
-GPU=$(nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)
+# (each call that talks to the driver under a timeout: a driver that hangs at its start lost the whole run)
+timeout 30 nvidia-smi -L 2>&1 || echo "nvidia-smi: not available (or hung)"
+timeout 30 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader 2>/dev/null
+GPU=$(timeout 30 nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)
 RESULT[gpu]=${GPU:-none found}
 echo "glibc: $(ldd --version 2>/dev/null | head -1)"
 
@@ -55,6 +80,11 @@ echo "${FOUND:-  (none)}"
 [ -z "$NV_OCL" ] && NV_OCL=$(echo "$FOUND" | grep -v -e i386 -e lib32 | grep 'libnvidia-opencl\.so\.1$' | head -1)
 [ -z "$NV_OCL" ] && NV_OCL=$(echo "$FOUND" | grep -v -e i386 -e lib32 | grep 'libnvidia-opencl\.so' | head -1)
 RESULT[driver]=${NV_OCL:-no libnvidia-opencl.so found}
+# the OpenCL driver needs CUDA's driver library and the PTX JIT too, and the device nodes
+echo "libcuda / PTX JIT (what NVIDIA's OpenCL loads):"
+timeout 30 find /usr /lib /lib64 /opt /usr/local \( -path "$ROOT" \) -prune -o \( -name 'libcuda.so*' -o -name 'libnvidia-ptxjitcompiler.so*' \) \
+  -print 2>/dev/null | sort -u | sed 's/^/  /'
+echo "device nodes: $(ls /dev/nvidia* 2>/dev/null | tr '\n' ' ')"
 echo "ls /etc/OpenCL/vendors:"
 ls -l /etc/OpenCL/vendors 2>&1
 for f in /etc/OpenCL/vendors/*.icd; do [ -f "$f" ] && echo "  $f: $(cat "$f")"; done
@@ -126,26 +156,26 @@ if [ "$(readlink -f "$BUILT_SRC" 2>/dev/null)" != "$ROOT" ]; then
 fi
 
 section "devices"
-[ -x "$LIBS/usr/bin/clinfo" ] && "${RUN[@]}" "$LIBS/usr/bin/clinfo" -l 2>&1
-"${RUN[@]}" build/host/evoik devices
+[ -x "$LIBS/usr/bin/clinfo" ] && timeout 30 "${RUN[@]}" "$LIBS/usr/bin/clinfo" -l 2>&1
+timeout 30 "${RUN[@]}" build/host/evoik devices
 RC=$?
 # the image's own nvidia.icd may name a library the loader cannot find
 # (a bare name outside the loader's cache): then ours, with the full path
-if ! "${RUN[@]}" build/host/evoik devices 2>/dev/null | grep -qi nvidia && [ -n "$NV_OCL" ] && [ -z "${OCL_ICD_VENDORS:-}" ]; then
+if ! timeout 30 "${RUN[@]}" build/host/evoik devices 2>/dev/null | grep -qi nvidia && [ -n "$NV_OCL" ] && [ -z "${OCL_ICD_VENDORS:-}" ]; then
   mkdir -p "$TMP/vendors"
   echo "$NV_OCL" > "$TMP/vendors/nvidia.icd"
   export OCL_ICD_VENDORS=$TMP/vendors
   echo "no NVIDIA device through the image's .icd files: trying $TMP/vendors/nvidia.icd -> $NV_OCL"
   RESULT[driver]="$NV_OCL (our .icd, the image's found no device)"
-  "${RUN[@]}" build/host/evoik devices
+  timeout 30 "${RUN[@]}" build/host/evoik devices
   RC=$?
 fi
 RESULT[devices]="exit $RC"
-DEVICE=$("${RUN[@]}" build/host/evoik devices --json 2>/dev/null | grep -o '"name": "[^"]*"' | head -1 | cut -d'"' -f4)
+DEVICE=$(timeout 30 "${RUN[@]}" build/host/evoik devices --json 2>/dev/null | grep -o '"name": "[^"]*"' | head -1 | cut -d'"' -f4)
 RESULT[device]=${DEVICE:-none}
 # NVIDIA's build option for ptxas's resource report (other drivers reject it)
 NV_VERBOSE=
-"${RUN[@]}" build/host/evoik devices 2>/dev/null | grep -qi nvidia && NV_VERBOSE=-cl-nv-verbose
+timeout 30 "${RUN[@]}" build/host/evoik devices 2>/dev/null | grep -qi nvidia && NV_VERBOSE=-cl-nv-verbose
 
 section "kernel resources (the driver's compiler, -cl-nv-verbose)"
 # ptxas's registers, stack and spills per configuration, from the build log
@@ -153,7 +183,7 @@ section "kernel resources (the driver's compiler, -cl-nv-verbose)"
 for cfg in "puma560 float" "puma560 double" "pa10-7c float"; do
   set -- $cfg
   [ -x build/bench/evoik-bench ] || { echo "no build/bench/evoik-bench: skipped"; break; }
-  LOG=$(EVOIK_OPENCL_OPTIONS=$NV_VERBOSE EVOIK_OPENCL_BUILD_LOG=1 EVOIK_CACHE_DIR=$TMP/cache-verbose timeout 20 \
+  LOG=$(CUDA_CACHE_DISABLE=1 EVOIK_OPENCL_OPTIONS=$NV_VERBOSE EVOIK_OPENCL_BUILD_LOG=1 EVOIK_CACHE_DIR=$TMP/cache-verbose timeout 20 \
     "${RUN[@]}" build/bench/evoik-bench throughput --robot "$1" --backend opencl --precision "$2" --batch 16 --warmup 0 \
     --quiet 2>&1 >/dev/null)
   echo "$1 $2:"
@@ -172,12 +202,17 @@ LEFT=$(( 290 - ELAPSED ))
 if [ "$LEFT" -lt 30 ]; then
   echo "skipped: $ELAPSED s used"
 elif [ -x build/bench/evoik-bench ]; then
-  # float on both (threads: its packs of 8 floats), so that the ratio is of one arithmetic; at most 60 s
-  timeout "$(( LEFT > 70 ? 60 : LEFT - 10 ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend both \
+  # float on both (threads: its packs of 8 floats), so that the ratio is of one arithmetic; one process per backend
+  # (its rows print at its end: a failure or a timeout of one lost both), OpenCL first, at most 35 and 25 s
+  timeout "$(( LEFT > 70 ? 35 : LEFT / 2 ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend opencl \
     --precision float --repeat 3 --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench.log"
-  RESULT[threads]=$(grep -o 'threads: [0-9]* solves/s' "$TMP/bench.log" | head -1)
   RESULT[opencl]=$(grep -o 'opencl: [0-9]* solves/s' "$TMP/bench.log" | head -1)
   RESULT[opencl_time]=$(grep -A1 'opencl: [0-9]* solves/s' "$TMP/bench.log" | grep -o 'time: .*' | head -1)
+  RESULT[opencl_device]=$(grep -o 'opencl ([^)]*)' "$TMP/bench.log" | head -1)
+  LEFT=$(( 290 - ( $(date +%s) - START ) ))
+  timeout "$(( LEFT > 60 ? 25 : LEFT / 3 ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend threads \
+    --precision float --repeat 3 --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench-threads.log"
+  RESULT[threads]=$(grep -o 'threads: [0-9]* solves/s' "$TMP/bench-threads.log" | head -1)
 else
   echo "no build/bench/evoik-bench: timing evoik batch on $BATCH generated puma560 targets"
   python3 - "$BATCH" > "$TMP/targets.csv" <<'PY'
@@ -213,13 +248,25 @@ section "OpenCL tests (EVOIK_REQUIRE_OPENCL=1; not OpenClLanes: CPU vector width
 # cut short says so (its last test named), and the counts are of the tests that ran
 LEFT=$(( 290 - ( $(date +%s) - START ) ))
 TEST_S=$(( LEFT - 70 > 60 ? LEFT - 70 : (LEFT - 10 < 60 ? LEFT - 10 : 60) ))  # min(LEFT - 10, max(60, LEFT - 70))
+ELAPSED_BEFORE_TESTS=$(( $(date +%s) - START ))
 if [ "$TEST_S" -lt 20 ]; then
   echo "skipped: $(( $(date +%s) - START )) s used"
   RESULT[tests]="not run (no time left)"
 else
-  EVOIK_REQUIRE_OPENCL=1 timeout "$TEST_S" "${RUN[@]}" build/tests/evoik_tests --gtest_filter='*OpenCl*:*opencl*:-OpenClLanes.*' \
-    > "$TMP/tests.log" 2>&1
+  # the backend's own suites first (two thirds of the time), then the CLI's and the rest: a run cut short by
+  # the drivers' compiles (a program per configuration) still has the core's results
+  CORE='OpenClBackend.*:*OpenClParity*:*OpenClEquivalence*:*OpenClChildren*:*OpenClKernel*:OpenClSolver.*'
+  EVOIK_REQUIRE_OPENCL=1 timeout "$(( TEST_S * 2 / 3 ))" "${RUN[@]}" build/tests/evoik_tests --gtest_filter="$CORE" > "$TMP/tests.log" 2>&1
   TESTS_RC=$?
+  LEFT_S=$(( TEST_S - ( $(date +%s) - START ) + ELAPSED_BEFORE_TESTS ))
+  if [ "$LEFT_S" -ge 10 ]; then
+    EVOIK_REQUIRE_OPENCL=1 timeout "$LEFT_S" "${RUN[@]}" build/tests/evoik_tests \
+      --gtest_filter="*OpenCl*:*opencl*:-OpenClLanes.*:$CORE" >> "$TMP/tests.log" 2>&1
+    REST_RC=$?
+    [ "$TESTS_RC" -eq 0 ] && TESTS_RC=$REST_RC
+  else
+    echo "the other OpenCL tests: skipped (no time left)" | tee -a "$TMP/tests.log"
+  fi
   grep -E '^\[ *(OpenCL|parity|equiv|  FAILED|  PASSED|==========)' "$TMP/tests.log" | cut -c1-200 | head -60
   PASSED=$(grep -c '^\[       OK \]' "$TMP/tests.log")
   FAILED=$(grep -cE '^\[  FAILED  \] .*\([0-9]+ ms\)$' "$TMP/tests.log")
@@ -266,7 +313,7 @@ for variant in m24 maxrreg128 inline unroll; do
     unroll) VOPT=-DEVK_UNROLL=1 ;;
   esac
   echo "$variant (${VOPT:-${EXTRA[*]}}):"
-  EVOIK_OPENCL_OPTIONS="$VOPT $NV_VERBOSE" EVOIK_OPENCL_BUILD_LOG=1 timeout "$(( LEFT > 80 ? 25 : LEFT - 5 ))" \
+  CUDA_CACHE_DISABLE=1 EVOIK_OPENCL_OPTIONS="$VOPT $NV_VERBOSE" EVOIK_OPENCL_BUILD_LOG=1 timeout "$(( LEFT > 80 ? 25 : LEFT - 5 ))" \
     "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend opencl --batch "$BATCH" --quiet "${EXTRA[@]}" \
     > "$TMP/bench-$variant.log" 2>&1
   grep -iE 'registers|spill|stack' "$TMP/bench-$variant.log" | sed 's/^/  /' | head -6
@@ -324,20 +371,5 @@ for backend in opencl threads; do
   echo "  ${RESULT[serve_$backend]}"
 done
 
-section "summary"
-printf '%-10s %s\n' "GPU" "${RESULT[gpu]}" "driver" "${RESULT[driver]}" "device" "${RESULT[device]}" "devices" "${RESULT[devices]}" \
-  "sources" "${RESULT[sources]}" \
-  "tests" "${RESULT[tests]}" "threads" "${RESULT[threads]:-not run}" "opencl" "${RESULT[opencl]:-not run}" "" "${RESULT[opencl_time]:-}" \
-  "reach" "opencl ${RESULT[reach_opencl]:-not run}; threads ${RESULT[reach_threads]:-not run}" \
-  "serve" "opencl ${RESULT[serve_opencl]:-not run}; threads ${RESULT[serve_threads]:-not run}" \
-  "stall" "${RESULT[stall]:-not run}" \
-  "m24" "${RESULT[m24]:-not run}" "maxrreg128" "${RESULT[maxrreg128]:-not run}" "inline" "${RESULT[inline]:-not run}" "unroll" "${RESULT[unroll]:-not run}" \
-  "regs" "puma560 float: ${RESULT[res_puma560_float]:-?}; double: ${RESULT[res_puma560_double]:-?}; pa10-7c float: ${RESULT[res_pa10-7c_float]:-?}" \
-  "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg, m = 16 but m24; threads and opencl: --precision float --repeat 3)" "time" "$(( $(date +%s) - START )) s"
-mkdir -p "$KEEP/gpu-check"
-cp "$TMP"/*.log "$TMP"/*.json "$TMP"/*.jsonl "$TMP"/*.md "$TMP"/*.err "$KEEP/gpu-check/" 2>/dev/null
-echo "logs: $KEEP/gpu-check.log and $KEEP/gpu-check/"
-rm -rf "$TMP"
-# the log whole before the script ends: close the pipe to tee and wait for it
-exec >&- 2>&-
-wait "$TEE" 2>/dev/null
+exit 0  # (the summary: finish, on EXIT)
+

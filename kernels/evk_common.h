@@ -72,6 +72,17 @@ typedef std::uint32_t evk_u32;
 /* Largest chain the kernels handle (robot files are validated against it). */
 #define EVK_MAX_JOINTS 32
 
+/* The size of the per-child joint arrays: the chain's own where it is a build
+ * option (the OpenCL kernels' -DEVK_N), else the largest chain (the threads
+ * backend's C++, which takes any). Sized by 32 joints, a 6-joint kernel's
+ * private arrays took 2,896 bytes of a GPU work-item's local memory, 1,672
+ * sized by its own (clang for NVIDIA's PTX, a review's measure). */
+#ifdef EVK_N
+#define EVK_ARRAY_JOINTS EVK_N
+#else
+#define EVK_ARRAY_JOINTS EVK_MAX_JOINTS
+#endif
+
 /* Chord steps of chains with at most this many joints take the secant-updated
  * Jacobian of their predecessor's step (evk_secant_update); longer (redundant)
  * chains take the parent's. Measured on the PA10 (bench table2, seeds 1-8),

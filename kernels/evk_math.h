@@ -176,8 +176,8 @@ EVK_FN void evk_fk(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified, co
  * joint unit, joint units deg or mm), column-major J[6 * c + r]. */
 EVK_FN void evk_fk_jacobian(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified,
                             const evk_real* q, evk_frame* T, evk_real* J) {
-  evk_real z[3 * EVK_MAX_JOINTS];
-  evk_real o[3 * EVK_MAX_JOINTS];
+  evk_real z[3 * EVK_ARRAY_JOINTS];
+  evk_real o[3 * EVK_ARRAY_JOINTS];
   evk_frame_identity(T);
   EVK_UNROLLED for (int j = 0; j < n; ++j) {
     if (modified) evk_apply_joint(T, robot, j, modified, q[j]);
@@ -372,7 +372,7 @@ EVK_FN evk_real evk_step_scale(EVK_ROBOT_AS const EVK_SCALAR* robot, int j, evk_
 EVK_FN void evk_fk_numeric_jacobian(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int modified,
                                     const evk_real* q, evk_frame* T, evk_real* J) {
   evk_fk(robot, n, modified, q, T);
-  evk_real qh[EVK_MAX_JOINTS];
+  evk_real qh[EVK_ARRAY_JOINTS];
   EVK_UNROLLED for (int j = 0; j < n; ++j) qh[j] = q[j];
   EVK_UNROLLED for (int c = 0; c < n; ++c) {
     qh[c] = q[c] + EVK_NUMERIC_STEP * evk_step_scale(robot, c, EVK_C(1));
@@ -644,7 +644,7 @@ EVK_FN void evk_secant_update(int n, const evk_real* J, const evk_real* dq, evk_
  * Jacobian in Jn (which may be J itself). */
 EVK_FN evk_real evk_after_step(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, const evk_real* J, const evk_real* q0,
                                const evk_real* qc, const evk_real* e0, const evk_real* ec, evk_real ps, evk_real* Jn) {
-  evk_real dq[EVK_MAX_JOINTS];
+  evk_real dq[EVK_ARRAY_JOINTS];
   const evk_real ss = evk_joint_step(robot, n, q0, qc, ps, dq);
   if (n <= EVK_SECANT_MAX_JOINTS) evk_secant_update(n, J, dq, ss, e0, ec, Jn);
   return ss;
@@ -702,7 +702,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
   const EVK_MASK step = (!random) & (gain != EVK_C(0));
   EVK_UNROLLED for (int j = 0; j < n; ++j) qc[j] = q0[j];
   if (EVK_ANY(step)) {
-    evk_real dq[EVK_MAX_JOINTS];
+    evk_real dq[EVK_ARRAY_JOINTS];
     evk_real Gm[36];
     const evk_real* Gs = G;
     if (EVK_ANY(sigma > EVK_C(0))) {
@@ -740,8 +740,8 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
     int have_gc = 0;
     const EVK_MASK none = step & (!step); /* false in every lane */
     EVK_MASK clamped = none;
-    EVK_MASK fixed[EVK_MAX_JOINTS];
-    evk_real plain[EVK_MAX_JOINTS];
+    EVK_MASK fixed[EVK_ARRAY_JOINTS];
+    evk_real plain[EVK_ARRAY_JOINTS];
     EVK_UNROLLED for (int j = 0; j < n; ++j) {
       EVK_ROBOT_AS const EVK_SCALAR* P = robot + EVK_ROBOT_HEADER + EVK_JOINT_STRIDE * j;
       const evk_real s = evk_step_scale(robot, j, ps);
@@ -773,10 +773,10 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
     }
     if (EVK_ANY(clamped)) {
       /* the free joints' system: the fixed joints' columns zeroed */
-      evk_real Jc[6 * EVK_MAX_JOINTS];
+      evk_real Jc[6 * EVK_ARRAY_JOINTS];
       EVK_UNROLLED for (int j = 0; j < n; ++j)
         for (int r = 0; r < 6; ++r) Jc[6 * j + r] = EVK_SELECT(fixed[j], EVK_C(0), J[6 * j + r]);
-      evk_real dq2[EVK_MAX_JOINTS];
+      evk_real dq2[EVK_ARRAY_JOINTS];
       evk_damped_solve(n, Jc, Gc, eg, l2, dq2);
       EVK_UNROLLED for (int j = 0; j < n; ++j) {
         const evk_real resolved = EVK_SELECT(fixed[j], plain[j], q0[j] + dq2[j] * evk_step_scale(robot, j, ps));
@@ -786,7 +786,7 @@ EVK_FN void evk_child_eval_gram(EVK_ROBOT_AS const EVK_SCALAR* robot, int n, int
     EVK_UNROLLED for (int j = 0; j < n; ++j) qc[j] = EVK_SELECT(step, evk_limit_joint(robot, j, plain[j]), qc[j]);
   }
   if (EVK_ANY(random)) {
-    evk_real qr[EVK_MAX_JOINTS];
+    evk_real qr[EVK_ARRAY_JOINTS];
     evk_random_joints(robot, n, rng, qr);
     EVK_UNROLLED for (int j = 0; j < n; ++j) qc[j] = EVK_SELECT(random, qr[j], qc[j]);
   }
