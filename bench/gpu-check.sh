@@ -21,7 +21,8 @@ START=$(date +%s)
 TMP=$(mktemp -d /tmp/evoik-gpu-check.XXXXXX)
 KEEP=${OUT:-$(mktemp -d /tmp/evoik-gpu-check-logs.XXXXXX)}  # (kept: $TMP is removed at the end)
 mkdir -p "$KEEP"
-exec > >(tee "$KEEP/gpu-check.log") 2>&1
+# (tee deaf to the signals a timeout sends the whole group: it died with bash, and the summary on EXIT reached nothing)
+exec > >(trap '' INT TERM HUP; exec tee "$KEEP/gpu-check.log") 2>&1
 TEE=$!
 export EVOIK_CACHE_DIR=$TMP/cache
 # NVIDIA's driver caches built programs itself and then returns an empty
@@ -256,13 +257,20 @@ else
   # the backend's own suites first (two thirds of the time), then the CLI's and the rest: a run cut short by
   # the drivers' compiles (a program per configuration) still has the core's results
   CORE='OpenClBackend.*:*OpenClParity*:*OpenClEquivalence*:*OpenClChildren*:*OpenClKernel*:OpenClSolver.*'
-  EVOIK_REQUIRE_OPENCL=1 timeout "$(( TEST_S * 2 / 3 ))" "${RUN[@]}" build/tests/evoik_tests --gtest_filter="$CORE" > "$TMP/tests.log" 2>&1
+  CORE_S=$(( TEST_S * 2 / 3 ))
+  EVOIK_REQUIRE_OPENCL=1 timeout "$CORE_S" "${RUN[@]}" build/tests/evoik_tests --gtest_filter="$CORE" > "$TMP/tests.log" 2>&1
   TESTS_RC=$?
+  # the pass that was cut short, its limit and its last test (the core's, where both were)
+  CUT=
+  [ "$TESTS_RC" -eq 124 ] && CUT="the core tests at $CORE_S s (last: $(grep -o '^\[ RUN      \] .*' "$TMP/tests.log" | tail -1 | cut -c14-))"
   LEFT_S=$(( TEST_S - ( $(date +%s) - START ) + ELAPSED_BEFORE_TESTS ))
   if [ "$LEFT_S" -ge 10 ]; then
     EVOIK_REQUIRE_OPENCL=1 timeout "$LEFT_S" "${RUN[@]}" build/tests/evoik_tests \
-      --gtest_filter="*OpenCl*:*opencl*:-OpenClLanes.*:$CORE" >> "$TMP/tests.log" 2>&1
+      --gtest_filter="*OpenCl*:*opencl*:-OpenClLanes.*:$CORE" > "$TMP/tests-rest.log" 2>&1
     REST_RC=$?
+    [ "$REST_RC" -eq 124 ] && [ -z "$CUT" ] &&
+      CUT="the other tests at $LEFT_S s (last: $(grep -o '^\[ RUN      \] .*' "$TMP/tests-rest.log" | tail -1 | cut -c14-))"
+    cat "$TMP/tests-rest.log" >> "$TMP/tests.log"
     [ "$TESTS_RC" -eq 0 ] && TESTS_RC=$REST_RC
   else
     echo "the other OpenCL tests: skipped (no time left)" | tee -a "$TMP/tests.log"
@@ -272,7 +280,7 @@ else
   FAILED=$(grep -cE '^\[  FAILED  \] .*\([0-9]+ ms\)$' "$TMP/tests.log")
   case $TESTS_RC in
     0) RESULT[tests]="exit 0: $PASSED passed, $FAILED failed" ;;
-    124) RESULT[tests]="cut short at ${TEST_S} s (last: $(grep -o '^\[ RUN      \] .*' "$TMP/tests.log" | tail -1 | cut -c14-)): $PASSED passed, $FAILED failed" ;;
+    124) RESULT[tests]="cut short: $CUT; $PASSED passed, $FAILED failed" ;;
     *) RESULT[tests]="exit $TESTS_RC: $PASSED passed, $FAILED failed" ;;
   esac
   if [ "$TESTS_RC" -ne 0 ]; then

@@ -1195,9 +1195,6 @@ TEST(CliSolve, TargetAnglesBeyondAMillionRadiansAreBadInput) {
   EXPECT_NE(serve.out.find("\"id\":2,"), std::string::npos) << serve;
 }
 
-// A target angle past a turn on a robot in rad is noted on stderr (degrees
-// typed for radians, likely: 180 was solved as 180 rad without a word; a
-// review), and solved as given; within a turn, or in deg, nothing is said.
 TEST(CliSolve, ARobotOfFewerThanSixJointsNotReachingAFullPoseIsToldWhatElseToAsk) {
   // the Scara keeps its tool vertical: a tilted target runs to the cap, and the note names --orientation (a
   // 2-joint arm's user saw 1000 generations and a generation-cap, and no hint; a review)
@@ -1215,6 +1212,9 @@ TEST(CliSolve, ARobotOfFewerThanSixJointsNotReachingAFullPoseIsToldWhatElseToAsk
   EXPECT_EQ(puma.err, "") << "six joints: " << puma;
 }
 
+// A target angle past a turn on a robot in rad is noted on stderr (degrees
+// typed for radians, likely: 180 was solved as 180 rad without a word; a
+// review), and solved as given; within a turn, or in deg, nothing is said.
 TEST(CliSolve, AnAnglePastATurnOnARadianRobotIsNoted) {
   const CliRun past = run_cli({"solve", "--robot", "panda", "--target", "0.4,0.1,0.5,0,180,0", "--threads", "1"});
   EXPECT_EQ(past.code, 0) << "solved as given\n" << past;

@@ -315,6 +315,10 @@ std::vector<BadFile> bad_files() {
       {"NotUtf8Latin1Name", edit("name: test", "name: t\xe9st"), 3, {"found the byte 0xe9 at byte 8 of the line, which is not UTF-8"}},
       {"NotUtf8InAComment", edit("home: [0, 0, 10]\n", "home: [0, 0, 10]  # \xff\xfe\n"), 10, {"found the byte 0xff at byte 21 of the line"}},
       {"NotUtf8OnTheFirstLine", "\x80" + std::string(kBase), 1, {"found the byte 0x80 at byte 1 of the line"}},
+      // the byte counted after a byte order mark (no column in an editor); old Mac line ends named first (such a
+      // file, often MacRoman too, was named at byte 426 of line 1; the diff's review)
+      {"NotUtf8AfterAByteOrderMark", "\xEF\xBB\xBF#\xe9\n" + std::string(kBase), 1, {"found the byte 0xe9 at byte 2 of the line"}},
+      {"NotUtf8WithOldMacLineEnds", edit("name: test\n", "name: t\xe9st\r"), 3, {"expected lines that end in LF or CR LF, found a carriage return alone"}},
       // tool: {} said nothing and was taken as none (a review); either key alone is the other at zero
       {"ToolEmpty", edit("tool: {xyz: [0, 0, 10], zyx: [0, 0, 0]}", "tool: {}"), 11, {"expected xyz or zyx (or both) in tool, found neither (leave tool out for none)"}},
       // limits one value in SI units (5e-324 mm is 0 m): the joint's line and the file's values (it named line 1 and 0 >= 0)

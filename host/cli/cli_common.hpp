@@ -116,8 +116,6 @@ int error_decimals(double tolerance);
 std::string format_joints(const RobotModel& robot, const Eigen::VectorXd& q_declared);
 /// A number as a message shows it (std::ostream's default: 1e+09, 0.25).
 std::string number_text(double x);
-/// x as the shortest text that reads back as it (1000000.1, not number_text's 1e+06): a refused value as typed.
-std::string exact_text(double x);
 /// `out << Exact{x}`: the shortest text that reads back as x (std::to_chars),
 /// for the joints (and voxel centres) of output files, so that an answer read
 /// back is the answer: a joint at its limit is not printed past it, and the

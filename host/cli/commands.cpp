@@ -463,7 +463,7 @@ SolverOptions SolverFlags::options() const {
   }
   // (below a nanosecond a limit would round to 0, no limit)
   if (!(time_limit_ms == 0 || time_limit_ms >= 1e-6))
-    throw InputError("--time-limit-ms: expected 0 (no limit) or at least 0.000001 milliseconds (1 ns), found " + exact_text(time_limit_ms));
+    throw InputError("--time-limit-ms: expected 0 (no limit) or at least 0.000001 milliseconds (1 ns), found " + shortest_text(time_limit_ms));
   o.time_limit_s = time_limit_ms / 1000.0;
   o.orientation = orientation_from_string(orientation);
   if (o.orientation == Orientation::None) {
@@ -511,12 +511,12 @@ PathOptions PathFlags::options(const RobotModel& robot, const SolverOptions& sol
   const Units u = robot.declared_units();
   if (angle_opt_ && angle_opt_->count() > 0) {
     if (!(max_step_angle * u.radians_per_unit() > 0) || !std::isfinite(max_step_angle * u.radians_per_unit()))
-      throw InputError("--max-step-angle: expected a finite angle above 0 (" + u.angle_name() + "), found " + exact_text(max_step_angle));
+      throw InputError("--max-step-angle: expected a finite angle above 0 (" + u.angle_name() + "), found " + shortest_text(max_step_angle));
     p.max_step_rad = max_step_angle * u.radians_per_unit();
   }
   if (length_opt_ && length_opt_->count() > 0) {
     if (!(max_step_length * u.metres_per_unit() > 0) || !std::isfinite(max_step_length * u.metres_per_unit()))
-      throw InputError("--max-step-length: expected a finite length above 0 (" + u.length_name() + "), found " + exact_text(max_step_length));
+      throw InputError("--max-step-length: expected a finite length above 0 (" + u.length_name() + "), found " + shortest_text(max_step_length));
     p.max_step_m = max_step_length * u.metres_per_unit();
   }
   p.search_solutions = search_solutions;
@@ -525,7 +525,7 @@ PathOptions PathFlags::options(const RobotModel& robot, const SolverOptions& sol
   if (gain_opt_ && gain_opt_->count() > 0) {
     if (redundancy == "none") throw InputError("--redundancy-gain: applies to --redundancy mid-range only");
     if (!(redundancy_gain > 0 && redundancy_gain <= 1))
-      throw InputError("--redundancy-gain: expected a fraction above 0 and at most 1, found " + exact_text(redundancy_gain));
+      throw InputError("--redundancy-gain: expected a fraction above 0 and at most 1, found " + shortest_text(redundancy_gain));
     p.redundancy_gain = redundancy_gain;
   }
   p.validate();  // what the flags cannot give: the search's generations (SolverFlags checks them)
@@ -543,12 +543,6 @@ void SolverFlags::check_backend_flags(const std::string& chosen) const {
     throw InputError("--device: applies to the OpenCL backend, and the threads backend was chosen (add --backend opencl)");
   if (chosen == "opencl" && given(threads_opt_) && threads != 0)
     throw InputError("--threads: applies to the threads backend, and the OpenCL backend was chosen");
-}
-
-std::string exact_text(double x) {
-  std::ostringstream s;
-  s << Exact{x};
-  return s.str();
 }
 
 std::string number_text(double x) {

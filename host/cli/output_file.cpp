@@ -27,8 +27,10 @@ namespace {
 char g_temp[4096];
 std::atomic<int> g_have_temp{0};
 static_assert(std::atomic<int>::is_always_lock_free, "the signal handler reads g_have_temp");
-// Signals that end the process: the temporary goes with it. A signal the
-// process inherited as ignored (nohup, `trap '' INT`) stays ignored.
+// Signals that end the process: the temporary goes with it. Only a signal whose
+// action is still the default is taken: one inherited as ignored (nohup, `trap ''
+// INT`) stays ignored, and one a library or a profiler handles (gprof's SIGPROF,
+// PoCL's SIGUSR2 dump) keeps its handler (taking it killed a profiled batch).
 // Every signal whose default ends the process and that can be caught, but those of a fault (SIGSEGV...: no
 // handler's business) and SIGPIPE (ignored: a write's error is reported); SIGXCPU is `ulimit -t`'s.
 constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU, SIGVTALRM, SIGPROF};
@@ -53,7 +55,7 @@ void guard(const std::string& temp) {
   sigemptyset(&sa.sa_mask);
   for (int i = 0; i < kGuarded; ++i) {
     ::sigaction(kSignals[i], nullptr, &g_previous[i]);
-    g_installed[i] = g_previous[i].sa_handler != SIG_IGN;
+    g_installed[i] = !(g_previous[i].sa_flags & SA_SIGINFO) && g_previous[i].sa_handler == SIG_DFL;
     if (g_installed[i]) ::sigaction(kSignals[i], &sa, nullptr);
   }
   // past the file size limit a write fails (EFBIG, reported) instead of killing the process

@@ -1,5 +1,6 @@
 // Text in error messages (errors.hpp): UTF-8 checks and escaping, digits that tell a value from a bound.
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -49,6 +50,11 @@ bool is_control(char32_t c) {
 }
 
 }  // namespace
+
+std::string shortest_text(double value) {
+  char buf[32];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, value).ptr);
+}
 
 std::size_t first_non_utf8(const std::string& s) {
   char32_t cp;

@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -45,13 +44,6 @@ double c_strtod(const char* s, char** end) {
 // file's own units so that the message can name the line.
 constexpr double kMaxLengthMetres = kMaxLength;
 constexpr double kMaxAngleRadians = kMaxAngle;
-
-/// The shortest text that reads back as v (1e+308, 1000000.5).
-std::string shortest(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 /// A length or an angle in the file's declared unit.
 struct Quantity {
@@ -269,7 +261,7 @@ class Parser {
 
   /// v, a number of `n` in q's declared unit, within q's bound.
   void check_bound(const YAML::Node& n, const std::string& what, double v, const Quantity& q) const {
-    if (!(std::abs(v) <= q.max_declared)) fail(n, "expected |" + what + "| <= " + q.bound(v) + ", found " + shortest(v));
+    if (!(std::abs(v) <= q.max_declared)) fail(n, "expected |" + what + "| <= " + q.bound(v) + ", found " + shortest_text(v));
   }
   /// A number within q's bound, converted to SI.
   double quantity(const YAML::Node& n, const std::string& what, const Quantity& q) const {
@@ -305,17 +297,6 @@ class Parser {
     if (const size_t nul = content.find('\0'); nul != std::string::npos && !wide)
       fail_line(1 + std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(nul), '\n'),
                 "expected UTF-8 (or ASCII) text, found a NUL byte (UTF-16 without its byte order mark, or a binary file?)");
-    // any other byte that is not UTF-8 (Latin-1 text, a binary file without NULs): yaml-cpp took some of it
-    // for characters and named a line ending or a second document instead
-    if (const size_t bad = wide ? std::string::npos : first_non_utf8(content); bad != std::string::npos) {
-      const size_t line_start = bad == 0 ? 0 : content.rfind('\n', bad - 1) + 1;  // (npos + 1 == 0: the first line)
-      static const char* hex = "0123456789abcdef";
-      const auto c = static_cast<unsigned char>(content[bad]);
-      fail_line(1 + std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(bad), '\n'),
-                std::string("expected UTF-8 (or ASCII) text, found the byte 0x") + hex[c >> 4] + hex[c & 15] + " at byte " +
-                    std::to_string(bad - line_start + 1) + " of the line, which is not UTF-8 (Latin-1 or another encoding, "
-                    "or a binary file?)");
-    }
     // a carriage return alone ends a line in YAML, but yaml-cpp reads on past it ("illegal map value" on line 1
     // of a file of old Mac line ends): named, at its line (CR LF is fine)
     if (!wide)
@@ -324,6 +305,19 @@ class Parser {
           fail_line(1 + std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(cr), '\n'),
                     "expected lines that end in LF or CR LF, found a carriage return alone (old Mac line ends: convert them, "
                     "e.g. with tr '\\r' '\\n')");
+    // any other byte that is not UTF-8 (Latin-1 text, a binary file without NULs): yaml-cpp took some of it
+    // for characters and named a line ending or a second document instead (after the line ends: old Mac files,
+    // often MacRoman too, are named for their line ends, not at byte 426 of line 1)
+    if (const size_t bad = wide ? std::string::npos : first_non_utf8(content); bad != std::string::npos) {
+      size_t line_start = bad == 0 ? 0 : content.rfind('\n', bad - 1) + 1;  // (npos + 1 == 0: the first line)
+      if (line_start == 0 && content.rfind("\xEF\xBB\xBF", 0) == 0) line_start = 3;  // (a byte order mark is no column)
+      static const char* hex = "0123456789abcdef";
+      const auto c = static_cast<unsigned char>(content[bad]);
+      fail_line(1 + std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(bad), '\n'),
+                std::string("expected UTF-8 (or ASCII) text, found the byte 0x") + hex[c >> 4] + hex[c & 15] + " at byte " +
+                    std::to_string(bad - line_start + 1) + " of the line, which is not UTF-8 (Latin-1 or another encoding, "
+                    "or a binary file?)");
+    }
     // All documents: YAML::Load would read the first and silently ignore the rest.
     std::vector<YAML::Node> documents;
     try {

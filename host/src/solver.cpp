@@ -1,7 +1,6 @@
 #include "evoik/solver.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <functional>
 #include <cfloat>
 #include <chrono>
@@ -48,10 +47,7 @@ Method method_from_string(const std::string& s) {
 
 void SolverOptions::validate() const {
   auto fail = [](const std::string& what) { throw InputError(what); };
-  const auto text = [](double x) {  // the shortest text that reads back as x: as typed (1000000.1 read "1e+06")
-    char buf[32];
-    return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
-  };
+  const auto& text = shortest_text;  // a refused value as typed (1000000.1 read "1e+06")
   if (method != Method::Evoik && method != Method::Paper)
     fail("method: expected Evoik or Paper, found " + std::to_string(static_cast<int>(method)));
   if (population < 0 || population > kMaxPopulation)
@@ -347,6 +343,18 @@ struct Solver::Impl {
         1e-3 * (o.weight_position * o.tolerance_position_mm +
                 (o.orientation == Orientation::None ? 0.0 : o.weight_orientation * o.tolerance_orientation_deg));
     const bool single = backend->precision() == Precision::Float;
+    // what a child of problem i converges within (ProblemState::converged_mm, _deg)
+    const auto converged_within = [&](size_t i) {
+      const FloatMargins f = single ? float_margins(robot, input[i].target) : FloatMargins{};
+      return std::pair<double, double>{
+          (o.tolerance_position_mm - f.position_mm) * (1 - FLT_EPSILON),
+          (o.tolerance_orientation_deg - (o.orientation == Orientation::None ? 0.0 : f.orientation_deg)) * (1 - FLT_EPSILON)};
+    };
+    // beyond the reach by more than what converges: a target at the bound plus the tolerance itself converged
+    // only by rounding and otherwise ran to the cap (1,000 generations where 21 stop it)
+    const auto out_of_reach = [&](size_t i, double converged_mm) {
+      return robot.beyond_reach(input[i].target.translation(), converged_mm);
+    };
     const size_t count = input.size();
     std::vector<ProblemSetup> problems(count);
     std::vector<std::string> faults(count);  // what is wrong with each problem, if anything
@@ -398,7 +406,7 @@ struct Solver::Impl {
             continue;
           }
           const auto [mm, deg] = std::isnan(start_errors[i].first) ? measure_start(i) : start_errors[i];
-          r.status = robot.beyond_reach(input[i].target.translation(), o.tolerance_position_mm) ? Status::OutOfReach : Status::Stopped;
+          r.status = out_of_reach(i, converged_within(i).first) ? Status::OutOfReach : Status::Stopped;
           r.generations = 0;
           r.joints = robot.normalized(problems[i].start);
           r.position_error_mm = mm;
@@ -421,12 +429,8 @@ struct Solver::Impl {
         // limit is still reached in a few generations.
         if (evoik)
           for (int l = 1; l < u; ++l) state[i].islands[static_cast<size_t>(l)].parent = -1;
-        const FloatMargins f = single ? float_margins(robot, input[i].target) : FloatMargins{};
-        state[i].converged_mm = (o.tolerance_position_mm - f.position_mm) * (1 - FLT_EPSILON);
-        state[i].converged_deg = (o.tolerance_orientation_deg - (o.orientation == Orientation::None ? 0.0 : f.orientation_deg)) * (1 - FLT_EPSILON);
-        // beyond the reach by more than what converges: a target at the bound plus the tolerance itself converged
-        // only by rounding and otherwise ran to the cap (1,000 generations where 21 stop it)
-        state[i].out_of_reach = robot.beyond_reach(input[i].target.translation(), state[i].converged_mm);
+        std::tie(state[i].converged_mm, state[i].converged_deg) = converged_within(i);
+        state[i].out_of_reach = out_of_reach(i, state[i].converged_mm);
       }
     }, kParallelBookkeeping);
 

@@ -117,8 +117,15 @@ class Solve(unittest.TestCase):
                 self.assertEqual([s.solve(t, start=form(q), id=7 + k).joints for k, (t, q) in enumerate(zip(targets, near))], want)
             with self.assertRaisesRegex(evoik.InputError, "^start: expected 6 numbers, found 5$"):
                 s.solve(targets[0], start=near[0][:5])
-            with self.assertRaisesRegex(evoik.InputError, "^start 0: expected q2 finite, found nan"):
+            # the C interface's value messages too (target 0: a batch of one) name the one target and start plainly
+            with self.assertRaisesRegex(evoik.InputError, "^start: expected q2 finite, found nan"):
                 s.solve(targets[0], start=[0, math.nan, 0, 0, 0, 0])
+            with self.assertRaisesRegex(evoik.InputError, "^start: expected q2 finite, found nan"):
+                s.solve(array.array("d", targets[0]), start=array.array("d", [0, math.nan, 0, 0, 0, 0]))
+            with self.assertRaisesRegex(evoik.InputError, r"^target: expected finite numbers \(x, y, z, qx, qy, qz, qw\), found y = nan"):
+                s.solve([0.5, math.nan, 0, 0, 0, 0, 1])
+            with self.assertRaisesRegex(evoik.InputError, "^start: expected 6 numbers, found the number 0.5$"):
+                s.solve(targets[0], start=0.5)
         # stall: a tilted Scara tool (it turns about z only) makes no progress and is given up on, status "stalled"
         with evoik.Solver("scara", threads=1, stall=10, max_generations=100000) as s:
             r = s.solve([0.4, 0.2, 0.1, 0.3826834, 0, 0, 0.9238795])
@@ -687,10 +694,12 @@ class Errors(unittest.TestCase):
         with self.assertRaisesRegex(evoik.InputError, "^options: expected each key once in an object, found 'tol-pos' twice \\(as tol_pos and as tol-pos\\)$"):
             evoik.Solver("ur5", tol_pos=1, **{"tol-pos": 0.5})
         with evoik.Solver("ur5", threads=1) as s:
-            with self.assertRaisesRegex(evoik.InputError, "target 0: expected a unit quaternion"):
+            with self.assertRaisesRegex(evoik.InputError, "^target: expected a unit quaternion"):
                 s.solve([0.3, 0, 0.3, 0, 0, 0, 2])
-            with self.assertRaisesRegex(evoik.InputError, "start 0: expected q1 within"):
+            with self.assertRaisesRegex(evoik.InputError, "^start: expected q1 within"):
                 s.solve([0.3, 0, 0.3, 0, 0, 0, 1], start=[100, 0, 0, 0, 0, 0])
+            with self.assertRaisesRegex(evoik.InputError, "^target 1: expected a unit quaternion"):  # (a batch's: indexed)
+                s.solve_many([[0.3, 0, 0.3, 0, 0, 0, 1], [0.3, 0, 0.3, 0, 0, 0, 2]])
             with self.assertRaisesRegex(evoik.InputError, "first_id"):
                 s.solve_many([[0.3, 0, 0.3, 0, 0, 0, 1]], first_id=2 ** 32)
         # evoik's errors survive pickling (a process pool sends them back so): their type, code and message

@@ -31,6 +31,10 @@ class DeviceError : public Error {
 /// std::string::npos where all of it is UTF-8.
 std::size_t first_non_utf8(const std::string& text);
 
+/// The shortest text that reads back as `value` (std::to_chars: 1000000.1,
+/// 1e+308), for a message that shows a value as it was typed.
+std::string shortest_text(double value);
+
 /// Whether `text` is valid UTF-8 without control characters (C0, DEL, C1).
 bool utf8_without_controls(const std::string& text);
 

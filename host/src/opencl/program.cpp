@@ -140,7 +140,6 @@ std::map<std::string, std::string> kernel_files() {
     // a development setting the user gave: bad input (exit 2), as a bad EVOIK_OPENCL_LANES is, not a missing device
     if (!fs::is_directory(dir, ec))
       throw InputError(std::string("EVOIK_KERNEL_DIR=") + printable(dir) + ": expected a folder of .cl/.h kernel files, found none");
-    const std::map<std::string, std::string> embedded = files;
     int replaced = 0;
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
       const std::string ext = entry.path().extension().string();
@@ -148,13 +147,13 @@ std::map<std::string, std::string> kernel_files() {
       std::string text;
       if (!read_file(entry.path(), text))
         throw InputError("EVOIK_KERNEL_DIR: cannot read " + printable(entry.path().string()));
-      replaced += embedded.count(entry.path().filename().string()) > 0;
+      replaced += files.count(entry.path().filename().string()) > 0;  // (files holds the embedded names, and these)
       files[entry.path().filename().string()] = text;
     }
     // a folder that replaces none of them ran the embedded kernels, saying nothing (a wrong folder: a review)
     if (replaced == 0) {
       std::string names;
-      for (const auto& [name, text] : embedded) names += (names.empty() ? "" : ", ") + name;
+      for (const auto& f : detail::embedded_kernels()) names += (names.empty() ? "" : ", ") + fs::path(f.name).filename().string();
       throw InputError(std::string("EVOIK_KERNEL_DIR=") + printable(dir) + ": expected a folder holding some of evoik's kernel files (" +
                        names + "), found none of them");
     }
