@@ -191,8 +191,7 @@ class BatchCommand : public Command {
             << " % of the generations (--stall N gives up on targets that make no progress)";
         if (const std::string hint = fewer_joints_hint(robot, options.orientation); !hint.empty()) m << "; " << hint;
       }
-      if (progress_.shown()) progress_.last(one_line(m.str()));
-      else std::cerr << one_line(m.str()) << "\n";
+      progress_.closing(m.str());
     }
     // the closing line checked as every message about the rows is (a standard error that cannot take it lost
     // it, and the output was kept: exit 1 beside a lost count), then the file put in place

@@ -172,6 +172,9 @@ class Progress {
   void line(const std::string& text) const;
   /// The run's closing line (where shown), after the progress line is cleared on a terminal.
   void last(const std::string& text) const;
+  /// The closing line of a run that must report it (rows failed): last()'s where shown, else a line on
+  /// stderr; made one line (one_line) either way.
+  void closing(const std::string& text) const;
   /// Clears the progress line on a terminal.
   void clear() const;
 

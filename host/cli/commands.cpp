@@ -648,6 +648,11 @@ void Progress::last(const std::string& text) const {
   std::cerr << text << "\n";
 }
 
+void Progress::closing(const std::string& text) const {
+  if (shown_) last(one_line(text));
+  else std::cerr << one_line(text) << "\n";
+}
+
 std::unique_ptr<Command> make_robots_command(CLI::App& app) { return std::make_unique<RobotsCommand>(app); }
 std::unique_ptr<Command> make_fk_command(CLI::App& app) { return std::make_unique<FkCommand>(app); }
 std::unique_ptr<Command> make_solve_command(CLI::App& app) { return std::make_unique<SolveCommand>(app); }

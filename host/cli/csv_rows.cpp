@@ -7,10 +7,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cctype>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <cstdio>
 #include <cstdlib>
 #include <iomanip>
 #include <limits>

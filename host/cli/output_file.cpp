@@ -27,12 +27,13 @@ namespace {
 char g_temp[4096];
 std::atomic<int> g_have_temp{0};
 static_assert(std::atomic<int>::is_always_lock_free, "the signal handler reads g_have_temp");
-// Signals that end the process: the temporary goes with it. Only a signal whose
-// action is still the default is taken: one inherited as ignored (nohup, `trap ''
-// INT`) stays ignored, and one a library or a profiler handles (gprof's SIGPROF,
-// PoCL's SIGUSR2 dump) keeps its handler (taking it killed a profiled batch).
-// Every signal whose default ends the process and that can be caught, but those of a fault (SIGSEGV...: no
-// handler's business) and SIGPIPE (ignored: a write's error is reported); SIGXCPU is `ulimit -t`'s.
+// Signals that end the process: the temporary goes with them. Every one whose
+// default ends the process and that can be caught, but those of a fault
+// (SIGSEGV...: no handler's business) and SIGPIPE (ignored: a write's error is
+// reported); SIGXCPU is `ulimit -t`'s. Only a signal whose action is still the
+// default is taken: one inherited as ignored (nohup, `trap '' INT`) stays
+// ignored, and one a library or a profiler handles (gprof's SIGPROF, PoCL's
+// SIGUSR2 dump) keeps its handler (taking it killed a profiled batch).
 constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU, SIGVTALRM, SIGPROF};
 constexpr int kGuarded = sizeof kSignals / sizeof kSignals[0];
 struct sigaction g_previous[kGuarded];

@@ -167,8 +167,7 @@ class PathCommand : public Command {
         m << ", largest step q" << largest_joint + 1 << " " << largest_amount / robot.joint_unit_scale(largest_joint) << " "
           << (robot.joint(largest_joint).type == JointType::Revolute ? u.angle_name() : u.length_name());
       m << " in " << std::fixed << std::setprecision(2) << progress.seconds() << " s -> " << out_;
-      if (progress.shown()) progress.last(one_line(m.str()));
-      else std::cerr << one_line(m.str()) << "\n";
+      progress.closing(m.str());
     }
     output.check();  // (the closing line lost: the counts of a failed path with it; as batch's)
     output.commit();

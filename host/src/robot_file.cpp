@@ -217,6 +217,11 @@ class Parser {
                               ") on the line where the quoted text starts, found none (no value in a robot file spans lines)");
   }
 
+  /// The line (from 1) of content_'s byte at `offset`.
+  int line_at(size_t offset) const {
+    return 1 + static_cast<int>(std::count(content_.begin(), content_.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+  }
+
   /// map[key], which must be there; `required` lists all of where's required keys.
   YAML::Node require(const YAML::Node& map, const std::string& key, const std::string& where,
                      const std::string& required) const {
@@ -295,14 +300,14 @@ class Parser {
                       content.rfind(std::string("\0\0\xFE\xFF", 4), 0) == 0;
     wide_ = wide;
     if (const size_t nul = content.find('\0'); nul != std::string::npos && !wide)
-      fail_line(1 + std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(nul), '\n'),
+      fail_line(line_at(nul),
                 "expected UTF-8 (or ASCII) text, found a NUL byte (UTF-16 without its byte order mark, or a binary file?)");
     // a carriage return alone ends a line in YAML, but yaml-cpp reads on past it ("illegal map value" on line 1
     // of a file of old Mac line ends): named, at its line (CR LF is fine)
     if (!wide)
       for (size_t cr = content.find('\r'); cr != std::string::npos; cr = content.find('\r', cr + 1))
         if (cr + 1 == content.size() || content[cr + 1] != '\n')
-          fail_line(1 + std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(cr), '\n'),
+          fail_line(line_at(cr),
                     "expected lines that end in LF or CR LF, found a carriage return alone (old Mac line ends: convert them, "
                     "e.g. with tr '\\r' '\\n')");
     // any other byte that is not UTF-8 (Latin-1 text, a binary file without NULs): yaml-cpp took some of it
@@ -313,7 +318,7 @@ class Parser {
       if (line_start == 0 && content.rfind("\xEF\xBB\xBF", 0) == 0) line_start = 3;  // (a byte order mark is no column)
       static const char* hex = "0123456789abcdef";
       const auto c = static_cast<unsigned char>(content[bad]);
-      fail_line(1 + std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(bad), '\n'),
+      fail_line(line_at(bad),
                 std::string("expected UTF-8 (or ASCII) text, found the byte 0x") + hex[c >> 4] + hex[c & 15] + " at byte " +
                     std::to_string(bad - line_start + 1) + " of the line, which is not UTF-8 (Latin-1 or another encoding, "
                     "or a binary file?)");

@@ -1,10 +1,10 @@
 #include "evoik/solver.hpp"
 
 #include <algorithm>
-#include <functional>
 #include <cfloat>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <limits>
 #include <locale>

@@ -1,9 +1,9 @@
 #include "evoik/threads_backend.hpp"
 
 #include <algorithm>
-#include <functional>
 #include <atomic>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <new>
 #include <string>
