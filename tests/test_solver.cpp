@@ -1088,6 +1088,65 @@ TEST(Solver, FloatMarginsAllowForLimitsPastATurnAndLengthsPastTheReach) {
   EXPECT_NO_THROW(Solver(far, o, make_threads_backend(1)));
 }
 
+// Double has margins of its own, 2^29 times finer than float's: a double
+// child converges within the tolerances less them, and a tolerance below
+// twice them is refused. Before, 1e-320 mm was taken and came back converged
+// with its error shown as 0 (the float the errors are handed over as rounds
+// it to 0), where the reference FK put the answer 1e-14 mm off.
+TEST(Solver, DoublePrecisionHasItsOwnMarginsAndRefusesAToleranceBelowThem) {
+  const RobotModel r = load_catalog_robot("puma560");
+  const Eigen::Isometry3d target = random_target(r, 3);
+  const FloatMargins f = float_margins(r, target), d = precision_margins(r, target, Precision::Double);
+  EXPECT_EQ(precision_margins(r, target, Precision::Float).position_mm, f.position_mm);
+  EXPECT_DOUBLE_EQ(d.position_mm, f.position_mm * DBL_EPSILON / FLT_EPSILON);
+  EXPECT_DOUBLE_EQ(d.orientation_deg, f.orientation_deg * DBL_EPSILON / FLT_EPSILON);
+  SolverOptions o;
+  const auto refused = [&](const char* what) {
+    try {
+      Solver(r, o, make_threads_backend(1));
+      return ::testing::AssertionFailure() << o.tolerance_position_mm << " mm, " << o.tolerance_orientation_deg << " deg were taken";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      if (m.find(what) != 0 || m.find("is finer than double precision resolves") == std::string::npos ||
+          m.find("give a coarser tolerance") == std::string::npos)
+        return ::testing::AssertionFailure() << "message: " << m;
+      return ::testing::AssertionSuccess();
+    }
+  };
+  for (const double mm : {1e-320, 1e-13, 2 * d.position_mm * 0.99}) {
+    o.tolerance_position_mm = mm;
+    EXPECT_TRUE(refused("tol-pos: ")) << mm;
+  }
+  o.tolerance_position_mm = 2 * d.position_mm * 1.01;
+  o.tolerance_orientation_deg = 2 * d.orientation_deg * 0.99;
+  EXPECT_TRUE(refused("tol-ori: "));
+  o.tolerance_orientation_deg = 2 * d.orientation_deg * 1.01;
+  // at the finest tolerances taken, every converged answer meets them by the reference FK
+  Solver s(r, o, make_threads_backend(1));
+  std::mt19937_64 rng(7300);
+  int converged = 0;
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Isometry3d t = tool_pose(r, random_joints(r, rng));
+    const Result a = s.solve(t);
+    if (!a.converged()) continue;
+    ++converged;
+    EXPECT_TRUE(test::solved(r, a, t, o)) << "target " << i;
+  }
+  EXPECT_GT(converged, 50);
+  // a robot without a reach bound (a rail): checked per target, by its distance
+  const RobotModel rail = parse_robot_yaml(test::kRailRobot, "lin.yaml");
+  SolverOptions fine;
+  fine.tolerance_position_mm = 1e-7;
+  const Solver on_rail(rail, fine, make_threads_backend(1));
+  Eigen::Isometry3d near = Eigen::Isometry3d::Identity(), far = near;
+  near.translation() << 0.3, 0.1, 0;
+  far.translation() << 0.3, 0, 1e5;
+  EXPECT_EQ(on_rail.target_tolerance_problem(near), "");
+  EXPECT_NE(on_rail.target_tolerance_problem(far).find("tol-pos: 1e-07 mm is finer than double precision resolves on lin"),
+            std::string::npos)
+      << on_rail.target_tolerance_problem(far);
+}
+
 // Theta offsets far past a turn (a file's -1e5 rad, the same frame as its
 // remainder) are taken within half a turn in the kernels: theta + q in float
 // lost the joint's value, and 21 of 100 answers came back converged up to

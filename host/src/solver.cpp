@@ -172,8 +172,8 @@ struct Island {
 };
 
 struct ProblemState {
-  // a child converges within these: the tolerances, less a float backend's
-  // margins (float_margins), less a float rounding (ChildError holds floats:
+  // a child converges within these: the tolerances, less the backend's
+  // margins (precision_margins), less a float rounding (ChildError holds floats:
   // a double error a hair past the tolerance must not round onto it)
   double converged_mm = 0, converged_deg = 0;
   bool done = false;
@@ -225,7 +225,8 @@ double turn_distance(const RobotModel& robot, const Eigen::VectorXd& q, const Ei
 
 }  // namespace
 
-FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& target) {
+FloatMargins precision_margins(const RobotModel& robot, const Eigen::Isometry3d& target, Precision precision) {
+  const double epsilon = precision == Precision::Float ? FLT_EPSILON : DBL_EPSILON;
   double scale_m = robot.reach_bound();
   if (!std::isfinite(scale_m))  // an unlimited prismatic joint: as long as the target needs
     scale_m = 2 * (robot.in_frame0(target).translation().norm() + robot.fixed_lengths());
@@ -242,26 +243,38 @@ FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& tar
     if (J.type == JointType::Revolute) turns = std::max(turns, range / (2 * M_PI));
   }
   constexpr double kRoundings = 4;
-  return {kRoundings * FLT_EPSILON * std::max(scale_m, largest_m) * turns * 1000.0, kRoundings * FLT_EPSILON * turns * 180.0 / M_PI, turns};
+  return {kRoundings * epsilon * std::max(scale_m, largest_m) * turns * 1000.0, kRoundings * epsilon * turns * 180.0 / M_PI, turns};
 }
 
-std::string float_tolerance_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target) {
-  const FloatMargins f = float_margins(robot, target);
+FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& target) {
+  return precision_margins(robot, target, Precision::Float);
+}
+
+std::string precision_tolerance_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target,
+                                        Precision precision) {
+  const FloatMargins f = precision_margins(robot, target, precision);
   const bool position = o.tolerance_position_mm < 2 * f.position_mm;
   if (!position && (o.orientation == Orientation::None || o.tolerance_orientation_deg >= 2 * f.orientation_deg)) return "";
+  const bool single = precision == Precision::Float;
   std::ostringstream s;  // (only for a message: batch checks every row of some robots)
   s.imbue(std::locale::classic());
+  const char* what = single ? "a float backend" : "double precision";
   if (position)
-    s << "tol-pos: " << o.tolerance_position_mm << " mm is finer than a float backend resolves on " << robot.name()
+    s << "tol-pos: " << o.tolerance_position_mm << " mm is finer than " << what << " resolves on " << robot.name()
       << " (its errors may be " << f.position_mm << " mm off; at least " << 2 * f.position_mm << " mm";
   else
-    s << "tol-ori: " << o.tolerance_orientation_deg << " deg is finer than a float backend resolves"
+    s << "tol-ori: " << o.tolerance_orientation_deg << " deg is finer than " << what << " resolves"
       << " (its errors may be " << f.orientation_deg << " deg off; at least " << 2 * f.orientation_deg << " deg";
   if (f.turns > 1)
     s << "; its joint limits let values run to " << std::setprecision(3) << f.turns
-      << " turns, which float resolves as many times more coarsely, where a joint without limits stays within a turn";
-  s << "): use double precision (--precision double: the threads backend's default, or an OpenCL device with fp64)";
+      << " turns, which " << (single ? "float" : "double") << " resolves as many times more coarsely, where a joint without limits stays within a turn";
+  s << (single ? "): use double precision (--precision double: the threads backend's default, or an OpenCL device with fp64)"
+               : "): give a coarser tolerance");
   return s.str();
+}
+
+std::string float_tolerance_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target) {
+  return precision_tolerance_problem(robot, o, target, Precision::Float);
 }
 
 struct Solver::Impl {
@@ -301,8 +314,8 @@ struct Solver::Impl {
   /// Solver::target_tolerance_problem: robots with a reach bound are checked
   /// once, when the solver is made; without one, per target.
   std::string tolerance_problem(const Eigen::Isometry3d& target) const {
-    if (backend->precision() != Precision::Float || std::isfinite(robot.reach_bound())) return "";
-    return float_tolerance_problem(robot, options, target);
+    if (std::isfinite(robot.reach_bound())) return "";
+    return precision_tolerance_problem(robot, options, target, backend->precision());
   }
 
   Impl(RobotModel r, SolverOptions o, std::unique_ptr<Backend> b)
@@ -345,7 +358,7 @@ struct Solver::Impl {
     const bool single = backend->precision() == Precision::Float;
     // what a child of problem i converges within (ProblemState::converged_mm, _deg)
     const auto converged_within = [&](size_t i) {
-      const FloatMargins f = single ? float_margins(robot, input[i].target) : FloatMargins{};
+      const FloatMargins f = precision_margins(robot, input[i].target, backend->precision());
       return std::pair<double, double>{
           (o.tolerance_position_mm - f.position_mm) * (1 - FLT_EPSILON),
           (o.tolerance_orientation_deg - (o.orientation == Orientation::None ? 0.0 : f.orientation_deg)) * (1 - FLT_EPSILON)};
@@ -892,12 +905,12 @@ std::vector<ChildParams> child_schedule(const SolverOptions& options, int genera
 }
 
 namespace {
-/// A float backend's finest tolerance on a robot with a reach bound, checked
+/// The backend's finest tolerance on a robot with a reach bound, checked
 /// once for all targets (when a Solver is made, and by set_options); "" where
 /// fine. (Robots without one are checked per target: tolerance_problem.)
-std::string bounded_float_problem(const RobotModel& robot, const SolverOptions& o, const Backend& backend) {
-  if (backend.precision() != Precision::Float || !std::isfinite(robot.reach_bound())) return "";
-  return float_tolerance_problem(robot, o, Eigen::Isometry3d::Identity());
+std::string bounded_precision_problem(const RobotModel& robot, const SolverOptions& o, const Backend& backend) {
+  if (!std::isfinite(robot.reach_bound())) return "";
+  return precision_tolerance_problem(robot, o, Eigen::Isometry3d::Identity(), backend.precision());
 }
 
 RobotModel without_revolute_limits(const RobotModel& r) {
@@ -921,7 +934,7 @@ Solver::Solver(RobotModel robot_in, SolverOptions options, std::unique_ptr<Backe
   config.seed = options.seed;
   config.orientation = options.orientation;
   backend->configure(robot, config);
-  if (const std::string why = bounded_float_problem(robot, options, *backend); !why.empty()) throw InputError(why);
+  if (const std::string why = bounded_precision_problem(robot, options, *backend); !why.empty()) throw InputError(why);
   impl_ = std::make_unique<Impl>(std::move(robot), options, std::move(backend));
 }
 
@@ -963,7 +976,7 @@ void Solver::set_options(SolverOptions o) {
   if (fixed)
     throw InputError(std::string(fixed) + ": expected the value this Solver was made with (its backend is configured for it; "
                      "make another Solver to change it)");
-  if (const std::string why = bounded_float_problem(s.robot, o, *s.backend); !why.empty()) throw InputError(why);
+  if (const std::string why = bounded_precision_problem(s.robot, o, *s.backend); !why.empty()) throw InputError(why);
   s.options = o;
 }
 void Solver::set_time_limit(double seconds) {

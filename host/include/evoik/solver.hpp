@@ -244,9 +244,9 @@ class Solver {
   ///   solver.set_stop_check([&cancel] { return cancel.load(std::memory_order_relaxed); });
   void set_stop_check(std::function<bool()> stop);
   const Backend& backend() const;
-  /// What this solver would refuse in `target` (T_base_tool, m) alone: on a
-  /// float backend, for a robot without a reach bound, a tolerance finer than
-  /// float resolves that far out (float_tolerance_problem); "" otherwise. For
+  /// What this solver would refuse in `target` (T_base_tool, m) alone: for a
+  /// robot without a reach bound, a tolerance finer than its backend's
+  /// precision resolves that far out (precision_tolerance_problem); "" otherwise. For
   /// callers that check a batch before solving any of it.
   std::string target_tolerance_problem(const Eigen::Isometry3d& target) const;
   /// Of the last solve or solve_batch.
@@ -277,9 +277,20 @@ struct FloatMargins {
   double turns = 1;  ///< the turns the limits let a revolute joint run to, where more than 1 (both margins' factor)
 };
 FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& target);
+/// float_margins for `precision`: Float's are float_margins; Double's the same
+/// 4 roundings of DBL_EPSILON (1e-12 mm on a Puma 560: the kernels' double
+/// FK and the reference's differ by about 1e-13 mm there). The Solver
+/// allows for either kind alike, so that a double answer too is within
+/// the tolerances by the reference FK, and refuses a tolerance below twice
+/// its backend's margins.
+FloatMargins precision_margins(const RobotModel& robot, const Eigen::Isometry3d& target, Precision precision);
 /// "" where o's tolerances are at least twice float_margins at `target`;
 /// else why not (the InputError's message), naming --precision double.
 std::string float_tolerance_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target);
+/// float_tolerance_problem for `precision`'s margins (precision_margins);
+/// Double's message asks for a coarser tolerance.
+std::string precision_tolerance_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target,
+                                        Precision precision);
 
 /// A converged solution of `target` moved by whole turns nearest `reference`
 /// (nearest_turns, <evoik/kinematics.hpp>), taken only where the reference FK
