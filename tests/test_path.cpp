@@ -40,7 +40,9 @@ std::vector<Eigen::Isometry3d> poses_of(const RobotModel& r, const std::vector<E
 // A path led out of reach keeps to its branch: each waypoint beyond the reach
 // bound keeps a best pose near the one before (the Solver's restarts out of
 // reach, SolverOptions::out_of_reach_restarts, made them jump from branch to
-// branch: J4 and J6 turned by 100-300 deg between waypoints).
+// branch: J4 and J6 turned by 100-300 deg between waypoints), and the first
+// near the last converged answer (the best of every island was taken, and the
+// islands that set out from random joints gave it: a jump of 60 deg at seed 2).
 TEST(PathSolver, APathLedOutOfReachKeepsToItsBranch) {
   const RobotModel puma = load_catalog_robot("puma560");
   Eigen::VectorXd q0(6);
@@ -53,17 +55,22 @@ TEST(PathSolver, APathLedOutOfReachKeepsToItsBranch) {
     T.translation() += out * (0.05 * k);
     targets.push_back(T);
   }
-  PathSolver path(puma, SolverOptions{}, threads());
-  const std::vector<PathPoint> got = path.solve(targets, q0);
-  int beyond = 0;
-  for (size_t k = 1; k < got.size(); ++k) {
-    if (got[k].result.status != Status::OutOfReach || got[k - 1].result.status != Status::OutOfReach) continue;
-    ++beyond;
-    const Eigen::VectorXd d = puma.joint_difference(got[k].result.joints, got[k - 1].result.joints);
-    EXPECT_LT(d.cwiseAbs().maxCoeff() * 180 / M_PI, 45) << "waypoint " << k << ": " << got[k].result.joints.transpose() * 180 / M_PI
-                                                        << " after " << got[k - 1].result.joints.transpose() * 180 / M_PI;
+  for (const std::uint64_t seed : {0, 1, 2, 3}) {
+    SolverOptions o;
+    o.seed = seed;
+    PathSolver path(puma, o, threads());
+    const std::vector<PathPoint> got = path.solve(targets, q0);
+    int beyond = 0;
+    for (size_t k = 1; k < got.size(); ++k) {
+      if (got[k].result.status != Status::OutOfReach) continue;
+      ++beyond;
+      const Eigen::VectorXd d = puma.joint_difference(got[k].result.joints, got[k - 1].result.joints);
+      EXPECT_LT(d.cwiseAbs().maxCoeff() * 180 / M_PI, 45)
+          << "seed " << seed << ", waypoint " << k << ": " << got[k].result.joints.transpose() * 180 / M_PI << " after "
+          << to_string(got[k - 1].result.status) << " " << got[k - 1].result.joints.transpose() * 180 / M_PI;
+    }
+    EXPECT_GE(beyond, 15) << "seed " << seed;
   }
-  EXPECT_GE(beyond, 15);
 }
 
 TEST(PathStep, JointsInTheirOwnUnits) {

@@ -546,6 +546,9 @@ struct Solver::Impl {
           // selection (Algorithm 1): each parent's best child becomes that parent
           int best = -1;
           bool best_leaves = false;
+          // out of reach without restarts (a path's): the best pose is the start's island's, the branch the path
+          // is on (the others set out from random joints: J4 and J6 turned by 60 deg from the answer before)
+          const bool start_branch = evoik && !o.out_of_reach_restarts && s.out_of_reach;
           for (int l = 0; l < u; ++l) {
             Island& isl = s.islands[static_cast<size_t>(l)];
             int b = first_of_family(l, m, u);
@@ -565,7 +568,7 @@ struct Solver::Impl {
                 isl.fitness > kProgress * isl.history[(isl.age - 1 - kWindow) % (kWindow + 1)]) {
               restart = true;
             }
-            if (best < 0 || fitness[b] < fitness[best]) {
+            if (l == 0 || (!start_branch && fitness[b] < fitness[best])) {
               best = b;
               best_leaves = restart;
             }

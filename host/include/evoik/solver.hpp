@@ -149,8 +149,10 @@ struct SolverOptions {
   /// targets: the best pose found then leaves the local minima of the
   /// distance (Puma targets 1.3-3 times the reach away: a median 2.3 % above
   /// the closest approach sampled, where 10.9 % without), but may lie on
-  /// another branch than the start's. PathSolver turns it off, so that a path
-  /// led out of reach keeps to the branch it was on.
+  /// another branch than the start's. Off, the best pose is that of the
+  /// island that set out from the start (evoik's method; the others set out
+  /// from random joints). PathSolver turns it off, so that a path led out of
+  /// reach keeps to the branch it was on.
   bool out_of_reach_restarts = true;
   /// population, or the method's default where it is 0: the m a solver runs.
   int resolved_population() const { return population > 0 ? population : default_population(method); }
