@@ -623,6 +623,15 @@ TEST(RobotModel, DirectConstructionIsBoundedAndTheToolIsARotation) {
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
   tool.translation() << 1e300, 0, 0;
   says({j}, tool, "expected |tool xyz[0]| <= 1e+06 m");
+  Eigen::Isometry3d row = Eigen::Isometry3d::Identity();
+  row.matrix()(3, 2) = 0.4;  // a transposed matrix's translation
+  says({j}, row, "tool: expected a bottom row of (0, 0, 0, 1), found (0, 0, 0.4, 1)");
+  try {
+    RobotModel("x", DhConvention::Standard, Units{}, {j}, {}, Eigen::Isometry3d::Identity(), row);
+    ADD_FAILURE() << "no error for a base with a bottom row of (0, 0, 0.4, 1)";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("base: expected a bottom row of (0, 0, 0, 1)"), std::string::npos) << e.what();
+  }
   for (const char* kind : {"sheared", "scaled", "zero", "mirrored"}) {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
     if (kind == std::string("sheared")) t.matrix()(0, 1) = 0.7;

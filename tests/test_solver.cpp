@@ -1942,6 +1942,20 @@ TEST(Solver, ApiMisuseIsAClearError) {
       EXPECT_NE(std::string(e.what()).find("target: expected a rotation (orthonormal, determinant +1)"), std::string::npos) << e.what();
     }
   }
+  // a 4x4 pose transposed (row-major storage read as column-major): R^T is a rotation, and the translation sits in
+  // the bottom row, which nothing read (it was solved as a target at the origin, 292 mm off at the cap: a review)
+  const Eigen::Isometry3d transposed(Eigen::Matrix4d(good.matrix().transpose()));
+  EXPECT_NE(target_problem(transposed).find("expected a bottom row of (0, 0, 0, 1), found ("), std::string::npos)
+      << target_problem(transposed);
+  try {
+    solver.solve(transposed);
+    ADD_FAILURE() << "a transposed pose: no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("target: expected a bottom row of (0, 0, 0, 1)"), std::string::npos) << e.what();
+  }
+  Eigen::Isometry3d rounded = good;
+  rounded.matrix()(3, 0) = 1e-12;  // rounding is no error
+  EXPECT_EQ(target_problem(rounded), "");
   std::vector<ProblemSetup> batch{{5, good, r.home()}, {9, good, Eigen::VectorXd::Zero(5)}};
   try {
     solver.solve_batch(batch);

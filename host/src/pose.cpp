@@ -59,6 +59,15 @@ std::string rotation_problem(const Eigen::Matrix3d& R) {
   return s.str();
 }
 
+std::string bottom_row_problem(const Eigen::Matrix4d& T) {
+  const Eigen::RowVector4d row = T.row(3);
+  if ((row - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() <= 1e-9) return "";
+  std::ostringstream s;
+  s << "expected a bottom row of (0, 0, 0, 1), found (" << row[0] << ", " << row[1] << ", " << row[2] << ", " << row[3]
+    << "): a transposed matrix (row-major storage read as column-major)?";
+  return s.str();
+}
+
 Eigen::Quaterniond positive_quaternion(const Eigen::Matrix3d& R) {
   Eigen::Quaterniond q(R);
   if (q.w() < 0) q.coeffs() = -q.coeffs();

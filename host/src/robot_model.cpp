@@ -85,6 +85,7 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
     bounded(home_[i], joints_[static_cast<size_t>(i)].type == JointType::Prismatic, "home[" + std::to_string(i) + "]");
   for (const auto& [T, what] : {std::pair<const Eigen::Isometry3d&, const char*>{T_flange_tool_, "tool"}, {T_base_0_, "base"}}) {
     if (!T.matrix().allFinite()) throw InputError(pre + what + ": expected finite values");
+    if (const std::string why = bottom_row_problem(T.matrix()); !why.empty()) throw InputError(pre + what + ": " + why);
     for (int k = 0; k < 3; ++k) bounded(T.translation()[k], true, std::string(what) + " xyz[" + std::to_string(k) + "]");
     if (const std::string why = rotation_problem(T.linear()); !why.empty()) throw InputError(pre + what + ": " + why);
   }

@@ -847,6 +847,7 @@ void unwind_turns(const RobotModel& robot, const SolverOptions& o, const Eigen::
 
 std::string target_problem(const Eigen::Isometry3d& target) {
   if (!target.matrix().allFinite()) return "expected finite values";
+  if (std::string why = bottom_row_problem(target.matrix()); !why.empty()) return why;
   if (std::string why = rotation_problem(target.linear()); !why.empty()) return why;
   const double d = target.translation().stableNorm();  // 1e300 m is 1e300 m, not inf
   if (d > kMaxTargetDistance) {

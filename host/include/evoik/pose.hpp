@@ -29,4 +29,9 @@ double rotation_distance(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B);
 /// 1e-6 of rounding; empty for a rotation. A scaled, sheared or mirrored "pose" is not one.
 std::string rotation_problem(const Eigen::Matrix3d& R);
 
+/// What keeps T's bottom row from being (0, 0, 0, 1), allowing 1e-9 ("expected a bottom row of (0, 0, 0, 1), found
+/// ..."); empty where it is. An Isometry3d built from a transposed 4x4 matrix holds a rotation (R^T is one) with
+/// the translation in its bottom row.
+std::string bottom_row_problem(const Eigen::Matrix4d& T);
+
 }  // namespace evoik

@@ -49,9 +49,10 @@ inline constexpr int kPaperPopulation = 24;
 int default_population(Method m);
 /// The most SolverOptions::solutions (distinct solutions per target).
 inline constexpr int kMaxSolutions = 64;
-/// What is wrong with a target pose ("expected finite values ..." or
-/// "expected a position within 1e+06 m of the base, found ... m"); empty when
-/// nothing is.
+/// What is wrong with a target pose ("expected finite values ...", a bottom
+/// row other than (0, 0, 0, 1) (bottom_row_problem), a matrix that is not a
+/// rotation, or "expected a position within 1e+06 m of the base, found ...
+/// m"); empty when nothing is.
 std::string target_problem(const Eigen::Isometry3d& target);
 /// What is wrong with start joints for a robot ("expected N joint values, got
 /// M" or "expected q5 within [-2.96705973, 2.96705973] rad, found 3", SI); empty when nothing is.
