@@ -233,6 +233,15 @@ TEST(SolverOptions, PopulationZeroIsTheMethodsDefault) {
   SolverOptions parents;
   parents.parents = 20;
   EXPECT_EQ(message(parents), "parents: expected 1 to population (16, the method's default), found 20");
+  // noise is the paper method's: evoik's refuses another value, as the CLI refuses --noise (the library took 0.9
+  // and ignored it: a review)
+  SolverOptions noisy;
+  noisy.noise = 0.9;
+  EXPECT_EQ(message(noisy), "noise: applies to Method::Paper (the evoik method adds no Jacobian noise), found 0.9 with "
+                            "Method::Evoik: leave it at kDefaultNoise (0.5)");
+  EXPECT_THROW(Solver(r, noisy, make_threads_backend(1)), InputError);
+  noisy.method = Method::Paper;
+  EXPECT_EQ(message(noisy), "(no error)");
   parents.population = 12;
   EXPECT_EQ(message(parents), "parents: expected 1 to population (12), found 20");
   parents.population = 0;

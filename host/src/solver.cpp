@@ -57,6 +57,9 @@ void SolverOptions::validate() const {
     fail("parents: expected 1 to population (" + std::to_string(m) + (population == 0 ? ", the method's default" : "") + "), found " +
          std::to_string(parents));
   if (!(noise >= 0) || !std::isfinite(noise)) fail("noise: expected a finite value >= 0, found " + text(noise));
+  if (method == Method::Evoik && noise != kDefaultNoise)  // (the default cannot be told from a 0.5 set)
+    fail("noise: applies to Method::Paper (the evoik method adds no Jacobian noise), found " + text(noise) +
+         " with Method::Evoik: leave it at kDefaultNoise (" + text(kDefaultNoise) + ")");
   if (!(tolerance_position_mm > 0) || !std::isfinite(tolerance_position_mm))
     fail("tol-pos: expected a finite value > 0 (mm), found " + text(tolerance_position_mm));
   if (!(tolerance_orientation_deg > 0) || !std::isfinite(tolerance_orientation_deg))

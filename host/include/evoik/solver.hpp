@@ -47,6 +47,8 @@ inline constexpr int kMaxPopulation = 4096;
 inline constexpr int kEvoikPopulation = 16;
 inline constexpr int kPaperPopulation = 24;
 int default_population(Method m);
+/// SolverOptions::noise unless set: the paper's sigma.
+inline constexpr double kDefaultNoise = 0.5;
 /// The most SolverOptions::solutions (distinct solutions per target).
 inline constexpr int kMaxSolutions = 64;
 /// What is wrong with a target pose ("expected finite values ...", a bottom
@@ -80,7 +82,10 @@ struct SolverOptions {
   /// resolved, so a copy of those switched to the other method keeps that m.
   int population = 0;
   int parents = 4;                   ///< u
-  double noise = 0.5;                ///< --method paper: sigma of the Jacobian noise (eq. 6), mm and deg per deg or mm
+  /// --method paper: sigma of the Jacobian noise (eq. 6), mm and deg per deg
+  /// or mm. Method::Evoik adds none: validate() refuses another value than
+  /// kDefaultNoise with it, as the CLI refuses --noise.
+  double noise = kDefaultNoise;
   double tolerance_position_mm = 1.0;
   double tolerance_orientation_deg = 0.5;
   double weight_position = 1.0;      ///< fitness per mm
