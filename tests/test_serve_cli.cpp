@@ -315,6 +315,10 @@ TEST(ServeCli, ARequestsOptionsAreItsFlagsForItAlone) {
   const std::vector<json> none = serve({R"({"target":{"position":[-280,360,700]},"options":{"tol-ori":1}})"}, {"--orientation", "none"}, &p);
   ASSERT_EQ(none.size(), 2u) << p;
   EXPECT_EQ(none[1].value("error", ""), "stdin:1: options: tol-ori: does not apply with --orientation none (position only)") << none[1];
+  // and its ready line does not offer them (it listed tol-ori and weight-ori: a review)
+  EXPECT_EQ(none[0].at("request_options").dump(),
+            R"(["tol-pos","weight-pos","max-generations","stall","time-limit-ms","solutions",)"
+            R"("solution-generations","solution-separation","order","nearest"])");
   // a server's --nearest is its order: a request may ask for one solution or another order (both were refused: a review)
   const std::vector<json> near = serve({request(R"({"solutions":1})"), request(R"({"order":"found"})"), request("")},
                                        {"--solutions", "4", "--nearest", "--max-generations", "200"}, &p);

@@ -65,10 +65,13 @@ std::string numbers_problem(const json& v, std::size_t n, std::vector<double>& o
   return {};
 }
 
-/// request_option_keys' names, in order.
-std::vector<std::string> request_option_names() {
+/// request_option_keys' names, in order; with Orientation::None, less the
+/// orientation's (refused there, as their flags are).
+std::vector<std::string> request_option_names(Orientation orientation = Orientation::Full) {
   std::vector<std::string> names;
-  for (const OptionKey& k : request_option_keys()) names.push_back(k.name);
+  for (const OptionKey& k : request_option_keys())
+    if (orientation != Orientation::None || (k.name != std::string("tol-ori") && k.name != std::string("weight-ori")))
+      names.push_back(k.name);
   return names;
 }
 
@@ -141,7 +144,7 @@ class ServeCommand : public Command {
               {"population", solver.options().population},
               {"parents", solver.options().parents},
               {"orientation", to_string(options.orientation)},
-              {"request_options", request_option_names()}}))  // the flags a request's "options" may give
+              {"request_options", request_option_names(options.orientation)}}))  // the flags a request's "options" may give
       return closed(0);
     const SolverOptions made = solver.options();
     Server server{robot, solver, flags_, made, default_start, {}, nullptr};
