@@ -345,6 +345,15 @@ TEST_P(BatchCli, ProgressOnRequest) {
   EXPECT_NE(r.err.find("rows/s"), std::string::npos) << r;
   EXPECT_NE(r.err.find("5 rows (5 valid, 5 converged, 0 invalid)"), std::string::npos) << r;
   EXPECT_NE(r.err.find("chunks of 2 ->"), std::string::npos) << r;
+  // about a line a second, not one a chunk (chunks of 1 wrote a line a row: a review)
+  write_file(dir / "many.csv", "x,y,z,a,b,c", target_rows(400, 9));
+  const auto t0 = std::chrono::steady_clock::now();
+  const Process f = batch(dir / "many.csv", dir / "out4.csv", {"--progress", "--chunk", "1"});
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(f.code, 0) << f;
+  const auto lines = static_cast<double>(std::count(f.err.begin(), f.err.end(), '\n'));
+  EXPECT_LE(lines, 2 + seconds) << "in " << seconds << " s:\n" << f;
+  EXPECT_NE(f.err.find("400 rows (400 valid, 400 converged, 0 invalid) in "), std::string::npos) << f;
   // without --chunk: 4096 rows on the threads backend and on CPU OpenCL devices (GPUs get more)
   const Process d = batch(dir / "in.csv", dir / "out2.csv", {"--progress"});
   ASSERT_EQ(d.code, 0) << d;

@@ -182,7 +182,9 @@ class BatchCommand : public Command {
     if (progress_.shown() || code != 0 || invalid_ > 0) {
       std::ostringstream m;
       m << "evoik batch: " << rows_ << (rows_ == 1 ? " row (" : " rows (") << valid_ << " valid, " << converged_ << " converged, " << invalid_ << " invalid) in "
-        << std::fixed << std::setprecision(1) << progress_.seconds() << " s, chunks of " << chunk_ << " -> " << out_;
+        << std::fixed << std::setprecision(1) << progress_.seconds() << " s";
+      if (progress_.seconds() > 0) m << " (" << std::setprecision(0) << static_cast<double>(rows_) / progress_.seconds() << " rows/s)";
+      m << ", chunks of " << chunk_ << " -> " << out_;
       // rows that ran to the cap: where they took most of the time, say what cuts them short
       if (capped_ > 0) {
         m << "; " << capped_ << " ran to --max-generations " << flags_.max_generations;
@@ -269,7 +271,7 @@ class BatchCommand : public Command {
       }
     }
     output.check();
-    if (progress_.shown()) report(c.position, file_size, c.more);
+    if (progress_.due()) report(c.position, file_size, c.more);  // (about a line a second: a chunk of 1 wrote one a row)
   }
 
   /// Parses one data row into `p`; on error appends IN:LINE: expected ..., found ... to `messages` and returns false.
