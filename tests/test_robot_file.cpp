@@ -686,8 +686,23 @@ TEST(RobotModel, ConstructorValidatesDirectly) {
   lim.limited = true;
   lim.min = -1;
   lim.max = 1;
-  EXPECT_THROW(RobotModel("x", DhConvention::Standard, Units{}, {lim}, Eigen::VectorXd::Constant(1, 2.0)), InputError);
+  try {
+    RobotModel("x", DhConvention::Standard, Units{}, {lim}, Eigen::VectorXd::Constant(1, 2.0));
+    ADD_FAILURE() << "a home outside the limits: accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "robot 'x': home: joint 1 outside its limits, found 2 against [-1, 1] (SI)");
+  }
   EXPECT_NO_THROW(RobotModel("x", DhConvention::Standard, Units{}, {lim}, Eigen::VectorXd::Constant(1, 0.5)));
+  // no home given, and limits without 0: the default named (it read "home: joint 1 outside its limits", of a home
+  // the caller never gave: a review)
+  Joint away = lim;
+  away.min = 0.5;
+  try {
+    RobotModel("x", DhConvention::Standard, Units{}, {away});
+    ADD_FAILURE() << "limits without the default home: accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "robot 'x': home: expected joint 1's limits [0.5, 1] (SI) to contain 0, the default home; give a home");
+  }
 }
 
 // ---------------------------------------------------------------------------

@@ -69,7 +69,8 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
       }
     }
   }
-  if (home_.size() == 0) home_ = Eigen::VectorXd::Zero(dof());
+  const bool default_home = home_.size() == 0;
+  if (default_home) home_ = Eigen::VectorXd::Zero(dof());
   if (home_.size() != dof())
     throw InputError(pre + "home: expected " + std::to_string(dof()) + " values, found " +
                      std::to_string(home_.size()));
@@ -78,8 +79,16 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
     if (!std::isfinite(home_[i]))  // (it said "outside its limits", of a joint without limits too)
       throw InputError(pre + "home: joint " + std::to_string(i + 1) + ": expected a finite value, found " +
                        (std::isnan(home_[i]) ? "nan" : home_[i] > 0 ? "inf" : "-inf"));
-    if (j.limited && (home_[i] < j.min - 1e-12 || home_[i] > j.max + 1e-12))
-      throw InputError(pre + "home: joint " + std::to_string(i + 1) + " outside its limits");
+    if (j.limited && (home_[i] < j.min - 1e-12 || home_[i] > j.max + 1e-12)) {
+      std::ostringstream s;
+      if (default_home)  // (none given: the caller never wrote one, so name the default, as a robot file's message does)
+        s << pre << "home: expected joint " << i + 1 << "'s limits [" << j.min << ", " << j.max
+          << "] (SI) to contain 0, the default home; give a home";
+      else
+        s << pre << "home: joint " << i + 1 << " outside its limits, found " << home_[i] << " against [" << j.min << ", "
+          << j.max << "] (SI)";
+      throw InputError(s.str());
+    }
   }
   for (int i = 0; i < dof(); ++i)  // (finite: checked above)
     bounded(home_[i], joints_[static_cast<size_t>(i)].type == JointType::Prismatic, "home[" + std::to_string(i) + "]");
