@@ -212,6 +212,7 @@ TEST_P(BatchCli, InvalidRowsAreReportedAndTheRunGoesOn) {
       "1e39,0,0,0,0,0",                         // line 9: farther than any target may be
       good[1],
       "0x2D8,308.4,144.2,129.5,0.48,92.1",      // line 11: hex is not a number here
+      "730.9,308.4,144.2,129.5,0.48,92.1,",     // line 12: a trailing comma, named
   };
   write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
   const Process r = batch(dir / "in.csv", dir / "out.csv", {"--chunk", "2"});
@@ -222,14 +223,17 @@ TEST_P(BatchCli, InvalidRowsAreReportedAndTheRunGoesOn) {
                                       in + ":5: expected a finite number in column 6 (c), found 'nan'",
                                       in + ":6: expected q2 within [-225, 45] deg, found 300",
                                       in + ":9: expected a position within 1e+06 m of the base, found 1e+36 m",
-                                      in + ":11: expected a number in column 1 (x), found '0x2D8'"})
+                                      in + ":11: expected a number in column 1 (x), found '0x2D8'",
+                                      in + ":12: expected 6 values (x,y,z,a,b,c) or 12 (x,y,z,a,b,c,q1..q6), found 7, the last "
+                                           "one empty: a trailing comma?"})
     EXPECT_NE(r.err.find(expected + "\n"), std::string::npos) << expected << "\n" << r;
-  EXPECT_NE(r.err.find("evoik batch: 9 rows (3 valid, 3 converged, 6 invalid) in "), std::string::npos)
+  EXPECT_NE(r.err.find("evoik batch: 10 rows (3 valid, 3 converged, 7 invalid) in "), std::string::npos)
       << "a summary where rows were invalid, without a terminal too\n" << r;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 7) << r;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 8) << r;
   const auto out = read_csv(dir / "out.csv");
-  ASSERT_EQ(out.size(), 10u) << read_text(dir / "out.csv");
-  const std::vector<std::string> status = {"true", "invalid", "invalid", "invalid", "invalid", "true", "invalid", "true", "invalid"};
+  ASSERT_EQ(out.size(), 11u) << read_text(dir / "out.csv");
+  const std::vector<std::string> status = {"true", "invalid", "invalid", "invalid", "invalid", "true", "invalid", "true", "invalid",
+                                           "invalid"};
   for (size_t i = 0; i < status.size(); ++i) {
     ASSERT_EQ(out[i + 1].size(), 11u) << i;
     EXPECT_EQ(out[i + 1][0], std::to_string(i));

@@ -253,7 +253,7 @@ TEST(OutputFilesCli, HeadClosesThePipe) {
                           dir / "err");
   EXPECT_EQ(read_text(dir / "first"), "x,y,z,a,b,c\n");
   EXPECT_EQ(read_text(dir / "code"), "2\n") << r;
-  EXPECT_EQ(r.err, "evoik: -: write failed: Broken pipe\n") << r;
+  EXPECT_EQ(r.err, "evoik: /dev/stdout: write failed: Broken pipe\n") << r;  // ("-: write failed": a review)
 }
 
 // A name of 254 and of 255 bytes (the limit on most file systems) is a name

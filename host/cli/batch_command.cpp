@@ -324,7 +324,7 @@ std::string batch_row(const RobotModel& robot, const PoseColumns& columns, const
   const size_t count = fields.size(), k = columns.count();
   if (count != k && count != k + static_cast<size_t>(n))
     return "expected " + std::to_string(k) + " values (" + columns.list() + ") or " + std::to_string(k + n) + " (" + columns.list() +
-           "," + joint_columns(n) + "), found " + std::to_string(count);
+           "," + joint_columns(n) + "), found " + fields_found(fields);
   std::vector<double> v;
   if (std::string why = row_numbers(fields, v, columns); !why.empty()) return why;
   if (std::string why = row_pose(robot, v, p.target, columns); !why.empty()) return why;

@@ -71,6 +71,12 @@ std::vector<std::string> split_fields(const std::string& line) {
   return fields;
 }
 
+std::string fields_found(const std::vector<std::string>& fields) {
+  std::string s = std::to_string(fields.size());
+  if (fields.size() > 1 && fields.back().empty()) s += ", the last one empty: a trailing comma?";
+  return s;
+}
+
 bool read_number(const std::string& s, double* x) {
   char* end = nullptr;
   *x = std::strtod(s.c_str(), &end);
@@ -349,7 +355,7 @@ bool StrictRows::next(std::vector<std::string>& fields) {
     if (trim(line_).empty()) continue;  // blank lines are not rows
     fields = split_fields(line_);
     if (fields.size() != columns_)
-      throw InputError(at_ + "expected " + std::to_string(columns_) + " values (" + names_ + "), found " + std::to_string(fields.size()));
+      throw InputError(at_ + "expected " + std::to_string(columns_) + " values (" + names_ + "), found " + fields_found(fields));
     return true;
   }
   if (in_.bad()) throw InputError(path_ + ": read failed after line " + std::to_string(number_));

@@ -29,6 +29,9 @@ bool read_line(std::istream& in, std::string& line, bool& too_long, bool skip_lo
 std::string trim(const std::string& s);
 /// The comma-separated fields of a line, trimmed (a trailing comma ends in an empty field).
 std::vector<std::string> split_fields(const std::string& line);
+/// fields.size() as a wrong count's message gives it, naming an empty last field ("7, the last one empty: a
+/// trailing comma?").
+std::string fields_found(const std::vector<std::string>& fields);
 /// Whether the whole of `s` reads as a decimal number (into *x): hex (0x10,
 /// 0x1p-1) is not one; inf and nan are, to be refused as not finite.
 bool read_number(const std::string& s, double* x);

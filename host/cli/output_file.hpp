@@ -58,6 +58,7 @@ class OutputFile {
 
  private:
   std::string path_;   // as given
+  std::string name_;   // as messages name it: path_, "/dev/stdout" for "-" (as "-" in is /dev/stdin)
   std::string target_; // the file renamed onto (links resolved)
   std::string temp_;   // empty where written in place
   std::ofstream file_;
