@@ -286,7 +286,7 @@ struct FloatMargins {
 };
 FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& target);
 /// float_margins for `precision`: Float's are float_margins; Double's the same
-/// 4 roundings of DBL_EPSILON (1e-12 mm on a Puma 560: the kernels' double
+/// 4 roundings of DBL_EPSILON (8.6e-13 mm on a Puma 560: the kernels' double
 /// FK and the reference's differ by about 1e-13 mm there). The Solver
 /// allows for either kind alike, so that a double answer too is within
 /// the tolerances by the reference FK, and refuses a tolerance below twice
