@@ -35,7 +35,7 @@ TrialStats batch_point(const RobotModel& robot, const RunConfig& run, Method met
   o.parents = u;
   o.tolerance_position_mm = tol.position_mm;
   o.tolerance_orientation_deg = tol.orientation_deg;
-  o.noise = noise;
+  if (method == Method::Paper) o.noise = noise;  // (the evoik method adds none, and refuses another)
   o.max_generations = run.max_generations;
   Solver solver(robot, o, make_backend(run.backend, 0));
   TrialStats s;
@@ -90,7 +90,7 @@ std::vector<FigurePoint> run_figures(const FiguresConfig& c) {
         }
       }
     }
-    if (c.fig3) {
+    if (c.fig3 && method == Method::Paper) {  // (noise is the paper method's: the evoik method adds none)
       Progress progress("[figures] fig3 " + mname, c.robots.size() * noises.size());
       for (const std::string& name : c.robots) {
         auto [robot, probs] = get(name);

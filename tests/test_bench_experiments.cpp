@@ -385,6 +385,27 @@ TEST(BenchFigures, SingleSolvesAndBatchesAgree) {
   EXPECT_EQ(rows[0].stats.generations, points[0].stats.generations);
 }
 
+// Figure 3 (noise) is the paper method's: with both methods it has the paper
+// method's points alone (the evoik method refused its noise, and the whole run
+// failed: a review).
+TEST(BenchFigures, FigureThreeIsThePaperMethods) {
+  eb::FiguresConfig f;
+  f.run.methods = {evoik::Method::Paper, evoik::Method::Evoik};
+  f.run.max_generations = 50;
+  f.targets = 2;
+  f.seeds = 1;
+  f.fig1 = f.fig2 = false;
+  f.robots = {"puma560"};
+  f.noises = {0.0, 0.5};
+  const auto points = eb::run_figures(f);
+  ASSERT_EQ(points.size(), 2u);
+  for (const auto& p : points) {
+    EXPECT_EQ(p.figure, 3);
+    EXPECT_EQ(p.method, "paper");
+  }
+  EXPECT_EQ(points[1].noise, 0.5);
+}
+
 TEST(BenchFigures, DefaultGrids) {
   const auto tols = eb::FiguresConfig::default_tolerances();
   ASSERT_FALSE(tols.empty());
