@@ -31,7 +31,7 @@ struct TrialStats {
   std::size_t trials = 0;
   std::size_t successes = 0;     ///< converged and verified with evoik::tool_pose, within limits
   std::size_t unverified = 0;    ///< reported converged but failed the independent check
-  std::size_t outside_limits = 0;  ///< peers: answers within both tolerances that the limits check refused
+  std::size_t outside_limits = 0;  ///< peer_solves: answers within both tolerances with a joint outside the limits (answer_within_limits)
   std::vector<double> generations;             ///< every trial
   std::vector<double> position_error_mm;       ///< successful trials, reference FK
   std::vector<double> orientation_error_deg;   ///< successful trials, reference FK
@@ -428,7 +428,10 @@ void add_results(TrialStats& stats, const RobotModel& robot, const std::vector<R
                  const std::vector<ProblemSetup>& problems, const Tolerance& tol);
 /// Times one solve of each problem by a peer from the problem's start, after
 /// one untimed warm-up solve; a success is an answer that the reference FK
-/// finds within both tolerances and `limits_ok` accepts.
+/// finds within both tolerances and `limits_ok` accepts. Answers that reach
+/// the target with a joint outside the limits (answer_within_limits: modulo a
+/// turn for a solver that ignores them) are counted in stats.outside_limits,
+/// successes or not.
 void peer_solves(PeerSolver& peer, const RobotModel& robot, const std::vector<ProblemSetup>& problems, const Tolerance& tol,
                  const std::function<bool(const Eigen::VectorXd&)>& limits_ok, TrialStats& stats, Progress& progress);
 /// Times each problem as its own solve (a batch of one, keeping the problem's

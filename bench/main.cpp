@@ -183,8 +183,8 @@ int main(int argc, char** argv) {
   int pe_targets = 100, pe_batch = 2000, pe_kdl_iter = 500, pe_ocl_lat = 0;
   std::string pe_robots;
   CLI::App* pe = app.add_subcommand("peers", "evoik vs KDL LMA and NR_JL on the same targets");
+  pec.backend = "auto";  // (before add(): the help shows the default it captures)
   pec.add(pe, "evoik", "threads | opencl | both | auto (threads, plus OpenCL when a device works)");
-  pec.backend = "auto";
   pe->add_option("--targets", pe_targets, "targets per robot")->capture_default_str();
   pe->add_option("--batch", pe_batch, "evoik throughput batch (targets repeated)")->capture_default_str();
   pe->add_option("--robots", pe_robots, "comma-separated robots (default: the paper's four, ur5, iiwa14, panda)");

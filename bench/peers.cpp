@@ -45,7 +45,9 @@ void peer_solves(PeerSolver& peer, const RobotModel& robot, const std::vector<Pr
     ++stats.trials;
     const PoseError e = pose_error(robot, q, p.target);
     const bool reached = within(e, tol), ok = reached && limits_ok(q);
-    stats.outside_limits += reached && !ok;
+    // reached with a joint outside the limits (a solver that ignores them: modulo a turn), counted whether or not
+    // `limits_ok` takes it as a success (peers takes LMA's: the CSV and JSON say how many)
+    stats.outside_limits += reached && !answer_within_limits(robot, q, peer.respects_limits());
     stats.ids.push_back(p.id);
     stats.ok.push_back(ok);
     if (ok) {
@@ -159,6 +161,7 @@ nlohmann::json peers_json(const std::vector<PeerRow>& rows) {
                  {"trials", s.trials},
                  {"successes", s.successes},
                  {"unverified", s.unverified},
+                 {"reached_outside_limits", s.outside_limits},
                  {"success_rate", json_num(s.success_rate())},
                  {"mean_generations", s.generations.empty() ? nlohmann::json(nullptr) : json_num(mean(s.generations))},
                  {"mean_position_error_mm", json_num(mean(s.position_error_mm))},
@@ -174,12 +177,12 @@ nlohmann::json peers_json(const std::vector<PeerRow>& rows) {
 
 std::string peers_csv(const std::vector<PeerRow>& rows) {
   std::ostringstream s;
-  s << "robot,tolerance,solver,method,trials,successes,success_rate,mean_generations,mean_position_error_mm,"
+  s << "robot,tolerance,solver,method,trials,successes,reached_outside_limits,success_rate,mean_generations,mean_position_error_mm,"
        "mean_orientation_error_deg,median_time_us,p95_time_us,throughput_per_s,throughput_note\n";
   for (const PeerRow& r : rows) {
     const TrialStats& t = r.stats;
     s << csv_text(r.robot) << ',' << csv_text(r.tolerance) << ',' << csv_text(r.solver) << ',' << csv_text(r.method) << ',' << t.trials << ',' << t.successes << ','
-      << csv_num(t.success_rate()) << ',' << (t.generations.empty() ? "" : csv_num(mean(t.generations))) << ','
+      << t.outside_limits << ',' << csv_num(t.success_rate()) << ',' << (t.generations.empty() ? "" : csv_num(mean(t.generations))) << ','
       << csv_num(mean(t.position_error_mm)) << ',' << csv_num(mean(t.orientation_error_deg)) << ','
       << csv_num(median(t.time_us)) << ',' << csv_num(percentile(t.time_us, 95)) << ',' << csv_num(r.throughput_per_s)
       << ',' << csv_text(r.throughput_note) << "\n";
