@@ -1126,6 +1126,16 @@ TEST(Solver, DoublePrecisionHasItsOwnMarginsAndRefusesAToleranceBelowThem) {
     o.tolerance_position_mm = mm;
     EXPECT_TRUE(refused("tol-pos: ")) << mm;
   }
+  // the floor a message gives is taken (rounded up: it was printed rounded down, and refused as given)
+  for (const Precision p : {Precision::Double, Precision::Float}) {
+    SolverOptions fine;
+    fine.tolerance_position_mm = 1e-14;
+    const std::string why = precision_tolerance_problem(r, fine, target, p);
+    const std::size_t at = why.find("at least ");
+    ASSERT_NE(at, std::string::npos) << why;
+    fine.tolerance_position_mm = std::stod(why.substr(at + 9));
+    EXPECT_EQ(precision_tolerance_problem(r, fine, target, p), "") << why;
+  }
   o.tolerance_position_mm = 2 * d.position_mm * 1.01;
   o.tolerance_orientation_deg = 2 * d.orientation_deg * 0.99;
   EXPECT_TRUE(refused("tol-ori: "));
@@ -1142,6 +1152,18 @@ TEST(Solver, DoublePrecisionHasItsOwnMarginsAndRefusesAToleranceBelowThem) {
     EXPECT_TRUE(test::solved(r, a, t, o)) << "target " << i;
   }
   EXPECT_GT(converged, 50);
+  // a base far out: poses round at its distance (the margins left it out: 1e-9 mm was taken for a Puma 1e5 m out,
+  // and answers came back converged 1.5e-8 mm off by the reference FK)
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translation() << 1e5, 0, 0;
+  const RobotModel far_out(r.name(), r.convention(), r.declared_units(), r.joints(), r.home(), r.T_flange_tool(), base);
+  EXPECT_DOUBLE_EQ(precision_margins(far_out, target, Precision::Double).position_mm,
+                   4 * DBL_EPSILON * (r.reach_bound() + 1e5) * 1000);
+  SolverOptions nano;
+  nano.tolerance_position_mm = 1e-9;
+  EXPECT_THROW(Solver(far_out, nano, make_threads_backend(1)), InputError);
+  nano.tolerance_position_mm = 2e-7;
+  EXPECT_NO_THROW(Solver(far_out, nano, make_threads_backend(1)));
   // a robot without a reach bound (a rail): checked per target, by its distance
   const RobotModel rail = parse_robot_yaml(test::kRailRobot, "lin.yaml");
   SolverOptions fine;
@@ -1956,6 +1978,8 @@ TEST(Solver, ApiMisuseIsAClearError) {
   const Eigen::Isometry3d transposed(Eigen::Matrix4d(good.matrix().transpose()));
   EXPECT_NE(target_problem(transposed).find("expected a bottom row of (0, 0, 0, 1), found ("), std::string::npos)
       << target_problem(transposed);
+  EXPECT_NE(target_problem(transposed).find("): a transposed matrix (row-major storage read as column-major)?"), std::string::npos)
+      << target_problem(transposed);
   try {
     solver.solve(transposed);
     ADD_FAILURE() << "a transposed pose: no error";
@@ -1965,6 +1989,10 @@ TEST(Solver, ApiMisuseIsAClearError) {
   Eigen::Isometry3d rounded = good;
   rounded.matrix()(3, 0) = 1e-12;  // rounding is no error
   EXPECT_EQ(target_problem(rounded), "");
+  rounded.matrix()(3, 3) = 1 + 2e-9;  // past it: shown as it is (it read "found (0, 0, 0, 1)")
+  EXPECT_EQ(target_problem(rounded), "expected a bottom row of (0, 0, 0, 1), found (1e-12, 0, 0, 1.000000002)");
+  rounded.matrix()(3, 3) = 0;
+  EXPECT_EQ(target_problem(rounded), "expected a bottom row of (0, 0, 0, 1), found (1e-12, 0, 0, 0)");
   std::vector<ProblemSetup> batch{{5, good, r.home()}, {9, good, Eigen::VectorXd::Zero(5)}};
   try {
     solver.solve_batch(batch);

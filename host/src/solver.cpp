@@ -233,6 +233,9 @@ FloatMargins precision_margins(const RobotModel& robot, const Eigen::Isometry3d&
   double scale_m = robot.reach_bound();
   if (!std::isfinite(scale_m))  // an unlimited prismatic joint: as long as the target needs
     scale_m = 2 * (robot.in_frame0(target).translation().norm() + robot.fixed_lengths());
+  // and a base far from the origin: poses in the base frame round at its distance (a Puma 1e5 m out took 1e-9 mm
+  // in double, and 85 of 300 answers came back converged 1.5e-8 mm off: a review)
+  scale_m += robot.T_base_0().translation().norm();
   // What the kernel holds beyond the chain's scale rounds as coarsely: a
   // length larger than the reach (a prismatic joint's offset and value,
   // 1e7 mm each against a reach of 1 m), and revolute values the limits let
@@ -253,6 +256,17 @@ FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& tar
   return precision_margins(robot, target, Precision::Float);
 }
 
+namespace {
+/// v rounded up to the 6 significant digits a message gives (a floor printed rounded down was itself refused).
+double up_to_6_digits(double v) {
+  if (!(v > 0) || !std::isfinite(v)) return v;
+  const double step = std::pow(10.0, std::floor(std::log10(v)) - 5);
+  double up = std::ceil(v / step) * step;
+  if (up < v) up += step;
+  return up;
+}
+}  // namespace
+
 std::string precision_tolerance_problem(const RobotModel& robot, const SolverOptions& o, const Eigen::Isometry3d& target,
                                         Precision precision) {
   const FloatMargins f = precision_margins(robot, target, precision);
@@ -264,10 +278,10 @@ std::string precision_tolerance_problem(const RobotModel& robot, const SolverOpt
   const char* what = single ? "a float backend" : "double precision";
   if (position)
     s << "tol-pos: " << o.tolerance_position_mm << " mm is finer than " << what << " resolves on " << robot.name()
-      << " (its errors may be " << f.position_mm << " mm off; at least " << 2 * f.position_mm << " mm";
+      << " (its errors may be " << f.position_mm << " mm off; at least " << up_to_6_digits(2 * f.position_mm) << " mm";
   else
     s << "tol-ori: " << o.tolerance_orientation_deg << " deg is finer than " << what << " resolves"
-      << " (its errors may be " << f.orientation_deg << " deg off; at least " << 2 * f.orientation_deg << " deg";
+      << " (its errors may be " << f.orientation_deg << " deg off; at least " << up_to_6_digits(2 * f.orientation_deg) << " deg";
   if (f.turns > 1)
     s << "; its joint limits let values run to " << std::setprecision(3) << f.turns
       << " turns, which " << (single ? "float" : "double") << " resolves as many times more coarsely, where a joint without limits stays within a turn";

@@ -122,8 +122,8 @@ class PathSolver {
   const RobotModel& robot() const;
   const SolverOptions& options() const;
   const PathOptions& path_options() const;
-  /// Solver::target_tolerance_problem of the waypoints' solver: on a float
-  /// backend, for a robot without a reach bound, a tolerance finer than float
+  /// Solver::target_tolerance_problem of the waypoints' solver: for a robot
+  /// without a reach bound, a tolerance finer than its backend's precision
   /// resolves that far out; "" otherwise. For callers that check a whole path
   /// before solving any of it (next() throws InputError for such a waypoint).
   std::string target_tolerance_problem(const Eigen::Isometry3d& waypoint) const;

@@ -229,7 +229,7 @@ class Solver {
   /// (method, population, parents, noise, precision, seed, orientation,
   /// joint_limits) is fixed: a change there throws InputError naming the
   /// field (make another Solver). Throws InputError as validate(), and as the
-  /// constructor for a tolerance finer than a float backend resolves.
+  /// constructor for a tolerance finer than the backend's precision resolves.
   void set_options(SolverOptions options);
   /// options().time_limit_s for the calls that follow (a real-time loop may
   /// change its budget from call to call). Throws InputError as validate().
@@ -269,8 +269,9 @@ class Solver {
 /// A float backend's errors lie within these of the double truth (the
 /// reference FK of the joints it returns): 4 float roundings (FLT_EPSILON) of
 /// the chain's scale in mm (its reach bound; without one, twice the target's
-/// distance from frame 0 plus the chain's fixed lengths; a length the kernel
-/// holds past it, such as a prismatic joint's offset or limit, where larger)
+/// distance from frame 0 plus the chain's fixed lengths; plus the base's
+/// distance from the origin; a length the kernel holds past it, such as a
+/// prismatic joint's offset or limit, where larger)
 /// and of a radian in degrees, both times the turns revolute limits past a
 /// turn let a joint run to. On the catalog robots (limits within +-360 deg,
 /// lengths within the reach) the largest differences measured were 1.3 and
