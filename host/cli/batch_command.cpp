@@ -183,8 +183,9 @@ class BatchCommand : public Command {
       std::ostringstream m;
       m << "evoik batch: " << rows_ << (rows_ == 1 ? " row (" : " rows (") << valid_ << " valid, " << converged_ << " converged, " << invalid_ << " invalid) in "
         << std::fixed << std::setprecision(1) << progress_.seconds() << " s";
-      if (progress_.seconds() > 0) m << " (" << std::setprecision(0) << static_cast<double>(rows_) / progress_.seconds() << " rows/s)";
-      m << ", chunks of " << chunk_ << " -> " << out_;
+      if (const double rate = progress_.seconds() > 0 ? static_cast<double>(rows_) / progress_.seconds() : 0; rate > 0)
+        m << " (" << std::setprecision(rate < 100 ? 2 : 0) << rate << " rows/s)";  // (a slow input's read "0 rows/s")
+      m << ", chunks of " << chunk_ << " -> " << output_name(out_);
       // rows that ran to the cap: where they took most of the time, say what cuts them short
       if (capped_ > 0) {
         m << "; " << capped_ << " ran to --max-generations " << flags_.max_generations;

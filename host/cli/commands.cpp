@@ -250,7 +250,7 @@ class FkCommand : public Command {
       if (!out) output.check();
     }
     output.commit();
-    progress.last("evoik fk: " + std::to_string(count) + " rows in " + number_text(progress.seconds()) + " s -> " + out_);
+    progress.last("evoik fk: " + std::to_string(count) + " rows in " + number_text(progress.seconds()) + " s -> " + output_name(out_));
     return 0;
   }
 

@@ -73,7 +73,8 @@ std::vector<std::string> split_fields(const std::string& line) {
 
 std::string fields_found(const std::vector<std::string>& fields) {
   std::string s = std::to_string(fields.size());
-  if (fields.size() > 1 && fields.back().empty()) s += ", the last one empty: a trailing comma?";
+  // (a value, then nothing: a row of commas alone is no trailing comma)
+  if (fields.size() > 1 && fields.back().empty() && !fields[fields.size() - 2].empty()) s += ", the last one empty: a trailing comma?";
   return s;
 }
 

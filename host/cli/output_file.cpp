@@ -187,7 +187,7 @@ std::string write_failed(const std::string& what) {
 }
 
 OutputFile::OutputFile(const std::string& path)
-    : path_(path), name_(path == "-" ? "/dev/stdout" : path), stderr_was_good_(static_cast<bool>(std::cerr)) {
+    : path_(path), name_(output_name(path)), stderr_was_good_(static_cast<bool>(std::cerr)) {
   if (path_.empty()) throw InputError("--out: expected a file name, found ''");
   std::error_code ec;
   // the file the path names, links followed (also a link to a file not there yet);

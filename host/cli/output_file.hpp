@@ -35,6 +35,9 @@ namespace evoik::cli {
 /// writes to check): "standard output", or a path as the user gave it.
 std::string write_failed(const std::string& what);
 
+/// How messages name an --out path: "/dev/stdout" for "-" (as an input "-" is /dev/stdin), else the path.
+inline std::string output_name(const std::string& path) { return path == "-" ? "/dev/stdout" : path; }
+
 class OutputFile {
  public:
   /// Opens the output; throws InputError where it cannot be written.

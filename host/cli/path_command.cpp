@@ -166,7 +166,7 @@ class PathCommand : public Command {
       if (largest_joint >= 0)
         m << ", largest step q" << largest_joint + 1 << " " << largest_amount / robot.joint_unit_scale(largest_joint) << " "
           << (robot.joint(largest_joint).type == JointType::Revolute ? u.angle_name() : u.length_name());
-      m << " in " << std::fixed << std::setprecision(2) << progress.seconds() << " s -> " << out_;
+      m << " in " << std::fixed << std::setprecision(2) << progress.seconds() << " s -> " << output_name(out_);
       progress.closing(m.str());
     }
     output.check();  // (the closing line lost: the counts of a failed path with it; as batch's)

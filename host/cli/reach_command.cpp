@@ -225,7 +225,7 @@ class ReachCommand : public Command {
     s << "targets       " << sum.targets_tried << " solved, " << sum.targets_reached << " reached, " << std::fixed
       << std::setprecision(1) << mean_generations << " generations on average (cap " << options.max_generations
       << (options.stall_generations > 0 ? ", stall " + std::to_string(options.stall_generations) : std::string()) << ")\n";
-    s << "time          " << std::setprecision(2) << seconds << " s (" << std::setprecision(0) << rate << " targets/s) -> " << out_ << "\n";
+    s << "time          " << std::setprecision(2) << seconds << " s (" << std::setprecision(0) << rate << " targets/s) -> " << output_name(out_) << "\n";
     return commit_after(s, map_on_stdout ? "standard error" : "standard output", map_on_stdout ? nullptr : &output);
   }
 

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "evoik/errors.hpp"
+
 namespace evoik {
 
 Eigen::Matrix3d rotation_from_zyx(double a, double b, double c) {
@@ -62,10 +64,13 @@ std::string rotation_problem(const Eigen::Matrix3d& R) {
 std::string bottom_row_problem(const Eigen::Matrix4d& T) {
   const Eigen::RowVector4d row = T.row(3);
   if ((row - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() <= 1e-9) return "";
-  std::ostringstream s;
-  s << "expected a bottom row of (0, 0, 0, 1), found (" << row[0] << ", " << row[1] << ", " << row[2] << ", " << row[3]
-    << "): a transposed matrix (row-major storage read as column-major)?";
-  return s.str();
+  // (each value as it is: 6 digits showed 1 + 2e-9 as the 1 expected)
+  std::string s = "expected a bottom row of (0, 0, 0, 1), found (" + shortest_text(row[0]) + ", " + shortest_text(row[1]) +
+                  ", " + shortest_text(row[2]) + ", " + shortest_text(row[3]) + ")";
+  // a translation where the zeros belong, and the 1 in its place: a transposed pose
+  if (row.head<3>().cwiseAbs().maxCoeff() > 1e-9 && std::abs(row[3] - 1) <= 1e-9)
+    s += ": a transposed matrix (row-major storage read as column-major)?";
+  return s;
 }
 
 Eigen::Quaterniond positive_quaternion(const Eigen::Matrix3d& R) {
