@@ -39,6 +39,9 @@ sources_sum() {
 }
 
 section() { echo; echo "== $* ($(( $(date +%s) - START )) s)"; }
+STATUS=0  # the exit status: 1 once a test fails or a program exits otherwise than expected
+# failed_if RC [HIGHEST_EXPECTED]: 124 is a step cut short by its time (said in the summary), no failure
+failed_if() { [ "$1" -le "${2:-0}" ] || [ "$1" -eq 124 ] || STATUS=1; }
 
 # The summary and the logs, on EXIT: also where a step ends the script early (exit 2 below), with what ran.
 finish() {
@@ -172,6 +175,7 @@ if ! timeout 30 "${RUN[@]}" build/host/evoik devices 2>/dev/null | grep -qi nvid
   RC=$?
 fi
 RESULT[devices]="exit $RC"
+failed_if "$RC"
 DEVICE=$(timeout 30 "${RUN[@]}" build/host/evoik devices --json 2>/dev/null | grep -o '"name": "[^"]*"' | head -1 | cut -d'"' -f4)
 RESULT[device]=${DEVICE:-none}
 # NVIDIA's build option for ptxas's resource report (other drivers reject it)
@@ -239,6 +243,7 @@ PY
     timeout "$(( LEFT / 2 ))" "${RUN[@]}" build/host/evoik batch --robot puma560 --targets "$TMP/targets.csv" --out "$TMP/out-$backend.csv" \
       --backend "$backend" --chunk "$BATCH"
     rc=$?
+    failed_if "$rc" 1  # (1: some rows not converged, a result)
     t1=$(date +%s.%N)
     RESULT[$backend]=$(awk -v n="$BATCH" -v a="$t0" -v b="$t1" -v rc="$rc" 'BEGIN {printf "%.0f rows/s (evoik batch, exit %d)", n / (b - a), rc}')
   done
@@ -278,6 +283,8 @@ else
   grep -E '^\[ *(OpenCL|parity|equiv|  FAILED|  PASSED|==========)' "$TMP/tests.log" | cut -c1-200 | head -60
   PASSED=$(grep -c '^\[       OK \]' "$TMP/tests.log")
   FAILED=$(grep -cE '^\[  FAILED  \] .*\([0-9]+ ms\)$' "$TMP/tests.log")
+  failed_if "$TESTS_RC"
+  [ "$FAILED" -eq 0 ] || STATUS=1
   case $TESTS_RC in
     0) RESULT[tests]="exit 0: $PASSED passed, $FAILED failed" ;;
     124) RESULT[tests]="cut short: $CUT; $PASSED passed, $FAILED failed" ;;
@@ -340,6 +347,7 @@ for backend in opencl threads; do
   timeout "$(( LEFT > 45 ? 40 : LEFT - 5 ))" "${RUN[@]}" build/host/evoik reach --robot puma560 --voxel 80 --backend "$backend" \
     --json --out "$TMP/map-$backend.csv" > "$TMP/reach-$backend.json" 2>&1
   rc=$?
+  failed_if "$rc"
   grep -E '"(backend|voxels|voxels_reached|targets_solved|targets_reached|time_s|targets_per_s)"' "$TMP/reach-$backend.json" | sed 's/^/  /'
   RESULT[reach_$backend]="exit $rc: $(grep -o '"targets_per_s": [0-9.]*' "$TMP/reach-$backend.json" | grep -o '[0-9.]*$' | cut -d. -f1) targets/s, $(grep -o '"targets_reached": [0-9]*' "$TMP/reach-$backend.json" | grep -o '[0-9]*$') reached"
 done
@@ -355,6 +363,7 @@ else
   timeout "$(( LEFT > 35 ? 30 : LEFT - 5 ))" "${RUN[@]}" build/bench/evoik-bench stall --robots puma560 --targets "${GPU_CHECK_STALL_TARGETS:-20000}" \
     --stalls 25,100 --backend opencl --quiet > "$TMP/stall.md" 2>&1
   rc=$?
+  failed_if "$rc"
   sed 's/^/  /' "$TMP/stall.md" | cut -c1-200
   # per row: stall, seconds, speed-up (columns 3, 9 and 11 of the table)
   RESULT[stall]="exit $rc: $(awk -F'|' 'NR > 2 && NF > 10 { gsub(/ /, ""); printf "%s%s %s s (x%s)", sep, $3, $9, $11; sep = "; " }' "$TMP/stall.md")"
@@ -372,6 +381,7 @@ for backend in opencl threads; do
   timeout "$(( LEFT > 30 ? 25 : LEFT - 5 ))" "${RUN[@]}" build/host/evoik serve --robot puma560 --backend "$backend" \
     < "$TMP/requests.jsonl" > "$TMP/answers-$backend.jsonl" 2> "$TMP/serve-$backend.err"
   rc=$?
+  failed_if "$rc"
   head -1 "$TMP/answers-$backend.jsonl" | cut -c1-200 | sed 's/^/  /'
   MEDIAN=$(grep -o '"time_us":[0-9.e+-]*' "$TMP/answers-$backend.jsonl" | cut -d: -f2 | sort -g | awk '{ v[NR] = $1 } END { if (NR) print v[int((NR + 1) / 2)] }')
   CONVERGED=$(grep -c '"converged":true' "$TMP/answers-$backend.jsonl")
@@ -379,5 +389,7 @@ for backend in opencl threads; do
   echo "  ${RESULT[serve_$backend]}"
 done
 
-exit 0  # (the summary: finish, on EXIT)
+# 0 where every test that ran passed and every program exited as expected, 1 where some did not (the summary says
+# which), 2 where the check could not start (above); a run cut short by its time is no failure: the summary says so
+exit "$STATUS"  # (the summary: finish, on EXIT)
 
