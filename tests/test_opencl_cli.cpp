@@ -124,7 +124,8 @@ TEST(OpenClCli, BuildOptionsAndBuildLogFromTheEnvironment) {
   const Process bad = run_evoik(solve, env("-Devk_generation=1"));
   EXPECT_EQ(bad.code, 3) << bad;
   EXPECT_NE(bad.err.find("-Devk_generation=1"), std::string::npos) << bad;
-  EXPECT_NE(bad.err.find("build log"), std::string::npos) << bad;
+  EXPECT_NE(bad.err.find("; build log:\n  "), std::string::npos) << "the log's lines as the compiler wrote them, indented\n" << bad;
+  EXPECT_EQ(bad.err.find("\\x0a"), std::string::npos) << "(it was one line of \\x0a)\n" << bad;
   EXPECT_EQ(bad.out, "") << bad;
   const Process first = run_evoik(solve, env("-DEVK_TEST_EXTRA=1"));
   ASSERT_EQ(first.code, 0) << first;
