@@ -134,6 +134,11 @@ class Solve(unittest.TestCase):
             self.assertGreaterEqual(r.generations, 11)
             self.assertLess(r.generations, 1000)
         self.assertEqual(evoik.STATUS[5], "stalled")
+        # a seed past 64 bits is named as given (it reached the C side as a double: '1.8446744073709552e+19')
+        for seed in (2 ** 64, -1):
+            with self.assertRaisesRegex(evoik.InputError, f"^options: seed: expected an integer from 0 to 18446744073709551615, "
+                                                          f"found '{seed}'$"):
+                evoik.Solver("ur5", seed=seed)
         # a seed above 2^53 as a Python int is the seed the C interface takes as a string of digits
         with evoik.Solver("ur5", threads=1, seed=2 ** 63 + 5) as a, evoik.Solver("ur5", threads=1, seed=str(2 ** 63 + 5)) as b:
             _, targets = reachable(a, 5, 4)
@@ -280,6 +285,11 @@ class Buffers(unittest.TestCase):
             self.assertEqual([r.joints for r in s.solve_many(flat)], a)
             self.assertEqual([r.joints for r in s.solve_many(two_d)], a)
             self.assertEqual(s.fk_many(array.array("d", [v for q in joints for v in q])), s.fk_many(joints))
+            # a writable buffer is read where it lies, a read-only one (bytes) copied: the same answers, and the
+            # caller's array unchanged by the call
+            before = flat.tobytes()
+            self.assertEqual([r.joints for r in s.solve_many(memoryview(flat.tobytes()).cast("d"))], a)
+            self.assertEqual(flat.tobytes(), before)
             self.assertEqual(s.solve_many([]), [])
             self.assertEqual(s.fk_many([]), [])
 
