@@ -179,7 +179,8 @@ TEST_P(BatchCli, ChunkBoundariesDoNotChangeTheAnswers) {
   ASSERT_EQ(big.code, 0) << big;
   const std::string a = read_text(dir / "out3.csv"), b = read_text(dir / "out100.csv");
   EXPECT_EQ(a, b) << "chunk 3 and chunk 100 differ";
-  EXPECT_FALSE(fs::exists(dir / "out3.csv.tmp"));
+  // no temporary left beside them (.out3.csv.evoik-N: a check of "out3.csv.tmp", a name never used, could not fail)
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"in.csv", "out100.csv", "out3.csv"}));
   const auto rows = read_csv(dir / "out3.csv");
   ASSERT_EQ(rows.size(), 11u);
   std::string header;
@@ -286,8 +287,7 @@ TEST_P(BatchCli, EmptyHeaderOnlyAndOneRowFiles) {
   const Process e = batch(dir / "empty.csv", dir / "out.csv");
   EXPECT_EQ(e.code, 2) << e;
   EXPECT_NE(e.err.find("expected a header line"), std::string::npos) << e;
-  EXPECT_FALSE(fs::exists(dir / "out.csv"));
-  EXPECT_FALSE(fs::exists(dir / "out.csv.tmp"));
+  EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{"empty.csv"}) << "no output, no temporary";
 
   write_file(dir / "header.csv", "x,y,z,a,b,c", {});
   const Process h = batch(dir / "header.csv", dir / "out.csv");

@@ -229,7 +229,7 @@ TEST(ReachCli, MapOnStandardOutputSummaryOnStderr) {
     EXPECT_EQ(p.out.substr(0, p.out.find('\n')), "ix,iy,iz,x,y,z,reached,reachability") << p;
     EXPECT_EQ(std::count(p.out.begin(), p.out.end(), '\n'), 1 + 6 * 6) << "the map alone on stdout\n" << p;
     EXPECT_NE(p.err.find("orientations  1 per voxel (position only)"), std::string::npos) << p;
-    EXPECT_NE(p.err.find("-> " + to), std::string::npos) << p;
+    EXPECT_NE(p.err.find("-> /dev/stdout\n"), std::string::npos) << "'-' named as its errors name it\n" << p;
     EXPECT_NE(p.err.find("evoik reach: 36 of 36 voxels (100.0 %)\n"), std::string::npos) << "--progress: the last line\n" << p;
   }
 }
