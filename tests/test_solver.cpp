@@ -1159,6 +1159,9 @@ TEST(Solver, DoublePrecisionHasItsOwnMarginsAndRefusesAToleranceBelowThem) {
   const RobotModel far_out(r.name(), r.convention(), r.declared_units(), r.joints(), r.home(), r.T_flange_tool(), base);
   EXPECT_DOUBLE_EQ(precision_margins(far_out, target, Precision::Double).position_mm,
                    4 * DBL_EPSILON * (r.reach_bound() + 1e5) * 1000);
+  // in double for a float backend too: its kernels work in frame 0 (a float base term refused 0.01 mm on a Puma
+  // 10 m out, where answers met it: the diff's review)
+  EXPECT_DOUBLE_EQ(float_margins(far_out, target).position_mm, 4 * (FLT_EPSILON * r.reach_bound() + DBL_EPSILON * 1e5) * 1000);
   SolverOptions nano;
   nano.tolerance_position_mm = 1e-9;
   EXPECT_THROW(Solver(far_out, nano, make_threads_backend(1)), InputError);

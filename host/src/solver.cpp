@@ -233,9 +233,10 @@ FloatMargins precision_margins(const RobotModel& robot, const Eigen::Isometry3d&
   double scale_m = robot.reach_bound();
   if (!std::isfinite(scale_m))  // an unlimited prismatic joint: as long as the target needs
     scale_m = 2 * (robot.in_frame0(target).translation().norm() + robot.fixed_lengths());
-  // and a base far from the origin: poses in the base frame round at its distance (a Puma 1e5 m out took 1e-9 mm
-  // in double, and 85 of 300 answers came back converged 1.5e-8 mm off: a review)
-  scale_m += robot.T_base_0().translation().norm();
+  // A base far from the origin: the kernels work in frame 0 (targets are moved there in double), but the reference
+  // FK's poses, in the base frame, round at the base's distance, in double whatever the backend (a Puma 1e5 m out
+  // took 1e-9 mm in double, and 85 of 300 answers came back converged 1.5e-8 mm off: a review)
+  const double base_m = robot.T_base_0().translation().norm();
   // What the kernel holds beyond the chain's scale rounds as coarsely: a
   // length larger than the reach (a prismatic joint's offset and value,
   // 1e7 mm each against a reach of 1 m), and revolute values the limits let
@@ -249,7 +250,8 @@ FloatMargins precision_margins(const RobotModel& robot, const Eigen::Isometry3d&
     if (J.type == JointType::Revolute) turns = std::max(turns, range / (2 * M_PI));
   }
   constexpr double kRoundings = 4;
-  return {kRoundings * epsilon * std::max(scale_m, largest_m) * turns * 1000.0, kRoundings * epsilon * turns * 180.0 / M_PI, turns};
+  return {kRoundings * (epsilon * std::max(scale_m, largest_m) * turns + DBL_EPSILON * base_m) * 1000.0,
+          kRoundings * epsilon * turns * 180.0 / M_PI, turns};
 }
 
 FloatMargins float_margins(const RobotModel& robot, const Eigen::Isometry3d& target) {
@@ -262,7 +264,14 @@ double up_to_6_digits(double v) {
   if (!(v > 0) || !std::isfinite(v)) return v;
   const double step = std::pow(10.0, std::floor(std::log10(v)) - 5);
   double up = std::ceil(v / step) * step;
-  if (up < v) up += step;
+  // as printed (6 digits) and read back, not below v
+  const auto printed = [](double x) {
+    std::ostringstream s;
+    s.imbue(std::locale::classic());
+    s << x;
+    return std::stod(s.str());
+  };
+  for (int k = 0; k < 3 && printed(up) < v; ++k) up += step;
   return up;
 }
 }  // namespace

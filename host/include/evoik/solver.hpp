@@ -269,9 +269,10 @@ class Solver {
 /// A float backend's errors lie within these of the double truth (the
 /// reference FK of the joints it returns): 4 float roundings (FLT_EPSILON) of
 /// the chain's scale in mm (its reach bound; without one, twice the target's
-/// distance from frame 0 plus the chain's fixed lengths; plus the base's
-/// distance from the origin; a length the kernel holds past it, such as a
-/// prismatic joint's offset or limit, where larger)
+/// distance from frame 0 plus the chain's fixed lengths; a length the kernel
+/// holds past it, such as a prismatic joint's offset or limit, where larger;
+/// plus 4 double roundings of a base's distance from the origin, where the
+/// reference FK's poses round: the kernels work in frame 0)
 /// and of a radian in degrees, both times the turns revolute limits past a
 /// turn let a joint run to. On the catalog robots (limits within +-360 deg,
 /// lengths within the reach) the largest differences measured were 1.3 and
