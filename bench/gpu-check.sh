@@ -40,8 +40,9 @@ sources_sum() {
 
 section() { echo; echo "== $* ($(( $(date +%s) - START )) s)"; }
 STATUS=0  # the exit status: 1 once a test fails or a program exits otherwise than expected
-# failed_if RC [HIGHEST_EXPECTED]: 124 is a step cut short by its time (said in the summary), no failure
-failed_if() { [ "$1" -le "${2:-0}" ] || [ "$1" -eq 124 ] || STATUS=1; }
+# failed_if RC [HIGHEST_EXPECTED]: a timeout (124) too, as the programs read what they are given and end (a hang);
+# a test pass cut short by its time is the one exception, said in the summary, and checked apart
+failed_if() { [ "$1" -le "${2:-0}" ] || STATUS=1; }
 
 # The summary and the logs, on EXIT: also where a step ends the script early (exit 2 below), with what ran.
 finish() {
@@ -211,12 +212,14 @@ elif [ -x build/bench/evoik-bench ]; then
   # (its rows print at its end: a failure or a timeout of one lost both), OpenCL first, at most 35 and 25 s
   timeout "$(( LEFT > 70 ? 35 : LEFT / 2 ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend opencl \
     --precision float --repeat 3 --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench.log"
+  failed_if "${PIPESTATUS[0]}"
   RESULT[opencl]=$(grep -o 'opencl: [0-9]* solves/s' "$TMP/bench.log" | head -1)
   RESULT[opencl_time]=$(grep -A1 'opencl: [0-9]* solves/s' "$TMP/bench.log" | grep -o 'time: .*' | head -1)
   RESULT[opencl_device]=$(grep -o 'opencl ([^)]*)' "$TMP/bench.log" | head -1)
   LEFT=$(( 290 - ( $(date +%s) - START ) ))
   timeout "$(( LEFT > 60 ? 25 : LEFT / 3 ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend threads \
     --precision float --repeat 3 --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench-threads.log"
+  failed_if "${PIPESTATUS[0]}"
   RESULT[threads]=$(grep -o 'threads: [0-9]* solves/s' "$TMP/bench-threads.log" | head -1)
 else
   echo "no build/bench/evoik-bench: timing evoik batch on $BATCH generated puma560 targets"
@@ -265,6 +268,7 @@ else
   CORE_S=$(( TEST_S * 2 / 3 ))
   EVOIK_REQUIRE_OPENCL=1 timeout "$CORE_S" "${RUN[@]}" build/tests/evoik_tests --gtest_filter="$CORE" > "$TMP/tests.log" 2>&1
   TESTS_RC=$?
+  CORE_RC=$TESTS_RC
   # the pass that was cut short, its limit and its last test (the core's, where both were)
   CUT=
   [ "$TESTS_RC" -eq 124 ] && CUT="the core tests at $CORE_S s (last: $(grep -o '^\[ RUN      \] .*' "$TMP/tests.log" | tail -1 | cut -c14-))"
@@ -283,7 +287,9 @@ else
   grep -E '^\[ *(OpenCL|parity|equiv|  FAILED|  PASSED|==========)' "$TMP/tests.log" | cut -c1-200 | head -60
   PASSED=$(grep -c '^\[       OK \]' "$TMP/tests.log")
   FAILED=$(grep -cE '^\[  FAILED  \] .*\([0-9]+ ms\)$' "$TMP/tests.log")
-  failed_if "$TESTS_RC"
+  # each pass: its failures, or an exit other than 0 or its time's cut (a crash prints no FAILED line)
+  [ "$CORE_RC" -eq 124 ] || failed_if "$CORE_RC"
+  [ "${REST_RC:-0}" -eq 124 ] || failed_if "${REST_RC:-0}"
   [ "$FAILED" -eq 0 ] || STATUS=1
   case $TESTS_RC in
     0) RESULT[tests]="exit 0: $PASSED passed, $FAILED failed" ;;
