@@ -285,11 +285,14 @@ class Buffers(unittest.TestCase):
             self.assertEqual([r.joints for r in s.solve_many(flat)], a)
             self.assertEqual([r.joints for r in s.solve_many(two_d)], a)
             self.assertEqual(s.fk_many(array.array("d", [v for q in joints for v in q])), s.fk_many(joints))
-            # a writable buffer is read where it lies, a read-only one (bytes) copied: the same answers, and the
-            # caller's array unchanged by the call
+            # a writable buffer is read where it lies (and left as it was), a read-only one (bytes) copied: the
+            # same answers either way
             before = flat.tobytes()
-            self.assertEqual([r.joints for r in s.solve_many(memoryview(flat.tobytes()).cast("d"))], a)
+            self.assertEqual([r.joints for r in s.solve_arrays(flat).results()], a)
             self.assertEqual(flat.tobytes(), before)
+            read_only = memoryview(before).cast("d")
+            self.assertTrue(read_only.readonly)
+            self.assertEqual([r.joints for r in s.solve_many(read_only)], a)
             self.assertEqual(s.solve_many([]), [])
             self.assertEqual(s.fk_many([]), [])
 
