@@ -24,7 +24,19 @@ struct RunConfig {
   std::vector<Method> methods{Method::Paper, Method::Evoik};
   std::uint64_t seed = 1;        ///< targets and the solver's random streams
   int max_generations = 1000;
+  /// --method paper's step attenuation (SolverOptions::alpha_floor, alpha_decay)
+  double alpha_floor = kPaperAlphaFloor, alpha_decay = kPaperAlphaDecay;
 };
+
+/// base_options for run's backend and seed, with its attenuation where the method is the paper's.
+inline SolverOptions run_options(const RunConfig& run, Method method) {
+  SolverOptions o = base_options(run.backend, method, run.seed);
+  if (method == Method::Paper) {
+    o.alpha_floor = run.alpha_floor;
+    o.alpha_decay = run.alpha_decay;
+  }
+  return o;
+}
 
 /// The outcome of a set of trials (one solver configuration).
 struct TrialStats {

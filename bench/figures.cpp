@@ -30,7 +30,7 @@ namespace {
 
 TrialStats batch_point(const RobotModel& robot, const RunConfig& run, Method method, int m, int u, const Tolerance& tol,
                        double noise, const std::vector<ProblemSetup>& problems) {
-  SolverOptions o = base_options(run.backend, method, run.seed);
+  SolverOptions o = run_options(run, method);
   o.population = m;
   o.parents = u;
   o.tolerance_position_mm = tol.position_mm;

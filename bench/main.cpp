@@ -77,6 +77,13 @@ struct Common {
         ->check(CLI::IsMember({"float", "double"}));
     s->add_option("--max-generations", max_generations, "generation cap per solve")->capture_default_str();
   }
+  /// --alpha-floor and --alpha-decay: the paper method's step attenuation (the experiments that run it).
+  void add_alpha(CLI::App* s) {
+    s->add_option("--alpha-floor", alpha_floor, "--method paper: alpha_t = max(floor, decay^t), floor in (0, 1] (1: alpha 1 "
+                                                "throughout)")->capture_default_str();
+    s->add_option("--alpha-decay", alpha_decay, "--method paper: the decay per generation, in (0, 1]")->capture_default_str();
+  }
+  double alpha_floor = kPaperAlphaFloor, alpha_decay = kPaperAlphaDecay;
   /// --backend threads|opencl|both as the backends to run, with --device and --precision.
   std::vector<BackendChoice> backends() const {
     std::vector<BackendChoice> out;
@@ -98,6 +105,8 @@ struct Common {
     r.methods = methods_from(method);
     r.seed = seed;
     r.max_generations = max_generations;
+    r.alpha_floor = alpha_floor;
+    r.alpha_decay = alpha_decay;
     return r;
   }
 };
@@ -147,6 +156,7 @@ int main(int argc, char** argv) {
   bool t2_no_tight = false;
   CLI::App* t2 = app.add_subcommand("table2", "Table II: per paper robot, u = 4 (proposed) and u = 1 (parallel method)");
   t2c.add(t2, "both", "threads | opencl");
+  t2c.add_alpha(t2);
   t2->add_option("--targets", t2_targets, "targets per robot")->capture_default_str();
   t2->add_option("--seeds", t2_seeds, "runs (seeds) per target")->capture_default_str();
   t2->add_option("--robots", t2_robots, "comma-separated robots (default: puma560,kuka,pa10-7c,scara)");
@@ -162,6 +172,7 @@ int main(int argc, char** argv) {
   CLI::App* rw = app.add_subcommand(
       "rows", "Table II's printed rows: the paper's own targets (FK of its printed joints), solved from home, beside its counts");
   rwc.add(rw, "both", "threads | opencl");
+  rwc.add_alpha(rw);
   rw->add_option("--seeds", rw_seeds, "runs (seeds) per row")->capture_default_str();
   rw->add_option("--robots", rw_robots, "comma-separated robots (default: puma560,kuka,pa10-7c,scara)");
 
@@ -172,6 +183,7 @@ int main(int argc, char** argv) {
   double fg_noise_step = 0.1;
   CLI::App* fg = app.add_subcommand("figures", "Figures 1-3: generations vs population, tolerance and noise");
   fgc.add(fg, "paper", "threads | opencl");
+  fgc.add_alpha(fg);
   fg->add_option("--targets", fg_targets, "targets per robot")->capture_default_str();
   fg->add_option("--seeds", fg_seeds, "runs (seeds) per target")->capture_default_str();
   fg->add_option("--figure", fg_which, "which figures, e.g. 1,3")->capture_default_str();

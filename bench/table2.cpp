@@ -72,7 +72,7 @@ std::vector<Table2Row> run_table2(const Table2Config& c) {
       for (Method m : c.run.methods)
         if (m == Method::Evoik) jobs.push_back({m, 4, tight_tolerance()});
     for (const Job& job : jobs) {
-      SolverOptions o = base_options(c.run.backend, job.method, c.run.seed);
+      SolverOptions o = run_options(c.run, job.method);
       o.population = c.population;
       o.parents = std::min(job.parents, o.resolved_population());
       o.tolerance_position_mm = job.tol.position_mm;

@@ -30,7 +30,7 @@ std::vector<PrintedRowResult> run_printed_rows(const PrintedRowsConfig& c) {
     }
     const std::vector<ProblemSetup> problems = trial_problems(targets, c.seeds, robot.home());
     for (Method m : c.run.methods) {
-      SolverOptions o = base_options(c.run.backend, m, c.run.seed);
+      SolverOptions o = run_options(c.run, m);
       o.max_generations = c.run.max_generations;
       Solver solver(robot, o, make_backend(c.run.backend, 0));
       Progress progress("[rows] " + name + " " + to_string(m), problems.size());

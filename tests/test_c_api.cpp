@@ -654,6 +654,8 @@ TEST(CApi, OptionsAreTheCliFlags) {
                            "options: tol-pos: 1e-05 mm is finer than a float backend resolves on puma560"));
   EXPECT_TRUE(create_fails("puma560", "{\"threads\": 2000}", "options: threads: expected an integer from 0 (all cores) to 1024, found '2000'"));
   EXPECT_TRUE(create_fails("puma560", "{\"noise\": 0.3}", "noise: applies to method paper"));
+  EXPECT_TRUE(create_fails("puma560", "{\"alpha-decay\": 0.9}", "alpha-decay: applies to method paper"));
+  EXPECT_TRUE(create_fails("puma560", "{\"method\": \"paper\", \"alpha-floor\": 2}", "alpha-floor: expected a value in (0, 1], found 2"));
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"threads\", \"device\": \"0\"}", "device: applies to the OpenCL backend"));
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"gpu\"}", "backend"));
   EXPECT_TRUE(create_fails("puma560", "{\"seed\": -1}", "seed"));

@@ -954,6 +954,8 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--seed", "18446744073709551616"}, "--seed: expected an integer from 0 to 18446744073709551615, found '18446744073709551616'"},
       {{"--seed", "0x10"}, "--seed: expected an integer"},
       {{"--noise", "2"}, "--noise: applies to --method paper"},
+      {{"--alpha-floor", "1"}, "--alpha-floor: applies to --method paper (the evoik method has no step attenuation)"},
+      {{"--method", "paper", "--alpha-decay", "0"}, "--alpha-decay: expected a value in (0, 1], found 0"},
       {{"--device", "0"}, "--device: applies to the OpenCL backend, and the threads backend was chosen (add --backend opencl)"},
       {{"--device", "", "--backend", "opencl"}, "--device: expected a device index or a name substring (evoik devices lists them), found ''"},
       {{"--device", " ", "--backend", "auto"}, "--device: expected a device index or a name substring (evoik devices lists them), found ' '"},

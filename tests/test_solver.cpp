@@ -314,6 +314,27 @@ TEST(ChildSchedule, EvoikLadderAndThePapersAttenuation) {
     EXPECT_FALSE(c.chain);
   }
   EXPECT_NEAR(p5[0].gain, 0.6, 1e-12);  // max(0.6, 0.8^5 = 0.328)
+  // the attenuation as given (the paper does not give it: the review's schedules were a rebuild)
+  o.alpha_floor = 0.3;
+  o.alpha_decay = 0.9;
+  EXPECT_NEAR(child_schedule(o, 5, 6)[0].gain, std::pow(0.9, 5), 1e-12);
+  EXPECT_NEAR(child_schedule(o, 20, 6)[0].gain, 0.3, 1e-12);
+  o.alpha_floor = 1;  // alpha 1 throughout
+  EXPECT_EQ(child_schedule(o, 9, 6)[0].gain, 1.0);
+  for (const double bad : {0.0, 1.5, std::nan("")}) {
+    SolverOptions a = o;
+    a.alpha_decay = bad;
+    EXPECT_THROW(child_schedule(a, 0, 6), InputError) << bad;
+  }
+  SolverOptions evoik;  // the evoik method has no attenuation: refused as noise is
+  evoik.alpha_floor = 0.3;
+  try {
+    evoik.validate();
+    ADD_FAILURE() << "alpha_floor with Method::Evoik: taken";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "alpha-floor: applies to Method::Paper (the evoik method has no step attenuation), found 0.3 with "
+                           "Method::Evoik: leave it at 0.6");
+  }
   o.population = -1;
   EXPECT_THROW(child_schedule(o, 0, 6), InputError);
 }

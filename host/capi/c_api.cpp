@@ -116,7 +116,8 @@ const std::vector<evoik::cli::OptionKey> kOptionKeys = {
     {"ignore-limits", OptionKind::Flag}, {"time-limit-ms", OptionKind::Number}, {"solution-generations", OptionKind::Number},
     {"solution-separation", OptionKind::Number}, {"order", OptionKind::Text},  {"max-step-angle", OptionKind::Number},
     {"max-step-length", OptionKind::Number}, {"search-solutions", OptionKind::Number}, {"redundancy", OptionKind::Text},
-    {"redundancy-gain", OptionKind::Number}, {"stall", OptionKind::Number},
+    {"redundancy-gain", OptionKind::Number}, {"stall", OptionKind::Number},      {"alpha-floor", OptionKind::Number},
+    {"alpha-decay", OptionKind::Number},
 };
 
 /// Runs f, turning exceptions into the interface's codes and messages.

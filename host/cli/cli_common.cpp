@@ -138,7 +138,7 @@ Eigen::Isometry3d parse_target(const RobotModel& robot, const std::string& flag,
 }
 
 std::string flag_message(const std::string& what) {
-  static const char* const flags[] = {"population", "parents", "noise", "tol-pos", "tol-ori", "weight-pos", "max-generations",
+  static const char* const flags[] = {"population", "parents", "noise", "alpha-floor", "alpha-decay", "tol-pos", "tol-ori", "weight-pos", "max-generations",
                                       "solutions", "solution-generations", "solution-separation"};
   for (const char* f : flags)
     if (what.rfind(std::string(f) + ": ", 0) == 0) return "--" + what;

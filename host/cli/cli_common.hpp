@@ -188,6 +188,7 @@ struct SolverFlags {
   std::string method = "evoik";
   int population = 0, parents = 4, max_generations = 1000;  // population 0: the method's
   double noise = 0.5, tol_pos = 1.0, tol_ori = 0.5;
+  double alpha_floor = kPaperAlphaFloor, alpha_decay = kPaperAlphaDecay;  ///< --method paper's step attenuation
   double weight_pos = 1.0, weight_ori = 0.5;
   std::string seed = "0";  // parsed by options(): 0 to 2^64 - 1, nothing else
   std::string backend = "threads";
@@ -220,6 +221,7 @@ struct SolverFlags {
   void check_backend_flags(const std::string& chosen) const;
 
  private:
+  CLI::Option *alpha_floor_opt_ = nullptr, *alpha_decay_opt_ = nullptr;
   CLI::Option *noise_opt_ = nullptr, *parents_opt_ = nullptr, *threads_opt_ = nullptr, *device_opt_ = nullptr, *tol_ori_opt_ = nullptr,
               *weight_ori_opt_ = nullptr, *order_opt_ = nullptr, *generations_opt_ = nullptr, *separation_opt_ = nullptr;
 };

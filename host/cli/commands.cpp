@@ -368,6 +368,10 @@ void SolverFlags::add_to(CLI::App* sub) {
   parents_opt_ = sub->add_option("--parents", parents, "u: parents kept per generation, 1 to --population (default 4)")
       ->transform(decimal_integer(1, kMaxPopulation, "an integer from 1 to " + std::to_string(kMaxPopulation) + " (and at most --population)"));
   noise_opt_ = sub->add_option("--noise", noise, "--method paper: sigma of the Jacobian noise (eq. 6), mm and deg per joint unit (default 0.5)")->transform(decimal_number());
+  alpha_floor_opt_ = sub->add_option("--alpha-floor", alpha_floor, "--method paper: the step attenuation's floor, alpha_t = "
+                                     "max(floor, decay^t), in (0, 1] (default 0.6; 1: alpha 1 throughout)")->transform(decimal_number());
+  alpha_decay_opt_ = sub->add_option("--alpha-decay", alpha_decay, "--method paper: the step attenuation's decay per generation, "
+                                     "in (0, 1] (default 0.8)")->transform(decimal_number());
   sub->add_option("--tol-pos", tol_pos, "position tolerance in mm (default 1)")->transform(decimal_number());
   tol_ori_opt_ = sub->add_option("--tol-ori", tol_ori, "orientation tolerance in degrees (default 0.5)")->transform(decimal_number());
   sub->add_option("--weight-pos", weight_pos, "fitness weight per mm of position error (default 1)")->transform(decimal_number());
@@ -427,6 +431,8 @@ SolverOptions SolverFlags::options() const {
   o.population = population;
   o.parents = parents;
   o.noise = noise;
+  o.alpha_floor = alpha_floor;
+  o.alpha_decay = alpha_decay;
   o.tolerance_position_mm = tol_pos;
   o.tolerance_orientation_deg = tol_ori;
   o.weight_position = weight_pos;
@@ -450,6 +456,9 @@ SolverOptions SolverFlags::options() const {
                      ", its default (give --parents too)");
   if (noise_opt_ && noise_opt_->count() > 0 && o.method != Method::Paper)
     throw InputError("--noise: applies to --method paper (the evoik method adds no Jacobian noise)");
+  for (const CLI::Option* opt : {alpha_floor_opt_, alpha_decay_opt_})
+    if (opt && opt->count() > 0 && o.method != Method::Paper)
+      throw InputError(opt->get_name() + ": applies to --method paper (the evoik method has no step attenuation)");
   o.precision = precision_on(backend);  // (auto: double until the backend is made)
   o.joint_limits = !ignore_limits;
   o.solutions = solutions;

@@ -60,6 +60,13 @@ void SolverOptions::validate() const {
   if (method == Method::Evoik && noise != kDefaultNoise)  // (the default cannot be told from a 0.5 set)
     fail("noise: applies to Method::Paper (the evoik method adds no Jacobian noise), found " + text(noise) +
          " with Method::Evoik: leave it at kDefaultNoise (" + text(kDefaultNoise) + ")");
+  for (const auto& [value, name, fallback] : {std::tuple<double, const char*, double>{alpha_floor, "alpha-floor", kPaperAlphaFloor},
+                                              {alpha_decay, "alpha-decay", kPaperAlphaDecay}}) {
+    if (!(value > 0 && value <= 1)) fail(std::string(name) + ": expected a value in (0, 1], found " + text(value));
+    if (method == Method::Evoik && value != fallback)
+      fail(std::string(name) + ": applies to Method::Paper (the evoik method has no step attenuation), found " + text(value) +
+           " with Method::Evoik: leave it at " + text(fallback));
+  }
   if (!(tolerance_position_mm > 0) || !std::isfinite(tolerance_position_mm))
     fail("tol-pos: expected a finite value > 0 (mm), found " + text(tolerance_position_mm));
   if (!(tolerance_orientation_deg > 0) || !std::isfinite(tolerance_orientation_deg))
@@ -110,9 +117,10 @@ constexpr size_t kParallelBookkeeping = 4096;
 // each other tie (solutions within the tolerances differ by about that much).
 constexpr double kMeasureTie = 1e-3;
 
-/// The paper's attenuation: 1 at first, decreasing towards a floor. Calibrated on
-/// Table II (without joint limits, as the paper ran): alpha_t = max(0.6, 0.8^t).
-double paper_alpha(int t) { return std::max(0.6, std::pow(0.8, t)); }
+/// The paper's attenuation: 1 at first, decreasing towards a floor, alpha_t =
+/// max(floor, decay^t); by default max(0.6, 0.8^t), calibrated on Table II
+/// (without joint limits: the paper gives none).
+double paper_alpha(const SolverOptions& o, int t) { return std::max(o.alpha_floor, std::pow(o.alpha_decay, t)); }
 
 int family_of(int k, int m, int u) { return k * u / m; }
 int first_of_family(int l, int m, int u) { return (l * m + u - 1) / u; }
@@ -122,7 +130,7 @@ std::vector<ChildParams> schedule(const SolverOptions& o, int t, int dof) {
   const int m = o.resolved_population(), u = o.parents;
   std::vector<ChildParams> c(static_cast<size_t>(m));
   if (o.method == Method::Paper) {
-    for (auto& p : c) p = {paper_alpha(t), 0.0, o.noise};
+    for (auto& p : c) p = {paper_alpha(o, t), 0.0, o.noise};
     return c;
   }
   // evoik: each parent's children span a trust region: rank 0 copies the

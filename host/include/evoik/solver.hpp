@@ -49,6 +49,11 @@ inline constexpr int kPaperPopulation = 24;
 int default_population(Method m);
 /// SolverOptions::noise unless set: the paper's sigma.
 inline constexpr double kDefaultNoise = 0.5;
+/// SolverOptions::alpha_floor and alpha_decay unless set: Method::Paper's
+/// step attenuation alpha_t = max(floor, decay^t), which the paper leaves
+/// unsaid ("1 at first, slowly decreasing"): fitted to its Table II.
+inline constexpr double kPaperAlphaFloor = 0.6;
+inline constexpr double kPaperAlphaDecay = 0.8;
 /// The most SolverOptions::solutions (distinct solutions per target).
 inline constexpr int kMaxSolutions = 64;
 /// What is wrong with a target pose ("expected finite values ...", a bottom
@@ -86,6 +91,13 @@ struct SolverOptions {
   /// or mm. Method::Evoik adds none: validate() refuses another value than
   /// kDefaultNoise with it, as the CLI refuses --noise.
   double noise = kDefaultNoise;
+  /// --method paper: its step attenuation alpha_t = max(alpha_floor,
+  /// alpha_decay^t) at generation t, each in (0, 1] (a floor of 1: alpha 1
+  /// throughout). Method::Evoik takes neither: validate() refuses other values
+  /// than the defaults with it, as the CLI refuses --alpha-floor and
+  /// --alpha-decay. Read by the host loop alone: set_options may change them.
+  double alpha_floor = kPaperAlphaFloor;
+  double alpha_decay = kPaperAlphaDecay;
   double tolerance_position_mm = 1.0;
   double tolerance_orientation_deg = 0.5;
   double weight_position = 1.0;      ///< fitness per mm
