@@ -139,13 +139,9 @@ int main(int argc, char** argv) {
   } catch (const DeviceError& e) {
     // one line, but for a kernel build's log: the compiler's lines as it wrote them, indented (one_line made the
     // whole log one line of \x0a: a review)
-    const std::string what = e.what(), marker = "; build log:\n";
-    const std::size_t at = what.find(marker);
-    std::cerr << "evoik: " << one_line(what.substr(0, at)) << (at == std::string::npos ? "\n" : "; build log:\n");
-    if (at != std::string::npos) {
-      std::istringstream log(what.substr(at + marker.size()));
-      for (std::string line; std::getline(log, line);) std::cerr << "  " << one_line(line) << "\n";
-    }
+    std::cerr << "evoik: " << one_line(e.head()) << (e.log().empty() ? "\n" : "; build log:\n");
+    std::istringstream log(e.log());
+    for (std::string line; std::getline(log, line);) std::cerr << "  " << one_line(line) << "\n";
     return 3;
   } catch (const std::exception& e) {
     std::cerr << "evoik: internal error: " << one_line(e.what()) << "\n";

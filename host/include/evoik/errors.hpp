@@ -24,6 +24,17 @@ class InputError : public Error {
 class DeviceError : public Error {
  public:
   using Error::Error;
+  /// A kernel build that failed: what() is head + "; build log:\n" + the
+  /// compiler's log, and head() and log() give them apart (the CLI prints a
+  /// line, then the log's lines as the compiler wrote them).
+  DeviceError(const std::string& head, const std::string& log)
+      : Error(head + "; build log:\n" + log), head_(head), log_(log) {}
+  /// what() but for a build log; the log alone, empty where none.
+  std::string head() const { return log_.empty() ? std::string(what()) : head_; }
+  const std::string& log() const { return log_; }
+
+ private:
+  std::string head_, log_;
 };
 
 /// The offset of the first byte of `text` that does not begin a valid UTF-8

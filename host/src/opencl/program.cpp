@@ -249,7 +249,8 @@ BuiltProgram build_program(cl_context context, const DeviceRef& device, const st
   if (rc != CL_SUCCESS) {
     if (rc == CL_BUILD_PROGRAM_FAILURE || rc == CL_INVALID_BUILD_OPTIONS || rc == CL_COMPILER_NOT_AVAILABLE)
       throw DeviceError("kernel build of " + label + " failed on '" + device.info.name + "' (clBuildProgram: " +
-                        error_name(rc) + ") with options '" + options + "'; build log:\n" + build_log(p.get(), dev));
+                            error_name(rc) + ") with options '" + options + "'",
+                        build_log(p.get(), dev));
     check(rc, "clBuildProgram", label);
   }
   // development: the compiler's log of every build from source ($EVOIK_OPENCL_BUILD_LOG=1)
