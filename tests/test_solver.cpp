@@ -333,7 +333,7 @@ TEST(ChildSchedule, EvoikLadderAndThePapersAttenuation) {
     ADD_FAILURE() << "alpha_floor with Method::Evoik: taken";
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "alpha-floor: applies to Method::Paper (the evoik method has no step attenuation), found 0.3 with "
-                           "Method::Evoik: leave it at 0.6");
+                           "Method::Evoik: leave it at kPaperAlphaFloor (0.6)");
   }
   o.population = -1;
   EXPECT_THROW(child_schedule(o, 0, 6), InputError);

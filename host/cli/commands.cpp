@@ -454,11 +454,10 @@ SolverOptions SolverFlags::options() const {
   if (parents_opt_ && parents_opt_->count() == 0 && population > 0 && o.parents > population)  // (the library cannot tell)
     throw InputError("--parents: expected 1 to population (" + std::to_string(population) + "), found " + std::to_string(o.parents) +
                      ", its default (give --parents too)");
-  if (noise_opt_ && noise_opt_->count() > 0 && o.method != Method::Paper)
-    throw InputError("--noise: applies to --method paper (the evoik method adds no Jacobian noise)");
-  for (const CLI::Option* opt : {alpha_floor_opt_, alpha_decay_opt_})
+  for (const auto& [opt, lacks] : {std::pair<const CLI::Option*, const char*>{noise_opt_, "adds no Jacobian noise"},
+                                    {alpha_floor_opt_, "has no step attenuation"}, {alpha_decay_opt_, "has no step attenuation"}})
     if (opt && opt->count() > 0 && o.method != Method::Paper)
-      throw InputError(opt->get_name() + ": applies to --method paper (the evoik method has no step attenuation)");
+      throw InputError(opt->get_name() + ": applies to --method paper (the evoik method " + lacks + ")");
   o.precision = precision_on(backend);  // (auto: double until the backend is made)
   o.joint_limits = !ignore_limits;
   o.solutions = solutions;

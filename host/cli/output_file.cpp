@@ -186,8 +186,7 @@ std::string write_failed(const std::string& what) {
   return what + ": write failed" + (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string());
 }
 
-OutputFile::OutputFile(const std::string& path)
-    : path_(path), name_(output_name(path)), stderr_was_good_(static_cast<bool>(std::cerr)) {
+OutputFile::OutputFile(const std::string& path) : path_(path), stderr_was_good_(static_cast<bool>(std::cerr)) {
   if (path_.empty()) throw InputError("--out: expected a file name, found ''");
   std::error_code ec;
   // the file the path names, links followed (also a link to a file not there yet);
@@ -195,23 +194,23 @@ OutputFile::OutputFile(const std::string& path)
   fs::path target = path_;
   int fd = own_descriptor(path_);
   for (int hops = 0; fd < 0 && fs::is_symlink(fs::symlink_status(target, ec)); ++hops) {
-    if (hops == 40) throw InputError(name_ + ": cannot be written: " + std::strerror(ELOOP));
+    if (hops == 40) throw InputError(output_name(path_) + ": cannot be written: " + std::strerror(ELOOP));
     fs::path to = fs::read_symlink(target, ec);
-    if (ec) throw InputError(name_ + ": cannot read the link " + target.string() + ": " + ec.message());
+    if (ec) throw InputError(output_name(path_) + ": cannot read the link " + target.string() + ": " + ec.message());
     target = to.is_relative() ? target.parent_path() / to : to;
     fd = own_descriptor(target.string());
   }
   if (fd >= 0) {
     const int flags = ::fcntl(fd, F_GETFL);
-    if (flags < 0 || (flags & O_ACCMODE) == O_RDONLY) throw InputError(name_ + ": cannot be written: " + std::strerror(EBADF));
+    if (flags < 0 || (flags & O_ACCMODE) == O_RDONLY) throw InputError(output_name(path_) + ": cannot be written: " + std::strerror(EBADF));
     const std::string input = also_read(fd);
-    if (input == "?") throw InputError(name_ + ": cannot be written: it is the file being read, and has no name to replace it by");
+    if (input == "?") throw InputError(output_name(path_) + ": cannot be written: it is the file being read, and has no name to replace it by");
     if (input.empty()) {
       if (fd == STDOUT_FILENO) {
         stream_ = &std::cout;
       } else {
         const int copy = ::fcntl(fd, F_DUPFD_CLOEXEC, 3);
-        if (copy < 0) throw InputError(name_ + ": cannot be written: " + std::strerror(errno));
+        if (copy < 0) throw InputError(output_name(path_) + ": cannot be written: " + std::strerror(errno));
         buf_ = std::make_unique<FdBuf>(copy);
         own_ = std::make_unique<std::ostream>(buf_.get());
         stream_ = own_.get();
@@ -222,11 +221,11 @@ OutputFile::OutputFile(const std::string& path)
   } else {
     // the type as the kernel resolves the path (also /proc/PID/fd/N of another process)
     const fs::file_status st = fs::status(path_, ec);
-    if (fs::is_directory(st)) throw InputError(name_ + ": expected a file to write, found a folder");
+    if (fs::is_directory(st)) throw InputError(output_name(path_) + ": expected a file to write, found a folder");
     if (fs::exists(st) && !fs::is_regular_file(st)) {
       // a FIFO, a device, a socket: written in place
       file_.open(path_, std::ios::out);
-      if (!file_) throw InputError(name_ + ": cannot be written: " + std::strerror(errno));
+      if (!file_) throw InputError(output_name(path_) + ": cannot be written: " + std::strerror(errno));
       stream_ = &file_;
       return;
     }
@@ -240,7 +239,7 @@ OutputFile::OutputFile(const std::string& path)
   // output's name within it, the temporary's made to fit
   long name_max = ::pathconf(dir.c_str(), _PC_NAME_MAX);
   if (name_max <= 0 || name_max > 4096) name_max = 255;
-  if (static_cast<long>(name.size()) > name_max) throw InputError(name_ + ": cannot be written: " + std::strerror(ENAMETOOLONG));
+  if (static_cast<long>(name.size()) > name_max) throw InputError(output_name(path_) + ": cannot be written: " + std::strerror(ENAMETOOLONG));
   std::mt19937_64 rng(static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()) ^
                       (static_cast<std::uint64_t>(::getpid()) << 32));
   int temp_fd = -1;
@@ -252,11 +251,11 @@ OutputFile::OutputFile(const std::string& path)
       const int err = errno;
       unguard();
       if (err != EEXIST)
-        throw InputError(name_ + ": cannot be written: no temporary file can be created in " + dir.string() + ": " +
+        throw InputError(output_name(path_) + ": cannot be written: no temporary file can be created in " + dir.string() + ": " +
                          std::strerror(err));
     }
   }
-  if (temp_fd < 0) throw InputError(name_ + ": cannot be written: no free temporary name in " + dir.string());
+  if (temp_fd < 0) throw InputError(output_name(path_) + ": cannot be written: no free temporary name in " + dir.string());
   // a file replaced keeps its permissions (and, where root replaces it, its owner)
   if (struct stat old {}; ::stat(target_.c_str(), &old) == 0) {
     ::fchmod(temp_fd, old.st_mode & 07777);
@@ -270,7 +269,7 @@ OutputFile::OutputFile(const std::string& path)
     const std::string why = std::strerror(errno);
     ::unlink(temp_.c_str());
     unguard();
-    throw InputError(name_ + ": cannot be written: " + why);
+    throw InputError(output_name(path_) + ": cannot be written: " + why);
   }
   stream_ = &file_;
 }
@@ -284,11 +283,11 @@ OutputFile::~OutputFile() {
 }
 
 void OutputFile::check() const {
-  if (!*stream_) throw InputError(write_failed(name_));
+  if (!*stream_) throw InputError(write_failed(output_name(path_)));
   // the messages about the rows (stderr) are lost: the output stops too, as a
   // signal (SIGPIPE) would stop it, but with its temporary removed (a note
   // written before the output was opened, lost already, is not about the rows)
-  if (stderr_was_good_ && !std::cerr) throw InputError(name_ + ": not written: standard error cannot be written");
+  if (stderr_was_good_ && !std::cerr) throw InputError(output_name(path_) + ": not written: standard error cannot be written");
 }
 
 void OutputFile::finish() {
@@ -306,7 +305,7 @@ void OutputFile::commit() {
   if (!temp_.empty()) {
     std::error_code ec;
     fs::rename(temp_, target_, ec);
-    if (ec) throw InputError(name_ + ": cannot be replaced: " + ec.message());
+    if (ec) throw InputError(output_name(path_) + ": cannot be replaced: " + ec.message());
     unguard();
   }
   committed_ = true;

@@ -60,8 +60,7 @@ class OutputFile {
   void commit();
 
  private:
-  std::string path_;   // as given
-  std::string name_;   // as messages name it: path_, "/dev/stdout" for "-" (as "-" in is /dev/stdin)
+  std::string path_;   // as given (messages name it output_name(path_))
   std::string target_; // the file renamed onto (links resolved)
   std::string temp_;   // empty where written in place
   std::ofstream file_;

@@ -57,16 +57,17 @@ void SolverOptions::validate() const {
     fail("parents: expected 1 to population (" + std::to_string(m) + (population == 0 ? ", the method's default" : "") + "), found " +
          std::to_string(parents));
   if (!(noise >= 0) || !std::isfinite(noise)) fail("noise: expected a finite value >= 0, found " + text(noise));
-  if (method == Method::Evoik && noise != kDefaultNoise)  // (the default cannot be told from a 0.5 set)
-    fail("noise: applies to Method::Paper (the evoik method adds no Jacobian noise), found " + text(noise) +
-         " with Method::Evoik: leave it at kDefaultNoise (" + text(kDefaultNoise) + ")");
-  for (const auto& [value, name, fallback] : {std::tuple<double, const char*, double>{alpha_floor, "alpha-floor", kPaperAlphaFloor},
-                                              {alpha_decay, "alpha-decay", kPaperAlphaDecay}}) {
+  for (const auto& [value, name] : {std::pair<double, const char*>{alpha_floor, "alpha-floor"}, {alpha_decay, "alpha-decay"}})
     if (!(value > 0 && value <= 1)) fail(std::string(name) + ": expected a value in (0, 1], found " + text(value));
+  // the paper method's alone: with the evoik method, only the default (which cannot be told from a value set to it)
+  using PaperOnly = std::tuple<double, const char*, double, const char*, const char*>;
+  for (const auto& [value, name, fallback, constant, lacks] :
+       {PaperOnly{noise, "noise", kDefaultNoise, "kDefaultNoise", "adds no Jacobian noise"},
+        PaperOnly{alpha_floor, "alpha-floor", kPaperAlphaFloor, "kPaperAlphaFloor", "has no step attenuation"},
+        PaperOnly{alpha_decay, "alpha-decay", kPaperAlphaDecay, "kPaperAlphaDecay", "has no step attenuation"}})
     if (method == Method::Evoik && value != fallback)
-      fail(std::string(name) + ": applies to Method::Paper (the evoik method has no step attenuation), found " + text(value) +
-           " with Method::Evoik: leave it at " + text(fallback));
-  }
+      fail(std::string(name) + ": applies to Method::Paper (the evoik method " + lacks + "), found " + text(value) +
+           " with Method::Evoik: leave it at " + constant + " (" + text(fallback) + ")");
   if (!(tolerance_position_mm > 0) || !std::isfinite(tolerance_position_mm))
     fail("tol-pos: expected a finite value > 0 (mm), found " + text(tolerance_position_mm));
   if (!(tolerance_orientation_deg > 0) || !std::isfinite(tolerance_orientation_deg))
