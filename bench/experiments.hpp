@@ -173,6 +173,9 @@ struct PeerRow {
 std::vector<PeerRow> run_peers(const PeersConfig& config, std::vector<std::string>* notes);
 nlohmann::json peers_json(const std::vector<PeerRow>& rows);
 std::string peers_csv(const std::vector<PeerRow>& rows);
+/// One line per single solve of every row: its problem id, whether it succeeded
+/// (the reference FK's check), its time and generation count (empty for KDL).
+std::string peers_trials_csv(const std::vector<PeerRow>& rows);
 std::string peers_markdown(const std::vector<PeerRow>& rows);
 
 // ---- throughput -----------------------------------------------------------------

@@ -461,7 +461,7 @@ int main(int argc, char** argv) {
                   << peers_markdown(rows) << "\n";
         for (const auto& n : notes) std::cout << "- " << n << "\n";
       }
-      print_saved(pec.out, "peers.csv, peers.json");
+      print_saved(pec.out, "peers.csv, peers.json, peers_trials.csv");
       return 0;
     }
     if (tp->parsed()) {
@@ -485,9 +485,7 @@ int main(int argc, char** argv) {
       save_throughput(rows, tpc.out);
       const auto ratio = opencl_to_threads_ratio(rows);
       if (tpc.json) {
-        nlohmann::json j = {{"rows", throughput_json(rows)}};
-        if (ratio) j["opencl_to_threads"] = *ratio;
-        std::cout << j.dump(2) << std::endl;
+        std::cout << throughput_document(rows).dump(2) << std::endl;
       } else {
         std::cout << throughput_markdown(rows);
         for (const auto& r : rows) {

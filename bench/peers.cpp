@@ -190,6 +190,21 @@ std::string peers_csv(const std::vector<PeerRow>& rows) {
   return s.str();
 }
 
+std::string peers_trials_csv(const std::vector<PeerRow>& rows) {
+  std::ostringstream s;
+  s << "robot,tolerance,solver,method,problem_id,succeeded,time_us,generations\n";
+  for (const PeerRow& r : rows) {
+    const TrialStats& t = r.stats;
+    const bool gens = t.generations.size() == t.trials;  // evoik's; KDL's attempts are not generations
+    for (std::size_t i = 0; i < t.trials; ++i) {
+      s << csv_text(r.robot) << ',' << csv_text(r.tolerance) << ',' << csv_text(r.solver) << ',' << csv_text(r.method) << ','
+        << t.ids[i] << ',' << static_cast<int>(t.ok[i]) << ',' << (i < t.time_us.size() ? csv_num(t.time_us[i]) : "") << ','
+        << (gens ? csv_num(t.generations[i]) : "") << "\n";
+    }
+  }
+  return s.str();
+}
+
 std::string peers_markdown(const std::vector<PeerRow>& rows) {
   std::vector<std::vector<std::string>> body;
   for (const PeerRow& r : rows) {

@@ -44,13 +44,14 @@ void save_printed_rows(const std::vector<PrintedRowResult>& rows, const std::str
 void save_peers(const std::vector<PeerRow>& rows, const std::vector<std::string>& notes, const std::string& dir) {
   if (dir.empty()) return;
   write_file(dir, "peers.csv", peers_csv(rows));
+  write_file(dir, "peers_trials.csv", peers_trials_csv(rows));
   write_file(dir, "peers.json", nlohmann::json{{"rows", peers_json(rows)}, {"notes", notes}}.dump(2) + "\n");
 }
 
 void save_throughput(const std::vector<ThroughputRow>& rows, const std::string& dir) {
   if (dir.empty()) return;
   write_file(dir, "throughput.csv", throughput_csv(rows));
-  write_file(dir, "throughput.json", throughput_json(rows).dump(2) + "\n");
+  write_file(dir, "throughput.json", throughput_document(rows).dump(2) + "\n");
 }
 
 std::vector<std::string> save_figures(const std::vector<FigurePoint>& points, const std::string& dir, std::string* message) {
@@ -67,6 +68,11 @@ std::optional<double> opencl_to_threads_ratio(const std::vector<ThroughputRow>& 
   }
   if (!t || !o || t->solves_per_s <= 0) return std::nullopt;
   return o->solves_per_s / t->solves_per_s;
+}
+
+nlohmann::json throughput_document(const std::vector<ThroughputRow>& rows) {
+  const auto ratio = opencl_to_threads_ratio(rows);
+  return {{"rows", throughput_json(rows)}, {"opencl_to_threads", ratio ? nlohmann::json(*ratio) : nlohmann::json(nullptr)}};
 }
 
 std::string cpu_model() {

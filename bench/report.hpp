@@ -39,6 +39,9 @@ void save_throughput(const std::vector<ThroughputRow>& rows, const std::string& 
 std::vector<std::string> save_figures(const std::vector<FigurePoint>& points, const std::string& dir, std::string* message);
 /// opencl / threads solves per second when both backends are in the rows.
 std::optional<double> opencl_to_threads_ratio(const std::vector<ThroughputRow>& rows);
+/// What `throughput --json` prints and throughput.json holds: {"rows": [...],
+/// "opencl_to_threads": ratio, or null without both backends}.
+nlohmann::json throughput_document(const std::vector<ThroughputRow>& rows);
 
 /// The machine: CPU model from /proc/cpuinfo and the logical core count.
 std::string cpu_model();

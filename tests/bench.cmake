@@ -24,7 +24,8 @@ if(EVOIK_BUILD_BENCH AND TARGET evoik-bench)
     -DOUT=${_bench_out}/figures -DJSON=object "-DFILES=fig1.csv|fig2.csv|fig3.csv|fig1.gp|fig2.gp|fig3.gp|figures.json")
   evoik_bench_smoke(bench.peers
     "peers|--targets|1|--batch|4|--backend|threads|--kdl-max-iterations|50|--quiet|--json|--out|${_bench_out}/peers"
-    -DOUT=${_bench_out}/peers -DJSON=object "-DFILES=peers.csv|peers.json")
+    -DOUT=${_bench_out}/peers -DJSON=object "-DFILES=peers.csv|peers.json|peers_trials.csv"
+    "-DCONTAINS=peers_trials.csv|robot,tolerance,solver,method,problem_id,succeeded,time_us,generations")
   evoik_bench_smoke(bench.throughput
     "throughput|--robot|scara|--batch|16|--threads|2|--quiet|--json|--out|${_bench_out}/throughput"
     -DOUT=${_bench_out}/throughput -DJSON=object "-DFILES=throughput.csv|throughput.json")

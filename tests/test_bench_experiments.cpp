@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <algorithm>
 #include <sstream>
 
@@ -10,6 +12,7 @@
 #include "bench/experiments.hpp"
 #include "bench/random_chains.hpp"
 #include "bench/kdl_peer.hpp"
+#include "bench/report.hpp"
 #include "evoik/kinematics.hpp"
 #include "evoik/robot_file.hpp"
 #include "test_helpers.hpp"
@@ -287,6 +290,19 @@ TEST(BenchCsv, TextWithCommasOrQuotesIsQuoted) {
   p.tolerances = {eb::paper_tolerance()};
   const auto peers = eb::run_peers(p, nullptr);
   expect_rectangular_csv(eb::peers_csv(peers), peers.size());
+  std::size_t trials = 0;
+  for (const auto& r : peers) trials += r.stats.trials;
+  expect_rectangular_csv(eb::peers_trials_csv(peers), trials);
+  {  // the trials' successes add up to each row's
+    std::istringstream in(eb::peers_trials_csv(peers));
+    std::string line;
+    std::getline(in, line);
+    std::size_t succeeded = 0, successes = 0;
+    while (std::getline(in, line)) succeeded += csv_cells(line).at(5) == "1";
+    for (const auto& r : peers) successes += r.stats.successes;
+    EXPECT_EQ(succeeded, successes);
+    EXPECT_GT(successes, 0u);
+  }
   eb::ThroughputConfig t;
   t.robot = "scara";
   t.batch = 8;
@@ -331,6 +347,33 @@ TEST(BenchThroughput, TheWholeBatchWarmUpIsTheFirstCall) {
   EXPECT_EQ(eb::throughput_json(small)[0]["parents"], 2);
   const std::string csv = eb::throughput_csv(small);
   EXPECT_EQ(csv.substr(csv.size() - 7), ",,24,2\n") << csv;
+}
+
+// throughput.json holds what --json prints: the rows and the OpenCL / threads
+// ratio (null without both backends); it held the rows alone.
+TEST(BenchThroughput, TheSavedFileHoldsTheRatio) {
+  std::vector<eb::ThroughputRow> rows(1);
+  rows[0].backend = "threads";
+  rows[0].solves_per_s = 100000;
+  const std::string dir = ::testing::TempDir() + "evoik-throughput-doc";
+  std::filesystem::remove_all(dir);
+  eb::save_throughput(rows, dir);
+  const auto read = [&] {
+    std::ifstream f(dir + "/throughput.json");
+    return nlohmann::json::parse(f);
+  };
+  nlohmann::json j = read();
+  ASSERT_TRUE(j.is_object()) << j.dump();
+  EXPECT_EQ(j["rows"].size(), 1u);
+  EXPECT_TRUE(j["opencl_to_threads"].is_null()) << j.dump();
+  rows.push_back(rows[0]);
+  rows[1].backend = "opencl";
+  rows[1].solves_per_s = 55000;
+  eb::save_throughput(rows, dir);
+  j = read();
+  EXPECT_DOUBLE_EQ(j["opencl_to_threads"].get<double>(), 0.55) << j.dump();
+  EXPECT_EQ(j, eb::throughput_document(rows));
+  std::filesystem::remove_all(dir);
 }
 
 // Table II's printed rows: four per robot, each the FK of the printed joints,
