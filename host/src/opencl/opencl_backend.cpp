@@ -72,6 +72,7 @@ struct OpenClBackend::Impl {
   std::vector<unsigned char> params_host, staging;
   std::vector<cl_int> which_host;
   std::vector<double> params_values;  // gain, damping, noise, chain per child, before conversion
+  std::vector<double> params_sent;    // what the params buffer holds (empty: nothing yet)
 
   size_t bytes_per_problem() const {
     return 2 * static_cast<size_t>(n) * static_cast<size_t>(m) * rs + 12 * rs + sizeof(cl_uint) +
@@ -208,9 +209,12 @@ struct OpenClBackend::Impl {
       pv[static_cast<size_t>(2 * m + k)] = c.noise;
       pv[static_cast<size_t>(3 * m + k)] = c.chain ? 1.0 : 0.0;
     }
-    to_device_reals(params_host, pv);
     write(control, control_host.size() * sizeof(cl_int), control_host.data(), "control");
-    write(params, params_host.size(), params_host.data(), "child parameters");
+    if (pv != params_sent) {  // they change with the step schedule, not every generation: one transfer fewer
+      to_device_reals(params_host, pv);
+      write(params, params_host.size(), params_host.data(), "child parameters");
+      params_sent = pv;
+    }
 
     const cl_kernel kg = generation.get();
     const char* kn = "evk_generation";
@@ -485,6 +489,7 @@ void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& confi
   s.to_device_reals(rb, kern::robot_blob<double>(robot, config.orientation));
   s.robot = s.create_buffer(CL_MEM_READ_ONLY, rb.size(), "robot", rb.data());
   s.params = s.create_buffer(CL_MEM_READ_ONLY, 4 * static_cast<size_t>(s.m) * s.rs, "child parameters");
+  s.params_sent.clear();
   s.capacity = 0;
   s.gather_capacity = 0;
   s.count = 0;
