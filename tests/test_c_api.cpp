@@ -743,6 +743,26 @@ TEST(CApi, BadTargetsAndStartsWriteNothing) {
   EXPECT_EQ(status[0], EVOIK_CONVERGED);
 }
 
+// A start a hair past a limit: the C interface (and the command line, through
+// the same check) takes what the solver takes and refuses what it refuses,
+// kLimitSlack either way (they refused 5e-10 rad past that the solver took).
+TEST(CApi, AStartJustPastALimitIsTakenAsTheSolverTakesIt) {
+  CSolver s = make("puma560", nullptr);
+  ASSERT_TRUE(s);
+  const RobotModel r = load_catalog_robot("puma560");
+  const Targets t = random_targets(r, 1, 0, 9);
+  std::vector<double> q(6);
+  int status = 42;
+  for (const double past : {0.5 * kLimitSlack, 2 * kLimitSlack}) {
+    Eigen::VectorXd start = r.home();
+    start[0] = r.joint(0).max + past;
+    const bool taken = start_problem(r, start).empty();
+    EXPECT_EQ(taken, past < kLimitSlack) << past << " rad past: " << start_problem(r, start);
+    const int rc = evoik_solve(s.get(), 1, t.poses.data(), start.data(), 0, q.data(), &status, nullptr, nullptr, nullptr);
+    EXPECT_EQ(rc, taken ? EVOIK_OK : EVOIK_BAD_INPUT) << past << " rad past: " << evoik_last_error();
+  }
+}
+
 // A host with a decimal comma (a GUI, setlocale(LC_ALL, "") in Python) once
 // made every robot file and numeric option a bad number.
 TEST(CApi, NumbersReadTheSameInACommaLocale) {

@@ -566,6 +566,16 @@ TEST(CliFk, AJointPastItsBoundIsShownApartFromIt) {
   }
 }
 
+// Within kLimitSlack (1e-9 rad) of a limit counts as within it, as the solver
+// takes a start (2e-8 deg is 3.5e-10 rad; the command line refused it).
+TEST(CliFk, AJointWithinTheSlackOfALimitIsTaken) {
+  const CliRun fk = run_cli({"fk", "--robot", "kuka", "--joints", "0,0,0,0,125.00000002,0"});
+  EXPECT_EQ(fk.code, 0) << fk;
+  const CliRun solve = run_cli({"solve", "--robot", "kuka", "--target", "500,100,800,0,90,0", "--start", "0,0,0,0,-125.00000002,0"});
+  EXPECT_LE(solve.code, 1) << solve;
+  EXPECT_EQ(solve.err.find("expected q5"), std::string::npos) << solve;
+}
+
 // --ignore-limits covers revolute joints wherever joints are given: fk's
 // --joints, solve's --start (and batch's, test_batch_cli.cpp).
 TEST(CliFk, IgnoreLimitsAcceptsRevoluteJointsOutsideThem) {

@@ -73,7 +73,7 @@ std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, 
     const double bound = j.type == JointType::Revolute ? kMaxAngle : kMaxLength;  // SI, as RobotModel::within_limits
     const bool free = !j.limited || (ignore_revolute_limits && j.type == JointType::Revolute);
     if (finite && free && std::abs(q[i]) <= bound) continue;
-    if (finite && !free && q[i] >= j.min - 1e-12 && q[i] <= j.max + 1e-12) continue;
+    if (finite && !free && q[i] >= j.min - kLimitSlack && q[i] <= j.max + kLimitSlack) continue;  // as the solver's start_problem
     // a message (streams only here: this runs for every start and row)
     const double k = si ? 1.0 : robot.joint_unit_scale(i);
     const Units& u = robot.declared_units();

@@ -422,7 +422,7 @@ class Parser {
     if (!h)  // the default home, all zeros, must lie within the limits too
       for (size_t i = 0; i < joints.size(); ++i) {
         const Joint& j = joints[i];
-        if (j.limited && (j.min - 1e-12 > 0 || j.max + 1e-12 < 0)) {
+        if (j.limited && (j.min - kLimitSlack > 0 || j.max + kLimitSlack < 0)) {
           const bool revolute = j.type == JointType::Revolute;
           const double unit = revolute ? A : L;
           std::ostringstream s;
@@ -438,7 +438,7 @@ class Parser {
         const Joint& j = joints[i];
         check_bound(h[i], "home[" + std::to_string(i) + "]", v[i], j.type == JointType::Revolute ? angle : length);
         home[static_cast<Eigen::Index>(i)] = v[i] * (j.type == JointType::Revolute ? A : L);
-        if (j.limited && (home[static_cast<Eigen::Index>(i)] < j.min - 1e-12 || home[static_cast<Eigen::Index>(i)] > j.max + 1e-12)) {
+        if (j.limited && (home[static_cast<Eigen::Index>(i)] < j.min - kLimitSlack || home[static_cast<Eigen::Index>(i)] > j.max + kLimitSlack)) {
           std::ostringstream s;
           s << "expected home[" << i << "] within joint " << i + 1 << "'s limits [" << j.min / (j.type == JointType::Revolute ? A : L)
             << ", " << j.max / (j.type == JointType::Revolute ? A : L) << "], found " << v[i];

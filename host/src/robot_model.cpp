@@ -79,7 +79,7 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
     if (!std::isfinite(home_[i]))  // (it said "outside its limits", of a joint without limits too)
       throw InputError(pre + "home: joint " + std::to_string(i + 1) + ": expected a finite value, found " +
                        (std::isnan(home_[i]) ? "nan" : home_[i] > 0 ? "inf" : "-inf"));
-    if (j.limited && (home_[i] < j.min - 1e-12 || home_[i] > j.max + 1e-12)) {
+    if (j.limited && (home_[i] < j.min - kLimitSlack || home_[i] > j.max + kLimitSlack)) {
       std::ostringstream s;
       if (default_home)  // (none given: the caller never wrote one, so name the default, as a robot file's message does)
         s << pre << "home: expected joint " << i + 1 << "'s limits [" << j.min << ", " << j.max

@@ -899,7 +899,7 @@ std::string start_problem(const RobotModel& robot, const Eigen::VectorXd& start)
   if (start.size() != robot.dof())
     return "expected " + std::to_string(robot.dof()) + " joint values, got " + std::to_string(start.size());
   // the first joint at fault, in SI (it said "expected joint values within the limits" of them all)
-  const int j = robot.first_outside_limits(start, 1e-9);
+  const int j = robot.first_outside_limits(start);
   if (j < 0) return "";
   const Joint& J = robot.joint(j);
   const double x = start[j];

@@ -45,6 +45,10 @@ inline constexpr int kMaxJoints = 32;
 /// offset) in metres, angles (alpha, theta, revolute limits and home) in radians.
 inline constexpr double kMaxLength = 1e6;
 inline constexpr double kMaxAngle = 1e6;
+/// How far (rad or m) a joint value may lie past a limit and still count as
+/// within it: for starts and homes (the solver, the command line, the C
+/// interface and robot files take the same) and for answers.
+inline constexpr double kLimitSlack = 1e-9;
 
 /// Validated once when built, immutable afterwards. Throws InputError.
 /// `si` (a value in SI) in a unit of `si_per_unit` SI, as a file declares it:
@@ -106,9 +110,9 @@ class RobotModel {
   /// True if q has dof() finite entries inside the limits (tolerance in joint
   /// units); a joint without limits within kMaxAngle rad or kMaxLength m, as
   /// a file's values (beyond, a turn's fraction is lost to rounding).
-  bool within_limits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
+  bool within_limits(const Eigen::VectorXd& q, double tolerance = kLimitSlack) const;
   /// The first joint of q (dof() values, else InputError) that within_limits refuses, or -1.
-  int first_outside_limits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
+  int first_outside_limits(const Eigen::VectorXd& q, double tolerance = kLimitSlack) const;
   /// InputError unless q holds dof() values ("robot 'R': expected 6 joint values, got 3").
   void check_count(const Eigen::VectorXd& q) const;
   /// a - b per joint (SI), continuous revolute joints the short way round a turn ([-pi, pi]).
