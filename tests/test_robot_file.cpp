@@ -163,7 +163,7 @@ std::vector<BadFile> bad_files() {
        {"expected a key in base (one of: xyz, zyx), found 'rpy'"}},
       {"BaseNotAMap", edit("home: [0, 0, 10]\n", "home: [0, 0, 10]\nbase: [0, 0, 1]\n"), 11, {"base"}},
       {"BaseXyzTooLarge", edit("home: [0, 0, 10]\n", "home: [0, 0, 10]\nbase: {xyz: [2e9, 0, 0]}\n"), 11,
-       {"expected |base xyz[0]| <= 1e+06 m (1e+09 mm), found 2e+09"}},
+       {"expected |base xyz's x| <= 1e+06 m (1e+09 mm), found 2e+09"}},
       {"BaseZyxWrongLength", edit("home: [0, 0, 10]\n", "home: [0, 0, 10]\nbase: {zyx: [0, 90]}\n"), 11,
        {"expected 3 numbers for base zyx, found 2"}},
       {"DuplicateJointKey", edit("alpha: 0, d: 149.09", "alpha: 0, alpha: 90, d: 149.09"), 8, {"expected each key once in joint 2", "'alpha' again"}},
@@ -189,9 +189,19 @@ std::vector<BadFile> bad_files() {
       // !!int says whole: 1.5 tagged so read as 1.5 before
       {"NumberTaggedIntIsNotWhole", edit("a: 431.8", "a: !!int 431.8"), 8,
        {"expected an integer for joint 2 a (it is tagged !!int), found '431.8'"}},
+      // the quotes are the mistake whatever they hold (a quoted 1e400 was told it overflows, a quoted .nan not finite)
+      {"QuotedOverflow", edit("a: 431.8", "a: \"1e400\""), 8, {"expected a number for joint 2 a, found the quoted text '1e400'"}},
+      {"QuotedNan", edit("a: 431.8", "a: '.nan'"), 8, {"expected a number for joint 2 a, found the quoted text '.nan'"}},
+      {"TaggedTextNan", edit("a: 431.8", "a: !!str .nan"), 8,
+       {"expected a number for joint 2 a, found a scalar tagged tag:yaml.org,2002:str: '.nan'"}},
+      // text: a number's tag on a word, or only blanks, was loaded as it was
+      {"TextTaggedInt", edit("type: revolute, a: 431.8", "type: !!int revolute, a: 431.8"), 8,
+       {"expected a joint type as text, found a scalar tagged tag:yaml.org,2002:int: 'revolute'"}},
+      {"NameTaggedFloat", edit("name: test\n", "name: !!float abc\n"), 3, {"expected a robot name as text, found a scalar tagged tag:yaml.org,2002:float: 'abc'"}},
+      {"BlankName", edit("name: test\n", "name: '  '\n"), 3, {"expected a robot name, found only blanks: '  '"}},
       {"NumberIsHexadecimal", edit("a: 431.8", "a: 0x1p3"), 8, {"expected a number for joint 2 a, found '0x1p3'"}},
       {"NonNumericHomeInBlockList", edit("home: [0, 0, 10]\n", "home:\n  - 0\n  - zero\n  - 10\n"), 12,
-       {"expected a number for home[1], found 'zero'"}},
+       {"expected a number for joint 2's home, found 'zero'"}},
       {"NonFiniteYamlInf", edit("a: 0, alpha: -90", "a: .inf, alpha: -90"), 7, {"expected a finite number for joint 1 a, found '.inf'"}},
       {"NonFiniteYamlMinusInf", edit("max: 300", "max: -.inf"), 9, {"expected a finite number for joint 3 max, found '-.inf'"}},
       {"NonFiniteYamlNan", edit("theta: 0, min: -225", "theta: .nan, min: -225"), 8, {"expected a finite number for joint 2 theta, found '.nan'"}},
@@ -199,8 +209,8 @@ std::vector<BadFile> bad_files() {
       {"NonFiniteOverflow", edit("d: 149.09", "d: 1e999"), 8, {"expected a number within a double's range (about 1.8e308 in magnitude) for joint 2 d, found '1e999'"}},
       // a literal that underflows to 0 was read as 0 (a review): refused; the smallest subnormal is a number
       {"Underflow", edit("d: 149.09", "d: 1e-400"), 8, {"expected a number a double holds for joint 2 d, found '1e-400', which underflows to 0 (write 0 for zero)"}},
-      {"UnderflowInAList", edit("xyz: [0, 0, 10]", "xyz: [0, 0.0, -2.5e-999]"), 11, {"for tool xyz[2], found '-2.5e-999', which underflows to 0"}},
-      {"NonFiniteHome", edit("home: [0, 0, 10]", "home: [0, .inf, 10]"), 10, {"expected a finite number for home[1], found '.inf'"}},
+      {"UnderflowInAList", edit("xyz: [0, 0, 10]", "xyz: [0, 0.0, -2.5e-999]"), 11, {"for tool xyz's z, found '-2.5e-999', which underflows to 0"}},
+      {"NonFiniteHome", edit("home: [0, 0, 10]", "home: [0, .inf, 10]"), 10, {"expected a finite number for joint 2's home, found '.inf'"}},
       // magnitudes: at most 1e6 m and 1e6 rad (in the declared unit), so no finite value overflows a float
       {"LengthTooLarge", edit("a: 431.8", "a: 1e308"), 8, {"expected |joint 2 a| <= 1e+06 m (1e+09 mm), found 1e+308"}},
       {"LengthTooLargeInMetres", edit("d: 149.09", "d: -1000000.5", edit("length: mm", "length: m")), 8,
@@ -213,9 +223,9 @@ std::vector<BadFile> bad_files() {
        {"expected |joint 3 theta| <= 1e+06 rad (5.72958e+07 deg), found 6e+07"}},
       {"AngleTooLargeInRadians", edit("theta: 0, min: -225", "theta: 1000001, min: -225", edit("angle: deg", "angle: rad")), 8,
        {"expected |joint 2 theta| <= 1e+06 rad, found 1000001"}},
-      {"HomeTooLarge", edit("home: [0, 0, 10]", "home: [0, 0, 1e300]"), 10, {"expected |home[2]| <= 1e+06 m (1e+09 mm), found 1e+300"}},
-      {"ToolXyzTooLarge", edit("xyz: [0, 0, 10]", "xyz: [0, -1e10, 10]"), 11, {"expected |tool xyz[1]| <= 1e+06 m (1e+09 mm), found -1e+10"}},
-      {"ToolZyxTooLarge", edit("zyx: [0, 0, 0]", "zyx: [0, 0, 1e20]"), 11, {"expected |tool zyx[2]| <= 1e+06 rad (5.72958e+07 deg), found 1e+20"}},
+      {"HomeTooLarge", edit("home: [0, 0, 10]", "home: [0, 0, 1e300]"), 10, {"expected |joint 3's home| <= 1e+06 m (1e+09 mm), found 1e+300"}},
+      {"ToolXyzTooLarge", edit("xyz: [0, 0, 10]", "xyz: [0, -1e10, 10]"), 11, {"expected |tool xyz's y| <= 1e+06 m (1e+09 mm), found -1e+10"}},
+      {"ToolZyxTooLarge", edit("zyx: [0, 0, 0]", "zyx: [0, 0, 1e20]"), 11, {"expected |tool zyx's angle about x| <= 1e+06 rad (5.72958e+07 deg), found 1e+20"}},
       // a hair past the bound: 57295779.513082325 deg, the double nearest 1e6 rad in degrees, is 1000000.0000000001 rad
       // (it was refused as past 1e6 rad by the model, on line 1, "found 1e+06"); the bound is shown to the digits that tell
       {"AlphaJustPastTheBound", edit("alpha: -90", "alpha: -57295779.513082325"), 7,
@@ -223,18 +233,24 @@ std::vector<BadFile> bad_files() {
       {"RevoluteLimitJustPastTheBound", edit("min: -225, max: 45", "min: -57295779.513082325, max: 45"), 8,
        {"expected |joint 2 min| <= 1e+06 rad (57295779.51308232 deg), found -57295779.513082325"}},
       {"HomeJustPastTheBound", edit("home: [0, 0, 10]", "home: [57295779.513082325, 0, 10]"), 10,
-       {"expected |home[0]| <= 1e+06 rad (57295779.51308232 deg), found 57295779.513082325"}},
+       {"expected |joint 1's home| <= 1e+06 rad (57295779.51308232 deg), found 57295779.513082325"}},
       {"PrismaticThetaJustPastTheBound", edit("d: 10, theta: 0", "d: 10, theta: 57295779.51308233"), 9,
        {"expected |joint 3 theta| <= 1e+06 rad (57295779.51308232 deg), found 57295779.51308233"}},
       // limits and home
       {"MinAboveMax", edit("min: 0, max: 300", "min: 300, max: 0"), 9, {"expected joint 3 min < max, found min 300 >= max 0"}},
       {"MinEqualsMax", edit("min: -160, max: 160", "min: 5, max: 5"), 7, {"expected joint 1 min < max, found min 5 >= max 5"}},
+      // to the digits that tell the two apart (at 6, "found min 90 >= max 90" and "[-90, 90], found 90")
+      {"MinJustAboveMax", edit("min: -160, max: 160", "min: 90.0000001, max: 90"), 7, {"expected joint 1 min < max, found min 90.0000001 >= max 90"}},
+      {"HomeJustPastALimit", edit("home: [0, 0, 10]", "home: [160.0000001, 0, 10]"), 10,
+       {"expected joint 1's home within its limits [-160, 160], found 160.0000001"}},
+      {"PrismaticHomeJustPastALimit", edit("home: [0, 0, 10]", "home: [0, 0, -0.000002]"), 10,
+       {"expected joint 3's home within its limits [0, 300], found -2e-06"}},
       {"OnlyMin", edit("min: -160, max: 160", "min: -160"), 7, {"expected both 'min' and 'max' or neither in joint 1, found only 'min'"}},
       {"OnlyMax", edit(", min: -225, max: 45", ", max: 45"), 8, {"expected both 'min' and 'max' or neither in joint 2, found only 'max'"}},
       {"HomeOutsideRevoluteLimits", edit("home: [0, 0, 10]", "home: [170, 0, 10]"), 10,
-       {"expected home[0] within joint 1's limits [-160, 160], found 170"}},
+       {"expected joint 1's home within its limits [-160, 160], found 170"}},
       {"HomeOutsidePrismaticLimitsBlockList", edit("home: [0, 0, 10]\n", "home:\n  - 0\n  - 0\n  - 301\n"), 13,
-       {"expected home[2] within joint 3's limits [0, 300], found 301"}},
+       {"expected joint 3's home within its limits [0, 300], found 301"}},
       {"DefaultHomeOutsideRevoluteLimits", edit("home: [0, 0, 10]\n", "", edit("min: -160, max: 160", "min: 10, max: 20")), 7,
        {"expected joint 1's limits [10, 20] (deg) to contain 0, the default home; give a home: within the limits"}},
       {"DefaultHomeOutsidePrismaticLimitsBlockStyle",
@@ -622,7 +638,7 @@ TEST(RobotModel, DirectConstructionIsBoundedAndTheToolIsARotation) {
   says({slide}, Eigen::Isometry3d::Identity(), "expected |joint 1 max| <= 1e+06 m");
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
   tool.translation() << 1e300, 0, 0;
-  says({j}, tool, "expected |tool xyz[0]| <= 1e+06 m");
+  says({j}, tool, "expected |tool xyz's x| <= 1e+06 m");
   Eigen::Isometry3d row = Eigen::Isometry3d::Identity();
   row.matrix()(3, 2) = 0.4;  // a transposed matrix's translation
   says({j}, row, "tool: expected a bottom row of (0, 0, 0, 1), found (0, 0, 0.4, 1)");
@@ -718,7 +734,7 @@ TEST(RobotFileOnDisk, BadFilesNameThePathAndLine) {
       {"bad_min_max.yaml", 8, "expected joint 3 min < max, found min 300 >= max -300"},
       {"bad_not_a_mapping.yaml", 2, "expected a robot description as a YAML mapping, found a list"},
       {"bad_missing_theta.yaml", 6, "expected field 'theta' in joint 1 (type, a, alpha, d, theta are required), found none"},
-      {"bad_home_outside.yaml", 10, "expected home[1] within joint 2's limits [-90, 90], found 95"},
+      {"bad_home_outside.yaml", 10, "expected joint 2's home within its limits [-90, 90], found 95"},
       {"empty.yaml", 1, "expected a robot description, found an empty file"},
   };
   for (const auto& c : cases) {

@@ -8,6 +8,7 @@
 #include <locale.h>
 
 #include <algorithm>
+#include <functional>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -233,6 +234,12 @@ class Parser {
   double number(const YAML::Node& n, const std::string& what) const {
     if (!n.IsScalar()) fail(n, "expected a number for " + what + ", found " + describe(n));
     const std::string& s = n.Scalar();
+    // a quoted or tagged scalar is text, not a number ("100", !!str 100); plain, !!int or !!float are numbers.
+    // First: the quotes are what to mend, whatever they hold ("1e400" was told it overflows, ".nan" not finite)
+    const std::string& tag = n.Tag();
+    if (tag != "?" && tag != "tag:yaml.org,2002:int" && tag != "tag:yaml.org,2002:float")
+      fail(n, "expected a number for " + what + ", found " + (tag == "!" ? "the quoted text '" : "a scalar tagged " + printable(tag) + ": '") +
+                  printable(s) + "'");
     const char* begin = s.c_str();
     char* end = nullptr;
     const double v = c_strtod(begin, &end);
@@ -250,11 +257,6 @@ class Parser {
     // decimal only (strtod alone reads 0x10 as 16, as the CLI's flags do not)
     if (!whole || s.empty() || s.find_first_of("xX") != std::string::npos)
       fail(n, "expected a number for " + what + ", found '" + printable(s) + "'");
-    // a quoted or tagged scalar is text, not a number ("100", !!str 100); plain, !!int or !!float are numbers
-    const std::string& tag = n.Tag();
-    if (tag != "?" && tag != "tag:yaml.org,2002:int" && tag != "tag:yaml.org,2002:float")
-      fail(n, "expected a number for " + what + ", found " + (tag == "!" ? "the quoted text '" : "a scalar tagged " + printable(tag) + ": '") +
-                  printable(s) + "'");
     // !!int says whole: 1.5 or 1e-3 tagged so is a mistake, not a number to read as it is
     if (tag == "tag:yaml.org,2002:int" && (s.find_first_of(".eE") != std::string::npos || v != std::trunc(v)))
       fail(n, "expected an integer for " + what + " (it is tagged !!int), found '" + printable(s) + "'");
@@ -277,15 +279,24 @@ class Parser {
 
   std::string text(const YAML::Node& n, const std::string& what) const {
     if (!n.IsScalar() || n.Scalar().empty()) fail(n, "expected " + what + ", found " + describe(n));
+    // plain, quoted or !!str: a number's tag on a word is a mistake (!!int revolute loaded as "revolute")
+    const std::string& tag = n.Tag();
+    if (tag != "?" && tag != "!" && tag != "tag:yaml.org,2002:str")
+      fail(n, "expected " + what + " as text, found a scalar tagged " + printable(tag) + ": '" + printable(n.Scalar()) + "'");
+    if (n.Scalar().find_first_not_of(" \t") == std::string::npos)
+      fail(n, "expected " + what + ", found only blanks: '" + printable(n.Scalar()) + "'");
     return n.Scalar();
   }
 
-  std::vector<double> numbers(const YAML::Node& n, const std::string& what, size_t count) const {
+  /// A list of `count` numbers; `item(i)` names the i-th (from 0) in messages, counted as people count ("joint 2's
+  /// home", "tool xyz's z": a message said "home[1]" of joint 2).
+  std::vector<double> numbers(const YAML::Node& n, const std::string& what, size_t count,
+                              const std::function<std::string(size_t)>& item) const {
     const std::string numbers_for = std::to_string(count) + (count == 1 ? " number for " : " numbers for ") + what;
     if (!n.IsSequence()) fail(n, "expected a list of " + numbers_for + ", found " + describe(n));
     if (n.size() != count) fail(n, "expected " + numbers_for + ", found " + std::to_string(n.size()));
     std::vector<double> v;
-    for (size_t i = 0; i < n.size(); ++i) v.push_back(number(n[i], what + "[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < n.size(); ++i) v.push_back(number(n[i], item(i)));
     return v;
   }
 
@@ -401,7 +412,7 @@ class Parser {
         check_bound(jn["max"], where + " max", hi, variable);
         if (!(lo < hi)) {
           std::ostringstream s;
-          s << "expected " << where << " min < max, found min " << lo << " >= max " << hi;
+          s << std::setprecision(digits_apart(lo, hi)) << "expected " << where << " min < max, found min " << lo << " >= max " << hi;
           fail(jn["min"], s.str());
         }
         j.limited = true;
@@ -432,16 +443,19 @@ class Parser {
         }
       }
     if (h) {
-      const std::vector<double> v = numbers(h, "home", joints.size());
+      const auto joint_home = [](size_t i) { return "joint " + std::to_string(i + 1) + "'s home"; };
+      const std::vector<double> v = numbers(h, "home", joints.size(), joint_home);
       home.resize(static_cast<Eigen::Index>(v.size()));
       for (size_t i = 0; i < v.size(); ++i) {
         const Joint& j = joints[i];
-        check_bound(h[i], "home[" + std::to_string(i) + "]", v[i], j.type == JointType::Revolute ? angle : length);
+        check_bound(h[i], joint_home(i), v[i], j.type == JointType::Revolute ? angle : length);
         home[static_cast<Eigen::Index>(i)] = v[i] * (j.type == JointType::Revolute ? A : L);
         if (j.limited && (home[static_cast<Eigen::Index>(i)] < j.min - kLimitSlack || home[static_cast<Eigen::Index>(i)] > j.max + kLimitSlack)) {
+          // the limits as written, to as many digits as tell the home from the one it passes (at 6, 90.00000001 read 90)
+          const double unit = j.type == JointType::Revolute ? A : L, lo = j.min / unit, hi = j.max / unit;
           std::ostringstream s;
-          s << "expected home[" << i << "] within joint " << i + 1 << "'s limits [" << j.min / (j.type == JointType::Revolute ? A : L)
-            << ", " << j.max / (j.type == JointType::Revolute ? A : L) << "], found " << v[i];
+          s << std::setprecision(digits_apart(v[i] < lo ? lo : hi, v[i])) << "expected " << joint_home(i) << " within its limits ["
+            << lo << ", " << hi << "], found " << v[i];
           fail(h[i], s.str());
         }
       }
@@ -458,14 +472,16 @@ class Parser {
       // either may be left out (zero, as in a URDF origin), not both: an empty mapping says nothing
       if (!t["xyz"] && !t["zyx"]) fail(t, "expected xyz or zyx (or both) in " + k + ", found neither (leave " + k + " out for none)");
       Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), zyx = Eigen::Vector3d::Zero();
+      const auto coordinate = [&](size_t i) { return k + " xyz's " + "xyz"[i]; };
+      const auto angle_about = [&](size_t i) { return k + " zyx's angle about " + "zyx"[i]; };
       if (t["xyz"]) {
-        const auto v = numbers(t["xyz"], k + " xyz", 3);
-        for (size_t i = 0; i < 3; ++i) check_bound(t["xyz"][i], k + " xyz[" + std::to_string(i) + "]", v[i], length);
+        const auto v = numbers(t["xyz"], k + " xyz", 3, coordinate);
+        for (size_t i = 0; i < 3; ++i) check_bound(t["xyz"][i], coordinate(i), v[i], length);
         xyz = Eigen::Vector3d(v[0], v[1], v[2]) * L;
       }
       if (t["zyx"]) {
-        const auto v = numbers(t["zyx"], k + " zyx", 3);
-        for (size_t i = 0; i < 3; ++i) check_bound(t["zyx"][i], k + " zyx[" + std::to_string(i) + "]", v[i], angle);
+        const auto v = numbers(t["zyx"], k + " zyx", 3, angle_about);
+        for (size_t i = 0; i < 3; ++i) check_bound(t["zyx"][i], angle_about(i), v[i], angle);
         zyx = Eigen::Vector3d(v[0], v[1], v[2]) * A;
       }
       return pose_from_xyz_zyx(xyz, zyx);

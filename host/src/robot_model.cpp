@@ -91,11 +91,11 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
     }
   }
   for (int i = 0; i < dof(); ++i)  // (finite: checked above)
-    bounded(home_[i], joints_[static_cast<size_t>(i)].type == JointType::Prismatic, "home[" + std::to_string(i) + "]");
+    bounded(home_[i], joints_[static_cast<size_t>(i)].type == JointType::Prismatic, "joint " + std::to_string(i + 1) + "'s home");
   for (const auto& [T, what] : {std::pair<const Eigen::Isometry3d&, const char*>{T_flange_tool_, "tool"}, {T_base_0_, "base"}}) {
     if (!T.matrix().allFinite()) throw InputError(pre + what + ": expected finite values");
     if (const std::string why = bottom_row_problem(T.matrix()); !why.empty()) throw InputError(pre + what + ": " + why);
-    for (int k = 0; k < 3; ++k) bounded(T.translation()[k], true, std::string(what) + " xyz[" + std::to_string(k) + "]");
+    for (int k = 0; k < 3; ++k) bounded(T.translation()[k], true, std::string(what) + " xyz's " + "xyz"[k]);
     if (const std::string why = rotation_problem(T.linear()); !why.empty()) throw InputError(pre + what + ": " + why);
   }
   T_0_base_ = T_base_0_.inverse(Eigen::Isometry);
