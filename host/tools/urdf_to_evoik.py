@@ -440,6 +440,7 @@ class Chain:
 MEET = 1e-12  # metres: axes nearer than this meet
 PARALLEL = 1e-9  # radians: axes within this angle are parallel (a common normal through the previous origin); --parallel-within
 MAX_LENGTH = 1e6  # metres: evoik's kMaxLength, the largest length a robot file holds
+MAX_FILE_BYTES = 1 << 20  # evoik's kMaxRobotFileBytes, the largest robot file it reads
 MAX_ANGLE = 1e6  # radians: evoik's kMaxAngle
 
 
@@ -560,10 +561,13 @@ def is_identity(T):
 
 
 def is_control(ch):
-    """C0, DEL and C1 controls (what evoik refuses in a name), and the line and paragraph separators (which
-    evoik takes, but which would break a line of text here)."""
+    """What evoik refuses in a name (host/src/errors.cpp, is_control): C0, DEL and C1 controls, the byte order
+    mark, the zero-width space, the direction marks, embeddings, overrides and isolates (a name with U+202E shows
+    reversed), the line and paragraph separators, the word joiner and its kin; not U+200C and U+200D, which
+    Persian spelling and emoji sequences need. (The converter refused fewer, and wrote files evoik refused.)"""
     o = ord(ch)
-    return o < 32 or 127 <= o <= 159 or o in (0x2028, 0x2029)
+    return (o < 0x20 or 0x7F <= o < 0xA0 or o in (0xFEFF, 0x200B, 0x200E, 0x200F) or 0x2028 <= o <= 0x202E
+            or 0x2060 <= o <= 0x2069)
 
 
 def printable(s):
@@ -582,6 +586,8 @@ def name_problem(name):
         return f"expected a UTF-8 name, found {ascii(name)}"
     if any(is_control(ch) for ch in name):
         return f"expected a name without control characters, found {json.dumps(name)}"
+    if not name.strip(" \t"):
+        return f"expected a name of more than blanks, found {json.dumps(name)}"
     return None
 
 
@@ -855,6 +861,11 @@ def main(argv=None):
         first, rest = text.split("\n", 1)
         text = (first + "\n" + f"# approximate: --parallel-within {args.parallel_within:g} took axes up to {snapped:.3g} rad apart as "
                 f"parallel; the URDF's FK is missed by up to {gap}\n" + rest)
+    size = len(text.encode("utf-8"))
+    if size > MAX_FILE_BYTES:  # (a name of 2,000,000 characters, written three times: evoik reads at most 1 MiB)
+        print(f"urdf_to_evoik: {printable(args.urdf)}: expected a robot file of at most 1 MiB, as evoik reads, found {size} bytes "
+              f"(the name has {len(name)} characters: give a shorter --name)", file=sys.stderr)
+        return 2
     for i in far:
         if i + 1 < len(chain.moving):
             print(f"urdf_to_evoik: warning: joints {i + 1} and {i + 2} ('{printable(chain.moving[i].name)}', "

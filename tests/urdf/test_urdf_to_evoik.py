@@ -416,6 +416,28 @@ class BadInput(unittest.TestCase):
         self.assertEqual((r.returncode, r.stderr.count("\n")), (2, 1), r.stderr)
         self.assertIn("urdf_to_evoik: argument --parallel-within: expected a decimal number, found '0_0'", r.stderr)
 
+    def test_names_are_refused_where_evoik_refuses_them(self):
+        # the converter refused fewer characters than evoik (U+200B, U+202E, U+FEFF...) and wrote files evoik
+        # refused, exiting 0 (a review): the same verdict on every character of the sets and their neighbours
+        points = (list(range(0, 0x21)) + list(range(0x7E, 0xA2)) + [0xAD, 0xE9, 0x4E2D, 0x1F600, 0xFEFE, 0xFEFF, 0xFF00]
+                  + list(range(0x2009, 0x2031)) + list(range(0x205E, 0x206B)))
+        with tempfile.TemporaryDirectory() as d:
+            for o in points:
+                name = f"a{chr(o)}b"
+                path = os.path.join(d, "r.yaml")
+                with open(path, "w", encoding="utf-8") as f:  # the character as a YAML escape: the name, not the file, is judged
+                    f.write(f'name: "a\\U{o:08X}b"\nconvention: standard\nunits: {{length: m, angle: rad}}\n'
+                            'joints:\n  - {type: revolute, a: 1, alpha: 0, d: 0, theta: 0}\n')
+                r = run([EVOIK, "robots", path])
+                self.assertIn(r.returncode, (0, 2), r.stderr)
+                self.assertEqual(u.name_problem(name) is None, r.returncode == 0,
+                                 f"U+{o:04X}: converter {u.name_problem(name)!r}, evoik {r.stderr.strip()!r}")
+        self.expect(self.BASE, 0, "--name: expected a name of more than blanks", "--name", "  ")
+        self.expect(self.BASE, 0, "--name: expected a name without control characters", "--name", "arm\u200b1")
+        # a name too long for the file evoik reads (1 MiB; it is written three times): refused, nothing written
+        self.expect(self.BASE.replace('<robot name="b">', f'<robot name="{"n" * 400000}">'), 0,
+                    "expected a robot file of at most 1 MiB, as evoik reads, found")
+
     def test_numbers_are_plain_decimals(self):
         # as evoik's robot files read them: float() alone took 1_0 as 10, other scripts' digits, inf and nan spellings
         b = self.BASE
