@@ -755,6 +755,16 @@ TEST(CliSolve, KukaTargetConvergesWithAllJsonFields) {
   EXPECT_LE(j.at("position_error_mm").get<double>(), 1.0);
   EXPECT_LE(j.at("orientation_error_deg").get<double>(), 0.5);
   EXPECT_GE(j.at("time_ms").get<double>(), 0.0);
+  // the errors to 7 significant digits, as CSV writes them (JSON wrote the float widened: 0.027757791802287102)
+  for (const char* field : {"position_error_mm", "orientation_error_deg"}) {
+    std::string text = j.at(field).dump();
+    const std::size_t e = text.find_first_of("eE");
+    text = text.substr(0, e);
+    const std::size_t digits = static_cast<std::size_t>(std::count_if(text.begin(), text.end(), ::isdigit));
+    const std::size_t lead = text.find_first_not_of("0.-");
+    EXPECT_LE(digits - (lead == std::string::npos ? digits : std::count_if(text.begin(), text.begin() + static_cast<long>(lead), ::isdigit)), 7u)
+        << field << " " << j.at(field).dump();
+  }
   ASSERT_EQ(j.at("joints").size(), 6u);
   // The printed joints (deg) really reach the target, by the reference FK.
   const RobotModel kuka = load_catalog_robot("kuka");

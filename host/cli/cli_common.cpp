@@ -189,15 +189,15 @@ json result_json(const RobotModel& robot, const Result& res, bool several) {
               {"status", to_string(res.status)},
               {"generations", res.generations},
               {"joints", std::vector<double>(q.data(), q.data() + q.size())},
-              {"position_error_mm", res.position_error_mm},
-              {"orientation_error_deg", res.orientation_error_deg}};
+              {"position_error_mm", error_digits(res.position_error_mm)},
+              {"orientation_error_deg", error_digits(res.orientation_error_deg)}};
   if (several) {
     json all = json::array();
     for (const Solution& x : res.solutions) {
       const Eigen::VectorXd d = robot.joints_to_declared(x.joints);
       all.push_back({{"joints", std::vector<double>(d.data(), d.data() + d.size())},
-                     {"position_error_mm", x.position_error_mm},
-                     {"orientation_error_deg", x.orientation_error_deg},
+                     {"position_error_mm", error_digits(x.position_error_mm)},
+                     {"orientation_error_deg", error_digits(x.orientation_error_deg)},
                      {"generation", x.generation}});
     }
     out["solutions"] = all;
@@ -211,10 +211,10 @@ std::ostream& operator<<(std::ostream& out, Exact x) {
   return out.write(buf, r.ptr - buf);
 }
 
-double user_digits(double x) {
+double user_digits(double x, int digits) {
   if (!std::isfinite(x) || x == 0) return x;
   char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 15);
+  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, digits);
   double y = x;
   std::from_chars(buf, r.ptr, y);
   return y;

@@ -124,11 +124,14 @@ struct Exact {
   double value;
 };
 std::ostream& operator<<(std::ostream& out, Exact x);
-/// x to 15 significant digits: a length the CLI computed from the user's
+/// x to `digits` significant digits (15): a length the CLI computed from the user's
 /// numbers through metres (a voxel centre, a box corner), without the
 /// conversion's rounding (150, not 150.00000000000014; 0.05, not
 /// 0.04999999999999993), which 15 digits leave out and 17 would show.
-double user_digits(double x);
+double user_digits(double x, int digits = 15);
+/// An error as text writes it: to 7 significant digits, the float the solver carries (JSON wrote
+/// 0.027757791802287102 where CSV wrote 0.02775779).
+inline double error_digits(double x) { return user_digits(x, 7); }
 /// "42s", "3m 07s", "2h 05m" (progress reports' ETA).
 std::string duration_text(double seconds);
 /// CLI11 transforms for numeric flags: plain decimal numbers only. CLI11 alone
