@@ -262,6 +262,7 @@ int main(int argc, char** argv) {
   int rc_cells = 6, rc_directions = 26, rc_threads = 0;
   CLI::App* rc = app.add_subcommand("reach", "reachability maps (evoik reach) of each robot's cube at several generation caps, timed");
   rcc.add(rc, "evoik", "threads | opencl | both", "evoik");
+  rc->get_option("--max-generations")->group("");  // out of --help (it listed it): refused with a message naming --caps
   rc->add_option("--robots", rc_robots, "comma-separated robots (default: puma560,ur5)");
   rc->add_option("--cells", rc_cells, "voxels per half side of the robot's cube (voxel = reach bound / cells)")->capture_default_str();
   rc->add_option("--directions", rc_directions, "tool z axes per voxel")->capture_default_str();

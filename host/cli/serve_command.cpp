@@ -106,7 +106,8 @@ class ServeCommand : public Command {
  public:
   explicit ServeCommand(CLI::App& app)
       : Command(app.add_subcommand("serve", "A solver that stays up: JSON requests on standard input, one per line, each answered by "
-                                            "one JSON line on standard output at once. Exit 0 at the end of the input; 2: bad flags, or "
+                                            "one JSON line on standard output at once. Exit 0 at the end of the input; 2: bad flags, a standard input that "
+                                            "is not open or is a folder, or "
                                             "standard output cannot be written; 3: no usable OpenCL device")) {
     sub_->footer("A request: {\"id\":ANY,\"target\":{\"position\":[x,y,z],\"zyx\":[a,b,c]},\"start\":[q1,...,qn],"
                  "\"problem_id\":K,\"options\":{\"tol-pos\":0.01}}, the rotation as zyx, quaternion_xyzw or quaternion_wxyz (none "
