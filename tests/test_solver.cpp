@@ -1431,6 +1431,23 @@ TEST(ThreadsBackend, UnknownInstructionSetIsAnInputError) {
   EXPECT_NO_THROW(ThreadsBackend(1));
 }
 
+// A configuration the kernels cannot run is refused, as the OpenCL backend
+// refuses it (parents 8 of population 4 was taken and indexed past the arrays).
+TEST(ThreadsBackend, AConfigurationOutsideTheKernelsIsAnInputError) {
+  const RobotModel r = test::robot_named("puma560");
+  ThreadsBackend b(1);
+  for (const auto& [m, u] : std::vector<std::pair<int, int>>{{4, 8}, {0, 1}, {16, 0}}) {
+    KernelConfig c;
+    c.population = m;
+    c.parents = u;
+    EXPECT_THROW(b.configure(r, c), InputError) << "m " << m << ", u " << u;
+  }
+  KernelConfig c;
+  c.population = 4;
+  c.parents = 4;
+  EXPECT_NO_THROW(b.configure(r, c));
+}
+
 TEST(ThreadsBackend, WorkerCountOutsideItsRangeIsAnInputError) {
   for (int bad : {-1, ThreadsBackend::kMaxThreads + 1, 100000}) {
     try {

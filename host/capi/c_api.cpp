@@ -422,18 +422,22 @@ int evoik_solutions(evoik_solver* solver, const double* target, const double* st
     require(target, "target");
     require(joints, "joints");
     require(found, "found");
-    if (max_solutions < 1 || max_solutions > 64)
-      throw InputError("max_solutions: expected 1 to 64, found " + std::to_string(max_solutions));
+    if (max_solutions < 1 || max_solutions > evoik::kMaxSolutions)
+      throw InputError("max_solutions: expected 1 to " + std::to_string(evoik::kMaxSolutions) + ", found " + std::to_string(max_solutions));
     const evoik::RobotModel& r = s.robot();
     const auto n = static_cast<std::size_t>(r.dof());
     const evoik::ProblemSetup p = problem_setup(s, target, start, id, "");
-    // the count and order for this call only: evoik_solve keeps one answer
-    struct Restore {
-      evoik::Solver& s;
-      ~Restore() { s.set_solutions(1); }
-    } restore{s};
+    // the count and order for this call only: evoik_solve keeps one answer (restored on either way out, not from
+    // a destructor: set_solutions may throw, and a throw there, during a solve's exception, ended the program)
     s.set_solutions(max_solutions, solver->order);
-    const evoik::Result x = s.solve_batch({p})[0];
+    evoik::Result x;
+    try {
+      x = s.solve_batch({p})[0];
+    } catch (...) {
+      s.set_solutions(1);
+      throw;
+    }
+    s.set_solutions(1);
     if (status) *status = status_code(x.status);
     const auto row = [&](std::size_t k, const Eigen::VectorXd& q, int gen, double pos, double ori) {
       std::copy(q.data(), q.data() + n, joints + n * k);

@@ -21,7 +21,8 @@ void PathOptions::validate() const {
   };
   if (!(max_step_rad > 0) || !std::isfinite(max_step_rad)) bad("max_step_rad: expected a finite angle > 0 (rad)", max_step_rad);
   if (!(max_step_m > 0) || !std::isfinite(max_step_m)) bad("max_step_m: expected a finite length > 0 (m)", max_step_m);
-  if (search_solutions < 2 || search_solutions > 64) bad("search_solutions: expected 2 to 64", search_solutions);
+  if (search_solutions < 2 || search_solutions > kMaxSolutions)
+    bad("search_solutions: expected 2 to " + std::to_string(kMaxSolutions), search_solutions);
   if (search_generations < 1) bad("search_generations: expected 1 or more", search_generations);
   if (redundancy != Redundancy::None && redundancy != Redundancy::MidRange)
     bad("redundancy: expected None or MidRange", static_cast<double>(redundancy));
@@ -296,7 +297,8 @@ PathPoint PathSolver::next(const Eigen::Isometry3d& waypoint) {
     // the search gets what is left of the waypoint's time limit (none left: no search)
     const double limit = m.main.options().time_limit_s;
     const double left = limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (best.step.ratio > 1.0 && (limit == 0 || left > 0)) {  // jumped: the solutions nearest the previous answer, and the one that moves least
+    // (at least the 1 ns a time limit may be: less left, set_time_limit threw after the waypoint's solve succeeded)
+    if (best.step.ratio > 1.0 && (limit == 0 || left >= 1e-9)) {  // jumped: the solutions nearest the previous answer, and the one that moves least
       pt.searched = true;
       if (limit > 0) m.searcher().set_time_limit(left);
       const Result s = m.searcher().solve_batch({p}).front();

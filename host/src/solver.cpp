@@ -404,6 +404,10 @@ struct Solver::Impl {
       return robot.beyond_reach(input[i].target.translation(), converged_mm);
     };
     const size_t count = input.size();
+    // slots, and slots times m or u in the backends, are ints (the OpenCL backend also bounds it by its memory)
+    if (count > static_cast<size_t>(std::numeric_limits<int>::max() / std::max(m, u)))
+      throw InputError("batch: expected at most " + std::to_string(std::numeric_limits<int>::max() / std::max(m, u)) +
+                       " problems in one call (give a stream of smaller batches), found " + std::to_string(count));
     std::vector<ProblemSetup> problems(count);
     std::vector<std::string> faults(count);  // what is wrong with each problem, if anything
     on_host(count, [&](int begin, int end) {

@@ -35,7 +35,8 @@ enum class Orientation {
 
 /// Fixed for the life of a solver (a device backend builds its program from it).
 struct KernelConfig {
-  int population = 24;            ///< m: children per problem and generation
+  int population = 24;            ///< m: children per problem and generation (a Solver sets its resolved one; 24 here is
+                                  ///< the paper's, kPaperPopulation, not the evoik method's default of 16)
   int parents = 4;                ///< u: parents per problem
   bool numeric_jacobian = false;  ///< eq. (4) finite differences instead of the analytic Jacobian
   Precision precision = Precision::Double;

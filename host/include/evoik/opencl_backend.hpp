@@ -42,7 +42,7 @@ struct OpenClOptions {
   /// device (or platform) name. Empty: $EVOIK_DEVICE, else the first GPU, else
   /// the first device.
   std::string device;
-  /// Device memory the backend may use, bytes; 0: the device's global memory.
+  /// Device memory the backend may use, bytes; 0: 90 % of the device's global memory (the rest for the driver).
   std::uint64_t memory_limit = 0;
   /// Work-group size of the generation kernel; 0: chosen per device.
   int work_group_size = 0;

@@ -120,9 +120,11 @@ struct OpenClBackend::Impl {
     return b;
   }
 
-  void write(const Mem& b, size_t bytes, const void* data, const char* what) {
+  /// Non-blocking unless `blocking`: `data` must then outlive the transfer (members staged per generation, which
+  /// the blocking read of the errors waits for).
+  void write(const Mem& b, size_t bytes, const void* data, const char* what, bool blocking = false) {
     if (bytes == 0) return;
-    check(clEnqueueWriteBuffer(queue.get(), b.get(), CL_FALSE, 0, bytes, data, 0, nullptr, nullptr),
+    check(clEnqueueWriteBuffer(queue.get(), b.get(), blocking ? CL_TRUE : CL_FALSE, 0, bytes, data, 0, nullptr, nullptr),
           "clEnqueueWriteBuffer", what);
   }
 
@@ -149,10 +151,11 @@ struct OpenClBackend::Impl {
 
   void load(const std::vector<ProblemSetup>& problems) {
     const size_t S = problems.size();
-    count = static_cast<int>(S);
+    count = 0;
     current = 0;
     if (S == 0) return;
     ensure_capacity(S);
+    count = static_cast<int>(S);  // (after: a batch too big for the device left its count behind)
     std::vector<double> t(12 * S), q(static_cast<size_t>(n) * S);
     std::vector<cl_uint> id(S);
     for (size_t s = 0; s < S; ++s) {
@@ -169,8 +172,9 @@ struct OpenClBackend::Impl {
     std::vector<unsigned char> tb, qb;
     to_device_reals(tb, t);
     to_device_reals(qb, q);
-    write(targets, tb.size(), tb.data(), "targets");
-    write(ids, S * sizeof(cl_uint), id.data(), "problem ids");
+    // blocking, once a batch: tb and id are this call's, and a failure below would free them mid-transfer
+    write(targets, tb.size(), tb.data(), "targets", true);
+    write(ids, S * sizeof(cl_uint), id.data(), "problem ids", true);
     // start joints: child 0 of every problem, one row of S reals per joint
     const size_t buffer_origin[3] = {0, 0, 0}, host_origin[3] = {0, 0, 0};
     const size_t region[3] = {S * rs, static_cast<size_t>(n), 1};
