@@ -86,7 +86,7 @@ endif()
 
 # install: headers, library, CLI and a CMake package (find_package(evoik))
 # (detail/embedded.hpp is the library's own: the catalog and kernels built in; version.hpp.in is configured)
-install(DIRECTORY include/evoik DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN "embedded.hpp" EXCLUDE PATTERN "*.in" EXCLUDE)
+install(DIRECTORY include/evoik DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN "embedded.hpp" EXCLUDE PATTERN "text_stream.hpp" EXCLUDE PATTERN "*.in" EXCLUDE)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/evoik/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/evoik)
 install(TARGETS evoik evoik_c EXPORT evoikTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

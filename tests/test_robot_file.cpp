@@ -16,6 +16,8 @@
 #include <cstring>
 
 #include <algorithm>
+#include <locale>
+#include <functional>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -493,6 +495,38 @@ TEST(RobotFile, NumbersReadTheSameInACommaLocale) {
   EXPECT_EQ(error, "");
   EXPECT_EQ(inside.joint(1).a, plain.joint(1).a);
   EXPECT_EQ(inside.joint(1).d, plain.joint(1).d);
+}
+
+// A C++ host's global locale with a decimal comma (std::locale::global) wrote
+// "1,25" and "20.000,5" into the library's messages: they read the "C" way.
+TEST(RobotFile, MessagesReadTheSameUnderAHostsGlobalCommaLocale) {
+  const std::string comma = test::comma_locale();
+  if (comma.empty()) GTEST_SKIP() << "no de_DE.UTF-8 locale and no localedef to make one";
+  const std::locale previous = std::locale::global(std::locale(comma));
+  std::ostringstream check;
+  check << 1.25;
+  const std::string in_effect = check.str();
+  const auto message = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string file = message([] { parse_robot_yaml(edit("min: -160, max: 160", "min: 1000.25, max: 1000"), "t.yaml"); });
+  Joint j;
+  j.a = 0.1;
+  j.limited = true;
+  j.min = -1;
+  j.max = 1;
+  Eigen::VectorXd home(1);
+  home << 1.25;
+  const std::string model = message([&] { RobotModel("x", DhConvention::Standard, Units{}, {j}, home); });
+  std::locale::global(previous);
+  EXPECT_EQ(in_effect, "1,25") << "the locale is in effect";
+  EXPECT_NE(file.find("found min 1000.25 >= max 1000"), std::string::npos) << file;
+  EXPECT_NE(model.find("found 1.25 against [-1, 1]"), std::string::npos) << model;
 }
 
 TEST(RobotFile, UnitsAreConvertedToSi) {

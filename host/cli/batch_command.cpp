@@ -41,6 +41,7 @@
 #include "evoik/errors.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
+#include "evoik/detail/text_stream.hpp"
 
 namespace evoik::cli {
 
@@ -180,7 +181,7 @@ class BatchCommand : public Command {
     // the closing line: with the progress, and where rows failed or were
     // invalid whether or not stderr is a terminal (a log then has the counts)
     if (progress_.shown() || code != 0 || invalid_ > 0) {
-      std::ostringstream m;
+      detail::TextStream m;
       m << "evoik batch: " << rows_ << (rows_ == 1 ? " row (" : " rows (") << valid_ << " valid, " << converged_ << " converged, " << invalid_ << " invalid) in "
         << std::fixed << std::setprecision(1) << progress_.seconds() << " s";
       if (const double rate = progress_.seconds() > 0 ? static_cast<double>(rows_) / progress_.seconds() : 0; rate > 0)
@@ -287,7 +288,7 @@ class BatchCommand : public Command {
   void report(std::streamoff pos, std::uintmax_t file_size, bool more) const {
     const double s = progress_.seconds();
     const double rate = s > 0 ? static_cast<double>(rows_) / s : 0.0;
-    std::ostringstream m;
+    detail::TextStream m;
     m << "evoik batch: " << rows_ << " rows, " << std::fixed << std::setprecision(0) << rate << " rows/s";
     if (more && file_size > 0) {
       if (pos > 0) {

@@ -19,6 +19,7 @@
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
 #include "cli_common.hpp"
+#include "evoik/detail/text_stream.hpp"
 
 #include <charconv>
 
@@ -78,8 +79,7 @@ std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, 
     const double k = si ? 1.0 : robot.joint_unit_scale(i);
     const Units& u = robot.declared_units();
     const std::string unit = " " + (j.type == JointType::Revolute ? (si ? "rad" : u.angle_name()) : (si ? "m" : u.length_name()));
-    std::ostringstream s;
-    s.imbue(std::locale::classic());
+    detail::TextStream s;
     if (!finite) {
       s << "expected q" << i + 1 << " finite, found " << q[i];
     } else if (free) {
@@ -240,8 +240,7 @@ int error_decimals(double tolerance) { return decimals_to_show(tolerance, 3, 4);
 
 std::string format_joints(const RobotModel& robot, const Eigen::VectorXd& q_declared) {
   const int angle = text_decimals(robot.declared_units().angle_name()), length = length_decimals(robot);
-  std::ostringstream s;
-  s.imbue(std::locale::classic());
+  detail::TextStream s;
   s << std::fixed;
   for (Eigen::Index i = 0; i < q_declared.size(); ++i)
     s << (i ? ", " : "") << std::setprecision(robot.joint(static_cast<int>(i)).type == JointType::Revolute ? angle : length)

@@ -22,6 +22,7 @@
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
 #include "evoik/threads_backend.hpp"
+#include "evoik/detail/text_stream.hpp"
 
 namespace evoik::cli {
 using json = nlohmann::json;
@@ -112,8 +113,7 @@ class RobotsCommand : public Command {
       const double k = rev ? A : L;
       const int dj = rev ? da : dl;
       const auto fixed = [](double x, int decimals) {
-        std::ostringstream s;
-        s.imbue(std::locale::classic());
+        detail::TextStream s;
         s << std::fixed << std::setprecision(decimals) << x;
         return s.str();
       };
@@ -326,7 +326,7 @@ class SolveCommand : public Command {
       std::cout << "joints       " << format_joints(r, q) << "  (" << joint_units(r) << ")\n";
       // the errors as asked: position only, or with the angle between the z axes
       const auto errors = [&](double mm, double deg) {
-        std::ostringstream e;
+        detail::TextStream e;
         e << std::fixed << std::setprecision(error_decimals(options.tolerance_position_mm)) << mm << " mm";
         if (options.orientation == Orientation::None) e << " (position only)";
         else e << ", " << std::setprecision(error_decimals(options.tolerance_orientation_deg)) << deg << " deg"
@@ -554,14 +554,13 @@ void SolverFlags::check_backend_flags(const std::string& chosen) const {
 }
 
 std::string number_text(double x) {
-  std::ostringstream s;
-  s.imbue(std::locale::classic());
+  detail::TextStream s;
   s << x;
   return s.str();
 }
 
 std::string duration_text(double seconds) {
-  std::ostringstream s;
+  detail::TextStream s;
   const long t = std::lround(std::max(0.0, seconds));
   if (t >= 3600) s << t / 3600 << "h " << std::setw(2) << std::setfill('0') << (t % 3600) / 60 << "m";
   else if (t >= 60) s << t / 60 << "m " << std::setw(2) << std::setfill('0') << t % 60 << "s";

@@ -21,6 +21,7 @@
 #include "evoik/errors.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/solver.hpp"
+#include "evoik/detail/text_stream.hpp"
 
 namespace evoik::cli {
 
@@ -317,8 +318,7 @@ std::string row_pose(const RobotModel& robot, const std::vector<double>& v, Eige
     for (int k = 3; k < 6; ++k) {
       if (std::abs(v[k] * u.radians_per_unit()) <= kMaxAngle) continue;
       const double bound = kMaxAngle / u.radians_per_unit();
-      std::ostringstream s;
-      s.imbue(std::locale::classic());
+      detail::TextStream s;
       s << std::setprecision(digits_apart(bound, std::abs(v[k]))) << "expected ZYX angle " << columns.names()[k] << " within " << bound
         << " " << u.angle_name();
       if (u.angle_name() != "rad") s << " (1e6 rad)";
@@ -339,7 +339,7 @@ std::string row_pose(const RobotModel& robot, const std::vector<double>& v, Eige
 std::string unit_quaternion_rotation(const Eigen::Quaterniond& q, const std::string& names, Eigen::Ref<Eigen::Matrix3d> R) {
   const double norm = q.coeffs().stableNorm();  // (q.norm() overflows to inf past 1e154, underflows to 0 below 1e-154)
   if (!(std::abs(norm - 1.0) <= kQuaternionNormSlack)) {
-    std::ostringstream s;
+    detail::TextStream s;
     s << "expected a unit quaternion (" << names << ", norm 1 within " << kQuaternionNormSlack << "), found norm " << norm;
     return s.str();
   }

@@ -8,6 +8,7 @@
 #include "cli_common.hpp"
 #include "evoik/errors.hpp"
 #include "evoik/threads_backend.hpp"
+#include "evoik/detail/text_stream.hpp"
 #if EVOIK_HAS_OPENCL
 #include "evoik/opencl_backend.hpp"
 #endif
@@ -19,7 +20,7 @@ namespace {
 
 #if EVOIK_HAS_OPENCL
 std::string gib(std::uint64_t bytes) {
-  std::ostringstream s;
+  detail::TextStream s;
   s << std::fixed << std::setprecision(1) << static_cast<double>(bytes) / (1024.0 * 1024.0 * 1024.0) << " GiB";
   return s.str();
 }

@@ -35,6 +35,7 @@
 #include "evoik/path.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
+#include "evoik/detail/text_stream.hpp"
 
 namespace evoik::cli {
 
@@ -160,7 +161,7 @@ class PathCommand : public Command {
     // the closing line: with the progress, and where the path failed whether or not stderr is a terminal (a log
     // then has the counts, as batch's has; exit 1 was silent)
     if (progress.shown() || code != 0) {
-      std::ostringstream m;
+      detail::TextStream m;
       m << "evoik path: " << i << (i == 1 ? " waypoint (" : " waypoints (") << converged << " converged, " << i - continuous
         << " not continuous, " << searched << " searched)";
       if (largest_joint >= 0)

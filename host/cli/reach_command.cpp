@@ -23,6 +23,7 @@
 #include "evoik/errors.hpp"
 #include "evoik/reach.hpp"
 #include "evoik/robot_file.hpp"
+#include "evoik/detail/text_stream.hpp"
 
 namespace evoik::cli {
 
@@ -243,7 +244,7 @@ class ReachCommand : public Command {
 
   void report(std::int64_t done, std::int64_t total) const {
     const double seconds = progress_.seconds();
-    std::ostringstream m;
+    detail::TextStream m;
     const double fraction = static_cast<double>(done) / static_cast<double>(total);
     m << "evoik reach: " << done << " of " << total << " voxels (" << std::fixed << std::setprecision(1) << 100.0 * fraction << " %)";
     if (fraction > 0 && fraction < 1) m << ", ETA " << duration_text(seconds / fraction - seconds);

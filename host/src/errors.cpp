@@ -10,6 +10,7 @@
 #include <string>
 
 #include "evoik/errors.hpp"
+#include "evoik/detail/text_stream.hpp"
 
 namespace evoik {
 namespace {
@@ -109,9 +110,7 @@ std::string one_line(const std::string& message) {
 }
 
 int digits_apart(double bound, double value) {
-  std::ostringstream a, b;
-  a.imbue(std::locale::classic());
-  b.imbue(std::locale::classic());
+  detail::TextStream a, b;
   for (int p = 6; p < 17; ++p) {
     a.str("");
     b.str("");

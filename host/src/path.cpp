@@ -10,12 +10,13 @@
 #include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
 #include "task.hpp"
+#include "evoik/detail/text_stream.hpp"
 
 namespace evoik {
 
 void PathOptions::validate() const {
   const auto bad = [](const std::string& what, double v) {
-    std::ostringstream s;
+    detail::TextStream s;
     s << what << ", found " << v;
     throw InputError(s.str());
   };

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "evoik/errors.hpp"
+#include "evoik/detail/text_stream.hpp"
 
 namespace evoik {
 
@@ -56,7 +57,7 @@ std::string rotation_problem(const Eigen::Matrix3d& R) {
   const double off = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   const double det = R.determinant();
   if (off <= 1e-6 && det > 0) return "";
-  std::ostringstream s;
+  detail::TextStream s;
   s << "expected a rotation (orthonormal, determinant +1), found |R^T R - I| = " << off << " and det R = " << det;
   return s.str();
 }

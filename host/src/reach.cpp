@@ -9,6 +9,7 @@
 
 #include "evoik/errors.hpp"
 #include "evoik/solver.hpp"
+#include "evoik/detail/text_stream.hpp"
 
 namespace evoik {
 
@@ -40,7 +41,7 @@ std::vector<Eigen::Matrix3d> reach_orientations(Orientation mode, int directions
 
 ReachGrid::ReachGrid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double voxel) : lo_(lo), hi_(hi), voxel_(voxel) {
   if (!(voxel > 0) || !(voxel <= kMaxLength)) {
-    std::ostringstream s;
+    detail::TextStream s;
     s << "voxel: expected an edge above 0 and at most " << kMaxLength << " m, found " << voxel << " m";
     throw InputError(s.str());
   }
@@ -49,12 +50,12 @@ ReachGrid::ReachGrid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, doubl
   for (int k = 0; k < 3; ++k) {
     const auto name = std::string("box ") + axes[k];
     if (!std::isfinite(lo[k]) || !std::isfinite(hi[k]) || std::abs(lo[k]) > kMaxTargetDistance || std::abs(hi[k]) > kMaxTargetDistance) {
-      std::ostringstream s;
+      detail::TextStream s;
       s << name << ": expected finite bounds within " << kMaxTargetDistance << " m of the base, found [" << lo[k] << ", " << hi[k] << "] m";
       throw InputError(s.str());
     }
     if (lo[k] > hi[k]) {
-      std::ostringstream s;
+      detail::TextStream s;
       s << name << ": expected min <= max, found [" << lo[k] << ", " << hi[k] << "] m";
       throw InputError(s.str());
     }
@@ -67,7 +68,7 @@ ReachGrid::ReachGrid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, doubl
     counts_[k] = voxels > static_cast<double>(kMaxReachVoxels) ? 0 : static_cast<int>(n);  // (an int: checked below)
   }
   if (voxels > static_cast<double>(kMaxReachVoxels)) {
-    std::ostringstream s;
+    detail::TextStream s;
     s << "voxel: expected at most " << kMaxReachVoxels << " voxels in the box, found ";
     if (std::isfinite(voxels)) s << std::setprecision(3) << voxels;
     else s << "more than 1e+308";
@@ -81,7 +82,7 @@ ReachGrid ReachGrid::around(const RobotModel& robot, double voxel) {
     throw InputError("box: " + robot.name() + "'s reach is unbounded (a prismatic joint without limits): give the box");
   const Eigen::Vector3d c = robot.T_base_0().translation();  // frame 0's origin, which the reach bound is about
   if (c.norm() + std::sqrt(3.0) * b > kMaxTargetDistance) {  // the box's corners, from the base origin
-    std::ostringstream s;
+    detail::TextStream s;
     s << "box: " << robot.name() << "'s reach bound is beyond the " << kMaxTargetDistance << " m from the base that targets may lie within: give the box";
     throw InputError(s.str());
   }
@@ -135,7 +136,7 @@ ReachSummary map_reach(Solver& solver, const ReachGrid& grid, const ReachOptions
       if (const std::string why = solver.target_tolerance_problem(T); !why.empty()) {
         const Units& u = robot.declared_units();  // the centre as the CSV writes it, in the robot's length unit
         const Eigen::Vector3d at = T.translation() / u.metres_per_unit();
-        std::ostringstream s;
+        detail::TextStream s;
         s << std::setprecision(15) << "voxel (" << c[0] << ", " << c[1] << ", " << c[2] << ") at (" << at[0] << ", " << at[1] << ", " << at[2] << ") "
           << u.length_name() << ": " << why;
         throw InputError(s.str());

@@ -25,6 +25,7 @@
 #include "evoik/detail/embedded.hpp"
 #include "evoik/errors.hpp"
 #include "evoik/pose.hpp"
+#include "evoik/detail/text_stream.hpp"
 
 namespace evoik {
 namespace detail {
@@ -66,7 +67,7 @@ struct Quantity {
   /// bound in the declared unit to as many digits as tell it from v (at 6,
   /// 57295779.5130823 and 57295779.51308232 both read 5.72958e+07).
   std::string bound(double v) const {
-    std::ostringstream s;
+    detail::TextStream s;
     s << max_si << " " << si_unit;
     if (unit.empty()) return s.str();
     s << " (" << std::setprecision(digits_apart(max_declared, std::abs(v))) << max_declared << " " << unit << ")";
@@ -411,7 +412,7 @@ class Parser {
         check_bound(jn["min"], where + " min", lo, variable);
         check_bound(jn["max"], where + " max", hi, variable);
         if (!(lo < hi)) {
-          std::ostringstream s;
+          detail::TextStream s;
           s << std::setprecision(digits_apart(lo, hi)) << "expected " << where << " min < max, found min " << lo << " >= max " << hi;
           fail(jn["min"], s.str());
         }
@@ -419,7 +420,7 @@ class Parser {
         j.min = lo * variable.si_per_unit;
         j.max = hi * variable.si_per_unit;
         if (!(j.min < j.max)) {  // (min 0, max 5e-324 mm: one value in metres; the model's check named line 1)
-          std::ostringstream s;
+          detail::TextStream s;
           s << std::setprecision(17) << "expected " << where << " min < max in SI units too, found min " << lo << " and max " << hi
             << (variable.unit.empty() ? "" : " " + variable.unit) << ", both " << j.min << " " << variable.si_unit;
           fail(jn["min"], s.str());
@@ -436,7 +437,7 @@ class Parser {
         if (j.limited && (j.min - kLimitSlack > 0 || j.max + kLimitSlack < 0)) {
           const bool revolute = j.type == JointType::Revolute;
           const double unit = revolute ? A : L;
-          std::ostringstream s;
+          detail::TextStream s;
           s << "expected joint " << i + 1 << "'s limits [" << j.min / unit << ", " << j.max / unit << "] ("
             << (revolute ? ang_s : len_s) << ") to contain 0, the default home; give a home: within the limits";
           fail(joints_n[i], s.str());
@@ -453,7 +454,7 @@ class Parser {
         if (j.limited && (home[static_cast<Eigen::Index>(i)] < j.min - kLimitSlack || home[static_cast<Eigen::Index>(i)] > j.max + kLimitSlack)) {
           // the limits as written, to as many digits as tell the home from the one it passes (at 6, 90.00000001 read 90)
           const double unit = j.type == JointType::Revolute ? A : L, lo = j.min / unit, hi = j.max / unit;
-          std::ostringstream s;
+          detail::TextStream s;
           s << std::setprecision(digits_apart(v[i] < lo ? lo : hi, v[i])) << "expected " << joint_home(i) << " within its limits ["
             << lo << ", " << hi << "], found " << v[i];
           fail(h[i], s.str());

@@ -8,6 +8,7 @@
 
 #include "evoik/errors.hpp"
 #include "evoik/pose.hpp"
+#include "evoik/detail/text_stream.hpp"
 
 namespace evoik {
 
@@ -40,7 +41,7 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
   const auto bounded = [&](double v, bool length, const std::string& what) {
     const double bound = length ? kMaxLength : kMaxAngle;
     if (std::abs(v) > bound) {
-      std::ostringstream s;
+      detail::TextStream s;
       s << pre << "expected |" << what << "| <= " << bound << (length ? " m" : " rad") << ", found " << v;
       throw InputError(s.str());
     }
@@ -62,7 +63,7 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
       bounded(j.min, prismatic, name + "min");
       bounded(j.max, prismatic, name + "max");
       if (!(j.min < j.max)) {
-        std::ostringstream s;
+        detail::TextStream s;
         s << pre << "joint " << i + 1 << ": expected min < max, found min " << j.min << " >= max "
           << j.max;
         throw InputError(s.str());
@@ -80,7 +81,7 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
       throw InputError(pre + "home: joint " + std::to_string(i + 1) + ": expected a finite value, found " +
                        (std::isnan(home_[i]) ? "nan" : home_[i] > 0 ? "inf" : "-inf"));
     if (j.limited && (home_[i] < j.min - kLimitSlack || home_[i] > j.max + kLimitSlack)) {
-      std::ostringstream s;
+      detail::TextStream s;
       if (default_home)  // (none given: the caller never wrote one, so name the default, as a robot file's message does)
         s << pre << "home: expected joint " << i + 1 << "'s limits [" << j.min << ", " << j.max
           << "] (SI) to contain 0, the default home; give a home";

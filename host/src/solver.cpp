@@ -17,6 +17,7 @@
 #include "task.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/threads_backend.hpp"
+#include "evoik/detail/text_stream.hpp"
 
 namespace evoik {
 
@@ -275,8 +276,7 @@ double up_to_6_digits(double v) {
   double up = std::ceil(v / step) * step;
   // as printed (6 digits) and read back, not below v
   const auto printed = [](double x) {
-    std::ostringstream s;
-    s.imbue(std::locale::classic());
+    detail::TextStream s;
     s << x;
     return std::stod(s.str());
   };
@@ -291,8 +291,7 @@ std::string precision_tolerance_problem(const RobotModel& robot, const SolverOpt
   const bool position = o.tolerance_position_mm < 2 * f.position_mm;
   if (!position && (o.orientation == Orientation::None || o.tolerance_orientation_deg >= 2 * f.orientation_deg)) return "";
   const bool single = precision == Precision::Float;
-  std::ostringstream s;  // (only for a message: batch checks every row of some robots)
-  s.imbue(std::locale::classic());
+  detail::TextStream s;  // (only for a message: batch checks every row of some robots)
   const char* what = single ? "a float backend" : "double precision";
   if (position)
     s << "tol-pos: " << o.tolerance_position_mm << " mm is finer than " << what << " resolves on " << robot.name()
@@ -890,7 +889,7 @@ std::string target_problem(const Eigen::Isometry3d& target) {
   if (std::string why = rotation_problem(target.linear()); !why.empty()) return why;
   const double d = target.translation().stableNorm();  // 1e300 m is 1e300 m, not inf
   if (d > kMaxTargetDistance) {
-    std::ostringstream s;
+    detail::TextStream s;
     // (to as many digits as tell d from the bound: 1e9 mm read "within 1e+06 m ..., found 1e+06 m")
     s << "expected a position within " << kMaxTargetDistance << " m of the base, found " << std::setprecision(digits_apart(kMaxTargetDistance, d))
       << d << " m";
@@ -908,8 +907,7 @@ std::string start_problem(const RobotModel& robot, const Eigen::VectorXd& start)
   const Joint& J = robot.joint(j);
   const double x = start[j];
   const char* unit = J.type == JointType::Revolute ? " rad" : " m";
-  std::ostringstream s;
-  s.imbue(std::locale::classic());
+  detail::TextStream s;
   s << std::setprecision(9);
   if (!std::isfinite(x)) s << "expected a finite q" << j + 1 << ", found " << x;
   else if (J.limited) s << "expected q" << j + 1 << " within [" << J.min << ", " << J.max << "]" << unit << ", found " << x;

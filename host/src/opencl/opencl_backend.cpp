@@ -13,6 +13,7 @@
 #include "opencl/cl_util.hpp"
 #include "opencl/device.hpp"
 #include "opencl/program.hpp"
+#include "evoik/detail/text_stream.hpp"
 
 namespace evoik {
 
@@ -23,8 +24,7 @@ static_assert(sizeof(ChildError) == 2 * sizeof(cl_float), "ChildError must match
 namespace {
 
 std::string mib(std::uint64_t bytes) {
-  std::ostringstream s;
-  s.imbue(std::locale::classic());
+  detail::TextStream s;
   s.setf(std::ios::fixed);
   s.precision(bytes < 10 * 1024 * 1024 ? 1 : 0);
   s << static_cast<double>(bytes) / (1024.0 * 1024.0) << " MiB";
@@ -412,8 +412,7 @@ void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& confi
   for (int j = 0; j < s.n; ++j) s.scale[static_cast<size_t>(j)] = kern::to_kernel_unit(robot, j);
   s.length_mm = kern::kernel_length_mm(robot);
 
-  std::ostringstream opt;
-  opt.imbue(std::locale::classic());  // a host's global locale must not write 1024 as 1.024
+  detail::TextStream opt;  // a host's global locale must not write 1024 as 1.024
   opt << "-cl-std=CL1.2 -DEVK_N=" << s.n << " -DEVK_M=" << s.m << " -DEVK_U=" << s.u
       << " -DEVK_MODIFIED=" << (robot.convention() == DhConvention::Modified ? 1 : 0)
       << " -DEVK_NUMERIC=" << (config.numeric_jacobian ? 1 : 0) << " -DEVK_DOUBLE=" << (s.dbl ? 1 : 0);
