@@ -93,10 +93,6 @@ typedef std::uint32_t evk_u32;
  * OpenClParity: joints within 1e-3 for 53 of 105, against 120 of 120). */
 #define EVK_SECANT_MAX_JOINTS 6
 
-/* Per-child mode, sent by the host per problem and generation. */
-#define EVK_MODE_STEP 0    /* child = parent + damped step of a mutated Jacobian */
-#define EVK_MODE_RANDOM 1  /* child = uniform random joints within the limits (restart) */
-
 /* Philox4x32-10 (Salmon et al., SC'11), counter-based: the same (key, counter)
  * gives the same four words on every device and thread count. */
 #define EVK_PHILOX_M0 0xD2511F53u

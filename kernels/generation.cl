@@ -38,7 +38,7 @@
  * Data layout, structure of arrays (S = problems in the loaded batch):
  *   targets     [12][S]         R row-major (9), p in mm (3)
  *   population  [n][m][S]       joint j of child k of problem slot s at (j * m + k) * S + s
- *   control     [count] active slots, [count] modes, [count][u] parent indices
+ *   control     [count] active slots, [count][u] parent indices
  *               (a negative parent index: that family's children are random restarts)
  *   params      [4][m]          gain, damping, noise, chain (0 or 1) per child
  *   errors      [count][m]      (position mm, orientation deg), the host's order
@@ -128,8 +128,8 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
     const int i = min(i0 + v, count - 1);
     lane_i[v] = i;
     lane_slot[v] = control[i];
-    const int fp = control[2 * count + i * EVK_U + l];
-    const int random = fp < 0 || control[count + i] == EVK_MODE_RANDOM;
+    const int fp = control[count + i * EVK_U + l];
+    const int random = fp < 0;
     lane_parent[v] = random ? -1 : fp;
     any_random |= random;
     any_step |= !random;

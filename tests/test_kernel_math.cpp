@@ -611,7 +611,6 @@ TEST(ThreadsFamily, DampedAndChordStepsEqualTheEigenReference) {
                    {1.0, 1e-4, 0.0, true}, {1.0, 1e-1, 0.0, false}, {1.0, 1e-1, 0.0, true}};
     rq.active = {0};
     rq.parents = {0};
-    rq.modes = {ChildMode::Step};
     std::vector<ChildError> errors;
     backend->evaluate(rq, errors);
     const auto got = backend->gather_joints({{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}});

@@ -212,7 +212,7 @@ double quantile(std::vector<double> v, double q) {
 class OpenClEquivalence : public ::testing::TestWithParam<std::string> {};
 
 // Three generations on both backends from the same population, with the same
-// parents, modes and child parameters (no selection, so no amplification by
+// parents (restarts among them) and child parameters (no selection, so no amplification by
 // the loop): every kernel path (analytic and eq. (4) Jacobians, noise, the
 // damping ladder, the limit re-solve, restarts of a whole problem and of one
 // family, an inactive problem, the ping-pong buffers) agrees with the threads
@@ -263,14 +263,13 @@ TEST_P(OpenClEquivalence, SameChildrenFromTheSameParents) {
     for (int g = 0; g < 3; ++g) {
       rq.generation = 5 + g;
       rq.parents.clear();
-      rq.modes.clear();
       for (size_t i = 0; i < rq.active.size(); ++i) {
         for (int l = 0; l < c.parents; ++l) {
           int p = g == 0 ? 0 : (static_cast<int>(i) * 5 + l * 7 + g) % c.population;
           if (i == 3 && l == 2) p = -1;  // this family restarts from random joints
+          if (i == 5 && g == 1) p = -1;  // and every family of this problem
           rq.parents.push_back(p);
         }
-        rq.modes.push_back(i == 5 && g == 1 ? ChildMode::Random : ChildMode::Step);
       }
       ref->evaluate(rq, ea);
       cl->evaluate(rq, eb);
@@ -364,7 +363,6 @@ TEST_P(OpenClChildren, FirstGenerationEqualsThreadsInDouble) {
       if (i != 4) rq.active.push_back(i);
     for (size_t i = 0; i < rq.active.size(); ++i) {
       for (int l = 0; l < u; ++l) rq.parents.push_back(i == 2 && l == 3 ? -1 : 0);  // one family restarts
-      rq.modes.push_back(ChildMode::Step);
     }
     std::vector<ChildError> ea, eb;
     ref->evaluate(rq, ea);
@@ -391,7 +389,7 @@ TEST_P(OpenClChildren, FirstGenerationEqualsThreadsInDouble) {
 INSTANTIATE_TEST_SUITE_P(Catalog, OpenClChildren, ::testing::ValuesIn(catalog_names()), test::StringParamName());
 
 /// Three generations of one backend from a fixed population and fixed
-/// parents, modes and child parameters (as above): every child's errors and
+/// parents (restarts among them) and child parameters (as above): every child's errors and
 /// joints, in order.
 struct GenerationsOut {
   std::vector<ChildError> errors;
@@ -420,11 +418,12 @@ GenerationsOut three_generations(Backend& b, const RobotModel& r, const KernelCo
   for (int g = 0; g < 3; ++g) {
     rq.generation = 11 + g;
     rq.parents.clear();
-    rq.modes.clear();
     for (size_t i = 0; i < rq.active.size(); ++i) {
+      const bool restart = static_cast<int>(i % 11) == g;  // every family of this problem restarts
       for (int l = 0; l < c.parents; ++l)
-        rq.parents.push_back((i + static_cast<size_t>(l)) % 5 == 0 ? -1 : (g == 0 ? 0 : static_cast<int>((i * 3 + static_cast<size_t>(l) * 7 + static_cast<size_t>(g)) % 24)));
-      rq.modes.push_back(static_cast<int>(i % 11) == g ? ChildMode::Random : ChildMode::Step);
+        rq.parents.push_back(restart || (i + static_cast<size_t>(l)) % 5 == 0
+                                 ? -1
+                                 : (g == 0 ? 0 : static_cast<int>((i * 3 + static_cast<size_t>(l) * 7 + static_cast<size_t>(g)) % 24)));
     }
     b.evaluate(rq, e);
     out.errors.insert(out.errors.end(), e.begin(), e.end());

@@ -522,7 +522,6 @@ struct Solver::Impl {
       if (!evoik) rq.children = schedule(o, t, robot.dof());
       else if (t == 0) rq.children = ladder;  // evoik's does not change with t
       rq.active = active;
-      rq.modes.assign(active.size(), ChildMode::Step);
       profile.select_s += seconds_since(mark);
       backend->evaluate(rq, errors);
       profile.evaluate_s += seconds_since(mark);

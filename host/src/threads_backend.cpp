@@ -251,7 +251,7 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
       out[lane] = joints(next, slot[lane], 0);
       out_errors[lane] = errors.data() + static_cast<size_t>(i) * static_cast<size_t>(m);
       const int parent = rq.parents[static_cast<size_t>(item)];
-      random[lane] = rq.modes[static_cast<size_t>(i)] == ChildMode::Random || parent < 0;
+      random[lane] = parent < 0;
       qpl[lane] = joints(current, slot[lane], std::max(0, parent));
       first[lane] = (l * m + u - 1) / u;
       size[lane] = ((l + 1) * m + u - 1) / u - first[lane];

@@ -70,8 +70,6 @@ struct ChildParams {
   bool chain = false;
 };
 
-enum class ChildMode : std::uint8_t { Step = 0, Random = 1 };
-
 struct GenerationRequest {
   int generation = 0;
   std::vector<ChildParams> children;  ///< size m
@@ -79,10 +77,8 @@ struct GenerationRequest {
   /// active.size() * u entries: for each active problem, the indices (0..m-1)
   /// of its parents among the children of the previous generation. In
   /// generation 0 index 0 refers to the start configuration. A negative index
-  /// restarts that family: its children are drawn uniformly within the limits
-  /// (EVK_MODE_RANDOM), as are all children of a problem whose mode is Random.
+  /// restarts that family: its children are drawn uniformly within the limits.
   std::vector<int> parents;
-  std::vector<ChildMode> modes;       ///< one per active problem
 };
 
 /// Errors of one child against its problem's target.

@@ -76,7 +76,7 @@ struct OpenClBackend::Impl {
 
   size_t bytes_per_problem() const {
     return 2 * static_cast<size_t>(n) * static_cast<size_t>(m) * rs + 12 * rs + sizeof(cl_uint) +
-           static_cast<size_t>(2 + u) * sizeof(cl_int) + static_cast<size_t>(m) * sizeof(ChildError);
+           static_cast<size_t>(1 + u) * sizeof(cl_int) + static_cast<size_t>(m) * sizeof(ChildError);
   }
 
   /// A DeviceError for a batch of `problems` that does not fit, naming one
@@ -144,7 +144,7 @@ struct OpenClBackend::Impl {
     ids = create_buffer(CL_MEM_READ_ONLY, problems * sizeof(cl_uint), "problem ids");
     population[0] = create_buffer(CL_MEM_READ_WRITE, pop, "population");
     population[1] = create_buffer(CL_MEM_READ_WRITE, pop, "population");
-    control = create_buffer(CL_MEM_READ_ONLY, static_cast<size_t>(2 + u) * problems * sizeof(cl_int), "control");
+    control = create_buffer(CL_MEM_READ_ONLY, static_cast<size_t>(1 + u) * problems * sizeof(cl_int), "control");
     errors = create_buffer(CL_MEM_WRITE_ONLY, static_cast<size_t>(m) * problems * sizeof(ChildError), "errors");
     capacity = problems;
   }
@@ -188,21 +188,18 @@ struct OpenClBackend::Impl {
     const int active = static_cast<int>(rq.active.size());
     out.resize(static_cast<size_t>(active) * static_cast<size_t>(m));
     if (active == 0) return;
-    if (rq.children.size() != static_cast<size_t>(m) || rq.parents.size() != static_cast<size_t>(active) * static_cast<size_t>(u) ||
-        rq.modes.size() != static_cast<size_t>(active))
+    if (rq.children.size() != static_cast<size_t>(m) || rq.parents.size() != static_cast<size_t>(active) * static_cast<size_t>(u))
       throw Error("OpenClBackend::evaluate: request sizes do not match the configuration");
-    control_host.resize(static_cast<size_t>(2 + u) * static_cast<size_t>(active));
+    control_host.resize(static_cast<size_t>(1 + u) * static_cast<size_t>(active));
     for (int i = 0; i < active; ++i) {
       const int slot = rq.active[static_cast<size_t>(i)];
       if (slot < 0 || slot >= count) throw Error("OpenClBackend::evaluate: slot " + std::to_string(slot) + " outside the batch");
       control_host[static_cast<size_t>(i)] = slot;
-      control_host[static_cast<size_t>(active + i)] =
-          rq.modes[static_cast<size_t>(i)] == ChildMode::Random ? EVK_MODE_RANDOM : EVK_MODE_STEP;
     }
     for (size_t p = 0; p < rq.parents.size(); ++p) {
       const int parent = rq.parents[p];
       if (parent >= m) throw Error("OpenClBackend::evaluate: parent index " + std::to_string(parent) + " outside 0..m-1");
-      control_host[2 * static_cast<size_t>(active) + p] = parent < 0 ? -1 : parent;
+      control_host[static_cast<size_t>(active) + p] = parent < 0 ? -1 : parent;
     }
     std::vector<double>& pv = params_values;  // reused: no allocation per generation
     pv.resize(4 * static_cast<size_t>(m));
