@@ -38,11 +38,17 @@ sources_sum() {
     LC_ALL=C sort -z | xargs -0 sha256sum | sha256sum | cut -c1-16
 }
 
-section() { echo; echo "== $* ($(( $(date +%s) - START )) s)"; }
+SECTION=
+section() { SECTION=$*; echo; echo "== $* ($(( $(date +%s) - START )) s)"; }
 STATUS=0  # the exit status: 1 once a test fails or a program exits otherwise than expected
-# failed_if RC [HIGHEST_EXPECTED]: a timeout (124) too, as the programs read what they are given and end (a hang);
-# a test pass cut short by its time is the one exception, said in the summary, and checked apart
-failed_if() { [ "$1" -le "${2:-0}" ] || STATUS=1; }
+FAILURES=  # which (the summary's line: an exit 1 said nothing of where)
+# failed_if RC [HIGHEST_EXPECTED]: a timeout (124, or 137 after -k) too, as the programs read what they are given
+# and end (a hang); a test pass cut short by its time is the one exception, said in the summary, and checked apart
+failed_if() {
+  [ "$1" -le "${2:-0}" ] && return
+  STATUS=1
+  FAILURES="${FAILURES:+$FAILURES; }${SECTION%% (*}: exit $1$( [ "$1" -eq 124 ] || [ "$1" -eq 137 ] && echo ' (its time ran out)')"
+}
 
 # The summary and the logs, on EXIT: also where a step ends the script early (exit 2 below), with what ran.
 finish() {
@@ -56,7 +62,8 @@ finish() {
     "stall" "${RESULT[stall]:-not run}" \
     "m24" "${RESULT[m24]:-not run}" "maxrreg128" "${RESULT[maxrreg128]:-not run}" "inline" "${RESULT[inline]:-not run}" "unroll" "${RESULT[unroll]:-not run}" \
     "regs" "puma560 float: ${RESULT[res_puma560_float]:-?}; double: ${RESULT[res_puma560_double]:-?}; pa10-7c float: ${RESULT[res_pa10-7c_float]:-?}" \
-    "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg, m = 16 but m24; threads and opencl: --precision float --repeat 3)" "time" "$(( $(date +%s) - START )) s"
+    "batch" "$BATCH (puma560, evoik, float, 1 mm / 0.5 deg, m = 16 but m24; threads and opencl: --precision float --repeat 3)" "time" "$(( $(date +%s) - START )) s" \
+    "failures" "${FAILURES:-none}"
   mkdir -p "$KEEP/gpu-check"
   cp "$TMP"/*.log "$TMP"/*.json "$TMP"/*.jsonl "$TMP"/*.md "$TMP"/*.err "$KEEP/gpu-check/" 2>/dev/null
   echo "logs: $KEEP/gpu-check.log and $KEEP/gpu-check/"
@@ -70,9 +77,9 @@ trap finish EXIT
 section "machine"
 uname -srm
 # (each call that talks to the driver under a timeout: a driver that hangs at its start lost the whole run)
-timeout 30 nvidia-smi -L 2>&1 || echo "nvidia-smi: not available (or hung)"
-timeout 30 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader 2>/dev/null
-GPU=$(timeout 30 nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)
+timeout -k 5 30 nvidia-smi -L 2>&1 || echo "nvidia-smi: not available (or hung)"
+timeout -k 5 30 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader 2>/dev/null
+GPU=$(timeout -k 5 30 nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)
 RESULT[gpu]=${GPU:-none found}
 echo "glibc: $(ldd --version 2>/dev/null | head -1)"
 
@@ -80,14 +87,15 @@ section "NVIDIA OpenCL driver"
 NV_OCL=$(ldconfig -p 2>/dev/null | awk '/libnvidia-opencl\.so\.1 .*x86-64/ {print $NF; exit}')
 echo "ldconfig: ${NV_OCL:-no libnvidia-opencl.so.1}"
 echo "find / -name 'libnvidia-opencl*':"
-FOUND=$(timeout 30 find /usr /lib /lib64 /lib32 /opt /etc /run /usr/local \( -path "$ROOT" \) -prune -o -name 'libnvidia-opencl*' -print 2>/dev/null | sort -u)
+FOUND=$(timeout -k 5 30 find /usr /lib /lib64 /lib32 /opt /etc /run /usr/local \( -path "$ROOT" \) -prune -o -name 'libnvidia-opencl*' -print 2>/dev/null | sort -u)
 echo "${FOUND:-  (none)}"
 [ -z "$NV_OCL" ] && NV_OCL=$(echo "$FOUND" | grep -v -e i386 -e lib32 | grep 'libnvidia-opencl\.so\.1$' | head -1)
 [ -z "$NV_OCL" ] && NV_OCL=$(echo "$FOUND" | grep -v -e i386 -e lib32 | grep 'libnvidia-opencl\.so' | head -1)
 RESULT[driver]=${NV_OCL:-no libnvidia-opencl.so found}
 # the OpenCL driver needs CUDA's driver library and the PTX JIT too, and the device nodes
-echo "libcuda / PTX JIT (what NVIDIA's OpenCL loads):"
-timeout 30 find /usr /lib /lib64 /opt /usr/local \( -path "$ROOT" \) -prune -o \( -name 'libcuda.so*' -o -name 'libnvidia-ptxjitcompiler.so*' \) \
+echo "libcuda, PTX JIT, NVVM and the compiler (what NVIDIA's OpenCL loads; without the last two devices list but builds fail):"
+timeout -k 5 30 find /usr /lib /lib64 /opt /usr/local \( -path "$ROOT" \) -prune -o \( -name 'libcuda.so*' -o -name 'libnvidia-ptxjitcompiler.so*' \
+  -o -name 'libnvidia-compiler*.so*' -o -name 'libnvidia-nvvm.so*' \) \
   -print 2>/dev/null | sort -u | sed 's/^/  /'
 echo "device nodes: $(ls /dev/nvidia* 2>/dev/null | tr '\n' ' ')"
 echo "ls /etc/OpenCL/vendors:"
@@ -161,27 +169,27 @@ if [ "$(readlink -f "$BUILT_SRC" 2>/dev/null)" != "$ROOT" ]; then
 fi
 
 section "devices"
-[ -x "$LIBS/usr/bin/clinfo" ] && timeout 30 "${RUN[@]}" "$LIBS/usr/bin/clinfo" -l 2>&1
-timeout 30 "${RUN[@]}" build/host/evoik devices
+[ -x "$LIBS/usr/bin/clinfo" ] && timeout -k 5 30 "${RUN[@]}" "$LIBS/usr/bin/clinfo" -l 2>&1
+timeout -k 5 30 "${RUN[@]}" build/host/evoik devices
 RC=$?
 # the image's own nvidia.icd may name a library the loader cannot find
 # (a bare name outside the loader's cache): then ours, with the full path
-if ! timeout 30 "${RUN[@]}" build/host/evoik devices 2>/dev/null | grep -qi nvidia && [ -n "$NV_OCL" ] && [ -z "${OCL_ICD_VENDORS:-}" ]; then
+if ! timeout -k 5 30 "${RUN[@]}" build/host/evoik devices 2>/dev/null | grep -qi nvidia && [ -n "$NV_OCL" ] && [ -z "${OCL_ICD_VENDORS:-}" ]; then
   mkdir -p "$TMP/vendors"
   echo "$NV_OCL" > "$TMP/vendors/nvidia.icd"
   export OCL_ICD_VENDORS=$TMP/vendors
   echo "no NVIDIA device through the image's .icd files: trying $TMP/vendors/nvidia.icd -> $NV_OCL"
   RESULT[driver]="$NV_OCL (our .icd, the image's found no device)"
-  timeout 30 "${RUN[@]}" build/host/evoik devices
+  timeout -k 5 30 "${RUN[@]}" build/host/evoik devices
   RC=$?
 fi
 RESULT[devices]="exit $RC"
 failed_if "$RC"
-DEVICE=$(timeout 30 "${RUN[@]}" build/host/evoik devices --json 2>/dev/null | grep -o '"name": "[^"]*"' | head -1 | cut -d'"' -f4)
+DEVICE=$(timeout -k 5 30 "${RUN[@]}" build/host/evoik devices --json 2>/dev/null | grep -o '"name": "[^"]*"' | head -1 | cut -d'"' -f4)
 RESULT[device]=${DEVICE:-none}
 # NVIDIA's build option for ptxas's resource report (other drivers reject it)
 NV_VERBOSE=
-timeout 30 "${RUN[@]}" build/host/evoik devices 2>/dev/null | grep -qi nvidia && NV_VERBOSE=-cl-nv-verbose
+timeout -k 5 30 "${RUN[@]}" build/host/evoik devices 2>/dev/null | grep -qi nvidia && NV_VERBOSE=-cl-nv-verbose
 
 section "kernel resources (the driver's compiler, -cl-nv-verbose)"
 # ptxas's registers, stack and spills per configuration, from the build log
@@ -189,7 +197,7 @@ section "kernel resources (the driver's compiler, -cl-nv-verbose)"
 for cfg in "puma560 float" "puma560 double" "pa10-7c float"; do
   set -- $cfg
   [ -x build/bench/evoik-bench ] || { echo "no build/bench/evoik-bench: skipped"; break; }
-  LOG=$(CUDA_CACHE_DISABLE=1 EVOIK_OPENCL_OPTIONS=$NV_VERBOSE EVOIK_OPENCL_BUILD_LOG=1 EVOIK_CACHE_DIR=$TMP/cache-verbose timeout 20 \
+  LOG=$(CUDA_CACHE_DISABLE=1 EVOIK_OPENCL_OPTIONS=$NV_VERBOSE EVOIK_OPENCL_BUILD_LOG=1 EVOIK_CACHE_DIR=$TMP/cache-verbose timeout -k 5 20 \
     "${RUN[@]}" build/bench/evoik-bench throughput --robot "$1" --backend opencl --precision "$2" --batch 16 --warmup 0 \
     --quiet 2>&1 >/dev/null)
   echo "$1 $2:"
@@ -210,14 +218,14 @@ if [ "$LEFT" -lt 30 ]; then
 elif [ -x build/bench/evoik-bench ]; then
   # float on both (threads: its packs of 8 floats), so that the ratio is of one arithmetic; one process per backend
   # (its rows print at its end: a failure or a timeout of one lost both), OpenCL first, at most 35 and 25 s
-  timeout "$(( LEFT > 70 ? 35 : LEFT / 2 ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend opencl \
+  timeout -k 5 "$(( LEFT > 70 ? 35 : LEFT / 2 ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend opencl \
     --precision float --repeat 3 --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench.log"
   failed_if "${PIPESTATUS[0]}"
   RESULT[opencl]=$(grep -o 'opencl: [0-9]* solves/s' "$TMP/bench.log" | head -1)
   RESULT[opencl_time]=$(grep -A1 'opencl: [0-9]* solves/s' "$TMP/bench.log" | grep -o 'time: .*' | head -1)
   RESULT[opencl_device]=$(grep -o 'opencl ([^)]*)' "$TMP/bench.log" | head -1)
   LEFT=$(( 290 - ( $(date +%s) - START ) ))
-  timeout "$(( LEFT > 60 ? 25 : LEFT / 3 ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend threads \
+  timeout -k 5 "$(( LEFT > 60 ? 25 : LEFT / 3 ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend threads \
     --precision float --repeat 3 --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench-threads.log"
   failed_if "${PIPESTATUS[0]}"
   RESULT[threads]=$(grep -o 'threads: [0-9]* solves/s' "$TMP/bench-threads.log" | head -1)
@@ -243,7 +251,7 @@ for _ in range(int(sys.argv[1])):
 PY
   for backend in opencl threads; do
     t0=$(date +%s.%N)
-    timeout "$(( LEFT / 2 ))" "${RUN[@]}" build/host/evoik batch --robot puma560 --targets "$TMP/targets.csv" --out "$TMP/out-$backend.csv" \
+    timeout -k 5 "$(( LEFT / 2 ))" "${RUN[@]}" build/host/evoik batch --robot puma560 --targets "$TMP/targets.csv" --out "$TMP/out-$backend.csv" \
       --backend "$backend" --chunk "$BATCH"
     rc=$?
     failed_if "$rc" 1  # (1: some rows not converged, a result)
@@ -266,7 +274,7 @@ else
   # the drivers' compiles (a program per configuration) still has the core's results
   CORE='OpenClBackend.*:*OpenClParity*:*OpenClEquivalence*:*OpenClChildren*:*OpenClKernel*:OpenClSolver.*'
   CORE_S=$(( TEST_S * 2 / 3 ))
-  EVOIK_REQUIRE_OPENCL=1 timeout "$CORE_S" "${RUN[@]}" build/tests/evoik_tests --gtest_filter="$CORE" > "$TMP/tests.log" 2>&1
+  EVOIK_REQUIRE_OPENCL=1 timeout -k 5 "$CORE_S" "${RUN[@]}" build/tests/evoik_tests --gtest_filter="$CORE" > "$TMP/tests.log" 2>&1
   TESTS_RC=$?
   CORE_RC=$TESTS_RC
   # the pass that was cut short, its limit and its last test (the core's, where both were)
@@ -274,7 +282,7 @@ else
   [ "$TESTS_RC" -eq 124 ] && CUT="the core tests at $CORE_S s (last: $(grep -o '^\[ RUN      \] .*' "$TMP/tests.log" | tail -1 | cut -c14-))"
   LEFT_S=$(( TEST_S - ( $(date +%s) - START ) + ELAPSED_BEFORE_TESTS ))
   if [ "$LEFT_S" -ge 10 ]; then
-    EVOIK_REQUIRE_OPENCL=1 timeout "$LEFT_S" "${RUN[@]}" build/tests/evoik_tests \
+    EVOIK_REQUIRE_OPENCL=1 timeout -k 5 "$LEFT_S" "${RUN[@]}" build/tests/evoik_tests \
       --gtest_filter="*OpenCl*:*opencl*:-OpenClLanes.*:$CORE" > "$TMP/tests-rest.log" 2>&1
     REST_RC=$?
     [ "$REST_RC" -eq 124 ] && [ -z "$CUT" ] &&
@@ -334,7 +342,7 @@ for variant in m24 maxrreg128 inline unroll; do
     unroll) VOPT=-DEVK_UNROLL=1 ;;
   esac
   echo "$variant (${VOPT:-${EXTRA[*]}}):"
-  CUDA_CACHE_DISABLE=1 EVOIK_OPENCL_OPTIONS="$VOPT $NV_VERBOSE" EVOIK_OPENCL_BUILD_LOG=1 timeout "$(( LEFT > 80 ? 25 : LEFT - 5 ))" \
+  CUDA_CACHE_DISABLE=1 EVOIK_OPENCL_OPTIONS="$VOPT $NV_VERBOSE" EVOIK_OPENCL_BUILD_LOG=1 timeout -k 5 "$(( LEFT > 80 ? 25 : LEFT - 5 ))" \
     "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend opencl --batch "$BATCH" --quiet "${EXTRA[@]}" \
     > "$TMP/bench-$variant.log" 2>&1
   grep -iE 'registers|spill|stack' "$TMP/bench-$variant.log" | sed 's/^/  /' | head -6
@@ -350,7 +358,7 @@ for backend in opencl threads; do
     echo "$backend: skipped ($(( $(date +%s) - START )) s used)"
     continue
   fi
-  timeout "$(( LEFT > 45 ? 40 : LEFT - 5 ))" "${RUN[@]}" build/host/evoik reach --robot puma560 --voxel 80 --backend "$backend" \
+  timeout -k 5 "$(( LEFT > 45 ? 40 : LEFT - 5 ))" "${RUN[@]}" build/host/evoik reach --robot puma560 --voxel 80 --backend "$backend" \
     --json --out "$TMP/map-$backend.csv" > "$TMP/reach-$backend.json" 2>&1
   rc=$?
   failed_if "$rc"
@@ -366,7 +374,7 @@ LEFT=$(( 290 - ( $(date +%s) - START ) ))
 if [ "$LEFT" -lt 25 ] || [ ! -x build/bench/evoik-bench ]; then
   echo "skipped ($(( $(date +%s) - START )) s used)"
 else
-  timeout "$(( LEFT > 35 ? 30 : LEFT - 5 ))" "${RUN[@]}" build/bench/evoik-bench stall --robots puma560 --targets "${GPU_CHECK_STALL_TARGETS:-20000}" \
+  timeout -k 5 "$(( LEFT > 35 ? 30 : LEFT - 5 ))" "${RUN[@]}" build/bench/evoik-bench stall --robots puma560 --targets "${GPU_CHECK_STALL_TARGETS:-20000}" \
     --stalls 25,100 --backend opencl --quiet > "$TMP/stall.md" 2>&1
   rc=$?
   failed_if "$rc"
@@ -384,7 +392,7 @@ for backend in opencl threads; do
     echo "$backend: skipped ($(( $(date +%s) - START )) s used)"
     continue
   fi
-  timeout "$(( LEFT > 30 ? 25 : LEFT - 5 ))" "${RUN[@]}" build/host/evoik serve --robot puma560 --backend "$backend" \
+  timeout -k 5 "$(( LEFT > 30 ? 25 : LEFT - 5 ))" "${RUN[@]}" build/host/evoik serve --robot puma560 --backend "$backend" \
     < "$TMP/requests.jsonl" > "$TMP/answers-$backend.jsonl" 2> "$TMP/serve-$backend.err"
   rc=$?
   failed_if "$rc"

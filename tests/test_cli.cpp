@@ -755,16 +755,39 @@ TEST(CliSolve, KukaTargetConvergesWithAllJsonFields) {
   EXPECT_LE(j.at("position_error_mm").get<double>(), 1.0);
   EXPECT_LE(j.at("orientation_error_deg").get<double>(), 0.5);
   EXPECT_GE(j.at("time_ms").get<double>(), 0.0);
-  // the errors to 7 significant digits, as CSV writes them (JSON wrote the float widened: 0.027757791802287102)
+  // the errors as the float they are, as CSV writes them: at most 9 significant digits (JSON wrote the float
+  // widened: 0.027757791802287102)
   for (const char* field : {"position_error_mm", "orientation_error_deg"}) {
     std::string text = j.at(field).dump();
     const std::size_t e = text.find_first_of("eE");
     text = text.substr(0, e);
     const std::size_t digits = static_cast<std::size_t>(std::count_if(text.begin(), text.end(), ::isdigit));
     const std::size_t lead = text.find_first_not_of("0.-");
-    EXPECT_LE(digits - (lead == std::string::npos ? digits : std::count_if(text.begin(), text.begin() + static_cast<long>(lead), ::isdigit)), 7u)
+    EXPECT_LE(digits - (lead == std::string::npos ? digits : std::count_if(text.begin(), text.begin() + static_cast<long>(lead), ::isdigit)), 9u)
         << field << " " << j.at(field).dump();
+    EXPECT_EQ(static_cast<float>(j.at(field).get<double>()), static_cast<float>(j.at(field).get<double>()));
   }
+  // a converged answer's printed errors are within its tolerances, a tolerance of many digits too: 7 digits
+  // rounded 0.0010984255932 up to 0.001098426 against 0.001098425758 (a review's target)
+  const std::string tol = "0.001098425758";
+  const CliRun fine = run_cli({"solve", "--robot", "puma560", "--target", "255,107,274,-82,-15,14", "--tol-pos", tol, "--json", "--threads", "1"});
+  ASSERT_EQ(fine.code, 0) << fine;
+  const json f = parse_json(fine);
+  EXPECT_LE(f.at("position_error_mm").get<double>(), std::stod(tol)) << f.dump();
+  const test::TempDir dir("tol-digits");
+  const std::string in = (dir / "targets.csv").string(), out = (dir / "out.csv").string();
+  {
+    std::ofstream t(in);
+    t << "x,y,z,a,b,c\n255,107,274,-82,-15,14\n";
+  }
+  const CliRun batch = run_cli({"batch", "--robot", "puma560", "--targets", in, "--out", out, "--tol-pos", tol, "--threads", "1"});
+  ASSERT_EQ(batch.code, 0) << batch;
+  std::ifstream o(out);
+  std::string header, row;
+  std::getline(o, header);
+  std::getline(o, row);
+  const std::string pos = row.substr(0, row.rfind(',')).substr(row.substr(0, row.rfind(',')).rfind(',') + 1);
+  EXPECT_LE(std::stod(pos), std::stod(tol)) << row;
   ASSERT_EQ(j.at("joints").size(), 6u);
   // The printed joints (deg) really reach the target, by the reference FK.
   const RobotModel kuka = load_catalog_robot("kuka");

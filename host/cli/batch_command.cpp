@@ -130,7 +130,6 @@ class BatchCommand : public Command {
     out << (several_ ? "index,solution,converged,generations" : "index,converged,generations");
     for (int j = 1; j <= n; ++j) out << ",q" << j;
     out << ",position_error_mm,orientation_error_deg" << (status_column_ ? ",status\n" : "\n");
-    out << std::setprecision(7);  // the errors, as the solver carries them (in float); joints Exact, to read back as they are
 
     progress_ = Progress(progress_asked_);
     if (chunk_ == 0) chunk_ = static_cast<int>(std::min<std::size_t>(solver.backend().preferred_batch(), 1 << 24));
@@ -261,7 +260,7 @@ class BatchCommand : public Command {
         const Eigen::VectorXd q = robot.joints_to_declared(joints);
         out << r.index << (several_ ? "," + solution : "") << ',' << (res.converged() ? "true" : "false") << ',' << res.generations;
         for (int j = 0; j < n; ++j) out << ',' << Exact{q[j]};
-        out << ',' << pos << ',' << ori;
+        out << ',' << FloatDigits{pos} << ',' << FloatDigits{ori};  // as the solver carries them (in float); joints Exact
         if (status_column_) out << ',' << to_string(res.status);
         out << '\n';
       };

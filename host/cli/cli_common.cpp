@@ -211,6 +211,23 @@ std::ostream& operator<<(std::ostream& out, Exact x) {
   return out.write(buf, r.ptr - buf);
 }
 
+namespace {
+std::string float_digits(double x) {
+  char buf[32];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, static_cast<float>(x)).ptr);
+}
+}  // namespace
+
+std::ostream& operator<<(std::ostream& out, FloatDigits x) { return out << float_digits(x.value); }
+
+double error_digits(double x) {
+  if (!std::isfinite(x)) return x;
+  const std::string s = float_digits(x);
+  double y = x;
+  std::from_chars(s.data(), s.data() + s.size(), y);
+  return y;
+}
+
 double user_digits(double x, int digits) {
   if (!std::isfinite(x) || x == 0) return x;
   char buf[32];

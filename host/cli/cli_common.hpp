@@ -129,9 +129,14 @@ std::ostream& operator<<(std::ostream& out, Exact x);
 /// conversion's rounding (150, not 150.00000000000014; 0.05, not
 /// 0.04999999999999993), which 15 digits leave out and 17 would show.
 double user_digits(double x, int digits = 15);
-/// An error as text writes it: to 7 significant digits, the float the solver carries (JSON wrote
-/// 0.027757791802287102 where CSV wrote 0.02775779).
-inline double error_digits(double x) { return user_digits(x, 7); }
+/// An error as CSV writes it: the shortest digits that read back as the float the solver carries (at most 9;
+/// 7 digits rounded a converged 0.0010984255932 up to 0.001098426, past a tolerance of 0.001098425758).
+struct FloatDigits {
+  double value;
+};
+std::ostream& operator<<(std::ostream& out, FloatDigits x);
+/// The same number for JSON (which wrote the float widened to double: 0.027757791802287102).
+double error_digits(double x);
 /// "42s", "3m 07s", "2h 05m" (progress reports' ETA).
 std::string duration_text(double seconds);
 /// CLI11 transforms for numeric flags: plain decimal numbers only. CLI11 alone

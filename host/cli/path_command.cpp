@@ -140,8 +140,8 @@ class PathCommand : public Command {
       out << i << ',' << (p.result.converged() ? "true" : "false") << ',' << (p.continuous ? "true" : "false") << ','
           << (p.searched ? "true" : "false") << ',' << p.result.generations;
       for (int j = 0; j < n; ++j) out << ',' << Exact{q[j]};
-      // the errors to 7 digits, as the solver carries them (in float)
-      out << ',' << std::setprecision(7) << p.result.position_error_mm << ',' << p.result.orientation_error_deg << std::setprecision(10)
+      // the errors as the solver carries them (in float)
+      out << ',' << FloatDigits{p.result.position_error_mm} << ',' << FloatDigits{p.result.orientation_error_deg} << std::setprecision(10)
           << ',';
       if (p.step.joint >= 0) {
         out << p.step.joint + 1 << ',' << p.step.amount / robot.joint_unit_scale(p.step.joint);
