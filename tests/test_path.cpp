@@ -462,6 +462,8 @@ TEST(PathSolver, BadInputIsNamedBeforeAnySolve) {
   EXPECT_EQ(start_problem(ur5, start), "expected q5 within [-6.28318531, 6.28318531] rad, found 7");
   start[4] = std::nan("");
   EXPECT_EQ(start_problem(ur5, start), "expected a finite q5, found nan");
+  start[4] = 2 * M_PI + 3e-9;  // past by more than kLimitSlack, the same to 9 digits: shown to the digits that tell
+  EXPECT_EQ(start_problem(ur5, start), "expected q5 within [-6.283185307, 6.283185307] rad, found 6.28318531");
 }
 
 /// The sum over the limited joints of (q - middle)^2 in half ranges: what Redundancy::MidRange lowers.

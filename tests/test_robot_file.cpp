@@ -187,7 +187,7 @@ std::vector<BadFile> bad_files() {
       // text is not a number, nor is hexadecimal (strtod alone read 0x10 as 16, "100" as 100)
       {"NumberIsQuoted", edit("a: 431.8", "a: \"431.8\""), 8, {"expected a number for joint 2 a, found the quoted text '431.8'"}},
       {"NumberIsTaggedText", edit("a: 431.8", "a: !!str 431.8"), 8,
-       {"expected a number for joint 2 a, found a scalar tagged tag:yaml.org,2002:str: '431.8'"}},
+       {"expected a number for joint 2 a, found a scalar tagged !!str: '431.8'"}},
       // !!int says whole: 1.5 tagged so read as 1.5 before
       {"NumberTaggedIntIsNotWhole", edit("a: 431.8", "a: !!int 431.8"), 8,
        {"expected an integer for joint 2 a (it is tagged !!int), found '431.8'"}},
@@ -195,11 +195,11 @@ std::vector<BadFile> bad_files() {
       {"QuotedOverflow", edit("a: 431.8", "a: \"1e400\""), 8, {"expected a number for joint 2 a, found the quoted text '1e400'"}},
       {"QuotedNan", edit("a: 431.8", "a: '.nan'"), 8, {"expected a number for joint 2 a, found the quoted text '.nan'"}},
       {"TaggedTextNan", edit("a: 431.8", "a: !!str .nan"), 8,
-       {"expected a number for joint 2 a, found a scalar tagged tag:yaml.org,2002:str: '.nan'"}},
+       {"expected a number for joint 2 a, found a scalar tagged !!str: '.nan'"}},
       // text: a number's tag on a word, or only blanks, was loaded as it was
       {"TextTaggedInt", edit("type: revolute, a: 431.8", "type: !!int revolute, a: 431.8"), 8,
-       {"expected a joint type as text, found a scalar tagged tag:yaml.org,2002:int: 'revolute'"}},
-      {"NameTaggedFloat", edit("name: test\n", "name: !!float abc\n"), 3, {"expected a robot name as text, found a scalar tagged tag:yaml.org,2002:float: 'abc'"}},
+       {"expected a joint type as text, found a scalar tagged !!int: 'revolute'"}},
+      {"NameTaggedFloat", edit("name: test\n", "name: !!float abc\n"), 3, {"expected a robot name as text, found a scalar tagged !!float: 'abc'"}},
       {"BlankName", edit("name: test\n", "name: '  '\n"), 3, {"expected a robot name, found only blanks: '  '"}},
       {"NumberIsHexadecimal", edit("a: 431.8", "a: 0x1p3"), 8, {"expected a number for joint 2 a, found '0x1p3'"}},
       {"NonNumericHomeInBlockList", edit("home: [0, 0, 10]\n", "home:\n  - 0\n  - zero\n  - 10\n"), 12,
@@ -526,7 +526,7 @@ TEST(RobotFile, MessagesReadTheSameUnderAHostsGlobalCommaLocale) {
   std::locale::global(previous);
   EXPECT_EQ(in_effect, "1,25") << "the locale is in effect";
   EXPECT_NE(file.find("found min 1000.25 >= max 1000"), std::string::npos) << file;
-  EXPECT_NE(model.find("found 1.25 against [-1, 1]"), std::string::npos) << model;
+  EXPECT_NE(model.find("within its limits [-1, 1] rad, found 1.25"), std::string::npos) << model;
 }
 
 TEST(RobotFile, UnitsAreConvertedToSi) {
@@ -713,16 +713,19 @@ TEST(RobotModel, ConstructorValidatesDirectly) {
     RobotModel("arm\nx", DhConvention::Standard, Units{}, {j});
     ADD_FAILURE() << "a newline in the name: accepted";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "robot: expected a name without control characters, found 'arm\\x0ax'");
+    EXPECT_STREQ(e.what(), "robot: expected a UTF-8 name without control characters, found 'arm\\x0ax'");
   }
   EXPECT_NO_THROW(RobotModel("arm \xc3\xa9", DhConvention::Standard, Units{}, {j})) << "UTF-8 beyond ASCII is no control character";
+  // what a robot file refuses in a name, refused in code too (blanks, U+202E, a byte order mark were taken)
+  for (const char* name : {"  ", "a\xe2\x80\xae" "b", "\xef\xbb\xbf" "arm", "a\xff"})
+    EXPECT_THROW(RobotModel(name, DhConvention::Standard, Units{}, {j}), InputError) << printable(name);
   EXPECT_THROW(RobotModel("x", DhConvention::Standard, Units{}, {j}, Eigen::VectorXd::Zero(2)), InputError);
   // a home that is not a number is named so, not "outside its limits" (of a joint without limits)
   try {
     RobotModel("x", DhConvention::Standard, Units{}, {j}, Eigen::VectorXd::Constant(1, std::nan("")));
     ADD_FAILURE() << "a NaN home: accepted";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "robot 'x': home: joint 1: expected a finite value, found nan");
+    EXPECT_STREQ(e.what(), "robot 'x': expected joint 1's home finite, found nan");
   }
   Joint bad = j;
   bad.limited = true;
@@ -740,7 +743,16 @@ TEST(RobotModel, ConstructorValidatesDirectly) {
     RobotModel("x", DhConvention::Standard, Units{}, {lim}, Eigen::VectorXd::Constant(1, 2.0));
     ADD_FAILURE() << "a home outside the limits: accepted";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "robot 'x': home: joint 1 outside its limits, found 2 against [-1, 1] (SI)");
+    EXPECT_STREQ(e.what(), "robot 'x': expected joint 1's home within its limits [-1, 1] rad, found 2");
+  }
+  try {  // to the digits that tell it from the limit (it read "found 1.5708 against [-1.5708, 1.5708]")
+    Joint half = lim;
+    half.min = -M_PI / 2;
+    half.max = M_PI / 2;
+    RobotModel("x", DhConvention::Standard, Units{}, {half}, Eigen::VectorXd::Constant(1, M_PI / 2 + 3e-9));
+    ADD_FAILURE() << "a home 3e-9 rad past a limit: accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "robot 'x': expected joint 1's home within its limits [-1.570796327, 1.570796327] rad, found 1.57079633");
   }
   EXPECT_NO_THROW(RobotModel("x", DhConvention::Standard, Units{}, {lim}, Eigen::VectorXd::Constant(1, 0.5)));
   // no home given, and limits without 0: the default named (it read "home: joint 1 outside its limits", of a home
@@ -751,7 +763,7 @@ TEST(RobotModel, ConstructorValidatesDirectly) {
     RobotModel("x", DhConvention::Standard, Units{}, {away});
     ADD_FAILURE() << "limits without the default home: accepted";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "robot 'x': home: expected joint 1's limits [0.5, 1] (SI) to contain 0, the default home; give a home");
+    EXPECT_STREQ(e.what(), "robot 'x': expected joint 1's limits [0.5, 1] rad to contain 0, the default home; give a home");
   }
 }
 

@@ -500,8 +500,8 @@ void PathFlags::add_to(CLI::App* sub) {
                                 "the most a prismatic joint may slide between waypoints, in the robot's length unit (default 100 mm)")
                     ->transform(decimal_number());
   sub->add_option("--search-solutions", search_solutions,
-                  "solutions searched, nearest the previous answer, where a joint jumps (2 to 64, default 8)")
-      ->transform(decimal_integer(2, 64));
+                  "solutions searched, nearest the previous answer, where a joint jumps (2 to " + std::to_string(kMaxSolutions) + ", default 8)")
+      ->transform(decimal_integer(2, kMaxSolutions));
   sub->add_option("--redundancy", redundancy,
                   "where the task leaves joints free (more joints than it constrains: 7 for the whole pose, 6 with --orientation "
                   "z-axis, 4 with none): mid-range (default) moves each answer along the self-motion toward the middle of the "

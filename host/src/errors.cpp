@@ -46,7 +46,7 @@ size_t utf8_at(const std::string& s, size_t i, char32_t* cp) {
 /// Not the zero-width non-joiner and joiner (U+200C, U+200D), which Persian
 /// spelling and emoji sequences need.
 bool is_control(char32_t c) {
-  return c < 0x20 || (c >= 0x7f && c < 0xa0) || c == 0xfeff || c == 0x200b || c == 0x200e || c == 0x200f ||
+  return c < 0x20 || (c >= 0x7f && c < 0xa0) || c == 0xfeff || c == 0x200b || c == 0x200e || c == 0x200f || c == 0x061c ||
          (c >= 0x2028 && c <= 0x202e) || (c >= 0x2060 && c <= 0x2069);
 }
 

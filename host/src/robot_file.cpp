@@ -79,6 +79,12 @@ const char* const kRobotRequired = "name, convention, units, joints";
 const char* const kUnitsRequired = "length, angle";
 const char* const kJointRequired = "type, a, alpha, d, theta";
 
+/// A tag as written: !!int for tag:yaml.org,2002:int (messages printed the URI yaml-cpp resolves it to).
+std::string tag_text(const std::string& tag) {
+  const std::string core = "tag:yaml.org,2002:";
+  return tag.rfind(core, 0) == 0 ? "!!" + tag.substr(core.size()) : printable(tag);
+}
+
 class Parser {
  public:
   explicit Parser(std::string origin) : origin_(std::move(origin)) {}
@@ -239,7 +245,7 @@ class Parser {
     // First: the quotes are what to mend, whatever they hold ("1e400" was told it overflows, ".nan" not finite)
     const std::string& tag = n.Tag();
     if (tag != "?" && tag != "tag:yaml.org,2002:int" && tag != "tag:yaml.org,2002:float")
-      fail(n, "expected a number for " + what + ", found " + (tag == "!" ? "the quoted text '" : "a scalar tagged " + printable(tag) + ": '") +
+      fail(n, "expected a number for " + what + ", found " + (tag == "!" ? "the quoted text '" : "a scalar tagged " + tag_text(tag) + ": '") +
                   printable(s) + "'");
     const char* begin = s.c_str();
     char* end = nullptr;
@@ -283,7 +289,7 @@ class Parser {
     // plain, quoted or !!str: a number's tag on a word is a mistake (!!int revolute loaded as "revolute")
     const std::string& tag = n.Tag();
     if (tag != "?" && tag != "!" && tag != "tag:yaml.org,2002:str")
-      fail(n, "expected " + what + " as text, found a scalar tagged " + printable(tag) + ": '" + printable(n.Scalar()) + "'");
+      fail(n, "expected " + what + " as text, found a scalar tagged " + tag_text(tag) + ": '" + printable(n.Scalar()) + "'");
     if (n.Scalar().find_first_not_of(" \t") == std::string::npos)
       fail(n, "expected " + what + ", found only blanks: '" + printable(n.Scalar()) + "'");
     return n.Scalar();

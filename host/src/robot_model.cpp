@@ -1,6 +1,7 @@
 #include "evoik/robot_model.hpp"
 
 #include <algorithm>
+#include <iomanip>
 
 #include <charconv>
 #include <cmath>
@@ -30,9 +31,11 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
       T_base_0_(T_base_0) {
   const std::string pre = fail_prefix(name_);
   if (name_.empty()) throw InputError("robot: expected a non-empty name");
-  // (as a robot file's name: a newline would break every line of text that names the robot)
-  if (std::any_of(name_.begin(), name_.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
-    throw InputError("robot: expected a name without control characters, found '" + printable(name_) + "'");
+  // as a robot file's name (a newline would break every line of text that names the robot; U+202E shows it reversed)
+  if (!utf8_without_controls(name_))
+    throw InputError("robot: expected a UTF-8 name without control characters, found '" + printable(name_) + "'");
+  if (name_.find_first_not_of(" \t") == std::string::npos)
+    throw InputError("robot: expected a name, found only blanks: '" + name_ + "'");
   if (joints_.empty() || dof() > kMaxJoints) {
     throw InputError(pre + "expected 1 to " + std::to_string(kMaxJoints) + " joints, found " +
                      std::to_string(dof()));
@@ -77,17 +80,19 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
                      std::to_string(home_.size()));
   for (int i = 0; i < dof(); ++i) {
     const Joint& j = joints_[static_cast<size_t>(i)];
+    // (named as a robot file names it: "joint 1's home")
     if (!std::isfinite(home_[i]))  // (it said "outside its limits", of a joint without limits too)
-      throw InputError(pre + "home: joint " + std::to_string(i + 1) + ": expected a finite value, found " +
+      throw InputError(pre + "expected joint " + std::to_string(i + 1) + "'s home finite, found " +
                        (std::isnan(home_[i]) ? "nan" : home_[i] > 0 ? "inf" : "-inf"));
     if (j.limited && (home_[i] < j.min - kLimitSlack || home_[i] > j.max + kLimitSlack)) {
+      const char* unit = j.type == JointType::Revolute ? " rad" : " m";
       detail::TextStream s;
       if (default_home)  // (none given: the caller never wrote one, so name the default, as a robot file's message does)
-        s << pre << "home: expected joint " << i + 1 << "'s limits [" << j.min << ", " << j.max
-          << "] (SI) to contain 0, the default home; give a home";
-      else
-        s << pre << "home: joint " << i + 1 << " outside its limits, found " << home_[i] << " against [" << j.min << ", "
-          << j.max << "] (SI)";
+        s << pre << "expected joint " << i + 1 << "'s limits [" << j.min << ", " << j.max << "]" << unit
+          << " to contain 0, the default home; give a home";
+      else  // to the digits that tell the home from the limit it passes (at 6, "found 1.5708 against [-1.5708, 1.5708]")
+        s << std::setprecision(digits_apart(home_[i] < j.min ? j.min : j.max, home_[i])) << pre << "expected joint " << i + 1
+          << "'s home within its limits [" << j.min << ", " << j.max << "]" << unit << ", found " << home_[i];
       throw InputError(s.str());
     }
   }

@@ -562,11 +562,11 @@ def is_identity(T):
 
 def is_control(ch):
     """What evoik refuses in a name (host/src/errors.cpp, is_control): C0, DEL and C1 controls, the byte order
-    mark, the zero-width space, the direction marks, embeddings, overrides and isolates (a name with U+202E shows
+    mark, the zero-width space, the direction marks (U+200E, U+200F, U+061C), embeddings, overrides and isolates (a name with U+202E shows
     reversed), the line and paragraph separators, the word joiner and its kin; not U+200C and U+200D, which
     Persian spelling and emoji sequences need. (The converter refused fewer, and wrote files evoik refused.)"""
     o = ord(ch)
-    return (o < 0x20 or 0x7F <= o < 0xA0 or o in (0xFEFF, 0x200B, 0x200E, 0x200F) or 0x2028 <= o <= 0x202E
+    return (o < 0x20 or 0x7F <= o < 0xA0 or o in (0xFEFF, 0x200B, 0x200E, 0x200F, 0x061C) or 0x2028 <= o <= 0x202E
             or 0x2060 <= o <= 0x2069)
 
 
@@ -863,8 +863,11 @@ def main(argv=None):
                 f"parallel; the URDF's FK is missed by up to {gap}\n" + rest)
     size = len(text.encode("utf-8"))
     if size > MAX_FILE_BYTES:  # (a name of 2,000,000 characters, written three times: evoik reads at most 1 MiB)
-        print(f"urdf_to_evoik: {printable(args.urdf)}: expected a robot file of at most 1 MiB, as evoik reads, found {size} bytes "
-              f"(the name has {len(name)} characters: give a shorter --name)", file=sys.stderr)
+        names = [("the robot's name", name)] + [(f"joint '{j.name[:20]}'", j.name) for j in chain.moving] + \
+            [(f"link '{chain.base[:20]}'", chain.base), (f"link '{chain.tip[:20]}'", chain.tip)]
+        what, longest = max(names, key=lambda w: len(w[1]))
+        print(printable(f"urdf_to_evoik: {args.urdf}: expected a robot file of at most 1 MiB, as evoik reads, found {size} bytes "
+                        f"(the names written into it make it so: the longest, {what}, has {len(longest)} characters)"), file=sys.stderr)
         return 2
     for i in far:
         if i + 1 < len(chain.moving):

@@ -419,7 +419,7 @@ class BadInput(unittest.TestCase):
     def test_names_are_refused_where_evoik_refuses_them(self):
         # the converter refused fewer characters than evoik (U+200B, U+202E, U+FEFF...) and wrote files evoik
         # refused, exiting 0 (a review): the same verdict on every character of the sets and their neighbours
-        points = (list(range(0, 0x21)) + list(range(0x7E, 0xA2)) + [0xAD, 0xE9, 0x4E2D, 0x1F600, 0xFEFE, 0xFEFF, 0xFF00]
+        points = (list(range(0, 0x21)) + list(range(0x7E, 0xA2)) + [0xAD, 0xE9, 0x4E2D, 0x1F600, 0xFEFE, 0xFEFF, 0xFF00, 0x61B, 0x61C, 0x61D]
                   + list(range(0x2009, 0x2031)) + list(range(0x205E, 0x206B)))
         with tempfile.TemporaryDirectory() as d:
             for o in points:
@@ -437,6 +437,16 @@ class BadInput(unittest.TestCase):
         # a name too long for the file evoik reads (1 MiB; it is written three times): refused, nothing written
         self.expect(self.BASE.replace('<robot name="b">', f'<robot name="{"n" * 400000}">'), 0,
                     "expected a robot file of at most 1 MiB, as evoik reads, found")
+        # a long joint name: named as the cause (the message blamed a robot name of 1 character)
+        long_joint = self.BASE.replace('name="j"', f'name="{"j" * 1100000}"')
+        self.expect(long_joint, 0, "expected a robot file of at most 1 MiB, as evoik reads, found")
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "long.urdf")
+            with open(path, "w") as f:
+                f.write(long_joint)
+            r = run([sys.executable, TOOL, path, "--out", os.path.join(d, "out.yaml")])
+            self.assertIn("(the names written into it make it so: the longest, joint 'jjjjjjjjjjjjjjjjjjjj', has 1100000 "
+                          "characters)", r.stderr)
 
     def test_numbers_are_plain_decimals(self):
         # as evoik's robot files read them: float() alone took 1_0 as 10, other scripts' digits, inf and nan spellings

@@ -153,6 +153,7 @@ struct OpenClBackend::Impl {
     const size_t S = problems.size();
     count = 0;
     current = 0;
+    params_sent.clear();  // sent again with the batch's first generation (a failed transfer left it unsure)
     if (S == 0) return;
     ensure_capacity(S);
     count = static_cast<int>(S);  // (after: a batch too big for the device left its count behind)
