@@ -210,8 +210,10 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
       evk_real J[6 * EVK_N];
       for (int c = 0; c < 6 * EVK_N; ++c) J[c] = secant ? Jb[c] : Jp[c];
       evk_real Gb[36];
+      /* (every lane a restart, as islands 1..u-1 are in generation 0: no step reads a Jacobian, its system or the
+       * secant update, so none is made) */
       if (secant) {
-        if (!(sigma > (EVK_SCALAR)0)) { /* as evk_child_eval_gram decides: no mutation */
+        if (any_step && !(sigma > (EVK_SCALAR)0)) { /* as evk_child_eval_gram decides: no mutation */
           evk_gram(EVK_N, J, Gb);
           evk_damped_factor(EVK_N, Gb, l2v, &F);
           factored = (EVK_SCALAR)-1; /* F no longer holds the parent's system */
@@ -232,7 +234,7 @@ __kernel void evk_generation(__constant EVK_SCALAR* robot, __global const EVK_SC
         ori = EVK_SELECT(random, ori, parent_ori);
       }
       /* the step's length, and the secant update of the Jacobian it took (mutated, if so) */
-      if (next_chain) prev_step2 = evk_after_step(robot, EVK_N, J, q0, qc, e0, ec, ps, Jb);
+      if (next_chain && any_step) prev_step2 = evk_after_step(robot, EVK_N, J, q0, qc, e0, ec, ps, Jb);
     }
     for (int j = 0; j < EVK_N; ++j) {
       EVK_STORE(qc[j], tmp);

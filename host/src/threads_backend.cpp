@@ -263,10 +263,13 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
       for (int j = 0; j < n; ++j) qp[j].v[lane] = qpl[lane][j];
     }
     const Mask random_mask = mask_of(random);
+    // every lane a restart (islands 1..u-1 in generation 0): no step reads a Jacobian, its system or the secant
+    // update, so none is made
+    const bool any_step = any(!random_mask);
     Pack parent_pos(0.0), parent_ori(0.0);
     Pack ps(1.0);  // the prismatic joints' step unit
     for (int c = 0; c < 6; ++c) e[c] = Pack(0.0);
-    if (any(!random_mask)) {
+    if (any_step) {
       evk_parent_eval_errors(blob_k, n, modified, numeric, qp, Rt, pt, Jp, e, &parent_pos, &parent_ori);
       ps = evk_prismatic_scale(blob_k, n, numeric, Jp);
       evk_gram(n, Jp, G);  // shared by the unmutated children
@@ -343,7 +346,7 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
             for (int i = 0; i < 6 * n; ++i) J[i] = all_chain ? Jb[i] : evk_sel(chain_mask, Jb[i], Jp[i]);
             Jc = J;
           }
-          if (!noisy) {
+          if (!noisy && any_step) {
             evk_gram(n, Jc, Gb);
             Gc = Gb;
             evk_damped_factor(n, Gb, l2, &F);
@@ -354,7 +357,7 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
             std::copy_n(Jp, 6 * n, J);
             Jc = J;
           }
-          if (!have_factor || !std::equal(damping, damping + kLanes, factored)) {  // same rung damping: same l2
+          if (any_step && (!have_factor || !std::equal(damping, damping + kLanes, factored))) {  // same damping: same l2
             evk_damped_factor(n, G, l2, &F);
             std::copy_n(damping, kLanes, factored);
             have_factor = true;
@@ -365,7 +368,7 @@ inline __attribute__((always_inline)) void ThreadsBackend::Impl::evaluate_packs(
         evk_child_eval_gram(blob_k, n, modified, random_mask, q0, Jc, Gc, &F, e0, pack_of(gain), max_step2, l2,
                             pack_of(noise), ps, rng, Rt, pt, qc, ec, &pos, &ori);
         // the step's length, and the secant update of the Jacobian it took (mutated, if so)
-        if (next_chain) prev_step2 = evk_after_step(blob_k, n, Jc, q0, qc, e0, ec, ps, Jb);
+        if (next_chain && any_step) prev_step2 = evk_after_step(blob_k, n, Jc, q0, qc, e0, ec, ps, Jb);
         if (std::count(copy, copy + kLanes, true) > 0) {
           for (int j = 0; j < n; ++j) qc[j] = evk_sel(copy_mask, qp[j], qc[j]);
           for (int c = 0; c < 6; ++c) ec[c] = evk_sel(copy_mask, e[c], ec[c]);
