@@ -42,12 +42,12 @@ SECTION=
 section() { SECTION=$*; echo; echo "== $* ($(( $(date +%s) - START )) s)"; }
 STATUS=0  # the exit status: 1 once a test fails or a program exits otherwise than expected
 FAILURES=  # which (the summary's line: an exit 1 said nothing of where)
-# failed_if RC [HIGHEST_EXPECTED]: a timeout (124, or 137 after -k) too, as the programs read what they are given
+# failed_if RC [HIGHEST_EXPECTED [WHICH]]: a timeout (124, or 137 after -k) too, as the programs read what they are given
 # and end (a hang); a test pass cut short by its time is the one exception, said in the summary, and checked apart
 failed_if() {
   [ "$1" -le "${2:-0}" ] && return
   STATUS=1
-  FAILURES="${FAILURES:+$FAILURES; }${SECTION%% (*}: exit $1$( [ "$1" -eq 124 ] || [ "$1" -eq 137 ] && echo ' (its time ran out)')"
+  FAILURES="${FAILURES:+$FAILURES; }${SECTION%% (*}${3:+ $3}: exit $1$( [ "$1" -eq 124 ] || [ "$1" -eq 137 ] && echo ' (its time ran out)')"
 }
 
 # The summary and the logs, on EXIT: also where a step ends the script early (exit 2 below), with what ran.
@@ -220,14 +220,14 @@ elif [ -x build/bench/evoik-bench ]; then
   # (its rows print at its end: a failure or a timeout of one lost both), OpenCL first, at most 35 and 25 s
   timeout -k 5 "$(( LEFT > 70 ? 35 : LEFT / 2 ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend opencl \
     --precision float --repeat 3 --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench.log"
-  failed_if "${PIPESTATUS[0]}"
+  failed_if "${PIPESTATUS[0]}" 0 opencl
   RESULT[opencl]=$(grep -o 'opencl: [0-9]* solves/s' "$TMP/bench.log" | head -1)
   RESULT[opencl_time]=$(grep -A1 'opencl: [0-9]* solves/s' "$TMP/bench.log" | grep -o 'time: .*' | head -1)
   RESULT[opencl_device]=$(grep -o 'opencl ([^)]*)' "$TMP/bench.log" | head -1)
   LEFT=$(( 290 - ( $(date +%s) - START ) ))
   timeout -k 5 "$(( LEFT > 60 ? 25 : LEFT / 3 ))" "${RUN[@]}" build/bench/evoik-bench throughput --robot puma560 --backend threads \
     --precision float --repeat 3 --batch "$BATCH" --quiet 2>&1 | tee "$TMP/bench-threads.log"
-  failed_if "${PIPESTATUS[0]}"
+  failed_if "${PIPESTATUS[0]}" 0 threads
   RESULT[threads]=$(grep -o 'threads: [0-9]* solves/s' "$TMP/bench-threads.log" | head -1)
 else
   echo "no build/bench/evoik-bench: timing evoik batch on $BATCH generated puma560 targets"
@@ -254,7 +254,7 @@ PY
     timeout -k 5 "$(( LEFT / 2 ))" "${RUN[@]}" build/host/evoik batch --robot puma560 --targets "$TMP/targets.csv" --out "$TMP/out-$backend.csv" \
       --backend "$backend" --chunk "$BATCH"
     rc=$?
-    failed_if "$rc" 1  # (1: some rows not converged, a result)
+    failed_if "$rc" 1 "$backend"  # (1: some rows not converged, a result)
     t1=$(date +%s.%N)
     RESULT[$backend]=$(awk -v n="$BATCH" -v a="$t0" -v b="$t1" -v rc="$rc" 'BEGIN {printf "%.0f rows/s (evoik batch, exit %d)", n / (b - a), rc}')
   done
@@ -276,6 +276,7 @@ else
   CORE_S=$(( TEST_S * 2 / 3 ))
   EVOIK_REQUIRE_OPENCL=1 timeout -k 5 "$CORE_S" "${RUN[@]}" build/tests/evoik_tests --gtest_filter="$CORE" > "$TMP/tests.log" 2>&1
   TESTS_RC=$?
+  [ "$TESTS_RC" -eq 137 ] && TESTS_RC=124  # (killed after -k: cut short all the same)
   CORE_RC=$TESTS_RC
   # the pass that was cut short, its limit and its last test (the core's, where both were)
   CUT=
@@ -285,6 +286,7 @@ else
     EVOIK_REQUIRE_OPENCL=1 timeout -k 5 "$LEFT_S" "${RUN[@]}" build/tests/evoik_tests \
       --gtest_filter="*OpenCl*:*opencl*:-OpenClLanes.*:$CORE" > "$TMP/tests-rest.log" 2>&1
     REST_RC=$?
+    [ "$REST_RC" -eq 137 ] && REST_RC=124
     [ "$REST_RC" -eq 124 ] && [ -z "$CUT" ] &&
       CUT="the other tests at $LEFT_S s (last: $(grep -o '^\[ RUN      \] .*' "$TMP/tests-rest.log" | tail -1 | cut -c14-))"
     cat "$TMP/tests-rest.log" >> "$TMP/tests.log"
@@ -361,7 +363,7 @@ for backend in opencl threads; do
   timeout -k 5 "$(( LEFT > 45 ? 40 : LEFT - 5 ))" "${RUN[@]}" build/host/evoik reach --robot puma560 --voxel 80 --backend "$backend" \
     --json --out "$TMP/map-$backend.csv" > "$TMP/reach-$backend.json" 2>&1
   rc=$?
-  failed_if "$rc"
+  failed_if "$rc" 0 "$backend"
   grep -E '"(backend|voxels|voxels_reached|targets_solved|targets_reached|time_s|targets_per_s)"' "$TMP/reach-$backend.json" | sed 's/^/  /'
   RESULT[reach_$backend]="exit $rc: $(grep -o '"targets_per_s": [0-9.]*' "$TMP/reach-$backend.json" | grep -o '[0-9.]*$' | cut -d. -f1) targets/s, $(grep -o '"targets_reached": [0-9]*' "$TMP/reach-$backend.json" | grep -o '[0-9]*$') reached"
 done
@@ -395,7 +397,7 @@ for backend in opencl threads; do
   timeout -k 5 "$(( LEFT > 30 ? 25 : LEFT - 5 ))" "${RUN[@]}" build/host/evoik serve --robot puma560 --backend "$backend" \
     < "$TMP/requests.jsonl" > "$TMP/answers-$backend.jsonl" 2> "$TMP/serve-$backend.err"
   rc=$?
-  failed_if "$rc"
+  failed_if "$rc" 0 "$backend"
   head -1 "$TMP/answers-$backend.jsonl" | cut -c1-200 | sed 's/^/  /'
   MEDIAN=$(grep -o '"time_us":[0-9.e+-]*' "$TMP/answers-$backend.jsonl" | cut -d: -f2 | sort -g | awk '{ v[NR] = $1 } END { if (NR) print v[int((NR + 1) / 2)] }')
   CONVERGED=$(grep -c '"converged":true' "$TMP/answers-$backend.jsonl")

@@ -765,7 +765,6 @@ TEST(CliSolve, KukaTargetConvergesWithAllJsonFields) {
     const std::size_t lead = text.find_first_not_of("0.-");
     EXPECT_LE(digits - (lead == std::string::npos ? digits : std::count_if(text.begin(), text.begin() + static_cast<long>(lead), ::isdigit)), 9u)
         << field << " " << j.at(field).dump();
-    EXPECT_EQ(static_cast<float>(j.at(field).get<double>()), static_cast<float>(j.at(field).get<double>()));
   }
   // a converged answer's printed errors are within its tolerances, a tolerance of many digits too: 7 digits
   // rounded 0.0010984255932 up to 0.001098426 against 0.001098425758 (a review's target)
@@ -788,6 +787,16 @@ TEST(CliSolve, KukaTargetConvergesWithAllJsonFields) {
   std::getline(o, row);
   const std::string pos = row.substr(0, row.rfind(',')).substr(row.substr(0, row.rfind(',')).rfind(',') + 1);
   EXPECT_LE(std::stod(pos), std::stod(tol)) << row;
+  // an error measured in double (a start that meets the target: 0 generations), rounded to a float, read above
+  // its tolerance too (0.0010001299 against 0.00100012985; a review's target): rounded toward zero
+  const std::string tol2 = "0.00100012985";
+  const CliRun start = run_cli({"solve", "--robot", "puma560", "--target", "411.5010001297942,149.09,489.32000000000005",
+                                "--orientation", "none", "--start", "0,0,0,0,0,0", "--tol-pos", tol2, "--json"});
+  ASSERT_EQ(start.code, 0) << start;
+  const json s = parse_json(start);
+  EXPECT_EQ(s.at("generations"), 0) << s.dump();
+  EXPECT_LE(s.at("position_error_mm").get<double>(), std::stod(tol2)) << s.dump();
+  EXPECT_GT(s.at("position_error_mm").get<double>(), 0.00100012) << s.dump();
   ASSERT_EQ(j.at("joints").size(), 6u);
   // The printed joints (deg) really reach the target, by the reference FK.
   const RobotModel kuka = load_catalog_robot("kuka");

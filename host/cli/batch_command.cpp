@@ -260,7 +260,7 @@ class BatchCommand : public Command {
         const Eigen::VectorXd q = robot.joints_to_declared(joints);
         out << r.index << (several_ ? "," + solution : "") << ',' << (res.converged() ? "true" : "false") << ',' << res.generations;
         for (int j = 0; j < n; ++j) out << ',' << Exact{q[j]};
-        out << ',' << FloatDigits{pos} << ',' << FloatDigits{ori};  // as the solver carries them (in float); joints Exact
+        out << ',' << ErrorDigits{pos} << ',' << ErrorDigits{ori};  // as the solver carries them (in float); joints Exact
         if (status_column_) out << ',' << to_string(res.status);
         out << '\n';
       };

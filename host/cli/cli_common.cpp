@@ -211,27 +211,35 @@ std::ostream& operator<<(std::ostream& out, Exact x) {
   return out.write(buf, r.ptr - buf);
 }
 
-namespace {
-std::string float_digits(double x) {
-  char buf[32];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, static_cast<float>(x)).ptr);
-}
-}  // namespace
-
-std::ostream& operator<<(std::ostream& out, FloatDigits x) { return out << float_digits(x.value); }
-
 double error_digits(double x) {
-  if (!std::isfinite(x)) return x;
-  const std::string s = float_digits(x);
+  if (!std::isfinite(x) || x == 0) return x;
+  float f = static_cast<float>(x);
+  if (std::abs(static_cast<double>(f)) > std::abs(x)) f = std::nextafter(f, 0.0f);  // toward zero (a double error)
+  char buf[48];
+  auto r = std::to_chars(buf, buf + sizeof buf, f);
   double y = x;
-  std::from_chars(s.data(), s.data() + s.size(), y);
+  std::from_chars(buf, r.ptr, y);
+  if (std::abs(y) <= std::abs(x)) return y;
+  // the shortest digits read above: 9 significant digits of f toward zero (within half a float's step of f)
+  r = std::to_chars(buf, buf + sizeof buf, static_cast<double>(f), std::chars_format::scientific, 16);
+  const char* e = std::find(buf, r.ptr, 'e');
+  const std::ptrdiff_t mantissa = (buf[0] == '-' ? 1 : 0) + 10;  // "d." and 8 decimals
+  std::string t(buf, buf + mantissa);
+  t.append(e, static_cast<std::size_t>(r.ptr - e));
+  std::from_chars(t.data(), t.data() + t.size(), y);
   return y;
 }
 
-double user_digits(double x, int digits) {
+std::ostream& operator<<(std::ostream& out, ErrorDigits x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, error_digits(x.value));
+  return out.write(buf, r.ptr - buf);
+}
+
+double user_digits(double x) {
   if (!std::isfinite(x) || x == 0) return x;
   char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, digits);
+  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 15);
   double y = x;
   std::from_chars(buf, r.ptr, y);
   return y;

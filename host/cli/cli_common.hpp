@@ -124,19 +124,21 @@ struct Exact {
   double value;
 };
 std::ostream& operator<<(std::ostream& out, Exact x);
-/// x to `digits` significant digits (15): a length the CLI computed from the user's
+/// x to 15 significant digits: a length the CLI computed from the user's
 /// numbers through metres (a voxel centre, a box corner), without the
 /// conversion's rounding (150, not 150.00000000000014; 0.05, not
 /// 0.04999999999999993), which 15 digits leave out and 17 would show.
-double user_digits(double x, int digits = 15);
-/// An error as CSV writes it: the shortest digits that read back as the float the solver carries (at most 9;
-/// 7 digits rounded a converged 0.0010984255932 up to 0.001098426, past a tolerance of 0.001098425758).
-struct FloatDigits {
+double user_digits(double x);
+/// An error as CSV and JSON write it: the float nearest it toward zero (the solver carries errors as floats), in
+/// its shortest digits, or 9 significant digits toward zero where those would read above the error: at most 9
+/// digits, never above the error, so a converged answer's never above its tolerances (7 digits rounded a converged
+/// 0.0010984255932 up to 0.001098426, past a tolerance of 0.001098425758; JSON wrote the float widened to double,
+/// 0.027757791802287102).
+double error_digits(double x);
+struct ErrorDigits {
   double value;
 };
-std::ostream& operator<<(std::ostream& out, FloatDigits x);
-/// The same number for JSON (which wrote the float widened to double: 0.027757791802287102).
-double error_digits(double x);
+std::ostream& operator<<(std::ostream& out, ErrorDigits x);
 /// "42s", "3m 07s", "2h 05m" (progress reports' ETA).
 std::string duration_text(double seconds);
 /// CLI11 transforms for numeric flags: plain decimal numbers only. CLI11 alone

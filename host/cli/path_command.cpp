@@ -141,7 +141,7 @@ class PathCommand : public Command {
           << (p.searched ? "true" : "false") << ',' << p.result.generations;
       for (int j = 0; j < n; ++j) out << ',' << Exact{q[j]};
       // the errors as the solver carries them (in float)
-      out << ',' << FloatDigits{p.result.position_error_mm} << ',' << FloatDigits{p.result.orientation_error_deg} << std::setprecision(10)
+      out << ',' << ErrorDigits{p.result.position_error_mm} << ',' << ErrorDigits{p.result.orientation_error_deg} << std::setprecision(10)
           << ',';
       if (p.step.joint >= 0) {
         out << p.step.joint + 1 << ',' << p.step.amount / robot.joint_unit_scale(p.step.joint);

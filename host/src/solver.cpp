@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cfloat>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -275,10 +276,13 @@ double up_to_6_digits(double v) {
   const double step = std::pow(10.0, std::floor(std::log10(v)) - 5);
   double up = std::ceil(v / step) * step;
   // as printed (6 digits) and read back, not below v
-  const auto printed = [](double x) {
+  const auto printed = [](double x) {  // (from_chars: std::stod reads with the C library's locale, a decimal comma's too)
     detail::TextStream s;
     s << x;
-    return std::stod(s.str());
+    const std::string t = s.str();
+    double y = x;
+    std::from_chars(t.data(), t.data() + t.size(), y);
+    return y;
   };
   for (int k = 0; k < 3 && printed(up) < v; ++k) up += step;
   return up;

@@ -863,11 +863,11 @@ def main(argv=None):
                 f"parallel; the URDF's FK is missed by up to {gap}\n" + rest)
     size = len(text.encode("utf-8"))
     if size > MAX_FILE_BYTES:  # (a name of 2,000,000 characters, written three times: evoik reads at most 1 MiB)
-        names = [("the robot's name", name)] + [(f"joint '{j.name[:20]}'", j.name) for j in chain.moving] + \
-            [(f"link '{chain.base[:20]}'", chain.base), (f"link '{chain.tip[:20]}'", chain.tip)]
-        what, longest = max(names, key=lambda w: len(w[1]))
+        # (the names written into it make it so; the longest line says which, whatever holds it: it named the robot's
+        # name where a fixed joint's was to blame)
+        longest = max(text.split("\n"), key=len)
         print(printable(f"urdf_to_evoik: {args.urdf}: expected a robot file of at most 1 MiB, as evoik reads, found {size} bytes "
-                        f"(the names written into it make it so: the longest, {what}, has {len(longest)} characters)"), file=sys.stderr)
+                        f"(its longest line, of {len(longest)} characters, is '{longest[:30]}...{longest[-30:]}': a name that long)"), file=sys.stderr)
         return 2
     for i in far:
         if i + 1 < len(chain.moving):

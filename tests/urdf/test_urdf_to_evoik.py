@@ -445,8 +445,7 @@ class BadInput(unittest.TestCase):
             with open(path, "w") as f:
                 f.write(long_joint)
             r = run([sys.executable, TOOL, path, "--out", os.path.join(d, "out.yaml")])
-            self.assertIn("(the names written into it make it so: the longest, joint 'jjjjjjjjjjjjjjjjjjjj', has 1100000 "
-                          "characters)", r.stderr)
+            self.assertRegex(r.stderr, r"\(its longest line, of 1100\d\d\d characters, is '[^']*\.\.\..*jjjjjjjj.*': a name that long\)")
 
     def test_numbers_are_plain_decimals(self):
         # as evoik's robot files read them: float() alone took 1_0 as 10, other scripts' digits, inf and nan spellings
