@@ -88,7 +88,7 @@ std::string limits_violation(const RobotModel& robot, const Eigen::VectorXd& q, 
         << " of 0 (a joint without limits), found " << q[i] / k;
     } else {
       const double lo = declared_limit(j, false, k), hi = declared_limit(j, true, k), x = declared_value(q[i], k);
-      s << std::setprecision(digits_apart(q[i] < j.min ? lo : hi, x)) << "expected q" << i + 1 << " within [" << lo << ", " << hi << "]"
+      s << std::setprecision(digits_past(lo, hi, x)) << "expected q" << i + 1 << " within [" << lo << ", " << hi << "]"
         << unit << ", found " << x;
       if (ignore_revolute_limits && j.type == JointType::Prismatic) s << " (--ignore-limits drops revolute joints' limits only)";
     }

@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "evoik/backend.hpp"
+#include "evoik/errors.hpp"
 #include "evoik/kinematics.hpp"
 #include "evoik/robot_model.hpp"
 
@@ -138,6 +140,15 @@ inline double kernel_length_mm(const RobotModel& robot) {
   constexpr double kLargest = 1e4, kSmallest = 10;  // mm: robots within keep the kernels' bits as they were
   if (!std::isfinite(reach_mm) || !(reach_mm > 0)) return 1.0;
   return reach_mm > kLargest ? reach_mm / kLargest : reach_mm < kSmallest ? reach_mm / kSmallest : 1.0;
+}
+
+/// What both backends' kernels can run: 1 to EVK_MAX_JOINTS joints, 1 <= parents <= population (InputError naming
+/// `backend` otherwise; the threads backend took parents 8 of population 4, and indexed past its arrays).
+inline void check_kernel_config(const char* backend, const RobotModel& robot, const KernelConfig& config) {
+  if (robot.dof() < 1 || robot.dof() > EVK_MAX_JOINTS || config.population < 1 || config.parents < 1 ||
+      config.parents > config.population)
+    throw InputError(std::string(backend) + ": expected 1 to " + std::to_string(EVK_MAX_JOINTS) +
+                     " joints and 1 <= parents <= population");
 }
 
 /// The robot blob of evk_common.h (kernel length units, rad) for a model, with the orientation target of its solves.

@@ -363,8 +363,7 @@ class Parser {
     const YAML::Node name_n = require(root, "name", "the robot", kRobotRequired);
     const std::string name = text(name_n, "a robot name");
     // The name goes into JSON and terminal output.
-    if (!utf8_without_controls(name))
-      fail(name_n, "expected a UTF-8 name without control characters, found '" + printable(name) + "'");
+    if (const std::string why = robot_name_problem(name); !why.empty()) fail(name_n, why);
 
     const YAML::Node conv = require(root, "convention", "the robot", kRobotRequired);
     const std::string conv_s = text(conv, "a convention");
@@ -461,7 +460,7 @@ class Parser {
           // the limits as written, to as many digits as tell the home from the one it passes (at 6, 90.00000001 read 90)
           const double unit = j.type == JointType::Revolute ? A : L, lo = j.min / unit, hi = j.max / unit;
           detail::TextStream s;
-          s << std::setprecision(digits_apart(v[i] < lo ? lo : hi, v[i])) << "expected " << joint_home(i) << " within its limits ["
+          s << std::setprecision(digits_past(lo, hi, v[i])) << "expected " << joint_home(i) << " within its limits ["
             << lo << ", " << hi << "], found " << v[i];
           fail(h[i], s.str());
         }

@@ -19,6 +19,13 @@ namespace {
 std::string fail_prefix(const std::string& name) { return "robot '" + name + "': "; }
 }  // namespace
 
+std::string robot_name_problem(const std::string& name) {
+  if (name.empty()) return "expected a non-empty name";
+  if (!utf8_without_controls(name)) return "expected a UTF-8 name without control characters, found '" + printable(name) + "'";
+  if (name.find_first_not_of(" \t") == std::string::npos) return "expected a name, found only blanks: '" + name + "'";
+  return "";
+}
+
 RobotModel::RobotModel(std::string name, DhConvention convention, Units declared_units,
                        std::vector<Joint> joints, Eigen::VectorXd home,
                        Eigen::Isometry3d T_flange_tool, Eigen::Isometry3d T_base_0)
@@ -30,12 +37,7 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
       T_flange_tool_(T_flange_tool),
       T_base_0_(T_base_0) {
   const std::string pre = fail_prefix(name_);
-  if (name_.empty()) throw InputError("robot: expected a non-empty name");
-  // as a robot file's name (a newline would break every line of text that names the robot; U+202E shows it reversed)
-  if (!utf8_without_controls(name_))
-    throw InputError("robot: expected a UTF-8 name without control characters, found '" + printable(name_) + "'");
-  if (name_.find_first_not_of(" \t") == std::string::npos)
-    throw InputError("robot: expected a name, found only blanks: '" + name_ + "'");
+  if (const std::string why = robot_name_problem(name_); !why.empty()) throw InputError("robot: " + why);
   if (joints_.empty() || dof() > kMaxJoints) {
     throw InputError(pre + "expected 1 to " + std::to_string(kMaxJoints) + " joints, found " +
                      std::to_string(dof()));
@@ -91,7 +93,7 @@ RobotModel::RobotModel(std::string name, DhConvention convention, Units declared
         s << pre << "expected joint " << i + 1 << "'s limits [" << j.min << ", " << j.max << "]" << unit
           << " to contain 0, the default home; give a home";
       else  // to the digits that tell the home from the limit it passes (at 6, "found 1.5708 against [-1.5708, 1.5708]")
-        s << std::setprecision(digits_apart(home_[i] < j.min ? j.min : j.max, home_[i])) << pre << "expected joint " << i + 1
+        s << std::setprecision(digits_past(j.min, j.max, home_[i])) << pre << "expected joint " << i + 1
           << "'s home within its limits [" << j.min << ", " << j.max << "]" << unit << ", found " << home_[i];
       throw InputError(s.str());
     }

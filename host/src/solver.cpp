@@ -914,7 +914,7 @@ std::string start_problem(const RobotModel& robot, const Eigen::VectorXd& start)
   s << std::setprecision(9);
   if (!std::isfinite(x)) s << "expected a finite q" << j + 1 << ", found " << x;
   else if (J.limited)  // (to the digits that tell x from the limit: at 9, 3e-9 rad past pi/2 read as the limit)
-    s << std::setprecision(std::max(9, digits_apart(x < J.min ? J.min : J.max, x))) << "expected q" << j + 1 << " within ["
+    s << std::setprecision(std::max(9, digits_past(J.min, J.max, x))) << "expected q" << j + 1 << " within ["
       << J.min << ", " << J.max << "]" << unit << ", found " << x;
   else s << "expected q" << j + 1 << " within 1e6" << unit << " of 0 (a joint without limits), found " << x;
   return s.str();

@@ -454,9 +454,7 @@ std::string ThreadsBackend::description() const {
 
 void ThreadsBackend::configure(const RobotModel& robot, const KernelConfig& config) {
   Impl& s = *impl_;
-  // as the OpenCL backend checks (this one took parents 8 with population 4, and indexed past its arrays)
-  if (robot.dof() < 1 || robot.dof() > EVK_MAX_JOINTS || config.population < 1 || config.parents < 1 || config.parents > config.population)
-    throw InputError("ThreadsBackend: expected 1 to " + std::to_string(EVK_MAX_JOINTS) + " joints and 1 <= parents <= population");
+  kern::check_kernel_config("ThreadsBackend", robot, config);
   s.configured = false;
   s.n = robot.dof();
   s.m = config.population;

@@ -58,6 +58,8 @@ std::string printable(const std::string& text, std::size_t max_bytes = 100, bool
 /// prints otherwise than `bound`, for a message that says a value is past a
 /// bound: at 6 digits 57295779.6 and a bound of 57295779.5 both read 5.72958e+07.
 int digits_apart(double bound, double value);
+/// digits_apart from the limit of [lo, hi] that `value` passes (the one below it lies under, else the one above).
+inline int digits_past(double lo, double hi, double value) { return digits_apart(value < lo ? lo : hi, value); }
 
 /// A message made one line: ASCII control characters (a newline, a tab, ESC)
 /// as \xHH, the rest as it is (backslashes too, so that text printable()

@@ -50,6 +50,11 @@ inline constexpr double kMaxAngle = 1e6;
 /// interface and robot files take the same) and for answers.
 inline constexpr double kLimitSlack = 1e-9;
 
+/// What is wrong with a robot name, for RobotModel and robot files alike: empty, not UTF-8, with a control or
+/// direction character (a newline breaks every line that names it; U+202E shows it reversed), or blanks only;
+/// empty when nothing is.
+std::string robot_name_problem(const std::string& name);
+
 /// Validated once when built, immutable afterwards. Throws InputError.
 /// `si` (a value in SI) in a unit of `si_per_unit` SI, as a file declares it:
 /// of si / si_per_unit and its neighbours a float step either side, the one

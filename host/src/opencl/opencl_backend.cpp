@@ -394,11 +394,10 @@ void OpenClBackend::configure(const RobotModel& robot, const KernelConfig& confi
   check_process();
   Impl& s = *impl_;
   s.configured = false;
+  kern::check_kernel_config("OpenClBackend", robot, config);
   s.n = robot.dof();
   s.m = config.population;
   s.u = config.parents;
-  if (s.n < 1 || s.n > EVK_MAX_JOINTS || s.m < 1 || s.u < 1 || s.u > s.m)
-    throw InputError("OpenClBackend: expected 1 to " + std::to_string(EVK_MAX_JOINTS) + " joints and 1 <= parents <= population");
   s.dbl = config.precision == Precision::Double;
   if (s.dbl && !s.device.info.fp64)
     throw DeviceError("--precision double: OpenCL device '" + s.device.info.name +
