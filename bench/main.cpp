@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common.hpp"
+#include "evoik/detail/decimal.hpp"
 #include "evoik/errors.hpp"
 #include "experiments.hpp"
 #include "kdl_peer.hpp"
@@ -33,17 +34,13 @@ std::vector<std::string> split(const std::string& s) {
 std::vector<double> positive_list(const std::string& flag, const std::string& text, bool integers) {
   std::vector<double> out;
   for (const std::string& item : split(text)) {
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
+    const evoik::detail::DecimalRead r = evoik::detail::read_decimal(item);
+    const double v = r.value;
     // integers are written in digits: 1e1 and 2.0 are not counts
     const bool digits = item.find_first_not_of("0123456789") == std::string::npos;
-    if (used != item.size() || !(v > 0) || !std::isfinite(v) || (integers && (!digits || v > 2147483647)))
-      throw InputError(flag + ": expected " + (integers ? "positive integers" : "numbers above 0") + ", found '" + item + "'");
+    if (r.status != evoik::detail::DecimalStatus::Number || !(v > 0) || (integers && (!digits || v > 2147483647)))
+      throw InputError(flag + ": expected " + (integers ? "positive integers" : "numbers above 0") + ", found '" + item + "'" +
+                       evoik::detail::decimal_range_note(r.status));
     out.push_back(v);
   }
   if (out.empty()) throw InputError(flag + ": expected at least one value, found '" + text + "'");

@@ -686,6 +686,8 @@ TEST(CliFk, JointsFileErrorsAreBadInputWithNoOutputLeft) {
       {"x,y,z,a,b,c\n0,0,0,0,0,0\n", ":1: expected a header line of joints (q1..q6), found the pose columns of --rotation zyx"},
       {header + "0,0,0,0,0,500\n", ":2: expected q6 within [-266, 266] deg, found 500"},
       {header + "0,0,0,0,nan,0\n", ":2: expected a finite number in column 5 (q5), found 'nan'"},
+      {header + "0,0,0,0,1e-400,0\n", ":2: expected a number in column 5 (q5), found '1e-400', which underflows a double to 0 (write 0 for zero)"},
+      {header + "0,0,0,0,1e400,0\n", ":2: expected a number in column 5 (q5), found '1e400', which is past a double's range (about 1.8e308 in magnitude)"},
       {"1,2,3,4,5,6\n", ":1: expected a header line of 6 columns (q1..q6), found a row of numbers"},
       {"", ": expected a header line, found an empty file"},
   };
@@ -1046,8 +1048,14 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--time-limit-ms", "-1"}, "--time-limit-ms: expected 0 (no limit) or at least 0.000001 milliseconds (1 ns), found -1"},
       {{"--time-limit-ms", "1e-322"}, "--time-limit-ms: expected 0 (no limit) or at least 0.000001 milliseconds (1 ns), found 1e-322"},
       {{"--time-limit-ms", "inf"}, "--time-limit-ms: expected a decimal number, found 'inf'"},
-      {{"--time-limit-ms", "1e309"}, "--time-limit-ms: expected a decimal number within the range of a double (below 1.8e308), found '1e309'"},
-      {{"--tol-pos", "-1e400"}, "--tol-pos: expected a decimal number within the range of a double (below 1.8e308), found '-1e400'"},
+      {{"--time-limit-ms", "1e309"}, "--time-limit-ms: expected a decimal number, found '1e309', which is past a double's range (about 1.8e308 in magnitude)"},
+      {{"--tol-pos", "-1e400"}, "--tol-pos: expected a decimal number, found '-1e400', which is past a double's range (about 1.8e308 in magnitude)"},
+      // a literal that is not 0 read as 0: "found 0" named what was not written
+      {{"--tol-pos", "1e-400"}, "--tol-pos: expected a decimal number, found '1e-400', which underflows a double to 0 (write 0 for zero)"},
+      {{"--start", "0,0,0,0,-1e-999,0"},
+       "--start: expected joint values q1,...,q6 in deg (revolute), found '-1e-999', which underflows a double to 0 (write 0 for zero) in '0,0,0,0,-1e-999,0'"},
+      {{"--start", "0,0,1e999,0,0,0"},
+       "--start: expected joint values q1,...,q6 in deg (revolute), found '1e999', which is past a double's range (about 1.8e308 in magnitude)"},
       // CLI11's own count messages in evoik's words ("At Most 1 required but received 2", "1 required FLOAT missing")
       {{"--seed", "1", "--seed", "2"}, "--seed: expected once, found 2 times"},
       {{"--backend", "gpu"}, "--backend: expected threads, opencl or auto, found 'gpu'"},

@@ -112,6 +112,9 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       R"({"target":{"position":[-1e999,360,700],"zyx":[30,15,1e400]},"id":"after"})",
       R"({"id":"a \" 1e400","target":{"position":[1e400,360,700],"zyx":[30,15,-60]}})",
       R"({"id":[1e400,2],"target":{"position":[1e400,360,700],"zyx":[30,15,-60]}})",
+      // a literal that is not 0 read as 0 (1e-400; nlohmann's reader says nothing): refused as 1e400 is
+      R"({"id":26,"target":{"position":[-280,360,700],"zyx":[30,1.5e-400,-60]}})",
+      R"({"id":27,"target":{"position":[-280,360,700],"zyx":[30.0,15,-60.0]},"start":[0.0,0e9,-0.0,0,0,0]})",
   };
   Process p;
   const std::vector<json> out = serve(requests, {"--max-generations", "200"}, &p);
@@ -156,6 +159,7 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       {19, "stdin:20: problem_id: expected an integer from 0 to 4294967295, found '4294967296'"},
       {20, "stdin:21: problem_id: expected an integer from 0 to 4294967295, found a string"},
       {22, "stdin:23: expected numbers a double holds, found number overflow parsing '-1e999'"},
+      {25, "stdin:26: expected numbers a double holds, found '1.5e-400', which underflows a double to 0 (write 0 for zero)"},
   };
   expect_errors(out, errors);
   EXPECT_FALSE(out[3].contains("id")) << "no id in what is not JSON";
@@ -164,6 +168,8 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
   EXPECT_EQ(out[23].at("id"), "a \" 1e400") << "a string holding the number is the string";
   EXPECT_FALSE(out[24].contains("id")) << "an id holding such a number has none to echo";
   EXPECT_EQ(out[5].at("id"), 4) << "the id of a bad request is echoed";
+  EXPECT_EQ(out[25].at("id"), 26) << "the id of a request with a number that underflows";
+  EXPECT_EQ(out[26].at("status"), "converged") << "zeros written 0.0, 0e9 and -0.0 are zeros: " << out[26];
 
   // a quaternion target: the answer reaches the pose by the reference FK
   ASSERT_EQ(out[11].at("status"), "converged") << out[11];

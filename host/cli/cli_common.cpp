@@ -19,6 +19,7 @@
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
 #include "cli_common.hpp"
+#include "evoik/detail/decimal.hpp"
 #include "evoik/detail/text_stream.hpp"
 
 #include <charconv>
@@ -51,14 +52,12 @@ std::vector<double> parse_list(const std::string& flag, const std::string& text,
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    const char* b = item.c_str();
-    char* e = nullptr;
-    const double x = std::strtod(b, &e);
-    while (e && *e && std::isspace(static_cast<unsigned char>(*e))) ++e;
-    // plain decimal numbers only, as the single-number flags (strtod alone reads 0x10 as 16)
-    if (item.empty() || e == b || *e != '\0' || !std::isfinite(x) || item.find_first_of("xX") != std::string::npos)
-      throw InputError(flag + ": expected " + what + ", found " + quote_value(item) + " in " + quote_value(text));
-    v.push_back(x);
+    // blanks around an item allowed ("1, 2, 3"), as around a single number's flag
+    const detail::DecimalRead r = detail::read_decimal(trim(item));
+    if (r.status != detail::DecimalStatus::Number)
+      throw InputError(flag + ": expected " + what + ", found " + quote_value(item) + detail::decimal_range_note(r.status) + " in " +
+                       quote_value(text));
+    v.push_back(r.value);
   }
   if (!text.empty() && text.back() == ',') throw InputError(flag + ": expected " + what + ", found a trailing comma in " + quote_value(text));
   if (expected >= 0 && static_cast<int>(v.size()) != expected)
@@ -278,6 +277,33 @@ std::string a_json_type(const json& v) {
   return (t == "array" || t == "object" ? "an " : t == "null" ? "" : "a ") + t;
 }
 
+namespace {
+
+/// The first number literal of `text` (JSON already parsed) that is not 0 but
+/// underflows a double to 0: nlohmann's DOM reads 1e-400 as 0 without a word.
+class UnderflowSeeker : public json::json_sax_t {
+ public:
+  std::string found;
+  bool number_float(double, const std::string& s) override {
+    if (detail::read_decimal(s).status == detail::DecimalStatus::Underflow) found = s;
+    return found.empty();
+  }
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(json::number_integer_t) override { return true; }
+  bool number_unsigned(json::number_unsigned_t) override { return true; }
+  bool string(std::string&) override { return true; }
+  bool binary(json::binary_t&) override { return true; }
+  bool start_object(std::size_t) override { return true; }
+  bool key(std::string&) override { return true; }
+  bool end_object() override { return true; }
+  bool start_array(std::size_t) override { return true; }
+  bool end_array() override { return true; }
+  bool parse_error(std::size_t, const std::string&, const json::exception&) override { return false; }
+};
+
+}  // namespace
+
 std::string parse_json_object(const std::string& text, json& out) {
   // (the parser said "unexpected end of input" at the NUL: UTF-16 or binary input named as batch names it)
   if (const size_t nul = text.find('\0'); nul != std::string::npos)
@@ -285,7 +311,7 @@ std::string parse_json_object(const std::string& text, json& out) {
            " (UTF-16, or a binary stream?)";
   std::vector<std::set<std::string>> keys;  // per open object
   std::string twice;
-  bool too_deep = false;
+  bool too_deep = false, zero = false;
   const json::parser_callback_t note = [&](int depth, json::parse_event_t event, json& parsed) {
     // (depth: the arrays and objects around this one) deeper values are dropped, not kept: copying and writing a value
     // recurse, and 32000 arrays in a line of serve's overflowed a stack of 1 MiB
@@ -297,6 +323,7 @@ std::string parse_json_object(const std::string& text, json& out) {
     else if (event == json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
     else if (event == json::parse_event_t::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second && twice.empty())
       twice = parsed.get<std::string>();
+    else if (event == json::parse_event_t::value && parsed.is_number_float() && parsed.get<double>() == 0) zero = true;
     return true;
   };
   try {
@@ -312,6 +339,14 @@ std::string parse_json_object(const std::string& text, json& out) {
   if (too_deep) {
     out = json();
     return "expected JSON nested at most " + std::to_string(kMaxJsonDepth) + " deep, found arrays or objects nested deeper";
+  }
+  if (zero) {  // (a 0 read: its literal may be one a double cannot hold)
+    UnderflowSeeker seeker;
+    json::sax_parse(text, &seeker);
+    if (!seeker.found.empty()) {
+      out = json();
+      return "expected numbers a double holds, found " + quote_value(seeker.found) + detail::decimal_range_note(detail::DecimalStatus::Underflow);
+    }
   }
   if (!out.is_object()) return "expected a JSON object, found " + a_json_type(out);
   if (!twice.empty()) return "expected each key once in an object, found " + quote_value(twice) + " twice";

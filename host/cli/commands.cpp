@@ -22,6 +22,7 @@
 #include "evoik/pose.hpp"
 #include "evoik/robot_file.hpp"
 #include "evoik/threads_backend.hpp"
+#include "evoik/detail/decimal.hpp"
 #include "evoik/detail/text_stream.hpp"
 
 namespace evoik::cli {
@@ -588,11 +589,13 @@ CLI::Validator decimal_integer(long long lo, long long hi, const std::string& ra
 
 CLI::Validator decimal_number() {
   return CLI::Validator(
-      [](const std::string& s) -> std::string {
-        static const std::regex re(R"(^\s*[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?\s*$)");
-        if (!std::regex_match(s, re)) return "expected a decimal number, found " + quote_value(s);
-        if (!std::isfinite(std::strtod(s.c_str(), nullptr)))  // 1e309: no double holds it
-          return "expected a decimal number within the range of a double (below 1.8e308), found " + quote_value(s);
+      [](std::string& s) -> std::string {
+        const detail::DecimalRead r = detail::read_decimal(trim(s));  // (blanks around it allowed)
+        if (r.status != detail::DecimalStatus::Number)
+          return "expected a decimal number, found " + quote_value(s) + detail::decimal_range_note(r.status);
+        // CLI11 reads the text again, with strtold and a cast (two roundings): 17 digits are read back to this double
+        char buf[32];
+        s.assign(buf, std::to_chars(buf, buf + sizeof buf, r.value, std::chars_format::general, 17).ptr);
         return {};
       },
       "");

@@ -21,6 +21,7 @@
 #include "evoik/errors.hpp"
 #include "evoik/pose.hpp"
 #include "evoik/solver.hpp"
+#include "evoik/detail/decimal.hpp"
 #include "evoik/detail/text_stream.hpp"
 
 namespace evoik::cli {
@@ -79,16 +80,9 @@ std::string fields_found(const std::vector<std::string>& fields) {
   return s;
 }
 
-bool read_number(const std::string& s, double* x) {
-  char* end = nullptr;
-  *x = std::strtod(s.c_str(), &end);
-  return !s.empty() && end == s.c_str() + s.size() && s.find_first_of("xX") == std::string::npos;
-}
-
 bool all_numbers(const std::vector<std::string>& fields) {
-  double x = 0;
   for (const std::string& f : fields)
-    if (!read_number(f, &x)) return false;
+    if (detail::read_decimal(f).status == detail::DecimalStatus::NotDecimal) return false;
   return true;
 }
 
@@ -286,10 +280,11 @@ std::string row_numbers(const std::vector<std::string>& fields, std::vector<doub
     const auto column = [&] {
       return "column " + std::to_string(i + 1) + " (" + (i < names.size() ? names[i] : "q" + std::to_string(i - names.size() + 1)) + ")";
     };
-    double x = 0;
-    if (!read_number(s, &x)) return "expected a number in " + column() + ", found " + quote_value(s);
-    if (!std::isfinite(x)) return "expected a finite number in " + column() + ", found " + quote_value(s);
-    v[i] = x;
+    const detail::DecimalRead r = detail::read_decimal(s);
+    if (r.status == detail::DecimalStatus::NonFinite) return "expected a finite number in " + column() + ", found " + quote_value(s);
+    if (r.status != detail::DecimalStatus::Number)
+      return "expected a number in " + column() + ", found " + quote_value(s) + detail::decimal_range_note(r.status);
+    v[i] = r.value;
   }
   return {};
 }

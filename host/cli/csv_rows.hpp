@@ -32,11 +32,8 @@ std::vector<std::string> split_fields(const std::string& line);
 /// fields.size() as a wrong count's message gives it, naming an empty last field ("7, the last one empty: a
 /// trailing comma?").
 std::string fields_found(const std::vector<std::string>& fields);
-/// Whether the whole of `s` reads as a decimal number (into *x): hex (0x10,
-/// 0x1p-1) is not one; inf and nan are, to be refused as not finite.
-bool read_number(const std::string& s, double* x);
 /// Whether every field reads as a number (a header line must not: a file
-/// without a header would lose its first row).
+/// without a header would lose its first row), inf and 1e400 included.
 bool all_numbers(const std::vector<std::string>& fields);
 /// How a target's rotation is written (--rotation): ZYX angles a,b,c in the
 /// robot's angle unit, or a unit quaternion, vector part first (qx,qy,qz,qw:

@@ -39,6 +39,7 @@
 #include "csv_rows.hpp"
 #include "evoik/errors.hpp"
 #include "evoik/robot_file.hpp"
+#include "evoik/detail/decimal.hpp"
 
 namespace evoik::cli {
 
@@ -199,9 +200,9 @@ bool holds_null(const json& v) {
 }
 
 /// The "id" of a request that did not parse because of a number no double
-/// holds (1e400): the line parsed again (through parse_json_object, with its
-/// depth guard) with every number outside strings that a double does not
-/// hold read as null, so that the error answer carries the id a client
+/// holds (1e400, 1e-400): the line parsed again (through parse_json_object,
+/// with its depth guard) with every number outside strings that a double does
+/// not hold read as null, so that the error answer carries the id a client
 /// matches it by; none where the id holds a null (such a number, maybe), or
 /// the line fails otherwise.
 json id_past_overflows(const std::string& line) {
@@ -223,7 +224,8 @@ json id_past_overflows(const std::string& line) {
       std::size_t end = i + 1;
       while (end < line.size() && std::strchr("0123456789.eE+-", line[end])) ++end;
       const std::string number = line.substr(i, end - i);
-      safe += std::isinf(std::strtod(number.c_str(), nullptr)) ? "null" : number;  // (strtod: C locale, as the CLI runs)
+      const detail::DecimalStatus read = detail::read_decimal(number).status;
+      safe += read == detail::DecimalStatus::Overflow || read == detail::DecimalStatus::Underflow ? "null" : number;
       i = end;
     } else {
       safe += c;

@@ -5,8 +5,6 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
-#include <locale.h>
-
 #include <algorithm>
 #include <functional>
 #include <cctype>
@@ -22,6 +20,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "evoik/detail/decimal.hpp"
 #include "evoik/detail/embedded.hpp"
 #include "evoik/errors.hpp"
 #include "evoik/pose.hpp"
@@ -33,14 +32,6 @@ const std::vector<EmbeddedFile>& embedded_robots();  // generated from host/robo
 }
 
 namespace {
-
-/// strtod in the "C" locale: a host that set another (setlocale(LC_ALL, "")
-/// in a GUI, or a German desktop) must not turn "431.8" into 431 and ".8".
-double c_strtod(const char* s, char** end) {
-  static const locale_t c = newlocale(LC_ALL_MASK, "C", static_cast<locale_t>(nullptr));
-  return c ? strtod_l(s, end, c) : std::strtod(s, end);
-}
-
 
 // The largest magnitudes a file may give (robot_model.hpp), checked here in the
 // file's own units so that the message can name the line.
@@ -247,29 +238,23 @@ class Parser {
     if (tag != "?" && tag != "tag:yaml.org,2002:int" && tag != "tag:yaml.org,2002:float")
       fail(n, "expected a number for " + what + ", found " + (tag == "!" ? "the quoted text '" : "a scalar tagged " + tag_text(tag) + ": '") +
                   printable(s) + "'");
-    const char* begin = s.c_str();
-    char* end = nullptr;
-    const double v = c_strtod(begin, &end);
-    const bool whole = end != begin && std::all_of(static_cast<const char*>(end), begin + s.size(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); });
-    // YAML's own spellings of infinity and not-a-number (strtod does not know them)
+    // YAML's own spellings of infinity and not-a-number, and strtod's (inf, nan, in any case)
     static const std::set<std::string> yaml_non_finite = {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF",
                                                           "-.inf", "-.Inf", "-.INF", ".nan", ".NaN", ".NAN"};
-    if (yaml_non_finite.count(s) || (whole && !std::isfinite(v))) {
-      // a literal with digits that strtod took to +-HUGE_VAL is finite, but past a double's range (1e400)
-      const bool overflow = std::isinf(v) && s.find_first_of("0123456789") != std::string::npos;
-      fail(n, std::string(overflow ? "expected a number within a double's range (about 1.8e308 in magnitude) for "
-                                   : "expected a finite number for ") +
-                  what + ", found '" + printable(s) + "'");
-    }
-    // decimal only (strtod alone reads 0x10 as 16, as the CLI's flags do not)
-    if (!whole || s.empty() || s.find_first_of("xX") != std::string::npos)
-      fail(n, "expected a number for " + what + ", found '" + printable(s) + "'");
+    const detail::DecimalRead r = detail::read_decimal(s);
+    if (yaml_non_finite.count(s) || r.status == detail::DecimalStatus::NonFinite)
+      fail(n, "expected a finite number for " + what + ", found '" + printable(s) + "'");
+    if (r.status == detail::DecimalStatus::Overflow)
+      fail(n, "expected a number within a double's range (about 1.8e308 in magnitude) for " + what + ", found '" + printable(s) + "'");
+    // a literal that is not zero read as 0 (1e-400): not the number written, silently
+    if (r.status == detail::DecimalStatus::Underflow)
+      fail(n, "expected a number a double holds for " + what + ", found '" + printable(s) + "', which underflows to 0 (write 0 for zero)");
+    // decimal only (0x10, 1_000, 1,5: what YAML 1.1 or strtod read otherwise)
+    if (r.status != detail::DecimalStatus::Number) fail(n, "expected a number for " + what + ", found '" + printable(s) + "'");
+    const double v = r.value;
     // !!int says whole: 1.5 or 1e-3 tagged so is a mistake, not a number to read as it is
     if (tag == "tag:yaml.org,2002:int" && (s.find_first_of(".eE") != std::string::npos || v != std::trunc(v)))
       fail(n, "expected an integer for " + what + " (it is tagged !!int), found '" + printable(s) + "'");
-    // underflow: a literal that is not zero read as 0 (1e-400): not the number written, silently
-    if (whole && v == 0 && s.substr(0, s.find_first_of("eE")).find_first_of("123456789") != std::string::npos)
-      fail(n, "expected a number a double holds for " + what + ", found '" + printable(s) + "', which underflows to 0 (write 0 for zero)");
     return v;
   }
 

@@ -288,12 +288,20 @@ def xacro_problem(path, e, name, text):
                       f"property: expand the file with xacro first)")
 
 
+def underflows(text, v):
+    """Whether a decimal `text` that is not 0 read as 0 (1e-400): not the number written, as evoik refuses it."""
+    return v == 0 and re.search(r"[1-9]", re.split(r"[eE]", text)[0]) is not None
+
+
 def parse_number(path, e, name, text):
     v = float(text) if DECIMAL.fullmatch(text) else math.nan  # (1e400 reads as inf: not finite either)
     if not math.isfinite(v):
         if "${" in text or "$(" in text:
             raise xacro_problem(path, e, name, text)
         raise InputError(f"{path}:{e.line}: expected finite numbers in {name}=\"...\" of <{e.tag}>, found '{text}'")
+    if underflows(text, v):
+        raise InputError(f"{path}:{e.line}: expected numbers a double holds in {name}=\"...\" of <{e.tag}>, found '{text}', "
+                         "which underflows a double to 0 (write 0 for zero)")
     return v
 
 
@@ -822,6 +830,8 @@ def main(argv=None):
     def decimal(text):  # as the file's numbers: float() alone also takes 1_0, other scripts' digits, inf and nan
         if not DECIMAL.fullmatch(text.strip()):
             raise argparse.ArgumentTypeError(f"expected a decimal number, found '{text}'")
+        if underflows(text.strip(), float(text)):
+            raise argparse.ArgumentTypeError(f"expected a decimal number, found '{text}', which underflows a double to 0 (write 0 for zero)")
         return float(text)
 
     p.add_argument("--parallel-within", type=decimal, default=PARALLEL, metavar="RAD",

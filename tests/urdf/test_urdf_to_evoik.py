@@ -454,8 +454,13 @@ class BadInput(unittest.TestCase):
             self.expect(b.replace('<axis xyz="0 0 1"/>', f'<origin xyz="0 0 {bad}"/><axis xyz="0 0 1"/>'), 7,
                         f"expected finite numbers in xyz=\"...\" of <origin>, found '{bad}'")
         self.expect(b.replace('upper="1"', 'upper="\u0661"'), 8, "expected finite numbers in upper=\"...\" of <limit>, found '\u0661'")
+        # a literal that is not 0 read as 0 (float() says nothing): refused, as evoik's files refuse it
+        self.expect(b.replace('<axis xyz="0 0 1"/>', '<origin xyz="0 0 -2.5e-999"/><axis xyz="0 0 1"/>'), 7,
+                    "expected numbers a double holds in xyz=\"...\" of <origin>, found '-2.5e-999', which underflows a double to 0")
         at = u.Element("origin", {}, 3, None)
         for good, v in [("1", 1.0), ("-2.5", -2.5), ("+.5", 0.5), ("3.", 3.0), ("007", 7.0), ("1e-3", 1e-3), ("-2E+2", -200.0)]:
+            self.assertEqual(u.parse_number("f.urdf", at, "xyz", good), v)
+        for good, v in [("0e-999", 0.0), ("-0.000", 0.0), ("4.9e-324", 5e-324)]:
             self.assertEqual(u.parse_number("f.urdf", at, "xyz", good), v)
 
     def test_output_files(self):
