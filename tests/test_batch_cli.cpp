@@ -881,6 +881,29 @@ TEST(BatchCliNames, AFileNameWithALineBreakKeepsEachMessageOneLine) {
   EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << missing;
 }
 
+// A chunk larger than the memory the system gives (here 1 GB of address space)
+// is a request too large, exit 2 and one line naming --chunk, not exit 4's
+// "internal error" (std::bad_alloc, a hostile-input review), and no file left.
+TEST(BatchCliMemory, AChunkTheMemoryCannotHoldIsExit2) {
+  if (test::kSanitizerRuntime) GTEST_SKIP() << "a sanitizer's runtime does not start under ulimit -v";
+  TempDir dir("batch-memory");
+  const std::string in = (dir / "t.csv").string();
+  write_file(in, "x,y,z,a,b,c", {"-280,360,700,30,15,-60"});
+  const std::string out = (dir / "o.csv").string();
+  const std::string cmd = "ulimit -v 1000000; timeout 60 '" + std::string(EVOIK_CLI) + "' batch --robot puma560 --targets '" + in +
+                          "' --out '" + out + "' --chunk 16777216 2>&1";
+  std::string said;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) said += buf;
+  const int status = ::pclose(p);
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << said;
+  EXPECT_EQ(said, "evoik: out of memory: the system refused an allocation (ask for less at once: a smaller --chunk in batch and reach, "
+                  "fewer --solutions, a smaller --population)\n");
+  EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{"t.csv"}) << "no output, no temporary file";
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, BatchCli, ::testing::Values("threads", "opencl"),
                          [](const auto& info) { return info.param; });
 

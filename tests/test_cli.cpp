@@ -259,6 +259,13 @@ TEST(CliRobots, JsonWritesNoNegativeZero) {
   const CliRun r = run_cli({"robots", file, "--json"});
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_EQ(r.out.find("-0"), std::string::npos) << r;
+  // nor the text: its table, tool line and home (they printed -0.0000), and fk's pose (a y of -1e-17 did)
+  const CliRun text = run_cli({"robots", file});
+  ASSERT_EQ(text.code, 0) << text;
+  EXPECT_EQ(text.out.find("-0"), std::string::npos) << text;
+  const CliRun fk = run_cli({"fk", "--robot", "scara", "--joints", "0,0,0,0"});
+  ASSERT_EQ(fk.code, 0) << fk;
+  EXPECT_NE(fk.out.find("position   600.0000, 0.0000, -114.5000  (mm)"), std::string::npos) << fk;
 }
 
 // Messages are one line whatever a name or a value holds: a newline in a

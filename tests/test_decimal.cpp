@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cerrno>
+#include <cfloat>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -92,6 +94,34 @@ TEST(Decimal, AgreesWithStrtodOnRandomDecimals) {
     }
   }
   EXPECT_GT(checked, 100000) << "most random texts are numbers";
+}
+
+// The CLI hands CLI11 (which reads a double with strtold and a cast: two
+// roundings) 17 digits of the double read here: strtold and the cast give it
+// back, where the text as written may round twice to another double.
+TEST(Decimal, SeventeenDigitsSurviveStrtoldAndACast) {
+  const auto via_strtold = [](const std::string& text) { return static_cast<double>(std::strtold(text.c_str(), nullptr)); };
+  const auto digits17 = [](double v) {
+    char buf[32];
+    return std::string(buf, std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17).ptr);
+  };
+  // just above the halfway point between 1 and the next double: rounds up, once; strtold to 64 bits lands on the
+  // halfway point, and the cast rounds it to even (1)
+  const std::string above_half = "1.00000000000000011102230246251565404236316680908203126";
+  const double once = read_decimal(above_half).value;
+  EXPECT_EQ(once, std::nextafter(1.0, 2.0)) << "read_decimal rounds once";
+  if (LDBL_MANT_DIG == 64) {
+    EXPECT_EQ(via_strtold(above_half), 1.0) << "the double rounding the 17 digits avoid (x87 long double)";
+  }
+  EXPECT_EQ(via_strtold(digits17(once)), once) << digits17(once);
+  std::mt19937_64 rng(17);
+  for (int i = 0; i < 100000; ++i) {
+    std::uint64_t bits = rng();
+    double v = 0;
+    std::memcpy(&v, &bits, sizeof v);
+    if (!std::isfinite(v)) continue;
+    ASSERT_EQ(via_strtold(digits17(v)), v) << std::hexfloat << v << " as " << digits17(v);
+  }
 }
 
 }  // namespace

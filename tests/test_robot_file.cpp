@@ -318,6 +318,10 @@ std::vector<BadFile> bad_files() {
       {"SyntaxErrorMapValue", edit("convention: standard", "convention: standard: extra"), 4, {"expected valid YAML, found a syntax error"}},
       {"SyntaxErrorFlowEnd", edit("home: [0, 0, 10]", "home: [0, 0, 10]]"), 10, {"expected valid YAML, found a syntax error"}},
       {"SyntaxErrorTab", edit("convention: standard", "\tconvention: standard"), 4, {"expected valid YAML, found a syntax error", "tab"}},
+      // a key past yaml-cpp's 1024 characters was told "illegal map value" alone; one of 1024 is read (and refused by name)
+      {"KeyTooLongForYaml", edit("convention: standard", "convention: standard\n" + std::string(1100, 'k') + ": 1"), 5,
+       {"expected valid YAML, found a syntax error: illegal map value (a key of 1100 characters: YAML's plain keys end within 1024)"}},
+      {"KeyOf1024", edit("convention: standard", "convention: standard\n" + std::string(1024, 'k') + ": 1"), 5, {"expected a key in the robot (one of: "}},
       // a ',' where a value may begin, outside [ ] and { }: yaml-cpp's LoadAll read it as empty documents without end
       // (all memory taken)
       {"OnlyAComma", ",\n", 1, {"expected valid YAML, found a syntax error: ',' where a value was expected"}},

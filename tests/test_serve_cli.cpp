@@ -115,6 +115,9 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       // a literal that is not 0 read as 0 (1e-400; nlohmann's reader says nothing): refused as 1e400 is
       R"({"id":26,"target":{"position":[-280,360,700],"zyx":[30,1.5e-400,-60]}})",
       R"({"id":27,"target":{"position":[-280,360,700],"zyx":[30.0,15,-60.0]},"start":[0.0,0e9,-0.0,0,0,0]})",
+      // an integral float as problem_id, as Python's json writes one (found '100.0' was refused); a fraction is not one
+      R"({"id":28,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":0.0})",
+      R"({"id":29,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":2.5})",
   };
   Process p;
   const std::vector<json> out = serve(requests, {"--max-generations", "200"}, &p);
@@ -160,6 +163,7 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       {20, "stdin:21: problem_id: expected an integer from 0 to 4294967295, found a string"},
       {22, "stdin:23: expected numbers a double holds, found number overflow parsing '-1e999'"},
       {25, "stdin:26: expected numbers a double holds, found '1.5e-400', which underflows a double to 0 (write 0 for zero)"},
+      {28, "stdin:29: problem_id: expected an integer from 0 to 4294967295, found '2.5'"},
   };
   expect_errors(out, errors);
   EXPECT_FALSE(out[3].contains("id")) << "no id in what is not JSON";
@@ -170,6 +174,7 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
   EXPECT_EQ(out[5].at("id"), 4) << "the id of a bad request is echoed";
   EXPECT_EQ(out[25].at("id"), 26) << "the id of a request with a number that underflows";
   EXPECT_EQ(out[26].at("status"), "converged") << "zeros written 0.0, 0e9 and -0.0 are zeros: " << out[26];
+  EXPECT_EQ(out[27].at("joints"), out[1].at("joints")) << "problem_id 0.0 is problem 0: " << out[27];
 
   // a quaternion target: the answer reaches the pose by the reference FK
   ASSERT_EQ(out[11].at("status"), "converged") << out[11];
@@ -425,6 +430,23 @@ void request_by_request(const std::vector<std::string>& flags) {
 }
 
 TEST(ServeCli, RequestByRequestThroughPipes) { request_by_request({"--threads", "1"}); }
+
+// A request longer than the limit is answered at the character past it, not
+// at its end: a line without one (serve < /dev/zero) had no answer ever (a
+// hostile-input review); then the rest of it is skipped, and the next request
+// answered.
+TEST(ServeCli, ALineTooLongIsAnsweredBeforeItEnds) {
+  Child c = spawn({"serve", "--robot", "puma560"});
+  ASSERT_FALSE(c.line().empty()) << "no ready line";
+  c.send(std::string(70000, ' '));
+  EXPECT_EQ(c.line(10), R"({"error":"stdin:1: expected a request of at most 65536 characters, found a longer one"})")
+      << "an answer before the line ends";
+  c.send(std::string(70000, 'x') + "\n" + R"({"id":2,"target":{"position":[-280,360,700],"zyx":[30,15,-60]}})" + "\n");
+  const json a = json::parse(c.line());
+  EXPECT_EQ(a.at("id"), 2) << a;
+  EXPECT_EQ(a.at("status"), "converged") << a;
+  EXPECT_EQ(finish(c), 0);
+}
 
 #if EVOIK_HAS_OPENCL
 TEST(ServeCli, RequestByRequestOnOpenCl) {

@@ -262,14 +262,20 @@ int length_decimals(const RobotModel& robot) {
 
 int error_decimals(double tolerance) { return decimals_to_show(tolerance, 3, 4); }
 
+std::string fixed_text(double x, int decimals) {
+  detail::TextStream s;
+  s << std::fixed << std::setprecision(decimals) << x;
+  std::string t = s.str();
+  if (t[0] == '-' && t.find_first_of("123456789") == std::string::npos) t.erase(0, 1);
+  return t;
+}
+
 std::string format_joints(const RobotModel& robot, const Eigen::VectorXd& q_declared) {
   const int angle = text_decimals(robot.declared_units().angle_name()), length = length_decimals(robot);
-  detail::TextStream s;
-  s << std::fixed;
+  std::string s;
   for (Eigen::Index i = 0; i < q_declared.size(); ++i)
-    s << (i ? ", " : "") << std::setprecision(robot.joint(static_cast<int>(i)).type == JointType::Revolute ? angle : length)
-      << q_declared[i];
-  return s.str();
+    s += (i ? ", " : "") + fixed_text(q_declared[i], robot.joint(static_cast<int>(i)).type == JointType::Revolute ? angle : length);
+  return s;
 }
 
 std::string a_json_type(const json& v) {

@@ -114,6 +114,9 @@ int error_decimals(double tolerance);
 /// Joints (declared units) as text: revolute to the angle unit's decimals,
 /// prismatic to the robot's length_decimals.
 std::string format_joints(const RobotModel& robot, const Eigen::VectorXd& q_declared);
+/// x in fixed notation to `decimals` places, in the "C" locale; a value that rounds to zero is "0.000", not "-0.000"
+/// (rounding below the printed digits is no sign: -1e-17 and a file's "d: -0" printed so).
+std::string fixed_text(double x, int decimals);
 /// A number as a message shows it (std::ostream's default: 1e+09, 0.25).
 std::string number_text(double x);
 /// `out << Exact{x}`: the shortest text that reads back as x (std::to_chars),

@@ -113,11 +113,7 @@ class RobotsCommand : public Command {
       const bool rev = j.type == JointType::Revolute;
       const double k = rev ? A : L;
       const int dj = rev ? da : dl;
-      const auto fixed = [](double x, int decimals) {
-        detail::TextStream s;
-        s << std::fixed << std::setprecision(decimals) << x;
-        return s.str();
-      };
+      const auto& fixed = fixed_text;
       cells.push_back({std::to_string(i + 1), rev ? "revolute" : "prismatic", fixed(j.a / L, dl), fixed(j.alpha / A, da),
                        fixed(j.d / L, dl), fixed(j.theta / A, da), j.limited ? fixed(j.min / k, dj) : "-",
                        j.limited ? fixed(j.max / k, dj) : "-", fixed(home[i], dj)});
@@ -133,15 +129,10 @@ class RobotsCommand : public Command {
     }
     std::cout << std::fixed;
     const auto print = [&](const char* what, const Eigen::Isometry3d& T, const char* note) {
-      // rounding below the printed digits is not a sign: no "-0.0000"
-      const auto shown = [](const Eigen::Vector3d& v, int decimals) {
-        const double half = 0.5 * std::pow(10.0, -decimals);
-        return v.unaryExpr([half](double x) { return std::abs(x) < half ? 0.0 : x; }).eval();
-      };
-      const auto [xyz, zyx] = declared(T);
-      const Eigen::Vector3d p = shown(xyz, dl), a = shown(zyx, da);
-      std::cout << what << ": xyz [" << std::setprecision(dl) << p.x() << ", " << p.y() << ", " << p.z() << "] " << u.length_name()
-                << ", zyx [" << std::setprecision(da) << a.x() << ", " << a.y() << ", " << a.z() << "] " << u.angle_name() << note << "\n";
+      const auto [p, a] = declared(T);
+      std::cout << what << ": xyz [" << fixed_text(p.x(), dl) << ", " << fixed_text(p.y(), dl) << ", " << fixed_text(p.z(), dl) << "] "
+                << u.length_name() << ", zyx [" << fixed_text(a.x(), da) << ", " << fixed_text(a.y(), da) << ", " << fixed_text(a.z(), da)
+                << "] " << u.angle_name() << note << "\n";
     };
     print("tool", r.T_flange_tool(), "");
     if (r.has_base()) print("base", r.T_base_0(), " (the D-H table's frame 0 in the base frame)");
@@ -200,15 +191,15 @@ class FkCommand : public Command {
     }
     const json p = pose_json(r, T);
     const auto u = r.declared_units();
-    std::cout << std::fixed << std::setprecision(length_decimals(r));
+    const auto listed = [&p](const char* key, int decimals) {
+      std::string s;
+      for (const json& x : p[key]) s += (s.empty() ? "" : ", ") + fixed_text(x.get<double>(), decimals);
+      return s;
+    };
     std::cout << "robot      " << r.name() << "\n";
-    std::cout << "position   " << p["position"][0].get<double>() << ", " << p["position"][1].get<double>() << ", "
-              << p["position"][2].get<double>() << "  (" << u.length_name() << ")\n";
-    std::cout << std::setprecision(text_decimals(u.angle_name())) << "zyx        " << p["zyx"][0].get<double>() << ", " << p["zyx"][1].get<double>() << ", " << p["zyx"][2].get<double>()
-              << "  (" << u.angle_name() << ", R = Rz(a) Ry(b) Rx(c))\n";
-    std::cout << std::setprecision(6) << "quaternion " << p["quaternion_xyzw"][0].get<double>() << ", "
-              << p["quaternion_xyzw"][1].get<double>() << ", " << p["quaternion_xyzw"][2].get<double>() << ", "
-              << p["quaternion_xyzw"][3].get<double>() << "  (x, y, z, w)\n";
+    std::cout << "position   " << listed("position", length_decimals(r)) << "  (" << u.length_name() << ")\n";
+    std::cout << "zyx        " << listed("zyx", text_decimals(u.angle_name())) << "  (" << u.angle_name() << ", R = Rz(a) Ry(b) Rx(c))\n";
+    std::cout << "quaternion " << listed("quaternion_xyzw", 6) << "  (x, y, z, w)\n";
     return 0;
   }
 

@@ -26,10 +26,11 @@
 
 namespace evoik::cli {
 
-bool read_line(std::istream& in, std::string& line, bool& too_long, bool skip_long) {
+bool read_line(std::istream& in, std::string& line, bool& too_long, bool skip_long, bool* rest_unread) {
   // kMaxLine characters, a CR where the line ends in CRLF (not counted), and getline's NUL
   thread_local std::vector<char> buf(kMaxLine + 2);
   too_long = false;
+  if (rest_unread) *rest_unread = false;
   line.clear();
   in.getline(buf.data(), static_cast<std::streamsize>(buf.size()));
   const std::streamsize got = in.gcount();
@@ -42,6 +43,7 @@ bool read_line(std::istream& in, std::string& line, bool& too_long, bool skip_lo
   if (in.fail() && !in.eof()) {  // kMaxLine + 1 characters and no end of line yet
     in.clear();
     if (skip_long) in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+    else if (rest_unread) *rest_unread = true;
     too_long = true;
     return true;
   }

@@ -22,10 +22,12 @@ inline constexpr std::size_t kMaxLine = std::size_t{1} << 16;
 /// The next line of `in` into `line` (false at the end of the input). A line
 /// longer than kMaxLine (a CR before its newline not counted) sets `too_long`, leaves `line` empty and, where
 /// skip_long, is skipped to its end: no input makes a line take unbounded
-/// memory. A last line without a newline is a line. A read that fails is false
+/// memory. Otherwise `*rest_unread` (where given) says whether its end is still
+/// to read (serve answers first: a line without end, /dev/zero, had no answer).
+/// A last line without a newline is a line. A read that fails is false
 /// too, with in.bad() set (std::cin's too, where only stdin's error indicator
 /// said so): the caller names it.
-bool read_line(std::istream& in, std::string& line, bool& too_long, bool skip_long = true);
+bool read_line(std::istream& in, std::string& line, bool& too_long, bool skip_long = true, bool* rest_unread = nullptr);
 std::string trim(const std::string& s);
 /// The comma-separated fields of a line, trimmed (a trailing comma ends in an empty field).
 std::vector<std::string> split_fields(const std::string& line);

@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <new>
 #include <iomanip>
 #include <iostream>
 #include <regex>
@@ -143,6 +144,10 @@ int main(int argc, char** argv) {
     std::istringstream log(e.log());
     for (std::string line; std::getline(log, line);) std::cerr << "  " << one_line(line) << "\n";
     return 3;
+  } catch (const std::bad_alloc&) {  // (a request too large for the memory given, not a bug: --chunk 16777216 under ulimit -v)
+    std::cerr << "evoik: out of memory: the system refused an allocation (ask for less at once: a smaller --chunk in batch "
+                 "and reach, fewer --solutions, a smaller --population)\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "evoik: internal error: " << one_line(e.what()) << "\n";
     return 4;

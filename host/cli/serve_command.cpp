@@ -33,6 +33,7 @@
 #include <csignal>
 #include <iostream>
 #include <algorithm>
+#include <limits>
 #include <set>
 
 #include "serve_command.hpp"
@@ -151,15 +152,17 @@ class ServeCommand : public Command {
     const SolverOptions made = solver.options();
     Server server{robot, solver, flags_, made, default_start, {}, nullptr};
     std::string line;
-    bool too_long = false;
+    bool too_long = false, rest_unread = false;
     std::uint64_t number = 0, answered = 0;
-    while (read_line(std::cin, line, too_long)) {
+    while (read_line(std::cin, line, too_long, false, &rest_unread)) {
       ++number;
       const std::string at = "stdin:" + std::to_string(number) + ": ";
       if (too_long) {
+        // answered at its kMaxLine + 1st character, then skipped to its end (a line without one had no answer)
         if (!say({{"error", at + "expected a request of at most " + std::to_string(kMaxLine) + " characters, found a longer one"}}))
           return closed(answered);
         ++answered;
+        if (rest_unread) std::cin.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
         continue;
       }
       if (trim(line).empty()) continue;
@@ -335,11 +338,14 @@ json serve_answer(Server& server, const std::string& line, const std::string& at
   std::uint32_t problem_id = 0;  // as evoik solve's --problem-id
   if (request.contains("problem_id")) {
     const json& v = request["problem_id"];
-    const bool whole = v.is_number_unsigned() || (v.is_number_integer() && v.get<std::int64_t>() == 0);  // (-0 is 0)
-    if (!whole || v.get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxProblemId))
+    // an integral float too (1e2, 100.0: as Python's json writes a float, and as "options" read their integers)
+    const double x = v.is_number() ? v.get<double>() : -1.0;
+    const bool whole = v.is_number_unsigned() || (v.is_number_integer() && v.get<std::int64_t>() == 0) ||  // (-0 is 0)
+                       (v.is_number_float() && x >= 0 && std::floor(x) == x);
+    if (!whole || x > static_cast<double>(kMaxProblemId))
       return fail("problem_id: expected an integer from 0 to " + std::to_string(kMaxProblemId) + ", found " +
                   (v.is_number() ? quote_value(v.dump()) : a_json_type(v)));
-    problem_id = static_cast<std::uint32_t>(v.get<std::uint64_t>());
+    problem_id = v.is_number_float() ? static_cast<std::uint32_t>(x) : static_cast<std::uint32_t>(v.get<std::uint64_t>());
   }
   // the request's own flags, parsed once per kind of "options" object; the server's where it has none
   const SolverOptions* want = nullptr;

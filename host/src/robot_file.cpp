@@ -164,6 +164,20 @@ class Parser {
     return {};
   }
 
+  /// Where yaml-cpp's "illegal map value" is a key too long for it: a plain
+  /// (implicit) key ends within 1024 characters of its line's start (YAML 1.2's
+  /// limit), and a longer one was told only that the ':' is illegal.
+  static std::string long_key_hint(const std::string& content, int line, const std::string& msg) {
+    if (msg != "illegal map value") return {};
+    size_t at = 0;
+    for (int n = 1; n < line && at < content.size(); ++n) at = std::min(content.find('\n', at), content.size()) + 1;
+    const size_t end = std::min(content.find('\n', at), content.size());
+    const size_t colon = content.find(": ", at);
+    const size_t key = content.find_first_not_of(" \t-{[,", at);
+    if (colon == std::string::npos || colon >= end || key >= colon || colon - key <= 1024) return {};
+    return " (a key of " + std::to_string(colon - key) + " characters: YAML's plain keys end within 1024)";
+  }
+
   void expect_map(const YAML::Node& n, const std::string& what) const {
     if (!n.IsMap()) fail(n, "expected " + what + " as a mapping, found " + describe(n));
   }
@@ -337,7 +351,8 @@ class Parser {
     } catch (const YAML::Exception& e) {
       // (the parser's message may quote the text: "unknown escape character: " and the byte after the backslash)
       const int line = e.mark.line >= 0 ? e.mark.line + 1 : 1;
-      fail_line(line, "expected valid YAML, found a syntax error: " + printable(e.msg) + tab_hint(content, line));
+      fail_line(line, "expected valid YAML, found a syntax error: " + printable(e.msg) + tab_hint(content, line) +
+                          long_key_hint(content, line, e.msg));
     }
     if (documents.size() > 1)
       fail_line(document_start_line(content, documents[1]), "expected one YAML document, found another");

@@ -183,10 +183,12 @@ class Element:
 def read_xml(path):
     try:
         with open(path, "rb") as f:
-            data = f.read()
+            data = f.read(MAX_URDF_BYTES + 1)  # (all of /dev/zero was read, until memory ran out)
     except OSError as e:
         found = "a directory" if isinstance(e, IsADirectoryError) else (e.strerror or str(e)).lower()
         raise InputError(f"{path}: expected a readable URDF file, found {found}")
+    if len(data) > MAX_URDF_BYTES:
+        raise InputError(f"{path}: expected a URDF of at most {MAX_URDF_BYTES >> 20} MiB, found more")
     if not data.strip():
         raise InputError(f"{path}:1: expected a URDF (<robot>), found an empty file")
     parser = xml.parsers.expat.ParserCreate()
@@ -449,6 +451,7 @@ MEET = 1e-12  # metres: axes nearer than this meet
 PARALLEL = 1e-9  # radians: axes within this angle are parallel (a common normal through the previous origin); --parallel-within
 MAX_LENGTH = 1e6  # metres: evoik's kMaxLength, the largest length a robot file holds
 MAX_FILE_BYTES = 1 << 20  # evoik's kMaxRobotFileBytes, the largest robot file it reads
+MAX_URDF_BYTES = 64 << 20  # a URDF read: meshes are files of their own, and the largest robots' URDFs are a few MB
 MAX_ANGLE = 1e6  # radians: evoik's kMaxAngle
 
 
@@ -838,6 +841,9 @@ def main(argv=None):
                    help="axes within this angle are taken as parallel (default 1e-9 rad); the FK check then allows "
                         "10 n A rad and 10 n A L m more, for n joints, A the largest angle taken so and L the chain's size")
     args = p.parse_args(argv)
+    if args.out == "":  # (open('') said "no such file or directory", and a folder was blamed)
+        print("urdf_to_evoik: --out: expected a file name (or - for standard output), found ''", file=sys.stderr)
+        return 2
     try:
         chain = Chain(args.urdf, read_xml(args.urdf), args.base, args.tip)
         if args.name is not None:

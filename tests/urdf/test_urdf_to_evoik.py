@@ -474,6 +474,13 @@ class BadInput(unittest.TestCase):
             self.assertEqual(r.returncode, 2, r.stderr)
             self.assertEqual(r.stderr.count("\n"), 1, r.stderr)
             self.assertEqual(sorted(os.listdir(d)), ["b.urdf", "dir"])
+            # an empty --out is no name (a folder was blamed)
+            r = run([sys.executable, TOOL, path, "--out", ""])
+            self.assertEqual((r.returncode, r.stderr), (2, "urdf_to_evoik: --out: expected a file name (or - for standard output), found ''\n"))
+            # an input without end (/dev/zero) is read to a bound, not until memory runs out (a MemoryError traceback)
+            r = run([sys.executable, TOOL, "/dev/zero", "--out", os.path.join(d, "z.yaml")])
+            self.assertEqual((r.returncode, r.stderr), (2, "urdf_to_evoik: /dev/zero: expected a URDF of at most 64 MiB, found more\n"))
+            self.assertEqual(sorted(os.listdir(d)), ["b.urdf", "dir"])
             # a new file gets the permissions the umask gives, not mkstemp's 0600
             out = os.path.join(d, "b.yaml")
             r = run([sys.executable, TOOL, path, "--out", out], preexec_fn=lambda: os.umask(0o022))
