@@ -33,7 +33,10 @@ std::vector<std::string> split(const std::string& s) {
 /// A comma-separated list of numbers above 0 (`integers`: whole ones), at least one; throws InputError naming the flag.
 std::vector<double> positive_list(const std::string& flag, const std::string& text, bool integers) {
   std::vector<double> out;
-  for (const std::string& item : split(text)) {
+  for (std::string item : split(text)) {
+    // blanks around an item allowed ("10, 20"), as the CLI's lists allow them
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
     const evoik::detail::DecimalRead r = evoik::detail::read_decimal(item);
     const double v = r.value;
     // integers are written in digits: 1e1 and 2.0 are not counts

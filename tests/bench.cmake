@@ -50,7 +50,7 @@ if(EVOIK_BUILD_BENCH AND TARGET evoik-bench)
     -DOUT=${_bench_out}/path -DJSON=object "-DFILES=path.csv|path.json"
     "-DCONTAINS=path.csv|robot,dof,solver,kind,tolerance,waypoints")
   evoik_bench_smoke(bench.budget
-    "budget|--robots|scara|--targets|3|--budgets|50,1000|--quiet|--json|--out|${_bench_out}/budget"
+    "budget|--robots|scara|--targets|3|--budgets|50, 1000|--quiet|--json|--out|${_bench_out}/budget"
     -DOUT=${_bench_out}/budget -DJSON=object "-DFILES=budget.csv|budget.json"
     "-DCONTAINS=budget.csv|robot,tolerance,solver,budget_us")
   evoik_bench_smoke(bench.chains
@@ -59,6 +59,7 @@ if(EVOIK_BUILD_BENCH AND TARGET evoik-bench)
     "-DCONTAINS=chains.csv|dof,chains,prismatic_joints,tolerance,solver")
   evoik_bench_smoke(bench.chains_bad_size "chains|--sizes|33|--quiet" -DEXPECT_RC=2)
   evoik_bench_smoke(bench.chains_size_not_digits "chains|--sizes|1e1|--quiet" -DEXPECT_RC=2)
+  evoik_bench_smoke(bench.budget_underflows "budget|--budgets|1e-400|--quiet" -DEXPECT_RC=2)
   evoik_bench_smoke(bench.report
     "report|--tiny|--no-opencl|--quiet|--out|${_bench_out}/report"
     -DOUT=${_bench_out}/report "-DFILES=report.md|table2.csv|fig1.csv|peers.csv|throughput.csv|solutions.csv"

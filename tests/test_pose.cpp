@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
@@ -193,6 +194,64 @@ TEST(RotationDistance, IsInZeroToPi) {
     const double d = rotation_distance(random_rotation(rng), random_rotation(rng));
     EXPECT_GE(d, 0.0);
     EXPECT_LE(d, M_PI);
+  }
+}
+
+// Interpolation between two poses, checked by what a geodesic path is rather
+// than by the formula: positions equally spaced on the segment, the angle from
+// a growing as t times the whole angle and the angle to b as (1 - t) times it
+// (rotation_distance: an atan2 of the relative rotation, not slerp), the ends
+// exact; the step count the fewest that keep each step within both bounds.
+TEST(InterpolatePose, IsTheGeodesicWithExactEnds) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI), x(-2, 2);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Isometry3d a = pose_from_xyz_zyx({x(rng), x(rng), x(rng)}, {u(rng), u(rng) / 2, u(rng)});
+    // (the last trials: half turns and nearly so, where q and -q's arcs are nearly the same length)
+    const Eigen::Isometry3d b = trial < 190 ? pose_from_xyz_zyx({x(rng), x(rng), x(rng)}, {u(rng), u(rng) / 2, u(rng)})
+                                            : Eigen::Isometry3d(a * Eigen::AngleAxisd(M_PI - (trial - 190) * 1e-3, Eigen::Vector3d(1, 2, 3).normalized()));
+    const double theta = rotation_distance(a.linear(), b.linear()), length = (b.translation() - a.translation()).norm();
+    EXPECT_TRUE(interpolate_pose(a, b, 0).isApprox(a, 0)) << "t = 0 is a, exactly";
+    EXPECT_TRUE(interpolate_pose(a, b, 1).isApprox(b, 0)) << "t = 1 is b, exactly";
+    for (const double t : {0.1, 0.25, 0.5, 0.7, 0.999}) {
+      const Eigen::Isometry3d T = interpolate_pose(a, b, t);
+      EXPECT_NEAR((T.translation() - a.translation()).norm(), t * length, 1e-12) << "trial " << trial << ", t " << t;
+      EXPECT_NEAR((b.translation() - T.translation()).norm(), (1 - t) * length, 1e-12) << "trial " << trial << ", t " << t;
+      EXPECT_NEAR(rotation_distance(a.linear(), T.linear()), t * theta, 1e-9) << "trial " << trial << ", t " << t << ", angle " << theta;
+      EXPECT_NEAR(rotation_distance(T.linear(), b.linear()), (1 - t) * theta, 1e-9) << "trial " << trial << ", t " << t << ", angle " << theta;
+      EXPECT_TRUE(rotation_problem(T.linear()).empty()) << rotation_problem(T.linear());
+    }
+  }
+}
+
+TEST(InterpolatePose, StepsAreTheFewestWithinBothBounds) {
+  const Eigen::Isometry3d a = pose_from_xyz_zyx({0, 0, 0}, {0, 0, 0});
+  const Eigen::Isometry3d b = pose_from_xyz_zyx({0.3, 0.4, 0}, {0, 0, 90 * kDeg});  // 0.5 m and 90 deg
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(interpolation_steps(a, b, 0.1, inf), 5);
+  EXPECT_EQ(interpolation_steps(a, b, 0.11, inf), 5);
+  EXPECT_EQ(interpolation_steps(a, b, 0.125, inf), 4) << "0.5 / 0.125 = 4 steps of exactly the bound";
+  EXPECT_EQ(interpolation_steps(a, b, inf, 10 * kDeg), 9);
+  EXPECT_EQ(interpolation_steps(a, b, 0.1, 10 * kDeg), 9) << "the finer of the two";
+  EXPECT_EQ(interpolation_steps(a, b, inf, inf), 1);
+  EXPECT_EQ(interpolation_steps(a, a, 1e-9, 1e-9), 1) << "the same pose: one step";
+  EXPECT_EQ(interpolation_steps(a, b, 1e-300, inf), std::ceil(0.5 / 1e-300)) << "more steps than an integer holds, as a double";
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI), x(-2, 2), bound(0.01, 1);
+  for (int trial = 0; trial < 500; ++trial) {
+    const Eigen::Isometry3d p = pose_from_xyz_zyx({x(rng), x(rng), x(rng)}, {u(rng), u(rng) / 2, u(rng)});
+    const Eigen::Isometry3d q = pose_from_xyz_zyx({x(rng), x(rng), x(rng)}, {u(rng), u(rng) / 2, u(rng)});
+    const double L = bound(rng), A = bound(rng);
+    const double k = interpolation_steps(p, q, L, A);
+    const double length = (q.translation() - p.translation()).norm(), theta = rotation_distance(p.linear(), q.linear());
+    for (double j = 0; j < k; ++j) {
+      const Eigen::Isometry3d s = interpolate_pose(p, q, j / k), e = interpolate_pose(p, q, (j + 1) / k);
+      ASSERT_LE((e.translation() - s.translation()).norm(), L * (1 + 1e-12)) << "trial " << trial << ", step " << j << " of " << k;
+      ASSERT_LE(rotation_distance(s.linear(), e.linear()), A * (1 + 1e-9)) << "trial " << trial << ", step " << j << " of " << k;
+    }
+    if (k > 1) {
+      EXPECT_TRUE(length / (k - 1) > L || theta / (k - 1) > A) << "trial " << trial << ": " << k - 1 << " steps would do";
+    }
   }
 }
 

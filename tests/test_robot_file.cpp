@@ -320,7 +320,7 @@ std::vector<BadFile> bad_files() {
       {"SyntaxErrorTab", edit("convention: standard", "\tconvention: standard"), 4, {"expected valid YAML, found a syntax error", "tab"}},
       // a key past yaml-cpp's 1024 characters was told "illegal map value" alone; one of 1024 is read (and refused by name)
       {"KeyTooLongForYaml", edit("convention: standard", "convention: standard\n" + std::string(1100, 'k') + ": 1"), 5,
-       {"expected valid YAML, found a syntax error: illegal map value (a key of 1100 characters: YAML's plain keys end within 1024)"}},
+       {"expected valid YAML, found a syntax error: illegal map value (a key of 1100 characters: YAML's keys written key: value end within 1024)"}},
       {"KeyOf1024", edit("convention: standard", "convention: standard\n" + std::string(1024, 'k') + ": 1"), 5, {"expected a key in the robot (one of: "}},
       // a ',' where a value may begin, outside [ ] and { }: yaml-cpp's LoadAll read it as empty documents without end
       // (all memory taken)
@@ -372,6 +372,27 @@ TEST_P(BadRobotFile, IsAOneLineErrorNamingOriginAndLine) {
 
 INSTANTIATE_TEST_SUITE_P(Cases, BadRobotFile, ::testing::ValuesIn(bad_files()),
                          [](const ::testing::TestParamInfo<BadFile>& info) { return info.param.name; });
+
+// yaml-cpp's "illegal map value" for a key past 1024 characters names the key,
+// in a list item and before a ':' that ends its line too; where the line is
+// wrong whatever its key's length (a mapping under a scalar), no hint (a review)
+TEST(RobotFile, ALongKeyIsNamedOnlyWhereItIsTheCause) {
+  const auto message = [](const std::string& text) {
+    try {
+      parse_robot_yaml(text, "k.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(loaded)");
+  };
+  const std::string item = message(edit("  - {type: prismatic, a: 0, alpha: 0, d: 10, theta: 0, min: 0, max: 300}",
+                                        "  - " + std::string(1100, 'k') + ":\n    type: prismatic"));
+  EXPECT_NE(item.find("illegal map value (a key of 1100 characters: YAML's keys written key: value end within 1024)"), std::string::npos)
+      << item;
+  const std::string under = message(edit("convention: standard", "convention: standard\n  " + std::string(1100, 'v') + ": b"));
+  EXPECT_NE(under.find("k.yaml:5: expected valid YAML, found a syntax error: illegal map value"), std::string::npos) << under;
+  EXPECT_EQ(under.find("a key of"), std::string::npos) << under;
+}
 
 TEST(RobotFile, UnicodeNamesAreAllowed) {
   const std::string name = "Greifarm caf\xc3\xa9 \xe2\x86\x92 \xf0\x9f\xa4\x96";  // é, →, a robot face

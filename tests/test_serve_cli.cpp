@@ -116,8 +116,9 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       R"({"id":26,"target":{"position":[-280,360,700],"zyx":[30,1.5e-400,-60]}})",
       R"({"id":27,"target":{"position":[-280,360,700],"zyx":[30.0,15,-60.0]},"start":[0.0,0e9,-0.0,0,0,0]})",
       // an integral float as problem_id, as Python's json writes one (found '100.0' was refused); a fraction is not one
-      R"({"id":28,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":0.0})",
+      R"({"id":28,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":1e2})",
       R"({"id":29,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":2.5})",
+      R"({"id":30,"target":{"position":[-280,360,700],"zyx":[30,15,-60]},"problem_id":100})",
   };
   Process p;
   const std::vector<json> out = serve(requests, {"--max-generations", "200"}, &p);
@@ -174,7 +175,8 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
   EXPECT_EQ(out[5].at("id"), 4) << "the id of a bad request is echoed";
   EXPECT_EQ(out[25].at("id"), 26) << "the id of a request with a number that underflows";
   EXPECT_EQ(out[26].at("status"), "converged") << "zeros written 0.0, 0e9 and -0.0 are zeros: " << out[26];
-  EXPECT_EQ(out[27].at("joints"), out[1].at("joints")) << "problem_id 0.0 is problem 0: " << out[27];
+  EXPECT_EQ(out[27].at("joints"), out[29].at("joints")) << "problem_id 1e2 is problem 100: " << out[27];
+  EXPECT_NE(out[27].at("joints"), out[1].at("joints")) << "problem 100 is not problem 0 (it was read): " << out[27];
 
   // a quaternion target: the answer reaches the pose by the reference FK
   ASSERT_EQ(out[11].at("status"), "converged") << out[11];

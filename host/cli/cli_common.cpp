@@ -266,7 +266,7 @@ std::string fixed_text(double x, int decimals) {
   detail::TextStream s;
   s << std::fixed << std::setprecision(decimals) << x;
   std::string t = s.str();
-  if (t[0] == '-' && t.find_first_of("123456789") == std::string::npos) t.erase(0, 1);
+  if (std::isfinite(x) && t[0] == '-' && t.find_first_of("123456789") == std::string::npos) t.erase(0, 1);  // (-inf keeps its sign)
   return t;
 }
 

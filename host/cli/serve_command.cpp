@@ -379,6 +379,8 @@ json serve_answer(Server& server, const std::string& line, const std::string& at
     res = server.solver.solve(target, start, problem_id);
   } catch (const InputError& e) {  // what the solver refuses for this request alone (a float backend's tolerance this far out)
     return fail(flag_message(e.what()));
+  } catch (const std::bad_alloc&) {  // (this request's memory is freed: the server goes on, as after any bad request)
+    return fail("out of memory: the system refused an allocation for this request (ask for fewer solutions)");
   }
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   out.update(result_json(robot, res, options.solutions > 1));

@@ -52,6 +52,22 @@ double rotation_distance(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
   return std::atan2(0.5 * v.norm(), 0.5 * (E.trace() - 1.0));
 }
 
+Eigen::Isometry3d interpolate_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t) {
+  if (t <= 0) return a;
+  if (t >= 1) return b;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = a.translation() + t * (b.translation() - a.translation());
+  // (Eigen's slerp takes the shorter of q and -q's arcs)
+  T.linear() = Eigen::Quaterniond(a.linear()).slerp(t, Eigen::Quaterniond(b.linear())).normalized().toRotationMatrix();
+  return T;
+}
+
+double interpolation_steps(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double max_length_m, double max_angle_rad) {
+  const double length = (b.translation() - a.translation()).norm(), angle = rotation_distance(a.linear(), b.linear());
+  // (a bound of infinity asks for one step: length / inf is 0)
+  return std::max({1.0, std::ceil(length / max_length_m), std::ceil(angle / max_angle_rad)});
+}
+
 std::string rotation_problem(const Eigen::Matrix3d& R) {
   if (!R.allFinite()) return "expected a rotation, found non-finite values";
   const double off = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();

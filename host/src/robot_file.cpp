@@ -164,18 +164,32 @@ class Parser {
     return {};
   }
 
-  /// Where yaml-cpp's "illegal map value" is a key too long for it: a plain
-  /// (implicit) key ends within 1024 characters of its line's start (YAML 1.2's
-  /// limit), and a longer one was told only that the ':' is illegal.
-  static std::string long_key_hint(const std::string& content, int line, const std::string& msg) {
+  /// Where yaml-cpp's "illegal map value" is a key too long for it: an
+  /// implicit key (key: value) ends within 1024 characters of where it begins
+  /// (YAML 1.2's limit), and a longer one was told only that the ':' is
+  /// illegal. Said only where the file with that key shortened parses.
+  std::string long_key_hint(const std::string& content, int line, const std::string& msg) const {
     if (msg != "illegal map value") return {};
     size_t at = 0;
     for (int n = 1; n < line && at < content.size(); ++n) at = std::min(content.find('\n', at), content.size()) + 1;
     const size_t end = std::min(content.find('\n', at), content.size());
-    const size_t colon = content.find(": ", at);
-    const size_t key = content.find_first_not_of(" \t-{[,", at);
-    if (colon == std::string::npos || colon >= end || key >= colon || colon - key <= 1024) return {};
-    return " (a key of " + std::to_string(colon - key) + " characters: YAML's plain keys end within 1024)";
+    const size_t key = content.find_first_not_of(" -", at);  // (a list item's key too: "- name: ...")
+    size_t colon = key;
+    while (colon < end && !(content[colon] == ':' && (colon + 1 == end || content[colon + 1] == ' ' || content[colon + 1] == '\t' ||
+                                                      content[colon + 1] == '\r')))
+      ++colon;
+    if (key >= end || colon >= end || colon - key <= 1024) return {};
+    std::string shortened = content;
+    shortened.replace(key, colon - key, "k");
+    try {
+      check_progress(shortened);  // (the rest of the file, past where the parser stopped, is read now: LoadAll could not end)
+      (void)YAML::LoadAll(shortened);
+    } catch (const YAML::Exception&) {
+      return {};  // (not the key's length, or not that alone)
+    } catch (const InputError&) {
+      return {};
+    }
+    return " (a key of " + std::to_string(colon - key) + " characters: YAML's keys written key: value end within 1024)";
   }
 
   void expect_map(const YAML::Node& n, const std::string& what) const {

@@ -25,6 +25,18 @@ Eigen::Quaterniond positive_quaternion(const Eigen::Matrix3d& R);
 /// Geodesic angle between two rotations (radians, in [0, pi]).
 double rotation_distance(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B);
 
+/// The pose a fraction t in [0, 1] of the way from a to b: the position along
+/// the straight line, the rotation along the shortest arc (slerp: a constant
+/// angular speed about one axis). t = 0 and t = 1 give a and b exactly.
+Eigen::Isometry3d interpolate_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t);
+
+/// The steps (at least 1) that take a to b by interpolate_pose at t = j / steps
+/// with no step longer than `max_length_m` in position nor `max_angle_rad` in
+/// rotation (rotation_distance); either bound may be infinity (not bounded),
+/// both must be above 0. A double: two far poses and fine bounds need more
+/// steps than an integer holds (the caller bounds them).
+double interpolation_steps(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double max_length_m, double max_angle_rad);
+
 /// What keeps R from being a rotation ("expected a rotation (orthonormal, determinant +1), found ..."), allowing
 /// 1e-6 of rounding; empty for a rotation. A scaled, sheared or mirrored "pose" is not one.
 std::string rotation_problem(const Eigen::Matrix3d& R);
