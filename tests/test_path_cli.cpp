@@ -28,6 +28,8 @@ using test::read_csv;
 using test::run_evoik;
 using test::TempDir;
 
+constexpr double kDeg = M_PI / 180.0;
+
 /// Waypoints from joints interpolated between two random configurations
 /// (test::joint_segment), as CSV rows in the robot's units; the first joints
 /// in `first`, the poses in `poses`.
@@ -91,6 +93,62 @@ TEST(PathCli, WritesThePathTheLibrarySolves) {
       // the answer reaches its waypoint (reference FK)
       const Eigen::Isometry3d T = tool_pose(r, want[i].result.joints);
       EXPECT_LE((T.translation() - poses[i].translation()).norm() * 1000, 1.001) << name << " row " << i;
+    }
+  }
+}
+
+// --interpolate-length and --interpolate-angle: between consecutive waypoints,
+// the fewest targets that keep each step within both bounds, each reached by
+// its answer (the reference FK) where the target is computed here as the
+// geodesic is defined: the position t of the way along the segment, the
+// rotation turned t of the relative rotation's angle about its axis (not
+// slerp); a waypoint's row is the waypoint, its place the row's number.
+TEST(PathCli, InterpolatedTargetsLieOnTheSegmentsAndAreReached) {
+  TempDir dir("path-interp");
+  const RobotModel r = load_robot("puma560");  // mm, deg
+  const std::vector<Eigen::Isometry3d> waypoints = {
+      pose_from_xyz_zyx({0.5, 0.1, 0.3}, {0, 170 * kDeg, 0}), pose_from_xyz_zyx({0.5, -0.1, 0.3}, {0, 170 * kDeg, 0}),
+      pose_from_xyz_zyx({0.4, -0.1, 0.45}, {20 * kDeg, 140 * kDeg, 10 * kDeg}), pose_from_xyz_zyx({0.4, -0.1, 0.45}, {20 * kDeg, 140 * kDeg, 10 * kDeg})};
+  std::vector<std::string> rows;
+  for (const Eigen::Isometry3d& T : waypoints) rows.push_back(test::pose_row(r, T));
+  test::write_file(dir / "in.csv", "x,y,z,a,b,c", rows);
+  const double step_mm = 30, step_deg = 7;
+  const test::Process p = run_evoik({"path", "--robot", "puma560", "--targets", (dir / "in.csv").string(), "--out", (dir / "out.csv").string(),
+                                     "--interpolate-length", "30", "--interpolate-angle", "7", "--tol-pos", "0.1", "--tol-ori", "0.1"});
+  ASSERT_EQ(p.code, 0) << p;
+  // the targets as defined; the same pose twice is one step
+  std::vector<Eigen::Isometry3d> targets = {waypoints[0]};
+  std::vector<double> places = {0};
+  for (std::size_t w = 1; w < waypoints.size(); ++w) {
+    const Eigen::Isometry3d &a = waypoints[w - 1], &b = waypoints[w];
+    const double length_mm = (b.translation() - a.translation()).norm() * 1000;
+    const Eigen::AngleAxisd turn(a.linear().transpose() * b.linear());
+    const int k = std::max({1, static_cast<int>(std::ceil(length_mm / step_mm)), static_cast<int>(std::ceil(turn.angle() / kDeg / step_deg))});
+    for (int j = 1; j <= k; ++j) {
+      const double t = static_cast<double>(j) / k;
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translation() = a.translation() + t * (b.translation() - a.translation());
+      T.linear() = a.linear() * Eigen::AngleAxisd(t * turn.angle(), turn.axis()).toRotationMatrix();
+      targets.push_back(T);
+      places.push_back(static_cast<double>(w - 1) + t);
+    }
+  }
+  const auto out = read_csv(dir / "out.csv");
+  ASSERT_EQ(out.size(), targets.size() + 1) << p;
+  EXPECT_EQ(out[0][0], "index");
+  EXPECT_EQ(out[0][1], "waypoint");
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const auto& row = out[i + 1];
+    EXPECT_EQ(row[0], std::to_string(i));
+    EXPECT_NEAR(std::stod(row[1]), places[i], 1e-9) << "row " << i;
+    ASSERT_EQ(row[2], "true") << "row " << i << " converged";
+    EXPECT_EQ(row[3], "true") << "row " << i << " continuous";
+    Eigen::VectorXd q(6);
+    for (int j = 0; j < 6; ++j) q[j] = std::stod(row[static_cast<std::size_t>(6 + j)]) * kDeg;
+    EXPECT_POSE_NEAR(tool_pose(r, q), targets[i], 1e-4 * 1.001, 0.1 * kDeg * 1.001) << "row " << i;
+    if (i > 0) {
+      EXPECT_LE((targets[i].translation() - targets[i - 1].translation()).norm() * 1000, step_mm * (1 + 1e-12)) << "row " << i;
+      EXPECT_LE(rotation_distance(targets[i].linear(), targets[i - 1].linear()) / kDeg, step_deg * (1 + 1e-9)) << "row " << i;
     }
   }
 }
@@ -430,6 +488,14 @@ TEST(PathCli, BadInputIsExitTwoWithNoFileLeft) {
       {{"--targets", good, "--redundancy-gain", "0x1"}, "--redundancy-gain: expected a decimal number"},
       {{"--targets", good, "--redundancy", "none", "--redundancy-gain", "0.2"}, "--redundancy-gain: applies to --redundancy mid-range only"},
       {{"--targets", good, "--start", "0,0,0,0,0,999"}, "--start: expected q6 within"},
+      {{"--targets", good, "--interpolate-length", "0"}, "--interpolate-length: expected a finite length above 0 (mm), found 0"},
+      {{"--targets", good, "--interpolate-angle", "-5"}, "--interpolate-angle: expected a finite angle above 0 (deg), found -5"},
+      {{"--targets", good, "--interpolate-angle", "5", "--orientation", "none"},
+       "--interpolate-angle: does not apply with --orientation none (position only)"},
+      // every target counted before any is solved: 1 km in steps of 1e-6 mm is no path to write
+      {{"--targets", write("far2.csv", "x,y,z,a,b,c\n500,0,500,0,180,0\n-500,0,500,0,180,0\n"), "--interpolate-length", "1e-6",
+        "--interpolate-angle", "1"},
+       "--interpolate-length and --interpolate-angle: expected at most 10000000 targets in a path, found 1000000001 for 2 waypoints (give a coarser step)"},
   };
   for (const auto& [more, says] : cases) {
     std::vector<std::string> a = {"path", "--robot", "puma560", "--out", out.string()};

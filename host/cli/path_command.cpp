@@ -1,5 +1,5 @@
 // evoik path --robot R --targets IN.csv --out OUT.csv [--start q] [--max-step-angle A]
-//            [--max-step-length L] [--search-solutions 8] [--redundancy mid-range|none]
+//            [--max-step-length L] [--interpolate-length L] [--interpolate-angle A] [--search-solutions 8] [--redundancy mid-range|none]
 //            [--redundancy-gain 0.1] [solver flags]
 //
 // A path (evoik/path.hpp): the rows of IN are waypoints, solved in order, each
@@ -10,6 +10,11 @@
 // are kept): a malformed row is bad input (a path with a hole is not the path
 // asked for): IN:LINE: expected ..., found ..., exit 2, and no OUT, on standard
 // output either.
+// With --interpolate-length L and/or --interpolate-angle A, targets are put
+// between consecutive waypoints (the straight line, the shortest arc: pose.hpp's
+// interpolate_pose) so that no two are further apart, each solved as a waypoint
+// is; OUT then has a column `waypoint` after `index`: the target's place along
+// the waypoints, counted from 0 (2.5: halfway from the third to the fourth).
 // OUT: index,converged,continuous,searched,generations,q1..qn,position_error_mm,
 // orientation_error_deg,step_joint,step (the joint that moved most from the
 // previous answer, 1-based, and by how much in its unit)[,status with
@@ -26,6 +31,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "cli_common.hpp"
@@ -57,6 +63,15 @@ class PathCommand : public Command {
                                     "position_error_mm,orientation_error_deg,step_joint,step")
         ->required();
     sub_->add_option("--start", start_, "Joints q1,...,qn the path starts from, in the robot's units (default: home)");
+    interp_length_opt_ = sub_->add_option("--interpolate-length", interp_length_,
+                                          "put targets between consecutive waypoints, on the straight line, so that none is further than this "
+                                          "from the one before, in the robot's length unit (OUT then has a column waypoint: each target's place "
+                                          "along the waypoints, counted from 0 as index counts: 2.5 is halfway from the third to the fourth)")
+                             ->transform(decimal_number());
+    interp_angle_opt_ = sub_->add_option("--interpolate-angle", interp_angle_,
+                                         "put targets between consecutive waypoints, on the shortest arc, so that none turns more than this "
+                                         "from the one before, in the robot's angle unit (with --interpolate-length: both bounds hold)")
+                            ->transform(decimal_number());
     path_flags_.add_to(sub_);
     sub_->add_flag("--status-column", status_column_,
                    "Append a status column: converged, generation-cap, out-of-reach, time-limit (--time-limit-ms) or stalled (--stall)");
@@ -95,8 +110,16 @@ class PathCommand : public Command {
                 << "\n";
     const Eigen::VectorXd start = start_.empty() ? Eigen::VectorXd() : parse_joints(robot, "--start", start_, flags_.ignore_limits);
 
+    const Interpolation interp = interpolation(robot, options.orientation);
     columns_ = PoseColumns{rotation_from_string(rotation_)};
     const std::vector<Row> rows = read_rows(robot, options.orientation);
+    // every target counted before any is solved: a step too fine for the path is bad input, not hours of output
+    double targets = static_cast<double>(rows.size());
+    for (std::size_t r = 1; r < rows.size() && interp.on; ++r)
+      targets += interpolation_steps(pose_of(robot, rows[r - 1]), pose_of(robot, rows[r]), interp.length_m, interp.angle_rad) - 1;
+    if (interp.on && targets > static_cast<double>(kMaxWaypoints))
+      throw InputError(interp.flags + ": expected at most " + std::to_string(kMaxWaypoints) + " targets in a path, found " +
+                       shortest_text(targets) + " for " + std::to_string(rows.size()) + " waypoints (give a coarser step)");
 
     std::string note;
     auto first = make_backend(flags_, &note, &options);
@@ -121,7 +144,7 @@ class PathCommand : public Command {
     OutputFile output(out_);
     std::ostream& out = output.stream();
     const int n = robot.dof();
-    out << "index,converged,continuous,searched,generations";
+    out << (interp.on ? "index,waypoint,converged,continuous,searched,generations" : "index,converged,continuous,searched,generations");
     for (int j = 1; j <= n; ++j) out << ",q" << j;
     out << ",position_error_mm,orientation_error_deg,step_joint,step" << (status_column_ ? ",status\n" : "\n")
         << std::setprecision(10);  // joints Exact
@@ -130,14 +153,16 @@ class PathCommand : public Command {
     double largest = 0, largest_amount = 0;  // the largest step's ratio to its allowed step, and its amount (SI)
     int largest_joint = -1;
     errno = 0;
-    std::size_t i = 0;
-    for (; i < rows.size(); ++i) {
-      const PathPoint p = solver.next(pose_of(robot, rows[i]));
+    std::size_t i = 0;  // targets solved
+    const auto solve_target = [&](const Eigen::Isometry3d& target, double place) {
+      const PathPoint p = solver.next(target);
       converged += p.result.converged();
       continuous += p.continuous;
       searched += p.searched;
       const Eigen::VectorXd q = robot.joints_to_declared(p.result.joints);
-      out << i << ',' << (p.result.converged() ? "true" : "false") << ',' << (p.continuous ? "true" : "false") << ','
+      out << i;
+      if (interp.on) out << ',' << place;  // (10 digits: 1.666666667)
+      out << ',' << (p.result.converged() ? "true" : "false") << ',' << (p.continuous ? "true" : "false") << ','
           << (p.searched ? "true" : "false") << ',' << p.result.generations;
       for (int j = 0; j < n; ++j) out << ',' << Exact{q[j]};
       // the errors as the solver carries them (in float)
@@ -151,10 +176,20 @@ class PathCommand : public Command {
       }
       if (status_column_) out << ',' << to_string(p.result.status);
       out << '\n';
+      ++i;
       if (progress.due()) {
         output.check();
-        progress.line("evoik path: " + std::to_string(i + 1) + " of " + std::to_string(rows.size()) + " waypoints");
+        progress.line("evoik path: " + std::to_string(i) + " of " + shortest_text(targets) + (interp.on ? " targets" : " waypoints"));
       }
+    };
+    Eigen::Isometry3d from = Eigen::Isometry3d::Identity();
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      const Eigen::Isometry3d to = pose_of(robot, rows[r]);
+      // (the first waypoint is solved from --start's joints as it is: no pose to interpolate from)
+      const double steps = r > 0 && interp.on ? interpolation_steps(from, to, interp.length_m, interp.angle_rad) : 1.0;
+      for (double j = 1; j < steps; ++j) solve_target(interpolate_pose(from, to, j / steps), static_cast<double>(r - 1) + j / steps);
+      solve_target(to, static_cast<double>(r));
+      from = to;
     }
     output.finish();  // every byte written (a write that failed: its error), so that the closing line claims a whole file
     const int code = continuous == i ? 0 : 1;
@@ -162,8 +197,10 @@ class PathCommand : public Command {
     // then has the counts, as batch's has; exit 1 was silent)
     if (progress.shown() || code != 0) {
       detail::TextStream m;
-      m << "evoik path: " << i << (i == 1 ? " waypoint (" : " waypoints (") << converged << " converged, " << i - continuous
-        << " not continuous, " << searched << " searched)";
+      m << "evoik path: ";
+      if (interp.on) m << rows.size() << (rows.size() == 1 ? " waypoint" : " waypoints") << " interpolated to ";
+      m << i << (interp.on ? (i == 1 ? " target (" : " targets (") : (i == 1 ? " waypoint (" : " waypoints (")) << converged
+        << " converged, " << i - continuous << " not continuous, " << searched << " searched)";
       if (largest_joint >= 0)
         m << ", largest step q" << largest_joint + 1 << " " << largest_amount / robot.joint_unit_scale(largest_joint) << " "
           << (robot.joint(largest_joint).type == JointType::Revolute ? u.angle_name() : u.length_name());
@@ -188,6 +225,34 @@ class PathCommand : public Command {
     Eigen::Isometry3d T;
     (void)row_pose(robot, v, T, columns_);
     return T;
+  }
+
+  /// --interpolate-length and --interpolate-angle, SI (infinity: not bounded).
+  struct Interpolation {
+    bool on = false;
+    double length_m = std::numeric_limits<double>::infinity(), angle_rad = std::numeric_limits<double>::infinity();
+    std::string flags;  // the flags given, for a message
+  };
+
+  Interpolation interpolation(const RobotModel& robot, Orientation orientation) const {
+    Interpolation in;
+    const Units u = robot.declared_units();
+    if (interp_length_opt_->count() > 0) {
+      in.length_m = interp_length_ * u.metres_per_unit();
+      if (!(in.length_m > 0) || !std::isfinite(in.length_m))
+        throw InputError("--interpolate-length: expected a finite length above 0 (" + u.length_name() + "), found " + shortest_text(interp_length_));
+      in.flags = "--interpolate-length";
+    }
+    if (interp_angle_opt_->count() > 0) {
+      if (orientation == Orientation::None)
+        throw InputError("--interpolate-angle: does not apply with --orientation none (position only)");
+      in.angle_rad = interp_angle_ * u.radians_per_unit();
+      if (!(in.angle_rad > 0) || !std::isfinite(in.angle_rad))
+        throw InputError("--interpolate-angle: expected a finite angle above 0 (" + u.angle_name() + "), found " + shortest_text(interp_angle_));
+      in.flags += in.flags.empty() ? "--interpolate-angle" : " and --interpolate-angle";
+    }
+    in.on = !in.flags.empty();
+    return in;
   }
 
   /// Every row of IN (robot units), checked: IN:LINE: expected ..., found ...
@@ -218,6 +283,8 @@ class PathCommand : public Command {
   static constexpr std::size_t kMaxWaypoints = 10'000'000;
 
   std::string robot_, in_, out_, start_, rotation_ = "zyx";
+  double interp_length_ = 0, interp_angle_ = 0;
+  CLI::Option *interp_length_opt_ = nullptr, *interp_angle_opt_ = nullptr;
   PoseColumns columns_;  // set by run() from rotation_
   PathFlags path_flags_;
   bool progress_ = false;
