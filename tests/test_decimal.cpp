@@ -7,7 +7,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -94,6 +96,52 @@ TEST(Decimal, AgreesWithStrtodOnRandomDecimals) {
     }
   }
   EXPECT_GT(checked, 100000) << "most random texts are numbers";
+}
+
+// The integer reader the CLI's integer flags and --seed share, by example and
+// against strtoll / strtoull on random texts (their ERANGE for range, and
+// strtoull's wrap of "-5" refused: a seed has no sign).
+TEST(DecimalInteger, AgreesWithStrtollAndStrtoull) {
+  using evoik::detail::IntegerStatus;
+  using evoik::detail::read_integer;
+  long long s = 7;
+  std::uint64_t u = 7;
+  EXPECT_EQ(read_integer("010", &s), IntegerStatus::Number);
+  EXPECT_EQ(s, 10) << "no octal";
+  EXPECT_EQ(read_integer("-0", &u), IntegerStatus::Number);
+  EXPECT_EQ(u, 0u) << "-0 is 0, unsigned too";
+  EXPECT_EQ(read_integer("+18446744073709551615", &u), IntegerStatus::Number);
+  EXPECT_EQ(u, 18446744073709551615u);
+  EXPECT_EQ(read_integer("18446744073709551616", &u), IntegerStatus::OutOfRange);
+  EXPECT_EQ(read_integer("-1", &u), IntegerStatus::OutOfRange) << "no sign for an unsigned (strtoull wraps it)";
+  EXPECT_EQ(read_integer("-9223372036854775808", &s), IntegerStatus::Number);
+  EXPECT_EQ(s, std::numeric_limits<long long>::min());
+  EXPECT_EQ(read_integer("-9223372036854775809", &s), IntegerStatus::OutOfRange);
+  for (const char* bad : {"", "+", "-", "0x10", "1e3", "16.0", " 1", "1 ", "--1", "+-1", "1_0", "\xd9\xa1"})
+    EXPECT_EQ(read_integer(bad, &s), IntegerStatus::NotInteger) << "'" << bad << "'";
+  std::mt19937_64 rng(3);
+  for (int trial = 0; trial < 100000; ++trial) {
+    std::string t;
+    const int sign = static_cast<int>(rng() % 3);
+    if (sign) t += sign == 1 ? '+' : '-';
+    const int n = 1 + static_cast<int>(rng() % 22);
+    for (int i = 0; i < n; ++i) t += static_cast<char>('0' + rng() % 10);
+    errno = 0;
+    const long long want_s = std::strtoll(t.c_str(), nullptr, 10);
+    const bool range_s = errno == ERANGE;
+    ASSERT_EQ(read_integer(t, &s), range_s ? IntegerStatus::OutOfRange : IntegerStatus::Number) << t;
+    if (!range_s) {
+      ASSERT_EQ(s, want_s) << t;
+    }
+    errno = 0;
+    const unsigned long long want_u = std::strtoull(t.c_str(), nullptr, 10);
+    const bool zero = t.find_first_not_of("+-0") == std::string::npos;
+    const bool range_u = errno == ERANGE || (t[0] == '-' && !zero);
+    ASSERT_EQ(read_integer(t, &u), range_u ? IntegerStatus::OutOfRange : IntegerStatus::Number) << t;
+    if (!range_u) {
+      ASSERT_EQ(u, zero ? 0u : want_u) << t;
+    }
+  }
 }
 
 // The CLI hands CLI11 (which reads a double with strtold and a cast: two

@@ -12,7 +12,6 @@
 #include <iostream>
 #include <limits>
 #include <locale>
-#include <regex>
 #include <sstream>
 
 #include "cli_common.hpp"
@@ -431,18 +430,10 @@ SolverOptions SolverFlags::options() const {
   o.weight_orientation = weight_ori;
   o.max_generations = max_generations;
   o.stall_generations = stall;
-  {
-    // digits, a leading '+' and surrounding blanks allowed; no sign, no wrap, no saturation
-    const size_t first = seed.find_first_not_of(" \t"), last = seed.find_last_not_of(" \t");
-    std::string digits = first == std::string::npos ? "" : seed.substr(first, last - first + 1);
-    if (!digits.empty() && digits[0] == '+') digits.erase(0, 1);
-    std::uint64_t v = 0;
-    const char* end = digits.data() + digits.size();
-    const auto [at, ec] = std::from_chars(digits.data(), end, v);
-    if (digits.empty() || ec != std::errc() || at != end)
-      throw InputError("--seed: expected an integer from 0 to 18446744073709551615, found " + quote_value(seed));
-    o.seed = v;
-  }
+  // digits, a sign and surrounding blanks allowed, as every integer flag; no wrap, no saturation (a string: CLI11's
+  // integers are 64-bit signed)
+  if (detail::read_integer(trim(seed), &o.seed) != detail::IntegerStatus::Number)
+    throw InputError("--seed: expected an integer from 0 to 18446744073709551615, found " + quote_value(seed));
   if (parents_opt_ && parents_opt_->count() == 0 && population > 0 && o.parents > population)  // (the library cannot tell)
     throw InputError("--parents: expected 1 to population (" + std::to_string(population) + "), found " + std::to_string(o.parents) +
                      ", its default (give --parents too)");
@@ -563,16 +554,12 @@ std::string duration_text(double seconds) {
 CLI::Validator decimal_integer(long long lo, long long hi, const std::string& range_text) {
   return CLI::Validator(
       [lo, hi, range_text](std::string& s) -> std::string {
-        static const std::regex re(R"(^\s*([+-]?)0*([0-9]+)\s*$)");
-        std::smatch m;
         const std::string range = !range_text.empty() ? range_text : "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
-        if (!std::regex_match(s, m, re)) return "expected a decimal integer, found " + quote_value(s);
-        const std::string digits = m[1].str() + m[2].str();  // no leading zeros: CLI11 would read them as octal
         long long v = 0;
-        const auto [at, ec] = std::from_chars(digits.data() + (digits[0] == '+' ? 1 : 0), digits.data() + digits.size(), v);
-        if (ec != std::errc() || at != digits.data() + digits.size() || v < lo || v > hi)
-          return "expected " + range + ", found " + quote_value(s);
-        s = digits;
+        const detail::IntegerStatus read = detail::read_integer(trim(s), &v);  // (blanks around it allowed)
+        if (read == detail::IntegerStatus::NotInteger) return "expected a decimal integer, found " + quote_value(s);
+        if (read == detail::IntegerStatus::OutOfRange || v < lo || v > hi) return "expected " + range + ", found " + quote_value(s);
+        s = std::to_string(v);  // no leading zeros: CLI11 would read them as octal
         return {};
       },
       "");  // (no description: the help shows the option's type alone)

@@ -1,10 +1,12 @@
 #pragma once
 // The library's own (not installed): the one reader of a decimal number that
-// robot files, the CLI's flags and lists, CSV fields and the bench share.
+// robot files, the CLI's flags and lists, CSV fields and the bench share, and
+// the one of a decimal integer that the CLI's integer flags and --seed share.
 #include <charconv>
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <type_traits>
 
 namespace evoik::detail {
 
@@ -86,6 +88,34 @@ inline DecimalRead read_decimal(std::string_view s) {
   r.value = v;
   r.status = DecimalStatus::Number;
   return r;
+}
+
+enum class IntegerStatus { Number, NotInteger, OutOfRange };
+
+/// `s` whole as a decimal integer of type T: an optional sign, then digits
+/// (leading zeros are no octal: 010 is ten); "-0" is 0 for an unsigned T too.
+/// No blanks (callers trim), no hex, no exponent or point. *out is set where
+/// the status is Number.
+template <typename T>
+IntegerStatus read_integer(std::string_view s, T* out) {
+  const bool minus = !s.empty() && s[0] == '-';
+  const std::string_view digits = s.substr(!s.empty() && (s[0] == '+' || s[0] == '-') ? 1 : 0);
+  if (digits.empty()) return IntegerStatus::NotInteger;
+  for (const char c : digits)
+    if (c < '0' || c > '9') return IntegerStatus::NotInteger;
+  if (minus && digits.find_first_not_of('0') == std::string_view::npos) {
+    *out = 0;
+    return IntegerStatus::Number;
+  }
+  if (minus && !std::is_signed<T>::value) return IntegerStatus::OutOfRange;
+  T v = 0;
+  // (from the sign for a negative: from_chars reads '-', not '+')
+  const char* begin = minus ? s.data() : digits.data();
+  const auto [at, ec] = std::from_chars(begin, s.data() + s.size(), v);
+  if (ec == std::errc::result_out_of_range) return IntegerStatus::OutOfRange;
+  if (ec != std::errc() || at != s.data() + s.size()) return IntegerStatus::NotInteger;
+  *out = v;
+  return IntegerStatus::Number;
 }
 
 /// Why a read that is not a Number is none, as messages end: ", which is past a
