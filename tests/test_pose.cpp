@@ -232,10 +232,14 @@ TEST(InterpolatePose, StepsAreTheFewestWithinBothBounds) {
   EXPECT_EQ(interpolation_steps(a, b, 0.11, inf), 5);
   EXPECT_EQ(interpolation_steps(a, b, 0.125, inf), 4) << "0.5 / 0.125 = 4 steps of exactly the bound";
   EXPECT_EQ(interpolation_steps(a, b, inf, 10 * kDeg), 9);
+  // 90 degrees that rotation_distance measures a rounding above pi/2 (ZYX 180,180,0 to 90,180,0, as a review found)
+  const Eigen::Isometry3d c = pose_from_xyz_zyx({0, 0, 0}, {M_PI, M_PI, 0}), d = pose_from_xyz_zyx({0, 0, 0}, {M_PI / 2, M_PI, 0});
+  EXPECT_NEAR(rotation_distance(c.linear(), d.linear()), M_PI / 2, 1e-15);
+  EXPECT_EQ(interpolation_steps(c, d, inf, 10 * kDeg), 9) << "not 10 steps of 9 degrees";
   EXPECT_EQ(interpolation_steps(a, b, 0.1, 10 * kDeg), 9) << "the finer of the two";
   EXPECT_EQ(interpolation_steps(a, b, inf, inf), 1);
   EXPECT_EQ(interpolation_steps(a, a, 1e-9, 1e-9), 1) << "the same pose: one step";
-  EXPECT_EQ(interpolation_steps(a, b, 1e-300, inf), std::ceil(0.5 / 1e-300)) << "more steps than an integer holds, as a double";
+  EXPECT_NEAR(interpolation_steps(a, b, 1e-300, inf), 5e299, 5e288) << "more steps than an integer holds, as a double";
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-M_PI, M_PI), x(-2, 2), bound(0.01, 1);
   for (int trial = 0; trial < 500; ++trial) {
@@ -246,7 +250,7 @@ TEST(InterpolatePose, StepsAreTheFewestWithinBothBounds) {
     const double length = (q.translation() - p.translation()).norm(), theta = rotation_distance(p.linear(), q.linear());
     for (double j = 0; j < k; ++j) {
       const Eigen::Isometry3d s = interpolate_pose(p, q, j / k), e = interpolate_pose(p, q, (j + 1) / k);
-      ASSERT_LE((e.translation() - s.translation()).norm(), L * (1 + 1e-12)) << "trial " << trial << ", step " << j << " of " << k;
+      ASSERT_LE((e.translation() - s.translation()).norm(), L * (1 + 1e-9)) << "trial " << trial << ", step " << j << " of " << k;
       ASSERT_LE(rotation_distance(s.linear(), e.linear()), A * (1 + 1e-9)) << "trial " << trial << ", step " << j << " of " << k;
     }
     if (k > 1) {

@@ -60,7 +60,8 @@ class PathCommand : public Command {
         ->transform(stdin_dash);
     add_rotation_option(sub_, rotation_);
     sub_->add_option("--out", out_, "Output CSV (- for standard output): index,converged,continuous,searched,generations,q1..qn,"
-                                    "position_error_mm,orientation_error_deg,step_joint,step")
+                                    "position_error_mm,orientation_error_deg,step_joint,step (with --interpolate-length or "
+                                    "--interpolate-angle: index,waypoint,converged,...)")
         ->required();
     sub_->add_option("--start", start_, "Joints q1,...,qn the path starts from, in the robot's units (default: home)");
     interp_length_opt_ = sub_->add_option("--interpolate-length", interp_length_,
@@ -119,7 +120,8 @@ class PathCommand : public Command {
       targets += interpolation_steps(pose_of(robot, rows[r - 1]), pose_of(robot, rows[r]), interp.length_m, interp.angle_rad) - 1;
     if (interp.on && targets > static_cast<double>(kMaxWaypoints))
       throw InputError(interp.flags + ": expected at most " + std::to_string(kMaxWaypoints) + " targets in a path, found " +
-                       shortest_text(targets) + " for " + std::to_string(rows.size()) + " waypoints (give a coarser step)");
+                       (std::isfinite(targets) ? shortest_text(targets) : std::string("more than a double counts")) + " for " +
+                       std::to_string(rows.size()) + " waypoints (give a coarser step)");
 
     std::string note;
     auto first = make_backend(flags_, &note, &options);
@@ -161,7 +163,7 @@ class PathCommand : public Command {
       searched += p.searched;
       const Eigen::VectorXd q = robot.joints_to_declared(p.result.joints);
       out << i;
-      if (interp.on) out << ',' << place;  // (10 digits: 1.666666667)
+      if (interp.on) out << ',' << Exact{place};  // (10 digits told 200,000 + k / 200 from 200,000: a review)
       out << ',' << (p.result.converged() ? "true" : "false") << ',' << (p.continuous ? "true" : "false") << ','
           << (p.searched ? "true" : "false") << ',' << p.result.generations;
       for (int j = 0; j < n; ++j) out << ',' << Exact{q[j]};

@@ -64,8 +64,10 @@ Eigen::Isometry3d interpolate_pose(const Eigen::Isometry3d& a, const Eigen::Isom
 
 double interpolation_steps(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double max_length_m, double max_angle_rad) {
   const double length = (b.translation() - a.translation()).norm(), angle = rotation_distance(a.linear(), b.linear());
-  // (a bound of infinity asks for one step: length / inf is 0)
-  return std::max({1.0, std::ceil(length / max_length_m), std::ceil(angle / max_angle_rad)});
+  // (a bound of infinity asks for one step: length / inf is 0). A ratio a rounding above a whole number is that number:
+  // 90 degrees measured as pi/2 + 2e-16 in steps of 10 took 10 steps of 9 degrees (a review)
+  const auto steps = [](double ratio) { return std::ceil(ratio * (1 - 1e-12)); };
+  return std::max({1.0, steps(length / max_length_m), steps(angle / max_angle_rad)});
 }
 
 std::string rotation_problem(const Eigen::Matrix3d& R) {

@@ -32,7 +32,9 @@ Eigen::Isometry3d interpolate_pose(const Eigen::Isometry3d& a, const Eigen::Isom
 
 /// The steps (at least 1) that take a to b by interpolate_pose at t = j / steps
 /// with no step longer than `max_length_m` in position nor `max_angle_rad` in
-/// rotation (rotation_distance); either bound may be infinity (not bounded),
+/// rotation (rotation_distance), to a relative 1e-12 (a distance that is a whole
+/// number of bounds, measured a rounding above, is that number of steps);
+/// either bound may be infinity (not bounded),
 /// both must be above 0. A double: two far poses and fine bounds need more
 /// steps than an integer holds (the caller bounds them).
 double interpolation_steps(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double max_length_m, double max_angle_rad);
