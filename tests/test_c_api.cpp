@@ -661,7 +661,7 @@ TEST(CApi, OptionsAreTheCliFlags) {
   EXPECT_TRUE(create_fails("puma560", "{\"seed\": -1}", "seed"));
   EXPECT_TRUE(create_fails("puma560", "{\"orientation\": \"none\", \"tol-ori\": 1}", "tol-ori: does not apply with orientation none"));
   EXPECT_TRUE(create_fails("puma560", "{\"threads\": 1, \"threads\": 2}", "options: expected each key once in an object, found 'threads' twice"));
-  EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 1e400}", "options: expected numbers a double holds, found number overflow parsing '1e400'"));
+  EXPECT_TRUE(create_fails("puma560", "{\"tol-pos\": 1e400}", "options: expected numbers a double holds, found '1e400', which is past a double's range (about 1.8e308 in magnitude)"));
   EXPECT_TRUE(create_fails("puma560", "{\"device\": \"\", \"method\": \"paper\"}", "options: device: expected a non-empty string"));
   EXPECT_TRUE(create_fails("puma560", "{\"seed\": \"\"}", "options: seed: expected a non-empty string"));
   EXPECT_TRUE(create_fails("puma560", "{\"backend\": \"threads\\u0000x\"}", "expected text without NUL characters"));

@@ -1055,10 +1055,10 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
       {{"--time-limit-ms", "-1"}, "--time-limit-ms: expected 0 (no limit) or at least 0.000001 milliseconds (1 ns), found -1"},
       {{"--time-limit-ms", "1e-322"}, "--time-limit-ms: expected 0 (no limit) or at least 0.000001 milliseconds (1 ns), found 1e-322"},
       {{"--time-limit-ms", "inf"}, "--time-limit-ms: expected a decimal number, found 'inf'"},
-      {{"--time-limit-ms", "1e309"}, "--time-limit-ms: expected a decimal number, found '1e309', which is past a double's range (about 1.8e308 in magnitude)"},
-      {{"--tol-pos", "-1e400"}, "--tol-pos: expected a decimal number, found '-1e400', which is past a double's range (about 1.8e308 in magnitude)"},
+      {{"--time-limit-ms", "1e309"}, "--time-limit-ms: expected a number a double holds, found '1e309', which is past a double's range (about 1.8e308 in magnitude)"},
+      {{"--tol-pos", "-1e400"}, "--tol-pos: expected a number a double holds, found '-1e400', which is past a double's range (about 1.8e308 in magnitude)"},
       // a literal that is not 0 read as 0: "found 0" named what was not written
-      {{"--tol-pos", "1e-400"}, "--tol-pos: expected a decimal number, found '1e-400', which underflows a double to 0 (write 0 for zero)"},
+      {{"--tol-pos", "1e-400"}, "--tol-pos: expected a number a double holds, found '1e-400', which underflows a double to 0 (write 0 for zero)"},
       {{"--start", "0,0,0,0,-1e-999,0"},
        "--start: expected joint values q1,...,q6 in deg (revolute), found '-1e-999', which underflows a double to 0 (write 0 for zero) in '0,0,0,0,-1e-999,0'"},
       {{"--start", "0,0,1e999,0,0,0"},

@@ -478,7 +478,7 @@ TEST(PathCli, BadInputIsExitTwoWithNoFileLeft) {
       {{"--targets", good, "--order", "nearest"}, "--order: does not apply to path"},
       {{"--targets", good, "--nearest"}, "--nearest: does not apply to path"},
       {{"--targets", good, "--max-step-angle", "0"}, "--max-step-angle: expected a finite angle above 0 (deg), found 0"},
-      {{"--targets", good, "--max-step-angle", "1e400"}, "--max-step-angle: expected a decimal number, found '1e400', which is past a double's range (about 1.8e308 in magnitude)"},
+      {{"--targets", good, "--max-step-angle", "1e400"}, "--max-step-angle: expected a number a double holds, found '1e400', which is past a double's range (about 1.8e308 in magnitude)"},
       {{"--targets", good, "--max-step-length", "-1"}, "--max-step-length: expected a finite length above 0 (mm), found -1"},
       {{"--targets", write("nanhead.csv", "0,0,0,0,0,nan\n500,0,500,0,180,0\n")}, "nanhead.csv:1: expected a header line of 6 columns (x,y,z,a,b,c), found a row of numbers"},
       {{"--targets", good, "--search-solutions", "1"}, "--search-solutions: expected an integer from 2 to 64, found '1'"},

@@ -158,11 +158,11 @@ TEST(ServeCli, AnswersAsSolveDoesAndGoesOnAfterBadRequests) {
       {13, "stdin:14: target: zyx: expected an array of 3 numbers, found 2 values"},
       {15, "stdin:16: expected a request of at most 65536 characters, found a longer one"},
       {16, "stdin:17: expected each key once in an object, found 'target' twice"},
-      {17, "stdin:18: expected numbers a double holds, found number overflow parsing '1e400'"},
+      {17, "stdin:18: expected numbers a double holds, found '1e400', which is past a double's range (about 1.8e308 in magnitude)"},
       {18, "stdin:19: problem_id: expected an integer from 0 to 4294967295, found '-1'"},
       {19, "stdin:20: problem_id: expected an integer from 0 to 4294967295, found '4294967296'"},
       {20, "stdin:21: problem_id: expected an integer from 0 to 4294967295, found a string"},
-      {22, "stdin:23: expected numbers a double holds, found number overflow parsing '-1e999'"},
+      {22, "stdin:23: expected numbers a double holds, found '-1e999', which is past a double's range (about 1.8e308 in magnitude)"},
       {25, "stdin:26: expected numbers a double holds, found '1.5e-400', which underflows a double to 0 (write 0 for zero)"},
       {28, "stdin:29: problem_id: expected an integer from 0 to 4294967295, found '2.5'"},
   };

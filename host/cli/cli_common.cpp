@@ -339,7 +339,14 @@ std::string parse_json_object(const std::string& text, json& out) {
     if (const auto at = why.find("] "); at != std::string::npos) why.erase(0, at + 2);
     // its "last read: '...'" is the text as it came (control characters as <U+0001>): bytes that are no UTF-8 escaped
     if (!utf8_without_controls(why)) why = printable(why, std::string::npos);
-    if (dynamic_cast<const json::out_of_range*>(&e)) return "expected numbers a double holds, found " + why;
+    if (dynamic_cast<const json::out_of_range*>(&e)) {
+      // nlohmann's "number overflow parsing '1e400'" as the decimal reader says it
+      const std::string said = "number overflow parsing '";
+      const size_t at = why.find(said), end = at == std::string::npos ? at : why.find('\'', at + said.size());
+      if (end == std::string::npos) return "expected numbers a double holds, found " + why;
+      return "expected numbers a double holds, found " + why.substr(at + said.size() - 1, end - at - said.size() + 2) +
+             detail::decimal_range_note(detail::DecimalStatus::Overflow);
+    }
     return "expected a JSON object, found text that is not JSON (" + why + ")";
   }
   if (too_deep) {

@@ -569,8 +569,9 @@ CLI::Validator decimal_number() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
         const detail::DecimalRead r = detail::read_decimal(trim(s));  // (blanks around it allowed)
-        if (r.status != detail::DecimalStatus::Number)
-          return "expected a decimal number, found " + quote_value(s) + detail::decimal_range_note(r.status);
+        if (r.status == detail::DecimalStatus::Overflow || r.status == detail::DecimalStatus::Underflow)
+          return "expected a number a double holds, found " + quote_value(s) + detail::decimal_range_note(r.status);
+        if (r.status != detail::DecimalStatus::Number) return "expected a decimal number, found " + quote_value(s);
         // CLI11 reads the text again, with strtold and a cast (two roundings): 17 digits are read back to this double
         char buf[32];
         s.assign(buf, std::to_chars(buf, buf + sizeof buf, r.value, std::chars_format::general, 17).ptr);
