@@ -242,6 +242,12 @@ struct SolverFlags {
 /// The path flags of `evoik path` (and the C interface's evoik_path):
 /// --max-step-angle and --max-step-length in the robot's units,
 /// --search-solutions, --redundancy and --redundancy-gain.
+/// A flag's length or angle (in the robot's declared unit `u`) in metres or radians, where it is finite and above 0
+/// in them; else InputError "FLAG: expected a finite length above 0 (mm), found ..." (a value that underflows on
+/// the way, 4e-324 mm, too).
+double positive_length_m(const std::string& flag, double declared, const Units& u);
+double positive_angle_rad(const std::string& flag, double declared, const Units& u);
+
 struct PathFlags {
   double max_step_angle = 0, max_step_length = 0, redundancy_gain = 0;
   int search_solutions = 8;

@@ -497,19 +497,31 @@ void PathFlags::add_to(CLI::App* sub) {
                   ->transform(decimal_number());
 }
 
+namespace {
+
+/// `declared` (in `unit`) times `si_per_unit`, where that is finite and above 0; else InputError naming `flag`.
+double positive_si(const std::string& flag, double declared, double si_per_unit, const char* what, const std::string& unit) {
+  const double si = declared * si_per_unit;
+  if (!(si > 0) || !std::isfinite(si))
+    throw InputError(flag + ": expected a finite " + what + " above 0 (" + unit + "), found " + shortest_text(declared));
+  return si;
+}
+
+}  // namespace
+
+double positive_length_m(const std::string& flag, double declared, const Units& u) {
+  return positive_si(flag, declared, u.metres_per_unit(), "length", u.length_name());
+}
+
+double positive_angle_rad(const std::string& flag, double declared, const Units& u) {
+  return positive_si(flag, declared, u.radians_per_unit(), "angle", u.angle_name());
+}
+
 PathOptions PathFlags::options(const RobotModel& robot, const SolverOptions& solver) const {
   PathOptions p;
   const Units u = robot.declared_units();
-  if (angle_opt_ && angle_opt_->count() > 0) {
-    if (!(max_step_angle * u.radians_per_unit() > 0) || !std::isfinite(max_step_angle * u.radians_per_unit()))
-      throw InputError("--max-step-angle: expected a finite angle above 0 (" + u.angle_name() + "), found " + shortest_text(max_step_angle));
-    p.max_step_rad = max_step_angle * u.radians_per_unit();
-  }
-  if (length_opt_ && length_opt_->count() > 0) {
-    if (!(max_step_length * u.metres_per_unit() > 0) || !std::isfinite(max_step_length * u.metres_per_unit()))
-      throw InputError("--max-step-length: expected a finite length above 0 (" + u.length_name() + "), found " + shortest_text(max_step_length));
-    p.max_step_m = max_step_length * u.metres_per_unit();
-  }
+  if (angle_opt_ && angle_opt_->count() > 0) p.max_step_rad = positive_angle_rad("--max-step-angle", max_step_angle, u);
+  if (length_opt_ && length_opt_->count() > 0) p.max_step_m = positive_length_m("--max-step-length", max_step_length, u);
   p.search_solutions = search_solutions;
   p.search_generations = solver.solution_generations;
   p.redundancy = redundancy == "none" ? Redundancy::None : Redundancy::MidRange;

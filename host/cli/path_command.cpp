@@ -240,17 +240,13 @@ class PathCommand : public Command {
     Interpolation in;
     const Units u = robot.declared_units();
     if (interp_length_opt_->count() > 0) {
-      in.length_m = interp_length_ * u.metres_per_unit();
-      if (!(in.length_m > 0) || !std::isfinite(in.length_m))
-        throw InputError("--interpolate-length: expected a finite length above 0 (" + u.length_name() + "), found " + shortest_text(interp_length_));
+      in.length_m = positive_length_m("--interpolate-length", interp_length_, u);
       in.flags = "--interpolate-length";
     }
     if (interp_angle_opt_->count() > 0) {
       if (orientation == Orientation::None)
         throw InputError("--interpolate-angle: does not apply with --orientation none (position only)");
-      in.angle_rad = interp_angle_ * u.radians_per_unit();
-      if (!(in.angle_rad > 0) || !std::isfinite(in.angle_rad))
-        throw InputError("--interpolate-angle: expected a finite angle above 0 (" + u.angle_name() + "), found " + shortest_text(interp_angle_));
+      in.angle_rad = positive_angle_rad("--interpolate-angle", interp_angle_, u);
       in.flags += in.flags.empty() ? "--interpolate-angle" : " and --interpolate-angle";
     }
     in.on = !in.flags.empty();
