@@ -194,6 +194,8 @@ TEST(CliRobots, TakesTheRobotAsEveryCommandDoesToo) {
   EXPECT_EQ(named.out, positional.out);
   const CliRun both = run_cli({"robots", "kuka", "--robot", "ur5"});
   EXPECT_EQ(both.code, 2) << "one robot: " << both;
+  // told as given (it said "--robot: expected once, found 2 times" of a --robot typed once; a review)
+  EXPECT_EQ(both.err, "evoik: robots: expected one robot, as its first argument or as --robot, found 2\n") << both;
 }
 
 TEST(CliRobots, PrintsARobotFileAndRejectsABadOne) {

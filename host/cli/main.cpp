@@ -105,7 +105,12 @@ int main(int argc, char** argv) {
                   << " --help lists what it takes)\n";
         return 2;
       }
-      std::cerr << "evoik: " << one_line(mismatch_text(e)) << "\n";
+      std::string said = mismatch_text(e);
+      // robots takes its robot as its first argument or as --robot, one option to CLI11 ("--robot" typed once was
+      // told it came twice)
+      if (sub->get_name() == "robots" && said.rfind("--robot: expected once", 0) == 0)
+        said = "robots: expected one robot, as its first argument or as --robot, found " + std::to_string(sub->get_option("--robot")->count());
+      std::cerr << "evoik: " << one_line(said) << "\n";
       return 2;
     }
     // no subcommand parsed ("A subcommand is required"): what was there instead
