@@ -543,8 +543,9 @@ int main(int argc, char** argv) {
       if (rc->count("--max-generations") > 0) throw InputError("--max-generations: reach takes --caps");
       ReachConfig c;
       c.robots = rc_robots.empty() ? std::vector<std::string>{"puma560", "ur5"} : split(rc_robots);
-      c.cells = rc_cells;
-      c.directions = rc_directions;
+      // --quick: a map of 3 voxels per half side and 6 directions (the full one is 12^3 x 26 targets a cap)
+      c.cells = rcc.quick && rc->count("--cells") == 0 ? 3 : rc_cells;
+      c.directions = rcc.quick && rc->count("--directions") == 0 ? 6 : rc_directions;
       c.threads = rc_threads;
       c.seed = rcc.seed;
       c.orientation = orientation_from_string(rc_orientation);
@@ -609,6 +610,7 @@ int main(int argc, char** argv) {
       check_backend(stc.backend, {"threads", "opencl"});
       if (stc.method != "evoik") throw InputError("--method: the stall experiment runs the evoik method only");
       StallConfig c = st_c;
+      if (stc.quick && st->count("--targets") == 0) c.targets = 300;  // (--quick: a tenth of the targets)
       if (!st_robots.empty()) c.robots = split(st_robots);
       c.seed = stc.seed;
       c.max_generations = stc.max_generations;

@@ -6,7 +6,7 @@
 // from the answer to the one before, so that the joints move continuously.
 // IN: a header line of 6 columns, then x,y,z,a,b,c per row (robot units, ZYX;
 // with --rotation, 7 columns: x,y,z and a unit quaternion).
-// Every row is read and checked before the first solve (56 bytes a waypoint
+// Every row is read and checked before the first solve (64 bytes a waypoint
 // are kept): a malformed row is bad input (a path with a hole is not the path
 // asked for): IN:LINE: expected ..., found ..., exit 2, and no OUT, on standard
 // output either.
