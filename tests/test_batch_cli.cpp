@@ -890,17 +890,11 @@ TEST(BatchCliMemory, AChunkTheMemoryCannotHoldIsExit2) {
   const std::string in = (dir / "t.csv").string();
   write_file(in, "x,y,z,a,b,c", {"-280,360,700,30,15,-60"});
   const std::string out = (dir / "o.csv").string();
-  const std::string cmd = "ulimit -v 1000000; timeout 60 '" + std::string(EVOIK_CLI) + "' batch --robot puma560 --targets '" + in +
-                          "' --out '" + out + "' --chunk 16777216 2>&1";
-  std::string said;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) said += buf;
-  const int status = ::pclose(p);
-  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << said;
-  EXPECT_EQ(said, "evoik: out of memory: the system refused an allocation (ask for less at once: a smaller --chunk in batch and reach, "
-                  "fewer --solutions, a smaller --population)\n");
+  const Process p = run_evoik({"batch", "--robot", "puma560", "--targets", in, "--out", out, "--chunk", "16777216"}, {},
+                              "ulimit -v 1000000; timeout 60 ");
+  EXPECT_EQ(p.code, 2) << p;
+  EXPECT_EQ(p.err, "evoik: out of memory: the system refused an allocation (ask for less at once: a smaller --chunk in batch and reach, "
+                   "fewer --solutions, a smaller --population)\n") << p;
   EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{"t.csv"}) << "no output, no temporary file";
 }
 

@@ -1095,16 +1095,10 @@ TEST(CliSolve, BadSolverFlagsExitWith2AndOneLine) {
 // forever on workers it had not stopped).
 TEST(CliSolve, ThreadsTheSystemRefusesAreAnError) {
   if (test::kSanitizerRuntime) GTEST_SKIP() << "a sanitizer's runtime does not start under ulimit -v";
-  const std::string cmd = "ulimit -s 65536; ulimit -v 1000000; timeout 60 '" + kCli + "'" +
-                          " solve --robot puma560 --target=-280,360,700,30,15,-60 --threads 1024 2>&1";
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int status = ::pclose(p);
-  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << out;
-  EXPECT_NE(out.find("1024 worker threads: the system started only"), std::string::npos) << out;
+  const test::Process p = test::run_evoik({"solve", "--robot", "puma560", "--target=-280,360,700,30,15,-60", "--threads", "1024"}, {},
+                                          "ulimit -s 65536; ulimit -v 1000000; timeout 60 ");
+  EXPECT_EQ(p.code, 2) << p;
+  EXPECT_NE(p.err.find("1024 worker threads: the system started only"), std::string::npos) << p;
 }
 
 // --orientation z-axis: a five-joint arm (tests/data/puma5.yaml) reaches a
