@@ -489,6 +489,11 @@ TEST(PathCli, BadInputIsExitTwoWithNoFileLeft) {
       {{"--targets", good, "--redundancy", "none", "--redundancy-gain", "0.2"}, "--redundancy-gain: applies to --redundancy mid-range only"},
       {{"--targets", good, "--start", "0,0,0,0,0,999"}, "--start: expected q6 within"},
       {{"--targets", good, "--interpolate-length", "0"}, "--interpolate-length: expected a finite length above 0 (mm), found 0"},
+      // a round count in digits (to_chars' shortest wrote 2e+07)
+      {{"--targets", write("far3.csv", "x,y,z,a,b,c\n500,0,500,0,180,0\n500,200,500,0,180,0\n"), "--interpolate-length", "1e-5"},
+       "--interpolate-length: expected at most 10000000 targets in a path, found 20000001 for 2 waypoints"},
+      {{"--targets", write("far4.csv", "x,y,z,a,b,c\n500,0,500,0,180,0\n500,200,500,0,180,0\n"), "--interpolate-length", "1e-300"},
+       "--interpolate-length: expected at most 10000000 targets in a path, found 2e+302 for 2 waypoints"},
       {{"--targets", good, "--interpolate-angle", "-5"}, "--interpolate-angle: expected a finite angle above 0 (deg), found -5"},
       {{"--targets", good, "--interpolate-angle", "5", "--orientation", "none"},
        "--interpolate-angle: does not apply with --orientation none (position only)"},

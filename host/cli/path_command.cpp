@@ -118,10 +118,13 @@ class PathCommand : public Command {
     double targets = static_cast<double>(rows.size());
     for (std::size_t r = 1; r < rows.size() && interp.on; ++r)
       targets += interpolation_steps(pose_of(robot, rows[r - 1]), pose_of(robot, rows[r]), interp.length_m, interp.angle_rad) - 1;
+    // (a whole number: in digits, not to_chars' shortest "2e+07")
+    const auto count_text = [](double n) {
+      return n < 1e18 ? std::to_string(static_cast<long long>(n)) : std::isfinite(n) ? number_text(n) : "more than a double counts";
+    };
     if (interp.on && targets > static_cast<double>(kMaxWaypoints))
       throw InputError(interp.flags + ": expected at most " + std::to_string(kMaxWaypoints) + " targets in a path, found " +
-                       (std::isfinite(targets) ? shortest_text(targets) : std::string("more than a double counts")) + " for " +
-                       std::to_string(rows.size()) + " waypoints (give a coarser step)");
+                       count_text(targets) + " for " + std::to_string(rows.size()) + " waypoints (give a coarser step)");
 
     std::string note;
     auto first = make_backend(flags_, &note, &options);
@@ -181,7 +184,7 @@ class PathCommand : public Command {
       ++i;
       if (progress.due()) {
         output.check();
-        progress.line("evoik path: " + std::to_string(i) + " of " + shortest_text(targets) + (interp.on ? " targets" : " waypoints"));
+        progress.line("evoik path: " + std::to_string(i) + " of " + count_text(targets) + (interp.on ? " targets" : " waypoints"));
       }
     };
     Eigen::Isometry3d from = Eigen::Isometry3d::Identity();
