@@ -75,9 +75,11 @@ std::string as_option_keys(const std::string& message, const std::vector<OptionK
     const char* named = nullptr;
     for (const OptionKey& k : keys) {
       const size_t n = std::char_traits<char>::length(k.name), end = dashes + 2 + n;
+      // (the name first: `end` is within the message only where it matched; message[end] past the end was read, an
+      // AddressSanitizer run found)
+      if (!named_here || message.compare(dashes + 2, n, k.name) != 0) continue;
       const bool whole = end == message.size() || !(std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '-');
-      if (named_here && message.compare(dashes + 2, n, k.name) == 0 && whole && (!named || n > std::char_traits<char>::length(named)))
-        named = k.name;
+      if (whole && (!named || n > std::char_traits<char>::length(named))) named = k.name;
     }
     if (named) {
       out += named;
