@@ -152,7 +152,7 @@ class PathCommand : public Command {
     out << (interp.on ? "index,waypoint,converged,continuous,searched,generations" : "index,converged,continuous,searched,generations");
     for (int j = 1; j <= n; ++j) out << ",q" << j;
     out << ",position_error_mm,orientation_error_deg,step_joint,step" << (status_column_ ? ",status\n" : "\n")
-        << std::setprecision(10);  // joints Exact
+        << std::setprecision(10);  // the step's amount (joints, places and errors print their own digits)
     Progress progress(progress_);
     std::size_t converged = 0, continuous = 0, searched = 0;
     double largest = 0, largest_amount = 0;  // the largest step's ratio to its allowed step, and its amount (SI)
@@ -171,8 +171,7 @@ class PathCommand : public Command {
           << (p.searched ? "true" : "false") << ',' << p.result.generations;
       for (int j = 0; j < n; ++j) out << ',' << Exact{q[j]};
       // the errors as the solver carries them (in float)
-      out << ',' << ErrorDigits{p.result.position_error_mm} << ',' << ErrorDigits{p.result.orientation_error_deg} << std::setprecision(10)
-          << ',';
+      out << ',' << ErrorDigits{p.result.position_error_mm} << ',' << ErrorDigits{p.result.orientation_error_deg} << ',';
       if (p.step.joint >= 0) {
         out << p.step.joint + 1 << ',' << p.step.amount / robot.joint_unit_scale(p.step.joint);
         if (p.step.ratio > largest) largest = p.step.ratio, largest_joint = p.step.joint, largest_amount = p.step.amount;

@@ -275,13 +275,12 @@ double up_to_6_digits(double v) {
   if (!(v > 0) || !std::isfinite(v)) return v;
   const double step = std::pow(10.0, std::floor(std::log10(v)) - 5);
   double up = std::ceil(v / step) * step;
-  // as printed (6 digits) and read back, not below v
-  const auto printed = [](double x) {  // (from_chars: std::stod reads with the C library's locale, a decimal comma's too)
-    detail::TextStream s;
-    s << x;
-    const std::string t = s.str();
+  // as printed (6 digits, a stream's default, which to_chars' general format writes alike) and read back, not below v
+  // (to_chars and from_chars: locale-free; std::stod read with the C library's locale, a decimal comma's too)
+  const auto printed = [](double x) {
+    char buf[32];
     double y = x;
-    std::from_chars(t.data(), t.data() + t.size(), y);
+    std::from_chars(buf, std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 6).ptr, y);
     return y;
   };
   for (int k = 0; k < 3 && printed(up) < v; ++k) up += step;
